@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(vrc LANGUAGES C CXX)
+
+# Debian's libsystemc is built as C++17; the whole project stays on it.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Accumulator widths to verilate, one model each.
+set(VRC_RTL_WIDTHS 8 9 10 11 12 13 14 15 16 CACHE STRING "RTL widths to build")
+
+find_package(Threads REQUIRED)
+find_package(verilator REQUIRED HINTS /usr/share/verilator)
+find_package(PkgConfig REQUIRED)
+# pkg-config's OpenImageIO: Debian's CMake target names /usr/include/opencv4,
+# which nothing installs.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(GTest REQUIRED)
+
+# Warnings as errors on the project's own code (not on Verilator's output).
+function(vrc_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(sim)
+add_subdirectory(host)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,59 @@
+# vrc: a thin wrapper around CMake and CTest. Every entry point is here.
+#
+#   make demo       set up everything, render the paper's sphere in RTL and software
+#   make test       set up everything and run the test suite (data tests too when
+#                   VRC_DATA_DIR points at the real volumes)
+#   make test-data  only the tests on the real volumes (needs VRC_DATA_DIR)
+#   make bench      speed and error figures of every engine
+#   make lint       verilator -Wall and Yosys synthesis checks of rtl/
+#   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
+#   make clean
+
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+VRC   := $(BUILD)/host/vrc
+OUT   ?= out
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps configure build test test-data demo bench lint fuzz clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || \
+	  { cat $(BUILD).configure.log; exit 1; }
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# Data tests need the real volumes; without VRC_DATA_DIR they are left out
+# (and said so), since the project's own tests must pass without them.
+test: build
+	@if [ -n "$$VRC_DATA_DIR" ]; then \
+	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS); \
+	else \
+	  echo "VRC_DATA_DIR is unset: the tests on real volumes (label 'data') are left out;"; \
+	  echo "set it to the folder of the walnut, nucleon and hydrogen_atom volumes to run them."; \
+	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE data; \
+	fi
+
+test-data: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L data
+
+demo: build
+	@bash scripts/demo.sh $(VRC) $(OUT)
+
+bench: build
+	@$(VRC) bench --out $(OUT)/bench
+
+lint: deps
+	@bash scripts/lint.sh
+
+fuzz: deps
+	@bash tests/fuzz/run.sh $(FUZZ_SECONDS)
+
+clean:
+	rm -rf $(BUILD) $(BUILD).configure.log $(OUT)

@@ -1,0 +1,67 @@
+# The PC side: volumes, map tables, renderers, the PCI driver, the command.
+add_library(vrc_host STATIC
+  atomic_file.cc
+  generate.cc
+  import_decode.cc
+  import_file.cc
+  import_meta.cc
+  import_nifti.cc
+  import_nrrd.cc
+  import_raw.cc
+  import_slices.cc
+  import_util.cc
+  datapath.cc
+  geometry.cc
+  histogram.cc
+  image.cc
+  map_table.cc
+  plot.cc
+  progress.cc
+  renderer.cc
+  software_renderer.cc
+  empty_space.cc
+  analysis.cc
+  bench.cc
+  volume.cc
+  pci_driver.cc
+  rtl_engine.cc
+)
+target_link_libraries(vrc_host PUBLIC PkgConfig::OIIO nlohmann_json::nlohmann_json
+                      ZLIB::ZLIB Threads::Threads)
+# The RTL engine drives the Verilated board models of sim/.
+target_link_libraries(vrc_host PUBLIC vrc_sim)
+vrc_warnings(vrc_host)
+
+add_executable(vrc
+  cli/main.cc
+  cli/cmd_generate.cc
+  cli/cmd_import.cc
+  cli/cmd_info.cc
+  cli/cmd_histogram.cc
+  cli/cmd_map.cc
+  cli/cmd_render.cc
+  cli/cmd_sheet.cc
+  cli/cmd_serve.cc
+)
+target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
+vrc_warnings(vrc)
+
+# `vrc serve`: a local web page over the renderers. The page (host/web/) is
+# embedded into the binary as a generated header.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(VRC_WEB_ASSETS_H ${CMAKE_CURRENT_BINARY_DIR}/generated/host/web_assets.h)
+set(VRC_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web)
+add_custom_command(
+  OUTPUT ${VRC_WEB_ASSETS_H}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VRC_WEB_ASSETS_H}
+          "-DASSETS=kWebIndexHtml=${VRC_WEB_DIR}/index.html|kWebAppJs=${VRC_WEB_DIR}/app.js|kWebStyleCss=${VRC_WEB_DIR}/style.css"
+          -P ${VRC_WEB_DIR}/embed.cmake
+  DEPENDS ${VRC_WEB_DIR}/index.html ${VRC_WEB_DIR}/app.js ${VRC_WEB_DIR}/style.css
+          ${VRC_WEB_DIR}/embed.cmake
+  COMMENT "Embedding host/web/ into web_assets.h"
+  VERBATIM)
+add_library(vrc_server STATIC server.cc ${VRC_WEB_ASSETS_H})
+target_include_directories(vrc_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(vrc_server PUBLIC vrc_host PkgConfig::HTTPLIB)
+vrc_warnings(vrc_server)
+target_link_libraries(vrc PRIVATE vrc_server)

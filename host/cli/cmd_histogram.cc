@@ -1,0 +1,114 @@
+// vrc histogram: the data histogram of a volume, as numbers and as a plot.
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/histogram.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct HistogramArgs {
+  std::string volume, output;
+  int64_t bins = -1;  // unset: min(256, 2^bits)
+  bool log = false, json = false;
+  int width = 900, height = 500;
+};
+
+void Run(const HistogramArgs& a) {
+  if (!a.output.empty()) {
+    std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".png") {
+      throw Error("-o '" + a.output + "': plots are written as PNG; use a .png name");
+    }
+  }
+  if (a.bins != -1 && (a.bins < 1 || a.bins > 65536)) {
+    throw Error("--bins " + std::to_string(a.bins) + ": must be 1..2^bits");
+  }
+  if (a.width < 200 || a.width > 8192 || a.height < 200 || a.height > 8192) {
+    throw Error("--width/--height " + std::to_string(a.width) + "x" +
+                std::to_string(a.height) + ": each must be 200..8192");
+  }
+  const host::Volume vol = host::LoadVdt(a.volume);
+  const uint32_t bins = a.bins != -1 ? static_cast<uint32_t>(a.bins)
+                               : std::min<uint32_t>(256, 1u << vol.bits());
+  const host::Histogram h = host::ComputeHistogram(vol, bins, "--bins");
+
+  if (!a.output.empty()) {
+    host::PlotHistogram(h,
+                        a.volume + ": " + std::to_string(vol.nx()) + "x" +
+                            std::to_string(vol.ny()) + "x" +
+                            std::to_string(vol.nz()) + ", " +
+                            std::to_string(vol.bits()) + "-bit, " +
+                            std::to_string(bins) + " bins",
+                        a.log, a.output, a.width, a.height);
+  }
+  if (a.json) {
+    nlohmann::json j;
+    j["file"] = a.volume;
+    j["dims"] = {vol.nx(), vol.ny(), vol.nz()};
+    j["bits"] = h.bits;
+    j["min"] = h.min;
+    j["max"] = h.max;
+    j["total"] = h.total;
+    j["bins"] = nlohmann::json::array();
+    for (const host::HistogramBin& b : h.bins) {
+      j["bins"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"count", b.count}});
+    }
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  if (!a.output.empty()) return;
+  std::printf("%s: %ux%ux%u, %d-bit, %llu voxels, min %u, max %u\n",
+              a.volume.c_str(), vol.nx(), vol.ny(), vol.nz(), h.bits,
+              static_cast<unsigned long long>(h.total), h.min, h.max);
+  std::printf("%13s  %12s  %8s\n", "values", "count", "percent");
+  uint32_t empty = 0;
+  for (const host::HistogramBin& b : h.bins) {
+    if (b.count == 0) {
+      ++empty;
+      continue;
+    }
+    char range[32];
+    if (b.lo == b.hi) std::snprintf(range, sizeof range, "%u", b.lo);
+    else std::snprintf(range, sizeof range, "%u..%u", b.lo, b.hi);
+    std::printf("%13s  %12llu  %7.3f%%\n", range,
+                static_cast<unsigned long long>(b.count),
+                h.total ? 100.0 * double(b.count) / double(h.total) : 0.0);
+  }
+  if (empty) std::printf("(%u empty bins of %u not shown)\n", empty, bins);
+}
+
+}  // namespace
+
+void RegisterHistogram(CLI::App& app) {
+  auto args = std::make_shared<HistogramArgs>();
+  CLI::App* c = app.add_subcommand(
+      "histogram",
+      "the data histogram of a volume: a table, JSON (--json) or a plot (-o)");
+  c->add_option("volume", args->volume, "volume (.vdt)")->required();
+  c->add_option("--bins", args->bins,
+                "bins over 0..2^bits-1, equal integer widths (default 256, or "
+                "2^bits if fewer)");
+  c->add_flag("--log", args->log, "plot counts on a log axis");
+  c->add_option("-o,--output", args->output, "plot (.png)");
+  c->add_flag("--json", args->json,
+              "print JSON: min, max, total and bins {lo, hi (included), count}");
+  c->add_option("--width", args->width, "plot width in pixels (default 900)");
+  c->add_option("--height", args->height, "plot height in pixels (default 500)");
+  c->callback([args]() { Run(*args); });
+}
+
+}  // namespace vrc::cli

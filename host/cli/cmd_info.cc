@@ -1,0 +1,80 @@
+// vrc info VOL: what a volume holds and how its values were stored.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/importers.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+// One line on how the stored values relate to the source data.
+std::string StoredAs(const host::Volume& v) {
+  const host::Provenance& p = v.provenance;
+  char buf[256];
+  if (p.rescaled) {
+    std::snprintf(buf, sizeof buf,
+                  "%s rescaled from [%.9g, %.9g] onto 0 .. %u",
+                  p.source_type.c_str(), p.source_min, p.source_max,
+                  v.max_value());
+  } else if (p.offset != 0) {
+    std::snprintf(buf, sizeof buf, "%s stored + %lld (stored = source + %lld)",
+                  p.source_type.c_str(), static_cast<long long>(p.offset),
+                  static_cast<long long>(p.offset));
+  } else {
+    std::snprintf(buf, sizeof buf, "%s as is", p.source_type.c_str());
+  }
+  return buf;
+}
+
+}  // namespace
+
+void RegisterInfo(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "info", "dims, bits, spacing, min, max, mean and storage of a volume");
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("VOL", *file, "a .vdt (or any file vrc import reads)")
+      ->required();
+  cmd->add_flag("--json", *json, "print one JSON object");
+  cmd->callback([file, json] {
+    const host::Volume v = host::IsImportable(*file) ? host::ImportFile(*file)
+                                                     : host::LoadVdt(*file);
+    const host::VolumeStats s = host::ComputeStats(v);
+    const host::Provenance& p = v.provenance;
+    if (*json) {
+      nlohmann::json j;
+      j["file"] = *file;
+      j["dims"] = {v.nx(), v.ny(), v.nz()};
+      j["bits"] = v.bits();
+      j["spacing"] = {v.spacing[0], v.spacing[1], v.spacing[2]};
+      j["min"] = s.min;
+      j["max"] = s.max;
+      j["mean"] = s.mean;
+      j["provenance"] = {{"source_type", p.source_type},
+                         {"offset", p.offset},
+                         {"rescaled", p.rescaled},
+                         {"source_min", p.source_min},
+                         {"source_max", p.source_max}};
+      j["stored"] = StoredAs(v);
+      std::printf("%s\n", j.dump().c_str());
+      return;
+    }
+    std::printf("file:    %s\n", file->c_str());
+    std::printf("dims:    %u x %u x %u\n", v.nx(), v.ny(), v.nz());
+    std::printf("bits:    %d\n", v.bits());
+    std::printf("spacing: %g %g %g\n", v.spacing[0], v.spacing[1], v.spacing[2]);
+    std::printf("min:     %u\n", s.min);
+    std::printf("max:     %u\n", s.max);
+    std::printf("mean:    %.6f\n", s.mean);
+    std::printf("stored:  %s\n", StoredAs(v).c_str());
+  });
+}
+
+}  // namespace vrc::cli

@@ -1,0 +1,242 @@
+// vrc map: map tables (.vmt) from presets and CSV, exported, edited one
+// component curve at a time, and drawn as the 1998 options page drew them.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/map_table.h"
+#include "host/plot.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+using host::MapComponent;
+
+struct MapArgs {
+  std::string name, input, output, component, points;
+  int bits = 0;
+  bool reset = false;
+  int width = 900, height = 720;
+};
+
+void CheckBitsOption(int bits) {
+  if (bits < host::kMinBits || bits > host::kMaxBits) {
+    throw Error("--bits " + std::to_string(bits) + ": must be 8..16");
+  }
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  std::string tail = s.substr(s.size() - suffix.size());
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return tail == suffix;
+}
+
+void CheckPngOutput(const std::string& path) {
+  if (!EndsWith(path, ".png")) {
+    throw Error("-o '" + path + "': plots are written as PNG; use a .png name");
+  }
+}
+
+// The picture of `m`: colour strip, opacity strip, then the R, G, B and
+// opacity curves, all against voxel value.
+void ShowMap(const host::MapTable& m, const std::string& title,
+             const std::string& png_path, int width, int height) {
+  using host::GnuplotQuote;
+  host::GnuplotJob job;
+  const uint32_t size = m.size();
+  // gnuplot's image plot draws nothing past some 32K columns; a strip wider
+  // than the picture shows nothing more anyway.
+  const uint32_t cols = std::min<uint32_t>(size, 2048);
+  host::PlotImage colour, opacity;
+  colour.width = opacity.width = cols;
+  colour.height = opacity.height = 1;
+  for (uint32_t i = 0; i < cols; ++i) {
+    const uint32_t v = static_cast<uint32_t>(
+        (uint64_t{i} * size + size / cols / 2) / cols);
+    const uint32_t e = m.entry(v);
+    colour.rgb.push_back(static_cast<uint8_t>(host::EntryR(e)));
+    colour.rgb.push_back(static_cast<uint8_t>(host::EntryG(e)));
+    colour.rgb.push_back(static_cast<uint8_t>(host::EntryB(e)));
+    const auto grey =
+        static_cast<uint8_t>((host::EntryA(e) * 255 + 64) / host::kOpaque);
+    for (int k = 0; k < 3; ++k) opacity.rgb.push_back(grey);
+  }
+  const double dx = double(size) / cols;
+  const std::string colour_clause =
+      host::AddRgbImage(job, "colour.bin", colour, -0.5, 0, dx, 1);
+  const std::string opacity_clause =
+      host::AddRgbImage(job, "opacity.bin", opacity, -0.5, 0, dx, 1);
+
+  std::string curve;
+  curve.reserve(size_t{size} * 20);
+  for (uint32_t v = 0; v < size; ++v) {
+    const uint32_t e = m.entry(v);
+    curve += std::to_string(v) + " " + std::to_string(host::EntryR(e)) + " " +
+             std::to_string(host::EntryG(e)) + " " +
+             std::to_string(host::EntryB(e)) + " " +
+             std::to_string(host::EntryA(e)) + "\n";
+  }
+  const std::string data = GnuplotQuote(job.AddFile("curves.dat", curve));
+
+  const std::string xr = "set xrange [-0.5:" + std::to_string(size) + "-0.5]\n";
+  std::string s;
+  s += "set multiplot title " +
+       GnuplotQuote(title + " (" + std::to_string(m.bits()) + "-bit, " +
+                    std::to_string(size) + " entries)") +
+       "\n";
+  s += "set lmargin at screen 0.11\nset rmargin at screen 0.96\n";
+  s += xr;
+  s += "unset key\nset format x ''\nunset ytics\nset yrange [0:1]\n";
+  s += "set label 1 'colour' at screen 0.10,0.89 right\n";
+  s += "set label 2 'opacity' at screen 0.10,0.81 right\n";
+  s += "set tmargin at screen 0.92\nset bmargin at screen 0.86\n";
+  s += "plot " + colour_clause + "\n";
+  s += "unset label\n";
+  s += "set tmargin at screen 0.84\nset bmargin at screen 0.78\n";
+  s += "plot " + opacity_clause + "\n";
+  s += "set grid\nset ytics\n";
+  struct Panel {
+    const char* label;
+    int column;
+    const char* color;
+    int max;
+  };
+  const Panel panels[4] = {{"R", 2, "#c00000", 255},
+                           {"G", 3, "#00a000", 255},
+                           {"B", 4, "#0000c0", 255},
+                           {"opacity", 5, "#000000", 128}};
+  const double top = 0.75, bottom = 0.07, gap = 0.02;
+  const double h = (top - bottom - 3 * gap) / 4;
+  for (int i = 0; i < 4; ++i) {
+    const double t = top - i * (h + gap), b = t - h;
+    char buf[128];
+    std::snprintf(buf, sizeof buf,
+                  "set tmargin at screen %.4f\nset bmargin at screen %.4f\n", t,
+                  b);
+    s += buf;
+    // A little room above and below so that flat curves at 0 and at the
+    // top stay visible against the frame.
+    const double margin = panels[i].max / 32.0;
+    s += "set yrange [" + std::to_string(-margin) + ":" +
+         std::to_string(panels[i].max + margin) + "]\n";
+    s += panels[i].max == 255 ? "set ytics (0, 64, 128, 192, 255)\n"
+                              : "set ytics 0,32,128\n";
+    s += "set ylabel " + GnuplotQuote(panels[i].label) +
+         " rotate by 90 offset 0,0\n";
+    if (i == 3) {
+      s += "set format x '%g'\nset xlabel 'voxel value'\n";
+    }
+    s += "plot " + data + " using 1:" + std::to_string(panels[i].column) +
+         " with lines lw 1.5 lc rgb " + GnuplotQuote(panels[i].color) + "\n";
+  }
+  s += "unset multiplot\n";
+  job.Run(s, png_path, width, height);
+}
+
+void RunPreset(const MapArgs& a) {
+  CheckBitsOption(a.bits);
+  const host::MapTable m = host::PresetMap(a.name, a.bits);
+  host::SaveVmt(m, a.output);
+}
+
+void RunFromCsv(const MapArgs& a) {
+  CheckBitsOption(a.bits);
+  const host::MapTable m = host::LoadMapCsv(a.input, a.bits);
+  host::SaveVmt(m, a.output);
+}
+
+void RunToCsv(const MapArgs& a) {
+  const host::MapTable m = host::LoadVmt(a.input);
+  host::SaveMapCsv(m, a.output);
+}
+
+void RunEdit(const MapArgs& a) {
+  const MapComponent c = host::ParseComponent(a.component, "--component");
+  if (a.reset == !a.points.empty()) {
+    throw Error("map edit: give exactly one of --points v:x,... and --reset");
+  }
+  host::MapTable m = host::LoadVmt(a.input);
+  if (a.reset) {
+    host::ResetComponent(m, c);
+  } else {
+    host::SetCurve(m, c,
+                   host::ParseControlPoints(a.points, c, m.bits(), "--points"));
+  }
+  host::SaveVmt(m, a.output.empty() ? a.input : a.output);
+}
+
+void RunShow(const MapArgs& a) {
+  CheckPngOutput(a.output);
+  if (a.width < 300 || a.width > 8192 || a.height < 300 || a.height > 8192) {
+    throw Error("--width/--height " + std::to_string(a.width) + "x" +
+                std::to_string(a.height) + ": each must be 300..8192");
+  }
+  const host::MapTable m = host::LoadVmt(a.input);
+  ShowMap(m, a.input, a.output, a.width, a.height);
+}
+
+}  // namespace
+
+void RegisterMap(CLI::App& app) {
+  auto args = std::make_shared<MapArgs>();
+  CLI::App* map = app.add_subcommand("map", "map tables: presets, CSV, edit, show");
+  map->require_subcommand(1);
+
+  std::string presets;
+  for (const std::string& n : host::PresetNames()) {
+    presets += "\n  " + n + ": " + host::PresetDescription(n);
+  }
+  CLI::App* preset =
+      map->add_subcommand("preset", "write a preset map table" + presets);
+  preset->add_option("name", args->name, "gray or spectral")->required();
+  preset->add_option("--bits", args->bits, "data resolution 8..16 (2^bits entries)")
+      ->required();
+  preset->add_option("-o,--output", args->output, "map table (.vmt)")->required();
+  preset->callback([args]() { RunPreset(*args); });
+
+  CLI::App* from_csv = map->add_subcommand(
+      "from-csv",
+      "a map table from CSV: header value,r,g,b,a, rows sorted by value; "
+      "linear in between (rounded half up), flat beyond the first and last row");
+  from_csv->add_option("csv", args->input, "CSV file")->required();
+  from_csv->add_option("--bits", args->bits, "data resolution 8..16")->required();
+  from_csv->add_option("-o,--output", args->output, "map table (.vmt)")->required();
+  from_csv->callback([args]() { RunFromCsv(*args); });
+
+  CLI::App* to_csv =
+      map->add_subcommand("to-csv", "export a map table as CSV, one row an entry");
+  to_csv->add_option("map", args->input, "map table (.vmt)")->required();
+  to_csv->add_option("-o,--output", args->output, "CSV file")->required();
+  to_csv->callback([args]() { RunToCsv(*args); });
+
+  CLI::App* edit = map->add_subcommand(
+      "edit",
+      "set one component's curve from control points (linear in between, "
+      "flat beyond the ends), or --reset it to the gray preset's curve");
+  edit->add_option("map", args->input, "map table (.vmt)")->required();
+  edit->add_option("--component", args->component, "r, g, b or a")->required();
+  edit->add_option("--points", args->points,
+                   "control points value:level,... (colour 0..255, a 0..128)");
+  edit->add_flag("--reset", args->reset,
+                 "reset the component to the gray preset's curve");
+  edit->add_option("-o,--output", args->output,
+                   "write here instead of replacing the input (atomically)");
+  edit->callback([args]() { RunEdit(*args); });
+
+  CLI::App* show = map->add_subcommand(
+      "show", "draw the colour and opacity strips and the four component curves");
+  show->add_option("map", args->input, "map table (.vmt)")->required();
+  show->add_option("-o,--output", args->output, "picture (.png)")->required();
+  show->add_option("--width", args->width, "picture width in pixels (default 900)");
+  show->add_option("--height", args->height, "picture height in pixels (default 720)");
+  show->callback([args]() { RunShow(*args); });
+}
+
+}  // namespace vrc::cli

@@ -1,0 +1,224 @@
+// vrc render: one view of a volume through a map table, by any engine.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/geometry.h"
+#include "host/image.h"
+#include "host/map_table.h"
+#include "host/progress.h"
+#include "host/renderer.h"
+#include "host/rtl_engine.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct RenderArgs {
+  std::string volume, map, engine = "software", quality, rounding = "trunc";
+  std::string dir = "+z", bbox, output, accum_out, trace, center, background;
+  std::string finish = "over", filter = "nearest";
+  int bits = 0;
+  int threads = 0;
+  double scale = 1, ert_threshold = 0;
+  bool no_skip = false, json = false, strict = false;
+};
+
+std::array<double, 3> ParseTriple(const std::string& s, const std::string& option,
+                                  double lo, double hi) {
+  std::array<double, 3> v{};
+  char extra;
+  if (std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &extra) != 3) {
+    throw Error(option + " '" + s + "': expected three numbers a,b,c");
+  }
+  for (double x : v) {
+    if (!(x >= lo && x <= hi)) {
+      throw Error(option + " '" + s + "': each value must be in " +
+                  std::to_string(static_cast<int>(lo)) + " .. " +
+                  std::to_string(static_cast<int>(hi)));
+    }
+  }
+  return v;
+}
+
+int Run(const RenderArgs& a) {
+  // Everything that can be checked without loading is checked first.
+  host::RenderParams p;
+  p.dir = host::ParseDirection(a.dir, "--dir");
+  p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
+  p.skip = !a.no_skip;
+  p.threads = a.threads;
+  p.ert_threshold = a.ert_threshold;
+  if (a.ert_threshold < 0 || a.ert_threshold > 1) {
+    throw Error("--ert-threshold " + std::to_string(a.ert_threshold) +
+                ": must be in 0 .. 1");
+  }
+  std::string quality = a.quality;
+  if (quality.empty()) quality = a.bits ? "custom" : "standard";
+  if (a.bits && (a.bits < host::kMinBits || a.bits > host::kMaxBits)) {
+    throw Error("--bits " + std::to_string(a.bits) + ": must be 8 .. 16");
+  }
+  bool maximum = false;
+  if (quality == "standard") {
+    if (a.bits && a.bits != host::kStandardBits) {
+      throw Error("--bits " + std::to_string(a.bits) +
+                  ": quality standard is 12 bits; use --quality custom");
+    }
+    p.datapath.bits = host::kStandardBits;
+  } else if (quality == "custom") {
+    if (!a.bits) throw Error("--quality custom: needs --bits 8..16");
+    p.datapath.bits = a.bits;
+  } else if (quality == "maximum") {
+    if (a.bits) throw Error("--bits " + std::to_string(a.bits) +
+                            ": quality maximum is double precision, it has no bits");
+    maximum = true;
+  } else {
+    throw Error("--quality '" + quality + "': expected standard, maximum or custom");
+  }
+  if (a.engine != "software" && a.engine != "rtl") {
+    throw Error("--engine '" + a.engine + "': expected software or rtl");
+  }
+  if (maximum && a.engine == "rtl") {
+    throw Error("--engine rtl: quality maximum is double precision and has no "
+                "rtl engine");
+  }
+  host::DisplayOptions d;
+  d.finish = host::ParseFinish(a.finish, "--finish");
+  if (a.filter != "nearest" && a.filter != "bilinear") {
+    throw Error("--filter '" + a.filter + "': expected nearest or bilinear");
+  }
+  d.bilinear = a.filter == "bilinear";
+  if (!(a.scale > 0 && a.scale <= 16)) {
+    throw Error("--scale " + std::to_string(a.scale) + ": must be in (0, 16]");
+  }
+  d.scale = a.scale;
+  if (!a.background.empty()) {
+    const auto bg = ParseTriple(a.background, "--background", 0, 255);
+    for (int c = 0; c < 3; ++c) d.background[c] = bg[c] / 255.0;
+  }
+  if (!a.output.empty()) host::CheckImagePath(a.output, "-o");
+  if (!a.trace.empty() && a.engine != "rtl") {
+    throw Error("--trace '" + a.trace + "': only the rtl engine has waveforms");
+  }
+  if (maximum && !a.accum_out.empty()) {
+    throw Error("--accum-out: quality maximum has no fixed-point accumulators");
+  }
+
+  const host::Volume vol = host::LoadVdt(a.volume);
+  const host::MapTable map = host::LoadVmt(a.map);
+  map.CheckFits(vol.bits(), a.map, a.volume);
+  if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  if (!a.center.empty()) {
+    double cx, cy;
+    char extra;
+    if (std::sscanf(a.center.c_str(), "%lf,%lf%c", &cx, &cy, &extra) != 2) {
+      throw Error("--center '" + a.center + "': expected CX,CY");
+    }
+    d.has_center = true;
+    d.center_x = cx;
+    d.center_y = cy;
+  }
+
+  std::unique_ptr<host::Renderer> engine;
+  std::string engine_name = a.engine;
+  if (maximum) {
+    engine = host::MakeMaximumRenderer();
+    engine_name = "maximum";
+  } else if (a.engine == "rtl") {
+    if (!host::RtlWidthAvailable(p.datapath.bits)) {
+      if (a.strict) {
+        throw Error("--engine rtl --strict: no RTL model is built for --bits " +
+                    std::to_string(p.datapath.bits));
+      }
+      std::fprintf(stderr,
+                   "vrc: notice: no RTL model for %d bits; rendering in software\n",
+                   p.datapath.bits);
+      engine = host::MakeSoftwareRenderer();
+      engine_name = "software";
+    } else {
+      host::RtlOptions o;
+      o.trace_path = a.trace;
+      engine = host::MakeRtlRenderer(o);
+    }
+  } else {
+    engine = host::MakeSoftwareRenderer();
+  }
+
+  host::ProgressBar bar("render " + engine_name);
+  p.progress = bar.Callback();
+  const host::RenderResult r = engine->Render(vol, map, p);
+
+  if (!a.accum_out.empty()) host::WriteAccum(r.accum, a.accum_out);
+  if (!a.output.empty()) host::WriteImage(host::Display(r, d), a.output);
+
+  if (a.json) {
+    nlohmann::json j;
+    j["engine"] = r.engine;
+    j["quality"] = quality;
+    j["bits"] = maximum ? nlohmann::json(nullptr) : nlohmann::json(p.datapath.bits);
+    j["rounding"] = maximum ? nlohmann::json(nullptr)
+                            : nlohmann::json(host::RoundingName(p.datapath.rounding));
+    j["dir"] = p.dir.Name();
+    j["bbox"] = a.bbox.empty() ? host::BBoxString(host::BBox::Whole(vol))
+                               : host::BBoxString(p.bbox);
+    j["width"] = r.fixed_point ? r.accum.width : r.real.width;
+    j["height"] = r.fixed_point ? r.accum.height : r.real.height;
+    j["skip"] = p.skip;
+    j["lossy"] = r.stats.lossy;
+    j["samples_total"] = r.stats.samples_total;
+    j["samples_visited"] = r.stats.samples_visited;
+    j["seconds"] = r.stats.seconds;
+    j["samples_per_second"] =
+        r.stats.seconds > 0 ? r.stats.samples_visited / r.stats.seconds : 0.0;
+    if (r.engine == "rtl") {
+      j["bus_writes"] = r.stats.bus_writes;
+      j["bus_reads"] = r.stats.bus_reads;
+      j["cycles"] = r.stats.cycles;
+    }
+    std::printf("%s\n", j.dump().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterRender(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* c = app.add_subcommand("render", "render a volume through a map table");
+  c->add_option("volume", args->volume, "volume (.vdt)")->required();
+  c->add_option("--map", args->map, "map table (.vmt)")->required();
+  c->add_option("--engine", args->engine, "software or rtl (default software)");
+  c->add_option("--quality", args->quality, "standard (12 bits), maximum (double) or custom");
+  c->add_option("--bits", args->bits, "accumulator width 8..16 (custom quality)");
+  c->add_option("--rounding", args->rounding, "trunc (the 1998 hardware) or nearest");
+  c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
+  c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
+  c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
+  c->add_option("--ert-threshold", args->ert_threshold,
+                "lossy early ray termination at this opacity (0 = off)");
+  c->add_option("--threads", args->threads, "threads (0 = all cores)");
+  c->add_option("-o,--output", args->output, "image (.png, .tif, .exr)");
+  c->add_option("--accum-out", args->accum_out,
+                "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A) or a 16-bit RGBA image");
+  c->add_option("--trace", args->trace, "rtl engine: waveform file (.fst or .vcd)");
+  c->add_flag("--strict", args->strict, "rtl engine: refuse instead of falling back");
+  c->add_option("--scale", args->scale, "display scale (default 1)");
+  c->add_option("--filter", args->filter, "scaling filter: nearest or bilinear");
+  c->add_option("--center", args->center, "render pixel CX,CY shown at the image centre");
+  c->add_option("--background", args->background, "background colour R,G,B (0..255)");
+  c->add_option("--finish", args->finish, "over (default) or paper");
+  c->add_flag("--json", args->json, "print the render's figures as JSON");
+  c->callback([args]() {
+    const int rc = Run(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vrc::cli

@@ -1,0 +1,253 @@
+// vrc sheet: renders side by side with captions, like the paper's Figure 8
+// (8-bit, standard, 16-bit, maximum). Either existing pictures, or one volume
+// rendered at several qualities by the software engines.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/geometry.h"
+#include "host/image.h"
+#include "host/map_table.h"
+#include "host/plot.h"
+#include "host/renderer.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct SheetArgs {
+  std::vector<std::string> inputs;
+  std::string captions, output, title, map, qualities, dir = "+z";
+  std::string rounding = "trunc", finish = "over";
+  int columns = 0, scale = 1;
+};
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t p = s.find(',', start);
+    out.push_back(s.substr(start, p == std::string::npos ? p : p - start));
+    if (p == std::string::npos) break;
+    start = p + 1;
+  }
+  return out;
+}
+
+bool EndsWithCi(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  std::string tail = s.substr(s.size() - suffix.size());
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return tail == suffix;
+}
+
+host::PlotImage ToPlotImage(const host::RgbImage& in) {
+  host::PlotImage out;
+  out.width = in.width;
+  out.height = in.height;
+  out.rgb.resize(uint64_t{in.width} * in.height * 3);
+  for (size_t i = 0; i < out.rgb.size(); ++i) {
+    const float v = std::clamp(in.data[i], 0.0f, 1.0f);
+    out.rgb[i] = static_cast<uint8_t>(std::lround(v * 255.0f));
+  }
+  return out;
+}
+
+// One quality of the sheet-from-volume form: "standard", "maximum" or a
+// width 8..16 (custom quality).
+struct Quality {
+  bool maximum = false;
+  int bits = host::kStandardBits;
+  std::string caption;
+};
+
+Quality ParseQuality(const std::string& s) {
+  Quality q;
+  if (s == "standard") {
+    q.caption = "standard";
+    return q;
+  }
+  if (s == "maximum") {
+    q.maximum = true;
+    q.caption = "maximum";
+    return q;
+  }
+  int bits = 0;
+  char extra;
+  if (std::sscanf(s.c_str(), "%d%c", &bits, &extra) != 1 ||
+      bits < host::kMinBits || bits > host::kMaxBits) {
+    throw Error("--qualities '" + s +
+                "': expected standard, maximum or a width 8..16");
+  }
+  q.bits = bits;
+  q.caption = std::to_string(bits) + "-bit";
+  return q;
+}
+
+// Lays `images` out in a grid, captions under each, via gnuplot multiplot.
+void ComposeSheet(const std::vector<host::PlotImage>& images,
+                  const std::vector<std::string>& captions,
+                  const std::string& title, int columns, int scale,
+                  const std::string& png_path) {
+  const int n = static_cast<int>(images.size());
+  const int cols = columns > 0 ? std::min(columns, n) : n;
+  const int rows = (n + cols - 1) / cols;
+  uint32_t cw = 0, ch = 0;
+  for (const host::PlotImage& im : images) {
+    cw = std::max(cw, im.width * scale);
+    ch = std::max(ch, im.height * scale);
+  }
+  const int pad = 12, caption_h = 28, title_h = title.empty() ? 0 : 34;
+  const int64_t width = int64_t{cols} * (cw + pad) + pad;
+  const int64_t height =
+      int64_t{rows} * (ch + caption_h + pad) + pad + title_h;
+  if (width > 16384 || height > 16384) {
+    throw Error("sheet size " + std::to_string(width) + "x" +
+                std::to_string(height) +
+                ": above 16384 a side; use fewer --columns or a smaller --scale");
+  }
+  const int w = static_cast<int>(std::max<int64_t>(width, 64));
+  const int h = static_cast<int>(std::max<int64_t>(height, 64));
+  host::GnuplotJob job;
+  std::string s = "set multiplot\nunset key\nunset border\nunset tics\n";
+  s += "set object 1 rectangle from screen 0,0 to screen 1,1 behind "
+       "fillcolor rgb 'white' fillstyle solid noborder\n";
+  auto sx = [&](double px) { return px / w; };
+  auto sy = [&](double py) { return 1.0 - py / h; };  // from the top
+  char buf[256];
+  int label = 1;
+  if (!title.empty()) {
+    std::snprintf(buf, sizeof buf, "set label %d %s at screen 0.5,%.6f center font ',14'\n",
+                  label++, host::GnuplotQuote(title).c_str(), sy(title_h * 0.6));
+    s += buf;
+  }
+  for (int i = 0; i < n; ++i) {
+    const int r = i / cols, c = i % cols;
+    const double cell_x = pad + c * double(cw + pad);
+    const double cell_y = title_h + pad + r * double(ch + caption_h + pad);
+    const double iw = images[i].width * scale, ih = images[i].height * scale;
+    const double x0 = cell_x + (cw - iw) / 2, y0 = cell_y + (ch - ih) / 2;
+    if (i < static_cast<int>(captions.size()) && !captions[i].empty()) {
+      std::snprintf(buf, sizeof buf, "set label %d %s at screen %.6f,%.6f center\n",
+                    label++, host::GnuplotQuote(captions[i]).c_str(),
+                    sx(cell_x + cw / 2.0), sy(cell_y + ch + caption_h * 0.55));
+      s += buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "set lmargin at screen %.6f\nset rmargin at screen %.6f\n"
+                  "set tmargin at screen %.6f\nset bmargin at screen %.6f\n",
+                  sx(x0), sx(x0 + iw), sy(y0), sy(y0 + ih));
+    s += buf;
+    s += "set xrange [0:" + std::to_string(images[i].width) + "]\n";
+    s += "set yrange [0:" + std::to_string(images[i].height) + "]\n";
+    s += "plot " + host::AddRgbImage(job, "image" + std::to_string(i) + ".bin",
+                                     images[i]) +
+         "\n";
+    // Labels and the background belong to the first plot only.
+    if (i == 0) s += "unset label\nunset object 1\n";
+  }
+  s += "unset multiplot\n";
+  job.Run(s, png_path, w, h);
+}
+
+void Run(const SheetArgs& a) {
+  if (!EndsWithCi(a.output, ".png")) {
+    throw Error("-o '" + a.output + "': a sheet is written as PNG; use a .png name");
+  }
+  if (a.scale < 1 || a.scale > 8) {
+    throw Error("--scale " + std::to_string(a.scale) + ": must be 1..8");
+  }
+  if (a.columns < 0 || a.columns > 64) {
+    throw Error("--columns " + std::to_string(a.columns) + ": must be 1..64");
+  }
+  std::vector<std::string> captions;
+  if (!a.captions.empty()) captions = SplitList(a.captions);
+  std::vector<host::PlotImage> images;
+
+  if (!a.map.empty()) {
+    // One volume at several qualities.
+    if (a.inputs.size() != 1) {
+      throw Error("sheet --map: give exactly one volume (.vdt), got " +
+                  std::to_string(a.inputs.size()) + " inputs");
+    }
+    std::vector<Quality> qs;
+    for (const std::string& q : SplitList(
+             a.qualities.empty() ? "8,standard,16,maximum" : a.qualities)) {
+      qs.push_back(ParseQuality(q));
+    }
+    if (!captions.empty() && captions.size() != qs.size()) {
+      throw Error("--captions: " + std::to_string(captions.size()) +
+                  " captions for " + std::to_string(qs.size()) + " qualities");
+    }
+    host::RenderParams p;
+    p.dir = host::ParseDirection(a.dir, "--dir");
+    p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
+    host::DisplayOptions d;
+    d.finish = host::ParseFinish(a.finish, "--finish");
+    const host::Volume vol = host::LoadVdt(a.inputs[0]);
+    const host::MapTable map = host::LoadVmt(a.map);
+    map.CheckFits(vol.bits(), a.map, a.inputs[0]);
+    for (size_t i = 0; i < qs.size(); ++i) {
+      std::unique_ptr<host::Renderer> engine =
+          qs[i].maximum ? host::MakeMaximumRenderer() : host::MakeSoftwareRenderer();
+      p.datapath.bits = qs[i].bits;
+      const host::RenderResult r = engine->Render(vol, map, p);
+      images.push_back(ToPlotImage(host::Display(r, d)));
+      if (captions.size() < qs.size()) captions.push_back(qs[i].caption);
+    }
+  } else {
+    if (!a.qualities.empty()) {
+      throw Error("--qualities: only with --map (rendering a volume)");
+    }
+    if (a.inputs.empty()) throw Error("sheet: no images given");
+    if (!captions.empty() && captions.size() != a.inputs.size()) {
+      throw Error("--captions: " + std::to_string(captions.size()) +
+                  " captions for " + std::to_string(a.inputs.size()) + " images");
+    }
+    for (const std::string& path : a.inputs) {
+      if (EndsWithCi(path, ".vdt")) {
+        throw Error(path + ": a volume; give --map MAP.vmt to render it");
+      }
+      images.push_back(ToPlotImage(host::ReadImage(path)));
+    }
+  }
+  ComposeSheet(images, captions, a.title, a.columns, a.scale, a.output);
+}
+
+}  // namespace
+
+void RegisterSheet(CLI::App& app) {
+  auto args = std::make_shared<SheetArgs>();
+  CLI::App* c = app.add_subcommand(
+      "sheet",
+      "renders side by side with captions (the paper's Figure 8): either "
+      "pictures IMG... or one VOL.vdt with --map and --qualities");
+  c->add_option("inputs", args->inputs, "pictures, or one volume with --map")
+      ->required();
+  c->add_option("--captions", args->captions,
+                "comma-separated captions, one a picture");
+  c->add_option("--title", args->title, "a title above the sheet");
+  c->add_option("--columns", args->columns, "pictures a row (default all)");
+  c->add_option("--scale", args->scale, "output pixels a picture pixel, 1..8");
+  c->add_option("--map", args->map, "render the volume through this map table");
+  c->add_option("--qualities", args->qualities,
+                "with --map: comma-separated standard, maximum or widths 8..16 "
+                "(default 8,standard,16,maximum)");
+  c->add_option("--dir", args->dir, "with --map: view direction (default +z)");
+  c->add_option("--rounding", args->rounding, "with --map: trunc or nearest");
+  c->add_option("--finish", args->finish, "with --map: over (default) or paper");
+  c->add_option("-o,--output", args->output, "sheet (.png)")->required();
+  c->callback([args]() { Run(*args); });
+}
+
+}  // namespace vrc::cli

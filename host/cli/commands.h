@@ -1,0 +1,20 @@
+// The subcommands of `vrc`, one group a file; main.cc registers them all.
+#ifndef VRC_HOST_CLI_COMMANDS_H_
+#define VRC_HOST_CLI_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+
+namespace vrc::cli {
+
+void RegisterGenerate(CLI::App& app);  // generate, new
+void RegisterImport(CLI::App& app);    // import, import raw
+void RegisterInfo(CLI::App& app);      // info
+void RegisterMap(CLI::App& app);       // map preset|from-csv|...
+void RegisterHistogram(CLI::App& app);  // histogram
+void RegisterSheet(CLI::App& app);      // sheet
+void RegisterRender(CLI::App& app);    // render
+void RegisterServe(CLI::App& app);     // serve
+
+}  // namespace vrc::cli
+
+#endif  // VRC_HOST_CLI_COMMANDS_H_

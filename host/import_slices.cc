@@ -1,0 +1,258 @@
+// A stack of 2D grayscale slices (PNG or TIFF, through OpenImageIO): a folder
+// of them in natural name order, or a printf-style pattern of their names.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "host/error.h"
+#include "host/import_util.h"
+#include "host/importers.h"
+
+namespace vrc::host {
+
+using namespace import_util;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool IsSliceFile(const fs::path& p) {
+  const std::string e = Lower(p.extension().string());
+  return e == ".png" || e == ".tif" || e == ".tiff";
+}
+
+// "a2" < "a10": digit runs compare as numbers.
+bool NaturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+        std::isdigit(static_cast<unsigned char>(b[j]))) {
+      size_t i2 = i, j2 = j;
+      while (i2 < a.size() && a[i2] == '0') ++i2;
+      while (j2 < b.size() && b[j2] == '0') ++j2;
+      size_t ie = i2, je = j2;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      if (ie - i2 != je - j2) return ie - i2 < je - j2;
+      const int c = a.compare(i2, ie - i2, b, j2, je - j2);
+      if (c != 0) return c < 0;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+// Expands a pattern with exactly one %d-style conversion.
+std::string Format(const std::string& pattern, long index) {
+  char buf[4096];
+  const int n = std::snprintf(buf, sizeof buf, pattern.c_str(), index);
+  return n < 0 || n >= static_cast<int>(sizeof buf) ? "" : std::string(buf);
+}
+
+void CheckPattern(const std::string& pattern) {
+  const size_t pct = pattern.find('%');
+  size_t i = pct + 1;
+  while (i < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[i])) ||
+                                pattern[i] == '0')) {
+    ++i;
+  }
+  if (i + 1 < pattern.size() && pattern[i] == 'l') ++i;
+  if (i >= pattern.size() || (pattern[i] != 'd' && pattern[i] != 'i') ||
+      pattern.find('%', i) != std::string::npos) {
+    throw FileError(pattern, "pattern", Quote(pattern),
+                    "expected one %d conversion such as slice%03ld.png");
+  }
+}
+
+std::vector<std::string> SliceFiles(const std::string& source) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (fs::is_directory(source, ec)) {
+    for (const auto& entry : fs::directory_iterator(source, ec)) {
+      if (entry.is_regular_file(ec) && IsSliceFile(entry.path())) {
+        files.push_back(entry.path().string());
+      }
+    }
+    std::sort(files.begin(), files.end(), NaturalLess);
+    if (files.empty()) {
+      throw FileError(source, "slices", "", "no .png, .tif or .tiff files in the folder");
+    }
+  } else if (source.find('%') != std::string::npos) {
+    CheckPattern(source);
+    // printf wants a long for %ld; give %d an int-sized value either way.
+    std::string p = source;
+    const size_t pct = p.find('%');
+    const size_t conv = p.find_first_of("di", pct);
+    if (p[conv - 1] != 'l') p.insert(conv, "l");
+    long first = 0;
+    if (!fs::exists(Format(p, 0), ec)) first = 1;
+    for (long k = first; k < first + kMaxDim; ++k) {
+      const std::string name = Format(p, k);
+      if (name.empty() || !fs::is_regular_file(name, ec)) break;
+      files.push_back(name);
+    }
+    if (files.empty()) {
+      throw FileError(source, "pattern", "", "no file for index 0 or 1");
+    }
+  } else {
+    throw FileError(source, "slices", "", "neither a folder nor a %d pattern");
+  }
+  if (files.size() > kMaxDim) {
+    throw FileError(source, "slices", std::to_string(files.size()),
+                    "more than " + std::to_string(kMaxDim));
+  }
+  return files;
+}
+
+struct SliceInfo {
+  int width, height;
+  OIIO::TypeDesc format;
+};
+
+SliceInfo Probe(const std::string& file) {
+  auto in = OIIO::ImageInput::open(file);
+  if (!in) {
+    throw FileError(file, "image", "", "cannot read: " + OIIO::geterror());
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.nchannels != 1 && spec.nchannels != 2) {
+    throw FileError(file, "channels", std::to_string(spec.nchannels),
+                    "slices must be grayscale (1 channel, or gray and alpha)");
+  }
+  if (spec.depth > 1) {
+    throw FileError(file, "depth", std::to_string(spec.depth), "slices must be 2D");
+  }
+  return {spec.width, spec.height, spec.format};
+}
+
+SampleType TypeOf(const std::string& file, OIIO::TypeDesc t) {
+  if (t == OIIO::TypeDesc::UINT8) return SampleType::kU8;
+  if (t == OIIO::TypeDesc::INT8) return SampleType::kI8;
+  if (t == OIIO::TypeDesc::UINT16) return SampleType::kU16;
+  if (t == OIIO::TypeDesc::INT16) return SampleType::kI16;
+  if (t == OIIO::TypeDesc::FLOAT || t == OIIO::TypeDesc::HALF) return SampleType::kF32;
+  if (t == OIIO::TypeDesc::DOUBLE) return SampleType::kF64;
+  throw FileError(file, "pixel format", t.c_str(),
+                  "unsupported (8- and 16-bit integers, half, float, double)");
+}
+
+// Reads channel 0 of a slice as its exact values (no normalisation).
+template <typename T>
+void Widen(const std::vector<unsigned char>& raw, std::vector<double>* px) {
+  for (size_t i = 0; i < px->size(); ++i) {
+    T v;
+    std::memcpy(&v, raw.data() + i * sizeof(T), sizeof(T));
+    (*px)[i] = static_cast<double>(v);
+  }
+}
+
+std::vector<double> ReadSlice(const std::string& file, const SliceInfo& want,
+                              SampleType type) {
+  auto in = OIIO::ImageInput::open(file);
+  if (!in) throw FileError(file, "image", "", "cannot read: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != want.width || spec.height != want.height) {
+    throw FileError(file, "size",
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
+                    "differs from the first slice's " + std::to_string(want.width) +
+                        "x" + std::to_string(want.height));
+  }
+  if (spec.format != want.format || (spec.nchannels != 1 && spec.nchannels != 2)) {
+    throw FileError(file, "pixel format",
+                    std::string(spec.format.c_str()) + " x" + std::to_string(spec.nchannels),
+                    std::string("differs from the first slice's ") + want.format.c_str());
+  }
+  const size_t n = static_cast<size_t>(want.width) * static_cast<size_t>(want.height);
+  std::vector<double> px(n);
+  OIIO::TypeDesc as = OIIO::TypeDesc::DOUBLE;
+  switch (type) {
+    case SampleType::kU8: as = OIIO::TypeDesc::UINT8; break;
+    case SampleType::kI8: as = OIIO::TypeDesc::INT8; break;
+    case SampleType::kU16: as = OIIO::TypeDesc::UINT16; break;
+    case SampleType::kI16: as = OIIO::TypeDesc::INT16; break;
+    default: break;
+  }
+  std::vector<unsigned char> raw(n * as.size());
+  if (!in->read_image(0, 0, 0, 1, as, raw.data())) {
+    throw FileError(file, "image", "", "cannot read: " + in->geterror());
+  }
+  switch (type) {
+    case SampleType::kU8: Widen<uint8_t>(raw, &px); break;
+    case SampleType::kI8: Widen<int8_t>(raw, &px); break;
+    case SampleType::kU16: Widen<uint16_t>(raw, &px); break;
+    case SampleType::kI16: Widen<int16_t>(raw, &px); break;
+    default: Widen<double>(raw, &px); break;
+  }
+  return px;
+}
+
+}  // namespace
+
+Volume ImportSlices(const std::string& source, int bits) {
+  const std::vector<std::string> files = SliceFiles(source);
+  const SliceInfo info = Probe(files[0]);
+  const SampleType type = TypeOf(files[0], info.format);
+  const uint64_t nx = static_cast<uint64_t>(std::max(info.width, 0));
+  const uint64_t ny = static_cast<uint64_t>(std::max(info.height, 0));
+  Volume::CheckedVoxelCount(nx, ny, files.size(), source);
+  const bool is_float = type == SampleType::kF32 || type == SampleType::kF64;
+  if (bits == 0) bits = type == SampleType::kU8 || type == SampleType::kI8 ? 8 : 16;
+  Volume::CheckBits(bits, source);
+  Volume v(static_cast<uint32_t>(nx), static_cast<uint32_t>(ny),
+           static_cast<uint32_t>(files.size()), bits, source);
+  v.provenance.source_type = SampleTypeName(type);
+  const uint64_t plane = nx * ny;
+
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  if (is_float) {
+    for (size_t z = 0; z < files.size(); ++z) {
+      for (double f : ReadSlice(files[z], info, type)) {
+        if (!std::isfinite(f)) {
+          throw FileError(files[z], "pixel", std::isnan(f) ? "nan" : "inf",
+                          "float data must be finite");
+        }
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
+      }
+    }
+  }
+  const double max = v.max_value();
+  for (size_t z = 0; z < files.size(); ++z) {
+    const std::vector<double> px = ReadSlice(files[z], info, type);
+    uint16_t* out = v.data() + plane * z;
+    for (uint64_t i = 0; i < plane; ++i) {
+      double s;
+      switch (type) {
+        case SampleType::kI8: s = px[i] + 128.0; break;
+        case SampleType::kI16: s = px[i] + 32768.0; break;
+        case SampleType::kU8:
+        case SampleType::kU16: s = px[i]; break;
+        default: s = hi > lo ? (px[i] - lo) * max / (hi - lo) : 0.0; break;
+      }
+      s = std::min(std::max(std::floor(s + 0.5), 0.0), 65535.0);
+      out[i] = static_cast<uint16_t>(s);
+    }
+  }
+  if (type == SampleType::kI8) v.provenance.offset = 128;
+  if (type == SampleType::kI16) v.provenance.offset = 32768;
+  if (is_float) {
+    v.provenance.rescaled = true;
+    v.provenance.source_min = lo;
+    v.provenance.source_max = hi;
+  } else if (bits < 16) {
+    v.CheckRange(source);
+  }
+  return v;
+}
+
+}  // namespace vrc::host

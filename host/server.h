@@ -1,0 +1,73 @@
+// `vrc serve`: the 1998 application's windows (render, options, map editor,
+// histogram, analysis) as a local web page and a small JSON API over the same
+// renderers the command line uses. Safe by default: loopback only, files only
+// under one root folder, bounded requests and jobs.
+#ifndef VRC_HOST_SERVER_H_
+#define VRC_HOST_SERVER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace vrc::host {
+
+struct ServerOptions {
+  std::string root = ".";        // volumes and maps are served from here only
+  std::string host = "127.0.0.1";
+  int port = 8180;               // 0: any free port (see Server::port())
+  size_t max_body_bytes = 4u << 20;  // larger request bodies get 413
+  int max_running_jobs = 3;      // more at once get 429
+  int max_kept_jobs = 32;        // finished jobs kept for their results
+  int http_threads = 8;          // worker threads of the HTTP server
+  int max_cached_volumes = 2;    // loaded volumes kept in memory
+  int max_listed_files = 2000;   // entries of /api/files
+  // Worker threads of one software render (0: all cores). Kept at 1 so that
+  // cancelling (which throws out of the progress callback) stays safe for
+  // engines that join worker threads without catching.
+  int render_threads = 1;
+  bool quiet = false;            // no request log on stderr
+};
+
+// Resolves `rel`, a path relative to `root`, and checks that it names an
+// existing regular file inside `root` after every symlink is followed.
+// Refuses empty paths, absolute paths, NUL bytes, backslashes, "." and ".."
+// components and anything whose canonical form leaves the root. Throws
+// Error naming `param` and the value. Returns the canonical path.
+std::string ResolveUnderRoot(const std::string& root, const std::string& rel,
+                             const std::string& param);
+// The same for a file that may not exist yet (a save target): its folder
+// must exist inside the root and the name must end in `extension`.
+std::string ResolveNewUnderRoot(const std::string& root, const std::string& rel,
+                                const std::string& param,
+                                const std::string& extension);
+
+class Server {
+ public:
+  // Throws Error when the root is not a folder.
+  explicit Server(const ServerOptions& options);
+  ~Server();  // stops listening, cancels and joins every job
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Binds the socket; throws Error naming host and port when it cannot.
+  // Returns the bound port (the free one picked when options.port is 0).
+  int Bind();
+  // Serves until Stop(); Bind() first.
+  void Listen();
+  // Thread-safe; makes Listen() return.
+  void Stop();
+  int port() const;
+  // Jobs currently running (for tests and the status endpoint).
+  int running_jobs() const;
+  // Jobs held (running or finished).
+  int kept_jobs() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_SERVER_H_

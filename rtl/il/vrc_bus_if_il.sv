@@ -1,0 +1,217 @@
+// The host bus interface of the ray-interleaved core: the local bus and the
+// register map of vrc_bus_if (docs/REGISTERS.md) with the additions of
+// docs/FPGA.md: a SLOT register that the page-0 voxel, accumulator and
+// status registers act on, and three pages that address a slot directly.
+//
+//   0x000 .. 0x0ff  page 0: the single core's registers, + SLOT at 0x024
+//   0x100 + 4 s     page 1: VOXEL of slot s (write)
+//   0x200 + 8 s     page 2: ACC_RG of slot s; + 4: ACC_BA of slot s (read)
+//   0x300 + 4 s     page 3: write clears slot s; read is its ACC_PACKED
+//   bit 19 set      the SRAM window, as in the single core
+//
+// A voxel write is ready when its slot has no sample in flight (so a host
+// that writes the slots round robin sees one write a clock); a register
+// read waits until no sample is in flight, then takes one wait state for
+// the register file; every other access waits until no sample is in flight.
+module vrc_bus_if_il #(
+  parameter int AccWidth = 12,
+  parameter int SlotBits = 4
+) (
+  input  logic                      clk_i,
+  input  logic                      rst_ni,
+  // Local bus.
+  input  logic [19:0]               bus_addr_i,
+  input  logic [31:0]               bus_wdata_i,
+  input  logic                      bus_we_i,
+  input  logic                      bus_re_i,
+  output logic [31:0]               bus_rdata_o,
+  output logic                      bus_ready_o,
+  // Control.
+  output logic                      round_o,
+  output logic                      clear_o,       // every slot, and the sample count
+  output logic                      clear_slot_o,  // one slot
+  output logic [SlotBits-1:0]       clear_idx_o,
+  output logic                      voxel_we_o,    // a voxel accepted this clock
+  output logic [15:0]               voxel_o,
+  output logic [SlotBits-1:0]       voxel_slot_o,
+  output logic [SlotBits-1:0]       rd_slot_o,     // the slot whose accumulators are read
+  // SRAM window.
+  output logic                      win_req_o,
+  output logic                      win_we_o,
+  output logic [16:0]               win_addr_o,
+  output logic [31:0]               win_wdata_o,
+  input  logic                      win_busy_i,
+  input  logic                      win_rvalid_i,
+  input  logic [31:0]               win_rdata_i,
+  // Status and results.
+  input  logic [(1<<SlotBits)-1:0]  slot_busy_i,   // slots with a sample in flight
+  input  logic                      sat_i,
+  input  logic                      opaque_i,
+  input  logic [31:0]               count_i,
+  input  logic [AccWidth-1:0]       acc_a_i,       // of rd_slot_o, one clock after it
+  input  logic [AccWidth-1:0]       acc_r_i,
+  input  logic [AccWidth-1:0]       acc_g_i,
+  input  logic [AccWidth-1:0]       acc_b_i
+);
+  localparam logic [5:0] REG_ID         = 6'h00;
+  localparam logic [5:0] REG_CTRL       = 6'h01;
+  localparam logic [5:0] REG_STATUS     = 6'h02;
+  localparam logic [5:0] REG_CLEAR      = 6'h03;
+  localparam logic [5:0] REG_VOXEL      = 6'h04;
+  localparam logic [5:0] REG_ACC_PACKED = 6'h05;
+  localparam logic [5:0] REG_ACC_RG     = 6'h06;
+  localparam logic [5:0] REG_ACC_BA     = 6'h07;
+  localparam logic [5:0] REG_SAMPLES    = 6'h08;
+  localparam logic [5:0] REG_SLOT       = 6'h09;
+
+  localparam logic [1:0] PAGE_REGS  = 2'd0;
+  localparam logic [1:0] PAGE_VOXEL = 2'd1;
+  localparam logic [1:0] PAGE_ACC   = 2'd2;
+  localparam logic [1:0] PAGE_CLEAR = 2'd3;
+
+  localparam logic [15:0] ID_MAGIC   = 16'h5652;  // "VR"
+  localparam logic [7:0]  ID_VERSION = 8'h01;
+  localparam logic [2:0]  ID_SLOTS   = SlotBits[2:0];  // log2 of the ray slots
+  localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
+
+  logic                is_win, is_blk, is_reg, is_voxel, slot_in_page, pending;
+  logic [1:0]          page;
+  logic [5:0]          idx;
+  logic [SlotBits-1:0] page_slot, acc_slot;
+  logic                round_q, sat_q, rd_wait_q;
+  logic [SlotBits-1:0] slot_sel_q;
+  logic [15:0]         acc_a16, acc_r16, acc_g16, acc_b16;
+  logic [31:0]         reg_rdata, packed_acc;
+
+  assign pending   = |slot_busy_i;
+  assign is_win    = bus_addr_i[19];
+  assign is_blk    = !bus_addr_i[19] && (bus_addr_i[18:10] == '0);
+  assign page      = bus_addr_i[9:8];
+  assign idx       = bus_addr_i[7:2];
+  assign is_reg    = is_blk && page == PAGE_REGS;
+  // Pages 1 and 3 hold a slot a word, page 2 two words a slot.
+  assign page_slot = bus_addr_i[2 +: SlotBits];
+  assign acc_slot  = bus_addr_i[3 +: SlotBits];
+  if (SlotBits < 6) begin : gen_page_check
+    assign slot_in_page = (page == PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0)
+                                             : (bus_addr_i[7:2+SlotBits] == '0);
+  end else begin : gen_page_full
+    assign slot_in_page = (page == PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0) : 1'b1;
+  end
+
+  always_comb begin
+    is_voxel     = 1'b0;
+    voxel_slot_o = slot_sel_q;
+    if (is_reg && idx == REG_VOXEL) begin
+      is_voxel = 1'b1;
+    end else if (is_blk && page == PAGE_VOXEL && slot_in_page) begin
+      is_voxel     = 1'b1;
+      voxel_slot_o = page_slot;
+    end
+  end
+
+  always_comb begin
+    rd_slot_o = slot_sel_q;
+    if (page == PAGE_ACC) begin
+      rd_slot_o = acc_slot;
+    end else if (page == PAGE_CLEAR) begin
+      rd_slot_o = page_slot;
+    end
+  end
+
+  assign win_req_o = is_win && (bus_we_i || bus_re_i) && !pending && !win_busy_i;
+
+  always_comb begin
+    if (is_win) begin
+      bus_ready_o = bus_we_i ? win_req_o : (bus_re_i && win_rvalid_i);
+    end else if (is_voxel && bus_we_i) begin
+      bus_ready_o = !slot_busy_i[voxel_slot_o];
+    end else if (is_blk && bus_re_i) begin
+      bus_ready_o = !pending && rd_wait_q;
+    end else begin
+      bus_ready_o = !pending;
+    end
+  end
+
+  assign win_we_o    = bus_we_i;
+  assign win_addr_o  = bus_addr_i[18:2];
+  assign win_wdata_o = bus_wdata_i;
+
+  assign voxel_we_o   = bus_we_i && is_voxel && bus_ready_o;
+  assign voxel_o      = bus_wdata_i[15:0];
+  assign clear_o      = bus_we_i && bus_ready_o && is_reg && (idx == REG_CLEAR);
+  assign clear_slot_o = bus_we_i && bus_ready_o && is_blk && page == PAGE_CLEAR && slot_in_page;
+  assign clear_idx_o  = page_slot;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      round_q    <= 1'b0;
+      sat_q      <= 1'b0;
+      rd_wait_q  <= 1'b0;
+      slot_sel_q <= '0;
+    end else begin
+      if (bus_we_i && bus_ready_o && is_reg && idx == REG_CTRL) begin
+        round_q <= bus_wdata_i[0];
+      end
+      if (bus_we_i && bus_ready_o && is_reg && idx == REG_SLOT) begin
+        slot_sel_q <= bus_wdata_i[SlotBits-1:0];
+      end
+      if (clear_o) begin
+        sat_q <= 1'b0;
+      end else if (sat_i) begin
+        sat_q <= 1'b1;
+      end
+      // One wait state: the register file is read on the first clock.
+      rd_wait_q <= bus_re_i && is_blk && !pending && !rd_wait_q;
+    end
+  end
+
+  assign round_o = round_q;
+
+  assign acc_a16 = 16'(acc_a_i);
+  assign acc_r16 = 16'(acc_r_i);
+  assign acc_g16 = 16'(acc_g_i);
+  assign acc_b16 = 16'(acc_b_i);
+  assign packed_acc = {acc_a_i[AccWidth-1 -: 8], acc_r_i[AccWidth-1 -: 8],
+                       acc_g_i[AccWidth-1 -: 8], acc_b_i[AccWidth-1 -: 8]};
+
+  always_comb begin
+    reg_rdata = '0;
+    case (page)
+      PAGE_REGS: begin
+        case (idx)
+          REG_ID:         reg_rdata = {ID_MAGIC, ID_VERSION, ID_SLOTS, ID_BITS};
+          REG_CTRL:       reg_rdata = {31'b0, round_q};
+          REG_STATUS:     reg_rdata = {28'b0, win_busy_i, opaque_i, sat_q, pending};
+          REG_ACC_PACKED: reg_rdata = packed_acc;
+          REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
+          REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
+          REG_SAMPLES:    reg_rdata = count_i;
+          REG_SLOT:       reg_rdata = 32'(slot_sel_q);
+          default:        reg_rdata = '0;
+        endcase
+      end
+      PAGE_ACC: begin
+        if (slot_in_page) begin
+          reg_rdata = bus_addr_i[2] ? {acc_b16, acc_a16} : {acc_r16, acc_g16};
+        end
+      end
+      PAGE_CLEAR: begin
+        if (slot_in_page) begin
+          reg_rdata = packed_acc;
+        end
+      end
+      default: reg_rdata = '0;
+    endcase
+    if (is_win) begin
+      bus_rdata_o = win_rdata_i;
+    end else if (is_blk) begin
+      bus_rdata_o = reg_rdata;
+    end else begin
+      bus_rdata_o = '0;
+    end
+  end
+
+  logic unused_addr;
+  assign unused_addr = ^bus_addr_i[1:0];
+endmodule : vrc_bus_if_il

@@ -1,0 +1,136 @@
+// The improved board's host bus interface (docs/BOARD.md has the map). Beside
+// the registers it decodes a FIFO region, where every word of a burst pushes
+// two voxels, and a window into each SRAM bank, where the host uploads the
+// table and reads the image back in one burst. A transfer completes on the
+// rising edge where its strobe and ready are both high; FIFO writes wait only
+// while the FIFO is full, STATUS reads never wait, everything else waits
+// until the board has finished all the samples it was given.
+module vrc_imp_bus_if #(
+  parameter int AccWidth = 12
+) (
+  input  logic                clk_i,
+  input  logic                rst_ni,
+  input  logic [19:0]         bus_addr_i,
+  input  logic [31:0]         bus_wdata_i,
+  input  logic                bus_we_i,
+  input  logic                bus_re_i,
+  output logic [31:0]         bus_rdata_o,
+  output logic                bus_ready_o,
+  // Control.
+  output logic                round_o,
+  output logic                start_o,
+  output logic [14:0]         start_pix_o,
+  output logic [16:0]         ray_len_o,
+  // Voxel FIFO.
+  output logic                fifo_push_o,
+  output logic [32:0]         fifo_wdata_o,
+  input  logic                fifo_full_i,
+  // SRAM window.
+  output logic                win_req_o,
+  output logic                win_we_o,
+  output logic                win_bank_o,
+  output logic [15:0]         win_addr_o,
+  output logic [31:0]         win_wdata_o,
+  input  logic                win_busy_i,
+  input  logic                win_rvalid_i,
+  input  logic [31:0]         win_rdata_i,
+  // Status and results.
+  input  logic                busy_i,
+  input  logic [31:0]         count_i,
+  input  logic [14:0]         pix_idx_i,
+  input  logic [AccWidth-1:0] acc_a_i,
+  input  logic [AccWidth-1:0] acc_r_i,
+  input  logic [AccWidth-1:0] acc_g_i,
+  input  logic [AccWidth-1:0] acc_b_i
+);
+  localparam logic [5:0] REG_ID      = 6'h00;
+  localparam logic [5:0] REG_CTRL    = 6'h01;
+  localparam logic [5:0] REG_STATUS  = 6'h02;
+  localparam logic [5:0] REG_START   = 6'h03;
+  localparam logic [5:0] REG_RAY_LEN = 6'h04;
+  localparam logic [5:0] REG_ACC_RG  = 6'h06;
+  localparam logic [5:0] REG_ACC_BA  = 6'h07;
+  localparam logic [5:0] REG_SAMPLES = 6'h08;
+  localparam logic [5:0] REG_PIXEL   = 6'h09;
+  localparam logic [5:0] REG_VOXEL1  = 6'h0a;
+
+  localparam logic [15:0] ID_MAGIC   = 16'h5652;  // "VR"
+  localparam logic [7:0]  ID_VERSION = 8'h02;     // the improved board
+  localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
+
+  logic        is_win, is_fifo, is_reg, is_voxel1, is_status, reg_we;
+  logic [5:0]  idx;
+  logic        round_q;
+  logic [16:0] ray_len_q;
+  logic [31:0] reg_rdata;
+
+  assign is_win    = bus_addr_i[19];
+  assign is_fifo   = (bus_addr_i[19:18] == 2'b01);
+  assign is_reg    = (bus_addr_i[19:8] == '0);
+  assign idx       = bus_addr_i[7:2];
+  assign is_voxel1 = is_reg && (idx == REG_VOXEL1);
+  assign is_status = is_reg && (idx == REG_STATUS);
+
+  assign win_req_o   = is_win && (bus_we_i || bus_re_i) && !busy_i && !win_busy_i;
+  assign win_we_o    = bus_we_i;
+  assign win_bank_o  = bus_addr_i[18];
+  assign win_addr_o  = bus_addr_i[17:2];
+  assign win_wdata_o = bus_wdata_i;
+
+  assign fifo_push_o  = bus_we_i && (is_fifo || is_voxel1) && !fifo_full_i;
+  assign fifo_wdata_o = {is_voxel1, is_voxel1 ? {16'b0, bus_wdata_i[15:0]} : bus_wdata_i};
+
+  always_comb begin
+    if (is_win) begin
+      bus_ready_o = bus_we_i ? win_req_o : (bus_re_i && win_rvalid_i);
+    end else if (bus_we_i && (is_fifo || is_voxel1)) begin
+      bus_ready_o = !fifo_full_i;
+    end else if (bus_re_i && is_status) begin
+      bus_ready_o = 1'b1;
+    end else begin
+      bus_ready_o = !busy_i;
+    end
+  end
+
+  assign reg_we      = bus_we_i && bus_ready_o && is_reg;
+  assign start_o     = reg_we && (idx == REG_START);
+  assign start_pix_o = bus_wdata_i[14:0];
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      round_q   <= 1'b0;
+      ray_len_q <= 17'd1;
+    end else begin
+      if (reg_we && idx == REG_CTRL) round_q <= bus_wdata_i[0];
+      if (reg_we && idx == REG_RAY_LEN) ray_len_q <= bus_wdata_i[16:0];
+    end
+  end
+
+  assign round_o   = round_q;
+  assign ray_len_o = ray_len_q;
+
+  always_comb begin
+    reg_rdata = '0;
+    case (idx)
+      REG_ID:      reg_rdata = {ID_MAGIC, ID_VERSION, 3'b0, ID_BITS};
+      REG_CTRL:    reg_rdata = {31'b0, round_q};
+      REG_STATUS:  reg_rdata = {29'b0, win_busy_i, fifo_full_i, busy_i};
+      REG_RAY_LEN: reg_rdata = {15'b0, ray_len_q};
+      REG_ACC_RG:  reg_rdata = {16'(acc_r_i), 16'(acc_g_i)};
+      REG_ACC_BA:  reg_rdata = {16'(acc_b_i), 16'(acc_a_i)};
+      REG_SAMPLES: reg_rdata = count_i;
+      REG_PIXEL:   reg_rdata = {17'b0, pix_idx_i};
+      default:     reg_rdata = '0;
+    endcase
+    if (is_win) begin
+      bus_rdata_o = win_rdata_i;
+    end else if (is_reg) begin
+      bus_rdata_o = reg_rdata;
+    end else begin
+      bus_rdata_o = '0;
+    end
+  end
+
+  logic unused_addr;
+  assign unused_addr = ^bus_addr_i[1:0] ^ ^bus_wdata_i[31:17];
+endmodule : vrc_imp_bus_if

@@ -1,0 +1,63 @@
+// One opacity-weighted colour channel (multipliers 2 .. 4):
+// C <= min(C + ((w * X + h) >> 7), 2^B - 1).
+module vrc_color_acc #(
+  parameter int AccWidth = 12
+) (
+  input  logic                clk_i,
+  input  logic                rst_ni,
+  input  logic                clear_i,
+  input  logic                en_i,
+  input  logic [AccWidth-1:0] weight_i,
+  input  logic [7:0]          color_i,
+  input  logic                round_i,
+  output logic [AccWidth-1:0] acc_o,
+  output logic                sat_o      // this sample clamped at 2^B - 1
+);
+  logic [AccWidth-1:0] acc_d, acc_q;
+  logic [AccWidth+7:0] half, prod;
+  logic [AccWidth-1:0] inc;
+  logic [AccWidth:0]   sum;
+  logic                sat;
+  logic [AccWidth-1:0] clamped;
+
+  assign half  = {{(AccWidth + 1){1'b0}}, round_i, 6'b0};
+  assign prod  = {8'b0, weight_i} * {{AccWidth{1'b0}}, color_i} + half;
+  // w <= ONE = 2^(B-1): w * 255 + 64 < 2^(B+7), so the top bit is zero.
+  assign inc   = prod[AccWidth+6:7];
+  assign sum   = {1'b0, acc_q} + {1'b0, inc};
+  assign sat   = sum[AccWidth];
+  assign sat_o = en_i & sat;
+  assign clamped = sat ? {AccWidth{1'b1}} : sum[AccWidth-1:0];
+
+  always_comb begin
+    acc_d = acc_q;
+    if (clear_i) begin
+      acc_d = '0;
+    end else if (en_i) begin
+      acc_d = clamped;
+    end
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      acc_q <= '0;
+    end else begin
+      acc_q <= acc_d;
+    end
+  end
+
+  assign acc_o = acc_q;
+
+  logic unused_prod_msb;
+  assign unused_prod_msb = prod[AccWidth+7];
+
+`ifdef VRC_ASSERT
+  // Checked at each rising edge, on the values the edge is about to store.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (rst_ni && en_i) begin
+      assert (!prod[AccWidth+7]) else $error("vrc_color_acc: increment overflow");
+      assert (clamped >= acc_q) else $error("vrc_color_acc: accumulator wrapped");
+    end
+  end
+`endif
+endmodule : vrc_color_acc

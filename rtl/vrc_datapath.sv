@@ -1,0 +1,81 @@
+// The compositing datapath of shared/spec/DATAPATH.md: one sample per clock
+// from a table entry {a, R, G, B}, four AccWidth-bit accumulators.
+module vrc_datapath #(
+  parameter int AccWidth = 12
+) (
+  input  logic                clk_i,
+  input  logic                rst_ni,
+  input  logic                clear_i,
+  input  logic                en_i,       // a sample this clock
+  input  logic [31:0]         entry_i,    // a << 24 | R << 16 | G << 8 | B
+  input  logic                round_i,    // 0: trunc, 1: nearest
+  output logic [AccWidth-1:0] acc_a_o,
+  output logic [AccWidth-1:0] acc_r_o,
+  output logic [AccWidth-1:0] acc_g_o,
+  output logic [AccWidth-1:0] acc_b_o,
+  output logic                sat_o,      // a colour channel clamped this clock
+  output logic                opaque_o    // A == ONE: nothing more can change
+);
+  localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
+
+  logic [AccWidth-1:0] weight;
+  logic                sat_r, sat_g, sat_b;
+
+  vrc_opacity_acc #(
+    .AccWidth(AccWidth)
+  ) u_opacity (
+    .clk_i   (clk_i),
+    .rst_ni  (rst_ni),
+    .clear_i (clear_i),
+    .en_i    (en_i),
+    .alpha_i (entry_i[31:24]),
+    .round_i (round_i),
+    .weight_o(weight),
+    .acc_o   (acc_a_o)
+  );
+
+  vrc_color_acc #(
+    .AccWidth(AccWidth)
+  ) u_red (
+    .clk_i   (clk_i),
+    .rst_ni  (rst_ni),
+    .clear_i (clear_i),
+    .en_i    (en_i),
+    .weight_i(weight),
+    .color_i (entry_i[23:16]),
+    .round_i (round_i),
+    .acc_o   (acc_r_o),
+    .sat_o   (sat_r)
+  );
+
+  vrc_color_acc #(
+    .AccWidth(AccWidth)
+  ) u_green (
+    .clk_i   (clk_i),
+    .rst_ni  (rst_ni),
+    .clear_i (clear_i),
+    .en_i    (en_i),
+    .weight_i(weight),
+    .color_i (entry_i[15:8]),
+    .round_i (round_i),
+    .acc_o   (acc_g_o),
+    .sat_o   (sat_g)
+  );
+
+  vrc_color_acc #(
+    .AccWidth(AccWidth)
+  ) u_blue (
+    .clk_i   (clk_i),
+    .rst_ni  (rst_ni),
+    .clear_i (clear_i),
+    .en_i    (en_i),
+    .weight_i(weight),
+    .color_i (entry_i[7:0]),
+    .round_i (round_i),
+    .acc_o   (acc_b_o),
+    .sat_o   (sat_b)
+  );
+
+  assign sat_o    = sat_r | sat_g | sat_b;
+  assign opaque_o = (acc_a_o == ONE);
+endmodule : vrc_datapath

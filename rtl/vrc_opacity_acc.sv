@@ -1,0 +1,70 @@
+// The opacity accumulator: the subtractor with its hard-wired constant
+// (t = ONE - A), multiplier 1 (w = (t * a + h) >> 7) and A <= A + w.
+// The sample's weight w leaves combinationally for the colour channels.
+module vrc_opacity_acc #(
+  parameter int AccWidth = 12
+) (
+  input  logic                clk_i,
+  input  logic                rst_ni,
+  input  logic                clear_i,
+  input  logic                en_i,
+  input  logic [7:0]          alpha_i,
+  input  logic                round_i,
+  output logic [AccWidth-1:0] weight_o,
+  output logic [AccWidth-1:0] acc_o
+);
+  // Opacity 1.0: the paper's 128 carried with AccWidth - 8 fraction bits.
+  localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
+
+  logic [AccWidth-1:0] acc_d, acc_q;
+  logic [AccWidth-1:0] t;
+  logic [AccWidth+7:0] half, prod;
+  logic [AccWidth:0]   sum;
+  logic [AccWidth-1:0] acc_sum;
+
+  assign t    = ONE - acc_q;
+  assign half = {{(AccWidth + 1){1'b0}}, round_i, 6'b0};
+  assign prod = {8'b0, t} * {{AccWidth{1'b0}}, alpha_i} + half;
+  // w <= t <= ONE, so bit AccWidth+7 of the product is always zero.
+  assign weight_o = prod[AccWidth+6:7];
+  assign sum  = {1'b0, acc_q} + {1'b0, weight_o};
+  assign acc_sum = sum[AccWidth-1:0];
+
+  always_comb begin
+    acc_d = acc_q;
+    if (clear_i) begin
+      acc_d = '0;
+    end else if (en_i) begin
+      acc_d = acc_sum;
+    end
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      acc_q <= '0;
+    end else begin
+      acc_q <= acc_d;
+    end
+  end
+
+  assign acc_o = acc_q;
+
+  // Only an out-of-contract input could set these; the assertions say so.
+  logic unused_msbs;
+  assign unused_msbs = prod[AccWidth+7] ^ sum[AccWidth];
+
+`ifdef VRC_ASSERT
+  // Checked at each rising edge, on the values the edge is about to store.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (rst_ni) begin
+      assert (acc_q <= ONE) else $error("vrc_opacity_acc: A = %0d > ONE", acc_q);
+      assert (t <= ONE) else $error("vrc_opacity_acc: t = %0d outside 0..ONE", t);
+      if (en_i) begin
+        assert (alpha_i <= 8'd128) else $error("vrc_opacity_acc: opacity %0d > 128", alpha_i);
+        assert (!prod[AccWidth+7]) else $error("vrc_opacity_acc: weight overflow");
+        assert (sum <= {1'b0, ONE}) else $error("vrc_opacity_acc: A + w = %0d wraps past ONE", sum);
+      end
+    end
+  end
+`endif
+endmodule : vrc_opacity_acc

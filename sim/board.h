@@ -1,0 +1,56 @@
+// The simulated coprocessor board: a Verilated vrc_top, its four SRAM chips
+// and its clock. Turns 32-bit bus reads and writes into pin activity on the
+// model's local bus (the side of the PCI bridge the FPGA sees) and counts the
+// clock cycles they take.
+#ifndef VRC_SIM_BOARD_H_
+#define VRC_SIM_BOARD_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/sram.h"
+
+namespace vrc::sim {
+
+class Board {
+ public:
+  // Chips in board order: bank A (a, R), bank B (G, B).
+  enum Chip { kChipA = 0, kChipR = 1, kChipG = 2, kChipB = 3 };
+
+  virtual ~Board() = default;
+
+  virtual int bits() const = 0;
+  // Asserts rst_ni for two clocks; the SRAM keeps its contents.
+  virtual void Reset() = 0;
+  // One bus transfer each: strobe held until ready, then released.
+  virtual void Write(uint32_t addr, uint32_t data) = 0;
+  virtual uint32_t Read(uint32_t addr) = 0;
+  // n writes of voxels[i * stride] to `addr`, one after the other: the inner
+  // loop of a render, kept inside the model's own type so it costs no
+  // virtual call per clock.
+  virtual void WriteVoxels(uint32_t addr, const uint16_t* voxels, size_t n,
+                           ptrdiff_t stride) = 0;
+  // Clock cycles since construction.
+  virtual uint64_t cycles() const = 0;
+
+  // FST waveform of every pin and register from now on (the path's extension
+  // must be .fst: only FST tracing is compiled in). Throws
+  // std::invalid_argument otherwise, std::runtime_error if it cannot open.
+  virtual void OpenTrace(const std::string& path) = 0;
+  virtual void CloseTrace() = 0;
+  virtual bool tracing() const = 0;
+
+  virtual SramChip& chip(Chip c) = 0;
+};
+
+// Widths B with a model built into this binary (CMake's VRC_RTL_WIDTHS).
+std::vector<int> BuiltWidths();
+// A board with the model of width `bits`, or nullptr when none is built.
+std::unique_ptr<Board> MakeBoard(int bits);
+
+}  // namespace vrc::sim
+
+#endif  // VRC_SIM_BOARD_H_

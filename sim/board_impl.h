@@ -1,0 +1,206 @@
+// The per-width implementation of Board: the Verilated model type is a
+// template parameter, so the clock loop is inlined against its pins.
+// Included only by the generated board_bN.cc files.
+#ifndef VRC_SIM_BOARD_IMPL_H_
+#define VRC_SIM_BOARD_IMPL_H_
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "sim/board.h"
+#include "verilated.h"
+#include "verilated_fst_c.h"
+
+namespace vrc::sim {
+
+template <class Model>
+class BoardImpl final : public Board {
+ public:
+  // A bus access that is not ready after this many clocks hangs the board.
+  static constexpr int kTimeoutCycles = 1000;
+
+  explicit BoardImpl(int bits)
+      : bits_(bits), ctx_(std::make_unique<VerilatedContext>()) {
+    // Before the model exists, so that a trace can be opened at any time.
+    ctx_->traceEverOn(true);
+    top_ = std::make_unique<Model>(ctx_.get(), "vrc");
+    top_->bus_we_i = 0;
+    top_->bus_re_i = 0;
+    top_->bus_addr_i = 0;
+    top_->bus_wdata_i = 0;
+    top_->sram_a_dq_i = 0;
+    top_->sram_b_dq_i = 0;
+    Reset();
+  }
+
+  ~BoardImpl() override {
+    CloseTrace();
+    top_->final();
+  }
+
+  int bits() const override { return bits_; }
+
+  void Reset() override {
+    top_->rst_ni = 0;
+    Tick();
+    Tick();
+    top_->rst_ni = 1;
+    Tick();
+  }
+
+  void Write(uint32_t addr, uint32_t data) override {
+    top_->bus_addr_i = addr;
+    top_->bus_wdata_i = data;
+    top_->bus_we_i = 1;
+    for (int n = 0;; ++n) {
+      const bool ready = Cycle();
+      if (ready) break;
+      if (n > kTimeoutCycles) Hang("write", addr);
+    }
+    top_->bus_we_i = 0;
+  }
+
+  uint32_t Read(uint32_t addr) override {
+    top_->bus_addr_i = addr;
+    top_->bus_re_i = 1;
+    uint32_t data = 0;
+    for (int n = 0;; ++n) {
+      const bool ready = Cycle(&data);
+      if (ready) break;
+      if (n > kTimeoutCycles) Hang("read", addr);
+    }
+    top_->bus_re_i = 0;
+    return data;
+  }
+
+  void WriteVoxels(uint32_t addr, const uint16_t* voxels, size_t n,
+                   ptrdiff_t stride) override {
+    if (tfp_) {
+      WriteVoxelsLoop<true>(addr, voxels, n, stride);
+    } else {
+      WriteVoxelsLoop<false>(addr, voxels, n, stride);
+    }
+  }
+
+  uint64_t cycles() const override { return cycles_; }
+
+  void OpenTrace(const std::string& path) override {
+    const std::string ext = ".fst";
+    if (path.size() < ext.size() ||
+        path.compare(path.size() - ext.size(), ext.size(), ext) != 0) {
+      throw std::invalid_argument(
+          "trace " + path + ": only FST tracing is compiled in (use .fst)");
+    }
+    CloseTrace();
+    auto tfp = std::make_unique<VerilatedFstC>();
+    top_->trace(tfp.get(), 99);
+    tfp->open(path.c_str());
+    if (!tfp->isOpen()) {
+      throw std::runtime_error("trace " + path + ": cannot open");
+    }
+    tfp_ = std::move(tfp);
+    tfp_->dump(Time(0));
+  }
+
+  void CloseTrace() override {
+    if (tfp_) {
+      tfp_->close();
+      tfp_.reset();
+    }
+  }
+
+  bool tracing() const override { return tfp_ != nullptr; }
+
+  SramChip& chip(Chip c) override {
+    switch (c) {
+      case kChipA: return bank_a_.high;
+      case kChipR: return bank_a_.low;
+      case kChipG: return bank_b_.high;
+      default: return bank_b_.low;
+    }
+  }
+
+ private:
+  uint64_t Time(int phase) const { return 2 * cycles_ + phase; }
+
+  // The SRAM answers the pins the last rising edge left: a write when CE_n
+  // and WE_n are low, else the addressed word on the data-in pins when OE_n
+  // is low. The pins come from registers only, so this stands for the whole
+  // clock.
+  void ServiceSram() {
+    if (!top_->sram_a_ce_no) {
+      const uint32_t addr = top_->sram_a_addr_o;
+      if (!top_->sram_a_we_no) {
+        if (top_->sram_a_dq_oe_o) bank_a_.Write(addr, top_->sram_a_dq_o);
+      } else if (!top_->sram_a_oe_no) {
+        top_->sram_a_dq_i = bank_a_.Read(addr);
+      }
+    }
+    if (!top_->sram_b_ce_no) {
+      const uint32_t addr = top_->sram_b_addr_o;
+      if (!top_->sram_b_we_no) {
+        if (top_->sram_b_dq_oe_o) bank_b_.Write(addr, top_->sram_b_dq_o);
+      } else if (!top_->sram_b_oe_no) {
+        top_->sram_b_dq_i = bank_b_.Read(addr);
+      }
+    }
+  }
+
+  // One clock: falling edge (the bus inputs settle, ready and read data are
+  // sampled), rising edge, SRAM. Returns ready as seen before the edge.
+  template <bool kTrace = false>
+  bool CycleT(uint32_t* rdata) {
+    top_->clk_i = 0;
+    top_->eval();
+    if (kTrace) tfp_->dump(Time(0));
+    const bool ready = top_->bus_ready_o;
+    if (rdata) *rdata = top_->bus_rdata_o;
+    top_->clk_i = 1;
+    top_->eval();
+    ++cycles_;
+    ServiceSram();
+    if (kTrace) tfp_->dump(Time(1));
+    return ready;
+  }
+
+  bool Cycle(uint32_t* rdata = nullptr) {
+    return tfp_ ? CycleT<true>(rdata) : CycleT<false>(rdata);
+  }
+
+  void Tick() { Cycle(); }
+
+  template <bool kTrace>
+  void WriteVoxelsLoop(uint32_t addr, const uint16_t* voxels, size_t n,
+                       ptrdiff_t stride) {
+    top_->bus_addr_i = addr;
+    top_->bus_we_i = 1;
+    for (size_t i = 0; i < n; ++i, voxels += stride) {
+      top_->bus_wdata_i = *voxels;
+      int waited = 0;
+      while (!CycleT<kTrace>(nullptr)) {
+        if (++waited > kTimeoutCycles) Hang("voxel write", addr);
+      }
+    }
+    top_->bus_we_i = 0;
+  }
+
+  [[noreturn]] void Hang(const char* what, uint32_t addr) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%05x", static_cast<unsigned>(addr));
+    throw std::runtime_error(std::string("board: ") + what + " at " + hex +
+                             " never became ready");
+  }
+
+  const int bits_;
+  std::unique_ptr<VerilatedContext> ctx_;
+  std::unique_ptr<Model> top_;
+  std::unique_ptr<VerilatedFstC> tfp_;
+  SramBank bank_a_, bank_b_;
+  uint64_t cycles_ = 0;
+};
+
+}  // namespace vrc::sim
+
+#endif  // VRC_SIM_BOARD_IMPL_H_

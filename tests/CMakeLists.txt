@@ -1,0 +1,32 @@
+# GoogleTest suites mirroring the source folders, registered with CTest.
+include(GoogleTest)
+
+# vrc_test(NAME SOURCES... [LIBS libs...] [LABELS labels...])
+function(vrc_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  vrc_warnings(${name})
+  add_dependencies(${name} vrc)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${T_LABELS}"
+                       ENVIRONMENT "VRC_BIN=$<TARGET_FILE:vrc>;VRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+vrc_test(host_tests
+  SOURCES host/datapath_test.cc host/volume_test.cc host/geometry_test.cc
+          host/software_renderer_test.cc
+  LIBS vrc_host)
+vrc_test(cli_render_tests SOURCES host/cli_render_test.cc LIBS vrc_host)
+vrc_test(map_tests
+  SOURCES host/map_table_test.cc host/histogram_test.cc host/plot_test.cc
+  LIBS vrc_host)
+vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host)
+# Skipping, error analysis and numerical stress (issue 5).
+vrc_test(perf_tests
+  SOURCES host/empty_space_test.cc host/skip_test.cc
+  LIBS vrc_host)
+# The same skip checks through the scalar engine (machines without AVX2).
+add_test(NAME perf_tests_scalar_engine COMMAND perf_tests --gtest_filter=Skipping.*)
+set_tests_properties(perf_tests_scalar_engine PROPERTIES ENVIRONMENT "VRC_SOFTWARE_SCALAR=1")
+vrc_test(perf_data_tests SOURCES host/skip_data_test.cc LIBS vrc_host LABELS data)

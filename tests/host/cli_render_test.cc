@@ -1,0 +1,99 @@
+// `vrc render` end to end: what it writes, and what it refuses.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "host/map_table.h"
+#include "host/renderer.h"
+#include "host/volume.h"
+#include "tests/host/cli_util.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::test {
+namespace {
+
+class CliRender : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(Seed());
+    vol_ = RandomVolume(rng, 12, 10, 8, 8);
+    map_ = RandomMap(rng, 8);
+    host::SaveVdt(vol_, dir_.File("v.vdt"));
+    host::SaveVmt(map_, dir_.File("m.vmt"));
+    host::SaveVmt(host::MapTable(9), dir_.File("m9.vmt"));
+  }
+  std::string Render(const std::string& extra) {
+    return "render " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") + " " + extra;
+  }
+  // The command fails with one line naming `needle` and writes no file.
+  void ExpectRefused(const std::string& args, const std::string& needle) {
+    const int before = CountFiles(dir_.path());
+    const CliResult r = RunVrc(args + " -o " + dir_.File("out.png") + " --accum-out " +
+                                   dir_.File("out.raw"),
+                               dir_.path());
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_TRUE(r.OneLineError()) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(CountFiles(dir_.path()), before) << args;
+  }
+  TempDir dir_;
+  host::Volume vol_;
+  host::MapTable map_;
+};
+
+TEST_F(CliRender, AccumOutIsTheEngineResult) {
+  const CliResult r = RunVrc(Render("--bits 10 --rounding nearest --dir -y --json --accum-out " +
+                                    dir_.File("a.raw") + " -o " + dir_.File("a.png")),
+                             dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["engine"], "software");
+  EXPECT_EQ(j["bits"], 10);
+  EXPECT_EQ(j["rounding"], "nearest");
+  EXPECT_EQ(j["dir"], "-y");
+  EXPECT_EQ(j["samples_total"], 12 * 10 * 8);
+  EXPECT_TRUE(j.contains("seconds"));
+  host::RenderParams p;
+  p.dir = host::Direction{1, true};
+  p.datapath = {10, host::Rounding::kNearest};
+  const host::RenderResult want = host::MakeSoftwareRenderer()->Render(vol_, map_, p);
+  std::ifstream in(dir_.File("a.raw"), std::ios::binary);
+  std::vector<uint16_t> got(want.accum.data.size());
+  in.read(reinterpret_cast<char*>(got.data()), static_cast<std::streamsize>(got.size() * 2));
+  ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(got.size() * 2));
+  EXPECT_EQ(got, want.accum.data);
+  EXPECT_GT(std::filesystem::file_size(dir_.File("a.png")), 0u);
+}
+
+TEST_F(CliRender, MaximumQualityHasNoRtl) {
+  ExpectRefused(Render("--quality maximum --engine rtl"), "rtl");
+}
+
+TEST_F(CliRender, BadOptionsAreRefusedWithoutOutput) {
+  ExpectRefused(Render("--bits 17"), "--bits 17");
+  ExpectRefused(Render("--bits 7"), "--bits 7");
+  ExpectRefused(Render("--dir +w"), "--dir");
+  ExpectRefused(Render("--bbox 0:13,0:10,0:8"), "--bbox");
+  ExpectRefused(Render("--bbox 3:3,0:10,0:8"), "--bbox");
+  ExpectRefused(Render("--rounding up"), "--rounding");
+  ExpectRefused(Render("--quality best"), "--quality");
+  ExpectRefused(Render("--engine gpu"), "--engine");
+  ExpectRefused(Render("--quality standard --bits 9"), "--bits 9");
+  ExpectRefused("render " + dir_.File("v.vdt") + " --map " + dir_.File("m9.vmt"), "bits");
+  ExpectRefused("render " + dir_.File("nope.vdt") + " --map " + dir_.File("m.vmt"), "nope.vdt");
+}
+
+TEST_F(CliRender, TruncatedFilesAreRefused) {
+  std::filesystem::copy_file(dir_.File("v.vdt"), dir_.File("t.vdt"));
+  std::filesystem::resize_file(dir_.File("t.vdt"), 300);
+  ExpectRefused("render " + dir_.File("t.vdt") + " --map " + dir_.File("m.vmt"), "t.vdt");
+  std::filesystem::copy_file(dir_.File("m.vmt"), dir_.File("t.vmt"));
+  std::filesystem::resize_file(dir_.File("t.vmt"), 100);
+  ExpectRefused("render " + dir_.File("v.vdt") + " --map " + dir_.File("t.vmt"), "t.vmt");
+  ExpectRefused("render " + dir_.File("m.vmt") + " --map " + dir_.File("m.vmt"), "m.vmt");
+}
+
+}  // namespace
+}  // namespace vrc::test
