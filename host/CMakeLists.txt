@@ -25,6 +25,7 @@ add_library(vrc_host STATIC
   volume.cc
   pci_driver.cc
   rtl_engine.cc
+  bus_timing.cc
 )
 target_link_libraries(vrc_host PUBLIC PkgConfig::OIIO nlohmann_json::nlohmann_json
                       ZLIB::ZLIB Threads::Threads)
@@ -40,11 +41,21 @@ add_executable(vrc
   cli/cmd_histogram.cc
   cli/cmd_map.cc
   cli/cmd_render.cc
+  cli/cmd_analyze.cc
+  cli/cmd_bench.cc
   cli/cmd_sheet.cc
   cli/cmd_serve.cc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
 vrc_warnings(vrc)
+
+# The SystemC engine: the host driver as a TLM-2.0 initiator of the SystemC
+# board model of sim/systemc/ (kept out of vrc_host: only it needs SystemC).
+add_subdirectory(${PROJECT_SOURCE_DIR}/sim/systemc ${PROJECT_BINARY_DIR}/sim/systemc)
+add_library(vrc_host_systemc STATIC systemc_engine.cc)
+target_link_libraries(vrc_host_systemc PUBLIC vrc_host vrc_sc)
+vrc_warnings(vrc_host_systemc)
+target_link_libraries(vrc PRIVATE vrc_host_systemc)
 
 # `vrc serve`: a local web page over the renderers. The page (host/web/) is
 # embedded into the binary as a generated header.

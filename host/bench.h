@@ -50,6 +50,8 @@ struct BenchRow {
   uint64_t samples_total = 0, samples_visited = 0;
   double samples_per_second = 0;  // samples_total / median (brute-force rate)
   double er_percent = 0;          // against maximum quality, same scene
+  double visited_per_second = 0;  // samples_visited / median
+  bool blocks_cached = true;      // skip rows: min-max blocks built once
   uint64_t bus_writes = 0;        // rtl only
   bool pareto = false;            // on the time-error front of its scene
 };
@@ -67,10 +69,15 @@ struct BenchOptions {
 struct BenchReport {
   std::vector<BenchRow> rows;
   // The ratios the targets speak of (0 when not measured).
-  double software_over_scalar = 0;   // brute force, +z, 12 bits, sphere
+  // software's slowest direction against the scalar loop's fastest, brute
+  // force, 12 bits trunc, on the sphere
+  double software_over_scalar = 0;
   double slowest_over_fastest = 0;   // software, six directions, brute
   double skip_speedup = 0;           // hydrogen atom, skip against brute
+  double skip_speedup_uncached = 0;  // the same, blocks built per render
   double skip_visited_fraction = 0;  // hydrogen atom, visited / total
+  double scalar_samples_per_second = 0;    // its fastest direction
+  double software_samples_per_second = 0;  // its slowest direction
   double rtl_samples_per_second = 0;
   std::string text;                  // the printed table and ratios
 };

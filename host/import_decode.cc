@@ -369,11 +369,10 @@ Volume DecodeSamples(const SampleLayout& layout, const StreamOpener& open,
   // map it onto 0 .. 2^bits - 1.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   {
-    uint64_t i = 0;
     Placer where(layout.dims, layout.zyx);
     ReadSamples(*in, count, each, name, layout,
                 [&](const unsigned char* p, size_t n) {
-                  for (size_t k = 0; k < n; ++k, ++i) {
+                  for (size_t k = 0; k < n; ++k) {
                     const double f = LoadFloat(p + k * each, type, big);
                     const uint64_t at = where.Next();
                     if (!std::isfinite(f)) {

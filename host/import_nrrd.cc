@@ -101,6 +101,9 @@ Volume ImportNrrd(const std::string& path, int bits) {
     }
     fields[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 2));
   }
+  if (!blank && text.size() > kMaxHeaderBytes) {
+    throw FileError(path, "header", "", "no end within 1 MiB");
+  }
   const size_t data_offset = pos;
 
   auto field = [&](const std::string& name) -> const std::string* {

@@ -435,9 +435,12 @@ struct Job {
   bool has_accum = false;
   std::thread thread;
 
+  std::function<void(const std::string&, double)> observer;
+
   // For RenderParams::progress: records the fraction, stops when cancelled.
   void Step(double fraction) {
     progress = fraction;
+    if (observer) observer(kind, fraction);
     if (cancel) throw Cancelled();
   }
   void CheckCancel() const {
@@ -752,6 +755,7 @@ struct Server::Impl {
                                 std::function<void(Job&)> work) {
     auto job = std::make_shared<Job>();
     job->kind = kind;
+    job->observer = opt.progress_observer;
     std::lock_guard<std::mutex> l(jobs_mu);
     int running = 0;
     for (const auto& [id, j] : jobs) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,9 @@ struct ServerOptions {
   // engines that join worker threads without catching.
   int render_threads = 1;
   bool quiet = false;            // no request log on stderr
+  // Called on every progress report of every job, before the cancel check
+  // (tests use it to keep a job in flight); may be empty.
+  std::function<void(const std::string& kind, double fraction)> progress_observer;
 };
 
 // Resolves `rel`, a path relative to `root`, and checks that it names an

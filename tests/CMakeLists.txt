@@ -22,11 +22,30 @@ vrc_test(map_tests
   SOURCES host/map_table_test.cc host/histogram_test.cc host/plot_test.cc
   LIBS vrc_host)
 vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host)
+# Generated volumes, importers and their hostile inputs (issues 2, 3).
+vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc LIBS vrc_host)
+vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
 # Skipping, error analysis and numerical stress (issue 5).
 vrc_test(perf_tests
-  SOURCES host/empty_space_test.cc host/skip_test.cc
+  SOURCES host/empty_space_test.cc host/skip_test.cc host/numerics_test.cc
+          host/analysis_test.cc
   LIBS vrc_host)
 # The same skip checks through the scalar engine (machines without AVX2).
 add_test(NAME perf_tests_scalar_engine COMMAND perf_tests --gtest_filter=Skipping.*)
 set_tests_properties(perf_tests_scalar_engine PROPERTIES ENVIRONMENT "VRC_SOFTWARE_SCALAR=1")
 vrc_test(perf_data_tests SOURCES host/skip_data_test.cc LIBS vrc_host LABELS data)
+# The ray-interleaved core and the FPGA synthesis smoke test (issue 7).
+include(${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved.cmake)
+# `vrc serve` (issue 8): its JSON API, and the page in headless Chromium.
+vrc_test(web_tests SOURCES web/server_test.cc LIBS vrc_server)
+add_test(NAME web_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/run_browser_test.sh
+                 $<TARGET_FILE:vrc> ${CMAKE_CURRENT_BINARY_DIR}/web_browser)
+set_tests_properties(web_browser PROPERTIES LABELS browser TIMEOUT 600)
+# The SystemC board, its engine and the bus timing model (issue 6).
+include(${CMAKE_CURRENT_SOURCE_DIR}/systemc/systemc.cmake)
+
+# The RTL blocks, lint and synthesis; the board; the RTL engine.
+add_subdirectory(rtl)
+add_subdirectory(sim)
+vrc_test(rtl_engine_tests SOURCES host/rtl_engine_test.cc LIBS vrc_host)

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterHistogram(app);
   vrc::cli::RegisterSheet(app);
   vrc::cli::RegisterRender(app);
+  vrc::cli::RegisterAnalyze(app);
+  vrc::cli::RegisterBench(app);
   vrc::cli::RegisterServe(app);
   try {
     app.parse(argc, argv);

@@ -461,8 +461,8 @@ async function render() {
   await cancelJob(state.renderJob);
   await cancelJob(state.compareJob);
   state.compareJob = null;
-  setBadge('busy', 'RTL vs software: waiting for the render');
   const { job } = await api('POST', '/api/render', req);
+  setBadge('busy', 'RTL vs software: waiting for the render');
   state.renderJob = job;
   $('cancel').disabled = false;
   const j = await waitJob(job, (p) => {

@@ -69,17 +69,18 @@ module vrc_datapath_il #(
   logic [W-1:0]          t_t_q, t_a_q, t_r_q, t_g_q, t_b_q;
 
   // Stages W1 .. W3: multiplier 1; the sample carried along beside it.
+  // Each a shift register of three stages, stage i at [i*width +: width].
   logic [2:0]                w_valid_q, w_round_q;
-  logic [2:0][SlotBits-1:0]  w_slot_q;
-  logic [2:0][23:0]          w_color_q;
-  logic [2:0][W-1:0]         w_a_q, w_r_q, w_g_q, w_b_q;
+  logic [3*SlotBits-1:0]     w_slot_q;
+  logic [3*24-1:0]           w_color_q;
+  logic [3*W-1:0]            w_a_q, w_r_q, w_g_q, w_b_q;
   logic [W+7:0]          w_prod;
   logic [W-1:0]          weight;
 
   // Stages C1 .. C3: multipliers 2 .. 4, with the new A carried along.
   logic [2:0]                c_valid_q;
-  logic [2:0][SlotBits-1:0]  c_slot_q;
-  logic [2:0][W-1:0]         c_a_q, c_r_q, c_g_q, c_b_q;
+  logic [3*SlotBits-1:0]     c_slot_q;
+  logic [3*W-1:0]            c_a_q, c_r_q, c_g_q, c_b_q;
   logic [W+7:0]          c_prod_r, c_prod_g, c_prod_b;
 
   // Stage S: the saturated sums, written back on the next edge.
@@ -164,7 +165,7 @@ module vrc_datapath_il #(
     .clk_i  (clk_i),
     .rst_ni (rst_ni),
     .x_i    (weight),
-    .y_i    (w_color_q[2][23:16]),
+    .y_i    (w_color_q[2*24+16 +: 8]),
     .round_i(w_round_q[2]),
     .prod_o (c_prod_r)
   );
@@ -175,7 +176,7 @@ module vrc_datapath_il #(
     .clk_i  (clk_i),
     .rst_ni (rst_ni),
     .x_i    (weight),
-    .y_i    (w_color_q[2][15:8]),
+    .y_i    (w_color_q[2*24+8 +: 8]),
     .round_i(w_round_q[2]),
     .prod_o (c_prod_g)
   );
@@ -186,15 +187,15 @@ module vrc_datapath_il #(
     .clk_i  (clk_i),
     .rst_ni (rst_ni),
     .x_i    (weight),
-    .y_i    (w_color_q[2][7:0]),
+    .y_i    (w_color_q[2*24 +: 8]),
     .round_i(w_round_q[2]),
     .prod_o (c_prod_b)
   );
 
   // The colour increments are below 2^B (w * 255 + 64 < 2^(B+7)).
-  assign sum_r = {1'b0, c_r_q[2]} + {1'b0, c_prod_r[W+6:7]};
-  assign sum_g = {1'b0, c_g_q[2]} + {1'b0, c_prod_g[W+6:7]};
-  assign sum_b = {1'b0, c_b_q[2]} + {1'b0, c_prod_b[W+6:7]};
+  assign sum_r = {1'b0, c_r_q[2*W +: W]} + {1'b0, c_prod_r[W+6:7]};
+  assign sum_g = {1'b0, c_g_q[2*W +: W]} + {1'b0, c_prod_g[W+6:7]};
+  assign sum_b = {1'b0, c_b_q[2*W +: W]} + {1'b0, c_prod_b[W+6:7]};
   assign new_r = sum_r[W] ? MAX : sum_r[W-1:0];
   assign new_g = sum_g[W] ? MAX : sum_g[W-1:0];
   assign new_b = sum_b[W] ? MAX : sum_b[W-1:0];
@@ -253,44 +254,26 @@ module vrc_datapath_il #(
       t_g_q     <= e_g;
       t_b_q     <= e_b;
       // W1 .. W3
-      w_valid_q[0] <= t_valid_q;
-      w_round_q[0] <= t_round_q;
-      w_slot_q[0]  <= t_slot_q;
-      w_color_q[0] <= t_entry_q[23:0];
-      w_a_q[0]     <= t_a_q;
-      w_r_q[0]     <= t_r_q;
-      w_g_q[0]     <= t_g_q;
-      w_b_q[0]     <= t_b_q;
-      for (int i = 1; i < 3; i++) begin
-        w_valid_q[i] <= w_valid_q[i-1];
-        w_round_q[i] <= w_round_q[i-1];
-        w_slot_q[i]  <= w_slot_q[i-1];
-        w_color_q[i] <= w_color_q[i-1];
-        w_a_q[i]     <= w_a_q[i-1];
-        w_r_q[i]     <= w_r_q[i-1];
-        w_g_q[i]     <= w_g_q[i-1];
-        w_b_q[i]     <= w_b_q[i-1];
-      end
+      w_valid_q <= {w_valid_q[1:0], t_valid_q};
+      w_round_q <= {w_round_q[1:0], t_round_q};
+      w_slot_q  <= {w_slot_q[0 +: 2*SlotBits], t_slot_q};
+      w_color_q <= {w_color_q[0 +: 2*24], t_entry_q[23:0]};
+      w_a_q     <= {w_a_q[0 +: 2*W], t_a_q};
+      w_r_q     <= {w_r_q[0 +: 2*W], t_r_q};
+      w_g_q     <= {w_g_q[0 +: 2*W], t_g_q};
+      w_b_q     <= {w_b_q[0 +: 2*W], t_b_q};
       // C1 .. C3 (A + w never exceeds ONE)
-      c_valid_q[0] <= w_valid_q[2];
-      c_slot_q[0]  <= w_slot_q[2];
-      c_a_q[0]     <= w_a_q[2] + weight;
-      c_r_q[0]     <= w_r_q[2];
-      c_g_q[0]     <= w_g_q[2];
-      c_b_q[0]     <= w_b_q[2];
-      for (int i = 1; i < 3; i++) begin
-        c_valid_q[i] <= c_valid_q[i-1];
-        c_slot_q[i]  <= c_slot_q[i-1];
-        c_a_q[i]     <= c_a_q[i-1];
-        c_r_q[i]     <= c_r_q[i-1];
-        c_g_q[i]     <= c_g_q[i-1];
-        c_b_q[i]     <= c_b_q[i-1];
-      end
+      c_valid_q <= {c_valid_q[1:0], w_valid_q[2]};
+      c_slot_q  <= {c_slot_q[0 +: 2*SlotBits], w_slot_q[2*SlotBits +: SlotBits]};
+      c_a_q     <= {c_a_q[0 +: 2*W], w_a_q[2*W +: W] + weight};
+      c_r_q     <= {c_r_q[0 +: 2*W], w_r_q[2*W +: W]};
+      c_g_q     <= {c_g_q[0 +: 2*W], w_g_q[2*W +: W]};
+      c_b_q     <= {c_b_q[0 +: 2*W], w_b_q[2*W +: W]};
       // S
       s_valid_q <= c_valid_q[2];
       s_sat_q   <= c_valid_q[2] & sat_any;
-      s_slot_q  <= c_slot_q[2];
-      s_a_q     <= c_a_q[2];
+      s_slot_q  <= c_slot_q[2*SlotBits +: SlotBits];
+      s_a_q     <= c_a_q[2*W +: W];
       s_r_q     <= new_r;
       s_g_q     <= new_g;
       s_b_q     <= new_b;
@@ -304,7 +287,8 @@ module vrc_datapath_il #(
   assign unused_bits = w_prod[W+7] ^ c_prod_r[W+7] ^ c_prod_g[W+7] ^ c_prod_b[W+7];
 
 `ifdef VRC_ASSERT
-  always_comb begin
+  // Checked at each rising edge, on the values the edge is about to store.
+  always @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni) begin
       if (en_i) begin
         assert (!busy_q[slot_i]) else $error("vrc_datapath_il: slot %0d issued while busy", slot_i);
@@ -315,7 +299,7 @@ module vrc_datapath_il #(
       end
       if (w_valid_q[2]) begin
         assert (!w_prod[W+7]) else $error("vrc_datapath_il: weight overflow");
-        assert ({1'b0, w_a_q[2]} + {1'b0, weight} <= {1'b0, ONE})
+        assert ({1'b0, w_a_q[2*W +: W]} + {1'b0, weight} <= {1'b0, ONE})
           else $error("vrc_datapath_il: A + w wraps past ONE");
       end
     end

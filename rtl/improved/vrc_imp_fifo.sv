@@ -2,8 +2,8 @@
 // bus words between the PCI burst writes and the lookup sequencer, so that the
 // bus and the datapath each run at their own rate. Depth is a power of two.
 module vrc_imp_fifo #(
-  parameter int unsigned Width = 33,
-  parameter int unsigned Depth = 64
+  parameter int Width = 33,
+  parameter int Depth = 64
 ) (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -14,7 +14,7 @@ module vrc_imp_fifo #(
   output logic [Width-1:0] rdata_o,
   output logic             empty_o
 );
-  localparam int unsigned PtrWidth = $clog2(Depth);
+  localparam int PtrWidth = $clog2(Depth);
 
   logic [Width-1:0]  mem_q [Depth];
   logic [PtrWidth:0] wptr_q, rptr_q;

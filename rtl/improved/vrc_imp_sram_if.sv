@@ -73,7 +73,13 @@ module vrc_imp_sram_if (
     case (win_q)
       WinIdle: if (win_req_i) win_d = WinHi;
       WinHi:   win_d = WinLo;
-      WinLo:   win_d = wwe_q ? WinIdle : WinDone;
+      WinLo: begin
+        if (wwe_q) begin
+          win_d = WinIdle;
+        end else begin
+          win_d = WinDone;
+        end
+      end
       default: win_d = WinIdle;
     endcase
   end

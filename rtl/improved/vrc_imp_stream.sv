@@ -73,7 +73,13 @@ module vrc_imp_stream #(
     case (phase_q)
       PhIdle:  if (advance) phase_d = PhHi;
       PhHi:    phase_d = PhLo;
-      PhLo:    if (lo_done) phase_d = advance ? PhHi : PhIdle;
+      PhLo: begin
+        if (lo_done && advance) begin
+          phase_d = PhHi;
+        end else if (lo_done) begin
+          phase_d = PhIdle;
+        end
+      end
       default: phase_d = PhIdle;
     endcase
   end

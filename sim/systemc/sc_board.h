@@ -47,6 +47,8 @@ class ScBoard : public sc_core::sc_module {
   virtual SramBank& bank_b() = 0;
 
   double clock_hz() const { return clock_hz_; }
+  // The board's clock may change between transactions (timing studies).
+  void set_clock_hz(double hz);
   sc_core::sc_time period() const { return period_; }
 
  protected:

@@ -72,8 +72,6 @@ class ScBoardImpl final : public ScBoard {
 
  protected:
   void Transport(tlm::tlm_generic_payload& t, sc_core::sc_time& delay) override {
-    const uint64_t ps_per_tick = static_cast<uint64_t>(
-        sc_core::sc_get_time_resolution().to_seconds() * 1e12 + 0.5);
     const uint64_t period_ticks = period().value();
     const unsigned len = t.get_data_length();
     if (t.get_byte_enable_ptr() != nullptr ||
@@ -86,7 +84,6 @@ class ScBoardImpl final : public ScBoard {
       t.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
       return;
     }
-    (void)ps_per_tick;
     if (!reset_done_) Reset();
     const uint64_t start = (sc_core::sc_time_stamp() + delay).value();
     CatchUp(start, period_ticks);

@@ -81,9 +81,12 @@ class CliMap : public ::testing::Test {
     for (const std::string& w : words) {
       EXPECT_NE(r.err.find(w), std::string::npos) << args << ": " << r.err;
     }
-    if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << output;
+    if (output.empty()) return;
+    EXPECT_FALSE(fs::exists(output)) << output;
     // No temporary file left behind either.
-    for (const auto& e : fs::directory_iterator(fs::path(output).parent_path())) {
+    std::error_code ec;
+    for (const auto& e :
+         fs::directory_iterator(fs::path(output).parent_path(), ec)) {
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
           << e.path();
     }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 
 #include "host/error.h"
@@ -541,7 +542,8 @@ std::vector<Hostile> HostileFiles() {
        "do not match"},
       {"badbool.mha", meta(meta_fields + "BinaryDataByteOrderMSB = maybe\n") + data,
        "BinaryDataByteOrderMSB"},
-      {"binary.mha", std::string("\x01\x02\x03\x04", 4) + data, "not a MetaImage"},
+      {"binary.mha", std::string("\x01\x02\x03\x04", 4) + std::string(100, '\x80'),
+       "not a MetaImage"},
   };
 
   auto nii = [&](const std::function<void(std::string*)>& edit, bool with_data = true) {
@@ -699,17 +701,19 @@ TEST(ImportCli, ByExtensionWithDefaultOutputAndRescaleInfo) {
             test::Deflate(test::NiftiHeader({4, 3, 2}, Type::kF32, true) +
                               Encode(s.values, Type::kF32, true),
                           true));
+  // The default output is FILE's name with .vdt, in the current folder.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::create_directory(t.File("here"));
+  std::filesystem::current_path(t.File("here"));
   auto r = test::RunVrc("import " + t.File("vol.nii.gz"), t.path());
+  std::filesystem::current_path(cwd);
   ASSERT_EQ(r.code, 0) << r.err;
-  // The default output lands in the current folder, which RunVrc leaves as
-  // the test's; look for it there or beside the input.
-  std::string out = "vol.vdt";
-  if (!std::filesystem::exists(out)) out = t.File("vol.vdt");
+  const std::string out = t.File("here/vol.vdt");
   ASSERT_TRUE(std::filesystem::exists(out)) << r.out;
   const Volume v = LoadVdt(out);
   ExpectVoxels(v, s.dims, Stored(s.values, Type::kF32));
+  EXPECT_TRUE(v.provenance.rescaled);
   r = test::RunVrc("info " + out, t.path());
-  std::filesystem::remove(out);
   EXPECT_CONTAINS(r.out, "rescaled");
   EXPECT_CONTAINS(r.out, "f32");
 }

@@ -1,0 +1,112 @@
+// vrc analyze: the paper's Render Analysis. Renders at maximum quality, then
+// at every B in both roundings, and reports the error of each.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/analysis.h"
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/geometry.h"
+#include "host/image.h"
+#include "host/map_table.h"
+#include "host/progress.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct AnalyzeArgs {
+  std::string volume, map, dir = "+z", bbox, output, finish = "over", background;
+  int min_bits = host::kMinBits, max_bits = host::kMaxBits, threads = 0;
+  bool json = false;
+};
+
+void Run(const AnalyzeArgs& a) {
+  host::AnalysisOptions o;
+  o.dir = host::ParseDirection(a.dir, "--dir");
+  o.display.finish = host::ParseFinish(a.finish, "--finish");
+  if (!a.background.empty()) {
+    double c[3];
+    char extra;
+    if (std::sscanf(a.background.c_str(), "%lf,%lf,%lf%c", &c[0], &c[1], &c[2],
+                    &extra) != 3 ||
+        !(c[0] >= 0 && c[0] <= 255 && c[1] >= 0 && c[1] <= 255 && c[2] >= 0 &&
+          c[2] <= 255)) {
+      throw Error("--background '" + a.background +
+                  "': expected R,G,B each in 0 .. 255");
+    }
+    for (int i = 0; i < 3; ++i) o.display.background[i] = c[i] / 255.0;
+  }
+  for (int b : {a.min_bits, a.max_bits}) {
+    if (b < host::kMinBits || b > host::kMaxBits) {
+      throw Error("--min-bits/--max-bits " + std::to_string(b) + ": must be 8 .. 16");
+    }
+  }
+  if (a.min_bits > a.max_bits) {
+    throw Error("--min-bits " + std::to_string(a.min_bits) + ": above --max-bits " +
+                std::to_string(a.max_bits));
+  }
+  o.min_bits = a.min_bits;
+  o.max_bits = a.max_bits;
+  o.threads = a.threads;
+  if (!a.output.empty()) {
+    const std::string& p = a.output;
+    if (p.size() < 4 || (p.compare(p.size() - 4, 4, ".png") != 0 &&
+                         p.compare(p.size() - 4, 4, ".PNG") != 0)) {
+      throw Error("-o '" + p + "': the plot is written as PNG; use a .png name");
+    }
+  }
+  const host::Volume vol = host::LoadVdt(a.volume);
+  const host::MapTable map = host::LoadVmt(a.map);
+  map.CheckFits(vol.bits(), a.map, a.volume);
+  if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+
+  host::ProgressBar bar("analyze");
+  o.progress = bar.Callback();
+  const std::vector<host::AnalysisRow> rows = host::Analyze(vol, map, o);
+
+  if (!a.output.empty()) {
+    host::PlotAnalysis(rows, a.volume + " " + o.dir.Name() + ": error against maximum quality",
+                       a.output);
+  }
+  if (a.json) {
+    nlohmann::json j = host::AnalysisJson(rows);
+    j["volume"] = a.volume;
+    j["map"] = a.map;
+    j["dir"] = o.dir.Name();
+    j["finish"] = a.finish;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
+                a.volume.c_str(), a.map.c_str(), o.dir.Name().c_str(), a.finish.c_str());
+    std::printf("%s", host::AnalysisTable(rows).c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterAnalyze(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* c = app.add_subcommand(
+      "analyze", "error of every B and rounding against maximum quality");
+  c->add_option("volume", args->volume, "volume (.vdt)")->required();
+  c->add_option("--map", args->map, "map table (.vmt)")->required();
+  c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
+  c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
+  c->add_option("--finish", args->finish, "over (default) or paper");
+  c->add_option("--background", args->background, "background colour R,G,B (0..255)");
+  c->add_option("--min-bits", args->min_bits, "smallest B (default 8)");
+  c->add_option("--max-bits", args->max_bits, "largest B (default 16)");
+  c->add_option("--threads", args->threads, "threads (0 = all cores)");
+  c->add_option("-o,--output", args->output, "plot of error against bits (.png)");
+  c->add_flag("--json", args->json, "print the rows as JSON");
+  c->callback([args]() { Run(*args); });
+}
+
+}  // namespace vrc::cli

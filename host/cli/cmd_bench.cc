@@ -1,0 +1,70 @@
+// vrc bench: run time against error for every engine and setting.
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "host/bench.h"
+#include "host/cli/commands.h"
+#include "host/error.h"
+#include "host/progress.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct BenchArgs {
+  int64_t size = 128;
+  int runs = 5;
+  std::string out, data_dir;
+  bool quick = false, no_rtl = false, no_data = false;
+};
+
+void Run(const BenchArgs& a) {
+  if (a.size < 8 || a.size > 1024) {
+    throw Error("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
+  }
+  if (a.runs < 1 || a.runs > 1000) {
+    throw Error("--runs " + std::to_string(a.runs) + ": must be 1 .. 1000");
+  }
+  host::BenchOptions o;
+  o.size = static_cast<uint32_t>(a.size);
+  o.runs = a.quick ? std::min(a.runs, 3) : a.runs;
+  o.quick = a.quick;
+  o.rtl = !a.no_rtl;
+  o.out_dir = a.out;
+  o.data_dir = a.data_dir;
+  if (o.data_dir.empty() && !a.no_data) {
+    const char* env = std::getenv("VRC_DATA_DIR");
+    if (env) o.data_dir = env;
+  }
+  host::ProgressBar bar("bench");
+  o.progress = bar.Callback();
+  const host::BenchReport rep = host::RunBench(o);
+  if (!a.out.empty()) host::WriteBench(rep, a.out);
+  std::printf("%s", rep.text.c_str());
+  if (!a.out.empty()) {
+    std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterBench(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* c = app.add_subcommand(
+      "bench", "render time, samples per second and error of every engine and setting");
+  c->add_option("--size", args->size, "edge of the generated sphere (default 128)");
+  c->add_option("--runs", args->runs, "timed runs a configuration (median; default 5)");
+  c->add_option("--out", args->out, "folder for bench.json and bench.png");
+  c->add_option("--data-dir", args->data_dir,
+                "folder of the real volumes (default $VRC_DATA_DIR)");
+  c->add_flag("--quick", args->quick, "fewer configurations and runs");
+  c->add_flag("--no-rtl", args->no_rtl, "leave out the RTL engine");
+  c->add_flag("--no-data", args->no_data, "leave out the real volumes");
+  c->callback([args]() { Run(*args); });
+}
+
+}  // namespace vrc::cli

@@ -1,0 +1,75 @@
+# The board as a SystemC/TLM-2.0 system: the RTL verilated with --sc (the
+# 1998 top and the improved top of rtl/improved/), the TLM board around them.
+
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+
+# Widths with a SystemC model of each organisation (a subset of the C++
+# models' widths by default: every one costs two Verilator builds).
+set(VRC_SC_WIDTHS 8 12 16 CACHE STRING "RTL widths to build as SystemC boards")
+
+file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/improved/vrc_imp_files.f _vrc_imp_files)
+set(VRC_IMP_RTL_SOURCES ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt)
+foreach(f ${_vrc_imp_files})
+  list(APPEND VRC_IMP_RTL_SOURCES ${PROJECT_SOURCE_DIR}/rtl/${f})
+endforeach()
+
+add_library(vrc_sc_models STATIC)
+foreach(w ${VRC_SC_WIDTHS})
+  verilate(vrc_sc_models SYSTEMC
+    SOURCES ${VRC_RTL_SOURCES}
+    TOP_MODULE vrc_top
+    PREFIX Vsc_paper_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+  verilate(vrc_sc_models SYSTEMC
+    SOURCES ${VRC_IMP_RTL_SOURCES}
+    TOP_MODULE vrc_imp_top
+    PREFIX Vsc_improved_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+endforeach()
+# The Verilated runtime (verilated.cpp, ...) is already in vrc_sim_models; it
+# does not depend on VM_SC, so it is linked once, from there.
+get_target_property(_vrc_sc_srcs vrc_sc_models SOURCES)
+list(FILTER _vrc_sc_srcs EXCLUDE REGEX "verilator/include/.*\\.cpp$")
+set_property(TARGET vrc_sc_models PROPERTY SOURCES ${_vrc_sc_srcs})
+target_link_libraries(vrc_sc_models PUBLIC vrc_sim_models PkgConfig::SYSTEMC)
+set_target_properties(vrc_sc_models PROPERTIES SYSTEM ON)
+
+# The boards: one translation unit a (organisation, width), and a registry.
+set(_vrc_sc_sources)
+set(_vrc_decls "")
+set(_vrc_paper_cases "")
+set(_vrc_improved_cases "")
+set(_vrc_list "")
+foreach(w ${VRC_SC_WIDTHS})
+  set(VRC_W ${w})
+  foreach(org paper improved)
+    set(VRC_ORG ${org})
+    set(VRC_PREFIX Vsc_${org}_b${w})
+    if(org STREQUAL "paper")
+      set(VRC_ORG_ENUM Paper)
+      set(VRC_SLACK 0)
+    else()
+      set(VRC_ORG_ENUM Improved)
+      set(VRC_SLACK 2)
+    endif()
+    configure_file(sc_board_model.cc.in
+                   ${CMAKE_CURRENT_BINARY_DIR}/sc_board_${org}_b${w}.cc @ONLY)
+    list(APPEND _vrc_sc_sources ${CMAKE_CURRENT_BINARY_DIR}/sc_board_${org}_b${w}.cc)
+    string(APPEND _vrc_decls "std::unique_ptr<ScBoard> MakeScBoard_${org}_b${w}(const std::string&, double);\n")
+  endforeach()
+  string(APPEND _vrc_paper_cases "      case ${w}: return MakeScBoard_paper_b${w}(name, clock_hz);\n")
+  string(APPEND _vrc_improved_cases "    case ${w}: return MakeScBoard_improved_b${w}(name, clock_hz);\n")
+  string(APPEND _vrc_list "${w}, ")
+endforeach()
+set(VRC_SC_DECLS "${_vrc_decls}")
+set(VRC_SC_PAPER_CASES "${_vrc_paper_cases}")
+set(VRC_SC_IMPROVED_CASES "${_vrc_improved_cases}")
+set(VRC_SC_LIST "${_vrc_list}")
+configure_file(sc_board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc @ONLY)
+
+add_library(vrc_sc STATIC sc_board.cc ${_vrc_sc_sources}
+            ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc)
+target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim)
+# The generated board files include the Verilated SystemC headers with VM_SC.
+target_compile_definitions(vrc_sc PRIVATE VM_SC=1)
+vrc_warnings(vrc_sc)

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of the file parsers (clang, AddressSanitizer,
+# UndefinedBehaviorSanitizer), generates their seed corpora, and runs each for
+# DURATION seconds. Fails if any harness crashes or a sanitizer reports.
+#
+#   tests/fuzz/run.sh [DURATION_SECONDS] [FUZZER...]
+#
+# Output in $VRC_FUZZ_DIR (default build/fuzz): binaries, corpus/<name> (grows
+# from run to run), crashes/<name>-* (reproduce with: build/fuzz/fuzz_<name> FILE).
+set -euo pipefail
+
+duration=${1:-60}
+shift || true
+root=$(cd "$(dirname "$0")/../.." && pwd)
+out=${VRC_FUZZ_DIR:-$root/build/fuzz}
+cxx=${VRC_FUZZ_CXX:-clang++}
+fuzzers=("$@")
+if [ ${#fuzzers[@]} -eq 0 ]; then fuzzers=(nrrd meta nifti vvd dat raw vdt); fi
+
+if ! command -v "$cxx" >/dev/null; then
+  echo "fuzz: $cxx not found; install clang and libclang-rt-14-dev (scripts/install-deps.sh)" >&2
+  exit 1
+fi
+
+mkdir -p "$out/obj" "$out/seeds" "$out/corpus" "$out/crashes"
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -Wall -Wextra -Werror"
+host_srcs=(volume atomic_file import_decode import_util import_nrrd import_meta
+           import_nifti import_raw)
+
+# Rebuilds an object when its source or any host header is newer.
+newest_header=$(ls -t "$root"/host/*.h | head -1)
+objs=()
+for s in "${host_srcs[@]}"; do
+  o="$out/obj/$s.o"
+  if [ ! -f "$o" ] || [ "$root/host/$s.cc" -nt "$o" ] || [ "$newest_header" -nt "$o" ]; then
+    echo "fuzz: compiling host/$s.cc" >&2
+    $cxx $cflags $san -fsanitize=fuzzer-no-link -c "$root/host/$s.cc" -o "$o"
+  fi
+  objs+=("$o")
+done
+
+# Seeds, from a generator built without instrumentation.
+$cxx $cflags -O0 "$root/tests/fuzz/make_seeds.cc" "$root/host/volume.cc" \
+  "$root/host/atomic_file.cc" -lz -o "$out/make_seeds"
+rm -rf "$out/seeds"
+"$out/make_seeds" "$out/seeds"
+
+status=0
+summary=()
+for f in "${fuzzers[@]}"; do
+  bin="$out/fuzz_$f"
+  src="$root/tests/fuzz/fuzz_$f.cc"
+  if [ ! -f "$bin" ] || [ "$src" -nt "$bin" ] || [ "$root/tests/fuzz/fuzz_util.h" -nt "$bin" ] ||
+     [ -n "$(find "$out/obj" -newer "$bin" -name '*.o' | head -1)" ]; then
+    echo "fuzz: linking fuzz_$f" >&2
+    $cxx $cflags $san -fsanitize=fuzzer "$src" "${objs[@]}" -lz -o "$bin"
+  fi
+  mkdir -p "$out/corpus/$f"
+  log="$out/fuzz_$f.log"
+  echo "fuzz: running fuzz_$f for ${duration}s" >&2
+  set +e
+  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$bin" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
+      -print_final_stats=1 -artifact_prefix="$out/crashes/$f-" \
+      "$out/corpus/$f" "$out/seeds/$f" >"$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
+  if [ $rc -ne 0 ]; then
+    status=1
+    summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs; see $log and $out/crashes/")
+    grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal|uncaught' "$log" >&2 || true
+  else
+    summary+=("fuzz_$f: ok, $execs runs, coverage $cov")
+  fi
+done
+printf '%s\n' "${summary[@]}"
+exit $status

@@ -1,0 +1,40 @@
+# Each RTL block verilated alone, driven against the C++ contract model.
+add_library(vrc_rtl_block_models STATIC)
+# verilate_block(PREFIX TOP [params...])
+function(vrc_verilate_block prefix top)
+  verilate(vrc_rtl_block_models
+    SOURCES ${VRC_RTL_SOURCES}
+    TOP_MODULE ${top}
+    PREFIX ${prefix}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} ${ARGN})
+endfunction()
+foreach(w 8 12 16)
+  vrc_verilate_block(Vvrc_datapath_b${w} vrc_datapath -GAccWidth=${w})
+endforeach()
+foreach(w 8 16)
+  vrc_verilate_block(Vvrc_opacity_acc_b${w} vrc_opacity_acc -GAccWidth=${w})
+  vrc_verilate_block(Vvrc_color_acc_b${w} vrc_color_acc -GAccWidth=${w})
+endforeach()
+vrc_verilate_block(Vvrc_voxel_reg vrc_voxel_reg)
+vrc_verilate_block(Vvrc_sram_if vrc_sram_if)
+vrc_verilate_block(Vvrc_bus_if_b12 vrc_bus_if -GAccWidth=12)
+target_link_libraries(vrc_rtl_block_models PUBLIC Threads::Threads ZLIB::ZLIB)
+set_target_properties(vrc_rtl_block_models PROPERTIES SYSTEM ON)
+
+vrc_test(rtl_block_tests
+  SOURCES datapath_test.cc accumulator_test.cc voxel_reg_test.cc
+          sram_if_test.cc bus_if_test.cc
+  LIBS vrc_rtl_block_models vrc_host)
+
+# Lint and synthesis of rtl/ as tests: any warning fails them.
+find_program(VRC_VERILATOR verilator)
+add_test(NAME rtl_lint
+         COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VRC_VERILATOR}
+                 -DRTL_DIR=${PROJECT_SOURCE_DIR}/rtl -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
+set_tests_properties(rtl_lint PROPERTIES LABELS "lint")
+find_program(VRC_YOSYS yosys)
+add_test(NAME rtl_synth
+         COMMAND ${CMAKE_COMMAND} -DYOSYS=${VRC_YOSYS}
+                 -DRTL_DIR=${PROJECT_SOURCE_DIR}/rtl -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/synth.cmake)
+set_tests_properties(rtl_synth PROPERTIES LABELS "lint")

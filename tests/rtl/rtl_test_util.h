@@ -1,0 +1,63 @@
+// Helpers of the RTL block tests: a Verilated block with its own context,
+// clocked by hand, and the seed every random test prints and replays.
+#ifndef VRC_TESTS_RTL_RTL_TEST_UTIL_H_
+#define VRC_TESTS_RTL_RTL_TEST_UTIL_H_
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+
+#include "verilated.h"
+
+namespace vrc::test {
+
+// The seed of a random test: $VRC_SEED when set, else fresh; printed so that
+// a failure can be replayed.
+inline uint64_t TestSeed() {
+  uint64_t seed;
+  if (const char* s = std::getenv("VRC_SEED")) {
+    seed = std::strtoull(s, nullptr, 0);
+  } else {
+    seed = std::random_device{}();
+  }
+  std::printf("seed %llu (replay with VRC_SEED=%llu)\n",
+              static_cast<unsigned long long>(seed),
+              static_cast<unsigned long long>(seed));
+  return seed;
+}
+
+// A block with clk_i and rst_ni, reset on construction. Inputs are set on
+// m->..., Settle() evaluates the combinational outputs, Tick() is one rising
+// edge (the inputs as set are what the edge samples).
+template <class M>
+class Dut {
+ public:
+  Dut() : ctx_(std::make_unique<VerilatedContext>()) {
+    m = std::make_unique<M>(ctx_.get(), "dut");
+    m->clk_i = 0;
+    m->rst_ni = 1;
+    m->eval();
+    m->rst_ni = 0;
+    m->eval();
+    m->rst_ni = 1;
+    m->eval();
+  }
+  ~Dut() { m->final(); }
+  void Settle() { m->eval(); }
+  void Tick() {
+    m->clk_i = 1;
+    m->eval();
+    m->clk_i = 0;
+    m->eval();
+  }
+  std::unique_ptr<M> m;
+
+ private:
+  std::unique_ptr<VerilatedContext> ctx_;
+};
+
+}  // namespace vrc::test
+
+#endif  // VRC_TESTS_RTL_RTL_TEST_UTIL_H_

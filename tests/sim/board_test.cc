@@ -1,0 +1,176 @@
+// vrc::sim::Board: the Verilated top with its SRAM chips, driven over the
+// local bus. Register map, SRAM window, one clock a voxel, the contract's
+// numbers through the whole board, several widths in one binary, tracing.
+#include "sim/board.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "host/datapath.h"
+
+namespace vrc {
+namespace {
+
+using host::Accum;
+using host::Datapath;
+using host::PackEntry;
+using host::Rounding;
+
+constexpr uint32_t kId = 0x00, kCtrl = 0x04, kStatus = 0x08, kClear = 0x0c,
+                   kVoxel = 0x10, kPacked = 0x14, kRG = 0x18, kBA = 0x1c,
+                   kSamples = 0x20, kWindow = 0x80000;
+
+unsigned Seed() {
+  const char* env = std::getenv("VRC_SEED");
+  const unsigned seed = env ? static_cast<unsigned>(std::strtoul(env, nullptr, 10))
+                            : std::random_device{}();
+  std::printf("seed %u (replay with VRC_SEED=%u)\n", seed, seed);
+  return seed;
+}
+
+Accum ReadAccum(sim::Board& b) {
+  const uint32_t rg = b.Read(kRG), ba = b.Read(kBA);
+  return Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff};
+}
+
+TEST(Board, FactoryKnowsWhatIsBuilt) {
+  const std::vector<int> w = sim::BuiltWidths();
+  ASSERT_FALSE(w.empty());
+  for (int b : w) EXPECT_NE(sim::MakeBoard(b), nullptr) << b;
+  EXPECT_EQ(sim::MakeBoard(7), nullptr);
+  EXPECT_EQ(sim::MakeBoard(17), nullptr);
+}
+
+TEST(Board, IdReportsWidthForEveryBuiltModel) {
+  for (int bits : sim::BuiltWidths()) {
+    auto b = sim::MakeBoard(bits);
+    EXPECT_EQ(b->bits(), bits);
+    const uint32_t id = b->Read(kId);
+    EXPECT_EQ(id >> 16, 0x5652u);
+    EXPECT_EQ(static_cast<int>(id & 0x1f), bits);
+  }
+}
+
+TEST(Board, SramWindowUploadsIntoTheFourChips) {
+  auto b = sim::MakeBoard(sim::BuiltWidths().front());
+  std::mt19937 rng(Seed());
+  std::vector<uint32_t> words(1000);
+  for (uint32_t i = 0; i < words.size(); ++i) {
+    words[i] = static_cast<uint32_t>(rng());
+    b->Write(kWindow + 4 * (i * 131), words[i]);
+  }
+  for (uint32_t i = 0; i < words.size(); ++i) {
+    const uint32_t addr = i * 131;
+    ASSERT_EQ(b->Read(kWindow + 4 * addr), words[i]) << addr;
+    EXPECT_EQ(b->chip(sim::Board::kChipA).Read(addr), words[i] >> 24);
+    EXPECT_EQ(b->chip(sim::Board::kChipR).Read(addr), (words[i] >> 16) & 0xff);
+    EXPECT_EQ(b->chip(sim::Board::kChipG).Read(addr), (words[i] >> 8) & 0xff);
+    EXPECT_EQ(b->chip(sim::Board::kChipB).Read(addr), words[i] & 0xff);
+  }
+  // The top word of the window, above the table's 64K.
+  b->Write(kWindow + 4 * 0x1ffff, 0x01020304);
+  EXPECT_EQ(b->Read(kWindow + 4 * 0x1ffff), 0x01020304u);
+}
+
+TEST(Board, WorkedExampleThroughTheBus) {
+  auto b = sim::MakeBoard(12);
+  if (!b) GTEST_SKIP() << "no B = 12 model built";
+  b->Write(kWindow + 4 * 777, PackEntry(255, 128, 0, 64));
+  b->Write(kCtrl, 0);
+  b->Write(kClear, 0);
+  b->Write(kVoxel, 777);
+  EXPECT_EQ(ReadAccum(*b), (Accum{2040, 1024, 0, 1024}));
+  b->Write(kVoxel, 777);
+  EXPECT_EQ(ReadAccum(*b), (Accum{3060, 1536, 0, 1536}));
+  EXPECT_EQ(b->Read(kSamples), 2u);
+  // Top 8 bits of A 1536, Cr 3060, Cg 1536, Cb 0.
+  EXPECT_EQ(b->Read(kPacked), (1536u >> 4) << 24 | (3060u >> 4) << 16 |
+                                  (1536u >> 4) << 8);
+  b->Write(kClear, 0);
+  EXPECT_EQ(ReadAccum(*b), Accum{});
+  EXPECT_EQ(b->Read(kSamples), 0u);
+}
+
+TEST(Board, OneClockPerVoxelWrite) {
+  auto b = sim::MakeBoard(sim::BuiltWidths().back());
+  std::vector<uint16_t> vox(1000, 3);
+  const uint64_t c0 = b->cycles();
+  b->WriteVoxels(kVoxel, vox.data(), vox.size(), 1);
+  EXPECT_EQ(b->cycles() - c0, vox.size());
+  // The first read waits for the last two samples to drain.
+  const uint64_t c1 = b->cycles();
+  EXPECT_EQ(b->Read(kSamples), 1000u);
+  EXPECT_EQ(b->cycles() - c1, 3u);
+  const uint64_t c2 = b->cycles();
+  b->Read(kSamples);
+  EXPECT_EQ(b->cycles() - c2, 1u);
+  EXPECT_EQ(b->Read(kStatus) & 1, 0u);  // nothing pending
+}
+
+TEST(Board, RandomRaysMatchModelAtSeveralWidthsInOneBinary) {
+  std::mt19937 rng(Seed());
+  std::vector<uint32_t> table(4096);
+  for (auto& e : table) {
+    e = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 4 == 0 ? 0 : rng() % 129);
+  }
+  std::vector<std::unique_ptr<sim::Board>> boards;
+  for (int bits : {8, 12, 16}) {
+    if (auto b = sim::MakeBoard(bits)) boards.push_back(std::move(b));
+  }
+  ASSERT_FALSE(boards.empty());
+  for (auto& b : boards) {
+    for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+  }
+  for (int ray = 0; ray < 60; ++ray) {
+    const Rounding r = ray % 2 ? Rounding::kNearest : Rounding::kTrunc;
+    std::vector<uint16_t> vox(1 + rng() % 300);
+    for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
+    for (auto& b : boards) {
+      const Datapath dp{b->bits(), r};
+      Accum model;
+      for (uint16_t v : vox) dp.Sample(model, table[v]);
+      b->Write(kCtrl, r == Rounding::kNearest);
+      b->Write(kClear, 0);
+      b->WriteVoxels(kVoxel, vox.data(), vox.size(), 1);
+      ASSERT_EQ(ReadAccum(*b), model) << "B " << b->bits() << " ray " << ray;
+      ASSERT_EQ(b->Read(kSamples), vox.size());
+    }
+  }
+}
+
+TEST(Board, StridedVoxelsWalkBackwards) {
+  auto b = sim::MakeBoard(sim::BuiltWidths().front());
+  b->Write(kWindow + 4 * 1, PackEntry(255, 0, 0, 128));  // opaque red
+  b->Write(kWindow + 4 * 2, PackEntry(0, 0, 255, 128));  // opaque blue
+  const uint16_t vox[] = {1, 9, 9, 2};
+  b->Write(kClear, 0);
+  b->WriteVoxels(kVoxel, vox + 3, 2, -3);  // 2 then 1: blue in front
+  const Accum a = ReadAccum(*b);
+  EXPECT_EQ(a.r, 0u);
+  EXPECT_GT(a.b, 0u);
+}
+
+TEST(Board, TraceIsFstOnly) {
+  auto b = sim::MakeBoard(sim::BuiltWidths().front());
+  EXPECT_THROW(b->OpenTrace("/tmp/x.vcd"), std::invalid_argument);
+  const std::string path = std::filesystem::temp_directory_path() /
+                           ("vrc_board_" + std::to_string(::getpid()) + ".fst");
+  b->OpenTrace(path);
+  EXPECT_TRUE(b->tracing());
+  const uint16_t vox[] = {1, 2, 3};
+  b->WriteVoxels(kVoxel, vox, 3, 1);
+  b->Read(kRG);
+  b->CloseTrace();
+  EXPECT_FALSE(b->tracing());
+  EXPECT_GT(std::filesystem::file_size(path), 500u);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace vrc

@@ -1,0 +1,37 @@
+// The bus timing model: PCI arithmetic, and the calibration that reproduces
+// the hardware column of the paper's Table 1.
+#include <gtest/gtest.h>
+
+#include "host/bus_timing.h"
+
+namespace vrc::host {
+namespace {
+
+TEST(BusTiming, PciCycles) {
+  PciTiming p;
+  p.clock_hz = 33e6;
+  p.single_write_cycles = 4;
+  p.single_read_cycles = 5;
+  p.burst_setup_cycles = 4;
+  p.wait_states = 1;
+  EXPECT_DOUBLE_EQ(p.SingleWriteSeconds(), 5 / 33e6);
+  EXPECT_DOUBLE_EQ(p.SingleReadSeconds(), 6 / 33e6);
+  EXPECT_DOUBLE_EQ(p.BurstSeconds(64), (4 + 64 * 2) / 33e6);
+}
+
+TEST(BusTiming, PaperCalibrationReproducesTable1) {
+  const BusTiming t = BusTiming::Paper1998();
+  EXPECT_NEAR(t.PaperRenderSeconds(128, 12, false), BusTiming::kTable1FastSeconds, 1e-9);
+  EXPECT_NEAR(t.PaperRenderSeconds(128, 12, true), BusTiming::kTable1SlowSeconds, 1e-9);
+  // The calibrated host cost is what a P120 plausibly spent on one uncached
+  // I/O write and its loop: hundreds of nanoseconds, not tens or thousands.
+  EXPECT_GT(t.host.write_overhead_s, 300e-9);
+  EXPECT_LT(t.host.write_overhead_s, 1000e-9);
+  EXPECT_GT(t.host.strided_voxel_s, 0);
+  // A smaller volume costs proportionally less (a wrong count would not).
+  EXPECT_NEAR(t.PaperRenderSeconds(64, 12, false) * 8, t.PaperRenderSeconds(128, 12, false),
+              0.02);
+}
+
+}  // namespace
+}  // namespace vrc::host

@@ -1,0 +1,71 @@
+// The 1998 board through the SystemC engine: bit-exact with the software
+// engine, and the bus timing model reproduces the hardware column of the
+// paper's Table 1.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "host/bus_timing.h"
+#include "host/generate.h"
+#include "host/map_table.h"
+#include "host/renderer.h"
+#include "host/systemc_engine.h"
+#include "tests/systemc/sc_test_util.h"
+
+namespace vrc::host {
+namespace {
+
+TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
+  test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
+}
+
+class PaperSphere : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    vol_ = new Volume(GenerateSphere(SphereOptions{}));
+    map_ = new MapTable(PresetMap("gray", 16));
+  }
+  static void TearDownTestSuite() {
+    delete vol_;
+    delete map_;
+  }
+  static RenderResult Render(const char* dir) {
+    RenderParams p;
+    p.dir = ParseDirection(dir, "dir");
+    return MakeSystemcRenderer()->Render(*vol_, *map_, p);
+  }
+  static Volume* vol_;
+  static MapTable* map_;
+};
+Volume* PaperSphere::vol_ = nullptr;
+MapTable* PaperSphere::map_ = nullptr;
+
+// Table 1's fast figure (rays along x) and the closed form agree with the
+// simulated transactions.
+TEST_F(PaperSphere, BitExactAndTable1FastView) {
+  const RenderResult r = Render("+x");
+  RenderParams p;
+  p.dir = ParseDirection("+x", "dir");
+  const RenderResult s = MakeSoftwareRenderer()->Render(*vol_, *map_, p);
+  EXPECT_EQ(test::FirstDifference(r.accum, s.accum), "");
+  const double samples_per_s = r.stats.samples_visited / r.stats.seconds;
+  std::printf("paper board, 128^3 sphere +x: modeled %.4f s, simulated in %.3f s "
+              "(%.2f M samples/s)\n",
+              r.stats.modeled_seconds, r.stats.seconds, samples_per_s / 1e6);
+  EXPECT_EQ(r.stats.samples_visited, 128u * 128 * 128);
+  // One voxel write a sample, a clear a ray; two reads a ray at 12 bits.
+  EXPECT_EQ(r.stats.bus_writes, 128u * 128 * 128 + 128 * 128 + 1);
+  EXPECT_EQ(r.stats.bus_reads, 2u * 128 * 128);
+  EXPECT_NEAR(r.stats.modeled_seconds, BusTiming::kTable1FastSeconds, 0.01);
+  EXPECT_NEAR(r.stats.modeled_seconds,
+              BusTiming::Paper1998().PaperRenderSeconds(128, 12, false), 0.005);
+}
+
+TEST_F(PaperSphere, Table1SlowView) {
+  const RenderResult r = Render("-z");
+  std::printf("paper board, 128^3 sphere -z: modeled %.4f s\n", r.stats.modeled_seconds);
+  EXPECT_NEAR(r.stats.modeled_seconds, BusTiming::kTable1SlowSeconds, 0.01);
+}
+
+}  // namespace
+}  // namespace vrc::host
