@@ -6,6 +6,7 @@
 #   make test-data  only the tests on the real volumes (needs VRC_DATA_DIR)
 #   make bench      speed and error figures of every engine
 #   make lint       verilator -Wall and Yosys synthesis checks of rtl/
+#   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
 #   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
 #   make clean
 
@@ -15,7 +16,7 @@ VRC   := $(BUILD)/host/vrc
 OUT   ?= out
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test test-data demo bench lint fuzz clean
+.PHONY: all deps configure build test test-data demo bench lint fpga fuzz clean
 
 all: build
 
@@ -51,6 +52,9 @@ bench: build
 
 lint: deps
 	@bash scripts/lint.sh
+
+fpga: deps
+	@bash scripts/fpga.sh
 
 fuzz: deps
 	@bash tests/fuzz/run.sh $(FUZZ_SECONDS)

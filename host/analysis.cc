@@ -34,7 +34,8 @@ ErrorFigures CompareFinished(const RgbImage& ref, const RgbImage& img) {
     f.error += e;
     f.max_error = std::max(f.max_error, e);
     sq += d2;
-    if (dmax > 1.0) ++f.pixels_off;
+    // The images are floats: allow their rounding when comparing to a level.
+    if (dmax > 1.0 + 1e-4) ++f.pixels_off;
   }
   f.er_percent = f.error == 0 ? 0
                  : f.intensity > 0 ? 100.0 * f.error / f.intensity

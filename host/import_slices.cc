@@ -146,17 +146,28 @@ SampleType TypeOf(const std::string& file, OIIO::TypeDesc t) {
                   "unsupported (8- and 16-bit integers, half, float, double)");
 }
 
-// Reads channel 0 of a slice as its exact values (no normalisation).
-template <typename T>
-void Widen(const std::vector<unsigned char>& raw, std::vector<double>* px) {
-  for (size_t i = 0; i < px->size(); ++i) {
+// Channel 0 of a slice in its own type (integers are not normalised).
+struct SlicePixels {
+  SampleType type;
+  std::vector<unsigned char> raw;
+  double operator[](size_t i) const {
+    switch (type) {
+      case SampleType::kU8: return raw[i];
+      case SampleType::kI8: return static_cast<int8_t>(raw[i]);
+      case SampleType::kU16: return Get<uint16_t>(i);
+      case SampleType::kI16: return Get<int16_t>(i);
+      default: return Get<float>(i);
+    }
+  }
+  template <typename T>
+  T Get(size_t i) const {
     T v;
     std::memcpy(&v, raw.data() + i * sizeof(T), sizeof(T));
-    (*px)[i] = static_cast<double>(v);
+    return v;
   }
-}
+};
 
-std::vector<double> ReadSlice(const std::string& file, const SliceInfo& want,
+SlicePixels ReadSlice(const std::string& file, const SliceInfo& want,
                               SampleType type) {
   auto in = OIIO::ImageInput::open(file);
   if (!in) throw FileError(file, "image", "", "cannot read: " + OIIO::geterror());
@@ -173,8 +184,7 @@ std::vector<double> ReadSlice(const std::string& file, const SliceInfo& want,
                     std::string("differs from the first slice's ") + want.format.c_str());
   }
   const size_t n = static_cast<size_t>(want.width) * static_cast<size_t>(want.height);
-  std::vector<double> px(n);
-  OIIO::TypeDesc as = OIIO::TypeDesc::DOUBLE;
+  OIIO::TypeDesc as = OIIO::TypeDesc::FLOAT;
   switch (type) {
     case SampleType::kU8: as = OIIO::TypeDesc::UINT8; break;
     case SampleType::kI8: as = OIIO::TypeDesc::INT8; break;
@@ -182,16 +192,10 @@ std::vector<double> ReadSlice(const std::string& file, const SliceInfo& want,
     case SampleType::kI16: as = OIIO::TypeDesc::INT16; break;
     default: break;
   }
-  std::vector<unsigned char> raw(n * as.size());
-  if (!in->read_image(0, 0, 0, 1, as, raw.data())) {
+  SlicePixels px{type == SampleType::kF64 ? SampleType::kF32 : type,
+                 std::vector<unsigned char>(n * as.size())};
+  if (!in->read_image(0, 0, 0, 1, as, px.raw.data())) {
     throw FileError(file, "image", "", "cannot read: " + in->geterror());
-  }
-  switch (type) {
-    case SampleType::kU8: Widen<uint8_t>(raw, &px); break;
-    case SampleType::kI8: Widen<int8_t>(raw, &px); break;
-    case SampleType::kU16: Widen<uint16_t>(raw, &px); break;
-    case SampleType::kI16: Widen<int16_t>(raw, &px); break;
-    default: Widen<double>(raw, &px); break;
   }
   return px;
 }
@@ -216,7 +220,9 @@ Volume ImportSlices(const std::string& source, int bits) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   if (is_float) {
     for (size_t z = 0; z < files.size(); ++z) {
-      for (double f : ReadSlice(files[z], info, type)) {
+      const SlicePixels px = ReadSlice(files[z], info, type);
+      for (size_t i = 0; i < px.raw.size() / 4; ++i) {
+        const double f = px[i];
         if (!std::isfinite(f)) {
           throw FileError(files[z], "pixel", std::isnan(f) ? "nan" : "inf",
                           "float data must be finite");
@@ -228,7 +234,7 @@ Volume ImportSlices(const std::string& source, int bits) {
   }
   const double max = v.max_value();
   for (size_t z = 0; z < files.size(); ++z) {
-    const std::vector<double> px = ReadSlice(files[z], info, type);
+    const SlicePixels px = ReadSlice(files[z], info, type);
     uint16_t* out = v.data() + plane * z;
     for (uint64_t i = 0; i < plane; ++i) {
       double s;

@@ -56,7 +56,8 @@ bool ParseInt(std::string_view s, int64_t* out) {
   const bool negative = t[0] == '-';
   uint64_t v;
   if (!ParseUint(negative || t[0] == '+' ? std::string_view(t).substr(1) : t,
-                 &v)) {
+                 &v) ||
+      v > static_cast<uint64_t>(INT64_MAX)) {
     return false;
   }
   *out = negative ? -static_cast<int64_t>(v) : static_cast<int64_t>(v);

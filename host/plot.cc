@@ -206,6 +206,12 @@ void GnuplotJob::Run(const std::string& script, const std::string& png_path,
                     std::to_string(width) + "x" + std::to_string(height),
                     "must be 16..16384 a side");
   }
+  const std::filesystem::path parent =
+      std::filesystem::path(png_path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    throw FileError(png_path, "folder", parent.string(), "does not exist");
+  }
   const std::string terminal = GnuplotTerminal();
   AtomicFile out(png_path);
   std::string full = "set terminal " + terminal + " size " +
@@ -280,6 +286,22 @@ std::string PlotScript(const Plot& p, GnuplotJob& job) {
     if (ser.y2) c += " axes x1y2";
     c += ser.title.empty() ? " notitle" : " title " + GnuplotQuote(ser.title);
     clauses.push_back(c);
+    if (!ser.labels.empty()) {
+      std::string text;
+      for (size_t k = 0; k < ser.x.size() && k < ser.labels.size(); ++k) {
+        if (ser.labels[k].empty()) continue;
+        std::string l;
+        for (char ch : ser.labels[k]) {
+          if (ch != '"' && ch != '\n') l += ch;
+        }
+        text += Number(ser.x[k]) + " " + Number(ser.y[k]) + " \"" + l + "\"\n";
+      }
+      const std::string lf =
+          job.AddFile("labels" + std::to_string(i) + ".dat", text);
+      clauses.push_back(GnuplotQuote(lf) +
+                        " using 1:2:3 with labels left offset char 0.6,0.4" +
+                        std::string(ser.y2 ? " axes x1y2" : "") + " notitle");
+    }
   }
   if (clauses.empty()) {
     // gnuplot needs something to plot; an invisible point keeps the frame.

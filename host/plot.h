@@ -30,6 +30,9 @@ struct PlotSeries {
   double line_width = 1.5;
   bool fill = true;       // kBoxes: solid fill
   bool y2 = false;        // against the right-hand axis
+  // Optional text beside each point (e.g. the configuration of each point
+  // of a Pareto front); empty strings draw nothing.
+  std::vector<std::string> labels;
 };
 
 // An XY plot. Axis limits left NaN are gnuplot's automatic ones.

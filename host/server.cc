@@ -22,6 +22,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "host/analysis.h"
 #include "host/atomic_file.h"
 #include "host/datapath.h"
 #include "host/error.h"
@@ -877,6 +878,9 @@ struct Server::Impl {
     std::string notice;
     auto engine = Engine(v, notice);
     RenderParams p = v.params;
+    // The rtl engine catches in every worker and joins before it rethrows,
+    // so a cancel may throw out of any number of its threads.
+    if (engine->name() == "rtl") p.threads = 0;
     p.progress = [&job](double f) { job.Step(f * 0.95); };
     job.SetStage("render " + engine->name());
     RenderResult r = engine->Render(*pv.volume, *pv.map, p);
@@ -928,6 +932,7 @@ struct Server::Impl {
       job.CheckCancel();
       p.progress = [&job](double f) { job.Step(0.2 + f * 0.8); };
       job.SetStage("render rtl");
+      p.threads = 0;
       const RenderResult hw = MakeRtlRenderer()->Render(*pv.volume, *pv.map, p);
       job.CheckCancel();
       uint64_t differing = 0;
@@ -961,78 +966,43 @@ struct Server::Impl {
     job.result = std::move(res);
   }
 
-  // The render analysis: the error of every fixed-point width and rounding
-  // against double precision for the current view, and its plot.
+  // The render analysis (host/analysis.h): every fixed-point width and
+  // rounding against double precision for the current view, and its plot.
   void AnalysisJob(Job& job, const PreparedView& pv, int bits_lo, int bits_hi) {
     const ViewRequest& v = pv.view;
-    RenderParams p = v.params;
-    const int steps = (bits_hi - bits_lo + 1) * 2 + 1;
-    int step = 0;
-    auto stage = [&](const std::string& s) {
-      job.SetStage(s);
-      p.progress = [&job, step, steps](double f) { job.Step((step + f) / steps); };
-    };
-    stage("render maximum");
-    const FloatImage ref = Normalize(MakeMaximumRenderer()->Render(*pv.volume, *pv.map, p));
-    ++step;
-    json rows = json::array();
-    Plot plot;
-    plot.title = "error against double precision: " + v.volume_rel + ", " + p.dir.Name();
-    plot.xlabel = "accumulator bits B";
-    plot.ylabel = "RMS error (0..1 scale)";
-    plot.log_y = true;
-    plot.xmin = bits_lo - 0.5;
-    plot.xmax = bits_hi + 0.5;
-    for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
-      PlotSeries rms;
-      rms.title = std::string(RoundingName(rd)) + " RMS";
-      rms.style = PlotStyle::kLinesPoints;
-      rms.color = rd == Rounding::kTrunc ? "#c03020" : "#2050b0";
-      PlotSeries mx = rms;
-      mx.title = std::string(RoundingName(rd)) + " max";
-      mx.point_type = 6;
-      mx.line_width = 1;
-      for (int b = bits_lo; b <= bits_hi; ++b) {
-        p.datapath.bits = b;
-        p.datapath.rounding = rd;
-        stage("render " + std::string(RoundingName(rd)) + " " + std::to_string(b));
-        const FloatImage f = Normalize(MakeSoftwareRenderer()->Render(*pv.volume, *pv.map, p));
-        ++step;
-        double sum = 0, worst = 0;
-        const size_t n = std::min(f.data.size(), ref.data.size());
-        for (size_t i = 0; i < n; ++i) {
-          const double d = std::fabs(f.data[i] - ref.data[i]);
-          sum += d * d;
-          worst = std::max(worst, d);
-        }
-        const double r = n ? std::sqrt(sum / n) : 0;
-        rows.push_back({{"bits", b}, {"rounding", RoundingName(rd)},
-                        {"rms", r}, {"max", worst}});
-        // A log axis has no place for an exact zero.
-        rms.x.push_back(b);
-        rms.y.push_back(std::max(r, 1e-7));
-        mx.x.push_back(b);
-        mx.y.push_back(std::max(worst, 1e-7));
-      }
-      plot.series.push_back(rms);
-      plot.series.push_back(mx);
-    }
+    AnalysisOptions o;
+    o.dir = v.params.dir;
+    o.bbox = v.params.bbox;
+    o.display = v.display;
+    o.display.scale = 1;  // the figures are of the render's own pixels
+    o.display.has_center = false;
+    o.threads = 0;  // progress comes between renders: throwing there is safe
+    o.min_bits = bits_lo;
+    o.max_bits = bits_hi;
+    o.progress = [&job](double f) { job.Step(f * 0.95); };
+    job.SetStage("analysis: " + std::to_string(2 * (bits_hi - bits_lo + 1) + 1) + " renders");
+    const std::vector<AnalysisRow> rows = Analyze(*pv.volume, *pv.map, o);
     job.CheckCancel();
     job.SetStage("plot");
     const std::string path =
         temp_dir + "/plot-" + std::to_string(temp_seq.fetch_add(1)) + ".png";
-    RenderPlot(plot, path, 720, 420);
+    PlotAnalysis(rows, "render analysis: " + v.volume_rel + ", " + o.dir.Name(), path);
     std::string png = ReadFile(path, size_t{1} << 28);
     std::error_code ec;
     fs::remove(path, ec);
+    json res = AnalysisJson(rows);
+    res["dir"] = o.dir.Name();
+    res["volume"] = v.volume_rel;
     std::lock_guard<std::mutex> l(job.mu);
-    job.result = {{"rows", rows}, {"dir", p.dir.Name()}, {"volume", v.volume_rel}};
+    job.result = std::move(res);
     job.png = std::move(png);
   }
 
   static void SendJson(httplib::Response& res, const json& j, int status = 200) {
     res.status = status;
-    res.set_content(j.dump(), "application/json");
+    // Messages quote request bytes, which need not be UTF-8.
+    res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace),
+                    "application/json");
   }
 
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
@@ -1367,12 +1337,14 @@ struct Server::Impl {
                 json view = body;
                 int64_t lo = kMinBits, hi = kMaxBits;
                 if (view.contains("bits_from")) {
-                  Fields af(json{{"bits_from", view["bits_from"]}}, "");
+                  const json one = {{"bits_from", view["bits_from"]}};
+                  Fields af(one, "");
                   lo = af.Int("bits_from", kMinBits, kMinBits, kMaxBits);
                   view.erase("bits_from");
                 }
                 if (view.contains("bits_to")) {
-                  Fields af(json{{"bits_to", view["bits_to"]}}, "");
+                  const json one = {{"bits_to", view["bits_to"]}};
+                  Fields af(one, "");
                   hi = af.Int("bits_to", kMaxBits, kMinBits, kMaxBits);
                   view.erase("bits_to");
                 }

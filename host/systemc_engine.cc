@@ -369,7 +369,8 @@ class SystemcRenderer : public Renderer {
       if (half) {
         const uint32_t tail = buf[words] & 0xffff;
         flush();
-        d.Write(kImpVoxel1, tail, std::max(host - d.Now(), sc_core::SC_ZERO_TIME));
+        const sc_time now = d.Now();
+        d.Write(kImpVoxel1, tail, host > now ? host - now : sc_core::SC_ZERO_TIME);
       } else {
         flush();
       }

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git ccache
   verilator yosys iverilog
   libsystemc-dev
   libopenimageio-dev openimageio-tools
@@ -13,7 +13,7 @@ packages=(
   gnuplot-nox
   libcpp-httplib-dev chromium nodejs
   z3 clang libclang-rt-14-dev
-  nextpnr-ice40 fpga-icestorm
+  nextpnr-ice40 fpga-icestorm python3
 )
 
 missing=()

@@ -153,8 +153,10 @@ void ComposeSheet(const std::vector<host::PlotImage>& images,
     s += "plot " + host::AddRgbImage(job, "image" + std::to_string(i) + ".bin",
                                      images[i]) +
          "\n";
-    // Labels and the background belong to the first plot only.
-    if (i == 0) s += "unset label\nunset object 1\n";
+    // Each label and the background are drawn by one plot only (a label
+    // drawn again by later plots turns bold).
+    s += "unset label\n";
+    if (i == 0) s += "unset object 1\n";
   }
   s += "unset multiplot\n";
   job.Run(s, png_path, w, h);

@@ -556,7 +556,8 @@ async function analyse() {
   tbody.innerHTML = '';
   for (const row of j.result.rows) {
     const tr = document.createElement('tr');
-    for (const x of [row.bits, row.rounding, row.rms.toExponential(3), row.max.toExponential(3)]) {
+    for (const x of [row.bits, row.rounding, row.er_percent.toPrecision(3), row.max_error.toFixed(1),
+                     row.psnr_db === null ? '\u221e' : row.psnr_db.toFixed(1)]) {
       const td = document.createElement('td');
       td.textContent = x;
       tr.appendChild(td);

@@ -208,8 +208,12 @@ module vrc_fpga_top #(
 
   assign bus_addr  = host_addr;
   assign bus_wdata = host_wdata;
-  assign bus_we    = (state_q == StBus) && host_we;
-  assign bus_re    = (state_q == StBus) && !host_we;
+  // The strobes are registers (set entering StBus, cleared by ready), and
+  // the read data is taken every clock of StBus, so that bus_ready only
+  // reaches the state register.
+  logic bus_we_q, bus_re_q;
+  assign bus_we    = bus_we_q;
+  assign bus_re    = bus_re_q;
   assign host_done = (state_q == StDone);
 
   always_ff @(posedge clk or negedge rst_n) begin
@@ -221,6 +225,8 @@ module vrc_fpga_top #(
       store_q  <= '0;
       shadow_q <= '0;
       rdata_q  <= '0;
+      bus_we_q <= 1'b0;
+      bus_re_q <= 1'b0;
       addr_q   <= '0;
       ce_n_q   <= 1'b1;
       oe_n_q   <= 1'b1;
@@ -241,7 +247,9 @@ module vrc_fpga_top #(
               ce_n_q  <= 1'b0;
               oe_n_q  <= 1'b0;
             end else begin
-              state_q <= StBus;
+              state_q  <= StBus;
+              bus_we_q <= host_we;
+              bus_re_q <= !host_we;
             end
           end
         end
@@ -255,15 +263,19 @@ module vrc_fpga_top #(
               addr_q <= {word_q, 1'b1};
             end else begin
               shadow_q[15:0] <= dq_in;
-              ce_n_q  <= 1'b1;
-              oe_n_q  <= 1'b1;
-              state_q <= StBus;
+              ce_n_q   <= 1'b1;
+              oe_n_q   <= 1'b1;
+              state_q  <= StBus;
+              bus_we_q <= host_we;
+              bus_re_q <= !host_we;
             end
           end
         end
         StBus: begin
+          rdata_q <= bus_rdata;
           if (bus_ready) begin
-            rdata_q <= bus_rdata;
+            bus_we_q <= 1'b0;
+            bus_re_q <= 1'b0;
             state_q <= (is_win && host_we) ? StWatch : StDone;
           end
         end

@@ -9,10 +9,16 @@
 //   0x300 + 4 s     page 3: write clears slot s; read is its ACC_PACKED
 //   bit 19 set      the SRAM window, as in the single core
 //
-// A voxel write is ready when its slot has no sample in flight (so a host
-// that writes the slots round robin sees one write a clock); a register
-// read waits until no sample is in flight, then takes one wait state for
-// the register file; every other access waits until no sample is in flight.
+// Voxel writes are posted: a write is taken into a one-entry buffer, which
+// passes it to the voxel register as soon as its slot has no sample in
+// flight, so a host that writes the slots round robin sees one write a
+// clock, and nothing the bus address decodes reaches the datapath's enables
+// in the same clock. A voxel write waits only while the buffer holds a
+// voxel for a busy slot (or while a register write is posted). Register
+// writes are posted too: decoded into a register on the clock they complete
+// and carried out on the next. A register read waits until nothing is in
+// flight or posted, then takes one wait state for the register file; every
+// other access waits until nothing is in flight or posted.
 module vrc_bus_if_il #(
   parameter int AccWidth = 12,
   parameter int SlotBits = 4
@@ -31,7 +37,7 @@ module vrc_bus_if_il #(
   output logic                      clear_o,       // every slot, and the sample count
   output logic                      clear_slot_o,  // one slot
   output logic [SlotBits-1:0]       clear_idx_o,
-  output logic                      voxel_we_o,    // a voxel accepted this clock
+  output logic                      voxel_we_o,    // a voxel to the voxel register this clock
   output logic [15:0]               voxel_o,
   output logic [SlotBits-1:0]       voxel_slot_o,
   output logic [SlotBits-1:0]       rd_slot_o,     // the slot whose accumulators are read
@@ -45,6 +51,7 @@ module vrc_bus_if_il #(
   input  logic [31:0]               win_rdata_i,
   // Status and results.
   input  logic [(1<<SlotBits)-1:0]  slot_busy_i,   // slots with a sample in flight
+  input  logic                      any_busy_i,    // |slot_busy_i, as a register
   input  logic                      sat_i,
   input  logic                      opaque_i,
   input  logic [31:0]               count_i,
@@ -75,6 +82,14 @@ module vrc_bus_if_il #(
   localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
 
   logic                is_win, is_blk, is_reg, is_voxel, slot_in_page, pending;
+  logic [SlotBits-1:0] bus_slot;
+  logic                post_valid_q, post_go, post_free, post_take;
+  logic [15:0]         post_voxel_q;
+  logic [SlotBits-1:0] post_slot_q;
+  logic                wpost_take, wpost_valid_q;
+  logic                do_ctrl_q, do_clear_q, do_slot_q, do_clear_slot_q;
+  logic [SlotBits-1:0] wpost_slot_q;
+  logic                wpost_round_q;
   logic [1:0]          page;
   logic [5:0]          idx;
   logic [SlotBits-1:0] page_slot, acc_slot;
@@ -83,7 +98,7 @@ module vrc_bus_if_il #(
   logic [15:0]         acc_a16, acc_r16, acc_g16, acc_b16;
   logic [31:0]         reg_rdata, packed_acc;
 
-  assign pending   = |slot_busy_i;
+  assign pending   = any_busy_i || post_valid_q || wpost_valid_q;
   assign is_win    = bus_addr_i[19];
   assign is_blk    = !bus_addr_i[19] && (bus_addr_i[18:10] == '0);
   assign page      = bus_addr_i[9:8];
@@ -100,15 +115,21 @@ module vrc_bus_if_il #(
   end
 
   always_comb begin
-    is_voxel     = 1'b0;
-    voxel_slot_o = slot_sel_q;
+    is_voxel = 1'b0;
+    bus_slot = slot_sel_q;
     if (is_reg && idx == REG_VOXEL) begin
       is_voxel = 1'b1;
     end else if (is_blk && page == PAGE_VOXEL && slot_in_page) begin
-      is_voxel     = 1'b1;
-      voxel_slot_o = page_slot;
+      is_voxel = 1'b1;
+      bus_slot = page_slot;
     end
   end
+
+  // The posted voxel goes on when its slot is free; the buffer takes a new
+  // one when it is empty or emptying.
+  assign post_go   = post_valid_q && !slot_busy_i[post_slot_q];
+  assign post_free = !post_valid_q || post_go;
+  assign post_take = bus_we_i && is_voxel && post_free && !wpost_valid_q;
 
   always_comb begin
     rd_slot_o = slot_sel_q;
@@ -125,7 +146,7 @@ module vrc_bus_if_il #(
     if (is_win) begin
       bus_ready_o = bus_we_i ? win_req_o : (bus_re_i && win_rvalid_i);
     end else if (is_voxel && bus_we_i) begin
-      bus_ready_o = !slot_busy_i[voxel_slot_o];
+      bus_ready_o = post_free && !wpost_valid_q;
     end else if (is_blk && bus_re_i) begin
       bus_ready_o = !pending && rd_wait_q;
     end else begin
@@ -137,11 +158,14 @@ module vrc_bus_if_il #(
   assign win_addr_o  = bus_addr_i[18:2];
   assign win_wdata_o = bus_wdata_i;
 
-  assign voxel_we_o   = bus_we_i && is_voxel && bus_ready_o;
-  assign voxel_o      = bus_wdata_i[15:0];
-  assign clear_o      = bus_we_i && bus_ready_o && is_reg && (idx == REG_CLEAR);
-  assign clear_slot_o = bus_we_i && bus_ready_o && is_blk && page == PAGE_CLEAR && slot_in_page;
-  assign clear_idx_o  = page_slot;
+  assign voxel_we_o   = post_go;
+  assign voxel_o      = post_voxel_q;
+  assign voxel_slot_o = post_slot_q;
+  // Writes other than voxels complete once nothing is in flight or posted.
+  assign wpost_take   = bus_we_i && !pending && is_blk && !is_voxel;
+  assign clear_o      = wpost_valid_q && do_clear_q;
+  assign clear_slot_o = wpost_valid_q && do_clear_slot_q;
+  assign clear_idx_o  = wpost_slot_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -149,12 +173,38 @@ module vrc_bus_if_il #(
       sat_q      <= 1'b0;
       rd_wait_q  <= 1'b0;
       slot_sel_q <= '0;
+      post_valid_q <= 1'b0;
+      post_voxel_q <= '0;
+      post_slot_q  <= '0;
+      wpost_valid_q   <= 1'b0;
+      do_ctrl_q       <= 1'b0;
+      do_clear_q      <= 1'b0;
+      do_slot_q       <= 1'b0;
+      do_clear_slot_q <= 1'b0;
+      wpost_slot_q    <= '0;
+      wpost_round_q   <= 1'b0;
     end else begin
-      if (bus_we_i && bus_ready_o && is_reg && idx == REG_CTRL) begin
-        round_q <= bus_wdata_i[0];
+      wpost_valid_q <= wpost_take;
+      if (wpost_take) begin
+        do_ctrl_q       <= is_reg && idx == REG_CTRL;
+        do_clear_q      <= is_reg && idx == REG_CLEAR;
+        do_slot_q       <= is_reg && idx == REG_SLOT;
+        do_clear_slot_q <= page == PAGE_CLEAR && slot_in_page;
+        wpost_slot_q    <= (page == PAGE_CLEAR) ? page_slot : bus_wdata_i[SlotBits-1:0];
+        wpost_round_q   <= bus_wdata_i[0];
       end
-      if (bus_we_i && bus_ready_o && is_reg && idx == REG_SLOT) begin
-        slot_sel_q <= bus_wdata_i[SlotBits-1:0];
+      if (post_take) begin
+        post_valid_q <= 1'b1;
+        post_voxel_q <= bus_wdata_i[15:0];
+        post_slot_q  <= bus_slot;
+      end else if (post_go) begin
+        post_valid_q <= 1'b0;
+      end
+      if (wpost_valid_q && do_ctrl_q) begin
+        round_q <= wpost_round_q;
+      end
+      if (wpost_valid_q && do_slot_q) begin
+        slot_sel_q <= wpost_slot_q;
       end
       if (clear_o) begin
         sat_q <= 1'b0;

@@ -40,7 +40,9 @@ module vrc_datapath_il #(
   output logic                opaque_o,      // acc_a_o == ONE
   output logic                sat_o,         // a colour channel clamped as a sample retired
   output logic [(1<<SlotBits)-1:0] busy_o,   // slots with a sample in flight
-  output logic                pending_o      // any sample in flight
+  output logic                pending_o,     // any sample in flight
+  output logic                retire_o,      // a sample's state is written back
+  output logic [SlotBits-1:0] retire_slot_o  //   this clock, to this slot
 );
   localparam int W = AccWidth;
   localparam int NumSlots = 1 << SlotBits;
@@ -280,7 +282,9 @@ module vrc_datapath_il #(
     end
   end
 
-  assign sat_o = s_sat_q;
+  assign sat_o         = s_sat_q;
+  assign retire_o      = s_valid_q;
+  assign retire_slot_o = s_slot_q;
 
   // Bits that only an out-of-contract input could set.
   logic unused_bits;

@@ -43,7 +43,10 @@ module vrc_top_il #(
   logic [31:0]         win_wdata;
   logic [AccWidth-1:0] acc_a, acc_r, acc_g, acc_b;
   logic                dp_pending;
-  logic [NumSlots-1:0] dp_busy, slot_busy, front_busy;
+  logic [NumSlots-1:0] dp_busy, slot_busy_d, slot_busy_q;
+  logic                any_busy_q;
+  logic                retire;
+  logic [SlotBits-1:0] retire_slot;
 
   vrc_bus_if_il #(
     .AccWidth(AccWidth),
@@ -72,7 +75,8 @@ module vrc_top_il #(
     .win_busy_i  (win_busy),
     .win_rvalid_i(win_rvalid),
     .win_rdata_i (sram_word),
-    .slot_busy_i (slot_busy),
+    .slot_busy_i (slot_busy_q),
+    .any_busy_i  (any_busy_q),
     .sat_i       (sat),
     .opaque_i    (opaque),
     .count_i     (count),
@@ -107,17 +111,28 @@ module vrc_top_il #(
     end
   end
 
-  // A slot is busy from the clock its voxel is accepted until write-back.
+  // A slot is busy from the clock its voxel is accepted until its state is
+  // written back: a register, so that a voxel write's ready is one
+  // multiplexer away from the bus address.
   always_comb begin
-    front_busy = '0;
-    if (lut_req) begin
-      front_busy[voxel_slot_q] = 1'b1;
+    slot_busy_d = slot_busy_q;
+    if (retire) begin
+      slot_busy_d[retire_slot] = 1'b0;
     end
-    if (entry_valid) begin
-      front_busy[entry_slot_q] = 1'b1;
+    if (voxel_we) begin
+      slot_busy_d[voxel_slot_in] = 1'b1;
     end
   end
-  assign slot_busy = dp_busy | front_busy;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      slot_busy_q <= '0;
+      any_busy_q  <= 1'b0;
+    end else begin
+      slot_busy_q <= slot_busy_d;
+      any_busy_q  <= |slot_busy_d;
+    end
+  end
 
   vrc_sram_if u_sram_if (
     .clk_i         (clk_i),
@@ -168,10 +183,13 @@ module vrc_top_il #(
     .acc_b_o     (acc_b),
     .opaque_o    (opaque),
     .sat_o       (sat),
-    .busy_o      (dp_busy),
-    .pending_o   (dp_pending)
+    .busy_o       (dp_busy),
+    .pending_o    (dp_pending),
+    .retire_o     (retire),
+    .retire_slot_o(retire_slot)
   );
 
-  logic unused_dp_pending;
-  assign unused_dp_pending = dp_pending;
+  // The datapath's own view of its slots serves its assertions.
+  logic unused_dp;
+  assign unused_dp = ^{dp_pending, dp_busy};
 endmodule : vrc_top_il

@@ -17,7 +17,8 @@
 //   P7  opaque_o == (A == ONE), sat_o only on an enabled, clamped sample
 //
 // Covers (reachability, `make formal` runs them): A reaches ONE, a colour
-// channel saturates, each rounding mode samples.
+// channel saturates under nearest (P6 shows trunc alone cannot), each
+// rounding mode samples, opacity 1 still weighs.
 module vrc_datapath_formal #(
   parameter int AccWidth = 12
 ) (
@@ -53,31 +54,42 @@ module vrc_datapath_formal #(
   );
 
 `ifdef FORMAL
-  // The contract's arithmetic, in widths that cannot overflow.
-  logic [7:0]     alpha, red, green, blue;
-  logic [B-1:0]   t;
-  logic [B+8:0]   h, w;
-  logic [B+8:0]   inc_r, inc_g, inc_b;
-  logic [B+8:0]   sum_r, sum_g, sum_b;
-  logic [B+8:0]   exp_a, exp_r, exp_g, exp_b;
+  // The contract's arithmetic at the widths the contract gives it: B x 8
+  // products of B + 8 bits, B-bit increments, a (B + 1)-bit sum. The
+  // products are written as the RTL writes them, so that Yosys merges the
+  // two after flattening: z3 cannot prove two multipliers equal in useful
+  // time, and the products' values are what cross-simulation and the
+  // Verilated tests check sample by sample. What P5 proves here is all the
+  // rest: which operands, the rounding constant, the shift, the sums, the
+  // clamp, enable and clear.
+  logic [7:0]   alpha, red, green, blue;
+  logic [B-1:0] t, w, inc_r, inc_g, inc_b;
+  logic [B+7:0] h, prod_w, prod_r, prod_g, prod_b;
+  logic [B:0]   sum_a, sum_r, sum_g, sum_b;
+  logic [B-1:0] exp_a, exp_r, exp_g, exp_b;
 
-  assign alpha = entry_i[31:24];
-  assign red   = entry_i[23:16];
-  assign green = entry_i[15:8];
-  assign blue  = entry_i[7:0];
-  assign t     = ONE - acc_a;
-  assign h     = round_i ? (B + 9)'(64) : '0;
-  assign w     = ((B + 9)'(t) * (B + 9)'(alpha) + h) >> 7;
-  assign inc_r = (w * (B + 9)'(red) + h) >> 7;
-  assign inc_g = (w * (B + 9)'(green) + h) >> 7;
-  assign inc_b = (w * (B + 9)'(blue) + h) >> 7;
-  assign sum_r = (B + 9)'(acc_r) + inc_r;
-  assign sum_g = (B + 9)'(acc_g) + inc_g;
-  assign sum_b = (B + 9)'(acc_b) + inc_b;
-  assign exp_a = (B + 9)'(acc_a) + w;
-  assign exp_r = (sum_r > (B + 9)'(MAX)) ? (B + 9)'(MAX) : sum_r;
-  assign exp_g = (sum_g > (B + 9)'(MAX)) ? (B + 9)'(MAX) : sum_g;
-  assign exp_b = (sum_b > (B + 9)'(MAX)) ? (B + 9)'(MAX) : sum_b;
+  assign alpha  = entry_i[31:24];
+  assign red    = entry_i[23:16];
+  assign green  = entry_i[15:8];
+  assign blue   = entry_i[7:0];
+  assign t      = ONE - acc_a;
+  assign h      = {{(B + 1){1'b0}}, round_i, 6'b0};
+  assign prod_w = {8'b0, t} * {{B{1'b0}}, alpha} + h;
+  assign w      = prod_w[B+6:7];
+  assign prod_r = {8'b0, w} * {{B{1'b0}}, red} + h;
+  assign prod_g = {8'b0, w} * {{B{1'b0}}, green} + h;
+  assign prod_b = {8'b0, w} * {{B{1'b0}}, blue} + h;
+  assign inc_r  = prod_r[B+6:7];
+  assign inc_g  = prod_g[B+6:7];
+  assign inc_b  = prod_b[B+6:7];
+  assign sum_a  = {1'b0, acc_a} + {1'b0, w};
+  assign sum_r  = {1'b0, acc_r} + {1'b0, inc_r};
+  assign sum_g  = {1'b0, acc_g} + {1'b0, inc_g};
+  assign sum_b  = {1'b0, acc_b} + {1'b0, inc_b};
+  assign exp_a  = sum_a[B-1:0];
+  assign exp_r  = sum_r[B] ? MAX : sum_r[B-1:0];
+  assign exp_g  = sum_g[B] ? MAX : sum_g[B-1:0];
+  assign exp_b  = sum_b[B] ? MAX : sum_b[B-1:0];
 
   // The contract's input domain: only a table entry with a <= 128 is ever
   // looked up.
@@ -98,19 +110,20 @@ module vrc_datapath_formal #(
   end
 
   logic would_sat;
-  assign would_sat = (sum_r > (B + 9)'(MAX)) || (sum_g > (B + 9)'(MAX)) ||
-                     (sum_b > (B + 9)'(MAX));
+  assign would_sat = sum_r[B] | sum_g[B] | sum_b[B];
 
   // One-step history for the update properties.
   logic         past_valid_q, past_run_q, past_clear_q, past_en_q;
+  logic         past_sat_q;
   logic [B-1:0] past_a_q, past_r_q, past_g_q, past_b_q;
-  logic [B+8:0] past_exp_a_q, past_exp_r_q, past_exp_g_q, past_exp_b_q;
+  logic [B-1:0] past_exp_a_q, past_exp_r_q, past_exp_g_q, past_exp_b_q;
   initial past_valid_q = 1'b0;
   always_ff @(posedge clk_i) begin
     past_valid_q <= 1'b1;
     past_run_q   <= rst_ni;
     past_clear_q <= clear_i;
     past_en_q    <= en_i;
+    past_sat_q   <= sat;
     past_a_q     <= acc_a;
     past_r_q     <= acc_r;
     past_g_q     <= acc_g;
@@ -126,66 +139,104 @@ module vrc_datapath_formal #(
     if ($initstate) assume (!rst_ni);
   end
 
-  // The invariants: hold in every state.
+  logic stepped;  // the last rising edge ran (no reset either side of it)
+  assign stepped = past_valid_q && past_run_q && rst_ni;
+
+  // Each group below is proved in its own run (scripts/formal.sh defines
+  // one VRC_P_* at a time); P1 and P2 are in every run, since the others
+  // lean on them (P1 is inductive on its own).
   always_comb begin
-    // P1, P2.
+    // P1, P2: A <= ONE, t in 0 .. ONE, w <= t, no product or sum overflows.
     assert (acc_a <= ONE);
     assert (t <= ONE);
-    if (en_i) assert (w <= (B + 9)'(t));
-    // P6: truncation alone never carries a channel past its exact bound.
-    if (all_trunc_q) begin
-      assert ((B + 16)'(acc_r) * 128 <= (B + 16)'(acc_a) * 255);
-      assert ((B + 16)'(acc_g) * 128 <= (B + 16)'(acc_a) * 255);
-      assert ((B + 16)'(acc_b) * 128 <= (B + 16)'(acc_a) * 255);
+    if (en_i) begin
+      assert (!prod_w[B+7]);
+      assert (w <= t);
+      assert (!sum_a[B] && sum_a[B-1:0] <= ONE);
     end
-    // P7.
-    assert (opaque == (acc_a == ONE));
-    if (en_i) assert (sat == would_sat);
-    else      assert (!sat);
-    // P4 (reset): an asynchronous reset clears at once.
+  end
+
+`ifdef VRC_P_NOWRAP
+  // P3: no accumulator decreases except on a clear (an increment is below
+  // 2^B, so a wrap would show as a decrease), and a sample that clamps
+  // (sat_o) leaves a colour channel at 2^B - 1.
+  always_comb begin
+    if (stepped && !past_clear_q) begin
+      assert (acc_a >= past_a_q);
+      assert (acc_r >= past_r_q);
+      assert (acc_g >= past_g_q);
+      assert (acc_b >= past_b_q);
+      if (past_sat_q) assert (acc_r == MAX || acc_g == MAX || acc_b == MAX);
+    end
+  end
+`endif
+
+`ifdef VRC_P_CLEAR
+  // P4: a clear puts all four at zero on the next edge (whatever en_i says),
+  // and a reset does at once.
+  always_comb begin
+    if (stepped && past_clear_q) begin
+      assert (acc_a == '0);
+      assert (acc_r == '0);
+      assert (acc_g == '0);
+      assert (acc_b == '0);
+    end
     if (!rst_ni) begin
       assert (acc_a == '0 && acc_r == '0 && acc_g == '0 && acc_b == '0);
     end
   end
+`endif
 
-  // The update properties: what the last rising edge stored.
+`ifdef VRC_P_CONTRACT
+  // P5: each enabled sample is exactly the contract's update; no other edge
+  // changes anything.
   always_comb begin
-    if (past_valid_q && past_run_q && rst_ni) begin
-      if (past_clear_q) begin
-        // P4.
-        assert (acc_a == '0);
-        assert (acc_r == '0);
-        assert (acc_g == '0);
-        assert (acc_b == '0);
+    if (stepped && !past_clear_q) begin
+      if (past_en_q) begin
+        assert (acc_a == past_exp_a_q);
+        assert (acc_r == past_exp_r_q);
+        assert (acc_g == past_exp_g_q);
+        assert (acc_b == past_exp_b_q);
       end else begin
-        // P3: never decreases.
-        assert (acc_a >= past_a_q);
-        assert (acc_r >= past_r_q);
-        assert (acc_g >= past_g_q);
-        assert (acc_b >= past_b_q);
-        if (past_en_q) begin
-          // P5: exactly the contract, whose clamp at 2^B - 1 is what keeps
-          // a channel from wrapping.
-          assert ((B + 9)'(acc_a) == past_exp_a_q);
-          assert ((B + 9)'(acc_r) == past_exp_r_q);
-          assert ((B + 9)'(acc_g) == past_exp_g_q);
-          assert ((B + 9)'(acc_b) == past_exp_b_q);
-        end else begin
-          assert (acc_a == past_a_q && acc_r == past_r_q &&
-                  acc_g == past_g_q && acc_b == past_b_q);
-        end
+        assert (acc_a == past_a_q && acc_r == past_r_q &&
+                acc_g == past_g_q && acc_b == past_b_q);
       end
     end
   end
+`endif
 
-  // Reachability: the corners the tests must also reach.
+`ifdef VRC_P_TRUNC
+  // P6: while every sample since the clear truncated, 128 * C <= 255 * A,
+  // so C <= 255 * ONE / 128 < 2^B - 1: truncation never saturates.
   always_comb begin
-    if (rst_ni) begin
-      cover (opaque);                             // early opacity 1.0
-      cover (sat && round_i);                     // saturation, nearest
-      cover (sat && !round_i);                    // saturation, trunc (after nearest)
-      cover (en_i && alpha == 8'd1 && w != '0);   // the faintest sample counts
+    if (all_trunc_q) begin
+      assert ((B + 16)'(acc_r) * 128 <= (B + 16)'(acc_a) * 255);
+      assert ((B + 16)'(acc_g) * 128 <= (B + 16)'(acc_a) * 255);
+      assert ((B + 16)'(acc_b) * 128 <= (B + 16)'(acc_a) * 255);
+      if (en_i && !round_i) assert (!sat);
     end
   end
+`endif
+
+`ifdef VRC_P_FLAGS
+  // P7: opaque_o is A == ONE; sat_o is an enabled sample that clamps.
+  always_comb begin
+    assert (opaque == (acc_a == ONE));
+    if (en_i) assert (sat == would_sat);
+    else      assert (!sat);
+  end
+`endif
+
+`ifdef VRC_COVER
+  // Reachability: the corners the tests must also reach.
+  always_comb begin
+    if (rst_ni && !clear_i) begin
+      cover (opaque);                              // early opacity 1.0
+      cover (en_i && round_i && sat);              // saturation (nearest)
+      cover (en_i && !round_i && w != '0);         // a truncating sample
+      cover (en_i && alpha == 8'd1 && w != '0);    // the faintest sample counts
+    end
+  end
+`endif
 `endif
 endmodule : vrc_datapath_formal

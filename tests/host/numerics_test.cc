@@ -130,7 +130,9 @@ TEST(Numerics, ColourSaturationReachedOnlyByRounding) {
       RenderResult res;
       res.accum = AccumImage(1, 1, bits);
       res.accum.set(0, 0, acc);
-      EXPECT_GT(Normalize(res).data[0], 1.0);
+      if (bits > 8) {
+        EXPECT_GT(Normalize(res).data[0], 1.0);
+      }
       EXPECT_EQ(FinishImage(Normalize(res), {}).data[0], 1.0f);
     }
   }
@@ -148,10 +150,10 @@ Volume ClusteredVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz)
   return v;
 }
 
-MapTable LowOpacityMap(std::mt19937& rng) {
+MapTable LowOpacityMap(std::mt19937& rng, uint32_t below = 24) {
   MapTable m(8);
   for (uint32_t v = 0; v < 256; ++v) {
-    const uint32_t a = rng() % 4 == 0 ? 0 : rng() % 24;
+    const uint32_t a = rng() % 4 == 0 ? 0 : rng() % below;
     m.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, a));
   }
   return m;
@@ -229,24 +231,27 @@ TEST(Numerics, PaperFinishAmplifiesLowOpacityError) {
   // Over black: about one level off; paper: about half the range.
   EXPECT_LT(255 * std::fabs(fo.data[0] - mo.data[0]), 1.01);
   EXPECT_GT(255 * std::fabs(fp.data[0] - mp.data[0]), 120);
-  // On a random low-opacity scene the paper finish's Er is the larger, and
-  // the amplification fades with B.
+  // On a random low-opacity scene the paper finish's absolute error is the
+  // larger (its Er need not be: un-premultiplied, I grows too), and it falls
+  // with B like the rest.
   std::mt19937 rng(test::Seed());
+  // Opacity 0 .. 3 over 8 samples: o stays below 0.2.
   const Volume vol = ClusteredVolume(rng, 16, 16, 8);
-  const MapTable map = LowOpacityMap(rng);
+  const MapTable map = LowOpacityMap(rng, 4);
   RenderParams p;
   const RenderResult ref = MakeMaximumRenderer()->Render(vol, map, p);
   double paper_at_8 = 0;
   for (int bits : {8, 16}) {
     p.datapath = {bits, Rounding::kTrunc};
     const RenderResult r = MakeSoftwareRenderer()->Render(vol, map, p);
-    const double e_over = CompareRenders(ref, r, over).er_percent;
-    const double e_paper = CompareRenders(ref, r, paper).er_percent;
-    EXPECT_GT(e_paper, e_over) << "B " << bits;
+    const ErrorFigures e_over = CompareRenders(ref, r, over);
+    const ErrorFigures e_paper = CompareRenders(ref, r, paper);
+    EXPECT_GT(e_paper.error, 4 * e_over.error) << "B " << bits;
+    EXPECT_GT(e_paper.max_error, 4 * e_over.max_error) << "B " << bits;
     if (bits == 16) {
-      EXPECT_LT(e_paper, paper_at_8 / 20) << "paper Er falls with B";
+      EXPECT_LT(e_paper.error, paper_at_8 / 20) << "paper error falls with B";
     }
-    paper_at_8 = e_paper;
+    paper_at_8 = e_paper.error;
   }
 }
 

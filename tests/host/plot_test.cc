@@ -124,6 +124,7 @@ TEST(Plot, DrawsBoxesPointsAndLogAxes) {
   pts.x = {1.5, 2.5};
   pts.y = {20, 200};
   pts.y2 = true;
+  pts.labels = {"a \"quoted\" label", ""};
   p.series = {boxes, pts};
   RenderPlot(p, d.File("b.png"), 300, 200);
   const Png png = ReadPng(d.File("b.png"));
@@ -206,6 +207,18 @@ TEST(Plot, AFailingScriptLeavesNoFile) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("p.png"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(d.Count(), 0u);
+}
+
+TEST(Plot, AMissingFolderIsNamed) {
+  TempDir d;
+  try {
+    RenderPlot(SamplePlot(), d.File("none/p.png"), 100, 100);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(d.Count(), 0u);
 }

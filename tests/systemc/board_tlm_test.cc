@@ -75,6 +75,9 @@ class Tester : public sc_core::sc_module {
   sc_time local_ = sc_core::SC_ZERO_TIME;
 };
 
+uint32_t BankA(Tester& t, uint32_t addr) { return t.improved->bank_a().Read(addr); }
+uint32_t BankB(Tester& t, uint32_t addr) { return t.improved->bank_b().Read(addr); }
+
 void RunTester(std::function<void(Tester&)> body) {
   setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", 1);
   static Tester* tester = new Tester("tester");
@@ -92,8 +95,8 @@ TEST(SystemcBoard, RegistersWindowsStreamAndErrors) {
     // The improved board's window into bank B: a word is two SRAM words,
     // high half first, and reads back.
     t.Write(true, 0xc0000 + 4 * 5, 0x12345678);
-    EXPECT_EQ(t.improved->bank_b().Read(10), 0x1234);
-    EXPECT_EQ(t.improved->bank_b().Read(11), 0x5678);
+    EXPECT_EQ(BankB(t, 10), 0x1234u);
+    EXPECT_EQ(BankB(t, 11), 0x5678u);
     EXPECT_EQ(t.Read(true, 0xc0000 + 4 * 5), 0x12345678u);
 
     // A table in bank A, two words an entry; rays of 3 samples streamed as a
@@ -106,8 +109,8 @@ TEST(SystemcBoard, RegistersWindowsStreamAndErrors) {
     }
     ASSERT_EQ(t.Access(true, tlm::TLM_WRITE_COMMAND, 0x80000, table.data(), 16),
               tlm::TLM_OK_RESPONSE);
-    EXPECT_EQ(t.improved->bank_a().Read(2 * 3), table[3] >> 16);
-    EXPECT_EQ(t.improved->bank_a().Read(2 * 3 + 1), table[3] & 0xffff);
+    EXPECT_EQ(BankA(t, 2 * 3), table[3] >> 16);
+    EXPECT_EQ(BankA(t, 2 * 3 + 1), table[3] & 0xffff);
     t.Write(true, 0x04, 1);       // nearest
     t.Write(true, 0x10, 3);       // ray length
     t.Write(true, 0x0c, 100);     // START at pixel 100
@@ -124,10 +127,10 @@ TEST(SystemcBoard, RegistersWindowsStreamAndErrors) {
       host::Accum a;
       for (int i = 0; i < 3; ++i) dp.Sample(a, table[voxels[3 * ray + i]]);
       const uint32_t base = 4 * (100 + ray);
-      EXPECT_EQ(t.improved->bank_b().Read(base + 0), a.r) << "ray " << ray;
-      EXPECT_EQ(t.improved->bank_b().Read(base + 1), a.g) << "ray " << ray;
-      EXPECT_EQ(t.improved->bank_b().Read(base + 2), a.b) << "ray " << ray;
-      EXPECT_EQ(t.improved->bank_b().Read(base + 3), a.a) << "ray " << ray;
+      EXPECT_EQ(BankB(t, base + 0), a.r) << "ray " << ray;
+      EXPECT_EQ(BankB(t, base + 1), a.g) << "ray " << ray;
+      EXPECT_EQ(BankB(t, base + 2), a.b) << "ray " << ray;
+      EXPECT_EQ(BankB(t, base + 3), a.a) << "ray " << ray;
       uint32_t back[2];
       ASSERT_EQ(t.Access(true, tlm::TLM_READ_COMMAND, 0xc0000 + 8 * (100 + ray), back, 2),
                 tlm::TLM_OK_RESPONSE);

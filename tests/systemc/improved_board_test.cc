@@ -19,16 +19,17 @@ TEST(SystemcImprovedBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kImproved, 7, 6, 9);
 }
 
-// 200 x 200 rays exceed bank B's 32K pixels: two passes, each read back in
-// one burst. Three samples a ray: an odd total, the last voxel alone.
+// 199 x 201 rays exceed bank B's 32K pixels: two passes (164 and 37 rows),
+// each read back in one burst; the second has an odd voxel total (37 * 199
+// rays of 3 samples), so its last voxel goes alone.
 TEST(SystemcImprovedBoard, ImageOfTwoPassesMatchesSoftware) {
   std::mt19937 rng(test::Seed());
-  const Volume vol = test::RandomVolume(rng, 201, 200, 3, 12);
+  const Volume vol = test::RandomVolume(rng, 201, 201, 3, 12);
   const MapTable map = test::RandomMap(rng, 12);
   RenderParams p;
   p.dir = ParseDirection("-z", "dir");
   p.bbox.lo = {1, 0, 0};
-  p.bbox.hi = {200, 200, 3};
+  p.bbox.hi = {200, 201, 3};
   SystemcOptions o;
   o.board = BoardKind::kImproved;
   const RenderResult a = MakeSystemcRenderer(o)->Render(vol, map, p);

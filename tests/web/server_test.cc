@@ -114,6 +114,56 @@ TEST(ServerPaths, NewFilesOnlyInsideWithTheirExtension) {
 }
 
 
+int OpenFds() {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
+long RssKiB() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return 0;
+}
+
+// Sends raw bytes on a fresh connection and reads whatever comes back.
+std::string RawExchange(int port, const std::string& bytes, bool half_close) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  timeval tv{3, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string got;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
+    size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) break;
+      sent += static_cast<size_t>(n);
+    }
+    if (half_close) ::shutdown(fd, SHUT_WR);
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got.append(buf, static_cast<size_t>(n));
+      if (got.size() > (1u << 20)) break;
+    }
+  }
+  ::close(fd);
+  return got;
+}
+
 // A server on a free loopback port, serving a Scene, in a thread of its own.
 class ServerTest : public ::testing::Test {
  protected:
@@ -363,7 +413,7 @@ TEST_F(ServerTest, MapEndpointGivesThePresetsControlPoints) {
   // From a file, the corners found give the table exactly.
   auto [fs_, f] = Post("/api/map", {{"bits", 8}, {"map", {{"path", "gray.vmt"}}}});
   ASSERT_EQ(fs_, 200) << f.dump();
-  for (const char* c : {"r", "g", "b", "a"}) EXPECT_EQ(f["exact"][c], true) << c;
+  for (const char* c : {"r", "g", "b", "a"}) EXPECT_EQ(f["exact"][c], true) << c << f["points"].dump();
   EXPECT_LE(f["points"]["a"].size(), 8u);
   // A table no handful of points can give is still drawn, sampled.
   std::mt19937 rng(scene_.seed);
@@ -466,8 +516,13 @@ TEST_F(ServerTest, MalformedRequestsAreRefusedNotCrashedOn) {
   EXPECT_NE(j2["error"].get<std::string>().find("nested"), std::string::npos);
   auto [s3, j3] = PostRaw("/api/render", "{}", "text/plain");
   EXPECT_EQ(s3, 415);
-  auto [s4, j4] = PostRaw("/api/render", std::string(5u << 20, ' '));
-  EXPECT_EQ(s4, 413);
+  // A body above the cap is refused (read and dropped, never stored).
+  const std::string big = RawExchange(
+      port_, "POST /api/render HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+             "application/json\r\nContent-Length: " + std::to_string(5u << 20) +
+             "\r\n\r\n" + std::string(5u << 20, ' '),
+      false);
+  EXPECT_EQ(big.rfind("HTTP/1.1 413", 0), 0u) << big.substr(0, 80);
   for (const std::string q : {"/api/job?id=abc", "/api/job?id=-1", "/api/job?id=",
                               "/api/job?id=1&id=2", "/api/job?idx=1",
                               "/api/histogram?path=vol.vdt&bins=0",
@@ -584,8 +639,9 @@ TEST_F(ServerTest, AnalysisGivesErrorsFallingWithBitsAndAPlot) {
   EXPECT_EQ(rows[0]["bits"], 8);
   EXPECT_EQ(rows[0]["rounding"], "trunc");
   // Six more bits of accumulator: the error falls by far more than half.
-  EXPECT_GT(rows[0]["rms"].get<double>(), 4 * rows[6]["rms"].get<double>()) << rows.dump();
-  EXPECT_GT(rows[0]["rms"].get<double>(), 0);
+  EXPECT_GT(rows[0]["er_percent"].get<double>(), 4 * rows[6]["er_percent"].get<double>())
+      << rows.dump();
+  EXPECT_GT(rows[0]["er_percent"].get<double>(), 0);
   auto r = Client().Get(("/api/job/image?id=" + std::to_string(j["job"].get<int64_t>())).c_str());
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
@@ -614,56 +670,6 @@ TEST_F(ServerTest, BadgeComparesRtlAndSoftwareAccumulators) {
   ASSERT_EQ(ms, 202);
   const json mend = Wait(mj["job"]);
   EXPECT_EQ(mend["result"]["available"], false);
-}
-
-int OpenFds() {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
-    (void)e;
-    ++n;
-  }
-  return n;
-}
-
-long RssKiB() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return 0;
-}
-
-// Sends raw bytes on a fresh connection and reads whatever comes back.
-std::string RawExchange(int port, const std::string& bytes, bool half_close) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return "";
-  timeval tv{3, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string got;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
-    size_t sent = 0;
-    while (sent < bytes.size()) {
-      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-      if (n <= 0) break;
-      sent += static_cast<size_t>(n);
-    }
-    if (half_close) ::shutdown(fd, SHUT_WR);
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-      if (n <= 0) break;
-      got.append(buf, static_cast<size_t>(n));
-      if (got.size() > (1u << 20)) break;
-    }
-  }
-  ::close(fd);
-  return got;
 }
 
 TEST_F(ServerTest, SurvivesABurstOfConcurrentMalformedRequests) {
@@ -698,28 +704,38 @@ TEST_F(ServerTest, SurvivesABurstOfConcurrentMalformedRequests) {
       } else {
         httplib::Client c("127.0.0.1", port_);
         c.set_read_timeout(10, 0);
-        httplib::Result r;
-        if (kind == 4) {
-          r = c.Post("/api/render", garbage, "application/json");
-        } else if (kind == 5) {
-          r = c.Post("/api/render", std::string(5u << 20, '{'), "application/json");
-        } else if (kind == 6) {
-          r = c.Get(("/api/volume?path=" + httplib::detail::encode_url(garbage.substr(0, 64))).c_str());
-        } else if (kind == 7) {
-          r = c.Post("/api/render",
-                     json({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
-                           {"bits", static_cast<int>(rng() % 40)},
-                           {"dir", std::string(1, "+-x"[rng() % 3])}}).dump(),
-                     "application/json");
-        } else if (kind == 8) {
-          r = c.Get(("/api/job?id=" + std::to_string(rng() % 50)).c_str());
-        } else {
-          r = c.Post("/api/map", json({{"bits", 8}, {"map", {{"path", "../../etc/passwd"}}}}).dump(),
-                     "application/json");
-        }
-        if (r) {
+        auto record = [&](const httplib::Result& r) {
+          if (!r) return;
           ++answered;
-          if (r->status >= 500) ++server_errors;
+          if (r->status >= 500) {
+            ++server_errors;
+            std::printf("kind %d: %d %s\n", kind, r->status, r->body.substr(0, 200).c_str());
+          }
+        };
+        if (kind == 4) {
+          record(c.Post("/api/render", garbage, "application/json"));
+        } else if (kind == 5) {
+          record(c.Post("/api/render", std::string(5u << 20, '{'), "application/json"));
+        } else if (kind == 6) {
+          std::string q;
+          for (unsigned char ch : garbage.substr(0, 64)) {
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%%%02X", ch);
+            q += hex;
+          }
+          record(c.Get(("/api/volume?path=" + q).c_str()));
+        } else if (kind == 7) {
+          record(c.Post("/api/render",
+                        json({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                              {"bits", static_cast<int>(rng() % 40)},
+                              {"dir", std::vector<std::string>{"+x", "-y", "+q"}[rng() % 3]}}).dump(),
+                        "application/json"));
+        } else if (kind == 8) {
+          record(c.Get(("/api/job?id=" + std::to_string(rng() % 50)).c_str()));
+        } else {
+          record(c.Post("/api/map",
+                        json({{"bits", 8}, {"map", {{"path", "../../etc/passwd"}}}}).dump(),
+                        "application/json"));
         }
       }
     }

@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# `make fpga`: the coprocessor on an iCE40 HX8K (Olimex iCE40HX8K-EVB, ct256)
+# for each core and width: Yosys synth_ice40, nextpnr-ice40 with
+# constraints/olimex_hx8k_evb.pcf, icepack. Writes $FPGA_OUT/report.json,
+# $FPGA_OUT/summary.md and one bitstream a core; fails when a core misses
+# its clock.
+#
+# Environment:
+#   FPGA_OUT    output folder (build/fpga)
+#   FPGA_SEED   nextpnr placement seed (1), fixed for repeatable results
+#   FPGA_CORES  the cores to build, KIND:B, KIND single or interleaved
+#               ("single:8 single:12 single:16 interleaved:8 interleaved:12
+#               interleaved:16")
+#   FPGA_SINGLE_MHZ       clock of the single core, made by the PLL (30)
+#   FPGA_INTERLEAVED_MHZ  clock of the interleaved core (100: the
+#                         oscillator itself, no PLL)
+set -euo pipefail
+
+repo=$(cd "$(dirname "$0")/.." && pwd)
+out=${FPGA_OUT:-$repo/build/fpga}
+seed=${FPGA_SEED:-1}
+cores=${FPGA_CORES:-"single:8 single:12 single:16 interleaved:8 interleaved:12 interleaved:16"}
+single_mhz=${FPGA_SINGLE_MHZ:-30}
+il_mhz=${FPGA_INTERLEAVED_MHZ:-100}
+pcf=$repo/constraints/olimex_hx8k_evb.pcf
+osc_mhz=100
+
+for tool in yosys nextpnr-ice40 icepack icepll python3; do
+  if ! command -v "$tool" > /dev/null; then
+    echo "fpga: $tool not found; run scripts/install-deps.sh (yosys, nextpnr-ice40, fpga-icestorm, python3)" >&2
+    exit 1
+  fi
+done
+
+mkdir -p "$out"
+srcs=()
+while read -r f; do [ -n "$f" ] && srcs+=("$repo/rtl/$f"); done < "$repo/rtl/vrc_files.f"
+while read -r f; do [ -n "$f" ] && srcs+=("$repo/rtl/il/$f"); done < "$repo/rtl/il/vrc_il_files.f"
+srcs+=("$repo/rtl/fpga/vrc_fpga_spi.sv" "$repo/rtl/fpga/vrc_fpga_top.sv")
+
+# PLL parameters for a clock of $1 MHz from the oscillator, as
+# "-set PllDivr R -set PllDivf F -set PllDivq Q -set PllFilter L" (empty for
+# the oscillator's own frequency); the achieved frequency in $pll_mhz.
+pll_params() {
+  local mhz=$1
+  pll_mhz=$mhz
+  if [ "$mhz" = "$osc_mhz" ]; then
+    pll_args=""
+    return
+  fi
+  local log
+  log=$(icepll -i "$osc_mhz" -o "$mhz")
+  local r f q l
+  r=$(awk '/^DIVR:/ {print $2}' <<< "$log")
+  f=$(awk '/^DIVF:/ {print $2}' <<< "$log")
+  q=$(awk '/^DIVQ:/ {print $2}' <<< "$log")
+  l=$(awk '/^FILTER_RANGE:/ {print $2}' <<< "$log")
+  pll_mhz=$(awk '/^Achieved output frequency:/ {print $4}' <<< "$log")
+  if [ -z "$r" ] || [ -z "$f" ] || [ -z "$q" ] || [ -z "$l" ]; then
+    echo "fpga: icepll cannot make $mhz MHz from $osc_mhz MHz" >&2
+    exit 1
+  fi
+  pll_args="-set PllDivr $r -set PllDivf $f -set PllDivq $q -set PllFilter $l"
+}
+
+entries=()
+failed=0
+for core in $cores; do
+  kind=${core%%:*}
+  bits=${core##*:}
+  case $kind in
+    single) il=0; mhz=$single_mhz ;;
+    interleaved) il=1; mhz=$il_mhz ;;
+    *) echo "fpga: unknown core kind '$kind' in FPGA_CORES (single or interleaved)" >&2; exit 1 ;;
+  esac
+  if ! [[ $bits =~ ^[0-9]+$ ]] || [ "$bits" -lt 8 ] || [ "$bits" -gt 16 ]; then
+    echo "fpga: bits '$bits' in FPGA_CORES outside 8..16" >&2
+    exit 1
+  fi
+  name=${kind}_b${bits}
+  dir=$out/$name
+  mkdir -p "$dir"
+  pll_params "$mhz"
+  echo "fpga: $name: synth_ice40 ..." >&2
+  nice -n 10 yosys -l "$dir/yosys.log" -q -p "read_verilog -sv ${srcs[*]};
+    chparam -set AccWidth $bits -set Interleaved $il $pll_args vrc_fpga_top;
+    synth_ice40 -top vrc_fpga_top -json $dir/$name.json;
+    tee -q -o $dir/stat.txt stat;
+    select -assert-none t:\$dlatch t:\$_DLATCH_*_ t:SB_LATCH*" > /dev/null \
+    || { echo "fpga: $name: yosys failed, see $dir/yosys.log" >&2; exit 1; }
+  echo "fpga: $name: nextpnr-ice40 --hx8k --package ct256 --seed $seed ..." >&2
+  nice -n 10 nextpnr-ice40 --hx8k --package ct256 --pcf "$pcf" --json "$dir/$name.json" \
+    --seed "$seed" --timing-allow-fail --report "$dir/nextpnr.json" --asc "$dir/$name.asc" \
+    -l "$dir/nextpnr.log" -q \
+    || { echo "fpga: $name: nextpnr failed, see $dir/nextpnr.log" >&2; exit 1; }
+  icepack "$dir/$name.asc" "$dir/$name.bin"
+  entry=$(python3 - "$dir" "$name" "$kind" "$bits" "$pll_mhz" <<'EOF'
+import json, re, sys
+d, name, kind, bits, clock = sys.argv[1:]
+stat = open(f"{d}/stat.txt").read()
+def count(pattern):
+    return sum(int(n) for n in re.findall(r"^\s+" + pattern + r"\s+(\d+)\s*$", stat, re.M))
+cells = int(re.findall(r"Number of cells:\s+(\d+)", stat)[-1])
+rep = json.load(open(f"{d}/nextpnr.json"))
+# The core's clock: the slowest constrained clock in the design.
+clocks = [(v["achieved"], v["constraint"], k) for k, v in rep["fmax"].items()]
+achieved, target, net = min(clocks)
+util = rep["utilization"]
+print(json.dumps({
+    "name": name, "core": kind, "bits": int(bits),
+    "luts": count(r"SB_LUT4"), "ffs": count(r"SB_DFF\w*"), "cells": cells,
+    "carries": count(r"SB_CARRY"), "brams": count(r"SB_RAM40_4K\w*"),
+    "logic_cells": util["ICESTORM_LC"]["used"],
+    "fmax_mhz": round(achieved, 2), "target_mhz": round(target, 2),
+    "timing_met": achieved >= target, "clock_net": net,
+    "bitstream": f"{d}/{name}.bin"}))
+EOF
+)
+  entries+=("$entry")
+  met=$(python3 -c 'import json,sys; print(int(json.loads(sys.argv[1])["timing_met"]))' "$entry")
+  echo "fpga: $name: $entry" >&2
+  if [ "$met" != 1 ]; then failed=1; fi
+done
+
+python3 - "$out" "$seed" "${entries[@]}" <<'EOF'
+import json, os, sys
+out, seed, *entries = sys.argv[1:]
+cores = [json.loads(e) for e in entries]
+def atomic(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+atomic(f"{out}/report.json", json.dumps({"device": "iCE40HX8K-CT256",
+       "board": "Olimex iCE40HX8K-EVB", "seed": int(seed), "cores": cores},
+       indent=2) + "\n")
+lines = ["# vrc on the iCE40 HX8K", "",
+         f"`make fpga` (scripts/fpga.sh): Yosys synth_ice40, nextpnr-ice40 --hx8k "
+         f"--package ct256 --seed {seed}, constraints/olimex_hx8k_evb.pcf.", "",
+         "| core | B | LUT4 | flip-flops | cells | logic cells | BRAM | Fmax (MHz) | clock (MHz) | met |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+for c in cores:
+    lines.append(f"| {c['core']} | {c['bits']} | {c['luts']} | {c['ffs']} | {c['cells']} | "
+                 f"{c['logic_cells']} | {c['brams']} | {c['fmax_mhz']:.2f} | "
+                 f"{c['target_mhz']:.2f} | {'yes' if c['timing_met'] else '**NO**'} |")
+atomic(f"{out}/summary.md", "\n".join(lines) + "\n")
+print("\n".join(lines))
+EOF
+if [ "$failed" != 0 ]; then
+  echo "fpga: timing not met for at least one core (see $out/summary.md)" >&2
+  exit 1
+fi

@@ -1,0 +1,36 @@
+// The board with the ray-interleaved core (rtl/il/vrc_top_il.sv) in place of
+// vrc_top. Its pins are vrc_top's, so it is the same BoardImpl on another
+// Verilated model; only the factory and the register additions differ
+// (docs/FPGA.md: SLOT, and pages that address each of the kIlSlots slots).
+#ifndef VRC_SIM_BOARD_IL_H_
+#define VRC_SIM_BOARD_IL_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/board.h"
+
+namespace vrc::sim {
+
+// Rays in flight in the interleaved core (2^SlotBits of vrc_top_il).
+inline constexpr int kIlSlots = 16;
+
+// Byte offsets of the interleaved core's additions to docs/REGISTERS.md.
+namespace il_regs {
+inline constexpr uint32_t kSlot = 0x24;  // RW: the slot VOXEL, ACC_* act on
+inline constexpr uint32_t VoxelOf(int slot) { return 0x100 + 4u * slot; }
+inline constexpr uint32_t AccRgOf(int slot) { return 0x200 + 8u * slot; }
+inline constexpr uint32_t AccBaOf(int slot) { return 0x204 + 8u * slot; }
+// Write: clears the slot; read: its ACC_PACKED.
+inline constexpr uint32_t ClearOf(int slot) { return 0x300 + 4u * slot; }
+}  // namespace il_regs
+
+// Widths B with an interleaved model built into this binary.
+std::vector<int> BuiltIlWidths();
+// A board with the interleaved model of width `bits`, or nullptr.
+std::unique_ptr<Board> MakeBoardIl(int bits);
+
+}  // namespace vrc::sim
+
+#endif  // VRC_SIM_BOARD_IL_H_
