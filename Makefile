@@ -6,6 +6,9 @@
 #   make test-data  only the tests on the real volumes (needs VRC_DATA_DIR)
 #   make bench      speed and error figures of every engine
 #   make lint       verilator -Wall and Yosys synthesis checks of rtl/
+#   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
+#   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
+#   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
 #   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
 #   make clean
@@ -17,6 +20,8 @@ OUT   ?= out
 FUZZ_SECONDS ?= 60
 
 .PHONY: all deps configure build test test-data demo bench lint fpga fuzz clean
+
+.PHONY: formal cross-sim coverage
 
 all: build
 
@@ -52,6 +57,16 @@ bench: build
 
 lint: deps
 	@bash scripts/lint.sh
+
+formal: deps
+	@bash scripts/formal.sh $(BUILD)/formal
+
+cross-sim: configure
+	@cmake --build $(BUILD) --target gen_vectors -j $(JOBS)
+	@bash scripts/cross_sim.sh $(BUILD)/tests/cross_sim/gen_vectors $(BUILD)/cross_sim
+
+coverage: configure
+	@bash scripts/coverage.sh $(BUILD)
 
 fpga: deps
 	@bash scripts/fpga.sh

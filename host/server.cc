@@ -1061,44 +1061,106 @@ struct Server::Impl {
   // Control points that give a component's curve: its corners, found by
   // growing each linear piece as long as InterpolateCurve reproduces it,
   // within a tolerance of `tol` levels; at most 64 points.
+  // Values of y that the curve through `pts` misses on [pts[i0], pts[i1]].
+  static uint64_t Misses(const std::vector<ControlPoint>& pts, size_t i0, size_t i1,
+                         const std::vector<uint32_t>& y) {
+    uint64_t miss = 0;
+    for (size_t i = i0; i < i1; ++i) {
+      const uint32_t a = pts[i].value, b = pts[i + 1].value;
+      const int64_t den = b - a;
+      for (uint32_t v = a; v <= b; ++v) {
+        const int64_t num = int64_t{pts[i].level} * (b - v) + int64_t{pts[i + 1].level} * (v - a);
+        miss += (2 * num + den) / (2 * den) != int64_t{y[v]};
+      }
+    }
+    return miss;
+  }
+
+  // Moves each inner point a little (value +-8, level +-1) where that makes
+  // its two pieces miss fewer values: rounding lets a piece run a value or
+  // two past the true corner, and only the true corner gives the curve
+  // exactly.
+  static std::vector<ControlPoint> Refine(std::vector<ControlPoint> pts,
+                                          const std::vector<uint32_t>& y, int64_t max) {
+    for (int pass = 0; pass < 2; ++pass) {
+      for (size_t i = 1; i + 1 < pts.size(); ++i) {
+        ControlPoint best = pts[i];
+        uint64_t best_miss = Misses(pts, i - 1, i + 1, y);
+        const int64_t lo = std::max<int64_t>(pts[i - 1].value + 1, int64_t{pts[i].value} - 8);
+        const int64_t hi = std::min<int64_t>(pts[i + 1].value - 1, int64_t{pts[i].value} + 8);
+        for (int64_t v = lo; v <= hi && best_miss; ++v) {
+          for (int dl = -1; dl <= 1 && best_miss; ++dl) {
+            const int64_t l = int64_t{y[v]} + dl;
+            if (l < 0 || l > max) continue;
+            std::vector<ControlPoint> trial = pts;
+            trial[i] = {static_cast<uint32_t>(v), static_cast<uint32_t>(l)};
+            const uint64_t miss = Misses(trial, i - 1, i + 1, y);
+            if (miss < best_miss) {
+              best = trial[i];
+              best_miss = miss;
+            }
+          }
+        }
+        pts[i] = best;
+      }
+    }
+    return pts;
+  }
+
   static std::vector<ControlPoint> CurvePoints(const MapTable& m, MapComponent c) {
     const uint32_t n = m.size();
     std::vector<uint32_t> y(n);
     for (uint32_t v = 0; v < n; ++v) y[v] = GetComponent(m.entry(v), c);
     for (uint32_t tol : {0u, 1u, 2u, 4u, 8u, 16u}) {
+      // Whether the line from (a, y[a]) to (b, y[b]), rounded as
+      // InterpolateCurve rounds, stays within tol of the curve.
+      auto fits = [&](uint32_t a, uint32_t b) {
+        const int64_t den = b - a;
+        for (uint32_t v = a; v <= b; ++v) {
+          const int64_t num = int64_t{y[a]} * (b - v) + int64_t{y[b]} * (v - a);
+          const int64_t lin = (2 * num + den) / (2 * den);
+          if (std::llabs(lin - int64_t{y[v]}) > tol) return false;
+        }
+        return true;
+      };
+      // The farthest end of a piece from a (galloping, then bisecting).
+      auto reach = [&](uint32_t a) {
+        uint32_t b = a + 1, step = 1;
+        while (b + step <= n - 1 && fits(a, b + step)) {
+          b += step;
+          step *= 2;
+        }
+        while (step > 1) {
+          step /= 2;
+          if (b + step <= n - 1 && fits(a, b + step)) b += step;
+        }
+        return b;
+      };
       std::vector<ControlPoint> pts{{0, y[0]}};
       uint32_t a = 0;
       bool ok = true;
       while (a < n - 1) {
-        // Longest b such that the line a..b fits within tol (galloping, then
-        // checked exactly by a linear scan of the accepted piece).
-        uint32_t b = a + 1;
-        auto fits = [&](uint32_t bb) {
-          for (uint32_t v = a; v <= bb; ++v) {
-            const int64_t num = int64_t{y[a]} * (bb - v) + int64_t{y[bb]} * (v - a);
-            const int64_t den = bb - a;
-            const int64_t lin = (2 * num + den) / (2 * den);
-            if (std::llabs(lin - int64_t{y[v]}) > tol) return false;
+        // The farthest end is not always the corner (rounding lets a flat
+        // piece run a value or two past it): of the ends near it, take the
+        // one from which the next piece reaches farthest.
+        const uint32_t far = reach(a);
+        uint32_t best = far, best_next = far == n - 1 ? far : reach(far);
+        for (uint32_t c = far; far < n - 1 && c > a + 1 && c + 8 > far;) {
+          --c;
+          const uint32_t next = reach(c);
+          if (next > best_next) {
+            best = c;
+            best_next = next;
           }
-          return true;
-        };
-        uint32_t stepsize = 1;
-        while (b + stepsize <= n - 1 && fits(b + stepsize)) {
-          b += stepsize;
-          stepsize *= 2;
         }
-        while (stepsize > 1) {
-          stepsize /= 2;
-          if (b + stepsize <= n - 1 && fits(b + stepsize)) b += stepsize;
-        }
-        pts.push_back({b, y[b]});
-        a = b;
+        pts.push_back({best, y[best]});
+        a = best;
         if (pts.size() > 64) {
           ok = false;
           break;
         }
       }
-      if (ok) return pts;
+      if (ok) return Refine(pts, y, ComponentMax(c));
     }
     // A curve too wiggly for 64 points: sample it evenly.
     std::vector<ControlPoint> pts;

@@ -106,18 +106,26 @@ class Session : public sc_core::sc_module {
 
   // Runs `job` on the host thread, inside the simulation.
   void Execute(std::function<void()> job) {
+    if (!started_) {
+      // Initialisation: the host thread reaches its wait, the models settle.
+      sc_core::sc_start(sc_core::SC_ZERO_TIME);
+      started_ = true;
+    }
     job_ = std::move(job);
     error_ = nullptr;
+    ran_ = false;
     go_.notify(sc_core::SC_ZERO_TIME);
     sc_core::sc_start();
     job_ = nullptr;
     if (error_) std::rethrow_exception(error_);
+    if (!ran_) throw std::runtime_error("systemc engine: the kernel did not run the render");
   }
 
  private:
   void Run() {
     for (;;) {
       wait(go_);
+      ran_ = true;
       try {
         job_();
       } catch (...) {
@@ -131,6 +139,7 @@ class Session : public sc_core::sc_module {
   std::function<void()> job_;
   std::exception_ptr error_;
   sc_core::sc_event go_;
+  bool started_ = false, ran_ = false;
 };
 
 // The host driver: 32-bit transactions through the initiator socket, each

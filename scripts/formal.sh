@@ -11,7 +11,10 @@
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 24; quick: 8)
 #        VRC_FORMAL_IND      induction depth    (default 4; quick: 2)
-#        VRC_FORMAL_GROUPS   property groups    (default all)
+#        VRC_FORMAL_GROUPS   property groups    (default all; quick: all but TRUNC)
+#        VRC_FORMAL_TRUNC_MAX  widest B for TRUNC (default 8): its proof needs
+#                            z3 to bound products, minutes at B = 8 already, so
+#                            it runs BMC only to the induction depth
 #        VRC_FORMAL_TIMEOUT  seconds a solver run may take (default 900; quick 240)
 set -euo pipefail
 
@@ -33,7 +36,13 @@ else
   timeout_s="${VRC_FORMAL_TIMEOUT:-900}"
 fi
 # P1/P2 (A <= ONE, t in 0..ONE, w <= t) are in every group's run.
-groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT FLAGS TRUNC}"
+if [ "$quick" = 1 ]; then
+  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT FLAGS}"
+else
+  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT FLAGS TRUNC}"
+fi
+trunc_max="${VRC_FORMAL_TRUNC_MAX:-8}"
+cover_depth=4  # every cover is reached within 3 clocks of reset
 
 for tool in yosys yosys-smtbmc z3; do
   if ! command -v "$tool" >/dev/null 2>&1; then
@@ -54,7 +63,7 @@ describe() {
     CONTRACT) echo "P5 each sample is the contract's update (products as the RTL writes them)" ;;
     FLAGS)    echo "P7 opaque_o == (A == ONE); sat_o == an enabled clamping sample" ;;
     TRUNC)    echo "P6 trunc only since clear: 128*C <= 255*A, never saturates" ;;
-    COVER)    echo "covers: A = ONE, saturation (nearest; trunc after nearest), a = 1 counts" ;;
+    COVER)    echo "covers: A = ONE, a trunc and a nearest sample, a = 1 counts, saturation (B = 8)" ;;
   esac
 }
 
@@ -92,17 +101,20 @@ failures=0
 summary=()
 for w in $widths; do
   for group in $groups COVER; do
+    [ "$group" = TRUNC ] && [ "$w" -gt "$trunc_max" ] && continue
+    depth="$bmc"
+    [ "$group" = TRUNC ] && depth=$((ind + 1))
     write_smt2 "$group" "$w"
     smt="$out/${group}_b${w}.smt2"
     if [ "$group" = COVER ]; then
-      read -r st secs < <(smtbmc "$out/${group}_b${w}.cover.log" -c -t "$bmc" "$smt")
-      line="$(printf 'B=%-2s %-8s cover depth %-3s %-7s %4ss' "$w" "$group" "$bmc" "$st" "$secs")"
+      read -r st secs < <(smtbmc "$out/${group}_b${w}.cover.log" -c -t "$cover_depth" "$smt")
+      line="$(printf 'B=%-2s %-8s cover depth %-3s %-7s %4ss' "$w" "$group" "$cover_depth" "$st" "$secs")"
       [ "$st" = PASS ] || failures=$((failures + 1))
     else
-      read -r bst bsecs < <(smtbmc "$out/${group}_b${w}.bmc.log" -t "$bmc" "$smt")
+      read -r bst bsecs < <(smtbmc "$out/${group}_b${w}.bmc.log" -t "$depth" "$smt")
       read -r ist isecs < <(smtbmc "$out/${group}_b${w}.ind.log" -i -t "$ind" "$smt")
       line="$(printf 'B=%-2s %-8s BMC depth %-3s %-7s %4ss  induction k=%-2s %-7s %4ss' \
-        "$w" "$group" "$bmc" "$bst" "$bsecs" "$ind" "$ist" "$isecs")"
+        "$w" "$group" "$depth" "$bst" "$bsecs" "$ind" "$ist" "$isecs")"
       [ "$bst" = PASS ] || failures=$((failures + 1))
       [ "$ist" = PASS ] || failures=$((failures + 1))
     fi

@@ -123,6 +123,7 @@ class BoardImpl final : public Board {
   }
 
  private:
+  // Cycle c: its falling edge at 2c + 1, its rising edge at 2c + 2.
   uint64_t Time(int phase) const { return 2 * cycles_ + phase; }
 
   // The SRAM answers the pins the last rising edge left: a write when CE_n
@@ -154,14 +155,14 @@ class BoardImpl final : public Board {
   bool CycleT(uint32_t* rdata) {
     top_->clk_i = 0;
     top_->eval();
-    if (kTrace) tfp_->dump(Time(0));
+    if (kTrace) tfp_->dump(Time(1));
     const bool ready = top_->bus_ready_o;
     if (rdata) *rdata = top_->bus_rdata_o;
     top_->clk_i = 1;
     top_->eval();
-    ++cycles_;
     ServiceSram();
-    if (kTrace) tfp_->dump(Time(1));
+    if (kTrace) tfp_->dump(Time(2));
+    ++cycles_;
     return ready;
   }
 

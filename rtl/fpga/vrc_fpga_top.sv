@@ -176,6 +176,7 @@ module vrc_fpga_top #(
 
   typedef enum logic [2:0] {
     StIdle   = 3'd0,
+    StDecode = 3'd6,   // the transfer's kind registered
     StFetch  = 3'd1,   // two reads into the shadow word
     StBus    = 3'd2,   // the transfer on the core's bus until ready
     StWatch  = 3'd3,   // a window write: wait for the core's write clock
@@ -193,6 +194,8 @@ module vrc_fpga_top #(
   logic [15:0] dq_out_q;
   logic        err_q;
   logic [15:0] dq_in;
+  logic        fetch_q, win_write_q;
+  logic [16:0] fetch_word_q;
 
   for (genvar i = 0; i < 16; i++) begin : gen_dq
     SB_IO #(
@@ -234,23 +237,32 @@ module vrc_fpga_top #(
       dq_oe_q  <= 1'b0;
       dq_out_q <= '0;
       err_q    <= 1'b0;
+      fetch_q      <= 1'b0;
+      win_write_q  <= 1'b0;
+      fetch_word_q <= '0;
     end else begin
       case (state_q)
         StIdle: begin
           if (host_req) begin
-            if (needs_fetch) begin
-              state_q <= StFetch;
-              word_q  <= fetch_word;
-              addr_q  <= {fetch_word, 1'b0};
-              half_q  <= 1'b0;
-              wait_q  <= '0;
-              ce_n_q  <= 1'b0;
-              oe_n_q  <= 1'b0;
-            end else begin
-              state_q  <= StBus;
-              bus_we_q <= host_we;
-              bus_re_q <= !host_we;
-            end
+            state_q      <= StDecode;
+            fetch_q      <= needs_fetch;
+            win_write_q  <= is_win && host_we;
+            fetch_word_q <= fetch_word;
+          end
+        end
+        StDecode: begin
+          if (fetch_q) begin
+            state_q <= StFetch;
+            word_q  <= fetch_word_q;
+            addr_q  <= {fetch_word_q, 1'b0};
+            half_q  <= 1'b0;
+            wait_q  <= '0;
+            ce_n_q  <= 1'b0;
+            oe_n_q  <= 1'b0;
+          end else begin
+            state_q  <= StBus;
+            bus_we_q <= host_we;
+            bus_re_q <= !host_we;
           end
         end
         StFetch: begin
@@ -276,7 +288,7 @@ module vrc_fpga_top #(
           if (bus_ready) begin
             bus_we_q <= 1'b0;
             bus_re_q <= 1'b0;
-            state_q <= (is_win && host_we) ? StWatch : StDone;
+            state_q <= win_write_q ? StWatch : StDone;
           end
         end
         StWatch: begin

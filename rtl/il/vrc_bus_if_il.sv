@@ -193,12 +193,12 @@ module vrc_bus_if_il #(
         wpost_slot_q    <= (page == PAGE_CLEAR) ? page_slot : bus_wdata_i[SlotBits-1:0];
         wpost_round_q   <= bus_wdata_i[0];
       end
-      if (post_take) begin
-        post_valid_q <= 1'b1;
+      // The buffer's data follow the bus while it is free, so that only
+      // its valid bit waits for the address decode.
+      post_valid_q <= post_take || (post_valid_q && !post_go);
+      if (post_free) begin
         post_voxel_q <= bus_wdata_i[15:0];
         post_slot_q  <= bus_slot;
-      end else if (post_go) begin
-        post_valid_q <= 1'b0;
       end
       if (wpost_valid_q && do_ctrl_q) begin
         round_q <= wpost_round_q;

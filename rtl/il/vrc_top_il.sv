@@ -44,7 +44,8 @@ module vrc_top_il #(
   logic [AccWidth-1:0] acc_a, acc_r, acc_g, acc_b;
   logic                dp_pending;
   logic [NumSlots-1:0] dp_busy, slot_busy_d, slot_busy_q;
-  logic                any_busy_q;
+  logic [NumSlots-1:0] retire_mask;
+  logic                any_busy_d, any_busy_q;
   logic                retire;
   logic [SlotBits-1:0] retire_slot;
 
@@ -115,14 +116,17 @@ module vrc_top_il #(
   // written back: a register, so that a voxel write's ready is one
   // multiplexer away from the bus address.
   always_comb begin
-    slot_busy_d = slot_busy_q;
+    retire_mask = '0;
     if (retire) begin
-      slot_busy_d[retire_slot] = 1'b0;
+      retire_mask[retire_slot] = 1'b1;
     end
+    slot_busy_d = slot_busy_q & ~retire_mask;
     if (voxel_we) begin
       slot_busy_d[voxel_slot_in] = 1'b1;
     end
   end
+  // |slot_busy_d, with the late voxel_we kept to the last gate.
+  assign any_busy_d = voxel_we || (|(slot_busy_q & ~retire_mask));
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -130,7 +134,7 @@ module vrc_top_il #(
       any_busy_q  <= 1'b0;
     end else begin
       slot_busy_q <= slot_busy_d;
-      any_busy_q  <= |slot_busy_d;
+      any_busy_q  <= any_busy_d;
     end
   end
 

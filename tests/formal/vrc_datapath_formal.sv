@@ -16,9 +16,9 @@
 //       rounding); this is also the invariant that makes P3 inductive
 //   P7  opaque_o == (A == ONE), sat_o only on an enabled, clamped sample
 //
-// Covers (reachability, `make formal` runs them): A reaches ONE, a colour
-// channel saturates under nearest (P6 shows trunc alone cannot), each
-// rounding mode samples, opacity 1 still weighs.
+// Covers (reachability, `make formal` runs them): A reaches ONE, each
+// rounding mode samples, opacity 1 still weighs, and at B = 8 a colour
+// channel saturates under nearest (P6 shows trunc alone cannot).
 module vrc_datapath_formal #(
   parameter int AccWidth = 12
 ) (
@@ -228,13 +228,20 @@ module vrc_datapath_formal #(
 `endif
 
 `ifdef VRC_COVER
-  // Reachability: the corners the tests must also reach.
+  // Reachability: the corners the tests must also reach. Saturation takes
+  // a few samples at B = 8 but hundreds at B = 14 (and is unreachable at
+  // B >= 15, see tests/cross_sim/gen_vectors.cc), so it is covered at 8.
   always_comb begin
     if (rst_ni && !clear_i) begin
       cover (opaque);                              // early opacity 1.0
-      cover (en_i && round_i && sat);              // saturation (nearest)
       cover (en_i && !round_i && w != '0);         // a truncating sample
+      cover (en_i && round_i && w != '0);          // a rounding sample
       cover (en_i && alpha == 8'd1 && w != '0);    // the faintest sample counts
+    end
+  end
+  if (B == 8) begin : gen_sat_cover
+    always_comb begin
+      if (rst_ni && !clear_i) cover (en_i && round_i && sat);  // saturation
     end
   end
 `endif

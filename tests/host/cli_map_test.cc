@@ -54,8 +54,17 @@ class CliMap : public ::testing::Test {
  protected:
   void SetUp() override {
     const char* bin = getenv("VRC_BIN");
-    ASSERT_NE(bin, nullptr) << "VRC_BIN is not set: run this test through CTest";
-    bin_ = bin;
+    if (bin && *bin) {
+      bin_ = bin;
+    } else {
+      // Beside the build's tests/ folder, as CMake lays it out.
+      std::error_code ec;
+      const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+      const fs::path guess = exe.parent_path().parent_path() / "host" / "vrc";
+      if (!ec && fs::exists(guess)) bin_ = guess.string();
+    }
+    ASSERT_FALSE(bin_.empty())
+        << "VRC_BIN is not set and no vrc beside the tests: run through CTest";
   }
   // Runs `vrc args` (arguments are simple words, no quoting needed).
   RunResult Vrc(const std::string& args) {

@@ -29,7 +29,7 @@ TEST(GenerateSphere, PaperDefaults) {
   // face (distance sqrt(63.5^2 + 0.25 + 0.25)) is inside, its neighbour out.
   EXPECT_EQ(v.at(0, 63, 64), 60000);
   EXPECT_EQ(v.at(127, 64, 63), 60000);
-  EXPECT_EQ(v.at(0, 60, 64), 10000);
+  EXPECT_EQ(v.at(0, 40, 64), 10000);  // 63.5^2 + 23.5^2 > 64^2
   const VolumeStats s = ComputeStats(v);
   EXPECT_EQ(s.min, 10000u);
   EXPECT_EQ(s.max, 60000u);

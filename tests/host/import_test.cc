@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <set>
 #include <random>
 
 #include "host/error.h"
@@ -530,7 +531,7 @@ std::vector<Hostile> HostileFiles() {
       {"long.mha", meta(meta_fields) + data + "zz", "do not match"},
       {"nodims.mha", meta("NDims = 3\nElementType = MET_UCHAR\n"), "DimSize: missing"},
       {"nofile.mha", meta_fields, "ElementDataFile: missing"},
-      {"endless.mha", meta_fields + std::string(1100000, 'x'), "line"},
+      {"endless.mha", meta_fields + std::string(1100000, 'x'), "header"},
       {"endless2.mha", [] {
          std::string c;
          while (c.size() < 1100000) c += "Comment = still no data file\n";
@@ -629,8 +630,15 @@ TEST(HostileInput, EveryFileIsRefusedNamingFileAndField) {
 
 TEST(HostileInput, CommandRefusesWithOneLineAndNoOutput) {
   TempDir in, out;
+  // A process a file is slow (OpenImageIO's start-up): the command runs on a
+  // few of each kind; the importers themselves saw all of them above.
+  const std::set<std::string> chosen = {
+      "trunc.nrrd", "huge.nrrd", "bz2.nrrd", "missingdata.nhdr", "endless.nrrd",
+      "gzcorrupt.nrrd", "bomb.nrrd", "bombdims.nrrd", "nan.nrrd", "int.mha",
+      "long.mha", "endless2.mha", "bomb.mha", "sizeof.nii", "voxhuge.nii",
+      "trunc.nii.gz", "bomb.nii.gz", "zero.vvd", "missing.dat"};
   for (const Hostile& h : HostileFiles()) {
-    if (h.bytes.size() > (1 << 21)) continue;  // the big ones run above
+    if (chosen.count(h.name) == 0) continue;
     WriteFile(in.File(h.name), h.bytes);
     const auto r = test::RunVrc("import '" + in.File(h.name) + "' -o '" +
                                     out.File("v.vdt") + "'",

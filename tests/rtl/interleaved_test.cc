@@ -317,8 +317,9 @@ class TopTest {
       for (int s = 0; s < kSlots; ++s) board_.Write(kPageVoxel + 4u * s, rays[s][k]);
     }
     const uint64_t voxel_cycles = board_.cycles() - c0;
-    // One write a clock: the bus never waits on a slot.
-    EXPECT_EQ(voxel_cycles, static_cast<uint64_t>(kSlots) * length);
+    // One write a clock: the bus never waits on a slot (only the first write
+    // waits one clock, for the posted CLEAR).
+    EXPECT_EQ(voxel_cycles, static_cast<uint64_t>(kSlots) * length + 1);
     EXPECT_EQ(board_.Read(kRegSamples), static_cast<uint32_t>(kSlots * length));
     for (int s = 0; s < kSlots; ++s) {
       Accum want;

@@ -94,10 +94,11 @@ TEST(SystemcBoard, RegistersWindowsStreamAndErrors) {
 
     // The improved board's window into bank B: a word is two SRAM words,
     // high half first, and reads back.
+    // (Writes are posted: the read waits for the write to finish.)
     t.Write(true, 0xc0000 + 4 * 5, 0x12345678);
+    EXPECT_EQ(t.Read(true, 0xc0000 + 4 * 5), 0x12345678u);
     EXPECT_EQ(BankB(t, 10), 0x1234u);
     EXPECT_EQ(BankB(t, 11), 0x5678u);
-    EXPECT_EQ(t.Read(true, 0xc0000 + 4 * 5), 0x12345678u);
 
     // A table in bank A, two words an entry; rays of 3 samples streamed as a
     // burst of packed voxels plus an odd tail; pixels land in bank B.

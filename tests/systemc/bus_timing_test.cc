@@ -28,9 +28,13 @@ TEST(BusTiming, PaperCalibrationReproducesTable1) {
   EXPECT_GT(t.host.write_overhead_s, 300e-9);
   EXPECT_LT(t.host.write_overhead_s, 1000e-9);
   EXPECT_GT(t.host.strided_voxel_s, 0);
-  // A smaller volume costs proportionally less (a wrong count would not).
-  EXPECT_NEAR(t.PaperRenderSeconds(64, 12, false) * 8, t.PaperRenderSeconds(128, 12, false),
-              0.02);
+  // An eighth of the voxels costs about an eighth, a little more since the
+  // per-ray transfers (a clear, two reads) are then four times as many a voxel.
+  const double small = t.PaperRenderSeconds(64, 12, false) * 8;
+  EXPECT_GT(small, t.PaperRenderSeconds(128, 12, false));
+  EXPECT_LT(small, t.PaperRenderSeconds(128, 12, false) * 1.05);
+  // B = 8 reads the packed accumulators once a ray instead of twice.
+  EXPECT_LT(t.PaperRenderSeconds(128, 8, false), t.PaperRenderSeconds(128, 12, false));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <ctime>
 
 #include "host/bus_timing.h"
 #include "host/generate.h"
@@ -45,14 +46,18 @@ TEST(SystemcImprovedBoard, PaperSphereBitExactAndFaster) {
   for (const char* dir : {"+x", "-z"}) {
     RenderParams p;
     p.dir = ParseDirection(dir, "dir");
+    const std::clock_t c0 = std::clock();
     const RenderResult r = MakeSystemcRenderer(o)->Render(vol, map, p);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const RenderResult s = MakeSoftwareRenderer()->Render(vol, map, p);
     EXPECT_EQ(test::FirstDifference(r.accum, s.accum), "") << dir;
-    std::printf("improved board, 128^3 sphere %s: modeled %.4f s (paper board %.2f s), "
-                "simulated in %.3f s (%.2f M samples/s)\n",
+    std::printf("improved board, 128^3 sphere %s: modeled %.4f s (paper board %.2f s); "
+                "simulated in %.3f s wall (%.2f M samples/s), %.3f s CPU (%.2f M "
+                "samples/s)\n",
                 dir, r.stats.modeled_seconds,
                 BusTiming::Paper1998().PaperRenderSeconds(128, 12, dir[1] != 'x'),
-                r.stats.seconds, r.stats.samples_visited / r.stats.seconds / 1e6);
+                r.stats.seconds, r.stats.samples_visited / r.stats.seconds / 1e6, cpu,
+                r.stats.samples_visited / cpu / 1e6);
     // Two voxels a bus word, an image of two words a pixel read in bursts.
     EXPECT_EQ(r.stats.bus_reads, 2u * 128 * 128);
     EXPECT_LT(r.stats.bus_writes, 128u * 128 * 128 / 2 + 16);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <ctime>
 
 #include "host/bus_timing.h"
 #include "host/generate.h"
@@ -32,7 +33,15 @@ class PaperSphere : public ::testing::Test {
   static RenderResult Render(const char* dir) {
     RenderParams p;
     p.dir = ParseDirection(dir, "dir");
-    return MakeSystemcRenderer()->Render(*vol_, *map_, p);
+    const std::clock_t c0 = std::clock();
+    RenderResult r = MakeSystemcRenderer()->Render(*vol_, *map_, p);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::printf("paper board, 128^3 sphere %s: modeled %.4f s; simulated in %.3f s wall "
+                "(%.2f M samples/s), %.3f s CPU (%.2f M samples/s)\n",
+                dir, r.stats.modeled_seconds, r.stats.seconds,
+                r.stats.samples_visited / r.stats.seconds / 1e6, cpu,
+                r.stats.samples_visited / cpu / 1e6);
+    return r;
   }
   static Volume* vol_;
   static MapTable* map_;
@@ -48,10 +57,6 @@ TEST_F(PaperSphere, BitExactAndTable1FastView) {
   p.dir = ParseDirection("+x", "dir");
   const RenderResult s = MakeSoftwareRenderer()->Render(*vol_, *map_, p);
   EXPECT_EQ(test::FirstDifference(r.accum, s.accum), "");
-  const double samples_per_s = r.stats.samples_visited / r.stats.seconds;
-  std::printf("paper board, 128^3 sphere +x: modeled %.4f s, simulated in %.3f s "
-              "(%.2f M samples/s)\n",
-              r.stats.modeled_seconds, r.stats.seconds, samples_per_s / 1e6);
   EXPECT_EQ(r.stats.samples_visited, 128u * 128 * 128);
   // One voxel write a sample, a clear a ray; two reads a ray at 12 bits.
   EXPECT_EQ(r.stats.bus_writes, 128u * 128 * 128 + 128 * 128 + 1);
@@ -63,7 +68,6 @@ TEST_F(PaperSphere, BitExactAndTable1FastView) {
 
 TEST_F(PaperSphere, Table1SlowView) {
   const RenderResult r = Render("-z");
-  std::printf("paper board, 128^3 sphere -z: modeled %.4f s\n", r.stats.modeled_seconds);
   EXPECT_NEAR(r.stats.modeled_seconds, BusTiming::kTable1SlowSeconds, 0.01);
 }
 

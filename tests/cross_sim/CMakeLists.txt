@@ -1,0 +1,10 @@
+# Cross-simulation under Icarus Verilog (issue 4): the contract model writes
+# the vectors, scripts/cross_sim.sh replays them; `make cross-sim` runs every
+# width, CTest a quick seeded run of B = 8, 12, 16.
+add_executable(gen_vectors gen_vectors.cc)
+target_link_libraries(gen_vectors PRIVATE vrc_host)
+vrc_warnings(gen_vectors)
+add_test(NAME verif_cross_sim
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cross_sim.sh --quick
+                 $<TARGET_FILE:gen_vectors> ${CMAKE_CURRENT_BINARY_DIR}/out)
+set_tests_properties(verif_cross_sim PROPERTIES LABELS verif TIMEOUT 600)

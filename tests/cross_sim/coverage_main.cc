@@ -1,0 +1,252 @@
+// The workload of `make coverage`: a Verilated vrc_top built with line and
+// toggle coverage replays the cross-simulation vectors of gen_vectors.cc over
+// its bus (with the board's SRAM chips modelled as in sim/board_impl.h),
+// checks every read-back sample against the vectors, then touches every
+// register once. It counts the functional cover points as the hardware shows
+// them and writes them with Verilator's coverage data.
+//
+// Usage: coverage_model VECTORS COVERAGE.dat POINTS.json
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "verilated.h"
+#include "Vcov.h"
+
+namespace {
+
+using Model = Vcov;
+
+constexpr uint32_t kCtrl = 0x04, kStatus = 0x08, kClear = 0x0c, kVoxel = 0x10;
+constexpr uint32_t kPacked = 0x14, kAccRG = 0x18, kAccBA = 0x1c;
+constexpr uint32_t kSamples = 0x20, kWindow = 0x80000;
+
+class Bench {
+ public:
+  Bench() : ctx_(std::make_unique<VerilatedContext>()) {
+    top_ = std::make_unique<Model>(ctx_.get(), "vrc");
+    bank_a_.assign(1u << 17, 0);
+    bank_b_.assign(1u << 17, 0);
+    top_->bus_we_i = top_->bus_re_i = 0;
+    top_->rst_ni = 0;
+    Cycle();
+    Cycle();
+    top_->rst_ni = 1;
+    Cycle();
+  }
+  ~Bench() { top_->final(); }
+
+  VerilatedContext& ctx() { return *ctx_; }
+
+  void Write(uint32_t addr, uint32_t data) {
+    top_->bus_addr_i = addr;
+    top_->bus_wdata_i = data;
+    top_->bus_we_i = 1;
+    for (int n = 0; !Cycle(); ++n) {
+      if (n > 1000) throw std::runtime_error("write never ready");
+    }
+    top_->bus_we_i = 0;
+  }
+  uint32_t Read(uint32_t addr) {
+    top_->bus_addr_i = addr;
+    top_->bus_re_i = 1;
+    uint32_t data = 0;
+    for (int n = 0; !Cycle(&data); ++n) {
+      if (n > 1000) throw std::runtime_error("read never ready");
+    }
+    top_->bus_re_i = 0;
+    return data;
+  }
+  // A clock with the bus idle.
+  void Idle() { Cycle(); }
+  void Reset() {
+    top_->rst_ni = 0;
+    Cycle();
+    top_->rst_ni = 1;
+    Cycle();
+  }
+
+ private:
+  // Falling edge (ready and read data sampled), rising edge, then the SRAM
+  // answers the pins the edge left, as sim/board_impl.h does.
+  bool Cycle(uint32_t* rdata = nullptr) {
+    top_->clk_i = 0;
+    top_->eval();
+    const bool ready = top_->bus_ready_o;
+    if (rdata) *rdata = top_->bus_rdata_o;
+    top_->clk_i = 1;
+    top_->eval();
+    ctx_->timeInc(1);
+    if (!top_->sram_a_ce_no) {
+      if (!top_->sram_a_we_no) {
+        bank_a_[top_->sram_a_addr_o] = top_->sram_a_dq_o;
+      } else if (!top_->sram_a_oe_no) {
+        top_->sram_a_dq_i = bank_a_[top_->sram_a_addr_o];
+      }
+    }
+    if (!top_->sram_b_ce_no) {
+      if (!top_->sram_b_we_no) {
+        bank_b_[top_->sram_b_addr_o] = top_->sram_b_dq_o;
+      } else if (!top_->sram_b_oe_no) {
+        top_->sram_b_dq_i = bank_b_[top_->sram_b_addr_o];
+      }
+    }
+    return ready;
+  }
+
+  std::unique_ptr<VerilatedContext> ctx_;
+  std::unique_ptr<Model> top_;
+  std::vector<uint16_t> bank_a_, bank_b_;
+};
+
+struct Points {
+  uint64_t samples = 0, trunc = 0, nearest = 0;
+  uint64_t alpha0 = 0, alpha1 = 0, alpha127 = 0, alpha128 = 0;
+  uint64_t saturated = 0;      // read-backs with the status sat flag set
+  uint64_t sat_rays = 0;       // clears after which sat was seen
+  uint64_t opaque = 0;         // read-backs with the opaque flag set
+  uint64_t early_opaque = 0;   // samples sent after opacity 1.0 was seen
+  uint64_t window_reads = 0, counter_reads = 0, register_reads = 0;
+};
+
+int Run(const char* vectors, const char* dat, const char* json) {
+  std::ifstream in(vectors);
+  if (!in) throw std::runtime_error(std::string(vectors) + ": cannot open");
+  Bench bench;
+  Points p;
+  int bits = 0;
+  bool nearest = false, seen_opaque = false, seen_sat = false;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    char op = 0;
+    ls >> op;
+    if (op == 'b') {
+      ls >> bits;
+      if (bits != VRC_COV_BITS) throw std::runtime_error("vectors for another B");
+    } else if (op == 't' || op == 'v') {
+      uint32_t index = 0, entry = 0;
+      ls >> std::hex >> index >> entry;
+      if (op == 't') {
+        bench.Write(kWindow + 4 * index, entry);
+      } else {
+        ++p.window_reads;
+        if (bench.Read(kWindow + 4 * index) != entry) {
+          throw std::runtime_error("window read back differs at " + line);
+        }
+      }
+    } else if (op == 'm') {
+      int r = 0;
+      ls >> r;
+      nearest = r != 0;
+      bench.Write(kCtrl, r);
+    } else if (op == 'c') {
+      if (seen_sat) ++p.sat_rays;
+      seen_opaque = seen_sat = false;
+      bench.Write(kClear, 0);
+    } else if (op == 's' || op == 'q') {
+      unsigned long long idx = 0;
+      uint32_t voxel = 0, entry = 0, a = 0, r = 0, g = 0, b = 0, f = 0;
+      ls >> std::dec >> idx >> std::hex >> voxel >> entry >> std::dec >> a >> r >>
+          g >> b >> f;
+      if (seen_opaque) ++p.early_opaque;
+      ++p.samples;
+      (nearest ? p.nearest : p.trunc)++;
+      const uint32_t alpha = entry >> 24;
+      p.alpha0 += alpha == 0;
+      p.alpha1 += alpha == 1;
+      p.alpha127 += alpha == 127;
+      p.alpha128 += alpha == 128;
+      bench.Write(kVoxel, voxel);
+      if (op == 's') {
+        const uint32_t rg = bench.Read(kAccRG), ba = bench.Read(kAccBA);
+        const uint32_t status = bench.Read(kStatus);
+        bench.Read(kPacked);
+        if (rg != (r << 16 | g) || ba != (b << 16 | a)) {
+          throw std::runtime_error("sample " + std::to_string(idx) +
+                                   ": accumulators differ from the vectors");
+        }
+        if (status & 2) ++p.saturated, seen_sat = true;
+        if (status & 4) ++p.opaque, seen_opaque = true;
+      }
+    } else if (op == 'n') {
+      uint32_t count = 0;
+      ls >> std::dec >> count;
+      ++p.counter_reads;
+      if (bench.Read(kSamples) != count) throw std::runtime_error("counter differs");
+    } else if (op == 'e') {
+      break;
+    }
+  }
+  // Every register index and the space between registers and window, then
+  // a reset with a sample in flight.
+  for (uint32_t reg = 0; reg < 0x40; reg += 4) {
+    bench.Read(reg);
+    ++p.register_reads;
+  }
+  // Each address bit once: unaligned register reads, the gap between the
+  // registers and the window, the window's top words (SRAM address bit 16).
+  for (uint32_t low = 1; low < 4; ++low) bench.Read(kStatus + low);
+  for (uint32_t bit = 8; bit < 19; ++bit) {
+    bench.Read(1u << bit);
+    bench.Write(1u << bit, 0);
+  }
+  for (uint32_t word : {0x1ffffu, 0x10000u, 0x15555u, 0x0aaaau}) {
+    bench.Write(kWindow + 4 * word, 0xa5a5a5a5u ^ word);
+    if (bench.Read(kWindow + 4 * word) != (0xa5a5a5a5u ^ word)) {
+      throw std::runtime_error("window read back differs at a high word");
+    }
+    bench.Write(kWindow + 4 * word, ~(0xa5a5a5a5u ^ word));
+    bench.Read(kWindow + 4 * word);
+  }
+  bench.Write(0x00000, 0);  // ID is read-only
+  bench.Write(kVoxel, 0);
+  bench.Reset();
+  bench.Idle();
+
+  bench.ctx().coveragep()->write(dat);
+  std::FILE* out = std::fopen(json, "w");
+  if (!out) throw std::runtime_error(std::string(json) + ": cannot write");
+  std::fprintf(out,
+               "{\"bits\": %d, \"samples\": %llu, \"trunc_samples\": %llu, "
+               "\"nearest_samples\": %llu, \"alpha0\": %llu, \"alpha1\": %llu, "
+               "\"alpha127\": %llu, \"alpha128\": %llu, \"saturated_reads\": %llu, "
+               "\"saturated_rays\": %llu, \"opaque_reads\": %llu, "
+               "\"after_opaque_samples\": %llu, \"window_reads\": %llu, "
+               "\"counter_reads\": %llu}\n",
+               VRC_COV_BITS, (unsigned long long)p.samples,
+               (unsigned long long)p.trunc, (unsigned long long)p.nearest,
+               (unsigned long long)p.alpha0, (unsigned long long)p.alpha1,
+               (unsigned long long)p.alpha127, (unsigned long long)p.alpha128,
+               (unsigned long long)p.saturated, (unsigned long long)p.sat_rays,
+               (unsigned long long)p.opaque, (unsigned long long)p.early_opaque,
+               (unsigned long long)p.window_reads, (unsigned long long)p.counter_reads);
+  std::fclose(out);
+  std::printf("coverage B=%d: %llu samples checked, sat seen on %llu read-backs, "
+              "opaque on %llu\n",
+              VRC_COV_BITS, (unsigned long long)p.samples,
+              (unsigned long long)p.saturated, (unsigned long long)p.opaque);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: coverage_model VECTORS COVERAGE.dat POINTS.json\n");
+    return 2;
+  }
+  try {
+    return Run(argv[1], argv[2], argv[3]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "coverage: %s\n", e.what());
+    return 1;
+  }
+}
