@@ -4,21 +4,54 @@
 #include <atomic>
 #include <thread>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace vrc::host {
 
 namespace {
 
 // Element-wise min and max of one row into the running row extrema; written
-// plainly so that the compiler vectorizes it (the AVX2 clone runs 16 voxels
-// an instruction where the machine has it).
-__attribute__((target_clones("avx2", "default"))) void MinMaxRow(
-    const uint16_t* row, uint32_t n, uint16_t* mn, uint16_t* mx) {
+// plainly so that the compiler vectorizes it.
+void MinMaxRow(const uint16_t* row, uint32_t n, uint16_t* mn, uint16_t* mx) {
   for (uint32_t x = 0; x < n; ++x) {
     const uint16_t v = row[x];
     mn[x] = v < mn[x] ? v : mn[x];
     mx[x] = v > mx[x] ? v : mx[x];
   }
 }
+
+#if defined(__x86_64__) || defined(__i386__)
+// The extrema of columns x0 .. x0+31 over `rows` rows `stride` apart, held in
+// registers (AVX2: 16 voxels an instruction).
+__attribute__((target("avx2"))) void MinMaxColumns32(const uint16_t* p, uint32_t rows,
+                                                     int64_t stride, uint16_t* mn,
+                                                     uint16_t* mx) {
+  __m256i lo0 = _mm256_set1_epi16(-1), lo1 = lo0;
+  __m256i hi0 = _mm256_setzero_si256(), hi1 = hi0;
+  for (uint32_t r = 0; r < rows; ++r, p += stride) {
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 16));
+    lo0 = _mm256_min_epu16(lo0, a);
+    hi0 = _mm256_max_epu16(hi0, a);
+    lo1 = _mm256_min_epu16(lo1, b);
+    hi1 = _mm256_max_epu16(hi1, b);
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mn), lo0);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mn + 16), lo1);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mx), hi0);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mx + 16), hi1);
+}
+
+bool HaveAvx2() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return have;
+}
+#endif
 
 }  // namespace
 
@@ -36,9 +69,29 @@ MinMaxBlocks::MinMaxBlocks(const Volume& vol, int threads) : dims_(vol.dims()) {
       std::fill(mx.begin(), mx.end(), uint16_t{0});
       const uint32_t z1 = std::min(nz, (bz + 1) * kBlockEdge);
       const uint32_t y1 = std::min(ny, (by + 1) * kBlockEdge);
+      uint32_t x = 0;
+#if defined(__x86_64__) || defined(__i386__)
+      // When a block's rows follow each other in memory (y1 - y0 rows of one
+      // slice, then the next slice), walk each 32 columns down all of them
+      // in registers.
+      if (HaveAvx2()) {
+        for (; x + 32 <= nx; x += 32) {
+          for (uint32_t z = bz * kBlockEdge; z < z1; ++z) {
+            uint16_t lo[32], hi[32];
+            MinMaxColumns32(vol.data() + vol.Index(x, by * kBlockEdge, z),
+                            y1 - by * kBlockEdge, static_cast<int64_t>(nx), lo, hi);
+            for (int i = 0; i < 32; ++i) {
+              mn[x + i] = std::min(mn[x + i], lo[i]);
+              mx[x + i] = std::max(mx[x + i], hi[i]);
+            }
+          }
+        }
+      }
+#endif
       for (uint32_t z = bz * kBlockEdge; z < z1; ++z) {
         for (uint32_t y = by * kBlockEdge; y < y1; ++y) {
-          MinMaxRow(vol.data() + vol.Index(0, y, z), nx, mn.data(), mx.data());
+          MinMaxRow(vol.data() + vol.Index(x, y, z), nx - x, mn.data() + x,
+                    mx.data() + x);
         }
       }
       for (uint32_t bx = 0; bx < nb_[0]; ++bx) {

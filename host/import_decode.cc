@@ -169,7 +169,8 @@ template <typename Use>
 void ReadSamples(InputStream& in, uint64_t count, int bytes_each,
                  const std::string& name, const SampleLayout& layout,
                  Use use) {
-  const size_t per_chunk = kReadChunk / static_cast<size_t>(bytes_each);
+  const size_t per_chunk = static_cast<size_t>(
+      std::min<uint64_t>(kReadChunk / static_cast<size_t>(bytes_each), count));
   std::vector<unsigned char> buf(per_chunk * static_cast<size_t>(bytes_each));
   uint64_t done = 0;
   while (done < count) {

@@ -1,8 +1,8 @@
 // `vrc import raw` and the two small headers that point at raw files:
 // Voreen's .vvd (XML) and the Inviwo / Voreen .dat (text).
+#include <cctype>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 
 #include "host/error.h"
 #include "host/import_util.h"
@@ -41,10 +41,23 @@ Volume ImportRaw(const std::string& path, const RawOptions& o) {
 namespace {
 
 // The value of attribute `name` in an XML start tag `tag`, or "".
+// (A scan, not std::regex: libstdc++'s recursion overflows on long input.)
 std::string Attribute(const std::string& tag, const std::string& name) {
-  const std::regex re("\\s" + name + "\\s*=\\s*\"([^\"]*)\"");
-  std::smatch m;
-  if (std::regex_search(tag, m, re)) return m[1].str();
+  size_t at = 0;
+  while ((at = tag.find(name, at)) != std::string::npos) {
+    const size_t start = at;
+    at += name.size();
+    if (start == 0 || !std::isspace(static_cast<unsigned char>(tag[start - 1]))) continue;
+    size_t i = at;
+    while (i < tag.size() && std::isspace(static_cast<unsigned char>(tag[i]))) ++i;
+    if (i >= tag.size() || tag[i] != '=') continue;
+    ++i;
+    while (i < tag.size() && std::isspace(static_cast<unsigned char>(tag[i]))) ++i;
+    if (i >= tag.size() || tag[i] != '"') continue;
+    const size_t end = tag.find('"', i + 1);
+    if (end == std::string::npos) return "";
+    return tag.substr(i + 1, end - i - 1);
+  }
   return "";
 }
 

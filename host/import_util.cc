@@ -1,5 +1,6 @@
 #include "host/import_util.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -104,8 +105,10 @@ std::string ReadPrefix(const std::string& path, size_t max) {
   }
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw FileError(path, "open", "", std::strerror(errno));
-  std::string s(max, '\0');
-  const size_t got = std::fread(s.data(), 1, max, f);
+  // Allocate for what is there (most headers are small), not for `max`.
+  const auto size = std::filesystem::file_size(path, ec);
+  std::string s(ec ? max : static_cast<size_t>(std::min<uintmax_t>(size, max)), '\0');
+  const size_t got = std::fread(s.data(), 1, s.size(), f);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw FileError(path, "read", "", "read error");

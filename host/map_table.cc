@@ -12,6 +12,7 @@ namespace vrc::host {
 namespace {
 
 constexpr size_t kMaxCsvBytes = size_t{64} << 20;
+constexpr uint32_t kPresetTopOpacity = 8;
 
 void CheckTableBits(int bits, const std::string& what) {
   if (bits < kMinBits || bits > kMaxBits) {
@@ -103,9 +104,12 @@ std::vector<ControlPoint> Ramp(uint32_t size,
   return out;
 }
 
-// Gray's opacity: 0 up to a quarter of the range, then up to 64 at the top.
+// Gray's opacity: 0 up to a quarter of the range, then up to 8 at the top.
+// Low, so that rays through thick material stay partly transparent for a
+// while: the sphere shows its depth, and the accumulator widths differ as in
+// the paper's Figure 8 (at 8 bits the sphere's opacity stalls near 110/128).
 std::vector<ControlPoint> OpacityRamp(uint32_t size) {
-  return {{0, 0}, {size / 4, 0}, {size - 1, 64}};
+  return {{0, 0}, {size / 4, 0}, {size - 1, kPresetTopOpacity}};
 }
 
 }  // namespace
@@ -246,7 +250,7 @@ std::vector<std::string> PresetNames() { return {"gray", "spectral"}; }
 std::string PresetDescription(const std::string& name) {
   if (name == "gray") {
     return "grey ramp 0..255 over the value range; opacity 0 up to a quarter "
-           "of the range, then linear to 64 at the top";
+           "of the range, then linear to 8 (of 128) at the top";
   }
   if (name == "spectral") {
     return "hue from blue (low) through cyan, green, yellow to red (high); "

@@ -85,9 +85,10 @@ void SetCurve(MapTable& m, MapComponent c,
 
 // The presets, as control points a component (so `--reset` can use them):
 //  gray:     R = G = B ramp 0 .. 255 over 0 .. 2^bits-1; opacity 0 up to a
-//            quarter of the range (2^bits/4), then rising linearly to 64 at
-//            the top. The paper's 16-bit sphere (outside 10000, inside 60000)
-//            shows a light grey sphere (level 233, opacity 57) on nothing.
+//            quarter of the range (2^bits/4), then rising linearly to 8 (of
+//            128) at the top. The paper's 16-bit sphere (outside 10000,
+//            inside 60000) shows as a light grey ball (level 233, opacity 7
+//            a sample) on nothing, with soft edges where rays are short.
 //  spectral: the hue wheel at full saturation from blue at 0 through cyan,
 //            green and yellow (at quarters of the range) to red at the top,
 //            with gray's opacity ramp; the sphere is orange-red.

@@ -61,7 +61,7 @@ done
 
 verilator_coverage --write "$out/merged.dat" "${dats[@]}" > /dev/null
 rm -rf "$out/annotated"
-verilator_coverage --annotate "$out/annotated" --annotate-min 1 "$out/merged.dat" \
+verilator_coverage --annotate "$out/annotated" --annotate-all --annotate-min 1 "$out/merged.dat" \
   > "$out/annotate.log" 2>&1
 
 python3 - "$out" "$rtl" "${points[@]}" <<'PY'

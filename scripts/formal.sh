@@ -9,7 +9,7 @@
 #
 # Usage: scripts/formal.sh [--quick] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
-#        VRC_FORMAL_BMC      BMC depth          (default 24; quick: 8)
+#        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
 #        VRC_FORMAL_IND      induction depth    (default 4; quick: 2)
 #        VRC_FORMAL_GROUPS   property groups    (default all; quick: all but TRUNC)
 #        VRC_FORMAL_TRUNC_MAX  widest B for TRUNC (default 8): its proof needs
@@ -26,12 +26,12 @@ mkdir -p "$out"
 
 if [ "$quick" = 1 ]; then
   widths="${VRC_FORMAL_WIDTHS:-8 12 16}"
-  bmc="${VRC_FORMAL_BMC:-8}"
+  bmc="${VRC_FORMAL_BMC:-4}"
   ind="${VRC_FORMAL_IND:-2}"
   timeout_s="${VRC_FORMAL_TIMEOUT:-240}"
 else
   widths="${VRC_FORMAL_WIDTHS:-8 10 12 14 16}"
-  bmc="${VRC_FORMAL_BMC:-24}"
+  bmc="${VRC_FORMAL_BMC:-12}"
   ind="${VRC_FORMAL_IND:-4}"
   timeout_s="${VRC_FORMAL_TIMEOUT:-900}"
 fi

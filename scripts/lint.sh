@@ -51,8 +51,13 @@ list_sources() {
 # Cores: "name|top|file list". The single core first; each sub-core is the
 # shared blocks plus its own list, whose last entry is its top module.
 cores=("core|vrc_top|$rtl/vrc_files.f")
+skipped=()
 for sub in il improved fpga; do
   [ -d "$rtl/$sub" ] || continue
+  if ! compgen -G "$rtl/$sub/*.f" > /dev/null; then
+    compgen -G "$rtl/$sub/*.sv" > /dev/null && skipped+=("rtl/$sub: no *.f file list, not checked")
+    continue
+  fi
   for list in "$rtl/$sub"/*.f; do
     [ -f "$list" ] || continue
     last="$(list_sources "$list" | tail -n 1)"
@@ -128,6 +133,7 @@ done
 echo
 echo "lint summary (logs in $out):"
 printf '  %s\n' "${summary[@]}"
+for note in "${skipped[@]}"; do echo "  NOTE $note"; done
 if [ "$failures" -ne 0 ]; then
   echo "lint: $failures check(s) FAILED" >&2
   exit 1

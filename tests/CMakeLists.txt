@@ -29,7 +29,7 @@ vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS dat
 vrc_test(perf_tests
   SOURCES host/empty_space_test.cc host/skip_test.cc host/numerics_test.cc
           host/analysis_test.cc
-  LIBS vrc_host)
+  LIBS vrc_host LABELS perf)
 # The same skip checks through the scalar engine (machines without AVX2).
 add_test(NAME perf_tests_scalar_engine COMMAND perf_tests --gtest_filter=Skipping.*)
 set_tests_properties(perf_tests_scalar_engine PROPERTIES ENVIRONMENT "VRC_SOFTWARE_SCALAR=1")

@@ -189,9 +189,8 @@ module vrc_fpga_top #(
   logic [3:0]  wait_q;
   logic [16:0] word_q;
   logic [31:0] store_q;
-  logic [17:0] addr_q;
   logic        oe_n_q, we_n_q, ce_n_q, dq_oe_q;
-  logic [15:0] dq_out_q;
+  logic [15:0] dq_out;
   logic        err_q;
   logic [15:0] dq_in;
   logic        fetch_q, win_write_q;
@@ -204,7 +203,7 @@ module vrc_fpga_top #(
     ) u_io (
       .PACKAGE_PIN  (sram_dq_io[i]),
       .OUTPUT_ENABLE(dq_oe_q),
-      .D_OUT_0      (dq_out_q[i]),
+      .D_OUT_0      (dq_out[i]),
       .D_IN_0       (dq_in[i])
     );
   end
@@ -230,12 +229,10 @@ module vrc_fpga_top #(
       rdata_q  <= '0;
       bus_we_q <= 1'b0;
       bus_re_q <= 1'b0;
-      addr_q   <= '0;
       ce_n_q   <= 1'b1;
       oe_n_q   <= 1'b1;
       we_n_q   <= 1'b1;
       dq_oe_q  <= 1'b0;
-      dq_out_q <= '0;
       err_q    <= 1'b0;
       fetch_q      <= 1'b0;
       win_write_q  <= 1'b0;
@@ -254,7 +251,6 @@ module vrc_fpga_top #(
           if (fetch_q) begin
             state_q <= StFetch;
             word_q  <= fetch_word_q;
-            addr_q  <= {fetch_word_q, 1'b0};
             half_q  <= 1'b0;
             wait_q  <= '0;
             ce_n_q  <= 1'b0;
@@ -272,7 +268,6 @@ module vrc_fpga_top #(
             if (!half_q) begin
               shadow_q[31:16] <= dq_in;
               half_q <= 1'b1;
-              addr_q <= {word_q, 1'b1};
             end else begin
               shadow_q[15:0] <= dq_in;
               ce_n_q   <= 1'b1;
@@ -295,8 +290,6 @@ module vrc_fpga_top #(
           if (!a_we_n) begin
             store_q <= {a_dq_o, b_dq_o};
             word_q  <= a_addr;
-            addr_q  <= {a_addr, 1'b0};
-            dq_out_q <= a_dq_o;
             dq_oe_q <= 1'b1;
             ce_n_q  <= 1'b0;
             half_q  <= 1'b0;
@@ -316,8 +309,6 @@ module vrc_fpga_top #(
             wait_q <= '0;
             if (!half_q) begin
               half_q   <= 1'b1;
-              addr_q   <= {word_q, 1'b1};
-              dq_out_q <= store_q[15:0];
             end else begin
               ce_n_q  <= 1'b1;
               dq_oe_q <= 1'b0;
@@ -337,7 +328,9 @@ module vrc_fpga_top #(
     end
   end
 
-  assign sram_addr_o = addr_q;
+  // Address and write data straight from the word and half registers.
+  assign sram_addr_o = {word_q, half_q};
+  assign dq_out      = half_q ? store_q[15:0] : store_q[31:16];
   assign sram_ce_no  = ce_n_q;
   assign sram_oe_no  = oe_n_q;
   assign sram_we_no  = we_n_q;

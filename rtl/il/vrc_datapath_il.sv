@@ -41,8 +41,7 @@ module vrc_datapath_il #(
   output logic                sat_o,         // a colour channel clamped as a sample retired
   output logic [(1<<SlotBits)-1:0] busy_o,   // slots with a sample in flight
   output logic                pending_o,     // any sample in flight
-  output logic                retire_o,      // a sample's state is written back
-  output logic [SlotBits-1:0] retire_slot_o  //   this clock, to this slot
+  output logic [(1<<SlotBits)-1:0] retire_o  // the slot whose state is written back this clock
 );
   localparam int W = AccWidth;
   localparam int NumSlots = 1 << SlotBits;
@@ -89,6 +88,7 @@ module vrc_datapath_il #(
   logic                  s_valid_q, s_sat_q;
   logic [SlotBits-1:0]   s_slot_q;
   logic [W-1:0]          s_a_q, s_r_q, s_g_q, s_b_q;
+  logic [NumSlots-1:0]   c_mask, s_mask_q;  // one-hot of the retiring slot
   logic [W:0]            sum_r, sum_g, sum_b;
   logic [W-1:0]          new_r, new_g, new_b;
   logic                  sat_any;
@@ -203,6 +203,11 @@ module vrc_datapath_il #(
   assign new_b = sum_b[W] ? MAX : sum_b[W-1:0];
   assign sat_any = sum_r[W] | sum_g[W] | sum_b[W];
 
+  always_comb begin
+    c_mask = '0;
+    c_mask[c_slot_q[2*SlotBits +: SlotBits]] = c_valid_q[2];
+  end
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       e_valid_q <= 1'b0;
@@ -235,6 +240,7 @@ module vrc_datapath_il #(
       s_valid_q <= 1'b0;
       s_sat_q   <= 1'b0;
       s_slot_q  <= '0;
+      s_mask_q  <= '0;
       s_a_q     <= '0;
       s_r_q     <= '0;
       s_g_q     <= '0;
@@ -275,6 +281,7 @@ module vrc_datapath_il #(
       s_valid_q <= c_valid_q[2];
       s_sat_q   <= c_valid_q[2] & sat_any;
       s_slot_q  <= c_slot_q[2*SlotBits +: SlotBits];
+      s_mask_q  <= c_mask;
       s_a_q     <= c_a_q[2*W +: W];
       s_r_q     <= new_r;
       s_g_q     <= new_g;
@@ -283,8 +290,7 @@ module vrc_datapath_il #(
   end
 
   assign sat_o         = s_sat_q;
-  assign retire_o      = s_valid_q;
-  assign retire_slot_o = s_slot_q;
+  assign retire_o      = s_mask_q;
 
   // Bits that only an out-of-contract input could set.
   logic unused_bits;

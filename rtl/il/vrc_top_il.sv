@@ -46,8 +46,7 @@ module vrc_top_il #(
   logic [NumSlots-1:0] dp_busy, slot_busy_d, slot_busy_q;
   logic [NumSlots-1:0] retire_mask;
   logic                any_busy_d, any_busy_q;
-  logic                retire;
-  logic [SlotBits-1:0] retire_slot;
+
 
   vrc_bus_if_il #(
     .AccWidth(AccWidth),
@@ -116,10 +115,6 @@ module vrc_top_il #(
   // written back: a register, so that a voxel write's ready is one
   // multiplexer away from the bus address.
   always_comb begin
-    retire_mask = '0;
-    if (retire) begin
-      retire_mask[retire_slot] = 1'b1;
-    end
     slot_busy_d = slot_busy_q & ~retire_mask;
     if (voxel_we) begin
       slot_busy_d[voxel_slot_in] = 1'b1;
@@ -189,8 +184,7 @@ module vrc_top_il #(
     .sat_o       (sat),
     .busy_o       (dp_busy),
     .pending_o    (dp_pending),
-    .retire_o     (retire),
-    .retire_slot_o(retire_slot)
+    .retire_o     (retire_mask)
   );
 
   // The datapath's own view of its slots serves its assertions.

@@ -1,8 +1,9 @@
 # Cross-simulation under Icarus Verilog (issue 4): the contract model writes
 # the vectors, scripts/cross_sim.sh replays them; `make cross-sim` runs every
 # width, CTest a quick seeded run of B = 8, 12, 16.
-add_executable(gen_vectors gen_vectors.cc)
-target_link_libraries(gen_vectors PRIVATE vrc_host)
+# Only the header-only contract model and the atomic save: no link against
+# vrc_host, whose RTL engine would pull every Verilated model into the build.
+add_executable(gen_vectors gen_vectors.cc ${PROJECT_SOURCE_DIR}/host/atomic_file.cc)
 vrc_warnings(gen_vectors)
 add_test(NAME verif_cross_sim
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cross_sim.sh --quick

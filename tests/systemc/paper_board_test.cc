@@ -20,7 +20,7 @@ TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
 }
 
-class PaperSphere : public ::testing::Test {
+class SystemcPaperSphere : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     vol_ = new Volume(GenerateSphere(SphereOptions{}));
@@ -46,12 +46,12 @@ class PaperSphere : public ::testing::Test {
   static Volume* vol_;
   static MapTable* map_;
 };
-Volume* PaperSphere::vol_ = nullptr;
-MapTable* PaperSphere::map_ = nullptr;
+Volume* SystemcPaperSphere::vol_ = nullptr;
+MapTable* SystemcPaperSphere::map_ = nullptr;
 
 // Table 1's fast figure (rays along x) and the closed form agree with the
 // simulated transactions.
-TEST_F(PaperSphere, BitExactAndTable1FastView) {
+TEST_F(SystemcPaperSphere, BitExactAndTable1FastView) {
   const RenderResult r = Render("+x");
   RenderParams p;
   p.dir = ParseDirection("+x", "dir");
@@ -66,7 +66,7 @@ TEST_F(PaperSphere, BitExactAndTable1FastView) {
               BusTiming::Paper1998().PaperRenderSeconds(128, 12, false), 0.005);
 }
 
-TEST_F(PaperSphere, Table1SlowView) {
+TEST_F(SystemcPaperSphere, Table1SlowView) {
   const RenderResult r = Render("-z");
   EXPECT_NEAR(r.stats.modeled_seconds, BusTiming::kTable1SlowSeconds, 0.01);
 }

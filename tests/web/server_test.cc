@@ -133,10 +133,11 @@ long RssKiB() {
 }
 
 // Sends raw bytes on a fresh connection and reads whatever comes back.
-std::string RawExchange(int port, const std::string& bytes, bool half_close) {
+std::string RawExchange(int port, const std::string& bytes, bool half_close,
+                        int timeout_s = 3) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return "";
-  timeval tv{3, 0};
+  timeval tv{timeout_s, 0};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
   sockaddr_in a{};
@@ -688,7 +689,7 @@ TEST_F(ServerTest, SurvivesABurstOfConcurrentMalformedRequests) {
       std::string garbage(static_cast<size_t>(rng() % 2000), '\0');
       for (char& c : garbage) c = static_cast<char>(rng());
       if (kind == 0) {
-        RawExchange(port_, garbage, rng() % 2);
+        RawExchange(port_, garbage, rng() % 2, 1);
       } else if (kind == 1) {
         // Claims a huge body, sends a little, hangs up.
         RawExchange(port_,
