@@ -11,6 +11,7 @@
 #   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
 #   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
+#   make board      the SystemC/TLM board: the 1998 board against the improved one
 #   make clean
 
 BUILD ?= build
@@ -19,9 +20,8 @@ VRC   := $(BUILD)/host/vrc
 OUT   ?= out
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test test-data demo bench lint fpga fuzz clean
-
-.PHONY: formal cross-sim coverage
+.PHONY: all deps configure build test test-data demo bench lint formal cross-sim \
+        coverage fpga fuzz board clean
 
 all: build
 
@@ -70,6 +70,10 @@ coverage: configure
 
 fpga: deps
 	@bash scripts/fpga.sh
+
+board: build
+	@cd $(BUILD) && ctest --output-on-failure -V -R 'Systemc|BusTiming' | \
+	  grep -E 'board,|kernel mode|tests passed|Failed'
 
 fuzz: deps
 	@bash tests/fuzz/run.sh $(FUZZ_SECONDS)

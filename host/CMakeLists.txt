@@ -51,7 +51,6 @@ vrc_warnings(vrc)
 
 # The SystemC engine: the host driver as a TLM-2.0 initiator of the SystemC
 # board model of sim/systemc/ (kept out of vrc_host: only it needs SystemC).
-add_subdirectory(${PROJECT_SOURCE_DIR}/sim/systemc ${PROJECT_BINARY_DIR}/sim/systemc)
 add_library(vrc_host_systemc STATIC systemc_engine.cc)
 target_link_libraries(vrc_host_systemc PUBLIC vrc_host vrc_sc)
 vrc_warnings(vrc_host_systemc)

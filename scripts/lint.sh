@@ -12,6 +12,7 @@
 #
 # Usage: scripts/lint.sh [OUT_DIR]   (logs go to OUT_DIR, default build/lint)
 # Env:   VRC_LINT_WIDTHS="8 12 16"   the widths to check
+#        VRC_LINT_CORES="core il"    only these cores (default: all found)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -71,6 +72,9 @@ note() { summary+=("$(printf '%-9s %-13s %-34s %s' "$1" "$2" "$3" "$4")"); }
 
 for entry in "${cores[@]}"; do
   IFS='|' read -r name top list <<< "$entry"
+  if [ -n "${VRC_LINT_CORES:-}" ] && [[ " $VRC_LINT_CORES " != *" $name "* ]]; then
+    continue
+  fi
   # Shared blocks first, then the core's own, each file once.
   mapfile -t files < <({ list_sources "$rtl/vrc_files.f"; list_sources "$list"; } | awk '!seen[$0]++')
   vlts=("$rtl"/*.vlt)
@@ -100,11 +104,12 @@ for entry in "${cores[@]}"; do
     for flow in synth synth_ice40; do
       log="$out/yosys_${top}_b${w}_${flow}.log"
       chparam=""; [ "$w" = default ] || chparam="-chparam AccWidth $w"
+      flatten=""; [ "$flow" = synth ] && flatten="-flatten"
       # After proc, no latch cell may exist (synth_ice40 would otherwise turn
       # latches into LUT loops, hiding them from the final statistics).
       script="read_verilog -sv ${files[*]}; hierarchy -check -top $top $chparam;
               proc; select -assert-none t:\$dlatch t:\$adlatch t:\$dlatchsr t:\$_DLATCH_* t:\$_DLATCHSR_*;
-              $flow $([ "$flow" = synth ] && echo -flatten) -top $top; check -assert; stat"
+              $flow $flatten -top $top; check -assert; stat"
       status=ok
       if ! nice -n 10 yosys -q -l "$log" -p "$script" > /dev/null 2>&1; then
         status="FAIL: yosys error ($log)"

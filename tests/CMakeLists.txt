@@ -8,9 +8,16 @@ function(vrc_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   vrc_warnings(${name})
   add_dependencies(${name} vrc)
+  # Where the tests find the command and the sources, baked in so that no
+  # list-valued CTest property has to carry them (VRC_BIN still overrides).
+  target_compile_definitions(${name} PRIVATE
+    VRC_BIN_DEFAULT="$<TARGET_FILE:vrc>" VRC_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${T_LABELS}"
-                       ENVIRONMENT "VRC_BIN=$<TARGET_FILE:vrc>;VRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       PROPERTIES LABELS ${T_LABELS}
+                                  ENVIRONMENT VRC_BIN=$<TARGET_FILE:vrc>)
 endfunction()
 
 vrc_test(host_tests
@@ -25,6 +32,10 @@ vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host)
 # Generated volumes, importers and their hostile inputs (issues 2, 3).
 vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc LIBS vrc_host)
 vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
+# A short libFuzzer run of every file parser (`make fuzz` runs them longer).
+add_test(NAME fuzz_parsers_short COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 10)
+set_tests_properties(fuzz_parsers_short PROPERTIES LABELS fuzz TIMEOUT 1200
+                     ENVIRONMENT "VRC_FUZZ_DIR=${CMAKE_BINARY_DIR}/fuzz")
 # Skipping, error analysis and numerical stress (issue 5).
 vrc_test(perf_tests
   SOURCES host/empty_space_test.cc host/skip_test.cc host/numerics_test.cc

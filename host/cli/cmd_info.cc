@@ -27,8 +27,10 @@ std::string StoredAs(const host::Volume& v) {
     std::snprintf(buf, sizeof buf, "%s stored + %lld (stored = source + %lld)",
                   p.source_type.c_str(), static_cast<long long>(p.offset),
                   static_cast<long long>(p.offset));
-  } else {
+  } else if (p.source_type == "u8" || p.source_type == "u16") {
     std::snprintf(buf, sizeof buf, "%s as is", p.source_type.c_str());
+  } else {
+    std::snprintf(buf, sizeof buf, "as generated (%s)", p.source_type.c_str());
   }
   return buf;
 }

@@ -13,6 +13,7 @@
 #include "host/progress.h"
 #include "host/renderer.h"
 #include "host/rtl_engine.h"
+#include "host/systemc_engine.h"
 #include "host/volume.h"
 
 namespace vrc::cli {
@@ -25,6 +26,7 @@ struct RenderArgs {
   std::string volume, map, engine = "software", quality, rounding = "trunc";
   std::string dir = "+z", bbox, output, accum_out, trace, center, background;
   std::string finish = "over", filter = "nearest";
+  std::string board = "paper";
   int bits = 0;
   int threads = 0;
   double scale = 1, ert_threshold = 0;
@@ -82,12 +84,20 @@ int Run(const RenderArgs& a) {
   } else {
     throw Error("--quality '" + quality + "': expected standard, maximum or custom");
   }
-  if (a.engine != "software" && a.engine != "rtl") {
-    throw Error("--engine '" + a.engine + "': expected software or rtl");
+  if (a.engine != "software" && a.engine != "rtl" && a.engine != "systemc") {
+    throw Error("--engine '" + a.engine + "': expected software, rtl or systemc");
   }
-  if (maximum && a.engine == "rtl") {
-    throw Error("--engine rtl: quality maximum is double precision and has no "
-                "rtl engine");
+  if (maximum && (a.engine == "rtl" || a.engine == "systemc")) {
+    throw Error("--engine " + a.engine + ": quality maximum is double precision and has no " +
+                a.engine + " engine");
+  }
+  const host::BoardKind board = host::ParseBoard(a.board, "--board");
+  if (a.board != "paper" && a.engine != "systemc") {
+    throw Error("--board '" + a.board + "': only the systemc engine models boards");
+  }
+  if (a.engine == "systemc" && !maximum && !host::SystemcWidthAvailable(p.datapath.bits)) {
+    throw Error("--engine systemc: no SystemC board is built for --bits " +
+                std::to_string(p.datapath.bits));
   }
   host::DisplayOptions d;
   d.finish = host::ParseFinish(a.finish, "--finish");
@@ -147,6 +157,10 @@ int Run(const RenderArgs& a) {
       o.trace_path = a.trace;
       engine = host::MakeRtlRenderer(o);
     }
+  } else if (a.engine == "systemc") {
+    host::SystemcOptions o;
+    o.board = board;
+    engine = host::MakeSystemcRenderer(o);
   } else {
     engine = host::MakeSoftwareRenderer();
   }
@@ -177,11 +191,13 @@ int Run(const RenderArgs& a) {
     j["seconds"] = r.stats.seconds;
     j["samples_per_second"] =
         r.stats.seconds > 0 ? r.stats.samples_visited / r.stats.seconds : 0.0;
-    if (r.engine == "rtl") {
+    if (r.engine == "rtl" || r.engine == "systemc") {
       j["bus_writes"] = r.stats.bus_writes;
       j["bus_reads"] = r.stats.bus_reads;
       j["cycles"] = r.stats.cycles;
+      j["modeled_seconds"] = r.stats.modeled_seconds;
     }
+    if (r.engine == "systemc") j["board"] = a.board;
     std::printf("%s\n", j.dump().c_str());
   }
   return 0;
@@ -194,7 +210,9 @@ void RegisterRender(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "render a volume through a map table");
   c->add_option("volume", args->volume, "volume (.vdt)")->required();
   c->add_option("--map", args->map, "map table (.vmt)")->required();
-  c->add_option("--engine", args->engine, "software or rtl (default software)");
+  c->add_option("--engine", args->engine, "software, rtl or systemc (default software)");
+  c->add_option("--board", args->board,
+                "systemc engine: paper (the 1998 board, default) or improved");
   c->add_option("--quality", args->quality, "standard (12 bits), maximum (double) or custom");
   c->add_option("--bits", args->bits, "accumulator width 8..16 (custom quality)");
   c->add_option("--rounding", args->rounding, "trunc (the 1998 hardware) or nearest");

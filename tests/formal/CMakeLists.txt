@@ -6,3 +6,6 @@ add_test(NAME verif_formal
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --quick
                  ${CMAKE_CURRENT_BINARY_DIR}/out)
 set_tests_properties(verif_lint verif_formal PROPERTIES LABELS verif TIMEOUT 900)
+# The single core only (about a minute of CPU); `make lint` also checks the
+# interleaved and improved cores, which their own tests synthesise too.
+set_tests_properties(verif_lint PROPERTIES ENVIRONMENT "VRC_LINT_CORES=core")

@@ -24,7 +24,11 @@ struct CliResult {
 
 inline std::string VrcBin() {
   const char* b = std::getenv("VRC_BIN");
+#ifdef VRC_BIN_DEFAULT
+  return b ? b : VRC_BIN_DEFAULT;
+#else
   return b ? b : "vrc";
+#endif
 }
 
 // Runs `vrc ARGS` through the shell; ARGS is pasted as is.

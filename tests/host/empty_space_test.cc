@@ -15,6 +15,19 @@ namespace {
 Volume SparseVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
                     int bits) {
   Volume v(nx, ny, nz, bits);
+  // Half the 8^3 cells hold a narrow band of values, so that whole blocks
+  // have narrow ranges that the map's visible entries decide.
+  for (uint32_t cz = 0; cz < nz; cz += 8)
+    for (uint32_t cy = 0; cy < ny; cy += 8)
+      for (uint32_t cx = 0; cx < nx; cx += 8) {
+        if (rng() % 2) continue;
+        const uint32_t base = rng() % (v.max_value() + 1), band = 1 + rng() % 4;
+        for (uint32_t z = cz; z < std::min(nz, cz + 8); ++z)
+          for (uint32_t y = cy; y < std::min(ny, cy + 8); ++y)
+            for (uint32_t x = cx; x < std::min(nx, cx + 8); ++x)
+              v.at(x, y, z) = static_cast<uint16_t>(
+                  std::min<uint32_t>(v.max_value(), base + rng() % band));
+      }
   const int boxes = 1 + static_cast<int>(rng() % 4);
   for (int b = 0; b < boxes; ++b) {
     const uint32_t x0 = rng() % nx, y0 = rng() % ny, z0 = rng() % nz;
@@ -32,19 +45,21 @@ Volume SparseVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
 TEST(MinMaxBlocks, HoldsEachBlocksExtremes) {
   std::mt19937 rng(test::Seed());
   for (int threads : {1, 2, 3}) {
-    // Odd dims: the last block on every axis is short.
-    const Volume vol = test::RandomVolume(rng, 19, 13, 10, 12);
+    // Odd dims: the last block on every axis is short, and x has a 32-wide
+    // vector part and a tail.
+    const uint32_t nx = 45, ny = 13, nz = 10;
+    const Volume vol = test::RandomVolume(rng, nx, ny, nz, 12);
     const MinMaxBlocks mm(vol, threads);
-    ASSERT_EQ(mm.blocks()[0], 3u);
+    ASSERT_EQ(mm.blocks()[0], 6u);
     ASSERT_EQ(mm.blocks()[1], 2u);
     ASSERT_EQ(mm.blocks()[2], 2u);
     for (uint32_t bz = 0; bz < 2; ++bz)
       for (uint32_t by = 0; by < 2; ++by)
-        for (uint32_t bx = 0; bx < 3; ++bx) {
+        for (uint32_t bx = 0; bx < 6; ++bx) {
           uint32_t lo = 0xffff, hi = 0;
-          for (uint32_t z = bz * 8; z < std::min(10u, bz * 8 + 8); ++z)
-            for (uint32_t y = by * 8; y < std::min(13u, by * 8 + 8); ++y)
-              for (uint32_t x = bx * 8; x < std::min(19u, bx * 8 + 8); ++x) {
+          for (uint32_t z = bz * 8; z < std::min(nz, bz * 8 + 8); ++z)
+            for (uint32_t y = by * 8; y < std::min(ny, by * 8 + 8); ++y)
+              for (uint32_t x = bx * 8; x < std::min(nx, bx * 8 + 8); ++x) {
                 lo = std::min<uint32_t>(lo, vol.at(x, y, z));
                 hi = std::max<uint32_t>(hi, vol.at(x, y, z));
               }
@@ -53,7 +68,7 @@ TEST(MinMaxBlocks, HoldsEachBlocksExtremes) {
           EXPECT_EQ(mm.max(i), hi) << bx << "," << by << "," << bz;
         }
     EXPECT_TRUE(mm.Fits(vol));
-    EXPECT_FALSE(mm.Fits(Volume(19, 13, 11, 12)));
+    EXPECT_FALSE(mm.Fits(Volume(nx, ny, nz + 1, 12)));
   }
 }
 
@@ -85,7 +100,10 @@ TEST(EmptySpace, RunsCoverEveryVisibleSample) {
   for (int scene = 0; scene < 6; ++scene) {
     const Volume vol = SparseVolume(rng, 21, 17, 26, 8);
     MapTable map = test::RandomMap(rng, 8);
-    map.set_entry(0, PackEntry(10, 20, 30, 0));  // the background: transparent
+    // One entry in four visible; the background (0) transparent.
+    for (uint32_t i = 0; i < 256; ++i) {
+      if (i == 0 || rng() % 4 != 0) map.set_entry(i, map.entry(i) & 0x00ffffffu);
+    }
     const MinMaxBlocks mm(vol);
     const EmptySpace es(mm, map);
     for (Direction d : AllDirections()) {

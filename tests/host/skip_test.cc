@@ -18,23 +18,44 @@ namespace {
 Volume SparseVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
                     int bits) {
   Volume v(nx, ny, nz, bits);
+  // Half the 8^3 cells hold a narrow band of values (the rest stay 0), so
+  // that whole blocks have narrow ranges.
+  for (uint32_t cz = 0; cz < nz; cz += 8)
+    for (uint32_t cy = 0; cy < ny; cy += 8)
+      for (uint32_t cx = 0; cx < nx; cx += 8) {
+        if (rng() % 2) continue;
+        const uint32_t base = rng() % (v.max_value() + 1), band = 1 + rng() % 4;
+        for (uint32_t z = cz; z < std::min(nz, cz + 8); ++z)
+          for (uint32_t y = cy; y < std::min(ny, cy + 8); ++y)
+            for (uint32_t x = cx; x < std::min(nx, cx + 8); ++x)
+              v.at(x, y, z) = static_cast<uint16_t>(
+                  std::min<uint32_t>(v.max_value(), base + rng() % band));
+      }
   const int boxes = 2 + static_cast<int>(rng() % 5);
   for (int b = 0; b < boxes; ++b) {
     const uint32_t x0 = rng() % nx, y0 = rng() % ny, z0 = rng() % nz;
     const uint32_t x1 = std::min<uint32_t>(nx, x0 + 1 + rng() % 12);
     const uint32_t y1 = std::min<uint32_t>(ny, y0 + 1 + rng() % 12);
     const uint32_t z1 = std::min<uint32_t>(nz, z0 + 1 + rng() % 12);
+    // Values from a narrow band, so that a block's range is narrow and the
+    // map's few visible entries decide whether it is empty.
+    const uint32_t base = rng() % (v.max_value() + 1);
+    const uint32_t band = 1 + rng() % 6;
     for (uint32_t z = z0; z < z1; ++z)
       for (uint32_t y = y0; y < y1; ++y)
         for (uint32_t x = x0; x < x1; ++x)
-          v.at(x, y, z) = static_cast<uint16_t>(rng() % (v.max_value() + 1));
+          v.at(x, y, z) = static_cast<uint16_t>(std::min<uint32_t>(v.max_value(), base + rng() % band));
   }
   return v;
 }
 
+// Mostly transparent: one entry in four visible, hitting opacity 1, 127 and
+// 128 often; entry 0 (the background) transparent.
 MapTable SparseMap(std::mt19937& rng, int bits) {
   MapTable m = test::RandomMap(rng, bits);
-  m.set_entry(0, PackEntry(rng() % 256, rng() % 256, rng() % 256, 0));
+  for (uint32_t i = 0; i < m.size(); ++i) {
+    if (i == 0 || rng() % 4 != 0) m.set_entry(i, m.entry(i) & 0x00ffffffu);
+  }
   return m;
 }
 
@@ -84,8 +105,8 @@ TEST(Skipping, IdenticalToBruteForceOnRandomScenes) {
       }
     }
   }
-  // Mostly empty scenes: skipping must skip most of them.
-  EXPECT_LT(visited, total / 2);
+  // Mostly empty scenes: skipping must skip a good part of them.
+  EXPECT_LT(visited, total * 3 / 4);
 }
 
 TEST(Skipping, MaximumQualityIdenticalToBruteForce) {

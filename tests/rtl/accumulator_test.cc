@@ -60,6 +60,9 @@ void ColourAgainstModel(int bits) {
   for (int round = 0; round < 2; ++round) {
     const uint32_t h = round ? 64 : 0;
     dut.m->round_i = round;
+    dut.m->en_i = 0;
+    dut.m->clear_i = 1;
+    dut.Tick();
     uint32_t c = 0;
     for (int i = 0; i < 20000; ++i) {
       const bool clear = rng() % 256 == 0;

@@ -47,3 +47,16 @@ add_test(NAME FpgaSynth.SingleCoreB12HasCellsAndNoLatches
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fpga_smoke)
 set_tests_properties(FpgaSynth.SingleCoreB12HasCellsAndNoLatches
                      PROPERTIES LABELS "fpga" TIMEOUT 300)
+
+# The FPGA wrapper (SPI target, SRAM bridge) around each core, under Icarus.
+foreach(core Single Interleaved)
+  set(_il 0)
+  if(core STREQUAL "Interleaved")
+    set(_il 1)
+  endif()
+  add_test(NAME FpgaWrapper.SpiAndSramBridgeRender${core}Core
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fpga/wrapper_sim.sh
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fpga_wrapper ${_il})
+  set_tests_properties(FpgaWrapper.SpiAndSramBridgeRender${core}Core
+                       PROPERTIES LABELS "fpga" TIMEOUT 120)
+endforeach()

@@ -52,10 +52,13 @@ class Dut {
     m->clk_i = 0;
     m->eval();
   }
-  std::unique_ptr<M> m;
 
  private:
+  // Declared before the model, so that it outlives it.
   std::unique_ptr<VerilatedContext> ctx_;
+
+ public:
+  std::unique_ptr<M> m;
 };
 
 }  // namespace vrc::test
