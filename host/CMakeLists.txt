@@ -25,6 +25,7 @@ add_library(vrc_host STATIC
   volume.cc
   pci_driver.cc
   rtl_engine.cc
+  rtl_il_engine.cc
   bus_timing.cc
 )
 target_link_libraries(vrc_host PUBLIC PkgConfig::OIIO nlohmann_json::nlohmann_json

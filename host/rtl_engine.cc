@@ -24,6 +24,7 @@
 #include "host/empty_space.h"
 #include "host/error.h"
 #include "host/pci_driver.h"
+#include "host/rtl_il_engine.h"
 #include "sim/board.h"
 
 namespace vrc::host {
@@ -278,6 +279,7 @@ bool RtlWidthAvailable(int bits) {
 }
 
 std::unique_ptr<Renderer> MakeRtlRenderer(const RtlOptions& options) {
+  if (options.core == "interleaved") return MakeRtlInterleavedRenderer(options);
   return std::make_unique<RtlRenderer>(options);
 }
 

@@ -14,11 +14,14 @@ namespace vrc::host {
 
 struct RtlOptions {
   std::string trace_path;  // empty: no trace; .fst or .vcd by extension
+  std::string core = "single";  // or "interleaved" (rtl/il/, docs/FPGA.md)
 };
 
 // Widths B for which a Verilated model is built into this binary.
 std::vector<int> RtlWidths();
 bool RtlWidthAvailable(int bits);
+// Whether the ray-interleaved core is built at width bits (host/rtl_il_engine.h).
+bool RtlInterleavedWidthAvailable(int bits);
 
 // Render() throws Error when no model of params.datapath.bits is built.
 std::unique_ptr<Renderer> MakeRtlRenderer(const RtlOptions& options = {});

@@ -16,6 +16,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -52,21 +54,32 @@ void ParallelRows(uint32_t v0, uint32_t v1, int threads, const RenderParams& p,
   std::atomic<uint32_t> next{v0};
   std::atomic<uint32_t> done{0};
   const uint32_t rows = v1 - v0;
+  // A throwing progress callback (a cancelled job) or body stops every
+  // worker; the first exception is rethrown once all have joined.
+  std::mutex mu;
+  std::exception_ptr failure;
   auto worker = [&](bool report) {
-    for (;;) {
-      const uint32_t v = next.fetch_add(1);
-      if (v >= v1) break;
-      body(v);
-      const uint32_t d = done.fetch_add(1) + 1;
-      if (report && p.progress && (d % 16 == 0 || d == rows)) {
-        p.progress(static_cast<double>(d) / rows);
+    try {
+      for (;;) {
+        const uint32_t v = next.fetch_add(1);
+        if (v >= v1) break;
+        body(v);
+        const uint32_t d = done.fetch_add(1) + 1;
+        if (report && p.progress && (d % 16 == 0 || d == rows)) {
+          p.progress(static_cast<double>(d) / rows);
+        }
       }
+    } catch (...) {
+      next = v1;
+      std::lock_guard<std::mutex> lock(mu);
+      if (!failure) failure = std::current_exception();
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
   worker(true);
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   if (p.progress) p.progress(1.0);
 }
 

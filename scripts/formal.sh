@@ -11,7 +11,8 @@
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
 #        VRC_FORMAL_IND      induction depth    (default 4; quick: 2)
-#        VRC_FORMAL_GROUPS   property groups    (default all; quick: all but TRUNC)
+#        VRC_FORMAL_GROUPS   property groups    (default all but NOSAT; quick: also
+#                            not TRUNC; NOSAT, P8, is opt-in: z3 needs minutes a step)
 #        VRC_FORMAL_TRUNC_MAX  widest B for TRUNC (default 8): its proof needs
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
@@ -63,6 +64,7 @@ describe() {
     CONTRACT) echo "P5 each sample is the contract's update (products as the RTL writes them)" ;;
     FLAGS)    echo "P7 opaque_o == (A == ONE); sat_o == an enabled clamping sample" ;;
     TRUNC)    echo "P6 trunc only since clear: 128*C <= 255*A, never saturates" ;;
+    NOSAT)    echo "P8 C <= 2A; at B >= 15 C < 2A, no saturation (opt-in: slow)" ;;
     COVER)    echo "covers: A = ONE, a trunc and a nearest sample, a = 1 counts, saturation (B = 8)" ;;
   esac
 }

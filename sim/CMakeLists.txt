@@ -51,3 +51,4 @@ add_library(vrc_sim STATIC sram.cc ${_vrc_board_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/board_registry.cc)
 target_link_libraries(vrc_sim PUBLIC vrc_sim_models)
 vrc_warnings(vrc_sim)
+include(board_il.cmake)

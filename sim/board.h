@@ -15,6 +15,20 @@
 
 namespace vrc::sim {
 
+// A single-bit fault in one of the datapath's four accumulator registers,
+// for testing the checkers: `flip` inverts the bit once, `stuck0`/`stuck1`
+// hold it from then on (a clear does not repair it). It strikes right after
+// the voxel write number `sample` (counted from 0 over every voxel write the
+// board accepts, see Board::samples()) has been composited.
+struct Fault {
+  enum Reg { kA = 0, kR = 1, kG = 2, kB = 3 };
+  enum Kind { kFlip = 0, kStuck0 = 1, kStuck1 = 2 };
+  Reg reg = kA;
+  Kind kind = kFlip;
+  int bit = 0;
+  uint64_t sample = 0;
+};
+
 class Board {
  public:
   // Chips in board order: bank A (a, R), bank B (G, B).
@@ -42,6 +56,18 @@ class Board {
   virtual void OpenTrace(const std::string& path) = 0;
   virtual void CloseTrace() = 0;
   virtual bool tracing() const = 0;
+
+  // While off, an open trace records nothing (the waveform skips the
+  // time); on by default.
+  virtual void SetTraceGate(bool on) = 0;
+
+  // Voxel writes accepted since construction (the fault's sample counter).
+  virtual uint64_t samples() const = 0;
+  // Arms `f` (replacing any armed one); f.bit must be below bits().
+  virtual void InjectFault(const Fault& f) = 0;
+  // Whether the armed fault has struck, and the cycle it first did.
+  virtual bool fault_fired() const = 0;
+  virtual uint64_t fault_cycle() const = 0;
 
   virtual SramChip& chip(Chip c) = 0;
 };

@@ -4,10 +4,12 @@
 #ifndef VRC_SIM_BOARD_IMPL_H_
 #define VRC_SIM_BOARD_IMPL_H_
 
+#include <climits>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "sim/board.h"
 #include "verilated.h"
@@ -15,7 +17,8 @@
 
 namespace vrc::sim {
 
-template <class Model>
+// Access::Reg(model, reg) is the accumulator register `reg` of the model.
+template <class Model, class Access>
 class BoardImpl final : public Board {
  public:
   // A bus access that is not ready after this many clocks hangs the board.
@@ -60,6 +63,7 @@ class BoardImpl final : public Board {
       if (n > kTimeoutCycles) Hang("write", addr);
     }
     top_->bus_we_i = 0;
+    if ((addr & 0xffffcu) == kVoxelAddr) Accepted();
   }
 
   uint32_t Read(uint32_t addr) override {
@@ -113,6 +117,27 @@ class BoardImpl final : public Board {
 
   bool tracing() const override { return tfp_ != nullptr; }
 
+  void SetTraceGate(bool on) override { gate_ = on; }
+
+  uint64_t samples() const override { return samples_; }
+
+  void InjectFault(const Fault& f) override {
+    if (f.bit < 0 || f.bit >= bits_) {
+      throw std::invalid_argument("fault bit " + std::to_string(f.bit) +
+                                  " outside 0.." + std::to_string(bits_ - 1));
+    }
+    fault_ = f;
+    armed_ = true;
+    fired_ = false;
+    countdown_ = 0;
+    fault_cycle_ = 0;
+    // A fault may break the RTL's own assertions (A > ONE): report them
+    // and go on, so that the checker outside sees the wrong values.
+    ctx_->errorLimit(INT_MAX);
+  }
+  bool fault_fired() const override { return fired_; }
+  uint64_t fault_cycle() const override { return fault_cycle_; }
+
   SramChip& chip(Chip c) override {
     switch (c) {
       case kChipA: return bank_a_.high;
@@ -123,6 +148,43 @@ class BoardImpl final : public Board {
   }
 
  private:
+  static constexpr uint32_t kVoxelAddr = 0x10;  // docs/REGISTERS.md VOXEL
+  // A voxel write is composited at the second rising edge after the one
+  // that accepted it.
+  static constexpr int kCompositeDelay = 2;
+
+  // A voxel write was accepted at the rising edge just done.
+  void Accepted() {
+    if (armed_ && !fired_ && countdown_ == 0 && samples_ == fault_.sample) {
+      countdown_ = kCompositeDelay;
+    }
+    ++samples_;
+  }
+
+  // After each rising edge while a fault is armed.
+  void FaultTick() {
+    if (!fired_) {
+      if (countdown_ == 0 || --countdown_ != 0) return;
+      fired_ = true;
+      fault_cycle_ = cycles_;
+    }
+    auto& reg = Access::Reg(*top_, fault_.reg);
+    using T = std::remove_reference_t<decltype(reg)>;
+    const T mask = static_cast<T>(T{1} << fault_.bit);
+    switch (fault_.kind) {
+      case Fault::kFlip:
+        reg = static_cast<T>(reg ^ mask);
+        armed_ = false;  // once
+        break;
+      case Fault::kStuck0:
+        reg = static_cast<T>(reg & ~mask);
+        break;
+      case Fault::kStuck1:
+        reg = static_cast<T>(reg | mask);
+        break;
+    }
+  }
+
   // Cycle c: its falling edge at 2c + 1, its rising edge at 2c + 2.
   uint64_t Time(int phase) const { return 2 * cycles_ + phase; }
 
@@ -155,14 +217,15 @@ class BoardImpl final : public Board {
   bool CycleT(uint32_t* rdata) {
     top_->clk_i = 0;
     top_->eval();
-    if (kTrace) tfp_->dump(Time(1));
+    if (kTrace && gate_) tfp_->dump(Time(1));
     const bool ready = top_->bus_ready_o;
     if (rdata) *rdata = top_->bus_rdata_o;
     top_->clk_i = 1;
     top_->eval();
     ServiceSram();
-    if (kTrace) tfp_->dump(Time(2));
     ++cycles_;
+    if (armed_) FaultTick();
+    if (kTrace && gate_) tfp_->dump(Time(0));
     return ready;
   }
 
@@ -183,6 +246,7 @@ class BoardImpl final : public Board {
       while (!CycleT<kTrace>(nullptr)) {
         if (++waited > kTimeoutCycles) Hang("voxel write", addr);
       }
+      Accepted();
     }
     top_->bus_we_i = 0;
   }
@@ -200,6 +264,12 @@ class BoardImpl final : public Board {
   std::unique_ptr<VerilatedFstC> tfp_;
   SramBank bank_a_, bank_b_;
   uint64_t cycles_ = 0;
+  uint64_t samples_ = 0;
+  bool gate_ = true;
+  Fault fault_;
+  bool armed_ = false, fired_ = false;
+  int countdown_ = 0;
+  uint64_t fault_cycle_ = 0;
 };
 
 }  // namespace vrc::sim

@@ -30,7 +30,8 @@ vrc_test(map_tests
   LIBS vrc_host)
 vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host)
 # Generated volumes, importers and their hostile inputs (issues 2, 3).
-vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc LIBS vrc_host)
+vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc LIBS vrc_host
+         LABELS io)  # a label: with none, gtest_discover_tests drops ENVIRONMENT
 vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
 # A short libFuzzer run of every file parser (`make fuzz` runs them longer).
 add_test(NAME fuzz_parsers_short COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 10)
@@ -60,6 +61,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/systemc/systemc.cmake)
 add_subdirectory(rtl)
 add_subdirectory(sim)
 vrc_test(rtl_engine_tests SOURCES host/rtl_engine_test.cc LIBS vrc_host)
+vrc_test(rtl_il_engine_tests SOURCES host/rtl_il_engine_test.cc LIBS vrc_host)
 # The verification flow (issue 4): lint, formal proofs, cross-simulation.
 add_subdirectory(formal)
 add_subdirectory(cross_sim)

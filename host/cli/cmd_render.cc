@@ -27,6 +27,7 @@ struct RenderArgs {
   std::string dir = "+z", bbox, output, accum_out, trace, center, background;
   std::string finish = "over", filter = "nearest";
   std::string board = "paper";
+  std::string core = "single";
   int bits = 0;
   int threads = 0;
   double scale = 1, ert_threshold = 0;
@@ -87,6 +88,13 @@ int Run(const RenderArgs& a) {
   if (a.engine != "software" && a.engine != "rtl" && a.engine != "systemc") {
     throw Error("--engine '" + a.engine + "': expected software, rtl or systemc");
   }
+  if (a.core != "single" && a.core != "interleaved") {
+    throw Error("--core '" + a.core + "': expected single or interleaved");
+  }
+  if (a.core != "single" && a.engine != "rtl") {
+    throw Error("--core " + a.core + ": only --engine rtl has cores (got --engine " +
+                a.engine + ")");
+  }
   if (maximum && (a.engine == "rtl" || a.engine == "systemc")) {
     throw Error("--engine " + a.engine + ": quality maximum is double precision and has no " +
                 a.engine + " engine");
@@ -142,7 +150,8 @@ int Run(const RenderArgs& a) {
     engine = host::MakeMaximumRenderer();
     engine_name = "maximum";
   } else if (a.engine == "rtl") {
-    if (!host::RtlWidthAvailable(p.datapath.bits)) {
+    if (!(a.core == "interleaved" ? host::RtlInterleavedWidthAvailable(p.datapath.bits)
+                                  : host::RtlWidthAvailable(p.datapath.bits))) {
       if (a.strict) {
         throw Error("--engine rtl --strict: no RTL model is built for --bits " +
                     std::to_string(p.datapath.bits));
@@ -155,6 +164,7 @@ int Run(const RenderArgs& a) {
     } else {
       host::RtlOptions o;
       o.trace_path = a.trace;
+      o.core = a.core;
       engine = host::MakeRtlRenderer(o);
     }
   } else if (a.engine == "systemc") {
@@ -198,6 +208,7 @@ int Run(const RenderArgs& a) {
       j["modeled_seconds"] = r.stats.modeled_seconds;
     }
     if (r.engine == "systemc") j["board"] = a.board;
+    if (r.engine == "rtl") j["core"] = a.core;
     std::printf("%s\n", j.dump().c_str());
   }
   return 0;
@@ -211,6 +222,8 @@ void RegisterRender(CLI::App& app) {
   c->add_option("volume", args->volume, "volume (.vdt)")->required();
   c->add_option("--map", args->map, "map table (.vmt)")->required();
   c->add_option("--engine", args->engine, "software, rtl or systemc (default software)");
+  c->add_option("--core", args->core,
+                "rtl engine: single (default) or interleaved (the ray-interleaved core)");
   c->add_option("--board", args->board,
                 "systemc engine: paper (the 1998 board, default) or improved");
   c->add_option("--quality", args->quality, "standard (12 bits), maximum (double) or custom");

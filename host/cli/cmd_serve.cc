@@ -41,6 +41,10 @@ int Run(ServeArgs& a) {
   }
   // SIGINT and SIGTERM are taken by a thread of their own, which stops the
   // server; every other thread (the server's, the jobs') inherits the mask.
+  // A shell starts background jobs with SIGINT ignored, which would make
+  // `kill -INT` a no-op; the server stops on both, whatever it inherited.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);

@@ -218,6 +218,29 @@ module vrc_datapath_formal #(
   end
 `endif
 
+`ifdef VRC_P_NOSAT
+  // P8: an increment is at most 2w (X <= 255, h <= 64), so C <= 2A in both
+  // roundings, and a channel can clamp only by reaching exactly 2^B. The
+  // first sample after a clear has w = a * 2^(B-8); at B >= 15 that is
+  // >= 128 > 64, its increment at most 2w - 1, so C < 2A from then on and
+  // no channel ever saturates at B = 15 or 16.
+  always_comb begin
+    assert ((B + 1)'(acc_r) <= {acc_a, 1'b0});
+    assert ((B + 1)'(acc_g) <= {acc_a, 1'b0});
+    assert ((B + 1)'(acc_b) <= {acc_a, 1'b0});
+    if (B >= 15) begin
+      if (acc_a != '0) begin
+        assert ((B + 1)'(acc_r) < {acc_a, 1'b0});
+        assert ((B + 1)'(acc_g) < {acc_a, 1'b0});
+        assert ((B + 1)'(acc_b) < {acc_a, 1'b0});
+      end else begin
+        assert (acc_r == '0 && acc_g == '0 && acc_b == '0);
+      end
+      if (rst_ni) assert (!sat);
+    end
+  end
+`endif
+
 `ifdef VRC_P_FLAGS
   // P7: opaque_o is A == ONE; sat_o is an enabled sample that clamps.
   always_comb begin

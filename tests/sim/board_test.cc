@@ -172,5 +172,75 @@ TEST(Board, TraceIsFstOnly) {
   std::filesystem::remove(path);
 }
 
+// The C++ model of a fault: the bit changes right after sample `at`.
+void ApplyFault(Accum& acc, const sim::Fault& f, int bits) {
+  uint32_t* reg = f.reg == sim::Fault::kA   ? &acc.a
+                  : f.reg == sim::Fault::kR ? &acc.r
+                  : f.reg == sim::Fault::kG ? &acc.g
+                                            : &acc.b;
+  const uint32_t mask = 1u << f.bit;
+  if (f.kind == sim::Fault::kFlip) *reg ^= mask;
+  if (f.kind == sim::Fault::kStuck0) *reg &= ~mask;
+  if (f.kind == sim::Fault::kStuck1) *reg |= mask;
+  *reg &= (1u << bits) - 1;
+}
+
+TEST(BoardFault, StrikesRightAfterItsSampleInBackToBackWrites) {
+  std::mt19937 rng(Seed());
+  for (int bits : sim::BuiltWidths()) {
+    for (int kind = 0; kind < 3; ++kind) {
+      auto b = sim::MakeBoard(bits);
+      // Low opacities keep A well below ONE, so the flipped value stays
+      // within the contract and propagates through later samples.
+      std::vector<uint32_t> table(64);
+      for (auto& e : table) {
+        e = PackEntry(rng() % 256, rng() % 256, rng() % 256, 1 + rng() % 6);
+      }
+      for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+      b->Write(kCtrl, 0);
+      b->Write(kClear, 0);
+      std::vector<uint16_t> ray(40);
+      for (auto& v : ray) v = static_cast<uint16_t>(rng() % table.size());
+      sim::Fault f;
+      f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
+      f.kind = static_cast<sim::Fault::Kind>(kind);
+      f.bit = static_cast<int>(rng() % (bits - 2));
+      f.sample = 10 + rng() % 20;
+      const uint64_t before = b->samples();
+      f.sample += before;
+      b->InjectFault(f);
+      b->WriteVoxels(kVoxel, ray.data(), ray.size(), 1);
+      EXPECT_EQ(b->samples(), before + ray.size());
+      EXPECT_TRUE(b->fault_fired());
+      Accum want;
+      const Datapath dp{bits, Rounding::kTrunc};
+      for (size_t i = 0; i < ray.size(); ++i) {
+        dp.Sample(want, table[ray[i]]);
+        if (i == f.sample - before || (kind != 0 && i > f.sample - before)) {
+          ApplyFault(want, f, bits);
+        }
+      }
+      EXPECT_EQ(ReadAccum(*b), want)
+          << "B " << bits << " kind " << kind << " reg " << f.reg << " bit "
+          << f.bit << " at " << f.sample - before;
+    }
+  }
+}
+
+TEST(BoardFault, NoFaultBeforeItsSampleAndRejectsBadBits) {
+  auto b = sim::MakeBoard(sim::BuiltWidths().front());
+  b->Write(kWindow, PackEntry(10, 20, 30, 5));
+  b->Write(kClear, 0);
+  sim::Fault f;
+  f.sample = b->samples() + 5;
+  f.bit = 3;
+  b->InjectFault(f);
+  for (int i = 0; i < 5; ++i) b->Write(kVoxel, 0);
+  b->Read(kBA);
+  EXPECT_FALSE(b->fault_fired());
+  f.bit = b->bits();
+  EXPECT_THROW(b->InjectFault(f), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vrc
