@@ -42,6 +42,7 @@ add_executable(vrc
   cli/cmd_histogram.cc
   cli/cmd_map.cc
   cli/cmd_render.cc
+  cli/cmd_compare.cc
   cli/cmd_analyze.cc
   cli/cmd_bench.cc
   cli/cmd_sheet.cc

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "host/empty_space.h"
+#include "host/geometry.h"
 #include "host/error.h"
 #include "host/pci_driver.h"
 #include "host/rtl_il_engine.h"
@@ -65,6 +68,49 @@ bool EndsWith(const std::string& s, const std::string& end) {
          s.compare(s.size() - end.size(), end.size(), end) == 0;
 }
 
+sim::Fault ToSimFault(const FaultSpec& f) {
+  sim::Fault s;
+  s.reg = f.reg == 'a'   ? sim::Fault::kA
+          : f.reg == 'r' ? sim::Fault::kR
+          : f.reg == 'g' ? sim::Fault::kG
+                         : sim::Fault::kB;
+  s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip
+           : f.kind == FaultSpec::Kind::kStuck0 ? sim::Fault::kStuck0
+                                                : sim::Fault::kStuck1;
+  s.bit = f.bit;
+  s.sample = f.sample;
+  return s;
+}
+
+void CheckFaultBit(const FaultSpec& f, int bits) {
+  if (f.bit < 0 || f.bit >= bits) {
+    throw Error("--inject-fault " + FaultSpecString(f) + ": bit " +
+                std::to_string(f.bit) + " outside the " + std::to_string(bits) +
+                "-bit register (0.." + std::to_string(bits - 1) + ")");
+  }
+}
+
+// A .vcd trace is recorded as FST next to it and converted at the end.
+std::string FstPathFor(const std::string& trace) {
+  return EndsWith(trace, ".vcd") ? trace + ".tmp.fst" : trace;
+}
+
+void FinishTrace(const std::string& trace) {
+  if (!EndsWith(trace, ".vcd")) return;
+  const std::string fst = FstPathFor(trace), tmp = trace + ".tmp";
+  const std::string cmd = "fst2vcd -f '" + fst + "' -o '" + tmp + "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  std::filesystem::remove(fst, ec);
+  if (rc != 0) {
+    std::filesystem::remove(tmp, ec);
+    throw Error("--trace " + trace +
+                ": fst2vcd (GTKWave) failed or is not installed; use a .fst file");
+  }
+  std::filesystem::rename(tmp, trace, ec);
+  if (ec) throw Error("--trace " + trace + ": cannot write: " + ec.message());
+}
+
 struct RowJob {
   const RayGeometry* g = nullptr;
   const uint16_t* vox = nullptr;
@@ -72,6 +118,10 @@ struct RowJob {
   uint32_t stop = 0;  // read A every kStopCheck samples, stop at A >= stop
   bool check_stop = false;
   AccumImage* out = nullptr;
+  sim::Board* board = nullptr;
+  TraceWindow window;           // gate the trace to these rays
+  const FaultSpec* fault = nullptr;  // locate where it strikes
+  FaultReport* report = nullptr;
 };
 
 // One ray per pixel of row v. Returns the samples sent.
@@ -88,13 +138,22 @@ uint64_t RenderRow(const RowJob& j, PciDriver& drv, uint32_t v,
       runs.assign(1, SampleRun{0, g.samples_per_ray()});
     }
     const uint16_t* ray = j.vox + g.FirstSample(u, v);
+    if (j.window.on) j.board->SetTraceGate(j.window.Contains(u, v));
     drv.Clear();
     bool stopped = false;
     for (const SampleRun& r : runs) {
       for (uint32_t i = r.begin; i < r.end && !stopped;) {
         const uint32_t n = j.check_stop ? std::min(r.end - i, kStopCheck)
                                         : r.end - i;
+        const uint64_t s0 = j.fault ? j.board->samples() : 0;
         drv.WriteVoxels(ray + step * static_cast<int64_t>(i), n, step);
+        if (j.fault && !j.report->fired && j.fault->sample >= s0 &&
+            j.fault->sample < s0 + n) {
+          j.report->fired = true;
+          j.report->u = u;
+          j.report->v = v;
+          j.report->ray_sample = i + static_cast<uint32_t>(j.fault->sample - s0);
+        }
         sent += n;
         i += n;
         if (j.check_stop) {
@@ -122,10 +181,11 @@ class RtlRenderer final : public Renderer {
                   ": no RTL model of that width in this build (available: " +
                   WidthList(RtlWidths()) + ")");
     }
-    if (!options_.trace_path.empty() && !EndsWith(options_.trace_path, ".fst")) {
-      throw Error("--trace " + options_.trace_path +
-                  ": only FST tracing is compiled in (use a .fst file)");
+    const std::string& trace = options_.trace_path;
+    if (!trace.empty() && !EndsWith(trace, ".fst") && !EndsWith(trace, ".vcd")) {
+      throw Error("--trace " + trace + ": expected a .fst or .vcd file");
     }
+    if (options_.inject) CheckFaultBit(options_.fault, bits);
     map.Check("map");
 
     const auto start = std::chrono::steady_clock::now();
@@ -138,6 +198,14 @@ class RtlRenderer final : public Renderer {
     j.g = &g;
     j.vox = vol.data();
     j.out = &res.accum;
+    j.window = options_.trace_window;
+    if (trace.empty()) j.window.on = false;
+    FaultReport report_local;
+    if (options_.inject) {
+      j.fault = &options_.fault;
+      j.report = options_.fault_report ? options_.fault_report : &report_local;
+      *j.report = FaultReport{};
+    }
     const uint32_t one = p.datapath.One();
     std::unique_ptr<MinMaxBlocks> own_blocks;
     std::unique_ptr<EmptySpace> empty;
@@ -165,7 +233,8 @@ class RtlRenderer final : public Renderer {
                       ? p.threads
                       : static_cast<int>(std::thread::hardware_concurrency());
     threads = std::max(1, std::min<int>(threads, static_cast<int>(rows)));
-    if (!options_.trace_path.empty()) threads = 1;  // one waveform
+    // One waveform; a reproducible fault counter.
+    if (!trace.empty() || options_.inject) threads = 1;
 
     std::atomic<uint32_t> next{g.v0};
     std::atomic<uint32_t> done{0};
@@ -176,9 +245,18 @@ class RtlRenderer final : public Renderer {
       try {
         auto board = sim::MakeBoard(bits);
         if (!board) throw Error("rtl: no model of width " + std::to_string(bits));
-        if (!options_.trace_path.empty()) {
-          board->OpenTrace(options_.trace_path);
+        if (!trace.empty()) {
+          board->OpenTrace(FstPathFor(trace));
+          if (j.window.on) board->SetTraceGate(false);
         }
+        if (options_.inject) {
+          sim::Fault f = ToSimFault(options_.fault);
+          // The driver's own writes before the first ray do not count.
+          f.sample += board->samples();
+          j.fault = &options_.fault;
+          board->InjectFault(f);
+        }
+        sim::Board* raw = board.get();
         BoardDevice dev(std::move(board));
         const uint64_t cycles0 = dev.cycles();  // the reset's
         PciDriver drv(dev);
@@ -187,15 +265,18 @@ class RtlRenderer final : public Renderer {
         drv.SetRounding(p.datapath.rounding);
         std::vector<SampleRun> runs;
         uint64_t my_sent = 0;
+        RowJob jt = j;
+        jt.board = raw;
         for (;;) {
           const uint32_t v = next.fetch_add(1);
           if (v >= g.v1) break;
-          my_sent += RenderRow(j, drv, v, runs);
+          my_sent += RenderRow(jt, drv, v, runs);
           const uint32_t d = done.fetch_add(1) + 1;
           if (report && p.progress && (d % 16 == 0 || d == rows)) {
             p.progress(static_cast<double>(d) / rows);
           }
         }
+        if (jt.report && raw->fault_fired()) jt.report->cycle = raw->fault_cycle();
         dev.board().CloseTrace();
         sent += my_sent;
         writes += drv.bus_writes();
@@ -222,6 +303,7 @@ class RtlRenderer final : public Renderer {
         throw Error(std::string("rtl: ") + e.what());
       }
     }
+    if (!trace.empty()) FinishTrace(trace);
     if (p.progress) p.progress(1.0);
 
     res.stats.samples_total = g.samples_total();
@@ -281,6 +363,146 @@ bool RtlWidthAvailable(int bits) {
 std::unique_ptr<Renderer> MakeRtlRenderer(const RtlOptions& options) {
   if (options.core == "interleaved") return MakeRtlInterleavedRenderer(options);
   return std::make_unique<RtlRenderer>(options);
+}
+
+FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
+  const auto bad = [&](const std::string& why) {
+    return Error(option + " '" + s + "': " + why +
+                 " (expected KIND:REG:BIT@SAMPLE, e.g. flip:a:3@1000; KIND flip, "
+                 "stuck0 or stuck1; REG a, r, g or b)");
+  };
+  const size_t c1 = s.find(':'), c2 = s.find(':', c1 + 1), at = s.find('@');
+  if (c1 == std::string::npos || c2 == std::string::npos ||
+      at == std::string::npos || at < c2) {
+    throw bad("malformed");
+  }
+  FaultSpec f;
+  const std::string kind = s.substr(0, c1), reg = s.substr(c1 + 1, c2 - c1 - 1);
+  if (kind == "flip") {
+    f.kind = FaultSpec::Kind::kFlip;
+  } else if (kind == "stuck0") {
+    f.kind = FaultSpec::Kind::kStuck0;
+  } else if (kind == "stuck1") {
+    f.kind = FaultSpec::Kind::kStuck1;
+  } else {
+    throw bad("unknown kind '" + kind + "'");
+  }
+  if (reg.size() != 1 || std::string("argb").find(reg[0]) == std::string::npos) {
+    throw bad("unknown register '" + reg + "'");
+  }
+  f.reg = reg[0];
+  const std::string bit = s.substr(c2 + 1, at - c2 - 1), sample = s.substr(at + 1);
+  const auto digits = [](const std::string& x) {
+    return !x.empty() && x.size() <= 18 &&
+           x.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(bit) || std::stoi(bit) > kMaxBits) throw bad("bad bit '" + bit + "'");
+  if (!digits(sample)) throw bad("bad sample '" + sample + "'");
+  f.bit = std::stoi(bit);
+  f.sample = std::stoull(sample);
+  return f;
+}
+
+std::string FaultSpecString(const FaultSpec& f) {
+  const char* kind = f.kind == FaultSpec::Kind::kFlip     ? "flip"
+                     : f.kind == FaultSpec::Kind::kStuck0 ? "stuck0"
+                                                          : "stuck1";
+  return std::string(kind) + ":" + f.reg + ":" + std::to_string(f.bit) + "@" +
+         std::to_string(f.sample);
+}
+
+FaultSpec RandomFault(uint64_t seed, int bits, uint64_t samples) {
+  // splitmix64: the same fault for the same seed on every platform.
+  uint64_t x = seed;
+  const auto next = [&x]() {
+    uint64_t z = (x += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  FaultSpec f;
+  f.kind = static_cast<FaultSpec::Kind>(next() % 3);
+  f.reg = "argb"[next() % 4];
+  f.bit = static_cast<int>(next() % static_cast<uint64_t>(std::max(1, bits - 2)));
+  f.sample = samples ? next() % samples : 0;
+  return f;
+}
+
+TraceWindow ParseTraceWindow(const std::string& s, const std::string& option) {
+  unsigned u0, u1, v0, v1;
+  char extra;
+  if (std::sscanf(s.c_str(), "%u:%u,%u:%u%c", &u0, &u1, &v0, &v1, &extra) != 4 ||
+      u0 > u1 || v0 > v1) {
+    throw Error(option + " '" + s + "': expected u0:u1,v0:v1 with u0 <= u1, v0 <= v1");
+  }
+  TraceWindow w;
+  w.on = true;
+  w.u0 = u0;
+  w.u1 = u1 + 1;
+  w.v0 = v0;
+  w.v1 = v1 + 1;
+  return w;
+}
+
+std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
+                                const RenderParams& params, uint32_t u,
+                                uint32_t v, const RtlOptions& options) {
+  const RenderParams p = Validate(vol, map, params);
+  const int bits = p.datapath.bits;
+  if (!RtlWidthAvailable(bits)) {
+    throw Error("--bits " + std::to_string(bits) +
+                ": no RTL model of that width in this build (available: " +
+                WidthList(RtlWidths()) + ")");
+  }
+  map.Check("map");
+  const RayGeometry g(vol, p.dir, p.bbox);
+  if (u < g.u0 || u >= g.u1 || v < g.v0 || v >= g.v1) {
+    throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                "): outside the render");
+  }
+  if (options.inject) CheckFaultBit(options.fault, bits);
+  const std::string& trace = options.trace_path;
+  if (!trace.empty() && !EndsWith(trace, ".fst") && !EndsWith(trace, ".vcd")) {
+    throw Error("--trace " + trace + ": expected a .fst or .vcd file");
+  }
+  std::vector<RaySample> out;
+  try {
+    auto board = sim::MakeBoard(bits);
+    if (!board) throw Error("rtl: no model of width " + std::to_string(bits));
+    sim::Board* raw = board.get();
+    BoardDevice dev(std::move(board));
+    PciDriver drv(dev);
+    drv.Probe(bits);
+    drv.UploadTable(map);
+    drv.SetRounding(p.datapath.rounding);
+    if (!trace.empty()) raw->OpenTrace(FstPathFor(trace));
+    drv.Clear();
+    if (options.inject) {
+      sim::Fault f = ToSimFault(options.fault);
+      f.sample += raw->samples();
+      raw->InjectFault(f);
+    }
+    const uint16_t* ray = vol.data() + g.FirstSample(u, v);
+    const int64_t step = g.Step();
+    const uint32_t n = g.samples_per_ray();
+    out.reserve(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      RaySample r;
+      r.index = i;
+      r.voxel = ray[step * static_cast<int64_t>(i)];
+      drv.WriteVoxel(r.voxel);
+      r.cycle = raw->cycles() - 1;  // the cycle whose edge accepted it
+      r.accum = drv.ReadAccum();
+      out.push_back(r);
+    }
+    raw->CloseTrace();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("rtl: ") + e.what());
+  }
+  if (!trace.empty()) FinishTrace(trace);
+  return out;
 }
 
 }  // namespace vrc::host

@@ -215,7 +215,16 @@ class RtlIlRenderer final : public Renderer {
     }
     if (!options_.trace_path.empty() && !EndsWith(options_.trace_path, ".fst")) {
       throw Error("--trace " + options_.trace_path +
-                  ": only FST tracing is compiled in (use a .fst file)");
+                  ": the interleaved core traces to .fst only");
+    }
+    // What only the single engine models: refused, not silently ignored.
+    if (options_.inject) {
+      throw Error("--core interleaved: fault injection is modelled on the "
+                  "single core only");
+    }
+    if (options_.trace_window.on) {
+      throw Error("--core interleaved: trace windows are for the single core "
+                  "only (trace the whole render)");
     }
     map.Check("map");
 

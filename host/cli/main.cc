@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterHistogram(app);
   vrc::cli::RegisterSheet(app);
   vrc::cli::RegisterRender(app);
+  vrc::cli::RegisterCompare(app);
   vrc::cli::RegisterAnalyze(app);
   vrc::cli::RegisterBench(app);
   vrc::cli::RegisterServe(app);

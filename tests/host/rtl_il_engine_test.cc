@@ -142,7 +142,7 @@ TEST(RtlIlEngine, MatchesSoftwareOnRandomScenes) {
 // are exactly the single engine's (the same runs, A read at the same points).
 TEST(RtlIlEngine, SkippingMatchesSoftwareAndSingleCore) {
   std::mt19937 rng(test::Seed());
-  Volume vol(40, 24, 48, 8);
+  Volume vol(40, 40, 48, 8);  // rays longer than the 32 between reads of A
   for (uint32_t z = 0; z < vol.nz(); ++z) {
     for (uint32_t y = 0; y < vol.ny(); ++y) {
       for (uint32_t x = 0; x < vol.nx(); ++x) {
@@ -256,6 +256,22 @@ TEST(RtlIlEngine, WidthNotAllowedFailsWithError) {
     ::unsetenv("VRC_RTL_WIDTHS");
   }
   EXPECT_NE(what.find("12"), std::string::npos) << "no Error naming 12: " << what;
+}
+
+TEST(RtlIlEngine, RefusesWhatOnlyTheSingleCoreModels) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 4, 4, 4, 8);
+  const MapTable map = test::RandomMap(rng, 8);
+  RenderParams p;
+  host::RtlOptions o;
+  o.core = "interleaved";
+  o.inject = true;
+  EXPECT_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p), host::Error);
+  o.inject = false;
+  o.trace_window.on = true;
+  EXPECT_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p), host::Error);
+  o.trace_window.on = false;
+  EXPECT_NO_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p));
 }
 
 }  // namespace

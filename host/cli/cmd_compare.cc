@@ -1,0 +1,202 @@
+// vrc compare: the RTL engine against the software engine, raw accumulator
+// for raw accumulator; the first difference traced down to its sample.
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "host/cli/commands.h"
+#include "host/datapath.h"
+#include "host/error.h"
+#include "host/geometry.h"
+#include "host/map_table.h"
+#include "host/renderer.h"
+#include "host/rtl_engine.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Accum;
+using host::Error;
+
+struct CompareArgs {
+  std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault;
+  int bits = host::kStandardBits;
+  int threads = 0;
+  bool all_dirs = false, no_skip = false, inject = false;
+  long long seed = -1;
+};
+
+std::string AccumText(const Accum& a) {
+  return "A " + std::to_string(a.a) + " Cr " + std::to_string(a.r) + " Cg " +
+         std::to_string(a.g) + " Cb " + std::to_string(a.b);
+}
+
+// Reports the first differing sample of the ray of (u, v); returns whether
+// the probe found one.
+bool ReportSample(const host::Volume& vol, const host::MapTable& map,
+                  const host::RenderParams& p, uint32_t u, uint32_t v,
+                  const host::RtlOptions& probe_opt) {
+  const std::vector<host::RaySample> rtl =
+      host::ProbeRay(vol, map, p, u, v, probe_opt);
+  Accum sw;
+  for (const host::RaySample& s : rtl) {
+    const uint32_t entry = map.entry(s.voxel);
+    p.datapath.Sample(sw, entry);
+    if (sw != s.accum) {
+      std::printf(
+          "  first differing sample %u of %zu: voxel %u (entry 0x%08x), board "
+          "cycle %llu (of the re-run ray, as in its waveform)\n"
+          "    rtl      %s\n    software %s\n",
+          s.index, rtl.size(), s.voxel, entry,
+          static_cast<unsigned long long>(s.cycle), AccumText(s.accum).c_str(),
+          AccumText(sw).c_str());
+      return true;
+    }
+  }
+  std::printf("  the ray re-run alone agrees sample for sample\n");
+  return false;
+}
+
+int Run(const CompareArgs& a) {
+  host::RenderParams p;
+  std::vector<host::Direction> dirs;
+  if (a.all_dirs) {
+    for (const host::Direction& d : host::AllDirections()) dirs.push_back(d);
+  } else {
+    dirs.push_back(host::ParseDirection(a.dir, "--dir"));
+  }
+  p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
+  if (a.bits < host::kMinBits || a.bits > host::kMaxBits) {
+    throw Error("--bits " + std::to_string(a.bits) + ": must be 8 .. 16");
+  }
+  p.datapath.bits = a.bits;
+  if (!host::RtlWidthAvailable(a.bits)) {
+    throw Error("--bits " + std::to_string(a.bits) +
+                ": no RTL model of that width in this build");
+  }
+  p.skip = !a.no_skip;
+  p.threads = a.threads;
+  host::RtlOptions opt;
+  host::FaultReport report;
+  if (a.inject || !a.fault.empty()) {
+    opt.inject = true;
+    opt.fault_report = &report;
+  }
+  if (!a.fault.empty()) opt.fault = host::ParseFaultSpec(a.fault, "--inject-fault");
+  if (opt.inject && opt.fault.bit >= a.bits) {
+    throw Error("--inject-fault " + a.fault + ": bit " + std::to_string(opt.fault.bit) +
+                " outside the " + std::to_string(a.bits) + "-bit register");
+  }
+
+  const host::Volume vol = host::LoadVdt(a.volume);
+  const host::MapTable map = host::LoadVmt(a.map);
+  map.CheckFits(vol.bits(), a.map, a.volume);
+  if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  p.dir = dirs[0];
+  p = host::Validate(vol, map, p);  // fills in the whole-volume box
+  if (opt.inject && a.fault.empty()) {
+    const uint64_t seed =
+        a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
+    const host::RayGeometry g(vol, dirs[0], p.bbox);
+    opt.fault = host::RandomFault(seed, a.bits, g.samples_total());
+    std::printf("injecting fault %s (seed %llu)\n",
+                host::FaultSpecString(opt.fault).c_str(),
+                static_cast<unsigned long long>(seed));
+  }
+
+  auto sw_engine = host::MakeSoftwareRenderer();
+  uint64_t pixels = 0;
+  for (size_t di = 0; di < dirs.size(); ++di) {
+    p.dir = dirs[di];
+    // The fault strikes in the first direction's render only.
+    host::RtlOptions o = opt;
+    if (di > 0) o.inject = false;
+    auto rtl_engine = host::MakeRtlRenderer(o);
+    const host::RenderResult r = rtl_engine->Render(vol, map, p);
+    const host::RenderResult s = sw_engine->Render(vol, map, p);
+    const host::RayGeometry g(vol, p.dir, p.bbox);
+    for (uint32_t v = g.v0; v < g.v1; ++v) {
+      for (uint32_t u = g.u0; u < g.u1; ++u) {
+        const Accum x = r.accum.at(u, v), y = s.accum.at(u, v);
+        ++pixels;
+        if (x == y) continue;
+        std::printf("vrc compare: difference at pixel (%u, %u), dir %s, B %d, %s\n"
+                    "  rtl      %s\n  software %s\n",
+                    u, v, p.dir.Name().c_str(), a.bits,
+                    host::RoundingName(p.datapath.rounding), AccumText(x).c_str(),
+                    AccumText(y).c_str());
+        host::RtlOptions probe;
+        if (o.inject && report.fired) {
+          std::printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu\n",
+                      host::FaultSpecString(o.fault).c_str(), report.u, report.v,
+                      report.ray_sample,
+                      static_cast<unsigned long long>(report.cycle));
+          probe.inject = true;
+          probe.fault = o.fault;
+          if (report.u == u && report.v == v) {
+            probe.fault.sample = report.ray_sample;
+          } else if (o.fault.kind == host::FaultSpec::Kind::kFlip) {
+            probe.inject = false;  // a flip in another ray cannot be re-run here
+          } else {
+            probe.fault.sample = 0;  // a stuck bit is stuck from the start
+          }
+        }
+        ReportSample(vol, map, p, u, v, probe);
+        return 1;
+      }
+    }
+  }
+  std::printf("vrc compare: identical: %llu pixels in %zu direction%s, B %d, %s%s\n",
+              static_cast<unsigned long long>(pixels), dirs.size(),
+              dirs.size() == 1 ? "" : "s", a.bits,
+              host::RoundingName(p.datapath.rounding),
+              opt.inject ? (report.fired ? " (the injected fault was masked)"
+                                         : " (the injected fault never struck)")
+                         : "");
+  return 0;
+}
+
+}  // namespace
+
+void RegisterCompare(CLI::App& app) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* c = app.add_subcommand(
+      "compare", "rtl engine against software, accumulator for accumulator");
+  c->add_option("volume", args->volume, "volume (.vdt)");
+  c->add_option("--map", args->map, "map table (.vmt)");
+  c->add_option("--bits", args->bits, "accumulator width 8..16 (default 12)");
+  c->add_option("--rounding", args->rounding, "trunc (default) or nearest");
+  c->add_option("--dir", args->dir, "view direction +x -x +y -y +z -z (default +z)");
+  c->add_flag("--all-dirs", args->all_dirs, "all six directions");
+  c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
+  c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
+  c->add_option("--threads", args->threads, "threads (0 = all cores)");
+  c->add_option("--inject-fault", args->fault,
+                "fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b), or a "
+                "seeded random one without a value")
+      ->expected(0, 1);
+  c->add_option("--seed", args->seed, "seed of the random fault");
+  c->callback([args, c]() {
+    args->inject = c->count("--inject-fault") > 0;
+    int rc = 0;
+    try {
+      if (args->volume.empty() || args->map.empty()) {
+        throw Error("compare: needs VOLUME and --map MAP");
+      }
+      if (args->all_dirs && c->count("--dir") > 0) {
+        throw Error("--dir " + args->dir + ": not with --all-dirs");
+      }
+      rc = Run(*args);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "vrc: %s\n", e.what());
+      rc = 2;
+    }
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vrc::cli
