@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "host/bus_timing.h"
 #include "host/empty_space.h"
 #include "host/geometry.h"
 #include "host/error.h"
@@ -311,6 +312,20 @@ class RtlRenderer final : public Renderer {
     res.stats.bus_writes = writes;
     res.stats.bus_reads = reads;
     res.stats.cycles = cycles;
+    {
+      // The paper board on the paper host (host/bus_timing.h): each single
+      // write and read with its PCI phases and host overhead, each strided
+      // voxel with its cache misses, and the board's own wait states (the
+      // clocks beyond one a transaction) at the board clock.
+      const BusTiming t = BusTiming::Paper1998();
+      const uint64_t transfers = writes + reads;
+      const uint64_t waits = cycles > transfers ? cycles - transfers : 0;
+      res.stats.modeled_seconds =
+          writes * (t.pci.SingleWriteSeconds() + t.host.write_overhead_s) +
+          reads * (t.pci.SingleReadSeconds() + t.host.read_overhead_s) +
+          (g.dir.axis != 0 ? sent * t.host.strided_voxel_s : 0.0) +
+          waits / t.board_clock_hz;
+    }
     res.stats.seconds = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - start)
                             .count();

@@ -61,6 +61,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/systemc/systemc.cmake)
 add_subdirectory(rtl)
 add_subdirectory(sim)
 vrc_test(rtl_engine_tests SOURCES host/rtl_engine_test.cc LIBS vrc_host)
+vrc_test(compare_tests SOURCES host/compare_test.cc LIBS vrc_host)
 vrc_test(rtl_il_engine_tests SOURCES host/rtl_il_engine_test.cc LIBS vrc_host)
 # The verification flow (issue 4): lint, formal proofs, cross-simulation.
 add_subdirectory(formal)

@@ -1,11 +1,13 @@
 // vrc compare: the RTL engine against the software engine, raw accumulator
 // for raw accumulator; the first difference traced down to its sample.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "host/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/datapath.h"
 #include "host/error.h"
@@ -23,7 +25,7 @@ using host::Accum;
 using host::Error;
 
 struct CompareArgs {
-  std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault;
+  std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault, trace_dir;
   int bits = host::kStandardBits;
   int threads = 0;
   bool all_dirs = false, no_skip = false, inject = false;
@@ -35,13 +37,52 @@ std::string AccumText(const Accum& a) {
          std::to_string(a.g) + " Cb " + std::to_string(a.b);
 }
 
+}  // namespace
+
+// A GTKWave save file for a waveform of vrc_top at width `bits`: the bus,
+// the voxel and its table entry, the datapath (t, w, A, Cr, Cg, Cb), with
+// the primary marker at `marker` (-1: none). Also shipped, without a dump
+// file, as sim/vrc_datapath.gtkw.
+std::string DatapathGtkw(const std::string& dumpfile, int bits, long long marker) {
+  const std::string r = "[" + std::to_string(bits - 1) + ":0]";
+  const std::string top = "vrc.vrc_top.", dp = top + "u_datapath.";
+  std::string g;
+  if (!dumpfile.empty()) g += "[dumpfile] \"" + dumpfile + "\"\n";
+  g += "[timestart] 0\n[sst_expanded] 1\n";
+  g += "*-6.000000 " + std::to_string(marker);
+  for (int i = 0; i < 26; ++i) g += " -1";
+  g += "\n";
+  const auto group = [&g](const std::string& name, const std::vector<std::string>& sigs) {
+    g += "@800200\n-" + name + "\n";
+    for (const std::string& sg : sigs) {
+      g += (sg.find('[') == std::string::npos ? "@28\n" : "@24\n") + sg + "\n";
+    }
+    g += "@1000200\n-" + name + "\n";
+  };
+  group("bus", {"vrc.clk_i", "vrc.rst_ni", "vrc.bus_addr_i[19:0]", "vrc.bus_wdata_i[31:0]",
+                "vrc.bus_we_i", "vrc.bus_re_i", "vrc.bus_ready_o", "vrc.bus_rdata_o[31:0]"});
+  group("voxel/LUT", {top + "u_voxel_reg.voxel_q[15:0]", top + "entry_valid",
+                      dp + "entry_i[31:0]"});
+  group("datapath", {dp + "clear_i", dp + "en_i", dp + "round_i",
+                     dp + "u_opacity.t" + r, dp + "weight" + r,
+                     dp + "u_opacity.acc_q" + r, dp + "u_red.acc_q" + r,
+                     dp + "u_green.acc_q" + r, dp + "u_blue.acc_q" + r});
+  return g;
+}
+
+namespace {
+
 // Reports the first differing sample of the ray of (u, v); returns whether
 // the probe found one.
 bool ReportSample(const host::Volume& vol, const host::MapTable& map,
                   const host::RenderParams& p, uint32_t u, uint32_t v,
-                  const host::RtlOptions& probe_opt) {
+                  const host::RtlOptions& probe_opt, const std::string& trace_dir) {
+  host::RtlOptions opt = probe_opt;
+  const std::string stem = "ray_" + std::to_string(u) + "_" + std::to_string(v);
+  if (!trace_dir.empty()) opt.trace_path = trace_dir + "/" + stem + ".fst";
   const std::vector<host::RaySample> rtl =
-      host::ProbeRay(vol, map, p, u, v, probe_opt);
+      host::ProbeRay(vol, map, p, u, v, opt);
+  long long marker = -1;
   Accum sw;
   for (const host::RaySample& s : rtl) {
     const uint32_t entry = map.entry(s.voxel);
@@ -54,11 +95,20 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
           s.index, rtl.size(), s.voxel, entry,
           static_cast<unsigned long long>(s.cycle), AccumText(s.accum).c_str(),
           AccumText(sw).c_str());
-      return true;
+      // The rising edge that composited it: two after the one that
+      // accepted its voxel (docs/REGISTERS.md), at time 2 cycle + 2.
+      marker = 2 * static_cast<long long>(s.cycle + 2) + 2;
+      break;
     }
   }
-  std::printf("  the ray re-run alone agrees sample for sample\n");
-  return false;
+  if (marker < 0) std::printf("  the ray re-run alone agrees sample for sample\n");
+  if (!trace_dir.empty()) {
+    const std::string gtkw = DatapathGtkw(stem + ".fst", p.datapath.bits, marker);
+    host::WriteFileAtomic(trace_dir + "/" + stem + ".gtkw", gtkw.data(), gtkw.size());
+    std::printf("  waveform %s/%s.fst, GTKWave save file %s/%s.gtkw\n",
+                trace_dir.c_str(), stem.c_str(), trace_dir.c_str(), stem.c_str());
+  }
+  return marker >= 0;
 }
 
 int Run(const CompareArgs& a) {
@@ -92,6 +142,9 @@ int Run(const CompareArgs& a) {
                 " outside the " + std::to_string(a.bits) + "-bit register");
   }
 
+  if (!a.trace_dir.empty() && !std::filesystem::is_directory(a.trace_dir)) {
+    throw Error("--trace-dir " + a.trace_dir + ": not a directory");
+  }
   const host::Volume vol = host::LoadVdt(a.volume);
   const host::MapTable map = host::LoadVmt(a.map);
   map.CheckFits(vol.bits(), a.map, a.volume);
@@ -145,7 +198,7 @@ int Run(const CompareArgs& a) {
             probe.fault.sample = 0;  // a stuck bit is stuck from the start
           }
         }
-        ReportSample(vol, map, p, u, v, probe);
+        ReportSample(vol, map, p, u, v, probe, a.trace_dir);
         return 1;
       }
     }
@@ -180,6 +233,9 @@ void RegisterCompare(CLI::App& app) {
                 "seeded random one without a value")
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "seed of the random fault");
+  c->add_option("--trace-dir", args->trace_dir,
+                "on a difference: re-run its ray traced into DIR/ray_U_V.fst with "
+                "a GTKWave save file DIR/ray_U_V.gtkw (the failing sample marked)");
   c->callback([args, c]() {
     args->inject = c->count("--inject-fault") > 0;
     int rc = 0;

@@ -1,6 +1,7 @@
 // vrc render: one view of a volume through a map table, by any engine.
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +28,9 @@ struct RenderArgs {
   std::string dir = "+z", bbox, output, accum_out, trace, center, background;
   std::string finish = "over", filter = "nearest";
   std::string board = "paper";
+  std::string trace_window, fault;
+  bool inject = false;
+  long long seed = -1;
   std::string core = "single";
   int bits = 0;
   int threads = 0;
@@ -125,6 +129,18 @@ int Run(const RenderArgs& a) {
   if (!a.trace.empty() && a.engine != "rtl") {
     throw Error("--trace '" + a.trace + "': only the rtl engine has waveforms");
   }
+  if (!a.trace_window.empty() && a.trace.empty()) {
+    throw Error("--trace-window '" + a.trace_window + "': needs --trace FILE");
+  }
+  host::TraceWindow trace_window;
+  if (!a.trace_window.empty()) {
+    trace_window = host::ParseTraceWindow(a.trace_window, "--trace-window");
+  }
+  if (a.inject && a.engine != "rtl") {
+    throw Error("--inject-fault: only the rtl engine has registers to fault");
+  }
+  host::FaultSpec fault;
+  if (!a.fault.empty()) fault = host::ParseFaultSpec(a.fault, "--inject-fault");
   if (maximum && !a.accum_out.empty()) {
     throw Error("--accum-out: quality maximum has no fixed-point accumulators");
   }
@@ -165,6 +181,21 @@ int Run(const RenderArgs& a) {
       host::RtlOptions o;
       o.trace_path = a.trace;
       o.core = a.core;
+      o.trace_window = trace_window;
+      if (a.inject) {
+        o.inject = true;
+        if (a.fault.empty()) {
+          const uint64_t seed =
+              a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
+          const host::RenderParams vp = host::Validate(vol, map, p);
+          fault = host::RandomFault(seed, p.datapath.bits,
+                                    host::RayGeometry(vol, vp.dir, vp.bbox).samples_total());
+          std::fprintf(stderr, "vrc: injecting fault %s (seed %llu)\n",
+                       host::FaultSpecString(fault).c_str(),
+                       static_cast<unsigned long long>(seed));
+        }
+        o.fault = fault;
+      }
       engine = host::MakeRtlRenderer(o);
     }
   } else if (a.engine == "systemc") {
@@ -238,7 +269,16 @@ void RegisterRender(CLI::App& app) {
   c->add_option("-o,--output", args->output, "image (.png, .tif, .exr)");
   c->add_option("--accum-out", args->accum_out,
                 "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A) or a 16-bit RGBA image");
-  c->add_option("--trace", args->trace, "rtl engine: waveform file (.fst or .vcd)");
+  c->add_option("--trace", args->trace,
+                "rtl engine: waveform file, .fst, or .vcd (converted from FST by "
+                "GTKWave's fst2vcd); one thread while tracing");
+  c->add_option("--trace-window", args->trace_window,
+                "with --trace: record only the rays u0..u1, v0..v1 (inclusive), as u0:u1,v0:v1");
+  c->add_option("--inject-fault", args->fault,
+                "rtl engine: fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b), "
+                "or a seeded random one without a value")
+      ->expected(0, 1);
+  c->add_option("--seed", args->seed, "rtl engine: seed of the random --inject-fault");
   c->add_flag("--strict", args->strict, "rtl engine: refuse instead of falling back");
   c->add_option("--scale", args->scale, "display scale (default 1)");
   c->add_option("--filter", args->filter, "scaling filter: nearest or bilinear");
@@ -246,7 +286,8 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--background", args->background, "background colour R,G,B (0..255)");
   c->add_option("--finish", args->finish, "over (default) or paper");
   c->add_flag("--json", args->json, "print the render's figures as JSON");
-  c->callback([args]() {
+  c->callback([args, c]() {
+    args->inject = c->count("--inject-fault") > 0;
     const int rc = Run(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -415,7 +415,9 @@ TEST_F(ServerTest, MapEndpointGivesThePresetsControlPoints) {
   auto [fs_, f] = Post("/api/map", {{"bits", 8}, {"map", {{"path", "gray.vmt"}}}});
   ASSERT_EQ(fs_, 200) << f.dump();
   for (const char* c : {"r", "g", "b", "a"}) EXPECT_EQ(f["exact"][c], true) << c << f["points"].dump();
-  EXPECT_LE(f["points"]["a"].size(), 8u);
+  // Few points, not one an entry: the 8-bit gray opacity ramp climbs 8 levels
+  // over 192 entries, so its rounding steps need a corner each (about 18).
+  EXPECT_LE(f["points"]["a"].size(), 32u);
   // A table no handful of points can give is still drawn, sampled.
   std::mt19937 rng(scene_.seed);
   SaveVmt(vrc::test::RandomMap(rng, 8), scene_.root.File("noise.vmt"));

@@ -1,0 +1,148 @@
+// `vrc compare`: the RTL engine against software, and the checker checked by
+// faults injected into the RTL engine's accumulator registers.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+
+#include "tests/host/cli_util.h"
+#include "tests/host/test_util.h"
+
+namespace vrc {
+namespace {
+
+class CompareCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // 16^3 blobs: 16 samples a ray along +z, 256 rays in raster order.
+    ASSERT_EQ(Run("generate blobs --size 16 --bits 8 --seed 3 -o " + vol_).code, 0);
+    ASSERT_EQ(Run("map preset gray --bits 8 -o " + map_).code, 0);
+  }
+  test::CliResult Run(const std::string& args) { return test::RunVrc(args, tmp_.path()); }
+  std::string Base() const { return "compare " + vol_ + " --map " + map_; }
+
+  test::TempDir tmp_;
+  std::string vol_ = tmp_.File("b.vdt"), map_ = tmp_.File("g.vmt");
+};
+
+TEST_F(CompareCli, IdenticalWithoutAFaultInEveryDirection) {
+  const test::CliResult r = Run(Base() + " --all-dirs --bits 9 --rounding nearest");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  // 6 faces of 16 x 16 rays.
+  EXPECT_NE(r.out.find("identical: 1536 pixels in 6 directions"), std::string::npos)
+      << r.out;
+}
+
+TEST_F(CompareCli, CatchesAFlippedOpacityBitAtItsPixelAndSample) {
+  for (unsigned n : {1000u, 77u, 3001u}) {
+    const test::CliResult r =
+        Run(Base() + " --no-skip --inject-fault flip:a:2@" + std::to_string(n));
+    ASSERT_EQ(r.code, 1) << n << ": " << r.out << r.err;
+    // Brute force sends ray after ray in raster order, 16 samples each.
+    const unsigned ray = n / 16, u = ray % 16, v = ray / 16, k = n % 16;
+    const std::string pixel =
+        "pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+    EXPECT_NE(r.out.find("difference at " + pixel), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of 16"),
+              std::string::npos)
+        << r.out;
+    // The rtl engine's A is 4 above the software's, unless it saturated on.
+    EXPECT_NE(r.out.find("rtl      A"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(CompareCli, CatchesAStuckColourBit) {
+  const test::CliResult r = Run(Base() + " --bits 8 --inject-fault stuck1:r:0@100");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("first differing sample"), std::string::npos) << r.out;
+}
+
+TEST_F(CompareCli, RandomFaultIsReplayableFromItsSeed) {
+  const test::CliResult a = Run(Base() + " --no-skip --inject-fault --seed 11");
+  const test::CliResult b = Run(Base() + " --no-skip --inject-fault --seed 11");
+  EXPECT_TRUE(a.code == 0 || a.code == 1) << a.out << a.err;
+  EXPECT_NE(a.out.find("injecting fault "), std::string::npos) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(a.code, b.code);
+}
+
+TEST_F(CompareCli, InputErrorsExitTwoWithOneLine) {
+  for (const std::string& bad :
+       {std::string(" --inject-fault flip:q:2@1"), std::string(" --inject-fault flip:a:12@1"),
+        std::string(" --bits 17"), std::string(" --dir +w"),
+        std::string(" --all-dirs --dir +x"), std::string(" --inject-fault bogus")}) {
+    const test::CliResult r = Run(Base() + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out << r.err;
+    EXPECT_TRUE(r.OneLineError()) << bad << ": " << r.err;
+  }
+  const test::CliResult r = Run("compare " + tmp_.File("missing.vdt") + " --map " + map_);
+  EXPECT_EQ(r.code, 2) << r.err;
+}
+
+TEST_F(CompareCli, TraceDirWritesTheRaysWaveformAndAMarkedSaveFile) {
+  const std::string dir = tmp_.File("traces");
+  std::filesystem::create_directory(dir);
+  const test::CliResult r =
+      Run(Base() + " --no-skip --inject-fault flip:a:2@1000 --trace-dir " + dir);
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  // Ray 62 in raster order: pixel (14, 3).
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/ray_14_3.fst") > 0);
+  std::ifstream in(dir + "/ray_14_3.gtkw");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string g = ss.str();
+  EXPECT_NE(g.find("[dumpfile] \"ray_14_3.fst\""), std::string::npos) << g;
+  EXPECT_NE(g.find("u_opacity.acc_q[11:0]"), std::string::npos) << g;
+  EXPECT_NE(g.find("-datapath"), std::string::npos) << g;
+  EXPECT_EQ(g.find("*-6.000000 -1 "), std::string::npos) << "no marker set: " << g;
+}
+
+TEST_F(CompareCli, RenderTraceWindowKeepsTheWaveformSmall) {
+  const std::string full = tmp_.File("full.fst"), win = tmp_.File("win.fst");
+  const std::string render = "render " + vol_ + " --map " + map_ + " --engine rtl --strict";
+  ASSERT_EQ(Run(render + " --trace " + full).code, 0);
+  const test::CliResult r = Run(render + " --trace " + win + " --trace-window 2:3,4:4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // 2 rays of 256: less than a fifth of the whole render's waveform.
+  EXPECT_LT(std::filesystem::file_size(win) * 5, std::filesystem::file_size(full));
+  const test::CliResult bad = Run(render + " --trace-window 2:3,4:4");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_TRUE(bad.OneLineError()) << bad.err;
+}
+
+TEST_F(CompareCli, RenderWritesVcdThroughFst2vcd) {
+  if (std::system("command -v fst2vcd >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "fst2vcd (Debian package gtkwave) is not installed";
+  }
+  const std::string vcd = tmp_.File("w.vcd");
+  const test::CliResult r = Run("render " + vol_ + " --map " + map_ +
+                                " --engine rtl --strict --trace " + vcd +
+                                " --trace-window 0:0,0:0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(vcd);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first.rfind("$date", 0), 0u) << first;
+  EXPECT_FALSE(std::filesystem::exists(vcd + ".tmp.fst"));
+}
+
+TEST_F(CompareCli, RenderWithAFaultDiffersFromWithout) {
+  const std::string render =
+      "render " + vol_ + " --map " + map_ + " --engine rtl --strict --no-skip --accum-out ";
+  ASSERT_EQ(Run(render + tmp_.File("n.raw")).code, 0);
+  ASSERT_EQ(Run(render + tmp_.File("f.raw") + " --inject-fault flip:a:2@1000").code, 0);
+  std::ifstream n(tmp_.File("n.raw"), std::ios::binary), f(tmp_.File("f.raw"), std::ios::binary);
+  const std::string a((std::istreambuf_iterator<char>(n)), {}),
+      b((std::istreambuf_iterator<char>(f)), {});
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_NE(a, b);
+}
+
+}  // namespace
+}  // namespace vrc
