@@ -1,10 +1,13 @@
 // `vrc render` end to end: what it writes, and what it refuses.
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "host/image.h"
 #include "host/map_table.h"
 #include "host/renderer.h"
 #include "host/volume.h"
@@ -93,6 +96,55 @@ TEST_F(CliRender, TruncatedFilesAreRefused) {
   std::filesystem::resize_file(dir_.File("t.vmt"), 100);
   ExpectRefused("render " + dir_.File("v.vdt") + " --map " + dir_.File("t.vmt"), "t.vmt");
   ExpectRefused("render " + dir_.File("m.vmt") + " --map " + dir_.File("m.vmt"), "m.vmt");
+}
+
+// The paper's Hardware menu: no model of the width, so software with a notice;
+// --strict refuses instead. VRC_RTL_WIDTHS hides the built models.
+TEST_F(CliRender, RtlFallsBackToSoftwareUnlessStrict) {
+  const std::string acc = dir_.File("fb.raw");
+  ::setenv("VRC_RTL_WIDTHS", "8,16", 1);
+  const CliResult r =
+      RunVrc(Render("--engine rtl --bits 12 --json --accum-out " + acc), dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("notice"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.OneLineError()) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["engine"], "software");
+  const CliResult strict = RunVrc(
+      Render("--engine rtl --bits 12 --strict -o " + dir_.File("strict.png")), dir_.path());
+  ::unsetenv("VRC_RTL_WIDTHS");
+  EXPECT_NE(strict.code, 0);
+  EXPECT_TRUE(strict.OneLineError()) << strict.err;
+  EXPECT_NE(strict.err.find("--strict"), std::string::npos) << strict.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_.File("strict.png")));
+  // With the model there, the same command really runs the RTL engine.
+  const CliResult rtl = RunVrc(Render("--engine rtl --bits 12 --strict --json"), dir_.path());
+  ASSERT_EQ(rtl.code, 0) << rtl.err;
+  const auto j = nlohmann::json::parse(rtl.out);
+  EXPECT_EQ(j["engine"], "rtl");
+  EXPECT_GT(j["bus_writes"].get<uint64_t>(), 0u);
+}
+
+TEST_F(CliRender, DisplayOptionsShapeThePicture) {
+  // Scale 3 triples both sides; the corner beyond a far-off centre is background.
+  ASSERT_EQ(RunVrc(Render("--dir +z --scale 3 --filter bilinear --center 100,100 "
+                          "--background 10,200,30 -o " + dir_.File("s.png")),
+                   dir_.path()).code, 0);
+  const host::RgbImage img = host::ReadImage(dir_.File("s.png"));
+  EXPECT_EQ(img.width, 36u);
+  EXPECT_EQ(img.height, 30u);
+  EXPECT_NEAR(img.data[0] * 255, 10, 0.6);
+  EXPECT_NEAR(img.data[1] * 255, 200, 0.6);
+  EXPECT_NEAR(img.data[2] * 255, 30, 0.6);
+  for (const char* f : {"over", "paper"}) {
+    ASSERT_EQ(RunVrc(Render(std::string("--finish ") + f + " -o " + dir_.File(std::string(f) + ".tif")),
+                     dir_.path()).code, 0) << f;
+  }
+  ASSERT_EQ(RunVrc(Render("-o " + dir_.File("e.exr")), dir_.path()).code, 0);
+  EXPECT_EQ(host::ReadImage(dir_.File("e.exr")).width, 12u);
+  ExpectRefused(Render("--scale 0"), "--scale");
+  ExpectRefused(Render("--background 1,2"), "--background");
+  ExpectRefused(Render("--finish matte"), "--finish");
+  ExpectRefused(Render("--filter cubic"), "--filter");
 }
 
 }  // namespace
