@@ -91,11 +91,16 @@ async function main() {
           'badge: RTL = software for the first view (' + await page.textContent('#badge') + ')');
     if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_render.png') });
 
-    // The map page: drag the top opacity point of gray up.
+    // The map page: drag an opacity point of gray up and left.
     await page.click('.tab[data-tab="map-page"]');
     await page.check('input[name=comp][value=a]');
     const before = await page.evaluate(() => window.vrcTest.state());
-    const last = before.points.a.length - 1;
+    // The point nearest the sphere's inside value (60000), so that the drag
+    // changes what the sphere's voxels look up.
+    let last = 0;
+    before.points.a.forEach((pt, i) => {
+      if (Math.abs(pt[0] - 60000) < Math.abs(before.points.a[last][0] - 60000)) last = i;
+    });
     const p0 = await page.evaluate((i) => window.vrcTest.pointClient('a', i), last);
     await page.mouse.move(p0.x, p0.y);
     await page.mouse.down();
@@ -132,7 +137,7 @@ async function main() {
 
     const accum = async (job) => Buffer.from(await (await fetch(`${server.url}/api/job/accum?id=${job}`)).arrayBuffer());
     const acc1 = await accum(job1), acc2 = await accum(job2);
-    check(acc1.length > 0 && !acc1.equals(acc2), 'the image changed with the dragged point');
+    check(acc1.length > 0 && !acc1.equals(acc2), `the image changed with the dragged point (${acc1.length} vs ${acc2.length} bytes, jobs ${job1} ${job2})`);
 
     // The same settings through `vrc render`.
     const spec = (await page.evaluate(() => window.vrcTest.state())).mapSpec;
