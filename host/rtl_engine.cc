@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "host/bus_timing.h"
+#include "host/board_device.h"
 #include "host/empty_space.h"
 #include "host/geometry.h"
 #include "host/error.h"
@@ -38,31 +39,6 @@ namespace {
 // Samples sent between two reads of A when a ray may stop early.
 constexpr uint32_t kStopCheck = 32;
 
-// The simulated board as a PCI target.
-class BoardDevice final : public PciDevice {
- public:
-  explicit BoardDevice(std::unique_ptr<sim::Board> board)
-      : board_(std::move(board)) {}
-  void Write32(uint32_t offset, uint32_t data) override {
-    board_->Write(offset, data);
-  }
-  uint32_t Read32(uint32_t offset) override { return board_->Read(offset); }
-  void WriteRepeated16(uint32_t offset, const uint16_t* data, size_t n,
-                       ptrdiff_t stride) override {
-    board_->WriteVoxels(offset, data, n, stride);
-  }
-  uint64_t cycles() const override { return board_->cycles(); }
-  sim::Board& board() { return *board_; }
-
- private:
-  std::unique_ptr<sim::Board> board_;
-};
-
-std::string WidthList(const std::vector<int>& w) {
-  std::string s;
-  for (int b : w) s += (s.empty() ? "" : ", ") + std::to_string(b);
-  return s.empty() ? "none" : s;
-}
 
 bool EndsWith(const std::string& s, const std::string& end) {
   return s.size() >= end.size() &&

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "host/board_device.h"
 #include "host/empty_space.h"
 #include "host/error.h"
 #include "host/pci_driver.h"
@@ -44,31 +45,6 @@ constexpr uint32_t IdSlotBits(uint32_t id) { return (id >> 5) & 7; }
 constexpr uint32_t kSlotBits = 4;
 static_assert((1 << kSlotBits) == kSlots, "ID[7:5] is log2 of kIlSlots");
 
-// The simulated interleaved board as a PCI target.
-class IlBoardDevice final : public PciDevice {
- public:
-  explicit IlBoardDevice(std::unique_ptr<sim::Board> board)
-      : board_(std::move(board)) {}
-  void Write32(uint32_t offset, uint32_t data) override {
-    board_->Write(offset, data);
-  }
-  uint32_t Read32(uint32_t offset) override { return board_->Read(offset); }
-  void WriteRepeated16(uint32_t offset, const uint16_t* data, size_t n,
-                       ptrdiff_t stride) override {
-    board_->WriteVoxels(offset, data, n, stride);
-  }
-  uint64_t cycles() const override { return board_->cycles(); }
-  sim::Board& board() { return *board_; }
-
- private:
-  std::unique_ptr<sim::Board> board_;
-};
-
-std::string WidthList(const std::vector<int>& w) {
-  std::string s;
-  for (int b : w) s += (s.empty() ? "" : ", ") + std::to_string(b);
-  return s.empty() ? "none" : s;
-}
 
 bool EndsWith(const std::string& s, const std::string& end) {
   return s.size() >= end.size() &&
@@ -279,7 +255,7 @@ class RtlIlRenderer final : public Renderer {
           throw Error("rtl: no interleaved model of width " + std::to_string(bits));
         }
         if (!options_.trace_path.empty()) board->OpenTrace(options_.trace_path);
-        IlBoardDevice dev(std::move(board));
+        BoardDevice dev(std::move(board));
         const uint64_t cycles0 = dev.cycles();  // the reset's
         PciDriver drv(dev);
         ProbeInterleaved(drv, bits);
