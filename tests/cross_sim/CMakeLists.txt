@@ -9,3 +9,9 @@ add_test(NAME verif_cross_sim
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cross_sim.sh --quick
                  $<TARGET_FILE:gen_vectors> ${CMAKE_CURRENT_BINARY_DIR}/out)
 set_tests_properties(verif_cross_sim PROPERTIES LABELS verif TIMEOUT 600)
+# Line/toggle coverage of rtl/ with its functional cover points (fails below
+# 95 % line coverage or on a cover point never hit); `make coverage` is the
+# same script.
+add_test(NAME verif_coverage
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/coverage.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(verif_coverage PROPERTIES LABELS verif TIMEOUT 900)
