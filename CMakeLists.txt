@@ -25,6 +25,8 @@ find_package(PkgConfig REQUIRED)
 # pkg-config's OpenImageIO: Debian's CMake target names /usr/include/opencv4,
 # which nothing installs.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# PNG is written with libpng; OpenImageIO is only in a dlopen()ed module.
+find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -20,6 +20,12 @@ VRC   := $(BUILD)/host/vrc
 OUT   ?= out
 FUZZ_SECONDS ?= 60
 
+# A relative VRC_DATA_DIR (.ci/run passes ../shared/data) means relative to
+# where make runs; ctest runs each test in its own folder, so pass it on absolute.
+ifneq ($(strip $(VRC_DATA_DIR)),)
+export VRC_DATA_DIR := $(abspath $(VRC_DATA_DIR))
+endif
+
 .PHONY: all deps configure build test test-data demo bench lint formal cross-sim \
         coverage fpga fuzz board clean
 
@@ -29,8 +35,9 @@ deps:
 	@bash scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || \
-	  { cat $(BUILD).configure.log; exit 1; }
+	@mkdir -p $(BUILD)
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/configure.log 2>&1 || \
+	  { cat $(BUILD)/configure.log; exit 1; }
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
@@ -39,6 +46,7 @@ build: configure
 # (and said so), since the project's own tests must pass without them.
 test: build
 	@if [ -n "$$VRC_DATA_DIR" ]; then \
+	  [ -d "$$VRC_DATA_DIR" ] || { echo "VRC_DATA_DIR=$$VRC_DATA_DIR: no such folder"; exit 1; }; \
 	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS); \
 	else \
 	  echo "VRC_DATA_DIR is unset: the tests on real volumes (label 'data') are left out;"; \
@@ -47,6 +55,8 @@ test: build
 	fi
 
 test-data: build
+	@[ -n "$$VRC_DATA_DIR" ] || { echo "VRC_DATA_DIR is unset: set it to the folder of the real volumes"; exit 1; }
+	@[ -d "$$VRC_DATA_DIR" ] || { echo "VRC_DATA_DIR=$$VRC_DATA_DIR: no such folder"; exit 1; }
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L data
 
 demo: build

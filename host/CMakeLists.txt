@@ -14,11 +14,14 @@ add_library(vrc_host STATIC
   geometry.cc
   histogram.cc
   image.cc
+  image_io.cc
+  image_png.cc
   map_table.cc
   plot.cc
   progress.cc
   renderer.cc
   software_renderer.cc
+  thread_pool.cc
   empty_space.cc
   analysis.cc
   bench.cc
@@ -28,8 +31,18 @@ add_library(vrc_host STATIC
   rtl_il_engine.cc
   bus_timing.cc
 )
-target_link_libraries(vrc_host PUBLIC PkgConfig::OIIO nlohmann_json::nlohmann_json
-                      ZLIB::ZLIB Threads::Threads)
+target_link_libraries(vrc_host PUBLIC nlohmann_json::nlohmann_json
+                      ZLIB::ZLIB Threads::Threads PNG::PNG ${CMAKE_DL_LIBS})
+# OpenImageIO (some 260 shared libraries) lives in a module that image_io.cc
+# dlopen()s on first use only (TIFF, EXR, reading); PNG output never loads it.
+add_library(vrc_image_oiio MODULE image_oiio.cc)
+target_link_libraries(vrc_image_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(vrc_image_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                                VISIBILITY_INLINES_HIDDEN ON)
+vrc_warnings(vrc_image_oiio)
+target_compile_definitions(vrc_host PRIVATE
+                           VRC_IMAGE_MODULE_DEFAULT="$<TARGET_FILE:vrc_image_oiio>")
+add_dependencies(vrc_host vrc_image_oiio)
 # The RTL engine drives the Verilated board models of sim/.
 target_link_libraries(vrc_host PUBLIC vrc_sim)
 vrc_warnings(vrc_host)
@@ -49,6 +62,7 @@ add_executable(vrc
   cli/cmd_serve.cc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
+add_dependencies(vrc vrc_image_oiio)
 vrc_warnings(vrc)
 
 # The SystemC engine: the host driver as a TLM-2.0 initiator of the SystemC

@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "host/analysis.h"
 #include "host/atomic_file.h"
@@ -22,6 +22,7 @@
 #include "host/importers.h"
 #include "host/plot.h"
 #include "host/rtl_engine.h"
+#include "host/thread_pool.h"
 
 namespace vrc::host {
 
@@ -172,7 +173,17 @@ struct Config {
   bool skip = false;
   double ert = 0;
   bool blocks_cached = true;
+  int threads = 0;  // 0: all cores
+  // One of the speed targets' rows (main scene, brute force, 12 bits trunc,
+  // software or scalar, every direction): timed apart, see RunBench.
+  bool target = false;
 };
+
+bool IsTarget(const Config& c) {
+  return (c.engine == "software" || c.engine == "scalar") && c.bits == 12 &&
+         c.rounding == Rounding::kTrunc && !c.skip && c.ert == 0 &&
+         c.blocks_cached;
+}
 
 std::vector<Config> SceneConfigs(const BenchOptions& o, bool main_scene) {
   std::vector<Config> c;
@@ -203,12 +214,18 @@ std::vector<Config> SceneConfigs(const BenchOptions& o, bool main_scene) {
     }
   }
   if (main_scene) {
-    // Every direction, brute force: the 1.3x target and the scalar yardstick.
+    // Every direction, brute force: the 1.3x target and the scalar
+    // yardstick; and the software engine again on one thread, for its
+    // scaling over the cores.
     for (Direction d : AllDirections()) {
       if (d == z) continue;
       c.push_back({"software", d, 12, Rounding::kTrunc, false, 0, true});
       c.push_back({"scalar", d, 12, Rounding::kTrunc, false, 0, true});
     }
+    for (Direction d : AllDirections()) {
+      c.push_back({"software", d, 12, Rounding::kTrunc, false, 0, true, 1});
+    }
+    for (Config& x : c) x.target = IsTarget(x);
   }
   return c;
 }
@@ -226,22 +243,152 @@ std::string Fixed(double v, int prec) {
   return b;
 }
 
-double BestRate(const BenchRow& r) {
-  return r.min_seconds > 0 ? r.samples_total / r.min_seconds : 0;
+double MedianRate(const BenchRow& r) {
+  return r.median_seconds > 0 ? r.samples_total / r.median_seconds : 0;
 }
 
-const BenchRow* Find(const std::vector<BenchRow>& rows, const std::string& scene,
-                     const std::string& engine, const std::string& dir, int bits,
+const BenchRow* Find(const std::vector<BenchRow>& rows,
+                     const std::string& scene, const std::string& engine,
+                     const std::string& dir, int bits,
                      const std::string& rounding, bool skip, double ert,
-                     bool cached = true) {
+                     bool cached = true, int threads = 0) {
   for (const BenchRow& r : rows) {
-    if (r.scene == scene && r.engine == engine && r.dir == dir && r.bits == bits &&
-        r.rounding == rounding && r.skip == skip && r.ert == ert &&
-        r.blocks_cached == cached) {
+    if (r.scene == scene && r.engine == engine && r.dir == dir &&
+        r.bits == bits && r.rounding == rounding && r.skip == skip &&
+        r.ert == ert && r.blocks_cached == cached && r.threads == threads) {
       return &r;
     }
   }
   return nullptr;
+}
+
+}  // namespace
+
+double ProcessCpuSeconds() {
+  timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return 0;
+  return static_cast<double>(ts.tv_sec) +
+         1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double TimeBatch(const std::function<void()>& render, double batch_seconds,
+                 uint64_t* count, double* cpu_seconds) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const double cpu_start = ProcessCpuSeconds();
+  uint64_t n = 0;
+  double elapsed = 0;
+  do {
+    render();
+    ++n;
+    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  } while (elapsed < batch_seconds);
+  if (count) *count = n;
+  if (cpu_seconds)
+    *cpu_seconds = (ProcessCpuSeconds() - cpu_start) / static_cast<double>(n);
+  return elapsed / static_cast<double>(n);
+}
+
+namespace {
+
+// A configuration being measured: its engine, parameters and batch times.
+struct Trial {
+  Config c;
+  std::unique_ptr<Renderer> engine;
+  RenderParams p;
+  std::vector<double> batches;  // mean seconds a render, one a batch
+  std::vector<double> cpu;      // the same in the process's CPU time
+  uint64_t renders = 0;
+  BenchRow row;
+};
+
+// The target rows of one engine and thread count, the six directions,
+// whose batches of each round ran back to back.
+struct TargetGroup {
+  std::vector<const Trial*> rows;
+  // Per round: the geometric mean of the rows' batch times (the group's
+  // level in that round, which moves with the load from elsewhere).
+  std::vector<double> level;
+  std::vector<double> cpu_level;  // the same of the CPU times
+  // Per row: the median over the rounds of its batch time over the level,
+  // what a direction costs against the others with the load divided out.
+  std::vector<double> rel;
+  double min_rel = 0, max_rel = 0;
+};
+
+TargetGroup MakeGroup(const std::vector<Trial>& trials,
+                      const std::string& engine, int threads, int rounds) {
+  TargetGroup g;
+  for (const Trial& tr : trials) {
+    if (tr.c.target && tr.c.engine == engine && tr.c.threads == threads &&
+        static_cast<int>(tr.batches.size()) >= rounds) {
+      g.rows.push_back(&tr);
+    }
+  }
+  if (g.rows.empty()) return g;
+  for (int r = 0; r < rounds; ++r) {
+    double log_sum = 0, cpu_sum = 0;
+    for (const Trial* tr : g.rows) {
+      log_sum += std::log(tr->batches[r]);
+      cpu_sum += std::log(std::max(tr->cpu[r], 1e-9));
+    }
+    g.level.push_back(std::exp(log_sum / g.rows.size()));
+    g.cpu_level.push_back(std::exp(cpu_sum / g.rows.size()));
+  }
+  for (const Trial* tr : g.rows) {
+    std::vector<double> rel;
+    for (int r = 0; r < rounds; ++r) rel.push_back(tr->batches[r] / g.level[r]);
+    g.rel.push_back(Median(rel));
+  }
+  g.min_rel = *std::min_element(g.rel.begin(), g.rel.end());
+  g.max_rel = *std::max_element(g.rel.begin(), g.rel.end());
+  return g;
+}
+
+// Median over the rounds of a's level over b's.
+double LevelRatio(const TargetGroup& a, const TargetGroup& b) {
+  std::vector<double> q;
+  for (size_t r = 0; r < a.level.size() && r < b.level.size(); ++r) {
+    q.push_back(a.level[r] / b.level[r]);
+  }
+  return Median(q);
+}
+
+// The ratios of the speed targets. A ratio of two medians taken at
+// different times carries the changes of the machine's load between them,
+// and the largest over the smallest of six noisy figures is biased upwards
+// even when they are all the same; so each direction's cost is taken
+// against its group's level in the same round (median over the rounds), and
+// groups are compared by the ratio of their levels round by round.
+void TargetRatios(const std::vector<Trial>& trials, int rounds,
+                  BenchReport* rep) {
+  const TargetGroup all = MakeGroup(trials, "software", 0, rounds);
+  const TargetGroup one = MakeGroup(trials, "software", 1, rounds);
+  const TargetGroup scalar = MakeGroup(trials, "scalar", 0, rounds);
+  if (!all.rows.empty()) rep->slowest_over_fastest = all.max_rel / all.min_rel;
+  if (!one.rows.empty())
+    rep->slowest_over_fastest_one_thread = one.max_rel / one.min_rel;
+  // software's slowest direction's time is level * max_rel, the scalar
+  // loop's fastest level * min_rel (all rows have the same samples).
+  if (!all.rows.empty() && !scalar.rows.empty()) {
+    rep->software_over_scalar =
+        LevelRatio(scalar, all) * scalar.min_rel / all.max_rel;
+  }
+  if (!one.rows.empty() && !scalar.rows.empty()) {
+    rep->software_over_scalar_one_thread =
+        LevelRatio(scalar, one) * scalar.min_rel / one.max_rel;
+  }
+  if (!all.rows.empty() && !one.rows.empty()) {
+    rep->thread_scaling = LevelRatio(one, all);
+    std::vector<double> cpu, share;
+    for (int r = 0; r < rounds; ++r) {
+      cpu.push_back(all.cpu_level[r] / one.cpu_level[r]);
+      share.push_back(one.cpu_level[r] / one.level[r]);
+    }
+    rep->thread_cpu_ratio = Median(cpu);
+    rep->one_thread_core_share = Median(share);
+  }
+  rep->target_rounds = rounds;
 }
 
 }  // namespace
@@ -253,15 +400,30 @@ BenchReport RunBench(const BenchOptions& o) {
   if (o.size < 8 || o.size > 1024) {
     throw Error("--size " + std::to_string(o.size) + ": must be 8 .. 1024");
   }
+  if (!(o.batch_seconds >= 0 && o.batch_seconds <= 10)) {
+    throw Error("--batch-ms " + std::to_string(o.batch_seconds * 1e3) +
+                ": must be 0 .. 10000");
+  }
   const std::vector<BenchScene> scenes = BenchScenes(o.size, o.data_dir);
   std::vector<std::vector<Config>> configs;
   size_t total = 0;
+  // The target rows take more, shorter-spaced rounds of their own (below).
+  const int target_rounds = std::max(o.runs, o.quick ? 7 : 15);
   for (size_t i = 0; i < scenes.size(); ++i) {
     configs.push_back(SceneConfigs(o, i == 0));
-    total += configs.back().size();
+    for (const Config& c : configs.back()) {
+      total += 1 + static_cast<size_t>(c.target ? target_rounds : o.runs);
+    }
   }
   BenchReport rep;
+  rep.threads = ResolveThreads(0);
+  rep.runs = o.runs;
+  rep.batch_seconds = o.batch_seconds;
   size_t done = 0;
+  auto step = [&] {
+    ++done;
+    if (o.progress) o.progress(static_cast<double>(done) / total);
+  };
   for (size_t si = 0; si < scenes.size(); ++si) {
     const BenchScene& sc = scenes[si];
     const Volume& vol = *sc.volume;
@@ -276,71 +438,98 @@ BenchReport RunBench(const BenchOptions& o) {
       p.blocks = blocks;
       refs[dn] = FinishImage(Normalize(MakeMaximumRenderer()->Render(vol, sc.map, p)), {});
     }
+    // One untimed render a configuration (page faults, caches, the model's
+    // start-up), which also gives its samples and error.
+    std::vector<Trial> trials;
     for (const Config& c : configs[si]) {
-      auto engine = MakeEngine(c.engine);
-      RenderParams p;
-      p.dir = c.dir;
-      p.datapath = {c.bits ? c.bits : kStandardBits, c.rounding};
-      p.skip = c.skip;
-      p.ert_threshold = c.ert;
-      if (c.skip && c.blocks_cached) p.blocks = blocks;
-      const int runs = c.engine == "rtl" ? std::min(o.runs, 3)
-                       : c.engine == "scalar" ? std::min(o.runs, 5)
-                                              : o.runs;
-      std::vector<double> secs;
-      RenderResult last;
-      // One untimed warm-up run (page faults, caches, the model's start-up).
-      last = engine->Render(vol, sc.map, p);
-      for (int r = 0; r < runs; ++r) {
-        last = engine->Render(vol, sc.map, p);
-        secs.push_back(last.stats.seconds);
-      }
-      BenchRow row;
+      Trial tr;
+      tr.c = c;
+      tr.engine = MakeEngine(c.engine);
+      tr.p.dir = c.dir;
+      tr.p.datapath = {c.bits ? c.bits : kStandardBits, c.rounding};
+      tr.p.skip = c.skip;
+      tr.p.ert_threshold = c.ert;
+      tr.p.threads = c.threads;
+      if (c.skip && c.blocks_cached) tr.p.blocks = blocks;
+      const RenderResult first = tr.engine->Render(vol, sc.map, tr.p);
+      BenchRow& row = tr.row;
       row.scene = sc.name;
       row.engine = c.engine;
       row.dir = c.dir.Name();
       row.bits = c.engine == "maximum" ? 0 : c.bits;
+      row.threads = c.threads;
       row.rounding = c.engine == "maximum" ? "double" : RoundingName(c.rounding);
       row.skip = c.skip;
       row.ert = c.ert;
       row.blocks_cached = c.blocks_cached;
-      row.median_seconds = Median(secs);
-      row.min_seconds = *std::min_element(secs.begin(), secs.end());
-      row.samples_total = last.stats.samples_total;
-      row.samples_visited = last.stats.samples_visited;
+      row.samples_total = first.stats.samples_total;
+      row.samples_visited = first.stats.samples_visited;
+      row.bus_writes = first.stats.bus_writes;
+      row.er_percent =
+          CompareFinished(refs[row.dir], FinishImage(Normalize(first), {}))
+              .er_percent;
+      trials.push_back(std::move(tr));
+      step();
+    }
+    // The timed batches, every configuration taking its turn each round. The
+    // RTL engine takes seconds a render: one render a batch, three at most.
+    // The target rows go through their rounds on their own, one round of
+    // all of them taking well under a second, so that the ratios between
+    // them are taken from batches run back to back (per round, below).
+    for (bool target : {false, true}) {
+      const int rounds = target ? target_rounds : o.runs;
+      for (int round = 0; round < rounds; ++round) {
+        for (Trial& tr : trials) {
+          if (tr.c.target != target) continue;
+          const bool rtl = tr.c.engine == "rtl";
+          if (rtl && round >= 3) {
+            step();
+            continue;
+          }
+          uint64_t n = 0;
+          double cpu = 0;
+          const double secs =
+              TimeBatch([&] { tr.engine->Render(vol, sc.map, tr.p); },
+                        rtl ? 0 : o.batch_seconds, &n, &cpu);
+          tr.batches.push_back(secs);
+          tr.cpu.push_back(cpu);
+          tr.renders += n;
+          step();
+        }
+      }
+    }
+    if (si == 0) TargetRatios(trials, target_rounds, &rep);
+    for (Trial& tr : trials) {
+      BenchRow& row = tr.row;
+      row.median_seconds = Median(tr.batches);
+      row.min_seconds = *std::min_element(tr.batches.begin(), tr.batches.end());
+      row.renders = tr.renders;
       if (row.median_seconds > 0) {
         row.samples_per_second = row.samples_total / row.median_seconds;
         row.visited_per_second = row.samples_visited / row.median_seconds;
       }
-      row.bus_writes = last.stats.bus_writes;
-      row.er_percent =
-          CompareFinished(refs[row.dir], FinishImage(Normalize(last), {})).er_percent;
       rep.rows.push_back(row);
-      ++done;
-      if (o.progress) o.progress(static_cast<double>(done) / total);
     }
   }
   MarkPareto(rep.rows);
 
-  // The ratios of the targets, from each configuration's fastest run: on a
-  // shared machine the fastest run is the one least disturbed by others.
+  // The rates beside the ratios, from the target rows' medians.
   const std::string main = scenes[0].name;
-  double scalar_best = 0, sw_worst = std::numeric_limits<double>::infinity();
-  double sw_best = 0;
-  for (Direction d : AllDirections()) {
-    const BenchRow* sc = Find(rep.rows, main, "scalar", d.Name(), 12, "trunc", false, 0);
-    const BenchRow* sw = Find(rep.rows, main, "software", d.Name(), 12, "trunc", false, 0);
-    if (sc) scalar_best = std::max(scalar_best, BestRate(*sc));
-    if (sw) {
-      sw_worst = std::min(sw_worst, BestRate(*sw));
-      sw_best = std::max(sw_best, BestRate(*sw));
+  for (const BenchRow& r : rep.rows) {
+    if (r.scene != main || r.bits != 12 || r.rounding != "trunc" || r.skip ||
+        r.ert > 0 || !r.blocks_cached) {
+      continue;
     }
-  }
-  if (scalar_best > 0 && std::isfinite(sw_worst)) {
-    rep.scalar_samples_per_second = scalar_best;
-    rep.software_samples_per_second = sw_worst;
-    rep.software_over_scalar = sw_worst / scalar_best;
-    rep.slowest_over_fastest = sw_best / sw_worst;
+    const double rate = MedianRate(r);
+    if (r.engine == "scalar") {
+      rep.scalar_samples_per_second =
+          std::max(rep.scalar_samples_per_second, rate);
+    } else if (r.engine == "software") {
+      double& slowest = r.threads == 1
+                            ? rep.software_one_thread_samples_per_second
+                            : rep.software_samples_per_second;
+      slowest = slowest == 0 ? rate : std::min(slowest, rate);
+    }
   }
   for (const BenchScene& sc : scenes) {
     if (sc.name != "hydrogen_atom") continue;
@@ -348,52 +537,102 @@ BenchReport RunBench(const BenchOptions& o) {
     const BenchRow* skip = Find(rep.rows, sc.name, "software", "+z", 12, "trunc", true, 0);
     const BenchRow* unc =
         Find(rep.rows, sc.name, "software", "+z", 12, "trunc", true, 0, false);
-    if (brute && skip && skip->min_seconds > 0) {
-      rep.skip_speedup = brute->min_seconds / skip->min_seconds;
+    if (brute && skip && skip->median_seconds > 0) {
+      rep.skip_speedup = brute->median_seconds / skip->median_seconds;
       rep.skip_visited_fraction =
           static_cast<double>(skip->samples_visited) / skip->samples_total;
     }
-    if (brute && unc && unc->min_seconds > 0) {
-      rep.skip_speedup_uncached = brute->min_seconds / unc->min_seconds;
+    if (brute && unc && unc->median_seconds > 0) {
+      rep.skip_speedup_uncached = brute->median_seconds / unc->median_seconds;
     }
   }
   if (const BenchRow* r = Find(rep.rows, main, "rtl", "+z", 12, "trunc", false, 0)) {
-    rep.rtl_samples_per_second = BestRate(*r);
+    rep.rtl_samples_per_second = MedianRate(*r);
   }
 
   // The table.
   std::string& t = rep.text;
   char line[256];
   std::snprintf(line, sizeof line,
-                "%-14s %-8s %-3s %4s %-7s %-4s %-4s %10s %10s %8s %9s %s\n", "scene",
-                "engine", "dir", "bits", "round", "skip", "ert", "median ms",
-                "Msamples/s", "visited", "Er %", "front");
+                "%-14s %-8s %-3s %4s %-7s %-4s %-4s %3s %10s %10s %8s %9s %s\n",
+                "scene", "engine", "dir", "bits", "round", "skip", "ert", "thr",
+                "median ms", "Msamples/s", "visited", "Er %", "front");
   t += line;
   for (const BenchRow& r : rep.rows) {
-    std::snprintf(line, sizeof line,
-                  "%-14s %-8s %-3s %4s %-7s %-4s %-4s %10.3f %10.1f %7.1f%% %9.4f %s\n",
-                  r.scene.c_str(), r.engine.c_str(), r.dir.c_str(),
-                  r.bits ? std::to_string(r.bits).c_str() : "-", r.rounding.c_str(),
-                  r.skip ? (r.blocks_cached ? "on" : "on*") : "off",
-                  r.ert > 0 ? Fixed(r.ert, 2).c_str() + 1 : "-",
-                  r.median_seconds * 1e3, r.samples_per_second / 1e6,
-                  r.samples_total ? 100.0 * r.samples_visited / r.samples_total : 0.0,
-                  r.er_percent, r.pareto ? "*" : "");
+    // The scalar loop is one thread; every other engine takes all cores.
+    const int thr = r.engine == "scalar" ? 1
+                    : r.threads > 0      ? r.threads
+                                         : rep.threads;
+    std::snprintf(
+        line, sizeof line,
+        "%-14s %-8s %-3s %4s %-7s %-4s %-4s %3d %10.3f %10.1f %7.1f%% %9.4f "
+        "%s\n",
+        r.scene.c_str(), r.engine.c_str(), r.dir.c_str(),
+        r.bits ? std::to_string(r.bits).c_str() : "-", r.rounding.c_str(),
+        r.skip ? (r.blocks_cached ? "on" : "on*") : "off",
+        r.ert > 0 ? Fixed(r.ert, 2).c_str() + 1 : "-", thr,
+        r.median_seconds * 1e3, r.samples_per_second / 1e6,
+        r.samples_total ? 100.0 * r.samples_visited / r.samples_total : 0.0,
+        r.er_percent, r.pareto ? "*" : "");
     t += line;
   }
   t += "(skip on*: min-max blocks built inside each render; on: built once a volume)\n";
-  t += "targets (from each configuration's fastest run):\n";
+  uint64_t renders = 0;
+  for (const BenchRow& r : rep.rows) renders += r.renders;
+  std::snprintf(
+      line, sizeof line,
+      "(median ms: the median of %d batches (%d for the target rows) of at "
+      "least %.0f ms each, the configurations taking turns; %llu timed renders "
+      "in all)\n",
+      o.runs, rep.target_rounds, o.batch_seconds * 1e3,
+      static_cast<unsigned long long>(renders));
+  t += line;
+  std::snprintf(
+      line, sizeof line,
+      "targets (brute force, 12 bits trunc; from %d rounds of the target rows' "
+      "batches\n  run back to back, each direction against the others of its "
+      "round; rates: the rows' medians):\n",
+      rep.target_rounds);
+  t += line;
   if (rep.software_over_scalar > 0) {
-    std::snprintf(line, sizeof line,
-                  "  software / scalar loop       %6.2fx  (software's slowest direction "
-                  "%.0f M/s, scalar's fastest %.0f M/s; target >= 4)\n",
-                  rep.software_over_scalar, rep.software_samples_per_second / 1e6,
-                  rep.scalar_samples_per_second / 1e6);
+    std::snprintf(
+        line, sizeof line,
+        "  software / scalar loop       %6.2fx  (software's slowest direction "
+        "%.0f M/s on %d threads, scalar's fastest %.0f M/s; target >= 4)\n",
+        rep.software_over_scalar, rep.software_samples_per_second / 1e6,
+        rep.threads, rep.scalar_samples_per_second / 1e6);
     t += line;
     std::snprintf(line, sizeof line,
-                  "  slowest / fastest direction  %6.2fx  (software, brute force; target "
+                  "  slowest / fastest direction  %6.2fx  (software on %d "
+                  "threads; target "
                   "<= 1.3)\n",
-                  rep.slowest_over_fastest);
+                  rep.slowest_over_fastest, rep.threads);
+    t += line;
+  }
+  if (rep.software_over_scalar_one_thread > 0) {
+    std::snprintf(
+        line, sizeof line,
+        "  one thread: software / scalar %5.2fx  (slowest direction %.0f M/s), "
+        "slowest / fastest direction %.2fx\n",
+        rep.software_over_scalar_one_thread,
+        rep.software_one_thread_samples_per_second / 1e6,
+        rep.slowest_over_fastest_one_thread);
+    t += line;
+  }
+  if (rep.thread_scaling > 0) {
+    std::snprintf(
+        line, sizeof line,
+        "  %d threads against 1         %6.2fx  (software, all directions)\n",
+        rep.threads, rep.thread_scaling);
+    t += line;
+    // On a shared machine the second core may be taken: say how much of a
+    // core one thread got, and what all threads' CPU time a render was.
+    std::snprintf(line, sizeof line,
+                  "    one thread got %.0f%% of a core; %d threads used %.2fx "
+                  "one thread's "
+                  "CPU time a render\n",
+                  100 * rep.one_thread_core_share, rep.threads,
+                  rep.thread_cpu_ratio);
     t += line;
   }
   if (rep.skip_speedup > 0) {
@@ -488,34 +727,49 @@ void WriteBench(const BenchReport& rep, const std::string& dir) {
     if (std::find(scenes.begin(), scenes.end(), r.scene) == scenes.end()) {
       scenes.push_back(r.scene);
     }
-    j["rows"].push_back({{"scene", r.scene},
-                         {"engine", r.engine},
-                         {"dir", r.dir},
-                         {"bits", r.bits ? nlohmann::json(r.bits) : nlohmann::json(nullptr)},
-                         {"rounding", r.rounding},
-                         {"skip", r.skip},
-                         {"blocks_cached", r.blocks_cached},
-                         {"ert_threshold", r.ert},
-                         {"lossy", r.ert > 0 && r.ert < 1},
-                         {"median_seconds", r.median_seconds},
-                         {"min_seconds", r.min_seconds},
-                         {"samples_total", r.samples_total},
-                         {"samples_visited", r.samples_visited},
-                         {"samples_per_second", r.samples_per_second},
-                         {"visited_per_second", r.visited_per_second},
-                         {"er_percent", r.er_percent},
-                         {"bus_writes", r.bus_writes},
-                         {"pareto", r.pareto}});
+    j["rows"].push_back(
+        {{"scene", r.scene},
+         {"engine", r.engine},
+         {"dir", r.dir},
+         {"bits", r.bits ? nlohmann::json(r.bits) : nlohmann::json(nullptr)},
+         {"rounding", r.rounding},
+         {"skip", r.skip},
+         {"blocks_cached", r.blocks_cached},
+         {"ert_threshold", r.ert},
+         {"lossy", r.ert > 0 && r.ert < 1},
+         {"threads", r.threads},
+         {"median_seconds", r.median_seconds},
+         {"min_seconds", r.min_seconds},
+         {"renders", r.renders},
+         {"samples_total", r.samples_total},
+         {"samples_visited", r.samples_visited},
+         {"samples_per_second", r.samples_per_second},
+         {"visited_per_second", r.visited_per_second},
+         {"er_percent", r.er_percent},
+         {"bus_writes", r.bus_writes},
+         {"pareto", r.pareto}});
   }
   j["scenes"] = scenes;
-  j["ratios"] = {{"software_over_scalar", rep.software_over_scalar},
-                 {"scalar_samples_per_second", rep.scalar_samples_per_second},
-                 {"software_samples_per_second", rep.software_samples_per_second},
-                 {"slowest_over_fastest_direction", rep.slowest_over_fastest},
-                 {"hydrogen_skip_speedup", rep.skip_speedup},
-                 {"hydrogen_skip_speedup_blocks_per_render", rep.skip_speedup_uncached},
-                 {"hydrogen_visited_fraction", rep.skip_visited_fraction},
-                 {"rtl_samples_per_second", rep.rtl_samples_per_second}};
+  j["runs"] = rep.runs;
+  j["batch_seconds"] = rep.batch_seconds;
+  j["ratios"] = {
+      {"software_over_scalar", rep.software_over_scalar},
+      {"scalar_samples_per_second", rep.scalar_samples_per_second},
+      {"software_samples_per_second", rep.software_samples_per_second},
+      {"software_over_scalar_one_thread", rep.software_over_scalar_one_thread},
+      {"slowest_over_fastest_direction_one_thread",
+       rep.slowest_over_fastest_one_thread},
+      {"software_one_thread_samples_per_second",
+       rep.software_one_thread_samples_per_second},
+      {"thread_scaling", rep.thread_scaling},
+      {"thread_cpu_ratio", rep.thread_cpu_ratio},
+      {"one_thread_core_share", rep.one_thread_core_share},
+      {"threads", rep.threads},
+      {"slowest_over_fastest_direction", rep.slowest_over_fastest},
+      {"hydrogen_skip_speedup", rep.skip_speedup},
+      {"hydrogen_skip_speedup_blocks_per_render", rep.skip_speedup_uncached},
+      {"hydrogen_visited_fraction", rep.skip_visited_fraction},
+      {"rtl_samples_per_second", rep.rtl_samples_per_second}};
   const std::string text = j.dump(2) + "\n";
   WriteFileAtomic(dir + "/bench.json", text.data(), text.size());
   for (size_t i = 0; i < scenes.size(); ++i) {

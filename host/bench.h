@@ -43,10 +43,17 @@ BenchScene HydrogenScene(const std::string& data_dir);
 struct BenchRow {
   std::string scene, engine, rounding, dir;
   int bits = 0;  // 0: maximum (double)
+  int threads = 0;  // software engines: 0 all cores
   bool skip = false;
   double ert = 0;               // lossy threshold, 0: off
-  double median_seconds = 0;    // over the runs
+  // Per-render seconds: each of the runs is a batch of renders lasting at
+  // least BenchOptions::batch_seconds (a fast render is repeated many
+  // times), the configurations of a scene taking turns batch by batch so
+  // that a disturbance from elsewhere on the machine spreads over all of
+  // them; median and fastest of the batches' means.
+  double median_seconds = 0;
   double min_seconds = 0;
+  uint64_t renders = 0;  // timed renders in all
   uint64_t samples_total = 0, samples_visited = 0;
   double samples_per_second = 0;  // samples_total / median (brute-force rate)
   double er_percent = 0;          // against maximum quality, same scene
@@ -58,7 +65,8 @@ struct BenchRow {
 
 struct BenchOptions {
   uint32_t size = 128;
-  int runs = 5;
+  int runs = 5;                 // timed batches a configuration
+  double batch_seconds = 0.05;  // least length of a batch (0: one render)
   bool quick = false;     // fewer configurations and runs
   std::string data_dir;   // real volumes from here when not empty
   std::string out_dir;    // bench.json, bench.png (empty: none)
@@ -68,22 +76,46 @@ struct BenchOptions {
 
 struct BenchReport {
   std::vector<BenchRow> rows;
-  // The ratios the targets speak of (0 when not measured).
-  // software's slowest direction against the scalar loop's fastest, brute
-  // force, 12 bits trunc, on the sphere
+  // The ratios the targets speak of (0 when not measured), brute force,
+  // 12 bits trunc, on the sphere, each the median over target_rounds rounds
+  // of the ratio within one round (whose batches run back to back):
+  // software's slowest direction against the scalar loop's fastest, and
+  // software's fastest direction against its slowest, on all cores...
   double software_over_scalar = 0;
-  double slowest_over_fastest = 0;   // software, six directions, brute
+  double slowest_over_fastest = 0;
+  // ... and on one thread; and the median over the directions of software's
+  // one-thread time over its all-cores time.
+  double software_over_scalar_one_thread = 0;
+  double slowest_over_fastest_one_thread = 0;
+  double thread_scaling = 0;
+  // The process's CPU time a render on all cores over that on one thread
+  // (what sharing the work costs), and the CPU time over the wall time of
+  // the one-thread renders (below 1: the machine was busy elsewhere).
+  double thread_cpu_ratio = 0;
+  double one_thread_core_share = 0;
+  int threads = 0;        // what "all cores" is here
+  int target_rounds = 0;  // rounds of the target rows
+  int runs = 0;           // the options measured with
+  double batch_seconds = 0;
   double skip_speedup = 0;           // hydrogen atom, skip against brute
   double skip_speedup_uncached = 0;  // the same, blocks built per render
   double skip_visited_fraction = 0;  // hydrogen atom, visited / total
-  double scalar_samples_per_second = 0;    // its fastest direction
-  double software_samples_per_second = 0;  // its slowest direction
+  // Rows' medians: the scalar loop's fastest direction, software's slowest
+  // on all cores and on one thread.
+  double scalar_samples_per_second = 0;
+  double software_samples_per_second = 0;
+  double software_one_thread_samples_per_second = 0;
   double rtl_samples_per_second = 0;
   std::string text;                  // the printed table and ratios
 };
 
 // Median of several runs' seconds.
 double Median(std::vector<double> v);
+// One batch: calls `render` until at least `batch_seconds` have passed (at
+// least once) and returns the mean seconds a call; `*count` gets the calls
+// and `*cpu_seconds` the mean CPU time of the whole process a call.
+double TimeBatch(const std::function<void()>& render, double batch_seconds,
+                 uint64_t* count = nullptr, double* cpu_seconds = nullptr);
 // Marks each row on its scene's Pareto front of (median time, error): no
 // other row of the scene is at least as fast and as accurate and better in one.
 void MarkPareto(std::vector<BenchRow>& rows);

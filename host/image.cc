@@ -1,13 +1,12 @@
 #include "host/image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "host/atomic_file.h"
 #include "host/error.h"
+#include "host/image_io.h"
 
 namespace vrc::host {
 
@@ -20,18 +19,46 @@ std::string Extension(const std::string& path) {
   return e;
 }
 
-void WriteOiio(const std::string& path, uint32_t w, uint32_t h, int channels,
-               OIIO::TypeDesc file_type, OIIO::TypeDesc mem_type,
-               const void* pixels) {
-  AtomicFile file(path);
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw FileError(path, "format", Extension(path), "cannot write this format");
-  OIIO::ImageSpec spec(static_cast<int>(w), static_cast<int>(h), channels, file_type);
-  if (!out->open(file.temp_path(), spec) ||
-      !out->write_image(mem_type, pixels) || !out->close()) {
-    throw FileError(path, "save", "", out->geterror());
+// Premultiplied colour and opacity of pixel i of a fixed-point render.
+struct AccumNormalizer {
+  explicit AccumNormalizer(const AccumImage& a)
+      : a(a), one(static_cast<double>(1u << (a.bits - 1))), cmax(255.0 * one / 128.0) {}
+  double Color(uint64_t i, int c) const { return a.data[4 * i + c] / cmax; }
+  double Opacity(uint64_t i) const { return a.data[4 * i + 3] / one; }
+  const AccumImage& a;
+  const double one, cmax;
+};
+
+// Premultiplied colour and opacity of pixel i of a real-valued image.
+struct RealPixels {
+  double Color(uint64_t i, int c) const { return f.data[4 * i + c]; }
+  double Opacity(uint64_t i) const { return f.data[4 * i + 3]; }
+  const FloatImage& f;
+};
+
+// The finish of every pixel of `px` (a width x height source of Color and
+// Opacity), straight into the picture: no intermediate copy of the render.
+template <typename Pixels>
+RgbImage FinishPixels(const Pixels& px, uint32_t width, uint32_t height,
+                      const DisplayOptions& d) {
+  RgbImage img;
+  img.width = width;
+  img.height = height;
+  img.data.resize(uint64_t{width} * height * 3);
+  for (uint64_t i = 0; i < uint64_t{width} * height; ++i) {
+    const double o = px.Opacity(i);
+    for (int c = 0; c < 3; ++c) {
+      const double col = px.Color(i, c);
+      double x;
+      if (d.finish == Finish::kOver) {
+        x = col + (1.0 - o) * d.background[c];
+      } else {
+        x = o > 0 ? col / o : d.background[c];
+      }
+      img.data[3 * i + c] = static_cast<float>(std::clamp(x, 0.0, 1.0));
+    }
   }
-  file.Commit();
+  return img;
 }
 
 }  // namespace
@@ -53,35 +80,17 @@ void CheckImagePath(const std::string& path, const std::string& option) {
 FloatImage Normalize(const RenderResult& r) {
   if (!r.fixed_point) return r.real;
   const AccumImage& a = r.accum;
+  const AccumNormalizer n(a);
   FloatImage f(a.width, a.height);
-  const double one = static_cast<double>(1u << (a.bits - 1));
-  const double cmax = 255.0 * one / 128.0;
   for (uint64_t i = 0; i < uint64_t{a.width} * a.height; ++i) {
-    for (int c = 0; c < 3; ++c) f.data[4 * i + c] = a.data[4 * i + c] / cmax;
-    f.data[4 * i + 3] = a.data[4 * i + 3] / one;
+    for (int c = 0; c < 3; ++c) f.data[4 * i + c] = n.Color(i, c);
+    f.data[4 * i + 3] = n.Opacity(i);
   }
   return f;
 }
 
 RgbImage FinishImage(const FloatImage& f, const DisplayOptions& d) {
-  RgbImage img;
-  img.width = f.width;
-  img.height = f.height;
-  img.data.resize(uint64_t{f.width} * f.height * 3);
-  for (uint64_t i = 0; i < uint64_t{f.width} * f.height; ++i) {
-    const double o = f.data[4 * i + 3];
-    for (int c = 0; c < 3; ++c) {
-      const double col = f.data[4 * i + c];
-      double x;
-      if (d.finish == Finish::kOver) {
-        x = col + (1.0 - o) * d.background[c];
-      } else {
-        x = o > 0 ? col / o : d.background[c];
-      }
-      img.data[3 * i + c] = static_cast<float>(std::clamp(x, 0.0, 1.0));
-    }
-  }
-  return img;
+  return FinishPixels(RealPixels{f}, f.width, f.height, d);
 }
 
 RgbImage Resample(const RgbImage& in, const DisplayOptions& d) {
@@ -126,29 +135,37 @@ RgbImage Resample(const RgbImage& in, const DisplayOptions& d) {
 }
 
 RgbImage Display(const RenderResult& r, const DisplayOptions& d) {
-  return Resample(FinishImage(Normalize(r), d), d);
+  // As Resample(FinishImage(Normalize(r), d), d), without the render's copy
+  // in doubles (8 MB at 512 x 512) or a copy of an unscaled picture: the
+  // peak memory of a big render is the volume plus the least (issue 5).
+  RgbImage img = r.fixed_point
+                     ? FinishPixels(AccumNormalizer(r.accum), r.accum.width,
+                                    r.accum.height, d)
+                     : FinishImage(r.real, d);
+  if (d.scale == 1 && !d.has_center) return img;
+  return Resample(img, d);
 }
 
 void WriteImage(const RgbImage& img, const std::string& path) {
   CheckImagePath(path, "-o");
   const std::string e = Extension(path);
   if (e == ".exr") {
-    WriteOiio(path, img.width, img.height, 3, OIIO::TypeDesc::HALF,
-              OIIO::TypeDesc::FLOAT, img.data.data());
+    WriteImageFile(path, img.width, img.height, 3, PixelType::kF32, img.data.data(),
+                   PixelType::kHalf);
   } else if (e == ".png") {
     std::vector<uint8_t> px(img.data.size());
     for (size_t i = 0; i < px.size(); ++i) {
       px[i] = static_cast<uint8_t>(std::lround(img.data[i] * 255.0f));
     }
-    WriteOiio(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8,
-              OIIO::TypeDesc::UINT8, px.data());
+    WriteImageFile(path, img.width, img.height, 3, PixelType::kU8, px.data(),
+                   PixelType::kU8);
   } else {
     std::vector<uint16_t> px(img.data.size());
     for (size_t i = 0; i < px.size(); ++i) {
       px[i] = static_cast<uint16_t>(std::lround(img.data[i] * 65535.0f));
     }
-    WriteOiio(path, img.width, img.height, 3, OIIO::TypeDesc::UINT16,
-              OIIO::TypeDesc::UINT16, px.data());
+    WriteImageFile(path, img.width, img.height, 3, PixelType::kU16, px.data(),
+                   PixelType::kU16);
   }
 }
 
@@ -162,30 +179,38 @@ void WriteAccum(const AccumImage& a, const std::string& path) {
     throw Error("--accum-out '" + path +
                 "': use .raw, or .png or .tif for a 16-bit RGBA image");
   }
-  WriteOiio(path, a.width, a.height, 4, OIIO::TypeDesc::UINT16,
-            OIIO::TypeDesc::UINT16, a.data.data());
+  WriteImageFile(path, a.width, a.height, 4, PixelType::kU16, a.data.data(),
+                 PixelType::kU16);
 }
 
 RgbImage ReadImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw FileError(path, "open", "", OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
+  ImageFileReader in(path);
+  const ImageFileInfo& spec = in.info();
   if (spec.width <= 0 || spec.height <= 0 || spec.width > 65536 ||
       spec.height > 65536) {
     throw FileError(path, "size", std::to_string(spec.width) + "x" +
                                       std::to_string(spec.height), "out of range");
   }
-  std::vector<float> all(uint64_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
-    throw FileError(path, "read", "", in->geterror());
+  // Read at most 8192 x 8192 pixels (768 MB of floats) whatever the header says.
+  const uint64_t pixels = uint64_t(spec.width) * uint64_t(spec.height);
+  if (pixels > (uint64_t{1} << 26)) {
+    throw FileError(path, "size", std::to_string(spec.width) + "x" +
+                                      std::to_string(spec.height),
+                    "more than 2^26 pixels");
   }
+  if (spec.channels < 1) {
+    throw FileError(path, "channels", std::to_string(spec.channels), "out of range");
+  }
+  const int channels = std::min(spec.channels, 3);
+  std::vector<float> all(pixels * channels);
+  in.Read(channels, PixelType::kF32, all.data());
   RgbImage img;
   img.width = static_cast<uint32_t>(spec.width);
   img.height = static_cast<uint32_t>(spec.height);
   img.data.resize(uint64_t{img.width} * img.height * 3);
   for (uint64_t i = 0; i < uint64_t{img.width} * img.height; ++i) {
     for (int c = 0; c < 3; ++c) {
-      img.data[3 * i + c] = all[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
+      img.data[3 * i + c] = all[i * channels + std::min(c, channels - 1)];
     }
   }
   return img;

@@ -1,6 +1,7 @@
 // Turning a render into pictures: the finish of the contract (over a
 // background, or the paper's un-premultiply), display scaling and centring,
-// and writing images and raw accumulators through OpenImageIO.
+// and writing images and raw accumulators (PNG with libpng, other formats
+// through the OpenImageIO module of host/image_io.h).
 #ifndef VRC_HOST_IMAGE_H_
 #define VRC_HOST_IMAGE_H_
 
@@ -42,10 +43,12 @@ RgbImage Resample(const RgbImage& in, const DisplayOptions& d);
 
 // Writes PNG (8-bit), TIFF (16-bit) or EXR (float) by extension, atomically.
 void WriteImage(const RgbImage& img, const std::string& path);
-// .raw: headerless little-endian uint16, Cr Cg Cb A a pixel; any other
-// extension: a 16-bit RGBA image through OpenImageIO. Atomic.
+// .raw: headerless little-endian uint16, Cr Cg Cb A a pixel; .png or .tif: a
+// 16-bit RGBA image of the same values (a PNG's alpha is not divided out).
+// Atomic.
 void WriteAccum(const AccumImage& a, const std::string& path);
-// Reads back an image (for tests and `vrc sheet`).
+// Reads back an image (for tests and `vrc sheet`), through the OpenImageIO
+// module: its first three channels (gray repeated), samples as stored.
 RgbImage ReadImage(const std::string& path);
 
 // Checks that an output path's extension is one we can write, before any work.

@@ -1,7 +1,6 @@
-// A stack of 2D grayscale slices (PNG or TIFF, through OpenImageIO): a folder
-// of them in natural name order, or a printf-style pattern of their names.
-#include <OpenImageIO/imageio.h>
-
+// A stack of 2D grayscale slices (PNG or TIFF, read through the OpenImageIO
+// module of host/image_io.h): a folder of them in natural name order, or a
+// printf-style pattern of their names.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "host/error.h"
+#include "host/image_io.h"
 #include "host/import_util.h"
 #include "host/importers.h"
 
@@ -116,33 +116,35 @@ std::vector<std::string> SliceFiles(const std::string& source) {
 
 struct SliceInfo {
   int width, height;
-  OIIO::TypeDesc format;
+  PixelType format;
+  std::string format_name;
 };
 
 SliceInfo Probe(const std::string& file) {
-  auto in = OIIO::ImageInput::open(file);
-  if (!in) {
-    throw FileError(file, "image", "", "cannot read: " + OIIO::geterror());
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels != 1 && spec.nchannels != 2) {
-    throw FileError(file, "channels", std::to_string(spec.nchannels),
+  const ImageFileReader in(file);
+  const ImageFileInfo& spec = in.info();
+  if (spec.channels != 1 && spec.channels != 2) {
+    throw FileError(file, "channels", std::to_string(spec.channels),
                     "slices must be grayscale (1 channel, or gray and alpha)");
   }
   if (spec.depth > 1) {
     throw FileError(file, "depth", std::to_string(spec.depth), "slices must be 2D");
   }
-  return {spec.width, spec.height, spec.format};
+  return {spec.width, spec.height, spec.format, spec.format_name};
 }
 
-SampleType TypeOf(const std::string& file, OIIO::TypeDesc t) {
-  if (t == OIIO::TypeDesc::UINT8) return SampleType::kU8;
-  if (t == OIIO::TypeDesc::INT8) return SampleType::kI8;
-  if (t == OIIO::TypeDesc::UINT16) return SampleType::kU16;
-  if (t == OIIO::TypeDesc::INT16) return SampleType::kI16;
-  if (t == OIIO::TypeDesc::FLOAT || t == OIIO::TypeDesc::HALF) return SampleType::kF32;
-  if (t == OIIO::TypeDesc::DOUBLE) return SampleType::kF64;
-  throw FileError(file, "pixel format", t.c_str(),
+SampleType TypeOf(const std::string& file, const SliceInfo& info) {
+  switch (info.format) {
+    case PixelType::kU8: return SampleType::kU8;
+    case PixelType::kI8: return SampleType::kI8;
+    case PixelType::kU16: return SampleType::kU16;
+    case PixelType::kI16: return SampleType::kI16;
+    case PixelType::kF32:
+    case PixelType::kHalf: return SampleType::kF32;
+    case PixelType::kF64: return SampleType::kF64;
+    default: break;
+  }
+  throw FileError(file, "pixel format", info.format_name,
                   "unsupported (8- and 16-bit integers, half, float, double)");
 }
 
@@ -168,35 +170,33 @@ struct SlicePixels {
 };
 
 SlicePixels ReadSlice(const std::string& file, const SliceInfo& want,
-                              SampleType type) {
-  auto in = OIIO::ImageInput::open(file);
-  if (!in) throw FileError(file, "image", "", "cannot read: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
+                      SampleType type) {
+  ImageFileReader in(file);
+  const ImageFileInfo& spec = in.info();
   if (spec.width != want.width || spec.height != want.height) {
     throw FileError(file, "size",
                     std::to_string(spec.width) + "x" + std::to_string(spec.height),
                     "differs from the first slice's " + std::to_string(want.width) +
                         "x" + std::to_string(want.height));
   }
-  if (spec.format != want.format || (spec.nchannels != 1 && spec.nchannels != 2)) {
+  if (spec.format != want.format || spec.format_name != want.format_name ||
+      (spec.channels != 1 && spec.channels != 2)) {
     throw FileError(file, "pixel format",
-                    std::string(spec.format.c_str()) + " x" + std::to_string(spec.nchannels),
-                    std::string("differs from the first slice's ") + want.format.c_str());
+                    spec.format_name + " x" + std::to_string(spec.channels),
+                    "differs from the first slice's " + want.format_name);
   }
   const size_t n = static_cast<size_t>(want.width) * static_cast<size_t>(want.height);
-  OIIO::TypeDesc as = OIIO::TypeDesc::FLOAT;
+  PixelType as = PixelType::kF32;
   switch (type) {
-    case SampleType::kU8: as = OIIO::TypeDesc::UINT8; break;
-    case SampleType::kI8: as = OIIO::TypeDesc::INT8; break;
-    case SampleType::kU16: as = OIIO::TypeDesc::UINT16; break;
-    case SampleType::kI16: as = OIIO::TypeDesc::INT16; break;
+    case SampleType::kU8: as = PixelType::kU8; break;
+    case SampleType::kI8: as = PixelType::kI8; break;
+    case SampleType::kU16: as = PixelType::kU16; break;
+    case SampleType::kI16: as = PixelType::kI16; break;
     default: break;
   }
   SlicePixels px{type == SampleType::kF64 ? SampleType::kF32 : type,
-                 std::vector<unsigned char>(n * as.size())};
-  if (!in->read_image(0, 0, 0, 1, as, px.raw.data())) {
-    throw FileError(file, "image", "", "cannot read: " + in->geterror());
-  }
+                 std::vector<unsigned char>(n * PixelTypeSize(as))};
+  in.Read(1, as, px.raw.data());
   return px;
 }
 
@@ -205,7 +205,7 @@ SlicePixels ReadSlice(const std::string& file, const SliceInfo& want,
 Volume ImportSlices(const std::string& source, int bits) {
   const std::vector<std::string> files = SliceFiles(source);
   const SliceInfo info = Probe(files[0]);
-  const SampleType type = TypeOf(files[0], info.format);
+  const SampleType type = TypeOf(files[0], info);
   const uint64_t nx = static_cast<uint64_t>(std::max(info.width, 0));
   const uint64_t ny = static_cast<uint64_t>(std::max(info.height, 0));
   Volume::CheckedVoxelCount(nx, ny, files.size(), source);

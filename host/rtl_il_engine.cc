@@ -51,6 +51,20 @@ bool EndsWith(const std::string& s, const std::string& end) {
          s.compare(s.size() - end.size(), end.size(), end) == 0;
 }
 
+sim::Fault ToSimFault(const FaultSpec& f) {
+  sim::Fault s;
+  s.reg = f.reg == 'a'   ? sim::Fault::kA
+          : f.reg == 'r' ? sim::Fault::kR
+          : f.reg == 'g' ? sim::Fault::kG
+                         : sim::Fault::kB;
+  s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip
+           : f.kind == FaultSpec::Kind::kStuck0 ? sim::Fault::kStuck0
+                                                : sim::Fault::kStuck1;
+  s.bit = f.bit;
+  s.sample = f.sample;
+  return s;
+}
+
 struct RowJob {
   const RayGeometry* g = nullptr;
   const uint16_t* vox = nullptr;
@@ -58,6 +72,11 @@ struct RowJob {
   uint32_t stop = 0;  // read A at the check points, stop at A >= stop
   bool check_stop = false;
   AccumImage* out = nullptr;
+  // With a fault: the voxel writes of this render so far (the fault's
+  // sample counter, see FaultSpec), and where its sample went.
+  const FaultSpec* fault = nullptr;
+  FaultReport* report = nullptr;
+  uint64_t* written = nullptr;
 };
 
 // One ray slot of a group: its runs and where it is in them.
@@ -108,6 +127,15 @@ uint64_t RenderGroup(const RowJob& j, PciDriver& drv, uint32_t u0, uint32_t n,
       if (!r.live) continue;
       drv.Write(il::VoxelOf(static_cast<int>(s)),
                 r.ray[step * static_cast<int64_t>(r.i)]);
+      if (j.fault) {
+        if (*j.written == j.fault->sample) {
+          j.report->fired = true;
+          j.report->u = u0 + s;
+          j.report->v = v;
+          j.report->ray_sample = r.i;
+        }
+        ++*j.written;
+      }
       ++sent;
       ++r.i;
       --r.chunk;
@@ -193,11 +221,13 @@ class RtlIlRenderer final : public Renderer {
       throw Error("--trace " + options_.trace_path +
                   ": the interleaved core traces to .fst only");
     }
-    // What only the single engine models: refused, not silently ignored.
-    if (options_.inject) {
-      throw Error("--core interleaved: fault injection is modelled on the "
-                  "single core only");
+    if (options_.inject && (options_.fault.bit < 0 || options_.fault.bit >= bits)) {
+      throw Error("--inject-fault " + FaultSpecString(options_.fault) + ": bit " +
+                  std::to_string(options_.fault.bit) + " outside the " +
+                  std::to_string(bits) + "-bit register (0.." +
+                  std::to_string(bits - 1) + ")");
     }
+    // What only the single engine models: refused, not silently ignored.
     if (options_.trace_window.on) {
       throw Error("--core interleaved: trace windows are for the single core "
                   "only (trace the whole render)");
@@ -214,6 +244,14 @@ class RtlIlRenderer final : public Renderer {
     j.g = &g;
     j.vox = vol.data();
     j.out = &res.accum;
+    FaultReport report_local;
+    uint64_t written = 0;
+    if (options_.inject) {
+      j.fault = &options_.fault;
+      j.report = options_.fault_report ? options_.fault_report : &report_local;
+      *j.report = FaultReport{};
+      j.written = &written;
+    }
     const uint32_t one = p.datapath.One();
     std::unique_ptr<MinMaxBlocks> own_blocks;
     std::unique_ptr<EmptySpace> empty;
@@ -241,7 +279,8 @@ class RtlIlRenderer final : public Renderer {
                       ? p.threads
                       : static_cast<int>(std::thread::hardware_concurrency());
     threads = std::max(1, std::min<int>(threads, static_cast<int>(rows)));
-    if (!options_.trace_path.empty()) threads = 1;  // one waveform
+    // One waveform; a reproducible fault counter.
+    if (!options_.trace_path.empty() || options_.inject) threads = 1;
 
     std::atomic<uint32_t> next{g.v0};
     std::atomic<uint32_t> done{0};
@@ -255,12 +294,19 @@ class RtlIlRenderer final : public Renderer {
           throw Error("rtl: no interleaved model of width " + std::to_string(bits));
         }
         if (!options_.trace_path.empty()) board->OpenTrace(options_.trace_path);
+        sim::Board* raw = board.get();
         BoardDevice dev(std::move(board));
         const uint64_t cycles0 = dev.cycles();  // the reset's
         PciDriver drv(dev);
         ProbeInterleaved(drv, bits);
         drv.UploadTable(map);
         drv.SetRounding(p.datapath.rounding);
+        if (options_.inject) {
+          // Counted from the first voxel of the first ray, as j.written.
+          sim::Fault f = ToSimFault(options_.fault);
+          f.sample += raw->samples();
+          raw->InjectFault(f);
+        }
         std::array<SlotRay, kSlots> slots;
         uint64_t my_sent = 0;
         for (;;) {
@@ -272,6 +318,7 @@ class RtlIlRenderer final : public Renderer {
             p.progress(static_cast<double>(d) / rows);
           }
         }
+        if (j.report && raw->fault_fired()) j.report->cycle = raw->fault_cycle();
         dev.board().CloseTrace();
         sent += my_sent;
         writes += drv.bus_writes();

@@ -3,6 +3,9 @@
 // a row in flight at once, one voxel write a slot in turn. Chosen by
 // RtlOptions::core == "interleaved" (vrc render --engine rtl --core
 // interleaved); its results are those of the software engine, bit for bit.
+// RtlOptions::inject strikes the register file slot of the fault's sample
+// (sim/board_il_impl.h) and fills RtlOptions::fault_report as the single
+// engine does; a trace window is refused (trace the whole render).
 #ifndef VRC_HOST_RTL_IL_ENGINE_H_
 #define VRC_HOST_RTL_IL_ENGINE_H_
 

@@ -13,7 +13,7 @@ module vrc_color_acc #(
   output logic [AccWidth-1:0] acc_o,
   output logic                sat_o      // this sample clamped at 2^B - 1
 );
-  logic [AccWidth-1:0] acc_d, acc_q;
+  logic [AccWidth-1:0] acc_q;
   logic [AccWidth+7:0] half, prod;
   logic [AccWidth-1:0] inc;
   logic [AccWidth:0]   sum;
@@ -29,20 +29,14 @@ module vrc_color_acc #(
   assign sat_o = en_i & sat;
   assign clamped = sat ? {AccWidth{1'b1}} : sum[AccWidth-1:0];
 
-  always_comb begin
-    acc_d = acc_q;
-    if (clear_i) begin
-      acc_d = '0;
-    end else if (en_i) begin
-      acc_d = clamped;
-    end
-  end
-
+  // Clear and enable in the register itself, as in vrc_opacity_acc.
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       acc_q <= '0;
-    end else begin
-      acc_q <= acc_d;
+    end else if (clear_i) begin
+      acc_q <= '0;
+    end else if (en_i) begin
+      acc_q <= clamped;
     end
   end
 

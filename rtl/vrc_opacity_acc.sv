@@ -16,7 +16,7 @@ module vrc_opacity_acc #(
   // Opacity 1.0: the paper's 128 carried with AccWidth - 8 fraction bits.
   localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
 
-  logic [AccWidth-1:0] acc_d, acc_q;
+  logic [AccWidth-1:0] acc_q;
   logic [AccWidth-1:0] t;
   logic [AccWidth+7:0] half, prod;
   logic [AccWidth:0]   sum;
@@ -30,20 +30,16 @@ module vrc_opacity_acc #(
   assign sum  = {1'b0, acc_q} + {1'b0, weight_o};
   assign acc_sum = sum[AccWidth-1:0];
 
-  always_comb begin
-    acc_d = acc_q;
-    if (clear_i) begin
-      acc_d = '0;
-    end else if (en_i) begin
-      acc_d = acc_sum;
-    end
-  end
-
+  // Clear and enable act in the register itself, so that no logic between
+  // the bus inputs and the flip-flop's D pin (the Verilated model settles
+  // the arithmetic once a clock, not again for every bus input change).
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       acc_q <= '0;
-    end else begin
-      acc_q <= acc_d;
+    end else if (clear_i) begin
+      acc_q <= '0;
+    end else if (en_i) begin
+      acc_q <= acc_sum;
     end
   end
 

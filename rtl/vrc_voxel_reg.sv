@@ -13,16 +13,7 @@ module vrc_voxel_reg (
 );
   logic [15:0] voxel_q;
   logic        valid_q;
-  logic [31:0] count_d, count_q;
-
-  always_comb begin
-    count_d = count_q;
-    if (clear_i) begin
-      count_d = '0;
-    end else if (we_i) begin
-      count_d = count_q + 32'd1;
-    end
-  end
+  logic [31:0] count_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -34,7 +25,11 @@ module vrc_voxel_reg (
         voxel_q <= voxel_i;
       end
       valid_q <= we_i;
-      count_q <= count_d;
+      if (clear_i) begin
+        count_q <= '0;
+      end else if (we_i) begin
+        count_q <= count_q + 32'd1;
+      end
     end
   end
 

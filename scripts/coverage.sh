@@ -11,8 +11,15 @@
 # cover_points}) and BUILD/coverage/annotated/ (sources with counts; lines
 # under the threshold are marked %000000).
 #
+# The ray-interleaved core (rtl/il/) gets the same: vrc_top_il verilated
+# with coverage around coverage_main.cc built with -DVRC_COV_IL=1, replaying
+# the interleaved vectors (gen_vectors --slots 16) over the slot pages, with
+# the same 95 % line threshold and cover points, into BUILD/coverage/il/
+# (coverage.json, annotated/).
+#
 # Usage: scripts/coverage.sh [BUILD]       (default build)
-# Env:   VRC_COV_WIDTHS (default 8 12 16), VRC_COV_RAYS (default 300), VRC_SEED
+# Env:   VRC_COV_WIDTHS (default 8 12 16), VRC_COV_RAYS (default 300), VRC_SEED,
+#        VRC_COV_CORES (default "single interleaved")
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,6 +28,7 @@ out="$build/coverage"
 widths="${VRC_COV_WIDTHS:-8 12 16}"
 rays="${VRC_COV_RAYS:-300}"
 seed="${VRC_SEED:-$(date +%s)}"
+cores="${VRC_COV_CORES:-single interleaved}"
 mkdir -p "$out"
 
 for tool in verilator verilator_coverage python3; do
@@ -37,18 +45,37 @@ if [ ! -x "$gen" ]; then
 fi
 
 rtl="$root/rtl"
-mapfile -t files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/vrc_files.f" | sed "s|^|$rtl/|")
+mapfile -t core_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/vrc_files.f" | sed "s|^|$rtl/|")
+mapfile -t il_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/il/vrc_il_files.f" | sed "s|^|$rtl/il/|")
+single_out="$out"
+status=0
 
-echo "coverage: seed $seed (replay with VRC_SEED=$seed), widths $widths"
+# One core: $1 single or interleaved. Each writes its own folder; a core
+# below the threshold fails the run, after the other core has run too.
+run_core() {
+core="$1"
+if [ "$core" = interleaved ]; then
+  out="$single_out/il"; top=vrc_top_il; files=("${core_files[@]}" "${il_files[@]}")
+  gen_args=(--slots 16); cflags="-DVRC_COV_IL=1"
+else
+  out="$single_out"; top=vrc_top; files=("${core_files[@]}"); gen_args=(); cflags=""
+fi
+mkdir -p "$out"
+if [ "$core" = single ]; then
+  echo "coverage: seed $seed (replay with VRC_SEED=$seed), widths $widths"
+else
+  echo "coverage ($core core): seed $seed (replay with VRC_SEED=$seed), widths $widths"
+fi
 dats=()
 points=()
 for w in $widths; do
   obj="$out/obj_b$w"
-  VRC_SEED="$seed" "$gen" --bits "$w" --rays "$rays" -o "$out/vectors_b$w.txt" 2> "$out/gen_b$w.log" || {
+  VRC_SEED="$seed" "$gen" --bits "$w" --rays "$rays" "${gen_args[@]}" -o "$out/vectors_b$w.txt" \
+    2> "$out/gen_b$w.log" || {
     cat "$out/gen_b$w.log" >&2; exit 1; }
   if ! nice -n 10 verilator --cc --exe --build -j 2 -O1 --coverage-line --coverage-toggle \
-       --assert +define+VRC_ASSERT -GAccWidth="$w" --top-module vrc_top --prefix Vcov \
-       -Mdir "$obj" -CFLAGS "-DVRC_COV_BITS=$w -O1" -o coverage_model \
+       --assert +define+VRC_ASSERT -GAccWidth="$w" --top-module "$top" --prefix Vcov \
+       -Mdir "$obj" -CFLAGS "-DVRC_COV_BITS=$w -O1 $cflags" -o coverage_model \
        "$rtl/vrc.vlt" "${files[@]}" "$root/tests/cross_sim/coverage_main.cc" \
        > "$out/build_b$w.log" 2>&1; then
     tail -n 30 "$out/build_b$w.log" >&2
@@ -64,7 +91,7 @@ rm -rf "$out/annotated"
 verilator_coverage --annotate "$out/annotated" --annotate-all --annotate-min 1 "$out/merged.dat" \
   > "$out/annotate.log" 2>&1
 
-python3 - "$out" "$rtl" "${points[@]}" <<'PY'
+python3 - "$out" "$rtl" "${points[@]}" <<'PY' || status=1
 import json, os, sys, tempfile
 out, rtl, point_files = sys.argv[1], os.path.realpath(sys.argv[2]), sys.argv[3:]
 
@@ -148,3 +175,12 @@ if line_p < 95.0 or bad:
           file=sys.stderr)
     sys.exit(1)
 PY
+}
+
+for core in $cores; do
+  case "$core" in
+    single|interleaved) run_core "$core" ;;
+    *) echo "coverage: VRC_COV_CORES: unknown core '$core' (single, interleaved)" >&2; exit 2 ;;
+  esac
+done
+exit "$status"

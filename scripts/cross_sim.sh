@@ -7,9 +7,17 @@
 # at the first mismatch, naming its sample index. The RTL's VRC_ASSERT
 # assertions are compiled in.
 #
+# The ray-interleaved core (rtl/il/) gets the same: gen_vectors --slots 16
+# writes groups of rays interleaved over the 16 ray slots, replayed into
+# vrc_top_il over its bus (tests/cross_sim/vrc_top_il_tb.sv: per-slot voxel
+# pages, slot clears, every read-back path) and straight into
+# vrc_datapath_il (vrc_datapath_il_tb.sv); both check every sample as it is
+# written back into the register file.
+#
 # Usage: scripts/cross_sim.sh [--quick] GEN_VECTORS OUT_DIR
 # Env:   VRC_XSIM_WIDTHS  widths   (default 8 .. 16; quick: 8 12 16)
 #        VRC_XSIM_RAYS    rays per width (default 400; quick: 150)
+#        VRC_XSIM_CORES   cores (default "single interleaved")
 #        VRC_SEED         the vectors' seed (default: the time; printed)
 set -euo pipefail
 
@@ -31,6 +39,8 @@ else
   rays="${VRC_XSIM_RAYS:-400}"
 fi
 seed="${VRC_SEED:-$(date +%s)}"
+cores="${VRC_XSIM_CORES:-single interleaved}"
+il_slots=16  # vrc_top_il's default SlotBits = 4
 
 for tool in iverilog vvp; do
   if ! command -v "$tool" >/dev/null 2>&1; then
@@ -46,50 +56,70 @@ fi
 rtl="$root/rtl"
 mapfile -t top_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/vrc_files.f" | sed "s|^|$rtl/|")
 dp_files=("$rtl/vrc_opacity_acc.sv" "$rtl/vrc_color_acc.sv" "$rtl/vrc_datapath.sv")
+mapfile -t il_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/il/vrc_il_files.f" | sed "s|^|$rtl/il/|")
+top_il_files=("${top_files[@]}" "${il_files[@]}")
+dp_il_files=("$rtl/il/vrc_il_mul.sv" "$rtl/il/vrc_datapath_il.sv")
 
 echo "cross-sim: seed $seed (replay with VRC_SEED=$seed), widths $widths"
 failures=0
 summary=()
 total=0
-for w in $widths; do
-  vec="$out/vectors_b$w.txt"
-  if ! VRC_SEED="$seed" "$gen" --bits "$w" --rays "$rays" -o "$vec" 2> "$out/gen_b$w.log"; then
-    cat "$out/gen_b$w.log" >&2
-    failures=$((failures + 1))
-    continue
-  fi
-  for tb in top datapath; do
-    if [ "$tb" = top ]; then files=("${top_files[@]}"); else files=("${dp_files[@]}"); fi
-    vvp_file="$out/${tb}_b$w.vvp"
-    log="$out/${tb}_b$w.log"
-    # The RTL's assertions sit in always_ff blocks, where Icarus notes that
-    # $error is not synthesizable; that note alone is filtered out.
-    if ! iverilog -g2012 -DVRC_ASSERT -P "vrc_${tb}_tb.AccWidth=$w" -s "vrc_${tb}_tb" \
-         -o "$vvp_file" "${files[@]}" "$root/tests/cross_sim/vrc_${tb}_tb.sv" \
-         > "$out/${tb}_b$w.compile.log" 2>&1; then
-      cat "$out/${tb}_b$w.compile.log" >&2
-      summary+=("B=$w $tb: COMPILE FAILED")
+for core in $cores; do
+  case "$core" in
+    single) sfx=""; slots_arg=(); tbs="top datapath" ;;
+    interleaved) sfx="_il"; slots_arg=(--slots "$il_slots"); tbs="top_il datapath_il" ;;
+    *) echo "cross-sim: VRC_XSIM_CORES: unknown core '$core' (single, interleaved)" >&2; exit 2 ;;
+  esac
+  for w in $widths; do
+    vec="$out/vectors${sfx}_b$w.txt"
+    if ! VRC_SEED="$seed" "$gen" --bits "$w" --rays "$rays" "${slots_arg[@]}" -o "$vec" \
+         2> "$out/gen${sfx}_b$w.log"; then
+      cat "$out/gen${sfx}_b$w.log" >&2
       failures=$((failures + 1))
       continue
     fi
-    grep -v 'cannot be synthesized in an always_ff process' "$out/${tb}_b$w.compile.log" >&2 || true
-    start=$(date +%s)
-    rc=0
-    nice -n 10 vvp -n "$vvp_file" "+vectors=$vec" > "$log" 2>&1 || rc=$?
-    secs=$(( $(date +%s) - start ))
-    result="$(grep -E 'samples agree' "$log" || true)"
-    if [ "$rc" -ne 0 ] || [ -z "$result" ] || grep -qE 'MISMATCH|FATAL|ERROR|Error' "$log"; then
-      summary+=("B=$w $tb: FAILED (${secs}s): $(grep -m1 -E 'MISMATCH|FATAL|ERROR|Error' "$log" || tail -n 1 "$log")")
-      sed 's/^/    /' "$log" | tail -n 8 >&2
-      failures=$((failures + 1))
-    else
-      summary+=("$result (${secs}s)")
-      if [ "$tb" = top ]; then
-        total=$((total + $(echo "$result" | sed -E 's/.*: ([0-9]+) samples agree.*/\1/')))
+    for tb in $tbs; do
+      case "$tb" in
+        top) files=("${top_files[@]}") ;;
+        datapath) files=("${dp_files[@]}") ;;
+        top_il) files=("${top_il_files[@]}") ;;
+        datapath_il) files=("${dp_il_files[@]}") ;;
+      esac
+      vvp_file="$out/${tb}_b$w.vvp"
+      log="$out/${tb}_b$w.log"
+      # The RTL's assertions sit in always_ff blocks, where Icarus notes that
+      # $error is not synthesizable; that note alone is filtered out.
+      if ! iverilog -g2012 -DVRC_ASSERT -P "vrc_${tb}_tb.AccWidth=$w" -s "vrc_${tb}_tb" \
+           -o "$vvp_file" "${files[@]}" "$root/tests/cross_sim/vrc_${tb}_tb.sv" \
+           > "$out/${tb}_b$w.compile.log" 2>&1; then
+        cat "$out/${tb}_b$w.compile.log" >&2
+        summary+=("B=$w $tb: COMPILE FAILED")
+        failures=$((failures + 1))
+        continue
       fi
-    fi
+      # Icarus also says it reads a constant select in an always_comb as the
+      # whole vector (the sensitivity only); that note is filtered too.
+      grep -v -e 'cannot be synthesized in an always_ff process' \
+        -e 'constant selects in always_\* processes are not currently supported' \
+        "$out/${tb}_b$w.compile.log" >&2 || true
+      start=$(date +%s)
+      rc=0
+      nice -n 10 vvp -n "$vvp_file" "+vectors=$vec" > "$log" 2>&1 || rc=$?
+      secs=$(( $(date +%s) - start ))
+      result="$(grep -E 'samples agree' "$log" || true)"
+      if [ "$rc" -ne 0 ] || [ -z "$result" ] || grep -qE 'MISMATCH|FATAL|ERROR|Error' "$log"; then
+        summary+=("B=$w $tb: FAILED (${secs}s): $(grep -m1 -E 'MISMATCH|FATAL|ERROR|Error' "$log" || tail -n 1 "$log")")
+        sed 's/^/    /' "$log" | tail -n 8 >&2
+        failures=$((failures + 1))
+      else
+        summary+=("$result (${secs}s)")
+        if [ "$tb" = top ] || [ "$tb" = top_il ]; then
+          total=$((total + $(echo "$result" | sed -E 's/.*: ([0-9]+) samples agree.*/\1/')))
+        fi
+      fi
+    done
+    summary+=("  vectors: $(tail -n 1 "$out/gen${sfx}_b$w.log" | sed 's/^gen_vectors: //')")
   done
-  summary+=("  vectors: $(tail -n 1 "$out/gen_b$w.log" | sed 's/^gen_vectors: //')")
 done
 
 echo "cross-sim summary (vectors and logs in $out):"
@@ -98,4 +128,4 @@ if [ "$failures" -ne 0 ]; then
   echo "cross-sim: $failures run(s) FAILED (seed $seed)" >&2
   exit 1
 fi
-echo "cross-sim: Icarus agrees with the C++ model on all $total samples through the bus (seed $seed)"
+echo "cross-sim: Icarus agrees with the C++ model on all $total samples through the bus (seed $seed; cores: $cores)"

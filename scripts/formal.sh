@@ -7,6 +7,18 @@
 # time when its induction succeeds; BMC alone says "no failure within DEPTH
 # clocks of reset". The cover run shows the corners are reachable.
 #
+# The ray-interleaved core (rtl/il/) is proved the same way, its properties
+# included into its modules under `ifdef VRC_FORMAL_IL (they name pipeline
+# registers and the register file): MUL, tests/formal/vrc_il_mul_props.svh,
+# that the pipelined multiplier is x * y + 64 round three clocks later (its
+# adder tree's invariants make it 1-inductive; BMC of the reset state is
+# the base); DATAPATH, tests/formal/vrc_datapath_il_props.svh, every slot's
+# contract invariants, write-back, independence and bookkeeping, with the
+# multipliers replaced by tests/formal/vrc_il_mul_spec.sv (equal to them by
+# MUL), BMC from reset past the first write-backs and 4-induction; COVER.
+# MULX checks the multiplier exhaustively (every operand, Verilator,
+# tests/formal/vrc_il_mul_exhaustive.cc) at the widths MUL leaves to it.
+#
 # Usage: scripts/formal.sh [--quick] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
@@ -17,6 +29,15 @@
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
 #        VRC_FORMAL_TIMEOUT  seconds a solver run may take (default 900; quick 240)
+#        VRC_FORMAL_CORES    cores (default "single interleaved")
+#        VRC_FORMAL_IL_CONFIGS    interleaved datapaths as B:SLOTBITS (default
+#                            "8:1 8:2 12:1", quick "8:1"): the properties are
+#                            written for any slot count; 2 and 4 slots keep z3 fast
+#        VRC_FORMAL_IL_MUL_WIDTHS multiplier widths (default 8 12; quick 8): z3
+#                            takes seconds at 8, minutes at 12, more at 16
+#        VRC_FORMAL_IL_BMC   interleaved BMC depth (default 12; quick 6)
+#        VRC_FORMAL_IL_MULX_WIDTHS  multiplier widths checked exhaustively
+#                            (default 9 10 11 13 14 15 16; quick none)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -44,6 +65,20 @@ else
 fi
 trunc_max="${VRC_FORMAL_TRUNC_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
+cores="${VRC_FORMAL_CORES:-single interleaved}"
+if [ "$quick" = 1 ]; then
+  il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1}"
+  il_mul_widths="${VRC_FORMAL_IL_MUL_WIDTHS:-8}"
+  il_bmc="${VRC_FORMAL_IL_BMC:-6}"
+  il_mulx_widths="${VRC_FORMAL_IL_MULX_WIDTHS:-}"
+else
+  il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1 8:2 12:1}"
+  il_mul_widths="${VRC_FORMAL_IL_MUL_WIDTHS:-8 12}"
+  il_bmc="${VRC_FORMAL_IL_BMC:-12}"
+  il_mulx_widths="${VRC_FORMAL_IL_MULX_WIDTHS:-9 10 11 13 14 15 16}"
+fi
+il_ind=4           # the multiplier specification's three registers, and one
+il_cover_depth=13  # the first write-back is ten clocks after reset
 
 for tool in yosys yosys-smtbmc z3; do
   if ! command -v "$tool" >/dev/null 2>&1; then
@@ -101,7 +136,10 @@ smtbmc() {
 
 failures=0
 summary=()
+case " $cores " in *" single "*) run_single=1 ;; *) run_single=0 ;; esac
+case " $cores " in *" interleaved "*) run_il=1 ;; *) run_il=0 ;; esac
 for w in $widths; do
+  [ "$run_single" = 1 ] || break
   for group in $groups COVER; do
     [ "$group" = TRUNC ] && [ "$w" -gt "$trunc_max" ] && continue
     depth="$bmc"
@@ -125,12 +163,110 @@ for w in $widths; do
   done
 done
 
+
+# The interleaved core: Yosys writes $out/il_<group>_b<w>[_s<slotbits>].smt2.
+il_rtl="$rtl/il"
+il_formal="$root/tests/formal"
+il_describe() {
+  case "$1" in
+    MUL)      echo "M1 vrc_il_mul: prod == x * y + 64 round three clocks later; M2 its adder tree" ;;
+    MULX)     echo "M1 for every operand, by exhaustive simulation (Verilator)" ;;
+    DATAPATH) echo "I1-I7 every slot: A <= ONE, t in 0..ONE, w <= t, write-back == contract, no wrap, clamp and flag, slots independent, busy bookkeeping, read port" ;;
+    COVER)    echo "covers: a slot reaches ONE, opacity 1 counts, both roundings retire, two slots in flight" ;;
+  esac
+}
+il_write_smt2() {
+  local name="$1" top="$2" define="$3"; shift 3
+  yosys -q -l "$out/$name.yosys.log" -p "
+    read_verilog -sv -formal -DVRC_FORMAL_IL $define -I$il_formal $*;
+    hierarchy -check -top $top $chparams;
+    prep -flatten -top $top;
+    memory_map; opt_clean;
+    async2sync; wreduce; opt_clean; opt_merge; opt_expr; opt_merge; opt_clean;
+    dffunmap;
+    write_smt2 -wires $out/$name.smt2" > /dev/null
+}
+il_summary=()
+if [ "$run_il" = 1 ]; then
+  for w in $il_mul_widths; do
+    name="il_MUL_b$w"
+    chparams="-chparam AccWidth $w"
+    il_write_smt2 "$name" vrc_il_mul "" "$il_rtl/vrc_il_mul.sv"
+    read -r bst bsecs < <(smtbmc "$out/$name.bmc.log" -t 1 "$out/$name.smt2")
+    read -r ist isecs < <(smtbmc "$out/$name.ind.log" -i -t 1 "$out/$name.smt2")
+    line="$(printf 'B=%-2s      %-8s BMC depth %-3s %-7s %4ss  induction k=%-2s %-7s %4ss' \
+      "$w" MUL 1 "$bst" "$bsecs" 1 "$ist" "$isecs")"
+    [ "$bst" = PASS ] || failures=$((failures + 1))
+    [ "$ist" = PASS ] || failures=$((failures + 1))
+    echo "  interleaved $line   $(il_describe MUL)"
+    il_summary+=("$line")
+  done
+  for w in $il_mulx_widths; do
+    name="il_MULX_b$w"
+    start=$(date +%s)
+    st=FAIL
+    if nice -n 10 verilator --cc --exe --build -j 2 -O3 -GAccWidth="$w" --top-module vrc_il_mul \
+         --prefix Vmul -Mdir "$out/$name.obj" -CFLAGS "-DVRC_MUL_BITS=$w -O2" -o mulx \
+         "$rtl/vrc.vlt" "$il_rtl/vrc_il_mul.sv" "$il_formal/vrc_il_mul_exhaustive.cc" \
+         > "$out/$name.build.log" 2>&1 &&
+       "$out/$name.obj/mulx" > "$out/$name.log" 2>&1; then
+      st=PASS
+    fi
+    line="$(printf 'B=%-2s      %-8s exhaustive    %-7s %4ss' "$w" MULX "$st" "$(( $(date +%s) - start ))")"
+    [ "$st" = PASS ] || failures=$((failures + 1))
+    echo "  interleaved $line   $(il_describe MULX)"
+    il_summary+=("$line")
+  done
+  for cfg in $il_configs; do
+    w="${cfg%%:*}" sb="${cfg##*:}"
+    chparams="-chparam AccWidth $w -chparam SlotBits $sb"
+    for group in DATAPATH COVER; do
+      name="il_${group}_b${w}_s$sb"
+      define=""
+      [ "$group" = COVER ] && define="-DVRC_COVER"
+      il_write_smt2 "$name" vrc_datapath_il "$define" \
+        "$il_formal/vrc_il_mul_spec.sv" "$il_rtl/vrc_datapath_il.sv"
+      # --unroll: z3 stalls on the register file's slot-indexed selects
+      # without it.
+      if [ "$group" = COVER ]; then
+        read -r st secs < <(smtbmc "$out/$name.cover.log" --unroll -c -t "$il_cover_depth" \
+          "$out/$name.smt2")
+        line="$(printf 'B=%-2s S=%-2s %-8s cover depth %-3s %-7s %4ss' "$w" "$((1 << sb))" \
+          "$group" "$il_cover_depth" "$st" "$secs")"
+        [ "$st" = PASS ] || failures=$((failures + 1))
+      else
+        read -r bst bsecs < <(smtbmc "$out/$name.bmc.log" --unroll -t "$il_bmc" "$out/$name.smt2")
+        read -r ist isecs < <(smtbmc "$out/$name.ind.log" --unroll -i -t "$il_ind" \
+          "$out/$name.smt2")
+        line="$(printf 'B=%-2s S=%-2s %-8s BMC depth %-3s %-7s %4ss  induction k=%-2s %-7s %4ss' \
+          "$w" "$((1 << sb))" "$group" "$il_bmc" "$bst" "$bsecs" "$il_ind" "$ist" "$isecs")"
+        [ "$bst" = PASS ] || failures=$((failures + 1))
+        [ "$ist" = PASS ] || failures=$((failures + 1))
+      fi
+      echo "  interleaved $line   $(il_describe "$group")"
+      il_summary+=("$line")
+    done
+  done
+fi
+
 echo
 echo "formal summary (logs and SMT2 in $out):"
-for g in $groups COVER; do echo "  $g: $(describe "$g")"; done
-printf '  %s\n' "${summary[@]}"
+if [ "$run_single" = 1 ]; then
+  for g in $groups COVER; do echo "  $g: $(describe "$g")"; done
+  printf '  %s\n' "${summary[@]}"
+fi
+if [ "$run_il" = 1 ]; then
+  echo "  interleaved core (S = ray slots):"
+  for g in MUL MULX DATAPATH COVER; do echo "    $g: $(il_describe "$g")"; done
+  printf '    %s\n' "${il_summary[@]}"
+fi
 if [ "$failures" -ne 0 ]; then
   echo "formal: $failures run(s) did not pass (see the .log files; a FAIL log names the assertion)" >&2
   exit 1
 fi
-echo "formal: all properties proved (BMC and induction) at B = $(echo $widths | tr ' ' ',')"
+if [ "$run_single" = 1 ]; then
+  echo "formal: all properties proved (BMC and induction) at B = $(echo $widths | tr ' ' ',')"
+fi
+if [ "$run_il" = 1 ]; then
+  echo "formal: interleaved core proved (BMC and induction): multiplier at B = $(echo $il_mul_widths | tr ' ' ',')$([ -n "$il_mulx_widths" ] && echo " (exhaustively at $(echo $il_mulx_widths | tr ' ' ','))"), datapath at B:slots = $(for c in $il_configs; do printf '%s:%s ' "${c%%:*}" $((1 << ${c##*:})); done)"
+fi

@@ -7,7 +7,9 @@
 #
 # Environment:
 #   FPGA_OUT    output folder (build/fpga)
-#   FPGA_SEED   nextpnr placement seed (1), fixed for repeatable results
+#   FPGA_SEED   nextpnr placement seed (4), fixed for repeatable results: of
+#               seeds 1 .. 12, 4 gives every interleaved core 7.7 % or more
+#               at 100 MHz (1 only 1.3 to 2.3 %; docs/FPGA.md)
 #   FPGA_CORES  the cores to build, KIND:B, KIND single or interleaved
 #               ("single:8 single:12 single:16 interleaved:8 interleaved:12
 #               interleaved:16")
@@ -18,7 +20,7 @@ set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out=${FPGA_OUT:-$repo/build/fpga}
-seed=${FPGA_SEED:-1}
+seed=${FPGA_SEED:-4}
 cores=${FPGA_CORES:-"single:8 single:12 single:16 interleaved:8 interleaved:12 interleaved:16"}
 single_mhz=${FPGA_SINGLE_MHZ:-30}
 il_mhz=${FPGA_INTERLEAVED_MHZ:-100}

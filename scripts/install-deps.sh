@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git ccache
   verilator yosys iverilog
   libsystemc-dev
-  libopenimageio-dev openimageio-tools
+  libopenimageio-dev openimageio-tools libpng-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev
   gnuplot-nox

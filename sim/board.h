@@ -47,6 +47,12 @@ class Board {
   // virtual call per clock.
   virtual void WriteVoxels(uint32_t addr, const uint16_t* voxels, size_t n,
                            ptrdiff_t stride) = 0;
+  // Whether WriteVoxels may step the model once a clock (the rising edge
+  // alone) once the bus has shown ready for the address; on by default. Off,
+  // every clock is a falling and a rising edge, as Write and Read are; the
+  // two give the same cycles and accumulators (tests/sim), and a trace
+  // always takes the second.
+  virtual void SetOneEvalPerClock(bool on) = 0;
   // Clock cycles since construction.
   virtual uint64_t cycles() const = 0;
 

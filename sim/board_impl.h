@@ -17,6 +17,16 @@
 
 namespace vrc::sim {
 
+// Whether a Verilated root keeps the clock's previous value where its edge
+// detection looks (Verilator 5: __Vtrigrprev__TOP__clk_i). With it a clock
+// can be a rising edge alone: one eval instead of two. Without it (another
+// Verilator), the board falls back to two evals a clock.
+template <class Root, class = void>
+struct HasClockPrev : std::false_type {};
+template <class Root>
+struct HasClockPrev<Root, std::void_t<decltype(std::declval<Root&>().__Vtrigrprev__TOP__clk_i)>>
+    : std::true_type {};
+
 // Access::Reg(model, reg) is the accumulator register `reg` of the model.
 template <class Model, class Access>
 class BoardImpl final : public Board {
@@ -41,11 +51,20 @@ class BoardImpl final : public Board {
   ~BoardImpl() override {
     CloseTrace();
     top_->final();
+    // Verilator unregisters the model's scopes from the calling thread's
+    // context, which is whichever context was made or attached last: with
+    // several boards alive that may be one already gone. Attach ours for
+    // the teardown, then leave the thread on the default context rather
+    // than on one about to be freed.
+    Verilated::threadContextp(ctx_.get());
+    top_.reset();
+    Verilated::threadContextp(Verilated::defaultContextp());
   }
 
   int bits() const override { return bits_; }
 
   void Reset() override {
+    Attach();
     top_->rst_ni = 0;
     Tick();
     Tick();
@@ -54,6 +73,7 @@ class BoardImpl final : public Board {
   }
 
   void Write(uint32_t addr, uint32_t data) override {
+    Attach();
     top_->bus_addr_i = addr;
     top_->bus_wdata_i = data;
     top_->bus_we_i = 1;
@@ -67,6 +87,7 @@ class BoardImpl final : public Board {
   }
 
   uint32_t Read(uint32_t addr) override {
+    Attach();
     top_->bus_addr_i = addr;
     top_->bus_re_i = 1;
     uint32_t data = 0;
@@ -81,12 +102,15 @@ class BoardImpl final : public Board {
 
   void WriteVoxels(uint32_t addr, const uint16_t* voxels, size_t n,
                    ptrdiff_t stride) override {
+    Attach();
     if (tfp_) {
       WriteVoxelsLoop<true>(addr, voxels, n, stride);
     } else {
       WriteVoxelsLoop<false>(addr, voxels, n, stride);
     }
   }
+
+  void SetOneEvalPerClock(bool on) override { one_eval_ = on; }
 
   uint64_t cycles() const override { return cycles_; }
 
@@ -152,6 +176,12 @@ class BoardImpl final : public Board {
   // A voxel write is composited at the second rising edge after the one
   // that accepted it.
   static constexpr int kCompositeDelay = 2;
+
+  // Verilator's $stop (a failed assertion) counts against, and its scopes
+  // live in, the calling thread's context, not the model's own: make ours
+  // the thread's before stepping the model, so that a fault's error limit
+  // and the scopes are this board's whatever other boards the thread holds.
+  void Attach() { Verilated::threadContextp(ctx_.get()); }
 
   // A voxel write was accepted at the rising edge just done.
   void Accepted() {
@@ -235,18 +265,48 @@ class BoardImpl final : public Board {
 
   void Tick() { Cycle(); }
 
+  // A rising edge alone: the model's clock was high and is taken as low
+  // since the last eval, so this eval sees 0 -> 1. It first settles the
+  // logic on the new inputs (Verilator evaluates the input-combinational
+  // logic before the edge), so the flip-flops take what they would after a
+  // falling-edge eval. Only for the voxel loop without a trace.
+  void RisingEdgeAlone() {
+    if constexpr (HasClockPrev<std::remove_reference_t<decltype(*top_->rootp)>>::value) {
+      top_->rootp->__Vtrigrprev__TOP__clk_i = 0;
+      top_->clk_i = 1;
+      top_->eval();
+      ServiceSram();
+      ++cycles_;
+      if (armed_) FaultTick();
+    } else {
+      CycleT<false>(nullptr);
+    }
+  }
+
+  // The voxels of a ray, one write a clock while ready. The first write
+  // takes a whole clock (ready seen before the edge). After an edge the
+  // model's ready is settled for the same address and strobes, and the bus
+  // interface's ready does not depend on the write data (docs/REGISTERS.md),
+  // so while it reads 1 the next write is a rising edge alone; when it reads
+  // 0 the write waits out whole clocks as any other.
   template <bool kTrace>
   void WriteVoxelsLoop(uint32_t addr, const uint16_t* voxels, size_t n,
                        ptrdiff_t stride) {
     top_->bus_addr_i = addr;
     top_->bus_we_i = 1;
+    bool ready_next = false;
     for (size_t i = 0; i < n; ++i, voxels += stride) {
       top_->bus_wdata_i = *voxels;
-      int waited = 0;
-      while (!CycleT<kTrace>(nullptr)) {
-        if (++waited > kTimeoutCycles) Hang("voxel write", addr);
+      if (!kTrace && one_eval_ && ready_next) {
+        RisingEdgeAlone();
+      } else {
+        int waited = 0;
+        while (!CycleT<kTrace>(nullptr)) {
+          if (++waited > kTimeoutCycles) Hang("voxel write", addr);
+        }
       }
       Accepted();
+      ready_next = top_->bus_ready_o;
     }
     top_->bus_we_i = 0;
   }
@@ -266,6 +326,7 @@ class BoardImpl final : public Board {
   uint64_t cycles_ = 0;
   uint64_t samples_ = 0;
   bool gate_ = true;
+  bool one_eval_ = true;
   Fault fault_;
   bool armed_ = false, fired_ = false;
   int countdown_ = 0;

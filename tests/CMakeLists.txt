@@ -27,10 +27,13 @@ vrc_test(host_tests
 vrc_test(cli_render_tests SOURCES host/cli_render_test.cc LIBS vrc_host)
 vrc_test(map_tests
   SOURCES host/map_table_test.cc host/histogram_test.cc host/plot_test.cc
-  LIBS vrc_host)
-vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host)
+  LIBS vrc_host PkgConfig::OIIO)
+vrc_test(cli_map_tests SOURCES host/cli_map_test.cc LIBS vrc_host PkgConfig::OIIO)
+# Image files: PNG by libpng, the OpenImageIO module (issue 5).
+vrc_test(image_tests SOURCES host/image_test.cc LIBS vrc_host PkgConfig::OIIO)
 # Generated volumes, importers and their hostile inputs (issues 2, 3).
-vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc LIBS vrc_host
+vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc
+         LIBS vrc_host PkgConfig::OIIO
          LABELS io)  # a label: with none, gtest_discover_tests drops ENVIRONMENT
 vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
 # A short libFuzzer run of every file parser (`make fuzz` runs them longer).
@@ -45,6 +48,17 @@ vrc_test(perf_tests
 # The same skip checks through the scalar engine (machines without AVX2).
 add_test(NAME perf_tests_scalar_engine COMMAND perf_tests --gtest_filter=Skipping.*)
 set_tests_properties(perf_tests_scalar_engine PROPERTIES ENVIRONMENT "VRC_SOFTWARE_SCALAR=1")
+# The software engine's shared thread pool and bench's batch timing; the
+# engine's checks again through its AVX2 and scalar paths (machines without
+# AVX-512 or AVX2).
+vrc_test(thread_pool_tests SOURCES host/thread_pool_test.cc LIBS vrc_host)
+foreach(isa avx2 scalar)
+  add_test(NAME SoftwareRenderer_${isa}_engine
+           COMMAND host_tests --gtest_filter=SoftwareRenderer.*)
+  add_test(NAME Skipping_${isa}_engine COMMAND perf_tests --gtest_filter=Skipping.*)
+  set_tests_properties(SoftwareRenderer_${isa}_engine Skipping_${isa}_engine
+                       PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
+endforeach()
 vrc_test(perf_data_tests SOURCES host/skip_data_test.cc LIBS vrc_host LABELS data)
 # The ray-interleaved core and the FPGA synthesis smoke test (issue 7).
 include(${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved.cmake)

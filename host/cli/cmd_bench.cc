@@ -18,6 +18,7 @@ using host::Error;
 struct BenchArgs {
   int64_t size = 128;
   int runs = 5;
+  double batch_ms = -1;  // default: 50, 20 with --quick
   std::string out, data_dir;
   bool quick = false, no_rtl = false, no_data = false;
 };
@@ -29,9 +30,14 @@ void Run(const BenchArgs& a) {
   if (a.runs < 1 || a.runs > 1000) {
     throw Error("--runs " + std::to_string(a.runs) + ": must be 1 .. 1000");
   }
+  if (a.batch_ms != -1 && !(a.batch_ms >= 0 && a.batch_ms <= 10000)) {
+    throw Error("--batch-ms " + std::to_string(a.batch_ms) +
+                ": must be 0 .. 10000");
+  }
   host::BenchOptions o;
   o.size = static_cast<uint32_t>(a.size);
   o.runs = a.quick ? std::min(a.runs, 3) : a.runs;
+  o.batch_seconds = (a.batch_ms >= 0 ? a.batch_ms : a.quick ? 20 : 50) / 1e3;
   o.quick = a.quick;
   o.rtl = !a.no_rtl;
   o.out_dir = a.out;
@@ -57,7 +63,13 @@ void RegisterBench(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "bench", "render time, samples per second and error of every engine and setting");
   c->add_option("--size", args->size, "edge of the generated sphere (default 128)");
-  c->add_option("--runs", args->runs, "timed runs a configuration (median; default 5)");
+  c->add_option(
+      "--runs", args->runs,
+      "timed batches a configuration (median; default 5, 3 with --quick)");
+  c->add_option(
+      "--batch-ms", args->batch_ms,
+      "least length of a batch: a fast render is repeated until it has "
+      "run this long (default 50, 20 with --quick; 0: one render)");
   c->add_option("--out", args->out, "folder for bench.json and bench.png");
   c->add_option("--data-dir", args->data_dir,
                 "folder of the real volumes (default $VRC_DATA_DIR)");

@@ -296,6 +296,11 @@ module vrc_datapath_il #(
   logic unused_bits;
   assign unused_bits = w_prod[W+7] ^ c_prod_r[W+7] ^ c_prod_g[W+7] ^ c_prod_b[W+7];
 
+`ifdef VRC_FORMAL_IL
+  // Its proof's properties (scripts/formal.sh --core interleaved).
+  `include "vrc_datapath_il_props.svh"
+`endif
+
 `ifdef VRC_ASSERT
   // Checked at each rising edge, on the values the edge is about to store.
   always @(posedge clk_i or negedge rst_ni) begin

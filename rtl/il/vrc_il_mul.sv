@@ -50,4 +50,9 @@ module vrc_il_mul #(
   end
 
   assign prod_o = l3_q;
+
+`ifdef VRC_FORMAL_IL
+  // Its proof's invariants (scripts/formal.sh --core interleaved).
+  `include "vrc_il_mul_props.svh"
+`endif
 endmodule : vrc_il_mul

@@ -5,6 +5,12 @@
 // register once. It counts the functional cover points as the hardware shows
 // them and writes them with Verilator's coverage data.
 //
+// Built with -DVRC_COV_IL=1 the model is vrc_top_il (rtl/il/) and the
+// vectors are the interleaved ones (gen_vectors --slots): each sample goes to
+// its slot's VOXEL page entry (or page-0 VOXEL with SLOT set), each read-back
+// reads its slot through the ACC page, the clear page and page 0, and the
+// register touches at the end cover the slot pages too.
+//
 // Usage: coverage_model VECTORS COVERAGE.dat POINTS.json
 #include <cstdint>
 #include <cstdio>
@@ -26,6 +32,12 @@ using Model = Vcov;
 constexpr uint32_t kCtrl = 0x04, kStatus = 0x08, kClear = 0x0c, kVoxel = 0x10;
 constexpr uint32_t kPacked = 0x14, kAccRG = 0x18, kAccBA = 0x1c;
 constexpr uint32_t kSamples = 0x20, kWindow = 0x80000;
+#ifndef VRC_COV_IL
+#define VRC_COV_IL 0
+#endif
+// The interleaved core's additions (docs/FPGA.md).
+constexpr uint32_t kSlot = 0x24, kPageVoxel = 0x100, kPageAcc = 0x200, kPageClear = 0x300;
+constexpr int kIlSlots = 16;
 
 class Bench {
  public:
@@ -122,6 +134,7 @@ int Run(const char* vectors, const char* dat, const char* json) {
   Points p;
   int bits = 0;
   bool nearest = false, seen_opaque = false, seen_sat = false;
+  uint32_t slot_reg = 0;  // the interleaved core's SLOT register
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -151,9 +164,14 @@ int Run(const char* vectors, const char* dat, const char* json) {
       if (seen_sat) ++p.sat_rays;
       seen_opaque = seen_sat = false;
       bench.Write(kClear, 0);
+    } else if (VRC_COV_IL && op == 'x') {
+      uint32_t slot = 0;
+      ls >> std::dec >> slot;
+      bench.Write(kPageClear + 4 * slot, 0);
     } else if (op == 's' || op == 'q') {
       unsigned long long idx = 0;
-      uint32_t voxel = 0, entry = 0, a = 0, r = 0, g = 0, b = 0, f = 0;
+      uint32_t voxel = 0, entry = 0, a = 0, r = 0, g = 0, b = 0, f = 0, slot = 0;
+      if (VRC_COV_IL) ls >> std::dec >> slot;
       ls >> std::dec >> idx >> std::hex >> voxel >> entry >> std::dec >> a >> r >>
           g >> b >> f;
       if (seen_opaque) ++p.early_opaque;
@@ -164,7 +182,21 @@ int Run(const char* vectors, const char* dat, const char* json) {
       p.alpha1 += alpha == 1;
       p.alpha127 += alpha == 127;
       p.alpha128 += alpha == 128;
-      bench.Write(kVoxel, voxel);
+      if (VRC_COV_IL && !(slot == slot_reg && idx % 4 == 0)) {
+        bench.Write(kPageVoxel + 4 * slot, voxel);
+      } else {
+        bench.Write(kVoxel, voxel);
+      }
+      if (VRC_COV_IL && op == 's') {
+        const uint32_t rg = bench.Read(kPageAcc + 8 * slot);
+        const uint32_t ba = bench.Read(kPageAcc + 8 * slot + 4);
+        bench.Read(kPageClear + 4 * slot);
+        if (slot != slot_reg) bench.Write(kSlot, slot_reg = slot);
+        if (bench.Read(kAccRG) != rg || bench.Read(kAccBA) != ba) {
+          throw std::runtime_error("sample " + std::to_string(idx) +
+                                   ": page 0 and the ACC page differ");
+        }
+      }
       if (op == 's') {
         const uint32_t rg = bench.Read(kAccRG), ba = bench.Read(kAccBA);
         const uint32_t status = bench.Read(kStatus);
@@ -205,6 +237,27 @@ int Run(const char* vectors, const char* dat, const char* json) {
     }
     bench.Write(kWindow + 4 * word, ~(0xa5a5a5a5u ^ word));
     bench.Read(kWindow + 4 * word);
+  }
+  if (VRC_COV_IL) {
+    // Every slot through each page, SLOT read back, and addresses past the
+    // last slot of each page (which decode to nothing).
+    for (int s = 0; s < kIlSlots; ++s) {
+      bench.Write(kSlot, s);
+      bench.Read(kSlot);
+      bench.Write(kPageVoxel + 4 * s, 0);
+      bench.Read(kPageAcc + 8 * s);
+      bench.Read(kPageAcc + 8 * s + 4);
+      bench.Read(kPageClear + 4 * s);
+      bench.Write(kPageClear + 4 * s, 0);
+    }
+    for (uint32_t page : {kPageVoxel, kPageClear}) {
+      bench.Write(page + 4 * kIlSlots, 0);
+      bench.Read(page + 4 * kIlSlots);
+    }
+    bench.Read(kPageAcc + 8 * kIlSlots);
+    // Back-to-back writes to one slot: the posted write waits for it.
+    for (int i = 0; i < 4; ++i) bench.Write(kPageVoxel, 0);
+    bench.Write(kVoxel, 0);
   }
   bench.Write(0x00000, 0);  // ID is read-only
   bench.Write(kVoxel, 0);

@@ -3,8 +3,21 @@
 // (host/datapath.h) holds after it, as the text that the Icarus testbenches
 // tests/cross_sim/vrc_top_tb.sv and vrc_datapath_tb.sv replay.
 //
-// Usage: gen_vectors --bits B [--seed S] [--rays N] -o FILE
+// Usage: gen_vectors --bits B [--seed S] [--rays N] [--slots K] -o FILE
 //        (the seed defaults to env VRC_SEED, else to the time; it is printed)
+//
+// With --slots K (1 .. 64) the vectors are for the ray-interleaved core
+// (rtl/il/, tests/cross_sim/vrc_top_il_tb.sv and vrc_datapath_il_tb.sv):
+// rays come in groups of up to K, one ray a slot, their samples interleaved
+// (round robin over the rays with samples left, now and then a random
+// order that sends one slot twice in a row), and the sample lines carry
+// their slot:
+//   x SLOT                        clear one slot
+//   s SLOT IDX VOXEL ENTRY A R G B F   a sample to SLOT, then SLOT read back
+//   q SLOT IDX VOXEL ENTRY A R G B F   a sample streamed (monitor-checked)
+// where A R G B are SLOT's accumulators after it, F bit 0 is "saturated since
+// the last c" (any slot: the status flag is the core's) and bit 1 "SLOT's A
+// is ONE". m and c act on every slot; n counts every sample since the last c.
 //
 // The file, one command a line ('#' starts a comment line):
 //   b BITS                        the accumulator width (first command)
@@ -21,6 +34,7 @@
 //   e                             end
 // IDX counts samples from 0 over the whole file; INDEX, VOXEL and ENTRY are
 // hexadecimal, the rest decimal.
+#include <algorithm>
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
@@ -44,6 +58,7 @@ struct Options {
   uint64_t seed = 0;
   bool seed_given = false;
   int rays = 400;
+  int slots = 0;  // 0: the single core's vectors
   std::string out;
 };
 
@@ -89,6 +104,8 @@ Options ParseArgs(int argc, char** argv) {
       o.seed_given = true;
     } else if (a == "--rays") {
       o.rays = ParseInt(a, v, 1, 1000000);
+    } else if (a == "--slots") {
+      o.slots = ParseInt(a, v, 1, 64);
     } else if (a == "-o") {
       o.out = v;
     } else {
@@ -107,7 +124,9 @@ Options ParseArgs(int argc, char** argv) {
 
 class Writer {
  public:
-  explicit Writer(const Datapath& dp) : dp_(dp) {}
+  // slots 0: the single core's lines; else the interleaved core's.
+  Writer(const Datapath& dp, int slots)
+      : dp_(dp), slots_(slots), acc_(slots > 0 ? slots : 1) {}
 
   std::string& text() { return text_; }
   Stats& stats() { return stats_; }
@@ -130,15 +149,24 @@ class Writer {
   int bits() const { return dp_.bits; }
 
   void Clear() {
-    acc_ = Accum{};
+    for (Accum& a : acc_) a = Accum{};
     sat_ = false;
     count_ = 0;
     ++stats_.clears;
     Line("c");
   }
 
-  // One sample of voxel `voxel` whose table word is `entry`.
-  void Sample(uint32_t voxel, uint32_t entry, bool read_back) {
+  // Clears one slot of the interleaved core.
+  void ClearSlot(int slot) {
+    acc_[slot] = Accum{};
+    ++stats_.clears;
+    Line("x %d", slot);
+  }
+
+  // One sample of voxel `voxel` whose table word is `entry` (to `slot` of
+  // the interleaved core).
+  void Sample(uint32_t voxel, uint32_t entry, bool read_back, int slot = 0) {
+    Accum& acc = acc_[slot];
     Datapath dp = dp_;
     dp.rounding = round_;
     const uint32_t max = dp.Max();
@@ -147,26 +175,32 @@ class Writer {
     if (a == 1) ++stats_.alpha1;
     if (a == 127) ++stats_.alpha127;
     if (a == 128) ++stats_.alpha128;
-    if (acc_.a == dp.One()) ++stats_.t_zero;
+    if (acc.a == dp.One()) ++stats_.t_zero;
     (round_ == Rounding::kNearest ? stats_.nearest : stats_.trunc)++;
     // Whether a channel clamps: the contract's sum before the min().
     const uint32_t h = dp.Half();
-    const uint32_t w = ((dp.One() - acc_.a) * a + h) >> 7;
-    const bool clamps = acc_.r + ((w * EntryR(entry) + h) >> 7) > max ||
-                        acc_.g + ((w * EntryG(entry) + h) >> 7) > max ||
-                        acc_.b + ((w * EntryB(entry) + h) >> 7) > max;
+    const uint32_t w = ((dp.One() - acc.a) * a + h) >> 7;
+    const bool clamps = acc.r + ((w * EntryR(entry) + h) >> 7) > max ||
+                        acc.g + ((w * EntryG(entry) + h) >> 7) > max ||
+                        acc.b + ((w * EntryB(entry) + h) >> 7) > max;
     if (clamps && !sat_) {
       (round_ == Rounding::kNearest ? stats_.sat_nearest : stats_.sat_trunc)++;
     }
-    const bool was_opaque = acc_.a == dp.One();
-    dp.Sample(acc_, entry);
-    if (!was_opaque && acc_.a == dp.One()) ++stats_.opaque;
+    const bool was_opaque = acc.a == dp.One();
+    dp.Sample(acc, entry);
+    if (!was_opaque && acc.a == dp.One()) ++stats_.opaque;
     sat_ = sat_ || clamps;
     ++count_;
-    const int flags = (sat_ ? 1 : 0) | (acc_.a == dp.One() ? 2 : 0);
-    Line("%c %llu %04x %08x %u %u %u %u %d", read_back ? 's' : 'q',
-         static_cast<unsigned long long>(stats_.samples), voxel, entry, acc_.a,
-         acc_.r, acc_.g, acc_.b, flags);
+    const int flags = (sat_ ? 1 : 0) | (acc.a == dp.One() ? 2 : 0);
+    if (slots_ > 0) {
+      Line("%c %d %llu %04x %08x %u %u %u %u %d", read_back ? 's' : 'q', slot,
+           static_cast<unsigned long long>(stats_.samples), voxel, entry, acc.a,
+           acc.r, acc.g, acc.b, flags);
+    } else {
+      Line("%c %llu %04x %08x %u %u %u %u %d", read_back ? 's' : 'q',
+           static_cast<unsigned long long>(stats_.samples), voxel, entry, acc.a,
+           acc.r, acc.g, acc.b, flags);
+    }
     ++stats_.samples;
     (read_back ? stats_.read_back : stats_.streamed)++;
   }
@@ -175,10 +209,11 @@ class Writer {
 
  private:
   const Datapath dp_;
+  const int slots_;
   std::string text_;
   Stats stats_;
   vrc::host::Rounding round_ = Rounding::kTrunc;
-  Accum acc_;
+  std::vector<Accum> acc_;  // a slot each
   bool sat_ = false;
   uint32_t count_ = 0;
 };
@@ -258,11 +293,13 @@ std::vector<size_t> SaturatingRay(const Table& t, int bits) {
   return ks;
 }
 
+std::vector<size_t> RaySamples(const Table& t, uint32_t kind, std::mt19937_64& rng,
+                               int bits);
+
 void WriteRays(const Table& t, int rays, std::mt19937_64& rng, Writer& w) {
   auto sample = [&](size_t k, bool read_back) {
     w.Sample(t.index[k], t.entry[k], read_back);
   };
-  auto any = [&]() { return static_cast<size_t>(Uniform(rng, 0, t.index.size() - 1)); };
   for (int ray = 0; ray < rays; ++ray) {
     const Rounding r = Uniform(rng, 0, 1) ? Rounding::kNearest : Rounding::kTrunc;
     w.Rounding(r);
@@ -271,12 +308,32 @@ void WriteRays(const Table& t, int rays, std::mt19937_64& rng, Writer& w) {
     // Streamed rays are checked by the monitor; their last sample is read
     // back over the bus as well.
     const bool streamed = Uniform(rng, 0, 1) == 0;
-    std::vector<size_t> ks;
     const uint32_t kind = ray == 0 ? 10 : Uniform(rng, 0, 10);
+    if (kind == 10 && ray == 0) w.Rounding(Rounding::kNearest);
+    const std::vector<size_t> ks = RaySamples(t, kind, rng, w.bits());
+    for (size_t i = 0; i < ks.size(); ++i) {
+      const bool last = i + 1 == ks.size();
+      // Now and then a clear or a rounding change in the middle of a ray.
+      const bool quiet = kind == 10;  // its arithmetic is exact to the last step
+      if (!quiet && i > 0 && Uniform(rng, 0, 199) == 0) w.Clear();
+      if (!quiet && i > 0 && Uniform(rng, 0, 199) == 0) {
+        w.Rounding(w.rounding() == Rounding::kTrunc ? Rounding::kNearest
+                                                    : Rounding::kTrunc);
+      }
+      sample(ks[i], !streamed || last || Uniform(rng, 0, 15) == 0);
+    }
+    if (Uniform(rng, 0, 3) == 0) w.Count();
+  }
+}
+
+// The table positions of one ray's samples, of ray kind `kind` (0 .. 10).
+std::vector<size_t> RaySamples(const Table& t, uint32_t kind, std::mt19937_64& rng,
+                               int bits) {
+  auto any = [&]() { return static_cast<size_t>(Uniform(rng, 0, t.index.size() - 1)); };
+  std::vector<size_t> ks;
     switch (kind) {
       case 10:  // the greedy saturating ray, first and now and then
-        if (ray == 0) w.Rounding(Rounding::kNearest);
-        ks = SaturatingRay(t, w.bits());
+        ks = SaturatingRay(t, bits);
         break;
       case 0: {  // faint white samples, then opaque white: 2 * ONE in nearest
         const size_t n = Uniform(rng, 1, 3) == 1 ? Uniform(rng, 1, 8) : Uniform(rng, 20, 300);
@@ -311,18 +368,58 @@ void WriteRays(const Table& t, int rays, std::mt19937_64& rng, Writer& w) {
         break;
       }
     }
-    for (size_t i = 0; i < ks.size(); ++i) {
-      const bool last = i + 1 == ks.size();
-      // Now and then a clear or a rounding change in the middle of a ray.
-      const bool quiet = kind == 10;  // its arithmetic is exact to the last step
-      if (!quiet && i > 0 && Uniform(rng, 0, 199) == 0) w.Clear();
-      if (!quiet && i > 0 && Uniform(rng, 0, 199) == 0) {
-        w.Rounding(w.rounding() == Rounding::kTrunc ? Rounding::kNearest
-                                                    : Rounding::kTrunc);
-      }
-      sample(ks[i], !streamed || last || Uniform(rng, 0, 15) == 0);
+  return ks;
+}
+
+// The interleaved core's vectors: groups of up to `slots` rays in flight.
+void WriteIlRays(const Table& t, int rays, int slots, std::mt19937_64& rng, Writer& w) {
+  struct Ray {
+    std::vector<size_t> ks;
+    size_t i = 0;
+    bool streamed = false;
+  };
+  for (int ray = 0; ray < rays;) {
+    const int n = std::min<int>(rays - ray, Uniform(rng, 0, 3) == 0
+                                                ? static_cast<int>(Uniform(rng, 1, slots))
+                                                : slots);
+    // Slot numbers: in order, or a random subset of the slots.
+    std::vector<int> slot(slots);
+    for (int s = 0; s < slots; ++s) slot[s] = s;
+    if (Uniform(rng, 0, 1)) std::shuffle(slot.begin(), slot.end(), rng);
+    std::vector<Ray> r(n);
+    bool quiet = false;  // a saturating ray: exact to the last step
+    // A saturating ray (which holds its group in nearest) leads the first
+    // group and about one in four of the others.
+    const bool saturating = ray == 0 || Uniform(rng, 0, 3) == 0;
+    for (int k = 0; k < n; ++k, ++ray) {
+      const uint32_t kind = k == 0 && saturating ? 10 : Uniform(rng, 0, 9);
+      quiet = quiet || kind == 10;
+      r[k].ks = RaySamples(t, kind, rng, w.bits());
+      r[k].streamed = Uniform(rng, 0, 1) == 0;
+      ++w.stats().rays;
     }
-    if (Uniform(rng, 0, 3) == 0) w.Count();
+    w.Rounding(quiet || Uniform(rng, 0, 1) ? Rounding::kNearest : Rounding::kTrunc);
+    w.Clear();
+    for (size_t live = n; live > 0;) {
+      // Round robin over the live rays, or now and then one at random.
+      const bool random = Uniform(rng, 0, 7) == 0;
+      for (int k = 0; k < n; ++k) {
+        Ray& x = r[random ? Uniform(rng, 0, n - 1) : k];
+        if (x.i == x.ks.size()) continue;
+        const int s = slot[&x - r.data()];
+        if (!quiet && x.i > 0 && Uniform(rng, 0, 299) == 0) w.ClearSlot(s);
+        if (!quiet && x.i > 0 && Uniform(rng, 0, 599) == 0) {
+          w.Rounding(w.rounding() == Rounding::kTrunc ? Rounding::kNearest
+                                                      : Rounding::kTrunc);
+        }
+        const bool last = x.i + 1 == x.ks.size();
+        w.Sample(t.index[x.ks[x.i]], t.entry[x.ks[x.i]],
+                 !x.streamed || last || Uniform(rng, 0, 31) == 0, s);
+        ++x.i;
+        if (last) --live;
+      }
+    }
+    if (Uniform(rng, 0, 1) == 0) w.Count();
   }
 }
 
@@ -334,9 +431,14 @@ int Main(int argc, char** argv) {
   std::mt19937_64 rng(o.seed + static_cast<uint64_t>(o.bits) * 0x9e3779b97f4a7c15ull);
   Datapath dp;
   dp.bits = o.bits;
-  Writer w(dp);
-  w.Line("# vrc cross-sim vectors: B = %d, seed %llu, from host/datapath.h",
-         o.bits, static_cast<unsigned long long>(o.seed));
+  Writer w(dp, o.slots);
+  if (o.slots > 0) {
+    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, %d slots, from host/datapath.h",
+           o.bits, static_cast<unsigned long long>(o.seed), o.slots);
+  } else {
+    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, from host/datapath.h",
+           o.bits, static_cast<unsigned long long>(o.seed));
+  }
   w.Line("b %d", o.bits);
   const Table t = MakeTable(rng);
   for (size_t i = 0; i < t.index.size(); ++i) {
@@ -345,7 +447,11 @@ int Main(int argc, char** argv) {
   for (size_t i = 0; i < t.index.size(); i += 17) {
     w.Line("v %05x %08x", t.index[i], t.entry[i]);
   }
-  WriteRays(t, o.rays, rng, w);
+  if (o.slots > 0) {
+    WriteIlRays(t, o.rays, o.slots, rng, w);
+  } else {
+    WriteRays(t, o.rays, rng, w);
+  }
   w.Line("v %05x %08x", t.index[t.worked], t.entry[t.worked]);
   w.Line("e");
   const Stats& s = w.stats();

@@ -1,5 +1,7 @@
 # The static and formal checks of rtl/ (issue 4), quick settings for CTest;
-# `make lint` and `make formal` run the same scripts in full.
+# `make lint` and `make formal` run the same scripts in full. verif_formal
+# proves both cores (VRC_FORMAL_CORES; the interleaved one at B = 8 with 2
+# slots in the quick run, see scripts/formal.sh).
 add_test(NAME verif_lint
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/lint.sh ${CMAKE_CURRENT_BINARY_DIR}/lint)
 add_test(NAME verif_formal

@@ -166,26 +166,40 @@ TEST_F(CliAnalysis, AnalyzeRefusesBadOptions) {
 
 TEST_F(CliAnalysis, BenchWritesJsonAndPlot) {
   const std::string out = dir_.File("bench");
-  const test::CliResult r =
-      test::RunVrc("bench --quick --size 16 --runs 1 --no-rtl --no-data --out " + out,
-                   dir_.path());
+  const std::string args =
+      "bench --quick --size 16 --runs 2 --batch-ms 2 --no-rtl --no-data --out ";
+  const test::CliResult r = test::RunVrc(args + out, dir_.path());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("software / scalar"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("threads against 1"), std::string::npos) << r.out;
   std::ifstream f(out + "/bench.json");
   const auto j = nlohmann::json::parse(f);
   ASSERT_GT(j["rows"].size(), 10u);
   bool front = false, maximum_exact = true;
+  int one_thread = 0;
   for (const auto& row : j["rows"]) {
     front = front || row["pareto"].get<bool>();
     if (row["engine"] == "maximum") maximum_exact = maximum_exact && row["er_percent"] == 0;
+    if (row["engine"] == "software" && row["threads"] == 1) ++one_thread;
+    // Two batches, each at least one render (a 16^3 render is far shorter
+    // than 2 ms, so most batches hold many).
+    EXPECT_GE(row["renders"].get<int>(), 2) << row.dump();
+    EXPECT_LE(row["min_seconds"].get<double>(),
+              row["median_seconds"].get<double>());
   }
+  EXPECT_EQ(one_thread, 6);  // the six directions on one thread
   EXPECT_TRUE(front);
   EXPECT_TRUE(maximum_exact);
   EXPECT_GT(j["ratios"]["software_over_scalar"].get<double>(), 0);
+  EXPECT_GT(j["ratios"]["thread_scaling"].get<double>(), 0);
+  EXPECT_EQ(j["runs"], 2);
   EXPECT_TRUE(std::filesystem::exists(out + "/bench.png"));
-  const test::CliResult bad = test::RunVrc("bench --runs 0", dir_.path());
-  EXPECT_NE(bad.code, 0);
-  EXPECT_TRUE(bad.OneLineError()) << bad.err;
+  for (const char* bad_args :
+       {"bench --runs 0", "bench --batch-ms -5", "bench --batch-ms 1e9"}) {
+    const test::CliResult bad = test::RunVrc(bad_args, dir_.path());
+    EXPECT_NE(bad.code, 0) << bad_args;
+    EXPECT_TRUE(bad.OneLineError()) << bad_args << ": " << bad.err;
+  }
 }
 
 }  // namespace

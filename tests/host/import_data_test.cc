@@ -17,11 +17,10 @@ namespace vrc::host {
 namespace {
 
 std::string DataDir() {
-  const char* d = std::getenv("VRC_DATA_DIR");
-  if (!d || !*d) {
+  const std::string d = test::DataDir();
+  if (d.empty()) {
     ADD_FAILURE() << "VRC_DATA_DIR is not set: point it at the folder holding "
                      "walnut/, nucleon/ and hydrogen_atom/ (e.g. ../shared/data)";
-    return "";
   }
   return d;
 }

@@ -8,6 +8,8 @@
 #include <stdlib.h>
 
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +20,8 @@
 #include "host/renderer.h"
 #include "host/rtl_engine.h"
 #include "sim/board.h"
+#include "sim/board_il.h"
+#include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
 
 namespace vrc {
@@ -263,15 +267,220 @@ TEST(RtlIlEngine, RefusesWhatOnlyTheSingleCoreModels) {
   const Volume vol = test::RandomVolume(rng, 4, 4, 4, 8);
   const MapTable map = test::RandomMap(rng, 8);
   RenderParams p;
+  p.datapath.bits = 8;
   host::RtlOptions o;
   o.core = "interleaved";
-  o.inject = true;
-  EXPECT_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p), host::Error);
-  o.inject = false;
   o.trace_window.on = true;
   EXPECT_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p), host::Error);
   o.trace_window.on = false;
   EXPECT_NO_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p));
+  // A fault is modelled, but not one outside the register.
+  o.inject = true;
+  o.fault.bit = 8;
+  std::string what;
+  try {
+    host::MakeRtlRenderer(o)->Render(vol, map, p);
+  } catch (const host::Error& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("--inject-fault flip:a:8@0: bit 8 outside"), std::string::npos)
+      << what;
+  o.fault.bit = 7;
+  EXPECT_NO_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p));
+}
+
+// Fault injection on the interleaved board (sim/board_il_impl.h): the bit of
+// the struck sample's slot changes right after that sample is written back;
+// the other slots keep the contract's values.
+constexpr uint32_t kWindow = 0x80000, kCtrl = 0x04, kClear = 0x0c;
+
+void ApplyFault(host::Accum& acc, const sim::Fault& f, int bits) {
+  uint32_t* reg = f.reg == sim::Fault::kA   ? &acc.a
+                  : f.reg == sim::Fault::kR ? &acc.r
+                  : f.reg == sim::Fault::kG ? &acc.g
+                                            : &acc.b;
+  const uint32_t mask = 1u << f.bit;
+  if (f.kind == sim::Fault::kFlip) *reg ^= mask;
+  if (f.kind == sim::Fault::kStuck0) *reg &= ~mask;
+  if (f.kind == sim::Fault::kStuck1) *reg |= mask;
+  *reg &= (1u << bits) - 1;
+}
+
+host::Accum ReadSlot(sim::Board& b, int s) {
+  const uint32_t rg = b.Read(sim::il_regs::AccRgOf(s));
+  const uint32_t ba = b.Read(sim::il_regs::AccBaOf(s));
+  return host::Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff};
+}
+
+TEST(RtlIlBoardFault, StrikesItsSlotRightAfterItsSampleIsWrittenBack) {
+  std::mt19937 rng(test::Seed());
+  constexpr int kRays = 5;  // slots 0 .. 4, round robin, one write a clock
+  for (int bits : {8, 12, 16}) {
+    for (int kind = 0; kind < 3; ++kind) {
+      auto b = sim::MakeBoardIl(bits);
+      ASSERT_NE(b, nullptr) << bits;
+      // Low opacities keep A well below ONE, so the changed value stays
+      // within the contract and propagates through later samples.
+      std::vector<uint32_t> table(64);
+      for (auto& e : table) {
+        e = host::PackEntry(rng() % 256, rng() % 256, rng() % 256, 1 + rng() % 6);
+      }
+      for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+      b->Write(kCtrl, 0);
+      b->Write(kClear, 0);
+      std::vector<uint16_t> vox(kRays * 30);
+      for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
+      sim::Fault f;
+      f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
+      f.kind = static_cast<sim::Fault::Kind>(kind);
+      f.bit = static_cast<int>(rng() % (bits - 2));
+      const uint64_t at = 20 + rng() % 100;  // write number, slot at % kRays
+      const uint64_t before = b->samples();
+      f.sample = before + at;
+      b->InjectFault(f);
+      for (size_t i = 0; i < vox.size(); ++i) {
+        b->Write(sim::il_regs::VoxelOf(static_cast<int>(i % kRays)), vox[i]);
+      }
+      EXPECT_EQ(b->samples(), before + vox.size());
+      EXPECT_TRUE(b->fault_fired());
+      EXPECT_GT(b->fault_cycle(), 0u);
+      EXPECT_LE(b->fault_cycle(), b->cycles());
+      const host::Datapath dp{bits, Rounding::kTrunc};
+      host::Accum want[kRays];
+      for (size_t i = 0; i < vox.size(); ++i) {
+        const int s = static_cast<int>(i % kRays);
+        dp.Sample(want[s], table[vox[i]]);
+        if (s == static_cast<int>(at % kRays) && (i == at || (kind != 0 && i > at))) {
+          ApplyFault(want[s], f, bits);
+        }
+      }
+      for (int s = 0; s < kRays; ++s) {
+        EXPECT_EQ(ReadSlot(*b, s), want[s])
+            << "B " << bits << " kind " << kind << " reg " << f.reg << " bit "
+            << f.bit << " at write " << at << ", slot " << s;
+      }
+    }
+  }
+}
+
+TEST(RtlIlBoardFault, NoFaultBeforeItsSampleAndRejectsBadBits) {
+  auto b = sim::MakeBoardIl(8);
+  ASSERT_NE(b, nullptr);
+  b->Write(kWindow, host::PackEntry(10, 20, 30, 5));
+  b->Write(kClear, 0);
+  sim::Fault f;
+  f.sample = b->samples() + 5;
+  f.bit = 3;
+  b->InjectFault(f);
+  for (int i = 0; i < 5; ++i) b->Write(sim::il_regs::VoxelOf(i % 3), 0);
+  b->Read(sim::il_regs::AccBaOf(0));
+  EXPECT_EQ(b->samples(), f.sample);
+  EXPECT_FALSE(b->fault_fired());
+  b->Write(sim::il_regs::VoxelOf(2), 0);
+  b->Read(sim::il_regs::AccBaOf(2));
+  EXPECT_TRUE(b->fault_fired());
+  f.bit = b->bits();
+  EXPECT_THROW(b->InjectFault(f), std::invalid_argument);
+}
+
+// The checker checked, as tests/host/compare_test.cc does for the single
+// core: a render with a fault differs from the software engine's at the
+// pixel the engine reports it struck.
+class RtlIlFault : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(test::Seed());
+    // 16^3, faint entries only (a <= 24), so that no ray reaches ONE and a
+    // changed A or colour cannot be made good again by later samples.
+    vol_ = test::RandomVolume(rng, 16, 16, 16, 8);
+    map_ = MapTable(8);
+    for (uint32_t i = 0; i < map_.size(); ++i) {
+      map_.set_entry(i, host::PackEntry(64 + rng() % 192, 64 + rng() % 192,
+                                        64 + rng() % 192, 1 + rng() % 24));
+    }
+    p_.datapath.bits = 8;
+    p_.skip = false;  // brute force: 16 samples a ray, rays in order
+  }
+  RenderResult Faulty(const std::string& spec, host::FaultReport* report) {
+    host::RtlOptions o;
+    o.core = "interleaved";
+    o.inject = true;
+    o.fault = host::ParseFaultSpec(spec, "--inject-fault");
+    o.fault_report = report;
+    return host::MakeRtlRenderer(o)->Render(vol_, map_, p_);
+  }
+
+  Volume vol_;
+  MapTable map_;
+  RenderParams p_;
+};
+
+TEST_F(RtlIlFault, FlippedOpacityBitIsAMismatchAtItsPixel) {
+  const RenderResult sw = host::MakeSoftwareRenderer()->Render(vol_, map_, p_);
+  for (unsigned n : {1000u, 77u, 3001u}) {
+    host::FaultReport rep;
+    const RenderResult a = Faulty("flip:a:2@" + std::to_string(n), &rep);
+    ASSERT_TRUE(rep.fired) << n;
+    // Groups of 16 rays (a row along +z), one sample of each ray a round:
+    // write n is ray n % 16 of row n / 256, at sample (n / 16) % 16.
+    EXPECT_EQ(rep.u, n % 16) << n;
+    EXPECT_EQ(rep.v, n / 256) << n;
+    EXPECT_EQ(rep.ray_sample, (n / 16) % 16) << n;
+    EXPECT_GT(rep.cycle, 0u) << n;
+    const host::Accum x = a.accum.at(rep.u, rep.v), y = sw.accum.at(rep.u, rep.v);
+    EXPECT_NE(x.a, y.a) << n << ": the flipped A did not reach the pixel";
+    // Everything else is the software's.
+    uint32_t differ = 0;
+    for (uint32_t v = 0; v < 16; ++v) {
+      for (uint32_t u = 0; u < 16; ++u) differ += a.accum.at(u, v) != sw.accum.at(u, v);
+    }
+    EXPECT_EQ(differ, 1u) << n;
+  }
+}
+
+TEST_F(RtlIlFault, StuckColourBitIsAMismatch) {
+  const RenderResult sw = host::MakeSoftwareRenderer()->Render(vol_, map_, p_);
+  host::FaultReport rep;
+  const RenderResult a = Faulty("stuck1:r:0@100", &rep);
+  ASSERT_TRUE(rep.fired);
+  EXPECT_EQ(rep.u, 100u % 16);
+  // Stuck in slot 4 from then on: only the rays of that slot can differ,
+  // and every one of them has Cr odd.
+  uint32_t differ = 0;
+  for (uint32_t v = 0; v < 16; ++v) {
+    for (uint32_t u = 0; u < 16; ++u) {
+      const host::Accum x = a.accum.at(u, v), y = sw.accum.at(u, v);
+      if (x == y) continue;
+      ++differ;
+      EXPECT_EQ(u, rep.u) << "pixel (" << u << ", " << v << ")";
+      EXPECT_EQ(x.r & 1, 1u) << "pixel (" << u << ", " << v << ")";
+    }
+  }
+  EXPECT_GT(differ, 0u);
+  EXPECT_NE(FirstDifference(a.accum, sw.accum), "");
+}
+
+TEST_F(RtlIlFault, RenderCommandInjectsIntoTheInterleavedCore) {
+  test::TempDir tmp;
+  const std::string vol = tmp.File("b.vdt"), map = tmp.File("g.vmt");
+  ASSERT_EQ(test::RunVrc("generate blobs --size 16 --bits 8 --seed 3 -o " + vol, tmp.path()).code, 0);
+  ASSERT_EQ(test::RunVrc("map preset gray --bits 8 -o " + map, tmp.path()).code, 0);
+  const std::string render = "render " + vol + " --map " + map +
+                             " --engine rtl --core interleaved --strict --no-skip --accum-out ";
+  const test::CliResult n = test::RunVrc(render + tmp.File("n.raw"), tmp.path());
+  ASSERT_EQ(n.code, 0) << n.err;
+  const test::CliResult f =
+      test::RunVrc(render + tmp.File("f.raw") + " --inject-fault flip:a:2@1000", tmp.path());
+  ASSERT_EQ(f.code, 0) << f.err;
+  std::ifstream nf(tmp.File("n.raw"), std::ios::binary), ff(tmp.File("f.raw"), std::ios::binary);
+  const std::string a((std::istreambuf_iterator<char>(nf)), {}),
+      b((std::istreambuf_iterator<char>(ff)), {});
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_NE(a, b);
+  const test::CliResult bad =
+      test::RunVrc(render + tmp.File("x.raw") + " --inject-fault flip:a:16@1", tmp.path());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_TRUE(bad.OneLineError()) << bad.err;
 }
 
 }  // namespace

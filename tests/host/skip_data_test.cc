@@ -10,14 +10,12 @@
 #include "host/importers.h"
 #include "host/map_table.h"
 #include "host/renderer.h"
+#include "tests/host/test_util.h"
 
 namespace vrc::host {
 namespace {
 
-std::string DataDir() {
-  const char* d = std::getenv("VRC_DATA_DIR");
-  return d ? d : "";
-}
+std::string DataDir() { return test::DataDir(); }
 
 #define REQUIRE_DATA()                                                        \
   if (DataDir().empty()) {                                                    \

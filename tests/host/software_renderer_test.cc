@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "host/error.h"
 #include "host/renderer.h"
@@ -73,6 +76,121 @@ TEST(SoftwareRenderer, MatchesContractEverywhere) {
         }
       }
     }
+  }
+}
+
+// A volume of 8^3 blocks each either empty for the map (values below 1000,
+// opacity 0) or full of faint values (opacity 1 .. 3), so that rays run long,
+// cross many blocks and seldom saturate; edges that are no multiple of 8.
+struct BlockScene {
+  Volume vol;
+  MapTable map;
+  std::vector<bool> empty;  // a block, x fastest
+  uint32_t nb[3];
+};
+
+BlockScene MakeBlockScene(std::mt19937& rng, uint32_t nx, uint32_t ny,
+                          uint32_t nz) {
+  BlockScene s{Volume(nx, ny, nz, 16),
+               MapTable(16),
+               {},
+               {(nx + 7) / 8, (ny + 7) / 8, (nz + 7) / 8}};
+  for (uint32_t i = 0; i < s.map.size(); ++i) {
+    const uint32_t a = i < 1000 ? 0 : 1 + i % 3;
+    s.map.set_entry(i, PackEntry(rng() % 256, rng() % 256, rng() % 256, a));
+  }
+  s.empty.resize(uint64_t{s.nb[0]} * s.nb[1] * s.nb[2]);
+  for (size_t b = 0; b < s.empty.size(); ++b) s.empty[b] = rng() % 3 == 0;
+  for (uint32_t z = 0; z < nz; ++z) {
+    for (uint32_t y = 0; y < ny; ++y) {
+      for (uint32_t x = 0; x < nx; ++x) {
+        const bool e =
+            s.empty[x / 8 + s.nb[0] * (y / 8 + uint64_t{s.nb[1]} * (z / 8))];
+        s.vol.at(x, y, z) =
+            static_cast<uint16_t>(e ? rng() % 1000 : 1000 + rng() % 64536);
+      }
+    }
+  }
+  return s;
+}
+
+// The samples a skipping render composites, by the contract: those outside
+// empty blocks, while the ray's A is below `stop`.
+uint64_t ExpectedVisited(const BlockScene& s, Direction d, const BBox& b,
+                         const Datapath& dp, uint32_t stop) {
+  const int ua = d.u_axis(), va = d.v_axis(), ka = d.axis;
+  uint64_t n = 0;
+  for (uint32_t pv = b.lo[va]; pv < b.hi[va]; ++pv) {
+    for (uint32_t pu = b.lo[ua]; pu < b.hi[ua]; ++pu) {
+      Accum a;
+      for (uint32_t i = 0; i < b.hi[ka] - b.lo[ka] && a.a < stop; ++i) {
+        uint32_t c[3];
+        c[ua] = pu;
+        c[va] = pv;
+        c[ka] = d.negative ? b.hi[ka] - 1 - i : b.lo[ka] + i;
+        if (s.empty[c[0] / 8 +
+                    s.nb[0] * (c[1] / 8 + uint64_t{s.nb[1]} * (c[2] / 8))]) {
+          continue;
+        }
+        dp.Sample(a, s.map.entry(s.vol.at(c[0], c[1], c[2])));
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
+TEST(SoftwareRenderer, LongRaysThroughBlocksMatchContract) {
+  std::mt19937 rng(test::Seed());
+  const BlockScene s = MakeBlockScene(rng, 45, 38, 29);
+  auto engine = MakeSoftwareRenderer();
+  const BBox whole = BBox::Whole(s.vol);
+  const BBox box = ParseBBox("3:42,5:30,1:26", s.vol, "--bbox");
+  for (Direction d : AllDirections()) {
+    for (const BBox& b : {whole, box}) {
+      for (int threads : {1, 2}) {
+        for (bool skip : {false, true}) {
+          RenderParams p;
+          p.dir = d;
+          p.datapath = {threads == 1 ? 16 : 12, Rounding::kNearest};
+          p.skip = skip;
+          p.threads = threads;
+          if (!(b == whole)) p.bbox = b;
+          const RenderResult res = engine->Render(s.vol, s.map, p);
+          const std::string what = d.Name() + (b == whole ? "" : " bbox") +
+                                   " threads " + std::to_string(threads) +
+                                   (skip ? " skip" : "");
+          ExpectSame(Reference(s.vol, s.map, d, b, p.datapath), res.accum,
+                     what);
+          const uint64_t want =
+              skip ? ExpectedVisited(s, d, b, p.datapath, p.datapath.One())
+                   : res.stats.samples_total;
+          EXPECT_EQ(res.stats.samples_visited, want) << what;
+          if (skip) {
+            EXPECT_LT(res.stats.samples_visited, res.stats.samples_total)
+                << what;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SoftwareRenderer, LossyStopCountsWhatItComposites) {
+  std::mt19937 rng(test::Seed());
+  const BlockScene s = MakeBlockScene(rng, 24, 40, 33);
+  auto engine = MakeSoftwareRenderer();
+  for (Direction d : AllDirections()) {
+    RenderParams p;
+    p.dir = d;
+    p.ert_threshold = 0.3;
+    const RenderResult res = engine->Render(s.vol, s.map, p);
+    const uint32_t stop =
+        static_cast<uint32_t>(0.3 * p.datapath.One() + 0.999999);
+    EXPECT_EQ(res.stats.samples_visited,
+              ExpectedVisited(s, d, BBox::Whole(s.vol), p.datapath, stop))
+        << d.Name();
+    EXPECT_TRUE(res.stats.lossy);
   }
 }
 

@@ -25,6 +25,19 @@ inline unsigned Seed() {
   return seed;
 }
 
+// The folder of the real volumes, $VRC_DATA_DIR; "" when unset. A relative
+// path is taken from the source tree (where `make test` and .ci/run start),
+// not from the folder ctest runs the test in.
+inline std::string DataDir() {
+  const char* d = std::getenv("VRC_DATA_DIR");
+  if (!d || !*d) return "";
+  std::filesystem::path p(d);
+#ifdef VRC_SOURCE_DIR_DEFAULT
+  if (p.is_relative()) p = std::filesystem::path(VRC_SOURCE_DIR_DEFAULT) / p;
+#endif
+  return p.lexically_normal().string();
+}
+
 // A fresh folder under the system's temporary directory, removed at the end.
 class TempDir {
  public:

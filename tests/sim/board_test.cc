@@ -144,6 +144,59 @@ TEST(Board, RandomRaysMatchModelAtSeveralWidthsInOneBinary) {
   }
 }
 
+// A voxel stream stepped once a clock (the default) and twice a clock: the
+// same accumulators, sample counts and clock counts at every width, with
+// register reads and window writes between the rays and a stuck fault armed.
+TEST(Board, OneEvalPerClockChangesNothing) {
+  std::mt19937 rng(Seed());
+  for (int bits : sim::BuiltWidths()) {
+    auto fast = sim::MakeBoard(bits), slow = sim::MakeBoard(bits);
+    slow->SetOneEvalPerClock(false);
+    std::vector<uint32_t> table(512);
+    for (auto& e : table) {
+      e = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 3 == 0 ? 0 : rng() % 129);
+    }
+    sim::Fault f;
+    f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
+    f.kind = sim::Fault::kStuck1;
+    f.bit = static_cast<int>(rng() % bits);
+    f.sample = 200 + rng() % 300;
+    for (sim::Board* b : {fast.get(), slow.get()}) {
+      for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+      b->InjectFault(f);
+    }
+    for (int ray = 0; ray < 20; ++ray) {
+      const Rounding r = rng() % 2 ? Rounding::kNearest : Rounding::kTrunc;
+      std::vector<uint16_t> vox(1 + rng() % 200);
+      for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
+      const uint32_t patch = rng() % table.size();
+      const uint32_t entry = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 129);
+      Accum got[2];
+      uint32_t status[2];
+      int k = 0;
+      for (sim::Board* b : {fast.get(), slow.get()}) {
+        b->Write(kCtrl, r == Rounding::kNearest);
+        b->Write(kClear, 0);
+        const size_t half = vox.size() / 2;
+        b->WriteVoxels(kVoxel, vox.data(), half, 1);
+        status[k] = b->Read(kStatus);
+        b->WriteVoxels(kVoxel, vox.data() + half, vox.size() - half, 1);
+        got[k] = ReadAccum(*b);
+        b->Write(kWindow + 4 * patch, entry);
+        ++k;
+      }
+      table[patch] = entry;
+      ASSERT_EQ(got[0], got[1]) << "B " << bits << " ray " << ray;
+      ASSERT_EQ(status[0], status[1]) << "B " << bits << " ray " << ray;
+      ASSERT_EQ(fast->cycles(), slow->cycles()) << "B " << bits << " ray " << ray;
+      ASSERT_EQ(fast->samples(), slow->samples()) << "B " << bits << " ray " << ray;
+    }
+    EXPECT_EQ(fast->fault_fired(), slow->fault_fired()) << "B " << bits;
+    EXPECT_EQ(fast->fault_cycle(), slow->fault_cycle()) << "B " << bits;
+    EXPECT_TRUE(fast->fault_fired()) << "B " << bits;
+  }
+}
+
 TEST(Board, StridedVoxelsWalkBackwards) {
   auto b = sim::MakeBoard(sim::BuiltWidths().front());
   b->Write(kWindow + 4 * 1, PackEntry(255, 0, 0, 128));  // opaque red

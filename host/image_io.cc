@@ -1,0 +1,166 @@
+#include "host/image_io.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+
+#include "host/atomic_file.h"
+#include "host/error.h"
+
+namespace vrc::host {
+
+namespace {
+
+constexpr const char* kModuleFile = "libvrc_image_oiio.so";
+
+std::mutex module_mutex;
+const VrcImageModule* loaded_module = nullptr;
+
+std::string SelfDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+// Where to look for the module, in order.
+std::string ModulePath() {
+  const char* env = std::getenv("VRC_IMAGE_MODULE");
+  if (env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+#ifdef VRC_IMAGE_MODULE_DEFAULT
+  if (std::filesystem::is_regular_file(VRC_IMAGE_MODULE_DEFAULT, ec)) {
+    return VRC_IMAGE_MODULE_DEFAULT;
+  }
+#endif
+  const std::string dir = SelfDir();
+  return dir.empty() ? std::string(kModuleFile) : dir + "/" + kModuleFile;
+}
+
+// Loads the module once; throws Error naming `file` (the image being written
+// or read) when it cannot.
+const VrcImageModule& Module(const std::string& file) {
+  std::lock_guard<std::mutex> lock(module_mutex);
+  if (loaded_module != nullptr) return *loaded_module;
+  const std::string path = ModulePath();
+  void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (lib == nullptr) {
+    const char* e = dlerror();
+    throw FileError(file, "image module", path,
+                    std::string("cannot load OpenImageIO (set VRC_IMAGE_MODULE): ") +
+                        (e ? e : "unknown error"));
+  }
+  auto entry = reinterpret_cast<VrcImageModuleEntry>(dlsym(lib, VRC_IMAGE_MODULE_ENTRY));
+  const VrcImageModule* m = entry ? entry() : nullptr;
+  if (m == nullptr || m->abi != kVrcImageModuleAbi) {
+    const char* e = dlerror();
+    dlclose(lib);
+    throw FileError(file, "image module", path,
+                    m == nullptr ? std::string("no ") + VRC_IMAGE_MODULE_ENTRY + ": " +
+                                       (e ? e : "unknown error")
+                                 : "interface version " + std::to_string(m->abi) +
+                                       ", expected " + std::to_string(kVrcImageModuleAbi));
+  }
+  loaded_module = m;  // the library stays loaded for the life of the process
+  return *m;
+}
+
+std::string Extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+constexpr size_t kErrorSize = 512;
+
+}  // namespace
+
+size_t PixelTypeSize(PixelType t) {
+  switch (t) {
+    case PixelType::kU8:
+    case PixelType::kI8: return 1;
+    case PixelType::kU16:
+    case PixelType::kI16:
+    case PixelType::kHalf: return 2;
+    case PixelType::kF32: return 4;
+    case PixelType::kF64: return 8;
+    default: return 0;
+  }
+}
+
+const char* PixelTypeName(PixelType t) {
+  switch (t) {
+    case PixelType::kU8: return "uint8";
+    case PixelType::kI8: return "int8";
+    case PixelType::kU16: return "uint16";
+    case PixelType::kI16: return "int16";
+    case PixelType::kHalf: return "half";
+    case PixelType::kF32: return "float";
+    case PixelType::kF64: return "double";
+    default: return "unknown";
+  }
+}
+
+bool ImageModuleLoaded() {
+  std::lock_guard<std::mutex> lock(module_mutex);
+  return loaded_module != nullptr;
+}
+
+void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channels,
+                    PixelType mem, const void* pixels, PixelType file) {
+  if (w > (1u << 30) || h > (1u << 30)) {
+    throw FileError(path, "size", std::to_string(w) + "x" + std::to_string(h),
+                    "out of range");
+  }
+  AtomicFile out(path);
+  if (Extension(path) == ".png" && mem == file &&
+      (file == PixelType::kU8 || file == PixelType::kU16)) {
+    WritePng(out.temp_path(), path, w, h, channels, file, pixels);
+  } else {
+    const VrcImageModule& m = Module(path);
+    char err[kErrorSize] = {};
+    if (!m.write(path.c_str(), out.temp_path().c_str(), static_cast<int>(w),
+                 static_cast<int>(h), channels, static_cast<int>(mem), pixels,
+                 static_cast<int>(file), err, sizeof err)) {
+      throw FileError(path, "save", "", err);
+    }
+  }
+  out.Commit();
+}
+
+ImageFileReader::ImageFileReader(const std::string& path)
+    : path_(path), module_(&Module(path)) {
+  VrcImageInfo info{};
+  char err[kErrorSize] = {};
+  handle_ = module_->open(path.c_str(), &info, err, sizeof err);
+  if (handle_ == nullptr) throw FileError(path, "open", "", err);
+  info_.width = info.width;
+  info_.height = info.height;
+  info_.channels = info.channels;
+  info_.depth = info.depth;
+  info_.format = info.format >= kVrcImageU8 && info.format <= kVrcImageOther
+                     ? static_cast<PixelType>(info.format)
+                     : PixelType::kOther;
+  info_.format_name = info.format_name;
+}
+
+ImageFileReader::~ImageFileReader() {
+  if (handle_ != nullptr) module_->close(handle_);
+}
+
+void ImageFileReader::Read(int channels, PixelType as, void* out) {
+  char err[kErrorSize] = {};
+  if (channels < 1 || channels > info_.channels || PixelTypeSize(as) == 0) {
+    throw FileError(path_, "read", std::to_string(channels) + " channels of " +
+                                       PixelTypeName(as),
+                    "the file has " + std::to_string(info_.channels));
+  }
+  if (!module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err)) {
+    throw FileError(path_, "read", "", err);
+  }
+}
+
+}  // namespace vrc::host

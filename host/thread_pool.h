@@ -1,0 +1,33 @@
+// A process-wide pool of worker threads for the software engines. A 128^3
+// render takes about a millisecond, so starting threads for every render
+// would cost as much as the work it shares out; the pool's threads are
+// started once and wait between jobs.
+#ifndef VRC_HOST_THREAD_POOL_H_
+#define VRC_HOST_THREAD_POOL_H_
+
+#include <cstdint>
+#include <functional>
+
+namespace vrc::host {
+
+// Runs body(i) for every i in [0, count) on up to `threads` threads, the
+// calling thread among them, handing out indices one at a time from a shared
+// counter so that the work stays balanced. After each index the calling
+// thread itself finishes, `done` (may be empty) is called on it with the
+// number of indices finished so far by all threads. The first exception a
+// body or `done` throws stops the handing out; it is rethrown here once every
+// thread that took part has left the job. Returns as soon as no index is
+// left and those threads are done: a pool thread that comes late (asleep,
+// or its core taken by another process) is not waited for. Safe to call from
+// several threads at once and from inside a body (such calls get threads of
+// their own).
+void ParallelFor(uint32_t count, int threads,
+                 const std::function<void(uint32_t)>& body,
+                 const std::function<void(uint32_t)>& done = {});
+
+// The number of threads `threads` means: itself when positive, else all cores.
+int ResolveThreads(int threads);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_THREAD_POOL_H_
