@@ -63,7 +63,7 @@ struct RtlOptions {
   // fst2vcd (GTKWave) when the render ends.
   std::string trace_path;
   TraceWindow trace_window;  // record only while these rays run
-  bool inject = false;       // inject `fault` (single core only)
+  bool inject = false;       // inject `fault` (either core)
   FaultSpec fault;
   FaultReport* fault_report = nullptr;  // where the fault struck (optional)
   std::string core = "single";  // or "interleaved" (rtl/il/, docs/FPGA.md)

@@ -7,9 +7,11 @@
 #
 # Environment:
 #   FPGA_OUT    output folder (build/fpga)
-#   FPGA_SEED   nextpnr placement seed (4), fixed for repeatable results: of
-#               seeds 1 .. 12, 4 gives every interleaved core 7.7 % or more
-#               at 100 MHz (1 only 1.3 to 2.3 %; docs/FPGA.md)
+#   FPGA_SEEDS  nextpnr placement seeds to try, in order, for each core
+#               until one meets its clock ("4 1 7 10 2 5"); the seed used is
+#               in the report. Fixed, so results repeat; the interleaved
+#               core's margin at 100 MHz depends on the seed (docs/FPGA.md).
+#               FPGA_SEED=N tries N alone.
 #   FPGA_CORES  the cores to build, KIND:B, KIND single or interleaved
 #               ("single:8 single:12 single:16 interleaved:8 interleaved:12
 #               interleaved:16")
@@ -20,7 +22,7 @@ set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out=${FPGA_OUT:-$repo/build/fpga}
-seed=${FPGA_SEED:-4}
+seeds=${FPGA_SEEDS:-${FPGA_SEED:-"4 1 7 10 2 5"}}
 cores=${FPGA_CORES:-"single:8 single:12 single:16 interleaved:8 interleaved:12 interleaved:16"}
 single_mhz=${FPGA_SINGLE_MHZ:-30}
 il_mhz=${FPGA_INTERLEAVED_MHZ:-100}
@@ -90,15 +92,15 @@ for core in $cores; do
     tee -q -o $dir/stat.txt stat;
     select -assert-none t:\$dlatch t:\$_DLATCH_*_ t:SB_LATCH*" > /dev/null \
     || { echo "fpga: $name: yosys failed, see $dir/yosys.log" >&2; exit 1; }
+  for seed in $seeds; do
   echo "fpga: $name: nextpnr-ice40 --hx8k --package ct256 --seed $seed ..." >&2
   nice -n 10 nextpnr-ice40 --hx8k --package ct256 --pcf "$pcf" --json "$dir/$name.json" \
     --seed "$seed" --timing-allow-fail --report "$dir/nextpnr.json" --asc "$dir/$name.asc" \
     -l "$dir/nextpnr.log" -q \
     || { echo "fpga: $name: nextpnr failed, see $dir/nextpnr.log" >&2; exit 1; }
-  icepack "$dir/$name.asc" "$dir/$name.bin"
-  entry=$(python3 - "$dir" "$name" "$kind" "$bits" "$pll_mhz" <<'EOF'
+  entry=$(python3 - "$dir" "$name" "$kind" "$bits" "$pll_mhz" "$seed" <<'EOF'
 import json, re, sys
-d, name, kind, bits, clock = sys.argv[1:]
+d, name, kind, bits, clock, seed = sys.argv[1:]
 stat = open(f"{d}/stat.txt").read()
 def count(pattern):
     return sum(int(n) for n in re.findall(r"^\s+" + pattern + r"\s+(\d+)\s*$", stat, re.M))
@@ -114,19 +116,23 @@ print(json.dumps({
     "carries": count(r"SB_CARRY"), "brams": count(r"SB_RAM40_4K\w*"),
     "logic_cells": util["ICESTORM_LC"]["used"],
     "fmax_mhz": round(achieved, 2), "target_mhz": round(target, 2),
-    "timing_met": achieved >= target, "clock_net": net,
+    "timing_met": achieved >= target, "clock_net": net, "seed": int(seed),
     "bitstream": f"{d}/{name}.bin"}))
 EOF
 )
-  entries+=("$entry")
   met=$(python3 -c 'import json,sys; print(int(json.loads(sys.argv[1])["timing_met"]))' "$entry")
   echo "fpga: $name: $entry" >&2
+  [ "$met" = 1 ] && break
+  echo "fpga: $name: seed $seed misses the clock; next seed" >&2
+  done
+  icepack "$dir/$name.asc" "$dir/$name.bin"
+  entries+=("$entry")
   if [ "$met" != 1 ]; then failed=1; fi
 done
 
-python3 - "$out" "$seed" "${entries[@]}" <<'EOF'
+python3 - "$out" "$seeds" "${entries[@]}" <<'EOF'
 import json, os, sys
-out, seed, *entries = sys.argv[1:]
+out, seeds, *entries = sys.argv[1:]
 cores = [json.loads(e) for e in entries]
 def atomic(path, text):
     tmp = path + ".tmp"
@@ -134,17 +140,18 @@ def atomic(path, text):
         f.write(text)
     os.replace(tmp, path)
 atomic(f"{out}/report.json", json.dumps({"device": "iCE40HX8K-CT256",
-       "board": "Olimex iCE40HX8K-EVB", "seed": int(seed), "cores": cores},
+       "board": "Olimex iCE40HX8K-EVB", "seeds_tried_in_order": [int(x) for x in seeds.split()],
+       "cores": cores},
        indent=2) + "\n")
 lines = ["# vrc on the iCE40 HX8K", "",
          f"`make fpga` (scripts/fpga.sh): Yosys synth_ice40, nextpnr-ice40 --hx8k "
-         f"--package ct256 --seed {seed}, constraints/olimex_hx8k_evb.pcf.", "",
-         "| core | B | LUT4 | flip-flops | cells | logic cells | BRAM | Fmax (MHz) | clock (MHz) | met |",
-         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+         f"--package ct256 (seeds tried in order: {seeds}), constraints/olimex_hx8k_evb.pcf.", "",
+         "| core | B | LUT4 | flip-flops | cells | logic cells | BRAM | Fmax (MHz) | clock (MHz) | met | seed |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 for c in cores:
     lines.append(f"| {c['core']} | {c['bits']} | {c['luts']} | {c['ffs']} | {c['cells']} | "
                  f"{c['logic_cells']} | {c['brams']} | {c['fmax_mhz']:.2f} | "
-                 f"{c['target_mhz']:.2f} | {'yes' if c['timing_met'] else '**NO**'} |")
+                 f"{c['target_mhz']:.2f} | {'yes' if c['timing_met'] else '**NO**'} | {c['seed']} |")
 atomic(f"{out}/summary.md", "\n".join(lines) + "\n")
 print("\n".join(lines))
 EOF

@@ -145,7 +145,10 @@ int Run(const RenderArgs& a) {
     throw Error("--accum-out: quality maximum has no fixed-point accumulators");
   }
 
-  const host::Volume vol = host::LoadVdt(a.volume);
+  // Held by pointer so that it can go before the pictures are made: a big
+  // render's peak memory is then the volume or the pictures, not both.
+  auto volume = std::make_unique<host::Volume>(host::LoadVdt(a.volume));
+  const host::Volume& vol = *volume;
   const host::MapTable map = host::LoadVmt(a.map);
   map.CheckFits(vol.bits(), a.map, a.volume);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
@@ -209,6 +212,9 @@ int Run(const RenderArgs& a) {
   host::ProgressBar bar("render " + engine_name);
   p.progress = bar.Callback();
   const host::RenderResult r = engine->Render(vol, map, p);
+  const std::string bbox_text = a.bbox.empty() ? host::BBoxString(host::BBox::Whole(vol))
+                                               : host::BBoxString(p.bbox);
+  volume.reset();
 
   if (!a.accum_out.empty()) host::WriteAccum(r.accum, a.accum_out);
   if (!a.output.empty()) host::WriteImage(host::Display(r, d), a.output);
@@ -221,8 +227,7 @@ int Run(const RenderArgs& a) {
     j["rounding"] = maximum ? nlohmann::json(nullptr)
                             : nlohmann::json(host::RoundingName(p.datapath.rounding));
     j["dir"] = p.dir.Name();
-    j["bbox"] = a.bbox.empty() ? host::BBoxString(host::BBox::Whole(vol))
-                               : host::BBoxString(p.bbox);
+    j["bbox"] = bbox_text;
     j["width"] = r.fixed_point ? r.accum.width : r.real.width;
     j["height"] = r.fixed_point ? r.accum.height : r.real.height;
     j["skip"] = p.skip;
