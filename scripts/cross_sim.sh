@@ -89,7 +89,7 @@ for core in $cores; do
       log="$out/${tb}_b$w.log"
       # The RTL's assertions sit in always_ff blocks, where Icarus notes that
       # $error is not synthesizable; that note alone is filtered out.
-      if ! iverilog -g2012 -DVRC_ASSERT -P "vrc_${tb}_tb.AccWidth=$w" -s "vrc_${tb}_tb" \
+      if ! iverilog -g2012 -DVRC_ASSERT -I "$root/tests/cross_sim" -P "vrc_${tb}_tb.AccWidth=$w" -s "vrc_${tb}_tb" \
            -o "$vvp_file" "${files[@]}" "$root/tests/cross_sim/vrc_${tb}_tb.sv" \
            > "$out/${tb}_b$w.compile.log" 2>&1; then
         cat "$out/${tb}_b$w.compile.log" >&2

@@ -39,92 +39,10 @@ module vrc_top_tb #(
   vrc_top #(
     .AccWidth(AccWidth)
   ) u_dut (
-    .clk_i         (clk),
-    .rst_ni        (rst_n),
-    .bus_addr_i    (bus_addr),
-    .bus_wdata_i   (bus_wdata),
-    .bus_we_i      (bus_we),
-    .bus_re_i      (bus_re),
-    .bus_rdata_o   (bus_rdata),
-    .bus_ready_o   (bus_ready),
-    .sram_a_addr_o (a_addr),
-    .sram_a_ce_no  (a_ce_n),
-    .sram_a_oe_no  (a_oe_n),
-    .sram_a_we_no  (a_we_n),
-    .sram_a_dq_o   (a_dq_o),
-    .sram_a_dq_oe_o(a_dq_oe),
-    .sram_a_dq_i   (a_dq_i),
-    .sram_b_addr_o (b_addr),
-    .sram_b_ce_no  (b_ce_n),
-    .sram_b_oe_no  (b_oe_n),
-    .sram_b_we_no  (b_we_n),
-    .sram_b_dq_o   (b_dq_o),
-    .sram_b_dq_oe_o(b_dq_oe),
-    .sram_b_dq_i   (b_dq_i)
+`include "vrc_tb_pins.svh"
   );
 
-  // The SRAM chips: asynchronous reads while CE_n and OE_n are low (X when
-  // the chips are not driving, and X for a word never written, so a read of
-  // the wrong address or at the wrong time shows up as a mismatch); a write
-  // takes the data pins at the end of a clock with CE_n and WE_n low.
-  logic [7:0] chip_a [0:131071];  // bank A, bits 15:8 (opacity)
-  logic [7:0] chip_r [0:131071];  // bank A, bits 7:0
-  logic [7:0] chip_g [0:131071];  // bank B, bits 15:8
-  logic [7:0] chip_b [0:131071];  // bank B, bits 7:0
-  assign a_dq_i = (!a_ce_n && !a_oe_n && a_we_n) ? {chip_a[a_addr], chip_r[a_addr]} : 16'hxxxx;
-  assign b_dq_i = (!b_ce_n && !b_oe_n && b_we_n) ? {chip_g[b_addr], chip_b[b_addr]} : 16'hxxxx;
-  always @(posedge clk) begin
-    if (!a_ce_n && !a_we_n) begin
-      if (!a_dq_oe) $fatal(1, "cross-sim: bank A written with its data pins not driven");
-      chip_a[a_addr] <= a_dq_o[15:8];
-      chip_r[a_addr] <= a_dq_o[7:0];
-    end
-    if (!b_ce_n && !b_we_n) begin
-      if (!b_dq_oe) $fatal(1, "cross-sim: bank B written with its data pins not driven");
-      chip_g[b_addr] <= b_dq_o[15:8];
-      chip_b[b_addr] <= b_dq_o[7:0];
-    end
-  end
-
-  initial clk = 1'b0;
-  always #5 clk = ~clk;
-
-  // Bus transfers, as the board's bridge makes them: the strobe and address
-  // change after a falling edge and are held until a rising edge sees ready.
-  // Inputs change only on falling edges, so nothing races the design.
-  task automatic bus_write(input logic [19:0] addr, input logic [31:0] data);
-    int waited;
-    logic ready;
-    bus_addr  = addr;
-    bus_wdata = data;
-    bus_we    = 1'b1;
-    waited    = 0;
-    do begin
-      @(posedge clk);
-      ready = bus_ready;
-      @(negedge clk);
-      waited++;
-      if (waited > TIMEOUT) $fatal(1, "cross-sim: write 0x%05h never became ready", addr);
-    end while (!ready);
-    bus_we = 1'b0;
-  endtask
-
-  task automatic bus_read(input logic [19:0] addr, output logic [31:0] data);
-    int waited;
-    logic ready;
-    bus_addr = addr;
-    bus_re   = 1'b1;
-    waited   = 0;
-    do begin
-      @(posedge clk);
-      ready = bus_ready;
-      data  = bus_rdata;
-      @(negedge clk);
-      waited++;
-      if (waited > TIMEOUT) $fatal(1, "cross-sim: read 0x%05h never became ready", addr);
-    end while (!ready);
-    bus_re = 1'b0;
-  endtask
+`include "vrc_tb_board.svh"
 
   // The monitor's queue of expected accumulators, one entry a sample.
   localparam int QDEPTH = 1024;

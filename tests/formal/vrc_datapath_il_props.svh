@@ -4,7 +4,7 @@
 // file. scripts/formal.sh --core interleaved proves them with yosys-smtbmc
 // (z3), the datapath as the top (its inputs unconstrained but for the usage
 // below), the multipliers replaced by tests/formal/vrc_il_mul_spec.sv, which
-// vrc_il_mul_formal.sv proves equal to rtl/il/vrc_il_mul.sv.
+// the MUL group (tests/formal/vrc_il_mul_props.svh) proves equal to rtl/il/vrc_il_mul.sv.
 //
 // Usage (assumed, as the bus interface drives it): an enabled entry has
 // opacity <= 128 and goes to a slot with no sample in flight; clear_i only

@@ -1,7 +1,7 @@
 // The specification of vrc_il_mul for the interleaved datapath's proof:
 // prod_o = x_i * y_i + 64 * round_i, three clocks after the operands, reset
 // to zero. scripts/formal.sh reads it in place of rtl/il/vrc_il_mul.sv, which
-// vrc_il_mul_formal.sv proves equal to it; the datapath's proof then needs
+// the MUL group (tests/formal/vrc_il_mul_props.svh) proves equal to it; the datapath's proof then needs
 // no multiplier equivalence of its own (which z3 cannot do in useful time).
 module vrc_il_mul #(
   parameter int AccWidth = 12
