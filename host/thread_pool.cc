@@ -21,6 +21,7 @@ struct Job {
   uint32_t count = 0;
   std::atomic<uint32_t> next{0};
   std::atomic<uint32_t> finished{0};
+  uint32_t reported = 0;  // the last count `done` was given (caller only)
   std::mutex mu;
   std::exception_ptr failure;
 
@@ -32,7 +33,10 @@ struct Job {
         if (i >= count) break;
         (*body)(i);
         const uint32_t d = finished.fetch_add(1) + 1;
-        if (caller && done && *done) (*done)(d);
+        if (caller && done && *done) {
+          (*done)(d);
+          reported = d;
+        }
       }
     } catch (...) {
       next = count;
@@ -175,6 +179,9 @@ void ParallelFor(uint32_t count, int threads,
     for (std::thread& t : extra) t.join();
   }
   if (job.failure) std::rethrow_exception(job.failure);
+  // The helpers may have finished the last indices: the caller reports the
+  // whole count once, so that a progress bar always ends full.
+  if (done && job.reported < count) done(count);
 }
 
 }  // namespace vrc::host

@@ -14,7 +14,8 @@ namespace vrc::host {
 // calling thread among them, handing out indices one at a time from a shared
 // counter so that the work stays balanced. After each index the calling
 // thread itself finishes, `done` (may be empty) is called on it with the
-// number of indices finished so far by all threads. The first exception a
+// number of indices finished so far by all threads, and once more with
+// `count` at the end if the last call did not have it. The first exception a
 // body or `done` throws stops the handing out; it is rethrown here once every
 // thread that took part has left the job. Returns as soon as no index is
 // left and those threads are done: a pool thread that comes late (asleep,

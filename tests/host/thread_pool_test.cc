@@ -56,7 +56,7 @@ TEST(ThreadPool, ReportsProgressOnTheCaller) {
   EXPECT_FALSE(elsewhere);
   ASSERT_FALSE(seen.empty());
   for (size_t i = 1; i < seen.size(); ++i) EXPECT_LT(seen[i - 1], seen[i]);
-  EXPECT_LE(seen.back(), 200u);
+  EXPECT_EQ(seen.back(), 200u);  // ends full whoever ran the last index
 }
 
 TEST(ThreadPool, RethrowsTheFirstFailureAndStops) {
