@@ -1,8 +1,9 @@
 #include "host/empty_space.h"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
+#include <vector>
+
+#include "host/thread_pool.h"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -23,25 +24,38 @@ void MinMaxRow(const uint16_t* row, uint32_t n, uint16_t* mn, uint16_t* mx) {
 }
 
 #if defined(__x86_64__) || defined(__i386__)
-// The extrema of columns x0 .. x0+31 over `rows` rows `stride` apart, held in
-// registers (AVX2: 16 voxels an instruction).
-__attribute__((target("avx2"))) void MinMaxColumns32(const uint16_t* p, uint32_t rows,
-                                                     int64_t stride, uint16_t* mn,
-                                                     uint16_t* mx) {
+// The extrema of the four kBlockEdge-wide blocks of columns x0 .. x0+31 over
+// `rows` rows `row_stride` apart in each of `slices` slices `slice_stride`
+// apart, in registers (AVX2: 16 voxels an instruction), each block's eight
+// columns then reduced with SSE4.1's minpos (the maximum as the minimum of
+// the complement).
+__attribute__((target("avx2,sse4.1"))) void BlockMinMax32(
+    const uint16_t* p, uint32_t rows, int64_t row_stride, uint32_t slices,
+    int64_t slice_stride, uint16_t lo[4], uint16_t hi[4]) {
+  static_assert(kBlockEdge == 8, "one block is eight 16-bit lanes");
   __m256i lo0 = _mm256_set1_epi16(-1), lo1 = lo0;
   __m256i hi0 = _mm256_setzero_si256(), hi1 = hi0;
-  for (uint32_t r = 0; r < rows; ++r, p += stride) {
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 16));
-    lo0 = _mm256_min_epu16(lo0, a);
-    hi0 = _mm256_max_epu16(hi0, a);
-    lo1 = _mm256_min_epu16(lo1, b);
-    hi1 = _mm256_max_epu16(hi1, b);
+  for (uint32_t z = 0; z < slices; ++z, p += slice_stride) {
+    const uint16_t* q = p;
+    for (uint32_t r = 0; r < rows; ++r, q += row_stride) {
+      const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
+      const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 16));
+      lo0 = _mm256_min_epu16(lo0, a);
+      hi0 = _mm256_max_epu16(hi0, a);
+      lo1 = _mm256_min_epu16(lo1, b);
+      hi1 = _mm256_max_epu16(hi1, b);
+    }
   }
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mn), lo0);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mn + 16), lo1);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mx), hi0);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(mx + 16), hi1);
+  const __m128i ones = _mm_set1_epi16(-1);
+  const __m128i l[4] = {_mm256_castsi256_si128(lo0), _mm256_extracti128_si256(lo0, 1),
+                        _mm256_castsi256_si128(lo1), _mm256_extracti128_si256(lo1, 1)};
+  const __m128i h[4] = {_mm256_castsi256_si128(hi0), _mm256_extracti128_si256(hi0, 1),
+                        _mm256_castsi256_si128(hi1), _mm256_extracti128_si256(hi1, 1)};
+  for (int i = 0; i < 4; ++i) {
+    lo[i] = static_cast<uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(l[i]), 0));
+    hi[i] = static_cast<uint16_t>(
+        ~_mm_extract_epi16(_mm_minpos_epu16(_mm_xor_si128(h[i], ones)), 0));
+  }
 }
 
 bool HaveAvx2() {
@@ -71,30 +85,31 @@ MinMaxBlocks::MinMaxBlocks(const Volume& vol, int threads) : dims_(vol.dims()) {
       const uint32_t y1 = std::min(ny, (by + 1) * kBlockEdge);
       uint32_t x = 0;
 #if defined(__x86_64__) || defined(__i386__)
-      // When a block's rows follow each other in memory (y1 - y0 rows of one
-      // slice, then the next slice), walk each 32 columns down all of them
+      // Four blocks at a time straight into the table, every voxel of them
       // in registers.
       if (HaveAvx2()) {
+        const uint32_t y0 = by * kBlockEdge, z0 = bz * kBlockEdge;
         for (; x + 32 <= nx; x += 32) {
-          for (uint32_t z = bz * kBlockEdge; z < z1; ++z) {
-            uint16_t lo[32], hi[32];
-            MinMaxColumns32(vol.data() + vol.Index(x, by * kBlockEdge, z),
-                            y1 - by * kBlockEdge, static_cast<int64_t>(nx), lo, hi);
-            for (int i = 0; i < 32; ++i) {
-              mn[x + i] = std::min(mn[x + i], lo[i]);
-              mx[x + i] = std::max(mx[x + i], hi[i]);
-            }
+          uint16_t lo[4], hi[4];
+          BlockMinMax32(vol.data() + vol.Index(x, y0, z0), y1 - y0,
+                        static_cast<int64_t>(nx), z1 - z0,
+                        static_cast<int64_t>(nx) * ny, lo, hi);
+          for (uint32_t k = 0; k < 4; ++k) {
+            const uint64_t i = Index(x / kBlockEdge + k, by, bz);
+            minmax_[2 * i] = lo[k];
+            minmax_[2 * i + 1] = hi[k];
           }
         }
       }
 #endif
+      const uint32_t x_rest = x;
       for (uint32_t z = bz * kBlockEdge; z < z1; ++z) {
         for (uint32_t y = by * kBlockEdge; y < y1; ++y) {
           MinMaxRow(vol.data() + vol.Index(x, y, z), nx - x, mn.data() + x,
                     mx.data() + x);
         }
       }
-      for (uint32_t bx = 0; bx < nb_[0]; ++bx) {
+      for (uint32_t bx = x_rest / kBlockEdge; bx < nb_[0]; ++bx) {
         const uint32_t x0 = bx * kBlockEdge, x1 = std::min(nx, x0 + kBlockEdge);
         uint16_t lo = 0xffff, hi = 0;
         for (uint32_t x = x0; x < x1; ++x) {
@@ -107,18 +122,16 @@ MinMaxBlocks::MinMaxBlocks(const Volume& vol, int threads) : dims_(vol.dims()) {
       }
     }
   };
-  int n = threads > 0 ? threads
-                      : static_cast<int>(std::thread::hardware_concurrency());
+  int n = ResolveThreads(threads);
   n = std::clamp<int>(n, 1, static_cast<int>(nb_[2]));
-  std::atomic<uint32_t> next{0};
-  auto worker = [&]() {
+  // Below a megavoxel (a fraction of a millisecond) sharing out costs more
+  // than it saves.
+  if (uint64_t{nx} * ny * nz < (uint64_t{1} << 20)) n = 1;
+  // On the process's thread pool, which the render that follows reuses.
+  ParallelFor(nb_[2], n, [&](uint32_t bz) {
     std::vector<uint16_t> mn(nx), mx(nx);
-    for (uint32_t bz; (bz = next.fetch_add(1)) < nb_[2];) slab(bz, mn, mx);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    slab(bz, mn, mx);
+  });
 }
 
 VisibleCount::VisibleCount(const MapTable& map) : count_(map.size() + 1, 0) {

@@ -111,18 +111,23 @@ module vrc_bus_if #(
   assign packed_acc = {acc_a_i[AccWidth-1 -: 8], acc_r_i[AccWidth-1 -: 8],
                        acc_g_i[AccWidth-1 -: 8], acc_b_i[AccWidth-1 -: 8]};
 
+  // The read mux only while a read is on the bus (the data is sampled only
+  // then): otherwise it rests at zero, and a simulator need not work
+  // through it on every voxel write.
   always_comb begin
     reg_rdata = '0;
-    case (idx)
-      REG_ID:         reg_rdata = {ID_MAGIC, ID_VERSION, 3'b0, ID_BITS};
-      REG_CTRL:       reg_rdata = {31'b0, round_q};
-      REG_STATUS:     reg_rdata = {28'b0, win_busy_i, opaque_i, sat_q, pending_i};
-      REG_ACC_PACKED: reg_rdata = packed_acc;
-      REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
-      REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
-      REG_SAMPLES:    reg_rdata = count_i;
-      default:        reg_rdata = '0;
-    endcase
+    if (bus_re_i) begin
+      case (idx)
+        REG_ID:         reg_rdata = {ID_MAGIC, ID_VERSION, 3'b0, ID_BITS};
+        REG_CTRL:       reg_rdata = {31'b0, round_q};
+        REG_STATUS:     reg_rdata = {28'b0, win_busy_i, opaque_i, sat_q, pending_i};
+        REG_ACC_PACKED: reg_rdata = packed_acc;
+        REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
+        REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
+        REG_SAMPLES:    reg_rdata = count_i;
+        default:        reg_rdata = '0;
+      endcase
+    end
     if (is_win) begin
       bus_rdata_o = win_rdata_i;
     end else if (is_reg) begin

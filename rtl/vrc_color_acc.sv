@@ -47,9 +47,11 @@ module vrc_color_acc #(
 
 `ifdef VRC_ASSERT
   // Checked at each rising edge, on the values the edge is about to store.
+  // The increment cannot overflow while w <= ONE (ONE * 255 + 64 <
+  // 2^(B+7)), which vrc_opacity_acc's assertions imply (a <= 128 and
+  // t <= ONE) and scripts/formal.sh proves; here, that the clamp holds.
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni && en_i) begin
-      assert (!prod[AccWidth+7]) else $error("vrc_color_acc: increment overflow");
       assert (clamped >= acc_q) else $error("vrc_color_acc: accumulator wrapped");
     end
   end

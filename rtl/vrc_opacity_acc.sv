@@ -50,15 +50,21 @@ module vrc_opacity_acc #(
   assign unused_msbs = prod[AccWidth+7] ^ sum[AccWidth];
 
 `ifdef VRC_ASSERT
-  // Checked at each rising edge, on the values the edge is about to store.
+  // Checked at each rising edge, on the values the edge is about to store:
+  // one assertion over the combined condition (a simulator with assertions
+  // off skips it whole), the message naming what failed.
+  logic assert_bad;
+  assign assert_bad = (acc_q > ONE) || (t > ONE) ||
+                      (en_i && ((alpha_i > 8'd128) || prod[AccWidth+7] ||
+                                (sum > {1'b0, ONE})));
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni) begin
-      assert (acc_q <= ONE) else $error("vrc_opacity_acc: A = %0d > ONE", acc_q);
-      assert (t <= ONE) else $error("vrc_opacity_acc: t = %0d outside 0..ONE", t);
-      if (en_i) begin
-        assert (alpha_i <= 8'd128) else $error("vrc_opacity_acc: opacity %0d > 128", alpha_i);
-        assert (!prod[AccWidth+7]) else $error("vrc_opacity_acc: weight overflow");
-        assert (sum <= {1'b0, ONE}) else $error("vrc_opacity_acc: A + w = %0d wraps past ONE", sum);
+      assert (!assert_bad) else begin
+        if (acc_q > ONE) $error("vrc_opacity_acc: A = %0d > ONE", acc_q);
+        else if (t > ONE) $error("vrc_opacity_acc: t = %0d outside 0..ONE", t);
+        else if (alpha_i > 8'd128) $error("vrc_opacity_acc: opacity %0d > 128", alpha_i);
+        else if (prod[AccWidth+7]) $error("vrc_opacity_acc: weight overflow");
+        else $error("vrc_opacity_acc: A + w = %0d wraps past ONE", sum);
       end
     end
   end

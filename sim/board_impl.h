@@ -27,7 +27,33 @@ template <class Root>
 struct HasClockPrev<Root, std::void_t<decltype(std::declval<Root&>().__Vtrigrprev__TOP__clk_i)>>
     : std::true_type {};
 
+// Whether Access has Eval(model) (the model's root evaluation, called
+// directly) and Settle(model) (recompute its combinational logic).
+template <class Access, class Model, class = void>
+struct HasEval : std::false_type {};
+template <class Access, class Model>
+struct HasEval<Access, Model, std::void_t<decltype(Access::Eval(std::declval<Model&>()))>>
+    : std::true_type {};
+template <class Access, class Model, class = void>
+struct HasSettle : std::false_type {};
+template <class Access, class Model>
+struct HasSettle<Access, Model,
+                 std::void_t<decltype(Access::Settle(std::declval<Model&>()))>>
+    : std::true_type {};
+
+template <class Access, class Model, class = void>
+struct HasRisingEdge : std::false_type {};
+template <class Access, class Model>
+struct HasRisingEdge<Access, Model,
+                     std::void_t<decltype(Access::RisingEdge(std::declval<Model&>()))>>
+    : std::true_type {};
+
 // Access::Reg(model, reg) is the accumulator register `reg` of the model.
+// Access::Eval(model), if there is one, evaluates it without eval_step()'s
+// bookkeeping; Access::Settle(model), if there is one, recomputes its
+// combinational logic after a fault wrote a register; Access::RisingEdge
+// (model), if there is one, raises the clock and carries out the edge
+// without eval()'s scheduling loops.
 template <class Model, class Access>
 class BoardImpl final : public Board {
  public:
@@ -45,6 +71,9 @@ class BoardImpl final : public Board {
     top_->bus_wdata_i = 0;
     top_->sram_a_dq_i = 0;
     top_->sram_b_dq_i = 0;
+    top_->clk_i = 0;
+    top_->rst_ni = 1;
+    top_->eval();  // the model's initialisation: always through eval()
     Reset();
   }
 
@@ -78,7 +107,7 @@ class BoardImpl final : public Board {
     top_->bus_wdata_i = data;
     top_->bus_we_i = 1;
     for (int n = 0;; ++n) {
-      const bool ready = Cycle();
+      const bool ready = BusClock(n == 0);
       if (ready) break;
       if (n > kTimeoutCycles) Hang("write", addr);
     }
@@ -92,7 +121,7 @@ class BoardImpl final : public Board {
     top_->bus_re_i = 1;
     uint32_t data = 0;
     for (int n = 0;; ++n) {
-      const bool ready = Cycle(&data);
+      const bool ready = BusClock(n == 0, &data);
       if (ready) break;
       if (n > kTimeoutCycles) Hang("read", addr);
     }
@@ -198,6 +227,13 @@ class BoardImpl final : public Board {
       fired_ = true;
       fault_cycle_ = cycles_;
     }
+    Strike();
+    // The register was written behind the model's back: what reads it
+    // combinationally must see the new value before the next edge.
+    if constexpr (HasSettle<Access, Model>::value) Access::Settle(*top_);
+  }
+
+  void Strike() {
     auto& reg = Access::Reg(*top_, fault_.reg);
     using T = std::remove_reference_t<decltype(reg)>;
     const T mask = static_cast<T>(T{1} << fault_.bit);
@@ -212,6 +248,18 @@ class BoardImpl final : public Board {
       case Fault::kStuck1:
         reg = static_cast<T>(reg | mask);
         break;
+    }
+  }
+
+  // One evaluation of the model. Without a trace it skips eval_step()'s
+  // bookkeeping (trace activity, the multithreaded message queue) when the
+  // width's Access gives the root evaluation.
+  template <bool kTrace>
+  void Eval() {
+    if constexpr (!kTrace && HasEval<Access, Model>::value) {
+      Access::Eval(*top_);
+    } else {
+      top_->eval();
     }
   }
 
@@ -245,18 +293,46 @@ class BoardImpl final : public Board {
   // sampled), rising edge, SRAM. Returns ready as seen before the edge.
   template <bool kTrace = false>
   bool CycleT(uint32_t* rdata) {
+    if constexpr (!kTrace && HasRisingEdge<Access, Model>::value) {
+      if (one_eval_) {
+        Access::FallingEdge(*top_);
+        const bool ready = top_->bus_ready_o;
+        if (rdata) *rdata = top_->bus_rdata_o;
+        Access::RisingEdge(*top_);
+        ServiceSram();
+        ++cycles_;
+        if (armed_) FaultTick();
+        return ready;
+      }
+    }
     top_->clk_i = 0;
-    top_->eval();
+    Eval<kTrace>();
     if (kTrace && gate_) tfp_->dump(Time(1));
     const bool ready = top_->bus_ready_o;
     if (rdata) *rdata = top_->bus_rdata_o;
     top_->clk_i = 1;
-    top_->eval();
+    Eval<kTrace>();
     ServiceSram();
     ++cycles_;
     if (armed_) FaultTick();
     if (kTrace && gate_) tfp_->dump(Time(0));
     return ready;
+  }
+
+  // A clock of a bus access: its first clock whole; a further clock of the
+  // same access (inputs unchanged since the last edge but for the SRAM's
+  // data pins, which only registers read) a rising edge alone, ready and
+  // read data as the last edge left them.
+  bool BusClock(bool first, uint32_t* rdata = nullptr) {
+    if constexpr (HasRisingEdge<Access, Model>::value) {
+      if (!first && !tfp_ && one_eval_) {
+        const bool ready = top_->bus_ready_o;
+        if (rdata) *rdata = top_->bus_rdata_o;
+        RisingEdgeAlone();
+        return ready;
+      }
+    }
+    return Cycle(rdata);
   }
 
   bool Cycle(uint32_t* rdata = nullptr) {
@@ -265,16 +341,23 @@ class BoardImpl final : public Board {
 
   void Tick() { Cycle(); }
 
-  // A rising edge alone: the model's clock was high and is taken as low
-  // since the last eval, so this eval sees 0 -> 1. It first settles the
-  // logic on the new inputs (Verilator evaluates the input-combinational
-  // logic before the edge), so the flip-flops take what they would after a
-  // falling-edge eval. Only for the voxel loop without a trace.
+  // A rising edge alone, for the voxel loop without a trace, where only the
+  // write data changed since the last edge. With the width's Access, the
+  // edge without eval()'s loops and without the input-combinational region
+  // (nothing combinational reads the write data). Otherwise the model's
+  // clock, high, is taken as low since the last eval, so one eval sees
+  // 0 -> 1 and first settles the logic on the new inputs, so that the
+  // flip-flops take what they would after a falling-edge eval.
   void RisingEdgeAlone() {
-    if constexpr (HasClockPrev<std::remove_reference_t<decltype(*top_->rootp)>>::value) {
+    if constexpr (HasRisingEdge<Access, Model>::value) {
+      Access::RisingEdgeDataOnly(*top_);
+      ServiceSram();
+      ++cycles_;
+      if (armed_) FaultTick();
+    } else if constexpr (HasClockPrev<std::remove_reference_t<decltype(*top_->rootp)>>::value) {
       top_->rootp->__Vtrigrprev__TOP__clk_i = 0;
       top_->clk_i = 1;
-      top_->eval();
+      Eval<false>();
       ServiceSram();
       ++cycles_;
       if (armed_) FaultTick();

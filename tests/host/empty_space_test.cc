@@ -45,30 +45,37 @@ Volume SparseVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
 TEST(MinMaxBlocks, HoldsEachBlocksExtremes) {
   std::mt19937 rng(test::Seed());
   for (int threads : {1, 2, 3}) {
-    // Odd dims: the last block on every axis is short, and x has a 32-wide
-    // vector part and a tail.
-    const uint32_t nx = 45, ny = 13, nz = 10;
-    const Volume vol = test::RandomVolume(rng, nx, ny, nz, 12);
-    const MinMaxBlocks mm(vol, threads);
-    ASSERT_EQ(mm.blocks()[0], 6u);
-    ASSERT_EQ(mm.blocks()[1], 2u);
-    ASSERT_EQ(mm.blocks()[2], 2u);
-    for (uint32_t bz = 0; bz < 2; ++bz)
-      for (uint32_t by = 0; by < 2; ++by)
-        for (uint32_t bx = 0; bx < 6; ++bx) {
-          uint32_t lo = 0xffff, hi = 0;
-          for (uint32_t z = bz * 8; z < std::min(nz, bz * 8 + 8); ++z)
-            for (uint32_t y = by * 8; y < std::min(ny, by * 8 + 8); ++y)
-              for (uint32_t x = bx * 8; x < std::min(nx, bx * 8 + 8); ++x) {
-                lo = std::min<uint32_t>(lo, vol.at(x, y, z));
-                hi = std::max<uint32_t>(hi, vol.at(x, y, z));
-              }
-          const uint64_t i = mm.Index(bx, by, bz);
-          EXPECT_EQ(mm.min(i), lo) << bx << "," << by << "," << bz;
-          EXPECT_EQ(mm.max(i), hi) << bx << "," << by << "," << bz;
-        }
-    EXPECT_TRUE(mm.Fits(vol));
-    EXPECT_FALSE(mm.Fits(Volume(nx, ny, nz + 1, 12)));
+    // Odd dims: the last block on every axis is short, and x has 32-wide
+    // vector parts (one or two) and a tail; 12 and 16 bits (the extremes
+    // 0 and 0xffff included).
+    for (const uint32_t nx : {45u, 70u}) {
+      for (const int bits : {12, 16}) {
+        const uint32_t ny = 13, nz = 10, nbx = (nx + 7) / 8;
+        Volume vol = test::RandomVolume(rng, nx, ny, nz, bits);
+        vol.at(nx - 1, 0, 0) = 0;
+        vol.at(0, ny - 1, nz - 1) = static_cast<uint16_t>(vol.max_value());
+        const MinMaxBlocks mm(vol, threads);
+        ASSERT_EQ(mm.blocks()[0], nbx);
+        ASSERT_EQ(mm.blocks()[1], 2u);
+        ASSERT_EQ(mm.blocks()[2], 2u);
+        for (uint32_t bz = 0; bz < 2; ++bz)
+          for (uint32_t by = 0; by < 2; ++by)
+            for (uint32_t bx = 0; bx < nbx; ++bx) {
+              uint32_t lo = 0xffff, hi = 0;
+              for (uint32_t z = bz * 8; z < std::min(nz, bz * 8 + 8); ++z)
+                for (uint32_t y = by * 8; y < std::min(ny, by * 8 + 8); ++y)
+                  for (uint32_t x = bx * 8; x < std::min(nx, bx * 8 + 8); ++x) {
+                    lo = std::min<uint32_t>(lo, vol.at(x, y, z));
+                    hi = std::max<uint32_t>(hi, vol.at(x, y, z));
+                  }
+              const uint64_t i = mm.Index(bx, by, bz);
+              EXPECT_EQ(mm.min(i), lo) << bx << "," << by << "," << bz << " nx " << nx;
+              EXPECT_EQ(mm.max(i), hi) << bx << "," << by << "," << bz << " nx " << nx;
+            }
+        EXPECT_TRUE(mm.Fits(vol));
+        EXPECT_FALSE(mm.Fits(Volume(nx, ny, nz + 1, bits)));
+      }
+    }
   }
 }
 

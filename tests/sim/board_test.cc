@@ -147,54 +147,95 @@ TEST(Board, RandomRaysMatchModelAtSeveralWidthsInOneBinary) {
 // A voxel stream stepped once a clock (the default) and twice a clock: the
 // same accumulators, sample counts and clock counts at every width, with
 // register reads and window writes between the rays and a stuck fault armed.
+// The board's fast clock (one evaluation a voxel clock, the model's regions
+// called directly: sim/board_impl.h, board_width.cc.in) against Verilator's
+// own eval() twice a clock, on the same traffic: random tables, rays split
+// by register reads, window writes and read-backs, resets, and an armed
+// fault (stuck or flipped). Everything readable must agree, clock for clock.
 TEST(Board, OneEvalPerClockChangesNothing) {
   std::mt19937 rng(Seed());
   for (int bits : sim::BuiltWidths()) {
-    auto fast = sim::MakeBoard(bits), slow = sim::MakeBoard(bits);
-    slow->SetOneEvalPerClock(false);
-    std::vector<uint32_t> table(512);
-    for (auto& e : table) {
-      e = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 3 == 0 ? 0 : rng() % 129);
-    }
-    sim::Fault f;
-    f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
-    f.kind = sim::Fault::kStuck1;
-    f.bit = static_cast<int>(rng() % bits);
-    f.sample = 200 + rng() % 300;
-    for (sim::Board* b : {fast.get(), slow.get()}) {
-      for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
-      b->InjectFault(f);
-    }
-    for (int ray = 0; ray < 20; ++ray) {
-      const Rounding r = rng() % 2 ? Rounding::kNearest : Rounding::kTrunc;
-      std::vector<uint16_t> vox(1 + rng() % 200);
-      for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
-      const uint32_t patch = rng() % table.size();
-      const uint32_t entry = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 129);
-      Accum got[2];
-      uint32_t status[2];
-      int k = 0;
-      for (sim::Board* b : {fast.get(), slow.get()}) {
-        b->Write(kCtrl, r == Rounding::kNearest);
-        b->Write(kClear, 0);
-        const size_t half = vox.size() / 2;
-        b->WriteVoxels(kVoxel, vox.data(), half, 1);
-        status[k] = b->Read(kStatus);
-        b->WriteVoxels(kVoxel, vox.data() + half, vox.size() - half, 1);
-        got[k] = ReadAccum(*b);
-        b->Write(kWindow + 4 * patch, entry);
-        ++k;
+    for (const sim::Fault::Kind kind : {sim::Fault::kStuck1, sim::Fault::kFlip}) {
+      auto fast = sim::MakeBoard(bits), slow = sim::MakeBoard(bits);
+      slow->SetOneEvalPerClock(false);
+      std::vector<uint32_t> table(512);
+      for (auto& e : table) {
+        e = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 3 == 0 ? 0 : rng() % 129);
       }
-      table[patch] = entry;
-      ASSERT_EQ(got[0], got[1]) << "B " << bits << " ray " << ray;
-      ASSERT_EQ(status[0], status[1]) << "B " << bits << " ray " << ray;
-      ASSERT_EQ(fast->cycles(), slow->cycles()) << "B " << bits << " ray " << ray;
-      ASSERT_EQ(fast->samples(), slow->samples()) << "B " << bits << " ray " << ray;
+      sim::Fault f;
+      f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
+      f.kind = kind;
+      f.bit = static_cast<int>(rng() % bits);
+      f.sample = 200 + rng() % 300;
+      for (sim::Board* b : {fast.get(), slow.get()}) {
+        for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+        b->InjectFault(f);
+      }
+      for (int ray = 0; ray < 20; ++ray) {
+        const Rounding r = rng() % 2 ? Rounding::kNearest : Rounding::kTrunc;
+        std::vector<uint16_t> vox(1 + rng() % 200);
+        for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
+        const uint32_t patch = rng() % table.size();
+        const uint32_t entry = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 129);
+        const uint32_t peek = rng() % table.size();
+        const bool reset = ray % 7 == 6;
+        std::vector<uint32_t> seen[2];
+        int k = 0;
+        for (sim::Board* b : {fast.get(), slow.get()}) {
+          if (reset) b->Reset();
+          b->Write(kCtrl, r == Rounding::kNearest);
+          b->Write(kClear, 0);
+          const size_t half = vox.size() / 2;
+          b->WriteVoxels(kVoxel, vox.data(), half, 1);
+          seen[k].push_back(b->Read(kStatus));
+          seen[k].push_back(b->Read(kPacked));
+          b->Write(kVoxel, vox[half]);  // one ordinary voxel write
+          b->WriteVoxels(kVoxel, vox.data() + half, vox.size() - half, 1);
+          for (uint32_t reg : {kId, kCtrl, kStatus, kPacked, kRG, kBA, kSamples}) {
+            seen[k].push_back(b->Read(reg));
+          }
+          b->Write(kWindow + 4 * patch, entry);
+          seen[k].push_back(b->Read(kWindow + 4 * patch));
+          seen[k].push_back(b->Read(kWindow + 4 * peek));
+          ++k;
+        }
+        table[patch] = entry;
+        ASSERT_EQ(seen[0], seen[1]) << "B " << bits << " ray " << ray;
+        ASSERT_EQ(seen[0][seen[0].size() - 2], entry);
+        ASSERT_EQ(fast->cycles(), slow->cycles()) << "B " << bits << " ray " << ray;
+        ASSERT_EQ(fast->samples(), slow->samples()) << "B " << bits << " ray " << ray;
+      }
+      EXPECT_EQ(fast->fault_fired(), slow->fault_fired()) << "B " << bits;
+      EXPECT_EQ(fast->fault_cycle(), slow->fault_cycle()) << "B " << bits;
+      EXPECT_TRUE(fast->fault_fired()) << "B " << bits;
     }
-    EXPECT_EQ(fast->fault_fired(), slow->fault_fired()) << "B " << bits;
-    EXPECT_EQ(fast->fault_cycle(), slow->fault_cycle()) << "B " << bits;
-    EXPECT_TRUE(fast->fault_fired()) << "B " << bits;
   }
+}
+
+// The RTL's own assertions (VRC_ASSERT) run in the board's fast clock too:
+// a table entry with opacity above 128 stops the simulation with the
+// assertion's message.
+TEST(BoardDeathTest, RtlAssertionStopsOnOpacityAbove128) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  auto b = sim::MakeBoard(sim::BuiltWidths().front());
+  b->Write(kWindow + 4 * 3, 200u << 24 | 0x808080u);  // a = 200: out of contract
+  const uint16_t ok[] = {0, 0, 0};
+  b->WriteVoxels(kVoxel, ok, 3, 1);  // entry 0 is fine
+  const uint16_t bad[] = {0, 3, 0};
+  b->Read(kRG);  // entry 0 composited: nothing to report
+  // The bad sample is composited two clocks after its write: the read waits.
+  // Verilator prints the assertion on stdout, the $stop on stderr.
+  EXPECT_DEATH(
+      {
+        dup2(STDERR_FILENO, STDOUT_FILENO);
+        b->WriteVoxels(kVoxel, bad, 3, 1);
+        b->Read(kRG);
+      },
+      "vrc_opacity_acc: opacity 200 > 128");
+  // The same board, a sample inside the contract: no report.
+  const uint16_t good[] = {0};
+  b->WriteVoxels(kVoxel, good, 1, 1);
+  EXPECT_EQ(b->Read(kSamples), 4u);
 }
 
 TEST(Board, StridedVoxelsWalkBackwards) {
