@@ -27,6 +27,9 @@ class BoardDevice final : public PciDevice {
                        ptrdiff_t stride) override {
     board_->WriteVoxels(offset, data, n, stride);
   }
+  void WriteBlock32(uint32_t offset, const uint32_t* data, size_t n) override {
+    board_->WriteBlock(offset, data, n);
+  }
   uint64_t cycles() const override { return board_->cycles(); }
   sim::Board& board() { return *board_; }
 

@@ -28,9 +28,9 @@ void PciDriver::UploadTable(const MapTable& map) {
     throw Error("map: entries " + std::to_string(map.size()) +
                 ": more than the board's SRAM holds");
   }
-  for (uint32_t v = 0; v < map.size(); ++v) {
-    Write(regs::kSramWindow + 4 * v, map.entry(v));
-  }
+  // One write an entry, back to back.
+  writes_ += map.size();
+  dev_.WriteBlock32(regs::kSramWindow, map.entries().data(), map.size());
 }
 
 std::vector<uint32_t> PciDriver::ReadSram(uint32_t first, uint32_t n) {

@@ -47,6 +47,11 @@ class PciDevice {
   // voxels of a ray into the voxel register).
   virtual void WriteRepeated16(uint32_t offset, const uint16_t* data, size_t n,
                                ptrdiff_t stride) = 0;
+  // n single writes of data[i] to offset + 4 i, back to back (a burst into
+  // the SRAM window).
+  virtual void WriteBlock32(uint32_t offset, const uint32_t* data, size_t n) {
+    for (size_t i = 0; i < n; ++i) Write32(offset + 4 * static_cast<uint32_t>(i), data[i]);
+  }
   // The board's clock cycles so far.
   virtual uint64_t cycles() const = 0;
 };

@@ -47,7 +47,12 @@ class Board {
   // virtual call per clock.
   virtual void WriteVoxels(uint32_t addr, const uint16_t* voxels, size_t n,
                            ptrdiff_t stride) = 0;
-  // Whether WriteVoxels may step the model once a clock (the rising edge
+  // n writes of words[i] to addr + 4 i, one after the other (a burst into
+  // the SRAM window: the table upload). The same transfers as n Writes.
+  virtual void WriteBlock(uint32_t addr, const uint32_t* words, size_t n) {
+    for (size_t i = 0; i < n; ++i) Write(addr + 4 * static_cast<uint32_t>(i), words[i]);
+  }
+  // Whether WriteVoxels and WriteBlock may step the model once a clock (the rising edge
   // alone) once the bus has shown ready for the address; on by default. Off,
   // every clock is a falling and a rising edge, as Write and Read are; the
   // two give the same cycles and accumulators (tests/sim), and a trace

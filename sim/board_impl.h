@@ -139,6 +139,38 @@ class BoardImpl final : public Board {
     }
   }
 
+  // Inside the SRAM window the bus interface's combinational logic, ready
+  // among it, depends on the address only through its window bit (the rest
+  // goes into the window's address register: docs/REGISTERS.md), so after
+  // the first clock each clock of a burst is a rising edge alone, ready as
+  // the last edge left it, as in the voxel loop.
+  void WriteBlock(uint32_t addr, const uint32_t* words, size_t n) override {
+    const uint64_t end = uint64_t{addr} + 4 * uint64_t{n};
+    const bool window = (addr & kWindowBit) != 0 && end <= kWindowEnd;
+    if (!HasRisingEdge<Access, Model>::value || !window || tfp_ || !one_eval_) {
+      Board::WriteBlock(addr, words, n);
+      return;
+    }
+    Attach();
+    top_->bus_we_i = 1;
+    for (size_t i = 0; i < n; ++i) {
+      top_->bus_addr_i = addr + 4 * static_cast<uint32_t>(i);
+      top_->bus_wdata_i = words[i];
+      for (int c = 0;; ++c) {
+        bool ready;
+        if (i == 0 && c == 0) {
+          ready = Cycle();
+        } else {
+          ready = top_->bus_ready_o;
+          RisingEdgeAlone();
+        }
+        if (ready) break;
+        if (c > kTimeoutCycles) Hang("window write", top_->bus_addr_i);
+      }
+    }
+    top_->bus_we_i = 0;
+  }
+
   void SetOneEvalPerClock(bool on) override { one_eval_ = on; }
 
   uint64_t cycles() const override { return cycles_; }
@@ -202,6 +234,8 @@ class BoardImpl final : public Board {
 
  private:
   static constexpr uint32_t kVoxelAddr = 0x10;  // docs/REGISTERS.md VOXEL
+  static constexpr uint32_t kWindowBit = 0x80000;  // the SRAM window's half
+  static constexpr uint64_t kWindowEnd = 0x100000;
   // A voxel write is composited at the second rising edge after the one
   // that accepted it.
   static constexpr int kCompositeDelay = 2;

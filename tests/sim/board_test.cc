@@ -76,6 +76,19 @@ TEST(Board, SramWindowUploadsIntoTheFourChips) {
   // The top word of the window, above the table's 64K.
   b->Write(kWindow + 4 * 0x1ffff, 0x01020304);
   EXPECT_EQ(b->Read(kWindow + 4 * 0x1ffff), 0x01020304u);
+  // A burst up to the window's last word: each word in the chips, two
+  // clocks a word as single writes take.
+  std::vector<uint32_t> burst(300);
+  for (auto& w : burst) w = static_cast<uint32_t>(rng());
+  const uint32_t first = 0x20000 - static_cast<uint32_t>(burst.size());
+  const uint64_t c0 = b->cycles();
+  b->WriteBlock(kWindow + 4 * first, burst.data(), burst.size());
+  EXPECT_EQ(b->cycles() - c0, 2 * burst.size() - 1);
+  for (uint32_t i = 0; i < burst.size(); ++i) {
+    ASSERT_EQ(b->chip(sim::Board::kChipA).Read(first + i), burst[i] >> 24) << i;
+    ASSERT_EQ(b->chip(sim::Board::kChipB).Read(first + i), burst[i] & 0xff) << i;
+  }
+  EXPECT_EQ(b->Read(kWindow + 4 * 0x1ffff), burst.back());
 }
 
 TEST(Board, WorkedExampleThroughTheBus) {
@@ -168,9 +181,10 @@ TEST(Board, OneEvalPerClockChangesNothing) {
       f.bit = static_cast<int>(rng() % bits);
       f.sample = 200 + rng() % 300;
       for (sim::Board* b : {fast.get(), slow.get()}) {
-        for (uint32_t i = 0; i < table.size(); ++i) b->Write(kWindow + 4 * i, table[i]);
+        b->WriteBlock(kWindow, table.data(), table.size());  // a burst: slow, n Writes
         b->InjectFault(f);
       }
+      ASSERT_EQ(fast->cycles(), slow->cycles());
       for (int ray = 0; ray < 20; ++ray) {
         const Rounding r = rng() % 2 ? Rounding::kNearest : Rounding::kTrunc;
         std::vector<uint16_t> vox(1 + rng() % 200);
@@ -196,12 +210,19 @@ TEST(Board, OneEvalPerClockChangesNothing) {
           }
           b->Write(kWindow + 4 * patch, entry);
           seen[k].push_back(b->Read(kWindow + 4 * patch));
+          // A short burst after a read, then every word of it read back.
+          const uint32_t burst[3] = {table[(patch + 1) % table.size()] ^ 1u,
+                                     table[(patch + 2) % table.size()], entry};
+          const uint32_t at = kWindow + 4 * static_cast<uint32_t>(table.size());
+          b->WriteBlock(at, burst, 3);
+          for (uint32_t w = 0; w < 3; ++w) seen[k].push_back(b->Read(at + 4 * w));
           seen[k].push_back(b->Read(kWindow + 4 * peek));
           ++k;
         }
         table[patch] = entry;
         ASSERT_EQ(seen[0], seen[1]) << "B " << bits << " ray " << ray;
-        ASSERT_EQ(seen[0][seen[0].size() - 2], entry);
+        ASSERT_EQ(seen[0][seen[0].size() - 5], entry);
+        ASSERT_EQ(seen[0][seen[0].size() - 2], entry);  // the burst's last word
         ASSERT_EQ(fast->cycles(), slow->cycles()) << "B " << bits << " ray " << ray;
         ASSERT_EQ(fast->samples(), slow->samples()) << "B " << bits << " ray " << ray;
       }
