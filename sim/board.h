@@ -52,11 +52,12 @@ class Board {
   virtual void WriteBlock(uint32_t addr, const uint32_t* words, size_t n) {
     for (size_t i = 0; i < n; ++i) Write(addr + 4 * static_cast<uint32_t>(i), words[i]);
   }
-  // Whether WriteVoxels and WriteBlock may step the model once a clock (the rising edge
-  // alone) once the bus has shown ready for the address; on by default. Off,
-  // every clock is a falling and a rising edge, as Write and Read are; the
-  // two give the same cycles and accumulators (tests/sim), and a trace
-  // always takes the second.
+  // Whether the board may take the short ways through a clock: the model's
+  // regions called directly, one step a clock where only data changed
+  // (voxel streams, window bursts, wait states; sim/board_impl.h); on by
+  // default. Off, every clock is Verilator's own evaluation at the falling and at
+  // the rising edge. The two give the same registers, cycles and faults
+  // (tests/sim), and a trace always takes the second.
   virtual void SetOneEvalPerClock(bool on) = 0;
   // Clock cycles since construction.
   virtual uint64_t cycles() const = 0;

@@ -17,6 +17,7 @@
 #include "host/empty_space.h"
 #include "host/error.h"
 #include "host/generate.h"
+#include "host/geometry.h"
 #include "host/renderer.h"
 #include "host/rtl_engine.h"
 #include "sim/board.h"
@@ -417,7 +418,13 @@ class RtlIlFault : public ::testing::Test {
 
 TEST_F(RtlIlFault, FlippedOpacityBitIsAMismatchAtItsPixel) {
   const RenderResult sw = host::MakeSoftwareRenderer()->Render(vol_, map_, p_);
-  for (unsigned n : {1000u, 77u, 3001u}) {
+  const host::RayGeometry g(vol_, p_.dir, host::BBox::Whole(vol_));
+  // Write 757 is the last sample of its ray: nothing after it can make up
+  // for the flip, so that pixel must differ from the software's. Earlier in
+  // a ray a flip of +-4 can be worn away by later samples (each moves the
+  // difference by at most ceil(4 a / 128) = 1): there the pixel must be
+  // exactly the ray replayed with the flip.
+  for (unsigned n : {1000u, 77u, 757u}) {
     host::FaultReport rep;
     const RenderResult a = Faulty("flip:a:2@" + std::to_string(n), &rep);
     ASSERT_TRUE(rep.fired) << n;
@@ -427,14 +434,26 @@ TEST_F(RtlIlFault, FlippedOpacityBitIsAMismatchAtItsPixel) {
     EXPECT_EQ(rep.v, n / 256) << n;
     EXPECT_EQ(rep.ray_sample, (n / 16) % 16) << n;
     EXPECT_GT(rep.cycle, 0u) << n;
+    host::Accum want{};
+    int64_t at = g.FirstSample(rep.u, rep.v);
+    for (uint32_t k = 0; k < g.samples_per_ray(); ++k, at += g.Step()) {
+      p_.datapath.Sample(want, map_.entry(vol_.data()[at]));
+      if (k == rep.ray_sample) want.a ^= 1u << 2;
+    }
     const host::Accum x = a.accum.at(rep.u, rep.v), y = sw.accum.at(rep.u, rep.v);
-    EXPECT_NE(x.a, y.a) << n << ": the flipped A did not reach the pixel";
+    EXPECT_EQ(x, want) << n << ": the struck ray is not the ray replayed with the flip";
+    if (rep.ray_sample == g.samples_per_ray() - 1) {
+      EXPECT_NE(x.a, y.a) << n << ": the flipped A did not reach the pixel";
+    }
     // Everything else is the software's.
     uint32_t differ = 0;
     for (uint32_t v = 0; v < 16; ++v) {
-      for (uint32_t u = 0; u < 16; ++u) differ += a.accum.at(u, v) != sw.accum.at(u, v);
+      for (uint32_t u = 0; u < 16; ++u) {
+        if (u == rep.u && v == rep.v) continue;
+        differ += a.accum.at(u, v) != sw.accum.at(u, v);
+      }
     }
-    EXPECT_EQ(differ, 1u) << n;
+    EXPECT_EQ(differ, 0u) << n;
   }
 }
 
