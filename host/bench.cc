@@ -225,6 +225,10 @@ std::vector<Config> SceneConfigs(const BenchOptions& o, bool main_scene) {
     for (Direction d : AllDirections()) {
       c.push_back({"software", d, 12, Rounding::kTrunc, false, 0, true, 1});
     }
+    // The RTL engine's one-core target: one board on one thread.
+    if (o.rtl && RtlWidthAvailable(12)) {
+      c.push_back({"rtl", z, 12, Rounding::kTrunc, false, 0, true, 1});
+    }
     for (Config& x : c) x.target = IsTarget(x);
   }
   return c;
@@ -549,6 +553,10 @@ BenchReport RunBench(const BenchOptions& o) {
   if (const BenchRow* r = Find(rep.rows, main, "rtl", "+z", 12, "trunc", false, 0)) {
     rep.rtl_samples_per_second = MedianRate(*r);
   }
+  if (const BenchRow* r =
+          Find(rep.rows, main, "rtl", "+z", 12, "trunc", false, 0, true, 1)) {
+    rep.rtl_one_thread_samples_per_second = MedianRate(*r);
+  }
 
   // The table.
   std::string& t = rep.text;
@@ -647,9 +655,16 @@ BenchReport RunBench(const BenchOptions& o) {
   }
   if (rep.rtl_samples_per_second > 0) {
     std::snprintf(line, sizeof line,
-                  "  rtl engine                   %6.1f M samples/s brute force (target "
-                  ">= 30)\n",
-                  rep.rtl_samples_per_second / 1e6);
+                  "  rtl engine                   %6.1f M samples/s brute force on %d "
+                  "threads, a board each (target >= 30)\n",
+                  rep.rtl_samples_per_second / 1e6, rep.threads);
+    t += line;
+  }
+  if (rep.rtl_one_thread_samples_per_second > 0) {
+    std::snprintf(line, sizeof line,
+                  "  rtl engine, one thread       %6.1f M samples/s brute force, PCI "
+                  "emulation and table upload included (target >= 20)\n",
+                  rep.rtl_one_thread_samples_per_second / 1e6);
     t += line;
   }
   return rep;
@@ -769,7 +784,8 @@ void WriteBench(const BenchReport& rep, const std::string& dir) {
       {"hydrogen_skip_speedup", rep.skip_speedup},
       {"hydrogen_skip_speedup_blocks_per_render", rep.skip_speedup_uncached},
       {"hydrogen_visited_fraction", rep.skip_visited_fraction},
-      {"rtl_samples_per_second", rep.rtl_samples_per_second}};
+      {"rtl_samples_per_second", rep.rtl_samples_per_second},
+      {"rtl_one_thread_samples_per_second", rep.rtl_one_thread_samples_per_second}};
   const std::string text = j.dump(2) + "\n";
   WriteFileAtomic(dir + "/bench.json", text.data(), text.size());
   for (size_t i = 0; i < scenes.size(); ++i) {

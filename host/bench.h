@@ -105,7 +105,8 @@ struct BenchReport {
   double scalar_samples_per_second = 0;
   double software_samples_per_second = 0;
   double software_one_thread_samples_per_second = 0;
-  double rtl_samples_per_second = 0;
+  double rtl_samples_per_second = 0;             // all cores, a board each
+  double rtl_one_thread_samples_per_second = 0;  // one board on one thread
   std::string text;                  // the printed table and ratios
 };
 
