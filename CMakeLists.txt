@@ -20,7 +20,16 @@ endif()
 set(VRC_RTL_WIDTHS 8 9 10 11 12 13 14 15 16 CACHE STRING "RTL widths to build")
 
 find_package(Threads REQUIRED)
-find_package(verilator REQUIRED HINTS /usr/share/verilator)
+# The oldest Verilator vrc builds and passes its tests with (Debian 12's);
+# 5.050 is tested too (make compat, docs/VERILATOR.md). Another one is found
+# through -Dverilator_DIR=DIR or the VERILATOR_ROOT environment variable.
+set(VRC_MIN_VERILATOR 5.006)
+find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
+if(verilator_VERSION VERSION_LESS VRC_MIN_VERILATOR)
+  message(FATAL_ERROR "vrc needs Verilator ${VRC_MIN_VERILATOR} or newer; "
+                      "the one found (${verilator_DIR}) is ${verilator_VERSION}")
+endif()
+message(STATUS "vrc: Verilator ${verilator_VERSION} (${verilator_DIR})")
 find_package(PkgConfig REQUIRED)
 # pkg-config's OpenImageIO: Debian's CMake target names /usr/include/opencv4,
 # which nothing installs.

@@ -5,7 +5,11 @@
 #                   VRC_DATA_DIR points at the real volumes)
 #   make test-data  only the tests on the real volumes (needs VRC_DATA_DIR)
 #   make bench      speed and error figures of every engine
-#   make lint       verilator -Wall and Yosys synthesis checks of rtl/
+#   make compat VERILATOR_ROOT=DIR
+#                   build against another Verilator in build-verilator-VERSION/
+#                   and run the RTL, board, engine and bit-exact tests there
+#   make lint       verilator -Wall and Yosys synthesis checks of rtl/, and that
+#                   nothing names Verilator's generated internals
 #   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
 #   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
@@ -27,7 +31,7 @@ export VRC_DATA_DIR := $(abspath $(VRC_DATA_DIR))
 endif
 
 .PHONY: all deps configure build test test-data demo bench lint formal cross-sim \
-        coverage fpga fuzz board clean
+        coverage fpga fuzz board clean compat
 
 all: build
 
@@ -64,6 +68,9 @@ demo: build
 
 bench: build
 	@$(VRC) bench --out $(OUT)/bench
+
+compat: deps
+	@bash scripts/compat.sh "$(VERILATOR_ROOT)"
 
 lint: deps
 	@bash scripts/lint.sh

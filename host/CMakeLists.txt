@@ -63,6 +63,10 @@ add_executable(vrc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)
+if(VRC_LTO)
+  # The render models and the board were compiled for it (sim/CMakeLists.txt).
+  target_link_options(vrc PRIVATE -flto=auto)
+endif()
 vrc_warnings(vrc)
 
 # The SystemC engine: the host driver as a TLM-2.0 initiator of the SystemC

@@ -71,6 +71,9 @@ struct RenderStats {
   // Hardware engines only.
   uint64_t bus_writes = 0, bus_reads = 0, cycles = 0;
   double modeled_seconds = 0;
+  // The RTL engine: the model flavour it ran ("render" or "checked",
+  // sim/board.h ModelFlavour); empty for the others.
+  std::string model_flavour;
   bool lossy = false;
 };
 

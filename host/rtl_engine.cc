@@ -212,6 +212,9 @@ class RtlRenderer final : public Renderer {
     threads = std::max(1, std::min<int>(threads, static_cast<int>(rows)));
     // One waveform; a reproducible fault counter.
     if (!trace.empty() || options_.inject) threads = 1;
+    const sim::ModelFlavour flavour = UsesCheckedModel(options_)
+                                          ? sim::ModelFlavour::kChecked
+                                          : sim::ModelFlavour::kRender;
 
     std::atomic<uint32_t> next{g.v0};
     std::atomic<uint32_t> done{0};
@@ -220,7 +223,7 @@ class RtlRenderer final : public Renderer {
     std::exception_ptr error;
     auto worker = [&](bool report) {
       try {
-        auto board = sim::MakeBoard(bits);
+        auto board = sim::MakeBoard(bits, flavour);
         if (!board) throw Error("rtl: no model of width " + std::to_string(bits));
         if (!trace.empty()) {
           board->OpenTrace(FstPathFor(trace));
@@ -283,6 +286,7 @@ class RtlRenderer final : public Renderer {
     if (!trace.empty()) FinishTrace(trace);
     if (p.progress) p.progress(1.0);
 
+    res.stats.model_flavour = sim::FlavourName(flavour);
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = sent;
     res.stats.bus_writes = writes;

@@ -67,7 +67,16 @@ struct RtlOptions {
   FaultSpec fault;
   FaultReport* fault_report = nullptr;  // where the fault struck (optional)
   std::string core = "single";  // or "interleaved" (rtl/il/, docs/FPGA.md)
+  // The asserting model flavour even without a trace or a fault (which
+  // always take it): sim/board.h ModelFlavour.
+  bool checked = false;
 };
+
+// Whether a render with these options runs on the checked model flavour
+// (sim/board.h ModelFlavour: a trace, a fault or `checked`), not the render one.
+inline bool UsesCheckedModel(const RtlOptions& options) {
+  return options.checked || options.inject || !options.trace_path.empty();
+}
 
 // Widths B for which a Verilated model is built into this binary.
 std::vector<int> RtlWidths();

@@ -281,6 +281,9 @@ class RtlIlRenderer final : public Renderer {
     threads = std::max(1, std::min<int>(threads, static_cast<int>(rows)));
     // One waveform; a reproducible fault counter.
     if (!options_.trace_path.empty() || options_.inject) threads = 1;
+    const sim::ModelFlavour flavour = UsesCheckedModel(options_)
+                                          ? sim::ModelFlavour::kChecked
+                                          : sim::ModelFlavour::kRender;
 
     std::atomic<uint32_t> next{g.v0};
     std::atomic<uint32_t> done{0};
@@ -289,7 +292,7 @@ class RtlIlRenderer final : public Renderer {
     std::exception_ptr error;
     auto worker = [&](bool report) {
       try {
-        auto board = sim::MakeBoardIl(bits);
+        auto board = sim::MakeBoardIl(bits, flavour);
         if (!board) {
           throw Error("rtl: no interleaved model of width " + std::to_string(bits));
         }
@@ -347,6 +350,7 @@ class RtlIlRenderer final : public Renderer {
     }
     if (p.progress) p.progress(1.0);
 
+    res.stats.model_flavour = sim::FlavourName(flavour);
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = sent;
     res.stats.bus_writes = writes;

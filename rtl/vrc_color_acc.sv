@@ -12,6 +12,13 @@ module vrc_color_acc #(
   input  logic                round_i,
   output logic [AccWidth-1:0] acc_o,
   output logic                sat_o      // this sample clamped at 2^B - 1
+`ifdef VRC_FAULT
+  ,
+  // Simulation only, as in vrc_opacity_acc: ((d & ~clr) | set) ^ xor.
+  input  logic [AccWidth-1:0] fault_xor_i,
+  input  logic [AccWidth-1:0] fault_set_i,
+  input  logic [AccWidth-1:0] fault_clr_i
+`endif
 );
   logic [AccWidth-1:0] acc_q;
   logic [AccWidth+7:0] half, prod;
@@ -30,6 +37,7 @@ module vrc_color_acc #(
   assign clamped = sat ? {AccWidth{1'b1}} : sum[AccWidth-1:0];
 
   // Clear and enable in the register itself, as in vrc_opacity_acc.
+`ifndef VRC_FAULT
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       acc_q <= '0;
@@ -39,6 +47,17 @@ module vrc_color_acc #(
       acc_q <= clamped;
     end
   end
+`else
+  logic [AccWidth-1:0] acc_d;
+  assign acc_d = clear_i ? '0 : (en_i ? clamped : acc_q);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      acc_q <= '0;
+    end else begin
+      acc_q <= ((acc_d & ~fault_clr_i) | fault_set_i) ^ fault_xor_i;
+    end
+  end
+`endif
 
   assign acc_o = acc_q;
 

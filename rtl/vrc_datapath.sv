@@ -15,6 +15,14 @@ module vrc_datapath #(
   output logic [AccWidth-1:0] acc_b_o,
   output logic                sat_o,      // a colour channel clamped this clock
   output logic                opaque_o    // A == ONE: nothing more can change
+`ifdef VRC_FAULT
+  ,
+  // Simulation only: fault masks of {A, Cr, Cg, Cb}, A in the top AccWidth
+  // bits (vrc_opacity_acc: ((d & ~clr) | set) ^ xor at each edge).
+  input  logic [4*AccWidth-1:0] fault_xor_i,
+  input  logic [4*AccWidth-1:0] fault_set_i,
+  input  logic [4*AccWidth-1:0] fault_clr_i
+`endif
 );
   localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
 
@@ -32,6 +40,12 @@ module vrc_datapath #(
     .round_i (round_i),
     .weight_o(weight),
     .acc_o   (acc_a_o)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i[3*AccWidth +: AccWidth]),
+    .fault_set_i(fault_set_i[3*AccWidth +: AccWidth]),
+    .fault_clr_i(fault_clr_i[3*AccWidth +: AccWidth])
+`endif
   );
 
   vrc_color_acc #(
@@ -46,6 +60,12 @@ module vrc_datapath #(
     .round_i (round_i),
     .acc_o   (acc_r_o),
     .sat_o   (sat_r)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i[2*AccWidth +: AccWidth]),
+    .fault_set_i(fault_set_i[2*AccWidth +: AccWidth]),
+    .fault_clr_i(fault_clr_i[2*AccWidth +: AccWidth])
+`endif
   );
 
   vrc_color_acc #(
@@ -60,6 +80,12 @@ module vrc_datapath #(
     .round_i (round_i),
     .acc_o   (acc_g_o),
     .sat_o   (sat_g)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i[1*AccWidth +: AccWidth]),
+    .fault_set_i(fault_set_i[1*AccWidth +: AccWidth]),
+    .fault_clr_i(fault_clr_i[1*AccWidth +: AccWidth])
+`endif
   );
 
   vrc_color_acc #(
@@ -74,6 +100,12 @@ module vrc_datapath #(
     .round_i (round_i),
     .acc_o   (acc_b_o),
     .sat_o   (sat_b)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i[0*AccWidth +: AccWidth]),
+    .fault_set_i(fault_set_i[0*AccWidth +: AccWidth]),
+    .fault_clr_i(fault_clr_i[0*AccWidth +: AccWidth])
+`endif
   );
 
   assign sat_o    = sat_r | sat_g | sat_b;

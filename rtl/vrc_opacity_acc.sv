@@ -12,6 +12,14 @@ module vrc_opacity_acc #(
   input  logic                round_i,
   output logic [AccWidth-1:0] weight_o,
   output logic [AccWidth-1:0] acc_o
+`ifdef VRC_FAULT
+  ,
+  // Simulation only (the checked model flavour, sim/board.h): the value the
+  // register takes at an edge becomes ((d & ~clr) | set) ^ xor.
+  input  logic [AccWidth-1:0] fault_xor_i,
+  input  logic [AccWidth-1:0] fault_set_i,
+  input  logic [AccWidth-1:0] fault_clr_i
+`endif
 );
   // Opacity 1.0: the paper's 128 carried with AccWidth - 8 fraction bits.
   localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
@@ -33,6 +41,7 @@ module vrc_opacity_acc #(
   // Clear and enable act in the register itself, so that no logic between
   // the bus inputs and the flip-flop's D pin (the Verilated model settles
   // the arithmetic once a clock, not again for every bus input change).
+`ifndef VRC_FAULT
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       acc_q <= '0;
@@ -42,6 +51,17 @@ module vrc_opacity_acc #(
       acc_q <= acc_sum;
     end
   end
+`else
+  logic [AccWidth-1:0] acc_d;
+  assign acc_d = clear_i ? '0 : (en_i ? acc_sum : acc_q);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      acc_q <= '0;
+    end else begin
+      acc_q <= ((acc_d & ~fault_clr_i) | fault_set_i) ^ fault_xor_i;
+    end
+  end
+`endif
 
   assign acc_o = acc_q;
 

@@ -26,6 +26,15 @@ module vrc_top #(
   output logic [15:0] sram_b_dq_o,
   output logic        sram_b_dq_oe_o,
   input  logic [15:0] sram_b_dq_i
+`ifdef VRC_FAULT
+  ,
+  // Simulation only (the checked model flavour): fault masks of the four
+  // accumulators {A, Cr, Cg, Cb}, A in the top AccWidth bits. At each rising
+  // edge a register takes ((d & ~clr) | set) ^ xor of its next value d.
+  input  logic [4*AccWidth-1:0] fault_xor_i,
+  input  logic [4*AccWidth-1:0] fault_set_i,
+  input  logic [4*AccWidth-1:0] fault_clr_i
+`endif
 );
   logic                round, clear, voxel_we, sat, opaque;
   logic                lut_req, entry_valid, pending;
@@ -127,5 +136,11 @@ module vrc_top #(
     .acc_b_o (acc_b),
     .sat_o   (sat),
     .opaque_o(opaque)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i),
+    .fault_set_i(fault_set_i),
+    .fault_clr_i(fault_clr_i)
+`endif
   );
 endmodule : vrc_top

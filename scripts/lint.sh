@@ -3,12 +3,16 @@
 #
 #  1. `verilator --lint-only -Wall` of every core (rtl/vrc_files.f, and the
 #     file lists under rtl/il, rtl/improved, rtl/fpga when they exist), at
-#     B = 8, 12 and 16, with and without the VRC_ASSERT assertions. Waivers
+#     B = 8, 12 and 16, with and without the VRC_ASSERT assertions, and for
+#     the single and interleaved cores also with the simulation-only fault
+#     port (VRC_FAULT, the checked model flavour: sim/board.h). Waivers
 #     live only in .vlt files (rtl/*.vlt and the sub-folders' own), each with
 #     its reason; nothing here passes a -Wno.
 #  2. Yosys 0.23: generic `synth` and `synth_ice40` of every core's top at
 #     the same widths. Fails on any Yosys warning, on any latch that
 #     proc_dlatch infers, and on any latch cell left after `proc`.
+#  3. scripts/check_public_api.sh: no file names Verilator's generated
+#     internals (vrc uses its documented API only).
 #
 # Usage: scripts/lint.sh [OUT_DIR]   (logs go to OUT_DIR, default build/lint)
 # Env:   VRC_LINT_WIDTHS="8 12 16"   the widths to check
@@ -88,8 +92,12 @@ for entry in "${cores[@]}"; do
 
   for w in $core_widths; do
     gflag=(); [ "$w" = default ] || gflag=(-GAccWidth="$w")
-    for asserts in off on; do
-      dflag=(); [ "$asserts" = on ] && dflag=(+define+VRC_ASSERT)
+    modes="off on"
+    case "$top" in vrc_top|vrc_top_il) modes="off on fault" ;; esac
+    for asserts in $modes; do
+      dflag=()
+      [ "$asserts" = on ] && dflag=(+define+VRC_ASSERT)
+      [ "$asserts" = fault ] && dflag=(+define+VRC_ASSERT +define+VRC_FAULT)
       log="$out/verilator_${top}_b${w}_assert_${asserts}.log"
       if verilator --lint-only -Wall "${gflag[@]}" "${dflag[@]}" --top-module "$top" \
            "${vlts[@]}" "${files[@]}" > "$log" 2>&1 && [ ! -s "$log" ]; then
@@ -134,6 +142,14 @@ for entry in "${cores[@]}"; do
     done
   done
 done
+
+if bash "$root/scripts/check_public_api.sh" "$root" > "$out/public_api.log" 2>&1; then
+  note all - "Verilator public API only" ok
+else
+  note all - "Verilator public API only" "FAIL ($out/public_api.log)"
+  sed 's/^/    /' "$out/public_api.log" | head -n 20 >&2
+  failures=$((failures + 1))
+fi
 
 echo
 echo "lint summary (logs in $out):"

@@ -8,23 +8,55 @@ foreach(f ${_vrc_rtl_files})
 endforeach()
 set(VRC_RTL_SOURCES ${VRC_RTL_SOURCES} PARENT_SCOPE)
 
-# Flags of every Verilated model: optimised, assertions on, FST compiled in.
-set(VRC_VERILATOR_ARGS -Wall -O3 --x-assign fast --x-initial fast
-    --assert +define+VRC_ASSERT)
+# Flags of every Verilated model: optimised, lint on. Each model of vrc_top
+# is built in two flavours (sim/board.h ModelFlavour): "checked" with the
+# RTL's assertions, FST tracing and the simulation-only fault port, which
+# the tests, traces and fault injection use; "render" without any of them
+# (--no-assert), for renders that want speed.
+set(VRC_VERILATOR_BASE_ARGS -Wall -O3 --x-assign fast --x-initial fast)
+set(VRC_VERILATOR_ARGS ${VRC_VERILATOR_BASE_ARGS} --assert +define+VRC_ASSERT)
+set(VRC_VERILATOR_CHECKED_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT)
+set(VRC_VERILATOR_RENDER_ARGS ${VRC_VERILATOR_BASE_ARGS} --no-assert)
 set(VRC_VERILATOR_ARGS ${VRC_VERILATOR_ARGS} PARENT_SCOPE)
+set(VRC_VERILATOR_BASE_ARGS ${VRC_VERILATOR_BASE_ARGS} PARENT_SCOPE)
+set(VRC_VERILATOR_CHECKED_ARGS ${VRC_VERILATOR_CHECKED_ARGS} PARENT_SCOPE)
+set(VRC_VERILATOR_RENDER_ARGS ${VRC_VERILATOR_RENDER_ARGS} PARENT_SCOPE)
 
-# One library holds every width, so the Verilated runtime (verilated.cpp,
-# verilated_fst_c.cpp, ...) is compiled and linked exactly once.
+# One library holds every width and flavour, so the Verilated runtime
+# (verilated.cpp, verilated_fst_c.cpp, ...) is compiled and linked once.
 add_library(vrc_sim_models STATIC)
 foreach(w ${VRC_RTL_WIDTHS})
   verilate(vrc_sim_models
     SOURCES ${VRC_RTL_SOURCES}
     TOP_MODULE vrc_top
-    PREFIX Vvrc_top_b${w}
+    PREFIX Vvrc_top_chk_b${w}
     TRACE_FST
-    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+    VERILATOR_ARGS ${VRC_VERILATOR_CHECKED_ARGS} -GAccWidth=${w})
+  verilate(vrc_sim_models
+    SOURCES ${VRC_RTL_SOURCES}
+    TOP_MODULE vrc_top
+    PREFIX Vvrc_top_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_RENDER_ARGS} -GAccWidth=${w})
 endforeach()
 target_link_libraries(vrc_sim_models PUBLIC Threads::Threads ZLIB::ZLIB)
+
+# Link-time optimisation of the render flavour's models, the Verilated
+# runtime and the board (the `vrc` executable links with it, host/): the
+# model's eval() and its region functions inline into the board's clock
+# loop (docs/VERILATOR.md has the instructions a sample with and without).
+# Fat objects, so the tests link the same libraries without LTO.
+option(VRC_LTO "link-time optimisation of the render models, the board and vrc" ON)
+if(VRC_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _vrc_ipo OUTPUT _vrc_ipo_log LANGUAGES CXX)
+  if(NOT _vrc_ipo)
+    message(WARNING "VRC_LTO: the compiler cannot do link-time optimisation; off")
+    set(VRC_LTO OFF CACHE BOOL "" FORCE)
+  endif()
+endif()
+set(VRC_LTO_COMPILE -flto=auto -ffat-lto-objects)
+set(VRC_LTO_COMPILE ${VRC_LTO_COMPILE} PARENT_SCOPE)
+set(VRC_LTO ${VRC_LTO} PARENT_SCOPE)
 # Consumers see the Verilated headers as system headers: the project's
 # -Werror does not apply to Verilator's own code.
 set_target_properties(vrc_sim_models PROPERTIES SYSTEM ON)
@@ -38,8 +70,8 @@ foreach(w ${VRC_RTL_WIDTHS})
   set(VRC_W ${w})
   configure_file(board_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_b${w}.cc @ONLY)
   list(APPEND _vrc_board_sources ${CMAKE_CURRENT_BINARY_DIR}/board_b${w}.cc)
-  string(APPEND _vrc_decls "std::unique_ptr<Board> MakeBoardB${w}();\n")
-  string(APPEND _vrc_cases "    case ${w}: return MakeBoardB${w}();\n")
+  string(APPEND _vrc_decls "std::unique_ptr<Board> MakeBoardB${w}(ModelFlavour);\n")
+  string(APPEND _vrc_cases "    case ${w}: return MakeBoardB${w}(flavour);\n")
   string(APPEND _vrc_list "${w}, ")
 endforeach()
 set(VRC_BOARD_DECLS "${_vrc_decls}")
@@ -51,4 +83,18 @@ add_library(vrc_sim STATIC sram.cc ${_vrc_board_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/board_registry.cc)
 target_link_libraries(vrc_sim PUBLIC vrc_sim_models)
 vrc_warnings(vrc_sim)
+if(VRC_LTO)
+  target_compile_options(vrc_sim PRIVATE ${VRC_LTO_COMPILE})
+endif()
 include(board_il.cmake)
+
+# After board_il.cmake: its models are in vrc_sim_models too.
+if(VRC_LTO)
+  get_target_property(_vrc_model_srcs vrc_sim_models SOURCES)
+  foreach(src ${_vrc_model_srcs})
+    if(src MATCHES "/Vvrc_top_(il_)?b[0-9]+\\.dir/.*\\.cpp$" OR
+       src MATCHES "include/verilated\\.cpp$")
+      set_property(SOURCE ${src} APPEND PROPERTY COMPILE_OPTIONS ${VRC_LTO_COMPILE})
+    endif()
+  endforeach()
+endif()

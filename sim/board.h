@@ -29,6 +29,13 @@ struct Fault {
   uint64_t sample = 0;
 };
 
+// The two builds of every Verilated model (sim/CMakeLists.txt). kChecked
+// has the RTL's assertions (VRC_ASSERT), FST tracing and the simulation-only
+// fault port (VRC_FAULT): the tests, traces and fault injection use it.
+// kRender is built with --no-assert and neither: the same registers clock
+// for clock (tests/sim), for renders that want speed.
+enum class ModelFlavour { kChecked, kRender };
+
 class Board {
  public:
   // Chips in board order: bank A (a, R), bank B (G, B).
@@ -37,6 +44,7 @@ class Board {
   virtual ~Board() = default;
 
   virtual int bits() const = 0;
+  virtual ModelFlavour flavour() const = 0;
   // Asserts rst_ni for two clocks; the SRAM keeps its contents.
   virtual void Reset() = 0;
   // One bus transfer each: strobe held until ready, then released.
@@ -52,19 +60,13 @@ class Board {
   virtual void WriteBlock(uint32_t addr, const uint32_t* words, size_t n) {
     for (size_t i = 0; i < n; ++i) Write(addr + 4 * static_cast<uint32_t>(i), words[i]);
   }
-  // Whether the board may take the short ways through a clock: the model's
-  // regions called directly, one step a clock where only data changed
-  // (voxel streams, window bursts, wait states; sim/board_impl.h); on by
-  // default. Off, every clock is Verilator's own evaluation at the falling and at
-  // the rising edge. The two give the same registers, cycles and faults
-  // (tests/sim), and a trace always takes the second.
-  virtual void SetOneEvalPerClock(bool on) = 0;
   // Clock cycles since construction.
   virtual uint64_t cycles() const = 0;
 
   // FST waveform of every pin and register from now on (the path's extension
-  // must be .fst: only FST tracing is compiled in). Throws
-  // std::invalid_argument otherwise, std::runtime_error if it cannot open.
+  // must be .fst: only FST tracing is compiled in, and only into the checked
+  // flavour). Throws std::invalid_argument otherwise, std::runtime_error if
+  // it cannot open.
   virtual void OpenTrace(const std::string& path) = 0;
   virtual void CloseTrace() = 0;
   virtual bool tracing() const = 0;
@@ -75,7 +77,9 @@ class Board {
 
   // Voxel writes accepted since construction (the fault's sample counter).
   virtual uint64_t samples() const = 0;
-  // Arms `f` (replacing any armed one); f.bit must be below bits().
+  // Arms `f` (replacing any armed one); f.bit must be below bits(). Only
+  // the checked flavour has the fault port: the render one throws
+  // std::invalid_argument.
   virtual void InjectFault(const Fault& f) = 0;
   // Whether the armed fault has struck, and the cycle it first did.
   virtual bool fault_fired() const = 0;
@@ -87,7 +91,10 @@ class Board {
 // Widths B with a model built into this binary (CMake's VRC_RTL_WIDTHS).
 std::vector<int> BuiltWidths();
 // A board with the model of width `bits`, or nullptr when none is built.
-std::unique_ptr<Board> MakeBoard(int bits);
+std::unique_ptr<Board> MakeBoard(int bits,
+                                 ModelFlavour flavour = ModelFlavour::kChecked);
+// "checked" or "render".
+const char* FlavourName(ModelFlavour flavour);
 
 }  // namespace vrc::sim
 

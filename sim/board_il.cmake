@@ -15,14 +15,19 @@ foreach(w ${VRC_RTL_WIDTHS})
   verilate(vrc_sim_models
     SOURCES ${VRC_RTL_IL_SOURCES}
     TOP_MODULE vrc_top_il
-    PREFIX Vvrc_top_il_b${w}
+    PREFIX Vvrc_top_il_chk_b${w}
     TRACE_FST
-    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+    VERILATOR_ARGS ${VRC_VERILATOR_CHECKED_ARGS} -GAccWidth=${w})
+  verilate(vrc_sim_models
+    SOURCES ${VRC_RTL_IL_SOURCES}
+    TOP_MODULE vrc_top_il
+    PREFIX Vvrc_top_il_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_RENDER_ARGS} -GAccWidth=${w})
   set(VRC_W ${w})
   configure_file(board_il_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_il_b${w}.cc @ONLY)
   list(APPEND _vrc_il_sources ${CMAKE_CURRENT_BINARY_DIR}/board_il_b${w}.cc)
-  string(APPEND _vrc_il_decls "std::unique_ptr<Board> MakeBoardIlB${w}();\n")
-  string(APPEND _vrc_il_cases "    case ${w}: return MakeBoardIlB${w}();\n")
+  string(APPEND _vrc_il_decls "std::unique_ptr<Board> MakeBoardIlB${w}(ModelFlavour);\n")
+  string(APPEND _vrc_il_cases "    case ${w}: return MakeBoardIlB${w}(flavour);\n")
   string(APPEND _vrc_il_list "${w}, ")
 endforeach()
 set(VRC_BOARD_IL_DECLS "${_vrc_il_decls}")

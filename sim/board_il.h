@@ -29,7 +29,8 @@ inline constexpr uint32_t ClearOf(int slot) { return 0x300 + 4u * slot; }
 // Widths B with an interleaved model built into this binary.
 std::vector<int> BuiltIlWidths();
 // A board with the interleaved model of width `bits`, or nullptr.
-std::unique_ptr<Board> MakeBoardIl(int bits);
+std::unique_ptr<Board> MakeBoardIl(int bits,
+                                   ModelFlavour flavour = ModelFlavour::kChecked);
 
 }  // namespace vrc::sim
 

@@ -30,6 +30,7 @@ struct RenderArgs {
   std::string board = "paper";
   std::string trace_window, fault;
   bool inject = false;
+  bool checked = false;
   long long seed = -1;
   std::string core = "single";
   int bits = 0;
@@ -185,6 +186,7 @@ int Run(const RenderArgs& a) {
       o.trace_path = a.trace;
       o.core = a.core;
       o.trace_window = trace_window;
+      o.checked = a.checked;
       if (a.inject) {
         o.inject = true;
         if (a.fault.empty()) {
@@ -244,7 +246,10 @@ int Run(const RenderArgs& a) {
       j["modeled_seconds"] = r.stats.modeled_seconds;
     }
     if (r.engine == "systemc") j["board"] = a.board;
-    if (r.engine == "rtl") j["core"] = a.core;
+    if (r.engine == "rtl") {
+      j["core"] = a.core;
+      j["model_flavour"] = r.stats.model_flavour;
+    }
     std::printf("%s\n", j.dump().c_str());
   }
   return 0;
@@ -285,6 +290,9 @@ void RegisterRender(CLI::App& app) {
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "rtl engine: seed of the random --inject-fault");
   c->add_flag("--strict", args->strict, "rtl engine: refuse instead of falling back");
+  c->add_flag("--checked", args->checked,
+              "rtl engine: the model flavour with the RTL's assertions (always so "
+              "with --trace or --inject-fault); default: the faster render flavour");
   c->add_option("--scale", args->scale, "display scale (default 1)");
   c->add_option("--filter", args->filter, "scaling filter: nearest or bilinear");
   c->add_option("--center", args->center, "render pixel CX,CY shown at the image centre");

@@ -42,6 +42,23 @@ module vrc_datapath_il #(
   output logic [(1<<SlotBits)-1:0] busy_o,   // slots with a sample in flight
   output logic                pending_o,     // any sample in flight
   output logic [(1<<SlotBits)-1:0] retire_o  // the slot whose state is written back this clock
+`ifdef VRC_FAULT
+  ,
+  // Simulation only (the checked model flavour, sim/board_il_impl.h): while
+  // fault_on_i, a write-back of slot fault_slot_i stores
+  // ((d & ~clr) | set) ^ xor of its word d = {A, Cr, Cg, Cb}.
+  input  logic                fault_on_i,
+  input  logic [SlotBits-1:0] fault_slot_i,
+  input  logic [4*AccWidth-1:0] fault_xor_i,
+  input  logic [4*AccWidth-1:0] fault_set_i,
+  input  logic [4*AccWidth-1:0] fault_clr_i,
+  // Where samples are: one entering stage E (and its slot), one being
+  // written back (and its slot), as registers hold them.
+  output logic                fault_enter_o,
+  output logic [SlotBits-1:0] fault_enter_slot_o,
+  output logic                fault_wb_o,
+  output logic [SlotBits-1:0] fault_wb_slot_o
+`endif
 );
   localparam int W = AccWidth;
   localparam int NumSlots = 1 << SlotBits;
@@ -96,9 +113,22 @@ module vrc_datapath_il #(
   // Register file.
   assign rf_raddr = en_i ? slot_i : rd_slot_i;
 
+  logic [4*W-1:0] wb_word;
+`ifdef VRC_FAULT
+  assign wb_word = (fault_on_i && s_slot_q == fault_slot_i)
+                   ? ((({s_a_q, s_r_q, s_g_q, s_b_q} & ~fault_clr_i) | fault_set_i) ^ fault_xor_i)
+                   : {s_a_q, s_r_q, s_g_q, s_b_q};
+  assign fault_enter_o      = e_valid_q;
+  assign fault_enter_slot_o = e_slot_q;
+  assign fault_wb_o         = s_valid_q;
+  assign fault_wb_slot_o    = s_slot_q;
+`else
+  assign wb_word = {s_a_q, s_r_q, s_g_q, s_b_q};
+`endif
+
   always_ff @(posedge clk_i) begin
     if (s_valid_q) begin
-      rf_q[s_slot_q] <= {s_a_q, s_r_q, s_g_q, s_b_q};
+      rf_q[s_slot_q] <= wb_word;
     end
     rf_rdata_q <= rf_q[rf_raddr];
   end

@@ -30,6 +30,20 @@ module vrc_top_il #(
   output logic [15:0] sram_b_dq_o,
   output logic        sram_b_dq_oe_o,
   input  logic [15:0] sram_b_dq_i
+`ifdef VRC_FAULT
+  ,
+  // Simulation only (the checked model flavour): vrc_datapath_il's fault
+  // port and where its samples are (sim/board_il_impl.h).
+  input  logic                fault_on_i,
+  input  logic [SlotBits-1:0] fault_slot_i,
+  input  logic [4*AccWidth-1:0] fault_xor_i,
+  input  logic [4*AccWidth-1:0] fault_set_i,
+  input  logic [4*AccWidth-1:0] fault_clr_i,
+  output logic                fault_enter_o,
+  output logic [SlotBits-1:0] fault_enter_slot_o,
+  output logic                fault_wb_o,
+  output logic [SlotBits-1:0] fault_wb_slot_o
+`endif
 );
   localparam int NumSlots = 1 << SlotBits;
 
@@ -185,6 +199,18 @@ module vrc_top_il #(
     .busy_o       (dp_busy),
     .pending_o    (dp_pending),
     .retire_o     (retire_mask)
+`ifdef VRC_FAULT
+    ,
+    .fault_on_i        (fault_on_i),
+    .fault_slot_i      (fault_slot_i),
+    .fault_xor_i       (fault_xor_i),
+    .fault_set_i       (fault_set_i),
+    .fault_clr_i       (fault_clr_i),
+    .fault_enter_o     (fault_enter_o),
+    .fault_enter_slot_o(fault_enter_slot_o),
+    .fault_wb_o        (fault_wb_o),
+    .fault_wb_slot_o   (fault_wb_slot_o)
+`endif
   );
 
   // The datapath's own view of its slots serves its assertions.

@@ -1,7 +1,7 @@
-# The board as a SystemC/TLM-2.0 system: the RTL verilated with --sc (the
-# 1998 top and the improved top of rtl/improved/), the TLM board around them.
+# The board as a SystemC/TLM-2.0 system: the TLM board around Verilated
+# C++ models of the 1998 top and the improved top of rtl/improved/.
 
-pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET GLOBAL systemc)
 
 # Widths with a SystemC model of each organisation (a subset of the C++
 # models' widths by default: every one costs two Verilator builds).
@@ -12,26 +12,29 @@ set(VRC_IMP_RTL_SOURCES ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt)
 foreach(f ${_vrc_imp_files})
   list(APPEND VRC_IMP_RTL_SOURCES ${PROJECT_SOURCE_DIR}/rtl/${f})
 endforeach()
+set(VRC_IMP_RTL_SOURCES ${VRC_IMP_RTL_SOURCES} PARENT_SCOPE)
 
+# The boards clock Verilated C++ models through their documented API
+# (sim/systemc/sc_board_impl.h): the paper board the checked vrc_top of
+# sim/ (every SystemC width must be one of VRC_RTL_WIDTHS), the improved
+# board vrc_imp_top, verilated here with assertions.
 add_library(vrc_sc_models STATIC)
 foreach(w ${VRC_SC_WIDTHS})
-  verilate(vrc_sc_models SYSTEMC
-    SOURCES ${VRC_RTL_SOURCES}
-    TOP_MODULE vrc_top
-    PREFIX Vsc_paper_b${w}
-    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
-  verilate(vrc_sc_models SYSTEMC
+  if(NOT w IN_LIST VRC_RTL_WIDTHS)
+    message(FATAL_ERROR "VRC_SC_WIDTHS: ${w} is not one of VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
+  endif()
+  verilate(vrc_sc_models
     SOURCES ${VRC_IMP_RTL_SOURCES}
     TOP_MODULE vrc_imp_top
-    PREFIX Vsc_improved_b${w}
+    PREFIX Vvrc_imp_top_b${w}
     VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
 endforeach()
-# The Verilated runtime (verilated.cpp, ...) is already in vrc_sim_models; it
-# does not depend on VM_SC, so it is linked once, from there.
+# The Verilated runtime (verilated.cpp, ...) is already in vrc_sim_models:
+# linked once, from there.
 get_target_property(_vrc_sc_srcs vrc_sc_models SOURCES)
 list(FILTER _vrc_sc_srcs EXCLUDE REGEX "verilator/include/.*\\.cpp$")
 set_property(TARGET vrc_sc_models PROPERTY SOURCES ${_vrc_sc_srcs})
-target_link_libraries(vrc_sc_models PUBLIC vrc_sim_models PkgConfig::SYSTEMC)
+target_link_libraries(vrc_sc_models PUBLIC vrc_sim_models)
 set_target_properties(vrc_sc_models PROPERTIES SYSTEM ON)
 
 # The boards: one translation unit a (organisation, width), and a registry.
@@ -44,7 +47,11 @@ foreach(w ${VRC_SC_WIDTHS})
   set(VRC_W ${w})
   foreach(org paper improved)
     set(VRC_ORG ${org})
-    set(VRC_PREFIX Vsc_${org}_b${w})
+    if(org STREQUAL "paper")
+      set(VRC_PREFIX Vvrc_top_chk_b${w})
+    else()
+      set(VRC_PREFIX Vvrc_imp_top_b${w})
+    endif()
     if(org STREQUAL "paper")
       set(VRC_ORG_ENUM Paper)
       set(VRC_SLACK 0)
@@ -69,7 +76,5 @@ configure_file(sc_board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/sc_board_regi
 
 add_library(vrc_sc STATIC sc_board.cc ${_vrc_sc_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc)
-target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim)
-# The generated board files include the Verilated SystemC headers with VM_SC.
-target_compile_definitions(vrc_sc PRIVATE VM_SC=1)
+target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim PkgConfig::SYSTEMC)
 vrc_warnings(vrc_sc)

@@ -1,22 +1,24 @@
-// The per-model implementation of ScBoard: the Verilated SystemC model is a
-// child module whose ports are bound to DirectSignal channels; `Eval` is the
-// model's generated evaluation function, called after each clock edge the
-// board drives. Included only by the generated sc_board_*.cc files.
+// The per-model implementation of ScBoard: the RTL is a Verilated C++ model
+// that the board, a SystemC/TLM target, clocks inside each b_transport by
+// its documented API (ports and eval() at each edge, as sim/board_impl.h):
+// no kernel delta cycles a clock. Included only by the generated
+// sc_board_*.cc files.
 #ifndef VRC_SIM_SYSTEMC_SC_BOARD_IMPL_H_
 #define VRC_SIM_SYSTEMC_SC_BOARD_IMPL_H_
 
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "sim/systemc/direct_signal.h"
 #include "sim/systemc/sc_board.h"
+#include "verilated.h"
 
 namespace vrc::sim {
 
-template <class Model, class Root, void (*Eval)(Root*)>
+template <class Model>
 class ScBoardImpl final : public ScBoard {
  public:
   // A local-bus word not ready after this many clocks hangs the board.
@@ -30,42 +32,40 @@ class ScBoardImpl final : public ScBoard {
         org_(org),
         bits_(bits),
         idle_slack_(idle_slack),
-        top_("rtl") {
-    top_.clk_i(clk_);
-    top_.rst_ni(rst_n_);
-    top_.bus_addr_i(bus_addr_);
-    top_.bus_wdata_i(bus_wdata_);
-    top_.bus_we_i(bus_we_);
-    top_.bus_re_i(bus_re_);
-    top_.bus_rdata_o(bus_rdata_);
-    top_.bus_ready_o(bus_ready_);
-    top_.sram_a_addr_o(a_.addr);
-    top_.sram_a_ce_no(a_.ce_n);
-    top_.sram_a_oe_no(a_.oe_n);
-    top_.sram_a_we_no(a_.we_n);
-    top_.sram_a_dq_o(a_.dq_o);
-    top_.sram_a_dq_oe_o(a_.dq_oe);
-    top_.sram_a_dq_i(a_.dq_i);
-    top_.sram_b_addr_o(b_.addr);
-    top_.sram_b_ce_no(b_.ce_n);
-    top_.sram_b_oe_no(b_.oe_n);
-    top_.sram_b_we_no(b_.we_n);
-    top_.sram_b_dq_o(b_.dq_o);
-    top_.sram_b_dq_oe_o(b_.dq_oe);
-    top_.sram_b_dq_i(b_.dq_i);
+        ctx_(std::make_unique<VerilatedContext>()) {
+    Attach();
+    top_ = std::make_unique<Model>(ctx_.get(), "rtl");
+    top_->clk_i = 0;
+    top_->rst_ni = 1;
+    top_->bus_addr_i = 0;
+    top_->bus_wdata_i = 0;
+    top_->bus_we_i = 0;
+    top_->bus_re_i = 0;
+    top_->sram_a_dq_i = 0;
+    top_->sram_b_dq_i = 0;
+    top_->eval();  // the model's initialisation
+  }
+
+  ~ScBoardImpl() override {
+    // As sim/board_impl.h: the model's scopes leave the thread's context.
+    Attach();
+    top_->final();
+    top_.reset();
+    Verilated::threadContextp(Verilated::defaultContextp());
   }
 
   BoardOrg org() const override { return org_; }
   int bits() const override { return bits_; }
   uint64_t cycles() const override { return cycles_; }
-  SramBank& bank_a() override { return a_.bank; }
-  SramBank& bank_b() override { return b_.bank; }
+  SramBank& bank_a() override { return bank_a_; }
+  SramBank& bank_b() override { return bank_b_; }
 
   void Reset() override {
-    rst_n_.set(false);
+    Attach();
+    top_->rst_ni = 0;
     Cycle();
     Cycle();
-    rst_n_.set(true);
+    top_->rst_ni = 1;
     Cycle();
     reset_done_ = true;
   }
@@ -84,6 +84,7 @@ class ScBoardImpl final : public ScBoard {
       t.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
       return;
     }
+    Attach();
     if (!reset_done_) Reset();
     const uint64_t start = (sc_core::sc_time_stamp() + delay).value();
     CatchUp(start, period_ticks);
@@ -113,40 +114,44 @@ class ScBoardImpl final : public ScBoard {
   }
 
  private:
-  struct BankPins {
-    DirectSignal<uint32_t> addr, dq_o, dq_i;
-    DirectSignal<bool> ce_n, oe_n, we_n, dq_oe;
-    SramBank bank;
-    // The SRAM answers the pins the last rising edge left: a write when CE_n
-    // and WE_n are low, else the addressed word on the data pins when OE_n
-    // is low. The pins come from registers only, so this holds for the
-    // whole clock.
-    void Service() {
-      if (ce_n.value()) return;
-      if (!we_n.value()) {
-        if (dq_oe.value()) {
-          bank.Write(addr.value(), static_cast<uint16_t>(dq_o.value()));
-        }
-      } else if (!oe_n.value()) {
-        dq_i.set(bank.Read(addr.value()));
+  // The model's context is the thread's while the board steps it (as in
+  // sim/board_impl.h: $stop and the scopes go by the thread's context).
+  void Attach() { Verilated::threadContextp(ctx_.get()); }
+
+  // The SRAM answers the pins the last rising edge left: a write when CE_n
+  // and WE_n are low, else the addressed word on the data pins when OE_n is
+  // low. The pins come from registers only, so this holds for the whole
+  // clock.
+  void ServiceSram() {
+    if (!top_->sram_a_ce_no) {
+      if (!top_->sram_a_we_no) {
+        if (top_->sram_a_dq_oe_o) bank_a_.Write(top_->sram_a_addr_o, top_->sram_a_dq_o);
+      } else if (!top_->sram_a_oe_no) {
+        top_->sram_a_dq_i = bank_a_.Read(top_->sram_a_addr_o);
       }
     }
-  };
+    if (!top_->sram_b_ce_no) {
+      if (!top_->sram_b_we_no) {
+        if (top_->sram_b_dq_oe_o) bank_b_.Write(top_->sram_b_addr_o, top_->sram_b_dq_o);
+      } else if (!top_->sram_b_oe_no) {
+        top_->sram_b_dq_i = bank_b_.Read(top_->sram_b_addr_o);
+      }
+    }
+  }
 
-  bool Idle() const { return a_.ce_n.value() && b_.ce_n.value(); }
+  bool Idle() const { return top_->sram_a_ce_no && top_->sram_b_ce_no; }
 
   // One clock: falling edge (inputs settle; ready and read data sampled),
   // rising edge, SRAM. Returns ready as it was before the edge.
   bool Cycle(uint32_t* rdata = nullptr) {
-    clk_.set(false);
-    Eval(top_.rootp);
-    const bool ready = bus_ready_.value();
-    if (rdata) *rdata = bus_rdata_.value();
-    clk_.set(true);
-    Eval(top_.rootp);
+    top_->clk_i = 0;
+    top_->eval();
+    const bool ready = top_->bus_ready_o;
+    if (rdata) *rdata = top_->bus_rdata_o;
+    top_->clk_i = 1;
+    top_->eval();
     ++cycles_;
-    a_.Service();
-    b_.Service();
+    ServiceSram();
     return ready;
   }
 
@@ -165,23 +170,23 @@ class ScBoardImpl final : public ScBoard {
   }
 
   void WriteWord(uint32_t addr, uint32_t data) {
-    bus_addr_.set(addr);
-    bus_wdata_.set(data);
-    bus_we_.set(true);
+    top_->bus_addr_i = addr;
+    top_->bus_wdata_i = data;
+    top_->bus_we_i = 1;
     for (uint64_t n = 0; !Cycle(); ++n) {
       if (n > kTimeoutCycles) Hang("write", addr);
     }
-    bus_we_.set(false);
+    top_->bus_we_i = 0;
   }
 
   uint32_t ReadWord(uint32_t addr) {
-    bus_addr_.set(addr);
-    bus_re_.set(true);
+    top_->bus_addr_i = addr;
+    top_->bus_re_i = 1;
     uint32_t data = 0;
     for (uint64_t n = 0; !Cycle(&data); ++n) {
       if (n > kTimeoutCycles) Hang("read", addr);
     }
-    bus_re_.set(false);
+    top_->bus_re_i = 0;
     return data;
   }
 
@@ -195,10 +200,9 @@ class ScBoardImpl final : public ScBoard {
   const BoardOrg org_;
   const int bits_;
   const int idle_slack_;
-  DirectSignal<bool> clk_, rst_n_, bus_we_, bus_re_, bus_ready_;
-  DirectSignal<uint32_t> bus_addr_, bus_wdata_, bus_rdata_;
-  BankPins a_, b_;
-  Model top_;
+  std::unique_ptr<VerilatedContext> ctx_;
+  std::unique_ptr<Model> top_;
+  SramBank bank_a_, bank_b_;
   uint64_t cycles_ = 0;
   uint64_t board_ticks_ = 0;  // board time, in SystemC resolution ticks
   bool reset_done_ = false;

@@ -276,19 +276,11 @@ constexpr uint32_t kRegId = 0x00, kRegCtrl = 0x04, kRegClear = 0x0c,
 constexpr uint32_t kPageVoxel = 0x100, kPageAcc = 0x200, kPageClear = 0x300;
 constexpr uint32_t kWindow = 0x80000;
 
-// sim::BoardImpl's fault-injection access; these tests inject no fault.
-template <class Model>
-struct NoFaultAccess {
-  static uint32_t& Reg(Model& /*m*/, sim::Fault::Reg /*r*/) {
-    throw std::invalid_argument("no fault injection in interleaved_test");
-  }
-};
-
 template <class Model>
 class TopTest {
  public:
   TopTest(int bits, Rounding rounding, uint32_t seed)
-      : dp_{bits, rounding}, board_(bits), rng_(seed) {}
+      : dp_{bits, rounding}, board_(bits, sim::ModelFlavour::kChecked), rng_(seed) {}
 
   void UploadTable(int entries) {
     table_.resize(entries);
@@ -354,11 +346,11 @@ class TopTest {
     EXPECT_EQ(Unpack(board_.Read(kRegAccRg), board_.Read(kRegAccBa)), Accum{});
   }
 
-  sim::BoardImpl<Model, NoFaultAccess<Model>>& board() { return board_; }
+  sim::BoardImpl<Model, false>& board() { return board_; }
 
  private:
   Datapath dp_;
-  sim::BoardImpl<Model, NoFaultAccess<Model>> board_;
+  sim::BoardImpl<Model, false> board_;
   std::mt19937 rng_;
   std::vector<uint32_t> table_;
 };

@@ -10,9 +10,12 @@
 #include <filesystem>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "host/datapath.h"
+#include "sim/board_il.h"
 
 namespace vrc {
 namespace {
@@ -157,35 +160,33 @@ TEST(Board, RandomRaysMatchModelAtSeveralWidthsInOneBinary) {
   }
 }
 
-// A voxel stream stepped once a clock (the default) and twice a clock: the
-// same accumulators, sample counts and clock counts at every width, with
-// register reads and window writes between the rays and a stuck fault armed.
-// The board's fast clock (one evaluation a voxel clock, the model's regions
-// called directly: sim/board_impl.h, board_width.cc.in) against Verilator's
-// own eval() twice a clock, on the same traffic: random tables, rays split
-// by register reads, window writes and read-backs, resets, and an armed
-// fault (stuck or flipped). Everything readable must agree, clock for clock.
-TEST(Board, OneEvalPerClockChangesNothing) {
+// The render model flavour (--no-assert, no fault port, no tracing) against
+// the checked one, each stepped by eval() twice a clock, on the same random
+// traffic at every width and on both cores: random tables (as a burst),
+// rays split by register reads, single voxel writes, window writes and
+// read-backs, resets. Everything readable must agree, clock for clock.
+TEST(Board, RenderFlavourMatchesCheckedOnRandomTraffic) {
   std::mt19937 rng(Seed());
-  for (int bits : sim::BuiltWidths()) {
-    for (const sim::Fault::Kind kind : {sim::Fault::kStuck1, sim::Fault::kFlip}) {
-      auto fast = sim::MakeBoard(bits), slow = sim::MakeBoard(bits);
-      slow->SetOneEvalPerClock(false);
+  using Factory = std::unique_ptr<sim::Board> (*)(int, sim::ModelFlavour);
+  const std::pair<const char*, Factory> cores[] = {{"single", &sim::MakeBoard},
+                                                   {"interleaved", &sim::MakeBoardIl}};
+  for (const auto& [core, make] : cores) {
+    for (int bits : sim::BuiltWidths()) {
+      auto fast = make(bits, sim::ModelFlavour::kRender);
+      auto slow = make(bits, sim::ModelFlavour::kChecked);
+      ASSERT_NE(fast, nullptr) << core << " B " << bits;
+      ASSERT_NE(slow, nullptr) << core << " B " << bits;
+      EXPECT_EQ(fast->flavour(), sim::ModelFlavour::kRender);
+      EXPECT_EQ(slow->flavour(), sim::ModelFlavour::kChecked);
       std::vector<uint32_t> table(512);
       for (auto& e : table) {
         e = PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 3 == 0 ? 0 : rng() % 129);
       }
-      sim::Fault f;
-      f.reg = static_cast<sim::Fault::Reg>(rng() % 4);
-      f.kind = kind;
-      f.bit = static_cast<int>(rng() % bits);
-      f.sample = 200 + rng() % 300;
       for (sim::Board* b : {fast.get(), slow.get()}) {
-        b->WriteBlock(kWindow, table.data(), table.size());  // a burst: slow, n Writes
-        b->InjectFault(f);
+        b->WriteBlock(kWindow, table.data(), table.size());
       }
       ASSERT_EQ(fast->cycles(), slow->cycles());
-      for (int ray = 0; ray < 20; ++ray) {
+      for (int ray = 0; ray < 12; ++ray) {
         const Rounding r = rng() % 2 ? Rounding::kNearest : Rounding::kTrunc;
         std::vector<uint16_t> vox(1 + rng() % 200);
         for (auto& v : vox) v = static_cast<uint16_t>(rng() % table.size());
@@ -210,7 +211,6 @@ TEST(Board, OneEvalPerClockChangesNothing) {
           }
           b->Write(kWindow + 4 * patch, entry);
           seen[k].push_back(b->Read(kWindow + 4 * patch));
-          // A short burst after a read, then every word of it read back.
           const uint32_t burst[3] = {table[(patch + 1) % table.size()] ^ 1u,
                                      table[(patch + 2) % table.size()], entry};
           const uint32_t at = kWindow + 4 * static_cast<uint32_t>(table.size());
@@ -220,21 +220,39 @@ TEST(Board, OneEvalPerClockChangesNothing) {
           ++k;
         }
         table[patch] = entry;
-        ASSERT_EQ(seen[0], seen[1]) << "B " << bits << " ray " << ray;
+        ASSERT_EQ(seen[0], seen[1]) << core << " B " << bits << " ray " << ray;
         ASSERT_EQ(seen[0][seen[0].size() - 5], entry);
         ASSERT_EQ(seen[0][seen[0].size() - 2], entry);  // the burst's last word
-        ASSERT_EQ(fast->cycles(), slow->cycles()) << "B " << bits << " ray " << ray;
-        ASSERT_EQ(fast->samples(), slow->samples()) << "B " << bits << " ray " << ray;
+        ASSERT_EQ(fast->cycles(), slow->cycles()) << core << " B " << bits << " ray " << ray;
+        ASSERT_EQ(fast->samples(), slow->samples()) << core << " B " << bits << " ray " << ray;
       }
-      EXPECT_EQ(fast->fault_fired(), slow->fault_fired()) << "B " << bits;
-      EXPECT_EQ(fast->fault_cycle(), slow->fault_cycle()) << "B " << bits;
-      EXPECT_TRUE(fast->fault_fired()) << "B " << bits;
     }
   }
 }
 
-// The RTL's own assertions (VRC_ASSERT) run in the board's fast clock too:
-// a table entry with opacity above 128 stops the simulation with the
+// The render flavour has neither the fault port nor tracing, and says so.
+TEST(Board, RenderFlavourRefusesFaultsAndTraces) {
+  for (auto make : {&sim::MakeBoard, &sim::MakeBoardIl}) {
+    auto b = make(sim::BuiltWidths().front(), sim::ModelFlavour::kRender);
+    ASSERT_NE(b, nullptr);
+    sim::Fault f;
+    try {
+      b->InjectFault(f);
+      FAIL() << "a fault was armed on the render flavour";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("checked flavour"), std::string::npos) << e.what();
+    }
+    try {
+      b->OpenTrace(::testing::TempDir() + "render_flavour.fst");
+      FAIL() << "a trace was opened on the render flavour";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("checked flavour"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The RTL's own assertions (VRC_ASSERT) run in the checked flavour: a table
+// entry with opacity above 128 stops the simulation with the
 // assertion's message.
 TEST(BoardDeathTest, RtlAssertionStopsOnOpacityAbove128) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");

@@ -1,9 +1,9 @@
-// The improved board's Verilated SystemC model run the ordinary way: ports on
+// The improved top verilated with --sc and run the ordinary way: ports on
 // sc_signals, an sc_clock, the SRAM and the host as kernel processes. The
-// engine instead binds the same model to DirectSignal channels and clocks it
-// inside b_transport (sim/systemc/direct_signal.h); this checks that the model
+// engine's TLM board instead clocks a Verilated C++ model of the same RTL
+// inside b_transport (sim/systemc/sc_board_impl.h); this checks that the RTL
 // computes the contract's pixels under the kernel too, and prints the
-// kernel's clock rate, the reason for the direct binding.
+// kernel's clock rate, the reason the board does not use the kernel a clock.
 #include <gtest/gtest.h>
 
 #include <chrono>

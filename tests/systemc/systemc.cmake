@@ -7,7 +7,20 @@ vrc_test(systemc_improved_tests SOURCES systemc/improved_board_test.cc
          LIBS vrc_host_systemc)
 vrc_test(systemc_tlm_tests SOURCES systemc/board_tlm_test.cc LIBS vrc_sc)
 vrc_test(bus_timing_tests SOURCES systemc/bus_timing_test.cc LIBS vrc_host)
-# The same Verilated SystemC model under the ordinary kernel (sc_signals and
-# an sc_clock), against the contract.
-vrc_test(systemc_kernel_tests SOURCES systemc/kernel_mode_test.cc LIBS vrc_sc_models vrc_sc)
+# The improved top verilated with --sc under the ordinary kernel (sc_signals
+# and an sc_clock), against the contract: Verilator's SystemC output, which
+# the kernel drives through the model's own SC_METHOD.
+add_library(vrc_sc_kernel_model STATIC)
+verilate(vrc_sc_kernel_model SYSTEMC
+  SOURCES ${VRC_IMP_RTL_SOURCES}
+  TOP_MODULE vrc_imp_top
+  PREFIX Vsc_improved_b12
+  VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=12)
+get_target_property(_vrc_kernel_srcs vrc_sc_kernel_model SOURCES)
+list(FILTER _vrc_kernel_srcs EXCLUDE REGEX "verilator/include/.*\\.cpp$")
+set_property(TARGET vrc_sc_kernel_model PROPERTY SOURCES ${_vrc_kernel_srcs})
+target_link_libraries(vrc_sc_kernel_model PUBLIC vrc_sim_models PkgConfig::SYSTEMC)
+set_target_properties(vrc_sc_kernel_model PROPERTIES SYSTEM ON)
+vrc_test(systemc_kernel_tests SOURCES systemc/kernel_mode_test.cc
+         LIBS vrc_sc_kernel_model vrc_sc)
 target_compile_definitions(systemc_kernel_tests PRIVATE VM_SC=1)
