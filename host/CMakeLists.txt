@@ -1,12 +1,17 @@
 # The PC side: volumes, map tables, renderers, the PCI driver, the command.
 add_library(vrc_host STATIC
   atomic_file.cc
+  auto_map.cc
+  export.cc
+  load_volume.cc
+  orientation.cc
   generate.cc
   import_decode.cc
   import_file.cc
   import_meta.cc
   import_nifti.cc
   import_nrrd.cc
+  import_nrrd_data.cc
   import_raw.cc
   import_slices.cc
   import_util.cc
@@ -33,6 +38,9 @@ add_library(vrc_host STATIC
 )
 target_link_libraries(vrc_host PUBLIC nlohmann_json::nlohmann_json
                       ZLIB::ZLIB Threads::Threads PNG::PNG ${CMAKE_DL_LIBS})
+# NRRD's bzip2 encoding (issue 15).
+find_package(BZip2 REQUIRED)
+target_link_libraries(vrc_host PRIVATE BZip2::BZip2)
 # OpenImageIO (some 260 shared libraries) lives in a module that image_io.cc
 # dlopen()s on first use only (TIFF, EXR, reading); PNG output never loads it.
 add_library(vrc_image_oiio MODULE image_oiio.cc)
@@ -60,6 +68,8 @@ add_executable(vrc
   cli/cmd_bench.cc
   cli/cmd_sheet.cc
   cli/cmd_serve.cc
+  cli/cmd_export.cc
+  cli/volume_args.cc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)

@@ -94,10 +94,11 @@ RgbImage FinishImage(const FloatImage& f, const DisplayOptions& d) {
 }
 
 RgbImage Resample(const RgbImage& in, const DisplayOptions& d) {
-  if (d.scale == 1 && !d.has_center) return in;
+  const double kx = d.scale * d.stretch_x, ky = d.scale * d.stretch_y;
+  if (kx == 1 && ky == 1 && !d.has_center) return in;
   RgbImage out;
-  out.width = std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(in.width * d.scale)));
-  out.height = std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(in.height * d.scale)));
+  out.width = std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(in.width * kx)));
+  out.height = std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(in.height * ky)));
   out.data.resize(uint64_t{out.width} * out.height * 3);
   // The render point shown at the output's centre.
   const double cx = d.has_center ? d.center_x : in.width / 2.0;
@@ -105,8 +106,8 @@ RgbImage Resample(const RgbImage& in, const DisplayOptions& d) {
   for (uint32_t y = 0; y < out.height; ++y) {
     for (uint32_t x = 0; x < out.width; ++x) {
       // Render coordinates of this output pixel's centre.
-      const double sx = cx + (x + 0.5 - out.width / 2.0) / d.scale;
-      const double sy = cy + (y + 0.5 - out.height / 2.0) / d.scale;
+      const double sx = cx + (x + 0.5 - out.width / 2.0) / kx;
+      const double sy = cy + (y + 0.5 - out.height / 2.0) / ky;
       float* o = &out.data[(uint64_t{y} * out.width + x) * 3];
       if (sx < 0 || sy < 0 || sx >= in.width || sy >= in.height) {
         for (int c = 0; c < 3; ++c) o[c] = static_cast<float>(d.background[c]);
@@ -142,7 +143,9 @@ RgbImage Display(const RenderResult& r, const DisplayOptions& d) {
                      ? FinishPixels(AccumNormalizer(r.accum), r.accum.width,
                                     r.accum.height, d)
                      : FinishImage(r.real, d);
-  if (d.scale == 1 && !d.has_center) return img;
+  if (d.scale * d.stretch_x == 1 && d.scale * d.stretch_y == 1 && !d.has_center) {
+    return img;
+  }
   return Resample(img, d);
 }
 

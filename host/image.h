@@ -21,6 +21,9 @@ struct DisplayOptions {
   Finish finish = Finish::kOver;
   std::array<double, 3> background = {0, 0, 0};  // 0..1
   double scale = 1;          // output pixels per render pixel
+  // Extra stretch of each image axis on top of `scale` (spacing-true
+  // pictures: host/cli/volume_args.h's AspectStretch); 1 = none.
+  double stretch_x = 1, stretch_y = 1;
   bool bilinear = false;     // else nearest
   bool has_center = false;   // render pixel placed at the output's centre
   double center_x = 0, center_y = 0;

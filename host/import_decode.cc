@@ -331,6 +331,7 @@ Volume DecodeSamples(const SampleLayout& layout, const StreamOpener& open,
            static_cast<uint32_t>(layout.dims[2]), bits, name);
   v.spacing = layout.spacing;
   v.provenance.source_type = type_name;
+  v.provenance.data_file = name;
   uint16_t* out = v.data();
   Placer place(layout.dims, layout.zyx);
   const bool big = layout.big_endian;

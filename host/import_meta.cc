@@ -1,11 +1,15 @@
 // MetaImage (ITK's MetaIO): .mha with the data attached after the header,
 // .mhd with ElementDataFile naming a detached file; raw or zlib-compressed.
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
 #include <map>
 
 #include "host/error.h"
 #include "host/import_util.h"
 #include "host/importers.h"
+#include "host/orientation.h"
 
 namespace vrc::host {
 
@@ -31,6 +35,73 @@ bool MetaBool(const std::string& path, const std::string& key,
   if (l == "true" || l == "1") return true;
   if (l == "false" || l == "0") return false;
   throw FileError(path, key, Quote(v), "expected True or False");
+}
+
+// ITK's world is LPS; ours is RAS. TransformMatrix holds, three numbers
+// each, the direction of voxel axis 0, 1 and 2 (as itk::MetaImageIO reads
+// it); without it, AnatomicalOrientation's three letters name where each
+// axis runs *from* (ITK's convention: "RAI" is x from Right to Left, y from
+// Anterior to Posterior, z from Inferior to Superior, i.e. LPS+).
+// Offset (or Position, Origin) is the first voxel's world position.
+void ApplyMetaOrientation(const std::string& path,
+                          const std::map<std::string, std::string>& fields,
+                          Volume* v) {
+  auto get = [&](const char* k) -> const std::string* {
+    auto it = fields.find(Lower(k));
+    return it == fields.end() ? nullptr : &it->second;
+  };
+  std::array<std::array<double, 3>, 3> axis{};
+  std::string source;
+  if (const std::string* t = get("TransformMatrix")) {
+    const auto w = SplitWords(*t);
+    if (w.size() != 9) {
+      throw FileError(path, "TransformMatrix", Quote(*t), "expected nine numbers");
+    }
+    for (int i = 0; i < 9; ++i) {
+      if (!ParseDouble(w[i], &axis[i / 3][i % 3]) || !std::isfinite(axis[i / 3][i % 3])) {
+        throw FileError(path, "TransformMatrix", Quote(*t), "not finite numbers");
+      }
+    }
+    source = "MetaImage TransformMatrix";
+  } else if (const std::string* o = get("AnatomicalOrientation")) {
+    const std::string code = Trim(*o);
+    if (code.size() != 3) return;  // "??" and the like: no orientation
+    for (int a = 0; a < 3; ++a) {
+      const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(code[a])));
+      const char* from = "RLAPIS";  // "from R" runs toward L: LPS +x, ...
+      const char* p = std::strchr(from, ch);
+      if (!p || ch == 0) {
+        throw FileError(path, "AnatomicalOrientation", Quote(code),
+                        "expected three of R L A P I S");
+      }
+      const int k = static_cast<int>(p - from);
+      axis[a] = {0, 0, 0};
+      axis[a][k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
+    }
+    source = "MetaImage AnatomicalOrientation";
+  } else {
+    return;
+  }
+  Affine m{};
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) {
+      m[c][a] = (c < 2 ? -1.0 : 1.0) * axis[a][c] * v->spacing[a];
+    }
+  }
+  for (const char* key : {"Offset", "Position", "Origin"}) {
+    if (const std::string* s = get(key)) {
+      const auto w = SplitWords(*s);
+      for (int c = 0; c < 3 && c < static_cast<int>(w.size()); ++c) {
+        double x;
+        if (!ParseDouble(w[c], &x) || !std::isfinite(x)) {
+          throw FileError(path, key, Quote(*s), "not finite numbers");
+        }
+        m[c][3] = (c < 2 ? -1.0 : 1.0) * x;
+      }
+      break;
+    }
+  }
+  SetFromAffine(m, path, source.substr(10), source, v);
 }
 
 }  // namespace
@@ -168,7 +239,9 @@ Volume ImportMeta(const std::string& path, int bits) {
     if (layout.compressed) in = OpenInflateStream(std::move(in), data_path);
     return in;
   };
-  return DecodeSamples(layout, open, data_path);
+  Volume v = DecodeSamples(layout, open, data_path);
+  ApplyMetaOrientation(path, fields, &v);
+  return v;
 }
 
 }  // namespace vrc::host

@@ -7,6 +7,7 @@
 #include "host/error.h"
 #include "host/import_util.h"
 #include "host/importers.h"
+#include "host/orientation.h"
 
 namespace vrc::host {
 
@@ -40,6 +41,39 @@ struct Reader {
     return v;
   }
 };
+
+// The voxel-to-world affine of the header: the sform when its code is set
+// (as nibabel prefers it), else the qform (quaternion, pixdim and qfac, as
+// nifti1.h defines it); false when both codes are 0 (no orientation).
+bool HeaderAffine(const Reader& r, Affine* m, std::string* source) {
+  const int16_t qform_code = r.I16(252), sform_code = r.I16(254);
+  if (sform_code > 0) {
+    for (int row = 0; row < 3; ++row) {
+      for (int c = 0; c < 4; ++c) (*m)[row][c] = r.F32(280 + 16 * row + 4 * c);
+    }
+    *source = "NIfTI sform";
+    return true;
+  }
+  if (qform_code <= 0) return false;
+  const double b = r.F32(256), c = r.F32(260), d = r.F32(264);
+  const double aa = 1.0 - (b * b + c * c + d * d);
+  const double a = aa > 0 ? std::sqrt(aa) : 0;
+  const double rot[3][3] = {
+      {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+      {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
+      {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}};
+  const double qfac = r.F32(76) < 0 ? -1.0 : 1.0;
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      double s = r.F32(80 + 4 * col);
+      if (s == 0) s = 1;
+      (*m)[row][col] = rot[row][col] * std::fabs(s) * (col == 2 ? qfac : 1.0);
+    }
+    (*m)[row][3] = r.F32(268 + 4 * row);
+  }
+  *source = "NIfTI qform";
+  return true;
+}
 
 }  // namespace
 
@@ -141,8 +175,15 @@ Volume ImportNifti(const std::string& path, int bits) {
   }
   for (int a = 0; a < 3; ++a) {
     const float s = std::fabs(r.F32(80 + 4 * a));
-    if (std::isfinite(s) && s > 0 && s < 1e30f) layout.spacing[a] = s;
+    if (!std::isfinite(s) || s >= 1e30f) {
+      throw FileError(path, "pixdim[" + std::to_string(a + 1) + "]",
+                      std::to_string(r.F32(80 + 4 * a)), "not a finite spacing");
+    }
+    if (s > 0) layout.spacing[a] = s;
   }
+  Affine affine{};
+  std::string affine_source;
+  const bool oriented = HeaderAffine(r, &affine, &affine_source);
   layout.compressed = gz;
   const uint64_t skip = static_cast<uint64_t>(vox_offset);
   auto open = [&]() -> std::unique_ptr<InputStream> {
@@ -156,7 +197,12 @@ Volume ImportNifti(const std::string& path, int bits) {
     SkipBytes(*in, skip, path, "vox_offset");
     return in;
   };
-  return DecodeSamples(layout, open, path);
+  Volume v = DecodeSamples(layout, open, path);
+  if (oriented) {
+    SetFromAffine(affine, path, affine_source == "NIfTI sform" ? "srow" : "qform",
+                  affine_source, &v);
+  }
+  return v;
 }
 
 }  // namespace vrc::host

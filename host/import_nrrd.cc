@@ -1,11 +1,17 @@
 // NRRD (teem's "nearly raw raster data"): .nrrd with attached or detached
-// data and .nhdr headers; raw and gzip encodings; three dimensions.
+// data and .nhdr headers; raw, gzip, bzip2, ascii and hex encodings; 3-D
+// data, 2-D data as one slice, axes of size 1 dropped.
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <vector>
 
 #include "host/error.h"
 #include "host/import_util.h"
+#include "host/import_nrrd_data.h"
 #include "host/importers.h"
+#include "host/orientation.h"
 
 namespace vrc::host {
 
@@ -31,6 +37,73 @@ SampleType NrrdType(const std::string& path, const std::string& s) {
   if (t == "double") return SampleType::kF64;
   throw FileError(path, "type", Quote(s),
                   "unsupported (8- and 16-bit integers, float, double)");
+}
+
+// Parses "(a,b,c)" into v; false if it is not one (or "none").
+bool ParseVector(const std::string& s, std::array<double, 3>* v) {
+  if (s.size() < 2 || s.front() != '(' || s.back() != ')') return false;
+  const std::string inner = s.substr(1, s.size() - 2);
+  int n = 0;
+  size_t pos = 0;
+  while (pos <= inner.size()) {
+    size_t comma = inner.find(',', pos);
+    if (comma == std::string::npos) comma = inner.size();
+    double x;
+    if (n == 3 || !ParseDouble(inner.substr(pos, comma - pos), &x)) return false;
+    (*v)[n++] = x;
+    pos = comma + 1;
+  }
+  return n == 3;
+}
+
+// The signs that turn coordinates of NRRD `space` into RAS; false for
+// spaces that are not anatomical (scanner-xyz, 3D-right-handed, ...).
+bool SpaceToRas(const std::string& space, std::array<double, 3>* sign) {
+  const std::string s = Lower(space);
+  if (s == "right-anterior-superior" || s == "ras") {
+    *sign = {1, 1, 1};
+  } else if (s == "left-anterior-superior" || s == "las") {
+    *sign = {-1, 1, 1};
+  } else if (s == "left-posterior-superior" || s == "lps") {
+    *sign = {-1, -1, 1};
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The orientation of `space`, `space directions` and `space origin`, set on
+// v (with the spacing the directions imply unless `spacings` gave one).
+// Non-finite components are refused, naming the field.
+void ApplySpace(const std::string& path,
+                const std::map<std::string, std::string>& fields,
+                const std::vector<int>& kept, bool keep_spacing, Volume* v) {
+  auto it = fields.find("space");
+  auto dirs = fields.find("space directions");
+  std::array<double, 3> sign;
+  if (it == fields.end() || dirs == fields.end() || !SpaceToRas(it->second, &sign)) {
+    return;
+  }
+  const auto words = SplitWords(dirs->second);
+  if (words.size() <= static_cast<size_t>(kept.back())) return;
+  Affine m{};
+  for (int a = 0; a < 3; ++a) {
+    std::array<double, 3> d;
+    if (!ParseVector(words[kept[a]], &d)) return;  // "none": not spatial
+    for (int c = 0; c < 3; ++c) m[c][a] = sign[c] * d[c];
+  }
+  auto origin = fields.find("space origin");
+  if (origin != fields.end()) {
+    std::array<double, 3> o;
+    if (!ParseVector(Trim(origin->second), &o)) {
+      throw FileError(path, "space origin", Quote(origin->second),
+                      "expected (x,y,z)");
+    }
+    for (int c = 0; c < 3; ++c) m[c][3] = sign[c] * o[c];
+  }
+  const std::array<float, 3> spacing = v->spacing;
+  SetFromAffine(m, path, "space directions", "NRRD " + Lower(it->second), v);
+  if (keep_spacing) v->spacing = spacing;
 }
 
 // The norm of "(a,b,c)" or 0 if it is not one (or "none").
@@ -118,33 +191,70 @@ Volume ImportNrrd(const std::string& path, int bits) {
 
   const std::string& dimension = required("dimension");
   uint64_t dim;
-  if (!ParseUint(dimension, &dim) || dim != 3) {
-    throw FileError(path, "dimension", Quote(dimension), "only 3 is supported");
+  if (!ParseUint(dimension, &dim) || dim < 1 || dim > 16) {
+    throw FileError(path, "dimension", Quote(dimension), "must be 1 .. 16");
   }
   SampleLayout layout;
   layout.bits = bits;
   layout.type = NrrdType(path, required("type"));
   const std::string& sizes = required("sizes");
   const auto words = SplitWords(sizes);
-  if (words.size() != 3) {
-    throw FileError(path, "sizes", Quote(sizes), "expected three sizes");
+  if (words.size() != dim) {
+    throw FileError(path, "sizes", Quote(sizes),
+                    "expected " + std::to_string(dim) + " sizes (the dimension)");
   }
-  for (int a = 0; a < 3; ++a) {
-    if (!ParseUint(words[a], &layout.dims[a])) {
+  // Axes of size 1 are dropped; 3 axes make a volume, 2 a one-slice volume.
+  std::vector<uint64_t> all(dim);
+  std::vector<int> kept;
+  for (uint64_t a = 0; a < dim; ++a) {
+    if (!ParseUint(words[a], &all[a])) {
       throw FileError(path, "sizes", Quote(sizes), "not whole numbers");
     }
+    // (a size of 0 is kept, for CheckedVoxelCount to name it)
+    if (all[a] != 1) kept.push_back(static_cast<int>(a));
+  }
+  if (kept.size() > 3) {
+    throw FileError(path, dim > 3 ? "dimension" : "sizes",
+                    dim > 3 ? std::to_string(dim) + " (sizes " + sizes + ")" : Quote(sizes),
+                    std::to_string(kept.size()) +
+                        "-D data: only 3-D volumes and 2-D slices are supported");
+  }
+  if (kept.size() < 2 && dim < 3) {
+    throw FileError(path, dim == 1 ? "dimension" : "sizes",
+                    dim == 1 ? "1" : Quote(sizes),
+                    "1-D data: only 3-D volumes and 2-D slices are supported");
+  }
+  // Few axes longer than 1 in a 3-D (or larger) array: keep its first three.
+  for (uint64_t a = 0; kept.size() < 3 && a < dim && dim >= 3; ++a) {
+    if (std::find(kept.begin(), kept.end(), static_cast<int>(a)) == kept.end()) {
+      kept.insert(std::upper_bound(kept.begin(), kept.end(), static_cast<int>(a)),
+                  static_cast<int>(a));
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    layout.dims[k] = k < static_cast<int>(kept.size()) ? all[kept[k]] : 1;
   }
   Volume::CheckedVoxelCount(layout.dims[0], layout.dims[1], layout.dims[2],
                             path + ": sizes");
 
   const std::string encoding = Lower(required("encoding"));
-  if (encoding == "gzip" || encoding == "gz") {
-    layout.compressed = true;
-  } else if (encoding != "raw") {
+  enum class Enc { kRaw, kGzip, kBzip2, kAscii, kHex } enc;
+  if (encoding == "raw") {
+    enc = Enc::kRaw;
+  } else if (encoding == "gzip" || encoding == "gz") {
+    enc = Enc::kGzip;
+  } else if (encoding == "bzip2" || encoding == "bz2") {
+    enc = Enc::kBzip2;
+  } else if (encoding == "ascii" || encoding == "text" || encoding == "txt") {
+    enc = Enc::kAscii;
+  } else if (encoding == "hex") {
+    enc = Enc::kHex;
+  } else {
     throw FileError(path, "encoding", Quote(encoding),
-                    "unsupported (raw, gzip)");
+                    "unsupported (raw, gzip, bzip2, ascii, hex)");
   }
-  if (SampleBytes(layout.type) > 1) {
+  layout.compressed = enc == Enc::kGzip;
+  if (SampleBytes(layout.type) > 1 && enc != Enc::kAscii) {
     const std::string* endian = field("endian");
     if (!endian) throw FileError(path, "endian", "", "missing (needed for multi-byte types)");
     if (Lower(*endian) == "big") {
@@ -154,14 +264,33 @@ Volume ImportNrrd(const std::string& path, int bits) {
     }
   }
   if (const std::string* s = field("spacings")) {
-    float sp[3];
-    if (ParseSpacing(SplitWords(*s), sp)) layout.spacing = {sp[0], sp[1], sp[2]};
+    const auto w = SplitWords(*s);
+    if (w.size() != dim) {
+      throw FileError(path, "spacings", Quote(*s),
+                      "expected " + std::to_string(dim) + " values (the dimension)");
+    }
+    for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
+      double x;
+      if (!ParseDouble(w[kept[k]], &x) || !std::isfinite(x) || x == 0 ||
+          std::fabs(x) > 1e30) {
+        throw FileError(path, "spacings", Quote(*s),
+                        "axis " + std::to_string(kept[k]) + ": " + Quote(w[kept[k]]) +
+                            " is not a finite, nonzero number");
+      }
+      if (k < 3) layout.spacing[k] = static_cast<float>(std::fabs(x));
+    }
   } else if (const std::string* d = field("space directions")) {
     const auto v = SplitWords(*d);
-    if (v.size() == 3) {
-      for (int a = 0; a < 3; ++a) {
-        const double n = VectorNorm(v[a]);
-        if (n > 0 && n < 1e30) layout.spacing[a] = static_cast<float>(n);
+    if (v.size() == dim) {
+      for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
+        std::array<double, 3> vec;
+        if (ParseVector(v[kept[k]], &vec) &&
+            !(std::isfinite(vec[0]) && std::isfinite(vec[1]) && std::isfinite(vec[2]))) {
+          throw FileError(path, "space directions", Quote(*d),
+                          "a component is not a finite number");
+        }
+        const double n = VectorNorm(v[kept[k]]);
+        if (n > 0 && n < 1e30) layout.spacing[k] = static_cast<float>(n);
       }
     }
   }
@@ -176,8 +305,8 @@ Volume ImportNrrd(const std::string& path, int bits) {
     if (!ParseInt(*s, &byte_skip) || byte_skip < -1) {
       throw FileError(path, "byte skip", Quote(*s), "must be a whole number >= -1");
     }
-    if (byte_skip == -1 && layout.compressed) {
-      throw FileError(path, "byte skip", "-1", "only allowed with raw encoding");
+    if (byte_skip == -1 && (enc == Enc::kAscii || enc == Enc::kHex)) {
+      throw FileError(path, "byte skip", "-1", "not allowed with " + encoding + " encoding");
     }
   }
 
@@ -200,7 +329,8 @@ Volume ImportNrrd(const std::string& path, int bits) {
 
   const uint64_t count = layout.dims[0] * layout.dims[1] * layout.dims[2];
   const uint64_t bytes = count * static_cast<uint64_t>(SampleBytes(layout.type));
-  auto open = [&]() -> std::unique_ptr<InputStream> {
+  // The file positioned after `line skip` lines.
+  auto open_file = [&]() -> std::unique_ptr<InputStream> {
     auto in = OpenFileStream(data_path, offset);
     for (int64_t i = 0; i < line_skip; ++i) {
       unsigned char c = 0;
@@ -211,27 +341,70 @@ Volume ImportNrrd(const std::string& path, int bits) {
         }
       } while (c != '\n');
     }
-    if (layout.compressed) {
-      const uint64_t left = in->Remaining();
-      if (static_cast<uint64_t>(byte_skip) / kMaxDeflateRatio > left) {
-        throw FileError(data_path, "byte skip", std::to_string(byte_skip),
-                        "beyond what the compressed data can hold");
-      }
-      in = OpenInflateStream(std::move(in), data_path);
-      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-    } else if (byte_skip == -1) {
-      const uint64_t left = in->Remaining();
-      if (left < bytes) {
-        throw FileError(data_path, "data", std::to_string(left) + " bytes",
-                        "truncated: the sizes need " + std::to_string(bytes));
-      }
-      SkipBytes(*in, left - bytes, data_path, "byte skip");
-    } else {
-      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-    }
     return in;
   };
-  return DecodeSamples(layout, open, data_path);
+  Volume v;
+  const bool in_memory = enc == Enc::kBzip2 || enc == Enc::kAscii ||
+                         enc == Enc::kHex || (enc == Enc::kGzip && byte_skip == -1);
+  if (in_memory) {
+    // Decoded into memory, which grows only as real data arrives.
+    auto in = open_file();
+    if (enc == Enc::kGzip) in = OpenInflateStream(std::move(in), data_path);
+    if (enc == Enc::kBzip2) in = OpenBzip2Stream(std::move(in), data_path);
+    std::string data;
+    if (enc == Enc::kAscii || enc == Enc::kHex) {
+      // At most 64 characters a sample (ascii) or 2 a byte (hex), with room
+      // for whitespace.
+      const uint64_t cap = (enc == Enc::kHex ? 3 * bytes : 66 * count) + kMaxHeaderBytes;
+      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
+      data = DecodeTextSamples(ReadAllCapped(*in, cap, data_path, "data"),
+                               enc == Enc::kHex, layout.type, layout.big_endian,
+                               count, data_path);
+      layout.big_endian = false;  // DecodeTextSamples wrote little-endian
+    } else if (byte_skip == -1) {
+      // The data is the last bytes of the decompressed stream (as pynrrd
+      // reads it).
+      data = ReadAllCapped(*in, 2 * bytes + kMaxHeaderBytes, data_path, "data");
+      if (data.size() < bytes) {
+        throw FileError(data_path, "data", std::to_string(data.size()) + " bytes",
+                        "truncated: the sizes need " + std::to_string(bytes));
+      }
+      data.erase(0, data.size() - bytes);
+    } else {
+      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
+      data = ReadAllCapped(*in, bytes + 1, data_path, "data");
+    }
+    layout.compressed = false;
+    const auto buffer = std::make_shared<const std::string>(std::move(data));
+    v = DecodeSamples(layout, [buffer] { return OpenMemoryStream(*buffer); },
+                      data_path);
+  } else {
+    auto open = [&]() -> std::unique_ptr<InputStream> {
+      auto in = open_file();
+      if (layout.compressed) {
+        const uint64_t left = in->Remaining();
+        if (static_cast<uint64_t>(byte_skip) / kMaxDeflateRatio > left) {
+          throw FileError(data_path, "byte skip", std::to_string(byte_skip),
+                          "beyond what the compressed data can hold");
+        }
+        in = OpenInflateStream(std::move(in), data_path);
+        SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
+      } else if (byte_skip == -1) {
+        const uint64_t left = in->Remaining();
+        if (left < bytes) {
+          throw FileError(data_path, "data", std::to_string(left) + " bytes",
+                          "truncated: the sizes need " + std::to_string(bytes));
+        }
+        SkipBytes(*in, left - bytes, data_path, "byte skip");
+      } else {
+        SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
+      }
+      return in;
+    };
+    v = DecodeSamples(layout, open, data_path);
+  }
+  if (kept.size() == 3) ApplySpace(path, fields, kept, field("spacings") != nullptr, &v);
+  return v;
 }
 
 }  // namespace vrc::host

@@ -245,7 +245,9 @@ void SetCurve(MapTable& m, MapComponent c,
   }
 }
 
-std::vector<std::string> PresetNames() { return {"gray", "spectral"}; }
+std::vector<std::string> PresetNames() {
+  return {"gray", "spectral", "bone", "tissue"};
+}
 
 std::string PresetDescription(const std::string& name) {
   if (name == "gray") {
@@ -256,6 +258,14 @@ std::string PresetDescription(const std::string& name) {
     return "hue from blue (low) through cyan, green, yellow to red (high); "
            "opacity as gray";
   }
+  if (name == "bone") {
+    return "CT bone: brown through beige to ivory; opacity 0 up to a quarter "
+           "of the range, then linear to 32 (of 128): dense and nearly opaque";
+  }
+  if (name == "tissue") {
+    return "CT soft tissue: dark red through flesh to pale pink; opacity 0 up "
+           "to a quarter of the range, then linear to 3 (of 128): see-through";
+  }
   return "";
 }
 
@@ -265,6 +275,19 @@ std::vector<ControlPoint> PresetCurve(const std::string& name, MapComponent c,
   const uint32_t size = 1u << bits;
   if (c == MapComponent::kA && (name == "gray" || name == "spectral")) {
     return OpacityRamp(size);
+  }
+  if (name == "bone" || name == "tissue") {
+    // Colour stops at 0, 1/2 and 1 of the range, {R, G, B} each.
+    static constexpr uint32_t kBone[3][3] = {
+        {90, 40, 20}, {215, 180, 140}, {255, 250, 238}};
+    static constexpr uint32_t kTissue[3][3] = {
+        {110, 25, 15}, {225, 120, 95}, {255, 210, 195}};
+    const auto& stops = name == "bone" ? kBone : kTissue;
+    if (c == MapComponent::kA) {
+      return {{0, 0}, {size / 4, 0}, {size - 1, name == "bone" ? 32u : 3u}};
+    }
+    const int k = static_cast<int>(c);
+    return Ramp(size, {{0, 2, stops[0][k]}, {1, 2, stops[1][k]}, {2, 2, stops[2][k]}});
   }
   if (name == "gray") return Ramp(size, {{0, 1, 0}, {1, 1, 255}});
   if (name == "spectral") {

@@ -15,8 +15,14 @@ namespace vrc::host {
 namespace {
 
 constexpr char kVdtMagic[8] = {'V', 'R', 'C', '-', 'V', 'D', 'T', '\n'};
+// Version 1: a 128-byte header. Version 2 (written only for volumes with a
+// known orientation): 256 bytes, the first 128 as in version 1, then at 128 a
+// uint32 flag (1: orientation known), at 136 nine doubles (axis[0], axis[1],
+// axis[2]) and at 208 three doubles (origin), zero up to 256.
 constexpr uint32_t kVdtVersion = 1;
 constexpr uint32_t kVdtHeaderSize = 128;
+constexpr uint32_t kVdtVersion2 = 2;
+constexpr uint32_t kVdtHeaderSize2 = 256;
 
 template <typename T>
 void Put(unsigned char* p, T v) {
@@ -111,10 +117,21 @@ VolumeStats ComputeStats(const Volume& v) {
 }
 
 void SaveVdt(const Volume& v, const std::string& path) {
-  unsigned char h[kVdtHeaderSize] = {};
+  unsigned char h[kVdtHeaderSize2] = {};
+  const bool v2 = v.orientation.known;
+  const uint32_t header_size = v2 ? kVdtHeaderSize2 : kVdtHeaderSize;
   std::memcpy(h, kVdtMagic, 8);
-  Put<uint32_t>(h + 8, kVdtVersion);
-  Put<uint32_t>(h + 12, kVdtHeaderSize);
+  Put<uint32_t>(h + 8, v2 ? kVdtVersion2 : kVdtVersion);
+  Put<uint32_t>(h + 12, header_size);
+  if (v2) {
+    Put<uint32_t>(h + 128, 1u);
+    for (int a = 0; a < 3; ++a) {
+      for (int c = 0; c < 3; ++c) {
+        Put<double>(h + 136 + 8 * (3 * a + c), v.orientation.axis[a][c]);
+      }
+      Put<double>(h + 208 + 8 * a, v.orientation.origin[a]);
+    }
+  }
   Put<uint32_t>(h + 16, v.nx());
   Put<uint32_t>(h + 20, v.ny());
   Put<uint32_t>(h + 24, v.nz());
@@ -133,7 +150,7 @@ void SaveVdt(const Volume& v, const std::string& path) {
   {
     std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
     if (!out) throw FileError(path, "save", "", std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(h), kVdtHeaderSize);
+    out.write(reinterpret_cast<const char*>(h), header_size);
     out.write(reinterpret_cast<const char*>(v.data()),
               static_cast<std::streamsize>(v.size() * 2));
     out.flush();
@@ -150,7 +167,7 @@ Volume LoadVdt(const std::string& path) {
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
   if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
-  unsigned char h[kVdtHeaderSize];
+  unsigned char h[kVdtHeaderSize2] = {};
   in.read(reinterpret_cast<char*>(h), kVdtHeaderSize);
   if (file_size < 8 || std::memcmp(h, kVdtMagic, 8) != 0) {
     throw FileError(path, "magic", "", "not a .vdt volume");
@@ -161,14 +178,24 @@ Volume LoadVdt(const std::string& path) {
                         std::to_string(kVdtHeaderSize) + ")");
   }
   const uint32_t version = Get<uint32_t>(h + 8);
-  if (version != kVdtVersion) {
+  if (version != kVdtVersion && version != kVdtVersion2) {
     throw FileError(path, "version", std::to_string(version),
-                    "this vrc reads version " + std::to_string(kVdtVersion));
+                    "this vrc reads versions 1 and 2");
   }
   const uint32_t header_size = Get<uint32_t>(h + 12);
-  if (header_size != kVdtHeaderSize) {
+  const uint32_t want_header =
+      version == kVdtVersion2 ? kVdtHeaderSize2 : kVdtHeaderSize;
+  if (header_size != want_header) {
     throw FileError(path, "header_size", std::to_string(header_size),
-                    "expected " + std::to_string(kVdtHeaderSize));
+                    "expected " + std::to_string(want_header));
+  }
+  if (version == kVdtVersion2) {
+    if (file_size < kVdtHeaderSize2) {
+      throw FileError(path, "header", std::to_string(file_size) + " bytes",
+                      "truncated (a version 2 header is 256)");
+    }
+    in.read(reinterpret_cast<char*>(h + kVdtHeaderSize),
+            kVdtHeaderSize2 - kVdtHeaderSize);
   }
   const uint32_t nx = Get<uint32_t>(h + 16), ny = Get<uint32_t>(h + 20),
                  nz = Get<uint32_t>(h + 24);
@@ -182,11 +209,11 @@ Volume LoadVdt(const std::string& path) {
     throw FileError(path, "data_bytes", std::to_string(data_bytes),
                     "dims need " + std::to_string(n * 2));
   }
-  if (file_size != kVdtHeaderSize + n * 2) {
+  if (file_size != header_size + n * 2) {
     throw FileError(path, "size", std::to_string(file_size) + " bytes",
-                    file_size < kVdtHeaderSize + n * 2
+                    file_size < header_size + n * 2
                         ? "truncated: dims need " +
-                              std::to_string(kVdtHeaderSize + n * 2)
+                              std::to_string(header_size + n * 2)
                         : "trailing bytes after the voxels");
   }
   std::array<float, 3> spacing;
@@ -199,6 +226,25 @@ Volume LoadVdt(const std::string& path) {
   }
   Volume v(nx, ny, nz, static_cast<int>(bits), path);
   v.spacing = spacing;
+  if (version == kVdtVersion2 && (Get<uint32_t>(h + 128) & 1) != 0) {
+    v.orientation.known = true;
+    v.orientation.source = "vdt";
+    for (int a = 0; a < 3; ++a) {
+      for (int c = 0; c < 3; ++c) {
+        const double x = Get<double>(h + 136 + 8 * (3 * a + c));
+        if (!std::isfinite(x) || std::fabs(x) > 1.0 + 1e-6) {
+          throw FileError(path, "orientation axis " + std::to_string(a),
+                          std::to_string(x), "must be a unit vector's component");
+        }
+        v.orientation.axis[a][c] = x;
+      }
+      const double o = Get<double>(h + 208 + 8 * a);
+      if (!std::isfinite(o)) {
+        throw FileError(path, "origin", std::to_string(o), "must be finite");
+      }
+      v.orientation.origin[a] = o;
+    }
+  }
   char type[8] = {};
   std::memcpy(type, h + 44, 7);
   v.provenance.source_type = type;

@@ -22,6 +22,19 @@ struct Provenance {
   int64_t offset = 0;               // stored = source + offset (i16: 32768)
   bool rescaled = false;            // float data mapped onto 0 .. 2^bits-1
   double source_min = 0, source_max = 0;
+  std::string data_file;  // the file the voxels were read from (imports)
+};
+
+// Where the voxel array lies in the world: world position of voxel (i, j, k)
+// = origin + i*spacing[0]*axis[0] + j*spacing[1]*axis[1] + k*spacing[2]*axis[2],
+// the world being RAS+ (x to the Right, y Anterior, z Superior, as in NIfTI;
+// LPS files such as NRRD "left-posterior-superior" and MetaImage are turned
+// into it on import). host/orientation.h reads and uses it.
+struct Orientation {
+  bool known = false;  // false: the file said nothing (axes taken as RAS)
+  std::array<std::array<double, 3>, 3> axis = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  std::array<double, 3> origin = {0, 0, 0};
+  std::string source;  // where it came from: "sform", "qform", "space directions", ...
 };
 
 class Volume {
@@ -59,6 +72,7 @@ class Volume {
   uint16_t* data() { return data_.data(); }
 
   std::array<float, 3> spacing = {1.f, 1.f, 1.f};
+  Orientation orientation;
   Provenance provenance;
 
   // Throws Error naming `what` and the first voxel at or above 2^bits.
@@ -82,7 +96,9 @@ VolumeStats ComputeStats(const Volume& v);
 
 // vrc's own .vdt format: a versioned header (magic, version, dims, bits,
 // spacing, provenance, a checksum of the voxels) then the voxels. Open checks
-// all of it; save is atomic (temporary file, then rename).
+// all of it; save is atomic (temporary file, then rename). A volume with a
+// known orientation is saved as version 2 (a 256-byte header that adds the
+// orientation); one without stays version 1, and both versions are read.
 Volume LoadVdt(const std::string& path);
 void SaveVdt(const Volume& v, const std::string& path);
 

@@ -36,6 +36,12 @@ vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc
          LIBS vrc_host PkgConfig::OIIO
          LABELS io)  # a label: with none, gtest_discover_tests drops ENVIRONMENT
 vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
+# Real scans, first try (issue 15): fitted maps, any file, orientation, export.
+find_package(BZip2 REQUIRED)
+vrc_test(real_scans_tests SOURCES host/real_scans_test.cc host/nrrd_variants_test.cc
+         LIBS vrc_host BZip2::BZip2 ZLIB::ZLIB PkgConfig::OIIO LABELS io)
+vrc_test(real_scans_data_tests SOURCES host/real_scans_data_test.cc LIBS vrc_host
+         LABELS data)
 # A short libFuzzer run of every file parser (`make fuzz` runs them longer).
 add_test(NAME fuzz_parsers_short COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 10)
 set_tests_properties(fuzz_parsers_short PROPERTIES LABELS fuzz TIMEOUT 1200

@@ -8,9 +8,11 @@
 
 #include "host/analysis.h"
 #include "host/cli/commands.h"
+#include "host/cli/volume_args.h"
 #include "host/error.h"
 #include "host/geometry.h"
 #include "host/image.h"
+#include "host/load_volume.h"
 #include "host/map_table.h"
 #include "host/progress.h"
 #include "host/volume.h"
@@ -62,9 +64,9 @@ void Run(const AnalyzeArgs& a) {
       throw Error("-o '" + p + "': the plot is written as PNG; use a .png name");
     }
   }
-  const host::Volume vol = host::LoadVdt(a.volume);
-  const host::MapTable map = host::LoadVmt(a.map);
-  map.CheckFits(vol.bits(), a.map, a.volume);
+  const host::Volume vol = host::LoadVolume(a.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
+  const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
 
   host::ProgressBar bar("analyze");
@@ -78,13 +80,14 @@ void Run(const AnalyzeArgs& a) {
   if (a.json) {
     nlohmann::json j = host::AnalysisJson(rows);
     j["volume"] = a.volume;
-    j["map"] = a.map;
+    AddMapJson(chosen, j);
     j["dir"] = o.dir.Name();
     j["finish"] = a.finish;
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
-                a.volume.c_str(), a.map.c_str(), o.dir.Name().c_str(), a.finish.c_str());
+                a.volume.c_str(), chosen.automatic ? "the auto map" : a.map.c_str(),
+                o.dir.Name().c_str(), a.finish.c_str());
     std::printf("%s", host::AnalysisTable(rows).c_str());
   }
 }
@@ -95,8 +98,11 @@ void RegisterAnalyze(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* c = app.add_subcommand(
       "analyze", "error of every B and rounding against maximum quality");
-  c->add_option("volume", args->volume, "volume (.vdt)")->required();
-  c->add_option("--map", args->map, "map table (.vmt)")->required();
+  c->add_option("volume", args->volume,
+                "volume: .vdt or any file vrc import reads")->required();
+  c->add_option("--map", args->map,
+                "map table (.vmt); default: gray over a window chosen from the "
+                "volume's histogram");
   c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_option("--finish", args->finish, "over (default) or paper");

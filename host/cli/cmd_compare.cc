@@ -9,9 +9,11 @@
 
 #include "host/atomic_file.h"
 #include "host/cli/commands.h"
+#include "host/cli/volume_args.h"
 #include "host/datapath.h"
 #include "host/error.h"
 #include "host/geometry.h"
+#include "host/load_volume.h"
 #include "host/map_table.h"
 #include "host/renderer.h"
 #include "host/rtl_engine.h"
@@ -145,9 +147,9 @@ int Run(const CompareArgs& a) {
   if (!a.trace_dir.empty() && !std::filesystem::is_directory(a.trace_dir)) {
     throw Error("--trace-dir " + a.trace_dir + ": not a directory");
   }
-  const host::Volume vol = host::LoadVdt(a.volume);
-  const host::MapTable map = host::LoadVmt(a.map);
-  map.CheckFits(vol.bits(), a.map, a.volume);
+  const host::Volume vol = host::LoadVolume(a.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
+  const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   p.dir = dirs[0];
   p = host::Validate(vol, map, p);  // fills in the whole-volume box
@@ -219,8 +221,10 @@ void RegisterCompare(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* c = app.add_subcommand(
       "compare", "rtl engine against software, accumulator for accumulator");
-  c->add_option("volume", args->volume, "volume (.vdt)");
-  c->add_option("--map", args->map, "map table (.vmt)");
+  c->add_option("volume", args->volume, "volume: .vdt or any file vrc import reads");
+  c->add_option("--map", args->map,
+                "map table (.vmt); default: gray over a window chosen from the "
+                "volume's histogram");
   c->add_option("--bits", args->bits, "accumulator width 8..16 (default 12)");
   c->add_option("--rounding", args->rounding, "trunc (default) or nearest");
   c->add_option("--dir", args->dir, "view direction +x -x +y -y +z -z (default +z)");
@@ -240,9 +244,7 @@ void RegisterCompare(CLI::App& app) {
     args->inject = c->count("--inject-fault") > 0;
     int rc = 0;
     try {
-      if (args->volume.empty() || args->map.empty()) {
-        throw Error("compare: needs VOLUME and --map MAP");
-      }
+      if (args->volume.empty()) throw Error("compare: needs VOLUME");
       if (args->all_dirs && c->count("--dir") > 0) {
         throw Error("--dir " + args->dir + ": not with --all-dirs");
       }

@@ -10,6 +10,7 @@
 #include "host/cli/commands.h"
 #include "host/error.h"
 #include "host/histogram.h"
+#include "host/load_volume.h"
 #include "host/volume.h"
 
 namespace vrc::cli {
@@ -41,7 +42,7 @@ void Run(const HistogramArgs& a) {
     throw Error("--width/--height " + std::to_string(a.width) + "x" +
                 std::to_string(a.height) + ": each must be 200..8192");
   }
-  const host::Volume vol = host::LoadVdt(a.volume);
+  const host::Volume vol = host::LoadVolume(a.volume);
   const uint32_t bins = a.bins != -1 ? static_cast<uint32_t>(a.bins)
                                : std::min<uint32_t>(256, 1u << vol.bits());
   const host::Histogram h = host::ComputeHistogram(vol, bins, "--bins");
@@ -98,7 +99,7 @@ void RegisterHistogram(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "histogram",
       "the data histogram of a volume: a table, JSON (--json) or a plot (-o)");
-  c->add_option("volume", args->volume, "volume (.vdt)")->required();
+  c->add_option("volume", args->volume, "volume: .vdt or any file vrc import reads")->required();
   c->add_option("--bins", args->bins,
                 "bins over 0..2^bits-1, equal integer widths (default 256, or "
                 "2^bits if fewer)");

@@ -7,7 +7,8 @@
 
 #include "host/cli/commands.h"
 #include "host/error.h"
-#include "host/importers.h"
+#include "host/load_volume.h"
+#include "host/orientation.h"
 #include "host/volume.h"
 
 namespace vrc::cli {
@@ -39,15 +40,17 @@ std::string StoredAs(const host::Volume& v) {
 
 void RegisterInfo(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "info", "dims, bits, spacing, min, max, mean and storage of a volume");
+      "info",
+      "dims, bits, spacing, orientation, min, max, mean and storage of a volume");
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("VOL", *file, "a .vdt (or any file vrc import reads)")
+  cmd->add_option("VOL", *file, "a .vdt or any file vrc import reads")
       ->required();
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->callback([file, json] {
-    const host::Volume v = host::IsImportable(*file) ? host::ImportFile(*file)
-                                                     : host::LoadVdt(*file);
+    const host::Volume v = host::LoadVolume(*file);
+    const host::Orientation& o = v.orientation;
+    const host::Affine m = host::VolumeAffine(v);
     const host::VolumeStats s = host::ComputeStats(v);
     const host::Provenance& p = v.provenance;
     if (*json) {
@@ -65,6 +68,14 @@ void RegisterInfo(CLI::App& app) {
                          {"source_min", p.source_min},
                          {"source_max", p.source_max}};
       j["stored"] = StoredAs(v);
+      j["orientation"] = {
+          {"known", o.known},
+          {"codes", o.known ? nlohmann::json(host::AxisCodes(o)) : nlohmann::json(nullptr)},
+          {"oblique", o.known && !host::IsSignedPermutation(o)},
+          {"source", o.source},
+          {"affine", {{m[0][0], m[0][1], m[0][2], m[0][3]},
+                      {m[1][0], m[1][1], m[1][2], m[1][3]},
+                      {m[2][0], m[2][1], m[2][2], m[2][3]}}}};
       std::printf("%s\n", j.dump().c_str());
       return;
     }
@@ -76,6 +87,14 @@ void RegisterInfo(CLI::App& app) {
     std::printf("max:     %u\n", s.max);
     std::printf("mean:    %.6f\n", s.mean);
     std::printf("stored:  %s\n", StoredAs(v).c_str());
+    std::printf("orientation: %s\n", host::OrientationSummary(o).c_str());
+    if (o.known) {
+      // The voxel-to-world (RAS, the file's units) affine, one row a line.
+      for (int r = 0; r < 3; ++r) {
+        std::printf("  %c = %10.6g i %+10.6g j %+10.6g k %+10.6g\n", "xyz"[r],
+                    m[r][0], m[r][1], m[r][2], m[r][3]);
+      }
+    }
   });
 }
 

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "host/cli/commands.h"
+#include "host/auto_map.h"
 #include "host/error.h"
+#include "host/load_volume.h"
 #include "host/map_table.h"
 #include "host/plot.h"
 
@@ -19,6 +21,7 @@ using host::MapComponent;
 
 struct MapArgs {
   std::string name, input, output, component, points;
+  std::string from, window, percentiles;
   int bits = 0;
   bool reset = false;
   int width = 900, height = 720;
@@ -141,9 +144,41 @@ void ShowMap(const host::MapTable& m, const std::string& title,
 }
 
 void RunPreset(const MapArgs& a) {
-  CheckBitsOption(a.bits);
-  const host::MapTable m = host::PresetMap(a.name, a.bits);
+  if (a.from.empty()) {
+    if (!a.window.empty() || !a.percentiles.empty()) {
+      throw Error(std::string(a.window.empty() ? "--percentiles" : "--window") +
+                  ": needs --from VOL (the volume whose values it windows)");
+    }
+    if (a.bits == 0) throw Error("map preset: give --bits 8..16 or --from VOL");
+    CheckBitsOption(a.bits);
+    host::SaveVmt(host::PresetMap(a.name, a.bits), a.output);
+    return;
+  }
+  if (!a.window.empty() && !a.percentiles.empty()) {
+    throw Error("--window " + a.window + ": not with --percentiles");
+  }
+  double p_lo = 0, p_hi = 0;
+  if (!a.percentiles.empty()) {
+    host::ParsePercentiles(a.percentiles, "--percentiles", &p_lo, &p_hi);
+  }
+  host::PresetMap(a.name, 8);  // a bad name is refused before the volume is read
+  const host::Volume v = host::LoadVolume(a.from);
+  if (a.bits != 0 && a.bits != v.bits()) {
+    throw Error("--bits " + std::to_string(a.bits) + ": " + a.from + " has " +
+                std::to_string(v.bits()) + "-bit values (leave --bits out)");
+  }
+  host::Window w;
+  if (!a.window.empty()) {
+    w = host::ParseWindow(a.window, v.bits(), "--window", a.from);
+  } else if (!a.percentiles.empty()) {
+    w = host::PercentileWindow(v, p_lo, p_hi);
+  } else {
+    w = host::AutoWindow(v);
+  }
+  const host::MapTable m = host::WindowedPreset(a.name, v.bits(), w);
   host::SaveVmt(m, a.output);
+  std::fprintf(stderr, "vrc: %s over %s of %s (%d-bit)\n", a.name.c_str(),
+               host::WindowText(w).c_str(), a.from.c_str(), v.bits());
 }
 
 void RunFromCsv(const MapArgs& a) {
@@ -195,9 +230,19 @@ void RegisterMap(CLI::App& app) {
   }
   CLI::App* preset =
       map->add_subcommand("preset", "write a preset map table" + presets);
-  preset->add_option("name", args->name, "gray or spectral")->required();
-  preset->add_option("--bits", args->bits, "data resolution 8..16 (2^bits entries)")
-      ->required();
+  preset->add_option("name", args->name, "gray, spectral, bone or tissue")->required();
+  preset->add_option("--bits", args->bits,
+                     "data resolution 8..16 (2^bits entries); with --from, the "
+                     "volume's");
+  preset->add_option("--from", args->from,
+                     "fit the map to this volume: its bits, and a window of its "
+                     "values (transparent below, the ramps across it); the "
+                     "window is chosen from the histogram unless given");
+  preset->add_option("--window", args->window,
+                     "with --from: the window LO:HI in the volume's values");
+  preset->add_option("--percentiles", args->percentiles,
+                     "with --from: the window between two percentiles P1,P2 "
+                     "of the voxel values (0 <= P1 < P2 <= 100)");
   preset->add_option("-o,--output", args->output, "map table (.vmt)")->required();
   preset->callback([args]() { RunPreset(*args); });
 

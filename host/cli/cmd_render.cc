@@ -7,9 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
+#include "host/cli/volume_args.h"
 #include "host/error.h"
+#include "host/export.h"
 #include "host/geometry.h"
 #include "host/image.h"
+#include "host/load_volume.h"
 #include "host/map_table.h"
 #include "host/progress.h"
 #include "host/renderer.h"
@@ -36,6 +39,7 @@ struct RenderArgs {
   int threads = 0;
   double scale = 1, ert_threshold = 0;
   bool no_skip = false, json = false, strict = false;
+  bool anatomical = false, no_aspect = false;
 };
 
 std::array<double, 3> ParseTriple(const std::string& s, const std::string& option,
@@ -147,10 +151,12 @@ int Run(const RenderArgs& a) {
 
   // Held by pointer so that it can go before the pictures are made: a big
   // render's peak memory is then the volume or the pictures, not both.
-  auto volume = std::make_unique<host::Volume>(host::LoadVdt(a.volume));
+  auto volume =
+      std::make_unique<host::Volume>(host::LoadVolume(a.volume, a.anatomical));
   const host::Volume& vol = *volume;
-  const host::MapTable map = host::LoadVmt(a.map);
-  map.CheckFits(vol.bits(), a.map, a.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
+  const host::MapTable& map = chosen.map;
+  if (!a.no_aspect) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   if (!a.center.empty()) {
     double cx, cy;
@@ -216,8 +222,21 @@ int Run(const RenderArgs& a) {
                                                : host::BBoxString(p.bbox);
   volume.reset();
 
-  if (!a.accum_out.empty()) host::WriteAccum(r.accum, a.accum_out);
-  if (!a.output.empty()) host::WriteImage(host::Display(r, d), a.output);
+  if (!a.accum_out.empty()) {
+    host::WriteAccum(r.accum, a.accum_out);
+    // A NRRD header beside raw accumulators, for numpy, ParaView, Slicer.
+    const std::string& f = a.accum_out;
+    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".raw") == 0) {
+      host::WriteAccumNhdr(r.accum, f);
+    }
+  }
+  uint32_t image_w = 0, image_h = 0;
+  if (!a.output.empty()) {
+    const host::RgbImage img = host::Display(r, d);
+    image_w = img.width;
+    image_h = img.height;
+    host::WriteImage(img, a.output);
+  }
 
   if (a.json) {
     nlohmann::json j;
@@ -245,6 +264,8 @@ int Run(const RenderArgs& a) {
     }
     if (r.engine == "systemc") j["board"] = a.board;
     if (r.engine == "rtl") j["core"] = a.core;
+    AddMapJson(chosen, j);
+    if (!a.output.empty()) j["image"] = {image_w, image_h};
     std::printf("%s\n", j.dump().c_str());
   }
   return 0;
@@ -255,8 +276,16 @@ int Run(const RenderArgs& a) {
 void RegisterRender(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* c = app.add_subcommand("render", "render a volume through a map table");
-  c->add_option("volume", args->volume, "volume (.vdt)")->required();
-  c->add_option("--map", args->map, "map table (.vmt)")->required();
+  c->add_option("volume", args->volume,
+                "volume: .vdt or any file vrc import reads")->required();
+  c->add_option("--map", args->map,
+                "map table (.vmt); default: gray over a window chosen from the "
+                "volume's histogram");
+  c->add_flag("--anatomical", args->anatomical,
+              "turn the volume to RAS+ voxel order first (x to Right, y to "
+              "Anterior, z to Superior) by whole axis flips and swaps");
+  c->add_flag("--no-aspect", args->no_aspect,
+              "one picture pixel a ray on both axes, whatever the spacing");
   c->add_option("--engine", args->engine, "software, rtl or systemc (default software)");
   c->add_option("--core", args->core,
                 "rtl engine: single (default) or interleaved (the ray-interleaved core)");
@@ -273,7 +302,8 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--threads", args->threads, "threads (0 = all cores)");
   c->add_option("-o,--output", args->output, "image (.png, .tif, .exr)");
   c->add_option("--accum-out", args->accum_out,
-                "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A) or a 16-bit RGBA image");
+                "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A, with a NRRD header F.nhdr "
+                "beside it) or a 16-bit RGBA image");
   c->add_option("--trace", args->trace,
                 "rtl engine: waveform file, .fst, or .vcd (converted from FST by "
                 "GTKWave's fst2vcd); one thread while tracing");

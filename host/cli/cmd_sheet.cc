@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "host/cli/commands.h"
+#include "host/cli/volume_args.h"
+#include "host/load_volume.h"
 #include "host/error.h"
 #include "host/geometry.h"
 #include "host/image.h"
@@ -176,7 +178,12 @@ void Run(const SheetArgs& a) {
   if (!a.captions.empty()) captions = SplitList(a.captions);
   std::vector<host::PlotImage> images;
 
-  if (!a.map.empty()) {
+  // A volume is rendered through --map, or without it through the map
+  // fitted to its histogram.
+  const bool render_volume =
+      !a.map.empty() ||
+      (a.inputs.size() == 1 && host::IsVolumeFileName(a.inputs[0]));
+  if (render_volume) {
     // One volume at several qualities.
     if (a.inputs.size() != 1) {
       throw Error("sheet --map: give exactly one volume (.vdt), got " +
@@ -196,9 +203,10 @@ void Run(const SheetArgs& a) {
     p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
     host::DisplayOptions d;
     d.finish = host::ParseFinish(a.finish, "--finish");
-    const host::Volume vol = host::LoadVdt(a.inputs[0]);
-    const host::MapTable map = host::LoadVmt(a.map);
-    map.CheckFits(vol.bits(), a.map, a.inputs[0]);
+    const host::Volume vol = host::LoadVolume(a.inputs[0]);
+    const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.inputs[0]);
+    const host::MapTable& map = chosen.map;
+    AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
     for (size_t i = 0; i < qs.size(); ++i) {
       std::unique_ptr<host::Renderer> engine =
           qs[i].maximum ? host::MakeMaximumRenderer() : host::MakeSoftwareRenderer();
@@ -217,8 +225,9 @@ void Run(const SheetArgs& a) {
                   " captions for " + std::to_string(a.inputs.size()) + " images");
     }
     for (const std::string& path : a.inputs) {
-      if (EndsWithCi(path, ".vdt")) {
-        throw Error(path + ": a volume; give --map MAP.vmt to render it");
+      if (host::IsVolumeFileName(path)) {
+        throw Error(path + ": a volume among pictures; sheet renders one volume "
+                    "(alone, with or without --map) or lays out pictures");
       }
       images.push_back(ToPlotImage(host::ReadImage(path)));
     }
@@ -234,7 +243,9 @@ void RegisterSheet(CLI::App& app) {
       "sheet",
       "renders side by side with captions (the paper's Figure 8): either "
       "pictures IMG... or one VOL.vdt with --map and --qualities");
-  c->add_option("inputs", args->inputs, "pictures, or one volume with --map")
+  c->add_option("inputs", args->inputs,
+                "pictures, or one volume (.vdt or any file vrc import reads; "
+                "without --map through the map fitted to its histogram)")
       ->required();
   c->add_option("--captions", args->captions,
                 "comma-separated captions, one a picture");

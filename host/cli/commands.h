@@ -16,7 +16,8 @@ void RegisterRender(CLI::App& app);    // render
 void RegisterCompare(CLI::App& app);   // compare
 void RegisterAnalyze(CLI::App& app);   // analyze
 void RegisterBench(CLI::App& app);     // bench
-void RegisterServe(CLI::App& app);     // serve
+void RegisterServe(CLI::App& app);
+void RegisterExport(CLI::App& app);    // export
 
 }  // namespace vrc::cli
 

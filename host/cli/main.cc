@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterAnalyze(app);
   vrc::cli::RegisterBench(app);
   vrc::cli::RegisterServe(app);
+  vrc::cli::RegisterExport(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

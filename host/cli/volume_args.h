@@ -1,0 +1,43 @@
+// What the commands that render (render, sheet, analyze, compare) share about
+// the volume they open: the map (a --map file, or one fitted to the data when
+// it is left out) and spacing-true picture proportions.
+#ifndef VRC_HOST_CLI_VOLUME_ARGS_H_
+#define VRC_HOST_CLI_VOLUME_ARGS_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "host/auto_map.h"
+#include "host/geometry.h"
+#include "host/map_table.h"
+#include "host/volume.h"
+
+namespace vrc::cli {
+
+struct ChosenMap {
+  host::MapTable map;
+  bool automatic = false;  // no --map: gray over host::AutoWindow
+  host::Window window;     // automatic only
+  std::string path;        // --map's file, if any
+};
+
+// The --map file (checked against the volume's bits), or, when `map_path` is
+// empty, host::AutoMap of the volume with one line on stderr saying which
+// window was chosen.
+ChosenMap LoadMapOrAuto(const std::string& map_path, const host::Volume& vol,
+                        const std::string& volume_name);
+// {"map": PATH or "auto", "window": [LO, HI] or null, "window_method": ...}
+// merged into `j`.
+void AddMapJson(const ChosenMap& m, nlohmann::json& j);
+
+// The stretch of the picture's two axes that makes it spacing-true for view
+// `dir`: the finer of the u and v spacings keeps one pixel a voxel and the
+// other grows by the ratio (41 x 41 with spacings 1 and 4: x1 and x4).
+// Throws Error when the ratio is beyond 64 (suggesting --no-aspect).
+void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
+                   double* sy);
+
+}  // namespace vrc::cli
+
+#endif  // VRC_HOST_CLI_VOLUME_ARGS_H_
