@@ -38,9 +38,15 @@ add_library(vrc_host STATIC
 )
 target_link_libraries(vrc_host PUBLIC nlohmann_json::nlohmann_json
                       ZLIB::ZLIB Threads::Threads PNG::PNG ${CMAKE_DL_LIBS})
-# NRRD's bzip2 encoding (issue 15).
+# NRRD's bzip2 encoding; NIfTI-1/-2 headers through nifti_clib (issue 15).
 find_package(BZip2 REQUIRED)
-target_link_libraries(vrc_host PRIVATE BZip2::BZip2)
+# (Debian 12's NIFTIConfig.cmake names files under /usr/lib that are not
+# there, so the library is found by hand.)
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+target_include_directories(vrc_host PRIVATE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(vrc_host PRIVATE BZip2::BZip2 ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} m)
 # OpenImageIO (some 260 shared libraries) lives in a module that image_io.cc
 # dlopen()s on first use only (TIFF, EXR, reading); PNG output never loads it.
 add_library(vrc_image_oiio MODULE image_oiio.cc)

@@ -25,7 +25,10 @@ Format FormatOf(const std::string& path) {
   }
   if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr")) return Format::kNrrd;
   if (EndsWith(path, ".mha") || EndsWith(path, ".mhd")) return Format::kMeta;
-  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz")) return Format::kNifti;
+  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz") || EndsWith(path, ".hdr") ||
+      EndsWith(path, ".hdr.gz")) {
+    return Format::kNifti;
+  }
   if (EndsWith(path, ".vvd")) return Format::kVvd;
   if (EndsWith(path, ".dat")) return Format::kDat;
   if (EndsWith(path, ".vdt")) return Format::kVdt;
@@ -71,7 +74,7 @@ Volume ImportFile(const std::string& path, int bits) {
     case Format::kNone: break;
   }
   throw FileError(path, "extension", "",
-                  "unknown format (.nrrd .nhdr .mhd .mha .nii .nii.gz .vvd .dat, "
+                  "unknown format (.nrrd .nhdr .mhd .mha .nii .nii.gz .hdr .vvd .dat, "
                   "a folder or a %d pattern of .png/.tif slices; headerless data: "
                   "vrc import raw)");
 }

@@ -1,8 +1,14 @@
-// NIfTI-1 single files (.nii, magic "n+1"), plain or gzipped (.nii.gz), in
-// either byte order. Intensity scaling (scl_slope) is not applied: it is
-// linear, so a map table can absorb it.
+// NIfTI-1 and NIfTI-2, single files (.nii, .nii.gz) and .hdr/.img pairs.
+// nifti_clib (Debian's libnifti2-dev) reads the header: dims, datatype, byte
+// order, the qform and sform (sform preferred, as nibabel does), scl_slope
+// and scl_inter, and where the voxels are. vrc first checks the raw header
+// itself so that what it refuses is named field by field, and reads the
+// voxels with its own decoder (size checks before allocating, gzip by magic).
+#include <nifti2_io.h>
+
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "host/error.h"
 #include "host/import_util.h"
@@ -15,192 +21,277 @@ using namespace import_util;
 
 namespace {
 
-constexpr size_t kHeaderSize = 348;
+constexpr size_t kHeader1 = 348, kHeader2 = 540;
 
 struct Reader {
   const unsigned char* h;
   bool swap;
-  int32_t I32(size_t at) const {
-    unsigned char b[4];
-    for (int i = 0; i < 4; ++i) b[i] = swap ? h[at + 3 - i] : h[at + i];
-    int32_t v;
-    std::memcpy(&v, b, 4);
+  template <typename T>
+  T Get(size_t at) const {
+    unsigned char b[sizeof(T)];
+    for (size_t i = 0; i < sizeof(T); ++i) b[i] = swap ? h[at + sizeof(T) - 1 - i] : h[at + i];
+    T v;
+    std::memcpy(&v, b, sizeof(T));
     return v;
   }
-  int16_t I16(size_t at) const {
-    unsigned char b[2];
-    for (int i = 0; i < 2; ++i) b[i] = swap ? h[at + 1 - i] : h[at + i];
-    int16_t v;
-    std::memcpy(&v, b, 2);
-    return v;
-  }
-  float F32(size_t at) const {
-    const int32_t i = I32(at);
-    float v;
-    std::memcpy(&v, &i, 4);
-    return v;
-  }
+  int32_t I32(size_t at) const { return Get<int32_t>(at); }
+  int16_t I16(size_t at) const { return Get<int16_t>(at); }
+  float F32(size_t at) const { return Get<float>(at); }
 };
 
-// The voxel-to-world affine of the header: the sform when its code is set
-// (as nibabel prefers it), else the qform (quaternion, pixdim and qfac, as
-// nifti1.h defines it); false when both codes are 0 (no orientation).
-bool HeaderAffine(const Reader& r, Affine* m, std::string* source) {
-  const int16_t qform_code = r.I16(252), sform_code = r.I16(254);
-  if (sform_code > 0) {
-    for (int row = 0; row < 3; ++row) {
-      for (int c = 0; c < 4; ++c) (*m)[row][c] = r.F32(280 + 16 * row + 4 * c);
-    }
-    *source = "NIfTI sform";
-    return true;
-  }
-  if (qform_code <= 0) return false;
-  const double b = r.F32(256), c = r.F32(260), d = r.F32(264);
-  const double aa = 1.0 - (b * b + c * c + d * d);
-  const double a = aa > 0 ? std::sqrt(aa) : 0;
-  const double rot[3][3] = {
-      {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
-      {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
-      {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}};
-  const double qfac = r.F32(76) < 0 ? -1.0 : 1.0;
-  for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 3; ++col) {
-      double s = r.F32(80 + 4 * col);
-      if (s == 0) s = 1;
-      (*m)[row][col] = rot[row][col] * std::fabs(s) * (col == 2 ? qfac : 1.0);
-    }
-    (*m)[row][3] = r.F32(268 + 4 * row);
-  }
-  *source = "NIfTI qform";
-  return true;
+bool IsGzip(const std::string& path) {
+  const std::string m = ReadPrefix(path, 2);
+  return m.size() == 2 && static_cast<unsigned char>(m[0]) == 0x1f &&
+         static_cast<unsigned char>(m[1]) == 0x8b;
 }
 
-}  // namespace
+std::unique_ptr<InputStream> OpenMaybeGzip(const std::string& path) {
+  auto in = OpenFileStream(path, 0);
+  if (IsGzip(path)) in = OpenInflateStream(std::move(in), path);
+  return in;
+}
 
-Volume ImportNifti(const std::string& path, int bits) {
-  // Gzip is recognised by its magic bytes, whatever the extension says.
-  const std::string magic = ReadPrefix(path, 2);
-  const bool gz = magic.size() == 2 && static_cast<unsigned char>(magic[0]) == 0x1f &&
-                  static_cast<unsigned char>(magic[1]) == 0x8b;
-  auto open_file = [&]() -> std::unique_ptr<InputStream> {
-    auto in = OpenFileStream(path, 0);
-    if (gz) in = OpenInflateStream(std::move(in), path);
-    return in;
-  };
-  unsigned char h[kHeaderSize];
-  {
-    auto in = open_file();
-    size_t got = 0;
-    while (got < kHeaderSize) {
-      const size_t r = in->Read(h + got, kHeaderSize - got);
-      if (r == 0) break;
-      got += r;
-    }
-    if (got < kHeaderSize) {
-      throw FileError(path, "header", std::to_string(got) + " bytes",
-                      "truncated (a NIfTI-1 header is 348)");
-    }
+// Reads the first `n` header bytes (fewer if the file is shorter).
+size_t ReadHeader(const std::string& path, unsigned char* h, size_t n) {
+  auto in = OpenMaybeGzip(path);
+  size_t got = 0;
+  while (got < n) {
+    const size_t r = in->Read(h + got, n - got);
+    if (r == 0) break;
+    got += r;
   }
-  Reader r{h, false};
-  if (r.I32(0) != 348) {
-    r.swap = true;
-    if (r.I32(0) != 348) {
-      const bool nifti2 = r.I32(0) == 540;
-      r.swap = false;
-      const int32_t size = r.I32(0);
-      throw FileError(path, "sizeof_hdr", std::to_string(size),
-                      nifti2 || size == 540 ? "NIfTI-2 is not supported"
-                                            : "not a NIfTI-1 file (expected 348)");
-    }
-  }
-  if (std::memcmp(h + 344, "ni1\0", 4) == 0) {
-    throw FileError(path, "magic", "\"ni1\"",
-                    "a .hdr/.img pair is not supported; use a single .nii");
-  }
-  if (std::memcmp(h + 344, "n+1\0", 4) != 0) {
+  return got;
+}
+
+// The NIfTI-1 header's own checks, each naming its field.
+void CheckNifti1(const std::string& path, const Reader& r) {
+  const unsigned char* h = r.h;
+  const bool pair = std::memcmp(h + 344, "ni1\0", 4) == 0;
+  if (!pair && std::memcmp(h + 344, "n+1\0", 4) != 0) {
     throw FileError(path, "magic",
                     Quote(std::string(reinterpret_cast<const char*>(h + 344), 4)),
-                    "expected \"n+1\"");
+                    "expected \"n+1\" (or \"ni1\", a .hdr/.img pair)");
+  }
+  const std::string lower = Lower(path);
+  const bool hdr_name = lower.size() > 4 && (lower.rfind(".hdr") == lower.size() - 4 ||
+                                             lower.rfind(".hdr.gz") == lower.size() - 7);
+  if (pair != hdr_name) {
+    throw FileError(path, "magic", pair ? "\"ni1\"" : "\"n+1\"",
+                    pair ? "the header of a .hdr/.img pair: name it .hdr, its .img beside it"
+                         : "a single-file NIfTI in a .hdr: name it .nii");
   }
   const int16_t ndim = r.I16(40);
   if (ndim < 1 || ndim > 7) {
     throw FileError(path, "dim[0]", std::to_string(ndim), "must be 1 .. 7");
   }
-  SampleLayout layout;
-  layout.bits = bits;
-  // The header's own byte order is the data's; on this little-endian host a
-  // swapped header means big-endian data.
-  layout.big_endian = r.swap;
-  for (int a = 0; a < 3; ++a) {
-    const int16_t d = a < ndim ? r.I16(42 + 2 * a) : 1;
-    if (d < 1) {
-      throw FileError(path, "dim[" + std::to_string(a + 1) + "]",
-                      std::to_string(d), "must be at least 1");
-    }
-    layout.dims[a] = static_cast<uint64_t>(d);
-  }
-  for (int a = 3; a < ndim; ++a) {
+  for (int a = 0; a < 3 && a < ndim; ++a) {
     const int16_t d = r.I16(42 + 2 * a);
-    if (d != 1) {
-      throw FileError(path, "dim[" + std::to_string(a + 1) + "]",
-                      std::to_string(d), "only 3-D volumes are supported");
+    if (d < 1) {
+      throw FileError(path, "dim[" + std::to_string(a + 1) + "]", std::to_string(d),
+                      "must be at least 1");
     }
   }
-  Volume::CheckedVoxelCount(layout.dims[0], layout.dims[1], layout.dims[2],
-                            path + ": dim");
   const int16_t datatype = r.I16(70), bitpix = r.I16(72);
-  int want_bits;
+  int want_bits = 0;
   switch (datatype) {
-    case 2: layout.type = SampleType::kU8; want_bits = 8; break;
-    case 256: layout.type = SampleType::kI8; want_bits = 8; break;
-    case 4: layout.type = SampleType::kI16; want_bits = 16; break;
-    case 512: layout.type = SampleType::kU16; want_bits = 16; break;
-    case 16: layout.type = SampleType::kF32; want_bits = 32; break;
-    case 64: layout.type = SampleType::kF64; want_bits = 64; break;
-    default:
-      throw FileError(path, "datatype", std::to_string(datatype),
-                      "unsupported (2 uint8, 256 int8, 4 int16, 512 uint16, "
-                      "16 float32, 64 float64)");
+    case 2: case 256: want_bits = 8; break;
+    case 4: case 512: want_bits = 16; break;
+    case 16: want_bits = 32; break;
+    case 64: want_bits = 64; break;
+    default: break;  // named below, after nifti_clib's reading
   }
-  if (bitpix != want_bits) {
+  if (want_bits && bitpix != want_bits) {
     throw FileError(path, "bitpix", std::to_string(bitpix),
                     "datatype " + std::to_string(datatype) + " has " +
                         std::to_string(want_bits));
   }
   const float vox_offset = r.F32(108);
-  if (!std::isfinite(vox_offset) || vox_offset < 352 || vox_offset > 1e9f ||
+  const float min_offset = pair ? 0.f : 352.f;
+  if (!std::isfinite(vox_offset) || vox_offset < min_offset || vox_offset > 1e9f ||
       vox_offset != std::floor(vox_offset)) {
     throw FileError(path, "vox_offset", std::to_string(vox_offset),
-                    "must be a whole number of bytes >= 352");
+                    pair ? "must be a whole number of bytes >= 0"
+                         : "must be a whole number of bytes >= 352");
   }
   for (int a = 0; a < 3; ++a) {
-    const float s = std::fabs(r.F32(80 + 4 * a));
-    if (!std::isfinite(s) || s >= 1e30f) {
-      throw FileError(path, "pixdim[" + std::to_string(a + 1) + "]",
-                      std::to_string(r.F32(80 + 4 * a)), "not a finite spacing");
+    const float s = r.F32(80 + 4 * a);
+    if (!std::isfinite(s) || std::fabs(s) >= 1e30f) {
+      throw FileError(path, "pixdim[" + std::to_string(a + 1) + "]", std::to_string(s),
+                      "not a finite spacing");
     }
-    if (s > 0) layout.spacing[a] = s;
   }
-  Affine affine{};
-  std::string affine_source;
-  const bool oriented = HeaderAffine(r, &affine, &affine_source);
+  for (size_t at : {size_t{112}, size_t{116}}) {
+    if (!std::isfinite(r.F32(at))) {
+      throw FileError(path, at == 112 ? "scl_slope" : "scl_inter",
+                      std::to_string(r.F32(at)), "not a finite number");
+    }
+  }
+}
+
+// NIfTI-2: magic, finite pixdim (nifti_clib would quietly make bad ones 1).
+void CheckNifti2(const std::string& path, const Reader& r) {
+  const unsigned char* h = r.h;
+  if (std::memcmp(h + 4, "n+2\0", 4) != 0 && std::memcmp(h + 4, "ni2\0", 4) != 0) {
+    throw FileError(path, "magic",
+                    Quote(std::string(reinterpret_cast<const char*>(h + 4), 4)),
+                    "expected \"n+2\" or \"ni2\"");
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double s = r.Get<double>(104 + 8 * (a + 1));
+    if (!std::isfinite(s) || std::fabs(s) >= 1e30) {
+      throw FileError(path, "pixdim[" + std::to_string(a + 1) + "]", std::to_string(s),
+                      "not a finite spacing");
+    }
+  }
+  for (size_t at : {size_t{176}, size_t{184}}) {
+    if (!std::isfinite(r.Get<double>(at))) {
+      throw FileError(path, at == 176 ? "scl_slope" : "scl_inter",
+                      std::to_string(r.Get<double>(at)), "not a finite number");
+    }
+  }
+}
+
+SampleType TypeOf(const std::string& path, int datatype) {
+  switch (datatype) {
+    case DT_UINT8: return SampleType::kU8;
+    case DT_INT8: return SampleType::kI8;
+    case DT_INT16: return SampleType::kI16;
+    case DT_UINT16: return SampleType::kU16;
+    case DT_FLOAT32: return SampleType::kF32;
+    case DT_FLOAT64: return SampleType::kF64;
+    default: break;
+  }
+  throw FileError(path, "datatype", std::to_string(datatype),
+                  "unsupported (2 uint8, 256 int8, 4 int16, 512 uint16, "
+                  "16 float32, 64 float64)");
+}
+
+struct NiftiFree {
+  void operator()(nifti_image* p) const { nifti_image_free(p); }
+};
+
+// real = scl_slope * file value + scl_inter, applied: the stored values are
+// put back in increasing order of the real values and rescaled over their
+// range, which `vrc info` reports.
+void ApplyScaling(double slope, double inter, Volume* v) {
+  Provenance& p = v->provenance;
+  const uint32_t max = v->max_value();
+  const VolumeStats s = ComputeStats(*v);
+  // The file values of the stored extremes.
+  auto file_value = [&](uint32_t stored) {
+    if (p.rescaled) {
+      return p.source_min + (p.source_max - p.source_min) * stored / double(max);
+    }
+    return double(stored) - double(p.offset);
+  };
+  double lo = slope * file_value(s.min) + inter, hi = slope * file_value(s.max) + inter;
+  uint16_t* d = v->data();
+  if (slope < 0) {
+    std::swap(lo, hi);
+    for (uint64_t i = 0; i < v->size(); ++i) d[i] = static_cast<uint16_t>(s.max + s.min - d[i]);
+  }
+  // Stretch min .. max onto 0 .. max: a linear map of the real values.
+  const uint32_t span = s.max - s.min;
+  for (uint64_t i = 0; i < v->size() && span > 0; ++i) {
+    d[i] = static_cast<uint16_t>((uint64_t{d[i]} - s.min) * max / span);
+  }
+  p.rescaled = true;
+  p.offset = 0;
+  p.source_min = lo;
+  p.source_max = span > 0 ? hi : lo;
+  p.source_type += " scl";
+}
+
+}  // namespace
+
+Volume ImportNifti(const std::string& path, int bits) {
+  unsigned char h[kHeader2] = {};
+  const size_t got = ReadHeader(path, h, kHeader2);
+  if (got < kHeader1) {
+    throw FileError(path, "header", std::to_string(got) + " bytes",
+                    "truncated (a NIfTI-1 header is 348)");
+  }
+  Reader r{h, false};
+  int version = 0;
+  for (bool swap : {false, true}) {
+    r.swap = swap;
+    if (r.I32(0) == 348) version = 1;
+    if (r.I32(0) == 540) version = 2;
+    if (version) break;
+  }
+  if (version == 0) {
+    r.swap = false;
+    throw FileError(path, "sizeof_hdr", std::to_string(r.I32(0)),
+                    "not a NIfTI file (expected 348 or 540)");
+  }
+  if (version == 2 && got < kHeader2) {
+    throw FileError(path, "header", std::to_string(got) + " bytes",
+                    "truncated (a NIfTI-2 header is 540)");
+  }
+  if (version == 1) CheckNifti1(path, r);
+  else CheckNifti2(path, r);
+
+  nifti_set_debug_level(0);
+  std::unique_ptr<nifti_image, NiftiFree> nim(nifti_image_read(path.c_str(), 0));
+  if (!nim) {
+    throw FileError(path, "header", "", "nifti_clib cannot read it (or its .img)");
+  }
+  SampleLayout layout;
+  layout.bits = bits;
+  layout.type = TypeOf(path, nim->datatype);
+  for (int a = 0; a < 3; ++a) {
+    const int64_t d = a < nim->dim[0] ? nim->dim[a + 1] : 1;
+    if (d < 1) {
+      throw FileError(path, "dim[" + std::to_string(a + 1) + "]", std::to_string(d),
+                      "must be at least 1");
+    }
+    layout.dims[a] = static_cast<uint64_t>(d);
+  }
+  for (int a = 3; a < nim->dim[0] && a < 7; ++a) {
+    if (nim->dim[a + 1] > 1) {
+      throw FileError(path, "dim[" + std::to_string(a + 1) + "]",
+                      std::to_string(nim->dim[a + 1]), "only 3-D volumes are supported");
+    }
+  }
+  Volume::CheckedVoxelCount(layout.dims[0], layout.dims[1], layout.dims[2], path + ": dim");
+  layout.big_endian = nim->byteorder == 2;  // MSB_FIRST
+  const double pix[3] = {nim->dx, nim->dy, nim->dz};
+  for (int a = 0; a < 3; ++a) {
+    if (std::isfinite(pix[a]) && std::fabs(pix[a]) > 0 && std::fabs(pix[a]) < 1e30) {
+      layout.spacing[a] = static_cast<float>(std::fabs(pix[a]));
+    }
+  }
+  const std::string data_path = nim->iname ? nim->iname : path;
+  const uint64_t skip = static_cast<uint64_t>(std::max<int64_t>(0, nim->iname_offset));
+  const bool gz = IsGzip(data_path);
   layout.compressed = gz;
-  const uint64_t skip = static_cast<uint64_t>(vox_offset);
   auto open = [&]() -> std::unique_ptr<InputStream> {
-    if (!gz) return OpenFileStream(path, skip);
-    auto in = open_file();
+    if (!gz) return OpenFileStream(data_path, skip);
+    auto in = OpenMaybeGzip(data_path);
     const uint64_t source = in->SourceRemaining();
     if (source != InputStream::kUnknown && skip / kMaxDeflateRatio > source) {
-      throw FileError(path, "vox_offset", std::to_string(skip),
+      throw FileError(data_path, "vox_offset", std::to_string(skip),
                       "beyond what the compressed data can hold");
     }
-    SkipBytes(*in, skip, path, "vox_offset");
+    SkipBytes(*in, skip, data_path, "vox_offset");
     return in;
   };
-  Volume v = DecodeSamples(layout, open, path);
-  if (oriented) {
-    SetFromAffine(affine, path, affine_source == "NIfTI sform" ? "srow" : "qform",
-                  affine_source, &v);
+  Volume v = DecodeSamples(layout, open, data_path);
+  if (nim->scl_slope != 0 && !(nim->scl_slope == 1 && nim->scl_inter == 0)) {
+    ApplyScaling(nim->scl_slope, nim->scl_inter, &v);
+  }
+  const nifti_dmat44* m = nim->sform_code > 0   ? &nim->sto_xyz
+                          : nim->qform_code > 0 ? &nim->qto_xyz
+                                                : nullptr;
+  if (m) {
+    Affine a{};
+    for (int row = 0; row < 3; ++row) {
+      for (int c = 0; c < 4; ++c) a[row][c] = m->m[row][c];
+    }
+    const bool sform = nim->sform_code > 0;
+    SetFromAffine(a, path, sform ? "srow" : "qform",
+                  std::string(version == 2 ? "NIfTI-2 " : "NIfTI ") + (sform ? "sform" : "qform"),
+                  &v);
   }
   return v;
 }

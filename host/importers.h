@@ -93,7 +93,8 @@ Volume ImportRaw(const std::string& path, const RawOptions& options);
 // fit it; floats are rescaled onto it); 0 keeps the type's own (8 or 16).
 Volume ImportNrrd(const std::string& path, int bits = 0);   // .nrrd, .nhdr
 Volume ImportMeta(const std::string& path, int bits = 0);   // .mha, .mhd
-Volume ImportNifti(const std::string& path, int bits = 0);  // .nii, .nii.gz
+// NIfTI-1/-2: .nii, .nii.gz, .hdr (+ .img)
+Volume ImportNifti(const std::string& path, int bits = 0);
 Volume ImportVvd(const std::string& path, int bits = 0);    // Voreen .vvd
 Volume ImportDat(const std::string& path, int bits = 0);    // Inviwo .dat
 // A folder of .png/.tif/.tiff files (in natural name order) or a printf-style

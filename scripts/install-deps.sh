@@ -15,7 +15,7 @@ packages=(
   z3 clang libclang-rt-14-dev
   nextpnr-ice40 fpga-icestorm python3
   gtkwave
-  python3-nibabel libbz2-dev
+  python3-nibabel libbz2-dev libnifti2-dev
 )
 
 missing=()

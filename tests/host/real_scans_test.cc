@@ -492,3 +492,86 @@ TEST(Export, NeverOverwritesItsSource) {
 
 }  // namespace
 }  // namespace vrc::test
+
+namespace vrc::test {
+namespace {
+
+std::string NibabelPython() {
+  for (const char* p : {"/usr/bin/python3", "python3"}) {
+    if (std::system((std::string(p) + " -c 'import nibabel' >/dev/null 2>&1").c_str()) == 0) {
+      return p;
+    }
+  }
+  return "";
+}
+
+// NIfTI-2 and a NIfTI-1 .hdr/.img pair written by nibabel, read by vrc
+// (through nifti_clib): voxels, spacing, orientation.
+TEST(NiftiClib, Nifti2AndHdrImgPairFromNibabel) {
+  const std::string python = NibabelPython();
+  if (python.empty()) {
+    FAIL() << "neither /usr/bin/python3 nor python3 can import nibabel: install "
+              "Debian's python3-nibabel (scripts/install-deps.sh does)";
+  }
+  TempDir tmp;
+  WriteText(tmp.File("make.py"),
+            "import nibabel, numpy, sys\n"
+            "d = numpy.zeros((5, 4, 3), numpy.int16)\n"
+            "for x in range(5):\n"
+            "  for y in range(4):\n"
+            "    for z in range(3): d[x, y, z] = (7*x + 13*y + 29*z) % 200 - 50\n"
+            "A = numpy.array([[0,0,1.5,4],[-2,0,0,5],[0,3,0,6],[0,0,0,1]])\n"
+            "nibabel.Nifti2Image(d, A).to_filename(sys.argv[1] + '/two.nii')\n"
+            "nibabel.Nifti2Image(d, A).to_filename(sys.argv[1] + '/two.nii.gz')\n"
+            "nibabel.Nifti1Pair(d, A).to_filename(sys.argv[1] + '/pair.hdr')\n");
+  ASSERT_EQ(std::system((python + " " + tmp.File("make.py") + " " + tmp.path()).c_str()), 0);
+  ASSERT_TRUE(fs::exists(tmp.File("pair.img")));
+  for (const char* f : {"two.nii", "two.nii.gz", "pair.hdr"}) {
+    const Volume v = host::ImportFile(tmp.File(f));
+    ASSERT_EQ(v.dims(), (std::array<uint32_t, 3>{5, 4, 3})) << f;
+    for (uint32_t z = 0; z < 3; ++z)
+      for (uint32_t y = 0; y < 4; ++y)
+        for (uint32_t x = 0; x < 5; ++x)
+          ASSERT_EQ(v.at(x, y, z), (7 * x + 13 * y + 29 * z) % 200 - 50 + 32768) << f;
+    EXPECT_EQ(v.spacing, (std::array<float, 3>{2.f, 3.f, 1.5f})) << f;
+    ASSERT_TRUE(v.orientation.known) << f;
+    EXPECT_EQ(host::AxisCodes(v.orientation), "PSR") << f;
+    const host::Affine m = host::VolumeAffine(v);
+    EXPECT_NEAR(m[0][2], 1.5, 1e-6) << f;
+    EXPECT_NEAR(m[1][0], -2, 1e-6) << f;
+    EXPECT_NEAR(m[2][1], 3, 1e-6) << f;
+    EXPECT_NEAR(m[0][3], 4, 1e-6) << f;
+  }
+  const CliResult r = RunVrc("info " + tmp.File("two.nii"), tmp.path());
+  EXPECT_NE(r.out.find("orientation: PSR (NIfTI-2 sform)"), std::string::npos) << r.out;
+}
+
+// scl_slope and scl_inter are applied: real = -2 * raw + 10 reverses the
+// order of the raw values, and `vrc info` gives the real range.
+TEST(NiftiClib, SlopeAndInterceptApplied) {
+  TempDir tmp;
+  Volume raw(4, 2, 1, 8);
+  for (uint64_t i = 0; i < raw.size(); ++i) raw.data()[i] = uint16_t(10 + 20 * i);  // 10..150
+  host::Affine m = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}};
+  WriteNifti(tmp.File("s.nii"), raw, m);
+  std::string f = Slurp(tmp.File("s.nii"));
+  const float slope = -2, inter = 10;
+  std::memcpy(&f[112], &slope, 4);
+  std::memcpy(&f[116], &inter, 4);
+  WriteText(tmp.File("s.nii"), f);
+  const Volume v = host::ImportNifti(tmp.File("s.nii"));
+  EXPECT_TRUE(v.provenance.rescaled);
+  EXPECT_DOUBLE_EQ(v.provenance.source_min, -2 * 150 + 10);
+  EXPECT_DOUBLE_EQ(v.provenance.source_max, -2 * 10 + 10);
+  // raw 150 (real -290, the least) -> 0; raw 10 (real -10) -> 255; in
+  // between linear in the real value, floored: (real + 290) * 255 / 280.
+  for (int i = 0; i < 8; ++i) {
+    const int real = -2 * (10 + 20 * i) + 10;
+    EXPECT_EQ(v.data()[i], (real + 290) * 255 / 280) << i;
+  }
+  const CliResult r = RunVrc("info " + tmp.File("s.nii"), tmp.path());
+  EXPECT_NE(r.out.find("rescaled from [-290, -10]"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace vrc::test
