@@ -5,6 +5,7 @@ add_library(vrc_host STATIC
   export.cc
   load_volume.cc
   orientation.cc
+  view_fit.cc
   generate.cc
   import_decode.cc
   import_file.cc

@@ -29,6 +29,9 @@
 #include "host/geometry.h"
 #include "host/histogram.h"
 #include "host/image.h"
+#include "host/auto_map.h"
+#include "host/load_volume.h"
+#include "host/view_fit.h"
 #include "host/map_table.h"
 #include "host/plot.h"
 #include "host/renderer.h"
@@ -462,6 +465,7 @@ struct ViewRequest {
   RenderParams params;
   std::string bbox_text;
   DisplayOptions display;
+  bool aspect = true;
   std::string filter = "nearest";
   std::vector<double> background255;
 };
@@ -549,13 +553,21 @@ struct Server::Impl {
     // Drop the oldest before loading, so that at most max_cached_volumes + 1
     // are ever held (the one being loaded included).
     while (static_cast<int>(cache.size()) >= opt.max_cached_volumes) cache.pop_back();
-    auto v = std::make_shared<const Volume>(LoadVdt(path));
+    auto v = std::make_shared<const Volume>(LoadVolume(path));
+    // A detached header may name its voxels anywhere: only inside the root.
+    const std::string& data = v->provenance.data_file;
+    if (!data.empty() && !Inside(root, fs::weakly_canonical(data, ec))) {
+      throw ParamError("path", path, "its voxels (" + data + ") are outside the root");
+    }
     cache.push_front({path, mtime, size, v});
     return v;
   }
 
   std::string VolumePath(const std::string& rel, const std::string& param) {
-    if (!HasExtension(rel, ".vdt")) throw ParamError(param, rel, "expected a .vdt volume");
+    if (!IsVolumeFileName(rel)) {
+      throw ParamError(param, rel, "expected a volume (.vdt, .nrrd, .nhdr, .mha, .mhd, "
+                                   ".nii, .nii.gz, .hdr, .vvd, .dat)");
+    }
     return ResolveUnderRoot(root.string(), rel, param);
   }
 
@@ -578,7 +590,22 @@ struct Server::Impl {
       if (std::find(names.begin(), names.end(), preset) == names.end()) {
         throw ParamError("map.preset", preset, "unknown preset");
       }
-      m = PresetMap(preset, bits);
+      // "window": [LO, HI] lays the preset over that window of the values
+      // (the viewer's map fitted to the volume on open).
+      const std::vector<double> win = f.Numbers("window", 2, 0, 65535);
+      if (win.empty()) {
+        m = PresetMap(preset, bits);
+      } else {
+        Window w;
+        w.lo = static_cast<uint32_t>(win[0]);
+        w.hi = static_cast<uint32_t>(win[1]);
+        if (!(w.lo < w.hi) || w.hi > (1u << bits) - 1 || win[0] != w.lo || win[1] != w.hi) {
+          throw ParamError("map.window", spec["window"].dump(),
+                           "expected whole numbers LO < HI within the " +
+                               std::to_string(bits) + "-bit values");
+        }
+        m = WindowedPreset(preset, bits, w);
+      }
     } else {
       throw ParamError("map", spec.dump(), "needs path or preset");
     }
@@ -670,6 +697,7 @@ struct Server::Impl {
     v.filter = f.Choice("filter", "nearest", {"nearest", "bilinear"});
     v.display.bilinear = v.filter == "bilinear";
     v.display.scale = f.Number("scale", 1, 0, 16, true);
+    v.aspect = f.Bool("aspect", true);  // spacing-true pictures (--no-aspect: false)
     v.background255 = f.Numbers("background", 3, 0, 255);
     for (size_t c = 0; c < v.background255.size(); ++c) {
       v.display.background[c] = v.background255[c] / 255.0;
@@ -689,8 +717,8 @@ struct Server::Impl {
     if (!v.bbox_text.empty()) v.params.bbox = ParseBBox(v.bbox_text, vol, "bbox");
     const BBox box = v.params.bbox.empty() ? BBox::Whole(vol) : v.params.bbox;
     const RayGeometry g(vol, v.params.dir, box);
-    const double out_px = std::ceil(g.width * v.display.scale) *
-                          std::ceil(g.height * v.display.scale);
+    const double out_px = std::ceil(g.width * v.display.scale * v.display.stretch_x) *
+                          std::ceil(g.height * v.display.scale * v.display.stretch_y);
     if (out_px > 16.0 * 1024 * 1024) {
       throw ParamError("scale", std::to_string(v.display.scale),
                        "the image would be above 16 Mpixel");
@@ -719,6 +747,7 @@ struct Server::Impl {
       a.push_back(v.bbox_text);
     }
     if (!v.params.skip) a.push_back("--no-skip");
+    if (!v.aspect) a.push_back("--no-aspect");
     char buf[128];
     std::snprintf(buf, sizeof buf, "%.17g", v.display.scale);
     a.push_back("--scale");
@@ -867,6 +896,10 @@ struct Server::Impl {
     p.volume = GetVolume(p.view.volume_path);
     p.map = std::make_shared<const MapTable>(
         BuildMap(p.view.map_spec, p.volume->bits(), p.view.volume_rel));
+    if (p.view.aspect) {
+      SpacingStretch(*p.volume, p.view.params.dir, &p.view.display.stretch_x,
+                     &p.view.display.stretch_y);
+    }
     CheckViewAgainst(p.view, *p.volume);
     p.view.params.threads = opt.render_threads;
     p.view.params = Validate(*p.volume, *p.map, p.view.params);
@@ -1189,7 +1222,7 @@ struct Server::Impl {
         if (it->is_directory(ec)) it.disable_recursion_pending();
         continue;
       }
-      const bool vdt = HasExtension(name, ".vdt"), vmt = HasExtension(name, ".vmt");
+      const bool vdt = IsVolumeFileName(name), vmt = HasExtension(name, ".vmt");
       if (!vdt && !vmt) continue;
       // A symlink counts only when it resolves to a file inside the root.
       const fs::path canon = fs::canonical(p, ec);
@@ -1312,7 +1345,8 @@ struct Server::Impl {
                      {"mean", s.mean},
                      {"source_type", vol->provenance.source_type},
                      {"offset", vol->provenance.offset},
-                     {"rescaled", vol->provenance.rescaled}});
+                     {"rescaled", vol->provenance.rescaled},
+                     {"fit", VolumeFitJson(*vol)}});
     }));
 
     http.Get("/api/histogram",

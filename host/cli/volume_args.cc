@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "host/error.h"
+#include "host/view_fit.h"
 
 namespace vrc::cli {
 
@@ -35,18 +36,7 @@ void AddMapJson(const ChosenMap& m, nlohmann::json& j) {
 
 void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
                    double* sy) {
-  const double su = v.spacing[dir.u_axis()], sv = v.spacing[dir.v_axis()];
-  const double fine = std::min(su, sv);
-  *sx = su / fine;
-  *sy = sv / fine;
-  if (*sx > 64 || *sy > 64) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "spacing %g x %g: the picture would be stretched %gx; "
-                  "use --no-aspect",
-                  su, sv, std::max(*sx, *sy));
-    throw host::Error(buf);
-  }
+  host::SpacingStretch(v, dir, sx, sy);
 }
 
 }  // namespace vrc::cli

@@ -59,8 +59,10 @@ async function listFiles() {
   const keepV = vsel.value, keepM = msel.value;
   vsel.innerHTML = '';
   for (const v of files.volumes) vsel.add(new Option(v.path, v.path));
-  if (!files.volumes.length) vsel.add(new Option('(no .vdt under the root)', ''));
+  if (!files.volumes.length) vsel.add(new Option('(no volume under the root)', ''));
   msel.innerHTML = '';
+  // The map fitted to the volume (gray over its histogram's window).
+  msel.add(new Option('auto: gray fitted to the volume', 'auto'));
   for (const p of (state.info ? state.info.presets : ['gray', 'spectral'])) {
     msel.add(new Option('preset ' + p, 'preset:' + p));
   }
@@ -71,21 +73,30 @@ async function listFiles() {
 }
 
 function baseFromSelect() {
-  const v = $('map-file').value || 'preset:gray';
+  const v = $('map-file').value || 'auto';
+  if (v === 'auto') {
+    const w = state.volumeInfo && state.volumeInfo.fit ? state.volumeInfo.fit.auto_window : null;
+    return w ? { preset: 'gray', window: [w.lo, w.hi] } : { preset: 'gray' };
+  }
   return v.startsWith('file:') ? { path: v.slice(5) } : { preset: v.slice(7) };
 }
 
 async function openVolume() {
   showError(null);
   const rel = $('volume').value;
-  if (!rel) throw new Error('no volume to open: put .vdt files under the root');
+  if (!rel) throw new Error('no volume to open: put volumes (.vdt, .nrrd, .nii, ...) under the root');
   const info = await api('GET', '/api/volume?path=' + encodeURIComponent(rel));
   state.volume = rel;
   state.volumeInfo = info;
   state.bits = info.bits;
+  const fit = info.fit || {};
+  const w = fit.auto_window;
   $('volume-info').textContent =
       `${rel}: ${info.dims.join(' x ')} voxels, ${info.bits} bits, ` +
-      `values ${info.min} .. ${info.max}, mean ${info.mean.toFixed(1)}`;
+      `spacing ${info.spacing.map((s) => +s.toPrecision(4)).join(' x ')}, ` +
+      `orientation ${fit.orientation ? fit.orientation.summary : 'unknown'}, ` +
+      `values ${info.min} .. ${info.max}, mean ${info.mean.toFixed(1)}` +
+      (w ? `; auto map window ${w.lo}:${w.hi}` : '');
   await loadBase(baseFromSelect());
   state.applied = snapshot();
   await loadHistogram();

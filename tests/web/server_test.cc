@@ -777,5 +777,49 @@ TEST_F(ServerTest, SurvivesABurstOfConcurrentMalformedRequests) {
   EXPECT_LT(rss - rss0, 200 * 1024) << "RSS grew from " << rss0 << " to " << rss << " KiB";
 }
 
+// Issue 15: the viewer opens any importable file, fits a map to it on open,
+// shows its orientation, and draws spacing-true pictures.
+TEST_F(ServerTest, OpensNrrdWithFittedMapOrientationAndSpacing) {
+  std::string data(9 * 7 * 2, '\0');
+  for (size_t i = 0; i < data.size(); ++i) data[i] = char(i % 9 < 4 ? 20 : 220);
+  {
+    std::ofstream f(scene_.root.File("aniso.nrrd"), std::ios::binary);
+    f << "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 9 7 2\nencoding: raw\n"
+         "space: left-posterior-superior\n"
+         "space directions: (-1,0,0) (0,-3,0) (0,0,1)\n\n"
+      << data;
+  }
+  auto [fs_, files] = Get("/api/files");
+  bool listed = false;
+  for (const json& v : files["volumes"]) listed = listed || v["path"] == "aniso.nrrd";
+  EXPECT_TRUE(listed) << files.dump();
+  auto [status, info] = Get("/api/volume?path=aniso.nrrd");
+  ASSERT_EQ(status, 200) << info.dump();
+  EXPECT_EQ(info["fit"]["orientation"]["codes"], "RAS");  // LPS -x, -y: RAS
+  EXPECT_EQ(info["fit"]["orientation"]["oblique"], false);
+  EXPECT_EQ(info["fit"]["auto_window"]["lo"], 20);
+  EXPECT_EQ(info["fit"]["auto_window"]["hi"], 220);
+  EXPECT_EQ(info["spacing"], json({1.0, 3.0, 1.0}));
+  // The fitted map: gray over 20:220; the picture is 9 x 21 (y spacing 3).
+  const json body = {{"volume", "aniso.nrrd"},
+                     {"map", {{"preset", "gray"}, {"window", {20, 220}}}}};
+  const json done = RenderDone(body);
+  EXPECT_EQ(done["result"]["width"], 9);
+  EXPECT_EQ(done["result"]["height"], 7);
+  EXPECT_EQ(done["result"]["image_width"], 9);
+  EXPECT_EQ(done["result"]["image_height"], 21);
+  const AccumImage a = Accum(done["id"].get<int64_t>());
+  ASSERT_EQ(a.width, 9u);
+  EXPECT_EQ(a.at(1, 3).a, 0u);  // value 20: at LO, transparent
+  EXPECT_GT(a.at(6, 3).a, 0u);  // value 220: shown
+  json flat = body;
+  flat["aspect"] = false;
+  EXPECT_EQ(RenderDone(flat)["result"]["image_height"], 7);
+  auto [bad, err] = Post("/api/render", {{"volume", "aniso.nrrd"},
+                                         {"map", {{"preset", "gray"}, {"window", {20, 300}}}}});
+  EXPECT_EQ(bad, 400) << err.dump();
+  EXPECT_NE(err.dump().find("map.window"), std::string::npos) << err.dump();
+}
+
 }  // namespace
 }  // namespace vrc::host
