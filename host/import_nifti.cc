@@ -202,6 +202,22 @@ void ApplyScaling(double slope, double inter, Volume* v) {
   p.source_type += " scl";
 }
 
+// The sform when its code is set (as nibabel prefers it), else the qform.
+void ApplyAffine(const nifti_image& nim, int version, const std::string& path, Volume* v) {
+  const nifti_dmat44* m = nim.sform_code > 0   ? &nim.sto_xyz
+                          : nim.qform_code > 0 ? &nim.qto_xyz
+                                               : nullptr;
+  if (!m) return;
+  Affine a{};
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < 4; ++c) a[row][c] = m->m[row][c];
+  }
+  const bool sform = nim.sform_code > 0;
+  SetFromAffine(a, path, sform ? "srow" : "qform",
+                std::string(version == 2 ? "NIfTI-2 " : "NIfTI ") + (sform ? "sform" : "qform"),
+                v);
+}
+
 }  // namespace
 
 Volume ImportNifti(const std::string& path, int bits) {
@@ -280,19 +296,7 @@ Volume ImportNifti(const std::string& path, int bits) {
   if (nim->scl_slope != 0 && !(nim->scl_slope == 1 && nim->scl_inter == 0)) {
     ApplyScaling(nim->scl_slope, nim->scl_inter, &v);
   }
-  const nifti_dmat44* m = nim->sform_code > 0   ? &nim->sto_xyz
-                          : nim->qform_code > 0 ? &nim->qto_xyz
-                                                : nullptr;
-  if (m) {
-    Affine a{};
-    for (int row = 0; row < 3; ++row) {
-      for (int c = 0; c < 4; ++c) a[row][c] = m->m[row][c];
-    }
-    const bool sform = nim->sform_code > 0;
-    SetFromAffine(a, path, sform ? "srow" : "qform",
-                  std::string(version == 2 ? "NIfTI-2 " : "NIfTI ") + (sform ? "sform" : "qform"),
-                  &v);
-  }
+  ApplyAffine(*nim, version, path, &v);
   return v;
 }
 

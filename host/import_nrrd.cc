@@ -127,16 +127,29 @@ double VectorNorm(const std::string& s) {
   return n == 3 ? std::sqrt(sum) : 0;
 }
 
-}  // namespace
+// The header's fields (names in lower case) and where attached data starts.
+struct Header {
+  std::map<std::string, std::string> fields;
+  size_t data_offset = 0;
+  bool blank = false;  // a blank line ended it: attached data follows
+  const std::string* Field(const std::string& name) const {
+    auto it = fields.find(name);
+    return it == fields.end() ? nullptr : &it->second;
+  }
+  const std::string& Required(const std::string& path, const std::string& name) const {
+    const std::string* v = Field(name);
+    if (!v) throw FileError(path, name, "", "missing");
+    return *v;
+  }
+};
 
-Volume ImportNrrd(const std::string& path, int bits) {
+Header ReadHeader(const std::string& path) {
   const std::string text = ReadPrefix(path, kMaxHeaderBytes + 1);
   if (text.compare(0, 4, "NRRD") != 0) {
     throw FileError(path, "magic", Quote(text.substr(0, 8)), "not a NRRD file");
   }
-  std::map<std::string, std::string> fields;
+  Header h;
   size_t pos = 0;
-  bool blank = false;  // a blank line ends the header: attached data follows
   int line_no = 0;
   while (true) {
     size_t end = text.find('\n', pos);
@@ -159,7 +172,7 @@ Volume ImportNrrd(const std::string& path, int bits) {
       continue;
     }
     if (line.empty()) {
-      blank = true;
+      h.blank = true;
       break;
     }
     if (line[0] == '#') continue;
@@ -172,38 +185,30 @@ Volume ImportNrrd(const std::string& path, int bits) {
       throw FileError(path, "line " + std::to_string(line_no), Quote(line),
                       "expected \"field: value\"");
     }
-    fields[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 2));
+    h.fields[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 2));
   }
-  if (!blank && text.size() > kMaxHeaderBytes) {
+  if (!h.blank && text.size() > kMaxHeaderBytes) {
     throw FileError(path, "header", "", "no end within 1 MiB");
   }
-  const size_t data_offset = pos;
+  h.data_offset = pos;
+  return h;
+}
 
-  auto field = [&](const std::string& name) -> const std::string* {
-    auto it = fields.find(name);
-    return it == fields.end() ? nullptr : &it->second;
-  };
-  auto required = [&](const std::string& name) -> const std::string& {
-    const std::string* v = field(name);
-    if (!v) throw FileError(path, name, "", "missing");
-    return *v;
-  };
-
-  const std::string& dimension = required("dimension");
+// `dimension` and `sizes` into layout->dims; returns the file axes kept
+// (axes of size 1 dropped; 3 make a volume, 2 a one-slice volume).
+std::vector<int> ParseAxes(const std::string& path, const Header& h, uint64_t* dim_out,
+                           SampleLayout* layout) {
+  const std::string& dimension = h.Required(path, "dimension");
   uint64_t dim;
   if (!ParseUint(dimension, &dim) || dim < 1 || dim > 16) {
     throw FileError(path, "dimension", Quote(dimension), "must be 1 .. 16");
   }
-  SampleLayout layout;
-  layout.bits = bits;
-  layout.type = NrrdType(path, required("type"));
-  const std::string& sizes = required("sizes");
+  const std::string& sizes = h.Required(path, "sizes");
   const auto words = SplitWords(sizes);
   if (words.size() != dim) {
     throw FileError(path, "sizes", Quote(sizes),
                     "expected " + std::to_string(dim) + " sizes (the dimension)");
   }
-  // Axes of size 1 are dropped; 3 axes make a volume, 2 a one-slice volume.
   std::vector<uint64_t> all(dim);
   std::vector<int> kept;
   for (uint64_t a = 0; a < dim; ++a) {
@@ -232,13 +237,55 @@ Volume ImportNrrd(const std::string& path, int bits) {
     }
   }
   for (int k = 0; k < 3; ++k) {
-    layout.dims[k] = k < static_cast<int>(kept.size()) ? all[kept[k]] : 1;
+    layout->dims[k] = k < static_cast<int>(kept.size()) ? all[kept[k]] : 1;
   }
-  Volume::CheckedVoxelCount(layout.dims[0], layout.dims[1], layout.dims[2],
+  Volume::CheckedVoxelCount(layout->dims[0], layout->dims[1], layout->dims[2],
                             path + ": sizes");
+  *dim_out = dim;
+  return kept;
+}
 
-  const std::string encoding = Lower(required("encoding"));
-  enum class Enc { kRaw, kGzip, kBzip2, kAscii, kHex } enc;
+// The spacing of the kept axes, from `spacings` or the norms of `space
+// directions`; non-finite values are refused, naming the field.
+void ParseSpacing(const std::string& path, const Header& h, uint64_t dim,
+                  const std::vector<int>& kept, SampleLayout* layout) {
+  if (const std::string* s = h.Field("spacings")) {
+    const auto w = SplitWords(*s);
+    if (w.size() != dim) {
+      throw FileError(path, "spacings", Quote(*s),
+                      "expected " + std::to_string(dim) + " values (the dimension)");
+    }
+    for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
+      double x;
+      if (!ParseDouble(w[kept[k]], &x) || !std::isfinite(x) || x == 0 ||
+          std::fabs(x) > 1e30) {
+        throw FileError(path, "spacings", Quote(*s),
+                        "axis " + std::to_string(kept[k]) + ": " + Quote(w[kept[k]]) +
+                            " is not a finite, nonzero number");
+      }
+      if (k < 3) layout->spacing[k] = static_cast<float>(std::fabs(x));
+    }
+  } else if (const std::string* d = h.Field("space directions")) {
+    const auto v = SplitWords(*d);
+    if (v.size() != dim) return;
+    for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
+      std::array<double, 3> vec;
+      if (ParseVector(v[kept[k]], &vec) &&
+          !(std::isfinite(vec[0]) && std::isfinite(vec[1]) && std::isfinite(vec[2]))) {
+        throw FileError(path, "space directions", Quote(*d),
+                        "a component is not a finite number");
+      }
+      const double n = VectorNorm(v[kept[k]]);
+      if (n > 0 && n < 1e30) layout->spacing[k] = static_cast<float>(n);
+    }
+  }
+}
+
+enum class Enc { kRaw, kGzip, kBzip2, kAscii, kHex };
+
+Enc ParseEncoding(const std::string& path, const Header& h, SampleLayout* layout) {
+  const std::string encoding = Lower(h.Required(path, "encoding"));
+  Enc enc;
   if (encoding == "raw") {
     enc = Enc::kRaw;
   } else if (encoding == "gzip" || encoding == "gz") {
@@ -253,157 +300,156 @@ Volume ImportNrrd(const std::string& path, int bits) {
     throw FileError(path, "encoding", Quote(encoding),
                     "unsupported (raw, gzip, bzip2, ascii, hex)");
   }
-  layout.compressed = enc == Enc::kGzip;
-  if (SampleBytes(layout.type) > 1 && enc != Enc::kAscii) {
-    const std::string* endian = field("endian");
+  layout->compressed = enc == Enc::kGzip;
+  if (SampleBytes(layout->type) > 1 && enc != Enc::kAscii) {
+    const std::string* endian = h.Field("endian");
     if (!endian) throw FileError(path, "endian", "", "missing (needed for multi-byte types)");
     if (Lower(*endian) == "big") {
-      layout.big_endian = true;
+      layout->big_endian = true;
     } else if (Lower(*endian) != "little") {
       throw FileError(path, "endian", Quote(*endian), "expected little or big");
     }
   }
-  if (const std::string* s = field("spacings")) {
-    const auto w = SplitWords(*s);
-    if (w.size() != dim) {
-      throw FileError(path, "spacings", Quote(*s),
-                      "expected " + std::to_string(dim) + " values (the dimension)");
-    }
-    for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
-      double x;
-      if (!ParseDouble(w[kept[k]], &x) || !std::isfinite(x) || x == 0 ||
-          std::fabs(x) > 1e30) {
-        throw FileError(path, "spacings", Quote(*s),
-                        "axis " + std::to_string(kept[k]) + ": " + Quote(w[kept[k]]) +
-                            " is not a finite, nonzero number");
-      }
-      if (k < 3) layout.spacing[k] = static_cast<float>(std::fabs(x));
-    }
-  } else if (const std::string* d = field("space directions")) {
-    const auto v = SplitWords(*d);
-    if (v.size() == dim) {
-      for (int k = 0; k < static_cast<int>(kept.size()); ++k) {
-        std::array<double, 3> vec;
-        if (ParseVector(v[kept[k]], &vec) &&
-            !(std::isfinite(vec[0]) && std::isfinite(vec[1]) && std::isfinite(vec[2]))) {
-          throw FileError(path, "space directions", Quote(*d),
-                          "a component is not a finite number");
-        }
-        const double n = VectorNorm(v[kept[k]]);
-        if (n > 0 && n < 1e30) layout.spacing[k] = static_cast<float>(n);
-      }
-    }
-  }
+  return enc;
+}
 
+// Where the data is: the data file (or this file after its header), the
+// lines and bytes to skip.
+struct DataPlace {
+  std::string path;
+  uint64_t offset = 0;
   int64_t line_skip = 0, byte_skip = 0;
-  if (const std::string* s = field("line skip")) {
-    if (!ParseInt(*s, &line_skip) || line_skip < 0) {
+};
+
+DataPlace ParsePlace(const std::string& path, const Header& h, Enc enc) {
+  DataPlace d;
+  if (const std::string* s = h.Field("line skip")) {
+    if (!ParseInt(*s, &d.line_skip) || d.line_skip < 0) {
       throw FileError(path, "line skip", Quote(*s), "must be a whole number >= 0");
     }
   }
-  if (const std::string* s = field("byte skip")) {
-    if (!ParseInt(*s, &byte_skip) || byte_skip < -1) {
+  if (const std::string* s = h.Field("byte skip")) {
+    if (!ParseInt(*s, &d.byte_skip) || d.byte_skip < -1) {
       throw FileError(path, "byte skip", Quote(*s), "must be a whole number >= -1");
     }
-    if (byte_skip == -1 && (enc == Enc::kAscii || enc == Enc::kHex)) {
-      throw FileError(path, "byte skip", "-1", "not allowed with " + encoding + " encoding");
+    if (d.byte_skip == -1 && (enc == Enc::kAscii || enc == Enc::kHex)) {
+      throw FileError(path, "byte skip", "-1", "not allowed with ascii or hex encoding");
     }
   }
-
-  const std::string* datafile = field("data file");
-  if (!datafile) datafile = field("datafile");
-  std::string data_path = path;
-  uint64_t offset = data_offset;
+  const std::string* datafile = h.Field("data file");
+  if (!datafile) datafile = h.Field("datafile");
+  d.path = path;
+  d.offset = h.data_offset;
   if (datafile) {
     const auto w = SplitWords(*datafile);
     if (w.size() != 1 || w[0] == "LIST" || datafile->find('%') != std::string::npos) {
       throw FileError(path, "data file", Quote(*datafile),
                       "only a single data file is supported");
     }
-    data_path = Beside(path, w[0]);
-    offset = 0;
-  } else if (!blank) {
+    d.path = Beside(path, w[0]);
+    d.offset = 0;
+  } else if (!h.blank) {
     throw FileError(path, "data file", "",
                     "missing, and no blank line before attached data");
   }
+  return d;
+}
 
+// The data file positioned after `line skip` lines.
+std::unique_ptr<InputStream> OpenAfterLines(const DataPlace& d) {
+  auto in = OpenFileStream(d.path, d.offset);
+  for (int64_t i = 0; i < d.line_skip; ++i) {
+    unsigned char c = 0;
+    do {
+      if (in->Read(&c, 1) == 0) {
+        throw FileError(d.path, "line skip", std::to_string(d.line_skip),
+                        "the data ends first");
+      }
+    } while (c != '\n');
+  }
+  return in;
+}
+
+// bzip2, ascii, hex and compressed data with byte skip -1: decoded into
+// memory, which grows only as real data arrives.
+Volume ReadInMemory(const DataPlace& d, Enc enc, SampleLayout layout) {
   const uint64_t count = layout.dims[0] * layout.dims[1] * layout.dims[2];
   const uint64_t bytes = count * static_cast<uint64_t>(SampleBytes(layout.type));
-  // The file positioned after `line skip` lines.
-  auto open_file = [&]() -> std::unique_ptr<InputStream> {
-    auto in = OpenFileStream(data_path, offset);
-    for (int64_t i = 0; i < line_skip; ++i) {
-      unsigned char c = 0;
-      do {
-        if (in->Read(&c, 1) == 0) {
-          throw FileError(data_path, "line skip", std::to_string(line_skip),
-                          "the data ends first");
-        }
-      } while (c != '\n');
+  auto in = OpenAfterLines(d);
+  if (enc == Enc::kGzip) in = OpenInflateStream(std::move(in), d.path);
+  if (enc == Enc::kBzip2) in = OpenBzip2Stream(std::move(in), d.path);
+  std::string data;
+  if (enc == Enc::kAscii || enc == Enc::kHex) {
+    // At most 64 characters a sample (ascii) or 2 a byte (hex), with room
+    // for whitespace.
+    const uint64_t cap = (enc == Enc::kHex ? 3 * bytes : 66 * count) + kMaxHeaderBytes;
+    SkipBytes(*in, static_cast<uint64_t>(d.byte_skip), d.path, "byte skip");
+    data = DecodeTextSamples(ReadAllCapped(*in, cap, d.path, "data"), enc == Enc::kHex,
+                             layout.type, layout.big_endian, count, d.path);
+    layout.big_endian = false;  // DecodeTextSamples wrote little-endian
+  } else if (d.byte_skip == -1) {
+    // The data is the last bytes of the decompressed stream (as pynrrd
+    // reads it).
+    data = ReadAllCapped(*in, 2 * bytes + kMaxHeaderBytes, d.path, "data");
+    if (data.size() < bytes) {
+      throw FileError(d.path, "data", std::to_string(data.size()) + " bytes",
+                      "truncated: the sizes need " + std::to_string(bytes));
+    }
+    data.erase(0, data.size() - bytes);
+  } else {
+    SkipBytes(*in, static_cast<uint64_t>(d.byte_skip), d.path, "byte skip");
+    data = ReadAllCapped(*in, bytes + 1, d.path, "data");
+  }
+  layout.compressed = false;
+  const auto buffer = std::make_shared<const std::string>(std::move(data));
+  return DecodeSamples(layout, [buffer] { return OpenMemoryStream(*buffer); }, d.path);
+}
+
+// raw and gzip data (byte skip >= 0) streamed from the file.
+Volume ReadStreamed(const DataPlace& d, const SampleLayout& layout) {
+  const uint64_t count = layout.dims[0] * layout.dims[1] * layout.dims[2];
+  const uint64_t bytes = count * static_cast<uint64_t>(SampleBytes(layout.type));
+  auto open = [&]() -> std::unique_ptr<InputStream> {
+    auto in = OpenAfterLines(d);
+    if (layout.compressed) {
+      const uint64_t left = in->Remaining();
+      if (static_cast<uint64_t>(d.byte_skip) / kMaxDeflateRatio > left) {
+        throw FileError(d.path, "byte skip", std::to_string(d.byte_skip),
+                        "beyond what the compressed data can hold");
+      }
+      in = OpenInflateStream(std::move(in), d.path);
+      SkipBytes(*in, static_cast<uint64_t>(d.byte_skip), d.path, "byte skip");
+    } else if (d.byte_skip == -1) {
+      const uint64_t left = in->Remaining();
+      if (left < bytes) {
+        throw FileError(d.path, "data", std::to_string(left) + " bytes",
+                        "truncated: the sizes need " + std::to_string(bytes));
+      }
+      SkipBytes(*in, left - bytes, d.path, "byte skip");
+    } else {
+      SkipBytes(*in, static_cast<uint64_t>(d.byte_skip), d.path, "byte skip");
     }
     return in;
   };
-  Volume v;
-  const bool in_memory = enc == Enc::kBzip2 || enc == Enc::kAscii ||
-                         enc == Enc::kHex || (enc == Enc::kGzip && byte_skip == -1);
-  if (in_memory) {
-    // Decoded into memory, which grows only as real data arrives.
-    auto in = open_file();
-    if (enc == Enc::kGzip) in = OpenInflateStream(std::move(in), data_path);
-    if (enc == Enc::kBzip2) in = OpenBzip2Stream(std::move(in), data_path);
-    std::string data;
-    if (enc == Enc::kAscii || enc == Enc::kHex) {
-      // At most 64 characters a sample (ascii) or 2 a byte (hex), with room
-      // for whitespace.
-      const uint64_t cap = (enc == Enc::kHex ? 3 * bytes : 66 * count) + kMaxHeaderBytes;
-      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-      data = DecodeTextSamples(ReadAllCapped(*in, cap, data_path, "data"),
-                               enc == Enc::kHex, layout.type, layout.big_endian,
-                               count, data_path);
-      layout.big_endian = false;  // DecodeTextSamples wrote little-endian
-    } else if (byte_skip == -1) {
-      // The data is the last bytes of the decompressed stream (as pynrrd
-      // reads it).
-      data = ReadAllCapped(*in, 2 * bytes + kMaxHeaderBytes, data_path, "data");
-      if (data.size() < bytes) {
-        throw FileError(data_path, "data", std::to_string(data.size()) + " bytes",
-                        "truncated: the sizes need " + std::to_string(bytes));
-      }
-      data.erase(0, data.size() - bytes);
-    } else {
-      SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-      data = ReadAllCapped(*in, bytes + 1, data_path, "data");
-    }
-    layout.compressed = false;
-    const auto buffer = std::make_shared<const std::string>(std::move(data));
-    v = DecodeSamples(layout, [buffer] { return OpenMemoryStream(*buffer); },
-                      data_path);
-  } else {
-    auto open = [&]() -> std::unique_ptr<InputStream> {
-      auto in = open_file();
-      if (layout.compressed) {
-        const uint64_t left = in->Remaining();
-        if (static_cast<uint64_t>(byte_skip) / kMaxDeflateRatio > left) {
-          throw FileError(data_path, "byte skip", std::to_string(byte_skip),
-                          "beyond what the compressed data can hold");
-        }
-        in = OpenInflateStream(std::move(in), data_path);
-        SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-      } else if (byte_skip == -1) {
-        const uint64_t left = in->Remaining();
-        if (left < bytes) {
-          throw FileError(data_path, "data", std::to_string(left) + " bytes",
-                          "truncated: the sizes need " + std::to_string(bytes));
-        }
-        SkipBytes(*in, left - bytes, data_path, "byte skip");
-      } else {
-        SkipBytes(*in, static_cast<uint64_t>(byte_skip), data_path, "byte skip");
-      }
-      return in;
-    };
-    v = DecodeSamples(layout, open, data_path);
-  }
-  if (kept.size() == 3) ApplySpace(path, fields, kept, field("spacings") != nullptr, &v);
+  return DecodeSamples(layout, open, d.path);
+}
+
+}  // namespace
+
+Volume ImportNrrd(const std::string& path, int bits) {
+  const Header h = ReadHeader(path);
+  SampleLayout layout;
+  layout.bits = bits;
+  uint64_t dim = 0;
+  const std::vector<int> kept = ParseAxes(path, h, &dim, &layout);
+  layout.type = NrrdType(path, h.Required(path, "type"));
+  const Enc enc = ParseEncoding(path, h, &layout);
+  ParseSpacing(path, h, dim, kept, &layout);
+  const DataPlace place = ParsePlace(path, h, enc);
+  const bool in_memory = enc == Enc::kBzip2 || enc == Enc::kAscii || enc == Enc::kHex ||
+                         (enc == Enc::kGzip && place.byte_skip == -1);
+  Volume v = in_memory ? ReadInMemory(place, enc, layout) : ReadStreamed(place, layout);
+  if (kept.size() == 3) ApplySpace(path, h.fields, kept, h.Field("spacings") != nullptr, &v);
   return v;
 }
 
