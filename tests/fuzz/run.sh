@@ -24,9 +24,11 @@ fi
 
 mkdir -p "$out/obj" "$out/seeds" "$out/corpus" "$out/crashes"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
-cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -Wall -Wextra -Werror"
-host_srcs=(volume atomic_file import_decode import_util import_nrrd import_meta
-           import_nifti import_raw)
+cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -I/usr/include/nifti -Wall -Wextra -Werror"
+host_srcs=(volume atomic_file import_decode import_util import_nrrd import_nrrd_data
+           import_meta import_nifti import_raw orientation)
+# bzip2 (NRRD) and nifti_clib (NIfTI headers), uninstrumented.
+libs="-lz -lbz2 -lnifti2 -lznz -lm"
 
 # Rebuilds an object when its source or any host header is newer.
 newest_header=$(ls -t "$root"/host/*.h | head -1)
@@ -54,7 +56,7 @@ for f in "${fuzzers[@]}"; do
   if [ ! -f "$bin" ] || [ "$src" -nt "$bin" ] || [ "$root/tests/fuzz/fuzz_util.h" -nt "$bin" ] ||
      [ -n "$(find "$out/obj" -newer "$bin" -name '*.o' | head -1)" ]; then
     echo "fuzz: linking fuzz_$f" >&2
-    $cxx $cflags $san -fsanitize=fuzzer "$src" "${objs[@]}" -lz -o "$bin"
+    $cxx $cflags $san -fsanitize=fuzzer "$src" "${objs[@]}" $libs -o "$bin"
   fi
   mkdir -p "$out/corpus/$f"
   log="$out/fuzz_$f.log"
