@@ -346,10 +346,14 @@ TEST(CliRealScans, RenderAnyFileWithoutMapAndSpacingTrue) {
   r = RunVrc("render " + nrrd + " --dir +y --json -o " + tmp.File("b.png"), tmp.path());
   EXPECT_EQ(nlohmann::json::parse(r.out)["image"], nlohmann::json({41, 6}));  // z: 2
   // The other readers of volumes open it too.
-  for (const std::string cmd : {"info", "histogram", "analyze --max-bits 9"}) {
+  for (const std::string cmd : {"info", "histogram", "analyze --max-bits 9", "compare"}) {
     r = RunVrc(cmd + " " + nrrd, tmp.path());
     EXPECT_EQ(r.code, 0) << cmd << ": " << r.err;
   }
+  r = RunVrc("sheet " + nrrd + " --qualities 8,standard -o " + tmp.File("s.png"), tmp.path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("no --map: gray over window 10:200"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(tmp.File("s.png")));
 }
 
 TEST(CliRealScans, NanSpacingsAreRefused) {
@@ -571,6 +575,41 @@ TEST(NiftiClib, SlopeAndInterceptApplied) {
   }
   const CliResult r = RunVrc("info " + tmp.File("s.nii"), tmp.path());
   EXPECT_NE(r.out.find("rescaled from [-290, -10]"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace vrc::test
+
+namespace vrc::test {
+namespace {
+
+// MetaImage orientation (ITK's LPS world): TransformMatrix rows are the
+// voxel axes' directions; AnatomicalOrientation letters name where each axis
+// runs from ("RAI": from Right, from Anterior, from Inferior = LPS+).
+TEST(Orientation, MetaImageTransformMatrixAndAnatomicalOrientation) {
+  TempDir tmp;
+  const std::string body = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                           "ElementType = MET_UCHAR\nElementSpacing = 1 2 3\n";
+  WriteText(tmp.File("a.mha"), body + "AnatomicalOrientation = RAI\n"
+                                      "ElementDataFile = LOCAL\n" + std::string(8, '\1'));
+  Volume v = host::ImportFile(tmp.File("a.mha"));
+  EXPECT_EQ(host::AxisCodes(v.orientation), "LPS");
+  // x along LPS +y (posterior), y along LPS +x (left), z along -z.
+  WriteText(tmp.File("t.mha"), body + "TransformMatrix = 0 1 0 1 0 0 0 0 -1\n"
+                                      "Offset = 10 20 30\nElementDataFile = LOCAL\n" +
+                                      std::string(8, '\1'));
+  v = host::ImportFile(tmp.File("t.mha"));
+  EXPECT_EQ(host::AxisCodes(v.orientation), "PLI");
+  const host::Affine m = host::VolumeAffine(v);
+  EXPECT_DOUBLE_EQ(m[1][0], -1);  // RAS y = -LPS y, times x's spacing 1
+  EXPECT_DOUBLE_EQ(m[0][1], -2);  // RAS x = -LPS x, times y's spacing 2
+  EXPECT_DOUBLE_EQ(m[2][2], -3);
+  EXPECT_DOUBLE_EQ(m[0][3], -10);
+  EXPECT_DOUBLE_EQ(m[1][3], -20);
+  EXPECT_DOUBLE_EQ(m[2][3], 30);
+  const CliResult r = RunVrc("info " + tmp.File("t.mha"), tmp.path());
+  EXPECT_NE(r.out.find("orientation: PLI (MetaImage TransformMatrix)"), std::string::npos)
+      << r.out;
 }
 
 }  // namespace
