@@ -66,7 +66,7 @@ void Save(const host::Volume& v, const std::string& path) {
 void RegisterImport(CLI::App& app) {
   auto* imp = app.add_subcommand(
       "import",
-      "a volume from .nrrd .nhdr .mhd .mha .nii .nii.gz .vvd .dat, a folder or "
+      "a volume from .nrrd .nhdr .mhd .mha .nii .nii.gz .hdr .vvd .dat, a folder or "
       "%d pattern of PNG/TIFF slices, or (vrc import raw) headerless data");
   auto args = std::make_shared<ImportArgs>();
   imp->add_option("FILE", args->file, "the file, folder or slice pattern");
