@@ -26,7 +26,7 @@ using host::Error;
 struct AnalyzeArgs {
   std::string volume, map, dir = "+z", bbox, output, finish = "over", background;
   int min_bits = host::kMinBits, max_bits = host::kMaxBits, threads = 0;
-  bool json = false;
+  bool json = false, anatomical = false;
 };
 
 void Run(const AnalyzeArgs& a) {
@@ -64,7 +64,7 @@ void Run(const AnalyzeArgs& a) {
       throw Error("-o '" + p + "': the plot is written as PNG; use a .png name");
     }
   }
-  const host::Volume vol = host::LoadVolume(a.volume);
+  const host::Volume vol = host::LoadVolume(a.volume, a.anatomical);
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
   const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
@@ -104,6 +104,8 @@ void RegisterAnalyze(CLI::App& app) {
                 "map table (.vmt); default: gray over a window chosen from the "
                 "volume's histogram");
   c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
+  c->add_flag("--anatomical", args->anatomical,
+              "turn the volume to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_option("--finish", args->finish, "over (default) or paper");
   c->add_option("--background", args->background, "background colour R,G,B (0..255)");

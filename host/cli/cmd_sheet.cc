@@ -31,6 +31,7 @@ struct SheetArgs {
   std::string captions, output, title, map, qualities, dir = "+z";
   std::string rounding = "trunc", finish = "over";
   int columns = 0, scale = 1;
+  bool anatomical = false;
 };
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -203,7 +204,7 @@ void Run(const SheetArgs& a) {
     p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
     host::DisplayOptions d;
     d.finish = host::ParseFinish(a.finish, "--finish");
-    const host::Volume vol = host::LoadVolume(a.inputs[0]);
+    const host::Volume vol = host::LoadVolume(a.inputs[0], a.anatomical);
     const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.inputs[0]);
     const host::MapTable& map = chosen.map;
     AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
@@ -257,6 +258,8 @@ void RegisterSheet(CLI::App& app) {
                 "with --map: comma-separated standard, maximum or widths 8..16 "
                 "(default 8,standard,16,maximum)");
   c->add_option("--dir", args->dir, "with --map: view direction (default +z)");
+  c->add_flag("--anatomical", args->anatomical,
+              "a volume: turn it to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--rounding", args->rounding, "with --map: trunc or nearest");
   c->add_option("--finish", args->finish, "with --map: over (default) or paper");
   c->add_option("-o,--output", args->output, "sheet (.png)")->required();

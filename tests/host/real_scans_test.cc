@@ -185,6 +185,18 @@ TEST(Orientation, AnatomicalCliOnTwoNiftiFiles) {
     }
     EXPECT_EQ(Slurp(tmp.File("a.raw")), Slurp(tmp.File("b.raw"))) << d;
   }
+  // analyze --anatomical: the same error figures from both files.
+  std::string rows[2];
+  for (int i = 0; i < 2; ++i) {
+    const CliResult r = RunVrc(std::string("analyze ") + tmp.File(i ? "b.nii" : "a.nii") +
+                                   " --anatomical --max-bits 9 --json",
+                               tmp.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out)["rows"];
+    for (auto& row : j) row.erase("seconds");  // timing, not figures
+    rows[i] = j.dump();
+  }
+  EXPECT_EQ(rows[0], rows[1]);
   ASSERT_EQ(RunVrc("render " + tmp.File("b.nii") + " --accum-out " + tmp.File("b.raw"),
                    tmp.path()).code, 0);
   EXPECT_NE(Slurp(tmp.File("a.raw")), Slurp(tmp.File("b.raw")))
