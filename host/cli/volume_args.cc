@@ -1,0 +1,42 @@
+#include "host/cli/volume_args.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "host/error.h"
+#include "host/view_fit.h"
+
+namespace vrc::cli {
+
+ChosenMap LoadMapOrAuto(const std::string& map_path, const host::Volume& vol,
+                        const std::string& volume_name) {
+  ChosenMap c;
+  c.path = map_path;
+  if (!map_path.empty()) {
+    c.map = host::LoadVmt(map_path);
+    c.map.CheckFits(vol.bits(), map_path, volume_name);
+    return c;
+  }
+  c.automatic = true;
+  c.map = host::AutoMap(vol, &c.window);
+  std::fprintf(stderr, "vrc: no --map: gray over %s of %s\n",
+               host::WindowText(c.window).c_str(), volume_name.c_str());
+  return c;
+}
+
+void AddMapJson(const ChosenMap& m, nlohmann::json& j) {
+  j["map"] = m.automatic ? std::string("auto") : m.path;
+  if (m.automatic) {
+    j["window"] = {m.window.lo, m.window.hi};
+    j["window_method"] = m.window.method;
+  } else {
+    j["window"] = nullptr;
+  }
+}
+
+void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
+                   double* sy) {
+  host::SpacingStretch(v, dir, sx, sy);
+}
+
+}  // namespace vrc::cli
