@@ -60,6 +60,7 @@ add_executable(vrc
   cli/cmd_bench.cc
   cli/cmd_sheet.cc
   cli/cmd_serve.cc
+  cli/option_guard.cc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)
@@ -86,7 +87,7 @@ add_custom_command(
           ${VRC_WEB_DIR}/embed.cmake
   COMMENT "Embedding host/web/ into web_assets.h"
   VERBATIM)
-add_library(vrc_server STATIC server.cc ${VRC_WEB_ASSETS_H})
+add_library(vrc_server STATIC server.cc http_front.cc http_guard.cc ${VRC_WEB_ASSETS_H})
 target_include_directories(vrc_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vrc_server PUBLIC vrc_host PkgConfig::HTTPLIB)
 vrc_warnings(vrc_server)

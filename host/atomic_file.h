@@ -1,5 +1,14 @@
 // Saves that never destroy the old file: write a temporary file beside the
 // target, then rename it over the target only once it is complete.
+//
+// The temporary file is ".NAME.vrctmp-XXXXXXXXXXXX.EXT" (12 random letters
+// and digits, the target's extension kept so that OpenImageIO and gnuplot
+// still see the format), created with O_CREAT | O_EXCL | O_NOFOLLOW in the
+// target's folder: a planted file or symlink of that name makes the save
+// pick another name, never write through it. Rename replaces the target
+// itself, also when it is a symlink. SIGINT and SIGTERM remove the live
+// temporary files before the process dies; a save also removes the stale
+// ones of the same target (left by kill -9) that are older than its start.
 #ifndef VRC_HOST_ATOMIC_FILE_H_
 #define VRC_HOST_ATOMIC_FILE_H_
 
@@ -10,8 +19,8 @@ namespace vrc::host {
 
 class AtomicFile {
  public:
-  // Picks a temporary name in the target's folder that keeps its extension
-  // (so that OpenImageIO and gnuplot still see the format).
+  // Creates the temporary file (empty); throws Error naming `path` when it
+  // cannot, or when `path` is a file this process read as its input.
   explicit AtomicFile(const std::string& path);
   ~AtomicFile();  // removes the temporary file unless committed
   AtomicFile(const AtomicFile&) = delete;
@@ -19,18 +28,40 @@ class AtomicFile {
 
   const std::string& temp_path() const { return temp_; }
   const std::string& path() const { return path_; }
+  // The temporary file, open for writing (writers that open it by name see
+  // the same file; Commit() checks that it still is).
+  int fd() const { return fd_; }
+  // Writes through fd(); throws Error naming the target.
+  void Write(const void* data, size_t size);
   // Renames the temporary file over the target; throws Error on failure.
   void Commit();
 
  private:
   std::string path_, temp_;
+  int fd_ = -1;
+  int slot_ = -1;  // in the signal handler's list of live temporary files
   bool committed_ = false;
 };
 
 // Writes `size` bytes to `path` atomically; throws Error naming the file.
 void WriteFileAtomic(const std::string& path, const void* data, size_t size);
-// Reads a whole file, refusing files above `max_bytes`.
+// Reads a whole file, refusing files above `max_bytes` and files that are not
+// regular (pipes, devices). Notes it as an input (NoteInputFile).
 std::string ReadFile(const std::string& path, size_t max_bytes);
+
+// With the guard on (the command line turns it on; `vrc serve`, whose maps
+// are saved over on purpose, and `vrc map edit` do not), inputs are
+// recorded by NoteInputFile and a save to one of them (same device and
+// inode) is refused rather than replacing the command's own input.
+void EnableInputGuard(bool on);
+void NoteInputFile(const std::string& path);
+// Throws Error naming `path` unless it is a regular file: pipes and devices
+// are refused before they are opened (opening a FIFO blocks; no vrc input is
+// read as a stream).
+void CheckRegularInput(const std::string& path);
+// Whether `name` is a temporary file of a save of `target_name` (both bare
+// file names).
+bool IsTempNameOf(const std::string& name, const std::string& target_name);
 
 }  // namespace vrc::host
 

@@ -1,7 +1,10 @@
 #include "host/image_io.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -76,6 +79,36 @@ std::string Extension(const std::string& path) {
 
 constexpr size_t kErrorSize = 512;
 
+// libpng and libtiff print some errors and warnings straight to stderr from
+// inside OpenImageIO; the same error comes back through the module as one
+// message naming the file, so those lines are dropped. stderr is pointed at
+// /dev/null around calls into the module only (serialised by this mutex).
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex_) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex mutex_;
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+std::mutex QuietStderr::mutex_;
+
 }  // namespace
 
 size_t PixelTypeSize(PixelType t) {
@@ -133,9 +166,14 @@ void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channel
 
 ImageFileReader::ImageFileReader(const std::string& path)
     : path_(path), module_(&Module(path)) {
+  CheckRegularInput(path);
+  NoteInputFile(path);
   VrcImageInfo info{};
   char err[kErrorSize] = {};
-  handle_ = module_->open(path.c_str(), &info, err, sizeof err);
+  {
+    QuietStderr quiet;
+    handle_ = module_->open(path.c_str(), &info, err, sizeof err);
+  }
   if (handle_ == nullptr) throw FileError(path, "open", "", err);
   info_.width = info.width;
   info_.height = info.height;
@@ -158,7 +196,12 @@ void ImageFileReader::Read(int channels, PixelType as, void* out) {
                                        PixelTypeName(as),
                     "the file has " + std::to_string(info_.channels));
   }
-  if (!module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err)) {
+  bool ok;
+  {
+    QuietStderr quiet;
+    ok = module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err) != 0;
+  }
+  if (!ok) {
     throw FileError(path_, "read", "", err);
   }
 }

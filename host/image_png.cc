@@ -1,6 +1,8 @@
 // PNG output with libpng alone (host/image_io.h), so that writing the
 // common picture never loads OpenImageIO.
+#include <fcntl.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -89,8 +91,12 @@ void WritePng(const std::string& out_path, const std::string& path_for_errors,
   const int bit_depth = type == PixelType::kU8 ? 8 : 16;
   const size_t row_bytes = size_t{w} * channels * (bit_depth / 8);
 
-  std::FILE* fp = std::fopen(out_path.c_str(), "wb");
+  // The temporary file of an AtomicFile: never through a link planted there.
+  const int fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW |
+                                              O_CLOEXEC, 0666);
+  std::FILE* fp = fd < 0 ? nullptr : ::fdopen(fd, "wb");
   if (fp == nullptr) {
+    if (fd >= 0) ::close(fd);
     throw FileError(path_for_errors, "save", "", std::strerror(errno));
   }
   PngErrorState state{};

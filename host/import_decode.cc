@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "host/atomic_file.h"
 #include "host/error.h"
 #include "host/importers.h"
 
@@ -258,6 +259,7 @@ std::unique_ptr<InputStream> OpenFileStream(const std::string& path,
                     "beyond the end of the file (" + std::to_string(size) +
                         " bytes)");
   }
+  NoteInputFile(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw FileError(path, "open", "", std::strerror(errno));
   if (offset > static_cast<uint64_t>(std::numeric_limits<off_t>::max()) ||

@@ -57,7 +57,7 @@ bool IsImportable(const std::string& path) {
   return f != Format::kNone && f != Format::kVdt;
 }
 
-Volume ImportFile(const std::string& path, int bits) {
+Volume ImportFile(const std::string& path, int bits, bool allow_gaps) {
   if (bits != 0) Volume::CheckBits(bits, "--bits");
   switch (FormatOf(path)) {
     case Format::kNrrd: return ImportNrrd(path, bits);
@@ -65,7 +65,7 @@ Volume ImportFile(const std::string& path, int bits) {
     case Format::kNifti: return ImportNifti(path, bits);
     case Format::kVvd: return ImportVvd(path, bits);
     case Format::kDat: return ImportDat(path, bits);
-    case Format::kSlices: return ImportSlices(path, bits);
+    case Format::kSlices: return ImportSlices(path, bits, allow_gaps);
     case Format::kVdt:
       throw FileError(path, "format", ".vdt", "already vrc's own format");
     case Format::kNone: break;

@@ -74,7 +74,76 @@ void CheckPattern(const std::string& pattern) {
   }
 }
 
-std::vector<std::string> SliceFiles(const std::string& source) {
+// The indices that files of the folder of `pattern` (with %ld) match.
+std::vector<long> PatternIndices(const std::string& pattern) {
+  const fs::path pp(pattern);
+  const std::string dir = pp.parent_path().empty() ? "." : pp.parent_path().string();
+  const std::string name = pp.filename().string();
+  const size_t pct = name.find('%');
+  if (pct == std::string::npos) return {};  // the %d is in a folder name
+  const size_t conv = name.find_first_of("di", pct);
+  const std::string prefix = name.substr(0, pct), suffix = name.substr(conv + 1);
+  std::vector<long> found;
+  std::error_code ec;
+  size_t seen = 0;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (++seen > 1000000) break;  // a folder this big is not a stack
+    const std::string f = e.path().filename().string();
+    if (f.size() <= prefix.size() + suffix.size() || f.compare(0, prefix.size(), prefix) ||
+        f.compare(f.size() - suffix.size(), suffix.size(), suffix)) {
+      continue;
+    }
+    const std::string digits = f.substr(prefix.size(), f.size() - prefix.size() - suffix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const long k = std::stol(digits);
+    if (Format(pattern, k) == (pp.parent_path() / f).string() || Format(pattern, k) == f) {
+      found.push_back(k);
+    }
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+std::vector<std::string> PatternFiles(const std::string& source, bool allow_gaps) {
+  // printf wants a long for %ld; give %d an int-sized value either way.
+  std::string p = source;
+  const size_t pct = p.find('%');
+  const size_t conv = p.find_first_of("di", pct);
+  if (p[conv - 1] != 'l') p.insert(conv, "l");
+  std::error_code ec;
+  long first = 0;
+  if (!fs::exists(Format(p, 0), ec)) first = 1;
+  std::vector<std::string> files;
+  long k = first;
+  for (; k < first + static_cast<long>(kMaxDim); ++k) {
+    const std::string name = Format(p, k);
+    if (name.empty() || !fs::is_regular_file(name, ec)) break;
+    files.push_back(name);
+  }
+  if (files.empty()) throw FileError(source, "pattern", "", "no file for index 0 or 1");
+  // Files beyond the first missing index: a gap, not the end of the stack.
+  std::vector<long> later;
+  for (long i : PatternIndices(p)) {
+    if (i > k) later.push_back(i);
+  }
+  if (!later.empty() && !allow_gaps) {
+    throw FileError(source, "slice", std::to_string(k),
+                    "missing (" + std::to_string(files.size()) + " slices before it, " +
+                        std::to_string(later.size()) + " after, from index " +
+                        std::to_string(later.front()) +
+                        "); add --allow-gaps to stack the slices there are");
+  }
+  for (long i : later) {
+    if (files.size() > kMaxDim) break;
+    const std::string name = Format(p, i);
+    if (fs::is_regular_file(name, ec)) files.push_back(name);
+  }
+  return files;
+}
+
+std::vector<std::string> SliceFiles(const std::string& source, bool allow_gaps) {
   std::vector<std::string> files;
   std::error_code ec;
   if (fs::is_directory(source, ec)) {
@@ -89,21 +158,7 @@ std::vector<std::string> SliceFiles(const std::string& source) {
     }
   } else if (source.find('%') != std::string::npos) {
     CheckPattern(source);
-    // printf wants a long for %ld; give %d an int-sized value either way.
-    std::string p = source;
-    const size_t pct = p.find('%');
-    const size_t conv = p.find_first_of("di", pct);
-    if (p[conv - 1] != 'l') p.insert(conv, "l");
-    long first = 0;
-    if (!fs::exists(Format(p, 0), ec)) first = 1;
-    for (long k = first; k < first + kMaxDim; ++k) {
-      const std::string name = Format(p, k);
-      if (name.empty() || !fs::is_regular_file(name, ec)) break;
-      files.push_back(name);
-    }
-    if (files.empty()) {
-      throw FileError(source, "pattern", "", "no file for index 0 or 1");
-    }
+    files = PatternFiles(source, allow_gaps);
   } else {
     throw FileError(source, "slices", "", "neither a folder nor a %d pattern");
   }
@@ -120,9 +175,41 @@ struct SliceInfo {
   std::string format_name;
 };
 
+// The most pixel bytes a compressed image file of `file_bytes` may decode
+// to: deflate's limit for PNG; TIFF, which may store strips uncompressed or
+// with other coders (LZW reaches some 2700), gets room for any of them.
+constexpr uint64_t kMaxPngRatio = kMaxDeflateRatio;
+constexpr uint64_t kMaxTiffRatio = 1u << 16;
+
+// Checks a slice's claimed size against the volume limit and its file's
+// size, so that a small file cannot make the reader allocate gigabytes.
+void CheckSliceSize(const std::string& file, const ImageFileInfo& spec) {
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > static_cast<int>(kMaxDim) ||
+      spec.height > static_cast<int>(kMaxDim)) {
+    throw FileError(file, "size",
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
+                    "each side must be 1 .. " + std::to_string(kMaxDim));
+  }
+  const uint64_t pixels = static_cast<uint64_t>(spec.width) * static_cast<uint64_t>(spec.height);
+  const uint64_t bytes = pixels * static_cast<uint64_t>(std::max(spec.channels, 1)) *
+                         std::max<size_t>(PixelTypeSize(spec.format), 1);
+  const bool png = Lower(fs::path(file).extension().string()) == ".png";
+  std::error_code ec;
+  const uint64_t file_bytes = fs::file_size(file, ec);
+  const uint64_t ratio = png ? kMaxPngRatio : kMaxTiffRatio;
+  if (ec || bytes > (file_bytes + 1024) * ratio) {
+    throw FileError(file, "size",
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
+                    std::to_string(bytes) + " bytes of pixels cannot come from a " +
+                        std::to_string(file_bytes) + "-byte " + (png ? "PNG" : "TIFF") +
+                        " file (at most " + std::to_string(ratio) + " times its size)");
+  }
+}
+
 SliceInfo Probe(const std::string& file) {
   const ImageFileReader in(file);
   const ImageFileInfo& spec = in.info();
+  CheckSliceSize(file, spec);
   if (spec.channels != 1 && spec.channels != 2) {
     throw FileError(file, "channels", std::to_string(spec.channels),
                     "slices must be grayscale (1 channel, or gray and alpha)");
@@ -173,6 +260,7 @@ SlicePixels ReadSlice(const std::string& file, const SliceInfo& want,
                       SampleType type) {
   ImageFileReader in(file);
   const ImageFileInfo& spec = in.info();
+  CheckSliceSize(file, spec);
   if (spec.width != want.width || spec.height != want.height) {
     throw FileError(file, "size",
                     std::to_string(spec.width) + "x" + std::to_string(spec.height),
@@ -202,8 +290,8 @@ SlicePixels ReadSlice(const std::string& file, const SliceInfo& want,
 
 }  // namespace
 
-Volume ImportSlices(const std::string& source, int bits) {
-  const std::vector<std::string> files = SliceFiles(source);
+Volume ImportSlices(const std::string& source, int bits, bool allow_gaps) {
+  const std::vector<std::string> files = SliceFiles(source, allow_gaps);
   const SliceInfo info = Probe(files[0]);
   const SampleType type = TypeOf(files[0], info);
   const uint64_t nx = static_cast<uint64_t>(std::max(info.width, 0));

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "host/atomic_file.h"
 #include "host/error.h"
 
 namespace vrc::host::import_util {
@@ -103,6 +104,8 @@ std::string ReadPrefix(const std::string& path, size_t max) {
   if (std::filesystem::is_directory(path, ec)) {
     throw FileError(path, "open", "", "is a folder, not a file");
   }
+  if (std::filesystem::exists(path, ec)) CheckRegularInput(path);  // a FIFO would block
+  NoteInputFile(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw FileError(path, "open", "", std::strerror(errno));
   // Allocate for what is there (most headers are small), not for `max`.

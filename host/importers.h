@@ -99,7 +99,10 @@ Volume ImportDat(const std::string& path, int bits = 0);    // Inviwo .dat
 // A folder of .png/.tif/.tiff files (in natural name order) or a printf-style
 // pattern such as "slice%03d.png" (indices from 0 or 1 until one is missing).
 // Image row r becomes y = r, slice k becomes z = k.
-Volume ImportSlices(const std::string& folder_or_pattern, int bits = 0);
+// A %d pattern whose indices have a gap is refused naming the first missing
+// one, unless `allow_gaps` (then the slices found are stacked in order).
+Volume ImportSlices(const std::string& folder_or_pattern, int bits = 0,
+                    bool allow_gaps = false);
 
 // Parses an "X,Y,Z" option value into three dims, each 1 .. kMaxDim and their
 // product within kMaxVoxels; throws Error naming `option` otherwise.
@@ -107,7 +110,7 @@ std::array<uint64_t, 3> ParseDims(const std::string& text,
                                   const std::string& option);
 
 // Chooses the reader by extension (or a folder / pattern for slices).
-Volume ImportFile(const std::string& path, int bits = 0);
+Volume ImportFile(const std::string& path, int bits = 0, bool allow_gaps = false);
 // True if ImportFile knows the extension (used by `vrc info`).
 bool IsImportable(const std::string& path);
 

@@ -28,6 +28,7 @@
 #include "host/error.h"
 #include "host/geometry.h"
 #include "host/histogram.h"
+#include "host/http_front.h"
 #include "host/image.h"
 #include "host/map_table.h"
 #include "host/plot.h"
@@ -294,20 +295,6 @@ json ParseBody(const httplib::Request& req) {
   }
 }
 
-bool IsLoopbackHost(const std::string& h) {
-  return h == "localhost" || h == "::1" || h.rfind("127.", 0) == 0;
-}
-
-// The host name of a Host header ("localhost:8180", "[::1]:80").
-std::string HostName(const std::string& header) {
-  if (!header.empty() && header[0] == '[') {
-    const size_t e = header.find(']');
-    return e == std::string::npos ? header : header.substr(1, e - 1);
-  }
-  const size_t c = header.find(':');
-  return c == std::string::npos ? header : header.substr(0, c);
-}
-
 bool HasExtension(const std::string& path, const std::string& ext) {
   return path.size() > ext.size() &&
          path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
@@ -471,7 +458,8 @@ struct ViewRequest {
 struct Server::Impl {
   ServerOptions opt;
   fs::path root;
-  httplib::Server http;
+  http::FrontServer front;  // the HTTP library behind vrc's own read layer
+  httplib::Server& http = front;
   std::string temp_dir;
   std::atomic<int> bound_port{0};
 
@@ -1211,36 +1199,30 @@ struct Server::Impl {
   }
 
   void Routes() {
-    const bool loopback = IsLoopbackHost(opt.host);
     http.set_payload_max_length(opt.max_body_bytes);
-    http.set_read_timeout(5, 0);
-    http.set_write_timeout(10, 0);
-    http.set_keep_alive_max_count(100);
-    http.set_keep_alive_timeout(2);
-    const int threads = opt.http_threads;
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    // Connections, deadlines and workers are http_front.cc's (issue 14).
     if (!opt.quiet) {
       http.set_logger([](const httplib::Request& req, const httplib::Response& res) {
         std::fprintf(stderr, "vrc serve: %s %s %d\n", Shown(req.method).c_str(),
                      Shown(req.path).c_str(), res.status);
       });
     }
-    http.set_pre_routing_handler([loopback](const httplib::Request& req,
-                                            httplib::Response& res) {
-      // A page on another site must not reach this one through a name that
-      // resolves to 127.0.0.1 (DNS rebinding), nor post to it as a form.
-      if (loopback) {
-        const std::string host = HostName(req.get_header_value("Host"));
-        if (!IsLoopbackHost(host)) {
-          SendJson(res, {{"error", "Host header '" + Shown(host) +
-                                       "' refused: vrc serve answers to localhost only"}},
-                   403);
-          return httplib::Server::HandlerResponse::Handled;
-        }
+    // Host, token and unknown methods are checked before this (http_front.cc).
+    http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+      const std::string want = http::RouteMethod(req.path);
+      if (!want.empty() && req.method != want && !(want == "GET" && req.method == "HEAD")) {
+        res.set_header("Allow", want);
+        SendJson(res, {{"error", "method " + Shown(req.method) + " not allowed on " +
+                                     req.path + "; use " + want}},
+                 405);
+        return httplib::Server::HandlerResponse::Handled;
       }
-      if (req.method == "POST" &&
-          req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
-        SendJson(res, {{"error", "POST bodies must be application/json"}}, 415);
+      // A form on another site cannot send this type without a preflight.
+      if (req.method == "POST" && req.get_header_value("Content-Type") != "application/json") {
+        SendJson(res, {{"error", "POST bodies must be sent as Content-Type "
+                                 "application/json, not '" +
+                                     Shown(req.get_header_value("Content-Type")) + "'"}},
+                 415);
         return httplib::Server::HandlerResponse::Handled;
       }
       res.set_header("X-Content-Type-Options", "nosniff");
@@ -1508,21 +1490,29 @@ int Server::Bind() {
   if (o.port < 0 || o.port > 65535) {
     throw Error("--port " + std::to_string(o.port) + ": must be 0 .. 65535");
   }
-  int port = o.port;
-  if (port == 0) {
-    port = impl_->http.bind_to_any_port(o.host);
-    if (port <= 0) throw Error("--host '" + o.host + "': cannot bind any port");
-  } else if (!impl_->http.bind_to_port(o.host, port)) {
-    throw Error("--port " + std::to_string(port) + " on --host '" + o.host +
-                "': cannot bind (in use, or not an address of this machine)");
+  std::string why;
+  const int port = impl_->front.BindFront(o.host, o.port, &why);
+  if (port <= 0) {
+    throw Error("--port " + std::to_string(o.port) + " on --host '" + o.host +
+                "': cannot bind (" + why + ")");
   }
   impl_->bound_port = port;
   return port;
 }
 
-void Server::Listen() { impl_->http.listen_after_bind(); }
+void Server::Listen() {
+  const ServerOptions& o = impl_->opt;
+  http::FrontOptions f;
+  f.limits.max_body_bytes = o.max_body_bytes;
+  f.access.allowed_hosts = o.allowed_hosts;
+  f.access.token = o.token;
+  f.workers = o.http_threads;
+  f.max_connections = o.max_connections;
+  f.request_deadline_ms = o.request_deadline_ms;
+  impl_->front.ServeFront(f);
+}
 
-void Server::Stop() { impl_->http.stop(); }
+void Server::Stop() { impl_->front.StopFront(); }
 
 int Server::port() const { return impl_->bound_port; }
 

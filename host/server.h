@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace vrc::host {
 
@@ -21,6 +22,13 @@ struct ServerOptions {
   int max_running_jobs = 3;      // more at once get 429
   int max_kept_jobs = 32;        // finished jobs kept for their results
   int http_threads = 8;          // worker threads of the HTTP server
+  // Who may connect (issue 14). Without a token, the Host header must name a
+  // loopback address, localhost or one of `allowed_hosts`, with the port;
+  // with one, any Host is answered but every request must carry the token.
+  std::vector<std::string> allowed_hosts;
+  std::string token;
+  int max_connections = 128;          // held at once; more get 503 at once
+  int request_deadline_ms = 10000;    // to send a whole request
   int max_cached_volumes = 2;    // loaded volumes kept in memory
   int max_listed_files = 2000;   // entries of /api/files
   // Worker threads of one software render (0: all cores). Kept at 1 so that

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -130,23 +131,16 @@ void SaveVdt(const Volume& v, const std::string& path) {
   Put<uint64_t>(h + 88, v.size() * 2);
 
   AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError(path, "save", "", std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(h), kVdtHeaderSize);
-    out.write(reinterpret_cast<const char*>(v.data()),
-              static_cast<std::streamsize>(v.size() * 2));
-    out.flush();
-    if (!out) throw FileError(path, "save", "", "write failed");
-  }
+  file.Write(h, kVdtHeaderSize);
+  file.Write(v.data(), v.size() * 2);
   file.Commit();
 }
 
 Volume LoadVdt(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw FileError(path, "open", "", "no such file");
-  }
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "open", "", "no such file");
+  CheckRegularInput(path);
+  NoteInputFile(path);
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
   if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
@@ -201,7 +195,15 @@ Volume LoadVdt(const std::string& path) {
   v.spacing = spacing;
   char type[8] = {};
   std::memcpy(type, h + 44, 7);
-  v.provenance.source_type = type;
+  // Shown by vrc info and the viewer: bytes that are not printable ASCII
+  // reach them escaped, never raw.
+  std::string shown;
+  for (unsigned char c : std::string(type)) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    shown += c >= 0x20 && c < 0x7f && c != '\\' ? std::string(1, c) : std::string(hex);
+  }
+  v.provenance.source_type = shown;
   v.provenance.offset = Get<int64_t>(h + 52);
   v.provenance.rescaled = (Get<uint32_t>(h + 60) & 1) != 0;
   v.provenance.source_min = Get<double>(h + 64);

@@ -35,6 +35,9 @@ vrc_test(image_tests SOURCES host/image_test.cc LIBS vrc_host PkgConfig::OIIO)
 vrc_test(io_tests SOURCES host/generate_test.cc host/import_test.cc
          LIBS vrc_host PkgConfig::OIIO
          LABELS io)  # a label: with none, gtest_discover_tests drops ENVIRONMENT
+# Issue 14: safe saves, bounded allocations, checked options (the command).
+vrc_test(hostile_tests SOURCES host/hostile_cli_test.cc LIBS vrc_host PkgConfig::OIIO
+         LABELS io)
 vrc_test(io_data_tests SOURCES host/import_data_test.cc LIBS vrc_host LABELS data)
 # A short libFuzzer run of every file parser (`make fuzz` runs them longer).
 add_test(NAME fuzz_parsers_short COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 10)
@@ -64,6 +67,8 @@ vrc_test(perf_data_tests SOURCES host/skip_data_test.cc LIBS vrc_host LABELS dat
 include(${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved.cmake)
 # `vrc serve` (issue 8): its JSON API, and the page in headless Chromium.
 vrc_test(web_tests SOURCES web/server_test.cc LIBS vrc_server)
+# Issue 14: the Host check, tokens, slow and chunked clients.
+vrc_test(web_guard_tests SOURCES web/http_guard_test.cc LIBS vrc_server)
 add_test(NAME web_browser
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/run_browser_test.sh
                  $<TARGET_FILE:vrc> ${CMAKE_CURRENT_BINARY_DIR}/web_browser)

@@ -81,7 +81,8 @@ void Run(const AnalyzeArgs& a) {
     j["map"] = a.map;
     j["dir"] = o.dir.Name();
     j["finish"] = a.finish;
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
                 a.volume.c_str(), a.map.c_str(), o.dir.Name().c_str(), a.finish.c_str());

@@ -67,7 +67,8 @@ void Run(const HistogramArgs& a) {
     for (const host::HistogramBin& b : h.bins) {
       j["bins"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"count", b.count}});
     }
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return;
   }
   if (!a.output.empty()) return;

@@ -25,6 +25,7 @@ struct RawArgs {
 struct ImportArgs {
   std::string file, output;
   int bits = 0;
+  bool allow_gaps = false;
 };
 
 // FILE.ext -> FILE.vdt in the current folder (.nii.gz loses both parts; a
@@ -74,6 +75,8 @@ void RegisterImport(CLI::App& app) {
                   "the .vdt to write (default: FILE's name with .vdt, here)");
   imp->add_option("--bits", args->bits,
                   "store at this resolution (8..16); values must fit");
+  imp->add_flag("--allow-gaps", args->allow_gaps,
+                "a %d slice pattern may skip indices (refused otherwise)");
   imp->require_subcommand(0, 1);
 
   auto* raw = imp->add_subcommand("raw", "headerless samples, x fastest");
@@ -120,7 +123,7 @@ void RegisterImport(CLI::App& app) {
     if (args->bits != 0) host::Volume::CheckBits(args->bits, "--bits");
     const std::string out =
         args->output.empty() ? DefaultOutput(args->file) : args->output;
-    Save(host::ImportFile(args->file, args->bits), out);
+    Save(host::ImportFile(args->file, args->bits, args->allow_gaps), out);
   });
 }
 

@@ -65,7 +65,8 @@ void RegisterInfo(CLI::App& app) {
                          {"source_min", p.source_min},
                          {"source_max", p.source_max}};
       j["stored"] = StoredAs(v);
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       return;
     }
     std::printf("file:    %s\n", file->c_str());

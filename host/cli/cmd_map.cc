@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "host/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/error.h"
 #include "host/map_table.h"
@@ -169,6 +170,7 @@ void RunEdit(const MapArgs& a) {
     host::SetCurve(m, c,
                    host::ParseControlPoints(a.points, c, m.bits(), "--points"));
   }
+  host::EnableInputGuard(false);  // replacing the input is what edit does
   host::SaveVmt(m, a.output.empty() ? a.input : a.output);
 }
 

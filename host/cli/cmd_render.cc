@@ -1,4 +1,5 @@
 // vrc render: one view of a volume through a map table, by any engine.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -35,6 +36,7 @@ struct RenderArgs {
   int bits = 0;
   int threads = 0;
   double scale = 1, ert_threshold = 0;
+  long long max_pixels = 16LL << 20;  // the viewer's cap too
   bool no_skip = false, json = false, strict = false;
 };
 
@@ -55,6 +57,25 @@ std::array<double, 3> ParseTriple(const std::string& s, const std::string& optio
   return v;
 }
 
+// The render's and the picture's sizes against --max-pixels, before any
+// memory is taken for them.
+void CheckPixels(const host::Volume& vol, const host::RenderParams& p,
+                 const host::DisplayOptions& d, long long max_pixels) {
+  const host::BBox box = p.bbox.empty() ? host::BBox::Whole(vol) : p.bbox;
+  const host::RayGeometry g(vol, p.dir, box);
+  const double render_px = static_cast<double>(g.width) * g.height;
+  const double out_px = std::ceil(g.width * d.scale) * std::ceil(g.height * d.scale);
+  if (render_px > static_cast<double>(max_pixels) || out_px > static_cast<double>(max_pixels)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "--max-pixels %lld: the render is %u x %u and the picture %.0f x %.0f "
+                  "(--scale %g); raise --max-pixels or lower --scale",
+                  max_pixels, g.width, g.height, std::ceil(g.width * d.scale),
+                  std::ceil(g.height * d.scale), d.scale);
+    throw Error(buf);
+  }
+}
+
 int Run(const RenderArgs& a) {
   // Everything that can be checked without loading is checked first.
   host::RenderParams p;
@@ -63,7 +84,7 @@ int Run(const RenderArgs& a) {
   p.skip = !a.no_skip;
   p.threads = a.threads;
   p.ert_threshold = a.ert_threshold;
-  if (a.ert_threshold < 0 || a.ert_threshold > 1) {
+  if (!(a.ert_threshold >= 0 && a.ert_threshold <= 1)) {
     throw Error("--ert-threshold " + std::to_string(a.ert_threshold) +
                 ": must be in 0 .. 1");
   }
@@ -158,10 +179,15 @@ int Run(const RenderArgs& a) {
     if (std::sscanf(a.center.c_str(), "%lf,%lf%c", &cx, &cy, &extra) != 2) {
       throw Error("--center '" + a.center + "': expected CX,CY");
     }
+    if (!(std::fabs(cx) <= 1e6 && std::fabs(cy) <= 1e6)) {
+      throw Error("--center '" + a.center + "': each value must be in -1e6 .. 1e6");
+    }
     d.has_center = true;
     d.center_x = cx;
     d.center_y = cy;
   }
+
+  CheckPixels(vol, p, d, a.max_pixels);
 
   std::unique_ptr<host::Renderer> engine;
   std::string engine_name = a.engine;
@@ -245,7 +271,8 @@ int Run(const RenderArgs& a) {
     }
     if (r.engine == "systemc") j["board"] = a.board;
     if (r.engine == "rtl") j["core"] = a.core;
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }
   return 0;
 }
@@ -286,6 +313,8 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--seed", args->seed, "rtl engine: seed of the random --inject-fault");
   c->add_flag("--strict", args->strict, "rtl engine: refuse instead of falling back");
   c->add_option("--scale", args->scale, "display scale (default 1)");
+  c->add_option("--max-pixels", args->max_pixels,
+                "refuse a render or picture above this many pixels (default 16777216)");
   c->add_option("--filter", args->filter, "scaling filter: nearest or bilinear");
   c->add_option("--center", args->center, "render pixel CX,CY shown at the image centre");
   c->add_option("--background", args->background, "background colour R,G,B (0..255)");

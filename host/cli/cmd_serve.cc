@@ -3,12 +3,16 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "host/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/error.h"
+#include "host/http_guard.h"
 #include "host/server.h"
 
 namespace vrc::cli {
@@ -20,12 +24,38 @@ struct ServeArgs {
   bool allow_remote = false;
 };
 
-bool IsLoopback(const std::string& h) {
-  return h == "localhost" || h == "::1" || h.rfind("127.", 0) == 0;
+// 128 random bits, hex.
+std::string NewToken() {
+  std::ifstream r("/dev/urandom", std::ios::binary);
+  unsigned char b[16] = {};
+  if (!r.read(reinterpret_cast<char*>(b), sizeof b)) {
+    throw host::Error("--allow-remote: cannot read /dev/urandom for the access token");
+  }
+  std::string t;
+  char hex[3];
+  for (unsigned char c : b) {
+    std::snprintf(hex, sizeof hex, "%02x", c);
+    t += hex;
+  }
+  return t;
+}
+
+void CheckAllowedHosts(const std::vector<std::string>& hosts) {
+  for (const std::string& h : hosts) {
+    const bool ok = !h.empty() && h.size() <= 253 &&
+                    h.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                        "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") ==
+                        std::string::npos;
+    if (!ok) {
+      throw host::Error("--allowed-host '" + host::http::Escaped(h) +
+                        "': expected a host name or IPv4 address, without a port");
+    }
+  }
 }
 
 int Run(ServeArgs& a) {
   host::ServerOptions& o = a.options;
+  host::EnableInputGuard(false);  // the viewer saves maps over maps it read
   if (o.port < 0 || o.port > 65535) {
     throw host::Error("--port " + std::to_string(o.port) + ": must be 0 .. 65535");
   }
@@ -33,7 +63,8 @@ int Run(ServeArgs& a) {
     throw host::Error("--max-jobs " + std::to_string(o.max_running_jobs) +
                       ": must be 1 .. 64");
   }
-  if (!IsLoopback(o.host) && !a.allow_remote) {
+  CheckAllowedHosts(o.allowed_hosts);
+  if (!host::http::IsLoopbackName(o.host) && !a.allow_remote) {
     throw host::Error("--host '" + o.host +
                       "': not a loopback address; add --allow-remote to serve other "
                       "machines (anyone who reaches it can read every volume under "
@@ -51,12 +82,25 @@ int Run(ServeArgs& a) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
+  // Other machines: either the Host names they use are listed, or (with
+  // none listed, so that no Host can be checked) every request needs a token.
+  if (a.allow_remote && o.allowed_hosts.empty()) o.token = NewToken();
   host::Server server(o);
   const int port = server.Bind();
   const std::string shown_host = o.host.find(':') != std::string::npos
                                      ? "[" + o.host + "]" : o.host;
-  std::printf("vrc serve: http://%s:%d/ (root %s; Ctrl-C stops)\n", shown_host.c_str(),
-              port, o.root.c_str());
+  std::printf("vrc serve: http://%s:%d/%s (root %s; Ctrl-C stops)\n", shown_host.c_str(),
+              port, o.token.empty() ? "" : ("?token=" + o.token).c_str(), o.root.c_str());
+  if (a.allow_remote) {
+    std::string names;
+    for (const std::string& h : o.allowed_hosts) names += (names.empty() ? "" : ", ") + h;
+    std::printf(o.token.empty()
+                    ? "vrc serve: --allow-remote: other machines may connect as %s; anyone "
+                      "who reaches it can read every volume under --root\n"
+                    : "vrc serve: --allow-remote: other machines may connect with the "
+                      "token%s (in the address above once, or as header X-Vrc-Token)\n",
+                names.c_str());
+  }
   std::fflush(stdout);
   std::thread stopper([&server, signals]() {
     int sig = 0;
@@ -83,7 +127,11 @@ void RegisterServe(CLI::App& app) {
   c->add_option("--host", args->options.host,
                 "address to listen on (default 127.0.0.1, this machine only)");
   c->add_flag("--allow-remote", args->allow_remote,
-              "allow a --host that other machines can reach");
+              "allow a --host that other machines can reach; needs --allowed-host, "
+              "or else every request needs the token printed at start");
+  c->add_option("--allowed-host", args->options.allowed_hosts,
+                "a host name (besides localhost and loopback addresses) that "
+                "requests may name in their Host header; repeatable");
   c->add_option("--max-jobs", args->options.max_running_jobs,
                 "renders and analyses running at once (default 3)");
   c->add_flag("--quiet", args->options.quiet, "no request log on stderr");

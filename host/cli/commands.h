@@ -17,6 +17,9 @@ void RegisterCompare(CLI::App& app);   // compare
 void RegisterAnalyze(CLI::App& app);   // analyze
 void RegisterBench(CLI::App& app);     // bench
 void RegisterServe(CLI::App& app);     // serve
+// Checks every INT, UINT and FLOAT option of `app` and its subcommands for
+// wrapping, NaN and infinity, and the ranges of option_guard.cc's table.
+void GuardNumericOptions(CLI::App& app);
 
 }  // namespace vrc::cli
 

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "host/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/error.h"
 
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterAnalyze(app);
   vrc::cli::RegisterBench(app);
   vrc::cli::RegisterServe(app);
+  vrc::cli::GuardNumericOptions(app);
+  // A save whose target is one of the command's own inputs is refused.
+  vrc::host::EnableInputGuard(true);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

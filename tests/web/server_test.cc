@@ -547,7 +547,7 @@ TEST_F(ServerTest, RefusesOtherHostNames) {
   auto r = Client().Get("/api/info", h);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 403);
-  EXPECT_NE(r->body.find("localhost only"), std::string::npos);
+  EXPECT_NE(r->body.find("refused"), std::string::npos);
   httplib::Headers ok = {{"Host", "localhost:" + std::to_string(port_)}};
   auto r2 = Client().Get("/api/info", ok);
   ASSERT_TRUE(r2);
