@@ -79,6 +79,16 @@ std::string Extension(const std::string& path) {
 
 constexpr size_t kErrorSize = 512;
 
+// OpenImageIO's messages, some of several lines, as one.
+std::string OneLine(const char* message) {
+  std::string s = message;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\n' || s[i] == '\r') s.replace(i, 1, i + 1 < s.size() ? "; " : "");
+  }
+  while (!s.empty() && (s.back() == ' ' || s.back() == ';')) s.pop_back();
+  return s;
+}
+
 // libpng and libtiff print some errors and warnings straight to stderr from
 // inside OpenImageIO; the same error comes back through the module as one
 // message naming the file, so those lines are dropped. stderr is pointed at
@@ -158,7 +168,7 @@ void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channel
     if (!m.write(path.c_str(), out.temp_path().c_str(), static_cast<int>(w),
                  static_cast<int>(h), channels, static_cast<int>(mem), pixels,
                  static_cast<int>(file), err, sizeof err)) {
-      throw FileError(path, "save", "", err);
+      throw FileError(path, "save", "", OneLine(err));
     }
   }
   out.Commit();
@@ -174,7 +184,7 @@ ImageFileReader::ImageFileReader(const std::string& path)
     QuietStderr quiet;
     handle_ = module_->open(path.c_str(), &info, err, sizeof err);
   }
-  if (handle_ == nullptr) throw FileError(path, "open", "", err);
+  if (handle_ == nullptr) throw FileError(path, "open", "", OneLine(err));
   info_.width = info.width;
   info_.height = info.height;
   info_.channels = info.channels;
@@ -202,7 +212,7 @@ void ImageFileReader::Read(int channels, PixelType as, void* out) {
     ok = module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err) != 0;
   }
   if (!ok) {
-    throw FileError(path_, "read", "", err);
+    throw FileError(path_, "read", "", OneLine(err));
   }
 }
 

@@ -124,7 +124,11 @@ Volume ImportMeta(const std::string& path, int bits) {
   for (const char* key : {"ElementSpacing", "ElementSize"}) {
     if (const std::string* s = field(key)) {
       float sp[3];
-      if (ParseSpacing(SplitWords(*s), sp)) layout.spacing = {sp[0], sp[1], sp[2]};
+      if (!ParseSpacing(SplitWords(*s), sp)) {
+        throw FileError(path, key, Quote(*s),
+                        "expected three positive finite numbers (at most 1e30)");
+      }
+      layout.spacing = {sp[0], sp[1], sp[2]};
       break;
     }
   }

@@ -115,11 +115,13 @@ Volume ImportVvd(const std::string& path, int bits) {
   if (sp != std::string::npos) {
     const std::string value = Tag(xml.substr(sp), "value");
     float s[3];
-    if (ParseSpacing({Attribute(value, "x"), Attribute(value, "y"),
-                      Attribute(value, "z")},
-                     s)) {
-      layout.spacing = {s[0], s[1], s[2]};
+    if (!ParseSpacing({Attribute(value, "x"), Attribute(value, "y"),
+                       Attribute(value, "z")},
+                      s)) {
+      throw FileError(path, "Spacing", Quote(value),
+                      "expected x, y and z as positive finite numbers (at most 1e30)");
     }
+    layout.spacing = {s[0], s[1], s[2]};
   }
   layout.bits = bits;
   const std::string data = Beside(path, file);

@@ -1,6 +1,8 @@
 // Writes the fuzzers' seed corpora: one small valid file of each header case
 // a parser knows, so that mutation starts from the interesting paths.
 // Usage: make_seeds OUT_DIR (creates OUT_DIR/<fuzzer>/seed_N).
+#include <zlib.h>
+
 #include <filesystem>
 #include <random>
 #include <string>
@@ -28,6 +30,35 @@ std::vector<double> Ramp(size_t n, double scale = 1) {
   std::vector<double> v(n);
   for (size_t i = 0; i < n; ++i) v[i] = static_cast<double>(i % 200) * scale;
   return v;
+}
+
+std::string PngChunk(const char* type, const std::string& data) {
+  std::string c;
+  for (int s = 24; s >= 0; s -= 8) c += static_cast<char>(data.size() >> s);
+  const std::string body = std::string(type) + data;
+  const uint32_t crc = static_cast<uint32_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+  c += body;
+  for (int s = 24; s >= 0; s -= 8) c += static_cast<char>(crc >> s);
+  return c;
+}
+
+// A w x h 8-bit gray PNG of one value.
+std::string Png(uint32_t w, uint32_t h, unsigned char value) {
+  std::string ihdr;
+  for (uint32_t v : {w, h}) {
+    for (int s = 24; s >= 0; s -= 8) ihdr += static_cast<char>(v >> s);
+  }
+  ihdr += std::string("\x08\x00\x00\x00\x00", 5);
+  std::string raw;
+  for (uint32_t y = 0; y < h; ++y) raw += '\0' + std::string(w, static_cast<char>(value));
+  uLongf n = compressBound(raw.size());
+  std::string z(n, '\0');
+  compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(raw.data()),
+           raw.size());
+  z.resize(n);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + PngChunk("IHDR", ihdr) + PngChunk("IDAT", z) +
+         PngChunk("IEND", "");
 }
 
 }  // namespace
@@ -99,5 +130,23 @@ int main(int argc, char** argv) {
     Seed("vdt", std::string(std::istreambuf_iterator<char>(std::ifstream(vdt, std::ios::binary).rdbuf()), {}));
     std::filesystem::remove(vdt);
   }
+  // The viewer's requests: the split size in the first byte.
+  const std::string host = "Host: 127.0.0.1:8180\r\n";
+  Seed("http", "\x05GET /api/info HTTP/1.1\r\n" + host + "\r\n");
+  Seed("http", "\x01POST /api/map HTTP/1.1\r\n" + host +
+                   "Content-Type: application/json\r\nContent-Length: 11\r\n\r\n{\"bits\": 8}");
+  Seed("http", "\x07POST /api/render HTTP/1.1\r\n" + host +
+                   "Transfer-Encoding: chunked\r\nExpect: 100-continue\r\n\r\n"
+                   "4;x=y\r\n{\"a\"\r\n3\r\n: 1\r\n1\r\n}\r\n0\r\nT: 1\r\n\r\n");
+  Seed("http", "\x83GET /?token=0123456789abcdef&x=1 HTTP/1.1\r\nHost: box:8180\r\n\r\n");
+  Seed("http", "\x80GET / HTTP/1.1\r\nHost: box:8180\r\nCookie: a=b; vrc_token=0123456789abcdef\r\n\r\n");
+  Seed("http", "\x02OPTIONS /api/render HTTP/1.0\r\n\r\n");
+  // Slice stacks: flags, gap mask, then the files cut in equal parts.
+  const std::string a = Png(4, 3, 10), b = Png(4, 3, 200);
+  Seed("slices", std::string("\x05\x00", 2) + a + b);          // pattern, two slices
+  Seed("slices", std::string("\x04\x00", 2) + a + b);          // folder
+  Seed("slices", std::string("\x09\x04", 2) + a + b + a);      // a gap
+  Seed("slices", std::string("\x0b\x04", 2) + a + b + a);      // a gap, allowed
+  Seed("slices", std::string("\x05\x01", 2) + a + Png(5, 3, 1)); // differing sizes
   return 0;
 }

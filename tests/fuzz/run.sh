@@ -7,6 +7,9 @@
 #
 # Output in $VRC_FUZZ_DIR (default build/fuzz): binaries, corpus/<name> (grows
 # from run to run), crashes/<name>-* (reproduce with: build/fuzz/fuzz_<name> FILE).
+# Each run prints libFuzzer's seed ("fuzz_<name>: seed N"); FUZZ_SEED=N replays
+# the same mutations. fuzz_http is the viewer's request reader; fuzz_slices the
+# slice-stack reader through the OpenImageIO module, built here uninstrumented.
 set -euo pipefail
 
 duration=${1:-60}
@@ -15,7 +18,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${VRC_FUZZ_DIR:-$root/build/fuzz}
 cxx=${VRC_FUZZ_CXX:-clang++}
 fuzzers=("$@")
-if [ ${#fuzzers[@]} -eq 0 ]; then fuzzers=(nrrd meta nifti vvd dat raw vdt); fi
+if [ ${#fuzzers[@]} -eq 0 ]; then fuzzers=(nrrd meta nifti vvd dat raw vdt http slices); fi
 
 if ! command -v "$cxx" >/dev/null; then
   echo "fuzz: $cxx not found; install clang and libclang-rt-14-dev (scripts/install-deps.sh)" >&2
@@ -26,7 +29,7 @@ mkdir -p "$out/obj" "$out/seeds" "$out/corpus" "$out/crashes"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -Wall -Wextra -Werror"
 host_srcs=(volume atomic_file import_decode import_util import_nrrd import_meta
-           import_nifti import_raw)
+           import_nifti import_raw import_slices image_io image_png http_guard)
 
 # Rebuilds an object when its source or any host header is newer.
 newest_header=$(ls -t "$root"/host/*.h | head -1)
@@ -39,6 +42,17 @@ for s in "${host_srcs[@]}"; do
   fi
   objs+=("$o")
 done
+
+# The OpenImageIO module that image_io.cc dlopen()s, beside the fuzzers.
+module="$out/libvrc_image_oiio.so"
+if [ ! -f "$module" ] || [ "$root/host/image_oiio.cc" -nt "$module" ]; then
+  echo "fuzz: building the OpenImageIO module" >&2
+  $cxx -std=c++17 -O1 -fPIC -shared -I"$root" "$root/host/image_oiio.cc" \
+    $(pkg-config --cflags --libs OpenImageIO) -o "$module"
+fi
+# OpenImageIO keeps caches for the life of the process; leaks are ours only.
+printf 'leak:libOpenImageIO\nleak:libvrc_image_oiio\nleak:libtiff\nleak:libpng\n' \
+  >"$out/lsan.supp"
 
 # Seeds, from a generator built without instrumentation.
 $cxx $cflags -O0 "$root/tests/fuzz/make_seeds.cc" "$root/host/volume.cc" \
@@ -54,27 +68,36 @@ for f in "${fuzzers[@]}"; do
   if [ ! -f "$bin" ] || [ "$src" -nt "$bin" ] || [ "$root/tests/fuzz/fuzz_util.h" -nt "$bin" ] ||
      [ -n "$(find "$out/obj" -newer "$bin" -name '*.o' | head -1)" ]; then
     echo "fuzz: linking fuzz_$f" >&2
-    $cxx $cflags $san -fsanitize=fuzzer "$src" "${objs[@]}" -lz -o "$bin"
+    $cxx $cflags $san -fsanitize=fuzzer "$src" "${objs[@]}" -lz -lpng -ldl -o "$bin"
   fi
   mkdir -p "$out/corpus/$f"
   log="$out/fuzz_$f.log"
   echo "fuzz: running fuzz_$f for ${duration}s" >&2
   set +e
-  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  # Leaks inside OpenImageIO (uninstrumented) need the slow unwinder to be
+  # traced back to it, and so to its suppression.
+  asan_extra=""
+  if [ "$f" = slices ]; then asan_extra=":fast_unwind_on_malloc=0"; fi
+  seed_arg=()
+  if [ -n "${FUZZ_SEED:-}" ]; then seed_arg=(-seed="$FUZZ_SEED"); fi
+  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0$asan_extra \
+  LSAN_OPTIONS=suppressions="$out/lsan.supp":print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$bin" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
+    "$bin" "${seed_arg[@]}" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
       -print_final_stats=1 -artifact_prefix="$out/crashes/$f-" \
       "$out/corpus/$f" "$out/seeds/$f" >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
+  seed=$(grep -o 'Seed: [0-9]*' "$log" | head -1 | grep -o '[0-9]*' || echo "?")
+  echo "fuzz_$f: seed $seed (replay with FUZZ_SEED=$seed)" >&2
   if [ $rc -ne 0 ]; then
     status=1
     summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs; see $log and $out/crashes/")
     grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal|uncaught' "$log" >&2 || true
   else
-    summary+=("fuzz_$f: ok, $execs runs, coverage $cov")
+    summary+=("fuzz_$f: ok, $execs runs, coverage $cov, seed $seed")
   fi
 done
 printf '%s\n' "${summary[@]}"

@@ -356,6 +356,39 @@ TEST(Options, ASliceStackWithAGapIsRefusedNamingTheIndex) {
   EXPECT_EQ(host::LoadVdt(t.File("v.vdt")).nz(), 5u);
 }
 
+TEST(Options, NonFiniteSpacingsInHeadersAreRefused) {
+  TempDir t;
+  Write(t.File("x.raw"), std::string(8, '\x05'));
+  const std::string mhd = "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+                          "ElementSpacing = ";
+  for (const char* sp : {"nan 1 1", "1 inf 1", "1 1 -inf", "1e39 1 1"}) {
+    Write(t.File("s.mhd"), mhd + sp + "\nElementDataFile = x.raw\n");
+    const CliResult r = RunVrc("import " + t.File("s.mhd") + " -o " + t.File("o.vdt"), t.path());
+    EXPECT_NE(r.code, 0) << sp;
+    EXPECT_TRUE(r.OneLineError()) << r.err;
+    EXPECT_NE(r.err.find("ElementSpacing \"" + std::string(sp) + "\""), std::string::npos)
+        << r.err;
+  }
+  Write(t.File("s.vvd"), "<VoreenData><RawData filename=\"x.raw\" format=\"uint8\" x=\"2\" "
+                         "y=\"2\" z=\"2\"/><MetaItem name=\"Spacing\"><value x=\"nan\" "
+                         "y=\"1\" z=\"1\"/></MetaItem></VoreenData>");
+  const CliResult v = RunVrc("import " + t.File("s.vvd") + " -o " + t.File("o.vdt"), t.path());
+  EXPECT_NE(v.code, 0);
+  EXPECT_NE(v.err.find("Spacing"), std::string::npos) << v.err;
+  EXPECT_FALSE(fs::exists(t.File("o.vdt")));
+}
+
+TEST(Allocation, ImageLibraryErrorsAreOneLineNamingTheFile) {
+  TempDir t;
+  fs::create_directory(t.File("s"));
+  Write(t.File("s/a.png"), TinyPng(64, 64).substr(0, 40));  // cut inside IHDR's CRC
+  const CliResult r = RunVrc("import " + t.File("s") + " -o " + t.File("v.vdt"), t.path());
+  EXPECT_NE(r.code, 0);
+  EXPECT_TRUE(r.OneLineError()) << r.err;
+  EXPECT_EQ(r.err.find("libpng"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a.png"), std::string::npos) << r.err;
+}
+
 TEST(Options, StringsFromFilesAreShownEscaped) {
   TempDir t;
   std::mt19937 rng(5);
