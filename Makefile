@@ -10,7 +10,8 @@
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
 #   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
-#   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
+#   make fuzz       the parsers, the viewer's request reader and the slice-stack
+#                   reader under libFuzzer, FUZZ_SECONDS each (FUZZ_SEED=N replays)
 #   make board      the SystemC/TLM board: the 1998 board against the improved one
 #   make clean
 

@@ -173,12 +173,15 @@ RequestReader::State RequestReader::ParseHead() {
     if (!ValidValue(value)) return Fail(400, "control character in a header");
     req_.headers.emplace_back(Lower(h.substr(0, colon)), std::string(value));
   }
+  return Framing();
+}
+
+RequestReader::State RequestReader::Framing() {
   int hosts = 0;
   req_.Header("host", &hosts);
   if (hosts != 1 && req_.version == "HTTP/1.1") {
     return Fail(400, hosts == 0 ? "no Host header" : "more than one Host header");
   }
-  // The framing of the body.
   int lengths = 0, encodings = 0;
   const std::string length = req_.Header("content-length", &lengths);
   const std::string encoding = Lower(req_.Header("transfer-encoding", &encodings));

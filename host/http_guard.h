@@ -53,6 +53,7 @@ class RequestReader {
   enum class Phase { kHead, kBody, kChunkSize, kChunkData, kChunkEnd, kTrailer };
   State Fail(int status, const std::string& why);
   State ParseHead();
+  State Framing();  // Host and the body's framing, once the headers are read
   State BodyBytes(const char*& p, const char* end);
   State ChunkLine(std::string_view line);
 

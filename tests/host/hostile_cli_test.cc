@@ -3,13 +3,17 @@
 // that leave nothing behind when interrupted, stale temporaries swept,
 // allocations checked before they are made, FIFOs refused, numeric options
 // range-checked, slice gaps refused and file strings shown escaped.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -51,6 +55,68 @@ std::vector<std::string> TempFilesOf(const std::string& dir, const std::string& 
     }
   }
   return out;
+}
+
+// --- Finding 1: --allow-remote says so, and needs a token. ---
+
+// GET /api/info with extra header lines; the status, 0 if none.
+int InfoStatus(int port, const std::string& extra) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval tv{5, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string got;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
+    const std::string req = "GET /api/info HTTP/1.1\r\nHost: box.example:" +
+                            std::to_string(port) + "\r\n" + extra + "\r\n";
+    ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+    char buf[512];
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n > 0) got.assign(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return got.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(got.c_str() + 9) : 0;
+}
+
+TEST(RemoteServe, AllowRemoteWithoutHostNamesPrintsAndNeedsAToken) {
+  TempDir t;
+  int out[2];
+  ASSERT_EQ(::pipe(out), 0);
+  const std::string bin = VrcBin();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(out[1], 1);
+    ::close(out[0]);
+    ::execl(bin.c_str(), bin.c_str(), "serve", "--root", t.path().c_str(), "--port", "0",
+            "--allow-remote", "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  std::string text;
+  char buf[512];
+  while (std::count(text.begin(), text.end(), '\n') < 2) {
+    const ssize_t n = ::read(out[0], buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<size_t>(n));
+  }
+  const size_t colon = text.find("127.0.0.1:"), tok = text.find("?token=");
+  ASSERT_NE(colon, std::string::npos) << text;
+  ASSERT_NE(tok, std::string::npos) << text;
+  EXPECT_NE(text.find("--allow-remote"), std::string::npos) << text;
+  const int port = std::atoi(text.c_str() + colon + 10);
+  const std::string token = text.substr(tok + 7, 32);
+  EXPECT_EQ(InfoStatus(port, ""), 403);
+  EXPECT_EQ(InfoStatus(port, "X-Vrc-Token: " + token + "\r\n"), 200) << token;
+  EXPECT_EQ(InfoStatus(port, "Cookie: vrc_token=" + token + "\r\n"), 200);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  ::close(out[0]);
 }
 
 // --- Finding 4: temporary files. ---
