@@ -201,6 +201,7 @@ RgbImage ReadImage(const std::string& path) {
   if (spec.channels < 1) {
     throw FileError(path, "channels", std::to_string(spec.channels), "out of range");
   }
+  CheckDecodedSize(path, spec);
   const int channels = std::min(spec.channels, 3);
   std::vector<float> all(pixels * channels);
   in.Read(channels, PixelType::kF32, all.data());

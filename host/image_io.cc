@@ -147,6 +147,25 @@ const char* PixelTypeName(PixelType t) {
   }
 }
 
+void CheckDecodedSize(const std::string& path, const ImageFileInfo& spec) {
+  const uint64_t pixels = static_cast<uint64_t>(std::max(spec.width, 0)) *
+                          static_cast<uint64_t>(std::max(spec.height, 0)) *
+                          static_cast<uint64_t>(std::max(spec.depth, 1));
+  const uint64_t bytes = pixels * static_cast<uint64_t>(std::max(spec.channels, 1)) *
+                         std::max<size_t>(PixelTypeSize(spec.format), 1);
+  const bool png = Extension(path) == ".png";
+  std::error_code ec;
+  const uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  const uint64_t ratio = png ? kMaxPngExpansion : kMaxOtherExpansion;
+  if (ec || bytes > (file_bytes + 1024) * ratio) {
+    throw FileError(path, "size",
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
+                    std::to_string(bytes) + " bytes of pixels cannot come from a " +
+                        std::to_string(file_bytes) + "-byte " + (png ? "PNG" : "image") +
+                        " file (at most " + std::to_string(ratio) + " times its size)");
+  }
+}
+
 bool ImageModuleLoaded() {
   std::lock_guard<std::mutex> lock(module_mutex);
   return loaded_module != nullptr;

@@ -97,6 +97,17 @@ void WritePng(const std::string& out_path, const std::string& path_for_errors,
               uint32_t w, uint32_t h, int channels, PixelType type,
               const void* pixels);
 
+// The most pixel bytes an image file may decode to, as a multiple of its
+// size: deflate's limit for PNG; TIFF, which may store strips uncompressed
+// or with other coders (LZW reaches some 2700), gets room for any of them.
+inline constexpr uint64_t kMaxPngExpansion = 1032;
+inline constexpr uint64_t kMaxOtherExpansion = uint64_t{1} << 16;
+
+// Throws Error naming `path` when the header's width x height x channels x
+// sample size could not come from a file of that size (a 165-byte PNG
+// claiming 32768 x 32767): called before anything is allocated for pixels.
+void CheckDecodedSize(const std::string& path, const ImageFileInfo& info);
+
 // An image file opened for reading through the module.
 class ImageFileReader {
  public:

@@ -175,12 +175,6 @@ struct SliceInfo {
   std::string format_name;
 };
 
-// The most pixel bytes a compressed image file of `file_bytes` may decode
-// to: deflate's limit for PNG; TIFF, which may store strips uncompressed or
-// with other coders (LZW reaches some 2700), gets room for any of them.
-constexpr uint64_t kMaxPngRatio = kMaxDeflateRatio;
-constexpr uint64_t kMaxTiffRatio = 1u << 16;
-
 // Checks a slice's claimed size against the volume limit and its file's
 // size, so that a small file cannot make the reader allocate gigabytes.
 void CheckSliceSize(const std::string& file, const ImageFileInfo& spec) {
@@ -190,20 +184,7 @@ void CheckSliceSize(const std::string& file, const ImageFileInfo& spec) {
                     std::to_string(spec.width) + "x" + std::to_string(spec.height),
                     "each side must be 1 .. " + std::to_string(kMaxDim));
   }
-  const uint64_t pixels = static_cast<uint64_t>(spec.width) * static_cast<uint64_t>(spec.height);
-  const uint64_t bytes = pixels * static_cast<uint64_t>(std::max(spec.channels, 1)) *
-                         std::max<size_t>(PixelTypeSize(spec.format), 1);
-  const bool png = Lower(fs::path(file).extension().string()) == ".png";
-  std::error_code ec;
-  const uint64_t file_bytes = fs::file_size(file, ec);
-  const uint64_t ratio = png ? kMaxPngRatio : kMaxTiffRatio;
-  if (ec || bytes > (file_bytes + 1024) * ratio) {
-    throw FileError(file, "size",
-                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
-                    std::to_string(bytes) + " bytes of pixels cannot come from a " +
-                        std::to_string(file_bytes) + "-byte " + (png ? "PNG" : "TIFF") +
-                        " file (at most " + std::to_string(ratio) + " times its size)");
-  }
+  CheckDecodedSize(file, spec);
 }
 
 SliceInfo Probe(const std::string& file) {

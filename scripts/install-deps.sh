@@ -14,7 +14,7 @@ packages=(
   libcpp-httplib-dev chromium nodejs
   z3 clang libclang-rt-14-dev
   nextpnr-ice40 fpga-icestorm python3
-  gtkwave
+  gtkwave time
 )
 
 missing=()

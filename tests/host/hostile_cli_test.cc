@@ -250,6 +250,21 @@ TEST(SafeSave, ASaveOverItsOwnInputIsRefused) {
 
 // --- Finding 6: allocations checked first. ---
 
+// `vrc ARGS` under timeout(1), so that a hang fails the test instead of
+// stopping it; `prefix` goes before timeout (a measuring command).
+CliResult RunWithTimeout(const std::string& args, const std::string& tmp,
+                         const std::string& prefix = "") {
+  const std::string out = tmp + "/.o", err = tmp + "/.e";
+  const int status = std::system((prefix + "timeout 10 " + VrcBin() + " " + args + " >" + out +
+                                  " 2>" + err + " </dev/null").c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Text(out);
+  r.err = Text(err);
+  return r;
+}
+
+
 std::string Chunk(const char* type, const std::string& data) {
   std::string c;
   const uint32_t n = static_cast<uint32_t>(data.size());
@@ -289,15 +304,28 @@ TEST(Allocation, ATinyPngClaimingAGigapixelFailsFastInOneLine) {
   const std::string png = TinyPng(32768, 32767);
   ASSERT_LT(png.size(), 200u);
   Write(t.File("s/a0.png"), png);
-  const auto t0 = Clock::now();
-  const CliResult r = RunVrc("import " + t.File("s") + " -o " + t.File("v.vdt"), t.path());
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Peak memory by GNU time (scripts/install-deps.sh installs it): the old
+  // reader took 3.3 GB and 18 s here before it failed.
+  const std::string rss = t.File("rss");
+  const CliResult r = RunWithTimeout("import " + t.File("s") + " -o " + t.File("v.vdt"),
+                                     t.path(), "/usr/bin/time -f %M -o " + rss + " ");
   EXPECT_NE(r.code, 0);
   EXPECT_TRUE(r.OneLineError()) << r.err;
   EXPECT_NE(r.err.find("a0.png"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("32768x32767"), std::string::npos) << r.err;
-  EXPECT_LT(s, 3.0) << "took " << s << " s";
+  std::string figures = Text(rss);  // "Command exited with ..." first, then %M
+  while (!figures.empty() && figures.back() == '\n') figures.pop_back();
+  const long peak_kib = std::atol(figures.substr(figures.rfind('\n') + 1).c_str());
+  EXPECT_GT(peak_kib, 0) << "no figure from /usr/bin/time";
+  EXPECT_LT(peak_kib, 400 * 1024) << "peak " << peak_kib << " KiB";
   EXPECT_FALSE(fs::exists(t.File("v.vdt")));
+  // A picture read by vrc sheet: 8000 x 8000 (768 MB as floats) from 150 bytes.
+  Write(t.File("p.png"), TinyPng(8000, 8000));
+  const CliResult sheet = RunVrc("sheet " + t.File("p.png") + " -o " + t.File("s.png"), t.path());
+  EXPECT_NE(sheet.code, 0);
+  EXPECT_TRUE(sheet.OneLineError()) << sheet.err;
+  EXPECT_NE(sheet.err.find("p.png: size 8000x8000"), std::string::npos) << sheet.err;
+  EXPECT_FALSE(fs::exists(t.File("s.png")));
 }
 
 TEST(Allocation, RenderAboveThePixelLimitIsRefusedBeforeRendering) {
@@ -326,19 +354,6 @@ TEST(Allocation, RenderAboveThePixelLimitIsRefusedBeforeRendering) {
   const CliResult ok = RunVrc(r2 + " --max-pixels 22000000", t.path());
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(t.File("o.png")));
-}
-
-// `vrc ARGS` under timeout(1), so that a hang fails the test instead of
-// stopping it.
-CliResult RunWithTimeout(const std::string& args, const std::string& tmp) {
-  const std::string out = tmp + "/.o", err = tmp + "/.e";
-  const int status = std::system(("timeout 10 " + VrcBin() + " " + args + " >" + out + " 2>" +
-                                  err + " </dev/null").c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Text(out);
-  r.err = Text(err);
-  return r;
 }
 
 TEST(Allocation, ANamedPipeIsRefusedNotWaitedOn) {
