@@ -208,6 +208,19 @@ Volume LoadVdt(const std::string& path) {
   v.provenance.rescaled = (Get<uint32_t>(h + 60) & 1) != 0;
   v.provenance.source_min = Get<double>(h + 64);
   v.provenance.source_max = Get<double>(h + 72);
+  // Shown by vrc info and the viewer: finite, and offsets that a 16-bit
+  // sample type can have.
+  if (v.provenance.offset < -65536 || v.provenance.offset > 65536) {
+    throw FileError(path, "offset", std::to_string(v.provenance.offset),
+                    "must be -65536 .. 65536");
+  }
+  for (const auto& [name, x] : {std::pair<const char*, double>{"source_min",
+                                                                 v.provenance.source_min},
+                                {"source_max", v.provenance.source_max}}) {
+    if (!std::isfinite(x)) {
+      throw FileError(path, name, std::isnan(x) ? "nan" : "inf", "must be finite");
+    }
+  }
   in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * 2));
   if (static_cast<uint64_t>(in.gcount()) != n * 2) {
     throw FileError(path, "voxels", "", "short read");

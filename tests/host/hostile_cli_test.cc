@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -468,6 +469,24 @@ TEST(Allocation, ImageLibraryErrorsAreOneLineNamingTheFile) {
   EXPECT_TRUE(r.OneLineError()) << r.err;
   EXPECT_EQ(r.err.find("libpng"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("a.png"), std::string::npos) << r.err;
+}
+
+TEST(Options, NonFiniteVdtHeaderFieldsAreRefused) {
+  TempDir t;
+  std::mt19937 rng(6);
+  host::Volume v = RandomVolume(rng, 4, 4, 4, 8);
+  v.provenance.rescaled = true;
+  v.provenance.source_min = std::nan("");
+  host::SaveVdt(v, t.File("n.vdt"));
+  const CliResult r = RunVrc("info " + t.File("n.vdt"), t.path());
+  EXPECT_NE(r.code, 0);
+  EXPECT_TRUE(r.OneLineError()) << r.err;
+  EXPECT_NE(r.err.find("n.vdt: source_min nan"), std::string::npos) << r.err;
+  v.provenance.source_min = 0;
+  v.provenance.offset = int64_t{1} << 40;
+  host::SaveVdt(v, t.File("o.vdt"));
+  const CliResult o = RunVrc("info " + t.File("o.vdt"), t.path());
+  EXPECT_NE(o.err.find("o.vdt: offset 1099511627776"), std::string::npos) << o.err;
 }
 
 TEST(Options, StringsFromFilesAreShownEscaped) {
