@@ -77,6 +77,7 @@ add_executable(vrc
   cli/cmd_serve.cc
   cli/cmd_export.cc
   cli/volume_args.cc
+  cli/option_guard.cc
 )
 target_link_libraries(vrc PRIVATE vrc_host CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)
@@ -107,7 +108,7 @@ add_custom_command(
           ${VRC_WEB_DIR}/embed.cmake
   COMMENT "Embedding host/web/ into web_assets.h"
   VERBATIM)
-add_library(vrc_server STATIC server.cc ${VRC_WEB_ASSETS_H})
+add_library(vrc_server STATIC server.cc http_front.cc http_guard.cc ${VRC_WEB_ASSETS_H})
 target_include_directories(vrc_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vrc_server PUBLIC vrc_host PkgConfig::HTTPLIB)
 vrc_warnings(vrc_server)

@@ -1,5 +1,6 @@
 #include "host/export.h"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -78,19 +79,17 @@ std::string SampleBytes(const Volume& v, const OutSamples& s) {
 void WriteAll(const std::string& path, const std::string& a,
               const std::string& b = std::string()) {
   AtomicFile f(path);
-  {
-    std::ofstream out(f.temp_path(), std::ios::binary | std::ios::trunc);
-    out.write(a.data(), static_cast<std::streamsize>(a.size()));
-    out.write(b.data(), static_cast<std::streamsize>(b.size()));
-    out.flush();
-    if (!out) throw FileError(path, "write", "", "failed");
-  }
+  f.Write(a.data(), a.size());
+  f.Write(b.data(), b.size());
   f.Commit();
 }
 
 void WriteGzip(const std::string& path, const std::string& a, const std::string& b) {
   AtomicFile f(path);
-  gzFile gz = gzopen(f.temp_path().c_str(), "wb6");
+  // Through the temporary's own descriptor (atomic_file.h), never its name.
+  const int fd = dup(f.fd());
+  gzFile gz = fd < 0 ? nullptr : gzdopen(fd, "wb6");
+  if (!gz && fd >= 0) close(fd);
   if (!gz) throw FileError(path, "write", "", "cannot open");
   bool ok = true;
   for (const std::string* part : {&a, &b}) {

@@ -1,7 +1,10 @@
 #include "host/image_io.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -76,6 +79,46 @@ std::string Extension(const std::string& path) {
 
 constexpr size_t kErrorSize = 512;
 
+// OpenImageIO's messages, some of several lines, as one.
+std::string OneLine(const char* message) {
+  std::string s = message;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\n' || s[i] == '\r') s.replace(i, 1, i + 1 < s.size() ? "; " : "");
+  }
+  while (!s.empty() && (s.back() == ' ' || s.back() == ';')) s.pop_back();
+  return s;
+}
+
+// libpng and libtiff print some errors and warnings straight to stderr from
+// inside OpenImageIO; the same error comes back through the module as one
+// message naming the file, so those lines are dropped. stderr is pointed at
+// /dev/null around calls into the module only (serialised by this mutex).
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex_) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex mutex_;
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+std::mutex QuietStderr::mutex_;
+
 }  // namespace
 
 size_t PixelTypeSize(PixelType t) {
@@ -104,6 +147,25 @@ const char* PixelTypeName(PixelType t) {
   }
 }
 
+void CheckDecodedSize(const std::string& path, const ImageFileInfo& spec) {
+  const uint64_t pixels = static_cast<uint64_t>(std::max(spec.width, 0)) *
+                          static_cast<uint64_t>(std::max(spec.height, 0)) *
+                          static_cast<uint64_t>(std::max(spec.depth, 1));
+  const uint64_t bytes = pixels * static_cast<uint64_t>(std::max(spec.channels, 1)) *
+                         std::max<size_t>(PixelTypeSize(spec.format), 1);
+  const bool png = Extension(path) == ".png";
+  std::error_code ec;
+  const uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  const uint64_t ratio = png ? kMaxPngExpansion : kMaxOtherExpansion;
+  if (ec || bytes > (file_bytes + 1024) * ratio) {
+    throw FileError(path, "size",
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
+                    std::to_string(bytes) + " bytes of pixels cannot come from a " +
+                        std::to_string(file_bytes) + "-byte " + (png ? "PNG" : "image") +
+                        " file (at most " + std::to_string(ratio) + " times its size)");
+  }
+}
+
 bool ImageModuleLoaded() {
   std::lock_guard<std::mutex> lock(module_mutex);
   return loaded_module != nullptr;
@@ -125,7 +187,7 @@ void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channel
     if (!m.write(path.c_str(), out.temp_path().c_str(), static_cast<int>(w),
                  static_cast<int>(h), channels, static_cast<int>(mem), pixels,
                  static_cast<int>(file), err, sizeof err)) {
-      throw FileError(path, "save", "", err);
+      throw FileError(path, "save", "", OneLine(err));
     }
   }
   out.Commit();
@@ -133,10 +195,15 @@ void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channel
 
 ImageFileReader::ImageFileReader(const std::string& path)
     : path_(path), module_(&Module(path)) {
+  CheckRegularInput(path);
+  NoteInputFile(path);
   VrcImageInfo info{};
   char err[kErrorSize] = {};
-  handle_ = module_->open(path.c_str(), &info, err, sizeof err);
-  if (handle_ == nullptr) throw FileError(path, "open", "", err);
+  {
+    QuietStderr quiet;
+    handle_ = module_->open(path.c_str(), &info, err, sizeof err);
+  }
+  if (handle_ == nullptr) throw FileError(path, "open", "", OneLine(err));
   info_.width = info.width;
   info_.height = info.height;
   info_.channels = info.channels;
@@ -158,8 +225,13 @@ void ImageFileReader::Read(int channels, PixelType as, void* out) {
                                        PixelTypeName(as),
                     "the file has " + std::to_string(info_.channels));
   }
-  if (!module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err)) {
-    throw FileError(path_, "read", "", err);
+  bool ok;
+  {
+    QuietStderr quiet;
+    ok = module_->read(handle_, channels, static_cast<int>(as), out, err, sizeof err) != 0;
+  }
+  if (!ok) {
+    throw FileError(path_, "read", "", OneLine(err));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -147,23 +148,16 @@ void SaveVdt(const Volume& v, const std::string& path) {
   Put<uint64_t>(h + 88, v.size() * 2);
 
   AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError(path, "save", "", std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(h), header_size);
-    out.write(reinterpret_cast<const char*>(v.data()),
-              static_cast<std::streamsize>(v.size() * 2));
-    out.flush();
-    if (!out) throw FileError(path, "save", "", "write failed");
-  }
+  file.Write(h, header_size);
+  file.Write(v.data(), v.size() * 2);
   file.Commit();
 }
 
 Volume LoadVdt(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw FileError(path, "open", "", "no such file");
-  }
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "open", "", "no such file");
+  CheckRegularInput(path);
+  NoteInputFile(path);
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
   if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
@@ -247,11 +241,32 @@ Volume LoadVdt(const std::string& path) {
   }
   char type[8] = {};
   std::memcpy(type, h + 44, 7);
-  v.provenance.source_type = type;
+  // Shown by vrc info and the viewer: bytes that are not printable ASCII
+  // reach them escaped, never raw.
+  std::string shown;
+  for (unsigned char c : std::string(type)) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    shown += c >= 0x20 && c < 0x7f && c != '\\' ? std::string(1, c) : std::string(hex);
+  }
+  v.provenance.source_type = shown;
   v.provenance.offset = Get<int64_t>(h + 52);
   v.provenance.rescaled = (Get<uint32_t>(h + 60) & 1) != 0;
   v.provenance.source_min = Get<double>(h + 64);
   v.provenance.source_max = Get<double>(h + 72);
+  // Shown by vrc info and the viewer: finite, and offsets that a 16-bit
+  // sample type can have.
+  if (v.provenance.offset < -65536 || v.provenance.offset > 65536) {
+    throw FileError(path, "offset", std::to_string(v.provenance.offset),
+                    "must be -65536 .. 65536");
+  }
+  for (const auto& [name, x] : {std::pair<const char*, double>{"source_min",
+                                                                 v.provenance.source_min},
+                                {"source_max", v.provenance.source_max}}) {
+    if (!std::isfinite(x)) {
+      throw FileError(path, name, std::isnan(x) ? "nan" : "inf", "must be finite");
+    }
+  }
   in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * 2));
   if (static_cast<uint64_t>(in.gcount()) != n * 2) {
     throw FileError(path, "voxels", "", "short read");

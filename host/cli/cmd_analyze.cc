@@ -83,7 +83,8 @@ void Run(const AnalyzeArgs& a) {
     AddMapJson(chosen, j);
     j["dir"] = o.dir.Name();
     j["finish"] = a.finish;
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
                 a.volume.c_str(), chosen.automatic ? "the auto map" : a.map.c_str(),

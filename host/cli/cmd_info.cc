@@ -76,7 +76,8 @@ void RegisterInfo(CLI::App& app) {
           {"affine", {{m[0][0], m[0][1], m[0][2], m[0][3]},
                       {m[1][0], m[1][1], m[1][2], m[1][3]},
                       {m[2][0], m[2][1], m[2][2], m[2][3]}}}};
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n",
+                  j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       return;
     }
     std::printf("file:    %s\n", file->c_str());
