@@ -97,6 +97,12 @@ class Renderer {
 // "maximum": double precision, the reference of every error figure.
 std::unique_ptr<Renderer> MakeSoftwareRenderer();
 std::unique_ptr<Renderer> MakeMaximumRenderer();
+// The instruction set the "software" engine runs in this process ("scalar",
+// "avx2", "avx512"): the best the CPU has, or what VRC_SOFTWARE_ISA asks for
+// when the CPU has it (VRC_SOFTWARE_SCALAR=1: scalar). Fixed at first use.
+const char* SoftwareIsaName();
+// Whether this CPU (and build) can run `isa` ("scalar", "avx2", "avx512").
+bool CpuHasIsa(const std::string& isa);
 
 // Checks params against the volume and map (bits range, bbox inside, map
 // bits equal to the volume's) and fills an empty bbox with the whole volume.

@@ -765,6 +765,7 @@ Isa ChooseIsa() {
     const char* want = std::getenv("VRC_SOFTWARE_ISA");
     if (want && std::strcmp(want, "scalar") == 0) return Isa::kScalar;
     if (want && std::strcmp(want, "avx2") == 0 && avx2) return Isa::kAvx2;
+    if (want && std::strcmp(want, "avx512") == 0 && avx512) return Isa::kAvx512;
     return best;
   }();
   return isa;
@@ -928,6 +929,30 @@ class MaximumRenderer : public Renderer {
 };
 
 }  // namespace
+
+const char* SoftwareIsaName() {
+#if VRC_HAVE_X86
+  switch (ChooseIsa()) {
+    case Isa::kAvx512: return "avx512";
+    case Isa::kAvx2: return "avx2";
+    case Isa::kScalar: break;
+  }
+#endif
+  return "scalar";
+}
+
+bool CpuHasIsa(const std::string& isa) {
+  if (isa == "scalar") return true;
+#if VRC_HAVE_X86
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (isa == "avx2") return avx2;
+  if (isa == "avx512") {
+    return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+  }
+#endif
+  return false;
+}
 
 std::unique_ptr<Renderer> MakeSoftwareRenderer() {
   return std::make_unique<SoftwareRenderer>();

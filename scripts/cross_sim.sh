@@ -64,6 +64,22 @@ echo "cross-sim: seed $seed (replay with VRC_SEED=$seed), widths $widths"
 failures=0
 summary=()
 total=0
+
+# The contract's anchor table checked by a testbench of its own (literal
+# numbers in SystemVerilog, no vectors from the C++ model): vrc_datapath at
+# B = 8, 12, 16, both roundings.
+anchor_log="$out/anchor.log"
+if iverilog -g2012 -DVRC_ASSERT -s vrc_anchor_tb -o "$out/anchor.vvp" "${dp_files[@]}" \
+     "$root/tests/cross_sim/vrc_anchor_tb.sv" > "$out/anchor.compile.log" 2>&1 &&
+   vvp -n "$out/anchor.vvp" > "$anchor_log" 2>&1 &&
+   grep -q 'anchors agree' "$anchor_log" && ! grep -qE 'MISMATCH|FATAL|ERROR|Error' "$anchor_log"; then
+  summary+=("$(grep 'anchors agree' "$anchor_log") [vrc_anchor_tb, the DATAPATH.md table]")
+else
+  cat "$out/anchor.compile.log" >&2
+  sed 's/^/    /' "$anchor_log" 2>/dev/null | tail -n 8 >&2 || true
+  summary+=("anchor table (vrc_anchor_tb): FAILED: $(grep -m1 MISMATCH "$anchor_log" 2>/dev/null || echo 'see anchor.log')")
+  failures=$((failures + 1))
+fi
 for core in $cores; do
   case "$core" in
     single) sfx=""; slots_arg=(); tbs="top datapath" ;;

@@ -59,6 +59,14 @@ foreach(isa avx2 scalar)
   set_tests_properties(SoftwareRenderer_${isa}_engine Skipping_${isa}_engine
                        PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
 endforeach()
+# The contract's anchors through the software engine under each ISA it has,
+# and which ISA actually ran (issue 19); one process an ISA (it is chosen once).
+vrc_test(software_anchor_tests SOURCES host/software_anchor_test.cc LIBS vrc_host)
+foreach(isa scalar avx2 avx512)
+  add_test(NAME SoftwareAnchors_${isa}_engine COMMAND software_anchor_tests)
+  set_tests_properties(SoftwareAnchors_${isa}_engine
+                       PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
+endforeach()
 vrc_test(perf_data_tests SOURCES host/skip_data_test.cc LIBS vrc_host LABELS data)
 # The ray-interleaved core and the FPGA synthesis smoke test (issue 7).
 include(${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved.cmake)

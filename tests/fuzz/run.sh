@@ -7,6 +7,8 @@
 #
 # Output in $VRC_FUZZ_DIR (default build/fuzz): binaries, corpus/<name> (grows
 # from run to run), crashes/<name>-* (reproduce with: build/fuzz/fuzz_<name> FILE).
+# The random seed of libFuzzer is printed and taken from $VRC_SEED when set
+# (VRC_SEED=N tests/fuzz/run.sh ... replays a run on the same corpus).
 set -euo pipefail
 
 duration=${1:-60}
@@ -23,6 +25,9 @@ if ! command -v "$cxx" >/dev/null; then
 fi
 
 mkdir -p "$out/obj" "$out/seeds" "$out/corpus" "$out/crashes"
+seed=${VRC_SEED:-$(( $(date +%s) % 2147483647 ))}
+case "$seed" in ''|*[!0-9]*) echo "fuzz: VRC_SEED '$seed': expected a decimal number" >&2; exit 2 ;; esac
+echo "fuzz: seed $seed (replay with VRC_SEED=$seed on the same corpus, $out/corpus)"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -Wall -Wextra -Werror"
 host_srcs=(volume atomic_file import_decode import_util import_nrrd import_meta
@@ -62,7 +67,7 @@ for f in "${fuzzers[@]}"; do
   set +e
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$bin" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
+    "$bin" -seed="$seed" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
       -print_final_stats=1 -artifact_prefix="$out/crashes/$f-" \
       "$out/corpus/$f" "$out/seeds/$f" >"$log" 2>&1
   rc=$?
@@ -71,10 +76,10 @@ for f in "${fuzzers[@]}"; do
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
   if [ $rc -ne 0 ]; then
     status=1
-    summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs; see $log and $out/crashes/")
+    summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs, seed $seed; see $log and $out/crashes/")
     grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal|uncaught' "$log" >&2 || true
   else
-    summary+=("fuzz_$f: ok, $execs runs, coverage $cov")
+    summary+=("fuzz_$f: ok, $execs runs, coverage $cov, seed $seed")
   fi
 done
 printf '%s\n' "${summary[@]}"

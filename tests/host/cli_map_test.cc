@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -277,6 +278,36 @@ class CliSheet : public CliMap {
     out->write_image(OIIO::TypeDesc::UINT8, px.data());
     out->close();
   }
+  // The pixels of exactly (r, g, b) in an 8-bit picture: how many, and the
+  // box around them (x0, y0, x1, y1 exclusive).
+  struct Found {
+    int count = 0, x0 = 1 << 30, y0 = 1 << 30, x1 = 0, y1 = 0;
+  };
+  Found FindColour(const std::string& path, int r, int g, int b) {
+    Found f;
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return f;
+    const int w = in->spec().width, h = in->spec().height, n = in->spec().nchannels;
+    std::vector<uint8_t> px(static_cast<size_t>(w) * h * n);
+    in->read_image(0, 0, 0, n, OIIO::TypeDesc::UINT8, px.data());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const uint8_t* c = &px[(static_cast<size_t>(y) * w + x) * n];
+        if (n >= 3 && c[0] == r && c[1] == g && c[2] == b) {
+          ++f.count;
+          f.x0 = std::min(f.x0, x), f.y0 = std::min(f.y0, y);
+          f.x1 = std::max(f.x1, x + 1), f.y1 = std::max(f.y1, y + 1);
+        }
+      }
+    }
+    return f;
+  }
+  // A solid rectangle of 64 x 48 pixels, give or take two on each side.
+  void ExpectBlock(const Found& f) {
+    EXPECT_EQ(f.count, (f.x1 - f.x0) * (f.y1 - f.y0)) << "not one solid block";
+    EXPECT_NEAR(f.x1 - f.x0, 64, 2);
+    EXPECT_NEAR(f.y1 - f.y0, 48, 2);
+  }
 };
 
 TEST_F(CliSheet, ComposesPicturesSideBySide) {
@@ -289,12 +320,27 @@ TEST_F(CliSheet, ComposesPicturesSideBySide) {
   EXPECT_GE(w, 128);
   EXPECT_LT(w, 256);
   EXPECT_GE(h, 48 + 16);
-  // --columns 1 stacks them.
+  // Each picture is there: a solid block of pure red, about 64 x 48 (gnuplot
+  // places the image to within a pixel or two at its edges), with a solid
+  // block of pure blue to its right, on the same rows.
+  const Found red = FindColour(d_.File("s.png"), 255, 0, 0);
+  const Found blue = FindColour(d_.File("s.png"), 0, 0, 255);
+  ExpectBlock(red);
+  ExpectBlock(blue);
+  EXPECT_LE(red.x1, blue.x0);
+  EXPECT_NEAR(red.y0, blue.y0, 1);
+  // --columns 1 stacks them: red above blue, in the same columns.
   ASSERT_EQ(Vrc("sheet " + d_.File("a.png") + " " + d_.File("b.png") +
                 " --columns 1 -o " + d_.File("c.png")).code, 0);
   const auto [w1, h1] = PngSize(d_.File("c.png"));
   EXPECT_LT(w1, w);
   EXPECT_GT(h1, h);
+  const Found red1 = FindColour(d_.File("c.png"), 255, 0, 0);
+  const Found blue1 = FindColour(d_.File("c.png"), 0, 0, 255);
+  ExpectBlock(red1);
+  ExpectBlock(blue1);
+  EXPECT_LE(red1.y1, blue1.y0);
+  EXPECT_NEAR(red1.x0, blue1.x0, 1);
 }
 
 TEST_F(CliSheet, Refusals) {

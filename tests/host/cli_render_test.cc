@@ -18,7 +18,7 @@ namespace vrc::test {
 namespace {
 
 class CliRender : public ::testing::Test {
- protected:
+ public:  // also for the free helpers below
   void SetUp() override {
     std::mt19937 rng(Seed());
     vol_ = RandomVolume(rng, 12, 10, 8, 8);
@@ -124,6 +124,41 @@ TEST_F(CliRender, RtlFallsBackToSoftwareUnlessStrict) {
   EXPECT_GT(j["bus_writes"].get<uint64_t>(), 0u);
 }
 
+// The picture of `--finish f` against the contract's formulas applied by
+// hand to the same render's exact accumulators (--accum-out): with
+// c = C / (255 ONE / 128), o = A / ONE and the background bg,
+// over: c + (1 - o) bg; paper: c / o (bg where o = 0).
+void ExpectFinishByHand(CliRender& t, const std::string& f) {
+  const std::string img_path = t.dir_.File(f + ".tif"), acc_path = t.dir_.File(f + ".raw");
+  const CliResult r = RunVrc(t.Render("--bits 12 --finish " + f + " --background 10,200,30 -o " +
+                                      img_path + " --accum-out " + acc_path),
+                             t.dir_.path());
+  ASSERT_EQ(r.code, 0) << f << ": " << r.err;
+  const host::RgbImage img = host::ReadImage(img_path);
+  ASSERT_EQ(img.width, 12u);
+  ASSERT_EQ(img.height, 10u);
+  std::vector<uint16_t> acc(12 * 10 * 4);
+  std::ifstream in(acc_path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(acc.data()), static_cast<std::streamsize>(acc.size() * 2));
+  ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(acc.size() * 2));
+  const double one = 2048, full = 255.0 * 2048 / 128, bg[3] = {10 / 255.0, 200 / 255.0, 30 / 255.0};
+  int partial = 0;
+  for (size_t p = 0; p < 12 * 10; ++p) {
+    const double o = acc[p * 4 + 3] / one;
+    partial += o > 0 && o < 1;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double c = acc[p * 4 + ch] / full;
+      double want = f == "over" ? c + (1 - o) * bg[ch] : (o == 0 ? bg[ch] : c / o);
+      want = want < 0 ? 0 : want > 1 ? 1 : want;
+      ASSERT_NEAR(img.data[p * 3 + ch], want, 0.6 / 255)
+          << f << " pixel " << p << " channel " << ch << " (C " << acc[p * 4 + ch] << ", A "
+          << acc[p * 4 + 3] << ")";
+    }
+  }
+  // The random scene has translucent pixels, where the two finishes differ.
+  EXPECT_GT(partial, 0) << f;
+}
+
 TEST_F(CliRender, DisplayOptionsShapeThePicture) {
   // Scale 3 triples both sides; the corner beyond a far-off centre is background.
   ASSERT_EQ(RunVrc(Render("--dir +z --scale 3 --filter bilinear --center 100,100 "
@@ -135,10 +170,7 @@ TEST_F(CliRender, DisplayOptionsShapeThePicture) {
   EXPECT_NEAR(img.data[0] * 255, 10, 0.6);
   EXPECT_NEAR(img.data[1] * 255, 200, 0.6);
   EXPECT_NEAR(img.data[2] * 255, 30, 0.6);
-  for (const char* f : {"over", "paper"}) {
-    ASSERT_EQ(RunVrc(Render(std::string("--finish ") + f + " -o " + dir_.File(std::string(f) + ".tif")),
-                     dir_.path()).code, 0) << f;
-  }
+  for (const char* f : {"over", "paper"}) ExpectFinishByHand(*this, f);
   ASSERT_EQ(RunVrc(Render("-o " + dir_.File("e.exr")), dir_.path()).code, 0);
   EXPECT_EQ(host::ReadImage(dir_.File("e.exr")).width, 12u);
   ExpectRefused(Render("--scale 0"), "--scale");

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <random>
 
+#include "tests/contract_anchors.h"
+
 namespace vrc::host {
 namespace {
 
@@ -17,6 +19,23 @@ TEST(Datapath, WorkedExample) {
   EXPECT_EQ(a, (Accum{2040, 1024, 0, 1024}));
   dp.Sample(a, e);
   EXPECT_EQ(a, (Accum{3060, 1536, 0, 1536}));
+}
+
+// The contract's "More anchors" table, its literal numbers
+// (tests/contract_anchors.h): four entries at B = 8, 12, 16, both roundings.
+TEST(Datapath, MoreAnchorsOfTheContract) {
+  for (const test::AnchorRow& row : test::kAnchorRows) {
+    const Datapath dp{row.bits, row.nearest ? Rounding::kNearest : Rounding::kTrunc};
+    Accum acc;
+    for (int i = 0; i < 4; ++i) {
+      const test::AnchorEntry& e = test::kAnchorEntries[i];
+      dp.Sample(acc, PackEntry(e.r, e.g, e.b, e.a));
+      const test::AnchorState& want = row.after[i];
+      EXPECT_EQ(acc, (Accum{want.r, want.g, want.b, want.a}))
+          << test::AnchorName(row, i) << ": got A " << acc.a << " Cr " << acc.r
+          << " Cg " << acc.g << " Cb " << acc.b;
+    }
+  }
 }
 
 TEST(Datapath, OneIsHalfTheRange) {
@@ -125,6 +144,8 @@ TEST(Datapath, InvariantsOnRandomSamples) {
       ASSERT_LE(acc.a, dp.One());
       ASSERT_GE(acc.a, prev_a);
       ASSERT_LE(acc.r, dp.Max());
+      ASSERT_LE(acc.g, dp.Max());
+      ASSERT_LE(acc.b, dp.Max());
       prev_a = acc.a;
     }
   }

@@ -8,6 +8,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -229,23 +231,68 @@ TEST(Plot, SizeOutOfRangeIsRefused) {
   EXPECT_EQ(d.Count(), 0u);
 }
 
+// Dark (text and line) pixels of a picture.
+int DarkPixels(const Png& png) {
+  int n = 0;
+  for (int y = 0; y < png.height; ++y) {
+    for (int x = 0; x < png.width; ++x) {
+      const uint8_t* c = png.at(x, y);
+      n += c[0] < 100 && c[1] < 100 && c[2] < 100;
+    }
+  }
+  return n;
+}
+
 TEST(Plot, QuotesTitlesWithApostrophes) {
   EXPECT_EQ(GnuplotQuote("it's"), "'it''s'");
   TempDir d;
   Plot p = SamplePlot();
   p.title = "the paper's sphere";
-  EXPECT_NO_THROW(RenderPlot(p, d.File("q.png"), 200, 150));
+  ASSERT_NO_THROW(RenderPlot(p, d.File("q.png"), 400, 300));
+  p.title = "";
+  ASSERT_NO_THROW(RenderPlot(p, d.File("none.png"), 400, 300));
+  // The title is drawn: its text adds dark pixels to the same plot untitled
+  // (an apostrophe that broke the quoting would fail the plot or drop the text).
+  const Png titled = ReadPng(d.File("q.png")), untitled = ReadPng(d.File("none.png"));
+  ASSERT_EQ(titled.width, 400);
+  ASSERT_EQ(untitled.width, 400);
+  std::printf("dark pixels: titled %d, untitled %d\n", DarkPixels(titled), DarkPixels(untitled));
+  EXPECT_GT(DarkPixels(titled), DarkPixels(untitled) + 40);
+}
+
+// Pixels of the histogram's bar colour (#3060a0, blue over red).
+int BarPixels(const Png& png) {
+  int n = 0;
+  for (int y = 0; y < png.height; ++y) {
+    for (int x = 0; x < png.width; ++x) {
+      const uint8_t* c = png.at(x, y);
+      n += c[2] > c[0] + 40;  // bluish: the bars (#3060a0, however filled)
+    }
+  }
+  return n;
 }
 
 TEST(HistogramPlot, LinearAndLog) {
   TempDir d;
-  Volume v(16, 16, 16, 8);
-  for (uint64_t i = 0; i < v.size(); ++i) v.data()[i] = static_cast<uint16_t>(i % 7 * 30);
+  // Four bins of 1, 10, 100 and 1000 voxels (values 10, 50, 100, 150).
+  Volume v(1111, 1, 1, 8);
+  for (uint64_t i = 0; i < v.size(); ++i) {
+    v.data()[i] = static_cast<uint16_t>(i < 1 ? 10 : i < 11 ? 50 : i < 111 ? 100 : 150);
+  }
   const Histogram h = ComputeHistogram(v, 64);
   PlotHistogram(h, "test", false, d.File("lin.png"), 500, 300);
   PlotHistogram(h, "test", true, d.File("log.png"), 500, 300);
-  EXPECT_EQ(ReadPng(d.File("lin.png")).width, 500);
-  EXPECT_EQ(ReadPng(d.File("log.png")).height, 300);
+  const Png lin = ReadPng(d.File("lin.png")), log = ReadPng(d.File("log.png"));
+  ASSERT_EQ(lin.width, 500);
+  ASSERT_EQ(log.height, 300);
+  // By hand: bars of equal width, heights relative to the tallest. Linear:
+  // 1/1000 + 10/1000 + 100/1000 + 1 = 1.11 tallest bars of colour; log
+  // (from 1 up): 0 + 1/3 + 2/3 + 1 = 2, more if the axis starts below 1. So
+  // the log plot has at least 1.5 times the bar area of the linear one.
+  const int bars_lin = BarPixels(lin), bars_log = BarPixels(log);
+  std::printf("bar pixels: linear %d, log %d\n", bars_lin, bars_log);
+  EXPECT_GT(bars_lin, 0);
+  EXPECT_GT(bars_log, bars_lin * 3 / 2);
 }
 
 }  // namespace

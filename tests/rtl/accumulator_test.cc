@@ -9,6 +9,7 @@
 #include "Vvrc_opacity_acc_b16.h"
 #include "Vvrc_opacity_acc_b8.h"
 #include "host/datapath.h"
+#include "tests/contract_anchors.h"
 #include "tests/rtl/rtl_test_util.h"
 
 namespace vrc {
@@ -89,6 +90,68 @@ void ColourAgainstModel(int bits) {
   // Random weights up to ONE fill the channel quickly: clamping was exercised.
   EXPECT_TRUE(saw_sat);
 }
+
+// The contract's "More anchors" table at this width, both roundings: the
+// opacity accumulator alone must give the table's A after each sample, and
+// its weight must be the table's step in A.
+template <class M>
+void OpacityAnchors(int bits) {
+  test::Dut<M> dut;
+  int rows = 0;
+  for (const test::AnchorRow& row : test::kAnchorRows) {
+    if (row.bits != bits) continue;
+    ++rows;
+    dut.m->round_i = row.nearest;
+    dut.m->en_i = 0;
+    dut.m->clear_i = 1;
+    dut.Tick();
+    dut.m->clear_i = 0;
+    uint32_t prev = 0;
+    for (int i = 0; i < 4; ++i) {
+      dut.m->en_i = 1;
+      dut.m->alpha_i = test::kAnchorEntries[i].a;
+      dut.Settle();
+      EXPECT_EQ(dut.m->weight_o, row.after[i].a - prev) << test::AnchorName(row, i);
+      dut.Tick();
+      EXPECT_EQ(dut.m->acc_o, row.after[i].a) << test::AnchorName(row, i);
+      prev = row.after[i].a;
+    }
+  }
+  EXPECT_EQ(rows, 2);
+}
+
+// The same table through one colour accumulator per channel: the weights are
+// the table's steps in A, the colour the entry's, the result the table's C.
+template <class M>
+void ColourAnchors(int bits) {
+  int rows = 0;
+  for (const test::AnchorRow& row : test::kAnchorRows) {
+    if (row.bits != bits) continue;
+    ++rows;
+    for (int ch = 0; ch < 3; ++ch) {
+      test::Dut<M> dut;
+      dut.m->round_i = row.nearest;
+      uint32_t prev = 0;
+      for (int i = 0; i < 4; ++i) {
+        const test::AnchorEntry& e = test::kAnchorEntries[i];
+        const test::AnchorState& s = row.after[i];
+        dut.m->en_i = 1;
+        dut.m->weight_i = s.a - prev;
+        dut.m->color_i = ch == 0 ? e.r : ch == 1 ? e.g : e.b;
+        dut.Tick();
+        EXPECT_EQ(dut.m->acc_o, ch == 0 ? s.r : ch == 1 ? s.g : s.b)
+            << test::AnchorName(row, i) << " channel " << "RGB"[ch];
+        prev = s.a;
+      }
+    }
+  }
+  EXPECT_EQ(rows, 2);
+}
+
+TEST(OpacityAcc, MoreAnchorsOfTheContractB8) { OpacityAnchors<Vvrc_opacity_acc_b8>(8); }
+TEST(OpacityAcc, MoreAnchorsOfTheContractB16) { OpacityAnchors<Vvrc_opacity_acc_b16>(16); }
+TEST(ColorAcc, MoreAnchorsOfTheContractB8) { ColourAnchors<Vvrc_color_acc_b8>(8); }
+TEST(ColorAcc, MoreAnchorsOfTheContractB16) { ColourAnchors<Vvrc_color_acc_b16>(16); }
 
 TEST(OpacityAcc, MatchesModelB8) { OpacityAgainstModel<Vvrc_opacity_acc_b8>(8); }
 TEST(OpacityAcc, MatchesModelB16) { OpacityAgainstModel<Vvrc_opacity_acc_b16>(16); }

@@ -9,6 +9,7 @@
 #include "Vvrc_datapath_b16.h"
 #include "Vvrc_datapath_b8.h"
 #include "host/datapath.h"
+#include "tests/contract_anchors.h"
 #include "tests/rtl/rtl_test_util.h"
 
 namespace vrc {
@@ -216,6 +217,25 @@ TYPED_TEST(DatapathTest, ColourSaturatesAtMax) {
   // Still clamped, never wrapped, on more samples.
   this->Sample(PackEntry(255, 255, 255, 128));
   EXPECT_EQ(this->Rtl().r, this->Max());
+}
+
+// The contract's "More anchors" table with its literal numbers, at this
+// width in both roundings: the RTL against the page, not against the model.
+TYPED_TEST(DatapathTest, MoreAnchorsOfTheContract) {
+  int rows = 0;
+  for (const test::AnchorRow& row : test::kAnchorRows) {
+    if (row.bits != TestFixture::kBits) continue;
+    ++rows;
+    this->SetRounding(row.nearest ? Rounding::kNearest : Rounding::kTrunc);
+    this->Clear();
+    for (int i = 0; i < 4; ++i) {
+      this->Sample(test::AnchorWord(test::kAnchorEntries[i]));
+      const test::AnchorState& w = row.after[i];
+      EXPECT_EQ(Str(this->Rtl()), Str(Accum{w.r, w.g, w.b, w.a}))
+          << test::AnchorName(row, i);
+    }
+  }
+  EXPECT_EQ(rows, 2);
 }
 
 // The contract's worked example: B = 12, trunc, two samples of (64, 255, 128, 0).

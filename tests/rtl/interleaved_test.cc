@@ -22,6 +22,7 @@
 #include "Vvrc_top_il_b8.h"
 #include "host/datapath.h"
 #include "sim/board_impl.h"
+#include "tests/contract_anchors.h"
 #include "verilated.h"
 
 namespace vrc {
@@ -229,6 +230,43 @@ TEST(InterleavedDatapath, WorkedExampleAmongOtherRays) {
   dp.Sample(other, host::PackEntry(1, 2, 3, 128));
   EXPECT_EQ(d.Read(6), other);
   EXPECT_EQ(other.a, dp.One());
+}
+
+// The contract's "More anchors" table (literal numbers): the four entries
+// into slot 3, one after the other, while slot 9 takes unrelated samples in
+// between; slot 3 read after each sample.
+template <class Model>
+void InterleavedAnchors(int bits) {
+  int rows = 0;
+  for (const test::AnchorRow& row : test::kAnchorRows) {
+    if (row.bits != bits) continue;
+    ++rows;
+    DatapathDriver<Model> d(row.nearest);
+    for (int i = 0; i < 4; ++i) {
+      d.m().en_i = 1;
+      d.m().slot_i = 3;
+      d.m().entry_i = test::AnchorWord(test::kAnchorEntries[i]);
+      d.Clock();
+      d.m().en_i = 1;
+      d.m().slot_i = 9;
+      d.m().entry_i = host::PackEntry(9, 8, 7, 100);
+      d.Clock();
+      d.Drain();
+      const test::AnchorState& w = row.after[i];
+      EXPECT_EQ(d.Read(3), (Accum{w.r, w.g, w.b, w.a})) << test::AnchorName(row, i);
+    }
+  }
+  EXPECT_EQ(rows, 2);
+}
+
+TEST(InterleavedDatapath, MoreAnchorsOfTheContractB8) {
+  InterleavedAnchors<Vvrc_datapath_il_b8>(8);
+}
+TEST(InterleavedDatapath, MoreAnchorsOfTheContractB12) {
+  InterleavedAnchors<Vvrc_datapath_il_b12>(12);
+}
+TEST(InterleavedDatapath, MoreAnchorsOfTheContractB16) {
+  InterleavedAnchors<Vvrc_datapath_il_b16>(16);
 }
 
 // Saturation reached: at B = 8, nearest, w = 64 twice gives 128 + 128 > 255.

@@ -1,6 +1,8 @@
-// The bus timing model: PCI arithmetic, and the calibration that reproduces
-// the hardware column of the paper's Table 1.
+// The bus timing model: PCI arithmetic, and the calibration fitted to the
+// hardware column of the paper's Table 1 (reported as a fit).
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "host/bus_timing.h"
 
@@ -19,8 +21,16 @@ TEST(BusTiming, PciCycles) {
   EXPECT_DOUBLE_EQ(p.BurstSeconds(64), (4 + 64 * 2) / 33e6);
 }
 
-TEST(BusTiming, PaperCalibrationReproducesTable1) {
+// A calibration, not a validation: Paper1998() solves its two unknown host
+// figures (write overhead, strided voxel cost) from Table 1's two times, so
+// meeting those times is by construction. What this checks is that the fit
+// landed on plausible figures. A timing the fit did not see is checked by
+// SystemcPaperBoard.TimingTheCalibrationDidNotFit.
+TEST(BusTiming, CalibrationFitsTable1) {
   const BusTiming t = BusTiming::Paper1998();
+  std::printf("calibration (fitted to Table 1, not a prediction): write overhead %.0f ns, "
+              "strided voxel %.0f ns\n",
+              t.host.write_overhead_s * 1e9, t.host.strided_voxel_s * 1e9);
   EXPECT_NEAR(t.PaperRenderSeconds(128, 12, false), BusTiming::kTable1FastSeconds, 1e-9);
   EXPECT_NEAR(t.PaperRenderSeconds(128, 12, true), BusTiming::kTable1SlowSeconds, 1e-9);
   // The calibrated host cost is what a P120 plausibly spent on one uncached

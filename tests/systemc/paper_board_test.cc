@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <ctime>
+#include <random>
 
 #include "host/bus_timing.h"
 #include "host/generate.h"
@@ -16,8 +17,33 @@
 namespace vrc::host {
 namespace {
 
+// The contract's anchors, literal numbers, not the software engine's.
+TEST(SystemcPaperBoard, MoreAnchorsOfTheContract) { test::CheckAnchors(BoardKind::kPaper); }
+
 TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
+}
+
+// A render the calibration never saw: 48^3 voxels, B = 8 (one read a ray,
+// not two), a strided view (-y). The transactions are counted by hand (a
+// voxel write a sample, a clear a ray and the CTRL write, one packed read a
+// ray), and the simulated time, charged transaction by transaction, must be
+// the closed form's prediction for this size, width and view, which is not
+// one of Table 1's two fitted times.
+TEST(SystemcPaperBoard, TimingTheCalibrationDidNotFit) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 48, 48, 48, 8);
+  const MapTable map = test::RandomMap(rng, 8);
+  RenderParams p;
+  p.dir = ParseDirection("-y", "dir");
+  p.datapath.bits = 8;
+  const RenderResult r = MakeSystemcRenderer()->Render(vol, map, p);
+  EXPECT_EQ(r.stats.bus_writes, 48u * 48 * 48 + 48 * 48 + 1);
+  EXPECT_EQ(r.stats.bus_reads, 48u * 48);
+  const double predicted = BusTiming::Paper1998().PaperRenderSeconds(48, 8, true);
+  std::printf("48^3, B = 8, -y: simulated %.5f s, closed form %.5f s (Table 1 fitted 128^3 "
+              "at B = 12 only)\n", r.stats.modeled_seconds, predicted);
+  EXPECT_NEAR(r.stats.modeled_seconds, predicted, predicted * 0.005);
 }
 
 class SystemcPaperSphere : public ::testing::Test {

@@ -11,6 +11,7 @@
 
 #include "host/renderer.h"
 #include "host/systemc_engine.h"
+#include "tests/contract_anchors.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::test {
@@ -73,6 +74,50 @@ inline void CheckRandomScenes(host::BoardKind board, uint32_t nx, uint32_t ny, u
   // A board that returned zeros everywhere would match an all-zero software
   // image; the random scenes are not that.
   EXPECT_GT(nonzero, 1000u);
+}
+
+// The contract's "More anchors" table (literal numbers) through `board`: a
+// 5 x 3 face of rays along +z, each meeting entries 0, 1, 2, 3 (the table's
+// four) in order; a box of depth k (1 .. 4) stops them after k samples. A
+// width the table needs but the build lacks fails.
+inline void CheckAnchors(host::BoardKind board) {
+  host::SystemcOptions o;
+  o.board = board;
+  auto sc = host::MakeSystemcRenderer(o);
+  host::Volume vol(5, 3, 4, 8);
+  for (uint32_t z = 0; z < 4; ++z) {
+    for (uint32_t y = 0; y < 3; ++y) {
+      for (uint32_t x = 0; x < 5; ++x) vol.at(x, y, z) = static_cast<uint16_t>(z);
+    }
+  }
+  host::MapTable map(8);
+  for (int i = 0; i < 4; ++i) {
+    const AnchorEntry& e = kAnchorEntries[i];
+    map.set_entry(i, host::PackEntry(e.r, e.g, e.b, e.a));
+  }
+  for (const AnchorRow& row : kAnchorRows) {
+    ASSERT_TRUE(host::SystemcWidthAvailable(row.bits))
+        << "no SystemC board of B = " << row.bits << " built (VRC_SC_WIDTHS)";
+    for (uint32_t k = 1; k <= 4; ++k) {
+      host::RenderParams p;
+      p.dir = host::Direction{2, false};
+      p.bbox.lo = {0, 0, 0};
+      p.bbox.hi = {5, 3, k};
+      p.datapath.bits = row.bits;
+      p.datapath.rounding = row.nearest ? host::Rounding::kNearest : host::Rounding::kTrunc;
+      const host::RenderResult r = sc->Render(vol, map, p);
+      const AnchorState& w = row.after[k - 1];
+      for (uint32_t v = 0; v < 3; ++v) {
+        for (uint32_t u = 0; u < 5; ++u) {
+          const host::Accum g = r.accum.at(u, v);
+          EXPECT_EQ(g, (host::Accum{w.r, w.g, w.b, w.a}))
+              << host::BoardName(board) << " board " << AnchorName(row, k - 1) << " pixel ("
+              << u << "," << v << "): got A " << g.a << " Cr " << g.r << " Cg " << g.g
+              << " Cb " << g.b;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace vrc::test
