@@ -9,6 +9,8 @@
 #   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
 #   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
+#   make mutate     single mutations of rtl/ and host/datapath.*, each against the
+#                   fast tests that should kill it -> $(BUILD)/mutate/report.json
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
 #   make fuzz       the parsers under libFuzzer, FUZZ_SECONDS each
 #   make board      the SystemC/TLM board: the 1998 board against the improved one
@@ -27,7 +29,7 @@ export VRC_DATA_DIR := $(abspath $(VRC_DATA_DIR))
 endif
 
 .PHONY: all deps configure build test test-data demo bench lint formal cross-sim \
-        coverage fpga fuzz board clean
+        coverage mutate fpga fuzz board clean
 
 all: build
 
@@ -77,6 +79,11 @@ cross-sim: configure
 
 coverage: configure
 	@bash scripts/coverage.sh $(BUILD)
+
+# Slow (minutes): not part of `make test`, which runs one mutant as a check.
+mutate: configure
+	@cmake --build $(BUILD) --target gen_vectors -j $(JOBS)
+	@python3 scripts/mutate.py --out $(BUILD)/mutate --gen $(BUILD)/tests/cross_sim/gen_vectors
 
 fpga: deps
 	@bash scripts/fpga.sh

@@ -16,3 +16,13 @@ set_tests_properties(verif_cross_sim PROPERTIES LABELS verif TIMEOUT 600)
 add_test(NAME verif_coverage
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/coverage.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(verif_coverage PROPERTIES LABELS verif TIMEOUT 900)
+# Mutation testing (issue 19): `make mutate` applies every mutant of
+# scripts/mutate.py; CTest runs one end to end (a scratch copy of the tree,
+# the mutation, the anchor testbench that kills it, the report), so the
+# machinery is known to work. It fails if the mutant survives or its pattern
+# no longer matches.
+add_test(NAME verif_mutate_one
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/mutate.py
+                 --only opacity_round_dropped,model_half_doubled
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/mutate_one --gen $<TARGET_FILE:gen_vectors>)
+set_tests_properties(verif_mutate_one PROPERTIES LABELS verif TIMEOUT 300)

@@ -1,0 +1,281 @@
+#!/usr/bin/env python3
+"""make mutate: single mutations of rtl/ and host/datapath.*, one at a time.
+
+Each mutant is one small change (an expression pattern and its replacement,
+matched as a regular expression, so that unrelated edits of a file do not
+break it) applied to a scratch copy of the tree under OUT/tree, never to the
+worktree. The copy is refreshed from the worktree before each mutant. Then
+the fast tests that should catch it run, cheapest first, until one fails:
+
+  datapath_unit  tests/host/datapath_test.cc against the mutated
+                 host/datapath.h (g++ and GoogleTest, seconds)
+  anchor_tb      the contract's anchor table under Icarus
+                 (tests/cross_sim/vrc_anchor_tb.sv, vrc_datapath at B = 8,
+                 12, 16)
+  xsim_single    scripts/cross_sim.sh --quick, single core at B = 8 and 12
+                 (vrc_top and vrc_datapath against the C++ model, through
+                 the bus), vectors from the unmutated build's gen_vectors
+  xsim_il        the same for the interleaved core (rtl/il/)
+
+A mutant is killed when one of its tests fails; the report names the test
+and its command. A mutant whose pattern matches nothing (or not exactly the
+expected number of times) is an ERROR, not a survivor: the script exits 2.
+
+Writes OUT/report.json: {"mutants": N, "killed": K, "survivors": [...],
+"errors": [...], "results": [...]}.
+
+Usage: scripts/mutate.py [--only ID[,ID...]] [--out DIR] [--gen GEN_VECTORS]
+"""
+
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# id, file, [(regex, replacement)], tests to try in order, what it models.
+# Each regex must match exactly once in the file (count given otherwise).
+RTL_SINGLE = ["anchor_tb", "xsim_single"]
+RTL_TOP = ["xsim_single"]
+RTL_IL = ["xsim_il"]
+HOST = ["datapath_unit"]
+
+MUTANTS = [
+    # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
+    ("opacity_shift_7_to_6", "rtl/vrc_opacity_acc.sv",
+     [(r"prod\[AccWidth\+6:7\]", "prod[AccWidth+5:6]")], RTL_SINGLE,
+     "w = (t a + h) >> 6 instead of >> 7"),
+    ("opacity_round_dropped", "rtl/vrc_opacity_acc.sv",
+     [(r"round_i, 6'b0\}", "1'b0, 6'b0}")], RTL_SINGLE,
+     "the weight's rounding constant dropped"),
+    ("opacity_round_doubled", "rtl/vrc_opacity_acc.sv",
+     [(r"\{\{\(AccWidth \+ 1\)\{1'b0\}\}, round_i, 6'b0\}",
+       "{{AccWidth{1'b0}}, round_i, 7'b0}")], RTL_SINGLE,
+     "the weight's rounding constant 128 instead of 64"),
+    ("opacity_subtractor_constant", "rtl/vrc_opacity_acc.sv",
+     [(r"ONE = \{1'b1, \{\(AccWidth - 1\)\{1'b0\}\}\}",
+       "ONE = {2'b01, {(AccWidth - 2){1'b1}}}")], RTL_SINGLE,
+     "the subtractor's hard-wired constant ONE - 1"),
+    ("opacity_enable_inverted", "rtl/vrc_opacity_acc.sv",
+     [(r"else if \(en_i\)", "else if (!en_i)")], RTL_SINGLE,
+     "the opacity accumulator's enable inverted"),
+    ("opacity_clear_ignored", "rtl/vrc_opacity_acc.sv",
+     [(r"else if \(clear_i\)", "else if (1'b0)")], RTL_SINGLE,
+     "the opacity accumulator ignores clear"),
+    ("opacity_sum_wraps_at_bminus1", "rtl/vrc_opacity_acc.sv",
+     [(r"assign acc_sum = sum\[AccWidth-1:0\];",
+       "assign acc_sum = {1'b0, sum[AccWidth-2:0]};")], RTL_SINGLE,
+     "A + w loses its top bit (A can never reach ONE)"),
+    # --- a colour accumulator: C <= min(C + ((w X + h) >> 7), 2^B - 1)
+    ("colour_shift_7_to_6", "rtl/vrc_color_acc.sv",
+     [(r"prod\[AccWidth\+6:7\]", "prod[AccWidth+5:6]")], RTL_SINGLE,
+     "increment (w X + h) >> 6 instead of >> 7"),
+    ("colour_round_dropped", "rtl/vrc_color_acc.sv",
+     [(r"round_i, 6'b0\}", "1'b0, 6'b0}")], RTL_SINGLE,
+     "the colour increments' rounding constant dropped"),
+    ("colour_round_doubled", "rtl/vrc_color_acc.sv",
+     [(r"\{\{\(AccWidth \+ 1\)\{1'b0\}\}, round_i, 6'b0\}",
+       "{{AccWidth{1'b0}}, round_i, 7'b0}")], RTL_SINGLE,
+     "the colour rounding constant 128 instead of 64"),
+    ("colour_clamp_off_by_one", "rtl/vrc_color_acc.sv",
+     [(r"sat \? \{AccWidth\{1'b1\}\}", "sat ? {{(AccWidth-1){1'b1}}, 1'b0}")],
+     RTL_SINGLE, "the clamp holds 2^B - 2 instead of 2^B - 1"),
+    ("colour_clamp_removed", "rtl/vrc_color_acc.sv",
+     [(r"assign clamped = sat \? \{AccWidth\{1'b1\}\} : sum\[AccWidth-1:0\];",
+       "assign clamped = sum[AccWidth-1:0];")], RTL_SINGLE,
+     "no clamp: the colour accumulator wraps"),
+    ("colour_enable_inverted", "rtl/vrc_color_acc.sv",
+     [(r"else if \(en_i\)", "else if (!en_i)")], RTL_SINGLE,
+     "the colour accumulators' enable inverted"),
+    ("colour_sat_flag_lost", "rtl/vrc_color_acc.sv",
+     [(r"assign sat_o = en_i & sat;", "assign sat_o = 1'b0;")], RTL_TOP,
+     "the saturation flag never raised"),
+    # --- the datapath: which operand goes where
+    ("datapath_red_green_swapped", "rtl/vrc_datapath.sv",
+     [(r"\.color_i \(entry_i\[23:16\]\)", ".color_i (entry_i[@G@])"),
+      (r"\.color_i \(entry_i\[15:8\]\)", ".color_i (entry_i[23:16])"),
+      (r"entry_i\[@G@\]", "entry_i[15:8]")], RTL_SINGLE,
+     "red and green channels swapped"),
+    ("datapath_alpha_byte", "rtl/vrc_datapath.sv",
+     [(r"\.alpha_i \(entry_i\[31:24\]\)", ".alpha_i ({1'b0, entry_i[31:25]})")],
+     RTL_SINGLE, "the opacity byte shifted (a / 2)"),
+    ("datapath_opaque_flag", "rtl/vrc_datapath.sv",
+     [(r"assign opaque_o = \(acc_a_o == ONE\);",
+       "assign opaque_o = (acc_a_o >= ONE - 1);")], RTL_TOP,
+     "STATUS.opaque one early"),
+    # --- the rest of the single core: voxel register, SRAM, bus
+    ("voxel_count_no_clear", "rtl/vrc_voxel_reg.sv",
+     [(r"if \(clear_i\) begin", "if (1'b0) begin")], RTL_TOP,
+     "SAMPLES not cleared by CLEAR"),
+    ("voxel_address_bit", "rtl/vrc_voxel_reg.sv",
+     [(r"voxel_q <= voxel_i;", "voxel_q <= {voxel_i[15:1], 1'b0};")], RTL_TOP,
+     "the LUT address loses bit 0 (ray traversal off by one voxel value)"),
+    ("sram_banks_swapped", "rtl/vrc_sram_if.sv",
+     [(r"rdata_q <= \{sram_a_dq_i, sram_b_dq_i\};",
+       "rdata_q <= {sram_b_dq_i, sram_a_dq_i};")], RTL_TOP,
+     "SRAM banks A and B swapped on read"),
+    ("bus_acc_rg_swapped", "rtl/vrc_bus_if.sv",
+     [(r"reg_rdata = \{acc_r16, acc_g16\};", "reg_rdata = {acc_g16, acc_r16};")],
+     RTL_TOP, "ACC_RG reads Cg, Cr"),
+    ("bus_round_bit", "rtl/vrc_bus_if.sv",
+     [(r"round_q <= bus_wdata_i\[0\];", "round_q <= bus_wdata_i[1];")], RTL_TOP,
+     "CTRL's rounding bit read from bit 1"),
+    # --- the interleaved core
+    ("il_weight_shift", "rtl/il/vrc_datapath_il.sv",
+     [(r"assign weight = w_prod\[W\+6:7\];", "assign weight = w_prod[W+5:6];")],
+     RTL_IL, "interleaved weight >> 6"),
+    ("il_round_constant_lost", "rtl/il/vrc_il_mul.sv",
+     [(r"pp\[7\*W \+: W\], round_i\}", "pp[7*W +: W], 1'b0}")], RTL_IL,
+     "the pipelined multiplier drops + 64"),
+    ("il_blue_clamp", "rtl/il/vrc_datapath_il.sv",
+     [(r"assign new_b = sum_b\[W\] \? MAX : sum_b\[W-1:0\];",
+       "assign new_b = sum_b[W-1:0];")], RTL_IL,
+     "interleaved blue channel not clamped"),
+    ("il_subtractor", "rtl/il/vrc_datapath_il.sv",
+     [(r"t_t_q     <= ONE - e_a;", "t_t_q     <= ONE - e_a - 1'b1;")], RTL_IL,
+     "interleaved subtractor off by one"),
+    # --- the C++ contract model
+    ("model_shift_7_to_6", "host/datapath.h",
+     [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
+       "const uint32_t w = (t * EntryA(entry) + h) >> 6;")], HOST,
+     "the model's weight >> 6"),
+    ("model_half_doubled", "host/datapath.h",
+     [(r"\? 64u : 0u", "? 128u : 0u")], HOST, "the model's rounding constant 128"),
+    ("model_clamp_off_by_one", "host/datapath.h",
+     [(r"constexpr uint32_t Max\(\) const \{ return \(1u << bits\) - 1; \}",
+       "constexpr uint32_t Max() const { return (1u << bits) - 2; }")], HOST,
+     "the model's clamp at 2^B - 2"),
+    ("model_green_from_blue", "host/datapath.h",
+     [(r"c = acc\.g \+ \(\(w \* EntryG\(entry\) \+ h\) >> 7\);",
+       "c = acc.g + ((w * EntryB(entry) + h) >> 7);")], HOST,
+     "the model's green channel reads blue"),
+    ("model_one_minus_one", "host/datapath.h",
+     [(r"const uint32_t t = One\(\) - acc\.a;", "const uint32_t t = One() - acc.a - 1;")],
+     HOST, "the model's subtractor off by one"),
+]
+
+
+def copy_tree(dst):
+    """The worktree's sources (not build/, not .git) into dst, afresh."""
+    if os.path.exists(dst):
+        shutil.rmtree(dst)
+    os.makedirs(dst)
+    for d in ("rtl", "host", "tests", "scripts"):
+        shutil.copytree(os.path.join(ROOT, d), os.path.join(dst, d),
+                        ignore=shutil.ignore_patterns("node_modules", "build*"))
+
+
+def apply(tree, path, edits):
+    """Applies the edits in order; returns an error text or None."""
+    full = os.path.join(tree, path)
+    with open(full) as f:
+        text = f.read()
+    for pattern, repl in edits:
+        text, n = re.subn(pattern, lambda _m, r=repl: r, text)
+        if n != 1:
+            return "pattern %r matched %d times in %s (expected once)" % (pattern, n, path)
+    with open(full, "w") as f:
+        f.write(text)
+    return None
+
+
+def commands(tree, out, gen):
+    """The test commands, each run in the scratch tree."""
+    dpt = os.path.join(out, "datapath_unit")
+    return {
+        "datapath_unit": (
+            "g++ -std=c++17 -O1 -I{t} {t}/tests/host/datapath_test.cc {t}/host/datapath.cc "
+            "-lgtest -lgtest_main -pthread -o {d} && VRC_SEED=1 {d} --gtest_brief=1"
+        ).format(t=tree, d=dpt),
+        "anchor_tb": (
+            "iverilog -g2012 -DVRC_ASSERT -s vrc_anchor_tb -o {o}/anchor.vvp "
+            "{t}/rtl/vrc_opacity_acc.sv {t}/rtl/vrc_color_acc.sv {t}/rtl/vrc_datapath.sv "
+            "{t}/tests/cross_sim/vrc_anchor_tb.sv && vvp -n {o}/anchor.vvp | "
+            "tee {o}/anchor.log && grep -q 'anchors agree' {o}/anchor.log && "
+            "! grep -q MISMATCH {o}/anchor.log"
+        ).format(t=tree, o=out),
+        "xsim_single": (
+            "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=single "
+            "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"
+        ).format(t=tree, g=gen, o=out),
+        "xsim_il": (
+            "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "
+            "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"
+        ).format(t=tree, g=gen, o=out),
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", default="")
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "mutate"))
+    ap.add_argument("--gen", default=os.path.join(ROOT, "build", "tests", "cross_sim",
+                                                  "gen_vectors"))
+    args = ap.parse_args()
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    if not os.access(args.gen, os.X_OK):
+        print("mutate: %s: no gen_vectors (cmake --build build --target gen_vectors)" % args.gen,
+              file=sys.stderr)
+        return 2
+    only = set(filter(None, args.only.split(",")))
+    known = {m[0] for m in MUTANTS}
+    if only - known:
+        print("mutate: --only: unknown mutant(s) %s" % ", ".join(sorted(only - known)),
+              file=sys.stderr)
+        return 2
+    chosen = [m for m in MUTANTS if not only or m[0] in only]
+    tree = os.path.join(out, "tree")
+    results, survivors, errors = [], [], []
+    killed = 0
+    for mid, path, edits, tests, what in chosen:
+        copy_tree(tree)
+        err = apply(tree, path, edits)
+        if err:
+            print("mutate: %s: ERROR: %s" % (mid, err))
+            errors.append({"id": mid, "file": path, "error": err})
+            continue
+        cmds = commands(tree, os.path.join(out, "run"), args.gen)
+        os.makedirs(os.path.join(out, "run"), exist_ok=True)
+        start = time.time()
+        entry = {"id": mid, "file": path, "mutation": what, "killed": False}
+        for test in tests:
+            log = os.path.join(out, "%s.%s.log" % (mid, test))
+            with open(log, "w") as f:
+                rc = subprocess.call(cmds[test], shell=True, stdout=f, stderr=subprocess.STDOUT,
+                                     cwd=tree, executable="/bin/bash")
+            if rc != 0:
+                entry.update(killed=True, killed_by=test, command=cmds[test], log=log)
+                break
+        entry["seconds"] = round(time.time() - start, 1)
+        if entry["killed"]:
+            killed += 1
+            print("mutate: %-30s killed by %-13s (%5.1fs)  %s" % (mid, entry["killed_by"],
+                                                                  entry["seconds"], what))
+        else:
+            entry["tests"] = [cmds[t] for t in tests]
+            survivors.append(entry)
+            print("mutate: %-30s SURVIVED %-14s (%5.1fs)  %s" % (mid, ",".join(tests),
+                                                                  entry["seconds"], what))
+        results.append(entry)
+    shutil.rmtree(tree, ignore_errors=True)
+    report = {"mutants": len(results), "killed": killed, "survivors": survivors,
+              "errors": errors, "results": results}
+    tmp = os.path.join(out, "report.json.tmp")
+    with open(tmp, "w") as f:
+        json.dump(report, f, indent=2)
+    os.replace(tmp, os.path.join(out, "report.json"))
+    print("mutate: %d mutants, %d killed, %d survived, %d errors -> %s" %
+          (len(results), killed, len(survivors), len(errors), os.path.join(out, "report.json")))
+    if errors:
+        return 2
+    return 0 if not survivors else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
