@@ -7,6 +7,13 @@
 # time when its induction succeeds; BMC alone says "no failure within DEPTH
 # clocks of reset". The cover run shows the corners are reachable.
 #
+# P5, each sample is the contract's update, is three groups: P5A and P5B
+# prove vrc_opacity_acc and vrc_color_acc equal to tests/formal/
+# vrc_contract_ref.sv, the contract in another form in its own hierarchy
+# (tests/formal/vrc_blocks_formal.sv), and CONTRACT (P5c) the datapath's
+# wiring of them. --wrong-ref checks that P5A fails against a reference
+# whose weight drops its rounding bit.
+#
 # The ray-interleaved core (rtl/il/) is proved the same way, its properties
 # included into its modules under `ifdef VRC_FORMAL_IL (they name pipeline
 # registers and the register file): MUL, tests/formal/vrc_il_mul_props.svh,
@@ -19,12 +26,15 @@
 # MULX checks the multiplier exhaustively (every operand, Verilator,
 # tests/formal/vrc_il_mul_exhaustive.cc) at the widths MUL leaves to it.
 #
-# Usage: scripts/formal.sh [--quick] [OUT_DIR]    (default OUT_DIR build/formal)
+# Usage: scripts/formal.sh [--quick] [--wrong-ref] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
 #        VRC_FORMAL_IND      induction depth    (default 4; quick: 2)
 #        VRC_FORMAL_GROUPS   property groups    (default all but NOSAT; quick: also
 #                            not TRUNC; NOSAT, P8, is opt-in: z3 needs minutes a step)
+#        VRC_FORMAL_P5_MAX   widest B for P5A, P5B (default 12)
+#        VRC_FORMAL_P5A_IND_MAX  widest B for P5A's induction (default 8; above it
+#                            P5A is proved by exhaustive simulation under Icarus)
 #        VRC_FORMAL_TRUNC_MAX  widest B for TRUNC (default 8): its proof needs
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
@@ -42,7 +52,13 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 quick=0
+wrong_ref=0
+ref_define=""
 if [ "${1:-}" = --quick ]; then quick=1; shift; fi
+# --wrong-ref: P5a against a reference whose weight drops its rounding bit
+# (tests/formal/vrc_contract_ref.sv, VRC_REF_WRONG) must FAIL at every width
+# given; the script succeeds only if it does (CTest verif_formal_wrong_ref).
+if [ "${1:-}" = --wrong-ref ]; then wrong_ref=1; ref_define="-DVRC_REF_WRONG"; shift; fi
 out="${1:-$root/build/formal}"
 mkdir -p "$out"
 
@@ -59,11 +75,15 @@ else
 fi
 # P1/P2 (A <= ONE, t in 0..ONE, w <= t) are in every group's run.
 if [ "$quick" = 1 ]; then
-  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT FLAGS}"
+  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT P5A P5B FLAGS}"
 else
-  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT FLAGS TRUNC}"
+  groups="${VRC_FORMAL_GROUPS:-OPACITY NOWRAP CLEAR CONTRACT P5A P5B FLAGS TRUNC}"
 fi
 trunc_max="${VRC_FORMAL_TRUNC_MAX:-8}"
+# P5a, P5b (the blocks against the independent reference) up to this width;
+# P5a's induction only up to VRC_FORMAL_P5A_IND_MAX (exhaustion above it).
+p5_max="${VRC_FORMAL_P5_MAX:-12}"
+p5a_ind_max="${VRC_FORMAL_P5A_IND_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
 cores="${VRC_FORMAL_CORES:-single interleaved}"
 if [ "$quick" = 1 ]; then
@@ -80,7 +100,7 @@ fi
 il_ind=4           # the multiplier specification's three registers, and one
 il_cover_depth=13  # the first write-back is ten clocks after reset
 
-for tool in yosys yosys-smtbmc z3; do
+for tool in yosys yosys-smtbmc z3 iverilog vvp; do
   if ! command -v "$tool" >/dev/null 2>&1; then
     echo "formal: $tool not found; run scripts/install-deps.sh (Debian packages yosys, z3)" >&2
     exit 2
@@ -90,13 +110,18 @@ done
 rtl="$root/rtl"
 sources="$rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $rtl/vrc_datapath.sv"
 sources="$sources $root/tests/formal/vrc_datapath_formal.sv"
+# P5a, P5b: the accumulators against the independent reference.
+block_sources="$rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $root/tests/formal/vrc_contract_ref.sv"
+block_sources="$block_sources $root/tests/formal/vrc_blocks_formal.sv"
 
 describe() {
   case "$1" in
     OPACITY)  echo "P1 A <= ONE; P2 t in 0..ONE, w <= t, A + w <= ONE" ;;
     NOWRAP)   echo "P3 no accumulator decreases (wraps) except on clear; clamp holds 2^B-1" ;;
     CLEAR)    echo "P4 clear and reset zero all four accumulators" ;;
-    CONTRACT) echo "P5 each sample is the contract's update (products as the RTL writes them)" ;;
+    CONTRACT) echo "P5c the datapath wires its blocks as the contract says (expressions restated)" ;;
+    P5A)      echo "P5a vrc_opacity_acc == vrc_contract_ref.sv weight (floor + remainder bit, own hierarchy)" ;;
+    P5B)      echo "P5b vrc_color_acc == vrc_contract_ref.sv channel, every w <= ONE (compare-clamp, own hierarchy)" ;;
     FLAGS)    echo "P7 opaque_o == (A == ONE); sat_o == an enabled clamping sample" ;;
     TRUNC)    echo "P6 trunc only since clear: 128*C <= 255*A, never saturates" ;;
     NOSAT)    echo "P8 C <= 2A; at B >= 15 C < 2A, no saturation (opt-in: slow)" ;;
@@ -106,13 +131,19 @@ describe() {
 
 # Writes $out/<group>_b<w>.smt2.
 write_smt2() {
-  local group="$1" w="$2" define="-DVRC_P_$1"
+  local group="$1" w="$2" define="-DVRC_P_$1" top=vrc_datapath_formal src="$sources"
   [ "$group" = COVER ] && define="-DVRC_COVER"
   [ "$group" = OPACITY ] && define=""
+  # P5a, P5b: a block and the reference (its own hierarchy: flatten and
+  # opt_merge leave it apart); VRC_REF_WRONG (--wrong-ref) breaks the reference.
+  case "$group" in
+    P5A) top=vrc_opacity_acc_formal; src="$block_sources"; define="$ref_define" ;;
+    P5B) top=vrc_color_acc_formal; src="$block_sources"; define="$ref_define" ;;
+  esac
   yosys -q -l "$out/${group}_b${w}.yosys.log" -p "
-    read_verilog -sv -formal $define $sources;
-    hierarchy -check -top vrc_datapath_formal -chparam AccWidth $w;
-    prep -flatten -top vrc_datapath_formal;
+    read_verilog -sv -formal $define $src;
+    hierarchy -check -top $top -chparam AccWidth $w;
+    prep -flatten -top $top;
     async2sync; wreduce; opt_clean; opt_merge; opt_expr; opt_merge; opt_clean;
     dffunmap;
     write_smt2 -wires $out/${group}_b${w}.smt2" > /dev/null
@@ -134,6 +165,25 @@ smtbmc() {
   fi
 }
 
+if [ "$wrong_ref" = 1 ]; then
+  # The check that P5a can fail: the wrong reference must be refuted (BMC
+  # finds a counterexample, under nearest rounding) at every width.
+  bad=0
+  for w in $widths; do
+    write_smt2 P5A "$w"
+    read -r st secs < <(smtbmc "$out/P5A_b${w}.wrong.log" -t "$bmc" "$out/P5A_b${w}.smt2")
+    if [ "$st" = FAIL ] && grep -q 'Assert failed in vrc_opacity_acc_formal' "$out/P5A_b${w}.wrong.log"; then
+      echo "  B=$w P5a against the wrong reference (rounding bit dropped): FAILS as it must (${secs}s): $(grep -m1 'Assert failed' "$out/P5A_b${w}.wrong.log" | sed 's/^.*Assert failed/assert failed/')"
+    else
+      echo "  B=$w P5a against the wrong reference: $st (${secs}s), but it must fail: the proof does not see the rounding bit" >&2
+      bad=$((bad + 1))
+    fi
+  done
+  [ "$bad" = 0 ] || exit 1
+  echo "formal: the wrong reference is refuted at B = $(echo $widths | tr ' ' ',')"
+  exit 0
+fi
+
 failures=0
 summary=()
 case " $cores " in *" single "*) run_single=1 ;; *) run_single=0 ;; esac
@@ -142,8 +192,32 @@ for w in $widths; do
   [ "$run_single" = 1 ] || break
   for group in $groups COVER; do
     [ "$group" = TRUNC ] && [ "$w" -gt "$trunc_max" ] && continue
+    case "$group" in P5A|P5B) [ "$w" -gt "$p5_max" ] && continue ;; esac
     depth="$bmc"
     [ "$group" = TRUNC ] && depth=$((ind + 1))
+    if [ "$group" = P5A ] && [ "$w" -gt "$p5a_ind_max" ]; then
+      # z3 does not finish P5a's induction above B = 8 in useful time (the
+      # opacity block's multiplier behind its subtractor). The block's next
+      # state is a function of A <= ONE, a <= 128 and the rounding alone, so
+      # P5a is proved here by exhaustion instead: every one of those inputs,
+      # under Icarus (tests/formal/vrc_opacity_exhaustive_tb.sv).
+      start=$(date +%s)
+      st=FAIL
+      if iverilog -g2012 $ref_define -P vrc_opacity_exhaustive_tb.AccWidth="$w" \
+           -s vrc_opacity_exhaustive_tb -o "$out/P5AX_b$w.vvp" "$rtl/vrc_opacity_acc.sv" \
+           "$root/tests/formal/vrc_contract_ref.sv" "$root/tests/formal/vrc_opacity_exhaustive_tb.sv" \
+           > "$out/P5AX_b$w.compile.log" 2>&1 &&
+         vvp -n "$out/P5AX_b$w.vvp" > "$out/P5AX_b$w.log" 2>&1 &&
+         grep -q 'cases agree' "$out/P5AX_b$w.log" && ! grep -q MISMATCH "$out/P5AX_b$w.log"; then
+        st=PASS
+      fi
+      line="$(printf 'B=%-2s %-8s exhaustive    %-7s %4ss  (%s)' "$w" P5A "$st" \
+        "$(( $(date +%s) - start ))" "$(grep -m1 -o '[0-9]* cases agree' "$out/P5AX_b$w.log" 2>/dev/null || echo 'see log')")"
+      [ "$st" = PASS ] || failures=$((failures + 1))
+      echo "  $line   $(describe "$group")"
+      summary+=("$line")
+      continue
+    fi
     write_smt2 "$group" "$w"
     smt="$out/${group}_b${w}.smt2"
     if [ "$group" = COVER ]; then
@@ -151,10 +225,15 @@ for w in $widths; do
       line="$(printf 'B=%-2s %-8s cover depth %-3s %-7s %4ss' "$w" "$group" "$cover_depth" "$st" "$secs")"
       [ "$st" = PASS ] || failures=$((failures + 1))
     else
+      # P5A, P5B compare one step with the reference: 1-induction suffices,
+      # on a base case of three steps from reset (z3 slows down sharply with
+      # a fourth step at B = 12).
+      k="$ind"
+      case "$group" in P5A|P5B) k=1; [ "$depth" -gt 3 ] && depth=3 ;; esac
       read -r bst bsecs < <(smtbmc "$out/${group}_b${w}.bmc.log" -t "$depth" "$smt")
-      read -r ist isecs < <(smtbmc "$out/${group}_b${w}.ind.log" -i -t "$ind" "$smt")
+      read -r ist isecs < <(smtbmc "$out/${group}_b${w}.ind.log" -i -t "$k" "$smt")
       line="$(printf 'B=%-2s %-8s BMC depth %-3s %-7s %4ss  induction k=%-2s %-7s %4ss' \
-        "$w" "$group" "$depth" "$bst" "$bsecs" "$ind" "$ist" "$isecs")"
+        "$w" "$group" "$depth" "$bst" "$bsecs" "$k" "$ist" "$isecs")"
       [ "$bst" = PASS ] || failures=$((failures + 1))
       [ "$ist" = PASS ] || failures=$((failures + 1))
     fi

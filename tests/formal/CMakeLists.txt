@@ -11,3 +11,10 @@ set_tests_properties(verif_lint verif_formal PROPERTIES LABELS verif TIMEOUT 900
 # The single core only (about a minute of CPU); `make lint` also checks the
 # interleaved and improved cores, which their own tests synthesise too.
 set_tests_properties(verif_lint PROPERTIES ENVIRONMENT "VRC_LINT_CORES=core")
+# P5a must be able to fail: against a reference whose weight drops its
+# rounding bit (VRC_REF_WRONG) the proof is refuted at B = 8 and 12 (issue 19).
+add_test(NAME verif_formal_wrong_ref
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --wrong-ref
+                 ${CMAKE_CURRENT_BINARY_DIR}/wrong_ref)
+set_tests_properties(verif_formal_wrong_ref PROPERTIES LABELS verif TIMEOUT 300
+                     ENVIRONMENT "VRC_FORMAL_WIDTHS=8 12;VRC_FORMAL_BMC=3")

@@ -10,7 +10,17 @@
 //   P3  no accumulator wraps: each of the four never decreases except on a
 //       clear, and a colour channel that would pass 2^B - 1 holds 2^B - 1
 //   P4  clear (and reset) puts all four at zero
-//   P5  each sample is exactly the contract's update (a one-step model)
+//   P5  each sample is exactly the contract's update, in three parts:
+//       P5a, P5b (tests/formal/vrc_blocks_formal.sv) prove vrc_opacity_acc
+//       and vrc_color_acc equal to tests/formal/vrc_contract_ref.sv, the
+//       contract written in another form (floor(p / 128) plus a rounding bit
+//       from the remainder, 32-bit sums, a compare-and-clamp), kept in its
+//       own hierarchy: two different circuits. P5c, here, proves the wiring:
+//       that the datapath's next state is those blocks' functions applied to
+//       the right operands (the opacity block's weight to each channel, the
+//       entry's bytes to the right channel, enable, clear). P5c restates the
+//       RTL's expressions on purpose (opt_merge folds them: what is left to
+//       prove is which signal goes where); the arithmetic is P5a and P5b's.
 //   P6  since a clear, while every sample truncated: 128 * C <= 255 * A, so
 //       a colour channel never saturates in `trunc` (saturation needs
 //       rounding); this is also the invariant that makes P3 inductive
@@ -54,14 +64,13 @@ module vrc_datapath_formal #(
   );
 
 `ifdef FORMAL
-  // The contract's arithmetic at the widths the contract gives it: B x 8
-  // products of B + 8 bits, B-bit increments, a (B + 1)-bit sum. The
-  // products are written as the RTL writes them, so that Yosys merges the
-  // two after flattening: z3 cannot prove two multipliers equal in useful
-  // time, and the products' values are what cross-simulation and the
-  // Verilated tests check sample by sample. What P5 proves here is all the
-  // rest: which operands, the rounding constant, the shift, the sums, the
-  // clamp, enable and clear.
+  // The blocks' arithmetic at the widths the RTL gives it: B x 8 products of
+  // B + 8 bits, B-bit increments, a (B + 1)-bit sum, written as the RTL
+  // writes them, so that Yosys merges the two after flattening (z3 cannot
+  // prove two composed multipliers equal in useful time). So P5c here
+  // proves the wiring around the blocks: which operands, enable and clear.
+  // That the arithmetic itself is the contract's is P5a and P5b
+  // (vrc_blocks_formal.sv, against an independent reference).
   logic [7:0]   alpha, red, green, blue;
   logic [B-1:0] t, w, inc_r, inc_g, inc_b;
   logic [B+7:0] h, prod_w, prod_r, prod_g, prod_b;
@@ -188,8 +197,8 @@ module vrc_datapath_formal #(
 `endif
 
 `ifdef VRC_P_CONTRACT
-  // P5: each enabled sample is exactly the contract's update; no other edge
-  // changes anything.
+  // P5c: each enabled sample is the blocks' update wired as the contract
+  // says; no other edge changes anything.
   always_comb begin
     if (stepped && !past_clear_q) begin
       if (past_en_q) begin
