@@ -115,9 +115,13 @@ with open(os.path.join(out, "merged.dat"), encoding="latin-1") as f:
         points[key] = points.get(key, 0) + int(count)
 kinds = {}
 missed = {}
+per_file = {}
 for (kind, path, l, o, _, _), count in sorted(points.items()):
     total, covered = kinds.get(kind, (0, 0))
     kinds[kind] = (total + 1, covered + (count > 0))
+    pf = per_file.setdefault(os.path.relpath(path, os.path.dirname(rtl)), {})
+    t, c = pf.get(kind, (0, 0))
+    pf[kind] = (t + 1, c + (count > 0))
     if count == 0:
         where = "%s:%s %s" % (os.path.relpath(path, os.path.dirname(rtl)), l, o)
         missed.setdefault(kind, []).append(where.strip())
@@ -155,6 +159,9 @@ report = {
         "per_width": cover,
     },
     "not_covered": {k: v for k, v in missed.items()},
+    "per_file": {f: {k: {"percent": round(100.0 * c / t, 2), "points": [c, t]}
+                     for k, (t, c) in sorted(d.items())}
+                 for f, d in sorted(per_file.items())},
 }
 tmp = tempfile.NamedTemporaryFile("w", dir=out, delete=False, suffix=".json")
 json.dump(report, tmp, indent=2)
@@ -163,6 +170,9 @@ os.replace(tmp.name, os.path.join(out, "coverage.json"))
 print("coverage of rtl/: line %.2f %% (%d/%d), toggle %.2f %% (%d/%d)" %
       (line_p, line_c, line_t, tog_p, tog_c, tog_t))
 cp = report["cover_points"]
+for f, d in sorted(per_file.items()):
+    print("  %-28s %s" % (f, ", ".join("%s %.1f %% (%d/%d)" % (k, 100.0 * c / t, c, t)
+                                       for k, (t, c) in sorted(d.items()))))
 print("cover points: saturation %d, early opacity 1.0 %d, trunc %d, nearest %d, widths %s" %
       (cp["saturation_reached"], cp["early_opacity_one"], cp["rounding_trunc"],
        cp["rounding_nearest"], report["widths"]))
@@ -170,9 +180,9 @@ for k, v in missed.items():
     print("not covered (%s): %d points, e.g. %s" % (k, len(v), "; ".join(v[:6])))
 print("wrote %s and %s/" % (os.path.join(out, "coverage.json"), os.path.join(out, "annotated")))
 bad = [k for k, v in cp.items() if k != "per_width" and v == 0]
-if line_p < 95.0 or bad:
-    print("coverage: FAILED (line coverage below 95 %% or cover points never hit: %s)" % bad,
-          file=sys.stderr)
+if line_p < 95.0 or tog_p < 90.0 or bad:
+    print("coverage: FAILED (line below 95 %%, toggle below 90 %% or cover points never "
+          "hit: %s)" % bad, file=sys.stderr)
     sys.exit(1)
 PY
 }
