@@ -7,8 +7,9 @@
 #
 # Output in $VRC_FUZZ_DIR (default build/fuzz): binaries, corpus/<name> (grows
 # from run to run), crashes/<name>-* (reproduce with: build/fuzz/fuzz_<name> FILE).
-# Each run prints libFuzzer's seed ("fuzz_<name>: seed N"); FUZZ_SEED=N replays
-# the same mutations. fuzz_http is the viewer's request reader; fuzz_slices the
+# The random seed of libFuzzer is printed and taken from $VRC_SEED (or
+# $FUZZ_SEED) when set: VRC_SEED=N tests/fuzz/run.sh ... replays a run on the
+# same corpus. fuzz_http is the viewer's request reader; fuzz_slices the
 # slice-stack reader through the OpenImageIO module, built here uninstrumented.
 set -euo pipefail
 
@@ -26,6 +27,9 @@ if ! command -v "$cxx" >/dev/null; then
 fi
 
 mkdir -p "$out/obj" "$out/seeds" "$out/corpus" "$out/crashes"
+seed=${VRC_SEED:-${FUZZ_SEED:-$(( $(date +%s) % 2147483647 ))}}
+case "$seed" in ''|*[!0-9]*) echo "fuzz: VRC_SEED '$seed': expected a decimal number" >&2; exit 2 ;; esac
+echo "fuzz: seed $seed (replay with VRC_SEED=$seed on the same corpus, $out/corpus)"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -I/usr/include/nifti -Wall -Wextra -Werror"
 host_srcs=(volume atomic_file import_decode import_util import_nrrd import_nrrd_data
@@ -81,26 +85,24 @@ for f in "${fuzzers[@]}"; do
   # traced back to it, and so to its suppression.
   asan_extra=""
   if [ "$f" = slices ]; then asan_extra=":fast_unwind_on_malloc=0"; fi
-  seed_arg=()
-  if [ -n "${FUZZ_SEED:-}" ]; then seed_arg=(-seed="$FUZZ_SEED"); fi
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0$asan_extra \
   LSAN_OPTIONS=suppressions="$out/lsan.supp":print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$bin" "${seed_arg[@]}" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
+    "$bin" -seed="$seed" -max_total_time="$duration" -rss_limit_mb=2048 -max_len=8192 -timeout=20 \
       -print_final_stats=1 -artifact_prefix="$out/crashes/$f-" \
       "$out/corpus/$f" "$out/seeds/$f" >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
-  seed=$(grep -o 'Seed: [0-9]*' "$log" | head -1 | grep -o '[0-9]*' || echo "?")
-  echo "fuzz_$f: seed $seed (replay with FUZZ_SEED=$seed)" >&2
+  ran=$(grep -o 'Seed: [0-9]*' "$log" | head -1 | grep -o '[0-9]*' || echo "?")
+  echo "fuzz_$f: seed $ran (replay with VRC_SEED=$ran)" >&2
   if [ $rc -ne 0 ]; then
     status=1
-    summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs; see $log and $out/crashes/")
+    summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs, seed $ran; see $log and $out/crashes/")
     grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal|uncaught' "$log" >&2 || true
   else
-    summary+=("fuzz_$f: ok, $execs runs, coverage $cov, seed $seed")
+    summary+=("fuzz_$f: ok, $execs runs, coverage $cov, seed $ran")
   fi
 done
 printf '%s\n' "${summary[@]}"

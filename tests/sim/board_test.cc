@@ -96,7 +96,7 @@ TEST(Board, SramWindowUploadsIntoTheFourChips) {
 
 TEST(Board, WorkedExampleThroughTheBus) {
   auto b = sim::MakeBoard(12);
-  if (!b) GTEST_SKIP() << "no B = 12 model built";
+  ASSERT_TRUE(b) << "no B = 12 model built (VRC_RTL_WIDTHS)";
   b->Write(kWindow + 4 * 777, PackEntry(255, 128, 0, 64));
   b->Write(kCtrl, 0);
   b->Write(kClear, 0);
