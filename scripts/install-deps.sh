@@ -9,6 +9,7 @@ packages=(
   libsystemc-dev
   libopenimageio-dev openimageio-tools libpng-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev
+  liblz4-dev  # the FST writer of newer Verilators (make compat with 5.050)
   libgtest-dev libgmock-dev
   gnuplot-nox
   libcpp-httplib-dev chromium nodejs
