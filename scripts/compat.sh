@@ -6,14 +6,15 @@
 # Usage: scripts/compat.sh VERILATOR_ROOT [BUILD_DIR]   (default build-verilator-VERSION)
 #   VERILATOR_ROOT  a Verilator tree (bin/verilator, verilator-config.cmake),
 #                   e.g. the release in shared/tools unpacked.
-# Env:   VRC_COMPAT_WIDTHS   RTL widths to build (default "8;12;16")
+# Env:   VRC_COMPAT_WIDTHS   RTL widths to build (default all, 8 to 16, as make
+#                            test: some bit-exact tests cover every width)
 #        JOBS                parallel build jobs (default: nproc)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 vroot="${1:-}"
 build="${2:-}"
 jobs="${JOBS:-$(nproc)}"
-widths="${VRC_COMPAT_WIDTHS:-8;12;16}"
+widths="${VRC_COMPAT_WIDTHS:-8;9;10;11;12;13;14;15;16}"
 min="$(sed -n 's/^set(VRC_MIN_VERILATOR \([0-9.]*\)).*/\1/p' "$root/CMakeLists.txt")"
 
 fail() { echo "compat: $*" >&2; exit 1; }
@@ -34,14 +35,15 @@ export VERILATOR_ROOT="$vroot"
 echo "compat: Verilator $ver at $vroot, build folder $build, widths $widths"
 mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -Dverilator_DIR="$vroot" \
-  -DVRC_RTL_WIDTHS="$widths" -DVRC_SC_WIDTHS="$widths" > "$build/configure.log" 2>&1 ||
+  -DVRC_RTL_WIDTHS="$widths" > "$build/configure.log" 2>&1 ||
   { cat "$build/configure.log"; exit 1; }
 grep -q "vrc: Verilator $ver " "$build/configure.log" ||
   fail "the build folder $build was configured with another Verilator (see $build/configure.log)"
 
 targets=(vrc sim_board_tests rtl_block_tests interleaved_tests rtl_engine_tests
          rtl_il_engine_tests compare_tests host_tests systemc_paper_tests
-         systemc_improved_tests systemc_tlm_tests systemc_kernel_tests)
+         systemc_improved_tests systemc_tlm_tests systemc_kernel_tests perf_tests
+         sim_board_anchor_tests)
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 # Only what was built (gtest_discover_tests names the rest *_NOT_BUILT), and
 # none of the flows that do not involve Verilator's C++ (lint, formal, FPGA,
