@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "sim/board.h"
+#include "sim/sram_pins.h"
 #include "verilated.h"
 #include "verilated_fst_c.h"
 
@@ -297,28 +298,7 @@ class BoardImpl final : public Board {
   // Cycle c: its falling edge at 2c + 1, its rising edge at 2c + 2.
   uint64_t Time(int phase) const { return 2 * cycles_ + phase; }
 
-  // The SRAM answers the pins the last rising edge left: a write when CE_n
-  // and WE_n are low, else the addressed word on the data-in pins when OE_n
-  // is low. The pins come from registers only, so this stands for the whole
-  // clock.
-  void ServiceSram() {
-    if (!top_->sram_a_ce_no) {
-      const uint32_t addr = top_->sram_a_addr_o;
-      if (!top_->sram_a_we_no) {
-        if (top_->sram_a_dq_oe_o) bank_a_.Write(addr, top_->sram_a_dq_o);
-      } else if (!top_->sram_a_oe_no) {
-        top_->sram_a_dq_i = bank_a_.Read(addr);
-      }
-    }
-    if (!top_->sram_b_ce_no) {
-      const uint32_t addr = top_->sram_b_addr_o;
-      if (!top_->sram_b_we_no) {
-        if (top_->sram_b_dq_oe_o) bank_b_.Write(addr, top_->sram_b_dq_o);
-      } else if (!top_->sram_b_oe_no) {
-        top_->sram_b_dq_i = bank_b_.Read(addr);
-      }
-    }
-  }
+  void ServiceSram() { ServiceSramPins(*top_, bank_a_, bank_b_); }
 
   // One clock, as Verilator's manual has it: the clock low and eval(), the
   // clock high and eval(). Ready and read data are sampled after the

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/sram_pins.h"
 #include "sim/systemc/sc_board.h"
 #include "verilated.h"
 
@@ -118,26 +119,7 @@ class ScBoardImpl final : public ScBoard {
   // sim/board_impl.h: $stop and the scopes go by the thread's context).
   void Attach() { Verilated::threadContextp(ctx_.get()); }
 
-  // The SRAM answers the pins the last rising edge left: a write when CE_n
-  // and WE_n are low, else the addressed word on the data pins when OE_n is
-  // low. The pins come from registers only, so this holds for the whole
-  // clock.
-  void ServiceSram() {
-    if (!top_->sram_a_ce_no) {
-      if (!top_->sram_a_we_no) {
-        if (top_->sram_a_dq_oe_o) bank_a_.Write(top_->sram_a_addr_o, top_->sram_a_dq_o);
-      } else if (!top_->sram_a_oe_no) {
-        top_->sram_a_dq_i = bank_a_.Read(top_->sram_a_addr_o);
-      }
-    }
-    if (!top_->sram_b_ce_no) {
-      if (!top_->sram_b_we_no) {
-        if (top_->sram_b_dq_oe_o) bank_b_.Write(top_->sram_b_addr_o, top_->sram_b_dq_o);
-      } else if (!top_->sram_b_oe_no) {
-        top_->sram_b_dq_i = bank_b_.Read(top_->sram_b_addr_o);
-      }
-    }
-  }
+  void ServiceSram() { ServiceSramPins(*top_, bank_a_, bank_b_); }
 
   bool Idle() const { return top_->sram_a_ce_no && top_->sram_b_ce_no; }
 
