@@ -13,7 +13,7 @@
 #   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
 #   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
-#   make mutate     single mutations of rtl/ and host/datapath.*, each against the
+#   make mutate     single mutations of rtl/ and host/core/datapath.*, each against the
 #                   fast tests that should kill it -> $(BUILD)/mutate/report.json
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
 #   make fuzz       the parsers, the viewer's request reader and the slice-stack

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""make mutate: single mutations of rtl/ and host/datapath.*, one at a time.
+"""make mutate: single mutations of rtl/ and host/core/datapath.*, one at a time.
 
 Each mutant is one small change (an expression pattern and its replacement,
 matched as a regular expression, so that unrelated edits of a file do not
@@ -7,8 +7,8 @@ break it) applied to a scratch copy of the tree under OUT/tree, never to the
 worktree. The copy is refreshed from the worktree before each mutant. Then
 the fast tests that should catch it run, cheapest first, until one fails:
 
-  datapath_unit  tests/host/datapath_test.cc against the mutated
-                 host/datapath.h (g++ and GoogleTest, seconds)
+  datapath_unit  tests/host/core/datapath_test.cc against the mutated
+                 host/core/datapath.h (g++ and GoogleTest, seconds)
   anchor_tb      the contract's anchor table under Icarus
                  (tests/cross_sim/vrc_anchor_tb.sv, vrc_datapath at B = 8,
                  12, 16)
@@ -140,21 +140,21 @@ MUTANTS = [
      [(r"t_t_q     <= ONE - e_a;", "t_t_q     <= ONE - e_a - 1'b1;")], RTL_IL,
      "interleaved subtractor off by one"),
     # --- the C++ contract model
-    ("model_shift_7_to_6", "host/datapath.h",
+    ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
        "const uint32_t w = (t * EntryA(entry) + h) >> 6;")], HOST,
      "the model's weight >> 6"),
-    ("model_half_doubled", "host/datapath.h",
+    ("model_half_doubled", "host/core/datapath.h",
      [(r"\? 64u : 0u", "? 128u : 0u")], HOST, "the model's rounding constant 128"),
-    ("model_clamp_off_by_one", "host/datapath.h",
+    ("model_clamp_off_by_one", "host/core/datapath.h",
      [(r"constexpr uint32_t Max\(\) const \{ return \(1u << bits\) - 1; \}",
        "constexpr uint32_t Max() const { return (1u << bits) - 2; }")], HOST,
      "the model's clamp at 2^B - 2"),
-    ("model_green_from_blue", "host/datapath.h",
+    ("model_green_from_blue", "host/core/datapath.h",
      [(r"c = acc\.g \+ \(\(w \* EntryG\(entry\) \+ h\) >> 7\);",
        "c = acc.g + ((w * EntryB(entry) + h) >> 7);")], HOST,
      "the model's green channel reads blue"),
-    ("model_one_minus_one", "host/datapath.h",
+    ("model_one_minus_one", "host/core/datapath.h",
      [(r"const uint32_t t = One\(\) - acc\.a;", "const uint32_t t = One() - acc.a - 1;")],
      HOST, "the model's subtractor off by one"),
 ]
@@ -189,7 +189,7 @@ def commands(tree, out, gen):
     dpt = os.path.join(out, "datapath_unit")
     return {
         "datapath_unit": (
-            "g++ -std=c++17 -O1 -I{t} {t}/tests/host/datapath_test.cc {t}/host/datapath.cc "
+            "g++ -std=c++17 -O1 -I{t} {t}/tests/host/core/datapath_test.cc {t}/host/core/datapath.cc "
             "-lgtest -lgtest_main -pthread -o {d} && VRC_SEED=1 {d} --gtest_brief=1"
         ).format(t=tree, d=dpt),
         "anchor_tb": (

@@ -6,16 +6,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "host/analysis.h"
+#include "host/analysis/analysis.h"
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
-#include "host/error.h"
-#include "host/geometry.h"
-#include "host/image.h"
-#include "host/load_volume.h"
-#include "host/map_table.h"
-#include "host/progress.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/io/image.h"
+#include "host/io/load_volume.h"
+#include "host/core/map_table.h"
+#include "host/core/progress.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

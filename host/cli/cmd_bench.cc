@@ -4,10 +4,10 @@
 #include <memory>
 #include <string>
 
-#include "host/bench.h"
+#include "host/analysis/bench.h"
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/progress.h"
+#include "host/core/error.h"
+#include "host/core/progress.h"
 
 namespace vrc::cli {
 

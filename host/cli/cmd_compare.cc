@@ -7,17 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "host/atomic_file.h"
+#include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
-#include "host/datapath.h"
-#include "host/error.h"
-#include "host/geometry.h"
-#include "host/load_volume.h"
-#include "host/map_table.h"
-#include "host/renderer.h"
-#include "host/rtl_engine.h"
-#include "host/volume.h"
+#include "host/core/datapath.h"
+#include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/io/load_volume.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

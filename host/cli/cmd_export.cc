@@ -5,10 +5,10 @@
 #include <string>
 
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/export.h"
-#include "host/load_volume.h"
-#include "host/orientation.h"
+#include "host/core/error.h"
+#include "host/io/export.h"
+#include "host/io/load_volume.h"
+#include "host/core/orientation.h"
 
 namespace vrc::cli {
 

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/generate.h"
-#include "host/importers.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/io/generate.h"
+#include "host/io/importers.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

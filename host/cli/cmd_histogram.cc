@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/histogram.h"
-#include "host/load_volume.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/analysis/histogram.h"
+#include "host/io/load_volume.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/importers.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/io/importers.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/load_volume.h"
-#include "host/orientation.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/io/load_volume.h"
+#include "host/core/orientation.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

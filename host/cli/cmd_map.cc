@@ -5,13 +5,13 @@
 #include <memory>
 #include <string>
 
-#include "host/atomic_file.h"
+#include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
-#include "host/auto_map.h"
-#include "host/error.h"
-#include "host/load_volume.h"
-#include "host/map_table.h"
-#include "host/plot.h"
+#include "host/core/auto_map.h"
+#include "host/core/error.h"
+#include "host/io/load_volume.h"
+#include "host/core/map_table.h"
+#include "host/analysis/plot.h"
 
 namespace vrc::cli {
 

@@ -9,17 +9,17 @@
 
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
-#include "host/error.h"
-#include "host/export.h"
-#include "host/geometry.h"
-#include "host/image.h"
-#include "host/load_volume.h"
-#include "host/map_table.h"
-#include "host/progress.h"
-#include "host/renderer.h"
-#include "host/rtl_engine.h"
-#include "host/systemc_engine.h"
-#include "host/volume.h"
+#include "host/core/error.h"
+#include "host/io/export.h"
+#include "host/core/geometry.h"
+#include "host/io/image.h"
+#include "host/io/load_volume.h"
+#include "host/core/map_table.h"
+#include "host/core/progress.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
+#include "host/engines/systemc/systemc_engine.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

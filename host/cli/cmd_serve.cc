@@ -9,11 +9,11 @@
 #include <thread>
 #include <vector>
 
-#include "host/atomic_file.h"
+#include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
-#include "host/error.h"
-#include "host/http_guard.h"
-#include "host/server.h"
+#include "host/core/error.h"
+#include "host/serve/http_guard.h"
+#include "host/serve/server.h"
 
 namespace vrc::cli {
 

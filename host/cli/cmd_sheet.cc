@@ -11,14 +11,14 @@
 
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
-#include "host/load_volume.h"
-#include "host/error.h"
-#include "host/geometry.h"
-#include "host/image.h"
-#include "host/map_table.h"
-#include "host/plot.h"
-#include "host/renderer.h"
-#include "host/volume.h"
+#include "host/io/load_volume.h"
+#include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/io/image.h"
+#include "host/core/map_table.h"
+#include "host/analysis/plot.h"
+#include "host/engines/renderer.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

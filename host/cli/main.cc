@@ -5,9 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "host/atomic_file.h"
+#include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
-#include "host/error.h"
+#include "host/core/error.h"
 
 namespace {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "host/error.h"
-#include "host/view_fit.h"
+#include "host/core/error.h"
+#include "host/core/view_fit.h"
 
 namespace vrc::cli {
 

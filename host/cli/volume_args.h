@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "host/auto_map.h"
-#include "host/geometry.h"
-#include "host/map_table.h"
-#include "host/volume.h"
+#include "host/core/auto_map.h"
+#include "host/core/geometry.h"
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
 
 namespace vrc::cli {
 

@@ -4,7 +4,7 @@
 # interleaved one with gen_vectors --slots 16).
 # Only the header-only contract model and the atomic save: no link against
 # vrc_host, whose RTL engine would pull every Verilated model into the build.
-add_executable(gen_vectors gen_vectors.cc ${PROJECT_SOURCE_DIR}/host/atomic_file.cc)
+add_executable(gen_vectors gen_vectors.cc ${PROJECT_SOURCE_DIR}/host/core/atomic_file.cc)
 vrc_warnings(gen_vectors)
 add_test(NAME verif_cross_sim
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cross_sim.sh --quick

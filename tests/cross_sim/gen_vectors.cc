@@ -1,6 +1,6 @@
 // Writes the vectors of `make cross-sim`: a seeded random lookup table and
 // rays of samples, each sample with the accumulators that the contract model
-// (host/datapath.h) holds after it, as the text that the Icarus testbenches
+// (host/core/datapath.h) holds after it, as the text that the Icarus testbenches
 // tests/cross_sim/vrc_top_tb.sv and vrc_datapath_tb.sv replay.
 //
 // Usage: gen_vectors --bits B [--seed S] [--rays N] [--slots K] -o FILE
@@ -46,9 +46,9 @@
 #include <string>
 #include <vector>
 
-#include "host/atomic_file.h"
-#include "host/datapath.h"
-#include "host/error.h"
+#include "host/core/atomic_file.h"
+#include "host/core/datapath.h"
+#include "host/core/error.h"
 
 namespace vrc::host {
 namespace {
@@ -433,10 +433,10 @@ int Main(int argc, char** argv) {
   dp.bits = o.bits;
   Writer w(dp, o.slots);
   if (o.slots > 0) {
-    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, %d slots, from host/datapath.h",
+    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, %d slots, from host/core/datapath.h",
            o.bits, static_cast<unsigned long long>(o.seed), o.slots);
   } else {
-    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, from host/datapath.h",
+    w.Line("# vrc cross-sim vectors: B = %d, seed %llu, from host/core/datapath.h",
            o.bits, static_cast<unsigned long long>(o.seed));
   }
   w.Line("b %d", o.bits);

@@ -2,7 +2,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "host/importers.h"
+#include "host/io/importers.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

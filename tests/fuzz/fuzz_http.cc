@@ -1,4 +1,4 @@
-// libFuzzer harness: the viewer's request reader and checks (host/http_guard.h).
+// libFuzzer harness: the viewer's request reader and checks (host/serve/http_guard.h).
 // The first byte sets how the rest is split into reads (as a socket would
 // deliver it) and whether a token is in force. Beyond not crashing, a request
 // that is read whole must read back the same from its normalized form, and
@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "host/http_guard.h"
+#include "host/serve/http_guard.h"
 
 namespace {
 

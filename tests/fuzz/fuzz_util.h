@@ -14,7 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "host/error.h"
+#include "host/core/error.h"
 
 namespace vrc::fuzz {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "host/volume.h"
-#include "tests/host/import_files.h"
+#include "host/core/volume.h"
+#include "tests/host/io/import_files.h"
 
 namespace {
 

@@ -32,17 +32,17 @@ case "$seed" in ''|*[!0-9]*) echo "fuzz: VRC_SEED '$seed': expected a decimal nu
 echo "fuzz: seed $seed (replay with VRC_SEED=$seed on the same corpus, $out/corpus)"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 cflags="-std=c++17 -O1 -g -fno-omit-frame-pointer -I$root -I/usr/include/nifti -Wall -Wextra -Werror"
-host_srcs=(volume atomic_file import_decode import_util import_nrrd import_nrrd_data
-           import_meta import_nifti import_raw orientation import_slices image_io
-           image_png http_guard)
+host_srcs=(core/volume core/atomic_file io/import_decode io/import_util io/import_nrrd
+           io/import_nrrd_data io/import_meta io/import_nifti io/import_raw core/orientation
+           io/import_slices io/image_io io/image_png serve/http_guard)
 # bzip2 (NRRD) and nifti_clib (NIfTI headers), uninstrumented.
 libs="-lz -lbz2 -lnifti2 -lznz -lpng -ldl -lm"
 
 # Rebuilds an object when its source or any host header is newer.
-newest_header=$(ls -t "$root"/host/*.h | head -1)
+newest_header=$(ls -t "$root"/host/*/*.h | head -1)
 objs=()
 for s in "${host_srcs[@]}"; do
-  o="$out/obj/$s.o"
+  o="$out/obj/${s//\//_}.o"
   if [ ! -f "$o" ] || [ "$root/host/$s.cc" -nt "$o" ] || [ "$newest_header" -nt "$o" ]; then
     echo "fuzz: compiling host/$s.cc" >&2
     $cxx $cflags $san -fsanitize=fuzzer-no-link -c "$root/host/$s.cc" -o "$o"
@@ -52,9 +52,9 @@ done
 
 # The OpenImageIO module that image_io.cc dlopen()s, beside the fuzzers.
 module="$out/libvrc_image_oiio.so"
-if [ ! -f "$module" ] || [ "$root/host/image_oiio.cc" -nt "$module" ]; then
+if [ ! -f "$module" ] || [ "$root/host/io/image_oiio.cc" -nt "$module" ]; then
   echo "fuzz: building the OpenImageIO module" >&2
-  $cxx -std=c++17 -O1 -fPIC -shared -I"$root" "$root/host/image_oiio.cc" \
+  $cxx -std=c++17 -O1 -fPIC -shared -I"$root" "$root/host/io/image_oiio.cc" \
     $(pkg-config --cflags --libs OpenImageIO) -o "$module"
 fi
 # OpenImageIO keeps caches for the life of the process; leaks are ours only.
@@ -62,8 +62,8 @@ printf 'leak:libOpenImageIO\nleak:libvrc_image_oiio\nleak:libtiff\nleak:libpng\n
   >"$out/lsan.supp"
 
 # Seeds, from a generator built without instrumentation.
-$cxx $cflags -O0 "$root/tests/fuzz/make_seeds.cc" "$root/host/volume.cc" \
-  "$root/host/atomic_file.cc" -lz -o "$out/make_seeds"
+$cxx $cflags -O0 "$root/tests/fuzz/make_seeds.cc" "$root/host/core/volume.cc" \
+  "$root/host/core/atomic_file.cc" -lz -o "$out/make_seeds"
 rm -rf "$out/seeds"
 "$out/make_seeds" "$out/seeds"
 

@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "host/map_table.h"
-#include "host/volume.h"
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
 
 namespace vrc::test {
 

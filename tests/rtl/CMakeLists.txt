@@ -24,7 +24,7 @@ set_target_properties(vrc_rtl_block_models PROPERTIES SYSTEM ON)
 vrc_test(rtl_block_tests
   SOURCES datapath_test.cc accumulator_test.cc voxel_reg_test.cc
           sram_if_test.cc bus_if_test.cc
-  LIBS vrc_rtl_block_models vrc_host)
+  LIBS vrc_rtl_block_models vrc_core)
 
 # Lint and synthesis of rtl/ as tests: any warning fails them.
 find_program(VRC_VERILATOR verilator)

@@ -1,5 +1,5 @@
 // vrc_opacity_acc and vrc_color_acc alone, at B = 8 and 16, against the
-// contract's formulas (host/datapath.h) with seeded random inputs.
+// contract's formulas (host/core/datapath.h) with seeded random inputs.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -8,7 +8,7 @@
 #include "Vvrc_color_acc_b8.h"
 #include "Vvrc_opacity_acc_b16.h"
 #include "Vvrc_opacity_acc_b8.h"
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "tests/contract_anchors.h"
 #include "tests/rtl/rtl_test_util.h"
 

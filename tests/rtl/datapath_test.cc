@@ -8,7 +8,7 @@
 #include "Vvrc_datapath_b12.h"
 #include "Vvrc_datapath_b16.h"
 #include "Vvrc_datapath_b8.h"
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "tests/contract_anchors.h"
 #include "tests/rtl/rtl_test_util.h"
 

@@ -20,7 +20,7 @@
 #include "Vvrc_top_il_b12.h"
 #include "Vvrc_top_il_b16.h"
 #include "Vvrc_top_il_b8.h"
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "sim/board_impl.h"
 #include "tests/contract_anchors.h"
 #include "verilated.h"

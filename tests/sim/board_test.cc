@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "sim/board_il.h"
 
 namespace vrc {

@@ -14,7 +14,7 @@
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "sim/systemc/sc_board.h"
 #include "tests/host/test_util.h"
 

@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "host/bus_timing.h"
+#include "host/driver/bus_timing.h"
 
 namespace vrc::host {
 namespace {

@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <ctime>
 
-#include "host/bus_timing.h"
-#include "host/generate.h"
-#include "host/map_table.h"
-#include "host/renderer.h"
-#include "host/systemc_engine.h"
+#include "host/driver/bus_timing.h"
+#include "host/io/generate.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/engines/systemc/systemc_engine.h"
 #include "tests/systemc/sc_test_util.h"
 
 namespace vrc::host {

@@ -15,7 +15,7 @@
 #include <systemc>
 
 #include "Vsc_improved_b12.h"
-#include "host/datapath.h"
+#include "host/core/datapath.h"
 #include "sim/sram.h"
 #include "tests/host/test_util.h"
 

@@ -9,8 +9,8 @@
 #include <random>
 #include <string>
 
-#include "host/renderer.h"
-#include "host/systemc_engine.h"
+#include "host/engines/renderer.h"
+#include "host/engines/systemc/systemc_engine.h"
 #include "tests/contract_anchors.h"
 #include "tests/host/test_util.h"
 

@@ -2,11 +2,11 @@
 # A SystemC kernel elaborates once per process: each scenario is its own
 # executable (and gtest_discover_tests runs every case in its own process).
 vrc_test(systemc_paper_tests SOURCES systemc/paper_board_test.cc
-         LIBS vrc_host_systemc)
+         LIBS vrc_engine_systemc vrc_engine_software vrc_io)
 vrc_test(systemc_improved_tests SOURCES systemc/improved_board_test.cc
-         LIBS vrc_host_systemc)
+         LIBS vrc_engine_systemc vrc_engine_software vrc_io)
 vrc_test(systemc_tlm_tests SOURCES systemc/board_tlm_test.cc LIBS vrc_sc)
-vrc_test(bus_timing_tests SOURCES systemc/bus_timing_test.cc LIBS vrc_host)
+vrc_test(bus_timing_tests SOURCES systemc/bus_timing_test.cc LIBS vrc_driver)
 # The improved top verilated with --sc under the ordinary kernel (sc_signals
 # and an sc_clock), against the contract: Verilator's SystemC output, which
 # the kernel drives through the model's own SC_METHOD.

@@ -1,0 +1,28 @@
+# The `vrc` command, at the top: options in, calls of the layers below.
+# Built as build/host/vrc, beside the OpenImageIO module.
+add_executable(vrc
+  main.cc
+  cmd_generate.cc
+  cmd_import.cc
+  cmd_info.cc
+  cmd_histogram.cc
+  cmd_map.cc
+  cmd_render.cc
+  cmd_compare.cc
+  cmd_analyze.cc
+  cmd_bench.cc
+  cmd_sheet.cc
+  cmd_serve.cc
+  cmd_export.cc
+  volume_args.cc
+  option_guard.cc
+)
+set_target_properties(vrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host)
+target_link_libraries(vrc PRIVATE vrc_serve vrc_analysis vrc_engines vrc_io vrc_core
+                      CLI11::CLI11)
+add_dependencies(vrc vrc_image_oiio)
+if(VRC_LTO)
+  # The render models and the board were compiled for it (sim/CMakeLists.txt).
+  target_link_options(vrc PRIVATE -flto=auto)
+endif()
+vrc_warnings(vrc)

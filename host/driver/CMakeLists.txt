@@ -1,0 +1,5 @@
+# The PCI driver (register writes and reads over a bus) and the bus timing
+# model. Uses core; never sim/.
+add_library(vrc_driver STATIC pci_driver.cc bus_timing.cc)
+target_link_libraries(vrc_driver PUBLIC vrc_core)
+vrc_warnings(vrc_driver)

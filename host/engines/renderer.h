@@ -1,0 +1,117 @@
+// One interface for every engine (the paper's CRender with CSoftRender and
+// CHardRender): the fixed-point software engine, the double-precision
+// "maximum" one, the Verilated RTL board, and whatever comes after.
+#ifndef VRC_HOST_RENDERER_H_
+#define VRC_HOST_RENDERER_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/core/datapath.h"
+#include "host/core/geometry.h"
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
+
+namespace vrc::host {
+
+class MinMaxBlocks;  // host/core/empty_space.h
+
+struct RenderParams {
+  Direction dir;
+  BBox bbox;                 // empty() means the whole volume
+  Datapath datapath;         // bits and rounding (ignored by maximum)
+  bool skip = true;          // exact skipping; false is brute force
+  double ert_threshold = 0;  // lossy early termination at A >= x*ONE; 0 = off
+  int threads = 0;           // 0: all cores
+  // Called now and then with the fraction done (0..1); may be empty.
+  std::function<void(double)> progress;
+  // The volume's min-max blocks for empty-space skipping, built once by a
+  // caller that renders one volume many times; null: built per render.
+  std::shared_ptr<const MinMaxBlocks> blocks;
+};
+
+// The exact result of a fixed-point render: four accumulators a pixel, in the
+// order Cr, Cg, Cb, A, rows top to bottom, pixels left to right.
+struct AccumImage {
+  uint32_t width = 0, height = 0;
+  int bits = kStandardBits;
+  std::vector<uint16_t> data;
+  AccumImage() = default;
+  AccumImage(uint32_t w, uint32_t h, int b)
+      : width(w), height(h), bits(b), data(uint64_t{w} * h * 4, 0) {}
+  Accum at(uint32_t u, uint32_t v) const {
+    const uint16_t* p = &data[(uint64_t{v} * width + u) * 4];
+    return Accum{p[0], p[1], p[2], p[3]};
+  }
+  void set(uint32_t u, uint32_t v, const Accum& a) {
+    uint16_t* p = &data[(uint64_t{v} * width + u) * 4];
+    p[0] = static_cast<uint16_t>(a.r);
+    p[1] = static_cast<uint16_t>(a.g);
+    p[2] = static_cast<uint16_t>(a.b);
+    p[3] = static_cast<uint16_t>(a.a);
+  }
+};
+
+// Premultiplied colour and opacity in 0..1, four doubles a pixel (r, g, b, o).
+struct FloatImage {
+  uint32_t width = 0, height = 0;
+  std::vector<double> data;
+  FloatImage() = default;
+  FloatImage(uint32_t w, uint32_t h)
+      : width(w), height(h), data(uint64_t{w} * h * 4, 0.0) {}
+};
+
+struct RenderStats {
+  uint64_t samples_total = 0;    // samples a brute-force render takes
+  uint64_t samples_visited = 0;  // samples actually composited
+  double seconds = 0;            // the render alone
+  // Hardware engines only.
+  uint64_t bus_writes = 0, bus_reads = 0, cycles = 0;
+  double modeled_seconds = 0;
+  // The RTL engine: the model flavour it ran ("render" or "checked",
+  // sim/board.h ModelFlavour); empty for the others.
+  std::string model_flavour;
+  bool lossy = false;
+};
+
+struct RenderResult {
+  bool fixed_point = true;
+  AccumImage accum;  // fixed_point
+  FloatImage real;   // !fixed_point (maximum quality)
+  RenderStats stats;
+  std::string engine;
+};
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  virtual std::string name() const = 0;
+  // Whether this engine composites in fixed point (and so gives accum).
+  virtual bool fixed_point() const { return true; }
+  // Throws Error for what the engine cannot honour (bits it was not built for).
+  virtual RenderResult Render(const Volume& vol, const MapTable& map,
+                              const RenderParams& params) = 0;
+};
+
+// The software engines. "software": the bit-exact fixed-point one;
+// "maximum": double precision, the reference of every error figure.
+std::unique_ptr<Renderer> MakeSoftwareRenderer();
+std::unique_ptr<Renderer> MakeMaximumRenderer();
+// The instruction set the "software" engine runs in this process ("scalar",
+// "avx2", "avx512"): the best the CPU has, or what VRC_SOFTWARE_ISA asks for
+// when the CPU has it (VRC_SOFTWARE_SCALAR=1: scalar). Fixed at first use.
+const char* SoftwareIsaName();
+// Whether this CPU (and build) can run `isa` ("scalar", "avx2", "avx512").
+bool CpuHasIsa(const std::string& isa);
+
+// Checks params against the volume and map (bits range, bbox inside, map
+// bits equal to the volume's) and fills an empty bbox with the whole volume.
+RenderParams Validate(const Volume& vol, const MapTable& map,
+                      const RenderParams& params);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_RENDERER_H_

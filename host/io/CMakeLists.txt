@@ -1,0 +1,45 @@
+# Volumes and images in and out: the importers, the exporters, the image
+# files, the generated volumes. Uses core.
+add_library(vrc_io STATIC
+  export.cc
+  generate.cc
+  image.cc
+  image_io.cc
+  image_png.cc
+  import_decode.cc
+  import_file.cc
+  import_meta.cc
+  import_nifti.cc
+  import_nrrd.cc
+  import_nrrd_data.cc
+  import_raw.cc
+  import_slices.cc
+  import_util.cc
+  load_volume.cc
+)
+# (image.h and export.h still take the accumulator images from renderer.h.)
+target_link_libraries(vrc_io PUBLIC vrc_core vrc_engine_api)
+# NRRD's bzip2 encoding; NIfTI-1/-2 headers through nifti_clib (issue 15).
+find_package(BZip2 REQUIRED)
+# (Debian 12's NIFTIConfig.cmake names files under /usr/lib that are not
+# there, so the library is found by hand.)
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+target_include_directories(vrc_io PRIVATE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(vrc_io PRIVATE ZLIB::ZLIB PNG::PNG BZip2::BZip2 ${NIFTI2_LIBRARY}
+                      ${ZNZ_LIBRARY} m ${CMAKE_DL_LIBS})
+# OpenImageIO (some 260 shared libraries) lives in a module that image_io.cc
+# dlopen()s on first use only (TIFF, EXR, reading); PNG output never loads it.
+# It is built beside the `vrc` binary (build/host/), where image_io.cc looks
+# when the baked-in path is gone.
+add_library(vrc_image_oiio MODULE image_oiio.cc)
+target_link_libraries(vrc_image_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(vrc_image_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host)
+vrc_warnings(vrc_image_oiio)
+target_compile_definitions(vrc_io PRIVATE
+                           VRC_IMAGE_MODULE_DEFAULT="$<TARGET_FILE:vrc_image_oiio>")
+add_dependencies(vrc_io vrc_image_oiio)
+vrc_warnings(vrc_io)

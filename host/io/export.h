@@ -1,0 +1,42 @@
+// Writing volumes for the tools people use (ParaView, 3D Slicer, ITK-SNAP,
+// numpy): NRRD (.nrrd, or a detached .nhdr), MetaImage (.mha, .mhd) and
+// NIfTI-1 (.nii, .nii.gz), each with the volume's spacing and orientation;
+// and a NRRD header beside raw accumulators.
+//
+// The samples written are the stored values with the import's integer offset
+// undone (int16 and int8 sources come out as int16 and int8 again); other
+// volumes are written as uint8 (8 bits) or uint16. Orientation is written in
+// each format's own world: LPS for NRRD and MetaImage, RAS for NIfTI. A
+// volume of unknown orientation gets spacing alone (NIfTI: qform and sform
+// codes 0).
+#ifndef VRC_HOST_EXPORT_H_
+#define VRC_HOST_EXPORT_H_
+
+#include <string>
+#include <vector>
+
+#include "host/engines/renderer.h"
+#include "host/core/volume.h"
+
+namespace vrc::host {
+
+// Writes `v`, read from `source`, to `out` in the format of its extension.
+// A detached .nhdr made from a .vdt points into the .vdt's own voxels
+// (`byte skip` over its header); from any other source, and for .mhd, the
+// voxels go to a .raw beside the header. Refuses (before writing anything)
+// an output, or its .raw, that is the source or the file its voxels came
+// from. Every file is written atomically. Returns the files written.
+std::vector<std::string> ExportVolume(const Volume& v, const std::string& source,
+                                      const std::string& out);
+
+// True if ExportVolume knows `out`'s extension.
+bool IsExportName(const std::string& out);
+
+// Beside the raw accumulators at `raw_path` (F.raw): F.nhdr, a NRRD header of
+// 4 x W x H uint16 little-endian, axes labelled (channel Cr,Cg,Cb,A; u; v).
+// Returns its path.
+std::string WriteAccumNhdr(const AccumImage& a, const std::string& raw_path);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_EXPORT_H_

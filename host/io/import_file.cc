@@ -1,0 +1,82 @@
+// `vrc import FILE`: the reader chosen by extension (or slices).
+#include <filesystem>
+
+#include "host/core/error.h"
+#include "host/io/import_util.h"
+#include "host/io/importers.h"
+
+namespace vrc::host {
+
+namespace {
+
+enum class Format { kNone, kNrrd, kMeta, kNifti, kVvd, kDat, kSlices, kVdt };
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         import_util::Lower(s.substr(s.size() - suffix.size())) == suffix;
+}
+
+Format FormatOf(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return Format::kSlices;
+  if (path.find('%') != std::string::npos &&
+      (EndsWith(path, ".png") || EndsWith(path, ".tif") || EndsWith(path, ".tiff"))) {
+    return Format::kSlices;
+  }
+  if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr")) return Format::kNrrd;
+  if (EndsWith(path, ".mha") || EndsWith(path, ".mhd")) return Format::kMeta;
+  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz") || EndsWith(path, ".hdr") ||
+      EndsWith(path, ".hdr.gz")) {
+    return Format::kNifti;
+  }
+  if (EndsWith(path, ".vvd")) return Format::kVvd;
+  if (EndsWith(path, ".dat")) return Format::kDat;
+  if (EndsWith(path, ".vdt")) return Format::kVdt;
+  return Format::kNone;
+}
+
+}  // namespace
+
+std::array<uint64_t, 3> ParseDims(const std::string& text,
+                                  const std::string& option) {
+  std::array<uint64_t, 3> d = {0, 0, 0};
+  size_t pos = 0;
+  for (int a = 0; a < 3; ++a) {
+    const size_t comma = a < 2 ? text.find(',', pos) : text.size();
+    if (comma == std::string::npos ||
+        !import_util::ParseUint(text.substr(pos, comma - pos), &d[a]) ||
+        (a == 2 && text.find(',', pos) != std::string::npos)) {
+      throw Error(option + " " + import_util::Quote(text) +
+                  ": expected X,Y,Z (three whole numbers)");
+    }
+    pos = comma + 1;
+  }
+  Volume::CheckedVoxelCount(d[0], d[1], d[2], option + " " + text);
+  return d;
+}
+
+bool IsImportable(const std::string& path) {
+  const Format f = FormatOf(path);
+  return f != Format::kNone && f != Format::kVdt;
+}
+
+Volume ImportFile(const std::string& path, int bits, bool allow_gaps) {
+  if (bits != 0) Volume::CheckBits(bits, "--bits");
+  switch (FormatOf(path)) {
+    case Format::kNrrd: return ImportNrrd(path, bits);
+    case Format::kMeta: return ImportMeta(path, bits);
+    case Format::kNifti: return ImportNifti(path, bits);
+    case Format::kVvd: return ImportVvd(path, bits);
+    case Format::kDat: return ImportDat(path, bits);
+    case Format::kSlices: return ImportSlices(path, bits, allow_gaps);
+    case Format::kVdt:
+      throw FileError(path, "format", ".vdt", "already vrc's own format");
+    case Format::kNone: break;
+  }
+  throw FileError(path, "extension", "",
+                  "unknown format (.nrrd .nhdr .mhd .mha .nii .nii.gz .hdr .vvd .dat, "
+                  "a folder or a %d pattern of .png/.tif slices; headerless data: "
+                  "vrc import raw)");
+}
+
+}  // namespace vrc::host

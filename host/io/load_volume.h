@@ -1,0 +1,24 @@
+// The one way every command opens a volume: vrc's own .vdt, or any file
+// `vrc import` reads (NRRD, MetaImage, NIfTI, Voreen .vvd, Inviwo .dat, a
+// folder or pattern of slices), read directly without saving a .vdt.
+#ifndef VRC_HOST_LOAD_VOLUME_H_
+#define VRC_HOST_LOAD_VOLUME_H_
+
+#include <string>
+
+#include "host/core/volume.h"
+
+namespace vrc::host {
+
+// Reads `path` (a .vdt, or an importable file at its own bits); with
+// `anatomical`, turns it into RAS+ voxel order (host/core/orientation.h), which
+// throws for volumes of unknown or oblique orientation.
+Volume LoadVolume(const std::string& path, bool anatomical = false);
+
+// True for the names LoadVolume opens: .vdt and every importable extension
+// (folders are not looked at here; the viewer lists files).
+bool IsVolumeFileName(const std::string& path);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_LOAD_VOLUME_H_

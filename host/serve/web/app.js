@@ -1,0 +1,613 @@
+// The page of `vrc serve`: the 1998 application's main window (the render),
+// its options window (render page, map editor with histogram, analysis), over
+// the JSON API of host/serve/server.cc. No libraries, no requests to anywhere else.
+'use strict';
+
+const COMPONENTS = ['r', 'g', 'b', 'a'];
+const COLORS = { r: '#c00000', g: '#008000', b: '#0000c0', a: '#000000' };
+const $ = (id) => document.getElementById(id);
+
+const state = {
+  info: null,
+  volume: null,      // relative path of the open volume
+  volumeInfo: null,
+  bits: 0,
+  // The map being edited: a base (file or preset) and whole-curve edits.
+  base: null,        // {path: 'x.vmt'} or {preset: 'gray'}
+  points: null,      // {r: [[v, l], ...], ...} control points shown
+  curves: null,      // {values: [...], r: [...], ...} sampled base curves
+  exact: null,       // {r: bool, ...}: the points give the base curve exactly
+  edited: new Set(), // components whose points replace the base curve
+  applied: null,     // snapshot of the last Apply (for Restore)
+  comp: 'a',
+  dir: '+z',
+  drag: null,
+  histogram: null,
+  renderJob: null, compareJob: null, analysisJob: null,
+  lastRender: null,  // {job, result}
+  badge: 'none',
+};
+
+async function api(method, path, body) {
+  const opts = { method, headers: {} };
+  if (body !== undefined) {
+    opts.headers['Content-Type'] = 'application/json';
+    opts.body = JSON.stringify(body);
+  }
+  const res = await fetch(path, opts);
+  const type = res.headers.get('Content-Type') || '';
+  const data = type.startsWith('application/json') ? await res.json() : null;
+  if (!res.ok) {
+    const err = new Error((data && data.error) || `${method} ${path}: HTTP ${res.status}`);
+    err.status = res.status;
+    throw err;
+  }
+  return data;
+}
+
+function showError(e) {
+  $('error').textContent = e ? (e.message || String(e)) : '';
+}
+
+function clone(x) { return JSON.parse(JSON.stringify(x)); }
+
+// ---- files -------------------------------------------------------------
+
+async function listFiles() {
+  const files = await api('GET', '/api/files');
+  const vsel = $('volume'), msel = $('map-file');
+  const keepV = vsel.value, keepM = msel.value;
+  vsel.innerHTML = '';
+  for (const v of files.volumes) vsel.add(new Option(v.path, v.path));
+  if (!files.volumes.length) vsel.add(new Option('(no volume under the root)', ''));
+  msel.innerHTML = '';
+  // The map fitted to the volume (gray over its histogram's window).
+  msel.add(new Option('auto: gray fitted to the volume', 'auto'));
+  for (const p of (state.info ? state.info.presets : ['gray', 'spectral'])) {
+    msel.add(new Option('preset ' + p, 'preset:' + p));
+  }
+  for (const m of files.maps) msel.add(new Option(m.path, 'file:' + m.path));
+  if (keepV) vsel.value = keepV;
+  if (keepM) msel.value = keepM;
+  if (!vsel.value && vsel.options.length) vsel.selectedIndex = 0;
+}
+
+function baseFromSelect() {
+  const v = $('map-file').value || 'auto';
+  if (v === 'auto') {
+    const w = state.volumeInfo && state.volumeInfo.fit ? state.volumeInfo.fit.auto_window : null;
+    return w ? { preset: 'gray', window: [w.lo, w.hi] } : { preset: 'gray' };
+  }
+  return v.startsWith('file:') ? { path: v.slice(5) } : { preset: v.slice(7) };
+}
+
+async function openVolume() {
+  showError(null);
+  const rel = $('volume').value;
+  if (!rel) throw new Error('no volume to open: put volumes (.vdt, .nrrd, .nii, ...) under the root');
+  const info = await api('GET', '/api/volume?path=' + encodeURIComponent(rel));
+  state.volume = rel;
+  state.volumeInfo = info;
+  state.bits = info.bits;
+  const fit = info.fit || {};
+  const w = fit.auto_window;
+  $('volume-info').textContent =
+      `${rel}: ${info.dims.join(' x ')} voxels, ${info.bits} bits, ` +
+      `spacing ${info.spacing.map((s) => +s.toPrecision(4)).join(' x ')}, ` +
+      `orientation ${fit.orientation ? fit.orientation.summary : 'unknown'}, ` +
+      `values ${info.min} .. ${info.max}, mean ${info.mean.toFixed(1)}` +
+      (w ? `; auto map window ${w.lo}:${w.hi}` : '');
+  await loadBase(baseFromSelect());
+  state.applied = snapshot();
+  await loadHistogram();
+  await render();
+}
+
+// ---- the map editor ----------------------------------------------------
+
+async function loadBase(base) {
+  const m = await api('POST', '/api/map', { bits: state.bits, map: base });
+  state.base = base;
+  state.points = m.points;
+  state.curves = Object.assign({ values: m.values }, m.curves);
+  state.exact = m.exact;
+  state.max = m.max;
+  state.size = m.size;
+  state.edited = new Set();
+  drawMap();
+}
+
+function mapSpec() {
+  const spec = clone(state.base);
+  if (state.edited.size) {
+    spec.edits = {};
+    for (const c of COMPONENTS) if (state.edited.has(c)) spec.edits[c] = state.points[c];
+  }
+  return spec;
+}
+
+function snapshot() {
+  return { base: clone(state.base), points: clone(state.points), curves: state.curves,
+           exact: clone(state.exact), edited: [...state.edited] };
+}
+
+function restore() {
+  const s = state.applied;
+  if (!s) return;
+  state.base = clone(s.base);
+  state.points = clone(s.points);
+  state.curves = s.curves;
+  state.exact = clone(s.exact);
+  state.edited = new Set(s.edited);
+  drawMap();
+}
+
+const MARGIN = { left: 34, right: 10, top: 10, bottom: 40 };
+
+function plotBox(canvas) {
+  return { x0: MARGIN.left, x1: canvas.width - MARGIN.right,
+           y0: MARGIN.top, y1: canvas.height - MARGIN.bottom };
+}
+
+function valueToX(v, box) {
+  return box.x0 + (v / Math.max(state.size - 1, 1)) * (box.x1 - box.x0);
+}
+function xToValue(x, box) {
+  return Math.round(((x - box.x0) / (box.x1 - box.x0)) * (state.size - 1));
+}
+function levelToY(l, c, box) {
+  return box.y1 - (l / state.max[c]) * (box.y1 - box.y0);
+}
+function yToLevel(y, c, box) {
+  return Math.round(((box.y1 - y) / (box.y1 - box.y0)) * state.max[c]);
+}
+
+// The level of component c at value v, as the server will compute it.
+function levelAt(c, v) {
+  if (state.edited.has(c) || state.exact[c]) {
+    const p = state.points[c];
+    if (v <= p[0][0]) return p[0][1];
+    for (let i = 1; i < p.length; ++i) {
+      if (v <= p[i][0]) {
+        const [v0, l0] = p[i - 1], [v1, l1] = p[i];
+        return Math.floor((2 * (l0 * (v1 - v) + l1 * (v - v0)) + (v1 - v0)) / (2 * (v1 - v0)));
+      }
+    }
+    return p[p.length - 1][1];
+  }
+  // The sampled base curve, nearest sample.
+  const vals = state.curves.values;
+  let lo = 0, hi = vals.length - 1;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (vals[mid] < v) lo = mid + 1; else hi = mid;
+  }
+  return state.curves[c][lo];
+}
+
+function drawMap() {
+  const canvas = $('map-canvas');
+  const g = canvas.getContext('2d');
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  if (!state.points) return;
+  const box = plotBox(canvas);
+  g.strokeStyle = '#ddd';
+  g.lineWidth = 1;
+  for (let i = 0; i <= 4; ++i) {
+    const y = box.y0 + (i / 4) * (box.y1 - box.y0);
+    g.beginPath(); g.moveTo(box.x0, y); g.lineTo(box.x1, y); g.stroke();
+    const x = box.x0 + (i / 4) * (box.x1 - box.x0);
+    g.beginPath(); g.moveTo(x, box.y0); g.lineTo(x, box.y1); g.stroke();
+  }
+  g.fillStyle = '#555';
+  g.font = '10px sans-serif';
+  g.fillText('0', box.x0 - 4, box.y1 + 12);
+  g.fillText(String(state.size - 1), box.x1 - 28, box.y1 + 12);
+  g.fillText('max', 4, box.y0 + 8);
+  const cols = box.x1 - box.x0;
+  // The other components first, thin; the selected one on top with handles.
+  const order = COMPONENTS.filter((c) => c !== state.comp).concat([state.comp]);
+  for (const c of order) {
+    g.strokeStyle = COLORS[c];
+    g.globalAlpha = c === state.comp ? 1 : 0.45;
+    g.lineWidth = c === state.comp ? 2 : 1;
+    g.beginPath();
+    for (let i = 0; i <= cols; ++i) {
+      const v = Math.round((i / cols) * (state.size - 1));
+      const y = levelToY(levelAt(c, v), c, box);
+      if (i === 0) g.moveTo(box.x0 + i, y); else g.lineTo(box.x0 + i, y);
+    }
+    g.stroke();
+  }
+  g.globalAlpha = 1;
+  const c = state.comp;
+  for (const [v, l] of state.points[c]) {
+    const x = valueToX(v, box), y = levelToY(l, c, box);
+    g.fillStyle = '#fff';
+    g.strokeStyle = COLORS[c];
+    g.lineWidth = 2;
+    g.beginPath(); g.arc(x, y, 5, 0, 2 * Math.PI); g.fill(); g.stroke();
+  }
+  // The colour and opacity strips, as the paper's options page drew them.
+  const sy = box.y1 + 18;
+  for (let i = 0; i < cols; ++i) {
+    const v = Math.round((i / cols) * (state.size - 1));
+    g.fillStyle = `rgb(${levelAt('r', v)},${levelAt('g', v)},${levelAt('b', v)})`;
+    g.fillRect(box.x0 + i, sy, 1, 9);
+    const o = Math.round((levelAt('a', v) / 128) * 255);
+    g.fillStyle = `rgb(${o},${o},${o})`;
+    g.fillRect(box.x0 + i, sy + 10, 1, 9);
+  }
+  const dirty = JSON.stringify(snapshot().points) !== JSON.stringify(state.applied && state.applied.points) ||
+                JSON.stringify(state.base) !== JSON.stringify(state.applied && state.applied.base);
+  const name = state.base.path ? state.base.path : 'preset ' + state.base.preset;
+  $('map-state').textContent = `${name}${state.edited.size ? ', edited ' + [...state.edited].join('') : ''}` +
+                               (dirty ? ' (not applied)' : '');
+}
+
+function canvasPoint(ev, canvas) {
+  const r = canvas.getBoundingClientRect();
+  return { x: (ev.clientX - r.left) * (canvas.width / r.width),
+           y: (ev.clientY - r.top) * (canvas.height / r.height) };
+}
+
+function nearestPoint(p, box) {
+  const pts = state.points[state.comp];
+  let best = -1, bestD = 9 * 9;
+  pts.forEach(([v, l], i) => {
+    const dx = valueToX(v, box) - p.x, dy = levelToY(l, state.comp, box) - p.y;
+    const d = dx * dx + dy * dy;
+    if (d <= bestD) { best = i; bestD = d; }
+  });
+  return best;
+}
+
+function clampPoint(i, v, l) {
+  const c = state.comp, pts = state.points[c];
+  const lo = i > 0 ? pts[i - 1][0] + 1 : 0;
+  const hi = i < pts.length - 1 ? pts[i + 1][0] - 1 : state.size - 1;
+  return [Math.min(Math.max(v, lo), hi), Math.min(Math.max(l, 0), state.max[c])];
+}
+
+// Moving a point makes the component's points the truth for its curve.
+function markEdited(c) {
+  if (!state.edited.has(c) && !state.exact[c]) {
+    // The points were only an approximation: keep the base's sampled curve
+    // out of it from now on.
+    state.exact[c] = true;
+  }
+  state.edited.add(c);
+}
+
+function setupMapEditor() {
+  const canvas = $('map-canvas');
+  canvas.addEventListener('pointerdown', (ev) => {
+    if (!state.points) return;
+    const box = plotBox(canvas), p = canvasPoint(ev, canvas);
+    const i = nearestPoint(p, box);
+    if (i < 0) return;
+    state.drag = { index: i };
+    canvas.setPointerCapture(ev.pointerId);
+    ev.preventDefault();
+  });
+  canvas.addEventListener('pointermove', (ev) => {
+    if (!state.drag) return;
+    const box = plotBox(canvas), p = canvasPoint(ev, canvas);
+    const i = state.drag.index;
+    state.points[state.comp][i] = clampPoint(i, xToValue(p.x, box), yToLevel(p.y, state.comp, box));
+    markEdited(state.comp);
+    drawMap();
+  });
+  const end = () => { state.drag = null; };
+  canvas.addEventListener('pointerup', end);
+  canvas.addEventListener('pointercancel', end);
+  canvas.addEventListener('dblclick', (ev) => {
+    if (!state.points) return;
+    const box = plotBox(canvas), p = canvasPoint(ev, canvas);
+    const c = state.comp, pts = state.points[c];
+    const i = nearestPoint(p, box);
+    if (i >= 0) {
+      if (pts.length > 1) pts.splice(i, 1);
+    } else {
+      const v = Math.min(Math.max(xToValue(p.x, box), 0), state.size - 1);
+      const l = Math.min(Math.max(yToLevel(p.y, c, box), 0), state.max[c]);
+      if (pts.some(([pv]) => pv === v)) return;
+      pts.push([v, l]);
+      pts.sort((a, b) => a[0] - b[0]);
+    }
+    markEdited(c);
+    drawMap();
+  });
+  for (const r of document.querySelectorAll('input[name=comp]')) {
+    r.addEventListener('change', () => { state.comp = r.value; drawMap(); });
+  }
+  $('preset-gray').addEventListener('click', () => loadBase({ preset: 'gray' }).catch(showError));
+  $('preset-spectral').addEventListener('click', () => loadBase({ preset: 'spectral' }).catch(showError));
+  $('reset').addEventListener('click', async () => {
+    try {
+      const m = await api('POST', '/api/map', { bits: state.bits, map: { preset: 'gray' } });
+      state.points[state.comp] = m.points[state.comp];
+      markEdited(state.comp);
+      drawMap();
+    } catch (e) { showError(e); }
+  });
+  $('apply').addEventListener('click', () => render().catch(showError));
+  $('restore').addEventListener('click', restore);
+  $('save').addEventListener('click', async () => {
+    try {
+      const name = $('save-name').value.trim();
+      await api('POST', '/api/map/save', { path: name, bits: state.bits, map: mapSpec() });
+      $('save-state').textContent = 'saved ' + name;
+      await listFiles();
+    } catch (e) { $('save-state').textContent = e.message; }
+  });
+  $('hist-log').addEventListener('change', drawHistogram);
+}
+
+// ---- the histogram, under the editor on the same value axis -------------
+
+async function loadHistogram() {
+  state.histogram = await api('GET', '/api/histogram?bins=256&path=' + encodeURIComponent(state.volume));
+  drawHistogram();
+}
+
+function drawHistogram() {
+  const canvas = $('hist-canvas');
+  const g = canvas.getContext('2d');
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  const h = state.histogram;
+  if (!h) return;
+  const box = { x0: MARGIN.left, x1: canvas.width - MARGIN.right, y0: 6, y1: canvas.height - 14 };
+  const log = $('hist-log').checked;
+  const f = (n) => (log ? Math.log10(1 + n) : n);
+  let top = 0;
+  for (const [, , n] of h.bins) top = Math.max(top, f(n));
+  const range = 2 ** h.bits;
+  g.fillStyle = '#3060a0';
+  for (const [lo, hi, n] of h.bins) {
+    if (!n) continue;
+    const x0 = box.x0 + (lo / range) * (box.x1 - box.x0);
+    const x1 = box.x0 + ((hi + 1) / range) * (box.x1 - box.x0);
+    const y = box.y1 - (f(n) / top) * (box.y1 - box.y0);
+    g.fillRect(x0, y, Math.max(x1 - x0, 1), box.y1 - y);
+  }
+  g.strokeStyle = '#888';
+  g.beginPath(); g.moveTo(box.x0, box.y1); g.lineTo(box.x1, box.y1); g.stroke();
+  g.fillStyle = '#555';
+  g.font = '10px sans-serif';
+  g.fillText('histogram' + (log ? ' (log)' : ''), box.x0 + 4, box.y0 + 10);
+  $('hist-info').textContent = `${h.total} voxels, values ${h.min} .. ${h.max}`;
+}
+
+// ---- render options ----------------------------------------------------
+
+function viewRequest() {
+  if (!state.volume) throw new Error('open a volume first');
+  const q = $('quality').value;
+  const req = {
+    volume: state.volume,
+    map: mapSpec(),
+    engine: q === 'maximum' ? 'software' : $('engine').value,
+    quality: q,
+    rounding: $('rounding').value,
+    dir: state.dir,
+    skip: $('skip').checked,
+    scale: Number($('scale').value),
+    filter: $('filter').value,
+    finish: $('finish').value,
+  };
+  if (q === 'custom') req.bits = Number($('bits').value);
+  const bbox = $('bbox').value.trim();
+  if (bbox) req.bbox = bbox;
+  const bg = $('background').value;
+  req.background = [1, 3, 5].map((i) => parseInt(bg.slice(i, i + 2), 16));
+  const center = $('center').value.trim();
+  if (center) {
+    const parts = center.split(',').map(Number);
+    if (parts.length !== 2 || parts.some((x) => !Number.isFinite(x))) {
+      throw new Error(`centre '${center}': expected cx,cy`);
+    }
+    req.center = parts;
+  }
+  return req;
+}
+
+function setupRenderPage() {
+  for (const b of document.querySelectorAll('.dir')) {
+    b.addEventListener('click', () => {
+      state.dir = b.dataset.dir;
+      for (const o of document.querySelectorAll('.dir')) o.classList.toggle('active', o === b);
+      if (state.volume) render().catch(showError);
+    });
+  }
+  $('quality').addEventListener('change', () => {
+    const q = $('quality').value;
+    $('bits').disabled = q !== 'custom';
+    $('engine').disabled = q === 'maximum';
+    $('rounding').disabled = q === 'maximum';
+    if (q === 'standard') $('bits').value = 12;
+  });
+  $('render').addEventListener('click', () => render().catch(showError));
+  for (const t of document.querySelectorAll('.tab')) {
+    t.addEventListener('click', () => {
+      for (const o of document.querySelectorAll('.tab')) o.classList.toggle('active', o === t);
+      for (const p of document.querySelectorAll('.page')) p.classList.toggle('hidden', p.id !== t.dataset.tab);
+      if (t.dataset.tab === 'map-page') { drawMap(); drawHistogram(); }
+    });
+  }
+}
+
+// ---- jobs --------------------------------------------------------------
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+// Polls a job until it ends; onProgress(job) on every answer.
+async function waitJob(id, onProgress) {
+  for (;;) {
+    const j = await api('GET', '/api/job?id=' + id);
+    onProgress(j);
+    if (j.state !== 'running') return j;
+    await sleep(120);
+  }
+}
+
+async function cancelJob(id) {
+  if (id) await api('POST', '/api/job/cancel?id=' + id, {}).catch(() => {});
+}
+
+function setBadge(kind, text) {
+  const b = $('badge');
+  b.className = 'badge badge-' + kind;
+  b.textContent = text;
+  state.badge = kind;
+  b.dataset.state = kind;
+}
+
+let renderSeq = 0;
+
+async function render() {
+  showError(null);
+  const req = viewRequest();
+  const seq = ++renderSeq;
+  await cancelJob(state.renderJob);
+  await cancelJob(state.compareJob);
+  state.compareJob = null;
+  const { job } = await api('POST', '/api/render', req);
+  setBadge('busy', 'RTL vs software: waiting for the render');
+  state.renderJob = job;
+  $('cancel').disabled = false;
+  const j = await waitJob(job, (p) => {
+    $('bar-fill').style.width = (100 * p.progress).toFixed(1) + '%';
+    $('stage').textContent = p.state === 'running' ? `${p.stage} ${(100 * p.progress).toFixed(0)}%` : p.state;
+  });
+  if (seq !== renderSeq) return;
+  $('cancel').disabled = true;
+  state.renderJob = null;
+  if (j.state !== 'done') {
+    if (j.state === 'error') showError(new Error(j.message));
+    setBadge('none', 'RTL vs software: ' + j.state);
+    return;
+  }
+  const r = j.result;
+  state.applied = snapshot();
+  drawMap();
+  const img = $('image');
+  await new Promise((resolve) => {
+    img.onload = resolve;
+    img.onerror = resolve;
+    img.src = '/api/job/image?id=' + job;
+  });
+  img.dataset.job = String(job);
+  img.classList.add('shown');
+  $('image-placeholder').classList.add('hidden');
+  state.lastRender = { job, result: r };
+  const rate = r.samples_per_second ? (r.samples_per_second / 1e6).toFixed(1) + ' M samples/s' : '';
+  let s = `${r.engine}, ${r.quality}${r.bits ? ' ' + r.bits + ' bits ' + r.rounding : ''}, ${r.dir}, ` +
+          `${r.width} x ${r.height} (shown ${r.image_width} x ${r.image_height})\n` +
+          `${r.samples_visited} of ${r.samples_total} samples in ${(r.seconds * 1000).toFixed(1)} ms ${rate}`;
+  if (r.engine === 'rtl') s += `\nbus: ${r.bus_writes} writes, ${r.bus_reads} reads, ${r.cycles} cycles`;
+  s += `\nvrc render ${r.volume} --map MAP.vmt ${r.cli.join(' ')}`;
+  $('stats').textContent = s;
+  $('notice').textContent = r.notice || '';
+  document.body.dataset.renderJob = String(job);
+  compare(req, seq).catch((e) => setBadge('none', 'RTL vs software: ' + e.message));
+}
+
+async function compare(req, seq) {
+  if (req.quality === 'maximum') {
+    setBadge('none', 'RTL vs software: n/a at maximum quality');
+    return;
+  }
+  setBadge('busy', 'RTL vs software: comparing...');
+  const { job } = await api('POST', '/api/compare', req);
+  state.compareJob = job;
+  const j = await waitJob(job, (p) => {
+    if (p.state === 'running') setBadge('busy', `RTL vs software: comparing ${(100 * p.progress).toFixed(0)}%`);
+  });
+  if (seq !== renderSeq) return;
+  state.compareJob = null;
+  if (j.state !== 'done') {
+    setBadge('none', 'RTL vs software: ' + (j.message || j.state));
+    return;
+  }
+  const r = j.result;
+  if (!r.available) setBadge('none', 'RTL vs software: ' + r.message);
+  else if (r.equal) setBadge('ok', `RTL = software: all ${r.pixels} pixels identical`);
+  else setBadge('bad', `RTL \u2260 software: ${r.differing} of ${r.pixels} pixels differ`);
+  $('badge').dataset.job = String(job);
+}
+
+// ---- analysis ----------------------------------------------------------
+
+async function analyse() {
+  $('an-error').textContent = '';
+  const req = viewRequest();
+  if (req.quality !== 'maximum') delete req.bits;
+  req.quality = 'standard';
+  req.engine = 'software';
+  req.bits_from = Number($('an-from').value);
+  req.bits_to = Number($('an-to').value);
+  const { job } = await api('POST', '/api/analysis', req);
+  state.analysisJob = job;
+  $('an-cancel').disabled = false;
+  const j = await waitJob(job, (p) => {
+    $('an-bar-fill').style.width = (100 * p.progress).toFixed(1) + '%';
+    $('an-stage').textContent = p.state === 'running' ? `${p.stage} ${(100 * p.progress).toFixed(0)}%` : p.state;
+  });
+  $('an-cancel').disabled = true;
+  state.analysisJob = null;
+  if (j.state !== 'done') {
+    if (j.state === 'error') $('an-error').textContent = j.message;
+    return;
+  }
+  const plot = $('plot');
+  plot.src = '/api/job/image?id=' + job;
+  plot.classList.remove('hidden');
+  const tbody = $('an-table').querySelector('tbody');
+  tbody.innerHTML = '';
+  for (const row of j.result.rows) {
+    const tr = document.createElement('tr');
+    for (const x of [row.bits, row.rounding, row.er_percent.toPrecision(3), row.max_error.toFixed(1),
+                     row.psnr_db === null ? '\u221e' : row.psnr_db.toFixed(1)]) {
+      const td = document.createElement('td');
+      td.textContent = x;
+      tr.appendChild(td);
+    }
+    tbody.appendChild(tr);
+  }
+  $('an-table').classList.remove('hidden');
+}
+
+// ---- start -------------------------------------------------------------
+
+async function start() {
+  setupRenderPage();
+  setupMapEditor();
+  $('open').addEventListener('click', () => openVolume().catch(showError));
+  $('refresh').addEventListener('click', () => listFiles().catch(showError));
+  $('cancel').addEventListener('click', () => cancelJob(state.renderJob));
+  $('analyse').addEventListener('click', () => analyse().catch((e) => { $('an-error').textContent = e.message; }));
+  $('an-cancel').addEventListener('click', () => cancelJob(state.analysisJob));
+  try {
+    state.info = await api('GET', '/api/info');
+    $('server-status').textContent = `root ${state.info.root} \u00b7 RTL models: ` +
+        (state.info.rtl_widths.length ? state.info.rtl_widths.join(', ') + ' bits' : 'none');
+    await listFiles();
+  } catch (e) { showError(e); }
+  document.body.dataset.ready = '1';
+}
+
+// For the browser test: where a control point is on the screen.
+window.vrcTest = {
+  pointClient(c, i) {
+    const canvas = $('map-canvas');
+    const box = plotBox(canvas), r = canvas.getBoundingClientRect();
+    const [v, l] = state.points[c][i];
+    return { x: r.left + valueToX(v, box) * (r.width / canvas.width),
+             y: r.top + levelToY(l, c, box) * (r.height / canvas.height) };
+  },
+  state: () => ({ points: state.points, edited: [...state.edited], base: state.base,
+                  bits: state.bits, volume: state.volume, mapSpec: mapSpec() }),
+};
+
+start();

@@ -1,0 +1,183 @@
+// `vrc render` end to end: what it writes, and what it refuses.
+#include <gtest/gtest.h>
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "host/io/image.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/core/volume.h"
+#include "tests/host/cli_util.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::test {
+namespace {
+
+class CliRender : public ::testing::Test {
+ public:  // also for the free helpers below
+  void SetUp() override {
+    std::mt19937 rng(Seed());
+    vol_ = RandomVolume(rng, 12, 10, 8, 8);
+    map_ = RandomMap(rng, 8);
+    host::SaveVdt(vol_, dir_.File("v.vdt"));
+    host::SaveVmt(map_, dir_.File("m.vmt"));
+    host::SaveVmt(host::MapTable(9), dir_.File("m9.vmt"));
+  }
+  std::string Render(const std::string& extra) {
+    return "render " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") + " " + extra;
+  }
+  // The command fails with one line naming `needle` and writes no file.
+  void ExpectRefused(const std::string& args, const std::string& needle) {
+    const int before = CountFiles(dir_.path());
+    const CliResult r = RunVrc(args + " -o " + dir_.File("out.png") + " --accum-out " +
+                                   dir_.File("out.raw"),
+                               dir_.path());
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_TRUE(r.OneLineError()) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(CountFiles(dir_.path()), before) << args;
+  }
+  TempDir dir_;
+  host::Volume vol_;
+  host::MapTable map_;
+};
+
+TEST_F(CliRender, AccumOutIsTheEngineResult) {
+  const CliResult r = RunVrc(Render("--bits 10 --rounding nearest --dir -y --json --accum-out " +
+                                    dir_.File("a.raw") + " -o " + dir_.File("a.png")),
+                             dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["engine"], "software");
+  EXPECT_EQ(j["bits"], 10);
+  EXPECT_EQ(j["rounding"], "nearest");
+  EXPECT_EQ(j["dir"], "-y");
+  EXPECT_EQ(j["samples_total"], 12 * 10 * 8);
+  EXPECT_TRUE(j.contains("seconds"));
+  host::RenderParams p;
+  p.dir = host::Direction{1, true};
+  p.datapath = {10, host::Rounding::kNearest};
+  const host::RenderResult want = host::MakeSoftwareRenderer()->Render(vol_, map_, p);
+  std::ifstream in(dir_.File("a.raw"), std::ios::binary);
+  std::vector<uint16_t> got(want.accum.data.size());
+  in.read(reinterpret_cast<char*>(got.data()), static_cast<std::streamsize>(got.size() * 2));
+  ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(got.size() * 2));
+  EXPECT_EQ(got, want.accum.data);
+  EXPECT_GT(std::filesystem::file_size(dir_.File("a.png")), 0u);
+}
+
+TEST_F(CliRender, MaximumQualityHasNoRtl) {
+  ExpectRefused(Render("--quality maximum --engine rtl"), "rtl");
+}
+
+TEST_F(CliRender, BadOptionsAreRefusedWithoutOutput) {
+  ExpectRefused(Render("--bits 17"), "--bits 17");
+  ExpectRefused(Render("--bits 7"), "--bits 7");
+  ExpectRefused(Render("--dir +w"), "--dir");
+  ExpectRefused(Render("--bbox 0:13,0:10,0:8"), "--bbox");
+  ExpectRefused(Render("--bbox 3:3,0:10,0:8"), "--bbox");
+  ExpectRefused(Render("--rounding up"), "--rounding");
+  ExpectRefused(Render("--quality best"), "--quality");
+  ExpectRefused(Render("--engine gpu"), "--engine");
+  ExpectRefused(Render("--quality standard --bits 9"), "--bits 9");
+  ExpectRefused("render " + dir_.File("v.vdt") + " --map " + dir_.File("m9.vmt"), "bits");
+  ExpectRefused("render " + dir_.File("nope.vdt") + " --map " + dir_.File("m.vmt"), "nope.vdt");
+}
+
+TEST_F(CliRender, TruncatedFilesAreRefused) {
+  std::filesystem::copy_file(dir_.File("v.vdt"), dir_.File("t.vdt"));
+  std::filesystem::resize_file(dir_.File("t.vdt"), 300);
+  ExpectRefused("render " + dir_.File("t.vdt") + " --map " + dir_.File("m.vmt"), "t.vdt");
+  std::filesystem::copy_file(dir_.File("m.vmt"), dir_.File("t.vmt"));
+  std::filesystem::resize_file(dir_.File("t.vmt"), 100);
+  ExpectRefused("render " + dir_.File("v.vdt") + " --map " + dir_.File("t.vmt"), "t.vmt");
+  ExpectRefused("render " + dir_.File("m.vmt") + " --map " + dir_.File("m.vmt"), "m.vmt");
+}
+
+// The paper's Hardware menu: no model of the width, so software with a notice;
+// --strict refuses instead. VRC_RTL_WIDTHS hides the built models.
+TEST_F(CliRender, RtlFallsBackToSoftwareUnlessStrict) {
+  const std::string acc = dir_.File("fb.raw");
+  ::setenv("VRC_RTL_WIDTHS", "8,16", 1);
+  const CliResult r =
+      RunVrc(Render("--engine rtl --bits 12 --json --accum-out " + acc), dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("notice"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.OneLineError()) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["engine"], "software");
+  const CliResult strict = RunVrc(
+      Render("--engine rtl --bits 12 --strict -o " + dir_.File("strict.png")), dir_.path());
+  ::unsetenv("VRC_RTL_WIDTHS");
+  EXPECT_NE(strict.code, 0);
+  EXPECT_TRUE(strict.OneLineError()) << strict.err;
+  EXPECT_NE(strict.err.find("--strict"), std::string::npos) << strict.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_.File("strict.png")));
+  // With the model there, the same command really runs the RTL engine.
+  const CliResult rtl = RunVrc(Render("--engine rtl --bits 12 --strict --json"), dir_.path());
+  ASSERT_EQ(rtl.code, 0) << rtl.err;
+  const auto j = nlohmann::json::parse(rtl.out);
+  EXPECT_EQ(j["engine"], "rtl");
+  EXPECT_GT(j["bus_writes"].get<uint64_t>(), 0u);
+}
+
+// The picture of `--finish f` against the contract's formulas applied by
+// hand to the same render's exact accumulators (--accum-out): with
+// c = C / (255 ONE / 128), o = A / ONE and the background bg,
+// over: c + (1 - o) bg; paper: c / o (bg where o = 0).
+void ExpectFinishByHand(CliRender& t, const std::string& f) {
+  const std::string img_path = t.dir_.File(f + ".tif"), acc_path = t.dir_.File(f + ".raw");
+  const CliResult r = RunVrc(t.Render("--bits 12 --finish " + f + " --background 10,200,30 -o " +
+                                      img_path + " --accum-out " + acc_path),
+                             t.dir_.path());
+  ASSERT_EQ(r.code, 0) << f << ": " << r.err;
+  const host::RgbImage img = host::ReadImage(img_path);
+  ASSERT_EQ(img.width, 12u);
+  ASSERT_EQ(img.height, 10u);
+  std::vector<uint16_t> acc(12 * 10 * 4);
+  std::ifstream in(acc_path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(acc.data()), static_cast<std::streamsize>(acc.size() * 2));
+  ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(acc.size() * 2));
+  const double one = 2048, full = 255.0 * 2048 / 128, bg[3] = {10 / 255.0, 200 / 255.0, 30 / 255.0};
+  int partial = 0;
+  for (size_t p = 0; p < 12 * 10; ++p) {
+    const double o = acc[p * 4 + 3] / one;
+    partial += o > 0 && o < 1;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double c = acc[p * 4 + ch] / full;
+      double want = f == "over" ? c + (1 - o) * bg[ch] : (o == 0 ? bg[ch] : c / o);
+      want = want < 0 ? 0 : want > 1 ? 1 : want;
+      ASSERT_NEAR(img.data[p * 3 + ch], want, 0.6 / 255)
+          << f << " pixel " << p << " channel " << ch << " (C " << acc[p * 4 + ch] << ", A "
+          << acc[p * 4 + 3] << ")";
+    }
+  }
+  // The random scene has translucent pixels, where the two finishes differ.
+  EXPECT_GT(partial, 0) << f;
+}
+
+TEST_F(CliRender, DisplayOptionsShapeThePicture) {
+  // Scale 3 triples both sides; the corner beyond a far-off centre is background.
+  ASSERT_EQ(RunVrc(Render("--dir +z --scale 3 --filter bilinear --center 100,100 "
+                          "--background 10,200,30 -o " + dir_.File("s.png")),
+                   dir_.path()).code, 0);
+  const host::RgbImage img = host::ReadImage(dir_.File("s.png"));
+  EXPECT_EQ(img.width, 36u);
+  EXPECT_EQ(img.height, 30u);
+  EXPECT_NEAR(img.data[0] * 255, 10, 0.6);
+  EXPECT_NEAR(img.data[1] * 255, 200, 0.6);
+  EXPECT_NEAR(img.data[2] * 255, 30, 0.6);
+  for (const char* f : {"over", "paper"}) ExpectFinishByHand(*this, f);
+  ASSERT_EQ(RunVrc(Render("-o " + dir_.File("e.exr")), dir_.path()).code, 0);
+  EXPECT_EQ(host::ReadImage(dir_.File("e.exr")).width, 12u);
+  ExpectRefused(Render("--scale 0"), "--scale");
+  ExpectRefused(Render("--background 1,2"), "--background");
+  ExpectRefused(Render("--finish matte"), "--finish");
+  ExpectRefused(Render("--filter cubic"), "--filter");
+}
+
+}  // namespace
+}  // namespace vrc::test

@@ -1,0 +1,112 @@
+#include "host/core/thread_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "host/analysis/bench.h"
+
+namespace vrc::host {
+namespace {
+
+TEST(ThreadPool, RunsEveryIndexOnce) {
+  for (int threads : {1, 2, 3, 7}) {
+    for (uint32_t count : {0u, 1u, 5u, 1000u}) {
+      std::vector<std::atomic<int>> hits(count);
+      ParallelFor(count, threads, [&](uint32_t i) { ++hits[i]; });
+      for (uint32_t i = 0; i < count; ++i) {
+        ASSERT_EQ(hits[i].load(), 1) << "threads " << threads << " index " << i;
+      }
+    }
+  }
+}
+
+TEST(ThreadPool, SharesTheWorkOut) {
+  // Work that waits for a second thread to arrive: one thread alone would
+  // have all indices; two must each take some.
+  std::mutex mu;
+  std::set<std::thread::id> ids;
+  std::atomic<int> started{0};
+  ParallelFor(2, 2, [&](uint32_t) {
+    ++started;
+    for (int spin = 0; started < 2 && spin < 2000000; ++spin)
+      std::this_thread::yield();
+    std::lock_guard<std::mutex> lock(mu);
+    ids.insert(std::this_thread::get_id());
+  });
+  EXPECT_EQ(ids.size(), 2u);
+}
+
+TEST(ThreadPool, ReportsProgressOnTheCaller) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<uint32_t> seen;
+  bool elsewhere = false;
+  ParallelFor(
+      200, 2, [](uint32_t) {},
+      [&](uint32_t done) {
+        if (std::this_thread::get_id() != caller) elsewhere = true;
+        seen.push_back(done);
+      });
+  EXPECT_FALSE(elsewhere);
+  ASSERT_FALSE(seen.empty());
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_LT(seen[i - 1], seen[i]);
+  EXPECT_EQ(seen.back(), 200u);  // ends full whoever ran the last index
+}
+
+TEST(ThreadPool, RethrowsTheFirstFailureAndStops) {
+  std::atomic<uint32_t> ran{0};
+  EXPECT_THROW(ParallelFor(100000, 2,
+                           [&](uint32_t i) {
+                             ++ran;
+                             if (i == 10) throw std::runtime_error("index 10");
+                           }),
+               std::runtime_error);
+  EXPECT_LT(ran.load(), 100000u);
+  // The pool still works afterwards.
+  std::atomic<uint32_t> after{0};
+  ParallelFor(64, 2, [&](uint32_t) { ++after; });
+  EXPECT_EQ(after.load(), 64u);
+}
+
+TEST(ThreadPool, NestedAndConcurrentCallsComplete) {
+  std::atomic<uint32_t> inner{0};
+  auto job = [&] {
+    ParallelFor(8, 2, [&](uint32_t) {
+      ParallelFor(16, 2, [&](uint32_t) { ++inner; });
+    });
+  };
+  std::thread other(job);
+  job();
+  other.join();
+  EXPECT_EQ(inner.load(), 2u * 8 * 16);
+}
+
+TEST(Bench, BatchRepeatsAFastRenderUntilLongEnough) {
+  uint64_t n = 0;
+  int calls = 0;
+  const double per = TimeBatch(
+      [&] {
+        ++calls;
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      },
+      0.02, &n);
+  EXPECT_EQ(n, static_cast<uint64_t>(calls));
+  EXPECT_GE(calls, 2);
+  EXPECT_LE(calls, 40);  // each call sleeps at least 0.5 ms
+  EXPECT_GE(per, 0.0005);
+  EXPECT_GE(per * calls, 0.02);
+  // A zero batch is one call.
+  calls = 0;
+  TimeBatch([&] { ++calls; }, 0, &n);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(n, 1u);
+}
+
+}  // namespace
+}  // namespace vrc::host

@@ -1,0 +1,825 @@
+// `vrc serve`'s JSON API: files only under the root, every parameter checked,
+// renders equal to the engines' own, jobs that report progress and cancel,
+// and a server that outlives a burst of hostile requests.
+#include "host/serve/server.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "host/core/error.h"
+#include "host/io/image.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
+#include "host/core/volume.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::host {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using vrc::test::TempDir;
+
+// A small scene under a fresh root: a random 8-bit volume, a 16-bit one, the
+// gray map, a sub-folder, a hidden file and a symlink that points outside.
+struct Scene {
+  TempDir root, outside;
+  Volume vol;
+  unsigned seed = 0;
+  Scene() {
+    seed = vrc::test::Seed();
+    std::mt19937 rng(seed);
+    vol = vrc::test::RandomVolume(rng, 24, 20, 16, 8);
+    SaveVdt(vol, root.File("vol.vdt"));
+    SaveVmt(PresetMap("gray", 8), root.File("gray.vmt"));
+    fs::create_directory(root.File("sub"));
+    SaveVdt(vrc::test::RandomVolume(rng, 8, 8, 8, 16), root.File("sub/deep.vdt"));
+    SaveVdt(vol, root.File(".hidden.vdt"));
+    SaveVdt(vol, outside.File("secret.vdt"));
+    fs::create_symlink(outside.File("secret.vdt"), root.File("escape.vdt"));
+    fs::create_symlink(root.File("vol.vdt"), root.File("alias.vdt"));
+    fs::create_symlink(outside.path(), root.File("outdir"));
+  }
+};
+
+TEST(ServerPaths, ResolvesFilesInsideTheRoot) {
+  Scene s;
+  const std::string canon_root = fs::canonical(s.root.path()).string();
+  EXPECT_EQ(ResolveUnderRoot(s.root.path(), "vol.vdt", "path"), canon_root + "/vol.vdt");
+  EXPECT_EQ(ResolveUnderRoot(s.root.path(), "sub/deep.vdt", "path"),
+            canon_root + "/sub/deep.vdt");
+  // A symlink that stays inside is followed.
+  EXPECT_EQ(ResolveUnderRoot(s.root.path(), "alias.vdt", "path"), canon_root + "/vol.vdt");
+}
+
+TEST(ServerPaths, RefusesEveryEscape) {
+  Scene s;
+  const std::vector<std::string> bad = {
+      "",
+      "../vol.vdt",
+      "sub/../../vol.vdt",
+      "sub/../vol.vdt",  // ".." at all, even when it would stay inside
+      "/etc/passwd",
+      s.root.File("vol.vdt"),  // absolute, even inside
+      "./vol.vdt",
+      "sub//deep.vdt",
+      "escape.vdt",        // symlink to a file outside
+      "outdir/secret.vdt", // through a symlinked folder
+      std::string("vol.vdt\0.png", 12),
+      "sub\\deep.vdt",
+      "vol.vdt/",
+      "sub",  // a folder
+      "nothere.vdt",
+  };
+  for (const std::string& p : bad) {
+    EXPECT_THROW(ResolveUnderRoot(s.root.path(), p, "path"), Error) << "'" << p << "'";
+    try {
+      ResolveUnderRoot(s.root.path(), p, "path");
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("parameter 'path'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(ServerPaths, NewFilesOnlyInsideWithTheirExtension) {
+  Scene s;
+  const std::string canon_root = fs::canonical(s.root.path()).string();
+  EXPECT_EQ(ResolveNewUnderRoot(s.root.path(), "new.vmt", "path", ".vmt"),
+            canon_root + "/new.vmt");
+  EXPECT_EQ(ResolveNewUnderRoot(s.root.path(), "sub/new.vmt", "path", ".vmt"),
+            canon_root + "/sub/new.vmt");
+  for (const std::string p : {"../new.vmt", "new.txt", "nodir/new.vmt", "outdir/new.vmt",
+                              "/tmp/new.vmt", "sub/../new.vmt", "escape.vdt"}) {
+    EXPECT_THROW(ResolveNewUnderRoot(s.root.path(), p, "path", ".vmt"), Error) << p;
+  }
+  fs::create_symlink(s.outside.File("x.vmt"), s.root.File("link.vmt"));
+  EXPECT_THROW(ResolveNewUnderRoot(s.root.path(), "link.vmt", "path", ".vmt"), Error);
+}
+
+
+int OpenFds() {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
+long RssKiB() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return 0;
+}
+
+// Sends raw bytes on a fresh connection and reads whatever comes back.
+std::string RawExchange(int port, const std::string& bytes, bool half_close,
+                        int timeout_s = 3) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  timeval tv{timeout_s, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string got;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
+    size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) break;
+      sent += static_cast<size_t>(n);
+    }
+    if (half_close) ::shutdown(fd, SHUT_WR);
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got.append(buf, static_cast<size_t>(n));
+      if (got.size() > (1u << 20)) break;
+    }
+  }
+  ::close(fd);
+  return got;
+}
+
+// A server on a free loopback port, serving a Scene, in a thread of its own.
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override { Start(ServerOptions{}); }
+  void TearDown() override { Shut(); }
+
+  void Start(ServerOptions o) {
+    o.root = scene_.root.path();
+    o.host = "127.0.0.1";
+    o.port = 0;
+    o.quiet = true;
+    server_ = std::make_unique<Server>(o);
+    port_ = server_->Bind();
+    ASSERT_GT(port_, 0);
+    thread_ = std::thread([this] { server_->Listen(); });
+    for (int i = 0; i < 200; ++i) {
+      auto r = Client().Get("/api/info");
+      if (r && r->status == 200) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    FAIL() << "the server did not answer on port " << port_;
+  }
+
+  void Shut() {
+    if (!server_) return;
+    server_->Stop();
+    thread_.join();
+    server_.reset();
+  }
+
+  httplib::Client Client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_connection_timeout(5, 0);
+    c.set_read_timeout(20, 0);
+    return c;
+  }
+
+  // POST `body` as JSON; returns status and the parsed answer.
+  std::pair<int, json> Post(const std::string& path, const json& body) const {
+    return PostRaw(path, body.dump());
+  }
+  std::pair<int, json> PostRaw(const std::string& path, const std::string& body,
+                               const char* type = "application/json") const {
+    auto r = Client().Post(path.c_str(), body, type);
+    if (!r) return {0, json()};
+    return {r->status, json::parse(r->body, nullptr, false)};
+  }
+  std::pair<int, json> Get(const std::string& path) const {
+    auto r = Client().Get(path.c_str());
+    if (!r) return {0, json()};
+    return {r->status, json::parse(r->body, nullptr, false)};
+  }
+
+  // Polls a job until it is no longer running.
+  json Wait(int64_t id, double seconds = 30) const {
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+    for (;;) {
+      auto [status, j] = Get("/api/job?id=" + std::to_string(id));
+      EXPECT_EQ(status, 200) << j.dump();
+      if (status != 200 || j["state"] != "running") return j;
+      if (std::chrono::steady_clock::now() > end) {
+        ADD_FAILURE() << "job " << id << " still running after " << seconds << " s";
+        return j;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+
+  json RenderDone(const json& body) const {
+    auto [status, j] = Post("/api/render", body);
+    EXPECT_EQ(status, 202) << j.dump();
+    if (status != 202) return json();
+    json done = Wait(j["job"].get<int64_t>());
+    EXPECT_EQ(done["state"], "done") << done.dump();
+    return done;
+  }
+
+  AccumImage Accum(int64_t id) const {
+    auto r = Client().Get(("/api/job/accum?id=" + std::to_string(id)).c_str());
+    AccumImage a;
+    if (!r || r->status != 200) {
+      ADD_FAILURE() << "no accumulators for job " << id;
+      return a;
+    }
+    a = AccumImage(std::stoul(r->get_header_value("X-Vrc-Width")),
+                   std::stoul(r->get_header_value("X-Vrc-Height")),
+                   std::stoi(r->get_header_value("X-Vrc-Bits")));
+    EXPECT_EQ(r->body.size(), a.data.size() * 2);
+    for (size_t i = 0; i < a.data.size() && 2 * i + 1 < r->body.size(); ++i) {
+      a.data[i] = static_cast<uint16_t>(static_cast<uint8_t>(r->body[2 * i]) |
+                                        static_cast<uint8_t>(r->body[2 * i + 1]) << 8);
+    }
+    return a;
+  }
+
+  Scene scene_;
+  std::unique_ptr<Server> server_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+TEST_F(ServerTest, ServesThePageFromTheBinary) {
+  auto c = Client();
+  auto r = c.Get("/");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(r->body.find("id=\"map-canvas\""), std::string::npos);
+  EXPECT_NE(r->body.find("<script src=\"/app.js\">"), std::string::npos);
+  // Nothing is fetched from elsewhere.
+  EXPECT_EQ(r->body.find("http://"), std::string::npos);
+  EXPECT_EQ(r->body.find("https://"), std::string::npos);
+  EXPECT_NE(r->get_header_value("Content-Security-Policy").find("default-src 'self'"),
+            std::string::npos);
+  auto js = c.Get("/app.js");
+  ASSERT_TRUE(js);
+  EXPECT_EQ(js->status, 200);
+  EXPECT_NE(js->body.find("window.vrcTest"), std::string::npos);
+  auto css = c.Get("/style.css");
+  ASSERT_TRUE(css);
+  EXPECT_EQ(css->status, 200);
+  auto missing = c.Get("/etc/passwd");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_NE(missing->body.find("\"error\""), std::string::npos);
+}
+
+TEST_F(ServerTest, ListsOnlyFilesInsideTheRoot) {
+  auto [status, j] = Get("/api/files");
+  ASSERT_EQ(status, 200) << j.dump();
+  std::vector<std::string> vols, maps;
+  for (const json& v : j["volumes"]) vols.push_back(v["path"]);
+  for (const json& m : j["maps"]) maps.push_back(m["path"]);
+  EXPECT_EQ(vols, (std::vector<std::string>{"alias.vdt", "sub/deep.vdt", "vol.vdt"}));
+  EXPECT_EQ(maps, (std::vector<std::string>{"gray.vmt"}));
+}
+
+TEST_F(ServerTest, OpensAVolumeAndItsHistogram) {
+  auto [status, j] = Get("/api/volume?path=vol.vdt");
+  ASSERT_EQ(status, 200) << j.dump();
+  EXPECT_EQ(j["dims"], json({24, 20, 16}));
+  EXPECT_EQ(j["bits"], 8);
+  const VolumeStats st = ComputeStats(scene_.vol);
+  EXPECT_EQ(j["min"], st.min);
+  EXPECT_EQ(j["max"], st.max);
+  auto [hs, h] = Get("/api/histogram?path=vol.vdt&bins=16");
+  ASSERT_EQ(hs, 200) << h.dump();
+  ASSERT_EQ(h["bins"].size(), 16u);
+  // Bin 3 holds values 48 .. 63: count them here.
+  uint64_t n = 0;
+  for (uint64_t i = 0; i < scene_.vol.size(); ++i) {
+    n += scene_.vol.data()[i] >= 48 && scene_.vol.data()[i] <= 63;
+  }
+  EXPECT_EQ(h["bins"][3], json({48, 63, n}));
+  EXPECT_EQ(h["total"], scene_.vol.size());
+}
+
+TEST_F(ServerTest, RenderEqualsTheEngineWithTheEditedMap) {
+  const json edits = {{"a", {{0, 0}, {100, 20}, {255, 128}}}, {"g", {{0, 255}, {255, 0}}}};
+  const json body = {{"volume", "vol.vdt"},
+                     {"map", {{"path", "gray.vmt"}, {"edits", edits}}},
+                     {"quality", "custom"}, {"bits", 10}, {"rounding", "nearest"},
+                     {"dir", "-x"}, {"bbox", "2:20,1:19,3:15"}};
+  const json done = RenderDone(body);
+  ASSERT_EQ(done["state"], "done");
+  const AccumImage got = Accum(done["id"].get<int64_t>());
+
+  MapTable m = PresetMap("gray", 8);
+  SetCurve(m, MapComponent::kA, {{0, 0}, {100, 20}, {255, 128}});
+  SetCurve(m, MapComponent::kG, {{0, 255}, {255, 0}});
+  RenderParams p;
+  p.dir = ParseDirection("-x", "dir");
+  p.datapath = {10, Rounding::kNearest};
+  p.bbox = ParseBBox("2:20,1:19,3:15", scene_.vol, "bbox");
+  const RenderResult want = MakeSoftwareRenderer()->Render(scene_.vol, m, p);
+  ASSERT_EQ(got.width, want.accum.width);
+  ASSERT_EQ(got.height, want.accum.height);
+  EXPECT_EQ(got.bits, 10);
+  EXPECT_EQ(got.data, want.accum.data);
+  // -x looks along x: the image is the y-z face.
+  EXPECT_EQ(done["result"]["width"], 20);
+  EXPECT_EQ(done["result"]["height"], 16);
+  EXPECT_EQ(done["result"]["bits"], 10);
+  EXPECT_EQ(done["result"]["samples_total"], want.stats.samples_total);
+
+  // Without the edits the picture is a different one.
+  json plain = body;
+  plain["map"] = {{"path", "gray.vmt"}};
+  const json other = RenderDone(plain);
+  EXPECT_NE(Accum(other["id"].get<int64_t>()).data, got.data);
+}
+
+TEST_F(ServerTest, ImageIsTheDisplayOfTheRender) {
+  const json body = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}},
+                     {"scale", 2}, {"background", {0, 0, 255}}, {"finish", "over"}};
+  const json done = RenderDone(body);
+  ASSERT_EQ(done["state"], "done");
+  EXPECT_EQ(done["result"]["image_width"], 48);
+  EXPECT_EQ(done["result"]["image_height"], 40);
+  auto r = Client().Get(("/api/job/image?id=" + std::to_string(done["id"].get<int64_t>())).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(r->body.size(), 8u);
+  EXPECT_EQ(r->body.substr(1, 3), "PNG");
+  TempDir t;
+  {
+    std::ofstream f(t.File("got.png"), std::ios::binary);
+    f << r->body;
+  }
+  RenderParams p;
+  const RenderResult want = MakeSoftwareRenderer()->Render(scene_.vol, PresetMap("spectral", 8), p);
+  DisplayOptions d;
+  d.scale = 2;
+  d.background = {0, 0, 1};
+  WriteImage(Display(want, d), t.File("want.png"));
+  const RgbImage a = ReadImage(t.File("got.png")), b = ReadImage(t.File("want.png"));
+  EXPECT_EQ(a.width, 48u);
+  EXPECT_EQ(a.data, b.data);
+  // The cli field reproduces it with `vrc render`.
+  const json cli = done["result"]["cli"];
+  EXPECT_NE(std::find(cli.begin(), cli.end(), "--background"), cli.end()) << cli.dump();
+}
+
+TEST_F(ServerTest, MaximumQualityHasAnImageButNoAccumulators) {
+  const json done = RenderDone({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                {"quality", "maximum"}});
+  ASSERT_EQ(done["state"], "done");
+  EXPECT_EQ(done["result"]["engine"], "maximum");
+  EXPECT_EQ(done["result"]["fixed_point"], false);
+  auto [status, j] = Get("/api/job/accum?id=" + std::to_string(done["id"].get<int64_t>()));
+  EXPECT_EQ(status, 404);
+  EXPECT_NE(j["error"].get<std::string>().find("no accumulators"), std::string::npos);
+}
+
+TEST_F(ServerTest, MapEndpointGivesThePresetsControlPoints) {
+  auto [status, j] = Post("/api/map", {{"bits", 8}, {"map", {{"preset", "gray"}}}});
+  ASSERT_EQ(status, 200) << j.dump();
+  std::vector<std::vector<uint32_t>> want;
+  for (const ControlPoint& p : PresetCurve("gray", MapComponent::kA, 8)) {
+    want.push_back({p.value, p.level});
+  }
+  EXPECT_EQ(j["points"]["a"], json(want));
+  EXPECT_EQ(j["exact"]["a"], true);
+  EXPECT_EQ(j["max"]["a"], 128);
+  // From a file, the corners found give the table exactly.
+  auto [fs_, f] = Post("/api/map", {{"bits", 8}, {"map", {{"path", "gray.vmt"}}}});
+  ASSERT_EQ(fs_, 200) << f.dump();
+  for (const char* c : {"r", "g", "b", "a"}) EXPECT_EQ(f["exact"][c], true) << c << f["points"].dump();
+  // Few points, not one an entry: the 8-bit gray opacity ramp climbs 8 levels
+  // over 192 entries, so its rounding steps need a corner each (about 18).
+  EXPECT_LE(f["points"]["a"].size(), 32u);
+  // A table no handful of points can give is still drawn, sampled.
+  std::mt19937 rng(scene_.seed);
+  SaveVmt(vrc::test::RandomMap(rng, 8), scene_.root.File("noise.vmt"));
+  auto [ns, n] = Post("/api/map", {{"bits", 8}, {"map", {{"path", "noise.vmt"}}}});
+  ASSERT_EQ(ns, 200) << n.dump();
+  EXPECT_EQ(n["curves"]["a"].size(), 256u);
+}
+
+TEST_F(ServerTest, SavesTheEditedMapInsideTheRootOnly) {
+  const json spec = {{"preset", "gray"}, {"edits", {{"a", {{0, 128}, {255, 0}}}}}};
+  auto [status, j] = Post("/api/map/save", {{"path", "sub/edited.vmt"}, {"bits", 8}, {"map", spec}});
+  ASSERT_EQ(status, 200) << j.dump();
+  MapTable want = PresetMap("gray", 8);
+  SetCurve(want, MapComponent::kA, {{0, 128}, {255, 0}});
+  EXPECT_EQ(LoadVmt(scene_.root.File("sub/edited.vmt")).entries(), want.entries());
+  auto [again, ja] = Post("/api/map/save", {{"path", "sub/edited.vmt"}, {"bits", 8}, {"map", spec}});
+  EXPECT_EQ(again, 400) << ja.dump();
+  EXPECT_NE(ja["error"].get<std::string>().find("overwrite"), std::string::npos);
+  auto [esc, je] = Post("/api/map/save", {{"path", "../x.vmt"}, {"bits", 8}, {"map", spec}});
+  EXPECT_EQ(esc, 400);
+  EXPECT_FALSE(fs::exists(fs::path(scene_.root.path()).parent_path() / "x.vmt"));
+}
+
+// Each bad request: the status and the parameter its error names.
+struct BadRequest {
+  json body;
+  int status;
+  std::string param;
+  std::string says;
+};
+
+TEST_F(ServerTest, EveryBadParameterGetsAClearError) {
+  const json ok = {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}}};
+  auto with = [&](const std::string& k, const json& v) {
+    json b = ok;
+    b[k] = v;
+    return b;
+  };
+  const std::vector<BadRequest> cases = {
+      {with("bits", 17), 400, "bits", "8 .. 16"},
+      {with("bits", "12"), 400, "bits", "integer"},
+      {with("dir", "+w"), 400, "dir", "+x"},
+      {with("engine", "gpu"), 400, "engine", "software"},
+      {with("rounding", "up"), 400, "rounding", "trunc"},
+      {with("quality", "best"), 400, "quality", "standard"},
+      {with("bbox", "0:99,0:20,0:16"), 400, "", "bbox"},
+      {with("bbox", "garbage"), 400, "", "bbox"},
+      {with("scale", 0), 400, "scale", "(0, 16]"},
+      {with("scale", 1000), 400, "scale", "(0, 16]"},
+      {with("background", {300, 0, 0}), 400, "background", "[0, 255]"},
+      {with("background", {1, 2}), 400, "background", "3 numbers"},
+      {with("center", "1,2"), 400, "center", "2 numbers"},
+      {with("colour", "red"), 400, "colour", "unknown parameter"},
+      {with("volume", "../vol.vdt"), 400, "volume", "inside the root"},
+      {with("volume", "/etc/passwd"), 400, "volume", ".vdt"},
+      {with("volume", "escape.vdt"), 400, "volume", "outside the root"},
+      {with("volume", "nothere.vdt"), 404, "volume", "no such file"},
+      {with("volume", 5), 400, "volume", "string"},
+      {with("map", json::object()), 400, "map", "path or preset"},
+      {with("map", {{"preset", "neon"}}), 400, "map.preset", "unknown preset"},
+      {with("map", {{"path", "../gray.vmt"}}), 400, "map.path", "inside the root"},
+      {with("map", {{"preset", "gray"}, {"edits", {{"a", {{5, 0}, {3, 10}}}}}}), 400,
+       "map.edits.a[1]", "increasing"},
+      {with("map", {{"preset", "gray"}, {"edits", {{"a", {{5, 129}}}}}}), 400,
+       "map.edits.a[0]", "0 .. 128"},
+      {with("map", {{"preset", "gray"}, {"edits", {{"a", {{256, 0}}}}}}), 400,
+       "map.edits.a[0]", "0 .. 255"},
+      {with("map", {{"preset", "gray"}, {"edits", {{"x", {{0, 0}}}}}}), 400,
+       "map.edits.x", "unknown parameter"},
+      {[&] {
+         json b = with("quality", "maximum");
+         b["engine"] = "rtl";
+         return b;
+       }(),
+       400, "engine", "no rtl engine"},
+      {json::array({1, 2}), 400, "body", "object"},
+      {json({{"map", {{"preset", "gray"}}}}), 400, "volume", "required"},
+  };
+  for (const BadRequest& c : cases) {
+    auto [status, j] = Post("/api/render", c.body);
+    EXPECT_EQ(status, c.status) << c.body.dump() << " -> " << j.dump();
+    ASSERT_TRUE(j.is_object() && j.contains("error")) << j.dump();
+    const std::string err = j["error"];
+    if (!c.param.empty()) {
+      EXPECT_EQ(j.value("param", ""), c.param) << err;
+      EXPECT_NE(err.find("'" + c.param + "'"), std::string::npos) << err;
+    }
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.body.dump() << " -> " << err;
+  }
+  EXPECT_EQ(server_->kept_jobs(), 0);
+}
+
+TEST_F(ServerTest, MalformedRequestsAreRefusedNotCrashedOn) {
+  auto [s1, j1] = PostRaw("/api/render", "{\"volume\": ");
+  EXPECT_EQ(s1, 400);
+  EXPECT_NE(j1["error"].get<std::string>().find("invalid JSON"), std::string::npos);
+  auto [s2, j2] = PostRaw("/api/render", std::string(100, '[') + std::string(100, ']'));
+  EXPECT_EQ(s2, 400);
+  EXPECT_NE(j2["error"].get<std::string>().find("nested"), std::string::npos);
+  auto [s3, j3] = PostRaw("/api/render", "{}", "text/plain");
+  EXPECT_EQ(s3, 415);
+  // A body above the cap is refused (read and dropped, never stored).
+  const std::string big = RawExchange(
+      port_, "POST /api/render HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+             "application/json\r\nContent-Length: " + std::to_string(5u << 20) +
+             "\r\n\r\n" + std::string(5u << 20, ' '),
+      false);
+  EXPECT_EQ(big.rfind("HTTP/1.1 413", 0), 0u) << big.substr(0, 80);
+  for (const std::string q : {"/api/job?id=abc", "/api/job?id=-1", "/api/job?id=",
+                              "/api/job?id=1&id=2", "/api/job?idx=1",
+                              "/api/histogram?path=vol.vdt&bins=0",
+                              "/api/histogram?path=vol.vdt&bins=99999999999999999999",
+                              "/api/volume?path=%2e%2e%2fvol.vdt",
+                              "/api/volume?path=..%2Fvol.vdt",
+                              "/api/volume?path=vol.vdt%00.png",
+                              "/api/volume?path=%2Fetc%2Fpasswd", "/api/volume"}) {
+    auto [s, j] = Get(q);
+    EXPECT_EQ(s, 400) << q << " -> " << j.dump();
+    EXPECT_TRUE(j.contains("error")) << q;
+  }
+  auto [s5, j5] = Get("/api/job?id=999");
+  EXPECT_EQ(s5, 404);
+}
+
+TEST_F(ServerTest, RefusesOtherHostNames) {
+  httplib::Headers h = {{"Host", "evil.example:80"}};
+  auto r = Client().Get("/api/info", h);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 403);
+  EXPECT_NE(r->body.find("refused"), std::string::npos);
+  httplib::Headers ok = {{"Host", "localhost:" + std::to_string(port_)}};
+  auto r2 = Client().Get("/api/info", ok);
+  ASSERT_TRUE(r2);
+  EXPECT_EQ(r2->status, 200);
+}
+
+// A server whose jobs crawl: every progress report waits a little.
+class SlowServerTest : public ServerTest {
+ protected:
+  void SetUp() override {
+    ServerOptions o;
+    o.max_running_jobs = 2;
+    o.progress_observer = [this](const std::string&, double f) {
+      reports_.fetch_add(1);
+      last_ = f;
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    };
+    Start(o);
+  }
+  std::atomic<int> reports_{0};
+  std::atomic<double> last_{0};
+};
+
+TEST_F(SlowServerTest, ProgressIsReportedAndCancelStopsTheRender) {
+  // 80 rows of a 80^3 volume: five progress reports of 16 rows each.
+  std::mt19937 rng(scene_.seed);
+  SaveVdt(vrc::test::RandomVolume(rng, 80, 80, 80, 8), scene_.root.File("big.vdt"));
+  auto [status, j] = Post("/api/render", {{"volume", "big.vdt"}, {"map", {{"preset", "gray"}}}});
+  ASSERT_EQ(status, 202) << j.dump();
+  const int64_t id = j["job"];
+  // Wait for the first report, then cancel.
+  for (int i = 0; i < 500 && reports_ == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(reports_.load(), 0);
+  auto [ps, pj] = Get("/api/job?id=" + std::to_string(id));
+  EXPECT_EQ(pj["state"], "running");
+  EXPECT_GT(pj["progress"].get<double>(), 0);
+  EXPECT_LT(pj["progress"].get<double>(), 1);
+  auto [cs, cj] = Post("/api/job/cancel?id=" + std::to_string(id), json::object());
+  EXPECT_EQ(cs, 200) << cj.dump();
+  const json end = Wait(id);
+  EXPECT_EQ(end["state"], "cancelled");
+  // It stopped early: far fewer reports than a whole render gives.
+  EXPECT_LT(last_.load(), 0.9);
+  auto [is, ij] = Get("/api/job/image?id=" + std::to_string(id));
+  EXPECT_EQ(is, 409);
+}
+
+TEST_F(SlowServerTest, LimitsTheJobsRunningAtOnce) {
+  std::mt19937 rng(scene_.seed);
+  SaveVdt(vrc::test::RandomVolume(rng, 64, 64, 64, 8), scene_.root.File("big.vdt"));
+  const json body = {{"volume", "big.vdt"}, {"map", {{"preset", "gray"}}}};
+  std::vector<int64_t> ids;
+  for (int i = 0; i < 2; ++i) {
+    auto [s, j] = Post("/api/render", body);
+    ASSERT_EQ(s, 202) << j.dump();
+    ids.push_back(j["job"]);
+  }
+  auto [s3, j3] = Post("/api/render", body);
+  EXPECT_EQ(s3, 429) << j3.dump();
+  EXPECT_NE(j3["error"].get<std::string>().find("too many jobs"), std::string::npos);
+  EXPECT_EQ(server_->running_jobs(), 2);
+  for (int64_t id : ids) Post("/api/job/cancel?id=" + std::to_string(id), json::object());
+  for (int64_t id : ids) EXPECT_EQ(Wait(id)["state"], "cancelled");
+  auto [s4, j4] = Post("/api/render", body);
+  EXPECT_EQ(s4, 202) << j4.dump();
+  Post("/api/job/cancel?id=" + std::to_string(j4["job"].get<int64_t>()), json::object());
+  Wait(j4["job"]);
+}
+
+TEST_F(SlowServerTest, AnalysisCanBeCancelled) {
+  auto [s, j] = Post("/api/analysis", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}}});
+  ASSERT_EQ(s, 202) << j.dump();
+  for (int i = 0; i < 500 && reports_ == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  Post("/api/job/cancel?id=" + std::to_string(j["job"].get<int64_t>()), json::object());
+  const json end = Wait(j["job"]);
+  EXPECT_EQ(end["state"], "cancelled");
+  EXPECT_LT(end["progress"].get<double>(), 0.5);
+}
+
+TEST_F(ServerTest, AnalysisGivesErrorsFallingWithBitsAndAPlot) {
+  auto [s, j] = Post("/api/analysis", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                       {"bits_from", 8}, {"bits_to", 14}});
+  ASSERT_EQ(s, 202) << j.dump();
+  const json end = Wait(j["job"], 60);
+  ASSERT_EQ(end["state"], "done") << end.dump();
+  const json rows = end["result"]["rows"];
+  ASSERT_EQ(rows.size(), 14u);
+  EXPECT_EQ(rows[0]["bits"], 8);
+  EXPECT_EQ(rows[0]["rounding"], "trunc");
+  // Six more bits of accumulator: the error falls by far more than half.
+  EXPECT_GT(rows[0]["er_percent"].get<double>(), 4 * rows[6]["er_percent"].get<double>())
+      << rows.dump();
+  EXPECT_GT(rows[0]["er_percent"].get<double>(), 0);
+  auto r = Client().Get(("/api/job/image?id=" + std::to_string(j["job"].get<int64_t>())).c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body.substr(1, 3), "PNG");
+  auto [bs, bj] = Post("/api/analysis", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                         {"bits_from", 12}, {"bits_to", 9}});
+  EXPECT_EQ(bs, 400) << bj.dump();
+}
+
+TEST_F(ServerTest, BadgeComparesRtlAndSoftwareAccumulators) {
+  ASSERT_TRUE(RtlWidthAvailable(12)) << "no 12-bit RTL model built into this binary";
+  auto [s, j] = Post("/api/compare", {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}},
+                                      {"dir", "+y"}});
+  ASSERT_EQ(s, 202) << j.dump();
+  const json end = Wait(j["job"], 60);
+  ASSERT_EQ(end["state"], "done") << end.dump();
+  EXPECT_EQ(end["result"]["available"], true);
+  EXPECT_EQ(end["result"]["equal"], true) << end.dump();
+  EXPECT_EQ(end["result"]["pixels"], 24 * 16);
+  EXPECT_EQ(end["result"]["differing"], 0);
+  EXPECT_EQ(end["result"]["rtl"]["engine"], "rtl");
+  EXPECT_GT(end["result"]["rtl"]["bus_writes"].get<uint64_t>(), 0u);
+  // Maximum quality has nothing to compare.
+  auto [ms, mj] = Post("/api/compare", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                        {"quality", "maximum"}});
+  ASSERT_EQ(ms, 202);
+  const json mend = Wait(mj["job"]);
+  EXPECT_EQ(mend["result"]["available"], false);
+}
+
+TEST_F(ServerTest, SurvivesABurstOfConcurrentMalformedRequests) {
+  const unsigned seed = scene_.seed;
+  // Warm up (thread pool, caches) before the baseline is taken.
+  RenderDone({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const int fds0 = OpenFds();
+  const long rss0 = RssKiB();
+
+  std::atomic<int> answered{0}, server_errors{0};
+  auto worker = [&](int t) {
+    std::mt19937 rng(seed + static_cast<unsigned>(t));
+    for (int i = 0; i < 25; ++i) {
+      const int kind = static_cast<int>(rng() % 10);
+      std::string garbage(static_cast<size_t>(rng() % 2000), '\0');
+      for (char& c : garbage) c = static_cast<char>(rng());
+      if (kind == 0) {
+        RawExchange(port_, garbage, rng() % 2, 1);
+      } else if (kind == 1) {
+        // Claims a huge body, sends a little, hangs up.
+        RawExchange(port_,
+                    "POST /api/render HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+                    "application/json\r\nContent-Length: 99999999999\r\n\r\n{\"vol",
+                    true);
+      } else if (kind == 2) {
+        RawExchange(port_, "GET /" + std::string(20000, 'a') + " HTTP/1.1\r\n\r\n", true);
+      } else if (kind == 3) {
+        std::string h = "GET /api/info HTTP/1.1\r\n";
+        for (int k = 0; k < 300; ++k) h += "X-" + std::to_string(k) + ": " + garbage.substr(0, 40) + "\r\n";
+        RawExchange(port_, h + "\r\n", true);
+      } else {
+        httplib::Client c("127.0.0.1", port_);
+        c.set_read_timeout(10, 0);
+        auto record = [&](const httplib::Result& r) {
+          if (!r) return;
+          ++answered;
+          if (r->status >= 500) {
+            ++server_errors;
+            std::printf("kind %d: %d %s\n", kind, r->status, r->body.substr(0, 200).c_str());
+          }
+        };
+        if (kind == 4) {
+          record(c.Post("/api/render", garbage, "application/json"));
+        } else if (kind == 5) {
+          record(c.Post("/api/render", std::string(5u << 20, '{'), "application/json"));
+        } else if (kind == 6) {
+          std::string q;
+          for (unsigned char ch : garbage.substr(0, 64)) {
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%%%02X", ch);
+            q += hex;
+          }
+          record(c.Get(("/api/volume?path=" + q).c_str()));
+        } else if (kind == 7) {
+          record(c.Post("/api/render",
+                        json({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                              {"bits", static_cast<int>(rng() % 40)},
+                              {"dir", std::vector<std::string>{"+x", "-y", "+q"}[rng() % 3]}}).dump(),
+                        "application/json"));
+        } else if (kind == 8) {
+          record(c.Get(("/api/job?id=" + std::to_string(rng() % 50)).c_str()));
+        } else {
+          record(c.Post("/api/map",
+                        json({{"bits", 8}, {"map", {{"path", "../../etc/passwd"}}}}).dump(),
+                        "application/json"));
+        }
+      }
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 16; ++t) threads.emplace_back(worker, t);
+  for (auto& t : threads) t.join();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("burst: 400 requests in %.2f s, %d answered over HTTP\n", secs, answered.load());
+  EXPECT_GT(answered.load(), 100);
+  EXPECT_EQ(server_errors.load(), 0);
+
+  // Still correct afterwards.
+  const json done = RenderDone({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                {"dir", "+x"}});
+  ASSERT_EQ(done["state"], "done");
+  RenderParams p;
+  p.dir = ParseDirection("+x", "dir");
+  EXPECT_EQ(Accum(done["id"].get<int64_t>()).data,
+            MakeSoftwareRenderer()->Render(scene_.vol, PresetMap("gray", 8), p).accum.data);
+  // Every job the burst started has ended; none is held beyond the limit.
+  for (int i = 0; i < 300 && server_->running_jobs() > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(server_->running_jobs(), 0);
+  EXPECT_LE(server_->kept_jobs(), ServerOptions{}.max_kept_jobs);
+  // Connections are closed again (keep-alive ones time out within 2 s).
+  int fds = OpenFds();
+  for (int i = 0; i < 60 && fds > fds0 + 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    fds = OpenFds();
+  }
+  EXPECT_LE(fds, fds0 + 2) << "file descriptors before " << fds0 << ", after " << fds;
+  const long rss = RssKiB();
+  EXPECT_LT(rss - rss0, 200 * 1024) << "RSS grew from " << rss0 << " to " << rss << " KiB";
+}
+
+// Issue 15: the viewer opens any importable file, fits a map to it on open,
+// shows its orientation, and draws spacing-true pictures.
+TEST_F(ServerTest, OpensNrrdWithFittedMapOrientationAndSpacing) {
+  std::string data(9 * 7 * 2, '\0');
+  for (size_t i = 0; i < data.size(); ++i) data[i] = char(i % 9 < 4 ? 20 : 220);
+  {
+    std::ofstream f(scene_.root.File("aniso.nrrd"), std::ios::binary);
+    f << "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 9 7 2\nencoding: raw\n"
+         "space: left-posterior-superior\n"
+         "space directions: (-1,0,0) (0,-3,0) (0,0,1)\n\n"
+      << data;
+  }
+  auto [fs_, files] = Get("/api/files");
+  bool listed = false;
+  for (const json& v : files["volumes"]) listed = listed || v["path"] == "aniso.nrrd";
+  EXPECT_TRUE(listed) << files.dump();
+  auto [status, info] = Get("/api/volume?path=aniso.nrrd");
+  ASSERT_EQ(status, 200) << info.dump();
+  EXPECT_EQ(info["fit"]["orientation"]["codes"], "RAS");  // LPS -x, -y: RAS
+  EXPECT_EQ(info["fit"]["orientation"]["oblique"], false);
+  EXPECT_EQ(info["fit"]["auto_window"]["lo"], 20);
+  EXPECT_EQ(info["fit"]["auto_window"]["hi"], 220);
+  EXPECT_EQ(info["spacing"], json({1.0, 3.0, 1.0}));
+  // The fitted map: gray over 20:220; the picture is 9 x 21 (y spacing 3).
+  const json body = {{"volume", "aniso.nrrd"},
+                     {"map", {{"preset", "gray"}, {"window", {20, 220}}}}};
+  const json done = RenderDone(body);
+  EXPECT_EQ(done["result"]["width"], 9);
+  EXPECT_EQ(done["result"]["height"], 7);
+  EXPECT_EQ(done["result"]["image_width"], 9);
+  EXPECT_EQ(done["result"]["image_height"], 21);
+  const AccumImage a = Accum(done["id"].get<int64_t>());
+  ASSERT_EQ(a.width, 9u);
+  EXPECT_EQ(a.at(1, 3).a, 0u);  // value 20: at LO, transparent
+  EXPECT_GT(a.at(6, 3).a, 0u);  // value 220: shown
+  json flat = body;
+  flat["aspect"] = false;
+  EXPECT_EQ(RenderDone(flat)["result"]["image_height"], 7);
+  auto [bad, err] = Post("/api/render", {{"volume", "aniso.nrrd"},
+                                         {"map", {{"preset", "gray"}, {"window", {20, 300}}}}});
+  EXPECT_EQ(bad, 400) << err.dump();
+  EXPECT_NE(err.dump().find("map.window"), std::string::npos) << err.dump();
+}
+
+}  // namespace
+}  // namespace vrc::host
