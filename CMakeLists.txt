@@ -48,6 +48,7 @@ endfunction()
 
 include_directories(${PROJECT_SOURCE_DIR})
 
+add_subdirectory(rtl)
 add_subdirectory(sim)
 add_subdirectory(sim/systemc)
 add_subdirectory(host)

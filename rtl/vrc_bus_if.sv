@@ -39,18 +39,7 @@ module vrc_bus_if #(
   input  logic [AccWidth-1:0] acc_g_i,
   input  logic [AccWidth-1:0] acc_b_i
 );
-  localparam logic [5:0] REG_ID         = 6'h00;
-  localparam logic [5:0] REG_CTRL       = 6'h01;
-  localparam logic [5:0] REG_STATUS     = 6'h02;
-  localparam logic [5:0] REG_CLEAR      = 6'h03;
-  localparam logic [5:0] REG_VOXEL      = 6'h04;
-  localparam logic [5:0] REG_ACC_PACKED = 6'h05;
-  localparam logic [5:0] REG_ACC_RG     = 6'h06;
-  localparam logic [5:0] REG_ACC_BA     = 6'h07;
-  localparam logic [5:0] REG_SAMPLES    = 6'h08;
-
-  localparam logic [15:0] ID_MAGIC   = 16'h5652;  // "VR"
-  localparam logic [7:0]  ID_VERSION = 8'h01;
+  // Offsets, STATUS bits and the ID word: rtl/vrc_pkg.sv.
   localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
 
   logic        is_win, is_reg, is_voxel;
@@ -62,7 +51,7 @@ module vrc_bus_if #(
   assign is_win    = bus_addr_i[19];
   assign is_reg    = !bus_addr_i[19] && (bus_addr_i[18:8] == '0);
   assign idx       = bus_addr_i[7:2];
-  assign is_voxel  = is_reg && (idx == REG_VOXEL);
+  assign is_voxel  = is_reg && (idx == vrc_pkg::REG_VOXEL);
   assign win_req_o = is_win && (bus_we_i || bus_re_i) && !pending_i && !win_busy_i;
 
   always_comb begin
@@ -81,14 +70,14 @@ module vrc_bus_if #(
 
   assign voxel_we_o = bus_we_i && is_voxel;
   assign voxel_o    = bus_wdata_i[15:0];
-  assign clear_o    = bus_we_i && bus_ready_o && is_reg && (idx == REG_CLEAR);
+  assign clear_o    = bus_we_i && bus_ready_o && is_reg && (idx == vrc_pkg::REG_CLEAR);
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       round_q <= 1'b0;
       sat_q   <= 1'b0;
     end else begin
-      if (bus_we_i && bus_ready_o && is_reg && idx == REG_CTRL) begin
+      if (bus_we_i && bus_ready_o && is_reg && idx == vrc_pkg::REG_CTRL) begin
         round_q <= bus_wdata_i[0];
       end
       if (clear_o) begin
@@ -118,13 +107,18 @@ module vrc_bus_if #(
     reg_rdata = '0;
     if (bus_re_i) begin
       case (idx)
-        REG_ID:         reg_rdata = {ID_MAGIC, ID_VERSION, 3'b0, ID_BITS};
-        REG_CTRL:       reg_rdata = {31'b0, round_q};
-        REG_STATUS:     reg_rdata = {28'b0, win_busy_i, opaque_i, sat_q, pending_i};
-        REG_ACC_PACKED: reg_rdata = packed_acc;
-        REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
-        REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
-        REG_SAMPLES:    reg_rdata = count_i;
+        vrc_pkg::REG_ID:         reg_rdata = {vrc_pkg::ID_MAGIC, vrc_pkg::ID_VERSION, 3'b0, ID_BITS};
+        vrc_pkg::REG_CTRL:       reg_rdata = {31'b0, round_q};
+        vrc_pkg::REG_STATUS: begin
+          reg_rdata[vrc_pkg::STATUS_PENDING] = pending_i;
+          reg_rdata[vrc_pkg::STATUS_SATURATED] = sat_q;
+          reg_rdata[vrc_pkg::STATUS_OPAQUE] = opaque_i;
+          reg_rdata[vrc_pkg::STATUS_WIN_BUSY] = win_busy_i;
+        end
+        vrc_pkg::REG_ACC_PACKED: reg_rdata = packed_acc;
+        vrc_pkg::REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
+        vrc_pkg::REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
+        vrc_pkg::REG_SAMPLES:    reg_rdata = count_i;
         default:        reg_rdata = '0;
       endcase
     end

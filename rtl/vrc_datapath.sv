@@ -24,7 +24,9 @@ module vrc_datapath #(
   input  logic [4*AccWidth-1:0] fault_clr_i
 `endif
 );
-  localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
+  // Opacity 1.0 (rtl/vrc_pkg.sv): the paper's 128 with AccWidth - 8 fraction bits.
+  localparam logic [31:0] One32 = vrc_pkg::one(AccWidth);
+  localparam logic [AccWidth-1:0] ONE = One32[AccWidth-1:0];
 
   logic [AccWidth-1:0] weight;
   logic                sat_r, sat_g, sat_b;

@@ -21,8 +21,9 @@ module vrc_opacity_acc #(
   input  logic [AccWidth-1:0] fault_clr_i
 `endif
 );
-  // Opacity 1.0: the paper's 128 carried with AccWidth - 8 fraction bits.
-  localparam logic [AccWidth-1:0] ONE = {1'b1, {(AccWidth - 1){1'b0}}};
+  // Opacity 1.0 (rtl/vrc_pkg.sv): the paper's 128 with AccWidth - 8 fraction bits.
+  localparam logic [31:0] One32 = vrc_pkg::one(AccWidth);
+  localparam logic [AccWidth-1:0] ONE = One32[AccWidth-1:0];
 
   logic [AccWidth-1:0] acc_q;
   logic [AccWidth-1:0] t;

@@ -55,10 +55,11 @@ fi
 
 rtl="$root/rtl"
 mapfile -t top_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/vrc_files.f" | sed "s|^|$rtl/|")
-dp_files=("$rtl/vrc_opacity_acc.sv" "$rtl/vrc_color_acc.sv" "$rtl/vrc_datapath.sv")
+# (The register map package, ONE, first: rtl/vrc_files.f names it first too.)
+dp_files=("$rtl/vrc_pkg.sv" "$rtl/vrc_opacity_acc.sv" "$rtl/vrc_color_acc.sv" "$rtl/vrc_datapath.sv")
 mapfile -t il_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/il/vrc_il_files.f" | sed "s|^|$rtl/il/|")
 top_il_files=("${top_files[@]}" "${il_files[@]}")
-dp_il_files=("$rtl/il/vrc_il_mul.sv" "$rtl/il/vrc_datapath_il.sv")
+dp_il_files=("$rtl/vrc_pkg.sv" "$rtl/il/vrc_il_mul.sv" "$rtl/il/vrc_datapath_il.sv")
 
 echo "cross-sim: seed $seed (replay with VRC_SEED=$seed), widths $widths"
 failures=0

@@ -108,10 +108,11 @@ for tool in yosys yosys-smtbmc z3 iverilog vvp; do
 done
 
 rtl="$root/rtl"
-sources="$rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $rtl/vrc_datapath.sv"
+# The register map package (ONE) first, as in every file list.
+sources="$rtl/vrc_pkg.sv $rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $rtl/vrc_datapath.sv"
 sources="$sources $root/tests/formal/vrc_datapath_formal.sv"
 # P5a, P5b: the accumulators against the independent reference.
-block_sources="$rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $root/tests/formal/vrc_contract_ref.sv"
+block_sources="$rtl/vrc_pkg.sv $rtl/vrc_opacity_acc.sv $rtl/vrc_color_acc.sv $root/tests/formal/vrc_contract_ref.sv"
 block_sources="$block_sources $root/tests/formal/vrc_blocks_formal.sv"
 
 describe() {
@@ -204,7 +205,7 @@ for w in $widths; do
       start=$(date +%s)
       st=FAIL
       if iverilog -g2012 $ref_define -P vrc_opacity_exhaustive_tb.AccWidth="$w" \
-           -s vrc_opacity_exhaustive_tb -o "$out/P5AX_b$w.vvp" "$rtl/vrc_opacity_acc.sv" \
+           -s vrc_opacity_exhaustive_tb -o "$out/P5AX_b$w.vvp" "$rtl/vrc_pkg.sv" "$rtl/vrc_opacity_acc.sv" \
            "$root/tests/formal/vrc_contract_ref.sv" "$root/tests/formal/vrc_opacity_exhaustive_tb.sv" \
            > "$out/P5AX_b$w.compile.log" 2>&1 &&
          vvp -n "$out/P5AX_b$w.vvp" > "$out/P5AX_b$w.log" 2>&1 &&
@@ -304,7 +305,7 @@ if [ "$run_il" = 1 ]; then
       define=""
       [ "$group" = COVER ] && define="-DVRC_COVER"
       il_write_smt2 "$name" vrc_datapath_il "$define" \
-        "$il_formal/vrc_il_mul_spec.sv" "$il_rtl/vrc_datapath_il.sv"
+        "$rtl/vrc_pkg.sv" "$il_formal/vrc_il_mul_spec.sv" "$il_rtl/vrc_datapath_il.sv"
       # --unroll: z3 stalls on the register file's slot-indexed selects
       # without it.
       if [ "$group" = COVER ]; then

@@ -58,8 +58,7 @@ MUTANTS = [
        "{{AccWidth{1'b0}}, round_i, 7'b0}")], RTL_SINGLE,
      "the weight's rounding constant 128 instead of 64"),
     ("opacity_subtractor_constant", "rtl/vrc_opacity_acc.sv",
-     [(r"ONE = \{1'b1, \{\(AccWidth - 1\)\{1'b0\}\}\}",
-       "ONE = {2'b01, {(AccWidth - 2){1'b1}}}")], RTL_SINGLE,
+     [(r"ONE = One32\[AccWidth-1:0\];", "ONE = One32[AccWidth-1:0] - 1'b1;")], RTL_SINGLE,
      "the subtractor's hard-wired constant ONE - 1"),
     ("opacity_enable_inverted", "rtl/vrc_opacity_acc.sv",
      [(r"else if \(en_i\)", "else if (!en_i)")], RTL_SINGLE,
@@ -194,7 +193,7 @@ def commands(tree, out, gen):
         ).format(t=tree, d=dpt),
         "anchor_tb": (
             "iverilog -g2012 -DVRC_ASSERT -s vrc_anchor_tb -o {o}/anchor.vvp "
-            "{t}/rtl/vrc_opacity_acc.sv {t}/rtl/vrc_color_acc.sv {t}/rtl/vrc_datapath.sv "
+            "{t}/rtl/vrc_pkg.sv {t}/rtl/vrc_opacity_acc.sv {t}/rtl/vrc_color_acc.sv {t}/rtl/vrc_datapath.sv "
             "{t}/tests/cross_sim/vrc_anchor_tb.sv && vvp -n {o}/anchor.vvp | "
             "tee {o}/anchor.log && grep -q 'anchors agree' {o}/anchor.log && "
             "! grep -q MISMATCH {o}/anchor.log"

@@ -81,7 +81,7 @@ configure_file(board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_registry.c
 
 add_library(vrc_sim STATIC sram.cc ${_vrc_board_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/board_registry.cc)
-target_link_libraries(vrc_sim PUBLIC vrc_sim_models)
+target_link_libraries(vrc_sim PUBLIC vrc_sim_models vrc_regmap)
 vrc_warnings(vrc_sim)
 if(VRC_LTO)
   target_compile_options(vrc_sim PRIVATE ${VRC_LTO_COMPILE})

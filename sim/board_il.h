@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "rtl/vrc_pkg.h"
 #include "sim/board.h"
 
 namespace vrc::sim {
@@ -18,12 +19,13 @@ inline constexpr int kIlSlots = 16;
 
 // Byte offsets of the interleaved core's additions to docs/REGISTERS.md.
 namespace il_regs {
-inline constexpr uint32_t kSlot = 0x24;  // RW: the slot VOXEL, ACC_* act on
-inline constexpr uint32_t VoxelOf(int slot) { return 0x100 + 4u * slot; }
-inline constexpr uint32_t AccRgOf(int slot) { return 0x200 + 8u * slot; }
-inline constexpr uint32_t AccBaOf(int slot) { return 0x204 + 8u * slot; }
+// (rtl/vrc_pkg.sv: a page is bus address bits 9:8.)
+inline constexpr uint32_t kSlot = rtl::kRegSlotAddr;  // RW: the slot VOXEL, ACC_* act on
+inline constexpr uint32_t VoxelOf(int slot) { return (rtl::kIlPageVoxel << 8) + 4u * slot; }
+inline constexpr uint32_t AccRgOf(int slot) { return (rtl::kIlPageAcc << 8) + 8u * slot; }
+inline constexpr uint32_t AccBaOf(int slot) { return (rtl::kIlPageAcc << 8) + 4 + 8u * slot; }
 // Write: clears the slot; read: its ACC_PACKED.
-inline constexpr uint32_t ClearOf(int slot) { return 0x300 + 4u * slot; }
+inline constexpr uint32_t ClearOf(int slot) { return (rtl::kIlPageClear << 8) + 4u * slot; }
 }  // namespace il_regs
 
 // Widths B with an interleaved model built into this binary.

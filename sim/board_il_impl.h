@@ -170,7 +170,7 @@ class BoardIl final : public Board {
  private:
   // Page-0 VOXEL (the SLOT register's slot) and the per-slot VOXEL page.
   static bool IsVoxel(uint32_t addr) {
-    return (addr & 0xffffcu) == 0x10u ||
+    return (addr & 0xffffcu) == rtl::kRegVoxelAddr ||
            (addr >= il_regs::VoxelOf(0) && addr < il_regs::VoxelOf(kIlSlots));
   }
 

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "rtl/vrc_pkg.h"
 #include "sim/board.h"
 #include "sim/sram_pins.h"
 #include "verilated.h"
@@ -233,7 +234,7 @@ class BoardImpl final : public Board {
   VerilatedContext& context() { return *ctx_; }
 
  private:
-  static constexpr uint32_t kVoxelAddr = 0x10;  // docs/REGISTERS.md VOXEL
+  static constexpr uint32_t kVoxelAddr = rtl::kRegVoxelAddr;  // rtl/vrc_pkg.sv VOXEL
   // A voxel write is composited at the second rising edge after the one
   // that accepted it.
   static constexpr int kCompositeDelay = 2;

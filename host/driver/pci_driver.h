@@ -12,28 +12,30 @@
 
 #include "host/core/datapath.h"
 #include "host/core/map_table.h"
+#include "rtl/vrc_pkg.h"
 
 namespace vrc::host {
 
 // Byte offsets in the board's BAR (docs/REGISTERS.md).
 namespace regs {
-inline constexpr uint32_t kId = 0x00;         // RO magic, version, B
-inline constexpr uint32_t kCtrl = 0x04;       // RW bit 0: rounding nearest
-inline constexpr uint32_t kStatus = 0x08;     // RO pending, sat, opaque, win
-inline constexpr uint32_t kClear = 0x0c;      // WO any value: clear
-inline constexpr uint32_t kVoxel = 0x10;      // WO bits 15:0: one sample
-inline constexpr uint32_t kAccPacked = 0x14;  // RO top 8 bits of A, R, G, B
-inline constexpr uint32_t kAccRG = 0x18;      // RO Cr << 16 | Cg
-inline constexpr uint32_t kAccBA = 0x1c;      // RO Cb << 16 | A
-inline constexpr uint32_t kSamples = 0x20;    // RO samples since clear
-inline constexpr uint32_t kSramWindow = 0x80000;  // 128K words of SRAM
+// Byte offsets and bits of rtl/vrc_pkg.sv, through the header generated from it.
+inline constexpr uint32_t kId = rtl::kRegIdAddr;                // RO magic, version, B
+inline constexpr uint32_t kCtrl = rtl::kRegCtrlAddr;            // RW bit 0: rounding nearest
+inline constexpr uint32_t kStatus = rtl::kRegStatusAddr;        // RO pending, sat, opaque, win
+inline constexpr uint32_t kClear = rtl::kRegClearAddr;          // WO any value: clear
+inline constexpr uint32_t kVoxel = rtl::kRegVoxelAddr;          // WO bits 15:0: one sample
+inline constexpr uint32_t kAccPacked = rtl::kRegAccPackedAddr;  // RO top 8 bits of A, R, G, B
+inline constexpr uint32_t kAccRG = rtl::kRegAccRgAddr;          // RO Cr << 16 | Cg
+inline constexpr uint32_t kAccBA = rtl::kRegAccBaAddr;          // RO Cb << 16 | A
+inline constexpr uint32_t kSamples = rtl::kRegSamplesAddr;      // RO samples since clear
+inline constexpr uint32_t kSramWindow = rtl::kSramWindow;       // 128K words of SRAM
 inline constexpr uint32_t kSramWords = 1u << 17;
 
-inline constexpr uint32_t kIdMagic = 0x5652;  // ID bits 31:16, "VR"
-inline constexpr uint32_t kStatusPending = 1u << 0;
-inline constexpr uint32_t kStatusSaturated = 1u << 1;
-inline constexpr uint32_t kStatusOpaque = 1u << 2;
-inline constexpr uint32_t kStatusWindowBusy = 1u << 3;
+inline constexpr uint32_t kIdMagic = rtl::kIdMagic;  // ID bits 31:16, "VR"
+inline constexpr uint32_t kStatusPending = 1u << rtl::kStatusPending;
+inline constexpr uint32_t kStatusSaturated = 1u << rtl::kStatusSaturated;
+inline constexpr uint32_t kStatusOpaque = 1u << rtl::kStatusOpaque;
+inline constexpr uint32_t kStatusWindowBusy = 1u << rtl::kStatusWinBusy;
 }  // namespace regs
 
 // A target on the PCI bus: single 32-bit memory transactions at byte offsets

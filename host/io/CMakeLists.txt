@@ -17,8 +17,7 @@ add_library(vrc_io STATIC
   import_util.cc
   load_volume.cc
 )
-# (image.h and export.h still take the accumulator images from renderer.h.)
-target_link_libraries(vrc_io PUBLIC vrc_core vrc_engine_api)
+target_link_libraries(vrc_io PUBLIC vrc_core)
 # NRRD's bzip2 encoding; NIfTI-1/-2 headers through nifti_clib (issue 15).
 find_package(BZip2 REQUIRED)
 # (Debian 12's NIFTIConfig.cmake names files under /usr/lib that are not

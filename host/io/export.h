@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "host/engines/renderer.h"
+#include "host/core/accum_image.h"
 #include "host/core/volume.h"
 
 namespace vrc::host {

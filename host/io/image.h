@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "host/engines/renderer.h"
+#include "host/core/accum_image.h"
 
 namespace vrc::host {
 

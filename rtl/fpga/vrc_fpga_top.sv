@@ -169,8 +169,8 @@ module vrc_fpga_top #(
   logic        is_win, is_voxel, needs_fetch;
   logic [16:0] fetch_word;
   assign is_win   = host_addr[19];
-  assign is_voxel = !host_addr[19] && (host_addr[18:2] == 17'h4 ||
-                    (Interleaved && host_addr[18:8] == 11'h1));
+  assign is_voxel = !host_addr[19] && (host_addr[18:2] == {11'b0, vrc_pkg::REG_VOXEL} ||
+                    (Interleaved && host_addr[18:8] == {9'b0, vrc_pkg::IL_PAGE_VOXEL}));
   assign needs_fetch = (is_win && !host_we) || (is_voxel && host_we);
   assign fetch_word  = is_win ? host_addr[18:2] : {1'b0, host_wdata[15:0]};
 

@@ -60,24 +60,7 @@ module vrc_bus_if_il #(
   input  logic [AccWidth-1:0]       acc_g_i,
   input  logic [AccWidth-1:0]       acc_b_i
 );
-  localparam logic [5:0] REG_ID         = 6'h00;
-  localparam logic [5:0] REG_CTRL       = 6'h01;
-  localparam logic [5:0] REG_STATUS     = 6'h02;
-  localparam logic [5:0] REG_CLEAR      = 6'h03;
-  localparam logic [5:0] REG_VOXEL      = 6'h04;
-  localparam logic [5:0] REG_ACC_PACKED = 6'h05;
-  localparam logic [5:0] REG_ACC_RG     = 6'h06;
-  localparam logic [5:0] REG_ACC_BA     = 6'h07;
-  localparam logic [5:0] REG_SAMPLES    = 6'h08;
-  localparam logic [5:0] REG_SLOT       = 6'h09;
-
-  localparam logic [1:0] PAGE_REGS  = 2'd0;
-  localparam logic [1:0] PAGE_VOXEL = 2'd1;
-  localparam logic [1:0] PAGE_ACC   = 2'd2;
-  localparam logic [1:0] PAGE_CLEAR = 2'd3;
-
-  localparam logic [15:0] ID_MAGIC   = 16'h5652;  // "VR"
-  localparam logic [7:0]  ID_VERSION = 8'h01;
+  // Offsets, STATUS bits and the ID word: rtl/vrc_pkg.sv.
   localparam logic [2:0]  ID_SLOTS   = SlotBits[2:0];  // log2 of the ray slots
   localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
 
@@ -103,23 +86,23 @@ module vrc_bus_if_il #(
   assign is_blk    = !bus_addr_i[19] && (bus_addr_i[18:10] == '0);
   assign page      = bus_addr_i[9:8];
   assign idx       = bus_addr_i[7:2];
-  assign is_reg    = is_blk && page == PAGE_REGS;
+  assign is_reg    = is_blk && page == vrc_pkg::IL_PAGE_REGS;
   // Pages 1 and 3 hold a slot a word, page 2 two words a slot.
   assign page_slot = bus_addr_i[2 +: SlotBits];
   assign acc_slot  = bus_addr_i[3 +: SlotBits];
   if (SlotBits < 6) begin : gen_page_check
-    assign slot_in_page = (page == PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0)
+    assign slot_in_page = (page == vrc_pkg::IL_PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0)
                                              : (bus_addr_i[7:2+SlotBits] == '0);
   end else begin : gen_page_full
-    assign slot_in_page = (page == PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0) : 1'b1;
+    assign slot_in_page = (page == vrc_pkg::IL_PAGE_ACC) ? (bus_addr_i[7:3+SlotBits] == '0) : 1'b1;
   end
 
   always_comb begin
     is_voxel = 1'b0;
     bus_slot = slot_sel_q;
-    if (is_reg && idx == REG_VOXEL) begin
+    if (is_reg && idx == vrc_pkg::REG_VOXEL) begin
       is_voxel = 1'b1;
-    end else if (is_blk && page == PAGE_VOXEL && slot_in_page) begin
+    end else if (is_blk && page == vrc_pkg::IL_PAGE_VOXEL && slot_in_page) begin
       is_voxel = 1'b1;
       bus_slot = page_slot;
     end
@@ -133,9 +116,9 @@ module vrc_bus_if_il #(
 
   always_comb begin
     rd_slot_o = slot_sel_q;
-    if (page == PAGE_ACC) begin
+    if (page == vrc_pkg::IL_PAGE_ACC) begin
       rd_slot_o = acc_slot;
-    end else if (page == PAGE_CLEAR) begin
+    end else if (page == vrc_pkg::IL_PAGE_CLEAR) begin
       rd_slot_o = page_slot;
     end
   end
@@ -186,11 +169,11 @@ module vrc_bus_if_il #(
     end else begin
       wpost_valid_q <= wpost_take;
       if (wpost_take) begin
-        do_ctrl_q       <= is_reg && idx == REG_CTRL;
-        do_clear_q      <= is_reg && idx == REG_CLEAR;
-        do_slot_q       <= is_reg && idx == REG_SLOT;
-        do_clear_slot_q <= page == PAGE_CLEAR && slot_in_page;
-        wpost_slot_q    <= (page == PAGE_CLEAR) ? page_slot : bus_wdata_i[SlotBits-1:0];
+        do_ctrl_q       <= is_reg && idx == vrc_pkg::REG_CTRL;
+        do_clear_q      <= is_reg && idx == vrc_pkg::REG_CLEAR;
+        do_slot_q       <= is_reg && idx == vrc_pkg::REG_SLOT;
+        do_clear_slot_q <= page == vrc_pkg::IL_PAGE_CLEAR && slot_in_page;
+        wpost_slot_q    <= (page == vrc_pkg::IL_PAGE_CLEAR) ? page_slot : bus_wdata_i[SlotBits-1:0];
         wpost_round_q   <= bus_wdata_i[0];
       end
       // The buffer's data follow the bus while it is free, so that only
@@ -228,25 +211,30 @@ module vrc_bus_if_il #(
   always_comb begin
     reg_rdata = '0;
     case (page)
-      PAGE_REGS: begin
+      vrc_pkg::IL_PAGE_REGS: begin
         case (idx)
-          REG_ID:         reg_rdata = {ID_MAGIC, ID_VERSION, ID_SLOTS, ID_BITS};
-          REG_CTRL:       reg_rdata = {31'b0, round_q};
-          REG_STATUS:     reg_rdata = {28'b0, win_busy_i, opaque_i, sat_q, pending};
-          REG_ACC_PACKED: reg_rdata = packed_acc;
-          REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
-          REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
-          REG_SAMPLES:    reg_rdata = count_i;
-          REG_SLOT:       reg_rdata = 32'(slot_sel_q);
+          vrc_pkg::REG_ID:         reg_rdata = {vrc_pkg::ID_MAGIC, vrc_pkg::ID_VERSION, ID_SLOTS, ID_BITS};
+          vrc_pkg::REG_CTRL:       reg_rdata = {31'b0, round_q};
+          vrc_pkg::REG_STATUS: begin
+            reg_rdata[vrc_pkg::STATUS_PENDING] = pending;
+            reg_rdata[vrc_pkg::STATUS_SATURATED] = sat_q;
+            reg_rdata[vrc_pkg::STATUS_OPAQUE] = opaque_i;
+            reg_rdata[vrc_pkg::STATUS_WIN_BUSY] = win_busy_i;
+          end
+          vrc_pkg::REG_ACC_PACKED: reg_rdata = packed_acc;
+          vrc_pkg::REG_ACC_RG:     reg_rdata = {acc_r16, acc_g16};
+          vrc_pkg::REG_ACC_BA:     reg_rdata = {acc_b16, acc_a16};
+          vrc_pkg::REG_SAMPLES:    reg_rdata = count_i;
+          vrc_pkg::REG_SLOT:       reg_rdata = 32'(slot_sel_q);
           default:        reg_rdata = '0;
         endcase
       end
-      PAGE_ACC: begin
+      vrc_pkg::IL_PAGE_ACC: begin
         if (slot_in_page) begin
           reg_rdata = bus_addr_i[2] ? {acc_b16, acc_a16} : {acc_r16, acc_g16};
         end
       end
-      PAGE_CLEAR: begin
+      vrc_pkg::IL_PAGE_CLEAR: begin
         if (slot_in_page) begin
           reg_rdata = packed_acc;
         end

@@ -62,7 +62,8 @@ module vrc_datapath_il #(
 );
   localparam int W = AccWidth;
   localparam int NumSlots = 1 << SlotBits;
-  localparam logic [W-1:0] ONE = {1'b1, {(W - 1){1'b0}}};
+  localparam logic [31:0] One32 = vrc_pkg::one(W);  // rtl/vrc_pkg.sv
+  localparam logic [W-1:0] ONE = One32[W-1:0];
   localparam logic [W-1:0] MAX = {W{1'b1}};
 
   // Register file: {A, Cr, Cg, Cb} a slot. No reset (block RAM): zero_q

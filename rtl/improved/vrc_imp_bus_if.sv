@@ -43,19 +43,7 @@ module vrc_imp_bus_if #(
   input  logic [AccWidth-1:0] acc_g_i,
   input  logic [AccWidth-1:0] acc_b_i
 );
-  localparam logic [5:0] REG_ID      = 6'h00;
-  localparam logic [5:0] REG_CTRL    = 6'h01;
-  localparam logic [5:0] REG_STATUS  = 6'h02;
-  localparam logic [5:0] REG_START   = 6'h03;
-  localparam logic [5:0] REG_RAY_LEN = 6'h04;
-  localparam logic [5:0] REG_ACC_RG  = 6'h06;
-  localparam logic [5:0] REG_ACC_BA  = 6'h07;
-  localparam logic [5:0] REG_SAMPLES = 6'h08;
-  localparam logic [5:0] REG_PIXEL   = 6'h09;
-  localparam logic [5:0] REG_VOXEL1  = 6'h0a;
-
-  localparam logic [15:0] ID_MAGIC   = 16'h5652;  // "VR"
-  localparam logic [7:0]  ID_VERSION = 8'h02;     // the improved board
+  // Offsets, STATUS bits and the ID word: rtl/vrc_pkg.sv.
   localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
 
   logic        is_win, is_fifo, is_reg, is_voxel1, is_status, reg_we;
@@ -68,8 +56,8 @@ module vrc_imp_bus_if #(
   assign is_fifo   = (bus_addr_i[19:18] == 2'b01);
   assign is_reg    = (bus_addr_i[19:8] == '0);
   assign idx       = bus_addr_i[7:2];
-  assign is_voxel1 = is_reg && (idx == REG_VOXEL1);
-  assign is_status = is_reg && (idx == REG_STATUS);
+  assign is_voxel1 = is_reg && (idx == vrc_pkg::IMP_REG_VOXEL1);
+  assign is_status = is_reg && (idx == vrc_pkg::REG_STATUS);
 
   assign win_req_o   = is_win && (bus_we_i || bus_re_i) && !busy_i && !win_busy_i;
   assign win_we_o    = bus_we_i;
@@ -93,7 +81,7 @@ module vrc_imp_bus_if #(
   end
 
   assign reg_we      = bus_we_i && bus_ready_o && is_reg;
-  assign start_o     = reg_we && (idx == REG_START);
+  assign start_o     = reg_we && (idx == vrc_pkg::IMP_REG_START);
   assign start_pix_o = bus_wdata_i[14:0];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -101,8 +89,8 @@ module vrc_imp_bus_if #(
       round_q   <= 1'b0;
       ray_len_q <= 17'd1;
     end else begin
-      if (reg_we && idx == REG_CTRL) round_q <= bus_wdata_i[0];
-      if (reg_we && idx == REG_RAY_LEN) ray_len_q <= bus_wdata_i[16:0];
+      if (reg_we && idx == vrc_pkg::REG_CTRL) round_q <= bus_wdata_i[0];
+      if (reg_we && idx == vrc_pkg::IMP_REG_RAY_LEN) ray_len_q <= bus_wdata_i[16:0];
     end
   end
 
@@ -112,14 +100,18 @@ module vrc_imp_bus_if #(
   always_comb begin
     reg_rdata = '0;
     case (idx)
-      REG_ID:      reg_rdata = {ID_MAGIC, ID_VERSION, 3'b0, ID_BITS};
-      REG_CTRL:    reg_rdata = {31'b0, round_q};
-      REG_STATUS:  reg_rdata = {29'b0, win_busy_i, fifo_full_i, busy_i};
-      REG_RAY_LEN: reg_rdata = {15'b0, ray_len_q};
-      REG_ACC_RG:  reg_rdata = {16'(acc_r_i), 16'(acc_g_i)};
-      REG_ACC_BA:  reg_rdata = {16'(acc_b_i), 16'(acc_a_i)};
-      REG_SAMPLES: reg_rdata = count_i;
-      REG_PIXEL:   reg_rdata = {17'b0, pix_idx_i};
+      vrc_pkg::REG_ID:      reg_rdata = {vrc_pkg::ID_MAGIC, vrc_pkg::IMP_ID_VERSION, 3'b0, ID_BITS};
+      vrc_pkg::REG_CTRL:    reg_rdata = {31'b0, round_q};
+      vrc_pkg::REG_STATUS: begin
+        reg_rdata[vrc_pkg::IMP_STATUS_BUSY] = busy_i;
+        reg_rdata[vrc_pkg::IMP_STATUS_FIFO_FULL] = fifo_full_i;
+        reg_rdata[vrc_pkg::IMP_STATUS_WIN_BUSY] = win_busy_i;
+      end
+      vrc_pkg::IMP_REG_RAY_LEN: reg_rdata = {15'b0, ray_len_q};
+      vrc_pkg::REG_ACC_RG:  reg_rdata = {16'(acc_r_i), 16'(acc_g_i)};
+      vrc_pkg::REG_ACC_BA:  reg_rdata = {16'(acc_b_i), 16'(acc_a_i)};
+      vrc_pkg::REG_SAMPLES: reg_rdata = count_i;
+      vrc_pkg::IMP_REG_PIXEL:   reg_rdata = {17'b0, pix_idx_i};
       default:     reg_rdata = '0;
     endcase
     if (is_win) begin

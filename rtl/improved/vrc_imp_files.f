@@ -1,3 +1,4 @@
+vrc_pkg.sv
 vrc_opacity_acc.sv
 vrc_color_acc.sv
 vrc_datapath.sv

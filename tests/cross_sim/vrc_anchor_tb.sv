@@ -6,7 +6,7 @@
 // numbers, copied here by hand. Prints "anchors agree: N checks" or stops at
 // the first MISMATCH ($fatal). scripts/cross_sim.sh runs it.
 //
-//   iverilog -g2012 -DVRC_ASSERT -s vrc_anchor_tb -o a.vvp rtl/vrc_opacity_acc.sv \
+//   iverilog -g2012 -DVRC_ASSERT -s vrc_anchor_tb -o a.vvp rtl/vrc_pkg.sv rtl/vrc_opacity_acc.sv \
 //     rtl/vrc_color_acc.sv rtl/vrc_datapath.sv tests/cross_sim/vrc_anchor_tb.sv
 //   vvp a.vvp
 module vrc_anchor_tb;

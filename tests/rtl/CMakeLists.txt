@@ -25,6 +25,10 @@ vrc_test(rtl_block_tests
   SOURCES datapath_test.cc accumulator_test.cc voxel_reg_test.cc
           sram_if_test.cc bus_if_test.cc
   LIBS vrc_rtl_block_models vrc_core)
+# The C++ register map generated from rtl/vrc_pkg.sv, and its generator.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+vrc_test(regmap_tests SOURCES regmap_test.cc LIBS vrc_regmap LABELS rtl)
+target_compile_definitions(regmap_tests PRIVATE VRC_PYTHON="${Python3_EXECUTABLE}")
 
 # Lint and synthesis of rtl/ as tests: any warning fails them.
 find_program(VRC_VERILATOR verilator)

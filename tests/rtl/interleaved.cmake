@@ -34,7 +34,7 @@ target_link_libraries(vrc_il_test_models PUBLIC Threads::Threads)
 set_target_properties(vrc_il_test_models PROPERTIES SYSTEM ON)
 
 add_executable(interleaved_tests ${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved_test.cc)
-target_link_libraries(interleaved_tests PRIVATE vrc_il_test_models
+target_link_libraries(interleaved_tests PRIVATE vrc_il_test_models vrc_regmap
                       GTest::gtest GTest::gtest_main)
 vrc_warnings(interleaved_tests)
 gtest_discover_tests(interleaved_tests DISCOVERY_TIMEOUT 60

@@ -1,5 +1,5 @@
 # The SystemC engine: the host driver as a TLM-2.0 initiator of the SystemC
 # board model of sim/systemc/ (only it needs SystemC).
 add_library(vrc_engine_systemc STATIC systemc_engine.cc)
-target_link_libraries(vrc_engine_systemc PUBLIC vrc_engine_api vrc_driver vrc_sc)
+target_link_libraries(vrc_engine_systemc PUBLIC vrc_engine_api vrc_driver PRIVATE vrc_sc)
 vrc_warnings(vrc_engine_systemc)

@@ -28,6 +28,7 @@
 #include <tlm_utils/tlm_quantumkeeper.h>
 
 #include "host/core/error.h"
+#include "rtl/vrc_pkg.h"
 #include "sim/systemc/sc_board.h"
 
 namespace vrc::host {
@@ -37,21 +38,20 @@ namespace {
 using sc_core::sc_time;
 using sc_core::SC_SEC;
 
-// The 1998 board's registers (rtl/vrc_bus_if.sv).
-constexpr uint32_t kCtrl = 0x04;
-constexpr uint32_t kClear = 0x0c;
-constexpr uint32_t kVoxel = 0x10;
-constexpr uint32_t kAccPacked = 0x14;
-constexpr uint32_t kAccRg = 0x18;
-constexpr uint32_t kAccBa = 0x1c;
-constexpr uint32_t kWindow = 0x80000;
-// The improved board's (rtl/improved/vrc_imp_bus_if.sv).
-constexpr uint32_t kImpStart = 0x0c;
-constexpr uint32_t kImpRayLen = 0x10;
-constexpr uint32_t kImpVoxel1 = 0x28;
-constexpr uint32_t kImpFifo = 0x40000;
-constexpr uint32_t kImpWindowA = 0x80000;
-constexpr uint32_t kImpWindowB = 0xc0000;
+// The 1998 board's registers and the improved board's (rtl/vrc_pkg.sv).
+constexpr uint32_t kCtrl = rtl::kRegCtrlAddr;
+constexpr uint32_t kClear = rtl::kRegClearAddr;
+constexpr uint32_t kVoxel = rtl::kRegVoxelAddr;
+constexpr uint32_t kAccPacked = rtl::kRegAccPackedAddr;
+constexpr uint32_t kAccRg = rtl::kRegAccRgAddr;
+constexpr uint32_t kAccBa = rtl::kRegAccBaAddr;
+constexpr uint32_t kWindow = rtl::kSramWindow;
+constexpr uint32_t kImpStart = rtl::kImpRegStartAddr;
+constexpr uint32_t kImpRayLen = rtl::kImpRegRayLenAddr;
+constexpr uint32_t kImpVoxel1 = rtl::kImpRegVoxel1Addr;
+constexpr uint32_t kImpFifo = rtl::kImpFifo;
+constexpr uint32_t kImpWindowA = rtl::kImpWindowA;
+constexpr uint32_t kImpWindowB = rtl::kImpWindowB;
 constexpr uint32_t kImpPixels = 32768;  // bank B: 4 words a pixel
 
 double g_last_upload_seconds = 0;

@@ -10,8 +10,6 @@
 #include <thread>
 #include <vector>
 
-#include "host/analysis/bench.h"
-
 namespace vrc::host {
 namespace {
 
@@ -85,27 +83,6 @@ TEST(ThreadPool, NestedAndConcurrentCallsComplete) {
   job();
   other.join();
   EXPECT_EQ(inner.load(), 2u * 8 * 16);
-}
-
-TEST(Bench, BatchRepeatsAFastRenderUntilLongEnough) {
-  uint64_t n = 0;
-  int calls = 0;
-  const double per = TimeBatch(
-      [&] {
-        ++calls;
-        std::this_thread::sleep_for(std::chrono::microseconds(500));
-      },
-      0.02, &n);
-  EXPECT_EQ(n, static_cast<uint64_t>(calls));
-  EXPECT_GE(calls, 2);
-  EXPECT_LE(calls, 40);  // each call sleeps at least 0.5 ms
-  EXPECT_GE(per, 0.0005);
-  EXPECT_GE(per * calls, 0.02);
-  // A zero batch is one call.
-  calls = 0;
-  TimeBatch([&] { ++calls; }, 0, &n);
-  EXPECT_EQ(calls, 1);
-  EXPECT_EQ(n, 1u);
 }
 
 }  // namespace

@@ -1,0 +1,17 @@
+# The register map: rtl/vrc_pkg.sv, and the C++ header rtl/vrc_pkg.h that
+# scripts/gen_regmap.py generates from it into the build tree, for the
+# driver (host/driver/) and the boards (sim/). vrc_regmap carries it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(VRC_REGMAP_H ${PROJECT_BINARY_DIR}/generated/rtl/vrc_pkg.h)
+add_custom_command(
+  OUTPUT ${VRC_REGMAP_H}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated/rtl
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/gen_regmap.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/vrc_pkg.sv ${VRC_REGMAP_H}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vrc_pkg.sv ${PROJECT_SOURCE_DIR}/scripts/gen_regmap.py
+  COMMENT "Generating rtl/vrc_pkg.h from rtl/vrc_pkg.sv"
+  VERBATIM)
+add_custom_target(vrc_regmap_h DEPENDS ${VRC_REGMAP_H})
+add_library(vrc_regmap INTERFACE)
+target_include_directories(vrc_regmap INTERFACE ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(vrc_regmap vrc_regmap_h)

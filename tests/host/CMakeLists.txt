@@ -1,0 +1,10 @@
+# The host's suites, a folder a layer as host/ is: each executable links only
+# the library of its layer (and io's volumes and the software engine as
+# fixtures), so an importer test links no Verilated model.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(engines/software)
+add_subdirectory(engines/rtl)
+add_subdirectory(analysis)
+add_subdirectory(cli)
+add_subdirectory(serve)

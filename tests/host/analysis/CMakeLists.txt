@@ -1,0 +1,6 @@
+# host/analysis: error analysis and numerical stress (issue 5), bench's batch
+# timing, histograms and plots; skipping on the real volumes with bench's maps.
+vrc_test(analysis_tests SOURCES analysis_test.cc numerics_test.cc bench_test.cc
+         LIBS vrc_analysis LABELS perf)
+vrc_test(map_tests SOURCES histogram_test.cc plot_test.cc LIBS vrc_analysis PkgConfig::OIIO)
+vrc_test(perf_data_tests SOURCES skip_data_test.cc LIBS vrc_analysis LABELS data)

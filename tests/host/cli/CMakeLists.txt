@@ -1,0 +1,6 @@
+# host/cli: the `vrc` command run as a user would (issue 14: safe saves,
+# bounded allocations, checked options).
+vrc_test(cli_render_tests SOURCES cli_render_test.cc LIBS vrc_io vrc_engine_software)
+vrc_test(cli_map_tests SOURCES cli_map_test.cc LIBS vrc_core PkgConfig::OIIO)
+vrc_test(hostile_tests SOURCES hostile_cli_test.cc LIBS vrc_io PkgConfig::OIIO LABELS io)
+vrc_test(compare_tests SOURCES compare_test.cc)

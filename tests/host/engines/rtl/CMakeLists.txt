@@ -1,0 +1,5 @@
+# host/engines/rtl: the RTL engines over the Verilated boards of sim/ (the
+# interleaved one's test drives the board directly too); the software
+# engine is the reference they are checked against.
+vrc_test(rtl_engine_tests SOURCES rtl_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
+vrc_test(rtl_il_engine_tests SOURCES rtl_il_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)
