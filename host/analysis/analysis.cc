@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "host/core/empty_space.h"
+#include "host/engines/registry.h"
 #include "host/core/error.h"
 #include "host/analysis/plot.h"
 
@@ -68,15 +69,20 @@ std::vector<AnalysisRow> Analyze(const Volume& vol, const MapTable& map,
   auto tick = [&]() {
     if (o.progress) o.progress(static_cast<double>(++done) / steps);
   };
-  const RenderResult reference = MakeMaximumRenderer()->Render(vol, map, p);
+  EngineRequest maximum;
+  maximum.quality = "maximum";
+  const RenderResult reference = MakeRenderer(maximum)->Render(vol, map, p);
   const RgbImage ref = FinishImage(Normalize(reference), o.display);
   tick();
-  auto engine = MakeSoftwareRenderer();
   std::vector<AnalysisRow> rows;
   for (Rounding r : {Rounding::kTrunc, Rounding::kNearest}) {
     for (int bits = o.min_bits; bits <= o.max_bits; ++bits) {
-      p.datapath = {bits, r};
-      const RenderResult res = engine->Render(vol, map, p);
+      EngineRequest request;  // the software engine
+      request.bits = bits;
+      request.rounding = RoundingName(r);
+      const EngineChoice choice = ResolveEngine(request);
+      p.datapath = choice.datapath;
+      const RenderResult res = MakeRenderer(choice)->Render(vol, map, p);
       AnalysisRow row;
       row.bits = bits;
       row.rounding = r;

@@ -122,6 +122,8 @@ double TimeBatch(const std::function<void()>& render, double batch_seconds,
 void MarkPareto(std::vector<BenchRow>& rows);
 
 BenchReport RunBench(const BenchOptions& options);
+// The printed table and the targets' lines of a report (BenchReport::text).
+std::string BenchText(const BenchReport& report, const BenchOptions& options);
 // bench.json and bench.png into `dir` (created if missing), atomically.
 void WriteBench(const BenchReport& report, const std::string& dir);
 

@@ -11,6 +11,7 @@
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
 #include "host/core/datapath.h"
+#include "host/engines/registry.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/io/load_volume.h"
@@ -113,6 +114,44 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
   return marker >= 0;
 }
 
+// How to re-run the differing ray (u, v) alone: with the fault where it
+// struck in it, or (a stuck bit) from its start; a flip in another ray
+// cannot be re-run there.
+host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport& report,
+                              uint32_t u, uint32_t v) {
+  host::RtlOptions probe;
+  if (!(o.inject && report.fired)) return probe;
+  std::printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu\n",
+              host::FaultSpecString(o.fault).c_str(), report.u, report.v,
+              report.ray_sample, static_cast<unsigned long long>(report.cycle));
+  probe.inject = true;
+  probe.fault = o.fault;
+  if (report.u == u && report.v == v) {
+    probe.fault.sample = report.ray_sample;
+  } else if (o.fault.kind == host::FaultSpec::Kind::kFlip) {
+    probe.inject = false;
+  } else {
+    probe.fault.sample = 0;  // a stuck bit is stuck from the start
+  }
+  return probe;
+}
+
+// The rtl engine's options with --inject-fault's fault (a random one is
+// drawn once the volume is there), reporting into `report`.
+host::RtlOptions FaultOptions(const CompareArgs& a, host::RtlOptions opt,
+                              host::FaultReport* report) {
+  if (a.inject || !a.fault.empty()) {
+    opt.inject = true;
+    opt.fault_report = report;
+  }
+  if (!a.fault.empty()) opt.fault = host::ParseFaultSpec(a.fault, "--inject-fault");
+  if (opt.inject && opt.fault.bit >= a.bits) {
+    throw Error("--inject-fault " + a.fault + ": bit " + std::to_string(opt.fault.bit) +
+                " outside the " + std::to_string(a.bits) + "-bit register");
+  }
+  return opt;
+}
+
 int Run(const CompareArgs& a) {
   host::RenderParams p;
   std::vector<host::Direction> dirs;
@@ -121,28 +160,21 @@ int Run(const CompareArgs& a) {
   } else {
     dirs.push_back(host::ParseDirection(a.dir, "--dir"));
   }
-  p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
-  if (a.bits < host::kMinBits || a.bits > host::kMaxBits) {
-    throw Error("--bits " + std::to_string(a.bits) + ": must be 8 .. 16");
-  }
-  p.datapath.bits = a.bits;
-  if (!host::RtlWidthAvailable(a.bits)) {
-    throw Error("--bits " + std::to_string(a.bits) +
-                ": no RTL model of that width in this build");
-  }
+  // Through the registry, as `vrc render --engine rtl --strict` (compare
+  // has no fallback: without a model there is nothing to compare).
+  host::EngineRequest req;
+  req.engine = "rtl";
+  req.bits = a.bits;
+  req.rounding = a.rounding;
+  req.strict = true;
+  const host::EngineChoice rtl_choice = host::ResolveEngine(req);
+  req.engine = "software";
+  const host::EngineChoice sw_choice = host::ResolveEngine(req);
+  p.datapath = rtl_choice.datapath;
   p.skip = !a.no_skip;
   p.threads = a.threads;
-  host::RtlOptions opt;
   host::FaultReport report;
-  if (a.inject || !a.fault.empty()) {
-    opt.inject = true;
-    opt.fault_report = &report;
-  }
-  if (!a.fault.empty()) opt.fault = host::ParseFaultSpec(a.fault, "--inject-fault");
-  if (opt.inject && opt.fault.bit >= a.bits) {
-    throw Error("--inject-fault " + a.fault + ": bit " + std::to_string(opt.fault.bit) +
-                " outside the " + std::to_string(a.bits) + "-bit register");
-  }
+  host::RtlOptions opt = FaultOptions(a, rtl_choice.rtl, &report);
 
   if (!a.trace_dir.empty() && !std::filesystem::is_directory(a.trace_dir)) {
     throw Error("--trace-dir " + a.trace_dir + ": not a directory");
@@ -163,14 +195,16 @@ int Run(const CompareArgs& a) {
                 static_cast<unsigned long long>(seed));
   }
 
-  auto sw_engine = host::MakeSoftwareRenderer();
+  auto sw_engine = host::MakeRenderer(sw_choice);
   uint64_t pixels = 0;
   for (size_t di = 0; di < dirs.size(); ++di) {
     p.dir = dirs[di];
     // The fault strikes in the first direction's render only.
     host::RtlOptions o = opt;
     if (di > 0) o.inject = false;
-    auto rtl_engine = host::MakeRtlRenderer(o);
+    host::EngineChoice c = rtl_choice;
+    c.rtl = o;
+    auto rtl_engine = host::MakeRenderer(c);
     const host::RenderResult r = rtl_engine->Render(vol, map, p);
     const host::RenderResult s = sw_engine->Render(vol, map, p);
     const host::RayGeometry g(vol, p.dir, p.bbox);
@@ -184,22 +218,7 @@ int Run(const CompareArgs& a) {
                     u, v, p.dir.Name().c_str(), a.bits,
                     host::RoundingName(p.datapath.rounding), AccumText(x).c_str(),
                     AccumText(y).c_str());
-        host::RtlOptions probe;
-        if (o.inject && report.fired) {
-          std::printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu\n",
-                      host::FaultSpecString(o.fault).c_str(), report.u, report.v,
-                      report.ray_sample,
-                      static_cast<unsigned long long>(report.cycle));
-          probe.inject = true;
-          probe.fault = o.fault;
-          if (report.u == u && report.v == v) {
-            probe.fault.sample = report.ray_sample;
-          } else if (o.fault.kind == host::FaultSpec::Kind::kFlip) {
-            probe.inject = false;  // a flip in another ray cannot be re-run here
-          } else {
-            probe.fault.sample = 0;  // a stuck bit is stuck from the start
-          }
-        }
+        const host::RtlOptions probe = ProbeOptions(o, report, u, v);
         ReportSample(vol, map, p, u, v, probe, a.trace_dir);
         return 1;
       }

@@ -1,4 +1,5 @@
 // vrc render: one view of a volume through a map table, by any engine.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
+#include "host/engines/registry.h"
 #include "host/core/error.h"
 #include "host/io/export.h"
 #include "host/core/geometry.h"
@@ -18,7 +20,6 @@
 #include "host/core/progress.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
-#include "host/engines/systemc/systemc_engine.h"
 #include "host/core/volume.h"
 
 namespace vrc::cli {
@@ -81,62 +82,25 @@ void CheckPixels(const host::Volume& vol, const host::RenderParams& p,
   }
 }
 
-int Run(const RenderArgs& a) {
-  // Everything that can be checked without loading is checked first.
-  host::RenderParams p;
-  p.dir = host::ParseDirection(a.dir, "--dir");
-  p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
-  p.skip = !a.no_skip;
-  p.threads = a.threads;
-  p.ert_threshold = a.ert_threshold;
-  if (!(a.ert_threshold >= 0 && a.ert_threshold <= 1)) {
-    throw Error("--ert-threshold " + std::to_string(a.ert_threshold) +
-                ": must be in 0 .. 1");
-  }
-  std::string quality = a.quality;
-  if (quality.empty()) quality = a.bits ? "custom" : "standard";
-  if (a.bits && (a.bits < host::kMinBits || a.bits > host::kMaxBits)) {
-    throw Error("--bits " + std::to_string(a.bits) + ": must be 8 .. 16");
-  }
-  bool maximum = false;
-  if (quality == "standard") {
-    if (a.bits && a.bits != host::kStandardBits) {
-      throw Error("--bits " + std::to_string(a.bits) +
-                  ": quality standard is 12 bits; use --quality custom");
-    }
-    p.datapath.bits = host::kStandardBits;
-  } else if (quality == "custom") {
-    if (!a.bits) throw Error("--quality custom: needs --bits 8..16");
-    p.datapath.bits = a.bits;
-  } else if (quality == "maximum") {
-    if (a.bits) throw Error("--bits " + std::to_string(a.bits) +
-                            ": quality maximum is double precision, it has no bits");
-    maximum = true;
-  } else {
-    throw Error("--quality '" + quality + "': expected standard, maximum or custom");
-  }
-  if (a.engine != "software" && a.engine != "rtl" && a.engine != "systemc") {
-    throw Error("--engine '" + a.engine + "': expected software, rtl or systemc");
-  }
-  if (a.core != "single" && a.core != "interleaved") {
-    throw Error("--core '" + a.core + "': expected single or interleaved");
-  }
-  if (a.core != "single" && a.engine != "rtl") {
-    throw Error("--core " + a.core + ": only --engine rtl has cores (got --engine " +
-                a.engine + ")");
-  }
-  if (maximum && (a.engine == "rtl" || a.engine == "systemc")) {
-    throw Error("--engine " + a.engine + ": quality maximum is double precision and has no " +
-                a.engine + " engine");
-  }
-  const host::BoardKind board = host::ParseBoard(a.board, "--board");
-  if (a.board != "paper" && a.engine != "systemc") {
-    throw Error("--board '" + a.board + "': only the systemc engine models boards");
-  }
-  if (a.engine == "systemc" && !maximum && !host::SystemcWidthAvailable(p.datapath.bits)) {
-    throw Error("--engine systemc: no SystemC board is built for --bits " +
-                std::to_string(p.datapath.bits));
-  }
+// The engine request of the options (checked by the registry).
+host::EngineRequest Request(const RenderArgs& a) {
+  host::EngineRequest req;
+  req.engine = a.engine;
+  req.quality = a.quality;
+  req.bits = a.bits;
+  req.rounding = a.rounding;
+  req.core = a.core;
+  req.board = a.board;
+  req.strict = a.strict;
+  req.rtl.trace_path = a.trace;
+  req.rtl.checked = a.checked;
+  req.rtl.inject = a.inject;
+  return req;
+}
+
+// The picture's options, but for what needs the volume (--center below,
+// the aspect stretch).
+host::DisplayOptions ParseDisplay(const RenderArgs& a) {
   host::DisplayOptions d;
   d.finish = host::ParseFinish(a.finish, "--finish");
   if (a.filter != "nearest" && a.filter != "bilinear") {
@@ -151,23 +115,83 @@ int Run(const RenderArgs& a) {
     const auto bg = ParseTriple(a.background, "--background", 0, 255);
     for (int c = 0; c < 3; ++c) d.background[c] = bg[c] / 255.0;
   }
-  if (!a.output.empty()) host::CheckImagePath(a.output, "-o");
-  if (!a.trace.empty() && a.engine != "rtl") {
-    throw Error("--trace '" + a.trace + "': only the rtl engine has waveforms");
+  return d;
+}
+
+void ParseCenter(const std::string& center, host::DisplayOptions* d) {
+  double cx, cy;
+  char extra;
+  if (std::sscanf(center.c_str(), "%lf,%lf%c", &cx, &cy, &extra) != 2) {
+    throw Error("--center '" + center + "': expected CX,CY");
   }
+  if (!(std::fabs(cx) <= 1e6 && std::fabs(cy) <= 1e6)) {
+    throw Error("--center '" + center + "': each value must be in -1e6 .. 1e6");
+  }
+  d->has_center = true;
+  d->center_x = cx;
+  d->center_y = cy;
+}
+
+// The rtl engine's trace window and fault (a seeded random one when
+// --inject-fault has no value), once the volume is there.
+void ArmRtl(const RenderArgs& a, const host::Volume& vol, const host::MapTable& map,
+            const host::RenderParams& p, host::EngineChoice* choice) {
+  if (choice->engine != "rtl") return;
+  if (!a.trace_window.empty()) {
+    choice->rtl.trace_window = host::ParseTraceWindow(a.trace_window, "--trace-window");
+  }
+  if (!a.inject) return;
+  if (!a.fault.empty()) {
+    choice->rtl.fault = host::ParseFaultSpec(a.fault, "--inject-fault");
+    return;
+  }
+  const uint64_t seed = a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
+  const host::RenderParams vp = host::Validate(vol, map, p);
+  choice->rtl.fault = host::RandomFault(seed, p.datapath.bits,
+                                        host::RayGeometry(vol, vp.dir, vp.bbox).samples_total());
+  std::fprintf(stderr, "vrc: injecting fault %s (seed %llu)\n",
+               host::FaultSpecString(choice->rtl.fault).c_str(),
+               static_cast<unsigned long long>(seed));
+}
+
+// --accum-out (with a NRRD header beside raw accumulators, for numpy,
+// ParaView, Slicer) and -o; the picture's size (0 x 0 without -o).
+std::array<uint32_t, 2> WriteOutputs(const RenderArgs& a, const host::RenderResult& r,
+                                     const host::DisplayOptions& d) {
+  if (!a.accum_out.empty()) {
+    host::WriteAccum(r.accum, a.accum_out);
+    const std::string& f = a.accum_out;
+    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".raw") == 0) {
+      host::WriteAccumNhdr(r.accum, f);
+    }
+  }
+  if (a.output.empty()) return {0, 0};
+  const host::RgbImage img = host::Display(r, d);
+  host::WriteImage(img, a.output);
+  return {img.width, img.height};
+}
+
+int Run(const RenderArgs& a) {
+  // Everything that can be checked without loading is checked first.
+  host::RenderParams p;
+  p.dir = host::ParseDirection(a.dir, "--dir");
+  p.skip = !a.no_skip;
+  p.threads = a.threads;
+  p.ert_threshold = a.ert_threshold;
+  if (!(a.ert_threshold >= 0 && a.ert_threshold <= 1)) {
+    throw Error("--ert-threshold " + std::to_string(a.ert_threshold) +
+                ": must be in 0 .. 1");
+  }
+  host::EngineChoice choice = host::ResolveEngine(Request(a));
+  p.datapath = choice.datapath;
+  host::DisplayOptions d = ParseDisplay(a);
+  if (!a.output.empty()) host::CheckImagePath(a.output, "-o");
   if (!a.trace_window.empty() && a.trace.empty()) {
     throw Error("--trace-window '" + a.trace_window + "': needs --trace FILE");
   }
-  host::TraceWindow trace_window;
-  if (!a.trace_window.empty()) {
-    trace_window = host::ParseTraceWindow(a.trace_window, "--trace-window");
-  }
-  if (a.inject && a.engine != "rtl") {
-    throw Error("--inject-fault: only the rtl engine has registers to fault");
-  }
-  host::FaultSpec fault;
-  if (!a.fault.empty()) fault = host::ParseFaultSpec(a.fault, "--inject-fault");
-  if (maximum && !a.accum_out.empty()) {
+  if (!a.trace_window.empty()) host::ParseTraceWindow(a.trace_window, "--trace-window");
+  if (!a.fault.empty()) host::ParseFaultSpec(a.fault, "--inject-fault");
+  if (choice.maximum && !a.accum_out.empty()) {
     throw Error("--accum-out: quality maximum has no fixed-point accumulators");
   }
 
@@ -180,123 +204,25 @@ int Run(const RenderArgs& a) {
   const host::MapTable& map = chosen.map;
   if (!a.no_aspect) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
-  if (!a.center.empty()) {
-    double cx, cy;
-    char extra;
-    if (std::sscanf(a.center.c_str(), "%lf,%lf%c", &cx, &cy, &extra) != 2) {
-      throw Error("--center '" + a.center + "': expected CX,CY");
-    }
-    if (!(std::fabs(cx) <= 1e6 && std::fabs(cy) <= 1e6)) {
-      throw Error("--center '" + a.center + "': each value must be in -1e6 .. 1e6");
-    }
-    d.has_center = true;
-    d.center_x = cx;
-    d.center_y = cy;
-  }
-
+  if (!a.center.empty()) ParseCenter(a.center, &d);
   CheckPixels(vol, p, d, a.max_pixels);
 
-  std::unique_ptr<host::Renderer> engine;
-  std::string engine_name = a.engine;
-  if (maximum) {
-    engine = host::MakeMaximumRenderer();
-    engine_name = "maximum";
-  } else if (a.engine == "rtl") {
-    if (!(a.core == "interleaved" ? host::RtlInterleavedWidthAvailable(p.datapath.bits)
-                                  : host::RtlWidthAvailable(p.datapath.bits))) {
-      if (a.strict) {
-        throw Error("--engine rtl --strict: no RTL model is built for --bits " +
-                    std::to_string(p.datapath.bits));
-      }
-      std::fprintf(stderr,
-                   "vrc: notice: no RTL model for %d bits; rendering in software\n",
-                   p.datapath.bits);
-      engine = host::MakeSoftwareRenderer();
-      engine_name = "software";
-    } else {
-      host::RtlOptions o;
-      o.trace_path = a.trace;
-      o.core = a.core;
-      o.trace_window = trace_window;
-      o.checked = a.checked;
-      if (a.inject) {
-        o.inject = true;
-        if (a.fault.empty()) {
-          const uint64_t seed =
-              a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
-          const host::RenderParams vp = host::Validate(vol, map, p);
-          fault = host::RandomFault(seed, p.datapath.bits,
-                                    host::RayGeometry(vol, vp.dir, vp.bbox).samples_total());
-          std::fprintf(stderr, "vrc: injecting fault %s (seed %llu)\n",
-                       host::FaultSpecString(fault).c_str(),
-                       static_cast<unsigned long long>(seed));
-        }
-        o.fault = fault;
-      }
-      engine = host::MakeRtlRenderer(o);
-    }
-  } else if (a.engine == "systemc") {
-    host::SystemcOptions o;
-    o.board = board;
-    engine = host::MakeSystemcRenderer(o);
-  } else {
-    engine = host::MakeSoftwareRenderer();
+  if (!choice.notice.empty()) {
+    std::fprintf(stderr, "vrc: notice: %s\n", choice.notice.c_str());
   }
-
-  host::ProgressBar bar("render " + engine_name);
+  ArmRtl(a, vol, map, p, &choice);
+  std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
+  host::ProgressBar bar("render " + choice.engine);
   p.progress = bar.Callback();
   const host::RenderResult r = engine->Render(vol, map, p);
-  const std::string bbox_text = a.bbox.empty() ? host::BBoxString(host::BBox::Whole(vol))
-                                               : host::BBoxString(p.bbox);
+  const host::RenderParams rendered = host::Validate(vol, map, p);
   volume.reset();
 
-  if (!a.accum_out.empty()) {
-    host::WriteAccum(r.accum, a.accum_out);
-    // A NRRD header beside raw accumulators, for numpy, ParaView, Slicer.
-    const std::string& f = a.accum_out;
-    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".raw") == 0) {
-      host::WriteAccumNhdr(r.accum, f);
-    }
-  }
-  uint32_t image_w = 0, image_h = 0;
-  if (!a.output.empty()) {
-    const host::RgbImage img = host::Display(r, d);
-    image_w = img.width;
-    image_h = img.height;
-    host::WriteImage(img, a.output);
-  }
-
+  const std::array<uint32_t, 2> image = WriteOutputs(a, r, d);
   if (a.json) {
-    nlohmann::json j;
-    j["engine"] = r.engine;
-    j["quality"] = quality;
-    j["bits"] = maximum ? nlohmann::json(nullptr) : nlohmann::json(p.datapath.bits);
-    j["rounding"] = maximum ? nlohmann::json(nullptr)
-                            : nlohmann::json(host::RoundingName(p.datapath.rounding));
-    j["dir"] = p.dir.Name();
-    j["bbox"] = bbox_text;
-    j["width"] = r.fixed_point ? r.accum.width : r.real.width;
-    j["height"] = r.fixed_point ? r.accum.height : r.real.height;
-    j["skip"] = p.skip;
-    j["lossy"] = r.stats.lossy;
-    j["samples_total"] = r.stats.samples_total;
-    j["samples_visited"] = r.stats.samples_visited;
-    j["seconds"] = r.stats.seconds;
-    j["samples_per_second"] =
-        r.stats.seconds > 0 ? r.stats.samples_visited / r.stats.seconds : 0.0;
-    if (r.engine == "rtl" || r.engine == "systemc") {
-      j["bus_writes"] = r.stats.bus_writes;
-      j["bus_reads"] = r.stats.bus_reads;
-      j["cycles"] = r.stats.cycles;
-      j["modeled_seconds"] = r.stats.modeled_seconds;
-    }
-    if (r.engine == "systemc") j["board"] = a.board;
-    if (r.engine == "rtl") {
-      j["core"] = a.core;
-      j["model_flavour"] = r.stats.model_flavour;
-    }
+    nlohmann::json j = host::StatsJson(choice, rendered, r);
     AddMapJson(chosen, j);
-    if (!a.output.empty()) j["image"] = {image_w, image_h};
+    if (!a.output.empty()) j["image"] = {image[0], image[1]};
     std::printf("%s\n",
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }

@@ -17,6 +17,7 @@
 #include "host/io/image.h"
 #include "host/core/map_table.h"
 #include "host/analysis/plot.h"
+#include "host/engines/registry.h"
 #include "host/engines/renderer.h"
 #include "host/core/volume.h"
 
@@ -209,10 +210,16 @@ void Run(const SheetArgs& a) {
     const host::MapTable& map = chosen.map;
     AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
     for (size_t i = 0; i < qs.size(); ++i) {
-      std::unique_ptr<host::Renderer> engine =
-          qs[i].maximum ? host::MakeMaximumRenderer() : host::MakeSoftwareRenderer();
+      host::EngineRequest req;  // the software engines, through the registry
+      if (qs[i].maximum) {
+        req.quality = "maximum";
+      } else {
+        req.bits = qs[i].bits;
+      }
+      req.rounding = a.rounding;
+      const host::EngineChoice c = host::ResolveEngine(req);
       p.datapath.bits = qs[i].bits;
-      const host::RenderResult r = engine->Render(vol, map, p);
+      const host::RenderResult r = host::MakeRenderer(c)->Render(vol, map, p);
       images.push_back(ToPlotImage(host::Display(r, d)));
       if (captions.size() < qs.size()) captions.push_back(qs[i].caption);
     }

@@ -8,6 +8,9 @@ add_subdirectory(software)
 add_subdirectory(rtl)
 add_subdirectory(systemc)
 
-add_library(vrc_engines INTERFACE)
-target_link_libraries(vrc_engines INTERFACE vrc_engine_api vrc_engine_software
+# The one engine registry: a request (engine, quality, bits, ...) becomes a
+# renderer and its statistics JSON here, for every layer above.
+add_library(vrc_engines STATIC registry.cc)
+target_link_libraries(vrc_engines PUBLIC vrc_engine_api vrc_engine_software
                       vrc_engine_rtl vrc_engine_systemc)
+vrc_warnings(vrc_engines)

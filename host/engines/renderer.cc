@@ -1,5 +1,8 @@
 #include "host/engines/renderer.h"
 
+#include <algorithm>
+#include <memory>
+
 #include "host/core/error.h"
 
 namespace vrc::host {
@@ -26,6 +29,32 @@ RenderParams Validate(const Volume& vol, const MapTable& map,
                 ": must be in 0 .. 1");
   }
   return p;
+}
+
+EarlyStop StopRule(const RenderParams& p) {
+  EarlyStop s;
+  const uint32_t one = p.datapath.One();
+  s.at = p.skip ? one : one + 1;
+  s.opacity = p.skip ? 1.0 : 2.0;
+  if (p.ert_threshold > 0) {
+    // The least A the threshold allows, rounded up (ert 1: ONE exactly).
+    s.at = std::min<uint32_t>(s.at, static_cast<uint32_t>(p.ert_threshold * one + 0.999999));
+    s.opacity = std::min(s.opacity, p.ert_threshold);
+    s.lossy = p.ert_threshold < 1;
+  }
+  return s;
+}
+
+Skipping MakeSkipping(const Volume& vol, const MapTable& map, const RenderParams& p) {
+  Skipping s;
+  if (!p.skip) return s;
+  if (p.blocks && p.blocks->Fits(vol)) {
+    s.blocks = p.blocks;
+  } else {
+    s.blocks = std::make_shared<MinMaxBlocks>(vol, p.threads);
+  }
+  s.empty = std::make_unique<EmptySpace>(*s.blocks, map);
+  return s;
 }
 
 }  // namespace vrc::host

@@ -12,13 +12,12 @@
 
 #include "host/core/accum_image.h"
 #include "host/core/datapath.h"
+#include "host/core/empty_space.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
 #include "host/core/volume.h"
 
 namespace vrc::host {
-
-class MinMaxBlocks;  // host/core/empty_space.h
 
 struct RenderParams {
   Direction dir;
@@ -59,6 +58,29 @@ bool CpuHasIsa(const std::string& isa);
 // Checks params against the volume and map (bits range, bbox inside, map
 // bits equal to the volume's) and fills an empty bbox with the whole volume.
 RenderParams Validate(const Volume& vol, const MapTable& map,
+                      const RenderParams& params);
+
+// Where a ray stops early (DATAPATH.md): exactly at A = ONE when skipping,
+// at the lossy threshold when one is given (the lower of the two), never
+// otherwise. The one rule of every engine.
+struct EarlyStop {
+  uint32_t at = 0;       // fixed point: A >= at stops (ONE + 1: never)
+  double opacity = 2.0;  // maximum: A >= opacity stops (2: never)
+  bool lossy = false;    // a threshold below 1
+  // Whether a fixed-point ray can stop at all (A never exceeds ONE).
+  bool checks() const { return opacity <= 1.0; }
+};
+EarlyStop StopRule(const RenderParams& params);
+
+// The blocks a render skips with: the caller's (params.blocks, when they fit
+// the volume) or built for this render; both null when params.skip is off.
+struct Skipping {
+  std::shared_ptr<const MinMaxBlocks> blocks;
+  std::unique_ptr<EmptySpace> empty;
+  // True when skipping leaves nothing of the volume to render.
+  bool AllEmpty() const { return empty && empty->AllEmpty(); }
+};
+Skipping MakeSkipping(const Volume& vol, const MapTable& map,
                       const RenderParams& params);
 
 }  // namespace vrc::host

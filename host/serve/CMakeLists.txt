@@ -12,7 +12,10 @@ add_custom_command(
           ${VRC_WEB_DIR}/embed.cmake
   COMMENT "Embedding host/serve/web/ into web_assets.h"
   VERBATIM)
-add_library(vrc_serve STATIC server.cc http_front.cc http_guard.cc ${VRC_WEB_ASSETS_H})
+# server.cc holds the routes; request, paths, cache, maps, jobs and views
+# what they call, one concern a file.
+add_library(vrc_serve STATIC server.cc request.cc paths.cc cache.cc maps.cc jobs.cc
+            views.cc http_front.cc http_guard.cc ${VRC_WEB_ASSETS_H})
 target_include_directories(vrc_serve PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vrc_serve PUBLIC vrc_analysis PkgConfig::HTTPLIB)
 vrc_warnings(vrc_serve)

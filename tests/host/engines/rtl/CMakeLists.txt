@@ -3,3 +3,5 @@
 # engine is the reference they are checked against.
 vrc_test(rtl_engine_tests SOURCES rtl_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
 vrc_test(rtl_il_engine_tests SOURCES rtl_il_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)
+# The one hardware render loop under both cores (issue 13).
+vrc_test(rtl_render_loop_tests SOURCES render_loop_test.cc LIBS vrc_engine_rtl vrc_io)

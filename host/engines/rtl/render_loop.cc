@@ -1,0 +1,249 @@
+#include "host/engines/rtl/render_loop.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "host/engines/rtl/board_device.h"
+#include "host/driver/bus_timing.h"
+#include "host/core/error.h"
+#include "host/core/thread_pool.h"
+#include "sim/board.h"
+
+namespace vrc::host {
+
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() &&
+         s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+// What the boards of one render add up.
+struct Totals {
+  std::atomic<uint64_t> sent{0}, writes{0}, reads{0}, cycles{0};
+};
+
+// Everything one render's boards share.
+struct Shared {
+  const BoardCore* core = nullptr;
+  const RtlOptions* options = nullptr;
+  const MapTable* map = nullptr;
+  const RenderParams* p = nullptr;
+  RowJob job;
+  sim::ModelFlavour flavour = sim::ModelFlavour::kRender;
+  std::atomic<uint32_t> next{0};  // the next row to take
+  std::atomic<uint32_t> done{0};  // rows finished
+  std::thread::id caller;         // reports progress
+  Totals totals;
+};
+
+// One board on this thread: set up, then rows until none is left.
+void RunBoard(Shared& s) {
+  const RayGeometry& g = *s.job.g;
+  const int bits = s.p->datapath.bits;
+  const std::string& trace = s.options->trace_path;
+  std::unique_ptr<sim::Board> board = s.core->MakeBoard(bits, s.flavour);
+  if (!board) throw Error("rtl: no model of width " + std::to_string(bits));
+  if (!trace.empty()) {
+    board->OpenTrace(FstPathFor(trace));
+    if (s.job.window.on) board->SetTraceGate(false);
+  }
+  sim::Board* raw = board.get();
+  BoardDevice dev(std::move(board));
+  const uint64_t cycles0 = dev.cycles();  // the reset's
+  PciDriver drv(dev);
+  s.core->Probe(drv, bits);
+  drv.UploadTable(*s.map);
+  drv.SetRounding(s.p->datapath.rounding);
+  if (s.options->inject) {
+    // Counted from the first voxel of the first ray (the fault's sample).
+    sim::Fault f = ToSimFault(s.options->fault);
+    f.sample += raw->samples();
+    raw->InjectFault(f);
+  }
+  const std::unique_ptr<RowSender> sender =
+      s.core->MakeSender(s.job, drv, *raw);
+  const bool report = std::this_thread::get_id() == s.caller && s.p->progress;
+  const uint32_t rows = g.v1 - g.v0;
+  uint64_t sent = 0;
+  for (;;) {
+    const uint32_t v = s.next.fetch_add(1);
+    if (v >= g.v1) break;
+    sent += sender->SendRow(v);
+    const uint32_t d = s.done.fetch_add(1) + 1;
+    if (report && (d % 16 == 0 || d == rows))
+      s.p->progress(static_cast<double>(d) / rows);
+  }
+  if (s.job.report && raw->fault_fired())
+    s.job.report->cycle = raw->fault_cycle();
+  dev.board().CloseTrace();
+  s.totals.sent += sent;
+  s.totals.writes += drv.bus_writes();
+  s.totals.reads += drv.bus_reads();
+  s.totals.cycles += dev.cycles() - cycles0;
+}
+
+// The rows on `threads` boards; the first failure stops every board and is
+// rethrown as an Error.
+void RunBoards(Shared& s, int threads) {
+  const uint32_t end = s.job.g->v1;
+  s.caller = std::this_thread::get_id();
+  try {
+    // Every board is set up (its table uploaded, counted in the bus
+    // statistics) even when the others have taken every row by then.
+    ParallelFor(static_cast<uint32_t>(threads), threads, [&s, end](uint32_t) {
+      try {
+        RunBoard(s);
+      } catch (...) {
+        s.next = end;  // the others stop too
+        throw;
+      }
+    });
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("rtl: ") + e.what());
+  }
+}
+
+}  // namespace
+
+RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
+                            const Volume& vol, const MapTable& map,
+                            const RenderParams& params) {
+  const RenderParams p = Validate(vol, map, params);
+  const int bits = p.datapath.bits;
+  core.Check(options, bits);
+  if (options.inject) CheckFaultBit(options.fault, bits);
+  map.Check("map");
+
+  const auto start = std::chrono::steady_clock::now();
+  const RayGeometry g(vol, p.dir, p.bbox);
+  RenderResult res;
+  res.engine = "rtl";
+  res.accum = AccumImage(g.width, g.height, bits);
+
+  Shared s;
+  s.core = &core;
+  s.options = &options;
+  s.map = &map;
+  s.p = &p;
+  s.job.g = &g;
+  s.job.vox = vol.data();
+  s.job.out = &res.accum;
+  s.job.window = options.trace_window;
+  if (options.trace_path.empty()) s.job.window.on = false;
+  FaultReport report_local;
+  if (options.inject) {
+    s.job.fault = &options.fault;
+    s.job.report = options.fault_report ? options.fault_report : &report_local;
+    *s.job.report = FaultReport{};
+  }
+  const Skipping skipping = MakeSkipping(vol, map, p);
+  s.job.empty = skipping.empty.get();
+  s.job.stop = StopRule(p);
+  res.stats.lossy = s.job.stop.lossy;
+  s.flavour = UsesCheckedModel(options) ? sim::ModelFlavour::kChecked
+                                        : sim::ModelFlavour::kRender;
+  s.next = g.v0;
+
+  const uint32_t rows = g.v1 - g.v0;
+  int threads = std::max(
+      1, std::min<int>(ResolveThreads(p.threads), static_cast<int>(rows)));
+  // One waveform; a reproducible fault counter.
+  if (!options.trace_path.empty() || options.inject) threads = 1;
+  if (!skipping.AllEmpty()) RunBoards(s, threads);
+  if (!options.trace_path.empty()) FinishTrace(options.trace_path);
+  if (p.progress) p.progress(1.0);
+
+  res.stats.model_flavour = sim::FlavourName(s.flavour);
+  res.stats.samples_total = g.samples_total();
+  res.stats.samples_visited = s.totals.sent;
+  res.stats.bus_writes = s.totals.writes;
+  res.stats.bus_reads = s.totals.reads;
+  res.stats.cycles = s.totals.cycles;
+  res.stats.modeled_seconds =
+      ModeledSeconds(s.totals.writes, s.totals.reads, s.totals.cycles,
+                     s.totals.sent, g.dir.axis);
+  res.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  return res;
+}
+
+sim::Fault ToSimFault(const FaultSpec& f) {
+  sim::Fault s;
+  s.reg = f.reg == 'a'   ? sim::Fault::kA
+          : f.reg == 'r' ? sim::Fault::kR
+          : f.reg == 'g' ? sim::Fault::kG
+                         : sim::Fault::kB;
+  s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip
+           : f.kind == FaultSpec::Kind::kStuck0 ? sim::Fault::kStuck0
+                                                : sim::Fault::kStuck1;
+  s.bit = f.bit;
+  s.sample = f.sample;
+  return s;
+}
+
+void CheckFaultBit(const FaultSpec& f, int bits) {
+  if (f.bit < 0 || f.bit >= bits) {
+    throw Error("--inject-fault " + FaultSpecString(f) + ": bit " +
+                std::to_string(f.bit) + " outside the " + std::to_string(bits) +
+                "-bit register (0.." + std::to_string(bits - 1) + ")");
+  }
+}
+
+void CheckTracePath(const std::string& trace, bool vcd) {
+  if (trace.empty() || EndsWith(trace, ".fst") ||
+      (vcd && EndsWith(trace, ".vcd")))
+    return;
+  throw Error("--trace " + trace +
+              (vcd ? ": expected a .fst or .vcd file"
+                   : ": the interleaved core traces to .fst only"));
+}
+
+std::string FstPathFor(const std::string& trace) {
+  return EndsWith(trace, ".vcd") ? trace + ".tmp.fst" : trace;
+}
+
+void FinishTrace(const std::string& trace) {
+  if (!EndsWith(trace, ".vcd")) return;
+  const std::string fst = FstPathFor(trace), tmp = trace + ".tmp";
+  const std::string cmd =
+      "fst2vcd -f '" + fst + "' -o '" + tmp + "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  std::filesystem::remove(fst, ec);
+  if (rc != 0) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(
+        "--trace " + trace +
+        ": fst2vcd (GTKWave) failed or is not installed; use a .fst file");
+  }
+  std::filesystem::rename(tmp, trace, ec);
+  if (ec) throw Error("--trace " + trace + ": cannot write: " + ec.message());
+}
+
+double ModeledSeconds(uint64_t writes, uint64_t reads, uint64_t cycles,
+                      uint64_t samples, int axis) {
+  // Each single write and read with its PCI phases and host overhead, each
+  // strided voxel with its cache misses, and the board's own wait states
+  // (the clocks beyond one a transaction) at the board clock.
+  const BusTiming t = BusTiming::Paper1998();
+  const uint64_t transfers = writes + reads;
+  const uint64_t waits = cycles > transfers ? cycles - transfers : 0;
+  return writes * (t.pci.SingleWriteSeconds() + t.host.write_overhead_s) +
+         reads * (t.pci.SingleReadSeconds() + t.host.read_overhead_s) +
+         (axis != 0 ? samples * t.host.strided_voxel_s : 0.0) +
+         waits / t.board_clock_hz;
+}
+
+}  // namespace vrc::host

@@ -1,0 +1,449 @@
+// The software engine's AVX-512 path, "the band engine": 32 rays at a time
+// (software_renderer.cc says how). Compiled for AVX-512 by function
+// attributes; run only where the CPU has it (ChooseIsa).
+#include "host/engines/software/software_internal.h"
+
+#if VRC_HAVE_X86
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <vector>
+
+namespace vrc::host::software {
+
+// The AVX-512 engine works a band of kBandRows image rows at a time, in
+// tiles of the 8 x kBandRows rays of one aligned group of u (kRegs 16-lane
+// registers of two rows each), and in chunks along k of one block layer (up
+// to kBlockEdge samples). A tile's accumulators wait in memory between its
+// chunks. Along y and z the band takes chunk after chunk, every tile in
+// each, so that a chunk reads a few rows of its k planes across the whole
+// width and neighbouring tiles share each cache line while it is in L1.
+// Along x a ray is contiguous: the band takes tile after tile, each through
+// all its chunks, transposing its rays' eight samples in registers. The
+// independent registers of a step keep several table gathers in flight (on
+// this machine the gather, not the arithmetic, bounds the rate; eight rows,
+// four registers, measured no faster than four rows and slower along x). A
+// tile lies in one block, so empty-space skipping is one flag a tile and
+// chunk, and the stop at A = ONE is checked once a tile and chunk.
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_epi32(), which
+// its own -Wmaybe-uninitialized then reports at every use once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+constexpr uint32_t kRegs = kBandRows / 2;  // 16-lane registers a tile
+
+#define VRC_AVX512 __attribute__((target("avx2,avx512f,avx512bw")))
+#define VRC_AVX512_INLINE \
+  __attribute__((target("avx2,avx512f,avx512bw"), always_inline)) inline
+#define VRC_AVX512_INLINE_LAMBDA \
+  __attribute__((target("avx2,avx512f,avx512bw"), always_inline))
+
+struct Consts16 {
+  __m512i one, max, h, stop, m8, inc;
+};
+
+struct Lanes16 {
+  __m512i a, r, g, b, n;
+};
+
+// One tile's accumulators between chunks, two registers of a, r, g, b, n
+// (kept as plain words: a vector does not align its elements to 64 bytes).
+struct TileState {
+  uint32_t acc[kRegs][5][16];
+  uint32_t valid[kRegs];  // lanes inside the box (bit 8 * row + l)
+  bool active;            // some valid lane has yet to reach the stop
+};
+
+VRC_AVX512_INLINE Lanes16 LoadLanes(const uint32_t (&w)[5][16]) {
+  Lanes16 s;
+  s.a = _mm512_loadu_si512(w[0]);
+  s.r = _mm512_loadu_si512(w[1]);
+  s.g = _mm512_loadu_si512(w[2]);
+  s.b = _mm512_loadu_si512(w[3]);
+  s.n = _mm512_loadu_si512(w[4]);
+  return s;
+}
+
+VRC_AVX512_INLINE void StoreLanes(const Lanes16& s, uint32_t (&w)[5][16]) {
+  _mm512_storeu_si512(w[0], s.a);
+  _mm512_storeu_si512(w[1], s.r);
+  _mm512_storeu_si512(w[2], s.g);
+  _mm512_storeu_si512(w[3], s.b);
+  _mm512_storeu_si512(w[4], s.n);
+}
+
+template <bool kStop>
+VRC_AVX512_INLINE void Sample16(Lanes16& s, __m512i idx, const uint32_t* lut,
+                                const Consts16& c) {
+  const __m512i e = _mm512_i32gather_epi32(idx, lut, 4);
+  const __m512i t = _mm512_sub_epi32(c.one, s.a);
+  __m512i w = _mm512_srli_epi32(
+      _mm512_add_epi32(_mm512_mullo_epi32(t, _mm512_srli_epi32(e, 24)), c.h),
+      7);
+  if (kStop) {
+    const __mmask16 active = _mm512_cmpgt_epi32_mask(c.stop, s.a);
+    w = _mm512_maskz_mov_epi32(active, w);
+    s.n = _mm512_mask_add_epi32(s.n, active, s.n, c.inc);
+  }
+  s.a = _mm512_add_epi32(s.a, w);
+  const __m512i cr = _mm512_and_si512(_mm512_srli_epi32(e, 16), c.m8);
+  const __m512i cg = _mm512_and_si512(_mm512_srli_epi32(e, 8), c.m8);
+  const __m512i cb = _mm512_and_si512(e, c.m8);
+  s.r = _mm512_min_epu32(
+      _mm512_add_epi32(
+          s.r, _mm512_srli_epi32(
+                   _mm512_add_epi32(_mm512_mullo_epi32(w, cr), c.h), 7)),
+      c.max);
+  s.g = _mm512_min_epu32(
+      _mm512_add_epi32(
+          s.g, _mm512_srli_epi32(
+                   _mm512_add_epi32(_mm512_mullo_epi32(w, cg), c.h), 7)),
+      c.max);
+  s.b = _mm512_min_epu32(
+      _mm512_add_epi32(
+          s.b, _mm512_srli_epi32(
+                   _mm512_add_epi32(_mm512_mullo_epi32(w, cb), c.h), 7)),
+      c.max);
+}
+
+// The eight voxels of rows `lo` and `hi` as one register's 16 indices.
+VRC_AVX512_INLINE __m512i Indices16(const uint16_t* lo, const uint16_t* hi) {
+  return _mm512_cvtepu16_epi32(
+      _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(hi),
+                          reinterpret_cast<const __m128i*>(lo)));
+}
+
+// Whether any valid lane of `s` (register q of ts) has yet to stop.
+VRC_AVX512_INLINE bool Live(const Lanes16 (&s)[kRegs], const TileState& ts,
+                            const Consts16& c) {
+  uint32_t live = 0;
+  for (uint32_t q = 0; q < kRegs; ++q) {
+    live |= _mm512_cmpgt_epi32_mask(c.stop, s[q].a) & ts.valid[q];
+  }
+  return live != 0;
+}
+
+// `len` samples of one tile: row r's eight voxels of sample i at
+// row[r] + i * step.
+template <bool kStop>
+VRC_AVX512_INLINE void TileChunk(TileState& ts,
+                                 const uint16_t* const row[kBandRows],
+                                 int64_t step, uint32_t len,
+                                 const uint32_t* lut, const Consts16& c) {
+  Lanes16 s[kRegs];
+  for (uint32_t q = 0; q < kRegs; ++q) s[q] = LoadLanes(ts.acc[q]);
+  for (uint32_t i = 0; i < len; ++i) {
+    const int64_t off = step * static_cast<int64_t>(i);
+    for (uint32_t q = 0; q < kRegs; ++q) {
+      Sample16<kStop>(s[q], Indices16(row[2 * q] + off, row[2 * q + 1] + off),
+                      lut, c);
+    }
+  }
+  for (uint32_t q = 0; q < kRegs; ++q) StoreLanes(s[q], ts.acc[q]);
+  if (kStop) ts.active = Live(s, ts, c);
+}
+
+// Rows r0 .. r0 + 3 of a tile along x, eight samples: their 32 rays are
+// contiguous, so each ray's eight samples are one load; four rows' loads
+// share a register and the 8 x 8 transpose (whose unpacks work within
+// 128-bit lanes) turns all four at once. y[m]: sample m in memory order,
+// a row a 128-bit lane.
+VRC_AVX512_INLINE void TransposeX(const uint16_t* ray, int64_t su, int64_t sv,
+                                  __m512i y[kLanes]) {
+  __m512i x[kLanes];
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    const uint16_t* p = ray + su * l;
+    const __m256i lo =
+        _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(p + sv),
+                            reinterpret_cast<const __m128i*>(p));
+    const __m256i hi =
+        _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(p + 3 * sv),
+                            reinterpret_cast<const __m128i*>(p + 2 * sv));
+    x[l] = _mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1);
+  }
+  const __m512i t0 = _mm512_unpacklo_epi16(x[0], x[1]);
+  const __m512i t1 = _mm512_unpackhi_epi16(x[0], x[1]);
+  const __m512i t2 = _mm512_unpacklo_epi16(x[2], x[3]);
+  const __m512i t3 = _mm512_unpackhi_epi16(x[2], x[3]);
+  const __m512i t4 = _mm512_unpacklo_epi16(x[4], x[5]);
+  const __m512i t5 = _mm512_unpackhi_epi16(x[4], x[5]);
+  const __m512i t6 = _mm512_unpacklo_epi16(x[6], x[7]);
+  const __m512i t7 = _mm512_unpackhi_epi16(x[6], x[7]);
+  const __m512i s0 = _mm512_unpacklo_epi32(t0, t2);
+  const __m512i s1 = _mm512_unpackhi_epi32(t0, t2);
+  const __m512i s2 = _mm512_unpacklo_epi32(t1, t3);
+  const __m512i s3 = _mm512_unpackhi_epi32(t1, t3);
+  const __m512i s4 = _mm512_unpacklo_epi32(t4, t6);
+  const __m512i s5 = _mm512_unpackhi_epi32(t4, t6);
+  const __m512i s6 = _mm512_unpacklo_epi32(t5, t7);
+  const __m512i s7 = _mm512_unpackhi_epi32(t5, t7);
+  y[0] = _mm512_unpacklo_epi64(s0, s4);
+  y[1] = _mm512_unpackhi_epi64(s0, s4);
+  y[2] = _mm512_unpacklo_epi64(s1, s5);
+  y[3] = _mm512_unpackhi_epi64(s1, s5);
+  y[4] = _mm512_unpacklo_epi64(s2, s6);
+  y[5] = _mm512_unpackhi_epi64(s2, s6);
+  y[6] = _mm512_unpacklo_epi64(s3, s7);
+  y[7] = _mm512_unpackhi_epi64(s3, s7);
+}
+
+// A whole chunk of eight samples of a tile along x; `ray` is its first
+// row's first ray at the chunk's first sample.
+template <bool kStop>
+VRC_AVX512_INLINE void TileChunkX(TileState& ts, const uint16_t* ray,
+                                  int64_t su, int64_t sv, bool negative,
+                                  const uint32_t* lut, const Consts16& c) {
+  // Backwards, the chunk's eight samples end at the ray pointer.
+  const uint16_t* p = ray - (negative ? 7 : 0);
+  __m512i y[kRegs / 2][kLanes];
+  for (uint32_t h = 0; h < kRegs / 2; ++h)
+    TransposeX(p + 4 * h * sv, su, sv, y[h]);
+  Lanes16 s[kRegs];
+  for (uint32_t q = 0; q < kRegs; ++q) s[q] = LoadLanes(ts.acc[q]);
+  for (uint32_t i = 0; i < kLanes; ++i) {
+    for (uint32_t h = 0; h < kRegs / 2; ++h) {
+      const __m512i v = y[h][negative ? 7 - i : i];
+      Sample16<kStop>(s[2 * h],
+                      _mm512_cvtepu16_epi32(_mm512_castsi512_si256(v)), lut, c);
+      Sample16<kStop>(s[2 * h + 1],
+                      _mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(v, 1)),
+                      lut, c);
+    }
+  }
+  for (uint32_t q = 0; q < kRegs; ++q) StoreLanes(s[q], ts.acc[q]);
+  if (kStop) ts.active = Live(s, ts, c);
+}
+
+// Whether any of tiles [t, t + n) has yet to stop.
+inline bool AnyLive(const std::vector<TileState>& tiles, size_t t, size_t n) {
+  for (size_t i = t; i < t + n && i < tiles.size(); ++i) {
+    if (tiles[i].active) return true;
+  }
+  return false;
+}
+
+// Samples [i0, i0 + len) of a ray, all in block layer `block` along k.
+struct Chunk {
+  uint32_t i0, len, block;
+};
+
+// Per-thread scratch of the band engine.
+struct BandScratch {
+  std::vector<TileState> tiles;
+  std::vector<Chunk> chunks;
+  // One tile's chunk gathered into [row][sample][lane] when it cannot be read
+  // in place (along x, at the volume's edge, rows outside the box).
+  alignas(64) uint16_t local[kBandRows][kBlockEdge][kLanes];
+};
+
+// Fills s.local for the tile at `ug` and samples [i0, i0 + len): rows whose
+// bit in `rows` is clear, and lanes at or past the image width, read 0.
+VRC_AVX512 void GatherTile(const Job& j, uint32_t ug, uint32_t vb,
+                           uint32_t rows, uint32_t i0, uint32_t len,
+                           BandScratch& s) {
+  const RayGeometry& g = *j.g;
+  const int64_t step = g.Step();
+  const uint32_t lanes = std::min(kLanes, g.width - ug);
+  std::memset(s.local, 0, sizeof s.local);
+  for (uint32_t r = 0; r < kBandRows; ++r) {
+    if (!(rows >> r & 1)) continue;
+    if (g.dir.axis == 0 && lanes == kLanes && len == kBlockEdge) {
+      // Eight rays of eight contiguous samples: load and transpose.
+      __m128i in[kLanes], out[kLanes];
+      for (uint32_t l = 0; l < kLanes; ++l) {
+        const uint16_t* ray = j.vox + g.FirstSample(ug + l, vb + r);
+        const uint16_t* p = g.dir.negative ? ray - i0 - 7 : ray + i0;
+        in[l] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+      }
+      Transpose8(in, out);
+      for (uint32_t m = 0; m < kLanes; ++m) {
+        const uint32_t i = g.dir.negative ? 7 - m : m;
+        _mm_store_si128(reinterpret_cast<__m128i*>(s.local[r][i]), out[m]);
+      }
+      continue;
+    }
+    for (uint32_t l = 0; l < lanes; ++l) {
+      const uint16_t* p = j.vox + g.FirstSample(ug + l, vb + r) +
+                          step * static_cast<int64_t>(i0);
+      for (uint32_t i = 0; i < len; ++i, p += step) s.local[r][i][l] = *p;
+    }
+  }
+}
+
+// One band: its chunks and tiles in the order of the direction, and the
+// accumulators written out. Longer than a function should be, on purpose:
+// the walk's lambdas (always_inline, AVX-512) share the band's constants and
+// scratch in registers, which separate functions could spill at each call on
+// the hottest path of the engine; left whole rather than risk its speed.
+template <bool kStop>
+VRC_AVX512 uint64_t Band16(const Job& j, uint32_t vb, BandScratch& s) {
+  const RayGeometry& g = *j.g;
+  Consts16 c;
+  c.one = _mm512_set1_epi32(static_cast<int>(j.dp.One()));
+  c.max = _mm512_set1_epi32(static_cast<int>(j.dp.Max()));
+  c.h = _mm512_set1_epi32(static_cast<int>(j.dp.Half()));
+  c.stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  c.m8 = _mm512_set1_epi32(0xff);
+  c.inc = _mm512_set1_epi32(1);
+  const int k_axis = g.dir.axis, u_axis = g.dir.u_axis(),
+            v_axis = g.dir.v_axis();
+  // Rows of the band inside the box and the image.
+  uint32_t rows = 0;
+  for (uint32_t r = 0; r < kBandRows; ++r) {
+    if (vb + r >= g.v0 && vb + r < g.v1) rows |= 1u << r;
+  }
+  const bool all_rows = rows == (1u << kBandRows) - 1;
+  const uint32_t t0 = g.u0 / kLanes, t1 = (g.u1 + kLanes - 1) / kLanes;
+  s.tiles.resize(t1 - t0);
+  for (uint32_t t = t0; t < t1; ++t) {
+    TileState& ts = s.tiles[t - t0];
+    std::memset(ts.acc, 0, sizeof ts.acc);
+    const uint32_t lanes = ValidLanes(g, t * kLanes);
+    for (uint32_t q = 0; q < kRegs; ++q) ts.valid[q] = 0;
+    for (uint32_t r = 0; r < kBandRows; ++r) {
+      if (rows >> r & 1) ts.valid[r / 2] |= lanes << (kLanes * (r % 2));
+    }
+    ts.active = true;
+  }
+  // In place (u along x), row r's voxels of the tile at u, sample i0, are at
+  // first[r] + i0 * step + u; otherwise they are gathered into s.local.
+  const bool along_x = k_axis == 0;
+  const bool in_place = !along_x && all_rows;
+  const uint32_t n = g.samples_per_ray();
+  const int64_t step = g.Step();
+  // The chunks: the samples of one block layer along k each, in visiting order.
+  s.chunks.clear();
+  for (uint32_t i0 = 0; i0 < n;) {
+    const uint32_t k = g.dir.negative ? g.k1 - 1 - i0 : g.k0 + i0;
+    const uint32_t len =
+        std::min(n - i0, g.dir.negative ? k % kBlockEdge + 1
+                                        : kBlockEdge - k % kBlockEdge);
+    s.chunks.push_back(Chunk{i0, len, k / kBlockEdge});
+    i0 += len;
+  }
+  const uint16_t* first[kBandRows] = {};
+  if (all_rows) {
+    for (uint32_t r = 0; r < kBandRows; ++r)
+      first[r] = j.vox + g.FirstSample(0, vb + r);
+  }
+  std::array<uint32_t, 3> block;
+  block[v_axis] = vb / kBlockEdge;
+  // One chunk of one tile; false once the tile has stopped.
+  auto run = [&](uint32_t t, const Chunk& ch) VRC_AVX512_INLINE_LAMBDA {
+    TileState& ts = s.tiles[t - t0];
+    if (j.empty) {
+      block[u_axis] = t * kLanes / kBlockEdge;
+      block[k_axis] = ch.block;
+      if (j.empty->Empty(block[0], block[1], block[2])) return true;
+    }
+    const uint32_t ug = t * kLanes;
+    const int64_t off = step * static_cast<int64_t>(ch.i0);
+    if (along_x && all_rows && ch.len == kBlockEdge && ug + kLanes <= g.width) {
+      TileChunkX<kStop>(ts, first[0] + off + g.su * ug, g.su, g.sv,
+                        g.dir.negative, j.lut, c);
+    } else if (in_place && ug + kLanes <= g.width) {
+      const uint16_t* row[kBandRows];
+      for (uint32_t r = 0; r < kBandRows; ++r) row[r] = first[r] + off + ug;
+      TileChunk<kStop>(ts, row, step, ch.len, j.lut, c);
+    } else {
+      GatherTile(j, ug, vb, rows, ch.i0, ch.len, s);
+      const uint16_t* row[kBandRows];
+      for (uint32_t r = 0; r < kBandRows; ++r) row[r] = s.local[r][0];
+      TileChunk<kStop>(ts, row, kLanes, ch.len, j.lut, c);
+    }
+    return !kStop || ts.active;
+  };
+  // The hardware prefetchers lose track of the many short streams a band
+  // reads (32 rays of a few cache lines each), so the loop asks for the
+  // lines it needs next itself, one chunk ahead (its neighbours' along x).
+  constexpr int64_t kLine = 64 / sizeof(uint16_t);
+  if (along_x) {
+    // Each ray is contiguous: a tile's rays all the way through, chunk after
+    // chunk, so that each cache line is used up by one tile.
+    for (uint32_t t = t0; t < t1; ++t) {
+      for (const Chunk& ch : s.chunks) {
+        if (all_rows && ch.i0 % kLine == 0) {
+          // The rays' next cache line, or at their end the next tile's first.
+          const bool next_tile = ch.i0 + kLine >= n;
+          const uint32_t ug = (next_tile ? t + 1 : t) * kLanes;
+          const uint32_t lanes =
+              ug < g.width ? std::min(kLanes, g.width - ug) : 0;
+          const int64_t ahead =
+              next_tile ? 0 : step * (static_cast<int64_t>(ch.i0) + kLine);
+          for (uint32_t r = 0; r < kBandRows && (!next_tile || t + 1 < t1);
+               ++r) {
+            for (uint32_t l = 0; l < lanes; ++l) {
+              _mm_prefetch(reinterpret_cast<const char*>(first[r] + ahead +
+                                                         g.su * (ug + l)),
+                           _MM_HINT_T0);
+            }
+          }
+        }
+        if (!run(t, ch)) break;
+      }
+    }
+  } else {
+    // Neighbouring tiles share cache lines: all tiles a chunk.
+    uint32_t live = t1 - t0;
+    for (size_t ci = 0; ci < s.chunks.size(); ++ci) {
+      const Chunk& ch = s.chunks[ci];
+      const Chunk* next =
+          ci + 1 < s.chunks.size() ? &s.chunks[ci + 1] : nullptr;
+      for (uint32_t t = t0; t < t1; ++t) {
+        if (in_place && next && t % (kLine / kLanes) == 0 &&
+            (!kStop || AnyLive(s.tiles, t - t0, kLine / kLanes))) {
+          for (uint32_t r = 0; r < kBandRows; ++r) {
+            const uint16_t* p =
+                first[r] + step * static_cast<int64_t>(next->i0) + t * kLanes;
+            for (uint32_t i = 0; i < next->len; ++i, p += step) {
+              _mm_prefetch(reinterpret_cast<const char*>(p), _MM_HINT_T0);
+            }
+          }
+        }
+        if (kStop && !s.tiles[t - t0].active) continue;
+        if (!run(t, ch)) --live;
+      }
+      if (live == 0) break;
+    }
+  }
+  uint64_t count = 0;
+  for (uint32_t t = t0; t < t1; ++t) {
+    const TileState& ts = s.tiles[t - t0];
+    for (uint32_t q = 0; q < kRegs; ++q) {
+      const uint32_t* a = ts.acc[q][0];
+      const uint32_t* r = ts.acc[q][1];
+      const uint32_t* gr = ts.acc[q][2];
+      const uint32_t* b = ts.acc[q][3];
+      const uint32_t* cnt = ts.acc[q][4];
+      for (uint32_t L = 0; L < 16; ++L) {
+        if (!(ts.valid[q] >> L & 1)) continue;
+        j.out->set(t * kLanes + L % kLanes, vb + 2 * q + L / kLanes,
+                   Accum{r[L], gr[L], b[L], a[L]});
+        count += kStop ? cnt[L] : n;
+      }
+    }
+  }
+  return count;
+}
+
+#pragma GCC diagnostic pop
+
+uint64_t Avx512Rows(const Job& j, const RenderParams& p) {
+  const RayGeometry& g = *j.g;
+  std::atomic<uint64_t> visited{0};
+  const uint32_t b0 = g.v0 / kBandRows, b1 = (g.v1 + kBandRows - 1) / kBandRows;
+  ParallelItems(b1 - b0, p, [&](uint32_t i) {
+    thread_local BandScratch scratch;
+    const uint32_t vb = (b0 + i) * kBandRows;
+    visited += j.stop <= j.dp.One() ? Band16<true>(j, vb, scratch)
+                                    : Band16<false>(j, vb, scratch);
+  });
+  return visited;
+}
+
+}  // namespace vrc::host::software
+
+#endif  // VRC_HAVE_X86

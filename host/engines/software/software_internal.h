@@ -1,0 +1,128 @@
+// What the software engine's paths (software_scalar.cc, software_avx2.cc,
+// software_avx512.cc) and its front (software_renderer.cc) share. Each
+// vector path is compiled for its instruction set by function attributes
+// (VRC_AVX2, VRC_AVX512), not by per-file flags, so that the same binary
+// runs on any x86-64 and picks the best path at run time.
+#ifndef VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
+#define VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define VRC_HAVE_X86 1
+#define VRC_AVX2 __attribute__((target("avx2")))
+#define VRC_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
+#else
+#define VRC_HAVE_X86 0
+#endif
+
+#include "host/core/empty_space.h"
+#include "host/engines/renderer.h"
+#include "host/core/thread_pool.h"
+
+namespace vrc::host::software {
+
+constexpr uint32_t kLanes = 8;  // rays a group; divides kBlockEdge
+static_assert(kBlockEdge % kLanes == 0, "a group must lie in one block");
+constexpr uint32_t kBandRows =
+    4;  // rows of an AVX-512 band; divides kBlockEdge
+static_assert(kBlockEdge % kBandRows == 0, "a band must lie in one block row");
+
+// Runs body(i) for i in [0, count) on the shared pool, reporting progress
+// (the fraction of indices done) from the calling thread.
+template <typename Body>
+inline void ParallelItems(uint32_t count, const RenderParams& p, Body body) {
+  const std::function<void(uint32_t)> run = body;
+  std::function<void(uint32_t)> done;
+  if (p.progress) {
+    done = [&](uint32_t d) {
+      if (d % 16 == 0 || d == count) p.progress(static_cast<double>(d) / count);
+    };
+  }
+  ParallelFor(count, p.threads, run, done);
+  if (p.progress) p.progress(1.0);
+}
+
+// What every group of a fixed-point render shares.
+struct Job {
+  const RayGeometry* g = nullptr;
+  const uint32_t* lut = nullptr;
+  const uint16_t* vox = nullptr;
+  Datapath dp;
+  uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
+  const EmptySpace* empty = nullptr;
+  AccumImage* out = nullptr;
+};
+
+// The lanes of group `ug` (its first u, a multiple of kLanes) inside the
+// box, as a bit mask.
+inline uint32_t ValidLanes(const RayGeometry& g, uint32_t ug) {
+  uint32_t m = 0;
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    if (ug + l >= g.u0 && ug + l < g.u1) m |= 1u << l;
+  }
+  return m;
+}
+
+// The runs of a group: those of the empty-space structure, or the whole ray.
+inline void GroupRuns(const Job& j, uint32_t ug, uint32_t v,
+                      std::vector<SampleRun>* runs) {
+  if (j.empty) {
+    j.empty->RayRuns(*j.g, ug, v, runs);
+  } else {
+    runs->assign(1, SampleRun{0, j.g->samples_per_ray()});
+  }
+}
+
+inline double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+#if VRC_HAVE_X86
+// 8 x 8 16-bit transpose: in[l] holds eight samples of ray l; out[m] holds
+// sample m of the eight rays.
+VRC_AVX2_INLINE void Transpose8(const __m128i in[8], __m128i out[8]) {
+  const __m128i t0 = _mm_unpacklo_epi16(in[0], in[1]);
+  const __m128i t1 = _mm_unpackhi_epi16(in[0], in[1]);
+  const __m128i t2 = _mm_unpacklo_epi16(in[2], in[3]);
+  const __m128i t3 = _mm_unpackhi_epi16(in[2], in[3]);
+  const __m128i t4 = _mm_unpacklo_epi16(in[4], in[5]);
+  const __m128i t5 = _mm_unpackhi_epi16(in[4], in[5]);
+  const __m128i t6 = _mm_unpacklo_epi16(in[6], in[7]);
+  const __m128i t7 = _mm_unpackhi_epi16(in[6], in[7]);
+  const __m128i s0 = _mm_unpacklo_epi32(t0, t2);
+  const __m128i s1 = _mm_unpackhi_epi32(t0, t2);
+  const __m128i s2 = _mm_unpacklo_epi32(t1, t3);
+  const __m128i s3 = _mm_unpackhi_epi32(t1, t3);
+  const __m128i s4 = _mm_unpacklo_epi32(t4, t6);
+  const __m128i s5 = _mm_unpackhi_epi32(t4, t6);
+  const __m128i s6 = _mm_unpacklo_epi32(t5, t7);
+  const __m128i s7 = _mm_unpackhi_epi32(t5, t7);
+  out[0] = _mm_unpacklo_epi64(s0, s4);
+  out[1] = _mm_unpackhi_epi64(s0, s4);
+  out[2] = _mm_unpacklo_epi64(s1, s5);
+  out[3] = _mm_unpackhi_epi64(s1, s5);
+  out[4] = _mm_unpacklo_epi64(s2, s6);
+  out[5] = _mm_unpackhi_epi64(s2, s6);
+  out[6] = _mm_unpacklo_epi64(s3, s7);
+  out[7] = _mm_unpackhi_epi64(s3, s7);
+}
+#endif
+
+// The paths: the samples composited of row v (band vb: rows vb .. vb +
+// kBandRows - 1, AVX-512), written into j.out.
+uint64_t ScalarRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs);
+#if VRC_HAVE_X86
+uint64_t Avx2Row(const Job& j, uint32_t v, std::vector<SampleRun>& runs);
+// Every band of the render on the pool (p.threads, p.progress).
+uint64_t Avx512Rows(const Job& j, const RenderParams& p);
+#endif
+
+}  // namespace vrc::host::software
+
+#endif  // VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_

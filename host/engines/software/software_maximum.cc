@@ -1,0 +1,96 @@
+// "maximum": the double-precision engine, the reference of every error figure.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "host/engines/software/software_internal.h"
+
+namespace vrc::host {
+
+namespace {
+
+using software::ParallelItems;
+
+class MaximumRenderer : public Renderer {
+ public:
+  std::string name() const override { return "maximum"; }
+  bool fixed_point() const override { return false; }
+
+  RenderResult Render(const Volume& vol, const MapTable& map,
+                      const RenderParams& params) override {
+    const RenderParams p = Validate(vol, map, params);
+    const auto start = std::chrono::steady_clock::now();
+    const RayGeometry g(vol, p.dir, p.bbox);
+    RenderResult res;
+    res.engine = name();
+    res.fixed_point = false;
+    res.real = FloatImage(g.width, g.height);
+    // The table in double, once.
+    std::vector<double> table(uint64_t{map.size()} * 4);
+    for (uint32_t i = 0; i < map.size(); ++i) {
+      const uint32_t e = map.entry(i);
+      table[4 * i + 0] = EntryR(e) / 255.0;
+      table[4 * i + 1] = EntryG(e) / 255.0;
+      table[4 * i + 2] = EntryB(e) / 255.0;
+      table[4 * i + 3] = EntryA(e) / 128.0;
+    }
+    const uint16_t* vox = vol.data();
+    const int64_t step = g.Step();
+    // Once A = 1 exactly, w = 0 and nothing changes: stopping there is exact.
+    const EarlyStop rule = StopRule(p);
+    const double stop = rule.opacity;
+    res.stats.lossy = rule.lossy;
+    const Skipping skipping = MakeSkipping(vol, map, p);
+    const EmptySpace* empty = skipping.empty.get();
+    const uint32_t n = g.samples_per_ray();
+    std::atomic<uint64_t> visited{0};
+    ParallelItems(g.v1 - g.v0, p, [&](uint32_t row) {
+      const uint32_t v = g.v0 + row;
+      thread_local std::vector<SampleRun> runs;
+      uint64_t count = 0;
+      for (uint32_t u = g.u0; u < g.u1; ++u) {
+        if (empty) {
+          if (u == g.u0 || u % kBlockEdge == 0) empty->RayRuns(g, u, v, &runs);
+        } else {
+          runs.assign(1, SampleRun{0, n});
+        }
+        double r = 0, gr = 0, b = 0, a = 0;
+        for (const SampleRun& run : runs) {
+          const uint16_t* s = vox + g.FirstSample(u, v) +
+                              step * static_cast<int64_t>(run.begin);
+          uint32_t i = run.begin;
+          for (; i < run.end && a < stop; ++i, s += step) {
+            const double* t = &table[4 * uint64_t{*s}];
+            const double w = t[3] * (1.0 - a);
+            r += t[0] * w;
+            gr += t[1] * w;
+            b += t[2] * w;
+            a += w;
+          }
+          count += i - run.begin;
+          if (a >= stop) break;
+        }
+        double* o = &res.real.data[(uint64_t{v} * g.width + u) * 4];
+        o[0] = r;
+        o[1] = gr;
+        o[2] = b;
+        o[3] = a;
+      }
+      visited += count;
+    });
+    res.stats.samples_total = g.samples_total();
+    res.stats.samples_visited = visited;
+    res.stats.seconds = software::Seconds(start);
+    return res;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> MakeMaximumRenderer() {
+  return std::make_unique<MaximumRenderer>();
+}
+
+}  // namespace vrc::host

@@ -1,0 +1,41 @@
+// The viewer's loaded volumes, most recent first, so that the renders of
+// one volume load it once; a file changed on disk is loaded again.
+#ifndef VRC_HOST_SERVE_CACHE_H_
+#define VRC_HOST_SERVE_CACHE_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "host/core/volume.h"
+
+namespace vrc::host::serve {
+
+class VolumeCache {
+ public:
+  // Keeps at most `max_volumes` (at least 1); refuses a volume whose voxels
+  // lie outside `root`.
+  VolumeCache(std::filesystem::path root, int max_volumes)
+      : root_(std::move(root)), max_(max_volumes < 1 ? 1 : max_volumes) {}
+  // The volume at `path` (canonical, under the root), loaded if need be.
+  std::shared_ptr<const Volume> Get(const std::string& path);
+
+ private:
+  struct Entry {
+    std::string path;
+    std::filesystem::file_time_type mtime;
+    uintmax_t size = 0;
+    std::shared_ptr<const Volume> volume;
+  };
+  const std::filesystem::path root_;
+  const int max_;
+  std::mutex mu_;
+  std::list<Entry> entries_;
+};
+
+}  // namespace vrc::host::serve
+
+#endif  // VRC_HOST_SERVE_CACHE_H_

@@ -1,0 +1,35 @@
+// The viewer's files: paths checked to stay under its root folder, and the
+// listing of the volumes and maps there. (ResolveUnderRoot and
+// ResolveNewUnderRoot, declared in host/serve/server.h, are defined here too.)
+#ifndef VRC_HOST_SERVE_PATHS_H_
+#define VRC_HOST_SERVE_PATHS_H_
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace vrc::host::serve {
+
+namespace fs = std::filesystem;
+
+bool HasExtension(const std::string& path, const std::string& ext);
+// Checks the text of a relative path before the file system sees it; throws
+// HttpError naming `param`.
+void CheckRelativePath(const std::string& rel, const std::string& param);
+// Whether `p` lies strictly inside `root` (both canonical).
+bool Inside(const fs::path& root, const fs::path& p);
+// The canonical `root`; throws Error when it is not a folder.
+fs::path CanonicalRoot(const std::string& root);
+std::string RelativeTo(const fs::path& root, const fs::path& p);
+// `rel` under `root` when it names a volume file (vrc import's kinds);
+// throws HttpError naming `param`.
+std::string VolumePath(const fs::path& root, const std::string& rel,
+                       const std::string& param);
+// {"volumes": [{"path", "bytes"}...], "maps": [...], "truncated"}: the
+// files under `root` (8 folders deep at most, hidden ones left out), at most
+// `max_listed` of them.
+nlohmann::json FilesJson(const fs::path& root, int max_listed);
+
+}  // namespace vrc::host::serve
+
+#endif  // VRC_HOST_SERVE_PATHS_H_

@@ -1,0 +1,307 @@
+#include "host/serve/views.h"
+
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "host/analysis/analysis.h"
+#include "host/core/atomic_file.h"
+#include "host/core/datapath.h"
+#include "host/core/geometry.h"
+#include "host/analysis/plot.h"
+#include "host/serve/maps.h"
+#include "host/serve/paths.h"
+#include "host/core/view_fit.h"
+
+namespace vrc::host::serve {
+
+namespace {
+
+ViewRequest ParseView(const fs::path& root, Fields& f) {
+  ViewRequest v;
+  v.volume_rel = f.String("volume", "", true);
+  v.volume_path = VolumePath(root, v.volume_rel, "volume");
+  const json* map = f.Get("map");
+  if (!map) throw ParamError("map", "", "required");
+  v.map_spec = *map;
+  EngineRequest request;
+  request.engine = f.String("engine", "software");
+  request.bits = static_cast<int>(f.Int("bits", 0, kMinBits, kMaxBits));
+  request.quality = f.String("quality", "");
+  request.rounding = f.String("rounding", "trunc");
+  request.strict = f.Bool("strict", false);
+  try {
+    v.choice = ResolveEngine(request);
+  } catch (const RequestError& e) {
+    throw ParamError(e.field(), e.value(), e.Reason(""));
+  }
+  if (request.engine == "systemc") {
+    // The SystemC kernel is one a process, run by one render at a time.
+    throw ParamError("engine", "systemc",
+                     "the viewer renders with software or rtl");
+  }
+  v.params.datapath = v.choice.datapath;
+  v.params.dir = ParseDirection(
+      f.Choice("dir", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}), "dir");
+  v.params.skip = f.Bool("skip", true);
+  v.bbox_text = f.String("bbox", "");
+  v.display.finish =
+      ParseFinish(f.Choice("finish", "over", {"over", "paper"}), "finish");
+  v.filter = f.Choice("filter", "nearest", {"nearest", "bilinear"});
+  v.display.bilinear = v.filter == "bilinear";
+  v.display.scale = f.Number("scale", 1, 0, 16, true);
+  v.aspect =
+      f.Bool("aspect", true);  // spacing-true pictures (--no-aspect: false)
+  v.background255 = f.Numbers("background", 3, 0, 255);
+  for (size_t c = 0; c < v.background255.size(); ++c) {
+    v.display.background[c] = v.background255[c] / 255.0;
+  }
+  const std::vector<double> center = f.Numbers("center", 2, -1e6, 1e6);
+  if (!center.empty()) {
+    v.display.has_center = true;
+    v.display.center_x = center[0];
+    v.display.center_y = center[1];
+  }
+  return v;
+}
+
+// Checks what needs the volume (bbox, output size) before any work starts.
+void CheckViewAgainst(ViewRequest& v, const Volume& vol) {
+  if (!v.bbox_text.empty()) v.params.bbox = ParseBBox(v.bbox_text, vol, "bbox");
+  const BBox box = v.params.bbox.empty() ? BBox::Whole(vol) : v.params.bbox;
+  const RayGeometry g(vol, v.params.dir, box);
+  const double out_px =
+      std::ceil(g.width * v.display.scale * v.display.stretch_x) *
+      std::ceil(g.height * v.display.scale * v.display.stretch_y);
+  if (out_px > 16.0 * 1024 * 1024) {
+    throw ParamError("scale", std::to_string(v.display.scale),
+                     "the image would be above 16 Mpixel");
+  }
+}
+
+std::string EncodePng(const ViewContext& ctx, const RgbImage& img) {
+  const std::string path = ctx.temp_dir + "/img-" +
+                           std::to_string(ctx.temp_seq->fetch_add(1)) + ".png";
+  WriteImage(img, path);
+  std::string bytes = ReadFile(path, size_t{1} << 30);
+  std::error_code ec;
+  fs::remove(path, ec);
+  return bytes;
+}
+
+// The first differing pixel of two accumulator images, and how many differ.
+json AccumDifference(const AccumImage& sw, const AccumImage& hw) {
+  json res;
+  uint64_t differing = 0;
+  json first = nullptr;
+  const uint64_t pixels = uint64_t{sw.width} * sw.height;
+  const bool same_size = sw.width == hw.width && sw.height == hw.height;
+  if (same_size) {
+    for (uint32_t y = 0; y < sw.height; ++y) {
+      for (uint32_t x = 0; x < sw.width; ++x) {
+        const Accum a = sw.at(x, y), b = hw.at(x, y);
+        if (a == b) continue;
+        if (!differing) {
+          first = {{"x", x},
+                   {"y", y},
+                   {"software", {a.r, a.g, a.b, a.a}},
+                   {"rtl", {b.r, b.g, b.b, b.a}}};
+        }
+        ++differing;
+      }
+    }
+  }
+  res["equal"] = same_size && differing == 0;
+  res["pixels"] = pixels;
+  res["differing"] = same_size ? differing : pixels;
+  res["first_difference"] = first;
+  return res;
+}
+
+// `engine` at the quality, bits and rounding of `c`, refusing a fallback.
+EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
+  EngineRequest r;
+  r.engine = engine;
+  r.quality = c.quality;
+  r.bits = c.quality == "custom" ? c.datapath.bits : 0;
+  r.rounding = RoundingName(c.datapath.rounding);
+  r.strict = true;
+  return ResolveEngine(r);
+}
+
+}  // namespace
+
+PreparedView Prepare(const ViewContext& ctx, Fields& f) {
+  PreparedView p;
+  p.view = ParseView(ctx.root, f);
+  f.CheckNoOthers();
+  p.volume = ctx.cache->Get(p.view.volume_path);
+  p.map = std::make_shared<const MapTable>(
+      BuildMap(ctx.root, p.view.map_spec, p.volume->bits(), p.view.volume_rel));
+  if (p.view.aspect) {
+    SpacingStretch(*p.volume, p.view.params.dir, &p.view.display.stretch_x,
+                   &p.view.display.stretch_y);
+  }
+  CheckViewAgainst(p.view, *p.volume);
+  p.view.params.threads = ctx.render_threads;
+  p.view.params = Validate(*p.volume, *p.map, p.view.params);
+  return p;
+}
+
+json CliArgs(const ViewRequest& v, const std::string& engine) {
+  json a = json::array();
+  a.push_back("--engine");
+  a.push_back(engine == "maximum" ? "software" : engine);
+  a.push_back("--quality");
+  a.push_back(v.choice.quality);
+  if (v.choice.quality == "custom") {
+    a.push_back("--bits");
+    a.push_back(std::to_string(v.params.datapath.bits));
+  }
+  if (!v.choice.maximum) {
+    a.push_back("--rounding");
+    a.push_back(RoundingName(v.params.datapath.rounding));
+  }
+  a.push_back("--dir");
+  a.push_back(v.params.dir.Name());
+  if (!v.bbox_text.empty()) {
+    a.push_back("--bbox");
+    a.push_back(v.bbox_text);
+  }
+  if (!v.params.skip) a.push_back("--no-skip");
+  if (!v.aspect) a.push_back("--no-aspect");
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.17g", v.display.scale);
+  a.push_back("--scale");
+  a.push_back(buf);
+  a.push_back("--filter");
+  a.push_back(v.filter);
+  a.push_back("--finish");
+  a.push_back(v.display.finish == Finish::kPaper ? "paper" : "over");
+  if (!v.background255.empty()) {
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g", v.background255[0],
+                  v.background255[1], v.background255[2]);
+    a.push_back("--background");
+    a.push_back(buf);
+  }
+  if (v.display.has_center) {
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g", v.display.center_x,
+                  v.display.center_y);
+    a.push_back("--center");
+    a.push_back(buf);
+  }
+  return a;
+}
+
+void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
+  const ViewRequest& v = pv.view;
+  auto engine = MakeRenderer(v.choice);
+  RenderParams p = v.params;
+  // The rtl engine catches in every worker and joins before it rethrows,
+  // so a cancel may throw out of any number of its threads.
+  if (engine->name() == "rtl") p.threads = 0;
+  p.progress = [&job](double f) { job.Step(f * 0.95); };
+  job.SetStage("render " + engine->name());
+  RenderResult r = engine->Render(*pv.volume, *pv.map, p);
+  job.CheckCancel();
+  job.SetStage("image");
+  const RgbImage img = Display(r, v.display);
+  std::string png = EncodePng(ctx, img);
+  json res = StatsJson(v.choice, v.params, r);
+  res["image_width"] = img.width;
+  res["image_height"] = img.height;
+  res["fixed_point"] = r.fixed_point;
+  res["volume"] = v.volume_rel;
+  res["cli"] = CliArgs(v, r.engine);
+  if (!v.choice.notice.empty()) res["notice"] = v.choice.notice;
+  std::lock_guard<std::mutex> l(job.mu);
+  job.result = std::move(res);
+  job.png = std::move(png);
+  if (r.fixed_point) {
+    job.accum = std::move(r.accum);
+    job.has_accum = true;
+  }
+}
+
+void CompareJob(Job& job, const PreparedView& pv) {
+  const ViewRequest& v = pv.view;
+  json res;
+  res["bits"] = v.params.datapath.bits;
+  if (v.choice.maximum) {
+    res["available"] = false;
+    res["message"] =
+        "quality maximum has no fixed-point accumulators to compare";
+    std::lock_guard<std::mutex> l(job.mu);
+    job.result = std::move(res);
+    return;
+  }
+  EngineChoice sw_choice = Twin(v.choice, "software"), hw_choice;
+  try {
+    hw_choice = Twin(v.choice, "rtl");
+  } catch (const RequestError& e) {
+    res["available"] = false;
+    res["message"] = e.Reason("");
+    std::lock_guard<std::mutex> l(job.mu);
+    job.result = std::move(res);
+    return;
+  }
+  RenderParams p = v.params;
+  p.progress = [&job](double f) { job.Step(f * 0.2); };
+  job.SetStage("render software");
+  const RenderResult sw =
+      MakeRenderer(sw_choice)->Render(*pv.volume, *pv.map, p);
+  job.CheckCancel();
+  p.progress = [&job](double f) { job.Step(0.2 + f * 0.8); };
+  job.SetStage("render rtl");
+  p.threads = 0;
+  const RenderResult hw =
+      MakeRenderer(hw_choice)->Render(*pv.volume, *pv.map, p);
+  job.CheckCancel();
+  res.update(AccumDifference(sw.accum, hw.accum));
+  res["available"] = true;
+  res["software"] = StatsJson(sw_choice, v.params, sw);
+  res["rtl"] = StatsJson(hw_choice, v.params, hw);
+  std::lock_guard<std::mutex> l(job.mu);
+  job.result = std::move(res);
+}
+
+// The render analysis (host/analysis/analysis.h): every fixed-point width and
+// rounding against double precision for the current view, and its plot.
+void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
+                 int bits_lo, int bits_hi) {
+  const ViewRequest& v = pv.view;
+  AnalysisOptions o;
+  o.dir = v.params.dir;
+  o.bbox = v.params.bbox;
+  o.display = v.display;
+  o.display.scale = 1;  // the figures are of the render's own pixels
+  o.display.has_center = false;
+  o.threads = 0;  // progress comes between renders: throwing there is safe
+  o.min_bits = bits_lo;
+  o.max_bits = bits_hi;
+  o.progress = [&job](double f) { job.Step(f * 0.95); };
+  job.SetStage("analysis: " + std::to_string(2 * (bits_hi - bits_lo + 1) + 1) +
+               " renders");
+  const std::vector<AnalysisRow> rows = Analyze(*pv.volume, *pv.map, o);
+  job.CheckCancel();
+  job.SetStage("plot");
+  const std::string path = ctx.temp_dir + "/plot-" +
+                           std::to_string(ctx.temp_seq->fetch_add(1)) + ".png";
+  PlotAnalysis(rows, "render analysis: " + v.volume_rel + ", " + o.dir.Name(),
+               path);
+  std::string png = ReadFile(path, size_t{1} << 28);
+  std::error_code ec;
+  fs::remove(path, ec);
+  json res = AnalysisJson(rows);
+  res["dir"] = o.dir.Name();
+  res["volume"] = v.volume_rel;
+  std::lock_guard<std::mutex> l(job.mu);
+  job.result = std::move(res);
+  job.png = std::move(png);
+}
+
+}  // namespace vrc::host::serve

@@ -1,0 +1,72 @@
+// The viewer's views: a render request parsed and checked (through the
+// engine registry), its volume and map loaded, and the jobs that render it:
+// the picture, the RTL-against-software badge and the render analysis.
+#ifndef VRC_HOST_SERVE_VIEWS_H_
+#define VRC_HOST_SERVE_VIEWS_H_
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "host/engines/registry.h"
+#include "host/io/image.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/serve/cache.h"
+#include "host/serve/jobs.h"
+#include "host/serve/request.h"
+#include "host/core/volume.h"
+
+namespace vrc::host::serve {
+
+namespace fs = std::filesystem;
+
+// Everything a render request says, checked.
+struct ViewRequest {
+  std::string volume_rel, volume_path;
+  json map_spec;        // checked by BuildMap
+  EngineChoice choice;  // engine, quality, bits and rounding
+  RenderParams params;
+  std::string bbox_text;
+  DisplayOptions display;
+  bool aspect = true;
+  std::string filter = "nearest";
+  std::vector<double> background255;
+};
+
+// What the views need of the server.
+struct ViewContext {
+  fs::path root;
+  VolumeCache* cache = nullptr;
+  std::string temp_dir;  // for the PNG encoder's files
+  std::atomic<int64_t>* temp_seq = nullptr;
+  int render_threads = 1;
+};
+
+// A view request parsed and loaded, so that a bad one fails before any job.
+struct PreparedView {
+  ViewRequest view;
+  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const MapTable> map;
+};
+
+// Reads the fields of a view from `f` (and no others); throws HttpError.
+PreparedView Prepare(const ViewContext& ctx, Fields& f);
+
+// The `vrc render` options that give the same image (after VOL --map MAP).
+json CliArgs(const ViewRequest& v, const std::string& engine);
+
+// The jobs: a render (result and PNG), the badge, the analysis of bits
+// bits_lo .. bits_hi (result and plot).
+void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv);
+void CompareJob(Job& job, const PreparedView& pv);
+void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
+                 int bits_lo, int bits_hi);
+
+}  // namespace vrc::host::serve
+
+#endif  // VRC_HOST_SERVE_VIEWS_H_

@@ -1,0 +1,237 @@
+// The one engine registry (host/engines/registry.h): each bad request refused
+// with its literal message, good ones resolved to the engine that renders,
+// and the statistics JSON's fields.
+#include "host/engines/registry.h"
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <string>
+#include <vector>
+
+#include "host/io/generate.h"
+#include "host/core/map_table.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
+
+namespace vrc::host {
+namespace {
+
+// What ResolveEngine throws for `r` (empty: nothing).
+std::string Refusal(const EngineRequest& r, std::string* viewer = nullptr) {
+  try {
+    ResolveEngine(r);
+  } catch (const RequestError& e) {
+    if (viewer) *viewer = e.Message("");
+    return e.what();
+  }
+  return "";
+}
+
+EngineRequest Req(const std::string& engine, const std::string& quality,
+                  int bits) {
+  EngineRequest r;
+  r.engine = engine;
+  r.quality = quality;
+  r.bits = bits;
+  return r;
+}
+
+TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
+  struct Case {
+    EngineRequest request;
+    std::string cli, viewer;
+  };
+  std::vector<Case> cases;
+  auto add = [&](EngineRequest r, const std::string& cli,
+                 const std::string& viewer) {
+    cases.push_back({std::move(r), cli, viewer});
+  };
+  add(Req("software", "", 17), "--bits 17: must be 8 .. 16",
+      "bits 17: must be 8 .. 16");
+  add(Req("software", "", 7), "--bits 7: must be 8 .. 16",
+      "bits 7: must be 8 .. 16");
+  add(Req("software", "standard", 9),
+      "--bits 9: quality standard is 12 bits; use --quality custom",
+      "bits 9: quality standard is 12 bits; use quality custom");
+  add(Req("software", "custom", 0), "--quality custom: needs --bits 8 .. 16",
+      "quality custom: needs bits 8 .. 16");
+  add(Req("software", "maximum", 12),
+      "--bits 12: quality maximum is double precision, it has no bits",
+      "bits 12: quality maximum is double precision, it has no bits");
+  add(Req("software", "best", 0),
+      "--quality best: expected standard, maximum or custom",
+      "quality best: expected standard, maximum or custom");
+  add(Req("gpu", "", 0), "--engine gpu: expected software, rtl or systemc",
+      "engine gpu: expected software, rtl or systemc");
+  add(Req("rtl", "maximum", 0),
+      "--engine rtl: quality maximum is double precision and has no rtl engine",
+      "engine rtl: quality maximum is double precision and has no rtl engine");
+  add(Req("systemc", "maximum", 0),
+      "--engine systemc: quality maximum is double precision and has no "
+      "systemc engine",
+      "engine systemc: quality maximum is double precision and has no systemc "
+      "engine");
+  EngineRequest r = Req("software", "", 0);
+  r.rounding = "up";
+  add(r, "--rounding up: expected trunc or nearest",
+      "rounding up: expected trunc or nearest");
+  r = Req("rtl", "", 0);
+  r.core = "dual";
+  add(r, "--core dual: expected single or interleaved",
+      "core dual: expected single or interleaved");
+  r = Req("software", "", 0);
+  r.core = "interleaved";
+  add(r,
+      "--core interleaved: only --engine rtl has cores (got --engine software)",
+      "core interleaved: only engine rtl has cores (got engine software)");
+  r = Req("systemc", "", 0);
+  r.board = "fast";
+  add(r, "--board fast: expected paper or improved",
+      "board fast: expected paper or improved");
+  r = Req("rtl", "", 0);
+  r.board = "improved";
+  add(r, "--board improved: only the systemc engine models boards",
+      "board improved: only the systemc engine models boards");
+  r = Req("software", "", 0);
+  r.rtl.trace_path = "x.fst";
+  add(r, "--trace x.fst: only the rtl engine has waveforms",
+      "trace x.fst: only the rtl engine has waveforms");
+  r = Req("systemc", "", 0);
+  r.rtl.inject = true;
+  add(r, "--inject-fault: only the rtl engine has registers to fault",
+      "inject-fault: only the rtl engine has registers to fault");
+  for (const Case& c : cases) {
+    std::string viewer;
+    EXPECT_EQ(Refusal(c.request, &viewer), c.cli);
+    EXPECT_EQ(viewer, c.viewer);
+  }
+}
+
+TEST(EngineRegistry, ResolvesQualityBitsAndEngine) {
+  EngineChoice c = ResolveEngine(EngineRequest{});
+  EXPECT_EQ(c.engine, "software");
+  EXPECT_EQ(c.quality, "standard");
+  EXPECT_EQ(c.datapath.bits, 12);
+  EXPECT_EQ(c.datapath.rounding, Rounding::kTrunc);
+  EXPECT_TRUE(c.notice.empty());
+
+  EngineRequest r = Req("software", "", 10);
+  r.rounding = "nearest";
+  c = ResolveEngine(r);
+  EXPECT_EQ(c.quality, "custom");
+  EXPECT_EQ(c.datapath.bits, 10);
+  EXPECT_EQ(c.datapath.rounding, Rounding::kNearest);
+
+  c = ResolveEngine(Req("software", "maximum", 0));
+  EXPECT_EQ(c.engine, "maximum");
+  EXPECT_TRUE(c.maximum);
+  EXPECT_EQ(MakeRenderer(c)->name(), "maximum");
+
+  ASSERT_TRUE(RtlWidthAvailable(12)) << "no 12-bit RTL model in this build";
+  r = Req("rtl", "", 0);
+  r.core = "interleaved";
+  c = ResolveEngine(r);
+  EXPECT_EQ(c.engine, "rtl");
+  EXPECT_EQ(c.rtl.core, "interleaved");
+  EXPECT_EQ(MakeRenderer(c)->name(), "rtl");
+  EXPECT_EQ(MakeRenderer(Req("systemc", "", 0))->name(), "systemc");
+  EXPECT_EQ(MakeRenderer(Req("software", "", 0))->name(), "software");
+}
+
+TEST(EngineRegistry, RtlWithoutAModelFallsBackUnlessStrict) {
+  ::setenv("VRC_RTL_WIDTHS", "8,16", 1);
+  EngineRequest r = Req("rtl", "", 0);
+  r.rtl.trace_path = "x.fst";
+  const EngineChoice c = ResolveEngine(r);
+  r.strict = true;
+  const std::string strict = Refusal(r);
+  ::unsetenv("VRC_RTL_WIDTHS");
+  EXPECT_EQ(c.engine, "software");
+  EXPECT_EQ(c.notice, "no RTL model for 12 bits; rendering in software");
+  EXPECT_TRUE(c.rtl.trace_path.empty());  // nothing of the rtl engine goes on
+  EXPECT_EQ(strict, "--strict: no RTL model is built for --bits 12");
+}
+
+TEST(EngineRegistry, StatsJsonHasTheFieldsOfEachEngine) {
+  SphereOptions so;
+  so.dims = {16, 16, 16};
+  const Volume vol = GenerateSphere(so);
+  const MapTable map = PresetMap("gray", 16);
+  RenderParams p;
+  p.dir = ParseDirection("-y", "dir");
+  const auto keys = [](const nlohmann::json& j) {
+    std::string s;
+    for (auto it = j.begin(); it != j.end(); ++it) s += it.key() + " ";
+    return s;
+  };
+  const std::string common =
+      "bbox bits dir engine height lossy quality rounding samples_per_second "
+      "samples_total samples_visited seconds skip width ";
+  for (const std::string engine : {"software", "rtl", "systemc"}) {
+    const EngineChoice c = ResolveEngine(Req(engine, "", 0));
+    const RenderParams vp = Validate(vol, map, p);
+    const RenderResult res = MakeRenderer(c)->Render(vol, map, vp);
+    const nlohmann::json j = StatsJson(c, vp, res);
+    EXPECT_EQ(j["engine"], engine);
+    EXPECT_EQ(j["bbox"], "0:16,0:16,0:16");
+    EXPECT_EQ(j["dir"], "-y");
+    EXPECT_EQ(j["bits"], 12);
+    EXPECT_EQ(j["samples_total"], 4096u);
+    if (engine == "software") {
+      EXPECT_EQ(keys(j), common);
+    }
+    if (engine == "rtl") {
+      EXPECT_EQ(keys(j),
+                "bbox bits bus_reads bus_writes core cycles dir engine height "
+                "lossy model_flavour modeled_seconds quality rounding "
+                "samples_per_second samples_total samples_visited seconds skip "
+                "width ");
+      EXPECT_EQ(j["core"], "single");
+      EXPECT_EQ(j["model_flavour"], "render");
+    }
+    if (engine == "systemc") {
+      EXPECT_EQ(keys(j),
+                "bbox bits board bus_reads bus_writes cycles dir engine height "
+                "lossy modeled_seconds quality rounding samples_per_second "
+                "samples_total samples_visited seconds skip width ");
+      EXPECT_EQ(j["board"], "paper");
+    }
+  }
+  const EngineChoice m = ResolveEngine(Req("software", "maximum", 0));
+  const RenderParams vp = Validate(vol, map, p);
+  const nlohmann::json j =
+      StatsJson(m, vp, MakeRenderer(m)->Render(vol, map, vp));
+  EXPECT_EQ(keys(j), common);
+  EXPECT_TRUE(j["bits"].is_null());
+  EXPECT_TRUE(j["rounding"].is_null());
+  EXPECT_EQ(j["quality"], "maximum");
+}
+
+// The one early-stop rule (DATAPATH.md): A = ONE with skipping, the lossy
+// threshold rounded up, never without either.
+TEST(EngineRegistry, EarlyStopIsOneRule) {
+  RenderParams p;
+  p.datapath.bits = 12;  // ONE = 2048
+  p.skip = true;
+  EXPECT_EQ(StopRule(p).at, 2048u);
+  EXPECT_EQ(StopRule(p).opacity, 1.0);
+  EXPECT_TRUE(StopRule(p).checks());
+  EXPECT_FALSE(StopRule(p).lossy);
+  p.skip = false;
+  EXPECT_EQ(StopRule(p).at, 2049u);
+  EXPECT_FALSE(StopRule(p).checks());
+  p.ert_threshold = 0.5;
+  EXPECT_EQ(StopRule(p).at, 1024u);
+  EXPECT_EQ(StopRule(p).opacity, 0.5);
+  EXPECT_TRUE(StopRule(p).checks());
+  EXPECT_TRUE(StopRule(p).lossy);
+  p.ert_threshold = 0.3;  // 614.4 -> 615
+  EXPECT_EQ(StopRule(p).at, 615u);
+  p.ert_threshold = 1.0;
+  EXPECT_EQ(StopRule(p).at, 2048u);
+  EXPECT_FALSE(StopRule(p).lossy);
+}
+
+}  // namespace
+}  // namespace vrc::host

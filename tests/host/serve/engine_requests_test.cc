@@ -1,0 +1,213 @@
+// One request, every front end: `vrc render`, `vrc compare` and the viewer
+// refuse the same bad engine request with the engine registry's one message
+// (each spelling the field its own way), and `vrc render --json` and the
+// viewer's render result carry the same statistics.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "host/engines/registry.h"
+#include "host/core/map_table.h"
+#include "host/engines/rtl/rtl_engine.h"
+#include "host/serve/server.h"
+#include "host/core/volume.h"
+#include "tests/host/cli_util.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::host {
+namespace {
+
+using json = nlohmann::json;
+
+class EngineRequests : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(vrc::test::Seed());
+    SaveVdt(vrc::test::RandomVolume(rng, 20, 12, 10, 8), root_.File("vol.vdt"));
+    SaveVmt(PresetMap("gray", 8), root_.File("gray.vmt"));
+    ServerOptions o;
+    o.root = root_.path();
+    o.port = 0;
+    o.quiet = true;
+    server_ = std::make_unique<Server>(o);
+    port_ = server_->Bind();
+    ASSERT_GT(port_, 0);
+    thread_ = std::thread([this] { server_->Listen(); });
+  }
+  void TearDown() override {
+    server_->Stop();
+    thread_.join();
+  }
+
+  std::pair<int, json> Post(const std::string& path, const json& body) const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(30, 0);
+    for (int i = 0; i < 200; ++i) {
+      auto r = c.Post(path.c_str(), body.dump(), "application/json");
+      if (r) return {r->status, json::parse(r->body, nullptr, false)};
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return {0, json()};
+  }
+
+  json RenderResultOf(const json& body) const {
+    auto [status, j] = Post("/api/render", body);
+    EXPECT_EQ(status, 202) << j.dump();
+    httplib::Client c("127.0.0.1", port_);
+    const std::string q = "/api/job?id=" + std::to_string(j.value("job", 0));
+    for (int i = 0; i < 3000; ++i) {
+      auto r = c.Get(q.c_str());
+      if (r && r->status == 200) {
+        const json s = json::parse(r->body);
+        if (s["state"] != "running") return s["result"];
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ADD_FAILURE() << "the render did not finish";
+    return json();
+  }
+
+  test::CliResult Vrc(const std::string& args) const {
+    return test::RunVrc(args, root_.path());
+  }
+  std::string Files() const {
+    return root_.File("vol.vdt") + " --map " + root_.File("gray.vmt");
+  }
+
+  test::TempDir root_;
+  std::unique_ptr<Server> server_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+TEST_F(EngineRequests, SameBadRequestSameErrorEverywhere) {
+  struct Case {
+    std::string cli;  // the options of vrc render / compare
+    json body;        // the viewer's fields
+    EngineRequest request;
+    bool compare;  // vrc compare has the options too
+  };
+  auto req = [](const std::string& engine, const std::string& quality, int bits,
+                const std::string& rounding = "trunc") {
+    EngineRequest r;
+    r.engine = engine;
+    r.quality = quality;
+    r.bits = bits;
+    r.rounding = rounding;
+    return r;
+  };
+  const std::vector<Case> cases = {
+      {"--bits 17", {{"bits", 17}}, req("software", "", 17), true},
+      {"--quality standard --bits 9",
+       {{"quality", "standard"}, {"bits", 9}},
+       req("software", "standard", 9),
+       false},
+      {"--quality custom",
+       {{"quality", "custom"}},
+       req("software", "custom", 0),
+       false},
+      {"--quality best",
+       {{"quality", "best"}},
+       req("software", "best", 0),
+       false},
+      {"--engine gpu", {{"engine", "gpu"}}, req("gpu", "", 0), false},
+      {"--rounding up",
+       {{"rounding", "up"}},
+       req("software", "", 0, "up"),
+       true},
+      {"--quality maximum --engine rtl",
+       {{"quality", "maximum"}, {"engine", "rtl"}},
+       req("rtl", "maximum", 0),
+       false},
+      {"--quality maximum --bits 12",
+       {{"quality", "maximum"}, {"bits", 12}},
+       req("software", "maximum", 12),
+       false},
+  };
+  for (const Case& c : cases) {
+    std::string cli_message, field, value, reason;
+    try {
+      ResolveEngine(c.request);
+      ADD_FAILURE() << c.cli << ": the registry accepted it";
+      continue;
+    } catch (const RequestError& e) {
+      cli_message = e.what();
+      field = e.field();
+      value = e.value();
+      reason = e.Reason("");
+    }
+    const test::CliResult r = Vrc("render " + Files() + " " + c.cli);
+    EXPECT_NE(r.code, 0) << c.cli;
+    EXPECT_EQ(r.err, "vrc: " + cli_message + "\n") << c.cli;
+    if (c.compare) {
+      const test::CliResult cr = Vrc("compare " + Files() + " " + c.cli);
+      EXPECT_NE(cr.code, 0) << c.cli;
+      EXPECT_EQ(cr.err, "vrc: " + cli_message + "\n") << c.cli;
+    }
+    json body = c.body;
+    body["volume"] = "vol.vdt";
+    body["map"] = {{"preset", "gray"}};
+    auto [status, j] = Post("/api/render", body);
+    EXPECT_EQ(status, 400) << body.dump();
+    EXPECT_EQ(j.value("error", ""),
+              "parameter '" + field + "' '" + value + "': " + reason)
+        << c.cli;
+    EXPECT_EQ(j.value("param", ""), field);
+  }
+}
+
+// What the registry's StatsJson gives, from the command and from the viewer.
+TEST_F(EngineRequests, RenderAndViewerReportTheSameStatistics) {
+  ASSERT_TRUE(RtlWidthAvailable(10)) << "no 10-bit RTL model in this build";
+  for (const std::string engine : {"software", "rtl"}) {
+    const test::CliResult r =
+        Vrc("render " + Files() + " --engine " + engine +
+            " --bits 10 --rounding nearest --dir -y --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json cli = json::parse(r.out);
+    const json view = RenderResultOf({{"volume", "vol.vdt"},
+                                      {"map", {{"path", "gray.vmt"}}},
+                                      {"engine", engine},
+                                      {"bits", 10},
+                                      {"rounding", "nearest"},
+                                      {"dir", "-y"}});
+    // Timings and (with several boards) the board clocks vary run to run.
+    for (const char* k :
+         {"engine", "quality", "bits", "rounding", "dir", "bbox", "width",
+          "height", "skip", "lossy", "samples_total", "samples_visited"}) {
+      EXPECT_EQ(cli[k], view[k]) << engine << " " << k;
+    }
+    EXPECT_EQ(cli["engine"], engine);
+    EXPECT_EQ(cli["bits"], 10);
+    EXPECT_EQ(cli["bbox"], "0:20,0:12,0:10");
+    std::vector<std::string> cli_only, view_only;
+    for (auto it = cli.begin(); it != cli.end(); ++it) {
+      if (!view.contains(it.key())) cli_only.push_back(it.key());
+    }
+    for (auto it = view.begin(); it != view.end(); ++it) {
+      if (!cli.contains(it.key())) view_only.push_back(it.key());
+    }
+    // What only one of them has is its own: the command's map and file
+    // names, the viewer's picture size and `vrc render` arguments.
+    EXPECT_EQ(cli_only, (std::vector<std::string>{"map", "window"})) << engine;
+    EXPECT_EQ(view_only,
+              (std::vector<std::string>{"cli", "fixed_point", "image_height",
+                                        "image_width", "volume"}))
+        << engine;
+    if (engine == "rtl") {
+      EXPECT_EQ(cli["bus_writes"], view["bus_writes"]);
+      EXPECT_EQ(cli["core"], "single");
+      EXPECT_GT(view["modeled_seconds"].get<double>(), 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vrc::host
