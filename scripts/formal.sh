@@ -10,9 +10,12 @@
 # P5, each sample is the contract's update, is three groups: P5A and P5B
 # prove vrc_opacity_acc and vrc_color_acc equal to tests/formal/
 # vrc_contract_ref.sv, the contract in another form in its own hierarchy
-# (tests/formal/vrc_blocks_formal.sv), and CONTRACT (P5c) the datapath's
-# wiring of them. --wrong-ref checks that P5A fails against a reference
-# whose weight drops its rounding bit.
+# (its products shift-and-add chains, not `*`; floor plus a remainder
+# rounding bit in 32 bits; a compare clamp), by BMC and induction at B = 8
+# and by exhaustive simulation above (tests/formal/vrc_blocks_formal.sv,
+# vrc_opacity_exhaustive_tb.sv, vrc_color_exhaustive_tb.sv); CONTRACT (P5c)
+# the datapath's wiring of them. --wrong-ref checks that P5A fails against a
+# reference whose weight drops its rounding bit.
 #
 # The ray-interleaved core (rtl/il/) is proved the same way, its properties
 # included into its modules under `ifdef VRC_FORMAL_IL (they name pipeline
@@ -35,6 +38,8 @@
 #        VRC_FORMAL_P5_MAX   widest B for P5A, P5B (default 12)
 #        VRC_FORMAL_P5A_IND_MAX  widest B for P5A's induction (default 8; above it
 #                            P5A is proved by exhaustive simulation under Icarus)
+#        VRC_FORMAL_P5B_IND_MAX  the same for P5B (default 8; z3 takes over 4 minutes
+#                            at B = 12 against the shift-and-add reference)
 #        VRC_FORMAL_TRUNC_MAX  widest B for TRUNC (default 8): its proof needs
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
@@ -81,9 +86,10 @@ else
 fi
 trunc_max="${VRC_FORMAL_TRUNC_MAX:-8}"
 # P5a, P5b (the blocks against the independent reference) up to this width;
-# P5a's induction only up to VRC_FORMAL_P5A_IND_MAX (exhaustion above it).
+# their induction only up to VRC_FORMAL_P5A_IND_MAX, _P5B_IND_MAX (exhaustion above).
 p5_max="${VRC_FORMAL_P5_MAX:-12}"
 p5a_ind_max="${VRC_FORMAL_P5A_IND_MAX:-8}"
+p5b_ind_max="${VRC_FORMAL_P5B_IND_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
 cores="${VRC_FORMAL_CORES:-single interleaved}"
 if [ "$quick" = 1 ]; then
@@ -120,8 +126,8 @@ describe() {
     NOWRAP)   echo "P3 no accumulator decreases (wraps) except on clear; clamp holds 2^B-1" ;;
     CLEAR)    echo "P4 clear and reset zero all four accumulators" ;;
     CONTRACT) echo "P5c the datapath wires its blocks as the contract says (expressions restated)" ;;
-    P5A)      echo "P5a vrc_opacity_acc == vrc_contract_ref.sv weight (floor + remainder bit, own hierarchy)" ;;
-    P5B)      echo "P5b vrc_color_acc == vrc_contract_ref.sv channel, every w <= ONE (compare-clamp, own hierarchy)" ;;
+    P5A)      echo "P5a vrc_opacity_acc == vrc_contract_ref.sv weight (shift-add product, floor + remainder bit, own hierarchy)" ;;
+    P5B)      echo "P5b vrc_color_acc == vrc_contract_ref.sv channel, every w <= ONE (shift-add product, compare-clamp, own hierarchy)" ;;
     FLAGS)    echo "P7 opaque_o == (A == ONE); sat_o == an enabled clamping sample" ;;
     TRUNC)    echo "P6 trunc only since clear: 128*C <= 255*A, never saturates" ;;
     NOSAT)    echo "P8 C <= 2A; at B >= 15 C < 2A, no saturation (opt-in: slow)" ;;
@@ -195,24 +201,31 @@ for w in $widths; do
     case "$group" in P5A|P5B) [ "$w" -gt "$p5_max" ] && continue ;; esac
     depth="$bmc"
     [ "$group" = TRUNC ] && depth=$((ind + 1))
-    if [ "$group" = P5A ] && [ "$w" -gt "$p5a_ind_max" ]; then
-      # z3 does not finish P5a's induction above B = 8 in useful time (the
-      # opacity block's multiplier behind its subtractor). The block's next
-      # state is a function of A <= ONE, a <= 128 and the rounding alone, so
-      # P5a is proved here by exhaustion instead: every one of those inputs,
-      # under Icarus (tests/formal/vrc_opacity_exhaustive_tb.sv).
+    exh=""
+    [ "$group" = P5A ] && [ "$w" -gt "$p5a_ind_max" ] && exh=opacity
+    [ "$group" = P5B ] && [ "$w" -gt "$p5b_ind_max" ] && exh=color
+    if [ -n "$exh" ]; then
+      # z3 does not finish these above B = 8 in useful time: the reference's
+      # product is a shift-and-add chain (tests/formal/vrc_contract_ref.sv),
+      # so the solver has to prove it equal to the RTL's `*`. The blocks'
+      # next state is a function of their inputs and state alone, so P5a and
+      # P5b are proved here by exhaustion instead, under Icarus: every A <= ONE,
+      # a <= 128 and rounding (tests/formal/vrc_opacity_exhaustive_tb.sv);
+      # every increment, then every C and increment through the clamp
+      # (tests/formal/vrc_color_exhaustive_tb.sv).
       start=$(date +%s)
       st=FAIL
-      if iverilog -g2012 $ref_define -P vrc_opacity_exhaustive_tb.AccWidth="$w" \
-           -s vrc_opacity_exhaustive_tb -o "$out/P5AX_b$w.vvp" "$rtl/vrc_opacity_acc.sv" \
-           "$root/tests/formal/vrc_contract_ref.sv" "$root/tests/formal/vrc_opacity_exhaustive_tb.sv" \
-           > "$out/P5AX_b$w.compile.log" 2>&1 &&
-         vvp -n "$out/P5AX_b$w.vvp" > "$out/P5AX_b$w.log" 2>&1 &&
-         grep -q 'cases agree' "$out/P5AX_b$w.log" && ! grep -q MISMATCH "$out/P5AX_b$w.log"; then
+      tb="vrc_${exh}_exhaustive_tb"
+      x="${group}X_b$w"
+      if iverilog -g2012 $ref_define -P "$tb.AccWidth=$w" -s "$tb" -o "$out/$x.vvp" \
+           "$rtl/vrc_${exh}_acc.sv" "$root/tests/formal/vrc_contract_ref.sv" \
+           "$root/tests/formal/$tb.sv" > "$out/$x.compile.log" 2>&1 &&
+         nice -n 10 vvp -n "$out/$x.vvp" > "$out/$x.log" 2>&1 &&
+         grep -q 'cases agree' "$out/$x.log" && ! grep -q MISMATCH "$out/$x.log"; then
         st=PASS
       fi
-      line="$(printf 'B=%-2s %-8s exhaustive    %-7s %4ss  (%s)' "$w" P5A "$st" \
-        "$(( $(date +%s) - start ))" "$(grep -m1 -o '[0-9]* cases agree' "$out/P5AX_b$w.log" 2>/dev/null || echo 'see log')")"
+      line="$(printf 'B=%-2s %-8s exhaustive    %-7s %4ss  (%s)' "$w" "$group" "$st" \
+        "$(( $(date +%s) - start ))" "$(grep -m1 -o '[0-9]* cases agree' "$out/$x.log" 2>/dev/null || echo 'see log')")"
       [ "$st" = PASS ] || failures=$((failures + 1))
       echo "  $line   $(describe "$group")"
       summary+=("$line")

@@ -3,7 +3,13 @@
 // tests/formal/vrc_blocks_formal.sv):
 //
 //   - the products are the contract's B x 8 products without any rounding
-//     constant (the RTL adds 64 into its product);
+//     constant (the RTL adds 64 into its product), and not written as a
+//     product at all: each is the sum of the shifted partial products x << i
+//     that the 8-bit operand's set bits select, in 32 bits (vrc_ref_mul8), where
+//     the RTL writes one `*`. The solver sees an adder chain on one side and
+//     a multiplication on the other, so it has to prove the two equal (the
+//     same `*` on both sides would be merged, by opt_merge or by z3's own
+//     rewriting, and prove nothing);
 //   - the weight and each increment are floor(p / 128) plus a rounding bit
 //     taken from the remainder, p mod 128 >= 64 under nearest, the sum in
 //     32 bits (the RTL shifts (p + 64) and keeps B bits);
@@ -18,6 +24,26 @@
 // rounding bit of the weight (a deliberately wrong contract); P5a must then
 // fail, which `scripts/formal.sh --wrong-ref` (CTest verif_formal_wrong_ref)
 // checks.
+
+// x * y as the sum of x << i over the set bits i of y, in 32 bits: the
+// schoolbook multiplication, bit by bit (no `*`).
+(* keep_hierarchy *)
+module vrc_ref_mul8 #(
+  parameter int XWidth = 12
+) (
+  input  logic [XWidth-1:0] x_i,
+  input  logic [7:0]        y_i,
+  output logic [31:0]       p_o
+);
+  // Shift and add, one set bit of y at a time (an adder chain, eight long).
+  always_comb begin
+    p_o = 32'd0;
+    for (int i = 0; i < 8; i++) begin
+      if (y_i[i]) p_o = p_o + (32'(x_i) << i);
+    end
+  end
+endmodule : vrc_ref_mul8
+
 (* keep_hierarchy *)
 module vrc_ref_weight #(
   parameter int AccWidth = 12
@@ -32,14 +58,19 @@ module vrc_ref_weight #(
   localparam logic [B-1:0] One = {1'b1, {(B - 1){1'b0}}};
 
   logic [B-1:0]  t;
-  logic [B+7:0]  p;
-  logic [31:0]   q, w_wide, a_next;
+  logic [31:0]   p, q, w_wide, a_next;
   logic [6:0]    rem;
   logic          round_bit;
   assign t   = One - a_i;                        // t = ONE - A, in 0 .. ONE
-  assign p   = (B + 8)'(t) * (B + 8)'(alpha_i);  // t * a, no rounding constant
-  assign q   = 32'(p >> 7);                       // floor(t * a / 128)
-  assign rem = 7'(32'(p) - (q << 7));              // its remainder, p - 128 q
+  vrc_ref_mul8 #(                                // p = t * a, no rounding constant
+    .XWidth(B)
+  ) u_mul (
+    .x_i(t),
+    .y_i(alpha_i),
+    .p_o(p)
+  );
+  assign q   = p >> 7;                           // floor(t * a / 128)
+  assign rem = 7'(p - (q << 7));                 // its remainder, p - 128 q
 `ifdef VRC_REF_WRONG
   assign round_bit = 1'b0;                       // deliberately wrong: bit dropped
 `else
@@ -67,12 +98,17 @@ module vrc_ref_channel #(
   localparam int B = AccWidth;
   localparam logic [31:0] Max = (32'd1 << B) - 32'd1;
 
-  logic [B+7:0] p;
-  logic [31:0]  q, sum;
+  logic [31:0]  p, q, sum;
   logic [6:0]   rem;
-  assign p   = (B + 8)'(w_i) * (B + 8)'(x_i);    // w * X, no rounding constant
-  assign q   = 32'(p >> 7);                       // floor(w * X / 128)
-  assign rem = 7'(32'(p) - (q << 7));              // its remainder
+  vrc_ref_mul8 #(                                // p = w * X, no rounding constant
+    .XWidth(B)
+  ) u_mul (
+    .x_i(w_i),
+    .y_i(x_i),
+    .p_o(p)
+  );
+  assign q   = p >> 7;                           // floor(w * X / 128)
+  assign rem = 7'(p - (q << 7));                 // its remainder
   assign sum = 32'(c_i) + q + 32'(round_i && rem >= 7'd64);
   assign c_o = (sum > Max) ? B'(Max) : B'(sum);  // compare, not a carry bit
 endmodule : vrc_ref_channel
