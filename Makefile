@@ -12,7 +12,8 @@
 #                   nothing names Verilator's generated internals
 #   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
-#   make coverage   Verilator line/toggle coverage of rtl/ -> $(BUILD)/coverage
+#   make coverage   Verilator line, branch, toggle coverage of every rtl/ module, per
+#                   file (not in `make test`: some 15 minutes) -> $(BUILD)/coverage
 #   make mutate     single mutations of rtl/ and host/datapath.*, each against the
 #                   fast tests that should kill it -> $(BUILD)/mutate/report.json
 #   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
@@ -51,14 +52,15 @@ build: configure
 
 # Data tests need the real volumes; without VRC_DATA_DIR they are left out
 # (and said so), since the project's own tests must pass without them.
+# Label `slow` (verif_coverage: `make coverage`) is never part of it.
 test: build
 	@if [ -n "$$VRC_DATA_DIR" ]; then \
 	  [ -d "$$VRC_DATA_DIR" ] || { echo "VRC_DATA_DIR=$$VRC_DATA_DIR: no such folder"; exit 1; }; \
-	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS); \
+	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow; \
 	else \
 	  echo "VRC_DATA_DIR is unset: the tests on real volumes (label 'data') are left out;"; \
 	  echo "set it to the folder of the walnut, nucleon and hydrogen_atom volumes to run them."; \
-	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE data; \
+	  cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'data|slow'; \
 	fi
 
 test-data: build

@@ -10,12 +10,20 @@ add_test(NAME verif_cross_sim
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cross_sim.sh --quick
                  $<TARGET_FILE:gen_vectors> ${CMAKE_CURRENT_BINARY_DIR}/out)
 set_tests_properties(verif_cross_sim PROPERTIES LABELS verif TIMEOUT 600)
-# Line/toggle coverage of rtl/ with its functional cover points (fails below
-# 95 % line coverage or on a cover point never hit), for each core (the
-# interleaved one into coverage/il/); `make coverage` is the same script.
+# Line, branch and toggle coverage of every module under rtl/, per file,
+# through the four harnesses of scripts/coverage.sh (fails below 95 % line
+# or branch, 90 % toggle in any file, or on a cover point never hit); `make
+# coverage` is the same script. Slow (eleven Verilated models, some 15
+# minutes), so labelled `slow`, which `make test` leaves out; what it runs
+# instead is verif_coverage_threshold, the summariser against synthetic
+# coverage files above and below the bars (it must fail below them).
 add_test(NAME verif_coverage
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/coverage.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(verif_coverage PROPERTIES LABELS verif TIMEOUT 900)
+set_tests_properties(verif_coverage PROPERTIES LABELS "verif;slow" TIMEOUT 3600)
+add_test(NAME verif_coverage_threshold
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_report_test.py
+                 ${PROJECT_SOURCE_DIR}/scripts/coverage_report.py)
+set_tests_properties(verif_coverage_threshold PROPERTIES LABELS verif TIMEOUT 120)
 # Mutation testing (issue 19): `make mutate` applies every mutant of
 # scripts/mutate.py; CTest runs one end to end (a scratch copy of the tree,
 # the mutation, the anchor testbench that kills it, the report), so the

@@ -16,14 +16,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "verilated.h"
 #include "Vcov.h"
+#include "coverage_bench.h"
+#include "verilated.h"
 
 namespace {
 
@@ -39,83 +39,7 @@ constexpr uint32_t kSamples = 0x20, kWindow = 0x80000;
 constexpr uint32_t kSlot = 0x24, kPageVoxel = 0x100, kPageAcc = 0x200, kPageClear = 0x300;
 constexpr int kIlSlots = 16;
 
-class Bench {
- public:
-  Bench() : ctx_(std::make_unique<VerilatedContext>()) {
-    top_ = std::make_unique<Model>(ctx_.get(), "vrc");
-    bank_a_.assign(1u << 17, 0);
-    bank_b_.assign(1u << 17, 0);
-    top_->bus_we_i = top_->bus_re_i = 0;
-    top_->rst_ni = 0;
-    Cycle();
-    Cycle();
-    top_->rst_ni = 1;
-    Cycle();
-  }
-  ~Bench() { top_->final(); }
-
-  VerilatedContext& ctx() { return *ctx_; }
-
-  void Write(uint32_t addr, uint32_t data) {
-    top_->bus_addr_i = addr;
-    top_->bus_wdata_i = data;
-    top_->bus_we_i = 1;
-    for (int n = 0; !Cycle(); ++n) {
-      if (n > 1000) throw std::runtime_error("write never ready");
-    }
-    top_->bus_we_i = 0;
-  }
-  uint32_t Read(uint32_t addr) {
-    top_->bus_addr_i = addr;
-    top_->bus_re_i = 1;
-    uint32_t data = 0;
-    for (int n = 0; !Cycle(&data); ++n) {
-      if (n > 1000) throw std::runtime_error("read never ready");
-    }
-    top_->bus_re_i = 0;
-    return data;
-  }
-  // A clock with the bus idle.
-  void Idle() { Cycle(); }
-  void Reset() {
-    top_->rst_ni = 0;
-    Cycle();
-    top_->rst_ni = 1;
-    Cycle();
-  }
-
- private:
-  // Falling edge (ready and read data sampled), rising edge, then the SRAM
-  // answers the pins the edge left, as sim/board_impl.h does.
-  bool Cycle(uint32_t* rdata = nullptr) {
-    top_->clk_i = 0;
-    top_->eval();
-    const bool ready = top_->bus_ready_o;
-    if (rdata) *rdata = top_->bus_rdata_o;
-    top_->clk_i = 1;
-    top_->eval();
-    ctx_->timeInc(1);
-    if (!top_->sram_a_ce_no) {
-      if (!top_->sram_a_we_no) {
-        bank_a_[top_->sram_a_addr_o] = top_->sram_a_dq_o;
-      } else if (!top_->sram_a_oe_no) {
-        top_->sram_a_dq_i = bank_a_[top_->sram_a_addr_o];
-      }
-    }
-    if (!top_->sram_b_ce_no) {
-      if (!top_->sram_b_we_no) {
-        bank_b_[top_->sram_b_addr_o] = top_->sram_b_dq_o;
-      } else if (!top_->sram_b_oe_no) {
-        top_->sram_b_dq_i = bank_b_[top_->sram_b_addr_o];
-      }
-    }
-    return ready;
-  }
-
-  std::unique_ptr<VerilatedContext> ctx_;
-  std::unique_ptr<Model> top_;
-  std::vector<uint16_t> bank_a_, bank_b_;
-};
+using Bench = CoverageBench<Model>;
 
 struct Points {
   uint64_t samples = 0, trunc = 0, nearest = 0;
@@ -267,20 +191,24 @@ int Run(const char* vectors, const char* dat, const char* json) {
   bench.ctx().coveragep()->write(dat);
   std::FILE* out = std::fopen(json, "w");
   if (!out) throw std::runtime_error(std::string(json) + ": cannot write");
+  // The cover points that must each be hit (scripts/coverage_report.py
+  // fails on a zero summed over the widths), then what is only reported.
   std::fprintf(out,
-               "{\"bits\": %d, \"samples\": %llu, \"trunc_samples\": %llu, "
-               "\"nearest_samples\": %llu, \"alpha0\": %llu, \"alpha1\": %llu, "
-               "\"alpha127\": %llu, \"alpha128\": %llu, \"saturated_reads\": %llu, "
+               "{\"harness\": \"%s\", \"bits\": %d, \"cover\": {"
+               "\"rounding_trunc\": %llu, \"rounding_nearest\": %llu, "
+               "\"opacity_0\": %llu, \"opacity_1\": %llu, \"opacity_127\": %llu, "
+               "\"opacity_128\": %llu, \"saturation_reached\": %llu, "
+               "\"early_opacity_one\": %llu}, \"samples\": %llu, "
                "\"saturated_rays\": %llu, \"opaque_reads\": %llu, "
-               "\"after_opaque_samples\": %llu, \"window_reads\": %llu, "
-               "\"counter_reads\": %llu}\n",
-               VRC_COV_BITS, (unsigned long long)p.samples,
+               "\"window_reads\": %llu, \"counter_reads\": %llu}\n",
+               VRC_COV_IL ? "interleaved" : "single", VRC_COV_BITS,
                (unsigned long long)p.trunc, (unsigned long long)p.nearest,
                (unsigned long long)p.alpha0, (unsigned long long)p.alpha1,
                (unsigned long long)p.alpha127, (unsigned long long)p.alpha128,
-               (unsigned long long)p.saturated, (unsigned long long)p.sat_rays,
-               (unsigned long long)p.opaque, (unsigned long long)p.early_opaque,
-               (unsigned long long)p.window_reads, (unsigned long long)p.counter_reads);
+               (unsigned long long)p.saturated, (unsigned long long)p.early_opaque,
+               (unsigned long long)p.samples, (unsigned long long)p.sat_rays,
+               (unsigned long long)p.opaque, (unsigned long long)p.window_reads,
+               (unsigned long long)p.counter_reads);
   std::fclose(out);
   std::printf("coverage B=%d: %llu samples checked, sat seen on %llu read-backs, "
               "opaque on %llu\n",
