@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,7 @@ int Run(const char* vectors, const char* dat, const char* json) {
   int bits = 0;
   bool nearest = false, seen_opaque = false, seen_sat = false;
   uint32_t slot_reg = 0;  // the interleaved core's SLOT register
+  std::set<uint32_t> table;  // the voxel values the vectors give an entry
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -73,6 +75,7 @@ int Run(const char* vectors, const char* dat, const char* json) {
       ls >> std::hex >> index >> entry;
       if (op == 't') {
         bench.Write(kWindow + 4 * index, entry);
+        table.insert(index);
       } else {
         ++p.window_reads;
         if (bench.Read(kWindow + 4 * index) != entry) {
@@ -140,6 +143,18 @@ int Run(const char* vectors, const char* dat, const char* json) {
     } else if (op == 'e') {
       break;
     }
+  }
+  // 2^17 + 3 samples of a transparent entry (a = 0) after one clear: the
+  // sample counter's bits up to 17 (the rays above end at a clear or two
+  // thousand samples); the accumulators stay zero.
+  uint32_t transparent = 1;
+  while (table.count(transparent)) ++transparent;
+  bench.Write(kWindow + 4 * transparent, 0x00ffffffu);
+  bench.Write(kClear, 0);
+  constexpr uint32_t kLongRun = (1u << 17) + 3;
+  for (uint32_t i = 0; i < kLongRun; ++i) bench.Write(kVoxel, transparent);
+  if (bench.Read(kSamples) != kLongRun || bench.Read(kAccRG) != 0 || bench.Read(kAccBA) != 0) {
+    throw std::runtime_error("the long transparent run: counter or accumulators differ");
   }
   // Every register index and the space between registers and window, then
   // a reset with a sample in flight.
