@@ -157,8 +157,10 @@ def print_table(report, per_file, total, waiver_file):
         print("cover points, %s (B = %s): %s" % (name, ",".join(str(b) for b in sorted(h["widths"])),
               ", ".join("%s %d" % kv for kv in sorted(h["cover"].items()))))
     if waived:
-        print("waived: %d uncovered points, each with its reason in coverage.json (%s)" %
-              (len(waived), waiver_file))
+        print("waived: %d uncovered points, each with its reason in coverage.json (%s); "
+              "before waivers: %s" % (len(waived), waiver_file, ", ".join(
+                  "%s %.2f %%" % (k, report["overall"][k]["percent_before_waivers"])
+                  for k in KINDS)))
     for w in report["unused_waivers"]:
         print("note: waiver %s matched no uncovered point" % w)
     if missed:
@@ -177,7 +179,7 @@ def summarise(args):
                      for d, _, names in os.walk(rtl) for n in names
                      if n.endswith(".sv") and declares_module(os.path.join(d, n)))
     per_file = {s: {k: [0, 0] for k in KINDS} for s in sources}
-    missed, waived, pf_waived = [], [], {}
+    missed, waived, pf_waived, waived_kind = [], [], {}, {}
     for (kind, file, line, _, obj), count in sorted(points.items()):
         pf = per_file.setdefault(file, {k: [0, 0] for k in KINDS})
         if count == 0:
@@ -185,6 +187,7 @@ def summarise(args):
             if w:
                 w["used"] += 1
                 pf_waived[file] = pf_waived.get(file, 0) + 1
+                waived_kind[kind] = waived_kind.get(kind, 0) + 1
                 waived.append({"point": "%s:%d %s %s" % (file, line, kind, obj),
                                "reason": w["reason"]})
                 continue
@@ -214,7 +217,9 @@ def summarise(args):
         "scope": sources,
         "thresholds": {"per_file": True, "line_and_branch_min": args.line_min,
                        "toggle_min": args.toggle_min},
-        "overall": {k: {"percent": round(pct(c, t), 2), "points": [c, t]}
+        "overall": {k: {"percent": round(pct(c, t), 2), "points": [c, t],
+                        "waived": waived_kind.get(k, 0),
+                        "percent_before_waivers": round(pct(c, t + waived_kind.get(k, 0)), 2)}
                     for k, (t, c) in total.items()},
         "per_file": {f: dict({k: {"percent": round(pct(c, t), 2), "points": [c, t]}
                               for k, (t, c) in d.items() if t}, waived=pf_waived.get(f, 0))
