@@ -11,6 +11,8 @@
 #  2. Yosys 0.23: generic `synth` and `synth_ice40` of every core's top at
 #     the same widths. Fails on any Yosys warning, on any latch that
 #     proc_dlatch infers, and on any latch cell left after `proc`.
+#     The render flavour's simulation-only tops (sim/tick/) get the same
+#     Verilator check, without Yosys.
 #  3. scripts/check_public_api.sh: no file names Verilator's generated
 #     internals (vrc uses its documented API only).
 #
@@ -140,6 +142,25 @@ for entry in "${cores[@]}"; do
         failures=$((failures + 1))
       fi
     done
+  done
+done
+
+# The render flavour's simulation-only tops (sim/tick/): never synthesised,
+# so Verilator only, at the same widths, on each core they wrap.
+for tick in "core|vrc_top_tick|$rtl/vrc_files.f" "il|vrc_top_il_tick|$rtl/il/vrc_il_files.f"; do
+  IFS='|' read -r name top list <<< "$tick"
+  [ -f "$list" ] || continue
+  mapfile -t files < <({ list_sources "$rtl/vrc_files.f"; list_sources "$list"; } | awk '!seen[$0]++')
+  for w in $widths; do
+    log="$out/verilator_${top}_b${w}.log"
+    if verilator --lint-only -Wall -GAccWidth="$w" --top-module "$top" -I"$root/sim/tick" \
+         "$rtl"/*.vlt "${files[@]}" "$root/sim/tick/$top.sv" > "$log" 2>&1 && [ ! -s "$log" ]; then
+      note "$name" "$top" "verilator -Wall B=$w (sim only)" ok
+    else
+      note "$name" "$top" "verilator -Wall B=$w (sim only)" "FAIL ($log)"
+      sed 's/^/    /' "$log" | head -n 20 >&2
+      failures=$((failures + 1))
+    fi
   done
 done
 

@@ -16,7 +16,10 @@ set(VRC_RTL_SOURCES ${VRC_RTL_SOURCES} PARENT_SCOPE)
 set(VRC_VERILATOR_BASE_ARGS -Wall -O3 --x-assign fast --x-initial fast)
 set(VRC_VERILATOR_ARGS ${VRC_VERILATOR_BASE_ARGS} --assert +define+VRC_ASSERT)
 set(VRC_VERILATOR_CHECKED_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT)
-set(VRC_VERILATOR_RENDER_ARGS ${VRC_VERILATOR_BASE_ARGS} --no-assert)
+# The render flavour's top is a simulation-only wrapper of the core
+# (sim/tick/): one eval() a clock instead of two.
+set(VRC_VERILATOR_RENDER_ARGS ${VRC_VERILATOR_BASE_ARGS} --no-assert
+    -I${CMAKE_CURRENT_SOURCE_DIR}/tick)
 set(VRC_VERILATOR_ARGS ${VRC_VERILATOR_ARGS} PARENT_SCOPE)
 set(VRC_VERILATOR_BASE_ARGS ${VRC_VERILATOR_BASE_ARGS} PARENT_SCOPE)
 set(VRC_VERILATOR_CHECKED_ARGS ${VRC_VERILATOR_CHECKED_ARGS} PARENT_SCOPE)
@@ -33,8 +36,8 @@ foreach(w ${VRC_RTL_WIDTHS})
     TRACE_FST
     VERILATOR_ARGS ${VRC_VERILATOR_CHECKED_ARGS} -GAccWidth=${w})
   verilate(vrc_sim_models
-    SOURCES ${VRC_RTL_SOURCES}
-    TOP_MODULE vrc_top
+    SOURCES ${VRC_RTL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/tick/vrc_top_tick.sv
+    TOP_MODULE vrc_top_tick
     PREFIX Vvrc_top_b${w}
     VERILATOR_ARGS ${VRC_VERILATOR_RENDER_ARGS} -GAccWidth=${w})
 endforeach()

@@ -19,8 +19,8 @@ foreach(w ${VRC_RTL_WIDTHS})
     TRACE_FST
     VERILATOR_ARGS ${VRC_VERILATOR_CHECKED_ARGS} -GAccWidth=${w})
   verilate(vrc_sim_models
-    SOURCES ${VRC_RTL_IL_SOURCES}
-    TOP_MODULE vrc_top_il
+    SOURCES ${VRC_RTL_IL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/tick/vrc_top_il_tick.sv
+    TOP_MODULE vrc_top_il_tick
     PREFIX Vvrc_top_il_b${w}
     VERILATOR_ARGS ${VRC_VERILATOR_RENDER_ARGS} -GAccWidth=${w})
   set(VRC_W ${w})

@@ -60,6 +60,15 @@ inline void CheckFaultBit(const Fault& f, int bits) {
   }
 }
 
+// Whether the model is a one-eval-a-clock render top (sim/tick/): a tick_i
+// whose every change is one clock, and the bus's ready and read data as
+// they were just before that clock's edge.
+template <class Model, class = void>
+struct HasTickPort : std::false_type {};
+template <class Model>
+struct HasTickPort<Model, std::void_t<decltype(std::declval<Model&>().tick_i)>>
+    : std::true_type {};
+
 // kAccFaults: Board::InjectFault drives vrc_top's accumulator fault port
 // (the single core's checked flavour). Without it InjectFault refuses, and
 // a board that models faults its own way (sim/board_il_impl.h) wraps this.
@@ -82,7 +91,11 @@ class BoardImpl final : public Board {
     top_->sram_a_dq_i = 0;
     top_->sram_b_dq_i = 0;
     if constexpr (kAccFaults) SetFaultPort(0, 0, 0);
-    top_->clk_i = 0;
+    if constexpr (kTick) {
+      top_->tick_i = 0;
+    } else {
+      top_->clk_i = 0;
+    }
     top_->rst_ni = 1;
     top_->eval();  // the model's initialisation
     Reset();
@@ -304,8 +317,29 @@ class BoardImpl final : public Board {
   // clock high and eval(). Ready and read data are sampled after the
   // falling edge, when the bus inputs have settled; then the rising edge
   // and the SRAM. Returns ready as it was before the edge.
+  //
+  // A tick top (the render flavour, sim/tick/) takes the clock in one
+  // eval(): tick_i changes, the core's clock rises and falls again, and the
+  // top shows ready and read data as they were before the edge. Neither
+  // traces nor faults (the checked flavour's) exist there.
   template <bool kTrace>
   bool CycleT(uint32_t* rdata) {
+    if constexpr (kTick) {
+      tick_ = !tick_;
+      top_->tick_i = tick_;
+      top_->eval();
+      const bool ready = top_->bus_ready_o;
+      if (rdata) *rdata = top_->bus_rdata_o;
+      ServiceSram();
+      ++cycles_;
+      return ready;
+    } else {
+      return CycleTwoEvals<kTrace>(rdata);
+    }
+  }
+
+  template <bool kTrace>
+  bool CycleTwoEvals(uint32_t* rdata) {
     top_->clk_i = 0;
     top_->eval();
     if (kTrace && gate_) tfp_->dump(Time(1));
@@ -334,8 +368,13 @@ class BoardImpl final : public Board {
                              " never became ready");
   }
 
+  static constexpr bool kTick = HasTickPort<Model>::value;
+  static_assert(!(kTick && (kAccFaults || HasFstTrace<Model>::value)),
+                "a tick top has neither fault port nor tracing");
+
   const int bits_;
   const ModelFlavour flavour_;
+  bool tick_ = false;
   std::unique_ptr<VerilatedContext> ctx_;
   std::unique_ptr<Model> top_;
   std::unique_ptr<VerilatedFstC> tfp_;

@@ -160,11 +160,13 @@ TEST(Board, RandomRaysMatchModelAtSeveralWidthsInOneBinary) {
   }
 }
 
-// The render model flavour (--no-assert, no fault port, no tracing) against
-// the checked one, each stepped by eval() twice a clock, on the same random
-// traffic at every width and on both cores: random tables (as a burst),
-// rays split by register reads, single voxel writes, window writes and
-// read-backs, resets. Everything readable must agree, clock for clock.
+// The render model flavour (--no-assert, no fault port, no tracing, and a
+// top that takes a clock in one eval(), sim/tick/) against the checked one,
+// stepped by plain eval() twice a clock, on the same random traffic at
+// every width and on both cores: random tables (as a burst), rays split by
+// register reads, single voxel writes, window writes and read-backs,
+// resets, and on the interleaved core rays written round robin to its
+// slots. Everything readable must agree, clock for clock.
 TEST(Board, RenderFlavourMatchesCheckedOnRandomTraffic) {
   std::mt19937 rng(Seed());
   using Factory = std::unique_ptr<sim::Board> (*)(int, sim::ModelFlavour);
@@ -217,12 +219,24 @@ TEST(Board, RenderFlavourMatchesCheckedOnRandomTraffic) {
           b->WriteBlock(at, burst, 3);
           for (uint32_t w = 0; w < 3; ++w) seen[k].push_back(b->Read(at + 4 * w));
           seen[k].push_back(b->Read(kWindow + 4 * peek));
+          if (make == &sim::MakeBoardIl) {
+            // Four slots' rays, one write a clock round robin.
+            for (int s = 0; s < 4; ++s) b->Write(sim::il_regs::ClearOf(s), 1);
+            for (size_t i = 0; i < vox.size(); ++i) {
+              b->Write(sim::il_regs::VoxelOf(static_cast<int>(i % 4)), vox[i]);
+            }
+            for (int s = 0; s < 4; ++s) {
+              seen[k].push_back(b->Read(sim::il_regs::AccRgOf(s)));
+              seen[k].push_back(b->Read(sim::il_regs::AccBaOf(s)));
+            }
+          }
           ++k;
         }
         table[patch] = entry;
         ASSERT_EQ(seen[0], seen[1]) << core << " B " << bits << " ray " << ray;
-        ASSERT_EQ(seen[0][seen[0].size() - 5], entry);
-        ASSERT_EQ(seen[0][seen[0].size() - 2], entry);  // the burst's last word
+        const size_t tail = make == &sim::MakeBoardIl ? 8 : 0;  // the slots' words
+        ASSERT_EQ(seen[0][seen[0].size() - tail - 5], entry);
+        ASSERT_EQ(seen[0][seen[0].size() - tail - 2], entry);  // the burst's last word
         ASSERT_EQ(fast->cycles(), slow->cycles()) << core << " B " << bits << " ray " << ray;
         ASSERT_EQ(fast->samples(), slow->samples()) << core << " B " << bits << " ray " << ray;
       }
