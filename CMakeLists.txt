@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(vrc LANGUAGES C CXX)
+project(vrc VERSION 0.5.0 LANGUAGES C CXX)
 
 # Debian's libsystemc is built as C++17; the whole project stays on it.
 set(CMAKE_CXX_STANDARD 17)

@@ -25,6 +25,10 @@ vrc_test(host_tests
           host/engines/software/software_renderer_test.cc
   LIBS vrc_analysis)
 vrc_test(cli_render_tests SOURCES host/cli/cli_render_test.cc LIBS vrc_analysis)
+# `vrc --version`, help, suggestions, exit codes.
+vrc_test(cli_usage_tests SOURCES host/cli/cli_usage_test.cc ${PROJECT_SOURCE_DIR}/host/cli/suggest.cc)
+target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}"
+                           VRC_TEST_VERILATOR="${verilator_VERSION}")
 vrc_test(map_tests
   SOURCES host/core/map_table_test.cc host/analysis/histogram_test.cc host/analysis/plot_test.cc
   LIBS vrc_analysis PkgConfig::OIIO)

@@ -2,6 +2,7 @@
 # Built as build/host/vrc, beside the OpenImageIO module.
 add_executable(vrc
   main.cc
+  suggest.cc
   cmd_generate.cc
   cmd_import.cc
   cmd_info.cc
@@ -18,6 +19,10 @@ add_executable(vrc
   option_guard.cc
 )
 set_target_properties(vrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host)
+# What `vrc --version` prints: the project's version and the tools it was
+# built with.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/vrc_version.h @ONLY)
+target_include_directories(vrc PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(vrc PRIVATE vrc_serve vrc_analysis vrc_engines vrc_io vrc_core
                       CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)

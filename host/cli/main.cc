@@ -5,16 +5,98 @@
 
 #include <CLI/CLI.hpp>
 
-#include "host/core/atomic_file.h"
+#include <vector>
+
 #include "host/cli/commands.h"
+#include "host/cli/suggest.h"
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
+#include "vrc_version.h"
 
 namespace {
+
+using vrc::cli::Closest;
 
 // CLI11's own parse errors as one line on stderr.
 std::string OneLineFailure(const CLI::App* app, const CLI::Error& e) {
   std::string name = app ? app->get_name() : "vrc";
   return name + ": " + e.what() + "\n";
+}
+
+// The exit codes, the same for every command.
+constexpr int kExitUsage = 2;
+constexpr const char* kExitCodes =
+    "Exit codes: 0 done; 1 the result differs (compare, regressions) or the command failed "
+    "(a bad file, a value it refused); 2 bad usage (an unknown command or option, a malformed "
+    "or out-of-range option value).";
+
+std::string VersionText() {
+  return std::string("vrc ") + VRC_VERSION + "\nbuilt with Verilator " + VRC_VERILATOR_VERSION +
+         ", SystemC " + VRC_SYSTEMC_VERSION;
+}
+
+std::vector<std::string> CommandNames(CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
+  return names;
+}
+
+// The first word when it is not a command: `help [COMMAND]`, `version`, or
+// a misspelling, which is named with the closest command. Returns -1 to go
+// on parsing, else the exit code.
+int FirstWord(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return -1;
+  const std::string word = argv[1];
+  const std::vector<std::string> names = CommandNames(app);
+  for (const std::string& n : names) {
+    if (n == word) return -1;
+  }
+  if (word == "help") {
+    if (argc > 2) {
+      for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        if (sub->get_name() == argv[2]) {
+          std::fputs(sub->help().c_str(), stdout);
+          return 0;
+        }
+      }
+      std::fprintf(stderr, "vrc help: unknown command '%s'\n", argv[2]);
+      return kExitUsage;
+    }
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  }
+  if (word == "version") {
+    std::printf("%s\n", VersionText().c_str());
+    return 0;
+  }
+  const std::string best = Closest(word, names);
+  std::fprintf(stderr, "vrc: unknown command '%s'%s (vrc --help lists the commands)\n",
+               word.c_str(), best.empty() ? "" : ("; did you mean '" + best + "'?").c_str());
+  return kExitUsage;
+}
+
+// An option the command does not have: named, with the closest it does.
+int UnknownOption(CLI::App& app, const CLI::ExtrasError& e) {
+  CLI::App* cmd = &app;
+  for (CLI::App* sub : app.get_subcommands()) cmd = sub;
+  std::string extra;
+  for (const std::string& r : cmd->remaining()) {
+    if (!r.empty() && r[0] == '-') {
+      extra = r.substr(0, r.find('='));
+      break;
+    }
+  }
+  std::vector<std::string> names;
+  for (const CLI::Option* o : cmd->get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+  }
+  const std::string best = extra.empty() ? "" : Closest(extra, names);
+  std::string name = cmd == &app ? "vrc" : "vrc " + cmd->get_name();
+  std::fprintf(stderr, "%s: %s%s\n", name.c_str(), e.what(),
+               best.empty() ? "" : ("; did you mean " + best + "?").c_str());
+  return kExitUsage;
 }
 
 }  // namespace
@@ -24,6 +106,8 @@ int main(int argc, char** argv) {
   app.name("vrc");
   app.require_subcommand(1);
   app.failure_message(OneLineFailure);
+  app.footer(kExitCodes);
+  app.set_version_flag("--version", VersionText(), "the version and the tools it was built with");
   vrc::cli::RegisterGenerate(app);
   vrc::cli::RegisterImport(app);
   vrc::cli::RegisterInfo(app);
@@ -39,10 +123,15 @@ int main(int argc, char** argv) {
   vrc::cli::GuardNumericOptions(app);
   // A save whose target is one of the command's own inputs is refused.
   vrc::host::EnableInputGuard(true);
+  const int first = FirstWord(app, argc, argv);
+  if (first >= 0) return first;
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    return UnknownOption(app, e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints help or version (0), or the error
+    return code == 0 ? 0 : kExitUsage;
   } catch (const vrc::host::Error& e) {
     std::fprintf(stderr, "vrc: %s\n", e.what());
     return 1;

@@ -2,6 +2,8 @@
 # C++ models of the 1998 top and the improved top of rtl/improved/.
 
 pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET GLOBAL systemc)
+# For `vrc --version` (host/cli/).
+set(VRC_SYSTEMC_VERSION ${SYSTEMC_VERSION} CACHE INTERNAL "SystemC version vrc is built with")
 
 # Widths with a SystemC model of each organisation (a subset of the C++
 # models' widths by default: every one costs two Verilator builds).
