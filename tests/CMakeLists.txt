@@ -61,6 +61,8 @@ set_tests_properties(perf_tests_scalar_engine PROPERTIES ENVIRONMENT "VRC_SOFTWA
 # engine's checks again through its AVX2 and scalar paths (machines without
 # AVX-512 or AVX2).
 vrc_test(thread_pool_tests SOURCES host/core/thread_pool_test.cc LIBS vrc_analysis)
+# Any view direction's geometry and resampling (DATAPATH.md), core alone.
+vrc_test(view_tests SOURCES host/core/view_test.cc LIBS vrc_core)
 foreach(isa avx2 scalar)
   add_test(NAME SoftwareRenderer_${isa}_engine
            COMMAND host_tests --gtest_filter=SoftwareRenderer.*)

@@ -10,6 +10,7 @@ add_library(vrc_core STATIC
   orientation.cc
   progress.cc
   thread_pool.cc
+  view.cc
   view_fit.cc
   volume.cc
 )

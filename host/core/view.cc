@@ -1,0 +1,228 @@
+#include "host/core/view.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <vector>
+
+#include "host/core/error.h"
+#include "host/core/volume.h"
+
+namespace vrc::host {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+int32_t Q16Round(double x) {
+  // std::round: half away from zero, as the contract says.
+  return static_cast<int32_t>(std::round(x * 65536.0));
+}
+
+// Splits on commas, keeping empty fields (so "1,,2" is three fields).
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> out(1);
+  for (char c : s) {
+    if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+bool ParseDouble(const std::string& s, double* out) {
+  if (s.empty() || std::isspace(static_cast<unsigned char>(s[0]))) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool ParseInt(const std::string& s, int64_t* out) {
+  if (s.empty() || std::isspace(static_cast<unsigned char>(s[0]))) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
+  *out = v;
+  return true;
+}
+
+std::string VecString(const Q16Vec& v) {
+  return std::to_string(v[0]) + "," + std::to_string(v[1]) + "," + std::to_string(v[2]);
+}
+
+// The min and max of c . w over the eight corners c of [lo, hi]^3 (inclusive
+// integer voxel coordinates): per axis the smaller and larger of lo w, hi w.
+void CornerRange(const Q16Vec& w, const BBox& box, int64_t* mn, int64_t* mx) {
+  *mn = 0;
+  *mx = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t p = int64_t{box.lo[a]} * w[a];
+    const int64_t q = (int64_t{box.hi[a]} - 1) * w[a];
+    *mn += std::min(p, q);
+    *mx += std::max(p, q);
+  }
+}
+
+}  // namespace
+
+std::string ViewBasis::ToString() const {
+  return VecString(u) + "," + VecString(v) + "," + VecString(d);
+}
+
+ViewBasis BasisFromAngles(double az, double el, const std::string& option) {
+  if (!std::isfinite(az) || !std::isfinite(el)) {
+    throw Error(option + ": angles must be finite numbers");
+  }
+  const double a = az * kPi / 180.0, e = el * kPi / 180.0;
+  const double ca = std::cos(a), sa = std::sin(a), ce = std::cos(e), se = std::sin(e);
+  ViewBasis b;
+  b.u = {Q16Round(ca), 0, Q16Round(-sa)};
+  b.v = {Q16Round(sa * se), Q16Round(ce), Q16Round(ca * se)};
+  b.d = {Q16Round(sa * ce), Q16Round(-se), Q16Round(ca * ce)};
+  return b;
+}
+
+ViewBasis ParseView(const std::string& s, const std::string& option) {
+  const auto f = SplitCommas(s);
+  double az = 0, el = 0;
+  if (f.size() != 2 || !ParseDouble(f[0], &az) || !ParseDouble(f[1], &el)) {
+    throw Error(option + " '" + s + "': expected AZ,EL in degrees (two finite numbers)");
+  }
+  return BasisFromAngles(az, el, option);
+}
+
+ViewBasis ParseBasis(const std::string& s, const std::string& option) {
+  const auto f = SplitCommas(s);
+  if (f.size() != 9) {
+    throw Error(option + " '" + s + "': expected nine integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz");
+  }
+  ViewBasis b;
+  Q16Vec* vecs[3] = {&b.u, &b.v, &b.d};
+  for (int i = 0; i < 9; ++i) {
+    int64_t x = 0;
+    if (!ParseInt(f[i], &x)) {
+      throw Error(option + " '" + s + "': component " + std::to_string(i + 1) + " '" +
+                  f[i] + "' is not an integer");
+    }
+    if (x < -kQ16 || x > kQ16) {
+      throw Error(option + " '" + s + "': component " + std::to_string(i + 1) + " " +
+                  f[i] + " is outside -65536..65536");
+    }
+    (*vecs[i / 3])[i % 3] = static_cast<int32_t>(x);
+  }
+  CheckBasis(b, option);
+  return b;
+}
+
+void CheckBasis(const ViewBasis& b, const std::string& option) {
+  const std::pair<const char*, const Q16Vec*> vecs[3] = {{"U", &b.u}, {"V", &b.v}, {"D", &b.d}};
+  for (const auto& [name, v] : vecs) {
+    for (int32_t c : *v) {
+      if (c < -kQ16 || c > kQ16) {
+        throw Error(option + " " + name + " = (" + VecString(*v) +
+                    "): a component is outside -65536..65536");
+      }
+    }
+    if ((*v)[0] == 0 && (*v)[1] == 0 && (*v)[2] == 0) {
+      throw Error(option + " " + name + " = (0,0,0): a zero-length vector");
+    }
+  }
+}
+
+ViewGeometry::ViewGeometry(const Volume& vol, const ViewBasis& basis, const BBox& box)
+    : basis_(basis), box_(box) {
+  CheckBasis(basis);
+  if (box.empty()) throw Error("view: the bounding box is empty");
+  for (int a = 0; a < 3; ++a) {
+    if (box.hi[a] > vol.dim(a)) throw Error("view: the bounding box is outside the volume");
+    lo_q_[a] = int64_t{box.lo[a]} * kQ16;
+    hi_q_[a] = (int64_t{box.hi[a]} - 1) * kQ16;
+  }
+  int64_t mn = 0, mx = 0;
+  CornerRange(basis.u, box, &mn, &mx);
+  u_lo_ = CeilDiv(mn, kQ16);
+  const int64_t u_hi = FloorDiv(mx, kQ16);
+  CornerRange(basis.v, box, &mn, &mx);
+  v_lo_ = CeilDiv(mn, kQ16);
+  const int64_t v_hi = FloorDiv(mx, kQ16);
+  CornerRange(basis.d, box, &mn, &mx);
+  k_lo_ = CeilDiv(mn, kQ16);
+  k_hi_ = FloorDiv(mx, kQ16);
+  const int64_t w = u_hi - u_lo_ + 1, h = v_hi - v_lo_ + 1;
+  if (w > kMaxViewExtent || h > kMaxViewExtent) {
+    throw Error("view: the image would be " + std::to_string(w) + " x " + std::to_string(h) +
+                " pixels, above the limit of " + std::to_string(kMaxViewExtent) + " a side");
+  }
+  if (w <= 0 || h <= 0 || k_hi_ < k_lo_) {
+    throw Error("view: the bounding box " + BBoxString(box) + " projects to no pixel of the view " +
+                basis.ToString());
+  }
+  width_ = static_cast<uint32_t>(w);
+  height_ = static_cast<uint32_t>(h);
+}
+
+bool ViewGeometry::RayRange(uint32_t i, uint32_t j, int64_t* k_first, int64_t* k_last) const {
+  int64_t first = k_lo_, last = k_hi_;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t base = (u_lo_ + i) * basis_.u[a] + (v_lo_ + j) * basis_.v[a];
+    const int64_t d = basis_.d[a];
+    // lo_q <= base + k d <= hi_q
+    if (d == 0) {
+      if (base < lo_q_[a] || base > hi_q_[a]) return false;
+    } else if (d > 0) {
+      first = std::max(first, CeilDiv(lo_q_[a] - base, d));
+      last = std::min(last, FloorDiv(hi_q_[a] - base, d));
+    } else {
+      // Dividing by d < 0 flips both bounds: base - hi_q <= k |d| <= base - lo_q.
+      first = std::max(first, CeilDiv(base - hi_q_[a], -d));
+      last = std::min(last, FloorDiv(base - lo_q_[a], -d));
+    }
+  }
+  if (first > last) return false;
+  *k_first = first;
+  *k_last = last;
+  return true;
+}
+
+uint64_t ViewGeometry::SamplesInside() const {
+  uint64_t n = 0;
+  for (uint32_t j = 0; j < height_; ++j) {
+    for (uint32_t i = 0; i < width_; ++i) {
+      int64_t a = 0, b = 0;
+      if (RayRange(i, j, &a, &b)) n += static_cast<uint64_t>(b - a + 1);
+    }
+  }
+  return n;
+}
+
+uint16_t TrilinearSample(const Volume& vol, const Q16Point& p) {
+  uint32_t c0[3], c1[3];
+  uint64_t w0[3], w1[3];
+  for (int a = 0; a < 3; ++a) {
+    c0[a] = static_cast<uint32_t>(p[a] >> 16);
+    c1[a] = std::min(c0[a] + 1, vol.dim(a) - 1);
+    const uint64_t f = static_cast<uint64_t>((p[a] >> 8) & 255);
+    w0[a] = 256 - f;
+    w1[a] = f;
+  }
+  uint64_t sum = 0;
+  for (int c = 0; c < 2; ++c) {
+    const uint32_t z = c ? c1[2] : c0[2];
+    const uint64_t wz = c ? w1[2] : w0[2];
+    for (int b = 0; b < 2; ++b) {
+      const uint32_t y = b ? c1[1] : c0[1];
+      const uint64_t wyz = (b ? w1[1] : w0[1]) * wz;
+      sum += w0[0] * wyz * vol.at(c0[0], y, z) + w1[0] * wyz * vol.at(c1[0], y, z);
+    }
+  }
+  return static_cast<uint16_t>((sum + (uint64_t{1} << 23)) >> 24);
+}
+
+}  // namespace vrc::host

@@ -1,0 +1,116 @@
+// Any view direction, resampled to the integer: ../shared/spec/DATAPATH.md
+// "Any view direction". A view is three Q16 vectors (65536 = 1.0): D the
+// rays' direction, U the image's columns, V its rows. The host resamples the
+// volume at each ray's sample points (trilinear, in integers) and hands the
+// datapath one 16-bit value a sample, as it hands it a voxel on the six axes.
+#ifndef VRC_HOST_CORE_VIEW_H_
+#define VRC_HOST_CORE_VIEW_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "host/core/geometry.h"
+
+namespace vrc::host {
+
+class Volume;
+
+inline constexpr int64_t kQ16 = 65536;
+// The largest image side a view may make (a huge box at an angle): refused
+// before anything is allocated.
+inline constexpr int64_t kMaxViewExtent = 16384;
+
+using Q16Vec = std::array<int32_t, 3>;
+using Q16Point = std::array<int64_t, 3>;
+
+struct ViewBasis {
+  Q16Vec u = {65536, 0, 0};
+  Q16Vec v = {0, 65536, 0};
+  Q16Vec d = {0, 0, 65536};
+  bool operator==(const ViewBasis& o) const {
+    return u == o.u && v == o.v && d == o.d;
+  }
+  // "Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz", the form --basis takes.
+  std::string ToString() const;
+};
+
+// The contract's basis of azimuth `az` and elevation `el` (degrees):
+// computed in double precision, each component times 65536 rounded half
+// away from zero. Throws Error naming `option` if an angle is not finite.
+ViewBasis BasisFromAngles(double az, double el, const std::string& option = "--view");
+
+// Parses "AZ,EL" (degrees, any finite numbers) into BasisFromAngles.
+ViewBasis ParseView(const std::string& s, const std::string& option = "--view");
+// Parses nine integers "Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz" and checks them.
+ViewBasis ParseBasis(const std::string& s, const std::string& option = "--basis");
+// Throws Error naming `option` and the value when a vector is zero or a
+// component lies outside -65536..65536.
+void CheckBasis(const ViewBasis& b, const std::string& option = "--basis");
+
+// Floor and ceiling of a / b for b > 0, exact for negative a.
+inline int64_t FloorDiv(int64_t a, int64_t b) {
+  const int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+inline int64_t CeilDiv(int64_t a, int64_t b) {
+  const int64_t q = a / b;
+  return (a % b != 0 && a > 0) ? q + 1 : q;
+}
+
+// The image and the sample points of one view of one box.
+class ViewGeometry {
+ public:
+  // Throws Error when the box projects to no pixel, or to an image wider
+  // or taller than kMaxViewExtent (before anything is allocated).
+  ViewGeometry(const Volume& vol, const ViewBasis& basis, const BBox& box);
+
+  const ViewBasis& basis() const { return basis_; }
+  const BBox& box() const { return box_; }
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  int64_t u_lo() const { return u_lo_; }
+  int64_t v_lo() const { return v_lo_; }
+  int64_t k_lo() const { return k_lo_; }
+  int64_t k_hi() const { return k_hi_; }
+  uint64_t pixels() const { return uint64_t{width_} * height_; }
+
+  // The Q16 point of sample k of pixel (i, j):
+  // (u_lo + i) U + (v_lo + j) V + k D, exactly.
+  Q16Point Point(uint32_t i, uint32_t j, int64_t k) const {
+    Q16Point p;
+    for (int a = 0; a < 3; ++a) {
+      p[a] = (u_lo_ + i) * basis_.u[a] + (v_lo_ + j) * basis_.v[a] + k * basis_.d[a];
+    }
+    return p;
+  }
+  // Whether a point lies in the box: lo * 65536 <= P <= (hi - 1) * 65536.
+  bool Inside(const Q16Point& p) const {
+    for (int a = 0; a < 3; ++a) {
+      if (p[a] < lo_q_[a] || p[a] > hi_q_[a]) return false;
+    }
+    return true;
+  }
+  // The samples of pixel (i, j) that are inside, k_first .. k_last in
+  // visiting order (one interval: a line through a box). False when none.
+  // Exactly the k in k_lo .. k_hi for which Inside(Point(i, j, k)) holds.
+  bool RayRange(uint32_t i, uint32_t j, int64_t* k_first, int64_t* k_last) const;
+  // The number of inside samples over the whole image.
+  uint64_t SamplesInside() const;
+
+ private:
+  ViewBasis basis_;
+  BBox box_;
+  int64_t u_lo_ = 0, v_lo_ = 0, k_lo_ = 0, k_hi_ = 0;
+  uint32_t width_ = 0, height_ = 0;
+  Q16Point lo_q_{}, hi_q_{};
+};
+
+// The contract's trilinear value at an inside point: on each axis
+// x0 = P >> 16, f = (P >> 8) & 255, x1 = min(x0 + 1, N - 1), weights 256 - f
+// and f; s = (sum of the eight weight products times voxels + 2^23) >> 24.
+uint16_t TrilinearSample(const Volume& vol, const Q16Point& p);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_CORE_VIEW_H_
