@@ -225,4 +225,25 @@ uint16_t TrilinearSample(const Volume& vol, const Q16Point& p) {
   return static_cast<uint16_t>((sum + (uint64_t{1} << 23)) >> 24);
 }
 
+double TrilinearExact(const Volume& vol, const Q16Point& p) {
+  uint32_t c0[3], c1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    c0[a] = static_cast<uint32_t>(p[a] >> 16);
+    c1[a] = std::min(c0[a] + 1, vol.dim(a) - 1);
+    f[a] = static_cast<double>(p[a] & 0xffff) / 65536.0;
+  }
+  double sum = 0;
+  for (int c = 0; c < 2; ++c) {
+    const uint32_t z = c ? c1[2] : c0[2];
+    const double wz = c ? f[2] : 1 - f[2];
+    for (int b = 0; b < 2; ++b) {
+      const uint32_t y = b ? c1[1] : c0[1];
+      const double wyz = (b ? f[1] : 1 - f[1]) * wz;
+      sum += wyz * ((1 - f[0]) * vol.at(c0[0], y, z) + f[0] * vol.at(c1[0], y, z));
+    }
+  }
+  return sum;
+}
+
 }  // namespace vrc::host

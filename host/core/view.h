@@ -111,6 +111,10 @@ class ViewGeometry {
 // and f; s = (sum of the eight weight products times voxels + 2^23) >> 24.
 uint16_t TrilinearSample(const Volume& vol, const Q16Point& p);
 
+// "maximum" quality's value at the same point: trilinear in double
+// precision at P / 65536 exactly (all 16 fraction bits), not rounded.
+double TrilinearExact(const Volume& vol, const Q16Point& p);
+
 }  // namespace vrc::host
 
 #endif  // VRC_HOST_CORE_VIEW_H_

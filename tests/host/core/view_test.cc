@@ -209,6 +209,22 @@ TEST(Trilinear, HandWorkedValues) {
   EXPECT_EQ(TrilinearSample(cube, {16384, 32768, 49152}), 4);
 }
 
+TEST(Trilinear, ExactValueKeepsEveryFractionBit) {
+  Volume step(1, 1, 2, 8);
+  step.at(0, 0, 0) = 0;
+  step.at(0, 0, 1) = 200;
+  // 0x7fff / 65536 = 0.49998: 200 * that = 99.997, where the integer value,
+  // which drops the low 8 bits (fz = 127), is (200 * 127 / 256 = 99.2) -> 99.
+  EXPECT_DOUBLE_EQ(TrilinearExact(step, {0, 0, 0x7fff}), 200.0 * 0x7fff / 65536.0);
+  EXPECT_EQ(TrilinearSample(step, {0, 0, 0x7fff}), 99);
+  // At voxel centres both are the voxel.
+  EXPECT_DOUBLE_EQ(TrilinearExact(step, {0, 0, 65536}), 200.0);
+  Volume cube(2, 2, 2, 8);
+  for (uint32_t i = 0; i < 8; ++i) cube.at(i & 1, (i >> 1) & 1, i >> 2) = static_cast<uint16_t>(i);
+  // x + 2 y + 4 z at (0.25, 0.5, 0.75) = 4.25 exactly.
+  EXPECT_DOUBLE_EQ(TrilinearExact(cube, {16384, 32768, 49152}), 4.25);
+}
+
 TEST(ViewGeometry, RefusesWhatCannotBeRendered) {
   Volume vol(8, 8, 8, 8);
   BBox thin = BBox::Whole(vol);
