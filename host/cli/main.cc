@@ -11,6 +11,7 @@
 #include "host/cli/suggest.h"
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
+#include "host/engines/registry.h"
 #include "vrc_version.h"
 
 namespace {
@@ -132,6 +133,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help or version (0), or the error
     return code == 0 ? 0 : kExitUsage;
+  } catch (const vrc::host::RequestError& e) {
+    // An engine request the registry refuses (a width, quality, rounding,
+    // core or board it cannot have): bad usage, as a malformed option is.
+    std::fprintf(stderr, "vrc: %s\n", e.what());
+    return kExitUsage;
   } catch (const vrc::host::Error& e) {
     std::fprintf(stderr, "vrc: %s\n", e.what());
     return 1;

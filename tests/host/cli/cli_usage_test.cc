@@ -82,6 +82,10 @@ TEST_F(Usage, BadUsageIsTwoAndAFailureOne) {
   test::CliResult r = Run("generate sphere --size abc -o " + (dir_ / "s.vdt").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(r.OneLineError()) << r.err;
+  // An engine request the registry refuses: bad usage too.
+  r = Run("render " + (dir_ / "missing.vdt").string() + " --bits 9 --quality standard");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(r.OneLineError()) << r.err;
   // A file that is not there: the command failed.
   r = Run("info " + (dir_ / "missing.vdt").string());
   EXPECT_EQ(r.code, 1) << r.err;
