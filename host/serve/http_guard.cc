@@ -10,6 +10,18 @@
 namespace vrc::host::http {
 
 namespace {
+// The headers Request::Normalized drops (it frames the request itself).
+bool IsFramingHeader(const std::string& k) {
+  return k == "content-length" || k == "transfer-encoding" || k == "expect" ||
+         k == "connection" || k == "keep-alive" || k == "te" || k == "trailer";
+}
+// What Request::Normalized adds: "Content-Length: N" and "Connection: close".
+constexpr size_t kAddedHeaders = 2;
+constexpr size_t kAddedHeaderBytes = sizeof("Content-Length: 18446744073709551615\r\n") - 1 +
+                                     sizeof("Connection: close\r\n\r\n") - 1;
+}  // namespace
+
+namespace {
 
 std::string Lower(std::string_view s) {
   std::string out(s);
@@ -68,10 +80,7 @@ std::string Request::Header(std::string_view name, int* count) const {
 std::string Request::Normalized() const {
   std::string out = method + " " + target + " " + version + "\r\n";
   for (const auto& [k, v] : headers) {
-    if (k == "content-length" || k == "transfer-encoding" || k == "expect" ||
-        k == "connection" || k == "keep-alive" || k == "te" || k == "trailer") {
-      continue;
-    }
+    if (IsFramingHeader(k)) continue;
     out += k + ": " + v + "\r\n";
   }
   if (!body.empty() || method == "POST") {
@@ -160,8 +169,10 @@ RequestReader::State RequestReader::ParseHead() {
     eol = head_.find("\r\n", pos);
     const std::string_view h = all.substr(pos, eol - pos);
     pos = eol + 2;
-    if (req_.headers.size() >= limits_.max_headers) {
-      return Fail(431, "more than " + std::to_string(limits_.max_headers) + " headers");
+    // Memory stays bounded; the exact count is checked below.
+    if (req_.headers.size() >= limits_.max_headers + kAddedHeaders) {
+      return Fail(431, "more than " + std::to_string(limits_.max_headers - kAddedHeaders) +
+                           " headers");
     }
     const size_t colon = h.find(':');
     if (colon == 0 || colon == std::string_view::npos ||
@@ -172,6 +183,28 @@ RequestReader::State RequestReader::ParseHead() {
     const std::string_view value = Trim(h.substr(colon + 1));
     if (!ValidValue(value)) return Fail(400, "control character in a header");
     req_.headers.emplace_back(Lower(h.substr(0, colon)), std::string(value));
+  }
+  // The normalized form (what the HTTP library reads) keeps the headers
+  // that are not framing and adds up to two, Content-Length and Connection;
+  // it must stay within the same limits, so that it reads back as it is
+  // (and, normalized again, is the same): at most max_headers - 2 kept
+  // headers, and its head, "name: value" a line (a space where the request
+  // may have had none) plus the two added lines, within max_header_bytes.
+  size_t kept = 0;
+  size_t normalized = req_.method.size() + req_.target.size() + req_.version.size() + 4 +
+                      kAddedHeaderBytes;
+  for (const auto& [k, v] : req_.headers) {
+    if (IsFramingHeader(k)) continue;
+    ++kept;
+    normalized += k.size() + v.size() + 4;
+  }
+  if (kept + kAddedHeaders > limits_.max_headers) {
+    return Fail(431, "more than " + std::to_string(limits_.max_headers - kAddedHeaders) +
+                         " headers");
+  }
+  if (normalized > limits_.max_header_bytes) {
+    return Fail(431, "request headers longer than " +
+                         std::to_string(limits_.max_header_bytes) + " bytes");
   }
   return Framing();
 }

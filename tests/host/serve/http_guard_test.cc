@@ -130,6 +130,43 @@ TEST(HttpReader, RefusesAmbiguousFraming) {
   EXPECT_EQ(big.error_status(), 431);
 }
 
+// The normalized form the HTTP library reads adds Content-Length and
+// Connection: a request whose normalized form would break the limits is
+// refused (fuzz_http found one with 100 headers that read, normalized, as
+// 101: "more than 100 headers").
+TEST(HttpRequest, TheNormalizedFormStaysWithinTheLimits) {
+  auto with_headers = [](int n) {
+    std::string t = "GET / HTTP/1.1\r\nHost: a\r\n";
+    for (int i = 1; i < n; ++i) t += "X" + std::to_string(i) + ": v\r\n";
+    return t + "\r\n";
+  };
+  http::RequestReader ok{http::Limits{}};
+  FeedAll(ok, with_headers(98));
+  ASSERT_EQ(ok.state(), http::RequestReader::State::kDone) << ok.error();
+  http::RequestReader again{http::Limits{}};
+  const std::string n = ok.request().Normalized();
+  FeedAll(again, n);
+  EXPECT_EQ(again.state(), http::RequestReader::State::kDone) << again.error();
+  http::RequestReader over{http::Limits{}};
+  FeedAll(over, with_headers(99));
+  EXPECT_EQ(over.error_status(), 431);
+  EXPECT_EQ(over.error(), "more than 98 headers");
+  // "X:v" a line reads back as "x: v", a byte longer: a head that fits only
+  // without the spaces is refused.
+  http::Limits lim;
+  lim.max_header_bytes = 2048;
+  std::string tight = "GET / HTTP/1.1\r\nHost:a\r\n";
+  // 41 header lines of 47 bytes: 1,953 bytes as sent, 2,052 normalized with
+  // the two added lines (Content-Length counted at its longest).
+  for (int i = 0; i < 41; ++i) tight += "X" + std::to_string(i % 10) + ":" + std::string(42, 'v') + "\r\n";
+  tight += "\r\n";
+  ASSERT_LE(tight.size(), 2048u);
+  http::RequestReader near{lim};
+  FeedAll(near, tight);
+  EXPECT_EQ(near.state(), http::RequestReader::State::kError);
+  EXPECT_EQ(near.error(), "request headers longer than 2048 bytes");
+}
+
 TEST(HttpHost, OnlyExactLoopbackNamesWithThePort) {
   http::Access a;
   a.port = 8180;
