@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
   if (first >= 0) return first;
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own result (compare: 1, differs)
   } catch (const CLI::ExtrasError& e) {
     return UnknownOption(app, e);
   } catch (const CLI::ParseError& e) {

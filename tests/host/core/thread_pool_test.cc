@@ -63,6 +63,11 @@ TEST(ThreadPool, RethrowsTheFirstFailureAndStops) {
                            [&](uint32_t i) {
                              ++ran;
                              if (i == 10) throw std::runtime_error("index 10");
+                             // Work that takes time (2 s for all of it on one
+                             // thread), so that the other thread cannot finish
+                             // everything while the failing one waits for a
+                             // core on a loaded machine.
+                             std::this_thread::sleep_for(std::chrono::microseconds(20));
                            }),
                std::runtime_error);
   EXPECT_LT(ran.load(), 100000u);
