@@ -77,115 +77,124 @@ std::vector<int64_t> ParseValues(const std::string& text) {
   return values;
 }
 
+void RegisterSphere(CLI::App* gen) {
+  auto* cmd = gen->add_subcommand(
+      "sphere",
+      "the paper's test sphere: inside (distance from the centre "
+      "((N-1)/2 on each axis) below the radius) and outside values");
+  auto a = std::make_shared<ShapeArgs>();
+  auto o = std::make_shared<host::SphereOptions>();
+  AddShapeOptions(cmd, *a, 16);
+  cmd->add_option("--radius", o->radius, "radius in voxels (default: N/2)")
+      ->check(CLI::PositiveNumber);
+  auto* inside = cmd->add_option(
+      "--inside", o->inside,
+      "value inside (default 60000 at 16 bits, scaled to --bits)");
+  auto* outside = cmd->add_option(
+      "--outside", o->outside,
+      "value outside (default 10000 at 16 bits, scaled to --bits)");
+  cmd->callback([a, o, inside, outside] {
+    CheckOutput(a->output);
+    // Negative fields mean "default" inside the options; a user's negative
+    // value is out of range.
+    if (inside->count() > 0 && o->inside < 0) {
+      throw Error("--inside " + std::to_string(o->inside) + ": must be >= 0");
+    }
+    if (outside->count() > 0 && o->outside < 0) {
+      throw Error("--outside " + std::to_string(o->outside) + ": must be >= 0");
+    }
+
+    o->dims = Dims(*a);
+    o->bits = a->bits;
+    Save(host::GenerateSphere(*o), a->output);
+  });
+}
+
+void RegisterOnion(CLI::App* gen) {
+  auto* cmd = gen->add_subcommand(
+      "onion", "nested spherical shells, one value each, innermost first");
+  auto a = std::make_shared<ShapeArgs>();
+  auto o = std::make_shared<host::OnionOptions>();
+  auto values = std::make_shared<std::string>();
+  AddShapeOptions(cmd, *a, 16);
+  cmd->add_option("--radius", o->radius, "outer radius (default: N/2)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--shells", o->shells,
+                  "number of shells, values evenly spaced down from the maximum")
+      ->capture_default_str();
+  cmd->add_option("--values", *values, "v1,v2,...: one value a shell, innermost first");
+  cmd->add_option("--outside", o->outside, "value outside")->capture_default_str();
+  cmd->callback([a, o, values] {
+    CheckOutput(a->output);
+    o->dims = Dims(*a);
+    o->bits = a->bits;
+    if (!values->empty()) o->values = ParseValues(*values);
+    Save(host::GenerateOnion(*o), a->output);
+  });
+}
+
+void RegisterMarschnerLobb(CLI::App* gen) {
+  auto* cmd = gen->add_subcommand(
+      "marschner-lobb", "the Marschner-Lobb test signal over [-1,1]^3");
+  auto a = std::make_shared<ShapeArgs>();
+  auto o = std::make_shared<host::MarschnerLobbOptions>();
+  AddShapeOptions(cmd, *a, 16);
+  cmd->add_option("--fm", o->fm, "modulation frequency")->capture_default_str();
+  cmd->add_option("--alpha", o->alpha, "modulation weight")->capture_default_str();
+  cmd->callback([a, o] {
+    CheckOutput(a->output);
+    o->dims = Dims(*a);
+    o->bits = a->bits;
+    Save(host::GenerateMarschnerLobb(*o), a->output);
+  });
+}
+
+void RegisterBlobs(CLI::App* gen) {
+  auto* cmd = gen->add_subcommand("blobs", "seeded Gaussian blobs and noise");
+  auto a = std::make_shared<ShapeArgs>();
+  auto o = std::make_shared<host::BlobsOptions>();
+  AddShapeOptions(cmd, *a, 16);
+  cmd->add_option("--count", o->count, "number of blobs")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--noise", o->noise,
+                  "uniform noise amplitude, a fraction of the maximum (0..1)")
+      ->capture_default_str();
+  cmd->callback([a, o] {
+    CheckOutput(a->output);
+    o->dims = Dims(*a);
+    o->bits = a->bits;
+    Save(host::GenerateBlobs(*o), a->output);
+  });
+}
+
+void RegisterNew(CLI::App& app) {
+  auto* cmd = app.add_subcommand("new", "a new, empty (all zero) volume");
+  auto dims = std::make_shared<std::string>("32,32,32");
+  auto bits = std::make_shared<int>(16);
+  auto output = std::make_shared<std::string>();
+  cmd->add_option("--dims", *dims, "X,Y,Z")->capture_default_str();
+  cmd->add_option("--bits", *bits, "voxel resolution, 8..16")->capture_default_str();
+  cmd->add_option("-o,--output", *output, "the .vdt to write")->required();
+  cmd->callback([dims, bits, output] {
+    CheckOutput(*output);
+    host::Volume::CheckBits(*bits, "--bits");
+    const auto d = host::ParseDims(*dims, "--dims");
+    const host::Volume v(static_cast<uint32_t>(d[0]), static_cast<uint32_t>(d[1]),
+                         static_cast<uint32_t>(d[2]), *bits, "--dims");
+    Save(v, *output);
+  });
+}
+
 }  // namespace
 
 void RegisterGenerate(CLI::App& app) {
   auto* gen = app.add_subcommand("generate", "synthetic volumes (.vdt)");
   gen->require_subcommand(1);
-
-  {
-    auto* cmd = gen->add_subcommand(
-        "sphere",
-        "the paper's test sphere: inside (distance from the centre "
-        "((N-1)/2 on each axis) below the radius) and outside values");
-    auto a = std::make_shared<ShapeArgs>();
-    auto o = std::make_shared<host::SphereOptions>();
-    AddShapeOptions(cmd, *a, 16);
-    cmd->add_option("--radius", o->radius, "radius in voxels (default: N/2)")
-        ->check(CLI::PositiveNumber);
-    auto* inside = cmd->add_option(
-        "--inside", o->inside,
-        "value inside (default 60000 at 16 bits, scaled to --bits)");
-    auto* outside = cmd->add_option(
-        "--outside", o->outside,
-        "value outside (default 10000 at 16 bits, scaled to --bits)");
-    cmd->callback([a, o, inside, outside] {
-      CheckOutput(a->output);
-      // Negative fields mean "default" inside the options; a user's negative
-      // value is out of range.
-      if (inside->count() > 0 && o->inside < 0) {
-        throw Error("--inside " + std::to_string(o->inside) + ": must be >= 0");
-      }
-      if (outside->count() > 0 && o->outside < 0) {
-        throw Error("--outside " + std::to_string(o->outside) + ": must be >= 0");
-      }
-
-      o->dims = Dims(*a);
-      o->bits = a->bits;
-      Save(host::GenerateSphere(*o), a->output);
-    });
-  }
-  {
-    auto* cmd = gen->add_subcommand(
-        "onion", "nested spherical shells, one value each, innermost first");
-    auto a = std::make_shared<ShapeArgs>();
-    auto o = std::make_shared<host::OnionOptions>();
-    auto values = std::make_shared<std::string>();
-    AddShapeOptions(cmd, *a, 16);
-    cmd->add_option("--radius", o->radius, "outer radius (default: N/2)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--shells", o->shells,
-                    "number of shells, values evenly spaced down from the maximum")
-        ->capture_default_str();
-    cmd->add_option("--values", *values, "v1,v2,...: one value a shell, innermost first");
-    cmd->add_option("--outside", o->outside, "value outside")->capture_default_str();
-    cmd->callback([a, o, values] {
-      CheckOutput(a->output);
-      o->dims = Dims(*a);
-      o->bits = a->bits;
-      if (!values->empty()) o->values = ParseValues(*values);
-      Save(host::GenerateOnion(*o), a->output);
-    });
-  }
-  {
-    auto* cmd = gen->add_subcommand(
-        "marschner-lobb", "the Marschner-Lobb test signal over [-1,1]^3");
-    auto a = std::make_shared<ShapeArgs>();
-    auto o = std::make_shared<host::MarschnerLobbOptions>();
-    AddShapeOptions(cmd, *a, 16);
-    cmd->add_option("--fm", o->fm, "modulation frequency")->capture_default_str();
-    cmd->add_option("--alpha", o->alpha, "modulation weight")->capture_default_str();
-    cmd->callback([a, o] {
-      CheckOutput(a->output);
-      o->dims = Dims(*a);
-      o->bits = a->bits;
-      Save(host::GenerateMarschnerLobb(*o), a->output);
-    });
-  }
-  {
-    auto* cmd = gen->add_subcommand("blobs", "seeded Gaussian blobs and noise");
-    auto a = std::make_shared<ShapeArgs>();
-    auto o = std::make_shared<host::BlobsOptions>();
-    AddShapeOptions(cmd, *a, 16);
-    cmd->add_option("--count", o->count, "number of blobs")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
-    cmd->add_option("--noise", o->noise,
-                    "uniform noise amplitude, a fraction of the maximum (0..1)")
-        ->capture_default_str();
-    cmd->callback([a, o] {
-      CheckOutput(a->output);
-      o->dims = Dims(*a);
-      o->bits = a->bits;
-      Save(host::GenerateBlobs(*o), a->output);
-    });
-  }
-  {
-    auto* cmd = app.add_subcommand("new", "a new, empty (all zero) volume");
-    auto dims = std::make_shared<std::string>("32,32,32");
-    auto bits = std::make_shared<int>(16);
-    auto output = std::make_shared<std::string>();
-    cmd->add_option("--dims", *dims, "X,Y,Z")->capture_default_str();
-    cmd->add_option("--bits", *bits, "voxel resolution, 8..16")->capture_default_str();
-    cmd->add_option("-o,--output", *output, "the .vdt to write")->required();
-    cmd->callback([dims, bits, output] {
-      CheckOutput(*output);
-      host::Volume::CheckBits(*bits, "--bits");
-      const auto d = host::ParseDims(*dims, "--dims");
-      const host::Volume v(static_cast<uint32_t>(d[0]), static_cast<uint32_t>(d[1]),
-                           static_cast<uint32_t>(d[2]), *bits, "--dims");
-      Save(v, *output);
-    });
-  }
+  RegisterSphere(gen);
+  RegisterOnion(gen);
+  RegisterMarschnerLobb(gen);
+  RegisterBlobs(gen);
+  RegisterNew(app);
 }
 
 }  // namespace vrc::cli

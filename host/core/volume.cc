@@ -153,15 +153,13 @@ void SaveVdt(const Volume& v, const std::string& path) {
   file.Commit();
 }
 
-Volume LoadVdt(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(path, "open", "", "no such file");
-  CheckRegularInput(path);
-  NoteInputFile(path);
-  const uint64_t file_size = std::filesystem::file_size(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
-  unsigned char h[kVdtHeaderSize2] = {};
+namespace {
+
+// The header of a .vdt file (`h`, kVdtHeaderSize2 bytes, the first
+// kVdtHeaderSize read): magic, version, header size, the version 2 part.
+// Returns the header size.
+uint32_t ReadVdtHeader(const std::string& path, std::ifstream& in, uint64_t file_size,
+                       unsigned char* h) {
   in.read(reinterpret_cast<char*>(h), kVdtHeaderSize);
   if (file_size < 8 || std::memcmp(h, kVdtMagic, 8) != 0) {
     throw FileError(path, "magic", "", "not a .vdt volume");
@@ -191,6 +189,75 @@ Volume LoadVdt(const std::string& path) {
     in.read(reinterpret_cast<char*>(h + kVdtHeaderSize),
             kVdtHeaderSize2 - kVdtHeaderSize);
   }
+  return header_size;
+}
+
+// A version 2 header's orientation (flag bit 0: known).
+void ReadVdtOrientation(const std::string& path, const unsigned char* h, Volume* v) {
+  if (Get<uint32_t>(h + 8) != kVdtVersion2 || (Get<uint32_t>(h + 128) & 1) == 0) return;
+  v->orientation.known = true;
+  v->orientation.source = "vdt";
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) {
+      const double x = Get<double>(h + 136 + 8 * (3 * a + c));
+      if (!std::isfinite(x) || std::fabs(x) > 1.0 + 1e-6) {
+        throw FileError(path, "orientation axis " + std::to_string(a),
+                        std::to_string(x), "must be a unit vector's component");
+      }
+      v->orientation.axis[a][c] = x;
+    }
+    const double o = Get<double>(h + 208 + 8 * a);
+    if (!std::isfinite(o)) {
+      throw FileError(path, "origin", std::to_string(o), "must be finite");
+    }
+    v->orientation.origin[a] = o;
+  }
+}
+
+// Where the voxels came from, as `vrc info` and the viewer show it.
+void ReadVdtProvenance(const std::string& path, const unsigned char* h, Volume* v) {
+  char type[8] = {};
+  std::memcpy(type, h + 44, 7);
+  // Shown by vrc info and the viewer: bytes that are not printable ASCII
+  // reach them escaped, never raw.
+  std::string shown;
+  for (unsigned char c : std::string(type)) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    shown += c >= 0x20 && c < 0x7f && c != '\\' ? std::string(1, c) : std::string(hex);
+  }
+  v->provenance.source_type = shown;
+  v->provenance.offset = Get<int64_t>(h + 52);
+  v->provenance.rescaled = (Get<uint32_t>(h + 60) & 1) != 0;
+  v->provenance.source_min = Get<double>(h + 64);
+  v->provenance.source_max = Get<double>(h + 72);
+  // Shown by vrc info and the viewer: finite, and offsets that a 16-bit
+  // sample type can have.
+  if (v->provenance.offset < -65536 || v->provenance.offset > 65536) {
+    throw FileError(path, "offset", std::to_string(v->provenance.offset),
+                    "must be -65536 .. 65536");
+  }
+  for (const auto& [name, x] : {std::pair<const char*, double>{"source_min",
+                                                               v->provenance.source_min},
+                                {"source_max", v->provenance.source_max}}) {
+    if (!std::isfinite(x)) {
+      throw FileError(path, name, std::isnan(x) ? "nan" : "inf", "must be finite");
+    }
+  }
+}
+
+}  // namespace
+
+Volume LoadVdt(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "open", "", "no such file");
+  CheckRegularInput(path);
+  NoteInputFile(path);
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
+  unsigned char h[kVdtHeaderSize2] = {};
+  const uint32_t header_size = ReadVdtHeader(path, in, file_size, h);
   const uint32_t nx = Get<uint32_t>(h + 16), ny = Get<uint32_t>(h + 20),
                  nz = Get<uint32_t>(h + 24);
   const uint32_t bits = Get<uint32_t>(h + 28);
@@ -220,53 +287,8 @@ Volume LoadVdt(const std::string& path) {
   }
   Volume v(nx, ny, nz, static_cast<int>(bits), path);
   v.spacing = spacing;
-  if (version == kVdtVersion2 && (Get<uint32_t>(h + 128) & 1) != 0) {
-    v.orientation.known = true;
-    v.orientation.source = "vdt";
-    for (int a = 0; a < 3; ++a) {
-      for (int c = 0; c < 3; ++c) {
-        const double x = Get<double>(h + 136 + 8 * (3 * a + c));
-        if (!std::isfinite(x) || std::fabs(x) > 1.0 + 1e-6) {
-          throw FileError(path, "orientation axis " + std::to_string(a),
-                          std::to_string(x), "must be a unit vector's component");
-        }
-        v.orientation.axis[a][c] = x;
-      }
-      const double o = Get<double>(h + 208 + 8 * a);
-      if (!std::isfinite(o)) {
-        throw FileError(path, "origin", std::to_string(o), "must be finite");
-      }
-      v.orientation.origin[a] = o;
-    }
-  }
-  char type[8] = {};
-  std::memcpy(type, h + 44, 7);
-  // Shown by vrc info and the viewer: bytes that are not printable ASCII
-  // reach them escaped, never raw.
-  std::string shown;
-  for (unsigned char c : std::string(type)) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "\\x%02x", c);
-    shown += c >= 0x20 && c < 0x7f && c != '\\' ? std::string(1, c) : std::string(hex);
-  }
-  v.provenance.source_type = shown;
-  v.provenance.offset = Get<int64_t>(h + 52);
-  v.provenance.rescaled = (Get<uint32_t>(h + 60) & 1) != 0;
-  v.provenance.source_min = Get<double>(h + 64);
-  v.provenance.source_max = Get<double>(h + 72);
-  // Shown by vrc info and the viewer: finite, and offsets that a 16-bit
-  // sample type can have.
-  if (v.provenance.offset < -65536 || v.provenance.offset > 65536) {
-    throw FileError(path, "offset", std::to_string(v.provenance.offset),
-                    "must be -65536 .. 65536");
-  }
-  for (const auto& [name, x] : {std::pair<const char*, double>{"source_min",
-                                                                 v.provenance.source_min},
-                                {"source_max", v.provenance.source_max}}) {
-    if (!std::isfinite(x)) {
-      throw FileError(path, name, std::isnan(x) ? "nan" : "inf", "must be finite");
-    }
-  }
+  ReadVdtOrientation(path, h, &v);
+  ReadVdtProvenance(path, h, &v);
   in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * 2));
   if (static_cast<uint64_t>(in.gcount()) != n * 2) {
     throw FileError(path, "voxels", "", "short read");

@@ -104,9 +104,10 @@ void ApplyMetaOrientation(const std::string& path,
   SetFromAffine(m, path, source.substr(10), source, v);
 }
 
-}  // namespace
-
-Volume ImportMeta(const std::string& path, int bits) {
+// The header's "Key = Value" fields up to ElementDataFile, the last (keys
+// in lower case), and where the data would start in the same file.
+std::map<std::string, std::string> ReadMetaFields(const std::string& path,
+                                                  size_t* data_offset_out) {
   const std::string text = ReadPrefix(path, kMaxHeaderBytes + 1);
   std::map<std::string, std::string> fields;  // keys in lower case
   size_t pos = 0;
@@ -141,18 +142,31 @@ Volume ImportMeta(const std::string& path, int bits) {
     }
   }
   if (!ended) throw FileError(path, "ElementDataFile", "", "missing");
-  const size_t data_offset = std::min(pos, text.size());
+  *data_offset_out = std::min(pos, text.size());
+  return fields;
+}
 
-  auto field = [&](const std::string& name) -> const std::string* {
+// The fields by name, case-insensitive; `required` throws when one is missing.
+struct MetaFields {
+  const std::string& path;
+  const std::map<std::string, std::string>& fields;
+  const std::string* field(const std::string& name) const {
     auto it = fields.find(Lower(name));
     return it == fields.end() ? nullptr : &it->second;
-  };
-  auto required = [&](const std::string& name) -> const std::string& {
+  }
+  const std::string& required(const std::string& name) const {
     const std::string* v = field(name);
     if (!v) throw FileError(path, name, "", "missing");
     return *v;
-  };
+  }
+};
 
+// What the fields say of the samples: dimensions, type, byte order,
+// compression and spacing; and HeaderSize (-1: the data ends the file).
+SampleLayout MetaLayout(const MetaFields& m, int bits, int64_t* header_size_out) {
+  const std::string& path = m.path;
+  auto field = [&](const std::string& name) { return m.field(name); };
+  auto required = [&](const std::string& name) -> const std::string& { return m.required(name); };
   if (const std::string* t = field("ObjectType"); t && Lower(*t) != "image") {
     throw FileError(path, "ObjectType", Quote(*t), "only Image is supported");
   }
@@ -203,7 +217,8 @@ Volume ImportMeta(const std::string& path, int bits) {
       break;
     }
   }
-  int64_t header_size = 0;
+  int64_t& header_size = *header_size_out;
+  header_size = 0;
   if (const std::string* h = field("HeaderSize")) {
     if (!ParseInt(*h, &header_size) || header_size < -1) {
       throw FileError(path, "HeaderSize", Quote(*h), "must be a whole number >= -1");
@@ -212,6 +227,18 @@ Volume ImportMeta(const std::string& path, int bits) {
       throw FileError(path, "HeaderSize", "-1", "not allowed with CompressedData");
     }
   }
+  return layout;
+}
+
+}  // namespace
+
+Volume ImportMeta(const std::string& path, int bits) {
+  size_t data_offset = 0;
+  const std::map<std::string, std::string> fields = ReadMetaFields(path, &data_offset);
+  const MetaFields m{path, fields};
+  int64_t header_size = 0;
+  const SampleLayout layout = MetaLayout(m, bits, &header_size);
+  auto required = [&](const std::string& name) -> const std::string& { return m.required(name); };
 
   const std::string& file = required("ElementDataFile");
   std::string data_path;
