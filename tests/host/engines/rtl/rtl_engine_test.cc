@@ -231,6 +231,11 @@ TEST(RtlEngine, TracesToFst) {
     host::MakeRtlRenderer(o)->Render(vol, map, p);
     EXPECT_GT(std::filesystem::file_size(o.trace_path), 1000u);
     EXPECT_FALSE(std::filesystem::exists(o.trace_path + ".tmp.fst"));
+    // No shell in between: quotes, spaces and $ in the path are just bytes.
+    o.trace_path = dir.File("it's a $HOME ray.vcd");
+    host::MakeRtlRenderer(o)->Render(vol, map, p);
+    EXPECT_GT(std::filesystem::file_size(o.trace_path), 1000u);
+    EXPECT_FALSE(std::filesystem::exists(o.trace_path + ".tmp.fst"));
   }
 }
 
