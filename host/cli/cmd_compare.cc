@@ -82,7 +82,12 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
                   const host::RtlOptions& probe_opt, const std::string& trace_dir) {
   host::RtlOptions opt = probe_opt;
   const std::string stem = "ray_" + std::to_string(u) + "_" + std::to_string(v);
-  if (!trace_dir.empty()) opt.trace_path = trace_dir + "/" + stem + ".fst";
+  if (!trace_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(trace_dir, ec);
+    if (ec) throw Error("--trace-dir " + trace_dir + ": cannot create it: " + ec.message());
+    opt.trace_path = trace_dir + "/" + stem + ".fst";
+  }
   const std::vector<host::RaySample> rtl =
       host::ProbeRay(vol, map, p, u, v, opt);
   long long marker = -1;
@@ -176,8 +181,11 @@ int Run(const CompareArgs& a) {
   host::FaultReport report;
   host::RtlOptions opt = FaultOptions(a, rtl_choice.rtl, &report);
 
-  if (!a.trace_dir.empty() && !std::filesystem::is_directory(a.trace_dir)) {
-    throw Error("--trace-dir " + a.trace_dir + ": not a directory");
+  // The folder is made when a trace is written (on a difference only); a
+  // path that is something else already is refused before anything runs.
+  if (!a.trace_dir.empty() && std::filesystem::exists(a.trace_dir) &&
+      !std::filesystem::is_directory(a.trace_dir)) {
+    throw Error("--trace-dir " + a.trace_dir + ": exists and is not a directory");
   }
   const host::Volume vol = host::LoadVolume(a.volume);
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);

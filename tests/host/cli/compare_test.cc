@@ -103,6 +103,26 @@ TEST_F(CompareCli, TraceDirWritesTheRaysWaveformAndAMarkedSaveFile) {
   EXPECT_EQ(g.find("*-6.000000 -1 "), std::string::npos) << "no marker set: " << g;
 }
 
+TEST_F(CompareCli, TraceDirIsMadeWhenATraceIsWritten) {
+  // Nested and missing: made on the difference.
+  const std::string dir = tmp_.File("new/traces");
+  test::CliResult r =
+      Run(Base() + " --no-skip --inject-fault flip:a:2@1000 --trace-dir " + dir);
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/ray_14_3.fst") > 0);
+  // No difference: nothing to trace, no folder.
+  const std::string none = tmp_.File("unused");
+  r = Run(Base() + " --trace-dir " + none);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_FALSE(std::filesystem::exists(none));
+  // A file where the folder should be: refused before anything runs.
+  const std::string file = tmp_.File("a_file");
+  std::ofstream(file) << "x";
+  r = Run(Base() + " --inject-fault flip:a:2@1000 --trace-dir " + file);
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.err, "vrc: --trace-dir " + file + ": exists and is not a directory\n");
+}
+
 TEST_F(CompareCli, RenderTraceWindowKeepsTheWaveformSmall) {
   const std::string full = tmp_.File("full.fst"), win = tmp_.File("win.fst");
   const std::string render = "render " + vol_ + " --map " + map_ + " --engine rtl --strict";
