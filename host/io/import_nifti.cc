@@ -63,6 +63,18 @@ size_t ReadHeader(const std::string& path, unsigned char* h, size_t n) {
   return got;
 }
 
+// The datatype's bits a voxel, 0 for a datatype vrc does not read (named
+// after nifti_clib's reading).
+int DatatypeBits(int16_t datatype) {
+  switch (datatype) {
+    case 2: case 256: return 8;
+    case 4: case 512: return 16;
+    case 16: return 32;
+    case 64: return 64;
+    default: return 0;
+  }
+}
+
 // The NIfTI-1 header's own checks, each naming its field.
 void CheckNifti1(const std::string& path, const Reader& r) {
   const unsigned char* h = r.h;
@@ -92,14 +104,7 @@ void CheckNifti1(const std::string& path, const Reader& r) {
     }
   }
   const int16_t datatype = r.I16(70), bitpix = r.I16(72);
-  int want_bits = 0;
-  switch (datatype) {
-    case 2: case 256: want_bits = 8; break;
-    case 4: case 512: want_bits = 16; break;
-    case 16: want_bits = 32; break;
-    case 64: want_bits = 64; break;
-    default: break;  // named below, after nifti_clib's reading
-  }
+  const int want_bits = DatatypeBits(datatype);
   if (want_bits && bitpix != want_bits) {
     throw FileError(path, "bitpix", std::to_string(bitpix),
                     "datatype " + std::to_string(datatype) + " has " +
@@ -128,13 +133,39 @@ void CheckNifti1(const std::string& path, const Reader& r) {
   }
 }
 
-// NIfTI-2: magic, finite pixdim (nifti_clib would quietly make bad ones 1).
+// NIfTI-2: magic, dim[0] and the first three dims (nifti_clib 3.0.1 runs off
+// its stack on a dim[0] beyond 7), bitpix, vox_offset, finite pixdim
+// (nifti_clib would quietly make bad ones 1).
 void CheckNifti2(const std::string& path, const Reader& r) {
   const unsigned char* h = r.h;
   if (std::memcmp(h + 4, "n+2\0", 4) != 0 && std::memcmp(h + 4, "ni2\0", 4) != 0) {
     throw FileError(path, "magic",
                     Quote(std::string(reinterpret_cast<const char*>(h + 4), 4)),
                     "expected \"n+2\" or \"ni2\"");
+  }
+  const int64_t ndim = r.Get<int64_t>(16);
+  if (ndim < 1 || ndim > 7) {
+    throw FileError(path, "dim[0]", std::to_string(ndim), "must be 1 .. 7");
+  }
+  for (int a = 0; a < 3 && a < ndim; ++a) {
+    const int64_t d = r.Get<int64_t>(24 + 8 * a);
+    if (d < 1) {
+      throw FileError(path, "dim[" + std::to_string(a + 1) + "]", std::to_string(d),
+                      "must be at least 1");
+    }
+  }
+  const int16_t datatype = r.I16(12), bitpix = r.I16(14);
+  const int want_bits = DatatypeBits(datatype);
+  if (want_bits && bitpix != want_bits) {
+    throw FileError(path, "bitpix", std::to_string(bitpix),
+                    "datatype " + std::to_string(datatype) + " has " +
+                        std::to_string(want_bits));
+  }
+  const bool pair = std::memcmp(h + 4, "ni2\0", 4) == 0;
+  const int64_t vox_offset = r.Get<int64_t>(168);
+  if (vox_offset < (pair ? 0 : 544) || vox_offset > int64_t{1000000000}) {
+    throw FileError(path, "vox_offset", std::to_string(vox_offset),
+                    pair ? "must be 0 .. 1e9 bytes" : "must be 544 .. 1e9 bytes");
   }
   for (int a = 0; a < 3; ++a) {
     const double s = r.Get<double>(104 + 8 * (a + 1));

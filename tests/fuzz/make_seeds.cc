@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
   Seed("nifti", vrc::test::NiftiHeader({4, 3, 2}, Type::kF32, false, {1, 2, 3}) + f32);
   Seed("nifti", Deflate(vrc::test::NiftiHeader({4, 3, 2}, Type::kU16, false) +
                             Encode(Ramp(24, 300), Type::kU16, false), true));
+  Seed("nifti", vrc::test::Nifti2Header({4, 3, 2}, Type::kU8, false) + u8);
+  Seed("nifti", vrc::test::Nifti2Header({4, 3, 2}, Type::kI16, true) +
+                    Encode(Ramp(24, -100), Type::kI16, true));
 
   Seed("vvd", "<?xml version=\"1.0\" ?>\n<VoreenData version=\"1\"><Volumes><Volume>\n"
               "<RawData filename=\"d.raw\" format=\"uint8\" x=\"4\" y=\"4\" z=\"6\" />\n"

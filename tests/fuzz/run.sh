@@ -100,7 +100,9 @@ for f in "${fuzzers[@]}"; do
   if [ $rc -ne 0 ]; then
     status=1
     summary+=("fuzz_$f: FAILED (exit $rc) after $execs runs, seed $ran; see $log and $out/crashes/")
-    grep -m5 -E 'ERROR|SUMMARY|runtime error|deadly signal|uncaught' "$log" >&2 || true
+    # The sanitizer's report, not the parsers' own "** ERROR" chatter.
+    grep -m5 -E '^==[0-9]+==ERROR|^SUMMARY|runtime error|deadly signal|uncaught|Test unit written' \
+      "$log" >&2 || true
   else
     summary+=("fuzz_$f: ok, $execs runs, coverage $cov, seed $ran")
   fi

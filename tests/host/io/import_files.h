@@ -219,6 +219,23 @@ inline std::string NiftiHeader(std::array<int16_t, 3> dims, Type t, bool big,
   return h;
 }
 
+// A NIfTI-2 single-file header (540 bytes and 4 of extension flags): dims,
+// datatype and bitpix, pixdim, vox_offset 544, scl_slope 1, magic "n+2".
+inline std::string Nifti2Header(std::array<int64_t, 3> dims, Type t, bool big) {
+  std::string h(544, '\0');
+  PutAt<int32_t>(&h, 0, 540, big);
+  h.replace(4, 8, std::string("n+2\0\r\n\032\n", 8));
+  PutAt<int16_t>(&h, 12, NiftiCode(t), big);
+  PutAt<int16_t>(&h, 14, static_cast<int16_t>(8 * Bytes(t)), big);
+  PutAt<int64_t>(&h, 16, 3, big);
+  for (int a = 0; a < 3; ++a) PutAt<int64_t>(&h, 24 + 8 * a, dims[a], big);
+  for (int a = 3; a < 7; ++a) PutAt<int64_t>(&h, 24 + 8 * a, 1, big);
+  for (int a = 0; a < 4; ++a) PutAt<double>(&h, 104 + 8 * a, 1.0, big);
+  PutAt<int64_t>(&h, 168, 544, big);
+  PutAt<double>(&h, 176, 1.0, big);
+  return h;
+}
+
 }  // namespace vrc::test
 
 #endif  // VRC_TESTS_HOST_IMPORT_FILES_H_

@@ -336,6 +336,61 @@ TEST(NiftiImport, VoxOffsetBeyondTheHeader) {
   ExpectVoxels(ImportNifti(t.File("v.nii")), s.dims, Stored(s.values, Type::kU8));
 }
 
+// NIfTI-2 written here, byte by byte (nibabel's files are read in
+// real_scans_test): both byte orders, every type vrc reads.
+TEST(NiftiImport, Nifti2EveryTypeBothEndians) {
+  TempDir t;
+  for (Type type : kAllTypes) {
+    for (bool big : {false, true}) {
+      const Sample s = MakeSample(type, {6, 3, 2});
+      WriteFile(t.File("v2.nii"),
+                test::Nifti2Header({6, 3, 2}, type, big) + Encode(s.values, type, big));
+      SCOPED_TRACE(std::to_string(test::NiftiCode(type)) + (big ? " big" : " little"));
+      ExpectVoxels(ImportNifti(t.File("v2.nii")), s.dims, Stored(s.values, type));
+    }
+  }
+}
+
+// What nifti_clib 3.0.1 cannot be handed: vrc's own checks refuse it first,
+// naming the field. The first is what fuzz_nifti found (CI, seed 1797563228):
+// a byte-swapped NIfTI-2 header whose dim[0] is 0x6179000000000000 ran
+// nifti_convert_n2hdr2nim off the stack (a segmentation fault in `vrc info`).
+TEST(NiftiImport, Nifti2HeadersNiftiClibCannotTake) {
+  TempDir t;
+  const std::string data(24 * 2, '\x01');
+  struct Case {
+    const char* name;
+    size_t at;
+    int64_t value;
+    int bytes;
+    const char* field;
+  };
+  const Case cases[] = {
+      {"huge_dim0", 16, int64_t{0x6179000000000000}, 8, "dim[0] 7023645093860999168"},
+      {"neg_dim0", 16, -1, 8, "dim[0] -1"},
+      {"zero_dim0", 16, 0, 8, "dim[0] 0"},
+      {"eight_dim0", 16, 8, 8, "dim[0] 8"},
+      {"zero_dim2", 32, 0, 8, "dim[2] 0"},
+      {"neg_dim3", 40, -5, 8, "dim[3] -5"},
+      {"bitpix", 14, 8, 2, "bitpix 8"},
+      {"vox_small", 168, 540, 8, "vox_offset 540"},
+      {"vox_neg", 168, -544, 8, "vox_offset -544"},
+  };
+  for (bool big : {false, true}) {
+    for (const Case& c : cases) {
+      std::string f = test::Nifti2Header({4, 3, 2}, Type::kU16, big);
+      if (c.bytes == 8) test::PutAt<int64_t>(&f, c.at, c.value, big);
+      else test::PutAt<int16_t>(&f, c.at, static_cast<int16_t>(c.value), big);
+      const std::string name = t.File(std::string(c.name) + (big ? "_be" : "_le") + ".nii");
+      WriteFile(name, f + data);
+      const std::string e = ErrorOf([&] { ImportNifti(name); });
+      EXPECT_CONTAINS(e, c.field) << name;
+      EXPECT_CONTAINS(e, name) << c.name;
+      EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    }
+  }
+}
+
 // ---- Voreen .vvd, Inviwo .dat ----
 
 TEST(VvdImport, ReadsRawDataAndSpacing) {
