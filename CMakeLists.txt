@@ -39,6 +39,22 @@ find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+# MPI (Open MPI from Debian): `mpirun -n N vrc render ...` splits a render by
+# rows across the ranks. AUTO: with MPI when it is installed; OFF: every
+# command but the split runs, each process alone.
+set(VRC_WITH_MPI AUTO CACHE STRING "build with MPI: AUTO, ON or OFF")
+if(VRC_WITH_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+  set(VRC_WITH_MPI ${MPI_CXX_FOUND})
+elseif(VRC_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+if(VRC_WITH_MPI)
+  message(STATUS "vrc: with MPI ${MPI_CXX_VERSION} (mpirun -n N vrc render)")
+else()
+  message(STATUS "vrc: without MPI (install openmpi-bin libopenmpi-dev, or "
+                 "scripts/install-deps.sh, for mpirun -n N vrc render)")
+endif()
 find_package(GTest REQUIRED)
 
 # Warnings as errors on the project's own code (not on Verilator's output).

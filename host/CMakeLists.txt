@@ -1,10 +1,11 @@
 # The PC side, one folder a layer, each one static library that links only
 # the layers below it (docs/ARCHITECTURE.md):
-#   core -> io, driver -> engines (software, rtl, systemc) -> analysis -> serve -> cli
+#   core -> io, driver -> engines (software, rtl, systemc) -> analysis, dist -> serve -> cli
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(driver)
 add_subdirectory(engines)
 add_subdirectory(analysis)
+add_subdirectory(dist)
 add_subdirectory(serve)
 add_subdirectory(cli)

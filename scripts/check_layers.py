@@ -35,6 +35,7 @@ RULES = [
                                       r"sim/", r"rtl/vrc_pkg\.h$"]),
     ("host/engines/", CORE + [r"host/engines/"]),
     ("host/analysis/", CORE + [r"host/io/", r"host/engines/", r"host/analysis/"]),
+    ("host/dist/", CORE + [r"host/io/", r"host/engines/", r"host/dist/"]),
     ("host/serve/", CORE + [r"host/io/", r"host/engines/", r"host/analysis/", r"host/serve/"]),
     ("host/cli/", [r"host/"]),
     ("sim/", [r"sim/", r"rtl/vrc_pkg\.h$"]),
@@ -91,6 +92,7 @@ PLANTS = [
     ("sim/board_impl.h", "host/core/datapath.h"),               # sim/ never host/
     ("host/analysis/analysis.cc", "host/serve/server.h"),       # nothing uses serve
     ("host/serve/server.cc", "host/cli/commands.h"),            # nothing uses cli
+    ("host/dist/split_render.cc", "host/analysis/bench.h"),     # dist beside analysis
     ("tests/host/io/import_test.cc", "host/engines/rtl/rtl_engine.h"),  # tests as their layer
     ("tests/host/core/volume_test.cc", "host/analysis/bench.h"),
 ]

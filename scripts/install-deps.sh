@@ -17,6 +17,7 @@ packages=(
   nextpnr-ice40 fpga-icestorm python3
   gtkwave time
   python3-nibabel libbz2-dev libnifti2-dev
+  openmpi-bin libopenmpi-dev  # mpirun -n N vrc render (VRC_WITH_MPI)
 )
 
 missing=()

@@ -23,7 +23,7 @@ set_target_properties(vrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_D
 # built with.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/vrc_version.h @ONLY)
 target_include_directories(vrc PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(vrc PRIVATE vrc_serve vrc_analysis vrc_engines vrc_io vrc_core
+target_link_libraries(vrc PRIVATE vrc_serve vrc_analysis vrc_dist vrc_engines vrc_io vrc_core
                       CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)
 if(VRC_LTO)

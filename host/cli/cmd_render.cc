@@ -1,10 +1,14 @@
 // vrc render: one view of a volume through a map table, by any engine.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +25,10 @@
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/core/volume.h"
+#include "host/core/auto_map.h"
+#include "host/core/view_fit.h"
+#include "host/dist/comm.h"
+#include "host/dist/split_render.h"
 
 namespace vrc::cli {
 
@@ -171,6 +179,141 @@ std::array<uint32_t, 2> WriteOutputs(const RenderArgs& a, const host::RenderResu
   return {img.width, img.height};
 }
 
+// Runs `f` on every rank; when any rank fails, every rank throws the first
+// failure (rank 0 says it; the others are quiet, host/cli/main.cc).
+template <typename F>
+void OnEveryRank(host::Comm& comm, F f) {
+  std::string mine;
+  try {
+    f();
+  } catch (const std::exception& e) {
+    mine = e.what();
+    if (mine.empty()) mine = "failed";
+  }
+  const std::string first = comm.FirstError(mine);
+  if (!first.empty()) throw Error(first);
+}
+
+std::string CountsBytes(const std::vector<uint64_t>& c) {
+  return std::string(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(uint64_t));
+}
+
+bool IsVdt(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".vdt") == 0;
+}
+
+// `mpirun -n N vrc render ...`: the image's rows split across the ranks, each
+// rank holding only its part of the volume (read straight from a .vdt; other
+// formats are read whole by each rank, then cut), rank 0 writing the outputs.
+int RunSplit(const RenderArgs& a, host::Comm& comm, host::RenderParams p,
+             const host::EngineChoice& choice, host::DisplayOptions d) {
+  if (!a.trace.empty() || a.inject) {
+    throw Error(std::string(a.inject ? "--inject-fault" : "--trace") +
+                ": one process only (run without mpirun, or with -n 1)");
+  }
+  const bool part_read = IsVdt(a.volume) && !a.anatomical;
+  std::array<uint32_t, 3> dims{};
+  int bits = 16;
+  std::array<float, 3> spacing{};
+  std::unique_ptr<host::Volume> whole;
+  OnEveryRank(comm, [&] {
+    if (part_read) {
+      const host::VdtInfo info = host::ReadVdtInfo(a.volume);
+      dims = info.dims;
+      bits = info.bits;
+      spacing = info.spacing;
+    } else {
+      whole = std::make_unique<host::Volume>(host::LoadVolume(a.volume, a.anatomical));
+      dims = whole->dims();
+      bits = whole->bits();
+      spacing = whole->spacing;
+    }
+  });
+  // Rank 0 reads the whole .vdt once, a chunk at a time, for its checksum and
+  // the histogram an automatic map needs; each rank then holds only its part.
+  std::string counts;
+  OnEveryRank(comm, [&] {
+    if (comm.rank() != 0) return;
+    counts = CountsBytes(part_read ? host::CheckVdtVoxels(a.volume) : host::ValueCounts(*whole));
+  });
+  comm.Broadcast(&counts);
+  std::vector<uint64_t> hist(counts.size() / sizeof(uint64_t));
+  std::memcpy(hist.data(), counts.data(), hist.size() * sizeof(uint64_t));
+
+  ChosenMap chosen;
+  host::BBox box;
+  OnEveryRank(comm, [&] {
+    if (!a.map.empty()) {
+      chosen.path = a.map;
+      chosen.map = host::LoadVmt(a.map);
+      chosen.map.CheckFits(bits, a.map, a.volume);
+    } else {
+      chosen.automatic = true;
+      chosen.window = host::AutoWindowOfCounts(hist);
+      chosen.map = host::WindowedPreset("gray", bits, chosen.window);
+      if (comm.rank() == 0) {
+        std::fprintf(stderr, "vrc: no --map: gray over %s of %s\n",
+                     host::WindowText(chosen.window).c_str(), a.volume.c_str());
+      }
+    }
+    box.hi = dims;
+    if (!a.bbox.empty()) box = host::ParseBBox(a.bbox, dims, "--bbox");
+    host::Volume probe(1, 1, 1, bits);
+    probe.spacing = spacing;
+    if (!a.no_aspect) host::SpacingStretch(probe, p.dir, &d.stretch_x, &d.stretch_y);
+    if (!a.center.empty()) ParseCenter(a.center, &d);
+    const double w = dims[p.dir.u_axis()], h = dims[p.dir.v_axis()];
+    if (w * h > static_cast<double>(a.max_pixels) ||
+        std::ceil(w * d.scale) * std::ceil(h * d.scale) > static_cast<double>(a.max_pixels)) {
+      throw Error("--max-pixels " + std::to_string(a.max_pixels) + ": the render is " +
+                  std::to_string(dims[p.dir.u_axis()]) + " x " +
+                  std::to_string(dims[p.dir.v_axis()]) + " (or its picture); raise it");
+    }
+  });
+
+  const int va = p.dir.v_axis();
+  const host::RowRange rows = host::RowsOfRank(box.lo[va], box.hi[va], comm.rank(), comm.size());
+  const host::BBox part = host::PartOfBox(box, p.dir, rows);
+  host::RenderResult mine;
+  if (!choice.notice.empty() && comm.rank() == 0) {
+    std::fprintf(stderr, "vrc: notice: %s\n", choice.notice.c_str());
+  }
+  OnEveryRank(comm, [&] {
+    if (part.empty()) return;
+    host::Volume sub = part_read ? host::LoadVdtBox(a.volume, part) : host::CropVolume(*whole, part);
+    whole.reset();
+    host::RenderParams rp = p;
+    rp.bbox = host::BBox{};
+    if (rp.threads == 0) {
+      rp.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.size());
+    }
+    std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
+    mine = engine->Render(sub, chosen.map, rp);
+  });
+  whole.reset();
+  host::SplitResult all;
+  OnEveryRank(comm, [&] {
+    all = host::GatherParts(comm, mine, part, p.dir, dims, !choice.maximum,
+                            choice.datapath.bits, mine.engine.empty() ? choice.engine : mine.engine);
+  });
+  if (comm.rank() != 0) return 0;
+  if (all.result.engine.empty()) all.result.engine = choice.engine;
+  const std::array<uint32_t, 2> image = WriteOutputs(a, all.result, d);
+  if (a.json) {
+    host::RenderParams rendered = p;
+    rendered.bbox = box;
+    nlohmann::json j = host::StatsJson(choice, rendered, all.result);
+    AddMapJson(chosen, j);
+    if (!a.output.empty()) j["image"] = {image[0], image[1]};
+    j["ranks"] = comm.size();
+    j["samples_per_rank"] = all.samples_per_rank;
+    j["peak_rss_per_rank"] = all.peak_rss_per_rank;
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  }
+  return 0;
+}
+
 int Run(const RenderArgs& a) {
   // Everything that can be checked without loading is checked first.
   host::RenderParams p;
@@ -194,6 +337,9 @@ int Run(const RenderArgs& a) {
   if (choice.maximum && !a.accum_out.empty()) {
     throw Error("--accum-out: quality maximum has no fixed-point accumulators");
   }
+
+  host::Comm comm;
+  if (comm.size() > 1) return RunSplit(a, comm, p, choice, d);
 
   // Held by pointer so that it can go before the pictures are made: a big
   // render's peak memory is then the volume or the pictures, not both.

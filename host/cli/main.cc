@@ -1,5 +1,6 @@
 // `vrc`: the command-line front end of the volume ray-caster coprocessor.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -102,7 +103,22 @@ int UnknownOption(CLI::App& app, const CLI::ExtrasError& e) {
 
 }  // namespace
 
+// Under an MPI launcher only rank 0 speaks: the others would say the same
+// (their own failures reach rank 0, host/dist/comm.h FirstError).
+static void QuietUnlessRankZero() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    const char* r = std::getenv(v);
+    if (r && std::string(r) != "0") {
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) {
+        std::_Exit(1);
+      }
+      return;
+    }
+  }
+}
+
 int main(int argc, char** argv) {
+  QuietUnlessRankZero();
   CLI::App app{"vrc: a volume ray-caster coprocessor, its RTL, model and renderers"};
   app.name("vrc");
   app.require_subcommand(1);

@@ -7,8 +7,6 @@
 
 namespace vrc::host {
 
-namespace {
-
 std::vector<uint64_t> ValueCounts(const Volume& v) {
   std::vector<uint64_t> counts(size_t{1} << v.bits(), 0);
   const uint16_t* d = v.data();
@@ -16,6 +14,8 @@ std::vector<uint64_t> ValueCounts(const Volume& v) {
   for (uint64_t i = 0; i < v.size(); ++i) ++counts[d[i] > max ? max : d[i]];
   return counts;
 }
+
+namespace {
 
 // The smallest value whose cumulative count reaches rank (1-based) among
 // the counts from `from` on.
@@ -83,23 +83,31 @@ uint32_t OtsuThreshold(const std::vector<uint64_t>& counts) {
   return t;
 }
 
-Window AutoWindow(const Volume& v) {
-  const std::vector<uint64_t> counts = ValueCounts(v);
-  const VolumeStats s = ComputeStats(v);
+Window AutoWindow(const Volume& v) { return AutoWindowOfCounts(ValueCounts(v)); }
+
+Window AutoWindowOfCounts(const std::vector<uint64_t>& counts) {
+  uint32_t lo = 0, hi = 0;
+  bool any = false;
+  for (uint32_t x = 0; x < counts.size(); ++x) {
+    if (!counts[x]) continue;
+    if (!any) lo = x;
+    hi = x;
+    any = true;
+  }
   Window w;
   const uint32_t t = OtsuThreshold(counts);
   uint64_t above = 0;
   for (size_t x = t + 1; x < counts.size(); ++x) above += counts[x];
-  if (s.max > s.min && above > 0) {
+  if (hi > lo && above > 0) {
     w.lo = t;
     w.hi = Percentile(counts, t + 1, 99.5);
     w.method = "auto: Otsu threshold of the histogram to the 99.5th percentile above it";
   } else {
-    w.lo = s.min;
-    w.hi = s.max;
+    w.lo = lo;
+    w.hi = hi;
     w.method = "auto: the data's min .. max";
   }
-  Widen(&w, v.max_value());
+  Widen(&w, static_cast<uint32_t>(counts.size() - 1));
   return w;
 }
 

@@ -26,6 +26,11 @@ struct Window {
 // above the threshold) falls back to the data's min .. max, widened to at
 // least one step inside the bits.
 Window AutoWindow(const Volume& v);
+// The same of a histogram: the count of each value 0 .. 2^bits-1 (a volume
+// read a part at a time, or by several processes).
+Window AutoWindowOfCounts(const std::vector<uint64_t>& counts);
+// The histogram AutoWindow takes: the count of each value 0 .. 2^bits-1.
+std::vector<uint64_t> ValueCounts(const Volume& v);
 // Otsu's threshold of per-value counts: the largest value of the lower class.
 uint32_t OtsuThreshold(const std::vector<uint64_t>& counts);
 // The window between two percentiles (0 <= p_lo < p_hi <= 100) of the

@@ -48,6 +48,11 @@ bool ParseUint(const std::string& s, uint32_t* out) {
 }  // namespace
 
 BBox ParseBBox(const std::string& s, const Volume& v, const std::string& option) {
+  return ParseBBox(s, v.dims(), option);
+}
+
+BBox ParseBBox(const std::string& s, const std::array<uint32_t, 3>& dims,
+               const std::string& option) {
   BBox b;
   std::stringstream ss(s);
   std::string part;
@@ -67,9 +72,9 @@ BBox ParseBBox(const std::string& s, const Volume& v, const std::string& option)
     if (b.lo[axis] >= b.hi[axis]) {
       throw bad(std::string("empty range on ") + name);
     }
-    if (b.hi[axis] > v.dim(axis)) {
+    if (b.hi[axis] > dims[axis]) {
       throw bad(std::string(1, name) + "1 = " + std::to_string(b.hi[axis]) +
-                " is outside the volume (" + std::to_string(v.dim(axis)) + ")");
+                " is outside the volume (" + std::to_string(dims[axis]) + ")");
     }
     ++axis;
   }

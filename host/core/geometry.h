@@ -40,6 +40,8 @@ struct BBox {
 // Parses "x0:x1,y0:y1,z0:z1" and checks it against the volume; throws Error
 // naming `option` and the value when malformed, empty or outside.
 BBox ParseBBox(const std::string& s, const Volume& v, const std::string& option);
+BBox ParseBBox(const std::string& s, const std::array<uint32_t, 3>& dims,
+               const std::string& option);
 std::string BBoxString(const BBox& b);
 
 // Where the rays of a render run: image size, the box's extent in (u, v),

@@ -1,5 +1,6 @@
 #include "host/core/volume.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -248,57 +249,165 @@ void ReadVdtProvenance(const std::string& path, const unsigned char* h, Volume* 
 
 }  // namespace
 
-Volume LoadVdt(const std::string& path) {
+namespace {
+
+// A .vdt's header, read and checked (all but the voxels' checksum), the
+// stream left at the first voxel.
+struct VdtFile {
+  std::ifstream in;
+  unsigned char h[kVdtHeaderSize2] = {};
+  uint32_t header_size = 0;
+  std::array<uint32_t, 3> dims{};
+  uint32_t bits = 0;
+  uint64_t voxels = 0;
+  std::array<float, 3> spacing{};
+};
+
+void OpenVdt(const std::string& path, VdtFile* f) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path, "open", "", "no such file");
   CheckRegularInput(path);
   NoteInputFile(path);
   const uint64_t file_size = std::filesystem::file_size(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (!in || ec) throw FileError(path, "open", "", std::strerror(errno));
-  unsigned char h[kVdtHeaderSize2] = {};
-  const uint32_t header_size = ReadVdtHeader(path, in, file_size, h);
-  const uint32_t nx = Get<uint32_t>(h + 16), ny = Get<uint32_t>(h + 20),
-                 nz = Get<uint32_t>(h + 24);
-  const uint32_t bits = Get<uint32_t>(h + 28);
-  const uint64_t n = Volume::CheckedVoxelCount(nx, ny, nz, path);
-  if (bits < 8 || bits > 16) {
-    throw FileError(path, "bits", std::to_string(bits), "must be 8 .. 16");
+  f->in.open(path, std::ios::binary);
+  if (!f->in || ec) throw FileError(path, "open", "", std::strerror(errno));
+  unsigned char* h = f->h;
+  f->header_size = ReadVdtHeader(path, f->in, file_size, h);
+  f->dims = {Get<uint32_t>(h + 16), Get<uint32_t>(h + 20), Get<uint32_t>(h + 24)};
+  f->bits = Get<uint32_t>(h + 28);
+  const uint64_t n = Volume::CheckedVoxelCount(f->dims[0], f->dims[1], f->dims[2], path);
+  f->voxels = n;
+  if (f->bits < 8 || f->bits > 16) {
+    throw FileError(path, "bits", std::to_string(f->bits), "must be 8 .. 16");
   }
   const uint64_t data_bytes = Get<uint64_t>(h + 88);
   if (data_bytes != n * 2) {
     throw FileError(path, "data_bytes", std::to_string(data_bytes),
                     "dims need " + std::to_string(n * 2));
   }
-  if (file_size != header_size + n * 2) {
+  if (file_size != f->header_size + n * 2) {
     throw FileError(path, "size", std::to_string(file_size) + " bytes",
-                    file_size < header_size + n * 2
+                    file_size < f->header_size + n * 2
                         ? "truncated: dims need " +
-                              std::to_string(header_size + n * 2)
+                              std::to_string(f->header_size + n * 2)
                         : "trailing bytes after the voxels");
   }
-  std::array<float, 3> spacing;
   for (int a = 0; a < 3; ++a) {
-    spacing[a] = Get<float>(h + 32 + 4 * a);
-    if (!(spacing[a] > 0) || !std::isfinite(spacing[a])) {
+    f->spacing[a] = Get<float>(h + 32 + 4 * a);
+    if (!(f->spacing[a] > 0) || !std::isfinite(f->spacing[a])) {
       throw FileError(path, std::string("spacing ") + char('x' + a),
-                      std::to_string(spacing[a]), "must be positive");
+                      std::to_string(f->spacing[a]), "must be positive");
     }
   }
-  Volume v(nx, ny, nz, static_cast<int>(bits), path);
-  v.spacing = spacing;
-  ReadVdtOrientation(path, h, &v);
-  ReadVdtProvenance(path, h, &v);
-  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * 2));
-  if (static_cast<uint64_t>(in.gcount()) != n * 2) {
-    throw FileError(path, "voxels", "", "short read");
-  }
-  const uint64_t want = Get<uint64_t>(h + 80);
-  const uint64_t got = Checksum(v.data(), n);
+}
+
+void CheckChecksum(const std::string& path, const VdtFile& f, uint64_t got) {
+  const uint64_t want = Get<uint64_t>(f.h + 80);
   if (want != got) {
     throw FileError(path, "checksum", std::to_string(want),
                     "the voxels hash to " + std::to_string(got) +
                         ": the file is corrupted");
+  }
+}
+
+}  // namespace
+
+Volume LoadVdt(const std::string& path) {
+  VdtFile f;
+  OpenVdt(path, &f);
+  Volume v(f.dims[0], f.dims[1], f.dims[2], static_cast<int>(f.bits), path);
+  v.spacing = f.spacing;
+  ReadVdtOrientation(path, f.h, &v);
+  ReadVdtProvenance(path, f.h, &v);
+  const uint64_t n = f.voxels;
+  f.in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * 2));
+  if (static_cast<uint64_t>(f.in.gcount()) != n * 2) {
+    throw FileError(path, "voxels", "", "short read");
+  }
+  CheckChecksum(path, f, Checksum(v.data(), n));
+  v.CheckRange(path);
+  return v;
+}
+
+VdtInfo ReadVdtInfo(const std::string& path) {
+  VdtFile f;
+  OpenVdt(path, &f);
+  VdtInfo info;
+  info.dims = f.dims;
+  info.bits = static_cast<int>(f.bits);
+  info.spacing = f.spacing;
+  return info;
+}
+
+std::vector<uint64_t> CheckVdtVoxels(const std::string& path) {
+  VdtFile f;
+  OpenVdt(path, &f);
+  std::vector<uint64_t> counts(size_t{1} << f.bits, 0);
+  const uint32_t max = (1u << f.bits) - 1;
+  // The checksum's 64-bit words run on across chunks: a chunk is whole words.
+  constexpr uint64_t kChunk = uint64_t{1} << 19;  // voxels, 1 MiB
+  std::vector<uint16_t> buf(kChunk);
+  uint64_t h = 0xcbf29ce484222325ull;
+  uint64_t done = 0;
+  while (done < f.voxels) {
+    const uint64_t take = std::min(kChunk, f.voxels - done);
+    f.in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(take * 2));
+    if (static_cast<uint64_t>(f.in.gcount()) != take * 2) {
+      throw FileError(path, "voxels", "", "short read");
+    }
+    const uint64_t words = take / 4;
+    for (uint64_t i = 0; i < words; ++i) {
+      uint64_t w;
+      std::memcpy(&w, buf.data() + 4 * i, 8);
+      h = (h ^ w) * 0x100000001b3ull;
+    }
+    for (uint64_t i = words * 4; i < take; ++i) h = (h ^ buf[i]) * 0x100000001b3ull;
+    for (uint64_t i = 0; i < take; ++i) {
+      if (buf[i] > max) {
+        const uint64_t at = done + i;
+        const uint64_t plane = uint64_t{f.dims[0]} * f.dims[1];
+        throw FileError(path, "voxel (" + std::to_string(at % f.dims[0]) + "," +
+                                  std::to_string(at % plane / f.dims[0]) + "," +
+                                  std::to_string(at / plane) + ")",
+                        std::to_string(buf[i]),
+                        "above the volume's " + std::to_string(f.bits) + " bits");
+      }
+      ++counts[buf[i]];
+    }
+    done += take;
+  }
+  CheckChecksum(path, f, h);
+  return counts;
+}
+
+Volume LoadVdtBox(const std::string& path, const BBox& box) {
+  VdtFile f;
+  OpenVdt(path, &f);
+  for (int a = 0; a < 3; ++a) {
+    if (box.lo[a] >= box.hi[a] || box.hi[a] > f.dims[a]) {
+      throw FileError(path, std::string("box ") + char('x' + a),
+                      std::to_string(box.lo[a]) + ":" + std::to_string(box.hi[a]),
+                      "outside the volume (" + std::to_string(f.dims[a]) + ")");
+    }
+  }
+  const uint32_t nx = box.hi[0] - box.lo[0], ny = box.hi[1] - box.lo[1],
+                 nz = box.hi[2] - box.lo[2];
+  Volume v(nx, ny, nz, static_cast<int>(f.bits), path);
+  v.spacing = f.spacing;
+  ReadVdtOrientation(path, f.h, &v);
+  ReadVdtProvenance(path, f.h, &v);
+  const uint64_t row = uint64_t{f.dims[0]}, plane = row * f.dims[1];
+  uint16_t* out = v.data();
+  for (uint32_t z = box.lo[2]; z < box.hi[2]; ++z) {
+    for (uint32_t y = box.lo[1]; y < box.hi[1]; ++y) {
+      const uint64_t at = f.header_size + 2 * (z * plane + y * row + box.lo[0]);
+      f.in.seekg(static_cast<std::streamoff>(at));
+      f.in.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(nx) * 2);
+      if (static_cast<uint64_t>(f.in.gcount()) != uint64_t{nx} * 2) {
+        throw FileError(path, "voxels", "", "short read");
+      }
+      out += nx;
+    }
   }
   v.CheckRange(path);
   return v;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "host/core/geometry.h"
+
 namespace vrc::host {
 
 // Largest voxel count a volume may hold (2 GiB of 16-bit voxels); checked
@@ -101,6 +103,23 @@ VolumeStats ComputeStats(const Volume& v);
 // orientation); one without stays version 1, and both versions are read.
 Volume LoadVdt(const std::string& path);
 void SaveVdt(const Volume& v, const std::string& path);
+
+// A .vdt's dims, bits and spacing, its header checked, no voxel read.
+struct VdtInfo {
+  std::array<uint32_t, 3> dims{};
+  int bits = 16;
+  std::array<float, 3> spacing{};
+};
+VdtInfo ReadVdtInfo(const std::string& path);
+// Reads the voxels a chunk at a time (1 MiB held) and checks them as LoadVdt
+// does (the checksum, every value within the bits); returns the count of
+// each value 0 .. 2^bits-1, the histogram of the whole volume.
+std::vector<uint64_t> CheckVdtVoxels(const std::string& path);
+// The voxels of `box` alone, read straight from the file (a rank of an MPI
+// render holds only its part). The header is checked; the checksum, which
+// covers the whole file, is CheckVdtVoxels's. Orientation and provenance are
+// the file's; the box's own origin is not kept.
+Volume LoadVdtBox(const std::string& path, const BBox& box);
 
 }  // namespace vrc::host
 

@@ -31,10 +31,13 @@ inline std::string VrcBin() {
 #endif
 }
 
-// Runs `vrc ARGS` through the shell; ARGS is pasted as is.
-inline CliResult RunVrc(const std::string& args, const std::string& tmp) {
+// Runs `PREFIX vrc ARGS` through the shell (PREFIX: a launcher such as
+// mpirun, or empty); ARGS is pasted as is.
+inline CliResult RunVrcWith(const std::string& prefix, const std::string& args,
+                            const std::string& tmp) {
   const std::string out = tmp + "/.stdout", err = tmp + "/.stderr";
-  const std::string cmd = VrcBin() + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const std::string cmd =
+      prefix + VrcBin() + " " + args + " >" + out + " 2>" + err + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -47,6 +50,11 @@ inline CliResult RunVrc(const std::string& args, const std::string& tmp) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// Runs `vrc ARGS` through the shell; ARGS is pasted as is.
+inline CliResult RunVrc(const std::string& args, const std::string& tmp) {
+  return RunVrcWith("", args, tmp);
 }
 
 // Entries in a folder, temporary files of a failed save included.

@@ -1,0 +1,12 @@
+# Runs of several processes: an MPI job's ranks (Open MPI), or one process
+# when vrc is built without MPI. Core, io, engines.
+add_library(vrc_dist STATIC split_render.cc comm_launch.cc)
+target_link_libraries(vrc_dist PUBLIC vrc_core vrc_io vrc_engines)
+if(VRC_WITH_MPI)
+  target_sources(vrc_dist PRIVATE comm_mpi.cc)
+  target_link_libraries(vrc_dist PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vrc_dist PUBLIC VRC_WITH_MPI=1)
+else()
+  target_sources(vrc_dist PRIVATE comm_single.cc)
+endif()
+vrc_warnings(vrc_dist)

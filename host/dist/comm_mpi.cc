@@ -1,0 +1,92 @@
+// The ranks of an MPI job, through MPI's C API (Open MPI from Debian).
+#include <mpi.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "host/dist/comm.h"
+
+namespace vrc::host {
+
+Comm::Comm() {
+  if (!Launched()) return;
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) {
+    MPI_Init(nullptr, nullptr);
+    joined_ = true;
+  }
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+Comm::~Comm() {
+  if (joined_) MPI_Finalize();
+}
+
+std::string Comm::Library() {
+  char v[MPI_MAX_LIBRARY_VERSION_STRING] = {};
+  int n = 0;
+  MPI_Get_library_version(v, &n);
+  std::string s(v, static_cast<size_t>(n));
+  const size_t comma = s.find(',');
+  return comma == std::string::npos ? s : s.substr(0, comma);
+}
+
+std::string Comm::FirstError(const std::string& mine) {
+  if (size_ == 1) return mine;
+  // The lowest failing rank's message, sent to everyone.
+  const int me = mine.empty() ? size_ : rank_;
+  int first = size_;
+  MPI_Allreduce(&me, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == size_) return "";
+  std::string msg = rank_ == first ? mine : std::string();
+  uint64_t n = msg.size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, first, MPI_COMM_WORLD);
+  msg.resize(n);
+  MPI_Bcast(msg.data(), static_cast<int>(n), MPI_CHAR, first, MPI_COMM_WORLD);
+  return first == 0 ? msg : "rank " + std::to_string(first) + ": " + msg;
+}
+
+void Comm::SumAll(std::vector<uint64_t>* v) {
+  if (size_ == 1) return;
+  MPI_Allreduce(MPI_IN_PLACE, v->data(), static_cast<int>(v->size()), MPI_UINT64_T, MPI_SUM,
+                MPI_COMM_WORLD);
+}
+
+void Comm::Broadcast(std::string* bytes) {
+  if (size_ == 1) return;
+  uint64_t n = bytes->size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  bytes->resize(n);
+  MPI_Bcast(bytes->data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+}
+
+std::vector<std::string> Comm::Gather(const std::string& mine) {
+  if (size_ == 1) return {mine};
+  // Sizes first, then each rank's bytes in turn (images stay below 2 GiB:
+  // 16384 x 16384 pixels is the largest render, 2 GiB of accumulators).
+  const uint64_t n = mine.size();
+  std::vector<uint64_t> sizes(rank_ == 0 ? size_ : 0);
+  MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  std::vector<std::string> all;
+  if (rank_ != 0) {
+    MPI_Send(mine.data(), static_cast<int>(n), MPI_CHAR, 0, 7, MPI_COMM_WORLD);
+    return all;
+  }
+  all.resize(size_);
+  all[0] = mine;
+  for (int r = 1; r < size_; ++r) {
+    all[r].resize(sizes[r]);
+    MPI_Recv(all[r].data(), static_cast<int>(sizes[r]), MPI_CHAR, r, 7, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+  }
+  return all;
+}
+
+void Comm::Abort(int code) {
+  if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+}  // namespace vrc::host
