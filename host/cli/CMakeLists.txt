@@ -15,6 +15,7 @@ add_executable(vrc
   cmd_sheet.cc
   cmd_serve.cc
   cmd_export.cc
+  cmd_regress.cc
   volume_args.cc
   option_guard.cc
 )

@@ -18,6 +18,7 @@ void RegisterAnalyze(CLI::App& app);   // analyze
 void RegisterBench(CLI::App& app);     // bench
 void RegisterServe(CLI::App& app);     // serve
 void RegisterExport(CLI::App& app);    // export
+void RegisterRegress(CLI::App& app);   // regress
 // Checks every INT, UINT and FLOAT option of `app` and its subcommands for
 // wrapping, NaN and infinity, and the ranges of option_guard.cc's table.
 void GuardNumericOptions(CLI::App& app);

@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterBench(app);
   vrc::cli::RegisterServe(app);
   vrc::cli::RegisterExport(app);
+  vrc::cli::RegisterRegress(app);
   vrc::cli::GuardNumericOptions(app);
   // A save whose target is one of the command's own inputs is refused.
   vrc::host::EnableInputGuard(true);

@@ -36,6 +36,12 @@ class Comm {
   void Broadcast(std::string* bytes);
   // Every rank's bytes, on rank 0 (in rank order); empty on the others.
   std::vector<std::string> Gather(const std::string& mine);
+  // Point to point, for handing out work: `bytes` to rank `to` with `tag`;
+  // whether a message is waiting (its sender and tag then set); and the
+  // waiting message of `from` with `tag`.
+  void Send(int to, int tag, const std::string& bytes);
+  bool Poll(int* from, int* tag);
+  std::string Receive(int from, int tag);
   // Ends the whole job at once (a rank that cannot go on alone).
   [[noreturn]] void Abort(int code);
 

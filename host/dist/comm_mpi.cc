@@ -84,6 +84,30 @@ std::vector<std::string> Comm::Gather(const std::string& mine) {
   return all;
 }
 
+void Comm::Send(int to, int tag, const std::string& bytes) {
+  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
+}
+
+bool Comm::Poll(int* from, int* tag) {
+  int flag = 0;
+  MPI_Status st;
+  MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+  if (!flag) return false;
+  *from = st.MPI_SOURCE;
+  *tag = st.MPI_TAG;
+  return true;
+}
+
+std::string Comm::Receive(int from, int tag) {
+  MPI_Status st;
+  MPI_Probe(from, tag, MPI_COMM_WORLD, &st);
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  std::string bytes(static_cast<size_t>(n), '\0');
+  MPI_Recv(bytes.data(), n, MPI_CHAR, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return bytes;
+}
+
 void Comm::Abort(int code) {
   if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);

@@ -19,6 +19,9 @@ std::string Comm::FirstError(const std::string& mine) { return mine; }
 void Comm::SumAll(std::vector<uint64_t>*) {}
 void Comm::Broadcast(std::string*) {}
 std::vector<std::string> Comm::Gather(const std::string& mine) { return {mine}; }
+void Comm::Send(int, int, const std::string&) {}
+bool Comm::Poll(int*, int*) { return false; }
+std::string Comm::Receive(int, int) { return ""; }
 void Comm::Abort(int code) { std::exit(code); }
 
 }  // namespace vrc::host

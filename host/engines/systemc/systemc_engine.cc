@@ -18,6 +18,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -229,6 +230,10 @@ class SystemcRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    // One SystemC kernel a process: its renders take turns (the viewer's
+    // jobs, vrc regress's threads).
+    static std::mutex kernel;
+    std::lock_guard<std::mutex> lock(kernel);
     Session& session = Session::Get();
     Session::Slot* slot = session.Find(o_.board, p.datapath.bits);
     if (!slot) {

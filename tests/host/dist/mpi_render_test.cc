@@ -18,6 +18,7 @@ namespace vrc::test {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 bool HaveMpirun() { return std::system("command -v mpirun >/dev/null 2>&1") == 0; }
 
@@ -161,6 +162,57 @@ TEST_F(MpiRender, EachRankHoldsOnlyItsPart) {
   std::printf("volume %.0f MiB; peak per rank (MiB):", volume_bytes / 1048576.0);
   for (const auto& p : j["peak_rss_per_rank"]) std::printf(" %.0f", p.get<uint64_t>() / 1048576.0);
   std::printf("\n");
+}
+
+
+// The same sweep at 1, 2 and 4 ranks: the same result files, case for case
+// (but each case's seconds).
+json ResultsWithoutTimes(const std::string& dir) {
+  json j = nlohmann::json::parse(Slurp(dir + "/results.json"));
+  for (json& c : j["cases"]) c.erase("seconds");
+  return j;
+}
+
+TEST(MpiRegress, ResultFilesTheSameAtAnyRankCount) {
+  if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found: install openmpi-bin (scripts/install-deps.sh)";
+  TempDir t;
+  const std::string sweep = "regress --volumes sphere:14,blobs:12:5 --bits 8,12 --roundings "
+                            "trunc,nearest --dirs +x,-z --engines rtl,systemc --cores "
+                            "single,interleaved --faults none,flip:a:2@40 --no-progress --out ";
+  const CliResult one = RunVrc(sweep + t.File("one") + " --threads 1", t.path());
+  ASSERT_EQ(one.code, 0) << one.err;
+  const json base = ResultsWithoutTimes(t.File("one"));
+  ASSERT_EQ(base["cases"].size(), 2u * (2 * 2 * 2 * 2 * 2 + 2 * 2 * 2));
+  for (int n : {2, 4}) {
+    const std::string dir = t.File("n" + std::to_string(n));
+    const CliResult r = Mpirun(n, sweep + dir, t.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(ResultsWithoutTimes(dir), base) << n << " ranks";
+    EXPECT_NE(r.err.find("on " + std::to_string(n) + " ranks"), std::string::npos) << r.err;
+  }
+}
+
+TEST(MpiRegress, ARankThatFailsStopsTheRunNamingRankAndCase) {
+  if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found: install openmpi-bin (scripts/install-deps.sh)";
+  TempDir t;
+  ASSERT_EQ(RunVrc("generate sphere --size 10 -o " + t.File("bad.vdt"), t.path()).code, 0);
+  {
+    std::fstream f(t.File("bad.vdt"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-3, std::ios::end);
+    f.put('\x07');
+  }
+  const CliResult r = Mpirun(2, "regress --volumes sphere:10," + t.File("bad.vdt") +
+                                    " --bits 8,12,16 --no-progress --out " + t.File("out"),
+                             t.path());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("bad.vdt: checksum"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", case "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rank "), std::string::npos) << r.err;
+  const json j = nlohmann::json::parse(Slurp(t.File("out/results.json")));
+  for (const json& c : j["cases"]) {
+    EXPECT_EQ(c["id"].get<std::string>().rfind("sphere:10|", 0), 0u) << c.dump();
+    EXPECT_EQ(c["status"], "pass");
+  }
 }
 
 }  // namespace

@@ -1,0 +1,111 @@
+// vrc regress: a sweep of cases, each an engine under test checked against
+// the software engine bit for bit, on a thread pool or over MPI ranks.
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host/cli/commands.h"
+#include "host/core/error.h"
+#include "host/core/thread_pool.h"
+#include "host/dist/comm.h"
+#include "host/dist/regress.h"
+#include "host/dist/sweep.h"
+
+namespace vrc::cli {
+
+namespace {
+
+using host::Error;
+
+struct RegressArgs {
+  std::string sweep_file, out;
+  std::vector<std::string> volumes, maps, engines, cores, roundings, dirs, faults;
+  std::vector<int> bits;
+  bool resume = false, rerun_failed = false, no_progress = false;
+  int threads = 0;
+};
+
+// The sweep of the file, with any list an option gives in its place.
+host::Sweep SweepOf(const RegressArgs& a, std::string* where) {
+  host::Sweep s;
+  *where = "options";
+  if (!a.sweep_file.empty()) {
+    std::ifstream in(a.sweep_file);
+    if (!in) throw Error(a.sweep_file + ": cannot open it");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (ss.str().size() > (1u << 20)) throw Error(a.sweep_file + ": over 1 MiB: not a sweep");
+    s = host::ParseSweep(ss.str(), a.sweep_file);
+    *where = a.sweep_file;
+  }
+  if (!a.volumes.empty()) s.volumes = a.volumes;
+  if (!a.maps.empty()) s.maps = a.maps;
+  if (!a.engines.empty()) s.engines = a.engines;
+  if (!a.cores.empty()) s.cores = a.cores;
+  if (!a.bits.empty()) s.bits = a.bits;
+  if (!a.roundings.empty()) s.roundings = a.roundings;
+  if (!a.dirs.empty()) s.dirs = a.dirs;
+  if (!a.faults.empty()) s.faults = a.faults;
+  return s;
+}
+
+int Run(const RegressArgs& a) {
+  if (a.out.empty()) throw Error("--out DIR: needed (results.json, results.xml, traces/)");
+  if (a.resume && a.rerun_failed) throw Error("--resume: not with --rerun-failed");
+  std::string where;
+  const host::Sweep s = SweepOf(a, &where);
+  const std::vector<host::Case> cases = host::ExpandSweep(s, where);
+  host::Comm comm;
+  if (comm.rank() == 0) {
+    std::fprintf(stderr, "regress: %zu cases on %d %s\n", cases.size(),
+                 comm.size() > 1 ? comm.size() : host::ResolveThreads(a.threads),
+                 comm.size() > 1 ? "ranks" : "threads");
+  }
+  host::RegressOptions o;
+  o.out_dir = a.out;
+  o.resume = a.resume;
+  o.rerun_failed = a.rerun_failed;
+  o.threads = a.threads;
+  o.progress = !a.no_progress;
+  const int failed = host::RunRegress(comm, cases, o);
+  if (comm.rank() == 0) {
+    std::printf("regress: %zu cases, %d failed; %s/results.json, %s/results.xml\n", cases.size(),
+                failed, a.out.c_str(), a.out.c_str());
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+
+void RegisterRegress(CLI::App& app) {
+  auto args = std::make_shared<RegressArgs>();
+  CLI::App* c = app.add_subcommand(
+      "regress", "a sweep of cases, each checked against the software engine bit for bit");
+  c->add_option("sweep", args->sweep_file,
+                "sweep file (JSON: lists volumes, maps, engines, cores, bits, roundings, "
+                "dirs, faults); the options below give or replace lists");
+  c->add_option("--out", args->out, "folder of results.json, results.xml (JUnit), traces/");
+  c->add_option("--volumes", args->volumes,
+                "files, or generators sphere:N onion:N marschner-lobb:N blobs:N:SEED")
+      ->delimiter(',');
+  c->add_option("--maps", args->maps, "map files, or auto (default)")->delimiter(',');
+  c->add_option("--engines", args->engines, "rtl (default), systemc, software")->delimiter(',');
+  c->add_option("--cores", args->cores, "rtl: single (default), interleaved")->delimiter(',');
+  c->add_option("--bits", args->bits, "widths (default 12)")->delimiter(',');
+  c->add_option("--roundings", args->roundings, "trunc (default), nearest")->delimiter(',');
+  c->add_option("--dirs", args->dirs, "directions (default +z)")->delimiter(',');
+  c->add_option("--faults", args->faults, "rtl: none (default) or KIND:REG:BIT@SAMPLE")
+      ->delimiter(',');
+  c->add_flag("--resume", args->resume, "skip the cases results.json already has");
+  c->add_flag("--rerun-failed", args->rerun_failed, "run again only the cases that failed");
+  c->add_option("--threads", args->threads, "one process: cases at once (0 = all cores)");
+  c->add_flag("--no-progress", args->no_progress, "no progress lines on stderr");
+  c->callback([args]() {
+    const int rc = Run(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vrc::cli

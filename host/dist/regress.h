@@ -1,0 +1,51 @@
+// `vrc regress`: a sweep's cases run on a thread pool, or handed out by rank
+// 0 to the ranks of an MPI job as they become free; each case's result goes
+// to the result files as it finishes (JSON and JUnit XML, written whole and
+// atomically, ordered by case), so a killed run keeps every finished case.
+#ifndef VRC_HOST_DIST_REGRESS_H_
+#define VRC_HOST_DIST_REGRESS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/dist/comm.h"
+#include "host/dist/sweep.h"
+
+namespace vrc::host {
+
+struct CaseResult {
+  int index = 0;
+  std::string id;
+  std::string status;   // "pass" or "fail"
+  std::string message;  // the first mismatch, or what was caught
+  int64_t u = -1, v = -1;       // the first differing pixel, if any
+  int64_t sample = -1;          // its first differing sample, if probed
+  uint64_t samples_total = 0;   // of the engine under test's render
+  std::string trace;            // the waveform of the first bad ray
+  double seconds = 0;
+};
+
+// Runs one case: the engine under test and the software engine, same
+// volume, map, width, rounding and direction, accumulators compared; with
+// a fault, that it is caught at the pixel and the sample the engine reports
+// it struck. A failing rtl case's first bad ray is re-run traced into
+// `trace_dir` (when not empty). Throws Error for a case that cannot run
+// (a file that went missing): the run stops with it.
+CaseResult RunCase(const Case& c, const std::string& trace_dir);
+
+struct RegressOptions {
+  std::string out_dir;   // results.json, results.xml, traces/
+  bool resume = false;   // skip the cases results.json has
+  bool rerun_failed = false;  // run only the cases it has as failed
+  int threads = 0;       // one process: cases at once (0: all cores)
+  bool progress = true;
+};
+
+// Runs the cases (every rank calls it); rank 0 writes the files and returns
+// the number of failing cases (0: all passed), the others return 0.
+int RunRegress(Comm& comm, const std::vector<Case>& cases, const RegressOptions& o);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_DIST_REGRESS_H_

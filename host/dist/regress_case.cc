@@ -1,0 +1,185 @@
+// One case of a sweep: the engine under test against the software engine.
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "host/core/auto_map.h"
+#include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/core/map_table.h"
+#include "host/dist/regress.h"
+#include "host/engines/registry.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
+#include "host/io/generate.h"
+#include "host/io/load_volume.h"
+
+namespace vrc::host {
+
+namespace {
+
+// Volumes and maps a process has loaded, shared by its cases.
+std::shared_ptr<const Volume> VolumeOf(const std::string& spec) {
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const Volume>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(spec);
+  if (it != cache.end()) return it->second;
+  Volume v;
+  if (IsGeneratorSpec(spec)) {
+    const size_t c = spec.find(':');
+    const std::string kind = spec.substr(0, c), rest = spec.substr(c + 1);
+    const uint32_t n = static_cast<uint32_t>(std::stoul(rest));
+    if (kind == "sphere") {
+      SphereOptions o;
+      o.dims = {n, n, n};
+      v = GenerateSphere(o);
+    } else if (kind == "onion") {
+      OnionOptions o;
+      o.dims = {n, n, n};
+      v = GenerateOnion(o);
+    } else if (kind == "marschner-lobb") {
+      MarschnerLobbOptions o;
+      o.dims = {n, n, n};
+      v = GenerateMarschnerLobb(o);
+    } else {
+      BlobsOptions o;
+      o.dims = {n, n, n};
+      o.seed = std::stoull(rest.substr(rest.find(':') + 1));
+      v = GenerateBlobs(o);
+    }
+  } else {
+    v = LoadVolume(spec);
+  }
+  auto p = std::make_shared<const Volume>(std::move(v));
+  cache[spec] = p;
+  return p;
+}
+
+std::string AccumText(const Accum& a) {
+  return "A " + std::to_string(a.a) + " Cr " + std::to_string(a.r) + " Cg " +
+         std::to_string(a.g) + " Cb " + std::to_string(a.b);
+}
+
+// The first sample of ray (u, v) where the board and the contract part, the
+// ray re-run alone (traced into `trace`, when not empty); -1 when none.
+int64_t FirstBadSample(const Volume& vol, const MapTable& map, const RenderParams& p,
+                       uint32_t u, uint32_t v, RtlOptions opt, const std::string& trace) {
+  opt.trace_path = trace;
+  const std::vector<RaySample> rtl = ProbeRay(vol, map, p, u, v, opt);
+  Accum sw;
+  for (const RaySample& s : rtl) {
+    p.datapath.Sample(sw, map.entry(s.voxel));
+    if (sw != s.accum) return s.index;
+  }
+  return -1;
+}
+
+}  // namespace
+
+CaseResult RunCase(const Case& c, const std::string& trace_dir) {
+  CaseResult res;
+  res.index = c.index;
+  res.id = c.Id();
+  const std::shared_ptr<const Volume> vol = VolumeOf(c.volume);
+  MapTable map;
+  if (c.map == "auto") {
+    map = AutoMap(*vol);
+  } else {
+    map = LoadVmt(c.map);
+    map.CheckFits(vol->bits(), c.map, c.volume);
+  }
+  EngineRequest req;
+  req.engine = c.engine;
+  req.bits = c.bits;
+  req.rounding = c.rounding;
+  req.core = c.core;
+  req.strict = true;
+  EngineChoice test = ResolveEngine(req);
+  req.engine = "software";
+  req.core = "single";
+  const EngineChoice sw = ResolveEngine(req);
+  FaultReport report;
+  const bool fault = c.fault != "none";
+  if (fault) {
+    test.rtl.inject = true;
+    test.rtl.fault = ParseFaultSpec(c.fault, "faults");
+    test.rtl.fault_report = &report;
+  }
+  RenderParams p;
+  p.dir = ParseDirection(c.dir, "dirs");
+  p.datapath = test.datapath;
+  p.threads = 1;
+  p = Validate(*vol, map, p);
+  const RenderResult r = MakeRenderer(test)->Render(*vol, map, p);
+  const RenderResult s = MakeRenderer(sw)->Render(*vol, map, p);
+  res.samples_total = r.stats.samples_total;
+  res.seconds = r.stats.seconds + s.stats.seconds;
+  const RayGeometry g(*vol, p.dir, p.bbox);
+  for (uint32_t v = g.v0; v < g.v1 && res.u < 0; ++v) {
+    for (uint32_t u = g.u0; u < g.u1; ++u) {
+      if (r.accum.at(u, v) == s.accum.at(u, v)) continue;
+      res.u = u;
+      res.v = v;
+      res.message = "pixel (" + std::to_string(u) + ", " + std::to_string(v) + "): " +
+                    c.engine + " " + AccumText(r.accum.at(u, v)) + ", software " +
+                    AccumText(s.accum.at(u, v));
+      break;
+    }
+  }
+  const std::string trace =
+      trace_dir.empty() || c.engine != "rtl" || res.u < 0
+          ? ""
+          : trace_dir + "/case_" + std::to_string(c.index) + "_ray_" + std::to_string(res.u) +
+                "_" + std::to_string(res.v) + ".fst";
+  if (!fault) {
+    res.status = res.u < 0 ? "pass" : "fail";
+    if (res.u < 0) {
+      res.message = "identical";
+    } else if (c.engine == "rtl") {
+      res.sample = FirstBadSample(*vol, map, p, res.u, res.v, {}, trace);
+      res.trace = trace;
+      res.message += ", first differing sample " + std::to_string(res.sample);
+    }
+    return res;
+  }
+  const std::string spec = FaultSpecString(test.rtl.fault);
+  if (!report.fired) {
+    res.status = "fail";
+    res.message = "fault " + spec + " never struck (beyond the render's samples)";
+    return res;
+  }
+  if (res.u < 0) {
+    res.status = "fail";
+    res.message = "fault " + spec + " struck at pixel (" + std::to_string(report.u) + ", " +
+                  std::to_string(report.v) + ") but was masked: every pixel agrees";
+    return res;
+  }
+  // Caught: where the engine says it struck, for a flip, to the sample.
+  const bool flip = test.rtl.fault.kind == FaultSpec::Kind::kFlip;
+  RtlOptions probe;
+  probe.inject = true;
+  probe.fault = test.rtl.fault;
+  probe.fault.sample = flip ? report.ray_sample : 0;
+  if (flip && (res.u != report.u || res.v != report.v)) {
+    res.status = "fail";
+    res.message = "fault " + spec + " reported at pixel (" + std::to_string(report.u) + ", " +
+                  std::to_string(report.v) + ") but the first difference is " + res.message;
+    return res;
+  }
+  res.sample = FirstBadSample(*vol, map, p, static_cast<uint32_t>(res.u),
+                              static_cast<uint32_t>(res.v), probe, "");
+  if (flip && res.sample != static_cast<int64_t>(report.ray_sample)) {
+    res.status = "fail";
+    res.message = "fault " + spec + " reported at sample " + std::to_string(report.ray_sample) +
+                  " of pixel (" + std::to_string(report.u) + ", " + std::to_string(report.v) +
+                  ") but the ray first differs at sample " + std::to_string(res.sample);
+    return res;
+  }
+  res.status = "pass";
+  res.message = "fault " + spec + " caught at pixel (" + std::to_string(res.u) + ", " +
+                std::to_string(res.v) + "), sample " + std::to_string(res.sample);
+  return res;
+}
+
+}  // namespace vrc::host

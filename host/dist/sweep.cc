@@ -1,0 +1,177 @@
+#include "host/dist/sweep.h"
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/engines/registry.h"
+#include "host/engines/rtl/rtl_engine.h"
+
+namespace vrc::host {
+
+namespace {
+
+using nlohmann::json;
+
+template <typename T>
+void ReadList(const json& j, const char* field, const std::string& file, std::vector<T>* out) {
+  if (!j.contains(field)) return;
+  const json& v = j[field];
+  const std::string what = file + ": " + field;
+  if (!v.is_array()) throw Error(what + " " + v.dump() + ": expected a list");
+  if (v.empty()) throw Error(what + " []: an empty list makes an empty product: no case");
+  out->clear();
+  for (const json& x : v) {
+    if constexpr (std::is_same_v<T, int>) {
+      if (!x.is_number_integer()) throw Error(what + " " + x.dump() + ": expected whole numbers");
+      out->push_back(x.get<int>());
+    } else {
+      if (!x.is_string()) throw Error(what + " " + x.dump() + ": expected strings");
+      out->push_back(x.get<std::string>());
+    }
+  }
+}
+
+bool ParseN(const std::string& s, uint32_t* n) {
+  if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  *n = static_cast<uint32_t>(std::stoul(s));
+  return *n >= 2 && *n <= 1024;
+}
+
+void CheckVolume(const std::string& v, const std::string& where) {
+  if (IsGeneratorSpec(v)) return;
+  if (v.find(':') != std::string::npos && !std::filesystem::exists(v)) {
+    throw Error(where + ": volumes \"" + v +
+                "\": not a file, nor a generator sphere:N, onion:N, marschner-lobb:N or "
+                "blobs:N:SEED (N 2 .. 1024)");
+  }
+  if (!std::filesystem::exists(v)) throw Error(where + ": volumes \"" + v + "\": no such file");
+}
+
+}  // namespace
+
+std::string Case::Id() const {
+  return volume + "|" + map + "|" + engine + "|" + core + "|" + std::to_string(bits) + "|" +
+         rounding + "|" + dir + "|" + fault;
+}
+
+bool IsGeneratorSpec(const std::string& s) {
+  const size_t c = s.find(':');
+  if (c == std::string::npos) return false;
+  const std::string kind = s.substr(0, c), rest = s.substr(c + 1);
+  uint32_t n = 0;
+  if (kind == "blobs") {
+    const size_t c2 = rest.find(':');
+    return c2 != std::string::npos && ParseN(rest.substr(0, c2), &n) && !rest.substr(c2 + 1).empty() &&
+           rest.substr(c2 + 1).find_first_not_of("0123456789") == std::string::npos &&
+           rest.size() - c2 - 1 <= 9;
+  }
+  return (kind == "sphere" || kind == "onion" || kind == "marschner-lobb") && ParseN(rest, &n);
+}
+
+Sweep ParseSweep(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(file + ": not JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  if (!j.is_object()) throw Error(file + ": expected an object of lists");
+  static const char* kFields[] = {"volumes", "maps",  "engines", "cores",
+                                  "bits",    "roundings", "dirs", "faults"};
+  for (const auto& [key, value] : j.items()) {
+    bool known = false;
+    for (const char* f : kFields) known = known || key == f;
+    if (!known) {
+      throw Error(file + ": unknown field \"" + key +
+                  "\" (volumes, maps, engines, cores, bits, roundings, dirs, faults)");
+    }
+  }
+  Sweep s;
+  ReadList(j, "volumes", file, &s.volumes);
+  ReadList(j, "maps", file, &s.maps);
+  ReadList(j, "engines", file, &s.engines);
+  ReadList(j, "cores", file, &s.cores);
+  ReadList(j, "bits", file, &s.bits);
+  ReadList(j, "roundings", file, &s.roundings);
+  ReadList(j, "dirs", file, &s.dirs);
+  ReadList(j, "faults", file, &s.faults);
+  if (s.volumes.empty()) throw Error(file + ": volumes: missing (a list of files or generators)");
+  return s;
+}
+
+std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
+  if (s.volumes.empty()) throw Error(where + ": volumes: none given");
+  for (const std::string& v : s.volumes) CheckVolume(v, where);
+  for (const std::string& m : s.maps) {
+    if (m != "auto" && !std::filesystem::exists(m)) {
+      throw Error(where + ": maps \"" + m + "\": no such file (or auto)");
+    }
+  }
+  for (const std::string& e : s.engines) {
+    if (e != "rtl" && e != "systemc" && e != "software") {
+      throw Error(where + ": engines \"" + e +
+                  "\": expected rtl, systemc or software (an engine with fixed-point "
+                  "accumulators to check against the software engine)");
+    }
+  }
+  for (const std::string& d : s.dirs) ParseDirection(d, where + ": dirs");
+  for (const std::string& f : s.faults) {
+    if (f != "none") ParseFaultSpec(f, where + ": faults");
+  }
+  // Every width, rounding, core and engine through the registry, as render
+  // would take them: a width without a model is refused here.
+  for (const std::string& e : s.engines) {
+    for (int b : s.bits) {
+      for (const std::string& r : s.roundings) {
+        for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"}) {
+          EngineRequest req;
+          req.engine = e;
+          req.bits = b;
+          req.rounding = r;
+          req.core = c;
+          req.strict = true;
+          try {
+            ResolveEngine(req);
+          } catch (const Error& x) {
+            throw Error(where + ": engines \"" + e + "\" with bits " + std::to_string(b) +
+                        ", rounding \"" + r + "\", core \"" + c + "\": " + x.what());
+          }
+        }
+      }
+    }
+  }
+  std::vector<Case> cases;
+  for (const std::string& v : s.volumes)
+    for (const std::string& m : s.maps)
+      for (const std::string& e : s.engines)
+        for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"})
+          for (int b : s.bits)
+            for (const std::string& r : s.roundings)
+              for (const std::string& d : s.dirs)
+                for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
+                  if (f != "none" && ParseFaultSpec(f, "faults").bit >= b) {
+                    throw Error(where + ": faults \"" + f + "\": bit outside the " +
+                                std::to_string(b) + "-bit register (bits " + std::to_string(b) +
+                                ")");
+                  }
+                  Case k;
+                  k.index = static_cast<int>(cases.size());
+                  k.volume = v;
+                  k.map = m;
+                  k.engine = e;
+                  k.core = c;
+                  k.bits = b;
+                  k.rounding = r;
+                  k.dir = d;
+                  k.fault = f;
+                  cases.push_back(k);
+                }
+  return cases;
+}
+
+}  // namespace vrc::host

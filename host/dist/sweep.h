@@ -1,0 +1,49 @@
+// A regression sweep (`vrc regress`): the product of volumes, maps, engines,
+// cores, widths, roundings, directions and faults, each case an engine under
+// test checked against the software engine bit for bit.
+#ifndef VRC_HOST_DIST_SWEEP_H_
+#define VRC_HOST_DIST_SWEEP_H_
+
+#include <string>
+#include <vector>
+
+namespace vrc::host {
+
+struct Sweep {
+  std::vector<std::string> volumes;  // files, or generators "sphere:N" ...
+  std::vector<std::string> maps = {"auto"};
+  std::vector<std::string> engines = {"rtl"};
+  std::vector<std::string> cores = {"single"};  // rtl only
+  std::vector<int> bits = {12};
+  std::vector<std::string> roundings = {"trunc"};
+  std::vector<std::string> dirs = {"+z"};
+  std::vector<std::string> faults = {"none"};  // rtl only: "none" or KIND:REG:BIT@SAMPLE
+};
+
+struct Case {
+  int index = 0;
+  std::string volume, map, engine, core, rounding, dir, fault;
+  int bits = 12;
+  // "sphere:32|auto|rtl|single|12|trunc|+z|none": the case's name in the
+  // result files, the same at any rank count.
+  std::string Id() const;
+};
+
+// Parses a sweep file's JSON; throws Error naming `file`, the field and the
+// value: an unknown field, a value of the wrong type, an empty list.
+Sweep ParseSweep(const std::string& json_text, const std::string& file);
+
+// The cases, in a fixed order (volumes outermost, faults innermost; cores
+// and faults only for the rtl engine). Each value is checked first, so that
+// a case that cannot run is refused before any runs: an engine without
+// fixed-point accumulators, a width without a model, an unknown generator
+// or a missing file, a malformed direction or fault. Throws Error naming
+// `where` (the file, or "options"), the field and the value.
+std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where);
+
+// "sphere:N", "onion:N", "marschner-lobb:N", "blobs:N:SEED" (N^3, 16 bits).
+bool IsGeneratorSpec(const std::string& s);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_DIST_SWEEP_H_
