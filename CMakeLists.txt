@@ -16,6 +16,15 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# What is built beyond the command and its libraries. The tests need
+# GoogleTest (and the browser test Chromium and npm); on by default when
+# GoogleTest is installed, and `make test` turns them on. The viewer is
+# `vrc serve` and needs cpp-httplib.
+find_package(GTest QUIET)
+option(VRC_BUILD_TESTS "build the test suites (GoogleTest) and register them with CTest"
+       ${GTest_FOUND})
+option(VRC_BUILD_VIEWER "build the web viewer, vrc serve (cpp-httplib)" ON)
+
 # Accumulator widths to verilate, one model each.
 set(VRC_RTL_WIDTHS 8 9 10 11 12 13 14 15 16 CACHE STRING "RTL widths to build")
 
@@ -39,19 +48,37 @@ find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
-find_package(GTest REQUIRED)
+if(VRC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
 
 # Warnings as errors on the project's own code (not on Verilator's output).
 function(vrc_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
 endfunction()
 
-include_directories(${PROJECT_SOURCE_DIR})
+# Where the installed files go (docs/ARCHITECTURE.md, README.md "Install"):
+# bin/vrc, lib/vrc/ (the OpenImageIO module, the static libraries),
+# include/vrc/ (headers rooted as in the tree), lib/cmake/vrc/, share/vrc/.
+include(GNUInstallDirs)
+set(VRC_INSTALL_PKGLIBDIR ${CMAKE_INSTALL_LIBDIR}/vrc)
+set(VRC_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/vrc)
+set(VRC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/vrc)
+set(VRC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vrc)
+# Includes are rooted at the repository's top (#include "host/core/volume.h");
+# the libraries carry that path themselves (vrc_core, vrc_regmap), for the
+# build tree and for an installed package.
+set(VRC_INCLUDE_INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${VRC_INSTALL_INCLUDEDIR}>)
 
 add_subdirectory(rtl)
 add_subdirectory(sim)
 add_subdirectory(sim/systemc)
 add_subdirectory(host)
+include(cmake/install.cmake)
 
-enable_testing()
-add_subdirectory(tests)
+if(VRC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+message(STATUS "vrc: tests ${VRC_BUILD_TESTS}, viewer ${VRC_BUILD_VIEWER}")

@@ -1,8 +1,13 @@
 # vrc: a thin wrapper around CMake and CTest. Every entry point is here.
 #
-#   make demo       set up everything, render the paper's sphere in RTL and software
-#   make test       set up everything and run the test suite (data tests too when
-#                   VRC_DATA_DIR points at the real volumes)
+#   make demo       set up what vrc needs to build and run (install-deps.sh minimal),
+#                   render the paper's sphere in RTL and software
+#   make test       set up everything (install-deps.sh full) and run the test suite
+#                   (data tests too when VRC_DATA_DIR points at the real volumes)
+#   make install PREFIX=DIR
+#                   vrc, its OpenImageIO module, libraries, headers, CMake package,
+#                   GTKWave save file and docs under DIR (default /usr/local)
+#   make package    a Debian package, $(BUILD)/package/vrc_VERSION_ARCH.deb
 #   make test-data  only the tests on the real volumes (needs VRC_DATA_DIR)
 #   make bench      speed and error figures of every engine
 #   make compat VERILATOR_ROOT=DIR
@@ -26,6 +31,11 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 VRC   := $(BUILD)/host/vrc
 OUT   ?= out
+PREFIX ?= /usr/local
+# Which packages `deps` installs (scripts/install-deps.sh): minimal builds and
+# runs vrc, full also tests it. Extra CMake options: CMAKE_FLAGS=...
+DEPS  ?= full
+CMAKE_FLAGS ?=
 FUZZ_SECONDS ?= 60
 
 # A relative VRC_DATA_DIR (.ci/run passes ../shared/data) means relative to
@@ -35,16 +45,22 @@ export VRC_DATA_DIR := $(abspath $(VRC_DATA_DIR))
 endif
 
 .PHONY: all deps configure build test test-data demo bench lint formal cross-sim \
-        coverage mutate fpga fuzz board clean compat
+        coverage mutate fpga fuzz board clean compat install package
+
+# The targets that run tests need them built (-DVRC_BUILD_TESTS=ON) and the
+# full set of packages; demo, install and package only the minimal one (the
+# tests are then built when GoogleTest happens to be installed).
+test test-data cross-sim coverage mutate board: CMAKE_FLAGS += -DVRC_BUILD_TESTS=ON
+demo install package: DEPS = minimal
 
 all: build
 
 deps:
-	@bash scripts/install-deps.sh
+	@bash scripts/install-deps.sh $(DEPS)
 
 configure: deps
 	@mkdir -p $(BUILD)
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/configure.log 2>&1 || \
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > $(BUILD)/configure.log 2>&1 || \
 	  { cat $(BUILD)/configure.log; exit 1; }
 
 build: configure
@@ -70,6 +86,13 @@ test-data: build
 
 demo: build
 	@bash scripts/demo.sh $(VRC) $(OUT)
+
+install: build
+	@cmake --install $(BUILD) --prefix $(PREFIX)
+
+package: build
+	@cmake --build $(BUILD) --target package
+	@ls $(BUILD)/package/*.deb
 
 bench: build
 	@$(VRC) bench --out $(OUT)/bench

@@ -13,5 +13,6 @@ add_custom_command(
   VERBATIM)
 add_custom_target(vrc_regmap_h DEPENDS ${VRC_REGMAP_H})
 add_library(vrc_regmap INTERFACE)
-target_include_directories(vrc_regmap INTERFACE ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(vrc_regmap INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                           ${VRC_INCLUDE_INTERFACE})
 add_dependencies(vrc_regmap vrc_regmap_h)

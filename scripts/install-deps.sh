@@ -1,23 +1,40 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages vrc builds and tests with; only what is missing.
-# Called by the Makefile's `deps` target (and so by `make demo`, `make test`).
+# Installs the Debian 12 packages vrc needs; only what is missing.
+#   install-deps.sh minimal   build and run vrc (make demo, make package)
+#   install-deps.sh [full]    and test it: GoogleTest, the browser test's
+#                             Chromium and npm, Yosys, Icarus, the FPGA flow,
+#                             fuzzing, the real scans' tools (make test, ...)
+# Called by the Makefile's deps and deps-minimal targets.
 set -euo pipefail
+set_name=${1:-full}
 
-packages=(
-  build-essential cmake pkg-config git ccache
-  verilator yosys iverilog
+minimal=(
+  build-essential cmake pkg-config git ccache python3
+  verilator
   libsystemc-dev
-  libopenimageio-dev openimageio-tools libpng-dev
-  libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libopenimageio-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev zlib1g-dev libbz2-dev libnifti2-dev
+  libcpp-httplib-dev  # the viewer, vrc serve (-DVRC_BUILD_VIEWER=OFF needs none)
+  gnuplot-nox         # vrc sheet, histogram and map plots
+)
+full=(
+  "${minimal[@]}"
+  yosys iverilog
+  openimageio-tools
   liblz4-dev  # the FST writer of newer Verilators (make compat with 5.050)
   libgtest-dev libgmock-dev
-  gnuplot-nox
-  libcpp-httplib-dev chromium nodejs
+  chromium nodejs
   z3 clang libclang-rt-14-dev
-  nextpnr-ice40 fpga-icestorm python3
+  nextpnr-ice40 fpga-icestorm
   gtkwave time
-  python3-nibabel libbz2-dev libnifti2-dev
+  python3-nibabel
 )
+
+case $set_name in
+  minimal) packages=("${minimal[@]}") ;;
+  full) packages=("${full[@]}") ;;
+  *) echo "install-deps: '$set_name': minimal or full" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
@@ -27,13 +44,13 @@ for p in "${packages[@]}"; do
 done
 
 # npm for the browser test's playwright-core; some nodejs builds bundle it.
-if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+if [ "$set_name" = full ] && ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
 
-echo "install-deps: installing ${missing[*]}" >&2
+echo "install-deps ($set_name): installing ${missing[*]}" >&2
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive

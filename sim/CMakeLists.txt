@@ -28,6 +28,9 @@ set(VRC_VERILATOR_RENDER_ARGS ${VRC_VERILATOR_RENDER_ARGS} PARENT_SCOPE)
 # One library holds every width and flavour, so the Verilated runtime
 # (verilated.cpp, verilated_fst_c.cpp, ...) is compiled and linked once.
 add_library(vrc_sim_models STATIC)
+# The tree's include root first, as on every target of the tree (the
+# Verilated sources need none of it; the compile lines stay the same).
+target_include_directories(vrc_sim_models PRIVATE ${PROJECT_SOURCE_DIR})
 foreach(w ${VRC_RTL_WIDTHS})
   verilate(vrc_sim_models
     SOURCES ${VRC_RTL_SOURCES}
@@ -84,6 +87,7 @@ configure_file(board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_registry.c
 
 add_library(vrc_sim STATIC sram.cc ${_vrc_board_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/board_registry.cc)
+target_include_directories(vrc_sim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vrc_sim PUBLIC vrc_sim_models vrc_regmap)
 vrc_warnings(vrc_sim)
 if(VRC_LTO)
@@ -101,3 +105,14 @@ if(VRC_LTO)
     endif()
   endforeach()
 endif()
+
+# The models' headers (Verilator's output folders and its runtime) are for
+# this tree only: an installed vrc::board links the models but includes none
+# of them (sim/board.h names no Verilated type), so they are build-tree only.
+get_target_property(_vrc_model_incs vrc_sim_models INTERFACE_INCLUDE_DIRECTORIES)
+set(_vrc_model_build_incs)
+foreach(dir ${_vrc_model_incs})
+  list(APPEND _vrc_model_build_incs "$<BUILD_INTERFACE:${dir}>")
+endforeach()
+set_property(TARGET vrc_sim_models PROPERTY INTERFACE_INCLUDE_DIRECTORIES
+             ${_vrc_model_build_incs})

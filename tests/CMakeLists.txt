@@ -1,5 +1,7 @@
 # GoogleTest suites mirroring the source folders, registered with CTest.
 include(GoogleTest)
+# The suites include from the tree's top (tests/..., host/..., sim/...).
+include_directories(${PROJECT_SOURCE_DIR})
 
 # vrc_test(NAME SOURCES... [LIBS libs...] [LABELS labels...])
 function(vrc_test name)
@@ -48,3 +50,5 @@ set_tests_properties(layering_includes layering_includes_catches PROPERTIES LABE
 # The verification flow (issue 4): lint, formal proofs, cross-simulation.
 add_subdirectory(formal)
 add_subdirectory(cross_sim)
+# The installed command, the .deb and a project linking the installed libraries.
+add_subdirectory(package)

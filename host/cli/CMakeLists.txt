@@ -13,7 +13,6 @@ add_executable(vrc
   cmd_analyze.cc
   cmd_bench.cc
   cmd_sheet.cc
-  cmd_serve.cc
   cmd_export.cc
   volume_args.cc
   option_guard.cc
@@ -23,7 +22,12 @@ set_target_properties(vrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_D
 # built with.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/vrc_version.h @ONLY)
 target_include_directories(vrc PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(vrc PRIVATE vrc_serve vrc_analysis vrc_engines vrc_io vrc_core
+if(VRC_BUILD_VIEWER)
+  target_sources(vrc PRIVATE cmd_serve.cc)
+  target_link_libraries(vrc PRIVATE vrc_serve)
+  target_compile_definitions(vrc PRIVATE VRC_HAVE_VIEWER=1)
+endif()
+target_link_libraries(vrc PRIVATE vrc_analysis vrc_engines vrc_io vrc_core
                       CLI11::CLI11)
 add_dependencies(vrc vrc_image_oiio)
 if(VRC_LTO)

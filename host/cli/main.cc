@@ -1,6 +1,7 @@
 // `vrc`: the command-line front end of the volume ray-caster coprocessor.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -12,10 +13,12 @@
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
 #include "host/engines/registry.h"
+#include "host/io/image_io.h"
 #include "vrc_version.h"
 
 namespace {
 
+namespace host = vrc::host;
 using vrc::cli::Closest;
 
 // CLI11's own parse errors as one line on stderr.
@@ -31,9 +34,15 @@ constexpr const char* kExitCodes =
     "(a bad file, a value it refused); 2 bad usage (an unknown command or option, a malformed "
     "or out-of-range option value).";
 
+// The last line says which OpenImageIO module image files would load: an
+// installed vrc's own (lib/vrc/), never a build tree's.
 std::string VersionText() {
+  const std::string module = host::ImageModulePath();
+  std::error_code ec;
+  const bool found = std::filesystem::is_regular_file(module, ec);
   return std::string("vrc ") + VRC_VERSION + "\nbuilt with Verilator " + VRC_VERILATOR_VERSION +
-         ", SystemC " + VRC_SYSTEMC_VERSION;
+         ", SystemC " + VRC_SYSTEMC_VERSION + "\nimage module " + module +
+         (found ? "" : " (not found)");
 }
 
 std::vector<std::string> CommandNames(CLI::App& app) {
@@ -119,7 +128,9 @@ int main(int argc, char** argv) {
   vrc::cli::RegisterCompare(app);
   vrc::cli::RegisterAnalyze(app);
   vrc::cli::RegisterBench(app);
+#ifdef VRC_HAVE_VIEWER
   vrc::cli::RegisterServe(app);
+#endif
   vrc::cli::RegisterExport(app);
   vrc::cli::GuardNumericOptions(app);
   // A save whose target is one of the command's own inputs is refused.

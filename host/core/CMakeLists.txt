@@ -14,6 +14,8 @@ add_library(vrc_core STATIC
   view_fit.cc
   volume.cc
 )
+target_include_directories(vrc_core PUBLIC ${VRC_INCLUDE_INTERFACE})
+target_compile_features(vrc_core PUBLIC cxx_std_17)
 target_link_libraries(vrc_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ZLIB::ZLIB)
 vrc_warnings(vrc_core)

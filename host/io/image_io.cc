@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <vector>
 
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
@@ -28,26 +29,42 @@ std::string SelfDir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
-// Where to look for the module, in order.
-std::string ModulePath() {
+}  // namespace
+
+// Where to look for the module, in order: relative to the executable first,
+// so that an installed vrc never loads a build tree's module.
+std::string ImageModulePath() {
   const char* env = std::getenv("VRC_IMAGE_MODULE");
   if (env != nullptr && *env != '\0') return env;
   std::error_code ec;
-#ifdef VRC_IMAGE_MODULE_DEFAULT
-  if (std::filesystem::is_regular_file(VRC_IMAGE_MODULE_DEFAULT, ec)) {
-    return VRC_IMAGE_MODULE_DEFAULT;
-  }
-#endif
   const std::string dir = SelfDir();
-  return dir.empty() ? std::string(kModuleFile) : dir + "/" + kModuleFile;
+  std::vector<std::string> candidates;
+  if (!dir.empty()) {
+    candidates.push_back(dir + "/" + kModuleFile);
+#ifdef VRC_IMAGE_MODULE_RELDIR
+    candidates.push_back(
+        (std::filesystem::path(dir) / VRC_IMAGE_MODULE_RELDIR / kModuleFile)
+            .lexically_normal()
+            .string());
+#endif
+  }
+#ifdef VRC_IMAGE_MODULE_DEFAULT
+  candidates.push_back(VRC_IMAGE_MODULE_DEFAULT);
+#endif
+  for (const std::string& c : candidates) {
+    if (std::filesystem::is_regular_file(c, ec)) return c;
+  }
+  return candidates.empty() ? std::string(kModuleFile) : candidates.front();
 }
+
+namespace {
 
 // Loads the module once; throws Error naming `file` (the image being written
 // or read) when it cannot.
 const VrcImageModule& Module(const std::string& file) {
   std::lock_guard<std::mutex> lock(module_mutex);
   if (loaded_module != nullptr) return *loaded_module;
-  const std::string path = ModulePath();
+  const std::string path = ImageModulePath();
   void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (lib == nullptr) {
     const char* e = dlerror();

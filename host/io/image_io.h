@@ -5,8 +5,10 @@
 // 260 shared libraries (OpenCV, ffmpeg, GDAL, ...); keeping it out of the
 // binary keeps `vrc` quick to start and small in memory (issue 5).
 //
-// The module is looked for at $VRC_IMAGE_MODULE when set, else at the path the
-// build baked in, else as libvrc_image_oiio.so next to the running binary.
+// The module is looked for at $VRC_IMAGE_MODULE when set, else relative to the
+// running binary: next to it (the build tree's build/host/) or at
+// VRC_IMAGE_MODULE_RELDIR from it (an installed ../lib/vrc/), else at the
+// path the build baked in (for test programs elsewhere in the build tree).
 #ifndef VRC_HOST_IMAGE_IO_H_
 #define VRC_HOST_IMAGE_IO_H_
 
@@ -71,6 +73,9 @@ enum class PixelType {
   kF64 = kVrcImageF64,
   kOther = kVrcImageOther,
 };
+// Where the module is looked for (it may not be there: then that path).
+std::string ImageModulePath();
+
 size_t PixelTypeSize(PixelType t);  // 0 for kOther
 const char* PixelTypeName(PixelType t);
 

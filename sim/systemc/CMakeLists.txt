@@ -21,6 +21,7 @@ set(VRC_IMP_RTL_SOURCES ${VRC_IMP_RTL_SOURCES} PARENT_SCOPE)
 # sim/ (every SystemC width must be one of VRC_RTL_WIDTHS), the improved
 # board vrc_imp_top, verilated here with assertions.
 add_library(vrc_sc_models STATIC)
+target_include_directories(vrc_sc_models PRIVATE ${PROJECT_SOURCE_DIR})
 foreach(w ${VRC_SC_WIDTHS})
   if(NOT w IN_LIST VRC_RTL_WIDTHS)
     message(FATAL_ERROR "VRC_SC_WIDTHS: ${w} is not one of VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
@@ -78,5 +79,6 @@ configure_file(sc_board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/sc_board_regi
 
 add_library(vrc_sc STATIC sc_board.cc ${_vrc_sc_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc)
+target_include_directories(vrc_sc PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim PkgConfig::SYSTEMC)
 vrc_warnings(vrc_sc)
