@@ -25,12 +25,16 @@ case $mode in
     command -v dpkg-deb > /dev/null || fail "needs dpkg-deb (apt-get install dpkg)"
     (cd "$build" && cpack --config CPackConfig.cmake -B "$scratch/pkg") > "$scratch/cpack.log" 2>&1 ||
       { cat "$scratch/cpack.log" >&2; fail "cpack failed"; }
-    deb=$(ls "$scratch"/pkg/vrc_*.deb)
+    # The package goes where `make package` puts it (CPACK_OUTPUT_FILE_PREFIX).
+    deb=$(sed -n 's/^CPack: - package: \(.*\.deb\) generated\.$/\1/p' "$scratch/cpack.log")
+    [ -f "$deb" ] || { cat "$scratch/cpack.log" >&2; fail "no .deb named in cpack's output"; }
+    echo "$deb: $(stat -c %s "$deb") bytes"
     depends=$(dpkg-deb -f "$deb" Depends)
     echo "Depends: $depends"
     for lib in libopenimageio libpng zlib1g libstdc++6 libc6; do
       [[ $depends == *"$lib"* ]] || fail "Depends: names no $lib: $depends"
     done
+    [[ $(dpkg-deb -f "$deb" Recommends) == *gnuplot* ]] || fail "Recommends: no gnuplot"
     dpkg -x "$deb" "$scratch/root"
     prefix=$scratch/root/usr
     ;;
