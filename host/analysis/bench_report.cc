@@ -12,6 +12,7 @@
 #include "host/core/atomic_file.h"
 #include "host/analysis/bench.h"
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/analysis/plot.h"
 
 namespace vrc::host {
@@ -284,6 +285,7 @@ void WriteBench(const BenchReport& rep, const std::string& dir) {
       {"rtl_samples_per_second", rep.rtl_samples_per_second},
       {"rtl_one_thread_samples_per_second",
        rep.rtl_one_thread_samples_per_second}};
+  StampJson(j);
   const std::string text = j.dump(2) + "\n";
   WriteFileAtomic(dir + "/bench.json", text.data(), text.size());
   for (size_t i = 0; i < scenes.size(); ++i) {

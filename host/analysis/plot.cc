@@ -15,6 +15,7 @@
 
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
+#include "host/io/image_io.h"
 
 extern char** environ;
 
@@ -212,6 +213,7 @@ void GnuplotJob::Run(const std::string& script, const std::string& png_path,
   if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
     throw FileError(png_path, "folder", parent.string(), "does not exist");
   }
+  RefuseStdoutImage(png_path, "plot");
   const std::string terminal = GnuplotTerminal();
   AtomicFile out(png_path);
   std::string full = "set terminal " + terminal + " size " +

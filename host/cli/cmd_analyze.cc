@@ -11,7 +11,9 @@
 #include "host/cli/volume_args.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
+#include "host/core/json_stamp.h"
 #include "host/io/image.h"
+#include "host/io/image_io.h"
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
 #include "host/core/progress.h"
@@ -59,6 +61,7 @@ void Run(const AnalyzeArgs& a) {
   o.threads = a.threads;
   if (!a.output.empty()) {
     const std::string& p = a.output;
+    host::RefuseStdoutImage(p, "-o");
     if (p.size() < 4 || (p.compare(p.size() - 4, 4, ".png") != 0 &&
                          p.compare(p.size() - 4, 4, ".PNG") != 0)) {
       throw Error("-o '" + p + "': the plot is written as PNG; use a .png name");
@@ -83,6 +86,7 @@ void Run(const AnalyzeArgs& a) {
     AddMapJson(chosen, j);
     j["dir"] = o.dir.Name();
     j["finish"] = a.finish;
+    host::StampJson(j);
     std::printf("%s\n",
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {

@@ -1,5 +1,7 @@
 // vrc compare: the RTL engine against the software engine, raw accumulator
 // for raw accumulator; the first difference traced down to its sample.
+#include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -28,12 +30,89 @@ using host::Accum;
 using host::Error;
 
 struct CompareArgs {
-  std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault, trace_dir;
+  std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault, trace_dir, junit;
   int bits = host::kStandardBits;
   int threads = 0;
   bool all_dirs = false, no_skip = false, inject = false;
   long long seed = -1;
 };
+
+// printf into a string.
+__attribute__((format(printf, 1, 2))) std::string Format(const char* fmt, ...) {
+  va_list args;
+  va_start(args, fmt);
+  va_list again;
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, fmt, args);
+  va_end(args);
+  std::string s(n > 0 ? static_cast<size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(s.data(), s.size() + 1, fmt, again);
+  va_end(again);
+  return s;
+}
+
+// One configuration compared: a testcase of the JUnit report.
+struct CaseResult {
+  std::string name;     // "dir +z, B 12, trunc"
+  double seconds = 0;
+  std::string failure;  // empty: identical; else the report of the first mismatch
+  std::string waveform, gtkw;  // the traced ray (--trace-dir), when there is one
+};
+
+std::string XmlEscape(const std::string& s) {
+  std::string e;
+  for (const char c : s) {
+    switch (c) {
+      case '&': e += "&amp;"; break;
+      case '<': e += "&lt;"; break;
+      case '>': e += "&gt;"; break;
+      case '"': e += "&quot;"; break;
+      case '\'': e += "&apos;"; break;
+      default: e += c;
+    }
+  }
+  return e;
+}
+
+// JUnit XML as CI servers (Jenkins, GitLab) read it: one testsuite, one
+// testcase a configuration, the first mismatch as the failure's text and the
+// traced ray's waveform as a property.
+std::string JunitXml(const std::string& volume, const std::vector<CaseResult>& cases) {
+  size_t failures = 0;
+  double seconds = 0;
+  for (const CaseResult& c : cases) {
+    failures += !c.failure.empty();
+    seconds += c.seconds;
+  }
+  const std::string counts = Format("tests=\"%zu\" failures=\"%zu\" time=\"%.3f\"",
+                                    cases.size(), failures, seconds);
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x += "<testsuites name=\"vrc compare\" " + counts + ">\n";
+  x += "  <testsuite name=\"vrc compare " + XmlEscape(volume) + "\" " + counts + ">\n";
+  for (const CaseResult& c : cases) {
+    x += "    <testcase classname=\"vrc.compare\" name=\"" + XmlEscape(c.name) +
+         "\" time=\"" + Format("%.3f", c.seconds) + "\"";
+    if (c.failure.empty() && c.waveform.empty()) {
+      x += "/>\n";
+      continue;
+    }
+    x += ">\n";
+    if (!c.waveform.empty()) {
+      x += "      <properties>\n";
+      x += "        <property name=\"waveform\" value=\"" + XmlEscape(c.waveform) + "\"/>\n";
+      x += "        <property name=\"gtkwave\" value=\"" + XmlEscape(c.gtkw) + "\"/>\n";
+      x += "      </properties>\n";
+    }
+    if (!c.failure.empty()) {
+      const std::string first = c.failure.substr(0, c.failure.find('\n'));
+      x += "      <failure type=\"mismatch\" message=\"" + XmlEscape(first) + "\">" +
+           XmlEscape(c.failure) + "</failure>\n";
+    }
+    x += "    </testcase>\n";
+  }
+  x += "  </testsuite>\n</testsuites>\n";
+  return x;
+}
 
 std::string AccumText(const Accum& a) {
   return "A " + std::to_string(a.a) + " Cr " + std::to_string(a.r) + " Cg " +
@@ -75,11 +154,13 @@ std::string DatapathGtkw(const std::string& dumpfile, int bits, long long marker
 
 namespace {
 
-// Reports the first differing sample of the ray of (u, v); returns whether
-// the probe found one.
+// Reports the first differing sample of the ray of (u, v) into c.failure
+// (and the traced ray into c.waveform, c.gtkw); returns whether the probe
+// found one.
 bool ReportSample(const host::Volume& vol, const host::MapTable& map,
                   const host::RenderParams& p, uint32_t u, uint32_t v,
-                  const host::RtlOptions& probe_opt, const std::string& trace_dir) {
+                  const host::RtlOptions& probe_opt, const std::string& trace_dir,
+                  CaseResult* c) {
   host::RtlOptions opt = probe_opt;
   const std::string stem = "ray_" + std::to_string(u) + "_" + std::to_string(v);
   if (!trace_dir.empty()) {
@@ -96,7 +177,7 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
     const uint32_t entry = map.entry(s.voxel);
     p.datapath.Sample(sw, entry);
     if (sw != s.accum) {
-      std::printf(
+      c->failure += Format(
           "  first differing sample %u of %zu: voxel %u (entry 0x%08x), board "
           "cycle %llu (of the re-run ray, as in its waveform)\n"
           "    rtl      %s\n    software %s\n",
@@ -109,12 +190,14 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
       break;
     }
   }
-  if (marker < 0) std::printf("  the ray re-run alone agrees sample for sample\n");
+  if (marker < 0) c->failure += "  the ray re-run alone agrees sample for sample\n";
   if (!trace_dir.empty()) {
     const std::string gtkw = DatapathGtkw(stem + ".fst", p.datapath.bits, marker);
     host::WriteFileAtomic(trace_dir + "/" + stem + ".gtkw", gtkw.data(), gtkw.size());
-    std::printf("  waveform %s/%s.fst, GTKWave save file %s/%s.gtkw\n",
-                trace_dir.c_str(), stem.c_str(), trace_dir.c_str(), stem.c_str());
+    c->waveform = trace_dir + "/" + stem + ".fst";
+    c->gtkw = trace_dir + "/" + stem + ".gtkw";
+    c->failure += Format("  waveform %s, GTKWave save file %s\n", c->waveform.c_str(),
+                         c->gtkw.c_str());
   }
   return marker >= 0;
 }
@@ -123,10 +206,10 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
 // struck in it, or (a stuck bit) from its start; a flip in another ray
 // cannot be re-run there.
 host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport& report,
-                              uint32_t u, uint32_t v) {
+                              uint32_t u, uint32_t v, std::string* text) {
   host::RtlOptions probe;
   if (!(o.inject && report.fired)) return probe;
-  std::printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu\n",
+  *text += Format("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu\n",
               host::FaultSpecString(o.fault).c_str(), report.u, report.v,
               report.ray_sample, static_cast<unsigned long long>(report.cycle));
   probe.inject = true;
@@ -158,6 +241,8 @@ host::RtlOptions FaultOptions(const CompareArgs& a, host::RtlOptions opt,
 }
 
 int Run(const CompareArgs& a) {
+  // With the JUnit report on standard output, the text goes to stderr.
+  FILE* out = host::IsStdout(a.junit) ? stderr : stdout;
   host::RenderParams p;
   std::vector<host::Direction> dirs;
   if (a.all_dirs) {
@@ -187,6 +272,18 @@ int Run(const CompareArgs& a) {
       !std::filesystem::is_directory(a.trace_dir)) {
     throw Error("--trace-dir " + a.trace_dir + ": exists and is not a directory");
   }
+  // The report is saved when every configuration has run: a folder that
+  // is not there is refused first.
+  if (!a.junit.empty() && !host::IsStdout(a.junit)) {
+    const std::filesystem::path parent = std::filesystem::path(a.junit).parent_path();
+    std::error_code ec;
+    if (std::filesystem::is_directory(a.junit, ec)) {
+      throw Error("--junit " + a.junit + ": is a directory");
+    }
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      throw Error("--junit " + a.junit + ": folder " + parent.string() + " does not exist");
+    }
+  }
   const host::Volume vol = host::LoadVolume(a.volume);
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
   const host::MapTable& map = chosen.map;
@@ -198,15 +295,21 @@ int Run(const CompareArgs& a) {
         a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
     const host::RayGeometry g(vol, dirs[0], p.bbox);
     opt.fault = host::RandomFault(seed, a.bits, g.samples_total());
-    std::printf("injecting fault %s (seed %llu)\n",
+    std::fprintf(out, "injecting fault %s (seed %llu)\n",
                 host::FaultSpecString(opt.fault).c_str(),
                 static_cast<unsigned long long>(seed));
   }
 
   auto sw_engine = host::MakeRenderer(sw_choice);
   uint64_t pixels = 0;
+  std::vector<CaseResult> cases;
+  int rc = 0;
   for (size_t di = 0; di < dirs.size(); ++di) {
+    const auto start = std::chrono::steady_clock::now();
     p.dir = dirs[di];
+    CaseResult result;
+    result.name = "dir " + p.dir.Name() + ", B " + std::to_string(a.bits) + ", " +
+                  host::RoundingName(p.datapath.rounding);
     // The fault strikes in the first direction's render only.
     host::RtlOptions o = opt;
     if (di > 0) o.inject = false;
@@ -216,23 +319,37 @@ int Run(const CompareArgs& a) {
     const host::RenderResult r = rtl_engine->Render(vol, map, p);
     const host::RenderResult s = sw_engine->Render(vol, map, p);
     const host::RayGeometry g(vol, p.dir, p.bbox);
-    for (uint32_t v = g.v0; v < g.v1; ++v) {
+    for (uint32_t v = g.v0; v < g.v1 && result.failure.empty(); ++v) {
       for (uint32_t u = g.u0; u < g.u1; ++u) {
         const Accum x = r.accum.at(u, v), y = s.accum.at(u, v);
         ++pixels;
         if (x == y) continue;
-        std::printf("vrc compare: difference at pixel (%u, %u), dir %s, B %d, %s\n"
-                    "  rtl      %s\n  software %s\n",
-                    u, v, p.dir.Name().c_str(), a.bits,
-                    host::RoundingName(p.datapath.rounding), AccumText(x).c_str(),
-                    AccumText(y).c_str());
-        const host::RtlOptions probe = ProbeOptions(o, report, u, v);
-        ReportSample(vol, map, p, u, v, probe, a.trace_dir);
-        return 1;
+        result.failure = Format(
+            "vrc compare: difference at pixel (%u, %u), dir %s, B %d, %s\n"
+            "  rtl      %s\n  software %s\n",
+            u, v, p.dir.Name().c_str(), a.bits, host::RoundingName(p.datapath.rounding),
+            AccumText(x).c_str(), AccumText(y).c_str());
+        const host::RtlOptions probe = ProbeOptions(o, report, u, v, &result.failure);
+        ReportSample(vol, map, p, u, v, probe, a.trace_dir, &result);
+        break;
       }
     }
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cases.push_back(result);
+    if (result.failure.empty()) continue;
+    std::fputs(result.failure.c_str(), out);
+    rc = 1;
+    // Without a report the first difference ends the run; a report has a
+    // testcase for every configuration.
+    if (a.junit.empty()) return rc;
   }
-  std::printf("vrc compare: identical: %llu pixels in %zu direction%s, B %d, %s%s\n",
+  if (!a.junit.empty()) {
+    const std::string xml = JunitXml(a.volume, cases);
+    host::WriteFileAtomic(a.junit, xml.data(), xml.size());
+  }
+  if (rc != 0) return rc;
+  std::fprintf(out, "vrc compare: identical: %llu pixels in %zu direction%s, B %d, %s%s\n",
               static_cast<unsigned long long>(pixels), dirs.size(),
               dirs.size() == 1 ? "" : "s", a.bits,
               host::RoundingName(p.datapath.rounding),
@@ -267,6 +384,10 @@ void RegisterCompare(CLI::App& app) {
   c->add_option("--trace-dir", args->trace_dir,
                 "on a difference: re-run its ray traced into DIR/ray_U_V.fst with "
                 "a GTKWave save file DIR/ray_U_V.gtkw (the failing sample marked)");
+  c->add_option("--junit", args->junit,
+                "also write a JUnit XML report to FILE (- for standard output, the "
+                "text then on stderr): a testcase per direction, the first mismatch "
+                "as its failure, the traced waveform (--trace-dir) as a property");
   c->callback([args, c]() {
     args->inject = c->count("--inject-fault") > 0;
     int rc = 0;

@@ -9,7 +9,9 @@
 
 #include "host/cli/commands.h"
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/analysis/histogram.h"
+#include "host/io/image_io.h"
 #include "host/io/load_volume.h"
 #include "host/core/volume.h"
 
@@ -28,6 +30,7 @@ struct HistogramArgs {
 
 void Run(const HistogramArgs& a) {
   if (!a.output.empty()) {
+    host::RefuseStdoutImage(a.output, "-o");
     std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -68,6 +71,7 @@ void Run(const HistogramArgs& a) {
     for (const host::HistogramBin& b : h.bins) {
       j["bins"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"count", b.count}});
     }
+    host::StampJson(j);
     std::printf("%s\n",
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return;

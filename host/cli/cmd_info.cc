@@ -7,6 +7,7 @@
 
 #include "host/cli/commands.h"
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/io/load_volume.h"
 #include "host/core/orientation.h"
 #include "host/core/volume.h"
@@ -76,6 +77,7 @@ void RegisterInfo(CLI::App& app) {
           {"affine", {{m[0][0], m[0][1], m[0][2], m[0][3]},
                       {m[1][0], m[1][1], m[1][2], m[1][3]},
                       {m[2][0], m[2][1], m[2][2], m[2][3]}}}};
+      host::StampJson(j);
       std::printf("%s\n",
                   j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       return;

@@ -9,6 +9,7 @@
 #include "host/cli/commands.h"
 #include "host/core/auto_map.h"
 #include "host/core/error.h"
+#include "host/io/image_io.h"
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
 #include "host/analysis/plot.h"
@@ -43,6 +44,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 void CheckPngOutput(const std::string& path) {
+  host::RefuseStdoutImage(path, "-o");
   if (!EndsWith(path, ".png")) {
     throw Error("-o '" + path + "': plots are written as PNG; use a .png name");
   }

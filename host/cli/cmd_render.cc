@@ -14,6 +14,7 @@
 #include "host/core/error.h"
 #include "host/io/export.h"
 #include "host/core/geometry.h"
+#include "host/core/json_stamp.h"
 #include "host/io/image.h"
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
@@ -221,6 +222,7 @@ int Run(const RenderArgs& a) {
   const std::array<uint32_t, 2> image = WriteOutputs(a, r, d);
   if (a.json) {
     nlohmann::json j = host::StatsJson(choice, rendered, r);
+    host::StampJson(j);
     AddMapJson(chosen, j);
     if (!a.output.empty()) j["image"] = {image[0], image[1]};
     std::printf("%s\n",

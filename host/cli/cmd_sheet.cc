@@ -15,6 +15,7 @@
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/io/image.h"
+#include "host/io/image_io.h"
 #include "host/core/map_table.h"
 #include "host/analysis/plot.h"
 #include "host/engines/registry.h"
@@ -167,6 +168,7 @@ void ComposeSheet(const std::vector<host::PlotImage>& images,
 }
 
 void Run(const SheetArgs& a) {
+  host::RefuseStdoutImage(a.output, "-o");
   if (!EndsWithCi(a.output, ".png")) {
     throw Error("-o '" + a.output + "': a sheet is written as PNG; use a .png name");
   }

@@ -6,6 +6,7 @@ add_library(vrc_core STATIC
   datapath.cc
   empty_space.cc
   geometry.cc
+  json_stamp.cc
   map_table.cc
   orientation.cc
   progress.cc
@@ -18,4 +19,7 @@ target_include_directories(vrc_core PUBLIC ${VRC_INCLUDE_INTERFACE})
 target_compile_features(vrc_core PUBLIC cxx_std_17)
 target_link_libraries(vrc_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ZLIB::ZLIB)
+# The version every JSON output carries (json_stamp.h).
+set_source_files_properties(json_stamp.cc PROPERTIES
+                            COMPILE_DEFINITIONS VRC_PROJECT_VERSION="${PROJECT_VERSION}")
 vrc_warnings(vrc_core)

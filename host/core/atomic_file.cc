@@ -251,6 +251,12 @@ void AtomicFile::Commit() {
 }
 
 void WriteFileAtomic(const std::string& path, const void* data, size_t size) {
+  if (IsStdout(path)) {
+    if (std::fwrite(data, 1, size, stdout) != size || std::fflush(stdout) != 0) {
+      throw Error("-: cannot write to standard output");
+    }
+    return;
+  }
   AtomicFile file(path);
   file.Write(data, size);
   file.Commit();

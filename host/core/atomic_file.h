@@ -44,7 +44,9 @@ class AtomicFile {
 };
 
 // Writes `size` bytes to `path` atomically; throws Error naming the file.
+// `path` "-" is standard output (CSV, JSON, raw accumulators, JUnit XML).
 void WriteFileAtomic(const std::string& path, const void* data, size_t size);
+inline bool IsStdout(const std::string& path) { return path == "-"; }
 // Reads a whole file, refusing files above `max_bytes` and files that are not
 // regular (pipes, devices). Notes it as an input (NoteInputFile).
 std::string ReadFile(const std::string& path, size_t max_bytes);

@@ -70,6 +70,7 @@ Finish ParseFinish(const std::string& s, const std::string& option) {
 }
 
 void CheckImagePath(const std::string& path, const std::string& option) {
+  RefuseStdoutImage(path, option);
   const std::string e = Extension(path);
   if (e != ".png" && e != ".tif" && e != ".tiff" && e != ".exr") {
     throw Error(option + " '" + path +
@@ -173,7 +174,7 @@ void WriteImage(const RgbImage& img, const std::string& path) {
 }
 
 void WriteAccum(const AccumImage& a, const std::string& path) {
-  if (Extension(path) == ".raw") {
+  if (IsStdout(path) || Extension(path) == ".raw") {
     WriteFileAtomic(path, a.data.data(), a.data.size() * 2);
     return;
   }

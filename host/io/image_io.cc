@@ -188,8 +188,16 @@ bool ImageModuleLoaded() {
   return loaded_module != nullptr;
 }
 
+void RefuseStdoutImage(const std::string& path, const std::string& option) {
+  if (IsStdout(path)) {
+    throw Error(option + " -: an image is not written to standard output; name a file "
+                "(.png, .tif, .exr)");
+  }
+}
+
 void WriteImageFile(const std::string& path, uint32_t w, uint32_t h, int channels,
                     PixelType mem, const void* pixels, PixelType file) {
+  RefuseStdoutImage(path, "image");
   if (w > (1u << 30) || h > (1u << 30)) {
     throw FileError(path, "size", std::to_string(w) + "x" + std::to_string(h),
                     "out of range");

@@ -73,6 +73,10 @@ enum class PixelType {
   kF64 = kVrcImageF64,
   kOther = kVrcImageOther,
 };
+// Throws Error when `path` is "-": images are files (written atomically,
+// their format from the extension), never standard output.
+void RefuseStdoutImage(const std::string& path, const std::string& option);
+
 // Where the module is looked for (it may not be there: then that path).
 std::string ImageModulePath();
 

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/analysis/histogram.h"
 #include "host/serve/http_front.h"
 #include "host/core/map_table.h"
@@ -209,16 +210,17 @@ struct Server::Impl {
       Query q(req, {});
       json widths = json::array();
       for (int b : RtlWidths()) widths.push_back(b);
-      SendJson(res, {{"name", "vrc serve"},
-                     {"root", root.filename().string()},
-                     {"engines", {"software", "rtl"}},
-                     {"qualities", {"standard", "maximum", "custom"}},
-                     {"rtl_widths", widths},
-                     {"presets", PresetNames()},
-                     {"max_body_bytes", opt.max_body_bytes},
-                     {"max_running_jobs", opt.max_running_jobs},
-                     {"running_jobs", jobs.Running()},
-                     {"kept_jobs", jobs.Kept()}});
+      json info = {{"name", "vrc serve"},
+                   {"root", root.filename().string()},
+                   {"engines", {"software", "rtl"}},
+                   {"qualities", {"standard", "maximum", "custom"}},
+                   {"rtl_widths", widths},
+                   {"presets", PresetNames()},
+                   {"max_body_bytes", opt.max_body_bytes},
+                   {"max_running_jobs", opt.max_running_jobs},
+                   {"running_jobs", jobs.Running()},
+                   {"kept_jobs", jobs.Kept()}};
+      SendJson(res, StampJson(info));
     }));
 
     http.Get("/api/files", Wrap([this](const httplib::Request& req, httplib::Response& res) {

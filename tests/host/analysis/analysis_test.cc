@@ -13,6 +13,7 @@
 
 #include "host/analysis/bench.h"
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/io/generate.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
@@ -174,6 +175,8 @@ TEST_F(CliAnalysis, BenchWritesJsonAndPlot) {
   EXPECT_NE(r.out.find("threads against 1"), std::string::npos) << r.out;
   std::ifstream f(out + "/bench.json");
   const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.value("version", ""), host::VrcVersion());
+  EXPECT_EQ(j.value("schema", 0), host::kJsonSchema);
   ASSERT_GT(j["rows"].size(), 10u);
   bool front = false, maximum_exact = true;
   int one_thread = 0;

@@ -8,3 +8,6 @@ vrc_test(compare_tests SOURCES compare_test.cc)
 vrc_test(cli_usage_tests SOURCES cli_usage_test.cc ${PROJECT_SOURCE_DIR}/host/cli/suggest.cc)
 target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}"
                            VRC_TEST_VERILATOR="${verilator_VERSION}")
+# --json's version and schema, "-" for standard output (issue 16).
+vrc_test(cli_output_tests SOURCES cli_output_test.cc LIBS vrc_core)
+target_compile_definitions(cli_output_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}")

@@ -164,5 +164,57 @@ TEST_F(CompareCli, RenderWithAFaultDiffersFromWithout) {
   EXPECT_NE(a, b);
 }
 
+TEST_F(CompareCli, JunitHasATestcaseForEveryDirection) {
+  const std::string xml = tmp_.File("report.xml");
+  const test::CliResult r = Run(Base() + " --all-dirs --junit " + xml);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::ifstream in(xml);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string x = ss.str();
+  EXPECT_EQ(x.rfind("<?xml version=\"1.0\"", 0), 0u) << x;
+  EXPECT_NE(x.find("tests=\"6\" failures=\"0\""), std::string::npos) << x;
+  for (const char* d : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+    EXPECT_NE(x.find(std::string("name=\"dir ") + d + ", B 12, trunc\""), std::string::npos)
+        << d << ": " << x;
+  }
+  EXPECT_EQ(x.find("<failure"), std::string::npos) << x;
+  EXPECT_EQ(test::CountFiles(tmp_.path()), 3) << "no temporary file left";
+}
+
+TEST_F(CompareCli, JunitFailureHasTheFirstMismatchAndTheWaveform) {
+  const std::string dir = tmp_.File("traces"), xml = tmp_.File("report.xml");
+  const test::CliResult r = Run(Base() + " --all-dirs --no-skip --inject-fault flip:a:2@1000 " +
+                                "--trace-dir " + dir + " --junit " + xml);
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  std::ifstream in(xml);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string x = ss.str();
+  // The fault strikes in the first direction only: one failure of six.
+  EXPECT_NE(x.find("tests=\"6\" failures=\"1\""), std::string::npos) << x;
+  EXPECT_NE(x.find("<failure type=\"mismatch\" message=\"vrc compare: difference at pixel ("),
+            std::string::npos)
+      << x;
+  EXPECT_NE(x.find("first differing sample"), std::string::npos) << x;
+  const std::string key = "<property name=\"waveform\" value=\"";
+  const size_t at = x.find(key);
+  ASSERT_NE(at, std::string::npos) << x;
+  const std::string fst = x.substr(at + key.size(), x.find('"', at + key.size()) - at - key.size());
+  EXPECT_EQ(fst.rfind(dir + "/ray_", 0), 0u) << fst;
+  EXPECT_TRUE(std::filesystem::file_size(fst) > 0) << fst;
+}
+
+TEST_F(CompareCli, JunitDashIsStandardOutputWithTheTextOnStderr) {
+  const test::CliResult r = Run(Base() + " --junit -");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("<?xml", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("</testsuites>"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("identical"), std::string::npos) << r.err;
+  const test::CliResult bad = Run(Base() + " --junit " + tmp_.File("no/such/r.xml"));
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(bad.OneLineError()) << bad.err;
+}
+
 }  // namespace
 }  // namespace vrc

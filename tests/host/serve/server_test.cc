@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/io/image.h"
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
@@ -291,6 +292,14 @@ TEST_F(ServerTest, ServesThePageFromTheBinary) {
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
   EXPECT_NE(missing->body.find("\"error\""), std::string::npos);
+}
+
+TEST_F(ServerTest, InfoCarriesTheVersionAndSchema) {
+  const auto [status, info] = Get("/api/info");
+  ASSERT_EQ(status, 200);
+  EXPECT_EQ(info.value("version", ""), host::VrcVersion());
+  EXPECT_EQ(info.value("schema", 0), host::kJsonSchema);
+  EXPECT_EQ(info.value("name", ""), "vrc serve");
 }
 
 TEST_F(ServerTest, ListsOnlyFilesInsideTheRoot) {
