@@ -73,6 +73,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # vrc sheet, histogram -o, map show and the analysis plots run gnuplot.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "gtkwave, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libbz2-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS
+    "gtkwave, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libbz2-dev, libnifti2-dev")
 set(CPACK_OUTPUT_FILE_PREFIX ${PROJECT_BINARY_DIR}/package)
 include(CPack)
