@@ -195,8 +195,10 @@ TEST_F(EngineRequests, RenderAndViewerReportTheSameStatistics) {
       if (!cli.contains(it.key())) view_only.push_back(it.key());
     }
     // What only one of them has is its own: the command's map and file
-    // names, the viewer's picture size and `vrc render` arguments.
-    EXPECT_EQ(cli_only, (std::vector<std::string>{"map", "window"})) << engine;
+    // names and the stamp of every --json (host/core/json_stamp.h), the
+    // viewer's picture size and `vrc render` arguments.
+    EXPECT_EQ(cli_only, (std::vector<std::string>{"map", "schema", "version", "window"}))
+        << engine;
     EXPECT_EQ(view_only,
               (std::vector<std::string>{"cli", "fixed_point", "image_height",
                                         "image_width", "volume"}))
