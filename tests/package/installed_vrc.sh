@@ -74,7 +74,10 @@ if ! run help serve > /dev/null 2>&1; then
   exit 0
 fi
 port=$((20000 + $$ % 20000))
-run serve --root "$scratch" --port "$port" --quiet > serve.log 2>&1 &
+# Not through run(): $! must be the server itself (env execs vrc), or the
+# trap would kill a subshell and leave the server running.
+env -u VRC_IMAGE_MODULE -u VRC_BIN "$vrc" serve --root "$scratch" --port "$port" --quiet \
+  > serve.log 2>&1 &
 server=$!
 trap 'kill "$server" 2> /dev/null || true' EXIT
 page=""
