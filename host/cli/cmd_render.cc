@@ -304,6 +304,7 @@ int RunSplit(const RenderArgs& a, host::Comm& comm, host::RenderParams p,
     host::RenderParams rendered = p;
     rendered.bbox = box;
     nlohmann::json j = host::StatsJson(choice, rendered, all.result);
+    host::StampJson(j);
     AddMapJson(chosen, j);
     if (!a.output.empty()) j["image"] = {image[0], image[1]};
     j["ranks"] = comm.size();

@@ -16,6 +16,7 @@
 
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
+#include "host/core/json_stamp.h"
 #include "host/core/thread_pool.h"
 
 namespace vrc::host {
@@ -108,6 +109,7 @@ class ResultFiles {
   }
   void Write() const {
     json j;
+    StampJson(j);
     j["cases_in_sweep"] = cases_;
     j["finished"] = done_.size();
     j["failed"] = failed();

@@ -76,6 +76,9 @@ class MpiRender : public ::testing::Test {
     EXPECT_EQ(jn["height"], j1["height"]);
     EXPECT_EQ(jn["window"], j1["window"]);  // the automatic map of the whole volume
     EXPECT_FALSE(j1.contains("ranks"));
+    EXPECT_EQ(jn["schema"], j1["schema"]);
+    EXPECT_TRUE(jn["schema"].is_number_integer());
+    EXPECT_EQ(jn["version"], j1["version"]);
   }
   TempDir t;
 };

@@ -125,6 +125,8 @@ TEST(Regress, ResultFilesJsonAndJunitOneCaseEach) {
   EXPECT_EQ(failed, 8);
   EXPECT_EQ(caught, 8);
   EXPECT_EQ(j["failed"], failed);
+  EXPECT_TRUE(j["schema"].is_number_integer());
+  EXPECT_TRUE(j["version"].is_string());
   const std::string xml = Slurp(t.File("out/results.xml"));
   EXPECT_NE(xml.find("<testsuite name=\"vrc regress\" tests=\"32\" failures=\"8\""),
             std::string::npos) << xml.substr(0, 300);
