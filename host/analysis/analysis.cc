@@ -61,6 +61,7 @@ std::vector<AnalysisRow> Analyze(const Volume& vol, const MapTable& map,
   }
   RenderParams p;
   p.dir = o.dir;
+  p.view = o.view;
   p.bbox = o.bbox;
   p.threads = o.threads;
   p.blocks = std::make_shared<MinMaxBlocks>(vol, o.threads);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@ struct AnalysisRow {
 
 struct AnalysisOptions {
   Direction dir;
+  std::optional<ViewBasis> view;  // any view direction instead of dir
   BBox bbox;  // empty: the whole volume
   DisplayOptions display;
   int threads = 0;

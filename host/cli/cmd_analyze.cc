@@ -25,6 +25,8 @@ using host::Error;
 
 struct AnalyzeArgs {
   std::string volume, map, dir = "+z", bbox, output, finish = "over", background;
+  std::string view, basis;  // any view direction
+  bool dir_given = false;
   int min_bits = host::kMinBits, max_bits = host::kMaxBits, threads = 0;
   bool json = false, anatomical = false;
 };
@@ -32,6 +34,9 @@ struct AnalyzeArgs {
 void Run(const AnalyzeArgs& a) {
   host::AnalysisOptions o;
   o.dir = host::ParseDirection(a.dir, "--dir");
+  o.view = ParseViewOptions(a.view, a.basis, a.dir_given, a.dir);
+  // What the output names the view by.
+  const std::string view_name = o.view ? "view " + o.view->ToString() : o.dir.Name();
   o.display.finish = host::ParseFinish(a.finish, "--finish");
   if (!a.background.empty()) {
     double c[3];
@@ -74,21 +79,22 @@ void Run(const AnalyzeArgs& a) {
   const std::vector<host::AnalysisRow> rows = host::Analyze(vol, map, o);
 
   if (!a.output.empty()) {
-    host::PlotAnalysis(rows, a.volume + " " + o.dir.Name() + ": error against maximum quality",
+    host::PlotAnalysis(rows, a.volume + " " + view_name + ": error against maximum quality",
                        a.output);
   }
   if (a.json) {
     nlohmann::json j = host::AnalysisJson(rows);
     j["volume"] = a.volume;
     AddMapJson(chosen, j);
-    j["dir"] = o.dir.Name();
+    j["dir"] = o.view ? nlohmann::json(nullptr) : nlohmann::json(o.dir.Name());
+    if (o.view) j["basis"] = {{"u", o.view->u}, {"v", o.view->v}, {"d", o.view->d}};
     j["finish"] = a.finish;
     std::printf("%s\n",
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
                 a.volume.c_str(), chosen.automatic ? "the auto map" : a.map.c_str(),
-                o.dir.Name().c_str(), a.finish.c_str());
+                view_name.c_str(), a.finish.c_str());
     std::printf("%s", host::AnalysisTable(rows).c_str());
   }
 }
@@ -105,6 +111,9 @@ void RegisterAnalyze(CLI::App& app) {
                 "map table (.vmt); default: gray over a window chosen from the "
                 "volume's histogram");
   c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
+  c->add_option("--view", args->view, "any view direction AZ,EL in degrees (as vrc render)");
+  c->add_option("--basis", args->basis,
+                "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (as vrc render)");
   c->add_flag("--anatomical", args->anatomical,
               "turn the volume to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
@@ -115,7 +124,10 @@ void RegisterAnalyze(CLI::App& app) {
   c->add_option("--threads", args->threads, "threads (0 = all cores)");
   c->add_option("-o,--output", args->output, "plot of error against bits (.png)");
   c->add_flag("--json", args->json, "print the rows as JSON");
-  c->callback([args]() { Run(*args); });
+  c->callback([args, c]() {
+    args->dir_given = c->count("--dir") > 0;
+    Run(*args);
+  });
 }
 
 }  // namespace vrc::cli

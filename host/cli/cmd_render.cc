@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -20,6 +21,7 @@
 #include "host/core/progress.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/core/view.h"
 #include "host/core/volume.h"
 
 namespace vrc::cli {
@@ -34,6 +36,8 @@ struct RenderArgs {
   std::string finish = "over", filter = "nearest";
   std::string board = "paper";
   std::string trace_window, fault;
+  std::string view, basis;  // any view direction: AZ,EL or nine Q16 integers
+  bool dir_given = false;
   bool inject = false;
   bool checked = false;
   long long seed = -1;
@@ -68,16 +72,26 @@ std::array<double, 3> ParseTriple(const std::string& s, const std::string& optio
 void CheckPixels(const host::Volume& vol, const host::RenderParams& p,
                  const host::DisplayOptions& d, long long max_pixels) {
   const host::BBox box = p.bbox.empty() ? host::BBox::Whole(vol) : p.bbox;
-  const host::RayGeometry g(vol, p.dir, box);
-  const double render_px = static_cast<double>(g.width) * g.height;
-  const double out_px = std::ceil(g.width * d.scale) * std::ceil(g.height * d.scale);
+  uint32_t width = 0, height = 0;
+  if (p.view) {
+    // Refuses an image side above kMaxViewExtent, or none, before allocating.
+    const host::ViewGeometry geo(vol, *p.view, box);
+    width = geo.width();
+    height = geo.height();
+  } else {
+    const host::RayGeometry g(vol, p.dir, box);
+    width = g.width;
+    height = g.height;
+  }
+  const double render_px = static_cast<double>(width) * height;
+  const double out_px = std::ceil(width * d.scale) * std::ceil(height * d.scale);
   if (render_px > static_cast<double>(max_pixels) || out_px > static_cast<double>(max_pixels)) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "--max-pixels %lld: the render is %u x %u and the picture %.0f x %.0f "
                   "(--scale %g); raise --max-pixels or lower --scale",
-                  max_pixels, g.width, g.height, std::ceil(g.width * d.scale),
-                  std::ceil(g.height * d.scale), d.scale);
+                  max_pixels, width, height, std::ceil(width * d.scale),
+                  std::ceil(height * d.scale), d.scale);
     throw Error(buf);
   }
 }
@@ -147,8 +161,9 @@ void ArmRtl(const RenderArgs& a, const host::Volume& vol, const host::MapTable& 
   }
   const uint64_t seed = a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
   const host::RenderParams vp = host::Validate(vol, map, p);
-  choice->rtl.fault = host::RandomFault(seed, p.datapath.bits,
-                                        host::RayGeometry(vol, vp.dir, vp.bbox).samples_total());
+  const uint64_t samples = vp.view ? host::ViewGeometry(vol, *vp.view, vp.bbox).SamplesInside()
+                                   : host::RayGeometry(vol, vp.dir, vp.bbox).samples_total();
+  choice->rtl.fault = host::RandomFault(seed, p.datapath.bits, samples);
   std::fprintf(stderr, "vrc: injecting fault %s (seed %llu)\n",
                host::FaultSpecString(choice->rtl.fault).c_str(),
                static_cast<unsigned long long>(seed));
@@ -175,6 +190,7 @@ int Run(const RenderArgs& a) {
   // Everything that can be checked without loading is checked first.
   host::RenderParams p;
   p.dir = host::ParseDirection(a.dir, "--dir");
+  p.view = ParseViewOptions(a.view, a.basis, a.dir_given, a.dir);
   p.skip = !a.no_skip;
   p.threads = a.threads;
   p.ert_threshold = a.ert_threshold;
@@ -202,7 +218,8 @@ int Run(const RenderArgs& a) {
   const host::Volume& vol = *volume;
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
   const host::MapTable& map = chosen.map;
-  if (!a.no_aspect) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
+  // At an angle the rays are one voxel apart in the view itself: no stretch.
+  if (!a.no_aspect && !p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   if (!a.center.empty()) ParseCenter(a.center, &d);
   CheckPixels(vol, p, d, a.max_pixels);
@@ -253,6 +270,12 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--bits", args->bits, "accumulator width 8..16 (custom quality)");
   c->add_option("--rounding", args->rounding, "trunc (the 1998 hardware) or nearest");
   c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
+  c->add_option("--view", args->view,
+                "any view direction AZ,EL in degrees (DATAPATH.md \"Any view direction\"; "
+                "0,0 is +z); not with --dir or --basis");
+  c->add_option("--basis", args->basis,
+                "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (65536 = 1.0); "
+                "not with --dir or --view");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
   c->add_option("--ert-threshold", args->ert_threshold,
@@ -286,6 +309,7 @@ void RegisterRender(CLI::App& app) {
   c->add_flag("--json", args->json, "print the render's figures as JSON");
   c->callback([args, c]() {
     args->inject = c->count("--inject-fault") > 0;
+    args->dir_given = c->count("--dir") > 0;
     const int rc = Run(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

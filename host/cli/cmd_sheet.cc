@@ -31,8 +31,9 @@ struct SheetArgs {
   std::vector<std::string> inputs;
   std::string captions, output, title, map, qualities, dir = "+z";
   std::string rounding = "trunc", finish = "over";
+  std::string view;  // any view direction AZ,EL
   int columns = 0, scale = 1;
-  bool anatomical = false;
+  bool anatomical = false, dir_given = false;
 };
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -202,13 +203,15 @@ void Run(const SheetArgs& a) {
     }
     host::RenderParams p;
     p.dir = host::ParseDirection(a.dir, "--dir");
+    p.view = ParseViewOptions(a.view, "", a.dir_given, a.dir);
     p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
     host::DisplayOptions d;
     d.finish = host::ParseFinish(a.finish, "--finish");
     const host::Volume vol = host::LoadVolume(a.inputs[0], a.anatomical);
     const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.inputs[0]);
     const host::MapTable& map = chosen.map;
-    AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
+    // At an angle the rays are one voxel apart in the view: no stretch.
+    if (!p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
     for (size_t i = 0; i < qs.size(); ++i) {
       host::EngineRequest req;  // the software engines, through the registry
       if (qs[i].maximum) {
@@ -265,12 +268,17 @@ void RegisterSheet(CLI::App& app) {
                 "with --map: comma-separated standard, maximum or widths 8..16 "
                 "(default 8,standard,16,maximum)");
   c->add_option("--dir", args->dir, "with --map: view direction (default +z)");
+  c->add_option("--view", args->view,
+                "with --map: any view direction AZ,EL in degrees (as vrc render)");
   c->add_flag("--anatomical", args->anatomical,
               "a volume: turn it to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--rounding", args->rounding, "with --map: trunc or nearest");
   c->add_option("--finish", args->finish, "with --map: over (default) or paper");
   c->add_option("-o,--output", args->output, "sheet (.png)")->required();
-  c->callback([args]() { Run(*args); });
+  c->callback([args, c]() {
+    args->dir_given = c->count("--dir") > 0;
+    Run(*args);
+  });
 }
 
 }  // namespace vrc::cli

@@ -4,6 +4,7 @@
 #ifndef VRC_HOST_CLI_VOLUME_ARGS_H_
 #define VRC_HOST_CLI_VOLUME_ARGS_H_
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "host/core/auto_map.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/view.h"
 #include "host/core/volume.h"
 
 namespace vrc::cli {
@@ -37,6 +39,13 @@ void AddMapJson(const ChosenMap& m, nlohmann::json& j);
 // Throws Error when the ratio is beyond 64 (suggesting --no-aspect).
 void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
                    double* sy);
+
+// Any view direction from --view AZ,EL or --basis (nine Q16 integers; empty
+// where a command has no --basis): each excludes the other and a --dir the
+// user gave (`dir_given`). None given: no view (the --dir render). Throws
+// Error naming the option and its value.
+std::optional<host::ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
+                                                bool dir_given, const std::string& dir);
 
 }  // namespace vrc::cli
 

@@ -11,6 +11,7 @@ add_library(vrc_core STATIC
   progress.cc
   thread_pool.cc
   view.cc
+  view_rays.cc
   view_fit.cc
   volume.cc
 )

@@ -54,6 +54,11 @@ struct RenderStats {
   // sim/board.h ModelFlavour); empty for the others.
   std::string model_flavour;
   bool lossy = false;
+  // A render of any view direction: the image's first pixel's (u, v) in
+  // the view (the image is the box's extent; samples_total counts the
+  // samples inside).
+  bool view = false;
+  int64_t u_lo = 0, v_lo = 0;
 };
 
 struct RenderResult {

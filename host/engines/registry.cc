@@ -185,7 +185,16 @@ json StatsJson(const EngineChoice& c, const RenderParams& p,
   j["bits"] = c.maximum ? json(nullptr) : json(c.datapath.bits);
   j["rounding"] =
       c.maximum ? json(nullptr) : json(RoundingName(c.datapath.rounding));
-  j["dir"] = p.dir.Name();
+  j["dir"] = p.view ? json(nullptr) : json(p.dir.Name());
+  if (p.view) {
+    // The view's integers (DATAPATH.md "Any view direction"), the image's
+    // place in it and the samples inside the box.
+    const ViewBasis& b = *p.view;
+    j["basis"] = {{"u", b.u}, {"v", b.v}, {"d", b.d}};
+    j["u_lo"] = r.stats.u_lo;
+    j["v_lo"] = r.stats.v_lo;
+    j["samples_inside"] = r.stats.samples_total;
+  }
   j["bbox"] = BBoxString(p.bbox);
   j["width"] = r.fixed_point ? r.accum.width : r.real.width;
   j["height"] = r.fixed_point ? r.accum.height : r.real.height;

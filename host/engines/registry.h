@@ -81,7 +81,8 @@ std::unique_ptr<Renderer> MakeRenderer(const EngineRequest& request);
 // rounding, dir, bbox, width, height, skip, lossy, samples_total,
 // samples_visited, seconds, samples_per_second; on the hardware engines
 // bus_writes, bus_reads, cycles, modeled_seconds; systemc: board; rtl: core,
-// model_flavour. `vrc render --json` prints it; the viewer's result has it.
+// model_flavour; with a view: dir null, basis {u, v, d} (Q16 integers),
+// u_lo, v_lo, samples_inside. `vrc render --json` prints it; the viewer's result has it.
 nlohmann::json StatsJson(const EngineChoice& choice, const RenderParams& params,
                          const RenderResult& result);
 

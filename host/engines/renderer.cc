@@ -24,6 +24,7 @@ RenderParams Validate(const Volume& vol, const MapTable& map,
       throw Error("--bbox " + BBoxString(p.bbox) + ": outside the volume or empty");
     }
   }
+  if (p.view) CheckBasis(*p.view);
   if (p.ert_threshold < 0 || p.ert_threshold > 1) {
     throw Error("--ert-threshold " + std::to_string(p.ert_threshold) +
                 ": must be in 0 .. 1");
@@ -55,6 +56,22 @@ Skipping MakeSkipping(const Volume& vol, const MapTable& map, const RenderParams
   }
   s.empty = std::make_unique<EmptySpace>(*s.blocks, map);
   return s;
+}
+
+ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderParams& p) {
+  ViewSetup s;
+  s.geo = std::make_unique<ViewGeometry>(vol, *p.view, p.bbox);
+  s.skipping = MakeSkipping(vol, map, p);
+  if (s.skipping.empty) s.skip = std::make_unique<ViewSkip>(*s.skipping.empty);
+  s.rays = std::make_unique<ViewRays>(vol, *s.geo, s.skip.get());
+  return s;
+}
+
+void ViewSetup::FillStats(RenderStats* stats) const {
+  stats->view = true;
+  stats->u_lo = geo->u_lo();
+  stats->v_lo = geo->v_lo();
+  stats->samples_total = geo->SamplesInside();
 }
 
 }  // namespace vrc::host

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,12 +16,17 @@
 #include "host/core/empty_space.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/view.h"
+#include "host/core/view_rays.h"
 #include "host/core/volume.h"
 
 namespace vrc::host {
 
 struct RenderParams {
-  Direction dir;
+  Direction dir;             // one of the six, unless `view`
+  // Any view direction (DATAPATH.md): when set, the rays of this basis
+  // instead of `dir`'s, the image the box's extent in the view.
+  std::optional<ViewBasis> view;
   BBox bbox;                 // empty() means the whole volume
   Datapath datapath;         // bits and rounding (ignored by maximum)
   bool skip = true;          // exact skipping; false is brute force
@@ -82,6 +88,24 @@ struct Skipping {
 };
 Skipping MakeSkipping(const Volume& vol, const MapTable& map,
                       const RenderParams& params);
+
+// What a render of params.view needs, built once: the image and sample
+// points, the skipping (null parts when params.skip is off) and the rays'
+// samples. Throws Error for a view the box cannot make (no pixel, an image
+// side above kMaxViewExtent) before anything large is allocated.
+struct ViewSetup {
+  std::unique_ptr<ViewGeometry> geo;
+  Skipping skipping;
+  std::unique_ptr<ViewSkip> skip;
+  std::unique_ptr<ViewRays> rays;
+  // True when skipping leaves nothing of the volume to render.
+  bool AllEmpty() const { return skipping.AllEmpty(); }
+  // The statistics every view render reports: view, u_lo, v_lo and
+  // samples_total (the samples inside).
+  void FillStats(RenderStats* stats) const;
+};
+ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map,
+                        const RenderParams& params);
 
 }  // namespace vrc::host
 

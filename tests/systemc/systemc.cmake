@@ -24,3 +24,6 @@ set_target_properties(vrc_sc_kernel_model PROPERTIES SYSTEM ON)
 vrc_test(systemc_kernel_tests SOURCES systemc/kernel_mode_test.cc
          LIBS vrc_sc_kernel_model vrc_sc)
 target_compile_definitions(systemc_kernel_tests PRIVATE VM_SC=1)
+# Any view direction on both boards (issue 17).
+vrc_test(systemc_view_tests SOURCES systemc/view_board_test.cc
+         LIBS vrc_engine_systemc vrc_engine_software vrc_io)

@@ -54,7 +54,6 @@ struct Shared {
 
 // One board on this thread: set up, then rows until none is left.
 void RunBoard(Shared& s) {
-  const RayGeometry& g = *s.job.g;
   const int bits = s.p->datapath.bits;
   const std::string& trace = s.options->trace_path;
   std::unique_ptr<sim::Board> board = s.core->MakeBoard(bits, s.flavour);
@@ -79,11 +78,11 @@ void RunBoard(Shared& s) {
   const std::unique_ptr<RowSender> sender =
       s.core->MakeSender(s.job, drv, *raw);
   const bool report = std::this_thread::get_id() == s.caller && s.p->progress;
-  const uint32_t rows = g.v1 - g.v0;
+  const uint32_t rows = s.job.v_end - s.job.v_begin;
   uint64_t sent = 0;
   for (;;) {
     const uint32_t v = s.next.fetch_add(1);
-    if (v >= g.v1) break;
+    if (v >= s.job.v_end) break;
     sent += sender->SendRow(v);
     const uint32_t d = s.done.fetch_add(1) + 1;
     if (report && (d % 16 == 0 || d == rows))
@@ -101,7 +100,7 @@ void RunBoard(Shared& s) {
 // The rows on `threads` boards; the first failure stops every board and is
 // rethrown as an Error.
 void RunBoards(Shared& s, int threads) {
-  const uint32_t end = s.job.g->v1;
+  const uint32_t end = s.job.v_end;
   s.caller = std::this_thread::get_id();
   try {
     // Every board is set up (its table uploaded, counted in the bus
@@ -133,17 +132,35 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   map.Check("map");
 
   const auto start = std::chrono::steady_clock::now();
-  const RayGeometry g(vol, p.dir, p.bbox);
   RenderResult res;
   res.engine = "rtl";
-  res.accum = AccumImage(g.width, g.height, bits);
-
   Shared s;
+  // The six directions' rays, or any view's (its own skipping).
+  std::unique_ptr<RayGeometry> g;
+  ViewSetup view;
+  Skipping skipping;
+  if (p.view) {
+    view = MakeViewSetup(vol, map, p);
+    s.job.view = view.rays.get();
+    s.job.u_end = view.geo->width();
+    s.job.v_end = view.geo->height();
+    res.accum = AccumImage(view.geo->width(), view.geo->height(), bits);
+  } else {
+    g = std::make_unique<RayGeometry>(vol, p.dir, p.bbox);
+    skipping = MakeSkipping(vol, map, p);
+    s.job.g = g.get();
+    s.job.empty = skipping.empty.get();
+    s.job.u_begin = g->u0;
+    s.job.u_end = g->u1;
+    s.job.v_begin = g->v0;
+    s.job.v_end = g->v1;
+    res.accum = AccumImage(g->width, g->height, bits);
+  }
+
   s.core = &core;
   s.options = &options;
   s.map = &map;
   s.p = &p;
-  s.job.g = &g;
   s.job.vox = vol.data();
   s.job.out = &res.accum;
   s.job.window = options.trace_window;
@@ -154,32 +171,34 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
     s.job.report = options.fault_report ? options.fault_report : &report_local;
     *s.job.report = FaultReport{};
   }
-  const Skipping skipping = MakeSkipping(vol, map, p);
-  s.job.empty = skipping.empty.get();
   s.job.stop = StopRule(p);
   res.stats.lossy = s.job.stop.lossy;
   s.flavour = UsesCheckedModel(options) ? sim::ModelFlavour::kChecked
                                         : sim::ModelFlavour::kRender;
-  s.next = g.v0;
+  s.next = s.job.v_begin;
 
-  const uint32_t rows = g.v1 - g.v0;
+  const uint32_t rows = s.job.v_end - s.job.v_begin;
   int threads = std::max(
       1, std::min<int>(ResolveThreads(p.threads), static_cast<int>(rows)));
   // One waveform; a reproducible fault counter.
   if (!options.trace_path.empty() || options.inject) threads = 1;
-  if (!skipping.AllEmpty()) RunBoards(s, threads);
+  if (!skipping.AllEmpty() && !view.AllEmpty()) RunBoards(s, threads);
   if (!options.trace_path.empty()) FinishTrace(options.trace_path);
   if (p.progress) p.progress(1.0);
 
   res.stats.model_flavour = sim::FlavourName(s.flavour);
-  res.stats.samples_total = g.samples_total();
+  if (p.view) {
+    view.FillStats(&res.stats);
+  } else {
+    res.stats.samples_total = g->samples_total();
+  }
   res.stats.samples_visited = s.totals.sent;
   res.stats.bus_writes = s.totals.writes;
   res.stats.bus_reads = s.totals.reads;
   res.stats.cycles = s.totals.cycles;
   res.stats.modeled_seconds =
       ModeledSeconds(s.totals.writes, s.totals.reads, s.totals.cycles,
-                     s.totals.sent, g.dir.axis);
+                     s.totals.sent, g ? g->dir.axis : 2);
   res.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();

@@ -34,7 +34,12 @@ constexpr uint32_t kStopCheck = 32;
 
 // What every row of a hardware render shares.
 struct RowJob {
-  const RayGeometry* g = nullptr;
+  const RayGeometry* g = nullptr;  // the six directions
+  // Any view direction instead (g null): each ray's samples, resampled by
+  // the host and sent as voxels, step 1.
+  const ViewRays* view = nullptr;
+  // The rays: pixels u_begin .. u_end - 1 of rows v_begin .. v_end - 1.
+  uint32_t u_begin = 0, u_end = 0, v_begin = 0, v_end = 0;
   const uint16_t* vox = nullptr;
   const EmptySpace* empty = nullptr;  // null: brute force
   EarlyStop stop;  // read A at the check points when stop.checks()

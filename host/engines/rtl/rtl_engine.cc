@@ -37,28 +37,38 @@ class SingleSender final : public RowSender {
       : j_(job), drv_(drv), board_(board) {}
 
   uint64_t SendRow(uint32_t v) override {
-    const RayGeometry& g = *j_.g;
     uint64_t sent = 0;
-    for (uint32_t u = g.u0; u < g.u1; ++u) {
-      if (j_.empty) {
-        j_.empty->RayRuns(g, u, v, &runs_);
-        if (runs_.empty()) continue;  // nothing visible: A, C stay cleared
+    for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
+      const uint16_t* ray = nullptr;
+      int64_t step = 1;
+      if (j_.view) {
+        // At an angle the host resamples the ray; its samples go as voxels.
+        j_.view->Samples(u, v, &samples_);
+        if (samples_.empty()) continue;  // no sample: A, C stay cleared
+        runs_.assign(1, SampleRun{0, static_cast<uint32_t>(samples_.size())});
+        ray = samples_.data();
       } else {
-        runs_.assign(1, SampleRun{0, g.samples_per_ray()});
+        if (j_.empty) {
+          j_.empty->RayRuns(*j_.g, u, v, &runs_);
+          if (runs_.empty()) continue;  // nothing visible: A, C stay cleared
+        } else {
+          runs_.assign(1, SampleRun{0, j_.g->samples_per_ray()});
+        }
+        ray = j_.vox + j_.g->FirstSample(u, v);
+        step = j_.g->Step();
       }
       if (j_.window.on) board_.SetTraceGate(j_.window.Contains(u, v));
       drv_.Clear();
-      sent += SendRay(u, v);
+      sent += SendRay(u, v, ray, step);
       j_.out->set(u, v, drv_.ReadAccum());
     }
     return sent;
   }
 
  private:
-  // The runs of ray (u, v), A read every kStopCheck samples when it may stop.
-  uint64_t SendRay(uint32_t u, uint32_t v) {
-    const int64_t step = j_.g->Step();
-    const uint16_t* ray = j_.vox + j_.g->FirstSample(u, v);
+  // The runs of ray (u, v) from `ray`, `step` apart, A read every
+  // kStopCheck samples when it may stop.
+  uint64_t SendRay(uint32_t u, uint32_t v, const uint16_t* ray, int64_t step) {
     const bool check = j_.stop.checks();
     uint64_t sent = 0;
     for (const SampleRun& r : runs_) {
@@ -85,6 +95,7 @@ class SingleSender final : public RowSender {
   PciDriver& drv_;
   sim::Board& board_;
   std::vector<SampleRun> runs_;
+  std::vector<uint16_t> samples_;  // a view's resampled ray
 };
 
 class SingleCore final : public BoardCore {

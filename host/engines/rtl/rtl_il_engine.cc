@@ -40,6 +40,7 @@ static_assert((1 << kSlotBits) == kSlots, "ID[7:5] is log2 of kIlSlots");
 // One ray slot of a group: its runs and where it is in them.
 struct SlotRay {
   std::vector<SampleRun> runs;
+  std::vector<uint16_t> samples;  // a view's resampled ray
   const uint16_t* ray = nullptr;
   size_t run = 0;        // the current run
   uint32_t i = 0;        // its next sample
@@ -53,20 +54,24 @@ struct SlotRay {
 // any of them has samples to send.
 bool LoadSlots(const RowJob& j, uint32_t u0, uint32_t n, uint32_t v,
                std::array<SlotRay, kSlots>& slots) {
-  const RayGeometry& g = *j.g;
   bool any = false;
   for (uint32_t s = 0; s < n; ++s) {
     SlotRay& r = slots[s];
-    if (j.empty) {
-      j.empty->RayRuns(g, u0 + s, v, &r.runs);
+    if (j.view) {
+      // At an angle the host resamples the ray; its samples go as voxels.
+      j.view->Samples(u0 + s, v, &r.samples);
+      r.runs.assign(1, SampleRun{0, static_cast<uint32_t>(r.samples.size())});
+      r.ray = r.samples.data();
+    } else if (j.empty) {
+      j.empty->RayRuns(*j.g, u0 + s, v, &r.runs);
     } else {
-      r.runs.assign(1, SampleRun{0, g.samples_per_ray()});
+      r.runs.assign(1, SampleRun{0, j.g->samples_per_ray()});
     }
     // Drop empty runs so that a live slot always has a sample to send.
     r.runs.erase(std::remove_if(r.runs.begin(), r.runs.end(),
                                 [](const SampleRun& x) { return x.end <= x.begin; }),
                  r.runs.end());
-    r.ray = j.vox + g.FirstSample(u0 + s, v);
+    if (!j.view) r.ray = j.vox + j.g->FirstSample(u0 + s, v);
     r.run = 0;
     r.used = r.live = !r.runs.empty();
     r.i = r.live ? r.runs[0].begin : 0;
@@ -81,7 +86,7 @@ bool LoadSlots(const RowJob& j, uint32_t u0, uint32_t n, uint32_t v,
 uint64_t RenderGroup(const RowJob& j, PciDriver& drv, uint32_t u0, uint32_t n,
                      uint32_t v, std::array<SlotRay, kSlots>& slots,
                      uint64_t* written) {
-  const int64_t step = j.g->Step();
+  const int64_t step = j.view ? 1 : j.g->Step();
   if (!LoadSlots(j, u0, n, v, slots)) return 0;  // nothing visible: A, C stay cleared
   drv.Write(regs::kClear, 0);
   uint64_t sent = 0;
@@ -150,8 +155,8 @@ class InterleavedSender final : public RowSender {
 
   uint64_t SendRow(uint32_t v) override {
     uint64_t sent = 0;
-    for (uint32_t u = j_.g->u0; u < j_.g->u1; u += kSlots) {
-      const uint32_t n = std::min<uint32_t>(kSlots, j_.g->u1 - u);
+    for (uint32_t u = j_.u_begin; u < j_.u_end; u += kSlots) {
+      const uint32_t n = std::min<uint32_t>(kSlots, j_.u_end - u);
       sent += RenderGroup(j_, drv_, u, n, v, slots_, &written_);
     }
     return sent;

@@ -114,6 +114,30 @@ VRC_AVX2_INLINE void Transpose8(const __m128i in[8], __m128i out[8]) {
 }
 #endif
 
+// What every row of a fixed-point render of any view shares.
+struct ViewJob {
+  const ViewRays* rays = nullptr;
+  const uint32_t* lut = nullptr;
+  Datapath dp;
+  uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
+  AccumImage* out = nullptr;
+};
+
+// Renders a view (params.view) in fixed point: the front of the software
+// engine's view paths (software_view.cc).
+RenderResult RenderView(const Volume& vol, const MapTable& map, const RenderParams& p,
+                        bool vector);
+// Image row j of a view, one ray at a time; the samples composited.
+uint64_t ViewRowScalar(const ViewJob& j, uint32_t row);
+#if VRC_HAVE_X86
+// Rows row .. row + kViewBandRows - 1 (those in the image), eight
+// neighbouring rays at a time in AVX2 lanes, the band's rows kViewChunk
+// samples at a time in turn.
+constexpr uint32_t kViewBandRows = 8;
+constexpr int64_t kViewChunk = 16;
+uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
+#endif
+
 // The paths: the samples composited of row v (band vb: rows vb .. vb +
 // kBandRows - 1, AVX-512), written into j.out.
 uint64_t ScalarRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs);

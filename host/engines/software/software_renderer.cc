@@ -96,6 +96,10 @@ uint64_t RenderRows(const Job& j, const RenderParams& p) {
   return visited;
 }
 
+// Whether a view renders in vector lanes (AVX2, also where the CPU has
+// AVX-512) or one ray at a time (scalar).
+bool ViewVector() { return ChooseIsa() != Isa::kScalar; }
+
 class SoftwareRenderer : public Renderer {
  public:
   std::string name() const override { return "software"; }
@@ -103,6 +107,7 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    if (p.view) return software::RenderView(vol, map, p, ViewVector());
     const auto start = std::chrono::steady_clock::now();
     const RayGeometry g(vol, p.dir, p.bbox);
     RenderResult res;

@@ -249,7 +249,9 @@ class SystemcRenderer : public Renderer {
       Upload(d, *slot, map);
       const uint64_t writes0 = d.writes(), reads0 = d.reads();
       const sc_time t0 = d.Now();
-      if (o_.board == BoardKind::kPaper) {
+      if (p.view) {
+        RenderView(d, vol, map, p, res);
+      } else if (o_.board == BoardKind::kPaper) {
         RenderPaper(d, vol, map, p, res);
       } else {
         RenderImproved(d, vol, p, res);
@@ -399,6 +401,111 @@ class SystemcRenderer : public Renderer {
     }
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = g.samples_total();
+  }
+
+  // Any view direction: the host resamples each ray (ViewRays, every
+  // inside sample: this engine does not skip) and sends the samples as
+  // voxels. The paper board takes them one write each; the improved one in
+  // bands of consecutive pixels (row-major) whose rays have the same number
+  // of samples, since its ray length is one a band.
+  void RenderView(Driver& d, const Volume& vol, const MapTable& map, const RenderParams& params,
+                  RenderResult& res) {
+    RenderParams p = params;
+    p.skip = false;
+    const ViewSetup view = MakeViewSetup(vol, map, p);
+    const ViewGeometry& geo = *view.geo;
+    res.accum = AccumImage(geo.width(), geo.height(), p.datapath.bits);
+    d.Write(kCtrl, p.datapath.rounding == Rounding::kNearest ? 1 : 0);
+    const sc_time gather(o_.timing.host.strided_voxel_s, SC_SEC);
+    const uint64_t pixels = geo.pixels();
+    std::vector<uint16_t> ray, band;
+    uint64_t sent = 0;
+    for (uint64_t q = 0; q < pixels;) {
+      const uint32_t i = static_cast<uint32_t>(q % geo.width());
+      const uint32_t j = static_cast<uint32_t>(q / geo.width());
+      view.rays->Samples(i, j, &ray);
+      if (ray.empty()) {
+        ++q;
+        continue;  // no sample: the accumulators stay cleared
+      }
+      sent += ray.size();
+      if (o_.board == BoardKind::kPaper) {
+        d.Write(kClear, 0);
+        for (uint16_t x : ray) d.Write(kVoxel, x, gather);
+        res.accum.set(i, j, ReadPaperAccum(d, p.datapath.bits == 8));
+        ++q;
+      } else {
+        // The band: this pixel and those after it with as many samples.
+        const uint64_t first = q;
+        const size_t len = ray.size();
+        band = ray;
+        for (++q; q < pixels && q - first < kImpPixels; ++q) {
+          view.rays->Samples(static_cast<uint32_t>(q % geo.width()),
+                             static_cast<uint32_t>(q / geo.width()), &ray);
+          if (ray.size() != len) break;
+          band.insert(band.end(), ray.begin(), ray.end());
+          sent += len;
+        }
+        const std::vector<uint32_t> image =
+            SendImprovedBand(d, band, static_cast<uint32_t>(len), gather);
+        for (uint64_t x = 0; x < q - first; ++x) {
+          const uint32_t rg = image[2 * x], ba = image[2 * x + 1];
+          res.accum.set(static_cast<uint32_t>((first + x) % geo.width()),
+                        static_cast<uint32_t>((first + x) / geo.width()),
+                        Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff});
+        }
+      }
+      if (p.progress && j != static_cast<uint32_t>(q / geo.width())) {
+        Progress(p, static_cast<uint32_t>(q / geo.width()), geo.height());
+      }
+    }
+    view.FillStats(&res.stats);
+    res.stats.samples_visited = sent;
+  }
+
+  static Accum ReadPaperAccum(Driver& d, bool packed) {
+    if (packed) {
+      const uint32_t w = d.Read(kAccPacked);
+      return Accum{(w >> 16) & 0xff, (w >> 8) & 0xff, w & 0xff, w >> 24};
+    }
+    const uint32_t rg = d.Read(kAccRg), ba = d.Read(kAccBa);
+    return Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff};
+  }
+
+  // One band of the improved board: rays of `len` samples each, back to
+  // back in `samples`, streamed in bursts two samples a word; returns the
+  // band's image (two words a pixel).
+  std::vector<uint32_t> SendImprovedBand(Driver& d, const std::vector<uint16_t>& samples,
+                                         uint32_t len, sc_time gather) {
+    const uint32_t max = static_cast<uint32_t>(d.timing().pci.max_burst_words);
+    d.Write(kImpRayLen, len);
+    d.Write(kImpStart, 0);
+    sc_time host = d.Now();
+    std::vector<uint32_t> buf;
+    const size_t n = samples.size();
+    for (size_t at = 0; at + 1 < n;) {
+      buf.clear();
+      size_t k = at;
+      for (; k + 1 < n && buf.size() < max; k += 2) {
+        buf.push_back(uint32_t{samples[k]} | uint32_t{samples[k + 1]} << 16);
+      }
+      host = std::max(host, d.Now()) + gather * static_cast<double>(k - at) + d.burst_host();
+      d.Burst(tlm::TLM_WRITE_COMMAND, kImpFifo, buf.data(), static_cast<unsigned>(buf.size()),
+              host);
+      at = k;
+    }
+    if (n % 2 == 1) {
+      const sc_time now = d.Now();
+      d.Write(kImpVoxel1, samples[n - 1], host > now ? host - now : sc_core::SC_ZERO_TIME);
+    }
+    const uint32_t words = static_cast<uint32_t>(n / len) * 2;
+    std::vector<uint32_t> image(words);
+    for (uint32_t i = 0; i < words; i += max) {
+      const uint32_t k = std::min(max, words - i);
+      d.Burst(tlm::TLM_READ_COMMAND, kImpWindowB + 4 * i, image.data() + i, k,
+              d.Now() + d.burst_host());
+    }
+    return image;
   }
 
   SystemcOptions o_;

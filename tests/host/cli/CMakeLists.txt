@@ -8,3 +8,5 @@ vrc_test(compare_tests SOURCES compare_test.cc)
 vrc_test(cli_usage_tests SOURCES cli_usage_test.cc ${PROJECT_SOURCE_DIR}/host/cli/suggest.cc)
 target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}"
                            VRC_TEST_VERILATOR="${verilator_VERSION}")
+# `vrc render --view / --basis` (issue 17).
+vrc_test(cli_view_tests SOURCES cli_view_test.cc LIBS vrc_io vrc_engine_software)

@@ -1,6 +1,6 @@
 # host/engines/software: the fixed-point and "maximum" engines, exact
 # skipping, the contract's anchors under each instruction set (issue 19).
-vrc_test(software_tests SOURCES software_renderer_test.cc skip_test.cc
+vrc_test(software_tests SOURCES software_renderer_test.cc skip_test.cc view_render_test.cc
          LIBS vrc_engine_software)
 # The engine's checks again through its AVX2 and scalar paths (machines
 # without AVX-512 or AVX2).
@@ -10,7 +10,8 @@ foreach(isa avx2 scalar)
   add_test(NAME SoftwareRenderer_${isa}_engine
            COMMAND software_tests --gtest_filter=SoftwareRenderer.*)
   add_test(NAME Skipping_${isa}_engine COMMAND software_tests --gtest_filter=Skipping.*)
-  set_tests_properties(SoftwareRenderer_${isa}_engine Skipping_${isa}_engine
+  add_test(NAME ViewRender_${isa}_engine COMMAND software_tests --gtest_filter=ViewRender.*)
+  set_tests_properties(SoftwareRenderer_${isa}_engine Skipping_${isa}_engine ViewRender_${isa}_engine
                        PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
 endforeach()
 # One process an ISA (it is chosen once), and which ISA actually ran.

@@ -1,0 +1,64 @@
+// The software engine at any view direction: the rays of a ViewRays
+// (host/core/view_rays.h), composited in fixed point one row a task. The
+// scalar path walks one ray at a time; the AVX2 one (software_view_avx2.cc)
+// eight neighbours along u in lanes.
+#include <atomic>
+#include <chrono>
+#include <vector>
+
+#include "host/engines/software/software_internal.h"
+
+namespace vrc::host::software {
+
+uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
+  const ViewGeometry& geo = j.rays->geometry();
+  uint64_t count = 0;
+  for (uint32_t i = 0; i < geo.width(); ++i) {
+    Accum a;
+    count += j.rays->Walk(i, row, [&](uint16_t s) {
+      j.dp.Sample(a, j.lut[s]);
+      return a.a < j.stop;
+    });
+    j.out->set(i, row, a);
+  }
+  return count;
+}
+
+RenderResult RenderView(const Volume& vol, const MapTable& map,
+                        const RenderParams& p, bool vector) {
+  const auto start = std::chrono::steady_clock::now();
+  const ViewSetup view = MakeViewSetup(vol, map, p);
+  const ViewGeometry& geo = *view.geo;
+  RenderResult res;
+  res.engine = "software";
+  res.accum = AccumImage(geo.width(), geo.height(), p.datapath.bits);
+  ViewJob j;
+  j.rays = view.rays.get();
+  j.lut = map.entries().data();
+  j.dp = p.datapath;
+  j.out = &res.accum;
+  const EarlyStop stop = StopRule(p);
+  j.stop = stop.at;
+  res.stats.lossy = stop.lossy;
+  std::atomic<uint64_t> visited{0};
+  if (view.AllEmpty()) {
+    // Nothing visible: every pixel stays clear.
+#if VRC_HAVE_X86
+  } else if (vector) {
+    const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
+    ParallelItems(bands, p, [&](uint32_t band) {
+      visited += ViewBandAvx2(j, band * kViewBandRows);
+    });
+#endif
+  } else {
+    ParallelItems(geo.height(), p,
+                  [&](uint32_t row) { visited += ViewRowScalar(j, row); });
+  }
+  (void)vector;
+  view.FillStats(&res.stats);
+  res.stats.samples_visited = visited;
+  res.stats.seconds = Seconds(start);
+  return res;
+}
+
+}  // namespace vrc::host::software

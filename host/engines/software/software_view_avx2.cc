@@ -1,0 +1,301 @@
+// The software engine at any view direction in AVX2: eight neighbouring rays
+// along u of one image row in lanes, stepping k together from the least
+// first sample of the eight to the largest last one, each lane masked to its
+// own inside interval (ViewGeometry::RayRange) and to the samples skipping
+// keeps. A lane's point advances by D in 32-bit lanes (exact for every
+// inside point of a volume below 32768 voxels a side; outside points may
+// wrap but are never read). The trilinear value is the contract's integer,
+// evaluated as TrilinearFast does with the top stage split in 16-bit halves
+// so that every lane stays 32 bits:
+//   c = 2^16 hi + lo  =>  (c + 2^23) >> 24 = (hi + ((lo + 2^23) >> 16)) >> 8.
+// Each pair (x0, x0 + 1) is one 32-bit gather; at x0 = N - 1 the fraction is
+// 0 (the point is inside), so the pair (x0 - 1, x0) with weights (0, 256)
+// gives the same integer without reading past the row.
+#include "host/engines/software/software_internal.h"
+
+#if VRC_HAVE_X86
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdint>
+
+namespace vrc::host::software {
+
+namespace {
+
+// w0 * (g & 0xffff) + w1 * (g >> 16): the pair of one 32-bit gather.
+VRC_AVX2_INLINE __m256i Pair(__m256i g, __m256i w0, __m256i w1, __m256i m16) {
+  return _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(g, m16), w0),
+                          _mm256_mullo_epi32(_mm256_srli_epi32(g, 16), w1));
+}
+
+// min(acc + ((w * X + h) >> 7), max) for the channel X at bit `shift` of e.
+VRC_AVX2_INLINE __m256i Channel(__m256i acc, __m256i e, int shift, __m256i w,
+                                __m256i m8, __m256i h, __m256i max) {
+  const __m256i x = _mm256_and_si256(_mm256_srli_epi32(e, shift), m8);
+  const __m256i d =
+      _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(w, x), h), 7);
+  return _mm256_min_epu32(_mm256_add_epi32(acc, d), max);
+}
+
+struct ViewConsts {
+  __m256i one, max, h, stop, m8, m16, c256, lanes;
+  __m256i nx1, ny1, nz1, sy, sz, nbx, nbxy;
+  __m256i d[3];
+};
+
+// The contract's value at the points p of the lanes in `todo` (0 in the
+// others).
+VRC_AVX2_INLINE __m256i Trilinear8(const uint16_t* vox, const __m256i p[3],
+                                   __m256i todo, const ViewConsts& c) {
+  __m256i x0 = _mm256_srai_epi32(p[0], 16);
+  const __m256i y0 = _mm256_srai_epi32(p[1], 16);
+  const __m256i z0 = _mm256_srai_epi32(p[2], 16);
+  const __m256i m255 = c.m8;
+  __m256i fx = _mm256_and_si256(_mm256_srai_epi32(p[0], 8), m255);
+  const __m256i fy = _mm256_and_si256(_mm256_srai_epi32(p[1], 8), m255);
+  const __m256i fz = _mm256_and_si256(_mm256_srai_epi32(p[2], 8), m255);
+  const __m256i last_x = _mm256_cmpeq_epi32(x0, c.nx1);
+  x0 = _mm256_add_epi32(x0, last_x);  // -1 where x0 = N - 1
+  fx = _mm256_blendv_epi8(fx, c.c256, last_x);
+  const __m256i dy = _mm256_and_si256(_mm256_cmpgt_epi32(c.ny1, y0), c.sy);
+  const __m256i dz = _mm256_and_si256(_mm256_cmpgt_epi32(c.nz1, z0), c.sz);
+  const __m256i idx =
+      _mm256_add_epi32(x0, _mm256_add_epi32(_mm256_mullo_epi32(y0, c.sy),
+                                            _mm256_mullo_epi32(z0, c.sz)));
+  const int* base = reinterpret_cast<const int*>(vox);
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i g00 = _mm256_mask_i32gather_epi32(zero, base, idx, todo, 2);
+  const __m256i g10 = _mm256_mask_i32gather_epi32(
+      zero, base, _mm256_add_epi32(idx, dy), todo, 2);
+  const __m256i g01 = _mm256_mask_i32gather_epi32(
+      zero, base, _mm256_add_epi32(idx, dz), todo, 2);
+  const __m256i g11 = _mm256_mask_i32gather_epi32(
+      zero, base, _mm256_add_epi32(idx, _mm256_add_epi32(dy, dz)), todo, 2);
+  const __m256i wx0 = _mm256_sub_epi32(c.c256, fx);
+  const __m256i wy0 = _mm256_sub_epi32(c.c256, fy);
+  const __m256i c0 =
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g00, wx0, fx, c.m16), wy0),
+                       _mm256_mullo_epi32(Pair(g10, wx0, fx, c.m16), fy));
+  const __m256i c1 =
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g01, wx0, fx, c.m16), wy0),
+                       _mm256_mullo_epi32(Pair(g11, wx0, fx, c.m16), fy));
+  const __m256i wz0 = _mm256_sub_epi32(c.c256, fz);
+  const __m256i hi =
+      _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(c0, 16), wz0),
+                       _mm256_mullo_epi32(_mm256_srli_epi32(c1, 16), fz));
+  const __m256i lo =
+      _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(c0, c.m16), wz0),
+                       _mm256_mullo_epi32(_mm256_and_si256(c1, c.m16), fz));
+  const __m256i s = _mm256_srli_epi32(
+      _mm256_add_epi32(
+          hi, _mm256_srli_epi32(
+                  _mm256_add_epi32(lo, _mm256_set1_epi32(1 << 23)), 16)),
+      8);
+  return _mm256_and_si256(s, todo);
+}
+
+// The lanes whose sample the skipping keeps.
+VRC_AVX2_INLINE __m256i Kept(const uint8_t* flags, const __m256i p[3],
+                             __m256i inside, const ViewConsts& c) {
+  const __m256i bx = _mm256_srai_epi32(p[0], 16 + 3);
+  const __m256i by = _mm256_srai_epi32(p[1], 16 + 3);
+  const __m256i bz = _mm256_srai_epi32(p[2], 16 + 3);
+  const __m256i b =
+      _mm256_add_epi32(bx, _mm256_add_epi32(_mm256_mullo_epi32(by, c.nbx),
+                                            _mm256_mullo_epi32(bz, c.nbxy)));
+  const __m256i f = _mm256_mask_i32gather_epi32(
+      _mm256_setzero_si256(), reinterpret_cast<const int*>(flags), b, inside,
+      1);
+  const __m256i skip = _mm256_and_si256(f, _mm256_set1_epi32(0xff));
+  return _mm256_andnot_si256(_mm256_cmpgt_epi32(skip, _mm256_setzero_si256()),
+                             inside);
+}
+
+struct ViewLanes {
+  __m256i a, r, g, b, n;
+};
+
+// One sample of the lanes in `todo` (its value s), per the contract.
+VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
+                                const uint32_t* lut, const ViewConsts& c) {
+  const __m256i e =
+      _mm256_i32gather_epi32(reinterpret_cast<const int*>(lut), v, 4);
+  const __m256i active =
+      _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, s.a));
+  const __m256i t = _mm256_sub_epi32(c.one, s.a);
+  const __m256i w = _mm256_and_si256(
+      _mm256_srli_epi32(
+          _mm256_add_epi32(_mm256_mullo_epi32(t, _mm256_srli_epi32(e, 24)),
+                           c.h),
+          7),
+      active);
+  s.n = _mm256_sub_epi32(s.n, active);
+  s.a = _mm256_add_epi32(s.a, w);
+  s.r = Channel(s.r, e, 16, w, c.m8, c.h, c.max);
+  s.g = Channel(s.g, e, 8, w, c.m8, c.h, c.max);
+  s.b = Channel(s.b, e, 0, w, c.m8, c.h, c.max);
+}
+
+// Eight neighbouring rays along u of one image row, in lanes: where they
+// are and what they have composited.
+struct Group {
+  __m256i kf, kl, p[3];
+  ViewLanes s;
+  int64_t k = 0, kmax = -1;  // the next sample, the last of any lane
+  uint32_t i0 = 0, row = 0;
+  bool live = false;
+};
+
+// Pixels i0 .. i0 + 7 of `row` (those below the width): their first
+// points; live false when none has a sample (the accumulators stay clear).
+VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
+                               uint32_t row, Group* g) {
+  alignas(32) int32_t kf[kLanes], kl[kLanes], px[kLanes], py[kLanes],
+      pz[kLanes];
+  int64_t kmin = INT64_MAX, kmax = INT64_MIN;
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    int64_t a = 0, b = 0;
+    if (i0 + l < geo.width() && geo.RayRange(i0 + l, row, &a, &b)) {
+      kmin = std::min(kmin, a);
+      kmax = std::max(kmax, b);
+      kf[l] = static_cast<int32_t>(a);
+      kl[l] = static_cast<int32_t>(b);
+    } else {
+      kf[l] = INT32_MAX;  // no sample: never inside, never live
+      kl[l] = INT32_MIN;
+    }
+  }
+  g->i0 = i0;
+  g->row = row;
+  g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm256_setzero_si256();
+  g->live = kmin <= kmax;
+  if (!g->live) return;
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    const Q16Point p = geo.Point(std::min(i0 + l, geo.width() - 1), row, kmin);
+    px[l] = static_cast<int32_t>(static_cast<uint32_t>(p[0]));
+    py[l] = static_cast<int32_t>(static_cast<uint32_t>(p[1]));
+    pz[l] = static_cast<int32_t>(static_cast<uint32_t>(p[2]));
+  }
+  g->kf = _mm256_load_si256(reinterpret_cast<const __m256i*>(kf));
+  g->kl = _mm256_load_si256(reinterpret_cast<const __m256i*>(kl));
+  g->p[0] = _mm256_load_si256(reinterpret_cast<const __m256i*>(px));
+  g->p[1] = _mm256_load_si256(reinterpret_cast<const __m256i*>(py));
+  g->p[2] = _mm256_load_si256(reinterpret_cast<const __m256i*>(pz));
+  g->k = kmin;
+  g->kmax = kmax;
+}
+
+// The group's samples k .. min(k_end, kmax); live false once every lane is
+// past its last sample or has stopped.
+VRC_AVX2_INLINE void RunGroup(const ViewJob& j, const ViewConsts& c,
+                              int64_t k_end, Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.rays->skip();
+  const bool stops = j.stop <= j.dp.One();
+  const int64_t end = std::min(k_end, g->kmax);
+  for (; g->k <= end; ++g->k) {
+    const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+    const __m256i inside =
+        _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                            _mm256_cmpgt_epi32(vk, g->kl)),
+                            _mm256_set1_epi32(-1));
+    const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+    if (!_mm256_testz_si256(todo, todo)) {
+      Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, j.lut, c);
+    }
+    for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+    if (stops && (g->k & 7) == 7) {
+      const __m256i live = _mm256_andnot_si256(
+          _mm256_cmpgt_epi32(vk, g->kl), _mm256_cmpgt_epi32(c.stop, g->s.a));
+      if (_mm256_testz_si256(live, live)) {
+        g->live = false;
+        return;
+      }
+    }
+  }
+  if (g->k > g->kmax) g->live = false;
+}
+
+// Writes the group's accumulators; the samples it composited.
+VRC_AVX2_INLINE uint64_t FinishGroup(const ViewJob& j, const Group& g) {
+  alignas(32) uint32_t a[kLanes], r[kLanes], gr[kLanes], b[kLanes], n[kLanes];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(a), g.s.a);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(r), g.s.r);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(gr), g.s.g);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(b), g.s.b);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(n), g.s.n);
+  uint64_t count = 0;
+  for (uint32_t l = 0; l < kLanes && g.i0 + l < j.out->width; ++l) {
+    j.out->set(g.i0 + l, g.row, Accum{r[l], gr[l], b[l], a[l]});
+    count += n[l];
+  }
+  return count;
+}
+
+}  // namespace
+
+VRC_AVX2 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
+  const Volume& vol = j.rays->volume();
+  const auto& n = vol.dims();
+  // 32-bit lanes: every inside point and voxel index must fit.
+  if (n[0] < 2 || n[0] > 32768 || n[1] > 32768 || n[2] > 32768 ||
+      uint64_t{n[0]} * n[1] * n[2] >= (uint64_t{1} << 31)) {
+    uint64_t count = 0;
+    for (uint32_t r = row; r < std::min(row + kViewBandRows, j.out->height);
+         ++r) {
+      count += ViewRowScalar(j, r);
+    }
+    return count;
+  }
+  ViewConsts c{};
+  c.one = _mm256_set1_epi32(static_cast<int>(j.dp.One()));
+  c.max = _mm256_set1_epi32(static_cast<int>(j.dp.Max()));
+  c.h = _mm256_set1_epi32(static_cast<int>(j.dp.Half()));
+  c.stop = _mm256_set1_epi32(static_cast<int>(j.stop));
+  c.m8 = _mm256_set1_epi32(0xff);
+  c.m16 = _mm256_set1_epi32(0xffff);
+  c.c256 = _mm256_set1_epi32(256);
+  c.nx1 = _mm256_set1_epi32(static_cast<int>(n[0] - 1));
+  c.ny1 = _mm256_set1_epi32(static_cast<int>(n[1] - 1));
+  c.nz1 = _mm256_set1_epi32(static_cast<int>(n[2] - 1));
+  c.sy = _mm256_set1_epi32(static_cast<int>(n[0]));
+  c.sz = _mm256_set1_epi32(static_cast<int>(n[0] * n[1]));
+  if (const ViewSkip* skip = j.rays->skip()) {
+    c.nbx = _mm256_set1_epi32(static_cast<int>(skip->blocks()[0]));
+    c.nbxy = _mm256_set1_epi32(
+        static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
+  }
+  const Q16Vec& d = j.rays->geometry().basis().d;
+  for (int a = 0; a < 3; ++a) c.d[a] = _mm256_set1_epi32(d[a]);
+  // The rows of the band go through k together, kViewChunk samples at a
+  // time, so that the voxels one row's rays read are still in the cache
+  // when the next row's rays, a voxel away, read them.
+  const ViewGeometry& geo = j.rays->geometry();
+  const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
+  Group groups[kViewBandRows];
+  uint64_t count = 0;
+  for (uint32_t i = 0; i < geo.width(); i += kLanes) {
+    int64_t k = INT64_MAX;
+    for (uint32_t r = 0; r < rows; ++r) {
+      InitGroup(geo, i, row + r, &groups[r]);
+      if (groups[r].live) k = std::min(k, groups[r].k);
+    }
+    for (bool any = k != INT64_MAX; any; k += kViewChunk) {
+      any = false;
+      for (uint32_t r = 0; r < rows; ++r) {
+        if (!groups[r].live) continue;
+        RunGroup(j, c, k + kViewChunk - 1, &groups[r]);
+        any = any || groups[r].live;
+      }
+    }
+    for (uint32_t r = 0; r < rows; ++r) count += FinishGroup(j, groups[r]);
+  }
+  return count;
+}
+
+}  // namespace vrc::host::software
+
+#endif  // VRC_HAVE_X86

@@ -1,0 +1,283 @@
+// The software engines at any view direction (DATAPATH.md "Any view
+// direction"): a render worked out by hand, --view 0,0 against --dir +z,
+// the engine against a plain walk of the contract's points through
+// core's reference TrilinearSample, exact skipping on a scene where it
+// removes most of the work, and "maximum" at the same points.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "host/core/error.h"
+#include "host/core/view.h"
+#include "host/engines/renderer.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::host {
+namespace {
+
+// The contract read literally: every k of k_lo .. k_hi, Inside() decides,
+// TrilinearSample (not the engines' fast form) gives the value. Brute
+// force: no skipping and no early stop.
+AccumImage Reference(const Volume& vol, const MapTable& map, const ViewBasis& b,
+                     const BBox& box, Datapath dp) {
+  const ViewGeometry geo(vol, b, box);
+  AccumImage out(geo.width(), geo.height(), dp.bits);
+  for (uint32_t j = 0; j < geo.height(); ++j) {
+    for (uint32_t i = 0; i < geo.width(); ++i) {
+      Accum a;
+      for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+        const Q16Point p = geo.Point(i, j, k);
+        if (geo.Inside(p)) dp.Sample(a, map.entry(TrilinearSample(vol, p)));
+      }
+      out.set(i, j, a);
+    }
+  }
+  return out;
+}
+
+RenderParams ViewParams(const ViewBasis& b, int bits, Rounding r, bool skip) {
+  RenderParams p;
+  p.view = b;
+  p.datapath = {bits, r};
+  p.skip = skip;
+  return p;
+}
+
+TEST(ViewRender, HandWorkedTwoPixelImage) {
+  // Volume 2 x 1 x 2, 8-bit: v(0,0,0) = 2, v(1,0,0) = 7, v(0,0,1) = 3,
+  // v(1,0,1) = 6. Basis U = (1,0,0), V = (0,1,0), D = (1/2, 0, 1) in Q16.
+  // u = c.U / 65536 over the corners: 0 .. 1 -> W = 2; v: 0 .. 0 -> H = 1;
+  // k: c.D / 65536 in 0 .. 1.5 -> k = 0, 1.
+  // Pixel 0: k = 0 at (0,0,0): voxel 2. k = 1 at (32768, 0, 65536):
+  //   fx = 128, z0 = 1, fz = 0: s = (128 * 256 * 256 * (3 + 6) + 2^23) >> 24
+  //   = (9 * 2^23 + 2^23) >> 24 = 5.
+  // Pixel 1: k = 0 at (65536, 0, 0): voxel 7 (x0 = N - 1, fx = 0). k = 1 at
+  //   (98304, 0, 65536): x above 65536, outside, no sample.
+  // Map: 2 -> (200, 100, 0, a 64), 5 -> (0, 0, 255, a 128), 7 -> (255,
+  // 255, 255, a 128), everything else transparent. 12 bits, trunc, ONE 2048:
+  // pixel 0: w = 2048 * 64 >> 7 = 1024, R = 1024 * 200 >> 7 = 1600,
+  //   G = 800; then w = 1024 * 128 >> 7 = 1024, A = 2048,
+  //   B = 1024 * 255 >> 7 = 2040.
+  // pixel 1: w = 2048, R = G = B = 2048 * 255 >> 7 = 4080, A = 2048.
+  Volume vol(2, 1, 2, 8);
+  vol.at(0, 0, 0) = 2;
+  vol.at(1, 0, 0) = 7;
+  vol.at(0, 0, 1) = 3;
+  vol.at(1, 0, 1) = 6;
+  MapTable map(8);
+  map.set_entry(2, PackEntry(200, 100, 0, 64));
+  map.set_entry(5, PackEntry(0, 0, 255, 128));
+  map.set_entry(7, PackEntry(255, 255, 255, 128));
+  ViewBasis b;
+  b.d = {32768, 0, 65536};
+  for (bool skip : {false, true}) {
+    {
+      const RenderResult r = MakeSoftwareRenderer()->Render(
+          vol, map, ViewParams(b, 12, Rounding::kTrunc, skip));
+      ASSERT_EQ(r.accum.width, 2u);
+      ASSERT_EQ(r.accum.height, 1u);
+      EXPECT_EQ(r.accum.at(0, 0), (Accum{1600, 800, 2040, 2048}))
+          << "skip " << skip;
+      EXPECT_EQ(r.accum.at(1, 0), (Accum{4080, 4080, 4080, 2048}))
+          << "skip " << skip;
+      EXPECT_EQ(r.stats.samples_total, 3u);
+      EXPECT_TRUE(r.stats.view);
+    }
+  }
+  // Maximum at the same points: pixel 0's second value is 4.5 exactly, the
+  // table halfway between entries 4 (transparent) and 5: a = 0.5, B = 127.5
+  // of 255. Opacity: 0.5 + 0.5 * 0.5 = 0.75; blue 0.5 * 0.5 * 0.5 = 0.125.
+  const RenderResult m = MakeMaximumRenderer()->Render(
+      vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+  ASSERT_EQ(m.real.width, 2u);
+  EXPECT_DOUBLE_EQ(m.real.data[3], 0.75);
+  EXPECT_DOUBLE_EQ(m.real.data[2], 0.125);
+  EXPECT_DOUBLE_EQ(m.real.data[0], 0.5 * 200 / 255.0);
+}
+
+TEST(ViewRender, ZeroZeroIsExactlyPlusZ) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 19, 13, 11, 12);
+  const MapTable map = test::RandomMap(rng, 12);
+  const ViewBasis zero = BasisFromAngles(0, 0);
+  const BBox boxes[] = {BBox::Whole(vol), BBox{{3, 2, 1}, {17, 9, 10}}};
+  for (const BBox& box : boxes) {
+    for (int bits : {8, 12, 16}) {
+      for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+        for (bool skip : {false, true}) {
+          RenderParams axis;
+          axis.datapath = {bits, rd};
+          axis.skip = skip;
+          axis.bbox = box;
+          RenderParams view = ViewParams(zero, bits, rd, skip);
+          view.bbox = box;
+          const RenderResult a = MakeSoftwareRenderer()->Render(vol, map, axis);
+          const RenderResult v = MakeSoftwareRenderer()->Render(vol, map, view);
+          // The view's image is the box's extent, placed at (u_lo, v_lo).
+          ASSERT_EQ(v.accum.width, box.hi[0] - box.lo[0]);
+          ASSERT_EQ(v.accum.height, box.hi[1] - box.lo[1]);
+          ASSERT_EQ(v.stats.u_lo, box.lo[0]);
+          ASSERT_EQ(v.stats.v_lo, box.lo[1]);
+          for (uint32_t y = 0; y < v.accum.height; ++y) {
+            for (uint32_t x = 0; x < v.accum.width; ++x) {
+              ASSERT_EQ(v.accum.at(x, y),
+                        a.accum.at(x + box.lo[0], y + box.lo[1]))
+                  << "bits " << bits << " skip " << skip << " pixel " << x
+                  << "," << y;
+            }
+          }
+          EXPECT_EQ(v.stats.samples_total, a.stats.samples_total);
+        }
+      }
+    }
+  }
+}
+
+TEST(ViewRender, AnglesMatchTheContractReadLiterally) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 21, 17, 14, 12);
+  const MapTable map = test::RandomMap(rng, 12);
+  const double angles[][2] = {{30, 0},   {30, 20},   {45, 45},
+                              {-60, 10}, {170, -35}, {90, 0}};
+  for (const auto& an : angles) {
+    const ViewBasis b = BasisFromAngles(an[0], an[1]);
+    for (int bits : {8, 12, 16}) {
+      for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+        const AccumImage want =
+            Reference(vol, map, b, BBox::Whole(vol), {bits, rd});
+        for (bool skip : {false, true}) {
+          const RenderResult r = MakeSoftwareRenderer()->Render(
+              vol, map, ViewParams(b, bits, rd, skip));
+          ASSERT_EQ(r.accum.width, want.width);
+          ASSERT_EQ(r.accum.height, want.height);
+          EXPECT_EQ(r.accum.data, want.data)
+              << SoftwareIsaName() << " view " << an[0] << "," << an[1]
+              << " bits " << bits << " " << RoundingName(rd) << " skip "
+              << skip;
+        }
+      }
+    }
+  }
+}
+
+TEST(ViewRender, BoxAndOddBasisMatchTheContract) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 16, 18, 20, 12);
+  const MapTable map = test::RandomMap(rng, 12);
+  const BBox box{{2, 3, 4}, {13, 15, 17}};
+  ViewBasis b;  // neither unit nor orthogonal
+  b.u = {50000, 10000, -20000};
+  b.v = {-7000, 60000, 3000};
+  b.d = {23456, -12345, 54321};
+  for (bool skip : {false, true}) {
+    RenderParams p = ViewParams(b, 12, Rounding::kNearest, skip);
+    p.bbox = box;
+    const RenderResult r = MakeSoftwareRenderer()->Render(vol, map, p);
+    EXPECT_EQ(r.accum.data, Reference(vol, map, b, box, p.datapath).data)
+        << "skip " << skip;
+  }
+}
+
+// A 96^3 volume, empty but for a ball of radius 10 off centre: skipping
+// removes most of the samples, and must not change an integer.
+TEST(ViewRender, SkippingIsExactAndSkipsMostOfTheWork) {
+  Volume vol(96, 96, 96, 12);
+  for (uint32_t z = 0; z < 96; ++z)
+    for (uint32_t y = 0; y < 96; ++y)
+      for (uint32_t x = 0; x < 96; ++x) {
+        const double r = std::hypot(x - 40.0, y - 50.0, z - 45.0);
+        if (r < 10)
+          vol.at(x, y, z) = static_cast<uint16_t>(1000 + 300 * (10 - r));
+      }
+  MapTable map(12);
+  for (uint32_t i = 1000; i < map.size(); ++i)
+    map.set_entry(i, PackEntry(250, 120, 30, 40));
+  for (const auto& an : {std::pair{30.0, 20.0}, std::pair{-45.0, 45.0},
+                         std::pair{10.0, -70.0}}) {
+    const ViewBasis b = BasisFromAngles(an.first, an.second);
+    for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+      const RenderResult brute = MakeSoftwareRenderer()->Render(
+          vol, map, ViewParams(b, 12, rd, false));
+      const RenderResult fast =
+          MakeSoftwareRenderer()->Render(vol, map, ViewParams(b, 12, rd, true));
+      EXPECT_EQ(fast.accum.data, brute.accum.data)
+          << an.first << "," << an.second;
+      EXPECT_EQ(brute.stats.samples_visited, brute.stats.samples_total);
+      EXPECT_LT(fast.stats.samples_visited * 10, fast.stats.samples_total)
+          << "skipping should leave under a tenth of "
+          << fast.stats.samples_total;
+      EXPECT_GT(fast.stats.samples_visited, 0u);
+      // The ball is seen: some pixel is not clear.
+      EXPECT_NE(std::count(fast.accum.data.begin(), fast.accum.data.end(), 0),
+                static_cast<long>(fast.accum.data.size()));
+      const RenderResult mb =
+          MakeMaximumRenderer()->Render(vol, map, ViewParams(b, 12, rd, false));
+      const RenderResult mf =
+          MakeMaximumRenderer()->Render(vol, map, ViewParams(b, 12, rd, true));
+      EXPECT_EQ(mf.real.data, mb.real.data);
+      EXPECT_LT(mf.stats.samples_visited * 10, mf.stats.samples_total);
+    }
+  }
+}
+
+// A sample whose floor corner lies in an empty block but whose + neighbour
+// voxel (the next block) is visible must be composited: the border.
+TEST(ViewRender, SkippingKeepsTheOneVoxelBorder) {
+  Volume vol(32, 32, 32, 8);
+  for (uint32_t z = 0; z < 32; ++z)
+    for (uint32_t y = 0; y < 32; ++y)
+      vol.at(16, y, z) = 200;  // plane x = 16: block 2's first
+  // Every value but 0 visible: a sample between the empty block and the
+  // plane is seen.
+  MapTable map(8);
+  for (uint32_t i = 1; i < map.size(); ++i)
+    map.set_entry(i, PackEntry(255, 200, 100, 40));
+  // Rays mostly along x, tilted, sample x = 15.x in block 1 (x 8 .. 15,
+  // empty) with a weight on x = 16.
+  ViewBasis b;
+  b.u = {0, 65536, 0};
+  b.v = {0, 0, 65536};
+  b.d = {60000, 0, 26000};
+  const RenderResult brute = MakeSoftwareRenderer()->Render(
+      vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+  const RenderResult fast = MakeSoftwareRenderer()->Render(
+      vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+  EXPECT_EQ(fast.accum.data, brute.accum.data);
+}
+
+TEST(ViewRender, EarlyStopIsExact) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 24, 24, 24, 8);
+  MapTable map(8);
+  for (uint32_t i = 0; i < map.size(); ++i)
+    map.set_entry(i, PackEntry(rng() % 256, 40, 7, 128));
+  const ViewBasis b = BasisFromAngles(33, 21);
+  const RenderResult brute = MakeSoftwareRenderer()->Render(
+      vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+  const RenderResult fast = MakeSoftwareRenderer()->Render(
+      vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+  EXPECT_EQ(fast.accum.data, brute.accum.data);
+  // Every ray is opaque at its first sample.
+  EXPECT_LT(fast.stats.samples_visited * 5, brute.stats.samples_visited);
+}
+
+TEST(ViewRender, RefusesWhatTheViewCannotMake) {
+  const Volume vol(9, 9, 9, 8);
+  const MapTable map(8);
+  RenderParams p =
+      ViewParams(BasisFromAngles(30, 0), 12, Rounding::kTrunc, true);
+  p.bbox = BBox{{5, 0, 0},
+                {6, 9, 1}};  // one voxel thin on x and z: no pixel at 30,0
+  EXPECT_THROW(MakeSoftwareRenderer()->Render(vol, map, p), Error);
+  p.bbox = BBox{};
+  p.view->d = {0, 0, 0};
+  EXPECT_THROW(MakeSoftwareRenderer()->Render(vol, map, p), Error);
+  EXPECT_THROW(MakeMaximumRenderer()->Render(vol, map, p), Error);
+}
+
+}  // namespace
+}  // namespace vrc::host
