@@ -4,7 +4,14 @@
 #include <memory>
 #include <string>
 
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
 #include "host/analysis/bench.h"
+#include "host/analysis/bench_view.h"
+#include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/core/error.h"
 #include "host/core/progress.h"
@@ -21,7 +28,39 @@ struct BenchArgs {
   double batch_ms = -1;  // default: 50, 20 with --quick
   std::string out, data_dir;
   bool quick = false, no_rtl = false, no_data = false;
+  // Any view direction against +z (issue 17), on a sphere of view_size^3.
+  int64_t view_size = 256;
+  bool no_views = false, views_only = false;
 };
+
+// The any-angle rows: printed, and bench_view.json into --out.
+void RunViews(const BenchArgs& a, double batch_seconds, int runs) {
+  const host::BenchScene scene = host::BenchScenes(static_cast<uint32_t>(a.view_size), "")[0];
+  host::ViewBenchOptions vo;
+  vo.runs = runs;
+  vo.batch_seconds = batch_seconds;
+  host::ProgressBar bar("bench views");
+  vo.progress = bar.Callback();
+  const std::vector<host::ViewBenchRow> rows = host::RunViewBench(scene, vo);
+  std::printf("%s", host::ViewBenchText(rows, scene).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::ViewBenchRow& r : rows) {
+    j.push_back({{"scene", scene.name},
+                 {"view", {r.az, r.el}},
+                 {"threads", r.threads},
+                 {"isa", host::SoftwareIsaName()},
+                 {"axis_samples", r.axis_samples},
+                 {"view_samples", r.view_samples},
+                 {"axis_samples_per_second", r.axis_samples_per_second},
+                 {"view_samples_per_second", r.view_samples_per_second},
+                 {"ratio", r.ratio}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_view.json", text.data(), text.size());
+  std::printf("wrote %s/bench_view.json\n", a.out.c_str());
+}
 
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
@@ -33,6 +72,12 @@ void Run(const BenchArgs& a) {
   if (a.batch_ms != -1 && !(a.batch_ms >= 0 && a.batch_ms <= 10000)) {
     throw Error("--batch-ms " + std::to_string(a.batch_ms) +
                 ": must be 0 .. 10000");
+  }
+  if (a.view_size < 8 || a.view_size > 1024) {
+    throw Error("--view-size " + std::to_string(a.view_size) + ": must be 8 .. 1024");
+  }
+  if (a.no_views && a.views_only) {
+    throw Error("--views-only: contradicts --no-views");
   }
   host::BenchOptions o;
   o.size = static_cast<uint32_t>(a.size);
@@ -46,14 +91,17 @@ void Run(const BenchArgs& a) {
     const char* env = std::getenv("VRC_DATA_DIR");
     if (env) o.data_dir = env;
   }
-  host::ProgressBar bar("bench");
-  o.progress = bar.Callback();
-  const host::BenchReport rep = host::RunBench(o);
-  if (!a.out.empty()) host::WriteBench(rep, a.out);
-  std::printf("%s", rep.text.c_str());
-  if (!a.out.empty()) {
-    std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
+  if (!a.views_only) {
+    host::ProgressBar bar("bench");
+    o.progress = bar.Callback();
+    const host::BenchReport rep = host::RunBench(o);
+    if (!a.out.empty()) host::WriteBench(rep, a.out);
+    std::printf("%s", rep.text.c_str());
+    if (!a.out.empty()) {
+      std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
+    }
   }
+  if (!a.no_views) RunViews(a, o.batch_seconds, o.runs);
 }
 
 }  // namespace
@@ -76,6 +124,11 @@ void RegisterBench(CLI::App& app) {
   c->add_flag("--quick", args->quick, "fewer configurations and runs");
   c->add_flag("--no-rtl", args->no_rtl, "leave out the RTL engine");
   c->add_flag("--no-data", args->no_data, "leave out the real volumes");
+  c->add_option("--view-size", args->view_size,
+                "edge of the sphere of the any-view rows (default 256)");
+  c->add_flag("--no-views", args->no_views,
+              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z)");
+  c->add_flag("--views-only", args->views_only, "only the any-view rows");
   c->callback([args]() { Run(*args); });
 }
 
