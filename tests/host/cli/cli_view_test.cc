@@ -3,8 +3,11 @@
 // --dir +z, and bad views refused in one line with nothing written.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "host/core/map_table.h"
@@ -125,6 +128,34 @@ TEST_F(CliView, BadViewsAreRefusedWithoutOutput) {
   ExpectRefused("render " + dir_.File("long.vdt") + " --map " +
                     dir_.File("m.vmt") + " --view 0,0",
                 "16384");
+}
+
+TEST_F(CliView, AnalyzeAndSheetTakeTheView) {
+  const CliResult a =
+      RunVrc("analyze " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                 " --view 30,20 --min-bits 11 --max-bits 12 --json",
+             dir_.path());
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(j["dir"].is_null());
+  EXPECT_EQ(j["basis"]["u"], (std::vector<int>{56756, 0, -32768}));
+  EXPECT_EQ(j["rows"].size(), 4u);  // 11 and 12 bits, both roundings
+  const CliResult s =
+      RunVrc("sheet " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                 " --view 30,20 --qualities 8,maximum -o " + dir_.File("s.png"),
+             dir_.path());
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_.File("s.png")));
+  for (const auto& [args, needle] :
+       {std::pair<std::string, std::string>{"--view 1,2,3", "--view"},
+        {"--view 30,0 --dir -x", "--dir"},
+        {"--basis 0,0,0,1,1,1,1,1,1", "--basis"}}) {
+    const CliResult r =
+        RunVrc("analyze " + dir_.File("v.vdt") + " " + args, dir_.path());
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_TRUE(r.OneLineError()) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+  }
 }
 
 }  // namespace
