@@ -120,6 +120,39 @@ void RunBoards(Shared& s, int threads) {
   }
 }
 
+// The rays of a render: the six directions' (RayGeometry and its skipping)
+// or any view's (ViewSetup, its own skipping).
+struct Rays {
+  std::unique_ptr<RayGeometry> g;
+  Skipping skipping;
+  ViewSetup view;
+  bool AllEmpty() const { return skipping.AllEmpty() || view.AllEmpty(); }
+};
+
+// Sets up `rays` for params and points the row job and the image at them.
+void SetUpRays(const Volume& vol, const MapTable& map, const RenderParams& p, Rays* rays,
+               RowJob* job, AccumImage* accum) {
+  const int bits = p.datapath.bits;
+  if (p.view) {
+    rays->view = MakeViewSetup(vol, map, p);
+    job->view = rays->view.rays.get();
+    job->u_end = rays->view.geo->width();
+    job->v_end = rays->view.geo->height();
+    *accum = AccumImage(rays->view.geo->width(), rays->view.geo->height(), bits);
+    return;
+  }
+  rays->g = std::make_unique<RayGeometry>(vol, p.dir, p.bbox);
+  rays->skipping = MakeSkipping(vol, map, p);
+  const RayGeometry& g = *rays->g;
+  job->g = &g;
+  job->empty = rays->skipping.empty.get();
+  job->u_begin = g.u0;
+  job->u_end = g.u1;
+  job->v_begin = g.v0;
+  job->v_end = g.v1;
+  *accum = AccumImage(g.width, g.height, bits);
+}
+
 }  // namespace
 
 RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
@@ -135,28 +168,8 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   RenderResult res;
   res.engine = "rtl";
   Shared s;
-  // The six directions' rays, or any view's (its own skipping).
-  std::unique_ptr<RayGeometry> g;
-  ViewSetup view;
-  Skipping skipping;
-  if (p.view) {
-    view = MakeViewSetup(vol, map, p);
-    s.job.view = view.rays.get();
-    s.job.u_end = view.geo->width();
-    s.job.v_end = view.geo->height();
-    res.accum = AccumImage(view.geo->width(), view.geo->height(), bits);
-  } else {
-    g = std::make_unique<RayGeometry>(vol, p.dir, p.bbox);
-    skipping = MakeSkipping(vol, map, p);
-    s.job.g = g.get();
-    s.job.empty = skipping.empty.get();
-    s.job.u_begin = g->u0;
-    s.job.u_end = g->u1;
-    s.job.v_begin = g->v0;
-    s.job.v_end = g->v1;
-    res.accum = AccumImage(g->width, g->height, bits);
-  }
-
+  Rays rays;
+  SetUpRays(vol, map, p, &rays, &s.job, &res.accum);
   s.core = &core;
   s.options = &options;
   s.map = &map;
@@ -182,15 +195,15 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
       1, std::min<int>(ResolveThreads(p.threads), static_cast<int>(rows)));
   // One waveform; a reproducible fault counter.
   if (!options.trace_path.empty() || options.inject) threads = 1;
-  if (!skipping.AllEmpty() && !view.AllEmpty()) RunBoards(s, threads);
+  if (!rays.AllEmpty()) RunBoards(s, threads);
   if (!options.trace_path.empty()) FinishTrace(options.trace_path);
   if (p.progress) p.progress(1.0);
 
   res.stats.model_flavour = sim::FlavourName(s.flavour);
   if (p.view) {
-    view.FillStats(&res.stats);
+    rays.view.FillStats(&res.stats);
   } else {
-    res.stats.samples_total = g->samples_total();
+    res.stats.samples_total = rays.g->samples_total();
   }
   res.stats.samples_visited = s.totals.sent;
   res.stats.bus_writes = s.totals.writes;
@@ -198,7 +211,7 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   res.stats.cycles = s.totals.cycles;
   res.stats.modeled_seconds =
       ModeledSeconds(s.totals.writes, s.totals.reads, s.totals.cycles,
-                     s.totals.sent, g ? g->dir.axis : 2);
+                     s.totals.sent, rays.g ? rays.g->dir.axis : 2);
   res.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
