@@ -11,3 +11,5 @@ target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_V
 # --json's version and schema, "-" for standard output (issue 16).
 vrc_test(cli_output_tests SOURCES cli_output_test.cc LIBS vrc_core)
 target_compile_definitions(cli_output_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}")
+# `vrc render --view / --basis` (issue 17).
+vrc_test(cli_view_tests SOURCES cli_view_test.cc LIBS vrc_io vrc_engine_software)
