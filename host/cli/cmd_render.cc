@@ -227,6 +227,10 @@ int RunSplit(const RenderArgs& a, host::Comm& comm, host::RenderParams p,
     throw Error(std::string(a.inject ? "--inject-fault" : "--trace") +
                 ": one process only (run without mpirun, or with -n 1)");
   }
+  if (p.view) {
+    throw Error(std::string(a.view.empty() ? "--basis " + a.basis : "--view " + a.view) +
+                ": one process only: mpirun splits the six axis directions' renders");
+  }
   const bool part_read = IsVdt(a.volume) && !a.anatomical;
   std::array<uint32_t, 3> dims{};
   int bits = 16;

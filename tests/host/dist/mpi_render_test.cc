@@ -132,6 +132,9 @@ TEST_F(MpiRender, FailuresSayOnceAndWriteNothing) {
              t.path());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("--trace: one process only"), std::string::npos) << r.err;
+  r = Mpirun(2, "render " + t.File("s.vdt") + " --view 30,20 -o " + t.File("x.png"), t.path());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--view 30,20: one process only"), std::string::npos) << r.err;
   // A corrupted voxel: rank 0's read of the whole file catches it.
   {
     std::fstream f(t.File("s.vdt"), std::ios::in | std::ios::out | std::ios::binary);
