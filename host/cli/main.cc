@@ -1,9 +1,11 @@
 // `vrc`: the command-line front end of the volume ray-caster coprocessor.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -114,20 +116,31 @@ int UnknownOption(CLI::App& app, const CLI::ExtrasError& e) {
 
 // Under an MPI launcher only rank 0 speaks: the others would say the same
 // (their own failures reach rank 0, host/dist/comm.h FirstError).
-static void QuietUnlessRankZero() {
+static bool QuietUnlessRankZero() {
   for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
     const char* r = std::getenv(v);
     if (r && std::string(r) != "0") {
       if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) {
         std::_Exit(1);
       }
-      return;
+      return true;
     }
   }
+  return false;
 }
 
+static int RunCommand(int argc, char** argv);
+
+// A quiet rank that fails lets rank 0 say why first: the launcher ends the
+// whole job at the first nonzero exit, and rank 0's line would be lost.
 int main(int argc, char** argv) {
-  QuietUnlessRankZero();
+  const bool quiet = QuietUnlessRankZero();
+  const int rc = RunCommand(argc, argv);
+  if (quiet && rc != 0) std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  return rc;
+}
+
+static int RunCommand(int argc, char** argv) {
   CLI::App app{"vrc: a volume ray-caster coprocessor, its RTL, model and renderers"};
   app.name("vrc");
   app.require_subcommand(1);

@@ -128,6 +128,12 @@ TEST_F(MpiRender, FailuresSayOnceAndWriteNothing) {
   EXPECT_EQ(r.err.find("none.vdt: open: no such file"),
             r.err.rfind("none.vdt: open: no such file")) << r.err;
   EXPECT_NE(r.err.find("none.vdt"), std::string::npos) << r.err;
+  // Bad usage: every rank refuses it, rank 0 alone says so (the others wait
+  // for its line before they exit, so the launcher cannot cut it off).
+  r = Mpirun(3, "render " + t.File("s.vdt") + " --threds 2", t.path());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("did you mean --threads?"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("did you mean"), r.err.rfind("did you mean")) << r.err;
   r = Mpirun(2, "render " + t.File("s.vdt") + " --engine rtl --trace " + t.File("w.fst"),
              t.path());
   EXPECT_NE(r.code, 0);
