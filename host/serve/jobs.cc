@@ -87,11 +87,14 @@ std::shared_ptr<Job> JobTable::Start(const std::string& kind,
       end = JobState::kError;
       message = "unknown failure";
     }
-    std::lock_guard<std::mutex> jl(raw->mu);
-    if (end == JobState::kDone) raw->progress = 1;
-    raw->state = end;
-    raw->message = message;
-    raw->stage.clear();
+    {
+      std::lock_guard<std::mutex> jl(raw->mu);
+      if (end == JobState::kDone) raw->progress = 1;
+      raw->state = end;
+      raw->message = message;
+      raw->stage.clear();
+    }
+    raw->ended.notify_all();
   });
   return job;
 }

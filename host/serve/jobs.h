@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -46,6 +47,7 @@ struct Job {
   AccumImage accum;  // render: the accumulators when fixed point
   bool has_accum = false;
   std::thread thread;
+  std::condition_variable ended;  // notified when state leaves kRunning
 
   std::function<void(const std::string&, double)> observer;
 
@@ -57,6 +59,11 @@ struct Job {
   }
   void CheckCancel() const {
     if (cancel) throw Cancelled();
+  }
+  // Waits at most `ms` for the job to end; call with `mu` held by `l`.
+  void WaitEnd(std::unique_lock<std::mutex>& l, int64_t ms) {
+    ended.wait_for(l, std::chrono::milliseconds(ms),
+                   [this] { return state != JobState::kRunning; });
   }
   void SetStage(const std::string& s) {
     std::lock_guard<std::mutex> l(mu);

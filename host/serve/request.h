@@ -136,6 +136,12 @@ class Fields {
     return x;
   }
 
+  // Number() of a field that must be there.
+  double RequiredNumber(const std::string& key, double lo, double hi) {
+    if (!Get(key)) throw ParamError(Name(key), "", "required");
+    return Number(key, 0, lo, hi);
+  }
+
   bool Bool(const std::string& key, bool def) {
     const json* v = Get(key);
     if (!v) return def;

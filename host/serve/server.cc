@@ -353,9 +353,13 @@ struct Server::Impl {
   // A job's state, its image and accumulators; cancelling it.
   void JobRoutes() {
     http.Get("/api/job", Wrap([this](const httplib::Request& req, httplib::Response& res) {
-      Query q(req, {"id"});
+      Query q(req, {"id", "wait"});
+      // wait=MS: answer when the job ends or after MS, whichever is first (a
+      // dragged view's next frame is asked for as soon as one is done).
+      const int64_t wait_ms = q.Int("wait", 0, 0, 2000);
       auto job = FindJob(q);
-      std::lock_guard<std::mutex> l(job->mu);
+      std::unique_lock<std::mutex> l(job->mu);
+      if (wait_ms > 0) job->WaitEnd(l, wait_ms);
       json j = {{"id", job->id},
                 {"kind", job->kind},
                 {"state", StateName(job->state)},

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 #include <system_error>
@@ -9,13 +10,13 @@
 #include <vector>
 
 #include "host/analysis/analysis.h"
+#include "host/analysis/plot.h"
 #include "host/core/atomic_file.h"
 #include "host/core/datapath.h"
 #include "host/core/geometry.h"
-#include "host/analysis/plot.h"
+#include "host/core/view_fit.h"
 #include "host/serve/maps.h"
 #include "host/serve/paths.h"
-#include "host/core/view_fit.h"
 
 namespace vrc::host::serve {
 
@@ -45,8 +46,23 @@ ViewRequest ParseView(const fs::path& root, Fields& f) {
                      "the viewer renders with software or rtl");
   }
   v.params.datapath = v.choice.datapath;
+  const bool dir_given = f.Get("dir") != nullptr;
   v.params.dir = ParseDirection(
       f.Choice("dir", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}), "dir");
+  if (const json* view = f.Get("view")) {
+    // {"az": degrees, "el": degrees}: the page's dragged view.
+    Fields vf(*view, "view");
+    v.az = vf.RequiredNumber("az", -360, 360);
+    v.el = vf.RequiredNumber("el", -90, 90);
+    vf.CheckNoOthers();
+    if (dir_given) {
+      throw ParamError(
+          "view", Dumped(*view),
+          "give dir or view, not both (dir is a view direction too)");
+    }
+    v.has_angles = true;
+    v.params.view = BasisFromAngles(v.az, v.el, "view");
+  }
   v.params.skip = f.Bool("skip", true);
   v.bbox_text = f.String("bbox", "");
   v.display.finish =
@@ -73,10 +89,20 @@ ViewRequest ParseView(const fs::path& root, Fields& f) {
 void CheckViewAgainst(ViewRequest& v, const Volume& vol) {
   if (!v.bbox_text.empty()) v.params.bbox = ParseBBox(v.bbox_text, vol, "bbox");
   const BBox box = v.params.bbox.empty() ? BBox::Whole(vol) : v.params.bbox;
-  const RayGeometry g(vol, v.params.dir, box);
+  double width = 0, height = 0;
+  if (v.params.view) {
+    // Refuses a view that makes no pixel or too wide an image, before any job.
+    const ViewGeometry g(vol, *v.params.view, box);
+    width = g.width();
+    height = g.height();
+  } else {
+    const RayGeometry g(vol, v.params.dir, box);
+    width = g.width;
+    height = g.height;
+  }
   const double out_px =
-      std::ceil(g.width * v.display.scale * v.display.stretch_x) *
-      std::ceil(g.height * v.display.scale * v.display.stretch_y);
+      std::ceil(width * v.display.scale * v.display.stretch_x) *
+      std::ceil(height * v.display.scale * v.display.stretch_y);
   if (out_px > 16.0 * 1024 * 1024) {
     throw ParamError("scale", std::to_string(v.display.scale),
                      "the image would be above 16 Mpixel");
@@ -122,6 +148,26 @@ json AccumDifference(const AccumImage& sw, const AccumImage& hw) {
   return res;
 }
 
+// What view a result is of: the angles (null for an axis direction) and the
+// basis, an axis direction's too, so that the page shows one form for both.
+void ViewFields(const ViewRequest& v, json* res) {
+  (*res)["view"] =
+      v.has_angles ? json{{"az", v.az}, {"el", v.el}} : json(nullptr);
+  (*res)["basis"] =
+      BasisJson(v.params.view ? *v.params.view : AxisBasis(v.params.dir));
+}
+
+// The shortest %g form of `x` that reads back as `x` ("12.3", not
+// "12.300000000000001").
+std::string Shortest(double x) {
+  char buf[64];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
 // `engine` at the quality, bits and rounding of `c`, refusing a fallback.
 EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
   EngineRequest r;
@@ -135,6 +181,21 @@ EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
 
 }  // namespace
 
+ViewBasis AxisBasis(Direction dir) {
+  ViewBasis b;
+  b.u = {0, 0, 0};
+  b.v = {0, 0, 0};
+  b.d = {0, 0, 0};
+  b.u[dir.u_axis()] = static_cast<int32_t>(kQ16);
+  b.v[dir.v_axis()] = static_cast<int32_t>(kQ16);
+  b.d[dir.axis] = static_cast<int32_t>(dir.negative ? -kQ16 : kQ16);
+  return b;
+}
+
+json BasisJson(const ViewBasis& b) {
+  return {{"u", b.u}, {"v", b.v}, {"d", b.d}};
+}
+
 PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   PreparedView p;
   p.view = ParseView(ctx.root, f);
@@ -142,7 +203,9 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   p.volume = ctx.cache->Get(p.view.volume_path);
   p.map = std::make_shared<const MapTable>(
       BuildMap(ctx.root, p.view.map_spec, p.volume->bits(), p.view.volume_rel));
-  if (p.view.aspect) {
+  // At an angle the rays are one voxel apart in the view itself: no stretch
+  // (as vrc render).
+  if (p.view.aspect && !p.view.params.view) {
     SpacingStretch(*p.volume, p.view.params.dir, &p.view.display.stretch_x,
                    &p.view.display.stretch_y);
   }
@@ -166,15 +229,20 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
     a.push_back("--rounding");
     a.push_back(RoundingName(v.params.datapath.rounding));
   }
-  a.push_back("--dir");
-  a.push_back(v.params.dir.Name());
+  char buf[128];
+  if (v.has_angles) {
+    a.push_back("--view");
+    a.push_back(Shortest(v.az) + "," + Shortest(v.el));
+  } else {
+    a.push_back("--dir");
+    a.push_back(v.params.dir.Name());
+  }
   if (!v.bbox_text.empty()) {
     a.push_back("--bbox");
     a.push_back(v.bbox_text);
   }
   if (!v.params.skip) a.push_back("--no-skip");
   if (!v.aspect) a.push_back("--no-aspect");
-  char buf[128];
   std::snprintf(buf, sizeof buf, "%.17g", v.display.scale);
   a.push_back("--scale");
   a.push_back(buf);
@@ -212,6 +280,7 @@ void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
   const RgbImage img = Display(r, v.display);
   std::string png = EncodePng(ctx, img);
   json res = StatsJson(v.choice, v.params, r);
+  ViewFields(v, &res);
   res["image_width"] = img.width;
   res["image_height"] = img.height;
   res["fixed_point"] = r.fixed_point;
@@ -231,6 +300,7 @@ void CompareJob(Job& job, const PreparedView& pv) {
   const ViewRequest& v = pv.view;
   json res;
   res["bits"] = v.params.datapath.bits;
+  ViewFields(v, &res);  // both engines render this one view
   if (v.choice.maximum) {
     res["available"] = false;
     res["message"] =
@@ -276,6 +346,7 @@ void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
   const ViewRequest& v = pv.view;
   AnalysisOptions o;
   o.dir = v.params.dir;
+  o.view = v.params.view;
   o.bbox = v.params.bbox;
   o.display = v.display;
   o.display.scale = 1;  // the figures are of the render's own pixels
@@ -291,13 +362,16 @@ void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
   job.SetStage("plot");
   const std::string path = ctx.temp_dir + "/plot-" +
                            std::to_string(ctx.temp_seq->fetch_add(1)) + ".png";
-  PlotAnalysis(rows, "render analysis: " + v.volume_rel + ", " + o.dir.Name(),
+  const std::string view_name =
+      o.view ? "view " + o.view->ToString() : o.dir.Name();
+  PlotAnalysis(rows, "render analysis: " + v.volume_rel + ", " + view_name,
                path);
   std::string png = ReadFile(path, size_t{1} << 28);
   std::error_code ec;
   fs::remove(path, ec);
   json res = AnalysisJson(rows);
-  res["dir"] = o.dir.Name();
+  res["dir"] = o.view ? json(nullptr) : json(o.dir.Name());
+  ViewFields(v, &res);
   res["volume"] = v.volume_rel;
   std::lock_guard<std::mutex> l(job.mu);
   job.result = std::move(res);

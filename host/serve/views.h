@@ -15,6 +15,7 @@
 #include "host/engines/registry.h"
 #include "host/io/image.h"
 #include "host/core/map_table.h"
+#include "host/core/view.h"
 #include "host/engines/renderer.h"
 #include "host/serve/cache.h"
 #include "host/serve/jobs.h"
@@ -30,7 +31,10 @@ struct ViewRequest {
   std::string volume_rel, volume_path;
   json map_spec;        // checked by BuildMap
   EngineChoice choice;  // engine, quality, bits and rounding
-  RenderParams params;
+  RenderParams params;  // params.view: the basis of `view` (az, el) if given
+  // A view at any angle (DATAPATH.md "Any view direction") instead of `dir`.
+  bool has_angles = false;
+  double az = 0, el = 0;  // degrees
   std::string bbox_text;
   DisplayOptions display;
   bool aspect = true;
@@ -56,6 +60,12 @@ struct PreparedView {
 
 // Reads the fields of a view from `f` (and no others); throws HttpError.
 PreparedView Prepare(const ViewContext& ctx, Fields& f);
+
+// The basis of an axis direction, as DATAPATH.md's view integers: U and V
+// along the axes of the image's columns and rows, D along the rays. A render
+// of it through params.view equals the render of `dir`, integer for integer.
+ViewBasis AxisBasis(Direction dir);
+json BasisJson(const ViewBasis& b);
 
 // The `vrc render` options that give the same image (after VOL --map MAP).
 json CliArgs(const ViewRequest& v, const std::string& engine);

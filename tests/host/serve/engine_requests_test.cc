@@ -196,13 +196,37 @@ TEST_F(EngineRequests, RenderAndViewerReportTheSameStatistics) {
     }
     // What only one of them has is its own: the command's map and file
     // names and the stamp of every --json (host/core/json_stamp.h), the
-    // viewer's picture size and `vrc render` arguments.
+    // viewer's picture size, `vrc render` arguments and its view (an axis
+    // direction's basis too, the angles null).
     EXPECT_EQ(cli_only, (std::vector<std::string>{"map", "schema", "version", "window"}))
         << engine;
     EXPECT_EQ(view_only,
-              (std::vector<std::string>{"cli", "fixed_point", "image_height",
-                                        "image_width", "volume"}))
+              (std::vector<std::string>{"basis", "cli", "fixed_point", "image_height",
+                                        "image_width", "view", "volume"}))
         << engine;
+    EXPECT_EQ(view["basis"], json({{"u", {65536, 0, 0}}, {"v", {0, 0, 65536}},
+                                   {"d", {0, -65536, 0}}}));
+    EXPECT_TRUE(view["view"].is_null());
+
+    // At an angle: the same basis, image place and samples as --view.
+    const test::CliResult ra =
+        Vrc("render " + Files() + " --engine " + engine +
+            " --bits 10 --rounding nearest --view 30,-15 --json");
+    ASSERT_EQ(ra.code, 0) << ra.err;
+    const json cli_a = json::parse(ra.out);
+    const json view_a = RenderResultOf({{"volume", "vol.vdt"},
+                                        {"map", {{"path", "gray.vmt"}}},
+                                        {"engine", engine},
+                                        {"bits", 10},
+                                        {"rounding", "nearest"},
+                                        {"view", {{"az", 30}, {"el", -15}}}});
+    for (const char* k :
+         {"engine", "dir", "basis", "u_lo", "v_lo", "samples_inside", "width",
+          "height", "samples_total", "samples_visited"}) {
+      EXPECT_EQ(cli_a[k], view_a[k]) << engine << " " << k;
+    }
+    EXPECT_FALSE(cli_a["basis"].is_null());
+    EXPECT_EQ(view_a["view"], json({{"az", 30}, {"el", -15}}));
     if (engine == "rtl") {
       EXPECT_EQ(cli["bus_writes"], view["bus_writes"]);
       EXPECT_EQ(cli["core"], "single");

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -27,7 +28,9 @@
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/core/view.h"
 #include "host/core/volume.h"
+#include "host/serve/views.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::host {
@@ -367,6 +370,107 @@ TEST_F(ServerTest, RenderEqualsTheEngineWithTheEditedMap) {
   EXPECT_NE(Accum(other["id"].get<int64_t>()).data, got.data);
 }
 
+// The basis of a result as the nine integers' vectors.
+ViewBasis BasisOf(const json& j) {
+  ViewBasis b;
+  b.u = j.at("u").get<Q16Vec>();
+  b.v = j.at("v").get<Q16Vec>();
+  b.d = j.at("d").get<Q16Vec>();
+  return b;
+}
+
+TEST_F(ServerTest, AnyViewRendersTheEnginesPictureAndReportsItsBasis) {
+  const json body = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}},
+                     {"quality", "custom"}, {"bits", 11}, {"scale", 1},
+                     {"view", {{"az", 33.5}, {"el", -20.25}}}};
+  const json done = RenderDone(body);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const json& r = done["result"];
+  const ViewBasis want_basis = BasisFromAngles(33.5, -20.25);
+  EXPECT_EQ(BasisOf(r["basis"]), want_basis) << r["basis"].dump();
+  EXPECT_FALSE(want_basis == serve::AxisBasis(ParseDirection("+z", "dir")));
+  EXPECT_EQ(r["view"], json({{"az", 33.5}, {"el", -20.25}}));
+  EXPECT_TRUE(r["dir"].is_null());
+  const AccumImage got = Accum(done["id"].get<int64_t>());
+
+  RenderParams p;
+  p.view = want_basis;
+  p.datapath = {11, Rounding::kTrunc};
+  const RenderResult want = MakeSoftwareRenderer()->Render(scene_.vol, PresetMap("spectral", 8), p);
+  const ViewGeometry geo(scene_.vol, want_basis, BBox::Whole(scene_.vol));
+  ASSERT_EQ(got.width, geo.width());
+  ASSERT_EQ(got.height, geo.height());
+  EXPECT_EQ(got.data, want.accum.data);
+  EXPECT_EQ(r["width"], geo.width());
+  EXPECT_EQ(r["height"], geo.height());
+  // No spacing stretch at an angle: the picture is the render's size.
+  EXPECT_EQ(r["image_width"], geo.width());
+  EXPECT_EQ(r["image_height"], geo.height());
+  EXPECT_EQ(r["samples_inside"], geo.SamplesInside());
+  // The command line that gives the same picture names the view.
+  const auto cli = r["cli"].get<std::vector<std::string>>();
+  const auto at = std::find(cli.begin(), cli.end(), "--view");
+  ASSERT_NE(at, cli.end()) << r["cli"].dump();
+  EXPECT_EQ(*(at + 1), "33.5,-20.25");
+  EXPECT_EQ(std::find(cli.begin(), cli.end(), "--dir"), cli.end());
+
+  // Another angle is another picture.
+  json other = body;
+  other["view"] = {{"az", -150}, {"el", 45}};
+  const json done2 = RenderDone(other);
+  EXPECT_EQ(BasisOf(done2["result"]["basis"]), BasisFromAngles(-150, 45));
+  EXPECT_NE(Accum(done2["id"].get<int64_t>()).data, got.data);
+}
+
+TEST_F(ServerTest, ViewZeroZeroIsPlusZAndAxesReportTheirBasis) {
+  const json base = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}}, {"scale", 1}};
+  json zero = base;
+  zero["view"] = {{"az", 0}, {"el", 0}};
+  const json a = RenderDone(zero);
+  json plus_z = base;
+  plus_z["dir"] = "+z";
+  const json b = RenderDone(plus_z);
+  EXPECT_EQ(Accum(a["id"].get<int64_t>()).data, Accum(b["id"].get<int64_t>()).data);
+  const ViewBasis identity{};
+  EXPECT_EQ(BasisOf(a["result"]["basis"]), identity);
+  EXPECT_EQ(BasisOf(b["result"]["basis"]), identity);
+  EXPECT_TRUE(b["result"]["view"].is_null());
+  EXPECT_EQ(b["result"]["dir"], "+z");
+  // Each axis reports the basis whose view render is its render, integer
+  // for integer.
+  const MapTable map = PresetMap("spectral", 8);
+  for (const Direction d : AllDirections()) {
+    json axis = base;
+    axis["dir"] = d.Name();
+    const json done = RenderDone(axis);
+    const ViewBasis reported = BasisOf(done["result"]["basis"]);
+    EXPECT_EQ(reported, serve::AxisBasis(d)) << d.Name();
+    RenderParams p;
+    p.view = reported;
+    const RenderResult as_view = MakeSoftwareRenderer()->Render(scene_.vol, map, p);
+    const AccumImage got = Accum(done["id"].get<int64_t>());
+    EXPECT_EQ(got.width, as_view.accum.width) << d.Name();
+    EXPECT_EQ(got.height, as_view.accum.height) << d.Name();
+    EXPECT_EQ(got.data, as_view.accum.data) << d.Name();
+  }
+}
+
+TEST_F(ServerTest, JobWaitAnswersWhenTheJobEnds) {
+  auto [s, j] = Post("/api/render", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}}});
+  ASSERT_EQ(s, 202) << j.dump();
+  const std::string id = std::to_string(j["job"].get<int64_t>());
+  // One request, answered once the tiny render is done (well within 2 s).
+  auto [ws, w] = Get("/api/job?id=" + id + "&wait=2000");
+  EXPECT_EQ(ws, 200) << w.dump();
+  EXPECT_EQ(w["state"], "done") << w.dump();
+  auto [bs, bj] = Get("/api/job?id=" + id + "&wait=2001");
+  EXPECT_EQ(bs, 400);
+  EXPECT_EQ(bj.value("param", ""), "wait") << bj.dump();
+  auto [ns, nj] = Get("/api/job?id=" + id + "&wait=-1");
+  EXPECT_EQ(ns, 400);
+  EXPECT_EQ(nj.value("param", ""), "wait") << nj.dump();
+}
+
 TEST_F(ServerTest, ImageIsTheDisplayOfTheRender) {
   const json body = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}},
                      {"scale", 2}, {"background", {0, 0, 255}}, {"finish", "over"}};
@@ -504,6 +608,24 @@ TEST_F(ServerTest, EveryBadParameterGetsAClearError) {
        400, "engine", "no rtl engine"},
       {json::array({1, 2}), 400, "body", "object"},
       {json({{"map", {{"preset", "gray"}}}}), 400, "volume", "required"},
+      // The dragged view: az, el in degrees, numbers in range, alone.
+      {with("view", {{"az", "10"}, {"el", 0}}), 400, "view.az", "expected a number"},
+      {with("view", {{"az", true}, {"el", 0}}), 400, "view.az", "expected a number"},
+      {with("view", {{"az", 400}, {"el", 0}}), 400, "view.az", "[-360, 360]"},
+      {with("view", {{"az", -360.5}, {"el", 0}}), 400, "view.az", "[-360, 360]"},
+      {with("view", {{"az", 0}, {"el", 91}}), 400, "view.el", "[-90, 90]"},
+      {with("view", {{"az", 0}, {"el", -90.01}}), 400, "view.el", "[-90, 90]"},
+      {with("view", {{"az", 0}}), 400, "view.el", "required"},
+      {with("view", {{"el", 0}}), 400, "view.az", "required"},
+      {with("view", {{"az", 0}, {"el", 0}, {"roll", 1}}), 400, "view.roll", "unknown parameter"},
+      {with("view", "30,10"), 400, "view", "expected a JSON object"},
+      {with("view", {30, 10}), 400, "view", "expected a JSON object"},
+      {[&] {
+         json b = with("view", {{"az", 30}, {"el", 10}});
+         b["dir"] = "+x";
+         return b;
+       }(),
+       400, "view", "not both"},
   };
   for (const BadRequest& c : cases) {
     auto [status, j] = Post("/api/render", c.body);
@@ -515,6 +637,16 @@ TEST_F(ServerTest, EveryBadParameterGetsAClearError) {
       EXPECT_NE(err.find("'" + c.param + "'"), std::string::npos) << err;
     }
     EXPECT_NE(err.find(c.says), std::string::npos) << c.body.dump() << " -> " << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+    // The badge and the analysis read a view the same way.
+    if (c.param.rfind("view", 0) == 0) {
+      auto [cs, cj] = Post("/api/compare", c.body);
+      EXPECT_EQ(cs, 400) << cj.dump();
+      EXPECT_EQ(cj.value("param", ""), c.param) << cj.dump();
+      auto [as, aj] = Post("/api/analysis", c.body);
+      EXPECT_EQ(as, 400) << aj.dump();
+      EXPECT_EQ(aj.value("param", ""), c.param) << aj.dump();
+    }
   }
   EXPECT_EQ(server_->kept_jobs(), 0);
 }
@@ -676,6 +808,20 @@ TEST_F(ServerTest, BadgeComparesRtlAndSoftwareAccumulators) {
   EXPECT_EQ(end["result"]["differing"], 0);
   EXPECT_EQ(end["result"]["rtl"]["engine"], "rtl");
   EXPECT_GT(end["result"]["rtl"]["bus_writes"].get<uint64_t>(), 0u);
+  // At an angle both engines render the one view: its basis, equal integers.
+  auto [vs, vj] = Post("/api/compare", {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}},
+                                        {"view", {{"az", 30}, {"el", 15}}}});
+  ASSERT_EQ(vs, 202) << vj.dump();
+  const json vend = Wait(vj["job"], 60);
+  ASSERT_EQ(vend["state"], "done") << vend.dump();
+  const ViewBasis at_angle = BasisFromAngles(30, 15);
+  EXPECT_EQ(vend["result"]["equal"], true) << vend.dump();
+  EXPECT_EQ(BasisOf(vend["result"]["basis"]), at_angle);
+  EXPECT_EQ(BasisOf(vend["result"]["software"]["basis"]), at_angle);
+  EXPECT_EQ(BasisOf(vend["result"]["rtl"]["basis"]), at_angle);
+  const ViewGeometry geo(scene_.vol, at_angle, BBox::Whole(scene_.vol));
+  EXPECT_EQ(vend["result"]["pixels"], geo.pixels());
+  EXPECT_GT(vend["result"]["rtl"]["samples_inside"].get<uint64_t>(), 0u);
   // Maximum quality has nothing to compare.
   auto [ms, mj] = Post("/api/compare", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
                                         {"quality", "maximum"}});
