@@ -120,7 +120,9 @@ int Run(ServeArgs& a) {
 void RegisterServe(CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* c = app.add_subcommand(
-      "serve", "the interactive viewer: a local web page over the renderers");
+      "serve",
+      "the interactive viewer: a local web page over the renderers (drag the "
+      "picture to turn the view to any angle; the six buttons set an axis)");
   c->add_option("--root", args->options.root,
                 "folder whose volumes (.vdt) and maps (.vmt) are served (default .)");
   c->add_option("--port", args->options.port, "TCP port (default 8180; 0 = any free)");

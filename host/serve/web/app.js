@@ -20,7 +20,11 @@ const state = {
   edited: new Set(), // components whose points replace the base curve
   applied: null,     // snapshot of the last Apply (for Restore)
   comp: 'a',
-  dir: '+z',
+  // The view: one of the six axis directions (the buttons), or any angle
+  // (dragging the picture); az, el in degrees either way.
+  view: { axis: '+z', az: 0, el: 0 },
+  rotate: null,      // the drag on the picture that turns the view
+  renders: 0,        // renders shown (the browser test counts frames with it)
   drag: null,
   histogram: null,
   renderJob: null, compareJob: null, analysisJob: null,
@@ -331,7 +335,7 @@ function setupMapEditor() {
       drawMap();
     } catch (e) { showError(e); }
   });
-  $('apply').addEventListener('click', () => render().catch(showError));
+  $('apply').addEventListener('click', () => render());
   $('restore').addEventListener('click', restore);
   $('save').addEventListener('click', async () => {
     try {
@@ -390,13 +394,14 @@ function viewRequest() {
     engine: q === 'maximum' ? 'software' : $('engine').value,
     quality: q,
     rounding: $('rounding').value,
-    dir: state.dir,
     skip: $('skip').checked,
     scale: Number($('scale').value),
     filter: $('filter').value,
     finish: $('finish').value,
   };
   if (q === 'custom') req.bits = Number($('bits').value);
+  if (state.view.axis) req.dir = state.view.axis;
+  else req.view = { az: state.view.az, el: state.view.el };
   const bbox = $('bbox').value.trim();
   if (bbox) req.bbox = bbox;
   const bg = $('background').value;
@@ -412,12 +417,92 @@ function viewRequest() {
   return req;
 }
 
+// ---- the view: six axis buttons, any angle by dragging the picture -------
+
+// The angles whose rays run along each axis (DATAPATH.md: d = (sin az cos el,
+// -sin el, cos az cos el)); a drag that starts at an axis starts from them.
+const AXIS_ANGLES = { '+z': [0, 0], '-z': [180, 0], '+x': [90, 0], '-x': [-90, 0],
+                      '+y': [0, -90], '-y': [0, 90] };
+const DEGREES_PER_PIXEL = 0.5;
+const MAX_ELEVATION = 90;  // the server's range: el in [-90, 90]
+
+// Azimuth into [-180, 180), to a tenth of a degree; elevation clamped.
+function wrapAzimuth(az) {
+  const a = (((az + 180) % 360) + 360) % 360 - 180;
+  return Math.round(a * 10) / 10;
+}
+function clampElevation(el) {
+  return Math.round(Math.min(Math.max(el, -MAX_ELEVATION), MAX_ELEVATION) * 10) / 10;
+}
+
+function showView() {
+  const v = state.view;
+  const angles = `az ${v.az.toFixed(1)}\u00b0, el ${v.el.toFixed(1)}\u00b0`;
+  $('view-angles').textContent = v.axis ? `${v.axis}: ${angles}` : angles;
+  $('view-angles').dataset.az = String(v.az);
+  $('view-angles').dataset.el = String(v.el);
+}
+
+function showBasis(b) {
+  const el = $('view-basis');
+  el.textContent = b ? `U ${b.u.join(',')}  V ${b.v.join(',')}  D ${b.d.join(',')}` : '';
+  el.dataset.basis = b ? JSON.stringify(b) : '';
+}
+
+function setAxis(axis) {
+  const [az, el] = AXIS_ANGLES[axis];
+  state.view = { axis, az, el };
+  for (const o of document.querySelectorAll('.dir')) o.classList.toggle('active', o.dataset.dir === axis);
+  showView();
+}
+
+function setupRotate() {
+  const img = $('image');
+  img.addEventListener('dragstart', (ev) => ev.preventDefault());
+  img.addEventListener('pointerdown', (ev) => {
+    if (!state.volume || ev.button !== 0) return;
+    state.rotate = { x: ev.clientX, y: ev.clientY, az: state.view.az, el: state.view.el };
+    img.setPointerCapture(ev.pointerId);
+    img.classList.add('dragging');
+    ev.preventDefault();
+    // The badge's renders (the slow RTL board) wait for the drag to end.
+    cancelJob(state.compareJob);
+    state.compareJob = null;
+    setBadge('busy', 'RTL vs software: compared when the drag ends');
+  });
+  img.addEventListener('pointermove', (ev) => {
+    const r = state.rotate;
+    if (!r) return;
+    const dx = ev.clientX - r.x, dy = ev.clientY - r.y;
+    const az = wrapAzimuth(r.az + dx * DEGREES_PER_PIXEL);
+    // Like a trackball, the surface facing you follows the pointer: right
+    // takes the camera round to -x (the picture's left), up to +y (the
+    // rows' bottom side).
+    const el = clampElevation(r.el - dy * DEGREES_PER_PIXEL);
+    if (!state.view.axis && az === state.view.az && el === state.view.el) return;
+    if (state.view.axis && dx === 0 && dy === 0) return;
+    state.view = { axis: null, az, el };
+    for (const o of document.querySelectorAll('.dir')) o.classList.remove('active');
+    showView();
+    render();
+  });
+  const end = () => {
+    if (!state.rotate) return;
+    state.rotate = null;
+    img.classList.remove('dragging');
+    // The last frame's render compares when it is done; if it is done
+    // already, compare it now.
+    if (!pump.busy && state.lastRender) compareLast();
+  };
+  img.addEventListener('pointerup', end);
+  img.addEventListener('pointercancel', end);
+}
+
 function setupRenderPage() {
   for (const b of document.querySelectorAll('.dir')) {
     b.addEventListener('click', () => {
-      state.dir = b.dataset.dir;
-      for (const o of document.querySelectorAll('.dir')) o.classList.toggle('active', o === b);
-      if (state.volume) render().catch(showError);
+      setAxis(b.dataset.dir);
+      if (state.volume) render();
     });
   }
   $('quality').addEventListener('change', () => {
@@ -427,7 +512,7 @@ function setupRenderPage() {
     $('rounding').disabled = q === 'maximum';
     if (q === 'standard') $('bits').value = 12;
   });
-  $('render').addEventListener('click', () => render().catch(showError));
+  $('render').addEventListener('click', () => render());
   for (const t of document.querySelectorAll('.tab')) {
     t.addEventListener('click', () => {
       for (const o of document.querySelectorAll('.tab')) o.classList.toggle('active', o === t);
@@ -439,15 +524,13 @@ function setupRenderPage() {
 
 // ---- jobs --------------------------------------------------------------
 
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-// Polls a job until it ends; onProgress(job) on every answer.
-async function waitJob(id, onProgress) {
+// Polls a job until it ends; onProgress(job) on every answer. The server
+// answers as soon as the job ends, or after `waitMs` with its progress.
+async function waitJob(id, onProgress, waitMs = 150) {
   for (;;) {
-    const j = await api('GET', '/api/job?id=' + id);
+    const j = await api('GET', `/api/job?id=${id}&wait=${waitMs}`);
     onProgress(j);
     if (j.state !== 'running') return j;
-    await sleep(120);
   }
 }
 
@@ -465,22 +548,52 @@ function setBadge(kind, text) {
 
 let renderSeq = 0;
 
-async function render() {
+// One render at a time: a request made while one is in flight waits for it,
+// and only the latest view is sent next (a drag asks for many). render()
+// resolves when a render of the settings at the time of the call (or later
+// ones) is shown; errors are shown on the page.
+const pump = { busy: null, again: false };
+
+function render() {
+  pump.again = true;
+  // A button or Apply makes the picture in flight stale: stop it. A drag's
+  // frames are let finish, so that the picture keeps turning.
+  if (!state.rotate && state.renderJob) cancelJob(state.renderJob);
+  if (!pump.busy) pump.busy = runPump();
+  return pump.busy;
+}
+
+async function runPump() {
+  try {
+    while (pump.again) {
+      pump.again = false;
+      try {
+        await renderOnce();
+      } catch (e) {
+        showError(e);
+        if (!state.rotate) setBadge('none', 'RTL vs software: ' + e.message);
+      }
+    }
+  } finally {
+    // In the same turn as the last check of `again`: no request is lost.
+    pump.busy = null;
+  }
+}
+
+async function renderOnce() {
   showError(null);
   const req = viewRequest();
   const seq = ++renderSeq;
-  await cancelJob(state.renderJob);
   await cancelJob(state.compareJob);
   state.compareJob = null;
   const { job } = await api('POST', '/api/render', req);
-  setBadge('busy', 'RTL vs software: waiting for the render');
+  if (!state.rotate) setBadge('busy', 'RTL vs software: waiting for the render');
   state.renderJob = job;
   $('cancel').disabled = false;
   const j = await waitJob(job, (p) => {
     $('bar-fill').style.width = (100 * p.progress).toFixed(1) + '%';
     $('stage').textContent = p.state === 'running' ? `${p.stage} ${(100 * p.progress).toFixed(0)}%` : p.state;
   });
-  if (seq !== renderSeq) return;
   $('cancel').disabled = true;
   state.renderJob = null;
   if (j.state !== 'done') {
@@ -490,7 +603,8 @@ async function render() {
   }
   const r = j.result;
   state.applied = snapshot();
-  drawMap();
+  // The editor is drawn when its page is shown (a drag's frames skip it).
+  if (!$('map-page').classList.contains('hidden')) drawMap();
   const img = $('image');
   await new Promise((resolve) => {
     img.onload = resolve;
@@ -500,9 +614,12 @@ async function render() {
   img.dataset.job = String(job);
   img.classList.add('shown');
   $('image-placeholder').classList.add('hidden');
-  state.lastRender = { job, result: r };
+  state.lastRender = { job, result: r, req, seq };
+  ++state.renders;
+  showBasis(r.basis);
+  const view = r.view ? `view ${r.view.az},${r.view.el}` : r.dir;
   const rate = r.samples_per_second ? (r.samples_per_second / 1e6).toFixed(1) + ' M samples/s' : '';
-  let s = `${r.engine}, ${r.quality}${r.bits ? ' ' + r.bits + ' bits ' + r.rounding : ''}, ${r.dir}, ` +
+  let s = `${r.engine}, ${r.quality}${r.bits ? ' ' + r.bits + ' bits ' + r.rounding : ''}, ${view}, ` +
           `${r.width} x ${r.height} (shown ${r.image_width} x ${r.image_height})\n` +
           `${r.samples_visited} of ${r.samples_total} samples in ${(r.seconds * 1000).toFixed(1)} ms ${rate}`;
   if (r.engine === 'rtl') s += `\nbus: ${r.bus_writes} writes, ${r.bus_reads} reads, ${r.cycles} cycles`;
@@ -510,7 +627,15 @@ async function render() {
   $('stats').textContent = s;
   $('notice').textContent = r.notice || '';
   document.body.dataset.renderJob = String(job);
-  compare(req, seq).catch((e) => setBadge('none', 'RTL vs software: ' + e.message));
+  // While the picture is dragged, or another frame is wanted, the badge waits.
+  if (!state.rotate && !pump.again) compareLast();
+}
+
+// The badge for the picture shown: the same view on both engines.
+function compareLast() {
+  const last = state.lastRender;
+  if (!last || last.seq !== renderSeq) return;
+  compare(last.req, last.seq).catch((e) => setBadge('none', 'RTL vs software: ' + e.message));
 }
 
 async function compare(req, seq) {
@@ -522,9 +647,9 @@ async function compare(req, seq) {
   const { job } = await api('POST', '/api/compare', req);
   state.compareJob = job;
   const j = await waitJob(job, (p) => {
-    if (p.state === 'running') setBadge('busy', `RTL vs software: comparing ${(100 * p.progress).toFixed(0)}%`);
+    if (p.state === 'running' && !state.rotate) setBadge('busy', `RTL vs software: comparing ${(100 * p.progress).toFixed(0)}%`);
   });
-  if (seq !== renderSeq) return;
+  if (seq !== renderSeq || state.rotate) return;
   state.compareJob = null;
   if (j.state !== 'done') {
     setBadge('none', 'RTL vs software: ' + (j.message || j.state));
@@ -583,6 +708,8 @@ async function analyse() {
 async function start() {
   setupRenderPage();
   setupMapEditor();
+  setupRotate();
+  showView();
   $('open').addEventListener('click', () => openVolume().catch(showError));
   $('refresh').addEventListener('click', () => listFiles().catch(showError));
   $('cancel').addEventListener('click', () => cancelJob(state.renderJob));
@@ -608,6 +735,9 @@ window.vrcTest = {
   },
   state: () => ({ points: state.points, edited: [...state.edited], base: state.base,
                   bits: state.bits, volume: state.volume, mapSpec: mapSpec() }),
+  // The view asked for, the renders shown so far, and whether one is in flight.
+  view: () => ({ ...state.view, renders: state.renders, busy: !!pump.busy,
+                 lastJob: state.lastRender ? state.lastRender.job : null }),
 };
 
 start();

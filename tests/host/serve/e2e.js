@@ -1,8 +1,10 @@
 // The browser test of `vrc serve`: Debian's headless Chromium, driven by
-// playwright-core, opens a volume, drags an opacity point, applies it, and
+// playwright-core, opens a volume, drags the picture to turn the view and
+// an axis button to turn it back, drags an opacity point, applies it, and
 // checks that the image changed, that it equals `vrc render` of the same
 // settings (accumulators byte for byte, decoded pixels value for value), and
-// that the badge says the RTL engine agrees. Screenshots go to --shots.
+// that the badge says the RTL engine agrees. Last it drags a 128^3 sphere's
+// picture for 3 s and prints the frames a second. Screenshots go to --shots.
 //
 //   node e2e.js --vrc build/host/vrc --work DIR --chromium /usr/bin/chromium [--shots DIR]
 'use strict';
@@ -55,6 +57,7 @@ async function main() {
   // The paper's sphere, small, and the gray map of its 16 bits.
   vrc(a.vrc, ['generate', 'sphere', '--size', '48', '-o', path.join(root, 'sphere.vdt')]);
   vrc(a.vrc, ['map', 'preset', 'gray', '--bits', '16', '-o', path.join(root, 'gray.vmt')]);
+  vrc(a.vrc, ['generate', 'sphere', '--size', '128', '-o', path.join(root, 'sphere128.vdt')]);
 
   const server = await startServer(a.vrc, root);
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'vrc-chromium-'));
@@ -89,7 +92,74 @@ async function main() {
                                { timeout: 60000 });
     check(await page.getAttribute('#badge', 'data-state') === 'ok',
           'badge: RTL = software for the first view (' + await page.textContent('#badge') + ')');
+
+    const accum = async (job) => Buffer.from(await (await fetch(`${server.url}/api/job/accum?id=${job}`)).arrayBuffer());
+    const jobResult = async (job) => (await (await fetch(`${server.url}/api/job?id=${job}`)).json()).result;
+    // A basis as one string, whatever the order of its keys.
+    const basisKey = (b) => (b ? [b.u, b.v, b.d].map((x) => x.join(',')).join(' ') : String(b));
+    const PLUS_Z = basisKey({ u: [65536, 0, 0], v: [0, 65536, 0], d: [0, 0, 65536] });
+    const acc1 = await accum(job1);
+    check(basisKey((await jobResult(job1)).basis) === PLUS_Z, 'the first render reports the +z basis');
+
+    // Drag on the picture: 70 px right and 24 px up turn the view to
+    // az 35, el 12 (half a degree a pixel).
+    const box = await page.locator('#image').boundingBox();
+    const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    await page.mouse.move(cx + 40, cy - 10, { steps: 5 });
+    await page.mouse.move(cx + 70, cy - 24, { steps: 5 });
+    await page.mouse.up();
+    await page.waitForFunction(() => {
+      const v = window.vrcTest.view();
+      return !v.busy && !v.axis && v.az === 35 && v.el === 12;
+    }, null, { timeout: 30000 });
+    const view = await page.evaluate(() => window.vrcTest.view());
+    const jobTurned = view.lastJob;
+    const turned = await jobResult(jobTurned);
+    check(turned.view && turned.view.az === 35 && turned.view.el === 12 && turned.dir === null,
+          'the last frame of the drag is the view az 35, el 12: ' + JSON.stringify(turned.view));
+    const cliView = JSON.parse(vrc(a.vrc, ['render', path.join(root, 'sphere.vdt'), '--map',
+                                           path.join(root, 'gray.vmt'), '--view', '35,12', '--json']));
+    check(basisKey(turned.basis) === basisKey(cliView.basis) && basisKey(turned.basis) !== PLUS_Z,
+          'its basis is vrc render --view 35,12\'s, not +z\'s: ' + JSON.stringify(turned.basis));
+    check(turned.width === cliView.width && turned.height === cliView.height && turned.image_width > 0,
+          `its size is vrc render's (${turned.width} x ${turned.height}, shown ${turned.image_width} x ${turned.image_height})`);
+    const accTurned = await accum(jobTurned);
+    check(accTurned.length > 0 && !accTurned.equals(acc1),
+          `the picture changed with the drag (${acc1.length} vs ${accTurned.length} bytes of accumulators)`);
+    const turnedRaw = path.join(a.work, 'turned.raw');
+    vrc(a.vrc, ['render', path.join(root, 'sphere.vdt'), '--map', path.join(root, 'gray.vmt'),
+                ...turned.cli, '--accum-out', turnedRaw]);
+    check(fs.readFileSync(turnedRaw).equals(accTurned),
+          `its accumulators equal those of vrc render ${turned.cli.join(' ')}`);
+    const shownBasis = await page.getAttribute('#view-basis', 'data-basis');
+    const shownAngles = await page.textContent('#view-angles');
+    check(basisKey(JSON.parse(shownBasis)) === basisKey(turned.basis) && /az 35\.0\u00b0, el 12\.0\u00b0/.test(shownAngles),
+          `the page shows the angles and the basis: ${shownAngles} / ${await page.textContent('#view-basis')}`);
+    await page.waitForSelector('#badge[data-state="ok"], #badge[data-state="bad"], #badge[data-state="none"]',
+                               { timeout: 60000 });
+    const badgeJob = await page.getAttribute('#badge', 'data-job');
+    const badge = await jobResult(badgeJob);
+    check(await page.getAttribute('#badge', 'data-state') === 'ok' && badge.equal === true &&
+          basisKey(badge.basis) === basisKey(turned.basis) &&
+          basisKey(badge.rtl.basis) === basisKey(turned.basis),
+          'badge: RTL = software at az 35, el 12, both engines at its basis (' + await page.textContent('#badge') + ')');
     if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_render.png') });
+
+    // The +z button turns the view back: the +z basis and the first picture.
+    await page.click('.dir[data-dir="+z"]');
+    await page.waitForFunction((j) => {
+      const v = window.vrcTest.view();
+      return !v.busy && v.axis === '+z' && v.lastJob !== j;
+    }, jobTurned, { timeout: 30000 });
+    const jobBack = (await page.evaluate(() => window.vrcTest.view())).lastJob;
+    const back = await jobResult(jobBack);
+    check(basisKey(back.basis) === PLUS_Z && back.dir === '+z' && back.view === null,
+          'the +z button brings back the +z basis: ' + JSON.stringify(back.basis));
+    check((await accum(jobBack)).equals(acc1), 'and the first picture, accumulator for accumulator');
+    await page.waitForSelector('#badge[data-state="ok"], #badge[data-state="bad"], #badge[data-state="none"]',
+                               { timeout: 60000 });
 
     // The map page: drag an opacity point of gray up and left.
     await page.click('.tab[data-tab="map-page"]');
@@ -128,15 +198,14 @@ async function main() {
     await page.waitForFunction((j) => {
       const img = document.getElementById('image');
       return img.dataset.job && img.dataset.job !== j;
-    }, job1, { timeout: 30000 });
+    }, String(jobBack), { timeout: 30000 });
     const job2 = await page.getAttribute('#image', 'data-job');
     await page.waitForSelector('#badge[data-state="ok"], #badge[data-state="bad"], #badge[data-state="none"]',
                                { timeout: 60000 });
     check(await page.getAttribute('#badge', 'data-state') === 'ok',
           'badge: RTL = software after Apply (' + await page.textContent('#badge') + ')');
 
-    const accum = async (job) => Buffer.from(await (await fetch(`${server.url}/api/job/accum?id=${job}`)).arrayBuffer());
-    const acc1 = await accum(job1), acc2 = await accum(job2);
+    const acc2 = await accum(job2);
     check(acc1.length > 0 && !acc1.equals(acc2), `the image changed with the dragged point (${acc1.length} vs ${acc2.length} bytes, jobs ${job1} ${job2})`);
 
     // The same settings through `vrc render`.
@@ -214,6 +283,47 @@ async function main() {
     const rows = await page.$$eval('#an-table tbody tr', (t) => t.length);
     check(rows === 18, `the analysis shows 18 rows (${rows}) and its plot`);
     if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_analysis.png') });
+
+    // Frames a second while dragging a 128^3 sphere (the software engine, the
+    // page's settings): the renders shown during 3 s of pointer moves.
+    await page.click('.tab[data-tab="render-page"]');
+    await page.selectOption('#volume', 'sphere128.vdt');
+    await page.selectOption('#map-file', 'file:gray.vmt');
+    const before128 = (await page.evaluate(() => window.vrcTest.view())).lastJob;
+    await page.click('#open');
+    await page.waitForFunction((j) => {
+      const v = window.vrcTest.view();
+      return !v.busy && v.lastJob !== j && window.vrcTest.state().volume === 'sphere128.vdt';
+    }, before128, { timeout: 60000 });
+    // Pressed with the mouse; the moves come from the page itself at 60 Hz
+    // (page.mouse.move is one round trip to the browser each, too slow on a
+    // loaded machine to measure the viewer by).
+    const box128 = await page.locator('#image').boundingBox();
+    const x0 = box128.x + box128.width / 2, y0 = box128.y + box128.height / 2;
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    const fps = await page.evaluate(async ({ x0, y0 }) => {
+      const img = document.getElementById('image');
+      const r0 = window.vrcTest.view().renders;
+      const t0 = performance.now();
+      let moves = 0;
+      while (performance.now() - t0 < 3000) {
+        ++moves;
+        img.dispatchEvent(new PointerEvent('pointermove', {
+          bubbles: true, pointerId: 1, pointerType: 'mouse', buttons: 1,
+          clientX: x0 + 120 * Math.sin(moves / 20), clientY: y0 + 50 * Math.sin(moves / 29) }));
+        await new Promise((r) => setTimeout(r, 16));
+      }
+      return { frames: window.vrcTest.view().renders - r0, seconds: (performance.now() - t0) / 1000, moves };
+    }, { x0, y0 });
+    await page.mouse.up();
+    await page.waitForFunction(() => !window.vrcTest.view().busy, null, { timeout: 30000 });
+    const last128 = await jobResult((await page.evaluate(() => window.vrcTest.view())).lastJob);
+    console.log(`drag: ${fps.frames} renders shown in ${fps.seconds.toFixed(2)} s = ` +
+                `${(fps.frames / fps.seconds).toFixed(1)} frames/s (128^3 sphere, ${last128.engine} engine, ` +
+                `${last128.width} x ${last128.height} shown ${last128.image_width} x ${last128.image_height}, ` +
+                `${fps.moves} pointer moves)`);
+    check(fps.frames >= 3 && last128.view !== null, `the 128^3 picture turned while dragged (${fps.frames} frames)`);
 
     check(foreign.length === 0, 'the page fetched nothing from elsewhere ' + JSON.stringify(foreign));
     check(consoleErrors.length === 0, 'no script errors ' + JSON.stringify(consoleErrors));
