@@ -28,6 +28,7 @@
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/analysis/analysis.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
 #include "host/serve/views.h"
@@ -793,6 +794,26 @@ TEST_F(ServerTest, AnalysisGivesErrorsFallingWithBitsAndAPlot) {
   auto [bs, bj] = Post("/api/analysis", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
                                          {"bits_from", 12}, {"bits_to", 9}});
   EXPECT_EQ(bs, 400) << bj.dump();
+
+  // At an angle: the analysis of that view, as host/analysis gives it.
+  auto [vs, vj] = Post("/api/analysis", {{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                         {"bits_from", 8}, {"bits_to", 10},
+                                         {"view", {{"az", -40}, {"el", 25}}}});
+  ASSERT_EQ(vs, 202) << vj.dump();
+  const json vend = Wait(vj["job"], 60);
+  ASSERT_EQ(vend["state"], "done") << vend.dump();
+  EXPECT_EQ(BasisOf(vend["result"]["basis"]), BasisFromAngles(-40, 25));
+  AnalysisOptions o;
+  o.view = BasisFromAngles(-40, 25);
+  o.min_bits = 8;
+  o.max_bits = 10;
+  const json want = AnalysisJson(Analyze(scene_.vol, PresetMap("gray", 8), o));
+  json got_rows = vend["result"]["rows"], want_rows = want["rows"];
+  ASSERT_EQ(got_rows.size(), 6u);
+  for (json* rows : {&got_rows, &want_rows}) {
+    for (json& row : *rows) row.erase("seconds");  // timings vary
+  }
+  EXPECT_EQ(got_rows, want_rows);
 }
 
 TEST_F(ServerTest, BadgeComparesRtlAndSoftwareAccumulators) {
