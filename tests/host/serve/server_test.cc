@@ -467,6 +467,19 @@ TEST_F(ServerTest, JobWaitAnswersWhenTheJobEnds) {
   auto [bs, bj] = Get("/api/job?id=" + id + "&wait=2001");
   EXPECT_EQ(bs, 400);
   EXPECT_EQ(bj.value("param", ""), "wait") << bj.dump();
+  // The guard stands before it as before any route: a forged Host is refused
+  // at once, a view posted under one too.
+  httplib::Headers evil = {{"Host", "evil.example:80"}};
+  auto g = Client().Get(("/api/job?id=" + id + "&wait=2000").c_str(), evil);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->status, 403);
+  auto gp = Client().Post("/api/render", evil,
+                          json({{"volume", "vol.vdt"}, {"map", {{"preset", "gray"}}},
+                                {"view", {{"az", 10}, {"el", 10}}}})
+                              .dump(),
+                          "application/json");
+  ASSERT_TRUE(gp);
+  EXPECT_EQ(gp->status, 403);
   auto [ns, nj] = Get("/api/job?id=" + id + "&wait=-1");
   EXPECT_EQ(ns, 400);
   EXPECT_EQ(nj.value("param", ""), "wait") << nj.dump();
