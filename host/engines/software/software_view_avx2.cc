@@ -20,10 +20,34 @@
 #include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <cstring>
 
 namespace vrc::host::software {
 
 namespace {
+
+// Eight 32-bit loads at base + kScale * idx (every lane's address must be
+// valid). On this machine's CPU (AMD Zen 4) vpgatherdd is microcoded and
+// slower than the eight loads it stands for: the any-view render went from
+// ~165 to ~? Msamples/s with this in place of the hardware gathers.
+template <int kScale>
+VRC_AVX2_INLINE __m256i Gather8(const void* base, __m256i idx) {
+#if VRC_VIEW_HW_GATHER
+  return _mm256_i32gather_epi32(static_cast<const int*>(base), idx, kScale);
+#else
+  alignas(32) int32_t ix[kLanes];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(ix), idx);
+  const char* b = static_cast<const char*>(base);
+  const auto ld = [&](int l) {
+    int32_t v;
+    std::memcpy(&v, b + ptrdiff_t{ix[l]} * kScale, sizeof v);
+    return v;
+  };
+  const __m128i lo = _mm_setr_epi32(ld(0), ld(1), ld(2), ld(3));
+  const __m128i hi = _mm_setr_epi32(ld(4), ld(5), ld(6), ld(7));
+  return _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
+#endif
+}
 
 // w0 * (g & 0xffff) + w1 * (g >> 16): the pair of one 32-bit gather.
 VRC_AVX2_INLINE __m256i Pair(__m256i g, __m256i w0, __m256i w1, __m256i m16) {
@@ -60,20 +84,20 @@ VRC_AVX2_INLINE __m256i Trilinear8(const uint16_t* vox, const __m256i p[3],
   const __m256i last_x = _mm256_cmpeq_epi32(x0, c.nx1);
   x0 = _mm256_add_epi32(x0, last_x);  // -1 where x0 = N - 1
   fx = _mm256_blendv_epi8(fx, c.c256, last_x);
-  const __m256i dy = _mm256_and_si256(_mm256_cmpgt_epi32(c.ny1, y0), c.sy);
-  const __m256i dz = _mm256_and_si256(_mm256_cmpgt_epi32(c.nz1, z0), c.sz);
-  const __m256i idx =
+  // The lanes not in `todo` read voxel 0 (their points may lie anywhere).
+  const __m256i dy = _mm256_and_si256(
+      _mm256_and_si256(_mm256_cmpgt_epi32(c.ny1, y0), c.sy), todo);
+  const __m256i dz = _mm256_and_si256(
+      _mm256_and_si256(_mm256_cmpgt_epi32(c.nz1, z0), c.sz), todo);
+  const __m256i idx = _mm256_and_si256(
       _mm256_add_epi32(x0, _mm256_add_epi32(_mm256_mullo_epi32(y0, c.sy),
-                                            _mm256_mullo_epi32(z0, c.sz)));
-  const int* base = reinterpret_cast<const int*>(vox);
-  const __m256i zero = _mm256_setzero_si256();
-  const __m256i g00 = _mm256_mask_i32gather_epi32(zero, base, idx, todo, 2);
-  const __m256i g10 = _mm256_mask_i32gather_epi32(
-      zero, base, _mm256_add_epi32(idx, dy), todo, 2);
-  const __m256i g01 = _mm256_mask_i32gather_epi32(
-      zero, base, _mm256_add_epi32(idx, dz), todo, 2);
-  const __m256i g11 = _mm256_mask_i32gather_epi32(
-      zero, base, _mm256_add_epi32(idx, _mm256_add_epi32(dy, dz)), todo, 2);
+                                            _mm256_mullo_epi32(z0, c.sz))),
+      todo);
+  const __m256i g00 = Gather8<2>(vox, idx);
+  const __m256i g10 = Gather8<2>(vox, _mm256_add_epi32(idx, dy));
+  const __m256i g01 = Gather8<2>(vox, _mm256_add_epi32(idx, dz));
+  const __m256i g11 =
+      Gather8<2>(vox, _mm256_add_epi32(idx, _mm256_add_epi32(dy, dz)));
   const __m256i wx0 = _mm256_sub_epi32(c.c256, fx);
   const __m256i wy0 = _mm256_sub_epi32(c.c256, fy);
   const __m256i c0 =
@@ -106,10 +130,9 @@ VRC_AVX2_INLINE __m256i Kept(const uint8_t* flags, const __m256i p[3],
   const __m256i b =
       _mm256_add_epi32(bx, _mm256_add_epi32(_mm256_mullo_epi32(by, c.nbx),
                                             _mm256_mullo_epi32(bz, c.nbxy)));
-  const __m256i f = _mm256_mask_i32gather_epi32(
-      _mm256_setzero_si256(), reinterpret_cast<const int*>(flags), b, inside,
-      1);
-  const __m256i skip = _mm256_and_si256(f, _mm256_set1_epi32(0xff));
+  const __m256i f = Gather8<1>(flags, _mm256_and_si256(b, inside));
+  const __m256i skip =
+      _mm256_and_si256(_mm256_and_si256(f, _mm256_set1_epi32(0xff)), inside);
   return _mm256_andnot_si256(_mm256_cmpgt_epi32(skip, _mm256_setzero_si256()),
                              inside);
 }
@@ -121,8 +144,7 @@ struct ViewLanes {
 // One sample of the lanes in `todo` (its value s), per the contract.
 VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
                                 const uint32_t* lut, const ViewConsts& c) {
-  const __m256i e =
-      _mm256_i32gather_epi32(reinterpret_cast<const int*>(lut), v, 4);
+  const __m256i e = Gather8<4>(lut, v);
   const __m256i active =
       _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, s.a));
   const __m256i t = _mm256_sub_epi32(c.one, s.a);
@@ -188,35 +210,53 @@ VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
   g->kmax = kmax;
 }
 
-// The group's samples k .. min(k_end, kmax); live false once every lane is
+// The group's sample k, then k + 1; false (live false) once every lane is
 // past its last sample or has stopped.
-VRC_AVX2_INLINE void RunGroup(const ViewJob& j, const ViewConsts& c,
-                              int64_t k_end, Group* g) {
+VRC_AVX2_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
+                               bool stops, const uint32_t* lut,
+                               const ViewConsts& c, Group* g) {
+  const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+  const __m256i inside =
+      _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                          _mm256_cmpgt_epi32(vk, g->kl)),
+                          _mm256_set1_epi32(-1));
+  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  if (!_mm256_testz_si256(todo, todo)) {
+    Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, lut, c);
+  }
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+  if (stops && (g->k & 7) == 7) {
+    const __m256i live = _mm256_andnot_si256(
+        _mm256_cmpgt_epi32(vk, g->kl), _mm256_cmpgt_epi32(c.stop, g->s.a));
+    if (_mm256_testz_si256(live, live)) {
+      g->live = false;
+      return false;
+    }
+  }
+  ++g->k;
+  return true;
+}
+
+// The samples k .. min(k_end, kmax) of groups a and b (b may be null), the
+// two stepped in one loop so that the one's gathers overlap the other's
+// compositing; a group's live is false once it has finished.
+VRC_AVX2_INLINE void RunGroups(const ViewJob& j, const ViewConsts& c,
+                               int64_t k_end, Group* a, Group* b) {
   const uint16_t* vox = j.rays->volume().data();
   const ViewSkip* skip = j.rays->skip();
   const bool stops = j.stop <= j.dp.One();
-  const int64_t end = std::min(k_end, g->kmax);
-  for (; g->k <= end; ++g->k) {
-    const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
-    const __m256i inside =
-        _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
-                                            _mm256_cmpgt_epi32(vk, g->kl)),
-                            _mm256_set1_epi32(-1));
-    const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
-    if (!_mm256_testz_si256(todo, todo)) {
-      Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, j.lut, c);
-    }
-    for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
-    if (stops && (g->k & 7) == 7) {
-      const __m256i live = _mm256_andnot_si256(
-          _mm256_cmpgt_epi32(vk, g->kl), _mm256_cmpgt_epi32(c.stop, g->s.a));
-      if (_mm256_testz_si256(live, live)) {
-        g->live = false;
-        return;
-      }
-    }
+  const int64_t ea = std::min(k_end, a->kmax);
+  const int64_t eb = b ? std::min(k_end, b->kmax) : INT64_MIN;
+  bool ra = a->live && a->k <= ea;
+  bool rb = b && b->live && b->k <= eb;
+  while (ra && rb) {
+    ra = StepGroup(vox, skip, stops, j.lut, c, a) && a->k <= ea;
+    rb = StepGroup(vox, skip, stops, j.lut, c, b) && b->k <= eb;
   }
-  if (g->k > g->kmax) g->live = false;
+  while (ra) ra = StepGroup(vox, skip, stops, j.lut, c, a) && a->k <= ea;
+  while (rb) rb = StepGroup(vox, skip, stops, j.lut, c, b) && b->k <= eb;
+  if (a->k > a->kmax) a->live = false;
+  if (b && b->k > b->kmax) b->live = false;
 }
 
 // Writes the group's accumulators; the samples it composited.
@@ -285,10 +325,20 @@ VRC_AVX2 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
     }
     for (bool any = k != INT64_MAX; any; k += kViewChunk) {
       any = false;
+      Group* pending = nullptr;  // a live group waiting for its pair
       for (uint32_t r = 0; r < rows; ++r) {
         if (!groups[r].live) continue;
-        RunGroup(j, c, k + kViewChunk - 1, &groups[r]);
-        any = any || groups[r].live;
+        if (pending == nullptr) {
+          pending = &groups[r];
+          continue;
+        }
+        RunGroups(j, c, k + kViewChunk - 1, pending, &groups[r]);
+        any = any || pending->live || groups[r].live;
+        pending = nullptr;
+      }
+      if (pending != nullptr) {
+        RunGroups(j, c, k + kViewChunk - 1, pending, nullptr);
+        any = any || pending->live;
       }
     }
     for (uint32_t r = 0; r < rows; ++r) count += FinishGroup(j, groups[r]);
