@@ -49,10 +49,12 @@ VRC_AVX2_INLINE __m256i Gather8(const void* base, __m256i idx) {
 #endif
 }
 
-// w0 * (g & 0xffff) + w1 * (g >> 16): the pair of one 32-bit gather.
-VRC_AVX2_INLINE __m256i Pair(__m256i g, __m256i w0, __m256i w1, __m256i m16) {
-  return _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(g, m16), w0),
-                          _mm256_mullo_epi32(_mm256_srli_epi32(g, 16), w1));
+// w0 * (g & 0xffff) + w1 * (g >> 16) - 2^23 for the pair of one 32-bit
+// gather and wp = w0 | w1 << 16 (w0 + w1 = 256): one signed vpmaddwd of the
+// voxels less 32768 (the sign bit of each half flipped).
+VRC_AVX2_INLINE __m256i Pair(__m256i g, __m256i wp) {
+  return _mm256_madd_epi16(
+      _mm256_xor_si256(g, _mm256_set1_epi32(INT32_MIN | 0x8000)), wp);
 }
 
 // min(acc + ((w * X + h) >> 7), max) for the channel X at bit `shift` of e.
@@ -98,14 +100,20 @@ VRC_AVX2_INLINE __m256i Trilinear8(const uint16_t* vox, const __m256i p[3],
   const __m256i g01 = Gather8<2>(vox, _mm256_add_epi32(idx, dz));
   const __m256i g11 =
       Gather8<2>(vox, _mm256_add_epi32(idx, _mm256_add_epi32(dy, dz)));
-  const __m256i wx0 = _mm256_sub_epi32(c.c256, fx);
+  const __m256i wp = _mm256_or_si256(_mm256_sub_epi32(c.c256, fx),
+                                     _mm256_slli_epi32(fx, 16));
   const __m256i wy0 = _mm256_sub_epi32(c.c256, fy);
-  const __m256i c0 =
-      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g00, wx0, fx, c.m16), wy0),
-                       _mm256_mullo_epi32(Pair(g10, wx0, fx, c.m16), fy));
-  const __m256i c1 =
-      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g01, wx0, fx, c.m16), wy0),
-                       _mm256_mullo_epi32(Pair(g11, wx0, fx, c.m16), fy));
+  // Each pair is 2^23 short and wy0 + fy = 256: c0 and c1 are 2^31 short,
+  // exact mod 2^32 (their values are below 2^32), so flipping bit 31 adds it.
+  const __m256i b31 = _mm256_set1_epi32(INT32_MIN);
+  const __m256i c0 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g00, wp), wy0),
+                       _mm256_mullo_epi32(Pair(g10, wp), fy)),
+      b31);
+  const __m256i c1 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g01, wp), wy0),
+                       _mm256_mullo_epi32(Pair(g11, wp), fy)),
+      b31);
   const __m256i wz0 = _mm256_sub_epi32(c.c256, fz);
   const __m256i hi =
       _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(c0, 16), wz0),
