@@ -27,9 +27,13 @@ namespace vrc::host::software {
 namespace {
 
 // Eight 32-bit loads at base + kScale * idx (every lane's address must be
-// valid). On this machine's CPU (AMD Zen 4) vpgatherdd is microcoded and
-// slower than the eight loads it stands for: the any-view render went from
-// ~165 to ~? Msamples/s with this in place of the hardware gathers.
+// valid). On this machine's CPU (AMD EPYC, Zen 4) vpgatherdd costs more than
+// the eight scalar loads it stands for (a loop of independent gathers: 1.27
+// ns an element against 0.8 emulated, on a loaded machine); with this, the
+// two groups stepped together and the vpmaddwd pairs the any-view render
+// went from 0.08-0.12 to 0.09-0.15 of +z's samples/s (vrc bench
+// --views-only, three rounds each, on a loaded machine). Build with
+// -DVRC_VIEW_HW_GATHER=1 for the hardware gathers.
 template <int kScale>
 VRC_AVX2_INLINE __m256i Gather8(const void* base, __m256i idx) {
 #if VRC_VIEW_HW_GATHER
