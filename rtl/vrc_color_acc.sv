@@ -75,4 +75,14 @@ module vrc_color_acc #(
     end
   end
 `endif
+
+`ifdef VRC_COVER
+  // Functional cover points (`vrc regress --coverage`), as in vrc_opacity_acc.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (rst_ni && en_i) begin
+      cov_clamped: cover (sat);
+      cov_round_up: cover (round_i && !prod[6]);
+    end
+  end
+`endif
 endmodule : vrc_color_acc

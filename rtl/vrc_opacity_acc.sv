@@ -90,4 +90,20 @@ module vrc_opacity_acc #(
     end
   end
 `endif
+
+`ifdef VRC_COVER
+  // Functional cover points (`vrc regress --coverage`): the cases of the
+  // contract a sweep should reach, counted at the edge that composites.
+  // Rounding to nearest adds 64 below bit 7: it raises w exactly when it
+  // leaves bit 6 of the sum clear.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (rst_ni && en_i) begin
+      cov_alpha_zero: cover (alpha_i == 8'd0);
+      cov_alpha_one: cover (alpha_i == 8'd128);
+      cov_reaches_one: cover (acc_q != ONE && acc_sum == ONE);
+      cov_sample_after_one: cover (acc_q == ONE);
+      cov_round_up: cover (round_i && !prod[6]);
+    end
+  end
+`endif
 endmodule : vrc_opacity_acc

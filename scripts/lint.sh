@@ -95,11 +95,13 @@ for entry in "${cores[@]}"; do
   for w in $core_widths; do
     gflag=(); [ "$w" = default ] || gflag=(-GAccWidth="$w")
     modes="off on"
-    case "$top" in vrc_top|vrc_top_il) modes="off on fault" ;; esac
+    # cover: the functional cover points of the coverage model (vrc regress --coverage).
+    case "$top" in vrc_top) modes="off on fault cover" ;; vrc_top_il) modes="off on fault" ;; esac
     for asserts in $modes; do
       dflag=()
       [ "$asserts" = on ] && dflag=(+define+VRC_ASSERT)
       [ "$asserts" = fault ] && dflag=(+define+VRC_ASSERT +define+VRC_FAULT)
+      [ "$asserts" = cover ] && dflag=(+define+VRC_ASSERT +define+VRC_COVER)
       log="$out/verilator_${top}_b${w}_assert_${asserts}.log"
       if verilator --lint-only -Wall "${gflag[@]}" "${dflag[@]}" --top-module "$top" \
            "${vlts[@]}" "${files[@]}" > "$log" 2>&1 && [ ! -s "$log" ]; then

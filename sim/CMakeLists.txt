@@ -67,6 +67,55 @@ set(VRC_LTO ${VRC_LTO} PARENT_SCOPE)
 # -Werror does not apply to Verilator's own code.
 set_target_properties(vrc_sim_models PROPERTIES SYSTEM ON)
 
+# The coverage flavour (`vrc regress --coverage`): vrc_top with Verilator's
+# line, toggle and functional coverage (the rtl/ cover statements under
+# VRC_COVER) and its assertions, for the widths of VRC_COVERAGE_WIDTHS only
+# (a model with toggle coverage is large to compile). Its own library, whose
+# Verilated runtime is vrc_sim_models' but for the coverage part.
+option(VRC_REGRESS_COVERAGE "coverage models for vrc regress --coverage" ${VRC_BUILD_TESTS})
+set(VRC_COVERAGE_WIDTHS 12 CACHE STRING "widths with a coverage model (vrc regress --coverage)")
+set(_vrc_cov_widths)
+if(VRC_REGRESS_COVERAGE)
+  foreach(w ${VRC_COVERAGE_WIDTHS})
+    if(NOT w IN_LIST VRC_RTL_WIDTHS)
+      message(FATAL_ERROR "VRC_COVERAGE_WIDTHS: ${w} is not in VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
+    endif()
+    list(APPEND _vrc_cov_widths ${w})
+  endforeach()
+endif()
+if(_vrc_cov_widths)
+  add_library(vrc_sim_cov_models STATIC)
+  target_include_directories(vrc_sim_cov_models PRIVATE ${PROJECT_SOURCE_DIR})
+  foreach(w ${_vrc_cov_widths})
+    verilate(vrc_sim_cov_models
+      SOURCES ${VRC_RTL_SOURCES}
+      TOP_MODULE vrc_top
+      PREFIX Vvrc_top_cov_b${w}
+      VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_COVER --coverage-line
+                     --coverage-toggle --coverage-user -GAccWidth=${w})
+  endforeach()
+  # The runtime once (vrc_sim_models has it): keep only its coverage part.
+  get_target_property(_vrc_cov_srcs vrc_sim_cov_models SOURCES)
+  set(_vrc_cov_keep)
+  foreach(src ${_vrc_cov_srcs})
+    if(src MATCHES "/include/verilated[a-z_]*\\.cpp$" AND NOT src MATCHES "/verilated_cov\\.cpp$")
+      continue()
+    endif()
+    list(APPEND _vrc_cov_keep ${src})
+  endforeach()
+  set_property(TARGET vrc_sim_cov_models PROPERTY SOURCES ${_vrc_cov_keep})
+  target_link_libraries(vrc_sim_cov_models PUBLIC vrc_sim_models)
+  set_target_properties(vrc_sim_cov_models PROPERTIES SYSTEM ON)
+  # Build-tree only headers, as vrc_sim_models' below.
+  get_target_property(_vrc_cov_incs vrc_sim_cov_models INTERFACE_INCLUDE_DIRECTORIES)
+  set(_vrc_cov_build_incs)
+  foreach(dir ${_vrc_cov_incs})
+    list(APPEND _vrc_cov_build_incs "$<BUILD_INTERFACE:${dir}>")
+  endforeach()
+  set_property(TARGET vrc_sim_cov_models PROPERTY INTERFACE_INCLUDE_DIRECTORIES
+               ${_vrc_cov_build_incs})
+endif()
+
 # The board: one translation unit a width, and a registry of them.
 set(_vrc_board_sources)
 set(_vrc_decls "")
@@ -80,6 +129,20 @@ foreach(w ${VRC_RTL_WIDTHS})
   string(APPEND _vrc_cases "    case ${w}: return MakeBoardB${w}(flavour);\n")
   string(APPEND _vrc_list "${w}, ")
 endforeach()
+set(_vrc_cov_decls "")
+set(_vrc_cov_cases "")
+set(_vrc_cov_list "")
+foreach(w ${_vrc_cov_widths})
+  set(VRC_W ${w})
+  configure_file(board_cov_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_cov_b${w}.cc @ONLY)
+  list(APPEND _vrc_board_sources ${CMAKE_CURRENT_BINARY_DIR}/board_cov_b${w}.cc)
+  string(APPEND _vrc_cov_decls "std::unique_ptr<Board> MakeBoardCovB${w}();\n")
+  string(APPEND _vrc_cov_cases "      case ${w}: return MakeBoardCovB${w}();\n")
+  string(APPEND _vrc_cov_list "${w}, ")
+endforeach()
+set(VRC_BOARD_COV_DECLS "${_vrc_cov_decls}")
+set(VRC_BOARD_COV_CASES "${_vrc_cov_cases}")
+set(VRC_BOARD_COV_LIST "${_vrc_cov_list}")
 set(VRC_BOARD_DECLS "${_vrc_decls}")
 set(VRC_BOARD_CASES "${_vrc_cases}")
 set(VRC_BOARD_LIST "${_vrc_list}")
@@ -89,6 +152,9 @@ add_library(vrc_sim STATIC sram.cc ${_vrc_board_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/board_registry.cc)
 target_include_directories(vrc_sim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vrc_sim PUBLIC vrc_sim_models vrc_regmap)
+if(_vrc_cov_widths)
+  target_link_libraries(vrc_sim PUBLIC vrc_sim_cov_models)
+endif()
 vrc_warnings(vrc_sim)
 if(VRC_LTO)
   target_compile_options(vrc_sim PRIVATE ${VRC_LTO_COMPILE})

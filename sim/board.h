@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,11 @@ struct Fault {
 // has the RTL's assertions (VRC_ASSERT), FST tracing and the simulation-only
 // fault port (VRC_FAULT): the tests, traces and fault injection use it.
 // kRender is built with --no-assert and neither: the same registers clock
-// for clock (tests/sim), for renders that want speed.
-enum class ModelFlavour { kChecked, kRender };
+// for clock (tests/sim), for renders that want speed. kCoverage (`vrc
+// regress --coverage`, built for VRC_COVERAGE_WIDTHS only) has the
+// assertions and Verilator's line, toggle and functional (rtl/ VRC_COVER)
+// coverage, neither trace nor fault port.
+enum class ModelFlavour { kChecked, kRender, kCoverage };
 
 class Board {
  public:
@@ -86,14 +90,25 @@ class Board {
   virtual uint64_t fault_cycle() const = 0;
 
   virtual SramChip& chip(Chip c) = 0;
+
+  // Writes the coverage counts of this board's model since it was made
+  // (Verilator's coverage file, for verilator_coverage) to `path`. Only the
+  // coverage flavour has them: the others throw std::invalid_argument.
+  virtual void WriteCoverage(const std::string& path) {
+    throw std::invalid_argument("coverage " + path +
+                                ": this model flavour has no coverage (use the coverage flavour)");
+  }
 };
 
 // Widths B with a model built into this binary (CMake's VRC_RTL_WIDTHS).
 std::vector<int> BuiltWidths();
+// Widths with a coverage model (CMake's VRC_COVERAGE_WIDTHS; none when
+// VRC_REGRESS_COVERAGE is off).
+std::vector<int> CoverageWidths();
 // A board with the model of width `bits`, or nullptr when none is built.
 std::unique_ptr<Board> MakeBoard(int bits,
                                  ModelFlavour flavour = ModelFlavour::kChecked);
-// "checked" or "render".
+// "checked", "render" or "coverage".
 const char* FlavourName(ModelFlavour flavour);
 
 }  // namespace vrc::sim

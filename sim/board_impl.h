@@ -19,6 +19,7 @@
 #include "sim/board.h"
 #include "sim/sram_pins.h"
 #include "verilated.h"
+#include "verilated_cov.h"
 #include "verilated_fst_c.h"
 
 namespace vrc::sim {
@@ -73,7 +74,10 @@ struct HasTickPort<Model, std::void_t<decltype(std::declval<Model&>().tick_i)>>
 // kAccFaults: Board::InjectFault drives vrc_top's accumulator fault port
 // (the single core's checked flavour). Without it InjectFault refuses, and
 // a board that models faults its own way (sim/board_il_impl.h) wraps this.
-template <class Model, bool kAccFaults = HasAccFaultPort<Model>::value>
+// kCoverage: the model is Verilated with coverage (the coverage flavour),
+// and WriteCoverage writes its context's counts; only such a board's
+// translation unit calls into Verilator's coverage runtime.
+template <class Model, bool kAccFaults = HasAccFaultPort<Model>::value, bool kCoverage = false>
 class BoardImpl final : public Board {
  public:
   // A bus access that is not ready after this many clocks hangs the board.
@@ -230,6 +234,15 @@ class BoardImpl final : public Board {
           "board: this model flavour has no fault port (use the checked flavour)");
     }
   }
+  void WriteCoverage(const std::string& path) override {
+    if constexpr (kCoverage) {
+      Attach();
+      ctx_->coveragep()->write(path.c_str());
+    } else {
+      Board::WriteCoverage(path);
+    }
+  }
+
   bool fault_fired() const override { return fired_; }
   uint64_t fault_cycle() const override { return fault_cycle_; }
 

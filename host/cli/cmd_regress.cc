@@ -11,6 +11,7 @@
 #include "host/core/thread_pool.h"
 #include "host/dist/comm.h"
 #include "host/dist/regress.h"
+#include "host/dist/regress_coverage.h"
 #include "host/dist/sweep.h"
 
 namespace vrc::cli {
@@ -21,9 +22,9 @@ using host::Error;
 
 struct RegressArgs {
   std::string sweep_file, out;
-  std::vector<std::string> volumes, maps, engines, cores, roundings, dirs, faults;
+  std::vector<std::string> volumes, maps, engines, cores, roundings, dirs, views, faults;
   std::vector<int> bits;
-  bool resume = false, rerun_failed = false, no_progress = false;
+  bool resume = false, rerun_failed = false, no_progress = false, coverage = false;
   int threads = 0;
 };
 
@@ -46,7 +47,11 @@ host::Sweep SweepOf(const RegressArgs& a, std::string* where) {
   if (!a.cores.empty()) s.cores = a.cores;
   if (!a.bits.empty()) s.bits = a.bits;
   if (!a.roundings.empty()) s.roundings = a.roundings;
-  if (!a.dirs.empty()) s.dirs = a.dirs;
+  // The orientations as one list: --dirs or --views alone replaces both.
+  if (!a.dirs.empty() || !a.views.empty()) {
+    s.dirs = a.dirs;
+    s.views = a.views;
+  }
   if (!a.faults.empty()) s.faults = a.faults;
   return s;
 }
@@ -57,6 +62,7 @@ int Run(const RegressArgs& a) {
   std::string where;
   const host::Sweep s = SweepOf(a, &where);
   const std::vector<host::Case> cases = host::ExpandSweep(s, where);
+  if (a.coverage) host::CheckCoverageSweep(s, where);
   host::Comm comm;
   if (comm.rank() == 0) {
     std::fprintf(stderr, "regress: %zu cases on %d %s\n", cases.size(),
@@ -69,6 +75,7 @@ int Run(const RegressArgs& a) {
   o.rerun_failed = a.rerun_failed;
   o.threads = a.threads;
   o.progress = !a.no_progress;
+  o.coverage = a.coverage;
   const int failed = host::RunRegress(comm, cases, o);
   if (comm.rank() == 0) {
     std::printf("regress: %zu cases, %d failed; %s/results.json, %s/results.xml\n", cases.size(),
@@ -85,8 +92,9 @@ void RegisterRegress(CLI::App& app) {
       "regress", "a sweep of cases, each checked against the software engine bit for bit");
   c->add_option("sweep", args->sweep_file,
                 "sweep file (JSON: lists volumes, maps, engines, cores, bits, roundings, "
-                "dirs, faults); the options below give or replace lists");
-  c->add_option("--out", args->out, "folder of results.json, results.xml (JUnit), traces/");
+                "dirs, views, faults); the options below give or replace lists");
+  c->add_option("--out", args->out,
+                "folder of results.json, results.xml (JUnit), traces/ (and coverage/)");
   c->add_option("--volumes", args->volumes,
                 "files, or generators sphere:N onion:N marschner-lobb:N blobs:N:SEED")
       ->delimiter(',');
@@ -95,9 +103,21 @@ void RegisterRegress(CLI::App& app) {
   c->add_option("--cores", args->cores, "rtl: single (default), interleaved")->delimiter(',');
   c->add_option("--bits", args->bits, "widths (default 12)")->delimiter(',');
   c->add_option("--roundings", args->roundings, "trunc (default), nearest")->delimiter(',');
-  c->add_option("--dirs", args->dirs, "directions (default +z)")->delimiter(',');
+  c->add_option("--dirs", args->dirs,
+                "directions (default +z; --dirs or --views replaces both lists)")
+      ->delimiter(',');
+  c->add_option("--views", args->views,
+                "any view directions AZ,EL in degrees, separated by ';' or given once "
+                "each (e.g. --views '30,20;-45,10'); each checked against the software "
+                "engine at the same view")
+      ->delimiter(';');
   c->add_option("--faults", args->faults, "rtl: none (default) or KIND:REG:BIT@SAMPLE")
       ->delimiter(',');
+  c->add_flag("--coverage", args->coverage,
+              "run the rtl cases on the coverage model (line, toggle and functional "
+              "coverage of rtl/): one file a case in coverage/cases/, merged by "
+              "verilator_coverage into coverage/merged.dat and coverage/annotated/, the "
+              "summary in results.json; single core, widths of VRC_COVERAGE_WIDTHS, no faults");
   c->add_flag("--resume", args->resume, "skip the cases results.json already has");
   c->add_flag("--rerun-failed", args->rerun_failed, "run again only the cases that failed");
   c->add_option("--threads", args->threads, "one process: cases at once (0 = all cores)");

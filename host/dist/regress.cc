@@ -18,6 +18,7 @@
 #include "host/core/error.h"
 #include "host/core/json_stamp.h"
 #include "host/core/thread_pool.h"
+#include "host/dist/regress_coverage.h"
 
 namespace vrc::host {
 
@@ -97,6 +98,7 @@ class ResultFiles {
     }
     return out;
   }
+  void SetCoverage(const json& summary) { coverage_ = summary; }
   void Add(const CaseResult& r) {
     done_[r.index] = r;
     Write();
@@ -113,6 +115,7 @@ class ResultFiles {
     j["cases_in_sweep"] = cases_;
     j["finished"] = done_.size();
     j["failed"] = failed();
+    if (!coverage_.is_null()) j["coverage"] = coverage_;
     j["cases"] = json::array();
     std::string xml;
     double seconds = 0;
@@ -147,6 +150,7 @@ class ResultFiles {
   size_t cases_;
   std::string json_path_, xml_path_;
   std::map<int, CaseResult> done_;
+  json coverage_;
 };
 
 // Cases done, failed and the time left, on stderr.
@@ -172,15 +176,28 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+// One case; with a coverage folder, on the coverage model, its counts
+// written beside the final name and renamed there (a killed run leaves no
+// half-written file under it).
+CaseResult RunOne(const Case& c, const std::string& traces, const std::string& cov_dir) {
+  if (cov_dir.empty()) return RunCase(c, traces);
+  const std::string path = CaseCoveragePath(cov_dir, c), tmp = path + ".tmp";
+  CaseResult r = RunCase(c, traces, tmp);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(path + ": cannot write: " + ec.message());
+  return r;
+}
+
 std::string Pack(const CaseResult& r) { return ToJson(r).dump(); }
 CaseResult Unpack(const std::string& s) { return FromJson(json::parse(s)); }
 
 // One process: the cases on a thread pool.
-void RunLocal(const std::vector<Case>& todo, const std::string& traces, int threads,
-              ResultFiles* files, Progress* bar) {
+void RunLocal(const std::vector<Case>& todo, const std::string& traces,
+              const std::string& cov_dir, int threads, ResultFiles* files, Progress* bar) {
   std::mutex mu;
   ParallelFor(static_cast<uint32_t>(todo.size()), threads, [&](uint32_t i) {
-    const CaseResult r = RunCase(todo[i], traces);
+    const CaseResult r = RunOne(todo[i], traces, cov_dir);
     std::lock_guard<std::mutex> lock(mu);
     files->Add(r);
     bar->Show(files->done().size(), files->failed());
@@ -189,7 +206,8 @@ void RunLocal(const std::vector<Case>& todo, const std::string& traces, int thre
 
 // A rank other than 0: asks for a case, runs it, sends its result, until told
 // to stop. A case that cannot run is sent as an error, and the rank stops.
-void RunWorker(Comm& comm, const std::vector<Case>& cases, const std::string& traces) {
+void RunWorker(Comm& comm, const std::vector<Case>& cases, const std::string& traces,
+               const std::string& cov_dir) {
   comm.Send(0, kTagReady, "");
   for (;;) {
     int from = 0, tag = 0;
@@ -201,7 +219,7 @@ void RunWorker(Comm& comm, const std::vector<Case>& cases, const std::string& tr
     const int index = std::stoi(comm.Receive(0, kTagCase));
     std::string msg;
     try {
-      msg = Pack(RunCase(cases[index], traces));
+      msg = Pack(RunOne(cases[index], traces, cov_dir));
     } catch (const std::exception& e) {
       json j;
       j["index"] = index;
@@ -215,7 +233,7 @@ void RunWorker(Comm& comm, const std::vector<Case>& cases, const std::string& tr
 // Rank 0: hands out the cases to the ranks as they become free and runs
 // cases itself on a thread of its own; writes each result as it comes.
 void RunDispatcher(Comm& comm, const std::vector<Case>& todo, const std::string& traces,
-                   ResultFiles* files, Progress* bar) {
+                   const std::string& cov_dir, ResultFiles* files, Progress* bar) {
   size_t next = 0;
   int stopped = 0;
   std::string failure;
@@ -234,7 +252,7 @@ void RunDispatcher(Comm& comm, const std::vector<Case>& todo, const std::string&
       lock.unlock();
       std::string msg;
       try {
-        msg = Pack(RunCase(todo[i], traces));
+        msg = Pack(RunOne(todo[i], traces, cov_dir));
       } catch (const std::exception& e) {
         json j;
         j["index"] = todo[i].index;
@@ -313,12 +331,14 @@ void RunDispatcher(Comm& comm, const std::vector<Case>& todo, const std::string&
 
 int RunRegress(Comm& comm, const std::vector<Case>& cases, const RegressOptions& o) {
   const std::string traces = o.out_dir + "/traces";
+  const std::string cov_dir = o.coverage ? o.out_dir + "/coverage" : "";
   if (comm.rank() != 0) {
-    RunWorker(comm, cases, traces);
+    RunWorker(comm, cases, traces, cov_dir);
     return 0;
   }
   std::error_code ec;
   std::filesystem::create_directories(traces, ec);
+  if (!ec && o.coverage) std::filesystem::create_directories(cov_dir + "/cases", ec);
   if (ec) throw Error(o.out_dir + ": cannot create it: " + ec.message());
   ResultFiles files(o, cases.size());
   std::vector<Case> todo;
@@ -343,9 +363,16 @@ int RunRegress(Comm& comm, const std::vector<Case>& cases, const RegressOptions&
   }
   Progress bar(files.done().size() + todo.size(), o.progress);
   if (comm.size() == 1) {
-    RunLocal(todo, traces, ResolveThreads(o.threads), &files, &bar);
+    RunLocal(todo, traces, cov_dir, ResolveThreads(o.threads), &files, &bar);
   } else {
-    RunDispatcher(comm, todo, traces, &files, &bar);
+    RunDispatcher(comm, todo, traces, cov_dir, &files, &bar);
+  }
+  if (o.coverage) {
+    const json summary = MergeCoverage(cov_dir, cases);
+    files.SetCoverage(summary);
+    files.Write();
+    std::printf("%s\n", CoverageLine(summary).c_str());
+    std::fflush(stdout);
   }
   return files.failed();
 }

@@ -30,9 +30,12 @@ struct CaseResult {
 // volume, map, width, rounding and direction, accumulators compared; with
 // a fault, that it is caught at the pixel and the sample the engine reports
 // it struck. A failing rtl case's first bad ray is re-run traced into
-// `trace_dir` (when not empty). Throws Error for a case that cannot run
-// (a file that went missing): the run stops with it.
-CaseResult RunCase(const Case& c, const std::string& trace_dir);
+// `trace_dir` (when not empty). With `coverage_path`, the rtl engine under
+// test renders on the coverage model and writes its counts there. Throws
+// Error for a case that cannot run (a file that went missing): the run
+// stops with it.
+CaseResult RunCase(const Case& c, const std::string& trace_dir,
+                   const std::string& coverage_path = "");
 
 struct RegressOptions {
   std::string out_dir;   // results.json, results.xml, traces/
@@ -40,6 +43,11 @@ struct RegressOptions {
   bool rerun_failed = false;  // run only the cases it has as failed
   int threads = 0;       // one process: cases at once (0: all cores)
   bool progress = true;
+  // Each case on the coverage model, its counts into coverage/cases/ (by
+  // the rank that runs it); rank 0 merges them at the end into
+  // coverage/merged.dat and coverage/annotated/, the summary into
+  // results.json ("coverage") and one line on stdout.
+  bool coverage = false;
 };
 
 // Runs the cases (every rank calls it); rank 0 writes the files and returns

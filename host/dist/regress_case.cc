@@ -7,6 +7,7 @@
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/view.h"
 #include "host/dist/regress.h"
 #include "host/engines/registry.h"
 #include "host/engines/renderer.h"
@@ -77,7 +78,8 @@ int64_t FirstBadSample(const Volume& vol, const MapTable& map, const RenderParam
 
 }  // namespace
 
-CaseResult RunCase(const Case& c, const std::string& trace_dir) {
+CaseResult RunCase(const Case& c, const std::string& trace_dir,
+                   const std::string& coverage_path) {
   CaseResult res;
   res.index = c.index;
   res.id = c.Id();
@@ -106,18 +108,40 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir) {
     test.rtl.fault = ParseFaultSpec(c.fault, "faults");
     test.rtl.fault_report = &report;
   }
+  if (!coverage_path.empty()) test.rtl.coverage_path = coverage_path;
   RenderParams p;
-  p.dir = ParseDirection(c.dir, "dirs");
+  if (c.view.empty()) {
+    p.dir = ParseDirection(c.dir, "dirs");
+  } else {
+    p.view = ParseView(c.view, "views");
+  }
   p.datapath = test.datapath;
   p.threads = 1;
   p = Validate(*vol, map, p);
-  const RenderResult r = MakeRenderer(test)->Render(*vol, map, p);
+  // At a view the engine counts a fault's sample among the samples it
+  // sends, which skipping thins out; brute force, it is the ray's own
+  // index, the one the probe counts (the rendered values are the same).
+  RenderParams pt = p;
+  if (fault && p.view) pt.skip = false;
+  const RenderResult r = MakeRenderer(test)->Render(*vol, map, pt);
   const RenderResult s = MakeRenderer(sw)->Render(*vol, map, p);
   res.samples_total = r.stats.samples_total;
   res.seconds = r.stats.seconds + s.stats.seconds;
-  const RayGeometry g(*vol, p.dir, p.bbox);
-  for (uint32_t v = g.v0; v < g.v1 && res.u < 0; ++v) {
-    for (uint32_t u = g.u0; u < g.u1; ++u) {
+  // The image's pixels that have rays: a view's whole image, a direction's
+  // box.
+  uint32_t u0 = 0, u1 = r.accum.width, v0 = 0, v1 = r.accum.height;
+  if (!p.view) {
+    const RayGeometry g(*vol, p.dir, p.bbox);
+    u0 = g.u0;
+    u1 = g.u1;
+    v0 = g.v0;
+    v1 = g.v1;
+  }
+  if (r.accum.width != s.accum.width || r.accum.height != s.accum.height) {
+    throw Error(res.id + ": the two engines' images differ in size");
+  }
+  for (uint32_t v = v0; v < v1 && res.u < 0; ++v) {
+    for (uint32_t u = u0; u < u1; ++u) {
       if (r.accum.at(u, v) == s.accum.at(u, v)) continue;
       res.u = u;
       res.v = v;

@@ -6,6 +6,7 @@
 
 #include "host/core/error.h"
 #include "host/core/geometry.h"
+#include "host/core/view.h"
 #include "host/engines/registry.h"
 #include "host/engines/rtl/rtl_engine.h"
 
@@ -56,7 +57,7 @@ void CheckVolume(const std::string& v, const std::string& where) {
 
 std::string Case::Id() const {
   return volume + "|" + map + "|" + engine + "|" + core + "|" + std::to_string(bits) + "|" +
-         rounding + "|" + dir + "|" + fault;
+         rounding + "|" + (view.empty() ? dir : "view:" + view) + "|" + fault;
 }
 
 bool IsGeneratorSpec(const std::string& s) {
@@ -81,14 +82,14 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
     throw Error(file + ": not JSON (byte " + std::to_string(e.byte) + ")");
   }
   if (!j.is_object()) throw Error(file + ": expected an object of lists");
-  static const char* kFields[] = {"volumes", "maps",  "engines", "cores",
-                                  "bits",    "roundings", "dirs", "faults"};
+  static const char* kFields[] = {"volumes",   "maps", "engines", "cores", "bits",
+                                  "roundings", "dirs", "views",   "faults"};
   for (const auto& [key, value] : j.items()) {
     bool known = false;
     for (const char* f : kFields) known = known || key == f;
     if (!known) {
       throw Error(file + ": unknown field \"" + key +
-                  "\" (volumes, maps, engines, cores, bits, roundings, dirs, faults)");
+                  "\" (volumes, maps, engines, cores, bits, roundings, dirs, views, faults)");
     }
   }
   Sweep s;
@@ -99,6 +100,7 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
   ReadList(j, "bits", file, &s.bits);
   ReadList(j, "roundings", file, &s.roundings);
   ReadList(j, "dirs", file, &s.dirs);
+  ReadList(j, "views", file, &s.views);
   ReadList(j, "faults", file, &s.faults);
   if (s.volumes.empty()) throw Error(file + ": volumes: missing (a list of files or generators)");
   return s;
@@ -120,6 +122,12 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     }
   }
   for (const std::string& d : s.dirs) ParseDirection(d, where + ": dirs");
+  for (const std::string& w : s.views) ParseView(w, where + ": views");
+  // The orientations: a direction, or a view (dir empty).
+  std::vector<std::pair<std::string, std::string>> orients;
+  for (const std::string& d : s.dirs) orients.emplace_back(d, "");
+  for (const std::string& w : s.views) orients.emplace_back("", w);
+  if (orients.empty()) orients.emplace_back("+z", "");
   for (const std::string& f : s.faults) {
     if (f != "none") ParseFaultSpec(f, where + ": faults");
   }
@@ -152,7 +160,7 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
         for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"})
           for (int b : s.bits)
             for (const std::string& r : s.roundings)
-              for (const std::string& d : s.dirs)
+              for (const auto& [d, w] : orients)
                 for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
                   if (f != "none" && ParseFaultSpec(f, "faults").bit >= b) {
                     throw Error(where + ": faults \"" + f + "\": bit outside the " +
@@ -168,6 +176,7 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
                   k.bits = b;
                   k.rounding = r;
                   k.dir = d;
+                  k.view = w;
                   k.fault = f;
                   cases.push_back(k);
                 }

@@ -1,6 +1,7 @@
 // A regression sweep (`vrc regress`): the product of volumes, maps, engines,
-// cores, widths, roundings, directions and faults, each case an engine under
-// test checked against the software engine bit for bit.
+// cores, widths, roundings, orientations (the six directions and any views)
+// and faults, each case an engine under test checked against the software
+// engine bit for bit.
 #ifndef VRC_HOST_DIST_SWEEP_H_
 #define VRC_HOST_DIST_SWEEP_H_
 
@@ -16,16 +17,21 @@ struct Sweep {
   std::vector<std::string> cores = {"single"};  // rtl only
   std::vector<int> bits = {12};
   std::vector<std::string> roundings = {"trunc"};
-  std::vector<std::string> dirs = {"+z"};
+  // The orientations: the directions, then the views (any view direction
+  // "AZ,EL", DATAPATH.md). Both empty: +z alone.
+  std::vector<std::string> dirs;
+  std::vector<std::string> views;
   std::vector<std::string> faults = {"none"};  // rtl only: "none" or KIND:REG:BIT@SAMPLE
 };
 
 struct Case {
   int index = 0;
   std::string volume, map, engine, core, rounding, dir, fault;
+  std::string view;  // "AZ,EL" for a view case (dir empty then)
   int bits = 12;
-  // "sphere:32|auto|rtl|single|12|trunc|+z|none": the case's name in the
-  // result files, the same at any rank count.
+  // "sphere:32|auto|rtl|single|12|trunc|+z|none" (a view case has
+  // "view:30,20" in the direction's place): the case's name in the result
+  // files, the same at any rank count.
   std::string Id() const;
 };
 
@@ -33,11 +39,12 @@ struct Case {
 // value: an unknown field, a value of the wrong type, an empty list.
 Sweep ParseSweep(const std::string& json_text, const std::string& file);
 
-// The cases, in a fixed order (volumes outermost, faults innermost; cores
+// The cases, in a fixed order (volumes outermost, faults innermost, the
+// views after the directions; cores
 // and faults only for the rtl engine). Each value is checked first, so that
 // a case that cannot run is refused before any runs: an engine without
 // fixed-point accumulators, a width without a model, an unknown generator
-// or a missing file, a malformed direction or fault. Throws Error naming
+// or a missing file, a malformed direction, view or fault. Throws Error naming
 // `where` (the file, or "options"), the field and the value.
 std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where);
 

@@ -91,6 +91,9 @@ void RunBoard(Shared& s) {
   if (s.job.report && raw->fault_fired())
     s.job.report->cycle = raw->fault_cycle();
   dev.board().CloseTrace();
+  if (!s.options->coverage_path.empty()) {
+    dev.board().WriteCoverage(s.options->coverage_path);
+  }
   s.totals.sent += sent;
   s.totals.writes += drv.bus_writes();
   s.totals.reads += drv.bus_reads();
@@ -162,6 +165,12 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   const int bits = p.datapath.bits;
   core.Check(options, bits);
   if (options.inject) CheckFaultBit(options.fault, bits);
+  const bool coverage = !options.coverage_path.empty();
+  if (coverage && UsesCheckedModel(options)) {
+    throw Error("coverage " + options.coverage_path +
+                ": not with a trace or a fault (the checked model has them, the coverage "
+                "model neither)");
+  }
   map.Check("map");
 
   const auto start = std::chrono::steady_clock::now();
@@ -186,16 +195,24 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   }
   s.job.stop = StopRule(p);
   res.stats.lossy = s.job.stop.lossy;
-  s.flavour = UsesCheckedModel(options) ? sim::ModelFlavour::kChecked
-                                        : sim::ModelFlavour::kRender;
+  s.flavour = coverage                  ? sim::ModelFlavour::kCoverage
+              : UsesCheckedModel(options) ? sim::ModelFlavour::kChecked
+                                          : sim::ModelFlavour::kRender;
   s.next = s.job.v_begin;
 
   const uint32_t rows = s.job.v_end - s.job.v_begin;
   int threads = std::max(
       1, std::min<int>(ResolveThreads(p.threads), static_cast<int>(rows)));
   // One waveform; a reproducible fault counter.
-  if (!options.trace_path.empty() || options.inject) threads = 1;
-  if (!rays.AllEmpty()) RunBoards(s, threads);
+  // One coverage file.
+  if (!options.trace_path.empty() || options.inject || coverage) threads = 1;
+  if (!rays.AllEmpty()) {
+    RunBoards(s, threads);
+  } else if (coverage) {
+    // Nothing to send; a board set up all the same, for its counts.
+    s.next = s.job.v_end;
+    RunBoards(s, 1);
+  }
   if (!options.trace_path.empty()) FinishTrace(options.trace_path);
   if (p.progress) p.progress(1.0);
 

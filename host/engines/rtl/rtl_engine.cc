@@ -107,6 +107,16 @@ class SingleCore final : public BoardCore {
                   WidthList(RtlWidths()) + ")");
     }
     CheckTracePath(options.trace_path, true);
+    if (!options.coverage_path.empty()) {
+      const std::vector<int> cov = RtlCoverageWidths();
+      if (std::find(cov.begin(), cov.end(), bits) == cov.end()) {
+        throw Error("--bits " + std::to_string(bits) +
+                    ": no coverage model of that width in this build (built: " +
+                    (cov.empty() ? std::string("none, configure with -DVRC_REGRESS_COVERAGE=ON")
+                                 : WidthList(cov)) +
+                    ")");
+      }
+    }
   }
   std::unique_ptr<sim::Board> MakeBoard(int bits, sim::ModelFlavour f) const override {
     return sim::MakeBoard(bits, f);
@@ -163,6 +173,8 @@ std::vector<int> RtlWidths() {
   }
   return out;
 }
+
+std::vector<int> RtlCoverageWidths() { return sim::CoverageWidths(); }
 
 bool RtlWidthAvailable(int bits) {
   const std::vector<int> w = RtlWidths();
@@ -264,10 +276,33 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                 WidthList(RtlWidths()) + ")");
   }
   map.Check("map");
-  const RayGeometry g(vol, p.dir, p.bbox);
-  if (u < g.u0 || u >= g.u1 || v < g.v0 || v >= g.v1) {
-    throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
-                "): outside the render");
+  // The ray's samples: the voxels along a direction, or a view's resampled
+  // inside samples (all of them: brute force).
+  std::vector<uint16_t> samples;
+  const uint16_t* ray = nullptr;
+  int64_t step = 1;
+  uint32_t n = 0;
+  std::unique_ptr<RayGeometry> g;
+  if (p.view) {
+    RenderParams brute = p;
+    brute.skip = false;
+    const ViewSetup view = MakeViewSetup(vol, map, brute);
+    if (u >= view.geo->width() || v >= view.geo->height()) {
+      throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                  "): outside the render");
+    }
+    view.rays->Samples(u, v, &samples);
+    ray = samples.data();
+    n = static_cast<uint32_t>(samples.size());
+  } else {
+    g = std::make_unique<RayGeometry>(vol, p.dir, p.bbox);
+    if (u < g->u0 || u >= g->u1 || v < g->v0 || v >= g->v1) {
+      throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                  "): outside the render");
+    }
+    ray = vol.data() + g->FirstSample(u, v);
+    step = g->Step();
+    n = g->samples_per_ray();
   }
   if (options.inject) CheckFaultBit(options.fault, bits);
   const std::string& trace = options.trace_path;
@@ -289,9 +324,6 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
       f.sample += raw->samples();
       raw->InjectFault(f);
     }
-    const uint16_t* ray = vol.data() + g.FirstSample(u, v);
-    const int64_t step = g.Step();
-    const uint32_t n = g.samples_per_ray();
     out.reserve(n);
     for (uint32_t i = 0; i < n; ++i) {
       RaySample r;

@@ -186,6 +186,9 @@ void ProbeInterleaved(PciDriver& drv, int bits) {
 class InterleavedCore final : public BoardCore {
  public:
   void Check(const RtlOptions& options, int bits) const override {
+    if (!options.coverage_path.empty()) {
+      throw Error("coverage: the interleaved core has no coverage model (the single core has)");
+    }
     if (!RtlInterleavedWidthAvailable(bits)) {
       std::vector<int> avail;
       for (int b : sim::BuiltIlWidths()) {

@@ -204,6 +204,29 @@ TEST(MpiRegress, ResultFilesTheSameAtAnyRankCount) {
   }
 }
 
+// Views and --coverage at 1 and 2 ranks: the same cases, and each rank's
+// coverage files merge by rank 0 into the same counts.
+TEST(MpiRegress, ViewsAndCoverageTheSameAtOneAndTwoRanks) {
+  if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found: install openmpi-bin (scripts/install-deps.sh)";
+  ASSERT_EQ(std::system("command -v verilator_coverage >/dev/null 2>&1"), 0)
+      << "verilator_coverage not found: install verilator (scripts/install-deps.sh)";
+  TempDir t;
+  const std::string sweep = "regress --volumes sphere:12,blobs:10:3 --roundings trunc,nearest "
+                            "--dirs +x --views '30,20;-60,45' --coverage --no-progress --out ";
+  const CliResult one = RunVrc(sweep + t.File("one") + " --threads 1", t.path());
+  ASSERT_EQ(one.code, 0) << one.err;
+  const CliResult two = Mpirun(2, sweep + t.File("two"), t.path());
+  ASSERT_EQ(two.code, 0) << two.err;
+  json a = ResultsWithoutTimes(t.File("one")), b = ResultsWithoutTimes(t.File("two"));
+  ASSERT_EQ(a["cases"].size(), 2u * 2 * 3);
+  EXPECT_EQ(a["cases"], b["cases"]);
+  EXPECT_EQ(a["coverage"]["cases"], 12);
+  for (const char* k : {"cases", "points", "kinds", "files", "cover_points", "never_hit"}) {
+    EXPECT_EQ(a["coverage"][k], b["coverage"][k]) << k;
+  }
+  EXPECT_GT(a["coverage"]["points"]["covered"].get<uint64_t>(), 0u);
+}
+
 TEST(MpiRegress, ARankThatFailsStopsTheRunNamingRankAndCase) {
   if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found: install openmpi-bin (scripts/install-deps.sh)";
   TempDir t;

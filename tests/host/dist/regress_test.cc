@@ -1,5 +1,6 @@
 // vrc regress in one process: the sweep file and its refusals, the cases it
-// makes, the result files as cases finish, --resume and --rerun-failed.
+// makes, the result files as cases finish, --resume and --rerun-failed, views,
+// and --coverage's merged Verilator coverage.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +10,9 @@
 #include <sstream>
 
 #include "host/core/error.h"
+#include "host/core/view.h"
 #include "host/dist/sweep.h"
+#include "host/io/generate.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
 
@@ -52,6 +55,32 @@ TEST(Sweep, CasesInAFixedOrderCoresAndFaultsOnlyForRtl) {
   for (size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(cases[i].index, static_cast<int>(i));
 }
 
+TEST(Sweep, ViewsAfterTheDirectionsTheirNameInTheId) {
+  const auto cases = host::ExpandSweep(
+      host::ParseSweep(R"({"volumes": ["sphere:8"], "engines": ["rtl", "software"],
+                           "dirs": ["+x"], "views": ["30,20", "-45,10"],
+                           "faults": ["none", "flip:a:3@10"]})",
+                       "s.json"),
+      "s.json");
+  // rtl 3 orientations x 2 faults + software 3 orientations.
+  ASSERT_EQ(cases.size(), 3u * 2 + 3);
+  EXPECT_EQ(cases[0].Id(), "sphere:8|auto|rtl|single|12|trunc|+x|none");
+  EXPECT_EQ(cases[2].Id(), "sphere:8|auto|rtl|single|12|trunc|view:30,20|none");
+  EXPECT_EQ(cases[2].view, "30,20");
+  EXPECT_EQ(cases[2].dir, "");
+  EXPECT_EQ(cases[5].Id(), "sphere:8|auto|rtl|single|12|trunc|view:-45,10|flip:a:3@10");
+  EXPECT_EQ(cases[8].Id(), "sphere:8|auto|software|single|12|trunc|view:-45,10|none");
+  // Views alone: no +z besides them; neither: +z alone.
+  const auto only = host::ExpandSweep(
+      host::ParseSweep(R"({"volumes": ["sphere:8"], "views": ["10,80"]})", "s.json"), "s.json");
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_EQ(only[0].view, "10,80");
+  const auto none =
+      host::ExpandSweep(host::ParseSweep(R"({"volumes": ["sphere:8"]})", "s.json"), "s.json");
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0].dir, "+z");
+}
+
 TEST(Sweep, RefusedBeforeAnyCaseNamingFieldAndValue) {
   const std::pair<const char*, const char*> bad[] = {
       {R"({"volumes": ["sphere:8"], "colours": ["red"]})", "unknown field \"colours\""},
@@ -69,6 +98,11 @@ TEST(Sweep, RefusedBeforeAnyCaseNamingFieldAndValue) {
       {R"({"volumes": ["/nonexistent/v.vdt"]})", "/nonexistent/v.vdt\": no such file"},
       {R"({"volumes": ["sphere:8"], "maps": ["none.vmt"]})", "maps \"none.vmt\""},
       {R"({"volumes": ["sphere:8"], "dirs": ["+w"]})", "+w"},
+      {R"({"volumes": ["sphere:8"], "views": ["30"]})", "views '30'"},
+      {R"({"volumes": ["sphere:8"], "views": ["north,10"]})", "views 'north,10'"},
+      {R"({"volumes": ["sphere:8"], "views": ["30,nan"]})", "views"},
+      {R"({"volumes": ["sphere:8"], "views": "30,20"})", "views \"30,20\": expected a list"},
+      {R"({"volumes": ["sphere:8"], "views": [30]})", "views 30: expected strings"},
       {R"({"volumes": ["sphere:8"], "faults": ["flip:q:3@1"]})", "flip:q:3@1"},
       {R"({"volumes": ["sphere:8"], "bits": [8], "faults": ["flip:a:9@1"]})",
        "faults \"flip:a:9@1\": bit outside the 8-bit register"},
@@ -181,6 +215,202 @@ TEST(Regress, ACaseThatCannotRunStopsTheRunAndKeepsTheFinished) {
   const json j = Results(t.File("out"));
   EXPECT_EQ(j["cases"].size(), 2u);  // both of good.vdt
   EXPECT_EQ(j["cases_in_sweep"], 4);
+}
+
+// A view case renders at its view: its samples are that view's inside
+// samples of the volume (not +y's), every engine agrees with the software
+// engine there, and a fault at a view is caught at its pixel and sample.
+TEST(Regress, ViewCasesRenderAtTheirViewAndCatchFaultsThere) {
+  TempDir t;
+  const CliResult r = RunVrc(
+      "regress --volumes sphere:12,blobs:10:4 --bits 8,12 --engines rtl,systemc --dirs +y "
+      "--views '30,20;-60,45' --faults none,flip:a:2@30 --threads 2 --no-progress --out " +
+          t.File("out"),
+      t.path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  const json j = Results(t.File("out"));
+  // Per volume: rtl 2 bits x 3 orientations x 2 faults, systemc 2 bits x 3.
+  ASSERT_EQ(j["cases"].size(), 2u * (12 + 6));
+  host::SphereOptions so;
+  so.dims = {12, 12, 12};
+  host::BlobsOptions bo;
+  bo.dims = {10, 10, 10};
+  bo.seed = 4;
+  const host::Volume sphere = host::GenerateSphere(so), blobs = host::GenerateBlobs(bo);
+  int views = 0, view_faults = 0;
+  for (const json& c : j["cases"]) {
+    const std::string id = c["id"];
+    EXPECT_EQ(c["status"], "pass") << c.dump();
+    const size_t at = id.find("|view:");
+    if (at == std::string::npos) continue;
+    ++views;
+    const std::string view = id.substr(at + 6, id.find('|', at + 1) - at - 6);
+    const host::Volume& vol = id.rfind("sphere", 0) == 0 ? sphere : blobs;
+    const host::ViewGeometry geo(vol, host::ParseView(view), host::BBox::Whole(vol));
+    EXPECT_EQ(c["samples_total"], geo.SamplesInside()) << id;
+    EXPECT_NE(c["samples_total"], uint64_t{vol.dim(0)} * vol.dim(1) * vol.dim(2)) << id;
+    if (id.find("flip:a:2@30") != std::string::npos) {
+      ++view_faults;
+      EXPECT_NE(c["message"].get<std::string>().find("caught at pixel"), std::string::npos);
+      EXPECT_TRUE(c["sample"].is_number()) << c.dump();
+    } else {
+      EXPECT_EQ(c["message"], "identical");
+    }
+  }
+  EXPECT_EQ(views, 2 * (2 * 2 * 2 + 2 * 2));
+  EXPECT_EQ(view_faults, 2 * 2 * 2);
+}
+
+TEST(Regress, ABadViewIsRefusedBeforeAnyCaseRuns) {
+  TempDir t;
+  const CliResult r = RunVrc("regress --volumes sphere:8 --views '30,20;east,5' --out " +
+                                 t.File("out"),
+                             t.path());
+  EXPECT_NE(r.code, 0);
+  EXPECT_TRUE(r.OneLineError()) << r.err;
+  EXPECT_NE(r.err.find("views 'east,5'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t.File("out")));
+}
+
+// The points of a Verilator coverage file, counted here: (hit, total).
+std::pair<uint64_t, uint64_t> CountPoints(const std::string& dat) {
+  std::ifstream in(dat);
+  std::string line;
+  uint64_t hit = 0, total = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("C '", 0) != 0) continue;
+    ++total;
+    hit += std::stoull(line.substr(line.rfind("' ") + 2)) > 0;
+  }
+  return {hit, total};
+}
+
+// The count of the line or branch point of `file` (under rtl/) whose lines
+// (its "l" to the end of its span "S") hold `line`: -1 when none does.
+int64_t LinePointCount(const std::string& dat, const std::string& file, int line) {
+  std::ifstream in(dat);
+  std::string l;
+  while (std::getline(in, l)) {
+    if (l.rfind("C '", 0) != 0 || l.find("/rtl/" + file + "\x01") == std::string::npos) continue;
+    if (l.find("\x02v_line/") == std::string::npos && l.find("\x02v_branch/") == std::string::npos) {
+      continue;
+    }
+    if (l.find("\x01o\x02else\x01") != std::string::npos) continue;  // the branch not taken
+    const auto field = [&l](const std::string& key) {
+      const size_t at = l.find("\x01" + key + "\x02");
+      if (at == std::string::npos) return std::string();
+      const size_t from = at + key.size() + 2;
+      return l.substr(from, l.find_first_of("\x01'", from) - from);
+    };
+    const std::string first = field("l"), span = field("S");
+    if (first.empty()) continue;
+    const int lo = std::stoi(first);
+    const int hi = span.find('-') != std::string::npos ? std::stoi(span.substr(span.find('-') + 1))
+                   : span.empty()                      ? lo
+                                                       : std::stoi(span);
+    if (lo <= line && line <= hi) return std::stoll(l.substr(l.rfind("' ") + 2));
+  }
+  return -1;
+}
+
+// The line of rtl/FILE that holds `text` (1-based), 0 when none.
+int SourceLine(const std::string& file, const std::string& text) {
+  std::ifstream in(std::string(VRC_SOURCE_DIR_DEFAULT) + "/rtl/" + file);
+  std::string l;
+  for (int n = 1; std::getline(in, l); ++n) {
+    if (l.find(text) != std::string::npos) return n;
+  }
+  return 0;
+}
+
+bool Contains(const json& list, const std::string& s) {
+  for (const json& x : list) {
+    if (x == s) return true;
+  }
+  return false;
+}
+
+TEST(RegressCoverage, MergedCountsGrowWithASecondRoundingAndMatchVerilatorCoverage) {
+  ASSERT_EQ(std::system("command -v verilator_coverage >/dev/null 2>&1"), 0)
+      << "verilator_coverage not found: install verilator (scripts/install-deps.sh)";
+  TempDir t;
+  const std::string sweep = "regress --volumes sphere:12 --dirs +x --views '30,20' --no-progress "
+                            "--coverage --out ";
+  const CliResult one = RunVrc(sweep + t.File("one"), t.path());
+  ASSERT_EQ(one.code, 0) << one.err;
+  const CliResult two = RunVrc(sweep + t.File("two") + " --roundings trunc,nearest", t.path());
+  ASSERT_EQ(two.code, 0) << two.err;
+  const json c1 = Results(t.File("one"))["coverage"], c2 = Results(t.File("two"))["coverage"];
+  EXPECT_EQ(c1["cases"], 2);
+  EXPECT_EQ(c2["cases"], 4);
+  const std::string m1 = t.File("one/coverage/merged.dat"), m2 = t.File("two/coverage/merged.dat");
+  ASSERT_TRUE(fs::exists(m1));
+  EXPECT_TRUE(fs::is_directory(t.File("one/coverage/annotated")));
+  // The summary is the merged file's, point for point.
+  const auto [hit1, total1] = CountPoints(m1);
+  const auto [hit2, total2] = CountPoints(m2);
+  EXPECT_EQ(c1["points"]["covered"], hit1);
+  EXPECT_EQ(c1["points"]["total"], total1);
+  EXPECT_EQ(c2["points"]["covered"], hit2);
+  EXPECT_GT(total1, 500u);  // line, toggle and cover points of the whole of vrc_top
+  // The opacity accumulator's register takes A + w at every sample.
+  const int acc_line = SourceLine("vrc_opacity_acc.sv", "acc_q <= acc_sum;");
+  ASSERT_GT(acc_line, 0);
+  EXPECT_GT(LinePointCount(m1, "vrc_opacity_acc.sv", acc_line), 0) << "line " << acc_line;
+  // Rounding to nearest reaches what truncation cannot: the same points,
+  // more of them covered, the rounding cover points hit only then.
+  EXPECT_EQ(total2, total1);
+  EXPECT_GT(hit2, hit1);
+  const std::string round_up = "vrc.vrc_top.u_datapath.u_opacity.cov_round_up";
+  EXPECT_TRUE(Contains(c1["never_hit"], round_up)) << c1["never_hit"].dump();
+  EXPECT_FALSE(Contains(c2["never_hit"], round_up)) << c2["never_hit"].dump();
+  EXPECT_GT(c2["cover_points"].value(round_up, uint64_t{0}), 0u);
+  EXPECT_GT(c1["cover_points"].value("vrc.vrc_top.u_datapath.u_opacity.cov_alpha_zero", uint64_t{0}), 0u);
+  // What verilator_coverage itself says of the merged file.
+  const std::string log = t.File("annotate.log");
+  ASSERT_EQ(std::system(("verilator_coverage --annotate " + t.File("ann") +
+                         " --annotate-min 1 " + m2 + " > " + log + " 2>&1").c_str()),
+            0);
+  const std::string said = Slurp(log);
+  const json& tool = c2["verilator_coverage"];
+  ASSERT_TRUE(tool["annotated_lines"].is_object()) << said;
+  const std::string figure = std::to_string(tool["annotated_lines"]["covered"].get<uint64_t>()) +
+                             "/" + std::to_string(tool["annotated_lines"]["total"].get<uint64_t>());
+  std::string squeezed;  // 5.050 pads its figures: "( 2/ 2)"
+  for (char ch : said) {
+    if (ch != ' ') squeezed += ch;
+  }
+  EXPECT_NE(squeezed.find("(" + figure + ")"), std::string::npos) << figure << "\n" << said;
+  if (tool.contains("summary")) {  // Verilator 5.050 and later: by kind
+    for (const auto& [kind, v] : c2["kinds"].items()) {
+      EXPECT_EQ(tool["summary"].value(kind, json()), v) << kind << "\n" << said;
+    }
+  }
+  EXPECT_NE(one.out.find("regress: coverage of 2 cases: " + std::to_string(hit1) + "/" +
+                         std::to_string(total1)),
+            std::string::npos)
+      << one.out;
+  EXPECT_NE(one.out.find("never hit"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find(round_up), std::string::npos) << one.out;
+}
+
+TEST(RegressCoverage, WhatHasNoCoverageModelIsRefusedBeforeAnyCaseRuns) {
+  TempDir t;
+  const std::pair<const char*, const char*> bad[] = {
+      {"--bits 8", "bits 8: no coverage model of that width"},
+      {"--engines systemc", "engines \"systemc\": only the rtl engine"},
+      {"--cores interleaved", "cores \"interleaved\": only the single core"},
+      {"--faults flip:a:2@3", "faults \"flip:a:2@3\""},
+  };
+  for (const auto& [opts, want] : bad) {
+    const CliResult r = RunVrc("regress --volumes sphere:8 --coverage " + std::string(opts) +
+                                   " --out " + t.File("out"),
+                               t.path());
+    EXPECT_NE(r.code, 0) << opts;
+    EXPECT_TRUE(r.OneLineError()) << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(t.File("out"))) << opts;
+  }
 }
 
 }  // namespace

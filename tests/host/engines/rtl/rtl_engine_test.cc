@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -185,6 +187,81 @@ class ScopedEnv {
   std::string old_;
   bool had_ = false;
 };
+
+// At a view, ProbeRay sends pixel (u, v)'s inside samples, each the
+// contract's trilinear value at its point, and its accumulators after the
+// last one are the software engine's pixel at that view.
+TEST(RtlEngine, ProbeRayAtAViewSendsTheViewsSamples) {
+  const unsigned seed = test::Seed();
+  std::mt19937 rng(seed);
+  const Volume vol = test::RandomVolume(rng, 11, 9, 10, 8);
+  const MapTable map = test::RandomMap(rng, 8);
+  RenderParams p;
+  p.view = host::ParseView("30,20");
+  p.datapath = host::Datapath{12, Rounding::kNearest};
+  p.threads = 1;
+  const RenderResult sw = host::MakeSoftwareRenderer()->Render(vol, map, p);
+  const host::ViewGeometry geo(vol, *p.view, BBox::Whole(vol));
+  ASSERT_EQ(sw.accum.width, geo.width());
+  int probed = 0;
+  for (int n = 0; n < 12; ++n) {
+    const uint32_t u = rng() % geo.width(), v = rng() % geo.height();
+    int64_t k0 = 0, k1 = -1;
+    if (!geo.RayRange(u, v, &k0, &k1)) continue;
+    const std::vector<host::RaySample> got = host::ProbeRay(vol, map, p, u, v);
+    ASSERT_EQ(got.size(), static_cast<size_t>(k1 - k0 + 1)) << "seed " << seed;
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].index, i);
+      EXPECT_EQ(got[i].voxel, host::TrilinearSample(vol, geo.Point(u, v, k0 + int64_t(i))))
+          << "seed " << seed << " pixel " << u << "," << v << " sample " << i;
+    }
+    EXPECT_EQ(got.back().accum, sw.accum.at(u, v)) << "seed " << seed << " " << u << "," << v;
+    ++probed;
+  }
+  EXPECT_GT(probed, 0);
+  EXPECT_THROW(host::ProbeRay(vol, map, p, geo.width(), 0), host::Error);
+}
+
+// The coverage flavour (vrc regress --coverage) renders the same image and
+// writes Verilator's counts, refused at a width without a coverage model.
+TEST(RtlEngine, CoverageModelRendersTheSameAndWritesItsCounts) {
+  const std::vector<int> widths = host::RtlCoverageWidths();
+  ASSERT_FALSE(widths.empty()) << "no coverage model: configure with -DVRC_REGRESS_COVERAGE=ON";
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 9, 8, 7, 8);
+  const MapTable map = test::RandomMap(rng, 8);
+  test::TempDir t;
+  host::RtlOptions o;
+  o.coverage_path = t.File("c.dat");
+  RenderParams p;
+  p.dir = host::ParseDirection("-y", "dir");
+  p.datapath = host::Datapath{widths.front(), Rounding::kTrunc};
+  const RenderResult a = host::MakeRtlRenderer(o)->Render(vol, map, p);
+  const RenderResult b = host::MakeSoftwareRenderer()->Render(vol, map, p);
+  EXPECT_EQ(FirstDifference(a.accum, b.accum), "");
+  EXPECT_EQ(a.stats.model_flavour, "coverage");
+  std::ifstream in(o.coverage_path);
+  std::string line;
+  int points = 0;
+  while (std::getline(in, line)) points += line.rfind("C '", 0) == 0;
+  EXPECT_GT(points, 100);
+  // The first width without one.
+  for (int b2 = host::kMinBits; b2 <= host::kMaxBits; ++b2) {
+    if (std::find(widths.begin(), widths.end(), b2) != widths.end()) continue;
+    p.datapath.bits = b2;
+    try {
+      host::MakeRtlRenderer(o)->Render(vol, map, p);
+      ADD_FAILURE() << "B " << b2 << " rendered without a coverage model";
+    } catch (const host::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("no coverage model of that width"), std::string::npos)
+          << e.what();
+    }
+    break;
+  }
+  o.inject = true;
+  p.datapath.bits = widths.front();
+  EXPECT_THROW(host::MakeRtlRenderer(o)->Render(vol, map, p), host::Error);
+}
 
 TEST(RtlEngine, WidthNotBuiltFailsWithError) {
   std::mt19937 rng(test::Seed());
