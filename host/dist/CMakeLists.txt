@@ -11,3 +11,13 @@ else()
   target_sources(vrc_dist PRIVATE comm_single.cc)
 endif()
 vrc_warnings(vrc_dist)
+# --coverage merges with the verilator_coverage of the Verilator that built the
+# models (their coverage files are its format), else the one on PATH.
+get_filename_component(_vrc_vbin_dir "${VERILATOR_BIN}" DIRECTORY)
+find_program(VRC_VERILATOR_COVERAGE verilator_coverage HINTS ${_vrc_vbin_dir} NO_DEFAULT_PATH)
+set(_vrc_vcov verilator_coverage)
+if(VRC_VERILATOR_COVERAGE)
+  set(_vrc_vcov ${VRC_VERILATOR_COVERAGE})
+endif()
+set_property(SOURCE regress_coverage.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             VRC_VERILATOR_COVERAGE="${_vrc_vcov}")

@@ -26,7 +26,9 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr const char* kTool = "verilator_coverage";
+#ifndef VRC_VERILATOR_COVERAGE
+#define VRC_VERILATOR_COVERAGE "verilator_coverage"
+#endif
 
 bool OnPath(const std::string& tool) {
   const char* path = std::getenv("PATH");
@@ -39,8 +41,17 @@ bool OnPath(const std::string& tool) {
   return false;
 }
 
-// Runs a program found on PATH, no shell in between, its output (both
-// streams) into `log`. Returns its exit status, -1 when it did not run or
+// The verilator_coverage of the Verilator the models were built with, when
+// it is there, else the one on PATH ("" when neither is).
+std::string Tool() {
+  const std::string built = VRC_VERILATOR_COVERAGE;
+  if (built.find('/') != std::string::npos && access(built.c_str(), X_OK) == 0)
+    return built;
+  return OnPath("verilator_coverage") ? "verilator_coverage" : "";
+}
+
+// Runs a program (a path, or found on PATH), no shell in between, its output
+// (both streams) into `log`. Returns its exit status, -1 when it did not run or
 // exit.
 int Run(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
@@ -152,7 +163,7 @@ void CheckCoverageSweep(const Sweep& s, const std::string& where) {
                   "coverage");
     }
   }
-  if (!OnPath(kTool)) {
+  if (Tool().empty()) {
     throw Error(
         "--coverage: verilator_coverage not found on PATH (it comes with "
         "Verilator: "
@@ -173,7 +184,9 @@ std::string CaseCoveragePath(const std::string& dir, const Case& c) {
 }
 
 json MergeCoverage(const std::string& dir, const std::vector<Case>& cases) {
-  std::vector<std::string> args = {kTool, "--write", dir + "/merged.dat"};
+  const std::string tool = Tool();
+  if (tool.empty()) throw Error(dir + ": verilator_coverage not found on PATH");
+  std::vector<std::string> args = {tool, "--write", dir + "/merged.dat"};
   size_t merged = 0;
   for (const Case& c : cases) {
     const std::string p = CaseCoveragePath(dir, c);
@@ -194,7 +207,7 @@ json MergeCoverage(const std::string& dir, const std::vector<Case>& cases) {
   }
   std::error_code ec;
   fs::remove_all(dir + "/annotated", ec);
-  if (Run({kTool, "--annotate", dir + "/annotated", "--annotate-min", "1",
+  if (Run({tool, "--annotate", dir + "/annotated", "--annotate-min", "1",
            dir + "/merged.dat"},
           annotate_log) != 0) {
     throw Error(dir + "/annotated: verilator_coverage --annotate failed: " +
@@ -246,6 +259,7 @@ json MergeCoverage(const std::string& dir, const std::vector<Case>& cases) {
   j["cover_points"] = user;
   j["never_hit"] = never;
   j["verilator_coverage"] = ToolFigures(Slurp(annotate_log));
+  j["verilator_coverage"]["tool"] = tool;
   return j;
 }
 

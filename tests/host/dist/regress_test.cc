@@ -368,7 +368,9 @@ TEST(RegressCoverage, MergedCountsGrowWithASecondRoundingAndMatchVerilatorCovera
   EXPECT_GT(c1["cover_points"].value("vrc.vrc_top.u_datapath.u_opacity.cov_alpha_zero", uint64_t{0}), 0u);
   // What verilator_coverage itself says of the merged file.
   const std::string log = t.File("annotate.log");
-  ASSERT_EQ(std::system(("verilator_coverage --annotate " + t.File("ann") +
+  // (The one vrc ran: the models' Verilator's, whose files these are.)
+  const std::string tool_path = c2["verilator_coverage"]["tool"];
+  ASSERT_EQ(std::system((tool_path + " --annotate " + t.File("ann") +
                          " --annotate-min 1 " + m2 + " > " + log + " 2>&1").c_str()),
             0);
   const std::string said = Slurp(log);
