@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "host/core/error.h"
 #include "host/core/view.h"
 #include "host/dist/sweep.h"
+#include "host/engines/rtl/rtl_engine.h"
 #include "host/io/generate.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
@@ -398,14 +400,21 @@ TEST(RegressCoverage, MergedCountsGrowWithASecondRoundingAndMatchVerilatorCovera
 
 TEST(RegressCoverage, WhatHasNoCoverageModelIsRefusedBeforeAnyCaseRuns) {
   TempDir t;
-  const std::pair<const char*, const char*> bad[] = {
-      {"--bits 8", "bits 8: no coverage model of that width"},
+  std::vector<std::pair<std::string, std::string>> bad = {
       {"--engines systemc", "engines \"systemc\": only the rtl engine"},
       {"--cores interleaved", "cores \"interleaved\": only the single core"},
       {"--faults flip:a:2@3", "faults \"flip:a:2@3\""},
   };
+  // A width with a model but no coverage model, when the build has one.
+  const std::vector<int> cov = host::RtlCoverageWidths();
+  for (int b : host::RtlWidths()) {
+    if (std::find(cov.begin(), cov.end(), b) != cov.end()) continue;
+    bad.push_back({"--bits " + std::to_string(b),
+                   "bits " + std::to_string(b) + ": no coverage model of that width"});
+    break;
+  }
   for (const auto& [opts, want] : bad) {
-    const CliResult r = RunVrc("regress --volumes sphere:8 --coverage " + std::string(opts) +
+    const CliResult r = RunVrc("regress --volumes sphere:8 --coverage " + opts +
                                    " --out " + t.File("out"),
                                t.path());
     EXPECT_NE(r.code, 0) << opts;

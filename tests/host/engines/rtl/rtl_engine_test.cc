@@ -245,8 +245,9 @@ TEST(RtlEngine, CoverageModelRendersTheSameAndWritesItsCounts) {
   int points = 0;
   while (std::getline(in, line)) points += line.rfind("C '", 0) == 0;
   EXPECT_GT(points, 100);
-  // The first width without one.
-  for (int b2 = host::kMinBits; b2 <= host::kMaxBits; ++b2) {
+  // The first width with a model but not a coverage one (none in a build
+  // of the coverage widths alone).
+  for (int b2 : host::RtlWidths()) {
     if (std::find(widths.begin(), widths.end(), b2) != widths.end()) continue;
     p.datapath.bits = b2;
     try {
