@@ -77,10 +77,13 @@ set(VRC_COVERAGE_WIDTHS 12 CACHE STRING "widths with a coverage model (vrc regre
 set(_vrc_cov_widths)
 if(VRC_REGRESS_COVERAGE)
   foreach(w ${VRC_COVERAGE_WIDTHS})
-    if(NOT w IN_LIST VRC_RTL_WIDTHS)
-      message(FATAL_ERROR "VRC_COVERAGE_WIDTHS: ${w} is not in VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
+    # A width not built at all gets no coverage model either (a build of
+    # a few widths stays configurable); --coverage says which widths have one.
+    if(w IN_LIST VRC_RTL_WIDTHS)
+      list(APPEND _vrc_cov_widths ${w})
+    else()
+      message(STATUS "vrc: no coverage model of B=${w}: not in VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
     endif()
-    list(APPEND _vrc_cov_widths ${w})
   endforeach()
 endif()
 if(_vrc_cov_widths)

@@ -136,7 +136,10 @@ void CheckCoverageSweep(const Sweep& s, const std::string& where) {
   const std::vector<int> widths = RtlCoverageWidths();
   std::string built;
   for (int w : widths) built += (built.empty() ? "" : ", ") + std::to_string(w);
-  if (built.empty()) built = "none: configure with -DVRC_REGRESS_COVERAGE=ON";
+  if (built.empty())
+    built =
+        "none: configure with -DVRC_REGRESS_COVERAGE=ON and "
+        "VRC_COVERAGE_WIDTHS among VRC_RTL_WIDTHS";
   for (const std::string& e : s.engines) {
     if (e != "rtl") {
       throw Error("--coverage: " + where + ": engines \"" + e +

@@ -112,7 +112,7 @@ class SingleCore final : public BoardCore {
       if (std::find(cov.begin(), cov.end(), bits) == cov.end()) {
         throw Error("--bits " + std::to_string(bits) +
                     ": no coverage model of that width in this build (built: " +
-                    (cov.empty() ? std::string("none, configure with -DVRC_REGRESS_COVERAGE=ON")
+                    (cov.empty() ? std::string("none: VRC_REGRESS_COVERAGE, VRC_COVERAGE_WIDTHS")
                                  : WidthList(cov)) +
                     ")");
       }

@@ -294,7 +294,8 @@ int64_t LinePointCount(const std::string& dat, const std::string& file, int line
   std::string l;
   while (std::getline(in, l)) {
     if (l.rfind("C '", 0) != 0 || l.find("/rtl/" + file + "\x01") == std::string::npos) continue;
-    if (l.find("\x02v_line/") == std::string::npos && l.find("\x02v_branch/") == std::string::npos) {
+    if (l.find("\x02v_line/") == std::string::npos &&
+        l.find("\x02v_branch/") == std::string::npos) {
       continue;
     }
     if (l.find("\x01o\x02else\x01") != std::string::npos) continue;  // the branch not taken
@@ -367,7 +368,8 @@ TEST(RegressCoverage, MergedCountsGrowWithASecondRoundingAndMatchVerilatorCovera
   EXPECT_TRUE(Contains(c1["never_hit"], round_up)) << c1["never_hit"].dump();
   EXPECT_FALSE(Contains(c2["never_hit"], round_up)) << c2["never_hit"].dump();
   EXPECT_GT(c2["cover_points"].value(round_up, uint64_t{0}), 0u);
-  EXPECT_GT(c1["cover_points"].value("vrc.vrc_top.u_datapath.u_opacity.cov_alpha_zero", uint64_t{0}), 0u);
+  const std::string alpha_zero = "vrc.vrc_top.u_datapath.u_opacity.cov_alpha_zero";
+  EXPECT_GT(c1["cover_points"].value(alpha_zero, uint64_t{0}), 0u);
   // What verilator_coverage itself says of the merged file.
   const std::string log = t.File("annotate.log");
   // (The one vrc ran: the models' Verilator's, whose files these are.)
