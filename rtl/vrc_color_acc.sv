@@ -76,7 +76,7 @@ module vrc_color_acc #(
   end
 `endif
 
-`ifdef VRC_COVER
+`ifdef VRC_FUNC_COVER
   // Functional cover points (`vrc regress --coverage`), as in vrc_opacity_acc.
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni && en_i) begin

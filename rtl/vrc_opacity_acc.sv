@@ -91,7 +91,7 @@ module vrc_opacity_acc #(
   end
 `endif
 
-`ifdef VRC_COVER
+`ifdef VRC_FUNC_COVER
   // Functional cover points (`vrc regress --coverage`): the cases of the
   // contract a sweep should reach, counted at the edge that composites.
   // Rounding to nearest adds 64 below bit 7: it raises w exactly when it

@@ -101,7 +101,7 @@ for entry in "${cores[@]}"; do
       dflag=()
       [ "$asserts" = on ] && dflag=(+define+VRC_ASSERT)
       [ "$asserts" = fault ] && dflag=(+define+VRC_ASSERT +define+VRC_FAULT)
-      [ "$asserts" = cover ] && dflag=(+define+VRC_ASSERT +define+VRC_COVER)
+      [ "$asserts" = cover ] && dflag=(+define+VRC_ASSERT +define+VRC_FUNC_COVER)
       log="$out/verilator_${top}_b${w}_assert_${asserts}.log"
       if verilator --lint-only -Wall "${gflag[@]}" "${dflag[@]}" --top-module "$top" \
            "${vlts[@]}" "${files[@]}" > "$log" 2>&1 && [ ! -s "$log" ]; then

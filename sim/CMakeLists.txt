@@ -69,7 +69,7 @@ set_target_properties(vrc_sim_models PROPERTIES SYSTEM ON)
 
 # The coverage flavour (`vrc regress --coverage`): vrc_top with Verilator's
 # line, toggle and functional coverage (the rtl/ cover statements under
-# VRC_COVER) and its assertions, for the widths of VRC_COVERAGE_WIDTHS only
+# VRC_FUNC_COVER) and its assertions, for the widths of VRC_COVERAGE_WIDTHS only
 # (a model with toggle coverage is large to compile). Its own library, whose
 # Verilated runtime is vrc_sim_models' but for the coverage part.
 option(VRC_REGRESS_COVERAGE "coverage models for vrc regress --coverage" ${VRC_BUILD_TESTS})
@@ -94,7 +94,7 @@ if(_vrc_cov_widths)
       SOURCES ${VRC_RTL_SOURCES}
       TOP_MODULE vrc_top
       PREFIX Vvrc_top_cov_b${w}
-      VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_COVER --coverage-line
+      VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FUNC_COVER --coverage-line
                      --coverage-toggle --coverage-user -GAccWidth=${w})
   endforeach()
   # The runtime once (vrc_sim_models has it): keep only its coverage part.

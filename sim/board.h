@@ -36,7 +36,7 @@ struct Fault {
 // kRender is built with --no-assert and neither: the same registers clock
 // for clock (tests/sim), for renders that want speed. kCoverage (`vrc
 // regress --coverage`, built for VRC_COVERAGE_WIDTHS only) has the
-// assertions and Verilator's line, toggle and functional (rtl/ VRC_COVER)
+// assertions and Verilator's line, toggle and functional (rtl/ VRC_FUNC_COVER)
 // coverage, neither trace nor fault port.
 enum class ModelFlavour { kChecked, kRender, kCoverage };
 

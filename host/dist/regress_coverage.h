@@ -2,7 +2,7 @@
 // (sim/board.h ModelFlavour::kCoverage) writes its Verilator coverage file;
 // at the end they are merged by verilator_coverage (--write, --annotate) and
 // summed up: points covered of the total, by kind and by file, and the
-// functional cover points (rtl/ VRC_COVER) that no case reached.
+// functional cover points (rtl/ VRC_FUNC_COVER) that no case reached.
 #ifndef VRC_HOST_DIST_REGRESS_COVERAGE_H_
 #define VRC_HOST_DIST_REGRESS_COVERAGE_H_
 
