@@ -1,12 +1,6 @@
 #include "host/engines/rtl/render_loop.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -21,6 +15,7 @@
 #include "host/engines/rtl/board_device.h"
 #include "host/driver/bus_timing.h"
 #include "host/core/error.h"
+#include "host/core/subprocess.h"
 #include "host/core/thread_pool.h"
 #include "sim/board.h"
 
@@ -252,33 +247,6 @@ void CheckTracePath(const std::string& trace, bool vcd) {
 std::string FstPathFor(const std::string& trace) {
   return EndsWith(trace, ".vcd") ? trace + ".tmp.fst" : trace;
 }
-
-namespace {
-
-// Runs a program found on PATH with these arguments, no shell in between
-// (so any character of a path reaches it as it is), its output discarded.
-// Returns its exit status, or -1 when it could not run or did not exit.
-int RunQuietly(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int err = posix_spawnp(&pid, argv[0], &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  if (err != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-}  // namespace
 
 void FinishTrace(const std::string& trace) {
   if (!EndsWith(trace, ".vcd")) return;
