@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
+#include "host/cli/render_args.h"
 #include "host/cli/volume_args.h"
 #include "host/engines/registry.h"
 #include "host/core/error.h"
@@ -38,43 +39,6 @@ namespace vrc::cli {
 namespace {
 
 using host::Error;
-
-struct RenderArgs {
-  std::string volume, map, engine = "software", quality, rounding = "trunc";
-  std::string dir = "+z", bbox, output, accum_out, trace, center, background;
-  std::string finish = "over", filter = "nearest";
-  std::string board = "paper";
-  std::string trace_window, fault;
-  std::string view, basis;  // any view direction: AZ,EL or nine Q16 integers
-  bool dir_given = false;
-  bool inject = false;
-  bool checked = false;
-  long long seed = -1;
-  std::string core = "single";
-  int bits = 0;
-  int threads = 0;
-  double scale = 1, ert_threshold = 0;
-  long long max_pixels = 16LL << 20;  // the viewer's cap too
-  bool no_skip = false, json = false, strict = false;
-  bool anatomical = false, no_aspect = false;
-};
-
-std::array<double, 3> ParseTriple(const std::string& s, const std::string& option,
-                                  double lo, double hi) {
-  std::array<double, 3> v{};
-  char extra;
-  if (std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &extra) != 3) {
-    throw Error(option + " '" + s + "': expected three numbers a,b,c");
-  }
-  for (double x : v) {
-    if (!(x >= lo && x <= hi)) {
-      throw Error(option + " '" + s + "': each value must be in " +
-                  std::to_string(static_cast<int>(lo)) + " .. " +
-                  std::to_string(static_cast<int>(hi)));
-    }
-  }
-  return v;
-}
 
 // The render's and the picture's sizes against --max-pixels, before any
 // memory is taken for them.
@@ -103,42 +67,6 @@ void CheckPixels(const host::Volume& vol, const host::RenderParams& p,
                   std::ceil(height * d.scale), d.scale);
     throw Error(buf);
   }
-}
-
-// The engine request of the options (checked by the registry).
-host::EngineRequest Request(const RenderArgs& a) {
-  host::EngineRequest req;
-  req.engine = a.engine;
-  req.quality = a.quality;
-  req.bits = a.bits;
-  req.rounding = a.rounding;
-  req.core = a.core;
-  req.board = a.board;
-  req.strict = a.strict;
-  req.rtl.trace_path = a.trace;
-  req.rtl.checked = a.checked;
-  req.rtl.inject = a.inject;
-  return req;
-}
-
-// The picture's options, but for what needs the volume (--center below,
-// the aspect stretch).
-host::DisplayOptions ParseDisplay(const RenderArgs& a) {
-  host::DisplayOptions d;
-  d.finish = host::ParseFinish(a.finish, "--finish");
-  if (a.filter != "nearest" && a.filter != "bilinear") {
-    throw Error("--filter '" + a.filter + "': expected nearest or bilinear");
-  }
-  d.bilinear = a.filter == "bilinear";
-  if (!(a.scale > 0 && a.scale <= 16)) {
-    throw Error("--scale " + std::to_string(a.scale) + ": must be in (0, 16]");
-  }
-  d.scale = a.scale;
-  if (!a.background.empty()) {
-    const auto bg = ParseTriple(a.background, "--background", 0, 255);
-    for (int c = 0; c < 3; ++c) d.background[c] = bg[c] / 255.0;
-  }
-  return d;
 }
 
 void ParseCenter(const std::string& center, host::DisplayOptions* d) {
@@ -343,10 +271,7 @@ int Run(const RenderArgs& a) {
   p.skip = !a.no_skip;
   p.threads = a.threads;
   p.ert_threshold = a.ert_threshold;
-  if (!(a.ert_threshold >= 0 && a.ert_threshold <= 1)) {
-    throw Error("--ert-threshold " + std::to_string(a.ert_threshold) +
-                ": must be in 0 .. 1");
-  }
+  CheckErtThreshold(a);
   host::EngineChoice choice = host::ResolveEngine(Request(a));
   p.datapath = choice.datapath;
   host::DisplayOptions d = ParseDisplay(a);
@@ -404,24 +329,10 @@ int Run(const RenderArgs& a) {
 void RegisterRender(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* c = app.add_subcommand("render", "render a volume through a map table");
-  c->add_option("volume", args->volume,
-                "volume: .vdt or any file vrc import reads")->required();
-  c->add_option("--map", args->map,
-                "map table (.vmt); default: gray over a window chosen from the "
-                "volume's histogram");
-  c->add_flag("--anatomical", args->anatomical,
-              "turn the volume to RAS+ voxel order first (x to Right, y to "
-              "Anterior, z to Superior) by whole axis flips and swaps");
+  AddVolumeOptions(c, args.get());
   c->add_flag("--no-aspect", args->no_aspect,
               "one picture pixel a ray on both axes, whatever the spacing");
-  c->add_option("--engine", args->engine, "software, rtl or systemc (default software)");
-  c->add_option("--core", args->core,
-                "rtl engine: single (default) or interleaved (the ray-interleaved core)");
-  c->add_option("--board", args->board,
-                "systemc engine: paper (the 1998 board, default) or improved");
-  c->add_option("--quality", args->quality, "standard (12 bits), maximum (double) or custom");
-  c->add_option("--bits", args->bits, "accumulator width 8..16 (custom quality)");
-  c->add_option("--rounding", args->rounding, "trunc (the 1998 hardware) or nearest");
+  AddEngineOptions(c, args.get());
   c->add_option("--dir", args->dir, "view direction: +x -x +y -y +z -z (default +z)");
   c->add_option("--view", args->view,
                 "any view direction AZ,EL in degrees (DATAPATH.md \"Any view direction\"; "
@@ -429,11 +340,7 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--basis", args->basis,
                 "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (65536 = 1.0); "
                 "not with --dir or --view");
-  c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
-  c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
-  c->add_option("--ert-threshold", args->ert_threshold,
-                "lossy early ray termination at this opacity (0 = off)");
-  c->add_option("--threads", args->threads, "threads (0 = all cores)");
+  AddSamplingOptions(c, args.get());
   c->add_option("-o,--output", args->output, "image (.png, .tif, .exr)");
   c->add_option("--accum-out", args->accum_out,
                 "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A, with a NRRD header F.nhdr "
@@ -448,17 +355,8 @@ void RegisterRender(CLI::App& app) {
                 "or a seeded random one without a value")
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "rtl engine: seed of the random --inject-fault");
-  c->add_flag("--strict", args->strict, "rtl engine: refuse instead of falling back");
-  c->add_flag("--checked", args->checked,
-              "rtl engine: the model flavour with the RTL's assertions (always so "
-              "with --trace or --inject-fault); default: the faster render flavour");
-  c->add_option("--scale", args->scale, "display scale (default 1)");
-  c->add_option("--max-pixels", args->max_pixels,
-                "refuse a render or picture above this many pixels (default 16777216)");
-  c->add_option("--filter", args->filter, "scaling filter: nearest or bilinear");
+  AddPictureOptions(c, args.get());
   c->add_option("--center", args->center, "render pixel CX,CY shown at the image centre");
-  c->add_option("--background", args->background, "background colour R,G,B (0..255)");
-  c->add_option("--finish", args->finish, "over (default) or paper");
   c->add_flag("--json", args->json, "print the render's figures as JSON");
   c->callback([args, c]() {
     args->inject = c->count("--inject-fault") > 0;
