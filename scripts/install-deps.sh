@@ -3,7 +3,8 @@
 #   install-deps.sh minimal   build and run vrc (make demo, make package)
 #   install-deps.sh [full]    and test it: GoogleTest, the browser test's
 #                             Chromium and npm, Yosys, Icarus, the FPGA flow,
-#                             fuzzing, the real scans' tools (make test, ...)
+#                             fuzzing, the real scans' tools, ffmpeg (make test,
+#                             vrc orbit --mp4, ...)
 # Called by the Makefile's deps and deps-minimal targets.
 set -euo pipefail
 set_name=${1:-full}
@@ -29,6 +30,7 @@ full=(
   gtkwave time
   python3-nibabel
   openmpi-bin libopenmpi-dev  # mpirun -n N vrc render and regress (VRC_WITH_MPI)
+  ffmpeg      # vrc orbit --mp4 (started as a program; ffprobe for its test)
 )
 
 case $set_name in

@@ -9,6 +9,8 @@ add_executable(vrc
   cmd_histogram.cc
   cmd_map.cc
   cmd_render.cc
+  cmd_orbit.cc
+  render_args.cc
   cmd_compare.cc
   cmd_analyze.cc
   cmd_bench.cc

@@ -13,6 +13,7 @@ void RegisterMap(CLI::App& app);       // map preset|from-csv|...
 void RegisterHistogram(CLI::App& app);  // histogram
 void RegisterSheet(CLI::App& app);      // sheet
 void RegisterRender(CLI::App& app);    // render
+void RegisterOrbit(CLI::App& app);     // orbit
 void RegisterCompare(CLI::App& app);   // compare
 void RegisterAnalyze(CLI::App& app);   // analyze
 void RegisterBench(CLI::App& app);     // bench

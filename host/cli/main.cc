@@ -154,6 +154,7 @@ static int RunCommand(int argc, char** argv) {
   vrc::cli::RegisterHistogram(app);
   vrc::cli::RegisterSheet(app);
   vrc::cli::RegisterRender(app);
+  vrc::cli::RegisterOrbit(app);
   vrc::cli::RegisterCompare(app);
   vrc::cli::RegisterAnalyze(app);
   vrc::cli::RegisterBench(app);

@@ -3,7 +3,7 @@
 vrc_test(cli_render_tests SOURCES cli_render_test.cc LIBS vrc_io vrc_engine_software)
 vrc_test(cli_map_tests SOURCES cli_map_test.cc LIBS vrc_core PkgConfig::OIIO)
 vrc_test(hostile_tests SOURCES hostile_cli_test.cc LIBS vrc_io PkgConfig::OIIO LABELS io)
-vrc_test(compare_tests SOURCES compare_test.cc)
+vrc_test(compare_tests SOURCES compare_test.cc LIBS vrc_core)
 # `vrc --version`, help, suggestions, exit codes (issue 16).
 vrc_test(cli_usage_tests SOURCES cli_usage_test.cc ${PROJECT_SOURCE_DIR}/host/cli/suggest.cc)
 target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}"
@@ -13,3 +13,5 @@ vrc_test(cli_output_tests SOURCES cli_output_test.cc LIBS vrc_core)
 target_compile_definitions(cli_output_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}")
 # `vrc render --view / --basis` (issue 17).
 vrc_test(cli_view_tests SOURCES cli_view_test.cc LIBS vrc_io vrc_engine_software)
+# `vrc orbit` (issue 17): frames against `vrc render --view`, the MP4.
+vrc_test(orbit_tests SOURCES orbit_test.cc LIBS vrc_io)
