@@ -1,5 +1,7 @@
-// vrc compare: the RTL engine against the software engine, raw accumulator
-// for raw accumulator; the first difference traced down to its sample.
+// vrc compare: a hardware engine (the RTL board, either core, or the SystemC
+// board) against the software engine, raw accumulator for raw accumulator,
+// along the axes or at any view direction; the first difference traced down
+// to its sample.
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -9,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
@@ -16,6 +20,8 @@
 #include "host/engines/registry.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
+#include "host/core/json_stamp.h"
+#include "host/core/view.h"
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
@@ -31,9 +37,11 @@ using host::Error;
 
 struct CompareArgs {
   std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault, trace_dir, junit;
+  std::string view, basis;  // any view direction: AZ,EL or nine Q16 integers
+  std::string engine = "rtl", core = "single", board = "paper";
   int bits = host::kStandardBits;
   int threads = 0;
-  bool all_dirs = false, no_skip = false, inject = false;
+  bool all_dirs = false, no_skip = false, inject = false, json = false, dir_given = false;
   long long seed = -1;
 };
 
@@ -53,7 +61,10 @@ __attribute__((format(printf, 1, 2))) std::string Format(const char* fmt, ...) {
 
 // One configuration compared: a testcase of the JUnit report.
 struct CaseResult {
-  std::string name;     // "dir +z, B 12, trunc"
+  std::string name;     // "dir +z, B 12, trunc" or "view 30,20, B 12, trunc"
+  std::string dir;      // an axis direction, or empty at a view
+  std::string basis;    // a view's nine Q16 integers, or empty
+  uint64_t pixels = 0;  // compared (up to the first difference)
   double seconds = 0;
   std::string failure;  // empty: identical; else the report of the first mismatch
   std::string waveform, gtkw;  // the traced ray (--trace-dir), when there is one
@@ -92,15 +103,20 @@ std::string JunitXml(const std::string& volume, const std::vector<CaseResult>& c
   for (const CaseResult& c : cases) {
     x += "    <testcase classname=\"vrc.compare\" name=\"" + XmlEscape(c.name) +
          "\" time=\"" + Format("%.3f", c.seconds) + "\"";
-    if (c.failure.empty() && c.waveform.empty()) {
+    if (c.failure.empty() && c.waveform.empty() && c.basis.empty()) {
       x += "/>\n";
       continue;
     }
     x += ">\n";
-    if (!c.waveform.empty()) {
+    if (!c.waveform.empty() || !c.basis.empty()) {
       x += "      <properties>\n";
-      x += "        <property name=\"waveform\" value=\"" + XmlEscape(c.waveform) + "\"/>\n";
-      x += "        <property name=\"gtkwave\" value=\"" + XmlEscape(c.gtkw) + "\"/>\n";
+      if (!c.basis.empty()) {
+        x += "        <property name=\"basis\" value=\"" + XmlEscape(c.basis) + "\"/>\n";
+      }
+      if (!c.waveform.empty()) {
+        x += "        <property name=\"waveform\" value=\"" + XmlEscape(c.waveform) + "\"/>\n";
+        x += "        <property name=\"gtkwave\" value=\"" + XmlEscape(c.gtkw) + "\"/>\n";
+      }
       x += "      </properties>\n";
     }
     if (!c.failure.empty()) {
@@ -240,31 +256,71 @@ host::RtlOptions FaultOptions(const CompareArgs& a, host::RtlOptions opt,
   return opt;
 }
 
+// A case's figures for --json: its view (dir or basis), pixels compared,
+// whether it was identical and, if not, the report of its first difference.
+nlohmann::json CaseJson(const CaseResult& c) {
+  nlohmann::json j;
+  j["name"] = c.name;
+  j["dir"] = c.dir.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.dir);
+  j["basis"] = c.basis.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.basis);
+  j["pixels"] = c.pixels;
+  j["identical"] = c.failure.empty();
+  j["failure"] = c.failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.failure);
+  if (!c.waveform.empty()) j["waveform"] = c.waveform;
+  j["seconds"] = c.seconds;
+  return j;
+}
+
 int Run(const CompareArgs& a) {
-  // With the JUnit report on standard output, the text goes to stderr.
-  FILE* out = host::IsStdout(a.junit) ? stderr : stdout;
+  // With the JUnit report or the JSON on standard output, the text goes to
+  // stderr.
+  FILE* out = host::IsStdout(a.junit) || a.json ? stderr : stdout;
+  if (a.json && host::IsStdout(a.junit)) {
+    throw Error("--junit -: standard output has the --json figures; give --junit a file");
+  }
   host::RenderParams p;
+  p.view = ParseViewOptions(a.view, a.basis, a.dir_given, a.dir);
+  if (p.view && a.all_dirs) {
+    throw Error(std::string(a.view.empty() ? "--basis '" + a.basis : "--view '" + a.view) +
+                "': not with --all-dirs");
+  }
   std::vector<host::Direction> dirs;
   if (a.all_dirs) {
     for (const host::Direction& d : host::AllDirections()) dirs.push_back(d);
   } else {
     dirs.push_back(host::ParseDirection(a.dir, "--dir"));
   }
+  // What the output names a view by.
+  const std::string view_name =
+      !p.view ? "" : !a.view.empty() ? "view " + a.view : "basis " + p.view->ToString();
+  if (a.engine != "rtl" && a.engine != "systemc") {
+    throw Error("--engine '" + a.engine +
+                "': expected rtl or systemc (each is compared with software)");
+  }
+  if (a.engine != "rtl" && (a.inject || !a.fault.empty())) {
+    throw Error("--inject-fault: the rtl engine's registers only (--engine rtl)");
+  }
   // Through the registry, as `vrc render --engine rtl --strict` (compare
   // has no fallback: without a model there is nothing to compare).
   host::EngineRequest req;
-  req.engine = "rtl";
+  req.engine = a.engine;
   req.bits = a.bits;
   req.rounding = a.rounding;
+  req.core = a.core;
+  req.board = a.board;
   req.strict = true;
-  const host::EngineChoice rtl_choice = host::ResolveEngine(req);
+  const host::EngineChoice hw_choice = host::ResolveEngine(req);
+  req = host::EngineRequest{};
   req.engine = "software";
+  req.bits = a.bits;
+  req.rounding = a.rounding;
   const host::EngineChoice sw_choice = host::ResolveEngine(req);
-  p.datapath = rtl_choice.datapath;
+  const std::string hw = a.engine == "rtl" && a.core != "single" ? "rtl " + a.core : a.engine;
+  p.datapath = hw_choice.datapath;
   p.skip = !a.no_skip;
   p.threads = a.threads;
   host::FaultReport report;
-  host::RtlOptions opt = FaultOptions(a, rtl_choice.rtl, &report);
+  host::RtlOptions opt = FaultOptions(a, hw_choice.rtl, &report);
 
   // The folder is made when a trace is written (on a difference only); a
   // path that is something else already is refused before anything runs.
@@ -290,11 +346,15 @@ int Run(const CompareArgs& a) {
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   p.dir = dirs[0];
   p = host::Validate(vol, map, p);  // fills in the whole-volume box
+  // A view's image, refused (too big, or no pixel) before anything renders.
+  std::unique_ptr<host::ViewGeometry> view_geo;
+  if (p.view) view_geo = std::make_unique<host::ViewGeometry>(vol, *p.view, p.bbox);
   if (opt.inject && a.fault.empty()) {
     const uint64_t seed =
         a.seed >= 0 ? static_cast<uint64_t>(a.seed) : std::random_device{}();
-    const host::RayGeometry g(vol, dirs[0], p.bbox);
-    opt.fault = host::RandomFault(seed, a.bits, g.samples_total());
+    const uint64_t samples = view_geo ? view_geo->SamplesInside()
+                                      : host::RayGeometry(vol, dirs[0], p.bbox).samples_total();
+    opt.fault = host::RandomFault(seed, a.bits, samples);
     std::fprintf(out, "injecting fault %s (seed %llu)\n",
                 host::FaultSpecString(opt.fault).c_str(),
                 static_cast<unsigned long long>(seed));
@@ -308,27 +368,48 @@ int Run(const CompareArgs& a) {
     const auto start = std::chrono::steady_clock::now();
     p.dir = dirs[di];
     CaseResult result;
-    result.name = "dir " + p.dir.Name() + ", B " + std::to_string(a.bits) + ", " +
+    const std::string where = p.view ? view_name : "dir " + p.dir.Name();
+    result.name = where + ", B " + std::to_string(a.bits) + ", " +
                   host::RoundingName(p.datapath.rounding);
+    if (a.engine != "rtl" || a.core != "single") result.name += ", " + hw;
+    if (p.view) {
+      result.basis = p.view->ToString();
+    } else {
+      result.dir = p.dir.Name();
+    }
     // The fault strikes in the first direction's render only.
     host::RtlOptions o = opt;
     if (di > 0) o.inject = false;
-    host::EngineChoice c = rtl_choice;
+    host::EngineChoice c = hw_choice;
     c.rtl = o;
-    auto rtl_engine = host::MakeRenderer(c);
-    const host::RenderResult r = rtl_engine->Render(vol, map, p);
+    auto hw_engine = host::MakeRenderer(c);
+    const host::RenderResult r = hw_engine->Render(vol, map, p);
     const host::RenderResult s = sw_engine->Render(vol, map, p);
-    const host::RayGeometry g(vol, p.dir, p.bbox);
-    for (uint32_t v = g.v0; v < g.v1 && result.failure.empty(); ++v) {
-      for (uint32_t u = g.u0; u < g.u1; ++u) {
+    // The pixels of the render: the box's along an axis, the whole image
+    // (the box's extent) at a view.
+    uint32_t u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+    if (p.view) {
+      u1 = view_geo->width();
+      v1 = view_geo->height();
+    } else {
+      const host::RayGeometry g(vol, p.dir, p.bbox);
+      u0 = g.u0, u1 = g.u1, v0 = g.v0, v1 = g.v1;
+    }
+    if (r.accum.width != s.accum.width || r.accum.height != s.accum.height) {
+      throw Error(Format("compare: %s's image is %u x %u, software's %u x %u", hw.c_str(),
+                         r.accum.width, r.accum.height, s.accum.width, s.accum.height));
+    }
+    for (uint32_t v = v0; v < v1 && result.failure.empty(); ++v) {
+      for (uint32_t u = u0; u < u1; ++u) {
         const Accum x = r.accum.at(u, v), y = s.accum.at(u, v);
         ++pixels;
+        ++result.pixels;
         if (x == y) continue;
         result.failure = Format(
-            "vrc compare: difference at pixel (%u, %u), dir %s, B %d, %s\n"
-            "  rtl      %s\n  software %s\n",
-            u, v, p.dir.Name().c_str(), a.bits, host::RoundingName(p.datapath.rounding),
-            AccumText(x).c_str(), AccumText(y).c_str());
+            "vrc compare: difference at pixel (%u, %u), %s, B %d, %s\n"
+            "  %-8s %s\n  software %s\n",
+            u, v, where.c_str(), a.bits, host::RoundingName(p.datapath.rounding),
+            a.engine.c_str(), AccumText(x).c_str(), AccumText(y).c_str());
         const host::RtlOptions probe = ProbeOptions(o, report, u, v, &result.failure);
         ReportSample(vol, map, p, u, v, probe, a.trace_dir, &result);
         break;
@@ -342,17 +423,41 @@ int Run(const CompareArgs& a) {
     rc = 1;
     // Without a report the first difference ends the run; a report has a
     // testcase for every configuration.
-    if (a.junit.empty()) return rc;
+    if (a.junit.empty() && !a.json) break;
   }
   if (!a.junit.empty()) {
     const std::string xml = JunitXml(a.volume, cases);
     host::WriteFileAtomic(a.junit, xml.data(), xml.size());
   }
+  if (a.json) {
+    nlohmann::json j;
+    j["volume"] = a.volume;
+    AddMapJson(chosen, j);
+    j["engine"] = a.engine;
+    if (a.engine == "rtl") j["core"] = a.core;
+    if (a.engine == "systemc") j["board"] = a.board;
+    j["bits"] = a.bits;
+    j["rounding"] = host::RoundingName(p.datapath.rounding);
+    j["skip"] = p.skip;
+    j["identical"] = rc == 0;
+    j["pixels"] = pixels;
+    if (!a.fault.empty() || opt.inject) {
+      j["fault"] = host::FaultSpecString(opt.fault);
+      j["fault_fired"] = report.fired;
+    }
+    j["cases"] = nlohmann::json::array();
+    for (const CaseResult& c : cases) j["cases"].push_back(CaseJson(c));
+    host::StampJson(j);
+    std::printf("%s\n",
+                j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  }
   if (rc != 0) return rc;
-  std::fprintf(out, "vrc compare: identical: %llu pixels in %zu direction%s, B %d, %s%s\n",
-              static_cast<unsigned long long>(pixels), dirs.size(),
-              dirs.size() == 1 ? "" : "s", a.bits,
+  const std::string what =
+      p.view ? view_name : std::to_string(dirs.size()) + (dirs.size() == 1 ? " direction" : " directions");
+  std::fprintf(out, "vrc compare: identical: %llu pixels in %s, B %d, %s%s%s\n",
+              static_cast<unsigned long long>(pixels), what.c_str(), a.bits,
               host::RoundingName(p.datapath.rounding),
+              a.engine != "rtl" || a.core != "single" ? (", " + hw).c_str() : "",
               opt.inject ? (report.fired ? " (the injected fault was masked)"
                                          : " (the injected fault never struck)")
                          : "");
@@ -371,8 +476,17 @@ void RegisterCompare(CLI::App& app) {
                 "volume's histogram");
   c->add_option("--bits", args->bits, "accumulator width 8..16 (default 12)");
   c->add_option("--rounding", args->rounding, "trunc (default) or nearest");
+  c->add_option("--engine", args->engine,
+                "the engine compared with software: rtl (default) or systemc");
+  c->add_option("--core", args->core, "rtl engine: single (default) or interleaved");
+  c->add_option("--board", args->board, "systemc engine: paper (default) or improved");
   c->add_option("--dir", args->dir, "view direction +x -x +y -y +z -z (default +z)");
   c->add_flag("--all-dirs", args->all_dirs, "all six directions");
+  c->add_option("--view", args->view,
+                "any view direction AZ,EL in degrees (as vrc render); not with --dir, "
+                "--all-dirs or --basis");
+  c->add_option("--basis", args->basis,
+                "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (as vrc render)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
   c->add_option("--threads", args->threads, "threads (0 = all cores)");
@@ -387,9 +501,14 @@ void RegisterCompare(CLI::App& app) {
   c->add_option("--junit", args->junit,
                 "also write a JUnit XML report to FILE (- for standard output, the "
                 "text then on stderr): a testcase per direction, the first mismatch "
-                "as its failure, the traced waveform (--trace-dir) as a property");
+                "as its failure, the view's basis and the traced waveform (--trace-dir) "
+                "as properties");
+  c->add_flag("--json", args->json,
+              "print the cases (dir or basis, pixels, identical, the first difference) "
+              "as JSON on standard output, the text then on stderr");
   c->callback([args, c]() {
     args->inject = c->count("--inject-fault") > 0;
+    args->dir_given = c->count("--dir") > 0;
     int rc = 0;
     try {
       if (args->volume.empty()) throw Error("compare: needs VOLUME");

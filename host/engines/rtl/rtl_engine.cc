@@ -264,10 +264,30 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                 WidthList(RtlWidths()) + ")");
   }
   map.Check("map");
-  const RayGeometry g(vol, p.dir, p.bbox);
-  if (u < g.u0 || u >= g.u1 || v < g.v0 || v >= g.v1) {
-    throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
-                "): outside the render");
+  // The ray's samples: the voxels along an axis, or at an angle the
+  // resampled values the render sends (less those skipping leaves out).
+  std::vector<uint16_t> view_samples;
+  const uint16_t* ray = nullptr;
+  int64_t step = 1;
+  uint32_t n = 0;
+  if (p.view) {
+    const ViewSetup s = MakeViewSetup(vol, map, p);
+    if (u >= s.geo->width() || v >= s.geo->height()) {
+      throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                  "): outside the render");
+    }
+    s.rays->Samples(u, v, &view_samples);
+    ray = view_samples.data();
+    n = static_cast<uint32_t>(view_samples.size());
+  } else {
+    const RayGeometry g(vol, p.dir, p.bbox);
+    if (u < g.u0 || u >= g.u1 || v < g.v0 || v >= g.v1) {
+      throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                  "): outside the render");
+    }
+    ray = vol.data() + g.FirstSample(u, v);
+    step = g.Step();
+    n = g.samples_per_ray();
   }
   if (options.inject) CheckFaultBit(options.fault, bits);
   const std::string& trace = options.trace_path;
@@ -289,9 +309,6 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
       f.sample += raw->samples();
       raw->InjectFault(f);
     }
-    const uint16_t* ray = vol.data() + g.FirstSample(u, v);
-    const int64_t step = g.Step();
-    const uint32_t n = g.samples_per_ray();
     out.reserve(n);
     for (uint32_t i = 0; i < n; ++i) {
       RaySample r;

@@ -96,7 +96,9 @@ struct RaySample {
 };
 
 // Re-runs the ray of pixel (u, v) alone on a fresh single-core board, brute
-// force, reading the accumulators after every sample. options.fault.sample
+// force, reading the accumulators after every sample. At any view direction
+// (params.view) the samples are the resampled values the render sends, less
+// those skipping leaves out when params.skip is on. options.fault.sample
 // (when options.inject) counts along this ray; options.trace_path traces
 // it. Throws Error when (u, v) is outside the render or no model is built.
 std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,

@@ -7,7 +7,13 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "host/core/geometry.h"
+#include "host/core/view.h"
+#include "host/core/volume.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
 
@@ -214,6 +220,110 @@ TEST_F(CompareCli, JunitDashIsStandardOutputWithTheTextOnStderr) {
   const test::CliResult bad = Run(Base() + " --junit " + tmp_.File("no/such/r.xml"));
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_TRUE(bad.OneLineError()) << bad.err;
+}
+
+// compare at any view direction: a sphere at 30,20, every engine, a fault
+// caught at its pixel and sample of the view, bad views refused.
+class CompareView : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(Run("generate sphere --size 16 --bits 8 -o " + vol_).code, 0);
+    ASSERT_EQ(Run("map preset gray --bits 8 -o " + map_).code, 0);
+  }
+  test::CliResult Run(const std::string& args) { return test::RunVrc(args, tmp_.path()); }
+  std::string Base() const { return "compare " + vol_ + " --map " + map_; }
+
+  test::TempDir tmp_;
+  std::string vol_ = tmp_.File("s.vdt"), map_ = tmp_.File("g.vmt");
+};
+
+TEST_F(CompareView, SphereAt30_20IsIdenticalOnEveryEngine) {
+  const host::Volume vol = host::LoadVdt(vol_);
+  const host::ViewBasis b = host::BasisFromAngles(30, 20);
+  const host::ViewGeometry geo(vol, b, host::BBox::Whole(vol));
+  const std::string pixels = std::to_string(geo.pixels());
+  for (const std::string& engine :
+       {std::string(""), std::string(" --core interleaved"), std::string(" --engine systemc"),
+        std::string(" --bits 10 --rounding nearest")}) {
+    const test::CliResult r = Run(Base() + " --view 30,20 --json" + engine);
+    ASSERT_EQ(r.code, 0) << engine << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("identical: " + pixels + " pixels in view 30,20"), std::string::npos)
+        << engine << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["identical"], true);
+    EXPECT_EQ(j["pixels"], geo.pixels());
+    ASSERT_EQ(j["cases"].size(), 1u);
+    EXPECT_TRUE(j["cases"][0]["dir"].is_null());
+    EXPECT_EQ(j["cases"][0]["basis"], b.ToString()) << engine;
+  }
+  // The same view as nine integers.
+  const test::CliResult r = Run(Base() + " --basis " + b.ToString());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("identical: " + pixels + " pixels in basis " + b.ToString()),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(CompareView, CatchesAFaultAtItsPixelAndSampleOfTheView) {
+  const host::Volume vol = host::LoadVdt(vol_);
+  const host::ViewGeometry geo(vol, host::BasisFromAngles(30, 20), host::BBox::Whole(vol));
+  for (const uint64_t n : std::vector<uint64_t>{100, 1234, geo.SamplesInside() - 3}) {
+    // Brute force on one thread: the rays in raster order, each its inside
+    // samples (ViewGeometry::RayRange).
+    uint32_t u = 0, v = 0;
+    int64_t k = -1;
+    uint64_t before = 0;
+    for (uint32_t j = 0; j < geo.height() && k < 0; ++j) {
+      for (uint32_t i = 0; i < geo.width(); ++i) {
+        int64_t k0 = 0, k1 = -1;
+        if (!geo.RayRange(i, j, &k0, &k1)) continue;
+        const uint64_t len = static_cast<uint64_t>(k1 - k0 + 1);
+        if (n < before + len) {
+          u = i, v = j, k = static_cast<int64_t>(n - before);
+          break;
+        }
+        before += len;
+      }
+    }
+    ASSERT_GE(k, 0) << n;
+    const std::string xml = tmp_.File("r.xml");
+    const test::CliResult r = Run(Base() + " --view 30,20 --no-skip --inject-fault flip:a:3@" +
+                                  std::to_string(n) + " --junit " + xml);
+    ASSERT_EQ(r.code, 1) << n << ": " << r.out << r.err;
+    const std::string pixel = "pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+    EXPECT_NE(r.out.find("difference at " + pixel + ", view 30,20"), std::string::npos)
+        << n << ": " << r.out;
+    EXPECT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
+              std::string::npos)
+        << n << ": " << r.out;
+    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of "),
+              std::string::npos)
+        << n << ": " << r.out;
+    std::ifstream in(xml);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find("<property name=\"basis\" value=\"" +
+                            host::BasisFromAngles(30, 20).ToString() + "\"/>"),
+              std::string::npos)
+        << ss.str();
+    EXPECT_NE(ss.str().find("name=\"view 30,20, B 12, trunc\""), std::string::npos) << ss.str();
+  }
+}
+
+TEST_F(CompareView, BadViewsAreRefusedInOneLine) {
+  for (const std::string& bad :
+       {std::string(" --view 30"), std::string(" --view a,b"), std::string(" --view inf,0"),
+        std::string(" --view 30,20 --dir +x"), std::string(" --view 30,20 --all-dirs"),
+        std::string(" --view 30,20 --basis 65536,0,0,0,65536,0,0,0,65536"),
+        std::string(" --basis 1,2,3"), std::string(" --basis 0,0,0,0,65536,0,0,0,65536"),
+        std::string(" --view 30,20 --engine software"),
+        std::string(" --view 30,20 --engine systemc --inject-fault flip:a:1@3"),
+        std::string(" --view 30,20 --json --junit -")}) {
+    const test::CliResult r = Run(Base() + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out << r.err;
+    EXPECT_TRUE(r.OneLineError()) << bad << ": " << r.err;
+    EXPECT_EQ(r.out, "") << bad;
+  }
 }
 
 }  // namespace
