@@ -352,9 +352,9 @@ int Run(const OrbitArgs& a) {
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
                     .c_str());
   } else {
-    std::printf("vrc orbit: %d frames of %u x %u at elevation %g in %s%s\n",
-                a.frames, picture_w, picture_h, a.el, a.dir.c_str(),
-                a.mp4 ? (", and " + mp4).c_str() : "");
+    std::printf("vrc orbit: %d frame%s of %u x %u at elevation %g in %s%s\n",
+                a.frames, a.frames == 1 ? "" : "s", picture_w, picture_h, a.el,
+                a.dir.c_str(), a.mp4 ? (", and " + mp4).c_str() : "");
   }
   return 0;
 }
