@@ -107,16 +107,6 @@ class SingleCore final : public BoardCore {
                   WidthList(RtlWidths()) + ")");
     }
     CheckTracePath(options.trace_path, true);
-    if (!options.coverage_path.empty()) {
-      const std::vector<int> cov = RtlCoverageWidths();
-      if (std::find(cov.begin(), cov.end(), bits) == cov.end()) {
-        throw Error("--bits " + std::to_string(bits) +
-                    ": no coverage model of that width in this build (built: " +
-                    (cov.empty() ? std::string("none: VRC_REGRESS_COVERAGE, VRC_COVERAGE_WIDTHS")
-                                 : WidthList(cov)) +
-                    ")");
-      }
-    }
   }
   std::unique_ptr<sim::Board> MakeBoard(int bits, sim::ModelFlavour f) const override {
     return sim::MakeBoard(bits, f);
@@ -173,8 +163,6 @@ std::vector<int> RtlWidths() {
   }
   return out;
 }
-
-std::vector<int> RtlCoverageWidths() { return sim::CoverageWidths(); }
 
 bool RtlWidthAvailable(int bits) {
   const std::vector<int> w = RtlWidths();
@@ -276,33 +264,30 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                 WidthList(RtlWidths()) + ")");
   }
   map.Check("map");
-  // The ray's samples: the voxels along a direction, or a view's resampled
-  // inside samples (all of them: brute force).
-  std::vector<uint16_t> samples;
+  // The ray's samples: the voxels along an axis, or at an angle the
+  // resampled values the render sends (less those skipping leaves out).
+  std::vector<uint16_t> view_samples;
   const uint16_t* ray = nullptr;
   int64_t step = 1;
   uint32_t n = 0;
-  std::unique_ptr<RayGeometry> g;
   if (p.view) {
-    RenderParams brute = p;
-    brute.skip = false;
-    const ViewSetup view = MakeViewSetup(vol, map, brute);
-    if (u >= view.geo->width() || v >= view.geo->height()) {
+    const ViewSetup s = MakeViewSetup(vol, map, p);
+    if (u >= s.geo->width() || v >= s.geo->height()) {
       throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
                   "): outside the render");
     }
-    view.rays->Samples(u, v, &samples);
-    ray = samples.data();
-    n = static_cast<uint32_t>(samples.size());
+    s.rays->Samples(u, v, &view_samples);
+    ray = view_samples.data();
+    n = static_cast<uint32_t>(view_samples.size());
   } else {
-    g = std::make_unique<RayGeometry>(vol, p.dir, p.bbox);
-    if (u < g->u0 || u >= g->u1 || v < g->v0 || v >= g->v1) {
+    const RayGeometry g(vol, p.dir, p.bbox);
+    if (u < g.u0 || u >= g.u1 || v < g.v0 || v >= g.v1) {
       throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
                   "): outside the render");
     }
-    ray = vol.data() + g->FirstSample(u, v);
-    step = g->Step();
-    n = g->samples_per_ray();
+    ray = vol.data() + g.FirstSample(u, v);
+    step = g.Step();
+    n = g.samples_per_ray();
   }
   if (options.inject) CheckFaultBit(options.fault, bits);
   const std::string& trace = options.trace_path;
