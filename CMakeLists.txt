@@ -24,6 +24,20 @@ find_package(GTest QUIET)
 option(VRC_BUILD_TESTS "build the test suites (GoogleTest) and register them with CTest"
        ${GTest_FOUND})
 option(VRC_BUILD_VIEWER "build the web viewer, vrc serve (cpp-httplib)" ON)
+# The Python module `vrc` (host/python/, pybind11): on by default when
+# pybind11 is installed (Debian's pybind11-dev and python3-dev).
+# Debian's python3 (/usr/bin) is the one python3-dev and python3-numpy are
+# for; a pyenv or venv python3 first on PATH has neither. Another one:
+# -DPython_EXECUTABLE=PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(VRC_BUILD_PYTHON "build the Python module vrc (pybind11)" ${pybind11_FOUND})
+if(VRC_BUILD_PYTHON AND NOT pybind11_FOUND)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 # Accumulator widths to verilate, one model each.
 set(VRC_RTL_WIDTHS 8 9 10 11 12 13 14 15 16 CACHE STRING "RTL widths to build")
@@ -75,17 +89,36 @@ endfunction()
 
 # Where the installed files go (docs/ARCHITECTURE.md, README.md "Install"):
 # bin/vrc, lib/vrc/ (the OpenImageIO module, the static libraries),
-# include/vrc/ (headers rooted as in the tree), lib/cmake/vrc/, share/vrc/.
+# include/vrc/ (headers rooted as in the tree), lib/cmake/vrc/, share/vrc/,
+# lib/python3/dist-packages/ (the Python module).
 include(GNUInstallDirs)
 set(VRC_INSTALL_PKGLIBDIR ${CMAKE_INSTALL_LIBDIR}/vrc)
 set(VRC_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/vrc)
 set(VRC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/vrc)
 set(VRC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vrc)
+# The Python module: Debian's python3 reads /usr/lib/python3/dist-packages
+# (the .deb's place); a /usr/local install wants lib/python3.11/dist-packages
+# or PYTHONPATH.
+set(VRC_INSTALL_PYTHONDIR lib/python3/dist-packages CACHE STRING
+    "where cmake --install puts the Python module, relative to the prefix")
 # Includes are rooted at the repository's top (#include "host/core/volume.h");
 # the libraries carry that path themselves (vrc_core, vrc_regmap), for the
 # build tree and for an installed package.
 set(VRC_INCLUDE_INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${VRC_INSTALL_INCLUDEDIR}>)
+
+# The Python module is a shared object that links every static library of
+# the tree (the Verilated models and their runtime too): all of them are
+# compiled as position-independent code then. -fno-semantic-interposition
+# keeps -fPIC code as free to inline within a file as the -fPIE default.
+if(VRC_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-fno-semantic-interposition VRC_HAVE_NO_INTERPOSITION)
+  if(VRC_HAVE_NO_INTERPOSITION)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+  endif()
+endif()
 
 add_subdirectory(rtl)
 add_subdirectory(sim)
@@ -98,3 +131,9 @@ if(VRC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 message(STATUS "vrc: tests ${VRC_BUILD_TESTS}, viewer ${VRC_BUILD_VIEWER}")
+if(VRC_BUILD_PYTHON)
+  message(STATUS "vrc: Python module for Python ${Python_VERSION} (pybind11 ${pybind11_VERSION})")
+else()
+  message(STATUS "vrc: no Python module (install pybind11-dev python3-dev, or "
+                 "scripts/install-deps.sh, for it)")
+endif()

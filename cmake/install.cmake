@@ -5,6 +5,11 @@
 # The command and what it uses at run time.
 install(TARGETS vrc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS vrc_image_oiio LIBRARY DESTINATION ${VRC_INSTALL_PKGLIBDIR})
+# The Python module, where Debian's python3 looks (VRC_INSTALL_PYTHONDIR); it
+# finds the OpenImageIO module above relative to itself.
+if(VRC_BUILD_PYTHON)
+  install(TARGETS vrc_python LIBRARY DESTINATION ${VRC_INSTALL_PYTHONDIR})
+endif()
 # `vrc compare --trace-dir` writes its own save files; this one is the
 # hand-made view of the datapath's signals for any trace.
 install(FILES sim/vrc_datapath.gtkw DESTINATION ${VRC_INSTALL_DATADIR}/gtkwave)
@@ -71,8 +76,12 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# vrc sheet, histogram -o, map show and the analysis plots run gnuplot.
+# vrc sheet, histogram -o, map show and the analysis plots run gnuplot; the
+# Python module's arrays are numpy's (the command needs neither).
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+if(VRC_BUILD_PYTHON)
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "${CPACK_DEBIAN_PACKAGE_RECOMMENDS}, python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "gtkwave, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libbz2-dev, libnifti2-dev")
 set(CPACK_OUTPUT_FILE_PREFIX ${PROJECT_BINARY_DIR}/package)

@@ -1,6 +1,7 @@
 # The PC side, one folder a layer, each one static library that links only
 # the layers below it (docs/ARCHITECTURE.md):
 #   core -> io, driver -> engines (software, rtl, systemc) -> analysis, dist -> serve -> cli
+# and, beside cli at the top, python (the Python module).
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(driver)
@@ -11,3 +12,6 @@ if(VRC_BUILD_VIEWER)
   add_subdirectory(serve)
 endif()
 add_subdirectory(cli)
+if(VRC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

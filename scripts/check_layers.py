@@ -9,7 +9,8 @@ Usage: check_layers.py [ROOT]          every violation on a line, exit 1 if any
 The rules (docs/ARCHITECTURE.md): core uses nothing else of host/; io and
 core never use engines; the software engines never use the driver or sim/;
 only engines/rtl and engines/systemc include sim/; sim/ never includes host/;
-nothing includes cli/ or serve/ but themselves (and cli, at the top, serve).
+nothing includes cli/ or serve/ but themselves (and cli, at the top, serve);
+python/ (the Python module, beside cli) uses core, io, engines and analysis.
 tests/host/<layer>/ may include what <layer> may, plus tests/, and as
 fixtures io's volumes and the software engine (the reference renders).
 """
@@ -38,6 +39,8 @@ RULES = [
     ("host/dist/", CORE + [r"host/io/", r"host/engines/", r"host/dist/"]),
     ("host/serve/", CORE + [r"host/io/", r"host/engines/", r"host/analysis/", r"host/serve/"]),
     ("host/cli/", [r"host/"]),
+    # The Python module, beside cli at the top: every library, not cli or serve.
+    ("host/python/", [r"host/(core|io|engines|analysis|python)/"]),
     ("sim/", [r"sim/", r"rtl/vrc_pkg\.h$"]),
 ]
 
@@ -92,6 +95,7 @@ PLANTS = [
     ("sim/board_impl.h", "host/core/datapath.h"),               # sim/ never host/
     ("host/analysis/analysis.cc", "host/serve/server.h"),       # nothing uses serve
     ("host/serve/server.cc", "host/cli/commands.h"),            # nothing uses cli
+    ("host/python/module.cc", "host/cli/volume_args.h"),        # python beside cli
     ("host/dist/split_render.cc", "host/analysis/bench.h"),     # dist beside analysis
     ("tests/host/io/import_test.cc", "host/engines/rtl/rtl_engine.h"),  # tests as their layer
     ("tests/host/core/volume_test.cc", "host/analysis/bench.h"),

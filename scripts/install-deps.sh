@@ -16,6 +16,7 @@ minimal=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev libbz2-dev libnifti2-dev
   libcpp-httplib-dev  # the viewer, vrc serve (-DVRC_BUILD_VIEWER=OFF needs none)
   gnuplot-nox         # vrc sheet, histogram and map plots
+  pybind11-dev python3-dev  # the Python module (-DVRC_BUILD_PYTHON=OFF needs neither)
 )
 full=(
   "${minimal[@]}"
@@ -28,6 +29,7 @@ full=(
   nextpnr-ice40 fpga-icestorm
   gtkwave time
   python3-nibabel
+  python3-numpy  # the Python module's arrays and its test
   openmpi-bin libopenmpi-dev  # mpirun -n N vrc render and regress (VRC_WITH_MPI)
 )
 

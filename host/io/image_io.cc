@@ -22,6 +22,12 @@ constexpr const char* kModuleFile = "libvrc_image_oiio.so";
 
 std::mutex module_mutex;
 const VrcImageModule* loaded_module = nullptr;
+// Its own lock: Module() holds module_mutex while it asks ImageModulePath().
+std::mutex extra_mutex;
+std::vector<std::string>& ExtraCandidates() {
+  static std::vector<std::string> extra;
+  return extra;
+}
 
 std::string SelfDir() {
   std::error_code ec;
@@ -31,14 +37,19 @@ std::string SelfDir() {
 
 }  // namespace
 
-// Where to look for the module, in order: relative to the executable first,
-// so that an installed vrc never loads a build tree's module.
+// Where to look for the module, in order: where the library that runs asked
+// (the Python module), then relative to the executable, so that an installed
+// vrc never loads a build tree's module.
 std::string ImageModulePath() {
   const char* env = std::getenv("VRC_IMAGE_MODULE");
   if (env != nullptr && *env != '\0') return env;
   std::error_code ec;
   const std::string dir = SelfDir();
   std::vector<std::string> candidates;
+  {
+    std::lock_guard<std::mutex> lock(extra_mutex);
+    candidates = ExtraCandidates();
+  }
   if (!dir.empty()) {
     candidates.push_back(dir + "/" + kModuleFile);
 #ifdef VRC_IMAGE_MODULE_RELDIR
@@ -55,6 +66,11 @@ std::string ImageModulePath() {
     if (std::filesystem::is_regular_file(c, ec)) return c;
   }
   return candidates.empty() ? std::string(kModuleFile) : candidates.front();
+}
+
+void AddImageModuleCandidate(const std::string& path) {
+  std::lock_guard<std::mutex> lock(extra_mutex);
+  ExtraCandidates().push_back(path);
 }
 
 namespace {

@@ -5,10 +5,11 @@
 // 260 shared libraries (OpenCV, ffmpeg, GDAL, ...); keeping it out of the
 // binary keeps `vrc` quick to start and small in memory (issue 5).
 //
-// The module is looked for at $VRC_IMAGE_MODULE when set, else relative to the
-// running binary: next to it (the build tree's build/host/) or at
-// VRC_IMAGE_MODULE_RELDIR from it (an installed ../lib/vrc/), else at the
-// path the build baked in (for test programs elsewhere in the build tree).
+// The module is looked for at $VRC_IMAGE_MODULE when set, else where
+// AddImageModuleCandidate said, else relative to the running binary: next to
+// it (the build tree's build/host/) or at VRC_IMAGE_MODULE_RELDIR from it (an
+// installed ../lib/vrc/), else at the path the build baked in (for test
+// programs elsewhere in the build tree).
 #ifndef VRC_HOST_IMAGE_IO_H_
 #define VRC_HOST_IMAGE_IO_H_
 
@@ -79,6 +80,10 @@ void RefuseStdoutImage(const std::string& path, const std::string& option);
 
 // Where the module is looked for (it may not be there: then that path).
 std::string ImageModulePath();
+// One more place to look, before the running binary's own: a library loaded
+// by another program (the Python module, whose binary is python3) names the
+// module's path relative to itself.
+void AddImageModuleCandidate(const std::string& path);
 
 size_t PixelTypeSize(PixelType t);  // 0 for kOther
 const char* PixelTypeName(PixelType t);

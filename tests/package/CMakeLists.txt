@@ -13,3 +13,8 @@ add_test(NAME package_consumer
                  ${PROJECT_SOURCE_DIR} ${_vrc_pkg_scratch}/consumer)
 set_tests_properties(package_install package_deb package_consumer PROPERTIES
                      LABELS package TIMEOUT 600)
+# The installed Python module too, by the Python it was built for.
+if(VRC_BUILD_PYTHON)
+  set_tests_properties(package_install package_deb PROPERTIES
+                       ENVIRONMENT "VRC_PYTHON=${Python_EXECUTABLE};VRC_PYTHONDIR=${VRC_INSTALL_PYTHONDIR}")
+endif()

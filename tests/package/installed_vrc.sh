@@ -68,6 +68,26 @@ cmp rtl.raw software.raw || fail "RTL and software accumulators differ"
   [ "$(head -c 4 software.tif | od -An -tx1 | tr -d ' \n')" = 4d4d002a ] || fail "software.tif is no TIFF"
 echo "RTL and software accumulators identical ($(stat -c %s rtl.raw) bytes), PNG and TIFF written"
 
+# The installed Python module (when built): imported from the prefix alone,
+# it finds its OpenImageIO module there and renders rtl.raw's accumulators.
+if [ -n "${VRC_PYTHON:-}" ]; then
+  pydir=$prefix/${VRC_PYTHONDIR:-lib/python3/dist-packages}
+  ls "$pydir"/vrc.*.so > /dev/null 2>&1 || fail "not installed: the Python module in $pydir"
+  env -u VRC_IMAGE_MODULE -u VRC_BIN PYTHONPATH="$pydir" "$VRC_PYTHON" - "$prefix" <<'PY' ||
+import sys
+import numpy as np
+import vrc
+prefix = sys.argv[1]
+assert vrc.__file__.startswith(prefix), vrc.__file__
+assert vrc.image_module() == prefix + "/lib/vrc/libvrc_image_oiio.so", vrc.image_module()
+r = vrc.render(vrc.load("sphere.vdt"), engine="rtl", skip=False)
+want = np.fromfile("rtl.raw", dtype="<u2").reshape(r.height, r.width, 4)
+assert np.array_equal(r.accum, want), "the module's accumulators differ from rtl.raw"
+print("python: import vrc from %s, rtl accumulators equal rtl.raw" % vrc.__file__)
+PY
+    fail "the installed Python module"
+fi
+
 # The page and /api/info from the installed server.
 if ! run help serve > /dev/null 2>&1; then
   echo "installed_vrc ($mode): ok, $prefix (no viewer built: vrc serve not checked)"

@@ -1,0 +1,76 @@
+// What the Python module's files share: the objects Python holds (a volume
+// with its name, a map table with where it came from) and the conversions of
+// arguments. Errors keep the `vrc` command's one-line messages: a bad option
+// raises ValueError, anything else vrc refuses (a bad file) RuntimeError.
+#ifndef VRC_HOST_PYTHON_PY_VRC_H_
+#define VRC_HOST_PYTHON_PY_VRC_H_
+
+#include <pybind11/pybind11.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+
+#include "host/core/auto_map.h"
+#include "host/core/error.h"
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
+
+namespace vrc::python {
+
+namespace py = pybind11;
+
+// A bad argument (the value of an option as the command line would name it):
+// raised as ValueError.
+class ArgumentError : public host::Error {
+ public:
+  using host::Error::Error;
+};
+
+// Runs `f`, turning a host::Error it throws into an ArgumentError: for the
+// parsing of options, before any file is read.
+template <typename F>
+auto AsArgument(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const ArgumentError&) {
+    throw;
+  } catch (const host::Error& e) {
+    throw ArgumentError(e.what());
+  }
+}
+
+// A volume as Python holds it: the voxels and the name messages and JSON use
+// for it (the file it was read from, or what generated it).
+struct PyVolume {
+  host::Volume volume;
+  std::string name;
+};
+
+// A map table and where it came from, as `vrc render --json` reports it:
+// "auto" with its window, or the file (or preset) it is.
+struct PyMap {
+  host::MapTable map;
+  bool automatic = false;
+  host::Window window;  // fitted to a volume's values (auto, preset from one)
+  bool windowed = false;
+  std::string source;  // a file's path, "preset NAME", "csv FILE"
+};
+
+// `vrc render`'s map without --map: gray over the automatic window.
+PyMap AutoPyMap(const PyVolume& v);
+// {"map": ..., "window": [LO, HI] or null, "window_method": ...} into `j`.
+void AddMapJson(const PyMap& m, nlohmann::json& j);
+
+// A path argument: str or any os.PathLike (pathlib.Path).
+std::string PathArg(const py::handle& path);
+// A JSON value as the Python object json.loads makes of it.
+py::object ToPython(const nlohmann::json& j);
+
+void RegisterVolume(py::module_& m);
+void RegisterMap(py::module_& m);
+void RegisterRender(py::module_& m);
+
+}  // namespace vrc::python
+
+#endif  // VRC_HOST_PYTHON_PY_VRC_H_

@@ -1,0 +1,379 @@
+// vrc.render and vrc.analyze: `vrc render` and `vrc analyze` from Python,
+// with the registry's engines and the command's checks and messages; the
+// accumulators come back as numpy, the statistics as `--json` prints them.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/analysis/analysis.h"
+#include "host/core/geometry.h"
+#include "host/core/json_stamp.h"
+#include "host/core/view.h"
+#include "host/engines/registry.h"
+#include "host/engines/renderer.h"
+#include "host/io/image.h"
+#include "host/python/py_vrc.h"
+
+namespace vrc::python {
+
+namespace {
+
+// A render: its accumulators (or the maximum engine's real image) and its
+// statistics.
+struct PyRender {
+  host::RenderResult result;
+  py::object stats;
+};
+
+// An option given as a string or as a sequence of numbers, as the command
+// line spells it ("30,20"); empty for None.
+std::string Joined(const py::object& value) {
+  if (value.is_none()) return "";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  std::string text;
+  for (const py::handle x : value)
+    text += (text.empty() ? "" : ",") + py::str(x).cast<std::string>();
+  return text;
+}
+
+// host/cli/volume_args.h's ParseViewOptions (cli is the layer beside this
+// one): --view AZ,EL or --basis, each excluding the other and a --dir given.
+std::optional<host::ViewBasis> ViewArg(const std::string& view,
+                                       const std::string& basis, bool dir_given,
+                                       const std::string& dir) {
+  if (!view.empty() && !basis.empty()) {
+    throw ArgumentError("--view '" + view +
+                        "': give --view or --basis, not both");
+  }
+  if (view.empty() && basis.empty()) return std::nullopt;
+  const std::string opt = view.empty() ? "--basis" : "--view";
+  if (dir_given) {
+    throw ArgumentError(opt + " '" + (view.empty() ? basis : view) +
+                        "': --dir " + dir +
+                        " is a view direction too; give one of them");
+  }
+  return AsArgument([&] {
+    return view.empty() ? host::ParseBasis(basis, "--basis")
+                        : host::ParseView(view, "--view");
+  });
+}
+
+std::array<double, 3> BackgroundArg(const py::object& background) {
+  std::array<double, 3> c{0, 0, 0};
+  if (background.is_none()) return c;
+  const std::string text = Joined(background);
+  char extra;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &c[0], &c[1], &c[2], &extra) !=
+          3 ||
+      !(c[0] >= 0 && c[0] <= 255 && c[1] >= 0 && c[1] <= 255 && c[2] >= 0 &&
+        c[2] <= 255)) {
+    throw ArgumentError("--background '" + text +
+                        "': expected R,G,B each in 0 .. 255");
+  }
+  for (double& x : c) x /= 255.0;
+  return c;
+}
+
+// The map a render uses: the one given (its bits checked against the
+// volume's) or the automatic one.
+PyMap MapArg(const PyVolume& v, const PyMap* map) {
+  if (map == nullptr) return AutoPyMap(v);
+  map->map.CheckFits(v.volume.bits(), map->source, v.name);
+  return *map;
+}
+
+// vrc render's --max-pixels check, before anything is allocated for the image.
+void CheckPixels(const host::Volume& vol, const host::RenderParams& p,
+                 long long max_pixels) {
+  const host::BBox box = p.bbox.empty() ? host::BBox::Whole(vol) : p.bbox;
+  uint32_t width = 0, height = 0;
+  if (p.view) {
+    const host::ViewGeometry geo(vol, *p.view, box);
+    width = geo.width();
+    height = geo.height();
+  } else {
+    const host::RayGeometry g(vol, p.dir, box);
+    width = g.width;
+    height = g.height;
+  }
+  if (static_cast<double>(width) * height > static_cast<double>(max_pixels)) {
+    throw ArgumentError("--max-pixels " + std::to_string(max_pixels) +
+                        ": the render is " + std::to_string(width) + " x " +
+                        std::to_string(height) + "; raise --max-pixels");
+  }
+}
+
+struct RenderArgs {
+  std::string engine, quality, rounding, core, board;
+  int bits = 0;
+  py::object dir, view, basis, bbox;
+  bool skip = true, strict = false, checked = false;
+  double ert_threshold = 0;
+  int threads = 0;
+  long long max_pixels = 0;
+};
+
+PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
+  host::RenderParams p;
+  const bool dir_given = !a.dir.is_none();
+  const std::string dir = dir_given ? a.dir.cast<std::string>() : "+z";
+  p.dir = AsArgument([&] { return host::ParseDirection(dir, "--dir"); });
+  p.view = ViewArg(Joined(a.view), Joined(a.basis), dir_given, dir);
+  p.skip = a.skip;
+  p.threads = a.threads;
+  if (!(a.ert_threshold >= 0 && a.ert_threshold <= 1)) {
+    throw ArgumentError("--ert-threshold " + std::to_string(a.ert_threshold) +
+                        ": must be in 0 .. 1");
+  }
+  p.ert_threshold = a.ert_threshold;
+  host::EngineRequest req;
+  req.engine = a.engine;
+  req.quality = a.quality;
+  req.bits = a.bits;
+  req.rounding = a.rounding;
+  req.core = a.core;
+  req.board = a.board;
+  req.strict = a.strict;
+  req.rtl.checked = a.checked;
+  const host::EngineChoice choice = host::ResolveEngine(req);
+  p.datapath = choice.datapath;
+
+  const host::Volume& vol = v.volume;
+  vol.CheckRange(v.name);
+  const PyMap chosen = MapArg(v, map);
+  if (!a.bbox.is_none()) {
+    const std::string box = Joined(a.bbox);
+    p.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
+  }
+  AsArgument([&] { CheckPixels(vol, p, a.max_pixels); });
+  if (!choice.notice.empty()) {
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, ("vrc: " + choice.notice).c_str(),
+                     1) != 0) {
+      throw py::error_already_set();
+    }
+  }
+  PyRender out;
+  host::RenderParams rendered;
+  {
+    py::gil_scoped_release release;
+    std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
+    out.result = engine->Render(vol, chosen.map, p);
+    rendered = host::Validate(vol, chosen.map, p);
+  }
+  nlohmann::json j = host::StatsJson(choice, rendered, out.result);
+  host::StampJson(j);
+  AddMapJson(chosen, j);
+  out.stats = ToPython(j);
+  return out;
+}
+
+py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
+                 const py::object& view, const py::object& basis,
+                 const py::object& bbox, const std::string& finish,
+                 const py::object& background, int min_bits, int max_bits,
+                 int threads) {
+  host::AnalysisOptions o;
+  const bool dir_given = !dir_arg.is_none();
+  const std::string dir = dir_given ? dir_arg.cast<std::string>() : "+z";
+  o.dir = AsArgument([&] { return host::ParseDirection(dir, "--dir"); });
+  o.view = ViewArg(Joined(view), Joined(basis), dir_given, dir);
+  o.display.finish =
+      AsArgument([&] { return host::ParseFinish(finish, "--finish"); });
+  o.display.background = BackgroundArg(background);
+  for (int b : {min_bits, max_bits}) {
+    if (b < host::kMinBits || b > host::kMaxBits) {
+      throw ArgumentError("--min-bits/--max-bits " + std::to_string(b) +
+                          ": must be 8 .. 16");
+    }
+  }
+  if (min_bits > max_bits) {
+    throw ArgumentError("--min-bits " + std::to_string(min_bits) +
+                        ": above --max-bits " + std::to_string(max_bits));
+  }
+  o.min_bits = min_bits;
+  o.max_bits = max_bits;
+  o.threads = threads;
+  const host::Volume& vol = v.volume;
+  vol.CheckRange(v.name);
+  const PyMap chosen = MapArg(v, map);
+  if (!bbox.is_none()) {
+    const std::string box = Joined(bbox);
+    o.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
+  }
+  std::vector<host::AnalysisRow> rows;
+  {
+    py::gil_scoped_release release;
+    rows = host::Analyze(vol, chosen.map, o);
+  }
+  nlohmann::json j = host::AnalysisJson(rows);
+  j["volume"] = v.name;
+  AddMapJson(chosen, j);
+  j["dir"] = o.view ? nlohmann::json(nullptr) : nlohmann::json(o.dir.Name());
+  if (o.view)
+    j["basis"] = {{"u", o.view->u}, {"v", o.view->v}, {"d", o.view->d}};
+  j["finish"] = finish;
+  host::StampJson(j);
+  return ToPython(j);
+}
+
+}  // namespace
+
+void RegisterRender(py::module_& m) {
+  py::class_<PyRender>(m, "Render",
+                       "One render: its accumulators and its statistics.")
+      .def_property_readonly(
+          "accum",
+          [](py::object self) -> py::object {
+            PyRender& r = self.cast<PyRender&>();
+            if (!r.result.fixed_point) return py::none();
+            host::AccumImage& a = r.result.accum;
+            const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
+            return py::array_t<uint16_t>(
+                {static_cast<py::ssize_t>(a.height),
+                 static_cast<py::ssize_t>(a.width), py::ssize_t{4}},
+                {s * 4 * a.width, s * 4, s}, a.data.data(), self);
+          },
+          "The raw accumulators, a uint16 array of shape (height, width, 4): "
+          "Cr, Cg, Cb, A "
+          "of each pixel, row 0 at the top, the values and order of the file "
+          "`vrc render --accum-out F.raw` writes (viewing the render's "
+          "memory). None for "
+          "quality maximum.")
+      .def_property_readonly(
+          "real",
+          [](py::object self) -> py::object {
+            PyRender& r = self.cast<PyRender&>();
+            if (r.result.fixed_point) return py::none();
+            host::FloatImage& f = r.result.real;
+            const auto s = static_cast<py::ssize_t>(sizeof(double));
+            return py::array_t<double>(
+                {static_cast<py::ssize_t>(f.height),
+                 static_cast<py::ssize_t>(f.width), py::ssize_t{4}},
+                {s * 4 * f.width, s * 4, s}, f.data.data(), self);
+          },
+          "Quality maximum's image: premultiplied r, g, b, opacity in 0..1, "
+          "float64 "
+          "(height, width, 4); None for a fixed-point render.")
+      .def_readonly("stats", &PyRender::stats,
+                    "The statistics `vrc render --json` prints (engine, bits, "
+                    "dir, width, "
+                    "height, samples_total, samples_visited, seconds, map, "
+                    "...), as a dict.")
+      .def_property_readonly("width",
+                             [](const PyRender& r) {
+                               return r.result.fixed_point
+                                          ? r.result.accum.width
+                                          : r.result.real.width;
+                             })
+      .def_property_readonly("height",
+                             [](const PyRender& r) {
+                               return r.result.fixed_point
+                                          ? r.result.accum.height
+                                          : r.result.real.height;
+                             })
+      .def(
+          "picture",
+          [](const PyRender& r, const std::string& finish,
+             const py::object& background, double scale) {
+            host::DisplayOptions d;
+            d.finish = AsArgument(
+                [&] { return host::ParseFinish(finish, "--finish"); });
+            d.background = BackgroundArg(background);
+            if (!(scale > 0 && scale <= 16)) {
+              throw ArgumentError("--scale " + std::to_string(scale) +
+                                  ": must be in (0, 16]");
+            }
+            d.scale = scale;
+            const host::RgbImage img = host::Display(r.result, d);
+            py::array_t<float> a({static_cast<py::ssize_t>(img.height),
+                                  static_cast<py::ssize_t>(img.width),
+                                  py::ssize_t{3}});
+            std::copy(img.data.begin(), img.data.end(), a.mutable_data());
+            return a;
+          },
+          py::arg("finish") = "over", py::arg("background") = py::none(),
+          py::arg("scale") = 1.0,
+          "The picture `vrc render -o` writes, before the file: float32 RGB in "
+          "0..1, "
+          "(height, width, 3), row 0 at the top (matplotlib's imshow takes "
+          "it).")
+      .def("__repr__", [](const PyRender& r) {
+        const bool f = r.result.fixed_point;
+        return "<vrc.Render " + r.result.engine + ": " +
+               std::to_string(f ? r.result.accum.width : r.result.real.width) +
+               " x " +
+               std::to_string(f ? r.result.accum.height
+                                : r.result.real.height) +
+               ">";
+      });
+
+  m.def(
+      "render",
+      [](const PyVolume& volume, const PyMap* map, const std::string& engine,
+         const std::string& quality, int bits, const std::string& rounding,
+         const py::object& dir, const py::object& view, const py::object& basis,
+         const py::object& bbox, bool skip, double ert_threshold, int threads,
+         const std::string& core, const std::string& board, bool strict,
+         bool checked, long long max_pixels) {
+        RenderArgs a;
+        a.engine = engine;
+        a.quality = quality;
+        a.bits = bits;
+        a.rounding = rounding;
+        a.dir = dir;
+        a.view = view;
+        a.basis = basis;
+        a.bbox = bbox;
+        a.skip = skip;
+        a.ert_threshold = ert_threshold;
+        a.threads = threads;
+        a.core = core;
+        a.board = board;
+        a.strict = strict;
+        a.checked = checked;
+        a.max_pixels = max_pixels;
+        return Render(volume, map, a);
+      },
+      py::arg("volume"), py::arg("map") = nullptr,
+      py::arg("engine") = "software", py::arg("quality") = "",
+      py::arg("bits") = 0, py::arg("rounding") = "trunc",
+      py::arg("dir") = py::none(), py::arg("view") = py::none(),
+      py::arg("basis") = py::none(), py::arg("bbox") = py::none(),
+      py::arg("skip") = true, py::arg("ert_threshold") = 0.0,
+      py::arg("threads") = 0, py::arg("core") = "single",
+      py::arg("board") = "paper", py::arg("strict") = false,
+      py::arg("checked") = false, py::arg("max_pixels") = 16LL << 20,
+      "vrc render: `volume` through `map` (None: the automatic map) with "
+      "engine software, "
+      "rtl or systemc; quality standard (12 bits), maximum (double) or custom "
+      "(bits "
+      "8..16); rounding trunc or nearest; dir '+x' .. '-z' (default +z), or "
+      "view=(AZ, EL) "
+      "/ 'AZ,EL', or basis (nine Q16 integers); bbox 'x0:x1,y0:y1,z0:z1'; "
+      "skip=False "
+      "for --no-skip; core single or interleaved (rtl), board paper or "
+      "improved "
+      "(systemc). Returns a Render (.accum, .stats, .picture()).");
+  m.def("analyze", &Analyze, py::arg("volume"), py::arg("map") = nullptr,
+        py::arg("dir") = py::none(), py::arg("view") = py::none(),
+        py::arg("basis") = py::none(), py::arg("bbox") = py::none(),
+        py::arg("finish") = "over", py::arg("background") = py::none(),
+        py::arg("min_bits") = host::kMinBits,
+        py::arg("max_bits") = host::kMaxBits, py::arg("threads") = 0,
+        "vrc analyze: renders at quality maximum, then at every bits from "
+        "min_bits to "
+        "max_bits in both roundings, and returns what `vrc analyze --json` "
+        "prints: "
+        "{'rows': [{'bits', 'rounding', 'er_percent', 'max_error', 'psnr_db', "
+        "'pixels_off'}, ...], 'map', 'window', 'dir', 'finish', ...}.");
+}
+
+}  // namespace vrc::python

@@ -1,0 +1,323 @@
+// vrc.Volume: a loaded or generated volume, its voxels a numpy view.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "host/core/volume.h"
+#include "host/io/generate.h"
+#include "host/io/importers.h"
+#include "host/io/load_volume.h"
+#include "host/python/py_vrc.h"
+
+namespace vrc::python {
+
+namespace {
+
+// The volume's voxels as a (z, y, x) uint16 array over its own memory, which
+// `owner` (the Python Volume) keeps alive as the array's base.
+py::array VoxelArray(py::object owner) {
+  host::Volume& v = owner.cast<PyVolume&>().volume;
+  const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
+  return py::array_t<uint16_t>(
+      {static_cast<py::ssize_t>(v.nz()), static_cast<py::ssize_t>(v.ny()),
+       static_cast<py::ssize_t>(v.nx())},
+      {s * v.nx() * v.ny(), s * v.nx(), s}, v.data(), owner);
+}
+
+std::array<uint32_t, 3> DimsArg(uint32_t size, const py::object& dims) {
+  if (dims.is_none()) {
+    if (size == 0)
+      throw ArgumentError("--size or --dims: one of them is required");
+    host::Volume::CheckedVoxelCount(size, size, size,
+                                    "--size " + std::to_string(size));
+    return {size, size, size};
+  }
+  if (size != 0)
+    throw ArgumentError("--size " + std::to_string(size) + ": not with --dims");
+  std::string text;
+  if (py::isinstance<py::str>(dims)) {
+    text = dims.cast<std::string>();
+  } else {
+    for (const py::handle d : dims) {
+      text += (text.empty() ? "" : ",") + py::str(d).cast<std::string>();
+    }
+  }
+  const auto d = AsArgument([&] { return host::ParseDims(text, "--dims"); });
+  return {static_cast<uint32_t>(d[0]), static_cast<uint32_t>(d[1]),
+          static_cast<uint32_t>(d[2])};
+}
+
+// The options of `vrc generate KIND` a kind takes, by keyword.
+void CheckOptions(const std::string& kind, const py::kwargs& options,
+                  const std::vector<std::string>& takes) {
+  for (const auto& item : options) {
+    const std::string name = py::str(item.first).cast<std::string>();
+    bool known = false;
+    for (const std::string& t : takes) known = known || t == name;
+    if (!known) {
+      std::string list;
+      for (const std::string& t : takes) list += (list.empty() ? "" : ", ") + t;
+      throw ArgumentError("generate " + kind + ": no option '" + name +
+                          "' (it takes " + (list.empty() ? "none" : list) +
+                          ")");
+    }
+  }
+}
+
+template <typename T>
+void Take(const py::kwargs& options, const char* name, T* field) {
+  if (options.contains(name)) *field = options[name].cast<T>();
+}
+
+int64_t NonNegative(const py::kwargs& options, const char* name) {
+  const int64_t v = options[name].cast<int64_t>();
+  if (v < 0)
+    throw ArgumentError(std::string("--") + name + " " + std::to_string(v) +
+                        ": must be >= 0");
+  return v;
+}
+
+double Positive(const py::kwargs& options, const char* name) {
+  const double v = options[name].cast<double>();
+  if (!(v > 0))
+    throw ArgumentError(std::string("--") + name + " " +
+                        py::str(options[name]).cast<std::string>() +
+                        ": must be positive");
+  return v;
+}
+
+PyVolume Generate(const std::string& kind, uint32_t size,
+                  const py::object& dims, int bits, const py::kwargs& options) {
+  const char* kinds = "sphere, onion, marschner-lobb, blobs or new";
+  if (kind != "sphere" && kind != "onion" && kind != "marschner-lobb" &&
+      kind != "blobs" && kind != "new") {
+    throw ArgumentError("generate '" + kind + "': expected " + kinds);
+  }
+  AsArgument([&] { host::Volume::CheckBits(bits, "--bits"); });
+  const std::array<uint32_t, 3> d = DimsArg(size, dims);
+  PyVolume out;
+  out.name = kind;
+  if (kind == "sphere") {
+    CheckOptions(kind, options, {"radius", "inside", "outside"});
+    host::SphereOptions o;
+    o.dims = d;
+    o.bits = bits;
+    if (options.contains("radius")) o.radius = Positive(options, "radius");
+    if (options.contains("inside")) o.inside = NonNegative(options, "inside");
+    if (options.contains("outside"))
+      o.outside = NonNegative(options, "outside");
+    out.volume = AsArgument([&] { return host::GenerateSphere(o); });
+  } else if (kind == "onion") {
+    CheckOptions(kind, options, {"radius", "shells", "values", "outside"});
+    host::OnionOptions o;
+    o.dims = d;
+    o.bits = bits;
+    if (options.contains("radius")) o.radius = Positive(options, "radius");
+    Take(options, "shells", &o.shells);
+    Take(options, "values", &o.values);
+    Take(options, "outside", &o.outside);
+    out.volume = AsArgument([&] { return host::GenerateOnion(o); });
+  } else if (kind == "marschner-lobb") {
+    CheckOptions(kind, options, {"fm", "alpha"});
+    host::MarschnerLobbOptions o;
+    o.dims = d;
+    o.bits = bits;
+    Take(options, "fm", &o.fm);
+    Take(options, "alpha", &o.alpha);
+    out.volume = AsArgument([&] { return host::GenerateMarschnerLobb(o); });
+  } else if (kind == "blobs") {
+    CheckOptions(kind, options, {"count", "seed", "noise"});
+    host::BlobsOptions o;
+    o.dims = d;
+    o.bits = bits;
+    Take(options, "count", &o.count);
+    Take(options, "seed", &o.seed);
+    Take(options, "noise", &o.noise);
+    out.volume = AsArgument([&] { return host::GenerateBlobs(o); });
+  } else {
+    CheckOptions(kind, options, {});
+    out.volume = host::Volume(d[0], d[1], d[2], bits, "--dims");
+  }
+  return out;
+}
+
+// A copy of a (z, y, x) array of whole numbers within the bits.
+PyVolume FromArray(const py::array& a, int bits,
+                   const std::array<float, 3>& spacing,
+                   const std::string& name) {
+  AsArgument([&] { host::Volume::CheckBits(bits, "bits"); });
+  if (a.ndim() != 3) {
+    throw ArgumentError("array: " + std::to_string(a.ndim()) +
+                        " dimensions; a volume is a 3-D array (z, y, x)");
+  }
+  const py::dtype kind = a.dtype();
+  if (kind.kind() != 'u' && kind.kind() != 'i' && kind.kind() != 'b') {
+    throw ArgumentError("array: dtype " +
+                        py::str(kind.attr("name")).cast<std::string>() +
+                        "; voxels are whole numbers (uint8, uint16, ...)");
+  }
+  const auto values =
+      py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(
+          a);
+  if (!values) throw py::error_already_set();
+  for (int i = 0; i < 3; ++i) {
+    if (a.shape(i) < 1 ||
+        a.shape(i) > static_cast<py::ssize_t>(host::kMaxDim)) {
+      throw ArgumentError(
+          "array: shape " + py::str(a.attr("shape")).cast<std::string>() +
+          ": each side must be 1 .. " + std::to_string(host::kMaxDim));
+    }
+  }
+  PyVolume out;
+  out.name = name;
+  out.volume = AsArgument([&] {
+    return host::Volume(static_cast<uint32_t>(a.shape(2)),
+                        static_cast<uint32_t>(a.shape(1)),
+                        static_cast<uint32_t>(a.shape(0)), bits, "array");
+  });
+  const int64_t* src = values.data();
+  const int64_t max = out.volume.max_value();
+  for (uint64_t i = 0; i < out.volume.size(); ++i) {
+    if (src[i] < 0 || src[i] > max) {
+      const uint64_t nx = out.volume.nx(), ny = out.volume.ny();
+      throw ArgumentError(
+          "array: voxel (x " + std::to_string(i % nx) + ", y " +
+          std::to_string(i / nx % ny) + ", z " + std::to_string(i / nx / ny) +
+          ") value " + std::to_string(src[i]) + ": outside 0 .. " +
+          std::to_string(max) + " of " + std::to_string(bits) + " bits");
+    }
+    out.volume.data()[i] = static_cast<uint16_t>(src[i]);
+  }
+  out.volume.spacing = spacing;
+  return out;
+}
+
+}  // namespace
+
+void RegisterVolume(py::module_& m) {
+  py::class_<PyVolume>(
+      m, "Volume", py::buffer_protocol(),
+      "A scalar volume: nx x ny x nz voxels of `bits` (8..16), one uint16 "
+      "a voxel, x fastest, then y, then z (host/core/volume.h).")
+      .def_property_readonly("array", &VoxelArray,
+                             "The voxels as a numpy uint16 array of shape (nz, "
+                             "ny, nx), index [z, y, x], "
+                             "viewing the volume's own memory (no copy; its "
+                             "base is this Volume, which it "
+                             "keeps alive). Writes go into the volume; a "
+                             "render refuses values above "
+                             "2^bits - 1.")
+      .def_buffer([](PyVolume& self) {
+        host::Volume& v = self.volume;
+        const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
+        return py::buffer_info(
+            v.data(), s, py::format_descriptor<uint16_t>::format(), 3,
+            {static_cast<py::ssize_t>(v.nz()), static_cast<py::ssize_t>(v.ny()),
+             static_cast<py::ssize_t>(v.nx())},
+            {s * v.nx() * v.ny(), s * v.nx(), s});
+      })
+      .def_property_readonly(
+          "dims",
+          [](const PyVolume& self) {
+            const host::Volume& v = self.volume;
+            return py::make_tuple(v.nx(), v.ny(), v.nz());
+          },
+          "(nx, ny, nz), as vrc info prints them")
+      .def_property_readonly(
+          "shape",
+          [](const PyVolume& self) {
+            const host::Volume& v = self.volume;
+            return py::make_tuple(v.nz(), v.ny(), v.nx());
+          },
+          "(nz, ny, nx), the array's shape")
+      .def_property_readonly(
+          "bits", [](const PyVolume& self) { return self.volume.bits(); })
+      .def_property_readonly(
+          "max_value",
+          [](const PyVolume& self) { return self.volume.max_value(); })
+      .def_property(
+          "spacing",
+          [](const PyVolume& self) {
+            const std::array<float, 3>& s = self.volume.spacing;
+            return py::make_tuple(s[0], s[1], s[2]);
+          },
+          [](PyVolume& self, const std::array<float, 3>& s) {
+            for (float x : s) {
+              if (!(x > 0))
+                throw ArgumentError("spacing: each value must be positive");
+            }
+            self.volume.spacing = s;
+          },
+          "(sx, sy, sz), the voxels' spacing")
+      .def_readwrite("name", &PyVolume::name,
+                     "the name messages and analyze's JSON use (the file it "
+                     "was read from)")
+      .def(
+          "save",
+          [](const PyVolume& self, const py::object& path) {
+            const std::string p = PathArg(path);
+            self.volume.CheckRange(self.name);
+            host::SaveVdt(self.volume, p);
+          },
+          py::arg("path"),
+          "Writes the volume as .vdt (atomically), as vrc generate does.")
+      .def(
+          "stats",
+          [](const PyVolume& self) {
+            const host::VolumeStats s = host::ComputeStats(self.volume);
+            py::dict d;
+            d["min"] = s.min;
+            d["max"] = s.max;
+            d["mean"] = s.mean;
+            return d;
+          },
+          "{'min', 'max', 'mean'} of the voxel values")
+      .def("__repr__", [](const PyVolume& self) {
+        const host::Volume& v = self.volume;
+        return "<vrc.Volume " + self.name + ": " + std::to_string(v.nx()) +
+               " x " + std::to_string(v.ny()) + " x " + std::to_string(v.nz()) +
+               ", " + std::to_string(v.bits()) + " bits>";
+      });
+
+  m.def(
+      "load",
+      [](const py::object& path, bool anatomical) {
+        PyVolume v;
+        v.name = PathArg(path);
+        py::gil_scoped_release release;
+        v.volume = host::LoadVolume(v.name, anatomical);
+        return v;
+      },
+      py::arg("path"), py::arg("anatomical") = false,
+      "Reads a volume as `vrc render` does: a .vdt or any file vrc import "
+      "reads "
+      "(NRRD, MetaImage, NIfTI, Voreen .vvd, Inviwo .dat, a folder or pattern "
+      "of "
+      "slices). anatomical=True turns it to RAS+ voxel order (vrc render "
+      "--anatomical).");
+  m.def("generate", &Generate, py::arg("kind"), py::arg("size") = 0,
+        py::arg("dims") = py::none(), py::arg("bits") = 16,
+        "The volumes of `vrc generate KIND` (sphere, onion, marschner-lobb, "
+        "blobs) and "
+        "`vrc new` (kind 'new', all zero): size=N for N^3 or dims=(X, Y, Z), "
+        "bits, and "
+        "the kind's own options by keyword: sphere radius, inside, outside; "
+        "onion "
+        "radius, shells, values, outside; marschner-lobb fm, alpha; blobs "
+        "count, seed, "
+        "noise.");
+  m.def("from_array", &FromArray, py::arg("array"), py::arg("bits") = 16,
+        py::arg("spacing") = std::array<float, 3>{1.f, 1.f, 1.f},
+        py::arg("name") = std::string("array"),
+        "A Volume holding a copy of a (z, y, x) array of whole numbers, each "
+        "within "
+        "0 .. 2^bits - 1.");
+}
+
+}  // namespace vrc::python

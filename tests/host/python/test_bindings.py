@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""The Python module `vrc` against the `vrc` command it wraps.
+
+Run by CTest as python_bindings, with PYTHONPATH the module's folder
+(build/host/python) and VRC_BIN the command. Each check compares what the
+module returns with what the command writes for the same options: the raw
+accumulators integer for integer, the --json statistics, the analysis rows,
+the one-line error messages. Fails (never skips) without numpy.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+try:
+    import numpy as np
+except ImportError:
+    sys.exit("test_bindings: needs numpy (apt-get install python3-numpy, or "
+             "scripts/install-deps.sh)")
+
+import vrc
+
+VRC_BIN = os.environ.get("VRC_BIN", "vrc")
+
+
+def run_vrc(*args, check=True):
+    p = subprocess.run([VRC_BIN, *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError("vrc %s: exit %d: %s" % (" ".join(args), p.returncode, p.stderr))
+    return p
+
+
+def cli_error(*args):
+    """The command's one-line message for a bad invocation, without 'vrc: '."""
+    p = run_vrc(*args, check=False)
+    assert p.returncode != 0, "vrc %s succeeded" % " ".join(args)
+    line = p.stderr.strip().splitlines()[-1]
+    assert line.startswith("vrc: "), line
+    return line[len("vrc: "):]
+
+
+def sphere_expected(dims, inside=60000, outside=10000):
+    """host/io/generate.h's sphere: inside where the distance from the centre
+    ((N-1)/2 on each axis) is strictly below min(dims)/2; as (z, y, x)."""
+    nx, ny, nz = dims
+    z, y, x = np.indices((nz, ny, nx), dtype=np.float64)
+    d2 = (x - (nx - 1) / 2) ** 2 + (y - (ny - 1) / 2) ** 2 + (z - (nz - 1) / 2) ** 2
+    r = min(dims) / 2
+    return np.where(d2 < r * r, inside, outside).astype(np.uint16)
+
+
+class Bindings(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="vrc_py.")
+        cls.dir = cls.tmp.name
+        cls.sphere = os.path.join(cls.dir, "sphere.vdt")
+        run_vrc("generate", "sphere", "--size", "32", "-o", cls.sphere)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def test_volume_array_is_a_view_of_the_volume(self):
+        v = vrc.generate("sphere", dims=(20, 12, 8))
+        a = v.array
+        self.assertEqual(v.dims, (20, 12, 8))
+        self.assertEqual(a.shape, (8, 12, 20))
+        self.assertEqual(a.dtype, np.uint16)
+        self.assertFalse(a.flags.owndata)
+        self.assertIs(a.base, v)
+        b = v.array
+        self.assertTrue(np.shares_memory(a, b))
+        self.assertTrue(np.shares_memory(a, np.asarray(v)))
+        # Every voxel as the generator defines it, x fastest (a wrong axis
+        # order or a copy of other data would differ on this box).
+        np.testing.assert_array_equal(a, sphere_expected((20, 12, 8)))
+        self.assertEqual(int(a[4, 6, 10]), 60000)
+        self.assertEqual(int(a[0, 0, 0]), 10000)
+        # Writes go into the volume itself: the other view and the stats see them.
+        a[0, 0, 0] = 12345
+        self.assertEqual(int(b[0, 0, 0]), 12345)
+        self.assertEqual(v.stats()["min"], 10000)
+        a[0, 0, 0] = 1
+        self.assertEqual(v.stats()["min"], 1)
+        # The array keeps the volume alive after the last name of it goes.
+        del v, b
+        self.assertEqual(int(a[4, 6, 10]), 60000)
+
+    def test_load_reads_what_the_command_wrote(self):
+        v = vrc.load(self.sphere)
+        self.assertEqual((v.dims, v.bits), ((32, 32, 32), 16))
+        np.testing.assert_array_equal(v.array, sphere_expected((32, 32, 32)))
+        out = self.path("saved.vdt")
+        g = vrc.generate("blobs", dims=(9, 7, 5), bits=12, seed=3)
+        g.save(out)
+        info = run_vrc("info", out).stdout
+        self.assertIn("9 x 7 x 5", info)
+        np.testing.assert_array_equal(vrc.load(out).array, g.array)
+
+    def accum_of_cli(self, name, *options):
+        raw = self.path(name + ".raw")
+        p = run_vrc("render", self.sphere, *options, "--accum-out", raw, "--json")
+        stats = json.loads(p.stdout)
+        acc = np.fromfile(raw, dtype="<u2").reshape(stats["height"], stats["width"], 4)
+        return acc, stats
+
+    def check_render(self, name, cli_options, **kwargs):
+        v = vrc.load(self.sphere)
+        r = vrc.render(v, **kwargs)
+        acc, stats = self.accum_of_cli(name, *cli_options)
+        self.assertEqual(r.accum.dtype, np.uint16)
+        self.assertFalse(r.accum.flags.owndata)
+        self.assertIs(r.accum.base, r)
+        self.assertEqual(r.accum.shape, acc.shape)
+        self.assertTrue(np.array_equal(r.accum, acc), "%s: accumulators differ" % name)
+        self.assertGreater(int(acc[..., 3].max()), 0, "%s: an empty render" % name)
+        for field in ("engine", "quality", "bits", "rounding", "dir", "width", "height",
+                      "samples_total", "samples_visited", "map", "window", "version"):
+            self.assertEqual(r.stats.get(field), stats.get(field), "%s: %s" % (name, field))
+        return r, stats
+
+    def test_software_render_equals_the_command(self):
+        r, _ = self.check_render("software", [], engine="software")
+        self.assertEqual(r.stats["engine"], "software")
+        self.check_render("sw_custom", ["--bits", "10", "--rounding", "nearest", "--dir", "-y"],
+                          bits=10, rounding="nearest", dir="-y")
+        self.check_render("sw_view", ["--view", "30,20", "--no-skip"], view=(30, 20), skip=False)
+
+    def test_rtl_render_equals_the_command(self):
+        r, stats = self.check_render("rtl", ["--engine", "rtl", "--dir", "+x"],
+                                     engine="rtl", dir="+x")
+        self.assertEqual(r.stats["engine"], "rtl")
+        for field in ("bus_writes", "bus_reads", "cycles", "core"):
+            self.assertEqual(r.stats[field], stats[field], field)
+        # The contract: the RTL's accumulators are the software engine's.
+        sw = vrc.render(vrc.load(self.sphere), engine="software", dir="+x")
+        self.assertTrue(np.array_equal(r.accum, sw.accum))
+
+    def test_maximum_quality_has_a_real_image(self):
+        r = vrc.render(vrc.load(self.sphere), quality="maximum")
+        self.assertIsNone(r.accum)
+        self.assertEqual(r.real.shape, (32, 32, 4))
+        self.assertEqual(r.stats["engine"], "maximum")
+        self.assertGreater(float(r.real[16, 16, 3]), 0.5)
+
+    def test_maps(self):
+        v = vrc.load(self.sphere)
+        auto = vrc.auto_map(v)
+        _, stats = self.accum_of_cli("auto", "--bits", "12")
+        self.assertEqual(list(auto.window[:2]), stats["window"])
+        vmt = self.path("gray.vmt")
+        run_vrc("map", "preset", "gray", "--bits", "16", "-o", vmt)
+        loaded = vrc.load_map(vmt)
+        made = vrc.preset_map("gray", bits=16)
+        self.assertEqual(loaded.entries.dtype, np.uint32)
+        self.assertEqual(loaded.entries.shape, (65536,))
+        self.assertTrue(np.array_equal(loaded.entries, made.entries))
+        r = vrc.render(v, loaded, bits=12)
+        acc, _ = self.accum_of_cli("gray", "--map", vmt, "--bits", "12")
+        self.assertTrue(np.array_equal(r.accum, acc))
+        self.assertEqual(r.stats["map"], vmt)
+        fitted = vrc.preset_map("spectral", volume=v, window="9000:61000")
+        self.assertEqual(fitted.window[:2], (9000, 61000))
+
+    def test_analysis_equals_the_command(self):
+        rows = vrc.analyze(vrc.load(self.sphere), min_bits=10, max_bits=12)["rows"]
+        p = run_vrc("analyze", self.sphere, "--min-bits", "10", "--max-bits", "12", "--json")
+        want = json.loads(p.stdout)["rows"]
+        self.assertEqual(len(rows), 6)
+        for got, cli in zip(rows, want):
+            for field in ("bits", "rounding", "er_percent", "max_error", "pixels_off"):
+                self.assertEqual(got[field], cli[field], field)
+        self.assertGreater(rows[0]["er_percent"], rows[-1]["er_percent"])
+
+    def test_bad_input_raises_the_command_line(self):
+        v = vrc.load(self.sphere)
+        with self.assertRaises(ValueError) as e:
+            vrc.render(v, engine="foo")
+        self.assertIn("foo", str(e.exception))
+        self.assertEqual(str(e.exception), cli_error("render", self.sphere, "--engine", "foo"))
+        with self.assertRaises(ValueError) as e:
+            vrc.render(v, bits=99)
+        self.assertEqual(str(e.exception), cli_error("render", self.sphere, "--bits", "99"))
+        with self.assertRaises(ValueError) as e:
+            vrc.render(v, dir="+w")
+        self.assertEqual(str(e.exception), cli_error("render", self.sphere, "--dir", "+w"))
+        missing = self.path("missing.vdt")
+        with self.assertRaises(RuntimeError) as e:
+            vrc.load(missing)
+        self.assertEqual(str(e.exception), cli_error("render", missing))
+        bad = self.path("bad.vdt")
+        with open(bad, "wb") as f:
+            f.write(b"VRCVOL\x1a\n" + b"\xff" * 40)
+        with self.assertRaises(RuntimeError) as e:
+            vrc.load(bad)
+        self.assertEqual(str(e.exception), cli_error("render", bad))
+        with self.assertRaises(ValueError) as e:
+            vrc.generate("cube", size=8)
+        self.assertIn("cube", str(e.exception))
+        # A voxel written above the bits is refused, not rendered.
+        g = vrc.generate("sphere", size=8, bits=8)
+        g.array[1, 2, 3] = 300
+        with self.assertRaises(RuntimeError) as e:
+            vrc.render(g)
+        self.assertIn("(3,2,1) value 300", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
