@@ -133,6 +133,8 @@ endif()
 message(STATUS "vrc: tests ${VRC_BUILD_TESTS}, viewer ${VRC_BUILD_VIEWER}")
 if(VRC_BUILD_PYTHON)
   message(STATUS "vrc: Python module for Python ${Python_VERSION} (pybind11 ${pybind11_VERSION})")
+elseif(pybind11_FOUND)
+  message(STATUS "vrc: no Python module (VRC_BUILD_PYTHON is OFF)")
 else()
   message(STATUS "vrc: no Python module (install pybind11-dev python3-dev, or "
                  "scripts/install-deps.sh, for it)")

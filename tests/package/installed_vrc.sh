@@ -35,6 +35,9 @@ case $mode in
       [[ $depends == *"$lib"* ]] || fail "Depends: names no $lib: $depends"
     done
     [[ $(dpkg-deb -f "$deb" Recommends) == *gnuplot* ]] || fail "Recommends: no gnuplot"
+    if [ -n "${VRC_PYTHON:-}" ]; then
+      [[ $(dpkg-deb -f "$deb" Recommends) == *python3-numpy* ]] || fail "Recommends: no python3-numpy"
+    fi
     dpkg -x "$deb" "$scratch/root"
     prefix=$scratch/root/usr
     ;;
