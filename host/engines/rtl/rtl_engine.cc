@@ -107,6 +107,16 @@ class SingleCore final : public BoardCore {
                   WidthList(RtlWidths()) + ")");
     }
     CheckTracePath(options.trace_path, true);
+    if (!options.coverage_path.empty()) {
+      const std::vector<int> cov = RtlCoverageWidths();
+      if (std::find(cov.begin(), cov.end(), bits) == cov.end()) {
+        throw Error("--bits " + std::to_string(bits) +
+                    ": no coverage model of that width in this build (built: " +
+                    (cov.empty() ? std::string("none: VRC_REGRESS_COVERAGE, VRC_COVERAGE_WIDTHS")
+                                 : WidthList(cov)) +
+                    ")");
+      }
+    }
   }
   std::unique_ptr<sim::Board> MakeBoard(int bits, sim::ModelFlavour f) const override {
     return sim::MakeBoard(bits, f);
@@ -163,6 +173,8 @@ std::vector<int> RtlWidths() {
   }
   return out;
 }
+
+std::vector<int> RtlCoverageWidths() { return sim::CoverageWidths(); }
 
 bool RtlWidthAvailable(int bits) {
   const std::vector<int> w = RtlWidths();

@@ -70,6 +70,11 @@ struct RtlOptions {
   // The asserting model flavour even without a trace or a fault (which
   // always take it): sim/board.h ModelFlavour.
   bool checked = false;
+  // Not empty: the render runs on one board of the coverage model flavour
+  // (the single core, at a width of RtlCoverageWidths()) and writes its
+  // Verilator coverage counts to this file (for verilator_coverage).
+  // Not with a trace or a fault.
+  std::string coverage_path;
 };
 
 // Whether a render with these options runs on the checked model flavour
@@ -77,6 +82,9 @@ struct RtlOptions {
 inline bool UsesCheckedModel(const RtlOptions& options) {
   return options.checked || options.inject || !options.trace_path.empty();
 }
+
+// Widths with a coverage model of the single core (`vrc regress --coverage`).
+std::vector<int> RtlCoverageWidths();
 
 // Widths B for which a Verilated model is built into this binary.
 std::vector<int> RtlWidths();
