@@ -39,18 +39,4 @@ void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
   host::SpacingStretch(v, dir, sx, sy);
 }
 
-std::optional<host::ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
-                                                bool dir_given, const std::string& dir) {
-  if (!view.empty() && !basis.empty()) {
-    throw host::Error("--view '" + view + "': give --view or --basis, not both");
-  }
-  if (view.empty() && basis.empty()) return std::nullopt;
-  const std::string opt = view.empty() ? "--basis" : "--view";
-  if (dir_given) {
-    throw host::Error(opt + " '" + (view.empty() ? basis : view) + "': --dir " + dir +
-                      " is a view direction too; give one of them");
-  }
-  return view.empty() ? host::ParseBasis(basis, "--basis") : host::ParseView(view, "--view");
-}
-
 }  // namespace vrc::cli

@@ -40,12 +40,8 @@ void AddMapJson(const ChosenMap& m, nlohmann::json& j);
 void AspectStretch(const host::Volume& v, host::Direction dir, double* sx,
                    double* sy);
 
-// Any view direction from --view AZ,EL or --basis (nine Q16 integers; empty
-// where a command has no --basis): each excludes the other and a --dir the
-// user gave (`dir_given`). None given: no view (the --dir render). Throws
-// Error naming the option and its value.
-std::optional<host::ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
-                                                bool dir_given, const std::string& dir);
+// --view / --basis: host/core/view.h.
+using host::ParseViewOptions;
 
 }  // namespace vrc::cli
 

@@ -13,7 +13,7 @@ extern char** environ;
 
 namespace vrc::host {
 
-int RunQuietly(const std::vector<std::string>& args) {
+int RunLogged(const std::vector<std::string>& args, const std::string& log) {
   if (args.empty()) return -1;
   std::vector<char*> argv;
   for (const std::string& a : args)
@@ -23,10 +23,9 @@ int RunQuietly(const std::vector<std::string>& args) {
   posix_spawn_file_actions_init(&files);
   posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY,
                                    0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY,
-                                   0);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, "/dev/null", O_WRONLY,
-                                   0);
+  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
   const int err =
       posix_spawnp(&pid, argv[0], &files, nullptr, argv.data(), environ);
@@ -37,6 +36,10 @@ int RunQuietly(const std::vector<std::string>& args) {
     if (errno != EINTR) return -1;
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int RunQuietly(const std::vector<std::string>& args) {
+  return RunLogged(args, "/dev/null");
 }
 
 bool OnPath(const std::string& program) {

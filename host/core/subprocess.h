@@ -13,6 +13,10 @@ namespace vrc::host {
 // it could not run or did not exit.
 int RunQuietly(const std::vector<std::string>& args);
 
+// The same with both output streams into the file `log` (created or
+// truncated).
+int RunLogged(const std::vector<std::string>& args, const std::string& log);
+
 // Whether `program` names an executable file on PATH (or is a path to one).
 bool OnPath(const std::string& program);
 

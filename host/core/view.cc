@@ -246,4 +246,18 @@ double TrilinearExact(const Volume& vol, const Q16Point& p) {
   return sum;
 }
 
+std::optional<ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
+                                          bool dir_given, const std::string& dir) {
+  if (!view.empty() && !basis.empty()) {
+    throw Error("--view '" + view + "': give --view or --basis, not both");
+  }
+  if (view.empty() && basis.empty()) return std::nullopt;
+  const std::string opt = view.empty() ? "--basis" : "--view";
+  if (dir_given) {
+    throw Error(opt + " '" + (view.empty() ? basis : view) + "': --dir " + dir +
+                      " is a view direction too; give one of them");
+  }
+  return view.empty() ? ParseBasis(basis, "--basis") : ParseView(view, "--view");
+}
+
 }  // namespace vrc::host

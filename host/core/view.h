@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "host/core/geometry.h"
@@ -47,6 +48,13 @@ ViewBasis ParseBasis(const std::string& s, const std::string& option = "--basis"
 // Throws Error naming `option` and the value when a vector is zero or a
 // component lies outside -65536..65536.
 void CheckBasis(const ViewBasis& b, const std::string& option = "--basis");
+
+// Any view direction from --view AZ,EL or --basis (nine Q16 integers; empty
+// where a command has no --basis): each excludes the other and a --dir the
+// user gave (`dir_given`). None given: no view (the --dir render). Throws
+// Error naming the option and its value.
+std::optional<ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
+                                          bool dir_given, const std::string& dir);
 
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline int64_t FloorDiv(int64_t a, int64_t b) {

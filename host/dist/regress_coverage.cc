@@ -1,10 +1,5 @@
 #include "host/dist/regress_coverage.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -17,6 +12,7 @@
 #include <sstream>
 
 #include "host/core/error.h"
+#include "host/core/subprocess.h"
 #include "host/engines/rtl/rtl_engine.h"
 
 namespace vrc::host {
@@ -30,51 +26,12 @@ namespace fs = std::filesystem;
 #define VRC_VERILATOR_COVERAGE "verilator_coverage"
 #endif
 
-bool OnPath(const std::string& tool) {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty()) dir = ".";
-    if (access((dir + "/" + tool).c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
-
 // The verilator_coverage of the Verilator the models were built with, when
 // it is there, else the one on PATH ("" when neither is).
 std::string Tool() {
   const std::string built = VRC_VERILATOR_COVERAGE;
-  if (built.find('/') != std::string::npos && access(built.c_str(), X_OK) == 0)
-    return built;
+  if (built.find('/') != std::string::npos && OnPath(built)) return built;
   return OnPath("verilator_coverage") ? "verilator_coverage" : "";
-}
-
-// Runs a program (a path, or found on PATH), no shell in between, its output
-// (both streams) into `log`. Returns its exit status, -1 when it did not run or
-// exit.
-int Run(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<char*> argv;
-  for (const std::string& a : args)
-    argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY,
-                                   0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int err =
-      posix_spawnp(&pid, argv[0], &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  if (err != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string Slurp(const std::string& path) {
@@ -204,13 +161,13 @@ json MergeCoverage(const std::string& dir, const std::vector<Case>& cases) {
   if (merged == 0) return j;
   const std::string merge_log = dir + "/merge.log",
                     annotate_log = dir + "/annotate.log";
-  if (Run(args, merge_log) != 0) {
+  if (RunLogged(args, merge_log) != 0) {
     throw Error(dir + "/merged.dat: verilator_coverage --write failed: " +
                 Tail(Slurp(merge_log)));
   }
   std::error_code ec;
   fs::remove_all(dir + "/annotated", ec);
-  if (Run({tool, "--annotate", dir + "/annotated", "--annotate-min", "1",
+  if (RunLogged({tool, "--annotate", dir + "/annotated", "--annotate-min", "1",
            dir + "/merged.dat"},
           annotate_log) != 0) {
     throw Error(dir + "/annotated: verilator_coverage --annotate failed: " +

@@ -44,26 +44,12 @@ std::string Joined(const py::object& value) {
   return text;
 }
 
-// host/cli/volume_args.h's ParseViewOptions (cli is the layer beside this
-// one): --view AZ,EL or --basis, each excluding the other and a --dir given.
+// --view AZ,EL or --basis, each excluding the other and a --dir given.
 std::optional<host::ViewBasis> ViewArg(const std::string& view,
                                        const std::string& basis, bool dir_given,
                                        const std::string& dir) {
-  if (!view.empty() && !basis.empty()) {
-    throw ArgumentError("--view '" + view +
-                        "': give --view or --basis, not both");
-  }
-  if (view.empty() && basis.empty()) return std::nullopt;
-  const std::string opt = view.empty() ? "--basis" : "--view";
-  if (dir_given) {
-    throw ArgumentError(opt + " '" + (view.empty() ? basis : view) +
-                        "': --dir " + dir +
-                        " is a view direction too; give one of them");
-  }
-  return AsArgument([&] {
-    return view.empty() ? host::ParseBasis(basis, "--basis")
-                        : host::ParseView(view, "--view");
-  });
+  return AsArgument(
+      [&] { return host::ParseViewOptions(view, basis, dir_given, dir); });
 }
 
 std::array<double, 3> BackgroundArg(const py::object& background) {
