@@ -44,6 +44,11 @@ targets=(vrc sim_board_tests rtl_block_tests interleaved_tests rtl_engine_tests
          rtl_il_engine_tests compare_tests core_tests software_tests systemc_paper_tests
          systemc_improved_tests systemc_tlm_tests systemc_kernel_tests
          sim_board_anchor_tests software_anchor_tests dist_tests)
+# The Python module when this build has one: the install rules (package
+# tests) and python_bindings need it.
+if cmake --build "$build" --target help | grep -qw vrc_python; then
+  targets+=(vrc_python)
+fi
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 # Only what was built (gtest_discover_tests names the rest *_NOT_BUILT), and
 # none of the flows that do not involve Verilator's C++ (lint, formal, FPGA,
