@@ -45,8 +45,9 @@ targets=(vrc sim_board_tests rtl_block_tests interleaved_tests rtl_engine_tests
          systemc_improved_tests systemc_tlm_tests systemc_kernel_tests
          sim_board_anchor_tests software_anchor_tests dist_tests)
 # The Python module when this build has one: the install rules (package
-# tests) and python_bindings need it.
-if cmake --build "$build" --target help | grep -qw vrc_python; then
+# tests) and python_bindings need it. (Not grep -q: under pipefail its early
+# exit would fail the pipeline.)
+if cmake --build "$build" --target help | grep -w vrc_python > /dev/null; then
   targets+=(vrc_python)
 fi
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
