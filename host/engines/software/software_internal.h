@@ -125,8 +125,11 @@ struct ViewJob {
 
 // Renders a view (params.view) in fixed point: the front of the software
 // engine's view paths (software_view.cc).
+// The lanes a view renders in: one ray at a time, eight (AVX2) or sixteen
+// (AVX-512).
+enum class ViewPath { kScalar, kAvx2, kAvx512 };
 RenderResult RenderView(const Volume& vol, const MapTable& map, const RenderParams& p,
-                        bool vector);
+                        ViewPath path);
 // Image row j of a view, one ray at a time; the samples composited.
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row);
 #if VRC_HAVE_X86
@@ -136,6 +139,9 @@ uint64_t ViewRowScalar(const ViewJob& j, uint32_t row);
 constexpr uint32_t kViewBandRows = 8;
 constexpr int64_t kViewChunk = 16;
 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
+// The same rows sixteen rays at a time in AVX-512 lanes
+// (software_view_avx512.cc).
+uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

@@ -96,9 +96,16 @@ uint64_t RenderRows(const Job& j, const RenderParams& p) {
   return visited;
 }
 
-// Whether a view renders in vector lanes (AVX2, also where the CPU has
-// AVX-512) or one ray at a time (scalar).
-bool ViewVector() { return ChooseIsa() != Isa::kScalar; }
+// The lanes a view renders in: those of the instruction set chosen.
+software::ViewPath ViewLanes() {
+  switch (ChooseIsa()) {
+#if VRC_HAVE_X86
+    case Isa::kAvx512: return software::ViewPath::kAvx512;
+    case Isa::kAvx2: return software::ViewPath::kAvx2;
+#endif
+    default: return software::ViewPath::kScalar;
+  }
+}
 
 class SoftwareRenderer : public Renderer {
  public:
@@ -107,7 +114,7 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
-    if (p.view) return software::RenderView(vol, map, p, ViewVector());
+    if (p.view) return software::RenderView(vol, map, p, ViewLanes());
     const auto start = std::chrono::steady_clock::now();
     const RayGeometry g(vol, p.dir, p.bbox);
     RenderResult res;

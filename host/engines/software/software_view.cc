@@ -1,7 +1,8 @@
 // The software engine at any view direction: the rays of a ViewRays
 // (host/core/view_rays.h), composited in fixed point one row a task. The
 // scalar path walks one ray at a time; the AVX2 one (software_view_avx2.cc)
-// eight neighbours along u in lanes.
+// eight neighbours along u in lanes, the AVX-512 one
+// (software_view_avx512.cc) sixteen.
 #include <atomic>
 #include <chrono>
 #include <vector>
@@ -25,7 +26,7 @@ uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
 }
 
 RenderResult RenderView(const Volume& vol, const MapTable& map,
-                        const RenderParams& p, bool vector) {
+                        const RenderParams& p, ViewPath path) {
   const auto start = std::chrono::steady_clock::now();
   const ViewSetup view = MakeViewSetup(vol, map, p);
   const ViewGeometry& geo = *view.geo;
@@ -44,17 +45,18 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   if (view.AllEmpty()) {
     // Nothing visible: every pixel stays clear.
 #if VRC_HAVE_X86
-  } else if (vector) {
+  } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
-    ParallelItems(bands, p, [&](uint32_t band) {
-      visited += ViewBandAvx2(j, band * kViewBandRows);
+    const auto band = path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2;
+    ParallelItems(bands, p, [&](uint32_t b) {
+      visited += band(j, b * kViewBandRows);
     });
 #endif
   } else {
     ParallelItems(geo.height(), p,
                   [&](uint32_t row) { visited += ViewRowScalar(j, row); });
   }
-  (void)vector;
+  (void)path;
   view.FillStats(&res.stats);
   res.stats.samples_visited = visited;
   res.stats.seconds = Seconds(start);

@@ -12,6 +12,7 @@
 // 0 (the point is inside), so the pair (x0 - 1, x0) with weights (0, 256)
 // gives the same integer without reading past the row.
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
 
@@ -71,10 +72,32 @@ VRC_AVX2_INLINE __m256i Channel(__m256i acc, __m256i e, int shift, __m256i w,
 }
 
 struct ViewConsts {
-  __m256i one, max, h, stop, m8, m16, c256, lanes;
+  __m256i one, max, h, stop, m8, m16, c256;
   __m256i nx1, ny1, nz1, sy, sz, nbx, nbxy;
   __m256i d[3];
+  // Prefetching, as the AVX-512 path's (software_view_avx512.cc).
+  __m256i ahead[3], lead_y, lead_z;
+  int32_t other_row = 0;
 };
+
+
+// The two rows of the cell each lane will enter kPrefetchAhead samples on,
+// into the cache. Lanes past their last sample (any point, perhaps outside
+// the volume) prefetch too: a prefetch never faults, so it is harmless.
+VRC_AVX2_INLINE void Prefetch(const uint16_t* vox, const __m256i p[3],
+                              const ViewConsts& c) {
+  const __m256i qx = _mm256_srai_epi32(_mm256_add_epi32(p[0], c.ahead[0]), 16);
+  const __m256i qy = _mm256_add_epi32(
+      _mm256_srai_epi32(_mm256_add_epi32(p[1], c.ahead[1]), 16), c.lead_y);
+  const __m256i qz = _mm256_add_epi32(
+      _mm256_srai_epi32(_mm256_add_epi32(p[2], c.ahead[2]), 16), c.lead_z);
+  alignas(32) int32_t q[kLanes];
+  _mm256_store_si256(
+      reinterpret_cast<__m256i*>(q),
+      _mm256_add_epi32(qx, _mm256_add_epi32(_mm256_mullo_epi32(qy, c.sy),
+                                            _mm256_mullo_epi32(qz, c.sz))));
+  PrefetchRows(vox, q, c.other_row);
+}
 
 // The contract's value at the points p of the lanes in `todo` (0 in the
 // others).
@@ -183,43 +206,22 @@ struct Group {
   bool live = false;
 };
 
-// Pixels i0 .. i0 + 7 of `row` (those below the width): their first
-// points; live false when none has a sample (the accumulators stay clear).
+// The group's start (software_view_band.h) in its registers.
 VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
                                uint32_t row, Group* g) {
-  alignas(32) int32_t kf[kLanes], kl[kLanes], px[kLanes], py[kLanes],
-      pz[kLanes];
-  int64_t kmin = INT64_MAX, kmax = INT64_MIN;
-  for (uint32_t l = 0; l < kLanes; ++l) {
-    int64_t a = 0, b = 0;
-    if (i0 + l < geo.width() && geo.RayRange(i0 + l, row, &a, &b)) {
-      kmin = std::min(kmin, a);
-      kmax = std::max(kmax, b);
-      kf[l] = static_cast<int32_t>(a);
-      kl[l] = static_cast<int32_t>(b);
-    } else {
-      kf[l] = INT32_MAX;  // no sample: never inside, never live
-      kl[l] = INT32_MIN;
-    }
-  }
+  GroupStart<kLanes> st;
   g->i0 = i0;
   g->row = row;
   g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm256_setzero_si256();
-  g->live = kmin <= kmax;
+  g->live = StartGroup(geo, i0, row, &st);
   if (!g->live) return;
-  for (uint32_t l = 0; l < kLanes; ++l) {
-    const Q16Point p = geo.Point(std::min(i0 + l, geo.width() - 1), row, kmin);
-    px[l] = static_cast<int32_t>(static_cast<uint32_t>(p[0]));
-    py[l] = static_cast<int32_t>(static_cast<uint32_t>(p[1]));
-    pz[l] = static_cast<int32_t>(static_cast<uint32_t>(p[2]));
+  g->kf = _mm256_load_si256(reinterpret_cast<const __m256i*>(st.kf));
+  g->kl = _mm256_load_si256(reinterpret_cast<const __m256i*>(st.kl));
+  for (int a = 0; a < 3; ++a) {
+    g->p[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(st.p[a]));
   }
-  g->kf = _mm256_load_si256(reinterpret_cast<const __m256i*>(kf));
-  g->kl = _mm256_load_si256(reinterpret_cast<const __m256i*>(kl));
-  g->p[0] = _mm256_load_si256(reinterpret_cast<const __m256i*>(px));
-  g->p[1] = _mm256_load_si256(reinterpret_cast<const __m256i*>(py));
-  g->p[2] = _mm256_load_si256(reinterpret_cast<const __m256i*>(pz));
-  g->k = kmin;
-  g->kmax = kmax;
+  g->k = st.kmin;
+  g->kmax = st.kmax;
 }
 
 // The group's sample k, then k + 1; false (live false) once every lane is
@@ -236,6 +238,7 @@ VRC_AVX2_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
   if (!_mm256_testz_si256(todo, todo)) {
     Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, lut, c);
   }
+  Prefetch(vox, g->p, c);
   for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
   if (stops && (g->k & 7) == 7) {
     const __m256i live = _mm256_andnot_si256(
@@ -273,36 +276,18 @@ VRC_AVX2_INLINE void RunGroups(const ViewJob& j, const ViewConsts& c,
 
 // Writes the group's accumulators; the samples it composited.
 VRC_AVX2_INLINE uint64_t FinishGroup(const ViewJob& j, const Group& g) {
-  alignas(32) uint32_t a[kLanes], r[kLanes], gr[kLanes], b[kLanes], n[kLanes];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(a), g.s.a);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(r), g.s.r);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(gr), g.s.g);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(b), g.s.b);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(n), g.s.n);
-  uint64_t count = 0;
-  for (uint32_t l = 0; l < kLanes && g.i0 + l < j.out->width; ++l) {
-    j.out->set(g.i0 + l, g.row, Accum{r[l], gr[l], b[l], a[l]});
-    count += n[l];
-  }
-  return count;
+  GroupEnd<kLanes> e;
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e.a), g.s.a);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e.r), g.s.r);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e.g), g.s.g);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e.b), g.s.b);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e.n), g.s.n);
+  return WriteGroup(j, g.i0, g.row, e);
 }
 
-}  // namespace
-
-VRC_AVX2 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
-  const Volume& vol = j.rays->volume();
-  const auto& n = vol.dims();
-  // 32-bit lanes: every inside point and voxel index must fit.
-  if (n[0] < 2 || n[0] > 32768 || n[1] > 32768 || n[2] > 32768 ||
-      uint64_t{n[0]} * n[1] * n[2] >= (uint64_t{1} << 31)) {
-    uint64_t count = 0;
-    for (uint32_t r = row; r < std::min(row + kViewBandRows, j.out->height);
-         ++r) {
-      count += ViewRowScalar(j, r);
-    }
-    return count;
-  }
-  ViewConsts c{};
+VRC_AVX2_INLINE void MakeConsts(const ViewJob& j, ViewConsts* cp) {
+  ViewConsts& c = *cp;
+  const auto& n = j.rays->volume().dims();
   c.one = _mm256_set1_epi32(static_cast<int>(j.dp.One()));
   c.max = _mm256_set1_epi32(static_cast<int>(j.dp.Max()));
   c.h = _mm256_set1_epi32(static_cast<int>(j.dp.Half()));
@@ -315,47 +300,48 @@ VRC_AVX2 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
   c.nz1 = _mm256_set1_epi32(static_cast<int>(n[2] - 1));
   c.sy = _mm256_set1_epi32(static_cast<int>(n[0]));
   c.sz = _mm256_set1_epi32(static_cast<int>(n[0] * n[1]));
+  c.nbx = c.nbxy = _mm256_setzero_si256();
   if (const ViewSkip* skip = j.rays->skip()) {
     c.nbx = _mm256_set1_epi32(static_cast<int>(skip->blocks()[0]));
     c.nbxy = _mm256_set1_epi32(
         static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
   }
   const Q16Vec& d = j.rays->geometry().basis().d;
-  for (int a = 0; a < 3; ++a) c.d[a] = _mm256_set1_epi32(d[a]);
-  // The rows of the band go through k together, kViewChunk samples at a
-  // time, so that the voxels one row's rays read are still in the cache
-  // when the next row's rays, a voxel away, read them.
-  const ViewGeometry& geo = j.rays->geometry();
-  const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
-  Group groups[kViewBandRows];
-  uint64_t count = 0;
-  for (uint32_t i = 0; i < geo.width(); i += kLanes) {
-    int64_t k = INT64_MAX;
-    for (uint32_t r = 0; r < rows; ++r) {
-      InitGroup(geo, i, row + r, &groups[r]);
-      if (groups[r].live) k = std::min(k, groups[r].k);
-    }
-    for (bool any = k != INT64_MAX; any; k += kViewChunk) {
-      any = false;
-      Group* pending = nullptr;  // a live group waiting for its pair
-      for (uint32_t r = 0; r < rows; ++r) {
-        if (!groups[r].live) continue;
-        if (pending == nullptr) {
-          pending = &groups[r];
-          continue;
-        }
-        RunGroups(j, c, k + kViewChunk - 1, pending, &groups[r]);
-        any = any || pending->live || groups[r].live;
-        pending = nullptr;
-      }
-      if (pending != nullptr) {
-        RunGroups(j, c, k + kViewChunk - 1, pending, nullptr);
-        any = any || pending->live;
-      }
-    }
-    for (uint32_t r = 0; r < rows; ++r) count += FinishGroup(j, groups[r]);
+  for (int a = 0; a < 3; ++a) {
+    c.d[a] = _mm256_set1_epi32(d[a]);
+    c.ahead[a] = _mm256_set1_epi32(d[a] * kPrefetchAhead);  // |d| <= 2^16
   }
-  return count;
+  c.lead_y = _mm256_set1_epi32(d[1] > 0 ? 1 : 0);
+  c.lead_z = _mm256_set1_epi32(d[2] > 0 ? 1 : 0);
+  c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
+}
+
+// The lane work of RunViewBand, compiled for AVX2.
+struct PathAvx2 {
+  static constexpr uint32_t kLanes = software::kLanes;
+  using Consts = ViewConsts;
+  using Group = software::Group;
+  VRC_AVX2 static void MakeConsts(const ViewJob& j, Consts* c) {
+    software::MakeConsts(j, c);
+  }
+  VRC_AVX2 static void Init(const ViewGeometry& geo, uint32_t i0, uint32_t row,
+                            Group* g) {
+    InitGroup(geo, i0, row, g);
+  }
+  VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
+                           Group* a, Group* b) {
+    const Consts local = c;  // known not to alias the groups' registers
+    RunGroups(j, local, k_end, a, b);
+  }
+  VRC_AVX2 static uint64_t Finish(const ViewJob& j, const Group& g) {
+    return FinishGroup(j, g);
+  }
+};
+
+}  // namespace
+
+uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
+  return RunViewBand<PathAvx2>(j, row);
 }
 
 }  // namespace vrc::host::software

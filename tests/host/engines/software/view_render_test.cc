@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/core/error.h"
@@ -137,15 +138,15 @@ TEST(ViewRender, ZeroZeroIsExactlyPlusZ) {
   }
 }
 
-TEST(ViewRender, AnglesMatchTheContractReadLiterally) {
-  std::mt19937 rng(test::Seed());
-  const Volume vol = test::RandomVolume(rng, 21, 17, 14, 12);
-  const MapTable map = test::RandomMap(rng, 12);
-  const double angles[][2] = {{30, 0},   {30, 20},   {45, 45},
-                              {-60, 10}, {170, -35}, {90, 0}};
-  for (const auto& an : angles) {
-    const ViewBasis b = BasisFromAngles(an[0], an[1]);
-    for (int bits : {8, 12, 16}) {
+// The engine at each of `angles`, every width of `widths`, both roundings,
+// with and without skipping, against the contract read literally.
+void ExpectViewsMatchTheContract(
+    const Volume& vol, const MapTable& map,
+    const std::vector<std::pair<double, double>>& angles,
+    const std::vector<int>& widths) {
+  for (const auto& [az, el] : angles) {
+    const ViewBasis b = BasisFromAngles(az, el);
+    for (int bits : widths) {
       for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
         const AccumImage want =
             Reference(vol, map, b, BBox::Whole(vol), {bits, rd});
@@ -155,13 +156,21 @@ TEST(ViewRender, AnglesMatchTheContractReadLiterally) {
           ASSERT_EQ(r.accum.width, want.width);
           ASSERT_EQ(r.accum.height, want.height);
           EXPECT_EQ(r.accum.data, want.data)
-              << SoftwareIsaName() << " view " << an[0] << "," << an[1]
-              << " bits " << bits << " " << RoundingName(rd) << " skip "
-              << skip;
+              << SoftwareIsaName() << " view " << az << "," << el << " bits "
+              << bits << " " << RoundingName(rd) << " skip " << skip;
         }
       }
     }
   }
+}
+
+TEST(ViewRender, AnglesMatchTheContractReadLiterally) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = test::RandomVolume(rng, 21, 17, 14, 12);
+  const MapTable map = test::RandomMap(rng, 12);
+  ExpectViewsMatchTheContract(
+      vol, map, {{30, 0}, {30, 20}, {45, 45}, {-60, 10}, {170, -35}, {90, 0}},
+      {8, 12, 16});
 }
 
 TEST(ViewRender, BoxAndOddBasisMatchTheContract) {
@@ -180,6 +189,24 @@ TEST(ViewRender, BoxAndOddBasisMatchTheContract) {
     EXPECT_EQ(r.accum.data, Reference(vol, map, b, box, p.datapath).data)
         << "skip " << skip;
   }
+}
+
+// 16-bit voxels at the ends of their range (0, 1, 32767, 32768, 65534,
+// 65535, ...), where the vector paths' tricks (voxels less 32768, the
+// z stage split in signed 16-bit halves) meet their bounds: every engine
+// path must still give the contract's integers.
+TEST(ViewRender, ExtremeVoxelsMatchTheContract) {
+  std::mt19937 rng(test::Seed());
+  Volume vol(19, 13, 11, 16);
+  const uint16_t ends[] = {0,     1,     255,   256,   32767,
+                           32768, 32769, 65280, 65534, 65535};
+  for (uint64_t i = 0; i < vol.size(); ++i) {
+    vol.data()[i] = rng() % 10 < 7 ? ends[rng() % 10]
+                                   : static_cast<uint16_t>(rng() & 0xffff);
+  }
+  const MapTable map = test::RandomMap(rng, 16);
+  ExpectViewsMatchTheContract(
+      vol, map, {{30, 20}, {45, 45}, {-17, 63}, {123, -8}}, {12, 16});
 }
 
 // A 96^3 volume, empty but for a ball of radius 10 off centre: skipping

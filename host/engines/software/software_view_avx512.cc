@@ -1,0 +1,335 @@
+// The software engine at any view direction in AVX-512: sixteen neighbouring
+// rays along u of one image row in lanes, stepping k together as the AVX2
+// path (software_view_avx2.cc) does, each lane masked to its own inside
+// interval and to the samples skipping keeps. What AVX-512 changes:
+//   - Every load is a hardware gather under a lane mask, so the lanes that
+//     have no sample read nothing, and the neighbours at y0 + 1 or z0 + 1
+//     are simply not read where y0 = N - 1 or z0 = N - 1 (the point is
+//     inside, so the fraction there is 0 and the neighbour's weight is 0).
+//   - The last stage of the trilinear value is two vpmaddwd instead of four
+//     32-bit multiplies. With the x stage's voxels less 32768 (the AVX2
+//     path's trick), the y stage's sums come out exactly as the signed
+//     32-bit Y' = Y - 2^31. Split Y' = 2^16 hw + lw with lw the signed low
+//     half and hw = (Y' + 2^15) >> 16 (both fit 16 bits, since Y' <= 2^31 -
+//     2^16); with H and L the z weights' dot products of the hw and lw pairs,
+//     the sum is 2^16 H + L + 2^39, and
+//       s = (sum + 2^23) >> 24 = (H + 2^23 + ((L + 2^23) >> 16)) >> 8
+//     (L + 2^23 lies in [0, 2^24), so the split floor is exact).
+//   - Each step prefetches the rows its lanes will enter eight samples on
+//     (software_view_band.h's PrefetchRows).
+// Run where the CPU has AVX-512 F and BW (ChooseIsa). What each part costs
+// on this machine: docs/NUMERICS.md, "Any view direction".
+#include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_view_band.h"
+
+#if VRC_HAVE_X86
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdint>
+
+namespace vrc::host::software {
+
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_epi32(), which
+// its own -Wmaybe-uninitialized then reports at every use once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#define VRC_VIEW512 __attribute__((target("avx2,avx512f,avx512bw")))
+#define VRC_VIEW512_INLINE \
+  __attribute__((target("avx2,avx512f,avx512bw"), always_inline)) inline
+
+namespace {
+
+constexpr uint32_t kLanes16 = 16;
+
+struct Consts {
+  __m512i one, max, h, stop, inc, m8, m16, hi16, c256, bias, half, r23;
+  __m512i nx1, ny1, nz1, sy, sz, nbx, nbxy;
+  __m512i d[3];
+  // Prefetching: kPrefetchAhead steps of D; 1 on the axes (y, z) where
+  // the rays enter the row at y0 + 1 (the slice at z0 + 1), else 0; the
+  // offset from the row entered to the other row of the cell.
+  __m512i ahead[3], lead_y, lead_z;
+  int32_t other_row = 0;
+};
+
+// w0 | w1 << 16 for w1 = f, w0 = 256 - f.
+VRC_VIEW512_INLINE __m512i PairWeights(__m512i f, const Consts& c) {
+  return _mm512_sub_epi32(_mm512_add_epi32(_mm512_slli_epi32(f, 16), c.c256),
+                          f);
+}
+
+// The contract's value at the points p of the lanes in `todo` (anything in
+// the others).
+VRC_VIEW512_INLINE __m512i Trilinear16(const uint16_t* vox, const __m512i p[3],
+                                       __mmask16 todo, const Consts& c) {
+  __m512i x0 = _mm512_srai_epi32(p[0], 16);
+  const __m512i y0 = _mm512_srai_epi32(p[1], 16);
+  const __m512i z0 = _mm512_srai_epi32(p[2], 16);
+  __m512i fx = _mm512_and_si512(_mm512_srli_epi32(p[0], 8), c.m8);
+  const __m512i fy = _mm512_and_si512(_mm512_srli_epi32(p[1], 8), c.m8);
+  const __m512i fz = _mm512_and_si512(_mm512_srli_epi32(p[2], 8), c.m8);
+  // At x0 = N - 1 the pair (x0 - 1, x0) with weights (0, 256), so that no
+  // read passes the row.
+  const __mmask16 last_x = _mm512_cmpeq_epi32_mask(x0, c.nx1);
+  x0 = _mm512_mask_sub_epi32(x0, last_x, x0, c.inc);
+  fx = _mm512_mask_mov_epi32(fx, last_x, c.c256);
+  const __mmask16 my = todo & _mm512_cmpgt_epi32_mask(c.ny1, y0);
+  const __mmask16 mz = todo & _mm512_cmpgt_epi32_mask(c.nz1, z0);
+  const __m512i idx =
+      _mm512_add_epi32(x0, _mm512_add_epi32(_mm512_mullo_epi32(y0, c.sy),
+                                            _mm512_mullo_epi32(z0, c.sz)));
+  const __m512i i01 = _mm512_add_epi32(idx, c.sz);
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i g00 = _mm512_mask_i32gather_epi32(zero, todo, idx, vox, 2);
+  const __m512i g10 = _mm512_mask_i32gather_epi32(
+      zero, my, _mm512_add_epi32(idx, c.sy), vox, 2);
+  const __m512i g01 = _mm512_mask_i32gather_epi32(zero, mz, i01, vox, 2);
+  const __m512i g11 = _mm512_mask_i32gather_epi32(
+      zero, my & mz, _mm512_add_epi32(i01, c.sy), vox, 2);
+  // x: each pair's w0 * v0 + w1 * v1 - 2^23 (the voxels less 32768).
+  const __m512i wpx = PairWeights(fx, c);
+  const __m512i x00 = _mm512_madd_epi16(_mm512_xor_si512(g00, c.bias), wpx);
+  const __m512i x10 = _mm512_madd_epi16(_mm512_xor_si512(g10, c.bias), wpx);
+  const __m512i x01 = _mm512_madd_epi16(_mm512_xor_si512(g01, c.bias), wpx);
+  const __m512i x11 = _mm512_madd_epi16(_mm512_xor_si512(g11, c.bias), wpx);
+  // y: Y' = Y - 2^31, exact as a signed 32-bit value (wy0 + fy = 256).
+  const __m512i wy0 = _mm512_sub_epi32(c.c256, fy);
+  const __m512i y0s = _mm512_add_epi32(_mm512_mullo_epi32(x00, wy0),
+                                       _mm512_mullo_epi32(x10, fy));
+  const __m512i y1s = _mm512_add_epi32(_mm512_mullo_epi32(x01, wy0),
+                                       _mm512_mullo_epi32(x11, fy));
+  // z: the (hw0, hw1) and (lw0, lw1) pairs against (wz0, fz).
+  const __m512i hp = _mm512_ternarylogic_epi32(
+      _mm512_srli_epi32(_mm512_add_epi32(y0s, c.half), 16),
+      _mm512_add_epi32(y1s, c.half), c.hi16, 0xf8);  // A | (B & C)
+  const __m512i lp = _mm512_ternarylogic_epi32(y0s, _mm512_slli_epi32(y1s, 16),
+                                               c.m16, 0xec);  // (A & C) | B
+  const __m512i wpz = PairWeights(fz, c);
+  const __m512i hs = _mm512_madd_epi16(hp, wpz);
+  const __m512i ls = _mm512_madd_epi16(lp, wpz);
+  return _mm512_srli_epi32(
+      _mm512_add_epi32(_mm512_add_epi32(hs, c.r23),
+                       _mm512_srli_epi32(_mm512_add_epi32(ls, c.r23), 16)),
+      8);
+}
+
+// The lanes of `inside` whose sample the skipping keeps.
+VRC_VIEW512_INLINE __mmask16 Kept(const uint8_t* flags, const __m512i p[3],
+                                  __mmask16 inside, const Consts& c) {
+  const __m512i bx = _mm512_srai_epi32(p[0], 16 + 3);
+  const __m512i by = _mm512_srai_epi32(p[1], 16 + 3);
+  const __m512i bz = _mm512_srai_epi32(p[2], 16 + 3);
+  const __m512i b =
+      _mm512_add_epi32(bx, _mm512_add_epi32(_mm512_mullo_epi32(by, c.nbx),
+                                            _mm512_mullo_epi32(bz, c.nbxy)));
+  // Four bytes from each block's flag (the flags end in four of padding).
+  const __m512i f =
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), inside, b, flags, 1);
+  return _mm512_mask_testn_epi32_mask(inside, f, c.m8);
+}
+
+struct Lanes {
+  __m512i a, r, g, b, n;
+};
+
+// min(acc + ((w * X + h) >> 7), max) for the channel X at bit `shift` of e.
+VRC_VIEW512_INLINE __m512i Channel(__m512i acc, __m512i x, __m512i w,
+                                   const Consts& c) {
+  const __m512i d = _mm512_srli_epi32(
+      _mm512_add_epi32(_mm512_mullo_epi32(w, _mm512_and_si512(x, c.m8)), c.h),
+      7);
+  return _mm512_min_epu32(_mm512_add_epi32(acc, d), c.max);
+}
+
+// One sample of the lanes in `todo` (its value v), per the contract.
+VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
+                                    const uint32_t* lut, const Consts& c) {
+  const __m512i e =
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4);
+  const __mmask16 active = todo & _mm512_cmpgt_epi32_mask(c.stop, s.a);
+  const __m512i t = _mm512_sub_epi32(c.one, s.a);
+  const __m512i w = _mm512_maskz_srli_epi32(
+      active,
+      _mm512_add_epi32(_mm512_mullo_epi32(t, _mm512_srli_epi32(e, 24)), c.h),
+      7);
+  s.n = _mm512_mask_add_epi32(s.n, active, s.n, c.inc);
+  s.a = _mm512_add_epi32(s.a, w);
+  s.r = Channel(s.r, _mm512_srli_epi32(e, 16), w, c);
+  s.g = Channel(s.g, _mm512_srli_epi32(e, 8), w, c);
+  s.b = Channel(s.b, e, w, c);
+}
+
+// Sixteen neighbouring rays along u of one image row, in lanes.
+struct Group {
+  __m512i kf, kl, p[3];
+  Lanes s;
+  int64_t k = 0, kmax = -1;  // the next sample, the last of any lane
+  uint32_t i0 = 0, row = 0;
+  bool live = false;
+};
+
+// The group's start (software_view_band.h) in its registers.
+VRC_VIEW512_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
+                                  uint32_t row, Group* g) {
+  GroupStart<kLanes16> st;
+  g->i0 = i0;
+  g->row = row;
+  g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm512_setzero_si512();
+  g->live = StartGroup(geo, i0, row, &st);
+  if (!g->live) return;
+  g->kf = _mm512_load_si512(st.kf);
+  g->kl = _mm512_load_si512(st.kl);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_load_si512(st.p[a]);
+  g->k = st.kmin;
+  g->kmax = st.kmax;
+}
+
+// The two rows of the cell each lane will enter kPrefetchAhead samples on,
+// into the cache. Lanes past their last sample (any point, perhaps outside
+// the volume) prefetch too: a prefetch never faults, so it is harmless.
+VRC_VIEW512_INLINE void Prefetch(const uint16_t* vox, const __m512i p[3],
+                                 const Consts& c) {
+  const __m512i qx = _mm512_srai_epi32(_mm512_add_epi32(p[0], c.ahead[0]), 16);
+  const __m512i qy = _mm512_add_epi32(
+      _mm512_srai_epi32(_mm512_add_epi32(p[1], c.ahead[1]), 16), c.lead_y);
+  const __m512i qz = _mm512_add_epi32(
+      _mm512_srai_epi32(_mm512_add_epi32(p[2], c.ahead[2]), 16), c.lead_z);
+  alignas(64) int32_t q[kLanes16];
+  _mm512_store_si512(
+      q, _mm512_add_epi32(qx, _mm512_add_epi32(_mm512_mullo_epi32(qy, c.sy),
+                                               _mm512_mullo_epi32(qz, c.sz))));
+  PrefetchRows(vox, q, c.other_row);
+}
+
+// The group's sample k, then k + 1; false (live false) once every lane is
+// past its last sample or has stopped.
+VRC_VIEW512_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
+                                  bool stops, const uint32_t* lut,
+                                  const Consts& c, Group* g) {
+  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
+  const __mmask16 inside =
+      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
+  const __mmask16 todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  if (todo != 0) {
+    Composite16(g->s, Trilinear16(vox, g->p, todo, c), todo, lut, c);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
+  if (stops && (g->k & 7) == 7) {
+    const __mmask16 live = _mm512_cmple_epi32_mask(vk, g->kl) &
+                           _mm512_cmpgt_epi32_mask(c.stop, g->s.a);
+    if (live == 0) {
+      g->live = false;
+      return false;
+    }
+  }
+  ++g->k;
+  return true;
+}
+
+// The samples k .. min(k_end, kmax) of groups a and b (b may be null), the
+// two stepped in one loop so that the one's gathers overlap the other's
+// compositing; a group's live is false once it has finished.
+VRC_VIEW512_INLINE void RunGroups(const ViewJob& j, const Consts& c,
+                                  int64_t k_end, Group* a, Group* b) {
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.rays->skip();
+  const bool stops = j.stop <= j.dp.One();
+  const int64_t ea = std::min(k_end, a->kmax);
+  const int64_t eb = b ? std::min(k_end, b->kmax) : INT64_MIN;
+  bool ra = a->live && a->k <= ea;
+  bool rb = b && b->live && b->k <= eb;
+  while (ra && rb) {
+    ra = StepGroup(vox, skip, stops, j.lut, c, a) && a->k <= ea;
+    rb = StepGroup(vox, skip, stops, j.lut, c, b) && b->k <= eb;
+  }
+  while (ra) ra = StepGroup(vox, skip, stops, j.lut, c, a) && a->k <= ea;
+  while (rb) rb = StepGroup(vox, skip, stops, j.lut, c, b) && b->k <= eb;
+  if (a->k > a->kmax) a->live = false;
+  if (b && b->k > b->kmax) b->live = false;
+}
+
+// Writes the group's accumulators; the samples it composited.
+VRC_VIEW512_INLINE uint64_t FinishGroup(const ViewJob& j, const Group& g) {
+  GroupEnd<kLanes16> e;
+  _mm512_store_si512(e.a, g.s.a);
+  _mm512_store_si512(e.r, g.s.r);
+  _mm512_store_si512(e.g, g.s.g);
+  _mm512_store_si512(e.b, g.s.b);
+  _mm512_store_si512(e.n, g.s.n);
+  return WriteGroup(j, g.i0, g.row, e);
+}
+
+VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
+  Consts& c = *cp;
+  const auto& n = j.rays->volume().dims();
+  c.one = _mm512_set1_epi32(static_cast<int>(j.dp.One()));
+  c.max = _mm512_set1_epi32(static_cast<int>(j.dp.Max()));
+  c.h = _mm512_set1_epi32(static_cast<int>(j.dp.Half()));
+  c.stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  c.inc = _mm512_set1_epi32(1);
+  c.m8 = _mm512_set1_epi32(0xff);
+  c.m16 = _mm512_set1_epi32(0xffff);
+  c.hi16 = _mm512_set1_epi32(static_cast<int>(0xffff0000u));
+  c.c256 = _mm512_set1_epi32(256);
+  c.bias = _mm512_set1_epi32(INT32_MIN | 0x8000);
+  c.half = _mm512_set1_epi32(1 << 15);
+  c.r23 = _mm512_set1_epi32(1 << 23);
+  c.nx1 = _mm512_set1_epi32(static_cast<int>(n[0] - 1));
+  c.ny1 = _mm512_set1_epi32(static_cast<int>(n[1] - 1));
+  c.nz1 = _mm512_set1_epi32(static_cast<int>(n[2] - 1));
+  c.sy = _mm512_set1_epi32(static_cast<int>(n[0]));
+  c.sz = _mm512_set1_epi32(static_cast<int>(n[0] * n[1]));
+  c.nbx = c.nbxy = _mm512_setzero_si512();
+  if (const ViewSkip* skip = j.rays->skip()) {
+    c.nbx = _mm512_set1_epi32(static_cast<int>(skip->blocks()[0]));
+    c.nbxy = _mm512_set1_epi32(
+        static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
+  }
+  const Q16Vec& d = j.rays->geometry().basis().d;
+  for (int a = 0; a < 3; ++a) {
+    c.d[a] = _mm512_set1_epi32(d[a]);
+    c.ahead[a] = _mm512_set1_epi32(d[a] * kPrefetchAhead);  // |d| <= 2^16
+  }
+  c.lead_y = _mm512_set1_epi32(d[1] > 0 ? 1 : 0);
+  c.lead_z = _mm512_set1_epi32(d[2] > 0 ? 1 : 0);
+  c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
+}
+
+// The lane work of RunViewBand, compiled for AVX-512.
+struct Path512 {
+  static constexpr uint32_t kLanes = kLanes16;
+  using Consts = software::Consts;
+  using Group = software::Group;
+  VRC_VIEW512 static void MakeConsts(const ViewJob& j, Consts* c) {
+    software::MakeConsts(j, c);
+  }
+  VRC_VIEW512 static void Init(const ViewGeometry& geo, uint32_t i0,
+                               uint32_t row, Group* g) {
+    InitGroup(geo, i0, row, g);
+  }
+  VRC_VIEW512 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
+                              Group* a, Group* b) {
+    const Consts local = c;  // known not to alias the groups' registers
+    RunGroups(j, local, k_end, a, b);
+  }
+  VRC_VIEW512 static uint64_t Finish(const ViewJob& j, const Group& g) {
+    return FinishGroup(j, g);
+  }
+};
+
+}  // namespace
+
+uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
+  return RunViewBand<Path512>(j, row);
+}
+
+#pragma GCC diagnostic pop
+
+}  // namespace vrc::host::software
+
+#endif  // VRC_HAVE_X86

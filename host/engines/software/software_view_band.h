@@ -1,0 +1,168 @@
+// What the vector paths at any view direction (software_view_avx2.cc,
+// software_view_avx512.cc) share whatever their register width: a group's
+// start (its lanes' sample ranges and first points), its write-out, the
+// prefetch loop, and the band that takes the groups through k. Plain code,
+// compiled for any x86-64: the lane work is the Path's, in functions
+// compiled for its instruction set (the band calls them; they are not
+// inlined into it).
+#ifndef VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_VIEW_BAND_H_
+#define VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_VIEW_BAND_H_
+
+#include <xmmintrin.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdint>
+
+#include "host/engines/software/software_internal.h"
+
+namespace vrc::host::software {
+
+// Pixels i0 .. i0 + kN - 1 of `row` (those below the width): each lane's
+// first and last sample (INT32_MAX and INT32_MIN for a lane without any:
+// never inside, never live) and its point at the group's first sample
+// kmin. False when no lane has a sample (nothing else is filled then).
+template <uint32_t kN>
+struct GroupStart {
+  alignas(64) int32_t kf[kN], kl[kN], p[3][kN];
+  int64_t kmin = INT64_MAX, kmax = INT64_MIN;
+};
+
+template <uint32_t kN>
+inline bool StartGroup(const ViewGeometry& geo, uint32_t i0, uint32_t row,
+                       GroupStart<kN>* s) {
+  for (uint32_t l = 0; l < kN; ++l) {
+    int64_t a = 0, b = 0;
+    if (i0 + l < geo.width() && geo.RayRange(i0 + l, row, &a, &b)) {
+      s->kmin = std::min(s->kmin, a);
+      s->kmax = std::max(s->kmax, b);
+      s->kf[l] = static_cast<int32_t>(a);
+      s->kl[l] = static_cast<int32_t>(b);
+    } else {
+      s->kf[l] = INT32_MAX;
+      s->kl[l] = INT32_MIN;
+    }
+  }
+  if (s->kmin > s->kmax) return false;
+  for (uint32_t l = 0; l < kN; ++l) {
+    const Q16Point p =
+        geo.Point(std::min(i0 + l, geo.width() - 1), row, s->kmin);
+    for (int a = 0; a < 3; ++a) {
+      s->p[a][l] = static_cast<int32_t>(static_cast<uint32_t>(p[a]));
+    }
+  }
+  return true;
+}
+
+// A group's accumulators, lane by lane, as its registers hold them.
+template <uint32_t kN>
+struct GroupEnd {
+  alignas(64) uint32_t a[kN], r[kN], g[kN], b[kN], n[kN];
+};
+
+// Writes pixels i0 .. of `row` (those below the width); the samples they
+// composited.
+template <uint32_t kN>
+inline uint64_t WriteGroup(const ViewJob& j, uint32_t i0, uint32_t row,
+                           const GroupEnd<kN>& e) {
+  uint64_t count = 0;
+  for (uint32_t l = 0; l < kN && i0 + l < j.out->width; ++l) {
+    j.out->set(i0 + l, row, Accum{e.r[l], e.g[l], e.b[l], e.a[l]});
+    count += e.n[l];
+  }
+  return count;
+}
+
+// How many samples ahead a group prefetches the voxel rows its rays will
+// enter, and every how many lanes (neighbouring lanes share rows). Without
+// it a render of a 256^3 volume waits on the rows not yet in the cache: at
+// 30,20 the AVX-512 path gave 0.13 of +z's samples/s without and 0.16 with
+// (one row or two, every lane or every second or fourth, 4 to 16 samples
+// ahead, all measured on this machine: these were the best).
+constexpr int32_t kPrefetchAhead = 8;
+constexpr uint32_t kPrefetchLaneStep = 2;
+
+// Prefetches the row at voxel index q[l] and the other row of its cell,
+// `other_row` voxels away, every kPrefetchLaneStep lanes. An index may lie
+// outside the volume (a lane past its last sample): a prefetch never faults,
+// and the address is formed as an integer.
+template <uint32_t kN>
+inline void PrefetchRows(const uint16_t* vox, const int32_t (&q)[kN],
+                         int32_t other_row) {
+  const uintptr_t base = reinterpret_cast<uintptr_t>(vox);
+  const auto at = [base](int64_t i) {
+    return reinterpret_cast<const char*>(base + static_cast<uintptr_t>(i * 2));
+  };
+  for (uint32_t l = 0; l < kN; l += kPrefetchLaneStep) {
+    _mm_prefetch(at(q[l]), _MM_HINT_T0);
+    _mm_prefetch(at(int64_t{q[l]} + other_row), _MM_HINT_T0);
+  }
+}
+
+// Rows row .. row + kViewBandRows - 1 (those in the image) through a Path:
+//   Path::kLanes            rays a group, along u
+//   Path::Consts, Group     its constants and a group's registers (Group
+//                           with k, kmax, live as plain members)
+//   Path::MakeConsts(j, &c)
+//   Path::Init(geo, i0, row, &g)      the group's start (live false: empty)
+//   Path::Run(j, c, k_end, a, b)      a's and b's (b may be null) samples to
+//                                     k_end, live false once finished (best
+//                                     on a local copy of c: through the
+//                                     reference the compiler must assume
+//                                     the groups' stores may change it, and
+//                                     reloads; 1.08x at 30,0)
+//   Path::Finish(j, g)                 writes the group; its samples
+// The band's rows go through k together, kViewChunk samples at a time, two
+// groups a run, so that the voxels one row's rays read are still in the
+// cache when the next row's rays, a voxel away, read them. A volume whose
+// points or indices do not fit 32-bit lanes goes one ray at a time.
+template <typename Path>
+uint64_t RunViewBand(const ViewJob& j, uint32_t row) {
+  const auto& n = j.rays->volume().dims();
+  uint64_t count = 0;
+  if (n[0] < 2 || n[0] > 32768 || n[1] > 32768 || n[2] > 32768 ||
+      uint64_t{n[0]} * n[1] * n[2] >= (uint64_t{1} << 31)) {
+    for (uint32_t r = row; r < std::min(row + kViewBandRows, j.out->height);
+         ++r) {
+      count += ViewRowScalar(j, r);
+    }
+    return count;
+  }
+  typename Path::Consts c;
+  Path::MakeConsts(j, &c);
+  const ViewGeometry& geo = j.rays->geometry();
+  const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
+  typename Path::Group groups[kViewBandRows];
+  for (uint32_t i = 0; i < geo.width(); i += Path::kLanes) {
+    int64_t k = INT64_MAX;
+    for (uint32_t r = 0; r < rows; ++r) {
+      Path::Init(geo, i, row + r, &groups[r]);
+      if (groups[r].live) k = std::min(k, groups[r].k);
+    }
+    for (bool any = k != INT64_MAX; any; k += kViewChunk) {
+      any = false;
+      // A live group waiting for its pair.
+      typename Path::Group* pending = nullptr;
+      for (uint32_t r = 0; r < rows; ++r) {
+        if (!groups[r].live) continue;
+        if (pending == nullptr) {
+          pending = &groups[r];
+          continue;
+        }
+        Path::Run(j, c, k + kViewChunk - 1, pending, &groups[r]);
+        any = any || pending->live || groups[r].live;
+        pending = nullptr;
+      }
+      if (pending != nullptr) {
+        Path::Run(j, c, k + kViewChunk - 1, pending, nullptr);
+        any = any || pending->live;
+      }
+    }
+    for (uint32_t r = 0; r < rows; ++r) count += Path::Finish(j, groups[r]);
+  }
+  return count;
+}
+
+}  // namespace vrc::host::software
+
+#endif  // VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_VIEW_BAND_H_
