@@ -5,6 +5,7 @@
 #ifndef VRC_HOST_ENGINES_RENDERER_H_
 #define VRC_HOST_ENGINES_RENDERER_H_
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "host/core/empty_space.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/shade.h"
 #include "host/core/view.h"
 #include "host/core/view_rays.h"
 #include "host/core/volume.h"
@@ -38,7 +40,16 @@ struct RenderParams {
   // The volume's min-max blocks for empty-space skipping, built once by a
   // caller that renders one volume many times; null: built per render.
   std::shared_ptr<const MinMaxBlocks> blocks;
+  // docs/DATAPATH.md "Shading": composite, or per-ray MIP / MinIP.
+  RenderMode mode = RenderMode::kComposite;
+  // Shading and gradient opacity; null (or !active()): off.
+  std::shared_ptr<const ShadeSetup> shade;
 };
+
+// The unit world direction towards the viewer of params' rays (minus the
+// axis for --dir; -normalize(spacing * D) for a view): the reflectance
+// map's V (docs/DATAPATH.md "The reflectance map").
+std::array<double, 3> ViewerDirection(const RenderParams& params);
 
 class Renderer {
  public:
