@@ -29,9 +29,7 @@ void PciDriver::UploadTable(const MapTable& map) {
     throw Error("map: entries " + std::to_string(map.size()) +
                 ": more than the board's SRAM holds");
   }
-  // One write an entry, back to back.
-  writes_ += map.size();
-  dev_.WriteBlock32(regs::kSramWindow, map.entries().data(), map.size());
+  WriteBlock(regs::kSramWindow, map.entries().data(), map.size());
 }
 
 std::vector<uint32_t> PciDriver::ReadSram(uint32_t first, uint32_t n) {
@@ -40,9 +38,7 @@ std::vector<uint32_t> PciDriver::ReadSram(uint32_t first, uint32_t n) {
                 std::to_string(n) + ": outside the window");
   }
   std::vector<uint32_t> words(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    words[i] = Read(regs::kSramWindow + 4 * (first + i));
-  }
+  ReadBlock(regs::kSramWindow + 4 * first, words.data(), n);
   return words;
 }
 

@@ -39,8 +39,11 @@ inline constexpr uint32_t kStatusOpaque = 1u << rtl::kStatusOpaque;
 inline constexpr uint32_t kStatusWindowBusy = 1u << rtl::kStatusWinBusy;
 }  // namespace regs
 
-// A target on the PCI bus: single 32-bit memory transactions at byte offsets
-// of its BAR.
+// A target on the PCI bus: 32-bit memory transactions at byte offsets of its
+// BAR. A block (WriteBlock32, ReadBlock32) is n words at incrementing
+// offsets: a device that models the bus may move it as bursts (the improved
+// board's DMA); by default, and on a board that takes only programmed I/O,
+// it is n single transactions. Either way it is n words on the bus.
 class PciDevice {
  public:
   virtual ~PciDevice() = default;
@@ -50,10 +53,16 @@ class PciDevice {
   // voxels of a ray into the voxel register).
   virtual void WriteRepeated16(uint32_t offset, const uint16_t* data, size_t n,
                                ptrdiff_t stride) = 0;
-  // n single writes of data[i] to offset + 4 i, back to back (a burst into
-  // the SRAM window).
+  // data[i] to offset + 4 i for i in 0 .. n-1 (the table into the SRAM
+  // window; the improved board's voxels into its FIFO window, whose every
+  // offset is the FIFO).
   virtual void WriteBlock32(uint32_t offset, const uint32_t* data, size_t n) {
     for (size_t i = 0; i < n; ++i) Write32(offset + 4 * static_cast<uint32_t>(i), data[i]);
+  }
+  // data[i] from offset + 4 i for i in 0 .. n-1 (SRAM through the window;
+  // the improved board's image from bank B).
+  virtual void ReadBlock32(uint32_t offset, uint32_t* data, size_t n) {
+    for (size_t i = 0; i < n; ++i) data[i] = Read32(offset + 4 * static_cast<uint32_t>(i));
   }
   // The board's clock cycles so far.
   virtual uint64_t cycles() const = 0;
@@ -97,8 +106,20 @@ class PciDriver {
   uint32_t ReadStatus() { return Read(regs::kStatus); }
   uint32_t ReadSampleCount() { return Read(regs::kSamples); }
 
+  // n words to offset + 4 i (PciDevice::WriteBlock32), counted as n writes.
+  void WriteBlock(uint32_t offset, const uint32_t* data, size_t n) {
+    writes_ += n;
+    dev_.WriteBlock32(offset, data, n);
+  }
+  // n words from offset + 4 i (PciDevice::ReadBlock32), counted as n reads.
+  void ReadBlock(uint32_t offset, uint32_t* data, size_t n) {
+    reads_ += n;
+    dev_.ReadBlock32(offset, data, n);
+  }
+
   // Writes the table's entries into SRAM words 0 .. size-1 through the
-  // window (throws Error if the table does not fit or fails its check).
+  // window, one block (throws Error if the table does not fit or fails its
+  // check).
   void UploadTable(const MapTable& map);
   // Reads SRAM words first .. first+n-1 back through the window.
   std::vector<uint32_t> ReadSram(uint32_t first, uint32_t n);

@@ -4,6 +4,7 @@
 # fixtures), so an importer test links no Verilated model.
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(driver)
 add_subdirectory(engines)
 add_subdirectory(engines/software)
 add_subdirectory(engines/rtl)
