@@ -37,7 +37,8 @@ add_library(vrc::board ALIAS vrc_board)
 add_library(vrc::render ALIAS vrc_render)
 add_library(vrc::io ALIAS vrc_io)
 set(_vrc_exported vrc_board vrc_render vrc_io vrc_core vrc_regmap vrc_driver
-    vrc_sim_models vrc_sim vrc_engine_api vrc_engine_software vrc_engine_rtl)
+    vrc_sim_models vrc_sim vrc_engine_api vrc_engine_software vrc_engine_hardware
+    vrc_engine_rtl)
 if(TARGET vrc_sim_cov_models)
   list(APPEND _vrc_exported vrc_sim_cov_models)
 endif()
@@ -50,7 +51,7 @@ install(TARGETS ${_vrc_exported} EXPORT vrcTargets
 install(EXPORT vrcTargets NAMESPACE vrc:: DESTINATION ${VRC_INSTALL_CMAKEDIR})
 
 # Their headers, rooted as in the tree (#include "host/core/volume.h").
-foreach(dir host/core host/io host/driver host/engines host/engines/rtl)
+foreach(dir host/core host/io host/driver host/engines host/engines/hardware host/engines/rtl)
   file(GLOB _vrc_headers ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   install(FILES ${_vrc_headers} DESTINATION ${VRC_INSTALL_INCLUDEDIR}/${dir})
 endforeach()

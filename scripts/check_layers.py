@@ -9,7 +9,8 @@ Usage: check_layers.py [ROOT]          every violation on a line, exit 1 if any
 
 The rules (docs/ARCHITECTURE.md): core uses nothing else of host/; io and
 core never use engines; the software engines never use the driver or sim/;
-only engines/rtl and engines/systemc include sim/; sim/ never includes host/;
+only engines/rtl and engines/systemc include sim/ (the loop they share,
+engines/hardware, only the driver); sim/ never includes host/;
 nothing includes cli/ or serve/ but themselves (and cli, at the top, serve);
 python/ (the Python module, beside cli) uses core, io, engines and analysis.
 tests/host/<layer>/ may include what <layer> may, plus tests/, and as
@@ -33,10 +34,14 @@ RULES = [
     ("host/io/", CORE + [r"host/io/"]),
     ("host/driver/", CORE + [r"host/driver/", r"rtl/vrc_pkg\.h$"]),
     ("host/engines/software/", CORE + [ENGINE_API, r"host/engines/software/"]),
-    ("host/engines/rtl/", CORE + [ENGINE_API, r"host/engines/rtl/", r"host/driver/",
-                                  r"sim/(?!systemc/)", r"rtl/vrc_pkg\.h$"]),
-    ("host/engines/systemc/", CORE + [ENGINE_API, r"host/engines/systemc/", r"host/driver/",
-                                      r"sim/", r"rtl/vrc_pkg\.h$"]),
+    # The loop every hardware engine shares: the driver, never sim/.
+    ("host/engines/hardware/", CORE + [ENGINE_API, r"host/engines/hardware/", r"host/driver/",
+                                       r"rtl/vrc_pkg\.h$"]),
+    ("host/engines/rtl/", CORE + [ENGINE_API, r"host/engines/rtl/", r"host/engines/hardware/",
+                                  r"host/driver/", r"sim/(?!systemc/)", r"rtl/vrc_pkg\.h$"]),
+    ("host/engines/systemc/", CORE + [ENGINE_API, r"host/engines/systemc/",
+                                      r"host/engines/hardware/", r"host/driver/", r"sim/",
+                                      r"rtl/vrc_pkg\.h$"]),
     ("host/engines/", CORE + [r"host/engines/"]),
     ("host/analysis/", CORE + [r"host/io/", r"host/engines/", r"host/analysis/"]),
     ("host/parallel/", CORE + [r"host/io/", r"host/engines/", r"host/parallel/"]),
@@ -121,6 +126,8 @@ PLANTS = [
     ("host/engines/software/software_renderer.cc", "host/driver/pci_driver.h"),
     ("host/engines/software/software_renderer.cc", "sim/board.h"),
     ("host/driver/pci_driver.cc", "sim/board.h"),               # the driver never sim/
+    ("host/engines/hardware/render_loop.cc", "sim/board.h"),    # the shared loop never sim/
+    ("host/engines/hardware/render_loop.cc", "host/engines/rtl/rtl_engine.h"),
     ("host/analysis/bench.cc", "sim/board.h"),                  # only hardware engines
     ("sim/board_impl.h", "host/core/datapath.h"),               # sim/ never host/
     ("host/analysis/analysis.cc", "host/serve/server.h"),       # nothing uses serve

@@ -6,6 +6,7 @@ target_link_libraries(vrc_engine_api PUBLIC vrc_core)
 vrc_warnings(vrc_engine_api)
 
 add_subdirectory(software)
+add_subdirectory(hardware)
 add_subdirectory(rtl)
 add_subdirectory(systemc)
 

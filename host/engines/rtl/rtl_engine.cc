@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The hardware engine: every ray becomes bus transactions on the simulated
 // board, exactly as the 1998 driver sent them: clear, one write a voxel in
-// visiting order, two reads for the accumulators. With skipping on, the
-// driver leaves out what docs/DATAPATH.md shows is exact to leave out: the
-// samples of blocks the map makes empty (host/core/empty_space.h) and whatever
-// follows A = ONE, which it learns by reading A every kStopCheck samples.
-// The loop around it (threads, skipping, trace, fault, statistics) is
-// host/engines/rtl/render_loop.h's, shared with the interleaved core.
+// visiting order, two reads for the accumulators (SingleSender). With
+// skipping on, the driver leaves out what docs/DATAPATH.md shows is exact to
+// leave out: the samples of blocks the map makes empty
+// (host/core/empty_space.h) and whatever follows A = ONE, which it learns by
+// reading A every kStopCheck samples. The loop around it (threads,
+// skipping, trace, fault, statistics) is host/engines/hardware/render_loop.h's,
+// shared with the interleaved core and the systemc engine.
 #include "host/engines/rtl/rtl_engine.h"
 
 #include <algorithm>
@@ -18,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "host/engines/rtl/board_device.h"
-#include "host/core/empty_space.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/driver/pci_driver.h"
+#include "host/engines/hardware/render_loop.h"
+#include "host/engines/hardware/single_sender.h"
+#include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_il_engine.h"
-#include "host/engines/rtl/render_loop.h"
 #include "sim/board.h"
 
 static_assert(vrc::host::kTraceNsPerCycle == vrc::sim::kTraceTimePerCycle,
@@ -33,74 +34,6 @@ static_assert(vrc::host::kTraceNsPerCycle == vrc::sim::kTraceTimePerCycle,
 namespace vrc::host {
 
 namespace {
-
-// The single core: one ray at a time, clear, a write a voxel, two reads.
-class SingleSender final : public RowSender {
- public:
-  SingleSender(const RowJob& job, PciDriver& drv, sim::Board& board)
-      : j_(job), drv_(drv), board_(board) {}
-
-  uint64_t SendRow(uint32_t v) override {
-    uint64_t sent = 0;
-    for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
-      const uint16_t* ray = nullptr;
-      int64_t step = 1;
-      if (j_.view) {
-        // At an angle the host resamples the ray; its samples go as voxels.
-        j_.view->Samples(u, v, &samples_);
-        if (samples_.empty()) continue;  // no sample: A, C stay cleared
-        runs_.assign(1, SampleRun{0, static_cast<uint32_t>(samples_.size())});
-        ray = samples_.data();
-      } else {
-        if (j_.empty) {
-          j_.empty->RayRuns(*j_.g, u, v, &runs_);
-          if (runs_.empty()) continue;  // nothing visible: A, C stay cleared
-        } else {
-          runs_.assign(1, SampleRun{0, j_.g->samples_per_ray()});
-        }
-        ray = j_.vox + j_.g->FirstSample(u, v);
-        step = j_.g->Step();
-      }
-      if (j_.window.on) board_.SetTraceGate(j_.window.Contains(u, v));
-      drv_.Clear();
-      sent += SendRay(u, v, ray, step);
-      j_.out->set(u, v, drv_.ReadAccum());
-    }
-    return sent;
-  }
-
- private:
-  // The runs of ray (u, v) from `ray`, `step` apart, A read every
-  // kStopCheck samples when it may stop.
-  uint64_t SendRay(uint32_t u, uint32_t v, const uint16_t* ray, int64_t step) {
-    const bool check = j_.stop.checks();
-    uint64_t sent = 0;
-    for (const SampleRun& r : runs_) {
-      for (uint32_t i = r.begin; i < r.end;) {
-        const uint32_t n = check ? std::min(r.end - i, kStopCheck) : r.end - i;
-        const uint64_t s0 = j_.fault ? board_.samples() : 0;
-        drv_.WriteVoxels(ray + step * static_cast<int64_t>(i), n, step);
-        if (j_.fault && !j_.report->fired && j_.fault->sample >= s0 &&
-            j_.fault->sample < s0 + n) {
-          j_.report->fired = true;
-          j_.report->u = u;
-          j_.report->v = v;
-          j_.report->ray_sample = i + static_cast<uint32_t>(j_.fault->sample - s0);
-        }
-        sent += n;
-        i += n;
-        if (check && (drv_.Read(regs::kAccBA) & 0xffff) >= j_.stop.at) return sent;
-      }
-    }
-    return sent;
-  }
-
-  const RowJob& j_;
-  PciDriver& drv_;
-  sim::Board& board_;
-  std::vector<SampleRun> runs_;
-  std::vector<uint16_t> samples_;  // a view's resampled ray
-};
 
 class SingleCore final : public BoardCore {
  public:
@@ -122,12 +55,15 @@ class SingleCore final : public BoardCore {
       }
     }
   }
-  std::unique_ptr<sim::Board> MakeBoard(int bits, sim::ModelFlavour f) const override {
-    return sim::MakeBoard(bits, f);
+  std::unique_ptr<BoardUnit> MakeUnit(int bits, const RtlOptions& options) const override {
+    return MakeRtlBoard(sim::MakeBoard(bits, FlavourFor(options)));
+  }
+  std::string Flavour(const RtlOptions& options) const override {
+    return sim::FlavourName(FlavourFor(options));
   }
   std::unique_ptr<RowSender> MakeSender(const RowJob& job, PciDriver& drv,
-                                        sim::Board& board) const override {
-    return std::make_unique<SingleSender>(job, drv, board);
+                                        BoardUnit& unit) const override {
+    return std::make_unique<SingleSender>(job, drv, unit.probes());
   }
 };
 

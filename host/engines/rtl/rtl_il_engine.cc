@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "host/engines/rtl/board_device.h"
 #include "host/core/empty_space.h"
 #include "host/core/error.h"
 #include "host/driver/pci_driver.h"
-#include "host/engines/rtl/render_loop.h"
+#include "host/engines/hardware/render_loop.h"
+#include "host/engines/rtl/board_device.h"
 #include "sim/board.h"
 #include "sim/board_il.h"
 
@@ -206,12 +206,15 @@ class InterleavedCore final : public BoardCore {
                   "only (trace the whole render)");
     }
   }
-  std::unique_ptr<sim::Board> MakeBoard(int bits, sim::ModelFlavour f) const override {
-    return sim::MakeBoardIl(bits, f);
+  std::unique_ptr<BoardUnit> MakeUnit(int bits, const RtlOptions& options) const override {
+    return MakeRtlBoard(sim::MakeBoardIl(bits, FlavourFor(options)));
+  }
+  std::string Flavour(const RtlOptions& options) const override {
+    return sim::FlavourName(FlavourFor(options));
   }
   void Probe(PciDriver& drv, int bits) const override { ProbeInterleaved(drv, bits); }
   std::unique_ptr<RowSender> MakeSender(const RowJob& job, PciDriver& drv,
-                                        sim::Board&) const override {
+                                        BoardUnit&) const override {
     return std::make_unique<InterleavedSender>(job, drv);
   }
 };

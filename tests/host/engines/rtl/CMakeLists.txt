@@ -5,7 +5,7 @@
 vrc_test(rtl_engine_tests SOURCES rtl_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
 vrc_test(rtl_il_engine_tests SOURCES rtl_il_engine_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)
 # The one hardware render loop under both cores (issue 13).
-vrc_test(rtl_render_loop_tests SOURCES render_loop_test.cc LIBS vrc_engine_rtl vrc_io)
+vrc_test(rtl_render_loop_tests SOURCES render_loop_test.cc LIBS vrc_engine_rtl vrc_engine_hardware vrc_io)
 # Any view direction on both cores (issue 17): the host resamples, the
 # board composites the samples as voxels.
 vrc_test(rtl_view_tests SOURCES view_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The one hardware render loop (host/engines/rtl/render_loop.h) under both cores:
+// The one hardware render loop (host/engines/hardware/render_loop.h) under both cores:
 // the same statistics from the same loop (samples, flavour, lossy, the
 // modeled time of the same bus model), and the cores' own bus traffic.
-#include "host/engines/rtl/render_loop.h"
+#include "host/engines/hardware/render_loop.h"
 
 #include <gtest/gtest.h>
 
