@@ -20,6 +20,10 @@ namespace {
 // The contract's anchors, literal numbers, not the software engine's.
 TEST(SystemcImprovedBoard, MoreAnchorsOfTheContract) { test::CheckAnchors(BoardKind::kImproved); }
 
+TEST(SystemcImprovedBoard, BruteForceWhateverIsAskedAndTheTableKept) {
+  test::CheckBruteForceAndTable(BoardKind::kImproved);
+}
+
 TEST(SystemcImprovedBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kImproved, 7, 6, 9);
 }

@@ -21,6 +21,10 @@ namespace {
 // The contract's anchors, literal numbers, not the software engine's.
 TEST(SystemcPaperBoard, MoreAnchorsOfTheContract) { test::CheckAnchors(BoardKind::kPaper); }
 
+TEST(SystemcPaperBoard, BruteForceWhateverIsAskedAndTheTableKept) {
+  test::CheckBruteForceAndTable(BoardKind::kPaper);
+}
+
 TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
 }

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "host/core/view.h"
 #include "host/engines/renderer.h"
 #include "host/engines/systemc/systemc_engine.h"
 #include "tests/contract_anchors.h"
@@ -75,6 +76,41 @@ inline void CheckRandomScenes(host::BoardKind board, uint32_t nx, uint32_t ny, u
   // A board that returned zeros everywhere would match an all-zero software
   // image; the random scenes are not that.
   EXPECT_GT(nonzero, 1000u);
+}
+
+// The loop's work on the systemc engine: skipping and the early stop asked
+// for, the board still gets every sample of every ray (as the 1998 driver
+// sent them; Table 1 is brute force), so the image is the brute-force one
+// and nothing is lossy; a map the board holds already is not uploaded again.
+inline void CheckBruteForceAndTable(host::BoardKind board) {
+  std::mt19937 rng(Seed());
+  host::SystemcOptions o;
+  o.board = board;
+  auto sc = host::MakeSystemcRenderer(o);
+  auto sw = host::MakeSoftwareRenderer();
+  const host::Volume vol = RandomVolume(rng, 9, 8, 7, 12);
+  host::MapTable map = RandomMap(rng, 12);
+  for (uint32_t i = 0; i < map.size() / 2; ++i) map.set_entry(i, 0);  // empty space to skip
+  for (int view = 0; view < 3; ++view) {
+    host::RenderParams p;
+    if (view == 2) {
+      p.view = host::BasisFromAngles(30, 20);
+    } else {
+      p.dir = host::ParseDirection(view == 0 ? "+x" : "-y", "dir");
+    }
+    p.skip = true;
+    p.ert_threshold = 0.5;
+    const host::RenderResult r = sc->Render(vol, map, p);
+    EXPECT_EQ(host::LastUploadModeledSeconds() > 0, view == 0) << "view " << view;
+    p.skip = false;
+    p.ert_threshold = 0;
+    const host::RenderResult want = sw->Render(vol, map, p);
+    EXPECT_EQ(FirstDifference(r.accum, want.accum), "") << "view " << view;
+    EXPECT_EQ(r.engine, "systemc");
+    EXPECT_FALSE(r.stats.lossy);
+    EXPECT_EQ(r.stats.samples_visited, want.stats.samples_total) << "view " << view;
+    EXPECT_GT(r.stats.modeled_seconds, 0);
+  }
 }
 
 // The contract's "More anchors" table (literal numbers) through `board`: a

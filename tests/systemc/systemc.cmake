@@ -7,6 +7,8 @@ vrc_test(systemc_paper_tests SOURCES systemc/paper_board_test.cc
 vrc_test(systemc_improved_tests SOURCES systemc/improved_board_test.cc
          LIBS vrc_engine_systemc vrc_engine_software vrc_io)
 vrc_test(systemc_tlm_tests SOURCES systemc/board_tlm_test.cc LIBS vrc_sc)
+# The engine's PCI device on a recording board: transactions and their times.
+vrc_test(systemc_device_tests SOURCES systemc/tlm_device_test.cc LIBS vrc_engine_systemc vrc_sc)
 vrc_test(bus_timing_tests SOURCES systemc/bus_timing_test.cc LIBS vrc_driver)
 # The improved top verilated with --sc under the ordinary kernel (sc_signals
 # and an sc_clock), against the contract: Verilator's SystemC output, which

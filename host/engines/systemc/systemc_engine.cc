@@ -5,17 +5,17 @@
 // render runs as a job on the host module's thread: Render() hands it over,
 // sc_start() runs the kernel, the thread calls sc_pause() when done.
 //
-// Time: the driver is a loosely-timed initiator with a quantum keeper. Each
-// transaction starts when the host can issue it (its CPU overhead after the
-// previous one, or for a DMA burst when the host has the data ready) and ends
-// when both the PCI cycles (host/driver/bus_timing.h) and the board's own side (the
-// delay its b_transport annotates: RTL clocks, wait states included) are
-// over. modeled_seconds is the span of the render's transactions.
+// The render itself is the one hardware render loop's
+// (host/engines/hardware/render_loop.h), as the rtl engine's: one board
+// (the kernel is one a process), driven through the one PCI driver over a
+// TLM device (tlm_device.h), which charges every transaction with the bus
+// timing model; the 1998 board's rays go as the rtl engine's single core
+// sends them (SingleSender), the improved board's in passes of DMA bursts
+// (ImprovedSender). modeled_seconds is the span of the render's
+// transactions, after the table upload.
 #include "host/engines/systemc/systemc_engine.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstddef>
 #include <cstdlib>
 #include <exception>
 #include <functional>
@@ -32,7 +32,10 @@
 
 #include "host/core/error.h"
 #include "host/driver/pci_driver.h"
-#include "rtl/vrc_pkg.h"
+#include "host/engines/hardware/render_loop.h"
+#include "host/engines/hardware/single_sender.h"
+#include "host/engines/systemc/improved_sender.h"
+#include "host/engines/systemc/tlm_device.h"
 #include "sim/systemc/sc_board.h"
 
 namespace vrc::host {
@@ -41,17 +44,6 @@ namespace {
 
 using sc_core::sc_time;
 using sc_core::SC_SEC;
-
-// The registers of both boards the PCI driver does not name: control (in
-// the view loop both boards share) and the improved board's (rtl/vrc_pkg.sv).
-constexpr uint32_t kCtrl = rtl::kRegCtrlAddr;
-constexpr uint32_t kImpStart = rtl::kImpRegStartAddr;
-constexpr uint32_t kImpRayLen = rtl::kImpRegRayLenAddr;
-constexpr uint32_t kImpVoxel1 = rtl::kImpRegVoxel1Addr;
-constexpr uint32_t kImpFifo = rtl::kImpFifo;
-constexpr uint32_t kImpWindowA = rtl::kImpWindowA;
-constexpr uint32_t kImpWindowB = rtl::kImpWindowB;
-constexpr uint32_t kImpPixels = 32768;  // bank B: 4 words a pixel
 
 double g_last_upload_seconds = 0;
 
@@ -141,115 +133,90 @@ class Session : public sc_core::sc_module {
   bool started_ = false, ran_ = false;
 };
 
-// The host driver: 32-bit transactions through the initiator socket, each
-// charged with the bus timing model.
-class Driver {
+// A board of the session as a board of the render loop: its TLM device,
+// the table it keeps between renders, the span of the render's
+// transactions.
+class ScBoardUnit final : public BoardUnit {
  public:
-  Driver(Session::Socket& socket, const BusTiming& t)
-      : socket_(socket),
-        t_(t),
-        write_host_(t.host.write_overhead_s, SC_SEC),
-        read_host_(t.host.read_overhead_s, SC_SEC),
-        burst_host_(t.host.burst_overhead_s, SC_SEC),
-        write_bus_(t.pci.SingleWriteSeconds(), SC_SEC),
-        read_bus_(t.pci.SingleReadSeconds(), SC_SEC) {
-    qk_.reset();
-    gp_.set_byte_enable_ptr(nullptr);
-    gp_.set_dmi_allowed(false);
+  ScBoardUnit(Session::Slot& slot, const BusTiming& timing)
+      : slot_(slot), dev_(*slot.socket, timing, *slot.board, slot.kind == BoardKind::kImproved) {}
+
+  PciDevice& device() override { return dev_; }
+  TlmDevice& tlm() { return dev_; }
+
+  void LoadTable(PciDriver& drv, const MapTable& map) override {
+    g_last_upload_seconds = 0;
+    if (slot_.table == map.entries()) return;
+    slot_.table.clear();
+    const sc_time t0 = dev_.Now();
+    // The 1998 board: one programmed write an entry, across both banks; the
+    // improved one: DMA bursts into bank A (TlmDevice).
+    drv.UploadTable(map);
+    slot_.table = map.entries();
+    g_last_upload_seconds = (dev_.Now() - t0).to_seconds();
   }
-
-  sc_time Now() const { return sc_core::sc_time_stamp() + qk_.get_local_time(); }
-
-  // A programmed single write by the CPU; `extra` is host time before it.
-  void Write(uint32_t addr, uint32_t v, const sc_time& extra = sc_core::SC_ZERO_TIME) {
-    Transact(tlm::TLM_WRITE_COMMAND, addr, &v, 1, write_bus_, Now() + write_host_ + extra);
-    ++writes_;
-  }
-
-  uint32_t Read(uint32_t addr) {
-    uint32_t v = 0;
-    Transact(tlm::TLM_READ_COMMAND, addr, &v, 1, read_bus_, Now() + read_host_);
-    ++reads_;
-    return v;
-  }
-
-  // A burst of `words` words, issued no earlier than `earliest`.
-  void Burst(tlm::tlm_command cmd, uint32_t addr, uint32_t* data, unsigned words,
-             const sc_time& earliest) {
-    Transact(cmd, addr, data, words, sc_time(t_.pci.BurstSeconds(words), SC_SEC),
-             earliest);
-    (cmd == tlm::TLM_WRITE_COMMAND ? writes_ : reads_) += words;
-  }
-
-  const BusTiming& timing() const { return t_; }
-  const sc_time& burst_host() const { return burst_host_; }
-  const sc_time& write_host() const { return write_host_; }
-  uint64_t writes() const { return writes_; }
-  uint64_t reads() const { return reads_; }
+  void StartRender() override { t0_ = dev_.Now(); }
+  double ModeledSeconds() const override { return (dev_.Now() - t0_).to_seconds(); }
 
  private:
-  void Transact(tlm::tlm_command cmd, uint32_t addr, uint32_t* data, unsigned words,
-                const sc_time& bus, const sc_time& earliest) {
-    const sc_time now = Now();
-    const sc_time start = earliest > now ? earliest : now;
-    const sc_time stamp = sc_core::sc_time_stamp();
-    sc_time delay = start - stamp;
-    gp_.set_command(cmd);
-    gp_.set_address(addr);
-    gp_.set_data_ptr(reinterpret_cast<unsigned char*>(data));
-    gp_.set_data_length(words * 4);
-    gp_.set_streaming_width(words * 4);
-    gp_.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    socket_->b_transport(gp_, delay);
-    if (gp_.is_response_error()) {
-      throw std::runtime_error("systemc board: " + gp_.get_response_string() +
-                               " at address " + std::to_string(addr));
+  Session::Slot& slot_;
+  TlmDevice dev_;
+  sc_time t0_;
+};
+
+// The two boards of the systemc engine as cores of the render loop.
+class ScCore final : public BoardCore {
+ public:
+  ScCore(Session& session, const SystemcOptions& o) : session_(session), o_(o) {}
+
+  const char* engine() const override { return "systemc"; }
+  void Check(const RtlOptions& options, int bits) const override {
+    if (!session_.Find(o_.board, bits)) {
+      std::string built;
+      for (int w : SystemcWidths()) built += (built.empty() ? "" : ", ") + std::to_string(w);
+      throw Error("--engine systemc: no SystemC board is built for --bits " +
+                  std::to_string(bits) + " (built: " + built + ")");
     }
-    const sc_time board_end = stamp + delay;
-    const sc_time bus_end = start + bus;
-    const sc_time end = board_end > bus_end ? board_end : bus_end;
-    qk_.set(end - stamp);
-    if (qk_.need_sync()) qk_.sync();
+    if (!options.trace_path.empty() || options.inject || !options.coverage_path.empty()) {
+      throw Error("--engine systemc: its boards have no waveform, fault port or coverage "
+                  "(the rtl engine's have)");
+    }
   }
-
-  Session::Socket& socket_;
-  const BusTiming& t_;
-  const sc_time write_host_, read_host_, burst_host_, write_bus_, read_bus_;
-  tlm_utils::tlm_quantumkeeper qk_;
-  tlm::tlm_generic_payload gp_;
-  uint64_t writes_ = 0, reads_ = 0;
-};
-
-// The board behind the TLM socket as the PCI driver's device: the 1998
-// board's programmed writes and reads go through the one PciDriver
-// (host/driver/pci_driver.h), as the rtl engine's do, each a transaction
-// of `d` charged with the bus timing. `voxel_host` is the host's time
-// before each voxel write (gathering a strided ray); the improved board's
-// DMA bursts have no PciDriver operation and stay on Driver.
-class TlmDevice final : public PciDevice {
- public:
-  TlmDevice(Driver& d, const sim::ScBoard& board) : d_(d), board_(board) {}
-  void Write32(uint32_t offset, uint32_t data) override { d_.Write(offset, data); }
-  uint32_t Read32(uint32_t offset) override { return d_.Read(offset); }
-  void WriteRepeated16(uint32_t offset, const uint16_t* data, size_t n,
-                       ptrdiff_t stride) override {
-    for (size_t i = 0; i < n; ++i, data += stride) d_.Write(offset, *data, voxel_host);
+  std::unique_ptr<BoardUnit> MakeUnit(int bits, const RtlOptions&) const override {
+    Session::Slot* slot = session_.Find(o_.board, bits);
+    if (!slot) return nullptr;
+    if (slot->dirty) slot->board->Reset();
+    slot->dirty = true;  // until the render has finished
+    slot->board->set_clock_hz(o_.timing.board_clock_hz);
+    return std::make_unique<ScBoardUnit>(*slot, o_.timing);
   }
-  uint64_t cycles() const override { return board_.cycles(); }
-  sc_time voxel_host = sc_core::SC_ZERO_TIME;
+  std::string Flavour(const RtlOptions&) const override { return ""; }
+  // The session built its boards itself (tests/systemc/board_tlm_test.cc
+  // reads their ID registers); no ID read is charged to a render.
+  void Probe(PciDriver&, int) const override {}
+  std::unique_ptr<RowSender> MakeSender(const RowJob& job, PciDriver& drv,
+                                        BoardUnit& unit) const override {
+    // The loop's units are this core's own (MakeUnit).
+    TlmDevice& dev = static_cast<ScBoardUnit&>(unit).tlm();
+    if (o_.board == BoardKind::kImproved) return std::make_unique<ImprovedSender>(job, drv, dev);
+    // The host gathers a ray along y or z, or resamples one at an angle,
+    // voxel by voxel before it writes each.
+    const bool strided = job.view || job.g->dir.axis != 0;
+    dev.set_voxel_host(sc_time(strided ? o_.timing.host.strided_voxel_s : 0.0, SC_SEC));
+    return std::make_unique<SingleSender>(job, drv, nullptr,
+                                          SingleSender::Readback::kPackedAt8Bits);
+  }
+  // The 1998 driver sent every voxel of every ray (Table 1 is brute force),
+  // and the improved board streams whole rays.
+  bool Skips() const override { return false; }
+  bool OneBoard() const override { return true; }
+  bool CountsSetup() const override { return false; }
+  double Modeled(const BoardTotals& t, int) const override { return t.timed_seconds; }
 
  private:
-  Driver& d_;
-  const sim::ScBoard& board_;
+  Session& session_;
+  const SystemcOptions& o_;
 };
-
-// The four accumulators of the 1998 board: one packed read at 8 bits, two
-// full-width reads otherwise.
-Accum ReadPaperAccum(PciDriver& drv, bool packed) {
-  if (!packed) return drv.ReadAccum();
-  const uint32_t w = drv.ReadAccumPacked();
-  return Accum{(w >> 16) & 0xff, (w >> 8) & 0xff, w & 0xff, w >> 24};
-}
 
 class SystemcRenderer : public Renderer {
  public:
@@ -258,278 +225,22 @@ class SystemcRenderer : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
-    const RenderParams p = Validate(vol, map, params);
     // One SystemC kernel a process: its renders take turns (the viewer's
     // jobs, vrc regress's threads).
     static std::mutex kernel;
     std::lock_guard<std::mutex> lock(kernel);
     Session& session = Session::Get();
-    Session::Slot* slot = session.Find(o_.board, p.datapath.bits);
-    if (!slot) {
-      std::string built;
-      for (int w : SystemcWidths()) built += (built.empty() ? "" : ", ") + std::to_string(w);
-      throw Error("--engine systemc: no SystemC board is built for --bits " +
-                  std::to_string(p.datapath.bits) + " (built: " + built + ")");
-    }
+    const ScCore core(session, o_);
     RenderResult res;
-    res.engine = name();
-    const auto start = std::chrono::steady_clock::now();
     session.Execute([&] {
-      if (slot->dirty) slot->board->Reset();
-      slot->dirty = true;
-      slot->board->set_clock_hz(o_.timing.board_clock_hz);
-      Driver d(*slot->socket, o_.timing);
-      const uint64_t cycles0 = slot->board->cycles();
-      Upload(d, *slot, map);
-      const uint64_t writes0 = d.writes(), reads0 = d.reads();
-      const sc_time t0 = d.Now();
-      if (p.view) {
-        RenderView(d, *slot->board, vol, map, p, res);
-      } else if (o_.board == BoardKind::kPaper) {
-        RenderPaper(d, *slot->board, vol, p, res);
-      } else {
-        RenderImproved(d, vol, p, res);
-      }
-      res.stats.modeled_seconds = (d.Now() - t0).to_seconds();
-      res.stats.bus_writes = d.writes() - writes0;
-      res.stats.bus_reads = d.reads() - reads0;
-      res.stats.cycles = slot->board->cycles() - cycles0;
-      slot->dirty = false;
+      res = RenderOnBoards(core, RtlOptions{}, vol, map, params);
+      // The board finished what it was given: no reset before the next.
+      if (Session::Slot* slot = session.Find(o_.board, params.datapath.bits)) slot->dirty = false;
     });
-    res.stats.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return res;
   }
 
  private:
-  void Upload(Driver& d, Session::Slot& slot, const MapTable& map) {
-    g_last_upload_seconds = 0;
-    if (slot.table == map.entries()) return;
-    slot.table.clear();
-    const sc_time t0 = d.Now();
-    const uint32_t n = map.size();
-    if (slot.kind == BoardKind::kPaper) {
-      // The 1998 driver: one programmed write an entry, across both banks.
-      TlmDevice dev(d, *slot.board);
-      PciDriver(dev).UploadTable(map);
-    } else {
-      std::vector<uint32_t> buf;
-      const uint32_t max = static_cast<uint32_t>(d.timing().pci.max_burst_words);
-      for (uint32_t e = 0; e < n; e += max) {
-        const uint32_t k = std::min(max, n - e);
-        buf.assign(map.entries().begin() + e, map.entries().begin() + e + k);
-        d.Burst(tlm::TLM_WRITE_COMMAND, kImpWindowA + 4 * e, buf.data(), k,
-                d.Now() + d.burst_host());
-      }
-    }
-    slot.table = map.entries();
-    g_last_upload_seconds = (d.Now() - t0).to_seconds();
-  }
-
-  static void Progress(const RenderParams& p, uint32_t done, uint32_t rows) {
-    if (p.progress && (done % 8 == 0 || done == rows)) {
-      p.progress(static_cast<double>(done) / rows);
-    }
-  }
-
-  void RenderPaper(Driver& d, const sim::ScBoard& board, const Volume& vol,
-                   const RenderParams& p, RenderResult& res) {
-    const RayGeometry g(vol, p.dir, p.bbox);
-    res.accum = AccumImage(g.width, g.height, p.datapath.bits);
-    TlmDevice dev(d, board);
-    PciDriver drv(dev);
-    drv.SetRounding(p.datapath.rounding);
-    dev.voxel_host = sc_time(g.dir.axis != 0 ? o_.timing.host.strided_voxel_s : 0.0, SC_SEC);
-    const uint32_t n = g.samples_per_ray();
-    const int64_t step = g.Step();
-    const uint16_t* vox = vol.data();
-    const bool packed = p.datapath.bits == 8;
-    for (uint32_t v = g.v0; v < g.v1; ++v) {
-      for (uint32_t u = g.u0; u < g.u1; ++u) {
-        drv.Clear();
-        drv.WriteVoxels(vox + g.FirstSample(u, v), n, step);
-        res.accum.set(u, v, ReadPaperAccum(drv, packed));
-      }
-      Progress(p, v - g.v0 + 1, g.v1 - g.v0);
-    }
-    res.stats.samples_total = g.samples_total();
-    res.stats.samples_visited = g.samples_total();
-  }
-
-  void RenderImproved(Driver& d, const Volume& vol, const RenderParams& p,
-                      RenderResult& res) {
-    const RayGeometry g(vol, p.dir, p.bbox);
-    res.accum = AccumImage(g.width, g.height, p.datapath.bits);
-    const uint32_t n = g.samples_per_ray();
-    const int64_t step = g.Step();
-    const uint16_t* vox = vol.data();
-    const uint32_t w = g.u1 - g.u0;
-    const uint32_t band_rows = std::max<uint32_t>(1, kImpPixels / w);
-    const uint32_t max = static_cast<uint32_t>(d.timing().pci.max_burst_words);
-    // Rays along x are contiguous: the DMA reads them where they lie. Along
-    // y or z the host gathers them into a buffer first, one burst ahead.
-    const sc_time gather(g.dir.axis != 0 ? o_.timing.host.strided_voxel_s : 0.0, SC_SEC);
-    d.Write(kCtrl, p.datapath.rounding == Rounding::kNearest ? 1 : 0);
-    d.Write(kImpRayLen, n);
-    std::vector<uint32_t> buf(max);
-    for (uint32_t vb = g.v0; vb < g.v1; vb += band_rows) {
-      const uint32_t ve = std::min(g.v1, vb + band_rows);
-      d.Write(kImpStart, 0);
-      sc_time host = d.Now();
-      sc_time last_burst = host;
-      unsigned words = 0, voxels_in_buf = 0;
-      bool half = false;
-      auto flush = [&] {
-        if (words == 0) return;
-        host = std::max(host, last_burst) + gather * static_cast<double>(voxels_in_buf) +
-               d.burst_host();
-        last_burst = std::max(d.Now(), host);
-        d.Burst(tlm::TLM_WRITE_COMMAND, kImpFifo, buf.data(), words, host);
-        words = 0;
-        voxels_in_buf = 0;
-      };
-      for (uint32_t v = vb; v < ve; ++v) {
-        for (uint32_t u = g.u0; u < g.u1; ++u) {
-          const uint16_t* s = vox + g.FirstSample(u, v);
-          for (uint32_t i = 0; i < n; ++i, s += step) {
-            ++voxels_in_buf;
-            if (!half) {
-              buf[words] = *s;
-              half = true;
-              continue;
-            }
-            buf[words++] |= uint32_t{*s} << 16;
-            half = false;
-            if (words == max) flush();
-          }
-        }
-        Progress(p, v - g.v0 + 1, g.v1 - g.v0);
-      }
-      if (half) {
-        const uint32_t tail = buf[words] & 0xffff;
-        flush();
-        const sc_time now = d.Now();
-        d.Write(kImpVoxel1, tail, host > now ? host - now : sc_core::SC_ZERO_TIME);
-      } else {
-        flush();
-      }
-      // The image of the band, in one burst (split at the bridge's limit).
-      const uint32_t pixels = (ve - vb) * w;
-      std::vector<uint32_t> image(uint64_t{pixels} * 2);
-      for (uint32_t i = 0; i < pixels * 2; i += max) {
-        const uint32_t k = std::min(max, pixels * 2 - i);
-        d.Burst(tlm::TLM_READ_COMMAND, kImpWindowB + 4 * i, image.data() + i, k,
-                d.Now() + d.burst_host());
-      }
-      for (uint32_t i = 0; i < pixels; ++i) {
-        const uint32_t rg = image[2 * i], ba = image[2 * i + 1];
-        res.accum.set(g.u0 + i % w, vb + i / w,
-                      Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff});
-      }
-    }
-    res.stats.samples_total = g.samples_total();
-    res.stats.samples_visited = g.samples_total();
-  }
-
-  // Any view direction: the host resamples each ray (ViewRays, every
-  // inside sample: this engine does not skip) and sends the samples as
-  // voxels. The paper board takes them one write each; the improved one in
-  // bands of consecutive pixels (row-major) whose rays have the same number
-  // of samples, since its ray length is one a band.
-  void RenderView(Driver& d, const sim::ScBoard& board, const Volume& vol, const MapTable& map,
-                  const RenderParams& params, RenderResult& res) {
-    RenderParams p = params;
-    p.skip = false;
-    const ViewSetup view = MakeViewSetup(vol, map, p);
-    const ViewGeometry& geo = *view.geo;
-    res.accum = AccumImage(geo.width(), geo.height(), p.datapath.bits);
-    d.Write(kCtrl, p.datapath.rounding == Rounding::kNearest ? 1 : 0);
-    const sc_time gather(o_.timing.host.strided_voxel_s, SC_SEC);
-    const uint64_t pixels = geo.pixels();
-    std::vector<uint16_t> ray, band;
-    uint64_t sent = 0;
-    TlmDevice dev(d, board);
-    PciDriver drv(dev);
-    dev.voxel_host = gather;
-    for (uint64_t q = 0; q < pixels;) {
-      const uint32_t i = static_cast<uint32_t>(q % geo.width());
-      const uint32_t j = static_cast<uint32_t>(q / geo.width());
-      view.rays->Samples(i, j, &ray);
-      if (ray.empty()) {
-        ++q;
-        continue;  // no sample: the accumulators stay cleared
-      }
-      sent += ray.size();
-      if (o_.board == BoardKind::kPaper) {
-        drv.Clear();
-        drv.WriteVoxels(ray.data(), ray.size(), 1);
-        res.accum.set(i, j, ReadPaperAccum(drv, p.datapath.bits == 8));
-        ++q;
-      } else {
-        // The band: this pixel and those after it with as many samples.
-        const uint64_t first = q;
-        const size_t len = ray.size();
-        band = ray;
-        for (++q; q < pixels && q - first < kImpPixels; ++q) {
-          view.rays->Samples(static_cast<uint32_t>(q % geo.width()),
-                             static_cast<uint32_t>(q / geo.width()), &ray);
-          if (ray.size() != len) break;
-          band.insert(band.end(), ray.begin(), ray.end());
-          sent += len;
-        }
-        const std::vector<uint32_t> image =
-            SendImprovedBand(d, band, static_cast<uint32_t>(len), gather);
-        for (uint64_t x = 0; x < q - first; ++x) {
-          const uint32_t rg = image[2 * x], ba = image[2 * x + 1];
-          res.accum.set(static_cast<uint32_t>((first + x) % geo.width()),
-                        static_cast<uint32_t>((first + x) / geo.width()),
-                        Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff});
-        }
-      }
-      if (p.progress && j != static_cast<uint32_t>(q / geo.width())) {
-        Progress(p, static_cast<uint32_t>(q / geo.width()), geo.height());
-      }
-    }
-    view.FillStats(&res.stats);
-    res.stats.samples_visited = sent;
-  }
-
-  // One band of the improved board: rays of `len` samples each, back to
-  // back in `samples`, streamed in bursts two samples a word; returns the
-  // band's image (two words a pixel).
-  std::vector<uint32_t> SendImprovedBand(Driver& d, const std::vector<uint16_t>& samples,
-                                         uint32_t len, sc_time gather) {
-    const uint32_t max = static_cast<uint32_t>(d.timing().pci.max_burst_words);
-    d.Write(kImpRayLen, len);
-    d.Write(kImpStart, 0);
-    sc_time host = d.Now();
-    std::vector<uint32_t> buf;
-    const size_t n = samples.size();
-    for (size_t at = 0; at + 1 < n;) {
-      buf.clear();
-      size_t k = at;
-      for (; k + 1 < n && buf.size() < max; k += 2) {
-        buf.push_back(uint32_t{samples[k]} | uint32_t{samples[k + 1]} << 16);
-      }
-      host = std::max(host, d.Now()) + gather * static_cast<double>(k - at) + d.burst_host();
-      d.Burst(tlm::TLM_WRITE_COMMAND, kImpFifo, buf.data(), static_cast<unsigned>(buf.size()),
-              host);
-      at = k;
-    }
-    if (n % 2 == 1) {
-      const sc_time now = d.Now();
-      d.Write(kImpVoxel1, samples[n - 1], host > now ? host - now : sc_core::SC_ZERO_TIME);
-    }
-    const uint32_t words = static_cast<uint32_t>(n / len) * 2;
-    std::vector<uint32_t> image(words);
-    for (uint32_t i = 0; i < words; i += max) {
-      const uint32_t k = std::min(max, words - i);
-      d.Burst(tlm::TLM_READ_COMMAND, kImpWindowB + 4 * i, image.data() + i, k,
-              d.Now() + d.burst_host());
-    }
-    return image;
-  }
-
   SystemcOptions o_;
 };
 

@@ -3,10 +3,12 @@
 // SystemC/TLM model of the board (sim/systemc/), either the 1998 board or the
 // improved one, and charging each transaction with the bus timing model
 // (host/driver/bus_timing.h), so that RenderStats::modeled_seconds is the time the
-// real board would take. Bit-exact with the other fixed-point engines. The
-// 1998 board's programmed writes and reads go through the one PCI driver
-// (host/driver/pci_driver.h PciDriver over a TLM device), as the rtl
-// engine's do; the improved board's DMA bursts have no PciDriver operation.
+// real board would take. Bit-exact with the other fixed-point engines. It
+// renders through the one hardware render loop and the one PCI driver, as
+// the rtl engine does (host/engines/hardware/render_loop.h, PciDriver over a
+// TLM device: host/engines/systemc/tlm_device.h), on one board (one SystemC
+// kernel a process), brute force: every sample of every ray goes over the
+// modeled bus, whatever skipping or early stop the parameters ask for.
 #ifndef VRC_HOST_ENGINES_SYSTEMC_SYSTEMC_ENGINE_H_
 #define VRC_HOST_ENGINES_SYSTEMC_SYSTEMC_ENGINE_H_
 
