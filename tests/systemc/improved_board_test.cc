@@ -24,6 +24,10 @@ TEST(SystemcImprovedBoard, BruteForceWhateverIsAskedAndTheTableKept) {
   test::CheckBruteForceAndTable(BoardKind::kImproved);
 }
 
+TEST(SystemcImprovedBoard, SameFiguresForTheSameRenderLaterInTheProcess) {
+  test::CheckRepeatable(BoardKind::kImproved);
+}
+
 TEST(SystemcImprovedBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kImproved, 7, 6, 9);
 }

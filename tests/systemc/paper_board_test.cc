@@ -25,6 +25,10 @@ TEST(SystemcPaperBoard, BruteForceWhateverIsAskedAndTheTableKept) {
   test::CheckBruteForceAndTable(BoardKind::kPaper);
 }
 
+TEST(SystemcPaperBoard, SameFiguresForTheSameRenderLaterInTheProcess) {
+  test::CheckRepeatable(BoardKind::kPaper);
+}
+
 TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
 }

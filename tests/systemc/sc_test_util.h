@@ -113,6 +113,32 @@ inline void CheckBruteForceAndTable(host::BoardKind board) {
   }
 }
 
+// A render's figures are its own: the same scene rendered again in the
+// process, after a render of another view, gives the same statistics
+// (within a picosecond a transaction), whether or not the table was
+// uploaded first.
+inline void CheckRepeatable(host::BoardKind board) {
+  std::mt19937 rng(Seed());
+  host::SystemcOptions o;
+  o.board = board;
+  auto sc = host::MakeSystemcRenderer(o);
+  const host::Volume vol = RandomVolume(rng, 12, 11, 10, 12);
+  const host::MapTable map = RandomMap(rng, 12);
+  host::RenderParams a, b;
+  a.dir = host::ParseDirection("-y", "dir");
+  b.view = host::BasisFromAngles(30, 20);
+  const host::RenderResult first = sc->Render(vol, map, a);  // uploads the table
+  sc->Render(vol, map, b);
+  const host::RenderResult again = sc->Render(vol, map, a);
+  EXPECT_EQ(again.stats.bus_writes, first.stats.bus_writes);
+  EXPECT_EQ(again.stats.bus_reads, first.stats.bus_reads);
+  const double slack = 1e-12 * static_cast<double>(first.stats.bus_writes + first.stats.bus_reads);
+  EXPECT_NEAR(again.stats.modeled_seconds, first.stats.modeled_seconds, slack)
+      << "first " << first.stats.modeled_seconds << " s, again " << again.stats.modeled_seconds
+      << " s";
+  EXPECT_GT(first.stats.modeled_seconds, 0);
+}
+
 // The contract's "More anchors" table (literal numbers) through `board`: a
 // 5 x 3 face of rays along +z, each meeting entries 0, 1, 2, 3 (the table's
 // four) in order; a box of depth k (1 .. 4) stops them after k samples. A

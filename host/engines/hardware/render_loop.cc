@@ -88,6 +88,7 @@ void RunBoard(Shared& s) {
       s.p->progress(static_cast<double>(d) / rows);
   }
   sender->Finish();
+  unit->EndRender();
   if (BoardProbes* probes = unit->probes()) {
     if (s.job.report && probes->fault_fired()) s.job.report->cycle = probes->fault_cycle();
     probes->CloseTrace();

@@ -95,6 +95,8 @@ class BoardUnit {
   // Called once the board is set up (ID probed, table loaded), before the
   // render's first transaction.
   virtual void StartRender() {}
+  // Called after the render's last transaction.
+  virtual void EndRender() {}
   // Seconds the real board would take for the transactions since
   // StartRender(), when the board models time (the systemc engine's); 0
   // when it does not (the core computes them from the counts).

@@ -156,6 +156,10 @@ class ScBoardUnit final : public BoardUnit {
     g_last_upload_seconds = (dev_.Now() - t0).to_seconds();
   }
   void StartRender() override { t0_ = dev_.Now(); }
+  // The next render starts where this one ended: without it, the kernel's
+  // time would lag the board's by the unsynced part of a quantum, and the
+  // next render's first transaction would wait that long for the board.
+  void EndRender() override { dev_.Sync(); }
   double ModeledSeconds() const override { return (dev_.Now() - t0_).to_seconds(); }
 
  private:

@@ -55,6 +55,9 @@ class TlmDevice final : public PciDevice {
   // the DMA: the improved board's sender).
   void StartNextAt(const sc_core::sc_time& t) { next_ = t; }
   const BusTiming& timing() const { return t_; }
+  // The kernel's time catches up with the host's (the quantum keeper's
+  // local time, up to a quantum ahead, is not lost with the device).
+  void Sync() { qk_.sync(); }
 
  private:
   // Issues one transaction of `words` words at `addr`; `bus` is its PCI
