@@ -20,6 +20,14 @@ namespace {
 // The contract's anchors, literal numbers, not the software engine's.
 TEST(SystemcImprovedBoard, MoreAnchorsOfTheContract) { test::CheckAnchors(BoardKind::kImproved); }
 
+TEST(SystemcImprovedBoard, BruteForceWhateverIsAskedAndTheTableKept) {
+  test::CheckBruteForceAndTable(BoardKind::kImproved);
+}
+
+TEST(SystemcImprovedBoard, SameFiguresForTheSameRenderLaterInTheProcess) {
+  test::CheckRepeatable(BoardKind::kImproved);
+}
+
 TEST(SystemcImprovedBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kImproved, 7, 6, 9);
 }

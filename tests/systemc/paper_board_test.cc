@@ -21,6 +21,14 @@ namespace {
 // The contract's anchors, literal numbers, not the software engine's.
 TEST(SystemcPaperBoard, MoreAnchorsOfTheContract) { test::CheckAnchors(BoardKind::kPaper); }
 
+TEST(SystemcPaperBoard, BruteForceWhateverIsAskedAndTheTableKept) {
+  test::CheckBruteForceAndTable(BoardKind::kPaper);
+}
+
+TEST(SystemcPaperBoard, SameFiguresForTheSameRenderLaterInTheProcess) {
+  test::CheckRepeatable(BoardKind::kPaper);
+}
+
 TEST(SystemcPaperBoard, RandomScenesMatchSoftware) {
   test::CheckRandomScenes(BoardKind::kPaper, 7, 6, 9);
 }

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "host/engines/rtl/render_loop.h"
+#include "host/engines/hardware/render_loop.h"
 
 #include <algorithm>
 #include <atomic>
@@ -8,17 +8,16 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
-#include "host/engines/rtl/board_device.h"
-#include "host/driver/bus_timing.h"
 #include "host/core/error.h"
 #include "host/core/subprocess.h"
 #include "host/core/thread_pool.h"
-#include "sim/board.h"
+#include "host/driver/bus_timing.h"
 
 namespace vrc::host {
 
@@ -29,11 +28,6 @@ bool EndsWith(const std::string& s, const std::string& end) {
          s.compare(s.size() - end.size(), end.size(), end) == 0;
 }
 
-// What the boards of one render add up.
-struct Totals {
-  std::atomic<uint64_t> sent{0}, writes{0}, reads{0}, cycles{0};
-};
-
 // Everything one render's boards share.
 struct Shared {
   const BoardCore* core = nullptr;
@@ -41,38 +35,47 @@ struct Shared {
   const MapTable* map = nullptr;
   const RenderParams* p = nullptr;
   RowJob job;
-  sim::ModelFlavour flavour = sim::ModelFlavour::kRender;
   std::atomic<uint32_t> next{0};  // the next row to take
   std::atomic<uint32_t> done{0};  // rows finished
   std::thread::id caller;         // reports progress
-  Totals totals;
+  std::mutex mu;                  // guards totals
+  BoardTotals totals;
 };
+
+// The board's probes, which `what` needs; throws Error when it has none.
+BoardProbes& ProbesFor(BoardUnit& unit, const BoardCore& core, const char* what) {
+  BoardProbes* probes = unit.probes();
+  if (!probes) throw Error(std::string(core.engine()) + ": this board has no " + what);
+  return *probes;
+}
 
 // One board on this thread: set up, then rows until none is left.
 void RunBoard(Shared& s) {
   const int bits = s.p->datapath.bits;
   const std::string& trace = s.options->trace_path;
-  std::unique_ptr<sim::Board> board = s.core->MakeBoard(bits, s.flavour);
-  if (!board) throw Error("rtl: no model of width " + std::to_string(bits));
-  if (!trace.empty()) {
-    board->OpenTrace(FstPathFor(trace));
-    if (s.job.window.on) board->SetTraceGate(false);
+  const std::string& coverage = s.options->coverage_path;
+  const std::unique_ptr<BoardUnit> unit = s.core->MakeUnit(bits, *s.options);
+  if (!unit) {
+    throw Error(std::string(s.core->engine()) + ": no model of width " + std::to_string(bits));
   }
-  sim::Board* raw = board.get();
-  BoardDevice dev(std::move(board));
+  if (!trace.empty()) {
+    BoardProbes& probes = ProbesFor(*unit, *s.core, "waveform");
+    probes.OpenTrace(FstPathFor(trace));
+    if (s.job.window.on) probes.SetTraceGate(false);
+  }
+  PciDevice& dev = unit->device();
   const uint64_t cycles0 = dev.cycles();  // the reset's
   PciDriver drv(dev);
   s.core->Probe(drv, bits);
-  drv.UploadTable(*s.map);
+  unit->LoadTable(drv, *s.map);
+  unit->StartRender();
+  const bool setup = s.core->CountsSetup();
+  const uint64_t writes0 = setup ? 0 : drv.bus_writes();
+  const uint64_t reads0 = setup ? 0 : drv.bus_reads();
   drv.SetRounding(s.p->datapath.rounding);
-  if (s.options->inject) {
-    // Counted from the first voxel of the first ray (the fault's sample).
-    sim::Fault f = ToSimFault(s.options->fault);
-    f.sample += raw->samples();
-    raw->InjectFault(f);
-  }
-  const std::unique_ptr<RowSender> sender =
-      s.core->MakeSender(s.job, drv, *raw);
+  // Counted from the first voxel of the first ray (the fault's sample).
+  if (s.options->inject) ProbesFor(*unit, *s.core, "fault port").InjectFault(s.options->fault);
+  const std::unique_ptr<RowSender> sender = s.core->MakeSender(s.job, drv, *unit);
   const bool report = std::this_thread::get_id() == s.caller && s.p->progress;
   const uint32_t rows = s.job.v_end - s.job.v_begin;
   uint64_t sent = 0;
@@ -84,16 +87,19 @@ void RunBoard(Shared& s) {
     if (report && (d % 16 == 0 || d == rows))
       s.p->progress(static_cast<double>(d) / rows);
   }
-  if (s.job.report && raw->fault_fired())
-    s.job.report->cycle = raw->fault_cycle();
-  dev.board().CloseTrace();
-  if (!s.options->coverage_path.empty()) {
-    dev.board().WriteCoverage(s.options->coverage_path);
+  sender->Finish();
+  unit->EndRender();
+  if (BoardProbes* probes = unit->probes()) {
+    if (s.job.report && probes->fault_fired()) s.job.report->cycle = probes->fault_cycle();
+    probes->CloseTrace();
+    if (!coverage.empty()) probes->WriteCoverage(coverage);
   }
+  std::lock_guard<std::mutex> lock(s.mu);
   s.totals.sent += sent;
-  s.totals.writes += drv.bus_writes();
-  s.totals.reads += drv.bus_reads();
+  s.totals.writes += drv.bus_writes() - writes0;
+  s.totals.reads += drv.bus_reads() - reads0;
   s.totals.cycles += dev.cycles() - cycles0;
+  s.totals.timed_seconds += unit->ModeledSeconds();
 }
 
 // The rows on `threads` boards; the first failure stops every board and is
@@ -115,7 +121,7 @@ void RunBoards(Shared& s, int threads) {
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw Error(std::string("rtl: ") + e.what());
+    throw Error(std::string(s.core->engine()) + ": " + e.what());
   }
 }
 
@@ -154,10 +160,19 @@ void SetUpRays(const Volume& vol, const MapTable& map, const RenderParams& p, Ra
 
 }  // namespace
 
+double BoardCore::Modeled(const BoardTotals& t, int axis) const {
+  return ModeledSeconds(t.writes, t.reads, t.cycles, t.sent, axis);
+}
+
 RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
                             const Volume& vol, const MapTable& map,
                             const RenderParams& params) {
-  const RenderParams p = Validate(vol, map, params);
+  RenderParams p = Validate(vol, map, params);
+  if (!core.Skips()) {
+    // Every sample of every ray goes over the bus.
+    p.skip = false;
+    p.ert_threshold = 0;
+  }
   const int bits = p.datapath.bits;
   core.Check(options, bits);
   if (options.inject) CheckFaultBit(options.fault, bits);
@@ -171,7 +186,7 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
 
   const auto start = std::chrono::steady_clock::now();
   RenderResult res;
-  res.engine = "rtl";
+  res.engine = core.engine();
   Shared s;
   Rays rays;
   SetUpRays(vol, map, p, &rays, &s.job, &res.accum);
@@ -191,17 +206,15 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   }
   s.job.stop = StopRule(p);
   res.stats.lossy = s.job.stop.lossy;
-  s.flavour = coverage                  ? sim::ModelFlavour::kCoverage
-              : UsesCheckedModel(options) ? sim::ModelFlavour::kChecked
-                                          : sim::ModelFlavour::kRender;
   s.next = s.job.v_begin;
 
   const uint32_t rows = s.job.v_end - s.job.v_begin;
   int threads = std::max(
       1, std::min<int>(ResolveThreads(p.threads), static_cast<int>(rows)));
-  // One waveform; a reproducible fault counter.
-  // One coverage file.
-  if (!options.trace_path.empty() || options.inject || coverage) threads = 1;
+  // One waveform; a reproducible fault counter; one coverage file.
+  if (!options.trace_path.empty() || options.inject || coverage || core.OneBoard()) {
+    threads = 1;
+  }
   if (!rays.AllEmpty()) {
     RunBoards(s, threads);
   } else if (coverage) {
@@ -212,7 +225,7 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   if (!options.trace_path.empty()) FinishTrace(options.trace_path);
   if (p.progress) p.progress(1.0);
 
-  res.stats.model_flavour = sim::FlavourName(s.flavour);
+  res.stats.model_flavour = core.Flavour(options);
   if (p.view) {
     rays.view.FillStats(&res.stats);
   } else {
@@ -222,27 +235,11 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   res.stats.bus_writes = s.totals.writes;
   res.stats.bus_reads = s.totals.reads;
   res.stats.cycles = s.totals.cycles;
-  res.stats.modeled_seconds =
-      ModeledSeconds(s.totals.writes, s.totals.reads, s.totals.cycles,
-                     s.totals.sent, rays.g ? rays.g->dir.axis : 2);
+  res.stats.modeled_seconds = core.Modeled(s.totals, rays.g ? rays.g->dir.axis : 2);
   res.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
   return res;
-}
-
-sim::Fault ToSimFault(const FaultSpec& f) {
-  sim::Fault s;
-  s.reg = f.reg == 'a'   ? sim::Fault::kA
-          : f.reg == 'r' ? sim::Fault::kR
-          : f.reg == 'g' ? sim::Fault::kG
-                         : sim::Fault::kB;
-  s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip
-           : f.kind == FaultSpec::Kind::kStuck0 ? sim::Fault::kStuck0
-                                                : sim::Fault::kStuck1;
-  s.bit = f.bit;
-  s.sample = f.sample;
-  return s;
 }
 
 void CheckFaultBit(const FaultSpec& f, int bits) {
