@@ -13,6 +13,7 @@ add_library(vrc_core STATIC
   option_range.cc
   orientation.cc
   progress.cc
+  shade.cc
   strings.cc
   subprocess.cc
   thread_pool.cc

@@ -2,11 +2,30 @@
 #include "host/engines/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "host/core/error.h"
 
 namespace vrc::host {
+
+std::array<double, 3> ViewerDirection(const RenderParams& params) {
+  std::array<double, 3> v = {0, 0, 0};
+  if (!params.view) {
+    v[params.dir.axis] = params.dir.negative ? 1.0 : -1.0;
+    return v;
+  }
+  const std::array<double, 3> s =
+      params.shade ? params.shade->spacing : std::array<double, 3>{1, 1, 1};
+  double n = 0;
+  for (int a = 0; a < 3; ++a) {
+    v[a] = s[a] * static_cast<double>(params.view->d[a]);
+    n += v[a] * v[a];
+  }
+  n = std::sqrt(n);
+  for (double& c : v) c = -c / n;
+  return v;
+}
 
 RenderParams Validate(const Volume& vol, const MapTable& map,
                       const RenderParams& params) {

@@ -7,3 +7,5 @@ vrc_test(core_tests
   LIBS vrc_core)
 # Any view direction's geometry and resampling (docs/DATAPATH.md, issue 17).
 vrc_test(view_tests SOURCES view_test.cc view_world_test.cc LIBS vrc_core)
+# Shading by lookup tables and MIP (docs/DATAPATH.md "Shading", issue 28).
+vrc_test(shade_tests SOURCES shade_test.cc LIBS vrc_core)
