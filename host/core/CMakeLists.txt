@@ -8,6 +8,7 @@ add_library(vrc_core STATIC
   datapath.cc
   empty_space.cc
   geometry.cc
+  gradient_volume.cc
   json_stamp.cc
   map_table.cc
   option_range.cc

@@ -66,6 +66,10 @@ struct RenderResult {
   bool fixed_point = true;
   AccumImage accum;  // fixed_point
   FloatImage real;   // !fixed_point (maximum quality)
+  // --mode mip / minip (docs/DATAPATH.md "MIP and MinIP"): each ray's m,
+  // W x H, x fastest, row 0 at the top (0 for a ray with no inside sample;
+  // maximum quality: floor(m_d + 0.5)). Empty in composite mode.
+  std::vector<uint16_t> values;
   RenderStats stats;
   std::string engine;
 };

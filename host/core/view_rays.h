@@ -87,6 +87,12 @@ class ViewRays {
   // until visit returns false. Returns the number of samples visited.
   template <typename Visit>
   uint32_t Walk(uint32_t i, uint32_t j, Visit&& visit) const {
+    return WalkPoints(i, j, [&visit](uint16_t s, const Q16Point&) { return visit(s); });
+  }
+  // The same, visit(s, p) also given the sample's Q16 point (a shaded
+  // sample's gradient is taken there).
+  template <typename Visit>
+  uint32_t WalkPoints(uint32_t i, uint32_t j, Visit&& visit) const {
     int64_t k0 = 0, k1 = -1;
     if (!geo_.RayRange(i, j, &k0, &k1)) return 0;
     const Q16Vec& d = geo_.basis().d;
@@ -96,7 +102,7 @@ class ViewRays {
          ++k, p[0] += d[0], p[1] += d[1], p[2] += d[2]) {
       if (skip_ && skip_->Skip(p)) continue;
       ++n;
-      if (!visit(TrilinearFast(vol_.data(), vol_.dims(), p))) break;
+      if (!visit(TrilinearFast(vol_.data(), vol_.dims(), p), p)) break;
     }
     return n;
   }

@@ -49,6 +49,14 @@ RenderParams Validate(const Volume& vol, const MapTable& map,
     throw Error("--ert-threshold " + std::to_string(p.ert_threshold) +
                 ": must be in 0 .. 1");
   }
+  if (p.mode != RenderMode::kComposite) {
+    const std::string mode = std::string("--mode ") + RenderModeName(p.mode);
+    if (p.shade && p.shade->shade) throw UsageError("--shade: not with " + mode);
+    if (p.shade && !p.shade->gradient_opacity.empty()) {
+      throw UsageError("--gradient-opacity: not with " + mode);
+    }
+    if (p.ert_threshold > 0) throw UsageError("--ert-threshold: not with " + mode);
+  }
   return p;
 }
 

@@ -17,6 +17,7 @@
 #include "host/core/datapath.h"
 #include "host/core/empty_space.h"
 #include "host/core/geometry.h"
+#include "host/core/gradient_volume.h"
 #include "host/core/map_table.h"
 #include "host/core/shade.h"
 #include "host/core/view.h"
@@ -44,6 +45,11 @@ struct RenderParams {
   RenderMode mode = RenderMode::kComposite;
   // Shading and gradient opacity; null (or !active()): off.
   std::shared_ptr<const ShadeSetup> shade;
+  // The volume's voxel gradients for a shaded render, built once by a caller
+  // that renders one volume many times (as `blocks`); null: built per render.
+  std::shared_ptr<const GradientVolume> gradients;
+  // Whether the render shades or weighs opacity by the gradient.
+  bool shaded() const { return shade && shade->active(); }
 };
 
 // The unit world direction towards the viewer of params' rays (minus the
@@ -75,6 +81,8 @@ bool CpuHasIsa(const std::string& isa);
 
 // Checks params against the volume and map (bits range, bbox inside, map
 // bits equal to the volume's) and fills an empty bbox with the whole volume.
+// MIP and MinIP with shading, gradient opacity or an --ert-threshold are
+// refused with a UsageError (docs/DATAPATH.md "MIP and MinIP").
 RenderParams Validate(const Volume& vol, const MapTable& map,
                       const RenderParams& params);
 

@@ -152,12 +152,67 @@ void SetUpRays(const Volume& vol, const MapTable& map, const RenderParams& p, Ra
   *accum = AccumImage(g.width, g.height, bits);
 }
 
+// MIP / MinIP on a core without the mode (docs/DATAPATH.md "MIP and MinIP"):
+// the host reduces each ray to its m (the software engine's reduction), and
+// the board composites that one value on a cleared ray, the one sample the
+// contract's accumulators are. The values go as a W x H x 1 volume along +z,
+// pixel (u, v) its voxel (u, v, 0); an axis render sends only the box's
+// footprint. A view's ray with no inside sample keeps cleared accumulators
+// (the host clears it; its value 0 was sent all the same).
+RenderResult RenderMipOnBoards(const BoardCore& core, const RtlOptions& options,
+                               const Volume& vol, const MapTable& map,
+                               const RenderParams& p) {
+  RenderParams sp = p;
+  sp.progress = nullptr;
+  const RenderResult m = MakeSoftwareRenderer()->Render(vol, map, sp);
+  const uint32_t w = m.accum.width, h = m.accum.height;
+  Volume values(w, h, 1, vol.bits(), "mip values");
+  std::copy(m.values.begin(), m.values.end(), values.data());
+  RenderParams q = p;
+  q.mode = RenderMode::kComposite;
+  q.view.reset();
+  q.dir = Direction{2, false};
+  q.blocks = nullptr;
+  q.bbox = BBox::Whole(values);
+  if (!p.view) {
+    const RayGeometry g(vol, p.dir, p.bbox);
+    q.bbox = BBox{{g.u0, g.v0, 0}, {g.u1, g.v1, 1}};
+  }
+  RenderResult r = RenderOnBoards(core, options, values, map, q);
+  if (p.view) {
+    const ViewGeometry geo(vol, *p.view, p.bbox);
+    int64_t k0 = 0, k1 = 0;
+    for (uint32_t j = 0; j < h; ++j) {
+      for (uint32_t i = 0; i < w; ++i) {
+        if (!geo.RayRange(i, j, &k0, &k1)) r.accum.set(i, j, Accum{});
+      }
+    }
+  }
+  const RenderStats board = r.stats;
+  r.stats = m.stats;  // the rays' geometry and samples (view, u_lo, samples_total)
+  r.stats.samples_visited = board.samples_visited;  // the values sent
+  r.stats.bus_writes = board.bus_writes;
+  r.stats.bus_reads = board.bus_reads;
+  r.stats.cycles = board.cycles;
+  r.stats.modeled_seconds = board.modeled_seconds;
+  r.stats.model_flavour = board.model_flavour;
+  r.stats.seconds = board.seconds + m.stats.seconds;
+  r.values = m.values;
+  return r;
+}
+
 }  // namespace
 
 RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
                             const Volume& vol, const MapTable& map,
                             const RenderParams& params) {
   const RenderParams p = Validate(vol, map, params);
+  if (p.shaded()) {
+    throw UsageError(std::string(p.shade->shade ? "--shade" : "--gradient-opacity") +
+                     ": the rtl core '" + options.core +
+                     "' has no shading stage (--core improved has)");
+  }
+  if (p.mode != RenderMode::kComposite) return RenderMipOnBoards(core, options, vol, map, p);
   const int bits = p.datapath.bits;
   core.Check(options, bits);
   if (options.inject) CheckFaultBit(options.fault, bits);

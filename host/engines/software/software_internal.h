@@ -22,6 +22,7 @@
 #endif
 
 #include "host/core/empty_space.h"
+#include "host/core/gradient_volume.h"
 #include "host/engines/renderer.h"
 #include "host/core/thread_pool.h"
 
@@ -153,6 +154,74 @@ uint64_t Avx2Row(const Job& j, uint32_t v, std::vector<SampleRun>& runs);
 // Every band of the render on the pool (p.threads, p.progress).
 uint64_t Avx512Rows(const Job& j, const RenderParams& p);
 #endif
+
+// ------------------------------------------------ shading and MIP (issue 28)
+// docs/DATAPATH.md "Shading" in software_shaded.cc, one ray at a time: the
+// reference any vector path of these modes must equal. Every fixed-point
+// engine's shaded sample is ShadedSample; every MIP ray is a MipRay.
+
+// What every ray of a shaded or MIP render shares.
+struct ShadedJob {
+  const Volume* vol = nullptr;
+  const uint32_t* lut = nullptr;
+  Datapath dp;
+  uint32_t stop = 0;  // composite: a ray stops once A >= stop
+  RenderMode mode = RenderMode::kComposite;
+  ShadeStage stage;                      // composite: the shading stage
+  const GradientVolume* grad = nullptr;  // composite: the voxels' gradients
+  const EmptySpace* empty = nullptr;     // composite along an axis: skipping
+  const MinMaxBlocks* blocks = nullptr;  // MIP along an axis: skipping by value
+  const NeighbourBounds* bounds = nullptr;  // MIP at an angle: the same
+  bool skip = false;                     // MIP: skipping and the stop at m = top
+  uint32_t top = 0;                      // 2^r - 1
+  AccumImage* out = nullptr;
+  std::vector<uint16_t>* values = nullptr;  // MIP: m per pixel
+};
+
+// One shaded composite sample: entry `e` of the sample's value, its
+// gradient from grad() (asked for only when the entry is visible: a
+// transparent entry stays transparent shaded, a no-op in both roundings).
+template <typename GradFn>
+inline void ShadedSample(const ShadedJob& j, Accum& a, uint32_t e, GradFn&& grad) {
+  if (EntryA(e) == 0) return;
+  j.dp.Sample(a, j.stage.Entry(e, grad()));
+}
+
+// A MIP (max) or MinIP (!max) ray's m so far.
+struct MipRay {
+  bool max = true;
+  bool seen = false;  // any inside sample yet
+  uint32_t m = 0;
+  void Take(uint32_t s) {
+    if (!seen || (max ? s > m : s < m)) m = s;
+    seen = true;
+  }
+  // Nothing after can change m (m = 2^r - 1, MinIP: 0).
+  bool Done(uint32_t top) const { return seen && m == (max ? top : 0u); }
+  // A neighbourhood whose values lie in lo .. hi cannot change m.
+  bool CannotChange(uint32_t lo, uint32_t hi) const {
+    return seen && (max ? hi <= m : lo >= m);
+  }
+  // The ray's accumulators: one sample of m's entry on a cleared ray
+  // (cleared when it had no inside sample).
+  Accum Result(const Datapath& dp, const uint32_t* lut) const {
+    Accum a;
+    if (seen) dp.Sample(a, lut[m]);
+    return a;
+  }
+};
+
+// Row v of an axis render, composite shaded; the samples composited.
+uint64_t ShadedAxisRow(const ShadedJob& j, const RayGeometry& g, uint32_t v,
+                       std::vector<SampleRun>& runs);
+// Row v of an axis render, MIP / MinIP; the samples read.
+uint64_t MipAxisRow(const ShadedJob& j, const RayGeometry& g, uint32_t v);
+// Row `row` of a view, composite shaded (rays: opacity skipping) or MIP.
+uint64_t ShadedViewRow(const ShadedJob& j, const ViewRays& rays, uint32_t row);
+uint64_t MipViewRow(const ShadedJob& j, const ViewGeometry& geo, uint32_t row);
+// A render with params.shaded() or a mode other than composite, every ray
+// through the rows above.
+RenderResult RenderShaded(const Volume& vol, const MapTable& map, const RenderParams& p);
 
 }  // namespace vrc::host::software
 

@@ -115,6 +115,13 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    // Shading, gradient opacity and MIP / MinIP: the one dispatch point of
+    // issue 28's modes. The scalar rays (software_shaded.cc) for every ISA
+    // until the vector paths have these modes; the unshaded composite
+    // paths below are untouched.
+    if (p.shaded() || p.mode != RenderMode::kComposite) {
+      return software::RenderShaded(vol, map, p);
+    }
     if (p.view) return software::RenderView(vol, map, p, ViewLanes());
     const auto start = std::chrono::steady_clock::now();
     const RayGeometry g(vol, p.dir, p.bbox);

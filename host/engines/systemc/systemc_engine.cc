@@ -259,6 +259,15 @@ class SystemcRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    if (p.shaded()) {
+      throw UsageError(std::string(p.shade->shade ? "--shade" : "--gradient-opacity") +
+                       ": the SystemC boards have no shading stage (the rtl engine's "
+                       "--core improved has)");
+    }
+    if (p.mode != RenderMode::kComposite) {
+      throw UsageError(std::string("--mode ") + RenderModeName(p.mode) +
+                       ": not on the SystemC boards (the software and rtl engines have it)");
+    }
     // One SystemC kernel a process: its renders take turns (the viewer's
     // jobs, vrc regress's threads).
     static std::mutex kernel;

@@ -22,3 +22,11 @@ foreach(isa scalar avx2 avx512)
   set_tests_properties(SoftwareAnchors_${isa}_engine
                        PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
 endforeach()
+# Shading, gradient opacity and MIP / MinIP (docs/DATAPATH.md "Shading",
+# issue 28) against a brute-force contract, under each instruction set.
+vrc_test(shade_render_tests SOURCES shade_render_test.cc LIBS vrc_engine_software vrc_io)
+foreach(isa scalar avx2 avx512)
+  add_test(NAME shade_render_${isa}_engine COMMAND shade_render_tests)
+  set_tests_properties(shade_render_${isa}_engine
+                       PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
+endforeach()
