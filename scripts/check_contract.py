@@ -14,17 +14,24 @@ tests/contract_anchors.h (C++) and tests/cross_sim/vrc_anchor_tb.sv
 reads all three and fails when they differ. It also recomputes the anchors,
 the worked example and the table of view bases from the page's own rules
 (an independent implementation here, in Python), so that a typo on the page
-is caught too, and fails when any file cites the contract at its old place
+is caught too; likewise every table of "Shading" (the direction and
+magnitude indices, the reflectance entries, the gradient anchors, the shaded
+entries and accumulators, MIP's accumulators and the map's worst angle),
+recomputed with scripts/shade_ref.py and compared with the header's copies, and fails when any file cites the contract at its old place
 outside the repository (only .ci/run, which lays out the CI, may name
 anything there but the data store).
 """
 
+import functools
 import math
 import os
 import re
 import shutil
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import shade_ref  # noqa: E402  (the Shading rules, written from the page alone)
 
 DOC = "docs/DATAPATH.md"
 HEADER = "tests/contract_anchors.h"
@@ -154,6 +161,194 @@ def parse_bench(text):
     return entries, table
 
 
+# ---------------------------------------------------------------- shading
+# docs/DATAPATH.md "Shading" against tests/contract_anchors.h and against
+# scripts/shade_ref.py.
+
+NUM = r"-?0x[0-9a-fA-F]+|-?\d+"
+
+
+def nums(cell, what):
+    try:
+        return tuple(int(x, 0) for x in re.findall(NUM, cell))
+    except ValueError:
+        raise Fail("%s: %s: '%s' is not a list of integers" % (DOC, what, cell))
+
+
+def section(text, heading):
+    m = re.search(r"^#+ %s\s*$" % re.escape(heading), text, re.M)
+    if not m:
+        raise Fail("%s: no heading '%s'" % (DOC, heading))
+    end = re.search(r"^#", text[m.end():], re.M)
+    return text[m.end():m.end() + end.start()] if end else text[m.end():]
+
+
+def parse_doc_shading(text):
+    d = {}
+    d["direction"] = [(nums(r[0], "direction G"), int(r[1]), nums(",".join(r[2:5]), "magnitude"))
+                      for r in doc_table(text, "The direction index (octahedral map, 128 x 128 + 1)")]
+    refl = []
+    for r in doc_table(text, "The reflectance map (filled by the host)"):
+        light = "headlight" if r[0] == "headlight" else "side"
+        if light == "side" and "(1, 0, -1) / sqrt 2" not in r[0]:
+            raise Fail("%s: reflectance anchor light '%s' is not known to this check" % (DOC, r[0]))
+        refl.append((light, nums(r[1], "reflectance G"), int(r[2]),
+                     nums(r[3], "Fd, Fs one-sided"), nums(r[4], "Fd, Fs two-sided")))
+    d["reflect"] = refl
+    d["samples"] = [(nums(r[1], "shaded entry"), nums(r[2], "factors"), nums(r[3], "shaded trunc"),
+                     nums(r[4], "shaded nearest")) for r in doc_table(text, "The shaded sample", 0)]
+    d["rows"] = {(int(r[0]), r[1]): [nums(c, "shaded B=%s %s" % (r[0], r[1])) for c in r[2:6]]
+                 for r in doc_table(text, "The shaded sample", 1)}
+    sec = section(text, "The shaded sample")
+    m = re.search(r"\*\*Gradient anchors\*\*(.*?)\n\n", sec, re.S)
+    if not m:
+        raise Fail("%s: no **Gradient anchors** paragraph" % DOC)
+    para = " ".join(m.group(1).split())
+    if "(7 x^2 + 13 y + 29 z) mod 60" not in para or "4 x 3 x 2" not in para:
+        raise Fail("%s: the gradient anchors' volume is not the 4 x 3 x 2 (7 x^2 + 13 y + 29 z) "
+                   "mod 60 this check knows" % DOC)
+    d["voxel_grad"] = [(tuple(int(x) for x in g[:3]), tuple(int(x) for x in g[3:]))
+                       for g in re.findall(r"G\((\d+),\s*(\d+),\s*(\d+)\) = \((-?\d+), (-?\d+), (-?\d+)\)", para)]
+    d["sample_grad"] = [(nums(p, "point"), nums(g, "gradient")) for p, g in re.findall(
+        r"`\(((?:0x[0-9a-fA-F]+|\d+)(?:, (?:0x[0-9a-fA-F]+|\d+)){2})\)`[^`]*?`\((-?\d+, -?\d+, -?\d+)\)`",
+        para)]
+    mip = section(text, "MIP and MinIP")
+    rows = [l.strip() for l in mip.splitlines() if l.strip().startswith("|")]
+    if len(rows) < 3:
+        raise Fail("%s: no MIP anchor table" % DOC)
+    header = [c.strip() for c in rows[0].strip("|").split("|")]
+    d["mip_entries"] = [nums(c.split("->")[1], "MIP entry") for c in header[2:4]]
+    d["mip"] = {}
+    for line in rows[2:]:
+        r = [c.strip() for c in line.strip("|").split("|")]
+        d["mip"][(int(r[0]), r[1])] = [nums(c, "MIP B=%s %s" % (r[0], r[1])) for c in r[2:4]]
+    m = re.search(r"at most \*\*([\d.]+) degrees\*\*, ([\d.]+) on average", text)
+    if not m:
+        raise Fail("%s: no 'at most **X degrees**, Y on average' of the direction map" % DOC)
+    d["angle"] = (m.group(1), m.group(2))
+    return d
+
+
+def header_array(text, name, per, count):
+    m = re.search(r"%s\[%d\]\s*=\s*\{(.*?)\};" % (re.escape(name), count), text, re.S)
+    if not m:
+        raise Fail("%s: no %s[%d]" % (HEADER, name, count))
+    toks = re.findall(NUM + r"|true|false", m.group(1))
+    if len(toks) != per * count:
+        raise Fail("%s: %s holds %d values, not %d" % (HEADER, name, len(toks), per * count))
+    val = [True if t == "true" else False if t == "false" else int(t, 0) for t in toks]
+    return [val[per * i:per * i + per] for i in range(count)]
+
+
+def rnd(b):
+    return "nearest" if b else "trunc"
+
+
+def parse_header_shading(text):
+    text = strip_comments(text)
+    d = {}
+    d["direction"] = [(tuple(r[:3]), r[3], tuple(r[4:])) for r in header_array(text, "kDirectionAnchors", 7, 9)]
+    d["reflect"] = [("headlight" if r[0] else "side", tuple(r[1:4]), r[4], tuple(r[5:7]), tuple(r[7:9]))
+                    for r in header_array(text, "kReflectAnchors", 9, 6)]
+    d["samples"] = [(tuple(r[0:4]), tuple(r[4:7]), tuple(r[7:11]), tuple(r[11:15]))
+                    for r in header_array(text, "kShadeSamples", 15, 4)]
+    d["rows"] = {(r[0], rnd(r[1])): [tuple(r[2 + 4 * i:6 + 4 * i]) for i in range(4)]
+                 for r in header_array(text, "kShadeRows", 18, 6)}
+    d["voxel_grad"] = [(tuple(r[:3]), tuple(r[3:])) for r in header_array(text, "kVoxelGradientAnchors", 6, 3)]
+    d["sample_grad"] = [(tuple(r[:3]), tuple(r[3:])) for r in header_array(text, "kSampleGradientAnchors", 6, 2)]
+    d["mip_entries"] = [tuple(r) for r in header_array(text, "kMipEntries", 4, 2)]
+    d["mip"] = {(r[0], rnd(r[1])): [tuple(r[2:6]), tuple(r[6:10])] for r in header_array(text, "kMipRows", 10, 6)}
+    return d
+
+
+ANCHOR_DIMS = (4, 3, 2)
+
+
+def anchor_volume():
+    nx, ny, nz = ANCHOR_DIMS
+    return [(7 * x * x + 13 * y + 29 * z) % 60 for z in range(nz) for y in range(ny) for x in range(nx)]
+
+
+@functools.lru_cache(maxsize=1)
+def angle_figures():
+    worst, mean = shade_ref.angular_error()
+    return "%.2f" % worst, "%.2f" % mean
+
+
+def recompute_shading(d):
+    """The page's shading tables as shade_ref computes them from the page's
+    inputs (the G, the entries and factors, the points)."""
+    r = {}
+    r["direction"] = [(g, shade_ref.direction_index(g),
+                       tuple(shade_ref.magnitude_index(g, b) for b in (8, 12, 16)))
+                      for g, _, _ in d["direction"]]
+    view = (0.0, 0.0, -1.0)
+    side = shade_ref.normalize((1.0, 0.0, -1.0))
+    material = (0.2, 0.7, 0.3, 20)
+    refl = []
+    for light, g, _, _, _ in d["reflect"]:
+        idx = shade_ref.direction_index(g)
+        lv = view if light == "headlight" else side
+        refl.append((light, g, idx, shade_ref.reflectance(idx, lv, view, material),
+                     shade_ref.reflectance(idx, lv, view, material, two_sided=True)))
+    r["reflect"] = refl
+    r["samples"] = [(e, f, shade_ref.shade_entry(e, *f, False), shade_ref.shade_entry(e, *f, True))
+                    for e, f, _, _ in d["samples"]]
+    rows = {}
+    for bits in (8, 12, 16):
+        for nearest in (False, True):
+            acc, after = [0, 0, 0, 0], []
+            for e, f, _, _ in d["samples"]:
+                acc = shade_ref.sample(acc, shade_ref.shade_entry(e, *f, nearest), bits, nearest)
+                after.append(tuple(acc))
+            rows[(bits, rnd(nearest))] = after
+    r["rows"] = rows
+    vol = anchor_volume()
+    r["voxel_grad"] = [(p, shade_ref.voxel_gradient(vol, ANCHOR_DIMS, *p)) for p, _ in d["voxel_grad"]]
+    r["sample_grad"] = [(p, shade_ref.trilinear_gradient(vol, ANCHOR_DIMS, p)) for p, _ in d["sample_grad"]]
+    r["mip_entries"] = d["mip_entries"]
+    r["mip"] = {(bits, rnd(n)): [shade_ref.mip_accumulators(e, bits, n) for e in d["mip_entries"]]
+                for bits in (8, 12, 16) for n in (False, True)}
+    return r
+
+
+SHADING_TABLES = (("direction", "direction index anchor"), ("reflect", "reflectance anchor"),
+                  ("samples", "shaded entry anchor"), ("voxel_grad", "voxel gradient anchor"),
+                  ("sample_grad", "interpolated gradient anchor"), ("mip_entries", "MIP entry"))
+SHADING_KEYED = (("rows", "shaded anchor"), ("mip", "MIP anchor"))
+
+
+def compare_shading(a, b, a_name, b_name):
+    out = []
+    for key, what in SHADING_TABLES:
+        if len(a[key]) != len(b[key]):
+            out.append("%s: %d %ss, %s has %d" % (a_name, len(a[key]), what, b_name, len(b[key])))
+        for i, (x, y) in enumerate(zip(a[key], b[key])):
+            if x != y:
+                out.append("%s: %s %d is %s, %s has %s" % (a_name, what, i + 1, x, b_name, y))
+    for key, what in SHADING_KEYED:
+        for k in sorted(set(a[key]) | set(b[key])):
+            x, y = a[key].get(k), b[key].get(k)
+            if x is None or y is None:
+                out.append("%s: %s B=%d %s missing (%s has %s)" % (a_name, what, k[0], k[1], b_name, y))
+                continue
+            for i, (p, q) in enumerate(zip(x, y)):
+                if p != q:
+                    out.append("%s: %s B=%d %s column %d is %s, %s has %s" %
+                               (a_name, what, k[0], k[1], i + 1, fmt(p), b_name, fmt(q)))
+    return out
+
+
+def check_shading(doc_text, header_text):
+    d = parse_doc_shading(doc_text)
+    out = compare_shading(parse_header_shading(header_text), d, HEADER, DOC)
+    out += compare_shading(d, recompute_shading(d), DOC, "scripts/shade_ref.py from the page's rules")
+    if d["angle"] != angle_figures():
+        out.append("%s: the direction map's worst and mean angle are %s and %s degrees; "
+                   "scripts/shade_ref.py measures %s and %s" % ((DOC,) + d["angle"] + angle_figures()))
+    return out
+
+
 # ---------------------------------------------------------------- the rules
 
 
@@ -237,6 +432,7 @@ def check(root):
                         " | ".join(fmt(v) for v in basis(az, el))))
     if not bases:
         out.append("%s: no view bases" % DOC)
+    out += check_shading(read(DOC), read(HEADER))
     out += stale_citations(root)
     return out
 
@@ -315,6 +511,30 @@ PLANTS = [
      "anchor B=8 trunc after 2"),
     (BENCH, "an anchor entry", lambda t: mutate_nth_number(t, r"entries\[3\] = \{8'd(1)", 0),
      "anchor entry 4"),
+    (DOC, "a direction index", lambda t: bump_doc(t, "The direction index (octahedral map, 128 x 128 + 1)", 0, 2, 1),
+     "direction index anchor 3"),
+    (DOC, "a magnitude index", lambda t: bump_doc(t, "The direction index (octahedral map, 128 x 128 + 1)", 0, 7, 3),
+     "direction index anchor 8"),
+    (DOC, "a reflectance factor", lambda t: bump_doc(t, "The reflectance map (filled by the host)", 0, 1, 4),
+     "reflectance anchor 2"),
+    (DOC, "a shaded entry", lambda t: bump_doc(t, "The shaded sample", 0, 1, 4), "shaded entry anchor 2"),
+    (DOC, "a shaded accumulator", lambda t: bump_doc(t, "The shaded sample", 1, 4, 5),
+     "shaded anchor B=16 trunc column 4"),
+    (DOC, "an interpolated gradient", lambda t: t.replace("it is\n`(-14, 26, -1)`", "it is\n`(-14, 27, -1)`")
+     .replace("it is `(-14, 26, -1)`", "it is `(-14, 27, -1)`"), "interpolated gradient anchor 2"),
+    (DOC, "a voxel gradient", lambda t: t.replace("`G(1,1,0) = (28, 26, 29)`", "`G(1,1,0) = (28, 26, 30)`"),
+     "voxel gradient anchor 2"),
+    (DOC, "a MIP accumulator", lambda t: bump_doc(t, "MIP and MinIP", 0, 3, 3), "MIP anchor B=12 nearest column 2"),
+    (DOC, "the direction map's worst angle", lambda t: t.replace("at most **1.88 degrees**", "at most **1.87 degrees**"),
+     "worst and mean angle"),
+    (HEADER, "a direction index", lambda t: mutate_nth_number(t, r"(15082), \{3", 0), "direction index anchor 3"),
+    (HEADER, "a reflectance factor", lambda t: mutate_nth_number(t, r"8283, (97)", 0), "reflectance anchor 3"),
+    (HEADER, "a shaded accumulator", lambda t: mutate_nth_number(t, r"(12859)\}\}\}", 0),
+     "shaded anchor B=16 nearest column 4"),
+    (HEADER, "a MIP accumulator", lambda t: mutate_nth_number(t, r"\{(48), 4, 8, 11\}", 0),
+     "MIP anchor B=12 nearest column 2"),
+    (HEADER, "an interpolated gradient", lambda t: mutate_nth_number(t, r"0x2000, (9), 16, -8", 0),
+     "interpolated gradient anchor 1"),
     ("host/core/datapath.h", "a citation of the old place",
      lambda t: "// See ../" + "shared" + "/spec/DATAPATH.md.\n" + t, "host/core/datapath.h:1: cites"),
 ]
@@ -374,8 +594,8 @@ def main(argv):
         print("check_contract: %d disagreement(s) with %s" % (len(found), DOC))
         return 1
     print("check_contract: %s, %s and %s agree (4 entries, 24 anchors, the worked example, "
-          "the view bases), and nothing cites the contract outside the repository" %
-          (DOC, HEADER, BENCH))
+          "the view bases, the Shading tables as scripts/shade_ref.py recomputes them), and "
+          "nothing cites the contract outside the repository" % (DOC, HEADER, BENCH))
     return 0
 
 

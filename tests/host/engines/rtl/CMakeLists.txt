@@ -9,3 +9,5 @@ vrc_test(rtl_render_loop_tests SOURCES render_loop_test.cc LIBS vrc_engine_rtl v
 # Any view direction on both cores (issue 17): the host resamples, the
 # board composites the samples as voxels.
 vrc_test(rtl_view_tests SOURCES view_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
+# MIP / MinIP on both cores and shading refused (issue 28).
+vrc_test(rtl_mip_tests SOURCES mip_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
