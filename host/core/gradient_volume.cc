@@ -2,13 +2,29 @@
 #include "host/core/gradient_volume.h"
 
 #include <algorithm>
+#include <string>
 
+#include "host/core/error.h"
 #include "host/core/thread_pool.h"
 
 namespace vrc::host {
 
+namespace {
+
+uint64_t CheckedSize(const Volume& vol) {
+  if (vol.size() > GradientVolume::kMaxVoxels) {
+    throw Error("--shade: the gradients of " + std::to_string(vol.size()) +
+                " voxels would take " + std::to_string(vol.size() * 12 >> 20) +
+                " MiB; at most " + std::to_string(GradientVolume::kMaxVoxels) +
+                " voxels are shaded (resample or crop the volume)");
+  }
+  return 3 * vol.size();
+}
+
+}  // namespace
+
 GradientVolume::GradientVolume(const Volume& vol, int threads)
-    : dims_(vol.dims()), bits_(vol.bits()), g_(3 * vol.size()) {
+    : dims_(vol.dims()), bits_(vol.bits()), g_(CheckedSize(vol)) {
   const uint32_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
   const uint16_t* v = vol.data();
   const int64_t sy = nx, sz = int64_t{nx} * ny;

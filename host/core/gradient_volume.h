@@ -23,8 +23,13 @@ namespace vrc::host {
 // MinMaxBlocks).
 class GradientVolume {
  public:
+  // The most voxels whose gradients are held (3 GiB): a larger volume is
+  // refused before anything is allocated.
+  static constexpr uint64_t kMaxVoxels = uint64_t{1} << 28;
+
   GradientVolume() = default;
-  // One pass over the volume on `threads` threads (0: all cores).
+  // One pass over the volume on `threads` threads (0: all cores). Throws
+  // Error naming --shade for a volume of more than kMaxVoxels.
   explicit GradientVolume(const Volume& vol, int threads = 0);
 
   const std::array<uint32_t, 3>& dims() const { return dims_; }

@@ -11,6 +11,8 @@
 #include <random>
 
 #include "host/core/error.h"
+#include "host/core/gradient_volume.h"
+#include "host/core/view.h"
 #include "tests/contract_anchors.h"
 #include "tests/host/test_util.h"
 
@@ -292,6 +294,77 @@ TEST(Shade, RandomSampleGradientsMatchTheirCorners) {
     ASSERT_EQ(got, want) << "seed " << seed << " point " << p[0] << "," << p[1] << ","
                          << p[2];
   }
+}
+
+// host/core/gradient_volume.h: the engines' precomputed gradients give the
+// contract's (VoxelGradient, SampleGradient) exactly, at every width and on
+// volumes one voxel thin; NeighbourBounds bounds every sample's value.
+TEST(Shade, GradientVolumeIsTheContractsGradient) {
+  const unsigned seed = test::Seed();
+  std::mt19937 rng(seed);
+  for (int n = 0; n < 12; ++n) {
+    const int bits = n % 3 == 0 ? 16 : 8 + static_cast<int>(rng() % 9);
+    const uint32_t nx = 1 + rng() % 19, ny = 1 + rng() % 11, nz = 1 + rng() % 13;
+    Volume v(nx, ny, nz, bits);
+    for (uint64_t i = 0; i < v.size(); ++i) {
+      // Extremes often: 0 and 2^r - 1 side by side give the largest |G|.
+      const uint32_t r = rng() % 4;
+      v.data()[i] = static_cast<uint16_t>(r == 0 ? 0 : r == 1 ? v.max_value()
+                                                              : rng() % (v.max_value() + 1));
+    }
+    const GradientVolume gv(v, 2);
+    ASSERT_TRUE(gv.Fits(v));
+    for (uint32_t z = 0; z < nz; ++z) {
+      for (uint32_t y = 0; y < ny; ++y) {
+        for (uint32_t x = 0; x < nx; ++x) {
+          ASSERT_EQ(gv.At(v.Index(x, y, z)), VoxelGradient(v, x, y, z))
+              << "seed " << seed << " voxel " << x << "," << y << "," << z;
+        }
+      }
+    }
+    const MinMaxBlocks blocks(v, 2);
+    const NeighbourBounds nb(blocks);
+    for (int k = 0; k < 3000; ++k) {
+      Q16Point p;
+      for (int a = 0; a < 3; ++a) p[a] = static_cast<int64_t>(rng() % (uint64_t{v.dim(a) - 1} * 65536 + 1));
+      const Gradient want = SampleGradient(v, p[0], p[1], p[2]);
+      ASSERT_EQ(gv.Sample(p), want) << "seed " << seed << " bits " << bits << " point " << p[0]
+                                    << "," << p[1] << "," << p[2];
+      const std::array<double, 3> e = gv.SampleExact(p);
+      // The exact trilinear is within the 8-bit weights' reach of the integer one.
+      const double spread = 3.0 * 2 * v.max_value() / 256 + 1;
+      EXPECT_NEAR(e[0], want.x, spread);
+      const uint16_t s = TrilinearSample(v, p);
+      const uint64_t b = nb.Block(p);
+      ASSERT_LE(nb.min(b), s) << "seed " << seed;
+      ASSERT_GE(nb.max(b), s) << "seed " << seed;
+    }
+    // On a voxel the exact gradient is the voxel's.
+    const uint32_t x = rng() % nx, y = rng() % ny, z = rng() % nz;
+    const std::array<double, 3> e = gv.SampleExact({int64_t{x} << 16, int64_t{y} << 16, int64_t{z} << 16});
+    const Gradient g = VoxelGradient(v, x, y, z);
+    EXPECT_EQ(e[0], g.x);
+    EXPECT_EQ(e[1], g.y);
+    EXPECT_EQ(e[2], g.z);
+  }
+}
+
+TEST(Shade, ShadeStageIsTheTablesAndTheEntry) {
+  ShadeSetup s;
+  s.shade = true;
+  s.gradient_opacity.assign(kMagEntries, 0);
+  for (uint32_t m = 0; m < kMagEntries; ++m) s.gradient_opacity[m] = static_cast<uint8_t>(m / 2);
+  const ShadeTables t = MakeShadeTables(s, {0, 0, -1});
+  const ShadeStage st = ShadeStage::Of(t, 8, Rounding::kNearest);
+  // Anchor row 1 of the reflectance map: G = (0, 0, 5), index 8256, (115, 38);
+  // magnitude 5, Fg = 2.
+  const uint32_t e = PackEntry(200, 100, 50, 128);
+  EXPECT_EQ(st.Entry(e, G(0, 0, 5)), ShadeEntry(e, 115, 38, 2, Rounding::kNearest));
+  const ShadeStage none = ShadeStage::Of(MakeShadeTables(ShadeSetup{}, {0, 0, -1}), 8,
+                                         Rounding::kTrunc);
+  EXPECT_EQ(none.reflect, nullptr);
+  EXPECT_EQ(none.fg, nullptr);
+  EXPECT_EQ(none.Entry(e, G(3, -4, 1)), e);
 }
 
 }  // namespace
