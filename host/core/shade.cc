@@ -52,8 +52,6 @@ int32_t RoundShift24(int64_t sum) {
   return static_cast<int32_t>(q);
 }
 
-int32_t Sgn(int32_t v) { return v < 0 ? -1 : 1; }
-
 double Dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
@@ -99,21 +97,6 @@ Gradient SampleGradient(const Volume& vol, int64_t px, int64_t py, int64_t pz) {
   return Gradient{RoundShift24(sum[0]), RoundShift24(sum[1]), RoundShift24(sum[2])};
 }
 
-uint32_t DirectionIndex(const Gradient& g) {
-  const int64_t l = int64_t{std::abs(g.x)} + std::abs(g.y) + std::abs(g.z);
-  if (l == 0) return kDirZero;
-  int64_t x = g.x, y = g.y;
-  if (g.z < 0) {
-    x = Sgn(g.x) * (l - std::abs(g.y));
-    y = Sgn(g.y) * (l - std::abs(g.x));
-  }
-  const int64_t half = kDirCells / 2;
-  const int64_t top = kDirCells - 1;
-  const int64_t i = std::min((x + l) * half / l, top);
-  const int64_t j = std::min((y + l) * half / l, top);
-  return static_cast<uint32_t>(j * kDirCells + i);
-}
-
 std::array<double, 3> CellDirection(uint32_t index) {
   const double half = kDirCells / 2;
   double px = ((index % kDirCells) + 0.5) / half - 1;
@@ -126,18 +109,6 @@ std::array<double, 3> CellDirection(uint32_t index) {
     py = qy;
   }
   return Normalized({px, py, pz});
-}
-
-uint32_t MagnitudeIndex(const Gradient& g, int voxel_bits) {
-  const uint64_t sq = static_cast<uint64_t>(int64_t{g.x} * g.x) +
-                      static_cast<uint64_t>(int64_t{g.y} * g.y) +
-                      static_cast<uint64_t>(int64_t{g.z} * g.z);
-  // The floor of the square root, corrected from the double's estimate.
-  uint64_t r = static_cast<uint64_t>(std::sqrt(static_cast<double>(sq)));
-  while (r * r > sq) --r;
-  while ((r + 1) * (r + 1) <= sq) ++r;
-  const uint64_t m = r >> (voxel_bits - 8);
-  return m > kMagEntries - 1 ? kMagEntries - 1 : static_cast<uint32_t>(m);
 }
 
 uint16_t ReflectanceEntry(const ShadeSetup& s, const std::array<double, 3>& viewer,
@@ -187,15 +158,6 @@ ShadeTables MakeShadeTables(const ShadeSetup& s,
     }
   }
   return t;
-}
-
-uint32_t ShadeEntry(uint32_t entry, uint32_t fd, uint32_t fs, uint32_t fg,
-                    Rounding rounding) {
-  const uint32_t h = rounding == Rounding::kNearest ? 64u : 0u;
-  const uint32_t spec = 255 * fs + h;
-  auto colour = [&](uint32_t x) { return std::min((x * fd + spec) >> 7, 255u); };
-  return PackEntry(colour(EntryR(entry)), colour(EntryG(entry)), colour(EntryB(entry)),
-                   (EntryA(entry) * fg + h) >> 7);
 }
 
 }  // namespace vrc::host

@@ -8,6 +8,7 @@
 #define VRC_HOST_CORE_SHADE_H_
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -44,12 +45,36 @@ Gradient VoxelGradient(const Volume& vol, uint32_t x, uint32_t y, uint32_t z);
 // The gradient at an inside Q16 point: the eight corners' voxel gradients
 // with the trilinear value's 8-bit weights, (sum + 2^23) >> 24 (a floor).
 Gradient SampleGradient(const Volume& vol, int64_t px, int64_t py, int64_t pz);
-// The direction index 0 .. 16384 (16384: zero gradient).
-uint32_t DirectionIndex(const Gradient& g);
+// The direction index 0 .. 16384 (16384: zero gradient). (Inline, as the
+// other per-sample functions: every shaded sample of every engine calls it.)
+inline uint32_t DirectionIndex(const Gradient& g) {
+  const int64_t ax = g.x < 0 ? -int64_t{g.x} : g.x, ay = g.y < 0 ? -int64_t{g.y} : g.y;
+  const int64_t l = ax + ay + (g.z < 0 ? -int64_t{g.z} : g.z);
+  if (l == 0) return kDirZero;
+  int64_t x = g.x, y = g.y;
+  if (g.z < 0) {  // the lower half folded over the diagonals, sgn(0) = +1
+    x = g.x < 0 ? ay - l : l - ay;
+    y = g.y < 0 ? ax - l : l - ax;
+  }
+  // 0 <= X + L <= 2L < 2^19, so the numerators fit 32 bits (faster divisions).
+  const uint32_t lu = static_cast<uint32_t>(l), top = kDirCells - 1;
+  const uint32_t i = static_cast<uint32_t>(x + l) * (kDirCells / 2) / lu;
+  const uint32_t j = static_cast<uint32_t>(y + l) * (kDirCells / 2) / lu;
+  return (j < top ? j : top) * kDirCells + (i < top ? i : top);
+}
 // The unit direction of cell `index` (< kDirZero): its centre.
 std::array<double, 3> CellDirection(uint32_t index);
 // min(isqrt(|G|^2) >> (voxel_bits - 8), 255).
-uint32_t MagnitudeIndex(const Gradient& g, int voxel_bits);
+inline uint32_t MagnitudeIndex(const Gradient& g, int voxel_bits) {
+  const uint64_t sq = static_cast<uint64_t>(int64_t{g.x} * g.x + int64_t{g.y} * g.y +
+                                            int64_t{g.z} * g.z);
+  // The floor of the square root: the double's estimate, corrected.
+  uint64_t r = static_cast<uint64_t>(std::sqrt(static_cast<double>(sq)));
+  while (r * r > sq) --r;
+  while ((r + 1) * (r + 1) <= sq) ++r;
+  const uint64_t m = r >> (voxel_bits - 8);
+  return m > kMagEntries - 1 ? kMagEntries - 1 : static_cast<uint32_t>(m);
+}
 
 struct Material {
   double ka = 0.2, kd = 0.7, ks = 0.3, p = 20;  // ka, kd, ks 0..1; p 1..128
@@ -85,8 +110,17 @@ uint16_t ReflectanceEntry(const ShadeSetup& s, const std::array<double, 3>& view
                           uint32_t index);
 
 // The shaded entry (a', R', G', B') of a packed table entry.
-uint32_t ShadeEntry(uint32_t entry, uint32_t fd, uint32_t fs, uint32_t fg,
-                    Rounding rounding);
+inline uint32_t ShadeEntry(uint32_t entry, uint32_t fd, uint32_t fs, uint32_t fg,
+                           Rounding rounding) {
+  const uint32_t h = rounding == Rounding::kNearest ? 64u : 0u;
+  const uint32_t spec = 255 * fs + h;
+  const auto colour = [fd, spec](uint32_t x) {
+    const uint32_t c = (x * fd + spec) >> 7;
+    return c < 255u ? c : 255u;
+  };
+  return PackEntry(colour(EntryR(entry)), colour(EntryG(entry)), colour(EntryB(entry)),
+                   (EntryA(entry) * fg + h) >> 7);
+}
 
 }  // namespace vrc::host
 
