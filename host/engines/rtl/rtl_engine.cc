@@ -194,6 +194,11 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options) {
   const RenderParams p = Validate(vol, map, params);
+  if (p.shaded() || p.mode != RenderMode::kComposite) {
+    throw UsageError(std::string(p.shaded() ? "--shade" : "--mode ") +
+                     (p.shaded() ? "" : RenderModeName(p.mode)) +
+                     ": a probed ray is the 1998 core's composite (unshaded) only");
+  }
   const int bits = p.datapath.bits;
   if (!RtlWidthAvailable(bits)) {
     throw Error("--bits " + std::to_string(bits) +

@@ -94,5 +94,20 @@ TEST(RtlMip, ShadingIsRefusedNamingTheImprovedCore) {
   }
 }
 
+TEST(RtlMip, AProbedRayIsCompositeOnly) {
+  const Volume vol(4, 4, 4, 8);
+  const MapTable map(8);
+  RenderParams p;
+  p.mode = RenderMode::kMinip;
+  EXPECT_THROW(ProbeRay(vol, map, p, 1, 1, RtlOptions{}), UsageError);
+  p.mode = RenderMode::kComposite;
+  auto s = std::make_shared<ShadeSetup>();
+  s->shade = true;
+  p.shade = s;
+  EXPECT_THROW(ProbeRay(vol, map, p, 1, 1, RtlOptions{}), UsageError);
+  p.shade = nullptr;
+  EXPECT_EQ(ProbeRay(vol, map, p, 1, 1, RtlOptions{}).size(), 4u);
+}
+
 }  // namespace
 }  // namespace vrc::host
