@@ -8,11 +8,13 @@ add_library(vrc_core STATIC
   datapath.cc
   empty_space.cc
   geometry.cc
+  gradient_volume.cc
   json_stamp.cc
   map_table.cc
   option_range.cc
   orientation.cc
   progress.cc
+  shade.cc
   strings.cc
   subprocess.cc
   thread_pool.cc
