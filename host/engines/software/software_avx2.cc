@@ -3,12 +3,14 @@
 // says how). Compiled for AVX2 by function attributes; run only where the CPU
 // has it (ChooseIsa).
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 #if VRC_HAVE_X86
 
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <vector>
 
@@ -26,10 +28,7 @@ struct Lanes {
 // at or past `stop` is left alone (its weight masked to 0, which changes no
 // accumulator in either rounding) and not counted.
 template <bool kStop>
-VRC_AVX2_INLINE void Sample8(Lanes& s, __m128i vox, const uint32_t* lut,
-                             const Consts& c) {
-  const __m256i e = _mm256_i32gather_epi32(reinterpret_cast<const int*>(lut),
-                                           _mm256_cvtepu16_epi32(vox), 4);
+VRC_AVX2_INLINE void SampleEntry8(Lanes& s, __m256i e, const Consts& c) {
   const __m256i t = _mm256_sub_epi32(c.one, s.a);
   __m256i w = _mm256_srli_epi32(
       _mm256_add_epi32(_mm256_mullo_epi32(t, _mm256_srli_epi32(e, 24)), c.h),
@@ -58,6 +57,15 @@ VRC_AVX2_INLINE void Sample8(Lanes& s, __m128i vox, const uint32_t* lut,
           s.b, _mm256_srli_epi32(
                    _mm256_add_epi32(_mm256_mullo_epi32(w, cb), c.h), 7)),
       c.max);
+}
+
+template <bool kStop>
+VRC_AVX2_INLINE void Sample8(Lanes& s, __m128i vox, const uint32_t* lut,
+                             const Consts& c) {
+  SampleEntry8<kStop>(s,
+                      _mm256_i32gather_epi32(reinterpret_cast<const int*>(lut),
+                                             _mm256_cvtepu16_epi32(vox), 4),
+                      c);
 }
 
 // Whether any ray of `valid` has yet to reach `stop`.
@@ -185,6 +193,200 @@ VRC_AVX2 uint64_t VectorRow(const Job& j, uint32_t v,
 uint64_t Avx2Row(const Job& j, uint32_t v, std::vector<SampleRun>& runs) {
   return j.stop <= j.dp.One() ? VectorRow<true>(j, v, runs)
                               : VectorRow<false>(j, v, runs);
+}
+
+// ---- Shading and MIP / MinIP along an axis (DATAPATH "Shading") ----
+//
+// Eight neighbours along u as above, but each lane's voxels addressed by a
+// 32-bit index (the volume below 2^31 voxels, at least two), so that a
+// sample's six neighbours are the same loads at offsets: along u per lane
+// (su, or 0 at the volume's faces), along v per row and along k per sample.
+// Where u runs along x and the group and its neighbours lie inside the
+// row, every load is contiguous; elsewhere they are gathers. A sample is
+// shaded only when some lane's entry has an opacity (a = 0 stays 0 in
+// either rounding, and adds nothing), so a transparent sample costs what it
+// costs unshaded.
+
+// Voxels at indices idx (each below the volume's size `last` + 1): a 32-bit
+// gather of the pair from idx, or at the last voxel the pair before it, so
+// that no read passes the volume.
+VRC_AVX2_INLINE __m256i Voxels8(const uint16_t* vox, __m256i idx,
+                                __m256i last) {
+  const __m256i at_end = _mm256_cmpeq_epi32(idx, last);
+  const __m256i g = _mm256_i32gather_epi32(
+      reinterpret_cast<const int*>(vox), _mm256_add_epi32(idx, at_end), 2);
+  return _mm256_blendv_epi8(_mm256_and_si256(g, _mm256_set1_epi32(0xffff)),
+                            _mm256_srli_epi32(g, 16), at_end);
+}
+
+// A group's lanes along an axis: where they are and their neighbours.
+struct AxisGroup {
+  __m256i base, up, um;  // first sample's index; + and - neighbour along u
+  int64_t base0 = 0;     // lane 0's first sample (contiguous groups)
+  int64_t vp = 0, vm = 0;
+  bool contig = false;
+  uint32_t valid = 0;
+};
+
+VRC_AVX2_INLINE AxisGroup MakeAxisGroup(const RayGeometry& g,
+                                        const std::array<uint32_t, 3>& n,
+                                        uint32_t ug, uint32_t v) {
+  AxisGroup a;
+  a.valid = ValidLanes(g, ug);
+  const uint32_t nu = n[g.dir.u_axis()], nv = n[g.dir.v_axis()];
+  alignas(32) int32_t base[kLanes], up[kLanes], um[kLanes];
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    const uint32_t u = (a.valid >> l & 1) ? ug + l : g.u0;
+    base[l] = static_cast<int32_t>(g.FirstSample(u, v));
+    up[l] = u + 1 < nu ? static_cast<int32_t>(g.su) : 0;
+    um[l] = u > 0 ? static_cast<int32_t>(g.su) : 0;
+  }
+  a.base = _mm256_load_si256(reinterpret_cast<const __m256i*>(base));
+  a.up = _mm256_load_si256(reinterpret_cast<const __m256i*>(up));
+  a.um = _mm256_load_si256(reinterpret_cast<const __m256i*>(um));
+  a.base0 = g.FirstSample(ug, v);
+  a.vp = v + 1 < nv ? g.sv : 0;
+  a.vm = v > 0 ? g.sv : 0;
+  a.contig = g.su == 1 && a.valid == 0xff && ug >= 1 && ug + kLanes < nu;
+  return a;
+}
+
+// The voxels at element offset `off` from the group's first samples, each
+// lane's moved by `delta` (a contiguous group's lanes all by `d`).
+VRC_AVX2_INLINE __m256i AxisVoxels(const uint16_t* vox, const AxisGroup& a,
+                                   int64_t off, __m256i delta, int64_t d,
+                                   __m256i last) {
+  if (a.contig) {
+    return _mm256_cvtepu16_epi32(_mm_loadu_si128(
+        reinterpret_cast<const __m128i*>(vox + a.base0 + off + d)));
+  }
+  return Voxels8(vox,
+                 _mm256_add_epi32(_mm256_add_epi32(a.base, delta),
+                                  _mm256_set1_epi32(static_cast<int32_t>(off))),
+                 last);
+}
+
+template <bool kStop>
+VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
+                            std::vector<SampleRun>& runs) {
+  const ShadeJob& sj = *j.shade;
+  const RayGeometry& g = *j.g;
+  const auto& n = sj.vol->dims();
+  Consts c;
+  c.one = _mm256_set1_epi32(static_cast<int>(j.dp.One()));
+  c.max = _mm256_set1_epi32(static_cast<int>(j.dp.Max()));
+  c.h = _mm256_set1_epi32(static_cast<int>(j.dp.Half()));
+  c.stop = _mm256_set1_epi32(static_cast<int>(j.stop));
+  c.m8 = _mm256_set1_epi32(0xff);
+  const __m256i last = _mm256_set1_epi32(
+      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
+  const __m256i zero = _mm256_setzero_si256();
+  const int ua = g.dir.u_axis(), va = g.dir.v_axis(), ka = g.dir.axis;
+  const uint32_t nk = n[ka];
+  const int64_t step = g.Step();
+  uint64_t count = 0;
+  for (uint32_t ug = g.u0 / kLanes * kLanes; ug < g.u1; ug += kLanes) {
+    GroupRuns(j, ug, v, &runs);
+    const AxisGroup ag = MakeAxisGroup(g, n, ug, v);
+    const __m256i um = _mm256_sub_epi32(zero, ag.um);
+    Lanes s;
+    s.a = s.r = s.g = s.b = s.n = zero;
+    for (const SampleRun& r : runs) {
+      uint32_t i = r.begin;
+      for (; i < r.end; ++i) {
+        const int64_t off = step * static_cast<int64_t>(i);
+        const __m256i val = AxisVoxels(j.vox, ag, off, zero, 0, last);
+        __m256i e = _mm256_i32gather_epi32(reinterpret_cast<const int*>(j.lut),
+                                           val, 4);
+        __m256i need = _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), zero);
+        if (kStop) need = _mm256_and_si256(need, _mm256_cmpgt_epi32(c.stop, s.a));
+        if ((static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(need))) &
+             ag.valid) != 0) {
+          const uint32_t kc = g.dir.negative ? g.k1 - 1 - i : g.k0 + i;
+          const int64_t kp = kc + 1 < nk ? g.sk : 0, km = kc > 0 ? g.sk : 0;
+          __m256i gr[3];
+          gr[ua] = _mm256_sub_epi32(AxisVoxels(j.vox, ag, off, ag.up, 1, last),
+                                    AxisVoxels(j.vox, ag, off, um, -1, last));
+          gr[va] = _mm256_sub_epi32(AxisVoxels(j.vox, ag, off + ag.vp, zero, 0, last),
+                                    AxisVoxels(j.vox, ag, off - ag.vm, zero, 0, last));
+          gr[ka] = _mm256_sub_epi32(AxisVoxels(j.vox, ag, off + kp, zero, 0, last),
+                                    AxisVoxels(j.vox, ag, off - km, zero, 0, last));
+          e = ShadeEntries8(e, gr[0], gr[1], gr[2], sj, c.h);
+        }
+        SampleEntry8<kStop>(s, e, c);
+        if (kStop && (i & 7) == 7 && !AnyActive(s, c, ag.valid)) break;
+      }
+      if (kStop && !AnyActive(s, c, ag.valid)) break;
+    }
+    alignas(32) uint32_t a[kLanes], rr[kLanes], gg[kLanes], b[kLanes], cnt[kLanes];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a), s.a);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(rr), s.r);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(gg), s.g);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(b), s.b);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(cnt), s.n);
+    const uint64_t run_samples = kStop ? 0 : EmptySpace::RunSamples(runs);
+    for (uint32_t l = 0; l < kLanes; ++l) {
+      if (!(ag.valid >> l & 1)) continue;
+      j.out->set(ug + l, v, Accum{rr[l], gg[l], b[l], a[l]});
+      count += kStop ? cnt[l] : run_samples;
+    }
+  }
+  return count;
+}
+
+// MIP / MinIP: every inside sample of each ray (transparency does not
+// skip, opacity does not stop), the extreme value, then its entry once.
+template <bool kMax>
+VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
+  const ShadeJob& sj = *j.shade;
+  const RayGeometry& g = *j.g;
+  const auto& n = sj.vol->dims();
+  const __m256i last = _mm256_set1_epi32(
+      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
+  const __m256i zero = _mm256_setzero_si256();
+  const int64_t step = g.Step();
+  const uint32_t len = g.samples_per_ray();
+  uint64_t count = 0;
+  for (uint32_t ug = g.u0 / kLanes * kLanes; ug < g.u1; ug += kLanes) {
+    const AxisGroup ag = MakeAxisGroup(g, n, ug, v);
+    __m256i m = kMax ? zero : _mm256_set1_epi32(0xffff);
+    if (ag.contig || (g.su == 1 && ag.valid == 0xff)) {
+      const uint16_t* p = j.vox + ag.base0;
+      __m128i m16 = kMax ? _mm_setzero_si128() : _mm_set1_epi16(-1);
+      for (uint32_t i = 0; i < len; ++i, p += step) {
+        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        m16 = kMax ? _mm_max_epu16(m16, x) : _mm_min_epu16(m16, x);
+      }
+      m = _mm256_cvtepu16_epi32(m16);
+    } else {
+      for (uint32_t i = 0; i < len; ++i) {
+        const __m256i x = AxisVoxels(j.vox, ag, step * static_cast<int64_t>(i),
+                                     zero, 0, last);
+        m = kMax ? _mm256_max_epu32(m, x) : _mm256_min_epu32(m, x);
+      }
+    }
+    alignas(32) uint32_t mv[kLanes];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(mv), m);
+    for (uint32_t l = 0; l < kLanes; ++l) {
+      if (!(ag.valid >> l & 1)) continue;
+      const uint32_t value = len > 0 ? mv[l] : 0;
+      j.out->set(ug + l, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
+      if (sj.values) sj.values[uint64_t{v} * sj.values_width + ug + l] =
+          static_cast<uint16_t>(value);
+      count += len;
+    }
+  }
+  return count;
+}
+
+uint64_t Avx2ShadeRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs) {
+  switch (j.shade->mode) {
+    case RenderMode::kMip: return ModeRowT<true>(j, v);
+    case RenderMode::kMinip: return ModeRowT<false>(j, v);
+    case RenderMode::kComposite: break;
+  }
+  return j.stop <= j.dp.One() ? ShadeRowT<true>(j, v, runs)
+                              : ShadeRowT<false>(j, v, runs);
 }
 
 }  // namespace vrc::host::software

@@ -3,12 +3,14 @@
 // (software_renderer.cc says how). Compiled for AVX-512 by function
 // attributes; run only where the CPU has it (ChooseIsa).
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 #if VRC_HAVE_X86
 
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstring>
 #include <vector>
@@ -77,9 +79,7 @@ VRC_AVX512_INLINE void StoreLanes(const Lanes16& s, uint32_t (&w)[5][16]) {
 }
 
 template <bool kStop>
-VRC_AVX512_INLINE void Sample16(Lanes16& s, __m512i idx, const uint32_t* lut,
-                                const Consts16& c) {
-  const __m512i e = _mm512_i32gather_epi32(idx, lut, 4);
+VRC_AVX512_INLINE void SampleEntry16(Lanes16& s, __m512i e, const Consts16& c) {
   const __m512i t = _mm512_sub_epi32(c.one, s.a);
   __m512i w = _mm512_srli_epi32(
       _mm512_add_epi32(_mm512_mullo_epi32(t, _mm512_srli_epi32(e, 24)), c.h),
@@ -108,6 +108,12 @@ VRC_AVX512_INLINE void Sample16(Lanes16& s, __m512i idx, const uint32_t* lut,
           s.b, _mm512_srli_epi32(
                    _mm512_add_epi32(_mm512_mullo_epi32(w, cb), c.h), 7)),
       c.max);
+}
+
+template <bool kStop>
+VRC_AVX512_INLINE void Sample16(Lanes16& s, __m512i idx, const uint32_t* lut,
+                                const Consts16& c) {
+  SampleEntry16<kStop>(s, _mm512_i32gather_epi32(idx, lut, 4), c);
 }
 
 // The eight voxels of rows `lo` and `hi` as one register's 16 indices.
@@ -441,6 +447,230 @@ uint64_t Avx512Rows(const Job& j, const RenderParams& p) {
     const uint32_t vb = (b0 + i) * kBandRows;
     visited += j.stop <= j.dp.One() ? Band16<true>(j, vb, scratch)
                                     : Band16<false>(j, vb, scratch);
+  });
+  return visited;
+}
+
+// ---- Shading and MIP / MinIP along an axis (DATAPATH "Shading") ----
+//
+// As the AVX2 path's (software_avx2.cc): each lane's voxels by a 32-bit
+// index, a sample's neighbours at offsets, shaded only when some lane's
+// entry has an opacity; here sixteen neighbours along u, two aligned groups
+// of eight (each with its own runs: a lane works the samples of its group's
+// runs), every load a masked gather unless the sixteen and their
+// neighbours lie inside a row along x (then contiguous).
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+// Voxels at indices idx of the lanes in `m` (0 in the others), no read
+// past the volume's last voxel `last`.
+VRC_AVX512_INLINE __m512i Voxels16(const uint16_t* vox, __m512i idx,
+                                   __m512i last, __mmask16 m) {
+  const __mmask16 at_end = _mm512_cmpeq_epi32_mask(idx, last);
+  const __m512i at = _mm512_mask_sub_epi32(idx, at_end, idx, _mm512_set1_epi32(1));
+  const __m512i g =
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m, at, vox, 2);
+  return _mm512_mask_srli_epi32(_mm512_and_si512(g, _mm512_set1_epi32(0xffff)),
+                                at_end, g, 16);
+}
+
+struct AxisGroup16 {
+  __m512i base, up, um;
+  int64_t base0 = 0, vp = 0, vm = 0;
+  bool contig = false;
+  __mmask16 valid = 0;
+};
+
+VRC_AVX512_INLINE AxisGroup16 MakeAxisGroup16(const RayGeometry& g,
+                                              const std::array<uint32_t, 3>& n,
+                                              uint32_t ug, uint32_t v) {
+  AxisGroup16 a;
+  const uint32_t valid = ValidLanes(g, ug) | ValidLanes(g, ug + kLanes) << kLanes;
+  a.valid = static_cast<__mmask16>(valid);
+  const uint32_t nu = n[g.dir.u_axis()], nv = n[g.dir.v_axis()];
+  alignas(64) int32_t base[16], up[16], um[16];
+  for (uint32_t l = 0; l < 16; ++l) {
+    const uint32_t u = (valid >> l & 1) ? ug + l : g.u0;
+    base[l] = static_cast<int32_t>(g.FirstSample(u, v));
+    up[l] = u + 1 < nu ? static_cast<int32_t>(g.su) : 0;
+    um[l] = u > 0 ? static_cast<int32_t>(g.su) : 0;
+  }
+  a.base = _mm512_load_si512(base);
+  a.up = _mm512_load_si512(up);
+  a.um = _mm512_load_si512(um);
+  a.base0 = g.FirstSample(ug, v);
+  a.vp = v + 1 < nv ? g.sv : 0;
+  a.vm = v > 0 ? g.sv : 0;
+  a.contig = g.su == 1 && valid == 0xffff && ug >= 1 && ug + 16 < nu;
+  return a;
+}
+
+VRC_AVX512_INLINE __m512i AxisVoxels16(const uint16_t* vox,
+                                       const AxisGroup16& a, int64_t off,
+                                       __m512i delta, int64_t d, __m512i last,
+                                       __mmask16 m) {
+  if (a.contig) {
+    return _mm512_cvtepu16_epi32(_mm256_loadu_si256(
+        reinterpret_cast<const __m256i*>(vox + a.base0 + off + d)));
+  }
+  return Voxels16(vox,
+                  _mm512_add_epi32(_mm512_add_epi32(a.base, delta),
+                                   _mm512_set1_epi32(static_cast<int32_t>(off))),
+                  last, m);
+}
+
+// Where sample i lies in a group's runs: the cursor moves past the runs
+// that end at or before i.
+VRC_AVX512_INLINE bool InRuns(const std::vector<SampleRun>& runs, size_t* at,
+                              uint32_t i) {
+  while (*at < runs.size() && runs[*at].end <= i) ++*at;
+  return *at < runs.size() && runs[*at].begin <= i;
+}
+
+template <bool kStop>
+VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
+                               std::vector<SampleRun> (&runs)[2]) {
+  const ShadeJob& sj = *j.shade;
+  const RayGeometry& g = *j.g;
+  const auto& n = sj.vol->dims();
+  Consts16 c;
+  c.one = _mm512_set1_epi32(static_cast<int>(j.dp.One()));
+  c.max = _mm512_set1_epi32(static_cast<int>(j.dp.Max()));
+  c.h = _mm512_set1_epi32(static_cast<int>(j.dp.Half()));
+  c.stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  c.m8 = _mm512_set1_epi32(0xff);
+  c.inc = _mm512_set1_epi32(1);
+  const __m512i last = _mm512_set1_epi32(
+      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
+  const __m512i zero = _mm512_setzero_si512();
+  const int ua = g.dir.u_axis(), va = g.dir.v_axis(), ka = g.dir.axis;
+  const uint32_t nk = n[ka];
+  const int64_t step = g.Step();
+  uint64_t count = 0;
+  for (uint32_t ug = g.u0 / 16 * 16; ug < g.u1; ug += 16) {
+    const AxisGroup16 ag = MakeAxisGroup16(g, n, ug, v);
+    uint32_t end = 0;
+    for (int h = 0; h < 2; ++h) {
+      runs[h].clear();
+      if (ug + h * kLanes < g.u1) GroupRuns(j, ug + h * kLanes, v, &runs[h]);
+      if (!runs[h].empty()) end = std::max(end, runs[h].back().end);
+    }
+    const __m512i um = _mm512_sub_epi32(zero, ag.um);
+    Lanes16 s;
+    s.a = s.r = s.g = s.b = s.n = zero;
+    size_t at[2] = {0, 0};
+    for (uint32_t i = 0; i < end; ++i) {
+      const __mmask16 in = static_cast<__mmask16>(
+          (InRuns(runs[0], &at[0], i) ? 0x00ff : 0) |
+          (InRuns(runs[1], &at[1], i) ? 0xff00 : 0));
+      __mmask16 todo = in & ag.valid;
+      if (kStop) todo &= _mm512_cmpgt_epi32_mask(c.stop, s.a);
+      if (todo == 0) {
+        if (kStop && (_mm512_cmpgt_epi32_mask(c.stop, s.a) & ag.valid) == 0) break;
+        continue;
+      }
+      const int64_t off = step * static_cast<int64_t>(i);
+      const __m512i val = AxisVoxels16(j.vox, ag, off, zero, 0, last, todo);
+      __m512i e = _mm512_mask_i32gather_epi32(zero, todo, val, j.lut, 4);
+      const __mmask16 need =
+          _mm512_mask_cmpgt_epi32_mask(todo, _mm512_srli_epi32(e, 24), zero);
+      if (need != 0) {
+        const uint32_t kc = g.dir.negative ? g.k1 - 1 - i : g.k0 + i;
+        const int64_t kp = kc + 1 < nk ? g.sk : 0, km = kc > 0 ? g.sk : 0;
+        __m512i gr[3];
+        gr[ua] = _mm512_sub_epi32(
+            AxisVoxels16(j.vox, ag, off, ag.up, 1, last, need),
+            AxisVoxels16(j.vox, ag, off, um, -1, last, need));
+        gr[va] = _mm512_sub_epi32(
+            AxisVoxels16(j.vox, ag, off + ag.vp, zero, 0, last, need),
+            AxisVoxels16(j.vox, ag, off - ag.vm, zero, 0, last, need));
+        gr[ka] = _mm512_sub_epi32(
+            AxisVoxels16(j.vox, ag, off + kp, zero, 0, last, need),
+            AxisVoxels16(j.vox, ag, off - km, zero, 0, last, need));
+        e = ShadeEntries16(e, gr[0], gr[1], gr[2], need, sj, c.h);
+      }
+      // Lanes outside `todo` composite an entry of 0: no change, not counted.
+      const __m512i w_lanes = _mm512_maskz_mov_epi32(todo, e);
+      const __m512i n0 = s.n;
+      SampleEntry16<false>(s, w_lanes, c);
+      s.n = _mm512_mask_add_epi32(n0, todo, n0, c.inc);
+    }
+    alignas(64) uint32_t a[16], rr[16], gg[16], b[16], cnt[16];
+    _mm512_store_si512(a, s.a);
+    _mm512_store_si512(rr, s.r);
+    _mm512_store_si512(gg, s.g);
+    _mm512_store_si512(b, s.b);
+    _mm512_store_si512(cnt, s.n);
+    for (uint32_t l = 0; l < 16; ++l) {
+      if (!(ag.valid >> l & 1)) continue;
+      j.out->set(ug + l, v, Accum{rr[l], gg[l], b[l], a[l]});
+      count += cnt[l];
+    }
+  }
+  return count;
+}
+
+template <bool kMax>
+VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
+  const ShadeJob& sj = *j.shade;
+  const RayGeometry& g = *j.g;
+  const auto& n = sj.vol->dims();
+  const __m512i last = _mm512_set1_epi32(
+      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
+  const __m512i zero = _mm512_setzero_si512();
+  const int64_t step = g.Step();
+  const uint32_t len = g.samples_per_ray();
+  uint64_t count = 0;
+  for (uint32_t ug = g.u0 / 16 * 16; ug < g.u1; ug += 16) {
+    const AxisGroup16 ag = MakeAxisGroup16(g, n, ug, v);
+    __m512i m = kMax ? zero : _mm512_set1_epi32(0xffff);
+    if (g.su == 1 && ag.valid == 0xffff) {
+      const uint16_t* p = j.vox + ag.base0;
+      __m256i m16 = kMax ? _mm256_setzero_si256() : _mm256_set1_epi16(-1);
+      for (uint32_t i = 0; i < len; ++i, p += step) {
+        const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+        m16 = kMax ? _mm256_max_epu16(m16, x) : _mm256_min_epu16(m16, x);
+      }
+      m = _mm512_cvtepu16_epi32(m16);
+    } else {
+      for (uint32_t i = 0; i < len; ++i) {
+        const __m512i x = AxisVoxels16(j.vox, ag, step * static_cast<int64_t>(i),
+                                       zero, 0, last, ag.valid);
+        m = kMax ? _mm512_max_epu32(m, x) : _mm512_min_epu32(m, x);
+      }
+    }
+    alignas(64) uint32_t mv[16];
+    _mm512_store_si512(mv, m);
+    for (uint32_t l = 0; l < 16; ++l) {
+      if (!(ag.valid >> l & 1)) continue;
+      const uint32_t value = len > 0 ? mv[l] : 0;
+      j.out->set(ug + l, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
+      if (sj.values) {
+        sj.values[uint64_t{v} * sj.values_width + ug + l] =
+            static_cast<uint16_t>(value);
+      }
+      count += len;
+    }
+  }
+  return count;
+}
+
+#pragma GCC diagnostic pop
+
+uint64_t Avx512ShadeRows(const Job& j, const RenderParams& p) {
+  const RayGeometry& g = *j.g;
+  std::atomic<uint64_t> visited{0};
+  ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) {
+    thread_local std::vector<SampleRun> runs[2];
+    const uint32_t v = g.v0 + i;
+    switch (j.shade->mode) {
+      case RenderMode::kMip: visited += ModeRow16<true>(j, v); return;
+      case RenderMode::kMinip: visited += ModeRow16<false>(j, v); return;
+      case RenderMode::kComposite: break;
+    }
+    visited += j.stop <= j.dp.One() ? ShadeRow16<true>(j, v, runs)
+                                    : ShadeRow16<false>(j, v, runs);
   });
   return visited;
 }

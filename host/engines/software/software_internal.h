@@ -27,6 +27,8 @@
 
 namespace vrc::host::software {
 
+struct ShadeJob;  // software_shade.h: shading and the MIP modes
+
 constexpr uint32_t kLanes = 8;  // rays a group; divides kBlockEdge
 static_assert(kBlockEdge % kLanes == 0, "a group must lie in one block");
 constexpr uint32_t kBandRows =
@@ -57,6 +59,7 @@ struct Job {
   uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
   const EmptySpace* empty = nullptr;
   AccumImage* out = nullptr;
+  const ShadeJob* shade = nullptr;  // shading or a MIP mode (else null)
 };
 
 // The lanes of group `ug` (its first u, a multiple of kLanes) inside the
@@ -122,6 +125,7 @@ struct ViewJob {
   Datapath dp;
   uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
   AccumImage* out = nullptr;
+  const ShadeJob* shade = nullptr;  // shading or a MIP mode (else null)
 };
 
 // Renders a view (params.view) in fixed point: the front of the software

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 namespace vrc::host {
 
@@ -81,14 +82,17 @@ uint64_t RenderRows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
 #if VRC_HAVE_X86
   const Isa isa = ChooseIsa();
-  if (isa == Isa::kAvx512) return software::Avx512Rows(j, p);
+  if (isa == Isa::kAvx512) {
+    return j.shade ? software::Avx512ShadeRows(j, p) : software::Avx512Rows(j, p);
+  }
 #endif
   std::atomic<uint64_t> visited{0};
   ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) {
     thread_local std::vector<SampleRun> runs;
 #if VRC_HAVE_X86
     if (isa == Isa::kAvx2) {
-      visited += software::Avx2Row(j, g.v0 + i, runs);
+      visited += j.shade ? software::Avx2ShadeRow(j, g.v0 + i, runs)
+                         : software::Avx2Row(j, g.v0 + i, runs);
       return;
     }
 #endif
@@ -130,10 +134,17 @@ class SoftwareRenderer : public Renderer {
     const EarlyStop stop = StopRule(p);
     j.stop = stop.at;
     res.stats.lossy = stop.lossy;
+    const bool mode = p.mode != RenderMode::kComposite;
+    software::ShadeJob shade;
+    if (mode || (p.shade && p.shade->active())) {
+      shade = software::MakeShadeJob(vol, p);
+      j.shade = &shade;
+    }
     const Skipping skipping = MakeSkipping(vol, map, p);
-    j.empty = skipping.empty.get();
+    // A MIP keeps transparent samples: the map's empty blocks do not skip.
+    j.empty = mode ? nullptr : skipping.empty.get();
     uint64_t visited = 0;
-    if (!skipping.AllEmpty()) visited = RenderRows(j, p);
+    if (mode || !skipping.AllEmpty()) visited = RenderRows(j, p);
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = visited;
     res.stats.seconds = software::Seconds(start);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 namespace vrc::host::software {
 
@@ -42,13 +43,21 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   const EarlyStop stop = StopRule(p);
   j.stop = stop.at;
   res.stats.lossy = stop.lossy;
+  const bool mode = p.mode != RenderMode::kComposite;
+  ShadeJob shade;
+  if (mode || (p.shade && p.shade->active())) {
+    shade = MakeShadeJob(vol, p);
+    j.shade = &shade;
+  }
   std::atomic<uint64_t> visited{0};
-  if (view.AllEmpty()) {
+  if (!mode && view.AllEmpty()) {
     // Nothing visible: every pixel stays clear.
 #if VRC_HAVE_X86
   } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
-    const auto band = path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2;
+    const auto band =
+        j.shade ? (path == ViewPath::kAvx512 ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
+                : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
     ParallelItems(bands, p, [&](uint32_t b) {
       visited += band(j, b * kViewBandRows);
     });

@@ -13,6 +13,7 @@
 // 0 (the point is inside), so the pair (x0 - 1, x0) with weights (0, 256)
 // gives the same integer without reading past the row.
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 #include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
@@ -177,10 +178,9 @@ struct ViewLanes {
   __m256i a, r, g, b, n;
 };
 
-// One sample of the lanes in `todo` (its value s), per the contract.
-VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
-                                const uint32_t* lut, const ViewConsts& c) {
-  const __m256i e = Gather8<4>(lut, v);
+// One sample of the lanes in `todo` (its entry e), per the contract.
+VRC_AVX2_INLINE void CompositeEntry8(ViewLanes& s, __m256i e, __m256i todo,
+                                     const ViewConsts& c) {
   const __m256i active =
       _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, s.a));
   const __m256i t = _mm256_sub_epi32(c.one, s.a);
@@ -195,6 +195,12 @@ VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
   s.r = Channel(s.r, e, 16, w, c.m8, c.h, c.max);
   s.g = Channel(s.g, e, 8, w, c.m8, c.h, c.max);
   s.b = Channel(s.b, e, 0, w, c.m8, c.h, c.max);
+}
+
+// One sample of the lanes in `todo` (its value v), per the contract.
+VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
+                                const uint32_t* lut, const ViewConsts& c) {
+  CompositeEntry8(s, Gather8<4>(lut, v), todo, c);
 }
 
 // Eight neighbouring rays along u of one image row, in lanes: where they
@@ -321,10 +327,145 @@ struct PathAvx2 {
   }
 };
 
+// ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
+
+// The gradients at the points p of the lanes in `m` (0 in the others):
+// core's SampleGradient lane by lane.
+VRC_AVX2_INLINE void Gradients8(const Volume& vol, const __m256i p[3],
+                                uint32_t m, __m256i g[3]) {
+  alignas(32) int32_t q[3][kLanes], o[3][kLanes] = {};
+  for (int a = 0; a < 3; ++a) {
+    _mm256_store_si256(reinterpret_cast<__m256i*>(q[a]), p[a]);
+  }
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    if (!(m >> l & 1)) continue;
+    const Gradient gr = SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
+    o[0][l] = gr.x;
+    o[1][l] = gr.y;
+    o[2][l] = gr.z;
+  }
+  for (int a = 0; a < 3; ++a) {
+    g[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(o[a]));
+  }
+}
+
+VRC_AVX2_INLINE uint32_t Mask8(__m256i m) {
+  return static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
+}
+
+// StepGroup, shaded: a sample whose entry has an opacity in some lane gets
+// its gradient, its direction and magnitude indices and the shaded entry.
+VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
+                                bool stops, const ViewConsts& c, Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.rays->skip();
+  const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+  const __m256i inside =
+      _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                          _mm256_cmpgt_epi32(vk, g->kl)),
+                          _mm256_set1_epi32(-1));
+  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  if (!_mm256_testz_si256(todo, todo)) {
+    __m256i e = Gather8<4>(j.lut, Trilinear8(vox, g->p, todo, c));
+    const __m256i need = _mm256_and_si256(
+        _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, g->s.a)),
+        _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), _mm256_setzero_si256()));
+    if (!_mm256_testz_si256(need, need)) {
+      __m256i gr[3];
+      Gradients8(*sj.vol, g->p, Mask8(need), gr);
+      e = ShadeEntries8(e, gr[0], gr[1], gr[2], sj, c.h);
+    }
+    CompositeEntry8(g->s, e, todo, c);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+  if (stops && (g->k & 7) == 7) {
+    const __m256i live = _mm256_andnot_si256(
+        _mm256_cmpgt_epi32(vk, g->kl), _mm256_cmpgt_epi32(c.stop, g->s.a));
+    if (_mm256_testz_si256(live, live)) {
+      g->live = false;
+      return false;
+    }
+  }
+  ++g->k;
+  return true;
+}
+
+// StepGroup of a MIP (kMax) or MinIP: every inside sample (no skipping, no
+// stop); a group's s.a holds the lanes' largest value (MinIP: of 65535 less
+// the value), s.r which lanes had a sample, s.n their count.
+template <bool kMax>
+VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
+                              Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+  const __m256i todo =
+      _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                          _mm256_cmpgt_epi32(vk, g->kl)),
+                          _mm256_set1_epi32(-1));
+  if (!_mm256_testz_si256(todo, todo)) {
+    __m256i v = Trilinear8(vox, g->p, todo, c);
+    if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
+    g->s.a = _mm256_blendv_epi8(g->s.a, _mm256_max_epu32(g->s.a, v), todo);
+    g->s.r = _mm256_or_si256(g->s.r, todo);
+    g->s.n = _mm256_sub_epi32(g->s.n, todo);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+  ++g->k;
+  return true;
+}
+
+struct ShadedStep {
+  const ViewJob& j;
+  const ViewConsts& c;
+  bool stops;
+  VRC_AVX2_INLINE bool operator()(Group* g) const {
+    return StepShaded(j, *j.shade, stops, c, g);
+  }
+};
+
+template <bool kMax>
+struct ModeStep {
+  const ViewJob& j;
+  const ViewConsts& c;
+  VRC_AVX2_INLINE bool operator()(Group* g) const { return StepMode<kMax>(j, c, g); }
+};
+
+// The lane work of RunViewBand for a shaded or MIP / MinIP view.
+struct PathShadeAvx2 : PathAvx2 {
+  VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
+                           Group* a, Group* b) {
+    const Consts local = c;
+    switch (j.shade->mode) {
+      case RenderMode::kMip:
+        RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});
+        return;
+      case RenderMode::kMinip:
+        RunGroupsWith(k_end, a, b, ModeStep<false>{j, local});
+        return;
+      case RenderMode::kComposite: break;
+    }
+    RunGroupsWith(k_end, a, b, ShadedStep{j, local, j.stop <= j.dp.One()});
+  }
+  VRC_AVX2 static uint64_t Finish(const ViewJob& j, const Group& g) {
+    if (j.shade->mode == RenderMode::kComposite) return FinishGroup(j, g);
+    GroupEnd<kLanes> e;
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.a), g.s.a);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.r), g.s.r);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.n), g.s.n);
+    return WriteModeGroup(j, g.i0, g.row, e);
+  }
+};
+
 }  // namespace
 
 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
   return RunViewBand<PathAvx2>(j, row);
+}
+
+uint64_t ViewBandShadeAvx2(const ViewJob& j, uint32_t row) {
+  return RunViewBand<PathShadeAvx2>(j, row);
 }
 
 }  // namespace vrc::host::software

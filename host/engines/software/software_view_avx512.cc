@@ -21,6 +21,7 @@
 // Run where the CPU has AVX-512 F and BW (ChooseIsa). What each part costs
 // on this machine: docs/NUMERICS.md, "Any view direction".
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 #include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
@@ -146,11 +147,9 @@ VRC_VIEW512_INLINE __m512i Channel(__m512i acc, __m512i x, __m512i w,
   return _mm512_min_epu32(_mm512_add_epi32(acc, d), c.max);
 }
 
-// One sample of the lanes in `todo` (its value v), per the contract.
-VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
-                                    const uint32_t* lut, const Consts& c) {
-  const __m512i e =
-      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4);
+// One sample of the lanes in `todo` (its entry e), per the contract.
+VRC_VIEW512_INLINE void CompositeEntry16(Lanes& s, __m512i e, __mmask16 todo,
+                                         const Consts& c) {
   const __mmask16 active = todo & _mm512_cmpgt_epi32_mask(c.stop, s.a);
   const __m512i t = _mm512_sub_epi32(c.one, s.a);
   const __m512i w = _mm512_maskz_srli_epi32(
@@ -162,6 +161,14 @@ VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
   s.r = Channel(s.r, _mm512_srli_epi32(e, 16), w, c);
   s.g = Channel(s.g, _mm512_srli_epi32(e, 8), w, c);
   s.b = Channel(s.b, e, w, c);
+}
+
+// One sample of the lanes in `todo` (its value v), per the contract.
+VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
+                                    const uint32_t* lut, const Consts& c) {
+  CompositeEntry16(
+      s, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4),
+      todo, c);
 }
 
 // Sixteen neighbouring rays along u of one image row, in lanes.
@@ -305,10 +312,131 @@ struct Path512 {
   }
 };
 
+// ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
+// As the AVX2 path's (software_view_avx2.cc), sixteen lanes.
+
+VRC_VIEW512_INLINE void Gradients16(const Volume& vol, const __m512i p[3],
+                                    __mmask16 m, __m512i g[3]) {
+  alignas(64) int32_t q[3][kLanes16], o[3][kLanes16] = {};
+  for (int a = 0; a < 3; ++a) _mm512_store_si512(q[a], p[a]);
+  for (uint32_t l = 0; l < kLanes16; ++l) {
+    if (!(m >> l & 1)) continue;
+    const Gradient gr = SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
+    o[0][l] = gr.x;
+    o[1][l] = gr.y;
+    o[2][l] = gr.z;
+  }
+  for (int a = 0; a < 3; ++a) g[a] = _mm512_load_si512(o[a]);
+}
+
+VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
+                                   bool stops, const Consts& c, Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.rays->skip();
+  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
+  const __mmask16 inside =
+      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
+  const __mmask16 todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  if (todo != 0) {
+    const __m512i v = Trilinear16(vox, g->p, todo, c);
+    __m512i e =
+        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, j.lut, 4);
+    const __mmask16 need =
+        todo & _mm512_cmpgt_epi32_mask(c.stop, g->s.a) &
+        _mm512_cmpgt_epi32_mask(_mm512_srli_epi32(e, 24), _mm512_setzero_si512());
+    if (need != 0) {
+      __m512i gr[3];
+      Gradients16(*sj.vol, g->p, need, gr);
+      e = ShadeEntries16(e, gr[0], gr[1], gr[2], need, sj, c.h);
+    }
+    CompositeEntry16(g->s, e, todo, c);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
+  if (stops && (g->k & 7) == 7) {
+    const __mmask16 live = _mm512_cmple_epi32_mask(vk, g->kl) &
+                           _mm512_cmpgt_epi32_mask(c.stop, g->s.a);
+    if (live == 0) {
+      g->live = false;
+      return false;
+    }
+  }
+  ++g->k;
+  return true;
+}
+
+// MIP (kMax) / MinIP: s.a the largest value (MinIP: of 65535 less it),
+// s.r which lanes had a sample, s.n their count.
+template <bool kMax>
+VRC_VIEW512_INLINE bool StepMode(const ViewJob& j, const Consts& c, Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
+  const __mmask16 todo =
+      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
+  if (todo != 0) {
+    __m512i v = Trilinear16(vox, g->p, todo, c);
+    if (!kMax) v = _mm512_xor_si512(v, _mm512_set1_epi32(0xffff));
+    g->s.a = _mm512_mask_max_epu32(g->s.a, todo, g->s.a, v);
+    g->s.r = _mm512_mask_mov_epi32(g->s.r, todo, c.inc);
+    g->s.n = _mm512_mask_add_epi32(g->s.n, todo, g->s.n, c.inc);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
+  ++g->k;
+  return true;
+}
+
+struct ShadedStep {
+  const ViewJob& j;
+  const Consts& c;
+  bool stops;
+  VRC_VIEW512_INLINE bool operator()(Group* g) const {
+    return StepShaded(j, *j.shade, stops, c, g);
+  }
+};
+
+template <bool kMax>
+struct ModeStep {
+  const ViewJob& j;
+  const Consts& c;
+  VRC_VIEW512_INLINE bool operator()(Group* g) const {
+    return StepMode<kMax>(j, c, g);
+  }
+};
+
+struct PathShade512 : Path512 {
+  VRC_VIEW512 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
+                              Group* a, Group* b) {
+    const Consts local = c;
+    switch (j.shade->mode) {
+      case RenderMode::kMip:
+        RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});
+        return;
+      case RenderMode::kMinip:
+        RunGroupsWith(k_end, a, b, ModeStep<false>{j, local});
+        return;
+      case RenderMode::kComposite: break;
+    }
+    RunGroupsWith(k_end, a, b, ShadedStep{j, local, j.stop <= j.dp.One()});
+  }
+  VRC_VIEW512 static uint64_t Finish(const ViewJob& j, const Group& g) {
+    if (j.shade->mode == RenderMode::kComposite) return FinishGroup(j, g);
+    GroupEnd<kLanes16> e;
+    _mm512_store_si512(e.a, g.s.a);
+    _mm512_store_si512(e.r, g.s.r);
+    _mm512_store_si512(e.n, g.s.n);
+    return WriteModeGroup(j, g.i0, g.row, e);
+  }
+};
+
 }  // namespace
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
   return RunViewBand<Path512>(j, row);
+}
+
+uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row) {
+  return RunViewBand<PathShade512>(j, row);
 }
 
 #pragma GCC diagnostic pop

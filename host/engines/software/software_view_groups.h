@@ -37,4 +37,23 @@ VRC_VIEW_GROUPS_INLINE void RunGroups(const ViewJob& j, const Consts& c,
   if (b && b->k > b->kmax) b->live = false;
 }
 
+// RunGroups with another step (shading, the MIP modes): step(g) is
+// StepGroup's contract for group g.
+template <typename Group, typename Step>
+VRC_VIEW_GROUPS_INLINE void RunGroupsWith(int64_t k_end, Group* a, Group* b,
+                                          const Step& step) {
+  const int64_t ea = std::min(k_end, a->kmax);
+  const int64_t eb = b ? std::min(k_end, b->kmax) : INT64_MIN;
+  bool ra = a->live && a->k <= ea;
+  bool rb = b && b->live && b->k <= eb;
+  while (ra && rb) {
+    ra = step(a) && a->k <= ea;
+    rb = step(b) && b->k <= eb;
+  }
+  while (ra) ra = step(a) && a->k <= ea;
+  while (rb) rb = step(b) && b->k <= eb;
+  if (a->k > a->kmax) a->live = false;
+  if (b && b->k > b->kmax) b->live = false;
+}
+
 #endif  // VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_VIEW_GROUPS_H_

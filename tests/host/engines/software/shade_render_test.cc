@@ -1,0 +1,334 @@
+// SPDX-License-Identifier: MIT
+// The software engine shaded and in the MIP modes (docs/DATAPATH.md
+// "Shading") against the contract read literally: core's VoxelGradient and
+// SampleGradient, DirectionIndex, MagnitudeIndex and ShadeEntry at every
+// sample, the ray walked by Point / Inside (views) or voxel by voxel
+// (axes), no skipping, no early stop. CTest runs this binary once per
+// instruction set (VRC_SOFTWARE_ISA = scalar, avx2, avx512), so each of the
+// engine's paths meets the same reference on the same random scenes (the
+// seed is printed; VRC_SEED=<seed> replays it).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/core/shade.h"
+#include "host/core/view.h"
+#include "host/engines/renderer.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::host {
+namespace {
+
+// What a render shades with, and the tables the reference uses.
+struct Scene {
+  std::shared_ptr<const ShadeSetup> shade;  // null: unshaded
+  RenderMode mode = RenderMode::kComposite;
+};
+
+// A smooth volume (so that gradients take every magnitude and direction),
+// plateaus where the ramp clamps (zero gradients), and a little noise.
+Volume SmoothVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
+                    int bits) {
+  Volume v(nx, ny, nz, bits);
+  const double max = v.max_value();
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double cx = nx * (0.5 + 0.3 * u(rng)), cy = ny * (0.5 + 0.3 * u(rng));
+  const double cz = nz * (0.5 + 0.3 * u(rng));
+  const double r = std::max({nx, ny, nz}) * (0.3 + 0.1 * u(rng));
+  const double slope = 2 + 6 * (u(rng) + 1);
+  const int noise = 1 + static_cast<int>(rng() % 4);
+  for (uint32_t z = 0; z < nz; ++z) {
+    for (uint32_t y = 0; y < ny; ++y) {
+      for (uint32_t x = 0; x < nx; ++x) {
+        const double d = std::sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy) +
+                                   (z - cz) * (z - cz));
+        double f = 0.5 + (r - d) / (slope * r) * 2;
+        f = std::min(1.0, std::max(0.0, f)) * max;
+        int64_t q = static_cast<int64_t>(f) + static_cast<int64_t>(rng() % (2 * noise + 1)) - noise;
+        if (f <= 0 || f >= max) q = static_cast<int64_t>(f);  // plateaus stay flat
+        v.at(x, y, z) = static_cast<uint16_t>(std::min<int64_t>(std::max<int64_t>(q, 0), v.max_value()));
+      }
+    }
+  }
+  return v;
+}
+
+std::shared_ptr<const ShadeSetup> RandomShade(std::mt19937& rng, bool shade,
+                                              bool go) {
+  if (!shade && !go) return nullptr;
+  auto s = std::make_shared<ShadeSetup>();
+  s->shade = shade;
+  std::uniform_real_distribution<double> u(0, 1);
+  if (rng() % 2) {
+    const double az = 360 * u(rng), el = 180 * u(rng) - 90;
+    const double a = az * M_PI / 180, e = el * M_PI / 180;
+    s->light = std::array<double, 3>{std::cos(e) * std::sin(a), std::sin(e),
+                                     std::cos(e) * std::cos(a)};
+  }
+  s->material = Material{u(rng) * 0.5, u(rng), u(rng), 1 + 60 * u(rng)};
+  s->two_sided = rng() % 2 == 0;
+  s->spacing = {1, 1 + u(rng), 1};
+  if (go) {
+    s->gradient_opacity.resize(kMagEntries);
+    for (uint8_t& f : s->gradient_opacity) f = static_cast<uint8_t>(rng() % 129);
+  }
+  return s;
+}
+
+// One sample's entry, shaded per the contract when the scene shades.
+uint32_t Entry(const MapTable& map, uint16_t value, const Gradient& g,
+               const ShadeTables* t, int voxel_bits, Rounding rd) {
+  const uint32_t e = map.entry(value);
+  if (!t) return e;
+  const uint16_t rf = t->reflect[DirectionIndex(g)];
+  return ShadeEntry(e, rf >> 8, rf & 0xff, t->fg[MagnitudeIndex(g, voxel_bits)], rd);
+}
+
+struct Ray {
+  Accum a;
+  bool had = false;
+  uint32_t m = 0;
+};
+
+// Folds one sample into a reference ray.
+void Fold(Ray& ray, const Scene& s, const MapTable& map, uint16_t value,
+          const Gradient& g, const ShadeTables* t, int voxel_bits, Datapath dp) {
+  if (s.mode == RenderMode::kComposite) {
+    dp.Sample(ray.a, Entry(map, value, g, t, voxel_bits, dp.rounding));
+    return;
+  }
+  const bool take = !ray.had || (s.mode == RenderMode::kMip ? value > ray.m : value < ray.m);
+  if (take) ray.m = value;
+  ray.had = true;
+}
+
+Accum Finish(const Ray& ray, const Scene& s, const MapTable& map, Datapath dp) {
+  if (s.mode == RenderMode::kComposite) return ray.a;
+  Accum a;
+  if (ray.had) dp.Sample(a, map.entry(ray.m));
+  return a;
+}
+
+RenderParams Params(const Scene& s, int bits, Rounding rd, bool skip) {
+  RenderParams p;
+  p.datapath = {bits, rd};
+  p.skip = skip;
+  p.mode = s.mode;
+  p.shade = s.shade;
+  p.threads = 2;
+  return p;
+}
+
+std::unique_ptr<ShadeTables> Tables(const Scene& s, const RenderParams& p) {
+  if (!s.shade || s.mode != RenderMode::kComposite) return nullptr;
+  return std::make_unique<ShadeTables>(MakeShadeTables(*s.shade, ViewerDirection(p)));
+}
+
+// Along an axis, inside the box: each voxel a sample, its own gradient.
+AccumImage AxisReference(const Volume& vol, const MapTable& map, const Scene& s,
+                         const RenderParams& p) {
+  const RayGeometry g(vol, p.dir, p.bbox.empty() ? BBox::Whole(vol) : p.bbox);
+  const auto t = Tables(s, p);
+  AccumImage out(g.width, g.height, p.datapath.bits);
+  const int ka = p.dir.axis, ua = p.dir.u_axis(), va = p.dir.v_axis();
+  for (uint32_t v = g.v0; v < g.v1; ++v) {
+    for (uint32_t u = g.u0; u < g.u1; ++u) {
+      Ray ray;
+      for (uint32_t i = 0; i < g.samples_per_ray(); ++i) {
+        uint32_t c[3];
+        c[ua] = u;
+        c[va] = v;
+        c[ka] = p.dir.negative ? g.k1 - 1 - i : g.k0 + i;
+        Fold(ray, s, map, vol.at(c[0], c[1], c[2]), VoxelGradient(vol, c[0], c[1], c[2]),
+             t.get(), vol.bits(), p.datapath);
+      }
+      out.set(u, v, Finish(ray, s, map, p.datapath));
+    }
+  }
+  return out;
+}
+
+// At a view: every k, Inside() decides, TrilinearSample and SampleGradient.
+AccumImage ViewReference(const Volume& vol, const MapTable& map, const Scene& s,
+                         const RenderParams& p) {
+  const ViewGeometry geo(vol, *p.view, BBox::Whole(vol));
+  const auto t = Tables(s, p);
+  AccumImage out(geo.width(), geo.height(), p.datapath.bits);
+  for (uint32_t j = 0; j < geo.height(); ++j) {
+    for (uint32_t i = 0; i < geo.width(); ++i) {
+      Ray ray;
+      for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+        const Q16Point q = geo.Point(i, j, k);
+        if (!geo.Inside(q)) continue;
+        const Gradient gr = t ? SampleGradient(vol, q[0], q[1], q[2]) : Gradient{};
+        Fold(ray, s, map, TrilinearSample(vol, q), gr, t.get(), vol.bits(), p.datapath);
+      }
+      out.set(i, j, Finish(ray, s, map, p.datapath));
+    }
+  }
+  return out;
+}
+
+std::string What(const Scene& s, const RenderParams& p, int voxel_bits) {
+  std::string w = std::string(SoftwareIsaName()) + " mode " + RenderModeName(s.mode) +
+                  " bits " + std::to_string(p.datapath.bits) + " " +
+                  RoundingName(p.datapath.rounding) + " skip " + std::to_string(p.skip) +
+                  " r " + std::to_string(voxel_bits);
+  if (s.shade) {
+    w += std::string(" shade ") + (s.shade->shade ? "on" : "off") +
+         (s.shade->two_sided ? " two-sided" : " one-sided") + " gradient-opacity " +
+         (s.shade->gradient_opacity.empty() ? "off" : "on");
+  }
+  return w;
+}
+
+// The scenes every test walks: unshaded (the identity through the stage),
+// shaded one- and two-sided, gradient opacity alone and with shading, MIP
+// and MinIP.
+std::vector<Scene> Scenes(std::mt19937& rng) {
+  std::vector<Scene> out;
+  for (const auto& [shade, go] : std::vector<std::pair<bool, bool>>{
+           {true, false}, {true, false}, {false, true}, {true, true}}) {
+    out.push_back(Scene{RandomShade(rng, shade, go), RenderMode::kComposite});
+  }
+  out.push_back(Scene{nullptr, RenderMode::kMip});
+  out.push_back(Scene{nullptr, RenderMode::kMinip});
+  return out;
+}
+
+void ExpectSame(const AccumImage& got, const AccumImage& want, const std::string& what) {
+  ASSERT_EQ(got.width, want.width) << what;
+  ASSERT_EQ(got.height, want.height) << what;
+  uint64_t wrong = 0;
+  for (uint32_t v = 0; v < want.height; ++v) {
+    for (uint32_t u = 0; u < want.width; ++u) {
+      if (got.at(u, v) != want.at(u, v) && wrong++ == 0) {
+        const Accum g = got.at(u, v), w = want.at(u, v);
+        ADD_FAILURE() << what << " pixel (" << u << "," << v << "): got A " << g.a << " C "
+                      << g.r << "," << g.g << "," << g.b << ", want A " << w.a << " C " << w.r
+                      << "," << w.g << "," << w.b;
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0u) << what;
+}
+
+TEST(ShadeRender, AxesMatchTheContractEveryIsa) {
+  std::mt19937 rng(test::Seed());
+  std::printf("software engine ISA: %s\n", SoftwareIsaName());
+  const auto engine = MakeSoftwareRenderer();
+  for (int voxel_bits : {8, 12, 16}) {
+    // Ragged against the 8- and 16-lane groups on every axis.
+    const Volume vol = SmoothVolume(rng, 37, 29, 21, voxel_bits);
+    const MapTable map = test::RandomMap(rng, voxel_bits);
+    const std::vector<Scene> scenes = Scenes(rng);
+    for (const Direction& d : AllDirections()) {
+      for (const Scene& s : scenes) {
+        for (int bits : {8, 12, 16}) {
+          for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+            for (bool skip : {false, true}) {
+              RenderParams p = Params(s, bits, rd, skip);
+              p.dir = d;
+              // Every second render in a box off the volume's faces.
+              if ((bits + skip) % 2) p.bbox = BBox{{3, 2, 1}, {34, 26, 19}};
+              const std::string what = What(s, p, voxel_bits) + " dir " + d.Name() +
+                                       (p.bbox.empty() ? "" : " box");
+              ExpectSame(engine->Render(vol, map, p).accum, AxisReference(vol, map, s, p), what);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(ShadeRender, ViewsMatchTheContractEveryIsa) {
+  std::mt19937 rng(test::Seed());
+  const auto engine = MakeSoftwareRenderer();
+  const std::vector<std::pair<double, double>> angles = {
+      {30, 20}, {-115, 40}, {0, 0}, {200, -35}};
+  for (int voxel_bits : {8, 12, 16}) {
+    const Volume vol = SmoothVolume(rng, 27, 22, 18, voxel_bits);
+    const MapTable map = test::RandomMap(rng, voxel_bits);
+    const std::vector<Scene> scenes = Scenes(rng);
+    for (const auto& [az, el] : angles) {
+      for (const Scene& s : scenes) {
+        for (int bits : {8, 12, 16}) {
+          for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+            for (bool skip : {false, true}) {
+              RenderParams p = Params(s, bits, rd, skip);
+              p.view = BasisFromAngles(az, el);
+              const std::string what = What(s, p, voxel_bits) + " view " +
+                                       std::to_string(az) + "," + std::to_string(el);
+              ExpectSame(engine->Render(vol, map, p).accum, ViewReference(vol, map, s, p), what);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+// 16-bit noise: gradients up to 2^16 - 1 a component, |G|^2 up to 35
+// bits and L = |Gx| + |Gy| + |Gz| above 2^17, where a float quotient of
+// the direction index rounds up to the next integer and needs its
+// correction.
+TEST(ShadeRender, LargestGradientsMatchTheContractEveryIsa) {
+  std::mt19937 rng(test::Seed());
+  const auto engine = MakeSoftwareRenderer();
+  Volume vol = test::RandomVolume(rng, 35, 26, 20, 16);
+  for (uint64_t i = 0; i < vol.size(); ++i) {
+    if (rng() % 2) vol.data()[i] = rng() % 2 ? 0 : 65535;
+  }
+  const MapTable map = test::RandomMap(rng, 16);
+  for (int rep = 0; rep < 3; ++rep) {
+    const Scene s{RandomShade(rng, true, rep > 0), RenderMode::kComposite};
+    for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+      RenderParams p = Params(s, 16, rd, false);
+      p.dir = AllDirections()[rng() % 6];
+      ExpectSame(engine->Render(vol, map, p).accum, AxisReference(vol, map, s, p),
+                 What(s, p, 16) + " dir " + p.dir.Name());
+      p.view = BasisFromAngles(40 + rep * 70, 25 - rep * 20);
+      ExpectSame(engine->Render(vol, map, p).accum, ViewReference(vol, map, s, p),
+                 What(s, p, 16) + " view");
+    }
+  }
+}
+
+// Shading changes the picture (else the comparisons above would hold for an
+// engine that ignored it): a lit sphere is not its unshaded render, and the
+// MIP of a ramp is its largest value's entry.
+TEST(ShadeRender, ShadingAndMipChangeThePicture) {
+  std::mt19937 rng(test::Seed());
+  const Volume vol = SmoothVolume(rng, 33, 30, 25, 12);
+  MapTable map(12);
+  for (uint32_t i = 0; i < map.size(); ++i) map.set_entry(i, PackEntry(200, 150, 100, i > 300 ? 40 : 0));
+  const auto engine = MakeSoftwareRenderer();
+  RenderParams plain = Params(Scene{}, 12, Rounding::kTrunc, true);
+  RenderParams lit = plain;
+  auto s = std::make_shared<ShadeSetup>();
+  s->shade = true;
+  lit.shade = s;
+  for (bool view : {false, true}) {
+    if (view) plain.view = lit.view = BasisFromAngles(25, 15);
+    EXPECT_NE(engine->Render(vol, map, plain).accum.data, engine->Render(vol, map, lit).accum.data)
+        << SoftwareIsaName() << " view " << view;
+  }
+  RenderParams mip = Params(Scene{nullptr, RenderMode::kMip}, 12, Rounding::kTrunc, true);
+  mip.dir = Direction{2, false};
+  const AccumImage m = engine->Render(vol, map, mip).accum;
+  uint32_t hi = 0;
+  for (uint32_t z = 0; z < vol.dim(2); ++z) hi = std::max<uint32_t>(hi, vol.at(16, 15, z));
+  Accum want;
+  Datapath{12, Rounding::kTrunc}.Sample(want, map.entry(hi));
+  EXPECT_EQ(m.at(16, 15), want) << SoftwareIsaName() << " max " << hi;
+}
+
+}  // namespace
+}  // namespace vrc::host
