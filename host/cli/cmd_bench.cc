@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/analysis/bench.h"
+#include "host/analysis/bench_shade.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
@@ -64,6 +65,37 @@ void RunViews(const BenchArgs& a, double batch_seconds, int runs) {
   std::printf("wrote %s/bench_view.json\n", a.out.c_str());
 }
 
+// The shading and MIP rows (issue 28): printed, and bench_shade.json into
+// --out.
+void RunShade(const BenchArgs& a, const std::string& data_dir,
+              double batch_seconds, int runs) {
+  const host::BenchScene scene = host::ShadeScene(data_dir);
+  host::ShadeBenchOptions so;
+  so.runs = runs;
+  so.batch_seconds = batch_seconds;
+  host::ProgressBar bar("bench shading");
+  so.progress = bar.Callback();
+  const std::vector<host::ShadeBenchRow> rows = host::RunShadeBench(scene, so);
+  std::printf("%s", host::ShadeBenchText(rows, scene).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::ShadeBenchRow& r : rows) {
+    j.push_back({{"scene", scene.name},
+                 {"view", r.view},
+                 {"skip", r.skip},
+                 {"isa", host::SoftwareIsaName()},
+                 {"composite_seconds", r.plain_seconds},
+                 {"shaded_seconds", r.shaded_seconds},
+                 {"mip_seconds", r.mip_seconds},
+                 {"shaded_speed", r.shaded_speed},
+                 {"mip_speed", r.mip_speed}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_shade.json", text.data(), text.size());
+  std::printf("wrote %s/bench_shade.json\n", a.out.c_str());
+}
+
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
     throw UsageError("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
@@ -103,7 +135,10 @@ void Run(const BenchArgs& a) {
       std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
     }
   }
-  if (!a.no_views) RunViews(a, o.batch_seconds, o.runs);
+  if (!a.no_views) {
+    RunViews(a, o.batch_seconds, o.runs);
+    RunShade(a, o.data_dir, o.batch_seconds, o.runs);
+  }
 }
 
 }  // namespace

@@ -334,49 +334,64 @@ VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
   return count;
 }
 
-// MIP / MinIP: every inside sample of each ray (transparency does not
-// skip, opacity does not stop), the extreme value, then its entry once.
+// MIP / MinIP along an axis: each ray's extreme value over all its samples
+// (transparency does not skip, opacity does not stop), then its entry once.
+// The order of a ray's samples does not matter to a maximum, so the row is
+// streamed: along y or z (u along x) every sample plane's row of the box
+// into a row of maxima, 16 at a time; along x each ray's contiguous run.
+// MinIP takes the largest of 65535 less each value. Every sample is read, as
+// fast as memory streams (no skipping by value here: it would cost more
+// than it saves on a stream).
+VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, __m256i flip) {
+  __m256i m = _mm256_xor_si256(flip, flip);
+  uint32_t i = 0;
+  for (; i + 16 <= len; i += 16) m = _mm256_max_epu16(m, _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i)), flip));
+  alignas(32) uint16_t w[16];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(w), m);
+  uint32_t r = 0;
+  for (uint16_t x : w) r = std::max<uint32_t>(r, x);
+  const uint32_t f = static_cast<uint16_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(
+      flip))) & 0xffff;
+  for (; i < len; ++i) r = std::max<uint32_t>(r, p[i] ^ f);
+  return r;
+}
+
 template <bool kMax>
 VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
   const ShadeJob& sj = *j.shade;
   const RayGeometry& g = *j.g;
-  const auto& n = sj.vol->dims();
-  const __m256i last = _mm256_set1_epi32(
-      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
-  const __m256i zero = _mm256_setzero_si256();
   const int64_t step = g.Step();
-  const uint32_t len = g.samples_per_ray();
-  uint64_t count = 0;
-  for (uint32_t ug = g.u0 / kLanes * kLanes; ug < g.u1; ug += kLanes) {
-    const AxisGroup ag = MakeAxisGroup(g, n, ug, v);
-    __m256i m = kMax ? zero : _mm256_set1_epi32(0xffff);
-    if (ag.contig || (g.su == 1 && ag.valid == 0xff)) {
-      const uint16_t* p = j.vox + ag.base0;
-      __m128i m16 = kMax ? _mm_setzero_si128() : _mm_set1_epi16(-1);
-      for (uint32_t i = 0; i < len; ++i, p += step) {
-        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-        m16 = kMax ? _mm_max_epu16(m16, x) : _mm_min_epu16(m16, x);
+  const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;
+  const uint16_t f = kMax ? 0 : 0xffff;
+  const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
+  thread_local std::vector<uint16_t> row;
+  row.assign(width, 0);
+  if (g.su == 1) {
+    const uint16_t* p = j.vox + g.FirstSample(g.u0, v);
+    for (uint32_t i = 0; i < len; ++i, p += step) {
+      uint32_t u = 0;
+      for (; u + 16 <= width; u += 16) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + u), _mm256_max_epu16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + u)), _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip)));
       }
-      m = _mm256_cvtepu16_epi32(m16);
-    } else {
-      for (uint32_t i = 0; i < len; ++i) {
-        const __m256i x = AxisVoxels(j.vox, ag, step * static_cast<int64_t>(i),
-                                     zero, 0, last);
-        m = kMax ? _mm256_max_epu32(m, x) : _mm256_min_epu32(m, x);
-      }
+      for (; u < width; ++u) row[u] = std::max<uint16_t>(row[u], p[u] ^ f);
     }
-    alignas(32) uint32_t mv[kLanes];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(mv), m);
-    for (uint32_t l = 0; l < kLanes; ++l) {
-      if (!(ag.valid >> l & 1)) continue;
-      const uint32_t value = len > 0 ? mv[l] : 0;
-      j.out->set(ug + l, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
-      if (sj.values) sj.values[uint64_t{v} * sj.values_width + ug + l] =
-          static_cast<uint16_t>(value);
-      count += len;
+  } else {
+    for (uint32_t u = 0; u < width; ++u) {
+      const uint16_t* ray = j.vox + g.FirstSample(g.u0 + u, v);
+      // Backwards, the ray's samples end at its first.
+      row[u] = static_cast<uint16_t>(
+          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, flip));
     }
   }
-  return count;
+  for (uint32_t u = 0; u < width; ++u) {
+    const uint32_t value = len > 0 ? row[u] ^ f : 0u;
+    j.out->set(g.u0 + u, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
+    if (sj.values) {
+      sj.values[uint64_t{v} * sj.values_width + g.u0 + u] =
+          static_cast<uint16_t>(value);
+    }
+  }
+  return uint64_t{len} * width;
 }
 
 uint64_t Avx2ShadeRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs) {

@@ -611,49 +611,66 @@ VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
   return count;
 }
 
+// MIP / MinIP along an axis: each ray's extreme value over all its samples
+// (transparency does not skip, opacity does not stop), then its entry once.
+// The order of a ray's samples does not matter to a maximum, so the row is
+// streamed: along y or z (u along x) every sample plane's row of the box
+// into a row of maxima, 32 at a time; along x each ray's contiguous run.
+// MinIP takes the largest of 65535 less each value. Every sample is read, as
+// fast as memory streams (no skipping by value here: it would cost more
+// than it saves on a stream).
+VRC_AVX512_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, __m512i flip) {
+  __m512i m = _mm512_xor_si512(flip, flip);
+  uint32_t i = 0;
+  for (; i + 32 <= len; i += 32) m = _mm512_max_epu16(m, _mm512_xor_si512(_mm512_loadu_si512(p + i), flip));
+  const __m256i h = _mm256_max_epu16(_mm512_castsi512_si256(m),
+                                     _mm512_extracti64x4_epi64(m, 1));
+  alignas(32) uint16_t w[16];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(w), h);
+  uint32_t r = 0;
+  for (uint16_t x : w) r = std::max<uint32_t>(r, x);
+  const uint32_t f = static_cast<uint16_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(
+      _mm512_castsi512_si256(flip)))) & 0xffff;
+  for (; i < len; ++i) r = std::max<uint32_t>(r, p[i] ^ f);
+  return r;
+}
+
 template <bool kMax>
 VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
   const ShadeJob& sj = *j.shade;
   const RayGeometry& g = *j.g;
-  const auto& n = sj.vol->dims();
-  const __m512i last = _mm512_set1_epi32(
-      static_cast<int32_t>(uint64_t{n[0]} * n[1] * n[2] - 1));
-  const __m512i zero = _mm512_setzero_si512();
   const int64_t step = g.Step();
-  const uint32_t len = g.samples_per_ray();
-  uint64_t count = 0;
-  for (uint32_t ug = g.u0 / 16 * 16; ug < g.u1; ug += 16) {
-    const AxisGroup16 ag = MakeAxisGroup16(g, n, ug, v);
-    __m512i m = kMax ? zero : _mm512_set1_epi32(0xffff);
-    if (g.su == 1 && ag.valid == 0xffff) {
-      const uint16_t* p = j.vox + ag.base0;
-      __m256i m16 = kMax ? _mm256_setzero_si256() : _mm256_set1_epi16(-1);
-      for (uint32_t i = 0; i < len; ++i, p += step) {
-        const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-        m16 = kMax ? _mm256_max_epu16(m16, x) : _mm256_min_epu16(m16, x);
+  const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;
+  const uint16_t f = kMax ? 0 : 0xffff;
+  const __m512i flip = _mm512_set1_epi16(static_cast<int16_t>(f));
+  thread_local std::vector<uint16_t> row;
+  row.assign(width, 0);
+  if (g.su == 1) {
+    const uint16_t* p = j.vox + g.FirstSample(g.u0, v);
+    for (uint32_t i = 0; i < len; ++i, p += step) {
+      uint32_t u = 0;
+      for (; u + 32 <= width; u += 32) {
+        _mm512_storeu_si512(row.data() + u, _mm512_max_epu16(_mm512_loadu_si512(row.data() + u), _mm512_xor_si512(_mm512_loadu_si512(p + u), flip)));
       }
-      m = _mm512_cvtepu16_epi32(m16);
-    } else {
-      for (uint32_t i = 0; i < len; ++i) {
-        const __m512i x = AxisVoxels16(j.vox, ag, step * static_cast<int64_t>(i),
-                                       zero, 0, last, ag.valid);
-        m = kMax ? _mm512_max_epu32(m, x) : _mm512_min_epu32(m, x);
-      }
+      for (; u < width; ++u) row[u] = std::max<uint16_t>(row[u], p[u] ^ f);
     }
-    alignas(64) uint32_t mv[16];
-    _mm512_store_si512(mv, m);
-    for (uint32_t l = 0; l < 16; ++l) {
-      if (!(ag.valid >> l & 1)) continue;
-      const uint32_t value = len > 0 ? mv[l] : 0;
-      j.out->set(ug + l, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
-      if (sj.values) {
-        sj.values[uint64_t{v} * sj.values_width + ug + l] =
-            static_cast<uint16_t>(value);
-      }
-      count += len;
+  } else {
+    for (uint32_t u = 0; u < width; ++u) {
+      const uint16_t* ray = j.vox + g.FirstSample(g.u0 + u, v);
+      // Backwards, the ray's samples end at its first.
+      row[u] = static_cast<uint16_t>(
+          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, flip));
     }
   }
-  return count;
+  for (uint32_t u = 0; u < width; ++u) {
+    const uint32_t value = len > 0 ? row[u] ^ f : 0u;
+    j.out->set(g.u0 + u, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
+    if (sj.values) {
+      sj.values[uint64_t{v} * sj.values_width + g.u0 + u] =
+          static_cast<uint16_t>(value);
+    }
+  }
+  return uint64_t{len} * width;
 }
 
 #pragma GCC diagnostic pop

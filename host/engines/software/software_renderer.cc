@@ -135,12 +135,15 @@ class SoftwareRenderer : public Renderer {
     j.stop = stop.at;
     res.stats.lossy = stop.lossy;
     const bool mode = p.mode != RenderMode::kComposite;
+    // A MIP reads every sample along an axis (a stream: software_avx2.cc).
+    RenderParams q = p;
+    if (mode) q.skip = false;
+    const Skipping skipping = MakeSkipping(vol, map, q);
     software::ShadeJob shade;
     if (mode || (p.shade && p.shade->active())) {
-      shade = software::MakeShadeJob(vol, p);
+      shade = software::MakeShadeJob(vol, p, nullptr);
       j.shade = &shade;
     }
-    const Skipping skipping = MakeSkipping(vol, map, p);
     // A MIP keeps transparent samples: the map's empty blocks do not skip.
     j.empty = mode ? nullptr : skipping.empty.get();
     uint64_t visited = 0;

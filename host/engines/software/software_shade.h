@@ -42,31 +42,25 @@ struct ShadeJob {
   // by one word.
   std::vector<uint32_t> reflect, fg;
   const Volume* vol = nullptr;
+  // MIP / MinIP skipping at a view (empty: none), one word a block of
+  // MinMaxBlocks's order: the largest voxel (MinIP: 65535 less the
+  // smallest) of the block and its + neighbours, every voxel a sample whose
+  // floor corner lies in the block may read (as ViewSkip's flags).
+  std::vector<uint32_t> block_ext;
+  std::array<uint32_t, 3> blocks = {0, 0, 0};
   // MIP / MinIP: the ray's extreme value per pixel (x fastest), written
   // when not null; a ray without an inside sample gets 0.
   uint16_t* values = nullptr;
   uint32_t values_width = 0;
 };
 
-inline ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
-  ShadeJob s;
-  s.mode = p.mode;
-  s.vol = &vol;
-  s.mag_shift = 2 * (vol.bits() - 8);
-  if (p.shade && p.shade->active()) {
-    const ShadeTables t = MakeShadeTables(*p.shade, ViewerDirection(p));
-    s.dir = t.shade;
-    s.mag = t.gradient_opacity;
-    s.reflect.assign(t.reflect.begin(), t.reflect.end());
-    s.fg.assign(t.fg.begin(), t.fg.end());
-  } else {
-    s.reflect.assign(kDirEntries, kFactorOne << 8);
-    s.fg.assign(kMagEntries, kFactorOne);
-  }
-  s.reflect.push_back(0);
-  s.fg.push_back(0);
-  return s;
-}
+// The job of a render (p.mode, p.shade): its tables, built from
+// MakeShadeTables, or the last render's when its setup and viewer were the
+// same (a viewer or a benchmark renders one setup many times; building
+// 16385 reflectance entries costs about 2 ms); and for a MIP / MinIP at a
+// view with skipping, each block's extreme from `blocks` (null: none).
+ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
+                      const MinMaxBlocks* blocks);
 
 // The accumulators of a MIP / MinIP ray whose extreme value has entry `e`:
 // one sample of it on a cleared ray.

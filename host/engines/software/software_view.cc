@@ -6,12 +6,15 @@
 // (software_view_avx512.cc) sixteen.
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
 #include "host/engines/software/software_shade.h"
 
 namespace vrc::host::software {
+
+constexpr bool kModeSkipAtViews = true;
 
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
@@ -30,7 +33,12 @@ uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
 RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {
   const auto start = std::chrono::steady_clock::now();
-  const ViewSetup view = MakeViewSetup(vol, map, p);
+  const bool mode = p.mode != RenderMode::kComposite;
+  // A MIP keeps transparent samples: the map's skipping does not apply (its
+  // own, by value, takes the blocks' extremes: MakeShadeJob).
+  RenderParams q = p;
+  if (mode) q.skip = false;
+  const ViewSetup view = MakeViewSetup(vol, map, q);
   const ViewGeometry& geo = *view.geo;
   RenderResult res;
   res.engine = "software";
@@ -43,10 +51,15 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   const EarlyStop stop = StopRule(p);
   j.stop = stop.at;
   res.stats.lossy = stop.lossy;
-  const bool mode = p.mode != RenderMode::kComposite;
   ShadeJob shade;
   if (mode || (p.shade && p.shade->active())) {
-    shade = MakeShadeJob(vol, p);
+    std::shared_ptr<const MinMaxBlocks> blocks;
+    if (mode && p.skip && kModeSkipAtViews) {
+      blocks = p.blocks && p.blocks->Fits(vol)
+                   ? p.blocks
+                   : std::make_shared<const MinMaxBlocks>(vol, p.threads);
+    }
+    shade = MakeShadeJob(vol, p, blocks.get());
     j.shade = &shade;
   }
   std::atomic<uint64_t> visited{0};

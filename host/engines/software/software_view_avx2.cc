@@ -391,23 +391,37 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
   return true;
 }
 
-// StepGroup of a MIP (kMax) or MinIP: every inside sample (no skipping, no
-// stop); a group's s.a holds the lanes' largest value (MinIP: of 65535 less
-// the value), s.r which lanes had a sample, s.n their count.
+// StepGroup of a MIP (kMax) or MinIP: every inside sample (opacity neither
+// skips nor stops) but those whose blocks' extreme (software_shade.h) cannot
+// raise the lane's; a group's s.a holds the lanes' largest value (MinIP: of
+// 65535 less the value), s.r which lanes had an inside sample, s.n the
+// samples taken.
 template <bool kMax>
 VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
                               Group* g) {
   const uint16_t* vox = j.rays->volume().data();
+  const std::vector<uint32_t>& ext = j.shade->block_ext;
   const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
-  const __m256i todo =
+  const __m256i inside =
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
+  g->s.r = _mm256_or_si256(g->s.r, inside);
+  __m256i todo = inside;
+  if (!ext.empty() && !_mm256_testz_si256(todo, todo)) {
+    // Skipped where the blocks the sample reads reach no higher than m.
+    const __m256i b = _mm256_add_epi32(
+        _mm256_srai_epi32(g->p[0], 16 + 3),
+        _mm256_add_epi32(
+            _mm256_mullo_epi32(_mm256_srai_epi32(g->p[1], 16 + 3), c.nbx),
+            _mm256_mullo_epi32(_mm256_srai_epi32(g->p[2], 16 + 3), c.nbxy)));
+    const __m256i e = Gather8<4>(ext.data(), _mm256_and_si256(b, todo));
+    todo = _mm256_and_si256(todo, _mm256_cmpgt_epi32(e, g->s.a));
+  }
   if (!_mm256_testz_si256(todo, todo)) {
     __m256i v = Trilinear8(vox, g->p, todo, c);
     if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
     g->s.a = _mm256_blendv_epi8(g->s.a, _mm256_max_epu32(g->s.a, v), todo);
-    g->s.r = _mm256_or_si256(g->s.r, todo);
     g->s.n = _mm256_sub_epi32(g->s.n, todo);
   }
   Prefetch(vox, g->p, c);
@@ -434,6 +448,15 @@ struct ModeStep {
 
 // The lane work of RunViewBand for a shaded or MIP / MinIP view.
 struct PathShadeAvx2 : PathAvx2 {
+  // The MIP modes' block extremes are in MinMaxBlocks's grid.
+  VRC_AVX2 static void MakeConsts(const ViewJob& j, Consts* c) {
+    software::MakeConsts(j, c);
+    const ShadeJob& s = *j.shade;
+    if (!s.block_ext.empty()) {
+      c->nbx = _mm256_set1_epi32(static_cast<int>(s.blocks[0]));
+      c->nbxy = _mm256_set1_epi32(static_cast<int>(s.blocks[0] * s.blocks[1]));
+    }
+  }
   VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
                            Group* a, Group* b) {
     const Consts local = c;

@@ -22,11 +22,11 @@ foreach(isa scalar avx2 avx512)
   set_tests_properties(SoftwareAnchors_${isa}_engine
                        PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
 endforeach()
-# Shading and the MIP modes (issue 28), one process an ISA, each against the
-# contract read literally.
-vrc_test(shade_render_tests SOURCES shade_render_test.cc LIBS vrc_engine_software)
+# The vector paths of shading and the MIP modes (issue 28), one process an
+# ISA, each against the contract read literally.
+vrc_test(shade_simd_tests SOURCES shade_simd_test.cc LIBS vrc_engine_software)
 foreach(isa scalar avx2 avx512)
-  add_test(NAME ShadeRender_${isa}_engine COMMAND shade_render_tests)
-  set_tests_properties(ShadeRender_${isa}_engine
+  add_test(NAME ShadeSimd_${isa}_engine COMMAND shade_simd_tests)
+  set_tests_properties(ShadeSimd_${isa}_engine
                        PROPERTIES ENVIRONMENT "VRC_SOFTWARE_ISA=${isa}" LABELS unit)
 endforeach()

@@ -219,7 +219,7 @@ void ExpectSame(const AccumImage& got, const AccumImage& want, const std::string
   EXPECT_EQ(wrong, 0u) << what;
 }
 
-TEST(ShadeRender, AxesMatchTheContractEveryIsa) {
+TEST(ShadeSimd, AxesMatchTheContractEveryIsa) {
   std::mt19937 rng(test::Seed());
   std::printf("software engine ISA: %s\n", SoftwareIsaName());
   const auto engine = MakeSoftwareRenderer();
@@ -248,7 +248,7 @@ TEST(ShadeRender, AxesMatchTheContractEveryIsa) {
   }
 }
 
-TEST(ShadeRender, ViewsMatchTheContractEveryIsa) {
+TEST(ShadeSimd, ViewsMatchTheContractEveryIsa) {
   std::mt19937 rng(test::Seed());
   const auto engine = MakeSoftwareRenderer();
   const std::vector<std::pair<double, double>> angles = {
@@ -279,7 +279,7 @@ TEST(ShadeRender, ViewsMatchTheContractEveryIsa) {
 // bits and L = |Gx| + |Gy| + |Gz| above 2^17, where a float quotient of
 // the direction index rounds up to the next integer and needs its
 // correction.
-TEST(ShadeRender, LargestGradientsMatchTheContractEveryIsa) {
+TEST(ShadeSimd, LargestGradientsMatchTheContractEveryIsa) {
   std::mt19937 rng(test::Seed());
   const auto engine = MakeSoftwareRenderer();
   Volume vol = test::RandomVolume(rng, 35, 26, 20, 16);
@@ -304,7 +304,7 @@ TEST(ShadeRender, LargestGradientsMatchTheContractEveryIsa) {
 // Shading changes the picture (else the comparisons above would hold for an
 // engine that ignored it): a lit sphere is not its unshaded render, and the
 // MIP of a ramp is its largest value's entry.
-TEST(ShadeRender, ShadingAndMipChangeThePicture) {
+TEST(ShadeSimd, ShadingAndMipChangeThePicture) {
   std::mt19937 rng(test::Seed());
   const Volume vol = SmoothVolume(rng, 33, 30, 25, 12);
   MapTable map(12);

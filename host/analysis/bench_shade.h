@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// Shading and MIP in `vrc bench` (issue 28): the software engine's shaded
+// render and its MIP side by side with its plain composite of the same
+// scene and view, per view; the issue asks a shaded render for at least
+// half the plain one's speed and a MIP for at least its speed.
+#ifndef VRC_HOST_ANALYSIS_BENCH_SHADE_H_
+#define VRC_HOST_ANALYSIS_BENCH_SHADE_H_
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/analysis/bench.h"
+
+namespace vrc::host {
+
+struct ShadeBenchRow {
+  std::string view;  // "+z" or "AZ,EL"
+  bool skip = true;
+  // Median seconds a render: composite, shaded composite, MIP.
+  double plain_seconds = 0, shaded_seconds = 0, mip_seconds = 0;
+  double shaded_speed = 0;  // plain / shaded (target >= 0.5)
+  double mip_speed = 0;     // plain / mip (target >= 1)
+};
+
+struct ShadeBenchOptions {
+  std::vector<std::string> views = {"+z", "30,20"};
+  std::vector<bool> skip = {true, false};
+  int runs = 5;  // rounds: a batch of each of the three in turn
+  double batch_seconds = 0.05;
+  int threads = 0;
+  std::function<void(double)> progress;
+};
+
+// The walnut (16-bit CT) through a map that hides the air, when data_dir
+// holds it; else the generated sphere through the gray preset.
+BenchScene ShadeScene(const std::string& data_dir);
+std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
+                                         const ShadeBenchOptions& o);
+std::string ShadeBenchText(const std::vector<ShadeBenchRow>& rows,
+                           const BenchScene& scene);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_ANALYSIS_BENCH_SHADE_H_

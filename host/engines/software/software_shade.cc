@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+// The job of a shaded or MIP / MinIP render (software_shade.h).
+#include "host/engines/software/software_shade.h"
+
+#include <algorithm>
+#include <memory>
+#include <mutex>
+
+namespace vrc::host::software {
+
+namespace {
+
+bool SameSetup(const ShadeSetup& a, const ShadeSetup& b) {
+  return a.shade == b.shade && a.light == b.light && a.material.ka == b.material.ka &&
+         a.material.kd == b.material.kd && a.material.ks == b.material.ks &&
+         a.material.p == b.material.p && a.two_sided == b.two_sided &&
+         a.spacing == b.spacing && a.gradient_opacity == b.gradient_opacity;
+}
+
+// The last tables built, for the setup and viewer they were built for.
+struct TableMemo {
+  std::mutex mu;
+  ShadeSetup setup;
+  std::array<double, 3> viewer = {0, 0, 0};
+  std::shared_ptr<const ShadeTables> tables;
+};
+
+std::shared_ptr<const ShadeTables> Tables(const ShadeSetup& s,
+                                          const std::array<double, 3>& viewer) {
+  static TableMemo memo;
+  {
+    std::lock_guard<std::mutex> lock(memo.mu);
+    if (memo.tables && memo.viewer == viewer && SameSetup(memo.setup, s)) {
+      return memo.tables;
+    }
+  }
+  auto t = std::make_shared<const ShadeTables>(MakeShadeTables(s, viewer));
+  std::lock_guard<std::mutex> lock(memo.mu);
+  memo.setup = s;
+  memo.viewer = viewer;
+  memo.tables = t;
+  return t;
+}
+
+}  // namespace
+
+ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
+                      const MinMaxBlocks* blocks) {
+  ShadeJob s;
+  s.mode = p.mode;
+  s.vol = &vol;
+  s.mag_shift = 2 * (vol.bits() - 8);
+  if (p.mode == RenderMode::kComposite && p.shade && p.shade->active()) {
+    const std::shared_ptr<const ShadeTables> t = Tables(*p.shade, ViewerDirection(p));
+    s.dir = t->shade;
+    s.mag = t->gradient_opacity;
+    s.reflect.assign(t->reflect.begin(), t->reflect.end());
+    s.fg.assign(t->fg.begin(), t->fg.end());
+  } else {
+    s.reflect.assign(kDirEntries, kFactorOne << 8);
+    s.fg.assign(kMagEntries, kFactorOne);
+  }
+  s.reflect.push_back(0);
+  s.fg.push_back(0);
+  if (p.mode != RenderMode::kComposite && blocks && blocks->Fits(vol)) {
+    const bool max = p.mode == RenderMode::kMip;
+    const auto& nb = blocks->blocks();
+    s.blocks = nb;
+    s.block_ext.resize(blocks->count());
+    for (uint32_t bz = 0; bz < nb[2]; ++bz) {
+      for (uint32_t by = 0; by < nb[1]; ++by) {
+        for (uint32_t bx = 0; bx < nb[0]; ++bx) {
+          uint32_t e = 0;
+          const uint32_t reach = 1;
+          for (uint32_t z = bz; z <= std::min(bz + reach, nb[2] - 1); ++z) {
+            for (uint32_t y = by; y <= std::min(by + reach, nb[1] - 1); ++y) {
+              for (uint32_t x = bx; x <= std::min(bx + reach, nb[0] - 1); ++x) {
+                const uint64_t i = blocks->Index(x, y, z);
+                e = std::max<uint32_t>(e, max ? blocks->max(i) : 0xffffu ^ blocks->min(i));
+              }
+            }
+          }
+          s.block_ext[blocks->Index(bx, by, bz)] = e;
+        }
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace vrc::host::software
