@@ -119,6 +119,15 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    // Shading, gradient opacity and MIP / MinIP: the one dispatch point of
+    // issue 28's modes. The scalar rays (software_shaded.cc) on the scalar
+    // ISA and for volumes the vector paths' 32-bit lanes cannot address;
+    // else the vector paths, through the same fronts as the unshaded
+    // composite (their j.shade set).
+    if ((p.shaded() || p.mode != RenderMode::kComposite) &&
+        (ChooseIsa() == Isa::kScalar || !software::VectorShadeFits(vol))) {
+      return software::RenderShaded(vol, map, p);
+    }
     if (p.view) return software::RenderView(vol, map, p, ViewLanes());
     const auto start = std::chrono::steady_clock::now();
     const RayGeometry g(vol, p.dir, p.bbox);
@@ -140,9 +149,14 @@ class SoftwareRenderer : public Renderer {
     if (mode) q.skip = false;
     const Skipping skipping = MakeSkipping(vol, map, q);
     software::ShadeJob shade;
-    if (mode || (p.shade && p.shade->active())) {
+    if (mode || p.shaded()) {
       shade = software::MakeShadeJob(vol, p, nullptr);
       j.shade = &shade;
+      if (mode) {
+        res.values.assign(uint64_t{g.width} * g.height, 0);
+        shade.values = res.values.data();
+        shade.values_width = g.width;
+      }
     }
     // A MIP keeps transparent samples: the map's empty blocks do not skip.
     j.empty = mode ? nullptr : skipping.empty.get();

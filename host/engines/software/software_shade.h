@@ -42,6 +42,9 @@ struct ShadeJob {
   // by one word.
   std::vector<uint32_t> reflect, fg;
   const Volume* vol = nullptr;
+  // The caller's voxel gradients (RenderParams::gradients), when they fit;
+  // else a view's gradients come from the voxels (SampleGradient).
+  const GradientVolume* grad = nullptr;
   // MIP / MinIP skipping at a view (empty: none), one word a block of
   // MinMaxBlocks's order: the largest voxel (MinIP: 65535 less the
   // smallest) of the block and its + neighbours, every voxel a sample whose
@@ -61,6 +64,15 @@ struct ShadeJob {
 // view with skipping, each block's extreme from `blocks` (null: none).
 ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
                       const MinMaxBlocks* blocks);
+
+// Whether the vector paths of shading and the MIP modes can take `vol`:
+// every voxel index and Q16 point in 32-bit lanes, at least two voxels
+// along x (the view paths' pairs). Else software_shaded.cc's rays.
+inline bool VectorShadeFits(const Volume& vol) {
+  const auto& n = vol.dims();
+  return n[0] >= 2 && n[0] <= 32768 && n[1] <= 32768 && n[2] <= 32768 &&
+         uint64_t{n[0]} * n[1] * n[2] < (uint64_t{1} << 31);
+}
 
 // The accumulators of a MIP / MinIP ray whose extreme value has entry `e`:
 // one sample of it on a cleared ray.

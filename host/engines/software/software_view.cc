@@ -52,7 +52,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   j.stop = stop.at;
   res.stats.lossy = stop.lossy;
   ShadeJob shade;
-  if (mode || (p.shade && p.shade->active())) {
+  if (mode || p.shaded()) {
     std::shared_ptr<const MinMaxBlocks> blocks;
     if (mode && p.skip && kModeSkipAtViews) {
       blocks = p.blocks && p.blocks->Fits(vol)
@@ -61,6 +61,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     }
     shade = MakeShadeJob(vol, p, blocks.get());
     j.shade = &shade;
+    if (mode) {
+      res.values.assign(uint64_t{geo.width()} * geo.height(), 0);
+      shade.values = res.values.data();
+      shade.values_width = geo.width();
+    }
   }
   std::atomic<uint64_t> visited{0};
   if (!mode && view.AllEmpty()) {

@@ -329,9 +329,12 @@ struct PathAvx2 {
 
 // ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
 
-// The gradients at the points p of the lanes in `m` (0 in the others):
-// core's SampleGradient lane by lane.
-VRC_AVX2_INLINE void Gradients8(const Volume& vol, const __m256i p[3],
+// The gradients at the points p of the lanes in `m` (0 in the others), lane
+// by lane: the caller's gradient volume's Sample, or core's SampleGradient
+// from the voxels (a render does not build a gradient volume: only the
+// visible samples need a gradient, fewer than the voxels in most scenes).
+VRC_AVX2_INLINE void Gradients8(const Volume& vol, const GradientVolume* grad,
+                                const __m256i p[3],
                                 uint32_t m, __m256i g[3]) {
   alignas(32) int32_t q[3][kLanes], o[3][kLanes] = {};
   for (int a = 0; a < 3; ++a) {
@@ -339,7 +342,9 @@ VRC_AVX2_INLINE void Gradients8(const Volume& vol, const __m256i p[3],
   }
   for (uint32_t l = 0; l < kLanes; ++l) {
     if (!(m >> l & 1)) continue;
-    const Gradient gr = SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
+    const Gradient gr =
+        grad ? grad->Sample(Q16Point{q[0][l], q[1][l], q[2][l]})
+             : SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
     o[0][l] = gr.x;
     o[1][l] = gr.y;
     o[2][l] = gr.z;
@@ -372,7 +377,7 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
         _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), _mm256_setzero_si256()));
     if (!_mm256_testz_si256(need, need)) {
       __m256i gr[3];
-      Gradients8(*sj.vol, g->p, Mask8(need), gr);
+      Gradients8(*sj.vol, sj.grad, g->p, Mask8(need), gr);
       e = ShadeEntries8(e, gr[0], gr[1], gr[2], sj, c.h);
     }
     CompositeEntry8(g->s, e, todo, c);

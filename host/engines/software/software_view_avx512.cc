@@ -315,13 +315,16 @@ struct Path512 {
 // ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
 // As the AVX2 path's (software_view_avx2.cc), sixteen lanes.
 
-VRC_VIEW512_INLINE void Gradients16(const Volume& vol, const __m512i p[3],
+VRC_VIEW512_INLINE void Gradients16(const Volume& vol, const GradientVolume* grad,
+                                    const __m512i p[3],
                                     __mmask16 m, __m512i g[3]) {
   alignas(64) int32_t q[3][kLanes16], o[3][kLanes16] = {};
   for (int a = 0; a < 3; ++a) _mm512_store_si512(q[a], p[a]);
   for (uint32_t l = 0; l < kLanes16; ++l) {
     if (!(m >> l & 1)) continue;
-    const Gradient gr = SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
+    const Gradient gr =
+        grad ? grad->Sample(Q16Point{q[0][l], q[1][l], q[2][l]})
+             : SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
     o[0][l] = gr.x;
     o[1][l] = gr.y;
     o[2][l] = gr.z;
@@ -346,7 +349,7 @@ VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
         _mm512_cmpgt_epi32_mask(_mm512_srli_epi32(e, 24), _mm512_setzero_si512());
     if (need != 0) {
       __m512i gr[3];
-      Gradients16(*sj.vol, g->p, need, gr);
+      Gradients16(*sj.vol, sj.grad, g->p, need, gr);
       e = ShadeEntries16(e, gr[0], gr[1], gr[2], need, sj, c.h);
     }
     CompositeEntry16(g->s, e, todo, c);
