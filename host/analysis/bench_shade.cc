@@ -12,16 +12,19 @@
 
 namespace vrc::host {
 
-BenchScene ShadeScene(const std::string& data_dir) {
+std::vector<BenchScene> ShadeScenes(const std::string& data_dir) {
   std::vector<BenchScene> scenes = BenchScenes(128, data_dir);
   for (BenchScene& s : scenes) {
     if (s.name == "walnut") {
-      // The shell and kernel opaque enough to show a surface, the air clear.
-      s.map = CutoffMap(16, 12000);
-      return std::move(s);
+      BenchScene surface = s;
+      surface.name = "walnut (air clear)";
+      // The shell and kernel opaque enough to show a surface.
+      surface.map = CutoffMap(16, 12000);
+      s.name = "walnut (gray)";
+      return {surface, s};
     }
   }
-  return std::move(scenes[0]);
+  return {scenes[0]};
 }
 
 std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
@@ -48,6 +51,8 @@ std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
       RenderParams shaded = plain, mip = plain;
       shaded.shade = shade;
       mip.mode = RenderMode::kMip;
+      const RenderStats sp = engine->Render(vol, scene.map, plain).stats;
+      const RenderStats sm = engine->Render(vol, scene.map, mip).stats;
       std::vector<double> tp, ts, tm;
       for (int r = 0; r < o.runs; ++r) {
         tp.push_back(TimeBatch([&] { engine->Render(vol, scene.map, plain); },
@@ -65,6 +70,10 @@ std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
       row.mip_seconds = Median(tm);
       row.shaded_speed = row.plain_seconds / row.shaded_seconds;
       row.mip_speed = row.plain_seconds / row.mip_seconds;
+      row.plain_visited = static_cast<double>(sp.samples_visited) /
+                          static_cast<double>(sp.samples_total);
+      row.mip_visited = static_cast<double>(sm.samples_visited) /
+                        static_cast<double>(sm.samples_total);
       rows.push_back(row);
       if (o.progress) o.progress(static_cast<double>(rows.size()) / total);
     }
@@ -84,14 +93,16 @@ std::string ShadeBenchText(const std::vector<ShadeBenchRow>& rows,
                 "targets: shaded >= 0.5, mip >= 1)\n",
                 SoftwareIsaName(), scene.name.c_str(), d[0], d[1], d[2]);
   s += buf;
-  std::snprintf(buf, sizeof buf, "%-8s %5s %12s %10s %8s %8s %8s\n", "view", "skip",
-                "composite ms", "shaded ms", "mip ms", "shaded", "mip");
+  std::snprintf(buf, sizeof buf, "%-8s %5s %12s %10s %8s %8s %8s %10s\n", "view",
+                "skip", "composite ms", "shaded ms", "mip ms", "shaded", "mip",
+                "read c/mip");
   s += buf;
   for (const ShadeBenchRow& r : rows) {
-    std::snprintf(buf, sizeof buf, "%-8s %5s %12.2f %10.2f %8.2f %8.3f %8.3f%s%s\n",
+    std::snprintf(buf, sizeof buf,
+                  "%-8s %5s %12.2f %10.2f %8.2f %8.3f %8.3f %4.2f/%4.2f%s%s\n",
                   r.view.c_str(), r.skip ? "on" : "off", r.plain_seconds * 1e3,
                   r.shaded_seconds * 1e3, r.mip_seconds * 1e3, r.shaded_speed,
-                  r.mip_speed, r.shaded_speed >= 0.5 ? "" : "  shaded below 0.5",
+                  r.mip_speed, r.plain_visited, r.mip_visited, r.shaded_speed >= 0.5 ? "" : "  shaded below 0.5",
                   r.mip_speed >= 1 ? "" : "  mip below 1");
     s += buf;
   }

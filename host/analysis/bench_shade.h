@@ -22,6 +22,8 @@ struct ShadeBenchRow {
   double plain_seconds = 0, shaded_seconds = 0, mip_seconds = 0;
   double shaded_speed = 0;  // plain / shaded (target >= 0.5)
   double mip_speed = 0;     // plain / mip (target >= 1)
+  // Samples read over samples inside: composite, MIP.
+  double plain_visited = 0, mip_visited = 0;
 };
 
 struct ShadeBenchOptions {
@@ -33,9 +35,11 @@ struct ShadeBenchOptions {
   std::function<void(double)> progress;
 };
 
-// The walnut (16-bit CT) through a map that hides the air, when data_dir
-// holds it; else the generated sphere through the gray preset.
-BenchScene ShadeScene(const std::string& data_dir);
+// The walnut (16-bit CT) through a map that hides the air (a surface: few
+// visible samples a ray) and through the gray preset (every sample visible,
+// each shaded: the worst case), when data_dir holds it; else the generated
+// sphere through the gray preset.
+std::vector<BenchScene> ShadeScenes(const std::string& data_dir);
 std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
                                          const ShadeBenchOptions& o);
 std::string ShadeBenchText(const std::vector<ShadeBenchRow>& rows,

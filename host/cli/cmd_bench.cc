@@ -69,27 +69,28 @@ void RunViews(const BenchArgs& a, double batch_seconds, int runs) {
 // --out.
 void RunShade(const BenchArgs& a, const std::string& data_dir,
               double batch_seconds, int runs) {
-  const host::BenchScene scene = host::ShadeScene(data_dir);
-  host::ShadeBenchOptions so;
-  so.runs = runs;
-  so.batch_seconds = batch_seconds;
-  host::ProgressBar bar("bench shading");
-  so.progress = bar.Callback();
-  const std::vector<host::ShadeBenchRow> rows = host::RunShadeBench(scene, so);
-  std::printf("%s", host::ShadeBenchText(rows, scene).c_str());
-  if (a.out.empty()) return;
   nlohmann::json j = nlohmann::json::array();
-  for (const host::ShadeBenchRow& r : rows) {
-    j.push_back({{"scene", scene.name},
-                 {"view", r.view},
-                 {"skip", r.skip},
-                 {"isa", host::SoftwareIsaName()},
-                 {"composite_seconds", r.plain_seconds},
-                 {"shaded_seconds", r.shaded_seconds},
-                 {"mip_seconds", r.mip_seconds},
-                 {"shaded_speed", r.shaded_speed},
-                 {"mip_speed", r.mip_speed}});
+  for (const host::BenchScene& scene : host::ShadeScenes(data_dir)) {
+    host::ShadeBenchOptions so;
+    so.runs = runs;
+    so.batch_seconds = batch_seconds;
+    host::ProgressBar bar("bench shading");
+    so.progress = bar.Callback();
+    const std::vector<host::ShadeBenchRow> rows = host::RunShadeBench(scene, so);
+    std::printf("%s", host::ShadeBenchText(rows, scene).c_str());
+    for (const host::ShadeBenchRow& r : rows) {
+      j.push_back({{"scene", scene.name},
+                   {"view", r.view},
+                   {"skip", r.skip},
+                   {"isa", host::SoftwareIsaName()},
+                   {"composite_seconds", r.plain_seconds},
+                   {"shaded_seconds", r.shaded_seconds},
+                   {"mip_seconds", r.mip_seconds},
+                   {"shaded_speed", r.shaded_speed},
+                   {"mip_speed", r.mip_speed}});
+    }
   }
+  if (a.out.empty()) return;
   std::filesystem::create_directories(a.out);
   const std::string text = j.dump(2) + "\n";
   host::WriteFileAtomic(a.out + "/bench_shade.json", text.data(), text.size());

@@ -150,7 +150,7 @@ class SoftwareRenderer : public Renderer {
     const Skipping skipping = MakeSkipping(vol, map, q);
     software::ShadeJob shade;
     if (mode || p.shaded()) {
-      shade = software::MakeShadeJob(vol, p, nullptr);
+      shade = software::MakeShadeJob(vol, p);
       j.shade = &shade;
       if (mode) {
         res.values.assign(uint64_t{g.width} * g.height, 0);

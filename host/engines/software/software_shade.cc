@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 namespace vrc::host::software {
 
@@ -44,8 +45,7 @@ std::shared_ptr<const ShadeTables> Tables(const ShadeSetup& s,
 
 }  // namespace
 
-ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
-                      const MinMaxBlocks* blocks) {
+ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
   ShadeJob s;
   s.mode = p.mode;
   s.vol = &vol;
@@ -63,29 +63,6 @@ ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
   }
   s.reflect.push_back(0);
   s.fg.push_back(0);
-  if (p.mode != RenderMode::kComposite && blocks && blocks->Fits(vol)) {
-    const bool max = p.mode == RenderMode::kMip;
-    const auto& nb = blocks->blocks();
-    s.blocks = nb;
-    s.block_ext.resize(blocks->count());
-    for (uint32_t bz = 0; bz < nb[2]; ++bz) {
-      for (uint32_t by = 0; by < nb[1]; ++by) {
-        for (uint32_t bx = 0; bx < nb[0]; ++bx) {
-          uint32_t e = 0;
-          const uint32_t reach = 1;
-          for (uint32_t z = bz; z <= std::min(bz + reach, nb[2] - 1); ++z) {
-            for (uint32_t y = by; y <= std::min(by + reach, nb[1] - 1); ++y) {
-              for (uint32_t x = bx; x <= std::min(bx + reach, nb[0] - 1); ++x) {
-                const uint64_t i = blocks->Index(x, y, z);
-                e = std::max<uint32_t>(e, max ? blocks->max(i) : 0xffffu ^ blocks->min(i));
-              }
-            }
-          }
-          s.block_ext[blocks->Index(bx, by, bz)] = e;
-        }
-      }
-    }
-  }
   return s;
 }
 

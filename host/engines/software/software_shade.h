@@ -45,12 +45,6 @@ struct ShadeJob {
   // The caller's voxel gradients (RenderParams::gradients), when they fit;
   // else a view's gradients come from the voxels (SampleGradient).
   const GradientVolume* grad = nullptr;
-  // MIP / MinIP skipping at a view (empty: none), one word a block of
-  // MinMaxBlocks's order: the largest voxel (MinIP: 65535 less the
-  // smallest) of the block and its + neighbours, every voxel a sample whose
-  // floor corner lies in the block may read (as ViewSkip's flags).
-  std::vector<uint32_t> block_ext;
-  std::array<uint32_t, 3> blocks = {0, 0, 0};
   // MIP / MinIP: the ray's extreme value per pixel (x fastest), written
   // when not null; a ray without an inside sample gets 0.
   uint16_t* values = nullptr;
@@ -60,10 +54,8 @@ struct ShadeJob {
 // The job of a render (p.mode, p.shade): its tables, built from
 // MakeShadeTables, or the last render's when its setup and viewer were the
 // same (a viewer or a benchmark renders one setup many times; building
-// 16385 reflectance entries costs about 2 ms); and for a MIP / MinIP at a
-// view with skipping, each block's extreme from `blocks` (null: none).
-ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p,
-                      const MinMaxBlocks* blocks);
+// 16385 reflectance entries costs about 2 ms).
+ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p);
 
 // Whether the vector paths of shading and the MIP modes can take `vol`:
 // every voxel index and Q16 point in 32-bit lanes, at least two voxels

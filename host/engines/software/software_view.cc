@@ -14,8 +14,6 @@
 
 namespace vrc::host::software {
 
-constexpr bool kModeSkipAtViews = true;
-
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   uint64_t count = 0;
@@ -34,8 +32,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {
   const auto start = std::chrono::steady_clock::now();
   const bool mode = p.mode != RenderMode::kComposite;
-  // A MIP keeps transparent samples: the map's skipping does not apply (its
-  // own, by value, takes the blocks' extremes: MakeShadeJob).
+  // A MIP reads every inside sample: the map's skipping does not apply, and
+  // one by value (a block that cannot raise m) cost more than it saved here
+  // (the walnut at 30,20: 10.7 ms skipping by the cells' extremes against
+  // 8.6 reading all, AVX-512; by 16-voxel blocks, 16.5 against 10.0).
   RenderParams q = p;
   if (mode) q.skip = false;
   const ViewSetup view = MakeViewSetup(vol, map, q);
@@ -53,13 +53,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   res.stats.lossy = stop.lossy;
   ShadeJob shade;
   if (mode || p.shaded()) {
-    std::shared_ptr<const MinMaxBlocks> blocks;
-    if (mode && p.skip && kModeSkipAtViews) {
-      blocks = p.blocks && p.blocks->Fits(vol)
-                   ? p.blocks
-                   : std::make_shared<const MinMaxBlocks>(vol, p.threads);
-    }
-    shade = MakeShadeJob(vol, p, blocks.get());
+    shade = MakeShadeJob(vol, p);
     j.shade = &shade;
     if (mode) {
       res.values.assign(uint64_t{geo.width()} * geo.height(), 0);

@@ -397,32 +397,20 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
 }
 
 // StepGroup of a MIP (kMax) or MinIP: every inside sample (opacity neither
-// skips nor stops) but those whose blocks' extreme (software_shade.h) cannot
-// raise the lane's; a group's s.a holds the lanes' largest value (MinIP: of
-// 65535 less the value), s.r which lanes had an inside sample, s.n the
-// samples taken.
+// skips nor stops; software_view.cc says why not by value either); a
+// group's s.a holds the lanes' largest value (MinIP: of 65535 less the
+// value), s.r which lanes had an inside sample, s.n the samples taken.
 template <bool kMax>
 VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
                               Group* g) {
   const uint16_t* vox = j.rays->volume().data();
-  const std::vector<uint32_t>& ext = j.shade->block_ext;
   const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
   const __m256i inside =
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
   g->s.r = _mm256_or_si256(g->s.r, inside);
-  __m256i todo = inside;
-  if (!ext.empty() && !_mm256_testz_si256(todo, todo)) {
-    // Skipped where the blocks the sample reads reach no higher than m.
-    const __m256i b = _mm256_add_epi32(
-        _mm256_srai_epi32(g->p[0], 16 + 3),
-        _mm256_add_epi32(
-            _mm256_mullo_epi32(_mm256_srai_epi32(g->p[1], 16 + 3), c.nbx),
-            _mm256_mullo_epi32(_mm256_srai_epi32(g->p[2], 16 + 3), c.nbxy)));
-    const __m256i e = Gather8<4>(ext.data(), _mm256_and_si256(b, todo));
-    todo = _mm256_and_si256(todo, _mm256_cmpgt_epi32(e, g->s.a));
-  }
+  const __m256i todo = inside;
   if (!_mm256_testz_si256(todo, todo)) {
     __m256i v = Trilinear8(vox, g->p, todo, c);
     if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
@@ -434,39 +422,6 @@ VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
   ++g->k;
   return true;
 }
-
-// A MIP group's first pass, when skipping by value: every eighth sample,
-// whose largest (a lower bound of the ray's m) lets the full pass skip the
-// blocks that cannot exceed it from the start rather than from where the
-// ray first meets a high value.
-template <bool kMax>
-VRC_AVX2_INLINE void PrimeMode(const ViewJob& j, const ViewConsts& c, Group* g) {
-  const uint16_t* vox = j.rays->volume().data();
-  __m256i p[3], d8[3];
-  for (int a = 0; a < 3; ++a) {
-    p[a] = g->p[a];
-    d8[a] = _mm256_slli_epi32(c.d[a], 3);
-  }
-  for (int64_t k = g->k; k <= g->kmax; k += 8) {
-    const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(k));
-    const __m256i todo =
-        _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
-                                            _mm256_cmpgt_epi32(vk, g->kl)),
-                            _mm256_set1_epi32(-1));
-    if (!_mm256_testz_si256(todo, todo)) {
-      __m256i v = Trilinear8(vox, p, todo, c);
-      if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
-      g->s.a = _mm256_blendv_epi8(g->s.a, _mm256_max_epu32(g->s.a, v), todo);
-      g->s.n = _mm256_sub_epi32(g->s.n, todo);
-    }
-    for (int a = 0; a < 3; ++a) p[a] = _mm256_add_epi32(p[a], d8[a]);
-  }
-}
-
-// A group of a MIP view: whether its first pass is done.
-struct ModeGroup : Group {
-  bool primed = false;
-};
 
 struct ShadedStep {
   const ViewJob& j;
@@ -486,32 +441,9 @@ struct ModeStep {
 
 // The lane work of RunViewBand for a shaded or MIP / MinIP view.
 struct PathShadeAvx2 : PathAvx2 {
-  // The MIP modes' block extremes are in MinMaxBlocks's grid.
-  VRC_AVX2 static void MakeConsts(const ViewJob& j, Consts* c) {
-    software::MakeConsts(j, c);
-    const ShadeJob& s = *j.shade;
-    if (!s.block_ext.empty()) {
-      c->nbx = _mm256_set1_epi32(static_cast<int>(s.blocks[0]));
-      c->nbxy = _mm256_set1_epi32(static_cast<int>(s.blocks[0] * s.blocks[1]));
-    }
-  }
-  using Group = ModeGroup;
-  VRC_AVX2 static void Init(const ViewGeometry& geo, uint32_t i0, uint32_t row,
-                            Group* g) {
-    InitGroup(geo, i0, row, g);
-    g->primed = false;
-  }
   VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
                            Group* a, Group* b) {
     const Consts local = c;
-    const bool prime = !j.shade->block_ext.empty();
-    for (Group* g : {a, b}) {
-      if (!g || g->primed) continue;
-      g->primed = true;
-      if (!prime) continue;
-      if (j.shade->mode == RenderMode::kMip) PrimeMode<true>(j, local, g);
-      if (j.shade->mode == RenderMode::kMinip) PrimeMode<false>(j, local, g);
-    }
     switch (j.shade->mode) {
       case RenderMode::kMip:
         RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});

@@ -373,22 +373,11 @@ VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
 template <bool kMax>
 VRC_VIEW512_INLINE bool StepMode(const ViewJob& j, const Consts& c, Group* g) {
   const uint16_t* vox = j.rays->volume().data();
-  const std::vector<uint32_t>& ext = j.shade->block_ext;
   const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
   const __mmask16 inside =
       _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
   g->s.r = _mm512_mask_mov_epi32(g->s.r, inside, c.inc);
-  __mmask16 todo = inside;
-  if (!ext.empty() && todo != 0) {
-    const __m512i b = _mm512_add_epi32(
-        _mm512_srai_epi32(g->p[0], 16 + 3),
-        _mm512_add_epi32(
-            _mm512_mullo_epi32(_mm512_srai_epi32(g->p[1], 16 + 3), c.nbx),
-            _mm512_mullo_epi32(_mm512_srai_epi32(g->p[2], 16 + 3), c.nbxy)));
-    const __m512i e = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo,
-                                                  b, ext.data(), 4);
-    todo = _mm512_mask_cmpgt_epu32_mask(todo, e, g->s.a);
-  }
+  const __mmask16 todo = inside;
   if (todo != 0) {
     __m512i v = Trilinear16(vox, g->p, todo, c);
     if (!kMax) v = _mm512_xor_si512(v, _mm512_set1_epi32(0xffff));
@@ -400,33 +389,6 @@ VRC_VIEW512_INLINE bool StepMode(const ViewJob& j, const Consts& c, Group* g) {
   ++g->k;
   return true;
 }
-
-// A MIP group's first pass, as the AVX2 path's PrimeMode.
-template <bool kMax>
-VRC_VIEW512_INLINE void PrimeMode(const ViewJob& j, const Consts& c, Group* g) {
-  const uint16_t* vox = j.rays->volume().data();
-  __m512i p[3], d8[3];
-  for (int a = 0; a < 3; ++a) {
-    p[a] = g->p[a];
-    d8[a] = _mm512_slli_epi32(c.d[a], 3);
-  }
-  for (int64_t k = g->k; k <= g->kmax; k += 8) {
-    const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(k));
-    const __mmask16 todo =
-        _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
-    if (todo != 0) {
-      __m512i v = Trilinear16(vox, p, todo, c);
-      if (!kMax) v = _mm512_xor_si512(v, _mm512_set1_epi32(0xffff));
-      g->s.a = _mm512_mask_max_epu32(g->s.a, todo, g->s.a, v);
-      g->s.n = _mm512_mask_add_epi32(g->s.n, todo, g->s.n, c.inc);
-    }
-    for (int a = 0; a < 3; ++a) p[a] = _mm512_add_epi32(p[a], d8[a]);
-  }
-}
-
-struct ModeGroup : Group {
-  bool primed = false;
-};
 
 struct ShadedStep {
   const ViewJob& j;
@@ -447,32 +409,9 @@ struct ModeStep {
 };
 
 struct PathShade512 : Path512 {
-  // The MIP modes' block extremes are in MinMaxBlocks's grid.
-  VRC_VIEW512 static void MakeConsts(const ViewJob& j, Consts* c) {
-    software::MakeConsts(j, c);
-    const ShadeJob& s = *j.shade;
-    if (!s.block_ext.empty()) {
-      c->nbx = _mm512_set1_epi32(static_cast<int>(s.blocks[0]));
-      c->nbxy = _mm512_set1_epi32(static_cast<int>(s.blocks[0] * s.blocks[1]));
-    }
-  }
-  using Group = ModeGroup;
-  VRC_VIEW512 static void Init(const ViewGeometry& geo, uint32_t i0, uint32_t row,
-                            Group* g) {
-    InitGroup(geo, i0, row, g);
-    g->primed = false;
-  }
   VRC_VIEW512 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
                            Group* a, Group* b) {
     const Consts local = c;
-    const bool prime = !j.shade->block_ext.empty();
-    for (Group* g : {a, b}) {
-      if (!g || g->primed) continue;
-      g->primed = true;
-      if (!prime) continue;
-      if (j.shade->mode == RenderMode::kMip) PrimeMode<true>(j, local, g);
-      if (j.shade->mode == RenderMode::kMinip) PrimeMode<false>(j, local, g);
-    }
     switch (j.shade->mode) {
       case RenderMode::kMip:
         RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});
