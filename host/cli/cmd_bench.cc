@@ -165,8 +165,9 @@ void RegisterBench(CLI::App& app) {
   c->add_option("--view-size", args->view_size,
                 "edge of the sphere of the any-view rows (default 256)");
   c->add_flag("--no-views", args->no_views,
-              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z)");
-  c->add_flag("--views-only", args->views_only, "only the any-view rows");
+              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z) "
+              "and the shading and MIP rows (software, shaded and MIP against composite)");
+  c->add_flag("--views-only", args->views_only, "only the any-view, shading and MIP rows");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only
       throw UsageError("--batch-ms -1: must be 0 .. 10000");

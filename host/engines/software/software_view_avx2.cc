@@ -329,33 +329,107 @@ struct PathAvx2 {
 
 // ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
 
-// The gradients at the points p of the lanes in `m` (0 in the others), lane
-// by lane: the caller's gradient volume's Sample, or core's SampleGradient
-// from the voxels (a render does not build a gradient volume: only the
-// visible samples need a gradient, fewer than the voxels in most scenes).
-VRC_AVX2_INLINE void Gradients8(const Volume& vol, const GradientVolume* grad,
-                                const __m256i p[3],
-                                uint32_t m, __m256i g[3]) {
-  alignas(32) int32_t q[3][kLanes], o[3][kLanes] = {};
-  for (int a = 0; a < 3; ++a) {
-    _mm256_store_si256(reinterpret_cast<__m256i*>(q[a]), p[a]);
-  }
-  for (uint32_t l = 0; l < kLanes; ++l) {
-    if (!(m >> l & 1)) continue;
-    const Gradient gr =
-        grad ? grad->Sample(Q16Point{q[0][l], q[1][l], q[2][l]})
-             : SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
-    o[0][l] = gr.x;
-    o[1][l] = gr.y;
-    o[2][l] = gr.z;
-  }
-  for (int a = 0; a < 3; ++a) {
-    g[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(o[a]));
-  }
+// The gradient at a point, as the AVX-512 path's Gradients16
+// (software_view_avx512.cc says how): each component the difference of the
+// trilinear sums of the voxels one step up and one step down from the
+// corners, here split as Trilinear8 splits the value's (sum = 2^16 hi +
+// lo, each below 2^24), so
+//   G = (dhi + ((dlo + 2^23) >> 16)) >> 8   (arithmetic shifts).
+// A pair (xa, xb), xb = xa or xa + 1: one 32-bit load at min(xa, N - 2),
+// the halves chosen. Lanes outside `m` read voxel 0.
+VRC_AVX2_INLINE __m256i PairAt(const uint16_t* vox, __m256i row, __m256i xa,
+                               __m256i xb, __m256i m, const ViewConsts& c) {
+  const __m256i s = _mm256_min_epi32(xa, _mm256_sub_epi32(c.nx1, _mm256_set1_epi32(1)));
+  const __m256i g = Gather8<2>(vox, _mm256_and_si256(_mm256_add_epi32(row, s), m));
+  const __m256i lo = _mm256_and_si256(g, c.m16), hi = _mm256_srli_epi32(g, 16);
+  const __m256i a = _mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(xa, s));
+  const __m256i b = _mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(xb, s));
+  return _mm256_or_si256(a, _mm256_slli_epi32(b, 16));
 }
 
-VRC_AVX2_INLINE uint32_t Mask8(__m256i m) {
-  return static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
+struct TriWeights8 {
+  __m256i wp, wy0, fy, wz0, fz;
+};
+
+// Trilinear8's sum of four pairs (rows y_b at z_c: 00, 10, 01, 11) as hi
+// and lo: sum = 2^16 hi + lo.
+VRC_AVX2_INLINE void TriSum8(const __m256i (&g)[4], const TriWeights8& w,
+                             const ViewConsts& c, __m256i* hi, __m256i* lo) {
+  const __m256i b31 = _mm256_set1_epi32(INT32_MIN);
+  const __m256i c0 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g[0], w.wp), w.wy0),
+                       _mm256_mullo_epi32(Pair(g[1], w.wp), w.fy)),
+      b31);
+  const __m256i c1 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g[2], w.wp), w.wy0),
+                       _mm256_mullo_epi32(Pair(g[3], w.wp), w.fy)),
+      b31);
+  *hi = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(c0, 16), w.wz0),
+                         _mm256_mullo_epi32(_mm256_srli_epi32(c1, 16), w.fz));
+  *lo = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(c0, c.m16), w.wz0),
+                         _mm256_mullo_epi32(_mm256_and_si256(c1, c.m16), w.fz));
+}
+
+VRC_AVX2_INLINE __m256i GradientOf8(const __m256i (&up)[4], const __m256i (&down)[4],
+                                    const TriWeights8& w, const ViewConsts& c) {
+  __m256i hu, lu, hd, ld;
+  TriSum8(up, w, c, &hu, &lu);
+  TriSum8(down, w, c, &hd, &ld);
+  const __m256i dl =
+      _mm256_add_epi32(_mm256_sub_epi32(lu, ld), _mm256_set1_epi32(1 << 23));
+  return _mm256_srai_epi32(
+      _mm256_add_epi32(_mm256_sub_epi32(hu, hd), _mm256_srai_epi32(dl, 16)), 8);
+}
+
+// v + 1 and v - 1, clamped to 0 .. n1; a row's first voxel.
+VRC_AVX2_INLINE __m256i Up8(__m256i v, __m256i n1) {
+  return _mm256_min_epi32(_mm256_add_epi32(v, _mm256_set1_epi32(1)), n1);
+}
+VRC_AVX2_INLINE __m256i Down8(__m256i v) {
+  return _mm256_max_epi32(_mm256_sub_epi32(v, _mm256_set1_epi32(1)),
+                          _mm256_setzero_si256());
+}
+VRC_AVX2_INLINE __m256i Row8(__m256i y, __m256i z, const ViewConsts& c) {
+  return _mm256_add_epi32(_mm256_mullo_epi32(y, c.sy), _mm256_mullo_epi32(z, c.sz));
+}
+
+// The gradients at the points p of the lanes in `m` (anything in the
+// others).
+VRC_AVX2_INLINE void Gradients8(const uint16_t* vox, const __m256i p[3],
+                                __m256i m, const ViewConsts& c, __m256i g[3]) {
+  const __m256i x0 = _mm256_srai_epi32(p[0], 16);
+  const __m256i y0 = _mm256_srai_epi32(p[1], 16);
+  const __m256i z0 = _mm256_srai_epi32(p[2], 16);
+  const __m256i fx = _mm256_and_si256(_mm256_srai_epi32(p[0], 8), c.m8);
+  TriWeights8 w;
+  w.fy = _mm256_and_si256(_mm256_srai_epi32(p[1], 8), c.m8);
+  w.fz = _mm256_and_si256(_mm256_srai_epi32(p[2], 8), c.m8);
+  w.wp = _mm256_or_si256(_mm256_sub_epi32(c.c256, fx), _mm256_slli_epi32(fx, 16));
+  w.wy0 = _mm256_sub_epi32(c.c256, w.fy);
+  w.wz0 = _mm256_sub_epi32(c.c256, w.fz);
+  const __m256i x1 = Up8(x0, c.nx1), y1 = Up8(y0, c.ny1), z1 = Up8(z0, c.nz1);
+  const __m256i y[2] = {y0, y1}, z[2] = {z0, z1};
+  const __m256i yu[2] = {Up8(y0, c.ny1), Up8(y1, c.ny1)}, yd[2] = {Down8(y0), Down8(y1)};
+  const __m256i zu[2] = {Up8(z0, c.nz1), Up8(z1, c.nz1)}, zd[2] = {Down8(z0), Down8(z1)};
+  __m256i a[4], b[4];
+  const __m256i xua = Up8(x0, c.nx1), xub = Up8(x1, c.nx1);
+  const __m256i xda = Down8(x0), xdb = Down8(x1);
+  for (int q = 0; q < 4; ++q) {
+    const __m256i r = Row8(y[q & 1], z[q >> 1], c);
+    a[q] = PairAt(vox, r, xua, xub, m, c);
+    b[q] = PairAt(vox, r, xda, xdb, m, c);
+  }
+  g[0] = GradientOf8(a, b, w, c);
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row8(yu[q & 1], z[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row8(yd[q & 1], z[q >> 1], c), x0, x1, m, c);
+  }
+  g[1] = GradientOf8(a, b, w, c);
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row8(y[q & 1], zu[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row8(y[q & 1], zd[q >> 1], c), x0, x1, m, c);
+  }
+  g[2] = GradientOf8(a, b, w, c);
 }
 
 // StepGroup, shaded: a sample whose entry has an opacity in some lane gets
@@ -377,7 +451,7 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
         _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), _mm256_setzero_si256()));
     if (!_mm256_testz_si256(need, need)) {
       __m256i gr[3];
-      Gradients8(*sj.vol, sj.grad, g->p, Mask8(need), gr);
+      Gradients8(vox, g->p, need, c, gr);
       e = ShadeEntries8(e, gr[0], gr[1], gr[2], sj, c.h);
     }
     CompositeEntry8(g->s, e, todo, c);

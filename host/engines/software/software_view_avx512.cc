@@ -315,21 +315,117 @@ struct Path512 {
 // ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
 // As the AVX2 path's (software_view_avx2.cc), sixteen lanes.
 
-VRC_VIEW512_INLINE void Gradients16(const Volume& vol, const GradientVolume* grad,
-                                    const __m512i p[3],
-                                    __mmask16 m, __m512i g[3]) {
-  alignas(64) int32_t q[3][kLanes16], o[3][kLanes16] = {};
-  for (int a = 0; a < 3; ++a) _mm512_store_si512(q[a], p[a]);
-  for (uint32_t l = 0; l < kLanes16; ++l) {
-    if (!(m >> l & 1)) continue;
-    const Gradient gr =
-        grad ? grad->Sample(Q16Point{q[0][l], q[1][l], q[2][l]})
-             : SampleGradient(vol, q[0][l], q[1][l], q[2][l]);
-    o[0][l] = gr.x;
-    o[1][l] = gr.y;
-    o[2][l] = gr.z;
+// The gradient at a point (docs/DATAPATH.md "At an angle"): the corners'
+// voxel gradients with the value's weights. A corner's gradient is the
+// difference of two voxels, so each component is the difference of two
+// trilinear sums over the same weights, of the voxels one step up and one
+// step down from the corners (each clamped to the volume):
+//   G = (S+ - S- + 2^23) >> 24 = (dH + ((dL + 2^23) >> 16)) >> 8
+// with S = 2^16 H + L + 2^39 as TriSum16 splits it (the bias cancels; |dH|,
+// |dL| < 2^25; arithmetic shifts are the floor). A pair (xa, xb), xb = xa or
+// xa + 1, is one 32-bit gather at min(xa, N - 2) and the halves chosen: no
+// read passes a row.
+VRC_VIEW512_INLINE __m512i PairAt(const uint16_t* vox, __m512i row, __m512i xa,
+                                  __m512i xb, __mmask16 m, const Consts& c) {
+  const __m512i s = _mm512_min_epi32(xa, _mm512_sub_epi32(c.nx1, c.inc));
+  const __m512i g = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m,
+                                                _mm512_add_epi32(row, s), vox, 2);
+  const __m512i lo = _mm512_and_si512(g, c.m16), hi = _mm512_srli_epi32(g, 16);
+  const __m512i a = _mm512_mask_mov_epi32(lo, _mm512_cmpgt_epi32_mask(xa, s), hi);
+  const __m512i b = _mm512_mask_mov_epi32(lo, _mm512_cmpgt_epi32_mask(xb, s), hi);
+  return _mm512_or_si512(a, _mm512_slli_epi32(b, 16));
+}
+
+// Trilinear16's sum of four pairs (rows y_b at z_c: 00, 10, 01, 11) with
+// the x pair weights wpx, y weights (wy0, fy) and z pair weights wpz, as
+// H and L: sum = 2^16 H + L + 2^39.
+struct TriWeights {
+  __m512i wpx, wy0, fy, wpz;
+};
+
+VRC_VIEW512_INLINE void TriSum16(const __m512i (&g)[4], const TriWeights& w,
+                                 const Consts& c, __m512i* h, __m512i* l) {
+  const __m512i x00 = _mm512_madd_epi16(_mm512_xor_si512(g[0], c.bias), w.wpx);
+  const __m512i x10 = _mm512_madd_epi16(_mm512_xor_si512(g[1], c.bias), w.wpx);
+  const __m512i x01 = _mm512_madd_epi16(_mm512_xor_si512(g[2], c.bias), w.wpx);
+  const __m512i x11 = _mm512_madd_epi16(_mm512_xor_si512(g[3], c.bias), w.wpx);
+  const __m512i y0s = _mm512_add_epi32(_mm512_mullo_epi32(x00, w.wy0),
+                                       _mm512_mullo_epi32(x10, w.fy));
+  const __m512i y1s = _mm512_add_epi32(_mm512_mullo_epi32(x01, w.wy0),
+                                       _mm512_mullo_epi32(x11, w.fy));
+  const __m512i hp = _mm512_ternarylogic_epi32(
+      _mm512_srli_epi32(_mm512_add_epi32(y0s, c.half), 16),
+      _mm512_add_epi32(y1s, c.half), c.hi16, 0xf8);
+  const __m512i lp = _mm512_ternarylogic_epi32(y0s, _mm512_slli_epi32(y1s, 16),
+                                               c.m16, 0xec);
+  *h = _mm512_madd_epi16(hp, w.wpz);
+  *l = _mm512_madd_epi16(lp, w.wpz);
+}
+
+// (S+ - S- + 2^23) >> 24 of the pairs up and down.
+VRC_VIEW512_INLINE __m512i GradientOf(const __m512i (&up)[4],
+                                      const __m512i (&down)[4],
+                                      const TriWeights& w, const Consts& c) {
+  __m512i hu, lu, hd, ld;
+  TriSum16(up, w, c, &hu, &lu);
+  TriSum16(down, w, c, &hd, &ld);
+  const __m512i dl = _mm512_add_epi32(_mm512_sub_epi32(lu, ld), c.r23);
+  return _mm512_srai_epi32(
+      _mm512_add_epi32(_mm512_sub_epi32(hu, hd), _mm512_srai_epi32(dl, 16)), 8);
+}
+
+// The gradients at the points p of the lanes in `m` (anything in the
+// others).
+// v + 1 and v - 1, clamped to 0 .. n1; a row's first voxel.
+VRC_VIEW512_INLINE __m512i Up(__m512i v, __m512i n1, const Consts& c) {
+  return _mm512_min_epi32(_mm512_add_epi32(v, c.inc), n1);
+}
+VRC_VIEW512_INLINE __m512i Down(__m512i v, const Consts& c) {
+  return _mm512_max_epi32(_mm512_sub_epi32(v, c.inc), _mm512_setzero_si512());
+}
+VRC_VIEW512_INLINE __m512i Row(__m512i y, __m512i z, const Consts& c) {
+  return _mm512_add_epi32(_mm512_mullo_epi32(y, c.sy), _mm512_mullo_epi32(z, c.sz));
+}
+
+VRC_VIEW512_INLINE void Gradients16(const uint16_t* vox, const __m512i p[3],
+                                    __mmask16 m, const Consts& c, __m512i g[3]) {
+  const __m512i x0 = _mm512_srai_epi32(p[0], 16);
+  const __m512i y0 = _mm512_srai_epi32(p[1], 16);
+  const __m512i z0 = _mm512_srai_epi32(p[2], 16);
+  TriWeights w;
+  const __m512i fx = _mm512_and_si512(_mm512_srli_epi32(p[0], 8), c.m8);
+  w.fy = _mm512_and_si512(_mm512_srli_epi32(p[1], 8), c.m8);
+  const __m512i fz = _mm512_and_si512(_mm512_srli_epi32(p[2], 8), c.m8);
+  w.wpx = PairWeights(fx, c);
+  w.wy0 = _mm512_sub_epi32(c.c256, w.fy);
+  w.wpz = PairWeights(fz, c);
+  // Corners x_a, y_b, z_c and their clamped neighbours.
+  const __m512i x1 = Up(x0, c.nx1, c), y1 = Up(y0, c.ny1, c), z1 = Up(z0, c.nz1, c);
+  const __m512i y[2] = {y0, y1}, z[2] = {z0, z1};
+  const __m512i yu[2] = {Up(y0, c.ny1, c), Up(y1, c.ny1, c)}, yd[2] = {Down(y0, c), Down(y1, c)};
+  const __m512i zu[2] = {Up(z0, c.nz1, c), Up(z1, c.nz1, c)}, zd[2] = {Down(z0, c), Down(z1, c)};
+  __m512i a[4], b[4];
+  // x: the pairs one step up and down on the value's rows.
+  const __m512i xua = Up(x0, c.nx1, c), xub = Up(x1, c.nx1, c);
+  const __m512i xda = Down(x0, c), xdb = Down(x1, c);
+  for (int q = 0; q < 4; ++q) {
+    const __m512i r = Row(y[q & 1], z[q >> 1], c);
+    a[q] = PairAt(vox, r, xua, xub, m, c);
+    b[q] = PairAt(vox, r, xda, xdb, m, c);
   }
-  for (int a = 0; a < 3; ++a) g[a] = _mm512_load_si512(o[a]);
+  g[0] = GradientOf(a, b, w, c);
+  // y: the value's pairs on the rows one step up and down.
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row(yu[q & 1], z[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row(yd[q & 1], z[q >> 1], c), x0, x1, m, c);
+  }
+  g[1] = GradientOf(a, b, w, c);
+  // z: the value's pairs on the slices one step up and down.
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row(y[q & 1], zu[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row(y[q & 1], zd[q >> 1], c), x0, x1, m, c);
+  }
+  g[2] = GradientOf(a, b, w, c);
 }
 
 VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
@@ -349,7 +445,7 @@ VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
         _mm512_cmpgt_epi32_mask(_mm512_srli_epi32(e, 24), _mm512_setzero_si512());
     if (need != 0) {
       __m512i gr[3];
-      Gradients16(*sj.vol, sj.grad, g->p, need, gr);
+      Gradients16(vox, g->p, need, c, gr);
       e = ShadeEntries16(e, gr[0], gr[1], gr[2], need, sj, c.h);
     }
     CompositeEntry16(g->s, e, todo, c);
