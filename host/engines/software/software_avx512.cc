@@ -560,19 +560,32 @@ VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
     Lanes16 s;
     s.a = s.r = s.g = s.b = s.n = zero;
     size_t at[2] = {0, 0};
+    // One sample ahead: sample i + 1's entries are gathered before sample
+    // i is shaded, so that the gather's latency overlaps the work (the
+    // lanes' stop is applied when the sample is composited).
+    const auto fetch = [&](uint32_t i, __mmask16* in, __m512i* e) VRC_AVX512_INLINE_LAMBDA {
+      *in = static_cast<__mmask16>(((InRuns(runs[0], &at[0], i) ? 0x00ff : 0) |
+                                    (InRuns(runs[1], &at[1], i) ? 0xff00 : 0)) &
+                                   ag.valid);
+      if (*in == 0) return;
+      const __m512i val = AxisVoxels16(j.vox, ag, step * static_cast<int64_t>(i),
+                                       zero, 0, last, *in);
+      *e = _mm512_mask_i32gather_epi32(zero, *in, val, j.lut, 4);
+    };
+    __mmask16 in_next = 0;
+    __m512i e_next = zero;
+    if (end > 0) fetch(0, &in_next, &e_next);
     for (uint32_t i = 0; i < end; ++i) {
-      const __mmask16 in = static_cast<__mmask16>(
-          (InRuns(runs[0], &at[0], i) ? 0x00ff : 0) |
-          (InRuns(runs[1], &at[1], i) ? 0xff00 : 0));
-      __mmask16 todo = in & ag.valid;
+      const __mmask16 in = in_next;
+      __m512i e = e_next;
+      if (i + 1 < end) fetch(i + 1, &in_next, &e_next);
+      __mmask16 todo = in;
       if (kStop) todo &= _mm512_cmpgt_epi32_mask(c.stop, s.a);
       if (todo == 0) {
         if (kStop && (_mm512_cmpgt_epi32_mask(c.stop, s.a) & ag.valid) == 0) break;
         continue;
       }
       const int64_t off = step * static_cast<int64_t>(i);
-      const __m512i val = AxisVoxels16(j.vox, ag, off, zero, 0, last, todo);
-      __m512i e = _mm512_mask_i32gather_epi32(zero, todo, val, j.lut, 4);
       const __mmask16 need =
           _mm512_mask_cmpgt_epi32_mask(todo, _mm512_srli_epi32(e, 24), zero);
       if (need != 0) {

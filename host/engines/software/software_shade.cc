@@ -49,7 +49,6 @@ ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
   ShadeJob s;
   s.mode = p.mode;
   s.vol = &vol;
-  if (p.gradients && p.gradients->Fits(vol)) s.grad = p.gradients.get();
   s.mag_shift = 2 * (vol.bits() - 8);
   if (p.mode == RenderMode::kComposite && p.shade && p.shade->active()) {
     const std::shared_ptr<const ShadeTables> t = Tables(*p.shade, ViewerDirection(p));

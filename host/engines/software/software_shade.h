@@ -42,9 +42,6 @@ struct ShadeJob {
   // by one word.
   std::vector<uint32_t> reflect, fg;
   const Volume* vol = nullptr;
-  // The caller's voxel gradients (RenderParams::gradients), when they fit;
-  // else a view's gradients come from the voxels (SampleGradient).
-  const GradientVolume* grad = nullptr;
   // MIP / MinIP: the ray's extreme value per pixel (x fastest), written
   // when not null; a ray without an inside sample gets 0.
   uint16_t* values = nullptr;
