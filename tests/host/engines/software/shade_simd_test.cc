@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -297,6 +298,35 @@ TEST(ShadeSimd, LargestGradientsMatchTheContractEveryIsa) {
       p.view = BasisFromAngles(40 + rep * 70, 25 - rep * 20);
       ExpectSame(engine->Render(vol, map, p).accum, ViewReference(vol, map, s, p),
                  What(s, p, 16) + " view");
+    }
+  }
+}
+
+// Volumes of one to three voxels on an axis: the clamped neighbours, the
+// last voxel's pair, groups wider than the face and the scalar rays for a
+// volume one voxel wide along x.
+TEST(ShadeSimd, TinyVolumesMatchTheContractEveryIsa) {
+  std::mt19937 rng(test::Seed());
+  const auto engine = MakeSoftwareRenderer();
+  const std::vector<std::array<uint32_t, 3>> sizes = {
+      {2, 1, 3}, {1, 5, 4}, {3, 2, 1}, {2, 2, 2}, {17, 1, 2}, {3, 19, 2}};
+  for (const auto& n : sizes) {
+    const Volume vol = test::RandomVolume(rng, n[0], n[1], n[2], 12);
+    const MapTable map = test::RandomMap(rng, 12);
+    for (const Scene& s : Scenes(rng)) {
+      for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
+        RenderParams p = Params(s, 12, rd, rng() % 2 == 0);
+        const std::string size = " size " + std::to_string(n[0]) + "x" +
+                                 std::to_string(n[1]) + "x" + std::to_string(n[2]);
+        for (const Direction& d : AllDirections()) {
+          p.dir = d;
+          ExpectSame(engine->Render(vol, map, p).accum, AxisReference(vol, map, s, p),
+                     What(s, p, 12) + size + " dir " + d.Name());
+        }
+        p.view = BasisFromAngles(35, 25);
+        ExpectSame(engine->Render(vol, map, p).accum, ViewReference(vol, map, s, p),
+                   What(s, p, 12) + size + " view 35,25");
+      }
     }
   }
 }
