@@ -342,23 +342,25 @@ VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
 // MinIP takes the largest of 65535 less each value. Every sample is read, as
 // fast as memory streams (no skipping by value here: it would cost more
 // than it saves on a stream).
-VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, __m256i flip) {
-  __m256i m = _mm256_xor_si256(flip, flip);
+VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
+  const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
+  __m256i m = _mm256_setzero_si256();
   uint32_t i = 0;
-  for (; i + 16 <= len; i += 16) m = _mm256_max_epu16(m, _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i)), flip));
+  for (; i + 16 <= len; i += 16) {
+    m = _mm256_max_epu16(
+        m, _mm256_xor_si256(
+               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i)), flip));
+  }
   alignas(32) uint16_t w[16];
   _mm256_store_si256(reinterpret_cast<__m256i*>(w), m);
   uint32_t r = 0;
   for (uint16_t x : w) r = std::max<uint32_t>(r, x);
-  const uint32_t f = static_cast<uint16_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(
-      flip))) & 0xffff;
   for (; i < len; ++i) r = std::max<uint32_t>(r, p[i] ^ f);
   return r;
 }
 
 template <bool kMax>
 VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
-  const ShadeJob& sj = *j.shade;
   const RayGeometry& g = *j.g;
   const int64_t step = g.Step();
   const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;
@@ -371,7 +373,10 @@ VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
     for (uint32_t i = 0; i < len; ++i, p += step) {
       uint32_t u = 0;
       for (; u + 16 <= width; u += 16) {
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + u), _mm256_max_epu16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + u)), _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip)));
+        __m256i* q = reinterpret_cast<__m256i*>(row.data() + u);
+        const __m256i x = _mm256_xor_si256(
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip);
+        _mm256_storeu_si256(q, _mm256_max_epu16(_mm256_loadu_si256(q), x));
       }
       for (; u < width; ++u) row[u] = std::max<uint16_t>(row[u], p[u] ^ f);
     }
@@ -380,18 +385,10 @@ VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
       const uint16_t* ray = j.vox + g.FirstSample(g.u0 + u, v);
       // Backwards, the ray's samples end at its first.
       row[u] = static_cast<uint16_t>(
-          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, flip));
+          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, f));
     }
   }
-  for (uint32_t u = 0; u < width; ++u) {
-    const uint32_t value = len > 0 ? row[u] ^ f : 0u;
-    j.out->set(g.u0 + u, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
-    if (sj.values) {
-      sj.values[uint64_t{v} * sj.values_width + g.u0 + u] =
-          static_cast<uint16_t>(value);
-    }
-  }
-  return uint64_t{len} * width;
+  return WriteModeRow(j, v, g.u0, row, f, len);
 }
 
 uint64_t Avx2ShadeRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs) {

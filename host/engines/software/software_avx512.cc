@@ -609,16 +609,12 @@ VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
       SampleEntry16<false>(s, w_lanes, c);
       s.n = _mm512_mask_add_epi32(n0, todo, n0, c.inc);
     }
-    alignas(64) uint32_t a[16], rr[16], gg[16], b[16], cnt[16];
-    _mm512_store_si512(a, s.a);
-    _mm512_store_si512(rr, s.r);
-    _mm512_store_si512(gg, s.g);
-    _mm512_store_si512(b, s.b);
-    _mm512_store_si512(cnt, s.n);
+    uint32_t w[5][16];  // a, r, g, b, n
+    StoreLanes(s, w);
     for (uint32_t l = 0; l < 16; ++l) {
       if (!(ag.valid >> l & 1)) continue;
-      j.out->set(ug + l, v, Accum{rr[l], gg[l], b[l], a[l]});
-      count += cnt[l];
+      j.out->set(ug + l, v, Accum{w[1][l], w[2][l], w[3][l], w[0][l]});
+      count += w[4][l];
     }
   }
   return count;
@@ -632,25 +628,23 @@ VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
 // MinIP takes the largest of 65535 less each value. Every sample is read, as
 // fast as memory streams (no skipping by value here: it would cost more
 // than it saves on a stream).
-VRC_AVX512_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, __m512i flip) {
-  __m512i m = _mm512_xor_si512(flip, flip);
+VRC_AVX512_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
+  const __m512i flip = _mm512_set1_epi16(static_cast<int16_t>(f));
+  __m512i m = _mm512_setzero_si512();
   uint32_t i = 0;
-  for (; i + 32 <= len; i += 32) m = _mm512_max_epu16(m, _mm512_xor_si512(_mm512_loadu_si512(p + i), flip));
-  const __m256i h = _mm256_max_epu16(_mm512_castsi512_si256(m),
-                                     _mm512_extracti64x4_epi64(m, 1));
-  alignas(32) uint16_t w[16];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(w), h);
+  for (; i + 32 <= len; i += 32) {
+    m = _mm512_max_epu16(m, _mm512_xor_si512(_mm512_loadu_si512(p + i), flip));
+  }
+  alignas(64) uint16_t w[32];
+  _mm512_store_si512(w, m);
   uint32_t r = 0;
   for (uint16_t x : w) r = std::max<uint32_t>(r, x);
-  const uint32_t f = static_cast<uint16_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(
-      _mm512_castsi512_si256(flip)))) & 0xffff;
   for (; i < len; ++i) r = std::max<uint32_t>(r, p[i] ^ f);
   return r;
 }
 
 template <bool kMax>
 VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
-  const ShadeJob& sj = *j.shade;
   const RayGeometry& g = *j.g;
   const int64_t step = g.Step();
   const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;
@@ -663,7 +657,9 @@ VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
     for (uint32_t i = 0; i < len; ++i, p += step) {
       uint32_t u = 0;
       for (; u + 32 <= width; u += 32) {
-        _mm512_storeu_si512(row.data() + u, _mm512_max_epu16(_mm512_loadu_si512(row.data() + u), _mm512_xor_si512(_mm512_loadu_si512(p + u), flip)));
+        uint16_t* q = row.data() + u;
+        const __m512i x = _mm512_xor_si512(_mm512_loadu_si512(p + u), flip);
+        _mm512_storeu_si512(q, _mm512_max_epu16(_mm512_loadu_si512(q), x));
       }
       for (; u < width; ++u) row[u] = std::max<uint16_t>(row[u], p[u] ^ f);
     }
@@ -672,18 +668,10 @@ VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
       const uint16_t* ray = j.vox + g.FirstSample(g.u0 + u, v);
       // Backwards, the ray's samples end at its first.
       row[u] = static_cast<uint16_t>(
-          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, flip));
+          RunMax(g.dir.negative ? ray - (len - 1) : ray, len, f));
     }
   }
-  for (uint32_t u = 0; u < width; ++u) {
-    const uint32_t value = len > 0 ? row[u] ^ f : 0u;
-    j.out->set(g.u0 + u, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
-    if (sj.values) {
-      sj.values[uint64_t{v} * sj.values_width + g.u0 + u] =
-          static_cast<uint16_t>(value);
-    }
-  }
-  return uint64_t{len} * width;
+  return WriteModeRow(j, v, g.u0, row, f, len);
 }
 
 #pragma GCC diagnostic pop

@@ -92,6 +92,23 @@ inline uint64_t WriteModeGroup(const ViewJob& j, uint32_t i0, uint32_t row,
   return count;
 }
 
+// Writes row v of a MIP / MinIP along an axis: pixels u0 .. u0 + width - 1,
+// each ray's largest value row[u] (MinIP: of 65535 less each, flip =
+// 0xffff), len samples a ray (none: cleared); the samples read.
+inline uint64_t WriteModeRow(const Job& j, uint32_t v, uint32_t u0,
+                             const std::vector<uint16_t>& row, uint16_t flip,
+                             uint32_t len) {
+  const ShadeJob& s = *j.shade;
+  for (uint32_t u = 0; u < row.size(); ++u) {
+    const uint32_t value = len > 0 ? row[u] ^ flip : 0u;
+    j.out->set(u0 + u, v, len > 0 ? ModeAccum(j.dp, j.lut[value]) : Accum{});
+    if (s.values) {
+      s.values[uint64_t{v} * s.values_width + u0 + u] = static_cast<uint16_t>(value);
+    }
+  }
+  return uint64_t{len} * row.size();
+}
+
 #if VRC_HAVE_X86
 
 // The vector paths of a shaded or MIP / MinIP render (j.shade set): row v
