@@ -266,6 +266,13 @@ VRC_AVX2_INLINE __m256i AxisVoxels(const uint16_t* vox, const AxisGroup& a,
                  last);
 }
 
+// The table entries of the group's voxels at element offset `off`.
+VRC_AVX2_INLINE __m256i AxisEntries(const Job& j, const AxisGroup& ag,
+                                    int64_t off, __m256i last) {
+  const __m256i val = AxisVoxels(j.vox, ag, off, _mm256_setzero_si256(), 0, last);
+  return _mm256_i32gather_epi32(reinterpret_cast<const int*>(j.lut), val, 4);
+}
+
 template <bool kStop>
 VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
                             std::vector<SampleRun>& runs) {
@@ -293,11 +300,14 @@ VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
     s.a = s.r = s.g = s.b = s.n = zero;
     for (const SampleRun& r : runs) {
       uint32_t i = r.begin;
+      // One sample ahead: sample i + 1's entries are gathered before sample
+      // i is shaded (as the AVX-512 rows do).
+      __m256i e_next = zero;
+      if (i < r.end) e_next = AxisEntries(j, ag, step * static_cast<int64_t>(i), last);
       for (; i < r.end; ++i) {
         const int64_t off = step * static_cast<int64_t>(i);
-        const __m256i val = AxisVoxels(j.vox, ag, off, zero, 0, last);
-        __m256i e = _mm256_i32gather_epi32(reinterpret_cast<const int*>(j.lut),
-                                           val, 4);
+        __m256i e = e_next;
+        if (i + 1 < r.end) e_next = AxisEntries(j, ag, off + step, last);
         __m256i need = _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), zero);
         if (kStop) need = _mm256_and_si256(need, _mm256_cmpgt_epi32(c.stop, s.a));
         if ((static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(need))) &
