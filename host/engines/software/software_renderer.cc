@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 namespace vrc::host {
 
@@ -81,14 +82,17 @@ uint64_t RenderRows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
 #if VRC_HAVE_X86
   const Isa isa = ChooseIsa();
-  if (isa == Isa::kAvx512) return software::Avx512Rows(j, p);
+  if (isa == Isa::kAvx512) {
+    return j.shade ? software::Avx512ShadeRows(j, p) : software::Avx512Rows(j, p);
+  }
 #endif
   std::atomic<uint64_t> visited{0};
   ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) {
     thread_local std::vector<SampleRun> runs;
 #if VRC_HAVE_X86
     if (isa == Isa::kAvx2) {
-      visited += software::Avx2Row(j, g.v0 + i, runs);
+      visited += j.shade ? software::Avx2ShadeRow(j, g.v0 + i, runs)
+                         : software::Avx2Row(j, g.v0 + i, runs);
       return;
     }
 #endif
@@ -116,10 +120,12 @@ class SoftwareRenderer : public Renderer {
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
     // Shading, gradient opacity and MIP / MinIP: the one dispatch point of
-    // issue 28's modes. The scalar rays (software_shaded.cc) for every ISA
-    // until the vector paths have these modes; the unshaded composite
-    // paths below are untouched.
-    if (p.shaded() || p.mode != RenderMode::kComposite) {
+    // issue 28's modes. The scalar rays (software_shaded.cc) on the scalar
+    // ISA and for volumes the vector paths' 32-bit lanes cannot address;
+    // else the vector paths, through the same fronts as the unshaded
+    // composite (their j.shade set).
+    if ((p.shaded() || p.mode != RenderMode::kComposite) &&
+        (ChooseIsa() == Isa::kScalar || !software::VectorShadeFits(vol))) {
       return software::RenderShaded(vol, map, p);
     }
     if (p.view) return software::RenderView(vol, map, p, ViewLanes());
@@ -137,10 +143,25 @@ class SoftwareRenderer : public Renderer {
     const EarlyStop stop = StopRule(p);
     j.stop = stop.at;
     res.stats.lossy = stop.lossy;
-    const Skipping skipping = MakeSkipping(vol, map, p);
-    j.empty = skipping.empty.get();
+    const bool mode = p.mode != RenderMode::kComposite;
+    // A MIP reads every sample along an axis (a stream: software_avx2.cc).
+    RenderParams q = p;
+    if (mode) q.skip = false;
+    const Skipping skipping = MakeSkipping(vol, map, q);
+    software::ShadeJob shade;
+    if (mode || p.shaded()) {
+      shade = software::MakeShadeJob(vol, p);
+      j.shade = &shade;
+      if (mode) {
+        res.values.assign(uint64_t{g.width} * g.height, 0);
+        shade.values = res.values.data();
+        shade.values_width = g.width;
+      }
+    }
+    // A MIP keeps transparent samples: the map's empty blocks do not skip.
+    j.empty = mode ? nullptr : skipping.empty.get();
     uint64_t visited = 0;
-    if (!skipping.AllEmpty()) visited = RenderRows(j, p);
+    if (mode || !skipping.AllEmpty()) visited = RenderRows(j, p);
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = visited;
     res.stats.seconds = software::Seconds(start);

@@ -6,9 +6,11 @@
 // (software_view_avx512.cc) sixteen.
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 
 namespace vrc::host::software {
 
@@ -29,7 +31,14 @@ uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
 RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {
   const auto start = std::chrono::steady_clock::now();
-  const ViewSetup view = MakeViewSetup(vol, map, p);
+  const bool mode = p.mode != RenderMode::kComposite;
+  // A MIP reads every inside sample: the map's skipping does not apply, and
+  // one by value (a block that cannot raise m) cost more than it saved here
+  // (the walnut at 30,20: 10.7 ms skipping by the cells' extremes against
+  // 8.6 reading all, AVX-512; by 16-voxel blocks, 16.5 against 10.0).
+  RenderParams q = p;
+  if (mode) q.skip = false;
+  const ViewSetup view = MakeViewSetup(vol, map, q);
   const ViewGeometry& geo = *view.geo;
   RenderResult res;
   res.engine = "software";
@@ -42,13 +51,25 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   const EarlyStop stop = StopRule(p);
   j.stop = stop.at;
   res.stats.lossy = stop.lossy;
+  ShadeJob shade;
+  if (mode || p.shaded()) {
+    shade = MakeShadeJob(vol, p);
+    j.shade = &shade;
+    if (mode) {
+      res.values.assign(uint64_t{geo.width()} * geo.height(), 0);
+      shade.values = res.values.data();
+      shade.values_width = geo.width();
+    }
+  }
   std::atomic<uint64_t> visited{0};
-  if (view.AllEmpty()) {
+  if (!mode && view.AllEmpty()) {
     // Nothing visible: every pixel stays clear.
 #if VRC_HAVE_X86
   } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
-    const auto band = path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2;
+    const auto band =
+        j.shade ? (path == ViewPath::kAvx512 ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
+                : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
     ParallelItems(bands, p, [&](uint32_t b) {
       visited += band(j, b * kViewBandRows);
     });

@@ -13,6 +13,7 @@
 // 0 (the point is inside), so the pair (x0 - 1, x0) with weights (0, 256)
 // gives the same integer without reading past the row.
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 #include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
@@ -177,10 +178,9 @@ struct ViewLanes {
   __m256i a, r, g, b, n;
 };
 
-// One sample of the lanes in `todo` (its value s), per the contract.
-VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
-                                const uint32_t* lut, const ViewConsts& c) {
-  const __m256i e = Gather8<4>(lut, v);
+// One sample of the lanes in `todo` (its entry e), per the contract.
+VRC_AVX2_INLINE void CompositeEntry8(ViewLanes& s, __m256i e, __m256i todo,
+                                     const ViewConsts& c) {
   const __m256i active =
       _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, s.a));
   const __m256i t = _mm256_sub_epi32(c.one, s.a);
@@ -195,6 +195,12 @@ VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
   s.r = Channel(s.r, e, 16, w, c.m8, c.h, c.max);
   s.g = Channel(s.g, e, 8, w, c.m8, c.h, c.max);
   s.b = Channel(s.b, e, 0, w, c.m8, c.h, c.max);
+}
+
+// One sample of the lanes in `todo` (its value v), per the contract.
+VRC_AVX2_INLINE void Composite8(ViewLanes& s, __m256i v, __m256i todo,
+                                const uint32_t* lut, const ViewConsts& c) {
+  CompositeEntry8(s, Gather8<4>(lut, v), todo, c);
 }
 
 // Eight neighbouring rays along u of one image row, in lanes: where they
@@ -321,10 +327,226 @@ struct PathAvx2 {
   }
 };
 
+// ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
+
+// The gradient at a point, as the AVX-512 path's Gradients16
+// (software_view_avx512.cc says how): each component the difference of the
+// trilinear sums of the voxels one step up and one step down from the
+// corners, here split as Trilinear8 splits the value's (sum = 2^16 hi +
+// lo, each below 2^24), so
+//   G = (dhi + ((dlo + 2^23) >> 16)) >> 8   (arithmetic shifts).
+// A pair (xa, xb), xb = xa or xa + 1: one 32-bit load at min(xa, N - 2),
+// the halves chosen. Lanes outside `m` read voxel 0.
+VRC_AVX2_INLINE __m256i PairAt(const uint16_t* vox, __m256i row, __m256i xa,
+                               __m256i xb, __m256i m, const ViewConsts& c) {
+  const __m256i s = _mm256_min_epi32(xa, _mm256_sub_epi32(c.nx1, _mm256_set1_epi32(1)));
+  const __m256i g = Gather8<2>(vox, _mm256_and_si256(_mm256_add_epi32(row, s), m));
+  const __m256i lo = _mm256_and_si256(g, c.m16), hi = _mm256_srli_epi32(g, 16);
+  const __m256i a = _mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(xa, s));
+  const __m256i b = _mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(xb, s));
+  return _mm256_or_si256(a, _mm256_slli_epi32(b, 16));
+}
+
+struct TriWeights8 {
+  __m256i wp, wy0, fy, wz0, fz;
+};
+
+// Trilinear8's sum of four pairs (rows y_b at z_c: 00, 10, 01, 11) as hi
+// and lo: sum = 2^16 hi + lo.
+VRC_AVX2_INLINE void TriSum8(const __m256i (&g)[4], const TriWeights8& w,
+                             const ViewConsts& c, __m256i* hi, __m256i* lo) {
+  const __m256i b31 = _mm256_set1_epi32(INT32_MIN);
+  const __m256i c0 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g[0], w.wp), w.wy0),
+                       _mm256_mullo_epi32(Pair(g[1], w.wp), w.fy)),
+      b31);
+  const __m256i c1 = _mm256_xor_si256(
+      _mm256_add_epi32(_mm256_mullo_epi32(Pair(g[2], w.wp), w.wy0),
+                       _mm256_mullo_epi32(Pair(g[3], w.wp), w.fy)),
+      b31);
+  *hi = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(c0, 16), w.wz0),
+                         _mm256_mullo_epi32(_mm256_srli_epi32(c1, 16), w.fz));
+  *lo = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(c0, c.m16), w.wz0),
+                         _mm256_mullo_epi32(_mm256_and_si256(c1, c.m16), w.fz));
+}
+
+VRC_AVX2_INLINE __m256i GradientOf8(const __m256i (&up)[4], const __m256i (&down)[4],
+                                    const TriWeights8& w, const ViewConsts& c) {
+  __m256i hu, lu, hd, ld;
+  TriSum8(up, w, c, &hu, &lu);
+  TriSum8(down, w, c, &hd, &ld);
+  const __m256i dl =
+      _mm256_add_epi32(_mm256_sub_epi32(lu, ld), _mm256_set1_epi32(1 << 23));
+  return _mm256_srai_epi32(
+      _mm256_add_epi32(_mm256_sub_epi32(hu, hd), _mm256_srai_epi32(dl, 16)), 8);
+}
+
+// v + 1 and v - 1, clamped to 0 .. n1; a row's first voxel.
+VRC_AVX2_INLINE __m256i Up8(__m256i v, __m256i n1) {
+  return _mm256_min_epi32(_mm256_add_epi32(v, _mm256_set1_epi32(1)), n1);
+}
+VRC_AVX2_INLINE __m256i Down8(__m256i v) {
+  return _mm256_max_epi32(_mm256_sub_epi32(v, _mm256_set1_epi32(1)),
+                          _mm256_setzero_si256());
+}
+VRC_AVX2_INLINE __m256i Row8(__m256i y, __m256i z, const ViewConsts& c) {
+  return _mm256_add_epi32(_mm256_mullo_epi32(y, c.sy), _mm256_mullo_epi32(z, c.sz));
+}
+
+// The gradients at the points p of the lanes in `m` (anything in the
+// others).
+VRC_AVX2_INLINE void Gradients8(const uint16_t* vox, const __m256i p[3],
+                                __m256i m, const ViewConsts& c, __m256i g[3]) {
+  const __m256i x0 = _mm256_srai_epi32(p[0], 16);
+  const __m256i y0 = _mm256_srai_epi32(p[1], 16);
+  const __m256i z0 = _mm256_srai_epi32(p[2], 16);
+  const __m256i fx = _mm256_and_si256(_mm256_srai_epi32(p[0], 8), c.m8);
+  TriWeights8 w;
+  w.fy = _mm256_and_si256(_mm256_srai_epi32(p[1], 8), c.m8);
+  w.fz = _mm256_and_si256(_mm256_srai_epi32(p[2], 8), c.m8);
+  w.wp = _mm256_or_si256(_mm256_sub_epi32(c.c256, fx), _mm256_slli_epi32(fx, 16));
+  w.wy0 = _mm256_sub_epi32(c.c256, w.fy);
+  w.wz0 = _mm256_sub_epi32(c.c256, w.fz);
+  const __m256i x1 = Up8(x0, c.nx1), y1 = Up8(y0, c.ny1), z1 = Up8(z0, c.nz1);
+  const __m256i y[2] = {y0, y1}, z[2] = {z0, z1};
+  const __m256i yu[2] = {Up8(y0, c.ny1), Up8(y1, c.ny1)}, yd[2] = {Down8(y0), Down8(y1)};
+  const __m256i zu[2] = {Up8(z0, c.nz1), Up8(z1, c.nz1)}, zd[2] = {Down8(z0), Down8(z1)};
+  __m256i a[4], b[4];
+  const __m256i xua = Up8(x0, c.nx1), xub = Up8(x1, c.nx1);
+  const __m256i xda = Down8(x0), xdb = Down8(x1);
+  for (int q = 0; q < 4; ++q) {
+    const __m256i r = Row8(y[q & 1], z[q >> 1], c);
+    a[q] = PairAt(vox, r, xua, xub, m, c);
+    b[q] = PairAt(vox, r, xda, xdb, m, c);
+  }
+  g[0] = GradientOf8(a, b, w, c);
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row8(yu[q & 1], z[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row8(yd[q & 1], z[q >> 1], c), x0, x1, m, c);
+  }
+  g[1] = GradientOf8(a, b, w, c);
+  for (int q = 0; q < 4; ++q) {
+    a[q] = PairAt(vox, Row8(y[q & 1], zu[q >> 1], c), x0, x1, m, c);
+    b[q] = PairAt(vox, Row8(y[q & 1], zd[q >> 1], c), x0, x1, m, c);
+  }
+  g[2] = GradientOf8(a, b, w, c);
+}
+
+// StepGroup, shaded: a sample whose entry has an opacity in some lane gets
+// its gradient, its direction and magnitude indices and the shaded entry.
+VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
+                                bool stops, const ViewConsts& c, Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.rays->skip();
+  const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+  const __m256i inside =
+      _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                          _mm256_cmpgt_epi32(vk, g->kl)),
+                          _mm256_set1_epi32(-1));
+  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  if (!_mm256_testz_si256(todo, todo)) {
+    __m256i e = Gather8<4>(j.lut, Trilinear8(vox, g->p, todo, c));
+    const __m256i need = _mm256_and_si256(
+        _mm256_and_si256(todo, _mm256_cmpgt_epi32(c.stop, g->s.a)),
+        _mm256_cmpgt_epi32(_mm256_srli_epi32(e, 24), _mm256_setzero_si256()));
+    if (!_mm256_testz_si256(need, need)) {
+      __m256i gr[3];
+      Gradients8(vox, g->p, need, c, gr);
+      e = ShadeEntries8(e, gr[0], gr[1], gr[2], sj, c.h);
+    }
+    CompositeEntry8(g->s, e, todo, c);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+  if (stops && (g->k & 7) == 7) {
+    const __m256i live = _mm256_andnot_si256(
+        _mm256_cmpgt_epi32(vk, g->kl), _mm256_cmpgt_epi32(c.stop, g->s.a));
+    if (_mm256_testz_si256(live, live)) {
+      g->live = false;
+      return false;
+    }
+  }
+  ++g->k;
+  return true;
+}
+
+// StepGroup of a MIP (kMax) or MinIP: every inside sample (opacity neither
+// skips nor stops; software_view.cc says why not by value either); a
+// group's s.a holds the lanes' largest value (MinIP: of 65535 less the
+// value), s.r which lanes had an inside sample, s.n the samples taken.
+template <bool kMax>
+VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
+                              Group* g) {
+  const uint16_t* vox = j.rays->volume().data();
+  const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
+  const __m256i inside =
+      _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
+                                          _mm256_cmpgt_epi32(vk, g->kl)),
+                          _mm256_set1_epi32(-1));
+  g->s.r = _mm256_or_si256(g->s.r, inside);
+  const __m256i todo = inside;
+  if (!_mm256_testz_si256(todo, todo)) {
+    __m256i v = Trilinear8(vox, g->p, todo, c);
+    if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
+    g->s.a = _mm256_blendv_epi8(g->s.a, _mm256_max_epu32(g->s.a, v), todo);
+    g->s.n = _mm256_sub_epi32(g->s.n, todo);
+  }
+  Prefetch(vox, g->p, c);
+  for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
+  ++g->k;
+  return true;
+}
+
+struct ShadedStep {
+  const ViewJob& j;
+  const ViewConsts& c;
+  bool stops;
+  VRC_AVX2_INLINE bool operator()(Group* g) const {
+    return StepShaded(j, *j.shade, stops, c, g);
+  }
+};
+
+template <bool kMax>
+struct ModeStep {
+  const ViewJob& j;
+  const ViewConsts& c;
+  VRC_AVX2_INLINE bool operator()(Group* g) const { return StepMode<kMax>(j, c, g); }
+};
+
+// The lane work of RunViewBand for a shaded or MIP / MinIP view.
+struct PathShadeAvx2 : PathAvx2 {
+  VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
+                           Group* a, Group* b) {
+    const Consts local = c;
+    switch (j.shade->mode) {
+      case RenderMode::kMip:
+        RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});
+        return;
+      case RenderMode::kMinip:
+        RunGroupsWith(k_end, a, b, ModeStep<false>{j, local});
+        return;
+      case RenderMode::kComposite: break;
+    }
+    RunGroupsWith(k_end, a, b, ShadedStep{j, local, j.stop <= j.dp.One()});
+  }
+  VRC_AVX2 static uint64_t Finish(const ViewJob& j, const Group& g) {
+    if (j.shade->mode == RenderMode::kComposite) return FinishGroup(j, g);
+    GroupEnd<kLanes> e;
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.a), g.s.a);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.r), g.s.r);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e.n), g.s.n);
+    return WriteModeGroup(j, g.i0, g.row, e);
+  }
+};
+
 }  // namespace
 
 uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row) {
   return RunViewBand<PathAvx2>(j, row);
+}
+
+uint64_t ViewBandShadeAvx2(const ViewJob& j, uint32_t row) {
+  return RunViewBand<PathShadeAvx2>(j, row);
 }
 
 }  // namespace vrc::host::software
