@@ -141,6 +141,32 @@ void CheckBasis(const ViewBasis& b, const std::string& option) {
   }
 }
 
+std::optional<AxisView> AsAxisView(const ViewBasis& b) {
+  if (b.extent_u() != b.u || b.extent_v() != b.v || b.extent_d() != b.d) return std::nullopt;
+  // The one axis a vector lies on, +-65536 there; -1 when it is no such vector.
+  const auto axis_of = [](const Q16Vec& w, int* sign) {
+    int axis = -1;
+    for (int a = 0; a < 3; ++a) {
+      if (w[a] == 0) continue;
+      if (axis >= 0 || (w[a] != kQ16 && w[a] != -kQ16)) return -1;
+      axis = a;
+      *sign = w[a] > 0 ? 1 : -1;
+    }
+    return axis;
+  };
+  AxisView v;
+  int d_sign = 1;
+  v.u_axis = axis_of(b.u, &v.u_sign);
+  v.v_axis = axis_of(b.v, &v.v_sign);
+  const int d_axis = axis_of(b.d, &d_sign);
+  if (v.u_axis < 0 || v.v_axis < 0 || d_axis < 0 || v.u_axis == v.v_axis ||
+      v.u_axis == d_axis || v.v_axis == d_axis) {
+    return std::nullopt;
+  }
+  v.dir = Direction{d_axis, d_sign < 0};
+  return v;
+}
+
 ViewGeometry::ViewGeometry(const Volume& vol, const ViewBasis& basis, const BBox& box)
     : basis_(basis), box_(box) {
   CheckBasis(basis);

@@ -66,6 +66,22 @@ void CheckBasis(const ViewBasis& b, const std::string& option = "--basis");
 std::optional<ViewBasis> ParseViewOptions(const std::string& view, const std::string& basis,
                                           bool dir_given, const std::string& dir);
 
+// A view along an axis: U, V and D each +-65536 on one axis, the three axes
+// different (a signed permutation), and its extents U, V, D themselves (a
+// world view's extent vectors equal to them). Every sample point of such a
+// view is a voxel (docs/DATAPATH.md "The trilinear value": the fractions
+// vanish, the value is the voxel), so its rays are those of --dir `dir`,
+// sample for sample in the same order, and pixel (i, j) of the view is the
+// ray through the voxel coordinates u_sign (u_lo + i) on u_axis and
+// v_sign (v_lo + j) on v_axis.
+struct AxisView {
+  Direction dir;
+  int u_axis = 0, v_axis = 1;
+  int u_sign = 1, v_sign = 1;
+};
+// The axis view `b` is, or none when it is not one.
+std::optional<AxisView> AsAxisView(const ViewBasis& b);
+
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline int64_t FloorDiv(int64_t a, int64_t b) {
   const int64_t q = a / b;

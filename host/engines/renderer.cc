@@ -2,7 +2,9 @@
 #include "host/engines/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
+#include <vector>
 
 #include "host/core/error.h"
 
@@ -66,6 +68,71 @@ ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderPara
   if (s.skipping.empty) s.skip = std::make_unique<ViewSkip>(*s.skipping.empty);
   s.rays = std::make_unique<ViewRays>(vol, *s.geo, s.skip.get());
   return s;
+}
+
+namespace {
+
+// Pixel (i, j) of the view's image from the --dir image `from` (four
+// values a pixel): the ray through coordinate u_sign (u_lo + i) on u_axis
+// and v_sign (v_lo + j) on v_axis, which is --dir pixel (x[u], x[v]) of the
+// direction's own u and v axes.
+template <typename T>
+std::vector<T> ViewPixels(const std::vector<T>& from, uint32_t from_width,
+                          const ViewGeometry& geo, const AxisView& ax) {
+  const bool transposed = ax.u_axis != ax.dir.u_axis();
+  // Offsets in pixels of the --dir image: one step of i, one of j.
+  const int64_t di = ax.u_sign * (transposed ? int64_t{from_width} : 1);
+  const int64_t dj = ax.v_sign * (transposed ? 1 : int64_t{from_width});
+  std::vector<T> out(geo.pixels() * 4);
+  const int64_t first = geo.u_lo() * di + geo.v_lo() * dj;
+  for (uint32_t j = 0; j < geo.height(); ++j) {
+    const T* src = from.data() + 4 * (first + int64_t{j} * dj);
+    T* dst = out.data() + uint64_t{j} * geo.width() * 4;
+    for (uint32_t i = 0; i < geo.width(); ++i, src += 4 * di, dst += 4) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+      dst[3] = src[3];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& p,
+    const std::function<RenderResult(const RenderParams&)>& render_dir) {
+  if (!p.view || !p.axis_views) return std::nullopt;
+  const std::optional<AxisView> ax = AsAxisView(*p.view);
+  if (!ax) return std::nullopt;
+  const auto start = std::chrono::steady_clock::now();
+  const ViewGeometry geo(vol, *p.view, p.bbox);
+  RenderParams dir = p;
+  dir.view.reset();
+  dir.dir = ax->dir;
+  RenderResult res = render_dir(dir);
+  // The --dir image is the whole face; the view's the box's extent.
+  const uint32_t face_w = res.fixed_point ? res.accum.width : res.real.width;
+  const uint32_t face_h = res.fixed_point ? res.accum.height : res.real.height;
+  const bool same = ax->u_axis == ax->dir.u_axis() && ax->u_sign > 0 && ax->v_sign > 0 &&
+                    geo.width() == face_w && geo.height() == face_h;
+  if (!same && res.fixed_point) {
+    res.accum.data = ViewPixels(res.accum.data, face_w, geo, *ax);
+    res.accum.width = geo.width();
+    res.accum.height = geo.height();
+  } else if (!same) {
+    res.real.data = ViewPixels(res.real.data, face_w, geo, *ax);
+    res.real.width = geo.width();
+    res.real.height = geo.height();
+  }
+  // samples_total: the box's voxels, the samples inside the view.
+  res.stats.view = true;
+  res.stats.u_lo = geo.u_lo();
+  res.stats.v_lo = geo.v_lo();
+  res.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count();
+  return res;
 }
 
 void ViewSetup::FillStats(RenderStats* stats) const {

@@ -38,6 +38,10 @@ struct RenderParams {
   // The volume's min-max blocks for empty-space skipping, built once by a
   // caller that renders one volume many times; null: built per render.
   std::shared_ptr<const MinMaxBlocks> blocks;
+  // A view along an axis (AsAxisView) is rendered by the --dir path of the
+  // software and maximum engines (RenderAlongAxis); false: by the general
+  // view path, as any other view (the tests and `vrc bench` compare them).
+  bool axis_views = true;
 };
 
 class Renderer {
@@ -107,6 +111,17 @@ struct ViewSetup {
 };
 ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map,
                         const RenderParams& params);
+
+// A view along an axis (AsAxisView(*params.view), params.axis_views on) by
+// an engine's --dir path: `render_dir` renders the params it is given (the
+// view's --dir direction, the same box, no view) and its image is turned
+// into the view's (docs/DATAPATH.md: the samples are the voxels of the --dir
+// rays, in the same order, so every accumulator is the general path's), with
+// the statistics of a view render. None when the view is not along an axis
+// (then the engine renders it as any view). Throws what ViewGeometry throws.
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& params,
+    const std::function<RenderResult(const RenderParams&)>& render_dir);
 
 }  // namespace vrc::host
 

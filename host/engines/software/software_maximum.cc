@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
@@ -80,6 +82,12 @@ class MaximumRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
+    if (p.view) {
+      // Along an axis the samples are voxels: the --dir path, image turned.
+      std::optional<RenderResult> axis = RenderAlongAxis(
+          vol, p, [&](const RenderParams& dir) { return Render(vol, map, dir); });
+      if (axis) return std::move(*axis);
+    }
     const auto start = std::chrono::steady_clock::now();
     RenderResult res;
     res.engine = name();

@@ -33,7 +33,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
@@ -115,7 +117,13 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
-    if (p.view) return software::RenderView(vol, map, p, ViewLanes());
+    if (p.view) {
+      // Along an axis the samples are voxels: the --dir path, image turned.
+      std::optional<RenderResult> axis = RenderAlongAxis(
+          vol, p, [&](const RenderParams& dir) { return Render(vol, map, dir); });
+      if (axis) return std::move(*axis);
+      return software::RenderView(vol, map, p, ViewLanes());
+    }
     const auto start = std::chrono::steady_clock::now();
     const RayGeometry g(vol, p.dir, p.bbox);
     RenderResult res;
