@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <filesystem>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/analysis/bench.h"
+#include "host/analysis/bench_axis.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
@@ -64,6 +66,46 @@ void RunViews(const BenchArgs& a, double batch_seconds, int runs) {
   std::printf("wrote %s/bench_view.json\n", a.out.c_str());
 }
 
+// The rows of views along an axis (issue 30): printed, and bench_axis.json
+// into --out. On the any-view sphere and, when there, the walnut.
+void RunAxisViews(const BenchArgs& a, const std::string& data_dir, double batch_seconds,
+                  int runs) {
+  std::vector<host::BenchScene> scenes = {
+      host::BenchScenes(static_cast<uint32_t>(a.view_size), "")[0]};
+  if (!data_dir.empty()) {
+    for (host::BenchScene& s : host::BenchScenes(8, data_dir)) {
+      if (s.name == "walnut") scenes.push_back(std::move(s));
+    }
+  }
+  host::AxisBenchOptions ao;
+  ao.views = host::DefaultAxisViews();
+  ao.runs = runs;
+  ao.batch_seconds = batch_seconds;
+  host::ProgressBar bar("bench axis views");
+  ao.progress = bar.Callback();
+  const std::vector<host::AxisBenchRow> rows = host::RunAxisBench(scenes, ao);
+  std::printf("%s", host::AxisBenchText(rows).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::AxisBenchRow& r : rows) {
+    j.push_back({{"scene", r.scene},
+                 {"view", r.view},
+                 {"dir", r.dir},
+                 {"threads", r.threads},
+                 {"skip", r.skip},
+                 {"isa", host::SoftwareIsaName()},
+                 {"view_seconds", r.view_seconds},
+                 {"dir_seconds", r.dir_seconds},
+                 {"general_seconds", r.general_seconds},
+                 {"ratio", r.ratio},
+                 {"general_ratio", r.general_ratio}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_axis.json", text.data(), text.size());
+  std::printf("wrote %s/bench_axis.json\n", a.out.c_str());
+}
+
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
     throw UsageError("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
@@ -103,7 +145,10 @@ void Run(const BenchArgs& a) {
       std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
     }
   }
-  if (!a.no_views) RunViews(a, o.batch_seconds, o.runs);
+  if (!a.no_views) {
+    RunViews(a, o.batch_seconds, o.runs);
+    RunAxisViews(a, o.data_dir, o.batch_seconds, o.runs);
+  }
 }
 
 }  // namespace
@@ -129,7 +174,8 @@ void RegisterBench(CLI::App& app) {
   c->add_option("--view-size", args->view_size,
                 "edge of the sphere of the any-view rows (default 256)");
   c->add_flag("--no-views", args->no_views,
-              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z)");
+              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z; views "
+              "along an axis against --dir)");
   c->add_flag("--views-only", args->views_only, "only the any-view rows");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only
