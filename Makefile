@@ -23,6 +23,10 @@
 #   make package    a Debian package, $(BUILD)/package/vrc_VERSION_ARCH.deb
 #   make test-data  only the tests on the real volumes (make data must have them)
 #   make bench      speed and error figures of every engine
+#   make bench-peer vrc beside VTK 9.1's fixed-point ray caster on the walnut CT, warm,
+#                   1 and 2 threads, and the two pictures' difference (scripts/bench_peer.py;
+#                   installs Debian's VTK and Xvfb, install-deps.sh peer; not in make test;
+#                   PEER_FLAGS=... for the script, e.g. "--map bone --renders 31")
 #   make compat VERILATOR_ROOT=DIR
 #                   build against another Verilator in build-verilator-VERSION/
 #                   and run the RTL, board, engine and bit-exact tests there
@@ -70,7 +74,7 @@ ALL_WIDTHS  := 8;9;10;11;12;13;14;15;16
 ALL_SC_WIDTHS := 8;12;16
 DEMO_WIDTHS ?= 12
 
-.PHONY: all deps check-deps configure build test test-data data demo bench lint formal \
+.PHONY: all deps check-deps configure build test test-data data demo bench bench-peer lint formal \
         cross-sim coverage mutate fpga fuzz board clean compat install package
 
 # The targets that run tests need them built (-DVRC_BUILD_TESTS=ON) and the
@@ -80,11 +84,11 @@ DEMO_WIDTHS ?= 12
 # make demo say, has them cached off.)
 test test-data cross-sim coverage mutate board: CMAKE_FLAGS += -DVRC_BUILD_TESTS=ON \
   -DVRC_REGRESS_COVERAGE=ON
-install package: DEPS = minimal
+install package bench-peer: DEPS = minimal
 demo: DEPS = demo
 # Plain make and make build install nothing (DEPS_STEP = check); these do.
 DEPS_STEP = check
-demo test test-data install package bench cross-sim coverage mutate board: DEPS_STEP = $(DEPS)
+demo test test-data install package bench bench-peer cross-sim coverage mutate board: DEPS_STEP = $(DEPS)
 
 all: build
 
@@ -149,6 +153,15 @@ package: build
 bench: build
 	@if [ -z "$$VRC_DATA_DIR" ] && [ -f $(BUILD)/data/READY ]; then export VRC_DATA_DIR=$(abspath $(BUILD))/data; fi; \
 	  $(VRC) bench --out $(OUT)/bench
+
+# The module, the walnut (make data) and VTK; the script runs under the
+# Python the module was built for, and under xvfb-run without a display.
+PEER_FLAGS ?=
+bench-peer: configure
+	@bash scripts/install-deps.sh peer
+	@cmake --build $(BUILD) --target vrc_python -j $(JOBS)
+	@bash scripts/data.sh $(BUILD)
+	@python3 scripts/bench_peer.py --build $(BUILD) $(PEER_FLAGS)
 
 compat: deps
 	@bash scripts/compat.sh "$(VERILATOR_ROOT)"

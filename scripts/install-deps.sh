@@ -7,6 +7,9 @@
 #                             Chromium and npm, Yosys, Icarus, the FPGA flow,
 #                             fuzzing, the real scans' tools, ffmpeg (make test,
 #                             vrc orbit --mp4, ...)
+#   install-deps.sh peer      make bench-peer: VTK 9.1's Python module (the fixed-point
+#                             ray caster vrc is timed against), numpy, and Xvfb for
+#                             VTK's offscreen render window (no display needed)
 #   install-deps.sh check     installs nothing: says what is missing, and exits
 #                             1 when a package the build cannot do without is
 #                             (plain `make` and `make build`)
@@ -50,6 +53,13 @@ full=(
   openmpi-bin libopenmpi-dev  # mpirun -n N vrc render and regress (VRC_WITH_MPI)
   ffmpeg      # vrc orbit --mp4 (started as a program; ffprobe for its test)
 )
+# make bench-peer (scripts/bench_peer.py), on top of what builds vrc's Python
+# module: Debian's VTK links X11 and OpenGL, so its render window needs a
+# display; xvfb-run (xvfb, xauth) gives it one.
+peer=(
+  python3-vtk9 python3-numpy
+  xvfb xauth
+)
 
 # Of the minimal set, what CMake cannot configure or build without (the rest
 # is speed, a command's extra or the optional Python module).
@@ -76,6 +86,7 @@ case $set_name in
   demo) packages=("${demo[@]}") ;;
   minimal) packages=("${minimal[@]}") ;;
   full) packages=("${full[@]}") ;;
+  peer) packages=("${peer[@]}") ;;
   check)
     if ! command -v dpkg-query >/dev/null 2>&1; then
       echo "install-deps check: no dpkg-query (not Debian): the packages are not checked" >&2
@@ -95,7 +106,7 @@ case $set_name in
       exit 1
     fi
     exit 0 ;;
-  *) echo "install-deps: '$set_name': demo, minimal, full or check" >&2; exit 2 ;;
+  *) echo "install-deps: '$set_name': demo, minimal, full, peer or check" >&2; exit 2 ;;
 esac
 
 mapfile -t missing < <(not_installed "${packages[@]}")
