@@ -46,11 +46,24 @@ std::vector<AxisBenchRow> RunAxisBench(const std::vector<BenchScene>& scenes,
           RenderParams general = view;
           general.axis_views = false;
           std::vector<double> tv, td, tg, ratio, general_ratio;
-          for (int r = 0; r < o.runs; ++r) {
+          const auto time_view = [&] {
             tv.push_back(TimeBatch([&] { engine->Render(vol, sc.map, view); }, o.batch_seconds));
+          };
+          const auto time_dir = [&] {
             td.push_back(TimeBatch([&] { engine->Render(vol, sc.map, dir); }, o.batch_seconds));
+          };
+          for (int r = 0; r < o.runs; ++r) {
+            // The general path first (its renders leave the caches to
+            // whoever comes next), then the view and the --dir in turns.
             tg.push_back(
                 TimeBatch([&] { engine->Render(vol, sc.map, general); }, o.batch_seconds));
+            if (r % 2 == 0) {
+              time_view();
+              time_dir();
+            } else {
+              time_dir();
+              time_view();
+            }
             ratio.push_back(tv.back() / td.back());
             general_ratio.push_back(tg.back() / td.back());
           }

@@ -31,7 +31,7 @@ struct AxisBenchOptions {
   // The views measured: named views and one permuted basis.
   std::vector<std::pair<std::string, ViewBasis>> views;
   std::vector<int> threads = {1, 2};
-  int runs = 5;  // rounds: a batch each of the view, the --dir, the general path
+  int runs = 5;  // rounds: a batch each of the general path, then the view and the --dir in turns
   double batch_seconds = 0.05;
   std::function<void(double)> progress;
 };
