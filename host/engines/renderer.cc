@@ -72,22 +72,29 @@ ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderPara
 
 namespace {
 
-// Pixel (i, j) of the view's image from the --dir image `from` (four
-// values a pixel): the ray through coordinate u_sign (u_lo + i) on u_axis
-// and v_sign (v_lo + j) on v_axis, which is --dir pixel (x[u], x[v]) of the
-// direction's own u and v axes.
+// The largest buffer TurnPixels keeps for the next render.
+constexpr uint64_t kKeptBytes = uint64_t{8} << 20;
+
+// Turns `data`, the --dir image (`from_width` pixels wide, four values a
+// pixel), into the view's: pixel (i, j) is the ray through coordinate
+// u_sign (u_lo + i) on u_axis and v_sign (v_lo + j) on v_axis, which is
+// --dir pixel (x[u], x[v]) of the direction's own u and v axes. The view's
+// pixels go into a buffer this thread kept from its last call (the --dir
+// image that call replaced), so that when the size repeats, as it does
+// render after render, nothing is allocated, faulted in or cleared.
 template <typename T>
-std::vector<T> ViewPixels(const std::vector<T>& from, uint32_t from_width,
-                          const ViewGeometry& geo, const AxisView& ax) {
+void TurnPixels(std::vector<T>* data, uint32_t from_width, const ViewGeometry& geo,
+                const AxisView& ax) {
+  thread_local std::vector<T> spare;
   const bool transposed = ax.u_axis != ax.dir.u_axis();
   // Offsets in pixels of the --dir image: one step of i, one of j.
   const int64_t di = ax.u_sign * (transposed ? int64_t{from_width} : 1);
   const int64_t dj = ax.v_sign * (transposed ? 1 : int64_t{from_width});
-  std::vector<T> out(geo.pixels() * 4);
+  spare.resize(geo.pixels() * 4);
   const int64_t first = geo.u_lo() * di + geo.v_lo() * dj;
   for (uint32_t j = 0; j < geo.height(); ++j) {
-    const T* src = from.data() + 4 * (first + int64_t{j} * dj);
-    T* dst = out.data() + uint64_t{j} * geo.width() * 4;
+    const T* src = data->data() + 4 * (first + int64_t{j} * dj);
+    T* dst = spare.data() + uint64_t{j} * geo.width() * 4;
     for (uint32_t i = 0; i < geo.width(); ++i, src += 4 * di, dst += 4) {
       dst[0] = src[0];
       dst[1] = src[1];
@@ -95,7 +102,8 @@ std::vector<T> ViewPixels(const std::vector<T>& from, uint32_t from_width,
       dst[3] = src[3];
     }
   }
-  return out;
+  data->swap(spare);
+  if (spare.capacity() * sizeof(T) > kKeptBytes) std::vector<T>().swap(spare);
 }
 
 }  // namespace
@@ -118,11 +126,11 @@ std::optional<RenderResult> RenderAlongAxis(
   const bool same = ax->u_axis == ax->dir.u_axis() && ax->u_sign > 0 && ax->v_sign > 0 &&
                     geo.width() == face_w && geo.height() == face_h;
   if (!same && res.fixed_point) {
-    res.accum.data = ViewPixels(res.accum.data, face_w, geo, *ax);
+    TurnPixels(&res.accum.data, face_w, geo, *ax);
     res.accum.width = geo.width();
     res.accum.height = geo.height();
   } else if (!same) {
-    res.real.data = ViewPixels(res.real.data, face_w, geo, *ax);
+    TurnPixels(&res.real.data, face_w, geo, *ax);
     res.real.width = geo.width();
     res.real.height = geo.height();
   }
