@@ -332,12 +332,6 @@ class VtkScene:
 # ---- the measurements -----------------------------------------------------------------
 
 
-def median_ms(fn, renders, warm):
-    for _ in range(warm):
-        fn()
-    return 1e3 * statistics.median(fn() for _ in range(renders))
-
-
 def compare(vtk_rgb, vrc_rgb):
     """Mean absolute difference a channel (0..255), the largest, and the PSNR
     (peak 255) of VTK's picture (0..255) against vrc's (0..1)."""
@@ -375,9 +369,11 @@ def main():
                                                              points[2][i][1])
                                              for i, p in enumerate(points[0])),
         ", ".join("%d:%d" % p for p in points[3])))
-    print("median of %d warm renders (after %d); vrc: wall time of vrc.render(); VTK: the "
-          "mapper's GetTimeToDraw (its whole frame in brackets)" % (a.renders, a.warm))
+    print("median of %d warm renders (after %d), VTK's and vrc's in turns; vrc: wall time of "
+          "vrc.render(); VTK: the mapper's GetTimeToDraw (its whole frame in brackets); "
+          "--dir +z: between the same renders" % (a.renders, a.warm))
     rows = []
+    dir_times = {t: [] for t in a.thread_list}
     for az, el in a.view_list:
         ref = vrc.render(vol, m, view=(az, el), quality="maximum")
         st = ref.stats
@@ -393,16 +389,29 @@ def main():
                 return time.perf_counter() - t0, r.stats["seconds"]
             # Taking turns, render by render, so that a load from elsewhere
             # hits all three alike.
+            def dir_render():
+                t0 = time.perf_counter()
+                vrc.render(vol, m, dir="+z", threads=t)
+                return time.perf_counter() - t0
             times = {k: [] for k in ("vtk", "frame", "skip", "noskip", "skip_engine",
                                      "noskip_engine")}
             for r in range(a.warm + a.renders):
                 mapper_s, frame_s = scene.render()
-                (skip_s, skip_e), (noskip_s, noskip_e) = vrc_render(True), vrc_render(False)
+                # vrc's three renders (the --dir +z row's among them) in a
+                # rotating order, so that each follows VTK's as often.
+                got = {}
+                jobs = [("skip", lambda: vrc_render(True)), ("noskip", lambda: vrc_render(False)),
+                        ("dir", lambda: (dir_render(), 0))]
+                for name, job in jobs[r % 3:] + jobs[:r % 3]:
+                    got[name] = job()
+                (skip_s, skip_e), (noskip_s, noskip_e), (dir_s, _) = (got["skip"], got["noskip"],
+                                                                      got["dir"])
                 if r >= a.warm:
                     for k, x in (("vtk", mapper_s), ("frame", frame_s), ("skip", skip_s),
                                  ("noskip", noskip_s), ("skip_engine", skip_e),
                                  ("noskip_engine", noskip_e)):
                         times[k].append(x)
+                    dir_times[t].append(dir_s)
             med = {k: 1e3 * statistics.median(v) for k, v in times.items()}
             fig = {"vtk_ms": med["vtk"], "vtk_frame_ms": med["frame"],
                    "vrc_skip_ms": med["skip"], "vrc_noskip_ms": med["noskip"],
@@ -416,13 +425,7 @@ def main():
         row["difference"] = compare(scene.ray_cast_image(), picture)
         row["difference_frame"] = compare(scene.picture(), picture)
         rows.append(row)
-    axis = {}
-    for t in a.thread_list:
-        def dir_render():
-            t0 = time.perf_counter()
-            vrc.render(vol, m, dir="+z", threads=t)
-            return time.perf_counter() - t0
-        axis[t] = median_ms(dir_render, a.renders, a.warm)
+    axis = {t: 1e3 * statistics.median(v) for t, v in dir_times.items()}
 
     head = "| view | image |"
     rule = "| --- | --- |"
