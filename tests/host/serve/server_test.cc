@@ -371,6 +371,7 @@ TEST_F(ServerTest, ViewZeroZeroIsPlusZAndAxesReportTheirBasis) {
     EXPECT_EQ(reported, serve::AxisBasis(d)) << d.Name();
     RenderParams p;
     p.view = reported;
+    p.axis_views = false;  // the general view path (the axis path is --dir's own)
     const RenderResult as_view = MakeSoftwareRenderer()->Render(scene_.vol, map, p);
     const AccumImage got = Accum(done["id"].get<std::string>());
     EXPECT_EQ(got.width, as_view.accum.width) << d.Name();
