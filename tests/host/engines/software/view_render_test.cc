@@ -112,13 +112,17 @@ TEST(ViewRender, ZeroZeroIsExactlyPlusZ) {
   for (const BBox& box : boxes) {
     for (int bits : {8, 12, 16}) {
       for (Rounding rd : {Rounding::kTrunc, Rounding::kNearest}) {
-        for (bool skip : {false, true}) {
+        for (int mode = 0; mode < 4; ++mode) {
+          // Skipping off and on, each by the general view path and by the
+          // axis path (issue 30: 0,0 is rendered as --dir +z).
+          const bool skip = mode % 2 != 0;
           RenderParams axis;
           axis.datapath = {bits, rd};
           axis.skip = skip;
           axis.bbox = box;
           RenderParams view = ViewParams(zero, bits, rd, skip);
           view.bbox = box;
+          view.axis_views = mode >= 2;
           const RenderResult a = MakeSoftwareRenderer()->Render(vol, map, axis);
           const RenderResult v = MakeSoftwareRenderer()->Render(vol, map, view);
           // The view's image is the box's extent, placed at (u_lo, v_lo).
@@ -130,8 +134,8 @@ TEST(ViewRender, ZeroZeroIsExactlyPlusZ) {
             for (uint32_t x = 0; x < v.accum.width; ++x) {
               ASSERT_EQ(v.accum.at(x, y),
                         a.accum.at(x + box.lo[0], y + box.lo[1]))
-                  << "bits " << bits << " skip " << skip << " pixel " << x
-                  << "," << y;
+                  << "bits " << bits << " skip " << skip << " axis path "
+                  << view.axis_views << " pixel " << x << "," << y;
             }
           }
           EXPECT_EQ(v.stats.samples_total, a.stats.samples_total);
