@@ -19,14 +19,17 @@ same work:
   half the image's height, the focal point the image's centre), the render
   window vrc's image size, ImageSampleDistance 1 and SampleDistance 1 (vrc
   samples one voxel apart), AutoAdjustSampleDistances off;
-- and the picture is compared: VTK's image (over black) against vrc's
-  maximum-quality picture of the same view (`over` black), as the mean
-  absolute difference a channel (0..255) and the PSNR.
+- and the picture is compared: VTK's ray-cast image (the mapper's own,
+  over black; the frame its render window shows resamples it, and is
+  compared too) against vrc's maximum-quality picture of the same view
+  (`over` black), as the mean absolute difference a channel (0..255), the
+  largest and the PSNR.
 
 Times: vrc, the wall time of vrc.render() in Python (the module's work,
-its statistics included); VTK, the mapper's own GetTimeToDraw() (the ray
-casting, without the render window's frame around it, which is printed
-beside it). The median of --renders renders after --warm unmeasured ones.
+its statistics included; the engine's own seconds are printed too); VTK,
+the mapper's own GetTimeToDraw() (its whole frame beside it). The median
+of --renders renders after --warm unmeasured ones, VTK's and vrc's in
+turns, so that a load from elsewhere hits both alike.
 
 Needs VTK's Python module (python3-vtk9; scripts/install-deps.sh peer) and a
 display: without DISPLAY the script runs itself again under xvfb-run.
