@@ -2,8 +2,10 @@
 #include "host/engines/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "host/core/error.h"
 
@@ -93,6 +95,78 @@ ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderPara
   if (s.skipping.empty) s.skip = std::make_unique<ViewSkip>(*s.skipping.empty);
   s.rays = std::make_unique<ViewRays>(vol, *s.geo, s.skip.get());
   return s;
+}
+
+namespace {
+
+// The largest buffer TurnPixels keeps for the next render.
+constexpr uint64_t kKeptBytes = uint64_t{8} << 20;
+
+// Turns `data`, the --dir image (`from_width` pixels wide, four values a
+// pixel), into the view's: pixel (i, j) is the ray through coordinate
+// u_sign (u_lo + i) on u_axis and v_sign (v_lo + j) on v_axis, which is
+// --dir pixel (x[u], x[v]) of the direction's own u and v axes. The view's
+// pixels go into a buffer this thread kept from its last call (the --dir
+// image that call replaced), so that when the size repeats, as it does
+// render after render, nothing is allocated, faulted in or cleared.
+template <int C = 4, typename T>
+void TurnPixels(std::vector<T>* data, uint32_t from_width, const ViewGeometry& geo,
+                const AxisView& ax) {
+  thread_local std::vector<T> spare;
+  const bool transposed = ax.u_axis != ax.dir.u_axis();
+  // Offsets in pixels of the --dir image: one step of i, one of j.
+  const int64_t di = ax.u_sign * (transposed ? int64_t{from_width} : 1);
+  const int64_t dj = ax.v_sign * (transposed ? 1 : int64_t{from_width});
+  spare.resize(geo.pixels() * C);
+  const int64_t first = geo.u_lo() * di + geo.v_lo() * dj;
+  for (uint32_t j = 0; j < geo.height(); ++j) {
+    const T* src = data->data() + C * (first + int64_t{j} * dj);
+    T* dst = spare.data() + uint64_t{j} * geo.width() * C;
+    for (uint32_t i = 0; i < geo.width(); ++i, src += C * di, dst += C) {
+      for (int c = 0; c < C; ++c) dst[c] = src[c];
+    }
+  }
+  data->swap(spare);
+  if (spare.capacity() * sizeof(T) > kKeptBytes) std::vector<T>().swap(spare);
+}
+
+}  // namespace
+
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& p,
+    const std::function<RenderResult(const RenderParams&)>& render_dir) {
+  if (!p.view || !p.axis_views) return std::nullopt;
+  const std::optional<AxisView> ax = AsAxisView(*p.view);
+  if (!ax) return std::nullopt;
+  const auto start = std::chrono::steady_clock::now();
+  const ViewGeometry geo(vol, *p.view, p.bbox);
+  RenderParams dir = p;
+  dir.view.reset();
+  dir.dir = ax->dir;
+  RenderResult res = render_dir(dir);
+  // The --dir image is the whole face; the view's the box's extent.
+  const uint32_t face_w = res.fixed_point ? res.accum.width : res.real.width;
+  const uint32_t face_h = res.fixed_point ? res.accum.height : res.real.height;
+  const bool same = ax->u_axis == ax->dir.u_axis() && ax->u_sign > 0 && ax->v_sign > 0 &&
+                    geo.width() == face_w && geo.height() == face_h;
+  if (!same && res.fixed_point) {
+    TurnPixels(&res.accum.data, face_w, geo, *ax);
+    res.accum.width = geo.width();
+    res.accum.height = geo.height();
+  } else if (!same) {
+    TurnPixels(&res.real.data, face_w, geo, *ax);
+    res.real.width = geo.width();
+    res.real.height = geo.height();
+  }
+  // MIP / MinIP: each ray's m, one value a pixel, turned the same way.
+  if (!same && !res.values.empty()) TurnPixels<1>(&res.values, face_w, geo, *ax);
+  // samples_total: the box's voxels, the samples inside the view.
+  res.stats.view = true;
+  res.stats.u_lo = geo.u_lo();
+  res.stats.v_lo = geo.v_lo();
+  res.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count();
+  return res;
 }
 
 void ViewSetup::FillStats(RenderStats* stats) const {
