@@ -31,6 +31,19 @@ package vrc_pkg;
   localparam logic [5:0] IMP_REG_RAY_LEN = 6'h04;  // RW samples a ray
   localparam logic [5:0] IMP_REG_PIXEL   = 6'h09;  // RO the pixel being composited
   localparam logic [5:0] IMP_REG_VOXEL1  = 6'h0a;  // WO bits 15:0: one voxel into the FIFO
+  // The improved core's shading stage and MIP modes (docs/REGISTERS.md, "Shading").
+  localparam logic [5:0] IMP_REG_SHADE     = 6'h0b;  // RW the IMP_SHADE_* bits
+  localparam logic [5:0] IMP_REG_MODE      = 6'h0c;  // RW bits 1:0: an IMP_MODE_* value
+  localparam logic [5:0] IMP_REG_GOPAC     = 6'h0d;  // WO bits 15:8 M, 7:0 Fg (above 128: 128)
+  localparam logic [5:0] IMP_REG_REFL_ZERO = 6'h0e;  // RW bits 15:0: reflectance entry 16384
+
+  // IMP_REG_SHADE bits: which tables a shaded sample reads.
+  localparam int IMP_SHADE_REFLECT = 0;  // Fd, Fs from the reflectance map (else 128, 0)
+  localparam int IMP_SHADE_GOPAC   = 1;  // Fg from the gradient-opacity table (else 128)
+  // IMP_REG_MODE values.
+  localparam logic [1:0] IMP_MODE_COMPOSITE = 2'd0;
+  localparam logic [1:0] IMP_MODE_MIP       = 2'd1;
+  localparam logic [1:0] IMP_MODE_MINIP     = 2'd2;
 
   // STATUS bits of the single and interleaved cores.
   localparam int STATUS_PENDING   = 0;  // a sample in flight
@@ -51,8 +64,17 @@ package vrc_pkg;
   // Windows of the 20-bit bus address (byte addresses).
   localparam logic [19:0] SRAM_WINDOW    = 20'h80000;  // single, interleaved: SRAM word i at + 4i
   localparam logic [19:0] IMP_FIFO       = 20'h40000;  // improved: the voxel FIFO
+  localparam logic [19:0] IMP_FIFO_SHADED = 20'h60000;  // improved: shaded samples, two words each
   localparam logic [19:0] IMP_WINDOW_A   = 20'h80000;  // improved: SRAM bank A
   localparam logic [19:0] IMP_WINDOW_B   = 20'hc0000;  // improved: SRAM bank B
+  localparam logic [19:0] IMP_WINDOW_REFL = 20'hf8000;  // improved: bank B word 0x1c000, the reflectance map
+
+  // Pixels an improved pass may have: bank B holds 4 words a pixel, 8 in
+  // MIP/MinIP (R, G, B, A, m, 0), and a shading pass leaves bank B's top
+  // 16K words (0x1c000..) to the reflectance map.
+  localparam int IMP_PIXELS        = 32768;
+  localparam int IMP_PIXELS_SHADED = 28672;
+  localparam int IMP_PIXELS_MIP    = 16384;
 
   // ONE, full opacity, of a width-bit accumulator: 2^(width - 1)
   // (docs/DATAPATH.md). A function, since the width is each module's

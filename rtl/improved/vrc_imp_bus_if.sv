@@ -1,11 +1,18 @@
 // SPDX-License-Identifier: MIT
 // The improved board's host bus interface (docs/BOARD.md has the map). Beside
 // the registers it decodes a FIFO region, where every word of a burst pushes
-// two voxels, and a window into each SRAM bank, where the host uploads the
+// two voxels, a shaded FIFO region, where every two words push one shaded
+// sample, and a window into each SRAM bank, where the host uploads the
 // table and reads the image back in one burst. A transfer completes on the
 // rising edge where its strobe and ready are both high; FIFO writes wait only
 // while the FIFO is full, STATUS reads never wait, everything else waits
 // until the board has finished all the samples it was given.
+//
+// A FIFO entry is 40 bits: {1'b0, 6'b0, single, word} for plain voxels
+// (single: only word[15:0] holds one), {1'b1, M, dir, value} for a shaded
+// sample. The shaded region takes a sample as two words at consecutive word
+// addresses: the even one dir << 16 | value (latched), the odd one M in
+// bits 7:0, which pushes the entry.
 module vrc_imp_bus_if #(
   parameter int AccWidth = 12
 ) (
@@ -22,9 +29,17 @@ module vrc_imp_bus_if #(
   output logic                start_o,
   output logic [14:0]         start_pix_o,
   output logic [16:0]         ray_len_o,
+  // Shading and modes (vrc_pkg IMP_REG_SHADE, _MODE, _GOPAC, _REFL_ZERO).
+  output logic                reflect_o,
+  output logic                gopac_o,
+  output logic [1:0]          mode_o,
+  output logic [15:0]         refl_zero_o,
+  output logic                fg_we_o,
+  output logic [7:0]          fg_waddr_o,
+  output logic [7:0]          fg_wdata_o,
   // Voxel FIFO.
   output logic                fifo_push_o,
-  output logic [32:0]         fifo_wdata_o,
+  output logic [39:0]         fifo_wdata_o,
   input  logic                fifo_full_i,
   // SRAM window.
   output logic                win_req_o,
@@ -47,14 +62,19 @@ module vrc_imp_bus_if #(
   // Offsets, STATUS bits and the ID word: rtl/vrc_pkg.sv.
   localparam logic [4:0]  ID_BITS    = AccWidth[4:0];
 
-  logic        is_win, is_fifo, is_reg, is_voxel1, is_status, reg_we;
+  logic        is_win, is_fifo, is_sfifo, is_reg, is_voxel1, is_status, reg_we;
+  logic        sfifo_push;
   logic [5:0]  idx;
-  logic        round_q;
+  logic        round_q, reflect_q, gopac_q;
+  logic [1:0]  mode_q;
+  logic [15:0] refl_zero_q;
+  logic [30:0] sword_q;
   logic [16:0] ray_len_q;
   logic [31:0] reg_rdata;
 
   assign is_win    = bus_addr_i[19];
-  assign is_fifo   = (bus_addr_i[19:18] == 2'b01);
+  assign is_fifo   = (bus_addr_i[19:17] == 3'b010);
+  assign is_sfifo  = (bus_addr_i[19:17] == 3'b011);
   assign is_reg    = (bus_addr_i[19:8] == '0);
   assign idx       = bus_addr_i[7:2];
   assign is_voxel1 = is_reg && (idx == vrc_pkg::IMP_REG_VOXEL1);
@@ -66,14 +86,18 @@ module vrc_imp_bus_if #(
   assign win_addr_o  = bus_addr_i[17:2];
   assign win_wdata_o = bus_wdata_i;
 
-  assign fifo_push_o  = bus_we_i && (is_fifo || is_voxel1) && !fifo_full_i;
-  assign fifo_wdata_o = {is_voxel1, is_voxel1 ? {16'b0, bus_wdata_i[15:0]} : bus_wdata_i};
+  assign sfifo_push   = is_sfifo && bus_addr_i[2];
+  assign fifo_push_o  = bus_we_i && (is_fifo || is_voxel1 || sfifo_push) && !fifo_full_i;
+  assign fifo_wdata_o = sfifo_push ? {1'b1, bus_wdata_i[7:0], sword_q} :
+                        {7'b0, is_voxel1, is_voxel1 ? {16'b0, bus_wdata_i[15:0]} : bus_wdata_i};
 
   always_comb begin
     if (is_win) begin
       bus_ready_o = bus_we_i ? win_req_o : (bus_re_i && win_rvalid_i);
-    end else if (bus_we_i && (is_fifo || is_voxel1)) begin
+    end else if (bus_we_i && (is_fifo || is_voxel1 || sfifo_push)) begin
       bus_ready_o = !fifo_full_i;
+    end else if (bus_we_i && is_sfifo) begin
+      bus_ready_o = 1'b1;
     end else if (bus_re_i && is_status) begin
       bus_ready_o = 1'b1;
     end else begin
@@ -87,16 +111,35 @@ module vrc_imp_bus_if #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      round_q   <= 1'b0;
-      ray_len_q <= 17'd1;
+      round_q     <= 1'b0;
+      ray_len_q   <= 17'd1;
+      reflect_q   <= 1'b0;
+      gopac_q     <= 1'b0;
+      mode_q      <= vrc_pkg::IMP_MODE_COMPOSITE;
+      refl_zero_q <= 16'h8000;
+      sword_q     <= '0;
     end else begin
       if (reg_we && idx == vrc_pkg::REG_CTRL) round_q <= bus_wdata_i[0];
       if (reg_we && idx == vrc_pkg::IMP_REG_RAY_LEN) ray_len_q <= bus_wdata_i[16:0];
+      if (reg_we && idx == vrc_pkg::IMP_REG_SHADE) begin
+        reflect_q <= bus_wdata_i[vrc_pkg::IMP_SHADE_REFLECT];
+        gopac_q   <= bus_wdata_i[vrc_pkg::IMP_SHADE_GOPAC];
+      end
+      if (reg_we && idx == vrc_pkg::IMP_REG_MODE) mode_q <= bus_wdata_i[1:0];
+      if (reg_we && idx == vrc_pkg::IMP_REG_REFL_ZERO) refl_zero_q <= bus_wdata_i[15:0];
+      if (bus_we_i && is_sfifo && !bus_addr_i[2]) sword_q <= bus_wdata_i[30:0];
     end
   end
 
-  assign round_o   = round_q;
-  assign ray_len_o = ray_len_q;
+  assign round_o     = round_q;
+  assign ray_len_o   = ray_len_q;
+  assign reflect_o   = reflect_q;
+  assign gopac_o     = gopac_q;
+  assign mode_o      = mode_q;
+  assign refl_zero_o = refl_zero_q;
+  assign fg_we_o     = reg_we && (idx == vrc_pkg::IMP_REG_GOPAC);
+  assign fg_waddr_o  = bus_wdata_i[15:8];
+  assign fg_wdata_o  = bus_wdata_i[7:0];
 
   always_comb begin
     reg_rdata = '0;
@@ -113,6 +156,12 @@ module vrc_imp_bus_if #(
       vrc_pkg::REG_ACC_BA:  reg_rdata = {16'(acc_b_i), 16'(acc_a_i)};
       vrc_pkg::REG_SAMPLES: reg_rdata = count_i;
       vrc_pkg::IMP_REG_PIXEL:   reg_rdata = {17'b0, pix_idx_i};
+      vrc_pkg::IMP_REG_SHADE: begin
+        reg_rdata[vrc_pkg::IMP_SHADE_REFLECT] = reflect_q;
+        reg_rdata[vrc_pkg::IMP_SHADE_GOPAC] = gopac_q;
+      end
+      vrc_pkg::IMP_REG_MODE:      reg_rdata = {30'b0, mode_q};
+      vrc_pkg::IMP_REG_REFL_ZERO: reg_rdata = {16'b0, refl_zero_q};
       default:     reg_rdata = '0;
     endcase
     if (is_win) begin

@@ -44,7 +44,8 @@ module vrc_imp_fifo #(
   end
 
 `ifdef VRC_ASSERT
-  always_comb begin
+  // Sampled at the edge (a simulator may show an always_comb a glitch).
+  always_ff @(posedge clk_i) begin
     if (rst_ni) begin
       assert (!(push_i && full_o)) else $error("vrc_imp_fifo: push while full");
       assert (!(pop_i && empty_o)) else $error("vrc_imp_fifo: pop while empty");

@@ -2,7 +2,9 @@
 // The improved coprocessor of the paper's conclusions: voxels arrive in bus
 // bursts, two a word, through a FIFO; the table lives in bank A, the image in
 // bank B; the host reads the image back in one burst at the end. The same
-// pins as vrc_top, and the same datapath (rtl/vrc_datapath.sv, unchanged).
+// pins as vrc_top, and the same datapath (rtl/vrc_datapath.sv, unchanged),
+// with a shading stage before it (vrc_imp_stream: the reflectance map in
+// bank B, the gradient-opacity table on chip) and the MIP/MinIP modes.
 module vrc_imp_top #(
   parameter int AccWidth  = 12,
   parameter int FifoDepth = 64
@@ -29,12 +31,26 @@ module vrc_imp_top #(
   output logic [15:0] sram_b_dq_o,
   output logic        sram_b_dq_oe_o,
   input  logic [15:0] sram_b_dq_i
+`ifdef VRC_FAULT
+  ,
+  // Simulation only (the checked flavour): the datapath's accumulator fault
+  // masks, as vrc_top's, and the shading stage's ({a', R'}, {Fd, Fs}).
+  input  logic [4*AccWidth-1:0] fault_xor_i,
+  input  logic [4*AccWidth-1:0] fault_set_i,
+  input  logic [4*AccWidth-1:0] fault_clr_i,
+  input  logic [31:0]           fault_shade_xor_i
+`endif
 );
   logic                round, start, busy;
   logic [14:0]         start_pix, pix_idx;
   logic [16:0]         ray_len;
   logic                fifo_push, fifo_full, fifo_pop, fifo_empty;
-  logic [32:0]         fifo_wdata, fifo_rdata;
+  logic [39:0]         fifo_wdata, fifo_rdata;
+  logic                reflect, gopac, fg_we, fg_re, refl_req;
+  logic [1:0]          mode;
+  logic [15:0]         refl_zero, pix_m;
+  logic [7:0]          fg_waddr, fg_wdata, fg_raddr, fg;
+  logic [13:0]         refl_addr;
   logic                win_req, win_we, win_bank, win_busy, win_rvalid;
   logic [15:0]         win_addr;
   logic [31:0]         win_wdata, win_rdata;
@@ -62,6 +78,13 @@ module vrc_imp_top #(
     .start_o     (start),
     .start_pix_o (start_pix),
     .ray_len_o   (ray_len),
+    .reflect_o   (reflect),
+    .gopac_o     (gopac),
+    .mode_o      (mode),
+    .refl_zero_o (refl_zero),
+    .fg_we_o     (fg_we),
+    .fg_waddr_o  (fg_waddr),
+    .fg_wdata_o  (fg_wdata),
     .fifo_push_o (fifo_push),
     .fifo_wdata_o(fifo_wdata),
     .fifo_full_i (fifo_full),
@@ -83,7 +106,7 @@ module vrc_imp_top #(
   );
 
   vrc_imp_fifo #(
-    .Width(33),
+    .Width(40),
     .Depth(FifoDepth)
   ) u_fifo (
     .clk_i  (clk_i),
@@ -103,12 +126,23 @@ module vrc_imp_top #(
     .rst_ni      (rst_ni),
     .start_i     (start),
     .ray_len_i   (ray_len),
+    .round_i     (round),
+    .reflect_i   (reflect),
+    .gopac_i     (gopac),
+    .mode_i      (mode),
+    .refl_zero_i (refl_zero),
     .fifo_rdata_i(fifo_rdata),
     .fifo_empty_i(fifo_empty),
     .fifo_pop_o  (fifo_pop),
     .lut_req_o   (lut_req),
     .lut_addr_o  (lut_addr),
     .lut_dq_i    (sram_a_dq_i),
+    .refl_req_o  (refl_req),
+    .refl_addr_o (refl_addr),
+    .refl_dq_i   (sram_b_dq_i),
+    .fg_re_o     (fg_re),
+    .fg_raddr_o  (fg_raddr),
+    .fg_i        (fg),
     .dp_en_o     (dp_en),
     .dp_entry_o  (dp_entry),
     .dp_clear_o  (seq_clear),
@@ -119,8 +153,23 @@ module vrc_imp_top #(
     .pix_busy_i  (pix_busy),
     .pix_we_o    (pix_we),
     .pix_data_o  (pix_data),
+    .pix_m_o     (pix_m),
     .busy_o      (busy),
     .count_o     (count)
+`ifdef VRC_FAULT
+    ,
+    .fault_shade_xor_i(fault_shade_xor_i)
+`endif
+  );
+
+  vrc_imp_gtable u_gtable (
+    .clk_i  (clk_i),
+    .we_i   (fg_we),
+    .waddr_i(fg_waddr),
+    .wdata_i(fg_wdata),
+    .re_i   (fg_re),
+    .raddr_i(fg_raddr),
+    .rdata_o(fg)
   );
 
   vrc_imp_sram_if u_sram_if (
@@ -132,8 +181,12 @@ module vrc_imp_top #(
     .start_pix_i   (start_pix),
     .pix_we_i      (pix_we),
     .pix_data_i    (pix_data),
+    .pix_m_i       (pix_m),
+    .pix_mip_i     (mode != vrc_pkg::IMP_MODE_COMPOSITE),
     .pix_busy_o    (pix_busy),
     .pix_idx_o     (pix_idx),
+    .refl_req_i    (refl_req),
+    .refl_addr_i   (refl_addr),
     .win_req_i     (win_req),
     .win_we_i      (win_we),
     .win_bank_i    (win_bank),
@@ -175,5 +228,11 @@ module vrc_imp_top #(
     .acc_b_o (acc_b),
     .sat_o   (unused_sat),
     .opaque_o(unused_opaque)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i(fault_xor_i),
+    .fault_set_i(fault_set_i),
+    .fault_clr_i(fault_clr_i)
+`endif
   );
 endmodule : vrc_imp_top
