@@ -13,20 +13,26 @@
 #               in the report. Fixed, so results repeat; the interleaved
 #               core's margin at 100 MHz depends on the seed (docs/FPGA.md).
 #               FPGA_SEED=N tries N alone.
-#   FPGA_CORES  the cores to build, KIND:B, KIND single or interleaved
-#               ("single:8 single:12 single:16 interleaved:8 interleaved:12
-#               interleaved:16")
+#   FPGA_CORES  the cores to build, KIND:B, KIND single, interleaved or
+#               improved ("single:8 single:12 single:16 interleaved:8
+#               interleaved:12 interleaved:16 improved:12 improved:16")
+#               improved is vrc_imp_top (rtl/improved/) alone, its pins on
+#               the FPGA's IOs as nextpnr places them (the board has one
+#               SRAM, the improved core wants two banks): for its Fmax and
+#               size, no bitstream to run.
 #   FPGA_SINGLE_MHZ       clock of the single core, made by the PLL (30)
 #   FPGA_INTERLEAVED_MHZ  clock of the interleaved core (100: the
 #                         oscillator itself, no PLL)
+#   FPGA_IMPROVED_MHZ     clock constraint of the improved core (30)
 set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out=${FPGA_OUT:-$repo/build/fpga}
 seeds=${FPGA_SEEDS:-${FPGA_SEED:-"4 1 7 10 2 5"}}
-cores=${FPGA_CORES:-"single:8 single:12 single:16 interleaved:8 interleaved:12 interleaved:16"}
+cores=${FPGA_CORES:-"single:8 single:12 single:16 interleaved:8 interleaved:12 interleaved:16 improved:12 improved:16"}
 single_mhz=${FPGA_SINGLE_MHZ:-30}
 il_mhz=${FPGA_INTERLEAVED_MHZ:-100}
+imp_mhz=${FPGA_IMPROVED_MHZ:-30}
 pcf=$repo/constraints/olimex_hx8k_evb.pcf
 osc_mhz=100
 
@@ -42,6 +48,8 @@ srcs=()
 while read -r f; do [ -n "$f" ] && srcs+=("$repo/rtl/$f"); done < "$repo/rtl/vrc_files.f"
 while read -r f; do [ -n "$f" ] && srcs+=("$repo/rtl/il/$f"); done < "$repo/rtl/il/vrc_il_files.f"
 srcs+=("$repo/rtl/fpga/vrc_fpga_spi.sv" "$repo/rtl/fpga/vrc_fpga_top.sv")
+imp_srcs=()
+while read -r f; do [ -n "$f" ] && imp_srcs+=("$repo/rtl/$f"); done < "$repo/rtl/improved/vrc_imp_files.f"
 
 # PLL parameters for a clock of $1 MHz from the oscillator, as
 # "-set PllDivr R -set PllDivf F -set PllDivq Q -set PllFilter L" (empty for
@@ -76,7 +84,8 @@ for core in $cores; do
   case $kind in
     single) il=0; mhz=$single_mhz ;;
     interleaved) il=1; mhz=$il_mhz ;;
-    *) echo "fpga: unknown core kind '$kind' in FPGA_CORES (single or interleaved)" >&2; exit 1 ;;
+    improved) il=0; mhz=$imp_mhz ;;
+    *) echo "fpga: unknown core kind '$kind' in FPGA_CORES (single, interleaved or improved)" >&2; exit 1 ;;
   esac
   if ! [[ $bits =~ ^[0-9]+$ ]] || [ "$bits" -lt 8 ] || [ "$bits" -gt 16 ]; then
     echo "fpga: bits '$bits' in FPGA_CORES outside 8..16" >&2
@@ -85,17 +94,27 @@ for core in $cores; do
   name=${kind}_b${bits}
   dir=$out/$name
   mkdir -p "$dir"
-  pll_params "$mhz"
+  if [ "$kind" = improved ]; then
+    read_top="read_verilog -sv ${imp_srcs[*]}; chparam -set AccWidth $bits vrc_imp_top"
+    top=vrc_imp_top
+    pnr_args=(--freq "$mhz")
+    pll_mhz=$mhz
+  else
+    pll_params "$mhz"
+    read_top="read_verilog -sv ${srcs[*]};
+      chparam -set AccWidth $bits -set Interleaved $il $pll_args vrc_fpga_top"
+    top=vrc_fpga_top
+    pnr_args=(--pcf "$pcf")
+  fi
   echo "fpga: $name: synth_ice40 ..." >&2
-  nice -n 10 yosys -l "$dir/yosys.log" -q -p "read_verilog -sv ${srcs[*]};
-    chparam -set AccWidth $bits -set Interleaved $il $pll_args vrc_fpga_top;
-    synth_ice40 -top vrc_fpga_top -json $dir/$name.json;
+  nice -n 10 yosys -l "$dir/yosys.log" -q -p "$read_top;
+    synth_ice40 -top $top -json $dir/$name.json;
     tee -q -o $dir/stat.txt stat;
     select -assert-none t:\$dlatch t:\$_DLATCH_*_ t:SB_LATCH*" > /dev/null \
     || { echo "fpga: $name: yosys failed, see $dir/yosys.log" >&2; exit 1; }
   for seed in $seeds; do
   echo "fpga: $name: nextpnr-ice40 --hx8k --package ct256 --seed $seed ..." >&2
-  nice -n 10 nextpnr-ice40 --hx8k --package ct256 --pcf "$pcf" --json "$dir/$name.json" \
+  nice -n 10 nextpnr-ice40 --hx8k --package ct256 "${pnr_args[@]}" --json "$dir/$name.json" \
     --seed "$seed" --timing-allow-fail --report "$dir/nextpnr.json" --asc "$dir/$name.asc" \
     -l "$dir/nextpnr.log" -q \
     || { echo "fpga: $name: nextpnr failed, see $dir/nextpnr.log" >&2; exit 1; }

@@ -35,6 +35,10 @@ module vrc_imp_fifo #(
     end else begin
       if (do_push) wptr_q <= wptr_q + 1'b1;
       if (do_pop)  rptr_q <= rptr_q + 1'b1;
+`ifdef VRC_ASSERT
+      assert (!(push_i && full_o)) else $error("vrc_imp_fifo: push while full");
+      assert (!(pop_i && empty_o)) else $error("vrc_imp_fifo: pop while empty");
+`endif
     end
   end
 
@@ -42,14 +46,4 @@ module vrc_imp_fifo #(
   always_ff @(posedge clk_i) begin
     if (do_push) mem_q[wptr_q[PtrWidth-1:0]] <= wdata_i;
   end
-
-`ifdef VRC_ASSERT
-  // Sampled at the edge (a simulator may show an always_comb a glitch).
-  always_ff @(posedge clk_i) begin
-    if (rst_ni) begin
-      assert (!(push_i && full_o)) else $error("vrc_imp_fifo: push while full");
-      assert (!(pop_i && empty_o)) else $error("vrc_imp_fifo: pop while empty");
-    end
-  end
-`endif
 endmodule : vrc_imp_fifo

@@ -126,6 +126,12 @@ module vrc_imp_sram_if (
       end
       if (win_q == WinHi) whi_q <= win_dq_i;
       if (win_q == WinLo) wlo_q <= win_dq_i;
+`ifdef VRC_ASSERT
+      assert (!(lut_req_i && win_a)) else $error("vrc_imp_sram_if: LUT read during a window access");
+      assert (!(pix_busy_q && win_b)) else $error("vrc_imp_sram_if: pixel write during a window access");
+      assert (!(refl_req_i && win_b)) else $error("vrc_imp_sram_if: reflectance read during a window access");
+      assert (!(pix_we_i && pix_busy_q)) else $error("vrc_imp_sram_if: pixel strobe while busy");
+`endif
     end
   end
 
@@ -195,16 +201,4 @@ module vrc_imp_sram_if (
   assign sram_b_we_no   = !(win_b ? wwe_q : pix_go);
   assign sram_b_dq_o    = win_b ? win_dq_o : pix_word;
   assign sram_b_dq_oe_o = win_b ? wwe_q : pix_go;
-
-`ifdef VRC_ASSERT
-  // Sampled at the edge (a simulator may show an always_comb a glitch).
-  always_ff @(posedge clk_i) begin
-    if (rst_ni) begin
-      assert (!(lut_req_i && win_a)) else $error("vrc_imp_sram_if: LUT read during a window access");
-      assert (!(pix_busy_q && win_b)) else $error("vrc_imp_sram_if: pixel write during a window access");
-      assert (!(refl_req_i && win_b)) else $error("vrc_imp_sram_if: reflectance read during a window access");
-      assert (!(pix_we_i && pix_busy_q)) else $error("vrc_imp_sram_if: pixel strobe while busy");
-    end
-  end
-`endif
 endmodule : vrc_imp_sram_if

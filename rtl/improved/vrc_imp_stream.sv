@@ -218,6 +218,9 @@ module vrc_imp_stream #(
       m_first_q   <= 1'b1;
     end else begin
       phase_q <= phase_d;
+`ifdef VRC_ASSERT
+      assert (!(ray_done && end_q)) else $error("vrc_imp_stream: a ray ended before the last was captured");
+`endif
       if (advance) begin
         voxel_q  <= next_voxel;
         dir_q    <= cur_shaded ? cur_q[30:16] : 15'd0;
@@ -269,12 +272,4 @@ module vrc_imp_stream #(
   assign busy_o     = cur_valid_q || !fifo_empty_i || (phase_q != PhIdle) || end_q ||
                       pix_busy_i;
   assign count_o    = count_q;
-
-`ifdef VRC_ASSERT
-  always_ff @(posedge clk_i) begin
-    if (rst_ni) begin
-      assert (!(ray_done && end_q)) else $error("vrc_imp_stream: a ray ended before the last was captured");
-    end
-  end
-`endif
 endmodule : vrc_imp_stream

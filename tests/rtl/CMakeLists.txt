@@ -43,3 +43,24 @@ add_test(NAME rtl_synth
                  -DRTL_DIR=${PROJECT_SOURCE_DIR}/rtl -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/synth.cmake)
 set_tests_properties(rtl_synth PROPERTIES LABELS "lint")
+
+# The improved core (rtl/improved/) with its assertions and fault port, at
+# B = 8, 12, 16: the shading stage and MIP modes through the improved
+# board's driver (imp_shade_test.cc).
+file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/improved/vrc_imp_files.f _vrc_imp_test_files)
+set(_vrc_imp_test_sources ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt)
+foreach(f ${_vrc_imp_test_files})
+  list(APPEND _vrc_imp_test_sources ${PROJECT_SOURCE_DIR}/rtl/${f})
+endforeach()
+add_library(vrc_rtl_imp_models STATIC)
+foreach(w 8 12 16)
+  verilate(vrc_rtl_imp_models
+    SOURCES ${_vrc_imp_test_sources}
+    TOP_MODULE vrc_imp_top
+    PREFIX Vimp_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT -GAccWidth=${w})
+endforeach()
+target_link_libraries(vrc_rtl_imp_models PUBLIC Threads::Threads ZLIB::ZLIB)
+set_target_properties(vrc_rtl_imp_models PROPERTIES SYSTEM ON)
+vrc_test(rtl_imp_shade_tests SOURCES imp_shade_test.cc
+  LIBS vrc_rtl_imp_models vrc_driver vrc_core)

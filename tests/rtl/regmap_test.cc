@@ -45,6 +45,24 @@ TEST(RegisterMap, InterleavedAndImprovedAdditions) {
   EXPECT_EQ(kImpWindowB, 0xc0000u);
 }
 
+TEST(RegisterMap, ImprovedShadingAdditions) {
+  EXPECT_EQ(kImpRegShadeAddr, 0x2cu);
+  EXPECT_EQ(kImpRegModeAddr, 0x30u);
+  EXPECT_EQ(kImpRegGopacAddr, 0x34u);
+  EXPECT_EQ(kImpRegReflZeroAddr, 0x38u);
+  EXPECT_EQ(kImpShadeReflect, 0u);
+  EXPECT_EQ(kImpShadeGopac, 1u);
+  EXPECT_EQ(kImpModeComposite, 0u);
+  EXPECT_EQ(kImpModeMip, 1u);
+  EXPECT_EQ(kImpModeMinip, 2u);
+  EXPECT_EQ(kImpFifoShaded, 0x60000u);
+  // Bank B word 0x1c000 is window word 0xe000.
+  EXPECT_EQ(kImpWindowRefl, 0xc0000u + 4u * 0xe000u);
+  EXPECT_EQ(kImpPixels, 32768u);
+  EXPECT_EQ(kImpPixelsShaded, 0x1c000u / 4u);
+  EXPECT_EQ(kImpPixelsMip, 0x20000u / 8u);
+}
+
 TEST(RegisterMap, StatusBitsAndId) {
   EXPECT_EQ(kStatusPending, 0u);
   EXPECT_EQ(kStatusSaturated, 1u);
