@@ -82,6 +82,24 @@ else
   summary+=("anchor table (vrc_anchor_tb): FAILED: $(grep -m1 MISMATCH "$anchor_log" 2>/dev/null || echo 'see anchor.log')")
   failures=$((failures + 1))
 fi
+# The improved core's shading stage and MIP modes (issue 28): their anchors
+# in SystemVerilog alone, vrc_imp_top at B = 8, 12, 16 through its bus.
+mapfile -t imp_files < <(sed -e 's/[[:space:]]*$//' -e '/^$/d' "$rtl/improved/vrc_imp_files.f" | sed "s|^|$rtl/|")
+for w in 8 12 16; do
+  imp_log="$out/imp_shade_b$w.log"
+  if iverilog -g2012 -DVRC_ASSERT -I "$root/tests/cross_sim" -P "vrc_imp_shade_tb.AccWidth=$w" \
+       -s vrc_imp_shade_tb -o "$out/imp_shade_b$w.vvp" "${imp_files[@]}" \
+       "$root/tests/cross_sim/vrc_imp_shade_tb.sv" > "$out/imp_shade_b$w.compile.log" 2>&1 &&
+     vvp -n "$out/imp_shade_b$w.vvp" > "$imp_log" 2>&1 &&
+     grep -q 'imp shading agrees' "$imp_log" && ! grep -qE 'MISMATCH|FATAL|ERROR|Error' "$imp_log"; then
+    summary+=("$(grep 'imp shading agrees' "$imp_log") [vrc_imp_shade_tb, improved core]")
+  else
+    cat "$out/imp_shade_b$w.compile.log" >&2
+    sed 's/^/    /' "$imp_log" 2>/dev/null | tail -n 8 >&2 || true
+    summary+=("improved core shading B=$w (vrc_imp_shade_tb): FAILED: $(grep -m1 MISMATCH "$imp_log" 2>/dev/null || echo "see $imp_log")")
+    failures=$((failures + 1))
+  fi
+done
 for core in $cores; do
   case "$core" in
     single) sfx=""; slots_arg=(); tbs="top datapath" ;;

@@ -17,6 +17,9 @@ the fast tests that should catch it run, cheapest first, until one fails:
                  (vrc_top and vrc_datapath against the C++ model, through
                  the bus), vectors from the unmutated build's gen_vectors
   xsim_il        the same for the interleaved core (rtl/il/)
+  imp_tb         the improved core's shading and MIP anchors under Icarus
+                 (tests/cross_sim/vrc_imp_shade_tb.sv, vrc_imp_top at B = 8,
+                 12, 16)
 
 A mutant is killed when one of its tests fails; the report names the test
 and its command. A mutant whose pattern matches nothing (or not exactly the
@@ -45,6 +48,7 @@ RTL_SINGLE = ["anchor_tb", "xsim_single"]
 RTL_TOP = ["xsim_single"]
 RTL_IL = ["xsim_il"]
 HOST = ["datapath_unit"]
+RTL_IMP = ["imp_tb"]
 
 MUTANTS = [
     # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
@@ -139,6 +143,67 @@ MUTANTS = [
     ("il_subtractor", "rtl/il/vrc_datapath_il.sv",
      [(r"t_t_q     <= ONE - e_a;", "t_t_q     <= ONE - e_a - 1'b1;")], RTL_IL,
      "interleaved subtractor off by one"),
+    # --- the improved core's shading stage and MIP modes (issue 28)
+    ("shade_specular_256", "rtl/improved/vrc_shade_color.sv",
+     [(r"assign specular = \{1'b0, fs_i, 8'b0\} - \{9'b0, fs_i\};",
+       "assign specular = {1'b0, fs_i, 8'b0};")], RTL_IMP,
+     "the specular term 256 Fs instead of 255 Fs"),
+    ("shade_colour_round_dropped", "rtl/improved/vrc_shade_color.sv",
+     [(r"\{10'b0, round_i, 6'b0\}", "{10'b0, 1'b0, 6'b0}")], RTL_IMP,
+     "the shaded colour's rounding constant dropped"),
+    ("shade_colour_clamp_removed", "rtl/improved/vrc_shade_color.sv",
+     [(r"\(sum\[16:15\] != 2'b00\) \? 8'hff : sum\[14:7\]", "sum[14:7]")], RTL_IMP,
+     "no clamp at 255: the shaded colour wraps"),
+    ("shade_colour_clamp_half", "rtl/improved/vrc_shade_color.sv",
+     [(r"sum\[16:15\] != 2'b00", "sum[16] != 1'b0")], RTL_IMP,
+     "the clamp misses 256..511"),
+    ("shade_opacity_shift_6", "rtl/improved/vrc_shade_opacity.sv",
+     [(r"assign alpha_o     = sum\[14:7\];", "assign alpha_o     = sum[13:6];")], RTL_IMP,
+     "a' = (a Fg + h) >> 6"),
+    ("shade_opacity_round_dropped", "rtl/improved/vrc_shade_opacity.sv",
+     [(r"\{9'b0, round_i, 6'b0\}", "{9'b0, 1'b0, 6'b0}")], RTL_IMP,
+     "the shaded opacity's rounding constant dropped"),
+    ("gtable_clamp_removed", "rtl/improved/vrc_imp_gtable.sv",
+     [(r"assign stored = \(wdata_i > 8'd128\) \? 8'd128 : wdata_i;",
+       "assign stored = wdata_i;")], RTL_IMP,
+     "the gradient-opacity table stores an Fg above 128"),
+    ("stream_refl_zero_ignored", "rtl/improved/vrc_imp_stream.sv",
+     [(r"\(dir_q\[14\] \? refl_zero_i : refl_dq_i\)", "refl_dq_i")], RTL_IMP,
+     "the zero gradient's entry read from SRAM, not REFL_ZERO"),
+    ("stream_fg_ignored", "rtl/improved/vrc_imp_stream.sv",
+     [(r"assign fg_eff      = use_fg \? fg_i : 8'd128;", "assign fg_eff      = 8'd128;")],
+     RTL_IMP, "the gradient-opacity table never read"),
+    ("stream_blue_hi_factors", "rtl/improved/vrc_imp_stream.sv",
+     [(r"(u_shade_b \(\n    \.color_i\(lut_dq_i\[7:0\]\),\n    \.fd_i   \()refl_q",
+       "u_shade_b (\n    .color_i(lut_dq_i[7:0]),\n    .fd_i   (refl_cur")], RTL_IMP,
+     "blue's Fd taken from the LO clock's bank B pins, not the register"),
+    ("stream_dir_bits", "rtl/improved/vrc_imp_stream.sv",
+     [(r"cur_shaded \? cur_q\[30:16\]", "cur_shaded ? cur_q[29:15]")], RTL_IMP,
+     "the direction index read one bit low"),
+    ("stream_mip_is_minip", "rtl/improved/vrc_imp_stream.sv",
+     [(r"\(mip \? \(voxel_q > m_q\)", "(mip ? (voxel_q < m_q)")], RTL_IMP,
+     "MIP keeps the minimum"),
+    ("stream_m_carried_over", "rtl/improved/vrc_imp_stream.sv",
+     [(r"m_first_q <= last;", "m_first_q <= 1'b0;")], RTL_IMP,
+     "m not restarted at a ray's start"),
+    ("stream_mip_gopac", "rtl/improved/vrc_imp_stream.sv",
+     [(r"assign use_fg      = gopac_i && shaded_q && composite;",
+       "assign use_fg      = gopac_i && shaded_q;")], RTL_IMP,
+     "gradient opacity applies to m's entry in MIP"),
+    ("sram_mip_m_word", "rtl/improved/vrc_imp_sram_if.sv",
+     [(r"3'd4:    pix_word = pix_m_q;", "3'd4:    pix_word = 16'd0;")], RTL_IMP,
+     "the image lacks m"),
+    ("sram_writer_ignores_refl", "rtl/improved/vrc_imp_sram_if.sv",
+     [(r"assign pix_go   = pix_busy_q && !refl_req_i;", "assign pix_go   = pix_busy_q;")],
+     RTL_IMP, "the pixel writer writes during a reflectance read"),
+    ("bus_sfifo_every_word", "rtl/improved/vrc_imp_bus_if.sv",
+     [(r"assign sfifo_push   = is_sfifo && bus_addr_i\[2\];",
+       "assign sfifo_push   = is_sfifo;")], RTL_IMP,
+     "every shaded FIFO word pushes a sample"),
+    ("bus_shade_bits_swapped", "rtl/improved/vrc_imp_bus_if.sv",
+     [(r"reflect_q <= bus_wdata_i\[vrc_pkg::IMP_SHADE_REFLECT\];",
+       "reflect_q <= bus_wdata_i[vrc_pkg::IMP_SHADE_GOPAC];")], RTL_IMP,
+     "SHADE's reflectance bit read from the gradient-opacity bit"),
     # --- the C++ contract model
     ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
@@ -203,6 +268,14 @@ def commands(tree, out, gen):
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=single "
             "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"
         ).format(t=tree, g=gen, o=out),
+        "imp_tb": (
+            "for w in 8 12 16; do iverilog -g2012 -DVRC_ASSERT -I {t}/tests/cross_sim "
+            "-P vrc_imp_shade_tb.AccWidth=$w -s vrc_imp_shade_tb -o {o}/imp$w.vvp "
+            "$(sed 's|^|{t}/rtl/|' {t}/rtl/improved/vrc_imp_files.f) "
+            "{t}/tests/cross_sim/vrc_imp_shade_tb.sv && vvp -n {o}/imp$w.vvp > {o}/imp$w.log && "
+            "grep -q 'imp shading agrees' {o}/imp$w.log && ! grep -qE 'MISMATCH|ERROR' {o}/imp$w.log "
+            "|| exit 1; done"
+        ).format(t=tree, o=out),
         "xsim_il": (
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "
             "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"

@@ -8,8 +8,10 @@
 // reflectance map from bank B and its zero entry from REFL_ZERO, the
 // gradient-opacity table with a write above 128 clamped); a MIP and a MinIP
 // ray, sent shaded with shading on (which must not apply), give the MIP
-// rows and their m; plain voxels with shading on give the worked example
-// (B = 12 trunc). Prints "imp shading agrees: N checks" or stops at the
+// rows and their m; three rays in one pass share bank B between the pixel
+// writer and the reflectance reads; plain voxels with shading on give the
+// worked example (B = 12 trunc), and each table alone its sample (numbers
+// worked out by hand from the formulas, B = 12 trunc). Prints "imp shading agrees: N checks" or stops at the
 // first MISMATCH ($fatal). scripts/cross_sim.sh runs it at B = 8, 12, 16.
 //
 //   iverilog -g2012 -DVRC_ASSERT -I tests/cross_sim -P vrc_imp_shade_tb.AccWidth=B \
@@ -187,10 +189,11 @@ module vrc_imp_shade_tb #(
     bus_write(WINDOW_REFL + 20'(4 * 150), {8'd26, 8'd0, 8'd255, 8'd255});
     bus_write(REG_REFL_ZERO, 32'h0000_1234);
     bus_write(REG_REFL_ZERO, 32'h0000_8000);
-    // The gradient-opacity table: every M 128 but M = 5 (96); M = 9 is
-    // written 255, which the table stores as 128.
+    // The gradient-opacity table: every M 128 but M = 5 (96) and 6 (97);
+    // M = 9 is written 255, which the table stores as 128.
     for (int m = 0; m < 256; m++) begin
-      bus_write(REG_GOPAC, {16'b0, 8'(m), m == 5 ? 8'd96 : m == 9 ? 8'd255 : 8'd128});
+      bus_write(REG_GOPAC, {16'b0, 8'(m), m == 5 ? 8'd96 : m == 6 ? 8'd97 :
+                                          m == 9 ? 8'd255 : 8'd128});
     end
     bus_write(REG_SHADE, 32'd3);
     for (int rnd = 0; rnd < 2; rnd++) begin
@@ -203,6 +206,20 @@ module vrc_imp_shade_tb #(
         read_pixel(0, 1'b0, acc, mw);
         expect64($sformatf("%s, after %0d shaded samples", rnd ? "nearest" : "trunc", k + 1),
                  acc, want[W][rnd][k]);
+      end
+      // Three rays of samples 1, 2 in one pass: the pixel writer shares
+      // bank B with the next ray's reflectance reads.
+      bus_write(REG_RAY_LEN, 32'd2);
+      bus_write(REG_START, 32'd0);
+      for (int r = 0; r < 3; r++) begin
+        send_shaded(val[0], dir[0], mag[0]);
+        send_shaded(val[1], dir[1], mag[1]);
+      end
+      wait_idle();
+      for (int r = 0; r < 3; r++) begin
+        read_pixel(r, 1'b0, acc, mw);
+        expect64($sformatf("%s, ray %0d of three of samples 1, 2", rnd ? "nearest" : "trunc", r),
+                 acc, want[W][rnd][1]);
       end
       // MIP of 10, 20, 5 (m = 20) and MinIP of 50, 40, 45 (m = 40), as two
       // rays of one pass each, sent shaded with shading on: it must not apply.
@@ -231,6 +248,36 @@ module vrc_imp_shade_tb #(
         end
       end
       bus_write(REG_MODE, 32'd0);
+    end
+    // Each table alone (B = 12, trunc; the shaded sample's formulas applied
+    // by hand to sample 2, 100, 200, 100, 50 with Fd 141, Fs 40, Fg 96):
+    // the reflectance map only gives 100, 255, 189, 134; the
+    // gradient-opacity table only 75, 200, 100, 50.
+    if (AccWidth == 12) begin
+      bus_write(REG_CTRL, 32'd0);
+      bus_write(REG_RAY_LEN, 32'd1);
+      bus_write(REG_SHADE, 32'd1);
+      bus_write(REG_START, 32'd0);
+      send_shaded(val[1], dir[1], mag[1]);
+      wait_idle();
+      read_pixel(0, 1'b0, acc, mw);
+      expect64("reflectance map only", acc, {16'd1600, 16'd3187, 16'd2362, 16'd1675});
+      bus_write(REG_SHADE, 32'd2);
+      bus_write(REG_START, 32'd0);
+      send_shaded(val[1], dir[1], mag[1]);
+      wait_idle();
+      read_pixel(0, 1'b0, acc, mw);
+      expect64("gradient opacity only", acc, {16'd1200, 16'd1875, 16'd937, 16'd468});
+      // Rounded: a' = (100 * 97 + 64) >> 7 = 76 (75 truncated), w = 1216.
+      bus_write(REG_CTRL, 32'd1);
+      bus_write(REG_START, 32'd0);
+      send_shaded(val[1], dir[1], 8'd6);
+      wait_idle();
+      read_pixel(0, 1'b0, acc, mw);
+      expect64("gradient opacity only, nearest, Fg 97", acc,
+               {16'd1216, 16'd1900, 16'd950, 16'd475});
+      bus_write(REG_CTRL, 32'd0);
+      bus_write(REG_SHADE, 32'd3);
     end
     // Plain voxels with shading on: the worked example (B = 12, trunc, the
     // entry 64, 255, 128, 0 twice), one voxel a word through VOXEL1.

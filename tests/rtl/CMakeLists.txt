@@ -60,7 +60,19 @@ foreach(w 8 12 16)
     PREFIX Vimp_b${w}
     VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT -GAccWidth=${w})
 endforeach()
+# The shading stage's blocks alone, for the exhaustive test.
+foreach(blk color opacity gtable)
+  set(_top vrc_shade_${blk})
+  if(blk STREQUAL "gtable")
+    set(_top vrc_imp_gtable)
+  endif()
+  verilate(vrc_rtl_imp_models
+    SOURCES ${_vrc_imp_test_sources}
+    TOP_MODULE ${_top}
+    PREFIX Vshade_${blk}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS})
+endforeach()
 target_link_libraries(vrc_rtl_imp_models PUBLIC Threads::Threads ZLIB::ZLIB)
 set_target_properties(vrc_rtl_imp_models PROPERTIES SYSTEM ON)
-vrc_test(rtl_imp_shade_tests SOURCES imp_shade_test.cc
+vrc_test(rtl_imp_shade_tests SOURCES imp_shade_test.cc shade_exhaustive_test.cc
   LIBS vrc_rtl_imp_models vrc_driver vrc_core)
