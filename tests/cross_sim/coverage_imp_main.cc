@@ -13,12 +13,19 @@
 // ray of 2^17 - 1 transparent samples (the ray and sample counters' bits),
 // STATUS polled during the bursts, every register, both windows' top words,
 // and a reset with voxels in flight. Every read-back is checked.
+// Then the shading stage and the MIP modes (issue 28): the reflectance map
+// through its window, REFL_ZERO, the gradient-opacity table (every entry's
+// bits both ways, writes above 128), passes of shaded samples under each
+// SHADE setting and rounding against the contract's formulas (written out
+// below), MIP, MinIP and the reserved mode 3 with plain and shaded samples,
+// m read back beside the accumulators.
 //
 // Usage: coverage_imp_model VECTORS COVERAGE.dat POINTS.json
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -35,6 +42,8 @@ constexpr uint32_t kId = 0x00, kCtrl = 0x04, kStatus = 0x08, kStart = 0x0c;
 constexpr uint32_t kRayLen = 0x10, kAccRG = 0x18, kAccBA = 0x1c,
                    kSamples = 0x20;
 constexpr uint32_t kPixel = 0x24, kVoxel1 = 0x28, kFifo = 0x40000;
+constexpr uint32_t kShade = 0x2c, kMode = 0x30, kGopac = 0x34, kReflZero = 0x38;
+constexpr uint32_t kFifoShaded = 0x60000, kWindowRefl = 0xf8000;
 constexpr uint32_t kWindowA = 0x80000, kWindowB = 0xc0000;
 constexpr uint32_t kMaxRayLen = (1u << 17) - 1;
 
@@ -46,6 +55,7 @@ using Ray = std::vector<Sample>;
 struct Cover {
   uint64_t trunc = 0, nearest = 0, passes = 0, tails = 0, ctrl_changes = 0;
   uint64_t fifo_full = 0, busy = 0, window_busy = 0, pixels = 0, long_ray = 0;
+  uint64_t mip_pixels = 0;
 };
 
 class ImpHarness {
@@ -82,7 +92,7 @@ class ImpHarness {
   void Stream(const std::vector<uint32_t>& voxels) {
     size_t i = 0;
     for (; i + 1 < voxels.size(); i += 2) {
-      bench_.Write(kFifo + 4 * ((i / 2) % 0x10000),
+      bench_.Write(kFifo + 4 * ((i / 2) % 0x8000),
                    voxels[i] | voxels[i + 1] << 16);
       if ((i / 2) % 24 == 23) Poll();
     }
@@ -185,6 +195,180 @@ Vectors Parse(const char* path) {
   return v;
 }
 
+// The contract (docs/DATAPATH.md "One sample", "The shaded sample").
+struct Acc {
+  uint32_t a = 0, r = 0, g = 0, b = 0;
+};
+void RefSample(Acc& c, uint32_t e, uint32_t round) {
+  const uint32_t one = 1u << (VRC_COV_BITS - 1), max = (1u << VRC_COV_BITS) - 1;
+  const uint32_t h = round ? 64 : 0, w = ((one - c.a) * (e >> 24) + h) / 128;
+  auto add = [&](uint32_t acc, uint32_t x) { return std::min(acc + (w * x + h) / 128, max); };
+  c.a += w;
+  c.r = add(c.r, (e >> 16) & 0xff);
+  c.g = add(c.g, (e >> 8) & 0xff);
+  c.b = add(c.b, e & 0xff);
+}
+uint32_t RefShade(uint32_t e, uint32_t refl, uint32_t fg, uint32_t round) {
+  const uint32_t h = round ? 64 : 0, fd = refl >> 8, fs = refl & 0xff;
+  auto x = [&](uint32_t c) { return std::min<uint32_t>((c * fd + 255 * fs + h) / 128, 255); };
+  return ((e >> 24) * fg + h) / 128 << 24 | x((e >> 16) & 0xff) << 16 |
+         x((e >> 8) & 0xff) << 8 | x(e & 0xff);
+}
+
+struct ShadedSample {
+  uint32_t value, dir, mag;
+};
+
+class ShadeWorkload {
+ public:
+  ShadeWorkload(ImpHarness& h, uint32_t seed) : h_(h), b_(h.bench()), lcg_(seed) {}
+
+  uint32_t Next() {
+    lcg_ = lcg_ * 1103515245u + 12345u;
+    return lcg_ >> 8;
+  }
+
+  void Run() {
+    // Table entries at values spread over all 16 bits.
+    for (uint32_t k = 0; k < 48; ++k) {
+      const uint32_t v = k == 0 ? 0xffffu : k == 1 ? 0 : (Next() & 0xffff);
+      const uint32_t e = (Next() % 129) << 24 | (Next() & 0xffffff);
+      b_.Write(kWindowA + 4 * v, e);
+      table_[v] = e;
+    }
+    values_.clear();
+    for (const auto& kv : table_) values_.push_back(kv.first);
+    // The reflectance map, every word; entry 16384 by REFL_ZERO.
+    refl_.assign(16385, 0);
+    for (uint32_t k = 0; k < 8192; ++k) {
+      const uint32_t w = k == 0 ? 0xffffffffu : k == 1 ? 0 : Next() ^ Next() << 8;
+      b_.Write(kWindowRefl + 4 * k, w);
+      refl_[2 * k] = w >> 16;
+      refl_[2 * k + 1] = w & 0xffff;
+    }
+    h_.Expect("window REFL word", b_.Read(kWindowRefl + 4 * 8191),
+              refl_[16382] << 16 | refl_[16383]);
+    for (uint32_t z : {0xffffu, 0u, 0x8000u}) {
+      b_.Write(kReflZero, z | 0xabcd0000u);
+      h_.Expect("REFL_ZERO", b_.Read(kReflZero), z);
+    }
+    refl_[16384] = 0x8000;
+    // The gradient-opacity table: every entry's bits up and down, a byte
+    // above 128 stored as 128, then its working values.
+    for (uint32_t fill : {0x7fu, 0xffu, 0x00u}) {
+      for (uint32_t m = 0; m < 256; ++m) b_.Write(kGopac, m << 8 | fill);
+    }
+    fg_.assign(256, 0);
+    for (uint32_t m = 0; m < 256; ++m) {
+      const uint32_t f = m % 7 == 0 ? 200 + m % 50 : Next() % 129;
+      b_.Write(kGopac, 0xffff0000u | m << 8 | f);
+      fg_[m] = std::min<uint32_t>(f, 128);
+    }
+    for (uint32_t sh = 0; sh < 4; ++sh) {
+      b_.Write(kShade, sh | 0xfffffffcu);
+      h_.Expect("SHADE", b_.Read(kShade), sh);
+      for (uint32_t round = 0; round < 2; ++round) {
+        for (uint32_t len : {1u, 2u, 3u, 5u, 9u}) Composite(sh, round, len, 6 + Next() % 10);
+      }
+    }
+    Composite(3, 1, 4, 200);  // long enough to fill the FIFO
+    for (uint32_t mode : {1u, 2u, 3u}) {
+      b_.Write(kMode, mode | 0xfffffffcu);
+      h_.Expect("MODE", b_.Read(kMode), mode);
+      for (uint32_t round = 0; round < 2; ++round) {
+        for (uint32_t len : {1u, 3u, 6u}) {
+          Mip(mode, round, len, 5 + Next() % 12, true);
+          Mip(mode, round, len, 5 + Next() % 12, false);
+        }
+      }
+    }
+    b_.Write(kMode, 0);
+    b_.Write(kShade, 0);
+  }
+
+ private:
+  ShadedSample Sample() {
+    const uint32_t r = Next();
+    return {values_[r % values_.size()],
+            r % 11 == 0 ? 16384u : r % 13 == 0 ? 16383u : Next() % 16384, Next() & 0xff};
+  }
+
+  void Send(const std::vector<ShadedSample>& s, bool shaded) {
+    if (shaded) {
+      for (size_t i = 0; i < s.size(); ++i) {
+        const uint32_t at = kFifoShaded + 8 * (i % 0x4000);
+        b_.Write(at, (s[i].dir & 0x7fff) << 16 | s[i].value | 0x80000000u);
+        b_.Write(at + 4, s[i].mag | 0xffffff00u);
+        if (i % 40 == 39) h_.Poll();
+      }
+    } else {
+      std::vector<uint32_t> v;
+      for (const auto& x : s) v.push_back(x.value);
+      h_.Stream(v);
+    }
+  }
+
+  void Start(uint32_t round, uint32_t len, uint32_t first) {
+    h_.SetRound(round);
+    b_.Write(kRayLen, len);
+    b_.Write(kStart, first);
+  }
+
+  void Composite(uint32_t sh, uint32_t round, uint32_t len, uint32_t rays) {
+    const uint32_t first = Next() % (28672 - rays);
+    Start(round, len, first);
+    std::vector<ShadedSample> s(len * rays);
+    for (auto& x : s) x = Sample();
+    Send(s, true);
+    h_.Poll();
+    for (uint32_t r = 0; r < rays; ++r) {
+      Acc want;
+      for (uint32_t i = 0; i < len; ++i) {
+        const ShadedSample& x = s[r * len + i];
+        const uint32_t refl = (sh & 1) ? refl_[x.dir] : 0x8000u;
+        const uint32_t fg = (sh & 2) ? fg_[x.mag] : 128u;
+        RefSample(want, RefShade(table_.at(x.value), refl, fg, round), round);
+      }
+      const uint32_t pix = first + r;
+      h_.Expect("shaded pixel R, G", b_.Read(kWindowB + 8 * pix), want.r << 16 | want.g);
+      h_.Expect("shaded pixel B, A", b_.Read(kWindowB + 8 * pix + 4), want.b << 16 | want.a);
+      h_.cover().pixels++;
+    }
+    h_.cover().passes++;
+  }
+
+  void Mip(uint32_t mode, uint32_t round, uint32_t len, uint32_t rays, bool shaded) {
+    const uint32_t first = Next() % (16384 - rays);
+    Start(round, len, first);
+    std::vector<ShadedSample> s(len * rays);
+    for (auto& x : s) x = Sample();
+    Send(s, shaded);
+    h_.Poll();
+    for (uint32_t r = 0; r < rays; ++r) {
+      uint32_t m = s[r * len].value;
+      for (uint32_t i = 1; i < len; ++i) {
+        const uint32_t v = s[r * len + i].value;
+        m = mode == 1 ? std::max(m, v) : std::min(m, v);
+      }
+      Acc want;
+      RefSample(want, table_.at(m), round);
+      const uint32_t pix = first + r;
+      h_.Expect("MIP pixel R, G", b_.Read(kWindowB + 16 * pix), want.r << 16 | want.g);
+      h_.Expect("MIP pixel B, A", b_.Read(kWindowB + 16 * pix + 4), want.b << 16 | want.a);
+      h_.Expect("MIP pixel m", b_.Read(kWindowB + 16 * pix + 8), m << 16);
+      h_.cover().pixels++;
+    }
+    h_.cover().passes++;
+    h_.cover().mip_pixels += rays;
+  }
+
+  ImpHarness& h_;
+  CoverageBench<Vcov>& b_;
+  uint32_t lcg_;
+  std::map<uint32_t, uint32_t> table_;
+  std::vector<uint32_t> values_, refl_, fg_;
+};
+
 // Registers, windows, a long transparent ray and a reset mid-stream.
 void Corners(ImpHarness& h, const Vectors& v, uint32_t transparent) {
   CoverageBench<Vcov>& b = h.bench();
@@ -255,6 +439,8 @@ int Run(const char* vectors, const char* dat, const char* json) {
     lcg = lcg * 1103515245u + 12345u;
     first = (lcg >> 8) % (0x8000 - 40);
   }
+  ShadeWorkload(h, lcg).Run();
+  b.Write(kWindowA + 4 * transparent, 0x00ffffffu);  // it may have drawn this value
   Corners(h, v, transparent);
   b.Idle();
   b.ctx().coveragep()->write(dat);
@@ -268,13 +454,14 @@ int Run(const char* vectors, const char* dat, const char* json) {
       "\"rounding_nearest\": %llu, \"passes\": %llu, \"odd_tails\": %llu, "
       "\"ctrl_between_segments\": %llu, \"status_fifo_full\": %llu, "
       "\"status_busy\": %llu, \"status_window_busy\": %llu, \"long_ray\": "
-      "%llu}, "
+      "%llu, \"mip_pixels\": %llu}, "
       "\"pixels_checked\": %llu, \"cycles\": %llu}\n",
       VRC_COV_BITS, (unsigned long long)cover.trunc,
       (unsigned long long)cover.nearest, (unsigned long long)cover.passes,
       (unsigned long long)cover.tails, (unsigned long long)cover.ctrl_changes,
       (unsigned long long)cover.fifo_full, (unsigned long long)cover.busy,
       (unsigned long long)cover.window_busy, (unsigned long long)cover.long_ray,
+      (unsigned long long)cover.mip_pixels,
       (unsigned long long)cover.pixels, (unsigned long long)b.cycles());
   std::fclose(out);
   std::printf(

@@ -10,17 +10,51 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <type_traits>
+#include <utility>
 
 #include "Vshade_color.h"
 #include "Vshade_gtable.h"
 #include "Vshade_opacity.h"
-#include "tests/rtl/rtl_test_util.h"
+#include "verilated.h"
 
 namespace vrc::test {
 namespace {
 
+// A block without reset (Dut needs clk_i and rst_ni): its own context, the
+// inputs set on m->..., Settle() evaluates, Tick() is one rising edge.
+template <class M>
+class Block {
+ public:
+  Block() : ctx_(std::make_unique<VerilatedContext>()), m(std::make_unique<M>(ctx_.get(), "b")) {
+    m->eval();  // the model's initialisation: the first Tick is an edge
+  }
+  ~Block() { m->final(); }
+  void Settle() { m->eval(); }
+  void Tick() {
+    if constexpr (kClocked) {
+      m->clk_i = 1;
+      m->eval();
+      m->clk_i = 0;
+    }
+    m->eval();
+  }
+
+ private:
+  template <class T, class = void>
+  struct HasClk : std::false_type {};
+  template <class T>
+  struct HasClk<T, std::void_t<decltype(std::declval<T&>().clk_i)>> : std::true_type {};
+  static constexpr bool kClocked = HasClk<M>::value;
+  std::unique_ptr<VerilatedContext> ctx_;
+
+ public:
+  std::unique_ptr<M> m;
+};
+
 TEST(ShadeColor, EveryInputIsTheContract) {
-  Dut<Vshade_color> d;
+  Block<Vshade_color> d;
   uint64_t bad = 0, clamped = 0;
   for (uint32_t rnd = 0; rnd < 2; ++rnd) {
     d.m->round_i = rnd;
@@ -48,7 +82,7 @@ TEST(ShadeColor, EveryInputIsTheContract) {
 }
 
 TEST(ShadeOpacity, EveryInputIsTheContract) {
-  Dut<Vshade_opacity> d;
+  Block<Vshade_opacity> d;
   uint64_t bad = 0;
   for (uint32_t rnd = 0; rnd < 2; ++rnd) {
     d.m->round_i = rnd;
@@ -73,7 +107,7 @@ TEST(ShadeOpacity, EveryInputIsTheContract) {
 // Every byte written to entry v reads back as min(byte, 128), one clock
 // after its address; the entries are independent.
 TEST(ShadeGtable, StoresEveryByteClampedAndKeepsTheOthers) {
-  Dut<Vshade_gtable> d;
+  Block<Vshade_gtable> d;
   for (uint32_t v = 0; v < 256; ++v) {
     d.m->we_i = 1;
     d.m->waddr_i = v;
