@@ -18,6 +18,7 @@
 #include "host/core/subprocess.h"
 #include "host/core/thread_pool.h"
 #include "host/driver/bus_timing.h"
+#include "host/engines/renderer.h"
 
 namespace vrc::host {
 
@@ -68,6 +69,7 @@ void RunBoard(Shared& s) {
   PciDriver drv(dev);
   s.core->Probe(drv, bits);
   unit->LoadTable(drv, *s.map);
+  unit->LoadStage(drv, s.job);
   unit->StartRender();
   const bool setup = s.core->CountsSetup();
   const uint64_t writes0 = setup ? 0 : drv.bus_writes();
@@ -158,6 +160,55 @@ void SetUpRays(const Volume& vol, const MapTable& map, const RenderParams& p, Ra
   *accum = AccumImage(g.width, g.height, bits);
 }
 
+// MIP / MinIP on a core without the mode (docs/DATAPATH.md "MIP and MinIP"):
+// the host reduces each ray to its m (the software engine's reduction), and
+// the board composites that one value on a cleared ray, the one sample the
+// contract's accumulators are. The values go as a W x H x 1 volume along +z,
+// pixel (u, v) its voxel (u, v, 0); an axis render sends only the box's
+// footprint. A view's ray with no inside sample keeps cleared accumulators
+// (the host clears it; its value 0 was sent all the same).
+RenderResult RenderMipOnBoards(const BoardCore& core, const RtlOptions& options,
+                               const Volume& vol, const MapTable& map,
+                               const RenderParams& p) {
+  RenderParams sp = p;
+  sp.progress = nullptr;
+  const RenderResult m = MakeSoftwareRenderer()->Render(vol, map, sp);
+  const uint32_t w = m.accum.width, h = m.accum.height;
+  Volume values(w, h, 1, vol.bits(), "mip values");
+  std::copy(m.values.begin(), m.values.end(), values.data());
+  RenderParams q = p;
+  q.mode = RenderMode::kComposite;
+  q.view.reset();
+  q.dir = Direction{2, false};
+  q.blocks = nullptr;
+  q.bbox = BBox::Whole(values);
+  if (!p.view) {
+    const RayGeometry g(vol, p.dir, p.bbox);
+    q.bbox = BBox{{g.u0, g.v0, 0}, {g.u1, g.v1, 1}};
+  }
+  RenderResult r = RenderOnBoards(core, options, values, map, q);
+  if (p.view) {
+    const ViewGeometry geo(vol, *p.view, p.bbox);
+    int64_t k0 = 0, k1 = 0;
+    for (uint32_t j = 0; j < h; ++j) {
+      for (uint32_t i = 0; i < w; ++i) {
+        if (!geo.RayRange(i, j, &k0, &k1)) r.accum.set(i, j, Accum{});
+      }
+    }
+  }
+  const RenderStats board = r.stats;
+  r.stats = m.stats;  // the rays' geometry and samples (view, u_lo, samples_total)
+  r.stats.samples_visited = board.samples_visited;  // the values sent
+  r.stats.bus_writes = board.bus_writes;
+  r.stats.bus_reads = board.bus_reads;
+  r.stats.cycles = board.cycles;
+  r.stats.modeled_seconds = board.modeled_seconds;
+  r.stats.model_flavour = board.model_flavour;
+  r.stats.seconds = board.seconds + m.stats.seconds;
+  r.values = m.values;
+  return r;
+}
+
 }  // namespace
 
 double BoardCore::Modeled(const BoardTotals& t, int axis) const {
@@ -168,6 +219,14 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
                             const Volume& vol, const MapTable& map,
                             const RenderParams& params) {
   RenderParams p = Validate(vol, map, params);
+  if (p.shaded() && !core.Shades()) {
+    throw UsageError(std::string(p.shade->shade ? "--shade" : "--gradient-opacity") + ": the " +
+                     core.engine() + " core '" + core.CoreName(options) +
+                     "' has no shading stage (" + core.ShadingCore() + " has)");
+  }
+  if (p.mode != RenderMode::kComposite && !core.Modes()) {
+    return RenderMipOnBoards(core, options, vol, map, p);
+  }
   if (!core.Skips()) {
     // Every sample of every ray goes over the bus.
     p.skip = false;
@@ -206,6 +265,21 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   }
   s.job.stop = StopRule(p);
   res.stats.lossy = s.job.stop.lossy;
+  s.job.mode = p.mode;
+  if (p.mode != RenderMode::kComposite) {
+    res.values.assign(uint64_t{res.accum.width} * res.accum.height, 0);
+    s.job.values = &res.values;
+  }
+  ShadeTables tables;
+  std::shared_ptr<const GradientVolume> grad;
+  if (p.shaded()) {
+    tables = MakeShadeTables(*p.shade, ViewerDirection(p));
+    grad = p.gradients && p.gradients->Fits(vol) ? p.gradients
+                                                 : std::make_shared<GradientVolume>(vol, p.threads);
+    s.job.shade = &tables;
+    s.job.grad = grad.get();
+  }
+  s.job.voxel_bits = vol.bits();
   s.next = s.job.v_begin;
 
   const uint32_t rows = s.job.v_end - s.job.v_begin;

@@ -20,6 +20,8 @@
 
 #include "host/core/empty_space.h"
 #include "host/core/geometry.h"
+#include "host/core/gradient_volume.h"
+#include "host/core/shade.h"
 #include "host/driver/pci_driver.h"
 #include "host/engines/engine_options.h"
 #include "host/engines/renderer.h"
@@ -45,6 +47,18 @@ struct RowJob {
   // With a fault: its spec, and where its sample went (filled by the core).
   const FaultSpec* fault = nullptr;
   FaultReport* report = nullptr;
+  // On a core with the modes (BoardCore::Modes()): what each ray composites,
+  // and for MIP / MinIP each ray's m, out->width x out->height, x fastest
+  // (0 where no ray went).
+  RenderMode mode = RenderMode::kComposite;
+  std::vector<uint16_t>* values = nullptr;
+  // A shaded render on a core with a shading stage (BoardCore::Shades()):
+  // the tables the board holds, the volume's voxel gradients (a sample's
+  // direction and magnitude indices are the host's, docs/DATAPATH.md
+  // "Shading") and the voxels' width r. Null: unshaded.
+  const ShadeTables* shade = nullptr;
+  const GradientVolume* grad = nullptr;
+  int voxel_bits = 8;
 };
 
 // How one core's rays go over the bus: one object a board (a thread).
@@ -92,7 +106,11 @@ class BoardUnit {
   // Puts the map's table on the board (default: PciDriver::UploadTable; a
   // board that keeps its table between renders may skip it).
   virtual void LoadTable(PciDriver& drv, const MapTable& map) { drv.UploadTable(map); }
-  // Called once the board is set up (ID probed, table loaded), before the
+  // Puts what the render's stage needs on the board (a core with a shading
+  // stage or the modes: the shading tables and its registers for
+  // job.shade and job.mode), after LoadTable; default: nothing.
+  virtual void LoadStage(PciDriver& /*drv*/, const RowJob& /*job*/) {}
+  // Called once the board is set up (ID probed, tables loaded), before the
   // render's first transaction.
   virtual void StartRender() {}
   // Called after the render's last transaction.
@@ -129,6 +147,17 @@ class BoardCore {
   // The sender of one board, driven through `drv`.
   virtual std::unique_ptr<RowSender> MakeSender(const RowJob& job, PciDriver& drv,
                                                 BoardUnit& unit) const = 0;
+  // Whether the boards shade (--shade, --gradient-opacity): a shading stage
+  // (the improved board's). A core without refuses a shaded render, naming
+  // the core that has one.
+  virtual bool Shades() const { return false; }
+  // The core's name in that refusal, and the core that shades.
+  virtual std::string CoreName(const RtlOptions& options) const { return options.core; }
+  virtual const char* ShadingCore() const { return "--engine systemc --core improved"; }
+  // Whether the boards have MIP and MinIP (the improved board's MODE). A
+  // core without renders them all the same: the host reduces each ray to
+  // its m and the board composites that one sample on a cleared ray.
+  virtual bool Modes() const { return false; }
   // Skipping and the early stop (false: every sample of every ray is sent,
   // whatever the parameters ask, as the 1998 driver did).
   virtual bool Skips() const { return true; }
