@@ -30,3 +30,9 @@ target_compile_definitions(systemc_kernel_tests PRIVATE VM_SC=1)
 # Any view direction on both boards (issue 17).
 vrc_test(systemc_view_tests SOURCES systemc/view_board_test.cc
          LIBS vrc_engine_systemc vrc_engine_software vrc_io)
+# Shading, gradient opacity and MIP / MinIP on both boards (issue 28), and
+# the contract's shading anchors on the improved board through its driver.
+vrc_test(systemc_shade_tests SOURCES systemc/shade_board_test.cc
+         LIBS vrc_engine_systemc vrc_engine_software vrc_io)
+vrc_test(systemc_shade_anchor_tests SOURCES systemc/shade_anchor_test.cc
+         LIBS vrc_engine_systemc vrc_sc)

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "rtl/vrc_pkg.h"
+#include "host/core/error.h"
 
 namespace vrc::host {
 
@@ -12,64 +12,142 @@ namespace {
 using sc_core::sc_time;
 using sc_core::SC_SEC;
 
-// The improved board's registers the PCI driver does not name (rtl/vrc_pkg.sv).
-constexpr uint32_t kStart = rtl::kImpRegStartAddr;
-constexpr uint32_t kRayLen = rtl::kImpRegRayLenAddr;
-constexpr uint32_t kVoxel1 = rtl::kImpRegVoxel1Addr;
-constexpr uint32_t kFifo = rtl::kImpFifo;
-constexpr uint32_t kWindowB = rtl::kImpWindowB;
+// Bank B's 16-bit words below the reflectance map (WINDOW_REFL's first).
+constexpr uint32_t kReflFirstWord = 2 * ((imp::kWindowRefl - imp::kWindowB) / 4);
+
+// The bank B words a pass of `pixels` pixels writes (four 16-bit words a
+// pixel, eight in MIP / MinIP).
+uint64_t ImageWords16(uint64_t pixels, RenderMode mode) {
+  return pixels * 2 * ImpImageWordsPerPixel(mode);
+}
 
 }  // namespace
 
-ImprovedSender::ImprovedSender(const RowJob& job, PciDriver& drv, TlmDevice& dev)
+void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held) {
+  if (const ShadeTables* t = job.shade) {
+    if (t->shade && held->reflect != t->reflect) {
+      const std::vector<uint32_t> words = ImpReflectanceWords(t->reflect);
+      drv.WriteBlock(imp::kWindowRefl, words.data(), words.size());
+      drv.Write(imp::kReflZero, t->reflect[kDirZero]);
+      held->reflect = t->reflect;
+    }
+    if (t->gradient_opacity && !std::equal(t->fg.begin(), t->fg.end(), held->fg.begin(),
+                                           held->fg.end())) {
+      for (uint32_t m = 0; m < kMagEntries; ++m) {
+        if (t->fg[m] > kFactorOne) {
+          throw Error("gradient-opacity table: entry " + std::to_string(m) + " is " +
+                      std::to_string(t->fg[m]) + ", above 128");
+        }
+        drv.Write(imp::kGopac, m << 8 | t->fg[m]);
+      }
+      held->fg.assign(t->fg.begin(), t->fg.end());
+    }
+    const uint32_t bits = ImpShadeBits(*t);
+    if (held->shade != bits) drv.Write(imp::kShade, bits);
+    held->shade = bits;
+  }
+  // Plain samples take Fd = 128, Fs = 0, Fg = 128 whatever SHADE says.
+  const uint32_t mode = ImpModeValue(job.mode);
+  if (held->mode != mode) drv.Write(imp::kMode, mode);
+  held->mode = mode;
+}
+
+ImprovedSender::ImprovedSender(const RowJob& job, PciDriver& drv, TlmDevice& dev, ImpHeld* held)
     : j_(job),
       drv_(drv),
       dev_(dev),
+      held_(held),
       axis_(job.view == nullptr),
+      shaded_(job.shade != nullptr),
       max_words_(static_cast<uint32_t>(dev.timing().pci.max_burst_words)),
+      max_pixels_(ImpPixelsPerPass(job.mode, job.shade && job.shade->shade)),
       gather_(axis_ && job.g->dir.axis == 0 ? 0.0 : dev.timing().host.strided_voxel_s, SC_SEC),
       burst_host_(dev.timing().host.burst_overhead_s, SC_SEC),
       write_host_(dev.timing().host.write_overhead_s, SC_SEC),
-      buf_(max_words_) {}
+      buf_(max_words_) {
+  // Whole shaded samples a burst.
+  if (shaded_ && max_words_ % 2 != 0) throw Error("systemc: a burst of an odd number of words");
+}
 
 uint64_t ImprovedSender::SendRow(uint32_t v) {
   uint64_t sent = 0;
   if (axis_) {
-    // Whole rows: this one starts a new pass unless it fits in bank B.
+    // Whole rows: this one starts a new pass unless it fits in bank B (a
+    // row wider than a pass fills passes of its own).
     const uint32_t w = j_.u_end - j_.u_begin;
-    if (!pixels_.empty() && pixels_.size() + w > kImpPixels) EndPass();
+    if (!pixels_.empty() && pixels_.size() + w > max_pixels_) EndPass();
     const uint32_t n = j_.g->samples_per_ray();
+    const int64_t step = j_.g->Step();
     for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
-      SendRay(u, v, j_.vox + j_.g->FirstSample(u, v), n, j_.g->Step());
+      const int64_t first = j_.g->FirstSample(u, v);
+      if (shaded_) {
+        shaded_ray_.resize(n);
+        for (uint32_t i = 0; i < n; ++i) {
+          const int64_t at = first + step * i;
+          const Gradient g = j_.grad->At(static_cast<uint64_t>(at));
+          shaded_ray_[i] = ShadedSample{j_.vox[at], static_cast<uint16_t>(DirectionIndex(g)),
+                                        static_cast<uint8_t>(MagnitudeIndex(g, j_.voxel_bits))};
+        }
+        SendShadedRay(u, v, shaded_ray_.data(), n);
+      } else {
+        SendRay(u, v, j_.vox + first, n, step);
+      }
       sent += n;
     }
     return sent;
   }
   for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
-    j_.view->Samples(u, v, &samples_);
-    const uint32_t n = static_cast<uint32_t>(samples_.size());
+    uint32_t n = 0;
+    if (shaded_) {
+      shaded_ray_.clear();
+      j_.view->WalkPoints(u, v, [&](uint16_t s, const Q16Point& p) {
+        const Gradient g = j_.grad->Sample(p);
+        shaded_ray_.push_back(ShadedSample{s, static_cast<uint16_t>(DirectionIndex(g)),
+                                           static_cast<uint8_t>(MagnitudeIndex(g, j_.voxel_bits))});
+        return true;
+      });
+      n = static_cast<uint32_t>(shaded_ray_.size());
+    } else {
+      j_.view->Samples(u, v, &samples_);
+      n = static_cast<uint32_t>(samples_.size());
+    }
     if (n == 0) {
       EndPass();  // no sample: the accumulators stay cleared, the run ends
       continue;
     }
-    if (!pixels_.empty() && (n != len_ || pixels_.size() == kImpPixels)) EndPass();
-    SendRay(u, v, samples_.data(), n, 1);
+    if (!pixels_.empty() && n != len_) EndPass();
+    if (shaded_) {
+      SendShadedRay(u, v, shaded_ray_.data(), n);
+    } else {
+      SendRay(u, v, samples_.data(), n, 1);
+    }
     sent += n;
   }
   return sent;
 }
 
+void ImprovedSender::Room(uint32_t n) {
+  if (pixels_.size() == max_pixels_) EndPass();
+  if (pixels_.empty()) StartPass(n);
+}
+
 void ImprovedSender::SendRay(uint32_t u, uint32_t v, const uint16_t* ray, uint32_t n,
                              int64_t step) {
-  if (pixels_.empty()) StartPass(n);
+  Room(n);
   for (uint32_t i = 0; i < n; ++i, ray += step) Push(*ray);
   pixels_.emplace_back(u, v);
 }
 
+void ImprovedSender::SendShadedRay(uint32_t u, uint32_t v, const ShadedSample* ray, uint32_t n) {
+  Room(n);
+  for (uint32_t i = 0; i < n; ++i) PushShaded(ray[i]);
+  pixels_.emplace_back(u, v);
+}
+
 void ImprovedSender::StartPass(uint32_t len) {
-  if (!axis_ || len != len_) drv_.Write(kRayLen, len);
+  if (!axis_ || len != len_) drv_.Write(imp::kRayLen, len);
   len_ = len;
-  drv_.Write(kStart, 0);
+  drv_.Write(imp::kStart, 0);
   host_ = dev_.Now();
   last_burst_ = host_;
 }
@@ -85,14 +163,21 @@ void ImprovedSender::Push(uint16_t sample) {
   if (words_ == max_words_) Burst();
 }
 
+void ImprovedSender::PushShaded(const ShadedSample& s) {
+  PackImpShadedSample(s.value, s.dir, s.mag, &buf_[words_]);
+  words_ += 2;
+  if (words_ == max_words_) Burst();
+}
+
 void ImprovedSender::Burst() {
   if (words_ == 0) return;
-  const uint32_t gathered = 2 * words_ + (axis_ && half_ ? 1 : 0);
+  // The samples the host gathers for this burst.
+  const uint32_t gathered = shaded_ ? words_ / 2 : 2 * words_ + (axis_ && half_ ? 1 : 0);
   const sc_time free = axis_ ? last_burst_ : dev_.Now();
   host_ = std::max(host_, free) + gather_ * static_cast<double>(gathered) + burst_host_;
   last_burst_ = std::max(dev_.Now(), host_);
   dev_.StartNextAt(host_);
-  drv_.WriteBlock(kFifo, buf_.data(), words_);
+  drv_.WriteBlock(shaded_ ? imp::kFifoShaded : imp::kFifo, buf_.data(), words_);
   words_ = 0;
 }
 
@@ -103,18 +188,20 @@ void ImprovedSender::EndPass() {
   Burst();
   if (tail) {
     dev_.StartNextAt(std::max(dev_.Now(), host_) + write_host_);
-    drv_.Write(kVoxel1, last);
+    drv_.Write(imp::kVoxel1, last);
     half_ = false;
   }
   // The pass's image in one block (the device splits it at the bridge's limit).
-  const uint32_t words = static_cast<uint32_t>(pixels_.size()) * 2;
-  std::vector<uint32_t> image(words);
-  drv_.ReadBlock(kWindowB, image.data(), words);
-  for (size_t i = 0; i < pixels_.size(); ++i) {
-    const uint32_t rg = image[2 * i], ba = image[2 * i + 1];
-    j_.out->set(pixels_[i].first, pixels_[i].second,
-                Accum{rg >> 16, rg & 0xffff, ba >> 16, ba & 0xffff});
+  const uint32_t n = static_cast<uint32_t>(pixels_.size());
+  std::vector<uint32_t> image(static_cast<size_t>(n) * ImpImageWordsPerPixel(j_.mode));
+  drv_.ReadBlock(imp::kWindowB, image.data(), image.size());
+  for (uint32_t i = 0; i < n; ++i) {
+    const ImpPixel px = DecodeImpPixel(image.data(), i, j_.mode);
+    const auto [u, v] = pixels_[i];
+    j_.out->set(u, v, px.acc);
+    if (j_.values) (*j_.values)[uint64_t{v} * j_.out->width + u] = px.m;
   }
+  if (ImageWords16(n, j_.mode) > kReflFirstWord) held_->reflect.clear();
   pixels_.clear();
 }
 

@@ -12,7 +12,11 @@
 // timing model; the 1998 board's rays go as the rtl engine's single core
 // sends them (SingleSender), the improved board's in passes of DMA bursts
 // (ImprovedSender). modeled_seconds is the span of the render's
-// transactions, after the table upload.
+// transactions, after the table upload. The improved board shades
+// (--shade, --gradient-opacity: its shading stage, the tables it keeps
+// between renders like the colour table) and has MIP / MinIP (its MODE);
+// the 1998 board refuses to shade and composites each ray's m the host
+// found (the render loop's MIP).
 #include "host/engines/systemc/systemc_engine.h"
 
 #include <algorithm>
@@ -56,6 +60,7 @@ class Session : public sc_core::sc_module {
     std::unique_ptr<sim::ScBoard> board;
     std::unique_ptr<Socket> socket;
     std::vector<uint32_t> table;  // what the board's SRAM holds
+    ImpHeld held;                 // the improved board's shading tables, SHADE, MODE
     bool dirty = false;           // a render failed half-way: reset first
   };
 
@@ -143,6 +148,7 @@ class ScBoardUnit final : public BoardUnit {
 
   PciDevice& device() override { return dev_; }
   TlmDevice& tlm() { return dev_; }
+  ImpHeld& held() { return slot_.held; }
 
   void LoadTable(PciDriver& drv, const MapTable& map) override {
     g_last_upload_seconds = 0;
@@ -154,6 +160,15 @@ class ScBoardUnit final : public BoardUnit {
     drv.UploadTable(map);
     slot_.table = map.entries();
     g_last_upload_seconds = (dev_.Now() - t0).to_seconds();
+  }
+  // The improved board's shading tables and registers, each when it
+  // differs from what the board holds: set up as the colour table is,
+  // before the render's span (LastUploadModeledSeconds has their time).
+  void LoadStage(PciDriver& drv, const RowJob& job) override {
+    if (slot_.kind != BoardKind::kImproved) return;
+    const sc_time t0 = dev_.Now();
+    LoadImpStage(drv, job, &slot_.held);
+    g_last_upload_seconds += (dev_.Now() - t0).to_seconds();
   }
   void StartRender() override { t0_ = dev_.Now(); }
   // The next render starts where this one ended: without it, the kernel's
@@ -189,7 +204,10 @@ class ScCore final : public BoardCore {
   std::unique_ptr<BoardUnit> MakeUnit(int bits, const RtlOptions&) const override {
     Session::Slot* slot = session_.Find(o_.board, bits);
     if (!slot) return nullptr;
-    if (slot->dirty) slot->board->Reset();
+    if (slot->dirty) {
+      slot->board->Reset();
+      slot->held = ImpHeld{};  // the registers reset (REFL_ZERO with them)
+    }
     slot->dirty = true;  // until the render has finished
     slot->board->set_clock_hz(o_.timing.board_clock_hz);
     return std::make_unique<ScBoardUnit>(*slot, o_.timing);
@@ -201,8 +219,11 @@ class ScCore final : public BoardCore {
   std::unique_ptr<RowSender> MakeSender(const RowJob& job, PciDriver& drv,
                                         BoardUnit& unit) const override {
     // The loop's units are this core's own (MakeUnit).
-    TlmDevice& dev = static_cast<ScBoardUnit&>(unit).tlm();
-    if (o_.board == BoardKind::kImproved) return std::make_unique<ImprovedSender>(job, drv, dev);
+    ScBoardUnit& sc = static_cast<ScBoardUnit&>(unit);
+    TlmDevice& dev = sc.tlm();
+    if (o_.board == BoardKind::kImproved) {
+      return std::make_unique<ImprovedSender>(job, drv, dev, &sc.held());
+    }
     // The host gathers a ray along y or z, or resamples one at an angle,
     // voxel by voxel before it writes each.
     const bool strided = job.view || job.g->dir.axis != 0;
@@ -213,6 +234,14 @@ class ScCore final : public BoardCore {
   // The 1998 driver sent every voxel of every ray (Table 1 is brute force),
   // and the improved board streams whole rays.
   bool Skips() const override { return false; }
+  // The improved board's shading stage and MODE (docs/REGISTERS.md
+  // "Shading"); the 1998 board composites each ray's m the host found.
+  bool Shades() const override { return o_.board == BoardKind::kImproved; }
+  bool Modes() const override { return o_.board == BoardKind::kImproved; }
+  std::string CoreName(const RtlOptions&) const override {
+    return o_.board == BoardKind::kImproved ? "improved" : "single";
+  }
+  const char* ShadingCore() const override { return "--core improved"; }
   bool OneBoard() const override { return true; }
   bool CountsSetup() const override { return false; }
   double Modeled(const BoardTotals& t, int) const override { return t.timed_seconds; }
