@@ -69,6 +69,7 @@ const std::vector<Entry>& Table() {
     sw.name = "software";
     sw.summary = "the C++ renderer (scalar, AVX2 or AVX-512; double at quality maximum)";
     sw.widths = AllWidths;
+    sw.shades = true;
     t.push_back({sw, MakeSoftware});
     EngineInfo rtl;
     rtl.name = "rtl";
@@ -82,8 +83,9 @@ const std::vector<Entry>& Table() {
     sc.name = "systemc";
     sc.summary = "the SystemC/TLM board with the 1998 bus timing (modeled seconds)";
     sc.cores = {{"single", "the 1998 board (was --board paper)", SystemcWidths},
-                {"improved", "the board of the paper's conclusions, DMA bursts",
-                 SystemcWidths}};
+                {"improved",
+                 "the board of the paper's conclusions, DMA bursts, a shading stage",
+                 SystemcWidths, true}};
     sc.concurrent = false;
     t.push_back({sc, MakeSystemc});
     return t;
@@ -303,6 +305,15 @@ std::string CoreNames(const EngineInfo& engine) {
   return OrList(names);
 }
 
+namespace {
+// Whether the engine, or any of its cores, shades.
+bool Shades(const EngineInfo& e) {
+  bool any = e.shades;
+  for (const CoreInfo& c : e.cores) any = any || c.shades;
+  return any;
+}
+}  // namespace
+
 json EnginesJson() {
   json engines = json::array();
   for (const Entry& x : Table()) {
@@ -312,7 +323,8 @@ json EnginesJson() {
     if (e.widths) widths = e.widths();
     for (const CoreInfo& c : e.cores) {
       const std::vector<int> w = c.widths();
-      cores.push_back({{"name", c.name}, {"summary", c.summary}, {"widths", w}});
+      cores.push_back(
+          {{"name", c.name}, {"summary", c.summary}, {"widths", w}, {"shades", c.shades}});
       for (int b : w) {
         if (std::find(widths.begin(), widths.end(), json(b)) == widths.end()) {
           widths.push_back(b);
@@ -324,6 +336,7 @@ json EnginesJson() {
                        {"summary", e.summary},
                        {"concurrent", e.concurrent},
                        {"probes", e.probes},
+                       {"shades", Shades(e)},
                        {"widths", widths},
                        {"cores", cores}});
   }

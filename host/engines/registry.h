@@ -31,6 +31,9 @@ struct CoreInfo {
   std::string name;
   std::string summary;           // one line, for help texts and the viewer
   std::vector<int> (*widths)();  // the widths B built into this binary
+  // Renders --shade and --gradient-opacity (a shading stage); every core
+  // renders --mode mip and minip.
+  bool shades = false;
 };
 
 // One engine: how a render is computed.
@@ -47,6 +50,9 @@ struct EngineInfo {
   bool concurrent = true;
   // Has registers to fault and waveforms to trace (--inject-fault, --trace).
   bool probes = false;
+  // An engine without cores: renders --shade and --gradient-opacity (with
+  // cores: CoreInfo::shades).
+  bool shades = false;
 };
 
 // Every engine, in the order help texts list them.

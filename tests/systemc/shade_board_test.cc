@@ -305,6 +305,18 @@ TEST(SystemcShade, PaperSphereShadedAndTimed) {
                 static_cast<unsigned long long>(u.stats.bus_reads), r.stats.modeled_seconds,
                 static_cast<unsigned long long>(r.stats.bus_writes),
                 static_cast<unsigned long long>(r.stats.bus_reads), upload);
+    RenderParams mip = plain;
+    mip.mode = RenderMode::kMip;
+    const RenderResult m = sc->Render(vol, map, mip);
+    const RenderResult mw = sw->Render(vol, map, mip);
+    EXPECT_EQ(test::FirstDifference(m.accum, mw.accum), "") << dir;
+    EXPECT_EQ(m.values, mw.values) << dir;
+    std::printf("improved board, 128^3 sphere %s: MIP modeled %.4f s (%llu writes, %llu reads)\n",
+                dir, m.stats.modeled_seconds,
+                static_cast<unsigned long long>(m.stats.bus_writes),
+                static_cast<unsigned long long>(m.stats.bus_reads));
+    // One pass of 16K pixels, four words each read back.
+    EXPECT_EQ(m.stats.bus_reads, 4u * 128 * 128) << dir;
     // Four times the FIFO words (a shaded sample two, a plain one half).
     EXPECT_GT(r.stats.bus_writes, 3 * u.stats.bus_writes) << dir;
     EXPECT_EQ(r.stats.bus_reads, u.stats.bus_reads) << dir;  // one pass, 2 words a pixel

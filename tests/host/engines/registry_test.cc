@@ -196,6 +196,14 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_EQ(j[1]["cores"][1]["name"], "interleaved");
   EXPECT_EQ(j[2]["cores"][1]["name"], "improved");
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
+  // Which shade (issue 28): software, and the SystemC improved board alone
+  // of the cores; an engine shades when any of its cores does.
+  EXPECT_TRUE(j[0]["shades"].get<bool>());
+  EXPECT_FALSE(j[1]["shades"].get<bool>());
+  EXPECT_FALSE(j[1]["cores"][0]["shades"].get<bool>());
+  EXPECT_FALSE(j[2]["cores"][0]["shades"].get<bool>());
+  EXPECT_TRUE(j[2]["cores"][1]["shades"].get<bool>());
+  EXPECT_TRUE(j[2]["shades"].get<bool>());
   // The help texts list every engine and core.
   for (const char* w : {"software:", "rtl:", "systemc:"}) {
     EXPECT_NE(EngineHelp().find(w), std::string::npos) << w;
