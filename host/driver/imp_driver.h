@@ -88,7 +88,9 @@ class ImpDriver {
   void UploadTable(const MapTable& map);
   // The reflectance map (when t.shade), the gradient-opacity table (when
   // t.gradient_opacity) and IMP_REG_SHADE. Throws Error on a table of the
-  // wrong size or an Fg above 128.
+  // wrong size or an Fg above 128. Once a shaded render, not once a board:
+  // an unshaded pass of more than 28K pixels, or a MIP pass of more than
+  // 14K, writes its image over the reflectance map in bank B.
   void UploadShading(const ShadeTables& t);
   void SetMode(RenderMode mode) { drv_.Write(imp::kMode, ImpModeValue(mode)); }
   void SetRounding(Rounding r) { drv_.SetRounding(r); }
