@@ -58,19 +58,23 @@ void ImpDriver::UploadTable(const MapTable& map) {
 }
 
 void ImpDriver::UploadShading(const ShadeTables& t) {
-  if (t.shade) {
-    const std::vector<uint32_t> words = ImpReflectanceWords(t.reflect);
-    for (uint32_t k = 0; k < words.size(); ++k) drv_.Write(imp::kWindowRefl + 4 * k, words[k]);
-    drv_.Write(imp::kReflZero, t.reflect[kDirZero]);
-  }
+  // Every check before the first write: a refused table leaves the board as it was.
+  std::vector<uint32_t> words;
+  if (t.shade) words = ImpReflectanceWords(t.reflect);
   if (t.gradient_opacity) {
     for (uint32_t m = 0; m < kMagEntries; ++m) {
       if (t.fg[m] > kFactorOne) {
         throw Error("gradient-opacity table: entry " + std::to_string(m) + " is " +
                     std::to_string(t.fg[m]) + ", above 128");
       }
-      drv_.Write(imp::kGopac, m << 8 | t.fg[m]);
     }
+  }
+  if (t.shade) {
+    for (uint32_t k = 0; k < words.size(); ++k) drv_.Write(imp::kWindowRefl + 4 * k, words[k]);
+    drv_.Write(imp::kReflZero, t.reflect[kDirZero]);
+  }
+  if (t.gradient_opacity) {
+    for (uint32_t m = 0; m < kMagEntries; ++m) drv_.Write(imp::kGopac, m << 8 | t.fg[m]);
   }
   drv_.Write(imp::kShade, ImpShadeBits(t));
 }

@@ -18,6 +18,7 @@
 #include "Vimp_b16.h"
 #include "Vimp_b8.h"
 #include "host/core/datapath.h"
+#include "host/core/error.h"
 #include "host/core/map_table.h"
 #include "host/driver/imp_driver.h"
 #include "tests/rtl/imp_pin_device.h"
@@ -305,6 +306,56 @@ TEST_P(ImpShade, FaultInTheShadingRegisterShows) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Widths, ImpShade, ::testing::Values(8, 12, 16));
+
+// A device that only counts the transfers.
+class CountingDevice final : public host::PciDevice {
+ public:
+  void Write32(uint32_t, uint32_t) override { ++writes; }
+  uint32_t Read32(uint32_t) override { return 0; }
+  void WriteRepeated16(uint32_t, const uint16_t*, size_t n, ptrdiff_t) override { writes += n; }
+  uint64_t cycles() const override { return 0; }
+  uint64_t writes = 0;
+};
+
+TEST(ImpDriver, RefusesBadTablesBeforeWritingAnything) {
+  CountingDevice dev;
+  ImpDriver d(dev);
+  ShadeTables t = IdentityTables();
+  t.shade = t.gradient_opacity = true;
+  t.reflect.pop_back();
+  EXPECT_THROW(d.UploadShading(t), host::Error);
+  t = IdentityTables();
+  t.shade = t.gradient_opacity = true;
+  t.fg[200] = 129;
+  EXPECT_THROW(d.UploadShading(t), host::Error);
+  EXPECT_EQ(dev.writes, 0u);
+  t.fg[200] = 128;
+  d.UploadShading(t);
+  // 8192 map words, REFL_ZERO, 256 table entries, SHADE.
+  EXPECT_EQ(dev.writes, 8192u + 1 + 256 + 1);
+}
+
+TEST(ImpDriver, PassSizesAndWordFormats) {
+  EXPECT_EQ(host::ImpPixelsPerPass(RenderMode::kComposite, false), 32768u);
+  EXPECT_EQ(host::ImpPixelsPerPass(RenderMode::kComposite, true), 28672u);
+  EXPECT_EQ(host::ImpPixelsPerPass(RenderMode::kMip, false), 16384u);
+  EXPECT_EQ(host::ImpPixelsPerPass(RenderMode::kMinip, true), 16384u);
+  uint32_t w[2];
+  host::PackImpShadedSample(0xbeef, 16384, 255, w);
+  EXPECT_EQ(w[0], 0x4000beefu);
+  EXPECT_EQ(w[1], 0xffu);
+  std::vector<uint16_t> refl(host::kDirEntries);
+  for (uint32_t e = 0; e < refl.size(); ++e) refl[e] = static_cast<uint16_t>(e * 3);
+  const std::vector<uint32_t> words = host::ImpReflectanceWords(refl);
+  ASSERT_EQ(words.size(), 8192u);
+  EXPECT_EQ(words[5], uint32_t{30} << 16 | 33);
+  const uint32_t image[8] = {0x00010002, 0x00030004, 0x00050006, 0x00070008,
+                             0x11112222, 0x33334444, 0xabcd0000, 0xffffffff};
+  const ImpPixel p = host::DecodeImpPixel(image, 1, RenderMode::kMip);
+  EXPECT_EQ(p.acc, (Accum{0x1111, 0x2222, 0x3333, 0x4444}));
+  EXPECT_EQ(p.m, 0xabcd);
+  EXPECT_EQ(host::DecodeImpPixel(image, 1, RenderMode::kComposite).acc, (Accum{5, 6, 7, 8}));
+}
 
 }  // namespace
 }  // namespace vrc::test
