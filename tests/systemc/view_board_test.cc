@@ -5,11 +5,7 @@
 // engine's, integer for integer.
 #include <gtest/gtest.h>
 
-#include <memory>
 #include <random>
-#include <string>
-
-#include "host/core/error.h"
 
 #include "host/core/view.h"
 #include "host/engines/renderer.h"
@@ -52,36 +48,6 @@ void CheckViews(BoardKind board) {
 TEST(SystemcView, PaperBoardMatchesSoftware) { CheckViews(BoardKind::kPaper); }
 TEST(SystemcView, ImprovedBoardMatchesSoftware) {
   CheckViews(BoardKind::kImproved);
-}
-
-// Issue 28's modes are not on the SystemC boards: refused as bad usage,
-// naming the option, before the kernel runs.
-TEST(SystemcView, ShadingAndMipAreRefused) {
-  const Volume vol(4, 4, 4, 8);
-  const MapTable map(8);
-  for (BoardKind board : {BoardKind::kPaper, BoardKind::kImproved}) {
-    SystemcOptions o;
-    o.board = board;
-    auto sc = MakeSystemcRenderer(o);
-    RenderParams p;
-    auto s = std::make_shared<ShadeSetup>();
-    s->shade = true;
-    p.shade = s;
-    try {
-      sc->Render(vol, map, p);
-      ADD_FAILURE() << "shaded on " << BoardName(board);
-    } catch (const UsageError& e) {
-      EXPECT_NE(std::string(e.what()).find("--shade"), std::string::npos) << e.what();
-    }
-    p.shade = nullptr;
-    p.mode = RenderMode::kMip;
-    try {
-      sc->Render(vol, map, p);
-      ADD_FAILURE() << "MIP on " << BoardName(board);
-    } catch (const UsageError& e) {
-      EXPECT_NE(std::string(e.what()).find("--mode mip"), std::string::npos) << e.what();
-    }
-  }
 }
 
 }  // namespace

@@ -25,6 +25,13 @@ uint64_t ImageWords16(uint64_t pixels, RenderMode mode) {
 
 void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held) {
   if (const ShadeTables* t = job.shade) {
+    // Every check before the first write (ImpDriver::UploadShading's order).
+    for (uint32_t m = 0; t->gradient_opacity && m < kMagEntries; ++m) {
+      if (t->fg[m] > kFactorOne) {
+        throw Error("gradient-opacity table: entry " + std::to_string(m) + " is " +
+                    std::to_string(t->fg[m]) + ", above 128");
+      }
+    }
     if (t->shade && held->reflect != t->reflect) {
       const std::vector<uint32_t> words = ImpReflectanceWords(t->reflect);
       drv.WriteBlock(imp::kWindowRefl, words.data(), words.size());
@@ -33,13 +40,7 @@ void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held) {
     }
     if (t->gradient_opacity && !std::equal(t->fg.begin(), t->fg.end(), held->fg.begin(),
                                            held->fg.end())) {
-      for (uint32_t m = 0; m < kMagEntries; ++m) {
-        if (t->fg[m] > kFactorOne) {
-          throw Error("gradient-opacity table: entry " + std::to_string(m) + " is " +
-                      std::to_string(t->fg[m]) + ", above 128");
-        }
-        drv.Write(imp::kGopac, m << 8 | t->fg[m]);
-      }
+      for (uint32_t m = 0; m < kMagEntries; ++m) drv.Write(imp::kGopac, m << 8 | t->fg[m]);
       held->fg.assign(t->fg.begin(), t->fg.end());
     }
     const uint32_t bits = ImpShadeBits(*t);
