@@ -322,7 +322,11 @@ int Run(const RenderArgs& a) {
   p.threads = a.threads;
   p.ert_threshold = a.ert_threshold;
   CheckErtThreshold(a);
+  const host::ShadeRequest shade = ShadeRequestOf(a);
+  p.mode = shade.mode;
+  CheckValuesOut(a, shade);
   host::EngineChoice choice = host::ResolveEngine(Request(a));
+  CheckShadeEngine(shade, choice);
   p.datapath = choice.datapath;
   host::DisplayOptions d = ParseDisplay(a);
   if (!a.output.empty()) host::CheckImagePath(a.output, "-o");
@@ -343,6 +347,16 @@ int Run(const RenderArgs& a) {
       throw Error(std::string(a.view.empty() ? "--basis " + a.basis : "--view " + a.view) +
                   ": one process only: mpirun splits the six axis directions' renders");
     }
+    if (shade.active()) {
+      // A rank holds only its rows of the volume; a gradient at their edge
+      // reads its neighbour's.
+      throw Error(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
+                  ": one process only (run without mpirun, or with -n 1)");
+    }
+    if (!a.values_out.empty()) {
+      throw Error("--values-out " + a.values_out + ": one process only (run without mpirun, or "
+                  "with -n 1)");
+    }
     if (!a.up.empty() || !a.spacing.empty()) {
       throw Error(std::string(a.up.empty() ? "--spacing " + a.spacing : "--up " + a.up) +
                   ": one process only (run without mpirun, or with -n 1)");
@@ -361,6 +375,7 @@ int Run(const RenderArgs& a) {
   const host::MapTable& map = chosen.map;
   if (!a.no_aspect && !p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  p.shade = host::MakeShadeSetup(shade, vol, req, !a.no_aspect);
   if (!a.center.empty()) ParseCenter(a.center, &d);
   const std::array<uint32_t, 2> size = RenderSize(vol, p);
   FitPicture(a, size[0], size[1], &d);
@@ -384,6 +399,8 @@ int Run(const RenderArgs& a) {
       j["picture_turn"] = {{"transpose", turn.transpose}, {"flip_x", turn.flip_x},
                            {"flip_y", turn.flip_y}};
     }
+    host::AddShadeJson(shade, p.shade.get(), host::ViewerDirection(rendered), j);
+    if (!a.values_out.empty()) j["values_out"] = a.values_out;
     host::StampJson(j);
     AddMapJson(chosen, j);
     if (!a.output.empty()) j["image"] = {image[0], image[1]};
@@ -417,6 +434,11 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--accum-out", args->accum_out,
                 "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A, with a NRRD header F.nhdr "
                 "beside it) or a 16-bit RGBA image");
+  AddShadeOptions(c, args.get());
+  c->add_option("--values-out", args->values_out,
+                "with --mode mip or minip: each pixel's extreme value, W x H uint16 "
+                "LE, x fastest, row 0 at the top, to F.raw with a NRRD header F.nhdr "
+                "beside it (- for standard output, no header)");
   c->add_option("--trace", args->trace,
                 "rtl engine: waveform file, .fst, or .vcd (converted from FST by "
                 "GTKWave's fst2vcd); one thread while tracing");

@@ -140,6 +140,46 @@ void AddPictureOptions(CLI::App* c, RenderArgs* a) {
   c->add_option("--finish", a->finish, "over (default) or paper");
 }
 
+void AddShadeOptions(CLI::App* c, RenderArgs* a) {
+  c->add_flag("--shade", a->shade,
+              "shade by the gradient (Blinn-Phong through a reflectance map; "
+              "docs/DATAPATH.md, Shading)");
+  c->add_option("--light", a->light,
+                "with --shade: the direction towards the light AZ,EL in degrees, in the "
+                "angles of --view (where a camera at that view would sit); default a "
+                "headlight, from the viewer");
+  c->add_option("--material", a->material,
+                "with --shade: ka,kd,ks,p: ambient, diffuse, specular 0..1 and the "
+                "exponent 1..128 (default 0.2,0.7,0.3,20)");
+  c->add_flag("--two-sided", a->two_sided,
+              "with --shade: light a surface from whichever side is seen");
+  c->add_option("--gradient-opacity", a->gradient_opacity,
+                "opacity times a factor of the gradient's magnitude: a preset (none, "
+                "edges, strong, soft; docs/CLI.md) or a CSV of M,factor rows");
+  c->add_option("--mode", a->mode,
+                "composite (default), mip (each ray's largest value) or minip (its "
+                "smallest)");
+}
+
+host::ShadeRequest ShadeRequestOf(const RenderArgs& a) {
+  host::ShadeText t;
+  t.shade = a.shade;
+  t.light = a.light;
+  t.material = a.material;
+  t.two_sided = a.two_sided;
+  t.gradient_opacity = a.gradient_opacity;
+  t.mode = a.mode;
+  t.ert_threshold = a.ert_threshold;
+  return host::ParseShadeRequest(t);
+}
+
+void CheckShadeEngine(const host::ShadeRequest& r, const host::EngineChoice& choice) {
+  if (!r.active() || choice.core.empty() || choice.core == "improved") return;
+  const std::string option = r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
+  throw host::UsageError(option + ": the " + choice.engine + " engine's core " + choice.core +
+                         " has no shading stage (use --core improved, or --engine software)");
+}
+
 host::EngineRequest Request(const RenderArgs& a) {
   host::EngineRequest req;
   req.engine = a.engine;

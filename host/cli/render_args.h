@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "host/core/shade_options.h"
 #include "host/core/view_world.h"
 #include "host/core/volume.h"
 
@@ -40,6 +41,10 @@ struct RenderArgs {
   long long max_pixels = 16LL << 20;  // the viewer's cap too
   bool no_skip = false, json = false, strict = false;
   bool anatomical = false, no_aspect = false;
+  // docs/DATAPATH.md "Shading": --shade, --light, --material, --two-sided,
+  // --gradient-opacity, --mode (render: also --values-out).
+  bool shade = false, two_sided = false;
+  std::string light, material, gradient_opacity, mode, values_out;
 };
 
 // VOLUME, --map, --anatomical, --spacing.
@@ -64,6 +69,15 @@ void AddEngineOptions(CLI::App* c, RenderArgs* a);
 void AddSamplingOptions(CLI::App* c, RenderArgs* a);
 // --scale, --size, --max-pixels, --filter, --background, --finish.
 void AddPictureOptions(CLI::App* c, RenderArgs* a);
+
+// --shade, --light, --material, --two-sided, --gradient-opacity, --mode.
+void AddShadeOptions(CLI::App* c, RenderArgs* a);
+// The shading options checked (host/core/shade_options.h), --ert-threshold
+// with them; throws UsageError naming the option (Error for a bad CSV).
+host::ShadeRequest ShadeRequestOf(const RenderArgs& a);
+// Refuses (UsageError naming the option and --core improved) a shaded
+// request on an engine whose core has no shading stage.
+void CheckShadeEngine(const host::ShadeRequest& r, const host::EngineChoice& choice);
 
 // The engine request of the options (checked by the registry).
 host::EngineRequest Request(const RenderArgs& a);

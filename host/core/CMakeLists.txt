@@ -11,6 +11,7 @@ add_library(vrc_core STATIC
   json_stamp.cc
   map_table.cc
   option_range.cc
+  shade_options.cc
   orientation.cc
   progress.cc
   strings.cc

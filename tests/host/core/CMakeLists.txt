@@ -7,3 +7,5 @@ vrc_test(core_tests
   LIBS vrc_core)
 # Any view direction's geometry and resampling (docs/DATAPATH.md, issue 17).
 vrc_test(view_tests SOURCES view_test.cc view_world_test.cc LIBS vrc_core)
+# The shading options every front end parses (issue 28, host/core/shade_options.h).
+vrc_test(shade_options_tests SOURCES shade_options_test.cc LIBS vrc_core)
