@@ -14,6 +14,7 @@ add_library(vrc_core STATIC
   shade_options.cc
   orientation.cc
   progress.cc
+  shade.cc
   strings.cc
   subprocess.cc
   thread_pool.cc
