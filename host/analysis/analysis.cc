@@ -65,6 +65,8 @@ std::vector<AnalysisRow> Analyze(const Volume& vol, const MapTable& map,
   p.view = o.view;
   p.bbox = o.bbox;
   p.threads = o.threads;
+  p.mode = o.mode;
+  p.shade = o.shade;
   p.blocks = std::make_shared<MinMaxBlocks>(vol, o.threads);
   const int steps = 1 + 2 * (o.max_bits - o.min_bits + 1);
   int done = 0;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,10 @@ struct AnalysisOptions {
   DisplayOptions display;
   int threads = 0;
   int min_bits = kMinBits, max_bits = kMaxBits;
+  // docs/DATAPATH.md "Shading": every render (the maximum one and each B)
+  // shaded alike, in the same mode.
+  RenderMode mode = RenderMode::kComposite;
+  std::shared_ptr<const ShadeSetup> shade;
   // Called with the fraction of the renders done.
   std::function<void(double)> progress;
 };

@@ -9,7 +9,10 @@
 
 #include "host/analysis/analysis.h"
 #include "host/cli/commands.h"
+#include "host/cli/render_args.h"
 #include "host/cli/volume_args.h"
+#include "host/core/shade_options.h"
+#include "host/engines/renderer.h"
 #include "host/core/view_world.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
@@ -34,6 +37,7 @@ struct AnalyzeArgs {
   bool dir_given = false;
   int min_bits = host::kMinBits, max_bits = host::kMaxBits, threads = 0;
   bool json = false, anatomical = false;
+  host::ShadeText shading;  // docs/DATAPATH.md "Shading"
 };
 
 void Run(const AnalyzeArgs& a) {
@@ -63,6 +67,8 @@ void Run(const AnalyzeArgs& a) {
     throw UsageError("--min-bits " + std::to_string(a.min_bits) + ": above --max-bits " +
                 std::to_string(a.max_bits));
   }
+  const host::ShadeRequest shade = host::ParseShadeRequest(a.shading);
+  o.mode = shade.mode;
   o.min_bits = a.min_bits;
   o.max_bits = a.max_bits;
   o.threads = a.threads;
@@ -82,6 +88,7 @@ void Run(const AnalyzeArgs& a) {
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
   const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  o.shade = host::MakeShadeSetup(shade, vol, view_req, true);
 
   host::ProgressBar bar("analyze");
   o.progress = bar.Callback();
@@ -98,13 +105,22 @@ void Run(const AnalyzeArgs& a) {
     j["dir"] = o.view ? nlohmann::json(nullptr) : nlohmann::json(o.dir.Name());
     if (o.view) j["basis"] = {{"u", o.view->u}, {"v", o.view->v}, {"d", o.view->d}};
     j["finish"] = a.finish;
+    host::RenderParams shown;
+    shown.dir = o.dir;
+    shown.view = o.view;
+    shown.shade = o.shade;
+    host::AddShadeJson(shade, o.shade.get(), host::ViewerDirection(shown), j);
     host::StampJson(j);
     std::printf("%s\n",
                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
-    std::printf("%s through %s, %s, against maximum quality (finish %s):\n",
+    std::string how;
+    if (shade.mode != host::RenderMode::kComposite) how = std::string(", ") + host::RenderModeName(shade.mode);
+    if (shade.shade) how += ", shaded";
+    if (!shade.fg.empty()) how += ", gradient opacity " + shade.gradient_opacity;
+    std::printf("%s through %s, %s%s, against maximum quality (finish %s):\n",
                 a.volume.c_str(), chosen.automatic ? "the auto map" : a.map.c_str(),
-                view_name.c_str(), a.finish.c_str());
+                view_name.c_str(), how.c_str(), a.finish.c_str());
     std::printf("%s", host::AnalysisTable(rows).c_str());
   }
 }
@@ -128,6 +144,8 @@ void RegisterAnalyze(CLI::App& app) {
               "turn the volume to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_option("--finish", args->finish, "over (default) or paper");
+  // Er of a shaded (or MIP) render against the maximum engine's, shaded alike.
+  AddShadeOptions(c, &args->shading);
   c->add_option("--background", args->background, "background colour R,G,B (0..255)");
   c->add_option("--min-bits", args->min_bits, "smallest B (default 8)");
   c->add_option("--max-bits", args->max_bits, "largest B (default 16)");

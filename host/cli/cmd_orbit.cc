@@ -20,6 +20,7 @@
 #include "host/core/error.h"
 #include "host/core/json_stamp.h"
 #include "host/core/progress.h"
+#include "host/core/shade_options.h"
 #include "host/core/subprocess.h"
 #include "host/core/view.h"
 #include "host/core/view_world.h"
@@ -232,6 +233,9 @@ int Run(const OrbitArgs& a) {
       frames.push_back(f);
     }
   });
+  // Its own errors are bad usage, a bad gradient-opacity CSV a bad file.
+  const host::ShadeRequest shade = ShadeRequestOf(a.r);
+  CheckShadeEngine(shade, choice);
   if (a.mp4 && !host::OnPath("ffmpeg")) {
     throw Error(
         "--mp4: ffmpeg is not installed (Debian package ffmpeg; "
@@ -259,6 +263,15 @@ int Run(const OrbitArgs& a) {
     if (!a.r.bbox.empty()) p.bbox = host::ParseBBox(a.r.bbox, vol, "--bbox");
   });
   const host::BBox box = p.bbox.empty() ? host::BBox::Whole(vol) : p.bbox;
+  // The frames' shading: a --light fixed in the world about the orbit's up
+  // (the frames turn, the light stays); a headlight follows the camera.
+  p.mode = shade.mode;
+  {
+    host::ViewChoice turning;
+    turning.kind = host::ViewChoice::Kind::kAngles;
+    turning.up = about;
+    AsUsage([&] { p.shade = host::MakeShadeSetup(shade, vol, turning, !a.r.no_aspect); });
+  }
 
   // One canvas for every frame, each frame's box centre at its middle: the
   // volume turns in place and the MP4's frames are all one size.
@@ -328,8 +341,9 @@ int Run(const OrbitArgs& a) {
     picture_w = img.width;
     picture_h = img.height;
     if (a.r.json) {
-      nlohmann::json j =
-          host::StatsJson(choice, host::Validate(vol, map, fp), r);
+      const host::RenderParams rendered = host::Validate(vol, map, fp);
+      nlohmann::json j = host::StatsJson(choice, rendered, r);
+      host::AddShadeJson(shade, fp.shade.get(), host::ViewerDirection(rendered), j);
       j["frame"] = k;
       j["azimuth"] = f.azimuth;
       j["elevation"] = a.el;
@@ -399,6 +413,7 @@ void RegisterOrbit(CLI::App& app) {
   AddEngineOptions(c, r);
   AddSamplingOptions(c, r);
   AddPictureOptions(c, r);
+  AddShadeOptions(c, &r->shading);
   c->add_flag(
       "--json", r->json,
       "print every frame's figures (azimuth, basis, size, offset) as JSON");

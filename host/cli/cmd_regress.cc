@@ -13,6 +13,7 @@
 #include "host/core/datapath.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
+#include "host/core/shade_options.h"
 #include "host/core/thread_pool.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
@@ -33,6 +34,7 @@ using host::UsageError;
 struct RegressArgs {
   std::string sweep_file, out;
   std::vector<std::string> volumes, maps, engines, cores, roundings, dirs, views, faults;
+  std::vector<std::string> shades, modes;  // docs/DATAPATH.md "Shading"
   std::vector<int> bits;
   bool resume = false, rerun_failed = false, no_progress = false, coverage = false;
   int threads = 0;
@@ -58,6 +60,16 @@ void CheckOptionLists(const RegressArgs& a) {
   for (const std::string& f : a.faults) {
     if (f != "none") host::AsUsageError([&] { host::ParseFaultSpec(f, "--faults"); });
   }
+  for (const std::string& sh : a.shades) {
+    const host::ShadeText t =
+        host::AsUsageError([&] { return host::ParseShadeSpec(sh, "--shades"); });
+    try {
+      host::ParseShadeRequest(t);
+    } catch (const UsageError& e) {
+      throw UsageError("--shades '" + sh + "': " + e.what());
+    }
+  }
+  for (const std::string& m : a.modes) host::ParseRenderMode(m, "--modes");
 }
 
 // The sweep of the file, with any list an option gives in its place.
@@ -85,6 +97,8 @@ host::Sweep SweepOf(const RegressArgs& a, std::string* where) {
     s.views = a.views;
   }
   if (!a.faults.empty()) s.faults = a.faults;
+  if (!a.shades.empty()) s.shades = a.shades;
+  if (!a.modes.empty()) s.modes = a.modes;
   return s;
 }
 
@@ -160,7 +174,7 @@ void RegisterRegress(CLI::App& app) {
       "regress", "a sweep of cases, each checked against the software engine bit for bit");
   c->add_option("sweep", args->sweep_file,
                 "sweep file (JSON: lists volumes, maps, engines, cores, bits, roundings, "
-                "dirs, views, faults); the options below give or replace lists");
+                "dirs, views, faults, shades, modes); the options below give or replace lists");
   c->add_option("--out", args->out,
                 "folder of results.json, results.xml (JUnit), traces/ (and coverage/)");
   c->add_option("--volumes", args->volumes,
@@ -183,6 +197,13 @@ void RegisterRegress(CLI::App& app) {
       ->delimiter(';');
   c->add_option("--faults", args->faults, "rtl: none (default) or KIND:REG:BIT@SAMPLE")
       ->delimiter(',');
+  c->add_option("--shades", args->shades,
+                "shadings, separated by ';': off (default), or terms joined by + of on, "
+                "two-sided, light=AZ,EL, material=ka,kd,ks,p, go=PRESET|FILE.csv (e.g. "
+                "--shades 'off;on;on+light=-90,0+two-sided;go=edges'); shaded cases only on "
+                "engines with a shading stage, never with mip/minip")
+      ->delimiter(';');
+  c->add_option("--modes", args->modes, "composite (default), mip, minip")->delimiter(',');
   c->add_flag("--coverage", args->coverage,
               "run the rtl cases on the coverage model (line, toggle and functional "
               "coverage of rtl/): one file a case in coverage/cases/, merged by "

@@ -27,6 +27,8 @@
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
 #include "host/core/progress.h"
+#include "host/core/shade_options.h"
+#include "host/core/strings.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/core/view.h"
@@ -112,6 +114,29 @@ void ArmRtl(const RenderArgs& a, const host::Volume& vol, const host::MapTable& 
   std::fprintf(stderr, "vrc: injecting fault %s (seed %llu)\n",
                host::FaultSpecString(choice->rtl.fault).c_str(),
                static_cast<unsigned long long>(seed));
+}
+
+// --values-out: only with mip or minip, a .raw name (or - for standard
+// output); the target checked before anything renders.
+void CheckValuesOut(const RenderArgs& a, const host::ShadeRequest& shade) {
+  const std::string& f = a.values_out;
+  if (f.empty()) return;
+  if (shade.mode == host::RenderMode::kComposite) {
+    throw UsageError("--values-out '" + f + "': needs --mode mip or --mode minip");
+  }
+  if (!host::IsStdout(f) && host::LowerExtension(f) != ".raw") {
+    throw UsageError("--values-out '" + f +
+                     "': expected a .raw name (its NRRD header goes beside it) or -");
+  }
+  if (!host::IsStdout(f)) {
+    host::AsUsageError([&] {
+      host::CheckSaveTarget(f);
+      host::CheckSaveTarget(host::AccumNhdrPath(f));
+    });
+  }
+  if (host::IsStdout(f) && host::IsStdout(a.accum_out)) {
+    throw UsageError("--values-out -: standard output has --accum-out's accumulators already");
+  }
 }
 
 // --accum-out (with a NRRD header beside raw accumulators, for numpy,
@@ -434,7 +459,7 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--accum-out", args->accum_out,
                 "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A, with a NRRD header F.nhdr "
                 "beside it) or a 16-bit RGBA image");
-  AddShadeOptions(c, args.get());
+  AddShadeOptions(c, &args->shading);
   c->add_option("--values-out", args->values_out,
                 "with --mode mip or minip: each pixel's extreme value, W x H uint16 "
                 "LE, x fastest, row 0 at the top, to F.raw with a NRRD header F.nhdr "

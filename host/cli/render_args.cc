@@ -140,7 +140,7 @@ void AddPictureOptions(CLI::App* c, RenderArgs* a) {
   c->add_option("--finish", a->finish, "over (default) or paper");
 }
 
-void AddShadeOptions(CLI::App* c, RenderArgs* a) {
+void AddShadeOptions(CLI::App* c, host::ShadeText* a) {
   c->add_flag("--shade", a->shade,
               "shade by the gradient (Blinn-Phong through a reflectance map; "
               "docs/DATAPATH.md, Shading)");
@@ -162,22 +162,16 @@ void AddShadeOptions(CLI::App* c, RenderArgs* a) {
 }
 
 host::ShadeRequest ShadeRequestOf(const RenderArgs& a) {
-  host::ShadeText t;
-  t.shade = a.shade;
-  t.light = a.light;
-  t.material = a.material;
-  t.two_sided = a.two_sided;
-  t.gradient_opacity = a.gradient_opacity;
-  t.mode = a.mode;
+  host::ShadeText t = a.shading;
   t.ert_threshold = a.ert_threshold;
   return host::ParseShadeRequest(t);
 }
 
 void CheckShadeEngine(const host::ShadeRequest& r, const host::EngineChoice& choice) {
-  if (!r.active() || choice.core.empty() || choice.core == "improved") return;
+  if (!r.active() || host::EngineShades(choice.engine, choice.core)) return;
   const std::string option = r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
   throw host::UsageError(option + ": the " + choice.engine + " engine's core " + choice.core +
-                         " has no shading stage (use --core improved, or --engine software)");
+                         " has no shading stage (--core improved has one; or --engine software)");
 }
 
 host::EngineRequest Request(const RenderArgs& a) {

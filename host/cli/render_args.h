@@ -43,8 +43,8 @@ struct RenderArgs {
   bool anatomical = false, no_aspect = false;
   // docs/DATAPATH.md "Shading": --shade, --light, --material, --two-sided,
   // --gradient-opacity, --mode (render: also --values-out).
-  bool shade = false, two_sided = false;
-  std::string light, material, gradient_opacity, mode, values_out;
+  host::ShadeText shading;  // its ert_threshold: ShadeRequestOf's copy of the above
+  std::string values_out;
 };
 
 // VOLUME, --map, --anatomical, --spacing.
@@ -71,7 +71,7 @@ void AddSamplingOptions(CLI::App* c, RenderArgs* a);
 void AddPictureOptions(CLI::App* c, RenderArgs* a);
 
 // --shade, --light, --material, --two-sided, --gradient-opacity, --mode.
-void AddShadeOptions(CLI::App* c, RenderArgs* a);
+void AddShadeOptions(CLI::App* c, host::ShadeText* t);
 // The shading options checked (host/core/shade_options.h), --ert-threshold
 // with them; throws UsageError naming the option (Error for a bad CSV).
 host::ShadeRequest ShadeRequestOf(const RenderArgs& a);

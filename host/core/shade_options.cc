@@ -231,6 +231,10 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
   return s;
 }
 
+bool EngineShades(const std::string& engine, const std::string& core) {
+  return engine == "software" || engine == "maximum" || core.empty() || core == "improved";
+}
+
 void AddShadeJson(const ShadeRequest& r, const ShadeSetup* setup,
                   const std::array<double, 3>& viewer, nlohmann::json& j) {
   using nlohmann::json;

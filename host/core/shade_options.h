@@ -103,6 +103,11 @@ std::array<double, 3> LightFromAngles(double az, double el, const Vec3& up,
 std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Volume& vol,
                                                  const ViewChoice& req, bool aspect);
 
+// Whether an engine's core has a shading stage (docs/DATAPATH.md "Shading",
+// "Bad input"): the software engine (and maximum), and a hardware engine's
+// improved core; not the 1998 single core nor the interleaved one.
+bool EngineShades(const std::string& engine, const std::string& core);
+
 // The shading fields of a render's JSON (`vrc render --json`, the Python
 // module's stats): "mode"; "shade" (bool); "light" (null unshaded, else
 // {"headlight", "az", "el" (null for a headlight), "direction": the unit

@@ -8,6 +8,7 @@
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/shade_options.h"
 #include "host/core/view.h"
 #include "host/core/view_world.h"
 #include "host/parallel/regress.h"
@@ -112,13 +113,22 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
   }
   if (!coverage_path.empty()) test.rtl.coverage_path = coverage_path;
   RenderParams p;
+  ViewChoice view_req;
   if (c.view.empty()) {
     p.dir = ParseDirection(c.dir, "dirs");
   } else {
     ParseView(c.view, "views");  // its message names the list
     // In world space, as vrc render --view's (docs/DATAPATH.md "World-space views").
-    p.view = ResolveView(ParseViewRequest(c.view, "", "", false, "+z", false), *vol, true);
+    view_req = ParseViewRequest(c.view, "", "", false, "+z", false);
+    p.view = ResolveView(view_req, *vol, true);
   }
+  // Shaded as vrc render shades: the light in the view's angles, the
+  // picture's spacing (docs/DATAPATH.md "Shading").
+  ShadeText shade_text = ParseShadeSpec(c.shade, "shades");
+  shade_text.mode = c.mode;
+  const ShadeRequest shade = ParseShadeRequest(shade_text);
+  p.mode = shade.mode;
+  p.shade = MakeShadeSetup(shade, *vol, view_req, true);
   p.datapath = test.datapath;
   p.threads = 1;
   p = Validate(*vol, map, p);
@@ -164,7 +174,7 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     res.status = res.u < 0 ? "pass" : "fail";
     if (res.u < 0) {
       res.message = "identical";
-    } else if (c.engine == "rtl") {
+    } else if (c.engine == "rtl" && c.mode == "composite" && c.shade == "off") {
       res.sample = FirstBadSample(*vol, map, p, res.u, res.v, {}, trace);
       res.trace = trace;
       res.message += ", first differing sample " + std::to_string(res.sample);

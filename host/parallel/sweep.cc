@@ -10,6 +10,7 @@
 #include "host/core/datapath.h"
 #include "host/core/error.h"
 #include "host/core/geometry.h"
+#include "host/core/shade_options.h"
 #include "host/core/view.h"
 #include "host/engines/registry.h"
 #include "host/engines/rtl/rtl_engine.h"
@@ -97,24 +98,84 @@ uint64_t TimesAtMost(uint64_t a, uint64_t b, uint64_t limit) {
   return a > limit / b ? limit + 1 : a * b;
 }
 
+// Whether a shade entry shades (or weights by gradient opacity): "off" and
+// one of gradient opacity none alone do not. An entry that does not parse
+// counts as shading (ExpandSweep refuses it before any case is made).
+bool ShadeActive(const std::string& spec) {
+  try {
+    return ParseShadeRequest(ParseShadeSpec(spec, "shades")).active();
+  } catch (const Error&) {
+    return true;
+  }
+}
+
+// The (shade, mode) pairs of the product an engine's core runs: shading
+// never with mip/minip, and only with a shading stage.
+uint64_t ShadeModePairs(const Sweep& s, const std::string& engine, const std::string& core) {
+  uint64_t active = 0, composite = 0;
+  for (const std::string& sh : s.shades) active += ShadeActive(sh);
+  for (const std::string& m : s.modes) composite += m == "composite";
+  const uint64_t flat = (s.shades.size() - active) * s.modes.size();
+  return flat + (EngineShades(engine, core) ? active * composite : 0);
+}
+
 }  // namespace
+
+ShadeText ParseShadeSpec(const std::string& spec, const std::string& where) {
+  ShadeText t;
+  if (spec == "off") return t;
+  const std::string what = where + " \"" + spec + "\"";
+  bool seen[5] = {false, false, false, false, false};
+  size_t pos = 0;
+  while (pos <= spec.size()) {
+    size_t plus = spec.find('+', pos);
+    if (plus == std::string::npos) plus = spec.size();
+    const std::string term = spec.substr(pos, plus - pos);
+    pos = plus + 1;
+    const size_t eq = term.find('=');
+    const std::string key = term.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : term.substr(eq + 1);
+    static const char* kKeys[5] = {"on", "two-sided", "light", "material", "go"};
+    int k = 0;
+    while (k < 5 && key != kKeys[k]) ++k;
+    if (k == 5 || (k < 2) != (eq == std::string::npos) || (k >= 2 && value.empty())) {
+      throw Error(what + ": term '" + term +
+                  "': expected off, or terms on, two-sided, light=AZ,EL, "
+                  "material=ka,kd,ks,p, go=PRESET|FILE.csv joined by +");
+    }
+    if (seen[k]) throw Error(what + ": '" + key + "' twice");
+    seen[k] = true;
+    switch (k) {
+      case 0: t.shade = true; break;
+      case 1: t.two_sided = true; break;
+      case 2: t.light = value; break;
+      case 3: t.material = value; break;
+      default: t.gradient_opacity = value; break;
+    }
+  }
+  return t;
+}
 
 uint64_t CountCases(const Sweep& s) {
   constexpr uint64_t kCap = uint64_t{1} << 62;
   const uint64_t orients = std::max<uint64_t>(s.dirs.size() + s.views.size(), 1);
   uint64_t per_volume_map = 0;
   for (const std::string& e : s.engines) {
-    uint64_t n = TimesAtMost(s.bits.size(), s.roundings.size(), kCap);
-    n = TimesAtMost(n, orients, kCap);
-    if (e == "rtl") n = TimesAtMost(TimesAtMost(n, s.cores.size(), kCap), s.faults.size(), kCap);
-    per_volume_map = std::min(per_volume_map + n, kCap + 1);
+    for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"}) {
+      uint64_t n = TimesAtMost(s.bits.size(), s.roundings.size(), kCap);
+      n = TimesAtMost(n, orients, kCap);
+      if (e == "rtl") n = TimesAtMost(n, s.faults.size(), kCap);
+      n = TimesAtMost(n, ShadeModePairs(s, e, e == "software" ? "" : c), kCap);
+      per_volume_map = std::min(per_volume_map + n, kCap + 1);
+    }
   }
   return TimesAtMost(TimesAtMost(s.volumes.size(), s.maps.size(), kCap), per_volume_map, kCap);
 }
 
 std::string Case::Id() const {
   return volume + "|" + map + "|" + engine + "|" + core + "|" + std::to_string(bits) + "|" +
-         rounding + "|" + (view.empty() ? dir : "view:" + view) + "|" + fault;
+         rounding + "|" + (view.empty() ? dir : "view:" + view) + "|" + fault +
+         (shade == "off" ? "" : "|shade:" + shade) + (mode == "composite" ? "" : "|mode:" + mode);
 }
 
 bool IsGeneratorSpec(const std::string& s) {
@@ -147,13 +208,15 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
   }
   if (!j.is_object()) throw Error(file + ": expected an object of lists");
   static const char* kFields[] = {"volumes",   "maps", "engines", "cores", "bits",
-                                  "roundings", "dirs", "views",   "faults"};
+                                  "roundings", "dirs", "views",   "faults", "shades",
+                                  "modes"};
   for (const auto& [key, value] : j.items()) {
     bool known = false;
     for (const char* f : kFields) known = known || key == f;
     if (!known) {
       throw Error(file + ": unknown field \"" + key +
-                  "\" (volumes, maps, engines, cores, bits, roundings, dirs, views, faults)");
+                  "\" (volumes, maps, engines, cores, bits, roundings, dirs, views, faults, "
+                  "shades, modes)");
     }
   }
   Sweep s;
@@ -166,6 +229,8 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
   ReadList(j, "dirs", file, &s.dirs);
   ReadList(j, "views", file, &s.views);
   ReadList(j, "faults", file, &s.faults);
+  ReadList(j, "shades", file, &s.shades);
+  ReadList(j, "modes", file, &s.modes);
   if (s.volumes.empty()) throw Error(file + ": volumes: missing (a list of files or generators)");
   return s;
 }
@@ -210,6 +275,18 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
   for (const std::string& f : s.faults) {
     if (f != "none") ParseFaultSpec(f, where + ": faults");
   }
+  // Each shade entry and mode as the options they stand for (a bad
+  // gradient-opacity CSV names its file and line).
+  std::vector<bool> shades_active;
+  for (const std::string& sh : s.shades) {
+    const ShadeText t = ParseShadeSpec(sh, where + ": shades");
+    try {
+      shades_active.push_back(AsFileError([&] { return ParseShadeRequest(t); }).active());
+    } catch (const Error& e) {
+      throw Error(where + ": shades \"" + sh + "\": " + e.what());
+    }
+  }
+  for (const std::string& m : s.modes) AsFileError([&] { ParseRenderMode(m, where + ": modes"); });
   // Every width, rounding, core and engine through the registry, as render
   // would take them: a width without a model is refused here.
   for (const std::string& e : s.engines) {
@@ -240,11 +317,18 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
           for (int b : s.bits)
             for (const std::string& r : s.roundings)
               for (const auto& [d, w] : orients)
-                for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
+                for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"})
+                  for (size_t si = 0; si < s.shades.size(); ++si)
+                    for (const std::string& mode : s.modes) {
                   if (f != "none" && ParseFaultSpec(f, "faults").bit >= b) {
                     throw Error(where + ": faults \"" + f + "\": bit outside the " +
                                 std::to_string(b) + "-bit register (bits " + std::to_string(b) +
                                 ")");
+                  }
+                  // Shading and MIP exclude each other; shading needs the stage.
+                  if (shades_active[si] &&
+                      (mode != "composite" || !EngineShades(e, e == "software" ? "" : c))) {
+                    continue;
                   }
                   Case k;
                   k.index = static_cast<int>(cases.size());
@@ -257,8 +341,10 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
                   k.dir = d;
                   k.view = w;
                   k.fault = f;
+                  k.shade = s.shades[si];
+                  k.mode = mode;
                   cases.push_back(k);
-                }
+                    }
   return cases;
 }
 

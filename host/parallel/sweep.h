@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "host/core/shade_options.h"
+
 namespace vrc::host {
 
 struct Sweep {
@@ -24,18 +26,32 @@ struct Sweep {
   std::vector<std::string> dirs;
   std::vector<std::string> views;
   std::vector<std::string> faults = {"none"};  // rtl only: "none" or KIND:REG:BIT@SAMPLE
+  // docs/DATAPATH.md "Shading": "off", or '+'-joined terms of on, two-sided,
+  // light=AZ,EL, material=ka,kd,ks,p and go=PRESET|FILE.csv
+  // ("on+light=-90,0+two-sided", "go=edges"); ParseShadeSpec.
+  std::vector<std::string> shades = {"off"};
+  std::vector<std::string> modes = {"composite"};  // composite, mip, minip
 };
 
 struct Case {
   int index = 0;
   std::string volume, map, engine, core, rounding, dir, fault;
   std::string view;  // "AZ,EL" for a view case (dir empty then)
+  std::string shade = "off", mode = "composite";
   int bits = 12;
   // "sphere:32|auto|rtl|single|12|trunc|+z|none" (a view case has
-  // "view:30,20" in the direction's place): the case's name in the result
-  // files, the same at any rank count.
+  // "view:30,20" in the direction's place; a shaded case ends in
+  // "|shade:SPEC", a MIP or MinIP one in "|mode:mip"): the case's name in the
+  // result files, the same at any rank count.
   std::string Id() const;
 };
+
+// A sweep's shade entry as the options it stands for (--shade, --light,
+// --material, --two-sided, --gradient-opacity). Throws Error naming `where`
+// ("FILE: shades") and the entry: an unknown term, a term twice, "off"
+// joined to others.
+ShadeText ParseShadeSpec(const std::string& spec, const std::string& where);
+
 
 // The most cases a sweep may have (each runs two renders: a day's run on
 // one machine), and the deepest nesting of its file (an object of lists is 2).
@@ -51,9 +67,11 @@ uint64_t CountCases(const Sweep& s);
 Sweep ParseSweep(const std::string& json_text, const std::string& file);
 
 // The cases, in a fixed order; more than kMaxSweepCases are refused with
-// one line naming their count, before any is made (volumes outermost, faults innermost, the
-// views after the directions; cores
-// and faults only for the rtl engine). Each value is checked first, so that
+// one line naming their count, before any is made (volumes outermost, then
+// faults, shades and modes innermost, the views after the directions; cores
+// and faults only for the rtl engine; a shaded case, or one of gradient
+// opacity, neither with mip/minip nor on an engine without a shading stage:
+// such pairs of the product are left out). Each value is checked first, so that
 // a case that cannot run is refused before any runs: an engine without
 // fixed-point accumulators, a width without a model, an unknown generator
 // or a missing file, a malformed direction, view or fault. Throws Error naming

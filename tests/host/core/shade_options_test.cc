@@ -59,8 +59,8 @@ TEST(ShadeOptions, MaterialRanges) {
     const char* why;
   } bad[] = {{"1.5,0.7,0.3,20", "ka 1.5"}, {"0.2,-0.1,0.3,20", "kd -0.1"},
              {"0.2,0.7,1.01,20", "ks 1.01"}, {"0.2,0.7,0.3,0.5", "p 0.5"},
-             {"0.2,0.7,0.3,129", "p 129"},   {"0.2,0.7,0.3", "four"},
-             {"nan,0.7,0.3,20", "four"},     {"0.2,0.7,0.3,20,1", "four"}};
+             {"0.2,0.7,0.3,129", "p 129"},   {"0.2,0.7,0.3", "4 finite"},
+             {"nan,0.7,0.3,20", "4 finite"},     {"0.2,0.7,0.3,20,1", "4 finite"}};
   for (const auto& b : bad) {
     const std::string msg = Thrown<UsageError>([&] { ParseMaterial(b.text); });
     EXPECT_TRUE(Has(msg, "--material '" + std::string(b.text) + "'")) << msg;
@@ -218,7 +218,7 @@ TEST(ShadeOptions, LightDirectionIsMinusTheViewOfItsAngles) {
   ExpectNear(LightFromAngles(-90, 0, up), {1, 0, 0});   // from +x
   ExpectNear(LightFromAngles(90, 0, up), {-1, 0, 0});
   ExpectNear(LightFromAngles(-45, 0, up), {h, 0, -h});  // DATAPATH's anchor light
-  ExpectNear(LightFromAngles(0, 90, up), {0, -1, 0});   // rays down -up: from up
+  ExpectNear(LightFromAngles(0, 90, up), {0, 1, 0});    // rays towards up: lit from below
   EXPECT_TRUE(Has(Thrown<UsageError>([&] { LightFromAngles(NAN, 0, up); }), "--light"));
 }
 
