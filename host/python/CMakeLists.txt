@@ -5,7 +5,8 @@
 # build/host/python/vrc.cpython-*.so (PYTHONPATH=build/host/python).
 # NO_EXTRAS: no link-time optimisation of its own (the libraries' fat LTO
 # objects link as plain code) and no strip.
-pybind11_add_module(vrc_python MODULE NO_EXTRAS module.cc volume_py.cc map_py.cc render_py.cc)
+pybind11_add_module(vrc_python MODULE NO_EXTRAS module.cc volume_py.cc map_py.cc render_py.cc
+                    shade_py.cc)
 set_target_properties(vrc_python PROPERTIES OUTPUT_NAME vrc
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host/python)
 target_link_libraries(vrc_python PRIVATE vrc_analysis vrc_engines vrc_io vrc_core)

@@ -16,6 +16,7 @@
 #include "host/core/value_mapping.h"
 #include "host/core/error.h"
 #include "host/core/map_table.h"
+#include "host/core/shade_options.h"
 #include "host/core/volume.h"
 
 namespace vrc::python {
@@ -72,6 +73,13 @@ std::string PathArg(const py::handle& path);
 long long OptionInt(const py::handle& value, const std::string& name);
 // A JSON value as the Python object json.loads makes of it.
 py::object ToPython(const nlohmann::json& j);
+
+// shade= (True, False, None, or a dict / object of light, material,
+// two_sided, gradient_opacity), gradient_opacity= (a preset, a .csv file or
+// 256 factors) and mode=, checked as `vrc render` checks --shade, --light,
+// --material, --two-sided, --gradient-opacity and --mode.
+host::ShadeRequest ShadeArgs(const py::object& shade, const py::object& gradient_opacity,
+                             const std::string& mode, double ert_threshold);
 
 void RegisterVolume(py::module_& m);
 void RegisterMap(py::module_& m);

@@ -133,6 +133,8 @@ struct RenderArgs {
   bool skip = true, strict = false, checked = false;
   double ert_threshold = 0;
   py::object threads, max_pixels;
+  py::object shade, gradient_opacity;  // docs/DATAPATH.md "Shading"
+  std::string mode = "composite";
 };
 
 PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
@@ -152,6 +154,8 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
                         ": must be in 0 .. 1");
   }
   p.ert_threshold = a.ert_threshold;
+  const host::ShadeRequest shade = ShadeArgs(a.shade, a.gradient_opacity, a.mode, a.ert_threshold);
+  p.mode = shade.mode;
   host::EngineRequest req;
   req.engine = a.engine;
   req.quality = a.quality;
@@ -170,6 +174,11 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
   req.rtl.checked = a.checked;
   const host::EngineChoice choice = host::ResolveEngine(req);
   p.datapath = choice.datapath;
+  if (shade.active() && !host::EngineShades(choice.engine, choice.core)) {
+    throw ArgumentError(std::string(shade.shade ? "shade" : "gradient_opacity") + ": the " +
+                        choice.engine + " engine's core " + choice.core +
+                        " has no shading stage (core='improved' has one; or engine='software')");
+  }
 
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);
@@ -186,6 +195,7 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
       if (a.aspect) host::SpacingStretch(vol, p.dir, &out.stretch_x, &out.stretch_y);
     }
   });
+  p.shade = AsArgument([&] { return host::MakeShadeSetup(shade, vol, view_req, a.aspect); });
   AsArgument([&] { CheckPixels(vol, p, max_pixels); });
   if (!choice.notice.empty()) {
     if (PyErr_WarnEx(PyExc_RuntimeWarning, ("vrc: " + choice.notice).c_str(),
@@ -201,6 +211,7 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
     rendered = host::Validate(vol, chosen.map, p);
   }
   nlohmann::json j = host::StatsJson(choice, rendered, out.result);
+  host::AddShadeJson(shade, p.shade.get(), host::ViewerDirection(rendered), j);
   host::StampJson(j);
   AddMapJson(chosen, j);
   out.stats = ToPython(j);
@@ -211,8 +222,11 @@ py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
                  const py::object& view, const py::object& basis,
                  const py::object& bbox, const std::string& finish,
                  const py::object& background, int min_bits, int max_bits,
-                 const py::object& threads) {
+                 const py::object& threads, const py::object& shade_arg,
+                 const py::object& gradient_opacity, const std::string& mode) {
   host::AnalysisOptions o;
+  const host::ShadeRequest shade = ShadeArgs(shade_arg, gradient_opacity, mode, 0);
+  o.mode = shade.mode;
   const bool dir_given = !dir_arg.is_none();
   const std::string dir = dir_given ? dir_arg.cast<std::string>() : "+z";
   o.dir = AsArgument([&] { return host::ParseDirection(dir, "--dir"); });
@@ -245,6 +259,7 @@ py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
     const std::string box = Joined(bbox);
     o.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
   }
+  o.shade = AsArgument([&] { return host::MakeShadeSetup(shade, vol, view_req, true); });
   std::vector<host::AnalysisRow> rows;
   {
     py::gil_scoped_release release;
@@ -257,6 +272,11 @@ py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
   if (o.view)
     j["basis"] = {{"u", o.view->u}, {"v", o.view->v}, {"d", o.view->d}};
   j["finish"] = finish;
+  host::RenderParams shown;
+  shown.dir = o.dir;
+  shown.view = o.view;
+  shown.shade = o.shade;
+  host::AddShadeJson(shade, o.shade.get(), host::ViewerDirection(shown), j);
   host::StampJson(j);
   return ToPython(j);
 }
@@ -372,8 +392,13 @@ void RegisterRender(py::module_& m) {
          const py::object& bbox, bool skip, double ert_threshold,
          const py::object& threads, const std::string& core,
          const std::string& board, bool strict, bool checked,
-         const py::object& max_pixels, const py::object& up, bool aspect) {
+         const py::object& max_pixels, const py::object& up, bool aspect,
+         const py::object& shade, const py::object& gradient_opacity,
+         const std::string& mode) {
         RenderArgs a;
+        a.shade = shade;
+        a.gradient_opacity = gradient_opacity;
+        a.mode = mode;
         a.up = up;
         a.aspect = aspect;
         a.engine = engine;
@@ -404,11 +429,13 @@ void RegisterRender(py::module_& m) {
       py::arg("board") = "", py::arg("strict") = false,
       py::arg("checked") = false, py::arg("max_pixels") = 16LL << 20,
       py::arg("up") = py::none(), py::arg("aspect") = true,
+      py::arg("shade") = py::none(), py::arg("gradient_opacity") = py::none(),
+      py::arg("mode") = "composite",
       "render(volume, map=None, engine='software', quality='', bits=0, "
       "rounding='trunc', dir=None, view=None, basis=None, bbox=None, "
       "skip=True, ert_threshold=0.0, threads=0, core='', board='', "
       "strict=False, checked=False, max_pixels=16777216, up=None, "
-      "aspect=True): vrc render: `volume` through `map` (None: the automatic "
+      "aspect=True, shade=None, gradient_opacity=None, mode='composite'): vrc render: `volume` through `map` (None: the automatic "
       "map) with `engine` software, rtl or systemc; `quality` standard (12 "
       "bits), maximum (double) or custom (`bits` 8..16); `rounding` trunc or "
       "nearest; `dir` '+x' .. '-z' (default +z), or `view`=(AZ, EL) / "
@@ -424,7 +451,14 @@ void RegisterRender(py::module_& m) {
       "`max_pixels` (--max-pixels, the largest render allowed); `up` '+z' / "
       "(X, Y, Z) the world direction at the top (default: superior for an "
       "oriented volume, else -y); `aspect`=False for views and pictures in "
-      "voxel space (--no-aspect). Returns a Render (.accum, .stats, "
+      "voxel space (--no-aspect); `shade` True (--shade: a headlight, the "
+      "default material) or a dict (or any object with such attributes) of "
+      "`light` (AZ, EL) or 'AZ,EL' (--light), `material` (ka, kd, ks, p) "
+      "(--material), `two_sided` (--two-sided), `gradient_opacity`; "
+      "`gradient_opacity` (--gradient-opacity) a preset ('none', 'edges', "
+      "'strong', 'soft'), a .csv file of M,factor rows or 256 factors 0..1; "
+      "`mode` 'composite', 'mip' or 'minip' (--mode; .values then has each "
+      "pixel's extreme value). Returns a Render (.accum, .values, .stats, "
       ".picture(), .save()).");
   m.def("analyze", &Analyze, py::arg("volume"), py::arg("map") = nullptr,
         py::arg("dir") = py::none(), py::arg("view") = py::none(),
@@ -432,14 +466,19 @@ void RegisterRender(py::module_& m) {
         py::arg("finish") = "over", py::arg("background") = py::none(),
         py::arg("min_bits") = host::kMinBits,
         py::arg("max_bits") = host::kMaxBits, py::arg("threads") = 0,
+        py::arg("shade") = py::none(), py::arg("gradient_opacity") = py::none(),
+        py::arg("mode") = "composite",
         "analyze(volume, map=None, dir=None, view=None, basis=None, "
         "bbox=None, finish='over', background=None, min_bits=8, "
-        "max_bits=16, threads=0): vrc analyze: renders `volume` through "
+        "max_bits=16, threads=0, shade=None, gradient_opacity=None, "
+        "mode='composite'): vrc analyze: renders `volume` through "
         "`map` (None: the automatic map) at quality maximum, then at every "
         "bits from `min_bits` to `max_bits` in both roundings, at the view "
         "of `dir`, `view` or `basis` and the `bbox` as render takes them, "
         "the pictures made with `finish` and `background` as picture() "
-        "does, on `threads` threads, and returns what `vrc analyze --json` "
+        "does, on `threads` threads (every render shaded by `shade`, "
+        "`gradient_opacity` and `mode` as render() takes them: vrc analyze "
+        "--shade ...), and returns what `vrc analyze --json` "
         "prints: {'rows': [{'bits', 'rounding', 'er_percent', 'max_error', "
         "'psnr_db', 'pixels_off'}, ...], 'map', 'window', 'dir', 'finish', "
         "...}.");
