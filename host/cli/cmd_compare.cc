@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "host/analysis/sample_shading.h"
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
 #include "host/cli/volume_args.h"
@@ -31,6 +32,7 @@
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/core/volume.h"
+#include "host/core/shade_options.h"
 #include "host/core/strings.h"
 
 namespace vrc::cli {
@@ -50,6 +52,7 @@ struct CompareArgs {
   int threads = 0;
   bool all_dirs = false, no_skip = false, inject = false, json = false, dir_given = false;
   long long seed = -1;
+  host::ShadeText shading;  // docs/DATAPATH.md "Shading"
 };
 
 using host::Printf;  // printf into a string
@@ -254,13 +257,26 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
     if (ec) throw Error("--trace-dir " + trace_dir + ": cannot create it: " + ec.message());
     opt.trace_path = trace_dir + "/" + stem + ".fst";
   }
+  if (p.mode != host::RenderMode::kComposite) {
+    // One sample of the ray's extreme value: nothing to follow along it.
+    c->failure += std::string("  a ") + host::RenderModeName(p.mode) +
+                  " ray's accumulators are one sample of its extreme value\n";
+    return false;
+  }
   const std::vector<host::RaySample> rtl =
       host::ProbeRay(vol, map, p, u, v, opt);
+  // What shading makes of each sample (the contract's, as the software
+  // engine computes it): its gradient, the tables' entries, the shaded entry.
+  const bool shaded = p.shade && p.shade->active();
+  std::vector<host::SampleShade> shading;
+  if (shaded) shading = host::RayShading(vol, map, p, u, v);
   long long marker = -1;
   Accum sw;
   for (const host::RaySample& s : rtl) {
     const uint32_t entry = map.entry(s.voxel);
-    p.datapath.Sample(sw, entry);
+    const host::SampleShade* sh =
+        shaded && s.index < shading.size() ? &shading[s.index] : nullptr;
+    p.datapath.Sample(sw, sh ? sh->shaded : entry);
     if (sw != s.accum) {
       // The rising edge that composited it (the registers took its values
       // there): its time in the re-run ray's waveform.
@@ -276,6 +292,7 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
           marker, kTimeUnit, static_cast<unsigned long long>(s.cycle),
           static_cast<unsigned long long>(host::kTraceNsPerCycle), kTimeUnit,
           AccumText(s.accum).c_str(), AccumText(sw).c_str());
+      if (sh) c->failure += "    " + host::SampleShadeText(*sh) + "\n";
       c->marker_ns = marker;
       break;
     }
@@ -393,6 +410,9 @@ int Run(const CompareArgs& a) {
   req.board = a.board;
   req.strict = true;
   const host::EngineChoice hw_choice = host::ResolveEngine(req);
+  const host::ShadeRequest shade = host::ParseShadeRequest(a.shading);
+  CheckShadeEngine(shade, hw_choice);
+  p.mode = shade.mode;
   req = host::EngineRequest{};
   req.engine = "software";
   req.bits = a.bits;
@@ -430,6 +450,7 @@ int Run(const CompareArgs& a) {
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
   const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  p.shade = host::MakeShadeSetup(shade, vol, view_req, !a.no_aspect);
   p.dir = dirs[0];
   p = host::Validate(vol, map, p);  // fills in the whole-volume box
   // A view's image, refused (too big, or no pixel) before anything renders.
@@ -458,6 +479,9 @@ int Run(const CompareArgs& a) {
     result.name = where + ", B " + std::to_string(a.bits) + ", " +
                   host::RoundingName(p.datapath.rounding);
     if (a.engine != "rtl" || hw_choice.core != "single") result.name += ", " + hw;
+    if (p.mode != host::RenderMode::kComposite) result.name += std::string(", ") + host::RenderModeName(p.mode);
+    if (shade.shade) result.name += ", shaded";
+    if (!shade.fg.empty()) result.name += ", gradient opacity " + shade.gradient_opacity;
     if (p.view) {
       result.basis = p.view->ToString();
     } else {
@@ -526,6 +550,9 @@ int Run(const CompareArgs& a) {
     j["bits"] = a.bits;
     j["rounding"] = host::RoundingName(p.datapath.rounding);
     j["skip"] = p.skip;
+    j["mode"] = host::RenderModeName(p.mode);
+    j["shade"] = shade.shade;
+    j["gradient_opacity"] = shade.fg.empty() ? "none" : shade.gradient_opacity;
     j["identical"] = rc == 0;
     j["pixels"] = pixels;
     if (!a.fault.empty() || opt.inject) {
@@ -581,6 +608,9 @@ void RegisterCompare(CLI::App& app) {
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
   c->add_option("--threads", args->threads, "threads (0 = all cores)");
+  // Both engines shade alike; a mismatch names the sample's gradient, its
+  // direction and magnitude indices, (Fd, Fs) and Fg.
+  AddShadeOptions(c, &args->shading);
   c->add_option("--inject-fault", args->fault,
                 "fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b), or a "
                 "seeded random one without a value")

@@ -164,6 +164,12 @@ const Accepts kAccepts[] = {
     {"map *", "--voxel-bits", kNone},
     // World-space views and picture sizes.
     {"*", "--up", kNone}, {"*", "--spacing", kNone}, {"*", "--size", kNone},
+    // Shading and the modes (docs/DATAPATH.md "Shading"): "" is the option
+    // left out; every other probe is refused.
+    {"*", "--light", kEmpty}, {"*", "--material", kEmpty},
+    {"*", "--gradient-opacity", kEmpty}, {"*", "--mode", kEmpty},
+    {"render", "--values-out", kEmpty},
+    {"regress", "--shades", kNone}, {"regress", "--modes", kNone},
     // The volume whose values --points are in: an input file.
     {"map edit", "--from", kAll},
 };
