@@ -9,3 +9,5 @@ vrc_test(perf_data_tests SOURCES skip_data_test.cc LIBS vrc_analysis LABELS data
 # sphere and the walnut at 30,0 and 45,45.
 vrc_test(view_numerics_data_tests SOURCES view_numerics_data_test.cc LIBS vrc_analysis
          LABELS data)
+# A ray's samples with their shading (issue 28): what vrc compare reports.
+vrc_test(sample_shading_tests SOURCES sample_shading_test.cc LIBS vrc_analysis)
