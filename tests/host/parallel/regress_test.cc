@@ -121,11 +121,78 @@ TEST(Sweep, RefusedBeforeAnyCaseNamingFieldAndValue) {
   }
 }
 
+TEST(Sweep, ShadesAndModesInnermostTheImpossiblePairsLeftOut) {
+  const host::Sweep s = host::ParseSweep(
+      R"({"volumes": ["sphere:8"], "engines": ["software", "rtl", "systemc"],
+          "cores": ["single"], "dirs": ["+x"],
+          "shades": ["off", "on+light=-90,0+two-sided", "go=edges"],
+          "modes": ["composite", "mip"]})",
+      "s.json");
+  const auto cases = host::ExpandSweep(s, "s.json");
+  // software: off x 2 modes + 2 shaded composite; rtl and systemc single:
+  // no shading stage, off x 2 modes each.
+  ASSERT_EQ(cases.size(), 4u + 2 + 2);
+  EXPECT_EQ(host::CountCases(s), cases.size());
+  EXPECT_EQ(cases[0].Id(), "sphere:8|auto|software|single|12|trunc|+x|none");
+  EXPECT_EQ(cases[1].Id(), "sphere:8|auto|software|single|12|trunc|+x|none|mode:mip");
+  EXPECT_EQ(cases[2].Id(),
+            "sphere:8|auto|software|single|12|trunc|+x|none|shade:on+light=-90,0+two-sided");
+  EXPECT_EQ(cases[3].Id(), "sphere:8|auto|software|single|12|trunc|+x|none|shade:go=edges");
+  EXPECT_EQ(cases[3].shade, "go=edges");
+  EXPECT_EQ(cases[4].Id(), "sphere:8|auto|rtl|single|12|trunc|+x|none");
+  EXPECT_EQ(cases[5].mode, "mip");
+  EXPECT_EQ(cases[7].Id(), "sphere:8|auto|systemc|single|12|trunc|+x|none|mode:mip");
+  // Spec terms, as the options they stand for.
+  const host::ShadeText t = host::ParseShadeSpec("on+material=0.1,0.2,0.3,4+go=strong", "x");
+  EXPECT_TRUE(t.shade);
+  EXPECT_EQ(t.material, "0.1,0.2,0.3,4");
+  EXPECT_EQ(t.gradient_opacity, "strong");
+  EXPECT_FALSE(t.two_sided);
+  const std::pair<const char*, const char*> bad[] = {
+      {R"({"volumes": ["sphere:8"], "shades": ["shiny"]})", "shades \"shiny\": term 'shiny'"},
+      {R"({"volumes": ["sphere:8"], "shades": ["on+on"]})", "'on' twice"},
+      {R"({"volumes": ["sphere:8"], "shades": ["on=1"]})", "term 'on=1'"},
+      {R"({"volumes": ["sphere:8"], "shades": ["light=-90,0"]})", "--light '-90,0': needs --shade"},
+      {R"({"volumes": ["sphere:8"], "shades": ["on+light=nan,0"]})", "--light 'nan,0'"},
+      {R"({"volumes": ["sphere:8"], "shades": ["on+material=2,0,0,1"]})", "ka 2"},
+      {R"({"volumes": ["sphere:8"], "shades": ["go=sharp"]})", "--gradient-opacity 'sharp'"},
+      {R"({"volumes": ["sphere:8"], "shades": ["off+on"]})", "term 'off'"},
+      {R"({"volumes": ["sphere:8"], "shades": []})", "shades []: an empty list"},
+      {R"({"volumes": ["sphere:8"], "modes": ["max"]})", "modes 'max'"},
+  };
+  for (const auto& [text, want] : bad) {
+    const std::string e = ErrorOf(text);
+    EXPECT_NE(e.find(want), std::string::npos) << text << "\n  gave: " << e;
+    EXPECT_NE(e.find("s.json"), std::string::npos) << e;
+  }
+}
+
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
 json Results(const std::string& dir) { return json::parse(Slurp(dir + "/results.json")); }
+
+TEST(Regress, ShadedAndMipCasesRunAndPass) {
+  TempDir d;
+  const CliResult r = RunVrc("regress --volumes sphere:10 --engines software --dirs +x --views 30,20 "
+                             "--shades 'off;on+light=-90,0;go=soft' --modes composite,minip "
+                             "--no-progress --out " + d.File("out"),
+                             d.path());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const json res = Results(d.File("out"));
+  // 2 orientations x (off x 2 modes + 2 shaded).
+  ASSERT_EQ(res["cases"].size(), 8u) << res.dump();
+  int shaded = 0, minip = 0;
+  for (const json& c : res["cases"]) {
+    EXPECT_EQ(c["status"], "pass") << c.dump();
+    const std::string id = c["id"];
+    shaded += id.find("|shade:") != std::string::npos;
+    minip += id.find("|mode:minip") != std::string::npos;
+  }
+  EXPECT_EQ(shaded, 4);
+  EXPECT_EQ(minip, 2);
+}
 
 TEST(Regress, ResultFilesJsonAndJunitOneCaseEach) {
   TempDir t;
