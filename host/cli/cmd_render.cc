@@ -148,13 +148,20 @@ std::array<uint32_t, 2> WriteOutputs(const RenderArgs& a, const host::RenderResu
   const bool nhdr = f.size() > 4 && f.compare(f.size() - 4, 4, ".raw") == 0;
   // Every target is checked before the first is written: a refused header
   // (an input of the render) must not leave the raw accumulators written.
+  const std::string& values = a.values_out;
   for (const std::string& target :
-       {f, nhdr ? host::AccumNhdrPath(f) : std::string(), a.output}) {
+       {f, nhdr ? host::AccumNhdrPath(f) : std::string(), a.output, values,
+        values.empty() || host::IsStdout(values) ? std::string() : host::AccumNhdrPath(values)}) {
     if (!target.empty() && !host::IsStdout(target)) host::CheckSaveTarget(target);
   }
   if (!f.empty()) {
     host::WriteAccum(r.accum, f);
     if (nhdr) host::WriteAccumNhdr(r.accum, f);
+  }
+  if (!values.empty()) {
+    const uint32_t w = r.fixed_point ? r.accum.width : r.real.width;
+    const uint32_t h = r.fixed_point ? r.accum.height : r.real.height;
+    host::WriteValues(r.values, w, h, a.shading.mode, values);
   }
   if (a.output.empty()) return {0, 0};
   const host::RgbImage img =

@@ -369,4 +369,35 @@ std::string WriteAccumNhdr(const AccumImage& a, const std::string& raw_path) {
   return nhdr;
 }
 
+std::string WriteValues(const std::vector<uint16_t>& values, uint32_t width, uint32_t height,
+                        const std::string& mode, const std::string& raw_path) {
+  if (values.size() != uint64_t{width} * height) {
+    throw Error("--values-out " + raw_path + ": the render gave " +
+                std::to_string(values.size()) + " values for " + std::to_string(width) +
+                " x " + std::to_string(height) + " pixels");
+  }
+  // Little-endian on disk whatever the host (as the accumulators are).
+  std::string bytes(values.size() * 2, '\0');
+  for (size_t i = 0; i < values.size(); ++i) {
+    bytes[2 * i] = static_cast<char>(values[i] & 0xff);
+    bytes[2 * i + 1] = static_cast<char>(values[i] >> 8);
+  }
+  WriteFileAtomic(raw_path, bytes.data(), bytes.size());
+  if (IsStdout(raw_path)) return "";
+  const fs::path p(raw_path);
+  const std::string nhdr = AccumNhdrPath(raw_path);
+  std::string h = "NRRD0004\n";
+  h += "# vrc render --mode " + mode + " --values-out: each ray's " +
+       (mode == "minip" ? "smallest" : "largest") + " sample value,\n";
+  h += "# rows top to bottom (0 where a ray meets no sample)\n";
+  h += "type: uint16\ndimension: 2\n";
+  h += "sizes: " + std::to_string(width) + " " + std::to_string(height) + "\n";
+  h += "kinds: domain domain\n";
+  h += "labels: \"u\" \"v\"\n";
+  h += "endian: little\nencoding: raw\n";
+  h += "data file: " + p.filename().string() + "\n";
+  WriteAll(nhdr, h);
+  return nhdr;
+}
+
 }  // namespace vrc::host

@@ -40,6 +40,15 @@ std::string WriteAccumNhdr(const AccumImage& a, const std::string& raw_path);
 // The F.nhdr that WriteAccumNhdr writes beside `raw_path`.
 std::string AccumNhdrPath(const std::string& raw_path);
 
+// `vrc render --mode mip --values-out F.raw` (docs/DATAPATH.md "MIP and
+// MinIP"): each ray's extreme value, width x height uint16 little-endian, x
+// fastest, row 0 at the top, atomically ("-": standard output), and beside
+// a file F.nhdr (AccumNhdrPath) describing it; `mode` "mip" or "minip"
+// names it there. Returns the header's path ("" for standard output).
+// Throws Error when `values` is not width x height.
+std::string WriteValues(const std::vector<uint16_t>& values, uint32_t width, uint32_t height,
+                        const std::string& mode, const std::string& raw_path);
+
 }  // namespace vrc::host
 
 #endif  // VRC_HOST_IO_EXPORT_H_

@@ -319,6 +319,24 @@ void RegisterRender(py::module_& m) {
           "Quality maximum's image: premultiplied r, g, b, opacity in 0..1, "
           "float64 "
           "(height, width, 4); None for a fixed-point render.")
+      .def_property_readonly(
+          "values",
+          [](py::object self) -> py::object {
+            PyRender& r = self.cast<PyRender&>();
+            if (r.result.values.empty()) return py::none();
+            const bool f = r.result.fixed_point;
+            const uint32_t w = f ? r.result.accum.width : r.result.real.width;
+            const uint32_t h = f ? r.result.accum.height : r.result.real.height;
+            const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
+            return py::array_t<uint16_t>(
+                {static_cast<py::ssize_t>(h), static_cast<py::ssize_t>(w)},
+                {s * w, s}, r.result.values.data(), self);
+          },
+          "mode='mip' or 'minip': each ray's largest (smallest) sample value, "
+          "a uint16 array of shape (height, width), row 0 at the top (0 for a "
+          "ray that meets no sample; quality maximum: the double value "
+          "rounded), the values and order of `vrc render --values-out F.raw` "
+          "(viewing the render's memory). None in composite mode.")
       .def_readonly("stats", &PyRender::stats,
                     "The statistics `vrc render --json` prints (engine, bits, "
                     "dir, width, "

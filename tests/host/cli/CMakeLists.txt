@@ -27,3 +27,5 @@ vrc_test(cli_raw_tests SOURCES cli_raw_test.cc LIBS vrc_core)
 vrc_test(cli_raw_data_tests SOURCES cli_raw_data_test.cc LIBS vrc_core LABELS data)
 # Every option of every command given malformed values: exit 2, one line (issue 27).
 vrc_test(cli_exit_codes_tests SOURCES cli_exit_codes_test.cc LIBS vrc_io)
+# Shading, gradient opacity, MIP and --values-out end to end (issue 28).
+vrc_test(cli_shade_tests SOURCES cli_shade_test.cc LIBS vrc_io vrc_engine_software)
