@@ -160,6 +160,108 @@ class Bindings(unittest.TestCase):
                           bits=10, rounding="nearest", dir="-y")
         self.check_render("sw_view", ["--view", "30,20", "--no-skip"], view=(30, 20), skip=False)
 
+    def test_shaded_render_equals_the_command(self):
+        # docs/DATAPATH.md "Shading": shade= and gradient_opacity= are
+        # --shade, --light, --material, --two-sided, --gradient-opacity.
+        r, stats = self.check_render("shaded", ["--shade"], shade=True)
+        self.assertEqual(r.stats["shade"], True)
+        self.assertEqual(r.stats["light"], stats["light"])
+        plain = vrc.render(vrc.load(self.sphere))
+        self.assertFalse(np.array_equal(r.accum, plain.accum), "shading changed nothing")
+        full = {"light": (-60, 25), "material": (0.05, 0.9, 0.6, 64), "two_sided": True,
+                "gradient_opacity": "strong"}
+        cli = ["--shade", "--light", "-60,25", "--material", "0.05,0.9,0.6,64", "--two-sided",
+               "--gradient-opacity", "strong"]
+        for view in (None, (35, -20)):
+            extra = [] if view is None else ["--view", "35,-20"]
+            r, stats = self.check_render("full%s" % (view is not None), cli + extra, shade=full,
+                                         view=view)
+            for field in ("mode", "shade", "light", "material", "two_sided", "gradient_opacity"):
+                self.assertEqual(r.stats[field], stats[field], field)
+        # An object with the attributes does as the dict; 'AZ,EL' as (AZ, EL).
+        import types
+        obj = types.SimpleNamespace(light="-60,25", material="0.05,0.9,0.6,64", two_sided=True,
+                                    gradient_opacity="strong")
+        v = vrc.load(self.sphere)
+        self.assertTrue(np.array_equal(vrc.render(v, shade=obj).accum,
+                                       vrc.render(v, shade=full).accum))
+        # Gradient opacity alone, as a preset and as its 256 factors.
+        r, _ = self.check_render("go", ["--gradient-opacity", "edges"], gradient_opacity="edges")
+        self.assertEqual(r.stats["shade"], False)
+        factors = np.minimum(1.0, np.arange(256) / 32.0)
+        self.assertTrue(np.array_equal(vrc.render(v, gradient_opacity=factors).accum, r.accum))
+        self.assertTrue(np.array_equal(vrc.render(v, gradient_opacity=list(factors)).accum, r.accum))
+
+    def test_mip_values_are_each_rays_extreme(self):
+        v = vrc.load(self.sphere)
+        a = v.array  # (z, y, x)
+        for mode, extreme in (("mip", a.max(axis=0)), ("minip", a.min(axis=0))):
+            r = vrc.render(v, mode=mode, dir="+z")
+            self.assertEqual(r.values.dtype, np.uint16)
+            self.assertIs(r.values.base, r)
+            # --dir +z: the image is (y, x), row 0 at the top.
+            self.assertTrue(np.array_equal(r.values, extreme), mode)
+            raw = self.path(mode + ".raw")
+            p = run_vrc("render", self.sphere, "--mode", mode, "--values-out", raw,
+                        "--accum-out", self.path(mode + "_acc.raw"), "--json")
+            stats = json.loads(p.stdout)
+            got = np.fromfile(raw, dtype="<u2").reshape(stats["height"], stats["width"])
+            self.assertTrue(np.array_equal(r.values, got), mode)
+            acc = np.fromfile(self.path(mode + "_acc.raw"), dtype="<u2").reshape(
+                stats["height"], stats["width"], 4)
+            self.assertTrue(np.array_equal(r.accum, acc), mode)
+            self.assertEqual(r.stats["mode"], mode)
+            self.assertTrue(os.path.exists(self.path(mode + ".nhdr")))
+        # At a view and at quality maximum too; composite has none.
+        rv = vrc.render(v, mode="mip", view=(30, 20))
+        self.assertEqual(rv.values.shape, (rv.height, rv.width))
+        self.assertEqual(int(rv.values.max()), int(a.max()))
+        rm = vrc.render(v, mode="mip", dir="+z", quality="maximum")
+        self.assertTrue(np.array_equal(rm.values, a.max(axis=0)))
+        self.assertIsNone(vrc.render(v).values)
+
+    def test_bad_shading_raises_the_command_line(self):
+        v = vrc.load(self.sphere)
+        cases = [
+            (dict(shade={"light": (float("nan"), 0)}), ["--shade", "--light", "nan,0"]),
+            (dict(shade={"material": (0.2, 0.7, 1.5, 20)}), ["--shade", "--material", "0.2,0.7,1.5,20"]),
+            (dict(mode="max"), ["--mode", "max"]),
+            (dict(shade=True, mode="mip"), ["--shade", "--mode", "mip"]),
+            (dict(gradient_opacity="sharp"), ["--gradient-opacity", "sharp"]),
+            (dict(gradient_opacity="edges", mode="minip"), ["--gradient-opacity", "edges", "--mode", "minip"]),
+            (dict(mode="mip", ert_threshold=0.5), ["--mode", "mip", "--ert-threshold", "0.5"]),
+        ]
+        for kwargs, cli in cases:
+            with self.assertRaises(ValueError) as c:
+                vrc.render(v, **kwargs)
+            self.assertEqual(str(c.exception), cli_error("render", self.sphere, *cli), kwargs)
+        with self.assertRaisesRegex(ValueError, "unknown key 'lihgt'"):
+            vrc.render(v, shade={"lihgt": (0, 0)})
+        with self.assertRaisesRegex(ValueError, "256"):
+            vrc.render(v, gradient_opacity=[1.0] * 255)
+        with self.assertRaisesRegex(ValueError, "factor 1.5 of M 3"):
+            vrc.render(v, gradient_opacity=[1.0] * 3 + [1.5] + [1.0] * 252)
+        with self.assertRaisesRegex(ValueError, "core improved"):
+            vrc.render(v, shade=True, engine="rtl", core="interleaved", strict=True)
+        bad = self.path("bad_go.csv")
+        with open(bad, "w") as f:
+            f.write("".join("%d,%s\n" % (m, "2" if m == 5 else "1") for m in range(256)))
+        with self.assertRaises(RuntimeError) as c:
+            vrc.render(v, gradient_opacity=bad)
+        self.assertIn("bad_go.csv:6: factor 2", str(c.exception))
+        self.assertEqual(str(c.exception), cli_error("render", self.sphere, "--gradient-opacity", bad))
+
+    def test_shaded_analysis_equals_the_command(self):
+        v = vrc.load(self.sphere)
+        got = vrc.analyze(v, shade={"light": (-60, 25)}, min_bits=12, max_bits=12)
+        p = run_vrc("analyze", self.sphere, "--shade", "--light", "-60,25", "--min-bits", "12",
+                    "--max-bits", "12", "--json")
+        want = json.loads(p.stdout)
+        self.assertEqual(got["rows"], want["rows"])
+        self.assertEqual(got["light"], want["light"])
+        plain = vrc.analyze(v, min_bits=12, max_bits=12)
+        self.assertNotEqual(got["rows"][0]["er_percent"], plain["rows"][0]["er_percent"])
+
     def test_views_honour_the_spacing(self):
         # docs/DATAPATH.md "World-space views": a volume of spacing 1,1,2 at view 0,90 has
         # rows along z every half voxel (2 (7 - 1) + 1 = 13), as vrc render's;
