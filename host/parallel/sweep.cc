@@ -310,6 +310,18 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     }
   }
   std::vector<Case> cases;
+  // One case of the product, or none for a pair that cannot run: shading
+  // and MIP exclude each other, and shading needs the stage.
+  const auto add = [&](Case k, size_t si, const std::string& mode) {
+    if (shades_active[si] &&
+        (mode != "composite" || !EngineShades(k.engine, k.engine == "software" ? "" : k.core))) {
+      return;
+    }
+    k.index = static_cast<int>(cases.size());
+    k.shade = s.shades[si];
+    k.mode = mode;
+    cases.push_back(k);
+  };
   for (const std::string& v : s.volumes)
     for (const std::string& m : s.maps)
       for (const std::string& e : s.engines)
@@ -317,21 +329,13 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
           for (int b : s.bits)
             for (const std::string& r : s.roundings)
               for (const auto& [d, w] : orients)
-                for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"})
-                  for (size_t si = 0; si < s.shades.size(); ++si)
-                    for (const std::string& mode : s.modes) {
+                for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
                   if (f != "none" && ParseFaultSpec(f, "faults").bit >= b) {
                     throw Error(where + ": faults \"" + f + "\": bit outside the " +
                                 std::to_string(b) + "-bit register (bits " + std::to_string(b) +
                                 ")");
                   }
-                  // Shading and MIP exclude each other; shading needs the stage.
-                  if (shades_active[si] &&
-                      (mode != "composite" || !EngineShades(e, e == "software" ? "" : c))) {
-                    continue;
-                  }
                   Case k;
-                  k.index = static_cast<int>(cases.size());
                   k.volume = v;
                   k.map = m;
                   k.engine = e;
@@ -341,10 +345,10 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
                   k.dir = d;
                   k.view = w;
                   k.fault = f;
-                  k.shade = s.shades[si];
-                  k.mode = mode;
-                  cases.push_back(k);
-                    }
+                  for (size_t si = 0; si < s.shades.size(); ++si) {
+                    for (const std::string& mode : s.modes) add(k, si, mode);
+                  }
+                }
   return cases;
 }
 
