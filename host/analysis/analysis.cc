@@ -68,6 +68,7 @@ std::vector<AnalysisRow> Analyze(const Volume& vol, const MapTable& map,
   p.mode = o.mode;
   p.shade = o.shade;
   p.blocks = std::make_shared<MinMaxBlocks>(vol, o.threads);
+  if (p.shaded()) p.gradients = std::make_shared<GradientVolume>(vol, o.threads);
   const int steps = 1 + 2 * (o.max_bits - o.min_bits + 1);
   int done = 0;
   auto tick = [&]() {

@@ -318,6 +318,8 @@ int Run(const OrbitArgs& a) {
   std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
   // The blocks of empty-space skipping, built once for all the frames.
   if (p.skip) p.blocks = std::make_shared<host::MinMaxBlocks>(vol, p.threads);
+  // And the voxel gradients of a shaded orbit.
+  if (p.shaded()) p.gradients = std::make_shared<host::GradientVolume>(vol, p.threads);
 
   host::ProgressBar bar("orbit " + choice.engine);
   nlohmann::json frames_json = nlohmann::json::array();

@@ -168,10 +168,7 @@ host::ShadeRequest ShadeRequestOf(const RenderArgs& a) {
 }
 
 void CheckShadeEngine(const host::ShadeRequest& r, const host::EngineChoice& choice) {
-  if (!r.active() || host::EngineShades(choice.engine, choice.core)) return;
-  const std::string option = r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
-  throw host::UsageError(option + ": the " + choice.engine + " engine's core " + choice.core +
-                         " has no shading stage (--core improved has one; or --engine software)");
+  host::CheckEngineFits(r, choice.engine, choice.core);
 }
 
 host::EngineRequest Request(const RenderArgs& a) {

@@ -232,7 +232,24 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
 }
 
 bool EngineShades(const std::string& engine, const std::string& core) {
-  return engine == "software" || engine == "maximum" || core.empty() || core == "improved";
+  return engine == "software" || engine == "maximum" || (engine == "rtl" && core == "improved");
+}
+
+bool EngineHasMode(const std::string& engine, RenderMode mode) {
+  return mode == RenderMode::kComposite || engine != "systemc";
+}
+
+void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std::string& core) {
+  if (!EngineHasMode(engine, r.mode)) {
+    throw UsageError(std::string("--mode ") + RenderModeName(r.mode) + ": the " + engine +
+                     " engine renders composite only");
+  }
+  if (!r.active() || EngineShades(engine, core)) return;
+  const std::string option =
+      r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
+  throw UsageError(option + ": the " + engine + " engine's core " + core +
+                   " has no shading stage (the rtl engine's --core improved has one; or "
+                   "--engine software)");
 }
 
 void AddShadeJson(const ShadeRequest& r, const ShadeSetup* setup,

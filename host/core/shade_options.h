@@ -104,9 +104,18 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
                                                  const ViewChoice& req, bool aspect);
 
 // Whether an engine's core has a shading stage (docs/DATAPATH.md "Shading",
-// "Bad input"): the software engine (and maximum), and a hardware engine's
-// improved core; not the 1998 single core nor the interleaved one.
+// "Bad input"): the software engine (and maximum) and the rtl engine's
+// improved core; not the rtl engine's 1998 single core nor its interleaved
+// one, nor the SystemC boards. (The engines refuse it themselves; this is
+// for a sweep, which leaves such cases out before any runs.)
 bool EngineShades(const std::string& engine, const std::string& core);
+// Whether an engine renders `mode`: composite everywhere, MIP and MinIP on
+// all but the SystemC boards.
+bool EngineHasMode(const std::string& engine, RenderMode mode);
+
+// Refuses (UsageError naming the option and, for shading, --core
+// improved) a request that `engine`'s `core` cannot render.
+void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std::string& core);
 
 // The shading fields of a render's JSON (`vrc render --json`, the Python
 // module's stats): "mode"; "shade" (bool); "light" (null unshaded, else

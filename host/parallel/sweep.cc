@@ -112,10 +112,14 @@ bool ShadeActive(const std::string& spec) {
 // The (shade, mode) pairs of the product an engine's core runs: shading
 // never with mip/minip, and only with a shading stage.
 uint64_t ShadeModePairs(const Sweep& s, const std::string& engine, const std::string& core) {
-  uint64_t active = 0, composite = 0;
+  uint64_t active = 0, composite = 0, modes = 0;
   for (const std::string& sh : s.shades) active += ShadeActive(sh);
-  for (const std::string& m : s.modes) composite += m == "composite";
-  const uint64_t flat = (s.shades.size() - active) * s.modes.size();
+  for (const std::string& m : s.modes) {
+    composite += m == "composite";
+    // A mode that does not parse counts (ExpandSweep refuses it).
+    modes += m == "composite" || engine != "systemc";
+  }
+  const uint64_t flat = (s.shades.size() - active) * modes;
   return flat + (EngineShades(engine, core) ? active * composite : 0);
 }
 
@@ -165,7 +169,7 @@ uint64_t CountCases(const Sweep& s) {
       uint64_t n = TimesAtMost(s.bits.size(), s.roundings.size(), kCap);
       n = TimesAtMost(n, orients, kCap);
       if (e == "rtl") n = TimesAtMost(n, s.faults.size(), kCap);
-      n = TimesAtMost(n, ShadeModePairs(s, e, e == "software" ? "" : c), kCap);
+      n = TimesAtMost(n, ShadeModePairs(s, e, c), kCap);
       per_volume_map = std::min(per_volume_map + n, kCap + 1);
     }
   }
@@ -313,10 +317,8 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
   // One case of the product, or none for a pair that cannot run: shading
   // and MIP exclude each other, and shading needs the stage.
   const auto add = [&](Case k, size_t si, const std::string& mode) {
-    if (shades_active[si] &&
-        (mode != "composite" || !EngineShades(k.engine, k.engine == "software" ? "" : k.core))) {
-      return;
-    }
+    if (!EngineHasMode(k.engine, ParseRenderMode(mode, "modes"))) return;
+    if (shades_active[si] && (mode != "composite" || !EngineShades(k.engine, k.core))) return;
     k.index = static_cast<int>(cases.size());
     k.shade = s.shades[si];
     k.mode = mode;

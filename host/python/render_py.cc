@@ -174,11 +174,7 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
   req.rtl.checked = a.checked;
   const host::EngineChoice choice = host::ResolveEngine(req);
   p.datapath = choice.datapath;
-  if (shade.active() && !host::EngineShades(choice.engine, choice.core)) {
-    throw ArgumentError(std::string(shade.shade ? "shade" : "gradient_opacity") + ": the " +
-                        choice.engine + " engine's core " + choice.core +
-                        " has no shading stage (core='improved' has one; or engine='software')");
-  }
+  host::CheckEngineFits(shade, choice.engine, choice.core);
 
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);

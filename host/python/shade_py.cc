@@ -32,7 +32,8 @@ std::string Text(const py::handle& value, const std::string& option) {
       throw ArgumentError(option + ": " + py::repr(value).cast<std::string>() +
                           ": expected numbers");
     }
-    text += (text.empty() ? "" : ",") + host::Num(x.cast<double>());
+    // As Python prints it (0.2, not 0.20000000000000001): the command's text.
+    text += (text.empty() ? "" : ",") + py::str(x).cast<std::string>();
   }
   return text;
 }

@@ -18,6 +18,7 @@
 
 #include "host/core/map_table.h"
 #include "host/core/shade_options.h"
+#include "host/core/strings.h"
 #include "host/core/view.h"
 #include "host/core/view_rays.h"
 #include "host/core/view_world.h"
@@ -177,7 +178,11 @@ TEST_F(CliShade, ABallLitFromPlusXIsBrightThereAndDarkOpposite) {
   // From -x the other way round; a headlight alike on both sides.
   EXPECT_GT(red("90,0", minus), 2500);
   EXPECT_LT(red("90,0", plus), 900);
-  EXPECT_NEAR(red("", plus), red("", minus), 60);
+  // (Within the direction index's quantisation: a cell takes a direction
+  // on its edge to the upper side, so mirrored normals may fall in cells
+  // not quite mirrored; 1.88 degrees at worst, some 4 of 128 in Fd.)
+  EXPECT_NEAR(red("", plus), red("", minus), 160);
+  EXPECT_GT(red("", plus), 2000);
 }
 
 TEST_F(CliShade, MipValuesAreEachRaysLargestSample) {

@@ -241,8 +241,11 @@ class Bindings(unittest.TestCase):
             vrc.render(v, gradient_opacity=[1.0] * 255)
         with self.assertRaisesRegex(ValueError, "factor 1.5 of M 3"):
             vrc.render(v, gradient_opacity=[1.0] * 3 + [1.5] + [1.0] * 252)
-        with self.assertRaisesRegex(ValueError, "core improved"):
+        with self.assertRaises(ValueError) as c:
             vrc.render(v, shade=True, engine="rtl", core="interleaved", strict=True)
+        self.assertEqual(str(c.exception), cli_error("render", self.sphere, "--shade", "--engine", "rtl",
+                                                     "--core", "interleaved", "--strict"))
+        self.assertIn("--core improved", str(c.exception))
         bad = self.path("bad_go.csv")
         with open(bad, "w") as f:
             f.write("".join("%d,%s\n" % (m, "2" if m == 5 else "1") for m in range(256)))
@@ -257,7 +260,10 @@ class Bindings(unittest.TestCase):
         p = run_vrc("analyze", self.sphere, "--shade", "--light", "-60,25", "--min-bits", "12",
                     "--max-bits", "12", "--json")
         want = json.loads(p.stdout)
-        self.assertEqual(got["rows"], want["rows"])
+        self.assertEqual(len(got["rows"]), 2)
+        for g, w in zip(got["rows"], want["rows"]):
+            for field in ("bits", "rounding", "er_percent", "max_error", "pixels_off"):
+                self.assertEqual(g[field], w[field], field)
         self.assertEqual(got["light"], want["light"])
         plain = vrc.analyze(v, min_bits=12, max_bits=12)
         self.assertNotEqual(got["rows"][0]["er_percent"], plain["rows"][0]["er_percent"])
