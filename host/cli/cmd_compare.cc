@@ -520,6 +520,13 @@ int Run(const CompareArgs& a) {
             "  %-8s %s\n  software %s\n",
             u, v, where.c_str(), a.bits, host::RoundingName(p.datapath.rounding),
             a.engine.c_str(), AccumText(x).c_str(), AccumText(y).c_str());
+        if (p.mode != host::RenderMode::kComposite && !r.values.empty() && !s.values.empty()) {
+          // The extreme values each engine found, and the entry of the contract's.
+          const size_t i = size_t{v} * r.accum.width + u;
+          result.failure += Printf("  %s value m: %s %u, software %u (entry 0x%08x)\n",
+                                   host::RenderModeName(p.mode), a.engine.c_str(), r.values[i],
+                                   s.values[i], map.entry(s.values[i]));
+        }
         const host::RtlOptions probe = ProbeOptions(o, report, u, v, &result.failure);
         ReportSample(vol, map, p, u, v, probe, a.trace_dir, &result);
         break;
@@ -568,10 +575,13 @@ int Run(const CompareArgs& a) {
   if (rc != 0) return rc;
   const std::string what =
       p.view ? view_name : std::to_string(dirs.size()) + (dirs.size() == 1 ? " direction" : " directions");
+  std::string how = a.engine != "rtl" || hw_choice.core != "single" ? ", " + hw : "";
+  if (p.mode != host::RenderMode::kComposite) how += std::string(", ") + host::RenderModeName(p.mode);
+  if (shade.shade) how += ", shaded";
+  if (!shade.fg.empty()) how += ", gradient opacity " + shade.gradient_opacity;
   std::fprintf(out, "vrc compare: identical: %llu pixels in %s, B %d, %s%s%s\n",
               static_cast<unsigned long long>(pixels), what.c_str(), a.bits,
-              host::RoundingName(p.datapath.rounding),
-              a.engine != "rtl" || hw_choice.core != "single" ? (", " + hw).c_str() : "",
+              host::RoundingName(p.datapath.rounding), how.c_str(),
               opt.inject ? (report.fired ? " (the injected fault was masked)"
                                          : " (the injected fault never struck)")
                          : "");

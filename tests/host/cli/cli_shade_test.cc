@@ -332,6 +332,30 @@ TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   EXPECT_EQ(ReadRaw("c.raw", 13 * 11 * 4), ReadRaw("p.raw", 13 * 11 * 4));
 }
 
+TEST_F(CliShade, CompareTakesTheModesAndNamesTheExtremeValue) {
+  const std::string base = "compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt");
+  CliResult r = RunVrc(base + " --mode mip", dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("identical: 143 pixels in 1 direction, B 12, trunc, mip"), std::string::npos)
+      << r.out;
+  r = RunVrc(base + " --mode minip --view 30,20 --json", dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["mode"], "minip");
+  // A fault in a MIP ray: the pixel, both engines' m and its entry; no
+  // samples to follow.
+  r = RunVrc(base + " --mode mip --no-skip --inject-fault flip:a:3@5", dir_.path());
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("mip value m: rtl "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("one sample of its extreme value"), std::string::npos) << r.out;
+  // The boards without a shading stage, or without MIP: refused.
+  r = RunVrc(base + " --shade", dir_.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--core improved"), std::string::npos) << r.err;
+  r = RunVrc(base + " --engine systemc --mode mip", dir_.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--mode mip"), std::string::npos) << r.err;
+}
+
 TEST_F(CliShade, OrbitAndAnalyzeTakeTheShading) {
   // Orbit frame k is vrc render --view (360 k / N),EL with the same light.
   CliResult r = RunVrc("orbit " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
