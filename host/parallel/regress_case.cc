@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // One case of a sweep: the engine under test against the software engine.
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -165,6 +166,19 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
       break;
     }
   }
+  // MIP and MinIP: each ray's extreme value too.
+  if (res.u < 0 && r.values != s.values) {
+    const size_t n = std::min(r.values.size(), s.values.size());
+    size_t i = 0;
+    while (i < n && r.values[i] == s.values[i]) ++i;
+    const uint32_t w = std::max<uint32_t>(r.accum.width, 1);
+    res.u = static_cast<int64_t>(i % w);
+    res.v = static_cast<int64_t>(i / w);
+    res.message = "pixel (" + std::to_string(res.u) + ", " + std::to_string(res.v) + "): " +
+                  c.engine + " " + c.mode + " value " +
+                  (i < r.values.size() ? std::to_string(r.values[i]) : "none") + ", software " +
+                  (i < s.values.size() ? std::to_string(s.values[i]) : "none");
+  }
   const std::string trace =
       trace_dir.empty() || c.engine != "rtl" || res.u < 0
           ? ""
@@ -203,6 +217,14 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     res.status = "fail";
     res.message = "fault " + spec + " reported at pixel (" + std::to_string(report.u) + ", " +
                   std::to_string(report.v) + ") but the first difference is " + res.message;
+    return res;
+  }
+  if (p.mode != RenderMode::kComposite) {
+    // A MIP ray is one sample of its extreme value: caught at the pixel is
+    // all there is to check (a probed ray is composite only).
+    res.status = "pass";
+    res.message = "fault " + spec + " caught at pixel (" + std::to_string(res.u) + ", " +
+                  std::to_string(res.v) + ") of the " + c.mode;
     return res;
   }
   res.sample = FirstBadSample(*vol, map, p, static_cast<uint32_t>(res.u),

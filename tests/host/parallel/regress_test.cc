@@ -194,6 +194,24 @@ TEST(Regress, ShadedAndMipCasesRunAndPass) {
   EXPECT_EQ(minip, 2);
 }
 
+TEST(Regress, MipOnTheRtlBoardWithAFaultCaughtAtItsPixel) {
+  TempDir d;
+  const CliResult r = RunVrc("regress --volumes sphere:10 --engines rtl --dirs +x --views 30,20 "
+                             "--modes mip,minip --faults none,flip:a:3@40 --no-progress --out " +
+                                 d.File("out"),
+                             d.path());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const json res = Results(d.File("out"));
+  ASSERT_EQ(res["cases"].size(), 8u) << res.dump();
+  int caught = 0;
+  for (const json& c : res["cases"]) {
+    EXPECT_EQ(c["status"], "pass") << c.dump();
+    const std::string msg = c["message"];
+    caught += msg.find("caught at pixel") != std::string::npos;
+  }
+  EXPECT_EQ(caught, 4);
+}
+
 TEST(Regress, ResultFilesJsonAndJunitOneCaseEach) {
   TempDir t;
   WriteText(t.File("s.json"), R"({"volumes": ["sphere:12", "blobs:10:4"], "bits": [8, 12],
