@@ -9,3 +9,5 @@ vrc_test(core_tests
 vrc_test(view_tests SOURCES view_test.cc view_world_test.cc LIBS vrc_core)
 # Shading by lookup tables and MIP (docs/DATAPATH.md "Shading", issue 28).
 vrc_test(shade_tests SOURCES shade_test.cc LIBS vrc_core)
+# The shading options every front end parses (issue 28, host/core/shade_options.h).
+vrc_test(shade_options_tests SOURCES shade_options_test.cc LIBS vrc_core)
