@@ -232,12 +232,10 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
 }
 
 bool EngineShades(const std::string& engine, const std::string& core) {
-  return engine == "software" || engine == "maximum" || (engine == "rtl" && core == "improved");
+  return engine == "software" || engine == "maximum" || (engine == "systemc" && core == "improved");
 }
 
-bool EngineHasMode(const std::string& engine, RenderMode mode) {
-  return mode == RenderMode::kComposite || engine != "systemc";
-}
+bool EngineHasMode(const std::string& /*engine*/, RenderMode /*mode*/) { return true; }
 
 void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std::string& core) {
   if (!EngineHasMode(engine, r.mode)) {
@@ -248,7 +246,7 @@ void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std
   const std::string option =
       r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
   throw UsageError(option + ": the " + engine + " engine's core " + core +
-                   " has no shading stage (the rtl engine's --core improved has one; or "
+                   " has no shading stage (--engine systemc --core improved has one; or "
                    "--engine software)");
 }
 

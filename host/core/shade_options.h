@@ -104,13 +104,15 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
                                                  const ViewChoice& req, bool aspect);
 
 // Whether an engine's core has a shading stage (docs/DATAPATH.md "Shading",
-// "Bad input"): the software engine (and maximum) and the rtl engine's
-// improved core; not the rtl engine's 1998 single core nor its interleaved
-// one, nor the SystemC boards. (The engines refuse it themselves; this is
-// for a sweep, which leaves such cases out before any runs.)
+// "Bad input"): the software engine (and maximum) and the SystemC engine's
+// improved core (the engine registry's CoreInfo::shades); not the rtl
+// engine's 1998 single core nor its interleaved one, nor the SystemC 1998
+// board. (The engines refuse it themselves; this is for a sweep, which
+// leaves such cases out before any runs.)
 bool EngineShades(const std::string& engine, const std::string& core);
-// Whether an engine renders `mode`: composite everywhere, MIP and MinIP on
-// all but the SystemC boards.
+// Whether an engine renders `mode`: every engine renders every mode (the
+// SystemC improved board has MIP and MinIP itself; on the 1998 cores the
+// host reduces each ray to its m and the board composites it).
 bool EngineHasMode(const std::string& engine, RenderMode mode);
 
 // Refuses (UsageError naming the option and, for shading, --core

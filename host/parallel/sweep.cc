@@ -117,7 +117,7 @@ uint64_t ShadeModePairs(const Sweep& s, const std::string& engine, const std::st
   for (const std::string& m : s.modes) {
     composite += m == "composite";
     // A mode that does not parse counts (ExpandSweep refuses it).
-    modes += m == "composite" || engine != "systemc";
+    modes += EngineHasMode(engine, m == "composite" ? RenderMode::kComposite : RenderMode::kMip);
   }
   const uint64_t flat = (s.shades.size() - active) * modes;
   return flat + (EngineShades(engine, core) ? active * composite : 0);

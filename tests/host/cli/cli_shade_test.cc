@@ -347,13 +347,21 @@ TEST_F(CliShade, CompareTakesTheModesAndNamesTheExtremeValue) {
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("mip value m: rtl "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("one sample of its extreme value"), std::string::npos) << r.out;
-  // The boards without a shading stage, or without MIP: refused.
+  // The boards without a shading stage: refused, naming the core that has one.
   r = RunVrc(base + " --shade", dir_.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--core improved"), std::string::npos) << r.err;
-  r = RunVrc(base + " --engine systemc --mode mip", dir_.path());
+  r = RunVrc(base + " --engine systemc --shade", dir_.path());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--mode mip"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--core improved"), std::string::npos) << r.err;
+  // The SystemC improved board shades and has the modes: identical.
+  r = RunVrc(base + " --engine systemc --core improved --shade --light 60,20", dir_.path());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("identical: 143 pixels"), std::string::npos) << r.out;
+  r = RunVrc(base + " --engine systemc --core improved --mode minip --view 30,20", dir_.path());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = RunVrc(base + " --engine systemc --mode mip", dir_.path());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
 }
 
 TEST_F(CliShade, OrbitAndAnalyzeTakeTheShading) {

@@ -130,8 +130,8 @@ TEST(Sweep, ShadesAndModesInnermostTheImpossiblePairsLeftOut) {
       "s.json");
   const auto cases = host::ExpandSweep(s, "s.json");
   // software: off x 2 modes + 2 shaded composite; rtl single: no shading
-  // stage, off x 2 modes; systemc: neither shading nor MIP, off composite.
-  ASSERT_EQ(cases.size(), 4u + 2 + 1);
+  // stage, off x 2 modes; systemc single (the 1998 board): the same.
+  ASSERT_EQ(cases.size(), 4u + 2 + 2);
   EXPECT_EQ(host::CountCases(s), cases.size());
   EXPECT_EQ(cases[0].Id(), "sphere:8|auto|software|single|12|trunc|+x|none");
   EXPECT_EQ(cases[1].Id(), "sphere:8|auto|software|single|12|trunc|+x|none|mode:mip");
@@ -142,6 +142,7 @@ TEST(Sweep, ShadesAndModesInnermostTheImpossiblePairsLeftOut) {
   EXPECT_EQ(cases[4].Id(), "sphere:8|auto|rtl|single|12|trunc|+x|none");
   EXPECT_EQ(cases[5].mode, "mip");
   EXPECT_EQ(cases[6].Id(), "sphere:8|auto|systemc|single|12|trunc|+x|none");
+  EXPECT_EQ(cases[7].mode, "mip");
   // Spec terms, as the options they stand for.
   const host::ShadeText t = host::ParseShadeSpec("on+material=0.1,0.2,0.3,4+go=strong", "x");
   EXPECT_TRUE(t.shade);
