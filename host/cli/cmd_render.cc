@@ -382,12 +382,12 @@ int Run(const RenderArgs& a) {
     if (shade.active()) {
       // A rank holds only its rows of the volume; a gradient at their edge
       // reads its neighbour's.
-      throw Error(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
-                  ": one process only (run without mpirun, or with -n 1)");
+      throw UsageError(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
+                       ": one process only (run without mpirun, or with -n 1)");
     }
     if (!a.values_out.empty()) {
-      throw Error("--values-out " + a.values_out + ": one process only (run without mpirun, or "
-                  "with -n 1)");
+      throw UsageError("--values-out " + a.values_out +
+                       ": one process only (run without mpirun, or with -n 1)");
     }
     if (!a.up.empty() || !a.spacing.empty()) {
       throw Error(std::string(a.up.empty() ? "--spacing " + a.spacing : "--up " + a.up) +

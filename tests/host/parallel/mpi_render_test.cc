@@ -122,6 +122,26 @@ TEST_F(MpiRender, MaximumQualityGivesThePictureOfOneProcess) {
   EXPECT_TRUE(Slurp(t.File("one.png")) == Slurp(t.File("two.png")));
 }
 
+TEST_F(MpiRender, MipSplitsShadingIsOneProcess) {
+  // A MIP ray lies in one rank's rows: the accumulators of one process.
+  ASSERT_EQ(RunVrc("render " + t.File("s.vdt") + " --mode mip --dir -y --accum-out " +
+                       t.File("m1.raw"), t.path()).code, 0);
+  const CliResult two = Mpirun(2, "render " + t.File("s.vdt") + " --mode mip --dir -y --accum-out " +
+                                      t.File("m2.raw"), t.path());
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_TRUE(Slurp(t.File("m1.raw")) == Slurp(t.File("m2.raw")));
+  // A gradient at a rank's edge reads its neighbour's voxels; the values
+  // image is not gathered.
+  const int before = CountFiles(t.path());
+  for (const char* opts : {"--shade", "--gradient-opacity edges", "--mode mip --values-out v.raw"}) {
+    const CliResult r = Mpirun(2, "render " + t.File("s.vdt") + " " + opts + " -o " +
+                                      t.File("x.png"), t.path());
+    EXPECT_EQ(r.code, 2) << opts << ": " << r.err;
+    EXPECT_NE(r.err.find("one process only"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(CountFiles(t.path()), before);
+}
+
 TEST_F(MpiRender, FailuresSayOnceAndWriteNothing) {
   const int before = CountFiles(t.path());
   CliResult r = Mpirun(3, "render " + t.File("none.vdt") + " -o " + t.File("x.png"), t.path());
