@@ -137,6 +137,11 @@ void CheckValuesOut(const RenderArgs& a, const host::ShadeRequest& shade) {
   if (host::IsStdout(f) && host::IsStdout(a.accum_out)) {
     throw UsageError("--values-out -: standard output has --accum-out's accumulators already");
   }
+  if (!host::IsStdout(f) && !a.accum_out.empty() &&
+      (f == a.accum_out || host::AccumNhdrPath(f) == host::AccumNhdrPath(a.accum_out))) {
+    throw UsageError("--values-out '" + f + "': the same file (or header) as --accum-out '" +
+                     a.accum_out + "'");
+  }
 }
 
 // --accum-out (with a NRRD header beside raw accumulators, for numpy,

@@ -306,6 +306,7 @@ TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   ExpectRefused(Render("--values-out " + dir_.File("m.raw")), "--values-out");
   ExpectRefused(Render("--mode mip --values-out " + dir_.File("m.png")), "--values-out");
   ExpectRefused(Render("--mode mip --values-out " + dir_.path()), "--values-out");
+  ExpectRefused(Render("--mode mip --values-out " + dir_.File("out.raw")), "same file");
   ExpectRefused(Render("--shade --engine rtl --core single --strict"), "--core improved");
   ExpectRefused(Render("--gradient-opacity edges --engine rtl --core interleaved --strict"),
                 "--core improved");
