@@ -27,6 +27,8 @@
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
 #include "host/core/progress.h"
+#include "host/core/shade_options.h"
+#include "host/core/strings.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/core/view.h"
@@ -114,6 +116,34 @@ void ArmRtl(const RenderArgs& a, const host::Volume& vol, const host::MapTable& 
                static_cast<unsigned long long>(seed));
 }
 
+// --values-out: only with mip or minip, a .raw name (or - for standard
+// output); the target checked before anything renders.
+void CheckValuesOut(const RenderArgs& a, const host::ShadeRequest& shade) {
+  const std::string& f = a.values_out;
+  if (f.empty()) return;
+  if (shade.mode == host::RenderMode::kComposite) {
+    throw UsageError("--values-out '" + f + "': needs --mode mip or --mode minip");
+  }
+  if (!host::IsStdout(f) && host::LowerExtension(f) != ".raw") {
+    throw UsageError("--values-out '" + f +
+                     "': expected a .raw name (its NRRD header goes beside it) or -");
+  }
+  if (!host::IsStdout(f)) {
+    host::AsUsageError([&] {
+      host::CheckSaveTarget(f);
+      host::CheckSaveTarget(host::AccumNhdrPath(f));
+    });
+  }
+  if (host::IsStdout(f) && host::IsStdout(a.accum_out)) {
+    throw UsageError("--values-out -: standard output has --accum-out's accumulators already");
+  }
+  if (!host::IsStdout(f) && !a.accum_out.empty() &&
+      (f == a.accum_out || host::AccumNhdrPath(f) == host::AccumNhdrPath(a.accum_out))) {
+    throw UsageError("--values-out '" + f + "': the same file (or header) as --accum-out '" +
+                     a.accum_out + "'");
+  }
+}
+
 // --accum-out (with a NRRD header beside raw accumulators, for numpy,
 // ParaView, Slicer) and -o; the picture's size (0 x 0 without -o).
 std::array<uint32_t, 2> WriteOutputs(const RenderArgs& a, const host::RenderResult& r,
@@ -123,13 +153,20 @@ std::array<uint32_t, 2> WriteOutputs(const RenderArgs& a, const host::RenderResu
   const bool nhdr = f.size() > 4 && f.compare(f.size() - 4, 4, ".raw") == 0;
   // Every target is checked before the first is written: a refused header
   // (an input of the render) must not leave the raw accumulators written.
+  const std::string& values = a.values_out;
   for (const std::string& target :
-       {f, nhdr ? host::AccumNhdrPath(f) : std::string(), a.output}) {
+       {f, nhdr ? host::AccumNhdrPath(f) : std::string(), a.output, values,
+        values.empty() || host::IsStdout(values) ? std::string() : host::AccumNhdrPath(values)}) {
     if (!target.empty() && !host::IsStdout(target)) host::CheckSaveTarget(target);
   }
   if (!f.empty()) {
     host::WriteAccum(r.accum, f);
     if (nhdr) host::WriteAccumNhdr(r.accum, f);
+  }
+  if (!values.empty()) {
+    const uint32_t w = r.fixed_point ? r.accum.width : r.real.width;
+    const uint32_t h = r.fixed_point ? r.accum.height : r.real.height;
+    host::WriteValues(r.values, w, h, a.shading.mode, values);
   }
   if (a.output.empty()) return {0, 0};
   const host::RgbImage img =
@@ -322,7 +359,11 @@ int Run(const RenderArgs& a) {
   p.threads = a.threads;
   p.ert_threshold = a.ert_threshold;
   CheckErtThreshold(a);
+  const host::ShadeRequest shade = ShadeRequestOf(a);
+  p.mode = shade.mode;
+  CheckValuesOut(a, shade);
   host::EngineChoice choice = host::ResolveEngine(Request(a));
+  CheckShadeEngine(shade, choice);
   p.datapath = choice.datapath;
   host::DisplayOptions d = ParseDisplay(a);
   if (!a.output.empty()) host::CheckImagePath(a.output, "-o");
@@ -343,6 +384,16 @@ int Run(const RenderArgs& a) {
       throw Error(std::string(a.view.empty() ? "--basis " + a.basis : "--view " + a.view) +
                   ": one process only: mpirun splits the six axis directions' renders");
     }
+    if (shade.active()) {
+      // A rank holds only its rows of the volume; a gradient at their edge
+      // reads its neighbour's.
+      throw UsageError(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
+                       ": one process only (run without mpirun, or with -n 1)");
+    }
+    if (!a.values_out.empty()) {
+      throw UsageError("--values-out " + a.values_out +
+                       ": one process only (run without mpirun, or with -n 1)");
+    }
     if (!a.up.empty() || !a.spacing.empty()) {
       throw Error(std::string(a.up.empty() ? "--spacing " + a.spacing : "--up " + a.up) +
                   ": one process only (run without mpirun, or with -n 1)");
@@ -361,6 +412,7 @@ int Run(const RenderArgs& a) {
   const host::MapTable& map = chosen.map;
   if (!a.no_aspect && !p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
+  p.shade = host::MakeShadeSetup(shade, vol, req, !a.no_aspect);
   if (!a.center.empty()) ParseCenter(a.center, &d);
   const std::array<uint32_t, 2> size = RenderSize(vol, p);
   FitPicture(a, size[0], size[1], &d);
@@ -384,6 +436,8 @@ int Run(const RenderArgs& a) {
       j["picture_turn"] = {{"transpose", turn.transpose}, {"flip_x", turn.flip_x},
                            {"flip_y", turn.flip_y}};
     }
+    host::AddShadeJson(shade, p.shade.get(), host::ViewerDirection(rendered), j);
+    if (!a.values_out.empty()) j["values_out"] = a.values_out;
     host::StampJson(j);
     AddMapJson(chosen, j);
     if (!a.output.empty()) j["image"] = {image[0], image[1]};
@@ -417,6 +471,11 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--accum-out", args->accum_out,
                 "raw accumulators: .raw (uint16 LE Cr,Cg,Cb,A, with a NRRD header F.nhdr "
                 "beside it) or a 16-bit RGBA image");
+  AddShadeOptions(c, &args->shading);
+  c->add_option("--values-out", args->values_out,
+                "with --mode mip or minip: each pixel's extreme value, W x H uint16 "
+                "LE, x fastest, row 0 at the top, to F.raw with a NRRD header F.nhdr "
+                "beside it (- for standard output, no header)");
   c->add_option("--trace", args->trace,
                 "rtl engine: waveform file, .fst, or .vcd (converted from FST by "
                 "GTKWave's fst2vcd); one thread while tracing");

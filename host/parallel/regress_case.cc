@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // One case of a sweep: the engine under test against the software engine.
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -8,6 +9,7 @@
 #include "host/core/error.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/shade_options.h"
 #include "host/core/view.h"
 #include "host/core/view_world.h"
 #include "host/parallel/regress.h"
@@ -112,13 +114,22 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
   }
   if (!coverage_path.empty()) test.rtl.coverage_path = coverage_path;
   RenderParams p;
+  ViewChoice view_req;
   if (c.view.empty()) {
     p.dir = ParseDirection(c.dir, "dirs");
   } else {
     ParseView(c.view, "views");  // its message names the list
     // In world space, as vrc render --view's (docs/DATAPATH.md "World-space views").
-    p.view = ResolveView(ParseViewRequest(c.view, "", "", false, "+z", false), *vol, true);
+    view_req = ParseViewRequest(c.view, "", "", false, "+z", false);
+    p.view = ResolveView(view_req, *vol, true);
   }
+  // Shaded as vrc render shades: the light in the view's angles, the
+  // picture's spacing (docs/DATAPATH.md "Shading").
+  ShadeText shade_text = ParseShadeSpec(c.shade, "shades");
+  shade_text.mode = c.mode;
+  const ShadeRequest shade = ParseShadeRequest(shade_text);
+  p.mode = shade.mode;
+  p.shade = MakeShadeSetup(shade, *vol, view_req, true);
   p.datapath = test.datapath;
   p.threads = 1;
   p = Validate(*vol, map, p);
@@ -155,6 +166,19 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
       break;
     }
   }
+  // MIP and MinIP: each ray's extreme value too.
+  if (res.u < 0 && r.values != s.values) {
+    const size_t n = std::min(r.values.size(), s.values.size());
+    size_t i = 0;
+    while (i < n && r.values[i] == s.values[i]) ++i;
+    const uint32_t w = std::max<uint32_t>(r.accum.width, 1);
+    res.u = static_cast<int64_t>(i % w);
+    res.v = static_cast<int64_t>(i / w);
+    res.message = "pixel (" + std::to_string(res.u) + ", " + std::to_string(res.v) + "): " +
+                  c.engine + " " + c.mode + " value " +
+                  (i < r.values.size() ? std::to_string(r.values[i]) : "none") + ", software " +
+                  (i < s.values.size() ? std::to_string(s.values[i]) : "none");
+  }
   const std::string trace =
       trace_dir.empty() || c.engine != "rtl" || res.u < 0
           ? ""
@@ -164,7 +188,7 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     res.status = res.u < 0 ? "pass" : "fail";
     if (res.u < 0) {
       res.message = "identical";
-    } else if (c.engine == "rtl") {
+    } else if (c.engine == "rtl" && c.mode == "composite" && c.shade == "off") {
       res.sample = FirstBadSample(*vol, map, p, res.u, res.v, {}, trace);
       res.trace = trace;
       res.message += ", first differing sample " + std::to_string(res.sample);
@@ -193,6 +217,14 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     res.status = "fail";
     res.message = "fault " + spec + " reported at pixel (" + std::to_string(report.u) + ", " +
                   std::to_string(report.v) + ") but the first difference is " + res.message;
+    return res;
+  }
+  if (p.mode != RenderMode::kComposite) {
+    // A MIP ray is one sample of its extreme value: caught at the pixel is
+    // all there is to check (a probed ray is composite only).
+    res.status = "pass";
+    res.message = "fault " + spec + " caught at pixel (" + std::to_string(res.u) + ", " +
+                  std::to_string(res.v) + ") of the " + c.mode;
     return res;
   }
   res.sample = FirstBadSample(*vol, map, p, static_cast<uint32_t>(res.u),

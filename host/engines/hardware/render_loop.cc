@@ -18,6 +18,7 @@
 #include "host/core/subprocess.h"
 #include "host/core/thread_pool.h"
 #include "host/driver/bus_timing.h"
+#include "host/engines/renderer.h"
 
 namespace vrc::host {
 
@@ -68,6 +69,7 @@ void RunBoard(Shared& s) {
   PciDriver drv(dev);
   s.core->Probe(drv, bits);
   unit->LoadTable(drv, *s.map);
+  unit->LoadStage(drv, s.job);
   unit->StartRender();
   const bool setup = s.core->CountsSetup();
   const uint64_t writes0 = setup ? 0 : drv.bus_writes();
@@ -217,17 +219,19 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
                             const Volume& vol, const MapTable& map,
                             const RenderParams& params) {
   RenderParams p = Validate(vol, map, params);
+  if (p.shaded() && !core.Shades()) {
+    throw UsageError(std::string(p.shade->shade ? "--shade" : "--gradient-opacity") + ": the " +
+                     core.engine() + " core '" + core.CoreName(options) +
+                     "' has no shading stage (" + core.ShadingCore() + " has)");
+  }
+  if (p.mode != RenderMode::kComposite && !core.Modes()) {
+    return RenderMipOnBoards(core, options, vol, map, p);
+  }
   if (!core.Skips()) {
     // Every sample of every ray goes over the bus.
     p.skip = false;
     p.ert_threshold = 0;
   }
-  if (p.shaded()) {
-    throw UsageError(std::string(p.shade->shade ? "--shade" : "--gradient-opacity") +
-                     ": the " + core.engine() + " engine's core has no shading stage "
-                     "(the software engine shades)");
-  }
-  if (p.mode != RenderMode::kComposite) return RenderMipOnBoards(core, options, vol, map, p);
   const int bits = p.datapath.bits;
   core.Check(options, bits);
   if (options.inject) CheckFaultBit(options.fault, bits);
@@ -261,6 +265,21 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   }
   s.job.stop = StopRule(p);
   res.stats.lossy = s.job.stop.lossy;
+  s.job.mode = p.mode;
+  if (p.mode != RenderMode::kComposite) {
+    res.values.assign(uint64_t{res.accum.width} * res.accum.height, 0);
+    s.job.values = &res.values;
+  }
+  ShadeTables tables;
+  std::shared_ptr<const GradientVolume> grad;
+  if (p.shaded()) {
+    tables = MakeShadeTables(*p.shade, ViewerDirection(p));
+    grad = p.gradients && p.gradients->Fits(vol) ? p.gradients
+                                                 : std::make_shared<GradientVolume>(vol, p.threads);
+    s.job.shade = &tables;
+    s.job.grad = grad.get();
+  }
+  s.job.voxel_bits = vol.bits();
   s.next = s.job.v_begin;
 
   const uint32_t rows = s.job.v_end - s.job.v_begin;
