@@ -290,6 +290,34 @@ TEST_F(CliShade, JsonHasTheShadingFields) {
   EXPECT_EQ(j["mode"], "composite");
 }
 
+// --light AZ,EL is in the angles of --view: at the view's own angles (and
+// up) the light sits at the camera, the headlight's direction.
+TEST_F(CliShade, ALightAtTheViewsAnglesIsTheHeadlight) {
+  for (const std::string view : {"--view 30,20", "--view -75,40 --up +z", "--view 120,-10 --up 1,1,0"}) {
+    const std::string angles = view.substr(7, view.find(' ', 7) == std::string::npos
+                                                  ? std::string::npos
+                                                  : view.find(' ', 7) - 7);
+    CliResult r = RunVrc(Render(view + " --shade --json"), dir_.path());
+    ASSERT_EQ(r.code, 0) << view << ": " << r.err;
+    const auto head = nlohmann::json::parse(r.out)["light"]["direction"];
+    r = RunVrc(Render(view + " --shade --light " + angles + " --json"), dir_.path());
+    ASSERT_EQ(r.code, 0) << view << ": " << r.err;
+    const auto lit = nlohmann::json::parse(r.out)["light"]["direction"];
+    for (int i = 0; i < 3; ++i) {
+      // The viewer's direction is that of the Q16 basis: to its rounding.
+      EXPECT_NEAR(lit[i].get<double>(), head[i].get<double>(), 1e-4) << view << " " << i;
+    }
+    // And the opposite angles light from behind.
+    r = RunVrc(Render(view + " --shade --light " +
+                      host::Num(std::stod(angles) + 180) + "," +
+                      host::Num(-std::stod(angles.substr(angles.find(',') + 1))) + " --json"),
+               dir_.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto back = nlohmann::json::parse(r.out)["light"]["direction"];
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i].get<double>(), -head[i].get<double>(), 1e-4);
+  }
+}
+
 TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   ExpectRefused(Render("--shade --light nan,0"), "--light 'nan,0'");
   ExpectRefused(Render("--shade --light 30"), "--light '30'");
