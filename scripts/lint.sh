@@ -5,7 +5,7 @@
 #  1. `verilator --lint-only -Wall` of every core (rtl/vrc_files.f, and the
 #     file lists under rtl/il, rtl/improved, rtl/fpga when they exist), at
 #     B = 8, 12 and 16, with and without the VRC_ASSERT assertions, and for
-#     the single and interleaved cores also with the simulation-only fault
+#     the single, interleaved and improved cores also with the simulation-only fault
 #     port (VRC_FAULT, and the single core's expected-value port
 #     VRC_EXPECT: the checked model flavour, sim/board.h). Waivers
 #     live only in .vlt files (rtl/*.vlt and the sub-folders' own), each with
@@ -98,7 +98,10 @@ for entry in "${cores[@]}"; do
     gflag=(); [ "$w" = default ] || gflag=(-GAccWidth="$w")
     modes="off on"
     # cover: the functional cover points of the coverage model (vrc regress --coverage).
-    case "$top" in vrc_top) modes="off on fault cover" ;; vrc_top_il) modes="off on fault" ;; esac
+    case "$top" in
+      vrc_top) modes="off on fault cover" ;;
+      vrc_top_il|vrc_imp_top) modes="off on fault" ;;
+    esac
     for asserts in $modes; do
       dflag=()
       [ "$asserts" = on ] && dflag=(+define+VRC_ASSERT)
