@@ -18,8 +18,8 @@ endif()
 install(FILES sim/vrc_datapath.gtkw DESTINATION ${VRC_INSTALL_DATADIR}/gtkwave)
 # `vrc serve` embeds the page (host/serve/CMakeLists.txt) and needs none of
 # these; they are installed for a team that hosts or changes the page.
-install(FILES host/serve/web/index.html host/serve/web/app.js host/serve/web/style.css
-        DESTINATION ${VRC_INSTALL_DATADIR}/web)
+install(DIRECTORY host/serve/web/ DESTINATION ${VRC_INSTALL_DATADIR}/web
+        FILES_MATCHING PATTERN "*.html" PATTERN "*.js" PATTERN "*.css")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "host/serve/http_guard.h"
 #include "host/core/strings.h"
+#include "host/serve/assets.h"
 
 #include <arpa/inet.h>
 
@@ -350,8 +351,7 @@ const char* RouteMethod(const std::string& path) {
   static const char* const kPost[] = {"/api/session", "/api/map", "/api/map/save", "/api/render",
                                       "/api/compare", "/api/analysis",
                                       "/api/job/cancel"};
-  static const char* const kGet[] = {"/", "/index.html", "/app.js", "/style.css",
-                                     "/api/info", "/api/files", "/api/volume",
+  static const char* const kGet[] = {"/api/info", "/api/files", "/api/volume",
                                      "/api/histogram", "/api/job", "/api/job/image",
                                      "/api/job/accum"};
   for (const char* p : kPost) {
@@ -360,7 +360,7 @@ const char* RouteMethod(const std::string& path) {
   for (const char* p : kGet) {
     if (path == p) return "GET";
   }
-  return "";
+  return serve::FindWebAsset(path) ? "GET" : "";
 }
 
 namespace {

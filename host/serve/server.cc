@@ -29,6 +29,7 @@
 #include "host/serve/http_front.h"
 #include "host/core/map_table.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/serve/assets.h"
 #include "host/serve/cache.h"
 #include "host/serve/jobs.h"
 #include "host/serve/maps.h"
@@ -37,7 +38,6 @@
 #include "host/serve/views.h"
 #include "host/core/view_fit.h"
 #include "host/core/volume.h"
-#include "host/serve/web_assets.h"
 
 namespace vrc::host {
 
@@ -214,19 +214,15 @@ struct Server::Impl {
         });
   }
 
-  // The page: host/web/, embedded.
+  // The page: host/serve/web/, embedded (host/serve/assets.h).
   void AssetRoutes() {
-    auto asset = [this](const char* path, const char* type, const char* data,
-                        size_t size) {
-      http.Get(path, [type, data, size](const httplib::Request&, httplib::Response& res) {
-        res.set_content(data, size, type);
+    auto asset = [this](const std::string& path, const WebAsset& a) {
+      http.Get(path, [&a](const httplib::Request&, httplib::Response& res) {
+        res.set_content(a.data, a.size, a.type);
       });
     };
-    asset("/", "text/html; charset=utf-8", kWebIndexHtml, sizeof kWebIndexHtml - 1);
-    asset("/index.html", "text/html; charset=utf-8", kWebIndexHtml,
-          sizeof kWebIndexHtml - 1);
-    asset("/app.js", "text/javascript; charset=utf-8", kWebAppJs, sizeof kWebAppJs - 1);
-    asset("/style.css", "text/css; charset=utf-8", kWebStyleCss, sizeof kWebStyleCss - 1);
+    for (const WebAsset& a : WebAssets()) asset(a.path, a);
+    asset("/", *FindWebAsset("/"));
   }
 
   // What the server offers, its files, a volume, a histogram.

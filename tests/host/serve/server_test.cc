@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
 namespace vrc::host {
 namespace {
 
@@ -74,7 +79,7 @@ TEST_F(ServerTest, ServesThePageFromTheBinary) {
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
   EXPECT_NE(r->body.find("id=\"map-canvas\""), std::string::npos);
-  EXPECT_NE(r->body.find("<script src=\"/app.js\">"), std::string::npos);
+  EXPECT_NE(r->body.find("<script type=\"module\" src=\"/app.js\">"), std::string::npos);
   // Nothing is fetched from elsewhere.
   EXPECT_EQ(r->body.find("http://"), std::string::npos);
   EXPECT_EQ(r->body.find("https://"), std::string::npos);
@@ -84,6 +89,29 @@ TEST_F(ServerTest, ServesThePageFromTheBinary) {
   ASSERT_TRUE(js);
   EXPECT_EQ(js->status, 200);
   EXPECT_NE(js->body.find("window.vrcTest"), std::string::npos);
+  // app.js is a module; every module it imports, and each of theirs, is
+  // embedded too (a file missing from host/serve/CMakeLists.txt's list
+  // would leave the page blank), as JavaScript, and fetches nothing else.
+  std::set<std::string> seen = {"/app.js"};
+  std::vector<std::string> todo = {js->body};
+  const std::regex import_re(R"(from '(/[a-z]+\.js)')");
+  while (!todo.empty()) {
+    const std::string text = todo.back();
+    todo.pop_back();
+    EXPECT_EQ(text.find("http://"), std::string::npos);
+    EXPECT_EQ(text.find("https://"), std::string::npos);
+    for (std::sregex_iterator m(text.begin(), text.end(), import_re), end; m != end; ++m) {
+      const std::string path = (*m)[1];
+      if (!seen.insert(path).second) continue;
+      auto mod = c.Get(path);
+      ASSERT_TRUE(mod) << path;
+      EXPECT_EQ(mod->status, 200) << path;
+      EXPECT_EQ(mod->get_header_value("Content-Type"), "text/javascript; charset=utf-8") << path;
+      todo.push_back(mod->body);
+    }
+  }
+  EXPECT_GE(seen.size(), 6u);
+  EXPECT_TRUE(seen.count("/view.js") && seen.count("/render.js") && seen.count("/mapedit.js"));
   auto css = c.Get("/style.css");
   ASSERT_TRUE(css);
   EXPECT_EQ(css->status, 200);
