@@ -7,7 +7,7 @@ set(VRC_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web)
 # The page: index.html, its style, and app.js with the modules it imports
 # (each served at /NAME).
 set(VRC_WEB_FILES index.html style.css app.js state.js api.js files.js mapedit.js
-    view.js render.js analysis.js)
+    view.js render.js shade.js analysis.js)
 list(TRANSFORM VRC_WEB_FILES PREPEND ${VRC_WEB_DIR}/ OUTPUT_VARIABLE VRC_WEB_PATHS)
 string(REPLACE ";" "|" VRC_WEB_LIST "${VRC_WEB_FILES}")
 add_custom_command(

@@ -3,7 +3,7 @@
 // its options window (render page, map editor with histogram, analysis), over
 // the JSON API of host/serve/server.cc. No libraries, no requests to anywhere else.
 // This module starts the page; each part of it is a module of its own (state,
-// api, files, mapedit, view, render, analysis), embedded in the binary alike.
+// api, files, mapedit, view, render, shade, analysis), embedded in the binary alike.
 
 import { $, state, showError } from '/state.js';
 import { api, cancelJob } from '/api.js';
@@ -12,6 +12,7 @@ import { setupMapEditor, buildPresetButtons, drawMap, drawHistogram, mapSpec, pl
 import { setupTypedView, setupRotate, showView, setAxis, setNamed } from '/view.js';
 import { render, pump } from '/render.js';
 import { analyse } from '/analysis.js';
+import { setupShading, fillShading } from '/shade.js';
 
 // The engine and core lists, from the server's engine table (/api/info
 // engine_table, the registry's): the page names no engine itself.
@@ -81,6 +82,7 @@ function setupRenderPage() {
 
 async function start() {
   setupRenderPage();
+  setupShading();
   setupMapEditor();
   setupRotate();
   showView();
@@ -93,6 +95,7 @@ async function start() {
     state.client = (await api('POST', '/api/session', {})).client;
     state.info = await api('GET', '/api/info');
     fillEngines(state.info.engine_table);
+    fillShading(state.info);
     $('server-status').textContent = `root ${state.info.root} \u00b7 RTL models: ` +
         (state.info.rtl_widths.length ? state.info.rtl_widths.join(', ') + ' bits' : 'none');
     await listFiles();

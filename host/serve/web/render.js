@@ -6,6 +6,7 @@ import { $, state, showError, setImage } from '/state.js';
 import { api, jobImage, waitJob, cancelJob } from '/api.js';
 import { mapSpec, snapshot, drawMap } from '/mapedit.js';
 import { upVector, showBasis } from '/view.js';
+import { addShading, drawLightDial } from '/shade.js';
 
 export function viewRequest() {
   if (!state.volume) throw new Error('open a volume first');
@@ -46,7 +47,7 @@ export function viewRequest() {
     }
     req.center = parts;
   }
-  return req;
+  return addShading(req);
 }
 
 export function setBadge(kind, text) {
@@ -129,11 +130,18 @@ export async function renderOnce() {
   state.lastRender = { job, result: r, req, seq };
   ++state.renders;
   showBasis(r.basis);
+  drawLightDial();
   const view = r.view ? (r.view.name ? `view ${r.view.name}` : `view ${r.view.az},${r.view.el}`) : r.dir;
   const rate = r.samples_per_second ? (r.samples_per_second / 1e6).toFixed(1) + ' M samples/s' : '';
   let s = `${r.engine}${r.core ? ' core ' + r.core : ''}, ${r.quality}${r.bits ? ' ' + r.bits + ' bits ' + r.rounding : ''}, ${view}, ` +
           `${r.width} x ${r.height} (shown ${r.image_width} x ${r.image_height})\n` +
           `${r.samples_visited} of ${r.samples_total} samples in ${(r.seconds * 1000).toFixed(1)} ms ${rate}`;
+  if (r.mode && r.mode !== 'composite') s += `, ${r.mode}`;
+  if (r.shade) {
+    const l = r.light && !r.light.headlight ? `light ${r.light.az},${r.light.el}` : 'headlight';
+    s += `, shaded (${l})`;
+  }
+  if (r.gradient_opacity && r.gradient_opacity !== 'none') s += `, gradient opacity ${r.gradient_opacity}`;
   if (r.engine === 'rtl') s += `\nbus: ${r.bus_writes} writes, ${r.bus_reads} reads, ${r.cycles} cycles`;
   s += '\n' + reproduceLine(r, req);
   $('stats').textContent = s;

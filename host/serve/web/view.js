@@ -5,12 +5,13 @@
 import { $, state, showError } from '/state.js';
 import { cancelJob } from '/api.js';
 import { render, compareLast, pump, setBadge } from '/render.js';
+import { startLightDrag, moveLight } from '/shade.js';
 
 // The angles whose rays run along each axis with the old up -y (docs/DATAPATH.md:
 // d = (sin az cos el, -sin el, cos az cos el)), for the angles shown; a drag
 // starts from the angles of the picture's own frame (anglesOfFrame).
 export const AXIS_ANGLES = { '+z': [0, 0], '-z': [180, 0], '+x': [90, 0], '-x': [-90, 0],
-                      '+y': [180, -90], '-y': [0, 90] };
+                             '+y': [180, -90], '-y': [0, 90] };
 
 // The up of the views (docs/DATAPATH.md "World-space views" 1): the selector's axis, or
 // the volume's default (superior when it is oriented, else -y).
@@ -27,7 +28,7 @@ export function upVector() {
 
 export const dot3 = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 export const cross3 = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                          a[0] * b[1] - a[1] * b[0]];
+                                 a[0] * b[1] - a[1] * b[0]];
 export function unit3(a) {
   const n = Math.hypot(a[0], a[1], a[2]);
   return [a[0] / n, a[1] / n, a[2] / n];
@@ -141,6 +142,16 @@ export function setupRotate() {
   img.addEventListener('dragstart', (ev) => ev.preventDefault());
   img.addEventListener('pointerdown', (ev) => {
     if (!state.volume || ev.button !== 0) return;
+    if (ev.shiftKey) {
+      // Shift+drag moves the light instead of the camera (shade.js).
+      state.rotate = startLightDrag(ev);
+      if (state.rotate) {
+        img.setPointerCapture(ev.pointerId);
+        img.classList.add('dragging');
+      }
+      ev.preventDefault();
+      return;
+    }
     // From the angles of the picture shown (its frame about the up), so
     // that a drag from an axis or a named view starts where it is.
     let [az0, el0] = [state.view.az, state.view.el];
@@ -158,6 +169,7 @@ export function setupRotate() {
   img.addEventListener('pointermove', (ev) => {
     const r = state.rotate;
     if (!r) return;
+    if (r.light) { moveLight(r, ev); return; }
     const dx = ev.clientX - r.x, dy = ev.clientY - r.y;
     const az = wrapAzimuth(r.az + dx * DEGREES_PER_PIXEL);
     // Like a trackball, the surface facing you follows the pointer: right
