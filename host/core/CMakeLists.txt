@@ -11,8 +11,10 @@ add_library(vrc_core STATIC
   json_stamp.cc
   map_table.cc
   option_range.cc
+  shade_options.cc
   orientation.cc
   progress.cc
+  shade.cc
   strings.cc
   subprocess.cc
   thread_pool.cc
