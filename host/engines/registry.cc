@@ -69,6 +69,7 @@ const std::vector<Entry>& Table() {
     sw.name = "software";
     sw.summary = "the C++ renderer (scalar, AVX2 or AVX-512; double at quality maximum)";
     sw.widths = AllWidths;
+    sw.shading = true;
     t.push_back({sw, MakeSoftware});
     EngineInfo rtl;
     rtl.name = "rtl";
@@ -83,7 +84,7 @@ const std::vector<Entry>& Table() {
     sc.summary = "the SystemC/TLM board with the 1998 bus timing (modeled seconds)";
     sc.cores = {{"single", "the 1998 board (was --board paper)", SystemcWidths},
                 {"improved", "the board of the paper's conclusions, DMA bursts",
-                 SystemcWidths}};
+                 SystemcWidths, /*shading=*/true}};
     sc.concurrent = false;
     t.push_back({sc, MakeSystemc});
     return t;
@@ -312,7 +313,8 @@ json EnginesJson() {
     if (e.widths) widths = e.widths();
     for (const CoreInfo& c : e.cores) {
       const std::vector<int> w = c.widths();
-      cores.push_back({{"name", c.name}, {"summary", c.summary}, {"widths", w}});
+      cores.push_back(
+          {{"name", c.name}, {"summary", c.summary}, {"widths", w}, {"shading", c.shading}});
       for (int b : w) {
         if (std::find(widths.begin(), widths.end(), json(b)) == widths.end()) {
           widths.push_back(b);
@@ -324,10 +326,32 @@ json EnginesJson() {
                        {"summary", e.summary},
                        {"concurrent", e.concurrent},
                        {"probes", e.probes},
+                       {"shading", e.cores.empty()
+                                       ? e.shading
+                                       : std::all_of(e.cores.begin(), e.cores.end(),
+                                                     [](const CoreInfo& c) { return c.shading; })},
                        {"widths", widths},
                        {"cores", cores}});
   }
   return engines;
+}
+
+bool ChoiceShades(const EngineChoice& choice) {
+  const EngineInfo* e = FindEngine(choice.maximum ? "software" : choice.engine);
+  if (!e) return false;
+  if (e->cores.empty()) return e->shading;
+  const CoreInfo* c = FindCore(*e, choice.core);
+  return c && c->shading;
+}
+
+std::string ShadingCoreNames(const std::string& engine) {
+  std::vector<std::string> names;
+  if (const EngineInfo* e = FindEngine(engine)) {
+    for (const CoreInfo& c : e->cores) {
+      if (c.shading) names.push_back(c.name);
+    }
+  }
+  return names.empty() ? "none" : OrList(names);
 }
 
 std::string EngineHelp() {

@@ -20,7 +20,7 @@ add_custom_command(
 # server.cc holds the routes; request, paths, cache, maps, jobs and views
 # what they call, one concern a file.
 add_library(vrc_serve STATIC server.cc request.cc paths.cc cache.cc maps.cc jobs.cc
-            views.cc http_front.cc http_guard.cc assets.cc ${VRC_WEB_ASSETS_H})
+            views.cc shading.cc http_front.cc http_guard.cc assets.cc ${VRC_WEB_ASSETS_H})
 target_include_directories(vrc_serve PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vrc_serve PUBLIC vrc_analysis PkgConfig::HTTPLIB)
 vrc_warnings(vrc_serve)

@@ -2,6 +2,7 @@
 #include "host/serve/request.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace vrc::host::serve {
@@ -71,6 +72,15 @@ json ParseBody(const httplib::Request& req) {
     throw HttpError(400, std::string("body: invalid JSON: ") + e.what(),
                     "body");
   }
+}
+
+std::string Shortest(double x) {
+  char buf[64];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
 }
 
 }  // namespace vrc::host::serve

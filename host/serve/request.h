@@ -51,6 +51,10 @@ HttpError ParamError(const std::string& param, const std::string& value,
 // A JSON value as text: a string as itself, anything else dumped.
 std::string Dumped(const json& j);
 
+// The shortest %g form of `x` that reads back as `x` ("12.3", not
+// "12.300000000000001"): a number in a `cli` line.
+std::string Shortest(double x);
+
 // The fields of one JSON object: typed, range-checked getters that remember
 // which keys were read, so that an unknown key is an error too.
 class Fields {

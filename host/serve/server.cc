@@ -245,6 +245,9 @@ struct Server::Impl {
                    {"qualities", {"standard", "maximum", "custom"}},
                    {"rtl_widths", widths},
                    {"presets", PresetNames()},
+                   // The shading fields' choices and defaults (docs/SERVE.md);
+                   // engine_table says which engines and cores shade.
+                   {"shading", ShadingInfo()},
                    {"max_body_bytes", opt.max_body_bytes},
                    {"max_running_jobs", opt.max_running_jobs},
                    {"max_kept_jobs", opt.max_kept_jobs},
@@ -386,6 +389,18 @@ struct Server::Impl {
                 Fields f(view, "");
                 const std::string client = ClientOf(req);
                 auto pv = std::make_shared<PreparedView>(Prepare(ctx, f));
+                // The analysis (host/analysis/analysis.h) sets unshaded
+                // composite renders against double precision.
+                const ShadeRequest& shading = pv->view.shading.request;
+                if (shading.mode != RenderMode::kComposite) {
+                  throw ParamError("mode", RenderModeName(shading.mode),
+                                   "the analysis is of composite renders");
+                }
+                if (shading.active()) {
+                  throw ParamError(shading.shade ? "shade" : "gradient_opacity",
+                                   shading.shade ? "true" : shading.gradient_opacity,
+                                   "the analysis is of unshaded renders");
+                }
                 auto job = jobs.Start("analysis", client, [this, pv, lo, hi](Job& j) {
                   AnalysisJob(ctx, j, *pv, static_cast<int>(lo), static_cast<int>(hi));
                 });

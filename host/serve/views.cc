@@ -52,6 +52,9 @@ ViewRequest ParseView(const fs::path& root, Fields& f) {
                      "the viewer renders with " + names);
   }
   v.params.datapath = v.choice.datapath;
+  v.shading = ParseShadeFields(root, f);
+  CheckShadingEngine(v.shading, v.choice);
+  v.params.mode = v.shading.request.mode;
   const bool dir_given = f.Get("dir") != nullptr;
   v.params.dir = ParseDirection(
       f.Choice("dir", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}), "dir");
@@ -215,17 +218,6 @@ void ViewFields(const ViewRequest& v, json* res) {
       BasisJson(v.params.view ? *v.params.view : AxisBasis(v.params.dir));
 }
 
-// The shortest %g form of `x` that reads back as `x` ("12.3", not
-// "12.300000000000001").
-std::string Shortest(double x) {
-  char buf[64];
-  for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
-
 // `engine` at the quality, bits and rounding of `c`, refusing a fallback.
 EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
   EngineRequest r;
@@ -314,6 +306,16 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
     }
   }
   if (!p.view.params.view) DirFrame(*p.volume, &p.view);
+  try {
+    // The light's frame is the view's, as vrc render takes it from the
+    // options of the `cli` line.
+    p.view.params.shade =
+        MakeShadeSetup(p.view.shading.request, *p.volume, CommandView(p.view), p.view.aspect);
+  } catch (const HttpError&) {
+    throw;
+  } catch (const Error& e) {
+    throw ParamError("light", p.view.shading.text.light, e.what());
+  }
   if (p.view.aspect && !p.view.params.view) {
     SpacingStretch(*p.volume, p.view.params.dir, &p.view.display.stretch_x,
                    &p.view.display.stretch_y);
@@ -322,6 +324,22 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   p.view.params.threads = ctx.render_threads;
   p.view.params = Validate(*p.volume, *p.map, p.view.params);
   return p;
+}
+
+ViewChoice CommandView(const ViewRequest& v) {
+  ViewChoice c;
+  if (v.has_angles && !v.name.empty()) {
+    c.kind = ViewChoice::Kind::kNamed;
+    c.text = v.name;
+  } else if (v.has_angles) {
+    c.kind = ViewChoice::Kind::kAngles;
+    c.up = v.up;
+  } else {
+    c.up = v.dir_up;
+  }
+  c.az = v.az;
+  c.el = v.el;
+  return c;
 }
 
 json CliArgs(const ViewRequest& v, const std::string& engine) {
@@ -391,6 +409,7 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
     a.push_back("--center");
     a.push_back(buf);
   }
+  for (const json& s : ShadeCliArgs(v.shading)) a.push_back(s);
   return a;
 }
 
@@ -451,6 +470,7 @@ void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
   res["image_height"] = img.height;
   res["fixed_point"] = r.fixed_point;
   res["volume"] = v.volume_rel;
+  AddShadeJson(v.shading.request, v.params.shade.get(), ViewerDirection(v.params), res);
   res["cli"] = CliArgs(v, r.engine);
   res["map_cli"] = MapCli(v, pv.volume->bits());
   if (!v.choice.notice.empty()) res["notice"] = v.choice.notice;
@@ -490,6 +510,15 @@ void CompareJob(Job& job, const PreparedView& pv) {
   } catch (const RequestError& e) {
     res["available"] = false;
     res["message"] = e.Reason("");
+    std::lock_guard<std::mutex> l(job.mu);
+    job.result = std::move(res);
+    return;
+  }
+  if (v.params.shade && v.params.shade->active() && !ChoiceShades(hw_choice)) {
+    res["available"] = false;
+    res["message"] = "the rtl engine's core " + hw_choice.core +
+                     " has no shading stage (the cores that shade: " +
+                     ShadingCoreNames("rtl") + ")";
     std::lock_guard<std::mutex> l(job.mu);
     job.result = std::move(res);
     return;

@@ -23,6 +23,7 @@
 #include "host/serve/cache.h"
 #include "host/serve/jobs.h"
 #include "host/serve/request.h"
+#include "host/serve/shading.h"
 #include "host/core/volume.h"
 
 namespace vrc::host::serve {
@@ -56,6 +57,10 @@ struct ViewRequest {
   bool aspect = true;
   std::string filter = "nearest";
   std::vector<double> background255;
+  // docs/DATAPATH.md "Shading": the mode, shading and gradient opacity;
+  // params.mode and params.shade are set from it (params.shade once the
+  // volume and the view are there).
+  ShadeFields shading;
 };
 
 // What the views need of the server.
@@ -82,6 +87,10 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f);
 // of it through params.view equals the render of `dir`, integer for integer.
 ViewBasis AxisBasis(Direction dir);
 json BasisJson(const ViewBasis& b);
+
+// The view as `vrc render`'s --view, --up and --anatomical options give it
+// (the frame the light's angles are in).
+ViewChoice CommandView(const ViewRequest& v);
 
 // The `vrc render` options that give the same image (after VOL --map MAP).
 json CliArgs(const ViewRequest& v, const std::string& engine);
