@@ -131,10 +131,11 @@ void CheckShadingEngine(const ShadeFields& s, const EngineChoice& choice) {
   if (!s.request.active() || ChoiceShades(choice)) return;
   const std::string field = s.request.shade ? "shade" : "gradient_opacity";
   const std::string value = s.request.shade ? "true" : s.text.gradient_opacity;
+  const std::string cores = ShadingCoreNames(choice.engine);
   throw ParamError(field, value,
                    "the " + choice.engine + " engine's core " + choice.core +
-                       " has no shading stage (the cores that shade: " +
-                       ShadingCoreNames(choice.engine) +
+                       " has no shading stage (" +
+                       (cores == "none" ? "no core of it has one" : "core " + cores + " has one") +
                        "; or engine software)");
 }
 

@@ -517,8 +517,7 @@ void CompareJob(Job& job, const PreparedView& pv) {
   if (v.params.shade && v.params.shade->active() && !ChoiceShades(hw_choice)) {
     res["available"] = false;
     res["message"] = "the rtl engine's core " + hw_choice.core +
-                     " has no shading stage (the cores that shade: " +
-                     ShadingCoreNames("rtl") + ")";
+                     " has no shading stage: nothing to compare a shaded render with";
     std::lock_guard<std::mutex> l(job.mu);
     job.result = std::move(res);
     return;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # host/serve: `vrc serve` (issue 8), its JSON API; the Host check, tokens,
 # slow and chunked clients (issue 14); the page in headless Chromium.
-vrc_test(web_tests SOURCES server_test.cc LIBS vrc_serve)
+vrc_test(web_tests SOURCES server_test.cc server_shading_test.cc LIBS vrc_serve)
 # Issue 25: files a header names, clients that do not read, the jobs' owners and memory.
 vrc_test(web_limit_tests SOURCES server_limits_test.cc LIBS vrc_serve)
 vrc_test(web_guard_tests SOURCES http_guard_test.cc LIBS vrc_serve)
