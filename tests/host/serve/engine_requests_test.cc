@@ -331,5 +331,94 @@ TEST_F(EngineRequests, ReproduceCommandNamesTheMapUsedAndGivesThePicture) {
   EXPECT_NE(JobImage(plain_job).data, got.data);
 }
 
+// The shading fields: the command's option and the viewer's field refused
+// for the same reason (the viewer spelling the fields its own way), and the
+// `cli` of an accepted request rendering the viewer's picture exactly.
+TEST_F(EngineRequests, ShadingRefusedForTheCommandsReasons) {
+  struct Case {
+    std::string cli;
+    json body;
+  };
+  const std::vector<Case> cases = {
+      {"--shade --material 2,0.7,0.3,20", {{"shade", true}, {"material", {{"ka", 2}}}}},
+      {"--shade --material 0.2,0.7,0.3,200", {{"shade", true}, {"material", {{"p", 200}}}}},
+      {"--light 10,20", {{"light", {{"az", 10}, {"el", 20}}}}},
+      {"--two-sided", {{"two_sided", true}}},
+      {"--mode brightest", {{"mode", "brightest"}}},
+      {"--mode mip --shade", {{"mode", "mip"}, {"shade", true}}},
+      {"--mode minip --gradient-opacity soft", {{"mode", "minip"}, {"gradient_opacity", "soft"}}},
+      {"--gradient-opacity fuzzy", {{"gradient_opacity", "fuzzy"}}},
+  };
+  auto spelled = [](std::string s) {
+    for (const auto& [option, field] : std::vector<std::pair<std::string, std::string>>{
+             {"--gradient-opacity", "gradient_opacity"}, {"--two-sided", "two_sided"},
+             {"--", ""}}) {
+      for (size_t at = s.find(option); at != std::string::npos; at = s.find(option, at)) {
+        s.replace(at, option.size(), field);
+      }
+    }
+    return s;
+  };
+  for (const Case& c : cases) {
+    const test::CliResult r = Vrc("render " + Files() + " " + c.cli + " -o x.png");
+    EXPECT_EQ(r.code, 2) << c.cli << ": " << r.err;
+    ASSERT_TRUE(r.OneLineError()) << c.cli << ": " << r.err;
+    // "vrc: OPTION 'TEXT': why" or "vrc: OPTION: why".
+    const std::string err = r.err.substr(0, r.err.size() - 1);
+    const size_t quoted = err.find("': ");
+    const std::string cli_why =
+        err.substr(quoted != std::string::npos ? quoted + 3 : err.find(": ", 5) + 2);
+    json body = c.body;
+    body["volume"] = "vol.vdt";
+    body["map"] = {{"preset", "gray"}};
+    auto [status, j] = Post("/api/render", body);
+    EXPECT_EQ(status, 400) << body.dump();
+    const std::string error = j.value("error", "");
+    const std::string head = "parameter '" + j.value("param", "") + "' '" + j.value("value", "") + "': ";
+    ASSERT_EQ(error.rfind(head, 0), 0u) << error;
+    EXPECT_EQ(error.substr(head.size()), spelled(cli_why)) << c.cli << " | " << r.err;
+  }
+}
+
+TEST_F(EngineRequests, ShadedReproduceCommandGivesThePicture) {
+  const json angle = {{"az", 30}, {"el", -15}};
+  const std::vector<json> cases = {
+      {{"shade", true}, {"view", angle}},
+      {{"shade", true}, {"view", angle}, {"light", {{"az", 120}, {"el", 20}}},
+       {"material", {{"ka", 0.05}, {"kd", 0.9}, {"ks", 0.6}, {"p", 7.5}}}, {"two_sided", true}},
+      {{"shade", true}, {"dir", "+x"}, {"up", {0, 0, 1}}, {"light", {{"az", -45}, {"el", 10}}}},
+      {{"shade", true}, {"view", angle}, {"aspect", false}, {"light", {{"az", 60}, {"el", -30}}}},
+      {{"shade", true}, {"view", angle}, {"quality", "maximum"}},
+      {{"gradient_opacity", "edges"}, {"view", angle}, {"rounding", "nearest"}},
+      {{"mode", "mip"}, {"dir", "-y"}},
+      {{"mode", "minip"}, {"view", angle}, {"bits", 10}},
+  };
+  const std::string in_root = "cd '" + root_.path() + "' && ";
+  for (const json& c : cases) {
+    json body = c;
+    body["volume"] = "vol.vdt";
+    body["map"] = {{"path", "gray.vmt"}};
+    std::string job;
+    const json r = RenderResultOf(body, &job);
+    ASSERT_TRUE(r.contains("cli")) << c.dump() << ": " << r.dump();
+    std::string cmd;
+    for (const json& a : r["cli"]) cmd += " " + a.get<std::string>();
+    const test::CliResult out = test::RunVrcWith(
+        in_root, "render vol.vdt --map gray.vmt" + cmd + " -o cli.png", root_.path());
+    ASSERT_EQ(out.code, 0) << c.dump() << ": " << cmd << ": " << out.err;
+    const RgbImage want = ReadImage(root_.File("cli.png")), got = JobImage(job);
+    EXPECT_EQ(got.width, want.width) << cmd;
+    EXPECT_EQ(got.data, want.data) << cmd;
+    // The fields mattered: without them, another picture.
+    json plain = body;
+    for (const char* k : {"shade", "light", "material", "two_sided", "gradient_opacity", "mode"}) {
+      plain.erase(k);
+    }
+    std::string plain_job;
+    RenderResultOf(plain, &plain_job);
+    EXPECT_NE(JobImage(plain_job).data, got.data) << cmd;
+  }
+}
+
 }  // namespace
 }  // namespace vrc::host
