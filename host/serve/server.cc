@@ -389,18 +389,6 @@ struct Server::Impl {
                 Fields f(view, "");
                 const std::string client = ClientOf(req);
                 auto pv = std::make_shared<PreparedView>(Prepare(ctx, f));
-                // The analysis (host/analysis/analysis.h) sets unshaded
-                // composite renders against double precision.
-                const ShadeRequest& shading = pv->view.shading.request;
-                if (shading.mode != RenderMode::kComposite) {
-                  throw ParamError("mode", RenderModeName(shading.mode),
-                                   "the analysis is of composite renders");
-                }
-                if (shading.active()) {
-                  throw ParamError(shading.shade ? "shade" : "gradient_opacity",
-                                   shading.shade ? "true" : shading.gradient_opacity,
-                                   "the analysis is of unshaded renders");
-                }
                 auto job = jobs.Start("analysis", client, [this, pv, lo, hi](Job& j) {
                   AnalysisJob(ctx, j, *pv, static_cast<int>(lo), static_cast<int>(hi));
                 });

@@ -557,6 +557,9 @@ void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
   o.threads = 0;  // progress comes between renders: throwing there is safe
   o.min_bits = bits_lo;
   o.max_bits = bits_hi;
+  // Every render of the analysis shaded alike, in the view's mode.
+  o.mode = v.params.mode;
+  o.shade = v.params.shade;
   o.progress = [&job](double f) { job.Step(f * 0.95); };
   job.SetStage("analysis: " + std::to_string(2 * (bits_hi - bits_lo + 1) + 1) +
                " renders");

@@ -82,10 +82,6 @@ TEST_F(ServerTest, ShadingFieldsOutOfRangeAreRefusedNamingFieldAndValue) {
     // The viewer names its fields, never the command's options.
     EXPECT_EQ(error.find("--"), std::string::npos) << error;
   }
-  // A render that shades is no analysis: the analysis is of unshaded renders.
-  auto [status, j] = Post("/api/analysis", Body({{"shade", true}}));
-  EXPECT_EQ(status, 400) << j.dump();
-  EXPECT_EQ(j.value("param", ""), "shade") << j.dump();
 }
 
 // A gradient-opacity CSV with a hole is refused with its line and value,
@@ -176,6 +172,26 @@ TEST_F(ServerTest, ShadingFieldsChangeThePictureAndAreReported) {
   const json composite = RenderDone(Body({{"mode", "composite"}}));
   EXPECT_EQ(Accum(composite["id"]).data, unshaded.data);
   EXPECT_EQ(Cli(composite["result"]), Cli(plain["result"]));
+}
+
+// The analysis of a shaded view sets shaded renders against the shaded
+// double-precision one: other figures than the unshaded view's.
+TEST_F(ServerTest, AnalysisOfAShadedView) {
+  auto rows = [&](json extra) {
+    json body = Body(std::move(extra));
+    body["bits_from"] = 8;
+    body["bits_to"] = 9;
+    auto [status, j] = Post("/api/analysis", body);
+    EXPECT_EQ(status, 202) << j.dump();
+    const json done = Wait(j.value("job", ""), 60);
+    EXPECT_EQ(done["state"], "done") << done.dump();
+    return done["result"]["rows"];
+  };
+  const json plain = rows(json::object());
+  const json shaded = rows({{"shade", true}, {"light", {{"az", 40}, {"el", 30}}}});
+  ASSERT_EQ(plain.size(), 4u) << plain.dump();
+  ASSERT_EQ(shaded.size(), 4u) << shaded.dump();
+  EXPECT_NE(plain, shaded);
 }
 
 // The page builds its lists from /api/info: the modes, the presets, the
