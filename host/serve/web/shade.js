@@ -110,12 +110,15 @@ export function addShading(req) {
   req.shade = true;
   const light = typedLight();
   if (light) req.light = light;
-  req.material = {
+  const material = {
     ka: typedNumber('material-ka', 'ka', 0, 1),
     kd: typedNumber('material-kd', 'kd', 0, 1),
     ks: typedNumber('material-ks', 'ks', 0, 1),
     p: typedNumber('material-p', 'p', 1, 128),
   };
+  // The default material is said by no field (and no --material).
+  const d = state.info && state.info.shading && state.info.shading.material;
+  if (!d || MATERIAL.some((k) => material[k] !== d[k])) req.material = material;
   if ($('two-sided').checked) req.two_sided = true;
   return req;
 }

@@ -4,8 +4,9 @@
 // an axis button to turn it back, drags an opacity point, applies it, and
 // checks that the image changed, that it equals `vrc render` of the same
 // settings (accumulators byte for byte, decoded pixels value for value), and
-// that the badge says the RTL engine agrees. Last it drags a 128^3 sphere's
-// picture for 3 s and prints the frames a second. Screenshots go to --shots.
+// that the badge says the RTL engine agrees; then shading (e2e_shade.js).
+// Last it drags a 128^3 sphere's picture for 3 s and prints the frames a
+// second. Screenshots go to --shots.
 //
 //   node e2e.js --vrc build/host/vrc --work DIR --chromium /usr/bin/chromium [--shots DIR]
 'use strict';
@@ -14,6 +15,7 @@ const { spawn, execFileSync } = require('child_process');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
+const { shadeChecks } = require('./e2e_shade.js');
 
 function args() {
   const a = { shots: '' };
@@ -402,6 +404,9 @@ async function main() {
     const rows = await page.$$eval('#an-table tbody tr', (t) => t.length);
     check(rows === 18, `the analysis shows 18 rows (${rows}) and its plot`);
     if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_analysis.png') });
+
+    // Shading (e2e_shade.js): the Shade switch, the light, MIP, gradient opacity.
+    await shadeChecks({ page, server, a, root, vrc, check, accum, jobResult });
 
     // Frames a second while dragging a 128^3 sphere (the software engine, the
     // page's settings): the renders shown during 3 s of pointer moves.
