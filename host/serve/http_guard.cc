@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "host/serve/http_guard.h"
 #include "host/core/strings.h"
-#include "host/serve/assets.h"
 
 #include <arpa/inet.h>
 
@@ -347,6 +346,19 @@ bool HostAllowed(const std::string& header, const Access& access) {
                      [&](const std::string& h) { return Lower(h) == lower; });
 }
 
+bool IsPageFileName(std::string_view path) {
+  if (path == "/") return true;
+  if (path.size() < 2 || path[0] != '/') return false;
+  const size_t dot = path.rfind('.');
+  if (dot == std::string_view::npos || dot < 2) return false;
+  for (char c : path.substr(1, dot - 1)) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (!std::islower(u) && !std::isdigit(u) && c != '_' && c != '-') return false;
+  }
+  const std::string_view ext = path.substr(dot);
+  return ext == ".js" || ext == ".css" || ext == ".html";
+}
+
 const char* RouteMethod(const std::string& path) {
   static const char* const kPost[] = {"/api/session", "/api/map", "/api/map/save", "/api/render",
                                       "/api/compare", "/api/analysis",
@@ -360,7 +372,7 @@ const char* RouteMethod(const std::string& path) {
   for (const char* p : kGet) {
     if (path == p) return "GET";
   }
-  return serve::FindWebAsset(path) ? "GET" : "";
+  return IsPageFileName(path) ? "GET" : "";
 }
 
 namespace {

@@ -99,6 +99,10 @@ Verdict Check(const Request& req, const Access& access);
 // Whether a Content-Type is JSON: "application/json" (any case), with at
 // most a charset parameter, and that one utf-8.
 bool IsJsonContentType(std::string_view value);
+// Whether `path` has the form of the page's files, "/" or "/NAME.js",
+// ".css", ".html" (NAME of a-z, 0-9, _ and -): GET routes, each a file of
+// host/serve/web/ or a 404.
+bool IsPageFileName(std::string_view path);
 // The methods a route answers to ("GET", "POST"), "" for no such route.
 const char* RouteMethod(const std::string& path);
 // A short printable form of untrusted text: control bytes, bytes >= 0x80

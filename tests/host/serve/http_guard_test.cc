@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include "host/core/map_table.h"
+#include "host/serve/assets.h"
 #include "host/serve/server.h"
 #include "host/core/volume.h"
 #include "tests/host/test_util.h"
@@ -363,6 +364,24 @@ TEST_F(GuardedServer, TokenOnceInTheUrlThenACookie) {
   EXPECT_EQ(StatusOf(Get("/api/info", any, "X-Vrc-Token: nope\r\n")), 403);
 }
 
+// The page's files are GET routes by the form of their names: every one
+// embedded has it, and nothing that could name another folder does.
+TEST(HttpRoutes, ThePagesFilesAreGetRoutes) {
+  ASSERT_GE(serve::WebAssets().size(), 4u);
+  for (const serve::WebAsset& a : serve::WebAssets()) {
+    EXPECT_STREQ(http::RouteMethod(a.path), "GET") << a.path;
+    EXPECT_EQ(serve::FindWebAsset(a.path), &a) << a.path;
+  }
+  EXPECT_STREQ(http::RouteMethod("/"), "GET");
+  EXPECT_EQ(serve::FindWebAsset("/"), serve::FindWebAsset("/index.html"));
+  EXPECT_STREQ(http::RouteMethod("/api/render"), "POST");
+  for (const char* p : {"/../app.js", "/a/b.js", "/App.js", "/app.jsx", "/.js", "//app.js",
+                        "/app.js/", "/app", "app.js", "/app.js\\x"}) {
+    EXPECT_STREQ(http::RouteMethod(p), "") << p;
+    EXPECT_EQ(serve::FindWebAsset(p), nullptr) << p;
+  }
+}
+
 TEST_F(GuardedServer, WrongMethodsAre405AndTheTypeMustBeExact) {
   Start(ServerOptions{});
   for (const char* m : {"OPTIONS", "PUT", "DELETE"}) {
@@ -374,6 +393,9 @@ TEST_F(GuardedServer, WrongMethodsAre405AndTheTypeMustBeExact) {
   EXPECT_EQ(StatusOf(g), 405) << g;
   EXPECT_NE(g.find("Allow: POST"), std::string::npos) << g;
   EXPECT_EQ(StatusOf(Post("/api/info", "{}")), 405);
+  // A module of the page is GET too (POST: 405; a name not served: 404).
+  EXPECT_EQ(StatusOf(Post("/shade.js", "{}")), 405);
+  EXPECT_EQ(StatusOf(Get("/nothere.js", host_)), 404);
   const std::string body = R"({"bits": 8, "map": {"preset": "gray"}})";
   EXPECT_EQ(StatusOf(Post("/api/map", body)), 200);
   for (const char* t : {"application/jsonp", "application/json; x=1", "text/plain",
