@@ -22,13 +22,15 @@ json Body(json extra = json::object()) {
             {"map", {{"preset", "gray"}}},
             {"engine", "software"},
             {"view", {{"az", 30}, {"el", -15}}}};
-  for (auto it = extra.begin(); it != extra.end(); ++it) b[it.key()] = it.value();
+  for (auto it = extra.begin(); it != extra.end(); ++it)
+    b[it.key()] = it.value();
   return b;
 }
 
 std::string Cli(const json& result) {
   std::string s;
-  for (const json& a : result["cli"]) s += (s.empty() ? "" : " ") + a.get<std::string>();
+  for (const json& a : result["cli"])
+    s += (s.empty() ? "" : " ") + a.get<std::string>();
   return s;
 }
 
@@ -41,43 +43,85 @@ TEST_F(ServerTest, ShadingFieldsOutOfRangeAreRefusedNamingFieldAndValue) {
   const std::vector<Case> cases = {
       {{{"shade", "yes"}}, "shade", "\"yes\"", "expected true or false"},
       {{{"shade", true}, {"material", {{"ka", 2}}}},
-       "material", "{\"ka\":2}", "ka 2 must be in 0 .. 1"},
+       "material",
+       "{\"ka\":2}",
+       "ka 2 must be in 0 .. 1"},
       {{{"shade", true}, {"material", {{"kd", -0.5}}}},
-       "material", "{\"kd\":-0.5}", "kd -0.5 must be in 0 .. 1"},
+       "material",
+       "{\"kd\":-0.5}",
+       "kd -0.5 must be in 0 .. 1"},
       {{{"shade", true}, {"material", {{"p", 0.5}}}},
-       "material", "{\"p\":0.5}", "p 0.5 must be in 1 .. 128"},
+       "material",
+       "{\"p\":0.5}",
+       "p 0.5 must be in 1 .. 128"},
       {{{"shade", true}, {"material", {{"p", 129}}}},
-       "material", "{\"p\":129}", "p 129 must be in 1 .. 128"},
-      {{{"shade", true}, {"material", {{"shine", 3}}}}, "material.shine", "3",
+       "material",
+       "{\"p\":129}",
+       "p 129 must be in 1 .. 128"},
+      {{{"shade", true}, {"material", {{"shine", 3}}}},
+       "material.shine",
+       "3",
        "unknown parameter"},
-      {{{"shade", true}, {"material", {1, 2, 3, 4}}}, "material", "[1,2,3,4]",
+      {{{"shade", true}, {"material", {1, 2, 3, 4}}},
+       "material",
+       "[1,2,3,4]",
        "expected a JSON object"},
       {{{"shade", true}, {"light", {{"az", 10}}}}, "light.el", "", "required"},
-      {{{"shade", true}, {"light", {{"az", "east"}, {"el", 0}}}}, "light.az", "\"east\"",
+      {{{"shade", true}, {"light", {{"az", "east"}, {"el", 0}}}},
+       "light.az",
+       "\"east\"",
        "expected a number"},
-      {{{"light", {{"az", 10}, {"el", 20}}}}, "light", "{\"az\":10,\"el\":20}",
+      {{{"light", {{"az", 10}, {"el", 20}}}},
+       "light",
+       "{\"az\":10,\"el\":20}",
        "needs shade"},
-      {{{"material", {{"ka", 0.1}}}}, "material", "{\"ka\":0.1}", "needs shade"},
+      {{{"material", {{"ka", 0.1}}}},
+       "material",
+       "{\"ka\":0.1}",
+       "needs shade"},
       {{{"two_sided", true}}, "two_sided", "true", "needs shade"},
       {{{"mode", "max"}}, "mode", "max", "expected composite, mip or minip"},
-      {{{"mode", "mip"}, {"shade", true}}, "shade", "true", "not with mode mip"},
-      {{{"mode", "minip"}, {"gradient_opacity", "edges"}}, "gradient_opacity", "edges",
+      {{{"mode", "mip"}, {"shade", true}},
+       "shade",
+       "true",
+       "not with mode mip"},
+      {{{"mode", "minip"}, {"gradient_opacity", "edges"}},
+       "gradient_opacity",
+       "edges",
        "not with mode minip"},
-      {{{"gradient_opacity", "fuzzy"}}, "gradient_opacity", "fuzzy", "not a preset"},
-      {{{"gradient_opacity", "../go.csv"}}, "gradient_opacity", "../go.csv", ""},
-      {{{"gradient_opacity", "none.csv"}}, "gradient_opacity", "none.csv", "no such file", 404},
-      {{{"engine", "rtl"}, {"shade", true}}, "shade", "true", "has no shading stage"},
-      {{{"engine", "rtl"}, {"gradient_opacity", "soft"}}, "gradient_opacity", "soft",
+      {{{"gradient_opacity", "fuzzy"}},
+       "gradient_opacity",
+       "fuzzy",
+       "not a preset"},
+      {{{"gradient_opacity", "../go.csv"}},
+       "gradient_opacity",
+       "../go.csv",
+       ""},
+      {{{"gradient_opacity", "none.csv"}},
+       "gradient_opacity",
+       "none.csv",
+       "no such file",
+       404},
+      {{{"engine", "rtl"}, {"shade", true}},
+       "shade",
+       "true",
+       "has no shading stage"},
+      {{{"engine", "rtl"}, {"gradient_opacity", "soft"}},
+       "gradient_opacity",
+       "soft",
        "has no shading stage"},
   };
   for (const Case& c : cases) {
     auto [status, j] = Post("/api/render", Body(c.fields));
     EXPECT_EQ(status, c.status) << c.fields.dump() << " " << j.dump();
-    EXPECT_EQ(j.value("param", ""), c.param) << c.fields.dump() << " " << j.dump();
-    EXPECT_EQ(j.value("value", ""), c.value) << c.fields.dump() << " " << j.dump();
+    EXPECT_EQ(j.value("param", ""), c.param)
+        << c.fields.dump() << " " << j.dump();
+    EXPECT_EQ(j.value("value", ""), c.value)
+        << c.fields.dump() << " " << j.dump();
     const std::string error = j.value("error", "");
     EXPECT_EQ(error.rfind("parameter '" + c.param + "' ", 0), 0u) << error;
-    EXPECT_NE(error.find(c.why), std::string::npos) << c.fields.dump() << " " << error;
+    EXPECT_NE(error.find(c.why), std::string::npos)
+        << c.fields.dump() << " " << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
     // The viewer names its fields, never the command's options.
     EXPECT_EQ(error.find("--"), std::string::npos) << error;
@@ -94,7 +138,8 @@ TEST_F(ServerTest, GradientOpacityCsvUnderTheRoot) {
       if (m != 77) f << m << "," << (m < 40 ? 0.0 : 1.0) << "\n";
     }
   }
-  auto [status, j] = Post("/api/render", Body({{"gradient_opacity", "holes.csv"}}));
+  auto [status, j] =
+      Post("/api/render", Body({{"gradient_opacity", "holes.csv"}}));
   EXPECT_EQ(status, 400) << j.dump();
   EXPECT_EQ(j.value("param", ""), "gradient_opacity");
   const std::string error = j.value("error", "");
@@ -106,7 +151,8 @@ TEST_F(ServerTest, GradientOpacityCsvUnderTheRoot) {
   }
   const json done = RenderDone(Body({{"gradient_opacity", "go.csv"}}));
   EXPECT_EQ(done["result"]["gradient_opacity"], "go.csv") << done.dump();
-  EXPECT_NE(Cli(done["result"]).find("--gradient-opacity go.csv"), std::string::npos)
+  EXPECT_NE(Cli(done["result"]).find("--gradient-opacity go.csv"),
+            std::string::npos)
       << Cli(done["result"]);
   const json plain = RenderDone(Body());
   EXPECT_NE(Accum(done["id"]).data, Accum(plain["id"]).data)
@@ -131,9 +177,11 @@ TEST_F(ServerTest, ShadingFieldsChangeThePictureAndAreReported) {
   const AccumImage headlit = Accum(head["id"]);
   EXPECT_NE(headlit.data, unshaded.data);
   const json& d = hr["frame"]["d"];
-  const double n = std::hypot(d[0].get<double>(), d[1].get<double>(), d[2].get<double>());
+  const double n =
+      std::hypot(d[0].get<double>(), d[1].get<double>(), d[2].get<double>());
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(hr["light"]["direction"][i].get<double>(), -d[i].get<double>() / n, 1e-4)
+    EXPECT_NEAR(hr["light"]["direction"][i].get<double>(),
+                -d[i].get<double>() / n, 1e-4)
         << hr["light"].dump() << " frame " << hr["frame"].dump();
   }
   EXPECT_NE(Cli(hr).find("--shade"), std::string::npos) << Cli(hr);
@@ -141,22 +189,27 @@ TEST_F(ServerTest, ShadingFieldsChangeThePictureAndAreReported) {
 
   // A light, a material and two-sided: each named in the cli as typed, the
   // light where a camera at those angles would sit.
-  const json lit = RenderDone(Body({{"shade", true},
-                                    {"light", {{"az", 120.5}, {"el", 12.25}}},
-                                    {"material", {{"ka", 0.1}, {"kd", 0.8}, {"ks", 0.45}, {"p", 33}}},
-                                    {"two_sided", true}}));
+  const json lit = RenderDone(
+      Body({{"shade", true},
+            {"light", {{"az", 120.5}, {"el", 12.25}}},
+            {"material", {{"ka", 0.1}, {"kd", 0.8}, {"ks", 0.45}, {"p", 33}}},
+            {"two_sided", true}}));
   const json& lr = lit["result"];
-  EXPECT_NE(Cli(lr).find("--shade --light 120.5,12.25 --material 0.1,0.8,0.45,33 --two-sided"),
-            std::string::npos)
+  EXPECT_NE(
+      Cli(lr).find(
+          "--shade --light 120.5,12.25 --material 0.1,0.8,0.45,33 --two-sided"),
+      std::string::npos)
       << Cli(lr);
   EXPECT_EQ(lr["light"]["az"], 120.5) << lr.dump();
   EXPECT_EQ(lr["light"]["el"], 12.25);
   const std::array<double, 3> want =
       LightFromAngles(120.5, 12.25, DefaultUp(scene_.vol));
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(lr["light"]["direction"][i].get<double>(), want[i], 1e-12) << lr["light"].dump();
+    EXPECT_NEAR(lr["light"]["direction"][i].get<double>(), want[i], 1e-12)
+        << lr["light"].dump();
   }
-  EXPECT_EQ(lr["material"], json({{"ka", 0.1}, {"kd", 0.8}, {"ks", 0.45}, {"p", 33}}));
+  EXPECT_EQ(lr["material"],
+            json({{"ka", 0.1}, {"kd", 0.8}, {"ks", 0.45}, {"p", 33}}));
   EXPECT_EQ(lr["two_sided"], true);
   EXPECT_NE(Accum(lit["id"]).data, headlit.data);
 
@@ -164,7 +217,8 @@ TEST_F(ServerTest, ShadingFieldsChangeThePictureAndAreReported) {
   const json mip = RenderDone(Body({{"mode", "mip"}}));
   const json minip = RenderDone(Body({{"mode", "minip"}}));
   EXPECT_EQ(mip["result"]["mode"], "mip");
-  EXPECT_NE(Cli(mip["result"]).find("--mode mip"), std::string::npos) << Cli(mip["result"]);
+  EXPECT_NE(Cli(mip["result"]).find("--mode mip"), std::string::npos)
+      << Cli(mip["result"]);
   EXPECT_NE(Cli(minip["result"]).find("--mode minip"), std::string::npos);
   EXPECT_NE(Accum(mip["id"]).data, unshaded.data);
   EXPECT_NE(Accum(mip["id"]).data, Accum(minip["id"]).data);
@@ -188,7 +242,8 @@ TEST_F(ServerTest, AnalysisOfAShadedView) {
     return done["result"]["rows"];
   };
   const json plain = rows(json::object());
-  const json shaded = rows({{"shade", true}, {"light", {{"az", 40}, {"el", 30}}}});
+  const json shaded =
+      rows({{"shade", true}, {"light", {{"az", 40}, {"el", 30}}}});
   ASSERT_EQ(plain.size(), 4u) << plain.dump();
   ASSERT_EQ(shaded.size(), 4u) << shaded.dump();
   EXPECT_NE(plain, shaded);
@@ -203,7 +258,8 @@ TEST_F(ServerTest, InfoSaysWhatShades) {
   EXPECT_EQ(s["modes"], json({"composite", "mip", "minip"})) << s.dump();
   EXPECT_EQ(s["gradient_opacity_presets"], json(GradientOpacityPresets()));
   const Material m;
-  EXPECT_EQ(s["material"], json({{"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"p", m.p}}));
+  EXPECT_EQ(s["material"],
+            json({{"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"p", m.p}}));
   bool software = false;
   for (const json& e : info["engine_table"]) {
     ASSERT_TRUE(e.contains("shading")) << e.dump();
