@@ -84,7 +84,7 @@ const std::vector<Entry>& Table() {
     sc.summary = "the SystemC/TLM board with the 1998 bus timing (modeled seconds)";
     sc.cores = {{"single", "the 1998 board (was --board paper)", SystemcWidths},
                 {"improved", "the board of the paper's conclusions, DMA bursts",
-                 SystemcWidths, /*shading=*/true}};
+                 SystemcWidths}};
     sc.concurrent = false;
     t.push_back({sc, MakeSystemc});
     return t;
