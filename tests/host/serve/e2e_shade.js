@@ -56,10 +56,18 @@ async function shadeChecks(t) {
     return fs.readFileSync(raw);
   };
 
-  // A fresh open: the 48^3 sphere, gray, the +z view.
+  // A fresh open: the 48^3 sphere, the +z view, a map that makes its inside
+  // (60000) opaque and red, so that the light shows on its surface (gray is
+  // a glow: 8 of 128 at the top).
+  const map = 'opaque.vmt';
+  t.vrc(a.vrc, ['map', 'edit', path.join(root, 'gray.vmt'), '--component', 'a',
+                '--points', '0:0,30000:0,40000:128,65535:128', '-o', path.join(root, map)]);
+  t.vrc(a.vrc, ['map', 'edit', path.join(root, map), '--component', 'r', '--points', '0:255']);
   await page.click('.tab[data-tab="render-page"]');
+  await page.click('#refresh');
+  await page.waitForSelector(`#map-file option[value="file:${map}"]`, { state: 'attached', timeout: 10000 });
   await page.selectOption('#volume', 'sphere.vdt');
-  await page.selectOption('#map-file', 'file:gray.vmt');
+  await page.selectOption('#map-file', 'file:' + map);
   let j = await lastJob();
   await page.click('#open');
   j = await next(j);
@@ -86,7 +94,7 @@ async function shadeChecks(t) {
   check(head.shade === true && head.light && head.light.headlight === true && head.cli.includes('--shade'),
         'Shade on: the render is shaded by a headlight: ' + head.cli.join(' '));
   check(!accHead.equals(accPlain), 'the picture changed with the Shade switch');
-  check(cliAccum(head, 'gray.vmt').equals(accHead),
+  check(cliAccum(head, map).equals(accHead),
         `its accumulators equal those of vrc render ${head.cli.join(' ')}`);
   const rtl = info.engine_table.find((e) => e.name === 'rtl');
   if (rtl) {
@@ -108,9 +116,9 @@ async function shadeChecks(t) {
   j = await next(j);
   const fromX = await jobResult(j);
   const hx = await halves(j);
-  check(fromX.cli.join(' ').includes('--shade --light -90,0') && hx.right > 1.5 * hx.left,
+  check(fromX.cli.join(' ').includes('--shade --light -90,0') && hx.right > 1.8 * hx.left,
         `lit from +x, the right half is brighter: ${hx.right.toFixed(1)} vs ${hx.left.toFixed(1)} (${fromX.cli.join(' ')})`);
-  check(cliAccum(fromX, 'gray.vmt').equals(await accum(j)), 'and vrc render of its cli gives its accumulators');
+  check(cliAccum(fromX, map).equals(await accum(j)), 'and vrc render of its cli gives its accumulators');
   const dialX = JSON.parse(await page.getAttribute('#light-dial', 'data-light'));
   check(dialX[0] > 0.99 && Math.abs(dialX[1]) < 0.01 && Math.abs(dialX[2]) < 0.01,
         'the dial shows the light at the picture\'s right edge: ' + JSON.stringify(dialX));
@@ -144,8 +152,8 @@ async function shadeChecks(t) {
   check(Math.abs(dial[0] + Math.sin(Math.PI / 3)) < 1e-3 && Math.abs(dial[2] - 0.5) < 1e-3,
         'the dial shows it left and in front: ' + JSON.stringify(dial));
   const hd = await halves(await lastJob());
-  check(hd.left > hd.right, `and the left half is now the brighter: ${hd.left.toFixed(1)} vs ${hd.right.toFixed(1)}`);
-  check(cliAccum(dragged, 'gray.vmt').equals(await accum(await lastJob())),
+  check(hd.left > 1.5 * hd.right, `and the left half is now the brighter: ${hd.left.toFixed(1)} vs ${hd.right.toFixed(1)}`);
+  check(cliAccum(dragged, map).equals(await accum(await lastJob())),
         'vrc render of the dragged light\'s cli gives its accumulators');
 
   // A material out of range is refused on the page, naming it.
@@ -163,9 +171,11 @@ async function shadeChecks(t) {
   await page.fill('#view-el', '-20');
   await page.fill('#light-az', '50');
   await page.fill('#light-el', '-40');
+  await page.fill('#scale', '4');
   await page.press('#view-el', 'Enter');
   j = await next(j);
   if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_shade.png') });
+  await page.fill('#scale', '2');
 
   // MIP: no shading (the switch is off for it), another picture, --mode mip.
   await page.selectOption('#mode', 'mip');
@@ -174,7 +184,7 @@ async function shadeChecks(t) {
   check(mip.mode === 'mip' && mip.shade === false && await page.isDisabled('#shade') &&
         mip.cli.join(' ').includes('--mode mip') && !mip.cli.includes('--shade'),
         'MIP: not shaded, the Shade switch off for it: ' + mip.cli.join(' '));
-  check(cliAccum(mip, 'gray.vmt').equals(await accum(j)), 'vrc render --mode mip gives its accumulators');
+  check(cliAccum(mip, map).equals(await accum(j)), 'vrc render --mode mip gives its accumulators');
   await page.selectOption('#mode', 'composite');
   j = await next(j);
 
@@ -185,7 +195,7 @@ async function shadeChecks(t) {
   j = await next(j);
   const go = await jobResult(j);
   check(go.gradient_opacity === 'edges' && go.cli.join(' ').includes('--gradient-opacity edges') &&
-        cliAccum(go, 'gray.vmt').equals(await accum(j)),
+        cliAccum(go, map).equals(await accum(j)),
         'gradient opacity edges: vrc render of its cli gives its accumulators');
   await page.selectOption('#gradient-opacity', 'none');
   j = await next(j);
