@@ -206,7 +206,10 @@ json AccumDifference(const AccumImage& sw, const AccumImage& hw) {
 // basis, an axis direction's too, so that the page shows one form for both.
 void ViewFields(const ViewRequest& v, json* res) {
   json view = json(nullptr);
-  if (v.has_angles) {
+  if (v.has_angles && v.named_as_world) {
+    // The named view's own angles (the page's light is in its frame).
+    view = {{"az", v.name_az}, {"el", v.name_el}, {"name", v.name}};
+  } else if (v.has_angles) {
     view = {{"az", v.az}, {"el", v.el}};
     if (v.up) view["up"] = *v.up;
     if (!v.name.empty()) view["name"] = v.name;
@@ -275,6 +278,45 @@ void DirFrame(const Volume& vol, ViewRequest* v) {
   v->frame = {right, down, d};
 }
 
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A shaded named view as the world view of its frame (ViewRequest's
+// named_as_world): the frame's angles about its up, and the light's angles
+// (anatomical, as the named view's) turned into angles about that up, each
+// rounded to what its cli text reads back as.
+void NamedAsWorld(const Volume& vol, ViewRequest* v) {
+  Vec3 up{};
+  double az = 0;
+  if (!AnglesOfFrame(v->frame, &az, &up)) return;
+  v->name_az = v->az;
+  v->name_el = v->el;
+  v->named_as_world = true;
+  v->az = std::strtod(Shortest(az).c_str(), nullptr);
+  v->el = 0;
+  for (double& c : up) c = std::strtod(Shortest(c).c_str(), nullptr);
+  v->up = up;
+  v->frame = FrameFromAngles(v->az, 0, up, "view");
+  ShadeRequest& r = v->shading.request;
+  if (!r.shade || !r.light) return;
+  const WorldFrame lit =
+      InVoxelAxes(FrameFromAngles((*r.light)[0], (*r.light)[1], {0, 0, 1}), vol.orientation);
+  // The rays of a camera at the light, about `up`: d = cos el f + sin el w.
+  const WorldFrame zero = FrameFromAngles(0, 0, up);
+  const double n = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+  const double s = (lit.d[0] * up[0] + lit.d[1] * up[1] + lit.d[2] * up[2]) / n;
+  double light_az = std::atan2(lit.d[0] * zero.u[0] + lit.d[1] * zero.u[1] + lit.d[2] * zero.u[2],
+                               lit.d[0] * zero.d[0] + lit.d[1] * zero.d[1] + lit.d[2] * zero.d[2]);
+  double light_el = std::asin(std::min(1.0, std::max(-1.0, s)));
+  light_az = std::strtod(Shortest(light_az * 180 / kPi).c_str(), nullptr);
+  light_el = std::strtod(Shortest(light_el * 180 / kPi).c_str(), nullptr);
+  r.light = std::array<double, 2>{light_az, light_el};
+  v->shading.text.light = Shortest(light_az) + "," + Shortest(light_el);
+}
+
+}  // namespace
+
 PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   PreparedView p;
   p.view = ParseView(ctx.root, f);
@@ -294,6 +336,7 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
         }
         p.view.frame =
             InVoxelAxes(FrameFromAngles(p.view.az, p.view.el, {0, 0, 1}), vol.orientation);
+        if (p.view.shading.request.active()) NamedAsWorld(vol, &p.view);
       } else {
         const Vec3 up = p.view.up ? *p.view.up : DefaultUp(vol);
         p.view.frame = FrameFromAngles(p.view.az, p.view.el, up, "view");
@@ -328,7 +371,7 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
 
 ViewChoice CommandView(const ViewRequest& v) {
   ViewChoice c;
-  if (v.has_angles && !v.name.empty()) {
+  if (v.has_angles && !v.name.empty() && !v.named_as_world) {
     c.kind = ViewChoice::Kind::kNamed;
     c.text = v.name;
   } else if (v.has_angles) {
@@ -363,7 +406,7 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
     a.push_back(RoundingName(v.params.datapath.rounding));
   }
   char buf[128];
-  if (v.has_angles && !v.name.empty()) {
+  if (v.has_angles && !v.name.empty() && !v.named_as_world) {
     a.push_back("--anatomical");
     a.push_back("--view");
     a.push_back(v.name);

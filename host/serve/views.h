@@ -46,6 +46,14 @@ struct ViewRequest {
   std::optional<Vec3> up;
   std::string name;
   bool has_frame = false;
+  // A shaded named view, rendered as the world view of its frame (az, el 0
+  // and up, as "frame") with the light's angles about that up: `vrc render
+  // --anatomical` turns the voxels to RAS order first, and shading is not
+  // symmetric under the turn to the integer (the direction index and the
+  // gradient's floor at a flipped axis), so the cli names that world view.
+  // name_az, name_el: the named view's own (anatomical) angles.
+  bool named_as_world = false;
+  double name_az = 0, name_el = 0;
   // What the picture shows, for the page's drag: the world frame (image
   // right, image down, the rays), and a dir picture's turn to its up (the
   // top-level "up", else the volume's default: DATAPATH.md "World-space views" §6).

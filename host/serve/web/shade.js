@@ -70,10 +70,11 @@ export function showShadeControls() {
       (shade && !here ? ' \u2014 not on the engine and core chosen' : '');
   line.classList.toggle('error', shade && !here);
   line.dataset.here = here ? '1' : '0';
+  // With Shade on, a core without the stage says so in the core list.
+  const table = (state.info && state.info.engine_table) || [];
+  const engine = table.find((x) => x.name === $('engine').value);
   for (const o of $('core').options) {
-    const table = (state.info && state.info.engine_table) || [];
-    const e = table.find((x) => x.name === $('engine').value);
-    const c = e && e.cores.find((x) => x.name === o.value);
+    const c = engine && engine.cores.find((x) => x.name === o.value);
     o.textContent = o.textContent.replace(/ \(no shading\)$/, '') +
                     (shade && c && !c.shading ? ' (no shading)' : '');
   }
@@ -123,34 +124,53 @@ export function addShading(req) {
   return req;
 }
 
-// The unit world direction towards a light at az, el about `up`: minus the
-// rays of a view at those angles (DATAPATH.md "The reflectance map").
-function lightDirection(az, el, up) {
+// The world frame of a view at az, el about `up` (image right, image down,
+// the rays), as the server's FrameFromAngles makes it; a light at those
+// angles lies along minus its rays (DATAPATH.md "The reflectance map").
+function frameFromAngles(az, el, up) {
   const { w, f0, r0 } = upBasis(up);
   const a = az * Math.PI / 180, e = el * Math.PI / 180;
-  return [0, 1, 2].map((i) => -(Math.cos(e) * (Math.cos(a) * f0[i] + Math.sin(a) * r0[i]) +
-                                Math.sin(e) * w[i]));
+  const ca = Math.cos(a), sa = Math.sin(a), ce = Math.cos(e), se = Math.sin(e);
+  const f = [0, 1, 2].map((i) => ca * f0[i] + sa * r0[i]);
+  return {
+    u: [0, 1, 2].map((i) => ca * r0[i] - sa * f0[i]),
+    v: [0, 1, 2].map((i) => se * f[i] - ce * w[i]),
+    d: [0, 1, 2].map((i) => ce * f[i] + se * w[i]),
+  };
+}
+
+// The frame the light's angles are in, and the picture's frame in it: the
+// view's up and the world frame shown, or for a named view the anatomical
+// frame (superior up) and the named view's own frame there.
+function lightFrame(last) {
+  if (state.view.name && last.view && last.view.name) {
+    const up = [0, 0, 1];
+    return { up, picture: frameFromAngles(last.view.az, last.view.el, up) };
+  }
+  return { up: upVector(), picture: last.frame };
 }
 
 // The light's direction in the picture shown: right, down and towards the
-// viewer, from the picture's world frame. During a drag from the angles
-// typed; otherwise the direction the server reports it rendered with.
+// viewer. From the angles typed (while they are dragged, at once); when the
+// render shown has them, the direction the server reports it rendered with.
 export function lightInPicture() {
   const last = state.lastRender && state.lastRender.result;
   if (!last || !last.frame || !$('shade').checked || $('mode').value !== 'composite') return null;
+  const { up, picture } = lightFrame(last);
+  let f = picture;
   let dir = null;
   if ($('headlight').checked) {
-    dir = last.frame.d.map((x) => -x);
+    dir = f.d.map((x) => -x);
   } else if (!state.rotate && last.light && last.light.direction &&
              last.light.az === Number($('light-az').value) && last.light.el === Number($('light-el').value)) {
     dir = last.light.direction;
+    f = last.frame;
   } else {
     try {
       const l = typedLight();
-      dir = lightDirection(l.az, l.el, upVector());
+      dir = frameFromAngles(l.az, l.el, up).d.map((x) => -x);
     } catch (e) { return null; }
   }
-  const f = last.frame;
   const n = (v) => Math.hypot(v[0], v[1], v[2]) || 1;
   return { x: dot3(dir, f.u) / n(f.u), y: dot3(dir, f.v) / n(f.v), z: -dot3(dir, f.d) / n(f.d) };
 }
@@ -190,9 +210,12 @@ export function startLightDrag(ev) {
   }
   let az0, el0;
   if ($('headlight').checked) {
+    // The light at the viewer: the view's angles in the light's frame (a
+    // named view's are anatomical, as its light's).
+    const last = state.lastRender && state.lastRender.result;
     [az0, el0] = [state.view.az, state.view.el];
-    const shown = state.lastRender && state.lastRender.result.frame;
-    if (shown && (state.view.axis || state.view.name)) [az0, el0] = anglesOfFrame(shown, upVector());
+    if (last && state.view.name && last.view && last.view.name) [az0, el0] = [last.view.az, last.view.el];
+    else if (last && last.frame && state.view.axis) [az0, el0] = anglesOfFrame(last.frame, upVector());
   } else {
     try {
       ({ az: az0, el: el0 } = typedLight());

@@ -18,7 +18,9 @@
 #include "host/engines/registry.h"
 #include "host/core/map_table.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/core/view_world.h"
 #include "host/io/image.h"
+#include "host/io/load_volume.h"
 #include "host/serve/server.h"
 #include "host/core/volume.h"
 #include "tests/host/cli_util.h"
@@ -392,19 +394,47 @@ TEST_F(EngineRequests, ShadedReproduceCommandGivesThePicture) {
       {{"gradient_opacity", "edges"}, {"view", angle}, {"rounding", "nearest"}},
       {{"mode", "mip"}, {"dir", "-y"}},
       {{"mode", "minip"}, {"view", angle}, {"bits", 10}},
+      // A named view of an oriented volume: the light's angles are
+      // anatomical, as the view's; a dragged world frame: --view AZ,0 --up.
+      {{"shade", true}, {"volume", "turned.nrrd"}, {"view", {{"name", "anterior"}}},
+       {"light", {{"az", 40}, {"el", -30}}}},
+      {{"shade", true}, {"volume", "turned.nrrd"}, {"view", {{"name", "left"}}}},
+      {{"shade", true}, {"view", {{"frame", {{"u", {0, 0, -1}}, {"v", {0, 1, 0}}, {"d", {1, 0, 0}}}}}},
+       {"light", {{"az", 100}, {"el", 25}}}},
   };
+  // An oriented volume, its axes turned a quarter about superior.
+  {
+    std::mt19937 rng(vrc::test::Seed());
+    std::ofstream f(root_.File("turned.nrrd"), std::ios::binary);
+    f << "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 12 10\nencoding: raw\n"
+         "space: right-anterior-superior\n"
+         "space directions: (0,1,0) (-1,0,0) (0,0,1)\n\n";
+    for (int i = 0; i < 16 * 12 * 10; ++i) f << static_cast<char>(rng() % 256);
+  }
   const std::string in_root = "cd '" + root_.path() + "' && ";
   for (const json& c : cases) {
     json body = c;
-    body["volume"] = "vol.vdt";
+    if (!body.contains("volume")) body["volume"] = "vol.vdt";
     body["map"] = {{"path", "gray.vmt"}};
     std::string job;
     const json r = RenderResultOf(body, &job);
     ASSERT_TRUE(r.contains("cli")) << c.dump() << ": " << r.dump();
+    if (c.contains("light") && c["view"].contains("name")) {
+      // The light where the anatomical angles put it, in the volume's axes.
+      const Volume vol = LoadVolume(root_.File("turned.nrrd"));
+      const WorldFrame ras = FrameFromAngles(c["light"]["az"].get<double>(),
+                                             c["light"]["el"].get<double>(), {0, 0, 1});
+      const WorldFrame lit = InVoxelAxes(ras, vol.orientation);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(r["light"]["direction"][i].get<double>(), -lit.d[i], 1e-12) << r["light"].dump();
+      }
+      EXPECT_EQ(r["view"]["name"], c["view"]["name"]) << r["view"].dump();
+    }
     std::string cmd;
     for (const json& a : r["cli"]) cmd += " " + a.get<std::string>();
     const test::CliResult out = test::RunVrcWith(
-        in_root, "render vol.vdt --map gray.vmt" + cmd + " -o cli.png", root_.path());
+        in_root, "render " + body["volume"].get<std::string>() + " --map gray.vmt" + cmd + " -o cli.png",
+        root_.path());
     ASSERT_EQ(out.code, 0) << c.dump() << ": " << cmd << ": " << out.err;
     const RgbImage want = ReadImage(root_.File("cli.png")), got = JobImage(job);
     EXPECT_EQ(got.width, want.width) << cmd;
