@@ -205,6 +205,28 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   }
 }
 
+// Which engines and cores have the shading stage (docs/DATAPATH.md
+// "Shading"): the table says, /api/info serves it, the viewer refuses a
+// shaded render elsewhere.
+TEST(EngineRegistry, SaysWhichCoresShade) {
+  EXPECT_TRUE(ChoiceShades(ResolveEngine(Req("software", "", 0))));
+  EXPECT_TRUE(ChoiceShades(ResolveEngine(Req("software", "maximum", 0))));
+  // (Choices made by hand: ResolveEngine falls back to software for a
+  // width this build has no RTL model of.)
+  for (const char* core : {"single", "interleaved", "improved", ""}) {
+    EngineChoice c;
+    c.engine = "rtl";
+    c.core = core;
+    EXPECT_FALSE(ChoiceShades(c)) << core;
+  }
+  EXPECT_EQ(ShadingCoreNames("rtl"), "none");
+  EXPECT_EQ(ShadingCoreNames("software"), "none");  // no cores
+  const nlohmann::json j = EnginesJson();
+  EXPECT_EQ(j[0]["shading"], true);
+  EXPECT_EQ(j[1]["shading"], false);
+  for (const auto& c : j[1]["cores"]) EXPECT_EQ(c["shading"], false) << c.dump();
+}
+
 TEST(EngineRegistry, RtlWithoutAModelFallsBackUnlessStrict) {
   ::setenv("VRC_RTL_WIDTHS", "8,16", 1);
   EngineRequest r = Req("rtl", "", 0);
