@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/core/geometry.h"
+#include "host/core/shade_options.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_il_engine.h"
 #include "host/engines/systemc/systemc_engine.h"
@@ -69,7 +70,6 @@ const std::vector<Entry>& Table() {
     sw.name = "software";
     sw.summary = "the C++ renderer (scalar, AVX2 or AVX-512; double at quality maximum)";
     sw.widths = AllWidths;
-    sw.shading = true;
     t.push_back({sw, MakeSoftware});
     EngineInfo rtl;
     rtl.name = "rtl";
@@ -313,8 +313,10 @@ json EnginesJson() {
     if (e.widths) widths = e.widths();
     for (const CoreInfo& c : e.cores) {
       const std::vector<int> w = c.widths();
-      cores.push_back(
-          {{"name", c.name}, {"summary", c.summary}, {"widths", w}, {"shading", c.shading}});
+      cores.push_back({{"name", c.name},
+                       {"summary", c.summary},
+                       {"widths", w},
+                       {"shading", EngineShades(e.name, c.name)}});
       for (int b : w) {
         if (std::find(widths.begin(), widths.end(), json(b)) == widths.end()) {
           widths.push_back(b);
@@ -327,31 +329,15 @@ json EnginesJson() {
                        {"concurrent", e.concurrent},
                        {"probes", e.probes},
                        {"shading", e.cores.empty()
-                                       ? e.shading
+                                       ? EngineShades(e.name, "")
                                        : std::all_of(e.cores.begin(), e.cores.end(),
-                                                     [](const CoreInfo& c) { return c.shading; })},
+                                                     [&](const CoreInfo& c) {
+                                                       return EngineShades(e.name, c.name);
+                                                     })},
                        {"widths", widths},
                        {"cores", cores}});
   }
   return engines;
-}
-
-bool ChoiceShades(const EngineChoice& choice) {
-  const EngineInfo* e = FindEngine(choice.maximum ? "software" : choice.engine);
-  if (!e) return false;
-  if (e->cores.empty()) return e->shading;
-  const CoreInfo* c = FindCore(*e, choice.core);
-  return c && c->shading;
-}
-
-std::string ShadingCoreNames(const std::string& engine) {
-  std::vector<std::string> names;
-  if (const EngineInfo* e = FindEngine(engine)) {
-    for (const CoreInfo& c : e->cores) {
-      if (c.shading) names.push_back(c.name);
-    }
-  }
-  return names.empty() ? "none" : OrList(names);
 }
 
 std::string EngineHelp() {

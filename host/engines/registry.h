@@ -31,9 +31,6 @@ struct CoreInfo {
   std::string name;
   std::string summary;           // one line, for help texts and the viewer
   std::vector<int> (*widths)();  // the widths B built into this binary
-  // Has the shading stage (docs/DATAPATH.md "Shading": --shade,
-  // --gradient-opacity); a render that shades is refused on a core without.
-  bool shading = false;
 };
 
 // One engine: how a render is computed.
@@ -50,8 +47,6 @@ struct EngineInfo {
   bool concurrent = true;
   // Has registers to fault and waveforms to trace (--inject-fault, --trace).
   bool probes = false;
-  // An engine without cores: shades (CoreInfo::shading for the others).
-  bool shading = false;
 };
 
 // Every engine, in the order help texts list them.
@@ -64,8 +59,10 @@ std::string EngineNames();
 std::string CoreNames(const EngineInfo& engine);
 // The table as JSON: [{name, summary, concurrent, probes, shading, widths,
 // cores: [{name, summary, widths, shading}]}] (widths: what this binary has
-// built; an engine's shading: it or every one of its cores shades). /api/info
-// serves it, the viewer's page builds its engine and core lists from it.
+// built; shading: the core has the shading stage, EngineShades of
+// host/core/shade_options.h; an engine's: it or every one of its cores).
+// /api/info serves it, the viewer's page builds its engine and core lists
+// from it.
 nlohmann::json EnginesJson();
 // The help text of --engine and of --core, from the table.
 std::string EngineHelp();
@@ -125,11 +122,6 @@ struct EngineChoice {
 // Checks a request (nothing is loaded yet, so only what needs no volume) and
 // resolves it. Throws RequestError for a bad request.
 EngineChoice ResolveEngine(const EngineRequest& request);
-// Whether `choice` renders with a shading stage: an engine without cores
-// that shades, or a core that has the stage.
-bool ChoiceShades(const EngineChoice& choice);
-// "improved": the cores of `engine` that shade ("none" when none does).
-std::string ShadingCoreNames(const std::string& engine);
 
 // The renderer of a resolved request.
 std::unique_ptr<Renderer> MakeRenderer(const EngineChoice& choice);

@@ -23,7 +23,9 @@ const std::pair<const char*, const char*> kFieldOfOption[] = {
     {"--material", "material"},
     {"--light", "light"},
     {"--shade", "shade"},
-    {"--mode", "mode"}};
+    {"--mode", "mode"},
+    {"--engine", "engine"},
+    {"--core", "core"}};
 
 // `text` with each option spelled as the viewer's field.
 std::string AsFields(std::string text) {
@@ -128,15 +130,21 @@ ShadeFields ParseShadeFields(const std::filesystem::path& root, Fields& f) {
 }
 
 void CheckShadingEngine(const ShadeFields& s, const EngineChoice& choice) {
-  if (!s.request.active() || ChoiceShades(choice)) return;
-  const std::string field = s.request.shade ? "shade" : "gradient_opacity";
-  const std::string value = s.request.shade ? "true" : s.text.gradient_opacity;
-  const std::string cores = ShadingCoreNames(choice.engine);
-  throw ParamError(field, value,
-                   "the " + choice.engine + " engine's core " + choice.core +
-                       " has no shading stage (" +
-                       (cores == "none" ? "no core of it has one" : "core " + cores + " has one") +
-                       "; or engine software)");
+  try {
+    CheckEngineFits(s.request, choice.engine, choice.core);
+  } catch (const UsageError& e) {
+    const std::string message = e.what();
+    const bool mode = message.rfind("--mode", 0) == 0;
+    const std::string field = mode ? "mode" : s.request.shade ? "shade" : "gradient_opacity";
+    const std::string value = mode ? RenderModeName(s.request.mode)
+                              : s.request.shade ? "true"
+                                                : s.text.gradient_opacity;
+    const std::string option = mode ? std::string("--mode ") + RenderModeName(s.request.mode)
+                               : s.request.shade ? "--shade"
+                                                 : "--gradient-opacity";
+    throw ParamError(field, value,
+                     AsFields(ReasonOf(message, option, s.request.gradient_opacity)));
+  }
 }
 
 json ShadingInfo() {

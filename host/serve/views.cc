@@ -557,7 +557,8 @@ void CompareJob(Job& job, const PreparedView& pv) {
     job.result = std::move(res);
     return;
   }
-  if (v.params.shade && v.params.shade->active() && !ChoiceShades(hw_choice)) {
+  if (v.params.shade && v.params.shade->active() &&
+      !EngineShades(hw_choice.engine, hw_choice.core)) {
     res["available"] = false;
     res["message"] = "the rtl engine's core " + hw_choice.core +
                      " has no shading stage: nothing to compare a shaded render with";

@@ -3,6 +3,7 @@
 // with its literal message, good ones resolved to the engine that renders,
 // and the statistics JSON's fields.
 #include "host/engines/registry.h"
+#include "host/core/shade_options.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -206,25 +207,23 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
 }
 
 // Which engines and cores have the shading stage (docs/DATAPATH.md
-// "Shading"): the table says, /api/info serves it, the viewer refuses a
-// shaded render elsewhere.
+// "Shading"): /api/info serves the table's word for each, EngineShades's.
 TEST(EngineRegistry, SaysWhichCoresShade) {
-  EXPECT_TRUE(ChoiceShades(ResolveEngine(Req("software", "", 0))));
-  EXPECT_TRUE(ChoiceShades(ResolveEngine(Req("software", "maximum", 0))));
-  // (Choices made by hand: ResolveEngine falls back to software for a
-  // width this build has no RTL model of.)
-  for (const char* core : {"single", "interleaved", "improved", ""}) {
-    EngineChoice c;
-    c.engine = "rtl";
-    c.core = core;
-    EXPECT_FALSE(ChoiceShades(c)) << core;
-  }
-  EXPECT_EQ(ShadingCoreNames("rtl"), "none");
-  EXPECT_EQ(ShadingCoreNames("software"), "none");  // no cores
   const nlohmann::json j = EnginesJson();
+  ASSERT_EQ(j[0]["name"], "software");
   EXPECT_EQ(j[0]["shading"], true);
-  EXPECT_EQ(j[1]["shading"], false);
-  for (const auto& c : j[1]["cores"]) EXPECT_EQ(c["shading"], false) << c.dump();
+  ASSERT_EQ(j[1]["name"], "rtl");
+  bool all = true;
+  for (const auto& c : j[1]["cores"]) {
+    const std::string core = c["name"];
+    EXPECT_EQ(c["shading"].get<bool>(), EngineShades("rtl", core)) << core;
+    all = all && c["shading"].get<bool>();
+    // The 1998 core and the interleaved one have none.
+    if (core == "single" || core == "interleaved") {
+      EXPECT_FALSE(c["shading"]) << core;
+    }
+  }
+  EXPECT_EQ(j[1]["shading"].get<bool>(), all);
 }
 
 TEST(EngineRegistry, RtlWithoutAModelFallsBackUnlessStrict) {
