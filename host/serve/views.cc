@@ -222,9 +222,11 @@ void ViewFields(const ViewRequest& v, json* res) {
 }
 
 // `engine` at the quality, bits and rounding of `c`, refusing a fallback.
-EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
+EngineChoice Twin(const EngineChoice& c, const std::string& engine,
+                  const std::string& core = "") {
   EngineRequest r;
   r.engine = engine;
+  r.core = core;
   if (engine == c.engine) r.core = c.core;  // the same core on both
   r.quality = c.quality;
   r.bits = c.quality == "custom" ? c.datapath.bits : 0;
@@ -548,8 +550,16 @@ void CompareJob(Job& job, const PreparedView& pv) {
     return;
   }
   EngineChoice sw_choice = Twin(v.choice, "software"), hw_choice;
+  const bool shaded = v.params.shade && v.params.shade->active();
+  // A shaded view is compared on the first core with a shading stage.
+  std::string core;
+  if (const EngineInfo* rtl = FindEngine("rtl"); shaded && rtl) {
+    for (const CoreInfo& c : rtl->cores) {
+      if (core.empty() && EngineShades("rtl", c.name)) core = c.name;
+    }
+  }
   try {
-    hw_choice = Twin(v.choice, "rtl");
+    hw_choice = Twin(v.choice, "rtl", core);
   } catch (const RequestError& e) {
     res["available"] = false;
     res["message"] = e.Reason("");
@@ -557,8 +567,7 @@ void CompareJob(Job& job, const PreparedView& pv) {
     job.result = std::move(res);
     return;
   }
-  if (v.params.shade && v.params.shade->active() &&
-      !EngineShades(hw_choice.engine, hw_choice.core)) {
+  if (shaded && !EngineShades(hw_choice.engine, hw_choice.core)) {
     res["available"] = false;
     res["message"] = "the rtl engine's core " + hw_choice.core +
                      " has no shading stage: nothing to compare a shaded render with";

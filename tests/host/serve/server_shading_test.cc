@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "host/core/shade_options.h"
+#include "host/engines/registry.h"
 #include "tests/host/serve/server_fixture.h"
 
 namespace vrc::host {
@@ -247,6 +248,26 @@ TEST_F(ServerTest, AnalysisOfAShadedView) {
   ASSERT_EQ(plain.size(), 4u) << plain.dump();
   ASSERT_EQ(shaded.size(), 4u) << shaded.dump();
   EXPECT_NE(plain, shaded);
+}
+
+// The badge of a shaded view: compared on an RTL core with a shading stage
+// when the build has one, else it says there is nothing to compare.
+TEST_F(ServerTest, BadgeOfAShadedView) {
+  auto [status, j] = Post("/api/compare", Body({{"shade", true}, {"light", {{"az", 30}, {"el", 10}}}}));
+  ASSERT_EQ(status, 202) << j.dump();
+  const json done = Wait(j.value("job", ""), 120);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const json& r = done["result"];
+  bool stage = false;
+  for (const CoreInfo& c : FindEngine("rtl")->cores) stage = stage || EngineShades("rtl", c.name);
+  if (stage) {
+    EXPECT_EQ(r["available"], true) << r.dump();
+    EXPECT_EQ(r["equal"], true) << r.dump();
+    EXPECT_TRUE(EngineShades("rtl", r["rtl"]["core"].get<std::string>())) << r.dump();
+  } else {
+    EXPECT_EQ(r["available"], false) << r.dump();
+    EXPECT_NE(r.value("message", "").find("has no shading stage"), std::string::npos) << r.dump();
+  }
 }
 
 // The page builds its lists from /api/info: the modes, the presets, the
