@@ -26,7 +26,7 @@ export async function listFiles() {
   if (!vsel.value && vsel.options.length) vsel.selectedIndex = 0;
 }
 
-export function baseFromSelect() {
+function baseFromSelect() {
   const v = $('map-file').value || 'auto';
   if (v === 'auto') {
     const w = state.volumeInfo && state.volumeInfo.fit ? state.volumeInfo.fit.auto_window : null;

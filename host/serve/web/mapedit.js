@@ -33,7 +33,7 @@ export function snapshot() {
            exact: clone(state.exact), edited: [...state.edited] };
 }
 
-export function restore() {
+function restore() {
   const s = state.applied;
   if (!s) return;
   state.base = clone(s.base);
@@ -44,7 +44,7 @@ export function restore() {
   drawMap();
 }
 
-export const MARGIN = { left: 34, right: 10, top: 10, bottom: 40 };
+const MARGIN = { left: 34, right: 10, top: 10, bottom: 40 };
 
 export function plotBox(canvas) {
   return { x0: MARGIN.left, x1: canvas.width - MARGIN.right,
@@ -54,18 +54,18 @@ export function plotBox(canvas) {
 export function valueToX(v, box) {
   return box.x0 + (v / Math.max(state.size - 1, 1)) * (box.x1 - box.x0);
 }
-export function xToValue(x, box) {
+function xToValue(x, box) {
   return Math.round(((x - box.x0) / (box.x1 - box.x0)) * (state.size - 1));
 }
 export function levelToY(l, c, box) {
   return box.y1 - (l / state.max[c]) * (box.y1 - box.y0);
 }
-export function yToLevel(y, c, box) {
+function yToLevel(y, c, box) {
   return Math.round(((box.y1 - y) / (box.y1 - box.y0)) * state.max[c]);
 }
 
 // The level of component c at value v, as the server will compute it.
-export function levelAt(c, v) {
+function levelAt(c, v) {
   if (state.edited.has(c) || state.exact[c]) {
     const p = state.points[c];
     if (v <= p[0][0]) return p[0][1];
@@ -148,13 +148,13 @@ export function drawMap() {
                                (dirty ? ' (not applied)' : '');
 }
 
-export function canvasPoint(ev, canvas) {
+function canvasPoint(ev, canvas) {
   const r = canvas.getBoundingClientRect();
   return { x: (ev.clientX - r.left) * (canvas.width / r.width),
            y: (ev.clientY - r.top) * (canvas.height / r.height) };
 }
 
-export function nearestPoint(p, box) {
+function nearestPoint(p, box) {
   const pts = state.points[state.comp];
   let best = -1, bestD = 9 * 9;
   pts.forEach(([v, l], i) => {
@@ -165,7 +165,7 @@ export function nearestPoint(p, box) {
   return best;
 }
 
-export function clampPoint(i, v, l) {
+function clampPoint(i, v, l) {
   const c = state.comp, pts = state.points[c];
   const lo = i > 0 ? pts[i - 1][0] + 1 : 0;
   const hi = i < pts.length - 1 ? pts[i + 1][0] - 1 : state.size - 1;
@@ -173,7 +173,7 @@ export function clampPoint(i, v, l) {
 }
 
 // Moving a point makes the component's points the truth for its curve.
-export function markEdited(c) {
+function markEdited(c) {
   if (!state.edited.has(c) && !state.exact[c]) {
     // The points were only an approximation: keep the base's sampled curve
     // out of it from now on.

@@ -58,7 +58,7 @@ export function setBadge(kind, text) {
   b.dataset.state = kind;
 }
 
-export let renderSeq = 0;
+let renderSeq = 0;
 
 // One render at a time: a request made while one is in flight waits for it,
 // and only the latest view is sent next (a drag asks for many). render()
@@ -75,7 +75,7 @@ export function render() {
   return pump.busy;
 }
 
-export async function runPump() {
+async function runPump() {
   try {
     while (pump.again) {
       pump.again = false;
@@ -92,7 +92,7 @@ export async function runPump() {
   }
 }
 
-export async function renderOnce() {
+async function renderOnce() {
   showError(null);
   const req = viewRequest();
   const seq = ++renderSeq;
@@ -156,7 +156,7 @@ export async function renderOnce() {
 // command that writes it (or no --map at all for the auto map, gray over the
 // volume's own window); for curves edited here, the file they were saved to,
 // or a note that they must be saved first.
-export function reproduceLine(r, req) {
+function reproduceLine(r, req) {
   const m = r.map_cli || { args: ['--map', 'MAP.vmt'] };
   let args = m.args;
   let before = m.prepare ? m.prepare + ' &&\n' : '';
@@ -184,7 +184,7 @@ export function compareLast() {
   compare(last.req, last.seq).catch((e) => setBadge('none', 'RTL vs software: ' + e.message));
 }
 
-export async function compare(req, seq) {
+async function compare(req, seq) {
   if (req.quality === 'maximum') {
     setBadge('none', 'RTL vs software: n/a at maximum quality');
     return;

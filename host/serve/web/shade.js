@@ -29,7 +29,7 @@ export function fillShading(info) {
 
 // What shades: the engines and cores whose entry in /api/info's
 // engine_table says `shading`, and whether the chosen one does.
-export function shadingSupport() {
+function shadingSupport() {
   const table = (state.info && state.info.engine_table) || [];
   const where = [];
   for (const e of table) {
@@ -53,7 +53,7 @@ export function shadingSupport() {
 
 // Enables the fields that apply (MIP and MinIP do not shade; the light and
 // material only matter when shading) and says which engines shade.
-export function showShadeControls() {
+function showShadeControls() {
   const composite = $('mode').value === 'composite';
   const shade = $('shade').checked && composite;
   $('shade').disabled = !composite;
@@ -153,7 +153,7 @@ function lightFrame(last) {
 // The light's direction in the picture shown: right, down and towards the
 // viewer. From the angles typed (while they are dragged, at once); when the
 // render shown has them, the direction the server reports it rendered with.
-export function lightInPicture() {
+function lightInPicture() {
   const last = state.lastRender && state.lastRender.result;
   if (!last || !last.frame || !$('shade').checked || $('mode').value !== 'composite') return null;
   const { up, picture } = lightFrame(last);

@@ -10,8 +10,8 @@ import { startLightDrag, moveLight } from '/shade.js';
 // The angles whose rays run along each axis with the old up -y (docs/DATAPATH.md:
 // d = (sin az cos el, -sin el, cos az cos el)), for the angles shown; a drag
 // starts from the angles of the picture's own frame (anglesOfFrame).
-export const AXIS_ANGLES = { '+z': [0, 0], '-z': [180, 0], '+x': [90, 0], '-x': [-90, 0],
-                             '+y': [180, -90], '-y': [0, 90] };
+const AXIS_ANGLES = { '+z': [0, 0], '-z': [180, 0], '+x': [90, 0], '-x': [-90, 0],
+                      '+y': [180, -90], '-y': [0, 90] };
 
 // The up of the views (docs/DATAPATH.md "World-space views" 1): the selector's axis, or
 // the volume's default (superior when it is oriented, else -y).
@@ -27,9 +27,9 @@ export function upVector() {
 }
 
 export const dot3 = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-export const cross3 = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                                 a[0] * b[1] - a[1] * b[0]];
-export function unit3(a) {
+const cross3 = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                          a[0] * b[1] - a[1] * b[0]];
+function unit3(a) {
   const n = Math.hypot(a[0], a[1], a[2]);
   return [a[0] / n, a[1] / n, a[2] / n];
 }
@@ -83,7 +83,7 @@ export function showView() {
 
 // The angles typed in the az and el fields: az any number (taken into
 // -180 .. 180), el -90 .. 90; throws naming the field otherwise.
-export function typedAngles() {
+function typedAngles() {
   const read = (id, name) => {
     const t = $(id).value.trim();
     const x = Number(t);
