@@ -44,4 +44,15 @@ std::shared_ptr<const Volume> VolumeCache::Get(const std::string& path,
   return v;
 }
 
+std::shared_ptr<const GradientVolume> VolumeCache::Gradients(
+    const std::shared_ptr<const Volume>& vol, uint64_t max_bytes) {
+  if (!vol || vol->size() * 12 > max_bytes) return nullptr;
+  std::lock_guard<std::mutex> l(gradients_mu_);
+  if (gradients_ && gradients_of_.lock() == vol) return gradients_;
+  gradients_.reset();  // the old ones go before the new are built
+  gradients_ = std::make_shared<const GradientVolume>(*vol, 0);
+  gradients_of_ = vol;
+  return gradients_;
+}
+
 }  // namespace vrc::host::serve

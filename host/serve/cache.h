@@ -11,6 +11,7 @@
 #include <mutex>
 #include <string>
 
+#include "host/core/gradient_volume.h"
 #include "host/core/volume.h"
 
 namespace vrc::host::serve {
@@ -27,6 +28,12 @@ class VolumeCache {
   // and the path relative to the root, its message naming no path outside.
   std::shared_ptr<const Volume> Get(const std::string& path,
                                     const std::string& param = "path");
+  // The voxel gradients of `vol` (one Get gave) for a shaded render: those
+  // of the last volume asked for are kept, when they take at most
+  // `max_bytes` (12 bytes a voxel); null above it (the engine then builds
+  // its own for the render).
+  std::shared_ptr<const GradientVolume> Gradients(const std::shared_ptr<const Volume>& vol,
+                                                  uint64_t max_bytes);
 
  private:
   struct Entry {
@@ -39,6 +46,9 @@ class VolumeCache {
   const int max_;
   std::mutex mu_;
   std::list<Entry> entries_;
+  std::mutex gradients_mu_;  // held while they are built: one build at a time
+  std::weak_ptr<const Volume> gradients_of_;
+  std::shared_ptr<const GradientVolume> gradients_;
 };
 
 }  // namespace vrc::host::serve

@@ -94,6 +94,7 @@ struct Server::Impl {
     ctx.temp_dir = temp_dir;
     ctx.temp_seq = &temp_seq;
     ctx.render_threads = opt.render_threads;
+    ctx.max_gradient_bytes = opt.max_gradient_bytes;
     HttpSetup();
     AssetRoutes();
     InfoRoutes();

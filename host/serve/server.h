@@ -39,6 +39,10 @@ struct ServerOptions {
   // and accumulators are shared with the job, not copied).
   size_t max_pending_bytes = size_t{128} << 20;
   int max_cached_volumes = 2;    // loaded volumes kept in memory
+  // The voxel gradients of the last shaded volume are kept (12 bytes a
+  // voxel) when they take at most this, so that a dragged light does not
+  // rebuild them every frame; a larger volume's are built per render.
+  uint64_t max_gradient_bytes = uint64_t{256} << 20;
   int max_listed_files = 2000;   // entries of /api/files
   // Worker threads of one software render (0: all cores). Kept at 1 so that
   // cancelling (which throws out of the progress callback) stays safe for

@@ -498,6 +498,10 @@ void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
   const ViewRequest& v = pv.view;
   auto engine = MakeRenderer(v.choice);
   RenderParams p = v.params;
+  if (p.shade && p.shade->active()) {
+    job.SetStage("gradients");
+    p.gradients = ctx.cache->Gradients(pv.volume, ctx.max_gradient_bytes);
+  }
   // The rtl engine catches in every worker and joins before it rethrows,
   // so a cancel may throw out of any number of its threads.
   if (engine->name() == "rtl") p.threads = 0;

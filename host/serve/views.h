@@ -78,6 +78,7 @@ struct ViewContext {
   std::string temp_dir;  // for the PNG encoder's files
   std::atomic<int64_t>* temp_seq = nullptr;
   int render_threads = 1;
+  uint64_t max_gradient_bytes = 0;  // ServerOptions's
 };
 
 // A view request parsed and loaded, so that a bad one fails before any job.

@@ -12,6 +12,7 @@
 
 #include "host/core/shade_options.h"
 #include "host/engines/registry.h"
+#include "host/serve/cache.h"
 #include "tests/host/serve/server_fixture.h"
 
 namespace vrc::host {
@@ -268,6 +269,27 @@ TEST_F(ServerTest, BadgeOfAShadedView) {
     EXPECT_EQ(r["available"], false) << r.dump();
     EXPECT_NE(r.value("message", "").find("has no shading stage"), std::string::npos) << r.dump();
   }
+}
+
+// The viewer keeps the last shaded volume's gradients (a dragged light
+// renders one volume many times), within their byte bound.
+TEST(VolumeCacheGradients, KeptForTheLastVolumeWithinTheBound) {
+  Scene s;
+  serve::VolumeCache cache(fs::canonical(s.root.path()), 2);
+  const auto vol = cache.Get(fs::canonical(s.root.File("vol.vdt")).string());
+  const auto deep = cache.Get(fs::canonical(s.root.File("sub/deep.vdt")).string());
+  const uint64_t bytes = vol->size() * 12;
+  EXPECT_EQ(cache.Gradients(vol, bytes - 1), nullptr);
+  const auto g = cache.Gradients(vol, bytes);
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(cache.Gradients(vol, bytes), g);  // kept, not rebuilt
+  const GradientVolume want(*vol, 1);
+  for (uint64_t i = 0; i < vol->size(); i += 97) EXPECT_EQ(g->At(i), want.At(i)) << i;
+  const auto h = cache.Gradients(deep, uint64_t{1} << 30);
+  ASSERT_NE(h, nullptr);
+  EXPECT_NE(h, g);
+  EXPECT_TRUE(h->Fits(*deep));
+  EXPECT_NE(cache.Gradients(vol, bytes), g);  // the last volume's only
 }
 
 // The page builds its lists from /api/info: the modes, the presets, the
