@@ -137,6 +137,11 @@ void CheckValuesOut(const RenderArgs& a, const host::ShadeRequest& shade) {
   if (host::IsStdout(f) && host::IsStdout(a.accum_out)) {
     throw UsageError("--values-out -: standard output has --accum-out's accumulators already");
   }
+  if (!host::IsStdout(f) && !a.accum_out.empty() &&
+      (f == a.accum_out || host::AccumNhdrPath(f) == host::AccumNhdrPath(a.accum_out))) {
+    throw UsageError("--values-out '" + f + "': the same file (or header) as --accum-out '" +
+                     a.accum_out + "'");
+  }
 }
 
 // --accum-out (with a NRRD header beside raw accumulators, for numpy,
@@ -382,12 +387,12 @@ int Run(const RenderArgs& a) {
     if (shade.active()) {
       // A rank holds only its rows of the volume; a gradient at their edge
       // reads its neighbour's.
-      throw Error(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
-                  ": one process only (run without mpirun, or with -n 1)");
+      throw UsageError(std::string(shade.shade ? "--shade" : "--gradient-opacity") +
+                       ": one process only (run without mpirun, or with -n 1)");
     }
     if (!a.values_out.empty()) {
-      throw Error("--values-out " + a.values_out + ": one process only (run without mpirun, or "
-                  "with -n 1)");
+      throw UsageError("--values-out " + a.values_out +
+                       ": one process only (run without mpirun, or with -n 1)");
     }
     if (!a.up.empty() || !a.spacing.empty()) {
       throw Error(std::string(a.up.empty() ? "--spacing " + a.spacing : "--up " + a.up) +

@@ -290,6 +290,34 @@ TEST_F(CliShade, JsonHasTheShadingFields) {
   EXPECT_EQ(j["mode"], "composite");
 }
 
+// --light AZ,EL is in the angles of --view: at the view's own angles (and
+// up) the light sits at the camera, the headlight's direction.
+TEST_F(CliShade, ALightAtTheViewsAnglesIsTheHeadlight) {
+  for (const std::string view : {"--view 30,20", "--view -75,40 --up +z", "--view 120,-10 --up 1,1,0"}) {
+    const std::string angles = view.substr(7, view.find(' ', 7) == std::string::npos
+                                                  ? std::string::npos
+                                                  : view.find(' ', 7) - 7);
+    CliResult r = RunVrc(Render(view + " --shade --json"), dir_.path());
+    ASSERT_EQ(r.code, 0) << view << ": " << r.err;
+    const auto head = nlohmann::json::parse(r.out)["light"]["direction"];
+    r = RunVrc(Render(view + " --shade --light " + angles + " --json"), dir_.path());
+    ASSERT_EQ(r.code, 0) << view << ": " << r.err;
+    const auto lit = nlohmann::json::parse(r.out)["light"]["direction"];
+    for (int i = 0; i < 3; ++i) {
+      // The viewer's direction is that of the Q16 basis: to its rounding.
+      EXPECT_NEAR(lit[i].get<double>(), head[i].get<double>(), 1e-4) << view << " " << i;
+    }
+    // And the opposite angles light from behind.
+    r = RunVrc(Render(view + " --shade --light " +
+                      host::Num(std::stod(angles) + 180) + "," +
+                      host::Num(-std::stod(angles.substr(angles.find(',') + 1))) + " --json"),
+               dir_.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto back = nlohmann::json::parse(r.out)["light"]["direction"];
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i].get<double>(), -head[i].get<double>(), 1e-4);
+  }
+}
+
 TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   ExpectRefused(Render("--shade --light nan,0"), "--light 'nan,0'");
   ExpectRefused(Render("--shade --light 30"), "--light '30'");
@@ -306,6 +334,7 @@ TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   ExpectRefused(Render("--values-out " + dir_.File("m.raw")), "--values-out");
   ExpectRefused(Render("--mode mip --values-out " + dir_.File("m.png")), "--values-out");
   ExpectRefused(Render("--mode mip --values-out " + dir_.path()), "--values-out");
+  ExpectRefused(Render("--mode mip --values-out " + dir_.File("out.raw")), "same file");
   ExpectRefused(Render("--shade --engine rtl --core single --strict"), "--core improved");
   ExpectRefused(Render("--gradient-opacity edges --engine rtl --core interleaved --strict"),
                 "--core improved");
@@ -330,6 +359,30 @@ TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
                 .code,
             0);
   EXPECT_EQ(ReadRaw("c.raw", 13 * 11 * 4), ReadRaw("p.raw", 13 * 11 * 4));
+}
+
+TEST_F(CliShade, CompareTakesTheModesAndNamesTheExtremeValue) {
+  const std::string base = "compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt");
+  CliResult r = RunVrc(base + " --mode mip", dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("identical: 143 pixels in 1 direction, B 12, trunc, mip"), std::string::npos)
+      << r.out;
+  r = RunVrc(base + " --mode minip --view 30,20 --json", dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["mode"], "minip");
+  // A fault in a MIP ray: the pixel, both engines' m and its entry; no
+  // samples to follow.
+  r = RunVrc(base + " --mode mip --no-skip --inject-fault flip:a:3@5", dir_.path());
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("mip value m: rtl "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("one sample of its extreme value"), std::string::npos) << r.out;
+  // The boards without a shading stage, or without MIP: refused.
+  r = RunVrc(base + " --shade", dir_.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--core improved"), std::string::npos) << r.err;
+  r = RunVrc(base + " --engine systemc --mode mip", dir_.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--mode mip"), std::string::npos) << r.err;
 }
 
 TEST_F(CliShade, OrbitAndAnalyzeTakeTheShading) {
