@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/core/geometry.h"
+#include "host/core/shade_options.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_il_engine.h"
 #include "host/engines/systemc/systemc_engine.h"
@@ -324,7 +325,7 @@ json EnginesJson() {
     for (const CoreInfo& c : e.cores) {
       const std::vector<int> w = c.widths();
       cores.push_back(
-          {{"name", c.name}, {"summary", c.summary}, {"widths", w}, {"shades", c.shades}});
+          {{"name", c.name}, {"summary", c.summary}, {"widths", w}, {"shading", c.shades}});
       for (int b : w) {
         if (std::find(widths.begin(), widths.end(), json(b)) == widths.end()) {
           widths.push_back(b);
@@ -336,7 +337,7 @@ json EnginesJson() {
                        {"summary", e.summary},
                        {"concurrent", e.concurrent},
                        {"probes", e.probes},
-                       {"shades", Shades(e)},
+                       {"shading", Shades(e)},
                        {"widths", widths},
                        {"cores", cores}});
   }

@@ -63,9 +63,12 @@ const EngineInfo* FindEngine(const std::string& name);
 std::string EngineNames();
 // "single or interleaved": the cores of `engine`.
 std::string CoreNames(const EngineInfo& engine);
-// The table as JSON: [{name, summary, concurrent, probes, widths, cores:
-// [{name, summary, widths}]}] (widths: what this binary has built). /api/info
-// serves it, the viewer's page builds its engine and core lists from it.
+// The table as JSON: [{name, summary, concurrent, probes, shading, widths,
+// cores: [{name, summary, widths, shading}]}] (widths: what this binary has
+// built; shading: the core has the shading stage, EngineShades of
+// host/core/shade_options.h; an engine's: it or every one of its cores).
+// /api/info serves it, the viewer's page builds its engine and core lists
+// from it.
 nlohmann::json EnginesJson();
 // The help text of --engine and of --core, from the table.
 std::string EngineHelp();

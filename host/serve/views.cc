@@ -52,6 +52,9 @@ ViewRequest ParseView(const fs::path& root, Fields& f) {
                      "the viewer renders with " + names);
   }
   v.params.datapath = v.choice.datapath;
+  v.shading = ParseShadeFields(root, f);
+  CheckShadingEngine(v.shading, v.choice);
+  v.params.mode = v.shading.request.mode;
   const bool dir_given = f.Get("dir") != nullptr;
   v.params.dir = ParseDirection(
       f.Choice("dir", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}), "dir");
@@ -203,7 +206,10 @@ json AccumDifference(const AccumImage& sw, const AccumImage& hw) {
 // basis, an axis direction's too, so that the page shows one form for both.
 void ViewFields(const ViewRequest& v, json* res) {
   json view = json(nullptr);
-  if (v.has_angles) {
+  if (v.has_angles && v.named_as_world) {
+    // The named view's own angles (the page's light is in its frame).
+    view = {{"az", v.name_az}, {"el", v.name_el}, {"name", v.name}};
+  } else if (v.has_angles) {
     view = {{"az", v.az}, {"el", v.el}};
     if (v.up) view["up"] = *v.up;
     if (!v.name.empty()) view["name"] = v.name;
@@ -215,21 +221,12 @@ void ViewFields(const ViewRequest& v, json* res) {
       BasisJson(v.params.view ? *v.params.view : AxisBasis(v.params.dir));
 }
 
-// The shortest %g form of `x` that reads back as `x` ("12.3", not
-// "12.300000000000001").
-std::string Shortest(double x) {
-  char buf[64];
-  for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
-
 // `engine` at the quality, bits and rounding of `c`, refusing a fallback.
-EngineChoice Twin(const EngineChoice& c, const std::string& engine) {
+EngineChoice Twin(const EngineChoice& c, const std::string& engine,
+                  const std::string& core = "") {
   EngineRequest r;
   r.engine = engine;
+  r.core = core;
   if (engine == c.engine) r.core = c.core;  // the same core on both
   r.quality = c.quality;
   r.bits = c.quality == "custom" ? c.datapath.bits : 0;
@@ -283,6 +280,45 @@ void DirFrame(const Volume& vol, ViewRequest* v) {
   v->frame = {right, down, d};
 }
 
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A shaded named view as the world view of its frame (ViewRequest's
+// named_as_world): the frame's angles about its up, and the light's angles
+// (anatomical, as the named view's) turned into angles about that up, each
+// rounded to what its cli text reads back as.
+void NamedAsWorld(const Volume& vol, ViewRequest* v) {
+  Vec3 up{};
+  double az = 0;
+  if (!AnglesOfFrame(v->frame, &az, &up)) return;
+  v->name_az = v->az;
+  v->name_el = v->el;
+  v->named_as_world = true;
+  v->az = std::strtod(Shortest(az).c_str(), nullptr);
+  v->el = 0;
+  for (double& c : up) c = std::strtod(Shortest(c).c_str(), nullptr);
+  v->up = up;
+  v->frame = FrameFromAngles(v->az, 0, up, "view");
+  ShadeRequest& r = v->shading.request;
+  if (!r.shade || !r.light) return;
+  const WorldFrame lit =
+      InVoxelAxes(FrameFromAngles((*r.light)[0], (*r.light)[1], {0, 0, 1}), vol.orientation);
+  // The rays of a camera at the light, about `up`: d = cos el f + sin el w.
+  const WorldFrame zero = FrameFromAngles(0, 0, up);
+  const double n = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+  const double s = (lit.d[0] * up[0] + lit.d[1] * up[1] + lit.d[2] * up[2]) / n;
+  double light_az = std::atan2(lit.d[0] * zero.u[0] + lit.d[1] * zero.u[1] + lit.d[2] * zero.u[2],
+                               lit.d[0] * zero.d[0] + lit.d[1] * zero.d[1] + lit.d[2] * zero.d[2]);
+  double light_el = std::asin(std::min(1.0, std::max(-1.0, s)));
+  light_az = std::strtod(Shortest(light_az * 180 / kPi).c_str(), nullptr);
+  light_el = std::strtod(Shortest(light_el * 180 / kPi).c_str(), nullptr);
+  r.light = std::array<double, 2>{light_az, light_el};
+  v->shading.text.light = Shortest(light_az) + "," + Shortest(light_el);
+}
+
+}  // namespace
+
 PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   PreparedView p;
   p.view = ParseView(ctx.root, f);
@@ -302,6 +338,7 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
         }
         p.view.frame =
             InVoxelAxes(FrameFromAngles(p.view.az, p.view.el, {0, 0, 1}), vol.orientation);
+        if (p.view.shading.request.active()) NamedAsWorld(vol, &p.view);
       } else {
         const Vec3 up = p.view.up ? *p.view.up : DefaultUp(vol);
         p.view.frame = FrameFromAngles(p.view.az, p.view.el, up, "view");
@@ -314,6 +351,16 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
     }
   }
   if (!p.view.params.view) DirFrame(*p.volume, &p.view);
+  try {
+    // The light's frame is the view's, as vrc render takes it from the
+    // options of the `cli` line.
+    p.view.params.shade =
+        MakeShadeSetup(p.view.shading.request, *p.volume, CommandView(p.view), p.view.aspect);
+  } catch (const HttpError&) {
+    throw;
+  } catch (const Error& e) {
+    throw ParamError("light", p.view.shading.text.light, e.what());
+  }
   if (p.view.aspect && !p.view.params.view) {
     SpacingStretch(*p.volume, p.view.params.dir, &p.view.display.stretch_x,
                    &p.view.display.stretch_y);
@@ -322,6 +369,22 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   p.view.params.threads = ctx.render_threads;
   p.view.params = Validate(*p.volume, *p.map, p.view.params);
   return p;
+}
+
+ViewChoice CommandView(const ViewRequest& v) {
+  ViewChoice c;
+  if (v.has_angles && !v.name.empty() && !v.named_as_world) {
+    c.kind = ViewChoice::Kind::kNamed;
+    c.text = v.name;
+  } else if (v.has_angles) {
+    c.kind = ViewChoice::Kind::kAngles;
+    c.up = v.up;
+  } else {
+    c.up = v.dir_up;
+  }
+  c.az = v.az;
+  c.el = v.el;
+  return c;
 }
 
 json CliArgs(const ViewRequest& v, const std::string& engine) {
@@ -345,7 +408,7 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
     a.push_back(RoundingName(v.params.datapath.rounding));
   }
   char buf[128];
-  if (v.has_angles && !v.name.empty()) {
+  if (v.has_angles && !v.name.empty() && !v.named_as_world) {
     a.push_back("--anatomical");
     a.push_back("--view");
     a.push_back(v.name);
@@ -391,6 +454,7 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
     a.push_back("--center");
     a.push_back(buf);
   }
+  for (const json& s : ShadeCliArgs(v.shading)) a.push_back(s);
   return a;
 }
 
@@ -434,6 +498,10 @@ void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
   const ViewRequest& v = pv.view;
   auto engine = MakeRenderer(v.choice);
   RenderParams p = v.params;
+  if (p.shade && p.shade->active()) {
+    job.SetStage("gradients");
+    p.gradients = ctx.cache->Gradients(pv.volume, ctx.max_gradient_bytes);
+  }
   // The rtl engine catches in every worker and joins before it rethrows,
   // so a cancel may throw out of any number of its threads.
   if (engine->name() == "rtl") p.threads = 0;
@@ -451,6 +519,7 @@ void RenderJob(const ViewContext& ctx, Job& job, const PreparedView& pv) {
   res["image_height"] = img.height;
   res["fixed_point"] = r.fixed_point;
   res["volume"] = v.volume_rel;
+  AddShadeJson(v.shading.request, v.params.shade.get(), ViewerDirection(v.params), res);
   res["cli"] = CliArgs(v, r.engine);
   res["map_cli"] = MapCli(v, pv.volume->bits());
   if (!v.choice.notice.empty()) res["notice"] = v.choice.notice;
@@ -485,11 +554,27 @@ void CompareJob(Job& job, const PreparedView& pv) {
     return;
   }
   EngineChoice sw_choice = Twin(v.choice, "software"), hw_choice;
+  const bool shaded = v.params.shade && v.params.shade->active();
+  // A shaded view is compared on the first core with a shading stage.
+  std::string core;
+  if (const EngineInfo* rtl = FindEngine("rtl"); shaded && rtl) {
+    for (const CoreInfo& c : rtl->cores) {
+      if (core.empty() && EngineShades("rtl", c.name)) core = c.name;
+    }
+  }
   try {
-    hw_choice = Twin(v.choice, "rtl");
+    hw_choice = Twin(v.choice, "rtl", core);
   } catch (const RequestError& e) {
     res["available"] = false;
     res["message"] = e.Reason("");
+    std::lock_guard<std::mutex> l(job.mu);
+    job.result = std::move(res);
+    return;
+  }
+  if (shaded && !EngineShades(hw_choice.engine, hw_choice.core)) {
+    res["available"] = false;
+    res["message"] = "the rtl engine's core " + hw_choice.core +
+                     " has no shading stage: nothing to compare a shaded render with";
     std::lock_guard<std::mutex> l(job.mu);
     job.result = std::move(res);
     return;
@@ -529,6 +614,9 @@ void AnalysisJob(const ViewContext& ctx, Job& job, const PreparedView& pv,
   o.threads = 0;  // progress comes between renders: throwing there is safe
   o.min_bits = bits_lo;
   o.max_bits = bits_hi;
+  // Every render of the analysis shaded alike, in the view's mode.
+  o.mode = v.params.mode;
+  o.shade = v.params.shade;
   o.progress = [&job](double f) { job.Step(f * 0.95); };
   job.SetStage("analysis: " + std::to_string(2 * (bits_hi - bits_lo + 1) + 1) +
                " renders");

@@ -23,6 +23,7 @@
 #include "host/serve/cache.h"
 #include "host/serve/jobs.h"
 #include "host/serve/request.h"
+#include "host/serve/shading.h"
 #include "host/core/volume.h"
 
 namespace vrc::host::serve {
@@ -45,6 +46,14 @@ struct ViewRequest {
   std::optional<Vec3> up;
   std::string name;
   bool has_frame = false;
+  // A shaded named view, rendered as the world view of its frame (az, el 0
+  // and up, as "frame") with the light's angles about that up: `vrc render
+  // --anatomical` turns the voxels to RAS order first, and shading is not
+  // symmetric under the turn to the integer (the direction index and the
+  // gradient's floor at a flipped axis), so the cli names that world view.
+  // name_az, name_el: the named view's own (anatomical) angles.
+  bool named_as_world = false;
+  double name_az = 0, name_el = 0;
   // What the picture shows, for the page's drag: the world frame (image
   // right, image down, the rays), and a dir picture's turn to its up (the
   // top-level "up", else the volume's default: DATAPATH.md "World-space views" §6).
@@ -56,6 +65,10 @@ struct ViewRequest {
   bool aspect = true;
   std::string filter = "nearest";
   std::vector<double> background255;
+  // docs/DATAPATH.md "Shading": the mode, shading and gradient opacity;
+  // params.mode and params.shade are set from it (params.shade once the
+  // volume and the view are there).
+  ShadeFields shading;
 };
 
 // What the views need of the server.
@@ -65,6 +78,7 @@ struct ViewContext {
   std::string temp_dir;  // for the PNG encoder's files
   std::atomic<int64_t>* temp_seq = nullptr;
   int render_threads = 1;
+  uint64_t max_gradient_bytes = 0;  // ServerOptions's
 };
 
 // A view request parsed and loaded, so that a bad one fails before any job.
@@ -82,6 +96,10 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f);
 // of it through params.view equals the render of `dir`, integer for integer.
 ViewBasis AxisBasis(Direction dir);
 json BasisJson(const ViewBasis& b);
+
+// The view as `vrc render`'s --view, --up and --anatomical options give it
+// (the frame the light's angles are in).
+ViewChoice CommandView(const ViewRequest& v);
 
 // The `vrc render` options that give the same image (after VOL --map MAP).
 json CliArgs(const ViewRequest& v, const std::string& engine);

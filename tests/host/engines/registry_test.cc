@@ -3,6 +3,7 @@
 // with its literal message, good ones resolved to the engine that renders,
 // and the statistics JSON's fields.
 #include "host/engines/registry.h"
+#include "host/core/shade_options.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -198,12 +199,25 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
   // Which shade (issue 28): software, and the SystemC improved board alone
   // of the cores; an engine shades when any of its cores does.
-  EXPECT_TRUE(j[0]["shades"].get<bool>());
-  EXPECT_FALSE(j[1]["shades"].get<bool>());
-  EXPECT_FALSE(j[1]["cores"][0]["shades"].get<bool>());
-  EXPECT_FALSE(j[2]["cores"][0]["shades"].get<bool>());
-  EXPECT_TRUE(j[2]["cores"][1]["shades"].get<bool>());
-  EXPECT_TRUE(j[2]["shades"].get<bool>());
+  EXPECT_TRUE(j[0]["shading"].get<bool>());
+  EXPECT_FALSE(j[1]["shading"].get<bool>());
+  EXPECT_FALSE(j[1]["cores"][0]["shading"].get<bool>());
+  EXPECT_FALSE(j[2]["cores"][0]["shading"].get<bool>());
+  EXPECT_TRUE(j[2]["cores"][1]["shading"].get<bool>());
+  EXPECT_TRUE(j[2]["shading"].get<bool>());
+  // The CLI's and the viewer's check (host/core/shade_options) says the same
+  // of every engine and core as this table.
+  for (const nlohmann::json& e : j) {
+    const std::string engine = e["name"].get<std::string>();
+    if (!e.contains("cores") || e["cores"].empty()) {
+      EXPECT_EQ(EngineShades(engine, ""), e["shading"].get<bool>()) << engine;
+      continue;
+    }
+    for (const nlohmann::json& c : e["cores"]) {
+      EXPECT_EQ(EngineShades(engine, c["name"].get<std::string>()), c["shading"].get<bool>())
+          << engine << " " << c["name"];
+    }
+  }
   // The help texts list every engine and core.
   for (const char* w : {"software:", "rtl:", "systemc:"}) {
     EXPECT_NE(EngineHelp().find(w), std::string::npos) << w;
@@ -211,6 +225,26 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   for (const char* w : {"single:", "interleaved:", "improved:"}) {
     EXPECT_NE(CoreHelp().find(w), std::string::npos) << w;
   }
+}
+
+// Which engines and cores have the shading stage (docs/DATAPATH.md
+// "Shading"): /api/info serves the table's word for each, EngineShades's.
+TEST(EngineRegistry, SaysWhichCoresShade) {
+  const nlohmann::json j = EnginesJson();
+  ASSERT_EQ(j[0]["name"], "software");
+  EXPECT_EQ(j[0]["shading"], true);
+  ASSERT_EQ(j[1]["name"], "rtl");
+  bool all = true;
+  for (const auto& c : j[1]["cores"]) {
+    const std::string core = c["name"];
+    EXPECT_EQ(c["shading"].get<bool>(), EngineShades("rtl", core)) << core;
+    all = all && c["shading"].get<bool>();
+    // The 1998 core and the interleaved one have none.
+    if (core == "single" || core == "interleaved") {
+      EXPECT_FALSE(c["shading"]) << core;
+    }
+  }
+  EXPECT_EQ(j[1]["shading"].get<bool>(), all);
 }
 
 TEST(EngineRegistry, RtlWithoutAModelFallsBackUnlessStrict) {
