@@ -197,13 +197,73 @@ bool ViewGeometry::RayRange(uint32_t i, uint32_t j, int64_t* k_first, int64_t* k
   return true;
 }
 
+namespace {
+
+// floor(N / m) for N = n0, n0 + delta, n0 + 2 delta, ... (m > 0), exactly,
+// one addition and a compare a step: q and the remainder r in [0, m).
+class FloorSteps {
+ public:
+  FloorSteps(int64_t n0, int64_t delta, int64_t m)
+      : m_(m), q_(FloorDiv(n0, m)), r_(n0 - q_ * m), dq_(FloorDiv(delta, m)),
+        dr_(delta - dq_ * m) {}
+  int64_t floor() const { return q_; }
+  int64_t ceil() const { return q_ + (r_ != 0 ? 1 : 0); }
+  void Next() {
+    q_ += dq_;
+    r_ += dr_;
+    if (r_ >= m_) {
+      r_ -= m_;
+      ++q_;
+    }
+  }
+
+ private:
+  int64_t m_, q_, r_, dq_, dr_;
+};
+
+}  // namespace
+
+uint64_t ViewGeometry::RowRanges(uint32_t i0, uint32_t n, uint32_t j,
+                                 int64_t* first, int64_t* last) const {
+  for (uint32_t i = 0; i < n; ++i) {
+    first[i] = k_lo_;
+    last[i] = k_hi_;
+  }
+  for (int a = 0; a < 3; ++a) {
+    const int64_t base = (u_lo_ + i0) * basis_.u[a] + (v_lo_ + j) * basis_.v[a];
+    const int64_t du = basis_.u[a];
+    const int64_t d = basis_.d[a];
+    if (d == 0) {
+      // Inside on this axis or never.
+      for (uint32_t i = 0; i < n; ++i) {
+        const int64_t b = base + i * du;
+        if (b < lo_q_[a] || b > hi_q_[a]) last[i] = first[i] - 1;
+      }
+      continue;
+    }
+    // As RayRange: d > 0: lo_q - base <= k d <= hi_q - base; d < 0:
+    // base - hi_q <= k |d| <= base - lo_q.
+    const bool pos = d > 0;
+    const int64_t m = pos ? d : -d;
+    FloorSteps lo(pos ? lo_q_[a] - base : base - hi_q_[a], pos ? -du : du, m);
+    FloorSteps hi(pos ? hi_q_[a] - base : base - lo_q_[a], pos ? -du : du, m);
+    for (uint32_t i = 0; i < n; ++i, lo.Next(), hi.Next()) {
+      first[i] = std::max(first[i], lo.ceil());
+      last[i] = std::min(last[i], hi.floor());
+    }
+  }
+  uint64_t inside = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (first[i] <= last[i]) inside += static_cast<uint64_t>(last[i] - first[i] + 1);
+  }
+  return inside;
+}
+
 uint64_t ViewGeometry::SamplesInside() const {
   uint64_t n = 0;
+  std::vector<int64_t> first(width_), last(width_);
   for (uint32_t j = 0; j < height_; ++j) {
-    for (uint32_t i = 0; i < width_; ++i) {
-      int64_t a = 0, b = 0;
-      if (RayRange(i, j, &a, &b)) n += static_cast<uint64_t>(b - a + 1);
-    }
+    n += RowRanges(0, width_, j, first.data(), last.data());
   }
   return n;
 }

@@ -113,6 +113,12 @@ class ViewGeometry {
   // visiting order (one interval: a line through a box). False when none.
   // Exactly the k in k_lo .. k_hi for which Inside(Point(i, j, k)) holds.
   bool RayRange(uint32_t i, uint32_t j, int64_t* k_first, int64_t* k_last) const;
+  // RayRange of the pixels i0 .. i0 + n - 1 of row j (i0 + n <= width()),
+  // into first[0 .. n - 1] and last[0 .. n - 1]; first > last where a
+  // pixel has none. The same integers, stepped along the row without a
+  // division a pixel. Returns the number of inside samples among them.
+  uint64_t RowRanges(uint32_t i0, uint32_t n, uint32_t j, int64_t* first,
+                     int64_t* last) const;
   // The number of inside samples over the whole image.
   uint64_t SamplesInside() const;
 

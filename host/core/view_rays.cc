@@ -6,9 +6,35 @@
 
 namespace vrc::host {
 
+namespace {
+
+// Along one line of n values `stride` apart from v: each becomes
+// min over the line of max(distance, value), capped at `cap`: the Chebyshev
+// distance transform's pass along one axis (the others done before it).
+// Scans outwards and stops where the distance reaches the best so far, so
+// that its cost is about the distances themselves.
+void MinMaxPass(uint8_t* v, uint32_t n, uint64_t stride, uint8_t cap,
+                std::vector<uint8_t>* line) {
+  line->resize(n);
+  for (uint32_t i = 0; i < n; ++i) (*line)[i] = v[i * stride];
+  for (uint32_t i = 0; i < n; ++i) {
+    uint32_t best = (*line)[i];
+    for (uint32_t dist = 1; dist < best; ++dist) {
+      if (i >= dist) best = std::min(best, std::max<uint32_t>(dist, (*line)[i - dist]));
+      if (i + dist < n) best = std::min(best, std::max<uint32_t>(dist, (*line)[i + dist]));
+    }
+    v[i * stride] = static_cast<uint8_t>(std::min<uint32_t>(best, cap));
+  }
+}
+
+}  // namespace
+
 ViewSkip::ViewSkip(const EmptySpace& empty) : nb_(empty.blocks().blocks()) {
   const uint64_t count = uint64_t{nb_[0]} * nb_[1] * nb_[2];
-  flag_.assign(count + 4, 0);
+  // First the distances to a kept block (in `skip`) and to a skipped one
+  // (in `keep`), then both in one byte.
+  std::vector<uint8_t> skip(count, 0), keep(count, 0);
+  const uint8_t cap = static_cast<uint8_t>(kMaxRadius);
   for (uint32_t bz = 0; bz < nb_[2]; ++bz) {
     for (uint32_t by = 0; by < nb_[1]; ++by) {
       for (uint32_t bx = 0; bx < nb_[0]; ++bx) {
@@ -22,12 +48,84 @@ ViewSkip::ViewSkip(const EmptySpace& empty) : nb_(empty.blocks().blocks()) {
             }
           }
         }
-        flag_[bx + uint64_t{nb_[0]} * (by + uint64_t{nb_[1]} * bz)] =
-            all ? 1 : 0;
+        const uint64_t i = bx + uint64_t{nb_[0]} * (by + uint64_t{nb_[1]} * bz);
+        skip[i] = all ? cap : 0;
+        keep[i] = all ? 0 : cap;
         skipped_ += all ? 1 : 0;
       }
     }
   }
+  // The radii: the Chebyshev distance transform (separable: a pass along
+  // each axis of min over the line of max(distance, value)).
+  const uint64_t sy = nb_[0], sz = uint64_t{nb_[0]} * nb_[1];
+  std::vector<uint8_t> line;
+  for (uint8_t* f : {skip.data(), keep.data()}) {
+    if (skipped_ == 0 || skipped_ == count) break;
+    for (uint64_t z = 0; z < nb_[2]; ++z)
+      for (uint64_t y = 0; y < nb_[1]; ++y)
+        MinMaxPass(f + y * sy + z * sz, nb_[0], 1, cap, &line);
+    for (uint64_t z = 0; z < nb_[2]; ++z)
+      for (uint64_t x = 0; x < nb_[0]; ++x)
+        MinMaxPass(f + x + z * sz, nb_[1], sy, cap, &line);
+    for (uint64_t y = 0; y < nb_[1]; ++y)
+      for (uint64_t x = 0; x < nb_[0]; ++x)
+        MinMaxPass(f + x + y * sy, nb_[2], sz, cap, &line);
+  }
+  flag_.assign(count + 4, 0);
+  for (uint64_t i = 0; i < count; ++i) {
+    flag_[i] = skip[i] != 0
+                   ? skip[i]
+                   : static_cast<uint8_t>(
+                         std::min<uint32_t>(keep[i], kMaxKeepRadius)
+                         << kKeepShift);
+  }
+}
+
+double ViewSkip::skipped_fraction() const {
+  const uint64_t count = uint64_t{nb_[0]} * nb_[1] * nb_[2];
+  return count ? static_cast<double>(skipped_) / static_cast<double>(count) : 0;
+}
+
+uint32_t ViewSkip::CubeRun(const Q16Point& p, const Q16Vec& d, int32_t r) {
+  uint32_t t = UINT32_MAX;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0) continue;
+    const int32_t room = LeapRoom(static_cast<int32_t>(p[a]), r, d[a] > 0);
+    t = std::min(t, static_cast<uint32_t>(static_cast<float>(room) *
+                                          LeapScale(d[a])));
+  }
+  return t == UINT32_MAX ? UINT32_MAX : t + 1;
+}
+
+uint32_t ViewSkip::Leap(const Q16Point& p, const Q16Vec& d) const {
+  const int32_t r = flag_[Block(p)] & kSkipBits;
+  return r == 0 ? 0 : CubeRun(p, d, r);
+}
+
+uint32_t ViewSkip::KeepRun(const Q16Point& p, const Q16Vec& d) const {
+  const uint8_t f = flag_[Block(p)];
+  if ((f & kSkipBits) != 0) return 0;
+  return CubeRun(p, d, f >> kKeepShift);
+}
+
+double ViewRays::SkipStepRatio(uint32_t stride) const {
+  if (skip_ == nullptr || stride == 0) return 1;
+  const Q16Vec& d = geo_.basis().d;
+  uint64_t steps = 0, samples = 0;
+  for (uint32_t j = stride / 2; j < geo_.height(); j += stride) {
+    for (uint32_t i = stride / 2; i < geo_.width(); i += stride) {
+      int64_t k0 = 0, k1 = -1;
+      if (!geo_.RayRange(i, j, &k0, &k1)) continue;
+      samples += static_cast<uint64_t>(k1 - k0 + 1);
+      Q16Point p = geo_.Point(i, j, k0);
+      for (int64_t k = k0; k <= k1; ++steps) {
+        const int64_t n = std::max<uint32_t>(1, skip_->Leap(p, d));
+        k += n;
+        for (int a = 0; a < 3; ++a) p[a] += n * d[a];
+      }
+    }
+  }
+  return samples ? static_cast<double>(steps) / static_cast<double>(samples) : 1;
 }
 
 void ViewRays::Samples(uint32_t i, uint32_t j,

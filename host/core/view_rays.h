@@ -23,27 +23,87 @@ namespace vrc::host {
 // blocks from b; fewer at the volume's far faces) are all empty: all its
 // eight voxels map to opacity 0, and so (the value lies in their range)
 // does the sample. Coarser than the border alone, exact all the same.
+//
+// So that a ray crosses empty space in a few steps instead of one a sample,
+// and an engine need not look a sample up where it knows its ray is in
+// visible matter, each block holds a radius, one byte:
+//   - a block whose samples may be skipped: the Chebyshev distance in blocks
+//     to the nearest block whose samples may not be (1 .. kMaxRadius, in
+//     the low five bits; blocks outside the volume hold no sample and count
+//     as skippable). Every block within radius - 1 of it is skippable, and
+//     a ray may leap over all its samples inside that cube of blocks (Leap).
+//   - any other block: 0 in the low five bits, and in the top three the
+//     distance to the nearest skippable block (1 .. kMaxKeepRadius; 7 where
+//     there is none): every block within it less 1 is one whose samples
+//     are all composited (KeepRun).
 class ViewSkip {
  public:
+  // Radii above these are stored as them (so that the room of a leap, in
+  // Q16, stays below 2^24 and is exact as a float: see LeapRoom).
+  static constexpr uint32_t kMaxRadius = 31;
+  static constexpr uint32_t kMaxKeepRadius = 7;
+  static constexpr uint8_t kSkipBits = 31;  // the low five bits
+  static constexpr int kKeepShift = 5;      // the top three
+
   explicit ViewSkip(const EmptySpace& empty);
   // Whether the sample at inside point p changes nothing.
   bool Skip(const Q16Point& p) const {
-    const uint32_t bx = static_cast<uint32_t>(p[0] >> 16) / kBlockEdge;
-    const uint32_t by = static_cast<uint32_t>(p[1] >> 16) / kBlockEdge;
-    const uint32_t bz = static_cast<uint32_t>(p[2] >> 16) / kBlockEdge;
-    return flag_[bx + uint64_t{nb_[0]} * (by + uint64_t{nb_[1]} * bz)] != 0;
+    return (flag_[Block(p)] & kSkipBits) != 0;
   }
-  // One byte a block (1: skip), x fastest, then four bytes of padding so
-  // that a 32-bit read at any block stays inside.
+  // The number of samples p, p + d, p + 2d, ... that Skip holds for as long
+  // as they are inside the volume, counted conservatively (at least 1 where
+  // Skip(p) holds; 0 where it does not). p must be inside.
+  uint32_t Leap(const Q16Point& p, const Q16Vec& d) const;
+  // The same of the samples Skip does not hold for (0 where it holds).
+  uint32_t KeepRun(const Q16Point& p, const Q16Vec& d) const;
+  // One byte a block, its radii as above (skip: the low five bits not 0),
+  // x fastest, then four bytes of padding so that a 32-bit read at any block
+  // stays inside.
   const uint8_t* flags() const { return flag_.data(); }
   const std::array<uint32_t, 3>& blocks() const { return nb_; }
   uint64_t skipped_blocks() const { return skipped_; }
+  // The fraction of the volume's blocks whose samples may be skipped.
+  double skipped_fraction() const;
 
  private:
+  // Samples from p on, stepping d, inside the cube of blocks within r - 1
+  // of p's block (r >= 1).
+  static uint32_t CubeRun(const Q16Point& p, const Q16Vec& d, int32_t r);
+  uint64_t Block(const Q16Point& p) const {
+    const uint32_t bx = static_cast<uint32_t>(p[0] >> 16) / kBlockEdge;
+    const uint32_t by = static_cast<uint32_t>(p[1] >> 16) / kBlockEdge;
+    const uint32_t bz = static_cast<uint32_t>(p[2] >> 16) / kBlockEdge;
+    return bx + uint64_t{nb_[0]} * (by + uint64_t{nb_[1]} * bz);
+  }
+
   std::array<uint32_t, 3> nb_{};
   std::vector<uint8_t> flag_;
   uint64_t skipped_ = 0;
 };
+
+// Q16 coordinates a block spans (kBlockEdge voxels of 65536).
+inline constexpr int kBlockQ16Shift = 19;
+static_assert(kBlockEdge << 16 == 1u << kBlockQ16Shift, "8 voxels a block");
+
+// What a leap along one axis is made of, the same in every engine's lanes:
+// at coordinate q (Q16, inside the volume) of a point in a block of radius
+// r >= 1, stepping by d != 0, the steps t such that q + t d stays in the
+// cube of blocks within r - 1 of the point's block are t = 0 .. room / |d|
+// (floor), with room the Q16 distance to the cube's last coordinate that
+// way. Both below 2^24 (r <= kMaxRadius): exact as floats.
+inline int32_t LeapRoom(int32_t q, int32_t r, bool positive) {
+  const int32_t off = q & ((1 << kBlockQ16Shift) - 1);
+  return positive ? (r << kBlockQ16Shift) - 1 - off
+                  : off + ((r - 1) << kBlockQ16Shift);
+}
+// A float a little below 1 / |d| (d != 0), such that for every room below
+// 2^24, truncating float(room) * LeapScale(d) (in float) never exceeds
+// floor(room / |d|): it lies 2^-20 below 1 / |d| before rounding, and the
+// two roundings move it by at most 2^-24 each.
+inline float LeapScale(int32_t d) {
+  const double m = d < 0 ? -static_cast<double>(d) : static_cast<double>(d);
+  return static_cast<float>((1.0 - 0x1p-20) / m);
+}
 
 // The contract's trilinear value at inside point p of `vol`, on raw data:
 // the same integer as TrilinearSample, evaluated axis by axis (exact: every
@@ -94,12 +154,25 @@ class ViewRays {
     uint32_t n = 0;
     for (int64_t k = k0; k <= k1;
          ++k, p[0] += d[0], p[1] += d[1], p[2] += d[2]) {
-      if (skip_ && skip_->Skip(p)) continue;
+      if (skip_) {
+        // A leap over the samples that change nothing (one at least).
+        if (const uint32_t leap = skip_->Leap(p, d)) {
+          const int64_t more = leap - 1;  // this sample is the first
+          k += more;
+          for (int a = 0; a < 3; ++a) p[a] += more * d[a];
+          continue;
+        }
+      }
       ++n;
       if (!visit(TrilinearFast(vol_.data(), vol_.dims(), p))) break;
     }
     return n;
   }
+  // What skipping saves an engine that steps each ray a sample or a leap
+  // at a time: the steps (samples kept plus leaps) over the samples, on
+  // the rays of every `stride`-th pixel on both image axes (1 without
+  // skipping or without samples).
+  double SkipStepRatio(uint32_t stride) const;
   // Pixel (i, j)'s samples to composite, all of them, in order: replaces
   // the contents of `out`.
   void Samples(uint32_t i, uint32_t j, std::vector<uint16_t>* out) const;

@@ -68,11 +68,11 @@ ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderPara
   return s;
 }
 
-void ViewSetup::FillStats(RenderStats* stats) const {
+void ViewSetup::FillStats(RenderStats* stats, const uint64_t* inside) const {
   stats->view = true;
   stats->u_lo = geo->u_lo();
   stats->v_lo = geo->v_lo();
-  stats->samples_total = geo->SamplesInside();
+  stats->samples_total = inside ? *inside : geo->SamplesInside();
 }
 
 }  // namespace vrc::host

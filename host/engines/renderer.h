@@ -102,8 +102,9 @@ struct ViewSetup {
   // True when skipping leaves nothing of the volume to render.
   bool AllEmpty() const { return skipping.AllEmpty(); }
   // The statistics every view render reports: view, u_lo, v_lo and
-  // samples_total (the samples inside).
-  void FillStats(RenderStats* stats) const;
+  // samples_total (the samples inside: `*inside` when given, an engine
+  // that counted them while rendering, else counted here).
+  void FillStats(RenderStats* stats, const uint64_t* inside = nullptr) const;
 };
 ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map,
                         const RenderParams& params);

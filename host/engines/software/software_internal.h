@@ -7,6 +7,7 @@
 #ifndef VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
 #define VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -122,6 +123,11 @@ struct ViewJob {
   Datapath dp;
   uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
   AccumImage* out = nullptr;
+  // The vector paths add their rows' inside samples here (null: not asked).
+  std::atomic<uint64_t>* inside = nullptr;
+  // The skipping the vector paths look up (rays->skip(), or null where it
+  // would not pay: RenderView).
+  const ViewSkip* skip = nullptr;
 };
 
 // Renders a view (params.view) in fixed point: the front of the software

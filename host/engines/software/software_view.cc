@@ -12,6 +12,16 @@
 
 namespace vrc::host::software {
 
+namespace {
+
+// The skipping's estimate (ViewRays::SkipStepRatio) takes every eighth
+// pixel on both axes, and the vector paths skip when its steps are at most
+// this fraction of the samples.
+constexpr uint32_t kSkipProbeStride = 8;
+constexpr double kSkipPaysBelow = 0.7;
+
+}  // namespace
+
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   uint64_t count = 0;
@@ -42,13 +52,25 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   const EarlyStop stop = StopRule(p);
   j.stop = stop.at;
   res.stats.lossy = stop.lossy;
-  std::atomic<uint64_t> visited{0};
+  // Looking a sample's block up costs a vector path about a third of a
+  // sample (docs/NUMERICS.md, "Speed"): it looks them up only where the
+  // leaps save more, as estimated on a sixty-fourth of the rays. Where it
+  // does not, it composites the skippable samples too (their opacity is 0:
+  // no accumulator changes; they count as visited), and still stops early.
+  if (view.rays->skip() != nullptr &&
+      view.rays->SkipStepRatio(kSkipProbeStride) <= kSkipPaysBelow) {
+    j.skip = view.rays->skip();
+  }
+  std::atomic<uint64_t> visited{0}, inside{0};
+  bool counted = false;  // whether the bands counted the inside samples
   if (view.AllEmpty()) {
     // Nothing visible: every pixel stays clear.
 #if VRC_HAVE_X86
   } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
     const auto band = path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2;
+    j.inside = &inside;
+    counted = true;
     ParallelItems(bands, p, [&](uint32_t b) {
       visited += band(j, b * kViewBandRows);
     });
@@ -58,7 +80,8 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
                   [&](uint32_t row) { visited += ViewRowScalar(j, row); });
   }
   (void)path;
-  view.FillStats(&res.stats);
+  const uint64_t inside_total = inside;
+  view.FillStats(&res.stats, counted ? &inside_total : nullptr);
   res.stats.samples_visited = visited;
   res.stats.seconds = Seconds(start);
   return res;

@@ -79,6 +79,10 @@ struct ViewConsts {
   // Prefetching, as the AVX-512 path's (software_view_avx512.cc).
   __m256i ahead[3], lead_y, lead_z;
   int32_t other_row = 0;
+  // Leaping (GroupRun), as the AVX-512 path's.
+  __m256 leap_scale[3];
+  __m256i block_q16;  // 1 << kBlockQ16Shift
+  bool leap_pos[3] = {false, false, false}, leap_axis[3] = {false, false, false};
 };
 
 
@@ -157,9 +161,11 @@ VRC_AVX2_INLINE __m256i Trilinear8(const uint16_t* vox, const __m256i p[3],
   return _mm256_and_si256(s, todo);
 }
 
-// The lanes whose sample the skipping keeps.
+// The lanes whose sample the skipping keeps; *radius each inside lane's
+// block radii (ViewSkip::flags(); 0 in the others).
 VRC_AVX2_INLINE __m256i Kept(const uint8_t* flags, const __m256i p[3],
-                             __m256i inside, const ViewConsts& c) {
+                             __m256i inside, const ViewConsts& c,
+                             __m256i* radius) {
   const __m256i bx = _mm256_srai_epi32(p[0], 16 + 3);
   const __m256i by = _mm256_srai_epi32(p[1], 16 + 3);
   const __m256i bz = _mm256_srai_epi32(p[2], 16 + 3);
@@ -167,8 +173,9 @@ VRC_AVX2_INLINE __m256i Kept(const uint8_t* flags, const __m256i p[3],
       _mm256_add_epi32(bx, _mm256_add_epi32(_mm256_mullo_epi32(by, c.nbx),
                                             _mm256_mullo_epi32(bz, c.nbxy)));
   const __m256i f = Gather8<1>(flags, _mm256_and_si256(b, inside));
-  const __m256i skip =
-      _mm256_and_si256(_mm256_and_si256(f, _mm256_set1_epi32(0xff)), inside);
+  *radius = _mm256_and_si256(_mm256_and_si256(f, _mm256_set1_epi32(0xff)), inside);
+  const __m256i skip = _mm256_and_si256(
+      _mm256_and_si256(f, _mm256_set1_epi32(ViewSkip::kSkipBits)), inside);
   return _mm256_andnot_si256(_mm256_cmpgt_epi32(skip, _mm256_setzero_si256()),
                              inside);
 }
@@ -203,18 +210,20 @@ struct Group {
   __m256i kf, kl, p[3];
   ViewLanes s;
   int64_t k = 0, kmax = -1;  // the next sample, the last of any lane
+  // Skipping: up to here every inside lane's sample is one to composite.
+  int64_t keep_until = INT64_MIN;
   uint32_t i0 = 0, row = 0;
   bool live = false;
 };
 
 // The group's start (software_view_band.h) in its registers.
-VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
-                               uint32_t row, Group* g) {
+VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, const RowRange& rr,
+                               uint32_t i0, uint32_t row, Group* g) {
   GroupStart<kLanes> st;
   g->i0 = i0;
   g->row = row;
   g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm256_setzero_si256();
-  g->live = StartGroup(geo, i0, row, &st);
+  g->live = StartGroup(geo, rr, i0, row, &st);
   if (!g->live) return;
   g->kf = _mm256_load_si256(reinterpret_cast<const __m256i*>(st.kf));
   g->kl = _mm256_load_si256(reinterpret_cast<const __m256i*>(st.kl));
@@ -223,10 +232,57 @@ VRC_AVX2_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
   }
   g->k = st.kmin;
   g->kmax = st.kmax;
+  g->keep_until = INT64_MIN;
+}
+
+// The samples from k on over which every lane of the group stays as it is,
+// as the AVX-512 path's GroupRun.
+VRC_AVX2_INLINE int64_t GroupRun(const Group& g, __m256i vk, __m256i inside,
+                                 __m256i r, const ViewConsts& c) {
+  // (A lane without samples has kf = INT32_MAX, kl = INT32_MIN: never.)
+  const __m256i before = _mm256_andnot_si256(_mm256_cmpgt_epi32(vk, g.kl),
+                                             _mm256_cmpgt_epi32(g.kf, vk));
+  __m256i run = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX),
+                                   _mm256_sub_epi32(g.kf, vk), before);
+  if (!_mm256_testz_si256(inside, inside)) {
+    const __m256i offm = _mm256_set1_epi32((1 << kBlockQ16Shift) - 1);
+    const __m256i r19 = _mm256_slli_epi32(r, kBlockQ16Shift);
+    const __m256i one = _mm256_set1_epi32(1);
+    __m256i t = _mm256_set1_epi32(INT32_MAX);
+    for (int a = 0; a < 3; ++a) {
+      if (!c.leap_axis[a]) continue;
+      // LeapRoom in lanes.
+      const __m256i off = _mm256_and_si256(g.p[a], offm);
+      const __m256i room =
+          c.leap_pos[a]
+              ? _mm256_sub_epi32(_mm256_sub_epi32(r19, one), off)
+              : _mm256_add_epi32(off, _mm256_sub_epi32(r19, c.block_q16));
+      t = _mm256_min_epi32(
+          t, _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_cvtepi32_ps(room),
+                                               c.leap_scale[a])));
+    }
+    run = _mm256_blendv_epi8(run, _mm256_add_epi32(t, one), inside);
+  }
+  __m128i m = _mm_min_epi32(_mm256_castsi256_si128(run),
+                            _mm256_extracti128_si256(run, 1));
+  m = _mm_min_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm_min_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(2, 3, 0, 1)));
+  return std::min<int64_t>(_mm_cvtsi128_si32(m), g.kmax - g.k + 1);
+}
+
+// Moves the group on by `n` samples (none of them composited); true.
+VRC_AVX2_INLINE bool Leap(Group* g, int64_t n, const ViewConsts& c) {
+  const __m256i vn = _mm256_set1_epi32(static_cast<int32_t>(n));
+  for (int a = 0; a < 3; ++a) {
+    g->p[a] = _mm256_add_epi32(g->p[a], _mm256_mullo_epi32(vn, c.d[a]));
+  }
+  g->k += n;
+  return true;
 }
 
 // The group's sample k, then k + 1; false (live false) once every lane is
-// past its last sample or has stopped.
+// past its last sample or has stopped. Where no lane has a sample at k,
+// the group leaps (GroupRun) instead.
 VRC_AVX2_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
                                bool stops, const uint32_t* lut,
                                const ViewConsts& c, Group* g) {
@@ -235,10 +291,25 @@ VRC_AVX2_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
-  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
-  if (!_mm256_testz_si256(todo, todo)) {
-    Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, lut, c);
+  __m256i todo = inside;
+  const bool none_inside = _mm256_testz_si256(inside, inside);
+  if (skip && g->k > g->keep_until) {
+    __m256i radius;
+    todo = Kept(skip->flags(), g->p, inside, c, &radius);
+    const bool none = _mm256_testz_si256(todo, todo);
+    if (!none && _mm256_movemask_epi8(_mm256_cmpeq_epi32(todo, inside)) == -1) {
+      // Every inside lane in visible matter: for how long.
+      const __m256i keep = _mm256_and_si256(
+          _mm256_srli_epi32(radius, ViewSkip::kKeepShift), _mm256_set1_epi32(7));
+      g->keep_until = g->k + GroupRun(*g, vk, inside, keep, c) - 1;
+    } else if (none) {
+      const __m256i r = _mm256_and_si256(radius, _mm256_set1_epi32(ViewSkip::kSkipBits));
+      return Leap(g, GroupRun(*g, vk, inside, r, c), c);
+    }
+  } else if (none_inside) {
+    return Leap(g, GroupRun(*g, vk, inside, _mm256_setzero_si256(), c), c);
   }
+  Composite8(g->s, Trilinear8(vox, g->p, todo, c), todo, lut, c);
   Prefetch(vox, g->p, c);
   for (int a = 0; a < 3; ++a) g->p[a] = _mm256_add_epi32(g->p[a], c.d[a]);
   if (stops && (g->k & 7) == 7) {
@@ -284,7 +355,7 @@ VRC_AVX2_INLINE void MakeConsts(const ViewJob& j, ViewConsts* cp) {
   c.sy = _mm256_set1_epi32(static_cast<int>(n[0]));
   c.sz = _mm256_set1_epi32(static_cast<int>(n[0] * n[1]));
   c.nbx = c.nbxy = _mm256_setzero_si256();
-  if (const ViewSkip* skip = j.rays->skip()) {
+  if (const ViewSkip* skip = j.skip) {
     c.nbx = _mm256_set1_epi32(static_cast<int>(skip->blocks()[0]));
     c.nbxy = _mm256_set1_epi32(
         static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
@@ -297,6 +368,12 @@ VRC_AVX2_INLINE void MakeConsts(const ViewJob& j, ViewConsts* cp) {
   c.lead_y = _mm256_set1_epi32(d[1] > 0 ? 1 : 0);
   c.lead_z = _mm256_set1_epi32(d[2] > 0 ? 1 : 0);
   c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
+  c.block_q16 = _mm256_set1_epi32(1 << kBlockQ16Shift);
+  for (int a = 0; a < 3; ++a) {
+    c.leap_axis[a] = d[a] != 0;
+    c.leap_pos[a] = d[a] > 0;
+    c.leap_scale[a] = _mm256_set1_ps(d[a] != 0 ? LeapScale(d[a]) : 0.0f);
+  }
 }
 
 // The lane work of RunViewBand, compiled for AVX2.
@@ -307,9 +384,9 @@ struct PathAvx2 {
   VRC_AVX2 static void MakeConsts(const ViewJob& j, Consts* c) {
     software::MakeConsts(j, c);
   }
-  VRC_AVX2 static void Init(const ViewGeometry& geo, uint32_t i0, uint32_t row,
-                            Group* g) {
-    InitGroup(geo, i0, row, g);
+  VRC_AVX2 static void Init(const ViewGeometry& geo, const RowRange& rr,
+                            uint32_t i0, uint32_t row, Group* g) {
+    InitGroup(geo, rr, i0, row, g);
   }
   VRC_AVX2 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
                            Group* a, Group* b) {

@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <vector>
 
 namespace vrc::host::software {
 
@@ -38,9 +39,9 @@ namespace vrc::host::software {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
-#define VRC_VIEW512 __attribute__((target("avx2,avx512f,avx512bw")))
+#define VRC_VIEW512 __attribute__((target("avx2,bmi2,avx512f,avx512bw")))
 #define VRC_VIEW512_INLINE \
-  __attribute__((target("avx2,avx512f,avx512bw"), always_inline)) inline
+  __attribute__((target("avx2,bmi2,avx512f,avx512bw"), always_inline)) inline
 
 namespace {
 
@@ -55,6 +56,10 @@ struct Consts {
   // offset from the row entered to the other row of the cell.
   __m512i ahead[3], lead_y, lead_z;
   int32_t other_row = 0;
+  // Leaping (GroupRun): LeapScale of D's components, 0 where one is 0.
+  __m512 leap_scale[3];
+  __m512i block_q16;  // 1 << kBlockQ16Shift
+  bool leap_pos[3] = {false, false, false}, leap_axis[3] = {false, false, false};
 };
 
 // w0 | w1 << 16 for w1 = f, w0 = 256 - f.
@@ -118,9 +123,12 @@ VRC_VIEW512_INLINE __m512i Trilinear16(const uint16_t* vox, const __m512i p[3],
       8);
 }
 
-// The lanes of `inside` whose sample the skipping keeps.
+// The lanes of `inside` whose sample the skipping keeps; *radius the
+// gathered bytes (the low one a lane's block radii, ViewSkip::flags(); 0
+// outside `inside`).
 VRC_VIEW512_INLINE __mmask16 Kept(const uint8_t* flags, const __m512i p[3],
-                                  __mmask16 inside, const Consts& c) {
+                                  __mmask16 inside, const Consts& c,
+                                  __m512i* radius) {
   const __m512i bx = _mm512_srai_epi32(p[0], 16 + 3);
   const __m512i by = _mm512_srai_epi32(p[1], 16 + 3);
   const __m512i bz = _mm512_srai_epi32(p[2], 16 + 3);
@@ -130,7 +138,9 @@ VRC_VIEW512_INLINE __mmask16 Kept(const uint8_t* flags, const __m512i p[3],
   // Four bytes from each block's flag (the flags end in four of padding).
   const __m512i f =
       _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), inside, b, flags, 1);
-  return _mm512_mask_testn_epi32_mask(inside, f, c.m8);
+  *radius = f;
+  return _mm512_mask_testn_epi32_mask(
+      inside, f, _mm512_set1_epi32(ViewSkip::kSkipBits));
 }
 
 struct Lanes {
@@ -164,31 +174,6 @@ VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
   s.b = Channel(s.b, e, w, c);
 }
 
-// Sixteen neighbouring rays along u of one image row, in lanes.
-struct Group {
-  __m512i kf, kl, p[3];
-  Lanes s;
-  int64_t k = 0, kmax = -1;  // the next sample, the last of any lane
-  uint32_t i0 = 0, row = 0;
-  bool live = false;
-};
-
-// The group's start (software_view_band.h) in its registers.
-VRC_VIEW512_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
-                                  uint32_t row, Group* g) {
-  GroupStart<kLanes16> st;
-  g->i0 = i0;
-  g->row = row;
-  g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm512_setzero_si512();
-  g->live = StartGroup(geo, i0, row, &st);
-  if (!g->live) return;
-  g->kf = _mm512_load_si512(st.kf);
-  g->kl = _mm512_load_si512(st.kl);
-  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_load_si512(st.p[a]);
-  g->k = st.kmin;
-  g->kmax = st.kmax;
-}
-
 // The two rows of the cell each lane will enter kPrefetchAhead samples on,
 // into the cache. Lanes past their last sample (any point, perhaps outside
 // the volume) prefetch too: a prefetch never faults, so it is harmless.
@@ -206,45 +191,159 @@ VRC_VIEW512_INLINE void Prefetch(const uint16_t* vox, const __m512i p[3],
   PrefetchRows(vox, q, c.other_row);
 }
 
-// The group's sample k, then k + 1; false (live false) once every lane is
-// past its last sample or has stopped.
-VRC_VIEW512_INLINE bool StepGroup(const uint16_t* vox, const ViewSkip* skip,
-                                  bool stops, const uint32_t* lut,
-                                  const Consts& c, Group* g) {
-  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
-  const __mmask16 inside =
-      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
-  const __mmask16 todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
-  if (todo != 0) {
-    Composite16(g->s, Trilinear16(vox, g->p, todo, c), todo, lut, c);
+// Per lane, the samples from its point p on inside the cube of blocks
+// within r - 1 of p's block (ViewSkip::CubeRun in lanes; r >= 1).
+VRC_VIEW512_INLINE __m512i LaneRun(const __m512i p[3], __m512i r,
+                                   const Consts& c) {
+  const __m512i offm = _mm512_set1_epi32((1 << kBlockQ16Shift) - 1);
+  const __m512i r19 = _mm512_slli_epi32(r, kBlockQ16Shift);
+  __m512i t = _mm512_set1_epi32(INT32_MAX - 1);
+  for (int a = 0; a < 3; ++a) {
+    if (!c.leap_axis[a]) continue;
+    // LeapRoom in lanes.
+    const __m512i off = _mm512_and_si512(p[a], offm);
+    const __m512i room =
+        c.leap_pos[a]
+            ? _mm512_sub_epi32(_mm512_sub_epi32(r19, c.inc), off)
+            : _mm512_add_epi32(off, _mm512_sub_epi32(r19, c.block_q16));
+    t = _mm512_min_epi32(
+        t, _mm512_cvttps_epi32(
+               _mm512_mul_ps(_mm512_cvtepi32_ps(room), c.leap_scale[a])));
   }
-  Prefetch(vox, g->p, c);
-  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
-  if (stops && (g->k & 7) == 7) {
-    const __mmask16 live = _mm512_cmple_epi32_mask(vk, g->kl) &
-                           _mm512_cmpgt_epi32_mask(c.stop, g->s.a);
-    if (live == 0) {
-      g->live = false;
-      return false;
-    }
-  }
-  ++g->k;
-  return true;
+  return _mm512_add_epi32(t, c.inc);
 }
 
-#define VRC_VIEW_GROUPS_INLINE VRC_VIEW512_INLINE
-#include "host/engines/software/software_view_groups.h"  // RunGroups
-#undef VRC_VIEW_GROUPS_INLINE
+// The rays of a band in the order the lanes take them, each a pixel's
+// inside samples (ViewGeometry::RowRanges): a structure of arrays.
+// The stream prefetches (Prefetch) only for a volume of more bytes than
+// this: on the walnut CT (2.8 MB, in the caches) it cost 5 % at 35,25.
+constexpr uint64_t kPrefetchAboveBytes = uint64_t{8} << 20;
 
-// Writes the group's accumulators; the samples it composited.
-VRC_VIEW512_INLINE uint64_t FinishGroup(const ViewJob& j, const Group& g) {
+struct RayList {
+  std::vector<int32_t> count;  // its samples
+  std::vector<int32_t> p[3];   // the point of its first sample
+  std::vector<int32_t> pixel;  // u | v << 16
+  uint64_t inside = 0;         // the sum of count
+};
+
+// The rays with samples of rows row .. row + rows - 1, sixteen columns at a
+// time through the rows, so that the rays the lanes hold at once are
+// neighbours on both image axes and read the same voxels.
+inline void ListRays(const ViewGeometry& geo, uint32_t row, uint32_t rows,
+                     RayList* out) {
+  const uint32_t w = geo.width();
+  std::vector<int64_t> first(uint64_t{rows} * w), last(uint64_t{rows} * w);
+  for (uint32_t r = 0; r < rows; ++r) {
+    out->inside += geo.RowRanges(0, w, row + r, &first[uint64_t{r} * w],
+                                 &last[uint64_t{r} * w]);
+  }
+  const size_t n = uint64_t{rows} * w;
+  out->count.reserve(n);
+  out->pixel.reserve(n);
+  for (auto& v : out->p) v.reserve(n);
+  for (uint32_t i0 = 0; i0 < w; i0 += kLanes16) {
+    for (uint32_t r = 0; r < rows; ++r) {
+      for (uint32_t i = i0; i < std::min(w, i0 + kLanes16); ++i) {
+        const int64_t a = first[uint64_t{r} * w + i];
+        const int64_t b = last[uint64_t{r} * w + i];
+        if (a > b) continue;
+        out->count.push_back(static_cast<int32_t>(b - a + 1));
+        const Q16Point q = geo.Point(i, row + r, a);
+        for (int x = 0; x < 3; ++x) {
+          out->p[x].push_back(
+              static_cast<int32_t>(static_cast<uint32_t>(q[x])));
+        }
+        out->pixel.push_back(static_cast<int32_t>(i | (row + r) << 16));
+      }
+    }
+  }
+}
+
+// Sixteen rays in lanes, each at a sample of its own: a lane that finishes
+// its ray (its last sample, or the stop) takes the band's next one.
+struct Stream {
+  __m512i p[3], left, pixel;  // the lane's point, samples left, pixel
+  Lanes s;
+  __mmask16 live = 0;
+};
+
+// The finished lanes' accumulators into the image; the samples they
+// composited.
+VRC_VIEW512_INLINE uint64_t WriteLanes(const ViewJob& j, const Stream& st,
+                                       __mmask16 done) {
   GroupEnd<kLanes16> e;
-  _mm512_store_si512(e.a, g.s.a);
-  _mm512_store_si512(e.r, g.s.r);
-  _mm512_store_si512(e.g, g.s.g);
-  _mm512_store_si512(e.b, g.s.b);
-  _mm512_store_si512(e.n, g.s.n);
-  return WriteGroup(j, g.i0, g.row, e);
+  alignas(64) int32_t pixel[kLanes16];
+  _mm512_mask_compressstoreu_epi32(e.a, done, st.s.a);
+  _mm512_mask_compressstoreu_epi32(e.r, done, st.s.r);
+  _mm512_mask_compressstoreu_epi32(e.g, done, st.s.g);
+  _mm512_mask_compressstoreu_epi32(e.b, done, st.s.b);
+  _mm512_mask_compressstoreu_epi32(e.n, done, st.s.n);
+  _mm512_mask_compressstoreu_epi32(pixel, done, st.pixel);
+  uint64_t count = 0;
+  for (int l = 0, n = __builtin_popcount(done); l < n; ++l) {
+    const uint32_t q = static_cast<uint32_t>(pixel[l]);
+    j.out->set(q & 0xffff, q >> 16, Accum{e.r[l], e.g[l], e.b[l], e.a[l]});
+    count += e.n[l];
+  }
+  return count;
+}
+
+// The free lanes take the next rays of `rays`, from *next on.
+VRC_VIEW512_INLINE void Refill(const RayList& rays, uint32_t* next,
+                               Stream* st) {
+  const uint32_t left = static_cast<uint32_t>(rays.count.size()) - *next;
+  uint32_t free = static_cast<uint16_t>(~st->live);
+  if (static_cast<uint32_t>(__builtin_popcount(free)) > left) {
+    free = _pdep_u32((1u << left) - 1, free);  // the first `left` of them
+  }
+  const __mmask16 m = static_cast<__mmask16>(free);
+  const uint32_t at = *next;
+  st->left = _mm512_mask_expandloadu_epi32(st->left, m, &rays.count[at]);
+  st->pixel = _mm512_mask_expandloadu_epi32(st->pixel, m, &rays.pixel[at]);
+  for (int a = 0; a < 3; ++a) {
+    st->p[a] = _mm512_mask_expandloadu_epi32(st->p[a], m, &rays.p[a][at]);
+  }
+  const __m512i zero = _mm512_setzero_si512();
+  st->s.a = _mm512_mask_mov_epi32(st->s.a, m, zero);
+  st->s.r = _mm512_mask_mov_epi32(st->s.r, m, zero);
+  st->s.g = _mm512_mask_mov_epi32(st->s.g, m, zero);
+  st->s.b = _mm512_mask_mov_epi32(st->s.b, m, zero);
+  st->s.n = _mm512_mask_mov_epi32(st->s.n, m, zero);
+  st->live |= m;
+  *next += static_cast<uint32_t>(__builtin_popcount(free));
+}
+
+// One step of every live lane: its sample composited, or with skipping
+// (flags not null), where the sample's block may be skipped, a leap over
+// that sample and the rest of the ray's inside the cube of blocks around
+// it (ViewSkip::Leap: all skippable). The voxels are read for every live
+// lane (a mask does not make a gather cheaper), so that the reads need not
+// wait for the skipping's.
+VRC_VIEW512_INLINE void StepLanes(const uint16_t* vox, const uint8_t* flags,
+                                  const uint32_t* lut, bool prefetch,
+                                  const Consts& c, Stream* st) {
+  __mmask16 todo = st->live;
+  __m512i step = c.inc;
+  if (flags != nullptr) {
+    __m512i radius;
+    todo = Kept(flags, st->p, st->live, c, &radius);
+    const __mmask16 leap = st->live & ~todo;
+    if (leap != 0) {
+      const __m512i r =
+          _mm512_and_si512(radius, _mm512_set1_epi32(ViewSkip::kSkipBits));
+      step = _mm512_mask_mov_epi32(step, leap, LaneRun(st->p, r, c));
+    }
+  }
+  Composite16(st->s, Trilinear16(vox, st->p, st->live, c), todo, lut, c);
+  if (prefetch) Prefetch(vox, st->p, c);
+  if (flags != nullptr) {
+    for (int a = 0; a < 3; ++a) {
+      st->p[a] = _mm512_add_epi32(st->p[a], _mm512_mullo_epi32(step, c.d[a]));
+    }
+  } else {
+    for (int a = 0; a < 3; ++a) st->p[a] = _mm512_add_epi32(st->p[a], c.d[a]);
+  }
+  st->left = _mm512_sub_epi32(st->left, step);
 }
 
 VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
@@ -268,7 +367,7 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.sy = _mm512_set1_epi32(static_cast<int>(n[0]));
   c.sz = _mm512_set1_epi32(static_cast<int>(n[0] * n[1]));
   c.nbx = c.nbxy = _mm512_setzero_si512();
-  if (const ViewSkip* skip = j.rays->skip()) {
+  if (const ViewSkip* skip = j.skip) {
     c.nbx = _mm512_set1_epi32(static_cast<int>(skip->blocks()[0]));
     c.nbxy = _mm512_set1_epi32(
         static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
@@ -281,34 +380,75 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.lead_y = _mm512_set1_epi32(d[1] > 0 ? 1 : 0);
   c.lead_z = _mm512_set1_epi32(d[2] > 0 ? 1 : 0);
   c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
+  c.block_q16 = _mm512_set1_epi32(1 << kBlockQ16Shift);
+  for (int a = 0; a < 3; ++a) {
+    c.leap_axis[a] = d[a] != 0;
+    c.leap_pos[a] = d[a] > 0;
+    c.leap_scale[a] = _mm512_set1_ps(d[a] != 0 ? LeapScale(d[a]) : 0.0f);
+  }
 }
 
-// The lane work of RunViewBand, compiled for AVX-512.
-struct Path512 {
-  static constexpr uint32_t kLanes = kLanes16;
-  using Consts = software::Consts;
-  using Group = software::Group;
-  VRC_VIEW512 static void MakeConsts(const ViewJob& j, Consts* c) {
-    software::MakeConsts(j, c);
+// The lanes of `st` that have finished: no sample left, or, checked every
+// eighth step only (a stopped lane composites nothing more: only how soon
+// it takes a new ray changes), stopped (never where stop > ONE).
+VRC_VIEW512_INLINE __mmask16 Done(const Stream& st, bool check_stop,
+                                  __m512i stop) {
+  __mmask16 done = _mm512_cmple_epi32_mask(st.left, _mm512_setzero_si512());
+  if (check_stop) done |= _mm512_cmpge_epu32_mask(st.s.a, stop);
+  return st.live & done;
+}
+
+// Rows row .. row + kViewBandRows - 1 (those in the image): the rays in
+// lanes as two streams (StepLanes) stepped in turn, so that the one's reads
+// overlap the other's compositing, every lane busy until the band's rays
+// run out; the rows' inside samples added to *j.inside. A volume whose
+// points or indices do not fit 32-bit lanes goes one ray at a time.
+VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
+  const ViewGeometry& geo = j.rays->geometry();
+  const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
+  if (!FitsLanes(j.rays->volume())) return ScalarBand(j, row, rows);
+  RayList rays;
+  ListRays(geo, row, rows, &rays);
+  if (j.inside) *j.inside += rays.inside;
+  Consts c;
+  MakeConsts(j, &c);
+  const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.skip;
+  const uint8_t* flags = skip ? skip->flags() : nullptr;
+  const bool stops = j.stop <= j.dp.One();
+  const bool prefetch = j.rays->volume().size() * 2 > kPrefetchAboveBytes;
+  const __m512i stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  const uint32_t total = static_cast<uint32_t>(rays.count.size());
+  Stream st[2];
+  for (Stream& x : st) {
+    for (int a = 0; a < 3; ++a) x.p[a] = _mm512_setzero_si512();
+    x.left = x.pixel = _mm512_setzero_si512();
+    x.s.a = x.s.r = x.s.g = x.s.b = x.s.n = _mm512_setzero_si512();
   }
-  VRC_VIEW512 static void Init(const ViewGeometry& geo, uint32_t i0,
-                               uint32_t row, Group* g) {
-    InitGroup(geo, i0, row, g);
+  uint32_t next = 0;
+  uint64_t count = 0;
+  for (uint32_t n = 0;; ++n) {
+    const bool check_stop = stops && (n & 7) == 7;
+    for (Stream& x : st) {
+      if (x.live != 0xffff && next < total) Refill(rays, &next, &x);
+    }
+    if ((st[0].live | st[1].live) == 0) break;
+    for (Stream& x : st) StepLanes(vox, flags, j.lut, prefetch, c, &x);
+    for (Stream& x : st) {
+      const __mmask16 done = Done(x, check_stop, stop);
+      if (done != 0) {
+        count += WriteLanes(j, x, done);
+        x.live &= static_cast<__mmask16>(~done);
+      }
+    }
   }
-  VRC_VIEW512 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
-                              Group* a, Group* b) {
-    const Consts local = c;  // known not to alias the groups' registers
-    RunGroups(j, local, k_end, a, b);
-  }
-  VRC_VIEW512 static uint64_t Finish(const ViewJob& j, const Group& g) {
-    return FinishGroup(j, g);
-  }
-};
+  return count;
+}
 
 }  // namespace
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
-  return RunViewBand<Path512>(j, row);
+  return StreamBand(j, row);
 }
 
 #pragma GCC diagnostic pop

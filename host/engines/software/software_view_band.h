@@ -14,15 +14,24 @@
 #include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <vector>
 
 #include "host/engines/software/software_internal.h"
 
 namespace vrc::host::software {
 
-// Pixels i0 .. i0 + kN - 1 of `row` (those below the width): each lane's
-// first and last sample (INT32_MAX and INT32_MIN for a lane without any:
-// never inside, never live) and its point at the group's first sample
-// kmin. False when no lane has a sample (nothing else is filled then).
+// The inside samples of one image row's pixels (ViewGeometry::RowRanges):
+// first[i] > last[i] where pixel i has none.
+struct RowRange {
+  const int64_t* first = nullptr;
+  const int64_t* last = nullptr;
+};
+
+// Pixels i0 .. i0 + kN - 1 of `row` (those below the width; `rr` the row's
+// ranges): each lane's first and last sample (INT32_MAX and INT32_MIN for a
+// lane without any: never inside, never live) and its point at the group's
+// first sample kmin. False when no lane has a sample (nothing else is
+// filled then).
 template <uint32_t kN>
 struct GroupStart {
   alignas(64) int32_t kf[kN], kl[kN], p[3][kN];
@@ -30,11 +39,12 @@ struct GroupStart {
 };
 
 template <uint32_t kN>
-inline bool StartGroup(const ViewGeometry& geo, uint32_t i0, uint32_t row,
-                       GroupStart<kN>* s) {
+inline bool StartGroup(const ViewGeometry& geo, const RowRange& rr, uint32_t i0,
+                       uint32_t row, GroupStart<kN>* s) {
   for (uint32_t l = 0; l < kN; ++l) {
-    int64_t a = 0, b = 0;
-    if (i0 + l < geo.width() && geo.RayRange(i0 + l, row, &a, &b)) {
+    const uint32_t i = i0 + l;
+    if (i < geo.width() && rr.first[i] <= rr.last[i]) {
+      const int64_t a = rr.first[i], b = rr.last[i];
       s->kmin = std::min(s->kmin, a);
       s->kmax = std::max(s->kmax, b);
       s->kf[l] = static_cast<int32_t>(a);
@@ -105,7 +115,8 @@ inline void PrefetchRows(const uint16_t* vox, const int32_t (&q)[kN],
 //   Path::Consts, Group     its constants and a group's registers (Group
 //                           with k, kmax, live as plain members)
 //   Path::MakeConsts(j, &c)
-//   Path::Init(geo, i0, row, &g)      the group's start (live false: empty)
+//   Path::Init(geo, rr, i0, row, &g)  the group's start (live false: empty;
+//                                     rr the row's RowRange)
 //   Path::Run(j, c, k_end, a, b)      a's and b's (b may be null) samples to
 //                                     k_end, live false once finished (best
 //                                     on a local copy of c: through the
@@ -115,29 +126,58 @@ inline void PrefetchRows(const uint16_t* vox, const int32_t (&q)[kN],
 //   Path::Finish(j, g)                 writes the group; its samples
 // The band's rows go through k together, kViewChunk samples at a time, two
 // groups a run, so that the voxels one row's rays read are still in the
-// cache when the next row's rays, a voxel away, read them. A volume whose
-// points or indices do not fit 32-bit lanes goes one ray at a time.
+// cache when the next row's rays, a voxel away, read them. The rows' inside
+// samples are added to *j.inside (when set). A volume whose points or
+// indices do not fit 32-bit lanes goes one ray at a time.
+// Whether a volume's points and voxel indices fit 32-bit lanes.
+inline bool FitsLanes(const Volume& vol) {
+  const auto& n = vol.dims();
+  return n[0] >= 2 && n[0] <= 32768 && n[1] <= 32768 && n[2] <= 32768 &&
+         uint64_t{n[0]} * n[1] * n[2] < (uint64_t{1} << 31);
+}
+
+// Rows row .. row + rows - 1 one ray at a time (ViewRowScalar), their
+// inside samples added to *j.inside; the samples composited.
+inline uint64_t ScalarBand(const ViewJob& j, uint32_t row, uint32_t rows) {
+  uint64_t count = 0;
+  const ViewGeometry& geo = j.rays->geometry();
+  std::vector<int64_t> first(geo.width()), last(geo.width());
+  for (uint32_t r = row; r < row + rows; ++r) {
+    count += ViewRowScalar(j, r);
+    if (j.inside) {
+      *j.inside += geo.RowRanges(0, geo.width(), r, first.data(), last.data());
+    }
+  }
+  return count;
+}
+
 template <typename Path>
 uint64_t RunViewBand(const ViewJob& j, uint32_t row) {
-  const auto& n = j.rays->volume().dims();
   uint64_t count = 0;
-  if (n[0] < 2 || n[0] > 32768 || n[1] > 32768 || n[2] > 32768 ||
-      uint64_t{n[0]} * n[1] * n[2] >= (uint64_t{1} << 31)) {
-    for (uint32_t r = row; r < std::min(row + kViewBandRows, j.out->height);
-         ++r) {
-      count += ViewRowScalar(j, r);
-    }
-    return count;
+  if (!FitsLanes(j.rays->volume())) {
+    return ScalarBand(j, row,
+                      std::min(kViewBandRows, j.rays->geometry().height() - row));
   }
   typename Path::Consts c;
   Path::MakeConsts(j, &c);
   const ViewGeometry& geo = j.rays->geometry();
   const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
+  // Every ray's inside samples first, a row at a time.
+  const uint32_t w = geo.width();
+  std::vector<int64_t> first(uint64_t{rows} * w), last(uint64_t{rows} * w);
+  RowRange rr[kViewBandRows];
+  uint64_t inside = 0;
+  for (uint32_t r = 0; r < rows; ++r) {
+    inside += geo.RowRanges(0, w, row + r, &first[uint64_t{r} * w],
+                            &last[uint64_t{r} * w]);
+    rr[r] = {&first[uint64_t{r} * w], &last[uint64_t{r} * w]};
+  }
+  if (j.inside) *j.inside += inside;
   typename Path::Group groups[kViewBandRows];
   for (uint32_t i = 0; i < geo.width(); i += Path::kLanes) {
     int64_t k = INT64_MAX;
     for (uint32_t r = 0; r < rows; ++r) {
-      Path::Init(geo, i, row + r, &groups[r]);
+      Path::Init(geo, rr[r], i, row + r, &groups[r]);
       if (groups[r].live) k = std::min(k, groups[r].k);
     }
     for (bool any = k != INT64_MAX; any; k += kViewChunk) {

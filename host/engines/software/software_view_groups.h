@@ -21,7 +21,7 @@ template <typename Consts, typename Group>
 VRC_VIEW_GROUPS_INLINE void RunGroups(const ViewJob& j, const Consts& c,
                                       int64_t k_end, Group* a, Group* b) {
   const uint16_t* vox = j.rays->volume().data();
-  const ViewSkip* skip = j.rays->skip();
+  const ViewSkip* skip = j.skip;
   const bool stops = j.stop <= j.dp.One();
   const int64_t ea = std::min(k_end, a->kmax);
   const int64_t eb = b ? std::min(k_end, b->kmax) : INT64_MIN;
