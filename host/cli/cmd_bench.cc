@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/analysis/bench.h"
+#include "host/analysis/bench_angle.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
@@ -64,6 +65,39 @@ void RunViews(const BenchArgs& a, double batch_seconds, int runs) {
   std::printf("wrote %s/bench_view.json\n", a.out.c_str());
 }
 
+// The angle rows (issue 30): every scene at 35,25 and 60,40, skipping on and
+// off, one and two threads; printed, and bench_angle.json into --out.
+void RunAngles(const BenchArgs& a, const std::string& data_dir,
+               double batch_seconds, int runs) {
+  const std::vector<host::BenchScene> scenes =
+      host::BenchScenes(static_cast<uint32_t>(a.size), data_dir);
+  host::AngleBenchOptions ao;
+  ao.runs = runs;
+  ao.batch_seconds = batch_seconds;
+  host::ProgressBar bar("bench angles");
+  ao.progress = bar.Callback();
+  const std::vector<host::AngleBenchRow> rows = host::RunAngleBench(scenes, ao);
+  std::printf("%s", host::AngleBenchText(rows).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::AngleBenchRow& r : rows) {
+    j.push_back({{"scene", r.scene},
+                 {"view", {r.az, r.el}},
+                 {"threads", r.threads},
+                 {"skip", r.skip},
+                 {"isa", host::SoftwareIsaName()},
+                 {"median_seconds", r.median_seconds},
+                 {"samples_total", r.samples_total},
+                 {"samples_visited", r.samples_visited},
+                 {"over_brute", r.over_brute},
+                 {"over_one_thread", r.over_one_thread}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_angle.json", text.data(), text.size());
+  std::printf("wrote %s/bench_angle.json\n", a.out.c_str());
+}
+
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
     throw UsageError("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
@@ -103,7 +137,10 @@ void Run(const BenchArgs& a) {
       std::printf("wrote %s/bench.json and %s/bench.png\n", a.out.c_str(), a.out.c_str());
     }
   }
-  if (!a.no_views) RunViews(a, o.batch_seconds, o.runs);
+  if (!a.no_views) {
+    RunViews(a, o.batch_seconds, o.runs);
+    RunAngles(a, o.data_dir, o.batch_seconds, o.runs);
+  }
 }
 
 }  // namespace
@@ -129,7 +166,8 @@ void RegisterBench(CLI::App& app) {
   c->add_option("--view-size", args->view_size,
                 "edge of the sphere of the any-view rows (default 256)");
   c->add_flag("--no-views", args->no_views,
-              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z)");
+              "leave out the any-view rows (software at 30,0 30,20 45,45 against +z; "
+              "every scene at 35,25 and 60,40, skipping on and off, 1 and 2 threads)");
   c->add_flag("--views-only", args->views_only, "only the any-view rows");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only

@@ -118,8 +118,12 @@ double ViewRays::SkipStepRatio(uint32_t stride) const {
       if (!geo_.RayRange(i, j, &k0, &k1)) continue;
       samples += static_cast<uint64_t>(k1 - k0 + 1);
       Q16Point p = geo_.Point(i, j, k0);
-      for (int64_t k = k0; k <= k1; ++steps) {
-        const int64_t n = std::max<uint32_t>(1, skip_->Leap(p, d));
+      for (int64_t k = k0; k <= k1;) {
+        // A leap is one step; a run of kept samples one a sample.
+        const uint32_t leap = skip_->Leap(p, d);
+        const int64_t n = std::min<int64_t>(
+            leap ? leap : std::max<uint32_t>(1, skip_->KeepRun(p, d)), k1 - k + 1);
+        steps += leap ? 1 : static_cast<uint64_t>(n);
         k += n;
         for (int a = 0; a < 3; ++a) p[a] += n * d[a];
       }

@@ -171,7 +171,8 @@ class ViewRays {
   // What skipping saves an engine that steps each ray a sample or a leap
   // at a time: the steps (samples kept plus leaps) over the samples, on
   // the rays of every `stride`-th pixel on both image axes (1 without
-  // skipping or without samples).
+  // skipping or without samples). About `stride` squared times faster than
+  // the render it predicts.
   double SkipStepRatio(uint32_t stride) const;
   // Pixel (i, j)'s samples to composite, all of them, in order: replaces
   // the contents of `out`.

@@ -99,6 +99,7 @@ void Volume::CheckSpacing(const std::array<float, 3>& spacing, const std::string
 
 void Volume::CheckRange(const std::string& what) const {
   const uint32_t max = max_value();
+  if (max >= 0xffff) return;  // 16 bits: every value fits
   for (uint64_t i = 0; i < data_.size(); ++i) {
     if (data_[i] > max) {
       const uint64_t x = i % dims_[0], y = i / dims_[0] % dims_[1],

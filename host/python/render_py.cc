@@ -97,9 +97,13 @@ host::RgbImage PictureOf(const PyRender& r, const std::string& finish,
 }
 
 // The map a render uses: the one given (its bits checked against the
-// volume's) or the automatic one.
-PyMap MapArg(const PyVolume& v, const PyMap* map) {
-  if (map == nullptr) return AutoPyMap(v);
+// volume's; not copied: a 16-bit table is 256 KB) or the automatic one,
+// made into *automatic.
+const PyMap& MapArg(const PyVolume& v, const PyMap* map, PyMap* automatic) {
+  if (map == nullptr) {
+    *automatic = AutoPyMap(v);
+    return *automatic;
+  }
   map->map.CheckFits(v.volume.bits(), map->source, v.name);
   return *map;
 }
@@ -173,7 +177,8 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
 
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);
-  const PyMap chosen = MapArg(v, map);
+  PyMap automatic;
+  const PyMap& chosen = MapArg(v, map, &automatic);
   if (!a.bbox.is_none()) {
     const std::string box = Joined(a.bbox);
     p.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
@@ -240,7 +245,8 @@ py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
   o.threads = static_cast<int>(OptionInt(threads, "--threads"));
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);
-  const PyMap chosen = MapArg(v, map);
+  PyMap automatic;
+  const PyMap& chosen = MapArg(v, map, &automatic);
   if (!bbox.is_none()) {
     const std::string box = Joined(bbox);
     o.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });

@@ -14,10 +14,11 @@ namespace vrc::host::software {
 
 namespace {
 
-// The skipping's estimate (ViewRays::SkipStepRatio) takes every eighth
-// pixel on both axes, and the vector paths skip when its steps are at most
-// this fraction of the samples.
-constexpr uint32_t kSkipProbeStride = 8;
+// The skipping's estimate (ViewRays::SkipStepRatio) takes every 16th ray on
+// both image axes (a probed ray costs about as much as rendering one: the
+// estimate costs under 1 %), and the vector paths skip when its steps are at
+// most this fraction of the samples (docs/NUMERICS.md, "Speed").
+constexpr uint32_t kSkipProbeStride = 16;
 constexpr double kSkipPaysBelow = 0.7;
 
 }  // namespace

@@ -224,15 +224,26 @@ struct RayList {
   std::vector<int32_t> p[3];   // the point of its first sample
   std::vector<int32_t> pixel;  // u | v << 16
   uint64_t inside = 0;         // the sum of count
+  std::vector<int64_t> first, last;  // RowRanges' (scratch)
 };
 
 // The rays with samples of rows row .. row + rows - 1, sixteen columns at a
 // time through the rows, so that the rays the lanes hold at once are
 // neighbours on both image axes and read the same voxels.
+// *out is emptied first; its vectors keep their memory, so that a thread
+// reuses the pages it touched for the previous band (a fresh process's
+// page faults cost a good part of a small render).
 inline void ListRays(const ViewGeometry& geo, uint32_t row, uint32_t rows,
                      RayList* out) {
   const uint32_t w = geo.width();
-  std::vector<int64_t> first(uint64_t{rows} * w), last(uint64_t{rows} * w);
+  out->count.clear();
+  out->pixel.clear();
+  for (auto& v : out->p) v.clear();
+  out->inside = 0;
+  std::vector<int64_t>& first = out->first;
+  std::vector<int64_t>& last = out->last;
+  first.resize(uint64_t{rows} * w);
+  last.resize(uint64_t{rows} * w);
   for (uint32_t r = 0; r < rows; ++r) {
     out->inside += geo.RowRanges(0, w, row + r, &first[uint64_t{r} * w],
                                  &last[uint64_t{r} * w]);
@@ -407,7 +418,7 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
   if (!FitsLanes(j.rays->volume())) return ScalarBand(j, row, rows);
-  RayList rays;
+  static thread_local RayList rays;
   ListRays(geo, row, rows, &rays);
   if (j.inside) *j.inside += rays.inside;
   Consts c;

@@ -1,12 +1,18 @@
 // SPDX-License-Identifier: MIT
-// bench's batch timing (host/analysis/bench.h).
+// bench's batch timing (host/analysis/bench.h) and its angle rows
+// (host/analysis/bench_angle.h).
 #include "host/analysis/bench.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <thread>
+
+#include "host/analysis/bench_angle.h"
+#include "host/io/generate.h"
 
 namespace vrc::host {
 namespace {
@@ -30,6 +36,46 @@ TEST(Bench, BatchRepeatsAFastRenderUntilLongEnough) {
   TimeBatch([&] { ++calls; }, 0, &n);
   EXPECT_EQ(calls, 1);
   EXPECT_EQ(n, 1u);
+}
+
+// A sphere and the same sphere named "walnut" (so that its automatic-map
+// twin is added): every scene, angle, skip and thread count one row, the
+// ratios filled where they are defined and in range, the counts a render's.
+TEST(Bench, AngleRowsCoverEveryConfiguration) {
+  SphereOptions so;
+  so.dims = {40, 40, 40};
+  so.radius = 8;
+  BenchScene a{"sphere", std::make_shared<Volume>(GenerateSphere(so)), PresetMap("gray", 16)};
+  BenchScene w = a;
+  w.name = "walnut";
+  w.map = CutoffMap(16, 30000);  // a ball inside empty space
+  AngleBenchOptions o;
+  o.angles = {{35, 25}};
+  o.threads = {1, 2};
+  o.runs = 2;
+  o.batch_seconds = 0;
+  const std::vector<AngleBenchRow> rows = RunAngleBench({a, w}, o);
+  ASSERT_EQ(rows.size(), 3u * 2 * 2);  // sphere, walnut, walnut_auto
+  EXPECT_EQ(rows.back().scene, "walnut_auto");
+  for (const AngleBenchRow& r : rows) {
+    const std::string what = r.scene + (r.skip ? " skip" : " brute") + " threads " +
+                             std::to_string(r.threads);
+    EXPECT_GT(r.median_seconds, 0) << what;
+    EXPECT_GT(r.samples_total, 0u) << what;
+    EXPECT_LE(r.samples_visited, r.samples_total) << what;
+    if (!r.skip) {
+      EXPECT_EQ(r.samples_visited, r.samples_total) << what;
+    }
+    EXPECT_EQ(r.over_brute > 0, r.skip) << what;
+    EXPECT_EQ(r.over_one_thread > 0, r.threads == 2) << what;
+    EXPECT_LT(r.over_brute, 100) << what;
+    EXPECT_LT(r.over_one_thread, 100) << what;
+  }
+  // The cut-off sphere skips: fewer samples visited than inside.
+  EXPECT_LT(rows[6].samples_visited, rows[6].samples_total);
+  const std::string text = AngleBenchText(rows);
+  EXPECT_NE(text.find("walnut_auto"), std::string::npos);
+  EXPECT_NE(text.find("skip/brute"), std::string::npos);
 }
 
 }  // namespace

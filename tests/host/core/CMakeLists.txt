@@ -6,4 +6,4 @@ vrc_test(core_tests
           empty_space_test.cc thread_pool_test.cc strings_test.cc
   LIBS vrc_core)
 # Any view direction's geometry and resampling (docs/DATAPATH.md, issue 17).
-vrc_test(view_tests SOURCES view_test.cc view_world_test.cc LIBS vrc_core)
+vrc_test(view_tests SOURCES view_test.cc view_world_test.cc view_skip_test.cc LIBS vrc_core)

@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "host/core/error.h"
 #include "host/core/geometry.h"
@@ -157,6 +159,62 @@ TEST(ViewGeometry, RayRangeIsExactlyTheInsideSamples) {
     }
     delete g;
   }
+}
+
+// RowRanges steps the divisions along a row: the same integers as
+// RayRange at every pixel, for any part of a row, on random boxes and
+// bases (any angle, and random integer bases with zero and negative
+// components), and the count it returns is their samples.
+TEST(ViewGeometry, RowRangesAreRayRangeAtEveryPixel) {
+  std::mt19937 rng(Seed());
+  int checked = 0;
+  for (int t = 0; t < 200; ++t) {
+    Volume vol(1 + rng() % 40, 1 + rng() % 40, 1 + rng() % 40, 8);
+    BBox box = BBox::Whole(vol);
+    for (int a = 0; a < 3; ++a) {
+      box.lo[a] = rng() % vol.dim(a);
+      box.hi[a] = box.lo[a] + 1 + rng() % (vol.dim(a) - box.lo[a]);
+    }
+    ViewBasis basis = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                      static_cast<double>(rng() % 180) - 90);
+    if (t % 3 == 0) {
+      // Any nine components, a third of them 0.
+      for (Q16Vec* v : {&basis.u, &basis.v, &basis.d}) {
+        for (int a = 0; a < 3; ++a) {
+          (*v)[a] = rng() % 3 == 0 ? 0 : static_cast<int32_t>(rng() % 131073) - 65536;
+        }
+        if (*v == Q16Vec{0, 0, 0}) (*v)[rng() % 3] = 65536;
+      }
+    }
+    std::unique_ptr<ViewGeometry> g;
+    try {
+      g = std::make_unique<ViewGeometry>(vol, basis, box);
+    } catch (const Error&) {
+      continue;  // no pixel, or too large an image
+    }
+    const uint32_t w = g->width();
+    const uint32_t i0 = static_cast<uint32_t>(rng() % w);
+    const uint32_t n = 1 + static_cast<uint32_t>(rng() % (w - i0));
+    std::vector<int64_t> first(n), last(n);
+    for (uint32_t j = 0; j < g->height(); ++j) {
+      const uint64_t count = g->RowRanges(i0, n, j, first.data(), last.data());
+      uint64_t want = 0;
+      for (uint32_t i = 0; i < n; ++i) {
+        int64_t a = 0, b = 0;
+        const bool any = g->RayRange(i0 + i, j, &a, &b);
+        ASSERT_EQ(any, first[i] <= last[i])
+            << basis.ToString() << " pixel " << i0 + i << "," << j;
+        if (any) {
+          ASSERT_EQ(first[i], a) << basis.ToString() << " pixel " << i0 + i << "," << j;
+          ASSERT_EQ(last[i], b) << basis.ToString() << " pixel " << i0 + i << "," << j;
+          want += static_cast<uint64_t>(b - a + 1);
+          ++checked;
+        }
+      }
+      ASSERT_EQ(count, want);
+    }
+  }
+  EXPECT_GT(checked, 1000);
 }
 
 TEST(ViewGeometry, ZeroZeroSamplesTheVoxelsOfPlusZ) {

@@ -14,8 +14,10 @@
 #include <utility>
 #include <vector>
 
+#include "host/core/empty_space.h"
 #include "host/core/error.h"
 #include "host/core/view.h"
+#include "host/core/view_rays.h"
 #include "host/core/view_world.h"
 #include "host/engines/renderer.h"
 #include "tests/host/test_util.h"
@@ -321,6 +323,84 @@ TEST(ViewRender, EarlyStopIsExact) {
   EXPECT_EQ(fast.accum.data, brute.accum.data);
   // Every ray is opaque at its first sample.
   EXPECT_LT(fast.stats.samples_visited * 5, brute.stats.samples_visited);
+}
+
+// Random scenes of empty space in pieces of every size (a few balls of
+// random values, a map transparent below a random cut), random views: the
+// leaps and the stream (or the lockstep groups, under VRC_SOFTWARE_ISA)
+// must give brute force's integers, and visit exactly the samples the
+// per-sample rule keeps (ViewSkip::Skip, up to the stop at A = ONE), or,
+// where the engine judged the lookups not worth it, every sample up to the
+// stop. Some renders must take the lookups, some (vector paths) not.
+TEST(ViewRender, LeapingIsExactOnRandomScenes) {
+  std::mt19937 rng(test::Seed());
+  int looked_up = 0, not_looked_up = 0;
+  for (int t = 0; t < 24; ++t) {
+    const uint32_t nx = 9 + rng() % 70, ny = 9 + rng() % 70, nz = 9 + rng() % 70;
+    Volume vol(nx, ny, nz, t % 2 ? 8 : 12);
+    const int balls = 1 + static_cast<int>(rng() % 4);
+    for (int b = 0; b < balls; ++b) {
+      const double cx = rng() % nx, cy = rng() % ny, cz = rng() % nz;
+      const double r = 1 + rng() % (t % 3 == 0 ? 40 : 10);
+      for (uint32_t z = 0; z < nz; ++z)
+        for (uint32_t y = 0; y < ny; ++y)
+          for (uint32_t x = 0; x < nx; ++x)
+            if (std::hypot(x - cx, y - cy, z - cz) < r)
+              vol.at(x, y, z) = static_cast<uint16_t>(1 + rng() % vol.max_value());
+    }
+    MapTable map(vol.bits());
+    const uint32_t cut = rng() % (map.size() / 4);
+    for (uint32_t v = cut; v < map.size(); ++v)
+      map.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 8));
+    const ViewBasis b = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                        static_cast<double>(rng() % 180) - 90);
+    const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                             std::to_string(nz) + " view " + b.ToString();
+    const Datapath dp{12, Rounding::kTrunc};
+    const RenderResult brute = MakeSoftwareRenderer()->Render(
+        vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+    const RenderResult fast = MakeSoftwareRenderer()->Render(
+        vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+    ASSERT_EQ(fast.accum.data, brute.accum.data) << what;
+    if (t % 6 == 0) {
+      ASSERT_EQ(brute.accum.data, Reference(vol, map, b, BBox::Whole(vol), dp).data) << what;
+    }
+    // The two counts a render may give, the contract read literally.
+    const MinMaxBlocks blocks(vol, 1);
+    const EmptySpace empty(blocks, map);
+    const ViewSkip skip(empty);
+    const ViewGeometry geo(vol, b, BBox::Whole(vol));
+    uint64_t kept = 0, all = 0;
+    for (uint32_t j = 0; j < geo.height(); ++j) {
+      for (uint32_t i = 0; i < geo.width(); ++i) {
+        Accum a_kept, a_all;
+        for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+          const Q16Point p = geo.Point(i, j, k);
+          if (!geo.Inside(p)) continue;
+          const uint32_t e = map.entry(TrilinearSample(vol, p));
+          if (a_all.a < dp.One()) {
+            dp.Sample(a_all, e);
+            ++all;
+          }
+          if (a_kept.a < dp.One() && !skip.Skip(p)) {
+            dp.Sample(a_kept, e);
+            ++kept;
+          }
+        }
+      }
+    }
+    if (kept != all && fast.stats.samples_visited == kept) ++looked_up;
+    if (kept != all && fast.stats.samples_visited == all) ++not_looked_up;
+    ASSERT_TRUE(fast.stats.samples_visited == kept || fast.stats.samples_visited == all)
+        << what << ": visited " << fast.stats.samples_visited << ", kept " << kept
+        << ", all " << all;
+    EXPECT_EQ(fast.stats.samples_total, geo.SamplesInside()) << what;
+  }
+  EXPECT_GT(looked_up, 0);
+  // (The scalar path always looks them up: it walks one ray at a time.)
+  if (std::string(SoftwareIsaName()) != "scalar") {
+    EXPECT_GT(not_looked_up, 0);
+  }
 }
 
 TEST(ViewRender, RefusesWhatTheViewCannotMake) {
