@@ -168,7 +168,7 @@ TEST(ViewGeometry, RayRangeIsExactlyTheInsideSamples) {
 TEST(ViewGeometry, RowRangesAreRayRangeAtEveryPixel) {
   std::mt19937 rng(Seed());
   int checked = 0;
-  for (int t = 0; t < 200; ++t) {
+  for (int t = 0; t < 400; ++t) {
     Volume vol(1 + rng() % 40, 1 + rng() % 40, 1 + rng() % 40, 8);
     BBox box = BBox::Whole(vol);
     for (int a = 0; a < 3; ++a) {
@@ -214,7 +214,7 @@ TEST(ViewGeometry, RowRangesAreRayRangeAtEveryPixel) {
       ASSERT_EQ(count, want);
     }
   }
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(checked, 300);  // pixels with samples (seeds gave 700 to 5000)
 }
 
 TEST(ViewGeometry, ZeroZeroSamplesTheVoxelsOfPlusZ) {
