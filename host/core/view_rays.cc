@@ -35,29 +35,34 @@ ViewSkip::ViewSkip(const EmptySpace& empty) : nb_(empty.blocks().blocks()) {
   // (in `keep`), then both in one byte.
   std::vector<uint8_t> skip(count, 0), keep(count, 0);
   const uint8_t cap = static_cast<uint8_t>(kMaxRadius);
-  for (uint32_t bz = 0; bz < nb_[2]; ++bz) {
-    for (uint32_t by = 0; by < nb_[1]; ++by) {
-      for (uint32_t bx = 0; bx < nb_[0]; ++bx) {
-        // The blocks b .. b + 1 on each axis that exist: the + border.
-        bool all = true;
-        for (uint32_t z = bz; all && z <= std::min(bz + 1, nb_[2] - 1); ++z) {
-          for (uint32_t y = by; all && y <= std::min(by + 1, nb_[1] - 1); ++y) {
-            for (uint32_t x = bx; all && x <= std::min(bx + 1, nb_[0] - 1);
-                 ++x) {
-              all = empty.Empty(x, y, z);
-            }
-          }
-        }
-        const uint64_t i = bx + uint64_t{nb_[0]} * (by + uint64_t{nb_[1]} * bz);
-        skip[i] = all ? cap : 0;
-        keep[i] = all ? 0 : cap;
-        skipped_ += all ? 1 : 0;
-      }
-    }
+  // Skippable: the blocks b .. b + 1 on each axis that exist are all empty,
+  // an AND with the + neighbour along x, then y, then z (the last block on
+  // an axis has none: itself).
+  const uint64_t sy = nb_[0], sz = uint64_t{nb_[0]} * nb_[1];
+  for (uint64_t i = 0; i < count; ++i) skip[i] = empty.Empty(i) ? 1 : 0;
+  const auto and_next = [&](uint32_t n, uint64_t stride, uint32_t coord,
+                            uint64_t i) {
+    if (coord + 1 < n) skip[i] &= skip[i + stride];
+  };
+  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
+    for (uint32_t by = 0; by < nb_[1]; ++by)
+      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
+        and_next(nb_[0], 1, bx, bx + by * sy + bz * sz);
+  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
+    for (uint32_t by = 0; by < nb_[1]; ++by)
+      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
+        and_next(nb_[1], sy, by, bx + by * sy + bz * sz);
+  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
+    for (uint32_t by = 0; by < nb_[1]; ++by)
+      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
+        and_next(nb_[2], sz, bz, bx + by * sy + bz * sz);
+  for (uint64_t i = 0; i < count; ++i) {
+    skipped_ += skip[i];
+    keep[i] = skip[i] ? 0 : cap;
+    skip[i] = skip[i] ? cap : 0;
   }
   // The radii: the Chebyshev distance transform (separable: a pass along
   // each axis of min over the line of max(distance, value)).
-  const uint64_t sy = nb_[0], sz = uint64_t{nb_[0]} * nb_[1];
   std::vector<uint8_t> line;
   for (uint8_t* f : {skip.data(), keep.data()}) {
     if (skipped_ == 0 || skipped_ == count) break;
