@@ -169,11 +169,11 @@ std::optional<RenderResult> RenderAlongAxis(
   return res;
 }
 
-void ViewSetup::FillStats(RenderStats* stats) const {
+void ViewSetup::FillStats(RenderStats* stats, const uint64_t* inside) const {
   stats->view = true;
   stats->u_lo = geo->u_lo();
   stats->v_lo = geo->v_lo();
-  stats->samples_total = geo->SamplesInside();
+  stats->samples_total = inside ? *inside : geo->SamplesInside();
 }
 
 }  // namespace vrc::host

@@ -14,6 +14,17 @@
 
 namespace vrc::host::software {
 
+namespace {
+
+// The skipping's estimate (ViewRays::SkipStepRatio) takes every 16th ray on
+// both image axes (a probed ray costs about as much as rendering one: the
+// estimate costs under 1 %), and the vector paths skip when its steps are at
+// most this fraction of the samples (docs/NUMERICS.md, "Speed").
+constexpr uint32_t kSkipProbeStride = 16;
+constexpr double kSkipPaysBelow = 0.7;
+
+}  // namespace
+
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   uint64_t count = 0;
@@ -61,7 +72,17 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       shade.values_width = geo.width();
     }
   }
-  std::atomic<uint64_t> visited{0};
+  // Looking a sample's block up costs a vector path about a third of a
+  // sample (docs/NUMERICS.md, "Speed"): it looks them up only where the
+  // leaps save more, as estimated on a sixty-fourth of the rays. Where it
+  // does not, it composites the skippable samples too (their opacity is 0:
+  // no accumulator changes; they count as visited), and still stops early.
+  if (view.rays->skip() != nullptr &&
+      view.rays->SkipStepRatio(kSkipProbeStride) <= kSkipPaysBelow) {
+    j.skip = view.rays->skip();
+  }
+  std::atomic<uint64_t> visited{0}, inside{0};
+  bool counted = false;  // whether the bands counted the inside samples
   if (!mode && view.AllEmpty()) {
     // Nothing visible: every pixel stays clear.
 #if VRC_HAVE_X86
@@ -70,6 +91,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     const auto band =
         j.shade ? (path == ViewPath::kAvx512 ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
                 : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
+    if (!j.shade) {  // the composite bands count the inside samples as they go
+      j.inside = &inside;
+      counted = true;
+    }
     ParallelItems(bands, p, [&](uint32_t b) {
       visited += band(j, b * kViewBandRows);
     });
@@ -79,7 +104,8 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
                   [&](uint32_t row) { visited += ViewRowScalar(j, row); });
   }
   (void)path;
-  view.FillStats(&res.stats);
+  const uint64_t inside_total = inside;
+  view.FillStats(&res.stats, counted ? &inside_total : nullptr);
   res.stats.samples_visited = visited;
   res.stats.seconds = Seconds(start);
   return res;
