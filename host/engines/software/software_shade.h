@@ -114,11 +114,10 @@ inline uint64_t WriteModeRow(const Job& j, uint32_t v, uint32_t u0,
 // The vector paths of a shaded or MIP / MinIP render (j.shade set): row v
 // along an axis in AVX2 (software_avx2.cc), every band of the render in
 // AVX-512 (software_avx512.cc), and the band of image rows from `row` of a
-// view in either (software_view_avx2.cc, software_view_avx512.cc).
+// view in AVX2 on either instruction set (software_view_avx2.cc).
 uint64_t Avx2ShadeRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs);
 uint64_t Avx512ShadeRows(const Job& j, const RenderParams& p);
 uint64_t ViewBandShadeAvx2(const ViewJob& j, uint32_t row);
-uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row);
 
 // ---- AVX2: eight lanes ----
 

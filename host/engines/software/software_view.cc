@@ -88,9 +88,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
 #if VRC_HAVE_X86
   } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
-    const auto band =
-        j.shade ? (path == ViewPath::kAvx512 ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
-                : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
+    // Shading and the modes at an angle run the AVX2 lanes on either
+    // instruction set (the AVX-512 composite path became a stream of rays,
+    // which the shaded groups were not written for).
+    const auto band = j.shade ? ViewBandShadeAvx2
+                              : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
     if (!j.shade) {  // the composite bands count the inside samples as they go
       j.inside = &inside;
       counted = true;

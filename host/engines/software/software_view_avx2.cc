@@ -520,7 +520,8 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
-  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
+  __m256i radius;  // the leaps are the composite path's; a shaded step takes one sample
+  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c, &radius) : inside;
   if (!_mm256_testz_si256(todo, todo)) {
     __m256i e = Gather8<4>(j.lut, Trilinear8(vox, g->p, todo, c));
     const __m256i need = _mm256_and_si256(

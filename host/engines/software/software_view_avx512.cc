@@ -21,7 +21,6 @@
 // Run where the CPU has AVX-512 F and BW (ChooseIsa). What each part costs
 // on this machine: docs/NUMERICS.md, "Any view direction".
 #include "host/engines/software/software_internal.h"
-#include "host/engines/software/software_shade.h"
 #include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
@@ -157,9 +156,11 @@ VRC_VIEW512_INLINE __m512i Channel(__m512i acc, __m512i x, __m512i w,
   return _mm512_min_epu32(_mm512_add_epi32(acc, d), c.max);
 }
 
-// One sample of the lanes in `todo` (its entry e), per the contract.
-VRC_VIEW512_INLINE void CompositeEntry16(Lanes& s, __m512i e, __mmask16 todo,
-                                         const Consts& c) {
+// One sample of the lanes in `todo` (its value v), per the contract.
+VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
+                                    const uint32_t* lut, const Consts& c) {
+  const __m512i e =
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4);
   const __mmask16 active = todo & _mm512_cmpgt_epi32_mask(c.stop, s.a);
   const __m512i t = _mm512_sub_epi32(c.one, s.a);
   const __m512i w = _mm512_maskz_srli_epi32(
@@ -171,39 +172,6 @@ VRC_VIEW512_INLINE void CompositeEntry16(Lanes& s, __m512i e, __mmask16 todo,
   s.r = Channel(s.r, _mm512_srli_epi32(e, 16), w, c);
   s.g = Channel(s.g, _mm512_srli_epi32(e, 8), w, c);
   s.b = Channel(s.b, e, w, c);
-}
-
-// One sample of the lanes in `todo` (its value v), per the contract.
-VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
-                                    const uint32_t* lut, const Consts& c) {
-  CompositeEntry16(
-      s, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4),
-      todo, c);
-}
-
-// Sixteen neighbouring rays along u of one image row, in lanes.
-struct Group {
-  __m512i kf, kl, p[3];
-  Lanes s;
-  int64_t k = 0, kmax = -1;  // the next sample, the last of any lane
-  uint32_t i0 = 0, row = 0;
-  bool live = false;
-};
-
-// The group's start (software_view_band.h) in its registers.
-VRC_VIEW512_INLINE void InitGroup(const ViewGeometry& geo, uint32_t i0,
-                                  uint32_t row, Group* g) {
-  GroupStart<kLanes16> st;
-  g->i0 = i0;
-  g->row = row;
-  g->s.a = g->s.r = g->s.g = g->s.b = g->s.n = _mm512_setzero_si512();
-  g->live = StartGroup(geo, i0, row, &st);
-  if (!g->live) return;
-  g->kf = _mm512_load_si512(st.kf);
-  g->kl = _mm512_load_si512(st.kl);
-  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_load_si512(st.p[a]);
-  g->k = st.kmin;
-  g->kmax = st.kmax;
 }
 
 // The two rows of the cell each lane will enter kPrefetchAhead samples on,
@@ -488,231 +456,10 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   return count;
 }
 
-// ---- Shading and MIP / MinIP at any view (DATAPATH "Shading") ----
-// As the AVX2 path's (software_view_avx2.cc), sixteen lanes.
-
-// The gradient at a point (docs/DATAPATH.md "At an angle"): the corners'
-// voxel gradients with the value's weights. A corner's gradient is the
-// difference of two voxels, so each component is the difference of two
-// trilinear sums over the same weights, of the voxels one step up and one
-// step down from the corners (each clamped to the volume):
-//   G = (S+ - S- + 2^23) >> 24 = (dH + ((dL + 2^23) >> 16)) >> 8
-// with S = 2^16 H + L + 2^39 as TriSum16 splits it (the bias cancels; |dH|,
-// |dL| < 2^25; arithmetic shifts are the floor). A pair (xa, xb), xb = xa or
-// xa + 1, is one 32-bit gather at min(xa, N - 2) and the halves chosen: no
-// read passes a row.
-VRC_VIEW512_INLINE __m512i PairAt(const uint16_t* vox, __m512i row, __m512i xa,
-                                  __m512i xb, __mmask16 m, const Consts& c) {
-  const __m512i s = _mm512_min_epi32(xa, _mm512_sub_epi32(c.nx1, c.inc));
-  const __m512i g = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m,
-                                                _mm512_add_epi32(row, s), vox, 2);
-  const __m512i lo = _mm512_and_si512(g, c.m16), hi = _mm512_srli_epi32(g, 16);
-  const __m512i a = _mm512_mask_mov_epi32(lo, _mm512_cmpgt_epi32_mask(xa, s), hi);
-  const __m512i b = _mm512_mask_mov_epi32(lo, _mm512_cmpgt_epi32_mask(xb, s), hi);
-  return _mm512_or_si512(a, _mm512_slli_epi32(b, 16));
-}
-
-// Trilinear16's sum of four pairs (rows y_b at z_c: 00, 10, 01, 11) with
-// the x pair weights wpx, y weights (wy0, fy) and z pair weights wpz, as
-// H and L: sum = 2^16 H + L + 2^39.
-struct TriWeights {
-  __m512i wpx, wy0, fy, wpz;
-};
-
-VRC_VIEW512_INLINE void TriSum16(const __m512i (&g)[4], const TriWeights& w,
-                                 const Consts& c, __m512i* h, __m512i* l) {
-  const __m512i x00 = _mm512_madd_epi16(_mm512_xor_si512(g[0], c.bias), w.wpx);
-  const __m512i x10 = _mm512_madd_epi16(_mm512_xor_si512(g[1], c.bias), w.wpx);
-  const __m512i x01 = _mm512_madd_epi16(_mm512_xor_si512(g[2], c.bias), w.wpx);
-  const __m512i x11 = _mm512_madd_epi16(_mm512_xor_si512(g[3], c.bias), w.wpx);
-  const __m512i y0s = _mm512_add_epi32(_mm512_mullo_epi32(x00, w.wy0),
-                                       _mm512_mullo_epi32(x10, w.fy));
-  const __m512i y1s = _mm512_add_epi32(_mm512_mullo_epi32(x01, w.wy0),
-                                       _mm512_mullo_epi32(x11, w.fy));
-  const __m512i hp = _mm512_ternarylogic_epi32(
-      _mm512_srli_epi32(_mm512_add_epi32(y0s, c.half), 16),
-      _mm512_add_epi32(y1s, c.half), c.hi16, 0xf8);
-  const __m512i lp = _mm512_ternarylogic_epi32(y0s, _mm512_slli_epi32(y1s, 16),
-                                               c.m16, 0xec);
-  *h = _mm512_madd_epi16(hp, w.wpz);
-  *l = _mm512_madd_epi16(lp, w.wpz);
-}
-
-// (S+ - S- + 2^23) >> 24 of the pairs up and down.
-VRC_VIEW512_INLINE __m512i GradientOf(const __m512i (&up)[4],
-                                      const __m512i (&down)[4],
-                                      const TriWeights& w, const Consts& c) {
-  __m512i hu, lu, hd, ld;
-  TriSum16(up, w, c, &hu, &lu);
-  TriSum16(down, w, c, &hd, &ld);
-  const __m512i dl = _mm512_add_epi32(_mm512_sub_epi32(lu, ld), c.r23);
-  return _mm512_srai_epi32(
-      _mm512_add_epi32(_mm512_sub_epi32(hu, hd), _mm512_srai_epi32(dl, 16)), 8);
-}
-
-// The gradients at the points p of the lanes in `m` (anything in the
-// others).
-// v + 1 and v - 1, clamped to 0 .. n1; a row's first voxel.
-VRC_VIEW512_INLINE __m512i Up(__m512i v, __m512i n1, const Consts& c) {
-  return _mm512_min_epi32(_mm512_add_epi32(v, c.inc), n1);
-}
-VRC_VIEW512_INLINE __m512i Down(__m512i v, const Consts& c) {
-  return _mm512_max_epi32(_mm512_sub_epi32(v, c.inc), _mm512_setzero_si512());
-}
-VRC_VIEW512_INLINE __m512i Row(__m512i y, __m512i z, const Consts& c) {
-  return _mm512_add_epi32(_mm512_mullo_epi32(y, c.sy), _mm512_mullo_epi32(z, c.sz));
-}
-
-VRC_VIEW512_INLINE void Gradients16(const uint16_t* vox, const __m512i p[3],
-                                    __mmask16 m, const Consts& c, __m512i g[3]) {
-  const __m512i x0 = _mm512_srai_epi32(p[0], 16);
-  const __m512i y0 = _mm512_srai_epi32(p[1], 16);
-  const __m512i z0 = _mm512_srai_epi32(p[2], 16);
-  TriWeights w;
-  const __m512i fx = _mm512_and_si512(_mm512_srli_epi32(p[0], 8), c.m8);
-  w.fy = _mm512_and_si512(_mm512_srli_epi32(p[1], 8), c.m8);
-  const __m512i fz = _mm512_and_si512(_mm512_srli_epi32(p[2], 8), c.m8);
-  w.wpx = PairWeights(fx, c);
-  w.wy0 = _mm512_sub_epi32(c.c256, w.fy);
-  w.wpz = PairWeights(fz, c);
-  // Corners x_a, y_b, z_c and their clamped neighbours.
-  const __m512i x1 = Up(x0, c.nx1, c), y1 = Up(y0, c.ny1, c), z1 = Up(z0, c.nz1, c);
-  const __m512i y[2] = {y0, y1}, z[2] = {z0, z1};
-  const __m512i yu[2] = {Up(y0, c.ny1, c), Up(y1, c.ny1, c)}, yd[2] = {Down(y0, c), Down(y1, c)};
-  const __m512i zu[2] = {Up(z0, c.nz1, c), Up(z1, c.nz1, c)}, zd[2] = {Down(z0, c), Down(z1, c)};
-  __m512i a[4], b[4];
-  // x: the pairs one step up and down on the value's rows.
-  const __m512i xua = Up(x0, c.nx1, c), xub = Up(x1, c.nx1, c);
-  const __m512i xda = Down(x0, c), xdb = Down(x1, c);
-  for (int q = 0; q < 4; ++q) {
-    const __m512i r = Row(y[q & 1], z[q >> 1], c);
-    a[q] = PairAt(vox, r, xua, xub, m, c);
-    b[q] = PairAt(vox, r, xda, xdb, m, c);
-  }
-  g[0] = GradientOf(a, b, w, c);
-  // y: the value's pairs on the rows one step up and down.
-  for (int q = 0; q < 4; ++q) {
-    a[q] = PairAt(vox, Row(yu[q & 1], z[q >> 1], c), x0, x1, m, c);
-    b[q] = PairAt(vox, Row(yd[q & 1], z[q >> 1], c), x0, x1, m, c);
-  }
-  g[1] = GradientOf(a, b, w, c);
-  // z: the value's pairs on the slices one step up and down.
-  for (int q = 0; q < 4; ++q) {
-    a[q] = PairAt(vox, Row(y[q & 1], zu[q >> 1], c), x0, x1, m, c);
-    b[q] = PairAt(vox, Row(y[q & 1], zd[q >> 1], c), x0, x1, m, c);
-  }
-  g[2] = GradientOf(a, b, w, c);
-}
-
-VRC_VIEW512_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
-                                   bool stops, const Consts& c, Group* g) {
-  const uint16_t* vox = j.rays->volume().data();
-  const ViewSkip* skip = j.rays->skip();
-  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
-  const __mmask16 inside =
-      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
-  const __mmask16 todo = skip ? Kept(skip->flags(), g->p, inside, c) : inside;
-  if (todo != 0) {
-    const __m512i v = Trilinear16(vox, g->p, todo, c);
-    __m512i e =
-        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, j.lut, 4);
-    const __mmask16 need =
-        todo & _mm512_cmpgt_epi32_mask(c.stop, g->s.a) &
-        _mm512_cmpgt_epi32_mask(_mm512_srli_epi32(e, 24), _mm512_setzero_si512());
-    if (need != 0) {
-      __m512i gr[3];
-      Gradients16(vox, g->p, need, c, gr);
-      e = ShadeEntries16(e, gr[0], gr[1], gr[2], need, sj, c.h);
-    }
-    CompositeEntry16(g->s, e, todo, c);
-  }
-  Prefetch(vox, g->p, c);
-  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
-  if (stops && (g->k & 7) == 7) {
-    const __mmask16 live = _mm512_cmple_epi32_mask(vk, g->kl) &
-                           _mm512_cmpgt_epi32_mask(c.stop, g->s.a);
-    if (live == 0) {
-      g->live = false;
-      return false;
-    }
-  }
-  ++g->k;
-  return true;
-}
-
-// MIP (kMax) / MinIP: s.a the largest value (MinIP: of 65535 less it),
-// s.r which lanes had a sample, s.n their count.
-template <bool kMax>
-VRC_VIEW512_INLINE bool StepMode(const ViewJob& j, const Consts& c, Group* g) {
-  const uint16_t* vox = j.rays->volume().data();
-  const __m512i vk = _mm512_set1_epi32(static_cast<int32_t>(g->k));
-  const __mmask16 inside =
-      _mm512_cmple_epi32_mask(g->kf, vk) & _mm512_cmple_epi32_mask(vk, g->kl);
-  g->s.r = _mm512_mask_mov_epi32(g->s.r, inside, c.inc);
-  const __mmask16 todo = inside;
-  if (todo != 0) {
-    __m512i v = Trilinear16(vox, g->p, todo, c);
-    if (!kMax) v = _mm512_xor_si512(v, _mm512_set1_epi32(0xffff));
-    g->s.a = _mm512_mask_max_epu32(g->s.a, todo, g->s.a, v);
-    g->s.n = _mm512_mask_add_epi32(g->s.n, todo, g->s.n, c.inc);
-  }
-  Prefetch(vox, g->p, c);
-  for (int a = 0; a < 3; ++a) g->p[a] = _mm512_add_epi32(g->p[a], c.d[a]);
-  ++g->k;
-  return true;
-}
-
-struct ShadedStep {
-  const ViewJob& j;
-  const Consts& c;
-  bool stops;
-  VRC_VIEW512_INLINE bool operator()(Group* g) const {
-    return StepShaded(j, *j.shade, stops, c, g);
-  }
-};
-
-template <bool kMax>
-struct ModeStep {
-  const ViewJob& j;
-  const Consts& c;
-  VRC_VIEW512_INLINE bool operator()(Group* g) const {
-    return StepMode<kMax>(j, c, g);
-  }
-};
-
-struct PathShade512 : Path512 {
-  VRC_VIEW512 static void Run(const ViewJob& j, const Consts& c, int64_t k_end,
-                           Group* a, Group* b) {
-    const Consts local = c;
-    switch (j.shade->mode) {
-      case RenderMode::kMip:
-        RunGroupsWith(k_end, a, b, ModeStep<true>{j, local});
-        return;
-      case RenderMode::kMinip:
-        RunGroupsWith(k_end, a, b, ModeStep<false>{j, local});
-        return;
-      case RenderMode::kComposite: break;
-    }
-    RunGroupsWith(k_end, a, b, ShadedStep{j, local, j.stop <= j.dp.One()});
-  }
-  VRC_VIEW512 static uint64_t Finish(const ViewJob& j, const Group& g) {
-    if (j.shade->mode == RenderMode::kComposite) return FinishGroup(j, g);
-    GroupEnd<kLanes16> e;
-    _mm512_store_si512(e.a, g.s.a);
-    _mm512_store_si512(e.r, g.s.r);
-    _mm512_store_si512(e.n, g.s.n);
-    return WriteModeGroup(j, g.i0, g.row, e);
-  }
-};
-
 }  // namespace
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
   return StreamBand(j, row);
-}
-
-uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row) {
-  return RunViewBand<PathShade512>(j, row);
 }
 
 #pragma GCC diagnostic pop
