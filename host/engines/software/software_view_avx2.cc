@@ -514,7 +514,7 @@ VRC_AVX2_INLINE void Gradients8(const uint16_t* vox, const __m256i p[3],
 VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
                                 bool stops, const ViewConsts& c, Group* g) {
   const uint16_t* vox = j.rays->volume().data();
-  const ViewSkip* skip = j.rays->skip();
+  const ViewSkip* skip = j.skip;  // set (with ViewConsts nbx, nbxy) only where looking up pays
   const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
   const __m256i inside =
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),

@@ -252,6 +252,28 @@ TEST_F(CliShade, MipValuesAreEachRaysLargestSample) {
   EXPECT_EQ(r.out.size(), size_t{13} * 11 * 2);
 }
 
+// Without --map a MIP's automatic map is the gray window made opaque, so a
+// ray whose largest value lies above the window is white and fully opaque
+// (A = ONE); a composite render keeps the gray preset's low opacity.
+TEST_F(CliShade, MipWithoutAMapIsOpaque) {
+  host::SaveVdt(Ball(17, 6), dir_.File("ball.vdt"));
+  const std::string acc = dir_.File("acc.raw");
+  CliResult r = RunVrc("render " + dir_.File("ball.vdt") + " --mode mip --dir +z --bits 12 "
+                       "--accum-out " + acc, dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<uint16_t> a = ReadRaw("acc.raw", size_t{17} * 17 * 4);
+  const uint16_t* centre = &a[(8 * 17 + 8) * 4];
+  EXPECT_EQ(centre[3], 2048) << "A of the centre ray";
+  EXPECT_GT(centre[0], 0);
+  const uint16_t* corner = &a[0];
+  EXPECT_EQ(corner[3], 0) << "a ray through the background only";
+  r = RunVrc("render " + dir_.File("ball.vdt") + " --dir +z --bits 12 --accum-out " + acc,
+             dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  a = ReadRaw("acc.raw", size_t{17} * 17 * 4);
+  EXPECT_LT(a[(8 * 17 + 8) * 4 + 3], 2048) << "composite keeps the gray preset's opacity";
+}
+
 TEST_F(CliShade, JsonHasTheShadingFields) {
   CliResult r = RunVrc(Render("--shade --light -90,0 --two-sided --gradient-opacity soft --json"),
                        dir_.path());

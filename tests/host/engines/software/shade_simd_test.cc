@@ -362,3 +362,47 @@ TEST(ShadeSimd, ShadingAndMipChangeThePicture) {
 
 }  // namespace
 }  // namespace vrc::host
+
+namespace vrc::host {
+namespace {
+
+// A ball in empty space, so that whole blocks are skippable and, at a
+// view, the skipping's look-ups decide which samples are composited: the
+// shaded render with skipping is the brute-force one on every instruction
+// set, whether or not the engine finds that looking blocks up pays. (Caught a
+// shaded step that read the blocks without their strides.)
+TEST(ShadeSimd, ABallInEmptySpaceSkipsExactlyShaded) {
+  const uint32_t n = 48;
+  Volume vol(n, n, n, 16);
+  for (uint32_t z = 0; z < n; ++z)
+    for (uint32_t y = 0; y < n; ++y)
+      for (uint32_t x = 0; x < n; ++x) {
+        const double dx = x - 23.5, dy = y - 23.5, dz = z - 23.5;
+        vol.at(x, y, z) = std::sqrt(dx * dx + dy * dy + dz * dz) < 14 ? 60000 : 10000;
+      }
+  MapTable map(16);
+  for (uint32_t v = 0; v < 65536; ++v) {
+    map.set_entry(v, v < 20000 ? 0 : PackEntry(230, 200, 160, 8 + (v >> 12)));
+  }
+  const auto engine = MakeSoftwareRenderer();
+  for (const auto& [az, el] : std::vector<std::pair<double, double>>{{30, 20}, {10, 5}}) {
+    for (bool two_sided : {false, true}) {
+      RenderParams p;
+      p.view = BasisFromAngles(az, el);
+      auto s = std::make_shared<ShadeSetup>();
+      s->shade = true;
+      s->two_sided = two_sided;
+      p.shade = s;
+      p.skip = false;
+      const RenderResult brute = engine->Render(vol, map, p);
+      p.skip = true;
+      const RenderResult skipped = engine->Render(vol, map, p);
+      ASSERT_EQ(skipped.accum.data.size(), brute.accum.data.size());
+      EXPECT_TRUE(skipped.accum.data == brute.accum.data)
+          << SoftwareIsaName() << " view " << az << "," << el << " two-sided " << two_sided;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vrc::host
