@@ -85,7 +85,7 @@ void Run(const AnalyzeArgs& a) {
   o.view = host::ResolveView(view_req, vol, true);
   // What the output names the view by.
   const std::string view_name = o.view ? "view " + o.view->ToString() : o.dir.Name();
-  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, shade.mode);
   const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   o.shade = host::MakeShadeSetup(shade, vol, view_req, true);

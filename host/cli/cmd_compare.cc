@@ -447,7 +447,7 @@ int Run(const CompareArgs& a) {
   host::Volume vol = host::LoadVolume(a.volume);
   if (spacing) vol.spacing = *spacing;
   p.view = host::ResolveView(view_req, vol, !a.no_aspect);
-  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, p.mode);
   const host::MapTable& map = chosen.map;
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   p.shade = host::MakeShadeSetup(shade, vol, view_req, !a.no_aspect);

@@ -252,7 +252,7 @@ int Run(const OrbitArgs& a) {
                                  vol.spacing, !a.r.no_aspect, "--el");
     }
   });
-  const ChosenMap chosen = LoadMapOrAuto(a.r.map, vol, a.r.volume);
+  const ChosenMap chosen = LoadMapOrAuto(a.r.map, vol, a.r.volume, shade.mode);
   const host::MapTable& map = chosen.map;
   host::RenderParams p;
   p.skip = !a.r.no_skip;

@@ -118,16 +118,10 @@ void ArmRtl(const RenderArgs& a, const host::Volume& vol, const host::MapTable& 
 
 // --values-out: only with mip or minip, a .raw name (or - for standard
 // output); the target checked before anything renders.
-// Without --map a MIP or MinIP shows the grey of each ray's extreme value:
-// the automatic map with every entry above the window's low end opaque (a
-// MIP composites one sample, so the gray preset's low opacity would leave
-// the picture nearly black; docs/CLI.md). Below the window stays clear.
+// Without --map a MIP or MinIP shows the grey of each ray's extreme value
+// (host::MakeOpaqueForMip; docs/CLI.md).
 void OpaqueAutoMapForModes(host::RenderMode mode, ChosenMap* c) {
-  if (!c->automatic || mode == host::RenderMode::kComposite) return;
-  for (uint32_t v = 0; v < c->map.size(); ++v) {
-    const uint32_t e = c->map.entry(v);  // above the window's low end: opaque
-    c->map.set_entry(v, (e & 0xffffffu) | (host::EntryA(e) > 0 ? uint32_t{128} << 24 : 0));
-  }
+  if (c->automatic && mode != host::RenderMode::kComposite) host::MakeOpaqueForMip(&c->map);
 }
 
 void CheckValuesOut(const RenderArgs& a, const host::ShadeRequest& shade) {
@@ -421,8 +415,7 @@ int Run(const RenderArgs& a) {
   // A view is spacing-true in itself (docs/DATAPATH.md "World-space views"): no stretch.
   p.view = host::ResolveView(req, vol, !a.no_aspect);
   const host::PictureTurn turn = p.view ? host::PictureTurn{} : DirTurn(a, vol, p.dir);
-  ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume);
-  OpaqueAutoMapForModes(p.mode, &chosen);
+  const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, p.mode);
   const host::MapTable& map = chosen.map;
   if (!a.no_aspect && !p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");

@@ -10,7 +10,7 @@
 namespace vrc::cli {
 
 ChosenMap LoadMapOrAuto(const std::string& map_path, const host::Volume& vol,
-                        const std::string& volume_name) {
+                        const std::string& volume_name, host::RenderMode mode) {
   ChosenMap c;
   c.path = map_path;
   if (!map_path.empty()) {
@@ -20,6 +20,7 @@ ChosenMap LoadMapOrAuto(const std::string& map_path, const host::Volume& vol,
   }
   c.automatic = true;
   c.map = host::AutoMap(vol, &c.window);
+  if (mode != host::RenderMode::kComposite) host::MakeOpaqueForMip(&c.map);
   c.values = host::ValueMappingOf(vol);
   std::fprintf(stderr, "vrc: no --map: gray over %s of %s\n",
                host::WindowText(c.window, host::ValueMappingOf(vol)).c_str(), volume_name.c_str());

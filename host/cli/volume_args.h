@@ -13,6 +13,7 @@
 #include "host/core/auto_map.h"
 #include "host/core/geometry.h"
 #include "host/core/map_table.h"
+#include "host/core/shade.h"
 #include "host/core/value_mapping.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
@@ -30,8 +31,10 @@ struct ChosenMap {
 // The --map file (checked against the volume's bits), or, when `map_path` is
 // empty, host::AutoMap of the volume with one line on stderr saying which
 // window was chosen.
+// With `mode` mip or minip the automatic map is host::MakeOpaqueForMip's.
 ChosenMap LoadMapOrAuto(const std::string& map_path, const host::Volume& vol,
-                        const std::string& volume_name);
+                        const std::string& volume_name,
+                        host::RenderMode mode = host::RenderMode::kComposite);
 // {"map": PATH or "auto", "window": [LO, HI] (stored) or null,
 // "window_values": [LO, HI] (the file's values), "window_method": ...}
 // merged into `j`.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "host/core/datapath.h"
 #include "host/core/error.h"
 
 namespace vrc::host {
@@ -251,6 +252,13 @@ MapTable AutoMap(const Volume& v, Window* chosen) {
   const Window w = AutoWindow(v);
   if (chosen) *chosen = w;
   return WindowedPreset("gray", v.bits(), w);
+}
+
+void MakeOpaqueForMip(MapTable* map) {
+  for (uint32_t v = 0; v < map->size(); ++v) {
+    const uint32_t e = map->entry(v);
+    map->set_entry(v, (e & 0xffffffu) | (EntryA(e) > 0 ? uint32_t{128} << 24 : 0));
+  }
 }
 
 }  // namespace vrc::host

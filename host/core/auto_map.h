@@ -74,6 +74,12 @@ std::string WindowText(const Window& w, const ValueMapping& m);
 // gray over AutoWindow(v). `chosen` (if given) receives the window.
 MapTable AutoMap(const Volume& v, Window* chosen = nullptr);
 
+// The automatic map of a MIP or MinIP (`mip` true): every entry above the
+// window's low end (opacity above 0) made opaque, so that the one sample a
+// MIP composites shows the grey of its value (docs/CLI.md); the entries
+// below stay clear. render, Python and the viewer apply it alike.
+void MakeOpaqueForMip(MapTable* map);
+
 }  // namespace vrc::host
 
 #endif  // VRC_HOST_CORE_AUTO_MAP_H_

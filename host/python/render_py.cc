@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "host/analysis/analysis.h"
+#include "host/core/auto_map.h"
 #include "host/core/geometry.h"
 #include "host/core/atomic_file.h"
 #include "host/core/json_stamp.h"
@@ -99,9 +100,12 @@ host::RgbImage PictureOf(const PyRender& r, const std::string& finish,
 // The map a render uses: the one given (its bits checked against the
 // volume's; not copied: a 16-bit table is 256 KB) or the automatic one,
 // made into *automatic.
-const PyMap& MapArg(const PyVolume& v, const PyMap* map, PyMap* automatic) {
+const PyMap& MapArg(const PyVolume& v, const PyMap* map, PyMap* automatic,
+                    host::RenderMode mode = host::RenderMode::kComposite) {
   if (map == nullptr) {
     *automatic = AutoPyMap(v);
+    // A MIP's automatic map is opaque above its window, as vrc render's.
+    if (mode != host::RenderMode::kComposite) host::MakeOpaqueForMip(&automatic->map);
     return *automatic;
   }
   map->map.CheckFits(v.volume.bits(), map->source, v.name);
@@ -183,7 +187,7 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);
   PyMap automatic;
-  const PyMap& chosen = MapArg(v, map, &automatic);
+  const PyMap& chosen = MapArg(v, map, &automatic, p.mode);
   if (!a.bbox.is_none()) {
     const std::string box = Joined(a.bbox);
     p.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
@@ -256,7 +260,7 @@ py::dict Analyze(const PyVolume& v, const PyMap* map, const py::object& dir_arg,
   const host::Volume& vol = v.volume;
   vol.CheckRange(v.name);
   PyMap automatic;
-  const PyMap& chosen = MapArg(v, map, &automatic);
+  const PyMap& chosen = MapArg(v, map, &automatic, o.mode);
   if (!bbox.is_none()) {
     const std::string box = Joined(bbox);
     o.bbox = AsArgument([&] { return host::ParseBBox(box, vol, "--bbox"); });
