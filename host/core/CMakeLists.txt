@@ -24,6 +24,7 @@ add_library(vrc_core STATIC
   view_fit.cc
   view_world.cc
   volume.cc
+  volume_layout.cc
 )
 target_include_directories(vrc_core PUBLIC ${VRC_INCLUDE_INTERFACE})
 target_compile_features(vrc_core PUBLIC cxx_std_17)
