@@ -49,6 +49,7 @@ RTL_TOP = ["xsim_single"]
 RTL_IL = ["xsim_il"]
 HOST = ["datapath_unit"]
 RTL_IMP = ["imp_tb"]
+RC_CACHE = ["rc_cache"]
 
 MUTANTS = [
     # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
@@ -204,6 +205,49 @@ MUTANTS = [
      [(r"reflect_q <= bus_wdata_i\[vrc_pkg::IMP_SHADE_REFLECT\];",
        "reflect_q <= bus_wdata_i[vrc_pkg::IMP_SHADE_GOPAC];")], RTL_IMP,
      "SHADE's reflectance bit read from the gradient-opacity bit"),
+    # --- the ray-casting core's voxel cache, occupancy map and volume layout
+    ("rc_cache_plus_brick_dropped", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"part_needed = \(q == c0\[1\]\) \|\| \(c0\[0\] && !clamp\);",
+       "part_needed = (q == c0[1]);")], RC_CACHE,
+     "a cell checks only its floor corner's brick, never the + neighbour's"),
+    ("rc_cache_bank_brick", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"bank_brick = \(!p && c0\[0\]\)", "bank_brick = (p && c0[0])")], RC_CACHE,
+     "a bank reads the + brick for the wrong voxel parity"),
+    ("rc_cache_clamp_ignored", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"assign par\[0\] = b_x0_q\[0\] \^ \(n\[0\] && !b_clamp_q\[0\]\);",
+       "assign par[0] = b_x0_q[0] ^ n[0];")], RC_CACHE,
+     "corner x1 not clamped at the volume's last voxel"),
+    ("rc_cache_tag_z_from_y", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"\{1'b1, fl_z\[BW-1:LZ\], fl_y\[BW-1:LY\]",
+       "{1'b1, fl_y[BW-1:LY], fl_y[BW-1:LY]")], RC_CACHE,
+     "a line's tag stores y's bits in place of z's"),
+    ("rc_cache_stride_nbx_for_nby", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"24'\(nby\) \* 24'\(rq_z\)", "24'(nbx) * 24'(rq_z)")], RC_CACHE,
+     "the brick address's z stride uses NBx for NBy"),
+    ("rc_cache_base_ignored", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"\{cfg_base_i\[23:3\] \+ brick_index\[20:0\], 3'b000\}",
+       "{3'b000, brick_index[20:0]}")], RC_CACHE,
+     "the volume's base address ignored (and the burst not aligned)"),
+    ("rc_cache_fill_line_of_request", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"assign bank_waddr = \{fl_z\[LZ-1:0\], fl_y\[LY-1:0\], fl_x\[LX-1:0\]\};",
+       "assign bank_waddr = {rq_z[LZ-1:0], rq_y[LY-1:0], rq_x[LX-1:0]};")], RC_CACHE,
+     "a returned burst written to the line of the request in flight, not its own"),
+    ("rc_cache_misses_counted_as_hits", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"if \(hit\) cnt_hits_o <= cnt_hits_o \+ 1'b1;",
+       "if (1'b1) cnt_hits_o <= cnt_hits_o + 1'b1;")], RC_CACHE,
+     "the hit counter counts every cell"),
+    ("rc_cache_bricks_floor", "rtl/raycast/vrc_rc_cache.sv",
+     [(r"assign nbx = cfg_nx_i\[CW:1\] \+ CW'\(cfg_nx_i\[0\]\);",
+       "assign nbx = cfg_nx_i[CW:1];")], RC_CACHE,
+     "bricks an x row: floor(Nx / 2) instead of ceil"),
+    ("rc_occ_x_y_swapped", "rtl/raycast/vrc_rc_cache_occ.sv",
+     [(r"\{q_z0_i\[OB\+2:3\], q_y0_i\[OB\+2:3\], q_x0_i\[OB\+2:3\]\}",
+       "{q_z0_i[OB+2:3], q_x0_i[OB+2:3], q_y0_i[OB+2:3]}")], RC_CACHE,
+     "the occupancy map's block index with x and y swapped"),
+    ("rc_layout_parity_order", "host/core/volume_layout.h",
+     [(r"\+ \(x & 1\) \+ 2 \* \(y & 1\) \+ 4 \* \(z & 1\);",
+       "+ 2 * (x & 1) + (y & 1) + 4 * (z & 1);")], RC_CACHE,
+     "the host packs a brick's voxels y before x"),
     # --- the C++ contract model
     ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
@@ -276,6 +320,9 @@ def commands(tree, out, gen):
             "grep -q 'imp shading agrees' {o}/imp$w.log && ! grep -qE 'MISMATCH|ERROR' {o}/imp$w.log "
             "|| exit 1; done"
         ).format(t=tree, o=out),
+        "rc_cache": (
+            "bash {t}/scripts/raycast_cache_check.sh {t} {b} {o}/rc"
+        ).format(t=tree, b=os.path.join(ROOT, "build"), o=out),
         "xsim_il": (
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "
             "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"

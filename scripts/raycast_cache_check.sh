@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The voxel cache's fast tests (tests/raycast/layout_test.cc and
+# cache_test.cc) built from a tree of its own: the three models of
+# rtl/raycast/vrc_rc_cache_files.f verilated from TREE, the tests compiled
+# against TREE's headers and host/core/volume_layout.cc, the rest of
+# host/core linked from BUILD (an unmutated build's libvrc_core.a). What
+# scripts/mutate.py runs for a mutant of the cache ("rc_cache"), VRC_SEED=1.
+# Lint warnings do not stop it (-Wno-fatal): a mutant must fail a test.
+#
+# Usage: scripts/raycast_cache_check.sh TREE BUILD OUT
+set -euo pipefail
+tree="$1" build="$2" out="$3"
+core="$build/host/core/libvrc_core.a"
+if [ ! -f "$core" ]; then
+  echo "raycast_cache_check: $core: no vrc_core (cmake --build $build --target vrc_core)" >&2
+  exit 2
+fi
+rm -rf "$out" && mkdir -p "$out"
+root="$(verilator --getenv VERILATOR_ROOT)"
+srcs=("$tree/rtl/vrc.vlt")
+while IFS= read -r f; do srcs+=("$tree/rtl/raycast/$f"); done < "$tree/rtl/raycast/vrc_rc_cache_files.f"
+libs=()
+build_model() {  # PREFIX TOP [params...]
+  local prefix="$1" top="$2"
+  shift 2
+  verilator --cc -Wall -Wno-fatal -O1 --assert +define+VRC_ASSERT --x-assign fast --x-initial fast \
+    --top-module "$top" --prefix "$prefix" -Mdir "$out/$prefix" "$@" "${srcs[@]}" > /dev/null
+  make -s -C "$out/$prefix" -f "$prefix.mk" "${prefix}__ALL.a" > /dev/null
+  libs+=("$out/$prefix/${prefix}__ALL.a")
+}
+build_model Vrc_cache vrc_rc_cache
+build_model Vrc_cache_small vrc_rc_cache -GLX=2 -GLY=2 -GLZ=2
+build_model Vrc_cache_occ vrc_rc_cache_occ -GOB=4
+g++ -std=c++17 -O1 -I"$tree" -I"$root/include" -I"$root/include/vltstd" \
+  -I"$out/Vrc_cache" -I"$out/Vrc_cache_small" -I"$out/Vrc_cache_occ" \
+  "$tree/tests/raycast/layout_test.cc" "$tree/tests/raycast/cache_test.cc" \
+  "$tree/host/core/volume_layout.cc" "$root/include/verilated.cpp" \
+  "$root/include/verilated_threads.cpp" "${libs[@]}" "$core" -lz \
+  -lgtest -lgtest_main -pthread -o "$out/raycast_cache_check"
+VRC_SEED=1 "$out/raycast_cache_check" --gtest_brief=1
