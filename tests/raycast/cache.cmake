@@ -21,8 +21,11 @@ target_link_libraries(vrc_rc_cache_models PUBLIC Threads::Threads)
 set_target_properties(vrc_rc_cache_models PROPERTIES SYSTEM ON)
 
 vrc_test(raycast_cache_tests
-  SOURCES layout_test.cc cache_test.cc cache_walnut_test.cc
-  LIBS vrc_rc_cache_models vrc_io vrc_core)
+  SOURCES layout_test.cc cache_test.cc cache_bound_test.cc
+  LIBS vrc_rc_cache_models vrc_core)
+# The walnut's ray orders (the real volumes `make data` fetches).
+vrc_test(raycast_cache_data_tests SOURCES cache_walnut_test.cc
+  LIBS vrc_rc_cache_models vrc_io vrc_core LABELS data)
 
 # Lint (-Wall, every block as top, with and without the assertions) and
 # Yosys synthesis (generic and iCE40) of the cache's blocks.
