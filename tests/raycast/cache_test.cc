@@ -6,6 +6,7 @@
 // SDRAM port's latency and stalls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -99,6 +100,35 @@ TEST(VoxelCache, RandomStreamsGiveTheVolumesVoxels) {
 // again all the time.
 TEST(VoxelCache, SmallCacheUnderConflicts) {
   RandomStreams<Vrc_cache_small>(2, 20, 12);
+}
+
+// The largest volumes: 256^3 fills the SDRAM from word 0, and 511 voxels
+// (the largest coordinate) on x; the bursts are the model's, the corners
+// the volume's.
+TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) {
+  std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
+  struct Case {
+    uint32_t nx, ny, nz;
+    uint64_t base;
+  };
+  for (const Case& k : {Case{256, 256, 256, 0}, Case{511, 300, 100, 8 * 4321}}) {
+    Volume vol(k.nx, k.ny, k.nz, 16);
+    uint16_t* d = vol.data();
+    for (uint64_t i = 0; i < vol.size(); ++i) d[i] = static_cast<uint16_t>(rng());
+    const BrickLayout layout = host::MakeBrickLayout(vol.dims(), k.base);
+    const std::vector<Cell> cells = RandomCells(rng, vol, 2000);
+    test::Dut<Vrc_cache> dut;
+    test::ResetCache(*dut.m);
+    test::PortTiming t;
+    const test::BenchResult r = test::RunCache(*dut.m, vol, layout, cells, t, rng);
+    test::CacheModel model(layout, 3, 3, 3);
+    std::vector<uint32_t> want;
+    for (const Cell& c : cells) model.Access(c, &want);
+    EXPECT_EQ(r.requests, want) << k.nx << "x" << k.ny << "x" << k.nz;
+    // The top eighth of the SDRAM reached (the high address bits exercised).
+    EXPECT_GE(*std::max_element(want.begin(), want.end()), host::kSdramWords * 7 / 8);
+    EXPECT_FALSE(r.err);
+  }
 }
 
 // The counters clear on cnt_clear_i, a warm cache hits what a cold one
