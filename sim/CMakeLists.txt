@@ -2,6 +2,8 @@
 # The Verilated models of rtl/, the SRAM chip models and the board wrapper.
 
 include(model_includes.cmake)
+# The board SDRAM's chip model (issue 29: the ray-casting core's volume).
+add_subdirectory(sdram)
 
 # The RTL as Verilator reads it: the waiver file, then rtl/vrc_files.f.
 file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/vrc_files.f _vrc_rtl_files)
