@@ -61,7 +61,7 @@ list_sources() {
 # shared blocks plus its own list, whose last entry is its top module.
 cores=("core|vrc_top|$rtl/vrc_files.f")
 skipped=()
-for sub in il improved fpga; do
+for sub in il improved fpga raycast; do
   [ -d "$rtl/$sub" ] || continue
   if ! compgen -G "$rtl/$sub/*.f" > /dev/null; then
     compgen -G "$rtl/$sub/*.sv" > /dev/null && skipped+=("rtl/$sub: no *.f file list, not checked")

@@ -45,6 +45,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/rtl/interleaved.cmake)
 # The SystemC board, its engine and the bus timing model (issue 6).
 include(${CMAKE_CURRENT_SOURCE_DIR}/systemc/systemc.cmake)
 
+# The ray-casting core's SDRAM: chip model, checker and controller (issue 29).
+include(${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram.cmake)
 # The RTL blocks, lint and synthesis; the board.
 add_subdirectory(rtl)
 add_subdirectory(sim)
