@@ -20,6 +20,9 @@ the fast tests that should catch it run, cheapest first, until one fails:
   imp_tb         the improved core's shading and MIP anchors under Icarus
                  (tests/cross_sim/vrc_imp_shade_tb.sv, vrc_imp_top at B = 8,
                  12, 16)
+  sdram_ctrl     the SDRAM controller (rtl/raycast/vrc_rc_sdram.sv) Verilated
+                 with tests/raycast/sdram_ctrl_test.cc against the chip model
+                 and its checker (sim/sdram/), seed 1
 
 A mutant is killed when one of its tests fails; the report names the test
 and its command. A mutant whose pattern matches nothing (or not exactly the
@@ -49,6 +52,8 @@ RTL_TOP = ["xsim_single"]
 RTL_IL = ["xsim_il"]
 HOST = ["datapath_unit"]
 RTL_IMP = ["imp_tb"]
+SDRAM = ["sdram_ctrl"]
+SDRAM_RTL = "rtl/raycast/vrc_rc_sdram.sv"
 
 MUTANTS = [
     # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
@@ -204,6 +209,39 @@ MUTANTS = [
      [(r"reflect_q <= bus_wdata_i\[vrc_pkg::IMP_SHADE_REFLECT\];",
        "reflect_q <= bus_wdata_i[vrc_pkg::IMP_SHADE_GOPAC];")], RTL_IMP,
      "SHADE's reflectance bit read from the gradient-opacity bit"),
+    # --- the ray-casting core's SDRAM controller (issue 29)
+    ("sdram_trcd_short", SDRAM_RTL,
+     [(r"opening\[k\] \? gap\(TRCD\)", "opening[k] ? gap(TRCD - 1)")], SDRAM,
+     "READ/WRITE one clock after ACTIVE (tRCD - 1)"),
+    ("sdram_trp_short", SDRAM_RTL,
+     [(r"closing\[k\] \? gap\(TRP\)", "closing[k] ? gap(TRP - 1)")], SDRAM,
+     "ACTIVE one clock after PRECHARGE (tRP - 1)"),
+    ("sdram_twr_ignored", SDRAM_RTL,
+     [(r"gap\(GAP_WR_PRE\)", "gap(GAP_RD_PRE)")], SDRAM,
+     "PRECHARGE after a write burst without tWR"),
+    ("sdram_refresh_never", SDRAM_RTL,
+     [(r"ref_pend_d = 1'b1;", "ref_pend_d = 1'b0;")], SDRAM,
+     "no periodic AUTO REFRESH"),
+    ("sdram_refresh_rows_open", SDRAM_RTL,
+     [(r"if \(!ref_pre_done_q\) begin", "if (1'b0) begin")], SDRAM,
+     "AUTO REFRESH without PRECHARGE ALL before it"),
+    ("sdram_row_compare_dropped", SDRAM_RTL,
+     [(r"assign row_hit = open_q\[cur_bank_q\] && \(row_q\[cur_bank_q\] == cur_row_q\);",
+       "assign row_hit = open_q[cur_bank_q];")], SDRAM,
+     "any open row is taken for a hit"),
+    ("sdram_read_write_turnaround", SDRAM_RTL,
+     [(r"GAP_RD_WR  = CasLatency \+ BL \+ 1;", "GAP_RD_WR  = CasLatency + BL - 2;")], SDRAM,
+     "WRITE while the read data is still on DQ"),
+    ("sdram_capture_early", SDRAM_RTL,
+     [(r"if \(rpipe_v_q\[CasLatency\]\) begin", "if (rpipe_v_q[CasLatency-1]) begin")], SDRAM,
+     "read data captured one clock early"),
+    ("sdram_write_beats_short", SDRAM_RTL,
+     [(r"wbeats_q <= 3'd7;", "wbeats_q <= 3'd6;")], SDRAM,
+     "the eighth write word not driven"),
+    ("sdram_unaligned_taken", SDRAM_RTL,
+     [(r"assign take        = req_valid_i && take_ok && \(req_addr_i\[2:0\] == 3'b000\);",
+       "assign take        = req_valid_i && take_ok;")], SDRAM,
+     "an unaligned request reaches the memory"),
     # --- the C++ contract model
     ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
@@ -230,7 +268,7 @@ def copy_tree(dst):
     if os.path.exists(dst):
         shutil.rmtree(dst)
     os.makedirs(dst)
-    for d in ("rtl", "host", "tests", "scripts"):
+    for d in ("rtl", "host", "tests", "scripts", "sim"):
         shutil.copytree(os.path.join(ROOT, d), os.path.join(dst, d),
                         ignore=shutil.ignore_patterns("node_modules", "build*"))
 
@@ -275,6 +313,14 @@ def commands(tree, out, gen):
             "{t}/tests/cross_sim/vrc_imp_shade_tb.sv && vvp -n {o}/imp$w.vvp > {o}/imp$w.log && "
             "grep -q 'imp shading agrees' {o}/imp$w.log && ! grep -qE 'MISMATCH|ERROR' {o}/imp$w.log "
             "|| exit 1; done"
+        ).format(t=tree, o=out),
+        "sdram_ctrl": (
+            "rm -rf {o}/sdram_obj && verilator --cc --exe --build -j 2 -O1 --x-assign fast "
+            "--x-initial fast --assert +define+VRC_ASSERT --Mdir {o}/sdram_obj --prefix Vvrc_rc_sdram "
+            "--top-module vrc_rc_sdram -CFLAGS '-std=c++17 -O1 -I{t}' {t}/rtl/raycast/vrc_rc_sdram.sv "
+            "{t}/tests/raycast/sdram_ctrl_test.cc {t}/sim/sdram/sdram.cc "
+            "-LDFLAGS '-lgtest -lgtest_main -pthread' -o sdram_ctrl && "
+            "VRC_SEED=1 {o}/sdram_obj/sdram_ctrl --gtest_brief=1"
         ).format(t=tree, o=out),
         "xsim_il": (
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "

@@ -189,14 +189,8 @@ module vrc_rc_sdram #(
   logic               proto_err_q;
 
   logic all_pre_ok, all_act_ok;
-  always_comb begin
-    all_pre_ok = 1'b1;
-    all_act_ok = 1'b1;
-    for (int b = 0; b < 4; b++) begin
-      if (pre_cnt_q[b*CntW +: CntW] != '0) all_pre_ok = 1'b0;
-      if (act_cnt_q[b*CntW +: CntW] != '0) all_act_ok = 1'b0;
-    end
-  end
+  assign all_pre_ok = (pre_cnt_q == '0);  // every bank's counter at 0
+  assign all_act_ok = (act_cnt_q == '0);
 
   // The current request's bank's timers.
   cnt_t cur_act_cnt, cur_rw_cnt, cur_pre_cnt;
@@ -209,7 +203,7 @@ module vrc_rc_sdram #(
   assign row_hit = open_q[cur_bank_q] && (row_q[cur_bank_q] == cur_row_q);
   always_comb begin
     cmd           = CMD_NOP;
-    cmd_ba        = cur_bank_q;
+    cmd_ba        = 2'b00;
     cmd_a         = 13'd0;
     issue_rd      = 1'b0;
     issue_wr      = 1'b0;
@@ -241,7 +235,6 @@ module vrc_rc_sdram #(
       StInitMrs: begin
         if (init_cnt_q == '0) begin
           cmd     = CMD_MODE;
-          cmd_ba  = 2'b00;
           cmd_a   = MODE_WORD;
           state_d = StRun;
         end
@@ -249,6 +242,7 @@ module vrc_rc_sdram #(
       default: begin  // StRun
         if (cmd_cnt_q == '0) begin
           if (cur_valid_q) begin
+            cmd_ba = cur_bank_q;
             if (row_hit) begin
               if (cur_rw_cnt == '0 && (cur_write_q ? wr_cnt_q == '0 : rd_cnt_q == '0)) begin
                 cmd      = cur_write_q ? CMD_WRITE : CMD_READ;
@@ -292,42 +286,35 @@ module vrc_rc_sdram #(
   assign row_set     = issue_act;
 
   // Timers: each counts down to 0; a command raises the ones it constrains.
+  // Each is assigned once (no variable read back after a write in the same
+  // block, which would retrigger the block under Icarus).
+  logic [3:0] sel, closing, opening;
+  assign sel     = 4'b0001 << cur_bank_q;
+  assign closing = issue_pre_all ? 4'b1111 : (issue_pre ? sel : 4'b0000);
+  assign opening = issue_act ? sel : 4'b0000;
+  assign open_d  = (open_q & ~closing) | opening;
   always_comb begin
-    rrd_cnt_d = dec(rrd_cnt_q);
-    rd_cnt_d  = dec(rd_cnt_q);
-    wr_cnt_d  = dec(wr_cnt_q);
-    cmd_cnt_d = dec(cmd_cnt_q);
-    open_d    = open_q;
-    for (int b = 0; b < 4; b++) begin
-      act_cnt_d[b*CntW +: CntW] = dec(act_cnt_q[b*CntW +: CntW]);
-      rw_cnt_d[b*CntW +: CntW]  = dec(rw_cnt_q[b*CntW +: CntW]);
-      pre_cnt_d[b*CntW +: CntW] = dec(pre_cnt_q[b*CntW +: CntW]);
-      if (issue_pre_all || (issue_pre && cur_bank_q == 2'(b))) begin
-        open_d[b]    = 1'b0;
-        act_cnt_d[b*CntW +: CntW] = at_least(act_cnt_d[b*CntW +: CntW], gap(TRP));
-      end
-      if (issue_act && cur_bank_q == 2'(b)) begin
-        open_d[b]    = 1'b1;
-        act_cnt_d[b*CntW +: CntW] = at_least(act_cnt_d[b*CntW +: CntW], gap(TRC));
-        rw_cnt_d[b*CntW +: CntW]  = gap(TRCD);
-        pre_cnt_d[b*CntW +: CntW] = at_least(pre_cnt_d[b*CntW +: CntW], gap(TRAS));
-      end
-      if (issue_rd && cur_bank_q == 2'(b)) pre_cnt_d[b*CntW +: CntW] = at_least(pre_cnt_d[b*CntW +: CntW], gap(GAP_RD_PRE));
-      if (issue_wr && cur_bank_q == 2'(b)) pre_cnt_d[b*CntW +: CntW] = at_least(pre_cnt_d[b*CntW +: CntW], gap(GAP_WR_PRE));
-      if (issue_ref) act_cnt_d[b*CntW +: CntW] = at_least(act_cnt_d[b*CntW +: CntW], gap(TRFC));
+    for (int k = 0; k < 4; k++) begin
+      // ACTIVE: tRP after a PRECHARGE, tRC after an ACTIVE, tRFC after a refresh.
+      act_cnt_d[k*CntW +: CntW] = at_least(
+          at_least(dec(act_cnt_q[k*CntW +: CntW]), closing[k] ? gap(TRP) : '0),
+          at_least(opening[k] ? gap(TRC) : '0, issue_ref ? gap(TRFC) : '0));
+      rw_cnt_d[k*CntW +: CntW]  = opening[k] ? gap(TRCD) : dec(rw_cnt_q[k*CntW +: CntW]);
+      // PRECHARGE: tRAS after ACTIVE, the burst after READ, tWR after WRITE.
+      pre_cnt_d[k*CntW +: CntW] = at_least(dec(pre_cnt_q[k*CntW +: CntW]),
+          opening[k]              ? gap(TRAS) :
+          (issue_rd && sel[k])    ? gap(GAP_RD_PRE) :
+          (issue_wr && sel[k])    ? gap(GAP_WR_PRE) : '0);
     end
-    if (issue_act) rrd_cnt_d = gap(TRRD);
-    if (issue_rd) begin
-      rd_cnt_d = at_least(rd_cnt_d, gap(GAP_RD_RD));
-      wr_cnt_d = at_least(wr_cnt_d, gap(GAP_RD_WR));
-    end
-    if (issue_wr) begin
-      rd_cnt_d = at_least(rd_cnt_d, gap(GAP_WR_ANY));
-      wr_cnt_d = at_least(wr_cnt_d, gap(GAP_WR_ANY));
-    end
-    if (issue_ref) cmd_cnt_d = gap(TRFC);
-    if (state_q == StInitMrs && state_d == StRun) cmd_cnt_d = gap(TMrdCycles);
   end
+  assign rrd_cnt_d = issue_act ? gap(TRRD) : dec(rrd_cnt_q);
+  assign rd_cnt_d  = at_least(dec(rd_cnt_q), issue_rd ? gap(GAP_RD_RD) :
+                                             issue_wr ? gap(GAP_WR_ANY) : '0);
+  assign wr_cnt_d  = at_least(dec(wr_cnt_q), issue_rd ? gap(GAP_RD_WR) :
+                                             issue_wr ? gap(GAP_WR_ANY) : '0);
+  assign cmd_cnt_d = issue_ref ? gap(TRFC) :
+                     (state_q == StInitMrs && state_d == StRun) ? gap(TMrdCycles) :
+                     dec(cmd_cnt_q);
 
   // Refresh: due every REFI clocks from the end of initialisation.
   always_comb begin
@@ -460,10 +447,11 @@ module vrc_rc_sdram #(
 `ifdef VRC_ASSERT
   // The scheduler's own invariants; the chip model's checker (sim/sdram/)
   // checks the pins against the datasheet in every test.
+  logic [5:0] issued;
+  assign issued = {issue_rd, issue_wr, issue_act, issue_pre, issue_pre_all, issue_ref};
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni) begin
-      assert ($onehot0({issue_rd, issue_wr, issue_act, issue_pre, issue_pre_all, issue_ref}))
-        else $error("vrc_rc_sdram: two commands in one clock");
+      assert ((issued & (issued - 6'd1)) == 6'd0) else $error("vrc_rc_sdram: two commands in one clock");
       if (issue_act) assert (!open_q[cur_bank_q]) else $error("vrc_rc_sdram: ACTIVE to an open bank");
       if (issue_rw) assert (row_hit && cur_rw_cnt == '0)
         else $error("vrc_rc_sdram: READ/WRITE without its row open for tRCD");

@@ -28,3 +28,11 @@ add_test(NAME rc_sdram_lint
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_lint.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/rc_sdram_lint)
 set_tests_properties(rc_sdram_lint PROPERTIES LABELS "lint" TIMEOUT 300)
+# The controller under Icarus, replaying the Verilated run's every clock.
+add_executable(rc_sdram_vectors ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_vectors.cc)
+target_link_libraries(rc_sdram_vectors PRIVATE vrc_rc_sdram_models vrc_sdram GTest::gtest)
+vrc_warnings(rc_sdram_vectors)
+add_test(NAME rc_sdram_cross_sim
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_cross_sim.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:rc_sdram_vectors> ${CMAKE_CURRENT_BINARY_DIR}/rc_sdram_xsim)
+set_tests_properties(rc_sdram_cross_sim PROPERTIES LABELS "verif" TIMEOUT 300)

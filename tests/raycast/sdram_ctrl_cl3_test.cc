@@ -22,11 +22,13 @@ TEST(RcSdramCl3, RandomTrafficMatchesShadowMemory) {
   ASSERT_TRUE(h.WaitInit(20000));
   EXPECT_EQ(h.chip().cas_latency(), 3);
   const SdramFigures f = h.Run(RandomTraffic(rng, 6000, 3));
+  PrintFigures("CL 3 random (3 rows)", f);
   EXPECT_EQ(h.mismatches(), 0);
   h.CheckShadow();
   EXPECT_GT(f.hits, 0u);
   EXPECT_GT(f.misses, 0u);
   const SdramFigures s = h.Run(Sequential(rng, 0x10000, 4096, false));
+  PrintFigures("CL 3 sequential reads", s);
   EXPECT_EQ(h.mismatches(), 0);
   EXPECT_GT(s.WordsPerClock(), 0.95);
 }

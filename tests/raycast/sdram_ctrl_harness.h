@@ -67,8 +67,10 @@ class SdramCtrlHarness {
   // One clock; a read's data, when it comes, is checked against what the
   // shadow memory held when it was requested.
   void Tick() {
+    if (trace_ != nullptr) TraceInputs();
     sim::ClockWithSdram(*m_, chip_);
     ++cycle_;
+    if (trace_ != nullptr) TraceOutputs();
     if (m_->rd_valid_o) {
       ++reads_returned_;
       last_return_ = cycle_;
@@ -172,10 +174,37 @@ class SdramCtrlHarness {
     }
   }
 
+  // Every clock from now on, one line of hex fields: the inputs the edge
+  // samples, then the outputs after it (tests/raycast/vrc_rc_sdram_tb.sv
+  // replays them under Icarus).
+  void SetTrace(std::FILE* f) { trace_ = f; }
+
   int mismatches() const { return mismatches_; }
   uint64_t reads_returned() const { return reads_returned_; }
 
  private:
+  void TraceInputs() {
+    const Model& m = *m_;
+    const uint16_t dq = chip_.dq_oe() ? chip_.dq() : sim::kSdramFloatingDq;
+    std::fprintf(trace_, "%x %x %x %06x %08x%08x%08x%08x %x %x %04x", m.rst_ni,
+                 m.req_valid_i, m.req_write_i, m.req_addr_i, m.req_wdata_i[3],
+                 m.req_wdata_i[2], m.req_wdata_i[1], m.req_wdata_i[0],
+                 m.req_tag_i, m.proto_err_clr_i, dq);
+  }
+  void TraceOutputs() {
+    const Model& m = *m_;
+    std::fprintf(
+        trace_, " %x %x %08x%08x%08x%08x %x %x %x %x %02x %x %04x %x %04x %x\n",
+        m.req_ready_o, m.rd_valid_o, m.rd_data_o[3], m.rd_data_o[2],
+        m.rd_data_o[1], m.rd_data_o[0], m.rd_tag_o, m.init_done_o, m.busy_o,
+        m.proto_err_o,
+        m.sdram_cke_o << 4 | m.sdram_cs_no << 3 | m.sdram_ras_no << 2 |
+            m.sdram_cas_no << 1 | m.sdram_we_no,
+        m.sdram_ba_o, m.sdram_a_o, m.sdram_dqm_o, m.sdram_dq_o,
+        m.sdram_dq_oe_o);
+  }
+
+  std::FILE* trace_ = nullptr;
   std::unique_ptr<VerilatedContext> ctx_;
   std::unique_ptr<Model> m_;
   sim::SdramChip chip_;
@@ -184,6 +213,18 @@ class SdramCtrlHarness {
   std::unordered_map<uint32_t, Line> shadow_;
   std::deque<std::pair<int, Line>> expected_;
 };
+
+inline void PrintFigures(const char* what, const SdramFigures& f) {
+  std::printf(
+      "%-22s %6llu bursts %6llu row hits %5llu misses %7llu clocks %4llu "
+      "refreshes"
+      "  %.3f words/clock\n",
+      what, static_cast<unsigned long long>(f.requests),
+      static_cast<unsigned long long>(f.hits),
+      static_cast<unsigned long long>(f.misses),
+      static_cast<unsigned long long>(f.cycles),
+      static_cast<unsigned long long>(f.refreshes), f.WordsPerClock());
+}
 
 // Random traffic: writes and reads over a few rows of every bank, so that
 // hits, misses on an open bank and idle banks all occur.

@@ -13,18 +13,6 @@ namespace {
 
 using Harness = SdramCtrlHarness<Vvrc_rc_sdram>;
 
-void Print(const char* what, const SdramFigures& f) {
-  std::printf(
-      "%-22s %6llu bursts %6llu row hits %5llu misses %7llu clocks %4llu "
-      "refreshes"
-      "  %.3f words/clock\n",
-      what, static_cast<unsigned long long>(f.requests),
-      static_cast<unsigned long long>(f.hits),
-      static_cast<unsigned long long>(f.misses),
-      static_cast<unsigned long long>(f.cycles),
-      static_cast<unsigned long long>(f.refreshes), f.WordsPerClock());
-}
-
 TEST(RcSdram, InitialisesAfterThePowerUpWait) {
   Harness h;
   // Nothing is taken before the sequence is over: not before 100 us.
@@ -43,7 +31,7 @@ TEST(RcSdram, RandomTrafficMatchesShadowMemory) {
   Harness h;
   ASSERT_TRUE(h.WaitInit(20000));
   const SdramFigures f = h.Run(RandomTraffic(rng, 12000, 3));
-  Print("random (3 rows/bank)", f);
+  PrintFigures("random (3 rows/bank)", f);
   EXPECT_EQ(h.mismatches(), 0);
   h.CheckShadow();
   EXPECT_GT(f.hits, 0u);
@@ -72,8 +60,8 @@ TEST(RcSdram, SequentialAndRandomBandwidth) {
   // 64K words (8 rows of each bank) written, then read back, in order.
   const SdramFigures w = h.Run(Sequential(rng, 0x123000, 8192, true));
   const SdramFigures r = h.Run(Sequential(rng, 0x123000, 8192, false));
-  Print("sequential writes", w);
-  Print("sequential reads", r);
+  PrintFigures("sequential writes", w);
+  PrintFigures("sequential reads", r);
   EXPECT_EQ(h.mismatches(), 0);
   // A row miss every 512 words, hidden behind the previous bank's burst,
   // and one after each refresh (it closes every row).
@@ -91,7 +79,7 @@ TEST(RcSdram, SequentialAndRandomBandwidth) {
     q.addr = static_cast<uint32_t>(rng()) & 0xfffff8u;
   }
   const SdramFigures x = h.Run(reqs);
-  Print("random reads", x);
+  PrintFigures("random reads", x);
   EXPECT_EQ(h.mismatches(), 0);
   EXPECT_GT(x.misses, x.requests * 9 / 10);
   EXPECT_GT(x.WordsPerClock(), 0.3);
@@ -146,6 +134,29 @@ TEST(RcSdram, ReadAfterWriteSameLineSeesNewData) {
   }
   h.Run(reqs);
   EXPECT_EQ(h.reads_returned(), 50u);
+  EXPECT_EQ(h.mismatches(), 0);
+}
+
+// Clocks from a read being taken to its data: a row hit, an idle bank
+// (+ tRCD) and another row open in the bank (+ tRP + tRCD), at CL 2.
+TEST(RcSdram, ReadLatencyInClocks) {
+  std::mt19937_64 rng(3);
+  Harness h;
+  ASSERT_TRUE(h.WaitInit(20000));
+  auto latency = [&h](uint32_t addr) {
+    SdramRequest r;
+    r.addr = addr;
+    const uint64_t before = h.reads_returned();
+    h.Submit(r);
+    const uint64_t taken = h.cycle();
+    while (h.reads_returned() == before && h.cycle() < taken + 100) h.Tick();
+    const uint64_t clocks = h.cycle() - taken;
+    h.Drain();
+    return clocks;
+  };
+  EXPECT_EQ(latency(0x000800), 13u);  // bank 0 idle: ACTIVE first
+  EXPECT_EQ(latency(0x000808), 11u);  // the same row: a hit
+  EXPECT_EQ(latency(0x001000), 15u);  // bank 0, row 2: PRECHARGE, ACTIVE
   EXPECT_EQ(h.mismatches(), 0);
 }
 
