@@ -75,12 +75,11 @@ void SdramChip::Fail(const std::string& cmd, int bank,
 }
 
 void SdramChip::CheckGap(const std::string& cmd, int bank, int64_t since,
-                         int need, const char* param) {
+                         int need, const char* param, const char* after) {
   if (cycle_ - since >= need) return;
   std::ostringstream os;
-  os << param << " violated: needs " << need
-     << " cycles after the command at cycle " << since << ", got "
-     << (cycle_ - since);
+  os << param << " violated: needs " << need << " cycles after " << after
+     << " at cycle " << since << ", got " << (cycle_ - since);
   Fail(cmd, bank, os.str());
 }
 
@@ -214,10 +213,10 @@ void SdramChip::Activate(const SdramPins& p) {
          "tRP violated: the bank precharges until cycle " +
              std::to_string(bk.idle_from));
   }
-  CheckGap("ACTIVE", b, bk.activated, cyc_.trc, "tRC");
-  CheckGap("ACTIVE", b, last_activate_, cyc_.trrd, "tRRD");
-  CheckGap("ACTIVE", b, last_refresh_, cyc_.trfc, "tRFC");
-  CheckGap("ACTIVE", b, last_mode_, cyc_.tmrd, "tMRD");
+  CheckGap("ACTIVE", b, bk.activated, cyc_.trc, "tRC", "ACTIVE");
+  CheckGap("ACTIVE", b, last_activate_, cyc_.trrd, "tRRD", "the last ACTIVE");
+  CheckGap("ACTIVE", b, last_refresh_, cyc_.trfc, "tRFC", "AUTO REFRESH");
+  CheckGap("ACTIVE", b, last_mode_, cyc_.tmrd, "tMRD", "LOAD MODE REGISTER");
   bk.open = true;
   bk.row = p.a & (kRows - 1);
   bk.activated = cycle_;
@@ -236,8 +235,8 @@ void SdramChip::ReadWrite(const SdramPins& p, bool write) {
   }
   if (!bk.open) Fail(cmd, b, "no open row (ACTIVE first)");
   if (bk.auto_pre_at >= 0) Fail(cmd, b, "the bank's auto precharge is pending");
-  CheckGap(cmd, b, bk.activated, cyc_.trcd, "tRCD");
-  CheckGap(cmd, b, last_mode_, cyc_.tmrd, "tMRD");
+  CheckGap(cmd, b, bk.activated, cyc_.trcd, "tRCD", "ACTIVE");
+  CheckGap(cmd, b, last_mode_, cyc_.tmrd, "tMRD", "LOAD MODE REGISTER");
   const bool auto_pre = (p.a >> 10) & 1;
   const int length = write && single_write_ ? 1 : burst_length_;
   if (auto_pre && length >= kCols)
@@ -294,16 +293,17 @@ void SdramChip::Precharge(const SdramPins& p) {
          "LOAD MODE REGISTER)");
   }
   const char* cmd = all ? "PRECHARGE ALL" : "PRECHARGE";
-  CheckGap(cmd, all ? -1 : p.ba, last_mode_, cyc_.tmrd, "tMRD");
+  CheckGap(cmd, all ? -1 : p.ba, last_mode_, cyc_.tmrd, "tMRD",
+           "LOAD MODE REGISTER");
   for (int b = 0; b < kBanks; ++b) {
     if (!all && b != p.ba) continue;
     Bank& bk = banks_[b];
     if (bk.auto_pre_at >= 0)
       Fail(cmd, b, "the bank's auto precharge is in progress");
     if (!bk.open) continue;  // an idle bank: a NOP for it
-    CheckGap(cmd, b, bk.activated, cyc_.tras_min, "tRAS");
-    CheckGap(cmd, b, bk.last_write_in, cyc_.twr,
-             "tWR (after the last data in)");
+    CheckGap(cmd, b, bk.activated, cyc_.tras_min, "tRAS", "ACTIVE");
+    CheckGap(cmd, b, bk.last_write_in, cyc_.twr, "tWR (after the last data in)",
+             "the last data in");
     bk.open = false;
     bk.idle_from = cycle_ + cyc_.trp;
     if (read_.active && read_.bank == b)
@@ -334,8 +334,10 @@ void SdramChip::Refresh() {
                std::to_string(banks_[b].idle_from));
     }
   }
-  CheckGap("AUTO REFRESH", -1, last_refresh_, cyc_.trfc, "tRFC");
-  CheckGap("AUTO REFRESH", -1, last_mode_, cyc_.tmrd, "tMRD");
+  CheckGap("AUTO REFRESH", -1, last_refresh_, cyc_.trfc, "tRFC",
+           "AUTO REFRESH");
+  CheckGap("AUTO REFRESH", -1, last_mode_, cyc_.tmrd, "tMRD",
+           "LOAD MODE REGISTER");
   last_refresh_ = cycle_;
   ++stats_.refreshes;
 }
@@ -350,8 +352,8 @@ void SdramChip::LoadMode(const SdramPins& p) {
     if (banks_[b].open || cycle_ < banks_[b].idle_from)
       Fail(cmd, b, "bank not idle");
   }
-  CheckGap(cmd, -1, last_refresh_, cyc_.trfc, "tRFC");
-  CheckGap(cmd, -1, last_mode_, cyc_.tmrd, "tMRD");
+  CheckGap(cmd, -1, last_refresh_, cyc_.trfc, "tRFC", "AUTO REFRESH");
+  CheckGap(cmd, -1, last_mode_, cyc_.tmrd, "tMRD", "LOAD MODE REGISTER");
   if (read_.active && read_.end > cycle_)
     Fail(cmd, -1, "a read burst is still running");
   if (write_.active && write_.end > cycle_)

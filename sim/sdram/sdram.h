@@ -139,7 +139,7 @@ class SdramChip {
   [[noreturn]] void Fail(const std::string& cmd, int bank,
                          const std::string& what);
   void CheckGap(const std::string& cmd, int bank, int64_t since, int need,
-                const char* param);
+                const char* param, const char* after);
   void Activate(const SdramPins& p);
   void ReadWrite(const SdramPins& p, bool write);
   void Precharge(const SdramPins& p);

@@ -292,7 +292,7 @@ TEST(SdramChecker, Trcd) {
   d.Act(1, 100);
   const std::string at = At(d);
   ExpectViolation([&] { d.Read(1, 0); },
-                  {"READ bank 1", "tRCD", at, "needs 2"});
+                  {"READ bank 1", "tRCD", at, "needs 2 cycles after ACTIVE"});
 }
 
 TEST(SdramChecker, ReadWithNoOpenRow) {
