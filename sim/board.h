@@ -22,8 +22,16 @@ namespace vrc::sim {
 // hold it from then on (a clear does not repair it). It strikes right after
 // the voxel write number `sample` (counted from 0 over every voxel write the
 // board accepts, see Board::samples()) has been composited.
+//
+// The improved core (sim/board_imp.h) has more registers: its shading
+// stage's Fd, Fs (the reflectance entry of the sample's direction), a' (the
+// opacity times the gradient-opacity factor Fg) and R' (the shaded red),
+// 8 bits each, loaded as the sample's HI clock ends; and MIP's / MinIP's m
+// (16 bits), updated by each sample. Those take flips only (the RTL's port
+// is an XOR).
 struct Fault {
-  enum Reg { kA = 0, kR = 1, kG = 2, kB = 3 };
+  enum Reg { kA = 0, kR = 1, kG = 2, kB = 3, kFd = 4, kFs = 5, kAlphaShaded = 6,
+             kRedShaded = 7, kM = 8 };
   enum Kind { kFlip = 0, kStuck0 = 1, kStuck1 = 2 };
   Reg reg = kA;
   Kind kind = kFlip;

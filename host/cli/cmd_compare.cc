@@ -267,9 +267,14 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
       host::ProbeRay(vol, map, p, u, v, opt);
   // What shading makes of each sample (the contract's, as the software
   // engine computes it): its gradient, the tables' entries, the shaded entry.
+  // The improved core sends every sample of a ray (no skipping).
   const bool shaded = p.shade && p.shade->active();
   std::vector<host::SampleShade> shading;
-  if (shaded) shading = host::RayShading(vol, map, p, u, v);
+  if (shaded) {
+    host::RenderParams q = p;
+    if (opt.core == "improved") q.skip = false;
+    shading = host::RayShading(vol, map, q, u, v);
+  }
   long long marker = -1;
   Accum sw;
   for (const host::RaySample& s : rtl) {
@@ -318,8 +323,12 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
 // struck in it, or (a stuck bit) from its start; a flip in another ray
 // cannot be re-run there.
 host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport& report,
-                              uint32_t u, uint32_t v, std::string* text) {
+                              uint32_t u, uint32_t v, const std::string& core,
+                              std::string* text) {
   host::RtlOptions probe;
+  // The improved core's ray re-runs on the improved core (either engine's:
+  // the rtl engine's Verilated one); the others' on the 1998 core.
+  if (core == "improved") probe.core = core;
   if (!(o.inject && report.fired)) return probe;
   *text += Printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu of the render\n",
               host::FaultSpecString(o.fault).c_str(), report.u, report.v,
@@ -527,7 +536,8 @@ int Run(const CompareArgs& a) {
                                    host::RenderModeName(p.mode), a.engine.c_str(), r.values[i],
                                    s.values[i], map.entry(s.values[i]));
         }
-        const host::RtlOptions probe = ProbeOptions(o, report, u, v, &result.failure);
+        const host::RtlOptions probe =
+            ProbeOptions(o, report, u, v, hw_choice.core, &result.failure);
         ReportSample(vol, map, p, u, v, probe, a.trace_dir, &result);
         break;
       }

@@ -17,6 +17,7 @@
 #include "host/core/thread_pool.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
+#include "host/engines/registry.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/parallel/agree.h"
 #include "host/parallel/comm.h"
@@ -48,10 +49,12 @@ void CheckOptionLists(const RegressArgs& a) {
       throw UsageError("--engines '" + e + "': expected rtl, systemc or software");
     }
   }
+  // The rtl engine's cores (the registry's: single, interleaved, improved).
+  const host::EngineInfo* rtl = host::FindEngine("rtl");
   for (const std::string& c : a.cores) {
-    if (c != "single" && c != "interleaved") {
-      throw UsageError("--cores '" + c + "': expected single or interleaved");
-    }
+    bool known = false;
+    for (const host::CoreInfo& k : rtl->cores) known = known || k.name == c;
+    if (!known) throw UsageError("--cores '" + c + "': expected " + host::CoreNames(*rtl));
   }
   for (int b : a.bits) host::AsUsageError([&] { host::Volume::CheckBits(b, "--bits"); });
   for (const std::string& r : a.roundings) host::ParseRounding(r, "--roundings");
@@ -182,7 +185,7 @@ void RegisterRegress(CLI::App& app) {
       ->delimiter(',');
   c->add_option("--maps", args->maps, "map files, or auto (default)")->delimiter(',');
   c->add_option("--engines", args->engines, "rtl (default), systemc, software")->delimiter(',');
-  c->add_option("--cores", args->cores, "rtl: single (default), interleaved")->delimiter(',');
+  c->add_option("--cores", args->cores, "rtl: single (default), interleaved, improved")->delimiter(',');
   c->add_option("--bits", args->bits, "widths 8..16 (default 12)")
       ->delimiter(',')
       ->check(CLI::Range(host::kMinBits, host::kMaxBits));

@@ -232,7 +232,8 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
 }
 
 bool EngineShades(const std::string& engine, const std::string& core) {
-  return engine == "software" || engine == "maximum" || (engine == "systemc" && core == "improved");
+  return engine == "software" || engine == "maximum" ||
+         ((engine == "systemc" || engine == "rtl") && core == "improved");
 }
 
 bool EngineHasMode(const std::string& /*engine*/, RenderMode /*mode*/) { return true; }
@@ -246,8 +247,8 @@ void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std
   const std::string option =
       r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
   throw UsageError(option + ": the " + engine + " engine's core " + core +
-                   " has no shading stage (--engine systemc --core improved has one; or "
-                   "--engine software)");
+                   " has no shading stage (--core improved of --engine rtl or systemc has one; "
+                   "or --engine software)");
 }
 
 void AddShadeJson(const ShadeRequest& r, const ShadeSetup* setup,

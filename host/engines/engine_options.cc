@@ -15,7 +15,7 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
   const auto bad = [&](const std::string& why) {
     return Error(option + " '" + s + "': " + why +
                  " (expected KIND:REG:BIT@SAMPLE, e.g. flip:a:3@1000; KIND flip, "
-                 "stuck0 or stuck1; REG a, r, g or b)");
+                 "stuck0 or stuck1; REG a, r, g, b, or the improved core's fd, fs, ag, rs, m)");
   };
   const size_t c1 = s.find(':'), c2 = s.find(':', c1 + 1), at = s.find('@');
   if (c1 == std::string::npos || c2 == std::string::npos ||
@@ -33,10 +33,11 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
   } else {
     throw bad("unknown kind '" + kind + "'");
   }
-  if (reg.size() != 1 || std::string("argb").find(reg[0]) == std::string::npos) {
-    throw bad("unknown register '" + reg + "'");
+  f.reg = 0;
+  for (char c : std::string("argbdsocm")) {
+    if (reg == FaultRegName(c)) f.reg = c;
   }
-  f.reg = reg[0];
+  if (f.reg == 0) throw bad("unknown register '" + reg + "'");
   const std::string bit = s.substr(c2 + 1, at - c2 - 1), sample = s.substr(at + 1);
   const auto digits = [](const std::string& x) {
     return !x.empty() && x.size() <= 18 &&
@@ -53,8 +54,23 @@ std::string FaultSpecString(const FaultSpec& f) {
   const char* kind = f.kind == FaultSpec::Kind::kFlip     ? "flip"
                      : f.kind == FaultSpec::Kind::kStuck0 ? "stuck0"
                                                           : "stuck1";
-  return std::string(kind) + ":" + f.reg + ":" + std::to_string(f.bit) + "@" +
+  return std::string(kind) + ":" + FaultRegName(f.reg) + ":" + std::to_string(f.bit) + "@" +
          std::to_string(f.sample);
+}
+
+const char* FaultRegName(char reg) {
+  switch (reg) {
+    case 'a': return "a";
+    case 'r': return "r";
+    case 'g': return "g";
+    case 'b': return "b";
+    case 'd': return "fd";
+    case 's': return "fs";
+    case 'o': return "ag";
+    case 'c': return "rs";
+    case 'm': return "m";
+    default: return "?";
+  }
 }
 
 FaultSpec RandomFault(uint64_t seed, int bits, uint64_t samples) {

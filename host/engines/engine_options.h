@@ -19,19 +19,41 @@ namespace vrc::host {
 // voxel write number `sample` (from 0, over the whole render: with skipping
 // on, only the samples actually sent count) has been composited. A render
 // with a fault runs on one thread, so that the count is reproducible.
+//
+// The improved core (--core improved, sim/board_imp.h) has more: its
+// shading stage's registers, loaded as a sample enters the stage (its
+// sample number counts the same way), Fd and Fs (the reflectance entry of
+// the sample's direction), ag (a' = a Fg, the opacity after the
+// gradient-opacity factor) and rs (R', the shaded red), 8 bits each; and m,
+// MIP's / MinIP's extreme value (16 bits), as sample `sample` updates it.
+// Those take flips only.
 struct FaultSpec {
   enum class Kind { kFlip, kStuck0, kStuck1 };
   Kind kind = Kind::kFlip;
-  char reg = 'a';  // 'a' (A), 'r', 'g', 'b' (Cr, Cg, Cb)
+  // 'a' (A), 'r', 'g', 'b' (Cr, Cg, Cb); the improved core's 'd' (fd),
+  // 's' (fs), 'o' (ag), 'c' (rs), 'm' (m): FaultRegName.
+  char reg = 'a';
   int bit = 0;
   uint64_t sample = 0;
 };
 
-// "KIND:REG:BIT@SAMPLE": KIND flip, stuck0 or stuck1; REG a, r, g or b;
-// e.g. "flip:a:3@1000". Throws Error naming `option` and the value. The bit
-// is checked against the width only when the render starts.
+// "KIND:REG:BIT@SAMPLE": KIND flip, stuck0 or stuck1; REG a, r, g, b, or
+// the improved core's fd, fs, ag, rs, m; e.g. "flip:a:3@1000". Throws Error
+// naming `option` and the value. The bit is checked against the width only
+// when the render starts.
 FaultSpec ParseFaultSpec(const std::string& s, const std::string& option);
 std::string FaultSpecString(const FaultSpec& f);
+// REG as the spec spells it ("a", ..., "fd", "m").
+const char* FaultRegName(char reg);
+// Whether `reg` is one of the improved core's stage registers (fd, fs, ag,
+// rs, m), not an accumulator.
+inline bool FaultRegIsStage(char reg) {
+  return reg != 'a' && reg != 'r' && reg != 'g' && reg != 'b';
+}
+// The register's width at datapath width `bits`.
+inline int FaultRegBits(char reg, int bits) {
+  return !FaultRegIsStage(reg) ? bits : reg == 'm' ? 16 : 8;
+}
 // A fault drawn from `seed`: any kind and register, bit 0 .. bits-3 (so
 // that a flipped A stays far below 2 ONE), sample 0 .. samples-1.
 FaultSpec RandomFault(uint64_t seed, int bits, uint64_t samples);

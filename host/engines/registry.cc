@@ -10,6 +10,7 @@
 #include "host/core/shade_options.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_il_engine.h"
+#include "host/engines/rtl/rtl_imp_engine.h"
 #include "host/engines/systemc/systemc_engine.h"
 #include "host/core/strings.h"
 
@@ -77,7 +78,9 @@ const std::vector<Entry>& Table() {
     rtl.summary = "the Verilated RTL board behind the emulated PCI driver";
     rtl.cores = {{"single", "the 1998 core, one ray at a time", RtlWidths},
                  {"interleaved", "the ray-interleaved core, rays of a row in flight",
-                  RtlInterleavedWidths}};
+                  RtlInterleavedWidths},
+                 {"improved", "the improved core: FIFO bursts, a shading stage, MIP",
+                  RtlImprovedWidths, true}};
     rtl.probes = true;
     t.push_back({rtl, MakeRtl});
     EngineInfo sc;

@@ -73,8 +73,14 @@ module vrc_imp_stream #(
 `ifdef VRC_FAULT
   ,
   // Simulation only: XORed into {a', R'} and {Fd, Fs} as the HI clock
-  // loads them (the shading stage's registers).
-  input  logic [31:0]         fault_shade_xor_i
+  // loads them (the shading stage's registers), and into m as a sample
+  // updates it (the MIP / MinIP register); high when this clock's edge
+  // loads the stage's registers for a sample (its HI) and when it takes a
+  // sample (composites it, or updates m), so that a board counts samples.
+  input  logic [31:0]         fault_shade_xor_i,
+  input  logic [15:0]         fault_m_xor_i,
+  output logic                fault_hi_o,
+  output logic                fault_take_o
 `endif
 );
   typedef enum logic [2:0] {
@@ -248,7 +254,11 @@ module vrc_imp_stream #(
         if (lo_take) begin
           count_q   <= count_q + 32'd1;
           m_first_q <= last;
+`ifdef VRC_FAULT
+          m_q <= (m_take ? voxel_q : m_q) ^ fault_m_xor_i;
+`else
           if (m_take) m_q <= voxel_q;
+`endif
           ray_cnt_q <= last ? 17'd0 : ray_cnt_q + 17'd1;
         end
         if (ray_done) begin
@@ -272,4 +282,8 @@ module vrc_imp_stream #(
   assign busy_o     = cur_valid_q || !fifo_empty_i || (phase_q != PhIdle) || end_q ||
                       pix_busy_i;
   assign count_o    = count_q;
+`ifdef VRC_FAULT
+  assign fault_hi_o   = (phase_q == PhHi);
+  assign fault_take_o = lo_take;
+`endif
 endmodule : vrc_imp_stream

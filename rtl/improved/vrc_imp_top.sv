@@ -34,11 +34,16 @@ module vrc_imp_top #(
 `ifdef VRC_FAULT
   ,
   // Simulation only (the checked flavour): the datapath's accumulator fault
-  // masks, as vrc_top's, and the shading stage's ({a', R'}, {Fd, Fs}).
+  // masks, as vrc_top's, the shading stage's ({a', R'}, {Fd, Fs}) and
+  // m's (MIP / MinIP); the sequencer's strobes that a board counts samples
+  // by (vrc_imp_stream: a sample's HI, a sample taken). sim/board_imp.h.
   input  logic [4*AccWidth-1:0] fault_xor_i,
   input  logic [4*AccWidth-1:0] fault_set_i,
   input  logic [4*AccWidth-1:0] fault_clr_i,
-  input  logic [31:0]           fault_shade_xor_i
+  input  logic [31:0]           fault_shade_xor_i,
+  input  logic [15:0]           fault_m_xor_i,
+  output logic                  fault_hi_o,
+  output logic                  fault_take_o
 `endif
 );
   logic                round, start, busy;
@@ -158,7 +163,10 @@ module vrc_imp_top #(
     .count_o     (count)
 `ifdef VRC_FAULT
     ,
-    .fault_shade_xor_i(fault_shade_xor_i)
+    .fault_shade_xor_i(fault_shade_xor_i),
+    .fault_m_xor_i    (fault_m_xor_i),
+    .fault_hi_o       (fault_hi_o),
+    .fault_take_o     (fault_take_o)
 `endif
   );
 

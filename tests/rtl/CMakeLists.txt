@@ -44,22 +44,16 @@ add_test(NAME rtl_synth
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/synth.cmake)
 set_tests_properties(rtl_synth PROPERTIES LABELS "lint")
 
-# The improved core (rtl/improved/) with its assertions and fault port, at
-# B = 8, 12, 16: the shading stage and MIP modes through the improved
-# board's driver (imp_shade_test.cc).
+# The improved core (rtl/improved/) at B = 8, 12, 16: the board of
+# sim/board_imp.h (its assertions and fault port), the shading stage and MIP
+# modes through the improved board's driver (imp_shade_test.cc); and the
+# shading stage's blocks alone.
 file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/improved/vrc_imp_files.f _vrc_imp_test_files)
 set(_vrc_imp_test_sources ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt)
 foreach(f ${_vrc_imp_test_files})
   list(APPEND _vrc_imp_test_sources ${PROJECT_SOURCE_DIR}/rtl/${f})
 endforeach()
 add_library(vrc_rtl_imp_models STATIC)
-foreach(w 8 12 16)
-  verilate(vrc_rtl_imp_models
-    SOURCES ${_vrc_imp_test_sources}
-    TOP_MODULE vrc_imp_top
-    PREFIX Vimp_b${w}
-    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT -GAccWidth=${w})
-endforeach()
 # The shading stage's blocks alone, for the exhaustive test.
 foreach(blk color opacity gtable)
   set(_top vrc_shade_${blk})
@@ -72,7 +66,11 @@ foreach(blk color opacity gtable)
     PREFIX Vshade_${blk}
     VERILATOR_ARGS ${VRC_VERILATOR_ARGS})
 endforeach()
-target_link_libraries(vrc_rtl_imp_models PUBLIC Threads::Threads ZLIB::ZLIB)
+# The Verilated runtime once, from vrc_sim_models (the board's).
+get_target_property(_vrc_imp_test_srcs vrc_rtl_imp_models SOURCES)
+list(FILTER _vrc_imp_test_srcs EXCLUDE REGEX "verilator/include/.*\\.cpp$")
+set_property(TARGET vrc_rtl_imp_models PROPERTY SOURCES ${_vrc_imp_test_srcs})
+target_link_libraries(vrc_rtl_imp_models PUBLIC vrc_sim_models Threads::Threads ZLIB::ZLIB)
 set_target_properties(vrc_rtl_imp_models PROPERTIES SYSTEM ON)
 vrc_test(rtl_imp_shade_tests SOURCES imp_shade_test.cc shade_exhaustive_test.cc
-  LIBS vrc_rtl_imp_models vrc_driver vrc_core)
+  LIBS vrc_rtl_imp_models vrc_sim vrc_driver vrc_core)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The improved core's shading stage and MIP modes (rtl/improved/), Verilated
-// with its assertions and fault port at B = 8, 12, 16 and driven through
-// the improved board's driver (host/driver/imp_driver.h): the contract's
+// The improved core's shading stage and MIP modes (rtl/improved/), the
+// Verilated board of sim/board_imp.h (assertions and fault port) at B = 8,
+// 12, 16, driven through the improved board's driver (host/driver/imp_driver.h): the contract's
 // shading and MIP anchors (docs/DATAPATH.md, copied here by hand), random
 // shaded rays against the contract's formulas written out below, unshaded
 // renders bit for bit and clock for clock as before, the throughput of
@@ -12,16 +12,15 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
-#include "Vimp_b12.h"
-#include "Vimp_b16.h"
-#include "Vimp_b8.h"
 #include "host/core/datapath.h"
 #include "host/core/error.h"
 #include "host/core/map_table.h"
 #include "host/driver/imp_driver.h"
-#include "tests/rtl/imp_pin_device.h"
+#include "host/engines/rtl/board_device.h"
+#include "sim/board_imp.h"
 #include "tests/rtl/rtl_test_util.h"
 
 namespace vrc::test {
@@ -35,28 +34,27 @@ using host::Rounding;
 using host::ShadedSample;
 using host::ShadeTables;
 
-// One board of each width behind the same calls.
+// The board of one width (sim/board_imp.h) behind the driver.
 struct Rig {
-  virtual ~Rig() = default;
-  virtual ImpDriver& drv() = 0;
-  virtual uint64_t cycles() const = 0;
-  virtual void FlipShadeAt(int nth, uint32_t mask) = 0;
+  explicit Rig(int b) : dev(sim::MakeBoardImp(b)), drv_(dev), bits(b) {
+    if (bits != dev.board().bits()) throw std::runtime_error("no improved model built");
+  }
+  ImpDriver& drv() { return drv_; }
+  uint64_t cycles() const { return dev.cycles(); }
+  // Flips `bit` of the stage's register `reg` (Fd, Fs, a', R') as the
+  // `nth` sample from now enters the stage.
+  void FlipShadeAt(int nth, sim::Fault::Reg reg, int bit) {
+    sim::Fault f;
+    f.reg = reg;
+    f.bit = bit;
+    f.sample = dev.board().samples() + static_cast<uint64_t>(nth);
+    dev.board().InjectFault(f);
+  }
+  host::BoardDevice dev;
+  ImpDriver drv_;
   int bits = 0;
 };
-template <class Model>
-struct RigOf final : Rig {
-  explicit RigOf(int b) : drv_(dev_) { bits = b; }
-  ImpDriver& drv() override { return drv_; }
-  uint64_t cycles() const override { return dev_.cycles(); }
-  void FlipShadeAt(int nth, uint32_t mask) override { dev_.FlipShadeAt(nth, mask); }
-  ImpPinDevice<Model> dev_;
-  ImpDriver drv_;
-};
-std::unique_ptr<Rig> MakeRig(int bits) {
-  if (bits == 8) return std::make_unique<RigOf<Vimp_b8>>(8);
-  if (bits == 12) return std::make_unique<RigOf<Vimp_b12>>(12);
-  return std::make_unique<RigOf<Vimp_b16>>(16);
-}
+std::unique_ptr<Rig> MakeRig(int bits) { return std::make_unique<Rig>(bits); }
 
 uint32_t Entry(uint32_t a, uint32_t r, uint32_t g, uint32_t b) {
   return a << 24 | r << 16 | g << 8 | b;
@@ -290,7 +288,7 @@ TEST_P(ImpShade, FaultInTheShadingRegisterShows) {
   d.UploadShading(s.tables);
   d.SetRounding(Rounding::kTrunc);
   d.StartPass(1, 0);
-  rig->FlipShadeAt(0, 1u << 24);
+  rig->FlipShadeAt(0, sim::Fault::kAlphaShaded, 0);
   d.SendShaded(s.samples.data(), 1);
   const Accum got = d.ReadImage(1, RenderMode::kComposite)[0].acc;
   const uint32_t scale = 1u << (GetParam() - 8);
@@ -298,7 +296,7 @@ TEST_P(ImpShade, FaultInTheShadingRegisterShows) {
   EXPECT_EQ(got.r, (65 * scale * 203) >> 7);
   // Fd's low bit (102 -> 103) in the LO half: G' = (128 * 103) >> 7 = 103.
   d.StartPass(1, 0);
-  rig->FlipShadeAt(0, 1u << 8);
+  rig->FlipShadeAt(0, sim::Fault::kFd, 0);
   d.SendShaded(s.samples.data(), 1);
   const Accum g = d.ReadImage(1, RenderMode::kComposite)[0].acc;
   EXPECT_EQ(g.g, (64 * scale * 103) >> 7);

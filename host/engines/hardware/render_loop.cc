@@ -234,7 +234,7 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   }
   const int bits = p.datapath.bits;
   core.Check(options, bits);
-  if (options.inject) CheckFaultBit(options.fault, bits);
+  if (options.inject) CheckFaultBit(options.fault, bits, core.FaultsStage());
   const bool coverage = !options.coverage_path.empty();
   if (coverage && UsesCheckedModel(options)) {
     throw Error("coverage " + options.coverage_path +
@@ -316,11 +316,23 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
   return res;
 }
 
-void CheckFaultBit(const FaultSpec& f, int bits) {
-  if (f.bit < 0 || f.bit >= bits) {
+void CheckFaultBit(const FaultSpec& f, int bits, bool stage) {
+  if (FaultRegIsStage(f.reg)) {
+    if (!stage) {
+      throw UsageError("--inject-fault " + FaultSpecString(f) + ": register " +
+                       FaultRegName(f.reg) +
+                       " is the improved core's (--engine rtl --core improved)");
+    }
+    if (f.kind != FaultSpec::Kind::kFlip) {
+      throw UsageError("--inject-fault " + FaultSpecString(f) + ": register " +
+                       FaultRegName(f.reg) + " takes flips only (its fault port is an XOR)");
+    }
+  }
+  const int width = FaultRegBits(f.reg, bits);
+  if (f.bit < 0 || f.bit >= width) {
     throw Error("--inject-fault " + FaultSpecString(f) + ": bit " +
-                std::to_string(f.bit) + " outside the " + std::to_string(bits) +
-                "-bit register (0.." + std::to_string(bits - 1) + ")");
+                std::to_string(f.bit) + " outside the " + std::to_string(width) +
+                "-bit register (0.." + std::to_string(width - 1) + ")");
   }
 }
 

@@ -153,7 +153,11 @@ class BoardCore {
   virtual bool Shades() const { return false; }
   // The core's name in that refusal, and the core that shades.
   virtual std::string CoreName(const RtlOptions& options) const { return options.core; }
-  virtual const char* ShadingCore() const { return "--engine systemc --core improved"; }
+  virtual const char* ShadingCore() const { return "--core improved"; }
+  // Whether the boards' shading stage registers and m take faults
+  // (FaultSpec: fd, fs, ag, rs, m; the improved Verilated board's). A core
+  // without refuses such a fault.
+  virtual bool FaultsStage() const { return false; }
   // Whether the boards have MIP and MinIP (the improved board's MODE). A
   // core without renders them all the same: the host reduces each ray to
   // its m and the board composites that one sample on a cleared ray.
@@ -180,8 +184,10 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
                             const Volume& vol, const MapTable& map,
                             const RenderParams& params);
 
-// Throws Error when the fault's bit is outside a `bits`-wide register.
-void CheckFaultBit(const FaultSpec& f, int bits);
+// Throws Error when the fault's bit is outside its register (FaultRegBits)
+// at width `bits`; UsageError for a stage register (FaultRegIsStage) unless
+// `stage` (a core whose boards have them), or one that is not flipped.
+void CheckFaultBit(const FaultSpec& f, int bits, bool stage = false);
 // Throws Error unless `trace` is a .fst (or, when `vcd`, a .vcd) file.
 void CheckTracePath(const std::string& trace, bool vcd);
 // A .vcd trace is recorded as FST next to it and converted at the end.

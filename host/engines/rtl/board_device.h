@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The simulated board (sim/board.h) as a PCI target, what the rtl engine's
-// cores (single and interleaved) hand the PCI driver, and as a board of the
+// cores (single, interleaved, improved) hand the PCI driver, and as a board of the
 // hardware render loop (host/engines/hardware/render_loop.h): the device and
 // the model's waveform, fault and coverage. Only the rtl engine includes it.
 #ifndef VRC_HOST_ENGINES_RTL_BOARD_DEVICE_H_
@@ -44,10 +44,17 @@ class BoardDevice final : public PciDevice {
 
 inline sim::Fault ToSimFault(const FaultSpec& f) {
   sim::Fault s;
-  s.reg = f.reg == 'a'   ? sim::Fault::kA
-          : f.reg == 'r' ? sim::Fault::kR
-          : f.reg == 'g' ? sim::Fault::kG
-                         : sim::Fault::kB;
+  switch (f.reg) {
+    case 'a': s.reg = sim::Fault::kA; break;
+    case 'r': s.reg = sim::Fault::kR; break;
+    case 'g': s.reg = sim::Fault::kG; break;
+    case 'd': s.reg = sim::Fault::kFd; break;
+    case 's': s.reg = sim::Fault::kFs; break;
+    case 'o': s.reg = sim::Fault::kAlphaShaded; break;
+    case 'c': s.reg = sim::Fault::kRedShaded; break;
+    case 'm': s.reg = sim::Fault::kM; break;
+    default: s.reg = sim::Fault::kB; break;
+  }
   s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip
            : f.kind == FaultSpec::Kind::kStuck0 ? sim::Fault::kStuck0
                                                 : sim::Fault::kStuck1;

@@ -26,6 +26,7 @@
 #include "host/engines/hardware/single_sender.h"
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_il_engine.h"
+#include "host/engines/rtl/rtl_imp_engine.h"
 #include "sim/board.h"
 
 static_assert(vrc::host::kTraceNsPerCycle == vrc::sim::kTraceTimePerCycle,
@@ -123,17 +124,20 @@ bool RtlWidthAvailable(int bits) {
 
 std::unique_ptr<Renderer> MakeRtlRenderer(const RtlOptions& options) {
   if (options.core == "interleaved") return MakeRtlInterleavedRenderer(options);
+  if (options.core == "improved") return MakeRtlImprovedRenderer(options);
   return std::make_unique<RtlRenderer>(options);
 }
 
 std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options) {
+  if (options.core == "improved") return ProbeImprovedRay(vol, map, params, u, v, options);
   const RenderParams p = Validate(vol, map, params);
   if (p.shaded() || p.mode != RenderMode::kComposite) {
     throw UsageError(std::string(p.shaded() ? "--shade" : "--mode ") +
                      (p.shaded() ? "" : RenderModeName(p.mode)) +
-                     ": a probed ray is the 1998 core's composite (unshaded) only");
+                     ": a probed ray of the 1998 core is composite and unshaded "
+                     "(--core improved probes shaded rays)");
   }
   const int bits = p.datapath.bits;
   if (!RtlWidthAvailable(bits)) {

@@ -51,7 +51,8 @@ struct RaySample {
 // it, with the contract's accumulators (params.datapath, what the software
 // engine computes) after each sample on the model's expect ports beside the
 // registers (sim/board.h Board::ExpectNext). Throws Error when (u, v) is
-// outside the render or no model is built.
+// outside the render or no model is built. options.core "improved": the
+// improved core's ray, shaded too (ProbeImprovedRay, rtl_imp_engine.h).
 std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options = {});

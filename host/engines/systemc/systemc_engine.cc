@@ -36,9 +36,9 @@
 
 #include "host/core/error.h"
 #include "host/driver/pci_driver.h"
+#include "host/engines/hardware/improved_sender.h"
 #include "host/engines/hardware/render_loop.h"
 #include "host/engines/hardware/single_sender.h"
-#include "host/engines/systemc/improved_sender.h"
 #include "host/engines/systemc/tlm_device.h"
 #include "sim/systemc/sc_board.h"
 
@@ -183,6 +183,58 @@ class ScBoardUnit final : public BoardUnit {
   sc_time t0_;
 };
 
+// The improved board's host beside the DMA (host/driver/bus_timing.h),
+// on the TLM device's time: before each burst the host gathers the samples
+// it carries (strided_voxel_s each for rays along y or z and for resampled
+// view rays, nothing along x, where the DMA reads them in place: a shaded
+// sample's indices, like the voxel, are taken to lie in memory, computed
+// once a volume as GradientVolume does) and sets the burst up
+// (burst_overhead_s); a burst starts when its data is ready and the bus is
+// free. Along an axis the host fills the next buffer while the DMA sends
+// the last, and gathers an odd last sample with the last burst; a view's
+// host waits for each burst to end before it fills the next.
+class ImpTlmTime final : public ImpHostTime {
+ public:
+  ImpTlmTime(TlmDevice& dev, const RowJob& job)
+      : dev_(dev),
+        axis_(job.view == nullptr),
+        gather_(axis_ && job.g->dir.axis == 0 ? 0.0 : dev.timing().host.strided_voxel_s, SC_SEC),
+        burst_host_(dev.timing().host.burst_overhead_s, SC_SEC),
+        write_host_(dev.timing().host.write_overhead_s, SC_SEC) {}
+  void PassStarted() override {
+    host_ = dev_.Now();
+    last_burst_ = host_;
+  }
+  void BeforeBurst(uint32_t gathered) override {
+    const sc_time free = axis_ ? last_burst_ : dev_.Now();
+    host_ = std::max(host_, free) + gather_ * static_cast<double>(gathered) + burst_host_;
+    last_burst_ = std::max(dev_.Now(), host_);
+    dev_.StartNextAt(host_);
+  }
+  void BeforeTail() override { dev_.StartNextAt(std::max(dev_.Now(), host_) + write_host_); }
+
+ private:
+  TlmDevice& dev_;
+  const bool axis_;
+  const sc_time gather_, burst_host_, write_host_;
+  // The host's time: its data ready for the last burst, that burst's start.
+  sc_time host_, last_burst_;
+};
+
+// The improved board's sender with its host's time.
+class TimedImprovedSender final : public RowSender {
+ public:
+  TimedImprovedSender(const RowJob& job, PciDriver& drv, TlmDevice& dev, ImpHeld* held)
+      : time_(dev, job),
+        sender_(job, drv, held, static_cast<uint32_t>(dev.timing().pci.max_burst_words), &time_) {}
+  uint64_t SendRow(uint32_t v) override { return sender_.SendRow(v); }
+  void Finish() override { sender_.Finish(); }
+
+ private:
+  ImpTlmTime time_;
+  ImprovedSender sender_;
+};
+
 // The two boards of the systemc engine as cores of the render loop.
 class ScCore final : public BoardCore {
  public:
@@ -222,7 +274,7 @@ class ScCore final : public BoardCore {
     ScBoardUnit& sc = static_cast<ScBoardUnit&>(unit);
     TlmDevice& dev = sc.tlm();
     if (o_.board == BoardKind::kImproved) {
-      return std::make_unique<ImprovedSender>(job, drv, dev, &sc.held());
+      return std::make_unique<TimedImprovedSender>(job, drv, dev, &sc.held());
     }
     // The host gathers a ray along y or z, or resamples one at an angle,
     // voxel by voxel before it writes each.

@@ -15,6 +15,7 @@
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/engines/rtl/rtl_imp_engine.h"
 
 namespace vrc::host {
 namespace {
@@ -80,8 +81,8 @@ TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
       "rounding up: expected trunc or nearest");
   r = Req("rtl", "", 0);
   r.core = "dual";
-  add(r, "--core dual: expected single or interleaved",
-      "core dual: expected single or interleaved");
+  add(r, "--core dual: expected single, interleaved or improved",
+      "core dual: expected single, interleaved or improved");
   r = Req("software", "", 0);
   r.core = "interleaved";
   add(r,
@@ -94,9 +95,9 @@ TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
   add(r, "--core interleaved: expected single or improved",
       "core interleaved: expected single or improved");
   r = Req("rtl", "", 0);
-  r.core = "improved";
-  add(r, "--core improved: expected single or interleaved",
-      "core improved: expected single or interleaved");
+  r.core = "paper";
+  add(r, "--core paper: expected single, interleaved or improved",
+      "core paper: expected single, interleaved or improved");
   r = Req("systemc", "", 0);
   r.board = "improved";
   r.core = "single";
@@ -180,7 +181,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
     for (const CoreInfo& c : e.cores) names += " " + c.name;
     names += ";";
   }
-  EXPECT_EQ(names, "software:;rtl: single interleaved;systemc: single improved;");
+  EXPECT_EQ(names, "software:;rtl: single interleaved improved;systemc: single improved;");
   EXPECT_EQ(EngineNames(), "software, rtl or systemc");
   ASSERT_NE(FindEngine("rtl"), nullptr);
   EXPECT_EQ(FindEngine("gpu"), nullptr);
@@ -195,13 +196,17 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_EQ(j[1]["cores"][0]["name"], "single");
   EXPECT_EQ(j[1]["cores"][0]["widths"].get<std::vector<int>>(), RtlWidths());
   EXPECT_EQ(j[1]["cores"][1]["name"], "interleaved");
+  EXPECT_EQ(j[1]["cores"][2]["name"], "improved");
+  EXPECT_EQ(j[1]["cores"][2]["widths"].get<std::vector<int>>(), RtlImprovedWidths());
   EXPECT_EQ(j[2]["cores"][1]["name"], "improved");
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
-  // Which shade (issue 28): software, and the SystemC improved board alone
-  // of the cores; an engine shades when any of its cores does.
+  // Which shade (issue 28): software, and the improved core alone of the
+  // cores, on either engine; an engine shades when any of its cores does.
   EXPECT_TRUE(j[0]["shading"].get<bool>());
-  EXPECT_FALSE(j[1]["shading"].get<bool>());
+  EXPECT_TRUE(j[1]["shading"].get<bool>());
   EXPECT_FALSE(j[1]["cores"][0]["shading"].get<bool>());
+  EXPECT_FALSE(j[1]["cores"][1]["shading"].get<bool>());
+  EXPECT_TRUE(j[1]["cores"][2]["shading"].get<bool>());
   EXPECT_FALSE(j[2]["cores"][0]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["cores"][1]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["shading"].get<bool>());
@@ -234,17 +239,18 @@ TEST(EngineRegistry, SaysWhichCoresShade) {
   ASSERT_EQ(j[0]["name"], "software");
   EXPECT_EQ(j[0]["shading"], true);
   ASSERT_EQ(j[1]["name"], "rtl");
-  bool all = true;
+  bool any = false;
   for (const auto& c : j[1]["cores"]) {
     const std::string core = c["name"];
     EXPECT_EQ(c["shading"].get<bool>(), EngineShades("rtl", core)) << core;
-    all = all && c["shading"].get<bool>();
+    any = any || c["shading"].get<bool>();
     // The 1998 core and the interleaved one have none.
     if (core == "single" || core == "interleaved") {
       EXPECT_FALSE(c["shading"]) << core;
     }
   }
-  EXPECT_EQ(j[1]["shading"].get<bool>(), all);
+  EXPECT_EQ(j[1]["shading"].get<bool>(), any);
+  EXPECT_TRUE(any) << "the improved core shades";
 }
 
 TEST(EngineRegistry, RtlWithoutAModelFallsBackUnlessStrict) {

@@ -166,10 +166,11 @@ TEST_F(ServerTest, RenderTakesTheCoreOfTheEngine) {
       MakeSoftwareRenderer()->Render(scene_.vol, PresetMap("gray", 8), p);
   EXPECT_EQ(Accum(done["id"].get<std::string>()).data, want.accum.data);
   json bad = body;
-  bad["core"] = "improved";
+  bad["core"] = "dual";
   auto [status, j] = Post("/api/render", bad);
   EXPECT_EQ(status, 400);
-  EXPECT_EQ(j.value("error", ""), "parameter 'core' 'improved': expected single or interleaved")
+  EXPECT_EQ(j.value("error", ""),
+            "parameter 'core' 'dual': expected single, interleaved or improved")
       << j.dump();
 }
 

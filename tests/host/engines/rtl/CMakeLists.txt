@@ -11,3 +11,6 @@ vrc_test(rtl_render_loop_tests SOURCES render_loop_test.cc LIBS vrc_engine_rtl v
 vrc_test(rtl_view_tests SOURCES view_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
 # MIP / MinIP on both cores and shading refused (issue 28).
 vrc_test(rtl_mip_tests SOURCES mip_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
+# The improved core on the rtl engine (issue 28): shading, the modes and
+# faults in the stage, against the software engine.
+vrc_test(rtl_imp_tests SOURCES imp_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)

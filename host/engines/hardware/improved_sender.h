@@ -14,28 +14,19 @@
 // along an axis whole rows, at any view direction runs of consecutive
 // pixels with as many samples (a pixel without a sample ends a run).
 //
-// Time, the host beside the DMA (host/driver/bus_timing.h): before each
-// burst the host gathers the samples it carries (strided_voxel_s each for
-// rays along y or z and for resampled view rays, nothing along x, where the
-// DMA reads them in place: a shaded sample's indices, like the voxel, are
-// taken to lie in memory, computed once a volume as GradientVolume does)
-// and sets the burst up (burst_overhead_s); a burst starts when its data is
-// ready and the bus is free. Along an axis the host fills the next buffer
-// while the DMA sends the last, and gathers an odd last sample with the last
-// burst; a view's host waits for each burst to end before it fills the next.
-#ifndef VRC_HOST_ENGINES_SYSTEMC_IMPROVED_SENDER_H_
-#define VRC_HOST_ENGINES_SYSTEMC_IMPROVED_SENDER_H_
+// Time: a board that models it (the systemc engine's) gives the sender an
+// ImpHostTime, which the sender tells when each pass starts and each burst
+// goes; the rtl engine's Verilated board counts clocks only, and gives none.
+#ifndef VRC_HOST_ENGINES_HARDWARE_IMPROVED_SENDER_H_
+#define VRC_HOST_ENGINES_HARDWARE_IMPROVED_SENDER_H_
 
 #include <cstdint>
 #include <utility>
 #include <vector>
 
-#include <systemc>
-
 #include "host/driver/imp_driver.h"
 #include "host/driver/pci_driver.h"
 #include "host/engines/hardware/render_loop.h"
-#include "host/engines/systemc/tlm_device.h"
 
 namespace vrc::host {
 
@@ -54,16 +45,40 @@ struct ImpHeld {
 // SHADE and MODE; updates `held`.
 void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held);
 
+// The host's time beside the DMA, kept by a board that models time
+// (host/engines/systemc/): told what the sender does when it does it.
+class ImpHostTime {
+ public:
+  virtual ~ImpHostTime() = default;
+  // A pass has started (START written).
+  virtual void PassStarted() = 0;
+  // A burst carrying `gathered` samples the host gathered is about to go.
+  virtual void BeforeBurst(uint32_t gathered) = 0;
+  // The pass's odd last sample is about to go alone, to VOXEL1.
+  virtual void BeforeTail() = 0;
+};
+
+// Pixel (u, v)'s shaded samples as the sender sends them (job.shade and
+// job.grad set): each value with the direction and magnitude indices of its
+// gradient (the voxel's along an axis, the interpolated one at a view).
+void ImpShadedRay(const RowJob& job, uint32_t u, uint32_t v, std::vector<ShadedSample>* out);
+
 class ImprovedSender final : public RowSender {
  public:
-  // `dev` is the device behind `drv`, for the host's time. `held`: a pass
-  // whose image reaches the reflectance map's words forgets the map there.
-  ImprovedSender(const RowJob& job, PciDriver& drv, TlmDevice& dev, ImpHeld* held);
+  // Bursts of at most `max_burst_words` words (the bridge's limit, even
+  // for a shaded sample's two). `time`: the host's time, or null. `held`:
+  // a pass whose image reaches the reflectance map's words forgets the map
+  // there. With job.fault, fills job.report from the samples it sends
+  // (counted over the render, as the board counts them).
+  ImprovedSender(const RowJob& job, PciDriver& drv, ImpHeld* held, uint32_t max_burst_words,
+                 ImpHostTime* time = nullptr);
 
   uint64_t SendRow(uint32_t v) override;
   void Finish() override { EndPass(); }
 
  private:
+  // A fault's sample: sample i of pixel (u, v)'s ray, the next one sent.
+  void Count(uint32_t u, uint32_t v, uint32_t i);
   // Pixel (u, v)'s ray: `n` plain samples from `ray`, `step` apart.
   void SendRay(uint32_t u, uint32_t v, const uint16_t* ray, uint32_t n, int64_t step);
   // Pixel (u, v)'s ray of shaded samples.
@@ -84,12 +99,11 @@ class ImprovedSender final : public RowSender {
 
   const RowJob& j_;
   PciDriver& drv_;
-  TlmDevice& dev_;
   ImpHeld* held_;
+  ImpHostTime* time_;
   const bool axis_;    // rays along an axis (else resampled view rays)
   const bool shaded_;  // two words a sample to FIFO_SHADED
   const uint32_t max_words_, max_pixels_;
-  const sc_core::sc_time gather_, burst_host_, write_host_;
 
   // The pass: its pixels in order, their ray length, the burst buffer.
   std::vector<std::pair<uint32_t, uint32_t>> pixels_;
@@ -97,12 +111,11 @@ class ImprovedSender final : public RowSender {
   std::vector<uint32_t> buf_;
   uint32_t words_ = 0;  // whole words in buf_
   bool half_ = false;   // buf_[words_] holds a first sample
-  // The host's time: its data ready for the last burst, that burst's start.
-  sc_core::sc_time host_, last_burst_;
+  uint64_t written_ = 0;  // with a fault: the samples sent so far
   std::vector<uint16_t> samples_;       // a view's resampled ray
   std::vector<ShadedSample> shaded_ray_;  // a shaded ray's samples
 };
 
 }  // namespace vrc::host
 
-#endif  // VRC_HOST_ENGINES_SYSTEMC_IMPROVED_SENDER_H_
+#endif  // VRC_HOST_ENGINES_HARDWARE_IMPROVED_SENDER_H_

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "host/engines/systemc/improved_sender.h"
+#include "host/engines/hardware/improved_sender.h"
 
 #include <algorithm>
 
@@ -8,9 +8,6 @@
 namespace vrc::host {
 
 namespace {
-
-using sc_core::sc_time;
-using sc_core::SC_SEC;
 
 // Bank B's 16-bit words below the reflectance map (WINDOW_REFL's first).
 constexpr uint32_t kReflFirstWord = 2 * ((imp::kWindowRefl - imp::kWindowB) / 4);
@@ -22,6 +19,28 @@ uint64_t ImageWords16(uint64_t pixels, RenderMode mode) {
 }
 
 }  // namespace
+
+void ImpShadedRay(const RowJob& job, uint32_t u, uint32_t v, std::vector<ShadedSample>* out) {
+  const auto sample = [&](uint16_t value, const Gradient& g) {
+    return ShadedSample{value, static_cast<uint16_t>(DirectionIndex(g)),
+                        static_cast<uint8_t>(MagnitudeIndex(g, job.voxel_bits))};
+  };
+  out->clear();
+  if (job.view) {
+    job.view->WalkPoints(u, v, [&](uint16_t s, const Q16Point& p) {
+      out->push_back(sample(s, job.grad->Sample(p)));
+      return true;
+    });
+    return;
+  }
+  const uint32_t n = job.g->samples_per_ray();
+  const int64_t first = job.g->FirstSample(u, v), step = job.g->Step();
+  out->resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const int64_t at = first + step * i;
+    (*out)[i] = sample(job.vox[at], job.grad->At(static_cast<uint64_t>(at)));
+  }
+}
 
 void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held) {
   if (const ShadeTables* t = job.shade) {
@@ -53,21 +72,19 @@ void LoadImpStage(PciDriver& drv, const RowJob& job, ImpHeld* held) {
   held->mode = mode;
 }
 
-ImprovedSender::ImprovedSender(const RowJob& job, PciDriver& drv, TlmDevice& dev, ImpHeld* held)
+ImprovedSender::ImprovedSender(const RowJob& job, PciDriver& drv, ImpHeld* held,
+                               uint32_t max_burst_words, ImpHostTime* time)
     : j_(job),
       drv_(drv),
-      dev_(dev),
       held_(held),
+      time_(time),
       axis_(job.view == nullptr),
       shaded_(job.shade != nullptr),
-      max_words_(static_cast<uint32_t>(dev.timing().pci.max_burst_words)),
+      max_words_(max_burst_words),
       max_pixels_(ImpPixelsPerPass(job.mode, job.shade && job.shade->shade)),
-      gather_(axis_ && job.g->dir.axis == 0 ? 0.0 : dev.timing().host.strided_voxel_s, SC_SEC),
-      burst_host_(dev.timing().host.burst_overhead_s, SC_SEC),
-      write_host_(dev.timing().host.write_overhead_s, SC_SEC),
       buf_(max_words_) {
   // Whole shaded samples a burst.
-  if (shaded_ && max_words_ % 2 != 0) throw Error("systemc: a burst of an odd number of words");
+  if (shaded_ && max_words_ % 2 != 0) throw Error("improved board: a burst of an odd number of words");
 }
 
 uint64_t ImprovedSender::SendRow(uint32_t v) {
@@ -82,13 +99,7 @@ uint64_t ImprovedSender::SendRow(uint32_t v) {
     for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
       const int64_t first = j_.g->FirstSample(u, v);
       if (shaded_) {
-        shaded_ray_.resize(n);
-        for (uint32_t i = 0; i < n; ++i) {
-          const int64_t at = first + step * i;
-          const Gradient g = j_.grad->At(static_cast<uint64_t>(at));
-          shaded_ray_[i] = ShadedSample{j_.vox[at], static_cast<uint16_t>(DirectionIndex(g)),
-                                        static_cast<uint8_t>(MagnitudeIndex(g, j_.voxel_bits))};
-        }
+        ImpShadedRay(j_, u, v, &shaded_ray_);
         SendShadedRay(u, v, shaded_ray_.data(), n);
       } else {
         SendRay(u, v, j_.vox + first, n, step);
@@ -100,13 +111,7 @@ uint64_t ImprovedSender::SendRow(uint32_t v) {
   for (uint32_t u = j_.u_begin; u < j_.u_end; ++u) {
     uint32_t n = 0;
     if (shaded_) {
-      shaded_ray_.clear();
-      j_.view->WalkPoints(u, v, [&](uint16_t s, const Q16Point& p) {
-        const Gradient g = j_.grad->Sample(p);
-        shaded_ray_.push_back(ShadedSample{s, static_cast<uint16_t>(DirectionIndex(g)),
-                                           static_cast<uint8_t>(MagnitudeIndex(g, j_.voxel_bits))});
-        return true;
-      });
+      ImpShadedRay(j_, u, v, &shaded_ray_);
       n = static_cast<uint32_t>(shaded_ray_.size());
     } else {
       j_.view->Samples(u, v, &samples_);
@@ -132,16 +137,30 @@ void ImprovedSender::Room(uint32_t n) {
   if (pixels_.empty()) StartPass(n);
 }
 
+void ImprovedSender::Count(uint32_t u, uint32_t v, uint32_t i) {
+  if (written_++ != j_.fault->sample) return;
+  j_.report->fired = true;
+  j_.report->u = u;
+  j_.report->v = v;
+  j_.report->ray_sample = i;
+}
+
 void ImprovedSender::SendRay(uint32_t u, uint32_t v, const uint16_t* ray, uint32_t n,
                              int64_t step) {
   Room(n);
-  for (uint32_t i = 0; i < n; ++i, ray += step) Push(*ray);
+  for (uint32_t i = 0; i < n; ++i, ray += step) {
+    if (j_.fault) Count(u, v, i);
+    Push(*ray);
+  }
   pixels_.emplace_back(u, v);
 }
 
 void ImprovedSender::SendShadedRay(uint32_t u, uint32_t v, const ShadedSample* ray, uint32_t n) {
   Room(n);
-  for (uint32_t i = 0; i < n; ++i) PushShaded(ray[i]);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (j_.fault) Count(u, v, i);
+    PushShaded(ray[i]);
+  }
   pixels_.emplace_back(u, v);
 }
 
@@ -149,8 +168,7 @@ void ImprovedSender::StartPass(uint32_t len) {
   if (!axis_ || len != len_) drv_.Write(imp::kRayLen, len);
   len_ = len;
   drv_.Write(imp::kStart, 0);
-  host_ = dev_.Now();
-  last_burst_ = host_;
+  if (time_) time_->PassStarted();
 }
 
 void ImprovedSender::Push(uint16_t sample) {
@@ -173,11 +191,7 @@ void ImprovedSender::PushShaded(const ShadedSample& s) {
 void ImprovedSender::Burst() {
   if (words_ == 0) return;
   // The samples the host gathers for this burst.
-  const uint32_t gathered = shaded_ ? words_ / 2 : 2 * words_ + (axis_ && half_ ? 1 : 0);
-  const sc_time free = axis_ ? last_burst_ : dev_.Now();
-  host_ = std::max(host_, free) + gather_ * static_cast<double>(gathered) + burst_host_;
-  last_burst_ = std::max(dev_.Now(), host_);
-  dev_.StartNextAt(host_);
+  if (time_) time_->BeforeBurst(shaded_ ? words_ / 2 : 2 * words_ + (axis_ && half_ ? 1 : 0));
   drv_.WriteBlock(shaded_ ? imp::kFifoShaded : imp::kFifo, buf_.data(), words_);
   words_ = 0;
 }
@@ -188,7 +202,7 @@ void ImprovedSender::EndPass() {
   const uint16_t last = static_cast<uint16_t>(buf_[words_] & 0xffff);
   Burst();
   if (tail) {
-    dev_.StartNextAt(std::max(dev_.Now(), host_) + write_host_);
+    if (time_) time_->BeforeTail();
     drv_.Write(imp::kVoxel1, last);
     half_ = false;
   }
