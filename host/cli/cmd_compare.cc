@@ -632,8 +632,8 @@ void RegisterCompare(CLI::App& app) {
   // direction and magnitude indices, (Fd, Fs) and Fg.
   AddShadeOptions(c, &args->shading);
   c->add_option("--inject-fault", args->fault,
-                "fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b), or a "
-                "seeded random one without a value")
+                "fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b; --core improved "
+                "also fd|fs|ag|rs|m, flip only), or a seeded random one without a value")
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "seed of the random fault");
   c->add_option("--trace-dir", args->trace_dir,

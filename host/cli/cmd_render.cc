@@ -489,8 +489,8 @@ void RegisterRender(CLI::App& app) {
   c->add_option("--trace-window", args->trace_window,
                 "with --trace: record only the rays u0..u1, v0..v1 (inclusive), as u0:u1,v0:v1");
   c->add_option("--inject-fault", args->fault,
-                "rtl engine: fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b), "
-                "or a seeded random one without a value")
+                "rtl engine: fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b; --core "
+                "improved also fd|fs|ag|rs|m, flip only), or a seeded random one without a value")
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "rtl engine: seed of the random --inject-fault");
   AddPictureOptions(c, args.get());

@@ -101,6 +101,50 @@ TEST_F(CompareCli, InputErrorsExitTwoWithOneLine) {
   EXPECT_EQ(r.code, 2) << r.err;
 }
 
+// The improved core's shading stage (--engine rtl --core improved): a flip
+// of a' (ag: the opacity after the gradient-opacity factor) at sample n is
+// caught at its pixel and sample, and the report names the sample's
+// gradient indices and reflectance entry. The board sends whole rays in
+// raster order, 16 samples each along +z.
+TEST_F(CompareCli, CatchesAFaultInTheImprovedCoresShadingStage) {
+  const std::string base = Base() + " --engine rtl --core improved --shade";
+  const test::CliResult clean = Run(base);
+  ASSERT_EQ(clean.code, 0) << clean.out << clean.err;
+  EXPECT_NE(clean.out.find("identical: 256 pixels"), std::string::npos) << clean.out;
+  int caught = 0;
+  for (unsigned n : {1000u, 1500u, 2500u}) {
+    const test::CliResult r = Run(base + " --inject-fault flip:ag:6@" + std::to_string(n));
+    const unsigned ray = n / 16, u = ray % 16, v = ray / 16, k = n % 16;
+    const std::string pixel = "pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+    ASSERT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
+              std::string::npos)
+        << n << ": " << r.out << r.err;
+    if (r.code == 0) continue;  // an opaque ray hides the sample
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    ++caught;
+    EXPECT_NE(r.out.find("difference at " + pixel), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of 16"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("direction index"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("magnitude index"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("reflectance (Fd, Fs)"), std::string::npos) << r.out;
+  }
+  EXPECT_GT(caught, 0);
+}
+
+TEST_F(CompareCli, StageFaultsNeedTheImprovedCoreAndFlipOnly) {
+  for (const std::string& bad :
+       {std::string(" --inject-fault flip:fd:1@0"),
+        std::string(" --engine rtl --core interleaved --inject-fault flip:m:1@0"),
+        std::string(" --engine rtl --core improved --shade --inject-fault stuck1:fs:1@0"),
+        std::string(" --engine rtl --core improved --inject-fault flip:fx:1@0")}) {
+    const test::CliResult r = Run(Base() + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out << r.err;
+    EXPECT_TRUE(r.OneLineError()) << bad << ": " << r.err;
+  }
+}
+
 TEST_F(CompareCli, TraceDirWritesTheRaysWaveformAndAMarkedSaveFile) {
   const std::string dir = tmp_.File("traces");
   std::filesystem::create_directory(dir);
