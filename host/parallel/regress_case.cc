@@ -69,9 +69,24 @@ std::string AccumText(const Accum& a) {
 // The first sample of ray (u, v) where the board and the contract part, the
 // ray re-run alone (traced into `trace`, when not empty); -1 when none.
 int64_t FirstBadSample(const Volume& vol, const MapTable& map, const RenderParams& p,
-                       uint32_t u, uint32_t v, RtlOptions opt, const std::string& trace) {
+                       uint32_t u, uint32_t v, RtlOptions opt, const std::string& trace,
+                       const std::string& core) {
   opt.trace_path = trace;
+  // The improved core's ray re-runs on it (shaded too).
+  if (core == "improved") opt.core = core;
   const std::vector<RaySample> rtl = ProbeRay(vol, map, p, u, v, opt);
+  if (p.shaded()) {
+    // A shaded ray against itself re-run without the fault: the first
+    // sample the fault changed.
+    RtlOptions clean = opt;
+    clean.inject = false;
+    clean.trace_path.clear();
+    const std::vector<RaySample> ok = ProbeRay(vol, map, p, u, v, clean);
+    for (size_t i = 0; i < rtl.size() && i < ok.size(); ++i) {
+      if (rtl[i].accum != ok[i].accum) return rtl[i].index;
+    }
+    return -1;
+  }
   Accum sw;
   for (const RaySample& s : rtl) {
     p.datapath.Sample(sw, map.entry(s.voxel));
@@ -189,7 +204,7 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     if (res.u < 0) {
       res.message = "identical";
     } else if (c.engine == "rtl" && c.mode == "composite" && c.shade == "off") {
-      res.sample = FirstBadSample(*vol, map, p, res.u, res.v, {}, trace);
+      res.sample = FirstBadSample(*vol, map, p, res.u, res.v, {}, trace, c.core);
       res.trace = trace;
       res.message += ", first differing sample " + std::to_string(res.sample);
     }
@@ -228,7 +243,7 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
     return res;
   }
   res.sample = FirstBadSample(*vol, map, p, static_cast<uint32_t>(res.u),
-                              static_cast<uint32_t>(res.v), probe, "");
+                              static_cast<uint32_t>(res.v), probe, "", c.core);
   if (flip && res.sample != static_cast<int64_t>(report.ray_sample)) {
     res.status = "fail";
     res.message = "fault " + spec + " reported at sample " + std::to_string(report.ray_sample) +

@@ -109,18 +109,37 @@ bool ShadeActive(const std::string& spec) {
   }
 }
 
-// The (shade, mode) pairs of the product an engine's core runs: shading
-// never with mip/minip, and only with a shading stage.
-uint64_t ShadeModePairs(const Sweep& s, const std::string& engine, const std::string& core) {
-  uint64_t active = 0, composite = 0, modes = 0;
-  for (const std::string& sh : s.shades) active += ShadeActive(sh);
-  for (const std::string& m : s.modes) {
-    composite += m == "composite";
-    // A mode that does not parse counts (ExpandSweep refuses it).
-    modes += EngineHasMode(engine, m == "composite" ? RenderMode::kComposite : RenderMode::kMip);
+// Whether fault `f` can strike a case of `core` in `mode`: the improved
+// core's stage registers (fd, fs, ag, rs) only its composited samples, its m
+// only a MIP / MinIP ray; an accumulator any (an entry that does not parse
+// fits: ExpandSweep refuses it).
+bool FaultFits(const std::string& f, const std::string& core, const std::string& mode) {
+  if (f == "none") return true;
+  FaultSpec spec;
+  try {
+    spec = ParseFaultSpec(f, "faults");
+  } catch (const Error&) {
+    return true;
   }
-  const uint64_t flat = (s.shades.size() - active) * modes;
-  return flat + (EngineShades(engine, core) ? active * composite : 0);
+  if (!FaultRegIsStage(spec.reg)) return true;
+  return core == "improved" && (spec.reg == 'm') == (mode != "composite");
+}
+
+// The (shade, mode) pairs of the product a case of fault `f` runs on an
+// engine's core (ExpandSweep's `add`).
+uint64_t CasePairs(const Sweep& s, const std::string& engine, const std::string& core,
+                   const std::string& f) {
+  uint64_t n = 0;
+  for (const std::string& sh : s.shades) {
+    const bool active = ShadeActive(sh);
+    for (const std::string& m : s.modes) {
+      const bool composite = m == "composite";
+      if (!EngineHasMode(engine, composite ? RenderMode::kComposite : RenderMode::kMip)) continue;
+      if (active && (!composite || !EngineShades(engine, core))) continue;
+      n += FaultFits(f, core, m);
+    }
+  }
+  return n;
 }
 
 }  // namespace
@@ -168,8 +187,11 @@ uint64_t CountCases(const Sweep& s) {
     for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"}) {
       uint64_t n = TimesAtMost(s.bits.size(), s.roundings.size(), kCap);
       n = TimesAtMost(n, orients, kCap);
-      if (e == "rtl") n = TimesAtMost(n, s.faults.size(), kCap);
-      n = TimesAtMost(n, ShadeModePairs(s, e, c), kCap);
+      uint64_t pairs = 0;  // over the faults: each with the pairs it fits
+      for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
+        pairs = std::min(pairs + CasePairs(s, e, c, f), kCap + 1);
+      }
+      n = TimesAtMost(n, pairs, kCap);
       per_volume_map = std::min(per_volume_map + n, kCap + 1);
     }
   }
@@ -319,6 +341,7 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
   const auto add = [&](Case k, size_t si, const std::string& mode) {
     if (!EngineHasMode(k.engine, ParseRenderMode(mode, "modes"))) return;
     if (shades_active[si] && (mode != "composite" || !EngineShades(k.engine, k.core))) return;
+    if (!FaultFits(k.fault, k.core, mode)) return;
     k.index = static_cast<int>(cases.size());
     k.shade = s.shades[si];
     k.mode = mode;
@@ -332,10 +355,18 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
             for (const std::string& r : s.roundings)
               for (const auto& [d, w] : orients)
                 for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
-                  if (f != "none" && ParseFaultSpec(f, "faults").bit >= b) {
-                    throw Error(where + ": faults \"" + f + "\": bit outside the " +
-                                std::to_string(b) + "-bit register (bits " + std::to_string(b) +
-                                ")");
+                  if (f != "none") {
+                    const FaultSpec fs = ParseFaultSpec(f, "faults");
+                    const int width = FaultRegBits(fs.reg, b);
+                    if (fs.bit >= width) {
+                      throw Error(where + ": faults \"" + f + "\": bit outside the " +
+                                  std::to_string(width) + "-bit register (bits " +
+                                  std::to_string(b) + ")");
+                    }
+                    if (FaultRegIsStage(fs.reg) && fs.kind != FaultSpec::Kind::kFlip) {
+                      throw Error(where + ": faults \"" + f + "\": register " +
+                                  FaultRegName(fs.reg) + " takes flips only");
+                    }
                   }
                   Case k;
                   k.volume = v;

@@ -168,6 +168,37 @@ TEST(Sweep, ShadesAndModesInnermostTheImpossiblePairsLeftOut) {
   }
 }
 
+// The improved core's stage faults go only where they can strike: fd, fs,
+// ag, rs with its composited cases, m with its MIP / MinIP ones, never on
+// the 1998 core; CountCases says the same.
+TEST(Sweep, StageFaultsOnlyOnTheImprovedCoreAndTheirModes) {
+  const host::Sweep s = host::ParseSweep(
+      R"({"volumes": ["sphere:8"], "engines": ["rtl"], "cores": ["single", "improved"],
+          "dirs": ["+x"], "faults": ["none", "flip:ag:1@3", "flip:m:2@3"],
+          "shades": ["off", "on"], "modes": ["composite", "mip"]})",
+      "s.json");
+  const auto cases = host::ExpandSweep(s, "s.json");
+  // single: none x (off x 2 modes); improved: none x (off x 2 + on), ag x
+  // (off, on) composite, m x off mip.
+  ASSERT_EQ(cases.size(), 2u + 3 + 2 + 1);
+  EXPECT_EQ(host::CountCases(s), cases.size());
+  for (const host::Case& c : cases) {
+    if (c.fault == "flip:m:2@3") {
+      EXPECT_EQ(c.mode, "mip") << c.Id();
+    }
+    if (c.fault == "flip:ag:1@3") {
+      EXPECT_EQ(c.mode, "composite") << c.Id();
+    }
+    if (c.fault != "none") {
+      EXPECT_EQ(c.core, "improved") << c.Id();
+    }
+  }
+  EXPECT_NE(ErrorOf(R"({"volumes": ["sphere:8"], "faults": ["stuck1:fd:1@3"]})").find("flips only"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"volumes": ["sphere:8"], "faults": ["flip:fs:8@3"]})").find("8-bit"),
+            std::string::npos);
+}
+
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
@@ -193,6 +224,35 @@ TEST(Regress, ShadedAndMipCasesRunAndPass) {
   }
   EXPECT_EQ(shaded, 4);
   EXPECT_EQ(minip, 2);
+}
+
+// The rtl engine's improved core has the shading stage and the modes: its
+// shaded cases are in the sweep beside the single core's unshaded ones, and
+// pass, as does a fault in its stage caught at its pixel.
+TEST(Regress, TheImprovedRtlCoreShadesInTheSweep) {
+  TempDir d;
+  const CliResult r =
+      RunVrc("regress --volumes sphere:10 --engines rtl --cores single,improved --dirs +x "
+             "--views 30,20 --shades 'off;on+two-sided' --modes composite,mip "
+             "--faults none,flip:ag:5@150 --no-progress --out " + d.File("out"),
+             d.path());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const json res = Results(d.File("out"));
+  int improved_shaded = 0, single_shaded = 0, improved = 0, stage_fault = 0;
+  for (const json& c : res["cases"]) {
+    EXPECT_EQ(c["status"], "pass") << c.dump();
+    const std::string id = c["id"];
+    const bool imp = id.find("|rtl|improved|") != std::string::npos;
+    const bool shaded = id.find("|shade:") != std::string::npos;
+    improved += imp;
+    improved_shaded += imp && shaded;
+    single_shaded += !imp && shaded;
+    stage_fault += id.find("flip:ag") != std::string::npos;
+  }
+  EXPECT_GT(improved, 0) << res.dump();
+  EXPECT_GT(improved_shaded, 0) << res.dump();
+  EXPECT_EQ(single_shaded, 0) << res.dump();
+  EXPECT_GT(stage_fault, 0) << res.dump();
 }
 
 TEST(Regress, MipOnTheRtlBoardWithAFaultCaughtAtItsPixel) {
