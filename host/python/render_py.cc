@@ -468,7 +468,7 @@ void RegisterRender(py::module_& m) {
       "(nine Q16 integers); `bbox` 'x0:x1,y0:y1,z0:z1'; `skip`=False for "
       "--no-skip; `ert_threshold` (--ert-threshold, early ray termination at "
       "this opacity, 0 off); `threads` (--threads, 0 all); `core` the "
-      "hardware engine's core (rtl single or interleaved, systemc single or "
+      "hardware engine's core (rtl single, interleaved or improved, systemc single or "
       "improved; default the first; `board` is its deprecated spelling for "
       "systemc); `strict` (--strict: refuse instead of falling back); "
       "`checked` (--checked: the rtl model with the RTL's assertions); "

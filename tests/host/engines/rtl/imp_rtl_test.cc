@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -193,6 +194,32 @@ TEST(RtlImproved, FaultsInTheStageChangeTheAccumulatorsWhereTheyStruck) {
       EXPECT_NE(ray[report.ray_sample].accum, ok[report.ray_sample].accum) << what;
     }
   }
+}
+
+// --trace: the improved core's whole render as an FST waveform (its
+// checked model traces); a trace window is the single core's.
+TEST(RtlImproved, TracesTheWholeRenderNotAWindow) {
+  if (RtlImprovedWidths().empty()) GTEST_SKIP() << "no improved model built";
+  std::mt19937 rng(test::Seed());
+  const int bits = RtlImprovedWidths().front();
+  const Volume vol = SmoothVolume(rng, 5, 4, 3, bits);
+  const MapTable map = test::RandomMap(rng, bits);
+  const std::string fst = ::testing::TempDir() + "imp_trace.fst";
+  std::remove(fst.c_str());
+  RtlOptions o;
+  o.trace_path = fst;
+  RenderParams p;
+  p.datapath.bits = bits;
+  const RenderResult r = Improved(o)->Render(vol, map, p);
+  EXPECT_EQ(r.stats.model_flavour, "checked");
+  std::FILE* f = std::fopen(fst.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << fst;
+  std::fseek(f, 0, SEEK_END);
+  EXPECT_GT(std::ftell(f), 1000) << "an FST of the render's clocks";
+  std::fclose(f);
+  std::remove(fst.c_str());
+  o.trace_window = ParseTraceWindow("0:1,0:1", "w");
+  EXPECT_THROW(Improved(o)->Render(vol, map, p), Error);
 }
 
 TEST(RtlImproved, StageFaultsAreRefusedElsewhereAndFlipOnly) {
