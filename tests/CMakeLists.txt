@@ -47,6 +47,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/systemc/systemc.cmake)
 
 # The RTL blocks, lint and synthesis; the board.
 add_subdirectory(rtl)
+# The ray-casting core's arithmetic front end (issue 29, docs/RAYCAST.md).
+add_subdirectory(raycast)
 add_subdirectory(sim)
 # The layers of host/ and sim/ (docs/ARCHITECTURE.md): no include crosses a
 # forbidden line, and the check catches one planted for every rule.

@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+// A sample's gradient G to its two table addresses (docs/DATAPATH.md
+// "The direction index" and "The magnitude index"):
+//
+//   L = |Gx| + |Gy| + |Gz|; L = 0: dir = 16384; else X, Y = Gx, Gy (Gz >= 0)
+//   or sgn(Gx) (L - |Gy|), sgn(Gy) (L - |Gx|) (Gz < 0, sgn(0) = +1);
+//   i = min(((X + L) 64) div L, 127), j likewise, dir = 128 j + i;
+//   mag = min(isqrt(Gx^2 + Gy^2 + Gz^2) >> (bits - 8), 255).
+//
+// Division-free in the sense of the hardware: both quotients are at most
+// 128 (X + L <= 2L), so eight restoring steps give them, one a stage; the
+// square root is the digit-by-digit (restoring) isqrt, one result bit a
+// stage. Stage 0 takes |G|, L, the fold and the squares; stages 1 .. Root
+// the square root's bits (the first eight also the quotients' bits); the
+// last stage the clamps and the index. Latency Root + 2 clocks (20 for
+// 16-bit data); one sample a clock; the pipeline stalls as a whole while
+// valid_o is held against !ready_i. bits_i (8 .. VoxWidth, the data's r)
+// is held for a frame.
+module vrc_rc_gidx #(
+  parameter int unsigned GW       = 17,  // gradient component width, signed
+  parameter int unsigned TagWidth = 1
+) (
+  input  logic                clk_i,
+  input  logic                rst_ni,
+  input  logic [4:0]          bits_i,
+  input  logic                valid_i,
+  output logic                ready_o,
+  input  logic [3*GW-1:0]     grad_i,  // x at [0 +: GW], y, z above
+  input  logic [TagWidth-1:0] tag_i,
+  output logic                valid_o,
+  input  logic                ready_i,
+  output logic [14:0]         dir_o,
+  output logic [7:0]          mag_o,
+  output logic [3*GW-1:0]     grad_o,
+  output logic [TagWidth-1:0] tag_o
+);
+  localparam int unsigned LW   = GW + 2;          // L <= 3 (2^(GW-1))
+  localparam int unsigned NW   = LW + 7;          // (X + L) 64 <= 128 L
+  localparam int unsigned SQW  = 2 * GW + 2;      // Gx^2 + Gy^2 + Gz^2, even
+  localparam int unsigned Root = SQW / 2;         // result bits of the isqrt
+  localparam int unsigned S    = Root + 1;        // stages 0 .. Root
+
+  logic en;
+  assign en      = !valid_o || ready_i;
+  assign ready_o = en;
+
+  // Stage 0 (combinational part): |G|, L, the fold, the squares.
+  logic signed [GW-1:0] gx, gy, gz;
+  assign {gz, gy, gx} = grad_i;
+  logic [LW-1:0] ax, ay, az, l;
+  logic [LW-1:0] gxe, gye, gze;  // sign-extended
+  assign gxe = {{(LW - GW){gx[GW-1]}}, gx};
+  assign gye = {{(LW - GW){gy[GW-1]}}, gy};
+  assign gze = {{(LW - GW){gz[GW-1]}}, gz};
+  assign ax = gx[GW-1] ? -gxe : gxe;
+  assign ay = gy[GW-1] ? -gye : gye;
+  assign az = gz[GW-1] ? -gze : gze;
+  assign l  = ax + ay + az;
+  // X + L and Y + L, 0 .. 2L: Gz >= 0: G + L; Gz < 0: sgn(G) = +1 gives
+  // 2L - |other|, sgn(G) = -1 gives |other|.
+  logic [LW:0] xl, yl;
+  always_comb begin
+    if (!gz[GW-1]) begin
+      xl = {gxe[LW-1], gxe} + {1'b0, l};
+      yl = {gye[LW-1], gye} + {1'b0, l};
+    end else begin
+      xl = gx[GW-1] ? {1'b0, ay} : {l, 1'b0} - {1'b0, ay};
+      yl = gy[GW-1] ? {1'b0, ax} : {l, 1'b0} - {1'b0, ax};
+    end
+  end
+  logic [SQW-1:0] sq;
+  assign sq = SQW'(gx * gx) + SQW'(gy * gy) + SQW'(gz * gz);
+
+  // Pipeline state, one entry a stage (stage s at [s W +: W]).
+  localparam int unsigned GT = 3 * GW;
+  logic [S-1:0]          valid_q;
+  logic [S*LW-1:0]       l_q;
+  logic [S*NW-1:0]       rx_q, ry_q;    // the quotients' remainders
+  logic [S*8-1:0]        qx_q, qy_q;
+  logic [S*SQW-1:0]      op_q, res_q;   // the isqrt's remainder and partial root
+  logic [S*GT-1:0]       grad_q;
+  logic [S*TagWidth-1:0] tag_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      valid_q <= '0;
+    end else if (en) begin
+      valid_q <= {valid_q[S-2:0], valid_i};
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (en) begin
+      l_q[0 +: LW]          <= l;
+      rx_q[0 +: NW]         <= {xl, 6'b0};
+      ry_q[0 +: NW]         <= {yl, 6'b0};
+      qx_q[0 +: 8]          <= '0;
+      qy_q[0 +: 8]          <= '0;
+      op_q[0 +: SQW]        <= sq;
+      res_q[0 +: SQW]       <= '0;
+      grad_q[0 +: GT]       <= grad_i;
+      tag_q[0 +: TagWidth]  <= tag_i;
+    end
+  end
+
+  for (genvar s = 1; s < S; s++) begin : g_stage
+    // The previous stage's entry.
+    logic [LW-1:0]  lp;
+    logic [NW-1:0]  rx, ry;
+    logic [7:0]     qx, qy;
+    logic [SQW-1:0] op, res;
+    assign lp  = l_q[(s-1)*LW +: LW];
+    assign rx  = rx_q[(s-1)*NW +: NW];
+    assign ry  = ry_q[(s-1)*NW +: NW];
+    assign qx  = qx_q[(s-1)*8 +: 8];
+    assign qy  = qy_q[(s-1)*8 +: 8];
+    assign op  = op_q[(s-1)*SQW +: SQW];
+    assign res = res_q[(s-1)*SQW +: SQW];
+    // The isqrt's step for result bit Root - s: one = 4^(Root - s).
+    localparam logic [SQW-1:0] One = SQW'(1) << (2 * (Root - s));
+    logic [SQW-1:0] trial;
+    logic           take;
+    assign trial = res + One;
+    assign take  = op >= trial;
+    // The quotients' step for bit 8 - s (stages 1 .. 8; none after).
+    logic [NW-1:0] dx;
+    logic          tx, ty;
+    logic [7:0]    bit_q;
+    if (s <= 8) begin : g_div
+      assign dx    = NW'(lp) << (8 - s);
+      assign tx    = rx >= dx;
+      assign ty    = ry >= dx;
+      assign bit_q = 8'd1 << (8 - s);
+    end else begin : g_nodiv
+      assign dx    = '0;
+      assign tx    = 1'b0;
+      assign ty    = 1'b0;
+      assign bit_q = '0;
+    end
+    always_ff @(posedge clk_i) begin
+      if (en) begin
+        l_q[s*LW +: LW]               <= lp;
+        rx_q[s*NW +: NW]              <= tx ? rx - dx : rx;
+        ry_q[s*NW +: NW]              <= ty ? ry - dx : ry;
+        qx_q[s*8 +: 8]                <= tx ? qx | bit_q : qx;
+        qy_q[s*8 +: 8]                <= ty ? qy | bit_q : qy;
+        op_q[s*SQW +: SQW]            <= take ? op - trial : op;
+        res_q[s*SQW +: SQW]           <= take ? (res >> 1) + One : res >> 1;
+        grad_q[s*GT +: GT]            <= grad_q[(s-1)*GT +: GT];
+        tag_q[s*TagWidth +: TagWidth] <= tag_q[(s-1)*TagWidth +: TagWidth];
+      end
+    end
+  end
+
+  // The last stage: clamps, the index, the magnitude's shift.
+  logic [6:0]     ci, cj;
+  logic [SQW-1:0] shifted;
+  logic [7:0]     qx_last, qy_last;
+  logic [SQW-1:0] root;
+  logic [LW-1:0]  l_last;
+  assign qx_last = qx_q[(S-1)*8 +: 8];
+  assign qy_last = qy_q[(S-1)*8 +: 8];
+  assign root    = res_q[(S-1)*SQW +: SQW];
+  assign l_last  = l_q[(S-1)*LW +: LW];
+  assign ci      = qx_last[7] ? 7'd127 : qx_last[6:0];
+  assign cj      = qy_last[7] ? 7'd127 : qy_last[6:0];
+  assign shifted = root >> (bits_i - 5'd8);
+
+  logic                valid_out_q;
+  logic [14:0]         dir_q;
+  logic [7:0]          mag_q;
+  logic [3*GW-1:0]     grad_out_q;
+  logic [TagWidth-1:0] tag_out_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) valid_out_q <= 1'b0;
+    else if (en) valid_out_q <= valid_q[S-1];
+  end
+  always_ff @(posedge clk_i) begin
+    if (en) begin
+      dir_q      <= (l_last == '0) ? 15'd16384 : {1'b0, cj, ci};
+      mag_q      <= (shifted > SQW'(255)) ? 8'd255 : shifted[7:0];
+      grad_out_q <= grad_q[(S-1)*GT +: GT];
+      tag_out_q  <= tag_q[(S-1)*TagWidth +: TagWidth];
+    end
+  end
+
+  assign valid_o = valid_out_q;
+  assign dir_o   = dir_q;
+  assign mag_o   = mag_q;
+  assign grad_o  = grad_out_q;
+  assign tag_o   = tag_out_q;
+
+  // The remainders end unused (only the quotients and the root are wanted).
+  logic [2*NW+SQW-1:0] unused_rem;
+  assign unused_rem = {rx_q[(S-1)*NW +: NW], ry_q[(S-1)*NW +: NW], op_q[(S-1)*SQW +: SQW]};
+endmodule : vrc_rc_gidx

@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: MIT
+# The ray-casting core's arithmetic front end (rtl/raycast/vrc_rc_front.f,
+# docs/RAYCAST.md), each block Verilated alone and driven against the
+# host/core functions the software engine renders with.
+file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_front.f _vrc_rc_front_lines)
+set(VRC_RC_FRONT_SOURCES ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt)
+foreach(line ${_vrc_rc_front_lines})
+  if(line MATCHES "^raycast/")
+    list(APPEND VRC_RC_FRONT_SOURCES ${PROJECT_SOURCE_DIR}/rtl/${line})
+  endif()
+endforeach()
+
+add_library(vrc_rc_front_models STATIC)
+function(vrc_rc_verilate prefix top)
+  verilate(vrc_rc_front_models
+    SOURCES ${VRC_RC_FRONT_SOURCES}
+    TOP_MODULE ${top}
+    PREFIX ${prefix}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} ${ARGN})
+endfunction()
+vrc_rc_verilate(Vrc_raygen vrc_rc_raygen)
+vrc_rc_verilate(Vrc_interp16 vrc_rc_interp -GVoxWidth=16 -GTagWidth=8)
+vrc_rc_verilate(Vrc_cdiff16 vrc_rc_cdiff -GVoxWidth=16)
+vrc_rc_verilate(Vrc_gradient16 vrc_rc_gradient -GVoxWidth=16 -GTagWidth=8)
+target_link_libraries(vrc_rc_front_models PUBLIC Threads::Threads ZLIB::ZLIB)
+set_target_properties(vrc_rc_front_models PROPERTIES SYSTEM ON)
+
+vrc_test(raycast_front_tests
+  SOURCES raygen_test.cc interp_test.cc gradient_test.cc
+  LIBS vrc_rc_front_models vrc_core
+  LABELS rtl)
+
+# Lint (Verilator -Wall, every block as its top) and Yosys synthesis of the
+# front end: any message fails.
+add_test(NAME raycast_front_lint
+         COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VRC_VERILATOR} -DRTL_DIR=${PROJECT_SOURCE_DIR}/rtl
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/front_lint.cmake)
+add_test(NAME raycast_front_synth
+         COMMAND ${CMAKE_COMMAND} -DYOSYS=${VRC_YOSYS} -DRTL_DIR=${PROJECT_SOURCE_DIR}/rtl
+                 -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/front_synth.cmake)
+set_tests_properties(raycast_front_lint raycast_front_synth PROPERTIES LABELS "lint")

@@ -1,0 +1,36 @@
+# SPDX-License-Identifier: MIT
+# `verilator --lint-only -Wall` of the ray-casting front end
+# (rtl/raycast/vrc_rc_front.f), each block its own top, the interpolator
+# unsigned at 8, 12 and 16 bits and signed (a gradient component). Any
+# message but Verilator's own report (5.050 prints one) fails.
+file(STRINGS ${RTL_DIR}/raycast/vrc_rc_front.f lines)
+set(sources ${RTL_DIR}/vrc.vlt)
+foreach(line ${lines})
+  if(line MATCHES "^raycast/")
+    list(APPEND sources ${RTL_DIR}/${line})
+  endif()
+endforeach()
+set(failed 0)
+function(lint label)
+  execute_process(COMMAND ${VERILATOR} --lint-only -Wall ${ARGN} ${sources}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX REPLACE "- V e r i l a t i o n   R e p o r t[^\n]*\n" "" out "${out}")
+  string(REGEX REPLACE "- Verilator: [^\n]*\n" "" out "${out}")
+  if(NOT rc EQUAL 0 OR NOT "${out}${err}" STREQUAL "")
+    message("lint ${label}: FAILED (rc ${rc})\n${out}${err}")
+    set(failed 1 PARENT_SCOPE)
+  else()
+    message("lint ${label}: clean")
+  endif()
+endfunction()
+lint("vrc_rc_raygen" --top-module vrc_rc_raygen)
+foreach(w 8 12 16)
+  lint("vrc_rc_interp VoxWidth=${w}" --top-module vrc_rc_interp -GVoxWidth=${w})
+  lint("vrc_rc_cdiff VoxWidth=${w}" --top-module vrc_rc_cdiff -GVoxWidth=${w})
+  lint("vrc_rc_gradient VoxWidth=${w}" --top-module vrc_rc_gradient -GVoxWidth=${w})
+endforeach()
+lint("vrc_rc_interp signed 17" --top-module vrc_rc_interp -GVoxWidth=17 -GSigned=1)
+lint("vrc_rc_gidx" --top-module vrc_rc_gidx)
+if(failed)
+  message(FATAL_ERROR "verilator lint found warnings")
+endif()
