@@ -20,6 +20,9 @@ the fast tests that should catch it run, cheapest first, until one fails:
   imp_tb         the improved core's shading and MIP anchors under Icarus
                  (tests/cross_sim/vrc_imp_shade_tb.sv, vrc_imp_top at B = 8,
                  12, 16)
+  rc_front_tb    the ray-casting front end under Icarus
+                 (tests/cross_sim/vrc_rc_front_tb.sv: interpolator, gradient
+                 and its indices, ray generator against the contract in SV)
 
 A mutant is killed when one of its tests fails; the report names the test
 and its command. A mutant whose pattern matches nothing (or not exactly the
@@ -49,6 +52,7 @@ RTL_TOP = ["xsim_single"]
 RTL_IL = ["xsim_il"]
 HOST = ["datapath_unit"]
 RTL_IMP = ["imp_tb"]
+RTL_RC = ["rc_front_tb"]
 
 MUTANTS = [
     # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
@@ -204,6 +208,38 @@ MUTANTS = [
      [(r"reflect_q <= bus_wdata_i\[vrc_pkg::IMP_SHADE_REFLECT\];",
        "reflect_q <= bus_wdata_i[vrc_pkg::IMP_SHADE_GOPAC];")], RTL_IMP,
      "SHADE's reflectance bit read from the gradient-opacity bit"),
+    # --- the ray-casting front end (rtl/raycast/, docs/RAYCAST.md)
+    ("rc_lerp_shift", "rtl/raycast/vrc_rc_lerp.sv",
+     [(r"assign sum   = \(a_ext <<< 8\) \+ prod;", "assign sum   = (a_ext <<< 7) + prod;")],
+     RTL_RC, "a lerp's 256 a as 128 a"),
+    ("rc_interp_round_half", "rtl/raycast/vrc_rc_interp.sv",
+     [(r"\(SW\+24\)'\(1 << 23\)", "(SW+24)'(1 << 22)")], RTL_RC,
+     "the value's rounding constant 2^22"),
+    ("rc_interp_y_takes_fz", "rtl/raycast/vrc_rc_interp.sv",
+     [(r"\.f_i\(fy_q\)", ".f_i(fz1_q)")], RTL_RC, "the y lerps weighted by fz"),
+    ("rc_gidx_fold_wrong_abs", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r": gx\[GW-1\]  \? \{1'b0, ay\}", ": gx[GW-1]  ? {1'b0, ax}")], RTL_RC,
+     "the lower half folded with |Gx| for |Gy|"),
+    ("rc_gidx_no_clamp_127", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"assign ci      = qx_last\[7\] \? 7'd127 : qx_last\[6:0\];",
+       "assign ci      = qx_last[6:0];")], RTL_RC, "i not clamped to 127"),
+    ("rc_gidx_mag_shift", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"root >> \(bits_i - 5'd8\)", "root >> (bits_i - 5'd7)")], RTL_RC,
+     "the magnitude shifted by r - 7"),
+    ("rc_gidx_zero_index", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"\? 15'd16384 :", "? 15'd16383 :")], RTL_RC, "a zero gradient's index 16383"),
+    ("rc_gidx_isqrt_strict", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"assign take  = op >= trial;", "assign take  = op > trial;")], RTL_RC,
+     "the isqrt's step misses equality (perfect squares one low)"),
+    ("rc_raygen_inside_strict", "rtl/raycast/vrc_rc_raygen.sv",
+     [(r"p >= lo_q16 && p <= hi_q16", "p >= lo_q16 && p < hi_q16")], RTL_RC,
+     "the box's far face not inside"),
+    ("rc_raygen_pixel_steps_v", "rtl/raycast/vrc_rc_raygen.sv",
+     [(r": vadd\(base_q, vext\(u_i\)\)", ": vadd(base_q, vext(v_i))")], RTL_RC,
+     "the next pixel stepped by V"),
+    ("rc_raygen_frac_bits", "rtl/raycast/vrc_rc_raygen.sv",
+     [(r"assign frac_o\[8\*a \+: 8\]   = p\[15:8\];",
+       "assign frac_o[8*a +: 8]   = p[16:9];")], RTL_RC, "the fraction one bit high"),
     # --- the C++ contract model
     ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
@@ -275,6 +311,12 @@ def commands(tree, out, gen):
             "{t}/tests/cross_sim/vrc_imp_shade_tb.sv && vvp -n {o}/imp$w.vvp > {o}/imp$w.log && "
             "grep -q 'imp shading agrees' {o}/imp$w.log && ! grep -qE 'MISMATCH|ERROR' {o}/imp$w.log "
             "|| exit 1; done"
+        ).format(t=tree, o=out),
+        "rc_front_tb": (
+            "iverilog -g2012 -s vrc_rc_front_tb -o {o}/rc_front.vvp "
+            "$(sed -n 's|^raycast/|{t}/rtl/raycast/|p' {t}/rtl/raycast/vrc_rc_front.f) "
+            "{t}/tests/cross_sim/vrc_rc_front_tb.sv && vvp -n {o}/rc_front.vvp > {o}/rc_front.log && "
+            "grep -q 'rc front agrees' {o}/rc_front.log && ! grep -q MISMATCH {o}/rc_front.log"
         ).format(t=tree, o=out),
         "xsim_il": (
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "

@@ -18,8 +18,8 @@
 // gradient where last. Combinational. Output: corner k's component
 // c (x, y, z) at [(3k + c) GW +: GW], GW = VoxWidth + 1 bits signed.
 module vrc_rc_cdiff #(
-  parameter int unsigned VoxWidth = 16,
-  localparam int unsigned GW = VoxWidth + 1
+  parameter int VoxWidth = 16,
+  localparam int GW = VoxWidth + 1
 ) (
   input  logic [8*VoxWidth-1:0] core_i,
   input  logic [4*VoxWidth-1:0] xm_i,

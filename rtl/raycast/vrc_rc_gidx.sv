@@ -17,8 +17,8 @@
 // valid_o is held against !ready_i. bits_i (8 .. VoxWidth, the data's r)
 // is held for a frame.
 module vrc_rc_gidx #(
-  parameter int unsigned GW       = 17,  // gradient component width, signed
-  parameter int unsigned TagWidth = 1
+  parameter int GW       = 17,  // gradient component width, signed
+  parameter int TagWidth = 1
 ) (
   input  logic                clk_i,
   input  logic                rst_ni,
@@ -34,11 +34,11 @@ module vrc_rc_gidx #(
   output logic [3*GW-1:0]     grad_o,
   output logic [TagWidth-1:0] tag_o
 );
-  localparam int unsigned LW   = GW + 2;          // L <= 3 (2^(GW-1))
-  localparam int unsigned NW   = LW + 7;          // (X + L) 64 <= 128 L
-  localparam int unsigned SQW  = 2 * GW + 2;      // Gx^2 + Gy^2 + Gz^2, even
-  localparam int unsigned Root = SQW / 2;         // result bits of the isqrt
-  localparam int unsigned S    = Root + 1;        // stages 0 .. Root
+  localparam int LW   = GW + 2;          // L <= 3 (2^(GW-1))
+  localparam int NW   = LW + 7;          // (X + L) 64 <= 128 L
+  localparam int SQW  = 2 * GW + 2;      // Gx^2 + Gy^2 + Gz^2, even
+  localparam int Root = SQW / 2;         // result bits of the isqrt
+  localparam int S    = Root + 1;        // stages 0 .. Root
 
   logic en;
   assign en      = !valid_o || ready_i;
@@ -59,20 +59,15 @@ module vrc_rc_gidx #(
   // X + L and Y + L, 0 .. 2L: Gz >= 0: G + L; Gz < 0: sgn(G) = +1 gives
   // 2L - |other|, sgn(G) = -1 gives |other|.
   logic [LW:0] xl, yl;
-  always_comb begin
-    if (!gz[GW-1]) begin
-      xl = {gxe[LW-1], gxe} + {1'b0, l};
-      yl = {gye[LW-1], gye} + {1'b0, l};
-    end else begin
-      xl = gx[GW-1] ? {1'b0, ay} : {l, 1'b0} - {1'b0, ay};
-      yl = gy[GW-1] ? {1'b0, ax} : {l, 1'b0} - {1'b0, ax};
-    end
-  end
+  assign xl = !gz[GW-1] ? {gxe[LW-1], gxe} + {1'b0, l}
+            : gx[GW-1]  ? {1'b0, ay} : {l, 1'b0} - {1'b0, ay};
+  assign yl = !gz[GW-1] ? {gye[LW-1], gye} + {1'b0, l}
+            : gy[GW-1]  ? {1'b0, ax} : {l, 1'b0} - {1'b0, ax};
   logic [SQW-1:0] sq;
   assign sq = SQW'(gx * gx) + SQW'(gy * gy) + SQW'(gz * gz);
 
   // Pipeline state, one entry a stage (stage s at [s W +: W]).
-  localparam int unsigned GT = 3 * GW;
+  localparam int GT = 3 * GW;
   logic [S-1:0]          valid_q;
   logic [S*LW-1:0]       l_q;
   logic [S*NW-1:0]       rx_q, ry_q;    // the quotients' remainders

@@ -11,9 +11,9 @@
 // Latency 3 + 20 = 23 clocks at VoxWidth = 16 (3 + VoxWidth + 4 in
 // general); one sample a clock; valid/ready, stalling as a whole.
 module vrc_rc_gradient #(
-  parameter int unsigned VoxWidth = 16,
-  parameter int unsigned TagWidth = 1,
-  localparam int unsigned GW = VoxWidth + 1
+  parameter int VoxWidth = 16,
+  parameter int TagWidth = 1,
+  localparam int GW = VoxWidth + 1
 ) (
   input  logic                clk_i,
   input  logic                rst_ni,

@@ -20,9 +20,9 @@
 // Throughput one sample a clock; latency 3 clocks; valid/ready on both
 // sides, the whole pipeline stalls while valid_o is held against !ready_i.
 module vrc_rc_interp #(
-  parameter int unsigned VoxWidth = 16,
-  parameter int unsigned Signed   = 0,
-  parameter int unsigned TagWidth = 1
+  parameter int VoxWidth = 16,
+  parameter int Signed   = 0,
+  parameter int TagWidth = 1
 ) (
   input  logic                  clk_i,
   input  logic                  rst_ni,
@@ -39,7 +39,7 @@ module vrc_rc_interp #(
   output logic [TagWidth-1:0]   tag_o
 );
   // Internal width: signed, one bit more for unsigned data.
-  localparam int unsigned SW = (Signed != 0) ? VoxWidth : VoxWidth + 1;
+  localparam int SW = (Signed != 0) ? VoxWidth : VoxWidth + 1;
 
   logic en;
   assign en      = !valid_o || ready_i;

@@ -5,14 +5,14 @@
 // operands (an unsigned voxel enters with a zero sign bit). The result lies
 // between 256 min(a, b) and 256 max(a, b), so InWidth + 8 bits hold it.
 module vrc_rc_lerp #(
-  parameter int unsigned InWidth = 17
+  parameter int InWidth = 17
 ) (
   input  logic signed [InWidth-1:0] a_i,
   input  logic signed [InWidth-1:0] b_i,
   input  logic        [7:0]         f_i,
   output logic signed [InWidth+7:0] y_o
 );
-  localparam int unsigned ProdWidth = InWidth + 10;
+  localparam int ProdWidth = InWidth + 10;
 
   logic signed [InWidth:0]     diff;
   logic signed [8:0]           f9;

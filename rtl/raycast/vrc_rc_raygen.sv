@@ -26,8 +26,8 @@
 // Throughput one beat a clock (after a skip, one bubble); the beat's fields
 // are registers, inside_o and the cell are combinational from them.
 module vrc_rc_raygen #(
-  parameter int unsigned PosW   = 40,  // Q16 position, signed
-  parameter int unsigned CoordW = 20   // u_lo, v_lo, k, signed
+  parameter int PosW   = 40,  // Q16 position, signed
+  parameter int CoordW = 20   // u_lo, v_lo, k, signed
 ) (
   input  logic                     clk_i,
   input  logic                     rst_ni,
@@ -79,7 +79,7 @@ module vrc_rc_raygen #(
   logic signed [CoordW-1:0] mul_s;
   logic        [53:0]       mul_v;
   always_comb begin
-    unique case (state_q)
+    case (state_q)
       StInitU: begin mul_s = $signed(u_lo_i);   mul_v = u_i; end
       StInitV: begin mul_s = $signed(v_lo_i);   mul_v = v_i; end
       StSkip:  begin mul_s = $signed(skip_k_q); mul_v = d_i; end
@@ -122,7 +122,7 @@ module vrc_rc_raygen #(
       done_q  <= 1'b0;
     end else begin
       done_q <= 1'b0;
-      unique case (state_q)
+      case (state_q)
         StIdle:  if (start_i) state_q <= StInitU;
         StInitU: state_q <= StInitV;
         StInitV: state_q <= StInitD;
@@ -144,7 +144,7 @@ module vrc_rc_raygen #(
   end
 
   always_ff @(posedge clk_i) begin
-    unique case (state_q)
+    case (state_q)
       StInitU: row_q <= prod;
       StInitV: row_q <= vadd(row_q, prod);
       StInitD: begin

@@ -40,3 +40,15 @@ add_test(NAME raycast_front_synth
                  -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/front_synth.cmake)
 set_tests_properties(raycast_front_lint raycast_front_synth PROPERTIES LABELS "lint")
+
+# Icarus cross-simulation of the front end against the contract written in
+# SystemVerilog (tests/cross_sim/vrc_rc_front_tb.sv); make mutate runs it too.
+add_test(NAME raycast_front_xsim
+         COMMAND bash -c "set -e; cd ${CMAKE_CURRENT_BINARY_DIR}; \
+iverilog -g2012 -s vrc_rc_front_tb -o rc_front.vvp \
+$(sed -n 's|^raycast/|${PROJECT_SOURCE_DIR}/rtl/raycast/|p' ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_front.f) \
+${PROJECT_SOURCE_DIR}/tests/cross_sim/vrc_rc_front_tb.sv; \
+vvp -n rc_front.vvp | tee rc_front.log; grep -q 'rc front agrees' rc_front.log; \
+! grep -q MISMATCH rc_front.log")
+set_tests_properties(raycast_front_xsim PROPERTIES LABELS "rtl" TIMEOUT 300)
+set_tests_properties(raycast_front_lint raycast_front_synth PROPERTIES TIMEOUT 600)
