@@ -14,6 +14,11 @@ module vrc_rc_front_tb;
   logic clk = 1'b0, rst_n = 1'b0;
   always #1 clk = !clk;
   int errors = 0, seed = 1;
+  // A broken block stops the run early (make mutate waits for it).
+  always @(posedge clk) if (errors > 20) begin
+    $display("MISMATCH: more than 20 errors, stopping");
+    $finish;
+  end
 
   // ---- the contract's value, its gradient and its indices --------------
   longint cv [8];     // the corners of the sample in hand
@@ -220,8 +225,8 @@ module vrc_rc_front_tb;
   initial begin
     int n_in, top;
     if ($value$plusargs("seed=%d", seed)) $display("vrc_rc_front_tb: +seed given");
-    top = $urandom(seed);
     $display("vrc_rc_front_tb: seed %0d", seed);
+    top = $urandom(seed);
     iv = 0; gv = 0; rstart = 0; itag = 0; gtag = 0; gbits = 16;
     repeat (2) @(posedge clk);
     #0.1 rst_n = 1'b1;
