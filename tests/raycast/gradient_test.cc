@@ -18,6 +18,7 @@
 #include "host/core/shade.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
+#include "tests/contract_anchors.h"
 #include "tests/raycast/rc_test_util.h"
 #include "tests/rtl/rtl_test_util.h"
 
@@ -107,31 +108,21 @@ Out Expected(const host::Gradient& g, int bits) {
 }
 
 TEST(RcGradient, AnchorsOfTheContract) {
-  // docs/DATAPATH.md "The direction index", its table: G, index, magnitude
-  // index at r = 8, 12, 16.
-  struct Row {
-    host::Gradient g;
-    uint32_t dir, m8, m12, m16;
-  };
-  const Row rows[] = {
-      {{0, 0, 5}, 8256, 5, 0, 0},          {{3, -4, 0}, 3547, 5, 0, 0},
-      {{1, 2, -3}, 15082, 3, 0, 0},        {{0, 0, 0}, 16384, 0, 0, 0},
-      {{-7, 0, -1}, 9216, 7, 0, 0},        {{0, 0, -9}, 16383, 9, 0, 0},
-      {{5, 0, 0}, 8319, 5, 0, 0},          {{100, -200, -300}, 1386, 255, 23, 1},
-      {{3000, 4000, 0}, 12891, 255, 255, 19},
-  };
+  // docs/DATAPATH.md "The direction index", its table (tests/
+  // contract_anchors.h): G, index, magnitude index at r = 8, 12, 16.
   const uint32_t f[3] = {37, 200, 5};  // equal corners: any weights give G
-  for (const int bits : {8, 12, 16}) {
+  const int widths[3] = {8, 12, 16};
+  for (int w = 0; w < 3; ++w) {
     GradientDriver d;
-    d.SetBits(bits);
-    for (const Row& r : rows) {
+    d.SetBits(widths[w]);
+    for (const test::DirectionAnchor& r : test::kDirectionAnchors) {
+      const host::Gradient g{r.gx, r.gy, r.gz};
       std::array<host::Gradient, 8> c;
-      c.fill(r.g);
-      const uint32_t m = bits == 8 ? r.m8 : bits == 12 ? r.m12 : r.m16;
-      d.Offer(c, f, Out{r.g, r.dir, m, 0}, [] { return true; });
+      c.fill(g);
+      d.Offer(c, f, Out{g, r.index, r.magnitude[w], 0}, [] { return true; });
     }
     d.Drain();
-    EXPECT_EQ(d.outputs(), std::size(rows));
+    EXPECT_EQ(d.outputs(), std::size(test::kDirectionAnchors));
   }
 }
 
@@ -253,6 +244,31 @@ TEST(RcGradient, RandomVolumesAtRandomInsidePoints) {
     d.Drain();
     EXPECT_EQ(d.outputs(), 400u);
   }
+}
+
+TEST(RcGradient, GradientAnchorsOfTheContract) {
+  // docs/DATAPATH.md "Gradient anchors": vol[x][y][z] = (7 x^2 + 13 y +
+  // 29 z) mod 60 on 4 x 3 x 2; the sample gradients at two Q16 points,
+  // through the 32-voxel neighbourhood and the hardware's interpolation.
+  host::Volume vol(4, 3, 2, 8);
+  for (uint32_t z = 0; z < 2; ++z)
+    for (uint32_t y = 0; y < 3; ++y)
+      for (uint32_t x = 0; x < 4; ++x) vol.at(x, y, z) = (7 * x * x + 13 * y + 29 * z) % 60;
+  Neighbourhood nb;
+  GradientDriver d;
+  d.SetBits(8);
+  for (const test::GradientAnchor& a : test::kSampleGradientAnchors) {
+    const int64_t p[3] = {a.px, a.py, a.pz};
+    uint32_t c0[3], f[3];
+    for (int k = 0; k < 3; ++k) {
+      c0[k] = static_cast<uint32_t>(p[k] >> 16);
+      f[k] = static_cast<uint32_t>((p[k] >> 8) & 255);
+    }
+    const host::Gradient g{a.gx, a.gy, a.gz};
+    d.Offer(nb.Corners(vol, c0), f, Expected(g, 8), [] { return true; });
+  }
+  d.Drain();
+  EXPECT_EQ(d.outputs(), std::size(test::kSampleGradientAnchors));
 }
 
 }  // namespace
