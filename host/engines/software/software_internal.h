@@ -133,7 +133,24 @@ struct ViewJob {
   // The skipping the vector paths look up (rays->skip(), or null where it
   // would not pay: RenderView).
   const ViewSkip* skip = nullptr;
+  // The composite paths read lut[min(max(s, lut_lo), lut_hi)]: the same
+  // entry (LutSpan), from a table small enough for the L1 cache.
+  uint32_t lut_lo = 0, lut_hi = UINT32_MAX;
 };
+
+// The least lo and the greatest hi such that every entry below lo equals
+// entry lo and every entry above hi equals entry hi: clamping a value to
+// lo .. hi reads the same entry. The walnut's automatic map (65536 entries,
+// visible over 4084 .. 11264) keeps 7181 of them, 28 KB instead of 256.
+inline void LutSpan(const std::vector<uint32_t>& lut, uint32_t* lo,
+                    uint32_t* hi) {
+  const uint32_t n = static_cast<uint32_t>(lut.size());
+  uint32_t a = 0, b = n == 0 ? 0 : n - 1;
+  while (a < b && lut[a + 1] == lut[0]) ++a;
+  while (b > a && lut[b - 1] == lut[n - 1]) --b;
+  *lo = a;
+  *hi = b;
+}
 
 // Renders a view (params.view) in fixed point: the front of the software
 // engine's view paths (software_view.cc).

@@ -57,6 +57,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   ViewJob j;
   j.rays = view.rays.get();
   j.lut = map.entries().data();
+  LutSpan(map.entries(), &j.lut_lo, &j.lut_hi);
   j.dp = p.datapath;
   j.out = &res.accum;
   const EarlyStop stop = StopRule(p);

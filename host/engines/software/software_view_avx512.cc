@@ -49,6 +49,10 @@ constexpr uint32_t kLanes16 = 16;
 
 struct Consts {
   __m512i one, max, h, stop, inc, m8, m16, hi16, c256, bias, half, r23;
+  __m512i lut_lo, lut_hi;  // ViewJob's: the entries read (LutSpan)
+  // A value v in lut_lo .. lut_hi is clear (opacity 0) where v <= clear_lo
+  // or v >= clear_hi (-1 and INT32_MAX: no such end).
+  __m512i clear_lo, clear_hi;
   __m512i nx1, ny1, nz1, sy, sz, nbx, nbxy;
   __m512i d[3];
   // Prefetching: kPrefetchAhead steps of D; 1 on the axes (y, z) where
@@ -159,9 +163,18 @@ VRC_VIEW512_INLINE __m512i Channel(__m512i acc, __m512i x, __m512i w,
 // One sample of the lanes in `todo` (its value v), per the contract.
 VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
                                     const uint32_t* lut, const Consts& c) {
-  const __m512i e =
-      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, v, lut, 4);
   const __mmask16 active = todo & _mm512_cmpgt_epi32_mask(c.stop, s.a);
+  const __m512i at = _mm512_min_epu32(_mm512_max_epu32(v, c.lut_lo), c.lut_hi);
+  // A sample of opacity 0 changes no accumulator (w = 0, and h < 128): a
+  // step whose every value lies in the table's clear ends only counts.
+  const __mmask16 seen = _mm512_mask_cmplt_epi32_mask(
+      _mm512_mask_cmpgt_epi32_mask(active, at, c.clear_lo), at, c.clear_hi);
+  if (seen == 0) {
+    s.n = _mm512_mask_add_epi32(s.n, active, s.n, c.inc);
+    return;
+  }
+  const __m512i e =
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, at, lut, 4);
   const __m512i t = _mm512_sub_epi32(c.one, s.a);
   const __m512i w = _mm512_maskz_srli_epi32(
       active,
@@ -223,7 +236,8 @@ struct RayList {
   std::vector<int32_t> count;  // its samples
   std::vector<int32_t> p[3];   // the point of its first sample
   std::vector<int32_t> pixel;  // u | v << 16
-  uint64_t inside = 0;         // the sum of count
+  std::vector<int32_t> trail;  // TrimRays: the samples cut off its end
+  uint64_t inside = 0;         // the sum of count (before TrimRays)
   std::vector<int64_t> first, last;  // RowRanges' (scratch)
 };
 
@@ -270,25 +284,116 @@ inline void ListRays(const ViewGeometry& geo, uint32_t row, uint32_t rows,
   }
 }
 
+// How many of the samples p, p + d, ... (d c's D), at most `limit`, per
+// lane of `m`, skipping may skip (ViewSkip::Skip), found by leaps (LaneRun:
+// never past a sample it keeps); p ends at the first it keeps. Every point
+// visited must be inside (the caller's limit sees to it).
+VRC_VIEW512_INLINE __m512i SkippableRun(const uint8_t* flags, __m512i p[3],
+                                        __m512i limit, __mmask16 m,
+                                        const Consts& c) {
+  const __m512i bits = _mm512_set1_epi32(ViewSkip::kSkipBits);
+  __m512i run = _mm512_setzero_si512();
+  __mmask16 act = m & _mm512_cmpgt_epi32_mask(limit, run);
+  while (act != 0) {
+    __m512i radius;
+    act &= static_cast<__mmask16>(~Kept(flags, p, act, c, &radius));
+    if (act == 0) break;
+    const __m512i step =
+        _mm512_min_epi32(LaneRun(p, _mm512_and_si512(radius, bits), c),
+                         _mm512_sub_epi32(limit, run));
+    run = _mm512_mask_add_epi32(run, act, run, step);
+    for (int a = 0; a < 3; ++a) {
+      p[a] = _mm512_mask_add_epi32(p[a], act, p[a],
+                                   _mm512_mullo_epi32(step, c.d[a]));
+    }
+    act &= _mm512_cmpgt_epi32_mask(limit, run);
+  }
+  return run;
+}
+
+// Cuts from every ray of *rays its samples before the first and after the
+// last one skipping keeps (issue 30's entry and exit per ray: on the walnut
+// at 35,25 a quarter of the samples, nearly all its skippable ones), with
+// leaps from either end (`back`: c with D reversed). The rays left with no
+// sample leave the list (their pixels stay clear); each kept ray's trail
+// holds the samples cut off its end. Returns the samples cut off the rays'
+// starts and the rays that left (all clear: the visited count of a render
+// that does not look blocks up takes them while A = 0 < stop).
+VRC_VIEW512 uint64_t TrimRays(const uint8_t* flags, const Consts& c,
+                              const Consts& back, RayList* rays) {
+  const uint32_t total = static_cast<uint32_t>(rays->count.size());
+  rays->trail.resize(total);
+  int32_t* count = rays->count.data();
+  int32_t* pixel = rays->pixel.data();
+  int32_t* trail = rays->trail.data();
+  int32_t* q[3] = {rays->p[0].data(), rays->p[1].data(), rays->p[2].data()};
+  const __m512i one = c.inc;
+  uint64_t cut = 0;
+  uint32_t out = 0;
+  for (uint32_t i = 0; i < total; i += kLanes16) {
+    const uint32_t n = std::min(kLanes16, total - i);
+    const __mmask16 m = static_cast<__mmask16>((1u << n) - 1);
+    const __m512i cnt = _mm512_maskz_loadu_epi32(m, count + i);
+    const __m512i pix = _mm512_maskz_loadu_epi32(m, pixel + i);
+    __m512i p[3], e[3];
+    for (int a = 0; a < 3; ++a) p[a] = _mm512_maskz_loadu_epi32(m, q[a] + i);
+    // The last sample's point, p + (count - 1) D.
+    const __m512i last = _mm512_sub_epi32(cnt, one);
+    for (int a = 0; a < 3; ++a) {
+      e[a] = _mm512_add_epi32(p[a], _mm512_mullo_epi32(last, c.d[a]));
+    }
+    const __m512i lead = SkippableRun(flags, p, cnt, m, c);
+    const __m512i left = _mm512_sub_epi32(cnt, lead);
+    const __mmask16 keep = m & _mm512_cmpgt_epi32_mask(left, _mm512_setzero_si512());
+    const __m512i tail = SkippableRun(flags, e, left, keep, back);
+    alignas(64) int32_t lv[kLanes16];
+    _mm512_store_si512(lv, lead);
+    for (uint32_t l = 0; l < n; ++l) cut += static_cast<uint32_t>(lv[l]);
+    // Stored at `out` <= i: the loads of lanes i .. are done.
+    _mm512_mask_compressstoreu_epi32(count + out, keep,
+                                     _mm512_sub_epi32(left, tail));
+    _mm512_mask_compressstoreu_epi32(pixel + out, keep, pix);
+    _mm512_mask_compressstoreu_epi32(trail + out, keep, tail);
+    for (int a = 0; a < 3; ++a) {
+      _mm512_mask_compressstoreu_epi32(q[a] + out, keep, p[a]);
+    }
+    out += static_cast<uint32_t>(__builtin_popcount(keep));
+  }
+  rays->count.resize(out);
+  rays->pixel.resize(out);
+  rays->trail.resize(out);
+  for (auto& v : rays->p) v.resize(out);
+  return cut;
+}
+
 // Sixteen rays in lanes, each at a sample of its own: a lane that finishes
 // its ray (its last sample, or the stop) takes the band's next one.
 struct Stream {
   __m512i p[3], left, pixel;  // the lane's point, samples left, pixel
+  __m512i tail;               // the samples its ray's trim cut off its end
   Lanes s;
   __mmask16 live = 0;
 };
 
 // The finished lanes' accumulators into the image; the samples they
 // composited.
+// With `tails`, a ray that did not stop visited its trimmed end too (its
+// samples are clear: each is visited while A < stop, and A stays).
 VRC_VIEW512_INLINE uint64_t WriteLanes(const ViewJob& j, const Stream& st,
-                                       __mmask16 done) {
+                                       __mmask16 done, bool tails,
+                                       const Consts& c) {
   GroupEnd<kLanes16> e;
   alignas(64) int32_t pixel[kLanes16];
+  __m512i n = st.s.n;
+  if (tails) {
+    n = _mm512_mask_add_epi32(n, _mm512_cmpgt_epu32_mask(c.stop, st.s.a), n,
+                              st.tail);
+  }
   _mm512_mask_compressstoreu_epi32(e.a, done, st.s.a);
   _mm512_mask_compressstoreu_epi32(e.r, done, st.s.r);
   _mm512_mask_compressstoreu_epi32(e.g, done, st.s.g);
   _mm512_mask_compressstoreu_epi32(e.b, done, st.s.b);
-  _mm512_mask_compressstoreu_epi32(e.n, done, st.s.n);
+  _mm512_mask_compressstoreu_epi32(e.n, done, n);
   _mm512_mask_compressstoreu_epi32(pixel, done, st.pixel);
   uint64_t count = 0;
   for (int l = 0, n = __builtin_popcount(done); l < n; ++l) {
@@ -300,7 +405,7 @@ VRC_VIEW512_INLINE uint64_t WriteLanes(const ViewJob& j, const Stream& st,
 }
 
 // The free lanes take the next rays of `rays`, from *next on.
-VRC_VIEW512_INLINE void Refill(const RayList& rays, uint32_t* next,
+VRC_VIEW512_INLINE void Refill(const RayList& rays, bool tails, uint32_t* next,
                                Stream* st) {
   const uint32_t left = static_cast<uint32_t>(rays.count.size()) - *next;
   uint32_t free = static_cast<uint16_t>(~st->live);
@@ -311,6 +416,9 @@ VRC_VIEW512_INLINE void Refill(const RayList& rays, uint32_t* next,
   const uint32_t at = *next;
   st->left = _mm512_mask_expandloadu_epi32(st->left, m, &rays.count[at]);
   st->pixel = _mm512_mask_expandloadu_epi32(st->pixel, m, &rays.pixel[at]);
+  if (tails) {
+    st->tail = _mm512_mask_expandloadu_epi32(st->tail, m, &rays.trail[at]);
+  }
   for (int a = 0; a < 3; ++a) {
     st->p[a] = _mm512_mask_expandloadu_epi32(st->p[a], m, &rays.p[a][at]);
   }
@@ -364,6 +472,15 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.max = _mm512_set1_epi32(static_cast<int>(j.dp.Max()));
   c.h = _mm512_set1_epi32(static_cast<int>(j.dp.Half()));
   c.stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  c.lut_lo = _mm512_set1_epi32(static_cast<int>(j.lut_lo));
+  c.lut_hi = _mm512_set1_epi32(static_cast<int>(j.lut_hi));
+  const bool span = j.lut_hi != UINT32_MAX;  // LutSpan's (else no clamp)
+  c.clear_lo = _mm512_set1_epi32(span && EntryA(j.lut[j.lut_lo]) == 0
+                                     ? static_cast<int>(j.lut_lo)
+                                     : -1);
+  c.clear_hi = _mm512_set1_epi32(span && EntryA(j.lut[j.lut_hi]) == 0
+                                     ? static_cast<int>(j.lut_hi)
+                                     : INT32_MAX);
   c.inc = _mm512_set1_epi32(1);
   c.m8 = _mm512_set1_epi32(0xff);
   c.m16 = _mm512_set1_epi32(0xffff);
@@ -378,7 +495,9 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.sy = _mm512_set1_epi32(static_cast<int>(n[0]));
   c.sz = _mm512_set1_epi32(static_cast<int>(n[0] * n[1]));
   c.nbx = c.nbxy = _mm512_setzero_si512();
-  if (const ViewSkip* skip = j.skip) {
+  // The blocks are looked up where that pays (j.skip) and to trim the rays
+  // (TrimRays) wherever there are any.
+  if (const ViewSkip* skip = j.skip ? j.skip : j.rays->skip()) {
     c.nbx = _mm512_set1_epi32(static_cast<int>(skip->blocks()[0]));
     c.nbxy = _mm512_set1_epi32(
         static_cast<int>(skip->blocks()[0] * skip->blocks()[1]));
@@ -427,28 +546,43 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   const ViewSkip* skip = j.skip;
   const uint8_t* flags = skip ? skip->flags() : nullptr;
   const bool stops = j.stop <= j.dp.One();
+  uint64_t count = 0;
+  // Each ray from its first kept sample to its last. Where the blocks are
+  // not looked up, the samples cut off count as visited, as the clear
+  // samples composited are (a ray's start while A = 0 < stop; its end where
+  // the ray did not stop: WriteLanes).
+  bool tails = false;
+  if (const ViewSkip* trim = j.rays->skip()) {
+    Consts back = c;
+    for (int a = 0; a < 3; ++a) {
+      back.d[a] = _mm512_sub_epi32(_mm512_setzero_si512(), c.d[a]);
+      back.leap_pos[a] = !c.leap_pos[a];
+    }
+    const uint64_t cut = TrimRays(trim->flags(), c, back, &rays);
+    tails = skip == nullptr && j.stop > 0;
+    if (tails) count += cut;
+  }
   const bool prefetch = j.rays->volume().size() * 2 > kPrefetchAboveBytes;
   const __m512i stop = _mm512_set1_epi32(static_cast<int>(j.stop));
   const uint32_t total = static_cast<uint32_t>(rays.count.size());
   Stream st[2];
   for (Stream& x : st) {
     for (int a = 0; a < 3; ++a) x.p[a] = _mm512_setzero_si512();
-    x.left = x.pixel = _mm512_setzero_si512();
+    x.left = x.pixel = x.tail = _mm512_setzero_si512();
     x.s.a = x.s.r = x.s.g = x.s.b = x.s.n = _mm512_setzero_si512();
   }
   uint32_t next = 0;
-  uint64_t count = 0;
   for (uint32_t n = 0;; ++n) {
     const bool check_stop = stops && (n & 7) == 7;
     for (Stream& x : st) {
-      if (x.live != 0xffff && next < total) Refill(rays, &next, &x);
+      if (x.live != 0xffff && next < total) Refill(rays, tails, &next, &x);
     }
     if ((st[0].live | st[1].live) == 0) break;
     for (Stream& x : st) StepLanes(vox, flags, j.lut, prefetch, c, &x);
     for (Stream& x : st) {
       const __mmask16 done = Done(x, check_stop, stop);
       if (done != 0) {
-        count += WriteLanes(j, x, done);
+        count += WriteLanes(j, x, done, tails, c);
         x.live &= static_cast<__mmask16>(~done);
       }
     }
