@@ -136,20 +136,44 @@ struct ViewJob {
   // The composite paths read lut[min(max(s, lut_lo), lut_hi)]: the same
   // entry (LutSpan), from a table small enough for the L1 cache.
   uint32_t lut_lo = 0, lut_hi = UINT32_MAX;
+  // Every value v <= clear_lo or >= clear_hi has an entry of opacity 0
+  // (LutSpan; -1 and INT32_MAX: no such value).
+  int32_t clear_lo = -1, clear_hi = INT32_MAX;
+  // Finer than skip's blocks, for cutting the rays' clear ends (AVX-512,
+  // where the blocks are not looked up; null: none).
+  const struct ClearCells* cells = nullptr;
+};
+
+// The volume in cells of 4^3 voxels, a byte each: 1 where every value from
+// the least to the greatest voxel a sample in the cell reads (the cell and
+// a voxel more on the + side, 5^3) lies in one of the table's clear ends
+// (LutSpan's span: below lut_lo or above lut_hi where that entry's opacity
+// is 0), so that each of its samples changes nothing.
+struct ClearCells {
+  std::vector<uint8_t> flag;  // x fastest; 4 bytes of padding after
+  uint32_t nx = 0, nxy = 0;   // cells a row, a slice
 };
 
 // The least lo and the greatest hi such that every entry below lo equals
 // entry lo and every entry above hi equals entry hi: clamping a value to
 // lo .. hi reads the same entry. The walnut's automatic map (65536 entries,
 // visible over 4084 .. 11264) keeps 7181 of them, 28 KB instead of 256.
-inline void LutSpan(const std::vector<uint32_t>& lut, uint32_t* lo,
-                    uint32_t* hi) {
+// And the table's clear ends: the greatest clear_lo such that the entries
+// 0 .. clear_lo all have opacity 0 (-1: none), the least clear_hi such that
+// those from clear_hi on do (INT32_MAX: none).
+inline void LutSpan(const std::vector<uint32_t>& lut, ViewJob* j) {
   const uint32_t n = static_cast<uint32_t>(lut.size());
-  uint32_t a = 0, b = n == 0 ? 0 : n - 1;
+  if (n == 0) return;
+  uint32_t a = 0, b = n - 1;
   while (a < b && lut[a + 1] == lut[0]) ++a;
   while (b > a && lut[b - 1] == lut[n - 1]) --b;
-  *lo = a;
-  *hi = b;
+  j->lut_lo = a;
+  j->lut_hi = b;
+  int64_t lo = -1, hi = n;
+  while (lo + 1 < n && EntryA(lut[lo + 1]) == 0) ++lo;
+  while (hi - 1 > lo && EntryA(lut[hi - 1]) == 0) --hi;
+  j->clear_lo = static_cast<int32_t>(lo);
+  j->clear_hi = hi == n ? INT32_MAX : static_cast<int32_t>(hi);
 }
 
 // Renders a view (params.view) in fixed point: the front of the software
@@ -171,6 +195,8 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
+// j's ClearCells of `vol` (AVX-512 F and BW), after LutSpan.
+void BuildClearCells(const Volume& vol, const ViewJob& j, ClearCells* out);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

@@ -57,7 +57,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   ViewJob j;
   j.rays = view.rays.get();
   j.lut = map.entries().data();
-  LutSpan(map.entries(), &j.lut_lo, &j.lut_hi);
+  LutSpan(map.entries(), &j);
   j.dp = p.datapath;
   j.out = &res.accum;
   const EarlyStop stop = StopRule(p);
@@ -82,6 +82,17 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       view.rays->SkipStepRatio(kSkipProbeStride) <= kSkipPaysBelow) {
     j.skip = view.rays->skip();
   }
+#if VRC_HAVE_X86
+  // Where the blocks are not looked up, the AVX-512 stream cuts each ray's
+  // clear ends by these finer cells too (they cost some 3 % of the walnut's
+  // render and save a third of what is left after the blocks' cut).
+  ClearCells cells;
+  if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
+      view.rays->skip() != nullptr && !view.AllEmpty()) {
+    BuildClearCells(vol, j, &cells);
+    j.cells = &cells;
+  }
+#endif
   std::atomic<uint64_t> visited{0}, inside{0};
   bool counted = false;  // whether the bands counted the inside samples
   if (!mode && view.AllEmpty()) {

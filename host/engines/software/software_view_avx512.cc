@@ -50,9 +50,8 @@ constexpr uint32_t kLanes16 = 16;
 struct Consts {
   __m512i one, max, h, stop, inc, m8, m16, hi16, c256, bias, half, r23;
   __m512i lut_lo, lut_hi;  // ViewJob's: the entries read (LutSpan)
-  // A value v in lut_lo .. lut_hi is clear (opacity 0) where v <= clear_lo
-  // or v >= clear_hi (-1 and INT32_MAX: no such end).
-  __m512i clear_lo, clear_hi;
+  __m512i clear_lo, clear_hi;  // ViewJob's: the values of opacity 0
+  __m512i cnx, cnxy;  // ClearCells' cells a row, a slice (0: none)
   __m512i nx1, ny1, nz1, sy, sz, nbx, nbxy;
   __m512i d[3];
   // Prefetching: kPrefetchAhead steps of D; 1 on the axes (y, z) where
@@ -168,7 +167,7 @@ VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
   // A sample of opacity 0 changes no accumulator (w = 0, and h < 128): a
   // step whose every value lies in the table's clear ends only counts.
   const __mmask16 seen = _mm512_mask_cmplt_epi32_mask(
-      _mm512_mask_cmpgt_epi32_mask(active, at, c.clear_lo), at, c.clear_hi);
+      _mm512_mask_cmpgt_epi32_mask(active, v, c.clear_lo), v, c.clear_hi);
   if (seen == 0) {
     s.n = _mm512_mask_add_epi32(s.n, active, s.n, c.inc);
     return;
@@ -311,6 +310,47 @@ VRC_VIEW512_INLINE __m512i SkippableRun(const uint8_t* flags, __m512i p[3],
   return run;
 }
 
+// SkippableRun's run continued through ClearCells: from `run` on, each
+// lane of `m` leaps to the next cell while its sample's cell is clear (the
+// room to the cell's face that way over |D|, as LaneRun with r = 1 and
+// cells of 4 voxels).
+constexpr int kCellQ16Shift = 18;
+VRC_VIEW512_INLINE __m512i CellRun(const uint8_t* cells, __m512i p[3],
+                                   __m512i limit, __m512i run, __mmask16 m,
+                                   const Consts& c) {
+  const __m512i offm = _mm512_set1_epi32((1 << kCellQ16Shift) - 1);
+  __mmask16 act = m & _mm512_cmpgt_epi32_mask(limit, run);
+  while (act != 0) {
+    const __m512i cell = _mm512_add_epi32(
+        _mm512_srai_epi32(p[0], kCellQ16Shift),
+        _mm512_add_epi32(
+            _mm512_mullo_epi32(_mm512_srai_epi32(p[1], kCellQ16Shift), c.cnx),
+            _mm512_mullo_epi32(_mm512_srai_epi32(p[2], kCellQ16Shift), c.cnxy)));
+    const __m512i f = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act,
+                                                  cell, cells, 1);
+    act = _mm512_mask_test_epi32_mask(act, f, c.m8);
+    if (act == 0) break;
+    __m512i t = _mm512_set1_epi32(INT32_MAX - 1);
+    for (int a = 0; a < 3; ++a) {
+      if (!c.leap_axis[a]) continue;
+      const __m512i off = _mm512_and_si512(p[a], offm);
+      const __m512i room = c.leap_pos[a] ? _mm512_sub_epi32(offm, off) : off;
+      t = _mm512_min_epi32(
+          t, _mm512_cvttps_epi32(
+                 _mm512_mul_ps(_mm512_cvtepi32_ps(room), c.leap_scale[a])));
+    }
+    const __m512i step = _mm512_min_epi32(_mm512_add_epi32(t, c.inc),
+                                          _mm512_sub_epi32(limit, run));
+    run = _mm512_mask_add_epi32(run, act, run, step);
+    for (int a = 0; a < 3; ++a) {
+      p[a] = _mm512_mask_add_epi32(p[a], act, p[a],
+                                   _mm512_mullo_epi32(step, c.d[a]));
+    }
+    act &= _mm512_cmpgt_epi32_mask(limit, run);
+  }
+  return run;
+}
+
 // Cuts from every ray of *rays its samples before the first and after the
 // last one skipping keeps (issue 30's entry and exit per ray: on the walnut
 // at 35,25 a quarter of the samples, nearly all its skippable ones), with
@@ -318,9 +358,11 @@ VRC_VIEW512_INLINE __m512i SkippableRun(const uint8_t* flags, __m512i p[3],
 // sample leave the list (their pixels stay clear); each kept ray's trail
 // holds the samples cut off its end. Returns the samples cut off the rays'
 // starts and the rays that left (all clear: the visited count of a render
-// that does not look blocks up takes them while A = 0 < stop).
-VRC_VIEW512 uint64_t TrimRays(const uint8_t* flags, const Consts& c,
-                              const Consts& back, RayList* rays) {
+// that does not look blocks up takes them while A = 0 < stop). `cells`
+// (ClearCells, or null) cut further where skip's blocks end.
+VRC_VIEW512 uint64_t TrimRays(const uint8_t* flags, const uint8_t* cells,
+                              const Consts& c, const Consts& back,
+                              RayList* rays) {
   const uint32_t total = static_cast<uint32_t>(rays->count.size());
   rays->trail.resize(total);
   int32_t* count = rays->count.data();
@@ -342,12 +384,17 @@ VRC_VIEW512 uint64_t TrimRays(const uint8_t* flags, const Consts& c,
     for (int a = 0; a < 3; ++a) {
       e[a] = _mm512_add_epi32(p[a], _mm512_mullo_epi32(last, c.d[a]));
     }
-    const __m512i lead = SkippableRun(flags, p, cnt, m, c);
+    __m512i lead = SkippableRun(flags, p, cnt, m, c);
+    if (cells) lead = CellRun(cells, p, cnt, lead, m, c);
     const __m512i left = _mm512_sub_epi32(cnt, lead);
-    const __mmask16 keep = m & _mm512_cmpgt_epi32_mask(left, _mm512_setzero_si512());
-    const __m512i tail = SkippableRun(flags, e, left, keep, back);
+    const __mmask16 some = m & _mm512_cmpgt_epi32_mask(left, _mm512_setzero_si512());
+    __m512i tail = SkippableRun(flags, e, left, some, back);
+    if (cells) tail = CellRun(cells, e, left, tail, some, back);
+    // (The two rules may disagree on a sample, so that the end's leaps pass
+    // the start's stop: a ray with nothing left leaves the list too.)
+    const __mmask16 keep = some & _mm512_cmpgt_epi32_mask(left, tail);
     alignas(64) int32_t lv[kLanes16];
-    _mm512_store_si512(lv, lead);
+    _mm512_store_si512(lv, _mm512_mask_add_epi32(lead, some & ~keep, lead, tail));
     for (uint32_t l = 0; l < n; ++l) cut += static_cast<uint32_t>(lv[l]);
     // Stored at `out` <= i: the loads of lanes i .. are done.
     _mm512_mask_compressstoreu_epi32(count + out, keep,
@@ -474,13 +521,8 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.stop = _mm512_set1_epi32(static_cast<int>(j.stop));
   c.lut_lo = _mm512_set1_epi32(static_cast<int>(j.lut_lo));
   c.lut_hi = _mm512_set1_epi32(static_cast<int>(j.lut_hi));
-  const bool span = j.lut_hi != UINT32_MAX;  // LutSpan's (else no clamp)
-  c.clear_lo = _mm512_set1_epi32(span && EntryA(j.lut[j.lut_lo]) == 0
-                                     ? static_cast<int>(j.lut_lo)
-                                     : -1);
-  c.clear_hi = _mm512_set1_epi32(span && EntryA(j.lut[j.lut_hi]) == 0
-                                     ? static_cast<int>(j.lut_hi)
-                                     : INT32_MAX);
+  c.clear_lo = _mm512_set1_epi32(j.clear_lo);
+  c.clear_hi = _mm512_set1_epi32(j.clear_hi);
   c.inc = _mm512_set1_epi32(1);
   c.m8 = _mm512_set1_epi32(0xff);
   c.m16 = _mm512_set1_epi32(0xffff);
@@ -511,6 +553,8 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.lead_z = _mm512_set1_epi32(d[2] > 0 ? 1 : 0);
   c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
   c.block_q16 = _mm512_set1_epi32(1 << kBlockQ16Shift);
+  c.cnx = _mm512_set1_epi32(j.cells ? static_cast<int>(j.cells->nx) : 0);
+  c.cnxy = _mm512_set1_epi32(j.cells ? static_cast<int>(j.cells->nxy) : 0);
   for (int a = 0; a < 3; ++a) {
     c.leap_axis[a] = d[a] != 0;
     c.leap_pos[a] = d[a] > 0;
@@ -558,7 +602,9 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
       back.d[a] = _mm512_sub_epi32(_mm512_setzero_si512(), c.d[a]);
       back.leap_pos[a] = !c.leap_pos[a];
     }
-    const uint64_t cut = TrimRays(trim->flags(), c, back, &rays);
+    const uint64_t cut = TrimRays(trim->flags(),
+                                  j.cells ? j.cells->flag.data() : nullptr, c,
+                                  back, &rays);
     tails = skip == nullptr && j.stop > 0;
     if (tails) count += cut;
   }
@@ -594,6 +640,59 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
   return StreamBand(j, row);
+}
+
+VRC_VIEW512 void BuildClearCells(const Volume& vol, const ViewJob& j,
+                                 ClearCells* out) {
+  const auto& n = vol.dims();
+  const uint32_t nx = n[0], ny = n[1], nz = n[2];
+  const uint32_t cx = ((nx - 1) >> 2) + 1, cy = ((ny - 1) >> 2) + 1,
+                 cz = ((nz - 1) >> 2) + 1;
+  const uint16_t* vox = vol.data();
+  const uint64_t sy = nx, sz = uint64_t{nx} * ny;
+  // The least and greatest voxel over z and y of each cell row, at every x:
+  // 32 voxels a vector.
+  std::vector<uint16_t> lo(uint64_t{cz} * cy * nx), hi(lo.size());
+  for (uint32_t bz = 0; bz < cz; ++bz) {
+    const uint32_t z0 = 4 * bz, z1 = std::min(z0 + 4, nz - 1);
+    for (uint32_t by = 0; by < cy; ++by) {
+      const uint32_t y0 = 4 * by, y1 = std::min(y0 + 4, ny - 1);
+      const uint64_t at = (uint64_t{bz} * cy + by) * nx;
+      for (uint32_t x = 0; x < nx; x += 32) {
+        const __mmask32 m = nx - x >= 32 ? ~__mmask32{0}
+                                         : (__mmask32{1} << (nx - x)) - 1;
+        __m512i mn = _mm512_set1_epi16(-1), mx = _mm512_setzero_si512();
+        for (uint32_t z = z0; z <= z1; ++z) {
+          for (uint32_t y = y0; y <= y1; ++y) {
+            const __m512i v =
+                _mm512_maskz_loadu_epi16(m, vox + x + y * sy + z * sz);
+            mn = _mm512_min_epu16(mn, v);
+            mx = _mm512_max_epu16(mx, v);
+          }
+        }
+        _mm512_mask_storeu_epi16(&lo[at + x], m, mn);
+        _mm512_mask_storeu_epi16(&hi[at + x], m, mx);
+      }
+    }
+  }
+  // Then over x, and whether the range lies in a clear end of the table.
+  const int32_t clear_lo = j.clear_lo, clear_hi = j.clear_hi;
+  out->nx = cx;
+  out->nxy = cx * cy;
+  out->flag.assign(uint64_t{cx} * cy * cz + 4, 0);
+  for (uint64_t r = 0; r < uint64_t{cz} * cy; ++r) {
+    const uint16_t* l = &lo[r * nx];
+    const uint16_t* h = &hi[r * nx];
+    for (uint32_t bx = 0; bx < cx; ++bx) {
+      const uint32_t x0 = 4 * bx, x1 = std::min(x0 + 4, nx - 1);
+      uint16_t a = l[x0], b = h[x0];
+      for (uint32_t x = x0 + 1; x <= x1; ++x) {
+        a = std::min(a, l[x]);
+        b = std::max(b, h[x]);
+      }
+      out->flag[r * cx + bx] = b <= clear_lo || a >= clear_hi ? 1 : 0;
+    }
+  }
 }
 
 #pragma GCC diagnostic pop

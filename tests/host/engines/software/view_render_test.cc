@@ -407,6 +407,71 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
   }
 }
 
+// The vector paths cut each ray's clear ends before compositing (by skip's
+// blocks, and, where those are not looked up, by finer cells against the
+// table's clear ends, both the low and the high one here); under a lossy
+// stop the samples cut off a ray's end count as visited only where the ray
+// did not stop. Brute force's integers, and one of the contract's two
+// counts, each up to the stop.
+TEST(ViewRender, CutRayEndsKeepIntegersAndCountsUnderALossyStop) {
+  std::mt19937 rng(test::Seed());
+  for (int t = 0; t < 12; ++t) {
+    const uint32_t nx = 12 + rng() % 50, ny = 12 + rng() % 50, nz = 12 + rng() % 50;
+    Volume vol(nx, ny, nz, 8);
+    const double cx = rng() % nx, cy = rng() % ny, cz = rng() % nz;
+    const double r = 3 + rng() % 12;
+    for (uint32_t z = 0; z < nz; ++z)
+      for (uint32_t y = 0; y < ny; ++y)
+        for (uint32_t x = 0; x < nx; ++x)
+          if (std::hypot(x - cx, y - cy, z - cz) < r)
+            vol.at(x, y, z) = static_cast<uint16_t>(1 + rng() % 254);
+    // Clear below `cut` and from `top` on; opaque enough between to stop.
+    MapTable map(8);
+    const uint32_t cut = 1 + rng() % 60, top = 150 + rng() % 100;
+    for (uint32_t v = cut; v < top; ++v)
+      map.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, 8 + rng() % 60));
+    const ViewBasis b = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                        static_cast<double>(rng() % 180) - 90);
+    const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                             std::to_string(nz) + " view " + b.ToString();
+    RenderParams slow = ViewParams(b, 12, Rounding::kTrunc, false);
+    RenderParams fast = ViewParams(b, 12, Rounding::kTrunc, true);
+    slow.ert_threshold = fast.ert_threshold = 0.5;
+    const RenderResult brute = MakeSoftwareRenderer()->Render(vol, map, slow);
+    const RenderResult cut_ends = MakeSoftwareRenderer()->Render(vol, map, fast);
+    ASSERT_EQ(cut_ends.accum.data, brute.accum.data) << what;
+    const Datapath dp{12, Rounding::kTrunc};
+    const uint32_t stop = StopRule(fast).at;
+    const MinMaxBlocks blocks(vol, 1);
+    const EmptySpace empty(blocks, map);
+    const ViewSkip skip(empty);
+    const ViewGeometry geo(vol, b, BBox::Whole(vol));
+    uint64_t kept = 0, all = 0;
+    for (uint32_t j = 0; j < geo.height(); ++j) {
+      for (uint32_t i = 0; i < geo.width(); ++i) {
+        Accum a_kept, a_all;
+        for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+          const Q16Point p = geo.Point(i, j, k);
+          if (!geo.Inside(p)) continue;
+          const uint32_t e = map.entry(TrilinearSample(vol, p));
+          if (a_all.a < stop) {
+            dp.Sample(a_all, e);
+            ++all;
+          }
+          if (a_kept.a < stop && !skip.Skip(p)) {
+            dp.Sample(a_kept, e);
+            ++kept;
+          }
+        }
+      }
+    }
+    EXPECT_LT(brute.stats.samples_visited, geo.SamplesInside()) << what << ": no ray stopped";
+    ASSERT_TRUE(cut_ends.stats.samples_visited == kept || cut_ends.stats.samples_visited == all)
+        << what << ": visited " << cut_ends.stats.samples_visited << ", kept " << kept
+        << ", all " << all;
+  }
+}
+
 TEST(ViewRender, RefusesWhatTheViewCannotMake) {
   const Volume vol(9, 9, 9, 8);
   const MapTable map(8);
