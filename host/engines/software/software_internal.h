@@ -195,8 +195,9 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
-// j's ClearCells of `vol` (AVX-512 F and BW), after LutSpan.
-void BuildClearCells(const Volume& vol, const ViewJob& j, ClearCells* out);
+// j's ClearCells of `vol` (AVX-512 F and BW), after LutSpan, on `threads`.
+void BuildClearCells(const Volume& vol, const ViewJob& j, int threads,
+                     ClearCells* out);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

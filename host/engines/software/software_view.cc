@@ -4,7 +4,9 @@
 // scalar path walks one ray at a time; the AVX2 one (software_view_avx2.cc)
 // eight neighbours along u in lanes, the AVX-512 one
 // (software_view_avx512.cc) sixteen.
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -89,7 +91,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   ClearCells cells;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
-    BuildClearCells(vol, j, &cells);
+    BuildClearCells(vol, j, p.threads, &cells);
     j.cells = &cells;
   }
 #endif
@@ -109,8 +111,17 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       j.inside = &inside;
       counted = true;
     }
+    // The bands from the image's middle out: the heaviest first, so that
+    // the threads end on the light ones at the top and bottom edges and
+    // finish together (the pool hands indices out in order).
+    std::vector<uint32_t> order(bands);
+    for (uint32_t b = 0; b < bands; ++b) order[b] = b;
+    const int64_t mid = bands - 1;  // twice the middle band
+    std::stable_sort(order.begin(), order.end(), [mid](uint32_t x, uint32_t y) {
+      return std::llabs(2 * int64_t{x} - mid) < std::llabs(2 * int64_t{y} - mid);
+    });
     ParallelItems(bands, p, [&](uint32_t b) {
-      visited += band(j, b * kViewBandRows);
+      visited += band(j, order[b] * kViewBandRows);
     });
 #endif
   } else {
