@@ -149,6 +149,7 @@ struct ViewJob {
 // a voxel more on the + side, 5^3) lies in one of the table's clear ends
 // (LutSpan's span: below lut_lo or above lut_hi where that entry's opacity
 // is 0), so that each of its samples changes nothing.
+constexpr uint32_t kCellEdge = 4;  // voxels a cell's edge (a power of 2; 2 was slower)
 struct ClearCells {
   std::vector<uint8_t> flag;  // x fastest; 4 bytes of padding after
   uint32_t nx = 0, nxy = 0;   // cells a row, a slice

@@ -314,7 +314,7 @@ VRC_VIEW512_INLINE __m512i SkippableRun(const uint8_t* flags, __m512i p[3],
 // lane of `m` leaps to the next cell while its sample's cell is clear (the
 // room to the cell's face that way over |D|, as LaneRun with r = 1 and
 // cells of 4 voxels).
-constexpr int kCellQ16Shift = 18;
+constexpr int kCellQ16Shift = 16 + __builtin_ctz(kCellEdge);
 VRC_VIEW512_INLINE __m512i CellRun(const uint8_t* cells, __m512i p[3],
                                    __m512i limit, __m512i run, __mmask16 m,
                                    const Consts& c) {

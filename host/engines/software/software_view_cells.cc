@@ -29,9 +29,9 @@ VRC_CELLS512 static void CellRows(const Volume& vol, uint32_t bz, uint32_t cy,
   const uint32_t nx = n[0], ny = n[1], nz = n[2];
   const uint16_t* vox = vol.data();
   const uint64_t sy = nx, sz = uint64_t{nx} * ny;
-  const uint32_t z0 = 4 * bz, z1 = std::min(z0 + 4, nz - 1);
+  const uint32_t z0 = kCellEdge * bz, z1 = std::min(z0 + kCellEdge, nz - 1);
   for (uint32_t by = 0; by < cy; ++by) {
-    const uint32_t y0 = 4 * by, y1 = std::min(y0 + 4, ny - 1);
+    const uint32_t y0 = kCellEdge * by, y1 = std::min(y0 + kCellEdge, ny - 1);
     const uint64_t at = (uint64_t{bz} * cy + by) * nx;
     for (uint32_t x = 0; x < nx; x += 32) {
       const __mmask32 m = nx - x >= 32 ? ~__mmask32{0}
@@ -55,8 +55,8 @@ VRC_CELLS512 void BuildClearCells(const Volume& vol, const ViewJob& j,
                                  int threads, ClearCells* out) {
   const auto& n = vol.dims();
   const uint32_t nx = n[0], ny = n[1], nz = n[2];
-  const uint32_t cx = ((nx - 1) >> 2) + 1, cy = ((ny - 1) >> 2) + 1,
-                 cz = ((nz - 1) >> 2) + 1;
+  const uint32_t cx = (nx - 1) / kCellEdge + 1, cy = (ny - 1) / kCellEdge + 1,
+                 cz = (nz - 1) / kCellEdge + 1;
   std::vector<uint16_t> lo(uint64_t{cz} * cy * nx), hi(lo.size());
   ParallelFor(cz, threads, [&](uint32_t bz) {
     CellRows(vol, bz, cy, lo.data(), hi.data());
@@ -70,7 +70,7 @@ VRC_CELLS512 void BuildClearCells(const Volume& vol, const ViewJob& j,
     const uint16_t* l = &lo[r * nx];
     const uint16_t* h = &hi[r * nx];
     for (uint32_t bx = 0; bx < cx; ++bx) {
-      const uint32_t x0 = 4 * bx, x1 = std::min(x0 + 4, nx - 1);
+      const uint32_t x0 = kCellEdge * bx, x1 = std::min(x0 + kCellEdge, nx - 1);
       uint16_t a = l[x0], b = h[x0];
       for (uint32_t x = x0 + 1; x <= x1; ++x) {
         a = std::min(a, l[x]);
