@@ -120,6 +120,47 @@ std::string AngleBenchText(const std::vector<AngleBenchRow>& rows) {
     s += buf;
   }
   s += "(!: the target is missed; visited: samples composited over samples inside)\n";
+  // The verdicts: the worst row of each target.
+  double worst_skip = 0, worst_auto = 0, worst_threads = 0;
+  std::string at_skip, at_auto, at_threads;
+  const auto where = [](const AngleBenchRow& r) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s at %g,%g on %d thread%s", r.scene.c_str(), r.az, r.el,
+                  r.threads, r.threads == 1 ? "" : "s");
+    return std::string(b);
+  };
+  for (const AngleBenchRow& r : rows) {
+    if (r.over_brute > worst_skip) {
+      worst_skip = r.over_brute;
+      at_skip = where(r);
+    }
+    if (r.scene == "walnut_auto" && r.over_brute > worst_auto) {
+      worst_auto = r.over_brute;
+      at_auto = where(r);
+    }
+    if (r.over_one_thread > worst_threads && one_thread(r) > 1e-3) {
+      worst_threads = r.over_one_thread;
+      at_threads = where(r);
+    }
+  }
+  const auto verdict = [&](const char* what, double worst, const std::string& at,
+                           bool holds, const char* target) {
+    std::snprintf(buf, sizeof buf, "  %s: worst %.3f (%s): %s (target %s)\n", what, worst,
+                  at.c_str(), holds ? "holds" : "MISSED", target);
+    s += buf;
+  };
+  if (worst_skip > 0) {
+    verdict("skipping against brute force", worst_skip, at_skip, worst_skip <= 1.03,
+            "skip/brute <= 1.03 everywhere");
+  }
+  if (worst_auto > 0) {
+    verdict("skipping where a quarter of the samples are empty", worst_auto, at_auto,
+            worst_auto <= 0.8, "walnut_auto skip/brute <= 0.80");
+  }
+  if (worst_threads > 0) {
+    verdict("two threads against one", worst_threads, at_threads, worst_threads <= 0.6,
+            "2/1 <= 0.6 where 1 thread takes over 1 ms");
+  }
   return s;
 }
 

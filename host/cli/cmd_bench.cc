@@ -2,6 +2,7 @@
 // vrc bench: run time against error for every engine and setting.
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <memory>
 #include <string>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "host/analysis/bench.h"
 #include "host/analysis/bench_angle.h"
 #include "host/analysis/bench_axis.h"
+#include "host/analysis/bench_fresh.h"
 #include "host/analysis/bench_shade.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
@@ -173,6 +175,49 @@ void RunAngles(const BenchArgs& a, const std::string& data_dir,
   std::printf("wrote %s/bench_angle.json\n", a.out.c_str());
 }
 
+// The fresh-process rows (issue 30): `vrc render --json` of the walnut CT
+// (when the data folder has it) at 35,25 and 60,40, one thread against two,
+// each a new process; printed, and bench_fresh.json into --out.
+void RunFresh(const BenchArgs& a, const std::string& data_dir, int processes) {
+  const std::string walnut = data_dir + "/walnut/walnut.vvd";
+  std::error_code ec;
+  if (data_dir.empty() || !std::filesystem::exists(walnut, ec)) {
+    std::printf("\n(a fresh process, one thread against two: no walnut.vvd in the data "
+                "folder, left out)\n");
+    return;
+  }
+  host::FreshBenchOptions fo;
+  fo.exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  if (fo.exe.empty()) throw Error("bench: /proc/self/exe: cannot find the vrc binary");
+  fo.volume = walnut;
+  fo.processes = processes;
+  fo.scratch = (std::filesystem::temp_directory_path(ec) /
+                ("vrc-bench-fresh-" + std::to_string(getpid()) + ".log"))
+                   .string();
+  std::vector<host::FreshBenchRow> rows;
+  for (const char* view : {"35,25", "60,40"}) {
+    fo.args = {"--view", view};
+    host::ProgressBar bar(std::string("bench fresh processes ") + view);
+    fo.progress = bar.Callback();
+    rows.push_back(host::RunFreshBench(fo));
+  }
+  std::printf("%s", host::FreshBenchText(rows).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::FreshBenchRow& r : rows) {
+    j.push_back({{"volume", r.volume},
+                 {"options", r.args},
+                 {"processes", r.processes},
+                 {"one_thread_median_seconds", r.one_median},
+                 {"two_threads_median_seconds", r.two_median},
+                 {"pairs_ratio", r.ratio}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_fresh.json", text.data(), text.size());
+  std::printf("wrote %s/bench_fresh.json\n", a.out.c_str());
+}
+
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
     throw UsageError("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
@@ -215,6 +260,7 @@ void Run(const BenchArgs& a) {
   if (!a.no_views) {
     RunViews(a, o.batch_seconds, o.runs);
     RunAngles(a, o.data_dir, o.batch_seconds, o.runs);
+    RunFresh(a, o.data_dir, a.quick ? 5 : 15);
     RunShade(a, o.data_dir, o.batch_seconds, o.runs);
     RunAxisViews(a, o.data_dir, o.batch_seconds, o.runs);
   }
@@ -244,7 +290,8 @@ void RegisterBench(CLI::App& app) {
                 "edge of the sphere of the any-view rows (default 256)");
   c->add_flag("--no-views", args->no_views,
               "leave out the any-view rows (software at 30,0 30,20 45,45 against +z; "
-              "every scene at 35,25 and 60,40, skipping on and off, 1 and 2 threads; views "
+              "every scene at 35,25 and 60,40, skipping on and off, 1 and 2 threads; the walnut "
+              "in fresh processes, 1 thread against 2; views "
               "along an axis against --dir) and the shading and MIP rows (software, shaded "
               "and MIP against composite)");
   c->add_flag("--views-only", args->views_only,

@@ -113,28 +113,49 @@ uint32_t ViewSkip::KeepRun(const Q16Point& p, const Q16Vec& d) const {
   return CubeRun(p, d, f >> kKeepShift);
 }
 
-double ViewRays::SkipStepRatio(uint32_t stride) const {
-  if (skip_ == nullptr || stride == 0) return 1;
+ViewRays::SkipEstimate ViewRays::EstimateSkip(uint32_t stride) const {
+  SkipEstimate e;
+  if (skip_ == nullptr || stride == 0) return e;
   const Q16Vec& d = geo_.basis().d;
-  uint64_t steps = 0, samples = 0;
   for (uint32_t j = stride / 2; j < geo_.height(); j += stride) {
     for (uint32_t i = stride / 2; i < geo_.width(); i += stride) {
       int64_t k0 = 0, k1 = -1;
       if (!geo_.RayRange(i, j, &k0, &k1)) continue;
-      samples += static_cast<uint64_t>(k1 - k0 + 1);
+      ++e.rays;
+      e.samples += static_cast<uint64_t>(k1 - k0 + 1);
       Q16Point p = geo_.Point(i, j, k0);
+      // The ray's first kept sample and the end of its last run of them,
+      // with the steps taken before each.
+      // (k may be negative.)
+      bool kept = false;
+      int64_t first = 0, end = 0;
+      uint64_t steps = 0, steps_first = 0, steps_end = 0;
       for (int64_t k = k0; k <= k1;) {
         // A leap is one step; a run of kept samples one a sample.
         const uint32_t leap = skip_->Leap(p, d);
         const int64_t n = std::min<int64_t>(
             leap ? leap : std::max<uint32_t>(1, skip_->KeepRun(p, d)), k1 - k + 1);
+        if (!leap && !kept) {
+          kept = true;
+          first = k;
+          steps_first = steps;
+        }
         steps += leap ? 1 : static_cast<uint64_t>(n);
         k += n;
+        if (!leap) {
+          end = k;
+          steps_end = steps;
+        }
         for (int a = 0; a < 3; ++a) p[a] += n * d[a];
+      }
+      e.steps += steps;
+      if (kept) {
+        e.clipped += static_cast<uint64_t>(end - first);
+        e.clipped_steps += steps_end - steps_first;
       }
     }
   }
-  return samples ? static_cast<double>(steps) / static_cast<double>(samples) : 1;
+  return e;
 }
 
 void ViewRays::Samples(uint32_t i, uint32_t j,

@@ -174,12 +174,19 @@ class ViewRays {
     }
     return n;
   }
-  // What skipping saves an engine that steps each ray a sample or a leap
-  // at a time: the steps (samples kept plus leaps) over the samples, on
-  // the rays of every `stride`-th pixel on both image axes (1 without
-  // skipping or without samples). About `stride` squared times faster than
-  // the render it predicts.
-  double SkipStepRatio(uint32_t stride) const;
+  // What skipping saves, on the rays of every `stride`-th pixel on both
+  // image axes (about `stride` squared times faster than the render it
+  // predicts): an engine that steps each ray a sample or a leap at a time,
+  // and one that first clips each ray to its first and last sample the
+  // skipping keeps (its entry and exit). All 0 without skipping.
+  struct SkipEstimate {
+    uint64_t rays = 0;     // the probed rays with samples inside
+    uint64_t samples = 0;  // their samples inside
+    uint64_t steps = 0;    // samples kept plus leaps
+    uint64_t clipped = 0;  // the samples from each ray's first kept to its last
+    uint64_t clipped_steps = 0;  // the steps between the same two
+  };
+  SkipEstimate EstimateSkip(uint32_t stride) const;
   // Pixel (i, j)'s samples to composite, all of them, in order: replaces
   // the contents of `out`.
   void Samples(uint32_t i, uint32_t j, std::vector<uint16_t>* out) const;

@@ -133,6 +133,9 @@ struct ViewJob {
   // The skipping the vector paths look up (rays->skip(), or null where it
   // would not pay: RenderView).
   const ViewSkip* skip = nullptr;
+  // The skipping the AVX-512 stream clips each ray's ends by before it
+  // takes the ray (ClipRaysAvx512), or null.
+  const ViewSkip* clip = nullptr;
 };
 
 // Renders a view (params.view) in fixed point: the front of the software
@@ -154,6 +157,13 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
+// The rays 0 .. n - 1 (count[i] samples from point p[.][i], stepping d;
+// pixel[i]) less the samples `skip` holds for at the front and at the back
+// of each (ViewSkip::Leap forwards from the first, backwards from the
+// last), those left without any removed, the others moved down in order:
+// the number left (software_view_clip.cc). Needs AVX-512 F and BW.
+uint32_t ClipRaysAvx512(const ViewSkip& skip, const Q16Vec& d, uint32_t n,
+                        int32_t* count, int32_t* const p[3], int32_t* pixel);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

@@ -6,6 +6,8 @@
 // (software_view_avx512.cc) sixteen.
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -16,12 +18,17 @@ namespace vrc::host::software {
 
 namespace {
 
-// The skipping's estimate (ViewRays::SkipStepRatio) takes every 16th ray on
+// The skipping's estimate (ViewRays::EstimateSkip) takes every 16th ray on
 // both image axes (a probed ray costs about as much as rendering one: the
-// estimate costs under 1 %), and the vector paths skip when its steps are at
-// most this fraction of the samples (docs/NUMERICS.md, "Speed").
+// estimate costs under 1 %), and the vector paths look blocks up when its
+// steps are at most this fraction of the samples (docs/NUMERICS.md, "At an
+// angle").
 constexpr uint32_t kSkipProbeStride = 16;
 constexpr double kSkipPaysBelow = 0.7;
+// What clipping a ray's ends costs the AVX-512 stream, in samples (its
+// leaps, sixteen rays at a time, against the stream's steps): it clips
+// where the estimate's rays cut more than this each on average.
+constexpr uint64_t kClipCostPerRay = 2;
 
 }  // namespace
 
@@ -74,12 +81,31 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   }
   // Looking a sample's block up costs a vector path about a third of a
   // sample (docs/NUMERICS.md, "Speed"): it looks them up only where the
-  // leaps save more, as estimated on a sixty-fourth of the rays. Where it
-  // does not, it composites the skippable samples too (their opacity is 0:
-  // no accumulator changes; they count as visited), and still stops early.
-  if (view.rays->skip() != nullptr &&
-      view.rays->SkipStepRatio(kSkipProbeStride) <= kSkipPaysBelow) {
-    j.skip = view.rays->skip();
+  // leaps save more, as estimated on a 256th of the rays. Where it does
+  // not, it composites the skippable samples too (their opacity is 0: no
+  // accumulator changes; they count as visited), and still stops early.
+  // The AVX-512 stream first clips every ray to its first and last sample
+  // the skipping keeps (ClipRaysAvx512: a few leaps a ray, sixteen rays at
+  // a time), where that cuts more samples than it costs, and judges the
+  // lookups on what is left between.
+  if (const ViewSkip* skip = view.rays->skip()) {
+    const ViewRays::SkipEstimate e = view.rays->EstimateSkip(kSkipProbeStride);
+    uint64_t samples = e.samples, steps = e.steps;
+    if (path == ViewPath::kAvx512 && !j.shade &&
+        e.clipped + kClipCostPerRay * e.rays < e.samples) {
+      j.clip = skip;
+      samples = e.clipped;
+      steps = e.clipped_steps;
+    }
+    // VRC_VIEW_LOOKUPS=always or never overrides the estimate (to
+    // cross-check the paths; the images are the same).
+    const char* force = std::getenv("VRC_VIEW_LOOKUPS");
+    const bool always = force && std::strcmp(force, "always") == 0;
+    const bool never = force && std::strcmp(force, "never") == 0;
+    if (always || (!never && static_cast<double>(steps) <=
+                                 kSkipPaysBelow * static_cast<double>(samples))) {
+      j.skip = skip;
+    }
   }
   std::atomic<uint64_t> visited{0}, inside{0};
   bool counted = false;  // whether the bands counted the inside samples

@@ -270,6 +270,17 @@ inline void ListRays(const ViewGeometry& geo, uint32_t row, uint32_t rows,
   }
 }
 
+// The rays' ends clipped (ClipRaysAvx512), those left without samples
+// dropped.
+inline void ClipRayList(const ViewSkip& skip, const Q16Vec& d, RayList* rays) {
+  int32_t* const p[3] = {rays->p[0].data(), rays->p[1].data(), rays->p[2].data()};
+  const uint32_t n = ClipRaysAvx512(skip, d, static_cast<uint32_t>(rays->count.size()),
+                                    rays->count.data(), p, rays->pixel.data());
+  rays->count.resize(n);
+  for (auto& v : rays->p) v.resize(n);
+  rays->pixel.resize(n);
+}
+
 // Sixteen rays in lanes, each at a sample of its own: a lane that finishes
 // its ray (its last sample, or the stop) takes the band's next one.
 struct Stream {
@@ -421,6 +432,7 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   static thread_local RayList rays;
   ListRays(geo, row, rows, &rays);
   if (j.inside) *j.inside += rays.inside;
+  if (j.clip != nullptr) ClipRayList(*j.clip, geo.basis().d, &rays);
   Consts c;
   MakeConsts(j, &c);
   const uint16_t* vox = j.rays->volume().data();

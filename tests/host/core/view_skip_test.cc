@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "host/core/empty_space.h"
@@ -152,6 +153,92 @@ TEST(ViewSkip, LeapsAndRunsClaimOnlyTheirKind) {
   ASSERT_GT(runs, 1000u);
   EXPECT_GT(static_cast<double>(leapt) / leaps, 4.0) << "leaps are too short";
   EXPECT_GT(static_cast<double>(run_samples) / runs, 2.0) << "runs are too short";
+}
+
+// The estimate before a render, on every ray (stride 1): its counts are
+// those of the per-sample rule, ray by ray: the samples inside, and the
+// samples from a ray's first kept one to its last (the entry and exit the
+// AVX-512 stream clips to), with at least one step a kept sample between.
+TEST(ViewSkip, EstimateCountsTheRaysEnds) {
+  std::mt19937 rng(Seed());
+  uint64_t cut = 0;
+  for (int t = 0; t < 12; ++t) {
+    const Scene s = RandomScene(rng);
+    const MinMaxBlocks blocks(s.vol, 1);
+    const EmptySpace empty(blocks, s.map);
+    const ViewSkip skip(empty);
+    const ViewBasis basis = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                            static_cast<double>(rng() % 180) - 90);
+    const ViewGeometry geo(s.vol, basis, BBox::Whole(s.vol));
+    const ViewRays rays(s.vol, geo, &skip);
+    const uint32_t stride = t % 3 == 0 ? 3 : 1;
+    const ViewRays::SkipEstimate e = rays.EstimateSkip(stride);
+    uint64_t n = 0, samples = 0, clipped = 0, kept = 0;
+    for (uint32_t j = stride / 2; j < geo.height(); j += stride) {
+      for (uint32_t i = stride / 2; i < geo.width(); i += stride) {
+        int64_t k0 = 0, k1 = 0;
+        if (!geo.RayRange(i, j, &k0, &k1)) continue;
+        ++n;
+        samples += static_cast<uint64_t>(k1 - k0 + 1);
+        int64_t first = INT64_MAX, last = INT64_MIN;
+        for (int64_t k = k0; k <= k1; ++k) {
+          if (skip.Skip(geo.Point(i, j, k))) continue;
+          ++kept;
+          first = std::min(first, k);
+          last = std::max(last, k);
+        }
+        if (first <= last) clipped += static_cast<uint64_t>(last - first + 1);
+      }
+    }
+    const std::string what = basis.ToString();
+    EXPECT_EQ(e.rays, n) << what;
+    EXPECT_EQ(e.samples, samples) << what;
+    EXPECT_EQ(e.clipped, clipped) << what;
+    EXPECT_GE(e.clipped_steps, kept) << what;
+    EXPECT_LE(e.clipped_steps, clipped) << what;
+    EXPECT_LE(e.clipped_steps, e.steps) << what;
+    EXPECT_GE(e.steps, kept) << what;
+    cut += samples - clipped;
+  }
+  EXPECT_GT(cut, 0u) << "no ray had a skippable end";
+  // Without skipping there is nothing to estimate.
+  const Scene s = RandomScene(rng);
+  const ViewGeometry geo(s.vol, BasisFromAngles(30, 20), BBox::Whole(s.vol));
+  EXPECT_EQ(ViewRays(s.vol, geo, nullptr).EstimateSkip(1).samples, 0u);
+}
+
+// Backwards (-D), as the stream's clipping leaps from a ray's last sample:
+// a leap claims only samples Skip holds for.
+TEST(ViewSkip, LeapsBackwardsClaimOnlySkippable) {
+  std::mt19937 rng(Seed());
+  uint64_t leaps = 0;
+  for (int t = 0; t < 20; ++t) {
+    const Scene s = RandomScene(rng);
+    const MinMaxBlocks blocks(s.vol, 1);
+    const EmptySpace empty(blocks, s.map);
+    const ViewSkip skip(empty);
+    const ViewBasis basis = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                            static_cast<double>(rng() % 180) - 90);
+    const ViewGeometry geo(s.vol, basis, BBox::Whole(s.vol));
+    const Q16Vec& d = basis.d;
+    const Q16Vec back = {-d[0], -d[1], -d[2]};
+    for (int ray = 0; ray < 200; ++ray) {
+      const uint32_t i = rng() % geo.width(), j = rng() % geo.height();
+      int64_t k0 = 0, k1 = 0;
+      if (!geo.RayRange(i, j, &k0, &k1)) continue;
+      for (int64_t k = k1; k >= k0; --k) {
+        const uint32_t leap = skip.Leap(geo.Point(i, j, k), back);
+        ASSERT_EQ(leap > 0, skip.Skip(geo.Point(i, j, k)));
+        if (leap > 0) ++leaps;
+        for (int64_t q = k; q >= k0 && q > k - static_cast<int64_t>(leap); --q) {
+          ASSERT_TRUE(skip.Skip(geo.Point(i, j, q)))
+              << basis.ToString() << " pixel " << i << "," << j << " back from k " << k
+              << " claims " << leap << ", wrong at " << q;
+        }
+      }
+    }
+  }
+  ASSERT_GT(leaps, 1000u);
 }
 
 }  // namespace

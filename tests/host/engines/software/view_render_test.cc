@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <tuple>
@@ -335,10 +336,12 @@ TEST(ViewRender, EarlyStopIsExact) {
 // must give brute force's integers, and visit exactly the samples the
 // per-sample rule keeps (ViewSkip::Skip, up to the stop at A = ONE), or,
 // where the engine judged the lookups not worth it, every sample up to the
-// stop. Some renders must take the lookups, some (vector paths) not.
+// stop, or (the AVX-512 stream, its rays clipped to their entry and exit)
+// every sample from a ray's first kept one to its last, up to the stop.
+// Some renders must take the lookups, some (vector paths) not.
 TEST(ViewRender, LeapingIsExactOnRandomScenes) {
   std::mt19937 rng(test::Seed());
-  int looked_up = 0, not_looked_up = 0;
+  int looked_up = 0, not_looked_up = 0, clipped_only = 0;
   for (int t = 0; t < 24; ++t) {
     const uint32_t nx = 9 + rng() % 70, ny = 9 + rng() % 70, nz = 9 + rng() % 70;
     Volume vol(nx, ny, nz, t % 2 ? 8 : 12);
@@ -363,8 +366,12 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
     const Datapath dp{12, Rounding::kTrunc};
     const RenderResult brute = MakeSoftwareRenderer()->Render(
         vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+    // Every third scene with the lookups forced on (VRC_VIEW_LOOKUPS), so
+    // that they are taken whatever the estimate says.
+    if (t % 3 == 1) setenv("VRC_VIEW_LOOKUPS", "always", 1);
     const RenderResult fast = MakeSoftwareRenderer()->Render(
         vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+    unsetenv("VRC_VIEW_LOOKUPS");
     ASSERT_EQ(fast.accum.data, brute.accum.data) << what;
     if (t % 6 == 0) {
       ASSERT_EQ(brute.accum.data, Reference(vol, map, b, BBox::Whole(vol), dp).data) << what;
@@ -374,10 +381,19 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
     const EmptySpace empty(blocks, map);
     const ViewSkip skip(empty);
     const ViewGeometry geo(vol, b, BBox::Whole(vol));
-    uint64_t kept = 0, all = 0;
+    uint64_t kept = 0, all = 0, clipped = 0;
     for (uint32_t j = 0; j < geo.height(); ++j) {
       for (uint32_t i = 0; i < geo.width(); ++i) {
-        Accum a_kept, a_all;
+        // The ray's kept samples' first and last k.
+        int64_t first = INT64_MAX, last = INT64_MIN;
+        for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+          const Q16Point p = geo.Point(i, j, k);
+          if (geo.Inside(p) && !skip.Skip(p)) {
+            first = std::min(first, k);
+            last = std::max(last, k);
+          }
+        }
+        Accum a_kept, a_all, a_clipped;
         for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
           const Q16Point p = geo.Point(i, j, k);
           if (!geo.Inside(p)) continue;
@@ -390,20 +406,34 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
             dp.Sample(a_kept, e);
             ++kept;
           }
+          if (a_clipped.a < dp.One() && k >= first && k <= last) {
+            dp.Sample(a_clipped, e);
+            ++clipped;
+          }
         }
       }
     }
-    if (kept != all && fast.stats.samples_visited == kept) ++looked_up;
-    if (kept != all && fast.stats.samples_visited == all) ++not_looked_up;
-    ASSERT_TRUE(fast.stats.samples_visited == kept || fast.stats.samples_visited == all)
-        << what << ": visited " << fast.stats.samples_visited << ", kept " << kept
-        << ", all " << all;
+    const uint64_t visited = fast.stats.samples_visited;
+    if (kept != all && kept != clipped && visited == kept) ++looked_up;
+    if (kept != all && visited != kept && (visited == all || visited == clipped)) {
+      ++not_looked_up;
+    }
+    if (clipped != all && clipped != kept && visited == clipped) ++clipped_only;
+    ASSERT_TRUE(visited == kept || visited == all || visited == clipped)
+        << what << ": visited " << visited << ", kept " << kept << ", all " << all
+        << ", clipped " << clipped;
     EXPECT_EQ(fast.stats.samples_total, geo.SamplesInside()) << what;
   }
   EXPECT_GT(looked_up, 0);
   // (The scalar path always looks them up: it walks one ray at a time.)
   if (std::string(SoftwareIsaName()) != "scalar") {
     EXPECT_GT(not_looked_up, 0);
+  }
+  // The AVX-512 stream clips the rays' ends (and only it).
+  if (std::string(SoftwareIsaName()) == "avx512") {
+    EXPECT_GT(clipped_only, 0);
+  } else {
+    EXPECT_EQ(clipped_only, 0);
   }
 }
 
