@@ -58,16 +58,19 @@ class ThreadPool {
     return *pool;
   }
 
+  // At least `helpers` workers, started (not waited for).
+  void Start(int helpers) {
+    std::lock_guard<std::mutex> lock(mu_);
+    StartLocked(helpers);
+  }
+
   // False when the pool is busy with another caller's job.
   bool TryRun(Job& job, int helpers) {
     std::unique_lock<std::mutex> submit(submit_, std::try_to_lock);
     if (!submit.owns_lock()) return false;
     {
       std::lock_guard<std::mutex> lock(mu_);
-      while (static_cast<int>(workers_.size()) < helpers) {
-        const int id = static_cast<int>(workers_.size());
-        workers_.emplace_back([this, id] { Loop(id); });
-      }
+      StartLocked(helpers);
       job_ = &job;
       helpers_ = helpers;
       generation_.fetch_add(1, std::memory_order_release);
@@ -114,6 +117,13 @@ class ThreadPool {
 #endif
   }
 
+  void StartLocked(int helpers) {
+    while (static_cast<int>(workers_.size()) < helpers) {
+      const int id = static_cast<int>(workers_.size());
+      workers_.emplace_back([this, id] { Loop(id); });
+    }
+  }
+
   void Loop(int id) {
     uint64_t seen = 0;
     for (;;) {
@@ -151,6 +161,11 @@ class ThreadPool {
 };
 
 }  // namespace
+
+void StartThreads(int threads) {
+  const int n = std::min(ResolveThreads(threads), 256);
+  if (n > 1) ThreadPool::Shared().Start(n - 1);
+}
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;

@@ -27,6 +27,13 @@ void ParallelFor(uint32_t count, int threads,
                  const std::function<void(uint32_t)>& body,
                  const std::function<void(uint32_t)>& done = {});
 
+// Starts the pool's threads for ParallelFor calls on up to `threads`
+// threads (0: all cores) without waiting for them, so that a caller that
+// has work of its own to do first (a render building its tables) does not
+// pay for their start later: a fresh process's first render. Nothing when
+// they are running already or one thread is asked for.
+void StartThreads(int threads);
+
 // The number of threads `threads` means: itself when positive, else all cores.
 int ResolveThreads(int threads);
 

@@ -29,6 +29,10 @@ constexpr double kSkipPaysBelow = 0.7;
 // leaps, sixteen rays at a time, against the stream's steps): it clips
 // where the estimate's rays cut more than this each on average.
 constexpr uint64_t kClipCostPerRay = 2;
+// A render of fewer samples to composite than this (some 0.2 ms on one
+// thread) stays on one: handing half of it to another thread costs more
+// than it saves (waking it, its caches cold).
+constexpr uint64_t kOneThreadBelow = 50000;
 
 }  // namespace
 
@@ -88,8 +92,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // the skipping keeps (ClipRaysAvx512: a few leaps a ray, sixteen rays at
   // a time), where that cuts more samples than it costs, and judges the
   // lookups on what is left between.
+  ViewRays::SkipEstimate estimate;
   if (const ViewSkip* skip = view.rays->skip()) {
-    const ViewRays::SkipEstimate e = view.rays->EstimateSkip(kSkipProbeStride);
+    estimate = view.rays->EstimateSkip(kSkipProbeStride);
+    const ViewRays::SkipEstimate& e = estimate;
     uint64_t samples = e.samples, steps = e.steps;
     if (path == ViewPath::kAvx512 && !j.shade &&
         e.clipped + kClipCostPerRay * e.rays < e.samples) {
@@ -107,6 +113,16 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       j.skip = skip;
     }
   }
+  // The samples the bands will step, from the estimate (or, without
+  // skipping, every ray at its longest): a small render stays on one thread.
+  const uint64_t probed = uint64_t{kSkipProbeStride} * kSkipProbeStride;
+  uint64_t work = geo.pixels() * static_cast<uint64_t>(geo.k_hi() - geo.k_lo() + 1);
+  if (estimate.rays > 0) {
+    work = probed * (j.skip ? (j.clip ? estimate.clipped_steps : estimate.steps)
+                            : (j.clip ? estimate.clipped : estimate.samples));
+  }
+  RenderParams run = p;
+  if (work < kOneThreadBelow) run.threads = 1;
   std::atomic<uint64_t> visited{0}, inside{0};
   bool counted = false;  // whether the bands counted the inside samples
   if (!mode && view.AllEmpty()) {
@@ -123,12 +139,12 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       j.inside = &inside;
       counted = true;
     }
-    ParallelItems(bands, p, [&](uint32_t b) {
+    ParallelItems(bands, run, [&](uint32_t b) {
       visited += band(j, b * kViewBandRows);
     });
 #endif
   } else {
-    ParallelItems(geo.height(), p,
+    ParallelItems(geo.height(), run,
                   [&](uint32_t row) { visited += ViewRowScalar(j, row); });
   }
   (void)path;
