@@ -42,6 +42,30 @@ TEST(ThreadPool, SharesTheWorkOut) {
   EXPECT_EQ(ids.size(), 2u);
 }
 
+// Threads started ahead of a job (StartThreads, no job yet) take part in
+// the next one: the pool then has a helper waiting when it comes, and the
+// job's indices all run once.
+TEST(ThreadPool, ThreadsStartedAheadJoinTheNextJob) {
+  StartThreads(1);  // nothing to start
+  StartThreads(3);
+  StartThreads(3);  // running already: nothing more
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::mutex mu;
+  std::set<std::thread::id> ids;
+  std::atomic<int> started{0};
+  std::vector<std::atomic<int>> hits(3);
+  ParallelFor(3, 3, [&](uint32_t i) {
+    ++hits[i];
+    ++started;
+    for (int spin = 0; started < 3 && spin < 2000000; ++spin)
+      std::this_thread::yield();
+    std::lock_guard<std::mutex> lock(mu);
+    ids.insert(std::this_thread::get_id());
+  });
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(hits[i].load(), 1) << "index " << i;
+  EXPECT_GE(ids.size(), 2u);
+}
+
 TEST(ThreadPool, ReportsProgressOnTheCaller) {
   const std::thread::id caller = std::this_thread::get_id();
   std::vector<uint32_t> seen;
