@@ -25,10 +25,6 @@ namespace {
 // angle").
 constexpr uint32_t kSkipProbeStride = 16;
 constexpr double kSkipPaysBelow = 0.7;
-// What clipping a ray's ends costs the AVX-512 stream, in samples (its
-// leaps, sixteen rays at a time, against the stream's steps): it clips
-// where the estimate's rays cut more than this each on average.
-constexpr uint64_t kClipCostPerRay = 2;
 // A render of fewer samples to composite than this (some 0.2 ms on one
 // thread) stays on one: handing half of it to another thread costs more
 // than it saves (waking it, its caches cold).
@@ -90,15 +86,18 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // accumulator changes; they count as visited), and still stops early.
   // The AVX-512 stream first clips every ray to its first and last sample
   // the skipping keeps (ClipRaysAvx512: a few leaps a ray, sixteen rays at
-  // a time), where that cuts more samples than it costs, and judges the
-  // lookups on what is left between.
+  // a time), and judges the lookups on what is left between.
   ViewRays::SkipEstimate estimate;
   if (const ViewSkip* skip = view.rays->skip()) {
     estimate = view.rays->EstimateSkip(kSkipProbeStride);
     const ViewRays::SkipEstimate& e = estimate;
     uint64_t samples = e.samples, steps = e.steps;
-    if (path == ViewPath::kAvx512 && !j.shade &&
-        e.clipped + kClipCostPerRay * e.rays < e.samples) {
+    // Clipping costs a ray about two samples where its ends are empty (a
+    // few leaps, sixteen rays at a time) and a sixteenth of a gather where
+    // they are not: always worth it where any block may be skipped (the
+    // estimate's few rays of a small image can miss what it would cut:
+    // the nucleon's 2.6 K rays at 35,25).
+    if (path == ViewPath::kAvx512 && !j.shade && skip->skipped_blocks() > 0) {
       j.clip = skip;
       samples = e.clipped;
       steps = e.clipped_steps;
