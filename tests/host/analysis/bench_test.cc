@@ -13,6 +13,8 @@
 
 #include "host/analysis/bench_angle.h"
 #include "host/analysis/bench_axis.h"
+#include "host/analysis/bench_fresh.h"
+#include "host/core/error.h"
 #include "host/io/generate.h"
 
 namespace vrc::host {
@@ -104,6 +106,68 @@ TEST(Bench, AngleRowsCoverEveryConfiguration) {
   const std::string text = AngleBenchText(rows);
   EXPECT_NE(text.find("walnut_auto"), std::string::npos);
   EXPECT_NE(text.find("skip/brute"), std::string::npos);
+}
+
+// The verdicts under the angle rows: the worst row of each target, and
+// whether it holds.
+TEST(Bench, AngleVerdictsNameTheWorstRow) {
+  std::vector<AngleBenchRow> rows(4);
+  for (AngleBenchRow& r : rows) {
+    r.scene = "walnut_auto";
+    r.az = 35;
+    r.el = 25;
+    r.median_seconds = 0.004;
+  }
+  rows[1].skip = rows[3].skip = true;
+  rows[2].threads = rows[3].threads = 2;
+  rows[1].over_brute = 0.78;
+  rows[3].over_brute = 0.84;  // the worst, above 0.80
+  rows[2].over_one_thread = 0.55;
+  rows[3].over_one_thread = 0.58;
+  std::string text = AngleBenchText(rows);
+  EXPECT_NE(text.find("skipping against brute force: worst 0.840 (walnut_auto at 35,25 on 2 "
+                      "threads): holds"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("empty: worst 0.840 (walnut_auto at 35,25 on 2 threads): MISSED"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("two threads against one: worst 0.580"), std::string::npos) << text;
+  EXPECT_NE(text.find("on 2 threads): holds (target 2/1"), std::string::npos) << text;
+  rows[3].over_brute = 1.05;
+  rows[3].over_one_thread = 0.7;
+  text = AngleBenchText(rows);
+  EXPECT_NE(text.find("worst 1.050 (walnut_auto at 35,25 on 2 threads): MISSED (target "
+                      "skip/brute <= 1.03"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("worst 0.700 (walnut_auto at 35,25 on 2 threads): MISSED"),
+            std::string::npos)
+      << text;
+}
+
+TEST(Bench, FreshRowsSayWhetherTwoThreadsHelp) {
+  FreshBenchRow r;
+  r.volume = "walnut.vvd";
+  r.args = "--view 35,25";
+  r.processes = 15;
+  r.one_median = 0.004;
+  r.two_median = 0.003;
+  r.ratio = 0.74;
+  FreshBenchRow slow = r;
+  slow.two_median = 0.0045;
+  const std::string text = FreshBenchText({r, slow});
+  const size_t first = text.find("holds (target 2/1 <= 1)");
+  ASSERT_NE(first, std::string::npos) << text;
+  EXPECT_NE(text.find("MISSED (target 2/1 <= 1)", first), std::string::npos) << text;
+  EXPECT_NE(text.find("1.125!"), std::string::npos) << text;
+  // A binary that does not run is an error, not a row of zeros.
+  FreshBenchOptions o;
+  o.exe = "/nonexistent/vrc";
+  o.volume = "walnut.vvd";
+  o.processes = 1;
+  o.scratch = ::testing::TempDir() + "/fresh.log";
+  EXPECT_THROW(RunFreshBench(o), Error);
 }
 
 }  // namespace
