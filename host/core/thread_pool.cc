@@ -111,6 +111,9 @@ class ThreadPool {
     }
   }
 
+  // Keeps a store from being optimised away.
+  static void Touch(const void* p) { asm volatile("" : : "r"(p) : "memory"); }
+
   static void Pause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
@@ -125,6 +128,14 @@ class ThreadPool {
   }
 
   void Loop(int id) {
+    // A new thread's first allocation sets up its own malloc arena and
+    // faults its first pages in: done here, while the caller that started
+    // it (StartThreads) is still building its tables, not in its first job.
+    {
+      std::vector<char> warm(size_t{1} << 16);
+      for (size_t i = 0; i < warm.size(); i += 4096) warm[i] = 1;
+      Touch(warm.data());
+    }
     uint64_t seen = 0;
     for (;;) {
       // Spin for a moment, then sleep until the next job.
