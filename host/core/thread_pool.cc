@@ -58,16 +58,19 @@ class ThreadPool {
     return *pool;
   }
 
+  // At least `helpers` workers, started (not waited for).
+  void Start(int helpers) {
+    std::lock_guard<std::mutex> lock(mu_);
+    StartLocked(helpers);
+  }
+
   // False when the pool is busy with another caller's job.
   bool TryRun(Job& job, int helpers) {
     std::unique_lock<std::mutex> submit(submit_, std::try_to_lock);
     if (!submit.owns_lock()) return false;
     {
       std::lock_guard<std::mutex> lock(mu_);
-      while (static_cast<int>(workers_.size()) < helpers) {
-        const int id = static_cast<int>(workers_.size());
-        workers_.emplace_back([this, id] { Loop(id); });
-      }
+      StartLocked(helpers);
       job_ = &job;
       helpers_ = helpers;
       generation_.fetch_add(1, std::memory_order_release);
@@ -108,13 +111,31 @@ class ThreadPool {
     }
   }
 
+  // Keeps a store from being optimised away.
+  static void Touch(const void* p) { asm volatile("" : : "r"(p) : "memory"); }
+
   static void Pause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
   }
 
+  void StartLocked(int helpers) {
+    while (static_cast<int>(workers_.size()) < helpers) {
+      const int id = static_cast<int>(workers_.size());
+      workers_.emplace_back([this, id] { Loop(id); });
+    }
+  }
+
   void Loop(int id) {
+    // A new thread's first allocation sets up its own malloc arena and
+    // faults its first pages in: done here, while the caller that started
+    // it (StartThreads) is still building its tables, not in its first job.
+    {
+      std::vector<char> warm(size_t{1} << 16);
+      for (size_t i = 0; i < warm.size(); i += 4096) warm[i] = 1;
+      Touch(warm.data());
+    }
     uint64_t seen = 0;
     for (;;) {
       // Spin for a moment, then sleep until the next job.
@@ -151,6 +172,11 @@ class ThreadPool {
 };
 
 }  // namespace
+
+void StartThreads(int threads) {
+  const int n = std::min(ResolveThreads(threads), 256);
+  if (n > 1) ThreadPool::Shared().Start(n - 1);
+}
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;

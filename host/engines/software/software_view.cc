@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <chrono>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -18,12 +19,17 @@ namespace vrc::host::software {
 
 namespace {
 
-// The skipping's estimate (ViewRays::SkipStepRatio) takes every 16th ray on
+// The skipping's estimate (ViewRays::EstimateSkip) takes every 16th ray on
 // both image axes (a probed ray costs about as much as rendering one: the
-// estimate costs under 1 %), and the vector paths skip when its steps are at
-// most this fraction of the samples (docs/NUMERICS.md, "Speed").
+// estimate costs under 1 %), and the vector paths look blocks up when its
+// steps are at most this fraction of the samples (docs/NUMERICS.md, "At an
+// angle").
 constexpr uint32_t kSkipProbeStride = 16;
 constexpr double kSkipPaysBelow = 0.7;
+// A render of fewer samples to composite than this (some 0.2 ms on one
+// thread) stays on one: handing half of it to another thread costs more
+// than it saves (waking it, its caches cold).
+constexpr uint64_t kOneThreadBelow = 50000;
 
 }  // namespace
 
@@ -77,12 +83,37 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   }
   // Looking a sample's block up costs a vector path about a third of a
   // sample (docs/NUMERICS.md, "Speed"): it looks them up only where the
-  // leaps save more, as estimated on a sixty-fourth of the rays. Where it
-  // does not, it composites the skippable samples too (their opacity is 0:
-  // no accumulator changes; they count as visited), and still stops early.
-  if (view.rays->skip() != nullptr &&
-      view.rays->SkipStepRatio(kSkipProbeStride) <= kSkipPaysBelow) {
-    j.skip = view.rays->skip();
+  // leaps save more, as estimated on a 256th of the rays. Where it does
+  // not, it composites the skippable samples too (their opacity is 0: no
+  // accumulator changes; they count as visited), and still stops early.
+  // The AVX-512 composite stream first cuts every ray to its first and last
+  // sample the skipping keeps (TrimRays: a few leaps a ray, sixteen rays at
+  // a time), and the lookups are judged on what is left between.
+  ViewRays::SkipEstimate estimate;
+  bool trimmed = false;  // StreamBand's TrimRays cuts the rays' ends
+  if (const ViewSkip* skip = view.rays->skip()) {
+    estimate = view.rays->EstimateSkip(kSkipProbeStride);
+    const ViewRays::SkipEstimate& e = estimate;
+    uint64_t samples = e.samples, steps = e.steps;
+    // Cutting costs a ray about two samples where its ends are empty (a
+    // few leaps, sixteen rays at a time) and a sixteenth of a gather where
+    // they are not: always worth it where any block may be skipped (the
+    // estimate's few rays of a small image can miss what it would cut:
+    // the nucleon's 2.6 K rays at 35,25).
+    trimmed = path == ViewPath::kAvx512 && !j.shade;
+    if (trimmed) {
+      samples = e.clipped;
+      steps = e.clipped_steps;
+    }
+    // VRC_VIEW_LOOKUPS=always or never overrides the estimate (to
+    // cross-check the paths; the images are the same).
+    const char* force = std::getenv("VRC_VIEW_LOOKUPS");
+    const bool always = force && std::strcmp(force, "always") == 0;
+    const bool never = force && std::strcmp(force, "never") == 0;
+    if (always || (!never && static_cast<double>(steps) <=
+                                 kSkipPaysBelow * static_cast<double>(samples))) {
+      j.skip = skip;
+    }
   }
 #if VRC_HAVE_X86
   // Where the blocks are not looked up, the AVX-512 stream cuts each ray's
@@ -95,6 +126,16 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     j.cells = &cells;
   }
 #endif
+  // The samples the bands will step, from the estimate (or, without
+  // skipping, every ray at its longest): a small render stays on one thread.
+  const uint64_t probed = uint64_t{kSkipProbeStride} * kSkipProbeStride;
+  uint64_t work = geo.pixels() * static_cast<uint64_t>(geo.k_hi() - geo.k_lo() + 1);
+  if (estimate.rays > 0) {
+    work = probed * (j.skip ? (trimmed ? estimate.clipped_steps : estimate.steps)
+                            : (trimmed ? estimate.clipped : estimate.samples));
+  }
+  RenderParams run = p;
+  if (work < kOneThreadBelow) run.threads = 1;
   std::atomic<uint64_t> visited{0}, inside{0};
   bool counted = false;  // whether the bands counted the inside samples
   if (!mode && view.AllEmpty()) {
@@ -120,12 +161,12 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     std::stable_sort(order.begin(), order.end(), [mid](uint32_t x, uint32_t y) {
       return std::llabs(2 * int64_t{x} - mid) < std::llabs(2 * int64_t{y} - mid);
     });
-    ParallelItems(bands, p, [&](uint32_t b) {
+    ParallelItems(bands, run, [&](uint32_t b) {
       visited += band(j, order[b] * kViewBandRows);
     });
 #endif
   } else {
-    ParallelItems(geo.height(), p,
+    ParallelItems(geo.height(), run,
                   [&](uint32_t row) { visited += ViewRowScalar(j, row); });
   }
   (void)path;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <tuple>
@@ -363,8 +364,12 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
     const Datapath dp{12, Rounding::kTrunc};
     const RenderResult brute = MakeSoftwareRenderer()->Render(
         vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+    // Every third scene with the lookups forced on (VRC_VIEW_LOOKUPS), so
+    // that they are taken whatever the estimate says.
+    if (t % 3 == 1) setenv("VRC_VIEW_LOOKUPS", "always", 1);
     const RenderResult fast = MakeSoftwareRenderer()->Render(
         vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+    unsetenv("VRC_VIEW_LOOKUPS");
     ASSERT_EQ(fast.accum.data, brute.accum.data) << what;
     if (t % 6 == 0) {
       ASSERT_EQ(brute.accum.data, Reference(vol, map, b, BBox::Whole(vol), dp).data) << what;
