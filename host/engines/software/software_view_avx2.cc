@@ -511,6 +511,8 @@ VRC_AVX2_INLINE void Gradients8(const uint16_t* vox, const __m256i p[3],
 
 // StepGroup, shaded: a sample whose entry has an opacity in some lane gets
 // its gradient, its direction and magnitude indices and the shaded entry.
+// It skips and leaps as StepGroup does (a = 0 stays 0 shaded: the
+// opacity's skipping is exact for a shaded render too).
 VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
                                 bool stops, const ViewConsts& c, Group* g) {
   const uint16_t* vox = j.rays->volume().data();
@@ -520,8 +522,24 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
-  __m256i radius;  // the leaps are the composite path's; a shaded step takes one sample
-  const __m256i todo = skip ? Kept(skip->flags(), g->p, inside, c, &radius) : inside;
+  // The composite step's skipping (StepGroup): where no lane keeps a sample
+  // the group leaps, and a run every inside lane keeps is looked up once.
+  __m256i todo = inside;
+  if (skip && g->k > g->keep_until) {
+    __m256i radius;
+    todo = Kept(skip->flags(), g->p, inside, c, &radius);
+    const bool none = _mm256_testz_si256(todo, todo);
+    if (!none && _mm256_movemask_epi8(_mm256_cmpeq_epi32(todo, inside)) == -1) {
+      const __m256i keep = _mm256_and_si256(
+          _mm256_srli_epi32(radius, ViewSkip::kKeepShift), _mm256_set1_epi32(7));
+      g->keep_until = g->k + GroupRun(*g, vk, inside, keep, c) - 1;
+    } else if (none) {
+      const __m256i r = _mm256_and_si256(radius, _mm256_set1_epi32(ViewSkip::kSkipBits));
+      return Leap(g, GroupRun(*g, vk, inside, r, c), c);
+    }
+  } else if (_mm256_testz_si256(inside, inside)) {
+    return Leap(g, GroupRun(*g, vk, inside, _mm256_setzero_si256(), c), c);
+  }
   if (!_mm256_testz_si256(todo, todo)) {
     __m256i e = Gather8<4>(j.lut, Trilinear8(vox, g->p, todo, c));
     const __m256i need = _mm256_and_si256(
