@@ -18,6 +18,7 @@ namespace vrc::host {
 struct ShadeBenchRow {
   std::string view;  // "+z" or "AZ,EL"
   bool skip = true;
+  int threads = 1;
   // Median seconds a render: composite, shaded composite, MIP.
   double plain_seconds = 0, shaded_seconds = 0, mip_seconds = 0;
   double shaded_speed = 0;  // plain / shaded (target >= 0.5)
@@ -27,11 +28,11 @@ struct ShadeBenchRow {
 };
 
 struct ShadeBenchOptions {
-  std::vector<std::string> views = {"+z", "30,20"};
+  std::vector<std::string> views = {"+z", "35,25", "60,40"};
   std::vector<bool> skip = {true, false};
+  std::vector<int> threads = {1, 2};
   int runs = 5;  // rounds: a batch of each of the three in turn
   double batch_seconds = 0.05;
-  int threads = 0;
   std::function<void(double)> progress;
 };
 
