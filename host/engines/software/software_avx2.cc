@@ -201,8 +201,9 @@ uint64_t Avx2Row(const Job& j, uint32_t v, std::vector<SampleRun>& runs) {
 // 32-bit index (the volume below 2^31 voxels, at least two), so that a
 // sample's six neighbours are the same loads at offsets: along u per lane
 // (su, or 0 at the volume's faces), along v per row and along k per sample.
-// Where u runs along x and the group and its neighbours lie inside the
-// row, every load is contiguous; elsewhere they are gathers. A sample is
+// Where u runs along x and the group lies inside the row, every load is
+// contiguous (the lanes at the row's ends fixed up); elsewhere they are
+// gathers. A sample is
 // shaded only when some lane's entry has an opacity (a = 0 stays 0 in
 // either rounding, and adds nothing), so a transparent sample costs what it
 // costs unshaded.
@@ -224,8 +225,12 @@ struct AxisGroup {
   __m256i base, up, um;  // first sample's index; + and - neighbour along u
   int64_t base0 = 0;     // lane 0's first sample (contiguous groups)
   int64_t vp = 0, vm = 0;
+  int64_t size = 0;  // the volume's voxels
   bool contig = false;
   uint32_t valid = 0;
+  // Contiguous groups: the lanes at the volume's - and + face along u (x),
+  // whose neighbour there is the voxel itself (all ones there).
+  __m256i face_m, face_p;
 };
 
 VRC_AVX2_INLINE AxisGroup MakeAxisGroup(const RayGeometry& g,
@@ -247,7 +252,12 @@ VRC_AVX2_INLINE AxisGroup MakeAxisGroup(const RayGeometry& g,
   a.base0 = g.FirstSample(ug, v);
   a.vp = v + 1 < nv ? g.sv : 0;
   a.vm = v > 0 ? g.sv : 0;
-  a.contig = g.su == 1 && a.valid == 0xff && ug >= 1 && ug + kLanes < nu;
+  a.size = static_cast<int64_t>(uint64_t{n[0]} * n[1] * n[2]);
+  // Every lane in the row: the eight are one run of a row along x, the
+  // faces' lanes fixed up (AxisVoxels).
+  a.contig = g.su == 1 && a.valid == 0xff;
+  a.face_m = _mm256_cmpeq_epi32(a.um, _mm256_setzero_si256());
+  a.face_p = _mm256_cmpeq_epi32(a.up, _mm256_setzero_si256());
   return a;
 }
 
@@ -256,9 +266,17 @@ VRC_AVX2_INLINE AxisGroup MakeAxisGroup(const RayGeometry& g,
 VRC_AVX2_INLINE __m256i AxisVoxels(const uint16_t* vox, const AxisGroup& a,
                                    int64_t off, __m256i delta, int64_t d,
                                    __m256i last) {
-  if (a.contig) {
-    return _mm256_cvtepu16_epi32(_mm_loadu_si128(
-        reinterpret_cast<const __m128i*>(vox + a.base0 + off + d)));
+  const int64_t at = a.base0 + off + d;
+  if (a.contig && at >= 0 && at + kLanes <= a.size) {
+    const __m256i x = _mm256_cvtepu16_epi32(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(vox + at)));
+    if (d == 0) return x;
+    // A lane at the face reads its own voxel (the gradient's clamp).
+    const __m256i face = d > 0 ? a.face_p : a.face_m;
+    if (_mm256_testz_si256(face, face)) return x;
+    const __m256i self = _mm256_cvtepu16_epi32(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(vox + at - d)));
+    return _mm256_blendv_epi8(x, self, face);
   }
   return Voxels8(vox,
                  _mm256_add_epi32(_mm256_add_epi32(a.base, delta),

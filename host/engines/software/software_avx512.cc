@@ -457,8 +457,10 @@ uint64_t Avx512Rows(const Job& j, const RenderParams& p) {
 // index, a sample's neighbours at offsets, shaded only when some lane's
 // entry has an opacity; here sixteen neighbours along u, two aligned groups
 // of eight (each with its own runs: a lane works the samples of its group's
-// runs), every load a masked gather unless the sixteen and their
-// neighbours lie inside a row along x (then contiguous).
+// runs), every load a masked gather unless the sixteen lie inside a row
+// along x (then contiguous, the lanes at the row's ends fixed up: the
+// walnut's first and last group of a row were a quarter of the groups,
+// and their eight gathers a sample more than the rest's work).
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -478,8 +480,12 @@ VRC_AVX512_INLINE __m512i Voxels16(const uint16_t* vox, __m512i idx,
 struct AxisGroup16 {
   __m512i base, up, um;
   int64_t base0 = 0, vp = 0, vm = 0;
+  int64_t size = 0;  // the volume's voxels
   bool contig = false;
   __mmask16 valid = 0;
+  // Contiguous groups: the lanes at the volume's - and + face along u (x),
+  // whose neighbour there is the voxel itself.
+  __mmask16 face_m = 0, face_p = 0;
 };
 
 VRC_AVX512_INLINE AxisGroup16 MakeAxisGroup16(const RayGeometry& g,
@@ -502,7 +508,12 @@ VRC_AVX512_INLINE AxisGroup16 MakeAxisGroup16(const RayGeometry& g,
   a.base0 = g.FirstSample(ug, v);
   a.vp = v + 1 < nv ? g.sv : 0;
   a.vm = v > 0 ? g.sv : 0;
-  a.contig = g.su == 1 && valid == 0xffff && ug >= 1 && ug + 16 < nu;
+  a.size = static_cast<int64_t>(uint64_t{n[0]} * n[1] * n[2]);
+  // Every lane in the row (valid), so the sixteen are one run of a row
+  // along x; the faces' lanes are fixed up (AxisVoxels16).
+  a.contig = g.su == 1 && valid == 0xffff;
+  a.face_m = _mm512_cmpeq_epi32_mask(a.um, _mm512_setzero_si512());
+  a.face_p = _mm512_cmpeq_epi32_mask(a.up, _mm512_setzero_si512());
   return a;
 }
 
@@ -510,9 +521,18 @@ VRC_AVX512_INLINE __m512i AxisVoxels16(const uint16_t* vox,
                                        const AxisGroup16& a, int64_t off,
                                        __m512i delta, int64_t d, __m512i last,
                                        __mmask16 m) {
-  if (a.contig) {
-    return _mm512_cvtepu16_epi32(_mm256_loadu_si256(
-        reinterpret_cast<const __m256i*>(vox + a.base0 + off + d)));
+  const int64_t at = a.base0 + off + d;
+  if (a.contig && at >= 0 && at + 16 <= a.size) {
+    const __m512i x = _mm512_cvtepu16_epi32(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(vox + at)));
+    if (d == 0) return x;
+    // A lane at the face reads its own voxel (the gradient's clamp), not
+    // the next row's.
+    const __mmask16 face = d > 0 ? a.face_p : a.face_m;
+    if (face == 0) return x;
+    const __m512i self = _mm512_cvtepu16_epi32(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(vox + at - d)));
+    return _mm512_mask_mov_epi32(x, face, self);
   }
   return Voxels16(vox,
                   _mm512_add_epi32(_mm512_add_epi32(a.base, delta),

@@ -304,12 +304,15 @@ TEST(ShadeSimd, LargestGradientsMatchTheContractEveryIsa) {
 
 // Volumes of one to three voxels on an axis: the clamped neighbours, the
 // last voxel's pair, groups wider than the face and the scalar rays for a
-// volume one voxel wide along x.
+// volume one voxel wide along x; and 16 and 32 along x, whose last group of
+// 8 or 16 lanes ends at the + face (a contiguous group's face lanes read
+// their own voxel, not the next row's).
 TEST(ShadeSimd, TinyVolumesMatchTheContractEveryIsa) {
   std::mt19937 rng(test::Seed());
   const auto engine = MakeSoftwareRenderer();
   const std::vector<std::array<uint32_t, 3>> sizes = {
-      {2, 1, 3}, {1, 5, 4}, {3, 2, 1}, {2, 2, 2}, {17, 1, 2}, {3, 19, 2}};
+      {2, 1, 3}, {1, 5, 4}, {3, 2, 1}, {2, 2, 2}, {17, 1, 2}, {3, 19, 2},
+      {16, 3, 2}, {32, 2, 3}};
   for (const auto& n : sizes) {
     const Volume vol = test::RandomVolume(rng, n[0], n[1], n[2], 12);
     const MapTable map = test::RandomMap(rng, 12);
