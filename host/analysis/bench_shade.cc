@@ -52,6 +52,7 @@ std::vector<ShadeBenchRow> RunShadeBench(const BenchScene& scene,
         RenderParams shaded = plain, mip = plain;
         shaded.shade = shade;
         mip.mode = RenderMode::kMip;
+        mip.want_values = false;  // the picture, as `vrc render` without --values-out
         const RenderStats sp = engine->Render(vol, scene.map, plain).stats;
         const RenderStats sm = engine->Render(vol, scene.map, mip).stats;
         std::vector<double> tp, ts, tm;

@@ -368,6 +368,7 @@ int Run(const RenderArgs& a) {
   CheckErtThreshold(a);
   const host::ShadeRequest shade = ShadeRequestOf(a);
   p.mode = shade.mode;
+  p.want_values = !a.values_out.empty();
   CheckValuesOut(a, shade);
   host::EngineChoice choice = host::ResolveEngine(Request(a));
   CheckShadeEngine(shade, choice);

@@ -43,6 +43,12 @@ struct RenderParams {
   std::shared_ptr<const MinMaxBlocks> blocks;
   // docs/DATAPATH.md "Shading": composite, or per-ray MIP / MinIP.
   RenderMode mode = RenderMode::kComposite;
+  // MIP / MinIP: whether RenderResult::values is wanted (--values-out).
+  // Without it the software engine may, skipping, leave out the blocks whose
+  // values all lie in the map's transparent range at the bottom (MinIP: top)
+  // of the table, which cannot change the picture (DATAPATH "MIP and
+  // MinIP"); `values` is then empty.
+  bool want_values = true;
   // Shading and gradient opacity; null (or !active()): off.
   std::shared_ptr<const ShadeSetup> shade;
   // The volume's voxel gradients for a shaded render, built once by a caller

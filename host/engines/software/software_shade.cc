@@ -45,6 +45,23 @@ std::shared_ptr<const ShadeTables> Tables(const ShadeSetup& s,
 
 }  // namespace
 
+bool ModeSkipMap(const MapTable& map, RenderMode mode, MapTable* out) {
+  const std::vector<uint32_t>& e = map.entries();
+  const size_t n = e.size();
+  const bool minip = mode == RenderMode::kMinip;
+  // The values from the bottom (MinIP: top) of the table on whose entries
+  // the opacity is 0.
+  size_t clear = 0;
+  while (clear < n && (e[minip ? n - 1 - clear : clear] >> 24) == 0) ++clear;
+  if (clear == 0) return false;
+  *out = MapTable(map.bits());
+  for (size_t v = 0; v < n; ++v) {
+    const bool skipped = minip ? v >= n - clear : v < clear;
+    out->set_entry(static_cast<uint32_t>(v), skipped ? 0u : PackEntry(0, 0, 0, 1));
+  }
+  return true;
+}
+
 ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
   ShadeJob s;
   s.mode = p.mode;

@@ -47,9 +47,14 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // one by value (a block that cannot raise m) cost more than it saved here
   // (the walnut at 30,20: 10.7 ms skipping by the cells' extremes against
   // 8.6 reading all, AVX-512; by 16-voxel blocks, 16.5 against 10.0).
+  // Unless its values are wanted: then it skips the blocks that lie in the
+  // map's transparent range at the bottom (MinIP: top) of the table
+  // (ModeSkipMap), with the composite's leaps, and they are most of a CT's
+  // empty space.
   RenderParams q = p;
-  if (mode) q.skip = false;
-  const ViewSetup view = MakeViewSetup(vol, map, q);
+  MapTable skip_map;
+  if (mode) q.skip = p.skip && !p.want_values && ModeSkipMap(map, p.mode, &skip_map);
+  const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? skip_map : map, q);
   const ViewGeometry& geo = *view.geo;
   RenderResult res;
   res.engine = "software";
@@ -66,7 +71,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   if (mode || p.shaded()) {
     shade = MakeShadeJob(vol, p);
     j.shade = &shade;
-    if (mode) {
+    if (mode && p.want_values) {
       res.values.assign(uint64_t{geo.width()} * geo.height(), 0);
       shade.values = res.values.data();
       shade.values_width = geo.width();

@@ -566,22 +566,41 @@ VRC_AVX2_INLINE bool StepShaded(const ViewJob& j, const ShadeJob& sj,
   return true;
 }
 
-// StepGroup of a MIP (kMax) or MinIP: every inside sample (opacity neither
-// skips nor stops; software_view.cc says why not by value either); a
-// group's s.a holds the lanes' largest value (MinIP: of 65535 less the
-// value), s.r which lanes had an inside sample, s.n the samples taken.
+// StepGroup of a MIP (kMax) or MinIP: every inside sample the skipping
+// keeps (opacity does not stop); a group's s.a holds the lanes' largest
+// value (MinIP: of 65535 less the value), s.r which lanes took a sample, s.n
+// the samples taken. j.skip is set only where the values are not wanted,
+// its map ModeSkipMap's: a lane whose every sample was left out ends
+// cleared, as a ray whose extreme is transparent does.
 template <bool kMax>
 VRC_AVX2_INLINE bool StepMode(const ViewJob& j, const ViewConsts& c,
                               Group* g) {
   const uint16_t* vox = j.rays->volume().data();
+  const ViewSkip* skip = j.skip;
   const __m256i vk = _mm256_set1_epi32(static_cast<int32_t>(g->k));
   const __m256i inside =
       _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(g->kf, vk),
                                           _mm256_cmpgt_epi32(vk, g->kl)),
                           _mm256_set1_epi32(-1));
-  g->s.r = _mm256_or_si256(g->s.r, inside);
-  const __m256i todo = inside;
+  __m256i todo = inside;
+  // The composite step's skipping and leaps (StepGroup).
+  if (skip && g->k > g->keep_until) {
+    __m256i radius;
+    todo = Kept(skip->flags(), g->p, inside, c, &radius);
+    const bool none = _mm256_testz_si256(todo, todo);
+    if (!none && _mm256_movemask_epi8(_mm256_cmpeq_epi32(todo, inside)) == -1) {
+      const __m256i keep = _mm256_and_si256(
+          _mm256_srli_epi32(radius, ViewSkip::kKeepShift), _mm256_set1_epi32(7));
+      g->keep_until = g->k + GroupRun(*g, vk, inside, keep, c) - 1;
+    } else if (none) {
+      const __m256i r = _mm256_and_si256(radius, _mm256_set1_epi32(ViewSkip::kSkipBits));
+      return Leap(g, GroupRun(*g, vk, inside, r, c), c);
+    }
+  } else if (_mm256_testz_si256(inside, inside)) {
+    return Leap(g, GroupRun(*g, vk, inside, _mm256_setzero_si256(), c), c);
+  }
   if (!_mm256_testz_si256(todo, todo)) {
+    g->s.r = _mm256_or_si256(g->s.r, todo);
     __m256i v = Trilinear8(vox, g->p, todo, c);
     if (!kMax) v = _mm256_xor_si256(v, _mm256_set1_epi32(0xffff));
     g->s.a = _mm256_blendv_epi8(g->s.a, _mm256_max_epu32(g->s.a, v), todo);

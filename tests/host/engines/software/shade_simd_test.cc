@@ -409,3 +409,79 @@ TEST(ShadeSimd, ABallInEmptySpaceSkipsExactlyShaded) {
 
 }  // namespace
 }  // namespace vrc::host
+
+namespace vrc::host {
+namespace {
+
+// MIP and MinIP of the picture alone (want_values false) skip the blocks
+// in the map's transparent range at the bottom (MinIP: top) of the table:
+// small balls of random values in noisy empty space, a map transparent
+// below a cut and again in a band above it, and a ball of values in the
+// band inside a visible rim (the band must not be skipped: a ray whose
+// maximum lies there ends cleared, one that skipped it would show the
+// rim's value; skipping by the map itself fails here), random views: the accumulators are those with the
+// values wanted (every inside sample read), and on the vector paths the
+// empty space is left out.
+TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
+  std::mt19937 rng(test::Seed());
+  const auto engine = MakeSoftwareRenderer();
+  bool skipped_some = false;
+  for (int t = 0; t < 8; ++t) {
+    const uint32_t n = 84 + rng() % 4;  // 79 and more on each axis
+    Volume vol(n, n - 3, n - 5, 12);
+    const bool minip = t % 2 == 1;
+    const uint32_t cut = 200 + rng() % 800, b1 = cut + 1500 + rng() % 1000, b2 = b1 + 500;
+    // Along one axis: noise below the cut, small balls of random values, a
+    // visible layer (48 .. 55) below the band and the band to the far face
+    // (56 ..). A ray through the band ends cleared (its maximum is in the
+    // band); one that left out the band's blocks, as skipping by the map's
+    // transparency would, keeps only the cells across the layer's face,
+    // whose values mostly lie below the band.
+    const int axis = t % 3;
+    for (uint32_t z = 0; z < vol.dim(2); ++z)
+      for (uint32_t y = 0; y < vol.dim(1); ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+          const uint32_t w = axis == 0 ? x : axis == 1 ? y : z;
+          vol.at(x, y, z) = static_cast<uint16_t>(w >= 56   ? b1 + rng() % 500
+                                                  : w >= 48 ? cut + rng() % 50
+                                                            : rng() % 200);
+        }
+    for (int b = 0; b < 2; ++b) {
+      const double cx = rng() % 40, cy = rng() % 40, cz = rng() % 40, r = 3 + rng() % 5;
+      for (uint32_t z = 0; z < vol.dim(2); ++z)
+        for (uint32_t y = 0; y < vol.dim(1); ++y)
+          for (uint32_t x = 0; x < n; ++x)
+            if (std::hypot(x - cx, y - cy, z - cz) < r) {
+              vol.at(x, y, z) = static_cast<uint16_t>(300 + rng() % 3796);
+            }
+    }
+    MapTable map(12);
+    for (uint32_t v = 0; v < map.size(); ++v) {
+      const uint32_t x = minip ? 4095 - v : v;  // MinIP: the same at the top
+      const bool clear = x < cut || (x >= b1 && x < b2);
+      map.set_entry(v, clear ? 0 : PackEntry(rng() % 256, rng() % 256, rng() % 256, 1 + rng() % 127));
+    }
+    if (minip) {  // the empty space high, the band low
+      for (uint32_t i = 0; i < vol.size(); ++i) vol.data()[i] = static_cast<uint16_t>(4095 - vol.data()[i]);
+    }
+    RenderParams p;
+    p.datapath = {12, t % 4 < 2 ? Rounding::kTrunc : Rounding::kNearest};
+    p.mode = minip ? RenderMode::kMinip : RenderMode::kMip;
+    p.view = BasisFromAngles(static_cast<double>(rng() % 360), static_cast<double>(rng() % 120) - 60);
+    const RenderResult all = engine->Render(vol, map, p);
+    p.want_values = false;
+    const RenderResult picture = engine->Render(vol, map, p);
+    const std::string what = std::string(SoftwareIsaName()) + (minip ? " minip" : " mip") +
+                             " cut " + std::to_string(cut) + " view " + p.view->ToString();
+    ASSERT_EQ(picture.accum.data.size(), all.accum.data.size()) << what;
+    EXPECT_TRUE(picture.accum.data == all.accum.data) << what;
+    EXPECT_EQ(all.values.size(), all.accum.data.size() / 4) << what;
+    skipped_some = skipped_some || picture.stats.samples_visited < all.stats.samples_visited;
+  }
+  if (std::string(SoftwareIsaName()) != "scalar") {
+    EXPECT_TRUE(skipped_some);
+  }
+}
+
+}  // namespace
+}  // namespace vrc::host
