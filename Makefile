@@ -32,7 +32,8 @@
 #                   and run the RTL, board, engine and bit-exact tests there
 #   make lint       verilator -Wall and Yosys synthesis checks of rtl/, and that
 #                   nothing names Verilator's generated internals
-#   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction
+#   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction;
+#                   the shading stage for every input (ABC and z3)
 #   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
 #   make coverage   Verilator line, branch, toggle coverage of every rtl/ module, per
 #                   file (not in `make test`: some 15 minutes) -> $(BUILD)/coverage

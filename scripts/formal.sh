@@ -30,6 +30,20 @@
 # MULX checks the multiplier exhaustively (every operand, Verilator,
 # tests/formal/vrc_il_mul_exhaustive.cc) at the widths MUL leaves to it.
 #
+# The improved core's shading stage (rtl/improved/vrc_shade_color.sv,
+# vrc_shade_opacity.sv; group SHADE) is proved against the contract's shaded
+# sample written another way (tests/formal/vrc_shade_ref.sv): S1 and S2 are
+# combinational miters (tests/formal/vrc_shade_formal.sv), every input free,
+# which Yosys bit-blasts to an AIGER file that ABC proves (iprove: UNSAT is a
+# proof for all inputs), and in the full run yosys-smtbmc on z3 a second time
+# (one step of a circuit without state, word-level); S3 the gradient-opacity
+# table's clamp (tests/formal/vrc_imp_gtable_formal.sv, BMC from a free
+# state). The stage has no width parameter: WIDTHS checks that vrc_imp_top
+# elaborates exactly these modules, unparameterised, at every B = 8..16,
+# so one proof is the proof at every width. --wrong-ref also runs S1 and S2
+# against three wrong references (the colour's rounding bit or its clamp
+# dropped, the opacity's rounding bit dropped): each must be refuted.
+#
 # Usage: scripts/formal.sh [--quick] [--wrong-ref] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
@@ -45,7 +59,11 @@
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
 #        VRC_FORMAL_TIMEOUT  seconds a solver run may take (default 900; quick 240)
-#        VRC_FORMAL_CORES    cores (default "single interleaved")
+#        VRC_FORMAL_CORES    cores (default "single interleaved improved"; improved
+#                            is the shading stage alone, group SHADE below)
+#        VRC_FORMAL_SHADE_Z3 1: SHADE's miters also by yosys-smtbmc on z3, a second
+#                            solver (default 1; quick 0: z3 needs minutes of CPU
+#                            for S1, ABC seconds)
 #        VRC_FORMAL_IL_CONFIGS    interleaved datapaths as B:SLOTBITS (default
 #                            "8:1 8:2 12:1", quick "8:1"): the properties are
 #                            written for any slot count; 2 and 4 slots keep z3 fast
@@ -92,7 +110,9 @@ p5_max="${VRC_FORMAL_P5_MAX:-12}"
 p5a_ind_max="${VRC_FORMAL_P5A_IND_MAX:-8}"
 p5b_ind_max="${VRC_FORMAL_P5B_IND_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
-cores="${VRC_FORMAL_CORES:-single interleaved}"
+cores="${VRC_FORMAL_CORES:-single interleaved improved}"
+if [ "$quick" = 1 ]; then shade_z3="${VRC_FORMAL_SHADE_Z3:-0}"; else shade_z3="${VRC_FORMAL_SHADE_Z3:-1}"; fi
+case " $cores " in *" improved "*) run_imp=1 ;; *) run_imp=0 ;; esac
 if [ "$quick" = 1 ]; then
   il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1}"
   il_mul_widths="${VRC_FORMAL_IL_MUL_WIDTHS:-8}"
@@ -107,7 +127,7 @@ fi
 il_ind=4           # the multiplier specification's three registers, and one
 il_cover_depth=13  # the first write-back is ten clocks after reset
 
-for tool in yosys yosys-smtbmc z3 iverilog vvp; do
+for tool in yosys yosys-smtbmc yosys-abc z3 iverilog vvp; do
   if ! command -v "$tool" >/dev/null 2>&1; then
     echo "formal: $tool not found; run scripts/install-deps.sh (Debian packages yosys, z3)" >&2
     exit 2
@@ -173,6 +193,48 @@ smtbmc() {
   fi
 }
 
+# The shading stage (group SHADE). shade_miter NAME TOP DEFINE: Yosys writes
+# the miter TOP as $out/NAME.aig (every cell bit-blasted, every assertion a
+# bad-state output) and $out/NAME.smt2 (word level, the reference in its own
+# hierarchy); ABC proves it. Prints PASS, FAIL (with ABC's line naming the
+# failing output) or TIMEOUT, the seconds, then ABC's line.
+shade_sources="$rtl/improved/vrc_shade_color.sv $rtl/improved/vrc_shade_opacity.sv"
+shade_sources="$shade_sources $root/tests/formal/vrc_contract_ref.sv $root/tests/formal/vrc_shade_ref.sv"
+shade_sources="$shade_sources $root/tests/formal/vrc_shade_formal.sv"
+shade_describe() {
+  case "$1" in
+    S1) echo "vrc_shade_color == min((X Fd + 255 Fs + h) >> 7, 255) (shift-add products, floor + remainder bit, compare clamp), every X, Fd, Fs, rounding; Fd 128, Fs 0 is X" ;;
+    S2) echo "vrc_shade_opacity == (a Fg + h) >> 7 (shift-add product, floor + remainder bit), every a, Fg <= 128, rounding; a' <= a; Fg 128 is a" ;;
+    S3) echo "vrc_imp_gtable: a byte written at any address is read back clamped to 128 (BMC from a free table)" ;;
+    WIDTHS) echo "vrc_imp_top at B = 8..16 elaborates vrc_shade_color 3 times, vrc_shade_opacity and vrc_imp_gtable once, unparameterised" ;;
+  esac
+}
+shade_miter() {
+  local name="$1" top="$2" define="$3" outputs="$4" start rc=0 line
+  yosys -q -l "$out/$name.yosys.log" -p "
+    read_verilog -sv -formal $define $shade_sources;
+    hierarchy -check -top $top;
+    prep -flatten -top $top;
+    write_smt2 -wires $out/$name.smt2;
+    setattr -mod -unset keep_hierarchy; flatten; opt_clean;
+    techmap; opt -fast; aigmap; opt_clean;
+    write_aiger -zinit $out/$name.aig" > /dev/null
+  start=$(date +%s)
+  timeout "$timeout_s" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
+    > "$out/$name.abc.log" 2>&1 || rc=$?
+  line="$(grep -m1 -E 'SATISFIABLE|UNDECIDED' "$out/$name.abc.log" || true)"
+  # The AIGER must have one output an assertion: none dropped, none vacuous.
+  if [ "$rc" = 124 ]; then
+    echo "TIMEOUT $(( $(date +%s) - start )) $line"
+  elif ! grep -q "i/o = *[0-9]*/ *$outputs " "$out/$name.abc.log"; then
+    echo "FAIL $(( $(date +%s) - start )) not $outputs assertions: $(grep -m1 -o 'i/o = *[0-9/ ]*' "$out/$name.abc.log")"
+  elif echo "$line" | grep -q '^UNSATISFIABLE'; then
+    echo "PASS $(( $(date +%s) - start )) $line"
+  else
+    echo "FAIL $(( $(date +%s) - start )) $line"
+  fi
+}
+
 if [ "$wrong_ref" = 1 ]; then
   # The check that P5a can fail: the wrong reference must be refuted (BMC
   # finds a counterexample, under nearest rounding) at every width.
@@ -187,8 +249,24 @@ if [ "$wrong_ref" = 1 ]; then
       bad=$((bad + 1))
     fi
   done
+  if [ "$run_imp" = 1 ]; then
+    # The shading stage's proof must be able to fail: S1 against a colour
+    # without its rounding bit or its clamp, S2 against an opacity without
+    # its rounding bit.
+    for v in S1:vrc_shade_color_formal:ROUND:2 S1:vrc_shade_color_formal:CLAMP:2 \
+             S2:vrc_shade_opacity_formal:ALPHA:3; do
+      IFS=: read -r g top what outs <<< "$v"
+      read -r st secs rest < <(shade_miter "${g}_wrong_$what" "$top" "-DVRC_SHADE_WRONG_$what" "$outs")
+      if [ "$st" = FAIL ] && echo "$rest" | grep -q '^SATISFIABLE'; then
+        echo "  $g against the wrong reference (VRC_SHADE_WRONG_$what): FAILS as it must (${secs}s): ABC $rest"
+      else
+        echo "  $g against the wrong reference (VRC_SHADE_WRONG_$what): $st (${secs}s) $rest, but it must fail" >&2
+        bad=$((bad + 1))
+      fi
+    done
+  fi
   [ "$bad" = 0 ] || exit 1
-  echo "formal: the wrong reference is refuted at B = $(echo $widths | tr ' ' ',')"
+  echo "formal: the wrong reference is refuted at B = $(echo $widths | tr ' ' ',')$([ "$run_imp" = 1 ] && echo ', and the three wrong shading references')"
   exit 0
 fi
 
@@ -343,6 +421,52 @@ if [ "$run_il" = 1 ]; then
   done
 fi
 
+# The improved core's shading stage: WIDTHS, S1, S2 (ABC, then z3), S3.
+imp_summary=()
+if [ "$run_imp" = 1 ]; then
+  start=$(date +%s)
+  st=PASS
+  for w in 8 9 10 11 12 13 14 15 16; do
+    if ! yosys -q -l "$out/SHADE_widths_b$w.log" -p "
+         read_verilog -sv $(sed "s|^|$rtl/|" "$rtl/improved/vrc_imp_files.f" | tr '\n' ' ');
+         hierarchy -check -top vrc_imp_top -chparam AccWidth $w;
+         select -assert-count 3 t:vrc_shade_color;
+         select -assert-count 1 t:vrc_shade_opacity;
+         select -assert-count 1 t:vrc_imp_gtable;
+         select -assert-none t:*paramod*vrc_shade* t:*paramod*vrc_imp_gtable*" > /dev/null 2>&1; then
+      st=FAIL
+    fi
+  done
+  line="$(printf 'B=8..16 %-7s exact instances      %-7s %4ss' WIDTHS "$st" "$(( $(date +%s) - start ))")"
+  [ "$st" = PASS ] || failures=$((failures + 1))
+  echo "  improved $line   $(shade_describe WIDTHS)"
+  imp_summary+=("$line")
+  for v in S1:vrc_shade_color_formal:2 S2:vrc_shade_opacity_formal:3; do
+    IFS=: read -r g top outs <<< "$v"
+    read -r st secs rest < <(shade_miter "SHADE_$g" "$top" "" "$outs")
+    [ "$st" = PASS ] || failures=$((failures + 1))
+    line="$(printf 'all B   %-7s ABC iprove           %-7s %4ss' "$g" "$st" "$secs")"
+    if [ "$shade_z3" = 1 ]; then
+      read -r zst zsecs < <(smtbmc "$out/SHADE_$g.z3.log" -t 1 "$out/SHADE_$g.smt2")
+      [ "$zst" = PASS ] || failures=$((failures + 1))
+      line="$line$(printf '  z3 (smtbmc -t 1) %-7s %4ss' "$zst" "$zsecs")"
+    fi
+    echo "  improved $line   $(shade_describe "$g")"
+    imp_summary+=("$line")
+  done
+  yosys -q -l "$out/SHADE_S3.yosys.log" -p "
+    read_verilog -sv -formal $rtl/improved/vrc_imp_gtable.sv $root/tests/formal/vrc_imp_gtable_formal.sv;
+    hierarchy -check -top vrc_imp_gtable_formal;
+    prep -flatten -top vrc_imp_gtable_formal;
+    async2sync; opt_clean; dffunmap;
+    write_smt2 -wires $out/SHADE_S3.smt2" > /dev/null
+  read -r st secs < <(smtbmc "$out/SHADE_S3.bmc.log" -t 3 "$out/SHADE_S3.smt2")
+  [ "$st" = PASS ] || failures=$((failures + 1))
+  line="$(printf 'all B   %-7s BMC depth 3 (z3)     %-7s %4ss' S3 "$st" "$secs")"
+  echo "  improved $line   $(shade_describe S3)"
+  imp_summary+=("$line")
+fi
+
 echo
 echo "formal summary (logs and SMT2 in $out):"
 if [ "$run_single" = 1 ]; then
@@ -354,12 +478,20 @@ if [ "$run_il" = 1 ]; then
   for g in MUL MULX DATAPATH COVER; do echo "    $g: $(il_describe "$g")"; done
   printf '    %s\n' "${il_summary[@]}"
 fi
+if [ "$run_imp" = 1 ]; then
+  echo "  improved core, the shading stage:"
+  for g in WIDTHS S1 S2 S3; do echo "    $g: $(shade_describe "$g")"; done
+  printf '    %s\n' "${imp_summary[@]}"
+fi
 if [ "$failures" -ne 0 ]; then
   echo "formal: $failures run(s) did not pass (see the .log files; a FAIL log names the assertion)" >&2
   exit 1
 fi
 if [ "$run_single" = 1 ]; then
   echo "formal: all properties proved (BMC and induction) at B = $(echo $widths | tr ' ' ',')"
+fi
+if [ "$run_imp" = 1 ]; then
+  echo "formal: the improved core's shading stage proved equal to the contract (ABC$([ "$shade_z3" = 1 ] && echo ' and z3')) for every input, at every B = 8..16"
 fi
 if [ "$run_il" = 1 ]; then
   echo "formal: interleaved core proved (BMC and induction): multiplier at B = $(echo $il_mul_widths | tr ' ' ',')$([ -n "$il_mulx_widths" ] && echo " (exhaustively at $(echo $il_mulx_widths | tr ' ' ','))"), datapath at B:slots = $(for c in $il_configs; do printf '%s:%s ' "${c%%:*}" $((1 << ${c##*:})); done)"

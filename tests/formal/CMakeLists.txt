@@ -9,11 +9,22 @@ add_test(NAME verif_formal
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --quick
                  ${CMAKE_CURRENT_BINARY_DIR}/out)
 set_tests_properties(verif_lint verif_formal PROPERTIES LABELS verif TIMEOUT 900)
+set_tests_properties(verif_formal PROPERTIES ENVIRONMENT "VRC_FORMAL_CORES=single interleaved")
+# The improved core's shading stage (issue 28): S1, S2 proved by ABC for
+# every input, S3 by BMC, the instances at B = 8..16 (about 40 s of CPU,
+# 2 minutes on a loaded machine; `make formal` also proves S1, S2 with z3).
+add_test(NAME verif_formal_shade
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --quick
+                 ${CMAKE_CURRENT_BINARY_DIR}/shade)
+set_tests_properties(verif_formal_shade PROPERTIES LABELS verif TIMEOUT 600
+                     ENVIRONMENT "VRC_FORMAL_CORES=improved")
 # The single core only (about a minute of CPU); `make lint` also checks the
 # interleaved and improved cores, which their own tests synthesise too.
 set_tests_properties(verif_lint PROPERTIES ENVIRONMENT "VRC_LINT_CORES=core")
 # P5a must be able to fail: against a reference whose weight drops its
-# rounding bit (VRC_REF_WRONG) the proof is refuted at B = 8 and 12 (issue 19).
+# rounding bit (VRC_REF_WRONG) the proof is refuted at B = 8 and 12 (issue 19);
+# so must S1 and S2 against a colour without its rounding bit or its clamp
+# and an opacity without its rounding bit (issue 28).
 add_test(NAME verif_formal_wrong_ref
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --wrong-ref
                  ${CMAKE_CURRENT_BINARY_DIR}/wrong_ref)
