@@ -61,6 +61,10 @@
 #        VRC_FORMAL_TIMEOUT  seconds a solver run may take (default 900; quick 240)
 #        VRC_FORMAL_CORES    cores (default "single interleaved improved"; improved
 #                            is the shading stage alone, group SHADE below)
+#        VRC_FORMAL_SHADE_TIMEOUT  seconds a SHADE solver run may take (default
+#                            1800; quick 500): ABC needs some 20 s of CPU for S1,
+#                            z3 3 minutes, many times that in wall time on a
+#                            loaded machine
 #        VRC_FORMAL_SHADE_Z3 1: SHADE's miters also by yosys-smtbmc on z3, a second
 #                            solver (default 1; quick 0: z3 needs minutes of CPU
 #                            for S1, ABC seconds)
@@ -112,6 +116,7 @@ p5b_ind_max="${VRC_FORMAL_P5B_IND_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
 cores="${VRC_FORMAL_CORES:-single interleaved improved}"
 if [ "$quick" = 1 ]; then shade_z3="${VRC_FORMAL_SHADE_Z3:-0}"; else shade_z3="${VRC_FORMAL_SHADE_Z3:-1}"; fi
+if [ "$quick" = 1 ]; then shade_timeout="${VRC_FORMAL_SHADE_TIMEOUT:-500}"; else shade_timeout="${VRC_FORMAL_SHADE_TIMEOUT:-1800}"; fi
 case " $cores " in *" improved "*) run_imp=1 ;; *) run_imp=0 ;; esac
 if [ "$quick" = 1 ]; then
   il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1}"
@@ -220,7 +225,7 @@ shade_miter() {
     techmap; opt -fast; aigmap; opt_clean;
     write_aiger -zinit $out/$name.aig" > /dev/null
   start=$(date +%s)
-  timeout "$timeout_s" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
+  timeout "$shade_timeout" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
     > "$out/$name.abc.log" 2>&1 || rc=$?
   line="$(grep -m1 -E 'SATISFIABLE|UNDECIDED' "$out/$name.abc.log" || true)"
   # The AIGER must have one output an assertion: none dropped, none vacuous.
@@ -447,7 +452,7 @@ if [ "$run_imp" = 1 ]; then
     [ "$st" = PASS ] || failures=$((failures + 1))
     line="$(printf 'all B   %-7s ABC iprove           %-7s %4ss' "$g" "$st" "$secs")"
     if [ "$shade_z3" = 1 ]; then
-      read -r zst zsecs < <(smtbmc "$out/SHADE_$g.z3.log" -t 1 "$out/SHADE_$g.smt2")
+      read -r zst zsecs < <(timeout_s="$shade_timeout" smtbmc "$out/SHADE_$g.z3.log" -t 1 "$out/SHADE_$g.smt2")
       [ "$zst" = PASS ] || failures=$((failures + 1))
       line="$line$(printf '  z3 (smtbmc -t 1) %-7s %4ss' "$zst" "$zsecs")"
     fi

@@ -2,8 +2,9 @@
 // The improved core's shading stage (rtl/improved/vrc_shade_color.sv,
 // vrc_shade_opacity.sv) against the contract's shaded sample written another
 // way (tests/formal/vrc_shade_ref.sv): two combinational miters, every input
-// free, proved by scripts/formal.sh (group SHADE) with yosys-smtbmc over one
-// step, which for a circuit without state is a proof for all inputs.
+// free, proved by scripts/formal.sh (group SHADE) with ABC on the AIGER file
+// Yosys writes (iprove) and, in the full run, with yosys-smtbmc on z3 over
+// one step, which for a circuit without state is a proof for all inputs.
 //
 //   S1  vrc_shade_color: for every X, Fd, Fs in 0..255 and either rounding,
 //       X' == min((X Fd + 255 Fs + h) >> 7, 255) as the reference has it;
