@@ -7,6 +7,7 @@
 #ifndef VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
 #define VRC_HOST_ENGINES_SOFTWARE_SOFTWARE_INTERNAL_H_
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -196,9 +197,19 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
-// j's ClearCells of `vol` (AVX-512 F and BW), after LutSpan, on `threads`.
-void BuildClearCells(const Volume& vol, const ViewJob& j, int threads,
-                     ClearCells* out);
+// The least and greatest voxel each ClearCells cell's samples read (the
+// cell and a voxel more on the + side), x fastest: the volume's alone, so a
+// caller that renders one volume many times builds them once (RenderView
+// keeps them while the caller's params.blocks live). Built in AVX-512 F and
+// BW on `threads`.
+struct CellRanges {
+  CellRanges(const Volume& vol, int threads);
+  std::array<uint32_t, 3> dims = {0, 0, 0};
+  uint32_t cx = 0, cy = 0, cz = 0;  // cells per axis
+  std::vector<uint16_t> lo, hi;
+};
+// j's ClearCells (after LutSpan) from the volume's cell ranges.
+void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

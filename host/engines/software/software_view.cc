@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "host/engines/software/software_internal.h"
@@ -46,6 +47,31 @@ uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
   }
   return count;
 }
+
+#if VRC_HAVE_X86
+// The volume's cell ranges: those of the last render whose caller passed
+// the same params.blocks (which stand for the volume's data, as the blocks
+// themselves do: the Python module and `vrc orbit` pass one for many
+// renders), while those blocks live; else built for this render alone.
+std::shared_ptr<const CellRanges> CellRangesFor(const Volume& vol,
+                                                const RenderParams& p) {
+  if (!p.blocks || !p.blocks->Fits(vol)) {
+    return std::make_shared<const CellRanges>(vol, p.threads);
+  }
+  static std::mutex mu;
+  static std::weak_ptr<const MinMaxBlocks> key;
+  static std::shared_ptr<const CellRanges> kept;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    if (kept && key.lock() == p.blocks && kept->dims == vol.dims()) return kept;
+  }
+  auto made = std::make_shared<const CellRanges>(vol, p.threads);
+  std::lock_guard<std::mutex> lock(mu);
+  key = p.blocks;
+  kept = made;
+  return made;
+}
+#endif
 
 RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {
@@ -91,32 +117,25 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // leaps save more, as estimated on a 256th of the rays. Where it does
   // not, it composites the skippable samples too (their opacity is 0: no
   // accumulator changes; they count as visited), and still stops early.
-  // The AVX-512 composite stream first cuts every ray to its first and last
+  // The AVX-512 composite stream also cuts every ray to its first and last
   // sample the skipping keeps (TrimRays: a few leaps a ray, sixteen rays at
-  // a time), and the lookups are judged on what is left between.
+  // a time) whether or not it looks blocks up. The lookups are judged on the
+  // whole rays, so that a render that takes them visits exactly the samples
+  // the per-sample rule keeps and one that does not visits all (the two
+  // counts the contract allows; the cut ends of the latter count as
+  // visited, as if composited clear).
   ViewRays::SkipEstimate estimate;
   bool trimmed = false;  // StreamBand's TrimRays cuts the rays' ends
   if (const ViewSkip* skip = view.rays->skip()) {
     estimate = view.rays->EstimateSkip(kSkipProbeStride);
-    const ViewRays::SkipEstimate& e = estimate;
-    uint64_t samples = e.samples, steps = e.steps;
-    // Cutting costs a ray about two samples where its ends are empty (a
-    // few leaps, sixteen rays at a time) and a sixteenth of a gather where
-    // they are not: always worth it where any block may be skipped (the
-    // estimate's few rays of a small image can miss what it would cut:
-    // the nucleon's 2.6 K rays at 35,25).
     trimmed = path == ViewPath::kAvx512 && !j.shade;
-    if (trimmed) {
-      samples = e.clipped;
-      steps = e.clipped_steps;
-    }
     // VRC_VIEW_LOOKUPS=always or never overrides the estimate (to
     // cross-check the paths; the images are the same).
     const char* force = std::getenv("VRC_VIEW_LOOKUPS");
     const bool always = force && std::strcmp(force, "always") == 0;
     const bool never = force && std::strcmp(force, "never") == 0;
-    if (always || (!never && static_cast<double>(steps) <=
-                                 kSkipPaysBelow * static_cast<double>(samples))) {
+    if (always || (!never && static_cast<double>(estimate.steps) <=
+                                 kSkipPaysBelow * static_cast<double>(estimate.samples))) {
       j.skip = skip;
     }
   }
@@ -125,9 +144,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // clear ends by these finer cells too (they cost some 3 % of the walnut's
   // render and save a third of what is left after the blocks' cut).
   ClearCells cells;
+  std::shared_ptr<const CellRanges> ranges;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
-    BuildClearCells(vol, j, p.threads, &cells);
+    ranges = CellRangesFor(vol, p);
+    BuildClearCells(*ranges, j, &cells);
     j.cells = &cells;
   }
 #endif

@@ -51,24 +51,23 @@ VRC_CELLS512 static void CellRows(const Volume& vol, uint32_t bz, uint32_t cy,
   }
 }
 
-VRC_CELLS512 void BuildClearCells(const Volume& vol, const ViewJob& j,
-                                 int threads, ClearCells* out) {
+VRC_CELLS512 CellRanges::CellRanges(const Volume& vol, int threads) {
   const auto& n = vol.dims();
   const uint32_t nx = n[0], ny = n[1], nz = n[2];
-  const uint32_t cx = (nx - 1) / kCellEdge + 1, cy = (ny - 1) / kCellEdge + 1,
-                 cz = (nz - 1) / kCellEdge + 1;
-  std::vector<uint16_t> lo(uint64_t{cz} * cy * nx), hi(lo.size());
+  cx = (nx - 1) / kCellEdge + 1;
+  cy = (ny - 1) / kCellEdge + 1;
+  cz = (nz - 1) / kCellEdge + 1;
+  dims = n;
+  std::vector<uint16_t> rlo(uint64_t{cz} * cy * nx), rhi(rlo.size());
   ParallelFor(cz, threads, [&](uint32_t bz) {
-    CellRows(vol, bz, cy, lo.data(), hi.data());
+    CellRows(vol, bz, cy, rlo.data(), rhi.data());
   });
-  // Then over x, and whether the range lies in a clear end of the table.
-  const int32_t clear_lo = j.clear_lo, clear_hi = j.clear_hi;
-  out->nx = cx;
-  out->nxy = cx * cy;
-  out->flag.assign(uint64_t{cx} * cy * cz + 4, 0);
+  // Then over x.
+  lo.resize(uint64_t{cx} * cy * cz);
+  hi.resize(lo.size());
   for (uint64_t r = 0; r < uint64_t{cz} * cy; ++r) {
-    const uint16_t* l = &lo[r * nx];
-    const uint16_t* h = &hi[r * nx];
+    const uint16_t* l = &rlo[r * nx];
+    const uint16_t* h = &rhi[r * nx];
     for (uint32_t bx = 0; bx < cx; ++bx) {
       const uint32_t x0 = kCellEdge * bx, x1 = std::min(x0 + kCellEdge, nx - 1);
       uint16_t a = l[x0], b = h[x0];
@@ -76,8 +75,21 @@ VRC_CELLS512 void BuildClearCells(const Volume& vol, const ViewJob& j,
         a = std::min(a, l[x]);
         b = std::max(b, h[x]);
       }
-      out->flag[r * cx + bx] = b <= clear_lo || a >= clear_hi ? 1 : 0;
+      lo[r * cx + bx] = a;
+      hi[r * cx + bx] = b;
     }
+  }
+}
+
+void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
+  // Whether each cell's range lies in a clear end of the table.
+  const int32_t clear_lo = j.clear_lo, clear_hi = j.clear_hi;
+  out->nx = r.cx;
+  out->nxy = r.cx * r.cy;
+  const uint64_t n = r.lo.size();
+  out->flag.assign(n + 4, 0);
+  for (uint64_t i = 0; i < n; ++i) {
+    out->flag[i] = r.hi[i] <= clear_lo || r.lo[i] >= clear_hi ? 1 : 0;
   }
 }
 
