@@ -23,31 +23,30 @@ namespace vrc::host::software {
 
 // The least and greatest voxel over z and y of the cells of slab bz, at
 // every x: 32 voxels a vector.
-VRC_CELLS512 static void CellRows(const Volume& vol, uint32_t bz, uint32_t cy,
+// The least and greatest voxel over z and y of the cells of row (by, bz),
+// at every x: 32 voxels a vector.
+VRC_CELLS512 static void CellRow(const Volume& vol, uint32_t by, uint32_t bz,
                                  uint16_t* lo, uint16_t* hi) {
   const auto& n = vol.dims();
   const uint32_t nx = n[0], ny = n[1], nz = n[2];
   const uint16_t* vox = vol.data();
   const uint64_t sy = nx, sz = uint64_t{nx} * ny;
   const uint32_t z0 = kCellEdge * bz, z1 = std::min(z0 + kCellEdge, nz - 1);
-  for (uint32_t by = 0; by < cy; ++by) {
-    const uint32_t y0 = kCellEdge * by, y1 = std::min(y0 + kCellEdge, ny - 1);
-    const uint64_t at = (uint64_t{bz} * cy + by) * nx;
-    for (uint32_t x = 0; x < nx; x += 32) {
-      const __mmask32 m = nx - x >= 32 ? ~__mmask32{0}
-                                       : (__mmask32{1} << (nx - x)) - 1;
-      __m512i mn = _mm512_set1_epi16(-1), mx = _mm512_setzero_si512();
-      for (uint32_t z = z0; z <= z1; ++z) {
-        for (uint32_t y = y0; y <= y1; ++y) {
-          const __m512i v =
-              _mm512_maskz_loadu_epi16(m, vox + x + y * sy + z * sz);
-          mn = _mm512_min_epu16(mn, v);
-          mx = _mm512_max_epu16(mx, v);
-        }
+  const uint32_t y0 = kCellEdge * by, y1 = std::min(y0 + kCellEdge, ny - 1);
+  for (uint32_t x = 0; x < nx; x += 32) {
+    const __mmask32 m = nx - x >= 32 ? ~__mmask32{0}
+                                     : (__mmask32{1} << (nx - x)) - 1;
+    __m512i mn = _mm512_set1_epi16(-1), mx = _mm512_setzero_si512();
+    for (uint32_t z = z0; z <= z1; ++z) {
+      for (uint32_t y = y0; y <= y1; ++y) {
+        const __m512i v =
+            _mm512_maskz_loadu_epi16(m, vox + x + y * sy + z * sz);
+        mn = _mm512_min_epu16(mn, v);
+        mx = _mm512_max_epu16(mx, v);
       }
-      _mm512_mask_storeu_epi16(lo + at + x, m, mn);
-      _mm512_mask_storeu_epi16(hi + at + x, m, mx);
     }
+    _mm512_mask_storeu_epi16(lo + x, m, mn);
+    _mm512_mask_storeu_epi16(hi + x, m, mx);
   }
 }
 
@@ -58,27 +57,27 @@ VRC_CELLS512 CellRanges::CellRanges(const Volume& vol, int threads) {
   cy = (ny - 1) / kCellEdge + 1;
   cz = (nz - 1) / kCellEdge + 1;
   dims = n;
-  std::vector<uint16_t> rlo(uint64_t{cz} * cy * nx), rhi(rlo.size());
-  ParallelFor(cz, threads, [&](uint32_t bz) {
-    CellRows(vol, bz, cy, rlo.data(), rhi.data());
-  });
-  // Then over x.
   lo.resize(uint64_t{cx} * cy * cz);
   hi.resize(lo.size());
-  for (uint64_t r = 0; r < uint64_t{cz} * cy; ++r) {
-    const uint16_t* l = &rlo[r * nx];
-    const uint16_t* h = &rhi[r * nx];
-    for (uint32_t bx = 0; bx < cx; ++bx) {
-      const uint32_t x0 = kCellEdge * bx, x1 = std::min(x0 + kCellEdge, nx - 1);
-      uint16_t a = l[x0], b = h[x0];
-      for (uint32_t x = x0 + 1; x <= x1; ++x) {
-        a = std::min(a, l[x]);
-        b = std::max(b, h[x]);
+  // Slab by slab on the threads: each row of cells over z and y, then over
+  // x (a voxel more on the + side, as over y and z).
+  ParallelFor(cz, threads, [&](uint32_t bz) {
+    std::vector<uint16_t> rlo(nx), rhi(nx);
+    for (uint32_t by = 0; by < cy; ++by) {
+      CellRow(vol, by, bz, rlo.data(), rhi.data());
+      const uint64_t r = uint64_t{bz} * cy + by;
+      for (uint32_t bx = 0; bx < cx; ++bx) {
+        const uint32_t x0 = kCellEdge * bx, x1 = std::min(x0 + kCellEdge, nx - 1);
+        uint16_t a = rlo[x0], b = rhi[x0];
+        for (uint32_t x = x0 + 1; x <= x1; ++x) {
+          a = std::min(a, rlo[x]);
+          b = std::max(b, rhi[x]);
+        }
+        lo[r * cx + bx] = a;
+        hi[r * cx + bx] = b;
       }
-      lo[r * cx + bx] = a;
-      hi[r * cx + bx] = b;
     }
-  }
+  });
 }
 
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
