@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// What the voxel cache's tests share: a reference model of its organisation
-// (which cells hit, which bursts a miss reads, in the order the RTL asks for
-// them), a behavioural model of the SDRAM controller's client port (in-order
+// What the voxel cache's tests share: the reference model of its organisation
+// (host/core/voxel_cache.h: which cells hit, which bursts a miss reads, in the
+// order the RTL asks for them), a behavioural model of the SDRAM controller's client port (in-order
 // returns after a configurable latency, random stalls of the request and
 // return handshakes), and the bench that runs a Verilated vrc_rc_cache on a
 // stream of cells and checks every corner against the volume itself.
@@ -20,61 +20,13 @@
 
 #include "host/core/volume.h"
 #include "host/core/volume_layout.h"
+#include "host/core/voxel_cache.h"
 
 namespace vrc::test {
 
-struct Cell {
-  uint32_t x = 0, y = 0, z = 0;
-};
-
-// The cache's organisation in C++: direct mapped, a line a 2 x 2 x 2 brick,
-// brick (bx, by, bz) in line {bz mod 2^lz, by mod 2^ly, bx mod 2^lx}; a cell
-// looks up the bricks of its tag parts 0 .. 7 (part = brick parity, x
-// lowest) and fetches the missing ones in part order.
-class CacheModel {
- public:
-  CacheModel(const host::BrickLayout& layout, int lx, int ly, int lz)
-      : layout_(layout), lx_(lx), ly_(ly), lz_(lz),
-        line_(size_t{1} << (lx + ly + lz), -1) {}
-  // Looks cell c up; appends the burst addresses a miss reads to *fetched.
-  bool Access(const Cell& c, std::vector<uint32_t>* fetched) {
-    const uint32_t c0[3] = {c.x, c.y, c.z};
-    bool hit = true;
-    for (uint32_t q = 0; q < 8; ++q) {
-      uint32_t b[3];
-      bool needed = true;
-      for (int a = 0; a < 3; ++a) {
-        const uint32_t qa = (q >> a) & 1, lo = c0[a] >> 1;
-        const bool clamp = c0[a] + 1 >= layout_.dims[a];
-        needed = needed && (qa == (lo & 1) || ((c0[a] & 1) && !clamp));
-        b[a] = qa == (lo & 1) ? lo : lo + 1;
-      }
-      if (!needed) continue;
-      const int64_t id = b[0] + int64_t{layout_.bricks[0]} *
-                                    (b[1] + int64_t{layout_.bricks[1]} * b[2]);
-      const size_t set = (b[0] & ((1u << lx_) - 1)) |
-                         ((b[1] & ((1u << ly_) - 1)) << lx_) |
-                         ((b[2] & ((1u << lz_) - 1)) << (lx_ + ly_));
-      if (line_[set] == id) continue;
-      hit = false;
-      line_[set] = id;
-      ++bursts_;
-      if (fetched) fetched->push_back(layout_.BrickAddress(b[0], b[1], b[2]));
-    }
-    ++(hit ? hits_ : misses_);
-    return hit;
-  }
-  void Flush() { std::fill(line_.begin(), line_.end(), -1); }
-  uint64_t hits() const { return hits_; }
-  uint64_t misses() const { return misses_; }
-  uint64_t bursts() const { return bursts_; }
-
- private:
-  host::BrickLayout layout_;
-  int lx_, ly_, lz_;
-  std::vector<int64_t> line_;
-  uint64_t hits_ = 0, misses_ = 0, bursts_ = 0;
-};
+// The cache's organisation in C++ (host/core/voxel_cache.h).
+using Cell = host::CacheCell;
+using CacheModel = host::VoxelCacheModel;
 
 // Reads a burst's count of SDRAM reads per voxel: every voxel of a brick is
 // read as often as its brick's burst.

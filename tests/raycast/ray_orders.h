@@ -15,14 +15,12 @@
 #include "host/core/view.h"
 #include "host/core/view_rays.h"
 #include "host/core/volume_layout.h"
+#include "host/core/voxel_cache.h"
 #include "tests/raycast/cache_bench.h"
 
 namespace vrc::test {
 
-inline Cell CellOf(const host::Q16Point& p) {
-  return {static_cast<uint32_t>(p[0] >> 16), static_cast<uint32_t>(p[1] >> 16),
-          static_cast<uint32_t>(p[2] >> 16)};
-}
+using host::CellOf;
 
 // One ray after another, row by row: the samples ViewRays composites.
 inline std::vector<Cell> ScanlineCells(const host::ViewRays& rays) {
@@ -41,32 +39,19 @@ inline std::vector<Cell> ScanlineCells(const host::ViewRays& rays) {
 
 // Tiles of t x t rays (row by row of tiles), the rays of a tile stepped
 // together: at each k, the tile's samples k in row order. The same samples
-// as ScanlineCells: those inside and not skipped (ViewSkip::Skip).
+// as ScanlineCells: those inside and not skipped (host::WalkTile).
 inline std::vector<Cell> TileCells(const host::ViewGeometry& g, const host::ViewSkip* skip,
-                            uint32_t t) {
+                                   uint32_t t) {
   std::vector<Cell> cells;
-  std::vector<int64_t> k0(t * t), k1(t * t);
   for (uint32_t tj = 0; tj < g.height(); tj += t) {
     for (uint32_t ti = 0; ti < g.width(); ti += t) {
-      int64_t lo = INT64_MAX, hi = INT64_MIN;
-      for (uint32_t r = 0; r < t * t; ++r) {
-        const uint32_t i = ti + r % t, j = tj + r / t;
-        if (i >= g.width() || j >= g.height() || !g.RayRange(i, j, &k0[r], &k1[r])) {
-          k0[r] = 1;
-          k1[r] = 0;
-          continue;
-        }
-        lo = std::min(lo, k0[r]);
-        hi = std::max(hi, k1[r]);
-      }
-      for (int64_t k = lo; k <= hi; ++k) {
-        for (uint32_t r = 0; r < t * t; ++r) {
-          if (k < k0[r] || k > k1[r]) continue;
-          const host::Q16Point p = g.Point(ti + r % t, tj + r / t, k);
-          if (skip && skip->Skip(p)) continue;
-          cells.push_back(CellOf(p));
-        }
-      }
+      host::WalkTile(
+          g, skip, t, ti, tj,
+          [&cells](uint32_t, int64_t, const host::Q16Point& p) {
+            cells.push_back(CellOf(p));
+            return true;
+          },
+          [](uint32_t, int64_t, uint32_t) {});
     }
   }
   return cells;

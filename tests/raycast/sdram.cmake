@@ -22,6 +22,7 @@ vrc_test(rc_sdram_tests
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_chip_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_ctrl_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_ctrl_cl3_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_model_test.cc
   LIBS vrc_rc_sdram_models vrc_sdram)
 # Lint (Verilator -Wall) and synthesis (Yosys) of the controller alone.
 add_test(NAME rc_sdram_lint
