@@ -16,6 +16,7 @@
 #include "host/analysis/bench_angle.h"
 #include "host/analysis/bench_axis.h"
 #include "host/analysis/bench_fresh.h"
+#include "host/analysis/bench_raycast.h"
 #include "host/analysis/bench_shade.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
@@ -39,6 +40,7 @@ struct BenchArgs {
   // Any view direction against +z (issue 17), on a sphere of view_size^3.
   int64_t view_size = 256;
   bool no_views = false, views_only = false;
+  bool raycast_only = false;
 };
 
 // The any-angle rows: printed, and bench_view.json into --out.
@@ -219,6 +221,54 @@ void RunFresh(const BenchArgs& a, const std::string& data_dir, int processes) {
   std::printf("wrote %s/bench_fresh.json\n", a.out.c_str());
 }
 
+// The ray-casting board's modelled frame times (issue 29): printed, and
+// bench_raycast.json into --out. A 256^3 shells phantom and, when the data
+// folder has it, the walnut resampled to 256.
+void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
+  host::RaycastBenchOptions ro;
+  host::ProgressBar bar("bench raycast model");
+  ro.progress = bar.Callback();
+  const std::vector<host::RaycastBenchRow> rows =
+      host::RunRaycastBench(host::RaycastScenes(ro.size, data_dir), ro);
+  std::printf("%s", host::RaycastBenchText(rows, ro).c_str());
+  if (a.out.empty()) return;
+  nlohmann::json j = nlohmann::json::array();
+  for (const host::RaycastBenchRow& r : rows) {
+    const host::RaycastFrame& f = r.frame;
+    j.push_back({{"scene", r.scene},
+                 {"view", r.view},
+                 {"variant", r.variant},
+                 {"pipelines", f.pipelines},
+                 {"clock_hz", f.clock_hz},
+                 {"frame_seconds", f.frame_seconds},
+                 {"render_seconds", f.render_seconds},
+                 {"frames_per_second", f.frame_seconds > 0 ? 1.0 / f.frame_seconds : 0.0},
+                 {"samples_inside", f.samples_inside},
+                 {"samples", f.samples},
+                 {"leaps", f.leaps},
+                 {"clocks", {{"samples", f.busy_samples},
+                             {"leaps", f.busy_leaps},
+                             {"loop_wait", f.loop_wait},
+                             {"tile_setup", f.tile_setup},
+                             {"miss_stall", f.miss_stall},
+                             {"refresh_held", f.refresh_held},
+                             {"idle", f.idle}}},
+                 {"cells_missed", f.cells_missed},
+                 {"bursts", f.bursts},
+                 {"bricks_read", f.bricks_read},
+                 {"reads_per_voxel", f.reads_per_voxel},
+                 {"sdram_words_per_clock", f.sdram_words_per_clock},
+                 {"refreshes", f.refreshes},
+                 {"readback_seconds", f.readback_seconds},
+                 {"upload_seconds", f.upload_seconds},
+                 {"map_upload_seconds", f.map_upload_seconds}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string text = j.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_raycast.json", text.data(), text.size());
+  std::printf("wrote %s/bench_raycast.json\n", a.out.c_str());
+}
+
 void Run(const BenchArgs& a) {
   if (a.size < 8 || a.size > 1024) {
     throw UsageError("--size " + std::to_string(a.size) + ": must be 8 .. 1024");
@@ -248,6 +298,10 @@ void Run(const BenchArgs& a) {
     const char* env = std::getenv("VRC_DATA_DIR");
     if (env) o.data_dir = env;
   }
+  if (a.raycast_only) {
+    RunRaycast(a, o.data_dir);
+    return;
+  }
   if (!a.views_only) {
     host::ProgressBar bar("bench");
     o.progress = bar.Callback();
@@ -264,6 +318,7 @@ void Run(const BenchArgs& a) {
     RunFresh(a, o.data_dir, a.quick ? 5 : 15);
     RunShade(a, o.data_dir, o.batch_seconds, o.runs);
     RunAxisViews(a, o.data_dir, o.batch_seconds, o.runs);
+    RunRaycast(a, o.data_dir);
   }
 }
 
@@ -296,7 +351,11 @@ void RegisterBench(CLI::App& app) {
               "along an axis against --dir) and the shading and MIP rows (software, shaded "
               "and MIP against composite)");
   c->add_flag("--views-only", args->views_only,
-              "only the any-view, angle, axis-view, shading and MIP rows");
+              "only the any-view, angle, axis-view, shading and MIP rows (and the "
+              "ray-casting board's modelled frame times)");
+  c->add_flag("--raycast-only", args->raycast_only,
+              "only the ray-casting board's modelled frame times (256^3, 1, 2 and 4 "
+              "pipelines; docs/RAYCAST.md)");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only
       throw UsageError("--batch-ms -1: must be 0 .. 10000");

@@ -85,3 +85,10 @@ add_library(vrc_sc STATIC sc_board.cc ${_vrc_sc_sources}
 target_include_directories(vrc_sc PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim PkgConfig::SYSTEMC)
 vrc_warnings(vrc_sc)
+
+# The ray-casting board's timing model (issue 29): SystemC threads over the
+# SDRAM controller's timing model, no RTL.
+add_library(vrc_sc_raycast STATIC sc_raycast.cc)
+target_include_directories(vrc_sc_raycast PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(vrc_sc_raycast PUBLIC vrc_sdram PkgConfig::SYSTEMC)
+vrc_warnings(vrc_sc_raycast)

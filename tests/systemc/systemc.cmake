@@ -36,3 +36,7 @@ vrc_test(systemc_shade_tests SOURCES systemc/shade_board_test.cc
          LIBS vrc_engine_systemc vrc_engine_software vrc_io)
 vrc_test(systemc_shade_anchor_tests SOURCES systemc/shade_anchor_test.cc
          LIBS vrc_engine_systemc vrc_sc)
+# The ray-casting board's timing model (issue 29): samples against host/core,
+# hand-computed clocks, pipelines.
+vrc_test(systemc_raycast_tests SOURCES systemc/raycast_timing_test.cc
+         LIBS vrc_analysis vrc_engine_systemc vrc_engine_software vrc_sc_raycast vrc_io)

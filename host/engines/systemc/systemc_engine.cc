@@ -354,4 +354,6 @@ std::unique_ptr<Renderer> MakeSystemcRenderer(const SystemcOptions& options) {
 
 double LastUploadModeledSeconds() { return g_last_upload_seconds; }
 
+void RunInSystemc(const std::function<void()>& job) { Session::Get().Execute(job); }
+
 }  // namespace vrc::host

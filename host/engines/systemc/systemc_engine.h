@@ -12,6 +12,7 @@
 #ifndef VRC_HOST_ENGINES_SYSTEMC_SYSTEMC_ENGINE_H_
 #define VRC_HOST_ENGINES_SYSTEMC_SYSTEMC_ENGINE_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,11 @@ std::unique_ptr<Renderer> MakeSystemcRenderer(const SystemcOptions& options = {}
 // Modeled seconds of the most recent table upload in this process (0 when
 // the table was already on the board).
 double LastUploadModeledSeconds();
+
+// Runs `job` inside the process's one SystemC simulation, on the host
+// module's thread: a timing model may wait there and spawn threads
+// (host/engines/systemc/raycast_timing.h). Rethrows what job throws.
+void RunInSystemc(const std::function<void()>& job);
 
 }  // namespace vrc::host
 

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// The ray-casting board's modelled frame time (issue 29, docs/RAYCAST.md
+// "Modelled frame time"): a view of a volume rendered on the SystemC timing
+// model of sim/systemc/sc_raycast.h, its work taken from host/core: the rays
+// of ViewGeometry in tiles (WalkTile), exact empty-space skipping as
+// ViewSkip::Leap gives it, early termination at the contract's A = ONE
+// (StopRule), every sample's cell through its pipeline's voxel cache
+// (VoxelCacheModel) at the brick layout of volume_layout.h, the SDRAM, the
+// image read over PCI with BusTiming's figures, and the volume's upload.
+#ifndef VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
+#define VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
+#include "host/driver/bus_timing.h"
+#include "host/engines/renderer.h"
+
+namespace vrc::host {
+
+struct RaycastBoardOptions {
+  int pipelines = 1;
+  // The core's clock, which is also the SDRAM's: 100 MHz, the clock the
+  // ray-interleaved core meets on the iCE40 HX8K (docs/FPGA.md: 105 to 110
+  // MHz Fmax); the ray-casting core's own Fmax is not measured.
+  double clock_hz = 100e6;
+  int cas_latency = 2;
+  double refresh_ns = 7000;  // the controller's RefreshPs
+  uint32_t tile = 8;         // rays of t x t stepped together
+  int cache_log2 = 3;        // 2^(3 L) lines: L = 3 is the 512-line cache
+  // A ray's next sample enters the compositing loop no sooner than this many
+  // clocks after its last (the interleaved core keeps 16 rays in flight at
+  // 100 MHz): a step of the tile with fewer samples waits out the rest.
+  uint32_t loop_clocks = 16;
+  uint32_t tile_setup_clocks = 4;
+  BusTiming bus = BusTiming::Improved1998();  // PCI and the host's burst setup
+  int words_per_pixel = 2;   // 64 bits a pixel, as the improved board's image
+  bool per_pixel_samples = false;  // fill RaycastFrame::pixel_samples
+};
+
+struct RaycastFrame {
+  int pipelines = 0;
+  double clock_hz = 0;
+  uint32_t width = 0, height = 0, tiles = 0;
+  uint64_t samples_inside = 0;    // ViewGeometry::SamplesInside (brute force)
+  uint64_t samples = 0, leaps = 0;  // composited samples, leaps of skipping
+  uint64_t render_clocks = 0, frame_clocks = 0;
+  double render_seconds = 0, frame_seconds = 0;
+  // Clocks summed over the pipelines: stepping (samples, leaps), the
+  // compositing loop's wait, tile setup, stalled on misses, idle at the end.
+  uint64_t busy_samples = 0, busy_leaps = 0, loop_wait = 0, tile_setup = 0;
+  uint64_t miss_stall = 0, idle = 0;
+  uint64_t refresh_held = 0;  // of miss_stall: requests held off by a refresh
+  uint64_t cells_missed = 0, bursts = 0, bricks_read = 0;
+  uint64_t refreshes = 0, row_hits = 0, row_misses = 0;
+  double sdram_words_per_clock = 0;  // of the render's clocks
+  double reads_per_voxel = 0;        // bursts / bricks read at all
+  double readback_seconds = 0;       // the host's DMA reads of the image (overlapped)
+  uint64_t bus_words = 0;
+  double upload_seconds = 0;         // the volume, once (bus or SDRAM, the slower)
+  double upload_bus_seconds = 0, upload_sdram_seconds = 0;
+  double map_upload_seconds = 0;     // the occupancy map, per map table
+  std::vector<uint32_t> pixel_samples;  // per pixel, when asked for
+};
+
+// Models one frame of params.view (required) of vol through map.
+// params.skip and params.datapath as the software engine takes them; ERT
+// as StopRule gives it. Throws UsageError for a volume the SDRAM cannot hold.
+RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
+                               const RenderParams& params, const RaycastBoardOptions& options);
+
+// The table of `vrc bench`'s raycast rows: frames/s of 1, 2 and 4 pipelines
+// for each scene and view, beside VolumePro 500 and the 1998 boards.
+std::string RaycastFrameLine(const std::string& scene, const std::string& view,
+                             const RaycastFrame& f);
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// An architectural timing model of the ray-casting board (issue 29,
+// docs/RAYCAST.md "Modelled frame time"): N pipelines, each stepping the
+// rays of one 8 x 8 tile at a time, one sample (or one leap of empty-space
+// skipping) a clock while its voxel cache hits; a miss stalls the pipeline
+// while the cache's bursts go to the one SDRAM, shared by every pipeline
+// through the controller's timing model (sim/sdram/sdram_ctrl_model.h:
+// bank and row state, tRCD, tRP, CAS latency, bursts of 8, refresh); each
+// finished tile's pixels go to an output buffer the host reads over PCI in
+// DMA bursts while the frame renders.
+//
+// The model is SystemC: each pipeline and the bus are threads (sc_spawn),
+// the shared controller is served in the order of simulated time. What a
+// pipeline does on a tile (which steps hit, which bursts a miss reads) comes
+// from an RcTileSource, which the host side implements with host/core's
+// ray geometry and cache model (host/engines/systemc/raycast_timing.h); the
+// model only times it. Run() must be called from inside a SystemC thread.
+#ifndef VRC_SIM_SYSTEMC_SC_RAYCAST_H_
+#define VRC_SIM_SYSTEMC_SC_RAYCAST_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/sdram/sdram_ctrl_model.h"
+
+namespace vrc::sim {
+
+// A pipeline's work on a tile, step after step: `run` clocks without a miss
+// (samples that hit, leaps, the compositing loop's wait), then, when
+// bursts > 0, one sample whose cell misses and reads those bursts.
+struct RcOp {
+  uint32_t run = 0;
+  uint8_t bursts = 0;
+  uint32_t addr[8] = {};
+};
+
+// What the clocks of a tile's `run`s are made of (for the breakdown).
+struct RcTileCounts {
+  uint64_t samples = 0, leaps = 0, loop_wait = 0;
+  uint32_t pixels = 0;  // the tile's pixels inside the image
+};
+
+class RcTileSource {
+ public:
+  virtual ~RcTileSource() = default;
+  virtual uint32_t tiles() const = 0;
+  // Tile t as pipeline `pipe` (whose cache it runs) steps it: replaces *ops.
+  virtual RcTileCounts Walk(uint32_t tile, int pipe, std::vector<RcOp>* ops) = 0;
+};
+
+struct RcBoardConfig {
+  int pipelines = 1;
+  double clock_hz = 100e6;          // the core and the SDRAM (one clock domain)
+  int cas_latency = 2;
+  double refresh_ns = 7000;
+  uint32_t tile_setup_clocks = 4;   // the ray generator's first beat after start
+  // The host reading the image over PCI: DMA bursts of up to burst_words
+  // 32-bit words, each setup + words clocks at pci_hz after the host's
+  // burst_overhead_s; words_per_pixel 32-bit words a pixel.
+  double pci_hz = 100e6 / 3;
+  int pci_burst_setup_cycles = 4;
+  int pci_burst_words = 64;
+  double host_burst_overhead_s = 0;
+  int words_per_pixel = 2;
+};
+
+struct RcFrameTiming {
+  int pipelines = 0;
+  double clock_hz = 0;
+  uint64_t frame_clocks = 0;     // start to the last pixel read by the host
+  uint64_t render_clocks = 0;    // start to the last pipeline done
+  double frame_seconds = 0, render_seconds = 0, readback_seconds = 0;
+  // Summed over the pipelines, in clocks.
+  uint64_t samples = 0, leaps = 0, loop_wait = 0, tile_setup = 0;
+  uint64_t miss_stall = 0;       // stalled on the SDRAM (latency, queue, refresh)
+  uint64_t idle = 0;             // done, waiting for the others
+  uint64_t misses = 0, bursts = 0, tiles = 0, pixels = 0;
+  uint64_t refresh_held = 0;     // clocks requests were held off by a refresh
+  SdramCtrlStats sdram;
+  uint64_t bus_words = 0, bus_bursts = 0;
+};
+
+// Runs one frame: the tiles of `source`, handed to whichever pipeline is
+// free next, then the host's last read. Call from inside a SystemC thread.
+RcFrameTiming RunRaycastFrame(const RcBoardConfig& config, RcTileSource& source);
+
+}  // namespace vrc::sim
+
+#endif  // VRC_SIM_SYSTEMC_SC_RAYCAST_H_
