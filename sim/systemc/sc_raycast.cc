@@ -17,7 +17,9 @@ class Frame {
  public:
   Frame(const RcBoardConfig& c, RcTileSource& source)
       : c_(c), source_(source), ctrl_(CtrlConfig(c)),
-        tck_(1.0 / c.clock_hz, sc_core::SC_SEC), t0_(sc_core::sc_time_stamp()) {}
+        tck_(1.0 / c.clock_hz, sc_core::SC_SEC), t0_(sc_core::sc_time_stamp()) {
+    ctrl_.set_log(c.sdram_log);
+  }
 
   RcFrameTiming Run() {
     const int n = std::max(1, c_.pipelines);
@@ -35,6 +37,7 @@ class Frame {
     for (uint64_t end : pipe_end_) r_.idle += render_end_ - end;
     r_.sdram = ctrl_.stats();
     r_.refresh_held = ctrl_.stats().refresh_stall_edges;
+    ctrl_.IdleUntil(Edge());  // the refreshes while the host reads the last pixels
     return r_;
   }
 

@@ -62,6 +62,7 @@ struct RcBoardConfig {
   int pci_burst_words = 64;
   double host_burst_overhead_s = 0;
   int words_per_pixel = 2;
+  std::vector<SdramCommand>* sdram_log = nullptr;  // when set, every SDRAM command
 };
 
 struct RcFrameTiming {

@@ -18,6 +18,7 @@
 #include "host/engines/systemc/systemc_engine.h"
 #include "host/io/generate.h"
 #include "sim/systemc/sc_raycast.h"
+#include "tests/raycast/sdram_replay.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::test {
@@ -230,6 +231,29 @@ TEST(RaycastTiming, MorePipelinesAreNeverSlower) {
       EXPECT_GT(f.cells_missed, 0u);
       EXPECT_GE(f.reads_per_voxel, 1.0);
     }
+  }
+}
+
+// A frame's SDRAM commands, four pipelines sharing the part, replayed into
+// the chip model: its checker sees no violation of the datasheet.
+TEST(RaycastTiming, AFramesSdramTrafficPassesTheChipsChecker) {
+  const unsigned seed = Seed();
+  std::mt19937 rng(seed);
+  const Scene s = MakeScene(rng, 40);
+  for (const double mhz : {100.0, 400.0 / 3}) {
+    std::vector<sim::SdramCommand> log;
+    RaycastBoardOptions o;
+    o.pipelines = 4;
+    o.clock_hz = mhz * 1e6;
+    o.sdram_log = &log;
+    const RaycastFrame f = host::ModelRaycastFrame(s.vol, s.map, ViewParams(35, 25, true, 12), o);
+    uint64_t reads = 0;
+    for (const sim::SdramCommand& c : log) reads += c.kind == sim::SdramCommand::kRead;
+    EXPECT_EQ(reads, f.bursts);
+    EXPECT_GT(f.refreshes, 0u);
+    sim::SdramTiming t;
+    t.tck_ns = 1e3 / mhz;
+    EXPECT_EQ(Replay(t, 2, log, static_cast<int64_t>(f.frame_clocks)), "") << mhz << " MHz";
   }
 }
 

@@ -39,4 +39,4 @@ vrc_test(systemc_shade_anchor_tests SOURCES systemc/shade_anchor_test.cc
 # The ray-casting board's timing model (issue 29): samples against host/core,
 # hand-computed clocks, pipelines.
 vrc_test(systemc_raycast_tests SOURCES systemc/raycast_timing_test.cc
-         LIBS vrc_analysis vrc_engine_systemc vrc_engine_software vrc_sc_raycast vrc_io)
+         LIBS vrc_analysis vrc_engine_systemc vrc_engine_software vrc_sc_raycast vrc_sdram vrc_io)

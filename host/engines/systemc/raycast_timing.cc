@@ -159,6 +159,7 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
   c.pci_burst_words = o.bus.pci.max_burst_words;
   c.host_burst_overhead_s = o.bus.host.burst_overhead_s;
   c.words_per_pixel = o.words_per_pixel;
+  c.sdram_log = o.sdram_log;
   sim::RcFrameTiming t;
   RunInSystemc([&] { t = sim::RunRaycastFrame(c, tiles); });
 

@@ -19,6 +19,10 @@
 #include "host/driver/bus_timing.h"
 #include "host/engines/renderer.h"
 
+namespace vrc::sim {
+struct SdramCommand;
+}
+
 namespace vrc::host {
 
 struct RaycastBoardOptions {
@@ -39,6 +43,8 @@ struct RaycastBoardOptions {
   BusTiming bus = BusTiming::Improved1998();  // PCI and the host's burst setup
   int words_per_pixel = 2;   // 64 bits a pixel, as the improved board's image
   bool per_pixel_samples = false;  // fill RaycastFrame::pixel_samples
+  // When set, every SDRAM command of the frame (sim/sdram/sdram_ctrl_model.h).
+  std::vector<sim::SdramCommand>* sdram_log = nullptr;
 };
 
 struct RaycastFrame {
