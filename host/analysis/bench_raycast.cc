@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "host/core/auto_map.h"
+#include "host/core/datapath.h"
 #include "host/core/map_table.h"
 #include "host/core/view.h"
 #include "host/io/generate.h"
@@ -63,7 +64,18 @@ std::vector<BenchScene> RaycastScenes(uint32_t size, const std::string& data_dir
   oo.dims = {size, size, size};
   onion.volume = std::make_shared<Volume>(GenerateOnion(oo));
   onion.map = PresetMap("gray", 16);
+  // The same shells through a map that makes the innermost one opaque: the
+  // rays that reach it stop there (early termination at A = ONE).
+  BenchScene opaque;
+  opaque.name = onion.name + "-opaque";
+  opaque.volume = onion.volume;
+  opaque.map = onion.map;
+  const uint32_t inner = opaque.map.size() / 4 * 3;
+  for (uint32_t v = inner; v < opaque.map.size(); ++v) {
+    opaque.map.set_entry(v, WithComponent(opaque.map.entry(v), MapComponent::kA, kOpaque));
+  }
   scenes.push_back(std::move(onion));
+  scenes.push_back(std::move(opaque));
   if (data_dir.empty()) return scenes;
   for (BenchScene& s : BenchScenes(8, data_dir)) {
     if (s.name != "walnut") continue;

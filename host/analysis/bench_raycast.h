@@ -36,7 +36,8 @@ struct RaycastBenchOptions {
 };
 
 // The shells phantom (GenerateOnion, 4 shells, the outermost transparent
-// under the gray preset) of size^3; and the walnut resampled (trilinear) to
+// under the gray preset) of size^3, the same with its innermost shell opaque
+// (rays stop there); and the walnut resampled (trilinear) to
 // `size` voxels on its longest axis through its automatic map, when
 // data_dir holds it.
 std::vector<BenchScene> RaycastScenes(uint32_t size, const std::string& data_dir);

@@ -263,9 +263,9 @@ TEST(RaycastTiming, BenchRowsOnASmallPhantom) {
   host::RaycastBenchOptions o;
   o.size = 40;
   const std::vector<host::BenchScene> scenes = host::RaycastScenes(o.size, "");
-  ASSERT_EQ(scenes.size(), 1u);
+  ASSERT_EQ(scenes.size(), 2u);
   const std::vector<host::RaycastBenchRow> rows = host::RunRaycastBench(scenes, o);
-  ASSERT_EQ(rows.size(), 2u * 3 + 3);
+  ASSERT_EQ(rows.size(), 2 * (2u * 3 + 3));
   for (const host::RaycastBenchRow& r : rows) {
     EXPECT_GT(r.frame.samples, 0u);
     EXPECT_LT(r.frame.samples, r.frame.samples_inside);  // the outer shell is skipped
@@ -274,6 +274,10 @@ TEST(RaycastTiming, BenchRowsOnASmallPhantom) {
   // The 133 MHz row is faster than the same board at 100 MHz.
   EXPECT_LT(rows[6].frame.render_seconds, rows[2].frame.render_seconds);
   EXPECT_EQ(rows[6].variant, "133 MHz");
+  // The opaque inner shell stops rays early: fewer samples, a shorter frame.
+  EXPECT_EQ(rows[9].scene, "shells40-opaque");
+  EXPECT_LT(rows[9].frame.samples, rows[0].frame.samples);
+  EXPECT_LT(rows[9].frame.render_clocks, rows[0].frame.render_clocks);
   const std::string text = host::RaycastBenchText(rows, o);
   EXPECT_NE(text.find("VolumePro 500, 30 frames/s"), std::string::npos);
   EXPECT_NE(text.find("60,40  4 pipes"), std::string::npos) << text;
