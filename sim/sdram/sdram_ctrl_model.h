@@ -62,7 +62,9 @@ class SdramCtrlModel {
   int refresh_interval() const { return refi_; }
 
   // A request of one burst (word address addr, a multiple of 8) presented
-  // from edge `arrive` on; requests must come in order of arrive. Returns the
+  // from edge `arrive` on. Requests are served in the order of the calls: one
+  // that arrives before free_edge() waits for it (a client queued behind the
+  // requests already made). Returns the
   // edge at which the controller takes it (*taken too, when given) and
   // serves it; for a read, *data_edge gets the edge after which its 8 words
   // are back (the RTL's rd_valid_o), for a write the edge of its last beat.

@@ -231,7 +231,7 @@ std::string RaycastFrameLine(const std::string& scene, const std::string& view,
   std::snprintf(buf, sizeof buf,
                 "%-12s %-6s %d pipe%s  %7.2f ms  %6.1f frames/s  stepping %4.1f %%  loop wait "
                 "%4.1f %%  misses %4.1f %% (refresh %.2f %%)  idle %4.1f %%  SDRAM %.3f words/clock  "
-                "reads/brick %.2f  bus read %.2f ms",
+                "reads/voxel %.2f  bus read %.2f ms",
                 scene.c_str(), view.c_str(), f.pipelines, f.pipelines == 1 ? " " : "s",
                 1e3 * f.frame_seconds, f.frame_seconds > 0 ? 1.0 / f.frame_seconds : 0,
                 pc(f.busy_samples + f.busy_leaps + f.tile_setup), pc(f.loop_wait),
