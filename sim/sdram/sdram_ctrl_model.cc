@@ -24,7 +24,7 @@ SdramCtrlModel::SdramCtrlModel(const SdramCtrlConfig& c) {
   trfc_ = Clocks(c.timing.trfc_ns, tck);
   tmrd_ = c.timing.tmrd_ck;
   cl_ = c.cas_latency;
-  refi_ = static_cast<int>(std::floor(c.refresh_ns / tck + 1e-9));
+  refi_ = static_cast<int>(std::min(std::floor(c.refresh_ns / tck + 1e-9), 1e9));
   cmd_ok_ = tmrd_;      // after the LOAD MODE REGISTER at edge 0
   free_ = 0;
   next_due_ = refi_ + 1;  // the RTL's counter reloads at edge 0 and runs out at REFI

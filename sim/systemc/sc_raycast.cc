@@ -74,18 +74,13 @@ class Frame {
       for (const RcOp& op : ops) {
         Clocks(op.run);
         if (op.bursts == 0) continue;
-        // The cell missed at this edge: the cache asks for its bursts back
-        // to back, writes each as it returns, and looks the cell up again
-        // the clock after the last; the sample goes on the clock after.
+        // The cell of this clock's slot misses (ServeCacheMiss).
         const int64_t t = Edge();
-        int64_t arrive = t + 1, data = t;
-        for (int b = 0; b < op.bursts; ++b) {
-          arrive = ctrl_.Request(arrive, false, op.addr[b], &data) + 1;
-        }
+        const int64_t next = ServeCacheMiss(ctrl_, t, op.addr, op.bursts);
         ++r_.misses;
         r_.bursts += op.bursts;
-        r_.miss_stall += static_cast<uint64_t>(data + 1 - t);
-        Clocks(static_cast<uint64_t>(data + 2 - t));
+        r_.miss_stall += static_cast<uint64_t>(next - 1 - t);
+        Clocks(static_cast<uint64_t>(next - t));
       }
       // The tile's pixels into the output buffer the host reads.
       pending_words_ += uint64_t{k.pixels} * static_cast<uint64_t>(c_.words_per_pixel);

@@ -48,6 +48,20 @@ class RcTileSource {
   virtual RcTileCounts Walk(uint32_t tile, int pipe, std::vector<RcOp>* ops) = 0;
 };
 
+// What the voxel cache (rtl/raycast/vrc_rc_cache.sv) does over a miss, as
+// the board's pipelines are charged for it: the cell of slot `slot` misses;
+// its first burst is asked for two clocks on, each next one the clock after
+// the last was taken, each written as it returns (rd_valid the clock after
+// the controller's data edge); the next cell's slot is returned, three
+// clocks after the last data edge. tests/raycast/cache_timing_test.cc holds
+// the RTL to it clock for clock.
+inline int64_t ServeCacheMiss(SdramCtrlModel& ctrl, int64_t slot, const uint32_t* addr,
+                              int bursts) {
+  int64_t arrive = slot + 2, data = slot;
+  for (int b = 0; b < bursts; ++b) arrive = ctrl.Request(arrive, false, addr[b], &data) + 1;
+  return data + 3;
+}
+
 struct RcBoardConfig {
   int pipelines = 1;
   double clock_hz = 100e6;          // the core and the SDRAM (one clock domain)

@@ -21,8 +21,8 @@ target_link_libraries(vrc_rc_cache_models PUBLIC Threads::Threads)
 set_target_properties(vrc_rc_cache_models PROPERTIES SYSTEM ON)
 
 vrc_test(raycast_cache_tests
-  SOURCES layout_test.cc cache_test.cc cache_bound_test.cc
-  LIBS vrc_rc_cache_models vrc_core)
+  SOURCES layout_test.cc cache_test.cc cache_bound_test.cc cache_timing_test.cc
+  LIBS vrc_rc_cache_models vrc_core vrc_sdram)
 # The walnut's ray orders (the real volumes `make data` fetches).
 vrc_test(raycast_cache_data_tests SOURCES cache_walnut_test.cc
   LIBS vrc_rc_cache_models vrc_io vrc_core LABELS data)

@@ -147,30 +147,31 @@ sim::RcOp Op(uint32_t run, std::vector<uint32_t> addrs = {}) {
 
 TEST(RaycastTiming, HandComputedTileAt100MHz) {
   // At 10 ns: tRCD 2, tRP 2, tRAS 4, tRC 6, CL 2; a read's data is back
-  // CL + 8 edges after its READ; the cell is looked up again the edge after,
-  // the next sample goes the edge after that.
+  // CL + 8 edges after its READ. A cell that misses in slot t asks for its
+  // first burst at t + 2; the next cell's slot is 3 after the last data
+  // edge (as the cache's RTL, tests/raycast/cache_timing_test.cc).
   //  edges 0-3   tile setup; 4-13 ten samples that hit
-  //  edge 14     a miss (bank 0, row 0, idle): request at 15, taken at 15,
-  //              ACTIVE 16, READ 18 (tRCD), data back 28; next sample at 30:
-  //              stalled 28 + 1 - 14 = 15
-  //  edge 30     a miss in the same row: taken 31, READ 32, data 42, next at
-  //              44: stalled 13
-  //  44-48       five hits
-  //  edge 49     a miss to row 1 of bank 0: taken 50, PRECHARGE 51 (tRAS
-  //              from 16 and the burst from 32 are over), ACTIVE 53 (tRP),
-  //              READ 55, data 65, next at 67: stalled 17
-  //  67-68       two hits: the tile ends at edge 69
+  //  slot 14     a miss (bank 0, row 0, idle): asked and taken at 16,
+  //              ACTIVE 17, READ 19 (tRCD), data back 29; next slot 32:
+  //              stalled 29 + 2 - 14 = 17
+  //  slot 32     a miss in the same row: taken 34, READ 35 (the data pins
+  //              are free from 27), data 45, next slot 48: stalled 15
+  //  48-52       five hits
+  //  slot 53     a miss to row 1 of bank 0: taken 55, PRECHARGE 56 (tRAS
+  //              from 17 and the burst from 35 are over), ACTIVE 58 (tRP),
+  //              READ 60, data 70, next slot 73: stalled 19
+  //  73-74       two hits: the tile ends at edge 75
   // The image: 64 pixels of 2 words, two DMA bursts of 64 words after the
   // tile, each 4 + 64 PCI clocks at 33.33 MHz (no host setup here): the
-  // frame ends 0.69 us + 2 x 2.04 us = 4.77 us after it starts.
+  // frame ends 0.75 us + 2 x 2.04 us = 4.83 us after it starts.
   HandTiles src({{Op(10), Op(0, {0}), Op(0, {8}), Op(5, {2048}), Op(2)}});
   sim::RcBoardConfig c;
   c.clock_hz = 100e6;
   c.host_burst_overhead_s = 0;
   sim::RcFrameTiming t;
   host::RunInSystemc([&] { t = sim::RunRaycastFrame(c, src); });
-  EXPECT_EQ(t.render_clocks, 69u);
-  EXPECT_EQ(t.miss_stall, 15u + 13u + 17u);
+  EXPECT_EQ(t.render_clocks, 75u);
+  EXPECT_EQ(t.miss_stall, 17u + 15u + 19u);
   EXPECT_EQ(t.misses, 3u);
   EXPECT_EQ(t.bursts, 3u);
   EXPECT_EQ(t.sdram.row_hits, 1u);
@@ -178,7 +179,7 @@ TEST(RaycastTiming, HandComputedTileAt100MHz) {
   EXPECT_EQ(t.sdram.row_conflicts, 1u);
   EXPECT_EQ(t.bus_words, 128u);
   EXPECT_EQ(t.bus_bursts, 2u);
-  EXPECT_NEAR(t.frame_seconds, 0.69e-6 + 2 * 68 / (100e6 / 3), 1e-12);
+  EXPECT_NEAR(t.frame_seconds, 0.75e-6 + 2 * 68 / (100e6 / 3), 1e-12);
   // Busy, stalled and idle clocks add up to the pipeline's time.
   EXPECT_EQ(t.tile_setup + t.samples + t.miss_stall, t.render_clocks);
 }
@@ -196,17 +197,19 @@ TEST(RaycastTiming, TwoPipelinesShareTheSdram) {
   host::RunInSystemc([&] { one = sim::RunRaycastFrame(c, a); });
   c.pipelines = 2;
   host::RunInSystemc([&] { two = sim::RunRaycastFrame(c, b); });
-  // One pipeline: setup 4, 3 hits, a miss at 7 (taken 8, ACTIVE 9, READ 11,
-  // data 21, next at 23), 20 hits: 43; the second tile the same from 43 in
-  // another bank (ACTIVE 52 ... data 64, next 66), 86 in all.
-  EXPECT_EQ(one.render_clocks, 86u);
-  // Two: both miss at 7; the first as above ends at 43; the second is taken
-  // at 11 (the first's READ), ACTIVE 12 (tRRD from 9 is over), READ 19 (the
-  // first's burst holds the data pins until then), data 29, next at 31, ends
-  // at 51: the ACTIVE hidden behind the other burst, the burst itself not.
-  EXPECT_EQ(two.render_clocks, 51u);
+  // One pipeline: setup 4, 3 hits, a miss in slot 7 (taken 9, ACTIVE 10,
+  // READ 12, data 22, next slot 25), 20 hits: 45; the second tile the same
+  // from 45 in another bank (taken 54, ACTIVE 55, READ 57, data 67, next
+  // 70), 90 in all.
+  EXPECT_EQ(one.render_clocks, 90u);
+  // Two: both miss in slot 7; the first as above ends at 45; the second is
+  // taken at 12 (the first's READ), ACTIVE 13 (tRRD from 10 is over), READ
+  // 20 (the first's burst holds the data pins until then), data 30, next
+  // slot 33, ends at 53: the ACTIVE hidden behind the other burst, the burst
+  // itself not.
+  EXPECT_EQ(two.render_clocks, 53u);
   EXPECT_EQ(two.idle, 8u);
-  EXPECT_EQ(two.miss_stall, (21u + 1 - 7) + (29u + 1 - 7));
+  EXPECT_EQ(two.miss_stall, (22u + 2 - 7) + (30u + 2 - 7));
 }
 
 TEST(RaycastTiming, MorePipelinesAreNeverSlower) {
