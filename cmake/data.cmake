@@ -37,7 +37,12 @@ option(VRC_DATA_PUBLIC "fetch the real volumes from their public sources when th
 
 include(${CMAKE_CURRENT_LIST_DIR}/data_target.cmake)
 
-vrc_data_target(vrc_data "${PROJECT_SOURCE_DIR}/tests/data")
+vrc_data_target(vrc_data "${PROJECT_SOURCE_DIR}/tests/data" EXCLUDE pictures)
+# The volumes only docs/img's pictures use (tests/data/pictures/): fetched
+# by make data beside the others, but no test reads them, and make data
+# does not fail without them.
+vrc_data_target(vrc_data_pictures "${PROJECT_SOURCE_DIR}/tests/data/pictures"
+                BINARY "${CMAKE_BINARY_DIR}/data/pictures" MANIFEST manifest_pictures.sha256)
 if(VRC_DATA_STORE)
   message(STATUS "vrc: real volumes (make data) from ${VRC_DATA_STORE}, else their public sources")
 else()

@@ -2,13 +2,22 @@
 # The target of cmake/data.cmake (which says where the bytes come from).
 include(ExternalData)
 
-# vrc_data_target(target root): a target materialising every content link
-# under `root` into <build>/data, and <build>/data-objects/manifest.sha256,
-# the list scripts/data.sh checks. (Its own file, so that tests/data/
-# fetch_test.sh builds a scratch project with it on links of its own.)
+# vrc_data_target(target root [BINARY dir] [MANIFEST name] [EXCLUDE folder]):
+# a target materialising every content link under `root` (less those under
+# root/EXCLUDE) into BINARY (default <build>/data), and <build>/data-objects/
+# MANIFEST (default manifest.sha256), the list scripts/data.sh checks. (Its
+# own file, so that tests/data/fetch_test.sh builds a scratch project with
+# it on links of its own.)
 function(vrc_data_target target root)
+  cmake_parse_arguments(_arg "" "BINARY;MANIFEST;EXCLUDE" "" ${ARGN})
+  if(NOT _arg_BINARY)
+    set(_arg_BINARY "${CMAKE_BINARY_DIR}/data")
+  endif()
+  if(NOT _arg_MANIFEST)
+    set(_arg_MANIFEST manifest.sha256)
+  endif()
   set(ExternalData_SOURCE_ROOT "${root}")
-  set(ExternalData_BINARY_ROOT "${CMAKE_BINARY_DIR}/data")
+  set(ExternalData_BINARY_ROOT "${_arg_BINARY}")
   set(ExternalData_OBJECT_STORES "${CMAKE_BINARY_DIR}/data-objects")
   set(ExternalData_URL_TEMPLATES "")
   if(VRC_DATA_STORE)
@@ -28,6 +37,9 @@ function(vrc_data_target target root)
   # Copies, not links into the store: the tests read bytes that were hashed.
   set(ExternalData_NO_SYMLINKS 1)
   file(GLOB_RECURSE _links RELATIVE "${root}" "${root}/*.sha256")
+  if(_arg_EXCLUDE)
+    list(FILTER _links EXCLUDE REGEX "^${_arg_EXCLUDE}/")
+  endif()
   list(SORT _links)
   set(_args)
   foreach(link ${_links})
@@ -44,5 +56,5 @@ function(vrc_data_target target root)
     string(REGEX REPLACE "\\.sha256$" "" _file "${link}")
     string(APPEND _manifest "${_hash}  ${_file}\n")
   endforeach()
-  file(WRITE "${CMAKE_BINARY_DIR}/data-objects/manifest.sha256" "${_manifest}")
+  file(WRITE "${CMAKE_BINARY_DIR}/data-objects/${_arg_MANIFEST}" "${_manifest}")
 endfunction()

@@ -99,4 +99,29 @@ if ! (cd "$data" && sha256sum --quiet -c "$manifest") >>"$log" 2>&1; then
 fi
 clean_tmp
 cp "$manifest" "$data/READY.new" && mv -f "$data/READY.new" "$data/READY"
-echo "data: $(wc -l < "$manifest") files in $data, every sha256 checked"
+
+# The picture volumes (tests/data/pictures/, docs/DATA.md): fetched and
+# checked as the others, into BUILD/data/pictures (READY there), but only
+# docs/img's pictures use them: without them make data still succeeds.
+pictures=""
+pmanifest=$objects/manifest_pictures.sha256
+if [ -f "$pmanifest" ]; then
+  plog=$build/data-pictures.log
+  rm -f "$data/pictures/READY"
+  if cmake --build "$build" --target vrc_data_pictures -- -k >"$plog" 2>&1 &&
+     (cd "$data/pictures" && sha256sum --quiet -c "$pmanifest") >>"$plog" 2>&1; then
+    cp "$pmanifest" "$data/pictures/READY"
+    pictures="; $(wc -l < "$pmanifest") picture volume(s) in $data/pictures"
+  else
+    # A copy that does not match is removed with its stamp and object: the
+    # next make data fetches it again.
+    while read -r hash file; do
+      if [ -f "$data/pictures/$file" ] && ! echo "$hash  $data/pictures/$file" | sha256sum --quiet -c - >/dev/null 2>&1; then
+        rm -f "$data/pictures/$file" "$data/pictures/$file-hash-stamp" "$objects/SHA256/$hash"
+      fi
+    done < "$pmanifest"
+    clean_tmp
+    pictures="; not the picture volumes (only docs/img needs them; log: $plog)"
+  fi
+fi
+echo "data: $(wc -l < "$manifest") files in $data, every sha256 checked$pictures"
