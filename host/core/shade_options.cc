@@ -157,8 +157,17 @@ std::vector<uint8_t> LoadGradientOpacityCsv(const std::string& path) {
 }
 
 std::vector<uint8_t> GradientOpacityTable(const std::string& value, const std::string& option) {
-  if (EndsWithNoCase(value, ".csv")) return LoadGradientOpacityCsv(value);
-  return GradientOpacityPreset(value, option);
+  if (!EndsWithNoCase(value, ".csv")) return GradientOpacityPreset(value, option);
+  // The table is the option's value: a CSV with a hole, a factor above one
+  // or one that cannot be read is a bad option (exit 2), its line naming
+  // the option, then the file, line, field and value as the file error does.
+  try {
+    return LoadGradientOpacityCsv(value);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    throw UsageError(option + ": " + e.what());
+  }
 }
 
 ShadeRequest ParseShadeRequest(const ShadeText& t) {

@@ -83,7 +83,9 @@ std::vector<uint8_t> GradientOpacityPreset(const std::string& name,
 // number, a row of another shape, a file that cannot be read).
 std::vector<uint8_t> LoadGradientOpacityCsv(const std::string& path);
 // A value of --gradient-opacity: a file when it ends in .csv (any case),
-// else a preset. Empty for "none".
+// else a preset. Empty for "none". Throws UsageError for an unknown preset
+// and for a CSV LoadGradientOpacityCsv refuses or cannot read: "OPTION:
+// FILE:LINE: FIELD VALUE: WHY" (docs/DATAPATH.md "Bad input": exit 2).
 std::vector<uint8_t> GradientOpacityTable(const std::string& value,
                                           const std::string& option = "--gradient-opacity");
 

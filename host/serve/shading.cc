@@ -113,16 +113,11 @@ ShadeFields ParseShadeFields(const std::filesystem::path& root, Fields& f) {
                                : field == std::string("mode")
                                    ? t.mode
                                    : checked.gradient_opacity;
+      // A bad CSV: its line and value, the path relative to the root.
       throw ParamError(field, value_of(field),
-                       AsFields(ReasonOf(message, option, text)));
+                       AsFields(RootRelativeMessage(root, ReasonOf(message, option, text))));
     }
     throw ParamError("shade", "", AsFields(message));
-  } catch (const HttpError&) {
-    throw;
-  } catch (const Error& e) {
-    // A bad CSV: its line and value, the path relative to the root.
-    throw ParamError("gradient_opacity", go,
-                     RootRelativeMessage(root, e.what()));
   }
   s.request.gradient_opacity =
       t.gradient_opacity.empty() ? "none" : t.gradient_opacity;

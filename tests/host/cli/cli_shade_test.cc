@@ -360,13 +360,34 @@ TEST_F(CliShade, BadOptionsAndFilesAreRefusedWithoutOutput) {
   ExpectRefused(Render("--shade --engine rtl --core single --strict"), "--core improved");
   ExpectRefused(Render("--gradient-opacity edges --engine rtl --core interleaved --strict"),
                 "--core improved");
-  // A bad CSV is a bad file: exit 1, the file, line and value named.
+  // A bad CSV is a bad value of the option (docs/DATAPATH.md "Bad input"):
+  // exit 2, one line naming the option, the file, its line and the value.
   std::string rows;
   for (int m = 0; m < 256; ++m) rows += std::to_string(m) + "," + (m == 7 ? "1.25" : "1") + "\n";
   std::ofstream(dir_.File("go.csv")) << rows;
-  ExpectRefused(Render("--gradient-opacity " + dir_.File("go.csv")), "go.csv:8: factor 1.25", 1);
+  ExpectRefused(Render("--gradient-opacity " + dir_.File("go.csv")),
+                "--gradient-opacity: " + dir_.File("go.csv") + ":8: factor 1.25: must be in 0 .. 1");
   std::ofstream(dir_.File("short.csv")) << "0,1\n1,1\n";
-  ExpectRefused(Render("--gradient-opacity " + dir_.File("short.csv")), "M 2: missing", 1);
+  ExpectRefused(Render("--gradient-opacity " + dir_.File("short.csv")),
+                "--gradient-opacity: " + dir_.File("short.csv") + ": M 2: missing");
+  std::ofstream(dir_.File("neg.csv")) << "0,-0.5\n";
+  ExpectRefused(Render("--gradient-opacity " + dir_.File("neg.csv")), "neg.csv:1: factor -0.5");
+  // One that is not there, too; so on every command that takes the option.
+  ExpectRefused(Render("--gradient-opacity " + dir_.File("none.csv")),
+                "--gradient-opacity: " + dir_.File("none.csv"));
+  for (const std::string& cmd :
+       {"orbit " + dir_.File("v.vdt") + " --frames 2 -o " + dir_.File("o"),
+        "compare " + dir_.File("v.vdt") + " --engine rtl --core improved"}) {
+    const CliResult r = RunVrc(cmd + " --map " + dir_.File("m.vmt") + " --gradient-opacity " +
+                                   dir_.File("go.csv"),
+                               dir_.path());
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_TRUE(r.OneLineError()) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("--gradient-opacity: " + dir_.File("go.csv") + ":8: factor 1.25"),
+              std::string::npos)
+        << cmd << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_.File("o"))) << cmd;
+  }
   // A good one is taken, and gives the preset's render when it is the preset.
   rows.clear();
   for (int m = 0; m < 256; ++m) rows += std::to_string(m) + "," + host::Num(std::min(1.0, m / 32.0)) + "\n";

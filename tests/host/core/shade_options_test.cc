@@ -154,15 +154,19 @@ TEST_F(CsvTest, BadFilesNameTheFileLineAndValue) {
   int k = 0;
   for (const Bad& b : bad) {
     const std::string p = Write("bad" + std::to_string(k++) + ".csv", b.text);
-    const std::string msg = Thrown<Error>([&] { GradientOpacityTable(p); });
-    EXPECT_TRUE(Has(msg, p)) << msg;
+    // A bad value of --gradient-opacity (exit 2): the option, the file.
+    const std::string msg = Thrown<UsageError>([&] { GradientOpacityTable(p); });
+    EXPECT_EQ(msg.rfind("--gradient-opacity: " + p, 0), 0u) << msg;
+    // The loader itself says the same as a file error (exit 1 alone).
+    EXPECT_EQ(Thrown<Error>([&] { LoadGradientOpacityCsv(p); }),
+              msg.substr(std::string("--gradient-opacity: ").size()));
     EXPECT_TRUE(Has(msg, b.needle)) << b.needle << ": " << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   }
-  // A missing file is a bad file (Error, not UsageError), named.
+  // A missing file is as bad a value, named.
   const std::string missing = dir_.File("none.csv");
-  const std::string msg = Thrown<Error>([&] { GradientOpacityTable(missing); });
-  EXPECT_TRUE(Has(msg, missing)) << msg;
+  const std::string msg = Thrown<UsageError>([&] { GradientOpacityTable(missing); });
+  EXPECT_EQ(msg.rfind("--gradient-opacity: " + missing, 0), 0u) << msg;
 }
 
 TEST(ShadeOptions, ModeExcludesShadingAndEarlyStops) {

@@ -249,9 +249,9 @@ class Bindings(unittest.TestCase):
         bad = self.path("bad_go.csv")
         with open(bad, "w") as f:
             f.write("".join("%d,%s\n" % (m, "2" if m == 5 else "1") for m in range(256)))
-        with self.assertRaises(RuntimeError) as c:
+        with self.assertRaises(ValueError) as c:
             vrc.render(v, gradient_opacity=bad)
-        self.assertIn("bad_go.csv:6: factor 2", str(c.exception))
+        self.assertIn("--gradient-opacity: " + bad + ":6: factor 2", str(c.exception))
         self.assertEqual(str(c.exception), cli_error("render", self.sphere, "--gradient-opacity", bad))
 
     def test_shaded_analysis_equals_the_command(self):
