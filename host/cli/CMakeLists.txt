@@ -13,6 +13,7 @@ add_executable(vrc
   cmd_orbit.cc
   render_args.cc
   cmd_compare.cc
+  compare_gtkw.cc
   cmd_analyze.cc
   cmd_bench.cc
   cmd_sheet.cc

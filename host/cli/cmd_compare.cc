@@ -18,6 +18,7 @@
 #include "host/analysis/sample_shading.h"
 #include "host/core/atomic_file.h"
 #include "host/cli/commands.h"
+#include "host/cli/compare_gtkw.h"
 #include "host/cli/volume_args.h"
 #include "host/core/datapath.h"
 #include "host/engines/registry.h"
@@ -134,113 +135,8 @@ std::string AccumText(const Accum& a) {
          std::to_string(a.g) + " Cb " + std::to_string(a.b);
 }
 
-// The waveform's window (DatapathGtkw): GTKWave shows 2^-zoom ns in 200
-// pixels (its zoom base is 2), so at zoom -4.5 a wave area of about 1100
-// of the window's 1400 pixels spans some 124 ns (62 clocks), and anything
-// wider than 500 pixels (56 ns) still shows the marker kGtkwLeadNs in.
-constexpr int kGtkwWidth = 1400, kGtkwHeight = 900, kGtkwSignalsWidth = 250;
-constexpr double kGtkwZoom = -4.5;
-constexpr long long kGtkwLeadNs = 48;
-// The window's span at that zoom as GTKWave reckons it (1100 pixels, 124 ns;
-// some 117 show in a 1400-pixel window under Xvfb), with a margin: GTKWave
-// ignores a [timestart] whose window would run past the dump's end and
-// opens at the dump's start instead (seen: 116 ns before the end was
-// ignored, 124 taken), so the start is held that far before the end.
-constexpr long long kGtkwSpanNs = 128;
 // The unit of a waveform's time (sim/CMakeLists.txt: --timescale 1ns/1ns).
 constexpr const char* kTimeUnit = "ns";
-
-}  // namespace
-
-// A GTKWave save file for a waveform of vrc_top at width `bits` (time in
-// ns, 2 ns a clock: sim/board.h): the bus; the voxel and its table entry,
-// split into a, r, g, b in hex; the accumulators A, R, G, B, each beside
-// the software engine's value for the same sample (the model's expect
-// ports) and a line that is high where they differ; the fault port. With
-// `marker_ns` >= 0 the window opens on it: the primary marker and marker A
-// there, a little over three samples before it on screen and about twice
-// that after, in a window of the [size] below. Also shipped, without a
-// dump file or marker, as sim/vrc_datapath.gtkw.
-std::string DatapathGtkw(const std::string& dumpfile, int bits, long long marker_ns,
-                         const std::string& title, long long end_ns) {
-  const std::string r = "[" + std::to_string(bits - 1) + ":0]";
-  const std::string r4 = "[" + std::to_string(4 * bits - 1) + ":0]";
-  const std::string top = "vrc.vrc_top.", dp = top + "u_datapath.";
-  std::string g = "[*] " + title + "\n";
-  g += "[*] Time in ns, one clock 2 ns (board cycle n's rising edge at 2n ns).\n";
-  if (!dumpfile.empty()) g += "[dumpfile] \"" + dumpfile + "\"\n";
-  long long start = marker_ns < 0 ? 0 : marker_ns - kGtkwLeadNs;
-  if (marker_ns >= 0 && end_ns >= 0) start = std::min(start, end_ns - kGtkwSpanNs);
-  start = std::max(0LL, start);
-  g += "[timestart] " + std::to_string(start) + "\n";
-  g += Printf("[size] %d %d\n[pos] -1 -1\n", kGtkwWidth, kGtkwHeight);
-  g += Printf("*%.6f %lld", kGtkwZoom, marker_ns);
-  for (int i = 0; i < 26; ++i) g += i == 0 ? " " + std::to_string(marker_ns) : " -1";
-  g += "\n";
-  if (marker_ns >= 0) g += "[markername] Afirst difference\n";
-  g += Printf("[signals_width] %d\n[sst_expanded] 0\n", kGtkwSignalsWidth);
-  int flags = -1;
-  // One trace: its display flags (@22 hex, @24 decimal, @28 a bit), colour
-  // (GTKWave's rainbow: 1 red, 3 yellow; 0 the default) and alias.
-  const auto trace = [&g, &flags](int f, const std::string& sig, const std::string& label = "",
-                                  int color = 0) {
-    if (f != flags) g += Printf("@%d\n", flags = f);
-    if (color != 0) g += Printf("[color] %d\n", color);
-    g += (label.empty() ? "" : "+{" + label + "} ") + sig + "\n";
-  };
-  const auto group = [&g, &flags](const std::string& name, const auto& body) {
-    g += "@800200\n-" + name + "\n";
-    flags = 800200;
-    body();
-    g += "@1000200\n-" + name + "\n";
-    flags = 1000200;
-  };
-  constexpr int kHex = 22, kDec = 24, kBit = 28;
-  group("bus", [&] {
-    trace(kBit, "vrc.clk_i");
-    trace(kBit, "vrc.rst_ni");
-    trace(kHex, "vrc.bus_addr_i[19:0]");
-    trace(kHex, "vrc.bus_wdata_i[31:0]");
-    trace(kBit, "vrc.bus_we_i");
-    trace(kBit, "vrc.bus_re_i");
-    trace(kBit, "vrc.bus_ready_o");
-    trace(kHex, "vrc.bus_rdata_o[31:0]");
-  });
-  group("voxel and its map entry", [&] {
-    trace(kDec, top + "u_voxel_reg.voxel_q[15:0]", "voxel");
-    trace(kBit, top + "entry_valid", "entry valid");
-    trace(kHex, dp + "entry_i[31:0]", "entry");
-    trace(kHex, dp + "u_opacity.alpha_i[7:0]", "entry a");
-    trace(kHex, dp + "u_red.color_i[7:0]", "entry r");
-    trace(kHex, dp + "u_green.color_i[7:0]", "entry g");
-    trace(kHex, dp + "u_blue.color_i[7:0]", "entry b");
-  });
-  group("datapath: rtl beside software", [&] {
-    trace(kBit, dp + "clear_i", "clear");
-    trace(kBit, dp + "en_i", "enable");
-    trace(kBit, dp + "round_i", "round");
-    trace(kDec, dp + "u_opacity.t" + r, "t = ONE - A");
-    trace(kDec, dp + "weight" + r, "w");
-    trace(kBit, "vrc.expect_miss_o", "rtl != software", 1);
-    trace(kDec, dp + "u_opacity.acc_q" + r, "A");
-    trace(kDec, "vrc.expect_a_i" + r, "A software", 3);
-    trace(kDec, dp + "u_red.acc_q" + r, "R");
-    trace(kDec, "vrc.expect_r_i" + r, "R software", 3);
-    trace(kDec, dp + "u_green.acc_q" + r, "G");
-    trace(kDec, "vrc.expect_g_i" + r, "G software", 3);
-    trace(kDec, dp + "u_blue.acc_q" + r, "B");
-    trace(kDec, "vrc.expect_b_i" + r, "B software", 3);
-    trace(kBit, "vrc.expect_valid_i", "software valid");
-  });
-  group("fault port {A, R, G, B}", [&] {
-    trace(kHex, "vrc.fault_xor_i" + r4, "fault xor");
-    trace(kHex, "vrc.fault_set_i" + r4, "fault set");
-    trace(kHex, "vrc.fault_clr_i" + r4, "fault clr");
-  });
-  return g;
-}
-
-namespace {
 
 // Reports the first differing sample of the ray of (u, v) into c.failure
 // (and the traced ray into c.waveform, c.gtkw); returns whether the probe
@@ -309,7 +205,11 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
                               (marker < 0 ? "" : Printf("; marker A at the first difference, "
                                                         "t = %lld ns", marker));
     const long long end = rtl.empty() ? -1 : static_cast<long long>(rtl.back().trace_ns());
-    const std::string gtkw = DatapathGtkw(stem + ".fst", p.datapath.bits, marker, title, end);
+    // The save file names the signals of the core that ran the ray.
+    const std::string gtkw =
+        opt.core == "improved"
+            ? ImprovedGtkw(stem + ".fst", p.datapath.bits, marker, title + "; improved core", end)
+            : DatapathGtkw(stem + ".fst", p.datapath.bits, marker, title, end);
     host::WriteFileAtomic(trace_dir + "/" + stem + ".gtkw", gtkw.data(), gtkw.size());
     c->waveform = trace_dir + "/" + stem + ".fst";
     c->gtkw = trace_dir + "/" + stem + ".gtkw";

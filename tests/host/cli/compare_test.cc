@@ -310,6 +310,61 @@ TEST_F(CompareCli, WaveformOpensOnTheFailingSampleBesideTheSoftwaresValues) {
   }
 }
 
+// On the improved core the save file names the improved core's signals
+// (vrc_imp_top: it has no expect ports), every one of them in the trace;
+// at the marker the accumulators hold the report's rtl values, and the
+// sample the datapath took there is the report's: its direction index in
+// the shading stage, its shaded entry on the datapath's input.
+TEST_F(CompareCli, ImprovedCoresSaveFileNamesTheImprovedCoresSignals) {
+  const std::string dir = tmp_.File("traces");
+  // Sample 2500: ray 156, pixel (12, 9), its sample 4 (voxel 21, a gradient
+  // (15, 24, -31), a shaded entry of 0x00040404).
+  const test::CliResult r = Run(Base() + " --engine rtl --core improved --shade" +
+                                " --inject-fault flip:a:2@2500 --trace-dir " + dir);
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  const size_t ray = r.out.find("waveform " + dir + "/");
+  ASSERT_NE(ray, std::string::npos) << r.out;
+  const std::string fst = r.out.substr(ray + 9, r.out.find(".fst", ray) + 4 - ray - 9);
+  const std::string g = ReadText(fst.substr(0, fst.size() - 4) + ".gtkw");
+  const std::string top = "vrc.vrc_imp_top.", dp = top + "u_datapath.", st = top + "u_stream.";
+  for (const std::string& label :
+       {"+{A} " + dp + "u_opacity.acc_q[11:0]", "+{B} " + dp + "u_blue.acc_q[11:0]",
+        "+{shaded entry} " + dp + "entry_i[31:0]", "+{direction index} " + st + "dir_q[14:0]",
+        "+{reflectance Fd:Fs read} " + st + "refl_cur[15:0]", "+{Fg} " + st + "fg_eff[7:0]",
+        "+{m} " + st + "m_q[15:0]",
+        std::string("+{fault xor a':R':Fd:Fs} vrc.fault_shade_xor_i[31:0]")}) {
+    EXPECT_NE(g.find(label + "\n"), std::string::npos) << label << "\n" << g;
+  }
+  // No alias has braces of its own: GTKWave 3.3 drops such a trace.
+  std::istringstream lines(g);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("+{", 0) != 0) continue;
+    const std::string alias = line.substr(2, line.find("} ") - 2);
+    EXPECT_EQ(alias.find_first_of("{}"), std::string::npos) << line;
+  }
+  // Nothing of the 1998 core's.
+  EXPECT_EQ(g.find("vrc.vrc_top."), std::string::npos) << g;
+  EXPECT_EQ(g.find("expect_"), std::string::npos) << g;
+  const long long t = NumberAfter(r.out, " t = ");
+  ASSERT_GT(t, 0) << r.out;
+  EXPECT_EQ(ReadGtkwView(g).marker, t) << g;
+  if (!test::HaveFst2vcd()) GTEST_SKIP() << "fst2vcd (Debian package gtkwave) is not installed";
+  const test::Vcd vcd = test::Vcd::FromFst(fst);
+  ASSERT_TRUE(vcd.ok()) << fst;
+  for (const std::string& sig : GtkwSignals(g)) EXPECT_TRUE(vcd.Has(sig)) << sig;
+  const std::vector<long long> rtl = AccumAfter(r.out, "    rtl      ");
+  ASSERT_EQ(rtl.size(), 4u) << r.out;
+  const char* regs[4] = {"u_opacity", "u_red", "u_green", "u_blue"};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(vcd.At(dp + regs[i] + ".acc_q", t), rtl[i]) << regs[i];
+  const long long direction = NumberAfter(r.out, "direction index ");
+  ASSERT_GE(direction, 0) << r.out;
+  EXPECT_EQ(vcd.At(st + "dir_q", t - 1), direction) << r.out;
+  const size_t entry = r.out.find("shaded entry 0x");
+  ASSERT_NE(entry, std::string::npos) << r.out;
+  EXPECT_EQ(vcd.At(dp + "entry_i", t - 1), std::stoll(r.out.substr(entry + 15, 8), nullptr, 16))
+      << r.out;
+}
+
 TEST_F(CompareCli, TraceDirIsMadeWhenATraceIsWritten) {
   // Nested and missing: made on the difference.
   const std::string dir = tmp_.File("new/traces");
