@@ -123,5 +123,6 @@ if [ -f "$pmanifest" ]; then
     clean_tmp
     pictures="; not the picture volumes (only docs/img needs them; log: $plog)"
   fi
+  clean_tmp
 fi
 echo "data: $(wc -l < "$manifest") files in $data, every sha256 checked$pictures"
