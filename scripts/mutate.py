@@ -20,6 +20,10 @@ the fast tests that should catch it run, cheapest first, until one fails:
   imp_tb         the improved core's shading and MIP anchors under Icarus
                  (tests/cross_sim/vrc_imp_shade_tb.sv, vrc_imp_top at B = 8,
                  12, 16)
+  sdram_sva      the SDRAM controller under Icarus with random requests and
+                 only its RTL protocol checker (rtl/raycast/vrc_rc_sdram_check.sv,
+                 tests/raycast/sdram_check.sh), seed 1: a kill here is the
+                 checker's
   sdram_ctrl     the SDRAM controller (rtl/raycast/vrc_rc_sdram.sv) Verilated
                  with tests/raycast/sdram_ctrl_test.cc against the chip model
                  and its checker (sim/sdram/), seed 1
@@ -56,7 +60,7 @@ RTL_IL = ["xsim_il"]
 HOST = ["datapath_unit"]
 RTL_IMP = ["imp_tb"]
 RC_CACHE = ["rc_cache"]
-SDRAM = ["sdram_ctrl"]
+SDRAM = ["sdram_sva", "sdram_ctrl"]
 SDRAM_RTL = "rtl/raycast/vrc_rc_sdram.sv"
 RTL_RC = ["rc_front_tb"]
 
@@ -286,6 +290,13 @@ MUTANTS = [
     ("sdram_write_beats_short", SDRAM_RTL,
      [(r"wbeats_q <= 3'd7;", "wbeats_q <= 3'd6;")], SDRAM,
      "the eighth write word not driven"),
+    ("sdram_init_one_refresh", SDRAM_RTL,
+     [(r"if \(state_q == StInitRf1\) state_d = StInitRf2;",
+       "if (state_q == StInitRf1) state_d = StInitMrs;")], SDRAM,
+     "the power-up sequence with one AUTO REFRESH"),
+    ("sdram_init_wait_short", SDRAM_RTL,
+     [(r"init_cnt_q     <= InitW'\(INIT - 1\);", "init_cnt_q     <= InitW'(INIT / 2);")], SDRAM,
+     "half the 100 us power-up wait"),
     ("sdram_unaligned_taken", SDRAM_RTL,
      [(r"assign take        = req_valid_i && take_ok && \(req_addr_i\[2:0\] == 3'b000\);",
        "assign take        = req_valid_i && take_ok;")], SDRAM,
@@ -397,10 +408,13 @@ def commands(tree, out, gen):
         "rc_cache": (
             "bash {t}/scripts/raycast_cache_check.sh {t} {b} {o}/rc"
         ).format(t=tree, b=os.path.join(ROOT, "build"), o=out),
+        "sdram_sva": (
+            "VRC_SEED=1 bash {t}/tests/raycast/sdram_check.sh {t} {o}/sdram_sva 30000"
+        ).format(t=tree, o=out),
         "sdram_ctrl": (
             "rm -rf {o}/sdram_obj && verilator --cc --exe --build -j 2 -O1 --x-assign fast "
             "--x-initial fast --assert +define+VRC_ASSERT --Mdir {o}/sdram_obj --prefix Vvrc_rc_sdram "
-            "--top-module vrc_rc_sdram -CFLAGS '-std=c++17 -O1 -I{t}' {t}/rtl/raycast/vrc_rc_sdram.sv "
+            "--top-module vrc_rc_sdram -CFLAGS '-std=c++17 -O1 -I{t}' {t}/rtl/raycast/vrc_rc_sdram_check.sv {t}/rtl/raycast/vrc_rc_sdram.sv "
             "{t}/tests/raycast/sdram_ctrl_test.cc {t}/sim/sdram/sdram.cc "
             "-LDFLAGS '-lgtest -lgtest_main -pthread' -o sdram_ctrl && "
             "VRC_SEED=1 {o}/sdram_obj/sdram_ctrl --gtest_brief=1"

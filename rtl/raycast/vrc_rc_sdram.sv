@@ -445,8 +445,29 @@ module vrc_rc_sdram #(
   end
 
 `ifdef VRC_ASSERT
-  // The scheduler's own invariants; the chip model's checker (sim/sdram/)
-  // checks the pins against the datasheet in every test.
+  // The pins against the datasheet (vrc_rc_sdram_check.sv, its own copy of
+  // the part's timings): in every simulation of the controller, beside the
+  // chip model's checker (sim/sdram/) where there is one.
+  logic [16:0] check_viol;
+  logic        check_err;
+  vrc_rc_sdram_check #(.ClkPeriodPs(ClkPeriodPs), .CasLatency(CasLatency)) u_check (
+    .clk_i  (clk_i),
+    .rst_ni (rst_ni),
+    .cke_i  (sdram_cke_o),
+    .cs_ni  (sdram_cs_no),
+    .ras_ni (sdram_ras_no),
+    .cas_ni (sdram_cas_no),
+    .we_ni  (sdram_we_no),
+    .ba_i   (sdram_ba_o),
+    .a_i    (sdram_a_o),
+    .dqm_i  (sdram_dqm_o),
+    .dq_oe_i(sdram_dq_oe_o),
+    .viol_o (check_viol),
+    .err_o  (check_err)
+  );
+  logic unused_check;
+  assign unused_check = ^{check_viol, check_err};
+  // The scheduler's own invariants.
   logic [5:0] issued;
   assign issued = {issue_rd, issue_wr, issue_act, issue_pre, issue_pre_all, issue_ref};
   always_ff @(posedge clk_i or negedge rst_ni) begin

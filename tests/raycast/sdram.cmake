@@ -3,7 +3,10 @@
 # the controller (rtl/raycast/vrc_rc_sdram.sv) against the chip model.
 # Included from tests/CMakeLists.txt; every case takes seconds.
 add_library(vrc_rc_sdram_models STATIC)
-set(_vrc_rc_sdram_rtl ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_sdram.sv)
+# The controller and its protocol checker (VRC_ASSERT instantiates it, so it
+# checks the pins in every test).
+set(_vrc_rc_sdram_rtl ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_sdram_check.sv
+                      ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_sdram.sv)
 # 133 MHz, CAS latency 2 (the -7E part's rating), and 143 MHz at CL 3.
 verilate(vrc_rc_sdram_models
   SOURCES ${_vrc_rc_sdram_rtl}
@@ -36,3 +39,10 @@ add_test(NAME rc_sdram_cross_sim
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_cross_sim.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:rc_sdram_vectors> ${CMAKE_CURRENT_BINARY_DIR}/rc_sdram_xsim)
 set_tests_properties(rc_sdram_cross_sim PROPERTIES LABELS "verif" TIMEOUT 300)
+# The RTL protocol checker (rtl/raycast/vrc_rc_sdram_check.sv) under Icarus:
+# every rule fires alone, then the controller under random requests with only
+# that checker on its pins (about 5 s of CPU).
+add_test(NAME rc_sdram_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raycast/sdram_check.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/rc_sdram_check)
+set_tests_properties(rc_sdram_check PROPERTIES LABELS "verif" TIMEOUT 300)

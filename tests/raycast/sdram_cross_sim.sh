@@ -17,7 +17,8 @@ done
 mkdir -p "$out"
 "$gen" "$out/vectors.txt" "$requests"
 iverilog -g2012 -DVRC_ASSERT -s vrc_rc_sdram_tb -o "$out/tb.vvp" \
-  "$root/rtl/raycast/vrc_rc_sdram.sv" "$root/tests/raycast/vrc_rc_sdram_tb.sv" 2> "$out/iverilog.log" || {
+  "$root/rtl/raycast/vrc_rc_sdram_check.sv" "$root/rtl/raycast/vrc_rc_sdram.sv" \
+  "$root/tests/raycast/vrc_rc_sdram_tb.sv" 2> "$out/iverilog.log" || {
   cat "$out/iverilog.log" >&2; exit 1; }
 vvp -n "$out/tb.vvp" +vectors="$out/vectors.txt" | tee "$out/vvp.log"
 grep -q 'sdram controller agrees' "$out/vvp.log" && ! grep -qE 'MISMATCH|ERROR' "$out/vvp.log"
