@@ -44,6 +44,18 @@
 # against three wrong references (the colour's rounding bit or its clamp
 # dropped, the opacity's rounding bit dropped): each must be refuted.
 #
+# The ray-casting core's trilinear interpolator (rtl/raycast/vrc_rc_interp.sv,
+# vrc_rc_lerp.sv; group RCINTERP, core "raycast"), against the contract's
+# trilinear value in three parts (tests/formal/vrc_rc_interp_formal.sv):
+# R1 the composition (which corner and weight reach which lerp, the widths,
+# the rounding) for every input, the flip-flops made wires, ABC iprove, at
+# VRC_FORMAL_RC_CONFIGS; R2 the algebra in integers, z3
+# (tests/formal/vrc_rc_interp_algebra.smt2); R3 vrc_rc_lerp against
+# (256 - f) a + f b for each of the 256 weights with a and b free, by ABC's
+# BDDs, at VRC_FORMAL_RC_LERP_WIDTHS (9 and 13: the first stage of 8- and
+# 12-bit data; wider lerps do not finish, docs/RAYCAST.md). --wrong-ref also
+# runs R1 without the rounding bit and R3 on a lerp with 128 a for 256 a.
+#
 # Usage: scripts/formal.sh [--quick] [--wrong-ref] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
 #        VRC_FORMAL_BMC      BMC depth          (default 12; quick: 4)
@@ -59,8 +71,12 @@
 #                            z3 to bound products, minutes at B = 8 already, so
 #                            it runs BMC only to the induction depth
 #        VRC_FORMAL_TIMEOUT  seconds a solver run may take (default 900; quick 240)
-#        VRC_FORMAL_CORES    cores (default "single interleaved improved"; improved
-#                            is the shading stage alone, group SHADE below)
+#        VRC_FORMAL_CORES    cores (default "single interleaved improved raycast";
+#                            improved is the shading stage alone, group SHADE
+#                            below; raycast the interpolator, RCINTERP)
+#        VRC_FORMAL_RC_CONFIGS  interpolator configurations VOX:SIGNED for R1
+#                            (default "8:0 12:0 16:0 17:1")
+#        VRC_FORMAL_RC_LERP_WIDTHS  lerp widths for R3 (default "9 13"; quick 9)
 #        VRC_FORMAL_SHADE_TIMEOUT  seconds a SHADE solver run may take (default
 #                            1800; quick 500): ABC needs some 20 s of CPU for S1,
 #                            z3 3 minutes, many times that in wall time on a
@@ -114,10 +130,13 @@ p5_max="${VRC_FORMAL_P5_MAX:-12}"
 p5a_ind_max="${VRC_FORMAL_P5A_IND_MAX:-8}"
 p5b_ind_max="${VRC_FORMAL_P5B_IND_MAX:-8}"
 cover_depth=4  # every cover is reached within 3 clocks of reset
-cores="${VRC_FORMAL_CORES:-single interleaved improved}"
+cores="${VRC_FORMAL_CORES:-single interleaved improved raycast}"
 if [ "$quick" = 1 ]; then shade_z3="${VRC_FORMAL_SHADE_Z3:-0}"; else shade_z3="${VRC_FORMAL_SHADE_Z3:-1}"; fi
 if [ "$quick" = 1 ]; then shade_timeout="${VRC_FORMAL_SHADE_TIMEOUT:-500}"; else shade_timeout="${VRC_FORMAL_SHADE_TIMEOUT:-1800}"; fi
 case " $cores " in *" improved "*) run_imp=1 ;; *) run_imp=0 ;; esac
+case " $cores " in *" raycast "*) run_rc=1 ;; *) run_rc=0 ;; esac
+rc_configs="${VRC_FORMAL_RC_CONFIGS:-8:0 12:0 16:0 17:1}"
+if [ "$quick" = 1 ]; then rc_lerp_widths="${VRC_FORMAL_RC_LERP_WIDTHS:-9}"; else rc_lerp_widths="${VRC_FORMAL_RC_LERP_WIDTHS:-9 13}"; fi
 if [ "$quick" = 1 ]; then
   il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1}"
   il_mul_widths="${VRC_FORMAL_IL_MUL_WIDTHS:-8}"
@@ -240,11 +259,69 @@ shade_miter() {
   fi
 }
 
+# The ray-casting core's interpolator (group RCINTERP, core "raycast";
+# tests/formal/vrc_rc_interp_formal.sv, docs/RAYCAST.md "How it is proved").
+# R1: the composition for every input at each configuration VOX:SIGNED, the
+# flip-flops made wires, ABC iprove. R2: the algebra, z3 on integers. R3: the
+# lerp at every weight 0..255 with a and b free, at each InWidth in
+# VRC_FORMAL_RC_LERP_WIDTHS, ABC BDDs (collapse; the miter must be constant).
+rc_sources="$rtl/raycast/vrc_rc_lerp.sv $rtl/raycast/vrc_rc_interp.sv $root/tests/formal/vrc_rc_interp_formal.sv"
+rc_describe() {
+  case "$1" in
+    R1) echo "vrc_rc_interp == (sum of the x, y, z lerps + 2^23) >>> 24, every corner and weight, registers as wires (not the latency)" ;;
+    R2) echo "z3, integers: 256a + f(b-a) = (256-f)a + fb; the x-y-z regrouping = the contract's 8 products; no stage wraps; the rounded value in range" ;;
+    R3) echo "vrc_rc_lerp == (256 - f) a + f b exactly, every weight f, every a, b (BDD)" ;;
+  esac
+}
+# rc_r1 NAME VOX SIGNED DEFINE: writes $out/NAME.aig, prints PASS/FAIL/TIMEOUT, seconds, ABC's line.
+rc_r1() {
+  local name="$1" vox="$2" sgn="$3" define="$4" start rc=0 line
+  yosys -q -l "$out/$name.yosys.log" -p "
+    read_verilog -sv -formal $define -DVRC_RC_VOX=$vox -DVRC_RC_SIGNED=$sgn $rc_sources;
+    hierarchy -check -top vrc_rc_interp_formal;
+    prep -flatten -top vrc_rc_interp_formal;
+    async2sync; opt;
+    select -assert-none t:\$dffe t:\$sdff t:\$sdffe t:\$adff t:\$aldff;
+    techmap -map $root/tests/formal/vrc_ff_to_wire.v t:\$dff;
+    select -assert-none t:\$dff;
+    opt; techmap; opt -fast; aigmap; opt_clean;
+    write_aiger -zinit $out/$name.aig" > /dev/null 2>&1 || true
+  start=$(date +%s)
+  timeout "$shade_timeout" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
+    > "$out/$name.abc.log" 2>&1 || rc=$?
+  line="$(grep -m1 -E 'SATISFIABLE|UNDECIDED' "$out/$name.abc.log" || true)"
+  if [ "$rc" = 124 ]; then echo "TIMEOUT $(( $(date +%s) - start )) $line"
+  elif [ ! -s "$out/$name.aig" ]; then echo "FAIL 0 no AIGER (see $out/$name.yosys.log)"
+  elif echo "$line" | grep -q '^UNSATISFIABLE'; then echo "PASS $(( $(date +%s) - start )) $line"
+  else echo "FAIL $(( $(date +%s) - start )) $line"; fi
+}
+# rc_r3 NAME WIDTH LERP_FILE WEIGHTS: one AIGER a weight, then one ABC run;
+# prints PASS/FAIL, seconds, and how many weights were proved.
+rc_r3() {
+  local name="$1" w="$2" lerp="$3" weights="$4" scr="" abc="" f n start
+  start=$(date +%s)
+  for f in $weights; do
+    scr="$scr design -reset; read_verilog -sv -formal -DVRC_RC_LERP_W=$w -DVRC_RC_LERP_F=$f $lerp $root/tests/formal/vrc_rc_interp_formal.sv;
+         hierarchy -check -top vrc_rc_lerp_formal; prep -flatten -top vrc_rc_lerp_formal;
+         opt; techmap; opt -fast; aigmap; opt_clean; write_aiger -zinit $out/${name}_f$f.aig;"
+    abc="$abc read_aiger $out/${name}_f$f.aig; strash; collapse -r; strash; sat;"
+  done
+  rm -f "$out/${name}"_f*.aig
+  nice -n 10 yosys -q -l "$out/$name.yosys.log" -p "$scr" > /dev/null 2>&1 || true
+  timeout "$shade_timeout" nice -n 10 yosys-abc -c "$abc" > "$out/$name.abc.log" 2>&1 || true
+  # Proved: the miter's BDD is constant 0 (UNSATISFIABLE); refuted: SATISFIABLE.
+  n="$(grep -c '^UNSATISFIABLE' "$out/$name.abc.log" || true)"
+  m="$(grep -c '^SATISFIABLE' "$out/$name.abc.log" || true)"
+  if [ "$n" = "$(echo $weights | wc -w)" ]; then echo "PASS $(( $(date +%s) - start )) $n $m"
+  else echo "FAIL $(( $(date +%s) - start )) $n $m"; fi
+}
+
 if [ "$wrong_ref" = 1 ]; then
   # The check that P5a can fail: the wrong reference must be refuted (BMC
   # finds a counterexample, under nearest rounding) at every width.
   bad=0
-  for w in $widths; do
+  case " $cores " in *" single "*) wr_widths="$widths" ;; *) wr_widths="" ;; esac
+  for w in $wr_widths; do
     write_smt2 P5A "$w"
     read -r st secs < <(smtbmc "$out/P5A_b${w}.wrong.log" -t "$bmc" "$out/P5A_b${w}.smt2")
     if [ "$st" = FAIL ] && grep -q 'Assert failed in vrc_opacity_acc_formal' "$out/P5A_b${w}.wrong.log"; then
@@ -270,8 +347,31 @@ if [ "$wrong_ref" = 1 ]; then
       fi
     done
   fi
+  if [ "$run_rc" = 1 ]; then
+    # The interpolator's proof must be able to fail: R1 against a reference
+    # without its rounding bit, R3 against a lerp whose 256 a is 128 a.
+    read -r st secs rest < <(rc_r1 RC_R1_wrong_round 16 0 -DVRC_RC_WRONG_ROUND)
+    if [ "$st" = FAIL ] && echo "$rest" | grep -q '^SATISFIABLE'; then
+      echo "  R1 against the wrong reference (VRC_RC_WRONG_ROUND): FAILS as it must (${secs}s): ABC $rest"
+    else
+      echo "  R1 against the wrong reference (VRC_RC_WRONG_ROUND): $st (${secs}s) $rest, but it must fail" >&2
+      bad=$((bad + 1))
+    fi
+    sed 's/(a_ext <<< 8)/(a_ext <<< 7)/' "$rtl/raycast/vrc_rc_lerp.sv" > "$out/vrc_rc_lerp_mutant.sv"
+    if cmp -s "$rtl/raycast/vrc_rc_lerp.sv" "$out/vrc_rc_lerp_mutant.sv"; then
+      echo "  R3 mutant: the pattern (a_ext <<< 8) is gone from vrc_rc_lerp.sv" >&2; bad=$((bad + 1))
+    else
+      read -r st secs n m < <(rc_r3 RC_R3_mutant 9 "$out/vrc_rc_lerp_mutant.sv" "0 77 255")
+      if [ "$n" = 0 ] && [ "$m" = 3 ]; then
+        echo "  R3 against a lerp with 128 a for 256 a: FAILS as it must at weights 0, 77, 255 (${secs}s)"
+      else
+        echo "  R3 against a lerp with 128 a for 256 a: $n of 3 weights proved, but none may be" >&2
+        bad=$((bad + 1))
+      fi
+    fi
+  fi
   [ "$bad" = 0 ] || exit 1
-  echo "formal: the wrong reference is refuted at B = $(echo $widths | tr ' ' ',')$([ "$run_imp" = 1 ] && echo ', and the three wrong shading references')"
+  echo "formal: the wrong reference is refuted$([ -n "$wr_widths" ] && echo " at B = $(echo $wr_widths | tr ' ' ',')")$([ "$run_imp" = 1 ] && echo ', and the three wrong shading references')$([ "$run_rc" = 1 ] && echo ', and the interpolator against a wrong reference and a wrong lerp')"
   exit 0
 fi
 
@@ -472,6 +572,36 @@ if [ "$run_imp" = 1 ]; then
   imp_summary+=("$line")
 fi
 
+# The ray-casting interpolator: R1 at each configuration, R2, R3 at each width.
+rc_summary=()
+if [ "$run_rc" = 1 ]; then
+  for cfg in $rc_configs; do
+    vox="${cfg%%:*}" sgn="${cfg##*:}"
+    read -r st secs rest < <(rc_r1 "RC_R1_v${vox}_s$sgn" "$vox" "$sgn" "")
+    [ "$st" = PASS ] || failures=$((failures + 1))
+    line="$(printf 'V=%-2s %-8s R1 ABC iprove    %-7s %4ss' "$vox" "$([ "$sgn" = 1 ] && echo signed || echo unsigned)" "$st" "$secs")"
+    echo "  raycast $line   $(rc_describe R1)"
+    rc_summary+=("$line")
+  done
+  start=$(date +%s)
+  st=FAIL
+  if timeout "$shade_timeout" z3 "$root/tests/formal/vrc_rc_interp_algebra.smt2" > "$out/RC_R2.log" 2>&1 &&
+     [ "$(grep -c '^unsat$' "$out/RC_R2.log")" = 4 ] && [ "$(wc -l < "$out/RC_R2.log")" = 4 ]; then
+    st=PASS
+  fi
+  [ "$st" = PASS ] || failures=$((failures + 1))
+  line="$(printf 'all  %-8s R2 z3 (4 checks) %-7s %4ss' integers "$st" "$(( $(date +%s) - start ))")"
+  echo "  raycast $line   $(rc_describe R2)"
+  rc_summary+=("$line")
+  for w in $rc_lerp_widths; do
+    read -r st secs n m < <(rc_r3 "RC_R3_w$w" "$w" "$rtl/raycast/vrc_rc_lerp.sv" "$(seq 0 255)")
+    [ "$st" = PASS ] || failures=$((failures + 1))
+    line="$(printf 'InWidth=%-2s R3 BDD, %3s/256 weights %-7s %4ss' "$w" "$n" "$st" "$secs")"
+    echo "  raycast $line   $(rc_describe R3)"
+    rc_summary+=("$line")
+  done
+fi
+
 echo
 echo "formal summary (logs and SMT2 in $out):"
 if [ "$run_single" = 1 ]; then
@@ -488,6 +618,11 @@ if [ "$run_imp" = 1 ]; then
   for g in WIDTHS S1 S2 S3; do echo "    $g: $(shade_describe "$g")"; done
   printf '    %s\n' "${imp_summary[@]}"
 fi
+if [ "$run_rc" = 1 ]; then
+  echo "  ray-casting core, the interpolator:"
+  for g in R1 R2 R3; do echo "    $g: $(rc_describe "$g")"; done
+  printf '    %s\n' "${rc_summary[@]}"
+fi
 if [ "$failures" -ne 0 ]; then
   echo "formal: $failures run(s) did not pass (see the .log files; a FAIL log names the assertion)" >&2
   exit 1
@@ -497,6 +632,9 @@ if [ "$run_single" = 1 ]; then
 fi
 if [ "$run_imp" = 1 ]; then
   echo "formal: the improved core's shading stage proved equal to the contract (ABC$([ "$shade_z3" = 1 ] && echo ' and z3')) for every input, at every B = 8..16"
+fi
+if [ "$run_rc" = 1 ]; then
+  echo "formal: the ray-casting interpolator's composition proved (ABC) at VOX:SIGNED = $rc_configs, its algebra (z3), its lerp at every weight for InWidth = $(echo $rc_lerp_widths | tr ' ' ',') (BDD)"
 fi
 if [ "$run_il" = 1 ]; then
   echo "formal: interleaved core proved (BMC and induction): multiplier at B = $(echo $il_mul_widths | tr ' ' ',')$([ -n "$il_mulx_widths" ] && echo " (exhaustively at $(echo $il_mulx_widths | tr ' ' ','))"), datapath at B:slots = $(for c in $il_configs; do printf '%s:%s ' "${c%%:*}" $((1 << ${c##*:})); done)"
