@@ -100,7 +100,9 @@ module vrc_rc_sdram #(
   localparam int GAP_WR_PRE = BL - 1 + TWR;         // last data in + tWR
 
   localparam int CntW  = 8;   // every gap above fits (docs/SDRAM.md)
-  localparam int InitW = $clog2(INIT + 1);
+  // The power-up counter also times tRP and tRFC (a short InitPs, as in
+  // tests/formal/vrc_rc_sdram_formal.sv, must not truncate them).
+  localparam int InitW = $clog2(((INIT > TRFC) ? INIT : TRFC) + 1);
   localparam int RefW  = $clog2(REFI + 1);
   typedef logic [CntW-1:0] cnt_t;
 
