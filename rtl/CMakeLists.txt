@@ -12,7 +12,17 @@ add_custom_command(
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vrc_pkg.sv ${PROJECT_SOURCE_DIR}/scripts/gen_regmap.py
   COMMENT "Generating rtl/vrc_pkg.h from rtl/vrc_pkg.sv"
   VERBATIM)
-add_custom_target(vrc_regmap_h DEPENDS ${VRC_REGMAP_H})
+# The ray-casting core's registers (rtl/raycast/vrc_rc_pkg.sv), the same way.
+set(VRC_RC_REGMAP_H ${PROJECT_BINARY_DIR}/generated/rtl/vrc_rc_pkg.h)
+add_custom_command(
+  OUTPUT ${VRC_RC_REGMAP_H}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated/rtl
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/gen_regmap.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/raycast/vrc_rc_pkg.sv ${VRC_RC_REGMAP_H}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raycast/vrc_rc_pkg.sv ${PROJECT_SOURCE_DIR}/scripts/gen_regmap.py
+  COMMENT "Generating rtl/vrc_rc_pkg.h from rtl/raycast/vrc_rc_pkg.sv"
+  VERBATIM)
+add_custom_target(vrc_regmap_h DEPENDS ${VRC_REGMAP_H} ${VRC_RC_REGMAP_H})
 add_library(vrc_regmap INTERFACE)
 target_include_directories(vrc_regmap INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
                            ${VRC_INCLUDE_INTERFACE})

@@ -168,8 +168,9 @@ if(VRC_LTO)
 endif()
 include(board_il.cmake)
 include(board_imp.cmake)
+include(board_rc.cmake)
 
-# After board_il.cmake and board_imp.cmake: their models are in vrc_sim_models too.
+# After board_il.cmake, board_imp.cmake and board_rc.cmake: their models are in vrc_sim_models too.
 if(VRC_LTO)
   get_target_property(_vrc_model_srcs vrc_sim_models SOURCES)
   # (Once each: every verilate() lists the runtime again, and its options

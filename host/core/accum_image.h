@@ -50,6 +50,9 @@ struct RenderStats {
   double seconds = 0;            // the render alone
   // Hardware engines only.
   uint64_t bus_writes = 0, bus_reads = 0, cycles = 0;
+  // The ray-casting core (--core raycast): the frame's bytes on the bus, and
+  // the upload's (volume, table, occupancy map) apart from them.
+  uint64_t bus_bytes = 0, upload_writes = 0, upload_bytes = 0;
   double modeled_seconds = 0;
   // The RTL engine: the model flavour it ran ("render" or "checked",
   // sim/board.h ModelFlavour); empty for the others.

@@ -86,7 +86,9 @@ struct RtlOptions {
   bool inject = false;       // inject `fault` (either core)
   FaultSpec fault;
   FaultReport* fault_report = nullptr;  // where the fault struck (optional)
-  std::string core = "single";  // or "interleaved" (rtl/il/, docs/FPGA.md)
+  // or "interleaved" (rtl/il/, docs/FPGA.md), "improved", "raycast"
+  // (rtl/raycast/, docs/RAYCAST.md)
+  std::string core = "single";
   // The asserting model flavour even without a trace or a fault (which
   // always take it): sim/board.h ModelFlavour.
   bool checked = false;

@@ -11,6 +11,7 @@
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_il_engine.h"
 #include "host/engines/rtl/rtl_imp_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
 #include "host/engines/systemc/systemc_engine.h"
 #include "host/core/strings.h"
 
@@ -80,7 +81,9 @@ const std::vector<Entry>& Table() {
                  {"interleaved", "the ray-interleaved core, rays of a row in flight",
                   RtlInterleavedWidths},
                  {"improved", "the improved core: FIFO bursts, a shading stage, MIP",
-                  RtlImprovedWidths, true}};
+                  RtlImprovedWidths, true},
+                 {"raycast", "the ray-casting core: the volume in SDRAM, any view by itself",
+                  RtlRaycastWidths}};
     rtl.probes = true;
     t.push_back({rtl, MakeRtl});
     EngineInfo sc;
@@ -411,6 +414,12 @@ json StatsJson(const EngineChoice& c, const RenderParams& p,
     j["board"] = c.core == "improved" ? "improved" : "paper";
   }
   if (r.engine == "rtl") j["model_flavour"] = r.stats.model_flavour;
+  if (r.engine == "rtl" && c.core == "raycast") {
+    // The frame's bus traffic, the upload apart (docs/RAYCAST.md "Bus traffic").
+    j["bus_bytes"] = r.stats.bus_bytes;
+    j["upload_writes"] = r.stats.upload_writes;
+    j["upload_bytes"] = r.stats.upload_bytes;
+  }
   return j;
 }
 

@@ -27,6 +27,7 @@
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_il_engine.h"
 #include "host/engines/rtl/rtl_imp_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
 #include "sim/board.h"
 
 static_assert(vrc::host::kTraceNsPerCycle == vrc::sim::kTraceTimePerCycle,
@@ -125,6 +126,7 @@ bool RtlWidthAvailable(int bits) {
 std::unique_ptr<Renderer> MakeRtlRenderer(const RtlOptions& options) {
   if (options.core == "interleaved") return MakeRtlInterleavedRenderer(options);
   if (options.core == "improved") return MakeRtlImprovedRenderer(options);
+  if (options.core == "raycast") return MakeRtlRaycastRenderer(options);
   return std::make_unique<RtlRenderer>(options);
 }
 
@@ -132,6 +134,10 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options) {
   if (options.core == "improved") return ProbeImprovedRay(vol, map, params, u, v, options);
+  if (options.core == "raycast") {
+    throw UsageError("--core raycast: renders whole frames on the board; a probed ray is the "
+                     "single or improved core's");
+  }
   const RenderParams p = Validate(vol, map, params);
   if (p.shaded() || p.mode != RenderMode::kComposite) {
     throw UsageError(std::string(p.shaded() ? "--shade" : "--mode ") +

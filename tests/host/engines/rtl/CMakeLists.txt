@@ -14,3 +14,6 @@ vrc_test(rtl_mip_tests SOURCES mip_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_so
 # The improved core on the rtl engine (issue 28): shading, the modes and
 # faults in the stage, against the software engine.
 vrc_test(rtl_imp_tests SOURCES imp_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
+# The ray-casting core (issue 29): whole frames on the board, against the
+# software engine; the board's protocol errors (drives sim/board_rc.h too).
+vrc_test(rtl_rc_tests SOURCES rc_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)

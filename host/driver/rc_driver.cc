@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+#include "host/driver/rc_driver.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "host/core/error.h"
+#include "host/core/volume_layout.h"
+
+namespace vrc::host {
+
+namespace {
+
+std::string Dims(const std::array<uint32_t, 3>& d) {
+  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+}
+
+// The register word of a signed field of `bits` bits.
+uint32_t Field(int32_t v, int bits) {
+  return static_cast<uint32_t>(v) & ((1u << bits) - 1);
+}
+
+}  // namespace
+
+std::vector<std::pair<uint32_t, uint32_t>> RcFrame::Words() const {
+  std::vector<std::pair<uint32_t, uint32_t>> w;
+  w.emplace_back(rc::kCtrl, (nearest ? 1u : 0u) | (skip ? 2u : 0u));
+  w.emplace_back(rc::kStopAt, stop_at);
+  w.emplace_back(rc::kSize, width | height << 16);
+  for (uint32_t a = 0; a < 3; ++a) {
+    w.emplace_back(rc::kDimX + 4 * a, dims[a]);
+    w.emplace_back(rc::kBoxX + 4 * a, box_lo[a] | box_hi[a] << 16);
+  }
+  for (uint32_t i = 0; i < 9; ++i) w.emplace_back(rc::kUx + 4 * i, Field(basis[i], 18));
+  const int32_t ranges[4] = {u_lo, v_lo, k_lo, k_hi};
+  for (uint32_t i = 0; i < 4; ++i) w.emplace_back(rc::kULo + 4 * i, Field(ranges[i], 20));
+  return w;
+}
+
+void CheckRcBasis(const ViewBasis& b, const char* option) {
+  // The determinant of [U; V; D] in exact integers (each below 2^17, the
+  // products below 2^52, the sum below 2^55).
+  const auto& u = b.u;
+  const auto& v = b.v;
+  const auto& d = b.d;
+  const int64_t det = int64_t{u[0]} * (int64_t{v[1]} * d[2] - int64_t{v[2]} * d[1]) -
+                      int64_t{u[1]} * (int64_t{v[0]} * d[2] - int64_t{v[2]} * d[0]) +
+                      int64_t{u[2]} * (int64_t{v[0]} * d[1] - int64_t{v[1]} * d[0]);
+  if (det == 0) {
+    throw UsageError(std::string(option) + " " + b.ToString() +
+                     ": not invertible (U, V, D are linearly dependent); the ray-casting "
+                     "core needs three independent vectors");
+  }
+}
+
+void CheckRcVolume(const std::array<uint32_t, 3>& dims, const char* option) {
+  MakeBrickLayout(dims, 0, option);
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] > rc::kMaxDim) {
+      throw UsageError(std::string(option) + ": a " + Dims(dims) + " volume: axis " +
+                       "xyz"[a] + " is " + std::to_string(dims[a]) + " voxels, the board's "
+                       "occupancy map covers " + std::to_string(rc::kMaxDim));
+    }
+  }
+}
+
+RcFrame MakeRcFrame(const ViewGeometry& geo, const std::array<uint32_t, 3>& dims,
+                    const Datapath& dp, bool skip, uint32_t stop_at, const char* option) {
+  if (geo.pixels() > rc::kPixels) {
+    throw UsageError(std::string(option) + ": the view's image is " +
+                     std::to_string(geo.width()) + "x" + std::to_string(geo.height()) + " = " +
+                     std::to_string(geo.pixels()) + " pixels, the board's SRAM holds " +
+                     std::to_string(rc::kPixels));
+  }
+  RcFrame f;
+  const ViewBasis& b = geo.basis();
+  for (int a = 0; a < 3; ++a) {
+    f.basis[a] = b.u[a];
+    f.basis[3 + a] = b.v[a];
+    f.basis[6 + a] = b.d[a];
+  }
+  f.u_lo = static_cast<int32_t>(geo.u_lo());
+  f.v_lo = static_cast<int32_t>(geo.v_lo());
+  f.k_lo = static_cast<int32_t>(geo.k_lo());
+  f.k_hi = static_cast<int32_t>(geo.k_hi());
+  f.width = geo.width();
+  f.height = geo.height();
+  f.dims = dims;
+  const BBox& box = geo.box();
+  for (int a = 0; a < 3; ++a) {
+    f.box_lo[a] = box.lo[a];
+    f.box_hi[a] = box.hi[a] - 1;
+  }
+  f.nearest = dp.rounding == Rounding::kNearest;
+  f.skip = skip;
+  f.stop_at = stop_at;
+  return f;
+}
+
+void RcDriver::Probe(int bits) {
+  drv_.Probe(bits);
+  const uint32_t id = drv_.Read(rtl::kRcRegIdAddr);
+  if (((id >> 8) & 0xff) != rtl::kRcIdVersion) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%08x", static_cast<unsigned>(id));
+    throw Error(std::string("board: ID ") + hex + ": version is not the ray-casting core's (" +
+                std::to_string(rtl::kRcIdVersion) + ")");
+  }
+}
+
+uint64_t RcDriver::UploadVolume(const Volume& vol) {
+  const BrickLayout layout = MakeBrickLayout(vol.dims(), 0, "--core raycast");
+  const std::vector<uint16_t> words = PackBricks(vol, layout);
+  std::vector<uint32_t> bus(words.size() / 2);
+  for (size_t i = 0; i < bus.size(); ++i) {
+    bus[i] = uint32_t{words[2 * i]} | uint32_t{words[2 * i + 1]} << 16;
+  }
+  const uint64_t before = drv_.bus_writes();
+  drv_.Write(rc::kUpload, layout.base);
+  // Every offset of the window is the upload: each block restarts at its base.
+  for (size_t i = 0; i < bus.size(); i += rc::kBurstWords) {
+    const size_t n = std::min<size_t>(rc::kBurstWords, bus.size() - i);
+    drv_.WriteBlock(rc::kUploadWindow, bus.data() + i, n);
+  }
+  held_[rc::kUpload] = static_cast<uint32_t>(layout.base + layout.words());
+  return drv_.bus_writes() - before;
+}
+
+uint64_t RcDriver::UploadTable(const MapTable& map) {
+  if (table_ == map.entries()) return 0;
+  drv_.UploadTable(map);
+  table_ = map.entries();
+  return map.size();
+}
+
+uint64_t RcDriver::UploadOccupancy(const std::vector<uint16_t>& words) {
+  if (words.size() != rc::kOccWords) {
+    throw Error("occupancy map: " + std::to_string(words.size()) + " words, the board has " +
+                std::to_string(rc::kOccWords));
+  }
+  if (occ_ == words) return 0;
+  std::vector<uint32_t> bus(words.begin(), words.end());
+  drv_.WriteBlock(rc::kOccWindow, bus.data(), bus.size());
+  occ_ = words;
+  return bus.size();
+}
+
+void RcDriver::WriteFrame(const RcFrame& f) {
+  for (const auto& [addr, word] : f.Words()) {
+    auto it = held_.find(addr);
+    if (it != held_.end() && it->second == word) continue;
+    drv_.Write(addr, word);
+    held_[addr] = word;
+  }
+}
+
+void RcDriver::Run() {
+  drv_.Write(rc::kStart, 0);
+  const uint32_t status = drv_.Read(rc::kWait);
+  const uint32_t bad = rc::kStatusProtoErr | rc::kStatusCacheErr | rc::kStatusSdramErr;
+  if ((status & bad) || !(status & rc::kStatusDone)) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(status));
+    throw Error(std::string("board: STATUS ") + hex + " after the frame:" +
+                (status & rc::kStatusProtoErr ? " a protocol error" : "") +
+                (status & rc::kStatusCacheErr ? " a voxel cache error" : "") +
+                (status & rc::kStatusSdramErr ? " an SDRAM controller error" : "") +
+                (status & rc::kStatusDone ? "" : " not done"));
+  }
+}
+
+AccumImage RcDriver::ReadImage(const RcFrame& f, int bits) {
+  AccumImage img(f.width, f.height, bits);
+  const uint64_t n = uint64_t{f.width} * f.height;
+  std::vector<uint32_t> words(2 * n);
+  for (uint64_t i = 0; i < words.size(); i += rc::kBurstWords) {
+    const size_t m = static_cast<size_t>(std::min<uint64_t>(rc::kBurstWords, words.size() - i));
+    drv_.ReadBlock(rc::kImageWindow + 4 * static_cast<uint32_t>(i), words.data() + i, m);
+  }
+  for (uint64_t p = 0; p < n; ++p) {
+    img.data[4 * p] = static_cast<uint16_t>(words[2 * p] >> 16);
+    img.data[4 * p + 1] = static_cast<uint16_t>(words[2 * p]);
+    img.data[4 * p + 2] = static_cast<uint16_t>(words[2 * p + 1] >> 16);
+    img.data[4 * p + 3] = static_cast<uint16_t>(words[2 * p + 1]);
+  }
+  return img;
+}
+
+void RcDriver::Forget() {
+  held_.clear();
+  table_.clear();
+  occ_.clear();
+}
+
+}  // namespace vrc::host

@@ -1,0 +1,16 @@
+// The ray-casting core (docs/RAYCAST.md "The core wired"), in dependency
+// order, relative to rtl/: top vrc_rc_top.
+vrc_pkg.sv
+raycast/vrc_rc_pkg.sv
+vrc_opacity_acc.sv
+vrc_color_acc.sv
+vrc_datapath.sv
+raycast/vrc_rc_raygen.sv
+raycast/vrc_rc_lerp.sv
+raycast/vrc_rc_interp.sv
+raycast/vrc_rc_cache_ram.sv
+raycast/vrc_rc_cache_occ.sv
+raycast/vrc_rc_cache.sv
+raycast/vrc_rc_sdram.sv
+raycast/vrc_rc_regs.sv
+raycast/vrc_rc_top.sv

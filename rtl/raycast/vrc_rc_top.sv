@@ -1,0 +1,446 @@
+// SPDX-License-Identifier: MIT
+// The ray-casting core (issue 29, docs/RAYCAST.md "The core wired"): it
+// renders a view by itself, the volume in board SDRAM, the table and the
+// image in the board SRAM. Per frame, one beat a clock:
+//
+//   ray generator (vrc_rc_raygen)       pixels row by row, samples k_lo .. k_hi
+//   F: occupancy map (vrc_rc_cache_occ) drops beats outside the box, samples
+//                                       the map skips (CTRL.skip), samples of
+//                                       a ray that has stopped
+//   P: one sample held                  so that a ray's last sample carries
+//                                       the ray's end
+//   voxel cache (vrc_rc_cache)          the cell's 8 corners from SDRAM bricks
+//   interpolator (vrc_rc_interp)        the contract's trilinear value
+//   T1, T2: the table in SRAM           {a, R} bank A, {G, B} bank B, a word an entry
+//   datapath (vrc_datapath)             the contract's compositing at width B,
+//                                       a sample taken only while A < STOP_AT
+//   pixel writer                        each ray's accumulators into SRAM word
+//                                       0x10000 + 2p ({R, G}, then {B, A}); a
+//                                       ray with no sample written as zeros
+//
+// Early termination (DATAPATH "Exact skipping", StopRule): once A >= STOP_AT
+// the datapath takes no more of the ray's samples, the ones in flight are
+// dropped, and the generator skips the rest of the ray. Empty-space skipping
+// drops the samples whose cell's block the host's map marks (exactly
+// ViewSkip::Skip), so the accumulators are brute force's. The host reads the
+// image through the window once STATUS.DONE is set. vrc_rc_regs has the bus.
+module vrc_rc_top #(
+  parameter int AccWidth    = 12,
+  parameter int ClkPeriodPs = 7500,
+  parameter int InitPs      = 100000000
+) (
+  input  logic        clk_i,
+  input  logic        rst_ni,
+  input  logic [19:0] bus_addr_i,
+  input  logic [31:0] bus_wdata_i,
+  input  logic        bus_we_i,
+  input  logic        bus_re_i,
+  output logic [31:0] bus_rdata_o,
+  output logic        bus_ready_o,
+  output logic [16:0] sram_a_addr_o,
+  output logic        sram_a_ce_no,
+  output logic        sram_a_oe_no,
+  output logic        sram_a_we_no,
+  output logic [15:0] sram_a_dq_o,
+  output logic        sram_a_dq_oe_o,
+  input  logic [15:0] sram_a_dq_i,
+  output logic [16:0] sram_b_addr_o,
+  output logic        sram_b_ce_no,
+  output logic        sram_b_oe_no,
+  output logic        sram_b_we_no,
+  output logic [15:0] sram_b_dq_o,
+  output logic        sram_b_dq_oe_o,
+  input  logic [15:0] sram_b_dq_i,
+  output logic        sdram_cke_o,
+  output logic        sdram_cs_no,
+  output logic        sdram_ras_no,
+  output logic        sdram_cas_no,
+  output logic        sdram_we_no,
+  output logic [1:0]  sdram_ba_o,
+  output logic [12:0] sdram_a_o,
+  output logic [1:0]  sdram_dqm_o,
+  output logic [15:0] sdram_dq_o,
+  output logic        sdram_dq_oe_o,
+  input  logic [15:0] sdram_dq_i
+);
+  localparam int CW = 9;    // voxel coordinates (the cache's)
+  localparam int PXW = 16;  // pixel index
+  localparam logic [16:0] ImageWord = 17'(vrc_rc_pkg::RC_IMAGE_WORD);
+
+  // --- registers --------------------------------------------------------
+  logic        round, skip_en, start, frame_q, done_set;
+  logic [16:0] stop_at;
+  logic [14:0] width, height;
+  logic [29:0] dims;
+  logic [47:0] box_lo, box_hi;
+  logic [53:0] u, v, d;
+  logic [19:0] u_lo, v_lo, k_lo, k_hi;
+  logic [31:0] cnt_cycles_q, cnt_samples_q, cnt_beats_q, cnt_misses, cnt_bursts, cnt_hits;
+  logic        cache_err, sdram_perr, sdram_perr_clr, init_done, unused_perr;
+  logic        up_valid, up_ready;
+  logic [23:0] up_addr;
+  logic [127:0] up_data;
+  logic        occ_we;
+  logic [10:0] occ_addr;
+  logic [15:0] occ_data;
+  logic        win_req, win_we;
+  logic [16:0] win_addr;
+  logic [31:0] win_wdata;
+
+  vrc_rc_regs #(.AccWidth(AccWidth)) u_regs (
+    .clk_i, .rst_ni, .bus_addr_i, .bus_wdata_i, .bus_we_i, .bus_re_i, .bus_rdata_o, .bus_ready_o,
+    .round_o(round), .skip_o(skip_en), .stop_at_o(stop_at), .width_o(width), .height_o(height),
+    .dims_o(dims), .box_lo_o(box_lo), .box_hi_o(box_hi), .u_o(u), .v_o(v), .d_o(d),
+    .u_lo_o(u_lo), .v_lo_o(v_lo), .k_lo_o(k_lo), .k_hi_o(k_hi),
+    .start_o(start), .frame_i(frame_q),
+    .cnt_cycles_i(cnt_cycles_q), .cnt_samples_i(cnt_samples_q), .cnt_misses_i(cnt_misses),
+    .cnt_bursts_i(cnt_bursts), .cnt_beats_i(cnt_beats_q), .done_set_i(done_set),
+    .cache_err_i(cache_err), .sdram_err_i(sdram_perr), .sdram_err_clr_o(sdram_perr_clr),
+    .init_done_i(init_done), .up_valid_o(up_valid), .up_ready_i(up_ready), .up_addr_o(up_addr),
+    .up_data_o(up_data), .occ_we_o(occ_we), .occ_addr_o(occ_addr), .occ_data_o(occ_data),
+    .win_req_o(win_req), .win_we_o(win_we), .win_addr_o(win_addr), .win_wdata_o(win_wdata),
+    .win_rdata_i({sram_a_dq_i, sram_b_dq_i}), .proto_err_o(unused_perr));
+
+  // --- ray generator ------------------------------------------------------
+  logic        rg_busy, rg_done, rg_valid, rg_ready, rg_skip, rg_inside, rg_end, rg_fire;
+  logic [47:0] rg_cell, dim_last;
+  logic [23:0] rg_frac;
+  logic [2:0]  unused_rg_last;
+  logic [14:0] unused_rg_i, unused_rg_j;
+  logic [19:0] unused_rg_k;
+  logic [119:0] unused_rg_pos;
+  logic        unused_rg_first, unused_rg_fend;
+  logic        rg_start_q, rg_seen_done_q;
+  for (genvar a = 0; a < 3; a++) begin : g_dim
+    assign dim_last[16*a +: 16] = 16'(dims[10*a +: 10]) - 16'd1;
+  end
+
+  vrc_rc_raygen u_raygen (
+    .clk_i, .rst_ni, .u_i(u), .v_i(v), .d_i(d), .u_lo_i(u_lo), .v_lo_i(v_lo), .k_lo_i(k_lo),
+    .k_hi_i(k_hi), .width_i(width), .height_i(height), .box_lo_i(box_lo), .box_hi_i(box_hi),
+    .dim_last_i(dim_last), .start_i(rg_start_q), .busy_o(rg_busy), .done_o(rg_done),
+    .skip_i(rg_skip), .skip_k_i(k_hi + 20'd1), .valid_o(rg_valid), .ready_i(rg_ready),
+    .pix_i_o(unused_rg_i), .pix_j_o(unused_rg_j), .k_o(unused_rg_k), .pos_o(unused_rg_pos),
+    .inside_o(rg_inside), .cell_o(rg_cell), .frac_o(rg_frac), .last_o(unused_rg_last),
+    .ray_start_o(unused_rg_first), .ray_end_o(rg_end), .frame_end_o(unused_rg_fend));
+
+  // The pixel of the generator's beat: rays ended so far.
+  logic [PXW-1:0] rg_pix_q;
+  // Early termination, seen from the datapath: A >= STOP_AT on ray stop_pix.
+  logic           stop_hit;
+  logic [PXW-1:0] comp_pix_q;
+
+  // --- F: the beat and its block's bit -----------------------------------
+  logic           f_valid_q, f_inside_q, f_end_q, f_take, f_sample, occ_skip;
+  logic [PXW-1:0] f_pix_q;
+  logic [26:0]    f_cell_q;
+  logic [23:0]    f_frac_q;
+  logic [26:0]    rg_cell9;
+  assign rg_cell9 = {rg_cell[32 +: CW], rg_cell[16 +: CW], rg_cell[0 +: CW]};
+  assign rg_fire  = rg_valid && rg_ready;
+  assign rg_ready = !f_valid_q || f_take;
+  assign rg_skip  = stop_hit && comp_pix_q == rg_pix_q && !rg_end;
+
+  logic [26:0] occ_q_cell;
+  logic        unused_occ_valid;
+  assign occ_q_cell = rg_fire ? rg_cell9 : f_cell_q;
+  vrc_rc_cache_occ #(.CoordWidth(CW), .OB(5)) u_occ (
+    .clk_i, .rst_ni, .wr_valid_i(occ_we), .wr_addr_i(occ_addr), .wr_data_i(occ_data),
+    .q_valid_i(rg_fire), .q_x0_i(occ_q_cell[0 +: CW]), .q_y0_i(occ_q_cell[CW +: CW]),
+    .q_z0_i(occ_q_cell[2*CW +: CW]), .skip_valid_o(unused_occ_valid), .skip_o(occ_skip));
+
+  assign f_sample = f_valid_q && f_inside_q && !(skip_en && occ_skip) &&
+                    !(stop_hit && comp_pix_q == f_pix_q);
+
+  // --- P: the sample held until the next shows whether it ends its ray ----
+  logic           p_valid_q, p_end_q, c_valid, c_ready, c_end, p_fire;
+  logic [PXW-1:0] p_pix_q;
+  logic [26:0]    p_cell_q;
+  logic [23:0]    p_frac_q;
+  assign c_valid = p_valid_q && (p_end_q || (f_valid_q && (f_sample || f_end_q)));
+  assign c_end   = p_end_q || (f_valid_q && !f_sample && f_end_q);
+  assign p_fire  = c_valid && c_ready;
+  assign f_take  = f_valid_q && (!c_valid || c_ready);
+
+  // --- the voxel cache and the interpolator -------------------------------
+  localparam int PayW = 24 + 1 + PXW;
+  logic            sd_req_valid, sd_req_ready, sd_req_write, sd_rd_valid;
+  logic            ca_req_valid, ca_req_write;
+  logic [23:0]     sd_req_addr, ca_req_addr;
+  logic [127:0]    sd_req_wdata, ca_req_wdata, sd_rd_data, ca_vox;
+  logic [3:0]      sd_req_tag, ca_req_tag, sd_rd_tag;
+  logic            ca_out_valid, ca_out_ready;
+  logic [PayW-1:0] ca_payload;
+  logic            flush_q, unused_sdram_busy;
+
+  vrc_rc_cache #(.CoordWidth(CW), .PayloadWidth(PayW)) u_cache (
+    .clk_i, .rst_ni, .cfg_nx_i(dims[0 +: 10]), .cfg_ny_i(dims[10 +: 10]),
+    .cfg_nz_i(dims[20 +: 10]), .cfg_base_i(24'd0), .flush_i(flush_q),
+    .in_valid_i(c_valid), .in_ready_o(c_ready), .in_x0_i(p_cell_q[0 +: CW]),
+    .in_y0_i(p_cell_q[CW +: CW]), .in_z0_i(p_cell_q[2*CW +: CW]),
+    .in_payload_i({p_frac_q, c_end, p_pix_q}), .out_valid_o(ca_out_valid),
+    .out_ready_i(ca_out_ready), .out_vox_o(ca_vox), .out_payload_o(ca_payload),
+    .req_valid_o(ca_req_valid), .req_ready_i(frame_q && sd_req_ready),
+    .req_write_o(ca_req_write), .req_addr_o(ca_req_addr), .req_wdata_o(ca_req_wdata),
+    .req_tag_o(ca_req_tag), .rd_valid_i(sd_rd_valid), .rd_data_i(sd_rd_data),
+    .rd_tag_i(sd_rd_tag), .cnt_clear_i(start), .cnt_hits_o(cnt_hits),
+    .cnt_misses_o(cnt_misses), .cnt_bursts_o(cnt_bursts), .err_o(cache_err));
+
+  // The SDRAM's one client port: the cache during a frame, else the upload.
+  assign sd_req_valid = frame_q ? ca_req_valid : up_valid;
+  assign sd_req_write = frame_q ? ca_req_write : 1'b1;
+  assign sd_req_addr  = frame_q ? ca_req_addr : up_addr;
+  assign sd_req_wdata = frame_q ? ca_req_wdata : up_data;
+  assign sd_req_tag   = frame_q ? ca_req_tag : 4'd0;
+  assign up_ready     = !frame_q && sd_req_ready;
+
+  vrc_rc_sdram #(.ClkPeriodPs(ClkPeriodPs), .InitPs(InitPs)) u_sdram (
+    .clk_i, .rst_ni, .req_valid_i(sd_req_valid), .req_ready_o(sd_req_ready),
+    .req_write_i(sd_req_write), .req_addr_i(sd_req_addr), .req_wdata_i(sd_req_wdata),
+    .req_tag_i(sd_req_tag), .rd_valid_o(sd_rd_valid), .rd_data_o(sd_rd_data),
+    .rd_tag_o(sd_rd_tag), .init_done_o(init_done), .busy_o(unused_sdram_busy),
+    .proto_err_o(sdram_perr), .proto_err_clr_i(sdram_perr_clr),
+    .sdram_cke_o, .sdram_cs_no, .sdram_ras_no, .sdram_cas_no, .sdram_we_no, .sdram_ba_o,
+    .sdram_a_o, .sdram_dqm_o, .sdram_dq_o, .sdram_dq_oe_o, .sdram_dq_i);
+
+  logic            i_valid, i_ready;
+  logic [15:0]     i_value;
+  logic [PXW:0]    i_tag;
+  vrc_rc_interp #(.VoxWidth(16), .Signed(0), .TagWidth(PXW + 1)) u_interp (
+    .clk_i, .rst_ni, .valid_i(ca_out_valid), .ready_o(ca_out_ready), .vox_i(ca_vox),
+    .fx_i(ca_payload[PXW + 1 +: 8]), .fy_i(ca_payload[PXW + 9 +: 8]),
+    .fz_i(ca_payload[PXW + 17 +: 8]), .tag_i(ca_payload[PXW:0]), .valid_o(i_valid),
+    .ready_i(i_ready), .value_o(i_value), .tag_o(i_tag));
+
+  // --- the table: T1 (address out), T2 (entry in) ------------------------
+  logic           t_fire, bubble_q, pix_idle, wr_want;
+  logic           t1_valid_q, t1_end_q, t2_valid_q, t2_end_q, cap_q;
+  logic [PXW-1:0] t1_pix_q, t2_pix_q;
+  logic [31:0]    entry_q;
+  logic           pb_valid_q;
+  logic [PXW-1:0] pb_pix_q;
+  logic [63:0]    pb_data_q;
+  assign pix_idle = !pb_valid_q && !(t1_valid_q && t1_end_q) && !(t2_valid_q && t2_end_q) &&
+                    !cap_q;
+  assign i_ready  = frame_q && !wr_want && !bubble_q && (!i_tag[PXW] || pix_idle);
+  assign t_fire   = i_valid && i_ready;
+
+  // --- the datapath -------------------------------------------------------
+  logic [AccWidth-1:0] acc_a, acc_r, acc_g, acc_b;
+  logic                dp_en, unused_sat, unused_opaque;
+  assign stop_hit = 17'(acc_a) >= stop_at;
+  assign dp_en    = t2_valid_q && !stop_hit;
+  vrc_datapath #(.AccWidth(AccWidth)) u_datapath (
+    .clk_i, .rst_ni, .clear_i(cap_q || start), .en_i(dp_en), .entry_i(entry_q),
+    .round_i(round), .acc_a_o(acc_a), .acc_r_o(acc_r), .acc_g_o(acc_g), .acc_b_o(acc_b),
+    .sat_o(unused_sat), .opaque_o(unused_opaque)
+`ifdef VRC_FAULT
+    ,
+    .fault_xor_i('0), .fault_set_i('0), .fault_clr_i('0)
+`endif
+  );
+
+  // --- the pixel writer ---------------------------------------------------
+  typedef enum logic [1:0] { WrIdle, WrSecond } wr_e;
+  wr_e            wr_q;
+  logic [PXW-1:0] next_pix_q, wr_pix_q;
+  logic [31:0]    wr_hi_q;
+  logic [PXW:0]   npix;
+  logic [15:0]    inflight_q;
+  logic           drained, wr_zero, wr_take, wr_start;
+  assign npix = (PXW + 1)'(32'(width) * 32'(height));
+  assign drained = rg_seen_done_q && !rg_busy && !rg_start_q && !f_valid_q && !p_valid_q &&
+                   inflight_q == '0 && !t1_valid_q && !t2_valid_q && !cap_q;
+  // A pixel before the next ray's (or, drained, before the image's end) had
+  // no sample: zeros. Otherwise the next ray's accumulators.
+  assign wr_take  = wr_q == WrIdle && pb_valid_q && next_pix_q == pb_pix_q;
+  assign wr_zero  = wr_q == WrIdle && !wr_take &&
+                    ((pb_valid_q && next_pix_q < pb_pix_q) ||
+                     (!pb_valid_q && drained && {1'b0, next_pix_q} < npix));
+  assign wr_start = frame_q && (wr_take || wr_zero);
+  assign wr_want  = wr_start || wr_q == WrSecond;
+  assign done_set = frame_q && drained && wr_q == WrIdle && !pb_valid_q &&
+                    {1'b0, next_pix_q} == npix;
+
+  // --- the SRAM pins: from registers only ---------------------------------
+  logic [16:0] s_addr_q;
+  logic        s_ce_n_q, s_oe_n_q, s_we_n_q;
+  logic [31:0] s_dq_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      s_addr_q <= '0;
+      s_ce_n_q <= 1'b1;
+      s_oe_n_q <= 1'b1;
+      s_we_n_q <= 1'b1;
+      s_dq_q <= '0;
+    end else begin
+      s_ce_n_q <= 1'b1;
+      s_oe_n_q <= 1'b1;
+      s_we_n_q <= 1'b1;
+      if (!frame_q) begin
+        if (win_req) begin
+          s_addr_q <= win_addr;
+          s_ce_n_q <= 1'b0;
+          s_oe_n_q <= win_we;
+          s_we_n_q <= !win_we;
+          s_dq_q <= win_wdata;
+        end
+      end else if (wr_start) begin
+        s_addr_q <= ImageWord + {wr_take ? pb_pix_q : next_pix_q, 1'b0};
+        s_ce_n_q <= 1'b0;
+        s_we_n_q <= 1'b0;
+        s_dq_q <= wr_take ? pb_data_q[63:32] : 32'd0;
+      end else if (wr_q == WrSecond) begin
+        s_addr_q <= ImageWord + {wr_pix_q, 1'b1};
+        s_ce_n_q <= 1'b0;
+        s_we_n_q <= 1'b0;
+        s_dq_q <= wr_hi_q;
+      end else if (t_fire) begin
+        s_addr_q <= {1'b0, i_value};
+        s_ce_n_q <= 1'b0;
+        s_oe_n_q <= 1'b0;
+      end
+    end
+  end
+  assign sram_a_addr_o  = s_addr_q;
+  assign sram_a_ce_no   = s_ce_n_q;
+  assign sram_a_oe_no   = s_oe_n_q;
+  assign sram_a_we_no   = s_we_n_q;
+  assign sram_a_dq_o    = s_dq_q[31:16];
+  assign sram_a_dq_oe_o = !s_we_n_q;
+  assign sram_b_addr_o  = s_addr_q;
+  assign sram_b_ce_no   = s_ce_n_q;
+  assign sram_b_oe_no   = s_oe_n_q;
+  assign sram_b_we_no   = s_we_n_q;
+  assign sram_b_dq_o    = s_dq_q[15:0];
+  assign sram_b_dq_oe_o = !s_we_n_q;
+
+  // --- the frame's registers ----------------------------------------------
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      frame_q <= 1'b0;
+      flush_q <= 1'b0;
+      rg_start_q <= 1'b0;
+      rg_seen_done_q <= 1'b0;
+      rg_pix_q <= '0;
+      f_valid_q <= 1'b0;
+      f_inside_q <= 1'b0;
+      f_end_q <= 1'b0;
+      f_pix_q <= '0;
+      f_cell_q <= '0;
+      f_frac_q <= '0;
+      p_valid_q <= 1'b0;
+      p_end_q <= 1'b0;
+      p_pix_q <= '0;
+      p_cell_q <= '0;
+      p_frac_q <= '0;
+      inflight_q <= '0;
+      bubble_q <= 1'b0;
+      t1_valid_q <= 1'b0;
+      t1_end_q <= 1'b0;
+      t1_pix_q <= '0;
+      t2_valid_q <= 1'b0;
+      t2_end_q <= 1'b0;
+      t2_pix_q <= '0;
+      entry_q <= '0;
+      cap_q <= 1'b0;
+      comp_pix_q <= '0;
+      pb_valid_q <= 1'b0;
+      pb_pix_q <= '0;
+      pb_data_q <= '0;
+      wr_q <= WrIdle;
+      wr_pix_q <= '0;
+      wr_hi_q <= '0;
+      next_pix_q <= '0;
+      cnt_cycles_q <= '0;
+      cnt_samples_q <= '0;
+      cnt_beats_q <= '0;
+    end else begin
+      flush_q <= start;
+      rg_start_q <= start;
+      if (start) begin
+        frame_q <= 1'b1;
+        rg_seen_done_q <= 1'b0;
+        rg_pix_q <= '0;
+        next_pix_q <= '0;
+        cnt_cycles_q <= '0;
+        cnt_samples_q <= '0;
+        cnt_beats_q <= '0;
+      end else if (frame_q) begin
+        cnt_cycles_q <= cnt_cycles_q + 32'd1;
+      end
+      if (done_set) frame_q <= 1'b0;
+      if (rg_done) rg_seen_done_q <= 1'b1;
+      // The generator's beats into F.
+      if (rg_fire) begin
+        cnt_beats_q <= cnt_beats_q + 32'd1;
+        if (rg_end) rg_pix_q <= rg_pix_q + 1'b1;
+      end
+      if (rg_ready) begin
+        f_valid_q <= rg_valid;
+        f_inside_q <= rg_inside;
+        f_end_q <= rg_end;
+        f_pix_q <= rg_pix_q;
+        f_cell_q <= rg_cell9;
+        f_frac_q <= rg_frac;
+      end
+      // P.
+      if (f_take && f_sample) begin
+        p_valid_q <= 1'b1;
+        p_end_q <= f_end_q;
+        p_pix_q <= f_pix_q;
+        p_cell_q <= f_cell_q;
+        p_frac_q <= f_frac_q;
+      end else if (p_fire) begin
+        p_valid_q <= 1'b0;
+      end
+      inflight_q <= inflight_q + 16'(p_fire) - 16'(t_fire);
+      // The table.
+      bubble_q <= t_fire && i_tag[PXW];
+      t1_valid_q <= t_fire;
+      t1_end_q <= i_tag[PXW];
+      t1_pix_q <= i_tag[PXW-1:0];
+      t2_valid_q <= t1_valid_q;
+      t2_end_q <= t1_end_q;
+      t2_pix_q <= t1_pix_q;
+      if (t1_valid_q) entry_q <= {sram_a_dq_i, sram_b_dq_i};
+      // The datapath: a sample taken, a ray's end captured the clock after.
+      if (dp_en) cnt_samples_q <= cnt_samples_q + 32'd1;
+      if (t2_valid_q) comp_pix_q <= t2_pix_q;
+      cap_q <= t2_valid_q && t2_end_q;
+      if (cap_q) begin
+        pb_valid_q <= 1'b1;
+        pb_pix_q <= comp_pix_q;
+        pb_data_q <= {16'(acc_r), 16'(acc_g), 16'(acc_b), 16'(acc_a)};
+      end
+      // The writer.
+      if (wr_start) begin
+        wr_q <= WrSecond;
+        wr_pix_q <= wr_take ? pb_pix_q : next_pix_q;
+        wr_hi_q <= wr_take ? pb_data_q[31:0] : 32'd0;
+        if (wr_take) pb_valid_q <= 1'b0;
+      end else if (wr_q == WrSecond) begin
+        wr_q <= WrIdle;
+        next_pix_q <= wr_pix_q + 1'b1;
+      end
+    end
+  end
+
+  logic unused_ok;
+  assign unused_ok = ^{unused_rg_last, unused_rg_i, unused_rg_j, unused_rg_k, unused_rg_pos,
+                       unused_rg_first, unused_rg_fend, unused_occ_valid, unused_sdram_busy,
+                       unused_perr, unused_sat, unused_opaque, cnt_hits, rg_cell[47:41],
+                       rg_cell[31:25], rg_cell[15:9], t2_end_q};
+
+`ifdef VRC_ASSERT
+  // A sample never reaches the datapath while its pixel's capture is due,
+  // and no pixel is written past the image.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (rst_ni) begin
+      assert (!(cap_q && t2_valid_q)) else $error("vrc_rc_top: a sample in the capture clock");
+      assert (!(wr_start && {1'b0, wr_take ? pb_pix_q : next_pix_q} >= npix))
+        else $error("vrc_rc_top: pixel past the image");
+    end
+  end
+`endif
+endmodule : vrc_rc_top

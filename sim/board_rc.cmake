@@ -1,0 +1,52 @@
+# SPDX-License-Identifier: MIT
+# The ray-casting core's models and boards (rtl/raycast/vrc_rc_top.sv, issue
+# 29), one a width of VRC_RC_WIDTHS (by default every one of VRC_RTL_WIDTHS),
+# into the same libraries as vrc_top's. One flavour: with the RTL's
+# assertions, no trace, no fault port (sim/board_rc.h). The SDRAM chip model
+# (sim/sdram/sdram.cc) is compiled into vrc_sim. Included at the end of
+# sim/CMakeLists.txt, after vrc_sim_models and vrc_sim exist.
+set(VRC_RC_WIDTHS ${VRC_RTL_WIDTHS} CACHE STRING
+    "RTL widths to build as ray-casting models (each one of VRC_RTL_WIDTHS)")
+set(_vrc_rc_widths)
+foreach(w ${VRC_RC_WIDTHS})
+  if(w IN_LIST VRC_RTL_WIDTHS)
+    list(APPEND _vrc_rc_widths ${w})
+  else()
+    message(STATUS "vrc: no ray-casting model of B=${w}: not in VRC_RTL_WIDTHS (${VRC_RTL_WIDTHS})")
+  endif()
+endforeach()
+file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_files.f _vrc_rc_lines)
+set(_vrc_rc_rtl ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc.vlt)
+foreach(f ${_vrc_rc_lines})
+  if(NOT f MATCHES "^//")
+    list(APPEND _vrc_rc_rtl ${PROJECT_SOURCE_DIR}/rtl/${f})
+  endif()
+endforeach()
+
+set(_vrc_rc_sources)
+set(_vrc_rc_decls "")
+set(_vrc_rc_cases "")
+set(_vrc_rc_list "")
+foreach(w ${_vrc_rc_widths})
+  verilate(vrc_sim_models
+    SOURCES ${_vrc_rc_rtl}
+    TOP_MODULE vrc_rc_top
+    PREFIX Vvrc_rc_top_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+  set(VRC_W ${w})
+  configure_file(board_rc_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc @ONLY)
+  # Its folder for its board alone: the models' fixed include list
+  # (model_includes.cmake) stays as it is, so no other model recompiles.
+  set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc PROPERTIES
+    INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/vrc_sim_models.dir/Vvrc_rc_top_b${w}.dir)
+  list(APPEND _vrc_rc_sources ${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc)
+  string(APPEND _vrc_rc_decls "std::unique_ptr<Board> MakeBoardRcB${w}();\n")
+  string(APPEND _vrc_rc_cases "    case ${w}: return MakeBoardRcB${w}();\n")
+  string(APPEND _vrc_rc_list "${w}, ")
+endforeach()
+set(VRC_BOARD_RC_DECLS "${_vrc_rc_decls}")
+set(VRC_BOARD_RC_CASES "${_vrc_rc_cases}")
+set(VRC_BOARD_RC_LIST "${_vrc_rc_list}")
+configure_file(board_rc_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_rc_registry.cc @ONLY)
+target_sources(vrc_sim PRIVATE ${_vrc_rc_sources} ${CMAKE_CURRENT_BINARY_DIR}/board_rc_registry.cc
+               ${PROJECT_SOURCE_DIR}/sim/sdram/sdram.cc)

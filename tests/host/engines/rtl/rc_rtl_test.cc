@@ -1,0 +1,280 @@
+// SPDX-License-Identifier: MIT
+// The ray-casting core (--engine rtl --core raycast, rtl/raycast/vrc_rc_top.sv
+// on sim/board_rc.h with the SDRAM chip model and its checker): raw
+// accumulators equal the software engine's at random oblique views (seed
+// printed, VRC_SEED replays), every built width of 8, 12, 16, both
+// roundings, skipping on and off, early termination exact and lossy, with
+// and without a box; a second frame sends only the frame; what the core
+// cannot render is refused before a board exists; the board's protocol
+// errors are flagged and change nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "host/core/error.h"
+#include "host/core/view.h"
+#include "host/core/volume_layout.h"
+#include "host/driver/pci_driver.h"
+#include "host/driver/rc_driver.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/board_device.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
+#include "sim/board_rc.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::host {
+namespace {
+
+// A few blobs in an empty field: whole blocks of zeros (skipped under a map
+// transparent at the bottom), dense matter where rays stop.
+Volume Blobs(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz, int bits) {
+  Volume v(nx, ny, nz, bits);
+  const double top = v.max_value();
+  struct Blob { double x, y, z, r; };
+  std::vector<Blob> blobs;
+  for (int i = 0; i < 3; ++i) {
+    blobs.push_back({double(rng() % nx), double(rng() % ny), double(rng() % nz),
+                     2.5 + rng() % 5});
+  }
+  for (uint32_t z = 0; z < nz; ++z) {
+    for (uint32_t y = 0; y < ny; ++y) {
+      for (uint32_t x = 0; x < nx; ++x) {
+        double f = 0;
+        for (const Blob& b : blobs) {
+          const double d = std::sqrt((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y) +
+                                     (z - b.z) * (z - b.z));
+          f = std::max(f, 1.0 - d / b.r);
+        }
+        if (f > 0) f = std::min(1.0, f + 0.2 * (rng() % 100) / 100.0);
+        v.at(x, y, z) = static_cast<uint16_t>(f * top);
+      }
+    }
+  }
+  return v;
+}
+
+// Transparent below a third of the range (the empty field), random above,
+// with opacity 128 often (rays reach ONE).
+MapTable BlobMap(std::mt19937& rng, int bits) {
+  MapTable m = test::RandomMap(rng, bits);
+  for (uint32_t i = 0; i < m.size() / 3; ++i) m.set_entry(i, PackEntry(rng() % 256, 9, 9, 0));
+  return m;
+}
+
+bool Built(int bits) { return RtlRaycastWidthAvailable(bits); }
+
+TEST(RcRtl, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
+  std::mt19937 rng(test::Seed());
+  int frames = 0;
+  for (int bits : {8, 12, 16}) {
+    if (!Built(bits)) continue;
+    const int vbits = bits == 12 ? 12 : 8;
+    const Volume vol = Blobs(rng, 17 + rng() % 9, 14 + rng() % 9, 15 + rng() % 9, vbits);
+    const MapTable map = BlobMap(rng, vbits);
+    auto rc = MakeRtlRaycastRenderer();
+    auto sw = MakeSoftwareRenderer();
+    uint64_t visited_skip = 0, visited_brute = 0;
+    for (int i = 0; i < 8; ++i) {
+      RenderParams p;
+      p.datapath = {bits, i % 2 ? Rounding::kNearest : Rounding::kTrunc};
+      p.threads = 1;
+      p.skip = (i / 2) % 2 == 0;
+      // Termination: exact (skipping's A = ONE), lossy at a threshold, or off.
+      p.ert_threshold = i % 4 == 3 ? 0.3 + 0.6 * (rng() % 100) / 100.0 : 0.0;
+      const double az = -180.0 + (rng() % 36000) / 100.0, el = -89.0 + (rng() % 17800) / 100.0;
+      p.view = BasisFromAngles(az, el);
+      if (i == 5) {
+        p.bbox.lo = {2, 1, 3};
+        p.bbox.hi = {vol.nx() - 1, vol.ny() - 2, vol.nz()};
+      }
+      SCOPED_TRACE("B " + std::to_string(bits) + " view " + std::to_string(az) + "," +
+                   std::to_string(el) + " skip " + std::to_string(p.skip) + " ert " +
+                   std::to_string(p.ert_threshold) + " " + (i % 2 ? "nearest" : "trunc"));
+      const RenderResult a = rc->Render(vol, map, p);
+      const RenderResult b = sw->Render(vol, map, p);
+      ASSERT_EQ(a.accum.width, b.accum.width);
+      ASSERT_EQ(a.accum.height, b.accum.height);
+      uint64_t lit = 0, diff = 0;
+      for (size_t k = 0; k < a.accum.data.size(); ++k) {
+        lit += a.accum.data[k] != 0;
+        diff += a.accum.data[k] != b.accum.data[k];
+      }
+      EXPECT_EQ(diff, 0u);
+      EXPECT_GT(lit, 0u) << "an empty picture checks nothing";
+      EXPECT_EQ(a.stats.samples_total, b.stats.samples_total);
+      EXPECT_LE(a.stats.samples_visited, a.stats.samples_total);
+      ++frames;
+      // The same view brute force and skipping: the same integers, fewer samples.
+      if (i == 2) {
+        RenderParams q = p;
+        q.skip = false;
+        const RenderResult c = rc->Render(vol, map, q);
+        q.skip = true;
+        const RenderResult d = rc->Render(vol, map, q);
+        EXPECT_EQ(c.accum.data, d.accum.data);
+        visited_brute += c.stats.samples_visited;
+        visited_skip += d.stats.samples_visited;
+        EXPECT_EQ(c.stats.samples_visited, c.stats.samples_total);
+      }
+    }
+    EXPECT_LT(visited_skip, visited_brute) << "skipping and termination left nothing out";
+  }
+  if (frames == 0) GTEST_SKIP() << "no ray-casting model of 8, 12 or 16 bits built";
+}
+
+TEST(RcRtl, TheSecondFrameSendsOnlyTheFrame) {
+  if (!Built(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  std::mt19937 rng(test::Seed());
+  const Volume vol = Blobs(rng, 20, 18, 16, 12);
+  const MapTable map = BlobMap(rng, 12);
+  auto rc = MakeRtlRaycastRenderer();
+  RenderParams p;
+  p.datapath = {12, Rounding::kTrunc};
+  p.view = BasisFromAngles(35, 25);
+  const RenderResult first = rc->Render(vol, map, p);
+  // Bricks of 8 words, two a bus word, the UPLOAD register; the table; the map.
+  const uint64_t bricks = uint64_t{10} * 9 * 8;
+  EXPECT_EQ(first.stats.upload_writes, 1 + bricks * 4 + map.size() + rc::kOccWords);
+  p.view = BasisFromAngles(-50, 10);
+  const RenderResult second = rc->Render(vol, map, p);
+  EXPECT_EQ(second.stats.upload_writes, 0u);
+  // The basis, the ranges, the size (the box and dims held), START.
+  EXPECT_LE(second.stats.bus_writes, 9u + 4 + 1 + 3 + 1);
+  EXPECT_GE(second.stats.bus_writes, 2u);
+  const uint64_t pixels = uint64_t{second.accum.width} * second.accum.height;
+  // WAIT, SAMPLES and the image, two words a pixel.
+  EXPECT_EQ(second.stats.bus_reads, 2 * pixels + 2);
+  EXPECT_EQ(second.stats.bus_bytes, 4 * (second.stats.bus_writes + second.stats.bus_reads));
+  const RenderResult sw = MakeSoftwareRenderer()->Render(vol, map, p);
+  EXPECT_EQ(second.accum.data, sw.accum.data);
+  std::printf("frame: %llu writes, %llu reads, %llu bytes; upload of the first %llu writes\n",
+              static_cast<unsigned long long>(second.stats.bus_writes),
+              static_cast<unsigned long long>(second.stats.bus_reads),
+              static_cast<unsigned long long>(second.stats.bus_bytes),
+              static_cast<unsigned long long>(first.stats.upload_writes));
+}
+
+// Refused in one line, a UsageError, before anything reaches a board.
+void ExpectRefused(const Volume& vol, const MapTable& map, const RenderParams& p,
+                   const std::string& part) {
+  try {
+    MakeRtlRaycastRenderer()->Render(vol, map, p);
+    ADD_FAILURE() << "not refused: " << part;
+  } catch (const UsageError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(part), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
+TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
+  std::mt19937 rng(7);
+  const Volume vol = Blobs(rng, 12, 12, 12, 8);
+  const MapTable map = BlobMap(rng, 8);
+  RenderParams p;
+  p.datapath = {8, Rounding::kTrunc};
+  ExpectRefused(vol, map, p, "not --dir");
+  p.view = ParseBasis("65536,0,0,0,65536,0,65536,0,0");  // D = U
+  ExpectRefused(vol, map, p, "not invertible");
+  p.view = BasisFromAngles(10, 10);
+  p.mode = RenderMode::kMip;
+  ExpectRefused(vol, map, p, "--mode mip");
+  p.mode = RenderMode::kComposite;
+  const Volume wide(257, 4, 4, 8);
+  ExpectRefused(wide, map, p, "axis x is 257");
+  const Volume deep(256, 256, 257, 8);
+  ExpectRefused(deep, map, p, "the SDRAM has");
+  const Volume flat(200, 200, 2, 8);
+  p.view = BasisFromAngles(0, 0);
+  ExpectRefused(flat, map, p, "40000 pixels");
+}
+
+// The board alone: a frame's image, then every refused access, then the
+// same frame again: the same image, so nothing the refusals touched changed.
+TEST(RcBoard, ProtocolErrorsAreFlaggedAndChangeNothing) {
+  if (!Built(8)) GTEST_SKIP() << "no 8-bit ray-casting model";
+  std::mt19937 rng(test::Seed());
+  const Volume vol = Blobs(rng, 16, 16, 16, 8);
+  const MapTable map = BlobMap(rng, 8);
+  BoardDevice dev(sim::MakeBoardRc(8));
+  PciDriver pci(dev);
+  RcDriver drv(pci);
+  drv.Probe(8);
+  drv.UploadVolume(vol);
+  drv.UploadTable(map);
+  drv.UploadOccupancy(std::vector<uint16_t>(rc::kOccWords, 0));
+  RenderParams p;
+  p.datapath = {8, Rounding::kTrunc};
+  p.view = BasisFromAngles(40, 30);
+  p.skip = false;
+  const ViewGeometry geo(vol, *p.view, BBox::Whole(vol));
+  const RcFrame frame = MakeRcFrame(geo, vol.dims(), p.datapath, false, 129);
+  drv.WriteFrame(frame);
+  drv.Run();
+  const AccumImage ref = drv.ReadImage(frame, 8);
+  const RenderResult sw = MakeSoftwareRenderer()->Render(vol, map, p);
+  ASSERT_EQ(ref.data, sw.accum.data);
+
+  const auto status = [&] { return pci.Read(rc::kStatus); };
+  const auto expect_err = [&](const char* what) {
+    EXPECT_TRUE(status() & rc::kStatusProtoErr) << what;
+    pci.Write(rc::kStatus, rc::kStatusProtoErr);
+    EXPECT_FALSE(status() & rc::kStatusProtoErr) << what;
+  };
+  EXPECT_FALSE(status() & rc::kStatusProtoErr);
+  // An unaligned upload address, then data: dropped, not written anywhere.
+  pci.Write(rc::kUpload, 4);
+  expect_err("unaligned UPLOAD");
+  const uint32_t junk[8] = {0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff,
+                            0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff};
+  pci.WriteBlock(rc::kUploadWindow, junk, 8);
+  expect_err("upload data without an address");
+  // Past the SDRAM: the last burst is taken, the next wraps and is refused.
+  pci.Write(rc::kUpload, (1u << 24) - 8);
+  pci.WriteBlock(rc::kUploadWindow, junk, 4);
+  EXPECT_FALSE(status() & rc::kStatusProtoErr);
+  pci.WriteBlock(rc::kUploadWindow, junk, 4);
+  expect_err("upload past the SDRAM");
+  // A read-only register, an unknown one.
+  pci.Write(rc::kCycles, 5);
+  expect_err("write to CYCLES");
+  pci.Write(0x1000, 5);
+  expect_err("write to an unknown register");
+  // While a frame runs: the table, the basis, the map, START, a window read.
+  pci.Write(rc::kStart, 0);
+  EXPECT_TRUE(status() & rc::kStatusBusy);
+  pci.Write(rc::kSramWindow + 4 * 3, 0x7fffffff);
+  pci.Write(rc::kUx, 1234);
+  pci.Write(rc::kOccWindow, 0xffff);
+  pci.Write(rc::kStart, 0);
+  EXPECT_EQ(pci.Read(rc::kImageWindow), 0u);
+  const uint32_t after = pci.Read(rc::kWait);
+  EXPECT_TRUE(after & rc::kStatusDone);
+  EXPECT_TRUE(after & rc::kStatusProtoErr);
+  EXPECT_FALSE(after & rc::kStatusBusy);
+  EXPECT_EQ(drv.ReadImage(frame, 8).data, ref.data) << "the frame saw a refused write";
+  pci.Write(rc::kStatus, rc::kStatusProtoErr | rc::kStatusDone);
+  EXPECT_EQ(pci.Read(rc::kUx), static_cast<uint32_t>(frame.basis[0]));
+  EXPECT_EQ(pci.ReadSram(3, 1)[0], map.entry(3));
+  // A START of an image larger than the SRAM: refused, no frame.
+  pci.Write(rc::kSize, 200 | 200u << 16);
+  pci.Write(rc::kStart, 0);
+  expect_err("START of 40000 pixels");
+  EXPECT_FALSE(status() & rc::kStatusBusy);
+  // The same frame again: the volume, table and map as they were.
+  drv.Forget();
+  drv.WriteFrame(frame);
+  drv.Run();
+  EXPECT_EQ(drv.ReadImage(frame, 8).data, ref.data);
+  EXPECT_FALSE(status() & (rc::kStatusCacheErr | rc::kStatusSdramErr));
+}
+
+}  // namespace
+}  // namespace vrc::host
