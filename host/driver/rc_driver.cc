@@ -38,22 +38,6 @@ std::vector<std::pair<uint32_t, uint32_t>> RcFrame::Words() const {
   return w;
 }
 
-void CheckRcBasis(const ViewBasis& b, const char* option) {
-  // The determinant of [U; V; D] in exact integers (each below 2^17, the
-  // products below 2^52, the sum below 2^55).
-  const auto& u = b.u;
-  const auto& v = b.v;
-  const auto& d = b.d;
-  const int64_t det = int64_t{u[0]} * (int64_t{v[1]} * d[2] - int64_t{v[2]} * d[1]) -
-                      int64_t{u[1]} * (int64_t{v[0]} * d[2] - int64_t{v[2]} * d[0]) +
-                      int64_t{u[2]} * (int64_t{v[0]} * d[1] - int64_t{v[1]} * d[0]);
-  if (det == 0) {
-    throw UsageError(std::string(option) + " " + b.ToString() +
-                     ": not invertible (U, V, D are linearly dependent); the ray-casting "
-                     "core needs three independent vectors");
-  }
-}
-
 void CheckRcVolume(const std::array<uint32_t, 3>& dims, const char* option) {
   MakeBrickLayout(dims, 0, option);
   for (int a = 0; a < 3; ++a) {

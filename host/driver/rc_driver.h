@@ -74,10 +74,6 @@ struct RcFrame {
   std::vector<std::pair<uint32_t, uint32_t>> Words() const;
 };
 
-// Throws UsageError naming `option` when the basis cannot be cast by the
-// board: U, V, D linearly dependent (the determinant of the nine integers
-// is 0, so no ray direction or image axis is defined).
-void CheckRcBasis(const ViewBasis& basis, const char* option = "--basis");
 // Throws UsageError when the volume does not fit the board: more than the
 // SDRAM's 2^24 words as bricks (MakeBrickLayout), or an axis above 256 (the
 // occupancy map's reach), naming `option`.

@@ -107,8 +107,8 @@ module vrc_rc_top #(
   logic [23:0] rg_frac;
   logic [2:0]  unused_rg_last;
   logic [14:0] unused_rg_i, unused_rg_j;
-  logic [19:0] unused_rg_k;
-  logic [119:0] unused_rg_pos;
+  logic [19:0] rg_k, rg_skip_k;
+  logic [119:0] rg_pos;
   logic        unused_rg_first, unused_rg_fend;
   logic        rg_start_q, rg_seen_done_q;
   for (genvar a = 0; a < 3; a++) begin : g_dim
@@ -119,8 +119,8 @@ module vrc_rc_top #(
     .clk_i, .rst_ni, .u_i(u), .v_i(v), .d_i(d), .u_lo_i(u_lo), .v_lo_i(v_lo), .k_lo_i(k_lo),
     .k_hi_i(k_hi), .width_i(width), .height_i(height), .box_lo_i(box_lo), .box_hi_i(box_hi),
     .dim_last_i(dim_last), .start_i(rg_start_q), .busy_o(rg_busy), .done_o(rg_done),
-    .skip_i(rg_skip), .skip_k_i(k_hi + 20'd1), .valid_o(rg_valid), .ready_i(rg_ready),
-    .pix_i_o(unused_rg_i), .pix_j_o(unused_rg_j), .k_o(unused_rg_k), .pos_o(unused_rg_pos),
+    .skip_i(rg_skip), .skip_k_i(rg_skip_k), .valid_o(rg_valid), .ready_i(rg_ready),
+    .pix_i_o(unused_rg_i), .pix_j_o(unused_rg_j), .k_o(rg_k), .pos_o(rg_pos),
     .inside_o(rg_inside), .cell_o(rg_cell), .frac_o(rg_frac), .last_o(unused_rg_last),
     .ray_start_o(unused_rg_first), .ray_end_o(rg_end), .frame_end_o(unused_rg_fend));
 
@@ -139,7 +139,38 @@ module vrc_rc_top #(
   assign rg_cell9 = {rg_cell[32 +: CW], rg_cell[16 +: CW], rg_cell[0 +: CW]};
   assign rg_fire  = rg_valid && rg_ready;
   assign rg_ready = !f_valid_q || f_take;
-  assign rg_skip  = stop_hit && comp_pix_q == rg_pix_q && !rg_end;
+  // A beat outside the box is no sample; from it the generator leaps.
+  // After the ray's last inside sample the rest is outside (a line crosses
+  // a box once): to its end. Before its first, on each axis the Q16
+  // distance e outside the box: a step moves P by |D_axis| <= 65536, so the
+  // next ceil(e / 65536) - 1 samples are outside too, and the ray goes on
+  // at k + max over the axes of ceil(e / 65536). Early termination also
+  // ends the ray. Each leap costs one bubble, so a leap of 1 is a step.
+  logic        rg_seen_in_q, stop_skip, leap_far;
+  logic [24:0] leap;
+  logic [24:0] leap_axis [3];
+  for (genvar a = 0; a < 3; a++) begin : g_leap
+    logic signed [40:0] p, lo_q16, hi_q16, e;
+    assign p      = 41'($signed(rg_pos[40*a +: 40]));
+    assign lo_q16 = {9'd0, box_lo[16*a +: 16], 16'd0};
+    assign hi_q16 = {9'd0, box_hi[16*a +: 16], 16'd0};
+    assign e      = p < lo_q16 ? lo_q16 - p : (p > hi_q16 ? p - hi_q16 : 41'sd0);
+    // ceil(e / 65536), saturated (a ray that far away leaps to its end).
+    assign leap_axis[a] = e[40:40] != 1'b0 || e[39:16] >= 24'hffffff ? 25'h0ffffff
+                          : 25'(e[39:16]) + 25'(e[15:0] != 16'd0);
+  end
+  always_comb begin
+    leap = leap_axis[0];
+    if (leap_axis[1] > leap) leap = leap_axis[1];
+    if (leap_axis[2] > leap) leap = leap_axis[2];
+  end
+  logic signed [24:0] room;
+  assign room      = 25'($signed(k_hi)) - 25'($signed(rg_k));
+  assign leap_far  = $signed(leap) > room;
+  assign stop_skip = stop_hit && comp_pix_q == rg_pix_q;
+  assign rg_skip   = !rg_end && (stop_skip || (!rg_inside && (rg_seen_in_q || leap >= 25'd2)));
+  assign rg_skip_k = (stop_skip || rg_seen_in_q || leap_far) ? k_hi + 20'd1
+                                                              : rg_k + leap[19:0];
 
   logic [26:0] occ_q_cell;
   logic        unused_occ_valid;
@@ -323,6 +354,7 @@ module vrc_rc_top #(
       rg_start_q <= 1'b0;
       rg_seen_done_q <= 1'b0;
       rg_pix_q <= '0;
+      rg_seen_in_q <= 1'b0;
       f_valid_q <= 1'b0;
       f_inside_q <= 1'b0;
       f_end_q <= 1'b0;
@@ -362,6 +394,7 @@ module vrc_rc_top #(
         frame_q <= 1'b1;
         rg_seen_done_q <= 1'b0;
         rg_pix_q <= '0;
+        rg_seen_in_q <= 1'b0;
         next_pix_q <= '0;
         cnt_cycles_q <= '0;
         cnt_samples_q <= '0;
@@ -371,6 +404,7 @@ module vrc_rc_top #(
       end
       if (done_set) frame_q <= 1'b0;
       if (rg_done) rg_seen_done_q <= 1'b1;
+      if (rg_fire && !start) rg_seen_in_q <= !rg_end && (rg_seen_in_q || rg_inside);
       // The generator's beats into F.
       if (rg_fire) begin
         cnt_beats_q <= cnt_beats_q + 32'd1;
@@ -427,7 +461,7 @@ module vrc_rc_top #(
   end
 
   logic unused_ok;
-  assign unused_ok = ^{unused_rg_last, unused_rg_i, unused_rg_j, unused_rg_k, unused_rg_pos,
+  assign unused_ok = ^{unused_rg_last, unused_rg_i, unused_rg_j, 
                        unused_rg_first, unused_rg_fend, unused_occ_valid, unused_sdram_busy,
                        unused_perr, unused_sat, unused_opaque, cnt_hits, rg_cell[47:41],
                        rg_cell[31:25], rg_cell[15:9], t2_end_q};

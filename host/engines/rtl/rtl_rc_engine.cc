@@ -35,7 +35,9 @@ uint64_t Fingerprint(const Volume& vol) {
   return h ^ (uint64_t{vol.nx()} << 40 | uint64_t{vol.ny()} << 20 | vol.nz());
 }
 
-// What the core refuses, before a board exists: in one line, exit 2.
+// What the core refuses, before a board exists: in one line, exit 2. (A
+// basis whose U, V, D are linearly dependent Validate has refused: the
+// contract's CheckBasis.)
 void CheckParams(const Volume& vol, const RenderParams& p) {
   if (!p.view) {
     throw UsageError("--core raycast: renders a view (--view AZ,EL or --basis), not --dir " +
@@ -48,7 +50,6 @@ void CheckParams(const Volume& vol, const RenderParams& p) {
     throw UsageError(std::string("--mode ") + RenderModeName(p.mode) +
                      ": the ray-casting core composites only (--core improved has MIP)");
   }
-  CheckRcBasis(*p.view, "--view/--basis");
   CheckRcVolume(vol.dims(), "--core raycast");
 }
 
@@ -80,7 +81,6 @@ class RtlRcRenderer final : public Renderer {
     RenderResult res;
     res.engine = "rtl";
     try {
-      const auto t0 = std::chrono::steady_clock::now();
       Prepare(vol, bits);
       PciDriver& pci = driver_->pci();
       const uint64_t w0 = pci.bus_writes(), r0 = pci.bus_reads();
@@ -93,6 +93,8 @@ class RtlRcRenderer final : public Renderer {
       uploads += driver_->UploadOccupancy(occ);
       const uint64_t w1 = pci.bus_writes(), r1 = pci.bus_reads();
       const uint64_t c1 = pci.cycles();
+      // The frame alone: its registers, the board's work, the image.
+      const auto t0 = std::chrono::steady_clock::now();
       driver_->WriteFrame(frame);
       driver_->Run();
       res.accum = driver_->ReadImage(frame, bits);

@@ -16,6 +16,7 @@
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_imp_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
 
 namespace vrc::host {
 namespace {
@@ -81,8 +82,8 @@ TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
       "rounding up: expected trunc or nearest");
   r = Req("rtl", "", 0);
   r.core = "dual";
-  add(r, "--core dual: expected single, interleaved or improved",
-      "core dual: expected single, interleaved or improved");
+  add(r, "--core dual: expected single, interleaved, improved or raycast",
+      "core dual: expected single, interleaved, improved or raycast");
   r = Req("software", "", 0);
   r.core = "interleaved";
   add(r,
@@ -96,8 +97,8 @@ TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
       "core interleaved: expected single or improved");
   r = Req("rtl", "", 0);
   r.core = "paper";
-  add(r, "--core paper: expected single, interleaved or improved",
-      "core paper: expected single, interleaved or improved");
+  add(r, "--core paper: expected single, interleaved, improved or raycast",
+      "core paper: expected single, interleaved, improved or raycast");
   r = Req("systemc", "", 0);
   r.board = "improved";
   r.core = "single";
@@ -181,7 +182,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
     for (const CoreInfo& c : e.cores) names += " " + c.name;
     names += ";";
   }
-  EXPECT_EQ(names, "software:;rtl: single interleaved improved;systemc: single improved;");
+  EXPECT_EQ(names, "software:;rtl: single interleaved improved raycast;systemc: single improved;");
   EXPECT_EQ(EngineNames(), "software, rtl or systemc");
   ASSERT_NE(FindEngine("rtl"), nullptr);
   EXPECT_EQ(FindEngine("gpu"), nullptr);
@@ -198,6 +199,8 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_EQ(j[1]["cores"][1]["name"], "interleaved");
   EXPECT_EQ(j[1]["cores"][2]["name"], "improved");
   EXPECT_EQ(j[1]["cores"][2]["widths"].get<std::vector<int>>(), RtlImprovedWidths());
+  EXPECT_EQ(j[1]["cores"][3]["name"], "raycast");
+  EXPECT_EQ(j[1]["cores"][3]["widths"].get<std::vector<int>>(), RtlRaycastWidths());
   EXPECT_EQ(j[2]["cores"][1]["name"], "improved");
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
   // Which shade (issue 28): software, and the improved core alone of the
@@ -207,6 +210,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_FALSE(j[1]["cores"][0]["shading"].get<bool>());
   EXPECT_FALSE(j[1]["cores"][1]["shading"].get<bool>());
   EXPECT_TRUE(j[1]["cores"][2]["shading"].get<bool>());
+  EXPECT_FALSE(j[1]["cores"][3]["shading"].get<bool>());
   EXPECT_FALSE(j[2]["cores"][0]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["cores"][1]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["shading"].get<bool>());
@@ -227,7 +231,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   for (const char* w : {"software:", "rtl:", "systemc:"}) {
     EXPECT_NE(EngineHelp().find(w), std::string::npos) << w;
   }
-  for (const char* w : {"single:", "interleaved:", "improved:"}) {
+  for (const char* w : {"single:", "interleaved:", "improved:", "raycast:"}) {
     EXPECT_NE(CoreHelp().find(w), std::string::npos) << w;
   }
 }

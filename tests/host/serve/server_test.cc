@@ -170,7 +170,7 @@ TEST_F(ServerTest, RenderTakesTheCoreOfTheEngine) {
   auto [status, j] = Post("/api/render", bad);
   EXPECT_EQ(status, 400);
   EXPECT_EQ(j.value("error", ""),
-            "parameter 'core' 'dual': expected single, interleaved or improved")
+            "parameter 'core' 'dual': expected single, interleaved, improved or raycast")
       << j.dump();
 }
 

@@ -13,6 +13,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <string>
@@ -161,14 +163,16 @@ TEST(RcRtl, TheSecondFrameSendsOnlyTheFrame) {
               static_cast<unsigned long long>(first.stats.upload_writes));
 }
 
-// Refused in one line, a UsageError, before anything reaches a board.
+// Refused in one line (a UsageError: exit 2), before anything reaches a
+// board; `usage` false: the contract's own check of the basis, an Error.
 void ExpectRefused(const Volume& vol, const MapTable& map, const RenderParams& p,
-                   const std::string& part) {
+                   const std::string& part, bool usage = true) {
   try {
     MakeRtlRaycastRenderer()->Render(vol, map, p);
     ADD_FAILURE() << "not refused: " << part;
-  } catch (const UsageError& e) {
+  } catch (const Error& e) {
     const std::string m = e.what();
+    EXPECT_EQ(dynamic_cast<const UsageError*>(&e) != nullptr, usage) << m;
     EXPECT_NE(m.find(part), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
@@ -181,8 +185,11 @@ TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
   ExpectRefused(vol, map, p, "not --dir");
-  p.view = ParseBasis("65536,0,0,0,65536,0,65536,0,0");  // D = U
-  ExpectRefused(vol, map, p, "not invertible");
+  // D in the plane of U and V (ParseBasis refuses it too; the API takes it).
+  ViewBasis flat_basis;
+  flat_basis.d = {65536, 65536, 0};
+  p.view = flat_basis;
+  ExpectRefused(vol, map, p, "lies in the plane of U and V", false);
   p.view = BasisFromAngles(10, 10);
   p.mode = RenderMode::kMip;
   ExpectRefused(vol, map, p, "--mode mip");
@@ -274,6 +281,68 @@ TEST(RcBoard, ProtocolErrorsAreFlaggedAndChangeNothing) {
   drv.Run();
   EXPECT_EQ(drv.ReadImage(frame, 8).data, ref.data);
   EXPECT_FALSE(status() & (rc::kStatusCacheErr | rc::kStatusSdramErr));
+}
+
+}  // namespace
+}  // namespace vrc::host
+
+namespace vrc::host {
+namespace {
+
+// The core's own figures on a sphere (64^3 by default; VRC_RC_SIZE=128 for
+// the 128^3 of docs/RAYCAST.md "Measured"), the view 30,20: clocks a
+// sample, the cache's misses and bursts, and the Verilated model's samples
+// a second of CPU time (std::clock, the machine being shared), printed; the
+// image the software engine's.
+TEST(RcSpeed, ASphereAtAnAngle) {
+  if (!Built(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  const char* env = std::getenv("VRC_RC_SIZE");
+  const uint32_t n = env ? static_cast<uint32_t>(std::atoi(env)) : 64;
+  Volume vol(n, n, n, 12);
+  const double c = (n - 1) / 2.0;
+  for (uint32_t z = 0; z < n; ++z) {
+    for (uint32_t y = 0; y < n; ++y) {
+      for (uint32_t x = 0; x < n; ++x) {
+        const double r = std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
+        vol.at(x, y, z) = static_cast<uint16_t>(r < 0.45 * n ? 4095 * (1 - r / n) : 0);
+      }
+    }
+  }
+  MapTable map(12);
+  for (uint32_t v = 0; v < map.size(); ++v) {
+    map.set_entry(v, PackEntry(v >> 4, 255 - (v >> 4), 128, v < 1500 ? 0 : 2));
+  }
+  BoardDevice dev(sim::MakeBoardRc(12));
+  PciDriver pci(dev);
+  RcDriver drv(pci);
+  drv.Probe(12);
+  drv.UploadVolume(vol);
+  drv.UploadTable(map);
+  for (bool skip : {false, true}) {
+    RenderParams p;
+    p.datapath = {12, Rounding::kTrunc};
+    p.view = BasisFromAngles(30, 20);
+    p.skip = skip;
+    const ViewSetup view = MakeViewSetup(vol, map, p);
+    drv.UploadOccupancy(skip ? OccupancyWords(*view.skip, rc::kOccBits)
+                             : std::vector<uint16_t>(rc::kOccWords, 0));
+    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, skip, StopRule(p).at);
+    drv.WriteFrame(frame);
+    const std::clock_t t0 = std::clock();
+    drv.Run();
+    const double cpu = double(std::clock() - t0) / CLOCKS_PER_SEC;
+    const AccumImage img = drv.ReadImage(frame, 12);
+    EXPECT_EQ(img.data, MakeSoftwareRenderer()->Render(vol, map, p).accum.data);
+    const uint32_t cycles = pci.Read(rc::kCycles), samples = pci.Read(rc::kSamples);
+    const uint32_t misses = pci.Read(rc::kMisses), bursts = pci.Read(rc::kBursts);
+    const uint32_t beats = pci.Read(rc::kBeats);
+    EXPECT_GT(samples, 0u);
+    EXPECT_GE(cycles, samples);
+    std::printf("%u^3 at 30,20, skip %d: %u samples, %u beats, %u clocks (%.2f a sample), "
+                "%u cache misses, %u bursts; %.2f s CPU: %.0f samples/s, %.2f M clocks/s\n",
+                n, skip, samples, beats, cycles, double(cycles) / samples, misses, bursts, cpu,
+                samples / cpu, cycles / cpu / 1e6);
+  }
 }
 
 }  // namespace
