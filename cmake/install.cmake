@@ -56,7 +56,8 @@ foreach(dir host/core host/io host/driver host/engines host/engines/hardware hos
   install(FILES ${_vrc_headers} DESTINATION ${VRC_INSTALL_INCLUDEDIR}/${dir})
 endforeach()
 install(FILES sim/board.h sim/sram.h DESTINATION ${VRC_INSTALL_INCLUDEDIR}/sim)
-install(FILES ${PROJECT_BINARY_DIR}/generated/rtl/vrc_pkg.h DESTINATION ${VRC_INSTALL_INCLUDEDIR}/rtl)
+install(FILES ${PROJECT_BINARY_DIR}/generated/rtl/vrc_pkg.h ${PROJECT_BINARY_DIR}/generated/rtl/vrc_rc_pkg.h
+        DESTINATION ${VRC_INSTALL_INCLUDEDIR}/rtl)
 
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/vrcConfig.cmake.in

@@ -32,16 +32,16 @@ CORE = [r"host/core/"]
 RULES = [
     ("host/core/", CORE),
     ("host/io/", CORE + [r"host/io/"]),
-    ("host/driver/", CORE + [r"host/driver/", r"rtl/vrc_pkg\.h$"]),
+    ("host/driver/", CORE + [r"host/driver/", r"rtl/vrc_(rc_)?pkg\.h$"]),
     ("host/engines/software/", CORE + [ENGINE_API, r"host/engines/software/"]),
     # The loop every hardware engine shares: the driver, never sim/.
     ("host/engines/hardware/", CORE + [ENGINE_API, r"host/engines/hardware/", r"host/driver/",
-                                       r"rtl/vrc_pkg\.h$"]),
+                                       r"rtl/vrc_(rc_)?pkg\.h$"]),
     ("host/engines/rtl/", CORE + [ENGINE_API, r"host/engines/rtl/", r"host/engines/hardware/",
-                                  r"host/driver/", r"sim/(?!systemc/)", r"rtl/vrc_pkg\.h$"]),
+                                  r"host/driver/", r"sim/(?!systemc/)", r"rtl/vrc_(rc_)?pkg\.h$"]),
     ("host/engines/systemc/", CORE + [ENGINE_API, r"host/engines/systemc/",
                                       r"host/engines/hardware/", r"host/driver/", r"sim/",
-                                      r"rtl/vrc_pkg\.h$"]),
+                                      r"rtl/vrc_(rc_)?pkg\.h$"]),
     ("host/engines/", CORE + [r"host/engines/"]),
     ("host/analysis/", CORE + [r"host/io/", r"host/engines/", r"host/analysis/"]),
     ("host/parallel/", CORE + [r"host/io/", r"host/engines/", r"host/parallel/"]),
@@ -49,7 +49,7 @@ RULES = [
     ("host/cli/", [r"host/"]),
     # The Python module, beside cli at the top: every library, not cli or serve.
     ("host/python/", [r"host/(core|io|engines|analysis|python)/"]),
-    ("sim/", [r"sim/", r"rtl/vrc_pkg\.h$"]),
+    ("sim/", [r"sim/", r"rtl/vrc_(rc_)?pkg\.h$"]),
 ]
 
 

@@ -180,12 +180,13 @@ def summarise(args):
                      for d, _, names in os.walk(rtl) for n in names
                      if n.endswith(".sv") and declares_module(os.path.join(d, n)))
     # The ray-casting core's blocks (rtl/raycast/, issue 29) have their own
-    # Verilator tests, each block alone, and no harness here until the core
-    # that wires them exists: listed, out of the bars, not silently dropped.
+    # Verilator tests, each block alone, and the core that wires them
+    # (vrc_rc_top) its tests against the software engine, but no coverage
+    # harness here yet: listed, out of the bars, not silently dropped.
     pending = [s for s in sources if s.startswith("rtl/raycast/")]
     if pending:
-        print("coverage: %d files of rtl/raycast/ not yet in scope (no core wires "
-              "them; issue 29): %s" % (len(pending), ", ".join(pending)))
+        print("coverage: %d files of rtl/raycast/ not yet in scope (no coverage "
+              "harness of vrc_rc_top yet; issue 29): %s" % (len(pending), ", ".join(pending)))
     sources = [s for s in sources if s not in pending]
     points = {k: v for k, v in points.items() if not k[1].startswith("rtl/raycast/")}
     per_file = {s: {k: [0, 0] for k in KINDS} for s in sources}

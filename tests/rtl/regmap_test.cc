@@ -103,6 +103,20 @@ TEST(RegisterMap, GeneratorReadsALiteral) {
   EXPECT_NE(text.find("inline constexpr uint32_t kRegXAddr = 0x14;"), std::string::npos) << text;
 }
 
+// The ray-casting core's package (rtl/raycast/vrc_rc_pkg.sv): its own
+// header guard, and byte offsets of its RC_REG_* registers.
+TEST(RegisterMap, GeneratorReadsTheRayCastingPackage) {
+  bool wrote = false;
+  EXPECT_EQ(Generate("package vrc_rc_pkg;\n  localparam logic [5:0] RC_REG_X = 6'h1f;\n"
+                     "endpackage\n", &wrote), 0);
+  EXPECT_TRUE(wrote);
+  std::ifstream f(::testing::TempDir() + "/GeneratorReadsTheRayCastingPackage_regmap_out.h");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("inline constexpr uint32_t kRcRegXAddr = 0x7c;"), std::string::npos) << text;
+  EXPECT_NE(text.find("#ifndef VRC_RTL_VRC_RC_PKG_H_"), std::string::npos) << text;
+  EXPECT_NE(text.find("from rtl/raycast/vrc_rc_pkg.sv"), std::string::npos) << text;
+}
+
 TEST(RegisterMap, GeneratorRefusesWhatItCannotRead) {
   bool wrote = true;
   // An expression, not a literal: the header would silently lack it.

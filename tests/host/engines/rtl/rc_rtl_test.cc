@@ -323,6 +323,7 @@ TEST(RcSpeed, ASphereAtAnAngle) {
     p.datapath = {12, Rounding::kTrunc};
     p.view = BasisFromAngles(30, 20);
     p.skip = skip;
+    p = Validate(vol, map, p);
     const ViewSetup view = MakeViewSetup(vol, map, p);
     drv.UploadOccupancy(skip ? OccupancyWords(*view.skip, rc::kOccBits)
                              : std::vector<uint16_t>(rc::kOccWords, 0));
