@@ -77,7 +77,7 @@ TEST(RcRtl, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
   int frames = 0;
   for (int bits : {8, 12, 16}) {
     if (!Built(bits)) continue;
-    const int vbits = bits == 12 ? 12 : 8;
+    const int vbits = bits;  // the data of 8, 12 and 16 bits (tables of 256 .. 65536)
     const Volume vol = Blobs(rng, 17 + rng() % 9, 14 + rng() % 9, 15 + rng() % 9, vbits);
     const MapTable map = BlobMap(rng, vbits);
     auto rc = MakeRtlRaycastRenderer();
