@@ -6,7 +6,7 @@
 //
 // A write that would change what a running frame reads (a register, the
 // table, the occupancy map, the upload), a START while a frame runs or
-// before the SDRAM is up, an image of more than RC_PIXELS pixels, an upload
+// before the SDRAM is up, an image of more than vrc_rc_pkg::RC_PIXELS pixels, an upload
 // address not a multiple of 8 or past the SDRAM, upload data without a good
 // address, and a write to a read-only or unknown register are refused: the
 // access completes, nothing changes and STATUS.PROTO_ERR is set until the
@@ -76,8 +76,6 @@ module vrc_rc_regs #(
   input  logic [31:0]  win_rdata_i,    // the SRAM's data pins {A, B}, the clock after win_req_o
   output logic         proto_err_o
 );
-  import vrc_rc_pkg::*;
-
   // Address decode: the SRAM window (bit 19), the upload (18), the
   // occupancy map (17), else the register page.
   logic in_win, in_up, in_occ, in_reg;
@@ -121,9 +119,9 @@ module vrc_rc_regs #(
     reg_writable = 1'b0;
     if (reg_page) begin
       unique case (reg_idx)
-        RC_REG_CTRL, RC_REG_STATUS, RC_REG_START, RC_REG_STOP_AT, RC_REG_SIZE,
-        RC_REG_UPLOAD: reg_writable = 1'b1;
-        default: reg_writable = (reg_idx >= RC_REG_DIM_X && reg_idx <= RC_REG_U_LO + 6'd3);
+        vrc_rc_pkg::RC_REG_CTRL, vrc_rc_pkg::RC_REG_STATUS, vrc_rc_pkg::RC_REG_START, vrc_rc_pkg::RC_REG_STOP_AT, vrc_rc_pkg::RC_REG_SIZE,
+        vrc_rc_pkg::RC_REG_UPLOAD: reg_writable = 1'b1;
+        default: reg_writable = (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X && reg_idx <= vrc_rc_pkg::RC_REG_U_LO + 6'd3);
       endcase
     end
   end
@@ -137,12 +135,12 @@ module vrc_rc_regs #(
     if (in_reg) begin
       if (!reg_writable) begin
         refuse = 1'b1;
-      end else if (reg_idx == RC_REG_STATUS) begin
+      end else if (reg_idx == vrc_rc_pkg::RC_REG_STATUS) begin
         refuse = 1'b0;
-      end else if (reg_idx == RC_REG_START) begin
-        refuse = frame_i || !init_done_i || pixels == '0 || pixels > 30'(RC_PIXELS) ||
+      end else if (reg_idx == vrc_rc_pkg::RC_REG_START) begin
+        refuse = frame_i || !init_done_i || pixels == '0 || pixels > 30'(vrc_rc_pkg::RC_PIXELS) ||
                  up_cnt_q != 2'd0;
-      end else if (reg_idx == RC_REG_UPLOAD) begin
+      end else if (reg_idx == vrc_rc_pkg::RC_REG_UPLOAD) begin
         refuse = frame_i || bus_wdata_i[2:0] != 3'd0 || bus_wdata_i[31:24] != 8'd0;
       end else begin
         refuse = frame_i;
@@ -165,9 +163,9 @@ module vrc_rc_regs #(
       bus_ready_o = win_q == WinData;
     end else if (bus_we_i && in_up && !refuse) begin
       bus_ready_o = !up_full_q;
-    end else if (bus_we_i && in_reg && reg_idx == RC_REG_START && !refuse) begin
+    end else if (bus_we_i && in_reg && reg_idx == vrc_rc_pkg::RC_REG_START && !refuse) begin
       bus_ready_o = !up_full_q;
-    end else if (bus_re_i && reg_page && reg_idx == RC_REG_WAIT) begin
+    end else if (bus_re_i && reg_page && reg_idx == vrc_rc_pkg::RC_REG_WAIT) begin
       bus_ready_o = !frame_i;
     end
   end
@@ -180,37 +178,37 @@ module vrc_rc_regs #(
   assign ranges = {k_hi_q, k_lo_q, v_lo_q, u_lo_q};
   always_comb begin
     reg_rdata = '0;
-    if (reg_idx >= RC_REG_DIM_X && reg_idx < RC_REG_DIM_X + 6'd3) begin
-      reg_rdata = 32'(dims_q[10 * (reg_idx - RC_REG_DIM_X) +: 10]);
-    end else if (reg_idx >= RC_REG_BOX_X && reg_idx < RC_REG_BOX_X + 6'd3) begin
-      reg_rdata = {box_hi_q[16 * (reg_idx - RC_REG_BOX_X) +: 16],
-                   box_lo_q[16 * (reg_idx - RC_REG_BOX_X) +: 16]};
-    end else if (reg_idx >= RC_REG_U_X && reg_idx < RC_REG_U_X + 6'd9) begin
-      reg_rdata = 32'($signed(basis[18 * (reg_idx - RC_REG_U_X) +: 18]));
-    end else if (reg_idx >= RC_REG_U_LO && reg_idx < RC_REG_U_LO + 6'd4) begin
-      reg_rdata = 32'($signed(ranges[20 * (reg_idx - RC_REG_U_LO) +: 20]));
+    if (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X && reg_idx < vrc_rc_pkg::RC_REG_DIM_X + 6'd3) begin
+      reg_rdata = 32'(dims_q[10 * (reg_idx - vrc_rc_pkg::RC_REG_DIM_X) +: 10]);
+    end else if (reg_idx >= vrc_rc_pkg::RC_REG_BOX_X && reg_idx < vrc_rc_pkg::RC_REG_BOX_X + 6'd3) begin
+      reg_rdata = {box_hi_q[16 * (reg_idx - vrc_rc_pkg::RC_REG_BOX_X) +: 16],
+                   box_lo_q[16 * (reg_idx - vrc_rc_pkg::RC_REG_BOX_X) +: 16]};
+    end else if (reg_idx >= vrc_rc_pkg::RC_REG_U_X && reg_idx < vrc_rc_pkg::RC_REG_U_X + 6'd9) begin
+      reg_rdata = 32'($signed(basis[18 * (reg_idx - vrc_rc_pkg::RC_REG_U_X) +: 18]));
+    end else if (reg_idx >= vrc_rc_pkg::RC_REG_U_LO && reg_idx < vrc_rc_pkg::RC_REG_U_LO + 6'd4) begin
+      reg_rdata = 32'($signed(ranges[20 * (reg_idx - vrc_rc_pkg::RC_REG_U_LO) +: 20]));
     end else begin
       unique case (reg_idx)
-        RC_REG_ID: reg_rdata = {vrc_pkg::ID_MAGIC, RC_ID_VERSION, 8'(AccWidth)};
-        RC_REG_CTRL: reg_rdata = {30'd0, skip_q, round_q};
-        RC_REG_STATUS, RC_REG_WAIT: begin
+        vrc_rc_pkg::RC_REG_ID: reg_rdata = {vrc_pkg::ID_MAGIC, vrc_rc_pkg::RC_ID_VERSION, 8'(AccWidth)};
+        vrc_rc_pkg::RC_REG_CTRL: reg_rdata = {30'd0, skip_q, round_q};
+        vrc_rc_pkg::RC_REG_STATUS, vrc_rc_pkg::RC_REG_WAIT: begin
           reg_rdata = '0;
-          reg_rdata[RC_STATUS_BUSY] = frame_i;
-          reg_rdata[RC_STATUS_DONE] = done_q;
-          reg_rdata[RC_STATUS_PROTO_ERR] = perr_q;
-          reg_rdata[RC_STATUS_INIT_DONE] = init_done_i;
-          reg_rdata[RC_STATUS_CACHE_ERR] = cache_err_q;
-          reg_rdata[RC_STATUS_SDRAM_ERR] = sdram_err_i;
-          reg_rdata[RC_STATUS_UPLOADING] = up_full_q;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_BUSY] = frame_i;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_DONE] = done_q;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_PROTO_ERR] = perr_q;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_INIT_DONE] = init_done_i;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_CACHE_ERR] = cache_err_q;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_SDRAM_ERR] = sdram_err_i;
+          reg_rdata[vrc_rc_pkg::RC_STATUS_UPLOADING] = up_full_q;
         end
-        RC_REG_STOP_AT: reg_rdata = {15'd0, stop_at_q};
-        RC_REG_SIZE: reg_rdata = {1'b0, height_q, 1'b0, width_q};
-        RC_REG_UPLOAD: reg_rdata = {8'd0, up_addr_q};
-        RC_REG_CYCLES: reg_rdata = cnt_cycles_i;
-        RC_REG_SAMPLES: reg_rdata = cnt_samples_i;
-        RC_REG_MISSES: reg_rdata = cnt_misses_i;
-        RC_REG_BURSTS: reg_rdata = cnt_bursts_i;
-        RC_REG_BEATS: reg_rdata = cnt_beats_i;
+        vrc_rc_pkg::RC_REG_STOP_AT: reg_rdata = {15'd0, stop_at_q};
+        vrc_rc_pkg::RC_REG_SIZE: reg_rdata = {1'b0, height_q, 1'b0, width_q};
+        vrc_rc_pkg::RC_REG_UPLOAD: reg_rdata = {8'd0, up_addr_q};
+        vrc_rc_pkg::RC_REG_CYCLES: reg_rdata = cnt_cycles_i;
+        vrc_rc_pkg::RC_REG_SAMPLES: reg_rdata = cnt_samples_i;
+        vrc_rc_pkg::RC_REG_MISSES: reg_rdata = cnt_misses_i;
+        vrc_rc_pkg::RC_REG_BURSTS: reg_rdata = cnt_bursts_i;
+        vrc_rc_pkg::RC_REG_BEATS: reg_rdata = cnt_beats_i;
         default: reg_rdata = '0;
       endcase
     end
@@ -233,8 +231,8 @@ module vrc_rc_regs #(
 
   logic reg_wr;
   assign reg_wr = wr && in_reg && !refuse;
-  assign start_o = reg_wr && reg_idx == RC_REG_START;
-  assign sdram_err_clr_o = reg_wr && reg_idx == RC_REG_STATUS && bus_wdata_i[RC_STATUS_SDRAM_ERR];
+  assign start_o = reg_wr && reg_idx == vrc_rc_pkg::RC_REG_START;
+  assign sdram_err_clr_o = reg_wr && reg_idx == vrc_rc_pkg::RC_REG_STATUS && bus_wdata_i[vrc_rc_pkg::RC_STATUS_SDRAM_ERR];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -269,7 +267,7 @@ module vrc_rc_regs #(
       if ((wr && refuse) || (rd && in_win && frame_i)) perr_q <= 1'b1;
       // A refused UPLOAD disarms the upload: no word goes anywhere the host
       // did not name.
-      if (wr && in_reg && reg_idx == RC_REG_UPLOAD && refuse) begin
+      if (wr && in_reg && reg_idx == vrc_rc_pkg::RC_REG_UPLOAD && refuse) begin
         up_ok_q <= 1'b0;
         up_cnt_q <= 2'd0;
       end
@@ -293,19 +291,19 @@ module vrc_rc_regs #(
       end
       if (reg_wr) begin
         unique case (reg_idx)
-          RC_REG_CTRL: {skip_q, round_q} <= bus_wdata_i[1:0];
-          RC_REG_STATUS: begin
-            if (bus_wdata_i[RC_STATUS_DONE]) done_q <= 1'b0;
-            if (bus_wdata_i[RC_STATUS_PROTO_ERR]) perr_q <= 1'b0;
-            if (bus_wdata_i[RC_STATUS_CACHE_ERR]) cache_err_q <= 1'b0;
+          vrc_rc_pkg::RC_REG_CTRL: {skip_q, round_q} <= bus_wdata_i[1:0];
+          vrc_rc_pkg::RC_REG_STATUS: begin
+            if (bus_wdata_i[vrc_rc_pkg::RC_STATUS_DONE]) done_q <= 1'b0;
+            if (bus_wdata_i[vrc_rc_pkg::RC_STATUS_PROTO_ERR]) perr_q <= 1'b0;
+            if (bus_wdata_i[vrc_rc_pkg::RC_STATUS_CACHE_ERR]) cache_err_q <= 1'b0;
           end
-          RC_REG_START: done_q <= 1'b0;
-          RC_REG_STOP_AT: stop_at_q <= bus_wdata_i[16:0];
-          RC_REG_SIZE: begin
+          vrc_rc_pkg::RC_REG_START: done_q <= 1'b0;
+          vrc_rc_pkg::RC_REG_STOP_AT: stop_at_q <= bus_wdata_i[16:0];
+          vrc_rc_pkg::RC_REG_SIZE: begin
             width_q <= bus_wdata_i[14:0];
             height_q <= bus_wdata_i[30:16];
           end
-          RC_REG_UPLOAD: begin
+          vrc_rc_pkg::RC_REG_UPLOAD: begin
             up_addr_q <= bus_wdata_i[23:0];
             up_ok_q <= 1'b1;
             // Words of a burst not finished are dropped, as an error.
@@ -313,24 +311,24 @@ module vrc_rc_regs #(
             up_cnt_q <= 2'd0;
           end
           default: begin
-            if (reg_idx >= RC_REG_DIM_X && reg_idx < RC_REG_DIM_X + 6'd3) begin
-              dims_q[10 * (reg_idx - RC_REG_DIM_X) +: 10] <= bus_wdata_i[9:0];
-            end else if (reg_idx >= RC_REG_BOX_X && reg_idx < RC_REG_BOX_X + 6'd3) begin
-              box_lo_q[16 * (reg_idx - RC_REG_BOX_X) +: 16] <= bus_wdata_i[15:0];
-              box_hi_q[16 * (reg_idx - RC_REG_BOX_X) +: 16] <= bus_wdata_i[31:16];
-            end else if (reg_idx >= RC_REG_U_X && reg_idx < RC_REG_U_X + 6'd3) begin
-              u_q[18 * (reg_idx - RC_REG_U_X) +: 18] <= bus_wdata_i[17:0];
-            end else if (reg_idx >= RC_REG_U_X + 6'd3 && reg_idx < RC_REG_U_X + 6'd6) begin
-              v_q[18 * (reg_idx - RC_REG_U_X - 6'd3) +: 18] <= bus_wdata_i[17:0];
-            end else if (reg_idx >= RC_REG_U_X + 6'd6 && reg_idx < RC_REG_U_X + 6'd9) begin
-              d_q[18 * (reg_idx - RC_REG_U_X - 6'd6) +: 18] <= bus_wdata_i[17:0];
-            end else if (reg_idx == RC_REG_U_LO) begin
+            if (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X && reg_idx < vrc_rc_pkg::RC_REG_DIM_X + 6'd3) begin
+              dims_q[10 * (reg_idx - vrc_rc_pkg::RC_REG_DIM_X) +: 10] <= bus_wdata_i[9:0];
+            end else if (reg_idx >= vrc_rc_pkg::RC_REG_BOX_X && reg_idx < vrc_rc_pkg::RC_REG_BOX_X + 6'd3) begin
+              box_lo_q[16 * (reg_idx - vrc_rc_pkg::RC_REG_BOX_X) +: 16] <= bus_wdata_i[15:0];
+              box_hi_q[16 * (reg_idx - vrc_rc_pkg::RC_REG_BOX_X) +: 16] <= bus_wdata_i[31:16];
+            end else if (reg_idx >= vrc_rc_pkg::RC_REG_U_X && reg_idx < vrc_rc_pkg::RC_REG_U_X + 6'd3) begin
+              u_q[18 * (reg_idx - vrc_rc_pkg::RC_REG_U_X) +: 18] <= bus_wdata_i[17:0];
+            end else if (reg_idx >= vrc_rc_pkg::RC_REG_U_X + 6'd3 && reg_idx < vrc_rc_pkg::RC_REG_U_X + 6'd6) begin
+              v_q[18 * (reg_idx - vrc_rc_pkg::RC_REG_U_X - 6'd3) +: 18] <= bus_wdata_i[17:0];
+            end else if (reg_idx >= vrc_rc_pkg::RC_REG_U_X + 6'd6 && reg_idx < vrc_rc_pkg::RC_REG_U_X + 6'd9) begin
+              d_q[18 * (reg_idx - vrc_rc_pkg::RC_REG_U_X - 6'd6) +: 18] <= bus_wdata_i[17:0];
+            end else if (reg_idx == vrc_rc_pkg::RC_REG_U_LO) begin
               u_lo_q <= bus_wdata_i[19:0];
-            end else if (reg_idx == RC_REG_U_LO + 6'd1) begin
+            end else if (reg_idx == vrc_rc_pkg::RC_REG_U_LO + 6'd1) begin
               v_lo_q <= bus_wdata_i[19:0];
-            end else if (reg_idx == RC_REG_U_LO + 6'd2) begin
+            end else if (reg_idx == vrc_rc_pkg::RC_REG_U_LO + 6'd2) begin
               k_lo_q <= bus_wdata_i[19:0];
-            end else if (reg_idx == RC_REG_U_LO + 6'd3) begin
+            end else if (reg_idx == vrc_rc_pkg::RC_REG_U_LO + 6'd3) begin
               k_hi_q <= bus_wdata_i[19:0];
             end
           end

@@ -140,7 +140,7 @@ TEST_F(ServerTest, InfoServesTheRegistrysEngineTable) {
     for (const json& c : e["cores"]) names += " " + c["name"].get<std::string>();
     names += ";";
   }
-  EXPECT_EQ(names, "software:;rtl: single interleaved improved;");
+  EXPECT_EQ(names, "software:;rtl: single interleaved improved raycast;");
   EXPECT_EQ(info["engines"], json({"software", "rtl"}));
   EXPECT_EQ(info["rtl_widths"].get<std::vector<int>>(), RtlWidths());
 }
