@@ -118,7 +118,16 @@ for entry in "${cores[@]}"; do
       fi
     done
 
-    for flow in synth synth_ice40; do
+    flows="synth synth_ice40"
+    # The whole ray-casting core (issue 29): its blocks are synthesised on
+    # their own above, at every width the single core's datapath; the core
+    # itself (about 270,000 generic cells, minutes of Yosys) once, generic
+    # synth at the first width, so that the check stays inside its timeout.
+    if [ "$top" = vrc_rc_top ]; then
+      flows=""
+      [ "$w" = "${core_widths%% *}" ] && flows="synth"
+    fi
+    for flow in $flows; do
       log="$out/yosys_${top}_b${w}_${flow}.log"
       chparam=""; [ "$w" = default ] || chparam="-chparam AccWidth $w"
       flatten=""; [ "$flow" = synth ] && flatten="-flatten"

@@ -148,7 +148,7 @@ module vrc_rc_top #(
   // ends the ray. Each leap costs one bubble, so a leap of 1 is a step.
   logic        rg_seen_in_q, stop_skip, leap_far;
   logic [24:0] leap;
-  logic [24:0] leap_axis [3];
+  logic [74:0] leap_axis;  // 25 bits an axis, x low
   for (genvar a = 0; a < 3; a++) begin : g_leap
     logic signed [40:0] p, lo_q16, hi_q16, e;
     assign p      = 41'($signed(rg_pos[40*a +: 40]));
@@ -156,13 +156,13 @@ module vrc_rc_top #(
     assign hi_q16 = {9'd0, box_hi[16*a +: 16], 16'd0};
     assign e      = p < lo_q16 ? lo_q16 - p : (p > hi_q16 ? p - hi_q16 : 41'sd0);
     // ceil(e / 65536), saturated (a ray that far away leaps to its end).
-    assign leap_axis[a] = e[40:40] != 1'b0 || e[39:16] >= 24'hffffff ? 25'h0ffffff
+    assign leap_axis[25*a +: 25] = e[40:40] != 1'b0 || e[39:16] >= 24'hffffff ? 25'h0ffffff
                           : 25'(e[39:16]) + 25'(e[15:0] != 16'd0);
   end
   always_comb begin
-    leap = leap_axis[0];
-    if (leap_axis[1] > leap) leap = leap_axis[1];
-    if (leap_axis[2] > leap) leap = leap_axis[2];
+    leap = leap_axis[0 +: 25];
+    if (leap_axis[25 +: 25] > leap) leap = leap_axis[25 +: 25];
+    if (leap_axis[50 +: 25] > leap) leap = leap_axis[50 +: 25];
   end
   logic signed [24:0] room;
   assign room      = 25'($signed(k_hi)) - 25'($signed(rg_k));
