@@ -140,7 +140,7 @@ TEST_F(ServerTest, InfoServesTheRegistrysEngineTable) {
     for (const json& c : e["cores"]) names += " " + c["name"].get<std::string>();
     names += ";";
   }
-  EXPECT_EQ(names, "software:;rtl: single interleaved improved;");
+  EXPECT_EQ(names, "software:;rtl: single interleaved improved raycast;");
   EXPECT_EQ(info["engines"], json({"software", "rtl"}));
   EXPECT_EQ(info["rtl_widths"].get<std::vector<int>>(), RtlWidths());
 }
@@ -170,7 +170,7 @@ TEST_F(ServerTest, RenderTakesTheCoreOfTheEngine) {
   auto [status, j] = Post("/api/render", bad);
   EXPECT_EQ(status, 400);
   EXPECT_EQ(j.value("error", ""),
-            "parameter 'core' 'dual': expected single, interleaved or improved")
+            "parameter 'core' 'dual': expected single, interleaved, improved or raycast")
       << j.dump();
 }
 
