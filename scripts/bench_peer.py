@@ -25,6 +25,11 @@ same work:
   (`over` black), as the mean absolute difference a channel (0..255), the
   largest and the PSNR.
 
+Both keep what they derive from the volume between renders: VTK its
+min-max volume until the image's Modified() (the script touches only the
+mapper), vrc.Volume its min-max blocks (docs/PYTHON.md, "Renders of one
+volume"); the script prints how often vrc built them.
+
 Times: vrc, the wall time of vrc.render() in Python (the module's work,
 its statistics included; the engine's own seconds are printed too); VTK,
 the mapper's own GetTimeToDraw() (its whole frame beside it). The median
@@ -429,6 +434,7 @@ def main():
         row["difference_frame"] = compare(scene.picture(), picture)
         rows.append(row)
     axis = {t: 1e3 * statistics.median(v) for t, v in dir_times.items()}
+    blocks_built = vol.blocks_built
 
     head = "| view | image |"
     rule = "| --- | --- |"
@@ -460,6 +466,9 @@ def main():
                                             r["threads"][t]["vrc_skip_engine_ms"],
                                             r["threads"][t]["vrc_noskip_engine_ms"])
             for t in a.thread_list)))
+    print("vrc.Volume's min-max blocks: built %d time%s over the run, kept between renders "
+          "(as VTK keeps its min-max volume until the image's Modified())"
+          % (blocks_built, "" if blocks_built == 1 else "s"))
     print()
     print("VTK's image against vrc's maximum quality, one thread, over black, 0..255: mean "
           "|difference| R, G, B; the largest; PSNR. The mapper's ray-cast image, and [the "
@@ -473,7 +482,7 @@ def main():
     if a.json:
         out = {"machine": info, "vtk": scene.vtk.vtkVersion.GetVTKVersion(),
                "map": m.source, "points": points, "renders": a.renders, "rows": rows,
-               "dir_plus_z_ms": axis}
+               "dir_plus_z_ms": axis, "vrc_blocks_built": blocks_built}
         tmp = a.json + ".tmp"
         with open(tmp, "w") as f:
             json.dump(out, f, indent=2)

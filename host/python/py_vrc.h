@@ -9,10 +9,13 @@
 #include <pybind11/pybind11.h>
 
 #include <nlohmann/json.hpp>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "host/core/auto_map.h"
+#include "host/core/empty_space.h"
 #include "host/core/value_mapping.h"
 #include "host/core/error.h"
 #include "host/core/map_table.h"
@@ -44,10 +47,29 @@ auto AsArgument(F&& f) -> decltype(f()) {
 }
 
 // A volume as Python holds it: the voxels and the name messages and JSON use
-// for it (the file it was read from, or what generated it).
+// for it (the file it was read from, or what generated it), and the min-max
+// blocks its renders skip with, kept from one render to the next while
+// nothing can have written the voxels (as VTK keeps what it derives from an
+// image until the image's Modified()): the kept blocks serve a render only
+// while no writable view of the voxels lives (Volume.array, the buffer
+// protocol) and `generation` is still the one they were built at. Making a
+// view, its end and Volume.modified() each move `generation` on, so that a
+// write through any view, at any time, is seen by the next render.
 struct PyVolume {
   host::Volume volume;
   std::string name;
+  std::shared_ptr<const host::MinMaxBlocks> blocks;  // null: none kept
+  uint64_t blocks_generation = 0;  // `generation` when they were built
+  uint64_t generation = 0;
+  uint32_t views = 0;         // writable views of the voxels alive
+  uint64_t blocks_built = 0;  // renders that built blocks (Volume.blocks_built)
+  // The blocks kept, when they still describe the voxels; else null.
+  std::shared_ptr<const host::MinMaxBlocks> KeptBlocks() const {
+    return blocks && views == 0 && blocks_generation == generation &&
+                   blocks->Fits(volume)
+               ? blocks
+               : nullptr;
+  }
 };
 
 // A map table and where it came from, as `vrc render --json` reports it:

@@ -145,7 +145,7 @@ struct RenderArgs {
   std::string mode = "composite";
 };
 
-PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
+PyRender Render(PyVolume& v, const PyMap* map, const RenderArgs& a) {
   host::RenderParams p;
   const bool dir_given = !a.dir.is_none();
   const std::string dir = dir_given ? a.dir.cast<std::string>() : "+z";
@@ -208,12 +208,27 @@ PyRender Render(const PyVolume& v, const PyMap* map, const RenderArgs& a) {
       throw py::error_already_set();
     }
   }
+  // The volume's min-max blocks: those kept from an earlier render while
+  // they still describe the voxels (PyVolume), else built here and kept.
+  if (p.skip) p.blocks = v.KeptBlocks();
+  const bool build = p.skip && !p.blocks;
+  const uint64_t generation = v.generation;
+  std::shared_ptr<const host::MinMaxBlocks> built;
   host::RenderParams rendered;
   {
     py::gil_scoped_release release;
+    if (build) {
+      built = std::make_shared<const host::MinMaxBlocks>(vol, p.threads);
+      p.blocks = built;
+    }
     std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
     out.result = engine->Render(vol, chosen.map, p);
     rendered = host::Validate(vol, chosen.map, p);
+  }
+  if (build) {
+    ++v.blocks_built;
+    v.blocks = built;
+    v.blocks_generation = generation;
   }
   nlohmann::json j = host::StatsJson(choice, rendered, out.result);
   host::AddShadeJson(shade, p.shade.get(), host::ViewerDirection(rendered), j);
@@ -410,7 +425,7 @@ void RegisterRender(py::module_& m) {
 
   m.def(
       "render",
-      [](const PyVolume& volume, const PyMap* map, const std::string& engine,
+      [](PyVolume& volume, const PyMap* map, const std::string& engine,
          const std::string& quality, int bits, const std::string& rounding,
          const py::object& dir, const py::object& view, const py::object& basis,
          const py::object& bbox, bool skip, double ert_threshold,

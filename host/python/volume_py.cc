@@ -7,7 +7,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/core/volume.h"
@@ -20,15 +22,37 @@ namespace vrc::python {
 
 namespace {
 
-// The volume's voxels as a (z, y, x) uint16 array over its own memory, which
-// `owner` (the Python Volume) keeps alive as the array's base.
+// What a writable view of the voxels has for its base: the Volume, kept
+// alive, and counted among its live views (PyVolume: the kept blocks serve
+// no render while one lives; its start and its end each move the
+// generation on, so that blocks built before or during its life are not
+// taken after it).
+struct VoxelKeeper {
+  explicit VoxelKeeper(py::object owner)
+      : volume(std::move(owner)), v(&volume.cast<PyVolume&>()) {
+    ++v->views;
+    ++v->generation;
+  }
+  ~VoxelKeeper() {
+    --v->views;
+    ++v->generation;
+  }
+  VoxelKeeper(const VoxelKeeper&) = delete;
+  VoxelKeeper& operator=(const VoxelKeeper&) = delete;
+  py::object volume;
+  PyVolume* v;
+};
+
+// The volume's voxels as a (z, y, x) uint16 array over its own memory, its
+// base a VoxelKeeper of `owner` (the Python Volume).
 py::array VoxelArray(py::object owner) {
   host::Volume& v = owner.cast<PyVolume&>().volume;
+  py::object keeper = py::cast(std::make_unique<VoxelKeeper>(owner));
   const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
   return py::array_t<uint16_t>(
       {static_cast<py::ssize_t>(v.nz()), static_cast<py::ssize_t>(v.ny()),
        static_cast<py::ssize_t>(v.nx())},
-      {s * v.nx() * v.ny(), s * v.nx(), s}, v.data(), owner);
+      {s * v.nx() * v.ny(), s * v.nx(), s}, v.data(), keeper);
 }
 
 std::array<uint32_t, 3> DimsArg(uint32_t size, const py::object& dims) {
@@ -216,6 +240,10 @@ PyVolume FromArray(const py::array& a, int bits,
 }  // namespace
 
 void RegisterVolume(py::module_& m) {
+  py::class_<VoxelKeeper>(m, "VoxelView",
+                          "The base of a writable view of a Volume's voxels "
+                          "(Volume.array): keeps the Volume alive.")
+      .def_readonly("volume", &VoxelKeeper::volume, "the Volume viewed");
   py::class_<PyVolume>(
       m, "Volume", py::buffer_protocol(),
       "A scalar volume: nx x ny x nz voxels of `bits` (8..16), one uint16 "
@@ -224,19 +252,39 @@ void RegisterVolume(py::module_& m) {
                              "The voxels as a numpy uint16 array of shape (nz, "
                              "ny, nx), index [z, y, x], "
                              "viewing the volume's own memory (no copy; its "
-                             "base is this Volume, which it "
-                             "keeps alive). Writes go into the volume; a "
-                             "render refuses values above "
-                             "2^bits - 1.")
+                             "base keeps this Volume alive, as its .volume). "
+                             "Writes go into the volume; a render refuses "
+                             "values above 2^bits - 1. While the array lives "
+                             "renders build the skipping's blocks anew "
+                             "(docs/PYTHON.md).")
+      // The buffer protocol (np.asarray(volume), memoryview) hands out an
+      // array's: a writable view like any other, counted while it lives.
       .def_buffer([](PyVolume& self) {
-        host::Volume& v = self.volume;
-        const auto s = static_cast<py::ssize_t>(sizeof(uint16_t));
-        return py::buffer_info(
-            v.data(), s, py::format_descriptor<uint16_t>::format(), 3,
-            {static_cast<py::ssize_t>(v.nz()), static_cast<py::ssize_t>(v.ny()),
-             static_cast<py::ssize_t>(v.nx())},
-            {s * v.nx() * v.ny(), s * v.nx(), s});
+        py::array a =
+            VoxelArray(py::cast(&self, py::return_value_policy::reference));
+        auto* view = new Py_buffer();
+        if (PyObject_GetBuffer(a.ptr(), view, PyBUF_RECORDS) != 0) {
+          delete view;
+          throw py::error_already_set();
+        }
+        return py::buffer_info(view, true);  // released with the consumer's
       })
+      .def(
+          "modified",
+          [](PyVolume& self) { ++self.generation; },
+          "modified(): the voxels changed: the next render builds the "
+          "min-max blocks it skips with again (VTK's Modified()). Writes "
+          "through Volume.array and the buffer protocol need it not (a "
+          "render builds them while such a view lives, and after it); a "
+          "write by other means (a pointer kept from a view gone, ctypes) "
+          "does.")
+      .def_property_readonly(
+          "blocks_built",
+          [](const PyVolume& self) { return self.blocks_built; },
+          "how many renders built this volume's min-max blocks: the first "
+          "render that skips, then one after each change that may have "
+          "written the voxels, and every render while a writable view of "
+          "them lives (docs/PYTHON.md, \"Renders of one volume\")")
       .def_property_readonly(
           "dims",
           [](const PyVolume& self) {

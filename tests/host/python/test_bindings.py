@@ -75,7 +75,7 @@ class Bindings(unittest.TestCase):
         self.assertEqual(a.shape, (8, 12, 20))
         self.assertEqual(a.dtype, np.uint16)
         self.assertFalse(a.flags.owndata)
-        self.assertIs(a.base, v)
+        self.assertIs(a.base.volume, v)  # its base holds the Volume
         b = v.array
         self.assertTrue(np.shares_memory(a, b))
         self.assertTrue(np.shares_memory(a, np.asarray(v)))
@@ -93,6 +93,66 @@ class Bindings(unittest.TestCase):
         # The array keeps the volume alive after the last name of it goes.
         del v, b
         self.assertEqual(int(a[4, 6, 10]), 60000)
+
+    def test_kept_blocks_follow_every_write(self):
+        # A 32^3 sphere of 60000 in 10000, whose automatic map makes 10000
+        # transparent: the blocks away from the sphere are empty, skipped and
+        # cut off the rays' ends. Each render with skipping must equal brute
+        # force (skipping is exact); one on blocks (or cells) of the voxels as
+        # they were before a write into an empty block would leave that
+        # block's new voxels out.
+        import ctypes
+        v = vrc.generate("sphere", size=32)
+        m = vrc.auto_map(v)
+
+        def check(label):
+            skip = vrc.render(v, m, view=(35, 25))
+            brute = vrc.render(v, m, view=(35, 25), skip=False)
+            np.testing.assert_array_equal(skip.accum, brute.accum, label)
+            return skip.accum
+
+        first = check("first")
+        self.assertEqual(v.blocks_built, 1)
+        check("again")
+        self.assertEqual(v.blocks_built, 1, "the blocks were not kept")
+        # A write through a view made for it (gone at once).
+        v.array[0:4, 0:4, 0:4] = 60000
+        written = check("written")
+        self.assertEqual(v.blocks_built, 2)
+        self.assertFalse(np.array_equal(written, first), "the write does not show")
+        # Through a view kept across renders, written after one, then gone.
+        a = v.array
+        check("a view alive")
+        a[28:32, 28:32, 0:4] = 60000
+        check("written through the live view")
+        del a
+        built = v.blocks_built
+        self.assertFalse(np.array_equal(check("the view gone"), written))
+        self.assertEqual(v.blocks_built, built + 1)
+        check("kept again")
+        self.assertEqual(v.blocks_built, built + 1)
+        # Through the buffer protocol.
+        b = np.asarray(v)
+        check("a buffer alive")
+        b[0:4, 28:32, 28:32] = 60000
+        del b
+        check("the buffer gone")
+        with memoryview(v) as mv:
+            self.assertEqual((mv.shape, mv.readonly), ((32, 32, 32), False))
+        # By a pointer no view covers: modified() says so.
+        addr = v.array.ctypes.data
+        check("after the view")
+        built = v.blocks_built
+        for z in range(28, 32):
+            for y in range(0, 4):
+                for x in range(28, 32):
+                    ctypes.c_uint16.from_address(addr + 2 * (x + 32 * (y + 32 * z))).value = 60000
+        v.modified()
+        check("modified")
+        self.assertEqual(v.blocks_built, built + 1)
+        # Without skipping no blocks are built.
+        vrc.render(v, m, view=(35, 25), skip=False)
+        self.assertEqual(v.blocks_built, built + 1)
 
     def test_load_reads_what_the_command_wrote(self):
         v = vrc.load(self.sphere)
