@@ -572,6 +572,16 @@ VRC_VIEW512_INLINE __mmask16 Done(const Stream& st, bool check_stop,
   return st.live & done;
 }
 
+// This thread's ray list, its memory kept from band to band. Reached
+// through a call of its own: in the Python module (a shared object) every
+// use of a thread_local is a call of __tls_get_addr, and with StreamBand's
+// registers all taken the compiler made one at each refill of its loop (2 %
+// of the walnut's render at 35,25).
+__attribute__((noinline)) RayList& BandRays() {
+  static thread_local RayList rays;
+  return rays;
+}
+
 // Rows row .. row + kViewBandRows - 1 (those in the image): the rays in
 // lanes as two streams (StepLanes) stepped in turn, so that the one's reads
 // overlap the other's compositing, every lane busy until the band's rays
@@ -581,7 +591,7 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
   if (!FitsLanes(j.rays->volume())) return ScalarBand(j, row, rows);
-  static thread_local RayList rays;
+  RayList& rays = BandRays();
   ListRays(geo, row, rows, &rays);
   if (j.inside) *j.inside += rays.inside;
   Consts c;
