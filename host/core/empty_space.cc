@@ -59,6 +59,19 @@ __attribute__((target("avx2,sse4.1"))) void BlockMinMax32(
   }
 }
 
+// VisibleBits of 64 entries: eight a compare.
+__attribute__((target("avx2"))) uint64_t VisibleBits64(const uint32_t* e) {
+  uint64_t bits = 0;
+  const __m256i zero = _mm256_setzero_si256();
+  for (int k = 0; k < 8; ++k) {
+    const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e + 8 * k));
+    const __m256i a = _mm256_cmpgt_epi32(_mm256_srli_epi32(x, 24), zero);
+    bits |= uint64_t{static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(a)))}
+            << (8 * k);
+  }
+  return bits;
+}
+
 bool HaveAvx2() {
   static const bool have = [] {
     __builtin_cpu_init();
@@ -135,9 +148,32 @@ MinMaxBlocks::MinMaxBlocks(const Volume& vol, int threads) : dims_(vol.dims()) {
   });
 }
 
-VisibleCount::VisibleCount(const MapTable& map) : count_(map.size() + 1, 0) {
-  for (uint32_t v = 0; v < map.size(); ++v) {
-    count_[v + 1] = count_[v] + (EntryA(map.entry(v)) > 0 ? 1 : 0);
+namespace {
+
+// Bit v - v0 of the result: whether entry v of `e` (v0 .. v0 + n - 1, n <=
+// 64) is visible.
+uint64_t VisibleBits(const uint32_t* e, uint32_t v0, uint32_t n) {
+  uint64_t bits = 0;
+  uint32_t i = 0;
+#if defined(__x86_64__) || defined(__i386__)
+  if (n == 64 && HaveAvx2()) return VisibleBits64(e + v0);
+#endif
+  for (; i < n; ++i) bits |= uint64_t{EntryA(e[v0 + i]) > 0} << i;
+  return bits;
+}
+
+}  // namespace
+
+VisibleCount::VisibleCount(const MapTable& map) {
+  const uint32_t n = map.size();
+  const uint32_t words = n / 64 + 1;  // Below(n) reads word n / 64
+  bits_.assign(words, 0);
+  before_.assign(words + 1, 0);
+  const uint32_t* e = map.entries().data();
+  for (uint32_t w = 0; w < words; ++w) {
+    const uint32_t v0 = w * 64;
+    if (v0 < n) bits_[w] = VisibleBits(e, v0, std::min<uint32_t>(64, n - v0));
+    before_[w + 1] = before_[w] + static_cast<uint32_t>(__builtin_popcountll(bits_[w]));
   }
 }
 

@@ -49,19 +49,26 @@ class MinMaxBlocks {
   std::vector<uint16_t> minmax_;  // min, max a block
 };
 
-// count[v] = number of table entries below v whose opacity is above 0, for
+// Below(v) = number of table entries below v whose opacity is above 0, for
 // v = 0 .. size: entries lo .. hi are all transparent iff
-// count[hi + 1] == count[lo].
+// Below(hi + 1) == Below(lo). Held as a bit an entry and the count before
+// each 64 of them (built 8 entries an instruction: a 16-bit table's 65536
+// entries in every render of a view).
 class VisibleCount {
  public:
   explicit VisibleCount(const MapTable& map);
-  bool AnyVisible(uint32_t lo, uint32_t hi) const {
-    return count_[hi + 1] != count_[lo];
+  uint32_t Below(uint32_t v) const {
+    const uint64_t below = bits_[v >> 6] & ((uint64_t{1} << (v & 63)) - 1);
+    return before_[v >> 6] + static_cast<uint32_t>(__builtin_popcountll(below));
   }
-  uint32_t visible() const { return count_.back(); }
+  bool AnyVisible(uint32_t lo, uint32_t hi) const {
+    return Below(hi + 1) != Below(lo);
+  }
+  uint32_t visible() const { return before_.back(); }
 
  private:
-  std::vector<uint32_t> count_;
+  std::vector<uint64_t> bits_;     // bit v % 64 of word v / 64: entry v visible
+  std::vector<uint32_t> before_;   // visible entries before each word; the total
 };
 
 // A run of samples of one ray, [begin, end) in visiting order: index 0 is the
@@ -85,6 +92,8 @@ class EmptySpace {
     return Empty(blocks_->Index(bx, by, bz));
   }
   uint64_t empty_blocks() const { return empty_count_; }
+  // A byte a block, 1 where it is empty (Index order).
+  const std::vector<uint8_t>& flags() const { return empty_; }
   // True when the map makes nothing of the volume visible.
   bool AllEmpty() const { return empty_count_ == empty_.size(); }
 

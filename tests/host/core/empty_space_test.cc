@@ -100,6 +100,34 @@ TEST(VisibleCount, AnswersEveryRange) {
   EXPECT_EQ(count.visible(), visible);
 }
 
+// A 16-bit table (1024 words of the bit set), visible entries in runs and
+// alone, against a plain prefix count at every value and in random ranges
+// (the ends of words and of the table among them).
+TEST(VisibleCount, SixteenBitTable) {
+  const uint32_t seed = test::Seed();
+  std::mt19937 rng(seed);
+  MapTable map(16);
+  const uint32_t n = map.size();
+  for (uint32_t v = 0; v < n; ++v) {
+    const bool run = (v / 700) % 3 == 1;  // runs of 700 visible entries
+    const bool lone = rng() % 97 == 0;
+    map.set_entry(v, PackEntry(1, 2, 3, run || lone ? 1 + rng() % 128 : 0));
+  }
+  map.set_entry(n - 1, PackEntry(0, 0, 0, 5));  // the last entry
+  std::vector<uint32_t> below(n + 1, 0);
+  for (uint32_t v = 0; v < n; ++v) below[v + 1] = below[v] + (EntryA(map.entry(v)) > 0);
+  const VisibleCount count(map);
+  for (uint32_t v = 0; v <= n; ++v) ASSERT_EQ(count.Below(v), below[v]) << v << " seed " << seed;
+  EXPECT_EQ(count.visible(), below[n]);
+  for (int t = 0; t < 20000; ++t) {
+    uint32_t lo = rng() % n, hi = rng() % n;
+    if (t % 4 == 0) hi = std::min<uint32_t>(n - 1, lo + rng() % 70);
+    if (lo > hi) std::swap(lo, hi);
+    ASSERT_EQ(count.AnyVisible(lo, hi), below[hi + 1] != below[lo])
+        << lo << ".." << hi << " seed " << seed;
+  }
+}
+
 // Every skipped sample lies in a block the map makes wholly transparent, and
 // every sample with opacity above 0 is in a run.
 TEST(EmptySpace, RunsCoverEveryVisibleSample) {
