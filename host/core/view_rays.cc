@@ -19,7 +19,10 @@ void MinMaxPass(uint8_t* v, uint32_t n, uint64_t stride, uint8_t cap,
   for (uint32_t i = 0; i < n; ++i) (*line)[i] = v[i * stride];
   for (uint32_t i = 0; i < n; ++i) {
     uint32_t best = (*line)[i];
-    for (uint32_t dist = 1; dist < best; ++dist) {
+    // No further than the line's farther end (a block's distance may
+    // exceed the line's length: the cap).
+    const uint32_t reach = std::min(best, std::max(i, n - 1 - i) + 1);
+    for (uint32_t dist = 1; dist < reach && dist < best; ++dist) {
       if (i >= dist) best = std::min(best, std::max<uint32_t>(dist, (*line)[i - dist]));
       if (i + dist < n) best = std::min(best, std::max<uint32_t>(dist, (*line)[i + dist]));
     }
@@ -35,30 +38,30 @@ ViewSkip::ViewSkip(const EmptySpace& empty) : nb_(empty.blocks().blocks()) {
   // (in `keep`), then both in one byte.
   std::vector<uint8_t> skip(count, 0), keep(count, 0);
   const uint8_t cap = static_cast<uint8_t>(kMaxRadius);
+  // The keep radii are stored up to kMaxKeepRadius: their transform capped
+  // there is the same, min(max(a, b), c) being max(min(a, c), min(b, c)),
+  // and each pass's loop then at most that long.
+  const uint8_t keep_cap = static_cast<uint8_t>(kMaxKeepRadius);
   // Skippable: the blocks b .. b + 1 on each axis that exist are all empty,
   // an AND with the + neighbour along x, then y, then z (the last block on
-  // an axis has none: itself).
+  // an axis has none: itself). In increasing order, so that each reads its
+  // neighbour before the pass changes it.
   const uint64_t sy = nb_[0], sz = uint64_t{nb_[0]} * nb_[1];
   for (uint64_t i = 0; i < count; ++i) skip[i] = empty.Empty(i) ? 1 : 0;
-  const auto and_next = [&](uint32_t n, uint64_t stride, uint32_t coord,
-                            uint64_t i) {
-    if (coord + 1 < n) skip[i] &= skip[i + stride];
-  };
-  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
-    for (uint32_t by = 0; by < nb_[1]; ++by)
-      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
-        and_next(nb_[0], 1, bx, bx + by * sy + bz * sz);
-  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
-    for (uint32_t by = 0; by < nb_[1]; ++by)
-      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
-        and_next(nb_[1], sy, by, bx + by * sy + bz * sz);
-  for (uint32_t bz = 0; bz < nb_[2]; ++bz)
-    for (uint32_t by = 0; by < nb_[1]; ++by)
-      for (uint32_t bx = 0; bx < nb_[0]; ++bx)
-        and_next(nb_[2], sz, bz, bx + by * sy + bz * sz);
+  for (uint64_t row = 0; row < uint64_t{nb_[1]} * nb_[2]; ++row) {
+    uint8_t* r = skip.data() + row * sy;
+    for (uint32_t bx = 0; bx + 1 < nb_[0]; ++bx) r[bx] &= r[bx + 1];
+  }
+  for (uint32_t bz = 0; bz < nb_[2]; ++bz) {
+    for (uint32_t by = 0; by + 1 < nb_[1]; ++by) {
+      uint8_t* r = skip.data() + by * sy + bz * sz;
+      for (uint32_t bx = 0; bx < nb_[0]; ++bx) r[bx] &= r[bx + sy];
+    }
+  }
+  for (uint64_t i = 0; i + sz < count; ++i) skip[i] &= skip[i + sz];
   for (uint64_t i = 0; i < count; ++i) {
     skipped_ += skip[i];
-    keep[i] = skip[i] ? 0 : cap;
+    keep[i] = skip[i] ? 0 : keep_cap;
     skip[i] = skip[i] ? cap : 0;
   }
   // The radii: the Chebyshev distance transform (separable: a pass along
@@ -66,15 +69,16 @@ ViewSkip::ViewSkip(const EmptySpace& empty) : nb_(empty.blocks().blocks()) {
   std::vector<uint8_t> line;
   for (uint8_t* f : {skip.data(), keep.data()}) {
     if (skipped_ == 0 || skipped_ == count) break;
+    const uint8_t pass_cap = f == keep.data() ? keep_cap : cap;
     for (uint64_t z = 0; z < nb_[2]; ++z)
       for (uint64_t y = 0; y < nb_[1]; ++y)
-        MinMaxPass(f + y * sy + z * sz, nb_[0], 1, cap, &line);
+        MinMaxPass(f + y * sy + z * sz, nb_[0], 1, pass_cap, &line);
     for (uint64_t z = 0; z < nb_[2]; ++z)
       for (uint64_t x = 0; x < nb_[0]; ++x)
-        MinMaxPass(f + x + z * sz, nb_[1], sy, cap, &line);
+        MinMaxPass(f + x + z * sz, nb_[1], sy, pass_cap, &line);
     for (uint64_t y = 0; y < nb_[1]; ++y)
       for (uint64_t x = 0; x < nb_[0]; ++x)
-        MinMaxPass(f + x + y * sy, nb_[2], sz, cap, &line);
+        MinMaxPass(f + x + y * sy, nb_[2], sz, pass_cap, &line);
   }
   flag_.assign(count + 4, 0);
   for (uint64_t i = 0; i < count; ++i) {
