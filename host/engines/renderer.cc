@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "host/core/error.h"
@@ -88,11 +89,39 @@ Skipping MakeSkipping(const Volume& vol, const MapTable& map, const RenderParams
   return s;
 }
 
+namespace {
+
+// The view skipping of `s`: that of the last render whose caller passed the
+// same params.blocks (the Python module's volume and `vrc orbit` pass one
+// for many renders) while those live, when the same blocks are empty (its
+// distance transform is a pure function of those flags: some 1.5 % of the
+// walnut's render at 35,25, on one thread whatever the render's); else
+// built here.
+std::shared_ptr<const ViewSkip> ViewSkipFor(const Skipping& s, const RenderParams& p) {
+  if (!p.blocks || s.blocks != p.blocks) return std::make_shared<const ViewSkip>(*s.empty);
+  static std::mutex mu;
+  static std::weak_ptr<const MinMaxBlocks> key;
+  static std::vector<uint8_t> key_flags;
+  static std::shared_ptr<const ViewSkip> kept;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    if (kept && key.lock() == p.blocks && key_flags == s.empty->flags()) return kept;
+  }
+  auto made = std::make_shared<const ViewSkip>(*s.empty);
+  std::lock_guard<std::mutex> lock(mu);
+  key = p.blocks;
+  key_flags = s.empty->flags();
+  kept = made;
+  return made;
+}
+
+}  // namespace
+
 ViewSetup MakeViewSetup(const Volume& vol, const MapTable& map, const RenderParams& p) {
   ViewSetup s;
   s.geo = std::make_unique<ViewGeometry>(vol, *p.view, p.bbox);
   s.skipping = MakeSkipping(vol, map, p);
-  if (s.skipping.empty) s.skip = std::make_unique<ViewSkip>(*s.skipping.empty);
+  if (s.skipping.empty) s.skip = ViewSkipFor(s.skipping, p);
   s.rays = std::make_unique<ViewRays>(vol, *s.geo, s.skip.get());
   return s;
 }

@@ -126,7 +126,10 @@ Skipping MakeSkipping(const Volume& vol, const MapTable& map,
 struct ViewSetup {
   std::unique_ptr<ViewGeometry> geo;
   Skipping skipping;
-  std::unique_ptr<ViewSkip> skip;
+  // Shared with the next render whose caller passes the same params.blocks
+  // when the same blocks are empty (the map's visible entries are alike
+  // there): a pure function of those flags, kept while the blocks live.
+  std::shared_ptr<const ViewSkip> skip;
   std::unique_ptr<ViewRays> rays;
   // True when skipping leaves nothing of the volume to render.
   bool AllEmpty() const { return skipping.AllEmpty(); }

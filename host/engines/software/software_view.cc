@@ -71,6 +71,30 @@ std::shared_ptr<const CellRanges> CellRangesFor(const Volume& vol,
   kept = made;
   return made;
 }
+
+// j's ClearCells from `ranges`: those of the last render of the same
+// ranges (kept, above) with the same clear ends of its table, else built.
+std::shared_ptr<const ClearCells> ClearCellsFor(
+    const std::shared_ptr<const CellRanges>& ranges, const ViewJob& j) {
+  static std::mutex mu;
+  static std::weak_ptr<const CellRanges> key;
+  static int32_t key_lo = 0, key_hi = 0;
+  static std::shared_ptr<const ClearCells> kept;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    if (kept && key.lock() == ranges && key_lo == j.clear_lo && key_hi == j.clear_hi) {
+      return kept;
+    }
+  }
+  auto made = std::make_shared<ClearCells>();
+  BuildClearCells(*ranges, j, made.get());
+  std::lock_guard<std::mutex> lock(mu);
+  key = ranges;
+  key_lo = j.clear_lo;
+  key_hi = j.clear_hi;
+  kept = made;
+  return made;
+}
 #endif
 
 RenderResult RenderView(const Volume& vol, const MapTable& map,
@@ -143,13 +167,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // Where the blocks are not looked up, the AVX-512 stream cuts each ray's
   // clear ends by these finer cells too (they cost some 3 % of the walnut's
   // render and save a third of what is left after the blocks' cut).
-  ClearCells cells;
-  std::shared_ptr<const CellRanges> ranges;
+  std::shared_ptr<const ClearCells> cells;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
-    ranges = CellRangesFor(vol, p);
-    BuildClearCells(*ranges, j, &cells);
-    j.cells = &cells;
+    cells = ClearCellsFor(CellRangesFor(vol, p), j);
+    j.cells = cells.get();
   }
 #endif
   // The samples the bands will step, from the estimate (or, without

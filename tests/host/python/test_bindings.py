@@ -95,14 +95,14 @@ class Bindings(unittest.TestCase):
         self.assertEqual(int(a[4, 6, 10]), 60000)
 
     def test_kept_blocks_follow_every_write(self):
-        # A 32^3 sphere of 60000 in 10000, whose automatic map makes 10000
+        # A 48^3 sphere of radius 8, 60000 in 10000, whose automatic map makes 10000
         # transparent: the blocks away from the sphere are empty, skipped and
         # cut off the rays' ends. Each render with skipping must equal brute
         # force (skipping is exact); one on blocks (or cells) of the voxels as
         # they were before a write into an empty block would leave that
         # block's new voxels out.
         import ctypes
-        v = vrc.generate("sphere", size=32)
+        v = vrc.generate("sphere", size=48, radius=8)
         m = vrc.auto_map(v)
 
         def check(label):
@@ -123,7 +123,7 @@ class Bindings(unittest.TestCase):
         # Through a view kept across renders, written after one, then gone.
         a = v.array
         check("a view alive")
-        a[28:32, 28:32, 0:4] = 60000
+        a[44:48, 44:48, 0:4] = 60000
         check("written through the live view")
         del a
         built = v.blocks_built
@@ -134,24 +134,33 @@ class Bindings(unittest.TestCase):
         # Through the buffer protocol.
         b = np.asarray(v)
         check("a buffer alive")
-        b[0:4, 28:32, 28:32] = 60000
+        b[0:4, 44:48, 44:48] = 60000
         del b
         check("the buffer gone")
         with memoryview(v) as mv:
-            self.assertEqual((mv.shape, mv.readonly), ((32, 32, 32), False))
+            self.assertEqual((mv.shape, mv.readonly), ((48, 48, 48), False))
         # By a pointer no view covers: modified() says so.
         addr = v.array.ctypes.data
         check("after the view")
         built = v.blocks_built
-        for z in range(28, 32):
+        for z in range(44, 48):
             for y in range(0, 4):
-                for x in range(28, 32):
-                    ctypes.c_uint16.from_address(addr + 2 * (x + 32 * (y + 32 * z))).value = 60000
+                for x in range(44, 48):
+                    ctypes.c_uint16.from_address(addr + 2 * (x + 48 * (y + 48 * z))).value = 60000
         v.modified()
         check("modified")
         self.assertEqual(v.blocks_built, built + 1)
         # Without skipping no blocks are built.
         vrc.render(v, m, view=(35, 25), skip=False)
+        self.assertEqual(v.blocks_built, built + 1)
+        # Other maps on the same kept blocks: the skipping derived from them
+        # and the map (the empty blocks' radii, the clear cells) is the
+        # map's own. Over 0:12000, 10000 is visible and no block is empty.
+        for other in (vrc.preset_map("gray", v, window=(0, 12000)),
+                      vrc.preset_map("gray", v, window=(30000, 60000)), m):
+            skip = vrc.render(v, other, view=(35, 25))
+            brute = vrc.render(v, other, view=(35, 25), skip=False)
+            np.testing.assert_array_equal(skip.accum, brute.accum, str(other.window))
         self.assertEqual(v.blocks_built, built + 1)
 
     def test_load_reads_what_the_command_wrote(self):
