@@ -434,7 +434,7 @@ def main():
         row["difference_frame"] = compare(scene.picture(), picture)
         rows.append(row)
     axis = {t: 1e3 * statistics.median(v) for t, v in dir_times.items()}
-    blocks_built = vol.blocks_built
+    blocks_built = getattr(vol, "blocks_built", None)  # None: a module before 0.5's kept blocks
 
     head = "| view | image |"
     rule = "| --- | --- |"
@@ -466,9 +466,12 @@ def main():
                                             r["threads"][t]["vrc_skip_engine_ms"],
                                             r["threads"][t]["vrc_noskip_engine_ms"])
             for t in a.thread_list)))
-    print("vrc.Volume's min-max blocks: built %d time%s over the run, kept between renders "
-          "(as VTK keeps its min-max volume until the image's Modified())"
-          % (blocks_built, "" if blocks_built == 1 else "s"))
+    if blocks_built is None:
+        print("vrc.Volume's min-max blocks: built in every render (this module keeps none)")
+    else:
+        print("vrc.Volume's min-max blocks: built %d time%s over the run, kept between renders "
+              "(as VTK keeps its min-max volume until the image's Modified())"
+              % (blocks_built, "" if blocks_built == 1 else "s"))
     print()
     print("VTK's image against vrc's maximum quality, one thread, over black, 0..255: mean "
           "|difference| R, G, B; the largest; PSNR. The mapper's ray-cast image, and [the "
