@@ -210,6 +210,20 @@ struct CellRanges {
 };
 // j's ClearCells (after LutSpan) from the volume's cell ranges.
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out);
+// The cells of a MIP (MinIP: !max) of the picture at a view with skipping
+// (the AVX-512 stream's ModeLanes), ClearCells' 4^3 voxels, a word each, x
+// fastest (*cnx a row, *cnxy a slice), four of padding: in a block `skip`
+// skips (the blocks of ModeSkipMap's map), that block's radius (the low
+// five bits, no voxel read); in any other, kModeCellBits where every voxel
+// its samples read (the cell and a voxel more on the + side) lies in j's
+// clear ends (LutSpan of that map), and in the top 16 bits the greatest of
+// them (MinIP: 65535 less the least), so that a sample there cannot change
+// a ray's m (the stream's, MinIP 65535 less it) of at least that
+// (docs/DATAPATH.md "MIP and MinIP", skipping by value).
+constexpr uint32_t kModeCellBits = 63;  // a block's radius or a clear cell (32)
+void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
+                    bool max, std::vector<uint32_t>* out, uint32_t* cnx,
+                    uint32_t* cnxy);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

@@ -45,7 +45,8 @@ std::shared_ptr<const ShadeTables> Tables(const ShadeSetup& s,
 
 }  // namespace
 
-bool ModeSkipMap(const MapTable& map, RenderMode mode, MapTable* out) {
+std::shared_ptr<const MapTable> ModeSkipMap(const MapTable& map, RenderMode mode,
+                                            uint32_t* clear_out) {
   const std::vector<uint32_t>& e = map.entries();
   const size_t n = e.size();
   const bool minip = mode == RenderMode::kMinip;
@@ -53,13 +54,25 @@ bool ModeSkipMap(const MapTable& map, RenderMode mode, MapTable* out) {
   // the opacity is 0.
   size_t clear = 0;
   while (clear < n && (e[minip ? n - 1 - clear : clear] >> 24) == 0) ++clear;
-  if (clear == 0) return false;
-  *out = MapTable(map.bits());
+  if (clear_out) *clear_out = static_cast<uint32_t>(clear);
+  if (clear == 0) return nullptr;
+  static std::mutex mu;
+  static std::shared_ptr<const MapTable> kept;
+  static bool kept_minip = false;
+  static size_t kept_clear = 0;
+  std::lock_guard<std::mutex> lock(mu);
+  if (kept && kept->bits() == map.bits() && kept_minip == minip && kept_clear == clear) {
+    return kept;
+  }
+  auto out = std::make_shared<MapTable>(map.bits());
   for (size_t v = 0; v < n; ++v) {
     const bool skipped = minip ? v >= n - clear : v < clear;
     out->set_entry(static_cast<uint32_t>(v), skipped ? 0u : PackEntry(0, 0, 0, 1));
   }
-  return true;
+  kept = out;
+  kept_minip = minip;
+  kept_clear = clear;
+  return kept;
 }
 
 ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
@@ -67,7 +80,8 @@ ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p) {
   s.mode = p.mode;
   s.vol = &vol;
   s.mag_shift = 2 * (vol.bits() - 8);
-  if (p.mode == RenderMode::kComposite && p.shade && p.shade->active()) {
+  if (p.mode != RenderMode::kComposite) return s;  // no tables: nothing is shaded
+  if (p.shade && p.shade->active()) {
     const std::shared_ptr<const ShadeTables> t = Tables(*p.shade, ViewerDirection(p));
     s.dir = t->shade;
     s.mag = t->gradient_opacity;

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "host/core/shade.h"
@@ -46,6 +47,12 @@ struct ShadeJob {
   // when not null; a ray without an inside sample gets 0.
   uint16_t* values = nullptr;
   uint32_t values_width = 0;
+  // MIP / MinIP of the picture at a view with skipping, in the AVX-512
+  // stream (BuildModeCells; empty: none): a word a cell of ClearCells' 4^3
+  // voxels, x fastest, mode_cnx a row, mode_cnxy a slice, four of padding.
+  std::vector<uint32_t> mode_cells;
+  uint32_t mode_cnx = 0, mode_cnxy = 0;
+  bool mode_stop = false;  // a ray stops once m = 2^r - 1 (MinIP: 0)
 };
 
 // The job of a render (p.mode, p.shade): its tables, built from
@@ -61,8 +68,12 @@ ShadeJob MakeShadeJob(const Volume& vol, const RenderParams& p);
 // there cannot change the picture: if the ray's extreme lies there, its
 // entry is transparent and the ray ends cleared, whatever the value; else
 // the extreme is a sample outside it. False (nothing to skip) when the
-// map's first (MinIP: last) entry is visible.
-bool ModeSkipMap(const MapTable& map, RenderMode mode, MapTable* out);
+// map's first (MinIP: last) entry is visible. *clear (when given): the values
+// from the bottom (MinIP: the top) whose entries are transparent. The map
+// depends on those alone: the last one made is kept for the next render
+// (building 65536 entries cost a MIP of the walnut some 4 %).
+std::shared_ptr<const MapTable> ModeSkipMap(const MapTable& map, RenderMode mode,
+                                            uint32_t* clear = nullptr);
 
 // Whether the vector paths of shading and the MIP modes can take `vol`:
 // every voxel index and Q16 point in 32-bit lanes, at least two voxels
@@ -128,6 +139,9 @@ inline uint64_t WriteModeRow(const Job& j, uint32_t v, uint32_t u0,
 uint64_t Avx2ShadeRow(const Job& j, uint32_t v, std::vector<SampleRun>& runs);
 uint64_t Avx512ShadeRows(const Job& j, const RenderParams& p);
 uint64_t ViewBandShadeAvx2(const ViewJob& j, uint32_t row);
+// The same band in the AVX-512 stream of rays (software_view_avx512.cc,
+// software_view_shade512.h): cut to each ray's first and last kept sample.
+uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row);
 
 // ---- AVX2: eight lanes ----
 

@@ -6,6 +6,7 @@
 // (software_view_avx512.cc) sixteen.
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cstdlib>
 #include <chrono>
 #include <cstring>
@@ -86,9 +87,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // (ModeSkipMap), with the composite's leaps, and they are most of a CT's
   // empty space.
   RenderParams q = p;
-  MapTable skip_map;
-  if (mode) q.skip = p.skip && !p.want_values && ModeSkipMap(map, p.mode, &skip_map);
-  const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? skip_map : map, q);
+  std::shared_ptr<const MapTable> skip_map;
+  uint32_t clear = 0;  // the values at the bottom (MinIP: top) it skips
+  if (mode && p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode, &clear);
+  if (mode) q.skip = skip_map != nullptr;
+  const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? *skip_map : map, q);
   const ViewGeometry& geo = *view.geo;
   RenderResult res;
   res.engine = "software";
@@ -128,7 +131,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   bool trimmed = false;  // StreamBand's TrimRays cuts the rays' ends
   if (const ViewSkip* skip = view.rays->skip()) {
     estimate = view.rays->EstimateSkip(kSkipProbeStride);
-    trimmed = path == ViewPath::kAvx512 && !j.shade;
+    trimmed = path == ViewPath::kAvx512;
     // VRC_VIEW_LOOKUPS=always or never overrides the estimate (to
     // cross-check the paths; the images are the same).
     const char* force = std::getenv("VRC_VIEW_LOOKUPS");
@@ -142,14 +145,31 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
 #if VRC_HAVE_X86
   // Where the blocks are not looked up, the AVX-512 stream cuts each ray's
   // clear ends by these finer cells too (they cost some 3 % of the walnut's
-  // render and save a third of what is left after the blocks' cut).
+  // render and save a third of what is left after the blocks' cut); shaded
+  // too, by the map's clear ends as unshaded (a transparent entry stays so).
   ClearCells cells;
   std::shared_ptr<const CellRanges> ranges;
-  if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
+  if (path == ViewPath::kAvx512 && !mode && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
     ranges = CellRangesFor(vol, p);
     BuildClearCells(*ranges, j, &cells);
     j.cells = &cells;
+  }
+#endif
+#if VRC_HAVE_X86
+  // A MIP / MinIP of the picture in the AVX-512 stream looks its cells up on
+  // every step (BuildModeCells: only the kept blocks' cells read voxels):
+  // the clear blocks and cells, and, once a ray has a sample, the cells that
+  // cannot beat its m so far (skipping by value), leaping over each; and it
+  // stops at m = 2^r - 1 (MinIP: 0).
+  if (mode && path == ViewPath::kAvx512 && view.rays->skip() != nullptr) {
+    ViewJob ends = j;  // the skip map's clear ends (LutSpan's, known)
+    const bool max = p.mode == RenderMode::kMip;
+    ends.clear_lo = max ? static_cast<int32_t>(clear) - 1 : -1;
+    ends.clear_hi = max ? INT32_MAX : static_cast<int32_t>(map.size() - clear);
+    BuildModeCells(vol, *view.rays->skip(), ends, max, &shade.mode_cells,
+                   &shade.mode_cnx, &shade.mode_cnxy);
+    shade.mode_stop = true;
   }
 #endif
   // The samples the bands will step, from the estimate (or, without
@@ -169,12 +189,15 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
 #if VRC_HAVE_X86
   } else if (path != ViewPath::kScalar) {
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
-    // Shading and the modes at an angle run the AVX2 lanes on either
-    // instruction set (the AVX-512 composite path became a stream of rays,
-    // which the shaded groups were not written for).
-    const auto band = j.shade ? ViewBandShadeAvx2
-                              : (path == ViewPath::kAvx512 ? ViewBandAvx512 : ViewBandAvx2);
-    if (!j.shade) {  // the composite bands count the inside samples as they go
+    // Shading and the modes at an angle: the AVX-512 stream with their
+    // kinds (software_view_shade512.h), or the AVX2 lanes.
+    // A MIP reads its rays whole without skipping (or with its values
+    // wanted): the AVX2 lanes, whose emulated gathers beat the stream's
+    // there (the walnut at 35,25: 1.2 against 1.0 of the composite's speed).
+    const bool wide = path == ViewPath::kAvx512 && (!mode || q.skip);
+    const auto band = j.shade ? (wide ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
+                              : (wide ? ViewBandAvx512 : ViewBandAvx2);
+    if (!j.shade || wide) {  // these bands count the inside samples as they go
       j.inside = &inside;
       counted = true;
     }

@@ -21,6 +21,7 @@
 // Run where the CPU has AVX-512 F and BW (ChooseIsa). What each part costs
 // on this machine: docs/NUMERICS.md, "Any view direction".
 #include "host/engines/software/software_internal.h"
+#include "host/engines/software/software_shade.h"
 #include "host/engines/software/software_view_band.h"
 
 #if VRC_HAVE_X86
@@ -159,9 +160,15 @@ VRC_VIEW512_INLINE __m512i Channel(__m512i acc, __m512i x, __m512i w,
   return _mm512_min_epu32(_mm512_add_epi32(acc, d), c.max);
 }
 
-// One sample of the lanes in `todo` (its value v), per the contract.
+// One sample of the lanes in `todo` (its value v), per the contract, its
+// entry through shade(e, active) first (ShadeAt, software_view_shade512.h).
+struct Unshaded {
+  VRC_VIEW512_INLINE __m512i operator()(__m512i e, __mmask16) const { return e; }
+};
+template <typename Shade = Unshaded>
 VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
-                                    const uint32_t* lut, const Consts& c) {
+                                    const uint32_t* lut, const Consts& c,
+                                    const Shade& shade = Shade()) {
   const __mmask16 active = todo & _mm512_cmpgt_epi32_mask(c.stop, s.a);
   const __m512i at = _mm512_min_epu32(_mm512_max_epu32(v, c.lut_lo), c.lut_hi);
   // A sample of opacity 0 changes no accumulator (w = 0, and h < 128): a
@@ -172,8 +179,9 @@ VRC_VIEW512_INLINE void Composite16(Lanes& s, __m512i v, __mmask16 todo,
     s.n = _mm512_mask_add_epi32(s.n, active, s.n, c.inc);
     return;
   }
-  const __m512i e =
-      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, at, lut, 4);
+  const __m512i e = shade(
+      _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), todo, at, lut, 4),
+      active);
   const __m512i t = _mm512_sub_epi32(c.one, s.a);
   const __m512i w = _mm512_maskz_srli_epi32(
       active,
@@ -315,10 +323,23 @@ VRC_VIEW512_INLINE __m512i SkippableRun(const uint8_t* flags, __m512i p[3],
 // room to the cell's face that way over |D|, as LaneRun with r = 1 and
 // cells of 4 voxels).
 constexpr int kCellQ16Shift = 16 + __builtin_ctz(kCellEdge);
+// The samples from p on inside p's cell.
+VRC_VIEW512_INLINE __m512i CellLeap(const __m512i p[3], const Consts& c) {
+  const __m512i offm = _mm512_set1_epi32((1 << kCellQ16Shift) - 1);
+  __m512i t = _mm512_set1_epi32(INT32_MAX - 1);
+  for (int a = 0; a < 3; ++a) {
+    if (!c.leap_axis[a]) continue;
+    const __m512i off = _mm512_and_si512(p[a], offm);
+    const __m512i room = c.leap_pos[a] ? _mm512_sub_epi32(offm, off) : off;
+    t = _mm512_min_epi32(
+        t, _mm512_cvttps_epi32(
+               _mm512_mul_ps(_mm512_cvtepi32_ps(room), c.leap_scale[a])));
+  }
+  return _mm512_add_epi32(t, c.inc);
+}
 VRC_VIEW512_INLINE __m512i CellRun(const uint8_t* cells, __m512i p[3],
                                    __m512i limit, __m512i run, __mmask16 m,
                                    const Consts& c) {
-  const __m512i offm = _mm512_set1_epi32((1 << kCellQ16Shift) - 1);
   __mmask16 act = m & _mm512_cmpgt_epi32_mask(limit, run);
   while (act != 0) {
     const __m512i cell = _mm512_add_epi32(
@@ -330,17 +351,8 @@ VRC_VIEW512_INLINE __m512i CellRun(const uint8_t* cells, __m512i p[3],
                                                   cell, cells, 1);
     act = _mm512_mask_test_epi32_mask(act, f, c.m8);
     if (act == 0) break;
-    __m512i t = _mm512_set1_epi32(INT32_MAX - 1);
-    for (int a = 0; a < 3; ++a) {
-      if (!c.leap_axis[a]) continue;
-      const __m512i off = _mm512_and_si512(p[a], offm);
-      const __m512i room = c.leap_pos[a] ? _mm512_sub_epi32(offm, off) : off;
-      t = _mm512_min_epi32(
-          t, _mm512_cvttps_epi32(
-                 _mm512_mul_ps(_mm512_cvtepi32_ps(room), c.leap_scale[a])));
-    }
-    const __m512i step = _mm512_min_epi32(_mm512_add_epi32(t, c.inc),
-                                          _mm512_sub_epi32(limit, run));
+    const __m512i step =
+        _mm512_min_epi32(CellLeap(p, c), _mm512_sub_epi32(limit, run));
     run = _mm512_mask_add_epi32(run, act, run, step);
     for (int a = 0; a < 3; ++a) {
       p[a] = _mm512_mask_add_epi32(p[a], act, p[a],
@@ -479,28 +491,21 @@ VRC_VIEW512_INLINE void Refill(const RayList& rays, bool tails, uint32_t* next,
   *next += static_cast<uint32_t>(__builtin_popcount(free));
 }
 
-// One step of every live lane: its sample composited, or with skipping
-// (flags not null), where the sample's block may be skipped, a leap over
-// that sample and the rest of the ray's inside the cube of blocks around
-// it (ViewSkip::Leap: all skippable). The voxels are read for every live
-// lane (a mask does not make a gather cheaper), so that the reads need not
-// wait for the skipping's.
+// One step of every live lane: its sample taken (kind(s, v, todo, p): the
+// lanes in todo, their values v at points p), or with skipping (flags not
+// null), where kind.Keep leaves the sample out, a leap over it and the next
+// it shows skippable (the composite: the rest of the ray's inside the cube
+// of blocks around it, ViewSkip::Leap). The composite's voxels are read for
+// every live lane (a mask does not make a gather cheaper), so that the
+// reads need not wait for the skipping's; Keep may narrow that (`read`).
+template <typename Kind>
 VRC_VIEW512_INLINE void StepLanes(const uint16_t* vox, const uint8_t* flags,
-                                  const uint32_t* lut, bool prefetch,
-                                  const Consts& c, Stream* st) {
-  __mmask16 todo = st->live;
+                                  bool prefetch, const Consts& c, Stream* st,
+                                  const Kind& kind) {
+  __mmask16 todo = st->live, read = st->live;
   __m512i step = c.inc;
-  if (flags != nullptr) {
-    __m512i radius;
-    todo = Kept(flags, st->p, st->live, c, &radius);
-    const __mmask16 leap = st->live & ~todo;
-    if (leap != 0) {
-      const __m512i r =
-          _mm512_and_si512(radius, _mm512_set1_epi32(ViewSkip::kSkipBits));
-      step = _mm512_mask_mov_epi32(step, leap, LaneRun(st->p, r, c));
-    }
-  }
-  Composite16(st->s, Trilinear16(vox, st->p, st->live, c), todo, lut, c);
+  if (flags != nullptr) todo = kind.Keep(flags, st, &step, &read);
+  kind(st->s, Trilinear16(vox, st->p, read, c), todo, st->p);
   if (prefetch) Prefetch(vox, st->p, c);
   if (flags != nullptr) {
     for (int a = 0; a < 3; ++a) {
@@ -572,11 +577,50 @@ VRC_VIEW512_INLINE __mmask16 Done(const Stream& st, bool check_stop,
   return st.live & done;
 }
 
+// A composite stream's samples (StepLanes' kind) and finished lanes. Kinds
+// also give the blocks StepLanes looks up (flags, or null), which live lanes
+// keep their sample (Keep; *step the others' leaps, *read the lanes read)
+// and the stop: stops, the s.a at which a lane is done.
+struct CompositeLanes {
+  static constexpr bool kComposite = true;  // the tails apply
+  const uint32_t* lut;
+  const Consts& c;
+  const uint8_t* flags;
+  bool stops;
+  uint32_t stop;
+  CompositeLanes(const ViewJob& j, const Consts& consts)
+      : lut(j.lut), c(consts), flags(j.skip ? j.skip->flags() : nullptr),
+        stops(j.stop <= j.dp.One()), stop(j.stop) {}
+  VRC_VIEW512_INLINE __mmask16 Keep(const uint8_t* f, const Stream* st, __m512i* step,
+                                    __mmask16*) const {
+    __m512i radius;
+    const __mmask16 todo = Kept(f, st->p, st->live, c, &radius);
+    const __mmask16 leap = st->live & ~todo;
+    const __m512i r = _mm512_and_si512(radius, _mm512_set1_epi32(ViewSkip::kSkipBits));
+    if (leap != 0) *step = _mm512_mask_mov_epi32(*step, leap, LaneRun(st->p, r, c));
+    return todo;
+  }
+  VRC_VIEW512_INLINE void operator()(Lanes& s, __m512i v, __mmask16 todo,
+                                     const __m512i*) const {
+    Composite16(s, v, todo, lut, c);
+  }
+  VRC_VIEW512_INLINE uint64_t Write(const ViewJob& j, const Stream& st,
+                                    __mmask16 done, bool tails) const {
+    return WriteLanes(j, st, done, tails, c);
+  }
+};
+
+// The shaded and MIP / MinIP streams' kinds (ShadedLanes, ModeLanes).
+#include "host/engines/software/software_view_shade512.h"
+
 // Rows row .. row + kViewBandRows - 1 (those in the image): the rays in
 // lanes as two streams (StepLanes) stepped in turn, so that the one's reads
 // overlap the other's compositing, every lane busy until the band's rays
 // run out; the rows' inside samples added to *j.inside. A volume whose
-// points or indices do not fit 32-bit lanes goes one ray at a time.
+// points or indices do not fit 32-bit lanes goes one ray at a time. Kind
+// takes the samples and writes the lanes: CompositeLanes, ShadedLanes or
+// ModeLanes (software_view_shade512.h; Kind::kComposite: the tails apply).
+template <typename Kind>
 VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
@@ -588,8 +632,9 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   MakeConsts(j, &c);
   const uint16_t* vox = j.rays->volume().data();
   const ViewSkip* skip = j.skip;
-  const uint8_t* flags = skip ? skip->flags() : nullptr;
-  const bool stops = j.stop <= j.dp.One();
+  const Kind kind(j, c);
+  const uint8_t* flags = kind.flags;
+  const bool stops = kind.stops;
   uint64_t count = 0;
   // Each ray from its first kept sample to its last. Where the blocks are
   // not looked up, the samples cut off count as visited, as the clear
@@ -605,11 +650,11 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
     const uint64_t cut = TrimRays(trim->flags(),
                                   j.cells ? j.cells->flag.data() : nullptr, c,
                                   back, &rays);
-    tails = skip == nullptr && j.stop > 0;
+    tails = Kind::kComposite && skip == nullptr && j.stop > 0;
     if (tails) count += cut;
   }
   const bool prefetch = j.rays->volume().size() * 2 > kPrefetchAboveBytes;
-  const __m512i stop = _mm512_set1_epi32(static_cast<int>(j.stop));
+  const __m512i stop = _mm512_set1_epi32(static_cast<int>(kind.stop));
   const uint32_t total = static_cast<uint32_t>(rays.count.size());
   Stream st[2];
   for (Stream& x : st) {
@@ -624,11 +669,11 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
       if (x.live != 0xffff && next < total) Refill(rays, tails, &next, &x);
     }
     if ((st[0].live | st[1].live) == 0) break;
-    for (Stream& x : st) StepLanes(vox, flags, j.lut, prefetch, c, &x);
+    for (Stream& x : st) StepLanes(vox, flags, prefetch, c, &x, kind);
     for (Stream& x : st) {
       const __mmask16 done = Done(x, check_stop, stop);
       if (done != 0) {
-        count += WriteLanes(j, x, done, tails, c);
+        count += kind.Write(j, x, done, tails);
         x.live &= static_cast<__mmask16>(~done);
       }
     }
@@ -639,7 +684,13 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
 }  // namespace
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
-  return StreamBand(j, row);
+  return StreamBand<CompositeLanes>(j, row);
+}
+
+uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row) {
+  if (j.shade->mode == RenderMode::kComposite) return StreamBand<ShadedLanes>(j, row);
+  return j.shade->mode == RenderMode::kMip ? StreamBand<ModeLanes<true>>(j, row)
+                                           : StreamBand<ModeLanes<false>>(j, row);
 }
 
 #pragma GCC diagnostic pop

@@ -92,6 +92,79 @@ void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
   }
 }
 
+// The least and greatest voxel each cell of a kept block's row of cells
+// (y, z) reads, x .. x + kPer - 1 of them (the row's voxels from x0 on, 32
+// a vector, its rows over y and z: the cells and a voxel more on the + side).
+VRC_CELLS512 static void ModeCellRow(const Volume& vol, uint32_t x0, uint32_t y,
+                                     uint32_t z, uint32_t cells, uint16_t* lo,
+                                     uint16_t* hi) {
+  const auto& n = vol.dims();
+  const uint64_t sy = n[0], sz = uint64_t{n[0]} * n[1];
+  const uint32_t x1 = std::min(x0 + kCellEdge * cells, n[0] - 1);
+  const __mmask32 m = (__mmask32{1} << (x1 - x0 + 1)) - 1;
+  __m512i mn = _mm512_set1_epi16(-1), mx = _mm512_setzero_si512();
+  const uint32_t y1 = std::min(kCellEdge * (y + 1), n[1] - 1);
+  const uint32_t z1 = std::min(kCellEdge * (z + 1), n[2] - 1);
+  for (uint32_t vz = kCellEdge * z; vz <= z1; ++vz) {
+    for (uint32_t vy = kCellEdge * y; vy <= y1; ++vy) {
+      const __m512i v = _mm512_maskz_loadu_epi16(m, vol.data() + x0 + vy * sy + vz * sz);
+      mn = _mm512_mask_min_epu16(mn, m, mn, v);
+      mx = _mm512_max_epu16(mx, v);
+    }
+  }
+  alignas(64) uint16_t a[32], b[32];
+  _mm512_store_si512(a, mn);
+  _mm512_store_si512(b, mx);
+  for (uint32_t c = 0; c < cells; ++c) {
+    uint16_t l = 0xffff, h = 0;
+    for (uint32_t x = kCellEdge * c; x <= kCellEdge * (c + 1) && x0 + x <= x1; ++x) {
+      l = std::min(l, a[x]);
+      h = std::max(h, b[x]);
+    }
+    lo[c] = l;
+    hi[c] = h;
+  }
+}
+
+void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
+                    bool max, std::vector<uint32_t>* out, uint32_t* cnx,
+                    uint32_t* cnxy) {
+  const auto& n = vol.dims();
+  const uint32_t cx = (n[0] - 1) / kCellEdge + 1, cy = (n[1] - 1) / kCellEdge + 1;
+  const uint32_t cz = (n[2] - 1) / kCellEdge + 1;
+  const auto& nb = skip.blocks();
+  const uint8_t* flags = skip.flags();
+  constexpr uint32_t kPer = kBlockEdge / kCellEdge;  // cells a block's edge
+  out->assign(uint64_t{cx} * cy * cz + 4, 0);
+  *cnx = cx;
+  *cnxy = cx * cy;
+  for (uint32_t bz = 0; bz < nb[2]; ++bz) {
+    for (uint32_t by = 0; by < nb[1]; ++by) {
+      for (uint32_t bx = 0; bx < nb[0]; ++bx) {
+        const uint32_t radius =
+            flags[bx + uint64_t{nb[0]} * (by + uint64_t{nb[1]} * bz)] & ViewSkip::kSkipBits;
+        const uint32_t x0 = kPer * bx, cells = std::min(kPer, cx - x0);
+        for (uint32_t z = kPer * bz; z < std::min(kPer * (bz + 1), cz); ++z) {
+          for (uint32_t y = kPer * by; y < std::min(kPer * (by + 1), cy); ++y) {
+            uint32_t* w = out->data() + x0 + uint64_t{cx} * (y + uint64_t{cy} * z);
+            if (radius != 0) {  // no voxel read
+              for (uint32_t c = 0; c < cells; ++c) w[c] = radius;
+              continue;
+            }
+            uint16_t lo[kPer], hi[kPer];
+            ModeCellRow(vol, kCellEdge * x0, y, z, cells, lo, hi);
+            for (uint32_t c = 0; c < cells; ++c) {
+              const bool clear = static_cast<int32_t>(hi[c]) <= j.clear_lo ||
+                                 static_cast<int32_t>(lo[c]) >= j.clear_hi;
+              w[c] = (clear ? 32u : 0u) | (max ? hi[c] : 0xffffu ^ lo[c]) << 16;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 #pragma GCC diagnostic pop
 
 }  // namespace vrc::host::software

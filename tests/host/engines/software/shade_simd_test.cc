@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -480,6 +481,190 @@ TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
   }
   if (std::string(SoftwareIsaName()) != "scalar") {
     EXPECT_TRUE(skipped_some);
+  }
+}
+
+}  // namespace
+}  // namespace vrc::host
+
+namespace vrc::host {
+namespace {
+
+// VRC_VIEW_LOOKUPS for one scope (always, never: the any-view paths look
+// the blocks up on every ray, or only cut the rays' ends; empty: as the
+// engine judges), restored after.
+class ScopedLookups {
+ public:
+  explicit ScopedLookups(const std::string& value) {
+    if (const char* old = std::getenv("VRC_VIEW_LOOKUPS")) old_ = old, had_ = true;
+    if (value.empty()) {
+      unsetenv("VRC_VIEW_LOOKUPS");
+    } else {
+      setenv("VRC_VIEW_LOOKUPS", value.c_str(), 1);
+    }
+  }
+  ~ScopedLookups() {
+    if (had_) {
+      setenv("VRC_VIEW_LOOKUPS", old_.c_str(), 1);
+    } else {
+      unsetenv("VRC_VIEW_LOOKUPS");
+    }
+  }
+
+ private:
+  std::string old_;
+  bool had_ = false;
+};
+
+// Air below `cut` (noise), a few small balls of values above it, and
+// specks above it on the last voxel of blocks on all three axes (x, y, z =
+// 7 mod 8). A sample reads its floor corner's block and the + neighbours,
+// so a speck there is read by the samples at the very faces of the region
+// the skipping keeps around it: a ray's first or last kept sample is then
+// often its maximum (or, shaded, its only visible sample), and a stream that
+// cut one kept sample too many would change the picture.
+Volume SpeckVolume(std::mt19937& rng, const std::array<uint32_t, 3>& n, int bits,
+                   uint32_t cut) {
+  Volume vol(n[0], n[1], n[2], bits);
+  const uint32_t top = vol.max_value();
+  for (uint64_t i = 0; i < vol.size(); ++i) vol.data()[i] = static_cast<uint16_t>(rng() % cut);
+  const auto bright = [&] { return static_cast<uint16_t>(cut + 1 + rng() % (top - cut)); };
+  for (int b = 0; b < 3; ++b) {
+    const double cx = rng() % n[0], cy = rng() % n[1], cz = rng() % n[2], r = 2 + rng() % 3;
+    for (uint32_t z = 0; z < n[2]; ++z)
+      for (uint32_t y = 0; y < n[1]; ++y)
+        for (uint32_t x = 0; x < n[0]; ++x)
+          if (std::hypot(x - cx, y - cy, z - cz) < r) vol.at(x, y, z) = bright();
+  }
+  for (int s = 0; s < 10; ++s) {
+    uint32_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = s % 2 ? rng() % n[a] : std::min(n[a] - 1, 8 * static_cast<uint32_t>(rng() % (n[a] / 8 + 1)) + 7);
+    }
+    vol.at(c[0], c[1], c[2]) = bright();
+  }
+  return vol;
+}
+
+// A MIP / MinIP ray's extreme value per pixel, read literally (every k,
+// Inside, TrilinearSample), -1 where the ray has no inside sample.
+std::vector<int32_t> ModeReference(const Volume& vol, const ViewBasis& view, bool max) {
+  const ViewGeometry geo(vol, view, BBox::Whole(vol));
+  std::vector<int32_t> m(uint64_t{geo.width()} * geo.height(), -1);
+  for (uint32_t j = 0; j < geo.height(); ++j) {
+    for (uint32_t i = 0; i < geo.width(); ++i) {
+      int32_t& best = m[uint64_t{j} * geo.width() + i];
+      for (int64_t k = geo.k_lo(); k <= geo.k_hi(); ++k) {
+        const Q16Point q = geo.Point(i, j, k);
+        if (!geo.Inside(q)) continue;
+        const int32_t s = TrilinearSample(vol, q);
+        if (best < 0 || (max ? s > best : s < best)) best = s;
+      }
+    }
+  }
+  return m;
+}
+
+// The AVX-512 stream's cut (each ray from its first to its last sample the
+// skipping keeps, by blocks and by the finer clear cells) and leaps, shaded
+// and in the MIP modes, against the contract read literally, on random
+// speck volumes at random views (printed), B 8, 12 and 16, skipping on and
+// off, the values wanted or not, the blocks looked up always, never or as
+// the engine judges. Every ISA meets the same reference (the AVX2 lanes
+// and the scalar rays too).
+TEST(ShadeSimd, StreamsCutRaysToTheirKeptSamplesExactly) {
+  std::mt19937 rng(test::Seed());
+  const auto engine = MakeSoftwareRenderer();
+  uint64_t read_picture = 0, read_values = 0;
+  for (int t = 0; t < 6; ++t) {
+    const int voxel_bits = t % 3 == 0 ? 8 : t % 3 == 1 ? 12 : 16;
+    const std::array<uint32_t, 3> n = {40 + static_cast<uint32_t>(rng() % 24),
+                                       33 + static_cast<uint32_t>(rng() % 24),
+                                       30 + static_cast<uint32_t>(rng() % 24)};
+    const uint32_t top = (1u << voxel_bits) - 1;
+    const uint32_t cut = top / 16 + static_cast<uint32_t>(rng() % (top / 16));
+    const Volume base = SpeckVolume(rng, n, voxel_bits, cut);
+    // Transparent below the cut and in a band above it (MinIP: the same
+    // from the top: volume and map flipped).
+    const uint32_t b1 = cut + (top - cut) / 3, b2 = b1 + (top - cut) / 8;
+    MapTable base_map(voxel_bits);
+    for (uint32_t v = 0; v <= top; ++v) {
+      const bool clear = v < cut || (v >= b1 && v < b2);
+      base_map.set_entry(v, clear ? 0 : PackEntry(rng() % 256, rng() % 256, rng() % 256,
+                                                  1 + rng() % 127));
+    }
+    for (RenderMode mode : {RenderMode::kMip, RenderMode::kMinip, RenderMode::kComposite}) {
+      const bool flip = mode == RenderMode::kMinip;
+      Volume vol = base;
+      MapTable map(voxel_bits);
+      for (uint32_t v = 0; v <= top; ++v) map.set_entry(v, base_map.entry(flip ? top - v : v));
+      if (flip) {
+        for (uint64_t i = 0; i < vol.size(); ++i) vol.data()[i] = static_cast<uint16_t>(top - vol.data()[i]);
+      }
+      const Scene s{mode == RenderMode::kComposite ? RandomShade(rng, true, rng() % 2 == 0)
+                                                   : nullptr,
+                    mode};
+      const double az = rng() % 3600 / 10.0, el = static_cast<double>(rng() % 1600) / 10.0 - 80;
+      const ViewBasis view = BasisFromAngles(az, el);
+      std::vector<int32_t> m;
+      if (mode != RenderMode::kComposite) m = ModeReference(vol, view, mode == RenderMode::kMip);
+      for (int bits : {8, 12, 16}) {
+        const Rounding rd = rng() % 2 ? Rounding::kTrunc : Rounding::kNearest;
+        AccumImage want;
+        RenderParams p = Params(s, bits, rd, false);
+        p.view = view;
+        if (mode == RenderMode::kComposite) {
+          want = ViewReference(vol, map, s, p);
+        } else {
+          const ViewGeometry geo(vol, view, BBox::Whole(vol));
+          want = AccumImage(geo.width(), geo.height(), bits);
+          for (uint32_t j = 0; j < geo.height(); ++j) {
+            for (uint32_t i = 0; i < geo.width(); ++i) {
+              const int32_t best = m[uint64_t{j} * geo.width() + i];
+              Accum a;
+              if (best >= 0) p.datapath.Sample(a, map.entry(static_cast<uint16_t>(best)));
+              want.set(i, j, a);
+            }
+          }
+        }
+        for (bool skip : {false, true}) {
+          for (bool values : {true, false}) {
+            if (!values && mode == RenderMode::kComposite) continue;
+            for (const std::string lookups : {"", "always", "never"}) {
+              if (!skip && !lookups.empty()) continue;
+              const ScopedLookups scope(lookups);
+              p.skip = skip;
+              p.want_values = values;
+              const RenderResult got = engine->Render(vol, map, p);
+              const std::string what = What(s, p, voxel_bits) + " size " + std::to_string(n[0]) +
+                                       "x" + std::to_string(n[1]) + "x" + std::to_string(n[2]) +
+                                       " cut " + std::to_string(cut) + " view " +
+                                       std::to_string(az) + "," + std::to_string(el) +
+                                       " values " + std::to_string(values) + " lookups '" +
+                                       lookups + "'";
+              ExpectSame(got.accum, want, what);
+              if (mode == RenderMode::kComposite) continue;
+              if (values) {
+                ASSERT_EQ(got.values.size(), m.size()) << what;
+                uint64_t wrong = 0;
+                for (size_t i = 0; i < m.size(); ++i) {
+                  if (got.values[i] != std::max(m[i], 0) && wrong++ == 0) {
+                    ADD_FAILURE() << what << " value " << i << ": got " << got.values[i]
+                                  << ", want " << std::max(m[i], 0);
+                  }
+                }
+                EXPECT_EQ(wrong, 0u) << what;
+              }
+              if (skip) (values ? read_values : read_picture) += got.stats.samples_visited;
+            }
+          }
+        }
+      }
+    }
+  }
+  // The picture alone leaves the air out on the vector paths.
+  if (std::string(SoftwareIsaName()) != "scalar") {
+    EXPECT_LT(read_picture * 4, read_values * 3) << read_picture << " of " << read_values;
   }
 }
 
