@@ -183,6 +183,7 @@ struct ShadedLanes : CompositeLanes {
 template <bool kMax>
 struct ModeLanes {
   static constexpr bool kComposite = false;
+  static constexpr int kLeaps = 3;  // a step's leaps at most (1, 3, all: 3 was best)
   const Consts& c;
   const uint8_t* flags;
   bool stops;
@@ -203,11 +204,11 @@ struct ModeLanes {
   // Moves every live lane on to its next sample to take, leaping from cell
   // to cell (the cells' words are in the cache: the voxels are read only at
   // the samples taken); those that run out of samples are not read.
-  VRC_VIEW512_INLINE __mmask16 Keep(const uint8_t* f, Stream* st, __m512i*,
+  VRC_VIEW512_INLINE __mmask16 Keep(const uint8_t* f, Stream* st, __m512i* step,
                                     __mmask16* read) const {
     const __mmask16 had = _mm512_test_epi32_mask(st->s.r, st->s.r);
     __mmask16 act = st->live;
-    while (act != 0) {
+    for (int i = 0; act != 0 && i < kLeaps; ++i) {
       const __m512i cell = _mm512_add_epi32(
           _mm512_srai_epi32(st->p[0], kCellQ16Shift),
           _mm512_add_epi32(
@@ -234,7 +235,9 @@ struct ModeLanes {
       st->left = _mm512_mask_sub_epi32(st->left, act, st->left, run);
       act &= _mm512_cmpgt_epi32_mask(st->left, _mm512_setzero_si512());
     }
-    *read = st->live & _mm512_cmpgt_epi32_mask(st->left, _mm512_setzero_si512());
+    // The lanes still leaping go on next step (step 0: they are moved on).
+    *step = _mm512_maskz_mov_epi32(static_cast<__mmask16>(~act), c.inc);
+    *read = st->live & ~act & _mm512_cmpgt_epi32_mask(st->left, _mm512_setzero_si512());
     return *read;
   }
   VRC_VIEW512_INLINE void operator()(Lanes& s, __m512i v, __mmask16 todo,
@@ -253,17 +256,21 @@ struct ModeLanes {
     const ShadeJob& s = *j.shade;
     GroupEnd<kLanes16> e;
     alignas(64) int32_t pixel[kLanes16];
-    _mm512_mask_compressstoreu_epi32(e.a, done, st.s.a);
+    // m and its entry, all the lanes' loads at once (the table is large).
+    const __m512i m = kMax ? st.s.a : _mm512_xor_si512(st.s.a, c.m16);
+    const __mmask16 had = done & _mm512_test_epi32_mask(st.s.r, st.s.r);
+    _mm512_mask_compressstoreu_epi32(e.a, done, m);
+    _mm512_mask_compressstoreu_epi32(
+        e.g, done, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), had, m, j.lut, 4));
     _mm512_mask_compressstoreu_epi32(e.r, done, st.s.r);
     _mm512_mask_compressstoreu_epi32(e.n, done, st.s.n);
     _mm512_mask_compressstoreu_epi32(pixel, done, st.pixel);
     uint64_t count = 0;
     for (int l = 0, n = __builtin_popcount(done); l < n; ++l) {
       const uint32_t q = static_cast<uint32_t>(pixel[l]);
-      const uint32_t u = q & 0xffff, v = q >> 16;
-      const uint32_t m = kMax ? e.a[l] : e.a[l] ^ 0xffff;
+      const uint32_t u = q & 0xffff, v = q >> 16, m = e.a[l];
       const bool had = e.r[l] != 0;
-      j.out->set(u, v, had ? ModeAccum(j.dp, j.lut[m]) : Accum{});
+      j.out->set(u, v, had ? ModeAccum(j.dp, e.g[l]) : Accum{});
       if (s.values) {
         s.values[uint64_t{v} * s.values_width + u] = static_cast<uint16_t>(had ? m : 0);
       }
