@@ -219,11 +219,11 @@ void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out);
 // clear ends (LutSpan of that map), and in the top 16 bits the greatest of
 // them (MinIP: 65535 less the least), so that a sample there cannot change
 // a ray's m (the stream's, MinIP 65535 less it) of at least that
-// (docs/DATAPATH.md "MIP and MinIP", skipping by value).
+// (docs/DATAPATH.md "MIP and MinIP", skipping by value). On `threads`.
 constexpr uint32_t kModeCellBits = 63;  // a block's radius or a clear cell (32)
 void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
-                    bool max, std::vector<uint32_t>* out, uint32_t* cnx,
-                    uint32_t* cnxy);
+                    bool max, int threads, std::vector<uint32_t>* out,
+                    uint32_t* cnx, uint32_t* cnxy);
 #endif
 
 // The paths: the samples composited of row v (band vb: rows vb .. vb +

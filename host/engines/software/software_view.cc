@@ -167,7 +167,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     const bool max = p.mode == RenderMode::kMip;
     ends.clear_lo = max ? static_cast<int32_t>(clear) - 1 : -1;
     ends.clear_hi = max ? INT32_MAX : static_cast<int32_t>(map.size() - clear);
-    BuildModeCells(vol, *view.rays->skip(), ends, max, &shade.mode_cells,
+    BuildModeCells(vol, *view.rays->skip(), ends, max, p.threads, &shade.mode_cells,
                    &shade.mode_cnx, &shade.mode_cnxy);
     shade.mode_stop = true;
   }

@@ -127,8 +127,8 @@ VRC_CELLS512 static void ModeCellRow(const Volume& vol, uint32_t x0, uint32_t y,
 }
 
 void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
-                    bool max, std::vector<uint32_t>* out, uint32_t* cnx,
-                    uint32_t* cnxy) {
+                    bool max, int threads, std::vector<uint32_t>* out,
+                    uint32_t* cnx, uint32_t* cnxy) {
   const auto& n = vol.dims();
   const uint32_t cx = (n[0] - 1) / kCellEdge + 1, cy = (n[1] - 1) / kCellEdge + 1;
   const uint32_t cz = (n[2] - 1) / kCellEdge + 1;
@@ -138,7 +138,8 @@ void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
   out->assign(uint64_t{cx} * cy * cz + 4, 0);
   *cnx = cx;
   *cnxy = cx * cy;
-  for (uint32_t bz = 0; bz < nb[2]; ++bz) {
+  // Slab by slab of blocks on the threads (each writes its own cells).
+  ParallelFor(nb[2], threads, [&](uint32_t bz) {
     for (uint32_t by = 0; by < nb[1]; ++by) {
       for (uint32_t bx = 0; bx < nb[0]; ++bx) {
         const uint32_t radius =
@@ -162,7 +163,7 @@ void BuildModeCells(const Volume& vol, const ViewSkip& skip, const ViewJob& j,
         }
       }
     }
-  }
+  });
 }
 
 #pragma GCC diagnostic pop
