@@ -191,10 +191,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     const uint32_t bands = (geo.height() + kViewBandRows - 1) / kViewBandRows;
     // Shading and the modes at an angle: the AVX-512 stream with their
     // kinds (software_view_shade512.h), or the AVX2 lanes.
-    // A MIP reads its rays whole without skipping (or with its values
-    // wanted): the AVX2 lanes, whose emulated gathers beat the stream's
-    // there (the walnut at 35,25: 1.2 against 1.0 of the composite's speed).
-    const bool wide = path == ViewPath::kAvx512 && (!mode || q.skip);
+    const bool wide = path == ViewPath::kAvx512;
     const auto band = j.shade ? (wide ? ViewBandShadeAvx512 : ViewBandShadeAvx2)
                               : (wide ? ViewBandAvx512 : ViewBandAvx2);
     if (!j.shade || wide) {  // these bands count the inside samples as they go
