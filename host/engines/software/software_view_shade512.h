@@ -256,24 +256,29 @@ struct ModeLanes {
     const ShadeJob& s = *j.shade;
     GroupEnd<kLanes16> e;
     alignas(64) int32_t pixel[kLanes16];
-    // m and its entry, all the lanes' loads at once (the table is large).
+    alignas(64) uint32_t value[kLanes16];
+    // m and its entry, all the lanes' loads at once (the table is large),
+    // and one sample of it on a cleared ray as Composite16 takes it (t =
+    // ONE); a lane without a sample has entry 0, so all its accumulators 0.
     const __m512i m = kMax ? st.s.a : _mm512_xor_si512(st.s.a, c.m16);
     const __mmask16 had = done & _mm512_test_epi32_mask(st.s.r, st.s.r);
-    _mm512_mask_compressstoreu_epi32(e.a, done, m);
-    _mm512_mask_compressstoreu_epi32(
-        e.g, done, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), had, m, j.lut, 4));
-    _mm512_mask_compressstoreu_epi32(e.r, done, st.s.r);
+    const __m512i zero = _mm512_setzero_si512();
+    const __m512i en = _mm512_mask_i32gather_epi32(zero, had, m, j.lut, 4);
+    const __m512i w = _mm512_srli_epi32(
+        _mm512_add_epi32(_mm512_mullo_epi32(c.one, _mm512_srli_epi32(en, 24)), c.h), 7);
+    _mm512_mask_compressstoreu_epi32(e.a, done, w);
+    _mm512_mask_compressstoreu_epi32(e.r, done, Channel(zero, _mm512_srli_epi32(en, 16), w, c));
+    _mm512_mask_compressstoreu_epi32(e.g, done, Channel(zero, _mm512_srli_epi32(en, 8), w, c));
+    _mm512_mask_compressstoreu_epi32(e.b, done, Channel(zero, en, w, c));
     _mm512_mask_compressstoreu_epi32(e.n, done, st.s.n);
+    _mm512_mask_compressstoreu_epi32(value, done, _mm512_maskz_mov_epi32(had, m));
     _mm512_mask_compressstoreu_epi32(pixel, done, st.pixel);
     uint64_t count = 0;
     for (int l = 0, n = __builtin_popcount(done); l < n; ++l) {
       const uint32_t q = static_cast<uint32_t>(pixel[l]);
-      const uint32_t u = q & 0xffff, v = q >> 16, m = e.a[l];
-      const bool had = e.r[l] != 0;
-      j.out->set(u, v, had ? ModeAccum(j.dp, e.g[l]) : Accum{});
-      if (s.values) {
-        s.values[uint64_t{v} * s.values_width + u] = static_cast<uint16_t>(had ? m : 0);
-      }
+      const uint32_t u = q & 0xffff, v = q >> 16;
+      j.out->set(u, v, Accum{e.r[l], e.g[l], e.b[l], e.a[l]});
+      if (s.values) s.values[uint64_t{v} * s.values_width + u] = static_cast<uint16_t>(value[l]);
       count += e.n[l];
     }
     return count;
