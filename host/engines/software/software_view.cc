@@ -167,7 +167,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     const bool max = p.mode == RenderMode::kMip;
     ends.clear_lo = max ? static_cast<int32_t>(clear) - 1 : -1;
     ends.clear_hi = max ? INT32_MAX : static_cast<int32_t>(map.size() - clear);
-    BuildModeCells(vol, *view.rays->skip(), ends, max, p.threads, &shade.mode_cells,
+    // On the threads only where many blocks are kept: the walnut keeps 5 %,
+    // some 40 us of work, less than handing half of it to another thread.
+    const int threads = view.rays->skip()->skipped_fraction() < 0.5 ? p.threads : 1;
+    BuildModeCells(vol, *view.rays->skip(), ends, max, threads, &shade.mode_cells,
                    &shade.mode_cnx, &shade.mode_cnxy);
     shade.mode_stop = true;
   }
