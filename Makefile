@@ -39,7 +39,10 @@
 #                   file (not in `make test`: some 15 minutes) -> $(BUILD)/coverage
 #   make mutate     single mutations of rtl/ and host/core/datapath.*, each against the
 #                   fast tests that should kill it -> $(BUILD)/mutate/report.json
-#   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json
+#   make fpga       synthesis, place and route on an iCE40 HX8K board; build/fpga/report.json,
+#                   then make fpga-raycast
+#   make fpga-raycast  one pipeline of the ray-casting core on the iCE40 UP5K, else the
+#                   HX8K; build/fpga/raycast/report.json
 #   make fuzz       the parsers, the viewer's request reader and the slice-stack
 #                   reader under libFuzzer, FUZZ_SECONDS each (FUZZ_SEED=N replays)
 #   make board      the SystemC/TLM board: the 1998 board against the improved one
@@ -76,7 +79,7 @@ ALL_SC_WIDTHS := 8;12;16
 DEMO_WIDTHS ?= 12
 
 .PHONY: all deps check-deps configure build test test-data data demo bench bench-peer lint formal \
-        cross-sim coverage mutate fpga fuzz board clean compat install package
+        cross-sim coverage mutate fpga fpga-raycast fuzz board clean compat install package
 
 # The targets that run tests need them built (-DVRC_BUILD_TESTS=ON) and the
 # full set of packages; demo, install and package only the minimal one (the
@@ -187,6 +190,10 @@ mutate: configure
 
 fpga: deps
 	@bash scripts/fpga.sh
+	@bash scripts/fpga_raycast.sh
+
+fpga-raycast: deps
+	@bash scripts/fpga_raycast.sh
 
 board: build
 	@cd $(BUILD) && ctest --output-on-failure -V -R 'Systemc|BusTiming' | \

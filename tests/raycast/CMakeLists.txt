@@ -54,3 +54,18 @@ vvp -n rc_front.vvp | tee rc_front.log; grep -q 'rc front agrees' rc_front.log; 
 ! grep -q MISMATCH rc_front.log")
 set_tests_properties(raycast_front_xsim PROPERTIES LABELS "rtl" TIMEOUT 300)
 set_tests_properties(raycast_front_lint raycast_front_synth PROPERTIES TIMEOUT 600)
+
+# One pipeline of the ray-casting core for the iCE40 (rtl/fpga/vrc_rc_fpga_pipe.sv,
+# docs/FPGA.md "The ray-casting pipeline"): Verilator -Wall at B = 8, 12, 16,
+# and Yosys synth_ice40 + nextpnr --pack-only for the UP5K at B = 12 (its
+# blocks all there, its DSP/RAM/SPRAM budget kept, no latch or warning;
+# about 2 minutes, so label slow). Placement and Fmax: make fpga-raycast.
+add_test(NAME raycast_fpga_lint
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fpga/raycast_synth.sh lint
+                 ${PROJECT_SOURCE_DIR} ${VRC_VERILATOR})
+set_tests_properties(raycast_fpga_lint PROPERTIES LABELS "lint" TIMEOUT 300)
+add_test(NAME FpgaSynth.RaycastPipelineUp5kB12FitsItsBudgetsNoLatches
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fpga/raycast_synth.sh synth
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fpga_raycast)
+set_tests_properties(FpgaSynth.RaycastPipelineUp5kB12FitsItsBudgetsNoLatches
+                     PROPERTIES LABELS "fpga;slow" TIMEOUT 900)
