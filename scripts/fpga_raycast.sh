@@ -27,6 +27,8 @@
 #                    and front when the whole fits no part)
 #   FPGA_RC_PARTS    parts to try in order, up5k and/or hx8k ("up5k hx8k");
 #                    a later part is built only when the earlier ones do not fit
+#   FPGA_RC_VOXBITS  the interpolated bits of each voxel, VoxWidth (16; 8 is
+#                    the 1998 board's data and halves the interpolator)
 #   FPGA_RC_MHZ      the clock constraint (24: the UP5K's 48 MHz oscillator / 2)
 #   FPGA_RC_PACK_ONLY 1: synthesis and packing only, no placement (the CTest)
 #   FPGA_RC_GRADIENT 1: also synthesise vrc_rc_gradient alone for the UP5K
@@ -40,6 +42,8 @@ seeds=${FPGA_RC_SEEDS:-"1 2 3"}
 parts=${FPGA_RC_PARTS:-"up5k hx8k"}
 designs=${FPGA_RC_DESIGNS:-}
 mhz=${FPGA_RC_MHZ:-24}
+voxbits=${FPGA_RC_VOXBITS:-16}
+export FPGA_RC_VOXBITS=$voxbits
 gradient=${FPGA_RC_GRADIENT:-0}
 pack_only=${FPGA_RC_PACK_ONLY:-0}
 
@@ -55,6 +59,10 @@ for b in $widths; do
     exit 2
   fi
 done
+if ! [[ $voxbits =~ ^[0-9]+$ ]] || [ "$voxbits" -lt 8 ] || [ "$voxbits" -gt 16 ]; then
+  echo "fpga-raycast: FPGA_RC_VOXBITS: '$voxbits' outside 8..16" >&2
+  exit 2
+fi
 for s in $seeds; do
   [[ $s =~ ^[0-9]+$ ]] || { echo "fpga-raycast: FPGA_RC_SEEDS: seed '$s' is not a number" >&2; exit 2; }
 done
@@ -78,6 +86,7 @@ srcs+=("$repo/rtl/raycast/vrc_rc_raygen.sv" "$repo/rtl/raycast/vrc_rc_lerp.sv"
 # One JSON object a build, on stdout; logs in $dir.
 build() {
   local design=$1 part=$2 bits=$3 name=${1}_${2}_b${3} pnum
+  [ "$voxbits" = 16 ] || name+=_v$voxbits
   case $design in whole) pnum=0 ;; back) pnum=1 ;; front) pnum=2 ;; esac
   local dir=$out/$name top synth chparams pnr_args
   mkdir -p "$dir"
@@ -95,12 +104,12 @@ build() {
       select a:mul2dsp; setattr -unset mul2dsp; opt_expr -fine; wreduce; select -clear;
       ice40_dsp t:\$mul %n; chtype -set \$mul t:\$__soft_mul;
       synth_ice40 -spram -top $top -run coarse: -json $dir/$name.json"
-    chparams="-set AccWidth $bits -set Part $pnum"
+    chparams="-set AccWidth $bits -set VoxWidth $voxbits -set Part $pnum"
     pnr_args=(--up5k --package sg48 --pcf "$repo/constraints/up5k_sg48_sdram.pcf")
   else
     top=vrc_rc_fpga_pipe
     synth="synth_ice40 -top $top -json $dir/$name.json"
-    chparams="-set AccWidth $bits -set TableBits 8 -set Part $pnum"
+    chparams="-set AccWidth $bits -set VoxWidth $voxbits -set TableBits 8 -set Part $pnum"
     pnr_args=(--hx8k --package ct256)
   fi
   echo "fpga-raycast: $name: synth_ice40 ..." >&2

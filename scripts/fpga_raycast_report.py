@@ -53,6 +53,7 @@ def entry(design, part, bits, top, mhz, stat_path, pack_log, results):
     util = utilisation(pack_log)
     e = {"design": design, "part": part, "device": PARTS[part], "bits": int(bits), "top": top,
          "target_mhz": float(mhz)}
+    e["vox_bits"] = int(os.environ.get("FPGA_RC_VOXBITS", "16"))
     e.update(yosys_counts(stat_path))
     e["utilisation"] = {k: list(util[k]) for k in RESOURCES if k in util}
     e["over"] = over(util)
@@ -89,9 +90,9 @@ def summary(out, seeds, mhz, entries):
              f"`make fpga-raycast` (scripts/fpga_raycast.sh): rtl/fpga/vrc_rc_fpga_pipe.sv, Yosys "
              f"synth_ice40, nextpnr-ice40 at {mhz} MHz, seeds {seeds}. Counts are Yosys's; "
              "the utilisation is nextpnr's after packing (used / available).", "",
-             "| design | part | B | LUT4 | flip-flops | SB_CARRY | SB_MAC16 | SB_RAM40_4K | SPRAM | "
+             "| design | part | B | voxel bits | LUT4 | flip-flops | SB_CARRY | SB_MAC16 | SB_RAM40_4K | SPRAM | "
              "logic cells | DSP | block RAM | fits | Fmax (MHz) by seed |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for e in builds:
         u = e["utilisation"]
 
@@ -101,7 +102,7 @@ def summary(out, seeds, mhz, entries):
             used, avail = u[k]
             return f"{used} / {avail} ({pct(used, avail)})"
         fm = ", ".join(f"{s['seed']}: {s['fmax_mhz']:.2f}" for s in e["seeds"]) or "not placed"
-        lines.append(f"| {DESIGNS[e['design']]} | {e['device']} | {e['bits']} | {e['luts']} | {e['ffs']} | {e['carries']} | "
+        lines.append(f"| {DESIGNS[e['design']]} | {e['device']} | {e['bits']} | {e.get('vox_bits', 16)} | {e['luts']} | {e['ffs']} | {e['carries']} | "
                      f"{e['mac16']} | {e['brams']} | {e['sprams']} | {cell('ICESTORM_LC')} | "
                      f"{cell('ICESTORM_DSP')} | {cell('ICESTORM_RAM')} | "
                      f"{'yes' if e['fits'] else '**no**'} | {fm} |")

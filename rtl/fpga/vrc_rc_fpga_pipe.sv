@@ -357,6 +357,10 @@ module vrc_rc_fpga_pipe #(
 
     for (genvar n = 0; n < 8; n++) begin : g_corner
       assign i_vox[VoxWidth*n +: VoxWidth] = c_vox[16*n +: VoxWidth];
+      if (VoxWidth < 16) begin : g_high
+        logic unused_high;  // bits above the data's r
+        assign unused_high = ^c_vox[16*n + VoxWidth +: 16 - VoxWidth];
+      end
     end
 
     vrc_rc_interp #(.VoxWidth(VoxWidth), .Signed(0), .TagWidth(2)) u_interp (
@@ -378,7 +382,7 @@ module vrc_rc_fpga_pipe #(
 
     vrc_rc_fpga_table #(.TableBits(TableBits)) u_table (
       .clk_i, .we_i(table_wr), .re_i(i_fire),
-      .addr_i(table_wr ? bus_addr[TableBits+1:2] : i_value[TableBits-1:0]),
+      .addr_i(table_wr ? bus_addr[TableBits+1:2] : TableBits'(i_value)),
       .wdata_i(bus_wdata), .rdata_o(entry));
 
     always_ff @(posedge clk_i or negedge rst_ni) begin

@@ -42,6 +42,10 @@ if [ "$mode" = lint ]; then
       fi
     done
   done
+  # 8-bit voxels (FPGA_RC_VOXBITS=8): the value is narrower than the table's index.
+  out=$("$verilator" --lint-only -Wall -GAccWidth=12 -GVoxWidth=8 -GPart=1 --top-module vrc_rc_fpga_pipe \
+        "${srcs[@]}" 2>&1 | grep -v -e '^- V e r i l a t i o n   R e p o r t' -e '^- Verilator: ' || true)
+  if [ -n "$out" ]; then echo "lint VoxWidth=8: FAILED"; echo "$out"; failed=1; else echo "lint VoxWidth=8: clean"; fi
   exit $failed
 fi
 
