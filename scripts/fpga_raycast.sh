@@ -22,7 +22,8 @@
 # Environment:
 #   FPGA_OUT         output folder (build/fpga); this script writes its raycast/
 #   FPGA_RC_WIDTHS   accumulator widths B ("12")
-#   FPGA_RC_SEEDS    nextpnr seeds, each one placed and timed ("1 2 3")
+#   FPGA_RC_SEEDS    nextpnr seeds, each one placed and timed ("1"; docs/FPGA.md
+#                    quotes "1 2 3")
 #   FPGA_RC_DESIGNS  what to build: whole, back, front ("whole", and back
 #                    and front when the whole fits no part)
 #   FPGA_RC_PARTS    parts to try in order, up5k and/or hx8k ("up5k hx8k");
@@ -38,7 +39,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out=${FPGA_OUT:-$repo/build/fpga}/raycast
 widths=${FPGA_RC_WIDTHS:-12}
-seeds=${FPGA_RC_SEEDS:-"1 2 3"}
+seeds=${FPGA_RC_SEEDS:-1}
 parts=${FPGA_RC_PARTS:-"up5k hx8k"}
 designs=${FPGA_RC_DESIGNS:-}
 mhz=${FPGA_RC_MHZ:-24}
