@@ -380,9 +380,16 @@ module vrc_rc_fpga_pipe #(
     assign t_fire  = t_valid_q && !clr_pend_q;
     assign i_ready = !t_valid_q || t_fire;
 
+    // The value as a table index: its low TableBits bits (8-bit voxels: zero-extended).
+    logic [TableBits-1:0] t_index;
+    if (VoxWidth >= TableBits) begin : g_index_low
+      assign t_index = i_value[TableBits-1:0];
+    end else begin : g_index_ext
+      assign t_index = {{(TableBits - VoxWidth){1'b0}}, i_value};
+    end
     vrc_rc_fpga_table #(.TableBits(TableBits)) u_table (
       .clk_i, .we_i(table_wr), .re_i(i_fire),
-      .addr_i(table_wr ? bus_addr[TableBits+1:2] : TableBits'(i_value)),
+      .addr_i(table_wr ? bus_addr[TableBits+1:2] : t_index),
       .wdata_i(bus_wdata), .rdata_o(entry));
 
     always_ff @(posedge clk_i or negedge rst_ni) begin
