@@ -11,6 +11,7 @@ raycast/vrc_rc_interp.sv
 raycast/vrc_rc_cache_ram.sv
 raycast/vrc_rc_cache_occ.sv
 raycast/vrc_rc_cache.sv
+raycast/vrc_rc_sdram_check.sv
 raycast/vrc_rc_sdram.sv
 raycast/vrc_rc_regs.sv
 raycast/vrc_rc_top.sv
