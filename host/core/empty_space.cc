@@ -2,6 +2,8 @@
 #include "host/core/empty_space.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "host/core/thread_pool.h"
@@ -146,6 +148,15 @@ MinMaxBlocks::MinMaxBlocks(const Volume& vol, int threads) : dims_(vol.dims()) {
     std::vector<uint16_t> mn(nx), mx(nx);
     slab(bz, mn, mx);
   });
+}
+
+MinMaxBlocks::MinMaxBlocks(const std::array<uint32_t, 3>& dims,
+                           std::vector<uint16_t> minmax)
+    : dims_(dims), minmax_(std::move(minmax)) {
+  for (int a = 0; a < 3; ++a) nb_[a] = (dims_[a] + kBlockEdge - 1) / kBlockEdge;
+  if (minmax_.size() != uint64_t{nb_[0]} * nb_[1] * nb_[2] * 2) {
+    throw std::invalid_argument("MinMaxBlocks: extrema of another size");
+  }
 }
 
 namespace {

@@ -30,6 +30,10 @@ class MinMaxBlocks {
   MinMaxBlocks() = default;
   // One pass over the volume on `threads` threads (0: all cores).
   explicit MinMaxBlocks(const Volume& vol, int threads = 0);
+  // The extrema of a volume of `dims` voxels built elsewhere (min, max a
+  // block in Index order: an engine's pass that builds finer cells in the
+  // same reads); `minmax` must hold two values a block.
+  MinMaxBlocks(const std::array<uint32_t, 3>& dims, std::vector<uint16_t> minmax);
 
   const std::array<uint32_t, 3>& blocks() const { return nb_; }  // per axis
   const std::array<uint32_t, 3>& dims() const { return dims_; }  // voxels

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -203,11 +204,20 @@ uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
 // keeps them while the caller's params.blocks live). Built in AVX-512 F and
 // BW on `threads`.
 struct CellRanges {
+  CellRanges() = default;
   CellRanges(const Volume& vol, int threads);
   std::array<uint32_t, 3> dims = {0, 0, 0};
   uint32_t cx = 0, cy = 0, cz = 0;  // cells per axis
   std::vector<uint16_t> lo, hi;
 };
+// The volume's min-max blocks (host/core/empty_space.h) and its cell
+// ranges in one pass over it, slab by slab on `threads`: for a render whose
+// caller keeps no blocks, which would otherwise read the volume twice.
+struct BlocksAndCells {
+  std::shared_ptr<const MinMaxBlocks> blocks;
+  std::shared_ptr<const CellRanges> cells;
+};
+BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads);
 // j's ClearCells (after LutSpan) from the volume's cell ranges.
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out);
 #endif

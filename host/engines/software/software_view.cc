@@ -112,6 +112,19 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   RenderParams q = p;
   MapTable skip_map;
   if (mode) q.skip = p.skip && !p.want_values && ModeSkipMap(map, p.mode, &skip_map);
+#if VRC_HAVE_X86
+  // A composite render that may cut its rays by the cells below (whether it
+  // does, the skipping's estimate tells only once the blocks are built) and
+  // whose caller keeps no blocks builds both in one pass over the volume
+  // and hands the blocks on as if kept (they are this render's alone).
+  std::shared_ptr<const CellRanges> fresh_ranges;
+  if (path == ViewPath::kAvx512 && !mode && !p.shaded() && q.skip &&
+      !(p.blocks && p.blocks->Fits(vol))) {
+    BlocksAndCells both = BuildBlocksAndCells(vol, p.threads);
+    q.blocks = std::move(both.blocks);
+    fresh_ranges = std::move(both.cells);
+  }
+#endif
   const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? skip_map : map, q);
   const ViewGeometry& geo = *view.geo;
   RenderResult res;
@@ -170,7 +183,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   std::shared_ptr<const ClearCells> cells;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
-    cells = ClearCellsFor(CellRangesFor(vol, p), j);
+    cells = ClearCellsFor(fresh_ranges ? fresh_ranges : CellRangesFor(vol, p), j);
     j.cells = cells.get();
   }
 #endif

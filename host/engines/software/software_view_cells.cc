@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace vrc::host::software {
@@ -78,6 +80,135 @@ VRC_CELLS512 CellRanges::CellRanges(const Volume& vol, int threads) {
       }
     }
   });
+}
+
+// The block row (by, bz) and its up to four cell rows (cells 2 bz + iz, 2 by
+// + iy), at every x: 32 voxels a vector. Each voxel row is read once, into
+// the extrema of its group of rows on y and z (0 .. 3, 4, 5 .. 7 and 8 from
+// the block's first: the block is groups 0 .. 2, its first cells 0 .. 1 and
+// its second 1 .. 3, the cells' voxel more on the + side being group 3),
+// clipped to the volume. `row` holds ten values an x: the block's least and
+// greatest, then each cell's (1 + 2 iz + iy).
+VRC_CELLS512 static void BlockCellRow(const Volume& vol, uint32_t by, uint32_t bz,
+                                      uint16_t* row) {
+  static_assert(kBlockEdge == 2 * kCellEdge, "two cells a block's edge");
+  const auto& n = vol.dims();
+  const uint32_t nx = n[0], ny = n[1], nz = n[2];
+  const uint16_t* vox = vol.data();
+  const uint64_t sy = nx, sz = uint64_t{nx} * ny;
+  constexpr uint32_t kFrom[5] = {0, 4, 5, 8, 9};  // each group's first row
+  const uint32_t y0 = kBlockEdge * by, z0 = kBlockEdge * bz;
+  for (uint32_t x = 0; x < nx; x += 32) {
+    const __mmask32 m = nx - x >= 32 ? ~__mmask32{0}
+                                     : (__mmask32{1} << (nx - x)) - 1;
+    const __m512i none_lo = _mm512_set1_epi16(-1), none_hi = _mm512_setzero_si512();
+    __m512i lo[5], hi[5];
+    for (int k = 0; k < 5; ++k) {
+      lo[k] = none_lo;
+      hi[k] = none_hi;
+    }
+    for (int gz = 0; gz < 4; ++gz) {
+      const uint32_t za = z0 + kFrom[gz], zb = std::min(z0 + kFrom[gz + 1], nz);
+      if (za >= zb) break;
+      __m512i rlo[4], rhi[4];
+      for (int gy = 0; gy < 4; ++gy) {
+        rlo[gy] = none_lo;
+        rhi[gy] = none_hi;
+        const uint32_t ya = y0 + kFrom[gy], yb = std::min(y0 + kFrom[gy + 1], ny);
+        for (uint32_t z = za; z < zb; ++z) {
+          for (uint32_t y = ya; y < yb; ++y) {
+            const __m512i v = _mm512_maskz_loadu_epi16(m, vox + x + y * sy + z * sz);
+            rlo[gy] = _mm512_min_epu16(rlo[gy], v);
+            rhi[gy] = _mm512_max_epu16(rhi[gy], v);
+          }
+        }
+      }
+      // Over y: the block's rows, its first cells' and its second's.
+      const __m512i mid_lo = _mm512_min_epu16(rlo[1], rlo[2]);
+      const __m512i mid_hi = _mm512_max_epu16(rhi[1], rhi[2]);
+      const __m512i ylo[3] = {_mm512_min_epu16(rlo[0], mid_lo),
+                              _mm512_min_epu16(rlo[0], rlo[1]),
+                              _mm512_min_epu16(mid_lo, rlo[3])};
+      const __m512i yhi[3] = {_mm512_max_epu16(rhi[0], mid_hi),
+                              _mm512_max_epu16(rhi[0], rhi[1]),
+                              _mm512_max_epu16(mid_hi, rhi[3])};
+      if (gz <= 2) {
+        lo[0] = _mm512_min_epu16(lo[0], ylo[0]);
+        hi[0] = _mm512_max_epu16(hi[0], yhi[0]);
+      }
+      for (int iz = 0; iz < 2; ++iz) {
+        if (iz == 0 ? gz > 1 : gz < 1) continue;
+        for (int iy = 0; iy < 2; ++iy) {
+          const int k = 1 + 2 * iz + iy;
+          lo[k] = _mm512_min_epu16(lo[k], ylo[1 + iy]);
+          hi[k] = _mm512_max_epu16(hi[k], yhi[1 + iy]);
+        }
+      }
+    }
+    for (int k = 0; k < 5; ++k) {
+      _mm512_mask_storeu_epi16(row + (2 * k) * uint64_t{nx} + x, m, lo[k]);
+      _mm512_mask_storeu_epi16(row + (2 * k + 1) * uint64_t{nx} + x, m, hi[k]);
+    }
+  }
+}
+
+BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads) {
+  const auto& n = vol.dims();
+  const uint32_t nx = n[0], ny = n[1], nz = n[2];
+  auto cells = std::make_shared<CellRanges>();
+  cells->cx = (nx - 1) / kCellEdge + 1;
+  cells->cy = (ny - 1) / kCellEdge + 1;
+  cells->cz = (nz - 1) / kCellEdge + 1;
+  cells->dims = n;
+  cells->lo.resize(uint64_t{cells->cx} * cells->cy * cells->cz);
+  cells->hi.resize(cells->lo.size());
+  std::array<uint32_t, 3> nb{};
+  for (int a = 0; a < 3; ++a) nb[a] = (n[a] + kBlockEdge - 1) / kBlockEdge;
+  std::vector<uint16_t> minmax(uint64_t{nb[0]} * nb[1] * nb[2] * 2);
+  // As MinMaxBlocks shares its pass out: one thread below a megavoxel.
+  int t = std::clamp<int>(ResolveThreads(threads), 1, static_cast<int>(nb[2]));
+  if (uint64_t{nx} * ny * nz < (uint64_t{1} << 20)) t = 1;
+  CellRanges& c = *cells;
+  ParallelFor(nb[2], t, [&](uint32_t bz) {
+    std::vector<uint16_t> row(10 * uint64_t{nx});
+    for (uint32_t by = 0; by < nb[1]; ++by) {
+      BlockCellRow(vol, by, bz, row.data());
+      // Over x: the block's eight voxels, each cell's four and one more.
+      for (uint32_t bx = 0; bx < nb[0]; ++bx) {
+        const uint32_t x0 = kBlockEdge * bx, x1 = std::min(x0 + kBlockEdge, nx);
+        uint16_t a = row[x0], b = row[nx + x0];
+        for (uint32_t x = x0 + 1; x < x1; ++x) {
+          a = std::min(a, row[x]);
+          b = std::max(b, row[nx + x]);
+        }
+        const uint64_t i = bx + uint64_t{nb[0]} * (by + uint64_t{nb[1]} * bz);
+        minmax[2 * i] = a;
+        minmax[2 * i + 1] = b;
+      }
+      for (uint32_t iz = 0; iz < 2; ++iz) {
+        const uint32_t cz = 2 * bz + iz;
+        if (cz >= c.cz) continue;
+        for (uint32_t iy = 0; iy < 2; ++iy) {
+          const uint32_t cy = 2 * by + iy;
+          if (cy >= c.cy) continue;
+          const uint16_t* rlo = row.data() + 2 * (1 + 2 * iz + iy) * uint64_t{nx};
+          const uint16_t* rhi = rlo + nx;
+          const uint64_t r = uint64_t{cz} * c.cy + cy;
+          for (uint32_t cx = 0; cx < c.cx; ++cx) {
+            const uint32_t x0 = kCellEdge * cx, x1 = std::min(x0 + kCellEdge, nx - 1);
+            uint16_t a = rlo[x0], b = rhi[x0];
+            for (uint32_t x = x0 + 1; x <= x1; ++x) {
+              a = std::min(a, rlo[x]);
+              b = std::max(b, rhi[x]);
+            }
+            c.lo[r * c.cx + cx] = a;
+            c.hi[r * c.cx + cx] = b;
+          }
+        }
+      }
+    }
+  });
+  return {std::make_shared<const MinMaxBlocks>(n, std::move(minmax)), cells};
 }
 
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {

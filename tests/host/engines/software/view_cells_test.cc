@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// The one-pass min-max blocks and cell ranges (BuildBlocksAndCells,
+// software_view_cells.cc) against the two passes they replace, at sizes
+// that leave every remainder of a block and a cell on each axis.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <random>
+
+#include "host/core/empty_space.h"
+#include "host/engines/software/software_internal.h"
+
+namespace vrc::host::software {
+namespace {
+
+#if VRC_HAVE_X86
+TEST(ViewCells, OnePassMatchesBlocksAndCellRanges) {
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx512bw")) GTEST_SKIP() << "no AVX-512 BW";
+  const uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  const uint32_t sizes[][3] = {{1, 1, 1},   {5, 9, 13},  {33, 17, 8},  {70, 41, 37},
+                               {12, 4, 29}, {64, 3, 60}, {130, 97, 90}};
+  for (const auto& s : sizes) {
+    Volume vol(s[0], s[1], s[2], 12);
+    // Smooth ramps (so that neighbouring cells differ by little) with rare
+    // spikes (so that a voxel read by one cell and not its neighbour shows).
+    for (uint32_t z = 0; z < s[2]; ++z) {
+      for (uint32_t y = 0; y < s[1]; ++y) {
+        for (uint32_t x = 0; x < s[0]; ++x) {
+          uint32_t v = (3 * x + 5 * y + 7 * z + rng() % 4) % 4096;
+          if (rng() % 61 == 0) v = rng() % 4096;
+          vol.data()[vol.Index(x, y, z)] = static_cast<uint16_t>(v);
+        }
+      }
+    }
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(testing::Message() << s[0] << "x" << s[1] << "x" << s[2] << ", "
+                                      << threads << " threads");
+      const BlocksAndCells both = BuildBlocksAndCells(vol, threads);
+      const MinMaxBlocks blocks(vol, threads);
+      const CellRanges cells(vol, threads);
+      ASSERT_EQ(both.blocks->blocks(), blocks.blocks());
+      ASSERT_EQ(both.blocks->dims(), vol.dims());
+      ASSERT_EQ(both.blocks->count(), blocks.count());
+      for (uint64_t i = 0; i < blocks.count(); ++i) {
+        ASSERT_EQ(both.blocks->min(i), blocks.min(i)) << "block " << i;
+        ASSERT_EQ(both.blocks->max(i), blocks.max(i)) << "block " << i;
+      }
+      EXPECT_EQ(both.cells->dims, cells.dims);
+      ASSERT_EQ(both.cells->cx, cells.cx);
+      ASSERT_EQ(both.cells->cy, cells.cy);
+      ASSERT_EQ(both.cells->cz, cells.cz);
+      EXPECT_EQ(both.cells->lo, cells.lo);
+      EXPECT_EQ(both.cells->hi, cells.hi);
+    }
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace vrc::host::software
