@@ -188,18 +188,59 @@ VisibleCount::VisibleCount(const MapTable& map) {
   }
 }
 
-EmptySpace::EmptySpace(const MinMaxBlocks& blocks, const MapTable& map)
-    : blocks_(&blocks), empty_(blocks.count(), 0) {
-  const VisibleCount visible(map);
-  const uint32_t top = map.size() - 1;
-  for (uint64_t i = 0; i < empty_.size(); ++i) {
+namespace {
+
+// Each block's flag (1: empty) into `empty`; returns how many are.
+__attribute__((always_inline)) inline uint64_t MarkEmptyBody(
+    const MinMaxBlocks& blocks, const VisibleCount& visible, uint32_t top, uint8_t* empty) {
+  uint64_t count = 0;
+  for (uint64_t i = 0; i < blocks.count(); ++i) {
     // Values at or above the table's size never occur (the loader refuses
     // them); clamping keeps a corrupt volume from reading past the count.
     const uint32_t lo = std::min<uint32_t>(blocks.min(i), top);
     const uint32_t hi = std::min<uint32_t>(blocks.max(i), top);
-    empty_[i] = visible.AnyVisible(lo, hi) ? 0 : 1;
-    empty_count_ += empty_[i];
+    empty[i] = visible.AnyVisible(lo, hi) ? 0 : 1;
+    count += empty[i];
   }
+  return count;
+}
+
+uint64_t MarkEmpty(const MinMaxBlocks& blocks, const VisibleCount& visible, uint32_t top,
+                   uint8_t* empty) {
+  return MarkEmptyBody(blocks, visible, top, empty);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+// The same with the popcnt instruction (the default build's popcount is a
+// library call: two a block, a fifth of the walnut's flags' time).
+__attribute__((target("popcnt"))) uint64_t MarkEmptyPopcnt(const MinMaxBlocks& blocks,
+                                                           const VisibleCount& visible,
+                                                           uint32_t top, uint8_t* empty) {
+  return MarkEmptyBody(blocks, visible, top, empty);
+}
+
+bool HavePopcnt() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("popcnt") != 0;
+  }();
+  return have;
+}
+#endif
+
+}  // namespace
+
+EmptySpace::EmptySpace(const MinMaxBlocks& blocks, const MapTable& map)
+    : blocks_(&blocks), empty_(blocks.count(), 0) {
+  const VisibleCount visible(map);
+  const uint32_t top = map.size() - 1;
+#if defined(__x86_64__) || defined(__i386__)
+  if (HavePopcnt()) {
+    empty_count_ = MarkEmptyPopcnt(blocks, visible, top, empty_.data());
+    return;
+  }
+#endif
+  empty_count_ = MarkEmpty(blocks, visible, top, empty_.data());
 }
 
 void EmptySpace::RayRuns(const RayGeometry& g, uint32_t u, uint32_t v,
