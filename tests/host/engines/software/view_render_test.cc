@@ -362,13 +362,17 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
     const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
                              std::to_string(nz) + " view " + b.ToString();
     const Datapath dp{12, Rounding::kTrunc};
-    const RenderResult brute = MakeSoftwareRenderer()->Render(
-        vol, map, ViewParams(b, 12, Rounding::kTrunc, false));
+    // The general view path, also where the angles happen to give an axis
+    // view (seed 2647677579 draws 0,0): the --dir path it would take there
+    // skips by its own rule, with counts of its own (axis_view_test.cc).
+    RenderParams brute_p = ViewParams(b, 12, Rounding::kTrunc, false);
+    RenderParams fast_p = ViewParams(b, 12, Rounding::kTrunc, true);
+    brute_p.axis_views = fast_p.axis_views = false;
+    const RenderResult brute = MakeSoftwareRenderer()->Render(vol, map, brute_p);
     // Every third scene with the lookups forced on (VRC_VIEW_LOOKUPS), so
     // that they are taken whatever the estimate says.
     if (t % 3 == 1) setenv("VRC_VIEW_LOOKUPS", "always", 1);
-    const RenderResult fast = MakeSoftwareRenderer()->Render(
-        vol, map, ViewParams(b, 12, Rounding::kTrunc, true));
+    const RenderResult fast = MakeSoftwareRenderer()->Render(vol, map, fast_p);
     unsetenv("VRC_VIEW_LOOKUPS");
     ASSERT_EQ(fast.accum.data, brute.accum.data) << what;
     if (t % 6 == 0) {
@@ -442,6 +446,7 @@ TEST(ViewRender, CutRayEndsKeepIntegersAndCountsUnderALossyStop) {
     RenderParams slow = ViewParams(b, 12, Rounding::kTrunc, false);
     RenderParams fast = ViewParams(b, 12, Rounding::kTrunc, true);
     slow.ert_threshold = fast.ert_threshold = 0.5;
+    slow.axis_views = fast.axis_views = false;  // the view path, as above
     const RenderResult brute = MakeSoftwareRenderer()->Render(vol, map, slow);
     const RenderResult cut_ends = MakeSoftwareRenderer()->Render(vol, map, fast);
     ASSERT_EQ(cut_ends.accum.data, brute.accum.data) << what;
