@@ -128,14 +128,18 @@ std::vector<RaycastBenchRow> RunRaycastBench(const std::vector<BenchScene>& scen
 std::string RaycastBenchText(const std::vector<RaycastBenchRow>& rows,
                              const RaycastBenchOptions& o) {
   std::string t;
-  char buf[640];
+  char buf[1024];
   const double n = o.size;
+  const BusTiming paper = BusTiming::Paper1998();
+  const double volumepro_s = 1.0 / 30;  // VolumePro 500 at 256^3
+  const double paper_s = paper.PaperRenderSeconds(o.size, 12, false);
   std::snprintf(buf, sizeof buf,
                 "\nThe ray-casting board, modelled (SystemC, sim/systemc/sc_raycast.h): core and "
-                "SDRAM at %.0f MHz, CL %d, tiles of %u x %u, %u-line caches, compositing loop %u "
-                "clocks, image read over 33 MHz PCI in DMA bursts; skipping on, early "
-                "termination at A = ONE.\n",
-                o.board.clock_hz / 1e6, o.board.cas_latency, o.board.tile, o.board.tile,
+                "SDRAM at %.2f MHz, the pipeline's Fmax on the iCE40 (%s), CL %d, tiles of %u x "
+                "%u, %u-line caches, compositing loop %u clocks, image read over 33 MHz PCI in "
+                "DMA bursts; skipping on, early termination at A = ONE.\n",
+                o.board.clock_hz / 1e6, o.clock_source.c_str(), o.board.cas_latency, o.board.tile,
+                o.board.tile,
                 1u << (3 * o.board.cache_log2), o.board.loop_clocks);
   t += buf;
   std::string last;
@@ -160,16 +164,17 @@ std::string RaycastBenchText(const std::vector<RaycastBenchRow>& rows,
          (r.variant.empty() ? "" : "  [what if: " + r.variant + "]") + "\n";
     std::snprintf(buf, sizeof buf,
                   "      render %.2f ms; cells missed %llu (%.1f %% of samples), bursts %llu, "
-                  "bricks read %llu, row hits %.1f %%, refreshes %llu\n",
+                  "bricks read %llu, row hits %.1f %%, refreshes %llu; the frame is %.1f x "
+                  "VolumePro 500's 33.3 ms and 1/%.0f of the 1998 board's %.1f s along x\n",
                   1e3 * f.render_seconds, static_cast<unsigned long long>(f.cells_missed),
                   f.samples ? 100.0 * f.cells_missed / f.samples : 0.0,
                   static_cast<unsigned long long>(f.bursts),
                   static_cast<unsigned long long>(f.bricks_read),
                   f.bursts ? 100.0 * f.row_hits / f.bursts : 0.0,
-                  static_cast<unsigned long long>(f.refreshes));
+                  static_cast<unsigned long long>(f.refreshes), f.frame_seconds / volumepro_s,
+                  f.frame_seconds > 0 ? paper_s / f.frame_seconds : 0.0, paper_s);
     t += buf;
   }
-  const BusTiming paper = BusTiming::Paper1998();
   const uint32_t size = o.size;
   std::snprintf(buf, sizeof buf,
                 "Beside it at %u^3: VolumePro 500, 30 frames/s (33.3 ms, 500 M samples/s); the "

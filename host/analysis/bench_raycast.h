@@ -23,11 +23,22 @@ struct RaycastBenchRow {
   RaycastFrame frame;
 };
 
+// RaycastBoardOptions at RaycastFpgaClock().
+inline RaycastBoardOptions FpgaClockedBoard() {
+  RaycastBoardOptions b;
+  b.clock_hz = RaycastFpgaClock().hz;
+  return b;
+}
+
 struct RaycastBenchOptions {
   uint32_t size = 256;
   std::vector<std::string> views = {"35,25", "60,40"};
   std::vector<int> pipelines = {1, 2, 4};
-  RaycastBoardOptions board;  // pipelines set per row
+  // Pipelines set per row; the clock the pipeline reaches on the iCE40 in
+  // `make fpga` (RaycastFpgaClock: its report, else the documented figure),
+  // which `clock_source` names in the text.
+  RaycastBoardOptions board = FpgaClockedBoard();
+  std::string clock_source = RaycastFpgaClock().source;
   // What-if rows of the most pipelines at the first view: the SDRAM's own
   // rating (133 MHz) as the clock, tiles of 16 x 16 through 4096-line caches
   // (where the read bound holds again, docs/RAYCAST.md "The bound"), both.
@@ -44,7 +55,7 @@ std::vector<BenchScene> RaycastScenes(uint32_t size, const std::string& data_dir
 std::vector<RaycastBenchRow> RunRaycastBench(const std::vector<BenchScene>& scenes,
                                              const RaycastBenchOptions& o);
 // The table, the breakdown and the comparison with VolumePro 500 and the
-// 1998 boards.
+// 1998 boards, each row's frame set against both.
 std::string RaycastBenchText(const std::vector<RaycastBenchRow>& rows,
                              const RaycastBenchOptions& o);
 

@@ -240,6 +240,7 @@ void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
                  {"variant", r.variant},
                  {"pipelines", f.pipelines},
                  {"clock_hz", f.clock_hz},
+                 {"clock_source", f.clock_hz == ro.board.clock_hz ? ro.clock_source : "what if"},
                  {"frame_seconds", f.frame_seconds},
                  {"render_seconds", f.render_seconds},
                  {"frames_per_second", f.frame_seconds > 0 ? 1.0 / f.frame_seconds : 0.0},

@@ -54,6 +54,9 @@ struct RenderStats {
   // the upload's (volume, table, occupancy map) apart from them.
   uint64_t bus_bytes = 0, upload_writes = 0, upload_bytes = 0;
   double modeled_seconds = 0;
+  // The systemc engine's ray-casting board: the uploads' modeled seconds
+  // (before modeled_seconds, the frame's) and the board's clock.
+  double upload_modeled_seconds = 0, clock_hz = 0;
   // The RTL engine: the model flavour it ran ("render" or "checked",
   // sim/board.h ModelFlavour); empty for the others.
   std::string model_flavour;

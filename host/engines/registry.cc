@@ -13,6 +13,7 @@
 #include "host/engines/rtl/rtl_imp_engine.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
 #include "host/engines/systemc/systemc_engine.h"
+#include "host/engines/systemc/systemc_rc_engine.h"
 #include "host/core/strings.h"
 
 namespace vrc::host {
@@ -53,6 +54,7 @@ std::unique_ptr<Renderer> MakeRtl(const EngineChoice& c) {
   return MakeRtlRenderer(c.rtl);
 }
 std::unique_ptr<Renderer> MakeSystemc(const EngineChoice& c) {
+  if (c.core == "raycast") return MakeSystemcRaycastRenderer();
   SystemcOptions o;
   o.board = c.core == "improved" ? BoardKind::kImproved : BoardKind::kPaper;
   return MakeSystemcRenderer(o);
@@ -92,7 +94,11 @@ const std::vector<Entry>& Table() {
     sc.cores = {{"single", "the 1998 board (was --board paper)", SystemcWidths},
                 {"improved",
                  "the board of the paper's conclusions, DMA bursts, a shading stage",
-                 SystemcWidths, true}};
+                 SystemcWidths, true},
+                {"raycast",
+                 "the ray-casting core's board: the volume in SDRAM, any view by itself, "
+                 "at the pipeline's iCE40 Fmax",
+                 SystemcRaycastWidths}};
     sc.concurrent = false;
     t.push_back({sc, MakeSystemc});
     return t;
@@ -411,14 +417,20 @@ json StatsJson(const EngineChoice& c, const RenderParams& p,
   if (r.engine == "rtl" || r.engine == "systemc") j["core"] = c.core;
   if (r.engine == "systemc") {
     // The older name of its core, kept for readers of the field.
-    j["board"] = c.core == "improved" ? "improved" : "paper";
+    j["board"] = c.core == "improved" ? "improved" : c.core == "raycast" ? "raycast" : "paper";
   }
   if (r.engine == "rtl") j["model_flavour"] = r.stats.model_flavour;
-  if (r.engine == "rtl" && c.core == "raycast") {
-    // The frame's bus traffic, the upload apart (docs/RAYCAST.md "Bus traffic").
+  if ((r.engine == "rtl" || r.engine == "systemc") && c.core == "raycast") {
+    // The frame's bus traffic, the upload apart (docs/RAYCAST.md "The board
+    // and the driver").
     j["bus_bytes"] = r.stats.bus_bytes;
     j["upload_writes"] = r.stats.upload_writes;
     j["upload_bytes"] = r.stats.upload_bytes;
+  }
+  if (r.engine == "systemc" && c.core == "raycast") {
+    // modeled_seconds is the frame's; the uploads before it apart.
+    j["upload_modeled_seconds"] = r.stats.upload_modeled_seconds;
+    j["board_clock_hz"] = r.stats.clock_hz;
   }
   return j;
 }

@@ -80,7 +80,7 @@ set(VRC_SC_IMPROVED_CASES "${_vrc_improved_cases}")
 set(VRC_SC_LIST "${_vrc_list}")
 configure_file(sc_board_registry.cc.in ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc @ONLY)
 
-add_library(vrc_sc STATIC sc_board.cc ${_vrc_sc_sources}
+add_library(vrc_sc STATIC sc_board.cc sc_board_rc.cc ${_vrc_sc_sources}
             ${CMAKE_CURRENT_BINARY_DIR}/sc_board_registry.cc)
 target_include_directories(vrc_sc PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vrc_sc PUBLIC vrc_sc_models vrc_sim PkgConfig::SYSTEMC)

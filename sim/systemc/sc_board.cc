@@ -7,7 +7,11 @@
 namespace vrc::sim {
 
 const char* BoardOrgName(BoardOrg org) {
-  return org == BoardOrg::kPaper ? "paper" : "improved";
+  switch (org) {
+    case BoardOrg::kPaper: return "paper";
+    case BoardOrg::kImproved: return "improved";
+    default: return "raycast";
+  }
 }
 
 ScBoard::ScBoard(const sc_core::sc_module_name& name, double clock_hz)

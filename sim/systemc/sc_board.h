@@ -28,7 +28,8 @@
 
 namespace vrc::sim {
 
-enum class BoardOrg { kPaper, kImproved };
+// kRaycast: the ray-casting core (sim/systemc/sc_board_rc.h).
+enum class BoardOrg { kPaper, kImproved, kRaycast };
 const char* BoardOrgName(BoardOrg org);
 
 class ScBoard : public sc_core::sc_module {

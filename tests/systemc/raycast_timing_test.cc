@@ -274,7 +274,9 @@ TEST(RaycastTiming, BenchRowsOnASmallPhantom) {
     EXPECT_LT(r.frame.samples, r.frame.samples_inside);  // the outer shell is skipped
     EXPECT_GT(r.frame.frame_seconds, 0);
   }
-  // The 133 MHz row is faster than the same board at 100 MHz.
+  // The board runs at the pipeline's Fmax on the iCE40, named in the text.
+  EXPECT_EQ(rows[2].frame.clock_hz, host::RaycastFpgaClock().hz);
+  // The 133 MHz row is faster than the same board at that clock.
   EXPECT_LT(rows[6].frame.render_seconds, rows[2].frame.render_seconds);
   EXPECT_EQ(rows[6].variant, "133 MHz");
   // The opaque inner shell stops rays early: fewer samples, a shorter frame.
@@ -283,6 +285,8 @@ TEST(RaycastTiming, BenchRowsOnASmallPhantom) {
   EXPECT_LT(rows[9].frame.render_clocks, rows[0].frame.render_clocks);
   const std::string text = host::RaycastBenchText(rows, o);
   EXPECT_NE(text.find("VolumePro 500, 30 frames/s"), std::string::npos);
+  EXPECT_NE(text.find(o.clock_source), std::string::npos) << text;
+  EXPECT_NE(text.find("x VolumePro 500's 33.3 ms"), std::string::npos) << text;
   EXPECT_NE(text.find("60,40  4 pipes"), std::string::npos) << text;
 }
 

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "host/core/error.h"
-#include "host/core/volume_layout.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
+#include "host/engines/hardware/rc_render.h"
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "sim/board_rc.h"
@@ -22,36 +22,6 @@
 namespace vrc::host {
 
 namespace {
-
-// A fingerprint of the volume's voxels (FNV-1a over 64-bit words), so that
-// a kept board's SDRAM is known to hold this volume.
-uint64_t Fingerprint(const Volume& vol) {
-  uint64_t h = 1469598103934665603ull;
-  const uint16_t* v = vol.data();
-  const uint64_t n = vol.size();
-  for (uint64_t i = 0; i < n; ++i) {
-    h = (h ^ v[i]) * 1099511628211ull;
-  }
-  return h ^ (uint64_t{vol.nx()} << 40 | uint64_t{vol.ny()} << 20 | vol.nz());
-}
-
-// What the core refuses, before a board exists: in one line, exit 2. (A
-// basis whose U, V, D are linearly dependent Validate has refused: the
-// contract's CheckBasis.)
-void CheckParams(const Volume& vol, const RenderParams& p) {
-  if (!p.view) {
-    throw UsageError("--core raycast: renders a view (--view AZ,EL or --basis), not --dir " +
-                     p.dir.Name());
-  }
-  if (p.shaded()) {
-    throw UsageError("--shade: the ray-casting core composites unshaded (--core improved shades)");
-  }
-  if (p.mode != RenderMode::kComposite) {
-    throw UsageError(std::string("--mode ") + RenderModeName(p.mode) +
-                     ": the ray-casting core composites only (--core improved has MIP)");
-  }
-  CheckRcVolume(vol.dims(), "--core raycast");
-}
 
 class RtlRcRenderer final : public Renderer {
  public:
@@ -61,7 +31,7 @@ class RtlRcRenderer final : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
-    CheckParams(vol, p);
+    CheckRcRender(vol, p);
     if (!options_.trace_path.empty() || options_.inject || !options_.coverage_path.empty()) {
       throw UsageError("--core raycast: no waveform, fault or coverage (the single core has them)");
     }
@@ -72,40 +42,15 @@ class RtlRcRenderer final : public Renderer {
                   WidthList(RtlRaycastWidths()) + ")");
     }
     map.Check("map");
-    const ViewSetup view = MakeViewSetup(vol, map, p);
-    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, p.skip,
-                                      StopRule(p).at);
-    std::vector<uint16_t> occ(rc::kOccWords, 0);
-    if (view.skip) occ = OccupancyWords(*view.skip, rc::kOccBits);
+    const RcPlan plan = PlanRcFrame(vol, map, p);
 
     RenderResult res;
     res.engine = "rtl";
     try {
       Prepare(vol, bits);
-      PciDriver& pci = driver_->pci();
-      const uint64_t w0 = pci.bus_writes(), r0 = pci.bus_reads();
-      uint64_t uploads = 0;
-      if (fingerprint_ != Fingerprint(vol)) {
-        uploads += driver_->UploadVolume(vol);
-        fingerprint_ = Fingerprint(vol);
-      }
-      uploads += driver_->UploadTable(map);
-      uploads += driver_->UploadOccupancy(occ);
-      const uint64_t w1 = pci.bus_writes(), r1 = pci.bus_reads();
-      const uint64_t c1 = pci.cycles();
-      // The frame alone: its registers, the board's work, the image.
-      const auto t0 = std::chrono::steady_clock::now();
-      driver_->WriteFrame(frame);
-      driver_->Run();
-      res.accum = driver_->ReadImage(frame, bits);
-      res.stats.samples_visited = pci.Read(rc::kSamples);
-      res.stats.cycles = pci.cycles() - c1;
-      res.stats.bus_writes = pci.bus_writes() - w1;
-      res.stats.bus_reads = pci.bus_reads() - r1;
-      res.stats.bus_bytes = 4 * (res.stats.bus_writes + res.stats.bus_reads);
-      res.stats.upload_writes = w1 - w0;
-      res.stats.upload_bytes = 4 * (w1 - w0 + (r1 - r0));
-      (void)uploads;
+      std::chrono::steady_clock::time_point t0;
+      RenderRcOnBoard(*driver_, vol, map, plan, bits, &fingerprint_, &res,
+                      [&] { t0 = std::chrono::steady_clock::now(); });
       res.stats.seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     } catch (const Error&) {
@@ -115,7 +60,7 @@ class RtlRcRenderer final : public Renderer {
       Drop();
       throw Error(std::string("rtl: ") + e.what());
     }
-    view.FillStats(&res.stats);
+    plan.view.FillStats(&res.stats);
     res.stats.lossy = StopRule(p).lossy;
     res.stats.model_flavour = sim::FlavourName(sim::ModelFlavour::kChecked);
     return res;

@@ -3,7 +3,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "host/core/datapath.h"
 #include "host/core/error.h"
@@ -238,6 +243,75 @@ std::string RaycastFrameLine(const std::string& scene, const std::string& view,
                 pc(f.miss_stall), pc(f.refresh_held), pc(f.idle), f.sdram_words_per_clock,
                 f.reads_per_voxel, 1e3 * f.readback_seconds);
   return buf;
+}
+
+RaycastClock RaycastClockFromReport(const std::string& text, const std::string& path) {
+  RaycastClock c;
+  c.source = path;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("builds") || !j["builds"].is_array()) {
+    return c;
+  }
+  // Each design's best seed, on whichever part placed it.
+  double best[3] = {0, 0, 0};  // whole, back, front
+  std::string part[3];
+  for (const nlohmann::json& b : j["builds"]) {
+    if (!b.is_object() || !b.contains("design") || !b.contains("seeds") ||
+        !b["design"].is_string() || !b["seeds"].is_array()) {
+      continue;
+    }
+    const std::string d = b["design"];
+    const int k = d == "whole" ? 0 : d == "back" ? 1 : d == "front" ? 2 : -1;
+    if (k < 0) continue;
+    for (const nlohmann::json& s : b["seeds"]) {
+      if (!s.is_object() || !s.contains("fmax_mhz") || !s["fmax_mhz"].is_number()) continue;
+      const double mhz = s["fmax_mhz"];
+      if (mhz > best[k]) {
+        best[k] = mhz;
+        part[k] = b.value("device", b.value("part", std::string("?")));
+      }
+    }
+  }
+  char buf[256];
+  if (best[0] > 0) {
+    c.hz = best[0] * 1e6;
+    std::snprintf(buf, sizeof buf, "%s: the whole pipeline on the %s", path.c_str(),
+                  part[0].c_str());
+  } else if (best[1] > 0 && best[2] > 0) {
+    const int slow = best[1] < best[2] ? 1 : 2;
+    c.hz = best[slow] * 1e6;
+    std::snprintf(buf, sizeof buf,
+                  "%s: the slower half, the %s end on the %s (back %.2f, front %.2f MHz)",
+                  path.c_str(), slow == 1 ? "back" : "front", part[slow].c_str(), best[1],
+                  best[2]);
+  } else {
+    return c;
+  }
+  c.source = buf;
+  return c;
+}
+
+RaycastClock RaycastFpgaClock() {
+  std::vector<std::string> paths;
+  if (const char* r = std::getenv("VRC_FPGA_REPORT")) paths.push_back(r);
+  if (const char* o = std::getenv("FPGA_OUT")) paths.push_back(std::string(o) + "/raycast/report.json");
+  paths.push_back("build/fpga/raycast/report.json");
+#ifdef VRC_SOURCE_DIR
+  paths.push_back(std::string(VRC_SOURCE_DIR) + "/build/fpga/raycast/report.json");
+#endif
+  for (const std::string& p : paths) {
+    std::ifstream in(p);
+    if (!in) continue;
+    std::ostringstream text;
+    text << in.rdbuf();
+    const RaycastClock c = RaycastClockFromReport(text.str(), p);
+    if (c.hz > 0) return c;
+  }
+  RaycastClock c;
+  c.hz = kRaycastFmaxDocumentedHz;
+  c.source = "docs/FPGA.md, measured (no make fpga report with both halves found): the front "
+             "end on the iCE40HX8K, the slower half";
+  return c;
 }
 
 }  // namespace vrc::host

@@ -25,11 +25,33 @@ struct SdramCommand;
 
 namespace vrc::host {
 
+// The clock of the ray-casting pipeline that `make fpga` reaches
+// (scripts/fpga_raycast.sh, docs/FPGA.md "The ray-casting pipeline"): the
+// whole pipeline's best seed when it fits a part, else the slower of its two
+// halves (each at its best seed), since they meet only at one register.
+// Read from the report of the last `make fpga`: $VRC_FPGA_REPORT, else
+// $FPGA_OUT/raycast/report.json, else build/fpga/raycast/report.json under
+// the current folder and under the source tree. When none has both halves
+// (or the whole), the figure measured and documented in docs/FPGA.md:
+// kRaycastFmaxDocumentedHz. `source` says which, for the output.
+struct RaycastClock {
+  double hz = 0;
+  std::string source;
+};
+// The front end (ray generator and occupancy map) on the HX8K at seed 1,
+// the best of seeds 1, 2, 3 (36.81, 36.26, 36.66 MHz); the back end with
+// 8-bit voxels places at 37.30 to 38.10 MHz.
+inline constexpr double kRaycastFmaxDocumentedHz = 36.81e6;
+RaycastClock RaycastFpgaClock();
+// The same from a report's text (report.json); `path` names it in
+// `source`. hz is 0 when the report lacks either half or does not parse.
+RaycastClock RaycastClockFromReport(const std::string& json_text, const std::string& path);
+
 struct RaycastBoardOptions {
   int pipelines = 1;
-  // The core's clock, which is also the SDRAM's: 100 MHz, the clock the
-  // ray-interleaved core meets on the iCE40 HX8K (docs/FPGA.md: 105 to 110
-  // MHz Fmax); the ray-casting core's own Fmax is not measured.
+  // The core's clock, which is also the SDRAM's. 100 MHz by default (the
+  // clock the ray-interleaved core meets on the HX8K); `vrc bench` and the
+  // systemc engine's raycast board run at RaycastFpgaClock() instead.
   double clock_hz = 100e6;
   int cas_latency = 2;
   double refresh_ns = 7000;  // the controller's RefreshPs

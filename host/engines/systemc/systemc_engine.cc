@@ -39,8 +39,11 @@
 #include "host/engines/hardware/improved_sender.h"
 #include "host/engines/hardware/render_loop.h"
 #include "host/engines/hardware/single_sender.h"
+#include "host/engines/systemc/raycast_timing.h"
+#include "host/engines/systemc/sc_session.h"
 #include "host/engines/systemc/tlm_device.h"
 #include "sim/systemc/sc_board.h"
+#include "sim/systemc/sc_board_rc.h"
 
 namespace vrc::host {
 
@@ -55,7 +58,7 @@ class Session : public sc_core::sc_module {
  public:
   using Socket = tlm_utils::simple_initiator_socket<Session>;
   struct Slot {
-    BoardKind kind;
+    BoardKind kind = BoardKind::kPaper;  // (the ray-casting slots: unused)
     int bits;
     std::unique_ptr<sim::ScBoard> board;
     std::unique_ptr<Socket> socket;
@@ -80,6 +83,16 @@ class Session : public sc_core::sc_module {
         slots_.push_back(std::move(s));
       }
     }
+    // The ray-casting boards (issue 29), at the clock of ScRaycastClock.
+    for (int w : sim::ScBuiltRcWidths()) {
+      Slot s;
+      s.bits = w;
+      const std::string tag = "raycast_b" + std::to_string(w);
+      s.board = sim::MakeScBoardRc(w, "board_" + tag, RaycastFpgaClock().hz);
+      s.socket = std::make_unique<Socket>(("pci_" + tag).c_str());
+      s.socket->bind(s.board->pci);
+      rc_slots_.push_back(std::move(s));
+    }
     SC_THREAD(Run);
   }
 
@@ -96,6 +109,12 @@ class Session : public sc_core::sc_module {
   Slot* Find(BoardKind k, int bits) {
     for (Slot& s : slots_) {
       if (s.kind == k && s.bits == bits) return &s;
+    }
+    return nullptr;
+  }
+  Slot* FindRaycast(int bits) {
+    for (Slot& s : rc_slots_) {
+      if (s.bits == bits) return &s;
     }
     return nullptr;
   }
@@ -131,7 +150,7 @@ class Session : public sc_core::sc_module {
     }
   }
 
-  std::vector<Slot> slots_;
+  std::vector<Slot> slots_, rc_slots_;
   std::function<void()> job_;
   std::exception_ptr error_;
   sc_core::sc_event go_;
@@ -312,8 +331,7 @@ class SystemcRenderer : public Renderer {
                       const RenderParams& params) override {
     // One SystemC kernel a process: its renders take turns (the viewer's
     // jobs, vrc regress's threads).
-    static std::mutex kernel;
-    std::lock_guard<std::mutex> lock(kernel);
+    std::lock_guard<std::mutex> lock(SystemcKernelMutex());
     Session& session = Session::Get();
     const ScCore core(session, o_);
     RenderResult res;
@@ -355,5 +373,16 @@ std::unique_ptr<Renderer> MakeSystemcRenderer(const SystemcOptions& options) {
 double LastUploadModeledSeconds() { return g_last_upload_seconds; }
 
 void RunInSystemc(const std::function<void()>& job) { Session::Get().Execute(job); }
+
+std::mutex& SystemcKernelMutex() {
+  static std::mutex kernel;
+  return kernel;
+}
+
+ScRcBoard ScRaycastBoard(int bits) {
+  Session::Slot* s = Session::Get().FindRaycast(bits);
+  if (!s) return {};
+  return {s->board.get(), s->socket.get()};
+}
 
 }  // namespace vrc::host

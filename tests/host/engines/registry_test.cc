@@ -17,6 +17,7 @@
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/engines/rtl/rtl_imp_engine.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
+#include "host/engines/systemc/systemc_rc_engine.h"
 
 namespace vrc::host {
 namespace {
@@ -93,8 +94,8 @@ TEST(EngineRegistry, RefusesEachBadRequestWithItsMessage) {
       "engine software)");
   r = Req("systemc", "", 0);
   r.core = "interleaved";
-  add(r, "--core interleaved: expected single or improved",
-      "core interleaved: expected single or improved");
+  add(r, "--core interleaved: expected single, improved or raycast",
+      "core interleaved: expected single, improved or raycast");
   r = Req("rtl", "", 0);
   r.core = "paper";
   add(r, "--core paper: expected single, interleaved, improved or raycast",
@@ -155,6 +156,11 @@ TEST(EngineRegistry, ResolvesQualityBitsAndEngine) {
   EXPECT_EQ(c.rtl.core, "interleaved");
   EXPECT_EQ(MakeRenderer(c)->name(), "rtl");
   EXPECT_EQ(MakeRenderer(Req("systemc", "", 0))->name(), "systemc");
+  r = Req("systemc", "", 0);
+  r.core = "raycast";
+  c = ResolveEngine(r);
+  EXPECT_EQ(c.core, "raycast");
+  EXPECT_EQ(MakeRenderer(c)->name(), "systemc");
   EXPECT_EQ(MakeRenderer(Req("software", "", 0))->name(), "software");
   // Each hardware engine's default core is its first; the software engine
   // has none ("single", the old default everywhere, is taken as none).
@@ -182,7 +188,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
     for (const CoreInfo& c : e.cores) names += " " + c.name;
     names += ";";
   }
-  EXPECT_EQ(names, "software:;rtl: single interleaved improved raycast;systemc: single improved;");
+  EXPECT_EQ(names, "software:;rtl: single interleaved improved raycast;systemc: single improved raycast;");
   EXPECT_EQ(EngineNames(), "software, rtl or systemc");
   ASSERT_NE(FindEngine("rtl"), nullptr);
   EXPECT_EQ(FindEngine("gpu"), nullptr);
@@ -202,6 +208,9 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_EQ(j[1]["cores"][3]["name"], "raycast");
   EXPECT_EQ(j[1]["cores"][3]["widths"].get<std::vector<int>>(), RtlRaycastWidths());
   EXPECT_EQ(j[2]["cores"][1]["name"], "improved");
+  EXPECT_EQ(j[2]["cores"][2]["name"], "raycast");
+  EXPECT_EQ(j[2]["cores"][2]["widths"].get<std::vector<int>>(), SystemcRaycastWidths());
+  EXPECT_FALSE(j[2]["cores"][2]["shading"].get<bool>());
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
   // Which shade (issue 28): software, and the improved core alone of the
   // cores, on either engine; an engine shades when any of its cores does.

@@ -29,46 +29,16 @@
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
 #include "sim/board_rc.h"
+#include "tests/host/rc_util.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::host {
 namespace {
 
-// A few blobs in an empty field: whole blocks of zeros (skipped under a map
-// transparent at the bottom), dense matter where rays stop.
 Volume Blobs(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz, int bits) {
-  Volume v(nx, ny, nz, bits);
-  const double top = v.max_value();
-  struct Blob { double x, y, z, r; };
-  std::vector<Blob> blobs;
-  for (int i = 0; i < 3; ++i) {
-    blobs.push_back({double(rng() % nx), double(rng() % ny), double(rng() % nz),
-                     2.5 + rng() % 5});
-  }
-  for (uint32_t z = 0; z < nz; ++z) {
-    for (uint32_t y = 0; y < ny; ++y) {
-      for (uint32_t x = 0; x < nx; ++x) {
-        double f = 0;
-        for (const Blob& b : blobs) {
-          const double d = std::sqrt((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y) +
-                                     (z - b.z) * (z - b.z));
-          f = std::max(f, 1.0 - d / b.r);
-        }
-        if (f > 0) f = std::min(1.0, f + 0.2 * (rng() % 100) / 100.0);
-        v.at(x, y, z) = static_cast<uint16_t>(f * top);
-      }
-    }
-  }
-  return v;
+  return test::RcBlobs(rng, nx, ny, nz, bits);
 }
-
-// Transparent below a third of the range (the empty field), random above,
-// with opacity 128 often (rays reach ONE).
-MapTable BlobMap(std::mt19937& rng, int bits) {
-  MapTable m = test::RandomMap(rng, bits);
-  for (uint32_t i = 0; i < m.size() / 3; ++i) m.set_entry(i, PackEntry(rng() % 256, 9, 9, 0));
-  return m;
-}
+MapTable BlobMap(std::mt19937& rng, int bits) { return test::RcBlobMap(rng, bits); }
 
 bool Built(int bits) { return RtlRaycastWidthAvailable(bits); }
 

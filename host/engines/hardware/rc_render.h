@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// One frame of the ray-casting core (rtl/raycast/vrc_rc_top.sv, issue 29,
+// docs/RAYCAST.md "The core wired") through its driver (host/driver/rc_driver.h),
+// on whatever board the driver's device reaches: the Verilated board of the
+// rtl engine (host/engines/rtl/rtl_rc_engine.h) or the SystemC/TLM board of
+// the systemc engine (host/engines/systemc/systemc_rc_engine.h). What the
+// core refuses is refused here before any word reaches a board; the frame's
+// uploads (the volume when the board does not hold it, the table and the
+// occupancy map when they changed), then the frame itself: its registers,
+// START, WAIT, the image, SAMPLES.
+#ifndef VRC_HOST_ENGINES_HARDWARE_RC_RENDER_H_
+#define VRC_HOST_ENGINES_HARDWARE_RC_RENDER_H_
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "host/core/map_table.h"
+#include "host/core/volume.h"
+#include "host/driver/rc_driver.h"
+#include "host/engines/renderer.h"
+
+namespace vrc::host {
+
+// Throws UsageError, naming the option, for what the core cannot render:
+// no view (--dir), shading, MIP / MinIP, a volume the SDRAM or the occupancy
+// map cannot hold. `params` validated (Validate: the contract's own checks).
+void CheckRcRender(const Volume& vol, const RenderParams& params);
+
+// A fingerprint of the volume's voxels and dims (FNV-1a), so that a kept
+// board's SDRAM is known to hold this volume.
+uint64_t VolumeFingerprint(const Volume& vol);
+
+// Everything a frame needs, computed before any board is touched (an image
+// larger than the SRAM is refused here, UsageError).
+struct RcPlan {
+  ViewSetup view;
+  RcFrame frame;
+  std::vector<uint16_t> occ;  // the occupancy map's words (all 0: --no-skip)
+};
+// `params` validated and checked (CheckRcRender); `map` checked.
+RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& params);
+
+// The uploads the frame needs, then `frame_start()` (when given), then the
+// frame. *fingerprint is the volume the board holds (0: none), updated.
+// Fills res->accum, samples_visited (SAMPLES), cycles (the board's clocks
+// from the frame's first register to its last read), bus_writes, bus_reads,
+// bus_bytes (the frame's), upload_writes and upload_bytes (the uploads').
+void RenderRcOnBoard(RcDriver& drv, const Volume& vol, const MapTable& map, const RcPlan& plan,
+                     int bits, uint64_t* fingerprint, RenderResult* res,
+                     const std::function<void()>& frame_start = {});
+
+}  // namespace vrc::host
+
+#endif  // VRC_HOST_ENGINES_HARDWARE_RC_RENDER_H_
