@@ -463,7 +463,10 @@ int Run(const CompareArgs& a) {
     j["engine"] = a.engine;
     j["core"] = hw_choice.core;
     // The older name of the systemc engine's core, kept for readers.
-    if (a.engine == "systemc") j["board"] = hw_choice.core == "improved" ? "improved" : "paper";
+    if (a.engine == "systemc") {
+      j["board"] = hw_choice.core == "improved" || hw_choice.core == "raycast" ? hw_choice.core
+                                                                               : "paper";
+    }
     j["bits"] = a.bits;
     j["rounding"] = host::RoundingName(p.datapath.rounding);
     j["skip"] = p.skip;

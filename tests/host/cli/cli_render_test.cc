@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
 
@@ -229,6 +231,59 @@ TEST_F(CliRender, DisplayOptionsShapeThePicture) {
   ExpectRefused(Render("--background 1,2"), "--background");
   ExpectRefused(Render("--finish matte"), "--finish");
   ExpectRefused(Render("--filter cubic"), "--filter");
+}
+
+}  // namespace
+}  // namespace vrc::test
+
+namespace vrc::test {
+namespace {
+
+// The ray-casting core on both hardware engines (issue 29): the raw
+// accumulators of --view 30,20 are the software engine's; --json has the
+// frame's bus traffic, the upload apart, and on the SystemC board the
+// frame's modelled time and clock; a --dir render is refused in one line,
+// exit 2, before anything is written.
+TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
+  const auto raw = [&](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+  };
+  ASSERT_EQ(RunVrc(Render("--bits 8 --view 30,20 --accum-out " + dir_.File("sw.raw") + " -o " +
+                          dir_.File("sw.png")),
+                   dir_.path())
+                .code,
+            0);
+  for (const std::string engine : {"rtl", "systemc"}) {
+    const CliResult r = RunVrc(Render("--bits 8 --engine " + engine +
+                                      " --core raycast --view 30,20 --json --accum-out " +
+                                      dir_.File(engine + ".raw") + " -o " +
+                                      dir_.File(engine + ".png")),
+                               dir_.path());
+    if (r.code == 1 && r.err.find("no ") != std::string::npos) {
+      GTEST_SKIP() << "no 8-bit ray-casting model: " << r.err;
+    }
+    ASSERT_EQ(r.code, 0) << engine << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["engine"], engine);
+    EXPECT_EQ(j["core"], "raycast");
+    const uint64_t pixels = j["width"].get<uint64_t>() * j["height"].get<uint64_t>();
+    EXPECT_EQ(j["bus_reads"], 2 * pixels + 2) << engine;  // WAIT, SAMPLES, the image
+    EXPECT_EQ(j["bus_bytes"],
+              4 * (j["bus_writes"].get<uint64_t>() + j["bus_reads"].get<uint64_t>()));
+    EXPECT_GT(j["upload_writes"].get<uint64_t>(), vol_.size() / 2) << "the volume went up";
+    EXPECT_GT(j["cycles"].get<uint64_t>(), 0u);
+    if (engine == "systemc") {
+      EXPECT_EQ(j["board"], "raycast");
+      const double clock = j["board_clock_hz"].get<double>();
+      EXPECT_GT(clock, 1e6);
+      EXPECT_GE(j["modeled_seconds"].get<double>(), j["cycles"].get<double>() / clock);
+      EXPECT_GT(j["upload_modeled_seconds"].get<double>(), 0);
+    }
+    EXPECT_EQ(raw(dir_.File(engine + ".raw")), raw(dir_.File("sw.raw"))) << engine;
+    ExpectRefused(Render("--bits 8 --engine " + engine + " --core raycast --dir +x"),
+                  "not --dir +x");
+  }
 }
 
 }  // namespace
