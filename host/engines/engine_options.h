@@ -87,7 +87,8 @@ struct RtlOptions {
   FaultSpec fault;
   FaultReport* fault_report = nullptr;  // where the fault struck (optional)
   // or "interleaved" (rtl/il/, docs/FPGA.md), "improved", "raycast"
-  // (rtl/raycast/, docs/RAYCAST.md)
+  // (rtl/raycast/, docs/RAYCAST.md). The systemc engine's cores (single,
+  // improved, raycast) are the registry's choice alone (registry.cc).
   std::string core = "single";
   // The asserting model flavour even without a trace or a fault (which
   // always take it): sim/board.h ModelFlavour.

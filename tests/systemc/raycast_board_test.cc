@@ -10,7 +10,11 @@
 // the board is touched.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <mutex>
 #include <random>
 #include <vector>
@@ -271,6 +275,19 @@ TEST(ScRaycast, TheClockComesFromTheFpgaReport) {
   const std::string whole = R"({"builds": [{"design": "whole", "device": "LFE5U-45F",
      "seeds": [{"fmax_mhz": 61.5}]}, {"design": "front", "seeds": [{"fmax_mhz": 36}]}]})";
   EXPECT_DOUBLE_EQ(RaycastClockFromReport(whole, "r.json").hz, 61.5e6);
+  // A report named by VRC_FPGA_REPORT is the first place looked at.
+  const std::string path = ::testing::TempDir() + "/vrc_fpga_report_" +
+                           std::to_string(::getpid()) + ".json";
+  {
+    std::ofstream out(path);
+    out << halves;
+  }
+  ::setenv("VRC_FPGA_REPORT", path.c_str(), 1);
+  const RaycastClock read = RaycastFpgaClock();
+  EXPECT_DOUBLE_EQ(read.hz, 36.81e6);
+  EXPECT_EQ(read.source.rfind(path, 0), 0u) << read.source;
+  ::unsetenv("VRC_FPGA_REPORT");
+  std::remove(path.c_str());
   const RaycastClock now = RaycastFpgaClock();
   EXPECT_GT(now.hz, 1e6);
   EXPECT_FALSE(now.source.empty());
