@@ -33,6 +33,28 @@ constexpr double kSkipPaysBelow = 0.7;
 // than it saves (waking it, its caches cold).
 constexpr uint64_t kOneThreadBelow = 50000;
 
+// The voxels read through once, line by line, before the bands, for a
+// volume of at most this many bytes whose render steps at least
+// kWarmSamplesALine samples a cache line of it (docs/NUMERICS.md, "The
+// volume read through first"): the bands' gathers, which start no hardware
+// prefetch, then find in the caches what a render in between (another
+// volume's, another program's) pushed out; a sequential read does. In
+// kWarmParts items ahead of the bands' on the same threads.
+constexpr uint64_t kWarmBelowBytes = uint64_t{16} << 20;
+constexpr uint64_t kWarmSamplesALine = 8;
+constexpr uint32_t kWarmParts = 4;
+
+// Part `part` of kWarmParts of the volume's bytes, one load a cache line.
+void WarmPart(const Volume& vol, uint32_t part) {
+  const uint64_t bytes = vol.size() * sizeof(uint16_t);
+  const uint64_t lines = (bytes + 63) / 64;
+  const uint64_t a = lines * part / kWarmParts, b = lines * (part + 1) / kWarmParts;
+  const unsigned char* base = reinterpret_cast<const unsigned char*>(vol.data());
+  uint32_t sum = 0;
+  for (uint64_t i = a; i < b; ++i) sum += base[std::min(i * 64, bytes - 1)];
+  asm volatile("" : : "r"(sum));  // the loads are the point: keep them
+}
+
 }  // namespace
 
 uint64_t ViewRowScalar(const ViewJob& j, uint32_t row) {
@@ -245,8 +267,20 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     std::stable_sort(order.begin(), order.end(), [mid](uint32_t x, uint32_t y) {
       return std::llabs(2 * int64_t{x} - mid) < std::llabs(2 * int64_t{y} - mid);
     });
-    ParallelItems(bands, run, [&](uint32_t b) {
-      visited += band(j, order[b] * kViewBandRows);
+    // The volume read through first (WarmPart) where it fits the caches;
+    // VRC_VIEW_WARM=never leaves that out.
+    const char* warm_env = std::getenv("VRC_VIEW_WARM");
+    const uint64_t bytes = vol.size() * sizeof(uint16_t);
+    const uint32_t warm = bytes <= kWarmBelowBytes && work >= kWarmSamplesALine * (bytes / 64) &&
+                                  !(warm_env && std::strcmp(warm_env, "never") == 0)
+                              ? kWarmParts
+                              : 0;
+    ParallelItems(warm + bands, run, [&](uint32_t b) {
+      if (b < warm) {
+        WarmPart(vol, b);
+      } else {
+        visited += band(j, order[b - warm] * kViewBandRows);
+      }
     });
 #endif
   } else {

@@ -416,6 +416,47 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
   }
 }
 
+// The volume read through before the bands (RenderView's warm items, ahead
+// of the bands' on the same threads) changes nothing: every band is still
+// rendered once, at every thread count, the same integers and counts as
+// without it (VRC_VIEW_WARM=never) and as the contract read literally.
+TEST(ViewRender, ReadingTheVolumeFirstKeepsEveryBand) {
+  std::mt19937 rng(test::Seed());
+  for (int t = 0; t < 6; ++t) {
+    const uint32_t nx = 9 + rng() % 60, ny = 9 + rng() % 60, nz = 9 + rng() % 60;
+    Volume vol(nx, ny, nz, 12);
+    for (uint64_t i = 0; i < vol.size(); ++i) {
+      vol.data()[i] = static_cast<uint16_t>(rng() % 4 ? 0 : rng() % vol.max_value());
+    }
+    MapTable map(vol.bits());
+    for (uint32_t v = 1 + rng() % 100; v < map.size(); ++v)
+      map.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 4));
+    const ViewBasis b = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                        static_cast<double>(rng() % 180) - 90);
+    const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                             std::to_string(nz) + " view " + b.ToString();
+    const AccumImage ref =
+        Reference(vol, map, b, BBox::Whole(vol), Datapath{12, Rounding::kTrunc});
+    for (const int threads : {1, 3}) {
+      for (const bool skip : {false, true}) {
+        RenderParams p = ViewParams(b, 12, Rounding::kTrunc, skip);
+        p.axis_views = false;
+        p.threads = threads;
+        const RenderResult warm = MakeSoftwareRenderer()->Render(vol, map, p);
+        setenv("VRC_VIEW_WARM", "never", 1);
+        const RenderResult cold = MakeSoftwareRenderer()->Render(vol, map, p);
+        unsetenv("VRC_VIEW_WARM");
+        const std::string at = what + " threads " + std::to_string(threads) +
+                               (skip ? " skip" : " no skip");
+        ASSERT_EQ(warm.accum.data, ref.data) << at;
+        ASSERT_EQ(cold.accum.data, ref.data) << at;
+        EXPECT_EQ(warm.stats.samples_visited, cold.stats.samples_visited) << at;
+        EXPECT_EQ(warm.stats.samples_total, cold.stats.samples_total) << at;
+      }
+    }
+  }
+}
+
 // The vector paths cut each ray's clear ends before compositing (by skip's
 // blocks, and, where those are not looked up, by finer cells against the
 // table's clear ends, both the low and the high one here); under a lossy
