@@ -242,7 +242,8 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
 
 bool EngineShades(const std::string& engine, const std::string& core) {
   return engine == "software" || engine == "maximum" ||
-         ((engine == "systemc" || engine == "rtl") && core == "improved");
+         ((engine == "systemc" || engine == "rtl") && core == "improved") ||
+         (engine == "rtl" && core == "raycast");
 }
 
 bool EngineHasMode(const std::string& /*engine*/, RenderMode /*mode*/) { return true; }
@@ -256,7 +257,8 @@ void CheckEngineFits(const ShadeRequest& r, const std::string& engine, const std
   const std::string option =
       r.shade ? "--shade" : "--gradient-opacity '" + r.gradient_opacity + "'";
   throw UsageError(option + ": the " + engine + " engine's core " + core +
-                   " has no shading stage (--core improved of --engine rtl or systemc has one; "
+                   " has no shading stage (--core improved of --engine rtl or systemc has one, and "
+                   "--core raycast of --engine rtl; "
                    "or --engine software)");
 }
 

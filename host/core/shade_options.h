@@ -106,8 +106,9 @@ std::shared_ptr<const ShadeSetup> MakeShadeSetup(const ShadeRequest& r, const Vo
                                                  const ViewChoice& req, bool aspect);
 
 // Whether an engine's core has a shading stage (docs/DATAPATH.md "Shading",
-// "Bad input"): the software engine (and maximum) and the improved core of
-// the rtl and SystemC engines (the engine registry's CoreInfo::shades); not
+// "Bad input"): the software engine (and maximum), the improved core of
+// the rtl and SystemC engines and the rtl engine's ray-casting core (the
+// engine registry's CoreInfo::shades); not
 // the rtl engine's 1998 single core nor its interleaved one, nor the
 // SystemC 1998 board. (The engines refuse it themselves; this is for a sweep, which
 // leaves such cases out before any runs.)

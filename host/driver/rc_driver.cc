@@ -35,7 +35,19 @@ std::vector<std::pair<uint32_t, uint32_t>> RcFrame::Words() const {
   for (uint32_t i = 0; i < 9; ++i) w.emplace_back(rc::kUx + 4 * i, Field(basis[i], 18));
   const int32_t ranges[4] = {u_lo, v_lo, k_lo, k_hi};
   for (uint32_t i = 0; i < 4; ++i) w.emplace_back(rc::kULo + 4 * i, Field(ranges[i], 20));
+  const uint32_t mode_bits = mode == RenderMode::kMip ? 1u : mode == RenderMode::kMinip ? 2u : 0u;
+  w.emplace_back(rc::kShade, (reflect ? 1u << rtl::kRcShadeRefl : 0u) |
+                                 (gradient_opacity ? 1u << rtl::kRcShadeGop : 0u) |
+                                 mode_bits << rtl::kRcShadeMode |
+                                 (values ? 1u << rtl::kRcShadeValues : 0u) |
+                                 static_cast<uint32_t>(data_bits) << rtl::kRcShadeBits);
+  w.emplace_back(rc::kReflZero, refl_zero);
   return w;
+}
+
+uint32_t RcFrame::ImageWords() const {
+  const uint32_t n = width * height;
+  return 2 * n + (values ? (n + 1) / 2 : 0);
 }
 
 void CheckRcVolume(const std::array<uint32_t, 3>& dims, const char* option) {
@@ -50,12 +62,17 @@ void CheckRcVolume(const std::array<uint32_t, 3>& dims, const char* option) {
 }
 
 RcFrame MakeRcFrame(const ViewGeometry& geo, const std::array<uint32_t, 3>& dims,
-                    const Datapath& dp, bool skip, uint32_t stop_at, const char* option) {
-  if (geo.pixels() > rc::kPixels) {
+                    const Datapath& dp, bool skip, uint32_t stop_at, const char* option,
+                    const RcModes& modes) {
+  const uint32_t most = modes.values    ? rc::kPixelsValues
+                        : modes.reflect ? rc::kPixelsShaded
+                                        : rc::kPixels;
+  if (geo.pixels() > most) {
     throw UsageError(std::string(option) + ": the view's image is " +
                      std::to_string(geo.width()) + "x" + std::to_string(geo.height()) + " = " +
                      std::to_string(geo.pixels()) + " pixels, the board's SRAM holds " +
-                     std::to_string(rc::kPixels));
+                     std::to_string(most) +
+                     (modes.values ? " with the values" : modes.reflect ? " with shading" : ""));
   }
   RcFrame f;
   const ViewBasis& b = geo.basis();
@@ -79,6 +96,12 @@ RcFrame MakeRcFrame(const ViewGeometry& geo, const std::array<uint32_t, 3>& dims
   f.nearest = dp.rounding == Rounding::kNearest;
   f.skip = skip;
   f.stop_at = stop_at;
+  f.reflect = modes.reflect;
+  f.gradient_opacity = modes.gradient_opacity;
+  f.mode = modes.mode;
+  f.values = modes.values;
+  f.data_bits = modes.data_bits;
+  f.refl_zero = modes.refl_zero;
   return f;
 }
 
@@ -130,7 +153,39 @@ uint64_t RcDriver::UploadOccupancy(const std::vector<uint16_t>& words) {
   return bus.size();
 }
 
+uint64_t RcDriver::UploadReflectance(const std::vector<uint16_t>& reflect) {
+  if (reflect.size() < kDirZero) {
+    throw Error("reflectance map: " + std::to_string(reflect.size()) + " entries, the board has " +
+                std::to_string(kDirZero));
+  }
+  if (reflect_.size() == kDirZero && std::equal(reflect_.begin(), reflect_.end(), reflect.begin())) {
+    return 0;
+  }
+  std::vector<uint32_t> bus(kDirZero / 2);
+  for (uint32_t k = 0; k < bus.size(); ++k) {
+    bus[k] = uint32_t{reflect[2 * k]} << 16 | reflect[2 * k + 1];
+  }
+  for (uint32_t i = 0; i < bus.size(); i += rc::kBurstWords) {
+    drv_.WriteBlock(rc::kSramWindow + 4 * (rc::kReflWord + i), bus.data() + i, rc::kBurstWords);
+  }
+  reflect_.assign(reflect.begin(), reflect.begin() + kDirZero);
+  return bus.size();
+}
+
+uint64_t RcDriver::UploadGradientOpacity(const std::array<uint8_t, kMagEntries>& fg) {
+  if (fg_.size() == fg.size() && std::equal(fg_.begin(), fg_.end(), fg.begin())) return 0;
+  std::vector<uint32_t> bus(fg.begin(), fg.end());
+  for (uint32_t i = 0; i < bus.size(); i += rc::kBurstWords) {
+    drv_.WriteBlock(rc::kGopacWindow + 4 * i, bus.data() + i, rc::kBurstWords);
+  }
+  fg_.assign(fg.begin(), fg.end());
+  return bus.size();
+}
+
 void RcDriver::WriteFrame(const RcFrame& f) {
+  // An image (with its values) reaching the reflectance map's words
+  // overwrites it: the board no longer holds it.
+  if (rc::kImageWord + f.ImageWords() > rc::kReflWord) reflect_.clear();
   for (const auto& [addr, word] : f.Words()) {
     auto it = held_.find(addr);
     if (it != held_.end() && it->second == word) continue;
@@ -171,7 +226,24 @@ AccumImage RcDriver::ReadImage(const RcFrame& f, int bits) {
   return img;
 }
 
+std::vector<uint16_t> RcDriver::ReadValues(const RcFrame& f) {
+  const uint32_t n = f.width * f.height;
+  std::vector<uint32_t> words((n + 1) / 2);
+  const uint32_t first = rc::kImageWord + 2 * n;
+  for (uint32_t i = 0; i < words.size(); i += rc::kBurstWords) {
+    const uint32_t m = std::min<uint32_t>(rc::kBurstWords, static_cast<uint32_t>(words.size()) - i);
+    drv_.ReadBlock(rc::kSramWindow + 4 * (first + i), words.data() + i, m);
+  }
+  std::vector<uint16_t> values(n);
+  for (uint32_t p = 0; p < n; ++p) {
+    values[p] = static_cast<uint16_t>(p % 2 ? words[p / 2] : words[p / 2] >> 16);
+  }
+  return values;
+}
+
 void RcDriver::Forget() {
+  reflect_.clear();
+  fg_.clear();
   held_.clear();
   table_.clear();
   occ_.clear();

@@ -17,6 +17,7 @@
 #include "host/core/accum_image.h"
 #include "host/core/datapath.h"
 #include "host/core/map_table.h"
+#include "host/core/shade.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
 #include "host/driver/pci_driver.h"
@@ -41,6 +42,9 @@ inline constexpr uint32_t kMisses = rtl::kRcRegMissesAddr;
 inline constexpr uint32_t kBursts = rtl::kRcRegBurstsAddr;
 inline constexpr uint32_t kBeats = rtl::kRcRegBeatsAddr;
 inline constexpr uint32_t kWait = rtl::kRcRegWaitAddr;
+inline constexpr uint32_t kShade = rtl::kRcRegShadeAddr;
+inline constexpr uint32_t kReflZero = rtl::kRcRegReflZeroAddr;
+inline constexpr uint32_t kGopacWindow = rtl::kRcGopac;
 inline constexpr uint32_t kOccWindow = rtl::kRcOcc;
 inline constexpr uint32_t kUploadWindow = rtl::kRcUpload;
 inline constexpr uint32_t kSramWindow = rtl::kRcWindow;
@@ -52,6 +56,10 @@ inline constexpr uint32_t kStatusInitDone = 1u << rtl::kRcStatusInitDone;
 inline constexpr uint32_t kStatusCacheErr = 1u << rtl::kRcStatusCacheErr;
 inline constexpr uint32_t kStatusSdramErr = 1u << rtl::kRcStatusSdramErr;
 inline constexpr uint32_t kPixels = rtl::kRcPixels;
+inline constexpr uint32_t kPixelsShaded = rtl::kRcPixelsShaded;
+inline constexpr uint32_t kPixelsValues = rtl::kRcPixelsValues;
+inline constexpr uint32_t kImageWord = rtl::kRcImageWord;
+inline constexpr uint32_t kReflWord = rtl::kRcReflWord;
 inline constexpr uint32_t kOccWords = rtl::kRcOccWords;
 inline constexpr uint32_t kMaxDim = rtl::kRcMaxDim;
 inline constexpr int kOccBits = 5;  // OB: 32 blocks an axis
@@ -70,6 +78,17 @@ struct RcFrame {
   bool nearest = false;
   bool skip = false;
   uint32_t stop_at = 0;
+  // SHADE and REFL_ZERO (docs/RAYCAST.md "Shading and the modes"): the
+  // reflectance map, the gradient-opacity table, the mode, MIP's values,
+  // the data's bits r; the reflectance entry of a zero gradient.
+  bool reflect = false, gradient_opacity = false;
+  RenderMode mode = RenderMode::kComposite;
+  bool values = false;
+  int data_bits = 16;
+  uint16_t refl_zero = 0x8000;
+  // The SRAM words the frame writes past the image's first (the image, and
+  // MIP's values after it).
+  uint32_t ImageWords() const;
   // Every register of the frame as (byte offset, word), in the order written.
   std::vector<std::pair<uint32_t, uint32_t>> Words() const;
 };
@@ -78,11 +97,20 @@ struct RcFrame {
 // SDRAM's 2^24 words as bricks (MakeBrickLayout), or an axis above 256 (the
 // occupancy map's reach), naming `option`.
 void CheckRcVolume(const std::array<uint32_t, 3>& dims, const char* option = "--core raycast");
+// What a frame shades or which mode it renders in (RcFrame's fields).
+struct RcModes {
+  bool reflect = false, gradient_opacity = false;
+  RenderMode mode = RenderMode::kComposite;
+  bool values = false;
+  int data_bits = 16;
+  uint16_t refl_zero = 0x8000;
+};
 // The frame of one view; throws UsageError when its image has more pixels
-// than the board's SRAM holds (rc::kPixels).
+// than the board's SRAM holds (rc::kPixels; rc::kPixelsShaded with the
+// reflectance map, rc::kPixelsValues with MIP's values).
 RcFrame MakeRcFrame(const ViewGeometry& geo, const std::array<uint32_t, 3>& dims,
                     const Datapath& dp, bool skip, uint32_t stop_at,
-                    const char* option = "--core raycast");
+                    const char* option = "--core raycast", const RcModes& modes = {});
 
 class RcDriver {
  public:
@@ -99,6 +127,12 @@ class RcDriver {
   // board holds. Return the words written.
   uint64_t UploadTable(const MapTable& map);
   uint64_t UploadOccupancy(const std::vector<uint16_t>& words);
+  // The reflectance map's entries 0 .. 16383 (kDirZero of them; entry 16384
+  // is REFL_ZERO, a frame register) into the SRAM at rc::kReflWord, two a
+  // word, and the gradient-opacity table (256 words), each only when it
+  // differs from what the board holds. Return the words written.
+  uint64_t UploadReflectance(const std::vector<uint16_t>& reflect);
+  uint64_t UploadGradientOpacity(const std::array<uint8_t, kMagEntries>& fg);
   // The frame's registers that differ from what the board holds.
   void WriteFrame(const RcFrame& f);
   // START, then one read of WAIT. Throws Error (naming the STATUS bits)
@@ -106,6 +140,8 @@ class RcDriver {
   void Run();
   // The image of the frame, read back in bursts.
   AccumImage ReadImage(const RcFrame& f, int bits);
+  // MIP / MinIP with f.values: each pixel's m, read back in bursts.
+  std::vector<uint16_t> ReadValues(const RcFrame& f);
   // What the board holds is unknown (after a reset).
   void Forget();
 
@@ -116,6 +152,8 @@ class RcDriver {
   std::map<uint32_t, uint32_t> held_;   // register words the board holds
   std::vector<uint32_t> table_;         // the table it holds
   std::vector<uint16_t> occ_;           // its occupancy map
+  std::vector<uint16_t> reflect_;       // its reflectance map (empty: unknown)
+  std::vector<uint8_t> fg_;             // its gradient-opacity table
 };
 
 }  // namespace vrc::host

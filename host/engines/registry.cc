@@ -82,8 +82,9 @@ const std::vector<Entry>& Table() {
                   RtlInterleavedWidths},
                  {"improved", "the improved core: FIFO bursts, a shading stage, MIP",
                   RtlImprovedWidths, true},
-                 {"raycast", "the ray-casting core: the volume in SDRAM, any view by itself",
-                  RtlRaycastWidths}};
+                 {"raycast",
+                  "the ray-casting core: the volume in SDRAM, any view by itself, shading, MIP",
+                  RtlRaycastWidths, true}};
     rtl.probes = true;
     t.push_back({rtl, MakeRtl});
     EngineInfo sc;

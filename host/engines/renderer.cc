@@ -205,4 +205,34 @@ void ViewSetup::FillStats(RenderStats* stats, const uint64_t* inside) const {
   stats->samples_total = inside ? *inside : geo->SamplesInside();
 }
 
+std::shared_ptr<const MapTable> ModeSkipMap(const MapTable& map, RenderMode mode,
+                                            uint32_t* clear_out) {
+  const std::vector<uint32_t>& e = map.entries();
+  const size_t n = e.size();
+  const bool minip = mode == RenderMode::kMinip;
+  // The values from the bottom (MinIP: top) of the table on whose entries
+  // the opacity is 0.
+  size_t clear = 0;
+  while (clear < n && (e[minip ? n - 1 - clear : clear] >> 24) == 0) ++clear;
+  if (clear_out) *clear_out = static_cast<uint32_t>(clear);
+  if (clear == 0) return nullptr;
+  static std::mutex mu;
+  static std::shared_ptr<const MapTable> kept;
+  static bool kept_minip = false;
+  static size_t kept_clear = 0;
+  std::lock_guard<std::mutex> lock(mu);
+  if (kept && kept->bits() == map.bits() && kept_minip == minip && kept_clear == clear) {
+    return kept;
+  }
+  auto out = std::make_shared<MapTable>(map.bits());
+  for (size_t v = 0; v < n; ++v) {
+    const bool skipped = minip ? v >= n - clear : v < clear;
+    out->set_entry(static_cast<uint32_t>(v), skipped ? 0u : PackEntry(0, 0, 0, 1));
+  }
+  kept = out;
+  kept_minip = minip;
+  kept_clear = clear;
+  return kept;
+}
+
 }  // namespace vrc::host

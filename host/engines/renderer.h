@@ -108,6 +108,21 @@ struct EarlyStop {
 };
 EarlyStop StopRule(const RenderParams& params);
 
+// The map a MIP / MinIP view skips by when its values are not wanted
+// (p.want_values false; shared by the software and
+// RTL engines; docs/DATAPATH.md "MIP and MinIP"): transparent for
+// the values 0 .. T where `map` is transparent at each of 0 .. T (MinIP: S ..
+// the top where it is at each of S .. the top), visible elsewhere. A sample
+// there cannot change the picture: if the ray's extreme lies there, its
+// entry is transparent and the ray ends cleared, whatever the value; else
+// the extreme is a sample outside it. False (nothing to skip) when the
+// map's first (MinIP: last) entry is visible. *clear (when given): the values
+// from the bottom (MinIP: the top) whose entries are transparent. The map
+// depends on those alone: the last one made is kept for the next render
+// (building 65536 entries cost a MIP of the walnut some 4 %).
+std::shared_ptr<const MapTable> ModeSkipMap(const MapTable& map, RenderMode mode,
+                                            uint32_t* clear = nullptr);
+
 // The blocks a render skips with: the caller's (params.blocks, when they fit
 // the volume) or built for this render; both null when params.skip is off.
 struct Skipping {

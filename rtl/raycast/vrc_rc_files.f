@@ -8,6 +8,15 @@ vrc_datapath.sv
 raycast/vrc_rc_raygen.sv
 raycast/vrc_rc_lerp.sv
 raycast/vrc_rc_interp.sv
+raycast/vrc_rc_cdiff.sv
+raycast/vrc_rc_gidx.sv
+raycast/vrc_rc_gradient.sv
+raycast/vrc_rc_cells.sv
+raycast/vrc_rc_sample.sv
+improved/vrc_shade_color.sv
+improved/vrc_shade_opacity.sv
+improved/vrc_imp_gtable.sv
+raycast/vrc_rc_shade.sv
 raycast/vrc_rc_cache_ram.sv
 raycast/vrc_rc_cache_occ.sv
 raycast/vrc_rc_cache.sv

@@ -24,6 +24,15 @@ package vrc_rc_pkg;
   localparam logic [5:0] RC_REG_BURSTS   = 6'h1d;  // RO bursts the cache read from SDRAM
   localparam logic [5:0] RC_REG_BEATS    = 6'h1e;  // RO ray generator beats taken
   localparam logic [5:0] RC_REG_WAIT     = 6'h1f;  // RO STATUS, once no frame runs (waits: the frame's interrupt)
+  localparam logic [5:0] RC_REG_SHADE    = 6'h20;  // RW bit 0 reflectance map, 1 gradient opacity, 3:2 mode, 4 values, 12:8 r
+  localparam logic [5:0] RC_REG_REFL_ZERO = 6'h21;  // RW bits 15:0: reflectance entry 16384 (a zero gradient)
+
+  // SHADE fields.
+  localparam int RC_SHADE_REFL   = 0;  // a shaded sample takes Fd, Fs from the reflectance map (else 128, 0)
+  localparam int RC_SHADE_GOP    = 1;  // it takes Fg from the gradient-opacity table (else 128)
+  localparam int RC_SHADE_MODE   = 2;  // bits 3:2: 0 composite, 1 MIP, 2 MinIP (3 refused)
+  localparam int RC_SHADE_VALUES = 4;  // MIP / MinIP: each ray's m into the SRAM after the image
+  localparam int RC_SHADE_BITS   = 8;  // bits 12:8: the data's r, 8 .. 16 (the magnitude index's shift)
 
   // STATUS bits (write 1 to DONE, PROTO_ERR, CACHE_ERR or SDRAM_ERR: clear it).
   localparam int RC_STATUS_BUSY      = 0;  // a frame runs
@@ -35,6 +44,7 @@ package vrc_rc_pkg;
   localparam int RC_STATUS_UPLOADING = 6;  // a burst of the upload not yet taken by the SDRAM
 
   localparam logic [7:0]  RC_ID_VERSION = 8'h03;       // the ray-casting core
+  localparam logic [19:0] RC_GOPAC      = 20'h10000;   // gradient-opacity entry M at + 4M (bits 7:0), 256 entries
   localparam logic [19:0] RC_OCC        = 20'h20000;   // occupancy word w at + 4w (bits 15:0)
   localparam logic [19:0] RC_UPLOAD     = 20'h40000;   // the volume upload: two SDRAM words a bus word
   localparam logic [19:0] RC_WINDOW     = 20'h80000;   // SRAM word a ({bank A, bank B}) at + 4a
@@ -42,6 +52,9 @@ package vrc_rc_pkg;
   localparam int RC_SRAM_WORDS  = 131072;  // SRAM words of 32 bits (both banks)
   localparam int RC_IMAGE_WORD  = 65536;   // the SRAM word of pixel 0 (the table below it)
   localparam int RC_PIXELS      = 32768;   // the image's most pixels
+  localparam int RC_REFL_WORD   = 122880;  // the reflectance map's SRAM word (0x1e000): entries 2k ({A}), 2k + 1 ({B}) at + k
+  localparam int RC_PIXELS_SHADED = 28672;  // the image's most pixels with the reflectance map (below RC_REFL_WORD)
+  localparam int RC_PIXELS_VALUES = 26214;  // with the values: m of pixel p at word RC_IMAGE_WORD + 2 n + p / 2 ({A} even p)
   localparam int RC_OCC_WORDS   = 2048;    // occupancy map words (OB = 5: up to 256 voxels an axis)
   localparam int RC_MAX_DIM     = 256;     // the largest volume side the occupancy map covers
 endpackage : vrc_rc_pkg

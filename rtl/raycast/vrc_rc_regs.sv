@@ -46,6 +46,17 @@ module vrc_rc_regs #(
   output logic [19:0]  v_lo_o,
   output logic [19:0]  k_lo_o,
   output logic [19:0]  k_hi_o,
+  // Shading and the modes (SHADE, REFL_ZERO), and the gradient-opacity
+  // table's writes.
+  output logic         refl_en_o,
+  output logic         gop_en_o,
+  output logic [1:0]   mode_o,
+  output logic         values_o,
+  output logic [4:0]   bits_o,
+  output logic [15:0]  refl_zero_o,
+  output logic         fg_we_o,
+  output logic [7:0]   fg_waddr_o,
+  output logic [7:0]   fg_wdata_o,
   // The frame: start_o one clock; frame_i high while it runs.
   output logic         start_o,
   input  logic         frame_i,
@@ -78,12 +89,14 @@ module vrc_rc_regs #(
 );
   // Address decode: the SRAM window (bit 19), the upload (18), the
   // occupancy map (17), else the register page.
-  logic in_win, in_up, in_occ, in_reg;
+  logic in_win, in_up, in_occ, in_reg, in_gop;
   logic [5:0] reg_idx;
   assign in_win  = bus_addr_i[19];
   assign in_up   = !bus_addr_i[19] && bus_addr_i[18];
   assign in_occ  = bus_addr_i[19:17] == 3'b001;
-  assign in_reg  = bus_addr_i[19:17] == 3'b000;
+  // The gradient-opacity table: 256 words from RC_GOPAC.
+  assign in_gop  = bus_addr_i[19:16] == 4'b0001 && bus_addr_i[15:10] == '0;
+  assign in_reg  = bus_addr_i[19:17] == 3'b000 && !in_gop;
   assign reg_idx = bus_addr_i[7:2];
   logic reg_page;  // the register page proper: nothing above bit 7
   assign reg_page = in_reg && bus_addr_i[16:8] == '0;
@@ -95,6 +108,8 @@ module vrc_rc_regs #(
   logic [47:0] box_lo_q, box_hi_q;
   logic [53:0] u_q, v_q, d_q;
   logic [19:0] u_lo_q, v_lo_q, k_lo_q, k_hi_q;
+  logic [12:0] shade_q;
+  logic [15:0] refl_zero_q;
   logic [23:0] up_addr_q;
   logic        up_ok_q, up_full_q;
   logic [1:0]  up_cnt_q;
@@ -113,6 +128,20 @@ module vrc_rc_regs #(
 
   logic [29:0] pixels;
   assign pixels = 30'(width_q) * 30'(height_q);
+  // The most pixels of the frame SHADE asks for: the reflectance map and
+  // the values take SRAM words above the image's.
+  logic [29:0] max_pixels;
+  always_comb begin
+    max_pixels = 30'(vrc_rc_pkg::RC_PIXELS);
+    if (shade_q[vrc_rc_pkg::RC_SHADE_REFL]) max_pixels = 30'(vrc_rc_pkg::RC_PIXELS_SHADED);
+    if (shade_q[vrc_rc_pkg::RC_SHADE_VALUES]) max_pixels = 30'(vrc_rc_pkg::RC_PIXELS_VALUES);
+  end
+  // A SHADE word it can run: a mode of 0 .. 2, r of 8 .. 16.
+  logic [4:0] w_bits;
+  logic       shade_ok;
+  assign w_bits   = bus_wdata_i[vrc_rc_pkg::RC_SHADE_BITS +: 5];
+  assign shade_ok = bus_wdata_i[vrc_rc_pkg::RC_SHADE_MODE +: 2] != 2'd3 && w_bits >= 5'd8 &&
+                    w_bits <= 5'd16 && bus_wdata_i[31:13] == '0 && bus_wdata_i[7:5] == '0;
 
   logic reg_writable;
   always_comb begin
@@ -120,7 +149,8 @@ module vrc_rc_regs #(
     if (reg_page) begin
       unique case (reg_idx)
         vrc_rc_pkg::RC_REG_CTRL, vrc_rc_pkg::RC_REG_STATUS, vrc_rc_pkg::RC_REG_START, vrc_rc_pkg::RC_REG_STOP_AT, vrc_rc_pkg::RC_REG_SIZE,
-        vrc_rc_pkg::RC_REG_UPLOAD: reg_writable = 1'b1;
+        vrc_rc_pkg::RC_REG_UPLOAD, vrc_rc_pkg::RC_REG_SHADE,
+        vrc_rc_pkg::RC_REG_REFL_ZERO: reg_writable = 1'b1;
         default: reg_writable = (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X && reg_idx <= vrc_rc_pkg::RC_REG_U_LO + 6'd3);
       endcase
     end
@@ -138,8 +168,10 @@ module vrc_rc_regs #(
       end else if (reg_idx == vrc_rc_pkg::RC_REG_STATUS) begin
         refuse = 1'b0;
       end else if (reg_idx == vrc_rc_pkg::RC_REG_START) begin
-        refuse = frame_i || !init_done_i || pixels == '0 || pixels > 30'(vrc_rc_pkg::RC_PIXELS) ||
+        refuse = frame_i || !init_done_i || pixels == '0 || pixels > max_pixels ||
                  up_cnt_q != 2'd0;
+      end else if (reg_idx == vrc_rc_pkg::RC_REG_SHADE) begin
+        refuse = frame_i || !shade_ok;
       end else if (reg_idx == vrc_rc_pkg::RC_REG_UPLOAD) begin
         refuse = frame_i || bus_wdata_i[2:0] != 3'd0 || bus_wdata_i[31:24] != 8'd0;
       end else begin
@@ -147,6 +179,8 @@ module vrc_rc_regs #(
       end
     end else if (in_occ) begin
       refuse = frame_i || bus_addr_i[16:13] != 4'd0;
+    end else if (in_gop) begin
+      refuse = frame_i;
     end else if (in_up) begin
       refuse = frame_i || !up_ok_q;
     end else begin
@@ -204,6 +238,8 @@ module vrc_rc_regs #(
         vrc_rc_pkg::RC_REG_STOP_AT: reg_rdata = {15'd0, stop_at_q};
         vrc_rc_pkg::RC_REG_SIZE: reg_rdata = {1'b0, height_q, 1'b0, width_q};
         vrc_rc_pkg::RC_REG_UPLOAD: reg_rdata = {8'd0, up_addr_q};
+        vrc_rc_pkg::RC_REG_SHADE: reg_rdata = {19'd0, shade_q};
+        vrc_rc_pkg::RC_REG_REFL_ZERO: reg_rdata = {16'd0, refl_zero_q};
         vrc_rc_pkg::RC_REG_CYCLES: reg_rdata = cnt_cycles_i;
         vrc_rc_pkg::RC_REG_SAMPLES: reg_rdata = cnt_samples_i;
         vrc_rc_pkg::RC_REG_MISSES: reg_rdata = cnt_misses_i;
@@ -224,6 +260,9 @@ module vrc_rc_regs #(
   assign occ_we_o   = wr && in_occ && !refuse;
   assign occ_addr_o = bus_addr_i[12:2];
   assign occ_data_o = bus_wdata_i[15:0];
+  assign fg_we_o    = wr && in_gop && !refuse;
+  assign fg_waddr_o = bus_addr_i[9:2];
+  assign fg_wdata_o = bus_wdata_i[7:0];
 
   assign up_valid_o = up_full_q;
   assign up_addr_o  = up_addr_q;
@@ -251,6 +290,8 @@ module vrc_rc_regs #(
       v_lo_q <= '0;
       k_lo_q <= '0;
       k_hi_q <= '0;
+      shade_q <= 13'(16) << vrc_rc_pkg::RC_SHADE_BITS;
+      refl_zero_q <= 16'h8000;
       up_addr_q <= '0;
       up_ok_q <= 1'b0;
       up_full_q <= 1'b0;
@@ -299,6 +340,8 @@ module vrc_rc_regs #(
           end
           vrc_rc_pkg::RC_REG_START: done_q <= 1'b0;
           vrc_rc_pkg::RC_REG_STOP_AT: stop_at_q <= bus_wdata_i[16:0];
+          vrc_rc_pkg::RC_REG_SHADE: shade_q <= bus_wdata_i[12:0];
+          vrc_rc_pkg::RC_REG_REFL_ZERO: refl_zero_q <= bus_wdata_i[15:0];
           vrc_rc_pkg::RC_REG_SIZE: begin
             width_q <= bus_wdata_i[14:0];
             height_q <= bus_wdata_i[30:16];
@@ -353,8 +396,14 @@ module vrc_rc_regs #(
   assign k_lo_o = k_lo_q;
   assign k_hi_o = k_hi_q;
   assign proto_err_o = perr_q;
+  assign refl_en_o = shade_q[vrc_rc_pkg::RC_SHADE_REFL];
+  assign gop_en_o = shade_q[vrc_rc_pkg::RC_SHADE_GOP];
+  assign mode_o = shade_q[vrc_rc_pkg::RC_SHADE_MODE +: 2];
+  assign values_o = shade_q[vrc_rc_pkg::RC_SHADE_VALUES];
+  assign bits_o = shade_q[vrc_rc_pkg::RC_SHADE_BITS +: 5];
+  assign refl_zero_o = refl_zero_q;
 
   // Byte lanes: the bus moves whole words.
   logic unused_ok;
-  assign unused_ok = ^bus_addr_i[1:0];
+  assign unused_ok = ^{bus_addr_i[1:0], shade_q[7:5]};
 endmodule : vrc_rc_regs

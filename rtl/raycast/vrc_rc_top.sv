@@ -86,12 +86,20 @@ module vrc_rc_top #(
   logic        win_req, win_we;
   logic [16:0] win_addr;
   logic [31:0] win_wdata;
+  logic        refl_en, gop_en, values_en, fg_we;
+  logic [1:0]  mode;
+  logic [4:0]  data_bits;
+  logic [15:0] refl_zero;
+  logic [7:0]  fg_waddr, fg_wdata;
 
   vrc_rc_regs #(.AccWidth(AccWidth)) u_regs (
     .clk_i, .rst_ni, .bus_addr_i, .bus_wdata_i, .bus_we_i, .bus_re_i, .bus_rdata_o, .bus_ready_o,
     .round_o(round), .skip_o(skip_en), .stop_at_o(stop_at), .width_o(width), .height_o(height),
     .dims_o(dims), .box_lo_o(box_lo), .box_hi_o(box_hi), .u_o(u), .v_o(v), .d_o(d),
     .u_lo_o(u_lo), .v_lo_o(v_lo), .k_lo_o(k_lo), .k_hi_o(k_hi),
+    .refl_en_o(refl_en), .gop_en_o(gop_en), .mode_o(mode), .values_o(values_en),
+    .bits_o(data_bits), .refl_zero_o(refl_zero), .fg_we_o(fg_we), .fg_waddr_o(fg_waddr),
+    .fg_wdata_o(fg_wdata),
     .start_o(start), .frame_i(frame_q),
     .cnt_cycles_i(cnt_cycles_q), .cnt_samples_i(cnt_samples_q), .cnt_misses_i(cnt_misses),
     .cnt_bursts_i(cnt_bursts), .cnt_beats_i(cnt_beats_q), .done_set_i(done_set),
@@ -204,13 +212,24 @@ module vrc_rc_top #(
   logic [PayW-1:0] ca_payload;
   logic            flush_q, unused_sdram_busy;
 
-  vrc_rc_cache #(.CoordWidth(CW), .PayloadWidth(PayW)) u_cache (
+  // The cells of a sample (vrc_rc_cells): its own, or the gradient's seven.
+  logic                 grad_en, cl_valid, cl_ready;
+  logic [3*CW-1:0]      cl_cell, cl_dim_last;
+  logic [PayW+5:0]      cl_payload, ca_payload_g;
+  assign cl_dim_last = {dim_last[32 +: CW], dim_last[16 +: CW], dim_last[0 +: CW]};
+  vrc_rc_cells #(.CoordWidth(CW), .PayloadWidth(PayW)) u_cells (
+    .grad_i(grad_en), .dim_last_i(cl_dim_last), .in_valid_i(c_valid), .in_ready_o(c_ready),
+    .in_cell_i(p_cell_q), .in_payload_i({p_frac_q, c_end, p_pix_q}), .out_valid_o(cl_valid),
+    .out_ready_i(cl_ready), .out_cell_o(cl_cell), .out_payload_o(cl_payload), .clk_i, .rst_ni);
+  assign ca_payload = ca_payload_g[6 +: PayW];
+
+  vrc_rc_cache #(.CoordWidth(CW), .PayloadWidth(PayW + 6)) u_cache (
     .clk_i, .rst_ni, .cfg_nx_i(dims[0 +: 10]), .cfg_ny_i(dims[10 +: 10]),
     .cfg_nz_i(dims[20 +: 10]), .cfg_base_i(24'd0), .flush_i(flush_q),
-    .in_valid_i(c_valid), .in_ready_o(c_ready), .in_x0_i(p_cell_q[0 +: CW]),
-    .in_y0_i(p_cell_q[CW +: CW]), .in_z0_i(p_cell_q[2*CW +: CW]),
-    .in_payload_i({p_frac_q, c_end, p_pix_q}), .out_valid_o(ca_out_valid),
-    .out_ready_i(ca_out_ready), .out_vox_o(ca_vox), .out_payload_o(ca_payload),
+    .in_valid_i(cl_valid), .in_ready_o(cl_ready), .in_x0_i(cl_cell[0 +: CW]),
+    .in_y0_i(cl_cell[CW +: CW]), .in_z0_i(cl_cell[2*CW +: CW]),
+    .in_payload_i(cl_payload), .out_valid_o(ca_out_valid),
+    .out_ready_i(ca_out_ready), .out_vox_o(ca_vox), .out_payload_o(ca_payload_g),
     .req_valid_o(ca_req_valid), .req_ready_i(frame_q && sd_req_ready),
     .req_write_o(ca_req_write), .req_addr_o(ca_req_addr), .req_wdata_o(ca_req_wdata),
     .req_tag_o(ca_req_tag), .rd_valid_i(sd_rd_valid), .rd_data_i(sd_rd_data),
@@ -234,35 +253,89 @@ module vrc_rc_top #(
     .sdram_cke_o, .sdram_cs_no, .sdram_ras_no, .sdram_cas_no, .sdram_we_no, .sdram_ba_o,
     .sdram_a_o, .sdram_dqm_o, .sdram_dq_o, .sdram_dq_oe_o, .sdram_dq_i);
 
+  // The value, and with the gradient its direction and magnitude indices.
   logic            i_valid, i_ready;
   logic [15:0]     i_value;
+  logic [14:0]     i_dir;
+  logic [7:0]      i_mag;
   logic [PXW:0]    i_tag;
-  vrc_rc_interp #(.VoxWidth(16), .Signed(0), .TagWidth(PXW + 1)) u_interp (
-    .clk_i, .rst_ni, .valid_i(ca_out_valid), .ready_o(ca_out_ready), .vox_i(ca_vox),
-    .fx_i(ca_payload[PXW + 1 +: 8]), .fy_i(ca_payload[PXW + 9 +: 8]),
-    .fz_i(ca_payload[PXW + 17 +: 8]), .tag_i(ca_payload[PXW:0]), .valid_o(i_valid),
-    .ready_i(i_ready), .value_o(i_value), .tag_o(i_tag));
+  vrc_rc_sample #(.TagWidth(PXW + 1)) u_sample (
+    .clk_i, .rst_ni, .grad_i(grad_en), .bits_i(data_bits), .in_valid_i(ca_out_valid),
+    .in_ready_o(ca_out_ready), .in_vox_i(ca_vox), .in_idx_i(ca_payload_g[2:0]),
+    .in_last_i(ca_payload_g[5:3]), .in_frac_i(ca_payload[PXW + 1 +: 24]),
+    .in_tag_i(ca_payload[PXW:0]), .out_valid_o(i_valid), .out_ready_i(i_ready),
+    .value_o(i_value), .dir_o(i_dir), .mag_o(i_mag), .tag_o(i_tag));
 
-  // --- the table: T1 (address out), T2 (entry in) ------------------------
-  logic           t_fire, bubble_q, pix_idle, wr_want;
-  logic           t1_valid_q, t1_end_q, t2_valid_q, t2_end_q, cap_q;
-  logic [PXW-1:0] t1_pix_q, t2_pix_q;
-  logic [31:0]    entry_q;
+  // --- the modes and shading, held for a frame ----------------------------
+  logic mip_on, minip_on, refl_on, gop_on, vals_on;
+  assign mip_on   = mode != 2'd0;
+  assign minip_on = mode == 2'd2;
+  assign refl_on  = refl_en && !mip_on;
+  assign gop_on   = gop_en && !mip_on;
+  assign vals_on  = values_en && mip_on;
+  assign grad_en  = refl_on || gop_on;
+
+  // --- the table: T1 (address out), T2 (entry in; the reflectance address
+  // out), T3 (the reflectance entry in, Fg read: the entry shaded) --------
+  logic           t_fire, t_look, bubble_q, pix_idle, wr_want, refl_busy;
+  logic           t1_valid_q, t1_end_q, t2_valid_q, t2_end_q, t3_valid_q, t3_end_q, cap_q;
+  logic [PXW-1:0] t1_pix_q, t2_pix_q, t3_pix_q;
+  logic [15:0]    t1_val_q, t2_val_q, t3_val_q, comp_m_q;
+  logic [14:0]    t1_dir_q;
+  logic [7:0]     t1_mag_q, t2_mag_q;
+  logic           t2_dir_odd_q, t2_dir_zero_q;
+  logic [31:0]    entry_q, t3_entry_q, shaded_entry;
+  logic [15:0]    refl_q;
   logic           pb_valid_q;
   logic [PXW-1:0] pb_pix_q;
   logic [63:0]    pb_data_q;
-  assign pix_idle = !pb_valid_q && !(t1_valid_q && t1_end_q) && !(t2_valid_q && t2_end_q) &&
-                    !cap_q;
-  assign i_ready  = frame_q && !wr_want && !bubble_q && (!i_tag[PXW] || pix_idle);
-  assign t_fire   = i_valid && i_ready;
+  logic [15:0]    pb_m_q;
+  assign pix_idle  = !pb_valid_q && !(t1_valid_q && t1_end_q) && !(t2_valid_q && t2_end_q) &&
+                     !(t3_valid_q && t3_end_q) && !cap_q;
+  // The clock after a shaded sample's table read is its reflectance read.
+  assign refl_busy = t1_valid_q && refl_on;
+  assign i_ready   = frame_q && !wr_want && !bubble_q && !refl_busy &&
+                     (!i_tag[PXW] || pix_idle);
+  assign t_fire    = i_valid && i_ready;
+
+  // --- MIP / MinIP: the ray's extreme m so far; only a ray's last sample
+  // looks the table up, at m (DATAPATH "MIP and MinIP": the accumulators
+  // are one sample of m's entry on a cleared ray) ---------------------------
+  logic        have_q;
+  logic [15:0] m_q, m_next, t_value;
+  always_comb begin
+    m_next = i_value;
+    if (have_q) begin
+      if (minip_on ? m_q < i_value : m_q > i_value) m_next = m_q;
+    end
+  end
+  assign t_value = mip_on ? m_next : i_value;
+  assign t_look  = t_fire && (!mip_on || i_tag[PXW]);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      have_q <= 1'b0;
+      m_q <= '0;
+    end else if (start) begin
+      have_q <= 1'b0;
+    end else if (t_fire) begin
+      have_q <= !i_tag[PXW];
+      m_q <= m_next;
+    end
+  end
+
+  // --- the shading stage (the improved core's blocks) -----------------------
+  vrc_rc_shade u_shade (
+    .clk_i, .refl_en_i(refl_on), .gop_en_i(gop_on), .round_i(round), .fg_we_i(fg_we),
+    .fg_waddr_i(fg_waddr), .fg_wdata_i(fg_wdata), .fg_re_i(t2_valid_q), .fg_raddr_i(t2_mag_q),
+    .entry_i(t3_entry_q), .refl_i(refl_q), .entry_o(shaded_entry));
 
   // --- the datapath -------------------------------------------------------
   logic [AccWidth-1:0] acc_a, acc_r, acc_g, acc_b;
   logic                dp_en, unused_sat, unused_opaque;
-  assign stop_hit = 17'(acc_a) >= stop_at;
-  assign dp_en    = t2_valid_q && !stop_hit;
+  assign stop_hit = !mip_on && 17'(acc_a) >= stop_at;  // a MIP ray never stops
+  assign dp_en    = t3_valid_q && !stop_hit;
   vrc_datapath #(.AccWidth(AccWidth)) u_datapath (
-    .clk_i, .rst_ni, .clear_i(cap_q || start), .en_i(dp_en), .entry_i(entry_q),
+    .clk_i, .rst_ni, .clear_i(cap_q || start), .en_i(dp_en), .entry_i(shaded_entry),
     .round_i(round), .acc_a_o(acc_a), .acc_r_o(acc_r), .acc_g_o(acc_g), .acc_b_o(acc_b),
     .sat_o(unused_sat), .opaque_o(unused_opaque)
 `ifdef VRC_FAULT
@@ -272,24 +345,29 @@ module vrc_rc_top #(
   );
 
   // --- the pixel writer ---------------------------------------------------
-  typedef enum logic [1:0] { WrIdle, WrSecond } wr_e;
+  // With the values (MIP, MinIP): a third write, m of pixel p into the half
+  // (bank A for even p) of SRAM word RC_IMAGE_WORD + 2 n + p / 2.
+  typedef enum logic [1:0] { WrIdle, WrSecond, WrValue } wr_e;
   wr_e            wr_q;
   logic [PXW-1:0] next_pix_q, wr_pix_q;
   logic [31:0]    wr_hi_q;
+  logic [15:0]    wr_m_q;
+  logic [17:0]    val_addr;
   logic [PXW:0]   npix;
   logic [15:0]    inflight_q;
   logic           drained, wr_zero, wr_take, wr_start;
   assign npix = (PXW + 1)'(32'(width) * 32'(height));
   assign drained = rg_seen_done_q && !rg_busy && !rg_start_q && !f_valid_q && !p_valid_q &&
-                   inflight_q == '0 && !t1_valid_q && !t2_valid_q && !cap_q;
+                   inflight_q == '0 && !t1_valid_q && !t2_valid_q && !t3_valid_q && !cap_q;
   // A pixel before the next ray's (or, drained, before the image's end) had
   // no sample: zeros. Otherwise the next ray's accumulators.
   assign wr_take  = wr_q == WrIdle && pb_valid_q && next_pix_q == pb_pix_q;
   assign wr_zero  = wr_q == WrIdle && !wr_take &&
                     ((pb_valid_q && next_pix_q < pb_pix_q) ||
                      (!pb_valid_q && drained && {1'b0, next_pix_q} < npix));
-  assign wr_start = frame_q && (wr_take || wr_zero);
-  assign wr_want  = wr_start || wr_q == WrSecond;
+  assign wr_start = frame_q && (wr_take || wr_zero) && !refl_busy;
+  assign val_addr = 18'(ImageWord) + {npix, 1'b0} + {3'd0, wr_pix_q[PXW-1:1]};
+  assign wr_want  = wr_start || wr_q != WrIdle;
   assign done_set = frame_q && drained && wr_q == WrIdle && !pb_valid_q &&
                     {1'b0, next_pix_q} == npix;
 
@@ -297,8 +375,11 @@ module vrc_rc_top #(
   logic [16:0] s_addr_q;
   logic        s_ce_n_q, s_oe_n_q, s_we_n_q;
   logic [31:0] s_dq_q;
+  logic [1:0]  s_bank_q;  // the banks an access enables: {A, B}
+  localparam logic [16:0] ReflWord = 17'(vrc_rc_pkg::RC_REFL_WORD);
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
+      s_bank_q <= 2'b11;
       s_addr_q <= '0;
       s_ce_n_q <= 1'b1;
       s_oe_n_q <= 1'b1;
@@ -308,6 +389,7 @@ module vrc_rc_top #(
       s_ce_n_q <= 1'b1;
       s_oe_n_q <= 1'b1;
       s_we_n_q <= 1'b1;
+      s_bank_q <= 2'b11;
       if (!frame_q) begin
         if (win_req) begin
           s_addr_q <= win_addr;
@@ -326,21 +408,31 @@ module vrc_rc_top #(
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
         s_dq_q <= wr_hi_q;
-      end else if (t_fire) begin
-        s_addr_q <= {1'b0, i_value};
+      end else if (wr_q == WrValue) begin
+        s_addr_q <= val_addr[16:0];
+        s_ce_n_q <= 1'b0;
+        s_we_n_q <= 1'b0;
+        s_bank_q <= wr_pix_q[0] ? 2'b01 : 2'b10;
+        s_dq_q <= {wr_m_q, wr_m_q};
+      end else if (t_look) begin
+        s_addr_q <= {1'b0, t_value};
+        s_ce_n_q <= 1'b0;
+        s_oe_n_q <= 1'b0;
+      end else if (refl_busy && !t1_dir_q[14]) begin
+        s_addr_q <= ReflWord + 17'(t1_dir_q[13:1]);
         s_ce_n_q <= 1'b0;
         s_oe_n_q <= 1'b0;
       end
     end
   end
   assign sram_a_addr_o  = s_addr_q;
-  assign sram_a_ce_no   = s_ce_n_q;
+  assign sram_a_ce_no   = s_ce_n_q || !s_bank_q[1];
   assign sram_a_oe_no   = s_oe_n_q;
   assign sram_a_we_no   = s_we_n_q;
   assign sram_a_dq_o    = s_dq_q[31:16];
   assign sram_a_dq_oe_o = !s_we_n_q;
   assign sram_b_addr_o  = s_addr_q;
-  assign sram_b_ce_no   = s_ce_n_q;
+  assign sram_b_ce_no   = s_ce_n_q || !s_bank_q[0];
   assign sram_b_oe_no   = s_oe_n_q;
   assign sram_b_we_no   = s_we_n_q;
   assign sram_b_dq_o    = s_dq_q[15:0];
@@ -374,6 +466,22 @@ module vrc_rc_top #(
       t2_valid_q <= 1'b0;
       t2_end_q <= 1'b0;
       t2_pix_q <= '0;
+      t3_valid_q <= 1'b0;
+      t3_end_q <= 1'b0;
+      t3_pix_q <= '0;
+      t1_val_q <= '0;
+      t2_val_q <= '0;
+      t3_val_q <= '0;
+      comp_m_q <= '0;
+      t1_dir_q <= '0;
+      t1_mag_q <= '0;
+      t2_mag_q <= '0;
+      t2_dir_odd_q <= 1'b0;
+      t2_dir_zero_q <= 1'b0;
+      t3_entry_q <= '0;
+      refl_q <= 16'h8000;
+      pb_m_q <= '0;
+      wr_m_q <= '0;
       entry_q <= '0;
       cap_q <= 1'b0;
       comp_pix_q <= '0;
@@ -431,20 +539,40 @@ module vrc_rc_top #(
       inflight_q <= inflight_q + 16'(p_fire) - 16'(t_fire);
       // The table.
       bubble_q <= t_fire && i_tag[PXW];
-      t1_valid_q <= t_fire;
+      t1_valid_q <= t_look;
       t1_end_q <= i_tag[PXW];
       t1_pix_q <= i_tag[PXW-1:0];
+      t1_val_q <= t_value;
+      t1_dir_q <= i_dir;
+      t1_mag_q <= i_mag;
       t2_valid_q <= t1_valid_q;
       t2_end_q <= t1_end_q;
       t2_pix_q <= t1_pix_q;
+      t2_val_q <= t1_val_q;
+      t2_mag_q <= t1_mag_q;
+      t2_dir_odd_q <= t1_dir_q[0];
+      t2_dir_zero_q <= t1_dir_q[14];
       if (t1_valid_q) entry_q <= {sram_a_dq_i, sram_b_dq_i};
+      t3_valid_q <= t2_valid_q;
+      t3_end_q <= t2_end_q;
+      t3_pix_q <= t2_pix_q;
+      t3_val_q <= t2_val_q;
+      if (t2_valid_q) begin
+        t3_entry_q <= entry_q;
+        refl_q <= t2_dir_zero_q ? refl_zero : (t2_dir_odd_q ? sram_b_dq_i : sram_a_dq_i);
+      end
       // The datapath: a sample taken, a ray's end captured the clock after.
-      if (dp_en) cnt_samples_q <= cnt_samples_q + 32'd1;
-      if (t2_valid_q) comp_pix_q <= t2_pix_q;
-      cap_q <= t2_valid_q && t2_end_q;
+      // Samples composited; a MIP's, the samples it read.
+      if (mip_on ? t_fire : dp_en) cnt_samples_q <= cnt_samples_q + 32'd1;
+      if (t3_valid_q) begin
+        comp_pix_q <= t3_pix_q;
+        comp_m_q <= t3_val_q;
+      end
+      cap_q <= t3_valid_q && t3_end_q;
       if (cap_q) begin
         pb_valid_q <= 1'b1;
         pb_pix_q <= comp_pix_q;
+        pb_m_q <= comp_m_q;
         pb_data_q <= {16'(acc_r), 16'(acc_g), 16'(acc_b), 16'(acc_a)};
       end
       // The writer.
@@ -452,8 +580,11 @@ module vrc_rc_top #(
         wr_q <= WrSecond;
         wr_pix_q <= wr_take ? pb_pix_q : next_pix_q;
         wr_hi_q <= wr_take ? pb_data_q[31:0] : 32'd0;
+        wr_m_q <= wr_take ? pb_m_q : 16'd0;
         if (wr_take) pb_valid_q <= 1'b0;
-      end else if (wr_q == WrSecond) begin
+      end else if (wr_q == WrSecond && vals_on) begin
+        wr_q <= WrValue;
+      end else if (wr_q != WrIdle) begin
         wr_q <= WrIdle;
         next_pix_q <= wr_pix_q + 1'b1;
       end
@@ -464,14 +595,18 @@ module vrc_rc_top #(
   assign unused_ok = ^{unused_rg_last, unused_rg_i, unused_rg_j, 
                        unused_rg_first, unused_rg_fend, unused_occ_valid, unused_sdram_busy,
                        unused_perr, unused_sat, unused_opaque, cnt_hits, rg_cell[47:41],
-                       rg_cell[31:25], rg_cell[15:9], t2_end_q};
+                       rg_cell[31:25], rg_cell[15:9], t2_end_q, t3_end_q, val_addr[17]};
 
 `ifdef VRC_ASSERT
   // A sample never reaches the datapath while its pixel's capture is due,
   // and no pixel is written past the image.
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (rst_ni) begin
-      assert (!(cap_q && t2_valid_q)) else $error("vrc_rc_top: a sample in the capture clock");
+      assert (!(cap_q && t3_valid_q)) else $error("vrc_rc_top: a sample in the capture clock");
+      assert (!(refl_busy && wr_q != WrIdle))
+        else $error("vrc_rc_top: the reflectance read met the pixel writer");
+      assert (!(t_look && wr_q != WrIdle))
+        else $error("vrc_rc_top: the table read met the pixel writer");
       assert (!(wr_start && {1'b0, wr_take ? pb_pix_q : next_pix_q} >= npix))
         else $error("vrc_rc_top: pixel past the image");
     end

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "host/core/shade.h"
 #include "host/core/volume_layout.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
@@ -43,13 +44,6 @@ void CheckParams(const Volume& vol, const RenderParams& p) {
     throw UsageError("--core raycast: renders a view (--view AZ,EL or --basis), not --dir " +
                      p.dir.Name());
   }
-  if (p.shaded()) {
-    throw UsageError("--shade: the ray-casting core composites unshaded (--core improved shades)");
-  }
-  if (p.mode != RenderMode::kComposite) {
-    throw UsageError(std::string("--mode ") + RenderModeName(p.mode) +
-                     ": the ray-casting core composites only (--core improved has MIP)");
-  }
   CheckRcVolume(vol.dims(), "--core raycast");
 }
 
@@ -72,9 +66,28 @@ class RtlRcRenderer final : public Renderer {
                   WidthList(RtlRaycastWidths()) + ")");
     }
     map.Check("map");
-    const ViewSetup view = MakeViewSetup(vol, map, p);
-    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, p.skip,
-                                      StopRule(p).at);
+    // MIP / MinIP skip by the map's transparent run at the bottom (MinIP:
+    // top) of the table when the values are not wanted, else not at all
+    // (DATAPATH "MIP and MinIP"), as the software engine does.
+    const bool mode = p.mode != RenderMode::kComposite;
+    RenderParams q = p;
+    std::shared_ptr<const MapTable> skip_map;
+    if (mode && p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode);
+    if (mode) q.skip = skip_map != nullptr;
+    const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? *skip_map : map, q);
+    ShadeTables tables;
+    RcModes modes;
+    modes.mode = p.mode;
+    modes.values = mode && p.want_values;
+    modes.data_bits = vol.bits();
+    if (p.shaded()) {
+      tables = MakeShadeTables(*p.shade, ViewerDirection(p));
+      modes.reflect = tables.shade;
+      modes.gradient_opacity = tables.gradient_opacity;
+      if (tables.shade) modes.refl_zero = tables.reflect[kDirZero];
+    }
+    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, q.skip,
+                                      StopRule(p).at, "--core raycast", modes);
     std::vector<uint16_t> occ(rc::kOccWords, 0);
     if (view.skip) occ = OccupancyWords(*view.skip, rc::kOccBits);
 
@@ -91,6 +104,8 @@ class RtlRcRenderer final : public Renderer {
       }
       uploads += driver_->UploadTable(map);
       uploads += driver_->UploadOccupancy(occ);
+      if (modes.reflect) uploads += driver_->UploadReflectance(tables.reflect);
+      if (modes.gradient_opacity) uploads += driver_->UploadGradientOpacity(tables.fg);
       const uint64_t w1 = pci.bus_writes(), r1 = pci.bus_reads();
       const uint64_t c1 = pci.cycles();
       // The frame alone: its registers, the board's work, the image.
@@ -98,6 +113,7 @@ class RtlRcRenderer final : public Renderer {
       driver_->WriteFrame(frame);
       driver_->Run();
       res.accum = driver_->ReadImage(frame, bits);
+      if (modes.values) res.values = driver_->ReadValues(frame);
       res.stats.samples_visited = pci.Read(rc::kSamples);
       res.stats.cycles = pci.cycles() - c1;
       res.stats.bus_writes = pci.bus_writes() - w1;

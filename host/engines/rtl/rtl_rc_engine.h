@@ -5,8 +5,10 @@
 // --view AZ,EL). The board renders the view by itself: the host uploads the
 // volume once (the board is kept between renders of the same volume), the
 // table and the occupancy map when they change, and per frame the frame's
-// registers that changed, START, and reads the image. Composite, unshaded;
-// its raw accumulators are the software engine's, bit for bit.
+// registers that changed, START, and reads the image. Composite (shaded or
+// not: the reflectance map and gradient-opacity table uploaded when they
+// change) and MIP / MinIP (with the values when wanted); its raw
+// accumulators and values are the software engine's, bit for bit.
 //
 // RenderStats: bus_writes, bus_reads and bus_bytes are the frame's (the
 // upload apart: upload_writes, upload_bytes), cycles the frame's clocks,
@@ -23,8 +25,8 @@
 namespace vrc::host {
 
 // Render() throws UsageError for what the core cannot render (no view, a
-// basis that is not invertible, shading, MIP, a volume or image larger than
-// the board's memories) before anything reaches the board, and Error when no
+// basis that is not invertible, a volume or image larger than the board's
+// memories) before anything reaches the board, and Error when no
 // model of params.datapath.bits is built. RenderResult.engine is "rtl".
 std::unique_ptr<Renderer> MakeRtlRaycastRenderer(const RtlOptions& options = {});
 

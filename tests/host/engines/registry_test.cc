@@ -210,7 +210,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_FALSE(j[1]["cores"][0]["shading"].get<bool>());
   EXPECT_FALSE(j[1]["cores"][1]["shading"].get<bool>());
   EXPECT_TRUE(j[1]["cores"][2]["shading"].get<bool>());
-  EXPECT_FALSE(j[1]["cores"][3]["shading"].get<bool>());
+  EXPECT_TRUE(j[1]["cores"][3]["shading"].get<bool>());
   EXPECT_FALSE(j[2]["cores"][0]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["cores"][1]["shading"].get<bool>());
   EXPECT_TRUE(j[2]["shading"].get<bool>());

@@ -191,9 +191,6 @@ TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
   p.view = flat_basis;
   ExpectRefused(vol, map, p, "lies in the plane of U and V", false);
   p.view = BasisFromAngles(10, 10);
-  p.mode = RenderMode::kMip;
-  ExpectRefused(vol, map, p, "--mode mip");
-  p.mode = RenderMode::kComposite;
   const Volume wide(257, 4, 4, 8);
   ExpectRefused(wide, map, p, "axis x is 257");
   const Volume deep(256, 256, 257, 8);
