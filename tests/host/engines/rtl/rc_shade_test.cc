@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -22,6 +23,7 @@
 #include "host/core/error.h"
 #include "host/core/shade.h"
 #include "host/core/view.h"
+#include "host/core/volume_layout.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
 #include "host/engines/renderer.h"
@@ -218,15 +220,6 @@ TEST(RcRtlShade, MipAndMinipGiveTheSoftwareEnginesAccumulatorsAndValues) {
         }
         ++shown;
         const size_t px = k / 4;
-        if (std::getenv("VRC_DEBUG_MIP")) {
-          for (uint32_t v = 0; v < map.size(); ++v) {
-            const uint32_t e = map.entry(v);
-            const uint32_t one = 1u << bits, h = p.datapath.rounding == Rounding::kNearest ? 64 : 0;
-            const uint32_t w = EntryA(e) << (bits - 8);
-            const uint32_t wr = std::min<uint32_t>((w * EntryR(e) + h) >> 7, one - 1);
-            if (w == a.accum.data[k + 3] && wr == a.accum.data[k]) std::printf("  board's entry could be %u\n", v);
-          }
-        }
         ADD_FAILURE() << "pixel " << px % a.accum.width << "," << px / a.accum.width << ": board "
                       << a.accum.data[k] << " " << a.accum.data[k + 1] << " "
                       << a.accum.data[k + 2] << " " << a.accum.data[k + 3] << " m "
@@ -404,6 +397,89 @@ TEST(RcBoard, ATableWriteDuringAFrameIsAProtocolError) {
   const AccumImage cleared = drv.ReadImage(frame, 8);
   EXPECT_NE(ref.data, cleared.data);
   EXPECT_EQ(*std::max_element(cleared.data.begin(), cleared.data.end()), 0u);
+}
+
+// The core's clocks a sample shaded, with the gradient-opacity table alone,
+// in MIP and unshaded: a 40^3 sphere of 12-bit data at 30,20 (VRC_RC_SIZE=64
+// for docs/RAYCAST.md's figures), skipping on, printed; each image the software
+// engine's. A sample with the gradient asks the cache for 7 cells, one a
+// clock, so a shaded frame takes at least 7 clocks a composited sample.
+TEST(RcRtlShade, ClocksASampleShaded) {
+  if (!Built(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  const char* env = std::getenv("VRC_RC_SIZE");
+  const uint32_t n = env ? static_cast<uint32_t>(std::atoi(env)) : 40;
+  Volume vol(n, n, n, 12);
+  const double c = (n - 1) / 2.0;
+  for (uint32_t z = 0; z < n; ++z) {
+    for (uint32_t y = 0; y < n; ++y) {
+      for (uint32_t x = 0; x < n; ++x) {
+        const double r = std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
+        vol.at(x, y, z) = static_cast<uint16_t>(r < 0.45 * n ? 4095 * (1 - r / n) : 0);
+      }
+    }
+  }
+  MapTable map(12);
+  for (uint32_t v = 0; v < map.size(); ++v) {
+    map.set_entry(v, PackEntry(v >> 4, 255 - (v >> 4), 128, v < 1500 ? 0 : 2));
+  }
+  BoardDevice dev(sim::MakeBoardRc(12));
+  PciDriver pci(dev);
+  RcDriver drv(pci);
+  drv.Probe(12);
+  drv.UploadVolume(vol);
+  drv.UploadTable(map);
+  auto shade = std::make_shared<ShadeSetup>();
+  shade->shade = true;
+  auto gop = std::make_shared<ShadeSetup>();
+  gop->gradient_opacity.assign(kMagEntries, 128);
+  for (uint32_t m = 0; m < 16; ++m) gop->gradient_opacity[m] = static_cast<uint8_t>(8 * m);
+  struct Run { const char* name; std::shared_ptr<ShadeSetup> shade; RenderMode mode; };
+  const Run runs[] = {{"unshaded", nullptr, RenderMode::kComposite},
+                      {"shaded", shade, RenderMode::kComposite},
+                      {"gradient opacity", gop, RenderMode::kComposite},
+                      {"mip", nullptr, RenderMode::kMip}};
+  for (const Run& r : runs) {
+    RenderParams p;
+    p.datapath = {12, Rounding::kTrunc};
+    p.view = BasisFromAngles(30, 20);
+    p.shade = r.shade;
+    p.mode = r.mode;
+    p.want_values = false;
+    p = Validate(vol, map, p);
+    const ViewSetup view = MakeViewSetup(vol, map, p);
+    RcModes modes;
+    modes.mode = r.mode;
+    modes.data_bits = 12;
+    if (r.shade) {
+      const ShadeTables t = MakeShadeTables(*r.shade, ViewerDirection(p));
+      modes.reflect = t.shade;
+      modes.gradient_opacity = t.gradient_opacity;
+      modes.refl_zero = t.reflect[kDirZero];
+      if (t.shade) drv.UploadReflectance(t.reflect);
+      if (t.gradient_opacity) drv.UploadGradientOpacity(t.fg);
+    }
+    // MIP skips nothing here (its map's clear run is not this occupancy).
+    const bool skip = r.mode == RenderMode::kComposite;
+    drv.UploadOccupancy(skip ? OccupancyWords(*view.skip, rc::kOccBits)
+                             : std::vector<uint16_t>(rc::kOccWords, 0));
+    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, skip, StopRule(p).at,
+                                      "test", modes);
+    drv.WriteFrame(frame);
+    drv.Run();
+    RenderParams q = p;
+    q.skip = skip;
+    EXPECT_EQ(drv.ReadImage(frame, 12).data,
+              MakeSoftwareRenderer()->Render(vol, map, q).accum.data) << r.name;
+    const uint32_t cycles = pci.Read(rc::kCycles), samples = pci.Read(rc::kSamples);
+    const uint32_t misses = pci.Read(rc::kMisses), bursts = pci.Read(rc::kBursts);
+    EXPECT_GT(samples, 0u) << r.name;
+    if (r.shade) {
+      EXPECT_GE(cycles, 7ull * samples) << r.name;
+    }
+    std::printf("%u^3 at 30,20, %s: %u samples, %u clocks (%.2f a sample), %u cells missed, "
+                "%u bursts\n", n, r.name, samples, cycles, double(cycles) / samples, misses,
+                bursts);
+  }
 }
 
 }  // namespace
