@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The ray-casting board's driver (rtl/raycast/vrc_rc_top.sv, docs/BOARD.md
 // "--core raycast"): the volume uploaded once into SDRAM in bursts (bricks of
-// host/core/volume_layout.h), the table and the occupancy map when they
-// change, and per frame only the frame's registers that changed, START, one
+// host/core/volume_layout.h), the table, the occupancy map, the reflectance
+// map and the gradient-opacity table when they change, and per frame only the frame's registers that changed, START, one
 // read of WAIT and the image in bursts. Everything the board would refuse is
 // refused here first, in one line naming the option (UsageError), before
 // any word reaches the board.

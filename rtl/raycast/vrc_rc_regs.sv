@@ -2,11 +2,16 @@
 // The ray-casting core's bus side (docs/BOARD.md "--core raycast",
 // rtl/raycast/vrc_rc_pkg.sv): the frame's registers, STATUS with its sticky
 // protocol error, the volume's burst upload into SDRAM, the occupancy map's
-// words, and the host's window into the board SRAM (the table, the image).
+// words, the gradient-opacity table's (RC_GOPAC), SHADE and REFL_ZERO, and
+// the host's window into the board SRAM (the table, the reflectance map,
+// the image, MIP's values).
 //
 // A write that would change what a running frame reads (a register, the
-// table, the occupancy map, the upload), a START while a frame runs or
-// before the SDRAM is up, an image of more than vrc_rc_pkg::RC_PIXELS pixels, an upload
+// table, the gradient-opacity table, the occupancy map, the upload), a SHADE
+// word of mode 3 or r outside 8 .. 16, a START while a frame runs or
+// before the SDRAM is up, an image of more than vrc_rc_pkg::RC_PIXELS pixels
+// (RC_PIXELS_SHADED with the reflectance map, RC_PIXELS_VALUES with the
+// values), an upload
 // address not a multiple of 8 or past the SDRAM, upload data without a good
 // address, and a write to a read-only or unknown register are refused: the
 // access completes, nothing changes and STATUS.PROTO_ERR is set until the

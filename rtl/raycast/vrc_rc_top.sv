@@ -9,14 +9,25 @@
 //                                       a ray that has stopped
 //   P: one sample held                  so that a ray's last sample carries
 //                                       the ray's end
+//   cells (vrc_rc_cells)                the sample's cell, or with the gradient on
+//                                       (SHADE) its 7 cells, one a clock
 //   voxel cache (vrc_rc_cache)          the cell's 8 corners from SDRAM bricks
-//   interpolator (vrc_rc_interp)        the contract's trilinear value
-//   T1, T2: the table in SRAM           {a, R} bank A, {G, B} bank B, a word an entry
+//   sample (vrc_rc_sample)              the contract's trilinear value; with the
+//                                       gradient its direction and magnitude
+//                                       indices (vrc_rc_cdiff, vrc_rc_gradient)
+//   MIP / MinIP                         the ray's extreme m; only its last sample
+//                                       goes on, at m
+//   T1, T2: the table in SRAM           {a, R} bank A, {G, B} bank B, a word an
+//                                       entry; T2 the reflectance entry (SRAM
+//                                       word RC_REFL_WORD + dir / 2), Fg on chip
+//   T3: vrc_rc_shade                    the shaded entry (the improved core's
+//                                       blocks; the identity unshaded)
 //   datapath (vrc_datapath)             the contract's compositing at width B,
 //                                       a sample taken only while A < STOP_AT
 //   pixel writer                        each ray's accumulators into SRAM word
 //                                       0x10000 + 2p ({R, G}, then {B, A}); a
-//                                       ray with no sample written as zeros
+//                                       ray with no sample written as zeros;
+//                                       with MIP's values, m after the image
 //
 // Early termination (DATAPATH "Exact skipping", StopRule): once A >= STOP_AT
 // the datapath takes no more of the ray's samples, the ones in flight are
