@@ -84,8 +84,9 @@ const std::vector<Entry>& Table() {
                   RtlInterleavedWidths},
                  {"improved", "the improved core: FIFO bursts, a shading stage, MIP",
                   RtlImprovedWidths, true},
-                 {"raycast", "the ray-casting core: the volume in SDRAM, any view by itself",
-                  RtlRaycastWidths}};
+                 {"raycast",
+                  "the ray-casting core: the volume in SDRAM, any view by itself, shading, MIP",
+                  RtlRaycastWidths, true}};
     rtl.probes = true;
     t.push_back({rtl, MakeRtl});
     EngineInfo sc;
@@ -97,8 +98,8 @@ const std::vector<Entry>& Table() {
                  SystemcWidths, true},
                 {"raycast",
                  "the ray-casting core's board: the volume in SDRAM, any view by itself, "
-                 "at the pipeline's iCE40 Fmax",
-                 SystemcRaycastWidths}};
+                 "shading, MIP, at the pipeline's iCE40 Fmax",
+                 SystemcRaycastWidths, true}};
     sc.concurrent = false;
     t.push_back({sc, MakeSystemc});
     return t;

@@ -14,13 +14,16 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <array>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <vector>
 #include <string>
 
 #include "host/core/error.h"
+#include "host/core/shade.h"
 #include "host/core/view.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
@@ -243,9 +246,6 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
   p.view = flat_basis;
   ExpectRefused(vol, map, p, "lies in the plane of U and V", false);
   p.view = BasisFromAngles(10, 10);
-  p.mode = RenderMode::kMip;
-  ExpectRefused(vol, map, p, "--mode mip");
-  p.mode = RenderMode::kComposite;
   const Volume wide(257, 4, 4, 8);
   ExpectRefused(wide, map, p, "axis x is 257");
   const Volume deep(256, 256, 257, 8);
@@ -253,9 +253,73 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
   const Volume flat(200, 200, 2, 8);
   p.view = BasisFromAngles(0, 0);
   ExpectRefused(flat, map, p, "40000 pixels");
+  // MIP's values after the image: 170 x 170 fits the image but not both.
+  const Volume mid(170, 170, 2, 8);
+  p.mode = RenderMode::kMip;
+  p.want_values = true;
+  ExpectRefused(mid, map, p, "28900 pixels, the board's SRAM holds 26214 with the values");
+  p.mode = RenderMode::kComposite;
+  p.want_values = false;
   const ScRcBoard slot = ScRaycastBoard(8);
   ASSERT_NE(slot.board, nullptr);
   EXPECT_EQ(slot.board->cycles(), 0u) << "the board was touched";
+}
+
+// Shading (the gradient computed on the board), gradient opacity, MIP and
+// MinIP with their values: the same render flow as the rtl engine's, on the
+// SystemC board, equal to the software engine's accumulators and values.
+TEST(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
+  std::mt19937 rng(test::Seed());
+  int bits = 0;
+  for (int b : {12, 8, 16}) {
+    if (Built(b)) {
+      bits = b;
+      break;
+    }
+  }
+  if (bits == 0) GTEST_SKIP() << "no SystemC ray-casting board of 8, 12 or 16 bits built";
+  const Volume vol = test::RcBlobs(rng, 16, 14, 15, bits);
+  const MapTable map = test::RcBlobMap(rng, bits);
+  auto sc = MakeSystemcRaycastRenderer();
+  auto sw = MakeSoftwareRenderer();
+  for (int i = 0; i < 4; ++i) {
+    RenderParams p;
+    p.datapath = {bits, i % 2 ? Rounding::kNearest : Rounding::kTrunc};
+    p.threads = 1;
+    p.skip = i != 1;
+    const double az = -180.0 + (rng() % 36000) / 100.0, el = -80.0 + (rng() % 16000) / 100.0;
+    p.view = BasisFromAngles(az, el);
+    if (i < 2) {
+      auto shade = std::make_shared<ShadeSetup>();
+      shade->shade = true;
+      shade->two_sided = i == 1;
+      shade->light = std::array<double, 3>{0.6, 0.0, -0.8};
+      if (i == 0) shade->gradient_opacity.assign(kMagEntries, 90);
+      p.shade = shade;
+    } else {
+      p.mode = i == 2 ? RenderMode::kMip : RenderMode::kMinip;
+      p.want_values = true;
+    }
+    SCOPED_TRACE("frame " + std::to_string(i) + " B " + std::to_string(bits) + " view " +
+                 std::to_string(az) + "," + std::to_string(el));
+    const RenderResult a = sc->Render(vol, map, p);
+    const RenderResult b = sw->Render(vol, map, p);
+    ASSERT_EQ(a.accum.width, b.accum.width);
+    ASSERT_EQ(a.accum.height, b.accum.height);
+    uint64_t lit = 0;
+    for (uint32_t v : a.accum.data) lit += v != 0;
+    EXPECT_GT(lit, 0u) << "an empty picture checks nothing";
+    EXPECT_EQ(a.accum.data, b.accum.data);
+    if (p.want_values) {
+      ASSERT_FALSE(a.values.empty());
+      EXPECT_EQ(a.values, b.values);
+    }
+    if (p.shade) {
+      RenderParams plain = p;
+      plain.shade = nullptr;
+      EXPECT_NE(sw->Render(vol, map, plain).accum.data, a.accum.data) << "shading changed nothing";
+    }
+  }
 }
 
 // The Fmax the modelled frames run at: from a report of make fpga, the

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "host/engines/hardware/rc_render.h"
 
+#include <memory>
 #include <string>
 
 #include "host/core/error.h"
@@ -12,13 +13,6 @@ void CheckRcRender(const Volume& vol, const RenderParams& p) {
   if (!p.view) {
     throw UsageError("--core raycast: renders a view (--view AZ,EL or --basis), not --dir " +
                      p.dir.Name());
-  }
-  if (p.shaded()) {
-    throw UsageError("--shade: the ray-casting core composites unshaded (--core improved shades)");
-  }
-  if (p.mode != RenderMode::kComposite) {
-    throw UsageError(std::string("--mode ") + RenderModeName(p.mode) +
-                     ": the ray-casting core composites only (--core improved has MIP)");
   }
   CheckRcVolume(vol.dims(), "--core raycast");
 }
@@ -33,8 +27,27 @@ uint64_t VolumeFingerprint(const Volume& vol) {
 
 RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& p) {
   RcPlan plan;
-  plan.view = MakeViewSetup(vol, map, p);
-  plan.frame = MakeRcFrame(*plan.view.geo, vol.dims(), p.datapath, p.skip, StopRule(p).at);
+  // MIP / MinIP skip by the map's transparent run at the bottom (MinIP: top)
+  // of the table when the values are not wanted, else not at all (DATAPATH
+  // "MIP and MinIP"), as the software engine does.
+  const bool mode = p.mode != RenderMode::kComposite;
+  RenderParams q = p;
+  std::shared_ptr<const MapTable> skip_map;
+  if (mode && p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode);
+  if (mode) q.skip = skip_map != nullptr;
+  plan.view = MakeViewSetup(vol, q.skip && mode ? *skip_map : map, q);
+  RcModes& modes = plan.modes;
+  modes.mode = p.mode;
+  modes.values = mode && p.want_values;
+  modes.data_bits = vol.bits();
+  if (p.shaded()) {
+    plan.tables = MakeShadeTables(*p.shade, ViewerDirection(p));
+    modes.reflect = plan.tables.shade;
+    modes.gradient_opacity = plan.tables.gradient_opacity;
+    if (plan.tables.shade) modes.refl_zero = plan.tables.reflect[kDirZero];
+  }
+  plan.frame = MakeRcFrame(*plan.view.geo, vol.dims(), p.datapath, q.skip, StopRule(p).at,
+                           "--core raycast", modes);
   plan.occ.assign(rc::kOccWords, 0);
   if (plan.view.skip) plan.occ = OccupancyWords(*plan.view.skip, rc::kOccBits);
   return plan;
@@ -53,6 +66,8 @@ void RenderRcOnBoard(RcDriver& drv, const Volume& vol, const MapTable& map, cons
   }
   drv.UploadTable(map);
   drv.UploadOccupancy(plan.occ);
+  if (plan.modes.reflect) drv.UploadReflectance(plan.tables.reflect);
+  if (plan.modes.gradient_opacity) drv.UploadGradientOpacity(plan.tables.fg);
   const uint64_t w1 = pci.bus_writes(), r1 = pci.bus_reads();
   if (frame_start) frame_start();
   const uint64_t c1 = pci.cycles();
@@ -60,6 +75,7 @@ void RenderRcOnBoard(RcDriver& drv, const Volume& vol, const MapTable& map, cons
   drv.WriteFrame(plan.frame);
   drv.Run();
   res->accum = drv.ReadImage(plan.frame, bits);
+  if (plan.modes.values) res->values = drv.ReadValues(plan.frame);
   RenderStats& s = res->stats;
   s.samples_visited = pci.Read(rc::kSamples);
   s.cycles = pci.cycles() - c1;

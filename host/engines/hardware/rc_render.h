@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "host/core/map_table.h"
+#include "host/core/shade.h"
 #include "host/core/volume.h"
 #include "host/driver/rc_driver.h"
 #include "host/engines/renderer.h"
@@ -23,8 +24,7 @@
 namespace vrc::host {
 
 // Throws UsageError, naming the option, for what the core cannot render:
-// no view (--dir), shading, MIP / MinIP, a volume the SDRAM or the occupancy
-// map cannot hold. `params` validated (Validate: the contract's own checks).
+// no view (--dir), a volume the SDRAM or the occupancy map cannot hold. `params` validated (Validate: the contract's own checks).
 void CheckRcRender(const Volume& vol, const RenderParams& params);
 
 // A fingerprint of the volume's voxels and dims (FNV-1a), so that a kept
@@ -37,13 +37,15 @@ struct RcPlan {
   ViewSetup view;
   RcFrame frame;
   std::vector<uint16_t> occ;  // the occupancy map's words (all 0: --no-skip)
+  ShadeTables tables;         // the reflectance map and the gradient-opacity table
+  RcModes modes;              // shading, MIP / MinIP, the values
 };
 // `params` validated and checked (CheckRcRender); `map` checked.
 RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& params);
 
 // The uploads the frame needs, then `frame_start()` (when given), then the
 // frame. *fingerprint is the volume the board holds (0: none), updated.
-// Fills res->accum, samples_visited (SAMPLES), cycles (the board's clocks
+// Fills res->accum (and res->values with --values-out), samples_visited (SAMPLES), cycles (the board's clocks
 // from the frame's first register to its last read), bus_writes, bus_reads,
 // bus_bytes (the frame's), upload_writes and upload_bytes (the uploads').
 void RenderRcOnBoard(RcDriver& drv, const Volume& vol, const MapTable& map, const RcPlan& plan,
