@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: MIT
 # The ray-casting core's models and boards (rtl/raycast/vrc_rc_top.sv, issue
 # 29), one a width of VRC_RC_WIDTHS (by default every one of VRC_RTL_WIDTHS),
-# into the same libraries as vrc_top's. One flavour: with the RTL's
-# assertions, no trace, no fault port (sim/board_rc.h). The SDRAM chip model
+# into the same libraries as vrc_top's. Two flavours (sim/board_rc.h), neither
+# with a trace or a fault port: checked (Vvrc_rc_top_bN: the RTL's
+# assertions and its SDRAM checker, two evaluations a clock) and render
+# (Vvrc_rc_top_rnd_bN: sim/tick/vrc_rc_top_tick.sv, no assertions, one
+# evaluation a clock). The SDRAM chip model
 # (sim/sdram/sdram.cc) is compiled into vrc_sim. Included at the end of
 # sim/CMakeLists.txt, after vrc_sim_models and vrc_sim exist.
 set(VRC_RC_WIDTHS ${VRC_RTL_WIDTHS} CACHE STRING
@@ -33,15 +36,20 @@ foreach(w ${_vrc_rc_widths})
     TOP_MODULE vrc_rc_top
     PREFIX Vvrc_rc_top_b${w}
     VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+  verilate(vrc_sim_models
+    SOURCES ${_vrc_rc_rtl} ${CMAKE_CURRENT_SOURCE_DIR}/tick/vrc_rc_top_tick.sv
+    TOP_MODULE vrc_rc_top_tick
+    PREFIX Vvrc_rc_top_rnd_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_RENDER_ARGS} -GAccWidth=${w})
   set(VRC_W ${w})
   configure_file(board_rc_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc @ONLY)
   # Its folder for its board alone: the models' fixed include list
   # (model_includes.cmake) stays as it is, so no other model recompiles.
   set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc PROPERTIES
-    INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/vrc_sim_models.dir/Vvrc_rc_top_b${w}.dir)
+    INCLUDE_DIRECTORIES "${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/vrc_sim_models.dir/Vvrc_rc_top_b${w}.dir;${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/vrc_sim_models.dir/Vvrc_rc_top_rnd_b${w}.dir")
   list(APPEND _vrc_rc_sources ${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc)
-  string(APPEND _vrc_rc_decls "std::unique_ptr<Board> MakeBoardRcB${w}();\n")
-  string(APPEND _vrc_rc_cases "    case ${w}: return MakeBoardRcB${w}();\n")
+  string(APPEND _vrc_rc_decls "std::unique_ptr<Board> MakeBoardRcB${w}(bool render);\n")
+  string(APPEND _vrc_rc_cases "    case ${w}: return MakeBoardRcB${w}(render);\n")
   string(APPEND _vrc_rc_list "${w}, ")
 endforeach()
 set(VRC_BOARD_RC_DECLS "${_vrc_rc_decls}")

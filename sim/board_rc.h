@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The board with the ray-casting core (rtl/raycast/vrc_rc_top.sv, issue 29):
-// the core Verilated with its assertions, the board SDRAM as the
+// the core Verilated with its assertions (the checked flavour) or without
+// them, one evaluation a clock (the render flavour), the board SDRAM as the
 // MT48LC16M16A2 chip model whose checker stops the simulation on any timing
 // or protocol violation (sim/sdram/sdram.h: the SdramViolation leaves the
 // bus access that was running), and the image and table in the same SRAM
@@ -29,8 +30,10 @@ inline constexpr uint64_t kRcTimeoutCycles = uint64_t{1} << 31;
 // Widths B with a ray-casting model built into this binary.
 std::vector<int> BuiltRcWidths();
 // A board with the ray-casting core of width `bits`, or nullptr when none
-// is built.
-std::unique_ptr<Board> MakeBoardRc(int bits);
+// is built. kRender: the one-eval-a-clock top without the RTL's assertions
+// (sim/tick/vrc_rc_top_tick.sv), clock for clock the checked model's; any
+// other flavour: the checked model.
+std::unique_ptr<Board> MakeBoardRc(int bits, ModelFlavour flavour = ModelFlavour::kChecked);
 
 }  // namespace vrc::sim
 

@@ -24,7 +24,10 @@
 
 namespace vrc::sim {
 
-template <class Model>
+// kTick: a one-eval-a-clock top (sim/tick/vrc_rc_top_tick.sv, the render
+// flavour, built without the RTL's assertions); otherwise vrc_rc_top itself
+// (the checked flavour), clocked low and high with an eval() each.
+template <class Model, bool kTick>
 class BoardRc final : public Board {
  public:
   explicit BoardRc(int bits) : bits_(bits), ctx_(std::make_unique<VerilatedContext>()) {
@@ -37,7 +40,11 @@ class BoardRc final : public Board {
     top_->sram_a_dq_i = 0;
     top_->sram_b_dq_i = 0;
     top_->sdram_dq_i = kSdramFloatingDq;
-    top_->clk_i = 0;
+    if constexpr (kTick) {
+      top_->tick_i = 0;
+    } else {
+      top_->clk_i = 0;
+    }
     top_->rst_ni = 1;
     top_->eval();
     Reset();
@@ -50,7 +57,9 @@ class BoardRc final : public Board {
   }
 
   int bits() const override { return bits_; }
-  ModelFlavour flavour() const override { return ModelFlavour::kChecked; }
+  ModelFlavour flavour() const override {
+    return kTick ? ModelFlavour::kRender : ModelFlavour::kChecked;
+  }
 
   // Resets the core (the SDRAM chip keeps its contents but, as a real part,
   // must be powered up again: a new chip model) and waits for INIT_DONE.
@@ -58,6 +67,13 @@ class BoardRc final : public Board {
     Attach();
     sdram_ = std::make_unique<SdramChip>();
     top_->rst_ni = 0;
+    if constexpr (kTick) {
+      // The reset acts at once (it is asynchronous): the SDRAM's pins the
+      // first clock's edge finds are the reset's, as in the checked
+      // flavour's low-clock evaluation.
+      top_->eval();
+      pins_ = SdramPinsOf(*top_);
+    }
     Cycle();
     Cycle();
     top_->rst_ni = 1;
@@ -130,16 +146,32 @@ class BoardRc final : public Board {
   // One clock: low and eval, where the bus samples ready and read data;
   // then the SDRAM's data pins as the chip drives them, the rising edge,
   // and both memories answer the pins the edge left (the SDRAM with the
-  // pins from before it, which the chip samples at that edge).
+  // pins from before it, which the chip samples at that edge). A tick top
+  // takes the clock in one eval(): its SDRAM pins are registers, so before
+  // the edge they are what the last evaluation left, and it shows ready and read
+  // data as they were just before the edge.
   bool Cycle(uint32_t* rdata = nullptr) {
-    top_->clk_i = 0;
-    top_->eval();
-    const bool ready = top_->bus_ready_o;
-    if (rdata) *rdata = top_->bus_rdata_o;
-    const SdramPins pins = SdramPinsOf(*top_);
-    top_->sdram_dq_i = sdram_->dq_oe() ? sdram_->dq() : kSdramFloatingDq;
-    top_->clk_i = 1;
-    top_->eval();
+    bool ready;
+    SdramPins pins;
+    if constexpr (kTick) {
+      pins = pins_;
+      top_->sdram_dq_i = sdram_->dq_oe() ? sdram_->dq() : kSdramFloatingDq;
+      tick_ = !tick_;
+      top_->tick_i = tick_;
+      top_->eval();
+      ready = top_->bus_ready_o;
+      if (rdata) *rdata = top_->bus_rdata_o;
+      pins_ = SdramPinsOf(*top_);
+    } else {
+      top_->clk_i = 0;
+      top_->eval();
+      ready = top_->bus_ready_o;
+      if (rdata) *rdata = top_->bus_rdata_o;
+      pins = SdramPinsOf(*top_);
+      top_->sdram_dq_i = sdram_->dq_oe() ? sdram_->dq() : kSdramFloatingDq;
+      top_->clk_i = 1;
+      top_->eval();
+    }
     sdram_->Clock(pins);
     ServiceSramPins(*top_, bank_a_, bank_b_);
     ++cycles_;
@@ -159,6 +191,8 @@ class BoardRc final : public Board {
   std::unique_ptr<SdramChip> sdram_;
   SramBank bank_a_, bank_b_;
   uint64_t cycles_ = 0;
+  bool tick_ = false;
+  SdramPins pins_;  // a tick top's SDRAM pins as its last evaluation left them
 };
 
 }  // namespace vrc::sim

@@ -17,6 +17,7 @@
 #include "host/analysis/bench_axis.h"
 #include "host/analysis/bench_fresh.h"
 #include "host/analysis/bench_raycast.h"
+#include "host/analysis/bench_raycast_rtl.h"
 #include "host/analysis/bench_shade.h"
 #include "host/analysis/bench_view.h"
 #include "host/core/atomic_file.h"
@@ -223,7 +224,8 @@ void RunFresh(const BenchArgs& a, const std::string& data_dir, int processes) {
 
 // The ray-casting board's modelled frame times (issue 29): printed, and
 // bench_raycast.json into --out. A 256^3 shells phantom and, when the data
-// folder has it, the walnut resampled to 256.
+// folder has it, the walnut resampled to 256. Then the Verilated core's own
+// clocks a sample and samples a second (bench_raycast_rtl.json).
 void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
   host::RaycastBenchOptions ro;
   host::ProgressBar bar("bench raycast model");
@@ -231,7 +233,24 @@ void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
   const std::vector<host::RaycastBenchRow> rows =
       host::RunRaycastBench(host::RaycastScenes(ro.size, data_dir), ro);
   std::printf("%s", host::RaycastBenchText(rows, ro).c_str());
+  // The Verilated core itself: clocks a sample, samples a second of CPU.
+  const std::vector<host::RaycastRtlRow> rtl = host::RunRaycastRtlBench(data_dir);
+  std::printf("%s", host::RaycastRtlBenchText(rtl).c_str());
   if (a.out.empty()) return;
+  nlohmann::json jr = nlohmann::json::array();
+  for (const host::RaycastRtlRow& r : rtl) {
+    jr.push_back({{"scene", r.scene},
+                  {"view", r.view},
+                  {"samples", r.samples},
+                  {"clocks", r.clocks},
+                  {"clocks_per_sample", r.clocks_per_sample()},
+                  {"cpu_seconds", r.cpu_seconds},
+                  {"samples_per_cpu_second", r.samples_per_second()}});
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string rtl_text = jr.dump(2) + "\n";
+  host::WriteFileAtomic(a.out + "/bench_raycast_rtl.json", rtl_text.data(), rtl_text.size());
+  std::printf("wrote %s/bench_raycast_rtl.json\n", a.out.c_str());
   nlohmann::json j = nlohmann::json::array();
   for (const host::RaycastBenchRow& r : rows) {
     const host::RaycastFrame& f = r.frame;

@@ -117,18 +117,24 @@ class RtlRcRenderer final : public Renderer {
     }
     view.FillStats(&res.stats);
     res.stats.lossy = StopRule(p).lossy;
-    res.stats.model_flavour = sim::FlavourName(sim::ModelFlavour::kChecked);
+    res.stats.model_flavour = sim::FlavourName(Flavour());
     return res;
   }
 
  private:
+  // The checked model (its assertions, two evaluations a clock) with
+  // --checked, else the render model (sim/board_rc.h).
+  sim::ModelFlavour Flavour() const {
+    return UsesCheckedModel(options_) ? sim::ModelFlavour::kChecked : sim::ModelFlavour::kRender;
+  }
+
   // A board of `bits` that holds, as far as the driver knows, what it was
   // last given (a new one after a failed render).
   void Prepare(const Volume& vol, int bits) {
     (void)vol;
     if (dev_ && dev_->board().bits() == bits) return;
     Drop();
-    std::unique_ptr<sim::Board> board = sim::MakeBoardRc(bits);
+    std::unique_ptr<sim::Board> board = sim::MakeBoardRc(bits, Flavour());
     if (!board) throw Error("rtl: no ray-casting model of width " + std::to_string(bits));
     dev_ = std::make_unique<BoardDevice>(std::move(board));
     pci_ = std::make_unique<PciDriver>(*dev_);

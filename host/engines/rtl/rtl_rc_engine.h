@@ -6,7 +6,10 @@
 // volume once (the board is kept between renders of the same volume), the
 // table and the occupancy map when they change, and per frame the frame's
 // registers that changed, START, and reads the image. Composite, unshaded;
-// its raw accumulators are the software engine's, bit for bit.
+// its raw accumulators are the software engine's, bit for bit. The board is
+// the render model flavour (one evaluation a clock, no assertions), or the
+// checked one (the RTL's assertions and SDRAM checker) with
+// RtlOptions::checked; the two take the same clocks (sim/board_rc.h).
 //
 // RenderStats: bus_writes, bus_reads and bus_bytes are the frame's (the
 // upload apart: upload_writes, upload_bytes), cycles the frame's clocks,

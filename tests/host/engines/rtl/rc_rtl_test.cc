@@ -80,7 +80,13 @@ TEST(RcRtl, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
     const int vbits = bits;  // the data of 8, 12 and 16 bits (tables of 256 .. 65536)
     const Volume vol = Blobs(rng, 17 + rng() % 9, 14 + rng() % 9, 15 + rng() % 9, vbits);
     const MapTable map = BlobMap(rng, vbits);
+    // The render model flavour (one evaluation a clock, no assertions) and
+    // the checked one (the RTL's assertions and SDRAM checker): the same
+    // images in the same clocks (each board given the same frames).
     auto rc = MakeRtlRaycastRenderer();
+    RtlOptions checked_options;
+    checked_options.checked = true;
+    auto rc_checked = MakeRtlRaycastRenderer(checked_options);
     auto sw = MakeSoftwareRenderer();
     uint64_t visited_skip = 0, visited_brute = 0;
     for (int i = 0; i < 8; ++i) {
@@ -101,6 +107,12 @@ TEST(RcRtl, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
                    std::to_string(p.ert_threshold) + " " + (i % 2 ? "nearest" : "trunc"));
       const RenderResult a = rc->Render(vol, map, p);
       const RenderResult b = sw->Render(vol, map, p);
+      const RenderResult chk = rc_checked->Render(vol, map, p);
+      EXPECT_EQ(a.stats.model_flavour, "render");
+      EXPECT_EQ(chk.stats.model_flavour, "checked");
+      EXPECT_EQ(a.accum.data, chk.accum.data);
+      EXPECT_EQ(a.stats.cycles, chk.stats.cycles);
+      EXPECT_EQ(a.stats.samples_visited, chk.stats.samples_visited);
       ASSERT_EQ(a.accum.width, b.accum.width);
       ASSERT_EQ(a.accum.height, b.accum.height);
       uint64_t lit = 0, diff = 0;
@@ -121,6 +133,12 @@ TEST(RcRtl, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
         q.skip = true;
         const RenderResult d = rc->Render(vol, map, q);
         EXPECT_EQ(c.accum.data, d.accum.data);
+        // The checked board the same frames, so that both boards' histories
+        // (the SDRAM's refresh phase) stay the same.
+        q.skip = false;
+        EXPECT_EQ(rc_checked->Render(vol, map, q).stats.cycles, c.stats.cycles);
+        q.skip = true;
+        EXPECT_EQ(rc_checked->Render(vol, map, q).stats.cycles, d.stats.cycles);
         visited_brute += c.stats.samples_visited;
         visited_skip += d.stats.samples_visited;
         EXPECT_EQ(c.stats.samples_visited, c.stats.samples_total);
@@ -205,12 +223,17 @@ TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
 
 // The board alone: a frame's image, then every refused access, then the
 // same frame again: the same image, so nothing the refusals touched changed.
-TEST(RcBoard, ProtocolErrorsAreFlaggedAndChangeNothing) {
+// Both model flavours: the render one's bus (its ready and read data
+// registered before the edge, sim/tick/vrc_rc_top_tick.sv) as the checked one's.
+class RcBoardFlavour : public ::testing::TestWithParam<sim::ModelFlavour> {};
+
+TEST_P(RcBoardFlavour, ProtocolErrorsAreFlaggedAndChangeNothing) {
   if (!Built(8)) GTEST_SKIP() << "no 8-bit ray-casting model";
   std::mt19937 rng(test::Seed());
   const Volume vol = Blobs(rng, 16, 16, 16, 8);
   const MapTable map = BlobMap(rng, 8);
-  BoardDevice dev(sim::MakeBoardRc(8));
+  BoardDevice dev(sim::MakeBoardRc(8, GetParam()));
+  EXPECT_EQ(dev.board().flavour(), GetParam());
   PciDriver pci(dev);
   RcDriver drv(pci);
   drv.Probe(8);
@@ -283,6 +306,13 @@ TEST(RcBoard, ProtocolErrorsAreFlaggedAndChangeNothing) {
   EXPECT_FALSE(status() & (rc::kStatusCacheErr | rc::kStatusSdramErr));
 }
 
+INSTANTIATE_TEST_SUITE_P(RcBoard, RcBoardFlavour,
+                         ::testing::Values(sim::ModelFlavour::kChecked,
+                                           sim::ModelFlavour::kRender),
+                         [](const auto& info) {
+                           return std::string(sim::FlavourName(info.param));
+                         });
+
 }  // namespace
 }  // namespace vrc::host
 
@@ -312,38 +342,49 @@ TEST(RcSpeed, ASphereAtAnAngle) {
   for (uint32_t v = 0; v < map.size(); ++v) {
     map.set_entry(v, PackEntry(v >> 4, 255 - (v >> 4), 128, v < 1500 ? 0 : 2));
   }
-  BoardDevice dev(sim::MakeBoardRc(12));
-  PciDriver pci(dev);
-  RcDriver drv(pci);
-  drv.Probe(12);
-  drv.UploadVolume(vol);
-  drv.UploadTable(map);
-  for (bool skip : {false, true}) {
-    RenderParams p;
-    p.datapath = {12, Rounding::kTrunc};
-    p.view = BasisFromAngles(30, 20);
-    p.skip = skip;
-    p = Validate(vol, map, p);
-    const ViewSetup view = MakeViewSetup(vol, map, p);
-    drv.UploadOccupancy(skip ? OccupancyWords(*view.skip, rc::kOccBits)
-                             : std::vector<uint16_t>(rc::kOccWords, 0));
-    const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, skip, StopRule(p).at);
-    drv.WriteFrame(frame);
-    const std::clock_t t0 = std::clock();
-    drv.Run();
-    const double cpu = double(std::clock() - t0) / CLOCKS_PER_SEC;
-    const AccumImage img = drv.ReadImage(frame, 12);
-    EXPECT_EQ(img.data, MakeSoftwareRenderer()->Render(vol, map, p).accum.data);
-    const uint32_t cycles = pci.Read(rc::kCycles), samples = pci.Read(rc::kSamples);
-    const uint32_t misses = pci.Read(rc::kMisses), bursts = pci.Read(rc::kBursts);
-    const uint32_t beats = pci.Read(rc::kBeats);
-    EXPECT_GT(samples, 0u);
-    EXPECT_GE(cycles, samples);
-    std::printf("%u^3 at 30,20, skip %d: %u samples, %u beats, %u clocks (%.2f a sample), "
-                "%u cache misses, %u bursts; %.2f s CPU: %.0f samples/s, %.2f M clocks/s\n",
-                n, skip, samples, beats, cycles, double(cycles) / samples, misses, bursts, cpu,
-                samples / cpu, cycles / cpu / 1e6);
+  // Both flavours: the same clocks and images; the render one faster.
+  uint32_t clocks[2][2] = {};
+  for (const sim::ModelFlavour flavour : {sim::ModelFlavour::kChecked, sim::ModelFlavour::kRender}) {
+    const int f = flavour == sim::ModelFlavour::kRender;
+    BoardDevice dev(sim::MakeBoardRc(12, flavour));
+    PciDriver pci(dev);
+    RcDriver drv(pci);
+    drv.Probe(12);
+    drv.UploadVolume(vol);
+    drv.UploadTable(map);
+    for (bool skip : {false, true}) {
+      RenderParams p;
+      p.datapath = {12, Rounding::kTrunc};
+      p.view = BasisFromAngles(30, 20);
+      p.skip = skip;
+      p = Validate(vol, map, p);
+      const ViewSetup view = MakeViewSetup(vol, map, p);
+      drv.UploadOccupancy(skip ? OccupancyWords(*view.skip, rc::kOccBits)
+                               : std::vector<uint16_t>(rc::kOccWords, 0));
+      const RcFrame frame =
+          MakeRcFrame(*view.geo, vol.dims(), p.datapath, skip, StopRule(p).at);
+      drv.WriteFrame(frame);
+      const std::clock_t t0 = std::clock();
+      drv.Run();
+      const double cpu = double(std::clock() - t0) / CLOCKS_PER_SEC;
+      const AccumImage img = drv.ReadImage(frame, 12);
+      EXPECT_EQ(img.data, MakeSoftwareRenderer()->Render(vol, map, p).accum.data);
+      const uint32_t cycles = pci.Read(rc::kCycles), samples = pci.Read(rc::kSamples);
+      const uint32_t misses = pci.Read(rc::kMisses), bursts = pci.Read(rc::kBursts);
+      const uint32_t beats = pci.Read(rc::kBeats);
+      clocks[f][skip] = cycles;
+      EXPECT_GT(samples, 0u);
+      EXPECT_GE(cycles, samples);
+      std::printf("%s model, %u^3 at 30,20, skip %d: %u samples, %u beats, %u clocks (%.2f a "
+                  "sample), %u cache misses, %u bursts; %.2f s CPU: %.0f samples/s, %.2f M "
+                  "clocks/s\n",
+                  sim::FlavourName(flavour), n, skip, samples, beats, cycles,
+                  double(cycles) / samples, misses, bursts, cpu, samples / cpu,
+                  cycles / cpu / 1e6);
+    }
   }
+  EXPECT_EQ(clocks[0][0], clocks[1][0]);
+  EXPECT_EQ(clocks[0][1], clocks[1][1]);
 }
 
 }  // namespace
