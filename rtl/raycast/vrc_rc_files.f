@@ -10,7 +10,7 @@ raycast/vrc_rc_lerp.sv
 raycast/vrc_rc_interp.sv
 raycast/vrc_rc_cache_ram.sv
 raycast/vrc_rc_cache_occ.sv
-raycast/vrc_rc_cache.sv
+raycast/vrc_rc_cache_nb.sv
 raycast/vrc_rc_sdram_check.sv
 raycast/vrc_rc_sdram.sv
 raycast/vrc_rc_regs.sv

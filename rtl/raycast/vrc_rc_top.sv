@@ -9,7 +9,8 @@
 //                                       a ray that has stopped
 //   P: one sample held                  so that a ray's last sample carries
 //                                       the ray's end
-//   voxel cache (vrc_rc_cache)          the cell's 8 corners from SDRAM bricks
+//   voxel cache (vrc_rc_cache_nb)       the cell's 8 corners from SDRAM bricks;
+//                                       look-ups go on while misses are read
 //   interpolator (vrc_rc_interp)        the contract's trilinear value
 //   T1, T2: the table in SRAM           {a, R} bank A, {G, B} bank B, a word an entry
 //   datapath (vrc_datapath)             the contract's compositing at width B,
@@ -204,7 +205,7 @@ module vrc_rc_top #(
   logic [PayW-1:0] ca_payload;
   logic            flush_q, unused_sdram_busy;
 
-  vrc_rc_cache #(.CoordWidth(CW), .PayloadWidth(PayW)) u_cache (
+  vrc_rc_cache_nb #(.CoordWidth(CW), .PayloadWidth(PayW)) u_cache (
     .clk_i, .rst_ni, .cfg_nx_i(dims[0 +: 10]), .cfg_ny_i(dims[10 +: 10]),
     .cfg_nz_i(dims[20 +: 10]), .cfg_base_i(24'd0), .flush_i(flush_q),
     .in_valid_i(c_valid), .in_ready_o(c_ready), .in_x0_i(p_cell_q[0 +: CW]),

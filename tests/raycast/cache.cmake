@@ -15,6 +15,14 @@ verilate(vrc_rc_cache_models SOURCES ${_vrc_rc_cache_sources} TOP_MODULE vrc_rc_
 verilate(vrc_rc_cache_models SOURCES ${_vrc_rc_cache_sources} TOP_MODULE vrc_rc_cache
          PREFIX Vrc_cache_small
          VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GLX=2 -GLY=2 -GLZ=2)
+# The non-blocking cache of the wired core (vrc_rc_cache_nb.sv), both sizes.
+verilate(vrc_rc_cache_models
+         SOURCES ${_vrc_rc_cache_sources} ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_cache_nb.sv
+         TOP_MODULE vrc_rc_cache_nb PREFIX Vrc_cache_nb VERILATOR_ARGS ${VRC_VERILATOR_ARGS})
+verilate(vrc_rc_cache_models
+         SOURCES ${_vrc_rc_cache_sources} ${PROJECT_SOURCE_DIR}/rtl/raycast/vrc_rc_cache_nb.sv
+         TOP_MODULE vrc_rc_cache_nb PREFIX Vrc_cache_nb_small
+         VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GLX=2 -GLY=2 -GLZ=2)
 verilate(vrc_rc_cache_models SOURCES ${_vrc_rc_cache_sources} TOP_MODULE vrc_rc_cache_occ
          PREFIX Vrc_cache_occ VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GOB=4)
 target_link_libraries(vrc_rc_cache_models PUBLIC Threads::Threads)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The voxel cache (rtl/raycast/vrc_rc_cache.sv) on random cell streams:
+// The voxel caches (rtl/raycast/vrc_rc_cache.sv, vrc_rc_cache_nb.sv) on random cell streams:
 // every corner equals the volume's voxel, the bursts it reads are exactly
 // those of the reference model in the same order (so the RTL's address
 // function is host/core/volume_layout.h's), the counters agree, whatever the
@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "Vrc_cache.h"
+#include "Vrc_cache_nb.h"
+#include "Vrc_cache_nb_small.h"
 #include "Vrc_cache_small.h"
 #include "host/core/volume.h"
 #include "host/core/volume_layout.h"
@@ -102,10 +104,21 @@ TEST(VoxelCache, SmallCacheUnderConflicts) {
   RandomStreams<Vrc_cache_small>(2, 20, 12);
 }
 
+// The non-blocking cache (vrc_rc_cache_nb.sv, the wired core's): the same
+// bursts in the same order, the same counters, every corner the volume's,
+// with cells waiting on their bursts while later ones are looked up.
+TEST(VoxelCacheNb, RandomStreamsGiveTheVolumesVoxels) {
+  RandomStreams<Vrc_cache_nb>(3, 40, 12);
+}
+TEST(VoxelCacheNb, SmallCacheUnderConflicts) {
+  RandomStreams<Vrc_cache_nb_small>(2, 20, 12);
+}
+
 // The largest volumes: 256^3 fills the SDRAM from word 0, and 511 voxels
 // (the largest coordinate) on x; the bursts are the model's, the corners
 // the volume's.
-TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) {
+template <typename M>
+void LargeVolumes() {
   std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
   struct Case {
     uint32_t nx, ny, nz;
@@ -117,7 +130,7 @@ TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) {
     for (uint64_t i = 0; i < vol.size(); ++i) d[i] = static_cast<uint16_t>(rng());
     const BrickLayout layout = host::MakeBrickLayout(vol.dims(), k.base);
     const std::vector<Cell> cells = RandomCells(rng, vol, 2000);
-    test::Dut<Vrc_cache> dut;
+    test::Dut<M> dut;
     test::ResetCache(*dut.m);
     test::PortTiming t;
     const test::BenchResult r = test::RunCache(*dut.m, vol, layout, cells, t, rng);
@@ -130,15 +143,18 @@ TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) {
     EXPECT_FALSE(r.err);
   }
 }
+TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) { LargeVolumes<Vrc_cache>(); }
+TEST(VoxelCacheNb, LargeVolumesAddressTheWholeSdram) { LargeVolumes<Vrc_cache_nb>(); }
 
 // The counters clear on cnt_clear_i, a warm cache hits what a cold one
 // missed, and flush_i makes it cold again.
-TEST(VoxelCache, CountersClearAndFlushEmpties) {
+template <typename M>
+void CountersAndFlush() {
   std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
   const Volume vol = RandomVolume(rng, 12);
   const BrickLayout layout = host::MakeBrickLayout(vol.dims(), 64);
   const std::vector<Cell> cells = RandomCells(rng, vol, 500);
-  test::Dut<Vrc_cache> dut;
+  test::Dut<M> dut;
   test::ResetCache(*dut.m);
   test::PortTiming t;
   const test::BenchResult cold = test::RunCache(*dut.m, vol, layout, cells, t, rng);
@@ -166,12 +182,15 @@ TEST(VoxelCache, CountersClearAndFlushEmpties) {
   EXPECT_EQ(again.misses, cold.misses);
   EXPECT_EQ(again.hits, cold.hits);
 }
+TEST(VoxelCache, CountersClearAndFlushEmpties) { CountersAndFlush<Vrc_cache>(); }
+TEST(VoxelCacheNb, CountersClearAndFlushEmpties) { CountersAndFlush<Vrc_cache_nb>(); }
 
 // A burst nobody asked for, and a cell outside the configured dims, raise
 // the sticky error.
-TEST(VoxelCache, ProtocolErrorsAreFlagged) {
+template <typename M>
+void ProtocolErrors() {
   {
-    test::Dut<Vrc_cache> dut;
+    test::Dut<M> dut;
     test::ResetCache(*dut.m);
     dut.m->cfg_nx_i = dut.m->cfg_ny_i = dut.m->cfg_nz_i = 8;
     dut.Tick();
@@ -183,7 +202,7 @@ TEST(VoxelCache, ProtocolErrorsAreFlagged) {
     EXPECT_EQ(dut.m->err_o, 1u);
   }
   for (const uint32_t x0 : {7u, 8u}) {  // the last voxel, and one beyond
-    test::Dut<Vrc_cache> dut;
+    test::Dut<M> dut;
     test::ResetCache(*dut.m);
     dut.m->cfg_nx_i = dut.m->cfg_ny_i = dut.m->cfg_nz_i = 8;
     dut.m->in_valid_i = 1;
@@ -194,6 +213,8 @@ TEST(VoxelCache, ProtocolErrorsAreFlagged) {
     EXPECT_EQ(dut.m->err_o, x0 == 8 ? 1u : 0u) << "x0 " << x0;
   }
 }
+TEST(VoxelCache, ProtocolErrorsAreFlagged) { ProtocolErrors<Vrc_cache>(); }
+TEST(VoxelCacheNb, ProtocolErrorsAreFlagged) { ProtocolErrors<Vrc_cache_nb>(); }
 
 }  // namespace
 }  // namespace vrc

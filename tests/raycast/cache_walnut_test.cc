@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "Vrc_cache.h"
+#include "Vrc_cache_nb.h"
 #include "host/core/auto_map.h"
 #include "host/core/empty_space.h"
 #include "host/core/view.h"
@@ -41,6 +42,7 @@ using test::Measure;
 using test::Print;
 using test::RunModel;
 using test::ScanlineCells;
+using test::StripCells;
 using test::TileCells;
 
 // The walnut: VRC_WALNUT (its .vvd), else the .vvd `make data` checked into
@@ -76,6 +78,10 @@ TEST(VoxelCacheWalnut, RayOrdersAtView35_25) {
   for (int l : {3, 4}) {
     Print("scanline", "none", l, RunModel(layout, l, scan_all));
     Print("scanline", "skip", l, RunModel(layout, l, scan));
+    for (uint32_t w : {2u, 4u}) {
+      const std::string name = "strips " + std::to_string(w);
+      Print(name.c_str(), "skip", l, RunModel(layout, l, StripCells(skipped, w)));
+    }
     for (uint32_t t : {4u, 8u, 16u}) {
       const std::vector<Cell> cells = t == 8 ? tile8 : TileCells(geo, &skip, t);
       const Measure m = RunModel(layout, l, cells);
@@ -113,6 +119,18 @@ TEST(VoxelCacheWalnut, RayOrdersAtView35_25) {
                 static_cast<double>(r.cycles) / cells->size(),
                 static_cast<unsigned long long>(r.hits),
                 static_cast<unsigned long long>(r.bursts), r.reads.max());
+    // The wired core's non-blocking cache: the same counters, fewer clocks.
+    test::Dut<Vrc_cache_nb> nb;
+    test::ResetCache(*nb.m);
+    const test::BenchResult q = test::RunCache(*nb.m, vol, layout, *cells, t, rng);
+    EXPECT_EQ(q.hits, m.hits);
+    EXPECT_EQ(q.bursts, m.bursts);
+    EXPECT_FALSE(q.err);
+    EXPECT_LT(q.cycles, r.cycles);
+    std::printf("RTL non-blocking %s: %llu clocks (%.2f a cell)\n",
+                cells == &scan ? "scanline" : "tiles 8",
+                static_cast<unsigned long long>(q.cycles),
+                static_cast<double>(q.cycles) / cells->size());
   }
 }
 

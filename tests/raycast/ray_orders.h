@@ -37,6 +37,25 @@ inline std::vector<Cell> ScanlineCells(const host::ViewRays& rays) {
   return cells;
 }
 
+// Strips of s columns, left to right, each from the top row to the bottom,
+// in each row the strip's s rays one after another (each ray whole): an
+// order a scanline generator reaches by stepping U s times, then V.
+inline std::vector<Cell> StripCells(const host::ViewRays& rays, uint32_t s) {
+  std::vector<Cell> cells;
+  const host::ViewGeometry& g = rays.geometry();
+  for (uint32_t i0 = 0; i0 < g.width(); i0 += s) {
+    for (uint32_t j = 0; j < g.height(); ++j) {
+      for (uint32_t i = i0; i < std::min(i0 + s, g.width()); ++i) {
+        rays.WalkPoints(i, j, [&cells](uint16_t, const host::Q16Point& p) {
+          cells.push_back(CellOf(p));
+          return true;
+        });
+      }
+    }
+  }
+  return cells;
+}
+
 // Tiles of t x t rays (row by row of tiles), the rays of a tile stepped
 // together: at each k, the tile's samples k in row order. The same samples
 // as ScanlineCells: those inside and not skipped (host::WalkTile).
