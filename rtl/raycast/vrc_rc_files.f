@@ -6,6 +6,7 @@ vrc_opacity_acc.sv
 vrc_color_acc.sv
 vrc_datapath.sv
 raycast/vrc_rc_raygen.sv
+raycast/vrc_rc_pixorder.sv
 raycast/vrc_rc_lerp.sv
 raycast/vrc_rc_interp.sv
 raycast/vrc_rc_cache_ram.sv

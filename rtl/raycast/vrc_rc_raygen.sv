@@ -25,9 +25,18 @@
 //
 // Throughput one beat a clock (after a skip, one bubble); the beat's fields
 // are registers, inside_o and the cell are combinational from them.
+//
+// Strips (parameter Strips = 1): the pixels in strips of 2^StripLog2
+// columns instead, left to right, each strip from its top row to its
+// bottom, in each row the strip's pixels left to right (the last strip as
+// wide as the image leaves it). The same beats in another order: the rays
+// a brick's reach spans follow closer on one another, so the voxel cache
+// reads each brick fewer times (docs/RAYCAST.md "Measured").
 module vrc_rc_raygen #(
-  parameter int PosW   = 40,  // Q16 position, signed
-  parameter int CoordW = 20   // u_lo, v_lo, k, signed
+  parameter int PosW      = 40,   // Q16 position, signed
+  parameter int CoordW    = 20,   // u_lo, v_lo, k, signed
+  parameter bit Strips    = 1'b0,
+  parameter int StripLog2 = 1     // strips of 2^StripLog2 columns (>= 1)
 ) (
   input  logic                     clk_i,
   input  logic                     rst_ni,
@@ -70,7 +79,8 @@ module vrc_rc_raygen #(
   } state_e;
   state_e state_q;
 
-  logic [3*PosW-1:0]   row_q, base_q, kd0_q, pos_q;
+  logic [3*PosW-1:0]   row_q, base_q, kd0_q, pos_q, strip_q;
+  logic [14:0]         i0_q;   // the strip's first column (0 in row order)
   logic [CoordW-1:0]   k_q, skip_k_q;
   logic [14:0]         i_q, j_q;
   logic                first_q, done_q;
@@ -100,21 +110,34 @@ module vrc_rc_raygen #(
     for (int a = 0; a < 3; a++) r[a*PosW +: PosW] = x[a*PosW +: PosW] + y[a*PosW +: PosW];
     vadd = r;
   endfunction
+  function automatic logic [3*PosW-1:0] vext_strip(input logic [53:0] q);
+    logic [3*PosW-1:0] r;
+    for (int a = 0; a < 3; a++) begin
+      r[a*PosW +: PosW] = PosW'($signed(q[18*a +: 18])) <<< StripLog2;
+    end
+    vext_strip = r;
+  endfunction
   function automatic logic [3*PosW-1:0] vext(input logic [53:0] q);
     logic [3*PosW-1:0] r;
     for (int a = 0; a < 3; a++) r[a*PosW +: PosW] = PosW'($signed(q[18*a +: 18]));
     vext = r;
   endfunction
 
-  logic last_k, last_i, last_j, accept;
+  // row_end: the pixel ends its row (or its strip's row); last_pix: the
+  // frame's last pixel.
+  logic last_k, last_i, last_j, accept, row_end, last_strip, last_pix;
   assign last_k = $signed(k_q) >= $signed(k_hi_i);
   assign last_i = i_q == width_i - 15'd1;
   assign last_j = j_q == height_i - 15'd1;
   assign accept = state_q == StRun && ready_i;
+  assign row_end    = last_i || (Strips && &i_q[StripLog2-1:0]);
+  assign last_strip = !Strips || (i_q >> StripLog2) == ((width_i - 15'd1) >> StripLog2);
+  assign last_pix   = row_end && last_j && last_strip;
 
-  logic [3*PosW-1:0] next_row, next_base;
-  assign next_row  = vadd(row_q, vext(v_i));
-  assign next_base = last_i ? next_row : vadd(base_q, vext(u_i));
+  logic [3*PosW-1:0] next_row, next_base, next_strip;
+  assign next_row   = vadd(row_q, vext(v_i));
+  assign next_strip = vadd(strip_q, vext_strip(u_i));
+  assign next_base  = !row_end ? vadd(base_q, vext(u_i)) : !last_j ? next_row : next_strip;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -130,7 +153,7 @@ module vrc_rc_raygen #(
         StSkip:  state_q <= StRun;
         StRun: begin
           if (accept) begin
-            if (last_k && last_i && last_j) begin
+            if (last_k && last_pix) begin
               state_q <= StIdle;
               done_q  <= 1'b1;
             end else if (!last_k && skip_i) begin
@@ -150,6 +173,8 @@ module vrc_rc_raygen #(
       StInitD: begin
         kd0_q   <= prod;
         base_q  <= row_q;
+        strip_q <= row_q;
+        i0_q    <= '0;
         pos_q   <= vadd(row_q, prod);
         k_q     <= k_lo_i;
         i_q     <= '0;
@@ -164,12 +189,19 @@ module vrc_rc_raygen #(
         if (accept) begin
           if (last_k) begin
             // The next pixel.
-            if (last_i) begin
+            if (!row_end) begin
+              i_q <= i_q + 15'd1;
+            end else if (!last_j) begin
               row_q <= next_row;
-              i_q   <= '0;
+              i_q   <= i0_q;
               j_q   <= j_q + 15'd1;
             end else begin
-              i_q <= i_q + 15'd1;
+              // The next strip (in row order: the frame's end, no matter).
+              strip_q <= next_strip;
+              row_q   <= next_strip;
+              i0_q    <= i0_q + (15'd1 << StripLog2);
+              i_q     <= i0_q + (15'd1 << StripLog2);
+              j_q     <= '0;
             end
             base_q  <= next_base;
             pos_q   <= vadd(next_base, kd0_q);
@@ -213,5 +245,5 @@ module vrc_rc_raygen #(
   assign inside_o    = (&in_axis) && $signed(k_q) <= $signed(k_hi_i);
   assign ray_start_o = first_q;
   assign ray_end_o   = last_k;
-  assign frame_end_o = last_k && last_i && last_j;
+  assign frame_end_o = last_k && last_pix;
 endmodule : vrc_rc_raygen

@@ -3,7 +3,8 @@
 // renders a view by itself, the volume in board SDRAM, the table and the
 // image in the board SRAM. Per frame, one beat a clock:
 //
-//   ray generator (vrc_rc_raygen)       pixels row by row, samples k_lo .. k_hi
+//   ray generator (vrc_rc_raygen)       pixels in strips of two columns
+//                                       (RayStrips), samples k_lo .. k_hi
 //   F: occupancy map (vrc_rc_cache_occ) drops beats outside the box, samples
 //                                       the map skips (CTRL.skip), samples of
 //                                       a ray that has stopped
@@ -67,6 +68,11 @@ module vrc_rc_top #(
   localparam int CW = 9;    // voxel coordinates (the cache's)
   localparam int PXW = 16;  // pixel index
   localparam logic [16:0] ImageWord = 17'(vrc_rc_pkg::RC_IMAGE_WORD);
+  // The rays' order: strips of 2^StripLog2 columns, each top to bottom (the
+  // cache reads each brick fewer times than row by row); the pixel writer
+  // writes each ray at its own pixel (vrc_rc_pixorder).
+  localparam bit RayStrips = 1'b1;
+  localparam int StripLog2 = 1;
 
   // --- registers --------------------------------------------------------
   logic        round, skip_en, start, frame_q, done_set;
@@ -116,7 +122,7 @@ module vrc_rc_top #(
     assign dim_last[16*a +: 16] = 16'(dims[10*a +: 10]) - 16'd1;
   end
 
-  vrc_rc_raygen u_raygen (
+  vrc_rc_raygen #(.Strips(RayStrips), .StripLog2(StripLog2)) u_raygen (
     .clk_i, .rst_ni, .u_i(u), .v_i(v), .d_i(d), .u_lo_i(u_lo), .v_lo_i(v_lo), .k_lo_i(k_lo),
     .k_hi_i(k_hi), .width_i(width), .height_i(height), .box_lo_i(box_lo), .box_hi_i(box_hi),
     .dim_last_i(dim_last), .start_i(rg_start_q), .busy_o(rg_busy), .done_o(rg_done),
@@ -293,6 +299,12 @@ module vrc_rc_top #(
   assign wr_want  = wr_start || wr_q == WrSecond;
   assign done_set = frame_q && drained && wr_q == WrIdle && !pb_valid_q &&
                     {1'b0, next_pix_q} == npix;
+  // The pixels are numbered in the rays' order (next_pix_q); wr_p is the
+  // SRAM pixel index of number next_pix_q.
+  logic [PXW-1:0] wr_p;
+  vrc_rc_pixorder #(.Strips(RayStrips), .StripLog2(StripLog2), .PXW(PXW)) u_pixorder (
+    .clk_i, .rst_ni, .width_i(width), .height_i(height), .start_i(start),
+    .step_i(frame_q && wr_q == WrSecond), .p_o(wr_p));
 
   // --- the SRAM pins: from registers only ---------------------------------
   logic [16:0] s_addr_q;
@@ -318,12 +330,12 @@ module vrc_rc_top #(
           s_dq_q <= win_wdata;
         end
       end else if (wr_start) begin
-        s_addr_q <= ImageWord + {wr_take ? pb_pix_q : next_pix_q, 1'b0};
+        s_addr_q <= ImageWord + {wr_p, 1'b0};
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
         s_dq_q <= wr_take ? pb_data_q[63:32] : 32'd0;
       end else if (wr_q == WrSecond) begin
-        s_addr_q <= ImageWord + {wr_pix_q, 1'b1};
+        s_addr_q <= ImageWord + {wr_p, 1'b1};
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
         s_dq_q <= wr_hi_q;
