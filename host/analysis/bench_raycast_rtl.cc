@@ -19,7 +19,7 @@ std::vector<RaycastRtlRow> RunRaycastRtlBench(const std::string& data_dir) {
   if (!RtlRaycastWidthAvailable(kBits)) return rows;
   for (BenchScene& s : BenchScenes(128, data_dir)) {
     std::string view;
-    if (s.name == "sphere") {
+    if (s.name == "sphere128") {
       view = "30,20";
     } else if (s.name == "walnut") {
       view = "35,25";
@@ -39,7 +39,7 @@ std::vector<RaycastRtlRow> RunRaycastRtlBench(const std::string& data_dir) {
     const RenderResult r = rc->Render(*s.volume, s.map, p);
     RaycastRtlRow row;
     row.cpu_seconds = double(std::clock() - t0) / CLOCKS_PER_SEC;
-    row.scene = s.name + "128";
+    row.scene = s.name == "walnut" ? "walnut128" : s.name;
     row.view = view;
     row.samples = r.stats.samples_visited;
     row.clocks = r.stats.cycles;

@@ -104,9 +104,14 @@ TEST(VoxelCacheWalnut, RayOrdersAtView35_25) {
   t.rd_gap = 0.1;
   t.out_stall = 0.05;
   for (const std::vector<Cell>* cells : {&scan, &tile8}) {
-    test::Dut<Vrc_cache> dut;
-    test::ResetCache(*dut.m);
-    const test::BenchResult r = test::RunCache(*dut.m, vol, layout, *cells, t, rng);
+    // One model at a time (each its own context; two alive at once hang
+    // Verilator 5.006's teardown).
+    test::BenchResult r;
+    {
+      test::Dut<Vrc_cache> dut;
+      test::ResetCache(*dut.m);
+      r = test::RunCache(*dut.m, vol, layout, *cells, t, rng);
+    }
     const Measure m = RunModel(layout, 3, *cells);
     EXPECT_EQ(r.hits, m.hits);
     EXPECT_EQ(r.bursts, m.bursts);
