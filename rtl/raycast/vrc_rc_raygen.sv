@@ -136,7 +136,8 @@ module vrc_rc_raygen #(
 
   logic [3*PosW-1:0] next_row, next_base, next_strip;
   assign next_row   = vadd(row_q, vext(v_i));
-  assign next_strip = vadd(strip_q, vext_strip(u_i));
+  // In row order the strip registers are never read (no logic for them).
+  assign next_strip = Strips ? vadd(strip_q, vext_strip(u_i)) : next_row;
   assign next_base  = !row_end ? vadd(base_q, vext(u_i)) : !last_j ? next_row : next_strip;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -193,7 +194,7 @@ module vrc_rc_raygen #(
               i_q <= i_q + 15'd1;
             end else if (!last_j) begin
               row_q <= next_row;
-              i_q   <= i0_q;
+              i_q   <= Strips ? i0_q : 15'd0;
               j_q   <= j_q + 15'd1;
             end else begin
               // The next strip (in row order: the frame's end, no matter).
