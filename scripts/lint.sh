@@ -163,14 +163,19 @@ done
 
 # The render flavour's simulation-only tops (sim/tick/): never synthesised,
 # so Verilator only, at the same widths, on each core they wrap.
-for tick in "core|vrc_top_tick|$rtl/vrc_files.f" "il|vrc_top_il_tick|$rtl/il/vrc_il_files.f"; do
+for tick in "core|vrc_top_tick|$rtl/vrc_files.f" "il|vrc_top_il_tick|$rtl/il/vrc_il_files.f" \
+            "raycast|vrc_rc_top_tick|$rtl/raycast/vrc_rc_files.f"; do
   IFS='|' read -r name top list <<< "$tick"
   [ -f "$list" ] || continue
   mapfile -t files < <({ list_sources "$rtl/vrc_files.f"; list_sources "$list"; } | awk '!seen[$0]++')
+  vlts=("$rtl"/*.vlt)
+  if [ "$name" != core ]; then
+    for v in "$(dirname "$list")"/*.vlt; do [ -f "$v" ] && vlts+=("$v"); done
+  fi
   for w in $widths; do
     log="$out/verilator_${top}_b${w}.log"
     if verilator --lint-only -Wall -GAccWidth="$w" --top-module "$top" -I"$root/sim/tick" \
-         "$rtl"/*.vlt "${files[@]}" "$root/sim/tick/$top.sv" > "$log" 2>&1 && [ ! -s "$log" ]; then
+         "${vlts[@]}" "${files[@]}" "$root/sim/tick/$top.sv" > "$log" 2>&1 && [ ! -s "$log" ]; then
       note "$name" "$top" "verilator -Wall B=$w (sim only)" ok
     else
       note "$name" "$top" "verilator -Wall B=$w (sim only)" "FAIL ($log)"
