@@ -6,6 +6,7 @@ vrc_opacity_acc.sv
 vrc_color_acc.sv
 vrc_datapath.sv
 raycast/vrc_rc_raygen.sv
+raycast/vrc_rc_pixorder.sv
 raycast/vrc_rc_lerp.sv
 raycast/vrc_rc_interp.sv
 raycast/vrc_rc_cdiff.sv
@@ -19,7 +20,7 @@ improved/vrc_imp_gtable.sv
 raycast/vrc_rc_shade.sv
 raycast/vrc_rc_cache_ram.sv
 raycast/vrc_rc_cache_occ.sv
-raycast/vrc_rc_cache.sv
+raycast/vrc_rc_cache_nb.sv
 raycast/vrc_rc_sdram_check.sv
 raycast/vrc_rc_sdram.sv
 raycast/vrc_rc_regs.sv

@@ -3,7 +3,8 @@
 // renders a view by itself, the volume in board SDRAM, the table and the
 // image in the board SRAM. Per frame, one beat a clock:
 //
-//   ray generator (vrc_rc_raygen)       pixels row by row, samples k_lo .. k_hi
+//   ray generator (vrc_rc_raygen)       pixels in strips of two columns
+//                                       (RayStrips), samples k_lo .. k_hi
 //   F: occupancy map (vrc_rc_cache_occ) drops beats outside the box, samples
 //                                       the map skips (CTRL.skip), samples of
 //                                       a ray that has stopped
@@ -11,7 +12,8 @@
 //                                       the ray's end
 //   cells (vrc_rc_cells)                the sample's cell, or with the gradient on
 //                                       (SHADE) its 7 cells, one a clock
-//   voxel cache (vrc_rc_cache)          the cell's 8 corners from SDRAM bricks
+//   voxel cache (vrc_rc_cache_nb)       the cell's 8 corners from SDRAM bricks;
+//                                       look-ups go on while misses are read
 //   sample (vrc_rc_sample)              the contract's trilinear value; with the
 //                                       gradient its direction and magnitude
 //                                       indices (vrc_rc_cdiff, vrc_rc_gradient)
@@ -77,6 +79,11 @@ module vrc_rc_top #(
   localparam int CW = 9;    // voxel coordinates (the cache's)
   localparam int PXW = 16;  // pixel index
   localparam logic [16:0] ImageWord = 17'(vrc_rc_pkg::RC_IMAGE_WORD);
+  // The rays' order: strips of 2^StripLog2 columns, each top to bottom (the
+  // cache reads each brick fewer times than row by row); the pixel writer
+  // writes each ray at its own pixel (vrc_rc_pixorder).
+  localparam bit RayStrips = 1'b1;
+  localparam int StripLog2 = 1;
 
   // --- registers --------------------------------------------------------
   logic        round, skip_en, start, frame_q, done_set;
@@ -134,7 +141,7 @@ module vrc_rc_top #(
     assign dim_last[16*a +: 16] = 16'(dims[10*a +: 10]) - 16'd1;
   end
 
-  vrc_rc_raygen u_raygen (
+  vrc_rc_raygen #(.Strips(RayStrips), .StripLog2(StripLog2)) u_raygen (
     .clk_i, .rst_ni, .u_i(u), .v_i(v), .d_i(d), .u_lo_i(u_lo), .v_lo_i(v_lo), .k_lo_i(k_lo),
     .k_hi_i(k_hi), .width_i(width), .height_i(height), .box_lo_i(box_lo), .box_hi_i(box_hi),
     .dim_last_i(dim_last), .start_i(rg_start_q), .busy_o(rg_busy), .done_o(rg_done),
@@ -234,7 +241,7 @@ module vrc_rc_top #(
     .out_ready_i(cl_ready), .out_cell_o(cl_cell), .out_payload_o(cl_payload), .clk_i, .rst_ni);
   assign ca_payload = ca_payload_g[6 +: PayW];
 
-  vrc_rc_cache #(.CoordWidth(CW), .PayloadWidth(PayW + 6)) u_cache (
+  vrc_rc_cache_nb #(.CoordWidth(CW), .PayloadWidth(PayW + 6)) u_cache (
     .clk_i, .rst_ni, .cfg_nx_i(dims[0 +: 10]), .cfg_ny_i(dims[10 +: 10]),
     .cfg_nz_i(dims[20 +: 10]), .cfg_base_i(24'd0), .flush_i(flush_q),
     .in_valid_i(cl_valid), .in_ready_o(cl_ready), .in_x0_i(cl_cell[0 +: CW]),
@@ -361,6 +368,10 @@ module vrc_rc_top #(
   typedef enum logic [1:0] { WrIdle, WrSecond, WrValue } wr_e;
   wr_e            wr_q;
   logic [PXW-1:0] next_pix_q, wr_pix_q;
+  // The pixels are numbered in the rays' order (next_pix_q); wr_p is the
+  // SRAM pixel index of number next_pix_q (vrc_rc_pixorder), stepped as a
+  // pixel's last word (the second, or with the values its value) is written.
+  logic [PXW-1:0] wr_p;
   logic [31:0]    wr_hi_q;
   logic [15:0]    wr_m_q;
   logic [17:0]    val_addr;
@@ -377,10 +388,13 @@ module vrc_rc_top #(
                     ((pb_valid_q && next_pix_q < pb_pix_q) ||
                      (!pb_valid_q && drained && {1'b0, next_pix_q} < npix));
   assign wr_start = frame_q && (wr_take || wr_zero) && !refl_busy;
-  assign val_addr = 18'(ImageWord) + {npix, 1'b0} + {3'd0, wr_pix_q[PXW-1:1]};
+  assign val_addr = 18'(ImageWord) + {npix, 1'b0} + {3'd0, wr_p[PXW-1:1]};
   assign wr_want  = wr_start || wr_q != WrIdle;
   assign done_set = frame_q && drained && wr_q == WrIdle && !pb_valid_q &&
                     {1'b0, next_pix_q} == npix;
+  vrc_rc_pixorder #(.Strips(RayStrips), .StripLog2(StripLog2), .PXW(PXW)) u_pixorder (
+    .clk_i, .rst_ni, .width_i(width), .height_i(height), .start_i(start),
+    .step_i(frame_q && ((wr_q == WrSecond && !vals_on) || wr_q == WrValue)), .p_o(wr_p));
 
   // --- the SRAM pins: from registers only ---------------------------------
   logic [16:0] s_addr_q;
@@ -410,12 +424,12 @@ module vrc_rc_top #(
           s_dq_q <= win_wdata;
         end
       end else if (wr_start) begin
-        s_addr_q <= ImageWord + {wr_take ? pb_pix_q : next_pix_q, 1'b0};
+        s_addr_q <= ImageWord + {wr_p, 1'b0};
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
         s_dq_q <= wr_take ? pb_data_q[63:32] : 32'd0;
       end else if (wr_q == WrSecond) begin
-        s_addr_q <= ImageWord + {wr_pix_q, 1'b1};
+        s_addr_q <= ImageWord + {wr_p, 1'b1};
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
         s_dq_q <= wr_hi_q;
@@ -423,7 +437,7 @@ module vrc_rc_top #(
         s_addr_q <= val_addr[16:0];
         s_ce_n_q <= 1'b0;
         s_we_n_q <= 1'b0;
-        s_bank_q <= wr_pix_q[0] ? 2'b01 : 2'b10;
+        s_bank_q <= wr_p[0] ? 2'b01 : 2'b10;
         s_dq_q <= {wr_m_q, wr_m_q};
       end else if (t_look) begin
         s_addr_q <= {1'b0, t_value};

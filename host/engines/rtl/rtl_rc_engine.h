@@ -9,6 +9,9 @@
 // not: the reflectance map and gradient-opacity table uploaded when they
 // change) and MIP / MinIP (with the values when wanted); its raw
 // accumulators and values are the software engine's, bit for bit.
+// The board is the render model flavour (one evaluation a clock, no
+// assertions), or the checked one (the RTL's assertions and SDRAM checker)
+// with RtlOptions::checked; the two take the same clocks (sim/board_rc.h).
 //
 // RenderStats: bus_writes, bus_reads and bus_bytes are the frame's (the
 // upload apart: upload_writes, upload_bytes), cycles the frame's clocks,
