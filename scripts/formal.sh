@@ -53,8 +53,13 @@
 # (tests/formal/vrc_rc_interp_algebra.smt2); R3 vrc_rc_lerp against
 # (256 - f) a + f b for each of the 256 weights with a and b free, by ABC's
 # BDDs, at VRC_FORMAL_RC_LERP_WIDTHS (9 and 13: the first stage of 8- and
-# 12-bit data; wider lerps do not finish, docs/RAYCAST.md). --wrong-ref also
-# runs R1 without the rounding bit and R3 on a lerp with 128 a for 256 a.
+# 12-bit data; wider lerps do not finish, docs/RAYCAST.md); R4 vrc_rc_lerp
+# with a, b and the weight all free against 256 a + f (b - a) modulo
+# 2^(InWidth + 8), ABC iprove, at every InWidth 9 .. 33 (every lerp of 8- to
+# 16-bit data and of the 17-bit gradient), which with R2's A1 and A3 is the
+# contract's lerp exactly at every width. --wrong-ref also runs R1 without
+# the rounding bit, R3 and R4 on a lerp with 128 a for 256 a, R4 on a lerp
+# whose weight is sign-extended.
 #
 # Usage: scripts/formal.sh [--quick] [--wrong-ref] [OUT_DIR]    (default OUT_DIR build/formal)
 # Env:   VRC_FORMAL_WIDTHS   widths             (default 8 10 12 14 16; quick: 8 12 16)
@@ -77,6 +82,7 @@
 #        VRC_FORMAL_RC_CONFIGS  interpolator configurations VOX:SIGNED for R1
 #                            (default "8:0 12:0 16:0 17:1")
 #        VRC_FORMAL_RC_LERP_WIDTHS  lerp widths for R3 (default "9 13"; quick 9)
+#        VRC_FORMAL_RC_MOD_WIDTHS   lerp widths for R4 (default 9 .. 33, quick too)
 #        VRC_FORMAL_SHADE_TIMEOUT  seconds a SHADE solver run may take (default
 #                            1800; quick 500): ABC needs some 20 s of CPU for S1,
 #                            z3 3 minutes, many times that in wall time on a
@@ -137,6 +143,7 @@ case " $cores " in *" improved "*) run_imp=1 ;; *) run_imp=0 ;; esac
 case " $cores " in *" raycast "*) run_rc=1 ;; *) run_rc=0 ;; esac
 rc_configs="${VRC_FORMAL_RC_CONFIGS:-8:0 12:0 16:0 17:1}"
 if [ "$quick" = 1 ]; then rc_lerp_widths="${VRC_FORMAL_RC_LERP_WIDTHS:-9}"; else rc_lerp_widths="${VRC_FORMAL_RC_LERP_WIDTHS:-9 13}"; fi
+rc_mod_widths="${VRC_FORMAL_RC_MOD_WIDTHS:-$(seq -s ' ' 9 33)}"
 if [ "$quick" = 1 ]; then
   il_configs="${VRC_FORMAL_IL_CONFIGS:-8:1}"
   il_mul_widths="${VRC_FORMAL_IL_MUL_WIDTHS:-8}"
@@ -271,6 +278,7 @@ rc_describe() {
     R1) echo "vrc_rc_interp == (sum of the x, y, z lerps + 2^23) >>> 24, every corner and weight, registers as wires (not the latency)" ;;
     R2) echo "z3, integers: 256a + f(b-a) = (256-f)a + fb; the x-y-z regrouping = the contract's 8 products; no stage wraps; the rounded value in range" ;;
     R3) echo "vrc_rc_lerp == (256 - f) a + f b exactly, every weight f, every a, b (BDD)" ;;
+    R4) echo "vrc_rc_lerp == 256a + f(b-a) mod 2^(InWidth+8), a, b, f all free (ABC iprove); with R2 A1, A3: (256-f)a + fb exactly" ;;
   esac
 }
 # rc_r1 NAME VOX SIGNED DEFINE: writes $out/NAME.aig, prints PASS/FAIL/TIMEOUT, seconds, ABC's line.
@@ -287,6 +295,24 @@ rc_r1() {
     opt; techmap; opt -fast; aigmap; opt_clean;
     write_aiger -zinit $out/$name.aig" > /dev/null 2>&1 || true
   start=$(date +%s)
+  timeout "$shade_timeout" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
+    > "$out/$name.abc.log" 2>&1 || rc=$?
+  line="$(grep -m1 -E 'SATISFIABLE|UNDECIDED' "$out/$name.abc.log" || true)"
+  if [ "$rc" = 124 ]; then echo "TIMEOUT $(( $(date +%s) - start )) $line"
+  elif [ ! -s "$out/$name.aig" ]; then echo "FAIL 0 no AIGER (see $out/$name.yosys.log)"
+  elif echo "$line" | grep -q '^UNSATISFIABLE'; then echo "PASS $(( $(date +%s) - start )) $line"
+  else echo "FAIL $(( $(date +%s) - start )) $line"; fi
+}
+# rc_r4 NAME WIDTH LERP_FILE: one AIGER, ABC iprove; prints PASS/FAIL/TIMEOUT,
+# seconds, ABC's line.
+rc_r4() {
+  local name="$1" w="$2" lerp="$3" start rc=0 line
+  start=$(date +%s)
+  rm -f "$out/$name.aig"
+  nice -n 10 yosys -q -l "$out/$name.yosys.log" -p "
+    read_verilog -sv -formal -DVRC_RC_LERP_MOD_W=$w $lerp $root/tests/formal/vrc_rc_interp_formal.sv;
+    hierarchy -check -top vrc_rc_lerp_mod_formal; prep -flatten -top vrc_rc_lerp_mod_formal;
+    opt; techmap; opt -fast; aigmap; opt_clean; write_aiger -zinit $out/$name.aig" > /dev/null 2>&1 || true
   timeout "$shade_timeout" nice -n 10 yosys-abc -c "read_aiger $out/$name.aig; print_stats; iprove" \
     > "$out/$name.abc.log" 2>&1 || rc=$?
   line="$(grep -m1 -E 'SATISFIABLE|UNDECIDED' "$out/$name.abc.log" || true)"
@@ -366,6 +392,28 @@ if [ "$wrong_ref" = 1 ]; then
         echo "  R3 against a lerp with 128 a for 256 a: FAILS as it must at weights 0, 77, 255 (${secs}s)"
       else
         echo "  R3 against a lerp with 128 a for 256 a: $n of 3 weights proved, but none may be" >&2
+        bad=$((bad + 1))
+      fi
+      for w in 9 17 33; do
+        read -r st secs rest < <(rc_r4 "RC_R4_mutant_w$w" "$w" "$out/vrc_rc_lerp_mutant.sv")
+        if [ "$st" = FAIL ] && echo "$rest" | grep -q '^SATISFIABLE'; then
+          echo "  R4 at InWidth $w against a lerp with 128 a for 256 a: FAILS as it must (${secs}s): ABC $rest"
+        else
+          echo "  R4 at InWidth $w against a lerp with 128 a for 256 a: $st (${secs}s) $rest, but it must fail" >&2
+          bad=$((bad + 1))
+        fi
+      done
+    fi
+    sed "s/assign f9    = \$signed({1'b0, f_i});/assign f9    = \$signed({f_i[7], f_i});/" \
+      "$rtl/raycast/vrc_rc_lerp.sv" > "$out/vrc_rc_lerp_mutant_f.sv"
+    if cmp -s "$rtl/raycast/vrc_rc_lerp.sv" "$out/vrc_rc_lerp_mutant_f.sv"; then
+      echo "  R4 mutant: the weight's zero extension is gone from vrc_rc_lerp.sv" >&2; bad=$((bad + 1))
+    else
+      read -r st secs rest < <(rc_r4 RC_R4_mutant_f 33 "$out/vrc_rc_lerp_mutant_f.sv")
+      if [ "$st" = FAIL ] && echo "$rest" | grep -q '^SATISFIABLE'; then
+        echo "  R4 at InWidth 33 against a lerp whose weight is sign-extended: FAILS as it must (${secs}s): ABC $rest"
+      else
+        echo "  R4 at InWidth 33 against a lerp whose weight is sign-extended: $st (${secs}s) $rest, but it must fail" >&2
         bad=$((bad + 1))
       fi
     fi
@@ -600,6 +648,16 @@ if [ "$run_rc" = 1 ]; then
     echo "  raycast $line   $(rc_describe R3)"
     rc_summary+=("$line")
   done
+  r4_start=$(date +%s) r4_pass=0 r4_bad=""
+  for w in $rc_mod_widths; do
+    read -r st secs rest < <(rc_r4 "RC_R4_w$w" "$w" "$rtl/raycast/vrc_rc_lerp.sv")
+    if [ "$st" = PASS ]; then r4_pass=$((r4_pass + 1)); else r4_bad="$r4_bad $w:$st"; failures=$((failures + 1)); fi
+  done
+  st=PASS; [ -z "$r4_bad" ] || st="FAIL($r4_bad )"
+  line="$(printf 'InWidth=%s..%s R4 ABC iprove, %s/%s widths %-7s %4ss' "$(echo $rc_mod_widths | cut -d' ' -f1)" \
+    "$(echo $rc_mod_widths | rev | cut -d' ' -f1 | rev)" "$r4_pass" "$(echo $rc_mod_widths | wc -w)" "$st" "$(( $(date +%s) - r4_start ))")"
+  echo "  raycast $line   $(rc_describe R4)"
+  rc_summary+=("$line")
 fi
 
 echo
@@ -620,7 +678,7 @@ if [ "$run_imp" = 1 ]; then
 fi
 if [ "$run_rc" = 1 ]; then
   echo "  ray-casting core, the interpolator:"
-  for g in R1 R2 R3; do echo "    $g: $(rc_describe "$g")"; done
+  for g in R1 R2 R3 R4; do echo "    $g: $(rc_describe "$g")"; done
   printf '    %s\n' "${rc_summary[@]}"
 fi
 if [ "$failures" -ne 0 ]; then
@@ -634,7 +692,7 @@ if [ "$run_imp" = 1 ]; then
   echo "formal: the improved core's shading stage proved equal to the contract (ABC$([ "$shade_z3" = 1 ] && echo ' and z3')) for every input, at every B = 8..16"
 fi
 if [ "$run_rc" = 1 ]; then
-  echo "formal: the ray-casting interpolator's composition proved (ABC) at VOX:SIGNED = $rc_configs, its algebra (z3), its lerp at every weight for InWidth = $(echo $rc_lerp_widths | tr ' ' ',') (BDD)"
+  echo "formal: the ray-casting interpolator's composition proved (ABC) at VOX:SIGNED = $rc_configs, its algebra (z3), its lerp at every weight for InWidth = $(echo $rc_lerp_widths | tr ' ' ',') (BDD) and modulo its width with every input free for InWidth = $(echo $rc_mod_widths | tr ' ' ',') (ABC)"
 fi
 if [ "$run_il" = 1 ]; then
   echo "formal: interleaved core proved (BMC and induction): multiplier at B = $(echo $il_mul_widths | tr ' ' ',')$([ -n "$il_mulx_widths" ] && echo " (exhaustively at $(echo $il_mulx_widths | tr ' ' ','))"), datapath at B:slots = $(for c in $il_configs; do printf '%s:%s ' "${c%%:*}" $((1 << ${c##*:})); done)"

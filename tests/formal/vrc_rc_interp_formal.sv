@@ -129,3 +129,36 @@ module vrc_rc_lerp_formal #(
   always_comb assert (got == want);
 `endif
 endmodule : vrc_rc_lerp_formal
+
+// R4: one lerp with a, b and the weight f all free, against 256 a + f (b - a)
+// computed in InWidth + 12 bits (nothing wraps there: |b - a| < 2^InWidth,
+// f < 2^8) and compared modulo 2^(InWidth + 8), the lerp's output width. It
+// proves every width, sign and zero extension, the shift and the truncation
+// of vrc_rc_lerp for every weight at once; the algebra that remains is R2's
+// in integers: 256 a + f (b - a) = (256 - f) a + f b (A1), and that value
+// lies in 256 lo .. 256 hi (A3), inside InWidth + 8 signed bits, where
+// equality modulo 2^(InWidth + 8) is equality. So R4 + R2 is the contract's
+// (256 - f) a + f b exactly, at every InWidth R4 runs.
+`ifndef VRC_RC_LERP_MOD_W
+`define VRC_RC_LERP_MOD_W 17
+`endif
+module vrc_rc_lerp_mod_formal #(
+  parameter int InWidth = `VRC_RC_LERP_MOD_W
+) (
+  input logic signed [InWidth-1:0] a_i,
+  input logic signed [InWidth-1:0] b_i,
+  input logic        [7:0]         f_i
+);
+  logic signed [InWidth+7:0] y;
+  vrc_rc_lerp #(.InWidth(InWidth)) u_dut (.a_i(a_i), .b_i(b_i), .f_i(f_i), .y_o(y));
+  logic signed [InWidth+11:0] a_w, b_w, f_w, want;
+  assign a_w  = (InWidth+12)'(a_i);            // sign-extended (a_i is signed)
+  assign b_w  = (InWidth+12)'(b_i);
+  assign f_w  = (InWidth+12)'({4'b0, f_i});    // zero-extended: 0 .. 255
+  assign want = a_w * (InWidth+12)'(256) + f_w * (b_w - a_w);
+`ifdef FORMAL
+  always_comb assert (y == want[InWidth+7:0]);
+`endif
+  logic unused;
+  assign unused = ^want[InWidth+11:InWidth+8];
+endmodule : vrc_rc_lerp_mod_formal
