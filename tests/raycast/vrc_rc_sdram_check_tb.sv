@@ -56,8 +56,10 @@ module vrc_rc_sdram_check_tb;
   task automatic nops(input int n);
     for (int i = 0; i < n; i++) clock(NOP);
   endtask
-  // Reset, then the power-up sequence; mode the word loaded, tail the NOPs after it.
-  task automatic power_up(input logic [12:0] mode = MODE, input int tail = 1);
+  // Reset, then the power-up sequence; mode the word loaded (into bank
+  // mbank), tail the NOPs after it.
+  task automatic power_up(input logic [12:0] mode = MODE, input int tail = 1,
+                          input logic [1:0] mbank = 2'd0);
     rst_n = 1'b0;
     cke = 1'b1; cs_n = 1'b1; {ras_n, cas_n, we_n} = NOP; ba = 0; a = 0; dqm = 2'b11; dq_oe = 0;
     beats = 0;
@@ -73,7 +75,7 @@ module vrc_rc_sdram_check_tb;
     nops(8);           // tRFC 9
     clock(REF);
     nops(8);
-    clock(MRS, 0, mode);
+    clock(MRS, mbank, mode);
     nops(tail);        // tMRD 2
   endtask
   task automatic expect_only(input string name, input int bit_i);
@@ -111,11 +113,15 @@ module vrc_rc_sdram_check_tb;
     power_up(); clock(RD, 2);                                       expect_only("bank", 13);
     power_up(); clock(ACT, 0); nops(1); clock(RD, 0); nops(2); clock(NOP, 0, 0, 1'b1);
     expect_only("DQ", 14);
+    // DQ driven on the read burst's last beat (CasLatency + 7 after READ).
+    power_up(); clock(ACT, 0); nops(1); clock(RD, 0); nops(8); clock(NOP, 0, 0, 1'b1);
+    expect_only("DQlast", 14);
     power_up(); clock(ACT, 0); nops(1); clock(WR, 0); beats = 0; nops(1); expect_only("wbeat", 15);
     power_up(); clock(ACT, 0); nops(1); clock(RD, 0, 13'h400);      expect_only("autopre", 16);
     power_up(); clock(BST);                                         expect_only("BST", 16);
     power_up(); cke = 1'b0; nops(1); cke = 1'b1;                    expect_only("CKE", 0);
     power_up(13'h033, 1);                                       expect_only("mode", 2);
+    power_up(MODE, 1, 2'd1);                                    expect_only("modebank", 2);
     // Out of order: a command in the wait, and LOAD MODE before the refreshes.
     rst_n = 1'b0; cke = 1; cs_n = 1; dqm = 2'b11; #20; @(negedge clk); rst_n = 1'b1; #1; seen = '0;
     nops(3); clock(PRE, 0, 13'h400);                                expect_only("wait", 1);
