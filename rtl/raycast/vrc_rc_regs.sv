@@ -234,11 +234,15 @@ module vrc_rc_regs #(
   assign start_o = reg_wr && reg_idx == vrc_rc_pkg::RC_REG_START;
   assign sdram_err_clr_o = reg_wr && reg_idx == vrc_rc_pkg::RC_REG_STATUS && bus_wdata_i[vrc_rc_pkg::RC_STATUS_SDRAM_ERR];
 
+  // STOP_AT's reset value, ONE + 1 (no ray stops): a constant of its own,
+  // as Icarus 11 casts no function call.
+  localparam logic [31:0] StopAtReset = vrc_pkg::one(AccWidth) + 32'd1;
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       round_q <= 1'b0;
       skip_q <= 1'b0;
-      stop_at_q <= 17'(vrc_pkg::one(AccWidth)) + 17'd1;
+      stop_at_q <= StopAtReset[16:0];
       width_q <= 15'd1;
       height_q <= 15'd1;
       dims_q <= {10'd1, 10'd1, 10'd1};
