@@ -34,7 +34,8 @@
 #                   nothing names Verilator's generated internals
 #   make formal     yosys-smtbmc (z3) proofs of the datapath: BMC and induction;
 #                   the shading stage for every input (ABC and z3)
-#   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample
+#   make cross-sim  the RTL under Icarus Verilog against the C++ model, sample by sample;
+#                   the whole ray-casting core against Verilator, one frame bit for bit
 #   make coverage   Verilator line, branch, toggle coverage of every rtl/ module, per
 #                   file (not in `make test`: some 15 minutes) -> $(BUILD)/coverage
 #   make mutate     single mutations of rtl/ and host/core/datapath.*, each against the
@@ -177,15 +178,16 @@ formal: deps
 	@bash scripts/formal.sh $(BUILD)/formal
 
 cross-sim: configure
-	@cmake --build $(BUILD) --target gen_vectors -j $(JOBS)
+	@cmake --build $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
 	@bash scripts/cross_sim.sh $(BUILD)/tests/cross_sim/gen_vectors $(BUILD)/cross_sim
+	@bash scripts/rc_cross_sim.sh $(BUILD)/tests/cross_sim/rc_xsim_record $(BUILD)/cross_sim/raycast
 
 coverage: configure
 	@bash scripts/coverage.sh $(BUILD)
 
 # Slow (minutes): not part of `make test`, which runs one mutant as a check.
 mutate: configure
-	@cmake --build $(BUILD) --target gen_vectors -j $(JOBS)
+	@cmake --build $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
 	@python3 scripts/mutate.py --out $(BUILD)/mutate --gen $(BUILD)/tests/cross_sim/gen_vectors
 
 fpga: deps

@@ -35,3 +35,18 @@ add_test(NAME verif_mutate_one
                  --only opacity_round_dropped,model_half_doubled
                  --out ${CMAKE_CURRENT_BINARY_DIR}/mutate_one --gen $<TARGET_FILE:gen_vectors>)
 set_tests_properties(verif_mutate_one PROPERTIES LABELS verif TIMEOUT 300)
+# The whole ray-casting core under Icarus against Verilator (issue 29 item
+# 6): rc_xsim_record renders one frame of a 16^3 volume at an oblique view
+# on the Verilated board (B = 12, SDRAM chip model and checker) and writes
+# its bus accesses; tests/cross_sim/vrc_rc_top_tb.sv replays them into
+# vrc_rc_top under Icarus with behavioural SDRAM and SRAM models and
+# compares every read (the image words among them) and the clock count.
+if(12 IN_LIST VRC_RC_WIDTHS)
+  add_executable(rc_xsim_record rc_xsim_record.cc)
+  target_link_libraries(rc_xsim_record PRIVATE vrc_driver vrc_engine_api vrc_sim)
+  vrc_warnings(rc_xsim_record)
+  add_test(NAME verif_rc_cross_sim
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/rc_cross_sim.sh
+                   $<TARGET_FILE:rc_xsim_record> ${CMAKE_CURRENT_BINARY_DIR}/rc_xsim)
+  set_tests_properties(verif_rc_cross_sim PROPERTIES LABELS verif TIMEOUT 900)
+endif()
