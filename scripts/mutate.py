@@ -30,6 +30,10 @@ the fast tests that should catch it run, cheapest first, until one fails:
   rc_front_tb    the ray-casting front end under Icarus
                  (tests/cross_sim/vrc_rc_front_tb.sv: interpolator, gradient
                  and its indices, ray generator against the contract in SV)
+  rc_top_xsim    the whole ray-casting core under Icarus replaying one frame
+                 and its refused accesses as the unmutated build's Verilated
+                 board made them (scripts/rc_cross_sim.sh, the build's
+                 rc_xsim_record): every read and the clock count compared
 
 A mutant is killed when one of its tests fails; the report names the test
 and its command. A mutant whose pattern matches nothing (or not exactly the
@@ -63,6 +67,8 @@ RC_CACHE = ["rc_cache"]
 SDRAM = ["sdram_sva", "sdram_ctrl"]
 SDRAM_RTL = "rtl/raycast/vrc_rc_sdram.sv"
 RTL_RC = ["rc_front_tb"]
+RC_TOP = ["rc_top_xsim"]
+RC_REGS = "rtl/raycast/vrc_rc_regs.sv"
 
 MUTANTS = [
     # --- the opacity accumulator: subtractor, multiplier 1, A <= A + w
@@ -333,6 +339,109 @@ MUTANTS = [
     ("rc_raygen_frac_bits", "rtl/raycast/vrc_rc_raygen.sv",
      [(r"assign frac_o\[8\*a \+: 8\]   = p\[15:8\];",
        "assign frac_o[8*a +: 8]   = p[16:9];")], RTL_RC, "the fraction one bit high"),
+    # --- the ray-casting core's blocks (issue 29 item 6): lerp, interpolator,
+    # gradient and its indices, occupancy map, SDRAM controller and checker
+    ("rc_lerp_weight_signed", "rtl/raycast/vrc_rc_lerp.sv",
+     [(r"assign f9    = \$signed\(\{1'b0, f_i\}\);", "assign f9    = $signed({f_i[7], f_i});")],
+     RTL_RC, "a lerp's weight sign-extended (weights 128 .. 255 negative)"),
+    ("rc_lerp_diff_reversed", "rtl/raycast/vrc_rc_lerp.sv",
+     [(r"assign diff  = b_i - a_i;", "assign diff  = a_i - b_i;")], RTL_RC,
+     "a lerp's difference a - b for b - a"),
+    ("rc_interp_x_corners_swapped", "rtl/raycast/vrc_rc_interp.sv",
+     [(r"\.a_i\(corner\[2\*k\*SW \+: SW\]\), \.b_i\(corner\[\(2\*k\+1\)\*SW \+: SW\]\)",
+       ".a_i(corner[(2*k+1)*SW +: SW]), .b_i(corner[2*k*SW +: SW])")], RTL_RC,
+     "the x lerps weight x1 by 256 - fx and x0 by fx"),
+    ("rc_interp_z_weight_early", "rtl/raycast/vrc_rc_interp.sv",
+     [(r"\.f_i\(fz2_q\)", ".f_i(fz1_q)")], RTL_RC,
+     "the z lerp takes the next sample's fz (one stage early)"),
+    ("rc_interp_unsigned_sign_extended", "rtl/raycast/vrc_rc_interp.sv",
+     [(r"assign corner\[k\*SW \+: SW\] = \{1'b0, vox_i\[k\*VoxWidth \+: VoxWidth\]\};",
+       "assign corner[k*SW +: SW] = {vox_i[k*VoxWidth+VoxWidth-1], vox_i[k*VoxWidth +: VoxWidth]};")],
+     RTL_RC, "unsigned voxels sign-extended (values of 2^15 and up negative)"),
+    ("rc_gidx_abs_z_dropped", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"assign az = gz\[GW-1\] \? -gze : gze;", "assign az = gze;")], RTL_RC,
+     "|Gz| taken as Gz (the L1 norm wrong for negative z)"),
+    ("rc_gidx_no_clamp_j", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"assign cj      = qy_last\[7\] \? 7'd127 : qy_last\[6:0\];",
+       "assign cj      = qy_last[6:0];")], RTL_RC, "j not clamped to 127"),
+    ("rc_gidx_mag_no_saturation", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"mag_q      <= \(shifted > SQW'\(255\)\) \? 8'd255 : shifted\[7:0\];",
+       "mag_q      <= shifted[7:0];")], RTL_RC, "the magnitude index wraps above 255"),
+    ("rc_gidx_div_strict", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"assign ty    = ry >= dx;", "assign ty    = ry > dx;")], RTL_RC,
+     "the y quotient's restoring step misses equality"),
+    ("rc_gidx_sq_drops_z", "rtl/raycast/vrc_rc_gidx.sv",
+     [(r"SQW'\(gx \* gx\) \+ SQW'\(gy \* gy\) \+ SQW'\(gz \* gz\)",
+       "SQW'(gx * gx) + SQW'(gy * gy)")], RTL_RC, "|G|^2 without Gz^2"),
+    ("rc_gradient_components_from_x", "rtl/raycast/vrc_rc_gradient.sv",
+     [(r"assign corners\[k\*GW \+: GW\] = grad_i\[\(3\*k\+c\)\*GW \+: GW\];",
+       "assign corners[k*GW +: GW] = grad_i[(3*k)*GW +: GW];")], RTL_RC,
+     "every component interpolated from the corners' x component"),
+    ("rc_occ_bit_select_even", "rtl/raycast/vrc_rc_cache_occ.sv",
+     [(r"sel_q <= bit_index\[3:0\];", "sel_q <= {bit_index[3:1], 1'b0};")], RC_CACHE,
+     "the occupancy bit of an odd block read from its even neighbour"),
+    ("rc_occ_z_block_low", "rtl/raycast/vrc_rc_cache_occ.sv",
+     [(r"\{q_z0_i\[OB\+2:3\],", "{q_z0_i[OB+1:2],")], RC_CACHE,
+     "the block's z index from blocks of 4 voxels"),
+    ("sdram_first_write_word", SDRAM_RTL,
+     [(r"dq_q     <= cur_wdata_q\[15:0\];", "dq_q     <= cur_wdata_q[31:16];")], SDRAM,
+     "a write burst's first beat drives the second word"),
+    ("sdram_capture_short", SDRAM_RTL,
+     [(r"cap_cnt_q  <= 4'd7;", "cap_cnt_q  <= 4'd6;")], SDRAM,
+     "a read burst captured one word short"),
+    ("sdram_trrd_short", SDRAM_RTL,
+     [(r"assign rrd_cnt_d = issue_act \? gap\(TRRD\)", "assign rrd_cnt_d = issue_act ? gap(TRRD - 1)")],
+     SDRAM, "ACTIVE to another bank one clock early (tRRD - 1)"),
+    ("sdram_trfc_short", SDRAM_RTL,
+     [(r"assign cmd_cnt_d = issue_ref \? gap\(TRFC\)", "assign cmd_cnt_d = issue_ref ? gap(TRFC - 2)"),
+      (r"'0, issue_ref \? gap\(TRFC\)", "'0, issue_ref ? gap(TRFC - 2)")], SDRAM,
+     "the next command two clocks inside tRFC after AUTO REFRESH"),
+    ("sdram_mode_burst4", SDRAM_RTL,
+     [(r"CL_CODE, 1'b0, 3'b011\}", "CL_CODE, 1'b0, 3'b010}")], SDRAM,
+     "LOAD MODE sets bursts of 4 (the controller moves 8)"),
+    ("sdram_chk_trcd_loose", "rtl/raycast/vrc_rc_sdram_check.sv",
+     [(r"since_act_q\[ba_i\*CW \+: CW\] < CW'\(TRCD\)\) v\[V_TRCD\]",
+       "since_act_q[ba_i*CW +: CW] < CW'(TRCD - 1)) v[V_TRCD]")], ["sdram_sva"],
+     "the checker lets READ/WRITE through one clock inside tRCD"),
+    ("sdram_chk_dq_window_short", "rtl/raycast/vrc_rc_sdram_check.sv",
+     [(r"since_rd_any_q <= CW'\(CasLatency \+ BL - 1\)\) v\[V_DQ\]",
+       "since_rd_any_q <= CW'(CasLatency + BL - 2)) v[V_DQ]")], ["sdram_sva"],
+     "the checker misses DQ contention on a read burst's last beat"),
+    ("sdram_chk_refi_never", "rtl/raycast/vrc_rc_sdram_check.sv",
+     [(r"if \(refi_on_q && !is_ref && since_ref_q >= CW'\(TREFI\)\)",
+       "if (1'b0 && refi_on_q && !is_ref && since_ref_q >= CW'(TREFI))")], ["sdram_sva"],
+     "the checker never flags a missing refresh"),
+    ("sdram_chk_mode_bank_ignored", "rtl/raycast/vrc_rc_sdram_check.sv",
+     [(r"\(a_i != MODE_WORD \|\| ba_i != 2'b00\)", "(a_i != MODE_WORD)")], ["sdram_sva"],
+     "the checker takes LOAD MODE to any bank"),
+    ("sdram_chk_twr_short", "rtl/raycast/vrc_rc_sdram_check.sv",
+     [(r"CW'\(BL - 1 \+ TWR\)\) v\[V_TWR\]", "CW'(BL - 1 + TWR - 1)) v[V_TWR]")], ["sdram_sva"],
+     "the checker lets PRECHARGE through one clock inside tWR"),
+    ("rc_regs_unaligned_upload", RC_REGS,
+     [(r"refuse = frame_i \|\| bus_wdata_i\[2:0\] != 3'd0 \|\|", "refuse = frame_i ||")], RC_TOP,
+     "an UPLOAD address not a multiple of 8 taken"),
+    ("rc_regs_start_in_frame", RC_REGS,
+     [(r"refuse = frame_i \|\| !init_done_i \|\|", "refuse = !init_done_i ||")], RC_TOP,
+     "a START while a frame runs taken"),
+    ("rc_regs_occ_in_frame", RC_REGS,
+     [(r"refuse = frame_i \|\| bus_addr_i\[16:13\] != 4'd0;", "refuse = bus_addr_i[16:13] != 4'd0;")],
+     RC_TOP, "an occupancy word written while a frame runs"),
+    ("rc_regs_read_only_writable", RC_REGS,
+     [(r"if \(!reg_writable\) begin\n        refuse = 1'b1;", "if (!reg_writable) begin\n        refuse = 1'b0;")],
+     RC_TOP, "a write to a read-only or unknown register not flagged"),
+    ("rc_regs_perr_not_cleared", RC_REGS,
+     [(r"if \(bus_wdata_i\[vrc_rc_pkg::RC_STATUS_PROTO_ERR\]\) perr_q <= 1'b0;",
+       "if (1'b0) perr_q <= 1'b0;")], RC_TOP, "writing 1 to STATUS.PROTO_ERR does not clear it"),
+    ("rc_regs_window_read_unflagged", RC_REGS,
+     [(r"if \(\(wr && refuse\) \|\| \(rd && in_win && frame_i\)\) perr_q <= 1'b1;",
+       "if (wr && refuse) perr_q <= 1'b1;")], RC_TOP,
+     "a window read while a frame runs not flagged"),
+    ("rc_regs_upload_past_end", RC_REGS,
+     [(r"if \(up_next\[24\]\) up_ok_q <= 1'b0;", "if (1'b0) up_ok_q <= 1'b0;")], RC_TOP,
+     "the upload wraps past the SDRAM's last word"),
+    ("rc_regs_pixel_limit_doubled", RC_REGS,
+     [(r"pixels > 30'\(vrc_rc_pkg::RC_PIXELS\)", "pixels > 30'(2 * vrc_rc_pkg::RC_PIXELS)")], RC_TOP,
+     "a START of more pixels than the SRAM holds taken"),
     # --- the C++ contract model
     ("model_shift_7_to_6", "host/core/datapath.h",
      [(r"const uint32_t w = \(t \* EntryA\(entry\) \+ h\) >> 7;",
@@ -425,6 +534,10 @@ def commands(tree, out, gen):
             "{t}/tests/cross_sim/vrc_rc_front_tb.sv && vvp -n {o}/rc_front.vvp > {o}/rc_front.log && "
             "grep -q 'rc front agrees' {o}/rc_front.log && ! grep -q MISMATCH {o}/rc_front.log"
         ).format(t=tree, o=out),
+        "rc_top_xsim": (
+            "bash {t}/scripts/rc_cross_sim.sh {r} {o}/rc_xsim {t}"
+        ).format(t=tree, r=os.path.join(ROOT, "build", "tests", "cross_sim", "rc_xsim_record"),
+                 o=out),
         "xsim_il": (
             "VRC_SEED=19 VRC_XSIM_WIDTHS='8 12' VRC_XSIM_RAYS=60 VRC_XSIM_CORES=interleaved "
             "bash {t}/scripts/cross_sim.sh --quick {g} {o}/xsim"

@@ -41,6 +41,8 @@ set_tests_properties(verif_mutate_one PROPERTIES LABELS verif TIMEOUT 300)
 # its bus accesses; tests/cross_sim/vrc_rc_top_tb.sv replays them into
 # vrc_rc_top under Icarus with behavioural SDRAM and SRAM models and
 # compares every read (the image words among them) and the clock count.
+# Icarus needs some 7 minutes of CPU for the 66,500 clocks (the SDRAM's
+# 100 us power-up is 13,300 of them), so `slow`: `make cross-sim` runs it.
 if(12 IN_LIST VRC_RC_WIDTHS)
   add_executable(rc_xsim_record rc_xsim_record.cc)
   target_link_libraries(rc_xsim_record PRIVATE vrc_driver vrc_engine_api vrc_sim)
@@ -48,5 +50,5 @@ if(12 IN_LIST VRC_RC_WIDTHS)
   add_test(NAME verif_rc_cross_sim
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/rc_cross_sim.sh
                    $<TARGET_FILE:rc_xsim_record> ${CMAKE_CURRENT_BINARY_DIR}/rc_xsim)
-  set_tests_properties(verif_rc_cross_sim PROPERTIES LABELS verif TIMEOUT 900)
+  set_tests_properties(verif_rc_cross_sim PROPERTIES LABELS "verif;slow" TIMEOUT 2400)
 endif()

@@ -32,10 +32,12 @@ set_tests_properties(verif_formal_wrong_ref PROPERTIES LABELS verif TIMEOUT 900
                      ENVIRONMENT "VRC_FORMAL_WIDTHS=8 12;VRC_FORMAL_BMC=3")
 # The ray-casting interpolator (issue 29): R1 the composition (ABC) at 8, 12,
 # 16 bits unsigned and 17 signed, R2 the algebra (z3), R3 the lerp at every
-# weight with its voxels free at InWidth 9 (ABC BDDs): about 75 s of CPU,
-# nearly 4 minutes on a loaded machine, hence `slow`. `make formal` adds R3
-# at InWidth 13; verif_formal_wrong_ref refutes R1 and R3 against a wrong
-# rounding and a wrong lerp.
+# weight with its voxels free at InWidth 9 (ABC BDDs), R4 the lerp modulo
+# its width with every input free at each InWidth 9 .. 33 (ABC; with R2 the
+# contract's lerp at every width, the 16-bit data's included): about 75 s
+# of CPU, nearly 4 minutes on a loaded machine, hence `slow`. `make formal`
+# adds R3 at InWidth 13; verif_formal_wrong_ref refutes R1, R3 and R4
+# against a wrong rounding and wrong lerps.
 add_test(NAME verif_formal_rcinterp
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/formal.sh --quick
                  ${CMAKE_CURRENT_BINARY_DIR}/rcinterp)
