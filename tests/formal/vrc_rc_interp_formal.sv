@@ -2,7 +2,7 @@
 // The ray-casting core's trilinear interpolator (rtl/raycast/vrc_rc_interp.sv,
 // vrc_rc_lerp.sv) against the contract's trilinear value (docs/DATAPATH.md
 // "The trilinear value"), proved by scripts/formal.sh (group RCINTERP) in
-// three parts (docs/RAYCAST.md "How it is proved"):
+// four parts (docs/RAYCAST.md "How it is proved"; R4 at the end of this file):
 //
 //   R1  vrc_rc_interp_formal: the interpolator's composition. Every input
 //       free, ready_i high, and the pipeline's flip-flops made wires (Yosys
