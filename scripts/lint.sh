@@ -100,7 +100,7 @@ for entry in "${cores[@]}"; do
     # cover: the functional cover points of the coverage model (vrc regress --coverage).
     case "$top" in
       vrc_top) modes="off on fault cover" ;;
-      vrc_top_il|vrc_imp_top) modes="off on fault" ;;
+      vrc_top_il|vrc_imp_top|vrc_rc_top) modes="off on fault" ;;
     esac
     for asserts in $modes; do
       dflag=()

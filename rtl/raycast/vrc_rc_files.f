@@ -14,4 +14,5 @@ raycast/vrc_rc_cache.sv
 raycast/vrc_rc_sdram_check.sv
 raycast/vrc_rc_sdram.sv
 raycast/vrc_rc_regs.sv
+raycast/vrc_rc_fault.sv
 raycast/vrc_rc_top.sv

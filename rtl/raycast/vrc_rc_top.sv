@@ -61,7 +61,18 @@ module vrc_rc_top #(
   output logic [1:0]  sdram_dqm_o,
   output logic [15:0] sdram_dq_o,
   output logic        sdram_dq_oe_o,
-  input  logic [15:0] sdram_dq_i
+  input  logic [15:0] sdram_dq_i,
+  // Test ports (docs/RAYCAST.md "Faults, probes and traces"): a board
+  // without a tester ties fault_reg_i to 0 (vrc_rc_fault: no fault). The
+  // probes show the sample the datapath takes at the next edge (its pixel
+  // and table entry) and the accumulators.
+  input  logic [3:0]            fault_reg_i,
+  input  logic [1:0]            fault_kind_i,
+  input  logic [7:0]            fault_bit_i,
+  output logic                  probe_take_o,
+  output logic [15:0]           probe_pix_o,
+  output logic [31:0]           probe_entry_o,
+  output logic [4*AccWidth-1:0] probe_acc_o
 );
   localparam int CW = 9;    // voxel coordinates (the cache's)
   localparam int PXW = 16;  // pixel index
@@ -69,7 +80,9 @@ module vrc_rc_top #(
 
   // --- registers --------------------------------------------------------
   logic        round, skip_en, start, frame_q, done_set;
-  logic [16:0] stop_at;
+  logic [16:0] stop_at, stop_at_r;
+  logic [161:0] basis_r;
+  logic [79:0]  range_r;
   logic [14:0] width, height;
   logic [29:0] dims;
   logic [47:0] box_lo, box_hi;
@@ -89,9 +102,10 @@ module vrc_rc_top #(
 
   vrc_rc_regs #(.AccWidth(AccWidth)) u_regs (
     .clk_i, .rst_ni, .bus_addr_i, .bus_wdata_i, .bus_we_i, .bus_re_i, .bus_rdata_o, .bus_ready_o,
-    .round_o(round), .skip_o(skip_en), .stop_at_o(stop_at), .width_o(width), .height_o(height),
-    .dims_o(dims), .box_lo_o(box_lo), .box_hi_o(box_hi), .u_o(u), .v_o(v), .d_o(d),
-    .u_lo_o(u_lo), .v_lo_o(v_lo), .k_lo_o(k_lo), .k_hi_o(k_hi),
+    .round_o(round), .skip_o(skip_en), .stop_at_o(stop_at_r), .width_o(width), .height_o(height),
+    .dims_o(dims), .box_lo_o(box_lo), .box_hi_o(box_hi), .u_o(basis_r[0 +: 54]),
+    .v_o(basis_r[54 +: 54]), .d_o(basis_r[108 +: 54]), .u_lo_o(range_r[0 +: 20]),
+    .v_lo_o(range_r[20 +: 20]), .k_lo_o(range_r[40 +: 20]), .k_hi_o(range_r[60 +: 20]),
     .start_o(start), .frame_i(frame_q),
     .cnt_cycles_i(cnt_cycles_q), .cnt_samples_i(cnt_samples_q), .cnt_misses_i(cnt_misses),
     .cnt_bursts_i(cnt_bursts), .cnt_beats_i(cnt_beats_q), .done_set_i(done_set),
@@ -131,7 +145,7 @@ module vrc_rc_top #(
   logic [PXW-1:0] comp_pix_q;
 
   // --- F: the beat and its block's bit -----------------------------------
-  logic           f_valid_q, f_inside_q, f_end_q, f_take, f_sample, occ_skip;
+  logic           f_valid_q, f_inside_q, f_end_q, f_take, f_sample, occ_skip, occ_skip_r;
   logic [PXW-1:0] f_pix_q;
   logic [26:0]    f_cell_q;
   logic [23:0]    f_frac_q;
@@ -178,7 +192,7 @@ module vrc_rc_top #(
   vrc_rc_cache_occ #(.CoordWidth(CW), .OB(5)) u_occ (
     .clk_i, .rst_ni, .wr_valid_i(occ_we), .wr_addr_i(occ_addr), .wr_data_i(occ_data),
     .q_valid_i(rg_fire), .q_x0_i(occ_q_cell[0 +: CW]), .q_y0_i(occ_q_cell[CW +: CW]),
-    .q_z0_i(occ_q_cell[2*CW +: CW]), .skip_valid_o(unused_occ_valid), .skip_o(occ_skip));
+    .q_z0_i(occ_q_cell[2*CW +: CW]), .skip_valid_o(unused_occ_valid), .skip_o(occ_skip_r));
 
   assign f_sample = f_valid_q && f_inside_q && !(skip_en && occ_skip) &&
                     !(stop_hit && comp_pix_q == f_pix_q);
@@ -198,7 +212,7 @@ module vrc_rc_top #(
   logic            sd_req_valid, sd_req_ready, sd_req_write, sd_rd_valid;
   logic            ca_req_valid, ca_req_write;
   logic [23:0]     sd_req_addr, ca_req_addr;
-  logic [127:0]    sd_req_wdata, ca_req_wdata, sd_rd_data, ca_vox;
+  logic [127:0]    sd_req_wdata, ca_req_wdata, sd_rd_data, ca_vox, ca_vox_r;
   logic [3:0]      sd_req_tag, ca_req_tag, sd_rd_tag;
   logic            ca_out_valid, ca_out_ready;
   logic [PayW-1:0] ca_payload;
@@ -210,7 +224,7 @@ module vrc_rc_top #(
     .in_valid_i(c_valid), .in_ready_o(c_ready), .in_x0_i(p_cell_q[0 +: CW]),
     .in_y0_i(p_cell_q[CW +: CW]), .in_z0_i(p_cell_q[2*CW +: CW]),
     .in_payload_i({p_frac_q, c_end, p_pix_q}), .out_valid_o(ca_out_valid),
-    .out_ready_i(ca_out_ready), .out_vox_o(ca_vox), .out_payload_o(ca_payload),
+    .out_ready_i(ca_out_ready), .out_vox_o(ca_vox_r), .out_payload_o(ca_payload),
     .req_valid_o(ca_req_valid), .req_ready_i(frame_q && sd_req_ready),
     .req_write_o(ca_req_write), .req_addr_o(ca_req_addr), .req_wdata_o(ca_req_wdata),
     .req_tag_o(ca_req_tag), .rd_valid_i(sd_rd_valid), .rd_data_i(sd_rd_data),
@@ -262,14 +276,29 @@ module vrc_rc_top #(
   assign stop_hit = 17'(acc_a) >= stop_at;
   assign dp_en    = t2_valid_q && !stop_hit;
   vrc_datapath #(.AccWidth(AccWidth)) u_datapath (
-    .clk_i, .rst_ni, .clear_i(cap_q || start), .en_i(dp_en), .entry_i(entry_q),
+    .clk_i, .rst_ni, .clear_i(cap_q || start), .en_i(dp_en), .entry_i(entry_f),
     .round_i(round), .acc_a_o(acc_a), .acc_r_o(acc_r), .acc_g_o(acc_g), .acc_b_o(acc_b),
     .sat_o(unused_sat), .opaque_o(unused_opaque)
 `ifdef VRC_FAULT
     ,
-    .fault_xor_i('0), .fault_set_i('0), .fault_clr_i('0)
+    .fault_xor_i(acc_xor), .fault_set_i(acc_set), .fault_clr_i(acc_clr)
 `endif
   );
+
+  // --- the fault block and the probes (test ports) ------------------------
+  logic [31:0]           entry_f;
+  logic [4*AccWidth-1:0] acc_xor, acc_set, acc_clr;
+  vrc_rc_fault #(.AccWidth(AccWidth)) u_fault (
+    .reg_i(fault_reg_i), .kind_i(fault_kind_i), .bit_i(fault_bit_i),
+    .stop_at_i(stop_at_r), .basis_i(basis_r), .range_i(range_r), .occ_skip_i(occ_skip_r),
+    .vox_i(ca_vox_r), .entry_i(entry_q), .stop_at_o(stop_at),
+    .basis_o({d, v, u}), .range_o({k_hi, k_lo, v_lo, u_lo}), .occ_skip_o(occ_skip),
+    .vox_o(ca_vox), .entry_o(entry_f), .acc_xor_o(acc_xor), .acc_set_o(acc_set),
+    .acc_clr_o(acc_clr));
+  assign probe_take_o  = dp_en;
+  assign probe_pix_o   = t2_pix_q;
+  assign probe_entry_o = entry_f;
+  assign probe_acc_o   = {acc_a, acc_r, acc_g, acc_b};
 
   // --- the pixel writer ---------------------------------------------------
   typedef enum logic [1:0] { WrIdle, WrSecond } wr_e;
@@ -464,7 +493,11 @@ module vrc_rc_top #(
   assign unused_ok = ^{unused_rg_last, unused_rg_i, unused_rg_j, 
                        unused_rg_first, unused_rg_fend, unused_occ_valid, unused_sdram_busy,
                        unused_perr, unused_sat, unused_opaque, cnt_hits, rg_cell[47:41],
-                       rg_cell[31:25], rg_cell[15:9], t2_end_q};
+                       rg_cell[31:25], rg_cell[15:9], t2_end_q
+`ifndef VRC_FAULT
+                       , acc_xor, acc_set, acc_clr
+`endif
+                       };
 
 `ifdef VRC_ASSERT
   // A sample never reaches the datapath while its pixel's capture is due,
