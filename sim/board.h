@@ -30,8 +30,10 @@ namespace vrc::sim {
 // (16 bits), updated by each sample. Those take flips only (the RTL's port
 // is an XOR).
 struct Fault {
+  // kStop .. kEntry: the ray-casting core's (sim/board_rc.h).
   enum Reg { kA = 0, kR = 1, kG = 2, kB = 3, kFd = 4, kFs = 5, kAlphaShaded = 6,
-             kRedShaded = 7, kM = 8 };
+             kRedShaded = 7, kM = 8, kStop = 9, kBasis = 10, kRange = 11, kOcc = 12,
+             kLine = 13, kEntry = 14 };
   enum Kind { kFlip = 0, kStuck0 = 1, kStuck1 = 2 };
   Reg reg = kA;
   Kind kind = kFlip;

@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: MIT
 # The ray-casting core's models and boards (rtl/raycast/vrc_rc_top.sv, issue
 # 29), one a width of VRC_RC_WIDTHS (by default every one of VRC_RTL_WIDTHS),
-# into the same libraries as vrc_top's. One flavour: with the RTL's
-# assertions, no trace, no fault port (sim/board_rc.h). The SDRAM chip model
+# into the same libraries as vrc_top's. The checked flavour: the RTL's
+# assertions, FST tracing (1 ns a half clock), the datapath's fault masks
+# (VRC_FAULT) behind the core's test ports (sim/board_rc.h); and for the
+# widths of VRC_COVERAGE_WIDTHS a coverage model (line, toggle, functional)
+# for vrc regress --coverage --cores raycast. The SDRAM chip model
 # (sim/sdram/sdram.cc) is compiled into vrc_sim. Included at the end of
 # sim/CMakeLists.txt, after vrc_sim_models and vrc_sim exist.
 set(VRC_RC_WIDTHS ${VRC_RTL_WIDTHS} CACHE STRING
@@ -32,7 +35,9 @@ foreach(w ${_vrc_rc_widths})
     SOURCES ${_vrc_rc_rtl}
     TOP_MODULE vrc_rc_top
     PREFIX Vvrc_rc_top_b${w}
-    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} -GAccWidth=${w})
+    TRACE_FST
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FAULT --timescale 1ns/1ns
+                   -GAccWidth=${w})
   set(VRC_W ${w})
   configure_file(board_rc_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_rc_b${w}.cc @ONLY)
   # Its folder for its board alone: the models' fixed include list
@@ -44,6 +49,47 @@ foreach(w ${_vrc_rc_widths})
   string(APPEND _vrc_rc_cases "    case ${w}: return MakeBoardRcB${w}();\n")
   string(APPEND _vrc_rc_list "${w}, ")
 endforeach()
+# The coverage models (sim/CMakeLists.txt's vrc_sim_cov_models, its
+# runtime vrc_sim_models').
+set(_vrc_rc_cov_decls "")
+set(_vrc_rc_cov_cases "")
+set(_vrc_rc_cov_list "")
+foreach(w ${_vrc_cov_widths})
+  if(NOT w IN_LIST _vrc_rc_widths)
+    continue()
+  endif()
+  verilate(vrc_sim_cov_models
+    SOURCES ${_vrc_rc_rtl}
+    TOP_MODULE vrc_rc_top
+    PREFIX Vvrc_rc_top_cov_b${w}
+    VERILATOR_ARGS ${VRC_VERILATOR_ARGS} +define+VRC_FUNC_COVER --coverage-line
+                   --coverage-toggle --coverage-user -GAccWidth=${w})
+  set(VRC_W ${w})
+  configure_file(board_rc_cov_width.cc.in ${CMAKE_CURRENT_BINARY_DIR}/board_rc_cov_b${w}.cc @ONLY)
+  set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/board_rc_cov_b${w}.cc PROPERTIES
+    INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/vrc_sim_cov_models.dir/Vvrc_rc_top_cov_b${w}.dir)
+  list(APPEND _vrc_rc_sources ${CMAKE_CURRENT_BINARY_DIR}/board_rc_cov_b${w}.cc)
+  string(APPEND _vrc_rc_cov_decls "std::unique_ptr<Board> MakeBoardRcCovB${w}();\n")
+  string(APPEND _vrc_rc_cov_cases "    case ${w}: return MakeBoardRcCovB${w}();\n")
+  string(APPEND _vrc_rc_cov_list "${w}, ")
+endforeach()
+if(_vrc_rc_cov_list)
+  # verilate() listed the runtime again: its coverage part only, as above.
+  get_target_property(_vrc_cov_srcs vrc_sim_cov_models SOURCES)
+  set(_vrc_cov_keep)
+  foreach(src ${_vrc_cov_srcs})
+    if(src MATCHES "/include/verilated[a-z_]*\\.cpp$" AND NOT src MATCHES "/verilated_cov\\.cpp$")
+      continue()
+    endif()
+    list(APPEND _vrc_cov_keep ${src})
+  endforeach()
+  list(REMOVE_DUPLICATES _vrc_cov_keep)
+  set_property(TARGET vrc_sim_cov_models PROPERTY SOURCES ${_vrc_cov_keep})
+  vrc_fix_model_includes(vrc_sim_cov_models)
+endif()
+set(VRC_BOARD_RC_COV_DECLS "${_vrc_rc_cov_decls}")
+set(VRC_BOARD_RC_COV_CASES "${_vrc_rc_cov_cases}")
+set(VRC_BOARD_RC_COV_LIST "${_vrc_rc_cov_list}")
 set(VRC_BOARD_RC_DECLS "${_vrc_rc_decls}")
 set(VRC_BOARD_RC_CASES "${_vrc_rc_cases}")
 set(VRC_BOARD_RC_LIST "${_vrc_rc_list}")

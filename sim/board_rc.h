@@ -11,7 +11,15 @@
 // Reset() powers the SDRAM up (the controller's 100 us, about 13,300
 // clocks) and returns when STATUS.INIT_DONE is set. A bus access waits at
 // most kRcTimeoutCycles for ready (a read of WAIT waits for a whole frame).
-// No fault port, no trace, no coverage: those throw std::invalid_argument.
+//
+// The test ports (rtl/raycast/vrc_rc_top.sv, docs/RAYCAST.md "Faults,
+// probes and traces"): Board::samples counts the samples the datapath
+// composites (probe_take_o); Board::InjectFault drives the fault block
+// (rtl/raycast/vrc_rc_fault.sv) for sim::Fault's accumulators and the
+// registers kStop .. kEntry; RcTestPorts logs each composited sample.
+// Traces are FST, one ns a half clock as the other boards' (sim/board.h).
+// The coverage flavour (MakeBoardRcCoverage) has neither trace nor the
+// accumulators' fault masks.
 #ifndef VRC_SIM_BOARD_RC_H_
 #define VRC_SIM_BOARD_RC_H_
 
@@ -31,6 +39,38 @@ std::vector<int> BuiltRcWidths();
 // A board with the ray-casting core of width `bits`, or nullptr when none
 // is built.
 std::unique_ptr<Board> MakeBoardRc(int bits);
+// The same on the coverage model (VRC_COVERAGE_WIDTHS), or nullptr.
+std::vector<int> BuiltRcCoverageWidths();
+std::unique_ptr<Board> MakeBoardRcCoverage(int bits);
+
+// One sample the datapath composited: the cycle whose rising edge took it
+// (in a trace at kTraceTimePerCycle * cycle), its pixel (the frame's, row
+// by row), the table entry it took and the accumulators after it.
+struct RcSample {
+  uint64_t cycle = 0;
+  uint32_t pixel = 0;
+  uint32_t entry = 0;
+  uint32_t a = 0, r = 0, g = 0, b = 0;
+};
+
+// The ray-casting board's own test ports.
+class RcTestPorts {
+ public:
+  virtual ~RcTestPorts() = default;
+  // Appends each sample composited from now on to `log` (null: stops).
+  virtual void LogSamples(std::vector<RcSample>* log) = 0;
+  // Where the armed fault struck (when fault_fired): the pixel of the
+  // sample after whose edge it did, and that sample's index among its ray's
+  // composited samples.
+  virtual uint32_t fault_pixel() const = 0;
+  virtual uint32_t fault_ray_sample() const = 0;
+};
+// The board's test ports, or null when `board` is not a ray-casting one.
+inline RcTestPorts* RcPorts(Board& board) { return dynamic_cast<RcTestPorts*>(&board); }
+
+// sim::Fault's registers on this core: the accumulators, or one of these
+// (their codes on fault_reg_i, rtl/raycast/vrc_rc_fault.sv).
+inline constexpr int kRcFaultRegCode[6] = {5, 6, 7, 8, 9, 10};  // kStop .. kEntry
 
 }  // namespace vrc::sim
 

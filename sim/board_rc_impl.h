@@ -2,10 +2,12 @@
 // The board of the ray-casting core (sim/board_rc.h) on a Verilated
 // vrc_rc_top of one width: its clock, the bus, the SRAM pins (sim/sram_pins.h)
 // and the SDRAM pins (sim/sdram/sdram_pins.h), through Verilator's
-// documented API only. Included only by the generated board_rc_bN.cc files.
+// documented API only, with the core's test ports (fault block, probes) and
+// FST tracing. Included only by the generated board_rc_bN.cc files.
 #ifndef VRC_SIM_BOARD_RC_IMPL_H_
 #define VRC_SIM_BOARD_RC_IMPL_H_
 
+#include <climits>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +17,7 @@
 
 #include "rtl/vrc_rc_pkg.h"
 #include "sim/board.h"
+#include "sim/board_impl.h"
 #include "sim/board_rc.h"
 #include "sim/sdram/sdram.h"
 #include "sim/sdram/sdram_pins.h"
@@ -24,12 +27,19 @@
 
 namespace vrc::sim {
 
-template <class Model>
-class BoardRc final : public Board {
+// kCoverage: the model is Verilated with coverage (WriteCoverage writes it).
+template <class Model, bool kCoverage = false>
+class BoardRc final : public Board, public RcTestPorts {
  public:
+  static constexpr bool kTrace = HasFstTrace<Model>::value;
+  // The checked model is Verilated with VRC_FAULT (the datapath's masks).
+  static constexpr bool kAccFaults = !kCoverage;
+
   explicit BoardRc(int bits) : bits_(bits), ctx_(std::make_unique<VerilatedContext>()) {
     Attach();
+    if constexpr (kTrace) ctx_->traceEverOn(true);
     top_ = std::make_unique<Model>(ctx_.get(), "vrc");
+    Port(false);
     top_->bus_we_i = 0;
     top_->bus_re_i = 0;
     top_->bus_addr_i = 0;
@@ -44,13 +54,16 @@ class BoardRc final : public Board {
   }
   ~BoardRc() override {
     Attach();
+    CloseTrace();
     top_->final();
     top_.reset();
     Verilated::threadContextp(Verilated::defaultContextp());
   }
 
   int bits() const override { return bits_; }
-  ModelFlavour flavour() const override { return ModelFlavour::kChecked; }
+  ModelFlavour flavour() const override {
+    return kCoverage ? ModelFlavour::kCoverage : ModelFlavour::kChecked;
+  }
 
   // Resets the core (the SDRAM chip keeps its contents but, as a real part,
   // must be powered up again: a new chip model) and waits for INIT_DONE.
@@ -73,6 +86,7 @@ class BoardRc final : public Board {
     top_->bus_addr_i = addr;
     top_->bus_wdata_i = data;
     top_->bus_we_i = 1;
+    if (addr == rtl::kRcRegStartAddr) new_frame_ = true;
     for (uint64_t n = 0; !Cycle(); ++n) {
       if (n > kRcTimeoutCycles) Hang("write", addr);
     }
@@ -103,17 +117,72 @@ class BoardRc final : public Board {
   uint64_t cycles() const override { return cycles_; }
 
   void OpenTrace(const std::string& path) override {
-    throw std::invalid_argument("trace " + path + ": the ray-casting board has no tracing");
+    const std::string ext = ".fst";
+    if (path.size() < ext.size() || path.compare(path.size() - ext.size(), ext.size(), ext)) {
+      throw std::invalid_argument("trace " + path + ": only FST tracing is compiled in (use .fst)");
+    }
+    if constexpr (kTrace) {
+      CloseTrace();
+      Attach();
+      auto tfp = std::make_unique<VerilatedFstC>();
+      top_->trace(tfp.get(), 99);
+      tfp->open(path.c_str());
+      if (!tfp->isOpen()) throw std::runtime_error("trace " + path + ": cannot open");
+      tfp_ = std::move(tfp);
+      tfp_->dump(ctx_->time());
+    } else {
+      throw std::invalid_argument("trace " + path + ": the coverage model has no tracing");
+    }
   }
-  void CloseTrace() override {}
-  bool tracing() const override { return false; }
-  void SetTraceGate(bool) override {}
-  uint64_t samples() const override { return 0; }
-  void InjectFault(const Fault&) override {
-    throw std::invalid_argument("fault: the ray-casting board has no fault port");
+  void CloseTrace() override {
+    if (tfp_) {
+      tfp_->close();
+      tfp_.reset();
+    }
   }
-  bool fault_fired() const override { return false; }
-  uint64_t fault_cycle() const override { return 0; }
+  bool tracing() const override { return tfp_ != nullptr; }
+  void SetTraceGate(bool on) override { gate_ = on; }
+  uint64_t samples() const override { return taken_; }
+
+  // f.sample counts the samples composited from now on.
+  void InjectFault(const Fault& f) override {
+    const bool acc = f.reg <= Fault::kB;
+    if (!acc && (f.reg < Fault::kStop || f.reg > Fault::kEntry)) {
+      throw std::invalid_argument("fault: not a register of the ray-casting core");
+    }
+    if (acc && !kAccFaults) {
+      throw std::invalid_argument("fault: the coverage model has no accumulator fault masks");
+    }
+    static constexpr int kWidth[6] = {17, 162, 80, 1, 128, 32};
+    const int width = acc ? bits_ : kWidth[f.reg - Fault::kStop];
+    if (f.bit < 0 || f.bit >= width) {
+      throw std::invalid_argument("fault bit " + std::to_string(f.bit) + " outside 0.." +
+                                  std::to_string(width - 1));
+    }
+    fault_ = f;
+    target_ = taken_ + f.sample;
+    armed_ = true;
+    fired_ = false;
+    fault_cycle_ = 0;
+    Port(false);
+    // A fault may break the RTL's own assertions: report them and go on.
+    ctx_->errorLimit(INT_MAX);
+  }
+  bool fault_fired() const override { return fired_; }
+  uint64_t fault_cycle() const override { return fault_cycle_; }
+
+  void LogSamples(std::vector<RcSample>* log) override { log_ = log; }
+  uint32_t fault_pixel() const override { return fault_pixel_; }
+  uint32_t fault_ray_sample() const override { return fault_ray_sample_; }
+
+  void WriteCoverage(const std::string& path) override {
+    if constexpr (kCoverage) {
+      Attach();
+      ctx_->coveragep()->write(path.c_str());
+    } else {
+      Board::WriteCoverage(path);
+    }
+  }
 
   SramChip& chip(Chip c) override {
     switch (c) {
@@ -131,19 +200,88 @@ class BoardRc final : public Board {
   // then the SDRAM's data pins as the chip drives them, the rising edge,
   // and both memories answer the pins the edge left (the SDRAM with the
   // pins from before it, which the chip samples at that edge).
+  //
+  // The context's time advances by one a half clock (sim/board.h), so that
+  // cycle n's rising edge is at 2n in a trace. The probes before the edge
+  // say whether it composites a sample; an armed fault strikes there (an
+  // accumulator's at that edge, any other register's from after it).
   bool Cycle(uint32_t* rdata = nullptr) {
     top_->clk_i = 0;
+    ctx_->timeInc(1);
     top_->eval();
+    if (tfp_ && gate_) tfp_->dump(ctx_->time());
     const bool ready = top_->bus_ready_o;
     if (rdata) *rdata = top_->bus_rdata_o;
+    const bool take = top_->rst_ni && top_->probe_take_o;
+    RcSample s;
+    if (take) {
+      s.pixel = top_->probe_pix_o;
+      s.entry = top_->probe_entry_o;
+    }
+    const bool strike = armed_ && !fired_ && take && taken_ == target_;
+    const bool acc = fault_.reg <= Fault::kB;
+    if (strike && acc) Port(true);
     const SdramPins pins = SdramPinsOf(*top_);
     top_->sdram_dq_i = sdram_->dq_oe() ? sdram_->dq() : kSdramFloatingDq;
     top_->clk_i = 1;
+    ctx_->timeInc(1);
     top_->eval();
     sdram_->Clock(pins);
     ServiceSramPins(*top_, bank_a_, bank_b_);
     ++cycles_;
+    if (take) {
+      ray_index_ = !new_frame_ && s.pixel == last_pixel_ ? ray_index_ + 1 : 0;
+      last_pixel_ = s.pixel;
+      new_frame_ = false;
+      if (log_) {
+        s.cycle = cycles_;
+        const uint64_t acc_word = AccWord();
+        const uint32_t m = (uint32_t{1} << bits_) - 1;
+        s.a = static_cast<uint32_t>(acc_word >> (3 * bits_)) & m;
+        s.r = static_cast<uint32_t>(acc_word >> (2 * bits_)) & m;
+        s.g = static_cast<uint32_t>(acc_word >> bits_) & m;
+        s.b = static_cast<uint32_t>(acc_word) & m;
+        log_->push_back(s);
+      }
+      ++taken_;
+    }
+    if (strike) {
+      fired_ = true;
+      fault_cycle_ = cycles_;
+      fault_pixel_ = s.pixel;
+      fault_ray_sample_ = ray_index_;
+      if (acc && fault_.kind == Fault::kFlip) {
+        Port(false);  // once: an accumulator is written every edge
+      } else if (!acc) {
+        Port(true);   // from now on
+      }
+      top_->eval();  // the ports are combinational: settle them (no edge)
+    }
+    if (tfp_ && gate_) tfp_->dump(ctx_->time());
     return ready;
+  }
+
+  // {A, Cr, Cg, Cb}, A on top, from the probe port.
+  uint64_t AccWord() const {
+    if constexpr (sizeof(top_->probe_acc_o) <= 8) {
+      return static_cast<uint64_t>(top_->probe_acc_o);
+    } else {
+      // Verilator's wide signal: 32-bit words, the lowest first.
+      return uint64_t{top_->probe_acc_o[0]} | uint64_t{top_->probe_acc_o[1]} << 32;
+    }
+  }
+
+  void Port(bool on) {
+    int code = 0;
+    if (on) {
+      code = fault_.reg <= Fault::kB ? 1 + static_cast<int>(fault_.reg)
+                                     : kRcFaultRegCode[fault_.reg - Fault::kStop];
+    }
+    top_->fault_reg_i = static_cast<uint8_t>(code);
+    top_->fault_kind_i = static_cast<uint8_t>(fault_.kind == Fault::kFlip     ? 0
+                                              : fault_.kind == Fault::kStuck0 ? 1
+                                                                              : 2);
+    top_->fault_bit_i = static_cast<uint8_t>(fault_.bit);
   }
 
   [[noreturn]] void Hang(const char* what, uint32_t addr) {
@@ -159,6 +297,14 @@ class BoardRc final : public Board {
   std::unique_ptr<SdramChip> sdram_;
   SramBank bank_a_, bank_b_;
   uint64_t cycles_ = 0;
+  std::unique_ptr<VerilatedFstC> tfp_;
+  bool gate_ = true;
+  // The test ports: samples taken, the armed fault, the sample log.
+  Fault fault_;
+  uint64_t taken_ = 0, target_ = 0, fault_cycle_ = 0;
+  bool armed_ = false, fired_ = false, new_frame_ = true;
+  uint32_t last_pixel_ = 0, ray_index_ = 0, fault_pixel_ = 0, fault_ray_sample_ = 0;
+  std::vector<RcSample>* log_ = nullptr;
 };
 
 }  // namespace vrc::sim
