@@ -15,7 +15,7 @@ if(VRC_BUILD_PYTHON)
 endif()
 # `vrc compare --trace-dir` writes its own save files; this one is the
 # hand-made view of the datapath's signals for any trace.
-install(FILES sim/vrc_datapath.gtkw sim/vrc_imp_datapath.gtkw DESTINATION ${VRC_INSTALL_DATADIR}/gtkwave)
+install(FILES sim/vrc_datapath.gtkw sim/vrc_imp_datapath.gtkw sim/vrc_rc_datapath.gtkw DESTINATION ${VRC_INSTALL_DATADIR}/gtkwave)
 # `vrc serve` embeds the page (host/serve/CMakeLists.txt) and needs none of
 # these; they are installed for a team that hosts or changes the page.
 install(DIRECTORY host/serve/web/ DESTINATION ${VRC_INSTALL_DATADIR}/web

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// vrc compare: a hardware engine (the RTL board, either core, or the SystemC
+// vrc compare: a hardware engine (the RTL board, any core, or the SystemC
 // board) against the software engine, raw accumulator for raw accumulator,
 // along the axes or at any view direction; the first difference traced down
-// to its sample.
+// to its sample (on the ray-casting core also to its stage).
 #include <algorithm>
 #include <chrono>
 #include <cstdarg>
@@ -32,6 +32,7 @@
 #include "host/core/map_table.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
 #include "host/core/volume.h"
 #include "host/core/shade_options.h"
 #include "host/core/strings.h"
@@ -138,6 +139,28 @@ std::string AccumText(const Accum& a) {
 // The unit of a waveform's time (sim/CMakeLists.txt: --timescale 1ns/1ns).
 constexpr const char* kTimeUnit = "ns";
 
+// The entry as the report prints it: hex, and split into a, r, g, b.
+std::string EntryText(uint32_t e) {
+  return Printf("0x%08x: a 0x%02x r 0x%02x g 0x%02x b 0x%02x", e, e >> 24, (e >> 16) & 0xff,
+                (e >> 8) & 0xff, e & 0xff);
+}
+
+// The ray-casting core's stage of a differing sample (its probe shows the
+// entry the datapath took beside the accumulators): the value's (ray
+// generator, occupancy map, cache, SDRAM, interpolator, table) when the
+// entry differs from the contract's at that step, else the datapath's.
+std::string RaycastStage(const host::RaySample& s, uint32_t contract_entry) {
+  if (s.entry != contract_entry) {
+    return Printf("    stage: the sample's value or its table entry (ray generator, occupancy "
+                  "map, cache, SDRAM, interpolator, table): the datapath took entry %s, the "
+                  "contract's value %u at step k = %lld gives %s\n",
+                  EntryText(s.entry).c_str(), s.voxel, static_cast<long long>(s.k),
+                  EntryText(contract_entry).c_str());
+  }
+  return "    stage: the datapath (compositing): the same entry, other accumulators\n";
+}
+
+
 // Reports the first differing sample of the ray of (u, v) into c.failure
 // (and the traced ray into c.waveform, c.gtkw); returns whether the probe
 // found one.
@@ -165,6 +188,7 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
   // engine computes it): its gradient, the tables' entries, the shaded entry.
   // The improved core sends every sample of a ray (no skipping).
   const bool shaded = p.shade && p.shade->active();
+  const bool raycast = opt.core == "raycast";
   std::vector<host::SampleShade> shading;
   if (shaded) {
     host::RenderParams q = p;
@@ -194,8 +218,21 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
           static_cast<unsigned long long>(host::kTraceNsPerCycle), kTimeUnit,
           AccumText(s.accum).c_str(), AccumText(sw).c_str());
       if (sh) c->failure += "    " + host::SampleShadeText(*sh) + "\n";
+      if (raycast) c->failure += RaycastStage(s, entry);
       c->marker_ns = marker;
       break;
+    }
+  }
+  if (marker < 0 && raycast) {
+    // Every sample the board took agrees: it took too few or too many.
+    const size_t want = host::RaycastContractSamples(vol, map, p, u, v);
+    if (want != rtl.size()) {
+      c->failure += Printf(
+          "  stage: early termination or skipping: the board composited %zu samples of the "
+          "ray, the contract %zu (STOP_AT %u)\n",
+          rtl.size(), want, host::StopRule(p).at);
+      if (!rtl.empty()) c->marker_ns = static_cast<long long>(rtl.back().trace_ns());
+      marker = c->marker_ns;
     }
   }
   if (marker < 0) c->failure += "  the ray re-run alone agrees sample for sample\n";
@@ -209,6 +246,9 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
     const std::string gtkw =
         opt.core == "improved"
             ? ImprovedGtkw(stem + ".fst", p.datapath.bits, marker, title + "; improved core", end)
+        : raycast
+            ? RaycastGtkw(stem + ".fst", p.datapath.bits, marker, title + "; ray-casting core",
+                          end)
             : DatapathGtkw(stem + ".fst", p.datapath.bits, marker, title, end);
     host::WriteFileAtomic(trace_dir + "/" + stem + ".gtkw", gtkw.data(), gtkw.size());
     c->waveform = trace_dir + "/" + stem + ".fst";
@@ -227,8 +267,9 @@ host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport
                               std::string* text) {
   host::RtlOptions probe;
   // The improved core's ray re-runs on the improved core (either engine's:
-  // the rtl engine's Verilated one); the others' on the 1998 core.
-  if (core == "improved") probe.core = core;
+  // the rtl engine's Verilated one), the ray-casting core's on it (a frame
+  // of that one pixel); the others' on the 1998 core.
+  if (core == "improved" || core == "raycast") probe.core = core;
   if (!(o.inject && report.fired)) return probe;
   *text += Printf("  fault %s struck at pixel (%u, %u), sample %u, board cycle %llu of the render\n",
               host::FaultSpecString(o.fault).c_str(), report.u, report.v,
@@ -237,7 +278,8 @@ host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport
   probe.fault = o.fault;
   if (report.u == u && report.v == v) {
     probe.fault.sample = report.ray_sample;
-  } else if (o.fault.kind == host::FaultSpec::Kind::kFlip) {
+  } else if (o.fault.kind == host::FaultSpec::Kind::kFlip &&
+             !host::FaultRegIsRaycast(o.fault.reg)) {
     probe.inject = false;
   } else {
     probe.fault.sample = 0;  // a stuck bit is stuck from the start
@@ -254,9 +296,10 @@ host::RtlOptions FaultOptions(const CompareArgs& a, host::RtlOptions opt,
     opt.fault_report = report;
   }
   if (!a.fault.empty()) opt.fault = host::ParseFaultSpec(a.fault, "--inject-fault");
-  if (opt.inject && opt.fault.bit >= a.bits) {
+  const int width = host::FaultRegBits(opt.fault.reg, a.bits);
+  if (opt.inject && opt.fault.bit >= width) {
     throw Error("--inject-fault " + a.fault + ": bit " + std::to_string(opt.fault.bit) +
-                " outside the " + std::to_string(a.bits) + "-bit register");
+                " outside the " + std::to_string(width) + "-bit register");
   }
   return opt;
 }
@@ -283,6 +326,10 @@ int Run(const CompareArgs& a) {
   FILE* out = host::IsStdout(a.junit) || a.json ? stderr : stdout;
   if (a.json && host::IsStdout(a.junit)) {
     throw Error("--junit -: standard output has the --json figures; give --junit a file");
+  }
+  if (!(a.shading.ert_threshold >= 0 && a.shading.ert_threshold <= 1)) {
+    throw Error("--ert-threshold " + std::to_string(a.shading.ert_threshold) +
+                ": must be in 0 .. 1");
   }
   host::RenderParams p;
   const host::ViewChoice view_req =
@@ -331,6 +378,7 @@ int Run(const CompareArgs& a) {
       hw_choice.core != "single" ? a.engine + " " + hw_choice.core : a.engine;
   p.datapath = hw_choice.datapath;
   p.skip = !a.no_skip;
+  p.ert_threshold = a.shading.ert_threshold;
   p.threads = a.threads;
   host::FaultReport report;
   host::RtlOptions opt = FaultOptions(a, hw_choice.rtl, &report);
@@ -402,7 +450,25 @@ int Run(const CompareArgs& a) {
     host::EngineChoice c = hw_choice;
     c.rtl = o;
     auto hw_engine = host::MakeRenderer(c);
-    const host::RenderResult r = hw_engine->Render(vol, map, p);
+    host::RenderResult r;
+    try {
+      r = hw_engine->Render(vol, map, p);
+    } catch (const host::UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      // Under a fault the board may stop with an error of its own (its
+      // cache's, its SDRAM controller's): the fault is caught.
+      if (!o.inject) throw;
+      result.failure = Printf("vrc compare: the board failed under fault %s, %s, B %d, %s: %s\n",
+                              host::FaultSpecString(o.fault).c_str(), where.c_str(), a.bits,
+                              host::RoundingName(p.datapath.rounding), e.what());
+      result.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      cases.push_back(result);
+      std::fputs(result.failure.c_str(), out);
+      rc = 1;
+      break;
+    }
     const host::RenderResult s = sw_engine->Render(vol, map, p);
     // The pixels of the render: the box's along an axis, the whole image
     // (the box's extent) at a view.
@@ -527,13 +593,16 @@ void RegisterCompare(CLI::App& app) {
   c->add_flag("--no-aspect", args->no_aspect, "--view in voxel space, whatever the spacing");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");
   c->add_flag("--no-skip", args->no_skip, "brute force: no skipping at all");
+  c->add_option("--ert-threshold", args->shading.ert_threshold,
+                "lossy early ray termination at this opacity, 0 .. 1 (0 = off), both engines");
   c->add_option("--threads", args->threads, "threads (0 = all cores)");
   // Both engines shade alike; a mismatch names the sample's gradient, its
   // direction and magnitude indices, (Fd, Fs) and Fg.
   AddShadeOptions(c, &args->shading);
   c->add_option("--inject-fault", args->fault,
                 "fault KIND:REG:BIT@SAMPLE (flip|stuck0|stuck1, a|r|g|b; --core improved "
-                "also fd|fs|ag|rs|m, flip only), or a seeded random one without a value")
+                "also fd|fs|ag|rs|m, flip only; --core raycast also stop|basis|range, "
+                "occ|line|entry stuck only), or a seeded random one without a value")
       ->expected(0, 1);
   c->add_option("--seed", args->seed, "seed of the random fault");
   c->add_option("--trace-dir", args->trace_dir,

@@ -187,4 +187,71 @@ std::string ImprovedGtkw(const std::string& dumpfile, int bits, long long marker
   return g.text();
 }
 
+std::string RaycastGtkw(const std::string& dumpfile, int bits, long long marker_ns,
+                        const std::string& title, long long end_ns) {
+  const std::string r = Range(bits), r4 = Range(4 * bits);
+  const std::string top = "vrc.vrc_rc_top.", rg = top + "u_raygen.", ca = top + "u_cache.",
+                    ip = top + "u_interp.", dp = top + "u_datapath.";
+  Gtkw g(dumpfile, marker_ns, title, end_ns);
+  constexpr int kHex = Gtkw::kHex, kDec = Gtkw::kDec, kBit = Gtkw::kBit;
+  g.Bus();
+  g.Group("ray generator", [&] {
+    g.Trace(kBit, rg + "valid_o", "beat");
+    g.Trace(kBit, rg + "ready_i", "taken");
+    g.Trace(kDec, rg + "pix_i_o[14:0]", "pixel i");
+    g.Trace(kDec, rg + "pix_j_o[14:0]", "pixel j");
+    g.Trace(kDec, rg + "k_o[19:0]", "step k");
+    g.Trace(kHex, rg + "pos_o[119:0]", "P z:y:x Q16, 40 bits each");
+    g.Trace(kHex, rg + "cell_o[47:0]", "cell z:y:x");
+    g.Trace(kBit, rg + "inside_o", "inside");
+    g.Trace(kBit, rg + "ray_end_o", "ray end");
+    g.Trace(kBit, rg + "skip_i", "leap");
+  });
+  g.Group("occupancy map", [&] {
+    g.Trace(kBit, top + "occ_skip", "block skipped");
+    g.Trace(kBit, top + "f_sample", "sample kept");
+  });
+  g.Group("voxel cache", [&] {
+    g.Trace(kBit, ca + "in_valid_i", "cell in");
+    g.Trace(kBit, ca + "in_ready_o", "cell taken");
+    g.Trace(kBit, ca + "out_valid_o", "corners out");
+    g.Trace(kHex, ca + "out_vox_o[127:0]", "corners 7..0");
+    g.Trace(kDec, ca + "cnt_hits_o[31:0]", "hits");
+    g.Trace(kDec, ca + "cnt_misses_o[31:0]", "misses", 1);
+    g.Trace(kBit, ca + "req_valid_o", "burst asked");
+    g.Trace(kHex, ca + "req_addr_o[23:0]", "burst word");
+    g.Trace(kBit, ca + "rd_valid_i", "burst back");
+  });
+  g.Group("SDRAM pins (command: CS RAS CAS WE, low active)", [&] {
+    g.Trace(kBit, "vrc.sdram_cs_no", "CS#");
+    g.Trace(kBit, "vrc.sdram_ras_no", "RAS#");
+    g.Trace(kBit, "vrc.sdram_cas_no", "CAS#");
+    g.Trace(kBit, "vrc.sdram_we_no", "WE#");
+    g.Trace(kDec, "vrc.sdram_ba_o[1:0]", "bank");
+    g.Trace(kHex, "vrc.sdram_a_o[12:0]", "address");
+    g.Trace(kHex, "vrc.sdram_dq_i[15:0]", "data in");
+  });
+  g.Group("interpolator", [&] {
+    g.Trace(kBit, ip + "valid_o", "value valid");
+    g.Trace(kDec, ip + "value_o[15:0]", "trilinear value");
+  });
+  g.Group("datapath (the software's values: compare's report)", [&] {
+    g.Trace(kBit, "vrc.probe_take_o", "sample taken");
+    g.Trace(kDec, "vrc.probe_pix_o[15:0]", "its pixel");
+    g.Trace(kHex, "vrc.probe_entry_o[31:0]", "its entry");
+    g.Trace(kBit, dp + "clear_i", "clear");
+    g.Trace(kBit, dp + "round_i", "round");
+    g.Trace(kDec, dp + "u_opacity.acc_q" + r, "A", 3);
+    g.Trace(kDec, dp + "u_red.acc_q" + r, "R");
+    g.Trace(kDec, dp + "u_green.acc_q" + r, "G");
+    g.Trace(kDec, dp + "u_blue.acc_q" + r, "B");
+  });
+  g.Group("fault ports", [&] {
+    g.Trace(kDec, "vrc.fault_reg_i[3:0]", "register (0 none)");
+    g.Trace(kDec, "vrc.fault_kind_i[1:0]", "kind (0 flip, 1 stuck0, 2 stuck1)");
+    g.Trace(kDec, "vrc.fault_bit_i[7:0]", "bit");
+  });
+  return g.text();
+}
+
 }  // namespace vrc::cli

@@ -33,6 +33,18 @@ std::string DatapathGtkw(const std::string& dumpfile, int bits, long long marker
 std::string ImprovedGtkw(const std::string& dumpfile, int bits, long long marker_ns,
                          const std::string& title, long long end_ns);
 
+// The same for vrc_rc_top (the ray-casting core, its frame of one pixel):
+// the bus; the ray generator (beat, pixel, step k, the position P, x in the
+// low 40 bits, the cell, inside, the ray's end); the occupancy map's skip
+// bit and the sample kept; the voxel cache (cell in, corners out, its hit
+// and miss counters, a burst asked and returned); the SDRAM's pins (the
+// command: CS, RAS, CAS, WE; bank, address, data); the interpolator (the
+// value out); the datapath (the sample taken, its pixel and entry, the
+// accumulators A, R, G, B); the fault ports. Also shipped as
+// sim/vrc_rc_datapath.gtkw.
+std::string RaycastGtkw(const std::string& dumpfile, int bits, long long marker_ns,
+                        const std::string& title, long long end_ns);
+
 }  // namespace vrc::cli
 
 #endif  // VRC_HOST_CLI_COMPARE_GTKW_H_

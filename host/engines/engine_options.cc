@@ -15,7 +15,8 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
   const auto bad = [&](const std::string& why) {
     return Error(option + " '" + s + "': " + why +
                  " (expected KIND:REG:BIT@SAMPLE, e.g. flip:a:3@1000; KIND flip, "
-                 "stuck0 or stuck1; REG a, r, g, b, or the improved core's fd, fs, ag, rs, m)");
+                 "stuck0 or stuck1; REG a, r, g, b, or the improved core's fd, fs, ag, rs, m, or the "
+                 "ray-casting core's stop, basis, range, occ, line, entry)");
   };
   const size_t c1 = s.find(':'), c2 = s.find(':', c1 + 1), at = s.find('@');
   if (c1 == std::string::npos || c2 == std::string::npos ||
@@ -34,7 +35,7 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
     throw bad("unknown kind '" + kind + "'");
   }
   f.reg = 0;
-  for (char c : std::string("argbdsocm")) {
+  for (char c : std::string("argbdsocmTUKOLE")) {
     if (reg == FaultRegName(c)) f.reg = c;
   }
   if (f.reg == 0) throw bad("unknown register '" + reg + "'");
@@ -43,7 +44,9 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option) {
     return !x.empty() && x.size() <= 18 &&
            x.find_first_not_of("0123456789") == std::string::npos;
   };
-  if (!digits(bit) || std::stoi(bit) > kMaxBits) throw bad("bad bit '" + bit + "'");
+  if (!digits(bit) || std::stoi(bit) > (FaultRegIsRaycast(f.reg) ? 161 : kMaxBits)) {
+    throw bad("bad bit '" + bit + "'");
+  }
   if (!digits(sample)) throw bad("bad sample '" + sample + "'");
   f.bit = std::stoi(bit);
   f.sample = std::stoull(sample);
@@ -69,6 +72,12 @@ const char* FaultRegName(char reg) {
     case 'o': return "ag";
     case 'c': return "rs";
     case 'm': return "m";
+    case 'T': return "stop";
+    case 'U': return "basis";
+    case 'K': return "range";
+    case 'O': return "occ";
+    case 'L': return "line";
+    case 'E': return "entry";
     default: return "?";
   }
 }

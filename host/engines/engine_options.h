@@ -27,11 +27,24 @@ namespace vrc::host {
 // gradient-opacity factor) and rs (R', the shaded red), 8 bits each; and m,
 // MIP's / MinIP's extreme value (16 bits), as sample `sample` updates it.
 // Those take flips only.
+//
+// The ray-casting core (--core raycast, rtl/raycast/vrc_rc_fault.sv) has
+// its new registers: STOP_AT (stop, 17 bits), the basis {D, V, U} (basis,
+// 162 bits, 18 an axis), the ranges {K_HI, K_LO, V_LO, U_LO} (range, 80
+// bits), the occupancy map's skip bit as read (occ, 1 bit), the cache
+// line's 8 corners out (line, 128 bits, corner n at bit 16n) and the table
+// entry into the datapath (entry, 32 bits). Its samples are those the
+// datapath composites; a fault strikes after sample `sample`'s edge (an
+// accumulator at it, as the other cores'), and a flip of those registers
+// stays (a held register keeps a flipped bit). occ, line and entry take
+// stuck bits only (they change every clock).
 struct FaultSpec {
   enum class Kind { kFlip, kStuck0, kStuck1 };
   Kind kind = Kind::kFlip;
   // 'a' (A), 'r', 'g', 'b' (Cr, Cg, Cb); the improved core's 'd' (fd),
-  // 's' (fs), 'o' (ag), 'c' (rs), 'm' (m): FaultRegName.
+  // 's' (fs), 'o' (ag), 'c' (rs), 'm' (m); the ray-casting core's 'T'
+  // (stop), 'U' (basis), 'K' (range), 'O' (occ), 'L' (line), 'E' (entry):
+  // FaultRegName.
   char reg = 'a';
   int bit = 0;
   uint64_t sample = 0;
@@ -45,14 +58,27 @@ FaultSpec ParseFaultSpec(const std::string& s, const std::string& option);
 std::string FaultSpecString(const FaultSpec& f);
 // REG as the spec spells it ("a", ..., "fd", "m").
 const char* FaultRegName(char reg);
+// Whether `reg` is one of the ray-casting core's registers (stop, basis,
+// range, occ, line, entry).
+inline bool FaultRegIsRaycast(char reg) {
+  return reg == 'T' || reg == 'U' || reg == 'K' || reg == 'O' || reg == 'L' || reg == 'E';
+}
 // Whether `reg` is one of the improved core's stage registers (fd, fs, ag,
 // rs, m), not an accumulator.
 inline bool FaultRegIsStage(char reg) {
-  return reg != 'a' && reg != 'r' && reg != 'g' && reg != 'b';
+  return reg != 'a' && reg != 'r' && reg != 'g' && reg != 'b' && !FaultRegIsRaycast(reg);
 }
 // The register's width at datapath width `bits`.
 inline int FaultRegBits(char reg, int bits) {
-  return !FaultRegIsStage(reg) ? bits : reg == 'm' ? 16 : 8;
+  switch (reg) {
+    case 'T': return 17;
+    case 'U': return 162;
+    case 'K': return 80;
+    case 'O': return 1;
+    case 'L': return 128;
+    case 'E': return 32;
+    default: return !FaultRegIsStage(reg) ? bits : reg == 'm' ? 16 : 8;
+  }
 }
 // A fault drawn from `seed`: any kind and register, bit 0 .. bits-3 (so
 // that a flipped A stays far below 2 ONE), sample 0 .. samples-1.

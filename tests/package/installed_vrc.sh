@@ -47,7 +47,7 @@ esac
 
 vrc=$prefix/bin/vrc
 [ -x "$vrc" ] || fail "no $vrc"
-for f in lib/vrc/libvrc_image_oiio.so share/vrc/gtkwave/vrc_datapath.gtkw share/vrc/gtkwave/vrc_imp_datapath.gtkw \
+for f in lib/vrc/libvrc_image_oiio.so share/vrc/gtkwave/vrc_datapath.gtkw share/vrc/gtkwave/vrc_imp_datapath.gtkw share/vrc/gtkwave/vrc_rc_datapath.gtkw \
          share/vrc/web/index.html share/doc/vrc/README.md share/doc/vrc/ARCHITECTURE.md \
          lib/cmake/vrc/vrcConfig.cmake lib/cmake/vrc/vrcConfigVersion.cmake \
          include/vrc/host/core/volume.h include/vrc/rtl/vrc_pkg.h; do

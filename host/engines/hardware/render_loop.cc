@@ -317,6 +317,11 @@ RenderResult RenderOnBoards(const BoardCore& core, const RtlOptions& options,
 }
 
 void CheckFaultBit(const FaultSpec& f, int bits, bool stage) {
+  if (FaultRegIsRaycast(f.reg)) {
+    throw UsageError("--inject-fault " + FaultSpecString(f) + ": register " +
+                     FaultRegName(f.reg) +
+                     " is the ray-casting core's (--engine rtl --core raycast)");
+  }
   if (FaultRegIsStage(f.reg)) {
     if (!stage) {
       throw UsageError("--inject-fault " + FaultSpecString(f) + ": register " +

@@ -53,6 +53,12 @@ inline sim::Fault ToSimFault(const FaultSpec& f) {
     case 'o': s.reg = sim::Fault::kAlphaShaded; break;
     case 'c': s.reg = sim::Fault::kRedShaded; break;
     case 'm': s.reg = sim::Fault::kM; break;
+    case 'T': s.reg = sim::Fault::kStop; break;
+    case 'U': s.reg = sim::Fault::kBasis; break;
+    case 'K': s.reg = sim::Fault::kRange; break;
+    case 'O': s.reg = sim::Fault::kOcc; break;
+    case 'L': s.reg = sim::Fault::kLine; break;
+    case 'E': s.reg = sim::Fault::kEntry; break;
     default: s.reg = sim::Fault::kB; break;
   }
   s.kind = f.kind == FaultSpec::Kind::kFlip     ? sim::Fault::kFlip

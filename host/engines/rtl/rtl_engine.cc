@@ -134,10 +134,7 @@ std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options) {
   if (options.core == "improved") return ProbeImprovedRay(vol, map, params, u, v, options);
-  if (options.core == "raycast") {
-    throw UsageError("--core raycast: renders whole frames on the board; a probed ray is the "
-                     "single or improved core's");
-  }
+  if (options.core == "raycast") return ProbeRaycastRay(vol, map, params, u, v, options);
   const RenderParams p = Validate(vol, map, params);
   if (p.shaded() || p.mode != RenderMode::kComposite) {
     throw UsageError(std::string(p.shaded() ? "--shade" : "--mode ") +

@@ -35,11 +35,18 @@ inline constexpr uint64_t kTraceNsPerCycle = 2;
 // board's clock cycle whose rising edge composited it (the accumulator
 // registers took its values there: in a waveform at kTraceNsPerCycle *
 // cycle ns) and the four accumulators read back after it.
+//
+// The ray-casting core's samples (ProbeRaycastRay) also have their step k
+// along the ray and the table entry the board's datapath took (has_entry);
+// `voxel` is then the software's value at that step.
 struct RaySample {
   uint32_t index = 0;
   uint16_t voxel = 0;
   uint64_t cycle = 0;
   Accum accum;
+  int64_t k = 0;
+  bool has_entry = false;
+  uint32_t entry = 0;
   uint64_t trace_ns() const { return kTraceNsPerCycle * cycle; }
 };
 
@@ -52,7 +59,9 @@ struct RaySample {
 // engine computes) after each sample on the model's expect ports beside the
 // registers (sim/board.h Board::ExpectNext). Throws Error when (u, v) is
 // outside the render or no model is built. options.core "improved": the
-// improved core's ray, shaded too (ProbeImprovedRay, rtl_imp_engine.h).
+// improved core's ray, shaded too (ProbeImprovedRay, rtl_imp_engine.h);
+// "raycast": the ray-casting core's frame of that one pixel
+// (ProbeRaycastRay, rtl_rc_engine.h).
 std::vector<RaySample> ProbeRay(const Volume& vol, const MapTable& map,
                                 const RenderParams& params, uint32_t u,
                                 uint32_t v, const RtlOptions& options = {});

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The hardware engine on the ray-casting core: one Verilated board, kept
 // while the renderer lives and the volume stays the same, so that a second
-// frame of the same volume uploads nothing but what changed.
+// frame of the same volume uploads nothing but what changed. A render with
+// a fault, a trace or coverage, and a probed ray, run on a fresh board.
 #include "host/engines/rtl/rtl_rc_engine.h"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -15,6 +17,7 @@
 #include "host/core/volume_layout.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
+#include "host/engines/hardware/render_loop.h"
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_engine.h"
 #include "sim/board_rc.h"
@@ -53,6 +56,67 @@ void CheckParams(const Volume& vol, const RenderParams& p) {
   CheckRcVolume(vol.dims(), "--core raycast");
 }
 
+void CheckWidth(int bits) {
+  if (!RtlRaycastWidthAvailable(bits)) {
+    throw Error("--bits " + std::to_string(bits) +
+                ": no ray-casting RTL model of that width in this build (available: " +
+                WidthList(RtlRaycastWidths()) + ")");
+  }
+}
+
+// A fault this core can take: an accumulator or one of its registers
+// (FaultSpec), occ, line and entry stuck only; its bit inside the register.
+void CheckRcFault(const FaultSpec& f, int bits) {
+  const std::string spec = "--inject-fault " + FaultSpecString(f);
+  if (FaultRegIsStage(f.reg)) {
+    throw UsageError(spec + ": register " + FaultRegName(f.reg) +
+                     " is the improved core's (--core improved)");
+  }
+  if ((f.reg == 'O' || f.reg == 'L' || f.reg == 'E') && f.kind == FaultSpec::Kind::kFlip) {
+    throw UsageError(spec + ": register " + FaultRegName(f.reg) +
+                     " changes every clock: stuck0 or stuck1 only");
+  }
+  const int width = FaultRegBits(f.reg, bits);
+  if (f.bit < 0 || f.bit >= width) {
+    throw Error(spec + ": bit " + std::to_string(f.bit) + " outside the " +
+                std::to_string(width) + "-bit register (0.." + std::to_string(width - 1) + ")");
+  }
+}
+
+// What the options ask of the core, checked before a board exists.
+void CheckOptions(const RtlOptions& o, int bits) {
+  CheckTracePath(o.trace_path, true);
+  if (o.inject) CheckRcFault(o.fault, bits);
+  if (!o.coverage_path.empty()) {
+    const std::vector<int> cov = RtlRaycastCoverageWidths();
+    if (std::find(cov.begin(), cov.end(), bits) == cov.end()) {
+      throw Error("--bits " + std::to_string(bits) +
+                  ": no ray-casting coverage model of that width in this build (built: " +
+                  (cov.empty() ? std::string("none: VRC_REGRESS_COVERAGE, VRC_COVERAGE_WIDTHS")
+                               : WidthList(cov)) +
+                  ")");
+    }
+    if (o.inject || !o.trace_path.empty()) {
+      throw UsageError("coverage: not with a fault or a trace (the coverage model has neither)");
+    }
+  }
+}
+
+// A fresh board of the checked (or coverage) model.
+std::unique_ptr<BoardDevice> FreshBoard(int bits, bool coverage) {
+  std::unique_ptr<sim::Board> board = coverage ? sim::MakeBoardRcCoverage(bits)
+                                               : sim::MakeBoardRc(bits);
+  if (!board) throw Error("rtl: no ray-casting model of width " + std::to_string(bits));
+  return std::make_unique<BoardDevice>(std::move(board));
+}
+
+// The occupancy map's words of a view (all zeros without skipping).
+std::vector<uint16_t> OccOf(const ViewSetup& view) {
+  std::vector<uint16_t> occ(rc::kOccWords, 0);
+  if (view.skip) occ = OccupancyWords(*view.skip, rc::kOccBits);
+  return occ;
+}
+
 class RtlRcRenderer final : public Renderer {
  public:
   explicit RtlRcRenderer(const RtlOptions& o) : options_(o) {}
@@ -62,26 +126,24 @@ class RtlRcRenderer final : public Renderer {
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
     CheckParams(vol, p);
-    if (!options_.trace_path.empty() || options_.inject || !options_.coverage_path.empty()) {
-      throw UsageError("--core raycast: no waveform, fault or coverage (the single core has them)");
-    }
     const int bits = p.datapath.bits;
-    if (!RtlRaycastWidthAvailable(bits)) {
-      throw Error("--bits " + std::to_string(bits) +
-                  ": no ray-casting RTL model of that width in this build (available: " +
-                  WidthList(RtlRaycastWidths()) + ")");
-    }
+    CheckWidth(bits);
+    CheckOptions(options_, bits);
     map.Check("map");
     const ViewSetup view = MakeViewSetup(vol, map, p);
     const RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, p.skip,
                                       StopRule(p).at);
-    std::vector<uint16_t> occ(rc::kOccWords, 0);
-    if (view.skip) occ = OccupancyWords(*view.skip, rc::kOccBits);
+    const std::vector<uint16_t> occ = OccOf(view);
+    // A fault, a trace or coverage: a board of its own.
+    const std::string& trace = options_.trace_path;
+    const bool coverage = !options_.coverage_path.empty();
+    const bool fresh = options_.inject || !trace.empty() || coverage;
 
     RenderResult res;
     res.engine = "rtl";
     try {
-      Prepare(vol, bits);
+      if (fresh) Drop();
+      Prepare(bits, coverage);
       PciDriver& pci = driver_->pci();
       const uint64_t w0 = pci.bus_writes(), r0 = pci.bus_reads();
       uint64_t uploads = 0;
@@ -95,9 +157,26 @@ class RtlRcRenderer final : public Renderer {
       const uint64_t c1 = pci.cycles();
       // The frame alone: its registers, the board's work, the image.
       const auto t0 = std::chrono::steady_clock::now();
+      sim::Board& board = dev_->board();
+      if (!trace.empty()) board.OpenTrace(FstPathFor(trace));
+      if (options_.inject) board.InjectFault(ToSimFault(options_.fault));
       driver_->WriteFrame(frame);
       driver_->Run();
       res.accum = driver_->ReadImage(frame, bits);
+      board.CloseTrace();
+      if (options_.inject && options_.fault_report) {
+        FaultReport& r = *options_.fault_report;
+        const sim::RcTestPorts* ports = sim::RcPorts(board);
+        r = FaultReport{};
+        r.fired = board.fault_fired();
+        if (r.fired && ports) {
+          r.u = ports->fault_pixel() % frame.width;
+          r.v = ports->fault_pixel() / frame.width;
+          r.ray_sample = ports->fault_ray_sample();
+          r.cycle = board.fault_cycle();
+        }
+      }
+      if (coverage) board.WriteCoverage(options_.coverage_path);
       res.stats.samples_visited = pci.Read(rc::kSamples);
       res.stats.cycles = pci.cycles() - c1;
       res.stats.bus_writes = pci.bus_writes() - w1;
@@ -115,22 +194,22 @@ class RtlRcRenderer final : public Renderer {
       Drop();
       throw Error(std::string("rtl: ") + e.what());
     }
+    if (fresh) Drop();
+    if (!trace.empty()) FinishTrace(trace);
     view.FillStats(&res.stats);
     res.stats.lossy = StopRule(p).lossy;
-    res.stats.model_flavour = sim::FlavourName(sim::ModelFlavour::kChecked);
+    res.stats.model_flavour =
+        sim::FlavourName(coverage ? sim::ModelFlavour::kCoverage : sim::ModelFlavour::kChecked);
     return res;
   }
 
  private:
   // A board of `bits` that holds, as far as the driver knows, what it was
   // last given (a new one after a failed render).
-  void Prepare(const Volume& vol, int bits) {
-    (void)vol;
+  void Prepare(int bits, bool coverage) {
     if (dev_ && dev_->board().bits() == bits) return;
     Drop();
-    std::unique_ptr<sim::Board> board = sim::MakeBoardRc(bits);
-    if (!board) throw Error("rtl: no ray-casting model of width " + std::to_string(bits));
-    dev_ = std::make_unique<BoardDevice>(std::move(board));
+    dev_ = FreshBoard(bits, coverage);
     pci_ = std::make_unique<PciDriver>(*dev_);
     driver_ = std::make_unique<RcDriver>(*pci_);
     driver_->Probe(bits);
@@ -166,6 +245,112 @@ std::vector<int> RtlRaycastWidths() {
 bool RtlRaycastWidthAvailable(int bits) {
   const std::vector<int> w = RtlRaycastWidths();
   return std::find(w.begin(), w.end(), bits) != w.end();
+}
+
+std::vector<int> RtlRaycastCoverageWidths() {
+  std::vector<int> out;
+  for (int b : sim::BuiltRcCoverageWidths()) {
+    if (RtlWidthAvailable(b)) out.push_back(b);
+  }
+  return out;
+}
+
+size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
+                              const RenderParams& params, uint32_t u, uint32_t v) {
+  const RenderParams p = Validate(vol, map, params);
+  const ViewSetup view = MakeViewSetup(vol, map, p);
+  std::vector<uint16_t> samples;
+  view.rays->Samples(u, v, &samples);
+  const uint32_t stop = StopRule(p).at;
+  Accum a;
+  size_t n = 0;
+  for (const uint16_t s : samples) {
+    if (a.a >= stop) break;
+    p.datapath.Sample(a, map.entry(s));
+    ++n;
+  }
+  return n;
+}
+
+std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
+                                       const RenderParams& params, uint32_t u, uint32_t v,
+                                       const RtlOptions& options) {
+  const RenderParams p = Validate(vol, map, params);
+  CheckParams(vol, p);
+  const int bits = p.datapath.bits;
+  CheckWidth(bits);
+  RtlOptions o = options;
+  o.coverage_path.clear();
+  CheckOptions(o, bits);
+  map.Check("map");
+  const ViewSetup view = MakeViewSetup(vol, map, p);
+  if (u >= view.geo->width() || v >= view.geo->height()) {
+    throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                "): outside the render");
+  }
+  RcFrame frame = MakeRcFrame(*view.geo, vol.dims(), p.datapath, p.skip, StopRule(p).at);
+  frame.u_lo += static_cast<int32_t>(u);
+  frame.v_lo += static_cast<int32_t>(v);
+  frame.width = frame.height = 1;
+  // The contract's samples of the ray, each with its step k (every one:
+  // the board stops the ray itself).
+  std::vector<std::pair<int64_t, uint16_t>> sw;
+  int64_t k0 = 0, k1 = -1;
+  if (view.geo->RayRange(u, v, &k0, &k1)) {
+    const Q16Point p0 = view.geo->Point(u, v, k0);
+    const Q16Vec& d = view.geo->basis().d;
+    int axis = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (std::abs(d[a]) > std::abs(d[axis])) axis = a;
+    }
+    view.rays->WalkPoints(u, v, [&](uint16_t s, const Q16Point& q) {
+      sw.emplace_back(k0 + (q[axis] - p0[axis]) / d[axis], s);
+      return true;
+    });
+  }
+  const std::string& trace = o.trace_path;
+  std::vector<RaySample> out;
+  try {
+    std::unique_ptr<BoardDevice> dev = FreshBoard(bits, false);
+    PciDriver pci(*dev);
+    RcDriver drv(pci);
+    drv.Probe(bits);
+    drv.UploadVolume(vol);
+    drv.UploadTable(map);
+    drv.UploadOccupancy(OccOf(view));
+    sim::Board& board = dev->board();
+    sim::RcTestPorts* ports = sim::RcPorts(board);
+    if (!ports) throw Error("rtl: the ray-casting board has no test ports");
+    std::vector<sim::RcSample> log;
+    ports->LogSamples(&log);
+    if (!trace.empty()) board.OpenTrace(FstPathFor(trace));
+    if (o.inject) board.InjectFault(ToSimFault(o.fault));
+    drv.WriteFrame(frame);
+    drv.Run();
+    drv.ReadImage(frame, bits);
+    board.CloseTrace();
+    ports->LogSamples(nullptr);
+    for (size_t i = 0; i < log.size(); ++i) {
+      RaySample r;
+      r.index = static_cast<uint32_t>(i);
+      r.cycle = log[i].cycle;
+      r.accum.a = log[i].a;
+      r.accum.r = log[i].r;
+      r.accum.g = log[i].g;
+      r.accum.b = log[i].b;
+      r.has_entry = true;
+      r.entry = log[i].entry;
+      r.k = i < sw.size() ? sw[i].first : -1;
+      r.voxel = i < sw.size() ? sw[i].second : 0;
+      out.push_back(r);
+    }
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("rtl: ") + e.what());
+  }
+  if (!trace.empty()) FinishTrace(trace);
+  return out;
 }
 
 }  // namespace vrc::host

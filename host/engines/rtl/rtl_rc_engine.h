@@ -11,14 +11,22 @@
 // RenderStats: bus_writes, bus_reads and bus_bytes are the frame's (the
 // upload apart: upload_writes, upload_bytes), cycles the frame's clocks,
 // samples_visited the samples the board composited.
+//
+// RtlOptions::inject (a fault: the accumulators or the core's registers,
+// FaultSpec), trace_path (an FST of the frame) and coverage_path (the
+// coverage model) each render on a fresh board, dropped after it; the
+// fault's sample counts the frame's composited samples.
 #ifndef VRC_HOST_ENGINES_RTL_RTL_RC_ENGINE_H_
 #define VRC_HOST_ENGINES_RTL_RTL_RC_ENGINE_H_
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "host/engines/engine_options.h"
 #include "host/engines/renderer.h"
+#include "host/engines/rtl/rtl_engine.h"
 
 namespace vrc::host {
 
@@ -31,6 +39,27 @@ std::unique_ptr<Renderer> MakeRtlRaycastRenderer(const RtlOptions& options = {})
 // The widths with a ray-casting model built (and allowed by VRC_RTL_WIDTHS).
 std::vector<int> RtlRaycastWidths();
 bool RtlRaycastWidthAvailable(int bits);
+// The widths with a ray-casting coverage model (vrc regress --coverage).
+std::vector<int> RtlRaycastCoverageWidths();
+
+// ProbeRay on the ray-casting core: the frame of pixel (u, v) alone (its
+// U_LO, V_LO moved to the pixel, 1 x 1) on a fresh board, every sample the
+// datapath composites read off the core's probe ports (sim/board_rc.h
+// RcTestPorts): index its ordinal among the ray's composited samples, k
+// its step, cycle the edge that took it, entry the table entry it took,
+// accum the accumulators after it; voxel the software's value at k (the
+// contract's trilinear sample). Skipping and early termination as the
+// render's. options.fault.sample counts along this ray; options.trace_path
+// traces the frame (the volume's upload before it is not in the trace).
+// How many samples of ray (u, v) the contract composites: its samples
+// (skipping as params') up to where StopRule stops it (what the board's
+// probe should count).
+size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
+                              const RenderParams& params, uint32_t u, uint32_t v);
+
+std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
+                                       const RenderParams& params, uint32_t u, uint32_t v,
+                                       const RtlOptions& options = {});
 
 }  // namespace vrc::host
 
