@@ -36,6 +36,7 @@ struct RegressArgs {
   std::string sweep_file, out;
   std::vector<std::string> volumes, maps, engines, cores, roundings, dirs, views, faults;
   std::vector<std::string> shades, modes;  // docs/DATAPATH.md "Shading"
+  std::vector<std::string> skips, terminations;
   std::vector<int> bits;
   bool resume = false, rerun_failed = false, no_progress = false, coverage = false;
   int threads = 0;
@@ -73,6 +74,12 @@ void CheckOptionLists(const RegressArgs& a) {
     }
   }
   for (const std::string& m : a.modes) host::ParseRenderMode(m, "--modes");
+  for (const std::string& k : a.skips) {
+    if (k != "on" && k != "off") throw UsageError("--skips '" + k + "': expected on or off");
+  }
+  for (const std::string& t : a.terminations) {
+    host::AsUsageError([&] { host::ParseTermination(t, "--terminations"); });
+  }
 }
 
 // The sweep of the file, with any list an option gives in its place.
@@ -102,6 +109,8 @@ host::Sweep SweepOf(const RegressArgs& a, std::string* where) {
   if (!a.faults.empty()) s.faults = a.faults;
   if (!a.shades.empty()) s.shades = a.shades;
   if (!a.modes.empty()) s.modes = a.modes;
+  if (!a.skips.empty()) s.skips = a.skips;
+  if (!a.terminations.empty()) s.terminations = a.terminations;
   return s;
 }
 
@@ -177,7 +186,8 @@ void RegisterRegress(CLI::App& app) {
       "regress", "a sweep of cases, each checked against the software engine bit for bit");
   c->add_option("sweep", args->sweep_file,
                 "sweep file (JSON: lists volumes, maps, engines, cores, bits, roundings, "
-                "dirs, views, faults, shades, modes); the options below give or replace lists");
+                "dirs, views, faults, shades, modes, skips, terminations); the options below "
+                "give or replace lists");
   c->add_option("--out", args->out,
                 "folder of results.json, results.xml (JUnit), traces/ (and coverage/)");
   c->add_option("--volumes", args->volumes,
@@ -185,7 +195,9 @@ void RegisterRegress(CLI::App& app) {
       ->delimiter(',');
   c->add_option("--maps", args->maps, "map files, or auto (default)")->delimiter(',');
   c->add_option("--engines", args->engines, "rtl (default), systemc, software")->delimiter(',');
-  c->add_option("--cores", args->cores, "rtl: single (default), interleaved, improved")->delimiter(',');
+  c->add_option("--cores", args->cores,
+                "rtl: single (default), interleaved, improved, raycast (views only)")
+      ->delimiter(',');
   c->add_option("--bits", args->bits, "widths 8..16 (default 12)")
       ->delimiter(',')
       ->check(CLI::Range(host::kMinBits, host::kMaxBits));
@@ -207,11 +219,18 @@ void RegisterRegress(CLI::App& app) {
                 "engines with a shading stage, never with mip/minip")
       ->delimiter(';');
   c->add_option("--modes", args->modes, "composite (default), mip, minip")->delimiter(',');
+  c->add_option("--skips", args->skips, "empty-space skipping: on (default), off (brute force)")
+      ->delimiter(',');
+  c->add_option("--terminations", args->terminations,
+                "early ray termination: exact (default: no threshold), or lossy thresholds "
+                "in (0, 1] as --ert-threshold (e.g. exact,0.5); composite only")
+      ->delimiter(',');
   c->add_flag("--coverage", args->coverage,
               "run the rtl cases on the coverage model (line, toggle and functional "
               "coverage of rtl/): one file a case in coverage/cases/, merged by "
               "verilator_coverage into coverage/merged.dat and coverage/annotated/, the "
-              "summary in results.json; single core, widths of VRC_COVERAGE_WIDTHS, no faults");
+              "summary in results.json; the single or the ray-casting core, widths of "
+              "VRC_COVERAGE_WIDTHS, no faults");
   c->add_flag("--resume", args->resume, "skip the cases results.json already has");
   c->add_flag("--rerun-failed", args->rerun_failed, "run again only the cases that failed");
   c->add_option("--threads", args->threads, "one process: cases at once (0 = all cores)");

@@ -16,6 +16,8 @@
 #include "host/engines/registry.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
+#include "host/parallel/sweep.h"
 #include "host/io/generate.h"
 #include "host/io/load_volume.h"
 
@@ -72,8 +74,9 @@ int64_t FirstBadSample(const Volume& vol, const MapTable& map, const RenderParam
                        uint32_t u, uint32_t v, RtlOptions opt, const std::string& trace,
                        const std::string& core) {
   opt.trace_path = trace;
-  // The improved core's ray re-runs on it (shaded too).
-  if (core == "improved") opt.core = core;
+  // The improved core's ray re-runs on it (shaded too), the ray-casting
+  // core's on it (a frame of that one pixel).
+  if (core == "improved" || core == "raycast") opt.core = core;
   const std::vector<RaySample> rtl = ProbeRay(vol, map, p, u, v, opt);
   if (p.shaded()) {
     // A shaded ray against itself re-run without the fault: the first
@@ -91,6 +94,12 @@ int64_t FirstBadSample(const Volume& vol, const MapTable& map, const RenderParam
   for (const RaySample& s : rtl) {
     p.datapath.Sample(sw, map.entry(s.voxel));
     if (sw != s.accum) return s.index;
+  }
+  // The ray-casting core's ray may agree sample for sample and stop too
+  // early or too late: the first sample it should or should not have taken.
+  if (core == "raycast") {
+    const size_t want = RaycastContractSamples(vol, map, p, u, v);
+    if (want != rtl.size()) return static_cast<int64_t>(std::min(want, rtl.size()));
   }
   return -1;
 }
@@ -147,6 +156,8 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
   p.shade = MakeShadeSetup(shade, *vol, view_req, true);
   p.datapath = test.datapath;
   p.threads = 1;
+  p.skip = c.skip != "off";
+  p.ert_threshold = ParseTermination(c.termination, "terminations");
   p = Validate(*vol, map, p);
   // At a view the engine counts a fault's sample among the samples it
   // sends, which skipping thins out; brute force, it is the ray's own
@@ -222,12 +233,18 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
                   std::to_string(report.v) + ") but was masked: every pixel agrees";
     return res;
   }
-  // Caught: where the engine says it struck, for a flip, to the sample.
-  const bool flip = test.rtl.fault.kind == FaultSpec::Kind::kFlip;
+  // Caught: where the engine says it struck, for a flip, to the sample (a
+  // flip of one of the ray-casting core's registers stays, as a stuck bit:
+  // its effect may show later, in a later ray).
+  const bool flip = test.rtl.fault.kind == FaultSpec::Kind::kFlip &&
+                    !FaultRegIsRaycast(test.rtl.fault.reg);
   RtlOptions probe;
   probe.inject = true;
   probe.fault = test.rtl.fault;
-  probe.fault.sample = flip ? report.ray_sample : 0;
+  probe.fault.sample =
+      flip || (FaultRegIsRaycast(test.rtl.fault.reg) && res.u == report.u && res.v == report.v)
+          ? report.ray_sample
+          : 0;
   if (flip && (res.u != report.u || res.v != report.v)) {
     res.status = "fail";
     res.message = "fault " + spec + " reported at pixel (" + std::to_string(report.u) + ", " +

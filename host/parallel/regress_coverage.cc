@@ -15,6 +15,7 @@
 #include "host/core/error.h"
 #include "host/core/subprocess.h"
 #include "host/engines/rtl/rtl_engine.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
 
 namespace vrc::host {
 
@@ -91,13 +92,6 @@ json ToolFigures(const std::string& out) {
 }  // namespace
 
 void CheckCoverageSweep(const Sweep& s, const std::string& where) {
-  const std::vector<int> widths = RtlCoverageWidths();
-  std::string built;
-  for (int w : widths) built += (built.empty() ? "" : ", ") + std::to_string(w);
-  if (built.empty())
-    built =
-        "none: configure with -DVRC_REGRESS_COVERAGE=ON and "
-        "VRC_COVERAGE_WIDTHS among VRC_RTL_WIDTHS";
   for (const std::string& e : s.engines) {
     if (e != "rtl") {
       throw Error("--coverage: " + where + ": engines \"" + e +
@@ -105,16 +99,25 @@ void CheckCoverageSweep(const Sweep& s, const std::string& where) {
     }
   }
   for (const std::string& c : s.cores) {
-    if (c != "single") {
+    if (c != "single" && c != "raycast") {
       throw Error("--coverage: " + where + ": cores \"" + c +
-                  "\": only the single core has coverage models");
+                  "\": only the single and the ray-casting core have coverage models");
     }
-  }
-  for (int b : s.bits) {
-    if (std::find(widths.begin(), widths.end(), b) == widths.end()) {
-      throw Error("--coverage: " + where + ": bits " + std::to_string(b) +
-                  ": no coverage model of that width in this build (built: " +
-                  built + "; VRC_COVERAGE_WIDTHS)");
+    const std::vector<int> widths =
+        c == "raycast" ? RtlRaycastCoverageWidths() : RtlCoverageWidths();
+    std::string built;
+    for (int w : widths) built += (built.empty() ? "" : ", ") + std::to_string(w);
+    if (built.empty())
+      built =
+          "none: configure with -DVRC_REGRESS_COVERAGE=ON and "
+          "VRC_COVERAGE_WIDTHS among VRC_RTL_WIDTHS";
+    for (int b : s.bits) {
+      if (std::find(widths.begin(), widths.end(), b) == widths.end()) {
+        throw Error("--coverage: " + where + ": bits " + std::to_string(b) +
+                    ": no coverage model of that width in this build" +
+                    (c == "raycast" ? " of the ray-casting core" : "") + " (built: " + built +
+                    "; VRC_COVERAGE_WIDTHS)");
+      }
     }
   }
   for (const std::string& f : s.faults) {

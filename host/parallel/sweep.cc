@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -121,14 +123,17 @@ bool FaultFits(const std::string& f, const std::string& core, const std::string&
   } catch (const Error&) {
     return true;
   }
+  if (FaultRegIsRaycast(spec.reg)) return core == "raycast";
   if (!FaultRegIsStage(spec.reg)) return true;
   return core == "improved" && (spec.reg == 'm') == (mode != "composite");
 }
 
-// The (shade, mode) pairs of the product a case of fault `f` runs on an
-// engine's core (ExpandSweep's `add`).
+// The (shade, mode, skip, termination) tuples of the product a case of
+// fault `f` runs on an engine's core (ExpandSweep's `add`).
 uint64_t CasePairs(const Sweep& s, const std::string& engine, const std::string& core,
                    const std::string& f) {
+  const uint64_t exact = static_cast<uint64_t>(
+      std::count(s.terminations.begin(), s.terminations.end(), std::string("exact")));
   uint64_t n = 0;
   for (const std::string& sh : s.shades) {
     const bool active = ShadeActive(sh);
@@ -136,10 +141,17 @@ uint64_t CasePairs(const Sweep& s, const std::string& engine, const std::string&
       const bool composite = m == "composite";
       if (!EngineHasMode(engine, composite ? RenderMode::kComposite : RenderMode::kMip)) continue;
       if (active && (!composite || !EngineShades(engine, core))) continue;
-      n += FaultFits(f, core, m);
+      n += FaultFits(f, core, m) ? (composite ? s.terminations.size() : exact) : 0;
     }
   }
-  return n;
+  return n * s.skips.size();
+}
+
+// The orientations a case of an engine's core has: the ray-casting core
+// renders views only.
+uint64_t Orients(const Sweep& s, const std::string& core) {
+  if (core == "raycast") return s.views.size();
+  return std::max<uint64_t>(s.dirs.size() + s.views.size(), 1);
 }
 
 }  // namespace
@@ -179,14 +191,29 @@ ShadeText ParseShadeSpec(const std::string& spec, const std::string& where) {
   return t;
 }
 
+double ParseTermination(const std::string& t, const std::string& where) {
+  if (t == "exact") return 0;
+  double x = 0;
+  size_t used = 0;
+  try {
+    x = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != t.size() || !(x > 0 && x <= 1)) {
+    throw Error(where + " \"" + t +
+                "\": expected exact or a lossy threshold in (0, 1] (as --ert-threshold)");
+  }
+  return x;
+}
+
 uint64_t CountCases(const Sweep& s) {
   constexpr uint64_t kCap = uint64_t{1} << 62;
-  const uint64_t orients = std::max<uint64_t>(s.dirs.size() + s.views.size(), 1);
   uint64_t per_volume_map = 0;
   for (const std::string& e : s.engines) {
     for (const std::string& c : e == "rtl" ? s.cores : std::vector<std::string>{"single"}) {
       uint64_t n = TimesAtMost(s.bits.size(), s.roundings.size(), kCap);
-      n = TimesAtMost(n, orients, kCap);
+      n = TimesAtMost(n, Orients(s, c), kCap);
       uint64_t pairs = 0;  // over the faults: each with the pairs it fits
       for (const std::string& f : e == "rtl" ? s.faults : std::vector<std::string>{"none"}) {
         pairs = std::min(pairs + CasePairs(s, e, c, f), kCap + 1);
@@ -201,7 +228,9 @@ uint64_t CountCases(const Sweep& s) {
 std::string Case::Id() const {
   return volume + "|" + map + "|" + engine + "|" + core + "|" + std::to_string(bits) + "|" +
          rounding + "|" + (view.empty() ? dir : "view:" + view) + "|" + fault +
-         (shade == "off" ? "" : "|shade:" + shade) + (mode == "composite" ? "" : "|mode:" + mode);
+         (shade == "off" ? "" : "|shade:" + shade) + (mode == "composite" ? "" : "|mode:" + mode) +
+         (skip == "on" ? "" : "|skip:" + skip) +
+         (termination == "exact" ? "" : "|ert:" + termination);
 }
 
 bool IsGeneratorSpec(const std::string& s) {
@@ -233,16 +262,17 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
     throw Error(file + ": not JSON (byte " + std::to_string(e.byte) + ")");
   }
   if (!j.is_object()) throw Error(file + ": expected an object of lists");
-  static const char* kFields[] = {"volumes",   "maps", "engines", "cores", "bits",
-                                  "roundings", "dirs", "views",   "faults", "shades",
-                                  "modes"};
+  static const char* kFields[] = {"volumes",   "maps",  "engines", "cores",
+                                  "bits",      "roundings", "dirs", "views",
+                                  "faults",    "shades", "modes",   "skips",
+                                  "terminations"};
   for (const auto& [key, value] : j.items()) {
     bool known = false;
     for (const char* f : kFields) known = known || key == f;
     if (!known) {
       throw Error(file + ": unknown field \"" + key +
                   "\" (volumes, maps, engines, cores, bits, roundings, dirs, views, faults, "
-                  "shades, modes)");
+                  "shades, modes, skips, terminations)");
     }
   }
   Sweep s;
@@ -257,6 +287,8 @@ Sweep ParseSweep(const std::string& text, const std::string& file) {
   ReadList(j, "faults", file, &s.faults);
   ReadList(j, "shades", file, &s.shades);
   ReadList(j, "modes", file, &s.modes);
+  ReadList(j, "skips", file, &s.skips);
+  ReadList(j, "terminations", file, &s.terminations);
   if (s.volumes.empty()) throw Error(file + ": volumes: missing (a list of files or generators)");
   return s;
 }
@@ -313,6 +345,20 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     }
   }
   for (const std::string& m : s.modes) AsFileError([&] { ParseRenderMode(m, where + ": modes"); });
+  for (const std::string& k : s.skips) {
+    if (k != "on" && k != "off") {
+      throw Error(where + ": skips \"" + k + "\": expected on or off");
+    }
+  }
+  for (const std::string& t : s.terminations) ParseTermination(t, where + ": terminations");
+  for (const std::string& e : s.engines) {
+    if (e != "rtl") continue;
+    for (const std::string& c : s.cores) {
+      if (c == "raycast" && s.views.empty()) {
+        throw Error(where + ": cores \"raycast\": renders views only (give views)");
+      }
+    }
+  }
   // Every width, rounding, core and engine through the registry, as render
   // would take them: a width without a model is refused here.
   for (const std::string& e : s.engines) {
@@ -342,10 +388,18 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     if (!EngineHasMode(k.engine, ParseRenderMode(mode, "modes"))) return;
     if (shades_active[si] && (mode != "composite" || !EngineShades(k.engine, k.core))) return;
     if (!FaultFits(k.fault, k.core, mode)) return;
-    k.index = static_cast<int>(cases.size());
+    if (k.core == "raycast" && k.view.empty()) return;
     k.shade = s.shades[si];
     k.mode = mode;
-    cases.push_back(k);
+    for (const std::string& skip : s.skips) {
+      for (const std::string& t : s.terminations) {
+        if (t != "exact" && mode != "composite") continue;
+        k.index = static_cast<int>(cases.size());
+        k.skip = skip;
+        k.termination = t;
+        cases.push_back(k);
+      }
+    }
   };
   for (const std::string& v : s.volumes)
     for (const std::string& m : s.maps)
@@ -366,6 +420,11 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
                     if (FaultRegIsStage(fs.reg) && fs.kind != FaultSpec::Kind::kFlip) {
                       throw Error(where + ": faults \"" + f + "\": register " +
                                   FaultRegName(fs.reg) + " takes flips only");
+                    }
+                    if ((fs.reg == 'O' || fs.reg == 'L' || fs.reg == 'E') &&
+                        fs.kind == FaultSpec::Kind::kFlip) {
+                      throw Error(where + ": faults \"" + f + "\": register " +
+                                  FaultRegName(fs.reg) + " takes stuck bits only");
                     }
                   }
                   Case k;

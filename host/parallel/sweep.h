@@ -31,6 +31,12 @@ struct Sweep {
   // ("on+light=-90,0+two-sided", "go=edges"); ParseShadeSpec.
   std::vector<std::string> shades = {"off"};
   std::vector<std::string> modes = {"composite"};  // composite, mip, minip
+  // Empty-space skipping "on" or "off" (brute force, --no-skip); early ray
+  // termination "exact" (no threshold: A = ONE with skipping, never
+  // without) or a lossy threshold "T" in (0, 1] (--ert-threshold T; not
+  // with mip / minip: such cases are left out).
+  std::vector<std::string> skips = {"on"};
+  std::vector<std::string> terminations = {"exact"};
 };
 
 struct Case {
@@ -38,11 +44,13 @@ struct Case {
   std::string volume, map, engine, core, rounding, dir, fault;
   std::string view;  // "AZ,EL" for a view case (dir empty then)
   std::string shade = "off", mode = "composite";
+  std::string skip = "on", termination = "exact";
   int bits = 12;
   // "sphere:32|auto|rtl|single|12|trunc|+z|none" (a view case has
   // "view:30,20" in the direction's place; a shaded case ends in
-  // "|shade:SPEC", a MIP or MinIP one in "|mode:mip"): the case's name in the
-  // result files, the same at any rank count.
+  // "|shade:SPEC", a MIP or MinIP one in "|mode:mip", one without skipping
+  // in "|skip:off", one with a lossy threshold in "|ert:T"): the case's name
+  // in the result files, the same at any rank count.
   std::string Id() const;
 };
 
@@ -58,6 +66,10 @@ ShadeText ParseShadeSpec(const std::string& spec, const std::string& where);
 inline constexpr uint64_t kMaxSweepCases = 100000;
 inline constexpr size_t kMaxSweepDepth = 8;
 
+// A terminations entry as --ert-threshold's value: 0 for "exact", else the
+// threshold in (0, 1]. Throws Error naming `where` and the entry.
+double ParseTermination(const std::string& t, const std::string& where);
+
 // The number of cases ExpandSweep makes of `s`, without making them (held
 // at 2^62 + 1 past 2^62).
 uint64_t CountCases(const Sweep& s);
@@ -69,7 +81,8 @@ Sweep ParseSweep(const std::string& json_text, const std::string& file);
 // The cases, in a fixed order; more than kMaxSweepCases are refused with
 // one line naming their count, before any is made (volumes outermost, then
 // faults, shades and modes innermost, the views after the directions; cores
-// and faults only for the rtl engine; a shaded case, or one of gradient
+// and faults only for the rtl engine; the ray-casting core's cases at the
+// views only, its registers' faults on it only; a shaded case, or one of gradient
 // opacity, neither with mip/minip nor on an engine without a shading stage:
 // such pairs of the product are left out). Each value is checked first, so that
 // a case that cannot run is refused before any runs: an engine without

@@ -170,6 +170,7 @@ const Accepts kAccepts[] = {
     {"*", "--gradient-opacity", kEmpty}, {"*", "--mode", kEmpty},
     {"render", "--values-out", kEmpty},
     {"regress", "--shades", kNone}, {"regress", "--modes", kNone},
+    {"regress", "--skips", kNone}, {"regress", "--terminations", kNone},
     // The volume whose values --points are in: an input file.
     {"map edit", "--from", kAll},
 };

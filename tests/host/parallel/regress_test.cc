@@ -551,7 +551,7 @@ TEST(RegressCoverage, WhatHasNoCoverageModelIsRefusedBeforeAnyCaseRuns) {
   TempDir t;
   std::vector<std::pair<std::string, std::string>> bad = {
       {"--engines systemc", "engines \"systemc\": only the rtl engine"},
-      {"--cores interleaved", "cores \"interleaved\": only the single core"},
+      {"--cores interleaved", "cores \"interleaved\": only the single and the ray-casting core"},
       {"--faults flip:a:2@3", "faults \"flip:a:2@3\""},
   };
   // A width with a model but no coverage model, when the build has one.
