@@ -39,6 +39,9 @@ struct Fault {
   Kind kind = kFlip;
   int bit = 0;
   uint64_t sample = 0;
+  // The ray-casting board's (sim/board_rc.h): on from the moment it is
+  // armed, before any sample; sample is then ignored.
+  bool at_start = false;
 };
 
 // The accumulators {A, Cr, Cg, Cb} the software engine expects after a

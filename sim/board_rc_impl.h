@@ -165,6 +165,13 @@ class BoardRc final : public Board, public RcTestPorts {
     fired_ = false;
     fault_cycle_ = 0;
     Port(false);
+    if (f.at_start) {
+      // On now, before any sample (a flip of an accumulator: never).
+      fired_ = true;
+      fault_cycle_ = cycles_;
+      if (!(f.reg <= Fault::kB && f.kind == Fault::kFlip)) Port(true);
+      top_->eval();
+    }
     // A fault may break the RTL's own assertions: report them and go on.
     ctx_->errorLimit(INT_MAX);
   }

@@ -223,6 +223,7 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
       break;
     }
   }
+  bool explained = marker >= 0;
   if (marker < 0 && raycast) {
     // Every sample the board took agrees: it took too few or too many.
     const size_t want = host::RaycastContractSamples(vol, map, p, u, v);
@@ -233,9 +234,10 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
           rtl.size(), want, host::StopRule(p).at);
       if (!rtl.empty()) c->marker_ns = static_cast<long long>(rtl.back().trace_ns());
       marker = c->marker_ns;
+      explained = true;
     }
   }
-  if (marker < 0) c->failure += "  the ray re-run alone agrees sample for sample\n";
+  if (!explained) c->failure += "  the ray re-run alone agrees sample for sample\n";
   if (!trace_dir.empty()) {
     const std::string title = Printf("vrc compare: ray (%u, %u) re-run alone, B %d, %s", u, v,
                                      p.datapath.bits, host::RoundingName(p.datapath.rounding)) +
@@ -256,7 +258,7 @@ bool ReportSample(const host::Volume& vol, const host::MapTable& map,
     c->failure += Printf("  waveform %s, GTKWave save file %s (opens on the marker)\n",
                          c->waveform.c_str(), c->gtkw.c_str());
   }
-  return marker >= 0;
+  return explained;
 }
 
 // How to re-run the differing ray (u, v) alone: with the fault where it
@@ -283,6 +285,8 @@ host::RtlOptions ProbeOptions(const host::RtlOptions& o, const host::FaultReport
     probe.inject = false;
   } else {
     probe.fault.sample = 0;  // a stuck bit is stuck from the start
+    // The ray-casting core's frame of the ray: on as it starts.
+    probe.fault.at_start = core == "raycast";
   }
   return probe;
 }

@@ -215,7 +215,7 @@ std::string RaycastGtkw(const std::string& dumpfile, int bits, long long marker_
     g.Trace(kBit, ca + "in_valid_i", "cell in");
     g.Trace(kBit, ca + "in_ready_o", "cell taken");
     g.Trace(kBit, ca + "out_valid_o", "corners out");
-    g.Trace(kHex, ca + "out_vox_o[127:0]", "corners 7..0");
+    g.Trace(kHex, ca + "out_vox_o[127:0]", "corners, corner 0 low");
     g.Trace(kDec, ca + "cnt_hits_o[31:0]", "hits");
     g.Trace(kDec, ca + "cnt_misses_o[31:0]", "misses", 1);
     g.Trace(kBit, ca + "req_valid_o", "burst asked");

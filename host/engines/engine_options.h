@@ -48,6 +48,10 @@ struct FaultSpec {
   char reg = 'a';
   int bit = 0;
   uint64_t sample = 0;
+  // The ray-casting core's: on already as the frame starts, not after
+  // `sample` (a probe's re-run of a ray after the one the fault struck in:
+  // a stuck bit, or a held register's flip, was there from its start).
+  bool at_start = false;
 };
 
 // "KIND:REG:BIT@SAMPLE": KIND flip, stuck0 or stuck1; REG a, r, g, b, or

@@ -241,10 +241,11 @@ CaseResult RunCase(const Case& c, const std::string& trace_dir,
   RtlOptions probe;
   probe.inject = true;
   probe.fault = test.rtl.fault;
+  const bool same_ray = res.u == report.u && res.v == report.v;
   probe.fault.sample =
-      flip || (FaultRegIsRaycast(test.rtl.fault.reg) && res.u == report.u && res.v == report.v)
-          ? report.ray_sample
-          : 0;
+      flip || (FaultRegIsRaycast(test.rtl.fault.reg) && same_ray) ? report.ray_sample : 0;
+  // The ray-casting core's frame of a later ray: the fault on as it starts.
+  probe.fault.at_start = c.core == "raycast" && !same_ray;
   if (flip && (res.u != report.u || res.v != report.v)) {
     res.status = "fail";
     res.message = "fault " + spec + " reported at pixel (" + std::to_string(report.u) + ", " +

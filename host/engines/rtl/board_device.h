@@ -66,6 +66,7 @@ inline sim::Fault ToSimFault(const FaultSpec& f) {
                                                 : sim::Fault::kStuck1;
   s.bit = f.bit;
   s.sample = f.sample;
+  s.at_start = f.at_start;
   return s;
 }
 

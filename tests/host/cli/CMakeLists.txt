@@ -5,6 +5,8 @@ vrc_test(cli_render_tests SOURCES cli_render_test.cc LIBS vrc_io vrc_engine_soft
 vrc_test(cli_map_tests SOURCES cli_map_test.cc LIBS vrc_core PkgConfig::OIIO)
 vrc_test(hostile_tests SOURCES hostile_cli_test.cc LIBS vrc_io PkgConfig::OIIO LABELS io)
 vrc_test(compare_tests SOURCES compare_test.cc LIBS vrc_core)
+# compare, faults, traces and regress on the ray-casting core (issue 29).
+vrc_test(compare_rc_tests SOURCES compare_rc_test.cc LIBS vrc_core)
 # `vrc --version`, help, suggestions, exit codes (issue 16).
 vrc_test(cli_usage_tests SOURCES cli_usage_test.cc ${PROJECT_SOURCE_DIR}/host/cli/suggest.cc)
 target_compile_definitions(cli_usage_tests PRIVATE VRC_TEST_VERSION="${PROJECT_VERSION}"

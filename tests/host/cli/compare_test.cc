@@ -16,6 +16,7 @@
 #include "host/core/geometry.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
+#include "tests/host/cli/compare_util.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
 #include "tests/host/vcd_util.h"
@@ -23,12 +24,12 @@
 namespace vrc {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::AccumAfter;
+using test::GtkwSignals;
+using test::GtkwView;
+using test::NumberAfter;
+using test::ReadGtkwView;
+using test::ReadText;
 
 class CompareCli : public ::testing::Test {
  protected:
@@ -158,57 +159,6 @@ TEST_F(CompareCli, TraceDirWritesTheRaysWaveformAndAMarkedSaveFile) {
   EXPECT_NE(g.find("u_opacity.acc_q[11:0]"), std::string::npos) << g;
   EXPECT_NE(g.find("-datapath"), std::string::npos) << g;
   EXPECT_EQ(g.find("\n*-4.500000 -1 "), std::string::npos) << "no marker set: " << g;
-}
-
-// What a save file's `*ZOOM MARKER A B ...` line and [timestart] say.
-struct GtkwView {
-  double zoom = 0;
-  long long marker = -1, marker_a = -1, start = -1;
-};
-GtkwView ReadGtkwView(const std::string& g) {
-  GtkwView v;
-  std::istringstream in(g);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("[timestart] ", 0) == 0) v.start = std::stoll(line.substr(12));
-    if (line.rfind("*", 0) == 0) {
-      std::istringstream f(line.substr(1));
-      f >> v.zoom >> v.marker >> v.marker_a;
-    }
-  }
-  return v;
-}
-
-// The number after `key` in `text`, or -1.
-long long NumberAfter(const std::string& text, const std::string& key) {
-  const size_t at = text.find(key);
-  return at == std::string::npos ? -1 : std::stoll(text.substr(at + key.size()));
-}
-
-// "A 1 Cr 2 Cg 3 Cb 4" after `key` as {A, Cr, Cg, Cb}.
-std::vector<long long> AccumAfter(const std::string& text, const std::string& key) {
-  std::vector<long long> v;
-  const size_t at = text.find(key);
-  if (at == std::string::npos) return v;
-  std::istringstream in(text.substr(at + key.size()));
-  std::string name;
-  long long x;
-  while (v.size() < 4 && in >> name >> x) v.push_back(x);
-  return v;
-}
-
-// The signal names a save file shows (its trace lines, less aliases and
-// ranges), as test::Vcd names them.
-std::vector<std::string> GtkwSignals(const std::string& g) {
-  std::vector<std::string> out;
-  std::istringstream in(g);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || std::string("[*@-").find(line[0]) != std::string::npos) continue;
-    if (line[0] == '+') line = line.substr(line.find("} ") + 2);
-    out.push_back(line.substr(0, line.find('[')));
-  }
-  return out;
 }
 
 // The save file opens on the failing sample: the markers at its time in
