@@ -86,6 +86,9 @@ void CheckRcFault(const FaultSpec& f, int bits) {
 // What the options ask of the core, checked before a board exists.
 void CheckOptions(const RtlOptions& o, int bits) {
   CheckTracePath(o.trace_path, true);
+  if (o.trace_window.on) {
+    throw UsageError("--trace-window: the single core's only (--core raycast traces the frame)");
+  }
   if (o.inject) CheckRcFault(o.fault, bits);
   if (!o.coverage_path.empty()) {
     const std::vector<int> cov = RtlRaycastCoverageWidths();

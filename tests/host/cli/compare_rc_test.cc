@@ -165,6 +165,14 @@ TEST_F(CompareRc, FaultsTheCoreCannotTakeAreRefusedInOneLine) {
     EXPECT_EQ(r.code, 2) << bad << ": " << r.out << r.err;
     EXPECT_TRUE(r.OneLineError()) << bad << ": " << r.err;
   }
+  // A trace window is the single core's: the ray-casting core traces its frame.
+  const test::CliResult w = Run("render " + vol_ + " --map " + map_ +
+                                " --engine rtl --core raycast --view 30,20 --trace-window "
+                                "0:1,0:1 --trace " + tmp_.File("t.fst") + " -o " +
+                                tmp_.File("t.png"));
+  EXPECT_EQ(w.code, 2) << w.out << w.err;
+  EXPECT_TRUE(w.OneLineError()) << w.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp_.File("t.fst")));
   // The core's registers are its own.
   const test::CliResult r = Run("compare " + vol_ + " --map " + map_ +
                                 " --view 30,20 --inject-fault stuck0:stop:3@0");
