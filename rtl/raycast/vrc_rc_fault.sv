@@ -51,15 +51,6 @@ module vrc_rc_fault #(
   logic [161:0] one;
   assign one = 162'(1) << bit_i;
 
-  function automatic logic [161:0] apply(input logic [161:0] d, input logic [161:0] m,
-                                         input logic [1:0] kind);
-    case (kind)
-      2'd0:    return d ^ m;
-      2'd1:    return d & ~m;
-      2'd2:    return d | m;
-      default: return d;
-    endcase
-  endfunction
 
   logic [161:0] m_stop, m_basis, m_range, m_occ, m_vox, m_entry;
   assign m_stop  = reg_i == FaultStop ? one : '0;
@@ -69,14 +60,29 @@ module vrc_rc_fault #(
   assign m_vox   = reg_i == FaultLine ? one : '0;
   assign m_entry = reg_i == FaultEntry ? one : '0;
 
-  logic [161:0] r_stop, r_range, r_occ, r_vox, r_entry;
-  assign r_stop     = apply(162'(stop_at_i), m_stop, kind_i);
-  assign r_range    = apply(162'(range_i), m_range, kind_i);
-  assign r_occ      = apply(162'(occ_skip_i), m_occ, kind_i);
-  assign r_vox      = apply(162'(vox_i), m_vox, kind_i);
-  assign r_entry    = apply(162'(entry_i), m_entry, kind_i);
+  // A value with the fault's mask m: flipped, cleared or set.
+  logic flip, clr, set;
+  assign flip = kind_i == 2'd0;
+  assign clr  = kind_i == 2'd1;
+  assign set  = kind_i == 2'd2;
+  logic [161:0] d_stop, d_range, d_occ, d_vox, d_entry;
+  logic [161:0] r_stop, r_range, r_occ, r_vox, r_entry, r_basis;
+  assign d_stop  = 162'(stop_at_i);
+  assign d_range = 162'(range_i);
+  assign d_occ   = 162'(occ_skip_i);
+  assign d_vox   = 162'(vox_i);
+  assign d_entry = 162'(entry_i);
+  assign r_stop  = flip ? d_stop ^ m_stop : clr ? d_stop & ~m_stop : set ? d_stop | m_stop : d_stop;
+  assign r_range = flip ? d_range ^ m_range : clr ? d_range & ~m_range
+                 : set ? d_range | m_range : d_range;
+  assign r_occ   = flip ? d_occ ^ m_occ : clr ? d_occ & ~m_occ : set ? d_occ | m_occ : d_occ;
+  assign r_vox   = flip ? d_vox ^ m_vox : clr ? d_vox & ~m_vox : set ? d_vox | m_vox : d_vox;
+  assign r_entry = flip ? d_entry ^ m_entry : clr ? d_entry & ~m_entry
+                 : set ? d_entry | m_entry : d_entry;
+  assign r_basis = flip ? basis_i ^ m_basis : clr ? basis_i & ~m_basis
+                 : set ? basis_i | m_basis : basis_i;
   assign stop_at_o  = r_stop[16:0];
-  assign basis_o    = apply(basis_i, m_basis, kind_i);
+  assign basis_o    = r_basis;
   assign range_o    = r_range[79:0];
   assign occ_skip_o = r_occ[0];
   assign vox_o      = r_vox[127:0];
