@@ -24,4 +24,5 @@ raycast/vrc_rc_cache_nb.sv
 raycast/vrc_rc_sdram_check.sv
 raycast/vrc_rc_sdram.sv
 raycast/vrc_rc_regs.sv
+raycast/vrc_rc_fault.sv
 raycast/vrc_rc_top.sv

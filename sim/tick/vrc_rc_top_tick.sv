@@ -66,6 +66,14 @@ module vrc_rc_top_tick #(
     bus_ready_o <= ready;
   end
 
+  // The core's test ports (faults, probes): tied off, a render has none.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic                  unused_take;
+  logic [15:0]           unused_pix;
+  logic [31:0]           unused_entry;
+  logic [4*AccWidth-1:0] unused_acc;
+  /* verilator lint_on UNUSEDSIGNAL */
+
   vrc_rc_top #(
     .AccWidth(AccWidth)
   ) u_core (
@@ -101,6 +109,13 @@ module vrc_rc_top_tick #(
     .sdram_dqm_o,
     .sdram_dq_o,
     .sdram_dq_oe_o,
-    .sdram_dq_i
+    .sdram_dq_i,
+    .fault_reg_i(4'd0),
+    .fault_kind_i(2'd0),
+    .fault_bit_i(8'd0),
+    .probe_take_o(unused_take),
+    .probe_pix_o(unused_pix),
+    .probe_entry_o(unused_entry),
+    .probe_acc_o(unused_acc)
   );
 endmodule
