@@ -34,8 +34,9 @@ iverilog -g2012 -DVRC_ASSERT -s vrc_rc_top_tb -o "$out/tb.vvp" "${files[@]}" \
   "$tree/tests/cross_sim/vrc_rc_top_tb.sv" > "$out/iverilog.log" 2>&1 || {
   grep -v -E 'sorry: (constant selects|Case unique)|cannot be synthesized' "$out/iverilog.log" >&2; exit 1; }
 start=$(date +%s)
-# Icarus 11 loops in zero simulated time once the core starts a frame
-# (docs/VERIFICATION.md): a time limit, so that the run fails, not hangs.
+# A time limit, so that a replay stuck in zero simulated time (as Icarus 11
+# was before vrc_rc_regs.sv lost its glitching always_comb blocks,
+# docs/VERIFICATION.md) fails, not hangs; the frame takes some 15 s.
 rc=0
 timeout "${VRC_RC_XSIM_TIMEOUT:-1200}" vvp -n "$out/tb.vvp" +vectors="$out/vectors.txt" > "$out/vvp.log" 2>&1 || rc=$?
 if [ "$rc" = 124 ]; then echo "rc cross-sim: TIMEOUT: Icarus did not finish in ${VRC_RC_XSIM_TIMEOUT:-1200} s" >&2; exit 1; fi

@@ -136,11 +136,9 @@ module vrc_rc_regs #(
   // The most pixels of the frame SHADE asks for: the reflectance map and
   // the values take SRAM words above the image's.
   logic [29:0] max_pixels;
-  always_comb begin
-    max_pixels = 30'(vrc_rc_pkg::RC_PIXELS);
-    if (shade_q[vrc_rc_pkg::RC_SHADE_REFL]) max_pixels = 30'(vrc_rc_pkg::RC_PIXELS_SHADED);
-    if (shade_q[vrc_rc_pkg::RC_SHADE_VALUES]) max_pixels = 30'(vrc_rc_pkg::RC_PIXELS_VALUES);
-  end
+  assign max_pixels = shade_q[vrc_rc_pkg::RC_SHADE_VALUES] ? 30'(vrc_rc_pkg::RC_PIXELS_VALUES)
+                    : shade_q[vrc_rc_pkg::RC_SHADE_REFL]   ? 30'(vrc_rc_pkg::RC_PIXELS_SHADED)
+                    : 30'(vrc_rc_pkg::RC_PIXELS);
   // A SHADE word it can run: a mode of 0 .. 2, r of 8 .. 16.
   logic [4:0] w_bits;
   logic       shade_ok;
@@ -148,66 +146,47 @@ module vrc_rc_regs #(
   assign shade_ok = bus_wdata_i[vrc_rc_pkg::RC_SHADE_MODE +: 2] != 2'd3 && w_bits >= 5'd8 &&
                     w_bits <= 5'd16 && bus_wdata_i[31:13] == '0 && bus_wdata_i[7:5] == '0;
 
+  // Continuous assignments, not always_comb blocks with a default then an
+  // override: under Icarus 11 such a block's output changes twice each
+  // time it runs, and two of them woke each other in zero time at START
+  // (docs/VERIFICATION.md).
   logic reg_writable;
-  always_comb begin
-    reg_writable = 1'b0;
-    if (reg_page) begin
-      unique case (reg_idx)
-        vrc_rc_pkg::RC_REG_CTRL, vrc_rc_pkg::RC_REG_STATUS, vrc_rc_pkg::RC_REG_START, vrc_rc_pkg::RC_REG_STOP_AT, vrc_rc_pkg::RC_REG_SIZE,
-        vrc_rc_pkg::RC_REG_UPLOAD, vrc_rc_pkg::RC_REG_SHADE,
-        vrc_rc_pkg::RC_REG_REFL_ZERO: reg_writable = 1'b1;
-        default: reg_writable = (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X && reg_idx <= vrc_rc_pkg::RC_REG_U_LO + 6'd3);
-      endcase
-    end
-  end
+  assign reg_writable =
+      reg_page && (reg_idx == vrc_rc_pkg::RC_REG_CTRL || reg_idx == vrc_rc_pkg::RC_REG_STATUS ||
+                   reg_idx == vrc_rc_pkg::RC_REG_START || reg_idx == vrc_rc_pkg::RC_REG_STOP_AT ||
+                   reg_idx == vrc_rc_pkg::RC_REG_SIZE || reg_idx == vrc_rc_pkg::RC_REG_UPLOAD ||
+                   reg_idx == vrc_rc_pkg::RC_REG_SHADE ||
+                   reg_idx == vrc_rc_pkg::RC_REG_REFL_ZERO ||
+                   (reg_idx >= vrc_rc_pkg::RC_REG_DIM_X &&
+                    reg_idx <= vrc_rc_pkg::RC_REG_U_LO + 6'd3));
 
   // Whether a write is refused (PROTO_ERR), decided as it is taken.
-  logic refuse;
+  logic refuse, refuse_reg;
   logic [24:0] up_next;
   assign up_next = {1'b0, up_addr_q} + 25'd8;
-  always_comb begin
-    refuse = 1'b0;
-    if (in_reg) begin
-      if (!reg_writable) begin
-        refuse = 1'b1;
-      end else if (reg_idx == vrc_rc_pkg::RC_REG_STATUS) begin
-        refuse = 1'b0;
-      end else if (reg_idx == vrc_rc_pkg::RC_REG_START) begin
-        refuse = frame_i || !init_done_i || pixels == '0 || pixels > max_pixels ||
-                 up_cnt_q != 2'd0;
-      end else if (reg_idx == vrc_rc_pkg::RC_REG_SHADE) begin
-        refuse = frame_i || !shade_ok;
-      end else if (reg_idx == vrc_rc_pkg::RC_REG_UPLOAD) begin
-        refuse = frame_i || bus_wdata_i[2:0] != 3'd0 || bus_wdata_i[31:24] != 8'd0;
-      end else begin
-        refuse = frame_i;
-      end
-    end else if (in_occ) begin
-      refuse = frame_i || bus_addr_i[16:13] != 4'd0;
-    end else if (in_gop) begin
-      refuse = frame_i;
-    end else if (in_up) begin
-      refuse = frame_i || !up_ok_q;
-    end else begin
-      refuse = frame_i;
-    end
-  end
+  assign refuse_reg =
+      !reg_writable ? 1'b1
+    : reg_idx == vrc_rc_pkg::RC_REG_STATUS ? 1'b0
+    : reg_idx == vrc_rc_pkg::RC_REG_START ?
+        frame_i || !init_done_i || pixels == '0 || pixels > max_pixels || up_cnt_q != 2'd0
+    : reg_idx == vrc_rc_pkg::RC_REG_SHADE ? frame_i || !shade_ok
+    : reg_idx == vrc_rc_pkg::RC_REG_UPLOAD ?
+        frame_i || bus_wdata_i[2:0] != 3'd0 || bus_wdata_i[31:24] != 8'd0
+    : frame_i;
+  assign refuse = in_reg ? refuse_reg
+                : in_occ ? frame_i || bus_addr_i[16:13] != 4'd0
+                : in_up  ? frame_i || !up_ok_q
+                : frame_i;  // in_gop and the rest
 
   // Ready: the register page and a refused access at once; an upload word
   // once the burst buffer has room; START once the last burst is in SDRAM;
   // a window write at once, a window read when its word is here.
-  always_comb begin
-    bus_ready_o = 1'b1;
-    if (bus_re_i && in_win && !frame_i) begin
-      bus_ready_o = win_q == WinData;
-    end else if (bus_we_i && in_up && !refuse) begin
-      bus_ready_o = !up_full_q;
-    end else if (bus_we_i && in_reg && reg_idx == vrc_rc_pkg::RC_REG_START && !refuse) begin
-      bus_ready_o = !up_full_q;
-    end else if (bus_re_i && reg_page && reg_idx == vrc_rc_pkg::RC_REG_WAIT) begin
-      bus_ready_o = !frame_i;
-    end
-  end
+  assign bus_ready_o =
+      (bus_re_i && in_win && !frame_i) ? win_q == WinData
+    : (bus_we_i && in_up && !refuse) ? !up_full_q
+    : (bus_we_i && in_reg && reg_idx == vrc_rc_pkg::RC_REG_START && !refuse) ? !up_full_q
+    : (bus_re_i && reg_page && reg_idx == vrc_rc_pkg::RC_REG_WAIT) ? !frame_i
+    : 1'b1;
 
   // Register reads.
   logic [31:0]  reg_rdata;

@@ -377,7 +377,7 @@ module vrc_rc_top #(
   logic [17:0]    val_addr;
   logic [PXW:0]   npix;
   logic [15:0]    inflight_q;
-  logic           drained, wr_zero, wr_take, wr_start;
+  logic           drained, wr_zero, wr_take, wr_start, wr_step;
   assign npix = (PXW + 1)'(32'(width) * 32'(height));
   assign drained = rg_seen_done_q && !rg_busy && !rg_start_q && !f_valid_q && !p_valid_q &&
                    inflight_q == '0 && !t1_valid_q && !t2_valid_q && !t3_valid_q && !cap_q;
@@ -392,9 +392,12 @@ module vrc_rc_top #(
   assign wr_want  = wr_start || wr_q != WrIdle;
   assign done_set = frame_q && drained && wr_q == WrIdle && !pb_valid_q &&
                     {1'b0, next_pix_q} == npix;
+  // (A net, not the port's expression: Icarus 11 takes enum names in a port
+  // connection for implicit wires.)
+  assign wr_step  = frame_q && ((wr_q == WrSecond && !vals_on) || wr_q == WrValue);
   vrc_rc_pixorder #(.Strips(RayStrips), .StripLog2(StripLog2), .PXW(PXW)) u_pixorder (
     .clk_i, .rst_ni, .width_i(width), .height_i(height), .start_i(start),
-    .step_i(frame_q && ((wr_q == WrSecond && !vals_on) || wr_q == WrValue)), .p_o(wr_p));
+    .step_i(wr_step), .p_o(wr_p));
 
   // --- the SRAM pins: from registers only ---------------------------------
   logic [16:0] s_addr_q;

@@ -41,9 +41,8 @@ set_tests_properties(verif_mutate_one PROPERTIES LABELS verif TIMEOUT 300)
 # its bus accesses; tests/cross_sim/vrc_rc_top_tb.sv replays them into
 # vrc_rc_top under Icarus with behavioural SDRAM and SRAM models and
 # compares every read (the image words among them) and the clock count.
-# 66,500 clocks (the SDRAM's 100 us power-up is 13,300 of them), minutes
-# of Icarus, so `slow`: `make cross-sim` runs it. It FAILS for now: Icarus
-# 11 loops in zero time at the replay's first START (docs/VERIFICATION.md).
+# Some 64,300 clocks (the SDRAM's 100 us power-up is 13,358 of them), some
+# 15 s of Icarus, so `slow`: `make cross-sim` runs it.
 if(12 IN_LIST VRC_RC_WIDTHS)
   add_executable(rc_xsim_record rc_xsim_record.cc)
   target_link_libraries(rc_xsim_record PRIVATE vrc_driver vrc_engine_api vrc_sim)

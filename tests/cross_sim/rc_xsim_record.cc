@@ -122,8 +122,8 @@ int Run(const char* path, int bits) {
   RcDriver drv(pci);
   drv.Probe(bits);
   // First what the board must refuse (STATUS.PROTO_ERR, nothing changed),
-  // each followed by a read of STATUS and its clear: upload data without
-  // an address, an upload past the SDRAM, read-only and
+  // each followed by a read of STATUS and its clear: an unaligned UPLOAD,
+  // upload data without an address, an upload past the SDRAM, read-only and
   // unknown registers, writes while a frame (64 x 64 rays of the reset
   // registers) runs, a window read then, a START of too many pixels. The
   // replay compares every STATUS word, so the checks of vrc_rc_regs are
@@ -136,9 +136,8 @@ int Run(const char* path, int bits) {
   };
   const uint32_t junk[8] = {0xffffffff, 0x12345678, 0xffffffff, 0x9abcdef0,
                             0xffffffff, 0x0f0f0f0f, 0xffffffff, 0xf0f0f0f0};
-  // (Not an unaligned UPLOAD: a refused write to UPLOAD sends Icarus 11 into
-  // a loop in zero time, docs/VERIFICATION.md; after the reset no address
-  // is armed, so the data below is refused all the same.)
+  pci.Write(rc::kUpload, 4);
+  refused_here();
   pci.WriteBlock(rc::kUploadWindow, junk, 8);
   refused_here();
   pci.Write(rc::kUpload, (1u << 24) - 8);
@@ -187,8 +186,8 @@ int Run(const char* path, int bits) {
     std::fprintf(stderr, "rc_xsim_record: %s: write failed\n", path);
     return 1;
   }
-  if (samples == 0 || img.data.empty() || refused != 10 || !busy || !still_busy) {
-    std::fprintf(stderr, "rc_xsim_record: the Verilated core: %u samples, %d of 10 refusals "
+  if (samples == 0 || img.data.empty() || refused != 11 || !busy || !still_busy) {
+    std::fprintf(stderr, "rc_xsim_record: the Verilated core: %u samples, %d of 11 refusals "
                  "flagged, busy %d %d\n", samples, refused, busy, still_busy);
     return 1;
   }
