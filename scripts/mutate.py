@@ -334,7 +334,7 @@ MUTANTS = [
      [(r"p >= lo_q16 && p <= hi_q16", "p >= lo_q16 && p < hi_q16")], RTL_RC,
      "the box's far face not inside"),
     ("rc_raygen_pixel_steps_v", "rtl/raycast/vrc_rc_raygen.sv",
-     [(r": vadd\(base_q, vext\(u_i\)\)", ": vadd(base_q, vext(v_i))")], RTL_RC,
+     [(r"\? vadd\(base_q, vext\(u_i\)\)", "? vadd(base_q, vext(v_i))")], RTL_RC,
      "the next pixel stepped by V"),
     ("rc_raygen_frac_bits", "rtl/raycast/vrc_rc_raygen.sv",
      [(r"assign frac_o\[8\*a \+: 8\]   = p\[15:8\];",
