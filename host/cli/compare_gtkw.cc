@@ -191,7 +191,7 @@ std::string RaycastGtkw(const std::string& dumpfile, int bits, long long marker_
                         const std::string& title, long long end_ns) {
   const std::string r = Range(bits), r4 = Range(4 * bits);
   const std::string top = "vrc.vrc_rc_top.", rg = top + "u_raygen.", ca = top + "u_cache.",
-                    ip = top + "u_interp.", dp = top + "u_datapath.";
+                    ip = top + "u_sample.u_interp.", dp = top + "u_datapath.";
   Gtkw g(dumpfile, marker_ns, title, end_ns);
   constexpr int kHex = Gtkw::kHex, kDec = Gtkw::kDec, kBit = Gtkw::kBit;
   g.Bus();

@@ -149,6 +149,11 @@ module vrc_rc_top_tb;
   logic [12:0] sd_a;
   logic [15:0] sd_dq_o, sd_dq_i;
 
+  // The core's test ports: no fault (tied off), the probes left unread.
+  logic                  probe_take;
+  logic [15:0]           probe_pix;
+  logic [31:0]           probe_entry;
+  logic [4*AccWidth-1:0] probe_acc;
   vrc_rc_top #(.AccWidth(AccWidth)) u_dut (
     .clk_i(clk), .rst_ni(rst_n), .bus_addr_i(bus_addr), .bus_wdata_i(bus_wdata),
     .bus_we_i(bus_we), .bus_re_i(bus_re), .bus_rdata_o(bus_rdata), .bus_ready_o(bus_ready),
@@ -159,7 +164,9 @@ module vrc_rc_top_tb;
     .sram_b_dq_oe_o(b_dq_oe), .sram_b_dq_i(b_dq_i), .sdram_cke_o(cke), .sdram_cs_no(cs_n),
     .sdram_ras_no(ras_n), .sdram_cas_no(cas_n), .sdram_we_no(we_n), .sdram_ba_o(ba),
     .sdram_a_o(sd_a), .sdram_dqm_o(dqm), .sdram_dq_o(sd_dq_o), .sdram_dq_oe_o(sd_dq_oe),
-    .sdram_dq_i(sd_dq_i));
+    .sdram_dq_i(sd_dq_i), .fault_reg_i(4'd0), .fault_kind_i(2'd0), .fault_bit_i(8'd0),
+    .probe_take_o(probe_take), .probe_pix_o(probe_pix), .probe_entry_o(probe_entry),
+    .probe_acc_o(probe_acc));
 
   vrc_rc_tb_sdram u_sdram (
     .clk_i(clk), .cke_i(cke), .cs_ni(cs_n), .ras_ni(ras_n), .cas_ni(cas_n), .we_ni(we_n),

@@ -17,6 +17,7 @@
 #include "host/core/geometry.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
+#include "sim/board_rc.h"
 #include "tests/host/cli/compare_util.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
@@ -47,18 +48,20 @@ class CompareRc : public ::testing::Test {
   bool Locate(uint64_t n, uint32_t* u, uint32_t* v, int64_t* k) const {
     const host::Volume vol = host::LoadVdt(vol_);
     const host::ViewGeometry geo(vol, host::BasisFromAngles(30, 20), host::BBox::Whole(vol));
+    // The rays in the core's order (strips of columns: sim::RcRayPixel).
     uint64_t before = 0;
-    for (uint32_t j = 0; j < geo.height(); ++j) {
-      for (uint32_t i = 0; i < geo.width(); ++i) {
-        int64_t k0 = 0, k1 = -1;
-        if (!geo.RayRange(i, j, &k0, &k1)) continue;
-        const uint64_t len = static_cast<uint64_t>(k1 - k0 + 1);
-        if (n < before + len) {
-          *u = i, *v = j, *k = static_cast<int64_t>(n - before);
-          return true;
-        }
-        before += len;
+    const uint32_t w = geo.width(), h = geo.height();
+    for (uint32_t ray = 0; ray < w * h; ++ray) {
+      const uint32_t p = sim::RcRayPixel(ray, w, h);
+      const uint32_t i = p % w, j = p / w;
+      int64_t k0 = 0, k1 = -1;
+      if (!geo.RayRange(i, j, &k0, &k1)) continue;
+      const uint64_t len = static_cast<uint64_t>(k1 - k0 + 1);
+      if (n < before + len) {
+        *u = i, *v = j, *k = static_cast<int64_t>(n - before);
+        return true;
       }
+      before += len;
     }
     return false;
   }
@@ -198,7 +201,7 @@ TEST_F(CompareRc, TraceDirWritesTheRaysWaveformAndTheCoresSaveFile) {
        {"+{P z:y:x Q16, 40 bits each} " + top + "u_raygen.pos_o[119:0]",
         "+{misses} " + top + "u_cache.cnt_misses_o[31:0]",
         "+{hits} " + top + "u_cache.cnt_hits_o[31:0]", std::string("+{RAS#} vrc.sdram_ras_no"),
-        "+{trilinear value} " + top + "u_interp.value_o[15:0]",
+        "+{trilinear value} " + top + "u_sample.u_interp.value_o[15:0]",
         "+{A} " + top + "u_datapath.u_opacity.acc_q[11:0]",
         std::string("+{its entry} vrc.probe_entry_o[31:0]"),
         std::string("+{register (0 none)} vrc.fault_reg_i[3:0]")}) {
@@ -286,7 +289,7 @@ TEST_F(CompareRc, RegressCoverageCoversTheRaycastRtl) {
   const nlohmann::json c = nlohmann::json::parse(ReadText(out + "/results.json"))["coverage"];
   EXPECT_EQ(c["cases"], 4) << c.dump(1);
   for (const std::string f : {"rtl/raycast/vrc_rc_top.sv", "rtl/raycast/vrc_rc_raygen.sv",
-                              "rtl/raycast/vrc_rc_cache.sv", "rtl/raycast/vrc_rc_sdram.sv",
+                              "rtl/raycast/vrc_rc_cache_nb.sv", "rtl/raycast/vrc_rc_sdram.sv",
                               "rtl/vrc_datapath.sv"}) {
     ASSERT_TRUE(c["files"].contains(f)) << f << ": " << c["files"].dump(1);
     EXPECT_GT(c["files"][f]["covered"].get<uint64_t>(), 0u) << f;
