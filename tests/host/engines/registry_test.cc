@@ -210,7 +210,7 @@ TEST(EngineRegistry, OneTableOfEnginesAndCores) {
   EXPECT_EQ(j[2]["cores"][1]["name"], "improved");
   EXPECT_EQ(j[2]["cores"][2]["name"], "raycast");
   EXPECT_EQ(j[2]["cores"][2]["widths"].get<std::vector<int>>(), SystemcRaycastWidths());
-  EXPECT_FALSE(j[2]["cores"][2]["shading"].get<bool>());
+  EXPECT_TRUE(j[2]["cores"][2]["shading"].get<bool>());  // the shared render flow shades
   EXPECT_FALSE(j[2]["concurrent"].get<bool>());
   // Which shade (issue 28): software, and the improved core alone of the
   // cores, on either engine; an engine shades when any of its cores does.
