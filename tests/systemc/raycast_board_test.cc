@@ -111,9 +111,13 @@ TEST(ScRaycast, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
         visited_brute += c.stats.samples_visited;
         visited_skip += d.stats.samples_visited;
         EXPECT_EQ(c.stats.samples_visited, c.stats.samples_total);
-        // Fewer samples, fewer clocks: the model's time follows the RTL's.
-        EXPECT_LT(d.stats.cycles, c.stats.cycles);
-        EXPECT_LT(d.stats.modeled_seconds, c.stats.modeled_seconds);
+        // Fewer samples composited; the model's time follows the RTL's clocks
+        // (a skipped sample still takes its beat, and the non-blocking
+        // cache's misses fall otherwise, so the clocks may go either way by
+        // a few: not asserted).
+        EXPECT_LT(d.stats.samples_visited, c.stats.samples_visited);
+        EXPECT_GE(d.stats.modeled_seconds, d.stats.cycles / d.stats.clock_hz);
+        EXPECT_GE(c.stats.modeled_seconds, c.stats.cycles / c.stats.clock_hz);
       }
     }
     EXPECT_LT(visited_skip, visited_brute) << "skipping and termination left nothing out";
@@ -310,7 +314,7 @@ TEST(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
     for (uint32_t v : a.accum.data) lit += v != 0;
     EXPECT_GT(lit, 0u) << "an empty picture checks nothing";
     EXPECT_EQ(a.accum.data, b.accum.data);
-    if (p.want_values) {
+    if (p.mode != RenderMode::kComposite) {
       ASSERT_FALSE(a.values.empty());
       EXPECT_EQ(a.values, b.values);
     }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +18,6 @@
 #include "host/core/geometry.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
-#include "sim/board_rc.h"
 #include "tests/host/cli/compare_util.h"
 #include "tests/host/cli_util.h"
 #include "tests/host/test_util.h"
@@ -48,12 +48,16 @@ class CompareRc : public ::testing::Test {
   bool Locate(uint64_t n, uint32_t* u, uint32_t* v, int64_t* k) const {
     const host::Volume vol = host::LoadVdt(vol_);
     const host::ViewGeometry geo(vol, host::BasisFromAngles(30, 20), host::BBox::Whole(vol));
-    // The rays in the core's order (strips of columns: sim::RcRayPixel).
+    // The rays in the core's order (docs/RAYCAST.md: strips of two columns
+    // from the left, each top to bottom, left to right in a row).
     uint64_t before = 0;
-    const uint32_t w = geo.width(), h = geo.height();
-    for (uint32_t ray = 0; ray < w * h; ++ray) {
-      const uint32_t p = sim::RcRayPixel(ray, w, h);
-      const uint32_t i = p % w, j = p / w;
+    std::vector<std::pair<uint32_t, uint32_t>> order;
+    for (uint32_t s0 = 0; s0 < geo.width(); s0 += 2) {
+      for (uint32_t j = 0; j < geo.height(); ++j) {
+        for (uint32_t i = s0; i < s0 + 2 && i < geo.width(); ++i) order.emplace_back(i, j);
+      }
+    }
+    for (const auto& [i, j] : order) {
       int64_t k0 = 0, k1 = -1;
       if (!geo.RayRange(i, j, &k0, &k1)) continue;
       const uint64_t len = static_cast<uint64_t>(k1 - k0 + 1);
