@@ -242,6 +242,9 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
   std::mt19937 rng(7);
   const Volume vol = test::RcBlobs(rng, 12, 12, 12, 8);
   const MapTable map = test::RcBlobMap(rng, 8);
+  // The board's clocks so far (other tests in this process may have used it).
+  const ScRcBoard first = ScRaycastBoard(8);
+  const uint64_t clocks0 = first.board ? first.board->cycles() : 0;
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
   ExpectRefused(vol, map, p, "not --dir");
@@ -266,7 +269,7 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
   p.want_values = false;
   const ScRcBoard slot = ScRaycastBoard(8);
   ASSERT_NE(slot.board, nullptr);
-  EXPECT_EQ(slot.board->cycles(), 0u) << "the board was touched";
+  EXPECT_EQ(slot.board->cycles(), clocks0) << "the board was touched";
 }
 
 // Shading (the gradient computed on the board), gradient opacity, MIP and
