@@ -317,7 +317,9 @@ TEST(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
     for (uint32_t v : a.accum.data) lit += v != 0;
     // (A MinIP of blobs on an empty background may well be empty: its
     // values are compared below.)
-    if (p.mode != RenderMode::kMinip) EXPECT_GT(lit, 0u) << "an empty picture checks nothing";
+    if (p.mode != RenderMode::kMinip) {
+      EXPECT_GT(lit, 0u) << "an empty picture checks nothing";
+    }
     EXPECT_EQ(a.accum.data, b.accum.data);
     if (p.mode != RenderMode::kComposite) {
       ASSERT_FALSE(a.values.empty());
