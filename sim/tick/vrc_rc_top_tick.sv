@@ -58,6 +58,9 @@ module vrc_rc_top_tick #(
   // first change of tick_i is an edge (a random initial value could lose
   // it, and with it the board's clock-for-clock match: the SDRAM's refresh
   // phase moves).
+  // (Verilator 5.050 calls an initial value of a flop MULTIDRIVEN; it is
+  // the power-up value here, nothing drives it after time 0.)
+  /* verilator lint_off MULTIDRIVEN */
   initial seen_q = 1'b0;
 
   always_ff @(posedge clk) begin
@@ -65,6 +68,7 @@ module vrc_rc_top_tick #(
     bus_rdata_o <= rdata;
     bus_ready_o <= ready;
   end
+  /* verilator lint_on MULTIDRIVEN */
 
   // The core's test ports (faults, probes): tied off, a render has none.
   /* verilator lint_off UNUSEDSIGNAL */
