@@ -167,6 +167,17 @@ std::optional<AxisView> AsAxisView(const ViewBasis& b) {
   return v;
 }
 
+ViewBasis DirBasis(Direction dir) {
+  ViewBasis b;
+  b.u = {0, 0, 0};
+  b.v = {0, 0, 0};
+  b.d = {0, 0, 0};
+  b.u[dir.u_axis()] = static_cast<int32_t>(kQ16);
+  b.v[dir.v_axis()] = static_cast<int32_t>(kQ16);
+  b.d[dir.axis] = static_cast<int32_t>(dir.negative ? -kQ16 : kQ16);
+  return b;
+}
+
 ViewGeometry::ViewGeometry(const Volume& vol, const ViewBasis& basis, const BBox& box)
     : basis_(basis), box_(box) {
   CheckBasis(basis);

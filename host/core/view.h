@@ -82,6 +82,12 @@ struct AxisView {
 // The axis view `b` is, or none when it is not one.
 std::optional<AxisView> AsAxisView(const ViewBasis& b);
 
+// The basis of an axis direction: U and V +65536 on the axes of the --dir
+// image's columns and rows, D +-65536 along the rays. Its render through the
+// view path equals the --dir render of `dir`, integer for integer (the
+// AxisView above, with both signs +1).
+ViewBasis DirBasis(Direction dir);
+
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline int64_t FloorDiv(int64_t a, int64_t b) {
   const int64_t q = a / b;

@@ -237,16 +237,7 @@ EngineChoice Twin(const EngineChoice& c, const std::string& engine,
 
 }  // namespace
 
-ViewBasis AxisBasis(Direction dir) {
-  ViewBasis b;
-  b.u = {0, 0, 0};
-  b.v = {0, 0, 0};
-  b.d = {0, 0, 0};
-  b.u[dir.u_axis()] = static_cast<int32_t>(kQ16);
-  b.v[dir.v_axis()] = static_cast<int32_t>(kQ16);
-  b.d[dir.axis] = static_cast<int32_t>(dir.negative ? -kQ16 : kQ16);
-  return b;
-}
+ViewBasis AxisBasis(Direction dir) { return DirBasis(dir); }
 
 json BasisJson(const ViewBasis& b) {
   return {{"u", b.u}, {"v", b.v}, {"d", b.d}};

@@ -247,7 +247,10 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
   const uint64_t clocks0 = first.board ? first.board->cycles() : 0;
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
-  ExpectRefused(vol, map, p, "not --dir");
+  p.bbox.lo = {1, 1, 1};
+  p.bbox.hi = {11, 12, 12};
+  ExpectRefused(vol, map, p, "--dir +z with --bbox");
+  p.bbox = BBox{};
   ViewBasis flat_basis;
   flat_basis.d = {65536, 65536, 0};
   p.view = flat_basis;

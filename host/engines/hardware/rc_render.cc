@@ -5,15 +5,27 @@
 #include <string>
 
 #include "host/core/error.h"
+#include "host/core/geometry.h"
+#include "host/core/view.h"
 #include "host/core/volume_layout.h"
 
 namespace vrc::host {
 
-void CheckRcRender(const Volume& vol, const RenderParams& p) {
-  if (!p.view) {
-    throw UsageError("--core raycast: renders a view (--view AZ,EL or --basis), not --dir " +
-                     p.dir.Name());
+RenderParams RcParams(const Volume& vol, const RenderParams& p) {
+  RenderParams q = p;
+  if (q.view) return q;
+  // A --dir image is the whole face, its pixels outside a box cleared; the
+  // view of a box is the box's extent alone (DATAPATH "The trilinear value").
+  if (!(p.bbox == BBox::Whole(vol))) {
+    throw UsageError("--core raycast: --dir " + p.dir.Name() +
+                     " with --bbox: give the view as --view or --basis (its image is the box's)");
   }
+  q.view = DirBasis(p.dir);
+  return q;
+}
+
+void CheckRcRender(const Volume& vol, const RenderParams& p) {
+  if (!p.view) throw Error("--core raycast: no view basis (RcParams gives a --dir its own)");
   CheckRcVolume(vol.dims(), "--core raycast");
 }
 

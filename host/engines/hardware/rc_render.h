@@ -23,8 +23,16 @@
 
 namespace vrc::host {
 
-// Throws UsageError, naming the option, for what the core cannot render:
-// no view (--dir), a volume the SDRAM or the occupancy map cannot hold. `params` validated (Validate: the contract's own checks).
+// The core renders views only: a --dir render becomes the view of its axis
+// basis (DirBasis), whose accumulators are the --dir render's, integer for
+// integer (docs/DATAPATH.md, "Views along an axis"). `params` validated; a
+// --dir with a --bbox is refused (UsageError): the view's image would be the
+// box's extent, not the --dir image's whole face.
+RenderParams RcParams(const Volume& vol, const RenderParams& params);
+
+// Throws UsageError, naming the option, for what the core cannot render: a
+// volume the SDRAM or the occupancy map cannot hold. `params` validated
+// (Validate: the contract's own checks) and given a view (RcParams).
 void CheckRcRender(const Volume& vol, const RenderParams& params);
 
 // A fingerprint of the volume's voxels and dims (FNV-1a), so that a kept

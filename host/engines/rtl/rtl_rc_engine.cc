@@ -92,7 +92,7 @@ class RtlRcRenderer final : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
-    const RenderParams p = Validate(vol, map, params);
+    const RenderParams p = RcParams(vol, Validate(vol, map, params));
     CheckRcRender(vol, p);
     const int bits = p.datapath.bits;
     CheckWidth(bits);
@@ -226,7 +226,7 @@ size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
 std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
                                        const RenderParams& params, uint32_t u, uint32_t v,
                                        const RtlOptions& options) {
-  const RenderParams p = Validate(vol, map, params);
+  const RenderParams p = RcParams(vol, Validate(vol, map, params));
   CheckRcRender(vol, p);
   const int bits = p.datapath.bits;
   CheckWidth(bits);

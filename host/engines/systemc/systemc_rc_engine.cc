@@ -56,7 +56,7 @@ class ScRcRenderer final : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
-    const RenderParams p = Validate(vol, map, params);
+    const RenderParams p = RcParams(vol, Validate(vol, map, params));
     CheckRcRender(vol, p);
     const int bits = p.datapath.bits;
     if (!Has(bits)) {

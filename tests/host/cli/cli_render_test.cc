@@ -242,8 +242,9 @@ namespace {
 // The ray-casting core on both hardware engines (issue 29): the raw
 // accumulators of --view 30,20 are the software engine's; --json has the
 // frame's bus traffic, the upload apart, and on the SystemC board the
-// frame's modelled time and clock; a --dir render is refused in one line,
-// exit 2, before anything is written.
+// frame's modelled time and clock; a --dir render gives the software --dir
+// render's accumulators, and one with a --bbox is refused in one line, exit
+// 2, before anything is written.
 TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
   const auto raw = [&](const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -251,6 +252,11 @@ TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
   };
   ASSERT_EQ(RunVrc(Render("--bits 8 --view 30,20 --accum-out " + dir_.File("sw.raw") + " -o " +
                           dir_.File("sw.png")),
+                   dir_.path())
+                .code,
+            0);
+  ASSERT_EQ(RunVrc(Render("--bits 8 --dir -x --accum-out " + dir_.File("sw_dir.raw") + " -o " +
+                          dir_.File("sw_dir.png")),
                    dir_.path())
                 .code,
             0);
@@ -281,8 +287,16 @@ TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
       EXPECT_GT(j["upload_modeled_seconds"].get<double>(), 0);
     }
     EXPECT_EQ(raw(dir_.File(engine + ".raw")), raw(dir_.File("sw.raw"))) << engine;
-    ExpectRefused(Render("--bits 8 --engine " + engine + " --core raycast --dir +x"),
-                  "not --dir +x");
+    // --dir: the view of its axis basis, the software --dir render's integers.
+    const CliResult d = RunVrc(Render("--bits 8 --engine " + engine +
+                                      " --core raycast --dir -x --accum-out " +
+                                      dir_.File(engine + "_dir.raw") + " -o " +
+                                      dir_.File(engine + "_dir.png")),
+                               dir_.path());
+    ASSERT_EQ(d.code, 0) << engine << ": " << d.err;
+    EXPECT_EQ(raw(dir_.File(engine + "_dir.raw")), raw(dir_.File("sw_dir.raw"))) << engine;
+    ExpectRefused(Render("--bits 8 --engine " + engine + " --core raycast --dir +x --bbox 0:2,0:2,0:2"),
+                  "--dir +x with --bbox");
   }
 }
 

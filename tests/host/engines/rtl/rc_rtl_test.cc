@@ -151,6 +151,43 @@ TEST(RcRtl, TheSecondFrameSendsOnlyTheFrame) {
               static_cast<unsigned long long>(first.stats.upload_writes));
 }
 
+// A --dir render on the core: the view of its axis basis (RcParams), the
+// software engine's --dir accumulators for all six directions, skipping on
+// and off, and the same image size.
+TEST(RcRtl, DirRendersGiveTheSoftwareEnginesDirAccumulators) {
+  std::mt19937 rng(test::Seed());
+  int frames = 0;
+  for (int bits : {8, 12}) {
+    if (!Built(bits)) continue;
+    const Volume vol = Blobs(rng, 13 + rng() % 6, 11 + rng() % 6, 12 + rng() % 6, bits);
+    const MapTable map = BlobMap(rng, bits);
+    auto rc = MakeRtlRaycastRenderer();
+    auto sw = MakeSoftwareRenderer();
+    int i = 0;
+    for (const Direction& dir : AllDirections()) {
+      RenderParams p;
+      p.datapath = {bits, i % 2 ? Rounding::kNearest : Rounding::kTrunc};
+      p.threads = 1;
+      p.skip = (i / 2) % 2 == 0;
+      p.dir = dir;
+      ++i;
+      SCOPED_TRACE("B " + std::to_string(bits) + " --dir " + dir.Name() + " skip " +
+                   std::to_string(p.skip));
+      const RenderResult a = rc->Render(vol, map, p);
+      const RenderResult b = sw->Render(vol, map, p);
+      ASSERT_EQ(a.accum.width, b.accum.width);
+      ASSERT_EQ(a.accum.height, b.accum.height);
+      EXPECT_EQ(a.accum.data, b.accum.data);
+      // Not an empty picture: some pixel has opacity.
+      uint64_t lit = 0;
+      for (size_t k = 3; k < b.accum.data.size(); k += 4) lit += b.accum.data[k] != 0;
+      EXPECT_GT(lit, 0u);
+      ++frames;
+    }
+  }
+  if (frames == 0) GTEST_SKIP() << "no ray-casting model of 8 or 12 bits built";
+}
+
 // Refused in one line (a UsageError: exit 2), before anything reaches a
 // board; `usage` false: the contract's own check of the basis, an Error.
 void ExpectRefused(const Volume& vol, const MapTable& map, const RenderParams& p,
@@ -172,7 +209,12 @@ TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
   const MapTable map = BlobMap(rng, 8);
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
-  ExpectRefused(vol, map, p, "not --dir");
+  // A --dir with a box: the view of a box is the box's extent, not the
+  // --dir image's whole face.
+  p.bbox.lo = {1, 1, 1};
+  p.bbox.hi = {11, 12, 12};
+  ExpectRefused(vol, map, p, "--dir +z with --bbox");
+  p.bbox = BBox{};
   // D in the plane of U and V (ParseBasis refuses it too; the API takes it).
   ViewBasis flat_basis;
   flat_basis.d = {65536, 65536, 0};
