@@ -275,6 +275,12 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
                                   !(warm_env && std::strcmp(warm_env, "never") == 0)
                               ? kWarmParts
                               : 0;
+    // On one thread, the bands top to bottom instead: each reads much of
+    // what the one before it read (at an angle a cache line of voxels spans
+    // some 8 to 17 image rows), which is then still in the core's L2.
+    if (run.threads == 1) {
+      for (uint32_t b = 0; b < bands; ++b) order[b] = b;
+    }
     ParallelItems(warm + bands, run, [&](uint32_t b) {
       if (b < warm) {
         WarmPart(vol, b);

@@ -31,6 +31,9 @@
 #include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 namespace vrc::host::software {
@@ -208,7 +211,7 @@ VRC_VIEW512_INLINE void Prefetch(const uint16_t* vox, const __m512i p[3],
   _mm512_store_si512(
       q, _mm512_add_epi32(qx, _mm512_add_epi32(_mm512_mullo_epi32(qy, c.sy),
                                                _mm512_mullo_epi32(qz, c.sz))));
-  PrefetchRows(vox, q, c.other_row);
+  PrefetchRows<kLanes16, 1>(vox, q, c.other_row);
 }
 
 // Per lane, the samples from its point p on inside the cube of blocks
@@ -233,11 +236,17 @@ VRC_VIEW512_INLINE __m512i LaneRun(const __m512i p[3], __m512i r,
   return _mm512_add_epi32(t, c.inc);
 }
 
+// The composite stream prefetches (Prefetch, every lane) for a volume of
+// more bytes than this, the L2 of a core here: on the walnut CT (2.8 MB,
+// read through first, and pushed out of the L2 by whatever ran between
+// renders) it saves 4 to 13 % since its rays are cut to their kept samples
+// (docs/NUMERICS.md, "Prefetching again"; before that, it cost 5 % there).
+// The shaded and MIP / MinIP kinds keep the old threshold (not remeasured).
+constexpr uint64_t kPrefetchAboveBytes = uint64_t{1} << 20;
+constexpr uint64_t kPrefetchKindsAboveBytes = uint64_t{8} << 20;
+
 // The rays of a band in the order the lanes take them, each a pixel's
 // inside samples (ViewGeometry::RowRanges): a structure of arrays.
-// The stream prefetches (Prefetch) only for a volume of more bytes than
-// this: on the walnut CT (2.8 MB, in the caches) it cost 5 % at 35,25.
-constexpr uint64_t kPrefetchAboveBytes = uint64_t{8} << 20;
 
 struct RayList {
   std::vector<int32_t> count;  // its samples
@@ -662,7 +671,12 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
     tails = Kind::kComposite && skip == nullptr && j.stop > 0;
     if (tails) count += cut;
   }
-  const bool prefetch = j.rays->volume().size() * 2 > kPrefetchAboveBytes;
+  const char* pf_env = std::getenv("VRC_VIEW_PREFETCH");  // never: none (A/B)
+  const uint64_t bytes = j.rays->volume().size() * 2;
+  const bool prefetch =
+      bytes > (std::is_same<Kind, CompositeLanes>::value ? kPrefetchAboveBytes
+                                                         : kPrefetchKindsAboveBytes) &&
+      !(pf_env && std::strcmp(pf_env, "never") == 0);
   const __m512i stop = _mm512_set1_epi32(static_cast<int>(kind.stop));
   const uint32_t total = static_cast<uint32_t>(rays.count.size());
   Stream st[2];

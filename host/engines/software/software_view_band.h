@@ -89,22 +89,25 @@ inline uint64_t WriteGroup(const ViewJob& j, uint32_t i0, uint32_t row,
 // it a render of a 256^3 volume waits on the rows not yet in the cache: at
 // 30,20 the AVX-512 path gave 0.13 of +z's samples/s without and 0.16 with
 // (one row or two, every lane or every second or fourth, 4 to 16 samples
-// ahead, all measured on this machine: these were the best).
+// ahead, all measured on this machine: these were the best). The AVX-512
+// composite stream prefetches every lane (docs/NUMERICS.md, "Prefetching
+// again and the bands in order").
 constexpr int32_t kPrefetchAhead = 8;
 constexpr uint32_t kPrefetchLaneStep = 2;
 
 // Prefetches the row at voxel index q[l] and the other row of its cell,
-// `other_row` voxels away, every kPrefetchLaneStep lanes. An index may lie
+// `other_row` voxels away, every kStep lanes (the AVX-512 composite stream:
+// every lane, whose lanes hold rays at samples of their own). An index may lie
 // outside the volume (a lane past its last sample): a prefetch never faults,
 // and the address is formed as an integer.
-template <uint32_t kN>
+template <uint32_t kN, uint32_t kStep = kPrefetchLaneStep>
 inline void PrefetchRows(const uint16_t* vox, const int32_t (&q)[kN],
                          int32_t other_row) {
   const uintptr_t base = reinterpret_cast<uintptr_t>(vox);
   const auto at = [base](int64_t i) {
     return reinterpret_cast<const char*>(base + static_cast<uintptr_t>(i * 2));
   };
-  for (uint32_t l = 0; l < kN; l += kPrefetchLaneStep) {
+  for (uint32_t l = 0; l < kN; l += kStep) {
     _mm_prefetch(at(q[l]), _MM_HINT_T0);
     _mm_prefetch(at(int64_t{q[l]} + other_row), _MM_HINT_T0);
   }

@@ -457,6 +457,49 @@ TEST(ViewRender, ReadingTheVolumeFirstKeepsEveryBand) {
   }
 }
 
+// Above a megabyte of voxels (the L2 of a core here) the AVX-512 composite
+// stream prefetches the cells its lanes will enter (every lane), and on one
+// thread the bands go top to bottom instead of from the middle out: neither
+// changes a result. The contract's integers at one thread and at two, with
+// and without the prefetch (VRC_VIEW_PREFETCH=never), the same counts.
+TEST(ViewRender, PrefetchingAndTheBandOrderKeepEveryInteger) {
+  std::mt19937 rng(test::Seed());
+  for (int t = 0; t < 3; ++t) {
+    const uint32_t nx = 84 + rng() % 40, ny = 84 + rng() % 40, nz = 84 + rng() % 40;
+    Volume vol(nx, ny, nz, 12);
+    ASSERT_GT(vol.size() * 2, uint64_t{1} << 20);
+    for (uint64_t i = 0; i < vol.size(); ++i) {
+      vol.data()[i] = static_cast<uint16_t>(rng() % 3 ? 0 : rng() % vol.max_value());
+    }
+    MapTable map(vol.bits());
+    for (uint32_t v = 1 + rng() % 400; v < map.size(); ++v)
+      map.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 3));
+    const ViewBasis b = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                        static_cast<double>(rng() % 180) - 90);
+    const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                             std::to_string(nz) + " view " + b.ToString();
+    const AccumImage ref =
+        Reference(vol, map, b, BBox::Whole(vol), Datapath{12, Rounding::kTrunc});
+    for (const int threads : {1, 2}) {
+      for (const bool skip : {false, true}) {
+        RenderParams p = ViewParams(b, 12, Rounding::kTrunc, skip);
+        p.axis_views = false;
+        p.threads = threads;
+        const RenderResult with = MakeSoftwareRenderer()->Render(vol, map, p);
+        setenv("VRC_VIEW_PREFETCH", "never", 1);
+        const RenderResult without = MakeSoftwareRenderer()->Render(vol, map, p);
+        unsetenv("VRC_VIEW_PREFETCH");
+        const std::string at = what + " threads " + std::to_string(threads) +
+                               (skip ? " skip" : " no skip");
+        ASSERT_EQ(with.accum.data, ref.data) << at;
+        ASSERT_EQ(without.accum.data, ref.data) << at;
+        EXPECT_EQ(with.stats.samples_visited, without.stats.samples_visited) << at;
+        EXPECT_EQ(with.stats.samples_total, without.stats.samples_total) << at;
+      }
+    }
+  }
+}
+
 // The vector paths cut each ray's clear ends before compositing (by skip's
 // blocks, and, where those are not looked up, by finer cells against the
 // table's clear ends, both the low and the high one here); under a lossy
