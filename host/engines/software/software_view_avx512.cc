@@ -29,6 +29,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cstdint>
 #include <cstdlib>
@@ -245,6 +246,11 @@ VRC_VIEW512_INLINE __m512i LaneRun(const __m512i p[3], __m512i r,
 constexpr uint64_t kPrefetchAboveBytes = uint64_t{1} << 20;
 constexpr uint64_t kPrefetchKindsAboveBytes = uint64_t{8} << 20;
 
+// With the prefetch, the cells where the band's next kStartsAhead rays
+// start (the rays the lanes will take next: a lane's Prefetch only looks
+// ahead along its own ray).
+constexpr uint32_t kStartsAhead = 64;
+
 // The rays of a band in the order the lanes take them, each a pixel's
 // inside samples (ViewGeometry::RowRanges): a structure of arrays.
 
@@ -432,6 +438,26 @@ VRC_VIEW512 uint64_t TrimRays(const uint8_t* flags, const uint8_t* cells,
   rays->trail.resize(out);
   for (auto& v : rays->p) v.resize(out);
   return cut;
+}
+
+// The four rows of the cell at the first point of each ray from .. to - 1
+// of `rays` (kept by TrimRays), into the cache.
+inline void PrefetchStarts(const RayList& rays, const uint16_t* vox,
+                           const std::array<uint32_t, 3>& dims, uint32_t from,
+                           uint32_t to) {
+  const int64_t nx = dims[0], nxy = int64_t{dims[0]} * dims[1];
+  const uintptr_t base = reinterpret_cast<uintptr_t>(vox);
+  const auto at = [base](int64_t i) {
+    return reinterpret_cast<const char*>(base + static_cast<uintptr_t>(i * 2));
+  };
+  for (uint32_t r = from; r < to; ++r) {
+    const int64_t i = (rays.p[0][r] >> 16) + (rays.p[1][r] >> 16) * nx +
+                      (rays.p[2][r] >> 16) * nxy;
+    _mm_prefetch(at(i), _MM_HINT_T0);
+    _mm_prefetch(at(i + nx), _MM_HINT_T0);
+    _mm_prefetch(at(i + nxy), _MM_HINT_T0);
+    _mm_prefetch(at(i + nx + nxy), _MM_HINT_T0);
+  }
 }
 
 // Sixteen rays in lanes, each at a sample of its own: a lane that finishes
@@ -685,11 +711,16 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
     x.left = x.pixel = x.tail = _mm512_setzero_si512();
     x.s.a = x.s.r = x.s.g = x.s.b = x.s.n = _mm512_setzero_si512();
   }
-  uint32_t next = 0;
+  uint32_t next = 0, started = 0;  // started: the rays PrefetchStarts did
   for (uint32_t n = 0;; ++n) {
     const bool check_stop = stops && (n & 7) == 7;
     for (Stream& x : st) {
       if (x.live != 0xffff && next < total) Refill(rays, tails, &next, &x);
+    }
+    if (prefetch) {
+      const uint32_t end = std::min(total, next + kStartsAhead);
+      if (started < end) PrefetchStarts(rays, vox, j.rays->volume().dims(), started, end);
+      started = std::max(started, end);
     }
     if ((st[0].live | st[1].live) == 0) break;
     for (Stream& x : st) StepLanes(vox, flags, prefetch, c, &x, kind);
