@@ -240,8 +240,9 @@ VRC_VIEW512_INLINE __m512i LaneRun(const __m512i p[3], __m512i r,
 // The composite stream prefetches (Prefetch, every lane) for a volume of
 // more bytes than this, the L2 of a core here: on the walnut CT (2.8 MB,
 // read through first, and pushed out of the L2 by whatever ran between
-// renders) it saves 4 to 13 % since its rays are cut to their kept samples
-// (docs/NUMERICS.md, "Prefetching again"; before that, it cost 5 % there).
+// renders) it saved 4 to 13 % in most runs since its rays are cut to their
+// kept samples, though not beside another program's heavy memory traffic
+// (docs/NUMERICS.md, "Prefetching again"; before the cut, it cost 5 %).
 // The shaded and MIP / MinIP kinds keep the old threshold (not remeasured).
 constexpr uint64_t kPrefetchAboveBytes = uint64_t{1} << 20;
 constexpr uint64_t kPrefetchKindsAboveBytes = uint64_t{8} << 20;
