@@ -42,6 +42,9 @@ struct BenchArgs {
   int64_t view_size = 256;
   bool no_views = false, views_only = false;
   bool raycast_only = false;
+  // The fresh-process rows alone, and how many processes of each.
+  bool fresh_only = false;
+  int fresh_processes = -1;  // -1: 15, 5 with --quick
 };
 
 // The any-angle rows: printed, and bench_view.json into --out.
@@ -318,6 +321,19 @@ void Run(const BenchArgs& a) {
     const char* env = std::getenv("VRC_DATA_DIR");
     if (env) o.data_dir = env;
   }
+  if (a.fresh_processes != -1 && (a.fresh_processes < 1 || a.fresh_processes > 1000)) {
+    throw UsageError("--fresh-processes " + std::to_string(a.fresh_processes) +
+                     ": must be 1 .. 1000");
+  }
+  const int fresh = a.fresh_processes > 0 ? a.fresh_processes : a.quick ? 5 : 15;
+  if (a.fresh_only && (a.no_views || a.views_only || a.raycast_only)) {
+    throw UsageError(std::string("--fresh-only: contradicts ") +
+                     (a.no_views ? "--no-views" : a.views_only ? "--views-only" : "--raycast-only"));
+  }
+  if (a.fresh_only) {
+    RunFresh(a, o.data_dir, fresh);
+    return;
+  }
   if (a.raycast_only) {
     RunRaycast(a, o.data_dir);
     return;
@@ -335,7 +351,7 @@ void Run(const BenchArgs& a) {
   if (!a.no_views) {
     RunViews(a, o.batch_seconds, o.runs);
     RunAngles(a, o.data_dir, o.batch_seconds, o.runs);
-    RunFresh(a, o.data_dir, a.quick ? 5 : 15);
+    RunFresh(a, o.data_dir, fresh);
     RunShade(a, o.data_dir, o.batch_seconds, o.runs);
     RunAxisViews(a, o.data_dir, o.batch_seconds, o.runs);
     RunRaycast(a, o.data_dir);
@@ -373,12 +389,21 @@ void RegisterBench(CLI::App& app) {
   c->add_flag("--views-only", args->views_only,
               "only the any-view, angle, axis-view, shading and MIP rows (and the "
               "ray-casting board's modelled frame times)");
+  c->add_flag("--fresh-only", args->fresh_only,
+              "only the fresh-process rows (the walnut at 35,25 and 60,40, `vrc render` "
+              "on 1 and 2 threads as new processes in turn; needs the data folder)");
+  c->add_option("--fresh-processes", args->fresh_processes,
+                "processes of each thread count in the fresh-process rows (1 .. 1000; "
+                "default 15, 5 with --quick)");
   c->add_flag("--raycast-only", args->raycast_only,
               "only the ray-casting board's modelled frame times (256^3, 1, 2 and 4 "
               "pipelines; docs/RAYCAST.md)");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only
       throw UsageError("--batch-ms -1: must be 0 .. 10000");
+    }
+    if (c->count("--fresh-processes") > 0 && args->fresh_processes == -1) {
+      throw UsageError("--fresh-processes -1: must be 1 .. 1000");
     }
     Run(*args);
   });

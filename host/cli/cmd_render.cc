@@ -23,6 +23,7 @@
 #include "host/io/export.h"
 #include "host/core/geometry.h"
 #include "host/core/json_stamp.h"
+#include "host/core/thread_pool.h"
 #include "host/io/image.h"
 #include "host/io/load_volume.h"
 #include "host/core/map_table.h"
@@ -409,6 +410,10 @@ int Run(const RenderArgs& a) {
     return RunSplit(a, comm, p, choice, d);
   }
 
+  // The software engines' threads start now, while the volume is read, and
+  // wait for the render awake (host/core/thread_pool.h, ThreadsAwake).
+  std::optional<host::ThreadsAwake> awake;
+  if (choice.engine == "software" || choice.maximum) awake.emplace(p.threads);
   // Held by pointer so that it can go before the pictures are made: a big
   // render's peak memory is then the volume or the pictures, not both.
   auto volume = std::make_unique<host::Volume>(LoadRenderVolume(a, req));

@@ -64,6 +64,19 @@ class ThreadPool {
     StartLocked(helpers);
   }
 
+  // ThreadsAwake's: at least `helpers` workers, kept awake between jobs
+  // until Release (those asleep woken).
+  void Hold(int helpers) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      StartLocked(helpers);
+      awake_.fetch_add(1, std::memory_order_relaxed);
+      ++poke_;
+    }
+    wake_.notify_all();
+  }
+  void Release() { awake_.fetch_sub(1, std::memory_order_relaxed); }
+
   // False when the pool is busy with another caller's job.
   bool TryRun(Job& job, int helpers) {
     std::unique_lock<std::mutex> submit(submit_, std::try_to_lock);
@@ -136,16 +149,23 @@ class ThreadPool {
       for (size_t i = 0; i < warm.size(); i += 4096) warm[i] = 1;
       Touch(warm.data());
     }
-    uint64_t seen = 0;
+    uint64_t seen = 0, poked = 0;
     for (;;) {
-      // Spin for a moment, then sleep until the next job.
-      SpinUntil(
-          [&] { return generation_.load(std::memory_order_acquire) != seen; },
-          std::chrono::microseconds(200));
+      // Spin for a moment (while a ThreadsAwake lives, up to its limit),
+      // then sleep until the next job or hold.
+      const auto fresh = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+      const auto until = std::chrono::steady_clock::now() +
+                         std::chrono::milliseconds(ThreadsAwake::kAwakeLimitMs);
+      while (!SpinUntil(fresh, std::chrono::microseconds(200)) &&
+             awake_.load(std::memory_order_relaxed) > 0 &&
+             std::chrono::steady_clock::now() < until) {
+      }
       Job* job = nullptr;
       {
         std::unique_lock<std::mutex> lock(mu_);
-        wake_.wait(lock, [&] { return generation_.load() != seen; });
+        wake_.wait(lock, [&] { return generation_.load() != seen || poke_ != poked; });
+        poked = poke_;
+        if (generation_.load() == seen) continue;  // a hold's wake: spin again
         seen = generation_.load();
         if (id < helpers_ && job_ != nullptr) {
           job = job_;
@@ -166,6 +186,8 @@ class ThreadPool {
   std::condition_variable wake_, idle_;
   std::atomic<uint64_t> generation_{0};
   std::atomic<int> inside_{0};  // helpers inside the current job
+  std::atomic<int> awake_{0};   // ThreadsAwake holds alive
+  uint64_t poke_ = 0;           // bumped by each hold (under mu_)
   Job* job_ = nullptr;          // the open job, null once closed
   int helpers_ = 0;
   std::vector<std::thread> workers_;
@@ -176,6 +198,17 @@ class ThreadPool {
 void StartThreads(int threads) {
   const int n = std::min(ResolveThreads(threads), 256);
   if (n > 1) ThreadPool::Shared().Start(n - 1);
+}
+
+ThreadsAwake::ThreadsAwake(int threads) {
+  const int n = std::min(ResolveThreads(threads), 256);
+  if (n <= 1) return;
+  ThreadPool::Shared().Hold(n - 1);
+  held_ = true;
+}
+
+ThreadsAwake::~ThreadsAwake() {
+  if (held_) ThreadPool::Shared().Release();
 }
 
 int ResolveThreads(int threads) {

@@ -34,6 +34,29 @@ void ParallelFor(uint32_t count, int threads,
 // they are running already or one thread is asked for.
 void StartThreads(int threads);
 
+// While one of these lives (a render, or a command about to render), the
+// pool's threads (started for `threads`, as StartThreads does) wait for the
+// next job awake, spinning, instead of falling asleep 200 us after the last
+// one, for at most kAwakeLimitMs at a time; one asleep when it is made is
+// woken to do so. A fresh process's render builds its tables on one thread
+// between its parallel loops, and a second thread that fell asleep there (or
+// before, while the volume was read) was woken for the bands only after a
+// wake-up whose cost on a virtual machine, its idle core halted, may be
+// that of the whole render (docs/NUMERICS.md, "Skipping that pays and two
+// threads that help"). Nested and concurrent holds are fine; one thread
+// asked for holds nothing.
+class ThreadsAwake {
+ public:
+  static constexpr int kAwakeLimitMs = 50;
+  explicit ThreadsAwake(int threads);
+  ~ThreadsAwake();
+  ThreadsAwake(const ThreadsAwake&) = delete;
+  ThreadsAwake& operator=(const ThreadsAwake&) = delete;
+
+ private:
+  bool held_ = false;
+};
+
 // The number of threads `threads` means: itself when positive, else all cores.
 int ResolveThreads(int threads);
 

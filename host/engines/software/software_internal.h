@@ -213,11 +213,15 @@ struct CellRanges {
 // The volume's min-max blocks (host/core/empty_space.h) and its cell
 // ranges in one pass over it, slab by slab on `threads`: for a render whose
 // caller keeps no blocks, which would otherwise read the volume twice.
+// With `ends` (a job after LutSpan), also its ClearCells, in the same pass
+// (BuildClearCells' flags, which would be one more serial loop over them).
 struct BlocksAndCells {
   std::shared_ptr<const MinMaxBlocks> blocks;
   std::shared_ptr<const CellRanges> cells;
+  std::shared_ptr<const ClearCells> clear;  // null without `ends`
 };
-BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads);
+BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads,
+                                   const ViewJob* ends = nullptr);
 // j's ClearCells (after LutSpan) from the volume's cell ranges.
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out);
 // The cells of a MIP (MinIP: !max) of the picture at a view with skipping

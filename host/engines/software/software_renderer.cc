@@ -121,9 +121,10 @@ class SoftwareRenderer : public Renderer {
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
     const RenderParams p = Validate(vol, map, params);
-    // The pool's threads start while this thread builds the render's
-    // tables (a fresh process's first render would wait for them later).
-    StartThreads(p.threads);
+    // The pool's threads start (or wake) while this thread builds the
+    // render's tables, and wait for the bands awake (a fresh process's
+    // first render would wait for them later).
+    const ThreadsAwake awake(p.threads);
     // Shading, gradient opacity and MIP / MinIP: the one dispatch point of
     // issue 28's modes. The scalar rays (software_shaded.cc) on the scalar
     // ISA and for volumes the vector paths' 32-bit lanes cannot address;

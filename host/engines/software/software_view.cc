@@ -137,17 +137,25 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   uint32_t clear = 0;  // the values at the bottom (MinIP: top) it skips
   if (mode && p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode, &clear);
   if (mode) q.skip = skip_map != nullptr;
+  // The table's span and clear ends (LutSpan: a scan of up to the whole
+  // table, 256 KB for 16 bits), once.
+  ViewJob span;
+  LutSpan(map.entries(), &span);
 #if VRC_HAVE_X86
   // A composite render that may cut its rays by the cells below (whether it
   // does, the skipping's estimate tells only once the blocks are built) and
   // whose caller keeps no blocks builds both in one pass over the volume
   // and hands the blocks on as if kept (they are this render's alone).
+  // The table's clear ends (LutSpan's) are known already: the same pass
+  // flags the clear cells (no serial loop over them later).
   std::shared_ptr<const CellRanges> fresh_ranges;
+  std::shared_ptr<const ClearCells> fresh_clear;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && q.skip &&
       !(p.blocks && p.blocks->Fits(vol))) {
-    BlocksAndCells both = BuildBlocksAndCells(vol, p.threads);
+    BlocksAndCells both = BuildBlocksAndCells(vol, p.threads, &span);
     q.blocks = std::move(both.blocks);
     fresh_ranges = std::move(both.cells);
+    fresh_clear = std::move(both.clear);
   }
 #endif
   const ViewSetup view = MakeViewSetup(vol, q.skip && mode ? *skip_map : map, q);
@@ -158,7 +166,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   ViewJob j;
   j.rays = view.rays.get();
   j.lut = map.entries().data();
-  LutSpan(map.entries(), &j);
+  j.lut_lo = span.lut_lo;
+  j.lut_hi = span.lut_hi;
+  j.clear_lo = span.clear_lo;
+  j.clear_hi = span.clear_hi;
   j.dp = p.datapath;
   j.out = &res.accum;
   const EarlyStop stop = StopRule(p);
@@ -209,7 +220,8 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   std::shared_ptr<const ClearCells> cells;
   if (path == ViewPath::kAvx512 && !mode && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
-    cells = ClearCellsFor(fresh_ranges ? fresh_ranges : CellRangesFor(vol, p), j);
+    cells = fresh_clear ? fresh_clear
+                        : ClearCellsFor(fresh_ranges ? fresh_ranges : CellRangesFor(vol, p), j);
     j.cells = cells.get();
   }
 #endif
@@ -267,7 +279,9 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     std::stable_sort(order.begin(), order.end(), [mid](uint32_t x, uint32_t y) {
       return std::llabs(2 * int64_t{x} - mid) < std::llabs(2 * int64_t{y} - mid);
     });
-    // The volume read through first (WarmPart) where it fits the caches;
+    // The volume read through first (WarmPart) where it fits the caches
+    // (also where this render has just read it for its blocks: leaving the
+    // read out there cost the walnut's fresh render 3 %);
     // VRC_VIEW_WARM=never leaves that out.
     const char* warm_env = std::getenv("VRC_VIEW_WARM");
     const uint64_t bytes = vol.size() * sizeof(uint16_t);

@@ -9,6 +9,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -152,7 +153,7 @@ VRC_CELLS512 static void BlockCellRow(const Volume& vol, uint32_t by, uint32_t b
   }
 }
 
-BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads) {
+BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads, const ViewJob* ends) {
   const auto& n = vol.dims();
   const uint32_t nx = n[0], ny = n[1], nz = n[2];
   auto cells = std::make_shared<CellRanges>();
@@ -169,6 +170,17 @@ BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads) {
   int t = std::clamp<int>(ResolveThreads(threads), 1, static_cast<int>(nb[2]));
   if (uint64_t{nx} * ny * nz < (uint64_t{1} << 20)) t = 1;
   CellRanges& c = *cells;
+  std::shared_ptr<ClearCells> clear;
+  uint8_t* flag = nullptr;
+  const int32_t clear_lo = ends ? ends->clear_lo : -1;
+  const int32_t clear_hi = ends ? ends->clear_hi : INT32_MAX;
+  if (ends) {
+    clear = std::make_shared<ClearCells>();
+    clear->nx = c.cx;
+    clear->nxy = c.cx * c.cy;
+    clear->flag.assign(c.lo.size() + 4, 0);
+    flag = clear->flag.data();
+  }
   ParallelFor(nb[2], t, [&](uint32_t bz) {
     std::vector<uint16_t> row(10 * uint64_t{nx});
     for (uint32_t by = 0; by < nb[1]; ++by) {
@@ -203,12 +215,14 @@ BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads) {
             }
             c.lo[r * c.cx + cx] = a;
             c.hi[r * c.cx + cx] = b;
+            // As BuildClearCells.
+            if (flag) flag[r * c.cx + cx] = b <= clear_lo || a >= clear_hi ? 1 : 0;
           }
         }
       }
     }
   });
-  return {std::make_shared<const MinMaxBlocks>(n, std::move(minmax)), cells};
+  return {std::make_shared<const MinMaxBlocks>(n, std::move(minmax)), cells, clear};
 }
 
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {

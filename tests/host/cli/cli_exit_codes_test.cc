@@ -153,7 +153,7 @@ const Accepts kAccepts[] = {
     {"orbit", "--frames", kNone}, {"orbit", "--fps", kNone},
     {"analyze", "--min-bits", kNone}, {"analyze", "--max-bits", kNone},
     {"bench", "--size", kNone}, {"bench", "--runs", kNone}, {"bench", "--batch-ms", kNone},
-    {"bench", "--view-size", kNone},
+    {"bench", "--view-size", kNone}, {"bench", "--fresh-processes", kNone},
     {"serve", "--port", kNone}, {"serve", "--host", kNone}, {"serve", "--max-jobs", kNone},
     {"regress", "--engines", kNone}, {"regress", "--cores", kNone},
     {"regress", "--roundings", kNone}, {"regress", "--dirs", kNone},

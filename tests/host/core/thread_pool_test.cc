@@ -66,6 +66,48 @@ TEST(ThreadPool, ThreadsStartedAheadJoinTheNextJob) {
   EXPECT_GE(ids.size(), 2u);
 }
 
+// All of `n` threads inside one job at once: each index waits (up to some
+// seconds) for the others to start. The distinct threads seen.
+size_t ThreadsInOneJob(int n) {
+  std::mutex mu;
+  std::set<std::thread::id> ids;
+  std::atomic<int> started{0};
+  ParallelFor(n, n, [&](uint32_t) {
+    ++started;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (started < n && std::chrono::steady_clock::now() < end) std::this_thread::yield();
+    std::lock_guard<std::mutex> lock(mu);
+    ids.insert(std::this_thread::get_id());
+  });
+  return ids.size();
+}
+
+// ThreadsAwake: held, the pool's threads join every job however long the
+// gap before it (shorter and longer than their spin, and than the hold's
+// limit), also where the hold was made while they slept, nested holds and
+// a one-thread hold included; released, they still join (woken from sleep).
+TEST(ThreadPool, ThreadsHeldAwakeJoinEveryJob) {
+  {
+    const ThreadsAwake none(1);  // holds nothing
+    EXPECT_EQ(ThreadsInOneJob(3), 3u);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));  // all asleep
+  {
+    const ThreadsAwake awake(3);
+    for (const int gap_us : {0, 100, 1000, 5000, 1000 * (ThreadsAwake::kAwakeLimitMs + 20)}) {
+      std::this_thread::sleep_for(std::chrono::microseconds(gap_us));
+      EXPECT_EQ(ThreadsInOneJob(3), 3u) << "after " << gap_us << " us";
+      const ThreadsAwake nested(2);
+      EXPECT_EQ(ThreadsInOneJob(2), 2u) << "nested, after " << gap_us << " us";
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(ThreadsInOneJob(3), 3u) << "released";
+  // A hold that starts more threads than the pool had.
+  const ThreadsAwake more(5);
+  EXPECT_EQ(ThreadsInOneJob(5), 5u);
+}
+
 TEST(ThreadPool, ReportsProgressOnTheCaller) {
   const std::thread::id caller = std::this_thread::get_id();
   std::vector<uint32_t> seen;

@@ -55,6 +55,53 @@ TEST(ViewCells, OnePassMatchesBlocksAndCellRanges) {
       ASSERT_EQ(both.cells->cz, cells.cz);
       EXPECT_EQ(both.cells->lo, cells.lo);
       EXPECT_EQ(both.cells->hi, cells.hi);
+      EXPECT_EQ(both.clear, nullptr);  // no table's ends asked for
+    }
+  }
+}
+
+// With a table's clear ends, the same pass flags the clear cells as
+// BuildClearCells does from the cell ranges: both ends, one, or none.
+TEST(ViewCells, OnePassFlagsTheClearCells) {
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx512bw")) GTEST_SKIP() << "no AVX-512 BW";
+  const uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  const uint32_t sizes[][3] = {{1, 1, 1}, {5, 9, 13}, {70, 41, 37}, {130, 97, 90}};
+  for (const auto& s : sizes) {
+    Volume vol(s[0], s[1], s[2], 12);
+    // Blobs of high values in a low background: cells of every kind.
+    for (uint32_t z = 0; z < s[2]; ++z) {
+      for (uint32_t y = 0; y < s[1]; ++y) {
+        for (uint32_t x = 0; x < s[0]; ++x) {
+          const bool blob = ((x / 11 + y / 7 + z / 5) % 3) == 0;
+          uint32_t v = blob ? 2000 + rng() % 2000 : rng() % 300;
+          if (rng() % 97 == 0) v = rng() % 4096;
+          vol.data()[vol.Index(x, y, z)] = static_cast<uint16_t>(v);
+        }
+      }
+    }
+    const CellRanges cells(vol, 1);
+    const int32_t ends[][2] = {{299, 3500}, {299, INT32_MAX}, {-1, 2100}, {-1, INT32_MAX}};
+    for (const auto& e : ends) {
+      ViewJob j;
+      j.clear_lo = e[0];
+      j.clear_hi = e[1];
+      ClearCells want;
+      BuildClearCells(cells, j, &want);
+      uint64_t flagged = 0;
+      for (uint8_t f : want.flag) flagged += f;
+      for (int threads : {1, 2}) {
+        SCOPED_TRACE(testing::Message() << s[0] << "x" << s[1] << "x" << s[2] << ", ends "
+                                        << e[0] << " " << e[1] << ", " << threads
+                                        << " threads, " << flagged << " flagged");
+        const BlocksAndCells both = BuildBlocksAndCells(vol, threads, &j);
+        ASSERT_NE(both.clear, nullptr);
+        EXPECT_EQ(both.clear->nx, want.nx);
+        EXPECT_EQ(both.clear->nxy, want.nxy);
+        EXPECT_EQ(both.clear->flag, want.flag);
+      }
     }
   }
 }
