@@ -411,7 +411,8 @@ int Run(const RenderArgs& a) {
   }
 
   // The software engines' threads start now, while the volume is read, and
-  // wait for the render awake (host/core/thread_pool.h, ThreadsAwake).
+  // wait for the render awake (host/core/thread_pool.h, ThreadsAwake; at
+  // most 50 ms, released once the render is done).
   std::optional<host::ThreadsAwake> awake;
   if (choice.engine == "software" || choice.maximum) awake.emplace(p.threads);
   // Held by pointer so that it can go before the pictures are made: a big
@@ -439,6 +440,7 @@ int Run(const RenderArgs& a) {
   host::ProgressBar bar("render " + choice.engine);
   p.progress = bar.Callback();
   const host::RenderResult r = engine->Render(vol, map, p);
+  awake.reset();  // the pictures are written on this thread alone
   const host::RenderParams rendered = host::Validate(vol, map, p);
   volume.reset();
 

@@ -150,16 +150,23 @@ class ThreadPool {
       Touch(warm.data());
     }
     uint64_t seen = 0, poked = 0;
+    bool awake_spins = false;
     for (;;) {
       // Spin for a moment (while a ThreadsAwake lives, up to its limit),
       // then sleep until the next job or hold.
       const auto fresh = [&] { return generation_.load(std::memory_order_acquire) != seen; };
       const auto until = std::chrono::steady_clock::now() +
                          std::chrono::milliseconds(ThreadsAwake::kAwakeLimitMs);
-      while (!SpinUntil(fresh, std::chrono::microseconds(200)) &&
+      // Held, between spins it yields: on a quiet machine nothing else
+      // wants the core (it stays awake, not halted), on a loaded one the
+      // others' work goes first.
+      while (!SpinUntil(fresh, std::chrono::microseconds(awake_spins ? 20 : 200)) &&
              awake_.load(std::memory_order_relaxed) > 0 &&
              std::chrono::steady_clock::now() < until) {
+        awake_spins = true;
+        std::this_thread::yield();
       }
+      awake_spins = false;
       Job* job = nullptr;
       {
         std::unique_lock<std::mutex> lock(mu_);
