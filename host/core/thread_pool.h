@@ -36,8 +36,9 @@ void StartThreads(int threads);
 
 // While one of these lives (a render, or a command about to render), the
 // pool's threads (started for `threads`, as StartThreads does) wait for the
-// next job awake, spinning, instead of falling asleep 200 us after the last
-// one, for at most kAwakeLimitMs at a time; one asleep when it is made is
+// next job awake (spinning, past the first 200 us yielding between short
+// spins) instead of falling asleep 200 us after the last one, for at most
+// kAwakeLimitMs at a time; one asleep when it is made is
 // woken to do so. A fresh process's render builds its tables on one thread
 // between its parallel loops, and a second thread that fell asleep there (or
 // before, while the volume was read) was woken for the bands only after a
