@@ -174,7 +174,8 @@ struct ShadedLanes : CompositeLanes {
 };
 
 // A MIP (kMax) or MinIP stream: a lane's s.a its largest value (MinIP: of
-// 65535 less each), s.r 1 once it took a sample, s.n the samples it read.
+// 65535 less each), s.r 1 once it took a sample (with the cells only), s.n
+// the samples it read.
 // With the cells (ShadeJob::mode_cells, BuildModeCells) it leaves out a
 // sample whose block or cell is clear (its values lie in the map's
 // transparent bottom) or, once it has taken a sample, whose cell cannot beat
@@ -244,42 +245,38 @@ struct ModeLanes {
                                      const __m512i*) const {
     if (!kMax) v = _mm512_xor_si512(v, c.m16);
     s.a = _mm512_mask_max_epu32(s.a, todo, s.a, v);
-    s.r = _mm512_mask_mov_epi32(s.r, todo, c.inc);
+    // Without the cells every lane takes every step's sample (its ray has
+    // one at least), so that Write knows which took one without s.r.
+    if (flags != nullptr) s.r = _mm512_mask_mov_epi32(s.r, todo, c.inc);
     s.n = _mm512_mask_add_epi32(s.n, todo, s.n, c.inc);
   }
-  // The finished lanes' pixels: one sample of m's entry on a cleared ray,
-  // cleared where a lane took none (its ray's samples were all left out:
-  // each lies where the map is transparent, as m would); m itself into the
-  // values when they are wanted. The samples read.
+  // The finished lanes' pixels: one sample of m's entry on a cleared ray
+  // (Datapath::Sample), cleared where a lane took none (its ray's samples
+  // were all left out: each lies where the map is transparent, as m would);
+  // m itself into the values when they are wanted. The samples read. Lane
+  // by lane: a step finishes a lane or two, and a gather of their entries
+  // costs about as much as each of a sample's four (it was 4 % of the
+  // stream's time, the walnut at 35,25 without skipping).
   VRC_VIEW512_INLINE uint64_t Write(const ViewJob& j, const Stream& st,
                                     __mmask16 done, bool) const {
     const ShadeJob& s = *j.shade;
-    GroupEnd<kLanes16> e;
-    alignas(64) int32_t pixel[kLanes16];
-    alignas(64) uint32_t value[kLanes16];
-    // m and its entry, all the lanes' loads at once (the table is large),
-    // and one sample of it on a cleared ray as Composite16 takes it (t =
-    // ONE); a lane without a sample has entry 0, so all its accumulators 0.
-    const __m512i m = kMax ? st.s.a : _mm512_xor_si512(st.s.a, c.m16);
-    const __mmask16 had = done & _mm512_test_epi32_mask(st.s.r, st.s.r);
-    const __m512i zero = _mm512_setzero_si512();
-    const __m512i en = _mm512_mask_i32gather_epi32(zero, had, m, j.lut, 4);
-    const __m512i w = _mm512_srli_epi32(
-        _mm512_add_epi32(_mm512_mullo_epi32(c.one, _mm512_srli_epi32(en, 24)), c.h), 7);
-    _mm512_mask_compressstoreu_epi32(e.a, done, w);
-    _mm512_mask_compressstoreu_epi32(e.r, done, Channel(zero, _mm512_srli_epi32(en, 16), w, c));
-    _mm512_mask_compressstoreu_epi32(e.g, done, Channel(zero, _mm512_srli_epi32(en, 8), w, c));
-    _mm512_mask_compressstoreu_epi32(e.b, done, Channel(zero, en, w, c));
-    _mm512_mask_compressstoreu_epi32(e.n, done, st.s.n);
-    _mm512_mask_compressstoreu_epi32(value, done, _mm512_maskz_mov_epi32(had, m));
+    alignas(64) uint32_t m[kLanes16], n[kLanes16], pixel[kLanes16];
+    const __mmask16 had =
+        flags == nullptr ? done : done & _mm512_test_epi32_mask(st.s.r, st.s.r);
+    // m, 0 where a lane took no sample.
+    _mm512_mask_compressstoreu_epi32(
+        m, done, _mm512_maskz_mov_epi32(had, kMax ? st.s.a : _mm512_xor_si512(st.s.a, c.m16)));
+    _mm512_mask_compressstoreu_epi32(n, done, st.s.n);
     _mm512_mask_compressstoreu_epi32(pixel, done, st.pixel);
+    const uint32_t took = _pext_u32(had, done);  // of the done lanes, in order
     uint64_t count = 0;
-    for (int l = 0, n = __builtin_popcount(done); l < n; ++l) {
-      const uint32_t q = static_cast<uint32_t>(pixel[l]);
-      const uint32_t u = q & 0xffff, v = q >> 16;
-      j.out->set(u, v, Accum{e.r[l], e.g[l], e.b[l], e.a[l]});
-      if (s.values) s.values[uint64_t{v} * s.values_width + u] = static_cast<uint16_t>(value[l]);
-      count += e.n[l];
+    for (int l = 0, k = __builtin_popcount(done); l < k; ++l) {
+      const uint32_t u = pixel[l] & 0xffff, v = pixel[l] >> 16;
+      Accum a;
+      if (took >> l & 1) j.dp.Sample(a, j.lut[m[l]]);
+      j.out->set(u, v, a);
+      if (s.values) s.values[uint64_t{v} * s.values_width + u] = static_cast<uint16_t>(m[l]);
+      count += n[l];
     }
     return count;
   }
