@@ -225,7 +225,7 @@ module vrc_rc_fpga_pipe #(
       .width_i(size_q[0 +: 15]), .height_i(size_q[15 +: 15]),
       .box_lo_i(box_lo), .box_hi_i(box_hi), .dim_last_i(dim_q),
       .start_i(start_q), .busy_o(rg_busy), .done_o(rg_done),
-      .skip_i(1'b0), .skip_k_i('0),
+      .skip_i(1'b0), .skip_k_i('0), .leap_i(1'b0),
       .valid_o(rg_valid), .ready_i(rg_ready),
       .pix_i_o(rg_i), .pix_j_o(rg_j), .k_o(rg_k), .pos_o(rg_pos),
       .inside_o(rg_inside), .cell_o(rg_cell), .frac_o(rg_frac), .last_o(rg_last),

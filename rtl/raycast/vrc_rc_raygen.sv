@@ -23,6 +23,20 @@
 // its first. Beats that are not inside are no samples (the contract's
 // "does not exist"): the consumer drops them.
 //
+// Leaping (empty-space skipping over a block, docs/RAYCAST.md "Leaping
+// over empty blocks"): when a beat is accepted with leap_i high (and skip_i
+// low) and it is not its ray's last, the ray's next beat is the first sample
+// past the beat's block of 8^3 voxels (P >> 19 per axis), at most
+// LeapMax + 1 samples on, with no bubble. Per axis a, the samples k + t that
+// stay in the block are t = 0 .. floor(room_a / |D_a|), room_a the Q16
+// distance to the block's last coordinate that way; a 4-bit restoring
+// division (four compare-subtracts of |D_a| << 3 .. |D_a| << 0, after a test
+// against 16 |D_a|) gives that count exactly up to LeapMax = 15, and the
+// smallest over the axes, c, is the leap: k + c + 1, P + (c + 1) D. Every
+// sample passed over lies in the beat's block (the block is convex), so a
+// consumer that leaps only from a block it would skip drops exactly the
+// samples it would have dropped one by one.
+//
 // Throughput one beat a clock (after a skip, one bubble); the beat's fields
 // are registers, inside_o and the cell are combinational from them.
 //
@@ -59,6 +73,7 @@ module vrc_rc_raygen #(
   // Skipping, with an accepted beat.
   input  logic                     skip_i,
   input  logic [CoordW-1:0]        skip_k_i,     // signed
+  input  logic                     leap_i,       // past the beat's block (skip_i low)
   // The beats.
   output logic                     valid_o,
   input  logic                     ready_i,
@@ -140,6 +155,52 @@ module vrc_rc_raygen #(
   assign next_strip = Strips ? vadd(strip_q, vext_strip(u_i)) : next_row;
   assign next_base  = !row_end ? vadd(base_q, vext(u_i)) : !last_j ? next_row : next_strip;
 
+  // The leap: c = the samples after this beat still in its block, at most
+  // LeapMax (15), the smallest over the axes; the next beat is k + c + 1.
+  function automatic logic [3:0] block_steps(input logic [18:0] off,
+                                             input logic signed [17:0] da);
+    logic [22:0] mag, room, r;
+    logic [3:0]  q;
+    mag  = 23'(da < 0 ? -32'(da) : 32'(da));
+    room = {4'd0, da < 0 ? off : ~off};
+    if (mag == '0 || room >= (mag << 4)) begin
+      q = 4'd15;
+    end else begin
+      r = room;
+      for (int b = 3; b >= 0; b--) begin
+        if (r >= (mag << b)) begin
+          r = r - (mag << b);
+          q[b] = 1'b1;
+        end else begin
+          q[b] = 1'b0;
+        end
+      end
+    end
+    block_steps = q;
+  endfunction
+  // (c + 1) D per axis, as shifted copies of D.
+  function automatic logic [PosW-1:0] times_d(input logic [4:0] n,
+                                              input logic signed [17:0] da);
+    logic [PosW-1:0] acc;
+    acc = '0;
+    for (int b = 0; b < 5; b++) begin
+      if (n[b]) acc = acc + (PosW'(da) << b);
+    end
+    times_d = acc;
+  endfunction
+  logic [11:0]       leap_s;   // each axis's count, x low
+  logic [3:0]        leap_c;
+  logic [4:0]        leap_n;   // c + 1: 1 .. 16
+  logic [3*PosW-1:0] leap_d;
+  for (genvar a = 0; a < 3; a++) begin : g_leap
+    assign leap_s[4*a +: 4] = block_steps(pos_q[a*PosW +: 19], $signed(d_i[18*a +: 18]));
+    assign leap_d[a*PosW +: PosW] = times_d(leap_n, $signed(d_i[18*a +: 18]));
+  end
+  logic [3:0] leap_xy;
+  assign leap_xy = leap_s[7:4] < leap_s[3:0] ? leap_s[7:4] : leap_s[3:0];
+  assign leap_c  = leap_s[11:8] < leap_xy ? leap_s[11:8] : leap_xy;
+  assign leap_n = {1'b0, leap_c} + 5'd1;
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       state_q <= StIdle;
@@ -212,6 +273,9 @@ module vrc_rc_raygen #(
             first_q <= 1'b0;
             if (skip_i) begin
               skip_k_q <= skip_k_i;
+            end else if (leap_i) begin
+              pos_q <= vadd(pos_q, leap_d);
+              k_q   <= k_q + CoordW'(leap_n);
             end else begin
               pos_q <= vadd(pos_q, vext(d_i));
               k_q   <= k_q + CoordW'(1);

@@ -159,7 +159,7 @@ module vrc_rc_top #(
     .clk_i, .rst_ni, .u_i(u), .v_i(v), .d_i(d), .u_lo_i(u_lo), .v_lo_i(v_lo), .k_lo_i(k_lo),
     .k_hi_i(k_hi), .width_i(width), .height_i(height), .box_lo_i(box_lo), .box_hi_i(box_hi),
     .dim_last_i(dim_last), .start_i(rg_start_q), .busy_o(rg_busy), .done_o(rg_done),
-    .skip_i(rg_skip), .skip_k_i(rg_skip_k), .valid_o(rg_valid), .ready_i(rg_ready),
+    .skip_i(rg_skip), .skip_k_i(rg_skip_k), .leap_i(rg_leap), .valid_o(rg_valid), .ready_i(rg_ready),
     .pix_i_o(unused_rg_i), .pix_j_o(unused_rg_j), .k_o(rg_k), .pos_o(rg_pos),
     .inside_o(rg_inside), .cell_o(rg_cell), .frac_o(rg_frac), .last_o(unused_rg_last),
     .ray_start_o(unused_rg_first), .ray_end_o(rg_end), .frame_end_o(unused_rg_fend));
@@ -167,7 +167,9 @@ module vrc_rc_top #(
   // The pixel of the generator's beat: rays ended so far.
   logic [PXW-1:0] rg_pix_q;
   // Early termination, seen from the datapath: A >= STOP_AT on ray stop_pix.
-  logic           stop_hit;
+  // MIP's stop: ray mstop_pix_q has m = 2^r - 1 (MinIP: 0).
+  logic           stop_hit, mstop_q;
+  logic [PXW-1:0] mstop_pix_q;
   logic [PXW-1:0] comp_pix_q;
 
   // --- F: the beat and its block's bit -----------------------------------
@@ -207,10 +209,25 @@ module vrc_rc_top #(
   logic signed [24:0] room;
   assign room      = 25'($signed(k_hi)) - 25'($signed(rg_k));
   assign leap_far  = $signed(leap) > room;
-  assign stop_skip = stop_hit && comp_pix_q == rg_pix_q;
+  assign stop_skip = (stop_hit && comp_pix_q == rg_pix_q) || (mstop_q && mstop_pix_q == rg_pix_q);
   assign rg_skip   = !rg_end && (stop_skip || (!rg_inside && (rg_seen_in_q || leap >= 25'd2)));
   assign rg_skip_k = (stop_skip || rg_seen_in_q || leap_far) ? k_hi + 20'd1
                                                               : rg_k + leap[19:0];
+
+  // Leaping over an empty block (docs/RAYCAST.md "Leaping over empty
+  // blocks"): F's beat is a sample the map skips and not its ray's last, so
+  // the generator's beat is the same ray's next. When that beat lies in F's
+  // block, every sample of the ray still in the block is skipped as well:
+  // the generator leaps past them in the same clock (vrc_rc_raygen leap_i,
+  // at most 16 samples on; a beat still in the block leaps again).
+  logic       rg_leap;
+  logic [2:0] rg_in_fblk;
+  for (genvar a = 0; a < 3; a++) begin : g_fblk
+    assign rg_in_fblk[a] = rg_pos[40*a + 25 +: 15] == 15'd0 &&
+                           rg_pos[40*a + 19 +: 6] == f_cell_q[CW*a + 3 +: 6];
+  end
+  assign rg_leap = f_valid_q && f_inside_q && skip_en && occ_skip && !f_end_q && (&rg_in_fblk) &&
+                   !rg_end;
 
   logic [26:0] occ_q_cell;
   logic        unused_occ_valid;
@@ -221,7 +238,7 @@ module vrc_rc_top #(
     .q_z0_i(occ_q_cell[2*CW +: CW]), .skip_valid_o(unused_occ_valid), .skip_o(occ_skip_r));
 
   assign f_sample = f_valid_q && f_inside_q && !(skip_en && occ_skip) &&
-                    !(stop_hit && comp_pix_q == f_pix_q);
+                    !(stop_hit && comp_pix_q == f_pix_q) && !(mstop_q && mstop_pix_q == f_pix_q);
 
   // --- P: the sample held until the next shows whether it ends its ray ----
   logic           p_valid_q, p_end_q, c_valid, c_ready, c_end, p_fire;
@@ -342,6 +359,25 @@ module vrc_rc_top #(
     end
   end
   assign t_value = mip_on ? m_next : i_value;
+  // MIP's early stop (DATAPATH "MIP and MinIP": an engine may stop once
+  // m = 2^r - 1, MinIP at 0): no later sample can change m, so the ray's
+  // samples after it are dropped at F and the generator goes to its end, as
+  // for early termination; those already past F leave m as it is.
+  logic [15:0] m_extreme;
+  logic        m_stop;
+  assign m_extreme = minip_on ? 16'd0 : 16'((17'd1 << data_bits) - 17'd1);
+  assign m_stop    = mip_on && t_fire && !i_tag[PXW] && m_next == m_extreme;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      mstop_q <= 1'b0;
+      mstop_pix_q <= '0;
+    end else if (start) begin
+      mstop_q <= 1'b0;
+    end else if (m_stop) begin
+      mstop_q <= 1'b1;
+      mstop_pix_q <= i_tag[PXW-1:0];
+    end
+  end
   assign t_look  = t_fire && (!mip_on || i_tag[PXW]);
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin

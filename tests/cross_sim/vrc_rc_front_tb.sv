@@ -142,7 +142,7 @@ module vrc_rc_front_tb;
     .clk_i(clk), .rst_ni(rst_n), .u_i(ru), .v_i(rv), .d_i(rd), .u_lo_i(ulo), .v_lo_i(vlo),
     .k_lo_i(klo), .k_hi_i(khi), .width_i(rw), .height_i(rh), .box_lo_i(blo), .box_hi_i(bhi),
     .dim_last_i(dlast), .start_i(rstart), .busy_o(rbusy), .done_o(rdone), .skip_i(1'b0),
-    .skip_k_i(20'd0), .valid_o(rvalid), .ready_i(1'b1), .pix_i_o(ri), .pix_j_o(rj), .k_o(rk),
+    .skip_k_i(20'd0), .leap_i(1'b0), .valid_o(rvalid), .ready_i(1'b1), .pix_i_o(ri), .pix_j_o(rj), .k_o(rk),
     .pos_o(rpos), .inside_o(rin), .cell_o(rcell), .frac_o(rfrac), .last_o(rlast),
     .ray_start_o(rs), .ray_end_o(re), .frame_end_o(rfe));
 

@@ -16,6 +16,7 @@
 #include "host/core/datapath.h"
 #include "host/core/map_table.h"
 #include "host/core/volume.h"
+#include "host/engines/renderer.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::test {
@@ -55,6 +56,32 @@ inline host::MapTable RcBlobMap(std::mt19937& rng, int bits) {
   host::MapTable m = RandomMap(rng, bits);
   for (uint32_t i = 0; i < m.size() / 3; ++i) m.set_entry(i, host::PackEntry(rng() % 256, 9, 9, 0));
   return m;
+}
+
+// A uniform double in lo .. hi (100001 steps).
+inline double Uniform(std::mt19937& rng, double lo, double hi) {
+  return lo + (hi - lo) * (rng() % 100001) / 100000.0;
+}
+
+// Each pixel's samples as host/core composites them, row by row:
+// ViewRays::Walk (with skipping as `params` say), stopping where StopRule
+// says.
+inline std::vector<uint32_t> RcHostSamples(const host::Volume& vol, const host::MapTable& map,
+                                           const host::RenderParams& params) {
+  const host::RenderParams p = host::Validate(vol, map, params);
+  const host::ViewSetup view = host::MakeViewSetup(vol, map, p);
+  const uint32_t stop = host::StopRule(p).at;
+  std::vector<uint32_t> out(uint64_t{view.geo->width()} * view.geo->height());
+  for (uint32_t j = 0; j < view.geo->height(); ++j) {
+    for (uint32_t i = 0; i < view.geo->width(); ++i) {
+      host::Accum a;
+      out[uint64_t{j} * view.geo->width() + i] = view.rays->Walk(i, j, [&](uint16_t v) {
+        p.datapath.Sample(a, map.entry(v));
+        return a.a < stop;
+      });
+    }
+  }
+  return out;
 }
 
 }  // namespace vrc::test

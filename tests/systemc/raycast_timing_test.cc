@@ -18,6 +18,7 @@
 #include "host/engines/systemc/systemc_engine.h"
 #include "host/io/generate.h"
 #include "sim/systemc/sc_raycast.h"
+#include "tests/host/rc_util.h"
 #include "tests/raycast/sdram_replay.h"
 #include "tests/host/test_util.h"
 
@@ -56,23 +57,9 @@ host::RenderParams ViewParams(double az, double el, bool skip, int bits) {
   return p;
 }
 
-// Each pixel's samples as host/core composites them: ViewRays::WalkPoints,
-// stopping where StopRule says.
+// Each pixel's samples as host/core composites them (test::RcHostSamples).
 std::vector<uint32_t> HostSamples(const Scene& s, const host::RenderParams& params) {
-  const host::RenderParams p = host::Validate(s.vol, s.map, params);
-  const host::ViewSetup view = host::MakeViewSetup(s.vol, s.map, p);
-  const uint32_t stop = host::StopRule(p).at;
-  std::vector<uint32_t> out(uint64_t{view.geo->width()} * view.geo->height());
-  for (uint32_t j = 0; j < view.geo->height(); ++j) {
-    for (uint32_t i = 0; i < view.geo->width(); ++i) {
-      host::Accum a;
-      out[uint64_t{j} * view.geo->width() + i] = view.rays->Walk(i, j, [&](uint16_t v) {
-        p.datapath.Sample(a, s.map.entry(v));
-        return a.a < stop;
-      });
-    }
-  }
-  return out;
+  return test::RcHostSamples(s.vol, s.map, params);
 }
 
 TEST(RaycastTiming, StepsExactlyHostCoresSamples) {

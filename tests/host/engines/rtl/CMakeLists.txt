@@ -16,7 +16,7 @@ vrc_test(rtl_mip_tests SOURCES mip_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_so
 vrc_test(rtl_imp_tests SOURCES imp_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_io)
 # The ray-casting core (issue 29): whole frames on the board, against the
 # software engine; the board's protocol errors (drives sim/board_rc.h too).
-vrc_test(rtl_rc_tests SOURCES rc_rtl_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)
+vrc_test(rtl_rc_tests SOURCES rc_rtl_test.cc rc_leap_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)
 # The ray-casting core shading and in MIP / MinIP (issue 29): the gradient on
 # the board, the shading stage and its tables, against the software engine.
 vrc_test(rtl_rc_shade_tests SOURCES rc_shade_test.cc LIBS vrc_engine_rtl vrc_engine_software vrc_sim vrc_io)

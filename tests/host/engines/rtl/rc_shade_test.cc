@@ -70,9 +70,7 @@ MapTable BlobMap(std::mt19937& rng, int bits) {
   return m;
 }
 
-double Uniform(std::mt19937& rng, double lo, double hi) {
-  return lo + (hi - lo) * (rng() % 100001) / 100000.0;
-}
+using test::Uniform;
 
 // A random shading: the map on or off (never both off), a light or the
 // headlight, a material, one or two sides, a gradient-opacity table or none.
