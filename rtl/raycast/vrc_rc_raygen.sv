@@ -157,12 +157,13 @@ module vrc_rc_raygen #(
 
   // The leap: c = the samples after this beat still in its block, at most
   // LeapMax (15), the smallest over the axes; the next beat is k + c + 1.
-  function automatic logic [3:0] block_steps(input logic [18:0] off,
-                                             input logic signed [17:0] da);
+  function automatic logic [3:0] block_steps(input logic [18:0] off, input logic [17:0] da);
     logic [22:0] mag, room, r;
+    logic [17:0] neg;
     logic [3:0]  q;
-    mag  = 23'(da < 0 ? -32'(da) : 32'(da));
-    room = {4'd0, da < 0 ? off : ~off};
+    neg  = ~da + 18'd1;                    // |D_a| of a negative D_a (2^17 too)
+    mag  = {5'd0, da[17] ? neg : da};
+    room = {4'd0, da[17] ? off : ~off};
     if (mag == '0 || room >= (mag << 4)) begin
       q = 4'd15;
     end else begin
@@ -193,7 +194,7 @@ module vrc_rc_raygen #(
   logic [4:0]        leap_n;   // c + 1: 1 .. 16
   logic [3*PosW-1:0] leap_d;
   for (genvar a = 0; a < 3; a++) begin : g_leap
-    assign leap_s[4*a +: 4] = block_steps(pos_q[a*PosW +: 19], $signed(d_i[18*a +: 18]));
+    assign leap_s[4*a +: 4] = block_steps(pos_q[a*PosW +: 19], d_i[18*a +: 18]);
     assign leap_d[a*PosW +: PosW] = times_d(leap_n, $signed(d_i[18*a +: 18]));
   end
   logic [3:0] leap_xy;

@@ -134,7 +134,7 @@ module vrc_rc_front_tb;
   logic [19:0]  ulo, vlo, klo, khi, rk;
   logic [14:0]  rw, rh, ri, rj;
   logic [47:0]  blo, bhi, dlast, rcell;
-  logic         rstart, rbusy, rdone, rvalid, rin, rs, re, rfe;
+  logic         rstart, rbusy, rdone, rvalid, rin, rs, re, rfe, rleap = 1'b0;
   logic [119:0] rpos;
   logic [23:0]  rfrac;
   logic [2:0]   rlast;
@@ -142,7 +142,7 @@ module vrc_rc_front_tb;
     .clk_i(clk), .rst_ni(rst_n), .u_i(ru), .v_i(rv), .d_i(rd), .u_lo_i(ulo), .v_lo_i(vlo),
     .k_lo_i(klo), .k_hi_i(khi), .width_i(rw), .height_i(rh), .box_lo_i(blo), .box_hi_i(bhi),
     .dim_last_i(dlast), .start_i(rstart), .busy_o(rbusy), .done_o(rdone), .skip_i(1'b0),
-    .skip_k_i(20'd0), .leap_i(1'b0), .valid_o(rvalid), .ready_i(1'b1), .pix_i_o(ri), .pix_j_o(rj), .k_o(rk),
+    .skip_k_i(20'd0), .leap_i(rleap), .valid_o(rvalid), .ready_i(1'b1), .pix_i_o(ri), .pix_j_o(rj), .k_o(rk),
     .pos_o(rpos), .inside_o(rin), .cell_o(rcell), .frac_o(rfrac), .last_o(rlast),
     .ray_start_o(rs), .ray_end_o(re), .frame_end_o(rfe));
 
@@ -162,6 +162,44 @@ module vrc_rc_front_tb;
     d[0] = dx; d[1] = dy; d[2] = dz; n[0] = nx; n[1] = ny; n[2] = nz;
   endtask
   longint lo [3], hi [3], p [3];
+  // Leaps (leap_on): a beat taken with leap_i goes on to the first sample
+  // past its 8^3 block (P >>> 19 per axis), at most 16 samples on.
+  int leap_on = 0, leaps = 0, leap_far = 0;
+  function automatic int leap_ref(input longint q0, q1, q2);
+    int t;
+    t = 1;
+    while (t < 16 && ((q0 + t * longint'(d[0])) >>> 19) == (q0 >>> 19) &&
+           ((q1 + t * longint'(d[1])) >>> 19) == (q1 >>> 19) &&
+           ((q2 + t * longint'(d[2])) >>> 19) == (q2 >>> 19)) begin
+      t++;
+    end
+    return t;
+  endfunction
+  // At the falling edge, the beat shown: k as its ray's last beat and the
+  // leap asked with it say; then whether this beat leaps (taken at the
+  // rising edge).
+  longint want_k;
+  bit pend = 1'b0;
+  always @(negedge clk) begin
+    if (rvalid) begin
+      if (pend && longint'($signed(rk)) != want_k) begin
+        errors++;
+        if (errors < 10) $display("MISMATCH raygen leap pixel %0d,%0d: k %0d, expected %0d",
+                                  ri, rj, $signed(rk), want_k);
+      end
+      rleap = leap_on != 0 && ($urandom & 1) != 0;
+      pend = !re;
+      want_k = longint'($signed(rk)) + 1;
+      if (rleap && !re) begin
+        want_k = longint'($signed(rk)) + leap_ref($signed(rpos[0 +: 40]), $signed(rpos[40 +: 40]),
+                                                 $signed(rpos[80 +: 40]));
+        leaps++;
+        if (want_k > longint'($signed(rk)) + 1) leap_far++;
+      end
+    end else begin
+      rleap = 1'b0;
+    end
+  end
   task automatic view(output int n_in);
     longint mn, mx, s;
     for (int a = 0; a < 3; a++) begin
@@ -286,8 +324,28 @@ module vrc_rc_front_tb;
     view(n_in);
     set_view(56756, 0, 32768, 23170, 46341, -40132, -23170, 46341, 40132, 3, 8, 5);
     view(n_in);
+    // Leaps at random beats: unit views of volumes over many blocks, D
+    // along an axis and a diagonal (rays on the blocks' faces and through
+    // their corners), short D (more than 16 samples a block) and negative.
+    leap_on = 1;
+    set_view(56756, 0, -32768, 0, 65536, 0, 32768, 0, 56756, 21, 19, 23);
+    view(n_in);
+    set_view(65536, 0, 0, 0, 65536, 0, 0, 0, 65536, 20, 18, 19);
+    view(n_in);
+    set_view(46341, 0, -46341, 23170, 56756, 23170, -37837, 37837, 37837, 19, 22, 18);
+    view(n_in);
+    set_view(56756, 0, 32768, 23170, 46341, -40132, -2317, 4634, -4013, 9, 17, 10);
+    view(n_in);
+    set_view(65536, 0, 0, 0, 0, 65536, 0, -3000, 0, 6, 40, 5);
+    view(n_in);
+    leap_on = 0;
+    if (leaps < 1000 || leap_far < 500) begin
+      errors++;
+      $display("MISMATCH: %0d leaps, %0d of them far", leaps, leap_far);
+    end
     repeat (5) @(posedge clk);
-    $display("interp %0d samples, gradient %0d samples checked", ichecked, gchecked);
+    $display("interp %0d samples, gradient %0d samples, %0d leaps (%0d past a sample) checked",
+             ichecked, gchecked, leaps, leap_far);
     if (errors == 0 && ichecked > 8000 && gchecked == 9 + 9 * 600) $display("rc front agrees");
     else $display("MISMATCH: %0d errors", errors);
     $finish;

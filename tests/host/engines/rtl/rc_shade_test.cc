@@ -30,6 +30,7 @@
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
 #include "sim/board_rc.h"
+#include "tests/host/rc_util.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::host {
