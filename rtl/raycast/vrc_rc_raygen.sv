@@ -164,19 +164,17 @@ module vrc_rc_raygen #(
     neg  = ~da + 18'd1;                    // |D_a| of a negative D_a (2^17 too)
     mag  = {5'd0, da[17] ? neg : da};
     room = {4'd0, da[17] ? off : ~off};
-    if (mag == '0 || room >= (mag << 4)) begin
-      q = 4'd15;
-    end else begin
-      r = room;
-      for (int b = 3; b >= 0; b--) begin
-        if (r >= (mag << b)) begin
-          r = r - (mag << b);
-          q[b] = 1'b1;
-        end else begin
-          q[b] = 1'b0;
-        end
+    // (Always divided, then capped: no loop variable left unassigned.)
+    r = room;
+    for (int b = 3; b >= 0; b--) begin
+      if (r >= (mag << b)) begin
+        r = r - (mag << b);
+        q[b] = 1'b1;
+      end else begin
+        q[b] = 1'b0;
       end
     end
+    if (mag == '0 || room >= (mag << 4)) q = 4'd15;
     block_steps = q;
   endfunction
   // (c + 1) D per axis, as shifted copies of D.
