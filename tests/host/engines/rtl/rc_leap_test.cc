@@ -152,6 +152,7 @@ TEST(RcLeap, EmptyBlocksAtManyPositionsGiveTheSoftwareEnginesAccumulators) {
     for (int r = 0; r < 4; ++r) {
       views.push_back({Uniform(rng, -180, 180), Uniform(rng, -89, 89), 1});
     }
+    uint64_t skipped = 0;
     for (const View& w : views) {
       RenderParams p;
       p.datapath = {bits, frames % 2 ? Rounding::kNearest : Rounding::kTrunc};
@@ -166,9 +167,11 @@ TEST(RcLeap, EmptyBlocksAtManyPositionsGiveTheSoftwareEnginesAccumulators) {
       EXPECT_EQ(Differ(f.res.accum, s.accum), 0u);
       const uint64_t host = HostSamples(vol, map, p);
       EXPECT_EQ(f.samples, host);
-      EXPECT_LT(host, f.inside) << "nothing skipped";
+      EXPECT_LE(host, f.inside);
+      skipped += f.inside - host;
       ++frames;
     }
+    EXPECT_GT(skipped, 1000u) << "the views skip too little to show the leaps";
   }
   if (frames == 0) GTEST_SKIP() << "no ray-casting model of 8, 12 or 16 bits built";
 }
