@@ -7,7 +7,10 @@
 // (a floor) with its direction and magnitude indices (the anchor table and
 // random gradients, r = 8 .. 16), and the ray generator's beats for three
 // views of the contract's basis table (every position, n_in flag, cell,
-// fraction; the worked example's 40 n_in samples). Prints "rc front
+// fraction; the worked example's 40 n_in samples), then five more views
+// with leap_i at random beats, each next k checked against the first
+// sample outside the beat's 8^3 block found by stepping (at most 16 on).
+// Prints "rc front
 // agrees" or MISMATCH lines. Seed: +seed=N (default 1).
 `timescale 1ns/1ns
 module vrc_rc_front_tb;
