@@ -30,6 +30,7 @@
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
 #include "sim/board_rc.h"
+#include "tests/host/rc_util.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::host {
@@ -70,9 +71,7 @@ MapTable BlobMap(std::mt19937& rng, int bits) {
   return m;
 }
 
-double Uniform(std::mt19937& rng, double lo, double hi) {
-  return lo + (hi - lo) * (rng() % 100001) / 100000.0;
-}
+using test::Uniform;
 
 // A random shading: the map on or off (never both off), a light or the
 // headlight, a material, one or two sides, a gradient-opacity table or none.
