@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The voxel cache's fast tests (tests/raycast/layout_test.cc and
-# cache_test.cc) built from a tree of its own: the three models of
-# rtl/raycast/vrc_rc_cache_files.f verilated from TREE, the tests compiled
+# cache_test.cc) built from a tree of its own: the five models of
+# tests/raycast/cache.cmake (the blocking cache and the wired core's
+# non-blocking one, vrc_rc_cache_nb.sv, each at both sizes, and the
+# occupancy map) verilated from TREE, the tests compiled
 # against TREE's headers and host/core/volume_layout.cc, the rest of
 # host/core linked from BUILD (an unmutated build's libvrc_core.a). What
 # scripts/mutate.py runs for a mutant of the cache ("rc_cache"), VRC_SEED=1.
@@ -32,8 +34,12 @@ build_model() {  # PREFIX TOP [params...]
 build_model Vrc_cache vrc_rc_cache
 build_model Vrc_cache_small vrc_rc_cache -GLX=2 -GLY=2 -GLZ=2
 build_model Vrc_cache_occ vrc_rc_cache_occ -GOB=4
+srcs+=("$tree/rtl/raycast/vrc_rc_cache_nb.sv")
+build_model Vrc_cache_nb vrc_rc_cache_nb
+build_model Vrc_cache_nb_small vrc_rc_cache_nb -GLX=2 -GLY=2 -GLZ=2
 g++ -std=c++17 -O1 -I"$tree" -I"$root/include" -I"$root/include/vltstd" \
   -I"$out/Vrc_cache" -I"$out/Vrc_cache_small" -I"$out/Vrc_cache_occ" \
+  -I"$out/Vrc_cache_nb" -I"$out/Vrc_cache_nb_small" \
   "$tree/tests/raycast/layout_test.cc" "$tree/tests/raycast/cache_test.cc" \
   "$tree/host/core/volume_layout.cc" "$root/include/verilated.cpp" \
   "$root/include/verilated_threads.cpp" "${libs[@]}" "$core" -lz \
