@@ -21,6 +21,20 @@
 #                driven only by the clock, the button and SPI frames
 #                (tests/cross_sim/coverage_fpga_main.cc); the single core with
 #                SramWait = 2, the interleaved one with SramWait = 7
+#   raycast      vrc_rc_top (rtl/raycast/, issue 29): `vrc regress --coverage`
+#                of the sweep tests/cross_sim/coverage_raycast_sweep.json on
+#                the core's coverage model (sim/board_rc.cmake; the build's
+#                vrc, B = VRC_COVERAGE_WIDTHS), every case's accumulators
+#                (and MIP values) checked bit for bit against the software
+#                engine; its functional cover points (the datapath's, under
+#                VRC_FUNC_COVER) as the other harnesses'
+#   raycast_cache  the voxel caches alone (rtl/raycast/vrc_rc_cache*.sv: the
+#                FPGA pipeline's blocking cache, which vrc_rc_top does not
+#                use, and the core's non-blocking one at both sizes, and the
+#                occupancy map): tests/raycast/cache_test.cc and layout_test.cc
+#                (random streams against the C++ reference, counters, protocol
+#                errors, the whole SDRAM) on models with coverage
+#                (scripts/raycast_cache_check.sh, VRC_CACHE_COVERAGE)
 #
 # All coverage files merge into one report (scripts/coverage_report.py): a
 # point of a source file is covered when any harness covers it at any width.
@@ -39,8 +53,11 @@
 # Env:   VRC_COV_WIDTHS (default 8 12 16), VRC_COV_RAYS (default 300),
 #        VRC_COV_FPGA_WIDTHS (default 12), VRC_COV_FPGA_RAYS (default 40: every
 #        transfer is an SPI frame of some 500 clocks), VRC_SEED,
-#        VRC_COV_HARNESSES (default "single interleaved improved fpga"; a
-#        subset leaves files out of the scope, and the report fails on them)
+#        VRC_COV_HARNESSES (default "single interleaved improved fpga raycast
+#        raycast_cache";
+#        a subset leaves files out of the scope, and the report fails on them),
+#        VRC_COV_RC_BITS (default 12: the raycast harness's widths, each one
+#        of the build's VRC_COVERAGE_WIDTHS)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -51,7 +68,8 @@ rays="${VRC_COV_RAYS:-300}"
 fpga_widths="${VRC_COV_FPGA_WIDTHS:-12}"
 fpga_rays="${VRC_COV_FPGA_RAYS:-40}"
 seed="${VRC_SEED:-$(date +%s)}"
-harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga}"
+harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga raycast raycast_cache}"
+rc_bits="${VRC_COV_RC_BITS:-12}"
 mkdir -p "$out"
 
 for tool in verilator verilator_coverage python3; do
@@ -62,8 +80,8 @@ for tool in verilator verilator_coverage python3; do
 done
 for h in $harnesses; do
   case "$h" in
-    single|interleaved|improved|fpga) ;;
-    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga)" >&2
+    single|interleaved|improved|fpga|raycast|raycast_cache) ;;
+    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga, raycast, raycast_cache)" >&2
        exit 2 ;;
   esac
 done
@@ -115,9 +133,67 @@ vectors() {  # $1 width, $2 rays, $3 file, the rest gen_vectors arguments
     cat "$file.log" >&2; exit 1; }
 }
 
+# The ray-casting core: the build's vrc runs the sweep on the coverage model
+# of each width of rc_bits (one fresh board a case, merged by vrc regress),
+# with the automatic map and an opaque, bright one (coverage_raycast_map.csv,
+# its values scaled to the width: rays that reach A = ONE, colours that
+# clamp); the functional cover points, summed over the cases, are the
+# harness's.
+run_raycast() {
+  local vrc="$build/host/vrc" sweep="$tests/coverage_raycast_sweep.json" w dir
+  # Always through the build (up to date: a few seconds), so that the
+  # coverage model is of these sources.
+  nice -n 10 cmake --build "$build" --target vrc -j 2 > "$out/vrc_build.log" 2>&1 || {
+    tail -n 30 "$out/vrc_build.log" >&2; echo "coverage: raycast: vrc does not build" >&2; exit 1; }
+  for w in $rc_bits; do
+    dir="$out/raycast/b$w"
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    awk -F, -v m=$(( (1 << w) - 1 )) 'NR == 1 { print; next }
+      { printf "%d,%s,%s,%s,%s\n", int($1 * m / 4095 + 0.5), $2, $3, $4, $5 }' \
+      "$tests/coverage_raycast_map.csv" > "$dir/opaque.csv"
+    "$vrc" map from-csv "$dir/opaque.csv" --voxel-bits "$w" -o "$dir/opaque.vmt" \
+      > "$dir/map.log" 2>&1 || { cat "$dir/map.log" >&2; exit 1; }
+    if ! VRC_SEED="$seed" nice -n 10 "$vrc" regress "$sweep" --bits "$w" \
+         --maps "auto,$dir/opaque.vmt" --coverage --no-progress --out "$dir" \
+         > "$dir/regress.log" 2>&1; then
+      tail -n 30 "$dir/regress.log" >&2
+      echo "coverage: raycast B=$w: vrc regress failed (a case differs from the software engine, or no coverage model of B=$w; log: $dir/regress.log)" >&2
+      exit 1
+    fi
+    python3 "$root/scripts/coverage_report.py" --user-points "$dir/coverage/merged.dat" \
+      --harness raycast --bits "$w" > "$dir/points.json"
+    dats+=("$dir/coverage/merged.dat")
+    points+=(--points "$dir/points.json")
+  done
+}
+
+run_raycast_cache() {
+  local dir="$out/raycast_cache"
+  mkdir -p "$dir"
+  nice -n 10 cmake --build "$build" --target vrc_core -j 2 > "$dir/build.log" 2>&1 || {
+    tail -n 30 "$dir/build.log" >&2; echo "coverage: raycast_cache: vrc_core does not build" >&2; exit 1; }
+  if ! VRC_SEED="$seed" VRC_CACHE_COVERAGE="$dir/dat" nice -n 10 \
+       bash "$root/scripts/raycast_cache_check.sh" "$root" "$build" "$dir/obj" \
+       > "$dir/run.log" 2>&1; then
+    tail -n 30 "$dir/run.log" >&2
+    echo "coverage: raycast_cache: the cache tests failed (log: $dir/run.log)" >&2
+    exit 1
+  fi
+  dats+=("$dir/dat/merged.dat")
+}
+
 mkdir -p "$out/vectors"
 declare -A made
 for h in $harnesses; do
+  if [ "$h" = raycast ]; then
+    run_raycast
+    continue
+  fi
+  if [ "$h" = raycast_cache ]; then
+    run_raycast_cache
+    continue
+  fi
   if [ "$h" = fpga ]; then
     for w in $fpga_widths; do
       v="$out/vectors/fpga_b$w.txt"

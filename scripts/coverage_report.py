@@ -31,6 +31,13 @@ zero summed over the widths of its harness fails the run.
 
 Writes OUT_DIR/coverage.json (atomically) and prints the table. Exit 0 when
 every bar is met, 1 when one is not, 2 on bad input (one line on stderr).
+
+    coverage_report.py --user-points DAT --harness NAME --bits B
+
+prints such a harness JSON of the functional cover points (Verilator's user
+coverage, the `cover` statements under VRC_FUNC_COVER) of one coverage file,
+for a harness whose model counts them there (the ray-casting core's, run by
+`vrc regress --coverage`).
 """
 import argparse
 import json
@@ -71,6 +78,34 @@ def read_dat(path, rtl, points):
             key = (kind, os.path.relpath(src, os.path.dirname(rtl)), int(fields.get("l", "0")),
                    fields.get("n", ""), fields.get("o", ""))
             points[key] = points.get(key, 0) + count
+
+
+def user_points(path):
+    """The functional cover points (Verilator's page v_user) of one coverage
+    file: {hierarchy: count}."""
+    cover = {}
+    try:
+        f = open(path, encoding="latin-1")
+    except OSError as e:
+        raise InputError("%s: cannot open (%s)" % (path, e.strerror))
+    with f:
+        for n, line in enumerate(f, 1):
+            if not line.startswith("C '"):
+                continue
+            try:
+                body, count = line[3:].rstrip("\n").rsplit("' ", 1)
+                count = int(count)
+            except ValueError:
+                raise InputError("%s:%d: not a coverage point" % (path, n))
+            fields = dict(kv.split("\x02", 1) for kv in body.split("\x01") if "\x02" in kv)
+            page = fields.get("page", "")
+            if not page.startswith("v_user"):
+                continue
+            # Named as vrc regress names them: by the cover's hierarchy.
+            name = fields.get("h") or "%s:%s %s" % (
+                os.path.basename(fields.get("f", "")), fields.get("l", ""), fields.get("o", ""))
+            cover[name] = cover.get(name, 0) + count
+    return cover
 
 
 WAIVER_RE = re.compile(r"^(line|branch|toggle)\s+(\S+?)(?::(\d+))?\s+(\S+)\s*\|\s*(.*)$")
@@ -179,16 +214,6 @@ def summarise(args):
     sources = sorted(os.path.relpath(os.path.join(d, n), os.path.dirname(rtl))
                      for d, _, names in os.walk(rtl) for n in names
                      if n.endswith(".sv") and declares_module(os.path.join(d, n)))
-    # The ray-casting core's blocks (rtl/raycast/, issue 29) have their own
-    # Verilator tests, each block alone, and the core that wires them
-    # (vrc_rc_top) its tests against the software engine, but no coverage
-    # harness here yet: listed, out of the bars, not silently dropped.
-    pending = [s for s in sources if s.startswith("rtl/raycast/")]
-    if pending:
-        print("coverage: %d files of rtl/raycast/ not yet in scope (no coverage "
-              "harness of vrc_rc_top yet; issue 29): %s" % (len(pending), ", ".join(pending)))
-    sources = [s for s in sources if s not in pending]
-    points = {k: v for k, v in points.items() if not k[1].startswith("rtl/raycast/")}
     per_file = {s: {k: [0, 0] for k in KINDS} for s in sources}
     missed, waived, pf_waived, waived_kind = [], [], {}, {}
     for (kind, file, line, _, obj), count in sorted(points.items()):
@@ -259,7 +284,30 @@ def summarise(args):
     return 0
 
 
+def main_user_points():
+    ap = argparse.ArgumentParser(description="a harness's functional cover points")
+    ap.add_argument("--user-points", required=True, metavar="DAT")
+    ap.add_argument("--harness", required=True)
+    ap.add_argument("--bits", type=int, required=True)
+    args = ap.parse_args()
+    try:
+        cover = user_points(args.user_points)
+    except InputError as e:
+        print("coverage_report: %s" % e, file=sys.stderr)
+        return 2
+    if not cover:
+        print("coverage_report: %s: no functional cover points (a model without "
+              "VRC_FUNC_COVER?)" % args.user_points, file=sys.stderr)
+        return 2
+    json.dump({"harness": args.harness, "bits": args.bits, "cover": cover}, sys.stdout,
+              indent=2, sort_keys=True)
+    print()
+    return 0
+
+
 def main():
+    if any(a == "--user-points" or a.startswith("--user-points=") for a in sys.argv[1:]):
+        return main_user_points()
     ap = argparse.ArgumentParser(description="per-file coverage of rtl/ with thresholds")
     ap.add_argument("--rtl", required=True)
     ap.add_argument("--out", required=True)

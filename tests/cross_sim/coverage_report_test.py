@@ -132,6 +132,36 @@ def main():
         rc, err, _ = run(tmp, [dat(tmp, "good2.dat", good)], points=[pts])
         expect("a cover point never hit: fails", rc, 1, err, "harness x: cover point never never hit")
 
+        # A harness whose model counts its cover points in the coverage file
+        # (the ray-casting core's, vrc regress --coverage): --user-points
+        # makes its points JSON, a cover never hit then fails the run.
+        def user(h, count):
+            return ("C '\x01f\x02%s\x01l\x0290\x01n\x021\x01page\x02v_user/m\x01o\x02cov"
+                    "\x01h\x02%s' %d\n" % (a, h, count))
+        udat = dat(tmp, "user.dat", good + [user("top.u.cov_hit", 4), user("top.u.cov_never", 0)])
+        r = subprocess.run([sys.executable, REPORT, "--user-points", udat, "--harness", "rc",
+                            "--bits", "12"], capture_output=True, text=True)
+        upts = None
+        try:
+            upts = json.loads(r.stdout)
+        except ValueError:
+            pass
+        if r.returncode != 0 or upts != {"harness": "rc", "bits": 12,
+                                         "cover": {"top.u.cov_hit": 4, "top.u.cov_never": 0}}:
+            failures.append("--user-points: exit %d, %r %s" % (r.returncode, r.stdout, r.stderr))
+        else:
+            print("ok   --user-points: the cover points of a coverage file, by hierarchy")
+            upath = os.path.join(tmp, "user_points.json")
+            with open(upath, "w") as f:
+                f.write(r.stdout)
+            rc, err, _ = run(tmp, [udat], points=[upath])
+            expect("a user cover point never hit: fails", rc, 1, err,
+                   "harness rc: cover point top.u.cov_never never hit")
+        r = subprocess.run([sys.executable, REPORT, "--user-points", dat(tmp, "g3.dat", good),
+                            "--harness", "rc", "--bits", "12"], capture_output=True, text=True)
+        expect("--user-points of a file without any: bad input", r.returncode, 2, r.stderr,
+               "no functional cover points")
+
         rc, err, _ = run(tmp, [os.path.join(tmp, "missing.dat")])
         expect("a missing coverage file: bad input", rc, 2, err, "missing.dat: cannot open")
     if failures:

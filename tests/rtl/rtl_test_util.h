@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "verilated.h"
 
@@ -29,6 +30,15 @@ inline uint64_t TestSeed() {
   return seed;
 }
 
+#if VM_COVERAGE
+// The number of the next coverage file of the process (one counter for every
+// model type).
+inline int NextCoverageFile() {
+  static int files = 0;
+  return files++;
+}
+#endif
+
 // A block with clk_i and rst_ni, reset on construction. Inputs are set on
 // m->..., Settle() evaluates the combinational outputs, Tick() is one rising
 // edge (the inputs as set are what the edge samples).
@@ -45,7 +55,18 @@ class Dut {
     m->rst_ni = 1;
     m->eval();
   }
-  ~Dut() { m->final(); }
+  ~Dut() {
+    m->final();
+#if VM_COVERAGE
+    // A model built with coverage (make coverage's raycast_cache harness,
+    // scripts/raycast_cache_check.sh): its counts, one file a model, into
+    // $VRC_COVERAGE_DIR, for verilator_coverage to merge.
+    if (const char* dir = std::getenv("VRC_COVERAGE_DIR")) {
+      ctx_->coveragep()->write(
+          (std::string(dir) + "/dut_" + std::to_string(NextCoverageFile()) + ".dat").c_str());
+    }
+#endif
+  }
   void Settle() { m->eval(); }
   void Tick() {
     m->clk_i = 1;
