@@ -7,7 +7,10 @@
 // the frame's modelled time holds its clocks and its image's bus time; a
 // frame's clocks are board time whatever the host does meanwhile; a second
 // frame sends only the frame; what the core cannot render is refused before
-// the board is touched.
+// the board is touched. The process has one SystemC hierarchy, so one board
+// a width for all the tests: each starts with ResetSystemcRaycastBoards()
+// (its first frame uploads everything), so that they pass in any order in
+// one process (--gtest_shuffle), as each alone.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -54,7 +57,14 @@ double ImageBusSeconds(const RenderResult& r) {
   return full * t.pci.BurstSeconds(64) + (rest ? t.pci.BurstSeconds(rest) : 0.0);
 }
 
-TEST(ScRaycast, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
+// Every test starts as the process's first render would: the boards reset
+// before their next frame, the driver knowing nothing of what they hold.
+class ScRaycast : public ::testing::Test {
+ protected:
+  void SetUp() override { ResetSystemcRaycastBoards(); }
+};
+
+TEST_F(ScRaycast, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
   std::mt19937 rng(test::Seed());
   int frames = 0;
   auto sc = MakeSystemcRaycastRenderer();
@@ -125,7 +135,7 @@ TEST(ScRaycast, RandomObliqueViewsGiveTheSoftwareEnginesAccumulators) {
   if (frames == 0) GTEST_SKIP() << "no SystemC ray-casting board of 8, 12 or 16 bits built";
 }
 
-TEST(ScRaycast, TheSecondFrameSendsOnlyTheFrame) {
+TEST_F(ScRaycast, TheSecondFrameSendsOnlyTheFrame) {
   if (!Built(12)) GTEST_SKIP() << "no 12-bit ray-casting board";
   std::mt19937 rng(test::Seed());
   const Volume vol = test::RcBlobs(rng, 20, 18, 16, 12);
@@ -167,7 +177,7 @@ TEST(ScRaycast, TheSecondFrameSendsOnlyTheFrame) {
 // CYCLES clocks run meanwhile, so WAIT ends CYCLES periods after START when
 // the gap is shorter than the frame, and a read's bus time after the gap
 // when it is longer.
-TEST(ScRaycast, AFramesClocksAreBoardTimeWhateverTheHostDoes) {
+TEST_F(ScRaycast, AFramesClocksAreBoardTimeWhateverTheHostDoes) {
   if (!Built(8)) GTEST_SKIP() << "no 8-bit ray-casting board";
   std::mt19937 rng(test::Seed());
   const Volume vol = test::RcBlobs(rng, 16, 16, 16, 8);
@@ -238,7 +248,7 @@ void ExpectRefused(const Volume& vol, const MapTable& map, const RenderParams& p
   }
 }
 
-TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
+TEST_F(ScRaycast, RefusesWhatTheBoardCannotRender) {
   std::mt19937 rng(7);
   const Volume vol = test::RcBlobs(rng, 12, 12, 12, 8);
   const MapTable map = test::RcBlobMap(rng, 8);
@@ -275,7 +285,7 @@ TEST(ScRaycast, RefusesWhatTheBoardCannotRender) {
 // Shading (the gradient computed on the board), gradient opacity, MIP and
 // MinIP with their values: the same render flow as the rtl engine's, on the
 // SystemC board, equal to the software engine's accumulators and values.
-TEST(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
+TEST_F(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
   std::mt19937 rng(test::Seed());
   int bits = 0;
   for (int b : {12, 8, 16}) {
@@ -335,7 +345,7 @@ TEST(ScRaycast, ShadedAndMipFramesGiveTheSoftwareEnginesAccumulators) {
 
 // The Fmax the modelled frames run at: from a report of make fpga, the
 // slower half at its best seed, or the whole; else none (the documented one).
-TEST(ScRaycast, TheClockComesFromTheFpgaReport) {
+TEST_F(ScRaycast, TheClockComesFromTheFpgaReport) {
   const std::string halves = R"({"builds": [
     {"design": "back", "part": "hx8k", "device": "iCE40HX8K-CT256",
      "seeds": [{"seed": 1, "fmax_mhz": 37.3}, {"seed": 2, "fmax_mhz": 38.06}]},

@@ -47,8 +47,14 @@ struct RcHost {
   std::unique_ptr<PciDriver> pci;
   std::unique_ptr<RcDriver> driver;
   uint64_t fingerprint = 0;
-  bool dirty = false;  // a render failed half-way: reset first
+  bool dirty = false;  // a render failed half-way (or a reset asked): reset first
 };
+
+// One a width, kept between renders (under SystemcKernelMutex).
+std::map<int, RcHost>& Hosts() {
+  static std::map<int, RcHost> hosts;
+  return hosts;
+}
 
 class ScRcRenderer final : public Renderer {
  public:
@@ -86,11 +92,10 @@ class ScRcRenderer final : public Renderer {
   // On the host module's thread.
   static void RenderOn(int bits, const Volume& vol, const MapTable& map, const RcPlan& plan,
                        RenderResult* res) {
-    static std::map<int, RcHost> hosts;
     const ScRcBoard slot = ScRaycastBoard(bits);
     if (!slot.board) throw Error("--engine systemc: no ray-casting board of width " +
                                  std::to_string(bits));
-    RcHost& h = hosts[bits];
+    RcHost& h = Hosts()[bits];
     if (h.dirty) {
       slot.board->Reset();
       if (h.dev) h.dev->Sync();
@@ -141,5 +146,10 @@ std::vector<int> SystemcRaycastWidths() { return sim::ScBuiltRcWidths(); }
 double LastRaycastUploadModeledSeconds() { return g_last_upload_seconds; }
 
 double SystemcRaycastClockHz() { return RcTiming().board_clock_hz; }
+
+void ResetSystemcRaycastBoards() {
+  std::lock_guard<std::mutex> lock(SystemcKernelMutex());
+  for (auto& [bits, h] : Hosts()) h.dirty = true;
+}
 
 }  // namespace vrc::host

@@ -38,6 +38,13 @@ std::vector<int> SystemcRaycastWidths();
 double LastRaycastUploadModeledSeconds();
 double SystemcRaycastClockHz();
 
+// The next render of each width starts afresh, as the process's first one:
+// its board reset first (the memories keep their contents, the driver
+// forgets them) and the volume, table and occupancy map uploaded again.
+// SystemC elaborates one hierarchy a process, so tests that share it call
+// this to be independent of the frames other tests rendered before them.
+void ResetSystemcRaycastBoards();
+
 }  // namespace vrc::host
 
 #endif  // VRC_HOST_ENGINES_SYSTEMC_SYSTEMC_RC_ENGINE_H_
