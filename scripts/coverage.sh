@@ -136,8 +136,8 @@ vectors() {  # $1 width, $2 rays, $3 file, the rest gen_vectors arguments
 # The ray-casting core: the build's vrc runs the sweep on the coverage model
 # of each width of rc_bits (one fresh board a case, merged by vrc regress),
 # with the automatic map and an opaque, bright one (coverage_raycast_map.csv,
-# its values scaled to the width: rays that reach A = ONE, colours that
-# clamp); the functional cover points, summed over the cases, are the
+# its values scaled to the volume's 16 bits: rays that reach A = ONE,
+# colours that clamp); the functional cover points, summed over the cases, are the
 # harness's.
 run_raycast() {
   local vrc="$build/host/vrc" sweep="$tests/coverage_raycast_sweep.json" w dir
@@ -149,10 +149,11 @@ run_raycast() {
     dir="$out/raycast/b$w"
     rm -rf "$dir"
     mkdir -p "$dir"
-    awk -F, -v m=$(( (1 << w) - 1 )) 'NR == 1 { print; next }
+    # The sweep's generated volume has 16-bit voxels (whatever B), so the map too.
+    awk -F, -v m=65535 'NR == 1 { print; next }
       { printf "%d,%s,%s,%s,%s\n", int($1 * m / 4095 + 0.5), $2, $3, $4, $5 }' \
       "$tests/coverage_raycast_map.csv" > "$dir/opaque.csv"
-    "$vrc" map from-csv "$dir/opaque.csv" --voxel-bits "$w" -o "$dir/opaque.vmt" \
+    "$vrc" map from-csv "$dir/opaque.csv" --voxel-bits 16 -o "$dir/opaque.vmt" \
       > "$dir/map.log" 2>&1 || { cat "$dir/map.log" >&2; exit 1; }
     if ! VRC_SEED="$seed" nice -n 10 "$vrc" regress "$sweep" --bits "$w" \
          --maps "auto,$dir/opaque.vmt" --coverage --no-progress --out "$dir" \
