@@ -144,6 +144,9 @@ struct ViewJob {
   // Finer than skip's blocks, for cutting the rays' clear ends (AVX-512,
   // where the blocks are not looked up; null: none).
   const struct ClearCells* cells = nullptr;
+  // The volume bricked (VolumeBricks), read by the AVX-512 composite stream
+  // instead of the volume where set (RenderView: BricksFor).
+  const struct VolumeBricks* bricks = nullptr;
 };
 
 // The volume in cells of 4^3 voxels, a byte each: 1 where every value from
@@ -210,6 +213,48 @@ struct CellRanges {
   uint32_t cx = 0, cy = 0, cz = 0;  // cells per axis
   std::vector<uint16_t> lo, hi;
 };
+// A copy of the volume in bricks of kBrickEdge^3 cells (2^3 of the
+// skipping's 8^3 blocks), each stored as kBrickSide^3 voxels, x fastest (the
+// cells and
+// a voxel more on the + side: 0 past the volume's edge), kBrickStride voxels
+// a brick, brick (bx, by, bz) at ((bz * n[1] + by) * n[0] + bx) *
+// kBrickStride: so that a cell's eight voxels are two x pairs in each of
+// four rows kBrickSide and kBrickSide^2 apart, all in one brick, and the
+// 64-byte lines a ray reads are more nearly cubes than a row's 32 voxels
+// (docs/NUMERICS.md, "The volume in bricks"). The AVX-512 composite stream
+// reads it instead of the volume where RenderView gives one (BricksFor).
+// 16 (1.2 times the volume's bytes) gained a little more than 8 (1.44) and
+// 32 (1.1) on the walnut.
+constexpr uint32_t kBrickEdge = 16;
+constexpr uint32_t kBrickSide = kBrickEdge + 1;
+constexpr uint32_t kBrickStride =  // whole 64-byte lines
+    (kBrickSide * kBrickSide * kBrickSide + 31) / 32 * 32;
+constexpr uint64_t kBricksAtMostBytes = uint64_t{64} << 20;
+struct VolumeBricks {
+  std::array<uint32_t, 3> dims = {0, 0, 0};  // the volume's
+  std::array<uint32_t, 3> n = {0, 0, 0};     // bricks per axis
+  uint64_t size = 0;                          // voxels, kBrickStride a brick
+  std::unique_ptr<uint16_t[]> store;          // 64 bytes of slack to align
+  const uint16_t* data() const { return voxels; }
+  // The index of the voxel at (x, y, z) of the cell there (x, y, z below
+  // the volume's dims): (x + 1, y, z) is the next one.
+  uint64_t Index(uint32_t x, uint32_t y, uint32_t z) const {
+    return ((uint64_t{z / kBrickEdge} * n[1] + y / kBrickEdge) * n[0] + x / kBrickEdge) *
+               kBrickStride +
+           x % kBrickEdge + kBrickSide * (y % kBrickEdge) +
+           kBrickSide * kBrickSide * (z % kBrickEdge);
+  }
+  const uint16_t* voxels = nullptr;
+};
+// The bricks' bytes for a volume of these dims.
+uint64_t BrickBytes(const std::array<uint32_t, 3>& dims);
+// The volume's bricks, built on p.threads: those of the last render whose
+// caller passed the same params.blocks (as CellRangesFor), else built and
+// kept with them; null (the stream reads the volume) where the caller keeps
+// no blocks, the bricks would pass kBricksAtMostBytes, the volume's points
+// do not fit 32-bit lanes, or VRC_VIEW_BRICKS=never. VRC_VIEW_BRICKS=always
+// builds them for a render whose caller keeps no blocks too (tests, A/B).
+std::shared_ptr<const VolumeBricks> BricksFor(const Volume& vol, const RenderParams& p);
 // The volume's min-max blocks (host/core/empty_space.h) and its cell
 // ranges in one pass over it, slab by slab on `threads`: for a render whose
 // caller keeps no blocks, which would otherwise read the volume twice.

@@ -44,12 +44,12 @@ constexpr uint64_t kWarmBelowBytes = uint64_t{16} << 20;
 constexpr uint64_t kWarmSamplesALine = 8;
 constexpr uint32_t kWarmParts = 4;
 
-// Part `part` of kWarmParts of the volume's bytes, one load a cache line.
-void WarmPart(const Volume& vol, uint32_t part) {
-  const uint64_t bytes = vol.size() * sizeof(uint16_t);
+// Part `part` of kWarmParts of the voxels' bytes (the volume's or its
+// bricks'), one load a cache line.
+void WarmPart(const uint16_t* vox, uint64_t bytes, uint32_t part) {
   const uint64_t lines = (bytes + 63) / 64;
   const uint64_t a = lines * part / kWarmParts, b = lines * (part + 1) / kWarmParts;
-  const unsigned char* base = reinterpret_cast<const unsigned char*>(vol.data());
+  const unsigned char* base = reinterpret_cast<const unsigned char*>(vox);
   uint32_t sum = 0;
   for (uint64_t i = a; i < b; ++i) sum += base[std::min(i * 64, bytes - 1)];
   asm volatile("" : : "r"(sum));  // the loads are the point: keep them
@@ -224,6 +224,13 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
                         : ClearCellsFor(fresh_ranges ? fresh_ranges : CellRangesFor(vol, p), j);
     j.cells = cells.get();
   }
+  // The composite stream reads the volume's bricks where they are kept
+  // with the caller's blocks (BricksFor).
+  std::shared_ptr<const VolumeBricks> bricks;
+  if (path == ViewPath::kAvx512 && !mode && !p.shaded() && !view.AllEmpty()) {
+    bricks = BricksFor(vol, p);
+    j.bricks = bricks.get();
+  }
 #endif
 #if VRC_HAVE_X86
   // A MIP / MinIP of the picture in the AVX-512 stream looks its cells up on
@@ -284,7 +291,9 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     // read out there cost the walnut's fresh render 3 %);
     // VRC_VIEW_WARM=never leaves that out.
     const char* warm_env = std::getenv("VRC_VIEW_WARM");
-    const uint64_t bytes = vol.size() * sizeof(uint16_t);
+    const uint16_t* vox = j.bricks ? j.bricks->data() : vol.data();
+    const uint64_t bytes =
+        j.bricks ? j.bricks->size * sizeof(uint16_t) : vol.size() * sizeof(uint16_t);
     const uint32_t warm = bytes <= kWarmBelowBytes && work >= kWarmSamplesALine * (bytes / 64) &&
                                   !(warm_env && std::strcmp(warm_env, "never") == 0)
                               ? kWarmParts
@@ -297,7 +306,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     }
     ParallelItems(warm + bands, run, [&](uint32_t b) {
       if (b < warm) {
-        WarmPart(vol, b);
+        WarmPart(vox, bytes, b);
       } else {
         visited += band(j, order[b - warm] * kViewBandRows);
       }

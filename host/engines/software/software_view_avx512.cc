@@ -18,6 +18,10 @@
 //     (L + 2^23 lies in [0, 2^24), so the split floor is exact).
 //   - Each step prefetches the rows its lanes will enter eight samples on
 //     (software_view_band.h's PrefetchRows).
+//   - The composite reads the volume's bricks (VolumeBricks) where the
+//     caller keeps blocks (RenderView): a cell's voxels at four constant
+//     offsets in one brick (Trilinear16Bricks); the shaded and MIP kinds,
+//     whose gradients and cells read the volume, keep Trilinear16.
 // Run where the CPU has AVX-512 F and BW (ChooseIsa). What each part costs
 // on this machine: docs/NUMERICS.md, "Any view direction".
 #include "host/engines/software/software_internal.h"
@@ -67,6 +71,9 @@ struct Consts {
   // Leaping (GroupRun): LeapScale of D's components, 0 where one is 0.
   __m512 leap_scale[3];
   __m512i block_q16;  // 1 << kBlockQ16Shift
+  // The bricks (VolumeBricks; 0 without): a brick's stride, a row's of
+  // bricks, a slice's.
+  __m512i bsx, bsy, bsz;
   bool leap_pos[3] = {false, false, false}, leap_axis[3] = {false, false, false};
 };
 
@@ -74,6 +81,38 @@ struct Consts {
 VRC_VIEW512_INLINE __m512i PairWeights(__m512i f, const Consts& c) {
   return _mm512_sub_epi32(_mm512_add_epi32(_mm512_slli_epi32(f, 16), c.c256),
                           f);
+}
+
+// The contract's value from a cell's four x pairs of voxels (gij: the row
+// at y0 + i, z0 + j) and the fractions (fx 256 for the pair (N - 2, N - 1)).
+VRC_VIEW512_INLINE __m512i Blend16(__m512i g00, __m512i g10, __m512i g01,
+                                   __m512i g11, __m512i fx, __m512i fy, __m512i fz,
+                                   const Consts& c) {
+  // x: each pair's w0 * v0 + w1 * v1 - 2^23 (the voxels less 32768).
+  const __m512i wpx = PairWeights(fx, c);
+  const __m512i x00 = _mm512_madd_epi16(_mm512_xor_si512(g00, c.bias), wpx);
+  const __m512i x10 = _mm512_madd_epi16(_mm512_xor_si512(g10, c.bias), wpx);
+  const __m512i x01 = _mm512_madd_epi16(_mm512_xor_si512(g01, c.bias), wpx);
+  const __m512i x11 = _mm512_madd_epi16(_mm512_xor_si512(g11, c.bias), wpx);
+  // y: Y' = Y - 2^31, exact as a signed 32-bit value (wy0 + fy = 256).
+  const __m512i wy0 = _mm512_sub_epi32(c.c256, fy);
+  const __m512i y0s = _mm512_add_epi32(_mm512_mullo_epi32(x00, wy0),
+                                       _mm512_mullo_epi32(x10, fy));
+  const __m512i y1s = _mm512_add_epi32(_mm512_mullo_epi32(x01, wy0),
+                                       _mm512_mullo_epi32(x11, fy));
+  // z: the (hw0, hw1) and (lw0, lw1) pairs against (wz0, fz).
+  const __m512i hp = _mm512_ternarylogic_epi32(
+      _mm512_srli_epi32(_mm512_add_epi32(y0s, c.half), 16),
+      _mm512_add_epi32(y1s, c.half), c.hi16, 0xf8);  // A | (B & C)
+  const __m512i lp = _mm512_ternarylogic_epi32(y0s, _mm512_slli_epi32(y1s, 16),
+                                               c.m16, 0xec);  // (A & C) | B
+  const __m512i wpz = PairWeights(fz, c);
+  const __m512i hs = _mm512_madd_epi16(hp, wpz);
+  const __m512i ls = _mm512_madd_epi16(lp, wpz);
+  return _mm512_srli_epi32(
+      _mm512_add_epi32(_mm512_add_epi32(hs, c.r23),
+                       _mm512_srli_epi32(_mm512_add_epi32(ls, c.r23), 16)),
+      8);
 }
 
 // The contract's value at the points p of the lanes in `todo` (anything in
@@ -104,31 +143,7 @@ VRC_VIEW512_INLINE __m512i Trilinear16(const uint16_t* vox, const __m512i p[3],
   const __m512i g01 = _mm512_mask_i32gather_epi32(zero, mz, i01, vox, 2);
   const __m512i g11 = _mm512_mask_i32gather_epi32(
       zero, my & mz, _mm512_add_epi32(i01, c.sy), vox, 2);
-  // x: each pair's w0 * v0 + w1 * v1 - 2^23 (the voxels less 32768).
-  const __m512i wpx = PairWeights(fx, c);
-  const __m512i x00 = _mm512_madd_epi16(_mm512_xor_si512(g00, c.bias), wpx);
-  const __m512i x10 = _mm512_madd_epi16(_mm512_xor_si512(g10, c.bias), wpx);
-  const __m512i x01 = _mm512_madd_epi16(_mm512_xor_si512(g01, c.bias), wpx);
-  const __m512i x11 = _mm512_madd_epi16(_mm512_xor_si512(g11, c.bias), wpx);
-  // y: Y' = Y - 2^31, exact as a signed 32-bit value (wy0 + fy = 256).
-  const __m512i wy0 = _mm512_sub_epi32(c.c256, fy);
-  const __m512i y0s = _mm512_add_epi32(_mm512_mullo_epi32(x00, wy0),
-                                       _mm512_mullo_epi32(x10, fy));
-  const __m512i y1s = _mm512_add_epi32(_mm512_mullo_epi32(x01, wy0),
-                                       _mm512_mullo_epi32(x11, fy));
-  // z: the (hw0, hw1) and (lw0, lw1) pairs against (wz0, fz).
-  const __m512i hp = _mm512_ternarylogic_epi32(
-      _mm512_srli_epi32(_mm512_add_epi32(y0s, c.half), 16),
-      _mm512_add_epi32(y1s, c.half), c.hi16, 0xf8);  // A | (B & C)
-  const __m512i lp = _mm512_ternarylogic_epi32(y0s, _mm512_slli_epi32(y1s, 16),
-                                               c.m16, 0xec);  // (A & C) | B
-  const __m512i wpz = PairWeights(fz, c);
-  const __m512i hs = _mm512_madd_epi16(hp, wpz);
-  const __m512i ls = _mm512_madd_epi16(lp, wpz);
-  return _mm512_srli_epi32(
-      _mm512_add_epi32(_mm512_add_epi32(hs, c.r23),
-                       _mm512_srli_epi32(_mm512_add_epi32(ls, c.r23), 16)),
-      8);
+  return Blend16(g00, g10, g01, g11, fx, fy, fz, c);
 }
 
 // The lanes of `inside` whose sample the skipping keeps; *radius the
@@ -461,6 +476,10 @@ inline void PrefetchStarts(const RayList& rays, const uint16_t* vox,
   }
 }
 
+// The composite's reads from the volume's bricks (Trilinear16Bricks and
+// its prefetches).
+#include "host/engines/software/software_view_bricks512.h"
+
 // Sixteen rays in lanes, each at a sample of its own: a lane that finishes
 // its ray (its last sample, or the stop) takes the band's next one.
 struct Stream {
@@ -534,15 +553,24 @@ VRC_VIEW512_INLINE void Refill(const RayList& rays, bool tails, uint32_t* next,
 // of blocks around it, ViewSkip::Leap). The composite's voxels are read for
 // every live lane (a mask does not make a gather cheaper), so that the
 // reads need not wait for the skipping's; Keep may narrow that (`read`).
-template <typename Kind>
+// kBricks: vox is the bricks' (VolumeBricks), not the volume's.
+template <typename Kind, bool kBricks>
 VRC_VIEW512_INLINE void StepLanes(const uint16_t* vox, const uint8_t* flags,
                                   bool prefetch, const Consts& c, Stream* st,
                                   const Kind& kind) {
   __mmask16 todo = st->live, read = st->live;
   __m512i step = c.inc;
   if (flags != nullptr) todo = kind.Keep(flags, st, &step, &read);
-  kind(st->s, Trilinear16(vox, st->p, read, c), todo, st->p);
-  if (prefetch) Prefetch(vox, st->p, c);
+  kind(st->s,
+       kBricks ? Trilinear16Bricks(vox, st->p, read, c) : Trilinear16(vox, st->p, read, c),
+       todo, st->p);
+  if (prefetch) {
+    if (kBricks) {
+      PrefetchBricks(vox, st->p, c);
+    } else {
+      Prefetch(vox, st->p, c);
+    }
+  }
   if (flags != nullptr) {
     for (int a = 0; a < 3; ++a) {
       st->p[a] = _mm512_add_epi32(st->p[a], _mm512_mullo_epi32(step, c.d[a]));
@@ -594,6 +622,12 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   c.lead_z = _mm512_set1_epi32(d[2] > 0 ? 1 : 0);
   c.other_row = (d[1] > 0 ? -1 : 1) * static_cast<int32_t>(n[0]);
   c.block_q16 = _mm512_set1_epi32(1 << kBlockQ16Shift);
+  c.bsx = c.bsy = c.bsz = _mm512_setzero_si512();
+  if (const VolumeBricks* b = j.bricks) {
+    c.bsx = _mm512_set1_epi32(static_cast<int>(kBrickStride));
+    c.bsy = _mm512_set1_epi32(static_cast<int>(b->n[0] * kBrickStride));
+    c.bsz = _mm512_set1_epi32(static_cast<int>(b->n[0] * b->n[1] * kBrickStride));
+  }
   c.cnx = _mm512_set1_epi32(j.cells ? static_cast<int>(j.cells->nx) : 0);
   c.cnxy = _mm512_set1_epi32(j.cells ? static_cast<int>(j.cells->nxy) : 0);
   for (int a = 0; a < 3; ++a) {
@@ -665,7 +699,8 @@ struct CompositeLanes {
 // points or indices do not fit 32-bit lanes goes one ray at a time. Kind
 // takes the samples and writes the lanes: CompositeLanes, ShadedLanes or
 // ModeLanes (software_view_shade512.h; Kind::kComposite: the tails apply).
-template <typename Kind>
+// kBricks: the voxels read from j.bricks (the composite only).
+template <typename Kind, bool kBricks = false>
 VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   const ViewGeometry& geo = j.rays->geometry();
   const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
@@ -675,7 +710,7 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   if (j.inside) *j.inside += rays.inside;
   Consts c;
   MakeConsts(j, &c);
-  const uint16_t* vox = j.rays->volume().data();
+  const uint16_t* vox = kBricks ? j.bricks->data() : j.rays->volume().data();
   const ViewSkip* skip = j.skip;
   const Kind kind(j, c);
   const uint8_t* flags = kind.flags;
@@ -720,11 +755,17 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
     }
     if (prefetch) {
       const uint32_t end = std::min(total, next + kStartsAhead);
-      if (started < end) PrefetchStarts(rays, vox, j.rays->volume().dims(), started, end);
+      if (started < end) {
+        if (kBricks) {
+          PrefetchStartsBricks(rays, *j.bricks, started, end);
+        } else {
+          PrefetchStarts(rays, vox, j.rays->volume().dims(), started, end);
+        }
+      }
       started = std::max(started, end);
     }
     if ((st[0].live | st[1].live) == 0) break;
-    for (Stream& x : st) StepLanes(vox, flags, prefetch, c, &x, kind);
+    for (Stream& x : st) StepLanes<Kind, kBricks>(vox, flags, prefetch, c, &x, kind);
     for (Stream& x : st) {
       const __mmask16 done = Done(x, check_stop, stop);
       if (done != 0) {
@@ -739,6 +780,7 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
 }  // namespace
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
+  if (j.bricks) return StreamBand<CompositeLanes, true>(j, row);
   return StreamBand<CompositeLanes>(j, row);
 }
 

@@ -6,10 +6,13 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <random>
 
 #include "host/core/empty_space.h"
 #include "host/engines/software/software_internal.h"
+#include "tests/host/test_util.h"
 
 namespace vrc::host::software {
 namespace {
@@ -104,6 +107,62 @@ TEST(ViewCells, OnePassFlagsTheClearCells) {
       }
     }
   }
+}
+
+// The bricked copy (VolumeBricks, BricksFor): every voxel of every cell and
+// its + side neighbours at Index + 0, 1, kBrickSide, kBrickSide^2, the
+// apron past the volume's edge 0; kept with the caller's blocks (the same
+// copy while they live, a new one for new blocks), none without unless
+// VRC_VIEW_BRICKS=always, none under VRC_VIEW_BRICKS=never.
+TEST(ViewCells, BricksHoldEveryVoxelOfEveryCell) {
+  std::mt19937 rng(vrc::test::Seed());
+  const uint32_t sizes[][3] = {{2, 1, 1}, {9, 8, 7}, {17, 3, 33}, {40, 31, 16}, {23, 40, 1}};
+  for (const auto& s : sizes) {
+    SCOPED_TRACE(testing::Message() << s[0] << "x" << s[1] << "x" << s[2]);
+    Volume vol(s[0], s[1], s[2], 16);
+    for (uint64_t i = 0; i < vol.size(); ++i) vol.data()[i] = static_cast<uint16_t>(1 + rng() % 65535);
+    RenderParams p;
+    p.threads = 2;
+    EXPECT_EQ(BricksFor(vol, p), nullptr);  // no kept blocks
+    p.blocks = std::make_shared<const MinMaxBlocks>(vol, 1);
+    const std::shared_ptr<const VolumeBricks> b = BricksFor(vol, p);
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(BricksFor(vol, p), b);  // kept
+    EXPECT_EQ(b->size * 2, BrickBytes(vol.dims()));
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(b->data()) % 64, 0u);
+    const auto at = [&](uint32_t x, uint32_t y, uint32_t z) -> uint16_t {
+      return x < s[0] && y < s[1] && z < s[2] ? vol.at(x, y, z) : 0;
+    };
+    for (uint32_t z = 0; z < s[2]; ++z) {
+      for (uint32_t y = 0; y < s[1]; ++y) {
+        for (uint32_t x = 0; x < s[0]; ++x) {
+          const uint64_t i = b->Index(x, y, z);
+          ASSERT_LT(i + kBrickSide * kBrickSide + kBrickSide + 1, b->size);
+          for (uint32_t dz = 0; dz < 2; ++dz) {
+            for (uint32_t dy = 0; dy < 2; ++dy) {
+              for (uint32_t dx = 0; dx < 2; ++dx) {
+                ASSERT_EQ(b->data()[i + dx + dy * kBrickSide + dz * kBrickSide * kBrickSide],
+                          at(x + dx, y + dy, z + dz))
+                    << x << "," << y << "," << z << " +" << dx << dy << dz;
+              }
+            }
+          }
+        }
+      }
+    }
+    p.blocks = std::make_shared<const MinMaxBlocks>(vol, 1);  // new blocks: rebuilt
+    EXPECT_NE(BricksFor(vol, p), b);
+    setenv("VRC_VIEW_BRICKS", "never", 1);
+    EXPECT_EQ(BricksFor(vol, p), nullptr);
+    p.blocks = nullptr;
+    setenv("VRC_VIEW_BRICKS", "always", 1);
+    EXPECT_NE(BricksFor(vol, p), nullptr);
+    unsetenv("VRC_VIEW_BRICKS");
+  }
+  // A volume whose bricks would pass kBricksAtMostBytes gets none (checked
+  // before any allocation: the dims alone).
+  EXPECT_GT(BrickBytes({4096, 4096, 4}), kBricksAtMostBytes);
+  EXPECT_LE(BrickBytes({256, 256, 256}), kBricksAtMostBytes);
 }
 #endif
 

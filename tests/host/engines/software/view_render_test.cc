@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <random>
 #include <string>
 #include <tuple>
@@ -495,6 +496,66 @@ TEST(ViewRender, PrefetchingAndTheBandOrderKeepEveryInteger) {
         ASSERT_EQ(without.accum.data, ref.data) << at;
         EXPECT_EQ(with.stats.samples_visited, without.stats.samples_visited) << at;
         EXPECT_EQ(with.stats.samples_total, without.stats.samples_total) << at;
+      }
+    }
+  }
+}
+
+// The AVX-512 composite stream reads a bricked copy of the volume where the
+// caller keeps blocks (or under VRC_VIEW_BRICKS=always): the contract's
+// integers and the same counts as reading the volume (VRC_VIEW_BRICKS=never),
+// on odd sizes that leave every remainder of a brick (1 .. 40 a side, and
+// one above the prefetch's megabyte), skipping on and off, one thread and
+// two; then the same volume changed under new blocks (the bricks rebuilt,
+// not the old ones read).
+TEST(ViewRender, BricksKeepEveryInteger) {
+  std::mt19937 rng(test::Seed());
+  for (int t = 0; t < 9; ++t) {
+    const bool big = t == 8;
+    const uint32_t nx = big ? 91 + rng() % 20 : 1 + rng() % 40;
+    const uint32_t ny = big ? 93 + rng() % 20 : 1 + rng() % 40;
+    const uint32_t nz = big ? 77 + rng() % 20 : 1 + rng() % 40;
+    Volume vol(nx, ny, nz, 12);
+    if (big) {
+      ASSERT_GT(vol.size() * 2, uint64_t{1} << 20);
+    }
+    MapTable map(vol.bits());
+    for (uint32_t v = 1 + rng() % 100; v < map.size(); ++v)
+      map.set_entry(v, PackEntry(rng() % 256, rng() % 256, rng() % 256, rng() % 4));
+    const ViewBasis b = BasisFromAngles(static_cast<double>(rng() % 720) - 360,
+                                        static_cast<double>(rng() % 180) - 90);
+    for (int change = 0; change < 2; ++change) {
+      for (uint64_t i = 0; i < vol.size(); ++i) {
+        vol.data()[i] = static_cast<uint16_t>(rng() % 3 ? 0 : rng() % vol.max_value());
+      }
+      const std::string what = std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                               std::to_string(nz) + " view " + b.ToString() +
+                               (change ? " changed" : "");
+      const AccumImage ref =
+          Reference(vol, map, b, BBox::Whole(vol), Datapath{12, Rounding::kTrunc});
+      const auto blocks = std::make_shared<const MinMaxBlocks>(vol, 1);
+      for (const int threads : {1, 2}) {
+        for (const bool skip : {false, true}) {
+          RenderParams p = ViewParams(b, 12, Rounding::kTrunc, skip);
+          p.axis_views = false;
+          p.threads = threads;
+          p.blocks = skip ? blocks : nullptr;
+          const std::string at = what + " threads " + std::to_string(threads) +
+                                 (skip ? " skip" : " no skip");
+          setenv("VRC_VIEW_BRICKS", "never", 1);
+          const RenderResult linear = MakeSoftwareRenderer()->Render(vol, map, p);
+          setenv("VRC_VIEW_BRICKS", "always", 1);
+          const RenderResult always = MakeSoftwareRenderer()->Render(vol, map, p);
+          unsetenv("VRC_VIEW_BRICKS");
+          const RenderResult kept = MakeSoftwareRenderer()->Render(vol, map, p);
+          ASSERT_EQ(linear.accum.data, ref.data) << at;
+          ASSERT_EQ(always.accum.data, ref.data) << at;
+          ASSERT_EQ(kept.accum.data, ref.data) << at;
+          for (const RenderResult* r : {&always, &kept}) {
+            EXPECT_EQ(r->stats.samples_visited, linear.stats.samples_visited) << at;
+            EXPECT_EQ(r->stats.samples_total, linear.stats.samples_total) << at;
+          }
+        }
       }
     }
   }
