@@ -118,7 +118,7 @@ std::vector<RaycastBenchRow> RunRaycastBench(const std::vector<BenchScene>& scen
     RaycastBoardOptions big = b;
     big.cache_log2 = 4;
     big.tile = 16;
-    row(s, o.views[0], "16 x 16 tiles, 4096 lines", big);
+    row(s, o.views[0], big.blocking_tiles ? "16 x 16 tiles, 4096 lines" : "4096 lines", big);
     big.clock_hz = fast.clock_hz;
     row(s, o.views[0], "both", big);
   }
@@ -133,14 +133,25 @@ std::string RaycastBenchText(const std::vector<RaycastBenchRow>& rows,
   const BusTiming paper = BusTiming::Paper1998();
   const double volumepro_s = 1.0 / 30;  // VolumePro 500 at 256^3
   const double paper_s = paper.PaperRenderSeconds(o.size, 12, false);
-  std::snprintf(buf, sizeof buf,
-                "\nThe ray-casting board, modelled (SystemC, sim/systemc/sc_raycast.h): core and "
-                "SDRAM at %.2f MHz, the pipeline's Fmax on the iCE40 (%s), CL %d, tiles of %u x "
-                "%u, %u-line caches, compositing loop %u clocks, image read over 33 MHz PCI in "
-                "DMA bursts; skipping on, early termination at A = ONE.\n",
-                o.board.clock_hz / 1e6, o.clock_source.c_str(), o.board.cas_latency, o.board.tile,
-                o.board.tile,
-                1u << (3 * o.board.cache_log2), o.board.loop_clocks);
+  if (o.board.blocking_tiles) {
+    std::snprintf(buf, sizeof buf,
+                  "\nThe ray-casting board, modelled (SystemC, sim/systemc/sc_raycast.h): core "
+                  "and SDRAM at %.2f MHz, the pipeline's Fmax on the iCE40 (%s), CL %d, tiles of "
+                  "%u x %u, %u-line blocking caches, compositing loop %u clocks, image read over "
+                  "33 MHz PCI in DMA bursts; skipping on, early termination at A = ONE.\n",
+                  o.board.clock_hz / 1e6, o.clock_source.c_str(), o.board.cas_latency,
+                  o.board.tile, o.board.tile, 1u << (3 * o.board.cache_log2),
+                  o.board.loop_clocks);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "\nThe ray-casting board, modelled (SystemC, sim/systemc/sc_raycast.h): the "
+                  "wired core's pipelines (rays in strips of %u columns, a strip to a free "
+                  "pipeline, %u-line non-blocking caches, leaps over empty 8^3 blocks), core and "
+                  "SDRAM at %.2f MHz, the pipeline's Fmax on the iCE40 (%s), CL %d, image read "
+                  "over 33 MHz PCI in DMA bursts; skipping on, early termination at A = ONE.\n",
+                  o.board.strip, 1u << (3 * o.board.cache_log2), o.board.clock_hz / 1e6,
+                  o.clock_source.c_str(), o.board.cas_latency);
+  }
   t += buf;
   std::string last;
   for (const RaycastBenchRow& r : rows) {
@@ -148,7 +159,7 @@ std::string RaycastBenchText(const std::vector<RaycastBenchRow>& rows,
     if (r.scene + r.view != last) {
       last = r.scene + r.view;
       std::snprintf(buf, sizeof buf,
-                    "%s at %s: image %u x %u (%u tiles), samples inside %llu, composited %llu "
+                    "%s at %s: image %u x %u (%u units), samples inside %llu, composited %llu "
                     "(%.1f %%), leaps %llu; upload once %.0f ms (bus %.0f, SDRAM %.0f), "
                     "occupancy map %.2f ms\n",
                     r.scene.c_str(), r.view.c_str(), f.width, f.height, f.tiles,

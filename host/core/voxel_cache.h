@@ -37,8 +37,15 @@ class VoxelCacheModel {
   VoxelCacheModel(const BrickLayout& layout, int lx, int ly, int lz)
       : layout_(layout), lx_(lx), ly_(ly), lz_(lz),
         line_(size_t{1} << (lx + ly + lz), -1) {}
+  // The lines a cell uses (the set index of each of its bricks, 0 .. 2^(lx +
+  // ly + lz) - 1) and, bit u of `missing`, those its look-up refills.
+  struct Lines {
+    uint8_t used = 0, missing = 0;
+    uint16_t line[8] = {};
+  };
   // Looks cell c up; appends the burst addresses a miss reads to *fetched.
-  bool Access(const CacheCell& c, std::vector<uint32_t>* fetched) {
+  bool Access(const CacheCell& c, std::vector<uint32_t>* fetched, Lines* lines = nullptr) {
+    if (lines) *lines = Lines();
     const uint32_t c0[3] = {c.x, c.y, c.z};
     bool hit = true;
     for (uint32_t q = 0; q < 8; ++q) {
@@ -56,7 +63,9 @@ class VoxelCacheModel {
       const size_t set = (b[0] & ((1u << lx_) - 1)) |
                          ((b[1] & ((1u << ly_) - 1)) << lx_) |
                          ((b[2] & ((1u << lz_) - 1)) << (lx_ + ly_));
+      if (lines) lines->line[lines->used++] = static_cast<uint16_t>(set);
       if (line_[set] == id) continue;
+      if (lines) lines->missing |= static_cast<uint8_t>(1u << (lines->used - 1));
       hit = false;
       line_[set] = id;
       ++bursts_;
@@ -120,6 +129,91 @@ void WalkTile(const ViewGeometry& g, const ViewSkip* skip, uint32_t t, uint32_t 
       after = std::min(after, next[r]);
     }
     k = after;
+  }
+}
+
+// The samples an 8^3 block of skippable space still holds after the one at
+// p, on the ray of step d, at most 15: vrc_rc_raygen's leap (its 4-bit
+// restoring division of each axis's room to the block's face by |d_a|).
+inline uint32_t CoreBlockSteps(const Q16Point& p, const Q16Vec& d) {
+  uint32_t c = 15;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t off = p[a] & ((int64_t{1} << 19) - 1);
+    const int64_t mag = d[a] < 0 ? -int64_t{d[a]} : d[a];
+    const int64_t room = d[a] < 0 ? off : ((int64_t{1} << 19) - 1 - off);
+    if (mag == 0 || room >= 16 * mag) continue;
+    c = std::min(c, static_cast<uint32_t>(room / mag));
+  }
+  return c;
+}
+
+// Ray (i, j) as the wired core steps it (rtl/raycast/vrc_rc_raygen.sv and
+// its consumer in vrc_rc_top.sv, docs/RAYCAST.md "The core wired"), a beat
+// a clock from k_lo: outside the box before its first inside sample, a
+// skip to k + max ceil(e / 65536) over the axes (e the Q16 distance
+// outside) when that is 2 or more, else the next sample; after its last
+// inside sample, a skip to its end; a skip's beat has a bubble after it.
+// With `skip`, an inside sample whose block ViewSkip::Skip holds is dropped,
+// and a next beat that lies in the same 8^3 block leaps past it
+// (CoreBlockSteps, no bubble): two beats a block. sample(gap, p) is called
+// for each beat that is an inside sample the map keeps, then end(gap,
+// joined) for the ray's end beat (joined: it is the last sample's own);
+// gap counts the clocks of the other beats and bubbles since the last call.
+// Returns the leaps over blocks.
+template <typename Sample, typename End>
+uint32_t WalkCoreRay(const ViewGeometry& g, const ViewSkip* skip, uint32_t i, uint32_t j,
+                     Sample&& sample, End&& end) {
+  const Q16Vec& d = g.basis().d;
+  const int64_t k_hi = g.k_hi();
+  int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = int64_t{g.box().lo[a]} << 16;
+    hi[a] = (int64_t{g.box().hi[a]} - 1) << 16;
+  }
+  uint32_t gap = 0, leaps = 0;
+  bool seen_in = false, f_skipped = false;
+  Q16Point f_p{};
+  for (int64_t k = g.k_lo();;) {
+    const Q16Point p = g.Point(i, j, k);
+    const bool last = k >= k_hi;
+    bool in_box = true;
+    int64_t out = 0;  // max ceil(e / 65536)
+    for (int a = 0; a < 3; ++a) {
+      const int64_t e = p[a] < lo[a] ? lo[a] - p[a] : p[a] > hi[a] ? p[a] - hi[a] : 0;
+      if (e) in_box = false;
+      out = std::max(out, (e + 65535) >> 16);
+    }
+    const bool inside = in_box && k <= k_hi;
+    const bool skipped = inside && skip && skip->Skip(p);
+    const bool gen_skip = !last && !inside && (seen_in || out >= 2);
+    bool in_fblk = f_skipped;
+    for (int a = 0; a < 3 && in_fblk; ++a) {
+      in_fblk = p[a] >= 0 && p[a] < (int64_t{1} << 25) && (p[a] >> 19) == ((f_p[a] >> 19) & 63);
+    }
+    const bool gen_leap = !gen_skip && in_fblk && !last;
+    const bool is_sample = inside && !skipped;
+    if (is_sample) {
+      sample(gap, p);
+      gap = 0;
+    } else {
+      ++gap;
+    }
+    if (last) {
+      end(is_sample ? 0u : gap - 1, is_sample);
+      return leaps;
+    }
+    if (gen_skip) {
+      k = seen_in || out > k_hi - k ? k_hi + 1 : k + out;
+      ++gap;  // the bubble
+    } else if (gen_leap) {
+      k += CoreBlockSteps(p, d) + 1;
+      ++leaps;
+    } else {
+      ++k;
+    }
+    seen_in = seen_in || inside;
+    f_skipped = skipped;
+    f_p = p;
   }
 }
 

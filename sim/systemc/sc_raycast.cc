@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace vrc::sim {
 namespace {
@@ -58,7 +59,176 @@ class Frame {
     if (n) wait(tck_ * static_cast<double>(n));
   }
 
+  // The wired core's state, one pipeline (RcBoardConfig::core).
+  struct Core {
+    int64_t ft = 0;        // the clock the next beat may reach F
+    int64_t push = 0;      // the last cell's b_push: the cache takes the next from here
+    int64_t last_fill = -1;
+    uint64_t reqs = 0, cells = 0;
+    std::vector<int64_t> fill;        // rd_valid of each request, a ring
+    std::vector<int64_t> pop, leave;  // each cell's pop from the queue and leaving the output
+    std::vector<RcLookup> look;
+    int64_t tfree = 0;                // the table's next free clock (t_fire)
+    int64_t wr_start = 0, wr_free = 0, pix_idle = 0;
+    uint64_t zeros = 0;               // pixels with no sample, not yet written
+    uint64_t stall = 0, beats = 0;
+  };
+
+  // Cell h (released from P at clock t) through the cache, the sample stage
+  // and the table; `end`: its ray's last. Returns the clock the cache took it.
+  int64_t CoreCell(Core& k, int p, const RcBeat& h, int64_t t, bool end, int64_t* stop_seen) {
+    const size_t nq = k.pop.size(), nf = k.fill.size();
+    const uint64_t i = k.cells++;
+    const int64_t accept = std::max(t, k.push);
+    const int64_t s = accept + 1;
+    RcLookup& look = k.look[i % nq];
+    source_.Lookup(p, h, &look);
+    const int64_t room = i >= c_.queue_cells ? k.pop[(i - c_.queue_cells) % nq] + 1 : 0;
+    const auto prev = [&](uint64_t back) { return (i - back) % nq; };
+    if (look.bursts == 0) {
+      k.push = std::max(s, room);
+    } else {
+      // A missing brick's line in use by a cell still queued (or shown)
+      // waits until that cell has left the output.
+      int64_t s2 = s;
+      const uint64_t back = std::min<uint64_t>(i, nq - 1);
+      for (int pass = 0; pass < 2; ++pass) {
+        for (uint64_t b = 1; b <= back; ++b) {
+          const RcLookup& o = k.look[prev(b)];
+          const int64_t gone = k.leave[prev(b)] + 1;
+          if (gone <= s2) continue;
+          bool shared = false;
+          for (int u = 0; u < look.used && !shared; ++u) {
+            if (!(look.missing >> u & 1)) continue;
+            for (int v = 0; v < o.used; ++v) shared = shared || o.line[v] == look.line[u];
+          }
+          if (shared) s2 = gone;
+        }
+      }
+      int64_t arrive = s2 + 1, take = s2;
+      for (int b = 0; b < look.bursts; ++b) {
+        const uint64_t n = k.reqs++;
+        if (n >= c_.max_in_flight) arrive = std::max(arrive, k.fill[(n - c_.max_in_flight) % nf] + 1);
+        Clocks(static_cast<uint64_t>(std::max<int64_t>(0, arrive - Edge())));
+        int64_t data = 0;
+        take = ctrl_.Request(arrive, false, look.addr[b], &data);
+        k.fill[n % nf] = data + 1;  // rd_valid the clock after the data edge
+        k.last_fill = data + 1;
+        arrive = take + 1;
+      }
+      k.push = std::max(take, room);
+      ++r_.misses;
+      r_.bursts += look.bursts;
+    }
+    // Its bursts and every one asked for before it are in.
+    const int64_t ready = std::max(k.push + 1, k.last_fill + 1);
+    const int64_t pop = std::max(ready, i ? k.leave[prev(1)] : 0);
+    // The sample stage (3 clocks) to the table, which takes a sample a
+    // clock but none while the writer writes, a ray's last only once the
+    // last ray's pixel has gone to the writer, and leaves a bubble after it.
+    int64_t tf = std::max(pop + 4, k.tfree);
+    if (end) tf = std::max(tf, k.pix_idle);
+    if (tf >= k.wr_start && tf < k.wr_free) tf = k.wr_free;
+    k.pop[i % nq] = pop;
+    k.leave[i % nq] = tf - 3;
+    k.tfree = tf + (end ? 2 : 1);
+    if (end) {
+      // Captured 4 clocks on, in the writer's buffer the clock after; the
+      // pixels before it with no sample first, then its own, 2 clocks each.
+      const int64_t start = std::max(tf + 5, k.wr_free);
+      k.wr_start = start;
+      k.wr_free = start + 2 * static_cast<int64_t>(k.zeros + 1);
+      k.pix_idle = start + 2 * static_cast<int64_t>(k.zeros) + 1;
+      k.zeros = 0;
+    }
+    if (h.stops) *stop_seen = tf + (h.stops == 1 ? 4 : 1);
+    return accept;
+  }
+
+  void CorePipeline(int p) {
+    std::vector<RcBeat> beats;
+    Core k;
+    const size_t nq = c_.queue_cells + 2;
+    k.pop.assign(nq, 0);
+    k.leave.assign(nq, 0);
+    k.look.assign(nq, RcLookup());
+    k.fill.assign(c_.max_in_flight + 1, 0);
+    k.ft = c_.tile_setup_clocks;
+    k.push = c_.flush_clocks + 2;
+    r_.tile_setup += c_.tile_setup_clocks;
+    for (;;) {
+      Clocks(static_cast<uint64_t>(std::max<int64_t>(0, k.ft - Edge())));
+      const uint32_t unit = next_tile_++;
+      if (unit >= source_.tiles()) break;
+      const RcTileCounts n = source_.Rays(unit, p, &beats);
+      r_.samples += n.samples;
+      r_.leaps += n.leaps;
+      r_.pixels += n.pixels;
+      ++r_.tiles;
+      bool held = false, any = false;
+      RcBeat h;
+      int64_t stop_seen = INT64_MAX;
+      for (size_t b = 0; b < beats.size(); ++b) {
+        const RcBeat& e = beats[b];
+        int64_t t = k.ft + e.gap;
+        if (e.after_stop && t - 1 >= stop_seen) {
+          // The generator's beat of the clock the stop is seen leaps to the
+          // ray's end: that beat dropped at F, the skip's bubble, the end.
+          while (beats[b].kind != RcBeat::kEnd) {
+            if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
+            ++b;
+          }
+          t = std::max(k.ft - 1, stop_seen) + 3;
+        }
+        k.beats += static_cast<uint64_t>(t - k.ft);
+        const RcBeat& f = beats[b];
+        const bool end = f.kind == RcBeat::kEnd;
+        if (held) {
+          const int64_t accept = CoreCell(k, p, h, t, end, &stop_seen);
+          if (accept > t) {
+            k.stall += static_cast<uint64_t>(accept - t);
+            t = accept;
+          }
+          held = false;
+        }
+        if (end) {
+          if (!any) ++k.zeros;
+          any = false;
+          stop_seen = INT64_MAX;
+        } else {
+          h = f;
+          held = true;
+          any = true;
+        }
+        const int64_t cost = end && f.joined ? 0 : 1;
+        k.beats += static_cast<uint64_t>(cost);
+        k.ft = t + cost;
+      }
+      // The unit's pixels, written by the time its last one is.
+      out_.emplace(std::max(k.wr_free, k.ft) + 2 * static_cast<int64_t>(k.zeros),
+                   uint64_t{n.pixels} * static_cast<uint64_t>(c_.words_per_pixel));
+      words_ready_.notify(sc_core::SC_ZERO_TIME);
+    }
+    // Drained: the last pixels with no sample, then done.
+    const int64_t end = std::max({k.wr_free, k.ft, k.tfree}) + 2 * static_cast<int64_t>(k.zeros);
+    r_.miss_stall += k.stall;
+    r_.beats += k.beats;
+    r_.cells += k.cells;
+    r_.loop_wait += static_cast<uint64_t>(end - k.ft);
+    Clocks(static_cast<uint64_t>(std::max<int64_t>(0, end - Edge())));
+    pipe_end_.push_back(static_cast<uint64_t>(end));
+    render_end_ = std::max(render_end_, static_cast<uint64_t>(end));
+    if (pipe_end_.size() == static_cast<size_t>(std::max(1, c_.pipelines))) {
+      rendered_ = true;
+      words_ready_.notify(sc_core::SC_ZERO_TIME);
+    }
+  }
+
   void Pipeline(int p) {
+    if (c_.core) {
+      CorePipeline(p);
+      return;
+    }
     std::vector<RcOp> ops;
     for (;;) {
       const uint32_t tile = next_tile_++;
@@ -102,7 +272,13 @@ class Frame {
     const sc_time pci(1.0 / c_.pci_hz, sc_core::SC_SEC);
     const sc_time host(c_.host_burst_overhead_s, sc_core::SC_SEC);
     for (;;) {
-      if (pending_words_ >= max_words || (rendered_ && pending_words_ > 0)) {
+      // The core's pixels whose clock has come.
+      while (!out_.empty() && out_.begin()->first <= Edge()) {
+        pending_words_ += out_.begin()->second;
+        out_.erase(out_.begin());
+      }
+      const bool all = rendered_ && out_.empty();
+      if (pending_words_ >= max_words || (all && pending_words_ > 0)) {
         const uint64_t n = std::min(pending_words_, max_words);
         pending_words_ -= n;
         const sc_time start = sc_core::sc_time_stamp();
@@ -110,8 +286,10 @@ class Frame {
         r_.readback_seconds += (sc_core::sc_time_stamp() - start).to_seconds();
         r_.bus_words += n;
         ++r_.bus_bursts;
-      } else if (rendered_) {
+      } else if (all) {
         break;
+      } else if (!out_.empty()) {
+        wait(tck_ * static_cast<double>(out_.begin()->first - Edge()), words_ready_);
       } else {
         wait(words_ready_);
       }
@@ -128,6 +306,7 @@ class Frame {
   uint64_t pending_words_ = 0, render_end_ = 0;
   bool rendered_ = false, bus_done_ = false;
   std::vector<uint64_t> pipe_end_;
+  std::multimap<int64_t, uint64_t> out_;  // the core's words of pixels, by the clock they are written
   sc_core::sc_event words_ready_, frame_done_;
   RcFrameTiming r_;
 };

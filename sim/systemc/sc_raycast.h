@@ -40,12 +40,52 @@ struct RcTileCounts {
   uint32_t pixels = 0;  // the tile's pixels inside the image
 };
 
+// The wired core's work (RcBoardConfig::core, rtl/raycast/vrc_rc_top.sv):
+// a unit's rays in the generator's order, each as the beats that reach F
+// carrying a sample or the ray's end. `gap` is the generator's clocks just
+// before the beat whose beats are no sample (outside the box, samples the
+// map skips, leaps, the bubble after a skip). A ray that stops (early
+// termination, MIP's m at its extreme) goes on past its stopping sample as
+// if it had not, its beats marked after_stop, up to its end: the model
+// drops them from the clock the stop is seen at F.
+struct RcBeat {
+  enum Kind : uint8_t { kSample, kEnd };
+  Kind kind = kSample;
+  bool after_stop = false;
+  bool joined = false;   // kEnd on its ray's last sample's own beat: no clock of its own
+  uint8_t stops = 0;     // a kSample that stops its ray: 1 at A >= STOP_AT, 2 MIP's m
+  uint32_t gap = 0;
+  uint32_t x = 0, y = 0, z = 0;  // a sample's cell
+};
+
+// What one look-up of a cell gives (the cache's model): the bursts a miss
+// reads, in request order, and the lines (0 .. 511: a line of each tag
+// part) the cell uses and those its missing bricks refill.
+struct RcLookup {
+  uint8_t bursts = 0, used = 0;
+  uint32_t addr[8] = {};
+  uint16_t line[8] = {};      // the used lines
+  uint8_t missing = 0;        // bit u: line[u] is refilled
+};
+
 class RcTileSource {
  public:
   virtual ~RcTileSource() = default;
   virtual uint32_t tiles() const = 0;
   // Tile t as pipeline `pipe` (whose cache it runs) steps it: replaces *ops.
   virtual RcTileCounts Walk(uint32_t tile, int pipe, std::vector<RcOp>* ops) = 0;
+  // The wired core's order (RcBoardConfig::core): unit `unit`'s rays as
+  // pipeline `pipe` steps them, replacing *beats.
+  virtual RcTileCounts Rays(uint32_t unit, int pipe, std::vector<RcBeat>* beats) {
+    (void)unit, (void)pipe, beats->clear();
+    return {};
+  }
+  // The cell of sample beat b through pipeline pipe's cache, when the core
+  // looks it up (a stopped ray's samples may never be).
+  virtual void Lookup(int pipe, const RcBeat& b, RcLookup* out) {
+    (void)pipe, (void)b;
+    *out = RcLookup();
+  }
 };
 
 // What the voxel cache (rtl/raycast/vrc_rc_cache.sv) does over a miss, as
@@ -64,6 +104,18 @@ inline int64_t ServeCacheMiss(SdramCtrlModel& ctrl, int64_t slot, const uint32_t
 
 struct RcBoardConfig {
   int pipelines = 1;
+  // The wired core (default): the source's Rays, one unit after another on
+  // each pipeline, through the non-blocking cache (vrc_rc_cache_nb: a hit a
+  // clock, a miss of m bricks m + 1 clocks of look-up, its bursts requested
+  // at once, up to queue_cells cells waiting for their data and
+  // max_in_flight bursts, a cell never refilling a line a waiting one
+  // uses), the sample stage, the table and the pixel writer (two clocks a
+  // pixel, a pixel with no sample written as zeros). Else the earlier
+  // architectural model: the source's Walk tiles, a miss stalling the
+  // pipeline as vrc_rc_cache does (ServeCacheMiss).
+  bool core = true;
+  uint32_t queue_cells = 16, max_in_flight = 15;
+  uint32_t flush_clocks = 64;       // the cache's flush at START (2^(3 L - 3) lines)
   double clock_hz = 100e6;          // the core and the SDRAM (one clock domain)
   int cas_latency = 2;
   double refresh_ns = 7000;
@@ -88,6 +140,10 @@ struct RcFrameTiming {
   // Summed over the pipelines, in clocks.
   uint64_t samples = 0, leaps = 0, loop_wait = 0, tile_setup = 0;
   uint64_t miss_stall = 0;       // stalled on the SDRAM (latency, queue, refresh)
+  // The wired core: the generator's clocks of beats (samples, the rest),
+  // stalled is miss_stall (waiting for the cache), and the cells looked up
+  // (with a stopped ray's samples before its stop is seen).
+  uint64_t beats = 0, cells = 0, dropped_after_stop = 0;
   uint64_t idle = 0;             // done, waiting for the others
   uint64_t misses = 0, bursts = 0, tiles = 0, pixels = 0;
   uint64_t refresh_held = 0;     // clocks requests were held off by a refresh

@@ -153,6 +153,7 @@ TEST(RaycastTiming, HandComputedTileAt100MHz) {
   // frame ends 0.75 us + 2 x 2.04 us = 4.83 us after it starts.
   HandTiles src({{Op(10), Op(0, {0}), Op(0, {8}), Op(5, {2048}), Op(2)}});
   sim::RcBoardConfig c;
+  c.core = false;  // the earlier tile model, a miss stalling (ServeCacheMiss)
   c.clock_hz = 100e6;
   c.host_burst_overhead_s = 0;
   sim::RcFrameTiming t;
@@ -178,6 +179,7 @@ TEST(RaycastTiming, TwoPipelinesShareTheSdram) {
   const std::vector<std::vector<sim::RcOp>> work = {{Op(3, {0}), Op(20)},
                                                     {Op(3, {512}), Op(20)}};
   sim::RcBoardConfig c;
+  c.core = false;
   c.host_burst_overhead_s = 0;
   sim::RcFrameTiming one, two;
   HandTiles a(work), b(work);

@@ -40,6 +40,9 @@ vrc_test(systemc_shade_anchor_tests SOURCES systemc/shade_anchor_test.cc
 # hand-computed clocks, pipelines.
 vrc_test(systemc_raycast_tests SOURCES systemc/raycast_timing_test.cc
          LIBS vrc_analysis vrc_engine_systemc vrc_engine_software vrc_sc_raycast vrc_sdram vrc_io)
+# The board model of the wired core against the Verilated core's clocks.
+vrc_test(systemc_raycast_core_tests SOURCES systemc/raycast_core_test.cc
+         LIBS vrc_engine_rtl vrc_engine_systemc vrc_engine_software vrc_sc_raycast vrc_sdram vrc_io)
 # The ray-casting core's SystemC/TLM board (issue 29): the Verilated core
 # against the software engine, its frame's time, its refusals.
 vrc_test(systemc_raycast_board_tests SOURCES systemc/raycast_board_test.cc

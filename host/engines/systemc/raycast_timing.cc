@@ -31,6 +31,8 @@ class ViewTiles : public sim::RcTileSource {
       : vol_(vol), lut_(map.entries().data()), dp_(p.datapath), stop_(StopRule(p).at),
         geo_(*view.geo), skip_(view.rays->skip()), t_(o.tile), loop_(o.loop_clocks),
         tiles_x_((geo_.width() + t_ - 1) / t_), tiles_y_((geo_.height() + t_ - 1) / t_),
+        core_(!o.blocking_tiles), strip_(std::max(1u, o.strip)),
+        mode_(p.mode), extreme_(p.mode == RenderMode::kMinip ? 0 : (1u << vol.bits()) - 1),
         base_(layout.base), read_(layout.words() / kBurstWords, false) {
     for (int i = 0; i < std::max(1, o.pipelines); ++i) {
       caches_.emplace_back(layout, o.cache_log2, o.cache_log2, o.cache_log2);
@@ -38,7 +40,71 @@ class ViewTiles : public sim::RcTileSource {
     if (o.per_pixel_samples) pixel_samples_.assign(uint64_t{geo_.width()} * geo_.height(), 0);
   }
 
-  uint32_t tiles() const override { return tiles_x_ * tiles_y_; }
+  uint32_t tiles() const override {
+    return core_ ? (geo_.width() + strip_ - 1) / strip_ : tiles_x_ * tiles_y_;
+  }
+
+  // The wired core's order: strip `unit` of strip_ columns, top row to
+  // bottom, each row's pixels left to right; each ray whole.
+  sim::RcTileCounts Rays(uint32_t unit, int, std::vector<sim::RcBeat>* beats) override {
+    beats->clear();
+    sim::RcTileCounts k;
+    const uint32_t i0 = unit * strip_, i1 = std::min(geo_.width(), i0 + strip_);
+    for (uint32_t j = 0; j < geo_.height(); ++j) {
+      for (uint32_t i = i0; i < i1; ++i) {
+        ++k.pixels;
+        Accum a;
+        bool stopped = false;
+        uint32_t composited = 0;
+        k.leaps += WalkCoreRay(
+            geo_, skip_, i, j,
+            [&](uint32_t gap, const Q16Point& p) {
+              sim::RcBeat b;
+              b.gap = gap;
+              b.after_stop = stopped;
+              const CacheCell c = CellOf(p);
+              b.x = c.x;
+              b.y = c.y;
+              b.z = c.z;
+              if (!stopped) {
+                ++composited;
+                const uint16_t v = TrilinearFast(vol_.data(), vol_.dims(), p);
+                if (mode_ != RenderMode::kComposite) {
+                  if (v == extreme_) b.stops = 2;
+                } else {
+                  dp_.Sample(a, lut_[v]);
+                  if (a.a >= stop_) b.stops = 1;
+                }
+                stopped = b.stops != 0;
+              }
+              beats->push_back(b);
+            },
+            [&](uint32_t gap, bool joined) {
+              sim::RcBeat b;
+              b.kind = sim::RcBeat::kEnd;
+              b.gap = gap;
+              b.joined = joined;
+              b.after_stop = stopped;
+              beats->push_back(b);
+            });
+        k.samples += composited;
+        if (!pixel_samples_.empty()) pixel_samples_[uint64_t{j} * geo_.width() + i] = composited;
+      }
+    }
+    return k;
+  }
+
+  void Lookup(int pipe, const sim::RcBeat& b, sim::RcLookup* out) override {
+    VoxelCacheModel::Lines lines;
+    fetched_.clear();
+    caches_[pipe].Access({b.x, b.y, b.z}, &fetched_, &lines);
+    out->bursts = static_cast<uint8_t>(fetched_.size());
+    std::copy(fetched_.begin(), fetched_.end(), out->addr);
+    out->used = lines.used;
+    out->missing = lines.missing;
+    std::copy(lines.line, lines.line + 8, out->line);
+    CountRead();
+  }
 
   sim::RcTileCounts Walk(uint32_t tile, int pipe, std::vector<sim::RcOp>* ops) override {
     ops->clear();
@@ -83,13 +149,7 @@ class ViewTiles : public sim::RcTileSource {
             op.run = run;
             op.bursts = static_cast<uint8_t>(fetched_.size());
             std::copy(fetched_.begin(), fetched_.end(), op.addr);
-            for (uint32_t a : fetched_) {
-              const uint64_t b = (a - base_) / kBurstWords;
-              if (!read_[b]) {
-                read_[b] = true;
-                ++bricks_read_;
-              }
-            }
+            CountRead();
             ops->push_back(op);
             run = 0;
           }
@@ -115,6 +175,16 @@ class ViewTiles : public sim::RcTileSource {
   }
 
   std::vector<uint32_t>& pixel_samples() { return pixel_samples_; }
+  // The bricks of fetched_ read at all.
+  void CountRead() {
+    for (uint32_t a : fetched_) {
+      const uint64_t b = (a - base_) / kBurstWords;
+      if (!read_[b]) {
+        read_[b] = true;
+        ++bricks_read_;
+      }
+    }
+  }
   uint64_t bricks_read() const { return bricks_read_; }
 
  private:
@@ -125,6 +195,10 @@ class ViewTiles : public sim::RcTileSource {
   const ViewGeometry& geo_;
   const ViewSkip* skip_;
   uint32_t t_, loop_, tiles_x_, tiles_y_;
+  bool core_;
+  uint32_t strip_;
+  RenderMode mode_;
+  uint32_t extreme_;  // MIP's m that stops a ray (MinIP: 0)
   std::vector<VoxelCacheModel> caches_;
   std::vector<uint32_t> fetched_;
   std::vector<Accum> acc_;
@@ -155,6 +229,7 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
 
   sim::RcBoardConfig c;
   c.pipelines = std::max(1, o.pipelines);
+  c.core = !o.blocking_tiles;
   c.clock_hz = o.clock_hz;
   c.cas_latency = o.cas_latency;
   c.refresh_ns = o.refresh_ns;
@@ -182,7 +257,10 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
   f.render_seconds = t.render_seconds;
   f.frame_seconds = t.frame_seconds;
   f.busy_samples = t.samples;
-  f.busy_leaps = t.leaps;
+  // The wired core: the generator's other beats (leaps, outside the box,
+  // skipped samples, a stopped ray's, bubbles).
+  f.busy_leaps = c.core ? t.beats - t.samples : t.leaps;
+  f.cells = t.cells;
   f.loop_wait = t.loop_wait;
   f.tile_setup = t.tile_setup;
   f.miss_stall = t.miss_stall;

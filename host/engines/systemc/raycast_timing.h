@@ -49,6 +49,15 @@ RaycastClock RaycastClockFromReport(const std::string& json_text, const std::str
 
 struct RaycastBoardOptions {
   int pipelines = 1;
+  // The wired core (default, vrc_rc_top.sv): each pipeline steps its rays
+  // one after another in strips of `strip` columns (a strip to a free
+  // pipeline), through the non-blocking cache (vrc_rc_cache_nb), leaping
+  // over skippable 8^3 blocks (two beats a block) and stopping rays as the
+  // RTL does. blocking_tiles: the earlier model, rays of a `tile` x `tile`
+  // tile stepped together, a miss stalling the pipeline (vrc_rc_cache),
+  // a leap of ViewSkip a clock, the compositing loop's wait.
+  bool blocking_tiles = false;
+  uint32_t strip = 2;
   // The core's clock, which is also the SDRAM's. 100 MHz by default (the
   // clock the ray-interleaved core meets on the HX8K); `vrc bench` and the
   // systemc engine's raycast board run at RaycastFpgaClock() instead.
@@ -83,6 +92,7 @@ struct RaycastFrame {
   uint64_t miss_stall = 0, idle = 0;
   uint64_t refresh_held = 0;  // of miss_stall: requests held off by a refresh
   uint64_t cells_missed = 0, bursts = 0, bricks_read = 0;
+  uint64_t cells = 0;  // the wired core: cells looked up (a stopped ray's too, until seen)
   uint64_t refreshes = 0, row_hits = 0, row_misses = 0;
   double sdram_words_per_clock = 0;  // of the render's clocks
   double reads_per_voxel = 0;        // bursts / bricks read at all

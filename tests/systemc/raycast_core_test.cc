@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+// The board's timing model of the wired ray-casting core
+// (host/engines/systemc/raycast_timing.h, sim/systemc/sc_raycast.h) against
+// the Verilated core itself (--engine rtl --core raycast, CYCLES) on the
+// same frames: small volumes at oblique views, skipping on and off, the
+// model's clocks within kAgree (1 %) of the core's (the most seen over
+// random blobs: 0.12 %). The earlier model (8 x 8 tiles stepped together, a
+// cache that stalls on every miss) fails it by 20 to 30 %.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "host/core/view.h"
+#include "host/core/volume_layout.h"
+#include "host/driver/pci_driver.h"
+#include "host/driver/rc_driver.h"
+#include "host/engines/renderer.h"
+#include "host/engines/rtl/board_device.h"
+#include "host/engines/rtl/rtl_rc_engine.h"
+#include "host/engines/systemc/raycast_timing.h"
+#include "host/io/generate.h"
+#include "sim/board_rc.h"
+#include "tests/host/test_util.h"
+
+namespace vrc::test {
+namespace {
+
+constexpr double kAgree = 0.01;
+// The Verilated core's clock: vrc_rc_top's ClkPeriodPs, 7.5 ns, which sets
+// its SDRAM controller's counts.
+constexpr double kCoreHz = 1e12 / 7500;
+
+struct Case {
+  std::string name;
+  host::Volume vol;
+  host::MapTable map;
+  double az = 0, el = 0;
+};
+
+// RcSpeed's sphere (tests/host/engines/rtl/rc_rtl_test.cc): 12-bit, its map
+// transparent below 1500, so rays leap to the ball and through it.
+Case Sphere(uint32_t n, double az, double el) {
+  Case c{"sphere" + std::to_string(n), host::Volume(n, n, n, 12), host::MapTable(12), az, el};
+  const double m = (n - 1) / 2.0;
+  for (uint32_t z = 0; z < n; ++z) {
+    for (uint32_t y = 0; y < n; ++y) {
+      for (uint32_t x = 0; x < n; ++x) {
+        const double r = std::sqrt((x - m) * (x - m) + (y - m) * (y - m) + (z - m) * (z - m));
+        c.vol.at(x, y, z) = static_cast<uint16_t>(r < 0.45 * n ? 4095 * (1 - r / n) : 0);
+      }
+    }
+  }
+  for (uint32_t v = 0; v < c.map.size(); ++v) {
+    c.map.set_entry(v, host::PackEntry(v >> 4, 255 - (v >> 4), 128, v < 1500 ? 0 : 2));
+  }
+  return c;
+}
+
+// Blobs, a third of the values transparent, the rest a random map (often
+// opaque: rays stop early when skipping).
+Case Blobs(std::mt19937& rng, uint32_t n, double az, double el) {
+  host::BlobsOptions b;
+  b.dims = {n, n + 3, n - 5};
+  b.bits = 12;
+  b.count = 6;
+  b.seed = rng();
+  Case c{"blobs" + std::to_string(n), host::GenerateBlobs(b), RandomMap(rng, 12), az, el};
+  for (uint32_t v = 0; v < c.map.size() / 3; ++v) {
+    c.map.set_entry(v, c.map.entry(v) & 0x00ffffffu);
+  }
+  return c;
+}
+
+host::RenderParams Params(const Case& c, bool skip) {
+  host::RenderParams p;
+  p.datapath = {12, host::Rounding::kTrunc};
+  p.view = host::BasisFromAngles(c.az, c.el);
+  p.skip = skip;
+  p.threads = 1;
+  return p;
+}
+
+struct Measured {
+  uint64_t rtl = 0, model = 0, blocking = 0, samples_rtl = 0, samples_model = 0;
+  uint64_t bursts_rtl = 0, bursts_model = 0;
+};
+
+Measured Measure(const Case& c, bool skip) {
+  const host::RenderParams p = host::Validate(c.vol, c.map, Params(c, skip));
+  // The core's own count of the frame's clocks (CYCLES: START to the last
+  // pixel written), without the host's register writes and image read.
+  host::BoardDevice dev(sim::MakeBoardRc(12, sim::ModelFlavour::kRender));
+  host::PciDriver pci(dev);
+  host::RcDriver drv(pci);
+  drv.Probe(12);
+  drv.UploadVolume(c.vol);
+  drv.UploadTable(c.map);
+  const host::ViewSetup view = host::MakeViewSetup(c.vol, c.map, p);
+  drv.UploadOccupancy(skip ? host::OccupancyWords(*view.skip, host::rc::kOccBits)
+                           : std::vector<uint16_t>(host::rc::kOccWords, 0));
+  drv.WriteFrame(host::MakeRcFrame(*view.geo, c.vol.dims(), p.datapath, skip,
+                                   host::StopRule(p).at));
+  drv.Run();
+  host::RaycastBoardOptions o;
+  o.clock_hz = kCoreHz;
+  const host::RaycastFrame f = host::ModelRaycastFrame(c.vol, c.map, p, o);
+  o.blocking_tiles = true;
+  const host::RaycastFrame old = host::ModelRaycastFrame(c.vol, c.map, p, o);
+  Measured m;
+  m.rtl = pci.Read(host::rc::kCycles);
+  m.model = f.render_clocks;
+  m.blocking = old.render_clocks;
+  m.samples_rtl = pci.Read(host::rc::kSamples);
+  m.bursts_rtl = pci.Read(host::rc::kBursts);
+  m.samples_model = f.samples;
+  m.bursts_model = f.bursts;
+  std::printf("%s at %g,%g skip %d: the core %llu clocks, the model %llu (%+.2f %%), the "
+              "blocking tile model %llu (%+.2f %%); samples %llu, %llu; bursts %llu, %llu; "
+              "model cells %llu\n",
+              c.name.c_str(), c.az, c.el, skip, static_cast<unsigned long long>(m.rtl),
+              static_cast<unsigned long long>(m.model), 100.0 * (double(m.model) / m.rtl - 1),
+              static_cast<unsigned long long>(m.blocking),
+              100.0 * (double(m.blocking) / m.rtl - 1),
+              static_cast<unsigned long long>(m.samples_rtl),
+              static_cast<unsigned long long>(m.samples_model),
+              static_cast<unsigned long long>(m.bursts_rtl), static_cast<unsigned long long>(f.bursts),
+              static_cast<unsigned long long>(f.cells));
+  return m;
+}
+
+std::vector<Case> Cases() {
+  const unsigned seed = Seed();
+  std::mt19937 rng(seed);
+  std::vector<Case> cases;
+  cases.push_back(Sphere(48, 30, 20));
+  cases.push_back(Blobs(rng, 40, 35, 25));
+  return cases;
+}
+
+TEST(RaycastCoreModel, ClocksWithinOnePercentOfTheVerilatedCore) {
+  if (!host::RtlRaycastWidthAvailable(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  for (const Case& c : Cases()) {
+    for (const bool skip : {false, true}) {
+      SCOPED_TRACE(c.name + " skip " + std::to_string(skip));
+      const Measured m = Measure(c, skip);
+      EXPECT_EQ(m.samples_model, m.samples_rtl);
+      // With early termination (skipping on) a stopped ray's cells depend on time.
+      if (!skip) {
+        EXPECT_EQ(m.bursts_model, m.bursts_rtl);
+      }
+      EXPECT_GT(m.rtl, m.samples_rtl);
+      EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
+      // The earlier model (tiles, a stalling cache) fails the same test:
+      // on these frames it is 20 to 30 % off the core. (On the random
+      // blobs with skipping its errors of both signs can cancel; there it
+      // is printed, not held.)
+      if (c.name.rfind("sphere", 0) == 0 || !skip) {
+        EXPECT_GT(std::fabs(double(m.blocking) - double(m.rtl)), kAgree * double(m.rtl));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vrc::test
