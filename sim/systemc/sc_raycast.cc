@@ -171,7 +171,7 @@ class Frame {
       for (size_t b = 0; b < beats.size(); ++b) {
         const RcBeat& e = beats[b];
         int64_t t = k.ft + e.gap;
-        if (e.after_stop && t - 1 >= stop_seen) {
+        if (e.after_stop && t >= stop_seen) {
           // The generator's beat of the clock the stop is seen leaps to the
           // ray's end: that beat dropped at F, the skip's bubble, the end.
           while (beats[b].kind != RcBeat::kEnd) {

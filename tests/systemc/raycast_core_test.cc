@@ -19,6 +19,7 @@
 #include "host/core/volume_layout.h"
 #include "host/driver/pci_driver.h"
 #include "host/driver/rc_driver.h"
+#include "host/engines/hardware/rc_render.h"
 #include "host/engines/renderer.h"
 #include "host/engines/rtl/board_device.h"
 #include "host/engines/rtl/rtl_rc_engine.h"
@@ -90,21 +91,22 @@ struct Measured {
   uint64_t bursts_rtl = 0, bursts_model = 0;
 };
 
-Measured Measure(const Case& c, bool skip) {
-  const host::RenderParams p = host::Validate(c.vol, c.map, Params(c, skip));
+Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderMode::kComposite) {
+  host::RenderParams q = Params(c, skip);
+  q.mode = mode;
+  const host::RenderParams p = host::Validate(c.vol, c.map, q);
   // The core's own count of the frame's clocks (CYCLES: START to the last
-  // pixel written), without the host's register writes and image read.
+  // pixel written), without the host's register writes and image read; the
+  // frame as `--engine rtl --core raycast` plans it.
+  const host::RcPlan plan = host::PlanRcFrame(c.vol, c.map, p);
   host::BoardDevice dev(sim::MakeBoardRc(12, sim::ModelFlavour::kRender));
   host::PciDriver pci(dev);
   host::RcDriver drv(pci);
   drv.Probe(12);
   drv.UploadVolume(c.vol);
   drv.UploadTable(c.map);
-  const host::ViewSetup view = host::MakeViewSetup(c.vol, c.map, p);
-  drv.UploadOccupancy(skip ? host::OccupancyWords(*view.skip, host::rc::kOccBits)
-                           : std::vector<uint16_t>(host::rc::kOccWords, 0));
-  drv.WriteFrame(host::MakeRcFrame(*view.geo, c.vol.dims(), p.datapath, skip,
-                                   host::StopRule(p).at));
+  drv.UploadOccupancy(plan.occ);
+  drv.WriteFrame(plan.frame);
   drv.Run();
   host::RaycastBoardOptions o;
   o.clock_hz = kCoreHz;
@@ -119,10 +121,10 @@ Measured Measure(const Case& c, bool skip) {
   m.bursts_rtl = pci.Read(host::rc::kBursts);
   m.samples_model = f.samples;
   m.bursts_model = f.bursts;
-  std::printf("%s at %g,%g skip %d: the core %llu clocks, the model %llu (%+.2f %%), the "
+  std::printf("%s%s at %g,%g skip %d: the core %llu clocks, the model %llu (%+.2f %%), the "
               "blocking tile model %llu (%+.2f %%); samples %llu, %llu; bursts %llu, %llu; "
               "model cells %llu\n",
-              c.name.c_str(), c.az, c.el, skip, static_cast<unsigned long long>(m.rtl),
+              c.name.c_str(), mode == host::RenderMode::kComposite ? "" : " MIP", c.az, c.el, skip, static_cast<unsigned long long>(m.rtl),
               static_cast<unsigned long long>(m.model), 100.0 * (double(m.model) / m.rtl - 1),
               static_cast<unsigned long long>(m.blocking),
               100.0 * (double(m.blocking) / m.rtl - 1),
@@ -163,6 +165,23 @@ TEST(RaycastCoreModel, ClocksWithinOnePercentOfTheVerilatedCore) {
         EXPECT_GT(std::fabs(double(m.blocking) - double(m.rtl)), kAgree * double(m.rtl));
       }
     }
+  }
+}
+
+// MIP stops a ray once m = 2^r - 1 (the core seeing it the clock after the
+// sample's table clock): a sphere whose core reaches the top value.
+TEST(RaycastCoreModel, MipStopsAsTheCoreDoes) {
+  if (!host::RtlRaycastWidthAvailable(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  Case c = Sphere(40, 35, 25);
+  for (uint32_t z = 14; z < 26; ++z) {
+    for (uint32_t y = 14; y < 26; ++y) {
+      for (uint32_t x = 14; x < 26; ++x) c.vol.at(x, y, z) = 4095;
+    }
+  }
+  for (const bool skip : {false, true}) {
+    SCOPED_TRACE("skip " + std::to_string(skip));
+    const Measured m = Measure(c, skip, host::RenderMode::kMip);
+    EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
   }
 }
 

@@ -222,9 +222,16 @@ double DmaSeconds(const BusTiming& bus, uint64_t words) {
 RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
                                const RenderParams& params, const RaycastBoardOptions& o) {
   if (!params.view) throw UsageError("raycast model: a view (--view AZ,EL) is required");
-  const RenderParams p = Validate(vol, map, params);
+  RenderParams p = Validate(vol, map, params);
   const BrickLayout layout = MakeBrickLayout(vol.dims(), 0);
-  const ViewSetup view = MakeViewSetup(vol, map, p);
+  // MIP and MinIP skip by the mode's map, as the core's frame does
+  // (PlanRcFrame): none with the values.
+  std::shared_ptr<const MapTable> skip_map;
+  if (p.mode != RenderMode::kComposite) {
+    if (p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode);
+    p.skip = skip_map != nullptr;
+  }
+  const ViewSetup view = MakeViewSetup(vol, skip_map ? *skip_map : map, p);
   ViewTiles tiles(vol, map, p, view, layout, o);
 
   sim::RcBoardConfig c;
