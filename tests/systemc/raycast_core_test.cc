@@ -4,7 +4,7 @@
 // the Verilated core itself (--engine rtl --core raycast, CYCLES) on the
 // same frames: small volumes at oblique views, skipping on and off, the
 // model's clocks within kAgree (1 %) of the core's (the most seen over
-// random blobs: 0.12 %). The earlier model (8 x 8 tiles stepped together, a
+// random blobs: 0.19 %). The earlier model (8 x 8 tiles stepped together, a
 // cache that stalls on every miss) fails it by 20 to 30 %.
 #include <gtest/gtest.h>
 
