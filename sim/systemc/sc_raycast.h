@@ -1,20 +1,26 @@
 // SPDX-License-Identifier: MIT
 // An architectural timing model of the ray-casting board (issue 29,
-// docs/RAYCAST.md "Modelled frame time"): N pipelines, each stepping the
-// rays of one 8 x 8 tile at a time, one sample (or one leap of empty-space
-// skipping) a clock while its voxel cache hits; a miss stalls the pipeline
-// while the cache's bursts go to the one SDRAM, shared by every pipeline
-// through the controller's timing model (sim/sdram/sdram_ctrl_model.h:
-// bank and row state, tRCD, tRP, CAS latency, bursts of 8, refresh); each
-// finished tile's pixels go to an output buffer the host reads over PCI in
-// DMA bursts while the frame renders.
+// docs/RAYCAST.md "Modelled frame time"): N pipelines, each the wired core
+// (rtl/raycast/vrc_rc_top.sv) in clocks: its rays' beats, one a clock, from
+// the generator to F and P, the non-blocking voxel cache (a hit a clock, a
+// miss's bursts requested at once, up to 16 cells waiting for their data),
+// the sample stage, the table and the pixel writer; every pipeline's bursts
+// go to the one SDRAM through the controller's timing model
+// (sim/sdram/sdram_ctrl_model.h: bank and row state, tRCD, tRP, CAS
+// latency, bursts of 8, refresh); the pixels go to an output buffer the host
+// reads over PCI in DMA bursts while the frame renders. One pipeline takes
+// the Verilated core's clocks to within 0.2 % (tests/systemc/
+// raycast_core_test.cc). The earlier model (RcBoardConfig::core false: 8 x 8
+// tiles of rays stepped together, a miss stalling the pipeline as the
+// blocking vrc_rc_cache does) stays for comparison.
 //
 // The model is SystemC: each pipeline and the bus are threads (sc_spawn),
 // the shared controller is served in the order of simulated time. What a
-// pipeline does on a tile (which steps hit, which bursts a miss reads) comes
-// from an RcTileSource, which the host side implements with host/core's
-// ray geometry and cache model (host/engines/systemc/raycast_timing.h); the
-// model only times it. Run() must be called from inside a SystemC thread.
+// pipeline does (its rays' beats, which cells miss, which bursts a miss
+// reads) comes from an RcTileSource, which the host side implements with
+// host/core's ray geometry and cache model
+// (host/engines/systemc/raycast_timing.h); the model only times it. Run()
+// must be called from inside a SystemC thread.
 #ifndef VRC_SIM_SYSTEMC_SC_RAYCAST_H_
 #define VRC_SIM_SYSTEMC_SC_RAYCAST_H_
 

@@ -2,11 +2,13 @@
 // The ray-casting board's modelled frame time (issue 29, docs/RAYCAST.md
 // "Modelled frame time"): a view of a volume rendered on the SystemC timing
 // model of sim/systemc/sc_raycast.h, its work taken from host/core: the rays
-// of ViewGeometry in tiles (WalkTile), exact empty-space skipping as
-// ViewSkip::Leap gives it, early termination at the contract's A = ONE
-// (StopRule), every sample's cell through its pipeline's voxel cache
-// (VoxelCacheModel) at the brick layout of volume_layout.h, the SDRAM, the
-// image read over PCI with BusTiming's figures, and the volume's upload.
+// of ViewGeometry in the wired core's order and beats (WalkCoreRay: strips
+// of two columns, the generator's skips and leaps over empty 8^3 blocks as
+// ViewSkip::Skip marks them), early termination at the contract's A = ONE
+// (StopRule) and MIP's stop, every looked-up cell through its pipeline's
+// voxel cache (VoxelCacheModel) at the brick layout of volume_layout.h, the
+// SDRAM, the image read over PCI with BusTiming's figures, and the volume's
+// upload.
 #ifndef VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
 #define VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
 
@@ -64,10 +66,10 @@ struct RaycastBoardOptions {
   double clock_hz = 100e6;
   int cas_latency = 2;
   double refresh_ns = 7000;  // the controller's RefreshPs
-  uint32_t tile = 8;         // rays of t x t stepped together
+  uint32_t tile = 8;         // blocking_tiles: rays of t x t stepped together
   int cache_log2 = 3;        // 2^(3 L) lines: L = 3 is the 512-line cache
-  // A ray's next sample enters the compositing loop no sooner than this many
-  // clocks after its last (the interleaved core keeps 16 rays in flight at
+  // blocking_tiles: a ray's next sample enters the compositing loop no
+  // sooner than this many clocks after its last (the interleaved core keeps 16 rays in flight at
   // 100 MHz): a step of the tile with fewer samples waits out the rest.
   uint32_t loop_clocks = 16;
   uint32_t tile_setup_clocks = 4;
