@@ -2,11 +2,13 @@
 // The ray-casting board's modelled frame time (issue 29, docs/RAYCAST.md
 // "Modelled frame time"): a view of a volume rendered on the SystemC timing
 // model of sim/systemc/sc_raycast.h, its work taken from host/core: the rays
-// of ViewGeometry in tiles (WalkTile), exact empty-space skipping as
-// ViewSkip::Leap gives it, early termination at the contract's A = ONE
-// (StopRule), every sample's cell through its pipeline's voxel cache
-// (VoxelCacheModel) at the brick layout of volume_layout.h, the SDRAM, the
-// image read over PCI with BusTiming's figures, and the volume's upload.
+// of ViewGeometry in the wired core's order and beats (WalkCoreRay: strips
+// of two columns, the generator's skips and leaps over empty 8^3 blocks as
+// ViewSkip::Skip marks them), early termination at the contract's A = ONE
+// (StopRule) and MIP's stop, every looked-up cell through its pipeline's
+// voxel cache (VoxelCacheModel) at the brick layout of volume_layout.h, the
+// SDRAM, the image read over PCI with BusTiming's figures, and the volume's
+// upload.
 #ifndef VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
 #define VRC_HOST_ENGINES_SYSTEMC_RAYCAST_TIMING_H_
 
@@ -49,16 +51,25 @@ RaycastClock RaycastClockFromReport(const std::string& json_text, const std::str
 
 struct RaycastBoardOptions {
   int pipelines = 1;
+  // The wired core (default, vrc_rc_top.sv): each pipeline steps its rays
+  // one after another in strips of `strip` columns (a strip to a free
+  // pipeline), through the non-blocking cache (vrc_rc_cache_nb), leaping
+  // over skippable 8^3 blocks (two beats a block) and stopping rays as the
+  // RTL does. blocking_tiles: the earlier model, rays of a `tile` x `tile`
+  // tile stepped together, a miss stalling the pipeline (vrc_rc_cache),
+  // a leap of ViewSkip a clock, the compositing loop's wait.
+  bool blocking_tiles = false;
+  uint32_t strip = 2;
   // The core's clock, which is also the SDRAM's. 100 MHz by default (the
   // clock the ray-interleaved core meets on the HX8K); `vrc bench` and the
   // systemc engine's raycast board run at RaycastFpgaClock() instead.
   double clock_hz = 100e6;
   int cas_latency = 2;
   double refresh_ns = 7000;  // the controller's RefreshPs
-  uint32_t tile = 8;         // rays of t x t stepped together
+  uint32_t tile = 8;         // blocking_tiles: rays of t x t stepped together
   int cache_log2 = 3;        // 2^(3 L) lines: L = 3 is the 512-line cache
-  // A ray's next sample enters the compositing loop no sooner than this many
-  // clocks after its last (the interleaved core keeps 16 rays in flight at
+  // blocking_tiles: a ray's next sample enters the compositing loop no
+  // sooner than this many clocks after its last (the interleaved core keeps 16 rays in flight at
   // 100 MHz): a step of the tile with fewer samples waits out the rest.
   uint32_t loop_clocks = 16;
   uint32_t tile_setup_clocks = 4;
@@ -83,6 +94,7 @@ struct RaycastFrame {
   uint64_t miss_stall = 0, idle = 0;
   uint64_t refresh_held = 0;  // of miss_stall: requests held off by a refresh
   uint64_t cells_missed = 0, bursts = 0, bricks_read = 0;
+  uint64_t cells = 0;  // the wired core: cells looked up (a stopped ray's too, until seen)
   uint64_t refreshes = 0, row_hits = 0, row_misses = 0;
   double sdram_words_per_clock = 0;  // of the render's clocks
   double reads_per_voxel = 0;        // bursts / bricks read at all
