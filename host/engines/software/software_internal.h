@@ -151,11 +151,20 @@ struct ViewJob {
 // a voxel more on the + side, 5^3) lies in one of the table's clear ends
 // (LutSpan's span: below lut_lo or above lut_hi where that entry's opacity
 // is 0), so that each of its samples changes nothing.
+// A clear cell's byte is its radius instead of 1: the Chebyshev distance in
+// cells to the nearest cell that is not clear (1 .. kMaxCellRadius; the
+// cells outside the volume count as clear), so that every cell within
+// radius - 1 of it is clear and a ray leaps over the cube of them in one
+// step (TrimRays), as over ViewSkip's blocks.
 constexpr uint32_t kCellEdge = 4;  // voxels a cell's edge (a power of 2; 2 was slower)
+constexpr uint8_t kMaxCellRadius = 7;
 struct ClearCells {
   std::vector<uint8_t> flag;  // x fastest; 4 bytes of padding after
   uint32_t nx = 0, nxy = 0;   // cells a row, a slice
 };
+// The radii of *cells from its flags (0: not clear, else clear), the cells
+// cx x cy x cz: three passes over the cells, one an axis.
+void CellRadii(uint32_t cx, uint32_t cy, uint32_t cz, ClearCells* cells);
 
 // The least lo and the greatest hi such that every entry below lo equals
 // entry lo and every entry above hi equals entry hi: clamping a value to

@@ -222,7 +222,65 @@ BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads, const ViewJob
       }
     }
   });
+  if (clear) CellRadii(c.cx, c.cy, c.cz, clear.get());
   return {std::make_shared<const MinMaxBlocks>(n, std::move(minmax)), cells, clear};
+}
+
+// The Chebyshev distance is separable: the distance over the axes a, b, c
+// is min over c' of max(|c - c'|, the distance over a and b in the plane
+// c'), so each pass takes, along its axis, the least of max(|o|, the
+// previous pass's value o cells away) over |o| < kMaxCellRadius (a cell
+// outside counts as kMaxCellRadius: clear), 64 cells of a row a vector.
+VRC_CELLS512 void CellRadii(uint32_t cx, uint32_t cy, uint32_t cz, ClearCells* cells) {
+  const int64_t n = int64_t{cx} * cy * cz;
+  const __m512i cap = _mm512_set1_epi8(static_cast<char>(kMaxCellRadius));
+  std::vector<uint8_t> tmp(static_cast<size_t>(n));
+  uint8_t* f = cells->flag.data();
+  for (int64_t i = 0; i < n; ++i) f[i] = f[i] != 0 ? kMaxCellRadius : 0;
+  const uint32_t dims[3] = {cx, cy, cz};
+  const int64_t stride[3] = {1, cx, int64_t{cx} * cy};
+  uint8_t* from = f;
+  uint8_t* to = tmp.data();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (uint32_t z = 0; z < cz; ++z) {
+      for (uint32_t y = 0; y < cy; ++y) {
+        const int64_t row = y * stride[1] + z * stride[2];
+        const int64_t at = axis == 1 ? y : axis == 2 ? z : 0;
+        for (uint32_t x = 0; x < cx; x += 64) {
+          const uint32_t w = std::min<uint32_t>(64, cx - x);
+          const __mmask64 m = w == 64 ? ~__mmask64{0} : (__mmask64{1} << w) - 1;
+          const uintptr_t base = reinterpret_cast<uintptr_t>(from + row + x);
+          const auto at_offset = [base](int64_t o) {
+            return reinterpret_cast<const void*>(base + static_cast<uintptr_t>(o));
+          };
+          __m512i acc = _mm512_maskz_loadu_epi8(m, at_offset(0));
+          for (int32_t o = 1; o < kMaxCellRadius; ++o) {
+            const __m512i d = _mm512_set1_epi8(static_cast<char>(o));
+            for (int32_t s = -1; s <= 1; s += 2) {
+              __mmask64 in = m;
+              if (axis == 0) {
+                // The lanes l whose cell x + l + s o lies in the row.
+                const int64_t lo = std::max<int64_t>(0, -(int64_t{x} + s * o));
+                const int64_t hi = std::min<int64_t>(w, int64_t{cx} - x - s * o);
+                if (lo >= hi) continue;
+                const __mmask64 below_hi = hi >= 64 ? ~__mmask64{0} : (__mmask64{1} << hi) - 1;
+                in = m & below_hi & ~((__mmask64{1} << lo) - 1);
+              } else if (at + s * o < 0 || at + s * o >= dims[axis]) {
+                continue;
+              }
+              const __m512i v =
+                  _mm512_mask_loadu_epi8(cap, in, at_offset(s * o * stride[axis]));
+              acc = _mm512_min_epu8(acc, _mm512_max_epu8(v, d));
+            }
+          }
+          _mm512_mask_storeu_epi8(to + row + x, m, acc);
+        }
+      }
+    }
+    std::swap(from, to);
+  }
+  // Three passes: the last one's values are in `tmp` (from).
+  std::copy(from, from + n, f);
 }
 
 void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
@@ -235,6 +293,7 @@ void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
   for (uint64_t i = 0; i < n; ++i) {
     out->flag[i] = r.hi[i] <= clear_lo || r.lo[i] >= clear_hi ? 1 : 0;
   }
+  CellRadii(r.cx, r.cy, r.cz, out);
 }
 
 // The least and greatest voxel each cell of a kept block's row of cells
