@@ -2,6 +2,7 @@
 #include "host/core/view.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,10 @@
 #include "host/core/error.h"
 #include "host/core/strings.h"
 #include "host/core/volume.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace vrc::host {
 namespace {
@@ -240,10 +245,18 @@ namespace {
 // one addition and a compare a step: q and the remainder r in [0, m).
 class FloorSteps {
  public:
+  FloorSteps() = default;
   FloorSteps(int64_t n0, int64_t delta, int64_t m)
       : m_(m), q_(FloorDiv(n0, m)), r_(n0 - q_ * m), dq_(FloorDiv(delta, m)),
         dr_(delta - dq_ * m) {}
   int64_t floor() const { return q_; }
+  int64_t rem() const { return r_; }
+  int64_t modulus() const { return m_; }
+  // Moved to quotient q, remainder r (0 <= r < m) of the same steps.
+  void Set(int64_t q, int64_t r) {
+    q_ = q;
+    r_ = r;
+  }
   int64_t ceil() const { return q_ + (r_ != 0 ? 1 : 0); }
   void Next() {
     q_ += dq_;
@@ -255,38 +268,157 @@ class FloorSteps {
   }
 
  private:
-  int64_t m_, q_, r_, dq_, dr_;
+  int64_t m_ = 1, q_ = 0, r_ = 0, dq_ = 0, dr_ = 0;
 };
+
+}  // namespace
+
+namespace {
+
+// RowRanges' bounds of the axes whose D component is not 0, all in one pass
+// over the pixels (kN of them: a view along no axis has three), so that
+// each pixel's first and last are stored once, not read and stored again
+// an axis at a time (0.7 of the time).
+template <int kN>
+void SteppedRanges(FloorSteps* lo, FloorSteps* hi, int64_t k_lo, int64_t k_hi, uint32_t n,
+                   int64_t* first, int64_t* last) {
+  for (uint32_t i = 0; i < n; ++i) {
+    int64_t f = k_lo, l = k_hi;
+    for (int a = 0; a < kN; ++a) {
+      f = std::max(f, lo[a].ceil());
+      l = std::min(l, hi[a].floor());
+      lo[a].Next();
+      hi[a].Next();
+    }
+    first[i] = f;
+    last[i] = l;
+  }
+}
+
+#if defined(__x86_64__)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_epi32(), which
+// its own -Wmaybe-uninitialized then reports at every use once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define VRC_VIEW_ROWS512 __attribute__((target("avx2,avx512f")))
+// SteppedRanges eight pixels a vector: each lane's quotient and remainder
+// start from the scalar steps' at its pixel and step eight pixels at a time
+// (the same integers: FloorSteps with delta 8 delta). The pixels from n
+// rounded down to 8 on are the scalar steps' (continued from there).
+template <int kN>
+VRC_VIEW_ROWS512 void SteppedRanges8(FloorSteps* lo, FloorSteps* hi, int64_t k_lo,
+                                     int64_t k_hi, uint32_t n, int64_t* first,
+                                     int64_t* last) {
+  const uint32_t n8 = n & ~7u;
+  if (n8 == 0) return SteppedRanges<kN>(lo, hi, k_lo, k_hi, n, first, last);
+  __m512i q[2 * kN], r[2 * kN], dq[2 * kN], dr[2 * kN], m[2 * kN];
+  for (int a = 0; a < 2 * kN; ++a) {
+    FloorSteps& f = a < kN ? lo[a] : hi[a - kN];
+    alignas(64) int64_t qs[8], rs[8];
+    for (int l = 0; l < 8; ++l) {
+      qs[l] = f.floor();
+      rs[l] = f.rem();
+      f.Next();
+    }
+    // f is now at pixel 8: its quotient and remainder less pixel 0's are
+    // the steps of 8 (q8 = q(8) - q(0) with the remainder's carry taken).
+    int64_t d8 = f.floor() - qs[0], e8 = f.rem() - rs[0];
+    const int64_t mm = f.modulus();
+    if (e8 < 0) {
+      e8 += mm;
+      --d8;
+    }
+    q[a] = _mm512_load_si512(qs);
+    r[a] = _mm512_load_si512(rs);
+    dq[a] = _mm512_set1_epi64(d8);
+    dr[a] = _mm512_set1_epi64(e8);
+    m[a] = _mm512_set1_epi64(mm);
+  }
+  const __m512i one = _mm512_set1_epi64(1);
+  for (uint32_t i = 0; i < n8; i += 8) {
+    __m512i f = _mm512_set1_epi64(k_lo), l = _mm512_set1_epi64(k_hi);
+    for (int a = 0; a < 2 * kN; ++a) {
+      if (a < kN) {
+        // ceil: q + (r != 0).
+        const __mmask8 up = _mm512_test_epi64_mask(r[a], r[a]);
+        f = _mm512_max_epi64(f, _mm512_mask_add_epi64(q[a], up, q[a], one));
+      } else {
+        l = _mm512_min_epi64(l, q[a]);
+      }
+      r[a] = _mm512_add_epi64(r[a], dr[a]);
+      const __mmask8 wrap = _mm512_cmpge_epi64_mask(r[a], m[a]);
+      q[a] = _mm512_mask_add_epi64(_mm512_add_epi64(q[a], dq[a]), wrap,
+                                   _mm512_add_epi64(q[a], dq[a]), one);
+      r[a] = _mm512_mask_sub_epi64(r[a], wrap, r[a], m[a]);
+    }
+    _mm512_storeu_si512(first + i, f);
+    _mm512_storeu_si512(last + i, l);
+  }
+  if (n8 == n) return;
+  // The scalar steps from pixel n8 on: lane 0's values there.
+  alignas(64) int64_t qs[8], rs[8];
+  for (int a = 0; a < 2 * kN; ++a) {
+    _mm512_store_si512(qs, q[a]);
+    _mm512_store_si512(rs, r[a]);
+    (a < kN ? lo[a] : hi[a - kN]).Set(qs[0], rs[0]);
+  }
+  SteppedRanges<kN>(lo, hi, k_lo, k_hi, n - n8, first + n8, last + n8);
+}
+
+#pragma GCC diagnostic pop
+
+bool HaveAvx512() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") != 0;
+  }();
+  return have;
+}
+#endif
 
 }  // namespace
 
 uint64_t ViewGeometry::RowRanges(uint32_t i0, uint32_t n, uint32_t j,
                                  int64_t* first, int64_t* last) const {
-  for (uint32_t i = 0; i < n; ++i) {
-    first[i] = k_lo_;
-    last[i] = k_hi_;
-  }
+  // As RayRange: d > 0: lo_q - base <= k d <= hi_q - base; d < 0:
+  // base - hi_q <= k |d| <= base - lo_q.
+  std::array<FloorSteps, 3> lo{}, hi{};
+  int stepped = 0;
   for (int a = 0; a < 3; ++a) {
     const int64_t base = (u_lo_ + i0) * basis_.u[a] + (v_lo_ + j) * basis_.v[a];
     const int64_t du = basis_.u[a];
     const int64_t d = basis_.d[a];
-    if (d == 0) {
-      // Inside on this axis or never.
-      for (uint32_t i = 0; i < n; ++i) {
-        const int64_t b = base + i * du;
-        if (b < lo_q_[a] || b > hi_q_[a]) last[i] = first[i] - 1;
-      }
-      continue;
-    }
-    // As RayRange: d > 0: lo_q - base <= k d <= hi_q - base; d < 0:
-    // base - hi_q <= k |d| <= base - lo_q.
+    if (d == 0) continue;
     const bool pos = d > 0;
     const int64_t m = pos ? d : -d;
-    FloorSteps lo(pos ? lo_q_[a] - base : base - hi_q_[a], pos ? -du : du, m);
-    FloorSteps hi(pos ? hi_q_[a] - base : base - lo_q_[a], pos ? -du : du, m);
-    for (uint32_t i = 0; i < n; ++i, lo.Next(), hi.Next()) {
-      first[i] = std::max(first[i], lo.ceil());
-      last[i] = std::min(last[i], hi.floor());
+    lo[stepped] = FloorSteps(pos ? lo_q_[a] - base : base - hi_q_[a], pos ? -du : du, m);
+    hi[stepped] = FloorSteps(pos ? hi_q_[a] - base : base - lo_q_[a], pos ? -du : du, m);
+    ++stepped;
+  }
+#if defined(__x86_64__)
+  if (HaveAvx512()) {
+    switch (stepped) {
+      case 3: SteppedRanges8<3>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+      case 2: SteppedRanges8<2>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+      default: SteppedRanges8<1>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+    }
+  } else
+#endif
+  {
+    switch (stepped) {
+      case 3: SteppedRanges<3>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+      case 2: SteppedRanges<2>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+      default: SteppedRanges<1>(lo.data(), hi.data(), k_lo_, k_hi_, n, first, last); break;
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (basis_.d[a] != 0) continue;
+    // Inside on this axis or never.
+    const int64_t base = (u_lo_ + i0) * basis_.u[a] + (v_lo_ + j) * basis_.v[a];
+    const int64_t du = basis_.u[a];
+    for (uint32_t i = 0; i < n; ++i) {
+      const int64_t b = base + i * du;
+      if (b < lo_q_[a] || b > hi_q_[a]) last[i] = first[i] - 1;
     }
   }
   uint64_t inside = 0;

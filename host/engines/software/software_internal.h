@@ -207,6 +207,17 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
+// For tests: the rays of that band as the AVX-512 stream lists them
+// (j.rays with a ViewSkip; j.cells or null) after it cut each one to its
+// kept samples (TrimRays), in the list's order: each ray's pixel (u | v <<
+// 16) and its first and last sample k left. Returns the samples cut off
+// the rays' starts and the rays that left (TrimRays' count).
+struct TrimmedRay {
+  uint32_t pixel = 0;
+  int64_t first = 0, last = 0;
+  int32_t p[3] = {0, 0, 0};  // the point the stream starts from (Q16, 32 bits)
+};
+uint64_t TrimBandAvx512(const ViewJob& j, uint32_t row, std::vector<TrimmedRay>* out);
 // The least and greatest voxel each ClearCells cell's samples read (the
 // cell and a voxel more on the + side), x fastest: the volume's alone, so a
 // caller that renders one volume many times builds them once (RenderView

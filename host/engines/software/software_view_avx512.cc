@@ -656,6 +656,16 @@ VRC_VIEW512_INLINE void MakeConsts(const ViewJob& j, Consts* cp) {
   }
 }
 
+// c with D reversed (TrimRays' leaps from the rays' ends).
+VRC_VIEW512_INLINE Consts Reversed(const Consts& c) {
+  Consts back = c;
+  for (int a = 0; a < 3; ++a) {
+    back.d[a] = _mm512_sub_epi32(_mm512_setzero_si512(), c.d[a]);
+    back.leap_pos[a] = !c.leap_pos[a];
+  }
+  return back;
+}
+
 // The lanes of `st` that have finished: no sample left, or, checked every
 // eighth step only (a stopped lane composites nothing more: only how soon
 // it takes a new ray changes), stopped (never where stop > ONE).
@@ -740,14 +750,9 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
   // the ray did not stop: WriteLanes).
   bool tails = false;
   if (const ViewSkip* trim = j.rays->skip()) {
-    Consts back = c;
-    for (int a = 0; a < 3; ++a) {
-      back.d[a] = _mm512_sub_epi32(_mm512_setzero_si512(), c.d[a]);
-      back.leap_pos[a] = !c.leap_pos[a];
-    }
     const uint64_t cut = TrimRays(trim->flags(),
                                   j.cells ? j.cells->flag.data() : nullptr, c,
-                                  back, &rays);
+                                  Reversed(c), &rays);
     tails = Kind::kComposite && skip == nullptr && j.stop > 0;
     if (tails) count += cut;
   }
@@ -793,6 +798,33 @@ VRC_VIEW512 uint64_t StreamBand(const ViewJob& j, uint32_t row) {
 
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row) {
   return StreamBand<CompositeLanes>(j, row);
+}
+
+VRC_VIEW512 uint64_t TrimBandAvx512(const ViewJob& j, uint32_t row,
+                                    std::vector<TrimmedRay>* out) {
+  const ViewGeometry& geo = j.rays->geometry();
+  const ViewSkip* trim = j.rays->skip();
+  out->clear();
+  if (trim == nullptr) return 0;
+  const uint32_t rows = std::min(kViewBandRows, geo.height() - row);
+  RayList rays;
+  ListRays(geo, row, rows, &rays);
+  Consts c;
+  MakeConsts(j, &c);
+  const uint64_t cut = TrimRays(trim->flags(), j.cells ? j.cells->flag.data() : nullptr, c,
+                                Reversed(c), &rays);
+  for (size_t r = 0; r < rays.count.size(); ++r) {
+    const uint32_t px = static_cast<uint32_t>(rays.pixel[r]);
+    int64_t a = 0, b = -1;
+    geo.RayRange(px & 0xffff, px >> 16, &a, &b);
+    TrimmedRay t;
+    t.pixel = px;
+    t.last = b - rays.trail[r];
+    t.first = t.last - rays.count[r] + 1;
+    for (int x = 0; x < 3; ++x) t.p[x] = rays.p[x][r];
+    out->push_back(t);
+  }
+  return cut;
 }
 
 uint64_t ViewBandShadeAvx512(const ViewJob& j, uint32_t row) {

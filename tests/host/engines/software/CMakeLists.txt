@@ -2,7 +2,7 @@
 # host/engines/software: the fixed-point and "maximum" engines, exact
 # skipping, the contract's anchors under each instruction set (issue 19).
 vrc_test(software_tests SOURCES software_renderer_test.cc skip_test.cc view_render_test.cc
-         axis_view_test.cc view_cells_test.cc
+         axis_view_test.cc view_cells_test.cc view_trim_test.cc
          LIBS vrc_engine_software)
 # The engine's checks again through its AVX2 and scalar paths (machines
 # without AVX-512 or AVX2).
