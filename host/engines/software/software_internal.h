@@ -146,16 +146,16 @@ struct ViewJob {
   const struct ClearCells* cells = nullptr;
 };
 
-// The volume in cells of 4^3 voxels, a byte each: 1 where every value from
-// the least to the greatest voxel a sample in the cell reads (the cell and
-// a voxel more on the + side, 5^3) lies in one of the table's clear ends
-// (LutSpan's span: below lut_lo or above lut_hi where that entry's opacity
-// is 0), so that each of its samples changes nothing.
-// A clear cell's byte is its radius instead of 1: the Chebyshev distance in
-// cells to the nearest cell that is not clear (1 .. kMaxCellRadius; the
-// cells outside the volume count as clear), so that every cell within
-// radius - 1 of it is clear and a ray leaps over the cube of them in one
-// step (TrimRays), as over ViewSkip's blocks.
+// The volume in cells of 4^3 voxels, a byte each: not 0 (clear) where every
+// value from the least to the greatest voxel a sample in the cell reads
+// (the cell and a voxel more on the + side, 5^3) lies in one of the
+// table's clear ends (LutSpan's span: below lut_lo or above lut_hi where
+// that entry's opacity is 0), so that each of its samples changes nothing.
+// A clear cell's byte is its radius: the Chebyshev distance in cells to
+// the nearest cell that is not clear (1 .. kMaxCellRadius; the cells
+// outside the volume count as clear), so that every cell within radius - 1
+// of it is clear and a ray leaps over the cube of them in one step
+// (TrimRays), as over ViewSkip's blocks.
 constexpr uint32_t kCellEdge = 4;  // voxels a cell's edge (a power of 2; 2 was slower)
 constexpr uint8_t kMaxCellRadius = 7;
 struct ClearCells {
