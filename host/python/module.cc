@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -57,9 +58,50 @@ long long OptionInt(const py::handle& value, const std::string& name) {
   return v;
 }
 
+namespace {
+
+// A string as json.loads of nlohmann's dump reads it: bytes that are not
+// UTF-8 become U+FFFD (dump's error_handler_t::replace).
+py::str Utf8Replaced(const std::string& s) {
+  PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "replace");
+  if (o == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(o);
+}
+
+}  // namespace
+
+// Built directly (dump and json.loads took some 90 us of a 4 ms render,
+// with the statistics of every render): the same objects, NaN and the
+// infinities as None as dump writes them (null).
 py::object ToPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(
-      j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  using T = nlohmann::json::value_t;
+  switch (j.type()) {
+    case T::boolean:
+      return py::bool_(j.get<bool>());
+    case T::number_integer:
+      return py::int_(j.get<int64_t>());
+    case T::number_unsigned:
+      return py::int_(j.get<uint64_t>());
+    case T::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    case T::string:
+      return Utf8Replaced(j.get_ref<const std::string&>());
+    case T::array: {
+      py::list l(j.size());
+      size_t i = 0;
+      for (const auto& x : j) l[i++] = ToPython(x);
+      return std::move(l);
+    }
+    case T::object: {
+      py::dict d;
+      for (const auto& [k, x] : j.items()) d[Utf8Replaced(k)] = ToPython(x);
+      return std::move(d);
+    }
+    default:  // null, and binary or discarded (never in vrc's JSON)
+      return py::none();
+  }
 }
 
 }  // namespace vrc::python

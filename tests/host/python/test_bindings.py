@@ -229,6 +229,30 @@ class Bindings(unittest.TestCase):
                           bits=10, rounding="nearest", dir="-y")
         self.check_render("sw_view", ["--view", "30,20", "--no-skip"], view=(30, 20), skip=False)
 
+    def test_statistics_are_the_commands_json(self):
+        # Render.stats is built from the statistics' JSON directly (not
+        # through json.loads): every field the command's --json prints, the
+        # same values and the same types (an int stays an int, a float a
+        # float, null None), at an angle and along an axis. The picture's
+        # size and the timings are the command's alone.
+        v = vrc.load(self.sphere)
+        for name, options, kwargs in (("stats_view", ["--view", "30,20"], {"view": (30, 20)}),
+                                      ("stats_dir", ["--dir", "-x"], {"dir": "-x"})):
+            r = vrc.render(v, threads=1, **kwargs)
+            p = run_vrc("render", self.sphere, "--threads", "1", *options, "--json",
+                        "-o", self.path(name + ".png"))
+            want = json.loads(p.stdout)
+            for k in ("image", "seconds", "samples_per_second"):
+                want.pop(k, None)
+            got = {k: x for k, x in r.stats.items() if k not in ("image", "seconds",
+                                                                 "samples_per_second")}
+            self.assertEqual(sorted(got), sorted(want), name)
+            self.assertEqual(list(r.stats), sorted(r.stats), name)  # json's key order
+            self.assertEqual(json.dumps(got, sort_keys=True), json.dumps(want, sort_keys=True),
+                             name)
+            self.assertIsInstance(r.stats["seconds"], float)
+            self.assertIsInstance(r.stats["samples_visited"], int)
+
     def test_shaded_render_equals_the_command(self):
         # docs/DATAPATH.md "Shading": shade= and gradient_opacity= are
         # --shade, --light, --material, --two-sided, --gradient-opacity.
