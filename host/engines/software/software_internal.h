@@ -173,17 +173,44 @@ void CellRadii(uint32_t cx, uint32_t cy, uint32_t cz, ClearCells* cells);
 // And the table's clear ends: the greatest clear_lo such that the entries
 // 0 .. clear_lo all have opacity 0 (-1: none), the least clear_hi such that
 // those from clear_hi on do (INT32_MAX: none).
+// The runs are found sixteen entries a step (a block whose bits under
+// `mask` all equal v's, then entry by entry): the walnut's automatic table
+// has 58,000 entries in them, 25 us a render one at a time.
+// The least i in [a, b) whose entry differs from v under `mask` (b: none).
+inline uint32_t RunUp(const uint32_t* e, uint32_t a, uint32_t b, uint32_t v, uint32_t mask) {
+  for (; a + 16 <= b; a += 16) {
+    uint32_t diff = 0;
+    for (int k = 0; k < 16; ++k) diff |= (e[a + k] ^ v) & mask;
+    if (diff != 0) break;
+  }
+  while (a < b && ((e[a] ^ v) & mask) == 0) ++a;
+  return a;
+}
+// The greatest i in [a, b) whose entry differs from v under `mask`, plus 1
+// (a: none).
+inline uint32_t RunDown(const uint32_t* e, uint32_t a, uint32_t b, uint32_t v, uint32_t mask) {
+  for (; b >= a + 16; b -= 16) {
+    uint32_t diff = 0;
+    for (int k = 1; k <= 16; ++k) diff |= (e[b - k] ^ v) & mask;
+    if (diff != 0) break;
+  }
+  while (b > a && ((e[b - 1] ^ v) & mask) == 0) --b;
+  return b;
+}
 inline void LutSpan(const std::vector<uint32_t>& lut, ViewJob* j) {
   const uint32_t n = static_cast<uint32_t>(lut.size());
   if (n == 0) return;
-  uint32_t a = 0, b = n - 1;
-  while (a < b && lut[a + 1] == lut[0]) ++a;
-  while (b > a && lut[b - 1] == lut[n - 1]) --b;
+  const uint32_t* e = lut.data();
+  // a: the last of the leading run equal to entry 0 (from 1 on, below b's
+  // start); b: the first of the trailing run equal to entry n - 1 (above a).
+  const uint32_t a = RunUp(e, 1, n, e[0], ~0u) - 1;
+  const uint32_t b = std::max(a, RunDown(e, a, n - 1, e[n - 1], ~0u));
   j->lut_lo = a;
   j->lut_hi = b;
-  int64_t lo = -1, hi = n;
-  while (lo + 1 < n && EntryA(lut[lo + 1]) == 0) ++lo;
-  while (hi - 1 > lo && EntryA(lut[hi - 1]) == 0) --hi;
+  // The leading entries of opacity 0, then the trailing ones above them.
+  const uint32_t opacity = 0xffu << 24;
+  const int64_t lo = static_cast<int64_t>(RunUp(e, 0, n, 0, opacity)) - 1;
+  const int64_t hi = RunDown(e, static_cast<uint32_t>(lo + 1), n, 0, opacity);
   j->clear_lo = static_cast<int32_t>(lo);
   j->clear_hi = hi == n ? INT32_MAX : static_cast<int32_t>(hi);
 }

@@ -3,7 +3,8 @@
 // software_view_avx512.cc: 64 rays leaping from both ends at once, over
 // ViewSkip's blocks and then over the clear cells' radii) against a plain
 // walk of every sample, and the cells' radii (CellRadii) against the
-// Chebyshev distance found by search, on random volumes, maps and views.
+// Chebyshev distance found by search, on random volumes, maps and views;
+// and the table's span and clear ends (LutSpan) against a plain scan.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +24,38 @@
 
 namespace vrc::host::software {
 namespace {
+
+// LutSpan's runs (sixteen entries a step) against the scan one entry at a
+// time it replaced, on tables of every small size and random ones whose
+// runs at both ends (equal entries, entries of opacity 0) end anywhere.
+TEST(ViewSpan, LutSpanIsThePlainScan) {
+  std::mt19937 rng(test::Seed());
+  for (int t = 0; t < 3000; ++t) {
+    const uint32_t n = t < 100 ? 1 + t % 40 : 1 + rng() % (t % 3 == 0 ? 70000 : 300);
+    std::vector<uint32_t> lut(n);
+    const uint32_t low = rng() % 3 == 0 ? 0 : rng(), high = rng() % 3 == 0 ? 0 : rng();
+    const uint32_t lo_run = rng() % (n + 1), hi_run = rng() % (n + 1);
+    for (uint32_t i = 0; i < n; ++i) {
+      // Opacity 0 often, so that the clear ends are long too.
+      lut[i] = rng() % 4 == 0 ? rng() & 0x00ffffffu : rng();
+      if (i < lo_run) lut[i] = low;
+      if (n - i <= hi_run) lut[i] = high;
+    }
+    ViewJob got;
+    LutSpan(lut, &got);
+    uint32_t a = 0, b = n - 1;
+    while (a < b && lut[a + 1] == lut[0]) ++a;
+    while (b > a && lut[b - 1] == lut[n - 1]) --b;
+    int64_t lo = -1, hi = n;
+    while (lo + 1 < n && EntryA(lut[lo + 1]) == 0) ++lo;
+    while (hi - 1 > lo && EntryA(lut[hi - 1]) == 0) --hi;
+    ASSERT_EQ(got.lut_lo, a) << "table " << t << " of " << n;
+    ASSERT_EQ(got.lut_hi, b) << "table " << t << " of " << n;
+    ASSERT_EQ(got.clear_lo, static_cast<int32_t>(lo)) << "table " << t << " of " << n;
+    ASSERT_EQ(got.clear_hi, hi == n ? INT32_MAX : static_cast<int32_t>(hi))
+        << "table " << t << " of " << n;
+  }
+}
 
 #if VRC_HAVE_X86
 bool HaveAvx512() {
