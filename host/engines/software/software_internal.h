@@ -163,7 +163,9 @@ struct ClearCells {
   uint32_t nx = 0, nxy = 0;   // cells a row, a slice
 };
 // The radii of *cells from its flags (0: not clear, else clear), the cells
-// cx x cy x cz: three passes over the cells, one an axis.
+// cx x cy x cz: three passes over the cells, one an axis (some 40 us for the
+// walnut's). BuildClearCells and BuildBlocksAndCells leave the flags 1; the
+// render takes the radii only where it cuts by the cells (RenderView).
 void CellRadii(uint32_t cx, uint32_t cy, uint32_t cz, ClearCells* cells);
 
 // The least lo and the greatest hi such that every entry below lo equals
@@ -265,7 +267,7 @@ struct CellRanges {
 struct BlocksAndCells {
   std::shared_ptr<const MinMaxBlocks> blocks;
   std::shared_ptr<const CellRanges> cells;
-  std::shared_ptr<const ClearCells> clear;  // null without `ends`
+  std::shared_ptr<ClearCells> clear;  // null without `ends`; flags 1, no radii
 };
 BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads,
                                    const ViewJob* ends = nullptr);

@@ -111,6 +111,7 @@ std::shared_ptr<const ClearCells> ClearCellsFor(
   }
   auto made = std::make_shared<ClearCells>();
   BuildClearCells(*ranges, j, made.get());
+  CellRadii(ranges->cx, ranges->cy, ranges->cz, made.get());
   std::lock_guard<std::mutex> lock(mu);
   key = ranges;
   key_lo = j.clear_lo;
@@ -149,7 +150,7 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   // The table's clear ends (LutSpan's) are known already: the same pass
   // flags the clear cells (no serial loop over them later).
   std::shared_ptr<const CellRanges> fresh_ranges;
-  std::shared_ptr<const ClearCells> fresh_clear;
+  std::shared_ptr<ClearCells> fresh_clear;
   if (path == ViewPath::kAvx512 && !mode && !p.shaded() && q.skip &&
       !(p.blocks && p.blocks->Fits(vol))) {
     BlocksAndCells both = BuildBlocksAndCells(vol, p.threads, &span);
@@ -220,6 +221,11 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
   std::shared_ptr<const ClearCells> cells;
   if (path == ViewPath::kAvx512 && !mode && j.skip == nullptr &&
       view.rays->skip() != nullptr && !view.AllEmpty()) {
+    // (This render's own cells take their radii here, only where they are
+    // used: a render that looks blocks up needs none.)
+    if (fresh_clear) {
+      CellRadii(fresh_ranges->cx, fresh_ranges->cy, fresh_ranges->cz, fresh_clear.get());
+    }
     cells = fresh_clear ? fresh_clear
                         : ClearCellsFor(fresh_ranges ? fresh_ranges : CellRangesFor(vol, p), j);
     j.cells = cells.get();

@@ -222,7 +222,6 @@ BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads, const ViewJob
       }
     }
   });
-  if (clear) CellRadii(c.cx, c.cy, c.cz, clear.get());
   return {std::make_shared<const MinMaxBlocks>(n, std::move(minmax)), cells, clear};
 }
 
@@ -293,7 +292,6 @@ void BuildClearCells(const CellRanges& r, const ViewJob& j, ClearCells* out) {
   for (uint64_t i = 0; i < n; ++i) {
     out->flag[i] = r.hi[i] <= clear_lo || r.lo[i] >= clear_hi ? 1 : 0;
   }
-  CellRadii(r.cx, r.cy, r.cz, out);
 }
 
 // The least and greatest voxel each cell of a kept block's row of cells

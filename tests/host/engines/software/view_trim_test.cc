@@ -186,6 +186,7 @@ TEST(ViewTrim, RaysAreCutToTheirFirstAndLastKeptSamples) {
     const CellRanges ranges(vol, 1);
     ClearCells cells;
     BuildClearCells(ranges, j, &cells);
+    CellRadii(ranges.cx, ranges.cy, ranges.cz, &cells);
     j.rays = &rays;
     for (const bool with_cells : {false, true}) {
       j.cells = with_cells ? &cells : nullptr;
