@@ -149,16 +149,27 @@ struct ViewJob {
   const struct VolumeBricks* bricks = nullptr;
 };
 
-// The volume in cells of 4^3 voxels, a byte each: 1 where every value from
-// the least to the greatest voxel a sample in the cell reads (the cell and
-// a voxel more on the + side, 5^3) lies in one of the table's clear ends
-// (LutSpan's span: below lut_lo or above lut_hi where that entry's opacity
-// is 0), so that each of its samples changes nothing.
+// The volume in cells of 4^3 voxels, a byte each: not 0 (clear) where every
+// value from the least to the greatest voxel a sample in the cell reads
+// (the cell and a voxel more on the + side, 5^3) lies in one of the
+// table's clear ends (LutSpan's span: below lut_lo or above lut_hi where
+// that entry's opacity is 0), so that each of its samples changes nothing.
+// A clear cell's byte is its radius: the Chebyshev distance in cells to
+// the nearest cell that is not clear (1 .. kMaxCellRadius; the cells
+// outside the volume count as clear), so that every cell within radius - 1
+// of it is clear and a ray leaps over the cube of them in one step
+// (TrimRays), as over ViewSkip's blocks.
 constexpr uint32_t kCellEdge = 4;  // voxels a cell's edge (a power of 2; 2 was slower)
+constexpr uint8_t kMaxCellRadius = 7;
 struct ClearCells {
   std::vector<uint8_t> flag;  // x fastest; 4 bytes of padding after
   uint32_t nx = 0, nxy = 0;   // cells a row, a slice
 };
+// The radii of *cells from its flags (0: not clear, else clear), the cells
+// cx x cy x cz: three passes over the cells, one an axis (some 40 us for the
+// walnut's). BuildClearCells and BuildBlocksAndCells leave the flags 1; the
+// render takes the radii only where it cuts by the cells (RenderView).
+void CellRadii(uint32_t cx, uint32_t cy, uint32_t cz, ClearCells* cells);
 
 // The least lo and the greatest hi such that every entry below lo equals
 // entry lo and every entry above hi equals entry hi: clamping a value to
@@ -167,17 +178,44 @@ struct ClearCells {
 // And the table's clear ends: the greatest clear_lo such that the entries
 // 0 .. clear_lo all have opacity 0 (-1: none), the least clear_hi such that
 // those from clear_hi on do (INT32_MAX: none).
+// The runs are found sixteen entries a step (a block whose bits under
+// `mask` all equal v's, then entry by entry): the walnut's automatic table
+// has 58,000 entries in them, 25 us a render one at a time.
+// The least i in [a, b) whose entry differs from v under `mask` (b: none).
+inline uint32_t RunUp(const uint32_t* e, uint32_t a, uint32_t b, uint32_t v, uint32_t mask) {
+  for (; a + 16 <= b; a += 16) {
+    uint32_t diff = 0;
+    for (int k = 0; k < 16; ++k) diff |= (e[a + k] ^ v) & mask;
+    if (diff != 0) break;
+  }
+  while (a < b && ((e[a] ^ v) & mask) == 0) ++a;
+  return a;
+}
+// The greatest i in [a, b) whose entry differs from v under `mask`, plus 1
+// (a: none).
+inline uint32_t RunDown(const uint32_t* e, uint32_t a, uint32_t b, uint32_t v, uint32_t mask) {
+  for (; b >= a + 16; b -= 16) {
+    uint32_t diff = 0;
+    for (int k = 1; k <= 16; ++k) diff |= (e[b - k] ^ v) & mask;
+    if (diff != 0) break;
+  }
+  while (b > a && ((e[b - 1] ^ v) & mask) == 0) --b;
+  return b;
+}
 inline void LutSpan(const std::vector<uint32_t>& lut, ViewJob* j) {
   const uint32_t n = static_cast<uint32_t>(lut.size());
   if (n == 0) return;
-  uint32_t a = 0, b = n - 1;
-  while (a < b && lut[a + 1] == lut[0]) ++a;
-  while (b > a && lut[b - 1] == lut[n - 1]) --b;
+  const uint32_t* e = lut.data();
+  // a: the last of the leading run equal to entry 0 (from 1 on, below b's
+  // start); b: the first of the trailing run equal to entry n - 1 (above a).
+  const uint32_t a = RunUp(e, 1, n, e[0], ~0u) - 1;
+  const uint32_t b = std::max(a, RunDown(e, a, n - 1, e[n - 1], ~0u));
   j->lut_lo = a;
   j->lut_hi = b;
-  int64_t lo = -1, hi = n;
-  while (lo + 1 < n && EntryA(lut[lo + 1]) == 0) ++lo;
-  while (hi - 1 > lo && EntryA(lut[hi - 1]) == 0) --hi;
+  // The leading entries of opacity 0, then the trailing ones above them.
+  const uint32_t opacity = 0xffu << 24;
+  const int64_t lo = static_cast<int64_t>(RunUp(e, 0, n, 0, opacity)) - 1;
+  const int64_t hi = RunDown(e, static_cast<uint32_t>(lo + 1), n, 0, opacity);
   j->clear_lo = static_cast<int32_t>(lo);
   j->clear_hi = hi == n ? INT32_MAX : static_cast<int32_t>(hi);
 }
@@ -201,6 +239,17 @@ uint64_t ViewBandAvx2(const ViewJob& j, uint32_t row);
 // The same rows sixteen rays at a time in AVX-512 lanes
 // (software_view_avx512.cc).
 uint64_t ViewBandAvx512(const ViewJob& j, uint32_t row);
+// For tests: the rays of that band as the AVX-512 stream lists them
+// (j.rays with a ViewSkip; j.cells or null) after it cut each one to its
+// kept samples (TrimRays), in the list's order: each ray's pixel (u | v <<
+// 16) and its first and last sample k left. Returns the samples cut off
+// the rays' starts and the rays that left (TrimRays' count).
+struct TrimmedRay {
+  uint32_t pixel = 0;
+  int64_t first = 0, last = 0;
+  int32_t p[3] = {0, 0, 0};  // the point the stream starts from (Q16, 32 bits)
+};
+uint64_t TrimBandAvx512(const ViewJob& j, uint32_t row, std::vector<TrimmedRay>* out);
 // The least and greatest voxel each ClearCells cell's samples read (the
 // cell and a voxel more on the + side), x fastest: the volume's alone, so a
 // caller that renders one volume many times builds them once (RenderView
@@ -263,7 +312,7 @@ std::shared_ptr<const VolumeBricks> BricksFor(const Volume& vol, const RenderPar
 struct BlocksAndCells {
   std::shared_ptr<const MinMaxBlocks> blocks;
   std::shared_ptr<const CellRanges> cells;
-  std::shared_ptr<const ClearCells> clear;  // null without `ends`
+  std::shared_ptr<ClearCells> clear;  // null without `ends`; flags 1, no radii
 };
 BlocksAndCells BuildBlocksAndCells(const Volume& vol, int threads,
                                    const ViewJob* ends = nullptr);
