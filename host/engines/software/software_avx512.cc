@@ -647,7 +647,7 @@ VRC_AVX512 uint64_t ShadeRow16(const Job& j, uint32_t v,
 // into a row of maxima, 32 at a time; along x each ray's contiguous run.
 // MinIP takes the largest of 65535 less each value. Every sample is read, as
 // fast as memory streams (no skipping by value here: it would cost more
-// than it saves on a stream).
+// than it saves on a stream), except where j.empty is given (ModeRowSkip16).
 VRC_AVX512_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
   const __m512i flip = _mm512_set1_epi16(static_cast<int16_t>(f));
   __m512i m = _mm512_setzero_si512();
@@ -663,8 +663,117 @@ VRC_AVX512_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
   return r;
 }
 
+// The lanes ubeg .. uend - 1 (at most 32) whose block of u is kept
+// (kept[u / kBlockEdge] nonzero), as a mask from bit 0 at ubeg.
+inline uint32_t KeptLanes(const uint8_t* kept, uint32_t ubeg, uint32_t uend) {
+  uint32_t mask = 0;
+  for (uint32_t u = ubeg; u < uend;) {
+    const uint32_t next = std::min(uend, (u / kBlockEdge + 1) * kBlockEdge);
+    if (kept[u / kBlockEdge]) {
+      mask |= static_cast<uint32_t>(((uint64_t{1} << (next - u)) - 1) << (u - ubeg));
+    }
+    u = next;
+  }
+  return mask;
+}
+
+// Row v of a MIP / MinIP of the picture (no values wanted) along an axis,
+// leaving out the samples of the blocks j.empty shows empty: those of
+// ModeSkipMap's map, whose every voxel lies in the map's transparent bottom
+// (MinIP: top), which cannot make a ray's accumulators anything but cleared
+// (docs/DATAPATH.md, "MIP and MinIP", the picture alone). A ray that read no
+// sample ends cleared. The samples read.
+template <bool kMax>
+VRC_AVX512 uint64_t ModeRowSkip16(const Job& j, uint32_t v) {
+  const RayGeometry& g = *j.g;
+  const uint32_t width = g.u1 - g.u0;
+  const uint16_t f = kMax ? 0 : 0xffff;
+  const __m512i flip = _mm512_set1_epi16(static_cast<int16_t>(f));
+  thread_local std::vector<uint16_t> row;
+  thread_local std::vector<uint8_t> took, kept;
+  row.assign(width, 0);
+  took.assign(width, 0);
+  const int ka = g.dir.axis, ua = g.dir.u_axis(), va = g.dir.v_axis();
+  const uint64_t bv = v / kBlockEdge;  // the row's blocks on the v axis
+  const uint32_t kb0 = g.k0 / kBlockEdge, kb1 = (g.k1 - 1) / kBlockEdge;
+  const uint32_t ub0 = g.u0 / kBlockEdge, ub1 = (g.u1 - 1) / kBlockEdge;
+  kept.assign(ub1 + 1, 0);
+  // The blocks' flags (Index order) and each axis's stride among them.
+  const uint8_t* empty = j.empty->flags().data();
+  const std::array<uint32_t, 3>& nb = j.empty->blocks().blocks();
+  const std::array<uint64_t, 3> bs = {1, nb[0], uint64_t{nb[0]} * nb[1]};
+  uint64_t count = 0;
+  // The order of a ray's samples does not matter to its extreme: k upwards.
+  const uint16_t* base = j.vox + int64_t{v} * g.sv;
+  if (g.su == 1) {
+    const uint32_t chunks = (width + 31) / 32;
+    // A chunk's kept lanes in this block of k, and those that took any.
+    thread_local std::vector<uint32_t> masks, took_masks;
+    masks.assign(chunks, 0);
+    took_masks.assign(chunks, 0);
+    uint32_t* m = masks.data();
+    uint32_t* took_lanes = took_masks.data();
+    for (uint32_t kb = kb0; kb <= kb1; ++kb) {
+      // u along x: the row of blocks is contiguous in the flags.
+      const uint8_t* e = empty + bv * bs[va] + uint64_t{kb} * bs[ka];
+      bool any = false;
+      for (uint32_t ub = ub0; ub <= ub1; ++ub) {
+        kept[ub] = e[ub] == 0;
+        any |= e[ub] == 0;
+      }
+      if (!any) continue;
+      for (uint32_t c = 0; c < chunks; ++c) {
+        const uint32_t lo = g.u0 + c * 32;
+        m[c] = KeptLanes(kept.data(), lo, std::min(g.u1, lo + 32));
+        took_lanes[c] |= m[c];
+      }
+      const uint32_t lo = std::max(g.k0, kb * kBlockEdge);
+      const uint32_t hi = std::min(g.k1, (kb + 1) * kBlockEdge);
+      for (uint32_t k = lo; k < hi; ++k) {
+        const uint16_t* p = base + int64_t{k} * g.sk + g.u0;
+        for (uint32_t c = 0; c < chunks; ++c) {
+          if (m[c] == 0) continue;
+          const __mmask32 mk = m[c];
+          uint16_t* q = row.data() + c * 32;
+          const __m512i x = _mm512_xor_si512(_mm512_maskz_loadu_epi16(mk, p + c * 32), flip);
+          _mm512_mask_storeu_epi16(q, mk, _mm512_max_epu16(_mm512_maskz_loadu_epi16(mk, q), x));
+          count += static_cast<uint32_t>(__builtin_popcount(m[c]));
+        }
+      }
+    }
+    for (uint32_t u = 0; u < width; ++u) took[u] = took_lanes[u / 32] >> (u % 32) & 1;
+  } else {
+    // Along x: each ray's kept runs of k, contiguous.
+    for (uint32_t u = g.u0; u < g.u1; ++u) {
+      const uint8_t* e = empty + bv * bs[va] + uint64_t{u / kBlockEdge} * bs[ua];
+      const uint16_t* ray = base + int64_t{u} * g.su;
+      uint32_t r = 0;
+      for (uint32_t kb = kb0; kb <= kb1; ++kb) {
+        if (e[kb * bs[ka]]) continue;
+        const uint32_t lo = std::max(g.k0, kb * kBlockEdge);
+        uint32_t hi = std::min(g.k1, (kb + 1) * kBlockEdge);
+        // The next kept blocks in one run.
+        while (hi < g.k1 && kb + 1 <= kb1) {
+          if (e[(kb + 1) * bs[ka]]) break;
+          ++kb;
+          hi = std::min(g.k1, (kb + 1) * kBlockEdge);
+        }
+        r = std::max(r, RunMax(ray + lo * g.sk, hi - lo, f));
+        count += hi - lo;
+        took[u - g.u0] = 1;
+      }
+      row[u - g.u0] = static_cast<uint16_t>(r);
+    }
+  }
+  for (uint32_t u = 0; u < width; ++u) {
+    j.out->set(g.u0 + u, v, took[u] ? ModeAccum(j.dp, j.lut[row[u] ^ f]) : Accum{});
+  }
+  return count;
+}
+
 template <bool kMax>
 VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
+  if (j.empty) return ModeRowSkip16<kMax>(j, v);
   const RayGeometry& g = *j.g;
   const int64_t step = g.Step();
   const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;

@@ -79,6 +79,16 @@ Isa ChooseIsa() { return Isa::kScalar; }
 
 #endif  // VRC_HAVE_X86
 
+// Whether the rows of a MIP / MinIP along an axis skip the blocks of
+// ModeSkipMap's map (the AVX-512 rows, software_avx512.cc's ModeRowSkip16).
+bool ModeRowsSkip() {
+#if VRC_HAVE_X86
+  return ChooseIsa() == Isa::kAvx512;
+#else
+  return false;
+#endif
+}
+
 // Renders the rows of `j` on the pool; the number of samples composited.
 uint64_t RenderRows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
@@ -156,24 +166,32 @@ class SoftwareRenderer : public Renderer {
     j.stop = stop.at;
     res.stats.lossy = stop.lossy;
     const bool mode = p.mode != RenderMode::kComposite;
-    // A MIP reads every sample along an axis (a stream: software_avx2.cc).
+    // A MIP reads every sample along an axis (a stream: software_avx2.cc),
+    // unless only its picture is wanted: then the AVX-512 rows leave out the
+    // blocks whose voxels all lie in the map's transparent bottom (MinIP:
+    // top), the blocks ModeSkipMap's map makes empty.
     RenderParams q = p;
-    if (mode) q.skip = false;
-    const Skipping skipping = MakeSkipping(vol, map, q);
+    std::shared_ptr<const MapTable> mode_map;
+    if (mode && p.skip && !p.want_values && ModeRowsSkip()) {
+      mode_map = ModeSkipMap(map, p.mode, nullptr);
+    }
+    if (mode) q.skip = mode_map != nullptr;
+    const Skipping skipping = MakeSkipping(vol, mode_map ? *mode_map : map, q);
     software::ShadeJob shade;
     if (mode || p.shaded()) {
       shade = software::MakeShadeJob(vol, p);
       j.shade = &shade;
-      if (mode) {
+      if (mode && !mode_map) {
         res.values.assign(uint64_t{g.width} * g.height, 0);
         shade.values = res.values.data();
         shade.values_width = g.width;
       }
     }
-    // A MIP keeps transparent samples: the map's empty blocks do not skip.
-    j.empty = mode ? nullptr : skipping.empty.get();
+    // A MIP keeps transparent samples: the map's empty blocks do not skip
+    // (ModeSkipMap's do, above).
+    j.empty = skipping.empty.get();
     uint64_t visited = 0;
-    if (mode || !skipping.AllEmpty()) visited = RenderRows(j, p);
+    if ((mode && !mode_map) || !skipping.AllEmpty()) visited = RenderRows(j, p);
     res.stats.samples_total = g.samples_total();
     res.stats.samples_visited = visited;
     res.stats.seconds = software::Seconds(start);

@@ -426,7 +426,7 @@ namespace {
 TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
   std::mt19937 rng(test::Seed());
   const auto engine = MakeSoftwareRenderer();
-  bool skipped_some = false;
+  bool skipped_some = false, axis_skipped = false;
   for (int t = 0; t < 8; ++t) {
     const uint32_t n = 84 + rng() % 4;  // 79 and more on each axis
     Volume vol(n, n - 3, n - 5, 12);
@@ -478,9 +478,37 @@ TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
     EXPECT_TRUE(picture.accum.data == all.accum.data) << what;
     EXPECT_EQ(all.values.size(), all.accum.data.size() / 4) << what;
     skipped_some = skipped_some || picture.stats.samples_visited < all.stats.samples_visited;
+    // Along each axis (the --dir rows, and a view along it), in a box every
+    // second time: the blocks below the cut are left out, the band's kept.
+    for (const Direction& d : AllDirections()) {
+      RenderParams a = p;
+      a.view.reset();
+      a.dir = d;
+      a.want_values = true;
+      if ((t + static_cast<int>(d.axis)) % 2) a.bbox = BBox{{5, 3, 9}, {n - 4, n - 9, n - 7}};
+      const RenderResult axis_all = engine->Render(vol, map, a);
+      a.want_values = false;
+      const RenderResult axis_picture = engine->Render(vol, map, a);
+      const std::string at = what + " dir " + d.Name() + (a.bbox.empty() ? "" : " box");
+      ASSERT_EQ(axis_picture.accum.data.size(), axis_all.accum.data.size()) << at;
+      EXPECT_TRUE(axis_picture.accum.data == axis_all.accum.data) << at;
+      EXPECT_LE(axis_picture.stats.samples_visited, axis_all.stats.samples_visited) << at;
+      axis_skipped = axis_skipped ||
+                     axis_picture.stats.samples_visited < axis_all.stats.samples_visited;
+      if (d.axis == 2 && !d.negative) {  // a view along z (the axis path)
+        a.dir = Direction{};
+        a.view = BasisFromAngles(0, 0);
+        const RenderResult view_picture = engine->Render(vol, map, a);
+        a.want_values = true;
+        ExpectSame(view_picture.accum, engine->Render(vol, map, a).accum, at + " as a view");
+      }
+    }
   }
   if (std::string(SoftwareIsaName()) != "scalar") {
     EXPECT_TRUE(skipped_some);
+  }
+  if (std::string(SoftwareIsaName()) == "avx512") {
+    EXPECT_TRUE(axis_skipped);  // ModeRowSkip16 (software_avx512.cc)
   }
 }
 
