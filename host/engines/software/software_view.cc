@@ -121,6 +121,46 @@ std::shared_ptr<const ClearCells> ClearCellsFor(
 }
 #endif
 
+namespace {
+
+// The bands of a render on two threads or more, handed out in two runs from
+// the image's middle, one a side: the first thread to take one goes up from
+// the middle, the second down (and so on, alternately), and a thread whose
+// side has run out takes the other's next. So each thread's next band is
+// the neighbour of its last, which read much the same voxels (still in its
+// core's L2, as on one thread below), and both end on the light bands at
+// the edges. (From the middle out in one list, each thread's bands jumped
+// from one side of the middle to the other.)
+class BandSides {
+ public:
+  explicit BandSides(uint32_t bands)
+      : id_(++Ids()), up_(static_cast<int64_t>(bands / 2) - 1), down_(bands / 2), end_(bands) {}
+  // Called once for each of the bands in all (by ParallelFor's bodies).
+  uint32_t Next() {
+    thread_local uint64_t job = 0;
+    thread_local bool up = false;
+    if (job != id_) {
+      job = id_;
+      up = sides_.fetch_add(1) % 2 == 0;
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    if ((up && up_ >= 0) || down_ >= end_) return static_cast<uint32_t>(up_--);
+    return static_cast<uint32_t>(down_++);
+  }
+
+ private:
+  static std::atomic<uint64_t>& Ids() {
+    static std::atomic<uint64_t> ids{0};
+    return ids;
+  }
+  const uint64_t id_;
+  std::atomic<uint32_t> sides_{0};
+  std::mutex mu_;
+  int64_t up_, down_, end_;
+};
+
+}  // namespace
+
 RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {
   const auto start = std::chrono::steady_clock::now();
@@ -283,15 +323,10 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
       j.inside = &inside;
       counted = true;
     }
-    // The bands from the image's middle out: the heaviest first, so that
-    // the threads end on the light ones at the top and bottom edges and
-    // finish together (the pool hands indices out in order).
-    std::vector<uint32_t> order(bands);
-    for (uint32_t b = 0; b < bands; ++b) order[b] = b;
-    const int64_t mid = bands - 1;  // twice the middle band
-    std::stable_sort(order.begin(), order.end(), [mid](uint32_t x, uint32_t y) {
-      return std::llabs(2 * int64_t{x} - mid) < std::llabs(2 * int64_t{y} - mid);
-    });
+    // The bands from the image's middle out, a run a side (BandSides): the
+    // heaviest first, so that the threads end on the light ones at the top
+    // and bottom edges and finish together.
+    BandSides sides(bands);
     // The volume read through first (WarmPart) where it fits the caches
     // (also where this render has just read it for its blocks: leaving the
     // read out there cost the walnut's fresh render 3 %);
@@ -307,14 +342,12 @@ RenderResult RenderView(const Volume& vol, const MapTable& map,
     // On one thread, the bands top to bottom instead: each reads much of
     // what the one before it read (at an angle a cache line of voxels spans
     // some 8 to 17 image rows), which is then still in the core's L2.
-    if (run.threads == 1) {
-      for (uint32_t b = 0; b < bands; ++b) order[b] = b;
-    }
+    const bool one = run.threads == 1;
     ParallelItems(warm + bands, run, [&](uint32_t b) {
       if (b < warm) {
         WarmPart(vox, bytes, b);
       } else {
-        visited += band(j, order[b - warm] * kViewBandRows);
+        visited += band(j, (one ? b - warm : sides.Next()) * kViewBandRows);
       }
     });
 #endif
