@@ -24,6 +24,10 @@ set(_vrc_public_6441472f9d319fdca13cb18feb40bad4681bd338a104c0624451c6206f245d75
 # single-subject template, as MRIcron's Debian package ships it.
 set(_vrc_public_a009051127f64dc3dd554d5f5b589870ea72106d9642c21b4e7093e478cfc309
     "deb:mricron-data=1.2.20211006+dfsg-4:./usr/share/mricron/templates/ch2.nii.gz")
+# A CT angiogram of a stented abdominal aorta, as imageio's Debian package
+# ships it among its standard images (a NumPy .npz, docs/DATA.md).
+set(_vrc_public_60a83d2296b51ee6a53153e9ba96ba9020391b0c8952895d9d60a0a629ac6bb6
+    "deb:python3-imageio=2.4.1-5:./usr/lib/python3/dist-packages/imageio/resources/images/stent.npz")
 
 get_filename_component(_hash "${ExternalData_CUSTOM_LOCATION}" NAME)
 get_filename_component(_store "${ExternalData_CUSTOM_FILE}" DIRECTORY)
