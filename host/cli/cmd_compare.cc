@@ -48,6 +48,7 @@ struct CompareArgs {
   std::string volume, map, rounding = "trunc", dir = "+z", bbox, fault, trace_dir, junit;
   std::string view, basis;  // any view direction: AZ,EL or nine Q16 integers
   std::string up, spacing;  // docs/DATAPATH.md "World-space views"
+  double step = 1;          // --step (docs/DATAPATH.md "A finer step")
   bool no_aspect = false;
   std::string engine = "rtl", core, board;  // core empty: the engine's first
   int bits = host::kStandardBits;
@@ -336,8 +337,10 @@ int Run(const CompareArgs& a) {
                 ": must be in 0 .. 1");
   }
   host::RenderParams p;
-  const host::ViewChoice view_req =
+  host::ViewChoice view_req =
       host::ParseViewRequest(a.view, a.basis, a.up, a.dir_given, a.dir, false);
+  view_req.step = a.step;
+  host::CheckStepRequest(view_req);
   const auto spacing = ParseSpacing(a.spacing);
   const bool has_view = view_req.kind != host::ViewChoice::Kind::kNone;
   if (has_view && a.all_dirs) {
@@ -409,7 +412,10 @@ int Run(const CompareArgs& a) {
   if (spacing) vol.spacing = *spacing;
   p.view = host::ResolveView(view_req, vol, !a.no_aspect);
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, p.mode);
-  const host::MapTable& map = chosen.map;
+  // A finer step: the map's opacity corrected for it (composite only).
+  const host::MapTable map = p.mode == host::RenderMode::kComposite
+                                 ? host::StepOpacityMap(chosen.map, a.step)
+                                 : chosen.map;
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   p.shade = host::MakeShadeSetup(shade, vol, view_req, !a.no_aspect);
   p.dir = dirs[0];
@@ -596,6 +602,8 @@ void RegisterCompare(CLI::App& app) {
   c->add_option("--basis", args->basis,
                 "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (as vrc render)");
   c->add_option("--up", args->up, "with --view: the world direction at the top (as vrc render)");
+  c->add_option("--step", args->step,
+                "with --view: a sample every STEP voxels, 1/16 .. 1 (as vrc render)");
   c->add_option("--spacing", args->spacing, "X,Y,Z: the voxel spacing, in place of the file's");
   c->add_flag("--no-aspect", args->no_aspect, "--view in voxel space, whatever the spacing");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");

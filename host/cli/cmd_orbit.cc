@@ -201,6 +201,7 @@ int Run(const OrbitArgs& a) {
   std::vector<Frame> frames;
   std::optional<host::Vec3> up;
   AsUsage([&] {
+    host::CheckStep(a.r.step);
     if (a.dir.empty())
       throw Error("orbit: needs -o DIR, the folder of the frames");
     if (a.frames < 1 || a.frames > kMaxFrames) {
@@ -249,11 +250,14 @@ int Run(const OrbitArgs& a) {
   AsUsage([&] {
     for (Frame& f : frames) {
       f.basis = host::VoxelBasis(host::FrameFromAngles(f.azimuth, a.el, about, "--el"),
-                                 vol.spacing, !a.r.no_aspect, "--el");
+                                 vol.spacing, !a.r.no_aspect, "--el", a.r.step);
     }
   });
   const ChosenMap chosen = LoadMapOrAuto(a.r.map, vol, a.r.volume, shade.mode);
-  const host::MapTable& map = chosen.map;
+  // A finer step: the map's opacity corrected for it (composite only).
+  const host::MapTable map = shade.mode == host::RenderMode::kComposite
+                                 ? host::StepOpacityMap(chosen.map, a.r.step)
+                                 : chosen.map;
   host::RenderParams p;
   p.skip = !a.r.no_skip;
   p.threads = a.r.threads;
@@ -400,6 +404,7 @@ void RegisterOrbit(CLI::App& app) {
                 "elevation in degrees, -90 .. 90 (default 20; positive tilts the rays "
                 "toward up)");
   AddUpOption(c, r);
+  AddStepOption(c, r);
   c->add_flag("--no-aspect", r->no_aspect, "views in voxel space, whatever the spacing");
   c->add_option(
       "-o,--output", args->dir,

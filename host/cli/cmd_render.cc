@@ -360,8 +360,10 @@ int Run(const RenderArgs& a) {
   // Everything that can be checked without loading is checked first.
   host::RenderParams p;
   p.dir = host::ParseDirection(a.dir, "--dir");
-  const host::ViewChoice req =
+  host::ViewChoice req =
       host::ParseViewRequest(a.view, a.basis, a.up, a.dir_given, a.dir, a.anatomical);
+  req.step = a.step;
+  host::CheckStepRequest(req);
   ParseSpacing(a.spacing);
   p.skip = !a.no_skip;
   p.threads = a.threads;
@@ -423,7 +425,11 @@ int Run(const RenderArgs& a) {
   p.view = host::ResolveView(req, vol, !a.no_aspect);
   const host::PictureTurn turn = p.view ? host::PictureTurn{} : DirTurn(a, vol, p.dir);
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, p.mode);
-  const host::MapTable& map = chosen.map;
+  // A finer step: the map's opacity corrected for it (composite only: a MIP
+  // shows one sample's entry).
+  const host::MapTable map = p.mode == host::RenderMode::kComposite
+                                 ? host::StepOpacityMap(chosen.map, req.step)
+                                 : chosen.map;
   if (!a.no_aspect && !p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
   if (!a.bbox.empty()) p.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   p.shade = host::MakeShadeSetup(shade, vol, req, !a.no_aspect);
@@ -478,6 +484,7 @@ void RegisterRender(CLI::App& app) {
                 "0,0 is +z with the default up), or with --anatomical a named view: anterior, "
                 "posterior, left, right, superior, inferior; not with --dir or --basis");
   AddUpOption(c, args.get());
+  AddStepOption(c, args.get());
   c->add_option("--basis", args->basis,
                 "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (65536 = 1.0); "
                 "not with --dir or --view");

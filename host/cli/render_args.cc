@@ -57,6 +57,14 @@ void AddUpOption(CLI::App* c, RenderArgs* a) {
                 "docs/DATAPATH.md, World-space views)");
 }
 
+void AddStepOption(CLI::App* c, RenderArgs* a) {
+  c->add_option("--step", a->step,
+                "with --view: a sample every STEP voxels along the rays, 1/16 .. 1 (default 1; "
+                "finer steps take more samples and ease the rings of a surface nearly along "
+                "the slices; the map's opacity is corrected for the step: docs/DATAPATH.md, "
+                "A finer step)");
+}
+
 std::optional<std::array<float, 3>> ParseSpacing(const std::string& s) {
   if (s.empty()) return std::nullopt;
   std::array<double, 3> v{};

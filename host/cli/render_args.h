@@ -41,6 +41,7 @@ struct RenderArgs {
   long long max_pixels = 16LL << 20;  // the viewer's cap too
   bool no_skip = false, json = false, strict = false;
   bool anatomical = false, no_aspect = false;
+  double step = 1;  // --step (with --view)
   // docs/DATAPATH.md "Shading": --shade, --light, --material, --two-sided,
   // --gradient-opacity, --mode (render: also --values-out).
   host::ShadeText shading;  // its ert_threshold: ShadeRequestOf's copy of the above
@@ -51,6 +52,8 @@ struct RenderArgs {
 void AddVolumeOptions(CLI::App* c, RenderArgs* a);
 // --up (docs/DATAPATH.md "World-space views").
 void AddUpOption(CLI::App* c, RenderArgs* a);
+// --step (docs/DATAPATH.md "A finer step").
+void AddStepOption(CLI::App* c, RenderArgs* a);
 
 // --spacing X,Y,Z (nullopt when not given); throws UsageError naming it.
 std::optional<std::array<float, 3>> ParseSpacing(const std::string& s);

@@ -78,8 +78,29 @@ WorldFrame FrameFromAngles(double az, double el, const Vec3& up,
   return fr;
 }
 
+void CheckStep(double step, const std::string& option) {
+  if (!(std::isfinite(step) && step >= kMinStep && step <= 1)) {
+    throw UsageError(option + " " + Num(step, 6) + ": must be a number from " +
+                     Num(kMinStep, 6) + " to 1 (a sample every that many voxels)");
+  }
+}
+
+MapTable StepOpacityMap(const MapTable& map, double step) {
+  if (step == 1) return map;
+  MapTable out = map;
+  for (uint32_t v = 0; v < map.size(); ++v) {
+    const uint32_t e = map.entry(v);
+    const double a = static_cast<double>(e >> 24);
+    const auto s = static_cast<uint32_t>(
+        std::floor(128 * (1 - std::pow(1 - a / 128, step)) + 0.5));
+    out.set_entry(v, (e & 0xffffffu) | s << 24);
+  }
+  return out;
+}
+
 ViewBasis VoxelBasis(const WorldFrame& f, const std::array<float, 3>& spacing,
-                     bool aspect, const std::string& option) {
+                     bool aspect, const std::string& option, double step) {
+  CheckStep(step, "--step");
   ViewBasis b;
   for (float s : spacing) {
     if (!(std::isfinite(s) && s > 0)) {
@@ -93,7 +114,16 @@ ViewBasis VoxelBasis(const WorldFrame& f, const std::array<float, 3>& spacing,
     for (int a = 0; a < 3; ++a) {
       b.u[a] = Q(f.u[a]);
       b.v[a] = Q(f.v[a]);
-      b.d[a] = Q(f.d[a]);
+      b.d[a] = Q(step * f.d[a]);
+    }
+    // A finer step: the extents of a step of one voxel (§2, "A finer step").
+    if (step != 1) {
+      b.world = true;
+      for (int a = 0; a < 3; ++a) {
+        b.eu[a] = b.u[a];
+        b.ev[a] = b.v[a];
+        b.ed[a] = Q(f.d[a] / step);
+      }
     }
     CheckBasis(b, option);
     return b;
@@ -113,10 +143,10 @@ ViewBasis VoxelBasis(const WorldFrame& f, const std::array<float, 3>& spacing,
   for (int a = 0; a < 3; ++a) {
     b.u[a] = Q(t[a] * f.u[a]);
     b.v[a] = Q(t[a] * f.v[a]);
-    b.d[a] = Q(t[a] * f.d[a] / m);
+    b.d[a] = Q(step * t[a] * f.d[a] / m);
     b.eu[a] = Q(f.u[a] / t[a]);
     b.ev[a] = Q(f.v[a] / t[a]);
-    b.ed[a] = Q(m * f.d[a] / t[a]);
+    b.ed[a] = Q(m * f.d[a] / (step * t[a]));
   }
   CheckBasis(b, option);
   return b;
@@ -244,8 +274,20 @@ ViewChoice ParseViewRequest(const std::string& view, const std::string& basis,
   return r;
 }
 
+void CheckStepRequest(const ViewChoice& r) {
+  CheckStep(r.step, "--step");
+  if (r.step != 1 && r.kind == ViewChoice::Kind::kNone) {
+    throw UsageError("--step " + Num(r.step, 6) +
+                     ": needs --view (a --dir render samples every voxel)");
+  }
+  if (r.step != 1 && r.kind == ViewChoice::Kind::kBasis) {
+    throw UsageError("--step " + Num(r.step, 6) + ": not with --basis (its D is the step)");
+  }
+}
+
 std::optional<ViewBasis> ResolveView(const ViewChoice& r, const Volume& vol,
                                      bool aspect) {
+  CheckStepRequest(r);
   switch (r.kind) {
     case ViewChoice::Kind::kNone:
       return std::nullopt;
@@ -257,12 +299,12 @@ std::optional<ViewBasis> ResolveView(const ViewChoice& r, const Volume& vol,
                     "': the volume gives no orientation, so it has no anatomical views");
       }
       return VoxelBasis(InVoxelAxes(FrameFromAngles(r.az, r.el, {0, 0, 1}), vol.orientation),
-                        vol.spacing, aspect);
+                        vol.spacing, aspect, "--view", r.step);
     case ViewChoice::Kind::kAngles:
       break;
   }
   const Vec3 up = r.up ? *r.up : DefaultUp(vol);
-  return VoxelBasis(FrameFromAngles(r.az, r.el, up), vol.spacing, aspect);
+  return VoxelBasis(FrameFromAngles(r.az, r.el, up), vol.spacing, aspect, "--view", r.step);
 }
 
 PictureTurn TurnForUp(Direction dir, const Vec3& up, const std::string& option) {

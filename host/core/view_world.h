@@ -11,6 +11,7 @@
 #include <string>
 
 #include "host/core/geometry.h"
+#include "host/core/map_table.h"
 #include "host/core/view.h"
 #include "host/core/volume.h"
 
@@ -33,11 +34,26 @@ WorldFrame FrameFromAngles(double az, double el, const Vec3& up,
                            const std::string& option = "--view");
 
 // §2, §3: the nine integers (and, when the spacings differ and `aspect`,
-// the extent vectors) of a world basis on a volume of `spacing`. Throws
-// Error naming `option` when a spacing is not a finite positive number or
-// the spacings' ratio is above 64.
+// or the step is not 1, the extent vectors) of a world basis on a volume of
+// `spacing`, a sample every `step` voxels along the rays (§2, "A finer
+// step"). Throws Error naming `option` when a spacing is not a finite
+// positive number or the spacings' ratio is above 64, and naming --step
+// when the step is out of range (CheckStep).
 ViewBasis VoxelBasis(const WorldFrame& f, const std::array<float, 3>& spacing,
-                     bool aspect, const std::string& option = "--view");
+                     bool aspect, const std::string& option = "--view", double step = 1);
+
+// The finest step --step takes: a sample every 1/16 voxel.
+constexpr double kMinStep = 1.0 / 16;
+// Throws UsageError naming `option` and the value unless kMinStep <= step
+// <= 1.
+void CheckStep(double step, const std::string& option = "--step");
+
+// The map a composite render at `step` reads (docs/DATAPATH.md, "A finer
+// step"): each entry's opacity a (0..128) made a' = floor(128 (1 - (1 -
+// a/128)^step) + 1/2), in double precision, so that a slab lets as much
+// through as at a step of one voxel; its colour as it was. `map` itself at
+// step 1.
+MapTable StepOpacityMap(const MapTable& map, double step);
 
 // The up of a volume when none is given: superior for an oriented volume
 // (in the frame of its voxel axes), else (0, -1, 0).
@@ -72,6 +88,7 @@ struct ViewChoice {
   ViewBasis basis;        // kBasis
   std::optional<Vec3> up;  // --up
   std::string up_text;
+  double step = 1;  // --step: a sample every `step` voxels (with --view only)
 };
 
 // Parses --view (AZ,EL or a name), --basis (empty where a command has none)
@@ -81,6 +98,10 @@ struct ViewChoice {
 ViewChoice ParseViewRequest(const std::string& view, const std::string& basis,
                              const std::string& up, bool dir_given,
                              const std::string& dir, bool anatomical);
+
+// Throws UsageError naming --step when r.step is out of range (CheckStep),
+// or is not 1 without a view or with --basis (ResolveView checks it too).
+void CheckStepRequest(const ViewChoice& r);
 
 // The basis of a request on a volume (nullopt: no view, the --dir render).
 // `aspect` false (--no-aspect): voxel space. Throws Error naming the option

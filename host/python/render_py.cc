@@ -143,6 +143,7 @@ struct RenderArgs {
   py::object threads, max_pixels;
   py::object shade, gradient_opacity;  // docs/DATAPATH.md "Shading"
   std::string mode = "composite";
+  double step = 1;  // docs/DATAPATH.md "A finer step"
 };
 
 PyRender Render(PyVolume& v, const PyMap* map, const RenderArgs& a) {
@@ -150,10 +151,12 @@ PyRender Render(PyVolume& v, const PyMap* map, const RenderArgs& a) {
   const bool dir_given = !a.dir.is_none();
   const std::string dir = dir_given ? a.dir.cast<std::string>() : "+z";
   p.dir = AsArgument([&] { return host::ParseDirection(dir, "--dir"); });
-  const host::ViewChoice view_req = AsArgument([&] {
+  host::ViewChoice view_req = AsArgument([&] {
     return host::ParseViewRequest(Joined(a.view), Joined(a.basis), Joined(a.up), dir_given,
                                   dir, v.volume.orientation.known);
   });
+  view_req.step = a.step;
+  AsArgument([&] { host::CheckStepRequest(view_req); });
   p.skip = a.skip;
   p.threads = static_cast<int>(OptionInt(a.threads, "--threads"));
   const long long max_pixels = OptionInt(a.max_pixels, "--max-pixels");
@@ -222,8 +225,13 @@ PyRender Render(PyVolume& v, const PyMap* map, const RenderArgs& a) {
       p.blocks = built;
     }
     std::unique_ptr<host::Renderer> engine = host::MakeRenderer(choice);
-    out.result = engine->Render(vol, chosen.map, p);
-    rendered = host::Validate(vol, chosen.map, p);
+    // A finer step reads the map with its opacity corrected (composite).
+    const bool stepped = a.step != 1 && p.mode == host::RenderMode::kComposite;
+    const host::MapTable stepped_map =
+        stepped ? host::StepOpacityMap(chosen.map, a.step) : host::MapTable();
+    const host::MapTable& read = stepped ? stepped_map : chosen.map;
+    out.result = engine->Render(vol, read, p);
+    rendered = host::Validate(vol, read, p);
   }
   if (build) {
     ++v.blocks_built;
@@ -433,8 +441,9 @@ void RegisterRender(py::module_& m) {
          const std::string& board, bool strict, bool checked,
          const py::object& max_pixels, const py::object& up, bool aspect,
          const py::object& shade, const py::object& gradient_opacity,
-         const std::string& mode) {
+         const std::string& mode, double step) {
         RenderArgs a;
+        a.step = step;
         a.shade = shade;
         a.gradient_opacity = gradient_opacity;
         a.mode = mode;
@@ -469,12 +478,12 @@ void RegisterRender(py::module_& m) {
       py::arg("checked") = false, py::arg("max_pixels") = 16LL << 20,
       py::arg("up") = py::none(), py::arg("aspect") = true,
       py::arg("shade") = py::none(), py::arg("gradient_opacity") = py::none(),
-      py::arg("mode") = "composite",
+      py::arg("mode") = "composite", py::arg("step") = 1.0,
       "render(volume, map=None, engine='software', quality='', bits=0, "
       "rounding='trunc', dir=None, view=None, basis=None, bbox=None, "
       "skip=True, ert_threshold=0.0, threads=0, core='', board='', "
       "strict=False, checked=False, max_pixels=16777216, up=None, "
-      "aspect=True, shade=None, gradient_opacity=None, mode='composite'): vrc render: `volume` through `map` (None: the automatic "
+      "aspect=True, shade=None, gradient_opacity=None, mode='composite', step=1.0): vrc render: `volume` through `map` (None: the automatic "
       "map) with `engine` software, rtl or systemc; `quality` standard (12 "
       "bits), maximum (double) or custom (`bits` 8..16); `rounding` trunc or "
       "nearest; `dir` '+x' .. '-z' (default +z), or `view`=(AZ, EL) / "
@@ -497,7 +506,9 @@ void RegisterRender(py::module_& m) {
       "`gradient_opacity` (--gradient-opacity) a preset ('none', 'edges', "
       "'strong', 'soft'), a .csv file of M,factor rows or 256 factors 0..1; "
       "`mode` 'composite', 'mip' or 'minip' (--mode; .values then has each "
-      "pixel's extreme value). Returns a Render (.accum, .values, .stats, "
+      "pixel's extreme value); `step` (--step, with `view`: a sample every "
+      "`step` voxels, 1/16 .. 1, the map's opacity corrected for it: "
+      "docs/DATAPATH.md, \"A finer step\"). Returns a Render (.accum, .values, .stats, "
       ".picture(), .save()).");
   m.def("analyze", &Analyze, py::arg("volume"), py::arg("map") = nullptr,
         py::arg("dir") = py::none(), py::arg("view") = py::none(),

@@ -164,6 +164,7 @@ const Accepts kAccepts[] = {
     {"map *", "--voxel-bits", kNone},
     // World-space views and picture sizes.
     {"*", "--up", kNone}, {"*", "--spacing", kNone}, {"*", "--size", kNone},
+    {"*", "--step", kNone},
     // Shading and the modes (docs/DATAPATH.md "Shading"): "" is the option
     // left out; every other probe is refused.
     {"*", "--light", kEmpty}, {"*", "--material", kEmpty},

@@ -176,6 +176,60 @@ TEST_F(CliWorld, OrbitTurnsAboutUp) {
   for (const auto& f : frames("v.vdt", "--up +z --no-aspect")) EXPECT_EQ(f["basis"]["u"][2], 0);
 }
 
+// docs/DATAPATH.md "A finer step": vrc render --step is the anchors' basis
+// and the software engine on the step's map, every hardware engine gives
+// the same accumulators, and bad steps are refused.
+TEST_F(CliWorld, AFinerStepRendersAndStaysBitExact) {
+  const CliResult r = RunVrc(
+      Render("v.vdt", "--view 30,20 --spacing 1,1,1 --step 0.5 --json --accum-out " +
+                          dir_.File("h.raw")),
+      dir_.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["basis"]["d"], (std::vector<int>{15396, -11207, 26667}));
+  EXPECT_EQ(j["extent"]["d"], (std::vector<int>{61584, -44829, 106666}));
+  host::Volume v = vol_;
+  v.spacing = {1, 1, 1};
+  host::RenderParams p;
+  p.view = host::VoxelBasis(host::FrameFromAngles(30, 20, {0, -1, 0}), v.spacing, true,
+                            "--view", 0.5);
+  const host::RenderResult want =
+      host::MakeSoftwareRenderer()->Render(v, host::StepOpacityMap(map_, 0.5), p);
+  EXPECT_EQ(ReadRaw("h.raw", want.accum.data.size()), want.accum.data);
+  // Twice the samples of step 1, about.
+  const CliResult one =
+      RunVrc(Render("v.vdt", "--view 30,20 --spacing 1,1,1 --json --no-skip"), dir_.path());
+  const CliResult half =
+      RunVrc(Render("v.vdt", "--view 30,20 --spacing 1,1,1 --step 0.5 --json --no-skip"), dir_.path());
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(half.code, 0) << half.err;
+  const double ratio = nlohmann::json::parse(half.out)["samples_total"].get<double>() /
+                       nlohmann::json::parse(one.out)["samples_total"].get<double>();
+  EXPECT_NEAR(ratio, 2.0, 0.1);
+  for (const char* engine : {"rtl --core raycast", "rtl --core improved", "systemc --core raycast"}) {
+    for (const char* view : {"--view 30,20 --step 0.5", "--view -60,45 --step 0.25 --shade"}) {
+      const CliResult c = RunVrc("compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                                     " --engine " + std::string(engine) + " " + view + " --json",
+                                 dir_.path());
+      EXPECT_EQ(c.code, 0) << engine << " " << view << ": " << c.out << c.err;
+      const auto k = nlohmann::json::parse(c.out);
+      EXPECT_EQ(k["identical"], true) << k.dump();
+      EXPECT_GT(k["pixels"].get<int>(), 100) << k.dump();
+    }
+  }
+  ExpectUsage(Render("v.vdt", "--view 30,20 --step 0.01"), "--step 0.01: must be a number from 0.0625 to 1");
+  ExpectUsage(Render("v.vdt", "--view 30,20 --step 2"), "--step 2: must be");
+  ExpectUsage(Render("v.vdt", "--dir +x --step 0.5"), "--step 0.5: needs --view");
+  ExpectUsage(Render("v.vdt", "--basis 65536,0,0,0,65536,0,0,0,65536 --step 0.5"),
+              "--step 0.5: not with --basis");
+  const CliResult o = RunVrc("orbit " + dir_.File("v.vdt") + " --step 0 -o " + dir_.File("orb"),
+                             dir_.path());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_TRUE(o.OneLineError()) << o.err;
+  EXPECT_NE(o.err.find("--step 0: must be"), std::string::npos) << o.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_.File("orb")));
+}
+
 TEST_F(CliWorld, BadInputIsUsage) {
   ExpectUsage(Render("v.vdt", "--view 30,20 --spacing 0,1,1"), "--spacing '0,1,1'");
   ExpectUsage(Render("v.vdt", "--view 30,20 --spacing 1,-1,1"), "--spacing '1,-1,1'");

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "host/core/error.h"
+#include "host/core/map_table.h"
 #include "host/core/view.h"
 #include "host/core/view_rays.h"
 #include "host/core/volume.h"
@@ -292,6 +293,84 @@ TEST(WorldView, BadInputNamesTheOption) {
   EXPECT_NE(ErrorOf([] { TurnForUp(ParseDirection("-z", "--dir"), {0, 0, 1}); })
                 .find("usage: --up (0,0,1): parallel to the view direction --dir -z"),
             std::string::npos);
+}
+
+// docs/DATAPATH.md "A finer step": the literal anchors, the image of step
+// 1, about 1/s samples a ray over the box's whole depth, the opacity map.
+TEST(WorldView, AFinerStepIsTheAnchors) {
+  const WorldFrame f = FrameFromAngles(30, 20, {0, -1, 0});
+  const ViewBasis one = VoxelBasis(f, {1, 1, 1}, true);
+  const ViewBasis half = VoxelBasis(f, {1, 1, 1}, true, "--view", 0.5);
+  EXPECT_FALSE(one.world);
+  EXPECT_TRUE(half.world);
+  EXPECT_EQ(half.u, (Q16Vec{56756, 0, -32768}));
+  EXPECT_EQ(half.v, (Q16Vec{11207, 61584, 19412}));
+  EXPECT_EQ(half.d, (Q16Vec{15396, -11207, 26667}));
+  EXPECT_EQ(half.eu, half.u);
+  EXPECT_EQ(half.ev, half.v);
+  EXPECT_EQ(half.ed, (Q16Vec{61584, -44829, 106666}));
+  const ViewBasis quarter = VoxelBasis(f, {1, 1, 1}, true, "--view", 0.25);
+  EXPECT_EQ(quarter.d, (Q16Vec{7698, -5604, 13333}));
+  EXPECT_EQ(quarter.ed, (Q16Vec{123167, -89659, 213332}));
+  const ViewBasis aniso = VoxelBasis(f, kS112, true, "--view", 0.5);
+  const ViewBasis aniso1 = VoxelBasis(f, kS112, true);
+  EXPECT_EQ(aniso.d, (Q16Vec{21702, -15797, 18794}));
+  EXPECT_EQ(aniso.ed, (Q16Vec{43690, -31804, 151346}));
+  EXPECT_EQ(aniso.u, aniso1.u);
+  EXPECT_EQ(aniso.v, aniso1.v);
+  EXPECT_EQ(aniso.eu, aniso1.eu);
+  EXPECT_EQ(aniso.ev, aniso1.ev);
+  // Step 1 through the step's path is the contract's basis itself.
+  EXPECT_EQ(VoxelBasis(f, {1, 1, 1}, true, "--view", 1.0), one);
+  // The same image; the box's whole depth in about twice (four times) the
+  // samples.
+  Volume v(21, 17, 13, 8);
+  const ViewGeometry g1(v, one, BBox::Whole(v)), g2(v, half, BBox::Whole(v)),
+      g4(v, quarter, BBox::Whole(v));
+  EXPECT_EQ(g2.width(), g1.width());
+  EXPECT_EQ(g2.height(), g1.height());
+  EXPECT_EQ(g4.width(), g1.width());
+  const double n1 = static_cast<double>(g1.SamplesInside());
+  EXPECT_NEAR(g2.SamplesInside() / n1, 2.0, 0.05);
+  EXPECT_NEAR(g4.SamplesInside() / n1, 4.0, 0.1);
+  // The opacity at a step.
+  MapTable map(8);
+  const uint32_t as[] = {0, 1, 2, 8, 64, 100, 127, 128};
+  const uint32_t at_half[] = {0, 1, 1, 4, 37, 68, 117, 128};
+  const uint32_t at_quarter[] = {0, 0, 1, 2, 20, 40, 90, 128};
+  for (int i = 0; i < 8; ++i) map.set_entry(i, PackEntry(10 + i, 20 + i, 30 + i, as[i]));
+  const MapTable m2 = StepOpacityMap(map, 0.5), m4 = StepOpacityMap(map, 0.25);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(m2.entry(i) >> 24, at_half[i]) << "a " << as[i];
+    EXPECT_EQ(m4.entry(i) >> 24, at_quarter[i]) << "a " << as[i];
+    EXPECT_EQ(m2.entry(i) & 0xffffffu, map.entry(i) & 0xffffffu);  // the colour kept
+  }
+  EXPECT_TRUE(StepOpacityMap(map, 1).entries() == map.entries());
+}
+
+TEST(WorldView, AStepOutOfRangeOrWithoutAViewIsRefused) {
+  const WorldFrame f = FrameFromAngles(0, 0, {0, -1, 0});
+  for (double s : {0.0, 0.06, 1.01, -0.5, std::nan(""), 1e300}) {
+    EXPECT_NE(ErrorOf([&] { VoxelBasis(f, {1, 1, 1}, true, "--view", s); })
+                  .find("usage: --step "),
+              std::string::npos)
+        << s;
+  }
+  EXPECT_NE(ErrorOf([] { CheckStep(0.03); }).find("usage: --step 0.03: must be a number from 0.0625 to 1"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf([] { CheckStep(1.0 / 16); }), "(no error)");
+  ViewChoice dir = ParseViewRequest("", "", "", false, "+z", false);
+  dir.step = 0.5;
+  EXPECT_NE(ErrorOf([&] { CheckStepRequest(dir); }).find("usage: --step 0.5: needs --view"),
+            std::string::npos);
+  ViewChoice basis = ParseViewRequest("", "65536,0,0,0,65536,0,0,0,65536", "", false, "+z", false);
+  basis.step = 0.5;
+  Volume v(4, 4, 4, 8);
+  EXPECT_NE(ErrorOf([&] { ResolveView(basis, v, true); }).find("usage: --step 0.5: not with --basis"),
+            std::string::npos);
+  ViewChoice view = ParseViewRequest("30,20", "", "", false, "+z", false);
+  view.step = 0.5;
+  EXPECT_EQ(ResolveView(view, v, true)->d, (Q16Vec{15396, -11207, 26667}));
 }
 
 TEST(WorldView, DirPicturesTurnToTheirUp) {

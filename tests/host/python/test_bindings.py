@@ -389,6 +389,30 @@ class Bindings(unittest.TestCase):
             vrc.render(v, view=(30, 20), up=(0, 0, 0))
         self.assertIn("--up '0,0,0'", str(e.exception))
 
+    def test_a_finer_step_is_the_commands(self):
+        # docs/DATAPATH.md "A finer step": step=0.5 is vrc render --step 0.5
+        # (the anchors' D, the map's opacity corrected), every accumulator.
+        arr = np.random.default_rng(11).integers(0, 4000, size=(9, 11, 13))
+        v = vrc.from_array(arr, voxel_bits=12)
+        path = self.path("step.vdt")
+        v.save(path)
+        raw = self.path("step.raw")
+        p = run_vrc("render", path, "--view", "30,20", "--step", "0.5", "--accum-out", raw, "--json")
+        stats = json.loads(p.stdout)
+        r = vrc.render(v, view=(30, 20), step=0.5)
+        self.assertEqual(r.stats["basis"]["d"], [15396, -11207, 26667])
+        self.assertEqual(r.stats["extent"], stats["extent"])
+        acc = np.fromfile(raw, dtype="<u2").reshape(stats["height"], stats["width"], 4)
+        self.assertTrue(np.array_equal(r.accum, acc))
+        self.assertFalse(np.array_equal(r.accum, vrc.render(v, view=(30, 20)).accum))
+        for bad in (0.0, 2.0, float("nan")):
+            with self.assertRaises(ValueError) as e:
+                vrc.render(v, view=(30, 20), step=bad)
+            self.assertIn("--step", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            vrc.render(v, dir="+x", step=0.5)
+        self.assertIn("--step 0.5: needs --view", str(e.exception))
+
     def test_rtl_render_equals_the_command(self):
         r, stats = self.check_render("rtl", ["--engine", "rtl", "--dir", "+x"],
                                      engine="rtl", dir="+x")
