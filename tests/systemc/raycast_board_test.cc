@@ -7,7 +7,8 @@
 // the frame's modelled time holds its clocks and its image's bus time; a
 // frame's clocks are board time whatever the host does meanwhile; a second
 // frame sends only the frame; what the core cannot render is refused before
-// the board is touched. The process has one SystemC hierarchy, so one board
+// the board is touched; --dir renders with a box as the software engine's.
+// The process has one SystemC hierarchy, so one board
 // a width for all the tests: each starts with ResetSystemcRaycastBoards()
 // (its first frame uploads everything), so that they pass in any order in
 // one process (--gtest_shuffle), as each alone.
@@ -228,6 +229,22 @@ TEST_F(ScRaycast, AFramesClocksAreBoardTimeWhateverTheHostDoes) {
   });
 }
 
+// A --dir render with a box: the view of its axis basis over the box placed
+// in the whole face, the software engine's --dir accumulators and values
+// (test::RcDirBoxesMatchSoftware: all six directions, boxes touching the
+// faces, a voxel thick, off-centre; skipping on and off, MIP and MinIP,
+// shaded at B 12), B 8 and 12.
+TEST_F(ScRaycast, DirRendersWithABoxGiveTheSoftwareEnginesDirAccumulators) {
+  std::mt19937 rng(test::Seed());
+  int frames = 0;
+  for (int bits : {8, 12}) {
+    if (!Built(bits)) continue;
+    auto sc = MakeSystemcRaycastRenderer();
+    test::RcDirBoxesMatchSoftware(*sc, rng, bits, &frames);
+  }
+  if (frames == 0) GTEST_SKIP() << "no SystemC ray-casting board of 8 or 12 bits built";
+}
+
 // Refused in one line (UsageError: exit 2) before the board is touched: its
 // clocks stay where they were (0: the board is not even made).
 void ExpectRefused(const Volume& vol, const MapTable& map, const RenderParams& p,
@@ -257,9 +274,10 @@ TEST_F(ScRaycast, RefusesWhatTheBoardCannotRender) {
   const uint64_t clocks0 = first.board ? first.board->cycles() : 0;
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
+  // A --dir with a box outside the volume: the contract's own check.
   p.bbox.lo = {1, 1, 1};
-  p.bbox.hi = {11, 12, 12};
-  ExpectRefused(vol, map, p, "--dir +z with --bbox");
+  p.bbox.hi = {11, 13, 12};
+  ExpectRefused(vol, map, p, "--bbox 1:11,1:13,1:12: outside the volume or empty", false);
   p.bbox = BBox{};
   ViewBasis flat_basis;
   flat_basis.d = {65536, 65536, 0};

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "host/engines/hardware/rc_render.h"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -11,21 +12,13 @@
 
 namespace vrc::host {
 
-RenderParams RcParams(const Volume& vol, const RenderParams& p) {
+RenderParams RcParams(const RenderParams& p) {
   RenderParams q = p;
-  if (q.view) return q;
-  // A --dir image is the whole face, its pixels outside a box cleared; the
-  // view of a box is the box's extent alone (DATAPATH "The trilinear value").
-  if (!(p.bbox == BBox::Whole(vol))) {
-    throw UsageError("--core raycast: --dir " + p.dir.Name() +
-                     " with --bbox: give the view as --view or --basis (its image is the box's)");
-  }
-  q.view = DirBasis(p.dir);
+  if (!q.view) q.view = DirBasis(p.dir);
   return q;
 }
 
-void CheckRcRender(const Volume& vol, const RenderParams& p) {
-  if (!p.view) throw Error("--core raycast: no view basis (RcParams gives a --dir its own)");
+void CheckRcRender(const Volume& vol, const RenderParams&) {
   CheckRcVolume(vol.dims(), "--core raycast");
 }
 
@@ -37,8 +30,10 @@ uint64_t VolumeFingerprint(const Volume& vol) {
   return h ^ (uint64_t{vol.nx()} << 40 | uint64_t{vol.ny()} << 20 | vol.nz());
 }
 
-RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& p) {
+RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& asked) {
   RcPlan plan;
+  const RenderParams p = RcParams(asked);
+  plan.lossy = StopRule(p).lossy;
   // MIP / MinIP skip by the map's transparent run at the bottom (MinIP: top)
   // of the table when the values are not wanted, else not at all (DATAPATH
   // "MIP and MinIP"), as the software engine does.
@@ -48,6 +43,17 @@ RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& p
   if (mode && p.skip && !p.want_values) skip_map = ModeSkipMap(map, p.mode);
   if (mode) q.skip = skip_map != nullptr;
   plan.view = MakeViewSetup(vol, q.skip && mode ? *skip_map : map, q);
+  if (!asked.view) {
+    // DATAPATH "Views along an axis": the view of DirBasis over the box is
+    // the box's footprint on the --dir image's face, pixel for pixel.
+    const RayGeometry& g = plan.face.emplace(vol, asked.dir, asked.bbox);
+    const ViewGeometry& geo = *plan.view.geo;
+    if (geo.u_lo() != g.u0 || geo.v_lo() != g.v0 || geo.width() != g.u1 - g.u0 ||
+        geo.height() != g.v1 - g.v0) {
+      throw Error("--core raycast: --dir " + asked.dir.Name() + " --bbox " +
+                  BBoxString(asked.bbox) + ": its axis view is not the box's footprint");
+    }
+  }
   RcModes& modes = plan.modes;
   modes.mode = p.mode;
   modes.values = mode && p.want_values;
@@ -63,6 +69,52 @@ RcPlan PlanRcFrame(const Volume& vol, const MapTable& map, const RenderParams& p
   plan.occ.assign(rc::kOccWords, 0);
   if (plan.view.skip) plan.occ = OccupancyWords(*plan.view.skip, rc::kOccBits);
   return plan;
+}
+
+void RcImagePixel(const RcPlan& plan, uint32_t* u, uint32_t* v) {
+  if (!plan.face) return;
+  *u += plan.face->u0;
+  *v += plan.face->v0;
+}
+
+bool RcViewPixel(const Volume& vol, const RenderParams& p, uint32_t* u, uint32_t* v) {
+  if (p.view) return true;
+  const RayGeometry g(vol, p.dir, p.bbox);
+  if (*u < g.u0 || *u >= g.u1 || *v < g.v0 || *v >= g.v1) return false;
+  *u -= g.u0;
+  *v -= g.v0;
+  return true;
+}
+
+namespace {
+
+// The view's image (`c` values a pixel, the box's extent) at its place in
+// the --dir image's whole face, every other pixel 0.
+template <typename T>
+void PlaceInFace(std::vector<T>* data, uint64_t c, const RayGeometry& g) {
+  const uint64_t w = g.u1 - g.u0, h = g.v1 - g.v0;
+  if (data->size() != w * h * c) throw Error("--core raycast: the image is not the box's");
+  std::vector<T> face(uint64_t{g.width} * g.height * c, 0);
+  for (uint64_t j = 0; j < h; ++j) {
+    std::copy_n(data->data() + j * w * c, w * c,
+                face.data() + ((g.v0 + j) * g.width + g.u0) * c);
+  }
+  data->swap(face);
+}
+
+}  // namespace
+
+void FinishRcRender(const RcPlan& plan, RenderResult* res) {
+  plan.view.FillStats(&res->stats);
+  res->stats.lossy = plan.lossy;
+  if (!plan.face) return;
+  const RayGeometry& g = *plan.face;
+  PlaceInFace(&res->accum.data, 4, g);
+  res->accum.width = g.width;
+  res->accum.height = g.height;
+  if (!res->values.empty()) PlaceInFace(&res->values, 1, g);
+  res->stats.view = false;
+  res->stats.u_lo = res->stats.v_lo = 0;
 }
 
 void RenderRcOnBoard(RcDriver& drv, const Volume& vol, const MapTable& map, const RcPlan& plan,

@@ -92,7 +92,7 @@ class RtlRcRenderer final : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
-    const RenderParams p = RcParams(vol, Validate(vol, map, params));
+    const RenderParams p = Validate(vol, map, params);
     CheckRcRender(vol, p);
     const int bits = p.datapath.bits;
     CheckWidth(bits);
@@ -127,6 +127,7 @@ class RtlRcRenderer final : public Renderer {
         if (r.fired && ports) {
           r.u = ports->fault_pixel() % plan.frame.width;
           r.v = ports->fault_pixel() / plan.frame.width;
+          RcImagePixel(plan, &r.u, &r.v);
           r.ray_sample = ports->fault_ray_sample();
           r.cycle = board.fault_cycle();
         }
@@ -141,8 +142,7 @@ class RtlRcRenderer final : public Renderer {
     }
     if (fresh) Drop();
     if (!trace.empty()) FinishTrace(trace);
-    plan.view.FillStats(&res.stats);
-    res.stats.lossy = StopRule(p).lossy;
+    FinishRcRender(plan, &res);
     res.stats.model_flavour =
         sim::FlavourName(coverage ? sim::ModelFlavour::kCoverage : Flavour());
     return res;
@@ -208,7 +208,10 @@ std::vector<int> RtlRaycastCoverageWidths() {
 
 size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
                               const RenderParams& params, uint32_t u, uint32_t v) {
-  const RenderParams p = Validate(vol, map, params);
+  const RenderParams asked = Validate(vol, map, params);
+  // A --dir pixel outside the box: a ray without a sample.
+  if (!RcViewPixel(vol, asked, &u, &v)) return 0;
+  const RenderParams p = RcParams(asked);
   const ViewSetup view = MakeViewSetup(vol, map, p);
   std::vector<uint16_t> samples;
   view.rays->Samples(u, v, &samples);
@@ -226,7 +229,7 @@ size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
 std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
                                        const RenderParams& params, uint32_t u, uint32_t v,
                                        const RtlOptions& options) {
-  const RenderParams p = RcParams(vol, Validate(vol, map, params));
+  const RenderParams p = Validate(vol, map, params);
   CheckRcRender(vol, p);
   const int bits = p.datapath.bits;
   CheckWidth(bits);
@@ -238,8 +241,11 @@ std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
   // skipping map), cut to the one pixel.
   const RcPlan plan = PlanRcFrame(vol, map, p);
   const ViewSetup& view = plan.view;
-  if (u >= view.geo->width() || v >= view.geo->height()) {
-    throw Error("pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+  // A --dir pixel outside the box has no ray on the board (the single core's
+  // probe refuses it alike).
+  const uint32_t u_asked = u, v_asked = v;
+  if (!RcViewPixel(vol, p, &u, &v) || u >= view.geo->width() || v >= view.geo->height()) {
+    throw Error("pixel (" + std::to_string(u_asked) + ", " + std::to_string(v_asked) +
                 "): outside the render");
   }
   RcFrame frame = plan.frame;

@@ -56,15 +56,17 @@ std::vector<int> RtlRaycastCoverageWidths();
 // contract's trilinear sample). Skipping and early termination as the
 // render's. options.fault.sample counts along this ray; options.trace_path
 // traces the frame (the volume's upload before it is not in the trace).
-// How many samples of ray (u, v) the contract composites: its samples
-// (skipping as params') up to where StopRule stops it (what the board's
-// probe should count).
-size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
-                              const RenderParams& params, uint32_t u, uint32_t v);
-
+// (u, v) is the render's pixel: of a --dir render's whole face, one outside
+// the box refused as outside the render.
 std::vector<RaySample> ProbeRaycastRay(const Volume& vol, const MapTable& map,
                                        const RenderParams& params, uint32_t u, uint32_t v,
                                        const RtlOptions& options = {});
+
+// How many samples of ray (u, v) the contract composites: its samples
+// (skipping as params') up to where StopRule stops it (what the board's
+// probe should count); 0 for a --dir pixel outside the box.
+size_t RaycastContractSamples(const Volume& vol, const MapTable& map,
+                              const RenderParams& params, uint32_t u, uint32_t v);
 
 }  // namespace vrc::host
 

@@ -62,7 +62,7 @@ class ScRcRenderer final : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
-    const RenderParams p = RcParams(vol, Validate(vol, map, params));
+    const RenderParams p = Validate(vol, map, params);
     CheckRcRender(vol, p);
     const int bits = p.datapath.bits;
     if (!Has(bits)) {
@@ -76,8 +76,7 @@ class ScRcRenderer final : public Renderer {
     RenderResult res;
     res.engine = "systemc";
     RunInSystemc([&] { RenderOn(bits, vol, map, plan, &res); });
-    plan.view.FillStats(&res.stats);
-    res.stats.lossy = StopRule(p).lossy;
+    FinishRcRender(plan, &res);
     return res;
   }
 

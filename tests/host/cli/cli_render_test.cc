@@ -243,8 +243,8 @@ namespace {
 // accumulators of --view 30,20 are the software engine's; --json has the
 // frame's bus traffic, the upload apart, and on the SystemC board the
 // frame's modelled time and clock; a --dir render gives the software --dir
-// render's accumulators, and one with a --bbox is refused in one line, exit
-// 2, before anything is written.
+// render's accumulators, with a --bbox too (and MIP's values); a box outside
+// the volume is refused in one line before anything is written.
 TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
   const auto raw = [&](const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -295,8 +295,39 @@ TEST_F(CliRender, TheRaycastCoreOnBothHardwareEngines) {
                                dir_.path());
     ASSERT_EQ(d.code, 0) << engine << ": " << d.err;
     EXPECT_EQ(raw(dir_.File(engine + "_dir.raw")), raw(dir_.File("sw_dir.raw"))) << engine;
-    ExpectRefused(Render("--bits 8 --engine " + engine + " --core raycast --dir +x --bbox 0:2,0:2,0:2"),
-                  "--dir +x with --bbox");
+    // --dir with a --bbox: the view of the box placed in the whole face,
+    // the software --dir render's integers and MIP values (the boxes off
+    // the faces, touching them, a voxel thick).
+    for (const std::string box : {"--dir +x --bbox 2:9,1:10,0:5",
+                                  "--dir -y --bbox 0:12,3:4,2:8 --mode mip --values-out",
+                                  "--dir -z --bbox 5:6,0:10,7:8", "--dir +y --bbox 3:11,1:7,1:6"}) {
+      const bool values = box.find("--values-out") != std::string::npos;
+      const auto run = [&](const std::string& eng, const std::string& stem) {
+        const std::string out = values ? " " + dir_.File(stem + "_val.raw") : "";
+        return RunVrc(Render("--bits 8 " + eng + box + out + " --json --accum-out " +
+                             dir_.File(stem + ".raw") + " -o " + dir_.File(stem + ".png")),
+                      dir_.path());
+      };
+      const CliResult s = run("", "sw_box");
+      ASSERT_EQ(s.code, 0) << box << ": " << s.err;
+      const CliResult h = run("--engine " + engine + " --core raycast ", engine + "_box");
+      ASSERT_EQ(h.code, 0) << engine << " " << box << ": " << h.err;
+      const auto js = nlohmann::json::parse(s.out), jh = nlohmann::json::parse(h.out);
+      for (const char* key : {"dir", "bbox", "width", "height", "samples_total"}) {
+        EXPECT_EQ(jh[key], js[key]) << engine << " " << box << ": " << key;
+      }
+      const std::vector<char> got = raw(dir_.File(engine + "_box.raw"));
+      EXPECT_EQ(got.size(), 8 * js["width"].get<size_t>() * js["height"].get<size_t>()) << box;
+      EXPECT_EQ(got, raw(dir_.File("sw_box.raw"))) << engine << " " << box;
+      if (values) {
+        EXPECT_FALSE(raw(dir_.File(engine + "_box_val.raw")).empty());
+        EXPECT_EQ(raw(dir_.File(engine + "_box_val.raw")), raw(dir_.File("sw_box_val.raw"))) << box;
+      }
+    }
+    // A box the volume does not hold: refused as on every engine.
+    ExpectRefused(
+        Render("--bits 8 --engine " + engine + " --core raycast --dir +x --bbox 0:13,0:2,0:2"),
+        "--bbox");
   }
 }
 

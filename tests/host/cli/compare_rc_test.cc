@@ -47,7 +47,12 @@ class CompareRc : public ::testing::Test {
   // pixel and ray sample of the frame's composited sample n.
   bool Locate(uint64_t n, uint32_t* u, uint32_t* v, int64_t* k) const {
     const host::Volume vol = host::LoadVdt(vol_);
-    const host::ViewGeometry geo(vol, host::BasisFromAngles(30, 20), host::BBox::Whole(vol));
+    return Locate(host::ViewGeometry(vol, host::BasisFromAngles(30, 20), host::BBox::Whole(vol)),
+                  n, u, v, k);
+  }
+  // The same in the view `geo`.
+  static bool Locate(const host::ViewGeometry& geo, uint64_t n, uint32_t* u, uint32_t* v,
+                     int64_t* k) {
     // The rays in the core's order (docs/RAYCAST.md: strips of two columns
     // from the left, each top to bottom, left to right in a row).
     uint64_t before = 0;
@@ -124,6 +129,41 @@ TEST_F(CompareRc, AFlippedAccumulatorIsNamedToItsPixelSampleAndStage) {
     EXPECT_EQ(rtl[0] ^ sw[0], 8) << r.out;
     EXPECT_EQ(rtl[1], sw[1]) << r.out;
   }
+}
+
+// A --dir render with a box renders the view of its axis basis over the
+// box: a flip of A at the frame's sample n strikes the box's view pixel,
+// which the report names as the --dir image's (the box's corner added), and
+// the ray re-run there finds the same sample.
+TEST_F(CompareRc, AFaultInADirRenderWithABoxIsNamedToItsPixelOnTheFace) {
+  const host::Volume vol = host::LoadVdt(vol_);
+  const host::BBox box{{3, 2, 5}, {14, 13, 12}};
+  const host::Direction dir{0, true};  // -x: the face's u is y, its v z
+  const host::ViewGeometry geo(vol, host::DirBasis(dir), box);
+  for (const uint64_t n : std::vector<uint64_t>{40, 300}) {
+    uint32_t i = 0, j = 0;
+    int64_t k = -1;
+    ASSERT_TRUE(Locate(geo, n, &i, &j, &k)) << n;
+    const test::CliResult r =
+        Run(Base() + " --dir -x --bbox " + host::BBoxString(box) +
+            " --no-skip --inject-fault flip:a:3@" + std::to_string(n));
+    ASSERT_EQ(r.code, 1) << n << ": " << r.out << r.err;
+    const std::string pixel = "pixel (" + std::to_string(box.lo[1] + i) + ", " +
+                              std::to_string(box.lo[2] + j) + ")";
+    EXPECT_NE(r.out.find("difference at " + pixel + ", dir -x"), std::string::npos)
+        << n << ": " << r.out;
+    EXPECT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
+              std::string::npos)
+        << n << ": " << r.out;
+    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of "),
+              std::string::npos)
+        << n << ": " << r.out;
+  }
+  const test::CliResult same = Run(Base() + " --dir -x --bbox " + host::BBoxString(box));
+  EXPECT_EQ(same.code, 0) << same.out << same.err;
+  EXPECT_NE(same.out.find("identical: " + std::to_string(geo.pixels()) + " pixels in 1 direction"),
+            std::string::npos)
+      << same.out;
 }
 
 // Stuck bits of the core's own registers: a corner of the cache line, the

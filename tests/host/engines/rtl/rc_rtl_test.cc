@@ -151,39 +151,18 @@ TEST(RcRtl, TheSecondFrameSendsOnlyTheFrame) {
               static_cast<unsigned long long>(first.stats.upload_writes));
 }
 
-// A --dir render on the core: the view of its axis basis (RcParams), the
-// software engine's --dir accumulators for all six directions, skipping on
-// and off, and the same image size.
+// A --dir render on the core: the view of its axis basis (RcParams) placed
+// in the whole face; the software engine's --dir accumulators for all six
+// directions with and without a box (test::RcDirBoxesMatchSoftware: boxes
+// touching the faces, a voxel thick, off-centre), skipping on and off, MIP
+// and MinIP with their values, shaded at B 12.
 TEST(RcRtl, DirRendersGiveTheSoftwareEnginesDirAccumulators) {
   std::mt19937 rng(test::Seed());
   int frames = 0;
   for (int bits : {8, 12}) {
     if (!Built(bits)) continue;
-    const Volume vol = Blobs(rng, 13 + rng() % 6, 11 + rng() % 6, 12 + rng() % 6, bits);
-    const MapTable map = BlobMap(rng, bits);
     auto rc = MakeRtlRaycastRenderer();
-    auto sw = MakeSoftwareRenderer();
-    int i = 0;
-    for (const Direction& dir : AllDirections()) {
-      RenderParams p;
-      p.datapath = {bits, i % 2 ? Rounding::kNearest : Rounding::kTrunc};
-      p.threads = 1;
-      p.skip = (i / 2) % 2 == 0;
-      p.dir = dir;
-      ++i;
-      SCOPED_TRACE("B " + std::to_string(bits) + " --dir " + dir.Name() + " skip " +
-                   std::to_string(p.skip));
-      const RenderResult a = rc->Render(vol, map, p);
-      const RenderResult b = sw->Render(vol, map, p);
-      ASSERT_EQ(a.accum.width, b.accum.width);
-      ASSERT_EQ(a.accum.height, b.accum.height);
-      EXPECT_EQ(a.accum.data, b.accum.data);
-      // Not an empty picture: some pixel has opacity.
-      uint64_t lit = 0;
-      for (size_t k = 3; k < b.accum.data.size(); k += 4) lit += b.accum.data[k] != 0;
-      EXPECT_GT(lit, 0u);
-      ++frames;
-    }
+    test::RcDirBoxesMatchSoftware(*rc, rng, bits, &frames);
   }
   if (frames == 0) GTEST_SKIP() << "no ray-casting model of 8 or 12 bits built";
 }
@@ -209,11 +188,13 @@ TEST(RcRtl, RefusesWhatTheBoardCannotRender) {
   const MapTable map = BlobMap(rng, 8);
   RenderParams p;
   p.datapath = {8, Rounding::kTrunc};
-  // A --dir with a box: the view of a box is the box's extent, not the
-  // --dir image's whole face.
+  // A --dir with a box that is empty or leaves the volume: the contract's
+  // own check (Validate), as on every engine.
   p.bbox.lo = {1, 1, 1};
-  p.bbox.hi = {11, 12, 12};
-  ExpectRefused(vol, map, p, "--dir +z with --bbox");
+  p.bbox.hi = {11, 13, 12};
+  ExpectRefused(vol, map, p, "--bbox 1:11,1:13,1:12: outside the volume or empty", false);
+  p.bbox.hi = {11, 1, 12};
+  ExpectRefused(vol, map, p, "outside the volume or empty", false);
   p.bbox = BBox{};
   // D in the plane of U and V (ParseBasis refuses it too; the API takes it).
   ViewBasis flat_basis;
