@@ -126,6 +126,11 @@ ViewRequest ParseView(const fs::path& root, Fields& f) {
   v.display.scale = f.Number("scale", 1, 0, 16, true);
   v.aspect =
       f.Bool("aspect", true);  // spacing-true pictures (--no-aspect: false)
+  v.step = f.Number("step", 1, kMinStep, 1);
+  if (v.step != 1 && !v.has_angles) {
+    throw ParamError("step", Dumped(*f.Get("step")),
+                     "needs a view (an axis picture samples every voxel)");
+  }
   v.background255 = f.Numbers("background", 3, 0, 255);
   for (size_t c = 0; c < v.background255.size(); ++c) {
     v.display.background[c] = v.background255[c] / 255.0;
@@ -317,6 +322,10 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
   p.volume = ctx.cache->Get(p.view.volume_path, "volume");
   p.map = std::make_shared<const MapTable>(
       BuildMap(ctx.root, p.view.map_spec, p.volume->bits(), p.view.volume_rel));
+  // A finer step reads the map with its opacity corrected (a composite).
+  if (p.view.step != 1 && p.view.params.mode == RenderMode::kComposite) {
+    p.map = std::make_shared<const MapTable>(StepOpacityMap(*p.map, p.view.step));
+  }
   // A view is spacing-true in itself (docs/DATAPATH.md "World-space views"), derived as
   // vrc render derives it; an axis direction is stretched instead.
   if (p.view.has_angles) {
@@ -334,7 +343,8 @@ PreparedView Prepare(const ViewContext& ctx, Fields& f) {
         const Vec3 up = p.view.up ? *p.view.up : DefaultUp(vol);
         p.view.frame = FrameFromAngles(p.view.az, p.view.el, up, "view");
       }
-      p.view.params.view = VoxelBasis(p.view.frame, vol.spacing, p.view.aspect, "view");
+      p.view.params.view =
+          VoxelBasis(p.view.frame, vol.spacing, p.view.aspect, "view", p.view.step);
     } catch (const HttpError&) {
       throw;
     } catch (const Error& e) {
@@ -426,6 +436,10 @@ json CliArgs(const ViewRequest& v, const std::string& engine) {
   }
   if (!v.params.skip) a.push_back("--no-skip");
   if (!v.aspect) a.push_back("--no-aspect");
+  if (v.step != 1) {
+    a.push_back("--step");
+    a.push_back(Shortest(v.step));
+  }
   std::snprintf(buf, sizeof buf, "%.17g", v.display.scale);
   a.push_back("--scale");
   a.push_back(buf);

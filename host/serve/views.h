@@ -63,6 +63,9 @@ struct ViewRequest {
   std::string bbox_text;
   DisplayOptions display;
   bool aspect = true;
+  // docs/DATAPATH.md "A finer step": a sample every `step` voxels (a view
+  // only), the map's opacity corrected for it in a composite.
+  double step = 1;
   std::string filter = "nearest";
   std::vector<double> background255;
   // docs/DATAPATH.md "Shading": the mode, shading and gradient opacity;

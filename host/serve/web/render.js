@@ -35,6 +35,12 @@ export function viewRequest() {
     req.view = { az: state.view.az, el: state.view.el };
     if ($('up').value !== 'auto') req.view.up = upVector();
   }
+  // A finer step at an angle (an axis picture samples every voxel).
+  const step = Number($('step').value);
+  if (!state.view.axis && step !== 1) {
+    if (!(step >= 0.0625 && step <= 1)) throw new Error(`step '${$('step').value}': must be 1/16 .. 1`);
+    req.step = step;
+  }
   const bbox = $('bbox').value.trim();
   if (bbox) req.bbox = bbox;
   const bg = $('background').value;

@@ -34,6 +34,7 @@
 #include "host/engines/rtl/rtl_engine.h"
 #include "host/analysis/analysis.h"
 #include "host/core/view.h"
+#include "host/core/view_world.h"
 #include "host/core/volume.h"
 #include "host/serve/views.h"
 #include "tests/host/test_util.h"

@@ -312,6 +312,47 @@ TEST_F(ServerTest, AnyViewRendersTheEnginesPictureAndReportsItsBasis) {
   EXPECT_NE(Accum(done2["id"].get<std::string>()).data, got.data);
 }
 
+// docs/DATAPATH.md "A finer step": the viewer's "step" is vrc render's
+// --step: the stepped basis, the map's opacity corrected, the reproduce
+// line; out of range or at an axis, a 400 naming it.
+TEST_F(ServerTest, AFinerStepIsTheCommandsStep) {
+  const json body = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}}, {"scale", 1},
+                     {"view", {{"az", 30}, {"el", 20}}}, {"step", 0.5}};
+  const json done = RenderDone(body);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const json& r = done["result"];
+  const ViewBasis want_basis =
+      VoxelBasis(FrameFromAngles(30, 20, {0, -1, 0}), scene_.vol.spacing, true, "--view", 0.5);
+  const ViewBasis got_basis = BasisOf(r["basis"]);
+  EXPECT_EQ(got_basis.u, want_basis.u) << r["basis"].dump();
+  EXPECT_EQ(got_basis.v, want_basis.v) << r["basis"].dump();
+  EXPECT_EQ(got_basis.d, (Q16Vec{15396, -11207, 26667})) << r["basis"].dump();
+  RenderParams p;
+  p.view = want_basis;
+  const RenderResult want =
+      MakeSoftwareRenderer()->Render(scene_.vol, StepOpacityMap(PresetMap("spectral", 8), 0.5), p);
+  EXPECT_EQ(Accum(done["id"].get<std::string>()).data, want.accum.data);
+  const auto cli = r["cli"].get<std::vector<std::string>>();
+  const auto at = std::find(cli.begin(), cli.end(), "--step");
+  ASSERT_NE(at, cli.end()) << r["cli"].dump();
+  EXPECT_EQ(*(at + 1), "0.5");
+  json one = body;
+  one.erase("step");
+  EXPECT_NE(Accum(RenderDone(one)["id"].get<std::string>()).data, want.accum.data);
+  for (const json& bad : {json(0.01), json(2), json("x")}) {
+    json b = body;
+    b["step"] = bad;
+    auto [code, err] = Post("/api/render", b);
+    EXPECT_EQ(code, 400) << err.dump();
+    EXPECT_NE(err.dump().find("step"), std::string::npos) << err.dump();
+  }
+  json axis = {{"volume", "vol.vdt"}, {"map", {{"preset", "spectral"}}}, {"dir", "+x"}, {"step", 0.5}};
+  auto [code, err] = Post("/api/render", axis);
+  EXPECT_EQ(code, 400) << err.dump();
+  EXPECT_NE(err.dump().find("step"), std::string::npos) << err.dump();
+  EXPECT_NE(err.dump().find("needs a view"), std::string::npos) << err.dump();
+}
+
 // docs/DATAPATH.md "World-space views": the viewer's views are world views, derived from
 // the angles, the up and the spacing as vrc render derives them; a dragged
 // frame is rendered as the angles and up it stands for; every result says
