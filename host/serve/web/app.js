@@ -62,6 +62,7 @@ function setupRenderPage() {
     });
   }
   $('up').addEventListener('change', () => { if (state.volume) render(); });
+  $('step').addEventListener('change', () => { if (state.volume && !state.view.axis) render(); });
   $('quality').addEventListener('change', () => {
     const q = $('quality').value;
     $('bits').disabled = q !== 'custom';

@@ -4,7 +4,7 @@
 // and `vrc render` of its `cli` gives the same accumulators; a light from +x
 // makes the sphere's +x side the bright one; Shift+drag moves the light, not
 // the camera, and the dial shows where it went; MIP and the gradient-opacity
-// preset; a material out of range is refused on the page.
+// preset; a material out of range is refused on the page; the Step field.
 'use strict';
 
 const fs = require('fs');
@@ -199,6 +199,28 @@ async function shadeChecks(t) {
         'gradient opacity edges: vrc render of its cli gives its accumulators');
   await page.selectOption('#gradient-opacity', 'none');
   j = await next(j);
+
+  // A finer step at an angle (docs/DATAPATH.md "A finer step"): the Step
+  // field, --step in the cli, and vrc render of it gives its accumulators.
+  await page.fill('#view-az', '30');
+  await page.fill('#view-el', '-20');
+  await page.press('#view-el', 'Enter');
+  j = await next(j);
+  const unstepped = await accum(j);
+  await page.fill('#step', '0.5');
+  await page.click('#render');
+  j = await next(j);
+  const stepped = await jobResult(j);
+  const steppedAccum = await accum(j);
+  if (a.shots) await page.screenshot({ path: path.join(a.shots, 'serve_step.png') });
+  check(stepped.cli.join(' ').includes('--step 0.5') && !steppedAccum.equals(unstepped) &&
+        cliAccum(stepped, map).equals(steppedAccum),
+        'Step 0.5: another picture, and vrc render of its cli (' + stepped.cli.join(' ') +
+        ') gives its accumulators');
+  await page.fill('#step', '1');
+  await page.click('#render');
+  j = await next(j);
+  check(!(await jobResult(j)).cli.includes('--step'), 'Step 1: no --step in the cli');
   await page.click('.dir[data-dir="+z"]');
   await next(j);
 }
