@@ -67,6 +67,12 @@ class RcTestPorts {
   // composited samples.
   virtual uint32_t fault_pixel() const = 0;
   virtual uint32_t fault_ray_sample() const = 0;
+  // cycles() just after the edge whose LOAD MODE REGISTER ended the SDRAM
+  // chip's power-up (the controller's refresh counter runs from there,
+  // docs/SDRAM.md), and just before the last write of START: together the
+  // refresh's phase at a frame's start, for a timing model of the frame.
+  virtual uint64_t sdram_ready_cycle() const = 0;
+  virtual uint64_t start_cycle() const = 0;
 };
 // The board's test ports, or null when `board` is not a ray-casting one.
 inline RcTestPorts* RcPorts(Board& board) { return dynamic_cast<RcTestPorts*>(&board); }

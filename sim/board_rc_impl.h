@@ -79,6 +79,7 @@ class BoardRc final : public Board, public RcTestPorts {
   void Reset() override {
     Attach();
     sdram_ = std::make_unique<SdramChip>();
+    sdram_ready_ = false;
     top_->rst_ni = 0;
     if constexpr (kTick) {
       // The reset acts at once (it is asynchronous): the SDRAM's pins the
@@ -102,7 +103,10 @@ class BoardRc final : public Board, public RcTestPorts {
     top_->bus_addr_i = addr;
     top_->bus_wdata_i = data;
     top_->bus_we_i = 1;
-    if (addr == rtl::kRcRegStartAddr) new_frame_ = true;
+    if (addr == rtl::kRcRegStartAddr) {
+      new_frame_ = true;
+      start_cycle_ = cycles_;
+    }
     if (addr == rtl::kRcRegSizeAddr) size_ = data;
     for (uint64_t n = 0; !Cycle(); ++n) {
       if (n > kRcTimeoutCycles) Hang("write", addr);
@@ -177,6 +181,8 @@ class BoardRc final : public Board, public RcTestPorts {
   void LogSamples(std::vector<RcSample>* log) override { log_ = log; }
   uint32_t fault_pixel() const override { return fault_pixel_; }
   uint32_t fault_ray_sample() const override { return fault_ray_sample_; }
+  uint64_t sdram_ready_cycle() const override { return sdram_ready_cycle_; }
+  uint64_t start_cycle() const override { return start_cycle_; }
 
   void WriteCoverage(const std::string& path) override {
     if constexpr (kCoverage) {
@@ -271,6 +277,7 @@ class BoardRc final : public Board, public RcTestPorts {
     sdram_->Clock(pins);
     ServiceSramPins(*top_, bank_a_, bank_b_);
     ++cycles_;
+    SdramReady();
     if (take) {
       ray_index_ = !new_frame_ && s.pixel == last_pixel_ ? ray_index_ + 1 : 0;
       last_pixel_ = s.pixel;
@@ -319,7 +326,15 @@ class BoardRc final : public Board, public RcTestPorts {
     sdram_->Clock(pins);
     ServiceSramPins(*top_, bank_a_, bank_b_);
     ++cycles_;
+    SdramReady();
     return ready;
+  }
+
+  void SdramReady() {
+    if (!sdram_ready_ && sdram_->initialised()) {
+      sdram_ready_ = true;
+      sdram_ready_cycle_ = cycles_;
+    }
   }
 
   // {A, Cr, Cg, Cb}, A on top, from the probe port.
@@ -367,6 +382,8 @@ class BoardRc final : public Board, public RcTestPorts {
   uint32_t last_pixel_ = 0, ray_index_ = 0, fault_pixel_ = 0, fault_ray_sample_ = 0;
   std::vector<RcSample>* log_ = nullptr;
   uint32_t size_ = 0;  // the SIZE register as last written: the rays' order
+  bool sdram_ready_ = false;
+  uint64_t sdram_ready_cycle_ = 0, start_cycle_ = 0;
   bool tick_ = false;
   SdramPins pins_;  // a tick top's SDRAM pins as its last evaluation left them
 };

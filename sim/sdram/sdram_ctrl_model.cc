@@ -28,6 +28,7 @@ SdramCtrlModel::SdramCtrlModel(const SdramCtrlConfig& c) {
   cmd_ok_ = tmrd_;      // after the LOAD MODE REGISTER at edge 0
   free_ = 0;
   next_due_ = refi_ + 1;  // the RTL's counter reloads at edge 0 and runs out at REFI
+  if (c.first_refresh_due > 0) next_due_ = c.first_refresh_due;
 }
 
 void SdramCtrlModel::Issue(int64_t edge, SdramCommand::Kind kind, int bank, int row,

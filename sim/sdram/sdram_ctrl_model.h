@@ -31,6 +31,10 @@ struct SdramCtrlConfig {
   SdramTiming timing;             // the datasheet's ns and the clock (tck_ns)
   int cas_latency = 2;            // 2 or 3
   double refresh_ns = 7000;       // one AUTO REFRESH this often (the RTL's RefreshPs)
+  // The edge the first refresh falls due at: REFI + 1 when 0 (edge 0 the
+  // power-up's end); a model of a frame that starts later in the
+  // controller's refresh period gives its own (1 .. REFI).
+  int64_t first_refresh_due = 0;
 };
 
 // One command as the controller decides it.

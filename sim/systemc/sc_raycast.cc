@@ -5,8 +5,10 @@
 #include <systemc>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <utility>
 
 namespace vrc::sim {
 namespace {
@@ -48,6 +50,7 @@ class Frame {
     s.timing.tck_ns = 1e9 / c.clock_hz;
     s.cas_latency = c.cas_latency;
     s.refresh_ns = c.refresh_ns;
+    s.first_refresh_due = c.first_refresh_due;
     return s;
   }
   // The clock edge of now, from the frame's start.
@@ -72,6 +75,9 @@ class Frame {
     int64_t wr_start = 0, wr_free = 0, pix_idle = 0;
     uint64_t zeros = 0;               // pixels with no sample, not yet written
     uint64_t stall = 0, beats = 0;
+    // The interpolator's last stage held from .first until the table takes
+    // it at .second: the last few cells'.
+    std::array<std::pair<int64_t, int64_t>, 4> held{};
   };
 
   // Cell h (released from P at clock t) through the cache, the sample stage
@@ -123,22 +129,40 @@ class Frame {
     // Its bursts and every one asked for before it are in.
     const int64_t ready = std::max(k.push + 1, k.last_fill + 1);
     const int64_t pop = std::max(ready, i ? k.leave[prev(1)] : 0);
-    // The sample stage (3 clocks) to the table, which takes a sample a
-    // clock but none while the writer writes, a ray's last only once the
-    // last ray's pixel has gone to the writer, and leaves a bubble after it.
-    int64_t tf = std::max(pop + 4, k.tfree);
+    // Shown the clock after, it goes into the interpolator (vrc_rc_interp:
+    // 3 stages, which stall as a whole only while the last holds a sample
+    // the table does not take, so a stall's bubbles fill up) on a clock it
+    // advances, and reaches the table after two more.
+    const auto advance = [&k](int64_t c) {
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (const auto& [from, to] : k.held) {
+          if (c >= from && c < to) c = to, moved = true;
+        }
+      }
+      return c;
+    };
+    const int64_t enter = advance(std::max(pop + 1, i ? k.leave[prev(1)] + 1 : 0));
+    const int64_t shown = advance(advance(enter + 1) + 1) + 1;
+    // The table takes a sample a clock but none while the writer writes, a
+    // ray's last only once the last ray's pixel has gone to the writer, and
+    // leaves a bubble after it.
+    int64_t tf = std::max(shown, k.tfree);
     if (end) tf = std::max(tf, k.pix_idle);
     if (tf >= k.wr_start && tf < k.wr_free) tf = k.wr_free;
+    k.held[i % k.held.size()] = {shown, tf};
     k.pop[i % nq] = pop;
-    k.leave[i % nq] = tf - 3;
+    k.leave[i % nq] = enter;
     k.tfree = tf + (end ? 2 : 1);
     if (end) {
       // Captured 4 clocks on, in the writer's buffer the clock after; the
-      // pixels before it with no sample first, then its own, 2 clocks each.
+      // pixels before it with no sample first, then its own, 2 clocks each
+      // (3 with MIP's values).
+      const int64_t pc = c_.pixel_clocks;
       const int64_t start = std::max(tf + 5, k.wr_free);
       k.wr_start = start;
-      k.wr_free = start + 2 * static_cast<int64_t>(k.zeros + 1);
-      k.pix_idle = start + 2 * static_cast<int64_t>(k.zeros) + 1;
+      k.wr_free = start + pc * static_cast<int64_t>(k.zeros + 1);
+      k.pix_idle = start + pc * static_cast<int64_t>(k.zeros) + 1;
       k.zeros = 0;
     }
     if (h.stops) *stop_seen = tf + (h.stops == 1 ? 4 : 1);
@@ -148,6 +172,7 @@ class Frame {
   void CorePipeline(int p) {
     std::vector<RcBeat> beats;
     Core k;
+    const int64_t pc = c_.pixel_clocks;
     const size_t nq = c_.queue_cells + 2;
     k.pop.assign(nq, 0);
     k.leave.assign(nq, 0);
@@ -171,14 +196,38 @@ class Frame {
       for (size_t b = 0; b < beats.size(); ++b) {
         const RcBeat& e = beats[b];
         int64_t t = k.ft + e.gap;
-        if (e.after_stop && t >= stop_seen) {
+        // A sample that reaches F while P's held one waits for the cache
+        // stays in F until the cache takes that one (max(t, push)): F
+        // re-reads the stop every clock, so a stop seen by then drops it
+        // there too, and the held sample goes on as the ray's last.
+        const int64_t leaves_f = held && e.kind == RcBeat::kSample ? std::max(t, k.push) : t;
+        bool dropped_last = false;
+        if (e.after_stop && leaves_f >= stop_seen) {
           // The generator's beat of the clock the stop is seen leaps to the
-          // ray's end: that beat dropped at F, the skip's bubble, the end.
-          while (beats[b].kind != RcBeat::kEnd) {
-            if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
+          // ray's end unless it is the end: that beat dropped at F, the
+          // skip's bubble, the end.
+          const int64_t leap = std::max(k.ft - 1, stop_seen) + 3;
+          const RcBeat* next = e.kind == RcBeat::kEnd ? nullptr : &beats[b + 1];
+          if (!next) {
+            t = std::min(t, leap);  // the end, never skipped (the beats before it are)
+          } else if (next->kind == RcBeat::kEnd && next->joined) {
+            // The ray's last sample, its end on its beat: dropped at F, the
+            // end goes on from there (and F's beat takes its clock).
+            ++r_.dropped_after_stop;
             ++b;
+            dropped_last = true;
+          } else if (next->kind == RcBeat::kEnd && next->gap == 0 && t <= stop_seen) {
+            // Sent before the stop was seen: the generator's beat then is the end.
+            ++r_.dropped_after_stop;
+            ++b;
+            t = stop_seen + 1;
+          } else {
+            while (beats[b].kind != RcBeat::kEnd) {
+              if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
+              ++b;
+            }
+            t = leap;
           }
-          t = std::max(k.ft - 1, stop_seen) + 3;
         }
         k.beats += static_cast<uint64_t>(t - k.ft);
         const RcBeat& f = beats[b];
@@ -200,17 +249,17 @@ class Frame {
           held = true;
           any = true;
         }
-        const int64_t cost = end && f.joined ? 0 : 1;
+        const int64_t cost = end && f.joined && !dropped_last ? 0 : 1;
         k.beats += static_cast<uint64_t>(cost);
         k.ft = t + cost;
       }
       // The unit's pixels, written by the time its last one is.
-      out_.emplace(std::max(k.wr_free, k.ft) + 2 * static_cast<int64_t>(k.zeros),
+      out_.emplace(std::max(k.wr_free, k.ft) + pc * static_cast<int64_t>(k.zeros),
                    uint64_t{n.pixels} * static_cast<uint64_t>(c_.words_per_pixel));
       words_ready_.notify(sc_core::SC_ZERO_TIME);
     }
     // Drained: the last pixels with no sample, then done.
-    const int64_t end = std::max({k.wr_free, k.ft, k.tfree}) + 2 * static_cast<int64_t>(k.zeros);
+    const int64_t end = std::max({k.wr_free, k.ft, k.tfree}) + pc * static_cast<int64_t>(k.zeros);
     r_.miss_stall += k.stall;
     r_.beats += k.beats;
     r_.cells += k.cells;

@@ -8,9 +8,10 @@
 // go to the one SDRAM through the controller's timing model
 // (sim/sdram/sdram_ctrl_model.h: bank and row state, tRCD, tRP, CAS
 // latency, bursts of 8, refresh); the pixels go to an output buffer the host
-// reads over PCI in DMA bursts while the frame renders. One pipeline takes
-// the Verilated core's clocks to within 0.2 % (tests/systemc/
-// raycast_core_test.cc). The earlier model (RcBoardConfig::core false: 8 x 8
+// reads over PCI in DMA bursts while the frame renders. One pipeline reads
+// the Verilated core's bursts exactly and takes its clocks to within a few,
+// told the controller's refresh phase at START (first_refresh_due;
+// tests/systemc/raycast_core_test.cc). The earlier model (RcBoardConfig::core false: 8 x 8
 // tiles of rays stepped together, a miss stalling the pipeline as the
 // blocking vrc_rc_cache does) stays for comparison.
 //
@@ -122,9 +123,13 @@ struct RcBoardConfig {
   bool core = true;
   uint32_t queue_cells = 16, max_in_flight = 15;
   uint32_t flush_clocks = 64;       // the cache's flush at START (2^(3 L - 3) lines)
+  // The pixel writer's clocks a pixel: its two words, and with MIP's
+  // values (VALUES) the value's third write.
+  uint32_t pixel_clocks = 2;
   double clock_hz = 100e6;          // the core and the SDRAM (one clock domain)
   int cas_latency = 2;
   double refresh_ns = 7000;
+  int64_t first_refresh_due = 0;    // SdramCtrlConfig's (0: as after the power-up)
   uint32_t tile_setup_clocks = 4;   // the ray generator's first beat after start
   // The host reading the image over PCI: DMA bursts of up to burst_words
   // 32-bit words, each setup + words clocks at pci_hz after the host's

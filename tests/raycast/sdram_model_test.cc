@@ -174,5 +174,34 @@ TEST(SdramCtrlModel, TheReplayCatchesAWrongModel) {
   EXPECT_EQ(Replay(cfg.timing, 2, log, end), "");
 }
 
+// A frame's model that starts part way through the controller's refresh
+// period (first_refresh_due): its first PRECHARGE ALL and REFRESH come at
+// that edge, not REFI + 1, the next a REFI later; a request waiting then is
+// taken after the refresh's tRFC.
+TEST(SdramCtrlModel, TheFirstRefreshFallsDueWhereTheFrameSays) {
+  SdramCtrlConfig cfg;
+  cfg.timing.tck_ns = 7.5;
+  const int64_t refi = SdramCtrlModel(cfg).refresh_interval();
+  for (const int64_t due : {int64_t{0}, int64_t{40}, refi}) {
+    SCOPED_TRACE("due " + std::to_string(due));
+    cfg.first_refresh_due = due;
+    SdramCtrlModel model(cfg);
+    std::vector<SdramCommand> log;
+    model.set_log(&log);
+    const int64_t first = due ? due : refi + 1;
+    int64_t data = 0;
+    const int64_t taken = model.Request(first, false, 0, &data);
+    model.IdleUntil(first + refi + 1);
+    std::vector<int64_t> refreshes;
+    for (const SdramCommand& c : log) {
+      if (c.kind == SdramCommand::kPrechargeAll) refreshes.push_back(c.edge);
+    }
+    ASSERT_EQ(refreshes.size(), 2u);
+    EXPECT_EQ(refreshes[0], first);
+    EXPECT_EQ(refreshes[1], first + refi);
+    EXPECT_GT(taken, first + 2);  // behind PRECHARGE ALL, tRP, REFRESH, tRFC
+  }
+}
+
 }  // namespace
 }  // namespace vrc::test

@@ -2,10 +2,12 @@
 // The board's timing model of the wired ray-casting core
 // (host/engines/systemc/raycast_timing.h, sim/systemc/sc_raycast.h) against
 // the Verilated core itself (--engine rtl --core raycast, CYCLES) on the
-// same frames: small volumes at oblique views, skipping on and off, the
-// model's clocks within kAgree (1 %) of the core's (the most seen over
-// random blobs: 0.19 %). The earlier model (8 x 8 tiles stepped together, a
-// cache that stalls on every miss) fails it by 20 to 30 %.
+// same frames: small volumes at oblique views, skipping on and off, MIP and
+// MinIP, the model's bursts equal to the core's (BURSTS) and its clocks
+// within kAgree (1 %) of the core's (seen: within 3 clocks, the model told
+// the board's refresh phase at START). The earlier model (8 x 8 tiles
+// stepped together, a cache that stalls on every miss) fails it by 20 to
+// 30 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,6 +28,7 @@
 #include "host/engines/systemc/raycast_timing.h"
 #include "host/io/generate.h"
 #include "sim/board_rc.h"
+#include "sim/sdram/sdram_ctrl_model.h"
 #include "tests/host/test_util.h"
 
 namespace vrc::test {
@@ -89,11 +92,38 @@ host::RenderParams Params(const Case& c, bool skip) {
 struct Measured {
   uint64_t rtl = 0, model = 0, blocking = 0, samples_rtl = 0, samples_model = 0;
   uint64_t bursts_rtl = 0, bursts_model = 0;
+  uint64_t cells_model = 0;  // the cells it looks up (a stopped ray's until seen)
 };
 
-Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderMode::kComposite) {
+// The clock of the frame at which the core's SDRAM controller next has a
+// refresh due: its counter runs every REFI clocks from the power-up's LOAD
+// MODE REGISTER, so the board's phase at START is the model's to be told
+// (RaycastBoardOptions::first_refresh_due). The frame's edge 0 (CYCLES'
+// first count) is 3 board clocks after the write of START begins.
+int64_t FirstRefreshDue(sim::Board& board, double refresh_ns) {
+  const sim::RcTestPorts* ports = sim::RcPorts(board);
+  sim::SdramCtrlConfig sc;
+  sc.timing.tck_ns = 1e9 / kCoreHz;
+  sc.refresh_ns = refresh_ns;
+  const int64_t refi = sim::SdramCtrlModel(sc).refresh_interval();
+  const int64_t since =
+      static_cast<int64_t>(ports->start_cycle() - ports->sdram_ready_cycle()) + 3;
+  return refi - since % refi;
+}
+
+const char* ModeTag(host::RenderMode mode) {
+  return mode == host::RenderMode::kMip     ? " MIP"
+         : mode == host::RenderMode::kMinip ? " MinIP"
+                                            : "";
+}
+
+// values: with MIP / MinIP, the image's values as well (the writer's third
+// word a pixel; no skipping then, DATAPATH "MIP and MinIP").
+Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderMode::kComposite,
+                 bool values = true) {
   host::RenderParams q = Params(c, skip);
   q.mode = mode;
+  q.want_values = values;
   const host::RenderParams p = host::Validate(c.vol, c.map, q);
   // The core's own count of the frame's clocks (CYCLES: START to the last
   // pixel written), without the host's register writes and image read; the
@@ -110,6 +140,7 @@ Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderM
   drv.Run();
   host::RaycastBoardOptions o;
   o.clock_hz = kCoreHz;
+  o.first_refresh_due = FirstRefreshDue(dev.board(), o.refresh_ns);
   const host::RaycastFrame f = host::ModelRaycastFrame(c.vol, c.map, p, o);
   o.blocking_tiles = true;
   const host::RaycastFrame old = host::ModelRaycastFrame(c.vol, c.map, p, o);
@@ -121,16 +152,21 @@ Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderM
   m.bursts_rtl = pci.Read(host::rc::kBursts);
   m.samples_model = f.samples;
   m.bursts_model = f.bursts;
-  std::printf("%s%s at %g,%g skip %d: the core %llu clocks, the model %llu (%+.2f %%), the "
+  m.cells_model = f.cells;
+  std::printf("%s%s at %g,%g skip %d%s: the core %llu clocks, the model %llu (%+.2f %%), the "
               "blocking tile model %llu (%+.2f %%); samples %llu, %llu; bursts %llu, %llu; "
               "model cells %llu\n",
-              c.name.c_str(), mode == host::RenderMode::kComposite ? "" : " MIP", c.az, c.el, skip, static_cast<unsigned long long>(m.rtl),
+              c.name.c_str(), ModeTag(mode),
+              c.az, c.el, skip,
+              mode != host::RenderMode::kComposite && !values ? " no values" : "",
+              static_cast<unsigned long long>(m.rtl),
               static_cast<unsigned long long>(m.model), 100.0 * (double(m.model) / m.rtl - 1),
               static_cast<unsigned long long>(m.blocking),
               100.0 * (double(m.blocking) / m.rtl - 1),
               static_cast<unsigned long long>(m.samples_rtl),
               static_cast<unsigned long long>(m.samples_model),
-              static_cast<unsigned long long>(m.bursts_rtl), static_cast<unsigned long long>(f.bursts),
+              static_cast<unsigned long long>(m.bursts_rtl),
+              static_cast<unsigned long long>(f.bursts),
               static_cast<unsigned long long>(f.cells));
   return m;
 }
@@ -151,10 +187,9 @@ TEST(RaycastCoreModel, ClocksWithinOnePercentOfTheVerilatedCore) {
       SCOPED_TRACE(c.name + " skip " + std::to_string(skip));
       const Measured m = Measure(c, skip);
       EXPECT_EQ(m.samples_model, m.samples_rtl);
-      // With early termination (skipping on) a stopped ray's cells depend on time.
-      if (!skip) {
-        EXPECT_EQ(m.bursts_model, m.bursts_rtl);
-      }
+      // With early termination (skipping on) too: a stopped ray's cells
+      // depend on time, and the model's are the core's.
+      EXPECT_EQ(m.bursts_model, m.bursts_rtl);
       EXPECT_GT(m.rtl, m.samples_rtl);
       EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
       // The earlier model (tiles, a stalling cache) fails the same test:
@@ -180,9 +215,67 @@ TEST(RaycastCoreModel, MipStopsAsTheCoreDoes) {
   }
   for (const bool skip : {false, true}) {
     SCOPED_TRACE("skip " + std::to_string(skip));
-    const Measured m = Measure(c, skip, host::RenderMode::kMip);
+    const Measured m = Measure(c, skip, host::RenderMode::kMip, !skip);
+    // SAMPLES on MIP: the samples the core read, a stopped ray's in flight too.
+    EXPECT_EQ(m.cells_model, m.samples_rtl);
+    EXPECT_LT(m.samples_model, m.samples_rtl);  // rays did stop
+    EXPECT_EQ(m.bursts_model, m.bursts_rtl);
     EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
   }
+}
+
+// A ball as Sphere's with a few cubes at the mode's extreme inside it (MIP
+// 2^r - 1; MinIP 0, the ball and its map turned upside down: its outside
+// at the top, which MinIP's map skips), at random places, seen from a
+// random view: many rays stop, at random depths.
+Case StopCubes(std::mt19937& rng, host::RenderMode mode) {
+  constexpr uint32_t kN = 36;
+  std::uniform_real_distribution<double> az(0, 360), el(-70, 70);
+  Case c = Sphere(kN, az(rng), el(rng));
+  std::uniform_int_distribution<uint32_t> count(1, 3), size(2, 6), at(9, 22);
+  for (uint32_t k = count(rng); k > 0; --k) {
+    const uint32_t s = size(rng), x0 = at(rng), y0 = at(rng), z0 = at(rng);
+    for (uint32_t z = z0; z < z0 + s; ++z) {
+      for (uint32_t y = y0; y < y0 + s; ++y) {
+        for (uint32_t x = x0; x < x0 + s; ++x) c.vol.at(x, y, z) = 4095;
+      }
+    }
+  }
+  if (mode == host::RenderMode::kMinip) {
+    c.name = "inverted " + c.name;
+    uint16_t* v = c.vol.data();
+    for (uint64_t i = 0; i < c.vol.size(); ++i) v[i] = static_cast<uint16_t>(4095 - v[i]);
+    const host::MapTable up = c.map;
+    for (uint32_t v = 0; v < c.map.size(); ++v) c.map.set_entry(v, up.entry(4095 - v));
+  }
+  c.name += " with cubes";
+  return c;
+}
+
+// The model's stopped rays look up the cells the core's do: on MIP and
+// MinIP frames whose rays stop at random depths, its bursts equal the
+// core's (BURSTS), skipping off and on, at random views.
+TEST(RaycastCoreModel, MipAndMinipReadTheCoresBursts) {
+  if (!host::RtlRaycastWidthAvailable(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  const unsigned seed = Seed();
+  std::mt19937 rng(seed);
+  int stopped = 0;  // frames with a stopped ray (the core read past a stop)
+  for (int i = 0; i < 3; ++i) {
+    for (const host::RenderMode mode : {host::RenderMode::kMip, host::RenderMode::kMinip}) {
+      const Case c = StopCubes(rng, mode);
+      // Skipping (by the mode's map) only without the values.
+      for (const bool skip : {false, true}) {
+        SCOPED_TRACE("seed " + std::to_string(seed) + " frame " + std::to_string(i) + " " +
+                     c.name + " skip " + std::to_string(skip));
+        const Measured m = Measure(c, skip, mode, !skip);
+        EXPECT_EQ(m.cells_model, m.samples_rtl);
+        stopped += m.samples_model < m.samples_rtl;
+        EXPECT_EQ(m.bursts_model, m.bursts_rtl);
+        EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
+      }
+    }
+  }
+  EXPECT_GT(stopped, 0) << "seed " << seed;
 }
 
 }  // namespace

@@ -240,6 +240,9 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
   c.clock_hz = o.clock_hz;
   c.cas_latency = o.cas_latency;
   c.refresh_ns = o.refresh_ns;
+  c.first_refresh_due = o.first_refresh_due;
+  // MIP's values: the writer's third word a pixel (vrc_rc_top WrValue).
+  if (p.mode != RenderMode::kComposite && p.want_values) c.pixel_clocks = 3;
   c.tile_setup_clocks = o.tile_setup_clocks;
   c.pci_hz = o.bus.pci.clock_hz;
   c.pci_burst_setup_cycles = o.bus.pci.burst_setup_cycles;

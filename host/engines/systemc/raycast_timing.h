@@ -66,6 +66,11 @@ struct RaycastBoardOptions {
   double clock_hz = 100e6;
   int cas_latency = 2;
   double refresh_ns = 7000;  // the controller's RefreshPs
+  // The clock from the frame's start at which the controller's first
+  // refresh falls due, 1 .. REFI (its counter runs from the SDRAM's
+  // power-up, so a board's phase at START is its own); 0: REFI + 1, as if
+  // the power-up had just ended.
+  int64_t first_refresh_due = 0;
   uint32_t tile = 8;         // blocking_tiles: rays of t x t stepped together
   int cache_log2 = 3;        // 2^(3 L) lines: L = 3 is the 512-line cache
   // blocking_tiles: a ray's next sample enters the compositing loop no
