@@ -75,14 +75,33 @@ class Frame {
     int64_t wr_start = 0, wr_free = 0, pix_idle = 0;
     uint64_t zeros = 0;               // pixels with no sample, not yet written
     uint64_t stall = 0, beats = 0;
-    // The interpolator's last stage held from .first until the table takes
-    // it at .second: the last few cells'.
-    std::array<std::pair<int64_t, int64_t>, 4> held{};
+    // The interpolator's (the gradient's) last stage held from .first until
+    // the next stage takes it at .second: the last few samples'.
+    std::array<std::pair<int64_t, int64_t>, 8> iheld{}, gheld{};
+    uint64_t samples = 0;  // cells that went to the table
   };
+
+  // Cell j of sample h's cells (vrc_rc_cells): its own, then x - 1 and
+  // x + 1 clamped into the volume, the same on y and z.
+  RcBeat CellOfSample(const RcBeat& h, uint32_t j) const {
+    RcBeat c = h;
+    if (j == 0) return c;
+    const uint32_t a = (j - 1) / 2;
+    uint32_t* v = a == 0 ? &c.x : a == 1 ? &c.y : &c.z;
+    if (j % 2) {
+      *v = *v == 0 ? 0 : *v - 1;
+    } else {
+      *v = *v >= c_.dim_last[a] ? c_.dim_last[a] : *v + 1;
+    }
+    return c;
+  }
 
   // Cell h (released from P at clock t) through the cache, the sample stage
   // and the table; `end`: its ray's last. Returns the clock the cache took it.
-  int64_t CoreCell(Core& k, int p, const RcBeat& h, int64_t t, bool end, int64_t* stop_seen) {
+  // With the gradient on, a sample is 7 cells (CellOfSample): only the last
+  // (`table`) goes on past the sample stage's gathering.
+  int64_t CoreCell(Core& k, int p, const RcBeat& h, int64_t t, bool end, bool table,
+                   int64_t* stop_seen) {
     const size_t nq = k.pop.size(), nf = k.fill.size();
     const uint64_t i = k.cells++;
     const int64_t accept = std::max(t, k.push);
@@ -129,31 +148,47 @@ class Frame {
     // Its bursts and every one asked for before it are in.
     const int64_t ready = std::max(k.push + 1, k.last_fill + 1);
     const int64_t pop = std::max(ready, i ? k.leave[prev(1)] : 0);
+    k.pop[i % nq] = pop;
+    if (!table) {
+      // Gathered by the sample stage as it is shown (vrc_rc_sample).
+      k.leave[i % nq] = pop + 1;
+      return accept;
+    }
     // Shown the clock after, it goes into the interpolator (vrc_rc_interp:
     // 3 stages, which stall as a whole only while the last holds a sample
-    // the table does not take, so a stall's bubbles fill up) on a clock it
-    // advances, and reaches the table after two more.
-    const auto advance = [&k](int64_t c) {
+    // the next stage does not take, so a stall's bubbles fill up) on a clock
+    // it advances, and reaches its last stage after two more; with the
+    // gradient, vrc_rc_gradient's 23 stages (the same rule) follow.
+    const auto advance = [](const auto& held, int64_t c) {
       for (bool moved = true; moved;) {
         moved = false;
-        for (const auto& [from, to] : k.held) {
+        for (const auto& [from, to] : held) {
           if (c >= from && c < to) c = to, moved = true;
         }
       }
       return c;
     };
-    const int64_t enter = advance(std::max(pop + 1, i ? k.leave[prev(1)] + 1 : 0));
-    const int64_t shown = advance(advance(enter + 1) + 1) + 1;
+    const auto through = [&advance](const auto& held, int64_t c, uint32_t stages) {
+      for (uint32_t n = 1; n < stages; ++n) c = advance(held, c + 1);
+      return c + 1;
+    };
+    const int64_t enter = advance(k.iheld, std::max(pop + 1, i ? k.leave[prev(1)] + 1 : 0));
+    const int64_t value = through(k.iheld, enter, 3);
+    const int64_t grad_in = c_.gradient_stages ? advance(k.gheld, value) : 0;
+    const int64_t shown =
+        c_.gradient_stages ? through(k.gheld, grad_in, c_.gradient_stages) : value;
     // The table takes a sample a clock but none while the writer writes, a
     // ray's last only once the last ray's pixel has gone to the writer, and
     // leaves a bubble after it.
     int64_t tf = std::max(shown, k.tfree);
     if (end) tf = std::max(tf, k.pix_idle);
     if (tf >= k.wr_start && tf < k.wr_free) tf = k.wr_free;
-    k.held[i % k.held.size()] = {shown, tf};
-    k.pop[i % nq] = pop;
+    const uint64_t n = k.samples++ % k.iheld.size();
+    k.iheld[n] = {value, c_.gradient_stages ? grad_in : tf};
+    k.gheld[n] = {shown, tf};
     k.leave[i % nq] = enter;
-    k.tfree = tf + (end ? 2 : 1);
+    // The clock after a shaded sample's table read is its reflectance read.
+    k.tfree = tf + (end || c_.reflect ? 2 : 1);
     if (end) {
       // Captured 4 clocks on, in the writer's buffer the clock after; the
       // pixels before it with no sample first, then its own, 2 clocks each
@@ -173,6 +208,7 @@ class Frame {
     std::vector<RcBeat> beats;
     Core k;
     const int64_t pc = c_.pixel_clocks;
+    const uint32_t cells = std::max(1u, c_.cells_per_sample);
     const size_t nq = c_.queue_cells + 2;
     k.pop.assign(nq, 0);
     k.leave.assign(nq, 0);
@@ -190,56 +226,75 @@ class Frame {
       r_.leaps += n.leaps;
       r_.pixels += n.pixels;
       ++r_.tiles;
-      bool held = false, any = false;
+      bool held = false, any = false, absorbed = false;
       RcBeat h;
       int64_t stop_seen = INT64_MAX;
       for (size_t b = 0; b < beats.size(); ++b) {
-        const RcBeat& e = beats[b];
-        int64_t t = k.ft + e.gap;
-        // A sample that reaches F while P's held one waits for the cache
-        // stays in F until the cache takes that one (max(t, push)): F
-        // re-reads the stop every clock, so a stop seen by then drops it
-        // there too, and the held sample goes on as the ray's last.
-        const int64_t leaves_f = held && e.kind == RcBeat::kSample ? std::max(t, k.push) : t;
+        // After a ray's end on its last sample's beat, F is free while P's
+        // sample waits for the cache: the generator's next beat gets there
+        // meanwhile (and waits), so one clock of the gap has gone by.
+        int64_t t = k.ft + beats[b].gap - (absorbed && beats[b].gap ? 1 : 0);
+        absorbed = false;
         bool dropped_last = false;
-        if (e.after_stop && leaves_f >= stop_seen) {
-          // The generator's beat of the clock the stop is seen leaps to the
-          // ray's end unless it is the end: that beat dropped at F, the
-          // skip's bubble, the end.
+        // An after-stop beat dropped at F (the stop seen by the clock it
+        // leaves F) and the rest of its ray up to its end: the clock the
+        // end reaches F. The generator's beat of the clock the stop is seen
+        // leaps to the ray's end unless it is the end: that beat dropped
+        // at F, the skip's bubble, the end.
+        const auto drop = [&](int64_t at) {
           const int64_t leap = std::max(k.ft - 1, stop_seen) + 3;
-          const RcBeat* next = e.kind == RcBeat::kEnd ? nullptr : &beats[b + 1];
-          if (!next) {
-            t = std::min(t, leap);  // the end, never skipped (the beats before it are)
-          } else if (next->kind == RcBeat::kEnd && next->joined) {
+          if (beats[b].kind == RcBeat::kEnd) {
+            return std::min(at, leap);  // the end, never skipped (the beats before it are)
+          }
+          const RcBeat& next = beats[b + 1];
+          ++r_.dropped_after_stop;
+          ++b;
+          if (next.kind == RcBeat::kEnd && next.joined) {
             // The ray's last sample, its end on its beat: dropped at F, the
             // end goes on from there (and F's beat takes its clock).
-            ++r_.dropped_after_stop;
-            ++b;
             dropped_last = true;
-          } else if (next->kind == RcBeat::kEnd && next->gap == 0 && t <= stop_seen) {
-            // Sent before the stop was seen: the generator's beat then is the end.
-            ++r_.dropped_after_stop;
-            ++b;
-            t = stop_seen + 1;
-          } else {
-            while (beats[b].kind != RcBeat::kEnd) {
-              if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
-              ++b;
-            }
-            t = leap;
+            return at;
           }
-        }
+          if (next.kind == RcBeat::kEnd && next.gap == 0 && at <= stop_seen) {
+            return stop_seen + 1;  // sent before the stop was seen: the generator's beat is the end
+          }
+          while (beats[b].kind != RcBeat::kEnd) {
+            if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
+            ++b;
+          }
+          return leap;
+        };
+        if (beats[b].after_stop && t >= stop_seen) t = drop(t);
         k.beats += static_cast<uint64_t>(t - k.ft);
-        const RcBeat& f = beats[b];
-        const bool end = f.kind == RcBeat::kEnd;
+        const int64_t arrived = t;
         if (held) {
-          const int64_t accept = CoreCell(k, p, h, t, end, &stop_seen);
-          if (accept > t) {
-            k.stall += static_cast<uint64_t>(accept - t);
-            t = accept;
+          // P's sample goes to the cache, its cells one a clock, while F's
+          // beat shows whether it ends its ray. F's sample waits in F until
+          // the cache takes the last: F re-reads the stop every clock, so a
+          // stop seen by then drops it there too, and P's sample goes on as
+          // the ray's last.
+          const int64_t offered = t;
+          for (uint32_t j = 0; j < cells;) {
+            if (beats[b].kind == RcBeat::kSample && beats[b].after_stop &&
+                std::max(t, k.push) >= stop_seen) {
+              const int64_t te = std::max(t, drop(arrived));
+              k.beats += static_cast<uint64_t>(te - t);
+              t = te;
+              continue;
+            }
+            const bool last = j + 1 == cells;
+            const int64_t accept = CoreCell(k, p, CellOfSample(h, j), t,
+                                            beats[b].kind == RcBeat::kEnd, last, &stop_seen);
+            k.stall += static_cast<uint64_t>(accept - t) + (last ? 0 : 1);
+            t = accept + (last ? 0 : 1);
+            ++j;
           }
           held = false;
+          absorbed = beats[b].kind == RcBeat::kEnd && beats[b].joined && !dropped_last &&
+                     t > offered;
         }
+        const RcBeat& f = beats[b];
+        const bool end = f.kind == RcBeat::kEnd;
         if (end) {
           if (!any) ++k.zeros;
           any = false;

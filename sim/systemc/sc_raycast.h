@@ -3,8 +3,9 @@
 // docs/RAYCAST.md "Modelled frame time"): N pipelines, each the wired core
 // (rtl/raycast/vrc_rc_top.sv) in clocks: its rays' beats, one a clock, from
 // the generator to F and P, the non-blocking voxel cache (a hit a clock, a
-// miss's bursts requested at once, up to 16 cells waiting for their data),
-// the sample stage, the table and the pixel writer; every pipeline's bursts
+// miss's bursts requested at once, up to 16 cells waiting for their data;
+// with shading a sample's 7 cells), the sample stage (and the gradient's),
+// the table and the pixel writer; every pipeline's bursts
 // go to the one SDRAM through the controller's timing model
 // (sim/sdram/sdram_ctrl_model.h: bank and row state, tRCD, tRP, CAS
 // latency, bursts of 8, refresh); the pixels go to an output buffer the host
@@ -126,6 +127,13 @@ struct RcBoardConfig {
   // The pixel writer's clocks a pixel: its two words, and with MIP's
   // values (VALUES) the value's third write.
   uint32_t pixel_clocks = 2;
+  // The gradient on (shading, SHADE): 7 cells a sample (vrc_rc_cells, each
+  // clamped into the volume of dim_last + 1 voxels an axis) and the
+  // gradient's pipeline after the value's (23 stages; 0: none); reflect:
+  // the reflectance map on, a second SRAM read a sample.
+  uint32_t cells_per_sample = 1, gradient_stages = 0;
+  uint32_t dim_last[3] = {0, 0, 0};
+  bool reflect = false;
   double clock_hz = 100e6;          // the core and the SDRAM (one clock domain)
   int cas_latency = 2;
   double refresh_ns = 7000;

@@ -3,11 +3,11 @@
 // (host/engines/systemc/raycast_timing.h, sim/systemc/sc_raycast.h) against
 // the Verilated core itself (--engine rtl --core raycast, CYCLES) on the
 // same frames: small volumes at oblique views, skipping on and off, MIP and
-// MinIP, the model's bursts equal to the core's (BURSTS) and its clocks
-// within kAgree (1 %) of the core's (seen: within 3 clocks, the model told
-// the board's refresh phase at START). The earlier model (8 x 8 tiles
-// stepped together, a cache that stalls on every miss) fails it by 20 to
-// 30 %.
+// MinIP, shaded, the model's bursts equal to the core's (BURSTS) and its
+// clocks within kAgree (1 %) of the core's (seen: 2 clocks less unshaded,
+// up to 0.31 % more shaded; the model told the board's refresh phase at
+// START). The earlier model (8 x 8 tiles stepped together, a cache that
+// stalls on every miss) fails it by 20 to 30 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,12 +44,14 @@ struct Case {
   host::Volume vol;
   host::MapTable map;
   double az = 0, el = 0;
+  std::shared_ptr<const host::ShadeSetup> shade;  // null: unshaded
 };
 
 // RcSpeed's sphere (tests/host/engines/rtl/rc_rtl_test.cc): 12-bit, its map
 // transparent below 1500, so rays leap to the ball and through it.
 Case Sphere(uint32_t n, double az, double el) {
-  Case c{"sphere" + std::to_string(n), host::Volume(n, n, n, 12), host::MapTable(12), az, el};
+  Case c{"sphere" + std::to_string(n), host::Volume(n, n, n, 12), host::MapTable(12), az, el,
+         nullptr};
   const double m = (n - 1) / 2.0;
   for (uint32_t z = 0; z < n; ++z) {
     for (uint32_t y = 0; y < n; ++y) {
@@ -73,7 +75,8 @@ Case Blobs(std::mt19937& rng, uint32_t n, double az, double el) {
   b.bits = 12;
   b.count = 6;
   b.seed = rng();
-  Case c{"blobs" + std::to_string(n), host::GenerateBlobs(b), RandomMap(rng, 12), az, el};
+  Case c{"blobs" + std::to_string(n), host::GenerateBlobs(b), RandomMap(rng, 12), az, el,
+         nullptr};
   for (uint32_t v = 0; v < c.map.size() / 3; ++v) {
     c.map.set_entry(v, c.map.entry(v) & 0x00ffffffu);
   }
@@ -86,6 +89,7 @@ host::RenderParams Params(const Case& c, bool skip) {
   p.view = host::BasisFromAngles(c.az, c.el);
   p.skip = skip;
   p.threads = 1;
+  p.shade = c.shade;
   return p;
 }
 
@@ -136,6 +140,8 @@ Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderM
   drv.UploadVolume(c.vol);
   drv.UploadTable(c.map);
   drv.UploadOccupancy(plan.occ);
+  if (plan.modes.reflect) drv.UploadReflectance(plan.tables.reflect);
+  if (plan.modes.gradient_opacity) drv.UploadGradientOpacity(plan.tables.fg);
   drv.WriteFrame(plan.frame);
   drv.Run();
   host::RaycastBoardOptions o;
@@ -276,6 +282,38 @@ TEST(RaycastCoreModel, MipAndMinipReadTheCoresBursts) {
     }
   }
   EXPECT_GT(stopped, 0) << "seed " << seed;
+}
+
+// Shading: the gradient's 7 cells a sample through the one cache port, the
+// value's and the gradient's pipelines, the reflectance map's second table
+// read; early termination on the shaded entries. The sphere with the
+// reflectance map, random blobs with it and gradient opacity as well.
+TEST(RaycastCoreModel, ShadedFramesReadTheCoresBursts) {
+  if (!host::RtlRaycastWidthAvailable(12)) GTEST_SKIP() << "no 12-bit ray-casting model";
+  const unsigned seed = Seed();
+  std::mt19937 rng(seed);
+  auto lit = std::make_shared<host::ShadeSetup>();
+  lit->shade = true;
+  auto opaque_edges = std::make_shared<host::ShadeSetup>(*lit);
+  for (uint32_t g = 0; g < 256; ++g) opaque_edges->gradient_opacity.push_back(g < 8 ? 0 : 128);
+  Case sphere = Sphere(32, 30, 20);
+  sphere.shade = lit;
+  Case blobs = Blobs(rng, 32, 35, 25);
+  blobs.shade = opaque_edges;
+  for (const Case* c : {&sphere, &blobs}) {
+    for (const bool skip : {false, true}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " shaded " + c->name + " skip " +
+                   std::to_string(skip));
+      const Measured m = Measure(*c, skip);
+      EXPECT_EQ(m.samples_model, m.samples_rtl);
+      if (!skip) {
+        EXPECT_EQ(m.cells_model, 7 * m.samples_model);  // no early termination
+      }
+      EXPECT_EQ(m.bursts_model, m.bursts_rtl);
+      EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
+      EXPECT_GT(m.rtl, 7 * m.samples_rtl);  // at least 7 clocks a sample
+    }
+  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "host/core/datapath.h"
 #include "host/core/error.h"
+#include "host/core/shade.h"
 #include "host/core/view_rays.h"
 #include "host/core/volume_layout.h"
 #include "host/core/voxel_cache.h"
@@ -33,11 +34,22 @@ class ViewTiles : public sim::RcTileSource {
         tiles_x_((geo_.width() + t_ - 1) / t_), tiles_y_((geo_.height() + t_ - 1) / t_),
         core_(!o.blocking_tiles), strip_(std::max(1u, o.strip)),
         mode_(p.mode), extreme_(p.mode == RenderMode::kMinip ? 0 : (1u << vol.bits()) - 1),
+        shade_(p.mode == RenderMode::kComposite && p.shaded()),
         base_(layout.base), read_(layout.words() / kBurstWords, false) {
     for (int i = 0; i < std::max(1, o.pipelines); ++i) {
       caches_.emplace_back(layout, o.cache_log2, o.cache_log2, o.cache_log2);
     }
     if (o.per_pixel_samples) pixel_samples_.assign(uint64_t{geo_.width()} * geo_.height(), 0);
+    if (shade_) tables_ = MakeShadeTables(*p.shade, ViewerDirection(p));
+  }
+
+  // The entry the datapath takes at p: the table's, shaded with the gradient on.
+  uint32_t Entry(const Q16Point& p, uint16_t v) const {
+    if (!shade_) return lut_[v];
+    const Gradient g = SampleGradient(vol_, p[0], p[1], p[2]);
+    const uint16_t r = tables_.reflect[DirectionIndex(g)];
+    return ShadeEntry(lut_[v], r >> 8, r & 0xff, tables_.fg[MagnitudeIndex(g, vol_.bits())],
+                      dp_.rounding);
   }
 
   uint32_t tiles() const override {
@@ -72,7 +84,7 @@ class ViewTiles : public sim::RcTileSource {
                 if (mode_ != RenderMode::kComposite) {
                   if (v == extreme_) b.stops = 2;
                 } else {
-                  dp_.Sample(a, lut_[v]);
+                  dp_.Sample(a, Entry(p, v));
                   if (a.a >= stop_) b.stops = 1;
                 }
                 stopped = b.stops != 0;
@@ -199,6 +211,8 @@ class ViewTiles : public sim::RcTileSource {
   uint32_t strip_;
   RenderMode mode_;
   uint32_t extreme_;  // MIP's m that stops a ray (MinIP: 0)
+  bool shade_;        // the gradient on: the shaded entries (ShadeEntry)
+  ShadeTables tables_;
   std::vector<VoxelCacheModel> caches_;
   std::vector<uint32_t> fetched_;
   std::vector<Accum> acc_;
@@ -243,6 +257,14 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
   c.first_refresh_due = o.first_refresh_due;
   // MIP's values: the writer's third word a pixel (vrc_rc_top WrValue).
   if (p.mode != RenderMode::kComposite && p.want_values) c.pixel_clocks = 3;
+  // Shading: the gradient's 7 cells a sample and its 23 stages; the
+  // reflectance map's second table read.
+  if (p.mode == RenderMode::kComposite && p.shaded()) {
+    c.cells_per_sample = 7;
+    c.gradient_stages = 23;
+    c.reflect = p.shade->shade;
+  }
+  for (int a = 0; a < 3; ++a) c.dim_last[a] = vol.dim(a) - 1;
   c.tile_setup_clocks = o.tile_setup_clocks;
   c.pci_hz = o.bus.pci.clock_hz;
   c.pci_burst_setup_cycles = o.bus.pci.burst_setup_cycles;
