@@ -147,10 +147,9 @@ uint64_t CasePairs(const Sweep& s, const std::string& engine, const std::string&
   return n * s.skips.size();
 }
 
-// The orientations a case of an engine's core has: the ray-casting core
-// renders views only.
-uint64_t Orients(const Sweep& s, const std::string& core) {
-  if (core == "raycast") return s.views.size();
+// The orientations a case of an engine's core has (the ray-casting core's
+// --dir renders are the views of their axes placed in the face).
+uint64_t Orients(const Sweep& s, const std::string&) {
   return std::max<uint64_t>(s.dirs.size() + s.views.size(), 1);
 }
 
@@ -351,14 +350,6 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     }
   }
   for (const std::string& t : s.terminations) ParseTermination(t, where + ": terminations");
-  for (const std::string& e : s.engines) {
-    if (e != "rtl") continue;
-    for (const std::string& c : s.cores) {
-      if (c == "raycast" && s.views.empty()) {
-        throw Error(where + ": cores \"raycast\": renders views only (give views)");
-      }
-    }
-  }
   // Every width, rounding, core and engine through the registry, as render
   // would take them: a width without a model is refused here.
   for (const std::string& e : s.engines) {
@@ -388,7 +379,6 @@ std::vector<Case> ExpandSweep(const Sweep& s, const std::string& where) {
     if (!EngineHasMode(k.engine, ParseRenderMode(mode, "modes"))) return;
     if (shades_active[si] && (mode != "composite" || !EngineShades(k.engine, k.core))) return;
     if (!FaultFits(k.fault, k.core, mode)) return;
-    if (k.core == "raycast" && k.view.empty()) return;
     k.shade = s.shades[si];
     k.mode = mode;
     for (const std::string& skip : s.skips) {

@@ -313,11 +313,26 @@ TEST_F(CompareRc, RegressSweepsTheCore) {
   EXPECT_EQ(skip_off, 32);
   EXPECT_EQ(lossy, 32);
   EXPECT_EQ(faults, 32);
-  // Directions are not the core's: only views are swept on it.
-  const test::CliResult dirs = Run("regress --volumes blobs:12:5 --cores raycast --dirs +z "
-                                   "--no-progress --out " + tmp_.File("d"));
-  EXPECT_EQ(dirs.code, 1) << dirs.out << dirs.err;
-  EXPECT_NE(dirs.err.find("renders views only"), std::string::npos) << dirs.err;
+  // Directions too (the views of their axes placed in the face): every
+  // case equal to the software engine, every fault caught at a pixel.
+  const test::CliResult dirs = Run("regress --volumes blobs:12:5 --cores raycast --dirs +z,-x,+y "
+                                   "--bits 8 --faults none,stuck1:line:14@3 --no-progress --out " +
+                                   tmp_.File("d"));
+  ASSERT_EQ(dirs.code, 0) << dirs.out << dirs.err;
+  const nlohmann::json dj = nlohmann::json::parse(ReadText(tmp_.File("d") + "/results.json"));
+  ASSERT_EQ(dj["cases"].size(), 6u) << dj.dump();
+  int dir_faults = 0;
+  for (const auto& c : dj["cases"]) {
+    const std::string id = c["id"].get<std::string>();
+    EXPECT_EQ(id.find("view:"), std::string::npos) << id;
+    EXPECT_EQ(c["status"], "pass") << c.dump();
+    if (id.find("stuck1:line:14@3") != std::string::npos) {
+      ++dir_faults;
+      EXPECT_NE(c["message"].get<std::string>().find("caught at pixel ("), std::string::npos)
+          << c.dump();
+    }
+  }
+  EXPECT_EQ(dir_faults, 3);
 }
 
 // --coverage on the core's coverage model: its files of rtl/raycast/ are
