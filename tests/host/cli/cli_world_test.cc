@@ -54,6 +54,18 @@ class CliWorld : public ::testing::Test {
     EXPECT_EQ(in.gcount(), static_cast<std::streamsize>(n * 2)) << name;
     return got;
   }
+  // vrc compare of v.vdt through m.vmt on `engine` at `view`: its --json,
+  // checked to say every pixel (more than 100) identical.
+  nlohmann::json CompareIdentical(const std::string& engine, const std::string& view) {
+    const CliResult r = RunVrc("compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                                   " --engine " + engine + " " + view + " --json",
+                               dir_.path());
+    EXPECT_EQ(r.code, 0) << engine << " " << view << ": " << r.out << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["identical"], true) << j.dump();
+    EXPECT_GT(j["pixels"].get<int>(), 100) << j.dump();
+    return j;
+  }
   void ExpectUsage(const std::string& args, const std::string& needle) {
     const int before = CountFiles(dir_.path());
     const CliResult r = RunVrc(args + " -o " + dir_.File("out.png") + " --accum-out " +
@@ -109,13 +121,7 @@ TEST_F(CliWorld, ViewHonoursTheSpacing) {
 TEST_F(CliWorld, EnginesStayBitExactAtASpacingTrueView) {
   for (const char* engine : {"rtl", "rtl --core interleaved", "systemc"}) {
     for (const char* view : {"--view 30,20", "--view -60,45 --up 0.3,0,1", "--view 0,90"}) {
-      const CliResult r = RunVrc("compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
-                                     " --engine " + std::string(engine) + " " + view + " --json",
-                                 dir_.path());
-      EXPECT_EQ(r.code, 0) << engine << " " << view << ": " << r.out << r.err;
-      const auto j = nlohmann::json::parse(r.out);
-      EXPECT_EQ(j["identical"], true) << j.dump();
-      EXPECT_GT(j["pixels"].get<int>(), 100) << j.dump();
+      const nlohmann::json j = CompareIdentical(engine, view);
       // The world view's integers, not the voxel-space ones (-32768).
       if (std::string(view) == "--view 30,20") {
         EXPECT_EQ(j["cases"][0]["basis"], "56756,0,-16384,11207,61584,9706,43403,-31595,37588");
@@ -208,13 +214,7 @@ TEST_F(CliWorld, AFinerStepRendersAndStaysBitExact) {
   EXPECT_NEAR(ratio, 2.0, 0.1);
   for (const char* engine : {"rtl --core raycast", "rtl --core improved", "systemc --core raycast"}) {
     for (const char* view : {"--view 30,20 --step 0.5", "--view -60,45 --step 0.25 --shade"}) {
-      const CliResult c = RunVrc("compare " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
-                                     " --engine " + std::string(engine) + " " + view + " --json",
-                                 dir_.path());
-      EXPECT_EQ(c.code, 0) << engine << " " << view << ": " << c.out << c.err;
-      const auto k = nlohmann::json::parse(c.out);
-      EXPECT_EQ(k["identical"], true) << k.dump();
-      EXPECT_GT(k["pixels"].get<int>(), 100) << k.dump();
+      CompareIdentical(engine, view);
     }
   }
   ExpectUsage(Render("v.vdt", "--view 30,20 --step 0.01"), "--step 0.01: must be a number from 0.0625 to 1");

@@ -100,6 +100,20 @@ TEST_F(CompareRc, IdenticalAtViewsWidthsRoundingsSkippingAndTermination) {
   }
 }
 
+// vrc compare's report of a fault struck at the frame's sample n: the
+// difference at pixel (u, v) of `where`, the board's strike there at the
+// ray's sample k, and the re-run ray's first differing sample k.
+void ExpectFaultNamed(const std::string& out, uint64_t n, uint32_t u, uint32_t v, int64_t k,
+                      const std::string& where) {
+  const std::string pixel = "pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+  EXPECT_NE(out.find("difference at " + pixel + ", " + where), std::string::npos)
+      << n << ": " << out;
+  EXPECT_NE(out.find("struck at " + pixel + ", sample " + std::to_string(k)), std::string::npos)
+      << n << ": " << out;
+  EXPECT_NE(out.find("first differing sample " + std::to_string(k) + " of "), std::string::npos)
+      << n << ": " << out;
+}
+
 // A flip of A at the frame's sample n: the report names the pixel, the
 // ray's sample and the datapath as the stage; the board says where it
 // struck, which is where the software's values part.
@@ -111,15 +125,7 @@ TEST_F(CompareRc, AFlippedAccumulatorIsNamedToItsPixelSampleAndStage) {
     const test::CliResult r = Run(Base() + " --view 30,20 --no-skip --inject-fault flip:a:3@" +
                                   std::to_string(n));
     ASSERT_EQ(r.code, 1) << n << ": " << r.out << r.err;
-    const std::string pixel = "pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
-    EXPECT_NE(r.out.find("difference at " + pixel + ", view 30,20"), std::string::npos)
-        << n << ": " << r.out;
-    EXPECT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
-              std::string::npos)
-        << n << ": " << r.out;
-    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of "),
-              std::string::npos)
-        << n << ": " << r.out;
+    ExpectFaultNamed(r.out, n, u, v, k, "view 30,20");
     EXPECT_NE(r.out.find("stage: the datapath (compositing)"), std::string::npos) << r.out;
     const std::vector<long long> rtl = AccumAfter(r.out, "    rtl      ");
     const std::vector<long long> sw = AccumAfter(r.out, "    software ");
@@ -148,16 +154,7 @@ TEST_F(CompareRc, AFaultInADirRenderWithABoxIsNamedToItsPixelOnTheFace) {
         Run(Base() + " --dir -x --bbox " + host::BBoxString(box) +
             " --no-skip --inject-fault flip:a:3@" + std::to_string(n));
     ASSERT_EQ(r.code, 1) << n << ": " << r.out << r.err;
-    const std::string pixel = "pixel (" + std::to_string(box.lo[1] + i) + ", " +
-                              std::to_string(box.lo[2] + j) + ")";
-    EXPECT_NE(r.out.find("difference at " + pixel + ", dir -x"), std::string::npos)
-        << n << ": " << r.out;
-    EXPECT_NE(r.out.find("struck at " + pixel + ", sample " + std::to_string(k)),
-              std::string::npos)
-        << n << ": " << r.out;
-    EXPECT_NE(r.out.find("first differing sample " + std::to_string(k) + " of "),
-              std::string::npos)
-        << n << ": " << r.out;
+    ExpectFaultNamed(r.out, n, box.lo[1] + i, box.lo[2] + j, k, "dir -x");
   }
   const test::CliResult same = Run(Base() + " --dir -x --bbox " + host::BBoxString(box));
   EXPECT_EQ(same.code, 0) << same.out << same.err;
