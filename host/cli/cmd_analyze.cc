@@ -37,14 +37,17 @@ struct AnalyzeArgs {
   bool dir_given = false;
   int min_bits = host::kMinBits, max_bits = host::kMaxBits, threads = 0;
   bool json = false, anatomical = false;
+  double step = 1;          // --step (docs/DATAPATH.md "A finer step")
   host::ShadeText shading;  // docs/DATAPATH.md "Shading"
 };
 
 void Run(const AnalyzeArgs& a) {
   host::AnalysisOptions o;
   o.dir = host::ParseDirection(a.dir, "--dir");
-  const host::ViewChoice view_req =
+  host::ViewChoice view_req =
       host::ParseViewRequest(a.view, a.basis, "", a.dir_given, a.dir, a.anatomical);
+  view_req.step = a.step;
+  host::CheckStepRequest(view_req);
   o.display.finish = host::ParseFinish(a.finish, "--finish");
   if (!a.background.empty()) {
     double c[3];
@@ -86,7 +89,10 @@ void Run(const AnalyzeArgs& a) {
   // What the output names the view by.
   const std::string view_name = o.view ? "view " + o.view->ToString() : o.dir.Name();
   const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.volume, shade.mode);
-  const host::MapTable& map = chosen.map;
+  // A finer step: the map's opacity corrected for it (composite only).
+  const host::MapTable map = shade.mode == host::RenderMode::kComposite
+                                 ? host::StepOpacityMap(chosen.map, a.step)
+                                 : chosen.map;
   if (!a.bbox.empty()) o.bbox = host::ParseBBox(a.bbox, vol, "--bbox");
   o.shade = host::MakeShadeSetup(shade, vol, view_req, true);
 
@@ -140,6 +146,8 @@ void RegisterAnalyze(CLI::App& app) {
   c->add_option("--view", args->view, "any view direction AZ,EL in degrees (as vrc render)");
   c->add_option("--basis", args->basis,
                 "any view as nine Q16 integers Ux,Uy,Uz,Vx,Vy,Vz,Dx,Dy,Dz (as vrc render)");
+  c->add_option("--step", args->step,
+                "with --view: a sample every STEP voxels, 1/16 .. 1 (as vrc render)");
   c->add_flag("--anatomical", args->anatomical,
               "turn the volume to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--bbox", args->bbox, "bounding box x0:x1,y0:y1,z0:z1");

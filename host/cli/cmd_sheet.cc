@@ -37,6 +37,7 @@ struct SheetArgs {
   std::string captions, output, title, map, qualities, dir = "+z";
   std::string rounding = "trunc", finish = "over";
   std::string view;  // any view direction AZ,EL
+  double step = 1;   // --step (docs/DATAPATH.md "A finer step")
   int columns = 0, scale = 1;
   bool anatomical = false, dir_given = false, scale_given = false;
 };
@@ -232,8 +233,10 @@ void Run(const SheetArgs& a) {
     }
     host::RenderParams p;
     p.dir = host::ParseDirection(a.dir, "--dir");
-    const host::ViewChoice view_req =
+    host::ViewChoice view_req =
         host::ParseViewRequest(a.view, "", "", a.dir_given, a.dir, a.anatomical);
+    view_req.step = a.step;
+    host::CheckStepRequest(view_req);
     p.datapath.rounding = host::ParseRounding(a.rounding, "--rounding");
     host::DisplayOptions d;
     d.finish = host::ParseFinish(a.finish, "--finish");
@@ -241,7 +244,7 @@ void Run(const SheetArgs& a) {
     // A view is spacing-true in itself (docs/DATAPATH.md "World-space views"): no stretch.
     p.view = host::ResolveView(view_req, vol, true);
     const ChosenMap chosen = LoadMapOrAuto(a.map, vol, a.inputs[0]);
-    const host::MapTable& map = chosen.map;
+    const host::MapTable map = host::StepOpacityMap(chosen.map, a.step);  // a composite
     if (!p.view) AspectStretch(vol, p.dir, &d.stretch_x, &d.stretch_y);
     for (size_t i = 0; i < qs.size(); ++i) {
       host::EngineRequest req;  // the software engines, through the registry
@@ -304,6 +307,8 @@ void RegisterSheet(CLI::App& app) {
   c->add_option("--dir", args->dir, "with --map: view direction (default +z)");
   c->add_option("--view", args->view,
                 "with --map: any view direction AZ,EL in degrees (as vrc render)");
+  c->add_option("--step", args->step,
+                "with --view: a sample every STEP voxels, 1/16 .. 1 (as vrc render)");
   c->add_flag("--anatomical", args->anatomical,
               "a volume: turn it to RAS+ voxel order first (as vrc render --anatomical)");
   c->add_option("--rounding", args->rounding, "with --map: trunc or nearest");
