@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -217,6 +218,29 @@ TEST_F(CliWorld, AFinerStepRendersAndStaysBitExact) {
       CompareIdentical(engine, view);
     }
   }
+  // vrc analyze and vrc sheet take it too: another error figure, another
+  // sheet; not without a view.
+  const auto analyze = [&](const std::string& extra) {
+    const CliResult a = RunVrc("analyze " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                                   " --view 30,20 --min-bits 12 --max-bits 12 --json " + extra,
+                               dir_.path());
+    EXPECT_EQ(a.code, 0) << a.err;
+    return a.out;
+  };
+  EXPECT_NE(analyze("--step 0.5"), analyze(""));
+  const auto sheet = [&](const std::string& extra, const std::string& out) {
+    const CliResult a = RunVrc("sheet " + dir_.File("v.vdt") + " --map " + dir_.File("m.vmt") +
+                                   " --qualities 8,maximum --view 30,20 -o " + dir_.File(out) + " " +
+                                   extra,
+                               dir_.path());
+    EXPECT_EQ(a.code, 0) << a.err;
+    std::ifstream in(dir_.File(out), std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(sheet("--step 0.5", "s05.png"), sheet("", "s1.png"));
+  const CliResult nd = RunVrc("analyze " + dir_.File("v.vdt") + " --dir +x --step 0.5", dir_.path());
+  EXPECT_EQ(nd.code, 2) << nd.err;
+  EXPECT_NE(nd.err.find("--step 0.5: needs --view"), std::string::npos) << nd.err;
   ExpectUsage(Render("v.vdt", "--view 30,20 --step 0.01"), "--step 0.01: must be a number from 0.0625 to 1");
   ExpectUsage(Render("v.vdt", "--view 30,20 --step 2"), "--step 2: must be");
   ExpectUsage(Render("v.vdt", "--dir +x --step 0.5"), "--step 0.5: needs --view");
