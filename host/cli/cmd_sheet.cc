@@ -207,6 +207,7 @@ void Run(const SheetArgs& a) {
   if (a.columns < 0 || a.columns > 64) {
     throw UsageError("--columns " + std::to_string(a.columns) + ": must be 1..64");
   }
+  host::CheckStep(a.step);
   std::vector<std::string> captions;
   if (!a.captions.empty()) captions = SplitList(a.captions);
   std::vector<host::PlotImage> images;
@@ -263,6 +264,10 @@ void Run(const SheetArgs& a) {
   } else {
     if (!a.qualities.empty()) {
       throw UsageError("--qualities: only with --map (rendering a volume)");
+    }
+    if (a.step != 1) {
+      throw UsageError("--step " + host::Num(a.step, 6) +
+                       ": only with --map and --view (rendering a volume)");
     }
     if (a.inputs.empty()) throw UsageError("sheet: no images given");
     if (!captions.empty() && captions.size() != a.inputs.size()) {
