@@ -382,6 +382,10 @@ class Frame {
         out_.erase(out_.begin());
       }
       const bool all = rendered_ && out_.empty();
+      if (all && !tail_read_) {  // the values after the image
+        pending_words_ += c_.tail_words;
+        tail_read_ = true;
+      }
       if (pending_words_ >= max_words || (all && pending_words_ > 0)) {
         const uint64_t n = std::min(pending_words_, max_words);
         pending_words_ -= n;
@@ -408,7 +412,7 @@ class Frame {
   const sc_time tck_, t0_;
   uint32_t next_tile_ = 0;
   uint64_t pending_words_ = 0, render_end_ = 0;
-  bool rendered_ = false, bus_done_ = false;
+  bool rendered_ = false, bus_done_ = false, tail_read_ = false;
   std::vector<uint64_t> pipe_end_;
   std::multimap<int64_t, uint64_t> out_;  // the core's words of pixels, by the clock they are written
   sc_core::sc_event words_ready_, frame_done_;

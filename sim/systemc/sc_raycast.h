@@ -147,6 +147,9 @@ struct RcBoardConfig {
   int pci_burst_words = 64;
   double host_burst_overhead_s = 0;
   int words_per_pixel = 2;
+  // Words the host reads after the image's last pixel: MIP's values, two
+  // 16-bit values a word (RcDriver::ReadValues: (pixels + 1) / 2).
+  uint64_t tail_words = 0;
   std::vector<SdramCommand>* sdram_log = nullptr;  // when set, every SDRAM command
 };
 

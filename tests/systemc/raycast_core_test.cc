@@ -97,6 +97,10 @@ struct Measured {
   uint64_t rtl = 0, model = 0, blocking = 0, samples_rtl = 0, samples_model = 0;
   uint64_t bursts_rtl = 0, bursts_model = 0;
   uint64_t cells_model = 0;  // the cells it looks up (a stopped ray's until seen)
+  // The words the model's host reads over the bus, and those the driver
+  // reads of the frame (RcFrame::ImageWords: with MIP's values half a word a
+  // pixel more).
+  uint64_t bus_words_model = 0, image_words = 0;
 };
 
 // The clock of the frame at which the core's SDRAM controller next has a
@@ -159,6 +163,8 @@ Measured Measure(const Case& c, bool skip, host::RenderMode mode = host::RenderM
   m.samples_model = f.samples;
   m.bursts_model = f.bursts;
   m.cells_model = f.cells;
+  m.bus_words_model = f.bus_words;
+  m.image_words = plan.frame.ImageWords();
   std::printf("%s%s at %g,%g skip %d%s: the core %llu clocks, the model %llu (%+.2f %%), the "
               "blocking tile model %llu (%+.2f %%); samples %llu, %llu; bursts %llu, %llu; "
               "model cells %llu\n",
@@ -278,6 +284,9 @@ TEST(RaycastCoreModel, MipAndMinipReadTheCoresBursts) {
         stopped += m.samples_model < m.samples_rtl;
         EXPECT_EQ(m.bursts_model, m.bursts_rtl);
         EXPECT_NEAR(double(m.model), double(m.rtl), kAgree * double(m.rtl));
+        // The image's read, and with the values (no skipping) theirs too.
+        EXPECT_EQ(m.bus_words_model, m.image_words);
+        EXPECT_GT(m.image_words, 0u);
       }
     }
   }

@@ -172,6 +172,24 @@ TEST(RaycastTiming, HandComputedTileAt100MHz) {
   EXPECT_EQ(t.tile_setup + t.samples + t.miss_stall, t.render_clocks);
 }
 
+// MIP's values are read after the image, two a word: 32 words more for the
+// 64 pixels, a third DMA burst of 4 + 32 PCI clocks after the two of the
+// image (RcBoardConfig::tail_words).
+TEST(RaycastTiming, TheValuesAreReadAfterTheImage) {
+  HandTiles src({{Op(10), Op(0, {0}), Op(0, {8}), Op(5, {2048}), Op(2)}});
+  sim::RcBoardConfig c;
+  c.core = false;
+  c.clock_hz = 100e6;
+  c.host_burst_overhead_s = 0;
+  c.tail_words = 32;
+  sim::RcFrameTiming t;
+  host::RunInSystemc([&] { t = sim::RunRaycastFrame(c, src); });
+  EXPECT_EQ(t.render_clocks, 75u);
+  EXPECT_EQ(t.bus_words, 160u);
+  EXPECT_EQ(t.bus_bursts, 3u);
+  EXPECT_NEAR(t.frame_seconds, 0.75e-6 + (2 * 68 + 36) / (100e6 / 3), 1e-12);
+}
+
 TEST(RaycastTiming, TwoPipelinesShareTheSdram) {
   // Two tiles, each a miss to its own bank: on one pipeline one after the
   // other; on two side by side, the second request queued behind the first

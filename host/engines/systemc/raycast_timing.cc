@@ -256,7 +256,11 @@ RaycastFrame ModelRaycastFrame(const Volume& vol, const MapTable& map,
   c.refresh_ns = o.refresh_ns;
   c.first_refresh_due = o.first_refresh_due;
   // MIP's values: the writer's third word a pixel (vrc_rc_top WrValue).
-  if (p.mode != RenderMode::kComposite && p.want_values) c.pixel_clocks = 3;
+  // and the host reads them after the image, two a word.
+  if (p.mode != RenderMode::kComposite && p.want_values) {
+    c.pixel_clocks = 3;
+    c.tail_words = (view.geo->pixels() + 1) / 2;
+  }
   // Shading: the gradient's 7 cells a sample and its 23 stages; the
   // reflectance map's second table read.
   if (p.mode == RenderMode::kComposite && p.shaded()) {
