@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "host/analysis/bench_angle.h"
 
+#include <atomic>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "host/core/auto_map.h"
@@ -75,7 +77,52 @@ std::vector<AngleBenchRow> RunAngleBench(const std::vector<BenchScene>& scenes,
   return rows;
 }
 
-std::string AngleBenchText(const std::vector<AngleBenchRow>& rows) {
+SideBySide RunSideBySide(const BenchScene& sc, double az, double el,
+                         const AngleBenchOptions& o) {
+  RenderParams q;
+  q.datapath = {kStandardBits, Rounding::kTrunc};
+  q.view = BasisFromAngles(az, el);
+  q.skip = false;
+  q.threads = 1;
+  const std::unique_ptr<Renderer> first = MakeSoftwareRenderer();
+  const std::unique_ptr<Renderer> second = MakeSoftwareRenderer();
+  const auto render = [&](Renderer& e) { e.Render(*sc.volume, sc.map, q); };
+  render(*first);  // warm: the volume in the caches, the pool's threads
+  render(*second);
+  std::vector<double> alone, side, ratio;
+  for (int round = 0; round < std::max(1, o.runs); ++round) {
+    const double a = TimeBatch([&] { render(*first); }, o.batch_seconds);
+    // Side by side: both start together and time their own batch.
+    std::atomic<int> ready{0};
+    double other = 0;
+    std::thread t([&] {
+      ready.fetch_add(1);
+      while (ready.load() < 2) {
+      }
+      other = TimeBatch([&] { render(*second); }, o.batch_seconds);
+    });
+    ready.fetch_add(1);
+    while (ready.load() < 2) {
+    }
+    const double mine = TimeBatch([&] { render(*first); }, o.batch_seconds);
+    t.join();
+    const double b = (mine + other) / 2;
+    alone.push_back(a);
+    side.push_back(b);
+    ratio.push_back(b / a);
+  }
+  SideBySide r;
+  r.scene = sc.name;
+  r.az = az;
+  r.el = el;
+  r.alone_seconds = Median(alone);
+  r.side_seconds = Median(side);
+  r.over_alone = Median(ratio);
+  r.floor = r.over_alone / 2;
+  return r;
+}
+
+std::string AngleBenchText(const std::vector<AngleBenchRow>& rows, const SideBySide& machine) {
   std::string s;
   char buf[256];
   std::snprintf(buf, sizeof buf,
@@ -160,6 +207,15 @@ std::string AngleBenchText(const std::vector<AngleBenchRow>& rows) {
   if (worst_threads > 0) {
     verdict("two threads against one", worst_threads, at_threads, worst_threads <= 0.6,
             "2/1 <= 0.6 where 1 thread takes over 1 ms");
+  }
+  if (machine.over_alone > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "  the machine: two one-thread renders side by side (%s at %g,%g, brute "
+                  "force) each took %.3f of one alone (%.3f ms against %.3f ms), so a "
+                  "render on two threads can reach about %.3f of one at best in this run\n",
+                  machine.scene.c_str(), machine.az, machine.el, machine.over_alone,
+                  machine.side_seconds * 1e3, machine.alone_seconds * 1e3, machine.floor);
+    s += buf;
   }
   return s;
 }

@@ -42,9 +42,31 @@ struct AngleBenchOptions {
 // every render, as in a one-shot `vrc render` or a Python render.
 std::vector<AngleBenchRow> RunAngleBench(const std::vector<BenchScene>& scenes,
                                          const AngleBenchOptions& o);
+// What the machine lets two threads do: two one-thread renders of the same
+// scene and view side by side (each its own engine, on its own thread,
+// started together) against one alone, batch by batch in turns. Where the
+// two processors share a core, caches or memory, or the host takes time
+// from one of them, each render side by side takes longer than alone, and
+// a render split over two threads can take no less than about half that:
+// `floor` = over_alone / 2.
+struct SideBySide {
+  std::string scene;
+  double az = 0, el = 0;
+  double alone_seconds = 0, side_seconds = 0;  // medians of the rounds' batches
+  double over_alone = 0;                       // median of the rounds' side / alone
+  double floor = 0;                            // over_alone / 2
+};
+// `scene` brute force at 12 bits, one thread each, `o.runs` rounds of
+// `o.batch_seconds` batches.
+SideBySide RunSideBySide(const BenchScene& scene, double az, double el,
+                         const AngleBenchOptions& o);
+
 // The printed table, with the targets: skipping at most 1.03 of brute
-// force; two threads at most 0.6 of one where one takes over 1 ms.
-std::string AngleBenchText(const std::vector<AngleBenchRow>& rows);
+// force; two threads at most 0.6 of one where one takes over 1 ms. With
+// `machine` (over_alone > 0), what two threads can reach on this machine,
+// after the two threads' verdict.
+std::string AngleBenchText(const std::vector<AngleBenchRow>& rows,
+                           const SideBySide& machine = SideBySide());
 
 }  // namespace vrc::host
 

@@ -161,7 +161,17 @@ void RunAngles(const BenchArgs& a, const std::string& data_dir,
   host::ProgressBar bar("bench angles");
   ao.progress = bar.Callback();
   const std::vector<host::AngleBenchRow> rows = host::RunAngleBench(scenes, ao);
-  std::printf("%s", host::AngleBenchText(rows).c_str());
+  // What two threads can reach here: the heaviest scene (the walnut's gray
+  // map where the data has it) at the first angle, two renders side by side.
+  host::SideBySide machine;
+  if (!scenes.empty()) {
+    const host::BenchScene* heavy = &scenes.front();
+    for (const host::BenchScene& s : scenes) {
+      if (s.name == "walnut") heavy = &s;
+    }
+    machine = host::RunSideBySide(*heavy, ao.angles.front().first, ao.angles.front().second, ao);
+  }
+  std::printf("%s", host::AngleBenchText(rows, machine).c_str());
   if (a.out.empty()) return;
   nlohmann::json j = nlohmann::json::array();
   for (const host::AngleBenchRow& r : rows) {
@@ -175,6 +185,15 @@ void RunAngles(const BenchArgs& a, const std::string& data_dir,
                  {"samples_visited", r.samples_visited},
                  {"over_brute", r.over_brute},
                  {"over_one_thread", r.over_one_thread}});
+  }
+  if (machine.over_alone > 0) {
+    j.push_back({{"scene", machine.scene},
+                 {"view", {machine.az, machine.el}},
+                 {"side_by_side", true},
+                 {"alone_seconds", machine.alone_seconds},
+                 {"side_seconds", machine.side_seconds},
+                 {"over_alone", machine.over_alone},
+                 {"floor", machine.floor}});
   }
   std::filesystem::create_directories(a.out);
   const std::string text = j.dump(2) + "\n";

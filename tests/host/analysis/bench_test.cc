@@ -144,6 +144,44 @@ TEST(Bench, AngleVerdictsNameTheWorstRow) {
   EXPECT_NE(text.find("worst 0.700 (walnut_auto at 35,25 on 2 threads): MISSED"),
             std::string::npos)
       << text;
+  EXPECT_EQ(text.find("the machine:"), std::string::npos) << text;
+  // With the machine's side-by-side figure: what two threads can reach.
+  SideBySide m;
+  m.scene = "walnut";
+  m.az = 35;
+  m.el = 25;
+  m.alone_seconds = 0.005;
+  m.side_seconds = 0.006;
+  m.over_alone = 1.2;
+  m.floor = 0.6;
+  text = AngleBenchText(rows, m);
+  EXPECT_NE(text.find("the machine: two one-thread renders side by side (walnut at 35,25, "
+                      "brute force) each took 1.200 of one alone (6.000 ms against 5.000 "
+                      "ms), so a render on two threads can reach about 0.600 of one"),
+            std::string::npos)
+      << text;
+}
+
+// Two one-thread renders side by side: each batch measured, the ratio the
+// median of the rounds', the floor half of it.
+TEST(Bench, SideBySideTimesTwoRendersAtOnce) {
+  SphereOptions so;
+  so.dims = {32, 32, 32};
+  so.radius = 10;
+  const BenchScene a{"sphere", std::make_shared<Volume>(GenerateSphere(so)),
+                     PresetMap("gray", 16)};
+  AngleBenchOptions o;
+  o.runs = 3;
+  o.batch_seconds = 0.01;
+  const SideBySide r = RunSideBySide(a, 35, 25, o);
+  EXPECT_EQ(r.scene, "sphere");
+  EXPECT_EQ(r.az, 35);
+  EXPECT_GT(r.alone_seconds, 0);
+  EXPECT_GT(r.side_seconds, 0);
+  // Two renders at once are not 20 times faster or slower than one.
+  EXPECT_GT(r.over_alone, 0.05);
+  EXPECT_LT(r.over_alone, 20);
+  EXPECT_DOUBLE_EQ(r.floor, r.over_alone / 2);
 }
 
 TEST(Bench, FreshRowsSayWhetherTwoThreadsHelp) {
