@@ -371,8 +371,12 @@ TEST(ViewRender, LeapingIsExactOnRandomScenes) {
     brute_p.axis_views = fast_p.axis_views = false;
     const RenderResult brute = MakeSoftwareRenderer()->Render(vol, map, brute_p);
     // Every third scene with the lookups forced on (VRC_VIEW_LOOKUPS), so
-    // that they are taken whatever the estimate says.
+    // that they are taken whatever the estimate says, and every sixth (on
+    // the vector paths) forced off, so that the other count occurs whatever
+    // the estimates of a seed's scenes say (seed 4116507516 on AVX2 drew 24
+    // scenes whose estimates all took them); the rest as estimated.
     if (t % 3 == 1) setenv("VRC_VIEW_LOOKUPS", "always", 1);
+    if (t % 6 == 2) setenv("VRC_VIEW_LOOKUPS", "never", 1);
     const RenderResult fast = MakeSoftwareRenderer()->Render(vol, map, fast_p);
     unsetenv("VRC_VIEW_LOOKUPS");
     ASSERT_EQ(fast.accum.data, brute.accum.data) << what;
