@@ -369,7 +369,7 @@ VRC_AVX2 uint64_t ShadeRowT(const Job& j, uint32_t v,
 // into a row of maxima, 16 at a time; along x each ray's contiguous run.
 // MinIP takes the largest of 65535 less each value. Every sample is read, as
 // fast as memory streams (no skipping by value here: it would cost more
-// than it saves on a stream).
+// than it saves on a stream), except where j.empty is given (ModeRowSkip).
 VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
   const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
   __m256i m = _mm256_setzero_si256();
@@ -387,27 +387,106 @@ VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
   return r;
 }
 
+// q[u] = max(q[u], p[u] ^ f) for u < len: one sample plane's row (or part)
+// into a row of maxima, 16 lanes at a time.
+VRC_AVX2_INLINE void RowMax(const uint16_t* p, uint16_t* q, uint32_t len, uint16_t f) {
+  const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
+  uint32_t u = 0;
+  for (; u + 16 <= len; u += 16) {
+    __m256i* d = reinterpret_cast<__m256i*>(q + u);
+    const __m256i x = _mm256_xor_si256(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip);
+    _mm256_storeu_si256(d, _mm256_max_epu16(_mm256_loadu_si256(d), x));
+  }
+  for (; u < len; ++u) q[u] = std::max<uint16_t>(q[u], p[u] ^ f);
+}
+
+// Row v of a MIP / MinIP of the picture (no values wanted) along an axis,
+// leaving out the samples of the blocks j.empty shows empty: those of
+// ModeSkipMap's map, as the AVX-512 rows (ModeRowSkip16) and the scalar
+// rays (MipAxisRow) do, so that a ray ends cleared where it read no sample
+// and otherwise with the entry of the largest it read (docs/DATAPATH.md,
+// "MIP and MinIP", the picture alone). Along y or z (u along x) each block
+// layer of k takes its runs of kept blocks along u, plane by plane; along x
+// each ray its runs of kept blocks along k. The samples read.
+template <bool kMax>
+VRC_AVX2 uint64_t ModeRowSkip(const Job& j, uint32_t v) {
+  const RayGeometry& g = *j.g;
+  const uint32_t width = g.u1 - g.u0;
+  const uint16_t f = kMax ? 0 : 0xffff;
+  thread_local std::vector<uint16_t> row;
+  thread_local std::vector<uint8_t> took;
+  row.assign(width, 0);
+  took.assign(width, 0);
+  const int ka = g.dir.axis, ua = g.dir.u_axis(), va = g.dir.v_axis();
+  const uint64_t bv = v / kBlockEdge;  // the row's blocks on the v axis
+  const uint32_t kb0 = g.k0 / kBlockEdge, kb1 = (g.k1 - 1) / kBlockEdge;
+  const uint32_t ub0 = g.u0 / kBlockEdge, ub1 = (g.u1 - 1) / kBlockEdge;
+  // The blocks' flags (Index order) and each axis's stride among them.
+  const uint8_t* empty = j.empty->flags().data();
+  const std::array<uint32_t, 3>& nb = j.empty->blocks().blocks();
+  const std::array<uint64_t, 3> bs = {1, nb[0], uint64_t{nb[0]} * nb[1]};
+  uint64_t count = 0;
+  // The order of a ray's samples does not matter to its extreme: k upwards.
+  const uint16_t* base = j.vox + int64_t{v} * g.sv;
+  if (g.su == 1) {
+    thread_local std::vector<std::array<uint32_t, 2>> runs;  // [u, u end)
+    for (uint32_t kb = kb0; kb <= kb1; ++kb) {
+      // u along x: the row of blocks is contiguous in the flags.
+      const uint8_t* e = empty + bv * bs[va] + uint64_t{kb} * bs[ka];
+      runs.clear();
+      for (uint32_t ub = ub0; ub <= ub1; ++ub) {
+        if (e[ub]) continue;
+        const uint32_t first = ub;
+        while (ub < ub1 && !e[ub + 1]) ++ub;
+        const uint32_t a = std::max(g.u0, first * kBlockEdge);
+        const uint32_t b = std::min(g.u1, (ub + 1) * kBlockEdge);
+        runs.push_back({a - g.u0, b - g.u0});
+        std::fill(took.begin() + (a - g.u0), took.begin() + (b - g.u0), 1);
+      }
+      if (runs.empty()) continue;
+      const uint32_t lo = std::max(g.k0, kb * kBlockEdge);
+      const uint32_t hi = std::min(g.k1, (kb + 1) * kBlockEdge);
+      for (uint32_t k = lo; k < hi; ++k) {
+        const uint16_t* p = base + int64_t{k} * g.sk + g.u0;
+        for (const auto& r : runs) RowMax(p + r[0], row.data() + r[0], r[1] - r[0], f);
+      }
+      for (const auto& r : runs) count += uint64_t{r[1] - r[0]} * (hi - lo);
+    }
+  } else {
+    // Along x: each ray's kept runs of k, contiguous.
+    for (uint32_t u = g.u0; u < g.u1; ++u) {
+      const uint8_t* e = empty + bv * bs[va] + uint64_t{u / kBlockEdge} * bs[ua];
+      const uint16_t* ray = base + int64_t{u} * g.su;
+      uint32_t r = 0;
+      for (uint32_t kb = kb0; kb <= kb1; ++kb) {
+        if (e[kb * bs[ka]]) continue;
+        const uint32_t lo = std::max(g.k0, kb * kBlockEdge);
+        while (kb < kb1 && !e[(kb + 1) * bs[ka]]) ++kb;  // the next kept blocks too
+        const uint32_t hi = std::min(g.k1, (kb + 1) * kBlockEdge);
+        r = std::max(r, RunMax(ray + int64_t{lo} * g.sk, hi - lo, f));
+        count += hi - lo;
+        took[u - g.u0] = 1;
+      }
+      row[u - g.u0] = static_cast<uint16_t>(r);
+    }
+  }
+  WriteModeRowTook(j, v, g.u0, row, took, f);
+  return count;
+}
+
 template <bool kMax>
 VRC_AVX2 uint64_t ModeRowT(const Job& j, uint32_t v) {
+  if (j.empty) return ModeRowSkip<kMax>(j, v);
   const RayGeometry& g = *j.g;
   const int64_t step = g.Step();
   const uint32_t len = g.samples_per_ray(), width = g.u1 - g.u0;
   const uint16_t f = kMax ? 0 : 0xffff;
-  const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
   thread_local std::vector<uint16_t> row;
   row.assign(width, 0);
   if (g.su == 1) {
     const uint16_t* p = j.vox + g.FirstSample(g.u0, v);
-    for (uint32_t i = 0; i < len; ++i, p += step) {
-      uint32_t u = 0;
-      for (; u + 16 <= width; u += 16) {
-        __m256i* q = reinterpret_cast<__m256i*>(row.data() + u);
-        const __m256i x = _mm256_xor_si256(
-            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip);
-        _mm256_storeu_si256(q, _mm256_max_epu16(_mm256_loadu_si256(q), x));
-      }
-      for (; u < width; ++u) row[u] = std::max<uint16_t>(row[u], p[u] ^ f);
-    }
+    for (uint32_t i = 0; i < len; ++i, p += step) RowMax(p, row.data(), width, f);
   } else {
     for (uint32_t u = 0; u < width; ++u) {
       const uint16_t* ray = j.vox + g.FirstSample(g.u0 + u, v);

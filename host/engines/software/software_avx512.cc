@@ -765,9 +765,7 @@ VRC_AVX512 uint64_t ModeRowSkip16(const Job& j, uint32_t v) {
       row[u - g.u0] = static_cast<uint16_t>(r);
     }
   }
-  for (uint32_t u = 0; u < width; ++u) {
-    j.out->set(g.u0 + u, v, took[u] ? ModeAccum(j.dp, j.lut[row[u] ^ f]) : Accum{});
-  }
+  WriteModeRowTook(j, v, g.u0, row, took, f);
   return count;
 }
 

@@ -357,13 +357,15 @@ struct ShadedJob {
   RenderMode mode = RenderMode::kComposite;
   ShadeStage stage;                      // composite: the shading stage
   const GradientVolume* grad = nullptr;  // composite: the voxels' gradients
-  const EmptySpace* empty = nullptr;     // composite along an axis: skipping
+  // Composite along an axis: skipping; MIP along an axis, the picture
+  // alone: the blocks of ModeSkipMap's map (values null).
+  const EmptySpace* empty = nullptr;
   const MinMaxBlocks* blocks = nullptr;  // MIP along an axis: skipping by value
   const NeighbourBounds* bounds = nullptr;  // MIP at an angle: the same
   bool skip = false;                     // MIP: skipping and the stop at m = top
   uint32_t top = 0;                      // 2^r - 1
   AccumImage* out = nullptr;
-  std::vector<uint16_t>* values = nullptr;  // MIP: m per pixel
+  std::vector<uint16_t>* values = nullptr;  // MIP: m per pixel (null: not wanted)
 };
 
 // One shaded composite sample: entry `e` of the sample's value, its

@@ -79,16 +79,6 @@ Isa ChooseIsa() { return Isa::kScalar; }
 
 #endif  // VRC_HAVE_X86
 
-// Whether the rows of a MIP / MinIP along an axis skip the blocks of
-// ModeSkipMap's map (the AVX-512 rows, software_avx512.cc's ModeRowSkip16).
-bool ModeRowsSkip() {
-#if VRC_HAVE_X86
-  return ChooseIsa() == Isa::kAvx512;
-#else
-  return false;
-#endif
-}
-
 // Renders the rows of `j` on the pool; the number of samples composited.
 uint64_t RenderRows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
@@ -167,12 +157,13 @@ class SoftwareRenderer : public Renderer {
     res.stats.lossy = stop.lossy;
     const bool mode = p.mode != RenderMode::kComposite;
     // A MIP reads every sample along an axis (a stream: software_avx2.cc),
-    // unless only its picture is wanted: then the AVX-512 rows leave out the
-    // blocks whose voxels all lie in the map's transparent bottom (MinIP:
-    // top), the blocks ModeSkipMap's map makes empty.
+    // unless only its picture is wanted: then the rows (AVX2's ModeRowSkip,
+    // AVX-512's ModeRowSkip16; the scalar rays' MipAxisRow alike) leave out
+    // the blocks whose voxels all lie in the map's transparent bottom
+    // (MinIP: top), the blocks ModeSkipMap's map makes empty.
     RenderParams q = p;
     std::shared_ptr<const MapTable> mode_map;
-    if (mode && p.skip && !p.want_values && ModeRowsSkip()) {
+    if (mode && p.skip && !p.want_values) {
       mode_map = ModeSkipMap(map, p.mode, nullptr);
     }
     if (mode) q.skip = mode_map != nullptr;

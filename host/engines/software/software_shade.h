@@ -118,6 +118,18 @@ inline uint64_t WriteModeRow(const Job& j, uint32_t v, uint32_t u0,
   return uint64_t{len} * row.size();
 }
 
+// Writes row v of a MIP / MinIP of the picture along an axis that left out
+// the blocks of ModeSkipMap's map: pixels u0 .. u0 + width - 1, each ray's
+// largest value row[u] read (MinIP: of 65535 less each, flip = 0xffff)
+// where took[u] is set, else cleared (it read no sample); no values.
+inline void WriteModeRowTook(const Job& j, uint32_t v, uint32_t u0,
+                             const std::vector<uint16_t>& row,
+                             const std::vector<uint8_t>& took, uint16_t flip) {
+  for (uint32_t u = 0; u < row.size(); ++u) {
+    j.out->set(u0 + u, v, took[u] ? ModeAccum(j.dp, j.lut[row[u] ^ flip]) : Accum{});
+  }
+}
+
 #if VRC_HAVE_X86
 
 // The vector paths of a shaded or MIP / MinIP render (j.shade set): row v

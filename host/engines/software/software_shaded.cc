@@ -13,7 +13,9 @@
 // MIP / MinIP: each ray keeps the largest (smallest) sample value m and
 // ends as one sample of m's entry on a cleared ray. Skipping is by value: a
 // block (at an angle, with its + neighbours) whose values cannot beat m is
-// left out, and a ray stops once m is 2^r - 1 (MinIP: 0).
+// left out, and a ray stops once m is 2^r - 1 (MinIP: 0). Of the picture
+// alone along an axis, so is a block of ModeSkipMap's map (the map's
+// transparent bottom, MinIP top), as in the vector rows.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -72,6 +74,9 @@ uint64_t MipAxisRow(const ShadedJob& j, const RayGeometry& g, uint32_t v) {
       if (j.blocks) {
         b[ka] = kb;
         const uint64_t i = j.blocks->Index(b[0], b[1], b[2]);
+        // The picture alone: a block of the map's transparent bottom
+        // (MinIP: top) cannot make the ray anything but cleared.
+        if (j.empty && j.empty->Empty(i)) continue;
         if (ray.CannotChange(j.blocks->min(i), j.blocks->max(i))) continue;
       }
       const int64_t lo = std::max(g.k0, kb * kBlockEdge);
@@ -84,7 +89,7 @@ uint64_t MipAxisRow(const ShadedJob& j, const RayGeometry& g, uint32_t v) {
       }
     }
     j.out->set(u, v, ray.Result(j.dp, j.lut));
-    (*j.values)[uint64_t{v} * g.width + u] = static_cast<uint16_t>(ray.m);
+    if (j.values) (*j.values)[uint64_t{v} * g.width + u] = static_cast<uint16_t>(ray.m);
   }
   return count;
 }
@@ -177,8 +182,18 @@ RenderResult RenderShaded(const Volume& vol, const MapTable& map, const RenderPa
       const RayGeometry g(vol, p.dir, p.bbox);
       j.blocks = blocks.get();
       res.accum = AccumImage(g.width, g.height, p.datapath.bits);
-      res.values.assign(uint64_t{g.width} * g.height, 0);
-      j.values = &res.values;
+      // The picture alone: the blocks of ModeSkipMap's map are left out too
+      // (as the vector rows do), and m is not known, so no values.
+      std::shared_ptr<const MapTable> mode_map;
+      if (blocks && !p.want_values) mode_map = ModeSkipMap(map, p.mode);
+      std::unique_ptr<EmptySpace> mode_empty;
+      if (mode_map) {
+        mode_empty = std::make_unique<EmptySpace>(*blocks, *mode_map);
+        j.empty = mode_empty.get();
+      } else {
+        res.values.assign(uint64_t{g.width} * g.height, 0);
+        j.values = &res.values;
+      }
       ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) { visited += MipAxisRow(j, g, g.v0 + i); });
       res.stats.samples_total = g.samples_total();
     }

@@ -414,6 +414,33 @@ TEST(ShadeSimd, ABallInEmptySpaceSkipsExactlyShaded) {
 namespace vrc::host {
 namespace {
 
+// The voxels of `box` (empty: the volume) in the blocks of kBlockEdge^3
+// (whole blocks from the origin) whose largest voxel is at least `cut`
+// (MinIP: whose smallest is at most 4095 - cut): the samples a MIP of the
+// picture along an axis reads when it leaves out the map's transparent
+// bottom 0 .. cut - 1 (MinIP: top) and nothing else.
+uint64_t KeptVoxels(const Volume& vol, BBox box, uint32_t cut, bool minip) {
+  if (box.empty()) box = BBox::Whole(vol);
+  const uint32_t bx = (vol.dim(0) + kBlockEdge - 1) / kBlockEdge;
+  const uint32_t by = (vol.dim(1) + kBlockEdge - 1) / kBlockEdge;
+  const uint32_t bz = (vol.dim(2) + kBlockEdge - 1) / kBlockEdge;
+  std::vector<uint8_t> kept(uint64_t{bx} * by * bz, 0);
+  auto block = [&](uint32_t x, uint32_t y, uint32_t z) {
+    return x / kBlockEdge + bx * (y / kBlockEdge + uint64_t{by} * (z / kBlockEdge));
+  };
+  for (uint32_t z = 0; z < vol.dim(2); ++z)
+    for (uint32_t y = 0; y < vol.dim(1); ++y)
+      for (uint32_t x = 0; x < vol.dim(0); ++x) {
+        const uint32_t s = vol.at(x, y, z);
+        if (minip ? s <= 4095 - cut : s >= cut) kept[block(x, y, z)] = 1;
+      }
+  uint64_t n = 0;
+  for (uint32_t z = box.lo[2]; z < box.hi[2]; ++z)
+    for (uint32_t y = box.lo[1]; y < box.hi[1]; ++y)
+      for (uint32_t x = box.lo[0]; x < box.hi[0]; ++x) n += kept[block(x, y, z)];
+  return n;
+}
+
 // MIP and MinIP of the picture alone (want_values false) skip the blocks
 // in the map's transparent range at the bottom (MinIP: top) of the table:
 // small balls of random values in noisy empty space, a map transparent
@@ -495,6 +522,29 @@ TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
       EXPECT_LE(axis_picture.stats.samples_visited, axis_all.stats.samples_visited) << at;
       axis_skipped = axis_skipped ||
                      axis_picture.stats.samples_visited < axis_all.stats.samples_visited;
+      // Against brute force (skipping off, every sample read) and the
+      // contract read literally, integer for integer.
+      a.skip = false;
+      const RenderResult axis_brute = engine->Render(vol, map, a);
+      a.skip = true;
+      EXPECT_EQ(axis_brute.stats.samples_visited, axis_brute.stats.samples_total) << at;
+      ExpectSame(axis_picture.accum, axis_brute.accum, at + " against brute force");
+      ExpectSame(axis_picture.accum, AxisReference(vol, map, Scene{nullptr, a.mode}, a),
+                 at + " against the contract");
+      // Every path leaves out the transparent bottom's blocks: the vector
+      // rows read exactly the box's voxels in the other blocks; the scalar
+      // rays at most those (they skip by value and stop at 2^r - 1 too).
+      const uint64_t kept = KeptVoxels(vol, a.bbox, cut, minip);
+      const uint64_t visited = axis_picture.stats.samples_visited;
+      if (std::string(SoftwareIsaName()) == "scalar") {
+        EXPECT_LE(visited, kept) << at;
+      } else {
+        EXPECT_EQ(visited, kept) << at;
+      }
+      // Far below the total: the blocks below the layer (48 of 79 and more
+      // voxels on the axis) are empty but where the small balls lie.
+      EXPECT_LT(visited, axis_picture.stats.samples_total * 6 / 10)
+          << at << ": read " << visited << " of " << axis_picture.stats.samples_total;
       if (d.axis == 2 && !d.negative) {  // a view along z (the axis path)
         a.dir = Direction{};
         a.view = BasisFromAngles(0, 0);
@@ -507,9 +557,9 @@ TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
   if (std::string(SoftwareIsaName()) != "scalar") {
     EXPECT_TRUE(skipped_some);
   }
-  if (std::string(SoftwareIsaName()) == "avx512") {
-    EXPECT_TRUE(axis_skipped);  // ModeRowSkip16 (software_avx512.cc)
-  }
+  // ModeRowSkip16 (software_avx512.cc), ModeRowSkip (software_avx2.cc),
+  // MipAxisRow (software_shaded.cc).
+  EXPECT_TRUE(axis_skipped);
 }
 
 }  // namespace
