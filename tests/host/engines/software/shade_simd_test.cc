@@ -474,8 +474,16 @@ TEST(ShadeSimd, MipOfThePictureSkipsTheTransparentBottomExactly) {
                                                   : w >= 48 ? cut + rng() % 50
                                                             : rng() % 200);
         }
-    for (int b = 0; b < 2; ++b) {
-      const double cx = rng() % 40, cy = rng() % 40, cz = rng() % 40, r = 3 + rng() % 5;
+    // Two balls low on every axis, and two in the noise at the corners of
+    // the other two axes, far and near: across the layers they make a
+    // ray's (or a row's) last or first block the only one it keeps.
+    for (int b = 0; b < 4; ++b) {
+      double c[3];
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t edge = rng() % 3;
+        c[i] = b < 2 || i == axis ? rng() % 40 : b == 2 ? vol.dim(i) - 1 - edge : edge;
+      }
+      const double cx = c[0], cy = c[1], cz = c[2], r = 3 + rng() % 5;
       for (uint32_t z = 0; z < vol.dim(2); ++z)
         for (uint32_t y = 0; y < vol.dim(1); ++y)
           for (uint32_t x = 0; x < n; ++x)
