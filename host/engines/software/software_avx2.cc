@@ -388,7 +388,8 @@ VRC_AVX2_INLINE uint32_t RunMax(const uint16_t* p, uint32_t len, uint16_t f) {
 }
 
 // q[u] = max(q[u], p[u] ^ f) for u < len: one sample plane's row (or part)
-// into a row of maxima, 16 lanes at a time.
+// into a row of maxima, 16 lanes at a time, then 8 (a block's row: the
+// runs ModeRowSkip takes are mostly multiples of 8).
 VRC_AVX2_INLINE void RowMax(const uint16_t* p, uint16_t* q, uint32_t len, uint16_t f) {
   const __m256i flip = _mm256_set1_epi16(static_cast<int16_t>(f));
   uint32_t u = 0;
@@ -397,6 +398,13 @@ VRC_AVX2_INLINE void RowMax(const uint16_t* p, uint16_t* q, uint32_t len, uint16
     const __m256i x = _mm256_xor_si256(
         _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u)), flip);
     _mm256_storeu_si256(d, _mm256_max_epu16(_mm256_loadu_si256(d), x));
+  }
+  if (u + 8 <= len) {
+    __m128i* d = reinterpret_cast<__m128i*>(q + u);
+    const __m128i x = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + u)),
+                                    _mm256_castsi256_si128(flip));
+    _mm_storeu_si128(d, _mm_max_epu16(_mm_loadu_si128(d), x));
+    u += 8;
   }
   for (; u < len; ++u) q[u] = std::max<uint16_t>(q[u], p[u] ^ f);
 }
