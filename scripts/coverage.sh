@@ -35,6 +35,14 @@
 #                (random streams against the C++ reference, counters, protocol
 #                errors, the whole SDRAM) on models with coverage
 #                (scripts/raycast_cache_check.sh, VRC_CACHE_COVERAGE)
+#   rc_fpga      the ray-casting pipeline's FPGA build (rtl/fpga/vrc_rc_fpga_*.sv:
+#                the UP5K wrapper at Part 0, 1 and 2 with the iCE40 primitives'
+#                stand-ins, tests/cross_sim/vrc_rc_fpga_cov_top.sv and
+#                vrc_ice40_sim.sv), driven by its clock, SPI frames and the
+#                SDRAM chip model; every pixel's accumulators, the cache's
+#                counters and the front end's signature checked against
+#                host/core (tests/cross_sim/rc_fpga_main.cc, CTest
+#                verif_rc_fpga without coverage), B = VRC_COV_RC_FPGA_BITS
 #
 # All coverage files merge into one report (scripts/coverage_report.py): a
 # point of a source file is covered when any harness covers it at any width.
@@ -54,10 +62,10 @@
 #        VRC_COV_FPGA_WIDTHS (default 12), VRC_COV_FPGA_RAYS (default 40: every
 #        transfer is an SPI frame of some 500 clocks), VRC_SEED,
 #        VRC_COV_HARNESSES (default "single interleaved improved fpga raycast
-#        raycast_cache";
+#        raycast_cache rc_fpga";
 #        a subset leaves files out of the scope, and the report fails on them),
 #        VRC_COV_RC_BITS (default 12: the raycast harness's widths, each one
-#        of the build's VRC_COVERAGE_WIDTHS)
+#        of the build's VRC_COVERAGE_WIDTHS), VRC_COV_RC_FPGA_BITS (default 12)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -68,7 +76,8 @@ rays="${VRC_COV_RAYS:-300}"
 fpga_widths="${VRC_COV_FPGA_WIDTHS:-12}"
 fpga_rays="${VRC_COV_FPGA_RAYS:-40}"
 seed="${VRC_SEED:-$(date +%s)}"
-harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga raycast raycast_cache}"
+harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga raycast raycast_cache rc_fpga}"
+rc_fpga_bits="${VRC_COV_RC_FPGA_BITS:-12}"
 rc_bits="${VRC_COV_RC_BITS:-12}"
 mkdir -p "$out"
 
@@ -80,8 +89,8 @@ for tool in verilator verilator_coverage python3; do
 done
 for h in $harnesses; do
   case "$h" in
-    single|interleaved|improved|fpga|raycast|raycast_cache) ;;
-    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga, raycast, raycast_cache)" >&2
+    single|interleaved|improved|fpga|raycast|raycast_cache|rc_fpga) ;;
+    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga, raycast, raycast_cache, rc_fpga)" >&2
        exit 2 ;;
   esac
 done
@@ -184,6 +193,43 @@ run_raycast_cache() {
   dats+=("$dir/dat/merged.dat")
 }
 
+# The ray-casting pipeline's FPGA build: tests/cross_sim/rc_fpga_main.cc on
+# a coverage model of vrc_rc_fpga_cov_top (the sources as the CTest's,
+# tests/cross_sim/CMakeLists.txt), linked against the build's host/core and
+# SDRAM chip model.
+run_rc_fpga() {
+  local dir="$out/rc_fpga" w obj src=() f lib
+  mkdir -p "$dir"
+  lib="$(cd "$build" && pwd)"
+  nice -n 10 cmake --build "$build" --target vrc_core vrc_sdram -j 2 > "$dir/lib_build.log" 2>&1 || {
+    tail -n 30 "$dir/lib_build.log" >&2; echo "coverage: rc_fpga: vrc_core or vrc_sdram does not build" >&2; exit 1; }
+  src=("$tests/vrc_rc_fpga_cov.vlt" "$rtl/vrc.vlt" "$rtl/fpga/vrc_rc_fpga.vlt" "${core_files[@]}")
+  for f in raycast/vrc_rc_raygen raycast/vrc_rc_lerp raycast/vrc_rc_interp raycast/vrc_rc_cache_ram \
+           raycast/vrc_rc_cache_occ raycast/vrc_rc_cache raycast/vrc_rc_sdram raycast/vrc_rc_sdram_check \
+           fpga/vrc_fpga_spi fpga/vrc_rc_fpga_table fpga/vrc_rc_fpga_pipe fpga/vrc_rc_fpga_up5k; do
+    src+=("$rtl/$f.sv")
+  done
+  src+=("$tests/vrc_ice40_sim.sv" "$tests/vrc_rc_fpga_cov_top.sv")
+  for w in $rc_fpga_bits; do
+    obj="$dir/obj_b$w"
+    if ! nice -n 10 verilator --cc --exe --build -j 2 -O1 --coverage-line --coverage-toggle \
+         --assert +define+VRC_ASSERT -GAccWidth="$w" --top-module vrc_rc_fpga_cov_top \
+         --prefix Vrc_fpga_cov -Mdir "$obj" -CFLAGS "-DVRC_COV_BITS=$w -O1 -std=c++17 -I$root" \
+         -LDFLAGS "$lib/host/core/libvrc_core.a $lib/sim/sdram/libvrc_sdram.a -lz -pthread" \
+         -o coverage_model "${src[@]}" "$tests/rc_fpga_main.cc" > "$dir/build_b$w.log" 2>&1; then
+      tail -n 30 "$dir/build_b$w.log" >&2
+      echo "coverage: rc_fpga B=$w: the model does not build (log: $dir/build_b$w.log)" >&2
+      exit 1
+    fi
+    if ! VRC_SEED="$seed" "$obj/coverage_model" "$dir/coverage_b$w.dat" > "$dir/run_b$w.log" 2>&1; then
+      tail -n 30 "$dir/run_b$w.log" >&2
+      echo "coverage: rc_fpga B=$w: the harness failed (a read-back differs, see above)" >&2
+      exit 1
+    fi
+    dats+=("$dir/coverage_b$w.dat")
+  done
+}
+
 mkdir -p "$out/vectors"
 declare -A made
 for h in $harnesses; do
@@ -193,6 +239,10 @@ for h in $harnesses; do
   fi
   if [ "$h" = raycast_cache ]; then
     run_raycast_cache
+    continue
+  fi
+  if [ "$h" = rc_fpga ]; then
+    run_rc_fpga
     continue
   fi
   if [ "$h" = fpga ]; then

@@ -52,3 +52,31 @@ if(12 IN_LIST VRC_RC_WIDTHS)
                    $<TARGET_FILE:rc_xsim_record> ${CMAKE_CURRENT_BINARY_DIR}/rc_xsim)
   set_tests_properties(verif_rc_cross_sim PROPERTIES LABELS "verif;slow" TIMEOUT 2400)
 endif()
+# The ray-casting pipeline's FPGA build simulated (issue 29 items 5-6):
+# rc_fpga_sim drives vrc_rc_fpga_cov_top (vrc_rc_fpga_up5k at Part 0, 1, 2
+# with the iCE40 primitives' stand-ins, tests/cross_sim/vrc_ice40_sim.sv) by
+# its oscillator clock, SPI frames and the SDRAM chip model, and checks every
+# pixel, counter and signature against host/core (rc_fpga_main.cc). make
+# coverage's rc_fpga harness is the same program with coverage.
+file(STRINGS ${PROJECT_SOURCE_DIR}/rtl/vrc_files.f _vrc_rc_fpga_core)
+set(_vrc_rc_fpga_sources ${CMAKE_CURRENT_SOURCE_DIR}/vrc_rc_fpga_cov.vlt
+    ${PROJECT_SOURCE_DIR}/rtl/vrc.vlt ${PROJECT_SOURCE_DIR}/rtl/fpga/vrc_rc_fpga.vlt)
+foreach(f ${_vrc_rc_fpga_core} raycast/vrc_rc_raygen.sv raycast/vrc_rc_lerp.sv
+          raycast/vrc_rc_interp.sv raycast/vrc_rc_cache_ram.sv raycast/vrc_rc_cache_occ.sv
+          raycast/vrc_rc_cache.sv raycast/vrc_rc_sdram.sv raycast/vrc_rc_sdram_check.sv
+          fpga/vrc_fpga_spi.sv fpga/vrc_rc_fpga_table.sv fpga/vrc_rc_fpga_pipe.sv
+          fpga/vrc_rc_fpga_up5k.sv)
+  list(APPEND _vrc_rc_fpga_sources ${PROJECT_SOURCE_DIR}/rtl/${f})
+endforeach()
+list(APPEND _vrc_rc_fpga_sources ${CMAKE_CURRENT_SOURCE_DIR}/vrc_ice40_sim.sv
+     ${CMAKE_CURRENT_SOURCE_DIR}/vrc_rc_fpga_cov_top.sv)
+add_library(vrc_rc_fpga_model STATIC)
+verilate(vrc_rc_fpga_model SOURCES ${_vrc_rc_fpga_sources} TOP_MODULE vrc_rc_fpga_cov_top
+         PREFIX Vrc_fpga_cov VERILATOR_ARGS ${VRC_VERILATOR_ARGS})
+target_link_libraries(vrc_rc_fpga_model PUBLIC Threads::Threads)
+set_target_properties(vrc_rc_fpga_model PROPERTIES SYSTEM ON)
+add_executable(rc_fpga_sim rc_fpga_main.cc)
+target_link_libraries(rc_fpga_sim PRIVATE vrc_rc_fpga_model vrc_core vrc_sdram)
+vrc_warnings(rc_fpga_sim)
+add_test(NAME verif_rc_fpga COMMAND rc_fpga_sim)
+set_tests_properties(verif_rc_fpga PROPERTIES LABELS rtl TIMEOUT 300)
