@@ -242,20 +242,10 @@ Scene MakeScene(std::mt19937& rng, std::array<uint32_t, 3> dims, std::array<uint
   return s;
 }
 
-// A view: BasisFromAngles scaled (U and V by `uv`, D by `dd`; each component
-// kept within the contract's -65536 .. 65536), of `box`.
-vrc::host::ViewGeometry MakeView(const Scene& s, double az, double el, double uv, double dd,
-                                 vrc::host::BBox box) {
-  vrc::host::ViewBasis b = vrc::host::BasisFromAngles(az, el);
-  const auto scale = [](int32_t c, double f) {
-    return static_cast<int32_t>(std::clamp(c * f, -65536.0, 65536.0));
-  };
-  for (int a = 0; a < 3; ++a) {
-    b.u[a] = scale(b.u[a], uv);
-    b.v[a] = scale(b.v[a], uv);
-    b.d[a] = scale(b.d[a], dd);
-  }
-  return vrc::host::ViewGeometry(s.vol, b, box);
+// A view: BasisFromAngles (orthonormal, so that the image covers the box:
+// ViewGeometry projects the box's corners on U, V and D), of `box`.
+vrc::host::ViewGeometry MakeView(const Scene& s, double az, double el, vrc::host::BBox box) {
+  return vrc::host::ViewGeometry(s.vol, vrc::host::BasisFromAngles(az, el), box);
 }
 
 struct Totals {
@@ -350,12 +340,15 @@ class Host {
   // One frame: registers, CTRL (flush and clear counters when `fresh`),
   // START, the pixels against the reference, then the counters.
   void Frame(const Scene& s, const vrc::host::ViewGeometry& g, bool nearest, bool fresh) {
-    const uint64_t c0 = b_.cycles();
+    const uint64_t c0 = b_.cycles(), s0 = t_.samples, k0 = t_.skipped;
+    lit_ = 0;
     Registers(s, g, nearest);
     if (fresh) {
-      b_.WriteReg(p_, kCtrl, 2 | 4 | 8);  // flush, clear counters, clear errors
+      // Flush and clear the errors; the counters are cleared only at the
+      // first frame, so that they count on over the rest.
+      b_.WriteReg(p_, kCtrl, cache_ ? 2 | 8 : 2 | 4 | 8);
+      if (cache_) counted_ = Counts();
       cache_ = std::make_unique<vrc::host::VoxelCacheModel>(s.layout, 3, 3, 3);
-      sig_ = 0;
     }
     b_.WriteReg(p_, kCtrl, 1);
     if (p_ == 2) sig_ = 0;
@@ -390,8 +383,12 @@ class Host {
       }
     }
     ++t_.frames;
-    std::printf("rc_fpga: part %d frame %llu: %ux%u pixels, k %lld..%lld, %llu clocks\n", p_,
+    std::printf("rc_fpga: part %d frame %llu: %ux%u pixels (%llu with A > 0), %llu samples inside "
+                "(%llu skipped), k %lld..%lld, %llu clocks\n", p_,
                 static_cast<unsigned long long>(t_.frames), g.width(), g.height(),
+                static_cast<unsigned long long>(lit_),
+                static_cast<unsigned long long>(t_.samples - s0),
+                static_cast<unsigned long long>(t_.skipped - k0),
                 static_cast<long long>(g.k_lo()), static_cast<long long>(g.k_hi()),
                 static_cast<unsigned long long>(b_.cycles() - c0));
     std::fflush(stdout);
@@ -410,12 +407,19 @@ class Host {
       Expect("STATUS table error after its clear", b_.ReadReg(p_, kCtrl) & kTableErr, 0);
     }
     Expect("pixels out", b_.ReadReg(p_, kPixels), g.pixels());
-    Expect("cache hits", b_.ReadReg(p_, kHits), cache_->hits());
-    Expect("cache misses", b_.ReadReg(p_, kMisses), cache_->misses());
-    Expect("cache bursts", b_.ReadReg(p_, kBursts), cache_->bursts());
+    const std::array<uint64_t, 3> want = Counts();
+    Expect("cache hits", b_.ReadReg(p_, kHits), want[0]);
+    Expect("cache misses", b_.ReadReg(p_, kMisses), want[1]);
+    Expect("cache bursts", b_.ReadReg(p_, kBursts), want[2]);
   }
 
  private:
+  // The counters since the first frame's clear: the earlier volumes' models
+  // (counted_) and this one's.
+  std::array<uint64_t, 3> Counts() const {
+    return {counted_[0] + cache_->hits(), counted_[1] + cache_->misses(),
+            counted_[2] + cache_->bursts()};
+  }
   // The front end's fold of a beat it forwards: {cell z y x 9 bits each,
   // frac z y x, composite, ray end} (vrc_rc_fpga_pipe.sv g_signature).
   void Fold(const Q16Point& pt, bool comp, bool end) {
@@ -453,6 +457,7 @@ class Host {
       throw std::runtime_error(msg);
     }
     ++t_.pixels;
+    lit_ += want.a != 0;
   }
 
   Bench& b_;
@@ -460,7 +465,9 @@ class Host {
   Totals& t_;
   std::vector<uint16_t> occ_;
   std::unique_ptr<vrc::host::VoxelCacheModel> cache_;
+  std::array<uint64_t, 3> counted_{};
   uint32_t sig_ = 0, beat_cell_ = ~0u;
+  uint64_t lit_ = 0;  // pixels of this frame with A > 0
 };
 
 // A view of the basis U, V, D of `box`.
@@ -504,16 +511,16 @@ int main(int argc, char** argv) {
     Host whole(bench, 0, tot);
     whole.PowerUp();
     whole.Load(a);
-    whole.Frame(a, MakeView(a, 30, 20, 1.6, 1.3, Box(98, 86, 68, 109, 97, 79)), false, true);
-    whole.Frame(a, MakeView(a, 215, -35, 1.9, 0.8, Box(99, 87, 69, 108, 96, 78)), true, false);
+    whole.Frame(a, MakeView(a, 30, 20, Box(98, 86, 68, 109, 104, 79)), false, true);
+    whole.Frame(a, MakeView(a, 215, -35, Box(99, 87, 69, 116, 96, 78)), true, false);
     whole.Load(c);
-    whole.Frame(c, MakeView(c, 120, 60, 1.7, 1.1, vrc::host::BBox::Whole(c.vol)), true, true);
+    whole.Frame(c, MakeView(c, 120, 60, vrc::host::BBox::Whole(c.vol)), true, true);
     // Part 1, the back end: the host's beats.
     const Scene d = MakeScene(rng, {7, 6, 5}, {1, 0, 1, 7, 5, 5}, 1, 150, 0x123450);
     Host back(bench, 1, tot);
     back.PowerUp();
     back.Load(d);
-    back.Frame(d, MakeView(d, 300, -15, 2.2, 1.4, vrc::host::BBox::Whole(d.vol)), false, true);
+    back.Frame(d, MakeView(d, 300, -15, vrc::host::BBox::Whole(d.vol)), false, true);
     back.Errors(d);
     // Part 2, the front end: the signature of the beats of random views of
     // two boxes, and of the widest and the tallest images the volume makes
@@ -523,13 +530,20 @@ int main(int argc, char** argv) {
     Host front(bench, 2, tot);
     front.PowerUp();
     front.Load(a);
-    front.Frame(a, MakeView(a, az(rng), el(rng), 1.5, 1.5, Box(96, 80, 64, 128, 112, 100)), false,
+    front.Frame(a, MakeView(a, az(rng), el(rng), Box(96, 80, 64, 128, 112, 100)), false,
                 true);
-    front.Frame(a, MakeView(a, az(rng), el(rng), 1.5, 1.2, Box(27, 29, 19, 60, 62, 54)), true,
+    front.Frame(a, MakeView(a, az(rng), el(rng), Box(27, 29, 19, 60, 62, 54)), true,
                 false);
     const vrc::host::Q16Vec diag = {65536, 65536, 65536}, tiny = {1, 0, 0}, tiny_z = {0, 0, -1};
     front.Frame(a, BasisView(a, diag, tiny, tiny_z, vrc::host::BBox::Whole(a.vol)), false, false);
     front.Frame(a, BasisView(a, tiny_z, diag, tiny, vrc::host::BBox::Whole(a.vol)), true, false);
+    front.Frame(a, BasisView(a, diag, tiny, tiny_z, Box(0, 0, 0, 128, 112, 15)), false, false);
+    front.Frame(a, BasisView(a, tiny_z, diag, tiny, Box(0, 0, 0, 128, 112, 15)), true, false);
+    // Other sizes and boxes (the front end reads no voxel: no upload).
+    const Scene e = MakeScene(rng, {77, 50, 57}, {20, 30, 40, 28, 38, 48}, 1, 60, 0);
+    front.Load(e);
+    front.Frame(e, MakeView(e, az(rng), el(rng), Box(5, 33, 41, 70, 45, 50)), false,
+                false);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rc_fpga: FAILED after %llu clocks (seed %u): %s\n",
                  static_cast<unsigned long long>(bench.cycles()), seed, e.what());
