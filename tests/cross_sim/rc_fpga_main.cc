@@ -22,10 +22,14 @@
 //   (BEAT_CELL, BEAT: a ray's inside samples, its end, one outside beat).
 //   Part 2 (the front end): the signature of the beats, against the same
 //   fold of ViewGeometry's beats.
-// Also: the identification register, ROUND's read-back, the forwarded SDRAM
-// clock (SB_IO DDR: the inverted clock) at every edge.
+// Also: the identification register (at addresses whose ignored bits are
+// set too), the write-only registers reading 0, ROUND's read-back, the
+// SDRAM error of a misaligned burst and its clear, the cache error of a
+// cell past the volume (part 1, last), the forwarded SDRAM clock (SB_IO DDR:
+// the inverted clock) at every edge and part 2's idle SDRAM pins.
 //
-// Usage: rc_fpga_model [COVERAGE.dat]   (VRC_SEED: the volumes' voxels)
+// Usage: rc_fpga_sim [COVERAGE.dat]  (VRC_SEED: the volumes, tables and random
+// views; COVERAGE.dat only in make coverage's model, built with coverage)
 // Exit 0 when everything agrees; 1, naming the first difference, otherwise.
 #include <algorithm>
 #include <array>
@@ -383,10 +387,10 @@ class Host {
       }
     }
     ++t_.frames;
-    std::printf("rc_fpga: part %d frame %llu: %ux%u pixels (%llu with A > 0), %llu samples inside "
-                "(%llu skipped), k %lld..%lld, %llu clocks\n", p_,
+    std::printf("rc_fpga: part %d frame %llu: %ux%u pixels (%s%llu with A > 0), %llu samples "
+                "inside (%llu skipped), k %lld..%lld, %llu clocks\n", p_,
                 static_cast<unsigned long long>(t_.frames), g.width(), g.height(),
-                static_cast<unsigned long long>(lit_),
+                p_ == 2 ? "none read, " : "", static_cast<unsigned long long>(lit_),
                 static_cast<unsigned long long>(t_.samples - s0),
                 static_cast<unsigned long long>(t_.skipped - k0),
                 static_cast<long long>(g.k_lo()), static_cast<long long>(g.k_hi()),
