@@ -33,8 +33,15 @@
 #                use, and the core's non-blocking one at both sizes, and the
 #                occupancy map): tests/raycast/cache_test.cc and layout_test.cc
 #                (random streams against the C++ reference, counters, protocol
-#                errors, the whole SDRAM) on models with coverage
-#                (scripts/raycast_cache_check.sh, VRC_CACHE_COVERAGE)
+#                errors, the whole SDRAM, the extreme shapes at the top of it)
+#                on models with coverage (scripts/raycast_cache_check.sh,
+#                VRC_CACHE_COVERAGE), the counters run past bit
+#                VRC_COV_CACHE_COUNTER_BITS
+#   raycast_sdram  the board SDRAM's controller and its protocol checker
+#                (rtl/raycast/vrc_rc_sdram*.sv): tests/raycast/sdram_ctrl_test.cc
+#                and sdram_ctrl_cl3_test.cc against the chip model, and the
+#                checker's self-test (every rule broken alone) under Verilator
+#                --timing (scripts/raycast_sdram_coverage.sh)
 #
 # All coverage files merge into one report (scripts/coverage_report.py): a
 # point of a source file is covered when any harness covers it at any width.
@@ -54,10 +61,12 @@
 #        VRC_COV_FPGA_WIDTHS (default 12), VRC_COV_FPGA_RAYS (default 40: every
 #        transfer is an SPI frame of some 500 clocks), VRC_SEED,
 #        VRC_COV_HARNESSES (default "single interleaved improved fpga raycast
-#        raycast_cache";
+#        raycast_cache raycast_sdram";
 #        a subset leaves files out of the scope, and the report fails on them),
 #        VRC_COV_RC_BITS (default 12: the raycast harness's widths, each one
-#        of the build's VRC_COVERAGE_WIDTHS)
+#        of the build's VRC_COVERAGE_WIDTHS),
+#        VRC_COV_CACHE_COUNTER_BITS (default 18: the caches' counters count to
+#        2^18, some 20 s a cache)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -68,7 +77,8 @@ rays="${VRC_COV_RAYS:-300}"
 fpga_widths="${VRC_COV_FPGA_WIDTHS:-12}"
 fpga_rays="${VRC_COV_FPGA_RAYS:-40}"
 seed="${VRC_SEED:-$(date +%s)}"
-harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga raycast raycast_cache}"
+harnesses="${VRC_COV_HARNESSES:-single interleaved improved fpga raycast raycast_cache raycast_sdram}"
+cache_counter_bits="${VRC_COV_CACHE_COUNTER_BITS:-18}"
 rc_bits="${VRC_COV_RC_BITS:-12}"
 mkdir -p "$out"
 
@@ -80,8 +90,8 @@ for tool in verilator verilator_coverage python3; do
 done
 for h in $harnesses; do
   case "$h" in
-    single|interleaved|improved|fpga|raycast|raycast_cache) ;;
-    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga, raycast, raycast_cache)" >&2
+    single|interleaved|improved|fpga|raycast|raycast_cache|raycast_sdram) ;;
+    *) echo "coverage: VRC_COV_HARNESSES: unknown harness '$h' (single, interleaved, improved, fpga, raycast, raycast_cache, raycast_sdram)" >&2
        exit 2 ;;
   esac
 done
@@ -174,11 +184,26 @@ run_raycast_cache() {
   mkdir -p "$dir"
   nice -n 10 cmake --build "$build" --target vrc_core -j 2 > "$dir/build.log" 2>&1 || {
     tail -n 30 "$dir/build.log" >&2; echo "coverage: raycast_cache: vrc_core does not build" >&2; exit 1; }
-  if ! VRC_SEED="$seed" VRC_CACHE_COVERAGE="$dir/dat" nice -n 10 \
+  if ! VRC_SEED="$seed" VRC_CACHE_COVERAGE="$dir/dat" \
+       VRC_CACHE_COUNTER_BITS="$cache_counter_bits" nice -n 10 \
        bash "$root/scripts/raycast_cache_check.sh" "$root" "$build" "$dir/obj" \
        > "$dir/run.log" 2>&1; then
     tail -n 30 "$dir/run.log" >&2
     echo "coverage: raycast_cache: the cache tests failed (log: $dir/run.log)" >&2
+    exit 1
+  fi
+  dats+=("$dir/dat/merged.dat")
+}
+
+run_raycast_sdram() {
+  local dir="$out/raycast_sdram"
+  mkdir -p "$dir"
+  nice -n 10 cmake --build "$build" --target vrc_sdram -j 2 > "$dir/build.log" 2>&1 || {
+    tail -n 30 "$dir/build.log" >&2; echo "coverage: raycast_sdram: vrc_sdram does not build" >&2; exit 1; }
+  if ! VRC_SEED="$seed" nice -n 10 bash "$root/scripts/raycast_sdram_coverage.sh" "$root" \
+       "$build" "$dir/obj" "$dir/dat" > "$dir/run.log" 2>&1; then
+    tail -n 30 "$dir/run.log" >&2
+    echo "coverage: raycast_sdram: the controller's tests or the checker's self-test failed (log: $dir/run.log)" >&2
     exit 1
   fi
   dats+=("$dir/dat/merged.dat")
@@ -193,6 +218,10 @@ for h in $harnesses; do
   fi
   if [ "$h" = raycast_cache ]; then
     run_raycast_cache
+    continue
+  fi
+  if [ "$h" = raycast_sdram ]; then
+    run_raycast_sdram
     continue
   fi
   if [ "$h" = fpga ]; then

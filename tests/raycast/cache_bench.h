@@ -66,10 +66,17 @@ struct BenchResult {
   ReadCount reads;
 };
 
+// Cell i's payload: i times an odd constant, modulo 2^24 (PayloadWidth):
+// one to one, so that the order is checked, and every bit of the payload
+// port set and cleared by a few cells.
+inline uint32_t CellPayload(size_t i) {
+  return static_cast<uint32_t>(i * 0x9e3779b1u) & 0xffffffu;
+}
+
 // Runs `cells` through a Verilated vrc_rc_cache (model M) holding `vol` at
 // `layout`, checking each output's eight corners against vol (clamped as the
-// contract's x1 = min(x0 + 1, N - 1)) and its payload (the cell's index) in
-// order. Stops at the first wrong output (a gtest failure).
+// contract's x1 = min(x0 + 1, N - 1)) and its payload (CellPayload of the
+// cell's index) in order. Stops at the first wrong output (a gtest failure).
 template <typename M>
 BenchResult RunCache(M& m, const host::Volume& vol, const host::BrickLayout& layout,
                      const std::vector<Cell>& cells, const PortTiming& t, std::mt19937& rng,
@@ -108,7 +115,7 @@ BenchResult RunCache(M& m, const host::Volume& vol, const host::BrickLayout& lay
       m.in_x0_i = cells[next_in].x;
       m.in_y0_i = cells[next_in].y;
       m.in_z0_i = cells[next_in].z;
-      m.in_payload_i = next_in & 0xffffff;
+      m.in_payload_i = CellPayload(next_in);
     }
     m.out_ready_i = u01(rng) >= t.out_stall;
     m.req_ready_i = u01(rng) >= t.req_stall;
@@ -132,7 +139,7 @@ BenchResult RunCache(M& m, const host::Volume& vol, const host::BrickLayout& lay
     if (offer && m.in_ready_o) ++next_in;
     if (m.out_valid_o && m.out_ready_i) {
       const Cell& c = cells[next_out];
-      EXPECT_EQ(m.out_payload_o, next_out & 0xffffff) << "output " << next_out;
+      EXPECT_EQ(m.out_payload_o, CellPayload(next_out)) << "output " << next_out;
       for (int n = 0; n < 8; ++n) {
         const uint32_t got = (m.out_vox_o[n / 2] >> (16 * (n % 2))) & 0xffff;
         if (got != corner(c, n)) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -146,6 +147,84 @@ void LargeVolumes() {
 TEST(VoxelCache, LargeVolumesAddressTheWholeSdram) { LargeVolumes<Vrc_cache>(); }
 TEST(VoxelCacheNb, LargeVolumesAddressTheWholeSdram) { LargeVolumes<Vrc_cache_nb>(); }
 
+// The extreme legal shapes, each at the highest base that holds it (the
+// volume ends at the SDRAM's last word): 512 voxels (coordinate 511, the
+// ports' widest) along each axis in turn, and 254 (127 bricks) on two; so
+// the dims', the base's and the coordinates' top bits and every tag bit are
+// set. The bursts are the model's, the corners the volume's.
+template <typename M>
+void ExtremeShapes(int lx) {
+  std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
+  struct Shape {
+    uint32_t nx, ny, nz;
+  };
+  for (const Shape& k : {Shape{512, 6, 6}, Shape{6, 512, 6}, Shape{6, 6, 512},
+                         Shape{254, 254, 6}, Shape{6, 254, 254}}) {
+    Volume vol(k.nx, k.ny, k.nz, 16);
+    uint16_t* d = vol.data();
+    for (uint64_t i = 0; i < vol.size(); ++i) d[i] = static_cast<uint16_t>(rng());
+    const uint64_t words = host::MakeBrickLayout(vol.dims(), 0).words();
+    const BrickLayout layout = host::MakeBrickLayout(vol.dims(), host::kSdramWords - words);
+    // The far corner first (x0 = 511 where the axis has 512 voxels, each
+    // corner clamped), then random cells.
+    std::vector<Cell> cells = {Cell{k.nx - 1, k.ny - 1, k.nz - 1}};
+    for (const Cell& c : RandomCells(rng, vol, 1000)) cells.push_back(c);
+    test::Dut<M> dut;
+    test::ResetCache(*dut.m);
+    test::PortTiming t;
+    const test::BenchResult r = test::RunCache(*dut.m, vol, layout, cells, t, rng);
+    test::CacheModel model(layout, lx, lx, lx);
+    std::vector<uint32_t> want;
+    for (const Cell& c : cells) model.Access(c, &want);
+    EXPECT_EQ(r.requests, want) << k.nx << "x" << k.ny << "x" << k.nz;
+    EXPECT_EQ(r.hits, model.hits());
+    EXPECT_EQ(r.misses, model.misses());
+    EXPECT_FALSE(r.err);
+  }
+}
+TEST(VoxelCache, ExtremeShapesAtTheTopOfTheSdram) { ExtremeShapes<Vrc_cache>(3); }
+TEST(VoxelCache, SmallCacheExtremeShapes) { ExtremeShapes<Vrc_cache_small>(2); }
+TEST(VoxelCacheNb, ExtremeShapesAtTheTopOfTheSdram) { ExtremeShapes<Vrc_cache_nb>(3); }
+TEST(VoxelCacheNb, SmallCacheExtremeShapes) { ExtremeShapes<Vrc_cache_nb_small>(2); }
+
+// The counters count past 2^B (B = $VRC_CACHE_COUNTER_BITS, 10 unless set;
+// make coverage's raycast_cache harness sets more, so that their high bits
+// toggle): 2^B + 1 cells of one brick (a miss, then hits), then 2^B cells
+// alternating between two bricks that share a line of the 64-line cache
+// (bricks 0 and 4 on x: each a miss and one burst). Every corner is
+// checked; the counters must equal the model's.
+template <typename M>
+void CountersPastBit() {
+  const char* env = std::getenv("VRC_CACHE_COUNTER_BITS");
+  const long bits = env != nullptr ? std::strtol(env, nullptr, 10) : 10;
+  ASSERT_TRUE(bits >= 1 && bits <= 24) << "VRC_CACHE_COUNTER_BITS " << env << ": not 1 .. 24";
+  std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
+  Volume vol(10, 2, 2, 16);
+  uint16_t* d = vol.data();
+  for (uint64_t i = 0; i < vol.size(); ++i) d[i] = static_cast<uint16_t>(rng());
+  const BrickLayout layout = host::MakeBrickLayout(vol.dims(), 8 * 1234);
+  const size_t n = size_t{1} << bits;
+  std::vector<Cell> cells(n + 1, Cell{0, 0, 0});
+  for (size_t i = 0; i < n; ++i) cells.push_back(Cell{i % 2 ? 0u : 8u, 0, 0});
+  test::Dut<M> dut;
+  test::ResetCache(*dut.m);
+  test::PortTiming t;
+  t.latency = 1;
+  const test::BenchResult r = test::RunCache(*dut.m, vol, layout, cells, t, rng);
+  test::CacheModel model(layout, 2, 2, 2);
+  std::vector<uint32_t> want;
+  for (const Cell& c : cells) model.Access(c, &want);
+  ASSERT_EQ(r.requests, want);
+  EXPECT_EQ(model.hits(), n);  // the first cell misses, then every cell of the second stream
+  EXPECT_EQ(model.misses(), n + 1);
+  EXPECT_EQ(r.hits, model.hits());
+  EXPECT_EQ(r.misses, model.misses());
+  EXPECT_EQ(r.bursts, model.bursts());
+  EXPECT_FALSE(r.err);
+}
+TEST(VoxelCache, CountersCountPastTheirLowBits) { CountersPastBit<Vrc_cache_small>(); }
+TEST(VoxelCacheNb, CountersCountPastTheirLowBits) { CountersPastBit<Vrc_cache_nb_small>(); }
+
 // The counters clear on cnt_clear_i, a warm cache hits what a cold one
 // missed, and flush_i makes it cold again.
 template <typename M>
@@ -196,6 +275,7 @@ void ProtocolErrors() {
     dut.Tick();
     EXPECT_EQ(dut.m->err_o, 0u);
     dut.m->rd_valid_i = 1;
+    dut.m->rd_tag_i = 15;  // whatever its tag (the controller's are 0 .. 7)
     dut.Tick();
     dut.m->rd_valid_i = 0;
     dut.Tick();

@@ -25,14 +25,19 @@ namespace {
 using host::BrickLayout;
 using host::Volume;
 
-Volume RandomVolume(std::mt19937& rng, uint32_t max_edge, uint32_t max_value) {
-  std::uniform_int_distribution<uint32_t> edge(1, max_edge);
-  Volume v(edge(rng), edge(rng), edge(rng), 16);
+Volume RandomVolume(std::mt19937& rng, uint32_t nx, uint32_t ny, uint32_t nz,
+                    uint32_t max_value) {
+  Volume v(nx, ny, nz, 16);
   std::uniform_int_distribution<uint32_t> val(0, max_value);
   for (uint32_t z = 0; z < v.nz(); ++z)
     for (uint32_t y = 0; y < v.ny(); ++y)
       for (uint32_t x = 0; x < v.nx(); ++x) v.at(x, y, z) = static_cast<uint16_t>(val(rng));
   return v;
+}
+Volume RandomVolume(std::mt19937& rng, uint32_t max_edge, uint32_t max_value) {
+  std::uniform_int_distribution<uint32_t> edge(1, max_edge);
+  const uint32_t nx = edge(rng), ny = edge(rng), nz = edge(rng);
+  return RandomVolume(rng, nx, ny, nz, max_value);
 }
 
 // Every voxel has its own word, inside the volume's span; a brick's eight
@@ -121,9 +126,11 @@ TEST(OccupancyMap, EqualsTheSoftwaresSkip) {
   std::mt19937 rng(static_cast<uint32_t>(test::TestSeed()));
   test::Dut<Vrc_cache_occ> dut;
   uint64_t skipped = 0, kept = 0;
-  for (int round = 0; round < 12; ++round) {
-    // Mostly low values with a few bright blobs, so that both answers occur.
-    Volume vol = RandomVolume(rng, 70, 900);
+  for (int round = 0; round < 13; ++round) {
+    // Mostly low values with a few bright blobs, so that both answers occur;
+    // the last round as wide as the map reaches (16 blocks on x: every bit
+    // of its words).
+    Volume vol = round < 12 ? RandomVolume(rng, 70, 900) : RandomVolume(rng, 128, 9, 9, 900);
     for (int b = 0; b < 3; ++b) {
       const uint32_t cx = rng() % vol.nx(), cy = rng() % vol.ny(), cz = rng() % vol.nz();
       for (uint32_t z = cz; z < std::min(cz + 4, vol.nz()); ++z)
@@ -159,6 +166,17 @@ TEST(OccupancyMap, EqualsTheSoftwaresSkip) {
           ASSERT_EQ(dut.m->skip_valid_o, 1u);
           ASSERT_EQ(dut.m->skip_o, want ? 1u : 0u) << "RTL " << x << "," << y << "," << z;
           ++(want ? skipped : kept);
+          if (round == 12) {
+            // Beyond the map's reach (2^OB blocks = 128 voxels an axis) the
+            // coordinates alias: the core queries every cell, also of wider
+            // volumes whose skipping is off, and ignores the answer there.
+            // So bits 7 and 8 of x0, y0, z0 take no part: + 128, 256 or 384.
+            dut.m->q_x0_i = x + 128 * (1 + (x + y + z) % 3);
+            dut.m->q_y0_i = y + 128 * (1 + (x + 2 * y + z) % 3);
+            dut.m->q_z0_i = z + 128 * (1 + (2 * x + y + z) % 3);
+            dut.Tick();
+            ASSERT_EQ(dut.m->skip_o, want ? 1u : 0u) << "RTL, aliased " << x << "," << y << "," << z;
+          }
         }
       }
     }

@@ -58,7 +58,10 @@ class SdramCtrlHarness {
     m_->rst_ni = 1;
     m_->eval();
   }
-  ~SdramCtrlHarness() { m_->final(); }
+  ~SdramCtrlHarness() {
+    m_->final();
+    WriteCoverage(*ctx_);
+  }
 
   Model& m() { return *m_; }
   sim::SdramChip& chip() { return chip_; }

@@ -95,7 +95,7 @@ TEST(RcSdram, UnalignedRequestIsAProtocolErrorAndTouchesNothing) {
   EXPECT_FALSE(h.m().proto_err_o);
   const sim::SdramStats before = h.chip().stats();
   SdramRequest bad = line[0];
-  bad.addr = 0x4003;
+  bad.addr = 0x4007;  // every one of the three low bits set
   bad.data.fill(0xbeef);
   h.Submit(bad);
   h.Drain();

@@ -111,6 +111,11 @@ module vrc_rc_sdram_check_tb;
     power_up(); clock(REF); nops(3); clock(ACT, 0);                 expect_only("tRFC", 11);
     power_up(); nops(TREFI);                                        expect_only("tREFI", 12);
     power_up(); clock(RD, 2);                                       expect_only("bank", 13);
+    power_up(); clock(ACT, 0); nops(7); clock(ACT, 0);              expect_only("bankact", 13);
+    power_up(); clock(ACT, 0); nops(1); clock(REF);                 expect_only("bankref", 13);
+    power_up(); clock(ACT, 0); nops(1); clock(MRS, 0, MODE);        expect_only("bankmrs", 13);
+    // AUTO REFRESH sooner than tRP after a PRECHARGE ALL.
+    power_up(); clock(PRE, 0, 13'h400); clock(REF);                 expect_only("refpre", 4);
     power_up(); clock(ACT, 0); nops(1); clock(RD, 0); nops(2); clock(NOP, 0, 0, 1'b1);
     expect_only("DQ", 14);
     // DQ driven on the read burst's last beat (CasLatency + 7 after READ).

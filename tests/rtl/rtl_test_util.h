@@ -30,14 +30,19 @@ inline uint64_t TestSeed() {
   return seed;
 }
 
+// A model built with coverage (make coverage's raycast_cache and
+// raycast_sdram harnesses, scripts/raycast_cache_check.sh and
+// raycast_sdram_coverage.sh): its context's counts, one file a model, into
+// $VRC_COVERAGE_DIR, for verilator_coverage to merge. Nothing otherwise.
+inline void WriteCoverage([[maybe_unused]] VerilatedContext& ctx) {
 #if VM_COVERAGE
-// The number of the next coverage file of the process (one counter for every
-// model type).
-inline int NextCoverageFile() {
-  static int files = 0;
-  return files++;
-}
+  static int files = 0;  // one counter for every model type of the process
+  if (const char* dir = std::getenv("VRC_COVERAGE_DIR")) {
+    ctx.coveragep()->write(
+        (std::string(dir) + "/dut_" + std::to_string(files++) + ".dat").c_str());
+  }
 #endif
+}
 
 // A block with clk_i and rst_ni, reset on construction. Inputs are set on
 // m->..., Settle() evaluates the combinational outputs, Tick() is one rising
@@ -57,15 +62,7 @@ class Dut {
   }
   ~Dut() {
     m->final();
-#if VM_COVERAGE
-    // A model built with coverage (make coverage's raycast_cache harness,
-    // scripts/raycast_cache_check.sh): its counts, one file a model, into
-    // $VRC_COVERAGE_DIR, for verilator_coverage to merge.
-    if (const char* dir = std::getenv("VRC_COVERAGE_DIR")) {
-      ctx_->coveragep()->write(
-          (std::string(dir) + "/dut_" + std::to_string(NextCoverageFile()) + ".dat").c_str());
-    }
-#endif
+    WriteCoverage(*ctx_);
   }
   void Settle() { m->eval(); }
   void Tick() {
