@@ -26,8 +26,12 @@
 #                the core's coverage model (sim/board_rc.cmake; the build's
 #                vrc, B = VRC_COVERAGE_WIDTHS), every case's accumulators
 #                (and MIP values) checked bit for bit against the software
-#                engine; its functional cover points (the datapath's, under
-#                VRC_FUNC_COVER) as the other harnesses'
+#                engine; then rc_cov_harness (tests/cross_sim/coverage_rc_main.cc)
+#                on the same model: every register and refusal, the fault
+#                block on every bit of each register it reaches, images of
+#                32767 pixels a row or a column, a volume 256 long, each
+#                frame against the contract; its functional cover points
+#                (the datapath's, under VRC_FUNC_COVER) as the other harnesses'
 #   raycast_cache  the voxel caches alone (rtl/raycast/vrc_rc_cache*.sv: the
 #                FPGA pipeline's blocking cache, which vrc_rc_top does not
 #                use, and the core's non-blocking one at both sizes, and the
@@ -143,7 +147,7 @@ run_raycast() {
   local vrc="$build/host/vrc" sweep="$tests/coverage_raycast_sweep.json" w dir
   # Always through the build (up to date: a few seconds), so that the
   # coverage model is of these sources.
-  nice -n 10 cmake --build "$build" --target vrc -j 2 > "$out/vrc_build.log" 2>&1 || {
+  nice -n 10 cmake --build "$build" --target vrc rc_cov_harness -j 2 > "$out/vrc_build.log" 2>&1 || {
     tail -n 30 "$out/vrc_build.log" >&2; echo "coverage: raycast: vrc does not build" >&2; exit 1; }
   for w in $rc_bits; do
     dir="$out/raycast/b$w"
@@ -155,16 +159,36 @@ run_raycast() {
       "$tests/coverage_raycast_map.csv" > "$dir/opaque.csv"
     "$vrc" map from-csv "$dir/opaque.csv" --voxel-bits 16 -o "$dir/opaque.vmt" \
       > "$dir/map.log" 2>&1 || { cat "$dir/map.log" >&2; exit 1; }
-    if ! VRC_SEED="$seed" nice -n 10 "$vrc" regress "$sweep" --bits "$w" \
-         --maps "auto,$dir/opaque.vmt" --coverage --no-progress --out "$dir" \
-         > "$dir/regress.log" 2>&1; then
-      tail -n 30 "$dir/regress.log" >&2
-      echo "coverage: raycast B=$w: vrc regress failed (a case differs from the software engine, or no coverage model of B=$w; log: $dir/regress.log)" >&2
+    # The sweep, then coverage_raycast_grad.json (shaded views of volumes
+    # with sharp edges, sphere:12 and onion:12: gradients of every bit).
+    local s sdir
+    for s in "$sweep" "$tests/coverage_raycast_grad.json"; do
+      sdir="$dir"
+      [ "$s" = "$sweep" ] || sdir="$dir/grad"
+      mkdir -p "$sdir"
+      if ! VRC_SEED="$seed" nice -n 10 "$vrc" regress "$s" --bits "$w" \
+           --maps "auto,$dir/opaque.vmt" --coverage --no-progress --out "$sdir" \
+           > "$sdir/regress.log" 2>&1; then
+        tail -n 30 "$sdir/regress.log" >&2
+        echo "coverage: raycast B=$w: vrc regress $(basename "$s") failed (a case differs from the software engine, or no coverage model of B=$w; log: $sdir/regress.log)" >&2
+        exit 1
+      fi
+    done
+    # Then what the sweep cannot reach (tests/cross_sim/coverage_rc_main.cc):
+    # the registers and refusals, the fault block on every bit, the largest
+    # images, each frame checked against the contract.
+    if ! VRC_SEED="$seed" nice -n 10 "$build/tests/cross_sim/rc_cov_harness" \
+         "$dir/harness.dat" "$w" > "$dir/harness.log" 2>&1; then
+      tail -n 30 "$dir/harness.log" >&2
+      echo "coverage: raycast B=$w: rc_cov_harness failed (log: $dir/harness.log)" >&2
       exit 1
     fi
-    python3 "$root/scripts/coverage_report.py" --user-points "$dir/coverage/merged.dat" \
+    verilator_coverage --write "$dir/all.dat" "$dir/coverage/merged.dat" \
+      "$dir/grad/coverage/merged.dat" "$dir/harness.dat" \
+      > /dev/null
+    python3 "$root/scripts/coverage_report.py" --user-points "$dir/all.dat" \
       --harness raycast --bits "$w" > "$dir/points.json"
-    dats+=("$dir/coverage/merged.dat")
+    dats+=("$dir/all.dat")
     points+=(--points "$dir/points.json")
   done
 }

@@ -52,3 +52,13 @@ if(12 IN_LIST VRC_RC_WIDTHS)
                    $<TARGET_FILE:rc_xsim_record> ${CMAKE_CURRENT_BINARY_DIR}/rc_xsim)
   set_tests_properties(verif_rc_cross_sim PROPERTIES LABELS "verif;slow" TIMEOUT 2400)
 endif()
+# The raycast coverage harness's second half (scripts/coverage.sh, after
+# the sweep): the registers and refusals, the fault block on every bit, the
+# largest images, on the coverage model (so only with VRC_COVERAGE_WIDTHS
+# holding a ray-casting width). Built by the coverage script, not by `make`.
+if(12 IN_LIST VRC_RC_WIDTHS)
+  add_executable(rc_cov_harness EXCLUDE_FROM_ALL coverage_rc_main.cc coverage_rc_frames.cc)
+  target_link_libraries(rc_cov_harness PRIVATE vrc_engine_hardware vrc_driver vrc_engine_api
+                        vrc_sim)
+  vrc_warnings(rc_cov_harness)
+endif()
