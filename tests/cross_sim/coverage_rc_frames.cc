@@ -346,7 +346,11 @@ void FrameChecks::Sizes() {
     map_.set_entry(4000 + n, PackEntry(255, 255, 255, best));
     dp.Sample(acc, map_.entry(4000 + n));
   }
-  Check(acc.r == dp.Max(), "no ray of the contract clamps at B = " + std::to_string(bits_));
+  // B = 8 and 12 clamp so; at B = 15, 16 no ray does (docs/NUMERICS.md,
+  // "Colour saturation"), and the ray is then only checked as any other.
+  const bool clamps = bits_ <= 12;
+  Check(!clamps || acc.r == dp.Max(), "no ray of the contract clamps at B = " +
+                                          std::to_string(bits_));
   drv_.UploadVolume(vol_);
   drv_.UploadTable(map_);
   RcFrame clamp = base_;
@@ -360,7 +364,7 @@ void FrameChecks::Sizes() {
   clamp.dims = vol_.dims();
   const Result clamped = Render(clamp, nullptr);
   Expect(clamp, clamped, {}, "the clamping ray");
-  Check(clamped.image.at(0, 0).r == dp.Max(), "the clamping ray did not clamp");
+  Check(!clamps || clamped.image.at(0, 0).r == dp.Max(), "the clamping ray did not clamp");
   RenderParams p;
   p.view = BasisFromAngles(15, 10);
   p.datapath = Datapath{bits_, Rounding::kTrunc};
