@@ -214,9 +214,14 @@ class Frame {
     k.leave.assign(nq, 0);
     k.look.assign(nq, RcLookup());
     k.fill.assign(c_.max_in_flight + 1, 0);
-    k.ft = c_.tile_setup_clocks;
+    // The generator's first beat, tile_setup_clocks after START (its three
+    // multiplier clocks), is in F two clocks later on the model's count
+    // (the core's trace: fired on CYCLES' count 4, in F on 5, the model's 6;
+    // the frame's clocks count from edge 0). Two clocks early, the rays
+    // before the first miss ran ahead of the core's, their stops too.
+    k.ft = c_.tile_setup_clocks + 2;
     k.push = c_.flush_clocks + 2;
-    r_.tile_setup += c_.tile_setup_clocks;
+    r_.tile_setup += static_cast<uint64_t>(k.ft);
     for (;;) {
       Clocks(static_cast<uint64_t>(std::max<int64_t>(0, k.ft - Edge())));
       const uint32_t unit = next_tile_++;
@@ -262,6 +267,9 @@ class Frame {
             if (beats[b].kind == RcBeat::kSample) ++r_.dropped_after_stop;
             ++b;
           }
+          // The generator went past k_hi: the end is a beat of its own even
+          // when the ray's last sample carried it (that sample dropped too).
+          dropped_last = true;
           return leap;
         };
         if (beats[b].after_stop && t >= stop_seen) t = drop(t);

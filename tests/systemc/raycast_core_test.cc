@@ -4,10 +4,10 @@
 // the Verilated core itself (--engine rtl --core raycast, CYCLES) on the
 // same frames: small volumes at oblique views, skipping on and off, MIP and
 // MinIP, shaded, the model's bursts equal to the core's (BURSTS) and its
-// clocks within kAgree (1 %) of the core's (seen: 2 clocks less unshaded,
-// up to 0.31 % more shaded; the model told the board's refresh phase at
-// START). The earlier model (8 x 8 tiles stepped together, a cache that
-// stalls on every miss) fails it by 20 to 30 %.
+// clocks within kAgree (1 %) of the core's (seen: equal unshaded, up to
+// 0.06 % more shaded; the model told the board's refresh phase at START).
+// The earlier model (8 x 8 tiles stepped together, a cache that stalls on
+// every miss) fails it by 20 to 30 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,11 +103,19 @@ struct Measured {
   uint64_t bus_words_model = 0, image_words = 0;
 };
 
-// The clock of the frame at which the core's SDRAM controller next has a
-// refresh due: its counter runs every REFI clocks from the power-up's LOAD
-// MODE REGISTER, so the board's phase at START is the model's to be told
+// The edge of the frame at which the core's SDRAM controller can next issue
+// a refresh's PRECHARGE ALL (SdramCtrlConfig::first_refresh_due: the edge of
+// the first one when the controller is idle, and from which it takes no
+// request): its counter runs every REFI clocks from the power-up's LOAD MODE
+// REGISTER, so the board's phase at START is the model's to be told
 // (RaycastBoardOptions::first_refresh_due). The frame's edge 0 (CYCLES'
-// first count) is 3 board clocks after the write of START begins.
+// first count) is 3 board clocks after the write of START begins; the
+// PRECHARGE ALL comes 2 edges after a multiple of REFI from the power-up
+// counted so, seen in an FST trace of the checked model (a PRECHARGE ALL
+// waiting for nothing but the counter, and the last request taken before
+// it). Two edges early, the model refreshed before requests the core took
+// first, its cells and stops came late: on some seeds a MIP frame read a
+// few cells more or fewer than the core.
 int64_t FirstRefreshDue(sim::Board& board, double refresh_ns) {
   const sim::RcTestPorts* ports = sim::RcPorts(board);
   sim::SdramCtrlConfig sc;
@@ -116,7 +124,8 @@ int64_t FirstRefreshDue(sim::Board& board, double refresh_ns) {
   const int64_t refi = sim::SdramCtrlModel(sc).refresh_interval();
   const int64_t since =
       static_cast<int64_t>(ports->start_cycle() - ports->sdram_ready_cycle()) + 3;
-  return refi - since % refi;
+  const int64_t due = refi + 2 - since % refi;
+  return due > refi ? due - refi : due;
 }
 
 const char* ModeTag(host::RenderMode mode) {
