@@ -5,7 +5,7 @@
 // same frames: small volumes at oblique views, skipping on and off, MIP and
 // MinIP, shaded, the model's bursts equal to the core's (BURSTS) and its
 // clocks within kAgree (1 %) of the core's (seen: equal unshaded, up to
-// 0.06 % more shaded; the model told the board's refresh phase at START).
+// 0.2 % more shaded; the model told the board's refresh phase at START).
 // The earlier model (8 x 8 tiles stepped together, a cache that stalls on
 // every miss) fails it by 20 to 30 %.
 #include <gtest/gtest.h>
