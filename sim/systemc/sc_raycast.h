@@ -11,7 +11,7 @@
 // latency, bursts of 8, refresh); the pixels go to an output buffer the host
 // reads over PCI in DMA bursts while the frame renders. One pipeline reads
 // the Verilated core's bursts exactly and takes its clocks (exactly
-// unshaded, within 0.1 % shaded), told the controller's refresh phase at
+// unshaded, within 0.2 % shaded), told the controller's refresh phase at
 // START (first_refresh_due; tests/systemc/raycast_core_test.cc). The
 // earlier model (RcBoardConfig::core false: 8 x 8 tiles of rays stepped
 // together, a miss stalling the pipeline as the blocking vrc_rc_cache does)
