@@ -30,12 +30,19 @@ module vrc_rc_fpga_up5k #(
   SB_HFOSC #(.CLKHF_DIV("0b01")) u_osc (  // 48 MHz / 2 = 24 MHz
     .CLKHFPU(1'b1), .CLKHFEN(1'b1), .CLKHF(clk));
 
-  logic [7:0] por_q = '0;
+  // Reset: held for 2^8 clocks after configuration (the iCE40's flip-flops
+  // are 0 when the device has been configured, so the counter needs no
+  // initial value), released through a flip-flop of its own, so that the
+  // pipeline's asynchronous reset comes from a register and not from a gate
+  // on the counter's bits (Verilator 5.050's SYNCASYNCNET).
+  logic [7:0] por_q;
+  logic       rst_q;
   logic       rst_n;
   always_ff @(posedge clk) begin
     if (!(&por_q)) por_q <= por_q + 8'd1;
+    rst_q <= &por_q;
   end
-  assign rst_n = &por_q;
+  assign rst_n = rst_q;
 
   logic [15:0] dq_o, dq_i;
   logic        dq_oe, cke, cs_n;

@@ -49,7 +49,7 @@ module SB_IO #(
   end
   assign D_IN_0 = PACKAGE_PIN;
   if (PIN_TYPE[5:2] == 4'b0100) begin : g_ddr
-    logic q0 = 1'b0, q1 = 1'b0;
+    logic q0, q1;  // 0 at configuration, as the flip-flops above (no initial value: PROCASSINIT)
     always_ff @(posedge OUTPUT_CLK) if (CLOCK_ENABLE) q0 <= D_OUT_0;
     always_ff @(negedge OUTPUT_CLK) if (CLOCK_ENABLE) q1 <= D_OUT_1;
     assign PACKAGE_PIN = OUTPUT_CLK ? q0 : q1;
