@@ -45,7 +45,7 @@ targets=(vrc sim_board_tests rtl_block_tests interleaved_tests rtl_engine_tests
          rtl_il_engine_tests compare_tests core_tests software_tests systemc_paper_tests
          systemc_improved_tests systemc_tlm_tests systemc_kernel_tests
          sim_board_anchor_tests software_anchor_tests parallel_tests rtl_imp_shade_tests
-         shade_render_tests shade_simd_tests rtl_imp_tests)
+         shade_render_tests shade_simd_tests rtl_imp_tests rc_fpga_sim)
 # The Python module when this build has one: the install rules (package
 # tests) and python_bindings need it. (Not grep -q: under pipefail its early
 # exit would fail the pipeline.)
