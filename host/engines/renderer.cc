@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <vector>
 
 #include "host/core/error.h"
+#include "host/core/thread_pool.h"
 
 namespace vrc::host {
 
@@ -131,16 +133,21 @@ namespace {
 // The largest buffer TurnPixels keeps for the next render.
 constexpr uint64_t kKeptBytes = uint64_t{8} << 20;
 
-// Turns `data`, the --dir image (`from_width` pixels wide, four values a
+// Turns `data`, the --dir image (`from_width` pixels wide, C values a
 // pixel), into the view's: pixel (i, j) is the ray through coordinate
 // u_sign (u_lo + i) on u_axis and v_sign (v_lo + j) on v_axis, which is
 // --dir pixel (x[u], x[v]) of the direction's own u and v axes. The view's
 // pixels go into a buffer this thread kept from its last call (the --dir
 // image that call replaced), so that when the size repeats, as it does
-// render after render, nothing is allocated, faulted in or cleared.
+// render after render, nothing is allocated, faulted in or cleared. A
+// row is a copy where the turn keeps its pixels in order, else pixel by
+// pixel (whole pixels, not values); on `threads` threads where the image
+// is large enough to pay for the hand-out (a walnut view with skipping
+// renders in some 60 us on two threads, and its turn, some 13 us on one,
+// was a fifth of that: bench's axis rows).
 template <int C = 4, typename T>
 void TurnPixels(std::vector<T>* data, uint32_t from_width, const ViewGeometry& geo,
-                const AxisView& ax) {
+                const AxisView& ax, int threads) {
   thread_local std::vector<T> spare;
   const bool transposed = ax.u_axis != ax.dir.u_axis();
   // Offsets in pixels of the --dir image: one step of i, one of j.
@@ -148,12 +155,33 @@ void TurnPixels(std::vector<T>* data, uint32_t from_width, const ViewGeometry& g
   const int64_t dj = ax.v_sign * (transposed ? 1 : int64_t{from_width});
   spare.resize(geo.pixels() * C);
   const int64_t first = geo.u_lo() * di + geo.v_lo() * dj;
-  for (uint32_t j = 0; j < geo.height(); ++j) {
-    const T* src = data->data() + C * (first + int64_t{j} * dj);
-    T* dst = spare.data() + uint64_t{j} * geo.width() * C;
-    for (uint32_t i = 0; i < geo.width(); ++i, src += C * di, dst += C) {
-      for (int c = 0; c < C; ++c) dst[c] = src[c];
+  const uint32_t w = geo.width();
+  const T* from = data->data();
+  T* to = spare.data();
+  const auto rows = [&](uint32_t j0, uint32_t j1) {
+    for (uint32_t j = j0; j < j1; ++j) {
+      const T* src = from + C * (first + int64_t{j} * dj);
+      T* dst = to + uint64_t{j} * w * C;
+      if (di == 1) {
+        std::memcpy(dst, src, sizeof(T) * C * w);
+        continue;
+      }
+      // One move a pixel (a fixed-size copy).
+      for (uint32_t i = 0; i < w; ++i) {
+        std::memcpy(dst + C * uint64_t{i}, src + C * (int64_t{i} * di), sizeof(T) * C);
+      }
     }
+  };
+  constexpr uint32_t kRowsAJob = 16;
+  constexpr uint64_t kThreadsAbove = 4096;  // pixels
+  const uint32_t h = geo.height();
+  threads = ResolveThreads(threads);
+  if (threads > 1 && geo.pixels() > kThreadsAbove && h > kRowsAJob) {
+    ParallelFor((h + kRowsAJob - 1) / kRowsAJob, threads, [&](uint32_t k) {
+      rows(k * kRowsAJob, std::min(h, (k + 1) * kRowsAJob));
+    });
+  } else {
+    rows(0, h);
   }
   data->swap(spare);
   if (spare.capacity() * sizeof(T) > kKeptBytes) std::vector<T>().swap(spare);
@@ -161,9 +189,12 @@ void TurnPixels(std::vector<T>* data, uint32_t from_width, const ViewGeometry& g
 
 }  // namespace
 
-std::optional<RenderResult> RenderAlongAxis(
+namespace {
+
+std::optional<RenderResult> AlongAxis(
     const Volume& vol, const RenderParams& p,
-    const std::function<RenderResult(const RenderParams&)>& render_dir) {
+    const std::function<RenderResult(const RenderParams&, const AxisTurn*)>& render_dir,
+    bool turns) {
   if (!p.view || !p.axis_views) return std::nullopt;
   const std::optional<AxisView> ax = AsAxisView(*p.view);
   if (!ax) return std::nullopt;
@@ -172,23 +203,43 @@ std::optional<RenderResult> RenderAlongAxis(
   RenderParams dir = p;
   dir.view.reset();
   dir.dir = ax->dir;
-  RenderResult res = render_dir(dir);
+  const bool transposed = ax->u_axis != ax->dir.u_axis();
+  // The engine writes the view's image itself where the --dir face maps
+  // onto it one to one: view pixel (i, j) is face pixel x = u_sign (u_lo +
+  // i), y = v_sign (v_lo + j) (transposed: x and y swapped), so face (x, y)
+  // is view index (u_sign x - u_lo) + W (v_sign y - v_lo) (transposed:
+  // (u_sign y - u_lo) + W (v_sign x - v_lo)).
+  AxisTurn turn;
+  bool direct = false;
+  if (turns) {
+    const RayGeometry face(vol, ax->dir, p.bbox);
+    const uint32_t w = geo.width(), h = geo.height();
+    direct = transposed ? face.width == h && face.height == w
+                        : face.width == w && face.height == h;
+    turn.width = w;
+    turn.height = h;
+    turn.base = -int64_t{geo.u_lo()} - int64_t{geo.v_lo()} * w;
+    turn.sx = transposed ? ax->v_sign * int64_t{w} : ax->u_sign;
+    turn.sy = transposed ? ax->u_sign : ax->v_sign * int64_t{w};
+  }
+  RenderResult res = render_dir(dir, direct ? &turn : nullptr);
   // The --dir image is the whole face; the view's the box's extent.
-  const uint32_t face_w = res.fixed_point ? res.accum.width : res.real.width;
+  const uint32_t face_w = direct ? (transposed ? geo.height() : geo.width())
+                         : res.fixed_point ? res.accum.width : res.real.width;
   const uint32_t face_h = res.fixed_point ? res.accum.height : res.real.height;
   const bool same = ax->u_axis == ax->dir.u_axis() && ax->u_sign > 0 && ax->v_sign > 0 &&
-                    geo.width() == face_w && geo.height() == face_h;
-  if (!same && res.fixed_point) {
-    TurnPixels(&res.accum.data, face_w, geo, *ax);
+                    geo.width() == face_w && (direct || geo.height() == face_h);
+  if (!same && res.fixed_point && !direct) {
+    TurnPixels(&res.accum.data, face_w, geo, *ax, p.threads);
     res.accum.width = geo.width();
     res.accum.height = geo.height();
-  } else if (!same) {
-    TurnPixels(&res.real.data, face_w, geo, *ax);
+  } else if (!same && !res.fixed_point) {
+    TurnPixels(&res.real.data, face_w, geo, *ax, p.threads);
     res.real.width = geo.width();
     res.real.height = geo.height();
   }
   // MIP / MinIP: each ray's m, one value a pixel, turned the same way.
-  if (!same && !res.values.empty()) TurnPixels<1>(&res.values, face_w, geo, *ax);
+  if (!same && !res.values.empty()) TurnPixels<1>(&res.values, face_w, geo, *ax, p.threads);
   // samples_total: the box's voxels, the samples inside the view.
   res.stats.view = true;
   res.stats.u_lo = geo.u_lo();
@@ -196,6 +247,21 @@ std::optional<RenderResult> RenderAlongAxis(
   res.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
                           .count();
   return res;
+}
+
+}  // namespace
+
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& p,
+    const std::function<RenderResult(const RenderParams&)>& render_dir) {
+  return AlongAxis(
+      vol, p, [&](const RenderParams& d, const AxisTurn*) { return render_dir(d); }, false);
+}
+
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& p,
+    const std::function<RenderResult(const RenderParams&, const AxisTurn*)>& render_dir) {
+  return AlongAxis(vol, p, render_dir, true);
 }
 
 void ViewSetup::FillStats(RenderStats* stats, const uint64_t* inside) const {

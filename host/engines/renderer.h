@@ -167,6 +167,25 @@ std::optional<RenderResult> RenderAlongAxis(
     const Volume& vol, const RenderParams& params,
     const std::function<RenderResult(const RenderParams&)>& render_dir);
 
+// Where a --dir render writes the accumulators of its pixel (x, y) when it
+// renders a view along an axis straight into the view's image (the turn
+// applied as it writes, no pass over the image after): element 4 (base +
+// x sx + y sy) of an image `width` x `height`. Given only where that is a
+// one-to-one map of the --dir face onto the view's image.
+struct AxisTurn {
+  uint32_t width = 0, height = 0;
+  int64_t base = 0, sx = 1, sy = 0;
+};
+
+// As above, for an engine that writes its fixed-point image turned: when
+// `turn` is not null, render_dir must return the view's accumulator image
+// as AxisTurn says (RenderResult::values, a MIP's, still the --dir face's:
+// turned here); when null (a box the view's image does not cover one to
+// one), its own --dir image.
+std::optional<RenderResult> RenderAlongAxis(
+    const Volume& vol, const RenderParams& params,
+    const std::function<RenderResult(const RenderParams&, const AxisTurn* turn)>& render_dir);
+
 }  // namespace vrc::host
 
 #endif  // VRC_HOST_ENGINES_RENDERER_H_

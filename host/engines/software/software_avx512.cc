@@ -442,7 +442,7 @@ uint64_t Avx512Rows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
   std::atomic<uint64_t> visited{0};
   const uint32_t b0 = g.v0 / kBandRows, b1 = (g.v1 + kBandRows - 1) / kBandRows;
-  ParallelItems(b1 - b0, p, [&](uint32_t i) {
+  ParallelRows(b1 - b0, p, j.out->transposed(), [&](uint32_t i) {
     thread_local BandScratch scratch;
     const uint32_t vb = (b0 + i) * kBandRows;
     visited += j.stop <= j.dp.One() ? Band16<true>(j, vb, scratch)
@@ -806,16 +806,25 @@ VRC_AVX512 uint64_t ModeRow16(const Job& j, uint32_t v) {
 uint64_t Avx512ShadeRows(const Job& j, const RenderParams& p) {
   const RayGeometry& g = *j.g;
   std::atomic<uint64_t> visited{0};
-  ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) {
+  // Rows handed out kBandRows at a time, each run's count added once: a
+  // MIP of the picture that skips reads little a row (the walnut +z: 0.02
+  // of its samples), and the counter, the finished count and `visited`,
+  // each a cache line the two cores passed back and forth for every row,
+  // left it 0.92 of one thread's time on two.
+  const uint32_t rows = g.v1 - g.v0, runs_of = (rows + kBandRows - 1) / kBandRows;
+  ParallelRows(runs_of, p, j.out->transposed(), [&](uint32_t k) {
     thread_local std::vector<SampleRun> runs[2];
-    const uint32_t v = g.v0 + i;
-    switch (j.shade->mode) {
-      case RenderMode::kMip: visited += ModeRow16<true>(j, v); return;
-      case RenderMode::kMinip: visited += ModeRow16<false>(j, v); return;
-      case RenderMode::kComposite: break;
+    uint64_t n = 0;
+    for (uint32_t i = k * kBandRows; i < std::min(rows, (k + 1) * kBandRows); ++i) {
+      const uint32_t v = g.v0 + i;
+      switch (j.shade->mode) {
+        case RenderMode::kMip: n += ModeRow16<true>(j, v); continue;
+        case RenderMode::kMinip: n += ModeRow16<false>(j, v); continue;
+        case RenderMode::kComposite: break;
+      }
+      n += j.stop <= j.dp.One() ? ShadeRow16<true>(j, v, runs) : ShadeRow16<false>(j, v, runs);
     }
-    visited += j.stop <= j.dp.One() ? ShadeRow16<true>(j, v, runs)
-                                    : ShadeRow16<false>(j, v, runs);
+    visited += n;
   });
   return visited;
 }

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -54,6 +55,77 @@ inline void ParallelItems(uint32_t count, const RenderParams& p, Body body) {
   if (p.progress) p.progress(1.0);
 }
 
+// Where a --dir render's pixels go: pixel (u, v) at element 4 (base + u sx
+// + v sy) of `data`. Its own image (sx 1, sy its width), or, for a view
+// along an axis (RenderAlongAxis's AxisTurn), the view's image, turned as
+// it is written.
+struct PixelOut {
+  uint16_t* data = nullptr;
+  int64_t base = 0, sx = 1, sy = 0;
+  // Whether a row of the render is a column of the image (its pixels
+  // apart in memory, a column's next to each other).
+  bool transposed() const { return sy == 1 || sy == -1; }
+  void set(uint32_t u, uint32_t v, const Accum& a) const {
+    uint16_t* p = data + 4 * (base + sx * int64_t{u} + sy * int64_t{v});
+    p[0] = static_cast<uint16_t>(a.r);
+    p[1] = static_cast<uint16_t>(a.g);
+    p[2] = static_cast<uint16_t>(a.b);
+    p[3] = static_cast<uint16_t>(a.a);
+  }
+};
+
+// The bands of a render on two threads or more, handed out in two runs from
+// the image's middle, one a side: the first thread to take one goes up from
+// the middle, the second down (and so on, alternately), and a thread whose
+// side has run out takes the other's next. So each thread's next band is
+// the neighbour of its last, which read much the same voxels (still in its
+// core's L2, as on one thread below), and both end on the light bands at
+// the edges. (From the middle out in one list, each thread's bands jumped
+// from one side of the middle to the other.)
+class BandSides {
+ public:
+  explicit BandSides(uint32_t bands)
+      : id_(++Ids()), up_(static_cast<int64_t>(bands / 2) - 1), down_(bands / 2), end_(bands) {}
+  // Called once for each of the bands in all (by ParallelFor's bodies).
+  uint32_t Next() {
+    thread_local uint64_t job = 0;
+    thread_local bool up = false;
+    if (job != id_) {
+      job = id_;
+      up = sides_.fetch_add(1) % 2 == 0;
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    if ((up && up_ >= 0) || down_ >= end_) return static_cast<uint32_t>(up_--);
+    return static_cast<uint32_t>(down_++);
+  }
+
+ private:
+  static std::atomic<uint64_t>& Ids() {
+    static std::atomic<uint64_t> ids{0};
+    return ids;
+  }
+  const uint64_t id_;
+  std::atomic<uint32_t> sides_{0};
+  std::mutex mu_;
+  int64_t up_, down_, end_;
+};
+
+// Runs body(i) for i in [0, count) as ParallelItems does; where `sides`,
+// the items in BandSides's order, each thread a run of its own: the rows or
+// bands of a --dir render whose image is written transposed (PixelOut's
+// |sy| = 1, a view along an axis), where a row is a column of the view's
+// image, so that rows handed out in turn would put the two threads' pixels
+// into the same cache lines (a band of four rows is 32 bytes of a column).
+template <typename Body>
+inline void ParallelRows(uint32_t count, const RenderParams& p, bool sides, Body body) {
+  if (!sides || ResolveThreads(p.threads) < 2) {
+    ParallelItems(count, p, body);
+    return;
+  }
+  BandSides order(count);
+  ParallelItems(count, p, [&](uint32_t) { body(order.Next()); });
+}
+
 // What every group of a fixed-point render shares.
 struct Job {
   const RayGeometry* g = nullptr;
@@ -62,7 +134,7 @@ struct Job {
   Datapath dp;
   uint32_t stop = 0;  // a ray stops once A >= stop (ONE + 1: never)
   const EmptySpace* empty = nullptr;
-  AccumImage* out = nullptr;
+  const PixelOut* out = nullptr;
   const ShadeJob* shade = nullptr;  // shading or a MIP mode (else null)
 };
 

@@ -46,7 +46,7 @@ namespace vrc::host {
 namespace {
 
 using software::Job;
-using software::ParallelItems;
+using software::ParallelRows;
 
 #if VRC_HAVE_X86
 
@@ -88,17 +88,24 @@ uint64_t RenderRows(const Job& j, const RenderParams& p) {
     return j.shade ? software::Avx512ShadeRows(j, p) : software::Avx512Rows(j, p);
   }
 #endif
+  // Rows handed out kBandRows at a time, as AVX-512's (Avx512ShadeRows says
+  // why), each run's count added once.
   std::atomic<uint64_t> visited{0};
-  ParallelItems(g.v1 - g.v0, p, [&](uint32_t i) {
+  const uint32_t rows = g.v1 - g.v0, kRun = software::kBandRows;
+  ParallelRows((rows + kRun - 1) / kRun, p, j.out->transposed(), [&](uint32_t k) {
     thread_local std::vector<SampleRun> runs;
+    uint64_t n = 0;
+    for (uint32_t i = k * kRun; i < std::min(rows, (k + 1) * kRun); ++i) {
 #if VRC_HAVE_X86
-    if (isa == Isa::kAvx2) {
-      visited += j.shade ? software::Avx2ShadeRow(j, g.v0 + i, runs)
-                         : software::Avx2Row(j, g.v0 + i, runs);
-      return;
-    }
+      if (isa == Isa::kAvx2) {
+        n += j.shade ? software::Avx2ShadeRow(j, g.v0 + i, runs)
+                     : software::Avx2Row(j, g.v0 + i, runs);
+        continue;
+      }
 #endif
-    visited += software::ScalarRow(j, g.v0 + i, runs);
+      n += software::ScalarRow(j, g.v0 + i, runs);
+    }
+    visited += n;
   });
   return visited;
 }
@@ -120,6 +127,14 @@ class SoftwareRenderer : public Renderer {
 
   RenderResult Render(const Volume& vol, const MapTable& map,
                       const RenderParams& params) override {
+    return Render(vol, map, params, nullptr);
+  }
+
+ private:
+  // `turn`: a view along an axis's --dir render, written straight into the
+  // view's image (RenderAlongAxis).
+  RenderResult Render(const Volume& vol, const MapTable& map, const RenderParams& params,
+                      const AxisTurn* turn) {
     const RenderParams p = Validate(vol, map, params);
     // The pool's threads start (or wake) while this thread builds the
     // render's tables, and wait for the bands awake (a fresh process's
@@ -137,7 +152,9 @@ class SoftwareRenderer : public Renderer {
     if (p.view) {
       // Along an axis the samples are voxels: the --dir path, image turned.
       std::optional<RenderResult> axis = RenderAlongAxis(
-          vol, p, [&](const RenderParams& dir) { return Render(vol, map, dir); });
+          vol, p, [&](const RenderParams& dir, const AxisTurn* t) {
+            return Render(vol, map, dir, t);
+          });
       if (axis) return std::move(*axis);
       return software::RenderView(vol, map, p, ViewLanes());
     }
@@ -145,13 +162,23 @@ class SoftwareRenderer : public Renderer {
     const RayGeometry g(vol, p.dir, p.bbox);
     RenderResult res;
     res.engine = name();
-    res.accum = AccumImage(g.width, g.height, p.datapath.bits);
+    res.accum = turn ? AccumImage(turn->width, turn->height, p.datapath.bits)
+                     : AccumImage(g.width, g.height, p.datapath.bits);
+    software::PixelOut out;
+    out.data = res.accum.data.data();
+    if (turn) {
+      out.base = turn->base;
+      out.sx = turn->sx;
+      out.sy = turn->sy;
+    } else {
+      out.sy = g.width;
+    }
     Job j;
     j.g = &g;
     j.lut = map.entries().data();
     j.vox = vol.data();
     j.dp = p.datapath;
-    j.out = &res.accum;
+    j.out = &out;
     const EarlyStop stop = StopRule(p);
     j.stop = stop.at;
     res.stats.lossy = stop.lossy;

@@ -121,45 +121,6 @@ std::shared_ptr<const ClearCells> ClearCellsFor(
 }
 #endif
 
-namespace {
-
-// The bands of a render on two threads or more, handed out in two runs from
-// the image's middle, one a side: the first thread to take one goes up from
-// the middle, the second down (and so on, alternately), and a thread whose
-// side has run out takes the other's next. So each thread's next band is
-// the neighbour of its last, which read much the same voxels (still in its
-// core's L2, as on one thread below), and both end on the light bands at
-// the edges. (From the middle out in one list, each thread's bands jumped
-// from one side of the middle to the other.)
-class BandSides {
- public:
-  explicit BandSides(uint32_t bands)
-      : id_(++Ids()), up_(static_cast<int64_t>(bands / 2) - 1), down_(bands / 2), end_(bands) {}
-  // Called once for each of the bands in all (by ParallelFor's bodies).
-  uint32_t Next() {
-    thread_local uint64_t job = 0;
-    thread_local bool up = false;
-    if (job != id_) {
-      job = id_;
-      up = sides_.fetch_add(1) % 2 == 0;
-    }
-    std::lock_guard<std::mutex> lock(mu_);
-    if ((up && up_ >= 0) || down_ >= end_) return static_cast<uint32_t>(up_--);
-    return static_cast<uint32_t>(down_++);
-  }
-
- private:
-  static std::atomic<uint64_t>& Ids() {
-    static std::atomic<uint64_t> ids{0};
-    return ids;
-  }
-  const uint64_t id_;
-  std::atomic<uint32_t> sides_{0};
-  std::mutex mu_;
-  int64_t up_, down_, end_;
-};
-
-}  // namespace
 
 RenderResult RenderView(const Volume& vol, const MapTable& map,
                         const RenderParams& p, ViewPath path) {

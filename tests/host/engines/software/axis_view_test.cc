@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -103,7 +104,17 @@ TEST(ViewRender, AxisViewsEqualTheGeneralPath) {
     const int bits = round % 2 ? 8 : 12;
     const Volume vol = HollowVolume(rng, bits);
     const MapTable map = EmptyZeroMap(rng, bits);
-    const BBox box = RandomBox(rng, vol);
+    // The whole volume in the first two rounds: its --dir face maps onto the
+    // view's image one to one, so the --dir path writes the view's image
+    // itself (AxisTurn); a box in the others, turned after; in the third,
+    // the box cuts one axis only (the face's width or height is the view's).
+    BBox box = round < 2 ? BBox::Whole(vol) : RandomBox(rng, vol);
+    if (round == 2) {
+      box = BBox::Whole(vol);
+      const int a = static_cast<int>(rng() % 3);
+      box.lo[a] = 1;
+      box.hi[a] = vol.dim(a) - 2;
+    }
     for (const auto& [name, b] : AxisViews(rng)) {
       ASSERT_TRUE(AsAxisView(b).has_value()) << name;
       const std::string where = name + " box " + BBoxString(box) + " " +
@@ -126,6 +137,41 @@ TEST(ViewRender, AxisViewsEqualTheGeneralPath) {
             EXPECT_EQ(axis.stats.samples_total, general.stats.samples_total) << where;
             if (!skip) {
               EXPECT_EQ(axis.stats.samples_visited, general.stats.samples_visited) << where;
+            }
+          }
+        }
+      }
+      // MIP and MinIP (each ray's value turned too, and the picture alone)
+      // and a shaded composite with gradient opacity, one and two threads.
+      for (const RenderMode mode : {RenderMode::kMip, RenderMode::kMinip, RenderMode::kComposite}) {
+        for (const bool values : {true, false}) {
+          if (mode == RenderMode::kComposite && !values) continue;
+          for (const int threads : {1, 2}) {
+            RenderParams p = Params(b, box, 12, Rounding::kNearest, true, true);
+            p.mode = mode;
+            p.want_values = values;
+            p.threads = threads;
+            if (mode == RenderMode::kComposite) {
+              auto setup = std::make_shared<ShadeSetup>();
+              setup->shade = true;
+              setup->light = std::array<double, 3>{0.6, -0.48, 0.64};
+              setup->gradient_opacity.assign(256, 96);
+              for (int i = 0; i < 64; ++i) setup->gradient_opacity[i] = static_cast<uint8_t>(2 * i);
+              p.shade = setup;
+            }
+            const RenderResult axis = MakeSoftwareRenderer()->Render(vol, map, p);
+            p.axis_views = false;
+            const RenderResult general = MakeSoftwareRenderer()->Render(vol, map, p);
+            const std::string what = where + " mode " + std::to_string(static_cast<int>(mode)) +
+                                     (values ? " values" : "") + " threads " +
+                                     std::to_string(threads);
+            ASSERT_EQ(axis.accum.width, general.accum.width) << what;
+            ASSERT_EQ(axis.accum.height, general.accum.height) << what;
+            ASSERT_EQ(axis.accum.data, general.accum.data) << what;
+            // (Without values wanted a path may still give them.)
+            if (mode != RenderMode::kComposite && values) {
+              ASSERT_EQ(axis.values, general.values) << what;
+              ASSERT_EQ(axis.values.size(), uint64_t{axis.accum.width} * axis.accum.height) << what;
             }
           }
         }
