@@ -42,6 +42,7 @@ struct BenchArgs {
   int64_t view_size = 256;
   bool no_views = false, views_only = false;
   bool raycast_only = false;
+  bool raycast_rtl_only = false;
   // The fresh-process rows alone, and how many processes of each.
   bool fresh_only = false;
   int fresh_processes = -1;  // -1: 15, 5 with --quick
@@ -248,14 +249,9 @@ void RunFresh(const BenchArgs& a, const std::string& data_dir, int processes) {
 // bench_raycast.json into --out. A 256^3 shells phantom and, when the data
 // folder has it, the walnut resampled to 256. Then the Verilated core's own
 // clocks a sample and samples a second (bench_raycast_rtl.json).
-void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
-  host::RaycastBenchOptions ro;
-  host::ProgressBar bar("bench raycast model");
-  ro.progress = bar.Callback();
-  const std::vector<host::RaycastBenchRow> rows =
-      host::RunRaycastBench(host::RaycastScenes(ro.size, data_dir), ro);
-  std::printf("%s", host::RaycastBenchText(rows, ro).c_str());
-  // The Verilated core itself: clocks a sample, samples a second of CPU.
+// The Verilated core's rows alone (--raycast-rtl-only): clocks a sample,
+// samples a second of CPU, bench_raycast_rtl.json into --out.
+void RunRaycastRtl(const BenchArgs& a, const std::string& data_dir) {
   const std::vector<host::RaycastRtlRow> rtl = host::RunRaycastRtlBench(data_dir);
   std::printf("%s", host::RaycastRtlBenchText(rtl).c_str());
   if (a.out.empty()) return;
@@ -273,6 +269,18 @@ void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
   const std::string rtl_text = jr.dump(2) + "\n";
   host::WriteFileAtomic(a.out + "/bench_raycast_rtl.json", rtl_text.data(), rtl_text.size());
   std::printf("wrote %s/bench_raycast_rtl.json\n", a.out.c_str());
+}
+
+void RunRaycast(const BenchArgs& a, const std::string& data_dir) {
+  host::RaycastBenchOptions ro;
+  host::ProgressBar bar("bench raycast model");
+  ro.progress = bar.Callback();
+  const std::vector<host::RaycastBenchRow> rows =
+      host::RunRaycastBench(host::RaycastScenes(ro.size, data_dir), ro);
+  std::printf("%s", host::RaycastBenchText(rows, ro).c_str());
+  // The Verilated core itself: clocks a sample, samples a second of CPU.
+  RunRaycastRtl(a, data_dir);
+  if (a.out.empty()) return;
   nlohmann::json j = nlohmann::json::array();
   for (const host::RaycastBenchRow& r : rows) {
     const host::RaycastFrame& f = r.frame;
@@ -345,6 +353,10 @@ void Run(const BenchArgs& a) {
                      ": must be 1 .. 1000");
   }
   const int fresh = a.fresh_processes > 0 ? a.fresh_processes : a.quick ? 5 : 15;
+  if (a.raycast_rtl_only && (a.no_views || a.views_only || a.raycast_only || a.fresh_only)) {
+    throw UsageError("--raycast-rtl-only: contradicts --no-views, --views-only, --raycast-only "
+                     "and --fresh-only");
+  }
   if (a.fresh_only && (a.no_views || a.views_only || a.raycast_only)) {
     throw UsageError(std::string("--fresh-only: contradicts ") +
                      (a.no_views ? "--no-views" : a.views_only ? "--views-only" : "--raycast-only"));
@@ -355,6 +367,10 @@ void Run(const BenchArgs& a) {
   }
   if (a.raycast_only) {
     RunRaycast(a, o.data_dir);
+    return;
+  }
+  if (a.raycast_rtl_only) {
+    RunRaycastRtl(a, o.data_dir);
     return;
   }
   if (!a.views_only) {
@@ -417,6 +433,9 @@ void RegisterBench(CLI::App& app) {
   c->add_flag("--raycast-only", args->raycast_only,
               "only the ray-casting board's modelled frame times (256^3, 1, 2 and 4 "
               "pipelines; docs/RAYCAST.md)");
+  c->add_flag("--raycast-rtl-only", args->raycast_rtl_only,
+              "only the Verilated ray-casting core's rows (the 128^3 sphere and the walnut: "
+              "clocks a sample, samples a second of CPU; bench_raycast_rtl.json)");
   c->callback([args, c]() {
     if (c->count("--batch-ms") > 0 && args->batch_ms == -1) {  // -1 is "unset" only
       throw UsageError("--batch-ms -1: must be 0 .. 10000");

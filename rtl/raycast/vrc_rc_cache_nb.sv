@@ -277,20 +277,23 @@ module vrc_rc_cache_nb #(
   // the output. A cell uses at most one line of each part.
   // A missing brick conflicts when its line has users.
   for (genvar q = 0; q < 8; q++) begin : g_users
-    // Line l's count at RW l (one vector, so that a reset clears it whole).
-    logic [RW*(1 << PW)-1:0] users_q;
+    // Line l's count, an unpacked array (a packed vector indexed by line
+    // cost Verilator's model a wide dynamic slice a clock); a reset clears
+    // every element, so Yosys keeps it as registers (mem2reg: the same
+    // flip-flops the vector had, without its warning).
+    (* mem2reg *) logic [RW-1:0] users_q [1 << PW];
     logic [PW-1:0] inc_line, dec_line;
     assign inc_line = b_line[PW*q +: PW];
     assign dec_line = part_line(o_x0_q, o_y0_q, o_z0_q, 3'(q));
-    assign conflict[q] = missing[q] && users_q[RW*inc_line +: RW] != '0;
+    assign conflict[q] = missing[q] && users_q[inc_line] != '0;
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) begin
-        users_q <= '0;
+        for (int i = 0; i < (1 << PW); i++) users_q[i] <= '0;
       end else if (push_parts[q] && done_parts[q] && inc_line == dec_line) begin
         // both: unchanged
       end else begin
-        if (push_parts[q]) users_q[RW*inc_line +: RW] <= users_q[RW*inc_line +: RW] + 1'b1;
-        if (done_parts[q]) users_q[RW*dec_line +: RW] <= users_q[RW*dec_line +: RW] - 1'b1;
+        if (push_parts[q]) users_q[inc_line] <= users_q[inc_line] + 1'b1;
+        if (done_parts[q]) users_q[dec_line] <= users_q[dec_line] - 1'b1;
       end
     end
   end

@@ -66,15 +66,25 @@ module vrc_rc_gidx #(
   logic [SQW-1:0] sq;
   assign sq = SQW'(gx * gx) + SQW'(gy * gy) + SQW'(gz * gz);
 
-  // Pipeline state, one entry a stage (stage s at [s W +: W]).
+  // Pipeline state: an unpacked array each, one element a stage. A stage's
+  // registers are loaded only when the stage before holds a sample: a
+  // bubble leaves them as they were, so an empty pipeline (an unshaded
+  // frame) costs the simulation nothing but the valid bits (a packed vector
+  // of all stages cost Verilator's model a masked wide slice a field a
+  // clock). What a
+  // stage holds under a clear valid bit is never read (valid_o qualifies
+  // every output). mem2reg: Yosys keeps them as the registers they are.
   localparam int GT = 3 * GW;
   logic [S-1:0]          valid_q;
-  logic [S*LW-1:0]       l_q;
-  logic [S*NW-1:0]       rx_q, ry_q;    // the quotients' remainders
-  logic [S*8-1:0]        qx_q, qy_q;
-  logic [S*SQW-1:0]      op_q, res_q;   // the isqrt's remainder and partial root
-  logic [S*GT-1:0]       grad_q;
-  logic [S*TagWidth-1:0] tag_q;
+  (* mem2reg *) logic [LW-1:0]         l_q    [S];
+  (* mem2reg *) logic [NW-1:0]         rx_q   [S];   // the quotients' remainders
+  (* mem2reg *) logic [NW-1:0]         ry_q   [S];
+  (* mem2reg *) logic [7:0]            qx_q   [S];
+  (* mem2reg *) logic [7:0]            qy_q   [S];
+  (* mem2reg *) logic [SQW-1:0]        op_q   [S];   // the isqrt's remainder and partial root
+  (* mem2reg *) logic [SQW-1:0]        res_q  [S];
+  (* mem2reg *) logic [GT-1:0]         grad_q [S];
+  (* mem2reg *) logic [TagWidth-1:0]   tag_q  [S];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -85,64 +95,58 @@ module vrc_rc_gidx #(
   end
 
   always_ff @(posedge clk_i) begin
-    if (en) begin
-      l_q[0 +: LW]          <= l;
-      rx_q[0 +: NW]         <= {xl, 6'b0};
-      ry_q[0 +: NW]         <= {yl, 6'b0};
-      qx_q[0 +: 8]          <= '0;
-      qy_q[0 +: 8]          <= '0;
-      op_q[0 +: SQW]        <= sq;
-      res_q[0 +: SQW]       <= '0;
-      grad_q[0 +: GT]       <= grad_i;
-      tag_q[0 +: TagWidth]  <= tag_i;
+    if (en && valid_i) begin
+      l_q[0]    <= l;
+      rx_q[0]   <= {xl, 6'b0};
+      ry_q[0]   <= {yl, 6'b0};
+      qx_q[0]   <= '0;
+      qy_q[0]   <= '0;
+      op_q[0]   <= sq;
+      res_q[0]  <= '0;
+      grad_q[0] <= grad_i;
+      tag_q[0]  <= tag_i;
     end
   end
 
-  for (genvar s = 1; s < S; s++) begin : g_stage
-    // The previous stage's entry.
-    logic [LW-1:0]  lp;
-    logic [NW-1:0]  rx, ry;
-    logic [7:0]     qx, qy;
-    logic [SQW-1:0] op, res;
-    assign lp  = l_q[(s-1)*LW +: LW];
-    assign rx  = rx_q[(s-1)*NW +: NW];
-    assign ry  = ry_q[(s-1)*NW +: NW];
-    assign qx  = qx_q[(s-1)*8 +: 8];
-    assign qy  = qy_q[(s-1)*8 +: 8];
-    assign op  = op_q[(s-1)*SQW +: SQW];
-    assign res = res_q[(s-1)*SQW +: SQW];
-    // The isqrt's step for result bit Root - s: one = 4^(Root - s).
-    localparam logic [SQW-1:0] One = SQW'(1) << (2 * (Root - s));
+  // A stage's two steps, functions so that they are computed under the
+  // stage's load (a Verilator model computes an assign every clock; these
+  // only when the stage takes a sample). The isqrt's step for result bit
+  // Root - s: one = 4^(Root - s); {remainder, partial root} out.
+  function automatic logic [2*SQW-1:0] root_step(input logic [SQW-1:0] op,
+                                                 input logic [SQW-1:0] res,
+                                                 input logic [SQW-1:0] one);
     logic [SQW-1:0] trial;
     logic           take;
-    assign trial = res + One;
-    assign take  = op >= trial;
-    // The quotients' step for bit 8 - s (stages 1 .. 8; none after).
-    logic [NW-1:0] dx;
-    logic          tx, ty;
-    logic [7:0]    bit_q;
-    if (s <= 8) begin : g_div
-      assign dx    = NW'(lp) << (8 - s);
-      assign tx    = rx >= dx;
-      assign ty    = ry >= dx;
-      assign bit_q = 8'd1 << (8 - s);
-    end else begin : g_nodiv
-      assign dx    = '0;
-      assign tx    = 1'b0;
-      assign ty    = 1'b0;
-      assign bit_q = '0;
-    end
+    trial = res + one;
+    take  = op >= trial;
+    root_step = take ? {op - trial, (res >> 1) + one} : {op, res >> 1};
+  endfunction
+  // A quotient's restoring step for bit b = 8 - s (stages 1 .. 8; the
+  // stages after keep it): dx = L << b; {remainder, quotient} out.
+  function automatic logic [NW+7:0] div_step(input logic [NW-1:0] r, input logic [7:0] q,
+                                             input logic [NW-1:0] dx, input logic [7:0] bit_b);
+    logic t;
+    t = r >= dx;
+    div_step = t ? {r - dx, q | bit_b} : {r, q};
+  endfunction
+
+  for (genvar s = 1; s < S; s++) begin : g_stage
+    localparam logic [SQW-1:0] One = SQW'(1) << (2 * (Root - s));
     always_ff @(posedge clk_i) begin
-      if (en) begin
-        l_q[s*LW +: LW]               <= lp;
-        rx_q[s*NW +: NW]              <= tx ? rx - dx : rx;
-        ry_q[s*NW +: NW]              <= ty ? ry - dx : ry;
-        qx_q[s*8 +: 8]                <= tx ? qx | bit_q : qx;
-        qy_q[s*8 +: 8]                <= ty ? qy | bit_q : qy;
-        op_q[s*SQW +: SQW]            <= take ? op - trial : op;
-        res_q[s*SQW +: SQW]           <= take ? (res >> 1) + One : res >> 1;
-        grad_q[s*GT +: GT]            <= grad_q[(s-1)*GT +: GT];
-        tag_q[s*TagWidth +: TagWidth] <= tag_q[(s-1)*TagWidth +: TagWidth];
+      if (en && valid_q[s-1]) begin
+        l_q[s]               <= l_q[s-1];
+        {op_q[s], res_q[s]}  <= root_step(op_q[s-1], res_q[s-1], One);
+        if (s <= 8) begin
+          {rx_q[s], qx_q[s]} <= div_step(rx_q[s-1], qx_q[s-1], NW'(l_q[s-1]) << (8 - s),
+                                         8'd1 << (8 - s));
+          {ry_q[s], qy_q[s]} <= div_step(ry_q[s-1], qy_q[s-1], NW'(l_q[s-1]) << (8 - s),
+                                         8'd1 << (8 - s));
+        end else begin
+          {rx_q[s], qx_q[s]} <= {rx_q[s-1], qx_q[s-1]};
+          {ry_q[s], qy_q[s]} <= {ry_q[s-1], qy_q[s-1]};
+        end
+        grad_q[s] <= grad_q[s-1];
+        tag_q[s]  <= tag_q[s-1];
       end
     end
   end
@@ -153,10 +157,15 @@ module vrc_rc_gidx #(
   logic [7:0]     qx_last, qy_last;
   logic [SQW-1:0] root;
   logic [LW-1:0]  l_last;
-  assign qx_last = qx_q[(S-1)*8 +: 8];
-  assign qy_last = qy_q[(S-1)*8 +: 8];
-  assign root    = res_q[(S-1)*SQW +: SQW];
-  assign l_last  = l_q[(S-1)*LW +: LW];
+  // (always_comb, not assign: Icarus 11 leaves an assign from an unpacked
+  // array's element at X here; the cross-simulation's X-strict checks
+  // caught it.)
+  always_comb begin
+    qx_last = qx_q[S-1];
+    qy_last = qy_q[S-1];
+    root    = res_q[S-1];
+    l_last  = l_q[S-1];
+  end
   assign ci      = qx_last[7] ? 7'd127 : qx_last[6:0];
   assign cj      = qy_last[7] ? 7'd127 : qy_last[6:0];
   assign shifted = root >> (bits_i - 5'd8);
@@ -171,11 +180,11 @@ module vrc_rc_gidx #(
     else if (en) valid_out_q <= valid_q[S-1];
   end
   always_ff @(posedge clk_i) begin
-    if (en) begin
+    if (en && valid_q[S-1]) begin
       dir_q      <= (l_last == '0) ? 15'd16384 : {1'b0, cj, ci};
       mag_q      <= (shifted > SQW'(255)) ? 8'd255 : shifted[7:0];
-      grad_out_q <= grad_q[(S-1)*GT +: GT];
-      tag_out_q  <= tag_q[(S-1)*TagWidth +: TagWidth];
+      grad_out_q <= grad_q[S-1];
+      tag_out_q  <= tag_q[S-1];
     end
   end
 
@@ -187,5 +196,5 @@ module vrc_rc_gidx #(
 
   // The remainders end unused (only the quotients and the root are wanted).
   logic [2*NW+SQW-1:0] unused_rem;
-  assign unused_rem = {rx_q[(S-1)*NW +: NW], ry_q[(S-1)*NW +: NW], op_q[(S-1)*SQW +: SQW]};
+  assign unused_rem = {rx_q[S-1], ry_q[S-1], op_q[S-1]};
 endmodule : vrc_rc_gidx

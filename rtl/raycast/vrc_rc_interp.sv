@@ -104,13 +104,21 @@ module vrc_rc_interp #(
       row_q   <= row_d;
       fy_q    <= fy_i;
       fz1_q   <= fz_i;
-      tag1_q  <= tag_i;
       plane_q <= plane_d;
       fz2_q   <= fz1_q;
-      tag2_q  <= tag1_q;
       value_q <= rounded[SW-1:0];
-      tag3_q  <= tag2_q;
     end
+  end
+  // The tags move with the samples only: a bubble leaves a stage's tag as
+  // it was (never read: valid_o qualifies tag_o). A wide tag (the sample
+  // stage's: 24 gradients) then costs a Verilator model a copy a sample
+  // rather than three a clock. (The arithmetic's registers load on every
+  // enabled clock, so that the formal proof, tests/formal/, can make them
+  // wires.)
+  always_ff @(posedge clk_i) begin
+    if (en && valid_i) tag1_q <= tag_i;
+    if (en && valid1_q) tag2_q <= tag1_q;
+    if (en && valid2_q) tag3_q <= tag2_q;
   end
 
   assign valid_o = valid3_q;

@@ -73,7 +73,7 @@ module vrc_rc_front_tb;
   longint iexp [256];
   int     ichecked = 0;
   always @(posedge clk) if (rst_n && ivo) begin
-    if (longint'(ival) != iexp[itag_o]) begin
+    if (ival !== 16'(iexp[itag_o])) begin
       errors++;
       if (errors < 10) $display("MISMATCH interp tag %0d: %0d, expected %0d", itag_o, ival, iexp[itag_o]);
     end
@@ -104,13 +104,13 @@ module vrc_rc_front_tb;
   int     gdexp [256], gmexp [256], gchecked = 0;
   always @(posedge clk) if (rst_n && gvo) begin
     for (int c = 0; c < 3; c++) begin
-      if (longint'($signed(gout[17*c +: 17])) != gexp[gtag_o][c]) begin
+      if (gout[17*c +: 17] !== 17'(gexp[gtag_o][c])) begin
         errors++;
         if (errors < 10) $display("MISMATCH gradient tag %0d comp %0d: %0d, expected %0d", gtag_o, c,
                                   $signed(gout[17*c +: 17]), gexp[gtag_o][c]);
       end
     end
-    if (gdir != gdexp[gtag_o] || gmag != gmexp[gtag_o]) begin
+    if (gdir !== 15'(gdexp[gtag_o]) || gmag !== 8'(gmexp[gtag_o])) begin
       errors++;
       if (errors < 10) $display("MISMATCH gradient tag %0d: dir %0d mag %0d, expected %0d %0d",
                                 gtag_o, gdir, gmag, gdexp[gtag_o], gmexp[gtag_o]);
@@ -185,7 +185,7 @@ module vrc_rc_front_tb;
   bit pend = 1'b0;
   always @(negedge clk) begin
     if (rvalid) begin
-      if (pend && longint'($signed(rk)) != want_k) begin
+      if (pend && rk !== 20'(want_k)) begin
         errors++;
         if (errors < 10) $display("MISMATCH raygen leap pixel %0d,%0d: k %0d, expected %0d",
                                   ri, rj, $signed(rk), want_k);
@@ -234,27 +234,27 @@ module vrc_rc_front_tb;
         bit in = $signed(rk) <= hi[2];
         for (int a = 0; a < 3; a++) begin
           p[a] = (lo[0] + longint'(ri)) * u[a] + (lo[1] + longint'(rj)) * v[a] + longint'($signed(rk)) * d[a];
-          if (longint'($signed(rpos[40*a +: 40])) != p[a]) begin
+          if (rpos[40*a +: 40] !== 40'(p[a])) begin
             errors++;
             if (errors < 10) $display("MISMATCH raygen pixel %0d,%0d k %0d axis %0d: %0d, expected %0d",
                                       ri, rj, $signed(rk), a, $signed(rpos[40*a +: 40]), p[a]);
           end
           in = in && p[a] >= 0 && p[a] <= longint'(n[a] - 1) * 65536;
         end
-        if (rin != in) begin
+        if (rin !== 1'(in)) begin
           errors++;
           if (errors < 10) $display("MISMATCH raygen pixel %0d,%0d k %0d: n_in %0d", ri, rj, $signed(rk), rin);
         end
         if (in) begin
           n_in++;
           for (int a = 0; a < 3; a++) begin
-            if (rcell[16*a +: 16] != p[a][31:16] || rfrac[8*a +: 8] != p[a][15:8]) begin
+            if (rcell[16*a +: 16] !== p[a][31:16] || rfrac[8*a +: 8] !== p[a][15:8]) begin
               errors++;
               if (errors < 10) $display("MISMATCH raygen cell/fraction axis %0d", a);
             end
           end
         end
-        if (re != ($signed(rk) >= hi[2]) || rs != ($signed(rk) == lo[2])) begin
+        if (re !== 1'($signed(rk) >= hi[2]) || rs !== 1'($signed(rk) == lo[2])) begin
           errors++;
           if (errors < 10) $display("MISMATCH raygen ray markers at k %0d", $signed(rk));
         end

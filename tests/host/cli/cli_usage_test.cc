@@ -93,6 +93,20 @@ TEST_F(Usage, BadUsageIsTwoAndAFailureOne) {
   EXPECT_TRUE(r.OneLineError()) << r.err;
 }
 
+// vrc bench's "only" flags pick one part of the bench; two that contradict
+// are bad usage, named in one line, before anything is measured or written.
+TEST_F(Usage, BenchOnlyFlagsThatContradictAreRefused) {
+  const std::string out = (dir_ / "bench_out").string();
+  for (const char* other : {"--views-only", "--no-views", "--raycast-only", "--fresh-only"}) {
+    const test::CliResult r =
+        Run(std::string("bench --raycast-rtl-only ") + other + " --out " + out);
+    EXPECT_EQ(r.code, 2) << other << ": " << r.err;
+    EXPECT_TRUE(r.OneLineError()) << r.err;
+    EXPECT_NE(r.err.find("--raycast-rtl-only: contradicts"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << other;
+  }
+}
+
 TEST(Suggest, EditDistanceCountsSwapsAsOne) {
   EXPECT_EQ(cli::EditDistance("render", "render"), 0);
   EXPECT_EQ(cli::EditDistance("rendr", "render"), 1);
