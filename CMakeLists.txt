@@ -88,6 +88,17 @@ if(verilator_VERSION VERSION_LESS VRC_MIN_VERILATOR)
                       "the one found (${verilator_DIR}) is ${verilator_VERSION}")
 endif()
 message(STATUS "vrc: Verilator ${verilator_VERSION} (${verilator_DIR})")
+# A list that changed: every verilate() runs Verilator through a guard that
+# stops a build whose list of Verilated sources is stale (it would link a
+# model of two versions) before it compiles, so that the next build
+# reconfigures (cmake/verilator_guard.sh.in). VRC_VERILATOR_REAL_BIN is the
+# Verilator itself.
+set(VRC_VERILATOR_REAL_BIN "${VERILATOR_BIN}")
+set(VRC_RELIST_MARK "${CMAKE_BINARY_DIR}/.vrc_relist")
+configure_file(cmake/verilator_guard.sh.in ${CMAKE_BINARY_DIR}/vrc_verilator_guard.sh
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE @ONLY)
+set(VERILATOR_BIN "${CMAKE_BINARY_DIR}/vrc_verilator_guard.sh")
 find_package(PkgConfig REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -112,7 +112,7 @@ configure:
 	  { cat $(BUILD)/configure.log; exit 1; }
 
 build: configure
-	@cmake --build $(BUILD) -j $(JOBS)
+	@bash scripts/build.sh $(BUILD) -j $(JOBS)
 
 # The real volumes: one line, and exit 1 when they are not had (make test
 # goes on without them: their tests are skipped, with the line's reason).
@@ -145,14 +145,14 @@ demo:
 	    { cat $(BUILD)/configure.log; exit 1; }; \
 	fi
 	@echo "== build vrc ($(JOBS) jobs; the percentage is of the vrc target's steps)"
-	@cmake --build $(BUILD) -j $(JOBS) --target vrc
+	@bash scripts/build.sh $(BUILD) -j $(JOBS) --target vrc
 	@bash scripts/demo.sh $(VRC) $(OUT)
 
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)
 
 package: build
-	@cmake --build $(BUILD) --target package
+	@bash scripts/build.sh $(BUILD) --target package
 	@ls $(BUILD)/package/*.deb
 
 bench: build
@@ -164,7 +164,7 @@ bench: build
 PEER_FLAGS ?=
 bench-peer: configure
 	@bash scripts/install-deps.sh peer
-	@cmake --build $(BUILD) --target vrc_python -j $(JOBS)
+	@bash scripts/build.sh $(BUILD) --target vrc_python -j $(JOBS)
 	@bash scripts/data.sh $(BUILD)
 	@python3 scripts/bench_peer.py --build $(BUILD) $(PEER_FLAGS)
 
@@ -178,7 +178,7 @@ formal: deps
 	@bash scripts/formal.sh $(BUILD)/formal
 
 cross-sim: configure
-	@cmake --build $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
+	@bash scripts/build.sh $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
 	@bash scripts/cross_sim.sh $(BUILD)/tests/cross_sim/gen_vectors $(BUILD)/cross_sim
 	@bash scripts/rc_cross_sim.sh $(BUILD)/tests/cross_sim/rc_xsim_record $(BUILD)/cross_sim/raycast
 
@@ -187,7 +187,7 @@ coverage: configure
 
 # Slow (minutes): not part of `make test`, which runs one mutant as a check.
 mutate: configure
-	@cmake --build $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
+	@bash scripts/build.sh $(BUILD) --target gen_vectors rc_xsim_record -j $(JOBS)
 	@python3 scripts/mutate.py --out $(BUILD)/mutate --gen $(BUILD)/tests/cross_sim/gen_vectors
 
 fpga: deps

@@ -52,7 +52,7 @@ targets=(vrc sim_board_tests rtl_block_tests interleaved_tests rtl_engine_tests
 if cmake --build "$build" --target help | grep -w vrc_python > /dev/null; then
   targets+=(vrc_python)
 fi
-cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+bash "$root/scripts/build.sh" "$build" -j "$jobs" --target "${targets[@]}"
 # Only what was built (gtest_discover_tests names the rest *_NOT_BUILT), and
 # none of the flows that do not involve Verilator's C++ (lint, formal, FPGA,
 # browser, fuzzers) or need the real volumes; nor the docs' examples, which

@@ -26,7 +26,9 @@
 #                the core's coverage model (sim/board_rc.cmake; the build's
 #                vrc, B = VRC_COVERAGE_WIDTHS), every case's accumulators
 #                (and MIP values) checked bit for bit against the software
-#                engine; then rc_cov_harness (tests/cross_sim/coverage_rc_main.cc)
+#                engine, and the same of coverage_raycast_grad.json (shaded)
+#                on its volumes and on a slab whose gradients reach 65535 in
+#                all three components; then rc_cov_harness (tests/cross_sim/coverage_rc_main.cc)
 #                on the same model: every register and refusal, the fault
 #                block on every bit of each register it reaches, images of
 #                32767 pixels a row or a column, a volume 256 long, each
@@ -111,7 +113,7 @@ done
 
 gen="$build/tests/cross_sim/gen_vectors"
 if [ ! -x "$gen" ]; then
-  cmake --build "$build" --target gen_vectors -j 2 > "$out/gen_build.log" 2>&1 || {
+  bash "$root/scripts/build.sh" "$build" --target gen_vectors -j 2 > "$out/gen_build.log" 2>&1 || {
     cat "$out/gen_build.log" >&2; exit 1; }
 fi
 
@@ -166,7 +168,7 @@ run_raycast() {
   local vrc="$build/host/vrc" sweep="$tests/coverage_raycast_sweep.json" w dir
   # Always through the build (up to date: a few seconds), so that the
   # coverage model is of these sources.
-  nice -n 10 cmake --build "$build" --target vrc rc_cov_harness -j 2 > "$out/vrc_build.log" 2>&1 || {
+  nice -n 10 bash "$root/scripts/build.sh" "$build" --target vrc rc_cov_harness -j 2 > "$out/vrc_build.log" 2>&1 || {
     tail -n 30 "$out/vrc_build.log" >&2; echo "coverage: raycast: vrc does not build" >&2; exit 1; }
   for w in $rc_bits; do
     dir="$out/raycast/b$w"
@@ -193,6 +195,34 @@ run_raycast() {
         exit 1
       fi
     done
+    # A slab of 136 x 136 x 8 voxels cut by the plane x + y - z = 136
+    # (0 below it, 65535 above): central differences of 65535 in all three
+    # components, Gz < 0, so that the gradient indices' widest sums (L up to
+    # 196605, X + L up to 327675, |G|^2 above 2^33) and remainders toggle;
+    # and, seen almost face on, a shaded image of more than 16384 pixels
+    # (the gradient's tags, pixel bits 10 .. 14). One case, some 20 s.
+    python3 - "$dir/slab.raw" <<'PY'
+import array, sys
+nx, ny, nz, t = 136, 136, 8, 136
+a = array.array("H", bytes(2 * nx * ny * nz))
+for z in range(nz):
+    for y in range(ny):
+        for x in range(nx):
+            if x + y - z > t:
+                a[(z * ny + y) * nx + x] = 65535
+with open(sys.argv[1], "wb") as f:
+    f.write(a.tobytes())
+PY
+    "$vrc" import raw "$dir/slab.raw" --dims 136,136,8 --type u16 -o "$dir/slab.vdt" \
+      > "$dir/slab.log" 2>&1 || { cat "$dir/slab.log" >&2; exit 1; }
+    mkdir -p "$dir/slab"
+    if ! VRC_SEED="$seed" nice -n 10 "$vrc" regress "$tests/coverage_raycast_grad.json" \
+         --volumes "$dir/slab.vdt" --views 10,5 --bits "$w" --maps auto --coverage \
+         --no-progress --out "$dir/slab" > "$dir/slab/regress.log" 2>&1; then
+      tail -n 30 "$dir/slab/regress.log" >&2
+      echo "coverage: raycast B=$w: vrc regress of the slab failed (log: $dir/slab/regress.log)" >&2
+      exit 1
+    fi
     # Then what the sweep cannot reach (tests/cross_sim/coverage_rc_main.cc):
     # the registers and refusals, the fault block on every bit, the largest
     # images, each frame checked against the contract.
@@ -203,7 +233,7 @@ run_raycast() {
       exit 1
     fi
     verilator_coverage --write "$dir/all.dat" "$dir/coverage/merged.dat" \
-      "$dir/grad/coverage/merged.dat" "$dir/harness.dat" \
+      "$dir/grad/coverage/merged.dat" "$dir/slab/coverage/merged.dat" "$dir/harness.dat" \
       > /dev/null
     python3 "$root/scripts/coverage_report.py" --user-points "$dir/all.dat" \
       --harness raycast --bits "$w" > "$dir/points.json"
@@ -215,7 +245,7 @@ run_raycast() {
 run_raycast_cache() {
   local dir="$out/raycast_cache"
   mkdir -p "$dir"
-  nice -n 10 cmake --build "$build" --target vrc_core -j 2 > "$dir/build.log" 2>&1 || {
+  nice -n 10 bash "$root/scripts/build.sh" "$build" --target vrc_core -j 2 > "$dir/build.log" 2>&1 || {
     tail -n 30 "$dir/build.log" >&2; echo "coverage: raycast_cache: vrc_core does not build" >&2; exit 1; }
   if ! VRC_SEED="$seed" VRC_CACHE_COVERAGE="$dir/dat" \
        VRC_CACHE_COUNTER_BITS="$cache_counter_bits" nice -n 10 \
@@ -236,7 +266,7 @@ run_rc_fpga() {
   local dir="$out/rc_fpga" w obj src=() f lib
   mkdir -p "$dir"
   lib="$(cd "$build" && pwd)"
-  nice -n 10 cmake --build "$build" --target vrc_core vrc_sdram -j 2 > "$dir/lib_build.log" 2>&1 || {
+  nice -n 10 bash "$root/scripts/build.sh" "$build" --target vrc_core vrc_sdram -j 2 > "$dir/lib_build.log" 2>&1 || {
     tail -n 30 "$dir/lib_build.log" >&2; echo "coverage: rc_fpga: vrc_core or vrc_sdram does not build" >&2; exit 1; }
   src=("$tests/vrc_rc_fpga_cov.vlt" "$rtl/vrc.vlt" "$rtl/fpga/vrc_rc_fpga.vlt" "${core_files[@]}")
   for f in raycast/vrc_rc_raygen raycast/vrc_rc_lerp raycast/vrc_rc_interp raycast/vrc_rc_cache_ram \
@@ -268,7 +298,7 @@ run_rc_fpga() {
 run_raycast_sdram() {
   local dir="$out/raycast_sdram"
   mkdir -p "$dir"
-  nice -n 10 cmake --build "$build" --target vrc_sdram -j 2 > "$dir/build.log" 2>&1 || {
+  nice -n 10 bash "$root/scripts/build.sh" "$build" --target vrc_sdram -j 2 > "$dir/build.log" 2>&1 || {
     tail -n 30 "$dir/build.log" >&2; echo "coverage: raycast_sdram: vrc_sdram does not build" >&2; exit 1; }
   if ! VRC_SEED="$seed" nice -n 10 bash "$root/scripts/raycast_sdram_coverage.sh" "$root" \
        "$build" "$dir/obj" "$dir/dat" > "$dir/run.log" 2>&1; then

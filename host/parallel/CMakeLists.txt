@@ -14,7 +14,7 @@ endif()
 vrc_warnings(vrc_parallel)
 # --coverage merges with the verilator_coverage of the Verilator that built the
 # models (their coverage files are its format), else the one on PATH.
-get_filename_component(_vrc_vbin_dir "${VERILATOR_BIN}" DIRECTORY)
+get_filename_component(_vrc_vbin_dir "${VRC_VERILATOR_REAL_BIN}" DIRECTORY)
 find_program(VRC_VERILATOR_COVERAGE verilator_coverage HINTS ${_vrc_vbin_dir} NO_DEFAULT_PATH)
 set(_vrc_vcov verilator_coverage)
 if(VRC_VERILATOR_COVERAGE)

@@ -44,27 +44,33 @@ module vrc_rc_gidx #(
   assign en      = !valid_o || ready_i;
   assign ready_o = en;
 
-  // Stage 0 (combinational part): |G|, L, the fold, the squares.
-  logic signed [GW-1:0] gx, gy, gz;
-  assign {gz, gy, gx} = grad_i;
-  logic [LW-1:0] ax, ay, az, l;
-  logic [LW-1:0] gxe, gye, gze;  // sign-extended
-  assign gxe = {{(LW - GW){gx[GW-1]}}, gx};
-  assign gye = {{(LW - GW){gy[GW-1]}}, gy};
-  assign gze = {{(LW - GW){gz[GW-1]}}, gz};
-  assign ax = gx[GW-1] ? -gxe : gxe;
-  assign ay = gy[GW-1] ? -gye : gye;
-  assign az = gz[GW-1] ? -gze : gze;
-  assign l  = ax + ay + az;
-  // X + L and Y + L, 0 .. 2L: Gz >= 0: G + L; Gz < 0: sgn(G) = +1 gives
-  // 2L - |other|, sgn(G) = -1 gives |other|.
-  logic [LW:0] xl, yl;
-  assign xl = !gz[GW-1] ? {gxe[LW-1], gxe} + {1'b0, l}
-            : gx[GW-1]  ? {1'b0, ay} : {l, 1'b0} - {1'b0, ay};
-  assign yl = !gz[GW-1] ? {gye[LW-1], gye} + {1'b0, l}
-            : gy[GW-1]  ? {1'b0, ax} : {l, 1'b0} - {1'b0, ax};
-  logic [SQW-1:0] sq;
-  assign sq = SQW'(gx * gx) + SQW'(gy * gy) + SQW'(gz * gz);
+  // Stage 0: |G|, L, the fold, the squares; a function, computed under the
+  // stage's load (as the steps below), so that an idle pipeline costs the
+  // simulation nothing. {L, X + L, Y + L, |G|^2} out.
+  localparam int S0W = LW + 2 * (LW + 1) + SQW;
+  function automatic logic [S0W-1:0] stage0(input logic [3*GW-1:0] g);
+    logic signed [GW-1:0] gx, gy, gz;
+    logic [LW-1:0]        ax, ay, az, l;
+    logic [LW-1:0]        gxe, gye, gze;  // sign-extended
+    logic [LW:0]          xl, yl;
+    logic [SQW-1:0]       sq;
+    {gz, gy, gx} = g;
+    gxe = {{(LW - GW){gx[GW-1]}}, gx};
+    gye = {{(LW - GW){gy[GW-1]}}, gy};
+    gze = {{(LW - GW){gz[GW-1]}}, gz};
+    ax = gx[GW-1] ? -gxe : gxe;
+    ay = gy[GW-1] ? -gye : gye;
+    az = gz[GW-1] ? -gze : gze;
+    l  = ax + ay + az;
+    // X + L and Y + L, 0 .. 2L: Gz >= 0: G + L; Gz < 0: sgn(G) = +1 gives
+    // 2L - |other|, sgn(G) = -1 gives |other|.
+    xl = !gz[GW-1] ? {gxe[LW-1], gxe} + {1'b0, l}
+       : gx[GW-1]  ? {1'b0, ay} : {l, 1'b0} - {1'b0, ay};
+    yl = !gz[GW-1] ? {gye[LW-1], gye} + {1'b0, l}
+       : gy[GW-1]  ? {1'b0, ax} : {l, 1'b0} - {1'b0, ax};
+    sq = SQW'(gx * gx) + SQW'(gy * gy) + SQW'(gz * gz);
+    stage0 = {l, xl, yl, sq};
+  endfunction
 
   // Pipeline state: an unpacked array each, one element a stage. A stage's
   // registers are loaded only when the stage before holds a sample: a
@@ -96,6 +102,10 @@ module vrc_rc_gidx #(
 
   always_ff @(posedge clk_i) begin
     if (en && valid_i) begin
+      logic [LW-1:0]  l;
+      logic [LW:0]    xl, yl;
+      logic [SQW-1:0] sq;
+      {l, xl, yl, sq} = stage0(grad_i);
       l_q[0]    <= l;
       rx_q[0]   <= {xl, 6'b0};
       ry_q[0]   <= {yl, 6'b0};
@@ -151,24 +161,22 @@ module vrc_rc_gidx #(
     end
   end
 
-  // The last stage: clamps, the index, the magnitude's shift.
-  logic [6:0]     ci, cj;
-  logic [SQW-1:0] shifted;
-  logic [7:0]     qx_last, qy_last;
-  logic [SQW-1:0] root;
-  logic [LW-1:0]  l_last;
-  // (always_comb, not assign: Icarus 11 leaves an assign from an unpacked
-  // array's element at X here; the cross-simulation's X-strict checks
-  // caught it.)
-  always_comb begin
-    qx_last = qx_q[S-1];
-    qy_last = qy_q[S-1];
-    root    = res_q[S-1];
-    l_last  = l_q[S-1];
-  end
-  assign ci      = qx_last[7] ? 7'd127 : qx_last[6:0];
-  assign cj      = qy_last[7] ? 7'd127 : qy_last[6:0];
-  assign shifted = root >> (bits_i - 5'd8);
+  // The last stage: clamps, the index, the magnitude's shift; a function
+  // under the last stage's load, as stage 0. {dir, mag} out.
+  function automatic logic [22:0] last_stage(input logic [7:0] qx_last, input logic [7:0] qy_last,
+                                             input logic [SQW-1:0] root, input logic [LW-1:0] l_last,
+                                             input logic [4:0] bits);
+    logic [6:0]     ci, cj;
+    logic [SQW-1:0] shifted;
+    logic [14:0]    dir;
+    logic [7:0]     mag;
+    ci      = qx_last[7] ? 7'd127 : qx_last[6:0];
+    cj      = qy_last[7] ? 7'd127 : qy_last[6:0];
+    shifted = root >> (bits - 5'd8);
+    dir     = (l_last == '0) ? 15'd16384 : {1'b0, cj, ci};
+    mag     = (shifted > SQW'(255)) ? 8'd255 : shifted[7:0];
+    last_stage = {dir, mag};
+  endfunction
 
   logic                valid_out_q;
   logic [14:0]         dir_q;
@@ -181,10 +189,9 @@ module vrc_rc_gidx #(
   end
   always_ff @(posedge clk_i) begin
     if (en && valid_q[S-1]) begin
-      dir_q      <= (l_last == '0) ? 15'd16384 : {1'b0, cj, ci};
-      mag_q      <= (shifted > SQW'(255)) ? 8'd255 : shifted[7:0];
-      grad_out_q <= grad_q[S-1];
-      tag_out_q  <= tag_q[S-1];
+      {dir_q, mag_q} <= last_stage(qx_q[S-1], qy_q[S-1], res_q[S-1], l_q[S-1], bits_i);
+      grad_out_q     <= grad_q[S-1];
+      tag_out_q      <= tag_q[S-1];
     end
   end
 

@@ -14,3 +14,9 @@ add_test(NAME Compat.RefusesMissingOrOldVerilator
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compat_refuses_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/compat_refuses)
 set_tests_properties(Compat.RefusesMissingOrOldVerilator PROPERTIES LABELS "lint")
+# The build's Verilator guard: a stale list of Verilated sources stops the
+# build before it is compiled (docs/VERILATOR.md, "A list that changed").
+add_test(NAME Build.VerilatorGuardStopsAStaleList
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verilator_guard_test.sh
+                 ${CMAKE_BINARY_DIR}/vrc_verilator_guard.sh ${CMAKE_CURRENT_BINARY_DIR}/verilator_guard)
+set_tests_properties(Build.VerilatorGuardStopsAStaleList PROPERTIES LABELS "lint")
