@@ -256,12 +256,17 @@ TEST(RcLeap, OneVisibleVoxelAnywhereInItsBlockIsSeen) {
 
 // MIP at 2^r - 1 and MinIP at 0: a cube at the extreme in blobs; the
 // accumulators and values the software engine's, and fewer samples read
-// than are inside (without the stop, with the values and no skipping, every
-// inside sample is read), though at least those up to each ray's stop.
+// than are inside over the frames (without the stop, with the values and no
+// skipping, every inside sample is read), though at least those up to each
+// ray's stop. Not each frame: when every ray that stops is within the
+// pipeline's depth of its end, what is in flight is every sample left
+// (seed 1151610416, B = 16: 11973 inside, 11973 read, 54 rays stopping
+// 739 samples before their ends).
 TEST(RcLeap, MipStopsAtTheTopAndMinipAtZero) {
   const unsigned seed = test::Seed();
   std::mt19937 rng(seed);
   int frames = 0;
+  uint64_t read = 0, inside = 0;
   for (int bits : {12, 8, 16}) {
     if (!RtlRaycastWidthAvailable(bits)) continue;
     Board board(bits);
@@ -314,13 +319,18 @@ TEST(RcLeap, MipStopsAtTheTopAndMinipAtZero) {
                   static_cast<unsigned long long>(least), static_cast<unsigned long long>(stopped));
       EXPECT_GT(stopped, 20u) << "too few rays reach the extreme";
       EXPECT_GE(f.samples, least);
-      EXPECT_LT(f.samples, f.inside);
+      EXPECT_LE(f.samples, f.inside);
       // What was in flight when a ray stopped, at most the pipeline's depth.
       EXPECT_LE(f.samples, least + 64 * stopped);
+      read += f.samples;
+      inside += f.inside;
       ++frames;
     }
   }
   if (frames == 0) GTEST_SKIP() << "no ray-casting model of 8, 12 or 16 bits built";
+  std::printf("%d frames: %llu inside, %llu read\n", frames,
+              static_cast<unsigned long long>(inside), static_cast<unsigned long long>(read));
+  EXPECT_LT(read, inside) << "no frame's stop saved a read (seed " << seed << ")";
 }
 
 }  // namespace
